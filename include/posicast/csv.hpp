@@ -1,0 +1,70 @@
+#pragma once
+// Streaming CSV of sampled commands: a header row, then rows "t,u" with t strictly increasing.
+// Numbers are parsed with fast_float and written with fmt (shortest round-trip form).
+// Errors name file:line:column.
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace posicast {
+
+// Parses a whole string as a finite double; nullopt for anything else (text, nan, inf, "").
+std::optional<double> parse_double(std::string_view text);
+
+struct Sample {
+  double t = 0.0;
+  double u = 0.0;
+};
+
+class CsvReader {
+ public:
+  // Opens the file and reads the header. Throws Error if it is missing, empty or has no header.
+  explicit CsvReader(const std::string& path);
+  ~CsvReader();
+  CsvReader(const CsvReader&) = delete;
+  CsvReader& operator=(const CsvReader&) = delete;
+
+  // Next row; false at end of file. Throws Error naming file:line:column on a malformed row.
+  bool next(Sample& row);
+  std::size_t rows_read() const noexcept { return rows_; }
+  std::size_t line() const noexcept { return line_no_; }  // of the last row read
+  const std::string& path() const noexcept { return path_; }
+
+ private:
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  std::string line_;
+  std::size_t line_no_ = 0;
+  std::size_t rows_ = 0;
+  double last_t_ = 0.0;
+  bool read_line();
+};
+
+// Reads every row (at least one). Throws as CsvReader does.
+std::vector<Sample> read_samples(const std::string& path);
+
+// Writes to a temporary file beside `path` and renames it into place on commit(), so a failed
+// run never leaves a half-written output. Without commit() the temporary file is removed.
+class AtomicCsvWriter {
+ public:
+  AtomicCsvWriter(const std::string& path, std::string_view header);
+  ~AtomicCsvWriter();
+  AtomicCsvWriter(const AtomicCsvWriter&) = delete;
+  AtomicCsvWriter& operator=(const AtomicCsvWriter&) = delete;
+
+  void row(const double* values, std::size_t n);
+  void commit();
+  std::size_t rows_written() const noexcept { return rows_; }
+
+ private:
+  std::string path_;
+  std::string tmp_;
+  std::FILE* file_ = nullptr;
+  std::string buffer_;
+  std::size_t rows_ = 0;
+  void flush_buffer();
+};
+
+}  // namespace posicast

@@ -1,0 +1,71 @@
+#pragma once
+// Second-order plants G(s) = (b1 s + b0) / (s^2 + 2 zeta wn s + wn^2), simulated exactly for
+// piecewise-linear input (matrix exponential and the exact affine-input solution per segment)
+// and sample by sample (exact zero-order-hold discretization).
+#include <span>
+#include <vector>
+
+#include "posicast/mode.hpp"
+#include "posicast/piecewise_linear.hpp"
+
+namespace posicast {
+
+struct PlantState {
+  double x1 = 0.0;  // companion-form state: x1' = x2, x2' = -wn^2 x1 - 2 zeta wn x2 + u
+  double x2 = 0.0;
+};
+
+// Residual oscillation about the steady state: y - y_ss = amplitude e^{-sigma tau}
+// cos(wd tau + phase), tau measured from the time of the state it was computed from.
+struct Residual {
+  double amplitude = 0.0;
+  double phase = 0.0;
+};
+
+class SecondOrderPlant {
+ public:
+  SecondOrderPlant(const Mode& mode, double b1, double b0);
+  // Eq. (15): trolley velocity -> payload velocity, (2 zeta wn s + wn^2)/(s^2 + ...).
+  static SecondOrderPlant crane_payload(const Mode& mode);
+  // The plain oscillator wn^2/(s^2 + 2 zeta wn s + wn^2).
+  static SecondOrderPlant oscillator(const Mode& mode);
+
+  const Mode& mode() const noexcept { return mode_; }
+  double output(const PlantState& x) const noexcept { return b0_ * x.x1 + b1_ * x.x2; }
+  double dc_gain() const noexcept;
+
+  // State at time t from rest, exact for the piecewise-linear input u.
+  PlantState simulate(const PiecewiseLinear& u, double t) const;
+  // Outputs at the given non-decreasing times, one pass over the input.
+  std::vector<double> response(const PiecewiseLinear& u, std::span<const double> times) const;
+  // Residual about the steady state for a constant input u_final from state x on.
+  Residual residual(const PlantState& x, double u_final) const noexcept;
+  // P_unit of eq. (8): residual amplitude at t = 0 of the unit-step response (wn/wd here).
+  double p_unit() const noexcept;
+
+  // Exact propagation over tau >= 0 with input u0 + m*s, s in [0, tau].
+  PlantState advance(const PlantState& x, double tau, double u0, double m) const noexcept;
+
+ private:
+  Mode mode_;
+  double b1_;
+  double b0_;
+};
+
+// Sample-by-sample plant at step dt for a held input (exact ZOH discretization).
+class PlantStream {
+ public:
+  PlantStream(const SecondOrderPlant& plant, double dt);
+  // Returns y(t_k), then advances the state over [t_k, t_k + dt) with u held.
+  double step(double u) noexcept;
+  void reset() noexcept { x_ = {}; }
+  const PlantState& state() const noexcept { return x_; }
+
+ private:
+  double phi_[2][2];
+  double gamma_[2];
+  double c_[2];
+  PlantState x_{};
+};
+
+}  // namespace posicast

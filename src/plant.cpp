@@ -1,0 +1,143 @@
+#include "posicast/plant.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "posicast/error.hpp"
+
+namespace posicast {
+
+SecondOrderPlant::SecondOrderPlant(const Mode& mode, double b1, double b0)
+    : mode_(mode), b1_(b1), b0_(b0) {
+  require(check::finite(b1), "plant numerator b1");
+  require(check::finite(b0), "plant numerator b0");
+}
+
+SecondOrderPlant SecondOrderPlant::crane_payload(const Mode& mode) {  // eq. (15)
+  return SecondOrderPlant(mode, 2.0 * mode.sigma(), mode.wn() * mode.wn());
+}
+
+SecondOrderPlant SecondOrderPlant::oscillator(const Mode& mode) {
+  return SecondOrderPlant(mode, 0.0, mode.wn() * mode.wn());
+}
+
+double SecondOrderPlant::dc_gain() const noexcept { return b0_ / (mode_.wn() * mode_.wn()); }
+
+// x(tau) = e^{A tau} (x0 - xp(0)) + xp(tau), with xp the exact response to the affine input
+// u0 + m s: xp = [(u0 + m s)/wn^2 - 2 sigma m/wn^4, m/wn^2], and for eigenvalues -sigma +- i wd
+// e^{A tau} = e^{-sigma tau} [cos(wd tau) I + sin(wd tau)/wd (A + sigma I)].
+PlantState SecondOrderPlant::advance(const PlantState& x, double tau, double u0,
+                                     double m) const noexcept {
+  const double w2 = mode_.wn() * mode_.wn();
+  const double sg = mode_.sigma();
+  const double wd = mode_.wd();
+  const double p1 = u0 / w2 - 2.0 * sg * m / (w2 * w2);
+  const double p2 = m / w2;
+  const double d1 = x.x1 - p1;
+  const double d2 = x.x2 - p2;
+  const double e = std::exp(-sg * tau);
+  const double c = e * std::cos(wd * tau);
+  const double s = e * std::sin(wd * tau) / wd;
+  return {c * d1 + s * (sg * d1 + d2) + p1 + m * tau / w2,
+          c * d2 + s * (-w2 * d1 - sg * d2) + p2};
+}
+
+namespace {
+struct Segment {
+  double ta, tb, ua, m;
+};
+
+std::vector<Segment> segments(const PiecewiseLinear& u) {
+  const auto& k = u.knots();
+  std::vector<Segment> out;
+  for (std::size_t i = 0; i + 1 < k.size(); ++i)
+    if (k[i + 1].t > k[i].t)
+      out.push_back({k[i].t, k[i + 1].t, k[i].y, (k[i + 1].y - k[i].y) / (k[i + 1].t - k[i].t)});
+  if (!k.empty())
+    out.push_back({k.back().t, std::numeric_limits<double>::infinity(), k.back().y, 0.0});
+  return out;
+}
+
+// Calls visit(state) for each time in `times` (non-decreasing), marching segment by segment.
+template <class Visit>
+void march(const SecondOrderPlant& g, const PiecewiseLinear& u, std::span<const double> times,
+           Visit visit) {
+  const auto segs = segments(u);
+  PlantState x{};
+  std::size_t s = 0;
+  double tx = segs.empty() ? 0.0 : segs.front().ta;
+  for (double T : times) {
+    if (segs.empty() || T <= tx) {
+      visit(x);  // before the input starts (or at the current time): nothing to advance
+      continue;
+    }
+    while (T > segs[s].tb) {
+      const Segment& sg = segs[s];
+      x = g.advance(x, sg.tb - tx, sg.ua + sg.m * (tx - sg.ta), sg.m);
+      tx = sg.tb;
+      ++s;
+    }
+    const Segment& sg = segs[s];
+    x = g.advance(x, T - tx, sg.ua + sg.m * (tx - sg.ta), sg.m);
+    tx = T;
+    visit(x);
+  }
+}
+}  // namespace
+
+PlantState SecondOrderPlant::simulate(const PiecewiseLinear& u, double t) const {
+  require(check::finite(t), "simulation time");
+  PlantState out{};
+  const double times[1] = {t};
+  march(*this, u, times, [&](const PlantState& x) { out = x; });
+  return out;
+}
+
+std::vector<double> SecondOrderPlant::response(const PiecewiseLinear& u,
+                                               std::span<const double> times) const {
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    require(check::finite(times[i]), "response time");
+    if (i > 0 && times[i] < times[i - 1]) throw Error("response times must not decrease");
+  }
+  std::vector<double> y;
+  y.reserve(times.size());
+  march(*this, u, times, [&](const PlantState& x) { y.push_back(output(x)); });
+  return y;
+}
+
+Residual SecondOrderPlant::residual(const PlantState& x, double u_final) const noexcept {
+  const double w2 = mode_.wn() * mode_.wn();
+  const double sg = mode_.sigma();
+  const double d1 = x.x1 - u_final / w2;  // deviation from the steady state [u/wn^2, 0]
+  const double d2 = x.x2;
+  const double alpha = b0_ * d1 + b1_ * d2;
+  const double beta = (b0_ * (sg * d1 + d2) + b1_ * (-w2 * d1 - sg * d2)) / mode_.wd();
+  return {std::hypot(alpha, beta), std::atan2(-beta, alpha)};
+}
+
+double SecondOrderPlant::p_unit() const noexcept { return residual(PlantState{}, 1.0).amplitude; }
+
+PlantStream::PlantStream(const SecondOrderPlant& plant, double dt) {
+  require(check::positive(dt), "dt");
+  const PlantState g = plant.advance({}, dt, 1.0, 0.0);  // Gamma = A^{-1}(Phi - I) B
+  const PlantState c1 = plant.advance({1.0, 0.0}, dt, 0.0, 0.0);
+  const PlantState c2 = plant.advance({0.0, 1.0}, dt, 0.0, 0.0);
+  phi_[0][0] = c1.x1;
+  phi_[1][0] = c1.x2;
+  phi_[0][1] = c2.x1;
+  phi_[1][1] = c2.x2;
+  gamma_[0] = g.x1;
+  gamma_[1] = g.x2;
+  c_[0] = plant.output({1.0, 0.0});
+  c_[1] = plant.output({0.0, 1.0});
+}
+
+double PlantStream::step(double u) noexcept {
+  const double y = c_[0] * x_.x1 + c_[1] * x_.x2;
+  const double x1 = phi_[0][0] * x_.x1 + phi_[0][1] * x_.x2 + gamma_[0] * u;
+  const double x2 = phi_[1][0] * x_.x1 + phi_[1][1] * x_.x2 + gamma_[1] * u;
+  x_ = {x1, x2};
+  return y;
+}
+
+}  // namespace posicast

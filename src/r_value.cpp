@@ -1,0 +1,117 @@
+#include "posicast/r_value.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "posicast/error.hpp"
+
+namespace posicast {
+
+namespace {
+using cplx = std::complex<double>;
+
+// exp(lambda t - sigma tf): the weight of eq. (7) with the exp(-sigma tf) folded in, so that
+// the real exponent sigma (t - tf) <= 0 never overflows however long the command.
+cplx weight(const Mode& m, double t, double tf) noexcept {
+  return std::polar(std::exp(m.sigma() * (t - tf)), m.wd() * t);
+}
+
+// (e^z - 1)/z without cancellation for small |z|.
+cplx expm1_over(cplx z) noexcept {
+  if (std::abs(z) < 1e-3) return 1.0 + z * (0.5 + z * (1.0 / 6.0 + z * (1.0 / 24.0 + z / 120.0)));
+  const double a = z.real();
+  const double b = z.imag();
+  const double sb2 = std::sin(0.5 * b);
+  const cplx em1{std::expm1(a) * std::cos(b) - 2.0 * sb2 * sb2, std::exp(a) * std::sin(b)};
+  return em1 / z;
+}
+
+// Contribution of one straight piece from (t0, y0) to (t1, y1) (t1 == t0: a jump) to eq. (7):
+// a jump dy gives dy e^{lambda t0}; a ramp gives dy (e^{lambda t1} - e^{lambda t0})/(lambda h).
+cplx piece(const Mode& m, double t0, double t1, double dy, double tf) noexcept {
+  const double h = t1 - t0;
+  if (h == 0.0) return dy * weight(m, t0, tf);
+  const cplx z = m.lambda() * h;
+  if (std::abs(z) <= 0.5) return dy * weight(m, t0, tf) * expm1_over(z);
+  return dy * (weight(m, t1, tf) - weight(m, t0, tf)) / z;
+}
+}  // namespace
+
+RValue r_value(const PiecewiseLinear& command, const Mode& mode, double tf) {
+  require(check::finite(tf), "tf");
+  const double settle = command.settle_time();
+  if (tf < settle)
+    throw Error(fmt::format("tf={} is before the command settles at t={}", tf, settle));
+  const auto& k = command.knots();
+  cplx sum{0.0, 0.0};
+  if (!k.empty()) sum += piece(mode, k[0].t, k[0].t, k[0].y, tf);  // from 0 before the first knot
+  for (std::size_t i = 0; i + 1 < k.size(); ++i)
+    sum += piece(mode, k[i].t, k[i + 1].t, k[i + 1].y - k[i].y, tf);
+  return {sum, tf};
+}
+
+RValue r_value(const PiecewiseLinear& command, const Mode& mode) {
+  return r_value(command, mode, command.settle_time());
+}
+
+RValue r_value(std::span<const double> t, std::span<const double> u, Interp interp,
+               const Mode& mode) {
+  return r_value(PiecewiseLinear::from_samples(t, u, interp), mode);
+}
+
+PiecewiseLinear LaplaceCommand::to_piecewise_linear() const {
+  // Breakpoints are the term delays; between them the command is affine.
+  std::vector<double> times;
+  for (const auto& s : steps) times.push_back(s.t0);
+  for (const auto& r : ramps) times.push_back(r.t0);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  auto value = [&](double t, bool right) {
+    double v = 0.0;
+    for (const auto& s : steps)
+      if (right ? s.t0 <= t : s.t0 < t) v += s.h;
+    for (const auto& r : ramps)
+      if (r.t0 < t) v += r.slope * (t - r.t0);
+    return v;
+  };
+  std::vector<Knot> knots;
+  for (double t : times) {
+    const double l = value(t, false);
+    const double r = value(t, true);
+    if (l != r) knots.push_back({t, l});
+    knots.push_back({t, r});
+  }
+  return tidy(std::move(knots));
+}
+
+// Eq. (9) evaluated term by term: at s = -sigma - i wd, e^{-s t0} = e^{lambda t0} and
+// 1/s = -1/lambda.
+RValue r_value_laplace(const LaplaceCommand& command, const Mode& mode) {
+  double slope = 0.0;
+  double scale = 0.0;
+  double tf = 0.0;
+  for (const auto& s : command.steps) {
+    require(check::finite(s.t0), "step delay");
+    require(check::finite(s.h), "step height");
+    tf = std::max(tf, s.t0);
+  }
+  for (const auto& r : command.ramps) {
+    require(check::finite(r.t0), "ramp delay");
+    require(check::finite(r.slope), "ramp slope");
+    slope += r.slope;
+    scale += std::abs(r.slope);
+    tf = std::max(tf, r.t0);
+  }
+  if (std::abs(slope) > 1e-12 * scale)
+    throw Error(fmt::format("ramp slopes sum to {}, so the command never settles (eq. 6)", slope));
+  cplx sum{0.0, 0.0};
+  for (const auto& s : command.steps) sum += s.h * weight(mode, s.t0, tf);
+  cplx ramps{0.0, 0.0};
+  for (const auto& r : command.ramps) ramps += r.slope * weight(mode, r.t0, tf);
+  sum -= ramps / mode.lambda();
+  return {sum, tf};
+}
+
+}  // namespace posicast
