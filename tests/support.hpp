@@ -1,0 +1,50 @@
+#pragma once
+// Shared test helpers: fixed-seed random commands and modes.
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "posicast/mode.hpp"
+#include "posicast/piecewise_linear.hpp"
+
+namespace posicast::test {
+
+// Fixed seed, restarted for every test so a test draws the same numbers however it is run
+// (alone, filtered, or in one process with the others).
+inline std::mt19937_64& rng() {
+  static std::mt19937_64 gen;
+  static const void* owner = nullptr;
+  const void* current = ::testing::UnitTest::GetInstance()->current_test_info();
+  if (current != owner) {
+    owner = current;
+    gen.seed(20101005);  // the paper's publication date
+  }
+  return gen;
+}
+inline double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng()); }
+
+inline Mode random_mode(double zeta_max = 0.9) { return Mode(uniform(0.5, 10.0), uniform(0.0, zeta_max)); }
+
+// A random command of steps and ramps that starts at 0 and settles (eqs. 5-6).
+inline PiecewiseLinear random_command(int pieces = 6) {
+  std::vector<Knot> k;
+  double t = uniform(0.0, 0.5);
+  double y = 0.0;
+  for (int i = 0; i < pieces; ++i) {
+    const double target = uniform(-2.0, 2.0);
+    if (uniform(0.0, 1.0) < 0.4) {  // a jump
+      k.push_back({t, y});
+      k.push_back({t, target});
+    } else {  // a ramp
+      k.push_back({t, y});
+      t += uniform(0.01, 1.5);
+      k.push_back({t, target});
+    }
+    y = target;
+    t += uniform(0.0, 0.7);
+  }
+  return tidy(k);
+}
+
+}  // namespace posicast::test

@@ -1,0 +1,415 @@
+// End-to-end tests of the `posicast` binary (POSICAST_EXE): every expected number is computed
+// here from the paper's formulas, independently of the library.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+constexpr double pi = std::numbers::pi;
+
+struct Result { int code = -1; std::string out, err; };
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string unique_name(const std::string& stem) {
+  static std::atomic<int> counter{0};
+  return stem + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+}
+
+// Runs the binary with `args`; stdout through a pipe, stderr into a temporary file.
+Result run(const std::vector<std::string>& args) {
+  const fs::path err = fs::temp_directory_path() / unique_name("posicast-cli-stderr");
+  std::string cmd = quote(POSICAST_EXE);
+  for (const auto& a : args) cmd += " " + quote(a);
+  cmd += " 2>" + quote(err.string());
+  Result r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;  // code -1: every caller's check then fails
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) r.out.append(buf, n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::stringstream ss;
+  ss << std::ifstream(err, std::ios::binary).rdbuf();
+  r.err = ss.str();
+  fs::remove(err);
+  return r;
+}
+
+std::string describe(const std::vector<std::string>& args) {
+  std::string s = "posicast";
+  for (const auto& a : args) s += " " + a;
+  return s;
+}
+
+// Runs a --json command that must succeed and returns its one JSON object.
+json run_json(const std::vector<std::string>& args) {
+  const Result r = run(args);
+  EXPECT_EQ(r.code, 0) << describe(args) << "\nstderr: " << r.err;
+  EXPECT_EQ(r.err, "") << describe(args);
+  try {
+    return json::parse(r.out);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << describe(args) << ": stdout is not one JSON object: " << e.what() << "\n" << r.out;
+    return json::object();
+  }
+}
+
+// Bad input: status 2, nothing on stdout, exactly one "posicast: error: " line on stderr.
+void expect_usage_error(const std::vector<std::string>& args, const std::string& must_contain = "") {
+  const Result r = run(args);
+  EXPECT_EQ(r.code, 2) << describe(args) << "\nstderr: " << r.err;
+  EXPECT_EQ(r.out, "") << describe(args);
+  EXPECT_EQ(r.err.rfind("posicast: error: ", 0), 0u) << describe(args) << "\nstderr: " << r.err;
+  EXPECT_TRUE(std::count(r.err.begin(), r.err.end(), '\n') == 1 && r.err.back() == '\n')
+      << describe(args) << "\nstderr: " << r.err;
+  if (!must_contain.empty())
+    EXPECT_NE(r.err.find(must_contain), std::string::npos)
+        << describe(args) << "\nstderr: " << r.err << "\nexpected to contain: " << must_contain;
+}
+
+std::string num(double x) {  // 17 significant digits: round-trips exactly
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+struct Zv { double a1, a2, t2; };
+Zv zv(double wn, double zeta) {  // eqs. (1)-(4)
+  const double e = std::exp(pi * zeta / std::sqrt(1.0 - zeta * zeta));
+  const double a1 = e / (1.0 + e);
+  return {a1, 1.0 - a1, pi / (wn * std::sqrt(1.0 - zeta * zeta))};
+}
+
+void expect_rel(double actual, double expected, double rel, const std::string& what) {
+  EXPECT_NEAR(actual, expected, rel * std::abs(expected)) << what;
+}
+
+struct Table { std::string header; std::vector<std::vector<double>> rows; };
+Table read_table(const fs::path& p) {
+  std::ifstream f(p);
+  Table t;
+  std::getline(f, t.header);
+  for (std::string line; std::getline(f, line);) {
+    std::vector<double> row;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / unique_name("posicast-cli-test");
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string file(const std::string& name, const std::string& content) const {
+    std::ofstream(dir_ / name, std::ios::binary) << content;
+    return path(name);
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::set<std::string> listing() const {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir_)) names.insert(e.path().filename().string());
+    return names;
+  }
+  // Rows "t,1" at t = k dt, k = 0..n-1: a uniformly sampled unit step.
+  std::string sampled_step(const std::string& name, double dt, int n) const {
+    std::string s = "t,u\n";
+    for (int k = 0; k < n; ++k) s += num(k * dt) + ",1\n";
+    return file(name, s);
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Cli, ShaperZvMatchesFormulas) {
+  struct Case {
+    std::string flag;
+    double value, zeta, wn;
+  };
+  for (const Case& c : {Case{"--wn", 3.0, 0.0, 3.0}, Case{"--wn", 3.0, 0.1, 3.0},
+                        Case{"--wn", 0.7, 0.6, 0.7}, Case{"--freq", 2.0, 0.05, 4.0 * pi}}) {
+    const std::vector<std::string> args{"shaper", "--type", "zv", c.flag, num(c.value), "--zeta", num(c.zeta), "--json"};
+    SCOPED_TRACE(describe(args));
+    const json j = run_json(args);
+    const Zv e = zv(c.wn, c.zeta);
+    EXPECT_EQ(j.at("type"), "zv");
+    ASSERT_EQ(j.at("impulses").size(), 2u);
+    EXPECT_EQ(j["impulses"][0].at("t").get<double>(), 0.0);
+    expect_rel(j["impulses"][0].at("a"), e.a1, 1e-12, "A1");
+    expect_rel(j["impulses"][1].at("a"), e.a2, 1e-12, "A2");
+    expect_rel(j["impulses"][1].at("t"), e.t2, 1e-12, "t2");
+    expect_rel(j.at("duration"), e.t2, 1e-12, "duration");
+    EXPECT_LE(std::abs(j.at("residual").get<double>()), 1e-12);
+    expect_rel(j.at("mode").at("wn"), c.wn, 1e-12, "mode.wn");
+    EXPECT_EQ(j["mode"].at("zeta").get<double>(), c.zeta);
+  }
+}
+
+TEST_F(Cli, PredictZvStepThroughDeadzoneIsEq12) {
+  // zeta = 0, H = 1, d = 0.25: |R| = d = 0.25, t_f = t2 = pi/wn.
+  json j = run_json({"predict", "--wn", "2", "--step", "1", "--deadzone", "0.25", "--json"});
+  EXPECT_NEAR(j.at("r_value"), 0.25, 1e-12);
+  EXPECT_NEAR(j.at("closed_form"), 0.25, 1e-12);
+  EXPECT_NEAR(j.at("simulated"), 0.25, 1e-9);
+  EXPECT_EQ(j.at("closed_form_equation"), "12");
+  EXPECT_NEAR(j.at("tf"), pi / 2.0, 1e-12);
+  EXPECT_TRUE(j.at("K").is_null());
+  // zeta = 0.1: d e^{-pi zeta/sqrt(1-zeta^2)} = 0.25 e^{-0.1 pi/sqrt(0.99)} = 0.18231190357191...
+  const double damped = 0.25 * std::exp(-pi * 0.1 / std::sqrt(1.0 - 0.01));
+  j = run_json({"predict", "--wn", "1", "--zeta", "0.1", "--step", "1", "--deadzone", "0.25", "--json"});
+  EXPECT_NEAR(j.at("r_value"), damped, 1e-9);
+  EXPECT_NEAR(j.at("closed_form"), damped, 1e-9);
+  EXPECT_NEAR(j.at("simulated"), damped, 1e-9);
+  EXPECT_NEAR(j.at("tf"), zv(1.0, 0.1).t2, 1e-12);
+  // d = 0.7 >= A1 H = 0.5: |R| = H - d = 0.3.
+  j = run_json({"predict", "--wn", "1", "--step", "1", "--deadzone", "0.7", "--json"});
+  EXPECT_NEAR(j.at("r_value"), 0.3, 1e-9);
+  EXPECT_NEAR(j.at("closed_form"), 0.3, 1e-9);
+  EXPECT_NEAR(j.at("simulated"), 0.3, 1e-9);
+  // d = 0: the ZV shaper cancels the vibration.
+  j = run_json({"predict", "--wn", "1", "--zeta", "0.2", "--step", "1", "--deadzone", "0", "--json"});
+  EXPECT_LE(j.at("r_value").get<double>(), 1e-12);
+  EXPECT_LE(std::abs(j.at("simulated").get<double>()), 1e-9);
+  EXPECT_NEAR(j.at("closed_form"), 0.0, 1e-12);
+}
+
+TEST_F(Cli, PredictUnshapedStepIsEq14) {
+  const json j = run_json({"predict", "--wn", "1", "--shaper", "none", "--step", "1", "--deadzone", "0.25", "--json"});
+  EXPECT_NEAR(j.at("r_value"), 0.75, 1e-12);
+  EXPECT_NEAR(j.at("closed_form"), 0.75, 1e-12);
+  EXPECT_NEAR(j.at("simulated"), 0.75, 1e-9);
+  EXPECT_EQ(j.at("closed_form_equation"), "14");
+  EXPECT_NEAR(j.at("tf"), 0.0, 1e-15);
+}
+
+TEST_F(Cli, PredictRateLimitedZvIsEq20) {
+  const double K = 8.0, H = 1.0, d = 0.25;
+  const std::complex<double> j1(0.0, 1.0);
+  const std::complex<double> c = K * H / (2.0 * pi * j1);
+  const double ta = 2.0 * pi / K * (0.5 - d / H), tb = pi / K * (1.0 + K);
+  const double eq20 = std::abs(c * (std::exp(j1 * ta) + std::exp(j1 * tb)));  // 0.2495985982589...
+  const double unit = std::abs(c * (1.0 - std::exp(2.0 * pi * j1 / K)));        // eq. (18)
+  const json j = run_json({"predict", "--wn", "1", "--zeta", "0", "--step", "1", "--deadzone", "0.25", "--K", "8", "--json"});
+  EXPECT_EQ(j.at("closed_form_equation"), "20");
+  EXPECT_NEAR(j.at("K"), 8.0, 1e-12);
+  EXPECT_NEAR(j.at("rate_limit"), H * K / (2.0 * pi), 1e-12);  // rate = H K / T, T = 2 pi
+  EXPECT_NEAR(j.at("r_value"), eq20, 1e-9);
+  EXPECT_NEAR(j.at("closed_form"), eq20, 1e-9);
+  EXPECT_NEAR(j.at("simulated"), eq20, 1e-9);
+  EXPECT_NEAR(j.at("ratio"), eq20 / unit, 1e-9);
+  EXPECT_NEAR(j.at("closed_form_ratio"), eq20 / unit, 1e-9);
+}
+
+TEST_F(Cli, PredictInverseDeadzoneIsEq26) {
+  const double zeta = 0.05, d = 0.3, E = 0.2;  // d_m = d (1 + E) = 0.36
+  const double expected = d * E * std::exp(-pi * zeta / std::sqrt(1.0 - zeta * zeta));
+  const json j = run_json({"predict", "--wn", "1", "--zeta", "0.05", "--step", "1", "--deadzone", "0.3",
+                           "--inverse", "0.36", "--json"});
+  EXPECT_EQ(j.at("closed_form_equation"), "26");
+  EXPECT_NEAR(j.at("closed_form"), expected, 1e-9);
+  EXPECT_NEAR(j.at("r_value"), expected, 1e-9);
+  EXPECT_NEAR(j.at("simulated"), expected, 1e-9);
+}
+
+TEST_F(Cli, PredictCommandFileMatchesStepAndShapedStaircaseCancels) {
+  const std::string step = file("step.csv", "t,u\n0,1\n");
+  const json a = run_json({"predict", "--wn", "1", "--zeta", "0.1", "--deadzone", "0.25", "--command", step, "--json"});
+  const json b = run_json({"predict", "--wn", "1", "--zeta", "0.1", "--deadzone", "0.25", "--step", "1", "--json"});
+  for (const char* key : {"r_value", "r_phase", "simulated", "tf", "H"})
+    EXPECT_NEAR(a.at(key).get<double>(), b.at(key).get<double>(), 1e-12) << key;
+  EXPECT_NEAR(a.at("r_value"), 0.25 * std::exp(-pi * 0.1 / std::sqrt(0.99)), 1e-9);
+
+  const Zv e = zv(2.0, 0.1);  // the ZV-shaped unit step, written by hand, needs no further shaping
+  const std::string stair = file("stair.csv", "t,u\n0," + num(e.a1) + "\n" + num(e.t2) + ",1\n");
+  const json s = run_json({"predict", "--wn", "2", "--zeta", "0.1", "--shaper", "none", "--command", stair, "--json"});
+  EXPECT_LT(s.at("r_value").get<double>(), 1e-9);
+  EXPECT_LT(std::abs(s.at("simulated").get<double>()), 1e-9);
+  EXPECT_NEAR(s.at("tf"), e.t2, 1e-12);
+}
+
+TEST_F(Cli, PredictInterpLinearVsHold) {
+  const std::string ramp = file("ramp.csv", "t,u\n0,0\n1,1\n");
+  const std::vector<std::string> base{"predict", "--wn", "2", "--shaper", "none", "--command", ramp, "--json"};
+  auto with = [&](const char* interp) {
+    auto args = base;
+    args.insert(args.end(), {"--interp", interp});
+    return run_json(args);
+  };
+  const json hold = with("hold");  // 0 until t = 1, then a unit step: |R| = 1
+  EXPECT_NEAR(hold.at("r_value"), 1.0, 1e-12);
+  EXPECT_NEAR(hold.at("tf"), 1.0, 1e-12);
+  const json lin = with("linear");  // ramp over [0, 1]: |R| = |(e^{i w} - 1)/(i w)| = |sin(1)|
+  const std::complex<double> iw(0.0, 2.0);
+  const double expected = std::abs((std::exp(iw) - 1.0) / iw);
+  EXPECT_NEAR(lin.at("r_value"), expected, 1e-12);
+  EXPECT_NEAR(lin.at("simulated"), expected, 1e-9);
+  EXPECT_NEAR(lin.at("tf"), 1.0, 1e-12);
+  EXPECT_EQ(run_json(base).at("r_value"), hold.at("r_value"));  // hold is the default
+}
+
+TEST_F(Cli, PredictHumanReadableOutput) {
+  const Result r = run({"predict", "--wn", "1", "--step", "1", "--deadzone", "0.25"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("closed form"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("eq. 12"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0.25"), std::string::npos) << r.out;
+  EXPECT_FALSE(json::accept(r.out));  // plain text, not JSON
+}
+
+TEST_F(Cli, ShapeWritesTheZvStaircaseOnlyOnSuccess) {
+  const double zeta = 0.2, wn = pi / std::sqrt(1.0 - zeta * zeta);  // t2 = 1 s = 100 dt
+  const Zv e = zv(wn, zeta);
+  const std::string in = sampled_step("cmd.csv", 0.01, 201);  // t = 0 .. 2
+  const std::string out = path("shaped.csv");
+  std::vector<std::string> args{"shape", "--type", "zv", "--wn", num(wn), "--zeta", num(zeta), "--in", in, "--out", out};
+  expect_usage_error({"shape", "--wn", num(wn), "--zeta", "1", "--in", in, "--out", out}, "--zeta");
+  EXPECT_FALSE(fs::exists(out));
+  for (const bool given_dt : {false, true}) {  // dt taken from the input's rows, or given
+    SCOPED_TRACE(given_dt ? "--dt 0.01" : "dt from the input");
+    if (given_dt) args.insert(args.end(), {"--dt", "0.01"});
+    fs::remove(out);
+    const Result r = run(args);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    EXPECT_EQ(listing(), (std::set<std::string>{"cmd.csv", "shaped.csv"}));  // no temporary left
+    const Table t = read_table(out);
+    EXPECT_EQ(t.header, "t,u");
+    ASSERT_EQ(t.rows.size(), 301u);  // the input, then t2/dt rows for the last impulse to arrive
+    for (std::size_t k = 0; k < t.rows.size(); ++k) {
+      ASSERT_EQ(t.rows[k].size(), 2u);
+      EXPECT_NEAR(t.rows[k][0], 0.01 * static_cast<double>(k), 1e-9) << "row " << k;
+      EXPECT_NEAR(t.rows[k][1], k < 100 ? e.a1 : 1.0, 1e-9) << "row " << k;
+    }
+  }
+}
+
+TEST_F(Cli, SimulateWritesOneColumnPerBlock) {
+  const std::string in = sampled_step("cmd.csv", 0.01, 201);
+  const std::string out = path("response.csv");
+  // wn = pi: T = 2 s, t2 = 1 s; default tail = duration + 3 T = 7 s after the last row (t = 2).
+  json j = run_json({"simulate", "--wn", num(pi), "--deadzone", "0.25", "--in", in, "--out", out, "--json"});
+  EXPECT_NEAR(j.at("residual_over_p_unit"), 0.25, 1e-9);  // eq. (12), as predict gives
+  EXPECT_EQ(listing(), (std::set<std::string>{"cmd.csv", "response.csv"}));
+  Table t = read_table(out);
+  EXPECT_EQ(t.header, "t,command,shaped,deadzone,plant");
+  EXPECT_EQ(j.at("rows").get<std::size_t>(), t.rows.size());
+  ASSERT_GT(t.rows.size(), 201u);
+  EXPECT_NEAR(t.rows.back()[0], 9.0, 1e-9);
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    ASSERT_EQ(t.rows[k].size(), 5u);
+    const double shaped = k < 100 ? 0.5 : 1.0;
+    EXPECT_NEAR(t.rows[k][1], 1.0, 1e-12) << "row " << k;
+    EXPECT_NEAR(t.rows[k][2], shaped, 1e-12) << "row " << k;
+    EXPECT_NEAR(t.rows[k][3], shaped - 0.25, 1e-12) << "row " << k;
+  }
+  EXPECT_EQ(t.rows[0][4], 0.0);  // the plant starts from rest
+
+  fs::remove(out);
+  const Result r = run({"simulate", "--wn", num(pi), "--in", in, "--out", out});
+  ASSERT_EQ(r.code, 0) << r.err;
+  t = read_table(out);
+  EXPECT_EQ(t.header, "t,command,shaped,plant");
+  ASSERT_GT(t.rows.size(), 201u);
+  for (std::size_t k = t.rows.size() - 200; k < t.rows.size(); ++k)  // ZV: no residual swing
+    EXPECT_NEAR(t.rows[k][3], 1.0, 1e-9) << "row " << k;
+}
+
+TEST_F(Cli, BadOptionsExitTwoWithOneLine) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {{"predict", "--wn", "1", "--step", "1", "--zeta", "1"}, "--zeta"},
+      {{"predict", "--wn", "1", "--step", "1", "--zeta", "-0.1"}, "--zeta"},
+      {{"predict", "--wn", "1", "--step", "1", "--zeta", "nan"}, "--zeta"},
+      {{"predict", "--freq", "0", "--step", "1"}, "--freq"},
+      {{"predict", "--freq", "-1", "--step", "1"}, "--freq"},
+      {{"predict", "--wn", "inf", "--step", "1"}, "--wn"},
+      {{"predict", "--wn", "1", "--step", "1", "--deadzone", "-1"}, "--deadzone"},
+      {{"predict", "--wn", "1", "--step", "1", "--rate-limit", "0"}, "--rate-limit"},
+      {{"predict", "--wn", "1", "--step", "1", "--inverse", "-0.5"}, "--inverse"},
+      {{"predict", "--wn", "1", "--step", "1", "--K", "-2"}, "--K"},
+      {{"shaper", "--type", "bogus", "--wn", "1"}, "bogus"},
+      {{"predict", "--wn", "1", "--step", "1", "--shaper", "bogus"}, "bogus"},
+      {{"shaper", "--freq", "1", "--wn", "2"}, "--wn"},
+      {{"predict", "--freq", "1", "--wn", "2", "--step", "1"}, "--wn"},
+      {{"predict", "--wn", "1", "--step", "1", "--command", "x.csv"}, "--command"},
+      {{"predict", "--wn", "1", "--step", "1", "--rate-limit", "1", "--K", "2"}, "--K"},
+      {{"shaper", "--type", "zv"}, "--wn"},
+      {{"predict", "--step", "1"}, "--freq"},
+      {{"predict", "--wn", "1"}, "--step"},
+      {{"predict", "--wn", "1", "--step", "1", "--interp", "linear"}, "--command"},
+      {{"bogus"}, ""},
+      {{}, "subcommand"},
+  };
+  for (const auto& [args, needle] : cases) expect_usage_error(args, needle);
+}
+
+TEST_F(Cli, BadCsvNamesFileAndLine) {
+  std::string late = "t,u\n";  // a bad row after 50 good ones: output already being written
+  for (int k = 0; k < 50; ++k) late += num(0.01 * k) + ",1\n";
+  const std::vector<std::pair<std::string, std::string>> cases{  // {file, expected in message}
+      {path("missing.csv"), path("missing.csv") + ":"},
+      {file("empty.csv", ""), path("empty.csv") + ":"},
+      {file("header.csv", "t,u\n"), path("header.csv") + ":"},
+      {file("text.csv", "t,u\n0,0\nabc,1\n"), path("text.csv") + ":3:"},
+      {file("cols.csv", "t,u\n0,0,1\n1,1\n"), path("cols.csv") + ":2:"},
+      {file("order.csv", "t,u\n0,0\n1,1\n1,2\n"), path("order.csv") + ":4:"},
+      {file("nan.csv", "t,u\n0,0\n1,nan\n"), path("nan.csv") + ":3:"},
+      {file("late.csv", late + "0.5,x\n"), path("late.csv") + ":52:"},
+  };
+  const std::string out = path("out.csv");
+  for (const auto& [csv, needle] : cases) {
+    const std::set<std::string> before = listing();
+    expect_usage_error({"predict", "--wn", "1", "--command", csv}, needle);
+    expect_usage_error({"shape", "--wn", "1", "--in", csv, "--out", out}, needle);
+    expect_usage_error({"simulate", "--wn", "1", "--in", csv, "--out", out}, needle);
+    EXPECT_EQ(listing(), before) << csv << ": output or temporary file left behind";
+  }
+}
+
+TEST_F(Cli, FailedStreamRunsLeaveNoOutput) {
+  const std::string in = sampled_step("cmd.csv", 0.01, 201);
+  std::string uneven = "t,u\n";
+  for (int k = 0; k < 60; ++k) uneven += num(0.01 * k + (k >= 40 ? 0.005 : 0.0)) + ",1\n";
+  const std::string jagged = file("uneven.csv", uneven);  // row 41 (line 42) breaks the step
+  const std::string out = path("out.csv");
+  const std::set<std::string> before = listing();
+  for (const char* cmd : {"shape", "simulate"}) {
+    expect_usage_error({cmd, "--wn", "1", "--in", in, "--out", out, "--dt", "0"}, "--dt");
+    expect_usage_error({cmd, "--wn", "1", "--in", in, "--out", path("no/such/dir/out.csv")}, "no/such/dir/out.csv");
+    expect_usage_error({cmd, "--wn", "1", "--in", jagged, "--out", out}, jagged + ":42:");
+    expect_usage_error({cmd, "--wn", "1", "--zeta", "nan", "--in", in, "--out", out}, "--zeta");
+    expect_usage_error({cmd, "--in", in, "--out", out}, "--freq");
+    EXPECT_EQ(listing(), before) << cmd;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "no"));
+}
+
+}  // namespace

@@ -1,0 +1,84 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "posicast/actuator.hpp"
+#include "posicast/plant.hpp"
+#include "posicast/r_value.hpp"
+#include "support.hpp"
+
+using namespace posicast;
+
+namespace {
+// Closed-form unit-step response of G = (b1 s + b0)/(s^2 + 2 sigma s + wn^2).
+double step_response(const Mode& m, double b1, double b0, double t) {
+  const double w2 = m.wn() * m.wn();
+  const double sg = m.sigma();
+  const double wd = m.wd();
+  // y = b0/w2 (1 - e^{-sg t}(cos + sg/wd sin)) + b1 e^{-sg t} sin(wd t)/wd
+  const double e = std::exp(-sg * t);
+  return b0 / w2 * (1.0 - e * (std::cos(wd * t) + sg / wd * std::sin(wd * t))) +
+         b1 * e * std::sin(wd * t) / wd;
+}
+}  // namespace
+
+TEST(Plant, StepResponseMatchesClosedForm) {
+  for (int i = 0; i < 200; ++i) {
+    const Mode m = test::random_mode();
+    const auto g = SecondOrderPlant::crane_payload(m);
+    const double t0 = test::uniform(0.0, 1.0);
+    std::vector<double> times;
+    for (int k = 0; k < 20; ++k) times.push_back(t0 + 0.3 * k);
+    const auto y = g.response(PiecewiseLinear::step(2.0, t0), times);
+    for (int k = 0; k < 20; ++k)
+      ASSERT_NEAR(y[k], 2.0 * step_response(m, 2.0 * m.sigma(), m.wn() * m.wn(), 0.3 * k), 1e-12);
+  }
+}
+
+TEST(Plant, PUnitIsWnOverWd) {
+  for (int i = 0; i < 100; ++i) {
+    const Mode m = test::random_mode();
+    EXPECT_NEAR(SecondOrderPlant::crane_payload(m).p_unit(), m.wn() / m.wd(), 1e-12);
+    EXPECT_NEAR(SecondOrderPlant::oscillator(m).p_unit(), m.wn() / m.wd(), 1e-12);
+  }
+}
+
+TEST(Plant, ResidualOverPUnitIsTheRValueEq8) {
+  // Eq. (8): residual amplitude at t_f / P_unit = |R|, for any command and either plant.
+  for (int i = 0; i < 1000; ++i) {
+    const Mode m = test::random_mode();
+    const PiecewiseLinear x = test::random_command();
+    const RValue r = r_value(x, m);
+    for (const auto& g : {SecondOrderPlant::crane_payload(m), SecondOrderPlant::oscillator(m)}) {
+      const Residual res = g.residual(g.simulate(x, r.tf), x.final_value());
+      ASSERT_NEAR(res.amplitude / g.p_unit(), r.magnitude(), 1e-9 * (1.0 + std::abs(x.final_value()))) << i;
+    }
+  }
+}
+
+TEST(Plant, ResidualDescribesTheFreeOscillation) {
+  const Mode m(2.0, 0.1);
+  const auto g = SecondOrderPlant::crane_payload(m);
+  const PiecewiseLinear x({{0.0, 0.0}, {0.4, 1.0}});
+  const PlantState s = g.simulate(x, 1.0);
+  const Residual r = g.residual(s, 1.0);
+  for (double tau : {0.0, 0.3, 1.1, 2.5}) {
+    const double y = g.output(g.simulate(x, 1.0 + tau));
+    ASSERT_NEAR(y - 1.0, r.amplitude * std::exp(-m.sigma() * tau) * std::cos(m.wd() * tau + r.phase), 1e-12);
+  }
+}
+
+TEST(Plant, StreamIsExactForHeldInput) {
+  const Mode m(4.0, 0.05);
+  const auto g = SecondOrderPlant::crane_payload(m);
+  const double dt = 0.002;
+  std::vector<double> t;
+  std::vector<double> u;
+  for (int k = 0; k < 3000; ++k) {
+    t.push_back(k * dt);
+    u.push_back(k < 1500 ? std::floor(k / 250.0) * 0.2 : 0.3);
+  }
+  const auto exact = g.response(PiecewiseLinear::from_samples(t, u, Interp::hold), t);
+  PlantStream s(g, dt);
+  for (std::size_t k = 0; k < t.size(); ++k) ASSERT_NEAR(s.step(u[k]), exact[k], 1e-11) << k;
+}

@@ -1,0 +1,107 @@
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "posicast/error.hpp"
+#include "posicast/r_value.hpp"
+#include "posicast/shaper.hpp"
+#include "support.hpp"
+
+using namespace posicast;
+using cplx = std::complex<double>;
+
+TEST(RValue, UnitStepIsOne) {
+  for (int i = 0; i < 100; ++i) {
+    const Mode m = test::random_mode();
+    const RValue r = r_value(PiecewiseLinear::step(1.0), m);
+    EXPECT_NEAR(r.magnitude(), 1.0, 1e-15);
+    EXPECT_EQ(r.tf, 0.0);
+    // A later t_f sees the oscillation decayed (eq. 7's e^{-sigma t_f}).
+    EXPECT_NEAR(r_value(PiecewiseLinear::step(1.0), m, 2.0).magnitude(), std::exp(-2.0 * m.sigma()), 1e-15);
+  }
+  EXPECT_THROW(r_value(PiecewiseLinear::step(1.0, 1.0), Mode(1.0), 0.5), Error);
+}
+
+TEST(RValue, ZvShapedStepLeavesNoVibration) {
+  for (int i = 0; i < 1000; ++i) {
+    const Mode m = test::random_mode();
+    const double H = test::uniform(0.1, 10.0);
+    EXPECT_LE(r_value(shape(PiecewiseLinear::step(H), zv_shaper(m)), m).magnitude(), 1e-12 * H);
+  }
+}
+
+TEST(RValue, RampMatchesItsIntegral) {
+  // Ramp from 0 to H over [0, h]: R = e^{-sigma h} H (e^{lambda h} - 1)/(lambda h).
+  for (int i = 0; i < 500; ++i) {
+    const Mode m = test::random_mode();
+    const double h = std::pow(10.0, test::uniform(-9.0, 1.0));  // down to near-jumps
+    const double H = test::uniform(0.1, 3.0);
+    const cplx lh = m.lambda() * h;
+    cplx phi = (std::exp(lh) - 1.0) / lh;  // accurate for |lh| >= 1; else its Taylor series
+    if (std::abs(lh) < 1.0) {
+      cplx term = 1.0;
+      phi = 0.0;
+      for (int n = 1; n < 30; ++n) {
+        phi += term;
+        term *= lh / static_cast<double>(n + 1);
+      }
+    }
+    const cplx expected = std::exp(-m.sigma() * h) * H * phi;
+    const RValue r = r_value(PiecewiseLinear({{0.0, 0.0}, {h, H}}), m);
+    EXPECT_NEAR(std::abs(r.R - expected), 0.0, 1e-12 * H) << h;
+  }
+}
+
+TEST(RValue, LaplaceFormEq9EqualsSegmentSum) {
+  for (int i = 0; i < 1000; ++i) {
+    const Mode m = test::random_mode();
+    LaplaceCommand c;
+    const int n = 1 + static_cast<int>(test::uniform(0.0, 4.0));
+    double slope_sum = 0.0;
+    for (int j = 0; j < n; ++j) {
+      c.steps.push_back({test::uniform(0.0, 3.0), test::uniform(-2.0, 2.0)});
+      const double s = test::uniform(-2.0, 2.0);
+      c.ramps.push_back({test::uniform(0.0, 3.0), s});
+      slope_sum += s;
+    }
+    c.ramps.push_back({test::uniform(0.0, 4.0), -slope_sum});  // settles (eq. 6)
+    const RValue laplace = r_value_laplace(c, m);
+    const PiecewiseLinear pwl = c.to_piecewise_linear();
+    const RValue exact = r_value(pwl, m, laplace.tf);
+    const double scale = 1.0 + std::abs(pwl.final_value());
+    ASSERT_NEAR(std::abs(laplace.R - exact.R), 0.0, 1e-9 * scale) << i;
+  }
+  LaplaceCommand never;
+  never.ramps.push_back({0.0, 1.0});
+  EXPECT_THROW(r_value_laplace(never, Mode(1.0)), Error);
+}
+
+TEST(RValue, SampledHoldIsASumOfDelayedSteps) {
+  const Mode m(3.0, 0.2);
+  std::vector<double> t;
+  std::vector<double> u;
+  for (int k = 0; k < 300; ++k) {
+    t.push_back(0.01 * k);
+    u.push_back(k < 299 ? test::uniform(-1.0, 1.0) : 0.5);
+  }
+  const double tf = t.back();
+  cplx sum = 0.0;
+  double prev = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    sum += (u[k] - prev) * std::exp(m.lambda() * t[k]);
+    prev = u[k];
+  }
+  sum *= std::exp(-m.sigma() * tf);
+  EXPECT_NEAR(std::abs(r_value(t, u, Interp::hold, m).R - sum), 0.0, 1e-12);
+}
+
+TEST(RValue, LongDampedCommandsStayFinite) {
+  // e^{sigma t} alone would overflow at sigma t > 709; eq. (7) is evaluated as e^{sigma (t - t_f)}.
+  const Mode m(10.0, 0.9);
+  const PiecewiseLinear x({{0.0, 1.0}, {1000.0, 1.0}, {1000.0, 2.0}});
+  const RValue r = r_value(x, m);
+  EXPECT_TRUE(std::isfinite(r.magnitude()));
+  EXPECT_NEAR(r.magnitude(), 1.0, 1e-12);  // only the last step is still ringing at t_f
+}
