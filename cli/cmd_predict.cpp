@@ -47,7 +47,6 @@ void add_predict_command(CLI::App& app) {
     move.shaper = o->shaper.type;
     if (o->step_opt->count() > 0) {
       move.command = PiecewiseLinear::step(o->step);
-      move.command_is_step = true;
     } else if (o->command_opt->count() > 0) {
       std::vector<double> t;
       std::vector<double> u;

@@ -26,8 +26,9 @@ struct StreamOptions {
     app.add_option("--out", out, "output CSV, written only when the whole run succeeds")->required();
     dt_opt = app.add_option("--dt", dt, "sample step (s); resamples the input. Default: the input's own, uniform step")
                  ->check(number(check::positive));
-    app.add_option("--interp", interp, "how input rows join when resampled: hold or linear")
+    app.add_option("--interp", interp, "how input rows join when resampled with --dt: hold or linear")
         ->check(CLI::IsMember({"hold", "linear"}))
+        ->needs(dt_opt)
         ->capture_default_str();
     app.add_option("--placement", placement,
                    "impulses off the sample grid: split (between neighbours) or nearest")

@@ -15,6 +15,17 @@ int main(int argc, char** argv) {
   posicast::cli::add_predict_command(app);
   posicast::cli::add_shape_command(app);
   posicast::cli::add_simulate_command(app);
+  const auto& subs = app.get_subcommands([](const CLI::App*) { return true; });
+  const auto known = [&](const char* name) {
+    for (const auto* s : subs)
+      if (s->get_name() == name) return true;
+    return false;
+  };
+  if (argc > 1 && argv[1][0] != '-' && !known(argv[1])) {
+    std::cerr << "posicast: error: unknown subcommand '" << argv[1]
+              << "' (expected one of: shaper, predict, shape, simulate)\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -21,6 +21,11 @@ std::string non_negative(double x) {
   if (!std::isfinite(x) || x < 0.0) return fmt::format("must be a finite number >= 0, got {}", x);
   return {};
 }
+std::string natural_frequency(double wn) {
+  if (!std::isfinite(wn) || wn < 1e-100 || wn > 1e100)
+    return fmt::format("must be a finite number in [1e-100, 1e100] rad/s, got {}", wn);
+  return {};
+}
 std::string damping_ratio(double zeta) {
   if (!std::isfinite(zeta) || zeta < 0.0 || zeta >= 1.0)
     return fmt::format("must be in [0, 1), got {}", zeta);
@@ -33,7 +38,7 @@ void require(const std::string& problem, const char* name) {
 }
 
 Mode::Mode(double wn, double zeta) : wn_(wn), zeta_(zeta) {
-  require(check::positive(wn), "wn");
+  require(check::natural_frequency(wn), "wn");
   require(check::damping_ratio(zeta), "zeta");
   wd_ = wn * std::sqrt(1.0 - zeta * zeta);
 }

@@ -1,5 +1,6 @@
 #include "posicast/predict.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "posicast/closed_form.hpp"
@@ -24,7 +25,8 @@ namespace {
 // The paper's closed form for this move, if it has one. Dead-zone, inverse and rate limiter are
 // odd maps and shaping is linear, so a step of -H has the |R| of a step of +H.
 void closed_forms(const Move& m, Prediction& p) {
-  if (!m.command_is_step || p.H == 0.0) return;
+  // Closed forms are for a single step; |R| does not depend on when the step starts.
+  if (m.command.knots().size() != 1 || p.H == 0.0) return;
   const double H = std::abs(p.H);
   const double d = m.deadzone;
   const double zeta = m.mode.zeta();
@@ -68,7 +70,11 @@ Prediction predict(const Move& move) {
   const Shaper shaper = make_shaper(move.shaper, move.mode);
   const Chain chain = drive_chain(move);
   p.signal = chain.apply(shape(move.command, shaper));
-  p.r = r_value(p.signal, move.mode);
+  // t_f: when the move is over, the later of the signal settling and the shaped command ending.
+  // They coincide in every configuration of the paper; the second keeps t_f right when a shaper
+  // impulse is too small to show in double precision (zeta near 1).
+  const double tf = std::max(p.signal.settle_time(), move.command.settle_time() + shaper.duration());
+  p.r = r_value(p.signal, move.mode, tf);
 
   const SecondOrderPlant plant = make_plant(move.plant, move.mode);
   p.p_unit = plant.p_unit();
@@ -83,6 +89,9 @@ Prediction predict(const Move& move) {
     if (unit > 1e-12 * std::abs(p.H)) p.ratio = p.r.magnitude() / unit;
   }
   closed_forms(move, p);
+  if (!std::isfinite(p.r.magnitude()) || !std::isfinite(p.simulated) || !std::isfinite(p.r.tf))
+    throw Error("the prediction overflows double precision for these values (frequency, times or "
+                "amplitudes too extreme)");
   return p;
 }
 

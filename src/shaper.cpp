@@ -55,8 +55,8 @@ Shaper Shaper::on_grid(double dt, GridPlacement placement) const {
 // Eqs. (1)-(4).
 Shaper zv_shaper(const Mode& mode) {
   const double zeta = mode.zeta();
-  const double e = std::exp(std::numbers::pi * zeta / std::sqrt(1.0 - zeta * zeta));
-  const double a1 = e / (1.0 + e);       // eq. (2)
+  // eq. (2) as 1/(1 + e^{-x}): the printed e^x/(1 + e^x) overflows for zeta near 1
+  const double a1 = 1.0 / (1.0 + std::exp(-std::numbers::pi * zeta / std::sqrt(1.0 - zeta * zeta)));
   const double t2 = std::numbers::pi / mode.wd();  // eq. (4)
   return Shaper({{0.0, a1}, {t2, 1.0 - a1}}, "zv");  // eq. (3)
 }

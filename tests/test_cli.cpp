@@ -243,8 +243,9 @@ TEST_F(Cli, PredictCommandFileMatchesStepAndShapedStaircaseCancels) {
   const std::string step = file("step.csv", "t,u\n0,1\n");
   const json a = run_json({"predict", "--wn", "1", "--zeta", "0.1", "--deadzone", "0.25", "--command", step, "--json"});
   const json b = run_json({"predict", "--wn", "1", "--zeta", "0.1", "--deadzone", "0.25", "--step", "1", "--json"});
-  for (const char* key : {"r_value", "r_phase", "simulated", "tf", "H"})
+  for (const char* key : {"r_value", "r_phase", "simulated", "tf", "H", "closed_form"})
     EXPECT_NEAR(a.at(key).get<double>(), b.at(key).get<double>(), 1e-12) << key;
+  EXPECT_EQ(a.at("closed_form_equation"), "12");  // a file holding one step is a step
   EXPECT_NEAR(a.at("r_value"), 0.25 * std::exp(-pi * 0.1 / std::sqrt(0.99)), 1e-9);
 
   const Zv e = zv(2.0, 0.1);  // the ZV-shaped unit step, written by hand, needs no further shaping
@@ -365,7 +366,9 @@ TEST_F(Cli, BadOptionsExitTwoWithOneLine) {
       {{"predict", "--step", "1"}, "--freq"},
       {{"predict", "--wn", "1"}, "--step"},
       {{"predict", "--wn", "1", "--step", "1", "--interp", "linear"}, "--command"},
-      {{"bogus"}, ""},
+      {{"bogus"}, "unknown subcommand 'bogus'"},
+      {{"shape", "--wn", "1", "--in", "a.csv", "--out", "b.csv", "--interp", "linear"}, "--dt"},
+      {{"predict", "--wn", "1e-300", "--step", "1"}, "--wn"},
       {{}, "subcommand"},
   };
   for (const auto& [args, needle] : cases) expect_usage_error(args, needle);

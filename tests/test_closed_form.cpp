@@ -166,7 +166,6 @@ TEST(Predict, DispatchesToThePapersEquations) {
   Move mv;
   mv.mode = Mode(2.0);
   mv.command = PiecewiseLinear::step(1.0);
-  mv.command_is_step = true;
   mv.deadzone = 0.3;
   const auto expect_eq = [](const Move& m, const char* eq) {
     const Prediction p = predict(m);
@@ -191,7 +190,7 @@ TEST(Predict, DispatchesToThePapersEquations) {
   mv.mode = Mode(2.0, 0.1);
   mv.rate_limit = 2.0;
   EXPECT_FALSE(predict(mv).closed_form.has_value());  // damped + rate limit: not in the paper
-  mv.command_is_step = false;
+  mv.command = PiecewiseLinear({{0.0, 0.5}, {0.0, 1.0}, {1.0, 1.0}, {1.0, 0.0}});  // not a step
   mv.rate_limit.reset();
   EXPECT_FALSE(predict(mv).closed_form.has_value());
 }

@@ -21,7 +21,6 @@ struct Move {
   Mode mode{1.0};
   std::string shaper = "zv";            // a make_shaper() type
   PiecewiseLinear command;
-  bool command_is_step = false;         // command is a step of H at t = 0: enables closed forms
   double deadzone = 0.0;                // d
   std::optional<double> inverse;        // d_m of the inverse dead-zone, if used
   std::optional<double> rate_limit;     // units/s, if the drive is rate limited
