@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <numbers>
 
 #include <fmt/format.h>
 
@@ -18,8 +19,12 @@ CLI::Validator number(std::string (*check)(double)) {
 }
 
 void ModeOptions::add(CLI::App& app) {
-  freq_opt = app.add_option("--freq", freq, "natural frequency (Hz)")->check(number(check::positive));
-  wn_opt = app.add_option("--wn", wn, "natural frequency (rad/s)")->check(number(check::positive));
+  const auto hz = [](double f) -> std::string {
+    if (check::natural_frequency(2.0 * std::numbers::pi * f).empty()) return {};
+    return fmt::format("must be a finite frequency in [1.6e-101, 1.6e99] Hz, got {}", f);
+  };
+  freq_opt = app.add_option("--freq", freq, "natural frequency (Hz)")->check(number(hz));
+  wn_opt = app.add_option("--wn", wn, "natural frequency (rad/s)")->check(number(check::natural_frequency));
   freq_opt->excludes(wn_opt);
   app.add_option("--zeta", zeta, "damping ratio in [0, 1)")->check(number(check::damping_ratio))
       ->capture_default_str();
