@@ -145,12 +145,13 @@ TEST(ClosedForm, PrintedTyposWouldDisagreeWithTheChain) {
   const Mode m(2.0, zeta);
   const double r = measure(DeadZone(0.2).static_map().apply(zv_step(1.0, m)), m).r;
   EXPECT_NEAR(r, 0.2 * std::exp(-pi * zeta / std::sqrt(1 - zeta * zeta)), 1e-12);
-  EXPECT_GT(std::abs(r - 0.2 * std::exp(-pi * zeta * std::sqrt(1 - zeta * zeta))), 0.01);
+  EXPECT_GT(std::abs(r - 0.2 * std::exp(-pi * zeta * std::sqrt(1 - zeta * zeta))), 0.018);  // 0.0326 vs 0.0513
   // Eq. (23) as printed, t_c = (pi/K)(2 - 2d + K), is only right for H = 1.
   const double H = 3.0, d = 2.0, K = 5.0;
   const std::complex<double> j{0.0, 1.0};
   const double printed = std::abs(K * H / (2 * pi * j) * (1.0 + std::exp(j * (pi / K * (2 - 2 * d + K)))));
-  EXPECT_GT(std::abs(printed - cf::rate_limited_zv_step_deadzone(H, d, K)), 0.1);
+  EXPECT_NEAR(cf::rate_limited_zv_step_deadzone(H, d, K), 0.99270519960720, 1e-12);
+  EXPECT_NEAR(printed, 2.80646785136592, 1e-12);  // what the printed t_c would claim
 }
 
 TEST(ClosedForm, RejectsInvalidArguments) {
