@@ -25,6 +25,7 @@ endif()
 
 find_package(fmt REQUIRED)
 find_path(FAST_FLOAT_INCLUDE_DIR fast_float/fast_float.h REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_library(posicast
   src/mode.cpp
@@ -38,13 +39,19 @@ add_library(posicast
   src/plant.cpp
   src/csv.cpp
   src/predict.cpp
+  src/table.cpp
+  src/ode.cpp
+  src/fit.cpp
+  src/crane.cpp
+  src/experiment.cpp
+  src/sweep.cpp
 )
 add_library(posicast::posicast ALIAS posicast)
 target_include_directories(posicast PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_include_directories(posicast PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
-target_link_libraries(posicast PRIVATE fmt::fmt)
+target_link_libraries(posicast PRIVATE fmt::fmt Eigen3::Eigen)
 target_compile_options(posicast PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 if(POSICAST_BUILD_CLI)
@@ -56,6 +63,7 @@ if(POSICAST_BUILD_CLI)
     cli/cmd_shaper.cpp
     cli/cmd_predict.cpp
     cli/cmd_stream.cpp
+    cli/cmd_experiments.cpp
   )
   set_target_properties(posicast_cli PROPERTIES OUTPUT_NAME posicast
     RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

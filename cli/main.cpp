@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   posicast::cli::add_predict_command(app);
   posicast::cli::add_shape_command(app);
   posicast::cli::add_simulate_command(app);
+  posicast::cli::add_sweep_command(app);
+  posicast::cli::add_crane_command(app);
   const auto& subs = app.get_subcommands([](const CLI::App*) { return true; });
   const auto known = [&](const char* name) {
     for (const auto* s : subs)
@@ -23,7 +25,7 @@ int main(int argc, char** argv) {
   };
   if (argc > 1 && argv[1][0] != '-' && !known(argv[1])) {
     std::cerr << "posicast: error: unknown subcommand '" << argv[1]
-              << "' (expected one of: shaper, predict, shape, simulate)\n";
+              << "' (expected one of: shaper, predict, shape, simulate, sweep, crane)\n";
     return 2;
   }
   try {

@@ -122,6 +122,13 @@ void AtomicCsvWriter::row(const double* values, std::size_t n) {
   if (buffer_.size() > (1 << 16)) flush_buffer();
 }
 
+void AtomicCsvWriter::text_row(std::string_view line) {
+  buffer_.append(line);
+  buffer_.push_back('\n');
+  ++rows_;
+  if (buffer_.size() > (1 << 16)) flush_buffer();
+}
+
 void AtomicCsvWriter::commit() {
   flush_buffer();
   const bool ok = std::fflush(file_) == 0;

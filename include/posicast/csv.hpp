@@ -55,6 +55,7 @@ class AtomicCsvWriter {
   AtomicCsvWriter& operator=(const AtomicCsvWriter&) = delete;
 
   void row(const double* values, std::size_t n);
+  void text_row(std::string_view line);  // one pre-formatted line, without the newline
   void commit();
   std::size_t rows_written() const noexcept { return rows_; }
 

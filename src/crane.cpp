@@ -1,0 +1,104 @@
+#include "posicast/crane.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "posicast/actuator.hpp"
+#include "posicast/error.hpp"
+
+namespace posicast {
+
+Mode CraneParams::mode() const { return Mode(std::sqrt(gravity / cable_length), zeta); }
+double CraneParams::rate_limit() const { return max_speed * K / mode().period(); }
+
+void CraneParams::validate() const {
+  require(check::positive(cable_length), "cable length");
+  require(check::positive(gravity), "gravity");
+  require(check::damping_ratio(zeta), "zeta");
+  require(check::positive(max_speed), "max speed H");
+  require(check::positive(K), "K");
+  require(check::non_negative(drive_lag), "drive lag");
+  require(check::positive(camera_hz), "camera rate");
+  require(check::non_negative(noise), "camera noise");
+  require(check::non_negative(settle_margin), "settle margin");
+  require(check::positive(window_periods), "window length");
+}
+
+VirtualCrane::VirtualCrane(CraneParams params) : p_(params) { p_.validate(); }
+
+CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::optional<double> d_m,
+                           std::mt19937_64& rng, double trace_dt) const {
+  CraneRun out;
+  Chain pre;
+  if (d_m) pre.then(InverseDeadZone(*d_m));
+  out.command = pre.apply(command);
+  out.drive = Chain({DeadZone(d), RateLimiter(p_.rate_limit())}).apply(out.command);
+  out.tf = out.drive.settle_time();
+  const double lag = p_.drive_lag;
+  const double period = p_.mode().damped_period();
+  out.window_start = out.tf + p_.settle_margin + 10.0 * lag;
+  const double t_end = out.window_start + p_.window_periods * period;
+
+  // Integration breakpoints: every kink of the drive signal, camera frame and trace time.
+  const double frame = 1.0 / p_.camera_hz;
+  std::vector<double> times{0.0, t_end};
+  for (const auto& k : out.drive.knots())
+    if (k.t > 0.0 && k.t < t_end) times.push_back(k.t);
+  const auto frames = static_cast<std::size_t>(std::floor(t_end / frame));
+  for (std::size_t i = 0; i <= frames; ++i) out.camera_t.push_back(static_cast<double>(i) * frame);
+  times.insert(times.end(), out.camera_t.begin(), out.camera_t.end());
+  if (trace_dt > 0.0) {
+    const auto n = static_cast<std::size_t>(std::floor(t_end / trace_dt));
+    for (std::size_t i = 0; i <= n; ++i) out.trace_t.push_back(static_cast<double>(i) * trace_dt);
+    times.insert(times.end(), out.trace_t.begin(), out.trace_t.end());
+  }
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+
+  const double L = p_.cable_length;
+  const double w2 = p_.gravity / L;
+  const double c = 2.0 * p_.zeta * std::sqrt(w2);
+  // State: trolley velocity v, swing angle theta, theta'. Without lag v follows the drive exactly.
+  double y[3] = {0.0, 0.0, 0.0};
+  double u0 = 0.0;     // drive signal at the start of the current interval
+  double slope = 0.0;  // and its slope there (the signal is straight between breakpoints)
+  double ta = 0.0;
+  const DormandPrince::Rhs rhs = [&](double t, const double* s, double* ds) {
+    const double u = u0 + slope * (t - ta);
+    const double a = lag > 0.0 ? (u - s[0]) / lag : slope;
+    ds[0] = a;
+    ds[1] = s[2];
+    ds[2] = -w2 * std::sin(s[1]) - c * s[2] - a / L * std::cos(s[1]);
+  };
+  DormandPrince ode(3, p_.ode);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::size_t cam = 0;
+  std::size_t tr = 0;
+  auto record = [&](double t) {
+    const double swing = L * std::sin(y[1]);
+    if (cam < out.camera_t.size() && out.camera_t[cam] == t) {
+      out.camera_swing.push_back(swing + p_.noise * noise(rng));
+      ++cam;
+    }
+    if (tr < out.trace_t.size() && out.trace_t[tr] == t) {
+      out.trace_trolley_velocity.push_back(y[0]);
+      out.trace_swing.push_back(swing);
+      out.trace_payload_velocity.push_back(y[0] + L * y[2] * std::cos(y[1]));
+      ++tr;
+    }
+  };
+  record(0.0);
+  for (std::size_t i = 0; i + 1 < times.size(); ++i) {
+    ta = times[i];
+    const double tb = times[i + 1];
+    u0 = out.drive(ta);
+    slope = (out.drive.left(tb) - u0) / (tb - ta);
+    if (lag == 0.0) y[0] = u0;
+    ode.integrate(rhs, ta, tb, y);
+    if (lag == 0.0) y[0] = out.drive(tb);
+    record(tb);
+  }
+  return out;
+}
+
+}  // namespace posicast
