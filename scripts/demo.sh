@@ -1,14 +1,26 @@
 #!/usr/bin/env bash
-# Until the virtual-crane main job lands, the demo is a real prediction: a ZV-shaped velocity step
-# through the crane drive (dead-zone 25% of H, rate limit K = 8), by R-value, closed form and
-# simulation, and the same move with an inverse dead-zone that over-estimates d by 20%.
+# The main job: every theory figure of the paper (closed form and numeric R-value), both crane
+# experiments on the virtual crane, the figures, and out/report.html.
+# Usage: scripts/demo.sh [path/to/posicast] [outdir]
 set -euo pipefail
 exe=${1:-build/posicast}
-echo "== ZV-shaped step through a dead-zone of 25% of H (eq. 12)"
-"$exe" predict --freq 0.25 --zeta 0 --step 1 --deadzone 0.25
-echo
-echo "== the same through the crane drive's rate limit, K = 8 (eqs. 16, 18, 20)"
-"$exe" predict --freq 0.25 --zeta 0 --step 1 --deadzone 0.25 --K 8
-echo
-echo "== mitigated by an inverse dead-zone with d_m 20% too large (eq. 26)"
-"$exe" predict --freq 0.25 --zeta 0.01 --step 1 --deadzone 0.25 --inverse 0.3
+out=${2:-out}
+here=$(cd "$(dirname "$0")" && pwd)
+mkdir -p "$out"
+start=$(date +%s.%N)
+step() { printf '[%4.1fs] %s\n' "$(echo "$(date +%s.%N) - $start" | bc)" "$*"; }
+
+step "theory sweeps: Figs. 4, 9a, 9b, 14, 15"
+for fig in fig4 fig9a fig9b fig14 fig15; do
+  "$exe" sweep "$fig" --out "$out/$fig.csv" | sed 's/^/         /'
+done
+step "virtual crane, Fig. 10: one ZV-shaped move with d = 25% of H"
+"$exe" crane --experiment trace --d-over-H 0.25 --out "$out/fig10.csv" | sed 's/^/         /'
+step "virtual crane, Sec. 3.2 procedure (Fig. 11): 11 dead-zone widths"
+"$exe" crane --experiment deadzone --seed 1 --out "$out/fig11.csv" --json > "$out/summary.json"
+step "virtual crane, Sec. 4.2 procedure (Fig. 16): 10 widths x 8 estimate errors"
+"$exe" crane --experiment mitigation --seed 2 --out "$out/fig16.csv" --json > "$out/mitigation.json"
+step "figures"
+/usr/bin/python3 "$here/figures.py" "$out" | sed 's/^/         /'
+step "report"
+/usr/bin/python3 "$here/report.py" "$out"

@@ -107,14 +107,14 @@ Table crane_trace(const CraneParams& crane, std::uint64_t seed, double d_over_H,
   const VirtualCrane vc(crane);
   const PiecewiseLinear shaped = shape(PiecewiseLinear::step(crane.max_speed), zv_shaper(crane.mode()));
   const CraneRun run = vc.run(shaped, d_over_H * crane.max_speed, std::nullopt, rng, trace_dt);
-  Table t{{"t", "command", "trolley_velocity", "swing", "swing_measured"}, {}};
+  Table t{{"t", "d_over_H", "command", "trolley_velocity", "swing", "swing_measured"}, {}};
   std::size_t cam = 0;
   for (std::size_t i = 0; i < run.trace_t.size(); ++i) {
     const double ti = run.trace_t[i];
     Cell measured;  // the camera frame falling in this trace step, if any
     while (cam < run.camera_t.size() && run.camera_t[cam] < ti - 0.5 * trace_dt) ++cam;
     if (cam < run.camera_t.size() && run.camera_t[cam] < ti + 0.5 * trace_dt) measured = run.camera_swing[cam];
-    t.add({ti, shaped(ti), run.trace_trolley_velocity[i], run.trace_swing[i], measured});
+    t.add({ti, d_over_H, shaped(ti), run.trace_trolley_velocity[i], run.trace_swing[i], measured});
   }
   return t;
 }

@@ -62,10 +62,10 @@ void DormandPrince::integrate(const Rhs& f, double t0, double t1, double* y) {
     for (std::size_t i = 0; i < n_; ++i) {
       const double e = h * (e1 * k_[0][i] + e3 * k_[2][i] + e4 * k_[3][i] + e5 * k_[4][i] +
                             e6 * k_[5][i] + e7 * k_[6][i]);
+      if (!std::isfinite(y5_[i]) || !std::isfinite(e)) throw Error("ODE: the solution is not finite");
       const double scale = opt_.atol + opt_.rtol * std::max(std::abs(y[i]), std::abs(y5_[i]));
-      err = std::max(err, std::abs(e) / scale);
+      err = std::max(err, std::abs(e) / scale);  // (std::max would drop a NaN: checked above)
     }
-    if (!std::isfinite(err)) throw Error("ODE: the solution is not finite");
     const double factor = err == 0.0 ? 5.0 : std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0);
     if (err <= 1.0) {
       t = last ? t1 : t + h;

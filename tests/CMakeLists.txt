@@ -2,7 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test binary per library module, mirroring src/.
-set(POSICAST_UNIT_TESTS mode shaper piecewise_linear actuator r_value closed_form plant stream csv)
+set(POSICAST_UNIT_TESTS mode shaper piecewise_linear actuator r_value closed_form plant stream csv
+    ode fit crane sweep)
 foreach(name IN LISTS POSICAST_UNIT_TESTS)
   add_executable(test_${name} test_${name}.cpp)
   target_link_libraries(test_${name} PRIVATE posicast::posicast GTest::gtest_main)
@@ -16,4 +17,9 @@ if(POSICAST_BUILD_CLI)
   target_compile_definitions(test_cli PRIVATE POSICAST_EXE="$<TARGET_FILE:posicast_cli>")
   add_dependencies(test_cli posicast_cli)
   gtest_discover_tests(test_cli DISCOVERY_MODE PRE_TEST)
+endif()
+
+if(POSICAST_BUILD_CLI)
+  add_test(NAME demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo.sh $<TARGET_FILE:posicast_cli>
+                             ${CMAKE_CURRENT_BINARY_DIR}/demo-out)
 endif()

@@ -367,6 +367,12 @@ TEST_F(Cli, BadOptionsExitTwoWithOneLine) {
       {{"predict", "--wn", "1"}, "--step"},
       {{"predict", "--wn", "1", "--step", "1", "--interp", "linear"}, "--command"},
       {{"bogus"}, "unknown subcommand 'bogus'"},
+      {{"sweep", "fig99", "--out", "x.csv"}, "fig99"},
+      {{"sweep", "fig4"}, "--out"},
+      {{"crane", "--experiment", "bogus"}, "bogus"},
+      {{"crane", "--experiment", "deadzone", "--cable-length", "-1"}, "--cable-length"},
+      {{"crane", "--experiment", "deadzone", "--zeta", "1"}, "--zeta"},
+      {{"crane", "--experiment", "trace"}, "--out"},
       {{"shape", "--wn", "1", "--in", "a.csv", "--out", "b.csv", "--interp", "linear"}, "--dt"},
       {{"predict", "--wn", "1e-300", "--step", "1"}, "--wn"},
       {{}, "subcommand"},
@@ -416,3 +422,26 @@ TEST_F(Cli, FailedStreamRunsLeaveNoOutput) {
 }
 
 }  // namespace
+
+TEST_F(Cli, SweepAndCraneWriteTheirFigureData) {
+  const std::string sweep_csv = path("fig15.csv");
+  const Result s = run({"sweep", "fig15", "--out", sweep_csv, "--points", "11"});
+  ASSERT_EQ(s.code, 0) << s.err;
+  const Table t = read_table(sweep_csv);
+  EXPECT_EQ(t.header, "zeta,D_over_H,closed_form,numeric");
+  ASSERT_EQ(t.rows.size(), 44u);  // 4 damping ratios x 11 points
+  for (const auto& r : t.rows) EXPECT_NEAR(r[2], r[3], 1e-9);
+  EXPECT_NE(s.out.find("largest |closed form - numeric|"), std::string::npos);
+
+  const json c = run_json({"crane", "--experiment", "deadzone", "--points", "3", "--seed", "7", "--json"});
+  ASSERT_EQ(c.at("trials").size(), 3u);
+  EXPECT_NEAR(c.at("crane").at("K").get<double>(), 8.0, 0.0);
+  for (const auto& tr : c.at("trials")) {
+    EXPECT_TRUE(tr.at("E").is_null());
+    EXPECT_LE(std::abs(tr.at("measured").get<double>() - tr.at("theory_linear").get<double>()),
+              2.0 * tr.at("uncertainty").get<double>());
+  }
+  EXPECT_NEAR(c.at("trials")[1].at("theory"), 0.5 * std::exp(-pi * 0.01 / std::sqrt(1 - 1e-4)), 1e-12);  // eq. (12) at d = H/2
+  const json again = run_json({"crane", "--experiment", "deadzone", "--points", "3", "--seed", "7", "--json"});
+  EXPECT_EQ(c, again);  // reproducible for a seed
+}

@@ -40,7 +40,8 @@ CraneExperiment mitigation_experiment(const CraneParams& crane, std::uint64_t se
                                       const std::vector<double>& E);
 
 // Fig. 10: one ZV-shaped move with d = d_over_H * H, as a time series every trace_dt seconds:
-// t, command, trolley_velocity, swing, swing_measured (empty between camera frames).
+// t, d_over_H, command, trolley_velocity, swing, swing_measured (the camera frame nearest to the
+// row, empty on rows without one).
 Table crane_trace(const CraneParams& crane, std::uint64_t seed, double d_over_H, double trace_dt = 0.01);
 
 Table trials_table(const CraneExperiment& experiment);  // d_over_H, E, measured, ...

@@ -1,0 +1,333 @@
+#!/usr/bin/python3
+"""Usage: scripts/figures.py OUTDIR -- plot the posicast CLI's CSVs as the paper's figures.
+
+Reads OUTDIR/fig{4,9a,9b,10,11,14,15,16}.csv (whichever exist) and OUTDIR/summary.json
+(optional); writes OUTDIR/figN.png (150 dpi) and figN.svg. Closed forms are lines, the exact
+numeric R-values sparse markers on them."""
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+R_LABEL = "|R|/H (normalized)"
+D_LABEL = "d/H (normalized)"
+RATIO = r"$\hat{P}_{ynp}\,/\,(H\,\hat{P}_{unit})$"
+NUM_STYLE = dict(ls="none", marker="o", ms=3.5, mfc="none", mew=0.8)
+
+def read_csv(path):
+    """Columns of a CSV as numpy arrays: float (empty -> nan, 'inf' -> inf) or lower-case str."""
+    with open(path, newline="") as f:
+        rows = [r for r in csv.reader(f) if r]
+    if len(rows) < 2:
+        raise ValueError("no data rows" if rows else "empty file")
+    header = [h.strip() for h in rows[0]]
+    cols = {}
+    for i, name in enumerate(header):
+        vals = [r[i].strip() if i < len(r) else "" for r in rows[1:]]
+        try:
+            cols[name] = np.array([float(v) if v else np.nan for v in vals])
+        except ValueError:
+            cols[name] = np.array([v.lower() for v in vals])
+    return cols
+
+def need(cols, names):
+    missing = [n for n in names if n not in cols]
+    if missing:
+        raise ValueError("missing column(s) " + ", ".join(missing))
+
+def eq26(r, E, zeta):
+    """|R|/H with an inverse dead-zone of relative error E (eq. 26), d = r H."""
+    x = math.pi * zeta / math.sqrt(1 - zeta * zeta)
+    a1 = 1 / (1 + math.exp(-x))
+    D = np.asarray(r, float) * E
+    return np.where(-D < a1, abs(D) * math.exp(-x), np.where(-D < 1, 1 + D, 0.0))
+
+def eq12(r, zeta):
+    """ZV step through a dead-zone d = r H (eq. 12, corrected exponent): eq. 26 with d_m = 0."""
+    return eq26(r, -1.0, zeta)
+
+def crane(summary, key):
+    """A number from summary.json's "crane" object, or None."""
+    v = summary.get("crane", {}) if isinstance(summary, dict) else {}
+    v = v.get(key) if isinstance(v, dict) else None
+    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
+
+def shades(values, cmap="viridis", lo=0.0, hi=0.85):
+    """One colour per value, in sorted order of |value| (same |E| -> same colour)."""
+    keys = sorted({abs(v) for v in values})
+    cm = plt.get_cmap(cmap)
+    span = max(len(keys) - 1, 1)
+    return {k: cm(lo + (hi - lo) * i / span) for i, k in enumerate(keys)}
+
+def curve(ax, x, closed, numeric, color, label, ls="-", lw=1.6, nmarks=14):
+    o = np.argsort(x)
+    ax.plot(x[o], closed[o], ls=ls, lw=lw, color=color, label=label)
+    o = o[::max(len(x) // nmarks, 1)]
+    ax.plot(x[o], numeric[o], color=color, **NUM_STYLE)
+
+def numeric_legend_entry(ax):
+    ax.plot([], [], color="0.3", label="exact numeric R-value", **NUM_STYLE)
+
+def finish(ax, xlabel, ylabel, **kw):
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.35)
+    ax.legend(fontsize=8, **kw)
+
+def zeta_family(ax, c, x, mask, fmt, nmarks=14):
+    """One closed-form line (with numeric markers) per damping ratio, darkest for ζ = 0."""
+    zetas = sorted(set(c["zeta"][mask]))
+    cols = shades(zetas, "Blues_r", 0.0, 0.7)
+    for z in zetas:
+        m = mask & (c["zeta"] == z)
+        curve(ax, c[x][m], c["closed_form"][m], c["numeric"][m], cols[z], fmt.format(z),
+              nmarks=nmarks)
+
+def fig4(c, summary):
+    need(c, ["curve", "zeta", "d_over_H", "closed_form", "numeric"])
+    fig, ax = plt.subplots(figsize=(7, 4.8))
+    zeta_family(ax, c, "d_over_H", c["curve"] == "zv", "ZV-shaped, ζ = {:g} (eq. 12)")
+    m = c["curve"] == "unshaped"
+    if m.any():
+        curve(ax, c["d_over_H"][m], c["closed_form"][m], c["numeric"][m], "k",
+              "unshaped step (eq. 14)", ls="--")
+    numeric_legend_entry(ax)
+    ax.axvline(0.5, color="0.5", lw=0.8, ls=":")
+    ax.annotate("worst case: d = H/2, ζ = 0", (0.5, 0.5), (0.6, 0.56), fontsize=8,
+                arrowprops=dict(arrowstyle="->", color="0.4"))
+    ax.set_ylim(bottom=0)
+    ax.set_title("Fig. 4 — Oscillatory effects of dead-zone on ZV-shaped and unshaped steps")
+    finish(ax, D_LABEL, R_LABEL)
+    return fig
+
+def grid_of(c):
+    K, d = np.unique(c["K"]), np.unique(c["d_over_H"])
+    Z = np.full((len(K), len(d)), np.nan)
+    Z[np.searchsorted(K, c["K"]), np.searchsorted(d, c["d_over_H"])] = c["closed_form"]
+    return K, d, Z
+
+def fig9a(c, summary):
+    need(c, ["K", "d_over_H", "closed_form", "numeric"])
+    fin = np.isfinite(c["K"])
+    K, d, Z = grid_of({k: v[fin] for k, v in c.items()})
+    cap = 1.5                                   # eq. (16) grows without bound as K -> 1
+    shown = np.isfinite(Z).all(axis=1) & (np.nanmax(np.where(np.isnan(Z), np.inf, Z), 1) <= cap)
+    fig = plt.figure(figsize=(12, 5))
+    gs = fig.add_gridspec(1, 2, width_ratios=[1.05, 1], wspace=0.28, left=0.0, right=0.95)
+    ax3 = fig.add_subplot(gs[0], projection="3d")
+    if shown.any():
+        D, KK = np.meshgrid(d, K[shown])
+        ax3.plot_surface(D, KK, Z[shown], cmap="viridis", vmin=0, vmax=cap, rcount=46, ccount=51,
+                         linewidth=0, antialiased=False)
+        ax3.set_title(f"surface of eq. (16), K ≥ {K[shown].min():g} shown", fontsize=9)
+    ax3.set_xlabel(D_LABEL, fontsize=8)
+    ax3.set_ylabel("K = T/t_r (normalized)", fontsize=8)
+    ax3.set_zlabel(RATIO + " (normalized)", fontsize=8)
+    ax3.view_init(elev=28, azim=125)
+    ax3.tick_params(labelsize=7)
+    ax = fig.add_subplot(gs[1])
+    cs = ax.contourf(d, K, np.ma.masked_invalid(np.minimum(Z, cap)),
+                     levels=np.linspace(0, cap, 16), cmap="viridis", extend="max")
+    fig.colorbar(cs, ax=ax, label=RATIO + " (normalized)")
+    if np.nanmax(Z) >= 1.0:  # only sluggish drives (K < 2) reach a full step's sway
+        ax.contour(d, K, np.ma.masked_invalid(Z), levels=[1.0], colors="w", linewidths=1)
+        ax.plot([], [], color="w", lw=1, label="ratio = 1 (as much sway as a full step)")
+    ax.axhline(4, color="orange", ls=":", lw=1.2, label="K = 4 (rate limit negligible above)")
+    kc = crane(summary, "K")
+    if kc is not None and K.min() <= kc <= K.max():
+        ax.axhline(kc, color="r", ls="--", lw=1.2, label=f"virtual crane, K = {kc:g}")
+    bad = ~np.isfinite(Z).all(axis=1)
+    ax.set_title(f"map, colours clipped at {cap:g}" + (f"; eq. (16) undefined at K = "
+                 + ", ".join(f"{k:g}" for k in K[bad]) if bad.any() else ""), fontsize=9)
+    leg = ax.legend(fontsize=8, loc="upper right", facecolor="0.85")
+    leg.get_frame().set_alpha(0.9)
+    ax.set_xlabel(D_LABEL)
+    ax.set_ylabel("K = T/t_r (normalized)")
+    fig.suptitle("Fig. 9(a) — Oscillatory effects of acceleration-limited, dead-zone commands")
+    return fig
+
+def fig9b(c, summary):
+    need(c, ["K", "d_over_H", "closed_form", "numeric"])
+    fig, ax = plt.subplots(figsize=(7, 4.8))
+    Ks = sorted(set(c["K"]))
+    cm = plt.get_cmap("plasma")
+    for i, k in enumerate(Ks):
+        m = c["K"] == k
+        if math.isinf(k):
+            curve(ax, c["d_over_H"][m], c["closed_form"][m], c["numeric"][m], "k",
+                  "K = ∞ (no rate limit, eq. 12)", ls="--", lw=1.4)
+        else:
+            curve(ax, c["d_over_H"][m], c["closed_form"][m], c["numeric"][m],
+                  cm(0.8 * i / max(len(Ks) - 1, 1)), f"K = {k:g}")
+    numeric_legend_entry(ax)
+    ax.set_ylim(bottom=0)
+    ax.set_title("Fig. 9(b) — Sections of eq. (16) for several rate limits K")
+    finish(ax, D_LABEL, RATIO + " (normalized)")
+    return fig
+
+def fig10(c, summary):
+    need(c, ["t", "command", "trolley_velocity", "swing"])
+    t = c["t"]
+    fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
+    a1.plot(t, c["command"], color="C0", lw=1.4, drawstyle="steps-post",
+            label="commanded velocity (ZV-shaped)")
+    a1.plot(t, c["trolley_velocity"], color="C1", lw=1.4, label="trolley velocity")
+    finish(a1, "", "velocity (m/s)", loc="lower right", ncol=2)
+    a2.plot(t, c["swing"], color="C2", lw=1.2, label="hook swing (simulator)")
+    m = np.isfinite(c.get("swing_measured", np.full(len(t), np.nan)))
+    hz = crane(summary, "camera_hz")
+    if m.any():
+        a2.plot(t[m], c["swing_measured"][m], ".", color="k", ms=2.2,
+                label="camera measurement" + (f" ({hz:g} Hz)" if hz else ""))
+    lo, hi = a2.get_ylim()
+    a2.set_ylim(lo, hi + 0.3 * (hi - lo))                # room for the legend above the trace
+    finish(a2, "t (s)", "swing (m)", loc="upper right", ncol=2)
+    H, vmax = np.nanmax(c["command"]), np.nanmax(c["trolley_velocity"])
+    sub = f", d ≈ {100 * (1 - vmax / H):.0f}% of H" if H > 0 else ""
+    fig.suptitle("Fig. 10 — Velocity command and system response (virtual crane" + sub + ")")
+    return fig
+
+def fig11(c, summary):
+    need(c, ["d_over_H", "measured", "uncertainty", "theory", "theory_linear"])
+    fig, ax = plt.subplots(figsize=(7, 4.8))
+    o = np.argsort(c["d_over_H"])
+    d = c["d_over_H"][o]
+    zeta = crane(summary, "zeta")
+    if zeta is not None:                 # dense eq. (12), checked against the CSV's column
+        dd = np.linspace(0, max(1.0, d.max()), 401)
+        if np.nanmax(abs(eq12(d, zeta) - c["theory"][o])) > 1e-6:
+            print("fig11: warning: 'theory' column differs from eq. (12) at zeta =", zeta)
+        ax.plot(dd, eq12(dd, zeta), "k-", lw=1.6, label=f"theory, eq. (12), ζ = {zeta:g}")
+    else:
+        ax.plot(d, c["theory"][o], "k-", lw=1.6, label="theory, eq. (12)")
+    ax.plot(d, c["theory_linear"][o], color="C3", lw=0.8,
+            label="linear model with the drive's rate limit")
+    ax.errorbar(d, c["measured"][o], yerr=c["uncertainty"][o], fmt="o", ms=5, mfc="none",
+                color="C0", capsize=3, label="virtual crane (95% interval)")
+    ax.set_ylim(bottom=min(0, np.nanmin(c["measured"] - c["uncertainty"])))
+    ax.set_title("Fig. 11 — Experimental and theoretical effects of dead-zone on ZV steps")
+    finish(ax, D_LABEL, RATIO + " ≈ |R|/H (normalized)")
+    return fig
+
+def e_label(E):
+    return f"E = {E:+g}" if E else "E = 0"
+
+def two_panels(title):
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5), sharey=True)
+    fig.suptitle(title)
+    axes[0].set_title("(a) d over-estimated, E ≥ 0", fontsize=10)
+    axes[1].set_title("(b) d under-estimated, E ≤ 0", fontsize=10)
+    return fig, axes
+
+def finish_panels(axes, top):
+    for i, ax in enumerate(axes):
+        ax.set_ylim(-0.02 * top, 1.6 * top)        # E = 0 visible; the top holds the legend
+        finish(ax, D_LABEL, R_LABEL if i == 0 else "", loc="upper left", ncol=2)
+
+def fig14(c, summary):
+    need(c, ["panel", "curve", "E", "d_over_H", "closed_form", "numeric"])
+    fig, axes = two_panels("Fig. 14 — Inverse-mitigation robustness: relative uncertainty E")
+    cols = shades(c["E"][np.isfinite(c["E"])])
+    for ax, p in zip(axes, ("a", "b")):
+        pm = c["panel"] == p
+        for E in sorted(set(c["E"][pm & np.isfinite(c["E"])]), key=abs):
+            m = pm & (c["E"] == E) & (c["curve"] == "mitigated")
+            curve(ax, c["d_over_H"][m], c["closed_form"][m], c["numeric"][m], cols[abs(E)],
+                  "mitigated, " + e_label(E) + " (eq. 26)", ls="--", lw=1.4)
+        m = pm & (c["curve"] == "unmitigated")
+        curve(ax, c["d_over_H"][m], c["closed_form"][m], c["numeric"][m], "k",
+              "no mitigation (eq. 12, ζ = 0)", lw=1.8)
+        numeric_legend_entry(ax)
+    finish_panels(axes, np.nanmax(c["closed_form"][c["d_over_H"] <= 1.0]))
+    return fig
+
+def fig15(c, summary):
+    need(c, ["zeta", "D_over_H", "closed_form", "numeric"])
+    fig, ax = plt.subplots(figsize=(7, 4.8))
+    zeta_family(ax, c, "D_over_H", np.isfinite(c["zeta"]), "ζ = {:g} (eq. 28)", nmarks=25)
+    numeric_legend_entry(ax)
+    ax.axvline(0, color="0.5", lw=0.8, ls=":")
+    top = np.nanmax(c["closed_form"])
+    ax.text(-0.05, 1.02 * top, "← d under-estimated", ha="right", va="bottom", fontsize=8)
+    ax.text(0.05, 1.02 * top, "d over-estimated →", ha="left", va="bottom", fontsize=8)
+    ax.set_ylim(0, 1.12 * top)
+    ax.set_title("Fig. 15 — Inverse-mitigation robustness: absolute uncertainty D = d_m − d")
+    finish(ax, "D/H (normalized)", R_LABEL, loc="upper left")
+    return fig
+
+def fig16(c, summary):
+    need(c, ["d_over_H", "E", "measured", "uncertainty", "theory", "theory_linear"])
+    fig, axes = two_panels("Fig. 16 — Experimental and theoretical inverse-mitigation "
+                           "robustness (virtual crane)")
+    cols = shades(c["E"])
+    zeta = crane(summary, "zeta")
+    dense = zeta is not None
+    dd = np.linspace(0, max(1.0, np.nanmax(c["d_over_H"])), 401)
+    for ax, sign in zip(axes, (1, -1)):
+        for E in sorted(set(c["E"][sign * c["E"] >= 0]), key=abs):
+            m = c["E"] == E
+            o = np.argsort(c["d_over_H"][m])
+            d, col = c["d_over_H"][m][o], cols[abs(E)]
+            if dense:                      # dense eq. (26), checked against the CSV's column
+                if np.nanmax(abs(eq26(d, E, zeta) - c["theory"][m][o])) > 1e-6:
+                    print(f"fig16: warning: 'theory' differs from eq. (26) at E = {E:g}")
+                ax.plot(dd, eq26(dd, E, zeta), "--", color=col, lw=1.4,
+                        label=e_label(E) + " (eq. 26)")
+            else:
+                ax.plot(d, c["theory"][m][o], "--", color=col, lw=1.4, label=e_label(E))
+            ax.plot(d, c["theory_linear"][m][o], "-", color=col, lw=0.6)
+            ax.errorbar(d, c["measured"][m][o], yerr=c["uncertainty"][m][o], fmt="o", ms=4.5,
+                        color=col, capsize=2.5)
+        ax.plot(dd, eq12(dd, zeta if dense else 0.0), "k-", lw=1.8,
+                label=f"no mitigation (eq. 12, ζ = {zeta if dense else 0:g})")
+        ax.plot([], [], "-", color="0.4", lw=0.6, label="linear model with rate limit")
+        ax.errorbar([], [], yerr=[], fmt="o", ms=4.5, color="0.4", capsize=2.5,
+                    label="virtual crane, 95% interval")
+    finish_panels(axes, max(np.nanmax(c["measured"] + c["uncertainty"]), 0.5))
+    return fig
+
+FIGURES = [("fig4", fig4), ("fig9a", fig9a), ("fig9b", fig9b), ("fig10", fig10),
+           ("fig11", fig11), ("fig14", fig14), ("fig15", fig15), ("fig16", fig16)]
+
+def main(argv):
+    if len(argv) != 2 or not os.path.isdir(argv[1]):
+        print("usage: figures.py OUTDIR", file=sys.stderr)
+        return 2
+    outdir, summary = argv[1], {}
+    try:
+        with open(os.path.join(outdir, "summary.json")) as f:
+            summary = json.load(f)
+    except FileNotFoundError:
+        print("summary.json not found; plotting without the crane's parameters")
+    except (OSError, ValueError) as e:
+        print(f"summary.json unreadable ({e}); continuing without it")
+    failed = 0
+    for name, func in FIGURES:
+        path = os.path.join(outdir, name + ".csv")
+        if not os.path.exists(path):
+            print(f"{name}: skipped, {path} not found")
+            continue
+        try:
+            c = read_csv(path)
+            fig = func(c, summary)
+            if name != "fig9a":
+                fig.tight_layout()
+            base = os.path.join(outdir, name)
+            fig.savefig(base + ".png", dpi=150)
+            fig.savefig(base + ".svg")
+            plt.close(fig)
+            print(f"{name}: wrote {base}.png and {base}.svg")
+        except Exception as e:  # one bad file must not stop the other figures
+            failed += 1
+            print(f"{name}: FAILED ({type(e).__name__}: {e})", file=sys.stderr)
+            plt.close("all")
+    return 1 if failed else 0
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,258 @@
+#!/usr/bin/python3
+"""Write OUTDIR/report.html: the paper's figures (made by scripts/figures.py) with a reading
+guide and a "theory vs. virtual experiment" table, which is also printed to stdout.
+
+Usage: scripts/report.py OUTDIR
+"""
+import csv
+import html
+import json
+import math
+import os
+import sys
+
+PAPER = ("Sorensen, Cross, Singhose and Prakash, <i>Vibration Analysis and Mitigation of "
+         "Dead-Zone on Systems Using Two-Impulse Zero-Vibration Input Shaping</i> (ASME JCND, 2010)")
+
+FIGS = [
+    ("fig4", "Fig. 4 — Oscillatory effects of dead-zone on ZV-shaped and unshaped steps",
+     "Residual sway |R|/H left by a ZV-shaped velocity step of height H after a dead-zone of "
+     "width d (solid, eq. 12, one line per damping ratio ζ) and by the same step unshaped "
+     "(dashed, eq. 14); markers are the exact numeric R-values. Dead-zone degrades ZV shaping: "
+     "the worst case is d = H/2 with no damping, and for d &lt; H/2 shaped commands leave far "
+     "less sway than unshaped ones; above d = A₁H the two coincide and for d ≥ H nothing moves."),
+    ("fig9a", "Fig. 9(a) — Oscillatory effects of acceleration-limited, dead-zone commands",
+     "The ratio P̂<sub>ynp</sub>/(H P̂<sub>unit</sub>) of eq. (16) — what a crane whose drive "
+     "also limits acceleration actually measures — over d/H and K = T/t<sub>r</sub> (swing "
+     "period over the drive's ramp time). Read it along lines of constant K: from K ≈ 4 up the "
+     "surface is the triangle of Fig. 4; only sluggish drives (K → 1, where a step ramped over "
+     "one period leaves no sway and the ratio is undefined) distort it."),
+    ("fig9b", "Fig. 9(b) — Sections of eq. (16) for several rate limits K",
+     "Sections of Fig. 9(a) at fixed K; the dashed K = ∞ line is the undamped eq. (12). Lines "
+     "for K ≥ 4 are nearly indistinguishable, and a crane with K ≈ 8 is closer still, so the "
+     "crane's measured ratio can be compared directly with eq. (12) (eq. 24)."),
+    ("fig10", "Fig. 10 — Velocity command and system response for d = 25% of H",
+     "One virtual-crane trial. Top: the ZV-shaped velocity command (two steps half a swing "
+     "period apart) and the trolley velocity the drive delivers, lowered by the dead-zone and "
+     "ramped by its rate limit. Bottom: the hook's offset from the trolley from the simulator "
+     "(line) and as the camera samples it (dots); the swing that survives the second step is "
+     "the residual amplitude P̂<sub>ynp</sub> that the dead-zone left behind."),
+    ("fig11", "Fig. 11 — Experimental and theoretical effects of dead-zone on ZV-shaped steps",
+     "Circles: measured P̂<sub>ynp</sub>/(H P̂<sub>unit</sub>) of ZV-shaped steps through "
+     "dead-zones from 0 to H, with 95% intervals; thick line eq. (12) at the crane's ζ, thin "
+     "line the linear model with the drive's real rate limit. Points on the line confirm that "
+     "dead-zone degrades ZV shaping in the predicted way, peaking near d = H/2."),
+    ("fig14", "Fig. 14 — Inverse-mitigation robustness: relative uncertainty",
+     "Sway left when an inverse dead-zone with estimate d<sub>m</sub> = d(1 + E) precedes the "
+     "real one (dashed, eq. 26, undamped) against no mitigation (solid, eq. 12); (a) "
+     "over-estimates, (b) under-estimates d. E = 0 removes the sway; it grows as |E|·d, so for "
+     "small d/H mitigation wins even with gross errors, while near d/H = 1 a small error makes "
+     "it worse than none (where a dashed line rises above the solid one)."),
+    ("fig15", "Fig. 15 — Inverse-mitigation robustness: absolute uncertainty",
+     "The same in terms of the absolute error D = d<sub>m</sub> − d (eq. 28), one line per ζ. "
+     "Over-estimating leaves |D|e<sup>−πζ/√(1−ζ²)</sup>; under-estimating does the same until "
+     "D = −A₁H, then only the second impulse passes (|R| = H + D) and for D ≤ −H nothing "
+     "moves. Zero sway only at D = 0; damping lowers the lines a little."),
+    ("fig16", "Fig. 16 — Experimental and theoretical inverse-mitigation robustness",
+     "Virtual-crane mitigation trials (points with 95% intervals, coloured by E) over eq. (26) "
+     "at the crane's ζ (dashed), the linear model with the rate limit (thin) and no mitigation "
+     "(solid): Fig. 14 replotted with the data. Points on their lines validate the robustness "
+     "analysis."),
+]
+SUMMARY_KEYS = [("crane", "cable_length_m", "cable length", "m"),
+                ("crane", "max_speed_m_s", "maximum speed H", "m/s"),
+                ("crane", "K", "rate-limit severity K = T/t_r", ""),
+                ("crane", "zeta", "damping ratio ζ", ""),
+                ("crane", "freq_hz", "swing frequency", "Hz"),
+                ("crane", "camera_hz", "camera rate", "Hz"),
+                ("crane", "rate_limit_m_s2", "drive acceleration limit H K / T", "m/s²"),
+                ("crane", "drive_lag_s", "drive lag", "s"),
+                ("crane", "noise_m", "camera noise (1σ per frame)", "m"),
+                ("crane", "window_periods", "residual window", "periods"),
+                ("crane", "ode_rtol", "ODE relative tolerance (Dormand–Prince 5(4))", ""),
+                ("unit", "amplitude", "measured unit-step swing amplitude H·P̂_unit", "m"),
+                ("unit", "amplitude_sigma", "its uncertainty (1σ, from the fit)", "m"),
+                ("unit", "freq_hz", "identified swing frequency", "Hz"),
+                ("unit", "zeta", "identified damping ratio", "")]
+COLS = ["figure", "rows", "max|closed-numeric|", "max|meas-theory|", "max|meas-linear|",
+        "max uncertainty", "|meas-linear|<=unc", "note"]
+
+def read_csv(path):
+    """Columns as lists: floats (empty -> nan, 'inf' -> inf) or, if any cell is text, str."""
+    with open(path, newline="") as f:
+        rows = [r for r in csv.reader(f) if r]
+    if not rows:
+        raise ValueError("empty file")
+    cols = {}
+    for i, name in enumerate(h.strip() for h in rows[0]):
+        vals = [r[i].strip() if i < len(r) else "" for r in rows[1:]]
+        try:
+            cols[name] = [float(v) if v else math.nan for v in vals]
+        except ValueError:
+            cols[name] = vals
+    return cols
+
+def fmt(v):
+    return "—" if v is None else f"{v:.3g}"
+
+def sweep_stats(c):
+    """Largest |closed_form − numeric| over finite pairs; non-finite pairs are counted."""
+    diffs, same, odd = [], 0, 0
+    for a, b in zip(c["closed_form"], c["numeric"]):
+        if math.isfinite(a) and math.isfinite(b):
+            diffs.append(abs(a - b))
+        elif a == b:
+            same += 1          # both inf (eq. 16 at K = 1): they agree
+        else:
+            odd += 1
+    note = []
+    if same:
+        note.append(f"{same} rows both infinite (not in max)")
+    if odd:
+        note.append(f"{odd} rows non-finite in one column only or nan")
+    return {"max|closed-numeric|": fmt(max(diffs) if diffs else None), "note": "; ".join(note)}
+
+def crane_stats(c):
+    m, u, th, tl = c["measured"], c["uncertainty"], c["theory"], c["theory_linear"]
+    ok = [i for i in range(len(m)) if all(math.isfinite(x[i]) for x in (m, u, th, tl))]
+    if not ok:
+        return {"note": "no complete rows"}
+    within = sum(abs(m[i] - tl[i]) <= u[i] for i in ok)
+    return {"max|meas-theory|": fmt(max(abs(m[i] - th[i]) for i in ok)),
+            "max|meas-linear|": fmt(max(abs(m[i] - tl[i]) for i in ok)),
+            "max uncertainty": fmt(max(u[i] for i in ok)),
+            "|meas-linear|<=unc": f"{within}/{len(ok)} ({100 * within / len(ok):.0f}%)",
+            "note": "" if len(ok) == len(m) else f"{len(m) - len(ok)} incomplete rows skipped"}
+
+def trial_stats(c, summary):
+    res = [a - b for a, b in zip(c["swing_measured"], c["swing"])
+           if math.isfinite(a) and math.isfinite(b)]
+    if not res:
+        return {"note": "no camera samples"}
+    rms = math.sqrt(sum(r * r for r in res) / len(res))
+    noise = summary.get("crane", {}).get("noise_m") if isinstance(summary.get("crane"), dict) \
+        else None
+    return {"note": f"camera − simulator RMS {rms:.3g} m over {len(res)} samples"
+                    + (f" (noise_m {noise:.3g})" if isinstance(noise, (int, float)) else "")}
+
+NEEDS = {"sweep": ["closed_form", "numeric"],
+         "crane": ["measured", "uncertainty", "theory", "theory_linear"],
+         "trial": ["swing", "swing_measured"]}
+
+def table_row(outdir, name, summary):
+    path = os.path.join(outdir, name + ".csv")
+    if not os.path.exists(path):
+        return None
+    row = dict.fromkeys(COLS, "—")
+    row["figure"], row["note"] = name, ""
+    try:
+        c = read_csv(path)
+        kind = {"fig10": "trial", "fig11": "crane", "fig16": "crane"}.get(name, "sweep")
+        missing = [k for k in NEEDS[kind] if k not in c]
+        if missing:
+            row["note"] = "missing column(s): " + ", ".join(missing)
+            return row
+        row["rows"] = str(len(c[NEEDS[kind][0]]))
+        if row["rows"] == "0":
+            row["note"] = "no data rows"
+            return row
+        row.update(sweep_stats(c) if kind == "sweep" else crane_stats(c) if kind == "crane"
+                   else trial_stats(c, summary))
+    except (OSError, ValueError, IndexError, csv.Error) as e:
+        row["note"] = f"unreadable: {e}"
+    return row
+
+def text_table(rows):
+    w = [max(len(r[k]) for r in rows + [dict(zip(COLS, COLS))]) for k in COLS]
+    line = lambda r: "  ".join((r[k].ljust if i in (0, 7) else r[k].rjust)(w[i])
+                               for i, k in enumerate(COLS)).rstrip()
+    return "\n".join([line(dict(zip(COLS, COLS))), "  ".join("-" * x for x in w[:-1])]
+                     + [line(r) for r in rows])
+
+def params_html(summary):
+    items = []
+    for group, key, label, unit in SUMMARY_KEYS:
+        v = summary.get(group, {}).get(key) if isinstance(summary.get(group), dict) else None
+        if v is not None:
+            val = f"{v:.4g}" if isinstance(v, float) else str(v)
+            items.append(f"<tr><td>{html.escape(label)}</td><td class=n>{html.escape(val)}"
+                         f" {html.escape(unit)}</td></tr>")
+    if "seed" in summary:
+        items.append(f"<tr><td>random seed</td><td class=n>{html.escape(str(summary['seed']))}"
+                     "</td></tr>")
+    return ("<table class=params>" + "".join(items) + "</table>") if items else \
+        "<p><i>summary.json not found: crane parameters unknown.</i></p>"
+
+CSS = """body{font-family:system-ui,-apple-system,'Segoe UI',sans-serif;max-width:1000px;
+margin:2em auto;padding:0 1em;color:#222;line-height:1.5}h1{font-size:1.6em;margin-bottom:.2em}
+h2{font-size:1.15em;margin-top:2em;border-bottom:1px solid #ddd;padding-bottom:.2em}
+img{width:100%;height:auto;border:1px solid #eee}figure{margin:0}figcaption{color:#333}
+table{border-collapse:collapse;margin:1em 0;font-size:.9em}td,th{padding:.3em .6em;
+border-bottom:1px solid #e4e4e4;text-align:left;vertical-align:top}th{background:#f5f5f5}
+td.n{text-align:right;font-family:ui-monospace,monospace;white-space:nowrap}
+.small{color:#666;font-size:.85em}a{color:#15c}"""
+
+def page(outdir, summary, rows):
+    parts = [f"<!DOCTYPE html><html lang=en><head><meta charset=utf-8><title>posicast — "
+             f"figures of the founding paper</title><style>{CSS}</style></head><body>",
+             "<h1>posicast: dead-zone and ZV input shaping, figure by figure</h1>",
+             "<p>Posicast — two-impulse zero-vibration (ZV) input shaping — splits a command "
+             "into two steps half a swing period apart so that a lightly damped machine such as "
+             "a bridge crane stops without residual sway. Real drives corrupt the shaped "
+             f"command with hard nonlinearities. This page reproduces the figures of {PAPER}: "
+             "how a dead-zone of width d spoils a ZV-shaped step of height H, how a rate limit "
+             "changes what can be measured, and how robust an inverse dead-zone is to a wrong "
+             "estimate of d. Every closed form is checked against the exact numeric R-value, and "
+             "the experiments are repeated on a virtual crane with these parameters:</p>",
+             params_html(summary)]
+    for name, title, text in FIGS:
+        png, csvf = name + ".png", name + ".csv"
+        if not (os.path.exists(os.path.join(outdir, png))
+                or os.path.exists(os.path.join(outdir, csvf))):
+            continue
+        parts.append(f"<h2>{html.escape(title)}</h2><figure>")
+        if os.path.exists(os.path.join(outdir, png)):
+            svg = name + ".svg"
+            parts.append(f"<img src='{html.escape(png)}' alt='{html.escape(title)}'>")
+            if os.path.exists(os.path.join(outdir, svg)):
+                parts.append(f"<div class=small><a href='{html.escape(svg)}'>SVG</a> · data "
+                             f"<a href='{html.escape(csvf)}'>{html.escape(csvf)}</a></div>")
+        else:
+            parts.append("<p><i>No image: run scripts/figures.py on this directory.</i></p>")
+        parts.append(f"<figcaption>{text}</figcaption></figure>")
+    parts.append("<h2>Theory vs. virtual experiment</h2><p>Sweep figures: the largest gap "
+                 "between closed form and exact numeric R-value over the whole file. Crane "
+                 "figures: the largest gaps between measurement and eq. (12)/(26) and the linear "
+                 "model with rate limit, the largest 95% half-width, and the share of trials "
+                 "whose gap to the linear model lies within their own interval.</p>"
+                 "<table><tr>" + "".join(f"<th>{html.escape(k)}</th>" for k in COLS) + "</tr>")
+    for r in rows:
+        parts.append("<tr>" + "".join(f"<td{' class=n' if 0 < i < 7 else ''}>"
+                                      f"{html.escape(r[k])}</td>" for i, k in enumerate(COLS))
+                     + "</tr>")
+    parts.append("</table></body></html>\n")
+    return "\n".join(parts)
+
+def main(argv):
+    if len(argv) != 2 or not os.path.isdir(argv[1]):
+        print("usage: report.py OUTDIR", file=sys.stderr)
+        return 2
+    outdir, summary = argv[1], {}
+    try:
+        with open(os.path.join(outdir, "summary.json")) as f:
+            summary = json.load(f)
+        summary = summary if isinstance(summary, dict) else {}
+    except FileNotFoundError:
+        print("summary.json not found; crane parameters left out", file=sys.stderr)
+    except (OSError, ValueError) as e:
+        print(f"summary.json unreadable ({e}); continuing without it", file=sys.stderr)
+    rows = [r for r in (table_row(outdir, n, summary) for n, _, _ in FIGS) if r]
+    out = os.path.join(outdir, "report.html")
+    with open(out, "w", encoding="utf-8") as f:
+        f.write(page(outdir, summary, rows))
+    print(text_table(rows) if rows else "no figure CSVs found")
+    print(out)
+    return 0
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

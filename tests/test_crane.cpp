@@ -1,0 +1,86 @@
+// The virtual crane against the linear model, and the paper's procedures on it.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "posicast/actuator.hpp"
+#include "posicast/crane.hpp"
+#include "posicast/error.hpp"
+#include "posicast/experiment.hpp"
+#include "posicast/plant.hpp"
+#include "posicast/shaper.hpp"
+
+using namespace posicast;
+
+TEST(Crane, SmallSwingsFollowTheLinearModelEq15) {
+  // H = 3 mm/s swings the hook by ~2 mm (theta ~ 4e-4 rad): the nonlinear pendulum's payload
+  // velocity must match G of eq. (15) on the same trolley velocity to the ODE tolerance plus
+  // the O(theta^2) nonlinearity, 1e-6 H.
+  CraneParams p;
+  p.max_speed = 0.003;
+  p.noise = 0.0;
+  const VirtualCrane crane(p);
+  std::mt19937_64 rng(1);
+  const PiecewiseLinear shaped = shape(PiecewiseLinear::step(p.max_speed), zv_shaper(p.mode()));
+  const CraneRun run = crane.run(shaped, 0.3 * p.max_speed, 0.2 * p.max_speed, rng, 0.05);
+  const auto linear = SecondOrderPlant::crane_payload(p.mode()).response(run.drive, run.trace_t);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < linear.size(); ++i)
+    worst = std::max(worst, std::abs(run.trace_payload_velocity[i] - linear[i]));
+  EXPECT_LT(worst, 1e-6 * p.max_speed);
+  for (std::size_t i = 0; i < run.trace_t.size(); ++i)  // no lag: the trolley follows the drive
+    ASSERT_NEAR(run.trace_trolley_velocity[i], run.drive(run.trace_t[i]), 1e-12);
+}
+
+TEST(Crane, DriveLagOnlyScalesTheResidual) {
+  // A first-order lag multiplies every residual by the same |1/(1 + tau mu)|: ratios keep.
+  CraneParams p;
+  p.noise = 0.0;
+  p.drive_lag = 0.2;
+  const CraneExperiment ex = deadzone_experiment(p, 3, 6);
+  for (const auto& t : ex.trials) EXPECT_NEAR(t.measured, t.theory_linear, 2e-3) << t.d_over_H;
+}
+
+TEST(Crane, NoisyExperimentsMatchTheoryWithinTheirUncertainty) {
+  // Five seeds of both procedures (Fig. 11 and Fig. 16): 5 x (11 + 80) trials.
+  int inside = 0, total = 0;
+  double worst_eq24 = 0.0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const CraneParams p;
+    const CraneExperiment a = deadzone_experiment(p, seed, 11);
+    const CraneExperiment b = mitigation_experiment(p, seed, {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0},
+                                                    {0.1, 0.2, 0.3, 0.5, -0.1, -0.2, -0.3, -0.5});
+    for (const auto* ex : {&a, &b})
+      for (const auto& t : ex->trials) {
+        inside += std::abs(t.measured - t.theory_linear) <= t.uncertainty;
+        ++total;
+        worst_eq24 = std::max(worst_eq24, std::abs(t.theory - t.theory_linear));
+      }
+    EXPECT_NEAR(a.unit.zeta, p.zeta, 3 * a.unit.zeta_sigma);
+    EXPECT_NEAR(a.unit.wn, std::sqrt(p.gravity / p.cable_length), 1e-3);
+  }
+  EXPECT_GE(inside, static_cast<int>(0.95 * total)) << inside << " of " << total;
+  // Eq. (24): at K = 8 the rate limit (with zeta = 0.01) moves the ratios from eqs. (12)/(26) by
+  // at most 0.0136 H over all these trials (measured 0.01353).
+  EXPECT_LT(worst_eq24, 0.0136);
+}
+
+TEST(Crane, ReproducibleForASeed) {
+  const CraneParams p;
+  const auto a = trials_table(deadzone_experiment(p, 42, 4));
+  const auto b = trials_table(deadzone_experiment(p, 42, 4));
+  const auto c = trials_table(deadzone_experiment(p, 43, 4));
+  ASSERT_EQ(a.rows.size(), 4u);
+  EXPECT_EQ(a.rows, b.rows);
+  EXPECT_NE(a.rows, c.rows);
+}
+
+TEST(Crane, RejectsBadParameters) {
+  CraneParams p;
+  p.cable_length = -1.0;
+  EXPECT_THROW(VirtualCrane{p}, Error);
+  p = CraneParams{};
+  p.zeta = 1.0;
+  EXPECT_THROW(VirtualCrane{p}, Error);
+  EXPECT_THROW(deadzone_experiment(CraneParams{}, 1, 1), Error);
+}

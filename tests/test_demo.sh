@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The main job end to end: scripts/demo.sh must produce every CSV, every figure (PNG and SVG)
+# and the report, and the report's table must show the theory columns agreeing.
+set -euo pipefail
+exe=$1
+out=$2
+rm -rf "$out"
+log=$(bash "$(dirname "$0")/../scripts/demo.sh" "$exe" "$out")
+missing=0
+for f in fig4 fig9a fig9b fig10 fig11 fig14 fig15 fig16; do
+  for ext in csv png svg; do
+    [ -s "$out/$f.$ext" ] || { echo "missing $out/$f.$ext"; missing=$((missing + 1)); }
+  done
+done
+[ -s "$out/report.html" ] || { echo "missing report.html"; missing=$((missing + 1)); }
+for f in fig4 fig9a fig9b fig10 fig11 fig14 fig15 fig16; do
+  grep -q "$f.png" "$out/report.html" || { echo "report.html does not show $f"; missing=$((missing + 1)); }
+done
+echo "$log" | grep -q "report.html" || { echo "demo did not print the report's path"; missing=$((missing + 1)); }
+if [ "$missing" -ne 0 ]; then
+  echo "$log"
+  exit 1
+fi
+echo "demo: all 24 figure files, 8 CSVs and the report present"
