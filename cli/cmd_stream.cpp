@@ -79,10 +79,13 @@ class GridInput {
       if (!have_b_) return false;
       advance();
     }
-    if (std::abs(a_.t - g) > 1e-6 * dt_)
-      throw Error(fmt::format("{}:{}: t={} breaks the uniform step dt={} of the first rows; pass --dt to resample",
-                              reader_.path(), reader_.line() - (have_b_ ? 1 : 0), a_.t, dt_));
-    t = g;
+    // Uniform up to the rounding of printed times: within 0.1% of a step of the grid so far,
+    // whose step is re-estimated from the span covered, so rounding never accumulates.
+    if (std::abs(a_.t - g) > 1e-3 * dt_)
+      throw Error(fmt::format("{}:{}:1: t={} breaks the uniform step dt={} of the rows before; pass "
+                              "--dt to resample", reader_.path(), reader_.line() - (have_b_ ? 1 : 0), a_.t, dt_));
+    if (n_ > 0) dt_ = (a_.t - t0_) / static_cast<double>(n_);
+    t = a_.t;
     u = a_.u;
     ++n_;
     return true;
@@ -112,7 +115,11 @@ double final_value(const std::string& path) {
 }
 
 std::size_t samples_for(double seconds, double dt) {
-  return static_cast<std::size_t>(std::ceil(seconds / dt - 1e-9));
+  const double n = std::ceil(seconds / dt - 1e-9);
+  if (!(n <= 1e9))
+    throw Error(fmt::format("--tail: {} s after the last row at --dt {} s would be more than 1e9 "
+                            "samples; pass a shorter --tail or a larger --dt", seconds, dt));
+  return static_cast<std::size_t>(n);
 }
 
 }  // namespace
@@ -226,7 +233,8 @@ void add_simulate_command(CLI::App& app) {
       return;
     }
     fmt::print("wrote {} rows to {} (dt = {:.6g} s, columns {})\n", out.rows_written(), o->io.out, dt, header);
-    fmt::print("residual oscillation at the end, / P_unit: {:.6g}\n", r.amplitude / plant.p_unit());
+    fmt::print("residual oscillation at the end (t = {:.6g} s), / P_unit: {:.6g} (decayed from t_f "
+               "for a damped plant; posicast predict gives it at t_f)\n", row[0] + dt, r.amplitude / plant.p_unit());
   });
 }
 

@@ -21,7 +21,7 @@ CLI::Validator number(std::string (*check)(double)) {
 void ModeOptions::add(CLI::App& app) {
   const auto hz = [](double f) -> std::string {
     if (check::natural_frequency(2.0 * std::numbers::pi * f).empty()) return {};
-    return fmt::format("must be a finite frequency in [1.6e-101, 1.6e99] Hz, got {}", f);
+    return fmt::format("must be a finite frequency in [1.6e-10, 1.6e8] Hz, got {}", f);
   };
   freq_opt = app.add_option("--freq", freq, "natural frequency (Hz)")->check(number(hz));
   wn_opt = app.add_option("--wn", wn, "natural frequency (rad/s)")->check(number(check::natural_frequency));

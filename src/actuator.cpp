@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "posicast/error.hpp"
 
 namespace posicast {
@@ -88,6 +90,10 @@ PiecewiseLinear RateLimiter::apply(const PiecewiseLinear& x) const {
       follow(rate, k[i].t, k[i].y, inf, k[i].y, 0.0, y, out);
     }
   }
+  for (const Knot& p : out)
+    if (!std::isfinite(p.t) || !std::isfinite(p.y))
+      throw Error(fmt::format("rate limit {} is too small for this command: following it takes "
+                              "longer than double precision can represent", rate));
   return tidy(std::move(out));
 }
 

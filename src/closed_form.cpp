@@ -1,7 +1,6 @@
 #include "posicast/closed_form.hpp"
 
 #include <cmath>
-#include <complex>
 #include <numbers>
 
 #include "posicast/error.hpp"
@@ -10,8 +9,6 @@ namespace posicast::closed_form {
 
 namespace {
 constexpr double pi = std::numbers::pi;
-using cplx = std::complex<double>;
-const cplx j{0.0, 1.0};
 
 // e^{-pi zeta/sqrt(1-zeta^2)} = e^{-sigma t2}: the decay over the ZV shaper's duration.
 double zv_decay(double zeta) {
@@ -25,6 +22,10 @@ void check_step(double H, double d) {
   require(check::non_negative(d), "d");
 }
 void check_K(double K) { require(check::positive(K), "K"); }
+
+// A ramp of height x at the rate H K / T, undamped: |(KH/2 pi j)(e^{2 pi j x/(KH)} - 1)|, written
+// as a sine so that it keeps full precision for large K (the exponential form cancels).
+double ramp_r(double x, double H, double K) { return K * H / pi * std::abs(std::sin(pi * x / (K * H))); }
 }  // namespace
 
 double zv_step_deadzone(double H, double d, double zeta) {  // eq. (12)
@@ -43,22 +44,22 @@ double step_deadzone(double H, double d) {  // eq. (14)
 double rate_limited_step(double H, double K) {  // eq. (18)
   check_step(H, 0.0);
   check_K(K);
-  return std::abs(K * H / (2.0 * pi * j) * (1.0 - std::exp(2.0 * pi * j / K)));
+  return ramp_r(H, H, K);
+}
+
+bool rate_limited_zv_step_deadzone_applies(double H, double d, double K) {
+  return d >= 0.5 * H || K >= 1.0 - 2.0 * d / H;
 }
 
 double rate_limited_zv_step_deadzone(double H, double d, double K) {  // eqs. (20)-(23)
   check_step(H, d);
   check_K(K);
-  if (K < 1.0) throw Error("K must be >= 1 for eq. (20): the two ramps would overlap");
+  if (!rate_limited_zv_step_deadzone_applies(H, d, K))
+    throw Error("eq. (20) needs K >= 1 - 2d/H: the two ramps would overlap");
   if (d >= H) return 0.0;
-  const cplx c = K * H / (2.0 * pi * j);
-  if (d < 0.5 * H) {
-    const double ta = 2.0 * pi / K * (0.5 - d / H);  // eq. (21)
-    const double tb = pi / K * (1.0 + K);            // eq. (22)
-    return std::abs(c * (std::exp(j * ta) + std::exp(j * tb)));
-  }
-  const double tc = pi / K * (2.0 - 2.0 * d / H + K);  // eq. (23), with d/H for the printed d
-  return std::abs(c * (1.0 + std::exp(j * tc)));
+  // Eq. (20) with t_a, t_b of (21)-(22): e^{j t_a} + e^{j t_b} = e^{j pi/K}(e^{-2 pi j d/(KH)} - 1),
+  // so |R| = ramp_r(d). With t_c of (23) (d/H for the printed d): 1 + e^{j t_c} gives ramp_r(H - d).
+  return d < 0.5 * H ? ramp_r(d, H, K) : ramp_r(H - d, H, K);
 }
 
 double rate_limit_ratio(double H, double d, double K) {  // eq. (16) = (20)/(18)

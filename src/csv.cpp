@@ -14,6 +14,16 @@
 
 namespace posicast {
 
+namespace {
+// The text as it may be echoed in a one-line message: control bytes become '?', long text is cut.
+std::string printable(std::string_view text) {
+  std::string out;
+  for (char c : text.substr(0, 60)) out.push_back(static_cast<unsigned char>(c) < 0x20 ? '?' : c);
+  if (text.size() > 60) out += "...";
+  return out;
+}
+}  // namespace
+
 std::optional<double> parse_double(std::string_view text) {
   while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
   while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r'))
@@ -33,6 +43,12 @@ CsvReader::CsvReader(const std::string& path) : path_(path) {
   file_ = std::fopen(path.c_str(), "rb");
   if (file_ == nullptr) throw Error(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
   if (!read_line()) throw Error(fmt::format("{}: file is empty (expected a header row, then rows t,u)", path));
+  if (line_.rfind("\xEF\xBB\xBF", 0) == 0) line_.erase(0, 3);  // a UTF-8 byte-order mark
+  const std::size_t comma = line_.find(',');
+  if (comma != std::string::npos && parse_double(std::string_view(line_).substr(0, comma)) &&
+      parse_double(std::string_view(line_).substr(comma + 1)))
+    throw Error(fmt::format("{}:1:1: expected a header row (e.g. t,u) before the data, got '{}'", path,
+                            printable(line_)));
 }
 
 CsvReader::~CsvReader() {
@@ -46,9 +62,13 @@ bool CsvReader::read_line() {
   while ((c = std::getc(file_)) != EOF) {
     any = true;
     if (c == '\n') break;
+    if (c == '\r') {  // CR LF or a lone CR ends the line
+      const int next = std::getc(file_);
+      if (next != '\n' && next != EOF) std::ungetc(next, file_);
+      break;
+    }
     line_.push_back(static_cast<char>(c));
   }
-  if (!line_.empty() && line_.back() == '\r') line_.pop_back();
   if (any) ++line_no_;
   return any;
 }
@@ -67,9 +87,9 @@ bool CsvReader::next(Sample& row) {
     throw Error(fmt::format("{}:{}:1: expected 2 columns t,u, got {}", path_, line_no_,
                             std::count(line.begin(), line.end(), ',') + 1));
   const auto t = parse_double(line.substr(0, comma));
-  if (!t) throw Error(fmt::format("{}:{}:1: expected a finite number for t, got '{}'", path_, line_no_, line.substr(0, comma)));
+  if (!t) throw Error(fmt::format("{}:{}:1: expected a finite number for t, got '{}'", path_, line_no_, printable(line.substr(0, comma))));
   const auto u = parse_double(line.substr(comma + 1));
-  if (!u) throw Error(fmt::format("{}:{}:{}: expected a finite number for u, got '{}'", path_, line_no_, comma + 2, line.substr(comma + 1)));
+  if (!u) throw Error(fmt::format("{}:{}:{}: expected a finite number for u, got '{}'", path_, line_no_, comma + 2, printable(line.substr(comma + 1))));
   if (rows_ > 0 && !(*t > last_t_))
     throw Error(fmt::format("{}:{}:1: t={} is not after the previous row's t={} (t must strictly increase)",
                             path_, line_no_, *t, last_t_));

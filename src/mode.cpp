@@ -22,8 +22,8 @@ std::string non_negative(double x) {
   return {};
 }
 std::string natural_frequency(double wn) {
-  if (!std::isfinite(wn) || wn < 1e-100 || wn > 1e100)
-    return fmt::format("must be a finite number in [1e-100, 1e100] rad/s, got {}", wn);
+  if (!std::isfinite(wn) || wn < 1e-9 || wn > 1e9)
+    return fmt::format("must be a finite number in [1e-9, 1e9] rad/s, got {}", wn);
   return {};
 }
 std::string damping_ratio(double zeta) {

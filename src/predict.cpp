@@ -56,7 +56,7 @@ void closed_forms(const Move& m, Prediction& p) {
   if (none) {  // eq. (18) for the step of H - d that leaves the dead-zone, at the same rate
     p.closed_form = d < H ? closed_form::rate_limited_step(H - d, K * H / (H - d)) : 0.0;
     p.closed_form_equation = "18";
-  } else if (zv && K >= 1.0) {
+  } else if (zv && closed_form::rate_limited_zv_step_deadzone_applies(H, d, K)) {
     p.closed_form = closed_form::rate_limited_zv_step_deadzone(H, d, K);
     p.closed_form_equation = "20";
   }
@@ -70,19 +70,14 @@ Prediction predict(const Move& move) {
   const Shaper shaper = make_shaper(move.shaper, move.mode);
   const Chain chain = drive_chain(move);
   p.signal = chain.apply(shape(move.command, shaper));
-  // t_f: when the move is over, the later of the signal settling and the shaped command ending.
-  // They coincide in every configuration of the paper; the second keeps t_f right when a shaper
-  // impulse is too small to show in double precision (zeta near 1).
-  const double tf = std::max(p.signal.settle_time(), move.command.settle_time() + shaper.duration());
-  p.r = r_value(p.signal, move.mode, tf);
+  p.r = r_value(p.signal, move.mode);  // t_f: when the signal reaching G settles (eq. 6)
 
   const SecondOrderPlant plant = make_plant(move.plant, move.mode);
   p.p_unit = plant.p_unit();
   const PlantState x = plant.simulate(p.signal, p.r.tf);
   p.simulated = plant.residual(x, p.signal.final_value()).amplitude / p.p_unit;
 
-  if (move.rate_limit) {
-    if (p.H == 0.0) throw Error("a rate-limited prediction needs a command with a non-zero final value H");
+  if (move.rate_limit && p.H != 0.0) {  // K and eq. (16) are relative to the move's height H
     p.K = move.mode.period() * *move.rate_limit / std::abs(p.H);  // eq. (19): K = T/t_r
     const double unit = r_value(RateLimiter(*move.rate_limit).apply(PiecewiseLinear::step(p.H)),
                                 move.mode).magnitude();

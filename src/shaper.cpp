@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -37,6 +38,9 @@ double Shaper::gain() const noexcept {
 
 Shaper Shaper::on_grid(double dt, GridPlacement placement) const {
   require(check::positive(dt), "dt");
+  if (duration() / dt > 1e8)
+    throw Error(fmt::format("dt = {} s is too small for a {} s shaper: it would need more than 1e8 "
+                            "samples of history", dt, duration()));
   std::vector<Impulse> taps;
   for (const auto& p : impulses_) {
     const double k = p.t / dt;
@@ -57,6 +61,9 @@ Shaper zv_shaper(const Mode& mode) {
   const double zeta = mode.zeta();
   // eq. (2) as 1/(1 + e^{-x}): the printed e^x/(1 + e^x) overflows for zeta near 1
   const double a1 = 1.0 / (1.0 + std::exp(-std::numbers::pi * zeta / std::sqrt(1.0 - zeta * zeta)));
+  if (1.0 - a1 <= 4.0 * std::numeric_limits<double>::epsilon())
+    throw Error(fmt::format("zeta = {} is too close to 1 for a ZV shaper: its second impulse "
+                            "(A2 = {:.3g}) vanishes in double precision", zeta, 1.0 - a1));
   const double t2 = std::numbers::pi / mode.wd();  // eq. (4)
   return Shaper({{0.0, a1}, {t2, 1.0 - a1}}, "zv");  // eq. (3)
 }

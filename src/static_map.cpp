@@ -71,6 +71,8 @@ PiecewiseLinear StaticMap::apply(const PiecewiseLinear& x) const {
     }
   }
   if (!k.empty()) out.push_back({k.back().t, (*this)(k.back().y)});
+  for (const Knot& p : out)
+    if (!std::isfinite(p.y)) throw Error("a block's output overflows double precision (|value| > 1.8e308)");
   return tidy(std::move(out));
 }
 

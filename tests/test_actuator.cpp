@@ -127,6 +127,12 @@ TEST(RateLimiter, OutputNeverExceedsTheRate) {
         ASSERT_NEAR(k[j + 1].y, k[j].y, 1e-12);  // no jumps, up to rounding
     }
     EXPECT_NEAR(y.final_value(), x.final_value(), 1e-12);
+    for (int j = 0; j < 40; ++j) {  // and it never lags more than it must: away from the input,
+      const double t = test::uniform(0.0, 12.0);  // it moves at the full rate
+      const double h = 1e-7;
+      if (std::abs(y(t) - x(t)) > 1e-6 && std::abs(y(t + h) - x(t + h)) > 1e-6)
+        ASSERT_NEAR(std::abs(y(t + h) - y(t)) / h, rate, 1e-6 * rate) << t;
+    }
   }
 }
 

@@ -445,3 +445,36 @@ TEST_F(Cli, SweepAndCraneWriteTheirFigureData) {
   const json again = run_json({"crane", "--experiment", "deadzone", "--points", "3", "--seed", "7", "--json"});
   EXPECT_EQ(c, again);  // reproducible for a seed
 }
+
+TEST_F(Cli, ExtremeSamplingIsRefusedNotAttempted) {
+  const std::string one = file("one.csv", "t,u\n0,1\n");
+  const std::string out = path("o.csv");
+  expect_usage_error({"shape", "--freq", "0.25", "--in", one, "--out", out, "--dt", "1e-300"}, "dt");
+  expect_usage_error({"simulate", "--freq", "0.25", "--in", one, "--out", out, "--dt", "0.5", "--tail", "1e300"}, "--tail");
+  expect_usage_error({"simulate", "--freq", "0.25", "--in", one, "--out", out, "--dt", "0.5", "--rate-limit", "1e-300"}, "--tail");
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(listing(), (std::set<std::string>{"one.csv"}));
+}
+
+TEST_F(Cli, CsvQuirks) {
+  // No header: the first data row must not be swallowed silently.
+  expect_usage_error({"predict", "--wn", "1", "--command", file("nohdr.csv", "0,1\n1,2\n")}, "nohdr.csv:1:1");
+  // A byte-order mark, CR-only line ends and spaces are fine.
+  const json a = run_json({"predict", "--wn", "1", "--shaper", "none", "--command",
+                           file("quirks.csv", "\xEF\xBB\xBFt,u\r0, 1\r"), "--json"});
+  EXPECT_NEAR(a.at("r_value").get<double>(), 1.0, 1e-12);
+  // Uniform rows printed with 3 decimals after a large offset: rounding is not a broken step.
+  std::string rows = "t,u\n";
+  for (int k = 0; k < 50000; ++k) rows += num(std::round((1000.0 + k * 0.001) * 1000.0) / 1000.0) + ",1\n";
+  const Result r = run({"shape", "--freq", "0.25", "--in", file("offset.csv", rows), "--out", path("s.csv")});
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST_F(Cli, RateLimitedMoveThatReturnsToRest) {
+  const json p = run_json({"predict", "--freq", "0.25", "--command", file("pulse.csv", "t,u\n0,1\n3,0\n"),
+                           "--rate-limit", "2", "--deadzone", "0.1", "--json"});
+  EXPECT_TRUE(p.at("K").is_null());
+  EXPECT_TRUE(p.at("ratio").is_null());
+  EXPECT_NEAR(p.at("simulated").get<double>(), p.at("r_value").get<double>(), 1e-9);
+  expect_usage_error({"predict", "--freq", "0.25", "--command", path("pulse.csv"), "--K", "8"}, "--K");
+}

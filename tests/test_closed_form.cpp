@@ -79,15 +79,30 @@ TEST(ClosedForm, Eq20RateLimitedZvStepThroughDeadZone) {
     const Mode m(test::uniform(0.5, 10.0));
     const double H = test::uniform(0.1, 10.0);
     const double d = test::uniform(0.0, 1.5 * H);
-    const double K = test::uniform(1.0, 30.0);
+    const double K = std::pow(10.0, test::uniform(-0.7, 6.0));  // sluggish to nearly unlimited
+    if (!cf::rate_limited_zv_step_deadzone_applies(H, d, K)) {
+      ASSERT_THROW(cf::rate_limited_zv_step_deadzone(H, d, K), Error);  // the ramps overlap
+      continue;
+    }
     const double rate = H * K / m.period();
     const Chain drive({DeadZone(d), RateLimiter(rate)});  // the NP block of Fig. 6
     const auto got = measure(drive.apply(zv_step(H, m)), m);
     expect_agree(cf::rate_limited_zv_step_deadzone(H, d, K), got, H, "eq. (20)");
     // Eq. (16): the ratio of Fig. 9 from the chain, against (20)/(18).
     const double unit = measure(RateLimiter(rate).apply(PiecewiseLinear::step(H)), m).r;
-    ASSERT_NEAR(got.r / unit, cf::rate_limit_ratio(H, d, K), 1e-9);
+    if (unit > 1e-3 * H) ASSERT_NEAR(got.r / unit, cf::rate_limit_ratio(H, d, K), 1e-9 * H / unit);
   }
+}
+
+TEST(ClosedForm, RateLimitFormsKeepPrecisionAtLargeK) {
+  // As K -> inf the rate limit disappears: eq. (20) -> eq. (12) and eq. (18) -> H.
+  EXPECT_NEAR(cf::rate_limited_zv_step_deadzone(1.0, 0.01, 4e8), 0.01, 1e-12);
+  EXPECT_NEAR(cf::rate_limited_zv_step_deadzone(1.0, 0.7, 4e12), 0.3, 1e-12);
+  EXPECT_NEAR(cf::rate_limited_step(2.0, 1e12), 2.0, 1e-12);
+  EXPECT_EQ(cf::rate_limited_zv_step_deadzone(1.0, 0.0, 1e300), 0.0);
+  // One ramp (d >= H/2) is valid at any K, even a sluggish K < 1.
+  EXPECT_TRUE(cf::rate_limited_zv_step_deadzone_applies(1.0, 0.6, 0.3));
+  EXPECT_FALSE(cf::rate_limited_zv_step_deadzone_applies(1.0, 0.2, 0.5));
 }
 
 TEST(ClosedForm, Eq26InverseDeadZoneRelativeError) {
@@ -158,7 +173,7 @@ TEST(ClosedForm, RejectsInvalidArguments) {
   EXPECT_THROW(cf::zv_step_deadzone(0.0, 0.1, 0.0), Error);
   EXPECT_THROW(cf::zv_step_deadzone(1.0, -0.1, 0.0), Error);
   EXPECT_THROW(cf::zv_step_deadzone(1.0, 0.1, 1.0), Error);
-  EXPECT_THROW(cf::rate_limited_zv_step_deadzone(1.0, 0.1, 0.5), Error);
+  EXPECT_THROW(cf::rate_limited_zv_step_deadzone(1.0, 0.1, 0.5), Error);  // K < 1 - 2d/H
   EXPECT_THROW(cf::rate_limit_ratio(1.0, 0.1, 1.0), Error);  // K = 1: the unit ramp leaves nothing
   EXPECT_THROW(cf::zv_step_inverse_deadzone(1.0, 0.1, -1.5, 0.0), Error);
 }
@@ -194,4 +209,26 @@ TEST(Predict, DispatchesToThePapersEquations) {
   mv.command = PiecewiseLinear({{0.0, 0.5}, {0.0, 1.0}, {1.0, 1.0}, {1.0, 0.0}});  // not a step
   mv.rate_limit.reset();
   EXPECT_FALSE(predict(mv).closed_form.has_value());
+}
+
+TEST(Predict, TfIsWhenTheSignalReachingGSettles) {
+  // A late change of the command that stays inside the dead-zone never reaches G: same t_f, same R.
+  Move a;
+  a.mode = Mode(2.0, 0.2);
+  a.deadzone = 0.5;
+  a.command = PiecewiseLinear({{0.0, 1.0}, {5.0, 1.0}, {5.0, 0.2}});
+  Move b = a;
+  b.command = PiecewiseLinear({{0.0, 1.0}, {5.0, 1.0}, {5.0, 0.2}, {10.0, 0.2}, {10.0, 0.1}});
+  const Prediction pa = predict(a);
+  const Prediction pb = predict(b);
+  EXPECT_EQ(pa.r.tf, pb.r.tf);
+  EXPECT_NEAR(pa.r.magnitude(), pb.r.magnitude(), 1e-15);
+  EXPECT_NEAR(pa.simulated, pa.r.magnitude(), 1e-9);
+  // A rate-limited move that returns to rest (H = 0) still has an R-value; K and eq. (16) do not.
+  b.command = PiecewiseLinear({{0.0, 1.0}, {5.0, 1.0}, {5.0, 0.0}});
+  b.rate_limit = 2.0;
+  const Prediction pc = predict(b);
+  EXPECT_FALSE(pc.K.has_value());
+  EXPECT_NEAR(pc.simulated, pc.r.magnitude(), 1e-9);
+  EXPECT_THROW(zv_shaper(Mode(1.0, 0.9999)), Error);  // A2 vanishes in double precision
 }

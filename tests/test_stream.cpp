@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "posicast/actuator.hpp"
+#include "posicast/error.hpp"
 #include "posicast/plant.hpp"
 #include "posicast/predict.hpp"
 #include "posicast/shaper_stream.hpp"
@@ -86,8 +87,11 @@ TEST(ShaperStream, OffGridRealizesTheDocumentedTaps) {
     for (std::size_t k = 0; k < u.size(); ++k) ASSERT_NEAR(s.step(u[k]), exact(t[k] + dt / 2), 1e-13);
     // What the grid leaves: split is second order in wn dt, nearest first order.
     const double v = residual_vibration(s.realized(), m);
-    EXPECT_LE(v, placement == GridPlacement::split ? std::pow(m.wn() * dt, 2) / 16 * 1.1 : m.wn() * dt / 2);
+    // nearest: 2 A2 |sin(wd delta / 2)| with |delta| <= dt/2; split: f(1-f) A2 (w dt)^2 / 2.
+    const double a2 = zv_shaper(m).impulses()[1].a;
+    EXPECT_LE(v, placement == GridPlacement::split ? a2 * std::pow(m.wn() * dt, 2) / 8 * 1.05 : a2 * m.wd() * dt / 2);
   }
+  EXPECT_THROW(ShaperStream(zv_shaper(m), 1e-12), Error);  // > 1e8 samples of history
   ShaperStream a(zv_shaper(m), dt);
   double buf[4] = {1.0, 1.0, 1.0, 1.0};
   a.process(buf, buf, 4);  // in place

@@ -18,9 +18,11 @@ double step_deadzone(double H, double d);
 double rate_limited_step(double H, double K);
 
 // Eqs. (20)-(23), undamped ZV-shaped step through a dead-zone then a rate limit of H K/T.
-// Valid for K >= 1 (the two ramps do not overlap). t_c of eq. (23) reads (pi/K)(2 - 2d/H + K):
-// the printed form drops the 1/H.
+// Valid when the two ramps do not overlap: K >= 1 - 2d/H, or d >= H/2 (one ramp). t_c of eq. (23)
+// reads (pi/K)(2 - 2d/H + K): the printed form drops the 1/H. Evaluated in the equivalent form
+// (KH/pi)|sin(pi x/(KH))|, x = d or H - d, which keeps full precision at large K.
 double rate_limited_zv_step_deadzone(double H, double d, double K);
+bool rate_limited_zv_step_deadzone_applies(double H, double d, double K);
 
 // Eq. (16) with (20)/(18): P^_ynp / (H P^_unit), the surface of Fig. 9.
 double rate_limit_ratio(double H, double d, double K);

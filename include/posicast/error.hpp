@@ -17,7 +17,7 @@ std::string finite(double x);
 std::string positive(double x);      // finite and > 0
 std::string non_negative(double x);  // finite and >= 0
 std::string damping_ratio(double zeta);  // finite, in [0, 1)
-std::string natural_frequency(double wn);  // in [1e-100, 1e100] rad/s, so wn^2 stays finite
+std::string natural_frequency(double wn);  // in [1e-9, 1e9] rad/s: wn^4 stays a normal double
 }  // namespace check
 
 // Throws Error("<name> <problem>") when `problem` is non-empty.
