@@ -4,8 +4,6 @@
 Reads OUTDIR/fig{4,9a,9b,10,11,14,15,16}.csv (whichever exist) and OUTDIR/summary.json
 (optional); writes OUTDIR/figN.png (150 dpi) and figN.svg. Closed forms are lines, the exact
 numeric R-values sparse markers on them."""
-import csv
-import json
 import math
 import os
 import sys
@@ -15,26 +13,16 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from outdir import load_summary, read_columns  # noqa: E402
+
 R_LABEL = "|R|/H (normalized)"
 D_LABEL = "d/H (normalized)"
 RATIO = r"$\hat{P}_{ynp}\,/\,(H\,\hat{P}_{unit})$"
 NUM_STYLE = dict(ls="none", marker="o", ms=3.5, mfc="none", mew=0.8)
 
 def read_csv(path):
-    """Columns of a CSV as numpy arrays: float (empty -> nan, 'inf' -> inf) or lower-case str."""
-    with open(path, newline="") as f:
-        rows = [r for r in csv.reader(f) if r]
-    if len(rows) < 2:
-        raise ValueError("no data rows" if rows else "empty file")
-    header = [h.strip() for h in rows[0]]
-    cols = {}
-    for i, name in enumerate(header):
-        vals = [r[i].strip() if i < len(r) else "" for r in rows[1:]]
-        try:
-            cols[name] = np.array([float(v) if v else np.nan for v in vals])
-        except ValueError:
-            cols[name] = np.array([v.lower() for v in vals])
-    return cols
+    """Columns of a CSV as numpy arrays (see outdir.read_columns)."""
+    return {k: np.array(v) for k, v in read_columns(path).items()}
 
 def need(cols, names):
     missing = [n for n in names if n not in cols]
@@ -143,7 +131,7 @@ def fig9a(c, summary):
     if kc is not None and K.min() <= kc <= K.max():
         ax.axhline(kc, color="r", ls="--", lw=1.2, label=f"virtual crane, K = {kc:g}")
     bad = ~np.isfinite(Z).all(axis=1)
-    ax.set_title(f"map, colours clipped at {cap:g}" + (f"; eq. (16) undefined at K = "
+    ax.set_title(f"map, colours clipped at {cap:g}" + ("; eq. (16) undefined at K = "
                  + ", ".join(f"{k:g}" for k in K[bad]) if bad.any() else ""), fontsize=9)
     leg = ax.legend(fontsize=8, loc="upper right", facecolor="0.85")
     leg.get_frame().set_alpha(0.9)
@@ -299,14 +287,8 @@ def main(argv):
     if len(argv) != 2 or not os.path.isdir(argv[1]):
         print("usage: figures.py OUTDIR", file=sys.stderr)
         return 2
-    outdir, summary = argv[1], {}
-    try:
-        with open(os.path.join(outdir, "summary.json")) as f:
-            summary = json.load(f)
-    except FileNotFoundError:
-        print("summary.json not found; plotting without the crane's parameters")
-    except (OSError, ValueError) as e:
-        print(f"summary.json unreadable ({e}); continuing without it")
+    outdir = argv[1]
+    summary = load_summary(outdir)
     failed = 0
     for name, func in FIGURES:
         path = os.path.join(outdir, name + ".csv")

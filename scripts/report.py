@@ -6,10 +6,11 @@ Usage: scripts/report.py OUTDIR
 """
 import csv
 import html
-import json
 import math
 import os
 import sys
+
+from outdir import load_summary, read_columns
 
 PAPER = ("Sorensen, Cross, Singhose and Prakash, <i>Vibration Analysis and Mitigation of "
          "Dead-Zone on Systems Using Two-Impulse Zero-Vibration Input Shaping</i> (ASME JCND, 2010)")
@@ -77,20 +78,7 @@ SUMMARY_KEYS = [("crane", "cable_length_m", "cable length", "m"),
 COLS = ["figure", "rows", "max|closed-numeric|", "max|meas-theory|", "max|meas-linear|",
         "max uncertainty", "|meas-linear|<=unc", "note"]
 
-def read_csv(path):
-    """Columns as lists: floats (empty -> nan, 'inf' -> inf) or, if any cell is text, str."""
-    with open(path, newline="") as f:
-        rows = [r for r in csv.reader(f) if r]
-    if not rows:
-        raise ValueError("empty file")
-    cols = {}
-    for i, name in enumerate(h.strip() for h in rows[0]):
-        vals = [r[i].strip() if i < len(r) else "" for r in rows[1:]]
-        try:
-            cols[name] = [float(v) if v else math.nan for v in vals]
-        except ValueError:
-            cols[name] = vals
-    return cols
+read_csv = read_columns
 
 def fmt(v):
     return "—" if v is None else f"{v:.3g}"
@@ -237,15 +225,8 @@ def main(argv):
     if len(argv) != 2 or not os.path.isdir(argv[1]):
         print("usage: report.py OUTDIR", file=sys.stderr)
         return 2
-    outdir, summary = argv[1], {}
-    try:
-        with open(os.path.join(outdir, "summary.json")) as f:
-            summary = json.load(f)
-        summary = summary if isinstance(summary, dict) else {}
-    except FileNotFoundError:
-        print("summary.json not found; crane parameters left out", file=sys.stderr)
-    except (OSError, ValueError) as e:
-        print(f"summary.json unreadable ({e}); continuing without it", file=sys.stderr)
+    outdir = argv[1]
+    summary = load_summary(outdir)
     rows = [r for r in (table_row(outdir, n, summary) for n, _, _ in FIGS) if r]
     out = os.path.join(outdir, "report.html")
     with open(out, "w", encoding="utf-8") as f:
