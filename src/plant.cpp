@@ -119,23 +119,33 @@ double SecondOrderPlant::p_unit() const noexcept { return residual(PlantState{},
 
 PlantStream::PlantStream(const SecondOrderPlant& plant, double dt) {
   require(check::positive(dt), "dt");
-  const PlantState g = plant.advance({}, dt, 1.0, 0.0);  // Gamma = A^{-1}(Phi - I) B
-  const PlantState c1 = plant.advance({1.0, 0.0}, dt, 0.0, 0.0);
-  const PlantState c2 = plant.advance({0.0, 1.0}, dt, 0.0, 0.0);
-  phi_[0][0] = c1.x1;
-  phi_[1][0] = c1.x2;
-  phi_[0][1] = c2.x1;
-  phi_[1][1] = c2.x2;
-  gamma_[0] = g.x1;
-  gamma_[1] = g.x2;
+  // e^{A dt} - I = (e^{-sigma dt} cos(wd dt) - 1) I + e^{-sigma dt} sin(wd dt)/wd (A + sigma I),
+  // in long double and without cancellation: e cos - 1 = expm1(-sigma dt) cos - 2 sin^2(wd dt/2).
+  using ld = long double;
+  const Mode& m = plant.mode();
+  const ld w2 = static_cast<ld>(m.wn()) * static_cast<ld>(m.wn());
+  const ld sg = m.sigma();
+  const ld th = static_cast<ld>(m.wd()) * static_cast<ld>(dt);
+  const ld half = std::sin(th / 2);
+  const ld cm1 = std::expm1(-sg * static_cast<ld>(dt)) * std::cos(th) - 2 * half * half;
+  const ld s = std::exp(-sg * static_cast<ld>(dt)) * std::sin(th) / static_cast<ld>(m.wd());
+  d_[0][0] = static_cast<double>(cm1 + s * sg);
+  d_[0][1] = static_cast<double>(s);
+  d_[1][0] = static_cast<double>(-s * w2);
+  d_[1][1] = static_cast<double>(cm1 - s * sg);
+  gamma_[0] = static_cast<double>(-(cm1 + s * sg) / w2);  // Gamma = A^{-1}(Phi - I) B
+  gamma_[1] = static_cast<double>(s);
   c_[0] = plant.output({1.0, 0.0});
   c_[1] = plant.output({0.0, 1.0});
 }
 
 double PlantStream::step(double u) noexcept {
   const double y = c_[0] * x_.x1 + c_[1] * x_.x2;
-  const double x1 = phi_[0][0] * x_.x1 + phi_[0][1] * x_.x2 + gamma_[0] * u;
-  const double x2 = phi_[1][0] * x_.x1 + phi_[1][1] * x_.x2 + gamma_[1] * u;
+  const double inc1 = d_[0][0] * x_.x1 + d_[0][1] * x_.x2 + gamma_[0] * u - carry_.x1;
+  const double inc2 = d_[1][0] * x_.x1 + d_[1][1] * x_.x2 + gamma_[1] * u - carry_.x2;
+  const double x1 = x_.x1 + inc1;  // Kahan: carry what the addition rounded away into next step
+  const double x2 = x_.x2 + inc2;
+  carry_ = {(x1 - x_.x1) - inc1, (x2 - x_.x2) - inc2};
   x_ = {x1, x2};
   return y;
 }

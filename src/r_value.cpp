@@ -61,6 +61,81 @@ RValue r_value(std::span<const double> t, std::span<const double> u, Interp inte
   return r_value(PiecewiseLinear::from_samples(t, u, interp), mode);
 }
 
+PhasorSequence::PhasorSequence(const Mode& mode, double t0, double dt, double tf, unsigned anchor)
+    : sigma_(mode.sigma()), wd_(mode.wd()), t0_(t0), dt_(dt), tf_(tf),
+      step_(std::polar(std::exp(mode.sigma() * dt), mode.wd() * dt)), anchor_(anchor == 0 ? 1 : anchor),
+      until_anchor_(anchor_) {
+  require(check::finite(t0), "t0");
+  require(check::positive(dt), "dt");
+  require(check::finite(tf), "tf");
+  w_ = at(0);
+}
+
+std::complex<double> PhasorSequence::at(std::uint64_t k) const noexcept {
+  using ld = long double;
+  const ld t = static_cast<ld>(t0_) + static_cast<ld>(k) * static_cast<ld>(dt_);
+  const ld mag = std::exp(static_cast<ld>(sigma_) * (t - static_cast<ld>(tf_)));
+  const ld phase = static_cast<ld>(wd_) * t;
+  return {static_cast<double>(mag * std::cos(phase)), static_cast<double>(mag * std::sin(phase))};
+}
+
+RValue r_value_uniform(double t0, double dt, std::span<const double> u, Interp interp,
+                       const Mode& mode) {
+  require(check::finite(t0), "t0");
+  require(check::positive(dt), "dt");
+  // The last sample that changes the command: the signal settles there (eq. 6).
+  std::size_t last = u.size();
+  for (std::size_t k = u.size(); k-- > 0;) {
+    if (!std::isfinite(u[k])) throw Error(fmt::format("sample {} is not finite", k));
+    const double prev = k == 0 ? 0.0 : u[k - 1];
+    if (last == u.size() && u[k] != prev) last = k;
+  }
+  if (last == u.size()) return {{0.0, 0.0}, t0};
+  const double tf = t0 + static_cast<double>(last) * dt;
+  // Hold: a jump u_k - u_{k-1} at every t_k. Linear: a jump u_0 at t0, then ramps whose weight is
+  // e^{lambda t_k} (e^{lambda dt} - 1)/(lambda dt) for the ramp (t_k, t_{k+1}): one common factor.
+  const bool hold = interp == Interp::hold;
+  const std::size_t n = hold ? last + 1 : last;  // increments to weigh
+  auto increment = [&](std::size_t k) {
+    return hold ? u[k] - (k == 0 ? 0.0 : u[k - 1]) : u[k + 1] - u[k];
+  };
+  // Four interleaved phasor chains (independent multiplications, so they pipeline), each
+  // re-anchored to the extended-precision exponential at every block of 1024 samples.
+  const PhasorSequence anchor(mode, t0, dt, tf);
+  const std::complex<double> s4 = std::polar(std::exp(4.0 * mode.sigma() * dt), 4.0 * mode.wd() * dt);
+  double re[4] = {0, 0, 0, 0};
+  double im[4] = {0, 0, 0, 0};
+  constexpr std::size_t block = 1024;
+  for (std::size_t k0 = 0; k0 < n; k0 += block) {
+    const std::size_t k1 = std::min(n, k0 + block);
+    double wr[4], wi[4];
+    for (int j = 0; j < 4; ++j) {
+      const std::complex<double> w = anchor.at(k0 + static_cast<std::size_t>(j));
+      wr[j] = w.real();
+      wi[j] = w.imag();
+    }
+    std::size_t k = k0;
+    for (; k + 4 <= k1; k += 4) {
+      for (int j = 0; j < 4; ++j) {
+        const double du = increment(k + static_cast<std::size_t>(j));
+        re[j] += du * wr[j];
+        im[j] += du * wi[j];
+        const double r = wr[j] * s4.real() - wi[j] * s4.imag();
+        wi[j] = wr[j] * s4.imag() + wi[j] * s4.real();
+        wr[j] = r;
+      }
+    }
+    for (int j = 0; k < k1; ++k, ++j) {  // the last, partial group
+      const double du = increment(k);
+      re[j] += du * wr[j];
+      im[j] += du * wi[j];
+    }
+  }
+  std::complex<double> sum{(re[0] + re[1]) + (re[2] + re[3]), (im[0] + im[1]) + (im[2] + im[3])};
+  if (!hold) sum = u[0] * anchor.at(0) + sum * expm1_over(mode.lambda() * dt);
+  return {sum, tf};
+}
+
 PiecewiseLinear LaplaceCommand::to_piecewise_linear() const {
   // Breakpoints are the term delays; between them the command is affine.
   std::vector<double> times;

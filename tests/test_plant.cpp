@@ -82,3 +82,23 @@ TEST(Plant, StreamIsExactForHeldInput) {
   PlantStream s(g, dt);
   for (std::size_t k = 0; k < t.size(); ++k) ASSERT_NEAR(s.step(u[k]), exact[k], 1e-11) << k;
 }
+
+TEST(Plant, StreamStaysExactOver1e9Samples) {
+  // An undamped plant ringing for 10^9 samples (11.6 days at 1 kHz): no drift of amplitude or
+  // phase beyond 1e-9 of the exact solution.
+  const Mode m(2.0 * 3.141592653589793 * 0.5);
+  const auto g = SecondOrderPlant::crane_payload(m);
+  const double dt = 1e-3;
+#if defined(__SANITIZE_ADDRESS__)
+  const long n = 100'000'000;  // the instrumented build is ten times slower
+#else
+  const long n = 1'000'000'000;
+#endif
+  PlantStream s(g, dt);
+  const double kick = s.step(1.0);  // a unit step: the output rings between 0 and 2 for ever
+  EXPECT_EQ(kick, 0.0);
+  for (long k = 1; k < n; ++k) s.step(1.0);
+  const PlantState exact = g.advance({}, static_cast<double>(n) * dt, 1.0, 0.0);
+  EXPECT_NEAR(g.output(s.state()), g.output(exact), 1e-9);
+  EXPECT_NEAR(g.residual(s.state(), 1.0).amplitude, g.residual(exact, 1.0).amplitude, 1e-9);
+}

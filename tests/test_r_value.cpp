@@ -105,3 +105,45 @@ TEST(RValue, LongDampedCommandsStayFinite) {
   EXPECT_TRUE(std::isfinite(r.magnitude()));
   EXPECT_NEAR(r.magnitude(), 1.0, 1e-12);  // only the last step is still ringing at t_f
 }
+
+TEST(RValue, UniformSamplesMatchThePiecewiseLinearPath) {
+  for (int i = 0; i < 200; ++i) {
+    const Mode m = test::random_mode();
+    const double dt = test::uniform(1e-3, 0.05);
+    const double t0 = test::uniform(-1.0, 1.0);
+    std::vector<double> t, u;
+    double level = 0.0;
+    for (int k = 0; k < 500; ++k) {
+      if (k % 37 == 0) level = test::uniform(-1.0, 1.0);
+      t.push_back(t0 + k * dt);
+      u.push_back(k < 450 ? level + 0.1 * std::sin(0.1 * k) : 0.3);
+    }
+    for (Interp interp : {Interp::hold, Interp::linear}) {
+      const RValue exact = r_value(t, u, interp, m);
+      const RValue fast = r_value_uniform(t0, dt, u, interp, m);
+      ASSERT_NEAR(fast.tf, exact.tf, 1e-12);
+      ASSERT_NEAR(std::abs(fast.R - exact.R), 0.0, 1e-12) << i;
+    }
+  }
+  const std::vector<double> zeros(10, 0.0);
+  EXPECT_EQ(r_value_uniform(0.0, 0.1, zeros, Interp::hold, Mode(1.0)).magnitude(), 0.0);
+}
+
+TEST(PhasorSequence, ReanchoredRecurrenceStaysExactOver1e9Samples) {
+  // Undamped is the worst case: nothing decays the accumulated rounding of w *= e^{lambda dt}.
+  const Mode m(2.0 * 3.141592653589793 * 0.5);
+#if defined(__SANITIZE_ADDRESS__)
+  const std::uint64_t n = 100'000'000;  // the instrumented build is ten times slower
+#else
+  const std::uint64_t n = 1'000'000'000;
+#endif
+  PhasorSequence w(m, 0.0, 1e-3, 0.0);
+  std::complex<double> last;
+  double worst = 0.0;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    last = w.next();
+    if ((k & 0xFFFFFF) == 0xFFFFFF) worst = std::max(worst, std::abs(last - w.at(k)));
+  }
+  worst = std::max(worst, std::abs(last - w.at(n - 1)));
+  EXPECT_LT(worst, 1e-12);  // an R-value summed from these is good to ~1e-12 H per unit of variation
+}

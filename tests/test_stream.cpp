@@ -169,3 +169,20 @@ TEST(RealTime, NoHeapAllocationPerSample) {
   ::operator delete(probe);
   EXPECT_EQ(g_allocations.load() - before_count, 1);
 }
+
+TEST(ShaperStream, BlockApiEqualsPerSampleCalls) {
+  const Mode m(3.0, 0.05);
+  const Shaper s = convolve(zv_shaper(m), zv_shaper(m));
+  ShaperStream a(s, 0.01);
+  ShaperStream b(s, 0.01);
+  const auto u = staircase(10000, 61);
+  std::vector<double> block(u.size());
+  // Blocks of awkward sizes, shorter and longer than the shaper's delay, keep the state right.
+  std::size_t k = 0;
+  for (std::size_t len : {3u, 200u, 1u, 5000u, 17u, 4779u}) {
+    b.process(u.data() + k, block.data() + k, len);
+    k += len;
+  }
+  ASSERT_EQ(k, u.size());
+  for (std::size_t i = 0; i < u.size(); ++i) ASSERT_DOUBLE_EQ(block[i], a.step(u[i])) << i;
+}

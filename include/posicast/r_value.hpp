@@ -3,6 +3,7 @@
 //   R = exp(-sigma t_f) * integral_0^{t_f} y'(t) exp(lambda t) dt,   lambda = sigma + i wd.
 // |R| = P_ynp / P_unit (eq. 8): residual amplitude at t_f relative to a unit step's at t = 0.
 #include <complex>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -25,6 +26,44 @@ RValue r_value(const PiecewiseLinear& command, const Mode& mode, double tf);
 // Sampled command, held or joined linearly between samples (same convention as from_samples).
 RValue r_value(std::span<const double> t, std::span<const double> u, Interp interp,
                const Mode& mode);
+
+// Uniformly sampled command u_k at t0 + k dt, without building a PiecewiseLinear: the weights
+// e^{lambda t_k - sigma t_f} come from PhasorSequence, so the cost is a few multiplications per
+// sample. Same conventions and result as the span overload above.
+RValue r_value_uniform(double t0, double dt, std::span<const double> u, Interp interp,
+                       const Mode& mode);
+
+// e^{lambda t_k - sigma t_f} for t_k = t0 + k dt, k = 0, 1, 2, ..., by the recurrence
+// w_{k+1} = w_k e^{lambda dt}, re-anchored to the direct exponential every `anchor` samples so
+// that rounding never accumulates: after 10^9 samples the error stays below 1e-12
+// (PhasorSequence.ReanchoredRecurrenceStaysExactOver1e9Samples).
+class PhasorSequence {
+ public:
+  PhasorSequence(const Mode& mode, double t0, double dt, double tf, unsigned anchor = 1024);
+  std::complex<double> next() noexcept {  // w_k, then advances k
+    const std::complex<double> w = w_;
+    ++k_;
+    if (--until_anchor_ == 0) {
+      until_anchor_ = anchor_;
+      w_ = at(k_);
+    } else {  // written out: std::complex's operator* checks for NaN/inf on every call
+      w_ = {w.real() * step_.real() - w.imag() * step_.imag(),
+            w.real() * step_.imag() + w.imag() * step_.real()};
+    }
+    return w;
+  }
+  // Direct, in extended precision: e^{sigma (t_k - tf)} e^{i wd t_k}. (In double, wd t_k alone
+  // would carry ~1e-16 |wd t_k| of rounding: 3e-10 at t_k = 1e6 s.)
+  std::complex<double> at(std::uint64_t k) const noexcept;
+
+ private:
+  double sigma_, wd_, t0_, dt_, tf_;
+  std::complex<double> step_;
+  std::complex<double> w_;
+  std::uint64_t k_ = 0;
+  unsigned anchor_;
+  unsigned until_anchor_;
+};
 
 // A command written as a sum of delayed steps h*1(t - t0) and delayed ramps m*(t - t0)*1(t - t0).
 struct DelayedStep {
