@@ -9,6 +9,7 @@ endif()
 option(POSICAST_BUILD_CLI "Build the posicast command-line tool" ON)
 option(POSICAST_BUILD_TESTS "Build the test suite" ${_top})
 option(POSICAST_BUILD_EXAMPLES "Build the examples" ${_top})
+option(POSICAST_BUILD_BENCH "Build the benchmarks (build/posicast-bench)" ${_top})
 option(POSICAST_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -74,6 +75,14 @@ endif()
 if(POSICAST_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(POSICAST_BUILD_BENCH AND NOT POSICAST_SANITIZE)
+  find_package(benchmark REQUIRED)
+  add_executable(posicast_bench bench/bench_main.cpp)
+  target_link_libraries(posicast_bench PRIVATE posicast::posicast benchmark::benchmark)
+  set_target_properties(posicast_bench PROPERTIES OUTPUT_NAME posicast-bench
+    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
 
 if(POSICAST_BUILD_EXAMPLES)

@@ -133,7 +133,9 @@ std::vector<PiecewiseLinear> Chain::stages(const PiecewiseLinear& x) const {
 }
 
 double ChainStream::Slew::operator()(double x) noexcept {
-  y += std::clamp(x - y, -max_step, max_step);
+  // clamp(x, y - step, y + step): the two bounds do not wait on each other, so each sample waits
+  // on the previous one for less time than y += clamp(x - y, ...) takes.
+  y = std::min(std::max(x, y - max_step), y + max_step);
   return y;
 }
 
@@ -151,9 +153,21 @@ ChainStream::ChainStream(const Chain& chain, double dt) {
   }
 }
 
+namespace {
+// One block on one sample; a switch on the index compiles to a jump table, cheaper per sample
+// than std::visit's dispatch (which must also handle a valueless variant).
+template <class V, std::size_t I = 0>
+double apply_block(V& block, double u) noexcept {
+  if constexpr (I + 1 < std::variant_size_v<V>) {
+    if (block.index() != I) return apply_block<V, I + 1>(block, u);
+  }
+  return (*std::get_if<I>(&block))(u);
+}
+}  // namespace
+
 double ChainStream::step(double u, double* stage_out) noexcept {
   for (std::size_t i = 0; i < blocks_.size(); ++i) {
-    u = std::visit([u](auto& blk) noexcept { return blk(u); }, blocks_[i]);
+    u = apply_block(blocks_[i], u);
     if (stage_out != nullptr) stage_out[i] = u;
   }
   return u;

@@ -1,6 +1,8 @@
 #include "posicast/r_value.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -11,6 +13,7 @@ namespace posicast {
 
 namespace {
 using cplx = std::complex<double>;
+constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
 
 // exp(lambda t - sigma tf): the weight of eq. (7) with the exp(-sigma tf) folded in, so that
 // the real exponent sigma (t - tf) <= 0 never overflows however long the command.
@@ -83,57 +86,76 @@ RValue r_value_uniform(double t0, double dt, std::span<const double> u, Interp i
                        const Mode& mode) {
   require(check::finite(t0), "t0");
   require(check::positive(dt), "dt");
+  // Non-finite samples have all exponent bits set: an integer test, so the scan vectorizes.
+  std::uint64_t bad = 0;
+  for (double x : u) bad |= static_cast<std::uint64_t>((std::bit_cast<std::uint64_t>(x) & kExponent) == kExponent);
+  if (bad != 0)
+    for (std::size_t k = 0; k < u.size(); ++k)
+      if (!std::isfinite(u[k])) throw Error(fmt::format("sample {} is not finite", k));
   // The last sample that changes the command: the signal settles there (eq. 6).
   std::size_t last = u.size();
-  for (std::size_t k = u.size(); k-- > 0;) {
-    if (!std::isfinite(u[k])) throw Error(fmt::format("sample {} is not finite", k));
-    const double prev = k == 0 ? 0.0 : u[k - 1];
-    if (last == u.size() && u[k] != prev) last = k;
-  }
+  for (std::size_t k = u.size(); k-- > 0;)
+    if (u[k] != (k == 0 ? 0.0 : u[k - 1])) {
+      last = k;
+      break;
+    }
   if (last == u.size()) return {{0.0, 0.0}, t0};
   const double tf = t0 + static_cast<double>(last) * dt;
-  // Hold: a jump u_k - u_{k-1} at every t_k. Linear: a jump u_0 at t0, then ramps whose weight is
-  // e^{lambda t_k} (e^{lambda dt} - 1)/(lambda dt) for the ramp (t_k, t_{k+1}): one common factor.
+  // Both interpretations jump from 0 to u_0 at t0. Then hold jumps by u_{j+1} - u_j at t_{j+1};
+  // linear ramps by the same amounts over (t_j, t_{j+1}), each weighted e^{lambda t_j} times one
+  // common factor (e^{lambda dt} - 1)/(lambda dt). So R = u_0 w_0 + F sum_j du_j w_{j + off}.
   const bool hold = interp == Interp::hold;
-  const std::size_t n = hold ? last + 1 : last;  // increments to weigh
-  auto increment = [&](std::size_t k) {
-    return hold ? u[k] - (k == 0 ? 0.0 : u[k - 1]) : u[k + 1] - u[k];
-  };
+  const std::size_t off = hold ? 1 : 0;
+  const PhasorSequence anchor(mode, t0, dt, tf);
   // Four interleaved phasor chains (independent multiplications, so they pipeline), each
   // re-anchored to the extended-precision exponential at every block of 1024 samples.
-  const PhasorSequence anchor(mode, t0, dt, tf);
   const std::complex<double> s4 = std::polar(std::exp(4.0 * mode.sigma() * dt), 4.0 * mode.wd() * dt);
   double re[4] = {0, 0, 0, 0};
   double im[4] = {0, 0, 0, 0};
+  const double* a = u.data() + 1;  // du_j = a[j] - b[j]
+  const double* b = u.data();
   constexpr std::size_t block = 1024;
-  for (std::size_t k0 = 0; k0 < n; k0 += block) {
-    const std::size_t k1 = std::min(n, k0 + block);
-    double wr[4], wi[4];
-    for (int j = 0; j < 4; ++j) {
-      const std::complex<double> w = anchor.at(k0 + static_cast<std::size_t>(j));
-      wr[j] = w.real();
-      wi[j] = w.imag();
+  for (std::size_t j0 = 0; j0 < last; j0 += block) {
+    const std::size_t j1 = std::min(last, j0 + block);
+    // A held command changes seldom: when a block has few changes, weigh just those, directly.
+    std::size_t changes = 0;
+    for (std::size_t j = j0; j < j1; ++j) changes += a[j] != b[j];
+    if (changes <= 8) {
+      for (std::size_t j = j0; changes > 0 && j < j1; ++j) {
+        if (a[j] == b[j]) continue;
+        const std::complex<double> w = anchor.at(j + off);
+        re[0] += (a[j] - b[j]) * w.real();
+        im[0] += (a[j] - b[j]) * w.imag();
+        --changes;
+      }
+      continue;
     }
-    std::size_t k = k0;
-    for (; k + 4 <= k1; k += 4) {
-      for (int j = 0; j < 4; ++j) {
-        const double du = increment(k + static_cast<std::size_t>(j));
-        re[j] += du * wr[j];
-        im[j] += du * wi[j];
-        const double r = wr[j] * s4.real() - wi[j] * s4.imag();
-        wi[j] = wr[j] * s4.imag() + wi[j] * s4.real();
-        wr[j] = r;
+    double wr[4], wi[4];
+    for (std::size_t c = 0; c < 4; ++c) {
+      const std::complex<double> w = anchor.at(j0 + c + off);
+      wr[c] = w.real();
+      wi[c] = w.imag();
+    }
+    std::size_t j = j0;
+    for (; j + 4 <= j1; j += 4) {
+      for (std::size_t c = 0; c < 4; ++c) {
+        const double du = a[j + c] - b[j + c];
+        re[c] += du * wr[c];
+        im[c] += du * wi[c];
+        const double r = wr[c] * s4.real() - wi[c] * s4.imag();
+        wi[c] = wr[c] * s4.imag() + wi[c] * s4.real();
+        wr[c] = r;
       }
     }
-    for (int j = 0; k < k1; ++k, ++j) {  // the last, partial group
-      const double du = increment(k);
-      re[j] += du * wr[j];
-      im[j] += du * wi[j];
+    for (std::size_t c = 0; j < j1; ++j, ++c) {  // the last, partial group
+      const double du = a[j] - b[j];
+      re[c] += du * wr[c];
+      im[c] += du * wi[c];
     }
   }
   std::complex<double> sum{(re[0] + re[1]) + (re[2] + re[3]), (im[0] + im[1]) + (im[2] + im[3])};
-  if (!hold) sum = u[0] * anchor.at(0) + sum * expm1_over(mode.lambda() * dt);
-  return {sum, tf};
+  if (!hold) sum *= expm1_over(mode.lambda() * dt);
+  return {u[0] * anchor.at(0) + sum, tf};
 }
 
 PiecewiseLinear LaplaceCommand::to_piecewise_linear() const {

@@ -28,9 +28,48 @@ double ShaperStream::step(double u) noexcept {
   return y;
 }
 
-// Block form: once the delays reach back inside the buffer, y[k] = sum_i a_i in[k - n_i] is
-// accumulated tap by tap over chunks that stay in cache, which the compiler vectorizes; the
-// first max_delay samples and in-place calls go through step().
+namespace {
+// y[k] = sum_i g[i] in[k - d[i]] for k in [k0, k1), all k - d[i] >= 0. One pass for up to four
+// taps (each output written once); more taps accumulate tap by tap over cache-sized chunks.
+// Cloned for AVX2 so that x86 machines that have it use it, chosen at run time.
+template <std::size_t N>
+void fixed_taps(const double* in, double* out, std::size_t k0, std::size_t k1, const std::size_t* d,
+                const double* g) noexcept {
+  for (std::size_t k = k0; k < k1; ++k) {
+    double y = 0.0;
+    for (std::size_t i = 0; i < N; ++i) y += g[i] * in[k - d[i]];
+    out[k] = y;
+  }
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define POSICAST_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define POSICAST_CLONES
+#endif
+
+POSICAST_CLONES
+void fir(const double* in, double* out, std::size_t k0, std::size_t k1, const std::size_t* d,
+         const double* g, std::size_t taps) noexcept {
+  switch (taps) {
+    case 1: return fixed_taps<1>(in, out, k0, k1, d, g);
+    case 2: return fixed_taps<2>(in, out, k0, k1, d, g);
+    case 3: return fixed_taps<3>(in, out, k0, k1, d, g);
+    case 4: return fixed_taps<4>(in, out, k0, k1, d, g);
+    default: break;
+  }
+  constexpr std::size_t chunk = 2048;
+  for (std::size_t c0 = k0; c0 < k1; c0 += chunk) {
+    const std::size_t c1 = std::min(k1, c0 + chunk);
+    for (std::size_t k = c0; k < c1; ++k) out[k] = g[0] * in[k - d[0]];
+    for (std::size_t i = 1; i < taps; ++i)
+      for (std::size_t k = c0; k < c1; ++k) out[k] += g[i] * in[k - d[i]];
+  }
+}
+}  // namespace
+
+// Block form: once the delays reach back inside the buffer, the filter runs as a plain FIR over
+// the input (vectorized); the first max_delay samples and in-place calls go through step().
 void ShaperStream::process(const double* in, double* out, std::size_t n) noexcept {
   const std::size_t head = std::min(n, max_delay_);
   if (in == out || n <= max_delay_) {
@@ -38,19 +77,8 @@ void ShaperStream::process(const double* in, double* out, std::size_t n) noexcep
     return;
   }
   for (std::size_t k = 0; k < head; ++k) out[k] = step(in[k]);
-  constexpr std::size_t chunk = 2048;
-  for (std::size_t c0 = head; c0 < n; c0 += chunk) {
-    const std::size_t c1 = std::min(n, c0 + chunk);
-    const std::size_t d0 = delay_[0];
-    const double g0 = gain_[0];
-    for (std::size_t k = c0; k < c1; ++k) out[k] = g0 * in[k - d0];
-    for (std::size_t i = 1; i < delay_.size(); ++i) {
-      const std::size_t d = delay_[i];
-      const double g = gain_[i];
-      for (std::size_t k = c0; k < c1; ++k) out[k] += g * in[k - d];
-    }
-  }
-  // Leave the history as step() would have: the last max_delay inputs, head_ after the last.
+  fir(in, out, head, n, delay_.data(), gain_.data(), delay_.size());
+  // Leave the history as step() would have: the last max_delay + 1 inputs, in order.
   const std::size_t keep = std::min(n - head, max_delay_ + 1);
   for (std::size_t k = n - keep; k < n; ++k) {
     history_[head_] = in[k];

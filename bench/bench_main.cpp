@@ -1,0 +1,151 @@
+// posicast-bench: Google Benchmark cases for the real-time blocks and the analysis, each reporting
+// items (samples, or grid points) per second. bench/compare runs them beside numpy, scipy and
+// Octave on the same workload; docs/performance.md has the numbers.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "posicast/posicast.hpp"
+
+namespace {
+using namespace posicast;
+
+constexpr std::size_t kSamples = 10'000'000;  // 10^7 samples at 1 kHz: 2.8 hours of command
+constexpr double kDt = 1e-3;
+
+const Mode& mode() {
+  static const Mode m = Mode::from_hz(0.5, 0.05);
+  return m;
+}
+
+// A random piecewise-constant command: levels in [-1, 1], each held 1..2000 samples.
+const std::vector<double>& command() {
+  static const std::vector<double> u = [] {
+    std::mt19937_64 rng(1);
+    std::uniform_real_distribution<double> level(-1.0, 1.0);
+    std::uniform_int_distribution<std::size_t> hold(1, 2000);
+    std::vector<double> v;
+    v.reserve(kSamples);
+    while (v.size() < kSamples) v.insert(v.end(), std::min(hold(rng), kSamples - v.size()), level(rng));
+    return v;
+  }();
+  return u;
+}
+
+const Chain& drive() {
+  static const Chain c({InverseDeadZone(0.1), DeadZone(0.12), RateLimiter(3.0)});
+  return c;
+}
+
+void bm_ZvStream(benchmark::State& state) {
+  const auto& u = command();
+  for (auto _ : state) {
+    ShaperStream s(zv_shaper(mode()), kDt);
+    double sink = 0.0;
+    for (double x : u) sink += s.step(x);
+    benchmark::DoNotOptimize(sink);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
+}
+
+void bm_ZvBlock(benchmark::State& state) {
+  const auto& u = command();
+  std::vector<double> y(u.size());
+  for (auto _ : state) {
+    ShaperStream s(zv_shaper(mode()), kDt);
+    s.process(u.data(), y.data(), u.size());
+    benchmark::DoNotOptimize(y.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
+}
+
+void bm_RValue(benchmark::State& state) {
+  const auto& u = command();
+  double r = 0.0;
+  for (auto _ : state) {
+    r = r_value_uniform(0.0, kDt, u, Interp::hold, mode()).magnitude();
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["abs_R"] = r;
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
+}
+
+// shaper -> inverse dead-zone -> dead-zone -> rate limiter -> plant, one call each per sample.
+void bm_ChainStream(benchmark::State& state) {
+  const auto& u = command();
+  const SecondOrderPlant g = SecondOrderPlant::crane_payload(mode());
+  for (auto _ : state) {
+    ShaperStream s(zv_shaper(mode()), kDt);
+    ChainStream c(drive(), kDt);
+    PlantStream p(g, kDt);
+    double sink = 0.0;
+    for (double x : u) sink += p.step(c.step(s.step(x)));
+    benchmark::DoNotOptimize(sink);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
+  // Latency of one sample through the chain, each timed on its own (10^6 samples), and the cost
+  // of the clock itself, which every one of those numbers includes.
+  using clock = std::chrono::steady_clock;
+  ShaperStream s(zv_shaper(mode()), kDt);
+  ChainStream c(drive(), kDt);
+  PlantStream p(g, kDt);
+  std::vector<double> ns(1'000'000);
+  double sink = 0.0;
+  for (std::size_t k = 0; k < ns.size(); ++k) {
+    const auto t0 = clock::now();
+    sink += p.step(c.step(s.step(u[k])));
+    const auto t1 = clock::now();
+    ns[k] = std::chrono::duration<double, std::nano>(t1 - t0).count();
+  }
+  benchmark::DoNotOptimize(sink);
+  std::vector<double> empty(100'000);
+  for (double& e : empty) {
+    const auto t0 = clock::now();
+    const auto t1 = clock::now();
+    e = std::chrono::duration<double, std::nano>(t1 - t0).count();
+  }
+  std::sort(ns.begin(), ns.end());
+  std::sort(empty.begin(), empty.end());
+  state.counters["p50_ns"] = ns[ns.size() / 2];
+  state.counters["p999_ns"] = ns[ns.size() * 999 / 1000];
+  state.counters["max_ns"] = ns.back();
+  state.counters["clock_ns"] = empty[empty.size() / 2];
+}
+
+// The Fig. 9a surface from the numeric R-value of the actual chain on a 201 x 201 grid.
+void bm_Fig9Sweep(benchmark::State& state) {
+  std::size_t points = 0;
+  for (auto _ : state) {
+    const Table t = sweep_fig9a(201, 201);
+    points = t.rows.size();
+    benchmark::DoNotOptimize(t.rows.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * points));
+}
+
+// The machine's memory-streaming limit: read one array, write one.
+void bm_MemoryFloor(benchmark::State& state) {
+  const auto& u = command();
+  std::vector<double> y(u.size());
+  for (auto _ : state) {
+    std::copy(u.begin(), u.end(), y.begin());
+    benchmark::DoNotOptimize(y.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
+}
+
+}  // namespace
+
+BENCHMARK(bm_ZvStream)->Name("ZvStream")->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_ZvBlock)->Name("ZvBlock")->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_RValue)->Name("RValue")->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_ChainStream)->Name("ChainStream")->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_Fig9Sweep)->Name("Fig9Sweep")->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_MemoryFloor)->Name("MemoryFloor")->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
