@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
 
-.PHONY: all deps configure build test demo sanitize clean
+.PHONY: all deps configure build test demo sanitize bench clean
 
 all: build
 
@@ -27,6 +27,11 @@ sanitize: deps
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
+
+# Benchmarks beside numpy, scipy and Octave (installs those first): docs/performance.md.
+bench: build
+	@scripts/install-deps.sh python3-scipy octave octave-control
+	@bench/compare
 
 demo: build
 	@scripts/demo.sh $(BUILD)/posicast

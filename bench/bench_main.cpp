@@ -3,6 +3,8 @@
 // Octave on the same workload; docs/performance.md has the numbers.
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -22,9 +24,26 @@ const Mode& mode() {
   return m;
 }
 
-// A random piecewise-constant command: levels in [-1, 1], each held 1..2000 samples.
+// The command: raw float64 samples from the file named by POSICAST_BENCH_DATA (bench/compare
+// passes the peers' data this way), else a random piecewise-constant command of 10^7 samples,
+// levels in [-1, 1], each held 1..2000 samples.
+std::vector<double> load(const char* path) {
+  std::vector<double> v;
+  if (std::FILE* f = std::fopen(path, "rb")) {
+    double buf[4096];
+    for (std::size_t n; (n = std::fread(buf, sizeof(double), 4096, f)) > 0;) v.insert(v.end(), buf, buf + n);
+    std::fclose(f);
+  }
+  if (v.empty()) {
+    std::fprintf(stderr, "posicast-bench: POSICAST_BENCH_DATA=%s holds no float64 samples\n", path);
+    std::exit(2);
+  }
+  return v;
+}
+
 const std::vector<double>& command() {
   static const std::vector<double> u = [] {
+    if (const char* path = std::getenv("POSICAST_BENCH_DATA")) return load(path);
     std::mt19937_64 rng(1);
     std::uniform_real_distribution<double> level(-1.0, 1.0);
     std::uniform_int_distribution<std::size_t> hold(1, 2000);

@@ -132,13 +132,6 @@ std::vector<PiecewiseLinear> Chain::stages(const PiecewiseLinear& x) const {
   return out;
 }
 
-double ChainStream::Slew::operator()(double x) noexcept {
-  // clamp(x, y - step, y + step): the two bounds do not wait on each other, so each sample waits
-  // on the previous one for less time than y += clamp(x - y, ...) takes.
-  y = std::min(std::max(x, y - max_step), y + max_step);
-  return y;
-}
-
 ChainStream::ChainStream(const Chain& chain, double dt) {
   require(check::positive(dt), "dt");
   blocks_.reserve(chain.blocks().size());
@@ -153,27 +146,6 @@ ChainStream::ChainStream(const Chain& chain, double dt) {
   }
 }
 
-namespace {
-// One block on one sample; a switch on the index compiles to a jump table, cheaper per sample
-// than std::visit's dispatch (which must also handle a valueless variant).
-template <class V, std::size_t I = 0>
-double apply_block(V& block, double u) noexcept {
-  if constexpr (I + 1 < std::variant_size_v<V>) {
-    if (block.index() != I) return apply_block<V, I + 1>(block, u);
-  }
-  return (*std::get_if<I>(&block))(u);
-}
-}  // namespace
-
-double ChainStream::step(double u, double* stage_out) noexcept {
-  for (std::size_t i = 0; i < blocks_.size(); ++i) {
-    u = apply_block(blocks_[i], u);
-    if (stage_out != nullptr) stage_out[i] = u;
-  }
-  return u;
-}
-
-double ChainStream::step(double u) noexcept { return step(u, nullptr); }
 
 void ChainStream::reset() noexcept {
   for (auto& b : blocks_)

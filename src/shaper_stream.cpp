@@ -20,14 +20,6 @@ ShaperStream::ShaperStream(const Shaper& shaper, double dt, GridPlacement placem
   mask_ = size - 1;
 }
 
-double ShaperStream::step(double u) noexcept {
-  history_[head_] = u;
-  double y = 0.0;
-  for (std::size_t i = 0; i < delay_.size(); ++i) y += gain_[i] * history_[(head_ - delay_[i]) & mask_];
-  head_ = (head_ + 1) & mask_;
-  return y;
-}
-
 namespace {
 // y[k] = sum_i g[i] in[k - d[i]] for k in [k0, k1), all k - d[i] >= 0. One pass for up to four
 // taps (each output written once); more taps accumulate tap by tap over cache-sized chunks.

@@ -155,7 +155,10 @@ TEST(RealTime, NoHeapAllocationPerSample) {
   PlantStream plant(SecondOrderPlant::crane_payload(m), dt);
   double stages[4];
   double sink = 0.0;
+  std::vector<double> in(4096, 1.0), out(4096);
+  ShaperStream block(zv_shaper(m), dt);
   const long before = g_allocations.load();
+  for (int k = 0; k < 250; ++k) block.process(in.data(), out.data(), in.size());  // 10^6 samples
   for (int k = 0; k < 1000000; ++k) {
     const double u = (k / 1000) % 2 == 0 ? 1.0 : -0.5;
     sink += plant.step(drive.step(shaper.step(u), stages));

@@ -1,6 +1,7 @@
 #pragma once
 // Actuator nonlinearities (the NP block of Fig. 6) and chains of them. Each block works
 // exactly on piecewise-linear commands and sample by sample (noexcept, allocation-free).
+#include <algorithm>
 #include <cstddef>
 #include <string>
 #include <variant>
@@ -74,9 +75,15 @@ class Chain {
 class ChainStream {
  public:
   ChainStream(const Chain& chain, double dt);
-  double step(double u) noexcept;
+  double step(double u) noexcept { return step(u, nullptr); }
   // Like step, and writes the output of every block into stage_out[0..size()).
-  double step(double u, double* stage_out) noexcept;
+  double step(double u, double* stage_out) noexcept {  // inline: it runs once per sample
+    for (std::size_t i = 0; i < blocks_.size(); ++i) {
+      u = apply_block(blocks_[i], u);
+      if (stage_out != nullptr) stage_out[i] = u;
+    }
+    return u;
+  }
   void reset() noexcept;
   std::size_t size() const noexcept { return blocks_.size(); }
 
@@ -84,9 +91,23 @@ class ChainStream {
   struct Slew {
     double max_step;
     double y = 0.0;
-    double operator()(double x) noexcept;
+    double operator()(double x) noexcept {
+      // clamp(x, y - step, y + step): the two bounds do not wait on each other, so a sample
+      // waits on the previous one for less time than y += clamp(x - y, ...) would take.
+      y = std::min(std::max(x, y - max_step), y + max_step);
+      return y;
+    }
   };
   using StreamBlock = std::variant<DeadZone, InverseDeadZone, Saturation, Slew>;
+  // One block on one sample: a chain of index tests the compiler turns into a jump table,
+  // cheaper than std::visit (which must also handle a valueless variant).
+  template <std::size_t I = 0>
+  static double apply_block(StreamBlock& block, double u) noexcept {
+    if constexpr (I + 1 < std::variant_size_v<StreamBlock>) {
+      if (block.index() != I) return apply_block<I + 1>(block, u);
+    }
+    return (*std::get_if<I>(&block))(u);
+  }
   std::vector<StreamBlock> blocks_;
 };
 

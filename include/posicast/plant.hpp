@@ -62,7 +62,15 @@ class PlantStream {
  public:
   PlantStream(const SecondOrderPlant& plant, double dt);
   // Returns y(t_k), then advances the state over [t_k, t_k + dt) with u held.
-  double step(double u) noexcept;
+  double step(double u) noexcept {  // inline: it runs once per sample
+    const double y = c_[0] * x_.x1 + c_[1] * x_.x2;
+    // Each component's own increment first, then the cross term and input, which are ready
+    // earlier: the loop-carried chain is one multiply and two adds long.
+    const double x1 = (x_.x1 + d_[0][0] * x_.x1) + (d_[0][1] * x_.x2 + gamma_[0] * u);
+    const double x2 = (x_.x2 + d_[1][1] * x_.x2) + (d_[1][0] * x_.x1 + gamma_[1] * u);
+    x_ = {x1, x2};
+    return y;
+  }
   void reset() noexcept { x_ = {}; }
   const PlantState& state() const noexcept { return x_; }
 

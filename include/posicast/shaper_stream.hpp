@@ -14,7 +14,13 @@ class ShaperStream {
   ShaperStream(const Shaper& shaper, double dt, GridPlacement placement = GridPlacement::split);
 
   // Feeds sample u_k (held over [t_k, t_k + dt)) and returns the shaped sample y_k.
-  double step(double u) noexcept;
+  double step(double u) noexcept {  // inline: it runs once per sample
+    history_[head_] = u;
+    double y = 0.0;
+    for (std::size_t i = 0; i < delay_.size(); ++i) y += gain_[i] * history_[(head_ - delay_[i]) & mask_];
+    head_ = (head_ + 1) & mask_;
+    return y;
+  }
   // Shapes a whole buffer in place of a loop of step(); in and out may be the same buffer.
   void process(const double* in, double* out, std::size_t n) noexcept;
   void reset() noexcept;
