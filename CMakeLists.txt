@@ -100,3 +100,4 @@ install(TARGETS posicast EXPORT posicastTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT posicastTargets NAMESPACE posicast:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/posicast)
+install(FILES cmake/posicastConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/posicast)

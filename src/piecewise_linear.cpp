@@ -75,12 +75,6 @@ double PiecewiseLinear::settle_time() const noexcept {
   return knots_[k].t;
 }
 
-std::vector<double> PiecewiseLinear::sample(double t0, double dt, std::size_t n) const {
-  std::vector<double> out(n);
-  for (std::size_t k = 0; k < n; ++k) out[k] = (*this)(t0 + static_cast<double>(k) * dt);
-  return out;
-}
-
 PiecewiseLinear tidy(std::vector<Knot> knots) {
   std::vector<Knot> out;
   out.reserve(knots.size());

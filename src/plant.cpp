@@ -21,8 +21,6 @@ SecondOrderPlant SecondOrderPlant::oscillator(const Mode& mode) {
   return SecondOrderPlant(mode, 0.0, mode.wn() * mode.wn());
 }
 
-double SecondOrderPlant::dc_gain() const noexcept { return b0_ / (mode_.wn() * mode_.wn()); }
-
 // x(tau) = e^{A tau} (x0 - xp(0)) + xp(tau), with xp the exact response to the affine input
 // u0 + m s: xp = [(u0 + m s)/wn^2 - 2 sigma m/wn^4, m/wn^2], and for eigenvalues -sigma +- i wd
 // e^{A tau} = e^{-sigma tau} [cos(wd tau) I + sin(wd tau)/wd (A + sigma I)].

@@ -23,3 +23,11 @@ if(POSICAST_BUILD_CLI)
   add_test(NAME demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo.sh $<TARGET_FILE:posicast_cli>
                              ${CMAKE_CURRENT_BINARY_DIR}/demo-out)
 endif()
+
+if(NOT POSICAST_SANITIZE)
+  add_test(NAME installed_package
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/install-test)
+  set_tests_properties(installed_package PROPERTIES
+    PASS_REGULAR_EXPRESSION "with inverse \\\\(E=0.2\\\\): \\\\|R\\\\| = 0.0485")
+endif()

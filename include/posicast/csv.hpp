@@ -28,7 +28,6 @@ class CsvReader {
 
   // Next row; false at end of file. Throws Error naming file:line:column on a malformed row.
   bool next(Sample& row);
-  std::size_t rows_read() const noexcept { return rows_; }
   std::size_t line() const noexcept { return line_no_; }  // of the last row read
   const std::string& path() const noexcept { return path_; }
 

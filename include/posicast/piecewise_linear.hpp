@@ -34,11 +34,8 @@ class PiecewiseLinear {
   double operator()(double t) const noexcept;   // value (right limit at a jump)
   double left(double t) const noexcept;         // left limit
   double final_value() const noexcept { return knots_.empty() ? 0.0 : knots_.back().y; }
-  double start_time() const noexcept { return knots_.empty() ? 0.0 : knots_.front().t; }
   // t_f of eq. (6): the time from which the signal stays at its final value (0 if it is 0).
   double settle_time() const noexcept;
-  // Samples of the signal at t0 + k*dt, k = 0..n-1.
-  std::vector<double> sample(double t0, double dt, std::size_t n) const;
 
  private:
   std::vector<Knot> knots_;

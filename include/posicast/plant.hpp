@@ -32,7 +32,6 @@ class SecondOrderPlant {
 
   const Mode& mode() const noexcept { return mode_; }
   double output(const PlantState& x) const noexcept { return b0_ * x.x1 + b1_ * x.x2; }
-  double dc_gain() const noexcept;
 
   // State at time t from rest, exact for the piecewise-linear input u.
   PlantState simulate(const PiecewiseLinear& u, double t) const;
