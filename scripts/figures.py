@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from outdir import load_summary, read_columns  # noqa: E402
+from outdir import load_summary, outdir_from, read_columns  # noqa: E402
 
 R_LABEL = "|R|/H (normalized)"
 D_LABEL = "d/H (normalized)"
@@ -284,10 +284,9 @@ FIGURES = [("fig4", fig4), ("fig9a", fig9a), ("fig9b", fig9b), ("fig10", fig10),
            ("fig11", fig11), ("fig14", fig14), ("fig15", fig15), ("fig16", fig16)]
 
 def main(argv):
-    if len(argv) != 2 or not os.path.isdir(argv[1]):
-        print("usage: figures.py OUTDIR", file=sys.stderr)
+    outdir = outdir_from(argv, "figures.py")
+    if outdir is None:
         return 2
-    outdir = argv[1]
     summary = load_summary(outdir)
     failed = 0
     for name, func in FIGURES:

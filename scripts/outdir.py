@@ -34,3 +34,11 @@ def load_summary(outdir):
     except (OSError, ValueError) as e:
         print(f"summary.json unreadable ({e}); continuing without it", file=sys.stderr)
     return {}
+
+
+def outdir_from(argv, script):
+    """The OUTDIR argument of `script OUTDIR`, or None after printing the usage."""
+    if len(argv) != 2 or not os.path.isdir(argv[1]):
+        print(f"usage: {script} OUTDIR", file=sys.stderr)
+        return None
+    return argv[1]

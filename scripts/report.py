@@ -10,7 +10,7 @@ import math
 import os
 import sys
 
-from outdir import load_summary, read_columns
+from outdir import load_summary, outdir_from, read_columns
 
 PAPER = ("Sorensen, Cross, Singhose and Prakash, <i>Vibration Analysis and Mitigation of "
          "Dead-Zone on Systems Using Two-Impulse Zero-Vibration Input Shaping</i> (ASME JCND, 2010)")
@@ -222,10 +222,9 @@ def page(outdir, summary, rows):
     return "\n".join(parts)
 
 def main(argv):
-    if len(argv) != 2 or not os.path.isdir(argv[1]):
-        print("usage: report.py OUTDIR", file=sys.stderr)
+    outdir = outdir_from(argv, "report.py")
+    if outdir is None:
         return 2
-    outdir = argv[1]
     summary = load_summary(outdir)
     rows = [r for r in (table_row(outdir, n, summary) for n, _, _ in FIGS) if r]
     out = os.path.join(outdir, "report.html")

@@ -35,6 +35,20 @@ Measured measure(const PiecewiseLinear& y, const Mode& m) {
 
 PiecewiseLinear zv_step(double H, const Mode& m) { return shape(PiecewiseLinear::step(H), zv_shaper(m)); }
 
+// One random configuration: a damped mode, a step of H and a dead-zone of up to 1.5 H.
+struct Draw {
+  double zeta;
+  Mode m;
+  double H;
+  double d;
+};
+Draw draw() {
+  const double zeta = test::uniform(0.0, 0.9);
+  const Mode m(test::uniform(0.5, 10.0), zeta);
+  const double H = test::uniform(0.1, 10.0);
+  return {zeta, m, H, test::uniform(0.0, 1.5 * H)};
+}
+
 void expect_agree(double closed, const Measured& got, double H, const char* what) {
   ASSERT_NEAR(got.r, closed, 1e-9 * H) << what << ": numeric R-value";
   ASSERT_NEAR(got.simulated, closed, 1e-9 * H) << what << ": simulation";
@@ -43,10 +57,7 @@ void expect_agree(double closed, const Measured& got, double H, const char* what
 
 TEST(ClosedForm, Eq12ZvStepThroughDeadZone) {
   for (int i = 0; i < kPoints; ++i) {
-    const double zeta = test::uniform(0.0, 0.9);
-    const Mode m(test::uniform(0.5, 10.0), zeta);
-    const double H = test::uniform(0.1, 10.0);
-    const double d = test::uniform(0.0, 1.5 * H);
+    const auto [zeta, m, H, d] = draw();
     const auto got = measure(DeadZone(d).static_map().apply(zv_step(H, m)), m);
     expect_agree(cf::zv_step_deadzone(H, d, zeta), got, H, "eq. (12)");
   }
@@ -107,10 +118,7 @@ TEST(ClosedForm, RateLimitFormsKeepPrecisionAtLargeK) {
 
 TEST(ClosedForm, Eq26InverseDeadZoneRelativeError) {
   for (int i = 0; i < kPoints; ++i) {
-    const double zeta = test::uniform(0.0, 0.9);
-    const Mode m(test::uniform(0.5, 10.0), zeta);
-    const double H = test::uniform(0.1, 10.0);
-    const double d = test::uniform(0.0, 1.5 * H);
+    const auto [zeta, m, H, d] = draw();
     const double E = test::uniform(-1.0, 1.0);
     const double dm = d * (1.0 + E);  // eq. (27)
     const Chain drive({InverseDeadZone(dm), DeadZone(d)});  // Fig. 12
@@ -122,10 +130,7 @@ TEST(ClosedForm, Eq26InverseDeadZoneRelativeError) {
 
 TEST(ClosedForm, Eq28InverseDeadZoneAbsoluteError) {
   for (int i = 0; i < kPoints; ++i) {
-    const double zeta = test::uniform(0.0, 0.9);
-    const Mode m(test::uniform(0.5, 10.0), zeta);
-    const double H = test::uniform(0.1, 10.0);
-    const double d = test::uniform(0.0, 1.5 * H);
+    const auto [zeta, m, H, d] = draw();
     const double dm = test::uniform(0.0, 2.0 * H);
     const auto got = measure(Chain({InverseDeadZone(dm), DeadZone(d)}).apply(zv_step(H, m)), m);
     expect_agree(cf::zv_step_inverse_deadzone_abs(H, dm - d, zeta), got, H, "eq. (28)");  // eq. (29)
