@@ -2,6 +2,7 @@
 // Actuator nonlinearities (the NP block of Fig. 6) and chains of them. Each block works
 // exactly on piecewise-linear commands and sample by sample (noexcept, allocation-free).
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <variant>
@@ -16,9 +17,7 @@ namespace posicast {
 struct DeadZone {
   double d = 0.0;
   explicit DeadZone(double width);
-  double operator()(double x) const noexcept {
-    return x > d ? x - d : (x < -d ? x + d : 0.0);
-  }
+  double operator()(double x) const noexcept { return x - std::clamp(x, -d, d); }  // branch-free
   StaticMap static_map() const;
 };
 
@@ -26,9 +25,7 @@ struct DeadZone {
 struct InverseDeadZone {
   double d_m = 0.0;
   explicit InverseDeadZone(double modeled_width);
-  double operator()(double x) const noexcept {
-    return x > 0.0 ? x + d_m : (x < 0.0 ? x - d_m : 0.0);
-  }
+  double operator()(double x) const noexcept { return x == 0.0 ? 0.0 : x + std::copysign(d_m, x); }
   StaticMap static_map() const;
 };
 
@@ -36,9 +33,7 @@ struct InverseDeadZone {
 struct Saturation {
   double limit = 0.0;
   explicit Saturation(double lim);
-  double operator()(double x) const noexcept {
-    return x > limit ? limit : (x < -limit ? -limit : x);
-  }
+  double operator()(double x) const noexcept { return std::clamp(x, -limit, limit); }
   StaticMap static_map() const;
 };
 
@@ -99,15 +94,17 @@ class ChainStream {
     }
   };
   using StreamBlock = std::variant<DeadZone, InverseDeadZone, Saturation, Slew>;
-  // One block on one sample: a chain of index tests the compiler turns into a jump table,
-  // cheaper than std::visit (which must also handle a valueless variant).
-  template <std::size_t I = 0>
+  // One block on one sample: a switch on the index (a jump table), cheaper per sample than
+  // std::visit, which must also handle a valueless variant.
   static double apply_block(StreamBlock& block, double u) noexcept {
-    if constexpr (I + 1 < std::variant_size_v<StreamBlock>) {
-      if (block.index() != I) return apply_block<I + 1>(block, u);
+    switch (block.index()) {
+      case 0: return (*std::get_if<0>(&block))(u);
+      case 1: return (*std::get_if<1>(&block))(u);
+      case 2: return (*std::get_if<2>(&block))(u);
+      default: return (*std::get_if<3>(&block))(u);
     }
-    return (*std::get_if<I>(&block))(u);
   }
+  static_assert(std::variant_size_v<StreamBlock> == 4, "apply_block handles four kinds");
   std::vector<StreamBlock> blocks_;
 };
 
