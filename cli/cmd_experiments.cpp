@@ -32,7 +32,7 @@ void add_sweep_command(CLI::App& app) {
   };
   auto o = std::make_shared<Opts>();
   auto* sub = app.add_subcommand("sweep", "write the data of a theory figure (closed form and numeric R-value)");
-  sub->add_option("figure", o->figure, "fig4, fig9a, fig9b, fig14 or fig15")
+  sub->add_option("figure", o->figure, "fig4, fig9 (both panels), fig9a, fig9b, fig14 or fig15")
       ->required()
       ->check(CLI::IsMember(sweep_names()));
   sub->add_option("--out", o->out, "output CSV")->required();

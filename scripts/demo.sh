@@ -7,8 +7,11 @@ exe=${1:-build/posicast}
 out=${2:-out}
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$out"
-start=$(date +%s.%N)
-step() { printf '[%4.1fs] %s\n' "$(echo "$(date +%s.%N) - $start" | bc)" "$*"; }
+start=$(date +%s%N)
+step() {
+  local ms=$(( ($(date +%s%N) - start) / 1000000 ))
+  printf '[%3d.%01ds] %s\n' $((ms / 1000)) $((ms % 1000 / 100)) "$*"
+}
 
 step "theory sweeps: Figs. 4, 9a, 9b, 14, 15"
 for fig in fig4 fig9a fig9b fig14 fig15; do

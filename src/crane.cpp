@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "posicast/actuator.hpp"
+#include <fmt/format.h>
+
 #include "posicast/error.hpp"
 
 namespace posicast {
@@ -13,12 +15,17 @@ double CraneParams::rate_limit() const { return max_speed * K / mode().period();
 
 void CraneParams::validate() const {
   require(check::positive(cable_length), "cable length");
+  if (cable_length < 0.05 || cable_length > 500.0)
+    throw Error(fmt::format("cable length must be in [0.05, 500] m, got {}", cable_length));
   require(check::positive(gravity), "gravity");
   require(check::damping_ratio(zeta), "zeta");
   require(check::positive(max_speed), "max speed H");
   require(check::positive(K), "K");
   require(check::non_negative(drive_lag), "drive lag");
   require(check::positive(camera_hz), "camera rate");
+  if (camera_hz > 1000.0) throw Error(fmt::format("camera rate must be at most 1000 Hz, got {}", camera_hz));
+  if (drive_lag != 0.0 && !(drive_lag >= 1e-3 && drive_lag <= 100.0))
+    throw Error(fmt::format("drive lag must be 0 (none) or in [0.001, 100] s, got {}", drive_lag));
   require(check::non_negative(noise), "camera noise");
   require(check::non_negative(settle_margin), "settle margin");
   require(check::positive(window_periods), "window length");

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "posicast/actuator.hpp"
 #include "posicast/closed_form.hpp"
 #include "posicast/error.hpp"
@@ -37,6 +39,13 @@ class Procedure {
     const CraneRun run = crane_.run(PiecewiseLinear::step(H_), 0.0, std::nullopt, rng_);
     const Window w = residual_window(run);
     unit_ = fit_damped_sinusoid(w.t, w.y, run.tf, mode_.wd(), mode_.sigma());
+    // Every ratio is relative to this move: refuse to go on when it is not a clear measurement.
+    if (!(unit_.amplitude > 20.0 * unit_.amplitude_sigma) || unit_.zeta < 0.0 ||
+        std::abs(unit_.wd / mode_.wd() - 1.0) > 0.1)
+      throw Error(fmt::format("the reference move's swing cannot be measured: amplitude {:.3g} +- {:.2g} m "
+                              "at {:.4g} Hz (zeta {:.3g}), expected ~{:.4g} Hz; raise H or K or lower the "
+                              "camera noise", unit_.amplitude, unit_.amplitude_sigma, unit_.wn / (2 * M_PI),
+                              unit_.zeta, mode_.freq_hz()));
     unit_r_ = r_value(RateLimiter(rate_).apply(PiecewiseLinear::step(H_)), mode_).magnitude();
   }
 
@@ -56,7 +65,11 @@ class Procedure {
     const double A = t.fit.amplitude;
     const double U = unit_.amplitude;
     t.measured = A / U;
-    t.uncertainty = z95 * std::hypot(t.fit.amplitude_sigma / U, A * unit_.amplitude_sigma / (U * U));
+    // Far from zero the amplitude is nearly Gaussian: 1.96 sigma. Near zero hypot(a, b) is
+    // Rayleigh-like and biased up, so use the radius of the 95% region of (a, b) itself,
+    // sqrt(chi2_2(0.95)) = 2.448 sigma along its worst direction, which covers whatever A is.
+    const double half = A >= 3.0 * t.fit.amplitude_sigma ? z95 * t.fit.amplitude_sigma : 2.4477 * t.fit.ab_sigma_max;
+    t.uncertainty = std::hypot(half / U, z95 * A * unit_.amplitude_sigma / (U * U));
     const double zeta = crane_.params().zeta;
     t.theory = E ? closed_form::zv_step_inverse_deadzone(H_, d, *E, zeta) / H_
                  : closed_form::zv_step_deadzone(H_, d, zeta) / H_;

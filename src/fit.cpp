@@ -35,6 +35,7 @@ MatrixXd linear_basis(std::span<const double> t, double t_ref, double wd, double
 
 void finish_amplitude(SinusoidFit& f, double a, double b, const Eigen::Matrix2d& cov_ab) {
   f.amplitude = std::hypot(a, b);
+  f.ab_sigma_max = std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov_ab).eigenvalues()(1)));
   f.phase = std::atan2(-b, a);
   if (f.amplitude > 0.0) {
     const Eigen::Vector2d g(a / f.amplitude, b / f.amplitude);

@@ -78,6 +78,17 @@ Table sweep_fig9b(int points) {
   return t;
 }
 
+Table sweep_fig9(int points) {
+  Table t{{"panel", "K", "d_over_H", "closed_form", "numeric"}, {}};
+  for (const auto& [panel, part] : {std::pair{"a", sweep_fig9a(81, points)}, std::pair{"b", sweep_fig9b(points)}})
+    for (const auto& r : part.rows) {
+      std::vector<Cell> row{std::string(panel)};
+      row.insert(row.end(), r.begin(), r.end());
+      t.add(std::move(row));
+    }
+  return t;
+}
+
 Table sweep_fig14(int points) {
   Table t{{"panel", "curve", "E", "d_over_H", "closed_form", "numeric"}, {}};
   const std::pair<const char*, std::vector<double>> panels[] = {{"a", {0.0, 0.1, 0.2, 0.3, 0.5}},
@@ -104,13 +115,14 @@ Table sweep_fig15(int points) {
 }
 
 const std::vector<std::string>& sweep_names() {
-  static const std::vector<std::string> names{"fig4", "fig9a", "fig9b", "fig14", "fig15"};
+  static const std::vector<std::string> names{"fig4", "fig9", "fig9a", "fig9b", "fig14", "fig15"};
   return names;
 }
 
 Table sweep(const std::string& name, int points) {
   const auto n = [&](int fallback) { return points > 0 ? points : fallback; };
   if (name == "fig4") return sweep_fig4(n(241));
+  if (name == "fig9") return sweep_fig9(n(101));
   if (name == "fig9a") return sweep_fig9a(points > 0 ? points : 81, n(101));
   if (name == "fig9b") return sweep_fig9b(n(201));
   if (name == "fig14") return sweep_fig14(n(201));

@@ -27,7 +27,7 @@ TEST(Crane, SmallSwingsFollowTheLinearModelEq15) {
   double worst = 0.0;
   for (std::size_t i = 0; i < linear.size(); ++i)
     worst = std::max(worst, std::abs(run.trace_payload_velocity[i] - linear[i]));
-  EXPECT_LT(worst, 1e-6 * p.max_speed);
+  EXPECT_LT(worst, 1e-8 * p.max_speed);  // measured 3.8e-9 H
   for (std::size_t i = 0; i < run.trace_t.size(); ++i)  // no lag: the trolley follows the drive
     ASSERT_NEAR(run.trace_trolley_velocity[i], run.drive(run.trace_t[i]), 1e-12);
 }
@@ -38,7 +38,8 @@ TEST(Crane, DriveLagOnlyScalesTheResidual) {
   p.noise = 0.0;
   p.drive_lag = 0.2;
   const CraneExperiment ex = deadzone_experiment(p, 3, 6);
-  for (const auto& t : ex.trials) EXPECT_NEAR(t.measured, t.theory_linear, 2e-3) << t.d_over_H;
+  // measured 3.8e-5: the pendulum's O(theta^2) nonlinearity, as without a lag
+  for (const auto& t : ex.trials) EXPECT_NEAR(t.measured, t.theory_linear, 1e-4) << t.d_over_H;
 }
 
 TEST(Crane, NoisyExperimentsMatchTheoryWithinTheirUncertainty) {
@@ -63,6 +64,37 @@ TEST(Crane, NoisyExperimentsMatchTheoryWithinTheirUncertainty) {
   // Eq. (24): at K = 8 the rate limit (with zeta = 0.01) moves the ratios from eqs. (12)/(26) by
   // at most 0.0136 H over all these trials (measured 0.01353).
   EXPECT_LT(worst_eq24, 0.0136);
+}
+
+TEST(Crane, WhereEq24HoldsTheMeasurementsMatchEq12WithinUncertainty) {
+  // Issue 3's check, literally: measured ratios within their uncertainty of eq. (12) in >= 95% of
+  // the trials. It needs the drive's rate limit to be negligible against the camera's resolution,
+  // which is the premise of eq. (24): at K = 1000 (t_r = 4.5 ms) the rate limit moves the ratio by
+  // 2.4e-5 H at most, against an uncertainty of ~1.5e-3 H. (At the paper's K = 8 it moves it by up to 0.0136 H, ~8 uncertainties: that case is
+  // checked against the rate-limited prediction in the test above.)
+  int inside = 0, total = 0;
+  for (std::uint64_t seed = 11; seed <= 30; ++seed) {
+    CraneParams p;
+    p.K = 1000.0;
+    for (const auto& t : deadzone_experiment(p, seed, 11).trials) {
+      inside += std::abs(t.measured - t.theory) <= t.uncertainty;
+      ++total;
+      ASSERT_LT(std::abs(t.theory - t.theory_linear), 3e-5);  // measured 2.4e-5
+    }
+  }
+  EXPECT_GE(inside, static_cast<int>(0.95 * total)) << inside << " of " << total;
+}
+
+TEST(Crane, RefusesMeaninglessMeasurements) {
+  CraneParams noisy;
+  noisy.noise = 1e3;  // the reference swing drowns: no ratio can be formed
+  EXPECT_THROW(deadzone_experiment(noisy, 1, 3), Error);
+  CraneParams fast;
+  fast.camera_hz = 1e6;
+  EXPECT_THROW(VirtualCrane{fast}, Error);
+  CraneParams stiff;
+  stiff.drive_lag = 1e-6;
+  EXPECT_THROW(VirtualCrane{stiff}, Error);
 }
 
 TEST(Crane, ReproducibleForASeed) {

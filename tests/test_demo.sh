@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job end to end: scripts/demo.sh must produce every CSV, every figure (PNG and SVG)
-# and the report, and the report's table must show the theory columns agreeing.
+# and the report, and the printed table must show the sweeps' two columns agreeing to 1e-9.
 set -euo pipefail
 exe=$1
 out=$2
@@ -17,6 +17,10 @@ for f in fig4 fig9a fig9b fig10 fig11 fig14 fig15 fig16; do
   grep -q "$f.png" "$out/report.html" || { echo "report.html does not show $f"; missing=$((missing + 1)); }
 done
 echo "$log" | grep -q "report.html" || { echo "demo did not print the report's path"; missing=$((missing + 1)); }
+for f in fig4 fig9a fig9b fig14 fig15; do  # column 3 of the table: max |closed form - numeric|
+  echo "$log" | awk -v f="$f" '$1 == f && $3 + 0 < 1e-9 { ok = 1 } END { exit !ok }' ||
+    { echo "table row $f: closed form and numeric differ"; missing=$((missing + 1)); }
+done
 if [ "$missing" -ne 0 ]; then
   echo "$log"
   exit 1

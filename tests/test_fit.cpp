@@ -60,7 +60,6 @@ TEST(Fit, NoisyEstimatesLieWithinTheirUncertainty) {
   EXPECT_GE(inside_A, 180);
   EXPECT_GE(inside_w, 180);
   EXPECT_GE(inside_z, 180);
-  EXPECT_LE(inside_A, 200);
   // The scatter's standard deviation, estimated from 200 draws, is good to ~5%: allow 3 of those.
   const double scatter = std::sqrt(sum2 / runs - (sum / runs) * (sum / runs));
   EXPECT_NEAR(sigma_sum / runs / scatter, 1.0, 0.15);

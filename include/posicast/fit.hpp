@@ -10,7 +10,8 @@ namespace posicast {
 
 struct SinusoidFit {
   double amplitude = 0.0;        // envelope at t_ref
-  double amplitude_sigma = 0.0;  // 1-sigma
+  double amplitude_sigma = 0.0;  // 1-sigma, linearized (valid when amplitude >> sigma)
+  double ab_sigma_max = 0.0;     // 1-sigma of (a, b) along its worst direction
   double phase = 0.0;            // y - c = amplitude e^{-sigma tau} cos(wd tau + phase)
   double offset = 0.0;
   double wd = 0.0;
