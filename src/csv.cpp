@@ -55,19 +55,31 @@ CsvReader::~CsvReader() {
   if (file_ != nullptr) std::fclose(file_);
 }
 
+// Lines end at LF, CR LF or a lone CR.
 bool CsvReader::read_line() {
   line_.clear();
-  int c = 0;
   bool any = false;
-  while ((c = std::getc(file_)) != EOF) {
-    any = true;
-    if (c == '\n') break;
-    if (c == '\r') {  // CR LF or a lone CR ends the line
-      const int next = std::getc(file_);
-      if (next != '\n' && next != EOF) std::ungetc(next, file_);
-      break;
+  for (;;) {
+    if (pos_ == len_) {
+      len_ = std::fread(buffer_.data(), 1, buffer_.size(), file_);
+      pos_ = 0;
+      if (len_ == 0) break;
     }
-    line_.push_back(static_cast<char>(c));
+    if (skip_lf_) {
+      skip_lf_ = false;
+      if (buffer_[pos_] == '\n' && ++pos_ == len_) continue;
+    }
+    const char* begin = buffer_.data() + pos_;
+    const char* end = buffer_.data() + len_;
+    const char* p = begin;
+    while (p != end && *p != '\n' && *p != '\r') ++p;
+    line_.append(begin, p);
+    any = true;
+    pos_ += static_cast<std::size_t>(p - begin);
+    if (p == end) continue;  // the line goes on in the next block
+    skip_lf_ = *p == '\r';
+    ++pos_;
+    break;
   }
   if (any) ++line_no_;
   return any;

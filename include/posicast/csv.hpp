@@ -35,6 +35,10 @@ class CsvReader {
   std::string path_;
   std::FILE* file_ = nullptr;
   std::string line_;
+  std::vector<char> buffer_ = std::vector<char>(1 << 16);  // read in blocks, split lines in memory
+  std::size_t pos_ = 0;
+  std::size_t len_ = 0;
+  bool skip_lf_ = false;  // the last line ended with CR: a LF right after it belongs to it
   std::size_t line_no_ = 0;
   std::size_t rows_ = 0;
   double last_t_ = 0.0;
