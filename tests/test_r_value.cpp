@@ -147,3 +147,21 @@ TEST(PhasorSequence, ReanchoredRecurrenceStaysExactOver1e9Samples) {
   worst = std::max(worst, std::abs(last - w.at(n - 1)));
   EXPECT_LT(worst, 1e-12);  // an R-value summed from these is good to ~1e-12 H per unit of variation
 }
+
+TEST(RValue, UniformSamplesAcrossManyBlocksDenseAndSparse) {
+  // 10 blocks of 1024 samples: blocks where every sample changes use the phasor recurrences,
+  // blocks with few changes weigh those directly; both must match the exact path.
+  const Mode m(2.0, 0.03);
+  const double dt = 2e-3;
+  std::vector<double> t, u;
+  for (int k = 0; k < 10240; ++k) {
+    t.push_back(k * dt);
+    const bool dense = (k / 1024) % 2 == 0;
+    u.push_back(dense ? std::sin(0.01 * k) : std::floor(k / 300.0) * 0.1);
+  }
+  for (Interp interp : {Interp::hold, Interp::linear}) {
+    const RValue exact = r_value(t, u, interp, m);
+    const RValue fast = r_value_uniform(0.0, dt, u, interp, m);
+    EXPECT_NEAR(std::abs(fast.R - exact.R), 0.0, 1e-12 * std::abs(exact.R) + 1e-13);
+  }
+}

@@ -28,8 +28,10 @@ RValue r_value(std::span<const double> t, std::span<const double> u, Interp inte
                const Mode& mode);
 
 // Uniformly sampled command u_k at t0 + k dt, without building a PiecewiseLinear: the weights
-// e^{lambda t_k - sigma t_f} come from PhasorSequence, so the cost is a few multiplications per
-// sample. Same conventions and result as the span overload above.
+// e^{lambda t_k - sigma t_f} come from four interleaved recurrences (step e^{4 lambda dt}),
+// re-anchored to PhasorSequence::at every 1024 samples, so the cost is a few multiplications per
+// sample; blocks with at most 8 changes weigh just those. Same conventions and result as the
+// span overload above (RValue.UniformSamplesMatchThePiecewiseLinearPath).
 RValue r_value_uniform(double t0, double dt, std::span<const double> u, Interp interp,
                        const Mode& mode);
 
