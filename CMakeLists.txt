@@ -35,6 +35,7 @@ add_library(posicast
   src/piecewise_linear.cpp
   src/static_map.cpp
   src/actuator.cpp
+  src/chain_stream.cpp
   src/r_value.cpp
   src/closed_form.cpp
   src/plant.cpp

@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "posicast/chain_stream.hpp"
 
 namespace posicast::cli {
 

@@ -132,24 +132,4 @@ std::vector<PiecewiseLinear> Chain::stages(const PiecewiseLinear& x) const {
   return out;
 }
 
-ChainStream::ChainStream(const Chain& chain, double dt) {
-  require(check::positive(dt), "dt");
-  blocks_.reserve(chain.blocks().size());
-  for (const auto& b : chain.blocks()) {
-    std::visit(
-        [&](const auto& blk) {
-          if constexpr (std::is_same_v<std::decay_t<decltype(blk)>, RateLimiter>)
-            blocks_.emplace_back(Slew{blk.rate * dt});
-          else blocks_.emplace_back(blk);
-        },
-        b);
-  }
-}
-
-
-void ChainStream::reset() noexcept {
-  for (auto& b : blocks_)
-    if (auto* s = std::get_if<Slew>(&b)) s->y = 0.0;
-}
-
 }  // namespace posicast

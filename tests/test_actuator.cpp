@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "posicast/actuator.hpp"
+#include "posicast/chain_stream.hpp"
 #include "posicast/error.hpp"
 #include "support.hpp"
 

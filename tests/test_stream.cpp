@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "posicast/actuator.hpp"
+#include "posicast/chain_stream.hpp"
 #include "posicast/error.hpp"
 #include "posicast/plant.hpp"
 #include "posicast/predict.hpp"

@@ -65,47 +65,4 @@ class Chain {
   std::vector<Block> blocks_;
 };
 
-// Sample-by-sample chain at step dt. A rate limiter moves at most rate*dt per sample, which is
-// the exact continuous limiter sampled at t_k for a held input.
-class ChainStream {
- public:
-  ChainStream(const Chain& chain, double dt);
-  double step(double u) noexcept { return step(u, nullptr); }
-  // Like step, and writes the output of every block into stage_out[0..size()).
-  double step(double u, double* stage_out) noexcept {  // inline: it runs once per sample
-    for (std::size_t i = 0; i < blocks_.size(); ++i) {
-      u = apply_block(blocks_[i], u);
-      if (stage_out != nullptr) stage_out[i] = u;
-    }
-    return u;
-  }
-  void reset() noexcept;
-  std::size_t size() const noexcept { return blocks_.size(); }
-
- private:
-  struct Slew {
-    double max_step;
-    double y = 0.0;
-    double operator()(double x) noexcept {
-      // clamp(x, y - step, y + step): the two bounds do not wait on each other, so a sample
-      // waits on the previous one for less time than y += clamp(x - y, ...) would take.
-      y = std::min(std::max(x, y - max_step), y + max_step);
-      return y;
-    }
-  };
-  using StreamBlock = std::variant<DeadZone, InverseDeadZone, Saturation, Slew>;
-  // One block on one sample: a switch on the index (a jump table), cheaper per sample than
-  // std::visit, which must also handle a valueless variant.
-  static double apply_block(StreamBlock& block, double u) noexcept {
-    switch (block.index()) {
-      case 0: return (*std::get_if<0>(&block))(u);
-      case 1: return (*std::get_if<1>(&block))(u);
-      case 2: return (*std::get_if<2>(&block))(u);
-      default: return (*std::get_if<3>(&block))(u);
-    }
-  }
-  static_assert(std::variant_size_v<StreamBlock> == 4, "apply_block handles four kinds");
-  std::vector<StreamBlock> blocks_;
-};
-
 }  // namespace posicast

@@ -7,6 +7,7 @@
 #include "posicast/shaper_stream.hpp"
 #include "posicast/static_map.hpp"
 #include "posicast/actuator.hpp"
+#include "posicast/chain_stream.hpp"
 #include "posicast/plant.hpp"
 #include "posicast/r_value.hpp"
 #include "posicast/closed_form.hpp"

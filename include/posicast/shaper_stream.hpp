@@ -1,6 +1,7 @@
 #pragma once
 // Real-time shaping filter: one call per sample at a fixed dt, state preallocated at
 // construction, no allocation and no exception per sample.
+#include <bit>
 #include <cstddef>
 #include <vector>
 
@@ -8,36 +9,86 @@
 
 namespace posicast {
 
+namespace detail {
+// sum_i g[i] w[-d[i]] over n delayed taps, in the one order that step() and the block FIR share,
+// so that both give the same bits.
+template <std::size_t N>
+inline double delayed_sum(const double* w, const std::size_t* d, const double* g) noexcept {
+  if constexpr (N == 0) {
+    return 0.0;
+  } else {
+    double r = g[0] * w[-static_cast<std::ptrdiff_t>(d[0])];
+    for (std::size_t i = 1; i < N; ++i) r += g[i] * w[-static_cast<std::ptrdiff_t>(d[i])];
+    return r;
+  }
+}
+inline double delayed_sum(const double* w, const std::size_t* d, const double* g, std::size_t n) noexcept {
+  double r = n == 0 ? 0.0 : g[0] * w[-static_cast<std::ptrdiff_t>(d[0])];
+  for (std::size_t i = 1; i < n; ++i) r += g[i] * w[-static_cast<std::ptrdiff_t>(d[i])];
+  return r;
+}
+}  // namespace detail
+
 class ShaperStream {
  public:
-  // Realizes the shaper on the grid of step dt (see GridPlacement). Throws Error on bad dt.
-  ShaperStream(const Shaper& shaper, double dt, GridPlacement placement = GridPlacement::split);
+  // The shaper realized on the grid of step dt: y_k = lead u_k + sum_i gain[i] u_{k - delay[i]}.
+  struct Taps {
+    Shaper realized;
+    double dt = 0.0;
+    double lead = 0.0;               // the gain of the undelayed tap (0 if there is none)
+    std::vector<std::size_t> delay;  // the delayed taps, in samples (>= 1), increasing
+    std::vector<double> gain;
+  };
+  // Throws Error on a bad dt (see GridPlacement for how off-grid impulses are placed).
+  static Taps realize(const Shaper& shaper, double dt, GridPlacement placement);
 
-  // Feeds sample u_k (held over [t_k, t_k + dt)) and returns the shaped sample y_k.
+  // The constructor only realizes, copies and allocates, so a local ShaperStream's index can
+  // live in a register in a caller's sample loop.
+  ShaperStream(const Shaper& shaper, double dt, GridPlacement placement = GridPlacement::split)
+      : ShaperStream(realize(shaper, dt, placement)) {}
+
+  // Feeds sample u_k (held over [t_k, t_k + dt)) and returns the shaped sample y_k. The new
+  // sample enters through lead alone, so its path to the output is one multiply and one add.
   double step(double u) noexcept {  // inline: it runs once per sample
-    history_[head_] = u;
-    double y = 0.0;
-    for (std::size_t i = 0; i < delay_.size(); ++i) y += gain_[i] * history_[(head_ - delay_[i]) & mask_];
-    head_ = (head_ + 1) & mask_;
-    return y;
+    const double* w = push(u);
+    const std::size_t* d = taps_.delay.data();
+    const double* g = taps_.gain.data();
+    double r;
+    switch (taps_.delay.size()) {  // the common sizes unrolled: no loop overhead per sample
+      case 0: r = detail::delayed_sum<0>(w, d, g); break;
+      case 1: r = detail::delayed_sum<1>(w, d, g); break;
+      case 2: r = detail::delayed_sum<2>(w, d, g); break;
+      case 3: r = detail::delayed_sum<3>(w, d, g); break;
+      default: r = detail::delayed_sum(w, d, g, taps_.delay.size()); break;
+    }
+    return taps_.lead * u + r;
   }
   // Shapes a whole buffer in place of a loop of step(); in and out may be the same buffer.
   void process(const double* in, double* out, std::size_t n) noexcept;
   void reset() noexcept;
 
   // The impulses actually applied; residual_vibration(realized(), mode) is what the grid leaves.
-  const Shaper& realized() const noexcept { return realized_; }
-  double dt() const noexcept { return dt_; }
-  std::size_t delay_samples() const noexcept { return max_delay_; }
+  const Shaper& realized() const noexcept { return taps_.realized; }
+  double dt() const noexcept { return taps_.dt; }
+  std::size_t delay_samples() const noexcept { return taps_.delay.empty() ? 0 : taps_.delay.back(); }
 
  private:
-  Shaper realized_;
-  double dt_;
-  std::size_t max_delay_;
-  std::vector<std::size_t> delay_;  // per tap, in samples
-  std::vector<double> gain_;        // per tap
-  std::vector<double> history_;     // circular buffer, power-of-two length
-  std::size_t mask_;
+  explicit ShaperStream(Taps taps)  // taps from realize()
+      : taps_(std::move(taps)), size_(std::bit_ceil(delay_samples() + 1)), history_(2 * size_, 0.0) {}
+  // Stores u_k twice, at head and head + size, so that the last size samples are always one
+  // contiguous window: returns w with w[-d] = u_{k-d} for 0 <= d < size, no wrap-around masks.
+  const double* push(double u) noexcept {
+    double* h = history_.data();
+    h[head_] = u;
+    h[head_ + size_] = u;
+    const double* w = h + head_ + size_;
+    head_ = (head_ + 1) & (size_ - 1);
+    return w;
+  }
+
+  Taps taps_;
+  std::size_t size_;             // a power of two above the longest delay
+  std::vector<double> history_;  // 2 * size_: the mirrored circular buffer
   std::size_t head_ = 0;
 };
 

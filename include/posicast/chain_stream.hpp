@@ -1,0 +1,101 @@
+#pragma once
+// A chain of actuator blocks sample by sample (noexcept, allocation-free after construction).
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "posicast/actuator.hpp"
+
+namespace posicast {
+
+// An odd, monotone static map: f(x) = sgn(x) g(|x|), g(t) = 0 for t <= z, else min(t + a, hi),
+// with z + a >= 0 so that g >= 0. A dead-zone (z = d, a = -d), an inverse dead-zone (a = d_m,
+// eq. 25) and a saturation (hi = limit) are each one, bit for bit, and so is any run of them
+// (then()), up to the rounding of the sums of their offsets.
+struct OddMap {
+  double z = 0.0;
+  double a = 0.0;
+  double hi = std::numeric_limits<double>::infinity();
+
+  double operator()(double x) const noexcept {
+    const double t = std::abs(x);
+    // copysign takes |g|, so a g rounded just below zero cannot flip the sign; the zero of the
+    // threshold is chosen last, so it is +0 for negative x too. The compiler makes the choice a
+    // branch: a command crosses the threshold rarely, and a predicted branch is shorter than a
+    // blend (4.2 against 4.8 ns per sample of bench ChainStream, docs/performance.md).
+    const double y = std::copysign(std::min(t + a, hi), x);
+    return t > z ? y : 0.0;
+  }
+  // This map, then next. Keeps z + a >= 0, so g > 0 just above z (it holds for every block).
+  OddMap then(const OddMap& next) const noexcept;
+  bool identity() const noexcept { return z == 0.0 && a == 0.0 && hi == std::numeric_limits<double>::infinity(); }
+  // The map of a static block (DeadZone, InverseDeadZone or Saturation).
+  static OddMap of(const DeadZone& b) noexcept { return {b.d, -b.d}; }
+  static OddMap of(const InverseDeadZone& b) noexcept { return {0.0, b.d_m}; }
+  static OddMap of(const Saturation& b) noexcept { return {0.0, 0.0, b.limit}; }
+};
+
+// The chain at step dt. A rate limiter moves at most rate*dt per sample, which is the exact
+// continuous limiter sampled at t_k for a held input. step(u) applies every run of static blocks
+// as one OddMap and keeps the first rate limiter's state in the object itself, so a local
+// ChainStream's state can live in a register in a caller's sample loop; step(u, stage_out)
+// applies the blocks one by one. The two agree to rounding (a few ulps where runs are fused).
+class ChainStream {
+ public:
+  ChainStream(const Chain& chain, double dt) : ChainStream(plan(chain, dt)) {}  // throws Error on bad dt
+
+  double step(double u) noexcept {  // inline: it runs once per sample
+    if (p_.has_head) u = p_.head(u);
+    if (p_.has_slew) {
+      u = p_.slew(u);
+      for (Stage& s : p_.rest) u = s(u);
+    }
+    if (p_.has_tail) u = p_.tail(u);
+    return u;
+  }
+  // Like step, and writes the output of every block into stage_out[0..size()) (if not null).
+  double step(double u, double* stage_out) noexcept;
+  void reset() noexcept;
+  std::size_t size() const noexcept { return p_.blocks.size(); }
+
+ private:
+  struct Slew {
+    double max_step = std::numeric_limits<double>::infinity();
+    double y = 0.0;
+    double operator()(double x) noexcept {
+      // clamp(x, y - step, y + step): the two bounds do not wait on each other, so a sample
+      // waits on the previous one for less time than y += clamp(x - y, ...) would take.
+      y = std::min(std::max(x, y - max_step), y + max_step);
+      return y;
+    }
+  };
+  struct Stage {  // a run of static blocks, then a rate limiter
+    OddMap map;
+    Slew slew;
+    double operator()(double x) noexcept { return slew(map(x)); }
+  };
+  struct BlockStep {  // one block, for step(u, stage_out)
+    OddMap map;
+    std::ptrdiff_t slew = -1;  // -1: static; 0: the first limiter; i: rest[i - 1]
+  };
+  struct Plan {
+    OddMap head;  // the static blocks before the first rate limiter (all of them if none)
+    Slew slew;    // the first rate limiter
+    std::vector<Stage> rest;  // the others, each with the static blocks before it
+    OddMap tail;  // the static blocks after the last rate limiter
+    bool has_head = false, has_slew = false, has_tail = false;
+    std::vector<BlockStep> blocks;
+  };
+  static Plan plan(const Chain& chain, double dt);
+  // Moves from the plan rather than building in place: only the temporary's address reaches the
+  // compiled plan(), so the compiler can keep a local ChainStream's state in registers.
+  explicit ChainStream(Plan&& p) noexcept : p_(std::move(p)) {}
+  Slew& slew_of(std::ptrdiff_t i) noexcept { return i == 0 ? p_.slew : p_.rest[static_cast<std::size_t>(i - 1)].slew; }
+
+  Plan p_;
+};
+
+}  // namespace posicast
