@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test binary per library module, mirroring src/.
-set(POSICAST_UNIT_TESTS mode shaper piecewise_linear actuator r_value closed_form plant stream csv
+set(POSICAST_UNIT_TESTS mode shaper piecewise_linear actuator chain_stream r_value closed_form plant stream csv
     ode fit crane sweep)
 foreach(name IN LISTS POSICAST_UNIT_TESTS)
   add_executable(test_${name} test_${name}.cpp)

@@ -174,6 +174,55 @@ TEST(RealTime, NoHeapAllocationPerSample) {
   EXPECT_EQ(g_allocations.load() - before_count, 1);
 }
 
+TEST(ShaperStream, EveryTapLayoutIsExactAndTheBlockApiGivesTheSameBits) {
+  // 0 to 8 delayed taps, with and without an undelayed one: the unrolled sizes, the loop beyond
+  // them, and the block FIR's one-pass and chunked forms.
+  const double dt = 0.01;
+  const Mode m(3.0, 0.05);
+  const std::vector<Shaper> shapers = {
+      Shaper(),                                                  // lead only
+      Shaper({{0.05, 1.0}}, "delay"),                            // one delayed tap, no lead
+      Shaper({{0.03, 0.25}, {0.2, 0.75}}, "delayed pair"),       // two delayed taps, no lead
+      zv_shaper(Mode(pi / 0.25)),                                // lead + 1 (on the grid)
+      zv_shaper(m),                                              // lead + 2 (split)
+      convolve(zv_shaper(m), zv_shaper(m)),                      // lead + 4 (split)
+      convolve(convolve(zv_shaper(m), zv_shaper(m)), zv_shaper(Mode(7.0, 0.1))),  // lead + 8
+  };
+  for (const Shaper& sh : shapers) {
+    ShaperStream a(sh, dt);
+    ShaperStream b(sh, dt);
+    const auto u = staircase(3000, 43);
+    const auto t = grid(u.size(), dt);
+    const PiecewiseLinear exact = shape(PiecewiseLinear::from_samples(t, u, Interp::hold), a.realized());
+    std::vector<double> block(u.size());
+    b.process(u.data(), block.data(), 1000);
+    b.process(u.data() + 1000, block.data() + 1000, u.size() - 1000);
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      const double y = a.step(u[k]);
+      ASSERT_NEAR(y, exact(t[k] + dt / 2), 1e-13) << sh.type() << " k=" << k;
+      ASSERT_EQ(y, block[k]) << sh.type() << " k=" << k;
+    }
+  }
+}
+
+TEST(Streams, ResetStartsOverFromRest) {
+  const Mode m(3.0, 0.05);
+  const double dt = 0.01;
+  ShaperStream s(zv_shaper(m), dt);
+  ShaperStream s0(zv_shaper(m), dt);
+  PlantStream p(SecondOrderPlant::crane_payload(m), dt);
+  PlantStream p0(SecondOrderPlant::crane_payload(m), dt);
+  const auto u = staircase(700, 37);
+  for (double x : u) p.step(s.step(x));
+  s.reset();
+  p.reset();
+  EXPECT_EQ(p.state().x1, 0.0);
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    ASSERT_EQ(s.step(u[k]), s0.step(u[k])) << k;
+    ASSERT_EQ(p.step(u[k]), p0.step(u[k])) << k;
+  }
+}
+
 TEST(ShaperStream, BlockApiEqualsPerSampleCalls) {
   const Mode m(3.0, 0.05);
   const Shaper s = convolve(zv_shaper(m), zv_shaper(m));

@@ -1,0 +1,181 @@
+// The per-sample chain: fused static maps against the blocks one by one, and the stream against
+// the exact piecewise-linear path.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "posicast/actuator.hpp"
+#include "posicast/chain_stream.hpp"
+#include "posicast/error.hpp"
+#include "support.hpp"
+
+using namespace posicast;
+
+namespace {
+template <class B>
+class OddMapOf : public ::testing::Test {};
+using StaticBlocks = ::testing::Types<DeadZone, InverseDeadZone, Saturation>;
+TYPED_TEST_SUITE(OddMapOf, StaticBlocks);
+
+// Inputs that probe every branch: zero, both signs, the block's own parameter exactly, tiny
+// and huge values.
+std::vector<double> probes(double p) {
+  std::vector<double> x = {0.0, -0.0, p, -p, std::nextafter(p, 0.0), std::nextafter(p, 10.0), 1e-300, -1e-300, 1e300, -1e300};
+  for (int i = 0; i < 2000; ++i) x.push_back(test::uniform(-3.0, 3.0));
+  return x;
+}
+
+// A random chain of static blocks (a dead-zone may follow an inverse dead-zone and so on).
+Chain random_static_chain(int n) {
+  Chain c;
+  for (int i = 0; i < n; ++i) {
+    const double p = test::uniform(0.0, 1.0);
+    const double pick = test::uniform(0.0, 3.0);
+    if (pick < 1.0) c.then(DeadZone(p));
+    else if (pick < 2.0) c.then(InverseDeadZone(p));
+    else c.then(Saturation(p + 0.05));
+  }
+  return c;
+}
+
+double one_by_one(const Chain& c, double x) {
+  for (const Block& b : c.blocks())
+    x = std::visit(
+        [&](const auto& blk) -> double {
+          if constexpr (std::is_same_v<std::decay_t<decltype(blk)>, RateLimiter>) return x;
+          else return blk(x);
+        },
+        b);
+  return x;
+}
+
+OddMap fused(const Chain& c) {
+  OddMap m;
+  for (const Block& b : c.blocks())
+    std::visit(
+        [&](const auto& blk) {
+          if constexpr (!std::is_same_v<std::decay_t<decltype(blk)>, RateLimiter>) m = m.then(OddMap::of(blk));
+        },
+        b);
+  return m;
+}
+}  // namespace
+
+TYPED_TEST(OddMapOf, IsTheBlockBitForBitAndNeverNegativeZero) {
+  for (double p : {0.0, 0.1, 0.37, 2.0}) {
+    if (std::is_same_v<TypeParam, Saturation> && p == 0.0) continue;  // a limit must be positive
+    const TypeParam blk(p);
+    const OddMap m = OddMap::of(blk);
+    for (double x : probes(p)) {
+      ASSERT_EQ(m(x), blk(x)) << "p=" << p << " x=" << x;
+      if (m(x) == 0.0) ASSERT_FALSE(std::signbit(m(x))) << x;
+    }
+  }
+}
+
+TEST(OddMap, IdentityAndComposition) {
+  EXPECT_TRUE(OddMap{}.identity());
+  EXPECT_FALSE(OddMap::of(DeadZone(0.1)).identity());
+  EXPECT_TRUE(OddMap::of(DeadZone(0.0)).identity());
+  // Saturation then a wider dead-zone: nothing gets through.
+  const OddMap none = OddMap::of(Saturation(0.5)).then(OddMap::of(DeadZone(0.6)));
+  for (double x : {0.1, 0.5, 3.0, -7.0, 1e300}) EXPECT_EQ(none(x), 0.0);
+  // Dead-zone then inverse dead-zone of the same width: a jump from 0 to d at |x| = d.
+  const OddMap jump = OddMap::of(DeadZone(0.3)).then(OddMap::of(InverseDeadZone(0.3)));
+  EXPECT_EQ(jump(0.3), 0.0);
+  EXPECT_EQ(jump(-0.2), 0.0);
+  EXPECT_DOUBLE_EQ(jump(0.5), 0.5);
+  EXPECT_DOUBLE_EQ(jump(-0.5), -0.5);
+}
+
+TEST(OddMap, AnyRunOfStaticBlocksFusesToOneMapUpToRounding) {
+  // The fused map differs from the blocks one by one only by the rounding of the summed offsets:
+  // a few ulps of the largest magnitude involved (inputs and parameters are O(1) here).
+  int compared = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Chain c = random_static_chain(1 + i % 6);
+    const OddMap m = fused(c);
+    double last = -std::numeric_limits<double>::infinity();
+    std::vector<double> xs;
+    for (int j = 0; j < 200; ++j) xs.push_back(test::uniform(-4.0, 4.0));
+    std::sort(xs.begin(), xs.end());
+    for (double x : xs) {
+      ASSERT_NEAR(m(x), one_by_one(c, x), 4e-15) << "chain " << i << " x=" << x;
+      ASSERT_EQ(m(-x), -m(x));  // odd
+      ASSERT_GE(m(x), last);    // monotone
+      last = m(x);
+      ++compared;
+    }
+    ASSERT_EQ(m(0.0), 0.0);
+  }
+  EXPECT_EQ(compared, 400000);
+}
+
+namespace {
+// A random drive: static blocks and up to three rate limiters in any order.
+Chain random_drive(int n) {
+  Chain c;
+  for (int i = 0; i < n; ++i) {
+    const double pick = test::uniform(0.0, 4.0);
+    const double p = test::uniform(0.0, 0.6);
+    if (pick < 1.0) c.then(DeadZone(p));
+    else if (pick < 2.0) c.then(InverseDeadZone(p));
+    else if (pick < 3.0) c.then(Saturation(p + 0.5));
+    else c.then(RateLimiter(test::uniform(0.5, 20.0)));
+  }
+  return c;
+}
+}  // namespace
+
+TEST(ChainStream, FusedStepAgreesWithBlockByBlockAndWithTheExactPath) {
+  const double dt = 0.01;
+  for (int i = 0; i < 300; ++i) {
+    const Chain chain = random_drive(1 + i % 7);
+    ChainStream fast(chain, dt);
+    ChainStream staged(chain, dt);
+    ASSERT_EQ(staged.size(), chain.blocks().size());
+    std::vector<double> t;
+    std::vector<double> u;
+    double level = 0.0;
+    for (int k = 0; k < 600; ++k) {
+      if (k % 53 == 0) level = test::uniform(-2.0, 2.0);
+      t.push_back(k * dt);
+      u.push_back(level);
+    }
+    // Static blocks are pointwise, and one rate limiter's output is its exact ramp for the held
+    // input sampled a step later (see the header): without a limiter the stream is the exact
+    // output mid-sample, with one it is the exact output at t_k + dt. A second limiter sees
+    // samples of a ramp instead of the ramp, so there only the two stream paths are compared.
+    const PiecewiseLinear exact = chain.apply(PiecewiseLinear::from_samples(t, u, Interp::hold));
+    int limiters = 0;
+    for (const Block& b : chain.blocks()) limiters += std::holds_alternative<RateLimiter>(b);
+    std::vector<double> out(chain.blocks().size());
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      const double y = fast.step(u[k]);
+      const double z = staged.step(u[k], out.data());
+      ASSERT_EQ(z, out.back());
+      ASSERT_NEAR(y, z, 1e-13) << "chain " << i << " k=" << k;
+      if (limiters == 0) ASSERT_NEAR(y, exact(t[k] + dt / 2), 1e-12) << "chain " << i << " k=" << k;
+      // (An inverse dead-zone after the limiter jumps where the ramp crosses zero; a sample that
+      // lands on the crossing takes the value at it, the exact path the one just after.)
+      const double te = t[k] + dt;
+      const bool on_jump = std::abs(exact(te - 1e-9) - exact(te + 1e-9)) > 1e-6;
+      if (limiters == 1 && !on_jump) ASSERT_NEAR(y, exact(te), 1e-12) << "chain " << i << " k=" << k;
+    }
+  }
+}
+
+TEST(ChainStream, ResetStartsOverFromRest) {
+  const Chain chain({InverseDeadZone(0.1), RateLimiter(2.0), DeadZone(0.05), RateLimiter(1.0), Saturation(0.8)});
+  ChainStream a(chain, 0.01);
+  ChainStream b(chain, 0.01);
+  for (int k = 0; k < 500; ++k) a.step(std::sin(0.03 * k));
+  a.reset();
+  for (int k = 0; k < 500; ++k) ASSERT_EQ(a.step(std::cos(0.02 * k)), b.step(std::cos(0.02 * k))) << k;
+  EXPECT_THROW(ChainStream(chain, 0.0), Error);
+}
