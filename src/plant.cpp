@@ -115,36 +115,25 @@ Residual SecondOrderPlant::residual(const PlantState& x, double u_final) const n
 
 double SecondOrderPlant::p_unit() const noexcept { return residual(PlantState{}, 1.0).amplitude; }
 
-namespace {
-using ld = long double;
-// Phi(tau) - I and Gamma(tau) for the companion form, in long double and without cancellation:
-// e^{A tau} - I = (e^{-sigma tau} cos(wd tau) - 1) I + e^{-sigma tau} sin(wd tau)/wd (A + sigma I),
-// with e cos - 1 = expm1(-sigma tau) cos - 2 sin^2(wd tau/2); Gamma = A^{-1}(Phi - I) B.
-struct Zoh {
-  ld d[2][2];
-  ld gamma[2];
-};
-Zoh zoh(const Mode& m, ld tau) {
-  const ld w2 = static_cast<ld>(m.wn()) * static_cast<ld>(m.wn());
-  const ld sg = m.sigma();
-  const ld th = static_cast<ld>(m.wd()) * tau;
-  const ld half = std::sin(th / 2);
-  const ld cm1 = std::expm1(-sg * tau) * std::cos(th) - 2 * half * half;
-  const ld s = std::exp(-sg * tau) * std::sin(th) / static_cast<ld>(m.wd());
-  return {{{cm1 + s * sg, s}, {-s * w2, cm1 - s * sg}}, {-(cm1 + s * sg) / w2, s}};
-}
-}  // namespace
-
 PlantStream::Coefficients PlantStream::coefficients(const SecondOrderPlant& plant, double dt) {
   require(check::positive(dt), "dt");
-  const Zoh one = zoh(plant.mode(), dt);
-  const Zoh two = zoh(plant.mode(), 2 * static_cast<ld>(dt));
+  // e^{A dt} - I = (e^{-sigma dt} cos(wd dt) - 1) I + e^{-sigma dt} sin(wd dt)/wd (A + sigma I),
+  // in long double and without cancellation: e cos - 1 = expm1(-sigma dt) cos - 2 sin^2(wd dt/2).
+  using ld = long double;
+  const Mode& m = plant.mode();
+  const ld w2 = static_cast<ld>(m.wn()) * static_cast<ld>(m.wn());
+  const ld sg = m.sigma();
+  const ld th = static_cast<ld>(m.wd()) * static_cast<ld>(dt);
+  const ld half = std::sin(th / 2);
+  const ld cm1 = std::expm1(-sg * static_cast<ld>(dt)) * std::cos(th) - 2 * half * half;
+  const ld s = std::exp(-sg * static_cast<ld>(dt)) * std::sin(th) / static_cast<ld>(m.wd());
   Coefficients k{};
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) k.e[i][j] = static_cast<double>(two.d[i][j]);
-    k.gamma[i] = static_cast<double>(one.gamma[i]);
-    k.phi_gamma[i] = static_cast<double>(two.gamma[i] - one.gamma[i]);  // Gamma(2dt) = Gamma + Phi Gamma
-  }
+  k.d[0][0] = static_cast<double>(cm1 + s * sg);
+  k.d[0][1] = static_cast<double>(s);
+  k.d[1][0] = static_cast<double>(-s * w2);
+  k.d[1][1] = static_cast<double>(cm1 - s * sg);
+  k.gamma[0] = static_cast<double>(-(cm1 + s * sg) / w2);  // Gamma = A^{-1}(Phi - I) B
+  k.gamma[1] = static_cast<double>(s);
   k.c[0] = plant.output({1.0, 0.0});
   k.c[1] = plant.output({0.0, 1.0});
   return k;

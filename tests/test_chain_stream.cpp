@@ -91,6 +91,7 @@ TEST(OddMap, IdentityAndComposition) {
   EXPECT_EQ(jump(-0.2), 0.0);
   EXPECT_DOUBLE_EQ(jump(0.5), 0.5);
   EXPECT_DOUBLE_EQ(jump(-0.5), -0.5);
+  EXPECT_EQ(jump(std::nan("")), 0.0);  // documented: a NaN command gives 0
 }
 
 TEST(OddMap, AnyRunOfStaticBlocksFusesToOneMapUpToRounding) {

@@ -25,7 +25,8 @@ struct OddMap {
     // copysign takes |g|, so a g rounded just below zero cannot flip the sign; the zero of the
     // threshold is chosen last, so it is +0 for negative x too. The compiler makes the choice a
     // branch: a command crosses the threshold rarely, and a predicted branch is shorter than a
-    // blend (4.2 against 4.8 ns per sample of bench ChainStream, docs/performance.md).
+    // blend (4.2 against 4.8 ns per sample through the chain of bench ChainStream). A NaN input
+    // gives 0 here, where the block functors pass it on.
     const double y = std::copysign(std::min(t + a, hi), x);
     return t > z ? y : 0.0;
   }
@@ -39,7 +40,7 @@ struct OddMap {
 };
 
 // The chain at step dt. A rate limiter moves at most rate*dt per sample, which is the exact
-// continuous limiter sampled at t_k for a held input. step(u) applies every run of static blocks
+// continuous limiter sampled at t_{k+1} for an input held over [t_k, t_{k+1}). step(u) applies every run of static blocks
 // as one OddMap and keeps the first rate limiter's state in the object itself, so a local
 // ChainStream's state can live in a register in a caller's sample loop; step(u, stage_out)
 // applies the blocks one by one. The two agree to rounding (a few ulps where runs are fused).

@@ -51,22 +51,18 @@ class SecondOrderPlant {
   double b0_;
 };
 
-// Sample-by-sample plant at step dt for a held input (exact ZOH discretization,
-// x_{k+1} = Phi x_k + Gamma u_k). Two choices keep it exact and fast:
-// - Increments: x += (Phi2 - I) x + ..., with Phi2 - I evaluated in extended precision. It is
-//   small, so its rounding is tiny and an undamped plant neither gains nor loses amplitude: after
-//   10^9 samples the output is within 1e-14 of exact (Plant.StreamStaysExactOver1e9Samples);
-//   written as x = Phi x + Gamma u with Phi rounded to double, the same run drifts by 5e-8.
-// - Two steps at a time: x_{k+1} = Phi^2 x_{k-1} + Phi Gamma u_{k-1} + Gamma u_k. The state a
-//   sample waits on was made two samples earlier, so consecutive samples overlap and the
-//   loop-carried chain per sample is half a multiply-add long.
+// Sample-by-sample plant at step dt for a held input (exact ZOH discretization). The recurrence
+// is written in increments, x += (Phi - I) x + Gamma u, with Phi - I evaluated in extended
+// precision: it is small, so its rounding is tiny, and an undamped plant neither gains nor loses
+// amplitude. After 10^9 samples the output is within 1e-9 of exact (measured 2.5e-13;
+// Plant.StreamStaysExactOver1e9Samples). Written as x = Phi x + Gamma u with Phi rounded to
+// double, the same run drifts by 5e-8.
 class PlantStream {
  public:
   struct Coefficients {
-    double e[2][2];      // Phi^2 - I
-    double gamma[2];     // Gamma, the input's weight over one step
-    double phi_gamma[2]; // Phi Gamma, the previous input's weight over the next step
-    double c[2];         // output row
+    double d[2][2];   // Phi - I
+    double gamma[2];  // Gamma
+    double c[2];      // output row
   };
   // Throws Error on a bad dt.
   static Coefficients coefficients(const SecondOrderPlant& plant, double dt);
@@ -78,25 +74,21 @@ class PlantStream {
   // Returns y(t_k), then advances the state over [t_k, t_k + dt) with u held.
   double step(double u) noexcept {  // inline: it runs once per sample
     const double y = k_.c[0] * x_.x1 + k_.c[1] * x_.x2;
-    // The small terms are summed first and added to the state once: adding the input last, in
-    // its own rounding, would shorten its path by an add but drifts by 1e-8 over 10^9 samples.
-    const double in1 = k_.phi_gamma[0] * u_prev_ + k_.gamma[0] * u;
-    const double in2 = k_.phi_gamma[1] * u_prev_ + k_.gamma[1] * u;
-    const double x1 = (prev_.x1 + k_.e[0][0] * prev_.x1) + (k_.e[0][1] * prev_.x2 + in1);
-    const double x2 = (prev_.x2 + k_.e[1][1] * prev_.x2) + (k_.e[1][0] * prev_.x1 + in2);
-    prev_ = x_;
+    // Each component's own increment first, then the cross term and input, which are ready
+    // earlier: the loop-carried chain is one multiply and two adds long. The small terms meet
+    // the state in one rounding (adding the input in a rounding of its own drifts by 1e-8 over
+    // 10^9 samples).
+    const double x1 = (x_.x1 + k_.d[0][0] * x_.x1) + (k_.d[0][1] * x_.x2 + k_.gamma[0] * u);
+    const double x2 = (x_.x2 + k_.d[1][1] * x_.x2) + (k_.d[1][0] * x_.x1 + k_.gamma[1] * u);
     x_ = {x1, x2};
-    u_prev_ = u;
     return y;
   }
-  void reset() noexcept { x_ = prev_ = {}; u_prev_ = 0.0; }
+  void reset() noexcept { x_ = {}; }
   const PlantState& state() const noexcept { return x_; }
 
  private:
   Coefficients k_;
-  PlantState x_{};     // x_k
-  PlantState prev_{};  // x_{k-1} (zero before the first sample: at rest)
-  double u_prev_ = 0.0;
+  PlantState x_{};
 };
 
 }  // namespace posicast
