@@ -105,6 +105,7 @@ void bm_ChainStream(benchmark::State& state) {
     double sink = 0.0;
     for (double x : u) sink += p.step(c.step(s.step(x)));
     benchmark::DoNotOptimize(sink);
+    state.counters["sum_y"] = sink;  // bench/compare checks it against the scipy pipeline
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
   // Latency of one sample through the chain, each timed on its own (10^6 samples), and the cost

@@ -17,8 +17,7 @@ OddMap OddMap::then(const OddMap& next) const noexcept {
 ChainStream::Plan ChainStream::plan(const Chain& chain, double dt) {
   require(check::positive(dt), "dt");
   Plan p;
-  OddMap run;  // the static blocks since the last rate limiter
-  bool in_run = false;
+  OddMap run;  // the static blocks since the last rate limiter (identity if none)
   for (const Block& b : chain.blocks()) {
     std::visit(
         [&](const auto& blk) {
@@ -27,7 +26,7 @@ ChainStream::Plan ChainStream::plan(const Chain& chain, double dt) {
             const Slew s{blk.rate * dt};
             if (!p.has_slew) {
               p.head = run;
-              p.has_head = in_run && !run.identity();
+              p.has_head = !run.identity();
               p.slew = s;
               p.has_slew = true;
             } else {
@@ -35,11 +34,9 @@ ChainStream::Plan ChainStream::plan(const Chain& chain, double dt) {
             }
             p.blocks.push_back({OddMap{}, static_cast<std::ptrdiff_t>(p.rest.size())});
             run = OddMap{};
-            in_run = false;
           } else {
             const OddMap m = OddMap::of(blk);
             run = run.then(m);
-            in_run = true;
             p.blocks.push_back({m, -1});
           }
         },
@@ -47,10 +44,10 @@ ChainStream::Plan ChainStream::plan(const Chain& chain, double dt) {
   }
   if (!p.has_slew) {
     p.head = run;
-    p.has_head = in_run && !run.identity();
+    p.has_head = !run.identity();
   } else {
     p.tail = run;
-    p.has_tail = in_run && !run.identity();
+    p.has_tail = !run.identity();
   }
   return p;
 }

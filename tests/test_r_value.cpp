@@ -1,5 +1,9 @@
 #include <cmath>
+#include <algorithm>
 #include <complex>
+#include <limits>
+#include <string>
+#include <vector>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -163,5 +167,28 @@ TEST(RValue, UniformSamplesAcrossManyBlocksDenseAndSparse) {
     const RValue exact = r_value(t, u, interp, m);
     const RValue fast = r_value_uniform(0.0, dt, u, interp, m);
     EXPECT_NEAR(std::abs(fast.R - exact.R), 0.0, 1e-12 * std::abs(exact.R) + 1e-13);
+  }
+}
+
+TEST(RValue, UniformSamplesRefuseNonFiniteSamplesWhereverTheyAre) {
+  // The finiteness check rides along the weighting pass: a NaN or infinity must be caught in
+  // the first sample, a dense block, a sparse block, the last change and a held tail.
+  const Mode m(2.0, 0.05);
+  std::vector<double> u(5000);
+  for (std::size_t k = 0; k < u.size(); ++k) u[k] = k < 1024 ? std::sin(0.01 * k) : (k < 3000 ? 0.5 : 0.25);
+  EXPECT_NO_THROW(r_value_uniform(0.0, 0.01, u, Interp::hold, m));
+  for (std::size_t at : {0u, 17u, 2000u, 3000u, 4999u}) {
+    for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+      std::vector<double> v = u;
+      v[at] = bad;
+      if (at == 4999u) std::fill(v.begin() + 4000, v.end(), bad);  // a held non-finite tail
+      const std::size_t first = at == 4999u ? 4000u : at;
+      try {
+        r_value_uniform(0.0, 0.01, v, Interp::hold, m);
+        ADD_FAILURE() << "no error for a non-finite sample at " << at;
+      } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "sample " + std::to_string(first) + " is not finite");
+      }
+    }
   }
 }
