@@ -25,7 +25,8 @@ TYPED_TEST_SUITE(OddMapOf, StaticBlocks);
 // Inputs that probe every branch: zero, both signs, the block's own parameter exactly, tiny
 // and huge values.
 std::vector<double> probes(double p) {
-  std::vector<double> x = {0.0, -0.0, p, -p, std::nextafter(p, 0.0), std::nextafter(p, 10.0), 1e-300, -1e-300, 1e300, -1e300};
+  std::vector<double> x = {0.0, -0.0, p, -p, std::nextafter(p, 0.0), std::nextafter(p, 10.0), 1e-300, -1e-300,
+                           1e300, -1e300, std::numeric_limits<double>::infinity(), std::nan("")};
   for (int i = 0; i < 2000; ++i) x.push_back(test::uniform(-3.0, 3.0));
   return x;
 }
@@ -55,24 +56,29 @@ double one_by_one(const Chain& c, double x) {
 }
 
 OddMap fused(const Chain& c) {
-  OddMap m;
+  std::vector<OddMap> run;
   for (const Block& b : c.blocks())
     std::visit(
         [&](const auto& blk) {
-          if constexpr (!std::is_same_v<std::decay_t<decltype(blk)>, RateLimiter>) m = m.then(OddMap::of(blk));
+          if constexpr (!std::is_same_v<std::decay_t<decltype(blk)>, RateLimiter>) run.push_back(OddMap::of(blk));
         },
         b);
-  return m;
+  return OddMap::fuse(run);
 }
 }  // namespace
 
-TYPED_TEST(OddMapOf, IsTheBlockBitForBitAndNeverNegativeZero) {
+TYPED_TEST(OddMapOf, EqualsTheBlockAtEveryInputAndGivesPositiveZero) {
   for (double p : {0.0, 0.1, 0.37, 2.0}) {
     if (std::is_same_v<TypeParam, Saturation> && p == 0.0) continue;  // a limit must be positive
     const TypeParam blk(p);
     const OddMap m = OddMap::of(blk);
     for (double x : probes(p)) {
-      ASSERT_EQ(m(x), blk(x)) << "p=" << p << " x=" << x;
+      if (std::isnan(x)) {
+        ASSERT_TRUE(std::isnan(blk(x)));
+        ASSERT_TRUE(std::isnan(m(x)));
+        continue;
+      }
+      ASSERT_EQ(m(x), blk(x)) << "p=" << p << " x=" << x;  // == : the block may give -0
       if (m(x) == 0.0) ASSERT_FALSE(std::signbit(m(x))) << x;
     }
   }
@@ -91,7 +97,26 @@ TEST(OddMap, IdentityAndComposition) {
   EXPECT_EQ(jump(-0.2), 0.0);
   EXPECT_DOUBLE_EQ(jump(0.5), 0.5);
   EXPECT_DOUBLE_EQ(jump(-0.5), -0.5);
-  EXPECT_EQ(jump(std::nan("")), 0.0);  // documented: a NaN command gives 0
+  EXPECT_TRUE(std::isnan(jump(std::nan(""))));
+}
+
+TEST(OddMap, FusedThresholdIsWhereTheBlocksStopGivingZero) {
+  // then() alone would zero t <= 0.2 - (-0.1) = 0.30000000000000004 while the blocks zero
+  // 0.1 + 0.2 - 0.1 - 0.2 <= 0: an ulp apart, which past the inverse dead-zone is a jump of 0.5.
+  const std::vector<OddMap> run = {OddMap::of(DeadZone(0.1)), OddMap::of(DeadZone(0.2)), OddMap::of(InverseDeadZone(0.5))};
+  const OddMap m = OddMap::fuse(run);
+  const Chain chain({DeadZone(0.1), DeadZone(0.2), InverseDeadZone(0.5)});
+  for (double x = 0.29999999999999993; x < 0.3000000000000001; x = std::nextafter(x, 1.0))
+    for (double sx : {x, -x}) ASSERT_NEAR(m(sx), one_by_one(chain, sx), 4e-15) << sx;
+  // And around the threshold of random runs: the first ulps on either side of z.
+  for (int i = 0; i < 3000; ++i) {
+    const Chain c = random_static_chain(2 + i % 5);
+    const OddMap f = fused(c);
+    if (!std::isfinite(f.z)) continue;
+    double x = f.z;
+    for (int k = 0; k < 6; ++k) x = std::nextafter(x, 0.0);
+    for (int k = 0; k < 13; ++k, x = std::nextafter(x, 10.0)) ASSERT_NEAR(f(x), one_by_one(c, x), 4e-15) << i << " " << x;
+  }
 }
 
 TEST(OddMap, AnyRunOfStaticBlocksFusesToOneMapUpToRounding) {
@@ -102,6 +127,15 @@ TEST(OddMap, AnyRunOfStaticBlocksFusesToOneMapUpToRounding) {
     const Chain c = random_static_chain(1 + i % 6);
     const OddMap m = fused(c);
     double last = -std::numeric_limits<double>::infinity();
+    // The closed form alone agrees with the exact threshold to an ulp or so.
+    OddMap closed;
+    for (const Block& b : c.blocks())
+      std::visit(
+          [&](const auto& blk) {
+            if constexpr (!std::is_same_v<std::decay_t<decltype(blk)>, RateLimiter>) closed = closed.then(OddMap::of(blk));
+          },
+          b);
+    if (std::isfinite(m.z)) ASSERT_NEAR(closed.z, m.z, 4e-16 * (1.0 + m.z)) << i;
     std::vector<double> xs;
     for (int j = 0; j < 200; ++j) xs.push_back(test::uniform(-4.0, 4.0));
     std::sort(xs.begin(), xs.end());
@@ -168,6 +202,26 @@ TEST(ChainStream, FusedStepAgreesWithBlockByBlockAndWithTheExactPath) {
       const bool on_jump = std::abs(exact(te - 1e-9) - exact(te + 1e-9)) > 1e-6;
       if (limiters == 1 && !on_jump) ASSERT_NEAR(y, exact(te), 1e-12) << "chain " << i << " k=" << k;
     }
+  }
+}
+
+TEST(ChainStream, ANanSampleHoldsEveryLimiterOnBothPaths) {
+  for (const Chain& chain : {Chain({RateLimiter(1.0), RateLimiter(2.0)}), Chain({DeadZone(0.0), RateLimiter(1.0)}),
+                             Chain({InverseDeadZone(0.1), RateLimiter(1.0), DeadZone(0.05)})}) {
+    ChainStream fast(chain, 0.01);
+    ChainStream staged(chain, 0.01);
+    std::vector<double> out(chain.blocks().size());
+    double before = 0.0;
+    for (int k = 0; k < 50; ++k) before = fast.step(0.3), staged.step(0.3, out.data());
+    const double held = fast.step(std::nan(""));
+    staged.step(std::nan(""), out.data());
+    for (int k = 0; k < 5; ++k) {
+      const double y = fast.step(1.0);
+      ASSERT_NEAR(y, staged.step(1.0, out.data()), 1e-15);
+      ASSERT_TRUE(std::isfinite(y));
+      ASSERT_LE(y, before + 0.01 * (k + 1) + 1e-12);  // still rate-limited after the NaN
+    }
+    (void)held;
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -13,8 +14,9 @@ namespace posicast {
 
 // An odd, monotone static map: f(x) = sgn(x) g(|x|), g(t) = 0 for t <= z, else min(t + a, hi),
 // with z + a >= 0 so that g >= 0. A dead-zone (z = d, a = -d), an inverse dead-zone (a = d_m,
-// eq. 25) and a saturation (hi = limit) are each one, bit for bit, and so is any run of them
-// (then()), up to the rounding of the sums of their offsets.
+// eq. 25) and a saturation (hi = limit) are each one, equal to the block at every input (NaN
+// included; a zero comes out as +0), and so is any run of them (fuse()), up to the rounding of the
+// sums of their offsets.
 struct OddMap {
   double z = 0.0;
   double a = 0.0;
@@ -23,15 +25,19 @@ struct OddMap {
   double operator()(double x) const noexcept {
     const double t = std::abs(x);
     // copysign takes |g|, so a g rounded just below zero cannot flip the sign; the zero of the
-    // threshold is chosen last, so it is +0 for negative x too. The compiler makes the choice a
-    // branch: a command crosses the threshold rarely, and a predicted branch is shorter than a
-    // blend (4.2 against 4.8 ns per sample through the chain of bench ChainStream). A NaN input
-    // gives 0 here, where the block functors pass it on.
+    // threshold is chosen last, so it is +0 for negative x too, and a NaN passes through. The
+    // compiler makes the choice a branch: a command crosses the threshold rarely, and a
+    // predicted branch is shorter than a blend (4.2 against 4.8 ns per sample through the chain
+    // of bench ChainStream).
     const double y = std::copysign(std::min(t + a, hi), x);
-    return t > z ? y : 0.0;
+    return t <= z ? 0.0 : y;
   }
-  // This map, then next. Keeps z + a >= 0, so g > 0 just above z (it holds for every block).
+  // This map, then next, in closed form (docs/theory.md): exact but for rounding, which can move
+  // the threshold by an ulp.
   OddMap then(const OddMap& next) const noexcept;
+  // A run of maps applied in order, as one map: then() with the threshold put exactly where the
+  // maps in sequence stop giving zero, so the fused map is zero exactly where they are.
+  static OddMap fuse(std::span<const OddMap> run) noexcept;
   bool identity() const noexcept { return z == 0.0 && a == 0.0 && hi == std::numeric_limits<double>::infinity(); }
   // The map of a static block (DeadZone, InverseDeadZone or Saturation).
   static OddMap of(const DeadZone& b) noexcept { return {b.d, -b.d}; }
@@ -43,7 +49,8 @@ struct OddMap {
 // continuous limiter sampled at t_{k+1} for an input held over [t_k, t_{k+1}). step(u) applies every run of static blocks
 // as one OddMap and keeps the first rate limiter's state in the object itself, so a local
 // ChainStream's state can live in a register in a caller's sample loop; step(u, stage_out)
-// applies the blocks one by one. The two agree to rounding (a few ulps where runs are fused).
+// applies the blocks one by one. The two agree to rounding (a few ulps where runs are fused: the
+// fused maps are zero exactly where the blocks are, so no jump of an inverse dead-zone moves).
 class ChainStream {
  public:
   ChainStream(const Chain& chain, double dt) : ChainStream(plan(chain, dt)) {}  // throws Error on bad dt
@@ -68,8 +75,9 @@ class ChainStream {
     double y = 0.0;
     double operator()(double x) noexcept {
       // clamp(x, y - step, y + step): the two bounds do not wait on each other, so a sample
-      // waits on the previous one for less time than y += clamp(x - y, ...) would take.
-      y = std::min(std::max(x, y - max_step), y + max_step);
+      // waits on the previous one for less time than y += clamp(x - y, ...) would take. A NaN
+      // sample holds the output: the limit holds whatever comes in, and y never turns NaN.
+      if (x == x) y = std::min(std::max(x, y - max_step), y + max_step);
       return y;
     }
   };

@@ -11,7 +11,9 @@ namespace posicast {
 
 namespace detail {
 // sum_i g[i] w[-d[i]] over n delayed taps, in the one order that step() and the block FIR share,
-// so that both give the same bits.
+// so that both give the same bits, as long as the caller's compiler does not fuse a * b + c into
+// one rounding where the library's did not (GCC does with -std=gnu++NN and an FMA -march; the
+// library builds with -std=c++20, which keeps every rounding).
 template <std::size_t N>
 inline double delayed_sum(const double* w, const std::size_t* d, const double* g) noexcept {
   if constexpr (N == 0) {
