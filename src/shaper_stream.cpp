@@ -30,7 +30,7 @@ namespace {
 template <std::size_t N>
 void fixed_taps(const double* in, double* out, std::size_t k0, std::size_t k1, double lead,
                 const std::size_t* d, const double* g) noexcept {
-  for (std::size_t k = k0; k < k1; ++k) out[k] = lead * in[k] + detail::delayed_sum<N>(in + k, d, g);
+  for (std::size_t k = k0; k < k1; ++k) out[k] = lead * in[k] + detail::delayed_sum(in + k, d, g, N);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)

@@ -1,4 +1,6 @@
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -17,6 +19,15 @@ using StaticBlocks = ::testing::Types<DeadZone, InverseDeadZone, Saturation>;
 TYPED_TEST_SUITE(StaticBlock, StaticBlocks);
 
 template <class B> B make_block(double p) { return B(p); }
+
+// Inputs that probe every branch: zero, both signs, the block's own parameter exactly, tiny
+// and huge values.
+std::vector<double> probes(double p) {
+  std::vector<double> x = {0.0, -0.0, p, -p, std::nextafter(p, 0.0), std::nextafter(p, 10.0), 1e-300, -1e-300,
+                           1e300, -1e300, std::numeric_limits<double>::infinity(), std::nan("")};
+  for (int i = 0; i < 2000; ++i) x.push_back(test::uniform(-3.0, 3.0));
+  return x;
+}
 }  // namespace
 
 TYPED_TEST(StaticBlock, ExactMapEqualsPointwiseMapAtEveryTime) {
@@ -38,6 +49,23 @@ TYPED_TEST(StaticBlock, IsOddAndMapsZeroToZero) {
   const TypeParam blk = make_block<TypeParam>(0.4);
   EXPECT_EQ(blk(0.0), 0.0);
   for (double x : {0.1, 0.4, 0.7, 3.0}) EXPECT_EQ(blk(-x), -blk(x));
+}
+
+TYPED_TEST(StaticBlock, OddMapEqualsTheBlockAtEveryInputAndGivesPositiveZero) {
+  for (double p : {0.0, 0.1, 0.37, 2.0}) {
+    if (std::is_same_v<TypeParam, Saturation> && p == 0.0) continue;  // a limit must be positive
+    const TypeParam blk(p);
+    const OddMap m = OddMap::of(blk);
+    for (double x : probes(p)) {
+      if (std::isnan(x)) {
+        ASSERT_TRUE(std::isnan(blk(x)));
+        ASSERT_TRUE(std::isnan(m(x)));
+        continue;
+      }
+      ASSERT_EQ(m(x), blk(x)) << "p=" << p << " x=" << x;  // == : the block may give -0
+      if (m(x) == 0.0) ASSERT_FALSE(std::signbit(m(x))) << x;
+    }
+  }
 }
 
 TEST(DeadZone, PointValues) {

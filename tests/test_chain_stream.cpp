@@ -17,29 +17,17 @@
 using namespace posicast;
 
 namespace {
-template <class B>
-class OddMapOf : public ::testing::Test {};
-using StaticBlocks = ::testing::Types<DeadZone, InverseDeadZone, Saturation>;
-TYPED_TEST_SUITE(OddMapOf, StaticBlocks);
-
-// Inputs that probe every branch: zero, both signs, the block's own parameter exactly, tiny
-// and huge values.
-std::vector<double> probes(double p) {
-  std::vector<double> x = {0.0, -0.0, p, -p, std::nextafter(p, 0.0), std::nextafter(p, 10.0), 1e-300, -1e-300,
-                           1e300, -1e300, std::numeric_limits<double>::infinity(), std::nan("")};
-  for (int i = 0; i < 2000; ++i) x.push_back(test::uniform(-3.0, 3.0));
-  return x;
-}
-
-// A random chain of static blocks (a dead-zone may follow an inverse dead-zone and so on).
-Chain random_static_chain(int n) {
+// A random chain: dead-zones, inverse dead-zones, saturations and (if limiters) rate limiters in
+// any order, so that every kind may follow every other.
+Chain random_chain(int n, bool limiters) {
   Chain c;
   for (int i = 0; i < n; ++i) {
+    const double pick = test::uniform(0.0, limiters ? 4.0 : 3.0);
     const double p = test::uniform(0.0, 1.0);
-    const double pick = test::uniform(0.0, 3.0);
     if (pick < 1.0) c.then(DeadZone(p));
     else if (pick < 2.0) c.then(InverseDeadZone(p));
-    else c.then(Saturation(p + 0.05));
+    else if (pick < 3.0) c.then(Saturation(p + 0.05));
+    else c.then(RateLimiter(test::uniform(0.5, 20.0)));
   }
   return c;
 }
@@ -55,7 +43,8 @@ double one_by_one(const Chain& c, double x) {
   return x;
 }
 
-OddMap fused(const Chain& c) {
+// The maps of a chain's static blocks, in order.
+std::vector<OddMap> maps_of(const Chain& c) {
   std::vector<OddMap> run;
   for (const Block& b : c.blocks())
     std::visit(
@@ -63,26 +52,11 @@ OddMap fused(const Chain& c) {
           if constexpr (!std::is_same_v<std::decay_t<decltype(blk)>, RateLimiter>) run.push_back(OddMap::of(blk));
         },
         b);
-  return OddMap::fuse(run);
+  return run;
 }
-}  // namespace
 
-TYPED_TEST(OddMapOf, EqualsTheBlockAtEveryInputAndGivesPositiveZero) {
-  for (double p : {0.0, 0.1, 0.37, 2.0}) {
-    if (std::is_same_v<TypeParam, Saturation> && p == 0.0) continue;  // a limit must be positive
-    const TypeParam blk(p);
-    const OddMap m = OddMap::of(blk);
-    for (double x : probes(p)) {
-      if (std::isnan(x)) {
-        ASSERT_TRUE(std::isnan(blk(x)));
-        ASSERT_TRUE(std::isnan(m(x)));
-        continue;
-      }
-      ASSERT_EQ(m(x), blk(x)) << "p=" << p << " x=" << x;  // == : the block may give -0
-      if (m(x) == 0.0) ASSERT_FALSE(std::signbit(m(x))) << x;
-    }
-  }
-}
+OddMap fused(const Chain& c) { return OddMap::fuse(maps_of(c)); }
+}  // namespace
 
 TEST(OddMap, IdentityAndComposition) {
   EXPECT_TRUE(OddMap{}.identity());
@@ -110,7 +84,7 @@ TEST(OddMap, FusedThresholdIsWhereTheBlocksStopGivingZero) {
     for (double sx : {x, -x}) ASSERT_NEAR(m(sx), one_by_one(chain, sx), 4e-15) << sx;
   // And around the threshold of random runs: the first ulps on either side of z.
   for (int i = 0; i < 3000; ++i) {
-    const Chain c = random_static_chain(2 + i % 5);
+    const Chain c = random_chain(2 + i % 5, false);
     const OddMap f = fused(c);
     if (!std::isfinite(f.z)) continue;
     double x = f.z;
@@ -124,17 +98,12 @@ TEST(OddMap, AnyRunOfStaticBlocksFusesToOneMapUpToRounding) {
   // a few ulps of the largest magnitude involved (inputs and parameters are O(1) here).
   int compared = 0;
   for (int i = 0; i < 2000; ++i) {
-    const Chain c = random_static_chain(1 + i % 6);
+    const Chain c = random_chain(1 + i % 6, false);
     const OddMap m = fused(c);
     double last = -std::numeric_limits<double>::infinity();
     // The closed form alone agrees with the exact threshold to an ulp or so.
     OddMap closed;
-    for (const Block& b : c.blocks())
-      std::visit(
-          [&](const auto& blk) {
-            if constexpr (!std::is_same_v<std::decay_t<decltype(blk)>, RateLimiter>) closed = closed.then(OddMap::of(blk));
-          },
-          b);
+    for (const OddMap& f : maps_of(c)) closed = closed.then(f);
     if (std::isfinite(m.z)) ASSERT_NEAR(closed.z, m.z, 4e-16 * (1.0 + m.z)) << i;
     std::vector<double> xs;
     for (int j = 0; j < 200; ++j) xs.push_back(test::uniform(-4.0, 4.0));
@@ -151,26 +120,10 @@ TEST(OddMap, AnyRunOfStaticBlocksFusesToOneMapUpToRounding) {
   EXPECT_EQ(compared, 400000);
 }
 
-namespace {
-// A random drive: static blocks and up to three rate limiters in any order.
-Chain random_drive(int n) {
-  Chain c;
-  for (int i = 0; i < n; ++i) {
-    const double pick = test::uniform(0.0, 4.0);
-    const double p = test::uniform(0.0, 0.6);
-    if (pick < 1.0) c.then(DeadZone(p));
-    else if (pick < 2.0) c.then(InverseDeadZone(p));
-    else if (pick < 3.0) c.then(Saturation(p + 0.5));
-    else c.then(RateLimiter(test::uniform(0.5, 20.0)));
-  }
-  return c;
-}
-}  // namespace
-
 TEST(ChainStream, FusedStepAgreesWithBlockByBlockAndWithTheExactPath) {
   const double dt = 0.01;
   for (int i = 0; i < 300; ++i) {
-    const Chain chain = random_drive(1 + i % 7);
+    const Chain chain = random_chain(1 + i % 7, true);
     ChainStream fast(chain, dt);
     ChainStream staged(chain, dt);
     ASSERT_EQ(staged.size(), chain.blocks().size());
@@ -194,13 +147,14 @@ TEST(ChainStream, FusedStepAgreesWithBlockByBlockAndWithTheExactPath) {
       const double y = fast.step(u[k]);
       const double z = staged.step(u[k], out.data());
       ASSERT_EQ(z, out.back());
-      ASSERT_NEAR(y, z, 1e-13) << "chain " << i << " k=" << k;
-      if (limiters == 0) ASSERT_NEAR(y, exact(t[k] + dt / 2), 1e-12) << "chain " << i << " k=" << k;
+      ASSERT_NEAR(y, z, 4e-15) << "chain " << i << " k=" << k;  // measured 6.7e-16
+      if (limiters == 0) ASSERT_NEAR(y, exact(t[k] + dt / 2), 4e-15) << "chain " << i << " k=" << k;
       // (An inverse dead-zone after the limiter jumps where the ramp crosses zero; a sample that
       // lands on the crossing takes the value at it, the exact path the one just after.)
       const double te = t[k] + dt;
       const bool on_jump = std::abs(exact(te - 1e-9) - exact(te + 1e-9)) > 1e-6;
-      if (limiters == 1 && !on_jump) ASSERT_NEAR(y, exact(te), 1e-12) << "chain " << i << " k=" << k;
+      // The limiter's ramp accumulates a rounding per sample: measured 2.3e-14 over 600 samples.
+      if (limiters == 1 && !on_jump) ASSERT_NEAR(y, exact(te), 1e-13) << "chain " << i << " k=" << k;
     }
   }
 }

@@ -14,16 +14,7 @@ namespace detail {
 // so that both give the same bits, as long as the caller's compiler does not fuse a * b + c into
 // one rounding where the library's did not (GCC does with -std=gnu++NN and an FMA -march; the
 // library builds with -std=c++20, which keeps every rounding).
-template <std::size_t N>
-inline double delayed_sum(const double* w, const std::size_t* d, const double* g) noexcept {
-  if constexpr (N == 0) {
-    return 0.0;
-  } else {
-    double r = g[0] * w[-static_cast<std::ptrdiff_t>(d[0])];
-    for (std::size_t i = 1; i < N; ++i) r += g[i] * w[-static_cast<std::ptrdiff_t>(d[i])];
-    return r;
-  }
-}
+// Called with a constant n, it unrolls: step() and the block FIR do that for the common sizes.
 inline double delayed_sum(const double* w, const std::size_t* d, const double* g, std::size_t n) noexcept {
   double r = n == 0 ? 0.0 : g[0] * w[-static_cast<std::ptrdiff_t>(d[0])];
   for (std::size_t i = 1; i < n; ++i) r += g[i] * w[-static_cast<std::ptrdiff_t>(d[i])];
@@ -55,13 +46,14 @@ class ShaperStream {
     const double* w = push(u);
     const std::size_t* d = taps_.delay.data();
     const double* g = taps_.gain.data();
+    const std::size_t n = taps_.delay.size();
     double r;
-    switch (taps_.delay.size()) {  // the common sizes unrolled: no loop overhead per sample
-      case 0: r = detail::delayed_sum<0>(w, d, g); break;
-      case 1: r = detail::delayed_sum<1>(w, d, g); break;
-      case 2: r = detail::delayed_sum<2>(w, d, g); break;
-      case 3: r = detail::delayed_sum<3>(w, d, g); break;
-      default: r = detail::delayed_sum(w, d, g, taps_.delay.size()); break;
+    switch (n) {  // the common sizes unrolled: no loop overhead per sample
+      case 0: r = detail::delayed_sum(w, d, g, 0); break;
+      case 1: r = detail::delayed_sum(w, d, g, 1); break;
+      case 2: r = detail::delayed_sum(w, d, g, 2); break;
+      case 3: r = detail::delayed_sum(w, d, g, 3); break;
+      default: r = detail::delayed_sum(w, d, g, n); break;
     }
     return taps_.lead * u + r;
   }
