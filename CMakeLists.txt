@@ -1,84 +1,112 @@
 cmake_minimum_required(VERSION 3.25)
-project(posicast VERSION 0.1.0 LANGUAGES CXX)
+project(posicast VERSION 0.2.0 LANGUAGES CXX)
 
+# The layers (docs/architecture.md), each a target and a folder:
+#   posicast::rt        include/posicast/rt, src/rt: per-sample blocks; no dependency, -fno-exceptions ok
+#   posicast::analysis  include/posicast/analysis, src/analysis: exact commands, R-values, predict
+#   posicast::io        include/posicast/io, src/io: CSV in and out
+#   posicast::sim       include/posicast/sim, src/sim: ODE, virtual crane, fits, the paper's procedures
+#   posicast::posicast  all of them
 # Developer conveniences default on only when posicast is the top-level project.
 set(_top OFF)
 if(PROJECT_IS_TOP_LEVEL)
   set(_top ON)
 endif()
+option(POSICAST_BUILD_SIM "Build posicast::sim (the virtual crane, fits; needs Eigen)" ON)
 option(POSICAST_BUILD_CLI "Build the posicast command-line tool" ON)
 option(POSICAST_BUILD_TESTS "Build the test suite" ${_top})
 option(POSICAST_BUILD_EXAMPLES "Build the examples" ${_top})
 option(POSICAST_BUILD_BENCH "Build the benchmarks (build/posicast-bench)" ${_top})
 option(POSICAST_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+# Embedded mode: posicast::rt itself built with -fno-exceptions -fno-rtti, and nothing else.
+option(POSICAST_RT_ONLY "Build only posicast::rt, with -fno-exceptions -fno-rtti (firmware)" OFF)
 
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+set(CMAKE_CXX_STANDARD 20)  # tests, tools, examples; the libraries say it themselves (PUBLIC cxx_std_20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
 
 if(POSICAST_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(fmt REQUIRED)
-find_path(FAST_FLOAT_INCLUDE_DIR fast_float/fast_float.h REQUIRED)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+set(POSICAST_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+include(GNUInstallDirs)
 
-add_library(posicast
-  src/mode.cpp
-  src/shaper.cpp
-  src/shaper_stream.cpp
-  src/piecewise_linear.cpp
-  src/static_map.cpp
-  src/actuator.cpp
-  src/chain_stream.cpp
-  src/r_value.cpp
-  src/closed_form.cpp
-  src/plant.cpp
-  src/csv.cpp
-  src/predict.cpp
-  src/table.cpp
-  src/ode.cpp
-  src/fit.cpp
-  src/crane.cpp
-  src/experiment.cpp
-  src/sweep.cpp
-)
-add_library(posicast::posicast ALIAS posicast)
-target_include_directories(posicast PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
-target_include_directories(posicast PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
-target_link_libraries(posicast PRIVATE fmt::fmt Eigen3::Eigen)
-target_compile_options(posicast PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# The generated config header: version and the parts this build has.
+if(POSICAST_BUILD_SIM AND NOT POSICAST_RT_ONLY)
+  set(POSICAST_HAS_SIM 1)
+else()
+  set(POSICAST_HAS_SIM 0)
+endif()
+configure_file(cmake/config.hpp.in ${PROJECT_BINARY_DIR}/include/posicast/config.hpp @ONLY)
 
-if(POSICAST_BUILD_CLI)
-  find_package(CLI11 REQUIRED)
-  find_package(nlohmann_json REQUIRED)
-  add_executable(posicast_cli
-    cli/main.cpp
-    cli/options.cpp
-    cli/cmd_shaper.cpp
-    cli/cmd_predict.cpp
-    cli/cmd_stream.cpp
-    cli/cmd_experiments.cpp
-  )
-  set_target_properties(posicast_cli PROPERTIES OUTPUT_NAME posicast
-    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-  target_link_libraries(posicast_cli PRIVATE posicast::posicast CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
-  target_compile_options(posicast_cli PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+# One library per layer. Sources live in src/<layer>/, headers in include/posicast/<layer>/.
+function(posicast_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(posicast_${name} ${L_SOURCES})
+  add_library(posicast::${name} ALIAS posicast_${name})
+  set_target_properties(posicast_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME posicast-${name})
+  target_compile_features(posicast_${name} PUBLIC cxx_std_20)
+  target_include_directories(posicast_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(posicast_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+  target_compile_options(posicast_${name} PRIVATE ${POSICAST_WARNINGS})
+endfunction()
+
+set(POSICAST_RT_SOURCES src/rt/status.cpp src/rt/mode.cpp src/rt/shaper.cpp src/rt/shaper_stream.cpp
+    src/rt/actuator.cpp src/rt/chain_stream.cpp src/rt/plant.cpp)
+posicast_layer(rt SOURCES ${POSICAST_RT_SOURCES})
+if(POSICAST_RT_ONLY)
+  target_compile_options(posicast_rt PRIVATE -fno-exceptions -fno-rtti)
+endif()
+set(POSICAST_COMPONENTS rt)
+
+if(NOT POSICAST_RT_ONLY)
+  find_package(fmt REQUIRED)
+  find_path(FAST_FLOAT_INCLUDE_DIR fast_float/fast_float.h REQUIRED)
+  posicast_layer(analysis
+    SOURCES src/analysis/check.cpp src/analysis/piecewise_linear.cpp src/analysis/static_map.cpp
+            src/analysis/exact_chain.cpp src/analysis/exact_plant.cpp src/analysis/r_value.cpp
+            src/analysis/closed_form.cpp src/analysis/predict.cpp src/analysis/sweep.cpp
+    PUBLIC posicast::rt PRIVATE fmt::fmt)
+  posicast_layer(io SOURCES src/io/csv.cpp src/io/table_csv.cpp PUBLIC posicast::analysis PRIVATE fmt::fmt)
+  target_include_directories(posicast_io PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
+  list(APPEND POSICAST_COMPONENTS analysis io)
+  if(POSICAST_BUILD_SIM)
+    find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+    posicast_layer(sim
+      SOURCES src/sim/ode.cpp src/sim/fit.cpp src/sim/crane.cpp src/sim/experiment.cpp
+      PUBLIC posicast::analysis PRIVATE fmt::fmt Eigen3::Eigen)
+    list(APPEND POSICAST_COMPONENTS sim)
+  endif()
+
+  add_library(posicast INTERFACE)
+  add_library(posicast::posicast ALIAS posicast)
+  target_link_libraries(posicast INTERFACE posicast::rt posicast::analysis posicast::io
+                        $<$<BOOL:${POSICAST_BUILD_SIM}>:posicast::sim>)
 endif()
 
-if(POSICAST_BUILD_TESTS)
+if(POSICAST_BUILD_CLI AND NOT POSICAST_RT_ONLY)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json REQUIRED)
+  if(NOT POSICAST_BUILD_SIM)
+    message(FATAL_ERROR "the posicast CLI needs POSICAST_BUILD_SIM=ON (its crane command)")
+  endif()
+  add_subdirectory(cli)
+endif()
+
+if(POSICAST_BUILD_TESTS AND NOT POSICAST_RT_ONLY)
   enable_testing()
   add_subdirectory(tests)
 endif()
 
-if(POSICAST_BUILD_BENCH AND NOT POSICAST_SANITIZE)
+if(POSICAST_BUILD_BENCH AND NOT POSICAST_SANITIZE AND NOT POSICAST_RT_ONLY)
   find_package(benchmark REQUIRED)
   add_executable(posicast_bench bench/bench_main.cpp)
   target_link_libraries(posicast_bench PRIVATE posicast::posicast benchmark::benchmark)
@@ -86,19 +114,45 @@ if(POSICAST_BUILD_BENCH AND NOT POSICAST_SANITIZE)
     RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
 
-if(POSICAST_BUILD_EXAMPLES)
-  add_executable(example_01_predict_deadzone examples/01_predict_deadzone.cpp)
-  target_link_libraries(example_01_predict_deadzone PRIVATE posicast::posicast)
-  if(POSICAST_BUILD_TESTS)
-    add_test(NAME example_01_predict_deadzone COMMAND example_01_predict_deadzone)
-    set_tests_properties(example_01_predict_deadzone PROPERTIES
-      PASS_REGULAR_EXPRESSION "with inverse \\(E=0.2\\): \\|R\\| = 0.0485 \\(eq. 26 says 0.0485\\)")
-  endif()
+if(POSICAST_BUILD_EXAMPLES AND NOT POSICAST_RT_ONLY)
+  add_subdirectory(examples)
 endif()
 
-include(GNUInstallDirs)
-install(TARGETS posicast EXPORT posicastTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT posicastTargets NAMESPACE posicast:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/posicast)
-install(FILES cmake/posicastConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/posicast)
+# Installation: libraries, headers of the built layers, the CLI, CMake package and pkg-config.
+include(CMakePackageConfigHelpers)
+set(_cmakedir ${CMAKE_INSTALL_LIBDIR}/cmake/posicast)
+foreach(c IN LISTS POSICAST_COMPONENTS)
+  install(TARGETS posicast_${c} EXPORT posicast-${c}-targets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT posicast-${c}-targets NAMESPACE posicast:: DESTINATION ${_cmakedir})
+  install(DIRECTORY include/posicast/${c} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/posicast)
+endforeach()
+install(FILES include/posicast/rt.hpp ${PROJECT_BINARY_DIR}/include/posicast/config.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/posicast)
+if(TARGET posicast)
+  install(TARGETS posicast EXPORT posicast-umbrella-targets)
+  install(EXPORT posicast-umbrella-targets NAMESPACE posicast:: DESTINATION ${_cmakedir})
+  install(FILES include/posicast/posicast.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/posicast)
+endif()
+if(TARGET posicast_cli)
+  install(TARGETS posicast_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+configure_package_config_file(cmake/posicastConfig.cmake.in ${PROJECT_BINARY_DIR}/posicastConfig.cmake
+                              INSTALL_DESTINATION ${_cmakedir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/posicastConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/posicastConfig.cmake ${PROJECT_BINARY_DIR}/posicastConfigVersion.cmake
+        DESTINATION ${_cmakedir})
+# pkg-config: posicast-rt (the core alone) and posicast (everything built, static libraries).
+file(RELATIVE_PATH POSICAST_PC_UP /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)  # relocatable: prefix from the .pc
+set(POSICAST_PC_LIBS "")
+foreach(c IN LISTS POSICAST_COMPONENTS)
+  string(PREPEND POSICAST_PC_LIBS "-lposicast-${c} ")  # the layers above first, for static linking
+endforeach()
+foreach(pc IN ITEMS posicast-rt posicast)
+  if(pc STREQUAL "posicast" AND NOT TARGET posicast)
+    continue()
+  endif()
+  configure_file(cmake/${pc}.pc.in ${PROJECT_BINARY_DIR}/${pc}.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()

@@ -1,7 +1,5 @@
 #include "options.hpp"
 
-#include <cmath>
-#include <iostream>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -23,80 +21,55 @@ void ModeOptions::add(CLI::App& app) {
     if (check::natural_frequency(2.0 * std::numbers::pi * f).empty()) return {};
     return fmt::format("must be a finite frequency in [1.6e-10, 1.6e8] Hz, got {}", f);
   };
-  freq_opt = app.add_option("--freq", freq, "natural frequency (Hz)")->check(number(hz));
-  wn_opt = app.add_option("--wn", wn, "natural frequency (rad/s)")->check(number(check::natural_frequency));
+  auto* freq_opt = app.add_option("--freq", freq, "natural frequency (Hz)")->check(number(hz));
+  auto* wn_opt = app.add_option("--wn", wn, "natural frequency (rad/s)")->check(number(check::natural_frequency));
   freq_opt->excludes(wn_opt);
   app.add_option("--zeta", zeta, "damping ratio in [0, 1)")->check(number(check::damping_ratio))
       ->capture_default_str();
 }
 
 Mode ModeOptions::mode() const {
-  if (freq_opt->count() == 0 && wn_opt->count() == 0)
-    throw Error("one of --freq HZ or --wn RAD_PER_S is required");
-  return freq_opt->count() > 0 ? Mode::from_hz(freq, zeta) : Mode(wn, zeta);
+  if (freq) return Mode::from_hz(*freq, zeta);
+  if (wn) return Mode(*wn, zeta);
+  throw Error("one of --freq HZ or --wn RAD_PER_S is required");
 }
 
-void ShaperOptions::add(CLI::App& app, const std::string& flag, const std::string& fallback) {
-  type = fallback;
-  app.add_option(flag, type, "shaper family")
-      ->check(CLI::IsMember(shaper_types()))
-      ->capture_default_str();
+void ShaperOptions::add(CLI::App& app) {
+  std::vector<std::string> names;
+  for (ShaperType t : designable_shaper_types()) names.emplace_back(shaper_type_name(t));
+  add_choice(app, "--shaper,--type", type, names, parse_shaper_type, "shaper family (--type is the same)")
+      ->default_str(std::string(shaper_type_name(type)));
+}
+
+CLI::Option* add_interp(CLI::App& app, Interp& interp, const std::string& help) {
+  return add_choice(app, "--interp", interp, {"hold", "linear"}, parse_interp, help)
+      ->default_str(std::string(interp_name(interp)));
 }
 
 void DriveOptions::add(CLI::App& app) {
-  app.add_option("--deadzone", deadzone, "dead-zone width d (command units)")
+  DriveRequest& d = drive;
+  app.add_option("--deadzone", d.deadzone, "dead-zone width d (command units)")->check(number(check::non_negative));
+  app.add_option("--inverse", d.inverse, "inverse dead-zone with modeled width d_m, eq. (25)")
       ->check(number(check::non_negative));
-  inverse_opt = app.add_option("--inverse", inverse, "inverse dead-zone with modeled width d_m, eq. (25)")
-                    ->check(number(check::non_negative));
-  rate_opt = app.add_option("--rate-limit", rate, "rate limit (command units per second)")
+  auto* rate = app.add_option("--rate-limit", d.rate_limit, "rate limit (command units per second)")
+                   ->check(number(check::positive));
+  auto* K = app.add_option("--K", d.K, "rate limit as K = T/t_r of eq. (19): rate = H K / T")
+                ->check(number(check::positive));
+  rate->excludes(K);
+  add_choice(app, "--plant", d.plant, {"crane", "oscillator"}, parse_plant,
+             "plant G: crane (eq. 15, trolley -> payload velocity) or oscillator")
+      ->default_str(std::string(plant_name(d.plant)));
+}
+
+void StreamOptions::add(CLI::App& app) {
+  app.add_option("--in", io.in, "input CSV (header, then rows t,u)")->required();
+  app.add_option("--out", io.out, "output CSV, written only when the whole run succeeds")->required();
+  auto* dt = app.add_option("--dt", io.dt, "sample step (s); resamples the input. Default: the input's own, uniform step")
                  ->check(number(check::positive));
-  K_opt = app.add_option("--K", K, "rate limit as K = T/t_r of eq. (19): rate = H K / T")
-              ->check(number(check::positive));
-  rate_opt->excludes(K_opt);
-  app.add_option("--plant", plant, "plant G: crane (eq. 15, trolley -> payload velocity) or oscillator")
-      ->check(CLI::IsMember({"crane", "oscillator"}))
-      ->capture_default_str();
-}
-
-void DriveOptions::apply(Move& move, double H) const {
-  move.deadzone = deadzone;
-  if (inverse_opt->count() > 0) move.inverse = inverse;
-  if (rate_opt->count() > 0) move.rate_limit = rate;
-  if (K_opt->count() > 0) {
-    if (H == 0.0) throw Error("--K needs a command whose final value H is not 0 (rate = H K / T)");
-    move.rate_limit = std::abs(H) * K / move.mode.period();
-  }
-  move.plant = plant == "oscillator" ? PlantKind::oscillator : PlantKind::crane_payload;
-}
-
-Interp parse_interp(const std::string& name) { return name == "linear" ? Interp::linear : Interp::hold; }
-
-GridPlacement parse_placement(const std::string& name) {
-  return name == "nearest" ? GridPlacement::nearest : GridPlacement::split;
-}
-
-nlohmann::json to_json(const Shaper& shaper) {
-  nlohmann::json imp = nlohmann::json::array();
-  for (const auto& p : shaper.impulses()) imp.push_back({{"t", p.t}, {"a", p.a}});
-  return imp;
-}
-
-nlohmann::json to_json(const Mode& mode) {
-  return {{"wn", mode.wn()}, {"freq_hz", mode.freq_hz()}, {"zeta", mode.zeta()}, {"wd", mode.wd()}};
-}
-
-namespace {
-bool all_finite(const nlohmann::json& j) {
-  if (j.is_number_float()) return std::isfinite(j.get<double>());
-  if (j.is_structured())
-    for (const auto& v : j) if (!all_finite(v)) return false;
-  return true;
-}
-}  // namespace
-
-void print_json(const nlohmann::json& j) {
-  if (!all_finite(j)) throw Error("internal: a result is not finite");
-  std::cout << j.dump(2) << '\n';
+  add_interp(app, io.interp, "how input rows join when resampled with --dt: hold or linear")->needs(dt);
+  add_choice(app, "--placement", io.placement, {"split", "nearest"}, parse_placement,
+             "impulses off the sample grid: split (between neighbours) or nearest")
+      ->default_str(std::string(placement_name(io.placement)));
 }
 
 }  // namespace posicast::cli

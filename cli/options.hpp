@@ -1,12 +1,16 @@
 #pragma once
-// Option groups shared by the subcommands, and the one place where option values are checked.
+// The CLI's option groups: each binds CLI11 options to plain values and turns them into the
+// request a subcommand's function takes (cli/commands/). Every option value is checked here,
+// where it is parsed, so that an error names the option.
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
-#include "posicast/posicast.hpp"
+#include "commands/predict.hpp"
+#include "commands/stream.hpp"
 
 namespace posicast::cli {
 
@@ -14,41 +18,41 @@ namespace posicast::cli {
 CLI::Validator number(std::string (*check)(double));
 
 struct ModeOptions {
-  double freq = 0.0;
-  double wn = 0.0;
+  std::optional<double> freq, wn;
   double zeta = 0.0;
-  CLI::Option* freq_opt = nullptr;
-  CLI::Option* wn_opt = nullptr;
   void add(CLI::App& app);
-  Mode mode() const;  // throws Error unless exactly one of --freq, --wn was given
+  Mode mode() const;  // throws Error unless one of --freq, --wn was given
 };
 
+// --shaper (alias --type): the family, parsed by parse_shaper_type.
 struct ShaperOptions {
-  std::string type = "zv";
-  void add(CLI::App& app, const std::string& flag, const std::string& fallback);
+  ShaperType type = ShaperType::zv;
+  void add(CLI::App& app);
 };
 
 // --deadzone, --inverse, --rate-limit | --K, --plant.
 struct DriveOptions {
-  double deadzone = 0.0;
-  double inverse = 0.0;
-  double rate = 0.0;
-  double K = 0.0;
-  std::string plant = "crane";
-  CLI::Option* inverse_opt = nullptr;
-  CLI::Option* rate_opt = nullptr;
-  CLI::Option* K_opt = nullptr;
+  DriveRequest drive;
   void add(CLI::App& app);
-  // Fills the drive of `move`; H is the command's final value, needed to turn --K into a rate.
-  void apply(Move& move, double H) const;
 };
 
-Interp parse_interp(const std::string& name);
-GridPlacement parse_placement(const std::string& name);
+// --in, --out, --dt, --interp, --placement of shape and simulate.
+struct StreamOptions {
+  StreamIo io;
+  void add(CLI::App& app);
+};
 
-nlohmann::json to_json(const Shaper& shaper);
-nlohmann::json to_json(const Mode& mode);
-// Prints the object on stdout; throws Error if it holds a non-finite number.
-void print_json(const nlohmann::json& j);
+// An option whose text is one of `names`, stored as the enum value parse() gives for it (CLI11
+// checks membership, so the error lists the names).
+template <class E>
+CLI::Option* add_choice(CLI::App& app, const std::string& flags, E& target, std::vector<std::string> names,
+                        std::optional<E> (*parse)(std::string_view) noexcept, const std::string& help) {
+  return app.add_option_function<std::string>(flags, [&target, parse](const std::string& s) { target = *parse(s); },
+                                              help)
+      ->check(CLI::IsMember(std::move(names)));
+}
+
+// --interp choices, for predict's --command and the stream commands.
+CLI::Option* add_interp(CLI::App& app, Interp& interp, const std::string& help);
 
 }  // namespace posicast::cli

@@ -11,13 +11,13 @@ int main() {
   const PiecewiseLinear shaped = shape(move, zv_shaper(sway));
 
   const Chain drive({DeadZone(0.25)});                      // d = 25% of H
-  const PiecewiseLinear y = drive.apply(shaped);
+  const PiecewiseLinear y = exact_output(drive, shaped);
   std::printf("dead-zone only:     |R| = %.4f (eq. 12 says %.4f)\n", r_value(y, sway).magnitude(),
               closed_form::zv_step_deadzone(1.0, 0.25, sway.zeta()));
 
   const Chain mitigated({InverseDeadZone(0.30), DeadZone(0.25)});  // d_m over-estimates d by 20%
   std::printf("with inverse (E=0.2): |R| = %.4f (eq. 26 says %.4f)\n",
-              r_value(mitigated.apply(shaped), sway).magnitude(),
+              r_value(exact_output(mitigated, shaped), sway).magnitude(),
               closed_form::zv_step_inverse_deadzone(1.0, 0.25, 0.2, sway.zeta()));
 
   // The same drive sample by sample, as inside a 1 kHz controller loop.

@@ -59,6 +59,18 @@ def curve(ax, x, closed, numeric, color, label, ls="-", lw=1.6, nmarks=14):
     o = o[::max(len(x) // nmarks, 1)]
     ax.plot(x[o], numeric[o], color=color, **NUM_STYLE)
 
+def half_widths(u):
+    """'±a–b', the range of the 95% half-widths (for legends)."""
+    u = u[np.isfinite(u)]
+    return f"±{u.min():.2g}–{u.max():.2g}" if len(u) else "none finite"
+
+def residual_axis(ax):
+    """Axes under a data plot for measured − linear model, where the 95% bars are visible."""
+    ax.axhline(0, color="0.3", lw=0.8)
+    ax.set_ylabel("meas. − linear model", fontsize=8)
+    ax.tick_params(axis="y", labelsize=7)
+    ax.grid(True, alpha=0.35)
+
 def numeric_legend_entry(ax):
     ax.plot([], [], color="0.3", label="exact numeric R-value", **NUM_STYLE)
 
@@ -104,8 +116,10 @@ def fig9a(c, summary):
     need(c, ["K", "d_over_H", "closed_form", "numeric"])
     fin = np.isfinite(c["K"])
     K, d, Z = grid_of({k: v[fin] for k, v in c.items()})
-    cap = 1.5                                   # eq. (16) grows without bound as K -> 1
-    shown = np.isfinite(Z).all(axis=1) & (np.nanmax(np.where(np.isnan(Z), np.inf, Z), 1) <= cap)
+    limit = 1.5                                 # eq. (16) grows without bound as K -> 1
+    shown = np.isfinite(Z).all(axis=1) & (np.nanmax(np.where(np.isnan(Z), np.inf, Z), 1) <= limit)
+    top = np.max(Z[np.isfinite(Z)], initial=0.0)
+    cap = min(limit, round(0.05 * math.floor(top / 0.05 + 1), 2))  # next 0.05 above the data
     fig = plt.figure(figsize=(12, 5))
     gs = fig.add_gridspec(1, 2, width_ratios=[1.05, 1], wspace=0.28, left=0.0, right=0.95)
     ax3 = fig.add_subplot(gs[0], projection="3d")
@@ -121,7 +135,8 @@ def fig9a(c, summary):
     ax3.tick_params(labelsize=7)
     ax = fig.add_subplot(gs[1])
     cs = ax.contourf(d, K, np.ma.masked_invalid(np.minimum(Z, cap)),
-                     levels=np.linspace(0, cap, 16), cmap="viridis", extend="max")
+                     levels=np.linspace(0, cap, 16), cmap="viridis",
+                     extend="max" if top > cap else "neither")
     fig.colorbar(cs, ax=ax, label=RATIO + " (normalized)")
     if np.nanmax(Z) >= 1.0:  # only sluggish drives (K < 2) reach a full step's sway
         ax.contour(d, K, np.ma.masked_invalid(Z), levels=[1.0], colors="w", linewidths=1)
@@ -131,7 +146,9 @@ def fig9a(c, summary):
     if kc is not None and K.min() <= kc <= K.max():
         ax.axhline(kc, color="r", ls="--", lw=1.2, label=f"virtual crane, K = {kc:g}")
     bad = ~np.isfinite(Z).all(axis=1)
-    ax.set_title(f"map, colours clipped at {cap:g}" + ("; eq. (16) undefined at K = "
+    scale = (f"colours clipped at {cap:g}" if top > cap else
+             f"colour scale 0–{cap:g}, largest value {top:.3g}")
+    ax.set_title("map, " + scale + ("; eq. (16) undefined at K = "
                  + ", ".join(f"{k:g}" for k in K[bad]) if bad.any() else ""), fontsize=9)
     leg = ax.legend(fontsize=8, loc="upper right", facecolor="0.85")
     leg.get_frame().set_alpha(0.9)
@@ -183,7 +200,8 @@ def fig10(c, summary):
 
 def fig11(c, summary):
     need(c, ["d_over_H", "measured", "uncertainty", "theory", "theory_linear"])
-    fig, ax = plt.subplots(figsize=(7, 4.8))
+    fig, (ax, ar) = plt.subplots(2, 1, sharex=True, figsize=(7, 6),
+                                 gridspec_kw=dict(height_ratios=[3, 1]))
     o = np.argsort(c["d_over_H"])
     d = c["d_over_H"][o]
     zeta = crane(summary, "zeta")
@@ -197,30 +215,41 @@ def fig11(c, summary):
     ax.plot(d, c["theory_linear"][o], color="C3", lw=0.8,
             label="linear model with the drive's rate limit")
     ax.errorbar(d, c["measured"][o], yerr=c["uncertainty"][o], fmt="o", ms=5, mfc="none",
-                color="C0", capsize=3, label="virtual crane (95% interval)")
+                color="C0", capsize=3, label="virtual crane (95% interval "
+                + half_widths(c["uncertainty"]) + ", bars in lower panel)")
     ax.set_ylim(bottom=min(0, np.nanmin(c["measured"] - c["uncertainty"])))
     ax.set_title("Fig. 11 — Experimental and theoretical effects of dead-zone on ZV steps")
-    finish(ax, D_LABEL, RATIO + " ≈ |R|/H (normalized)")
+    finish(ax, "", RATIO + " ≈ |R|/H (normalized)")
+    ar.errorbar(d, c["measured"][o] - c["theory_linear"][o], yerr=c["uncertainty"][o], fmt="o",
+                ms=3.5, mfc="none", color="C0", capsize=3)
+    residual_axis(ar)
+    ar.set_xlabel(D_LABEL)
     return fig
 
 def e_label(E):
     return f"E = {E:+g}" if E else "E = 0"
 
-def two_panels(title):
-    fig, axes = plt.subplots(1, 2, figsize=(11, 5), sharey=True)
+def two_panels(title, residuals=False):
+    """Panels (a), (b) side by side; with residuals, a row of residual axes under them."""
+    if residuals:
+        fig, (axes, res) = plt.subplots(2, 2, figsize=(11, 6.6), sharex=True, sharey="row",
+                                        gridspec_kw=dict(height_ratios=[3, 1]))
+    else:
+        fig, axes = plt.subplots(1, 2, figsize=(11, 5), sharey=True)
+        res = None
     fig.suptitle(title)
     axes[0].set_title("(a) d over-estimated, E ≥ 0", fontsize=10)
     axes[1].set_title("(b) d under-estimated, E ≤ 0", fontsize=10)
-    return fig, axes
+    return fig, axes, res
 
-def finish_panels(axes, top):
+def finish_panels(axes, top, xlabel=D_LABEL):
     for i, ax in enumerate(axes):
         ax.set_ylim(-0.02 * top, 1.6 * top)        # E = 0 visible; the top holds the legend
-        finish(ax, D_LABEL, R_LABEL if i == 0 else "", loc="upper left", ncol=2)
+        finish(ax, xlabel, R_LABEL if i == 0 else "", loc="upper left", ncol=2)
 
 def fig14(c, summary):
     need(c, ["panel", "curve", "E", "d_over_H", "closed_form", "numeric"])
-    fig, axes = two_panels("Fig. 14 — Inverse-mitigation robustness: relative uncertainty E")
+    fig, axes, _ = two_panels("Fig. 14 — Inverse-mitigation robustness: relative uncertainty E")
     cols = shades(c["E"][np.isfinite(c["E"])])
     for ax, p in zip(axes, ("a", "b")):
         pm = c["panel"] == p
@@ -251,14 +280,15 @@ def fig15(c, summary):
 
 def fig16(c, summary):
     need(c, ["d_over_H", "E", "measured", "uncertainty", "theory", "theory_linear"])
-    fig, axes = two_panels("Fig. 16 — Experimental and theoretical inverse-mitigation "
-                           "robustness (virtual crane)")
+    fig, axes, res = two_panels("Fig. 16 — Experimental and theoretical inverse-mitigation "
+                                "robustness (virtual crane)", residuals=True)
     cols = shades(c["E"])
     zeta = crane(summary, "zeta")
     dense = zeta is not None
     dd = np.linspace(0, max(1.0, np.nanmax(c["d_over_H"])), 401)
-    for ax, sign in zip(axes, (1, -1)):
-        for E in sorted(set(c["E"][sign * c["E"] >= 0]), key=abs):
+    for ax, ar, sign in zip(axes, res, (1, -1)):
+        Es = sorted(set(c["E"][sign * c["E"] >= 0]), key=abs)
+        for k, E in enumerate(Es):
             m = c["E"] == E
             o = np.argsort(c["d_over_H"][m])
             d, col = c["d_over_H"][m][o], cols[abs(E)]
@@ -272,12 +302,19 @@ def fig16(c, summary):
             ax.plot(d, c["theory_linear"][m][o], "-", color=col, lw=0.6)
             ax.errorbar(d, c["measured"][m][o], yerr=c["uncertainty"][m][o], fmt="o", ms=4.5,
                         color=col, capsize=2.5)
+            shift = 0.012 * (k - (len(Es) - 1) / 2)    # one d: the E values side by side
+            ar.errorbar(d + shift, c["measured"][m][o] - c["theory_linear"][m][o],
+                        yerr=c["uncertainty"][m][o], fmt="o", ms=3, mfc="none", color=col,
+                        capsize=2, lw=0.8)
         ax.plot(dd, eq12(dd, zeta if dense else 0.0), "k-", lw=1.8,
                 label=f"no mitigation (eq. 12, ζ = {zeta if dense else 0:g})")
         ax.plot([], [], "-", color="0.4", lw=0.6, label="linear model with rate limit")
         ax.errorbar([], [], yerr=[], fmt="o", ms=4.5, color="0.4", capsize=2.5,
-                    label="virtual crane, 95% interval")
-    finish_panels(axes, max(np.nanmax(c["measured"] + c["uncertainty"]), 0.5))
+                    label="virtual crane, 95% interval " + half_widths(c["uncertainty"]))
+        residual_axis(ar)
+        ar.set_xlabel(D_LABEL)
+    finish_panels(axes, max(np.nanmax(c["measured"] + c["uncertainty"]), 0.5), xlabel="")
+    res[1].set_ylabel("")
     return fig
 
 FIGURES = [("fig4", fig4), ("fig9a", fig9a), ("fig9b", fig9b), ("fig10", fig10),

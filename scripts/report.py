@@ -40,9 +40,11 @@ FIGS = [
      "the residual amplitude P̂<sub>ynp</sub> that the dead-zone left behind."),
     ("fig11", "Fig. 11 — Experimental and theoretical effects of dead-zone on ZV-shaped steps",
      "Circles: measured P̂<sub>ynp</sub>/(H P̂<sub>unit</sub>) of ZV-shaped steps through "
-     "dead-zones from 0 to H, with 95% intervals; thick line eq. (12) at the crane's ζ, thin "
-     "line the linear model with the drive's real rate limit. Points on the line confirm that "
-     "dead-zone degrades ZV shaping in the predicted way, peaking near d = H/2."),
+     "dead-zones from 0 to H, with 95% intervals (half-width ≈ 0.002, smaller than the circles; "
+     "the lower panel shows measured − linear model with the bars to scale); thick line eq. (12) "
+     "at the crane's ζ, thin line the linear model with the drive's real rate limit. Points on "
+     "the line confirm that dead-zone degrades ZV shaping in the predicted way, peaking near "
+     "d = H/2."),
     ("fig14", "Fig. 14 — Inverse-mitigation robustness: relative uncertainty",
      "Sway left when an inverse dead-zone with estimate d<sub>m</sub> = d(1 + E) precedes the "
      "real one (dashed, eq. 26, undamped) against no mitigation (solid, eq. 12); (a) "
@@ -57,7 +59,9 @@ FIGS = [
     ("fig16", "Fig. 16 — Experimental and theoretical inverse-mitigation robustness",
      "Virtual-crane mitigation trials (points with 95% intervals, coloured by E) over eq. (26) "
      "at the crane's ζ (dashed), the linear model with the rate limit (thin) and no mitigation "
-     "(solid): Fig. 14 replotted with the data. Points on their lines validate the robustness "
+     "(solid): Fig. 14 replotted with the data. The intervals (half-width ≈ 0.002) are smaller "
+     "than the points; the lower panels show measured − linear model with the bars to scale, "
+     "the E values side by side at each d. Points on their lines validate the robustness "
      "analysis."),
 ]
 SUMMARY_KEYS = [("crane", "cable_length_m", "cable length", "m"),
@@ -160,11 +164,14 @@ def text_table(rows):
 def params_html(summary):
     items = []
     for group, key, label, unit in SUMMARY_KEYS:
-        v = summary.get(group, {}).get(key) if isinstance(summary.get(group), dict) else None
-        if v is not None:
-            val = f"{v:.4g}" if isinstance(v, float) else str(v)
-            items.append(f"<tr><td>{html.escape(label)}</td><td class=n>{html.escape(val)}"
-                         f" {html.escape(unit)}</td></tr>")
+        part = summary.get(group)
+        if not isinstance(part, dict) or key not in part:
+            continue
+        v = part[key]  # null: the parameter is not used (e.g. no drive lag)
+        val = "none" if v is None else f"{v:.4g}" if isinstance(v, float) else str(v)
+        shown_unit = "" if v is None else unit
+        items.append(f"<tr><td>{html.escape(label)}</td><td class=n>{html.escape(val)}"
+                     f" {html.escape(shown_unit)}</td></tr>")
     if "seed" in summary:
         items.append(f"<tr><td>random seed</td><td class=n>{html.escape(str(summary['seed']))}"
                      "</td></tr>")

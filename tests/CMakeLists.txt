@@ -1,25 +1,61 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test binary per library module, mirroring src/.
-set(POSICAST_UNIT_TESTS mode shaper piecewise_linear actuator chain_stream r_value closed_form plant stream csv
-    ode fit crane sweep)
-foreach(name IN LISTS POSICAST_UNIT_TESTS)
-  add_executable(test_${name} test_${name}.cpp)
+# One test binary per module, in the folder of its layer (tests/<layer>/test_<module>.cpp).
+set(POSICAST_UNIT_TESTS rt/mode rt/shaper rt/actuator rt/chain_stream rt/stream
+    analysis/piecewise_linear analysis/r_value analysis/closed_form analysis/plant analysis/sweep
+    io/csv)
+if(POSICAST_BUILD_SIM)
+  list(APPEND POSICAST_UNIT_TESTS sim/ode sim/fit sim/crane)
+endif()
+foreach(path IN LISTS POSICAST_UNIT_TESTS)
+  get_filename_component(name ${path} NAME)
+  get_filename_component(dir ${path} DIRECTORY)
+  add_executable(test_${name} ${dir}/test_${name}.cpp)
+  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(test_${name} PRIVATE posicast::posicast GTest::gtest_main)
   gtest_discover_tests(test_${name} DISCOVERY_MODE PRE_TEST)
 endforeach()
 
+# The real-time core without exceptions: every rt header alone in its own translation unit, and
+# every rt source, compiled with -fno-exceptions -fno-rtti and no include path but posicast's.
+file(GLOB POSICAST_RT_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include
+     CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/posicast/rt/*.hpp)
+list(APPEND POSICAST_RT_HEADERS posicast/rt.hpp)
+set(_tus "")
+foreach(h IN LISTS POSICAST_RT_HEADERS)
+  string(MAKE_C_IDENTIFIER ${h} id)
+  set(tu ${CMAKE_CURRENT_BINARY_DIR}/rt_alone/${id}.cpp)
+  file(CONFIGURE OUTPUT ${tu} CONTENT "#include \"${h}\"\n#include \"${h}\"  // and include guards\n")
+  list(APPEND _tus ${tu})
+endforeach()
+add_library(rt_headers_alone OBJECT ${_tus})
+list(TRANSFORM POSICAST_RT_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE _rt_abs)
+add_library(rt_sources_no_exceptions OBJECT ${_rt_abs})
+foreach(t IN ITEMS rt_headers_alone rt_sources_no_exceptions)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  target_compile_features(${t} PRIVATE cxx_std_20)
+  target_compile_options(${t} PRIVATE -fno-exceptions -fno-rtti ${POSICAST_WARNINGS} -Werror)
+endforeach()
+add_executable(test_rt_no_exceptions rt/test_no_exceptions.cpp $<TARGET_OBJECTS:rt_sources_no_exceptions>)
+target_include_directories(test_rt_no_exceptions PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_compile_features(test_rt_no_exceptions PRIVATE cxx_std_20)
+target_compile_options(test_rt_no_exceptions PRIVATE -fno-exceptions -fno-rtti)
+add_dependencies(test_rt_no_exceptions rt_headers_alone)
+add_test(NAME rt_no_exceptions COMMAND test_rt_no_exceptions)
+
 if(POSICAST_BUILD_CLI)
-  find_package(nlohmann_json REQUIRED)
-  add_executable(test_cli test_cli.cpp)
+  add_executable(test_commands cli/test_commands.cpp)
+  target_include_directories(test_commands PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(test_commands PRIVATE posicast_commands GTest::gtest_main)
+  gtest_discover_tests(test_commands DISCOVERY_MODE PRE_TEST)
+
+  add_executable(test_cli cli/test_cli.cpp)
   target_link_libraries(test_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(test_cli PRIVATE POSICAST_EXE="$<TARGET_FILE:posicast_cli>")
   add_dependencies(test_cli posicast_cli)
   gtest_discover_tests(test_cli DISCOVERY_MODE PRE_TEST)
-endif()
 
-if(POSICAST_BUILD_CLI)
   add_test(NAME demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo.sh $<TARGET_FILE:posicast_cli>
                              ${CMAKE_CURRENT_BINARY_DIR}/demo-out)
 endif()
@@ -29,5 +65,5 @@ if(NOT POSICAST_SANITIZE)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/install-test)
   set_tests_properties(installed_package PROPERTIES
-    PASS_REGULAR_EXPRESSION "with inverse \\\\(E=0.2\\\\): \\\\|R\\\\| = 0.0485")
+    PASS_REGULAR_EXPRESSION "installed package: ok")
 endif()

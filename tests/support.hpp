@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "posicast/mode.hpp"
-#include "posicast/piecewise_linear.hpp"
+#include "posicast/rt/mode.hpp"
+#include "posicast/analysis/piecewise_linear.hpp"
 
 namespace posicast::test {
 

@@ -1,21 +1,26 @@
 #pragma once
-// Everything of posicast, in data-flow order: command -> shaper -> actuator -> plant -> analysis.
-#include "posicast/error.hpp"
-#include "posicast/mode.hpp"
-#include "posicast/piecewise_linear.hpp"
-#include "posicast/shaper.hpp"
-#include "posicast/shaper_stream.hpp"
-#include "posicast/static_map.hpp"
-#include "posicast/actuator.hpp"
-#include "posicast/chain_stream.hpp"
-#include "posicast/plant.hpp"
-#include "posicast/r_value.hpp"
-#include "posicast/closed_form.hpp"
-#include "posicast/csv.hpp"
-#include "posicast/predict.hpp"
-#include "posicast/table.hpp"
-#include "posicast/ode.hpp"
-#include "posicast/fit.hpp"
-#include "posicast/crane.hpp"
-#include "posicast/experiment.hpp"
-#include "posicast/sweep.hpp"
+// Everything of posicast (target posicast::posicast), in data-flow order:
+// command -> shaper -> actuator -> plant -> analysis -> evidence.
+#include "posicast/config.hpp"
+#include "posicast/rt.hpp"
+
+#include "posicast/analysis/check.hpp"
+#include "posicast/analysis/piecewise_linear.hpp"
+#include "posicast/analysis/static_map.hpp"
+#include "posicast/analysis/exact_chain.hpp"
+#include "posicast/analysis/exact_plant.hpp"
+#include "posicast/analysis/r_value.hpp"
+#include "posicast/analysis/closed_form.hpp"
+#include "posicast/analysis/predict.hpp"
+#include "posicast/analysis/table.hpp"
+#include "posicast/analysis/sweep.hpp"
+
+#include "posicast/io/csv.hpp"
+#include "posicast/io/table_csv.hpp"
+
+#if POSICAST_HAS_SIM
+#include "posicast/sim/ode.hpp"
+#include "posicast/sim/fit.hpp"
+#include "posicast/sim/crane.hpp"
+#include "posicast/sim/experiment.hpp"
+#endif

@@ -1,0 +1,18 @@
+# The command-line tool. Each subcommand's work is a function of its parsed request that returns
+# the report (JSON and text), in the library posicast_commands (cli/commands/), unit-tested by
+# tests/cli/test_commands.cpp; the executable only parses options and prints.
+add_library(posicast_commands STATIC
+  commands/report.cpp
+  commands/shaper.cpp
+  commands/predict.cpp
+  commands/stream.cpp
+  commands/experiments.cpp
+)
+target_include_directories(posicast_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(posicast_commands PUBLIC posicast::posicast nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+target_compile_options(posicast_commands PRIVATE ${POSICAST_WARNINGS})
+
+add_executable(posicast_cli main.cpp options.cpp)
+set_target_properties(posicast_cli PROPERTIES OUTPUT_NAME posicast RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(posicast_cli PRIVATE posicast_commands CLI11::CLI11 fmt::fmt)
+target_compile_options(posicast_cli PRIVATE -Wall -Wextra -Wpedantic -Wshadow)

@@ -1,0 +1,79 @@
+#include "commands/predict.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include <fmt/format.h>
+
+namespace posicast::cli {
+
+PiecewiseLinear read_command(const FileCommand& file) {
+  std::vector<double> t;
+  std::vector<double> u;
+  for (const auto& s : read_samples(file.path)) {
+    t.push_back(s.t);
+    u.push_back(s.u);
+  }
+  return PiecewiseLinear::from_samples(t, u, file.interp);
+}
+
+Report predict_report(const PredictRequest& r) {
+  Move move;
+  move.mode = r.mode;
+  move.shaper = r.shaper;
+  move.command = std::holds_alternative<StepCommand>(r.command)
+                     ? PiecewiseLinear::step(std::get<StepCommand>(r.command).H)
+                     : read_command(std::get<FileCommand>(r.command));
+  move.drive = resolve_drive(r.drive, move.command.final_value(), move.mode);
+  move.plant = r.drive.plant;
+  const Prediction p = predict(move);
+  const Drive& drive = move.drive;
+  // |R|/H and eq. (16) need a move that does not end at rest.
+  const std::optional<double> r_over_H =
+      p.H != 0.0 ? std::optional<double>(p.r.magnitude() / std::abs(p.H)) : std::nullopt;
+
+  Report out;
+  const std::optional<double> cf = p.closed_form ? std::optional<double>(p.closed_form->value) : std::nullopt;
+  out.json = {{"mode", to_json(move.mode)},
+              {"shaper", {{"type", shaper_type_name(move.shaper)},
+                          {"impulses", to_json(make_shaper(move.shaper, move.mode))}}},
+              {"H", p.H},
+              {"deadzone", drive.deadzone.value_or(0.0)},
+              {"inverse", to_json(drive.inverse)},
+              {"rate_limit", to_json(drive.rate_limit)},
+              {"K", to_json(p.K)},
+              {"plant", plant_name(move.plant)},
+              {"r_value", p.r.magnitude()},
+              {"r_phase", p.r.phase()},
+              {"r_over_H", to_json(r_over_H)},
+              {"closed_form", to_json(cf)},
+              {"closed_form_equation", p.closed_form ? nlohmann::json(std::to_string(p.closed_form->equation))
+                                                     : nlohmann::json(nullptr)},
+              {"ratio", to_json(p.ratio)},
+              {"closed_form_ratio", to_json(p.closed_form_ratio)},
+              {"simulated", p.simulated},
+              {"p_unit", p.p_unit},
+              {"tf", p.r.tf}};
+
+  std::string& t = out.text;
+  t = fmt::format("move: {} shaper, H = {:.6g}, d = {:.6g}", shaper_type_name(move.shaper), p.H,
+                  drive.deadzone.value_or(0.0));
+  if (drive.inverse) t += fmt::format(", inverse d_m = {:.6g}", *drive.inverse);
+  if (drive.rate_limit) {
+    t += fmt::format(", rate limit {:.6g}/s", *drive.rate_limit);
+    if (p.K) t += fmt::format(" (K = {:.4g})", *p.K);
+  }
+  t += fmt::format("\nmode: wn = {:.6g} rad/s, zeta = {:.6g}\n", move.mode.wn(), move.mode.zeta());
+  t += fmt::format("R-value      |R| = {:.9g}  (|R|/H = {}, phase {:.4f} rad, t_f = {:.6g} s)\n", p.r.magnitude(),
+                   r_over_H ? fmt::format("{:.6g}", *r_over_H) : std::string("n/a: the move ends at rest"),
+                   p.r.phase(), p.r.tf);
+  if (p.closed_form)
+    t += fmt::format("closed form  |R| = {:.9g}  (eq. {})\n", p.closed_form->value, p.closed_form->equation);
+  else
+    t += "closed form  none: the paper does not solve this configuration\n";
+  t += fmt::format("simulated    residual/P_unit = {:.9g}\n", p.simulated);
+  if (p.ratio) t += fmt::format("eq. (16)     P^_ynp/(H P^_unit) = {:.6g}\n", *p.ratio);
+  return out;
+}
+
+}  // namespace posicast::cli

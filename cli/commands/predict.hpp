@@ -1,0 +1,30 @@
+#pragma once
+// posicast predict: the residual vibration a move leaves through the drive, three ways (the
+// exact R-value, the exact simulation of G and the paper's closed form where it has one).
+#include <string>
+#include <variant>
+
+#include "commands/report.hpp"
+
+namespace posicast::cli {
+
+struct StepCommand {
+  double H = 1.0;  // a step of height H at t = 0
+};
+struct FileCommand {
+  std::string path;  // CSV: a header, then rows t,u
+  Interp interp = Interp::hold;
+};
+
+struct PredictRequest {
+  Mode mode{1.0};
+  ShaperType shaper = ShaperType::zv;
+  std::variant<StepCommand, FileCommand> command;
+  DriveRequest drive;
+};
+Report predict_report(const PredictRequest& request);
+
+// The CSV rows as a piecewise-linear command (throws Error naming file:line on bad rows).
+PiecewiseLinear read_command(const FileCommand& file);
+
+}  // namespace posicast::cli

@@ -1,0 +1,44 @@
+#pragma once
+// What every subcommand returns, and the pieces of JSON and names that they share.
+// A subcommand is a function Request -> Report (cli/commands/*.hpp): the CLI parses options into
+// the request and prints the report; tests call the function directly.
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "posicast/posicast.hpp"
+
+namespace posicast::cli {
+
+// One JSON object (printed with --json) and the text printed otherwise.
+struct Report {
+  nlohmann::json json;
+  std::string text;
+};
+// The report as the CLI prints it; throws Error if the JSON holds a non-finite number.
+std::string render(const Report& report, bool as_json);
+
+// Names of the options' choices, each table written once (parse and print use the same).
+std::optional<Interp> parse_interp(std::string_view name) noexcept;             // hold, linear
+std::string_view interp_name(Interp interp) noexcept;
+std::optional<GridPlacement> parse_placement(std::string_view name) noexcept;   // split, nearest
+std::string_view placement_name(GridPlacement placement) noexcept;
+std::optional<PlantKind> parse_plant(std::string_view name) noexcept;           // crane, oscillator
+std::string_view plant_name(PlantKind plant) noexcept;
+
+nlohmann::json to_json(const Shaper& shaper);  // [{"t": .., "a": ..}, ...]
+nlohmann::json to_json(const Mode& mode);      // wn, freq_hz, zeta, wd
+nlohmann::json to_json(const std::optional<double>& value);  // the number or null
+
+// The drive as the options give it: --K is turned into a rate limit by eq. (19) once the
+// command's height H is known.
+struct DriveRequest {
+  std::optional<double> deadzone, inverse, rate_limit, K;
+  PlantKind plant = PlantKind::crane_payload;
+};
+// Throws Error if K is given and H is 0.
+Drive resolve_drive(const DriveRequest& request, double H, const Mode& mode);
+
+}  // namespace posicast::cli

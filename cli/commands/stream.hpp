@@ -1,0 +1,35 @@
+#pragma once
+// posicast shape / simulate: a sampled CSV through the real-time blocks, streamed row by row
+// (the output is written to a temporary file and renamed into place only on success).
+#include <optional>
+#include <string>
+
+#include "commands/report.hpp"
+
+namespace posicast::cli {
+
+struct StreamIo {
+  std::string in;
+  std::string out;
+  std::optional<double> dt;  // resample at this step; without it the rows must be uniform
+  Interp interp = Interp::hold;  // how rows join when resampled
+  GridPlacement placement = GridPlacement::split;
+};
+
+struct ShapeRequest {
+  Mode mode{1.0};
+  ShaperType shaper = ShaperType::zv;
+  StreamIo io;
+};
+Report shape_report(const ShapeRequest& request);
+
+struct SimulateRequest {
+  Mode mode{1.0};
+  ShaperType shaper = ShaperType::zv;
+  DriveRequest drive;
+  StreamIo io;
+  std::optional<double> tail;  // s after the last row; default: shaper + rate-limit travel + 3 periods
+};
+Report simulate_report(const SimulateRequest& request);
+
+}  // namespace posicast::cli

@@ -1,0 +1,23 @@
+#pragma once
+// Checks of analysis arguments, phrased for people. Each returns an empty string when the value
+// is valid and otherwise what was expected ("must be a finite number > 0, got -1"), so the CLI
+// can report it against an option name and the library can throw it; the ranges themselves are
+// posicast::valid's (rt/status.hpp), written once.
+#include <string>
+
+#include "posicast/rt/status.hpp"
+
+namespace posicast {
+
+namespace check {
+std::string finite(double x);
+std::string positive(double x);            // finite and > 0
+std::string non_negative(double x);        // finite and >= 0
+std::string damping_ratio(double zeta);    // finite, in [0, 1)
+std::string natural_frequency(double wn);  // in [1e-9, 1e9] rad/s
+}  // namespace check
+
+// Throws Error("<name> <problem>") when `problem` is non-empty.
+void require(const std::string& problem, const char* name);
+
+}  // namespace posicast

@@ -1,0 +1,46 @@
+#pragma once
+// One prediction of the residual vibration a move leaves through a drive:
+// command -> shaper -> inverse dead-zone (d_m) -> dead-zone (d) -> rate limiter -> plant G.
+// Three independent numbers: the exact R-value of the signal reaching G, the exact time-domain
+// simulation of G, and the paper's closed form where the paper solves the configuration.
+// Contract: throws Error when a value overflows double precision; O(knots x impulses).
+#include <optional>
+
+#include "posicast/analysis/piecewise_linear.hpp"
+#include "posicast/analysis/r_value.hpp"
+#include "posicast/rt/actuator.hpp"
+#include "posicast/rt/mode.hpp"
+#include "posicast/rt/plant.hpp"
+#include "posicast/rt/shaper.hpp"
+
+namespace posicast {
+
+struct Move {
+  Mode mode{1.0};
+  ShaperType shaper = ShaperType::zv;   // a design_shaper() family
+  PiecewiseLinear command;
+  Drive drive;                          // inverse d_m, dead-zone d, rate limit: each if present
+  PlantKind plant = PlantKind::crane_payload;
+};
+
+// One of the paper's closed forms and the equation it comes from (12, 14, 18, 20, 26 or 28).
+struct ClosedForm {
+  double value = 0.0;
+  int equation = 0;
+};
+
+struct Prediction {
+  RValue r;                             // of the signal reaching G
+  double simulated = 0.0;               // residual amplitude of G at t_f / P_unit
+  double p_unit = 0.0;
+  double H = 0.0;                       // final value of the command
+  std::optional<double> K;              // eq. (19) K = T rate / H, when rate limited
+  std::optional<ClosedForm> closed_form;  // the paper's |R|, when it solves this configuration
+  std::optional<double> ratio;          // eq. (16) numerically: |R^_ynp| / |R^_unit|
+  std::optional<double> closed_form_ratio;  // eq. (16) from the closed forms
+  PiecewiseLinear signal;               // y_np: what reaches G
+};
+
+Prediction predict(const Move& move);
+
+}  // namespace posicast

@@ -1,0 +1,30 @@
+#pragma once
+// The data of the paper's theory figures, every curve computed twice: from the closed form and
+// from the exact R-value of the actual command chain (shaper -> inverse -> dead-zone -> rate
+// limit). All values are normalized by H; the undamped cases use wn = 1 (they depend only on
+// d/H and K).
+#include <string>
+#include <vector>
+
+#include "posicast/analysis/table.hpp"
+
+namespace posicast {
+
+// Fig. 4: |R|/H against d/H; curve "zv" for each zeta, curve "unshaped" (eq. 14).
+Table sweep_fig4(int points = 241);
+// Fig. 9a: eq. (16) over K in [2, 10] x d/H in [0, 1].
+Table sweep_fig9a(int k_points = 81, int d_points = 101);
+// Fig. 9b: eq. (16) sections at K = 2, 3, 4, 8 and inf (no rate limit: eq. 12).
+Table sweep_fig9b(int points = 201);
+// Fig. 9, both panels in one table with a "panel" column (a or b).
+Table sweep_fig9(int d_points = 101);
+// Fig. 14: eq. (26), panel a (E >= 0) and b (E <= 0), with the unmitigated eq. (12) line.
+Table sweep_fig14(int points = 201);
+// Fig. 15: eq. (28) against D/H in [-1.5, 1] for several zeta.
+Table sweep_fig15(int points = 251);
+
+// By name: "fig4", "fig9" (a and b), "fig9a", "fig9b", "fig14", "fig15". Throws Error for anything else.
+Table sweep(const std::string& name, int points = 0);
+const std::vector<std::string>& sweep_names();
+
+}  // namespace posicast

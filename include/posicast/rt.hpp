@@ -1,0 +1,10 @@
+#pragma once
+// The real-time core alone (target posicast::rt): what firmware or a controller loop links.
+// No dependency beyond the C++20 standard library; compiles with -fno-exceptions -fno-rtti.
+#include "posicast/rt/status.hpp"
+#include "posicast/rt/mode.hpp"
+#include "posicast/rt/shaper.hpp"
+#include "posicast/rt/shaper_stream.hpp"
+#include "posicast/rt/actuator.hpp"
+#include "posicast/rt/chain_stream.hpp"
+#include "posicast/rt/plant.hpp"

@@ -1,0 +1,114 @@
+#pragma once
+// A chain of actuator blocks sample by sample.
+// Contract: dt in s, > 0; one sample in, one out, the input held over [t_k, t_k + dt).
+// Construction allocates (a plan of the chain); step() and reset() are noexcept and
+// allocation-free, O(blocks) per sample. One stream per thread: no internal locking.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "posicast/rt/actuator.hpp"
+#include "posicast/rt/status.hpp"
+
+namespace posicast {
+
+// An odd, monotone static map: f(x) = sgn(x) g(|x|), g(t) = 0 for t <= z, else min(t + a, hi),
+// with z + a >= 0 so that g >= 0. A dead-zone (z = d, a = -d), an inverse dead-zone (a = d_m,
+// eq. 25) and a saturation (hi = limit) are each one, equal to the block at every input (NaN
+// included; a zero comes out as +0), and so is any run of them (fuse()), up to the rounding of the
+// sums of their offsets.
+struct OddMap {
+  double z = 0.0;
+  double a = 0.0;
+  double hi = std::numeric_limits<double>::infinity();
+
+  double operator()(double x) const noexcept {
+    const double t = std::abs(x);
+    // copysign takes |g|, so a g rounded just below zero cannot flip the sign; the zero of the
+    // threshold is chosen last, so it is +0 for negative x too, and a NaN passes through
+    // (branch vs blend: docs/performance.md).
+    const double y = std::copysign(std::min(t + a, hi), x);
+    return t <= z ? 0.0 : y;
+  }
+  // This map, then next, in closed form (docs/theory.md): exact but for rounding, which can move
+  // the threshold by an ulp.
+  OddMap then(const OddMap& next) const noexcept;
+  // A run of maps applied in order, as one map: then() with the threshold put exactly where the
+  // maps in sequence stop giving zero, so the fused map is zero exactly where they are.
+  static OddMap fuse(std::span<const OddMap> run) noexcept;
+  bool identity() const noexcept { return z == 0.0 && a == 0.0 && hi == std::numeric_limits<double>::infinity(); }
+  // The map of a static block (DeadZone, InverseDeadZone or Saturation).
+  static OddMap of(const DeadZone& b) noexcept { return {b.d(), -b.d()}; }
+  static OddMap of(const InverseDeadZone& b) noexcept { return {0.0, b.d_m()}; }
+  static OddMap of(const Saturation& b) noexcept { return {0.0, 0.0, b.limit()}; }
+};
+
+// The chain at step dt. A rate limiter moves at most rate*dt per sample, which is the exact
+// continuous limiter sampled at t_{k+1} for an input held over [t_k, t_{k+1}). step(u) applies
+// every run of static blocks as one OddMap (docs/performance.md: why); step(u, stage_out)
+// applies the blocks one by one. The two agree to rounding (a few ulps where runs are fused: the
+// fused maps are zero exactly where the blocks are, so no jump of an inverse dead-zone moves).
+class ChainStream {
+ public:
+  static Expected<ChainStream> make(const Chain& chain, double dt);  // Status::bad_dt
+#if defined(__cpp_exceptions)
+  ChainStream(const Chain& chain, double dt) : ChainStream(make(chain, dt).value()) {}  // throws Error
+#endif
+
+  double step(double u) noexcept {  // inline: it runs once per sample
+    if (p_.has_head) u = p_.head(u);
+    if (p_.has_slew) {
+      u = p_.slew(u);
+      for (Stage& s : p_.rest) u = s(u);
+    }
+    if (p_.has_tail) u = p_.tail(u);
+    return u;
+  }
+  // Like step, and writes the output of every block into stage_out[0..size()) (if not null).
+  double step(double u, double* stage_out) noexcept;
+  void reset() noexcept;
+  std::size_t size() const noexcept { return p_.blocks.size(); }
+
+ private:
+  struct Slew {
+    double max_step = std::numeric_limits<double>::infinity();
+    double y = 0.0;
+    double operator()(double x) noexcept {
+      // clamp(x, y - step, y + step): the two bounds do not wait on each other, so a sample
+      // waits on the previous one for less time than y += clamp(x - y, ...) would take. A NaN
+      // sample holds the output: the limit holds whatever comes in, and y never turns NaN.
+      if (x == x) y = std::min(std::max(x, y - max_step), y + max_step);
+      return y;
+    }
+  };
+  struct Stage {  // a run of static blocks, then a rate limiter
+    OddMap map;
+    Slew slew;
+    double operator()(double x) noexcept { return slew(map(x)); }
+  };
+  struct BlockStep {  // one block, for step(u, stage_out)
+    OddMap map;
+    std::ptrdiff_t slew = -1;  // -1: static; 0: the first limiter; i: rest[i - 1]
+  };
+  struct Plan {
+    OddMap head;  // the static blocks before the first rate limiter (all of them if none)
+    Slew slew;    // the first rate limiter
+    std::vector<Stage> rest;  // the others, each with the static blocks before it
+    OddMap tail;  // the static blocks after the last rate limiter
+    bool has_head = false, has_slew = false, has_tail = false;
+    std::vector<BlockStep> blocks;
+  };
+  static Plan plan(const Chain& chain, double dt);  // dt already checked
+  // Moves from the plan rather than building in place, so no address of the stream reaches
+  // compiled code (docs/performance.md).
+  explicit ChainStream(Plan&& p) noexcept : p_(std::move(p)) {}
+  Slew& slew_of(std::ptrdiff_t i) noexcept { return i == 0 ? p_.slew : p_.rest[static_cast<std::size_t>(i - 1)].slew; }
+
+  Plan p_;
+};
+
+}  // namespace posicast

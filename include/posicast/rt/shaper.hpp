@@ -1,0 +1,94 @@
+#pragma once
+// Input shapers as impulse sequences, eq. (1): IS(t) = sum_i a_i delta(t - t_i), and their design.
+// Every family is a Shaper value with a ShaperType, so callers never change when a family is
+// added: design_shaper(ShaperType::zv, mode) today, further families into the same registry.
+//
+// Contract: a Shaper holds at least one impulse, times finite and >= 0, sorted and distinct,
+// amplitudes finite. Times in s. Construction allocates (a vector of impulses) and is not for
+// the sample loop; every accessor is noexcept. Bad parameters come back as a Status from the
+// make_/design_ functions; the throwing forms exist where exceptions are enabled.
+#include <complex>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "posicast/rt/mode.hpp"
+#include "posicast/rt/status.hpp"
+
+namespace posicast {
+
+struct Impulse {
+  double t = 0.0;  // s, >= 0
+  double a = 0.0;  // amplitude
+};
+
+// The shaper families. none: the identity (one unit impulse at t = 0); custom: impulses given
+// by the caller (or a convolution of shapers).
+enum class ShaperType : unsigned char { none, zv, custom };
+
+// "none", "zv", "custom".
+std::string_view shaper_type_name(ShaperType type) noexcept;
+// The inverse of shaper_type_name for the families design_shaper() makes; nullopt otherwise.
+std::optional<ShaperType> parse_shaper_type(std::string_view name) noexcept;
+// The families design_shaper() makes, in the order the CLI lists them.
+std::span<const ShaperType> designable_shaper_types() noexcept;
+
+// How an impulse whose time is off the sample grid is realized by a sampled filter.
+enum class GridPlacement : unsigned char {
+  nearest,  // round to the nearest sample: residual O(wn*dt)
+  split,    // share a between the two neighbouring samples, weights by distance (keeps the mean
+            // delay, a linear fractional delay): residual O((wn*dt)^2)
+};
+
+class Shaper {
+ public:
+  Shaper();  // the identity: one unit impulse at t = 0 (ShaperType::none)
+  // Sorts by time and merges equal times. Status::no_impulse or bad_impulse.
+  static Expected<Shaper> make(std::vector<Impulse> impulses, ShaperType type = ShaperType::custom);
+#if defined(__cpp_exceptions)
+  explicit Shaper(std::vector<Impulse> impulses, ShaperType type = ShaperType::custom)
+      : Shaper(make(std::move(impulses), type).value()) {}
+#endif
+
+  const std::vector<Impulse>& impulses() const noexcept { return impulses_; }
+  ShaperType type() const noexcept { return type_; }
+  double duration() const noexcept { return impulses_.back().t; }
+  double gain() const noexcept;  // sum of amplitudes (1 for a unity-gain shaper)
+
+  // The impulses a sampled filter at step dt actually applies (all times multiples of dt), of
+  // the same type. Status::bad_dt, or history_too_long past 1e8 samples of delay.
+  Expected<Shaper> on_grid(double dt, GridPlacement placement) const;
+
+ private:
+  struct Sorted {};
+  Shaper(Sorted, std::vector<Impulse> impulses, ShaperType type) noexcept
+      : impulses_(std::move(impulses)), type_(type) {}
+  std::vector<Impulse> impulses_;
+  ShaperType type_;
+};
+
+// ZV shaper of eqs. (1)-(4): A1 = e^{pi zeta/sqrt(1-zeta^2)}/(1 + e^{...}), A2 = 1 - A1, t2 = pi/wd.
+// Status::zeta_too_close_to_one when A2 vanishes in double precision (zeta >~ 0.996).
+Expected<Shaper> design_zv(const Mode& mode);
+// The registry: a shaper of the given family for the mode (custom has no design: the identity).
+Expected<Shaper> design_shaper(ShaperType type, const Mode& mode);
+#if defined(__cpp_exceptions)
+inline Shaper zv_shaper(const Mode& mode) { return design_zv(mode).value(); }
+inline Shaper make_shaper(ShaperType type, const Mode& mode) { return design_shaper(type, mode).value(); }
+#endif
+
+// Convolution of two shapers (e.g. ZV * ZV for a two-mode or more robust shaper): custom type.
+// Status::bad_impulse if a product of amplitudes overflows.
+Expected<Shaper> make_convolution(const Shaper& a, const Shaper& b);
+#if defined(__cpp_exceptions)
+inline Shaper convolve(const Shaper& a, const Shaper& b) { return make_convolution(a, b).value(); }
+#endif
+
+// Residual vibration vector of a shaper at a mode: exp(-sigma*t_n) * sum a_i exp(lambda t_i),
+// divided by the gain. It is the R-value (eq. 7) of the shaped unit step; 0 means no vibration.
+// O(impulses), noexcept.
+std::complex<double> residual_vector(const Shaper& shaper, const Mode& mode) noexcept;
+double residual_vibration(const Shaper& shaper, const Mode& mode) noexcept;
+
+}  // namespace posicast

@@ -1,0 +1,100 @@
+#pragma once
+// Real-time shaping filter: one call per sample at a fixed dt.
+// Contract: dt in s, > 0; the shaper's impulses are placed on the grid t = k dt (GridPlacement).
+// Construction allocates the history (a power of two above the longest delay, twice: at most
+// 2^28 doubles, as the delay is at most 1e8 samples); step(), process() and reset() are noexcept
+// and allocation-free, O(taps) per sample. One stream per thread: no internal locking.
+#include <bit>
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+#include "posicast/rt/shaper.hpp"
+#include "posicast/rt/status.hpp"
+
+namespace posicast {
+
+namespace detail {
+// sum_i g[i] w[-d[i]] over n delayed taps, in the one order that step() and the block FIR share,
+// so that both give the same bits, as long as the caller's compiler does not fuse a * b + c into
+// one rounding where the library's did not (GCC does with -std=gnu++NN and an FMA -march; the
+// library builds with -std=c++20, which keeps every rounding).
+// Called with a constant n, it unrolls: step() and the block FIR do that for the common sizes.
+inline double delayed_sum(const double* w, const std::size_t* d, const double* g, std::size_t n) noexcept {
+  double r = n == 0 ? 0.0 : g[0] * w[-static_cast<std::ptrdiff_t>(d[0])];
+  for (std::size_t i = 1; i < n; ++i) r += g[i] * w[-static_cast<std::ptrdiff_t>(d[i])];
+  return r;
+}
+}  // namespace detail
+
+class ShaperStream {
+ public:
+  // The shaper realized on the grid of step dt: y_k = lead u_k + sum_i gain[i] u_{k - delay[i]}.
+  struct Taps {
+    Shaper realized;
+    double dt = 0.0;
+    double lead = 0.0;               // the gain of the undelayed tap (0 if there is none)
+    std::vector<std::size_t> delay;  // the delayed taps, in samples (>= 1), increasing
+    std::vector<double> gain;
+  };
+  // Status::bad_dt or history_too_long (see Shaper::on_grid).
+  static Expected<Taps> realize(const Shaper& shaper, double dt, GridPlacement placement);
+
+  // The non-throwing factory: the stream, or why not.
+  static Expected<ShaperStream> make(const Shaper& shaper, double dt,
+                                     GridPlacement placement = GridPlacement::split);
+#if defined(__cpp_exceptions)
+  // Throws Error where make() gives a Status.
+  ShaperStream(const Shaper& shaper, double dt, GridPlacement placement = GridPlacement::split)
+      : ShaperStream(realize(shaper, dt, placement).value()) {}
+#endif
+
+  // Feeds sample u_k (held over [t_k, t_k + dt)) and returns the shaped sample y_k. The new
+  // sample enters through lead alone, so its path to the output is one multiply and one add.
+  double step(double u) noexcept {  // inline: it runs once per sample
+    const double* w = push(u);
+    const std::size_t* d = taps_.delay.data();
+    const double* g = taps_.gain.data();
+    const std::size_t n = taps_.delay.size();
+    double r;
+    switch (n) {  // the common sizes unrolled: no loop overhead per sample
+      case 0: r = detail::delayed_sum(w, d, g, 0); break;
+      case 1: r = detail::delayed_sum(w, d, g, 1); break;
+      case 2: r = detail::delayed_sum(w, d, g, 2); break;
+      case 3: r = detail::delayed_sum(w, d, g, 3); break;
+      default: r = detail::delayed_sum(w, d, g, n); break;
+    }
+    return taps_.lead * u + r;
+  }
+  // Shapes a whole buffer in place of a loop of step(); in and out may be the same buffer.
+  void process(const double* in, double* out, std::size_t n) noexcept;
+  void reset() noexcept;
+
+  // The impulses actually applied; residual_vibration(realized(), mode) is what the grid leaves.
+  const Shaper& realized() const noexcept { return taps_.realized; }
+  double dt() const noexcept { return taps_.dt; }
+  std::size_t delay_samples() const noexcept { return taps_.delay.empty() ? 0 : taps_.delay.back(); }
+
+ private:
+  // Only copies and allocates (the taps come from the compiled realize()), so no address of the
+  // stream escapes and a local ShaperStream's index can live in a register in a sample loop.
+  explicit ShaperStream(Taps taps)
+      : taps_(std::move(taps)), size_(std::bit_ceil(delay_samples() + 1)), history_(2 * size_, 0.0) {}
+  // Stores u_k twice, at head and head + size, so that the last size samples are always one
+  // contiguous window: returns w with w[-d] = u_{k-d} for 0 <= d < size, no wrap-around masks.
+  const double* push(double u) noexcept {
+    double* h = history_.data();
+    h[head_] = u;
+    h[head_ + size_] = u;
+    const double* w = h + head_ + size_;
+    head_ = (head_ + 1) & (size_ - 1);
+    return w;
+  }
+
+  Taps taps_;
+  std::size_t size_;             // a power of two above the longest delay
+  std::vector<double> history_;  // 2 * size_: the mirrored circular buffer
+  std::size_t head_ = 0;
+};
+
+}  // namespace posicast

@@ -1,0 +1,111 @@
+#pragma once
+// How the real-time core reports a bad parameter: a Status code (with a message function) from
+// the non-throwing factories, or a posicast::Error from the throwing constructors built on them.
+//
+// Contract: everything here is allocation-free and noexcept except the Error path, which exists
+// only where exceptions are enabled (__cpp_exceptions). A translation unit built with
+// -fno-exceptions sees the factories and Expected<T> only, so firmware cannot call a throwing
+// constructor by accident. Thread safety: stateless.
+#include <cmath>
+#include <optional>
+#include <type_traits>
+#include <utility>
+
+#if defined(__cpp_exceptions)
+#include <charconv>
+#include <stdexcept>
+#include <string>
+#endif
+
+namespace posicast {
+
+// Why a factory refused its arguments. Each code names the parameter; message() says what was
+// expected.
+enum class Status : unsigned char {
+  ok = 0,
+  bad_wn,                 // natural frequency outside [1e-9, 1e9] rad/s or not finite
+  bad_frequency,          // frequency in Hz not finite or <= 0
+  bad_zeta,               // damping ratio outside [0, 1)
+  zeta_too_close_to_one,  // a ZV shaper's second impulse vanishes in double precision
+  no_impulse,             // a shaper needs at least one impulse
+  bad_impulse,            // an impulse with non-finite a, or t not finite and >= 0
+  bad_dt,                 // sample step not finite or <= 0
+  history_too_long,       // dt so small that a shaper would need more than 1e8 samples of history
+  bad_deadzone_width,     // dead-zone width d not finite or < 0
+  bad_inverse_width,      // inverse dead-zone width d_m not finite or < 0
+  bad_saturation_limit,   // saturation limit not finite or <= 0
+  bad_rate_limit,         // rate limit not finite or <= 0
+  bad_K,                  // K = T/t_r (eq. 19) not finite or <= 0
+  bad_height,             // a step height H that is 0 or not finite where K needs one
+  bad_plant_numerator,    // plant numerator b1 or b0 not finite
+};
+
+// A sentence for the code, e.g. "dt must be a finite number > 0". Static storage; never null.
+const char* message(Status status) noexcept;
+
+// The predicates behind every check of posicast (the analysis and the CLI phrase their own
+// messages from these, so a range is written once).
+namespace valid {
+constexpr bool finite(double x) noexcept { return x - x == 0.0; }  // false for inf and NaN
+constexpr bool positive(double x) noexcept { return finite(x) && x > 0.0; }
+constexpr bool non_negative(double x) noexcept { return finite(x) && x >= 0.0; }
+constexpr bool damping_ratio(double zeta) noexcept { return finite(zeta) && zeta >= 0.0 && zeta < 1.0; }
+// [1e-9, 1e9] rad/s keeps wn^4 a normal double (the plant's particular solution divides by it).
+constexpr bool natural_frequency(double wn) noexcept { return finite(wn) && wn >= 1e-9 && wn <= 1e9; }
+}  // namespace valid
+
+#if defined(__cpp_exceptions)
+// The one exception type of posicast (constructors and analysis calls; never a per-sample call).
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws Error("<message(status)>, got <value>") (without the value when it is NaN).
+[[noreturn]] inline void throw_status(Status status, double got) {
+  std::string what = message(status);
+  if (!std::isnan(got)) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, got);
+    what.append(", got ").append(buf, r.ptr);
+  }
+  throw Error(what);
+}
+#endif
+
+// A T or the Status that prevented it, with the offending value for the message (NaN if none).
+// The non-throwing factories return it; .value() turns it into T or throws Error.
+template <class T>
+class [[nodiscard]] Expected {
+ public:
+  Expected(T value) noexcept(std::is_nothrow_move_constructible_v<T>) : value_(std::move(value)) {}
+  Expected(Status status, double got = std::nan("")) noexcept : status_(status), got_(got) {}
+
+  bool ok() const noexcept { return status_ == Status::ok; }
+  explicit operator bool() const noexcept { return ok(); }
+  Status status() const noexcept { return status_; }
+  double got() const noexcept { return got_; }  // the rejected value, NaN if none applies
+  // Preconditions: ok().
+  T& operator*() & noexcept { return *value_; }
+  const T& operator*() const& noexcept { return *value_; }
+  T&& operator*() && noexcept { return std::move(*value_); }
+  T* operator->() noexcept { return &*value_; }
+  const T* operator->() const noexcept { return &*value_; }
+#if defined(__cpp_exceptions)
+  T value() && {
+    if (!ok()) throw_status(status_, got_);
+    return std::move(*value_);
+  }
+  const T& value() const& {
+    if (!ok()) throw_status(status_, got_);
+    return *value_;
+  }
+#endif
+
+ private:
+  std::optional<T> value_;
+  Status status_ = Status::ok;
+  double got_ = 0.0;
+};
+
+}  // namespace posicast

@@ -1,0 +1,66 @@
+#pragma once
+// The virtual bridge crane of Secs. 3.2-3.4 and 4.2: a velocity-commanded trolley driven through
+// the drive block NP of Fig. 6 (dead-zone d, then the drive's acceleration limit, then an optional
+// first-order lag), carrying a payload on a cable of length L as a nonlinear pendulum
+//   theta'' = -(g/L) sin(theta) - 2 zeta wn theta' - (a_trolley/L) cos(theta),  wn = sqrt(g/L),
+// whose linearization is eq. (15). A camera samples the hook's horizontal offset from the
+// trolley, L sin(theta), at a fixed rate with Gaussian noise.
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include "posicast/rt/mode.hpp"
+#include "posicast/sim/ode.hpp"
+#include "posicast/analysis/piecewise_linear.hpp"
+
+namespace posicast {
+
+struct CraneParams {
+  double cable_length = 5.0;   // m: hook 5 m below the trolley, a 4.5 s sway period
+  double gravity = 9.81;       // m/s^2
+  double zeta = 0.01;          // the paper's crane (Sec. 3.2)
+  double max_speed = 0.3;      // H, m/s
+  double K = 8.0;              // T/t_r of eq. (19): the paper's crane, a ~0.53 m/s^2 drive
+  std::optional<double> drive_lag;  // s, first-order lag of the drive after its rate limit, if any
+  double camera_hz = 30.0;     // machine-vision frame rate
+  double noise = 0.003;        // m, 1-sigma noise of each hook-position measurement
+  double settle_margin = 0.5;  // s after the drive settles (plus 10 lags) before the window opens
+  double window_periods = 8.0; // length of the residual window, in sway periods
+  OdeOptions ode{1e-10, 1e-12, 1e-3, 0.02, 10'000'000};
+};
+
+struct CraneRun {
+  PiecewiseLinear command;       // velocity command into the drive (after shaper and inverse)
+  PiecewiseLinear drive;         // after dead-zone and rate limit: the trolley velocity if no lag
+  double tf = 0.0;               // when `drive` settles: the reference time of the residual
+  double window_start = 0.0;
+  std::vector<double> camera_t;  // every camera frame from t = 0 to the window's end
+  std::vector<double> camera_swing;  // measured hook offset (m), noise included
+  // Dense trace at the requested step (empty without trace_dt): true state, no noise.
+  std::vector<double> trace_t, trace_trolley_velocity, trace_swing, trace_payload_velocity;
+};
+
+// A crane whose parameters were checked: a VirtualCrane that exists can run.
+class VirtualCrane {
+ public:
+  // Throws Error naming the first bad parameter (cable length in [0.05, 500] m, camera rate
+  // at most 1000 Hz, drive lag in [0.001, 100] s, the others positive or non-negative).
+  explicit VirtualCrane(CraneParams params);
+  const CraneParams& params() const noexcept { return p_; }
+  const Mode& mode() const noexcept { return mode_; }  // the linearized sway: wn = sqrt(g/L), zeta
+  double rate_limit() const noexcept { return rate_; }  // H K / T (m/s^2), eq. (19)
+
+  // One move: velocity command -> inverse dead-zone (d_m, if given) -> dead-zone d -> rate limit
+  // -> lag -> pendulum, integrated with DormandPrince at params().ode tolerances; with trace_dt
+  // the true state is also recorded every trace_dt seconds.
+  CraneRun run(const PiecewiseLinear& command, double d, std::optional<double> d_m,
+               std::mt19937_64& rng, std::optional<double> trace_dt = std::nullopt) const;
+
+ private:
+  CraneParams p_;
+  Mode mode_;
+  double rate_;
+};
+
+}  // namespace posicast

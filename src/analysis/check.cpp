@@ -1,0 +1,26 @@
+#include "posicast/analysis/check.hpp"
+
+#include <fmt/format.h>
+
+namespace posicast {
+
+namespace check {
+namespace {
+std::string unless(bool ok, const char* expected, double x) {
+  return ok ? std::string{} : fmt::format("must be {}, got {}", expected, x);
+}
+}  // namespace
+std::string finite(double x) { return unless(valid::finite(x), "a finite number", x); }
+std::string positive(double x) { return unless(valid::positive(x), "a finite number > 0", x); }
+std::string non_negative(double x) { return unless(valid::non_negative(x), "a finite number >= 0", x); }
+std::string natural_frequency(double wn) {
+  return unless(valid::natural_frequency(wn), "a finite number in [1e-9, 1e9] rad/s", wn);
+}
+std::string damping_ratio(double zeta) { return unless(valid::damping_ratio(zeta), "in [0, 1)", zeta); }
+}  // namespace check
+
+void require(const std::string& problem, const char* name) {
+  if (!problem.empty()) throw Error(fmt::format("{} {}", name, problem));
+}
+
+}  // namespace posicast

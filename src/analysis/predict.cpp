@@ -1,0 +1,74 @@
+#include "posicast/analysis/predict.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "posicast/analysis/check.hpp"
+#include "posicast/analysis/closed_form.hpp"
+#include "posicast/analysis/exact_chain.hpp"
+#include "posicast/analysis/exact_plant.hpp"
+
+namespace posicast {
+
+namespace {
+// The paper's closed form for this move, if it has one. Dead-zone, inverse and rate limiter are
+// odd maps and shaping is linear, so a step of -H has the |R| of a step of +H.
+void closed_forms(const Move& m, Prediction& p) {
+  // Closed forms are for a single step; |R| does not depend on when the step starts.
+  if (m.command.knots().size() != 1 || p.H == 0.0) return;
+  const double H = std::abs(p.H);
+  const Drive& drive = m.drive;
+  const double d = drive.deadzone.value_or(0.0);  // no dead-zone is a dead-zone of width 0
+  const double zeta = m.mode.zeta();
+  const bool zv = m.shaper == ShaperType::zv;
+  const bool none = m.shaper == ShaperType::none;
+  if (!drive.rate_limit) {
+    if (zv && !drive.inverse) {
+      p.closed_form = ClosedForm{closed_form::zv_step_deadzone(H, d, zeta), 12};
+    } else if (none && !drive.inverse) {
+      p.closed_form = ClosedForm{closed_form::step_deadzone(H, d), 14};
+    } else if (zv && drive.inverse) {
+      const double d_m = *drive.inverse;
+      p.closed_form = d > 0.0 ? ClosedForm{closed_form::zv_step_inverse_deadzone(H, d, (d_m - d) / d, zeta), 26}
+                              : ClosedForm{closed_form::zv_step_inverse_deadzone_abs(H, d_m - d, zeta), 28};
+    }
+    return;
+  }
+  if (zeta != 0.0 || drive.inverse) return;  // eqs. (18)-(23) are for the undamped case
+  const double K = *p.K;
+  const double unit = closed_form::rate_limited_step(H, K);
+  if (none) {  // eq. (18) for the step of H - d that leaves the dead-zone, at the same rate
+    p.closed_form = ClosedForm{d < H ? closed_form::rate_limited_step(H - d, K * H / (H - d)) : 0.0, 18};
+  } else if (zv && closed_form::rate_limited_zv_step_deadzone_applies(H, d, K)) {
+    p.closed_form = ClosedForm{closed_form::rate_limited_zv_step_deadzone(H, d, K), 20};
+  }
+  if (p.closed_form && unit > 1e-12 * H) p.closed_form_ratio = p.closed_form->value / unit;
+}
+}  // namespace
+
+Prediction predict(const Move& move) {
+  Prediction p;
+  p.H = move.command.final_value();
+  const Shaper shaper = make_shaper(move.shaper, move.mode);
+  p.signal = exact_output(drive_chain(move.drive), shape(move.command, shaper));
+  p.r = r_value(p.signal, move.mode);  // t_f: when the signal reaching G settles (eq. 6)
+
+  const SecondOrderPlant plant = make_plant(move.plant, move.mode);
+  p.p_unit = plant.p_unit();
+  const PlantState x = simulate(plant, p.signal, p.r.tf);
+  p.simulated = plant.residual(x, p.signal.final_value()).amplitude / p.p_unit;
+
+  const std::optional<double>& rate = move.drive.rate_limit;
+  if (rate && p.H != 0.0) {  // K and eq. (16) are relative to the move's height H
+    p.K = K_for_rate_limit(*rate, p.H, move.mode.period()).value();
+    const double unit = r_value(exact_output(RateLimiter(*rate), PiecewiseLinear::step(p.H)), move.mode).magnitude();
+    if (unit > 1e-12 * std::abs(p.H)) p.ratio = p.r.magnitude() / unit;
+  }
+  closed_forms(move, p);
+  if (!std::isfinite(p.r.magnitude()) || !std::isfinite(p.simulated) || !std::isfinite(p.r.tf))
+    throw Error("the prediction overflows double precision for these values (frequency, times or "
+                "amplitudes too extreme)");
+  return p;
+}
+
+}  // namespace posicast

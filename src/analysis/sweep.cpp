@@ -1,0 +1,129 @@
+#include "posicast/analysis/sweep.hpp"
+
+#include <cmath>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "posicast/analysis/check.hpp"
+#include "posicast/analysis/closed_form.hpp"
+#include "posicast/analysis/exact_chain.hpp"
+#include "posicast/analysis/r_value.hpp"
+#include "posicast/rt/actuator.hpp"
+#include "posicast/rt/shaper.hpp"
+
+namespace posicast {
+
+namespace {
+namespace cf = closed_form;
+
+// |R| of a ZV-shaped (or unshaped) unit step through the drive, from the exact chain.
+struct Drive {
+  double zeta = 0.0;
+  bool shaped = true;
+  std::optional<double> d_m;
+  double d = 0.0;
+  std::optional<double> rate;  // units/s at wn = 1
+};
+
+double numeric_r(const Drive& v) {
+  const Mode m(1.0, v.zeta);
+  PiecewiseLinear x = PiecewiseLinear::step(1.0);
+  if (v.shaped) x = shape(x, zv_shaper(m));
+  return r_value(exact_output(drive_chain({v.d_m, v.d, v.rate}), x), m).magnitude();
+}
+
+std::vector<double> grid(double lo, double hi, int n) {
+  if (n < 2) throw Error(fmt::format("a sweep needs at least 2 points, got {}", n));
+  std::vector<double> v(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) v[static_cast<std::size_t>(i)] = lo + (hi - lo) * i / (n - 1);
+  return v;
+}
+
+// Eq. (16) at wn = 1: the rate limit H K / T (eq. 19) with H = 1, T = 2 pi.
+double numeric_ratio(double d, double K) {
+  const double rate = rate_limit_for_K(K, 1.0, Mode(1.0).period()).value();
+  const double unit = r_value(exact_output(RateLimiter(rate), PiecewiseLinear::step(1.0)), Mode(1.0)).magnitude();
+  return numeric_r({0.0, true, std::nullopt, d, rate}) / unit;
+}
+}  // namespace
+
+Table sweep_fig4(int points) {
+  Table t{{"curve", "zeta", "d_over_H", "closed_form", "numeric"}, {}};
+  for (double zeta : {0.0, 0.05, 0.1, 0.2, 0.4})
+    for (double d : grid(0.0, 1.2, points))
+      t.add({std::string("zv"), zeta, d, cf::zv_step_deadzone(1.0, d, zeta), numeric_r({zeta, true, std::nullopt, d, {}})});
+  for (double d : grid(0.0, 1.2, points))
+    t.add({std::string("unshaped"), 0.0, d, cf::step_deadzone(1.0, d), numeric_r({0.0, false, std::nullopt, d, {}})});
+  return t;
+}
+
+Table sweep_fig9a(int k_points, int d_points) {
+  Table t{{"K", "d_over_H", "closed_form", "numeric"}, {}};
+  for (double K : grid(2.0, 10.0, k_points))
+    for (double d : grid(0.0, 1.0, d_points)) t.add({K, d, cf::rate_limit_ratio(1.0, d, K), numeric_ratio(d, K)});
+  return t;
+}
+
+Table sweep_fig9b(int points) {
+  Table t{{"K", "d_over_H", "closed_form", "numeric"}, {}};
+  for (double K : {2.0, 3.0, 4.0, 8.0})
+    for (double d : grid(0.0, 1.0, points)) t.add({K, d, cf::rate_limit_ratio(1.0, d, K), numeric_ratio(d, K)});
+  for (double d : grid(0.0, 1.0, points))  // K = inf: no rate limit, eq. (12)
+    t.add({std::string("inf"), d, cf::zv_step_deadzone(1.0, d, 0.0), numeric_r({0.0, true, std::nullopt, d, {}})});
+  return t;
+}
+
+Table sweep_fig9(int points) {
+  Table t{{"panel", "K", "d_over_H", "closed_form", "numeric"}, {}};
+  for (const auto& [panel, part] : {std::pair{"a", sweep_fig9a(81, points)}, std::pair{"b", sweep_fig9b(points)}})
+    for (const auto& r : part.rows) {
+      std::vector<Cell> row{std::string(panel)};
+      row.insert(row.end(), r.begin(), r.end());
+      t.add(std::move(row));
+    }
+  return t;
+}
+
+Table sweep_fig14(int points) {
+  Table t{{"panel", "curve", "E", "d_over_H", "closed_form", "numeric"}, {}};
+  const std::pair<const char*, std::vector<double>> panels[] = {{"a", {0.0, 0.1, 0.2, 0.3, 0.5}},
+                                                                {"b", {0.0, -0.1, -0.2, -0.3, -0.5}}};
+  for (const auto& [panel, Es] : panels) {
+    for (double E : Es)
+      for (double d : grid(0.0, 1.2, points))
+        t.add({std::string(panel), std::string("mitigated"), E, d, cf::zv_step_inverse_deadzone(1.0, d, E, 0.0),
+               numeric_r({0.0, true, d * (1.0 + E), d, {}})});
+    for (double d : grid(0.0, 1.2, points))
+      t.add({std::string(panel), std::string("unmitigated"), Cell(), d, cf::zv_step_deadzone(1.0, d, 0.0),
+             numeric_r({0.0, true, std::nullopt, d, {}})});
+  }
+  return t;
+}
+
+Table sweep_fig15(int points) {
+  Table t{{"zeta", "D_over_H", "closed_form", "numeric"}, {}};
+  const double d = 1.5;  // any d >= 1.5 H keeps d_m = d + D >= 0 over the whole range
+  for (double zeta : {0.0, 0.05, 0.1, 0.2})
+    for (double D : grid(-1.5, 1.0, points))
+      t.add({zeta, D, cf::zv_step_inverse_deadzone_abs(1.0, D, zeta), numeric_r({zeta, true, d + D, d, {}})});
+  return t;
+}
+
+const std::vector<std::string>& sweep_names() {
+  static const std::vector<std::string> names{"fig4", "fig9", "fig9a", "fig9b", "fig14", "fig15"};
+  return names;
+}
+
+Table sweep(const std::string& name, int points) {
+  const auto n = [&](int fallback) { return points > 0 ? points : fallback; };
+  if (name == "fig4") return sweep_fig4(n(241));
+  if (name == "fig9") return sweep_fig9(n(101));
+  if (name == "fig9a") return sweep_fig9a(points > 0 ? points : 81, n(101));
+  if (name == "fig9b") return sweep_fig9b(n(201));
+  if (name == "fig14") return sweep_fig14(n(201));
+  if (name == "fig15") return sweep_fig15(n(251));
+  throw Error(fmt::format("unknown sweep '{}' (expected one of: {})", name, fmt::join(sweep_names(), ", ")));
+}
+
+}  // namespace posicast

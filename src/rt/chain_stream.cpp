@@ -1,0 +1,102 @@
+#include "posicast/rt/chain_stream.hpp"
+
+#include <bit>
+#include <cstdint>
+#include <type_traits>
+#include <variant>
+
+
+namespace posicast {
+
+OddMap OddMap::fuse(std::span<const OddMap> run) noexcept {
+  OddMap m;
+  for (const OddMap& f : run) m = m.then(f);
+  // In floating point then()'s threshold z2 - a1 can sit an ulp from where t + a1 <= z2 switches,
+  // and past an inverse dead-zone an ulp of input is a jump of d_m. So place z exactly: the maps
+  // in sequence give 0 on [0, z*] and nowhere above (each is monotone), and z* is found by
+  // bisection on the bit patterns of the non-negative doubles, which are ordered like the values.
+  const auto zero = [&](double t) {
+    for (const OddMap& f : run) t = f(t);
+    return t == 0.0;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  if (zero(inf)) {
+    m.z = inf;
+    return m;
+  }
+  std::uint64_t lo = 0;                               // zero(0) holds: every map keeps 0
+  std::uint64_t up = std::bit_cast<std::uint64_t>(inf);  // zero(inf) does not
+  while (up - lo > 1) {
+    const std::uint64_t mid = lo + (up - lo) / 2;
+    (zero(std::bit_cast<double>(mid)) ? lo : up) = mid;
+  }
+  m.z = std::bit_cast<double>(lo);
+  return m;
+}
+
+OddMap OddMap::then(const OddMap& next) const noexcept {
+  // For t > z this map gives u = min(t + a, hi) > 0; next zeroes u <= next.z, i.e. t + a <= next.z
+  // (or every t if hi <= next.z), and otherwise gives min(u + next.a, next.hi).
+  const double inf = std::numeric_limits<double>::infinity();
+  return {hi <= next.z ? inf : std::max(z, next.z - a), a + next.a, std::min(hi + next.a, next.hi)};
+}
+
+Expected<ChainStream> ChainStream::make(const Chain& chain, double dt) {
+  if (!valid::positive(dt)) return {Status::bad_dt, dt};
+  return ChainStream(plan(chain, dt));
+}
+
+ChainStream::Plan ChainStream::plan(const Chain& chain, double dt) {
+  Plan p;
+  std::vector<OddMap> run;  // the static blocks since the last rate limiter
+  for (const Block& b : chain.blocks()) {
+    std::visit(
+        [&](const auto& blk) {
+          using T = std::decay_t<decltype(blk)>;
+          if constexpr (std::is_same_v<T, RateLimiter>) {
+            const Slew s{blk.rate() * dt};
+            const OddMap m = OddMap::fuse(run);
+            if (!p.has_slew) {
+              p.head = m;
+              p.has_head = !m.identity();
+              p.slew = s;
+              p.has_slew = true;
+            } else {
+              p.rest.push_back({m, s});
+            }
+            p.blocks.push_back({OddMap{}, static_cast<std::ptrdiff_t>(p.rest.size())});
+            run.clear();
+          } else {
+            run.push_back(OddMap::of(blk));
+            p.blocks.push_back({run.back(), -1});
+          }
+        },
+        b);
+  }
+  const OddMap m = OddMap::fuse(run);
+  if (!p.has_slew) {
+    p.head = m;
+    p.has_head = !m.identity();
+  } else {
+    p.tail = m;
+    p.has_tail = !m.identity();
+  }
+  return p;
+}
+
+double ChainStream::step(double u, double* stage_out) noexcept {
+  if (stage_out == nullptr) return step(u);
+  for (std::size_t i = 0; i < p_.blocks.size(); ++i) {
+    const BlockStep& b = p_.blocks[i];
+    u = b.slew < 0 ? b.map(u) : slew_of(b.slew)(u);
+    stage_out[i] = u;
+  }
+  return u;
+}
+
+void ChainStream::reset() noexcept {
+  p_.slew.y = 0.0;
+  for (Stage& s : p_.rest) s.slew.y = 0.0;
+}
+
+}  // namespace posicast

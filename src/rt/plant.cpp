@@ -1,0 +1,90 @@
+#include "posicast/rt/plant.hpp"
+
+#include <cmath>
+#include <limits>
+
+
+namespace posicast {
+
+Expected<SecondOrderPlant> SecondOrderPlant::make(const Mode& mode, double b1, double b0) noexcept {
+  if (!valid::finite(b1)) return {Status::bad_plant_numerator, b1};
+  if (!valid::finite(b0)) return {Status::bad_plant_numerator, b0};
+  return SecondOrderPlant(Valid{}, mode, b1, b0);
+}
+
+// wn <= 1e9 keeps both numerators finite.
+SecondOrderPlant SecondOrderPlant::crane_payload(const Mode& mode) noexcept {  // eq. (15)
+  return SecondOrderPlant(Valid{}, mode, 2.0 * mode.sigma(), mode.wn() * mode.wn());
+}
+
+SecondOrderPlant SecondOrderPlant::oscillator(const Mode& mode) noexcept {
+  return SecondOrderPlant(Valid{}, mode, 0.0, mode.wn() * mode.wn());
+}
+
+SecondOrderPlant make_plant(PlantKind kind, const Mode& mode) noexcept {
+  return kind == PlantKind::oscillator ? SecondOrderPlant::oscillator(mode)
+                                       : SecondOrderPlant::crane_payload(mode);
+}
+
+// x(tau) = e^{A tau} (x0 - xp(0)) + xp(tau), with xp the exact response to the affine input
+// u0 + m s: xp = [(u0 + m s)/wn^2 - 2 sigma m/wn^4, m/wn^2], and for eigenvalues -sigma +- i wd
+// e^{A tau} = e^{-sigma tau} [cos(wd tau) I + sin(wd tau)/wd (A + sigma I)].
+PlantState SecondOrderPlant::advance(const PlantState& x, double tau, double u0,
+                                     double m) const noexcept {
+  const double w2 = mode_.wn() * mode_.wn();
+  const double sg = mode_.sigma();
+  const double wd = mode_.wd();
+  const double p1 = u0 / w2 - 2.0 * sg * m / (w2 * w2);
+  const double p2 = m / w2;
+  const double d1 = x.x1 - p1;
+  const double d2 = x.x2 - p2;
+  const double e = std::exp(-sg * tau);
+  const double c = e * std::cos(wd * tau);
+  const double s = e * std::sin(wd * tau) / wd;
+  return {c * d1 + s * (sg * d1 + d2) + p1 + m * tau / w2,
+          c * d2 + s * (-w2 * d1 - sg * d2) + p2};
+}
+
+Residual SecondOrderPlant::residual(const PlantState& x, double u_final) const noexcept {
+  const double w2 = mode_.wn() * mode_.wn();
+  const double sg = mode_.sigma();
+  const double d1 = x.x1 - u_final / w2;  // deviation from the steady state [u/wn^2, 0]
+  const double d2 = x.x2;
+  const double alpha = b0_ * d1 + b1_ * d2;
+  const double beta = (b0_ * (sg * d1 + d2) + b1_ * (-w2 * d1 - sg * d2)) / mode_.wd();
+  return {std::hypot(alpha, beta), std::atan2(-beta, alpha)};
+}
+
+double SecondOrderPlant::p_unit() const noexcept { return residual(PlantState{}, 1.0).amplitude; }
+
+Expected<PlantStream> PlantStream::make(const SecondOrderPlant& plant, double dt) noexcept {
+  const Expected<Coefficients> k = coefficients(plant, dt);
+  if (!k) return {k.status(), k.got()};
+  return PlantStream(*k);
+}
+
+Expected<PlantStream::Coefficients> PlantStream::coefficients(const SecondOrderPlant& plant, double dt) noexcept {
+  if (!valid::positive(dt)) return {Status::bad_dt, dt};
+  // e^{A dt} - I = (e^{-sigma dt} cos(wd dt) - 1) I + e^{-sigma dt} sin(wd dt)/wd (A + sigma I),
+  // in long double and without cancellation: e cos - 1 = expm1(-sigma dt) cos - 2 sin^2(wd dt/2).
+  using ld = long double;
+  const Mode& m = plant.mode();
+  const ld w2 = static_cast<ld>(m.wn()) * static_cast<ld>(m.wn());
+  const ld sg = m.sigma();
+  const ld th = static_cast<ld>(m.wd()) * static_cast<ld>(dt);
+  const ld half = std::sin(th / 2);
+  const ld cm1 = std::expm1(-sg * static_cast<ld>(dt)) * std::cos(th) - 2 * half * half;
+  const ld s = std::exp(-sg * static_cast<ld>(dt)) * std::sin(th) / static_cast<ld>(m.wd());
+  Coefficients k{};
+  k.d[0][0] = static_cast<double>(cm1 + s * sg);
+  k.d[0][1] = static_cast<double>(s);
+  k.d[1][0] = static_cast<double>(-s * w2);
+  k.d[1][1] = static_cast<double>(cm1 - s * sg);
+  k.gamma[0] = static_cast<double>(-(cm1 + s * sg) / w2);  // Gamma = A^{-1}(Phi - I) B
+  k.gamma[1] = static_cast<double>(s);
+  k.c[0] = plant.output({1.0, 0.0});
+  k.c[1] = plant.output({0.0, 1.0});
+  return k;
+}
+
+}  // namespace posicast

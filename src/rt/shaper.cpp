@@ -1,0 +1,117 @@
+#include "posicast/rt/shaper.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace posicast {
+
+namespace {
+struct TypeName {
+  ShaperType type;
+  std::string_view name;
+};
+constexpr std::array<TypeName, 3> kTypeNames{{{ShaperType::none, "none"}, {ShaperType::zv, "zv"},
+                                              {ShaperType::custom, "custom"}}};
+constexpr std::array<ShaperType, 2> kDesignable{ShaperType::none, ShaperType::zv};
+}  // namespace
+
+std::string_view shaper_type_name(ShaperType type) noexcept {
+  for (const auto& t : kTypeNames)
+    if (t.type == type) return t.name;
+  return "unknown";
+}
+
+std::optional<ShaperType> parse_shaper_type(std::string_view name) noexcept {
+  for (ShaperType t : kDesignable)
+    if (shaper_type_name(t) == name) return t;
+  return std::nullopt;
+}
+
+std::span<const ShaperType> designable_shaper_types() noexcept { return kDesignable; }
+
+Shaper::Shaper() : impulses_{{0.0, 1.0}}, type_(ShaperType::none) {}
+
+Expected<Shaper> Shaper::make(std::vector<Impulse> impulses, ShaperType type) {
+  if (impulses.empty()) return Status::no_impulse;
+  for (const auto& p : impulses) {
+    if (!valid::finite(p.a)) return {Status::bad_impulse, p.a};
+    if (!valid::non_negative(p.t)) return {Status::bad_impulse, p.t};
+  }
+  std::stable_sort(impulses.begin(), impulses.end(),
+                   [](const Impulse& x, const Impulse& y) { return x.t < y.t; });
+  std::vector<Impulse> merged;
+  merged.reserve(impulses.size());
+  for (const auto& p : impulses) {
+    if (!merged.empty() && merged.back().t == p.t) merged.back().a += p.a;
+    else merged.push_back(p);
+  }
+  return Shaper(Sorted{}, std::move(merged), type);
+}
+
+double Shaper::gain() const noexcept {
+  double g = 0.0;
+  for (const auto& p : impulses_) g += p.a;
+  return g;
+}
+
+Expected<Shaper> Shaper::on_grid(double dt, GridPlacement placement) const {
+  if (!valid::positive(dt)) return {Status::bad_dt, dt};
+  if (duration() / dt > 1e8) return {Status::history_too_long, dt};
+  std::vector<Impulse> taps;
+  for (const auto& p : impulses_) {
+    const double k = p.t / dt;
+    if (placement == GridPlacement::nearest) {
+      taps.push_back({std::round(k) * dt, p.a});
+      continue;
+    }
+    const double lo = std::floor(k);
+    const double f = k - lo;
+    taps.push_back({lo * dt, (1.0 - f) * p.a});
+    if (f > 0.0) taps.push_back({(lo + 1.0) * dt, f * p.a});
+  }
+  return make(std::move(taps), type_);
+}
+
+// Eqs. (1)-(4).
+Expected<Shaper> design_zv(const Mode& mode) {
+  const double zeta = mode.zeta();
+  // eq. (2) as 1/(1 + e^{-x}): the printed e^x/(1 + e^x) overflows for zeta near 1
+  const double a1 = 1.0 / (1.0 + std::exp(-std::numbers::pi * zeta / std::sqrt(1.0 - zeta * zeta)));
+  if (1.0 - a1 <= 4.0 * std::numeric_limits<double>::epsilon()) return {Status::zeta_too_close_to_one, zeta};
+  const double t2 = std::numbers::pi / mode.wd();  // eq. (4)
+  return Shaper::make({{0.0, a1}, {t2, 1.0 - a1}}, ShaperType::zv);  // eq. (3)
+}
+
+Expected<Shaper> design_shaper(ShaperType type, const Mode& mode) {
+  switch (type) {
+    case ShaperType::zv: return design_zv(mode);
+    case ShaperType::none:
+    case ShaperType::custom: break;
+  }
+  return Shaper();
+}
+
+Expected<Shaper> make_convolution(const Shaper& a, const Shaper& b) {
+  std::vector<Impulse> out;
+  out.reserve(a.impulses().size() * b.impulses().size());
+  for (const auto& p : a.impulses())
+    for (const auto& q : b.impulses()) out.push_back({p.t + q.t, p.a * q.a});
+  return Shaper::make(std::move(out), ShaperType::custom);
+}
+
+std::complex<double> residual_vector(const Shaper& shaper, const Mode& mode) noexcept {
+  const double tn = shaper.duration();
+  std::complex<double> sum{0.0, 0.0};
+  for (const auto& p : shaper.impulses())
+    sum += p.a * std::polar(std::exp(mode.sigma() * (p.t - tn)), mode.wd() * p.t);
+  return sum / shaper.gain();
+}
+
+double residual_vibration(const Shaper& shaper, const Mode& mode) noexcept {
+  return std::abs(residual_vector(shaper, mode));
+}
+
+}  // namespace posicast

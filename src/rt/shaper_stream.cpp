@@ -1,0 +1,91 @@
+#include "posicast/rt/shaper_stream.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+
+namespace posicast {
+
+Expected<ShaperStream::Taps> ShaperStream::realize(const Shaper& shaper, double dt, GridPlacement placement) {
+  Expected<Shaper> grid = shaper.on_grid(dt, placement);
+  if (!grid) return {grid.status(), grid.got()};
+  Taps taps{*std::move(grid), dt, 0.0, {}, {}};
+  for (const auto& p : taps.realized.impulses()) {
+    const auto d = static_cast<std::size_t>(std::llround(p.t / dt));
+    if (d == 0) {
+      taps.lead += p.a;  // every impulse that lands on the first sample
+    } else {
+      taps.delay.push_back(d);
+      taps.gain.push_back(p.a);
+    }
+  }
+  return taps;
+}
+
+Expected<ShaperStream> ShaperStream::make(const Shaper& shaper, double dt, GridPlacement placement) {
+  Expected<Taps> taps = realize(shaper, dt, placement);
+  if (!taps) return {taps.status(), taps.got()};
+  return ShaperStream(*std::move(taps));
+}
+
+namespace {
+// y[k] = lead in[k] + sum_i g[i] in[k - d[i]] for k in [k0, k1), all k - d[i] >= 0, summed as
+// step() sums. One pass for up to three delayed taps (each output written once); more taps
+// accumulate tap by tap over cache-sized chunks. Cloned for AVX2 so that x86 machines that have
+// it use it, chosen at run time.
+template <std::size_t N>
+void fixed_taps(const double* in, double* out, std::size_t k0, std::size_t k1, double lead,
+                const std::size_t* d, const double* g) noexcept {
+  for (std::size_t k = k0; k < k1; ++k) out[k] = lead * in[k] + detail::delayed_sum(in + k, d, g, N);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define POSICAST_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define POSICAST_CLONES
+#endif
+
+POSICAST_CLONES
+void fir(const double* in, double* out, std::size_t k0, std::size_t k1, double lead, const std::size_t* d,
+         const double* g, std::size_t taps) noexcept {
+  switch (taps) {
+    case 0: return fixed_taps<0>(in, out, k0, k1, lead, d, g);
+    case 1: return fixed_taps<1>(in, out, k0, k1, lead, d, g);
+    case 2: return fixed_taps<2>(in, out, k0, k1, lead, d, g);
+    case 3: return fixed_taps<3>(in, out, k0, k1, lead, d, g);
+    default: break;
+  }
+  constexpr std::size_t chunk = 2048;
+  for (std::size_t c0 = k0; c0 < k1; c0 += chunk) {
+    const std::size_t c1 = std::min(k1, c0 + chunk);
+    for (std::size_t k = c0; k < c1; ++k) out[k] = g[0] * in[k - d[0]];
+    for (std::size_t i = 1; i < taps; ++i)
+      for (std::size_t k = c0; k < c1; ++k) out[k] += g[i] * in[k - d[i]];
+    for (std::size_t k = c0; k < c1; ++k) out[k] = lead * in[k] + out[k];
+  }
+}
+}  // namespace
+
+// Block form: once the delays reach back inside the buffer, the filter runs as a plain FIR over
+// the input (vectorized); the first max_delay samples and in-place calls go through step().
+void ShaperStream::process(const double* in, double* out, std::size_t n) noexcept {
+  const std::size_t max_delay = delay_samples();
+  const std::size_t head = std::min(n, max_delay);
+  if (in == out || n <= max_delay) {
+    for (std::size_t k = 0; k < n; ++k) out[k] = step(in[k]);
+    return;
+  }
+  for (std::size_t k = 0; k < head; ++k) out[k] = step(in[k]);
+  fir(in, out, head, n, taps_.lead, taps_.delay.data(), taps_.gain.data(), taps_.delay.size());
+  // Leave the history as step() would have: the last max_delay + 1 inputs, in order.
+  const std::size_t keep = std::min(n - head, max_delay + 1);
+  for (std::size_t k = n - keep; k < n; ++k) push(in[k]);
+}
+
+void ShaperStream::reset() noexcept {
+  std::fill(history_.begin(), history_.end(), 0.0);
+  head_ = 0;
+}
+
+}  // namespace posicast

@@ -1,0 +1,29 @@
+#include "posicast/rt/status.hpp"
+
+namespace posicast {
+
+const char* message(Status status) noexcept {
+  switch (status) {
+    case Status::ok: return "ok";
+    case Status::bad_wn: return "wn must be a finite number in [1e-9, 1e9] rad/s";
+    case Status::bad_frequency: return "frequency must be a finite number > 0";
+    case Status::bad_zeta: return "zeta must be in [0, 1)";
+    case Status::zeta_too_close_to_one:
+      return "zeta is too close to 1 for a ZV shaper: its second impulse vanishes in double precision";
+    case Status::no_impulse: return "a shaper needs at least one impulse";
+    case Status::bad_impulse: return "a shaper impulse needs a finite amplitude and a finite time t >= 0";
+    case Status::bad_dt: return "dt must be a finite number > 0";
+    case Status::history_too_long:
+      return "dt is too small for this shaper: it would need more than 1e8 samples of history";
+    case Status::bad_deadzone_width: return "dead-zone width d must be a finite number >= 0";
+    case Status::bad_inverse_width: return "inverse dead-zone width d_m must be a finite number >= 0";
+    case Status::bad_saturation_limit: return "saturation limit must be a finite number > 0";
+    case Status::bad_rate_limit: return "rate limit must be a finite number > 0";
+    case Status::bad_K: return "K must be a finite number > 0";
+    case Status::bad_height: return "the step height H must be finite and not 0";
+    case Status::bad_plant_numerator: return "plant numerator b1, b0 must be finite numbers";
+  }
+  return "unknown status";
+}
+
+}  // namespace posicast

@@ -1,0 +1,106 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "posicast/analysis/exact_chain.hpp"
+#include "posicast/analysis/exact_plant.hpp"
+#include "posicast/analysis/r_value.hpp"
+#include "posicast/rt/actuator.hpp"
+#include "posicast/rt/plant.hpp"
+#include "support.hpp"
+
+using namespace posicast;
+
+namespace {
+// Closed-form unit-step response of G = (b1 s + b0)/(s^2 + 2 sigma s + wn^2).
+double step_response(const Mode& m, double b1, double b0, double t) {
+  const double w2 = m.wn() * m.wn();
+  const double sg = m.sigma();
+  const double wd = m.wd();
+  // y = b0/w2 (1 - e^{-sg t}(cos + sg/wd sin)) + b1 e^{-sg t} sin(wd t)/wd
+  const double e = std::exp(-sg * t);
+  return b0 / w2 * (1.0 - e * (std::cos(wd * t) + sg / wd * std::sin(wd * t))) +
+         b1 * e * std::sin(wd * t) / wd;
+}
+}  // namespace
+
+TEST(Plant, StepResponseMatchesClosedForm) {
+  for (int i = 0; i < 200; ++i) {
+    const Mode m = test::random_mode();
+    const auto g = SecondOrderPlant::crane_payload(m);
+    const double t0 = test::uniform(0.0, 1.0);
+    std::vector<double> times;
+    for (int k = 0; k < 20; ++k) times.push_back(t0 + 0.3 * k);
+    const auto y = response(g, PiecewiseLinear::step(2.0, t0), times);
+    for (int k = 0; k < 20; ++k)
+      ASSERT_NEAR(y[k], 2.0 * step_response(m, 2.0 * m.sigma(), m.wn() * m.wn(), 0.3 * k), 1e-12);
+  }
+}
+
+TEST(Plant, PUnitIsWnOverWd) {
+  for (int i = 0; i < 100; ++i) {
+    const Mode m = test::random_mode();
+    EXPECT_NEAR(SecondOrderPlant::crane_payload(m).p_unit(), m.wn() / m.wd(), 1e-12);
+    EXPECT_NEAR(SecondOrderPlant::oscillator(m).p_unit(), m.wn() / m.wd(), 1e-12);
+  }
+}
+
+TEST(Plant, ResidualOverPUnitIsTheRValueEq8) {
+  // Eq. (8): residual amplitude at t_f / P_unit = |R|, for any command and either plant.
+  for (int i = 0; i < 1000; ++i) {
+    const Mode m = test::random_mode();
+    const PiecewiseLinear x = test::random_command();
+    const RValue r = r_value(x, m);
+    for (const auto& g : {SecondOrderPlant::crane_payload(m), SecondOrderPlant::oscillator(m)}) {
+      const Residual res = g.residual(simulate(g, x, r.tf), x.final_value());
+      ASSERT_NEAR(res.amplitude / g.p_unit(), r.magnitude(), 1e-9 * (1.0 + std::abs(x.final_value()))) << i;
+    }
+  }
+}
+
+TEST(Plant, ResidualDescribesTheFreeOscillation) {
+  const Mode m(2.0, 0.1);
+  const auto g = SecondOrderPlant::crane_payload(m);
+  const PiecewiseLinear x({{0.0, 0.0}, {0.4, 1.0}});
+  const PlantState s = simulate(g, x, 1.0);
+  const Residual r = g.residual(s, 1.0);
+  for (double tau : {0.0, 0.3, 1.1, 2.5}) {
+    const double y = g.output(simulate(g, x, 1.0 + tau));
+    ASSERT_NEAR(y - 1.0, r.amplitude * std::exp(-m.sigma() * tau) * std::cos(m.wd() * tau + r.phase), 1e-12);
+  }
+}
+
+TEST(Plant, StreamIsExactForHeldInput) {
+  const Mode m(4.0, 0.05);
+  const auto g = SecondOrderPlant::crane_payload(m);
+  const double dt = 0.002;
+  std::vector<double> t;
+  std::vector<double> u;
+  for (int k = 0; k < 3000; ++k) {
+    t.push_back(k * dt);
+    u.push_back(k < 1500 ? std::floor(k / 250.0) * 0.2 : 0.3);
+  }
+  const auto exact = response(g, PiecewiseLinear::from_samples(t, u, Interp::hold), t);
+  PlantStream s(g, dt);
+  for (std::size_t k = 0; k < t.size(); ++k) ASSERT_NEAR(s.step(u[k]), exact[k], 1e-11) << k;
+}
+
+TEST(Plant, StreamStaysExactOver1e9Samples) {
+  // An undamped plant ringing for 10^9 samples (11.6 days at 1 kHz): no drift of amplitude or
+  // phase beyond 1e-9 of the exact solution.
+  const Mode m(2.0 * 3.141592653589793 * 0.5);
+  const auto g = SecondOrderPlant::crane_payload(m);
+  const double dt = 1e-3;
+#if defined(__SANITIZE_ADDRESS__)
+  const long n = 100'000'000;  // the instrumented build is ten times slower
+#else
+  const long n = 1'000'000'000;
+#endif
+  PlantStream s(g, dt);
+  const double kick = s.step(1.0);  // a unit step: the output rings between 0 and 2 for ever
+  EXPECT_EQ(kick, 0.0);
+  for (long k = 1; k < n; ++k) s.step(1.0);
+  const PlantState exact = g.advance({}, static_cast<double>(n) * dt, 1.0, 0.0);
+  EXPECT_NEAR(g.output(s.state()), g.output(exact), 1e-9);
+  EXPECT_NEAR(g.residual(s.state(), 1.0).amplitude, g.residual(exact, 1.0).amplitude, 1e-9);
+}

@@ -1,0 +1,195 @@
+#include <cmath>
+#include <algorithm>
+#include <complex>
+#include <limits>
+#include <string>
+#include <vector>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "posicast/analysis/exact_chain.hpp"
+#include "posicast/analysis/r_value.hpp"
+#include "posicast/rt/shaper.hpp"
+#include "posicast/rt/status.hpp"
+#include "support.hpp"
+
+using namespace posicast;
+using cplx = std::complex<double>;
+
+TEST(RValue, UnitStepIsOne) {
+  for (int i = 0; i < 100; ++i) {
+    const Mode m = test::random_mode();
+    const RValue r = r_value(PiecewiseLinear::step(1.0), m);
+    EXPECT_NEAR(r.magnitude(), 1.0, 1e-15);
+    EXPECT_EQ(r.tf, 0.0);
+    // A later t_f sees the oscillation decayed (eq. 7's e^{-sigma t_f}).
+    EXPECT_NEAR(r_value(PiecewiseLinear::step(1.0), m, 2.0).magnitude(), std::exp(-2.0 * m.sigma()), 1e-15);
+  }
+  EXPECT_THROW(r_value(PiecewiseLinear::step(1.0, 1.0), Mode(1.0), 0.5), Error);
+}
+
+TEST(RValue, ZvShapedStepLeavesNoVibration) {
+  for (int i = 0; i < 1000; ++i) {
+    const Mode m = test::random_mode();
+    const double H = test::uniform(0.1, 10.0);
+    EXPECT_LE(r_value(shape(PiecewiseLinear::step(H), zv_shaper(m)), m).magnitude(), 1e-12 * H);
+  }
+}
+
+TEST(RValue, RampMatchesItsIntegral) {
+  // Ramp from 0 to H over [0, h]: R = e^{-sigma h} H (e^{lambda h} - 1)/(lambda h).
+  for (int i = 0; i < 500; ++i) {
+    const Mode m = test::random_mode();
+    const double h = std::pow(10.0, test::uniform(-9.0, 1.0));  // down to near-jumps
+    const double H = test::uniform(0.1, 3.0);
+    const cplx lh = m.lambda() * h;
+    cplx phi = (std::exp(lh) - 1.0) / lh;  // accurate for |lh| >= 1; else its Taylor series
+    if (std::abs(lh) < 1.0) {
+      cplx term = 1.0;
+      phi = 0.0;
+      for (int n = 1; n < 30; ++n) {
+        phi += term;
+        term *= lh / static_cast<double>(n + 1);
+      }
+    }
+    const cplx expected = std::exp(-m.sigma() * h) * H * phi;
+    const RValue r = r_value(PiecewiseLinear({{0.0, 0.0}, {h, H}}), m);
+    EXPECT_NEAR(std::abs(r.R - expected), 0.0, 1e-12 * H) << h;
+  }
+}
+
+TEST(RValue, LaplaceFormEq9EqualsSegmentSum) {
+  for (int i = 0; i < 1000; ++i) {
+    const Mode m = test::random_mode();
+    LaplaceCommand c;
+    const int n = 1 + static_cast<int>(test::uniform(0.0, 4.0));
+    double slope_sum = 0.0;
+    for (int j = 0; j < n; ++j) {
+      c.steps.push_back({test::uniform(0.0, 3.0), test::uniform(-2.0, 2.0)});
+      const double s = test::uniform(-2.0, 2.0);
+      c.ramps.push_back({test::uniform(0.0, 3.0), s});
+      slope_sum += s;
+    }
+    c.ramps.push_back({test::uniform(0.0, 4.0), -slope_sum});  // settles (eq. 6)
+    const RValue laplace = r_value_laplace(c, m);
+    const PiecewiseLinear pwl = c.to_piecewise_linear();
+    const RValue exact = r_value(pwl, m, laplace.tf);
+    const double scale = 1.0 + std::abs(pwl.final_value());
+    ASSERT_NEAR(std::abs(laplace.R - exact.R), 0.0, 1e-9 * scale) << i;
+  }
+  LaplaceCommand never;
+  never.ramps.push_back({0.0, 1.0});
+  EXPECT_THROW(r_value_laplace(never, Mode(1.0)), Error);
+}
+
+TEST(RValue, SampledHoldIsASumOfDelayedSteps) {
+  const Mode m(3.0, 0.2);
+  std::vector<double> t;
+  std::vector<double> u;
+  for (int k = 0; k < 300; ++k) {
+    t.push_back(0.01 * k);
+    u.push_back(k < 299 ? test::uniform(-1.0, 1.0) : 0.5);
+  }
+  const double tf = t.back();
+  cplx sum = 0.0;
+  double prev = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    sum += (u[k] - prev) * std::exp(m.lambda() * t[k]);
+    prev = u[k];
+  }
+  sum *= std::exp(-m.sigma() * tf);
+  EXPECT_NEAR(std::abs(r_value(t, u, Interp::hold, m).R - sum), 0.0, 1e-12);
+}
+
+TEST(RValue, LongDampedCommandsStayFinite) {
+  // e^{sigma t} alone would overflow at sigma t > 709; eq. (7) is evaluated as e^{sigma (t - t_f)}.
+  const Mode m(10.0, 0.9);
+  const PiecewiseLinear x({{0.0, 1.0}, {1000.0, 1.0}, {1000.0, 2.0}});
+  const RValue r = r_value(x, m);
+  EXPECT_TRUE(std::isfinite(r.magnitude()));
+  EXPECT_NEAR(r.magnitude(), 1.0, 1e-12);  // only the last step is still ringing at t_f
+}
+
+TEST(RValue, UniformSamplesMatchThePiecewiseLinearPath) {
+  for (int i = 0; i < 200; ++i) {
+    const Mode m = test::random_mode();
+    const double dt = test::uniform(1e-3, 0.05);
+    const double t0 = test::uniform(-1.0, 1.0);
+    std::vector<double> t, u;
+    double level = 0.0;
+    for (int k = 0; k < 500; ++k) {
+      if (k % 37 == 0) level = test::uniform(-1.0, 1.0);
+      t.push_back(t0 + k * dt);
+      u.push_back(k < 450 ? level + 0.1 * std::sin(0.1 * k) : 0.3);
+    }
+    for (Interp interp : {Interp::hold, Interp::linear}) {
+      const RValue exact = r_value(t, u, interp, m);
+      const RValue fast = r_value_uniform(t0, dt, u, interp, m);
+      ASSERT_NEAR(fast.tf, exact.tf, 1e-12);
+      ASSERT_NEAR(std::abs(fast.R - exact.R), 0.0, 1e-12) << i;
+    }
+  }
+  const std::vector<double> zeros(10, 0.0);
+  EXPECT_EQ(r_value_uniform(0.0, 0.1, zeros, Interp::hold, Mode(1.0)).magnitude(), 0.0);
+}
+
+TEST(PhasorSequence, ReanchoredRecurrenceStaysExactOver1e9Samples) {
+  // Undamped is the worst case: nothing decays the accumulated rounding of w *= e^{lambda dt}.
+  const Mode m(2.0 * 3.141592653589793 * 0.5);
+#if defined(__SANITIZE_ADDRESS__)
+  const std::uint64_t n = 100'000'000;  // the instrumented build is ten times slower
+#else
+  const std::uint64_t n = 1'000'000'000;
+#endif
+  PhasorSequence w(m, 0.0, 1e-3, 0.0);
+  std::complex<double> last;
+  double worst = 0.0;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    last = w.next();
+    if ((k & 0xFFFFFF) == 0xFFFFFF) worst = std::max(worst, std::abs(last - w.at(k)));
+  }
+  worst = std::max(worst, std::abs(last - w.at(n - 1)));
+  EXPECT_LT(worst, 1e-12);  // an R-value summed from these is good to ~1e-12 H per unit of variation
+}
+
+TEST(RValue, UniformSamplesAcrossManyBlocksDenseAndSparse) {
+  // 10 blocks of 1024 samples: blocks where every sample changes use the phasor recurrences,
+  // blocks with few changes weigh those directly; both must match the exact path.
+  const Mode m(2.0, 0.03);
+  const double dt = 2e-3;
+  std::vector<double> t, u;
+  for (int k = 0; k < 10240; ++k) {
+    t.push_back(k * dt);
+    const bool dense = (k / 1024) % 2 == 0;
+    u.push_back(dense ? std::sin(0.01 * k) : std::floor(k / 300.0) * 0.1);
+  }
+  for (Interp interp : {Interp::hold, Interp::linear}) {
+    const RValue exact = r_value(t, u, interp, m);
+    const RValue fast = r_value_uniform(0.0, dt, u, interp, m);
+    EXPECT_NEAR(std::abs(fast.R - exact.R), 0.0, 1e-12 * std::abs(exact.R) + 1e-13);
+  }
+}
+
+TEST(RValue, UniformSamplesRefuseNonFiniteSamplesWhereverTheyAre) {
+  // The finiteness check rides along the weighting pass: a NaN or infinity must be caught in
+  // the first sample, a dense block, a sparse block, the last change and a held tail.
+  const Mode m(2.0, 0.05);
+  std::vector<double> u(5000);
+  for (std::size_t k = 0; k < u.size(); ++k) u[k] = k < 1024 ? std::sin(0.01 * k) : (k < 3000 ? 0.5 : 0.25);
+  EXPECT_NO_THROW(r_value_uniform(0.0, 0.01, u, Interp::hold, m));
+  for (std::size_t at : {0u, 17u, 2000u, 3000u, 4999u}) {
+    for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+      std::vector<double> v = u;
+      v[at] = bad;
+      if (at == 4999u) std::fill(v.begin() + 4000, v.end(), bad);  // a held non-finite tail
+      const std::size_t first = at == 4999u ? 4000u : at;
+      try {
+        r_value_uniform(0.0, 0.01, v, Interp::hold, m);
+        ADD_FAILURE() << "no error for a non-finite sample at " << at;
+      } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "sample " + std::to_string(first) + " is not finite");
+      }
+    }
+  }
+}

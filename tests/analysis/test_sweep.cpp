@@ -1,0 +1,39 @@
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "posicast/rt/status.hpp"
+#include "posicast/analysis/sweep.hpp"
+
+using namespace posicast;
+
+TEST(Sweep, ClosedFormAndNumericColumnsAgree) {
+  for (const auto& name : sweep_names()) {
+    const Table t = sweep(name);
+    ASSERT_GT(t.rows.size(), 200u) << name;
+    const std::size_t cf = t.columns.size() - 2;
+    ASSERT_EQ(t.columns[cf], "closed_form");
+    ASSERT_EQ(t.columns[cf + 1], "numeric");
+    for (const auto& r : t.rows) {
+      const double a = std::get<double>(r[cf]);
+      const double b = std::get<double>(r[cf + 1]);
+      ASSERT_TRUE(std::isfinite(a) && a >= 0.0) << name;
+      ASSERT_NEAR(a, b, 1e-9) << name;  // both exact: the chain's R-value is not sampled
+    }
+  }
+}
+
+TEST(Sweep, FiguresHaveThePapersCurves) {
+  const Table f4 = sweep("fig4");
+  double peak = 0.0;  // Fig. 4: the worst case is d = H/2 without damping, |R| = H/2
+  for (const auto& r : f4.rows)
+    if (std::get<std::string>(r[0]) == "zv" && std::get<double>(r[1]) == 0.0) peak = std::max(peak, std::get<double>(r[3]));
+  EXPECT_DOUBLE_EQ(peak, 0.5);
+  const Table f9b = sweep("fig9b");
+  int inf_rows = 0;
+  for (const auto& r : f9b.rows) inf_rows += std::holds_alternative<std::string>(r[0]);
+  EXPECT_EQ(inf_rows, 201);
+  EXPECT_THROW(sweep("fig99"), Error);
+  EXPECT_THROW(sweep("fig4", 1), Error);
+}

@@ -1,0 +1,192 @@
+// The per-sample chain: fused static maps against the blocks one by one, and the stream against
+// the exact piecewise-linear path.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "posicast/analysis/exact_chain.hpp"
+#include "posicast/analysis/exact_plant.hpp"
+#include "posicast/rt/actuator.hpp"
+#include "posicast/rt/chain_stream.hpp"
+#include "posicast/rt/status.hpp"
+#include "support.hpp"
+
+using namespace posicast;
+
+namespace {
+// A random chain: dead-zones, inverse dead-zones, saturations and (if limiters) rate limiters in
+// any order, so that every kind may follow every other.
+Chain random_chain(int n, bool limiters) {
+  Chain c;
+  for (int i = 0; i < n; ++i) {
+    const double pick = test::uniform(0.0, limiters ? 4.0 : 3.0);
+    const double p = test::uniform(0.0, 1.0);
+    if (pick < 1.0) c.then(DeadZone(p));
+    else if (pick < 2.0) c.then(InverseDeadZone(p));
+    else if (pick < 3.0) c.then(Saturation(p + 0.05));
+    else c.then(RateLimiter(test::uniform(0.5, 20.0)));
+  }
+  return c;
+}
+
+double one_by_one(const Chain& c, double x) {
+  for (const Block& b : c.blocks())
+    x = std::visit(
+        [&](const auto& blk) -> double {
+          if constexpr (std::is_same_v<std::decay_t<decltype(blk)>, RateLimiter>) return x;
+          else return blk(x);
+        },
+        b);
+  return x;
+}
+
+// The maps of a chain's static blocks, in order.
+std::vector<OddMap> maps_of(const Chain& c) {
+  std::vector<OddMap> run;
+  for (const Block& b : c.blocks())
+    std::visit(
+        [&](const auto& blk) {
+          if constexpr (!std::is_same_v<std::decay_t<decltype(blk)>, RateLimiter>) run.push_back(OddMap::of(blk));
+        },
+        b);
+  return run;
+}
+
+OddMap fused(const Chain& c) { return OddMap::fuse(maps_of(c)); }
+}  // namespace
+
+TEST(OddMap, IdentityAndComposition) {
+  EXPECT_TRUE(OddMap{}.identity());
+  EXPECT_FALSE(OddMap::of(DeadZone(0.1)).identity());
+  EXPECT_TRUE(OddMap::of(DeadZone(0.0)).identity());
+  // Saturation then a wider dead-zone: nothing gets through.
+  const OddMap none = OddMap::of(Saturation(0.5)).then(OddMap::of(DeadZone(0.6)));
+  for (double x : {0.1, 0.5, 3.0, -7.0, 1e300}) EXPECT_EQ(none(x), 0.0);
+  // Dead-zone then inverse dead-zone of the same width: a jump from 0 to d at |x| = d.
+  const OddMap jump = OddMap::of(DeadZone(0.3)).then(OddMap::of(InverseDeadZone(0.3)));
+  EXPECT_EQ(jump(0.3), 0.0);
+  EXPECT_EQ(jump(-0.2), 0.0);
+  EXPECT_DOUBLE_EQ(jump(0.5), 0.5);
+  EXPECT_DOUBLE_EQ(jump(-0.5), -0.5);
+  EXPECT_TRUE(std::isnan(jump(std::nan(""))));
+}
+
+TEST(OddMap, FusedThresholdIsWhereTheBlocksStopGivingZero) {
+  // then() alone would zero t <= 0.2 - (-0.1) = 0.30000000000000004 while the blocks zero
+  // 0.1 + 0.2 - 0.1 - 0.2 <= 0: an ulp apart, which past the inverse dead-zone is a jump of 0.5.
+  const std::vector<OddMap> run = {OddMap::of(DeadZone(0.1)), OddMap::of(DeadZone(0.2)), OddMap::of(InverseDeadZone(0.5))};
+  const OddMap m = OddMap::fuse(run);
+  const Chain chain({DeadZone(0.1), DeadZone(0.2), InverseDeadZone(0.5)});
+  for (double x = 0.29999999999999993; x < 0.3000000000000001; x = std::nextafter(x, 1.0))
+    for (double sx : {x, -x}) ASSERT_NEAR(m(sx), one_by_one(chain, sx), 4e-15) << sx;
+  // And around the threshold of random runs: the first ulps on either side of z.
+  for (int i = 0; i < 3000; ++i) {
+    const Chain c = random_chain(2 + i % 5, false);
+    const OddMap f = fused(c);
+    if (!std::isfinite(f.z)) continue;
+    double x = f.z;
+    for (int k = 0; k < 6; ++k) x = std::nextafter(x, 0.0);
+    for (int k = 0; k < 13; ++k, x = std::nextafter(x, 10.0)) ASSERT_NEAR(f(x), one_by_one(c, x), 4e-15) << i << " " << x;
+  }
+}
+
+TEST(OddMap, AnyRunOfStaticBlocksFusesToOneMapUpToRounding) {
+  // The fused map differs from the blocks one by one only by the rounding of the summed offsets:
+  // a few ulps of the largest magnitude involved (inputs and parameters are O(1) here).
+  int compared = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Chain c = random_chain(1 + i % 6, false);
+    const OddMap m = fused(c);
+    double last = -std::numeric_limits<double>::infinity();
+    // The closed form alone agrees with the exact threshold to an ulp or so.
+    OddMap closed;
+    for (const OddMap& f : maps_of(c)) closed = closed.then(f);
+    if (std::isfinite(m.z)) ASSERT_NEAR(closed.z, m.z, 4e-16 * (1.0 + m.z)) << i;
+    std::vector<double> xs;
+    for (int j = 0; j < 200; ++j) xs.push_back(test::uniform(-4.0, 4.0));
+    std::sort(xs.begin(), xs.end());
+    for (double x : xs) {
+      ASSERT_NEAR(m(x), one_by_one(c, x), 4e-15) << "chain " << i << " x=" << x;
+      ASSERT_EQ(m(-x), -m(x));  // odd
+      ASSERT_GE(m(x), last);    // monotone
+      last = m(x);
+      ++compared;
+    }
+    ASSERT_EQ(m(0.0), 0.0);
+  }
+  EXPECT_EQ(compared, 400000);
+}
+
+TEST(ChainStream, FusedStepAgreesWithBlockByBlockAndWithTheExactPath) {
+  const double dt = 0.01;
+  for (int i = 0; i < 300; ++i) {
+    const Chain chain = random_chain(1 + i % 7, true);
+    ChainStream fast(chain, dt);
+    ChainStream staged(chain, dt);
+    ASSERT_EQ(staged.size(), chain.blocks().size());
+    std::vector<double> t;
+    std::vector<double> u;
+    double level = 0.0;
+    for (int k = 0; k < 600; ++k) {
+      if (k % 53 == 0) level = test::uniform(-2.0, 2.0);
+      t.push_back(k * dt);
+      u.push_back(level);
+    }
+    // Static blocks are pointwise, and one rate limiter's output is its exact ramp for the held
+    // input sampled a step later (see the header): without a limiter the stream is the exact
+    // output mid-sample, with one it is the exact output at t_k + dt. A second limiter sees
+    // samples of a ramp instead of the ramp, so there only the two stream paths are compared.
+    const PiecewiseLinear exact = exact_output(chain, PiecewiseLinear::from_samples(t, u, Interp::hold));
+    int limiters = 0;
+    for (const Block& b : chain.blocks()) limiters += std::holds_alternative<RateLimiter>(b);
+    std::vector<double> out(chain.blocks().size());
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      const double y = fast.step(u[k]);
+      const double z = staged.step(u[k], out.data());
+      ASSERT_EQ(z, out.back());
+      ASSERT_NEAR(y, z, 4e-15) << "chain " << i << " k=" << k;  // measured 6.7e-16
+      if (limiters == 0) ASSERT_NEAR(y, exact(t[k] + dt / 2), 4e-15) << "chain " << i << " k=" << k;
+      // (An inverse dead-zone after the limiter jumps where the ramp crosses zero; a sample that
+      // lands on the crossing takes the value at it, the exact path the one just after.)
+      const double te = t[k] + dt;
+      const bool on_jump = std::abs(exact(te - 1e-9) - exact(te + 1e-9)) > 1e-6;
+      // The limiter's ramp accumulates a rounding per sample: measured 2.3e-14 over 600 samples.
+      if (limiters == 1 && !on_jump) ASSERT_NEAR(y, exact(te), 1e-13) << "chain " << i << " k=" << k;
+    }
+  }
+}
+
+TEST(ChainStream, ANanSampleHoldsEveryLimiterOnBothPaths) {
+  for (const Chain& chain : {Chain({RateLimiter(1.0), RateLimiter(2.0)}), Chain({DeadZone(0.0), RateLimiter(1.0)}),
+                             Chain({InverseDeadZone(0.1), RateLimiter(1.0), DeadZone(0.05)})}) {
+    ChainStream fast(chain, 0.01);
+    ChainStream staged(chain, 0.01);
+    std::vector<double> out(chain.blocks().size());
+    double before = 0.0;
+    for (int k = 0; k < 50; ++k) before = fast.step(0.3), staged.step(0.3, out.data());
+    const double held = fast.step(std::nan(""));
+    staged.step(std::nan(""), out.data());
+    for (int k = 0; k < 5; ++k) {
+      const double y = fast.step(1.0);
+      ASSERT_NEAR(y, staged.step(1.0, out.data()), 1e-15);
+      ASSERT_TRUE(std::isfinite(y));
+      ASSERT_LE(y, before + 0.01 * (k + 1) + 1e-12);  // still rate-limited after the NaN
+    }
+    (void)held;
+  }
+}
+
+TEST(ChainStream, ResetStartsOverFromRest) {
+  const Chain chain({InverseDeadZone(0.1), RateLimiter(2.0), DeadZone(0.05), RateLimiter(1.0), Saturation(0.8)});
+  ChainStream a(chain, 0.01);
+  ChainStream b(chain, 0.01);
+  for (int k = 0; k < 500; ++k) a.step(std::sin(0.03 * k));
+  a.reset();
+  for (int k = 0; k < 500; ++k) ASSERT_EQ(a.step(std::cos(0.02 * k)), b.step(std::cos(0.02 * k))) << k;
+  EXPECT_THROW(ChainStream(chain, 0.0), Error);
+}

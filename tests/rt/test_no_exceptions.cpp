@@ -1,0 +1,99 @@
+// posicast::rt built and used without exceptions or RTTI (this file and the rt sources it links
+// are compiled with -fno-exceptions -fno-rtti): every factory reports a bad parameter as the
+// documented Status, and the streams built by the factories give the paper's numbers.
+// Plain main (no test framework, which would want exceptions); prints "N passed, M failed".
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <string_view>
+
+#include "posicast/rt.hpp"
+
+#if defined(__cpp_exceptions)
+#error "this test must be compiled with -fno-exceptions"
+#endif
+
+namespace {
+using namespace posicast;
+int passed = 0, failed = 0;
+
+void expect(bool ok, const char* what) {
+  if (ok) {
+    ++passed;
+  } else {
+    ++failed;
+    std::printf("FAILED: %s\n", what);
+  }
+}
+
+template <class T>
+void expect_status(const Expected<T>& made, Status want, const char* what) {
+  expect(!made && made.status() == want, what);
+}
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+void factories_refuse_bad_parameters() {
+  expect_status(Mode::make(0.0), Status::bad_wn, "Mode wn = 0");
+  expect_status(Mode::make(nan), Status::bad_wn, "Mode wn = NaN");
+  expect_status(Mode::make(2e9), Status::bad_wn, "Mode wn = 2e9");
+  expect_status(Mode::make(1.0, 1.0), Status::bad_zeta, "Mode zeta = 1");
+  expect_status(Mode::make(1.0, -0.1), Status::bad_zeta, "Mode zeta = -0.1");
+  expect_status(Mode::make_hz(-1.0), Status::bad_frequency, "Mode f = -1 Hz");
+  expect(Mode::make(1.0, -0.1).got() == -0.1, "the rejected value is reported");
+  expect_status(design_zv(*Mode::make(1.0, 0.9999)), Status::zeta_too_close_to_one, "ZV at zeta 0.9999");
+  expect_status(Shaper::make({}), Status::no_impulse, "shaper without impulses");
+  expect_status(Shaper::make({{-1.0, 1.0}}), Status::bad_impulse, "impulse at t < 0");
+  expect_status(Shaper::make({{0.0, inf}}), Status::bad_impulse, "impulse of infinite amplitude");
+  const Shaper zv = *design_zv(*Mode::make(1.0));
+  expect_status(ShaperStream::make(zv, 0.0), Status::bad_dt, "shaper stream dt = 0");
+  expect_status(ShaperStream::make(zv, 1e-12), Status::history_too_long, "shaper stream dt = 1e-12");
+  expect_status(DeadZone::make(-1.0), Status::bad_deadzone_width, "dead-zone d = -1");
+  expect_status(InverseDeadZone::make(nan), Status::bad_inverse_width, "inverse d_m = NaN");
+  expect_status(Saturation::make(0.0), Status::bad_saturation_limit, "saturation 0");
+  expect_status(RateLimiter::make(-inf), Status::bad_rate_limit, "rate limit -inf");
+  expect_status(make_drive_chain({.inverse = 0.1, .deadzone = -1.0}), Status::bad_deadzone_width,
+                "drive with a negative dead-zone");
+  expect_status(rate_limit_for_K(0.0, 1.0, 1.0), Status::bad_K, "K = 0");
+  expect_status(rate_limit_for_K(8.0, 0.0, 1.0), Status::bad_height, "K with H = 0");
+  expect_status(ChainStream::make(Chain{}, -1.0), Status::bad_dt, "chain stream dt = -1");
+  const Mode m = *Mode::make(1.0);
+  expect_status(SecondOrderPlant::make(m, inf, 1.0), Status::bad_plant_numerator, "plant b1 = inf");
+  expect_status(PlantStream::make(SecondOrderPlant::oscillator(m), nan), Status::bad_dt, "plant stream dt = NaN");
+  // Every code has its own sentence.
+  for (int a = 1; a <= static_cast<int>(Status::bad_plant_numerator); ++a)
+    for (int b = a + 1; b <= static_cast<int>(Status::bad_plant_numerator); ++b)
+      expect(std::string_view(message(Status(a))) != message(Status(b)), "distinct messages");
+}
+
+// A ZV-shaped unit step (t2 = 2 s, on the 1 ms grid) through an inverse dead-zone d_m = 0.3 and a
+// dead-zone d = 0.25, undamped: eq. (26) gives |R| = |d_m - d| = 0.05; without the inverse eq. (12)
+// gives d = 0.25. The streams are exact on this grid (ZOH plant, impulses on samples).
+double streamed_residual(const Drive& drive) {
+  constexpr double dt = 1e-3;
+  const Mode mode = *Mode::make(std::numbers::pi / 2.0);
+  Expected<ShaperStream> shaper = ShaperStream::make(*design_zv(mode), dt);
+  Expected<ChainStream> blocks = ChainStream::make(*make_drive_chain(drive), dt);
+  const SecondOrderPlant g = SecondOrderPlant::crane_payload(mode);
+  Expected<PlantStream> plant = PlantStream::make(g, dt);
+  static_assert(noexcept(shaper->step(1.0)) && noexcept(blocks->step(1.0)) && noexcept(plant->step(1.0)));
+  double y = 0.0;
+  for (int k = 0; k < 5000; ++k) plant->step(y = blocks->step(shaper->step(1.0)));
+  return g.residual(plant->state(), y).amplitude / g.p_unit();
+}
+
+void streams_give_the_papers_numbers() {
+  expect(std::abs(streamed_residual({.deadzone = 0.25}) - 0.25) < 1e-9, "eq. (12) streamed");
+  expect(std::abs(streamed_residual({.inverse = 0.3, .deadzone = 0.25}) - 0.05) < 1e-9, "eq. (26) streamed");
+  expect(streamed_residual({}) < 1e-9, "ZV alone leaves no sway");
+}
+}  // namespace
+
+int main() {
+  factories_refuse_bad_parameters();
+  streams_give_the_papers_numbers();
+  std::printf("%d passed, %d failed\n", passed, failed);
+  return failed == 0 ? 0 : 1;
+}
