@@ -67,3 +67,6 @@ if(NOT POSICAST_SANITIZE)
   set_tests_properties(installed_package PROPERTIES
     PASS_REGULAR_EXPRESSION "installed package: ok")
 endif()
+
+add_test(NAME layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers PROPERTIES PASS_REGULAR_EXPRESSION "layers: ok")

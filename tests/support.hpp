@@ -47,4 +47,20 @@ inline PiecewiseLinear random_command(int pieces = 6) {
   return tidy(k);
 }
 
+// Samples t_k = k dt of a random staircase: a new level in [-amplitude, amplitude] every `hold`
+// samples (from the shared fixed-seed generator).
+struct Samples {
+  std::vector<double> t, u;
+};
+inline Samples random_staircase(int n, int hold, double dt, double amplitude) {
+  Samples s;
+  double level = 0.0;
+  for (int k = 0; k < n; ++k) {
+    if (k % hold == 0) level = uniform(-amplitude, amplitude);
+    s.t.push_back(k * dt);
+    s.u.push_back(level);
+  }
+  return s;
+}
+
 }  // namespace posicast::test

@@ -2,26 +2,6 @@
 
 namespace posicast {
 
-Expected<DeadZone> DeadZone::make(double d) noexcept {
-  if (!valid::non_negative(d)) return {Status::bad_deadzone_width, d};
-  return DeadZone(Valid{}, d);
-}
-
-Expected<InverseDeadZone> InverseDeadZone::make(double d_m) noexcept {
-  if (!valid::non_negative(d_m)) return {Status::bad_inverse_width, d_m};
-  return InverseDeadZone(Valid{}, d_m);
-}
-
-Expected<Saturation> Saturation::make(double limit) noexcept {
-  if (!valid::positive(limit)) return {Status::bad_saturation_limit, limit};
-  return Saturation(Valid{}, limit);
-}
-
-Expected<RateLimiter> RateLimiter::make(double rate) noexcept {
-  if (!valid::positive(rate)) return {Status::bad_rate_limit, rate};
-  return RateLimiter(Valid{}, rate);
-}
-
 std::string_view block_name(const Block& block) noexcept {
   constexpr std::string_view names[] = {"deadzone", "inverse_deadzone", "saturation", "rate_limit"};
   static_assert(std::size(names) == std::variant_size_v<Block>);

@@ -130,14 +130,7 @@ TEST(RateLimiter, ExactOutputOnHeldInputEqualsTheSampledLimiter) {
   // +-rate dt): the per-sample block must reproduce the exact path at every sample.
   const double dt = 0.01;
   const double rate = 3.0;
-  std::vector<double> t;
-  std::vector<double> u;
-  double level = 0.0;
-  for (int k = 0; k < 2000; ++k) {
-    if (k % 97 == 0) level = test::uniform(-2.0, 2.0);
-    t.push_back(k * dt);
-    u.push_back(level);
-  }
+  const auto [t, u] = test::random_staircase(2000, 97, dt, 2.0);
   const PiecewiseLinear exact = exact_output(RateLimiter(rate), PiecewiseLinear::from_samples(t, u, Interp::hold));
   ChainStream stream(Chain({RateLimiter(rate)}), dt);
   for (std::size_t k = 0; k < u.size(); ++k) ASSERT_NEAR(stream.step(u[k]), exact(t[k] + dt), 1e-12) << k;

@@ -129,14 +129,7 @@ TEST(ChainStream, FusedStepAgreesWithBlockByBlockAndWithTheExactPath) {
     ChainStream fast(chain, dt);
     ChainStream staged(chain, dt);
     ASSERT_EQ(staged.size(), chain.blocks().size());
-    std::vector<double> t;
-    std::vector<double> u;
-    double level = 0.0;
-    for (int k = 0; k < 600; ++k) {
-      if (k % 53 == 0) level = test::uniform(-2.0, 2.0);
-      t.push_back(k * dt);
-      u.push_back(level);
-    }
+    const auto [t, u] = test::random_staircase(600, 53, dt, 2.0);
     // Static blocks are pointwise, and one rate limiter's output is its exact ramp for the held
     // input sampled a step later (see the header): without a limiter the stream is the exact
     // output mid-sample, with one it is the exact output at t_k + dt. A second limiter sees

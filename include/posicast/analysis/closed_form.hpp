@@ -2,6 +2,8 @@
 // The paper's closed-form R-values. H > 0 is the step height, d >= 0 the dead-zone width,
 // K = T/t_r (eq. 19) the rate-limit severity. Results are |R| in command units.
 // Each function is derived again in docs/theory.md, where the printed typos are listed.
+// Contract: O(1), pure; throws Error on H <= 0, d < 0, K <= 0, zeta outside [0, 1) or outside
+// an equation's domain (named in each comment).
 
 namespace posicast::closed_form {
 

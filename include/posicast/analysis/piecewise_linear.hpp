@@ -2,6 +2,8 @@
 // Commands as exact piecewise-linear signals. The signal is 0 before its first knot (a move
 // starts from rest, eq. 5), straight between knots, and holds its last value after the last
 // knot (eq. 6). A jump is two knots at the same time; the signal is right-continuous there.
+// Contract: times in s, values in command units, all finite. Construction validates and throws
+// Error; evaluation is noexcept, O(log knots). Immutable values: safe to share between threads.
 #include <span>
 #include <vector>
 

@@ -2,6 +2,8 @@
 // The R-value of a command (Sorensen & Singhose 2008; eqs. (7)-(10) of the paper):
 //   R = exp(-sigma t_f) * integral_0^{t_f} y'(t) exp(lambda t) dt,   lambda = sigma + i wd.
 // |R| = P_ynp / P_unit (eq. 8): residual amplitude at t_f relative to a unit step's at t = 0.
+// Contract: R in command units; times in s. O(segments) (r_value_uniform: O(samples), a few
+// multiplications each). Throws Error on non-finite input; PhasorSequence::next() is noexcept.
 #include <complex>
 #include <cstdint>
 #include <span>

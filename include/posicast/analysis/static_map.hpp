@@ -1,6 +1,8 @@
 #pragma once
 // A memoryless piecewise-affine map y = f(x) with f(0) = 0, applied exactly to piecewise-linear
 // signals: segments are split where they cross a breakpoint, so the result is exact.
+// Contract: construction throws Error unless f(0) = 0 and the pieces match the breakpoints;
+// evaluation is noexcept, O(log breakpoints); apply() is O(knots + crossings).
 #include <vector>
 
 #include "posicast/analysis/piecewise_linear.hpp"

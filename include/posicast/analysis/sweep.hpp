@@ -3,6 +3,7 @@
 // from the exact R-value of the actual command chain (shaper -> inverse -> dead-zone -> rate
 // limit). All values are normalized by H; the undamped cases use wn = 1 (they depend only on
 // d/H and K).
+// Contract: pure functions of their grid sizes (>= 2, else Error); O(points x command knots).
 #include <string>
 #include <vector>
 

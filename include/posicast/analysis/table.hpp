@@ -1,6 +1,6 @@
 #pragma once
 // A small table of results (numbers, text or empty cells): what sweeps and experiments return.
-// Its CSV output is io/table_csv.hpp.
+// Its CSV output is io/table_csv.hpp. Plain data: every row as long as `columns`.
 #include <string>
 #include <variant>
 #include <vector>

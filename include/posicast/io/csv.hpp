@@ -2,6 +2,7 @@
 // Streaming CSV of sampled commands: a header row, then rows "t,u" with t strictly increasing.
 // Numbers are parsed with fast_float and written with fmt (shortest round-trip form).
 // Errors name file:line:column.
+// Contract: a reader or writer per thread; memory O(one block of 64 KiB), whatever the file's size.
 #include <cstdio>
 #include <optional>
 #include <string>

@@ -17,69 +17,82 @@
 
 namespace posicast {
 
-// Dead-zone of width d (Fig. 2): 0 inside [-d, d], x - sgn(x) d outside.
-class DeadZone {
+namespace detail {
+// The one parameter of a block, checked once: make() gives the block, or the Status `invalid`
+// with the rejected value. The blocks derive from it and name the parameter.
+template <class Block, Status invalid, bool (*ok)(double) noexcept>
+class Parameter {
  public:
-  static Expected<DeadZone> make(double d) noexcept;  // Status::bad_deadzone_width unless d >= 0
+  static Expected<Block> make(double x) noexcept {
+    if (!ok(x)) return {invalid, x};
+    Block b;
+    b.value_ = x;
+    return b;
+  }
+
+ protected:
+  Parameter() noexcept = default;
+  double value_ = 0.0;
+};
+}  // namespace detail
+
+// Dead-zone of width d (Fig. 2): 0 inside [-d, d], x - sgn(x) d outside.
+// make(d): Status::bad_deadzone_width unless d >= 0.
+class DeadZone : public detail::Parameter<DeadZone, Status::bad_deadzone_width, valid::non_negative> {
+ public:
 #if defined(__cpp_exceptions)
   explicit DeadZone(double d) : DeadZone(make(d).value()) {}
 #endif
-  double d() const noexcept { return d_; }
-  double operator()(double x) const noexcept { return x - std::clamp(x, -d_, d_); }  // branch-free
+  double d() const noexcept { return value_; }
+  double operator()(double x) const noexcept { return x - std::clamp(x, -value_, value_); }  // branch-free
 
  private:
-  struct Valid {};
-  DeadZone(Valid, double d) noexcept : d_(d) {}
-  double d_;
+  friend Parameter;
+  DeadZone() noexcept = default;
 };
 
 // Inverse dead-zone, eq. (25): x + sgn(x) d_m, with 0 -> 0.
-class InverseDeadZone {
+// make(d_m): Status::bad_inverse_width unless d_m >= 0.
+class InverseDeadZone : public detail::Parameter<InverseDeadZone, Status::bad_inverse_width, valid::non_negative> {
  public:
-  static Expected<InverseDeadZone> make(double d_m) noexcept;  // Status::bad_inverse_width unless d_m >= 0
 #if defined(__cpp_exceptions)
   explicit InverseDeadZone(double d_m) : InverseDeadZone(make(d_m).value()) {}
 #endif
-  double d_m() const noexcept { return d_m_; }
-  double operator()(double x) const noexcept { return x == 0.0 ? 0.0 : x + std::copysign(d_m_, x); }
+  double d_m() const noexcept { return value_; }
+  double operator()(double x) const noexcept { return x == 0.0 ? 0.0 : x + std::copysign(value_, x); }
 
  private:
-  struct Valid {};
-  InverseDeadZone(Valid, double d_m) noexcept : d_m_(d_m) {}
-  double d_m_;
+  friend Parameter;
+  InverseDeadZone() noexcept = default;
 };
 
-// Symmetric saturation at +-limit.
-class Saturation {
+// Symmetric saturation at +-limit. make(limit): Status::bad_saturation_limit unless limit > 0.
+class Saturation : public detail::Parameter<Saturation, Status::bad_saturation_limit, valid::positive> {
  public:
-  static Expected<Saturation> make(double limit) noexcept;  // Status::bad_saturation_limit unless > 0
 #if defined(__cpp_exceptions)
   explicit Saturation(double limit) : Saturation(make(limit).value()) {}
 #endif
-  double limit() const noexcept { return limit_; }
-  double operator()(double x) const noexcept { return std::clamp(x, -limit_, limit_); }
+  double limit() const noexcept { return value_; }
+  double operator()(double x) const noexcept { return std::clamp(x, -value_, value_); }
 
  private:
-  struct Valid {};
-  Saturation(Valid, double limit) noexcept : limit_(limit) {}
-  double limit_;
+  friend Parameter;
+  Saturation() noexcept = default;
 };
 
 // Rate (slew) limiter: the output follows the input with |dy/dt| <= rate (units/s). It has
 // state, so it has no pointwise call: ChainStream runs it sample by sample, exact_chain.hpp on
-// piecewise-linear commands.
-class RateLimiter {
+// piecewise-linear commands. make(rate): Status::bad_rate_limit unless rate > 0.
+class RateLimiter : public detail::Parameter<RateLimiter, Status::bad_rate_limit, valid::positive> {
  public:
-  static Expected<RateLimiter> make(double rate) noexcept;  // Status::bad_rate_limit unless > 0
 #if defined(__cpp_exceptions)
   explicit RateLimiter(double rate) : RateLimiter(make(rate).value()) {}
 #endif
-  double rate() const noexcept { return rate_; }
+  double rate() const noexcept { return value_; }
 
  private:
-  struct Valid {};
-  RateLimiter(Valid, double rate) noexcept : rate_(rate) {}
-  double rate_;
+  friend Parameter;
+  RateLimiter() noexcept = default;
 };
 
 using Block = std::variant<DeadZone, InverseDeadZone, Saturation, RateLimiter>;

@@ -5,6 +5,9 @@
 //   theta'' = -(g/L) sin(theta) - 2 zeta wn theta' - (a_trolley/L) cos(theta),  wn = sqrt(g/L),
 // whose linearization is eq. (15). A camera samples the hook's horizontal offset from the
 // trolley, L sin(theta), at a fixed rate with Gaussian noise.
+// Contract: SI units (m, s, m/s); a VirtualCrane validates its CraneParams on construction
+// (Error naming the first bad one); run() is const and may run in several threads, each with its
+// own rng.
 #include <cstdint>
 #include <optional>
 #include <random>

@@ -2,6 +2,8 @@
 // Adaptive, error-controlled ODE integration: the Dormand-Prince 5(4) pair with the local
 // error kept below atol + rtol*|y| per component (the fifth-order solution is propagated).
 // Used for models that are not linear, such as the virtual crane's nonlinear pendulum.
+// Contract: n states; tolerances > 0 (else Error at construction). integrate() allocates
+// nothing after construction; one integrator per thread.
 #include <cstddef>
 #include <functional>
 #include <vector>
