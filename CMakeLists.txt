@@ -34,6 +34,11 @@ if(POSICAST_SANITIZE)
 endif()
 
 set(POSICAST_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# Hot loops on 32-byte boundaries: where the linker happens to put them otherwise moves the
+# R-value's speed by 11% between builds of the same code (docs/performance.md).
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-falign-loops=32 POSICAST_HAS_ALIGN_LOOPS)
+set(POSICAST_ALIGN $<$<BOOL:${POSICAST_HAS_ALIGN_LOOPS}>:-falign-loops=32>)
 include(GNUInstallDirs)
 
 # The generated config header: version and the parts this build has.
@@ -56,7 +61,7 @@ function(posicast_layer name)
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(posicast_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
-  target_compile_options(posicast_${name} PRIVATE ${POSICAST_WARNINGS})
+  target_compile_options(posicast_${name} PRIVATE ${POSICAST_WARNINGS} ${POSICAST_ALIGN})
 endfunction()
 
 set(POSICAST_RT_SOURCES src/rt/status.cpp src/rt/mode.cpp src/rt/shaper.cpp src/rt/shaper_stream.cpp
