@@ -1,12 +1,14 @@
 # The command-line tool. Each subcommand's work is a function of its parsed request that returns
 # the report (JSON and text), in the library posicast_commands (cli/commands/), unit-tested by
 # tests/cli/test_commands.cpp; the executable only parses options and prints.
+# Without posicast::sim the tool has no crane subcommand.
 add_library(posicast_commands STATIC
   commands/report.cpp
   commands/shaper.cpp
   commands/predict.cpp
   commands/stream.cpp
-  commands/experiments.cpp
+  commands/sweep.cpp
+  $<$<BOOL:${POSICAST_BUILD_SIM}>:commands/crane.cpp>
 )
 target_include_directories(posicast_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(posicast_commands PUBLIC posicast::posicast nlohmann_json::nlohmann_json PRIVATE fmt::fmt)

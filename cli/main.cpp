@@ -7,10 +7,13 @@
 
 #include <CLI/CLI.hpp>
 
-#include "commands/experiments.hpp"
 #include "commands/predict.hpp"
 #include "commands/shaper.hpp"
 #include "commands/stream.hpp"
+#include "commands/sweep.hpp"
+#if POSICAST_HAS_SIM
+#include "commands/crane.hpp"
+#endif
 #include "options.hpp"
 
 namespace posicast::cli {
@@ -89,6 +92,7 @@ void add_commands(CLI::App& app) {
       },
       [](const SweepRequest& r) { return sweep_report(r); });
 
+#if POSICAST_HAS_SIM
   subcommand<CraneRequest>(app, "crane", "run the paper's experiments on the virtual 10-ton bridge crane",
       [](CLI::App& sub, CraneRequest& r) {
         add_choice(sub, "--experiment", r.experiment, {"deadzone", "mitigation", "trace"}, parse_crane_experiment,
@@ -113,6 +117,7 @@ void add_commands(CLI::App& app) {
             ->check(CLI::Range(2, 1000))->capture_default_str();
       },
       [](const CraneRequest& r) { return crane_report(r); });
+#endif
 }
 
 }  // namespace

@@ -50,6 +50,8 @@ if(POSICAST_BUILD_CLI)
   target_link_libraries(test_commands PRIVATE posicast_commands GTest::gtest_main)
   gtest_discover_tests(test_commands DISCOVERY_MODE PRE_TEST)
 
+endif()
+if(POSICAST_BUILD_CLI AND POSICAST_BUILD_SIM)  # the whole tool, crane included
   add_executable(test_cli cli/test_cli.cpp)
   target_link_libraries(test_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(test_cli PRIVATE POSICAST_EXE="$<TARGET_FILE:posicast_cli>")

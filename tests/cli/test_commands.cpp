@@ -10,10 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "commands/experiments.hpp"
 #include "commands/predict.hpp"
 #include "commands/shaper.hpp"
 #include "commands/stream.hpp"
+#include "commands/sweep.hpp"
+#if POSICAST_HAS_SIM
+#include "commands/crane.hpp"
+#endif
 
 namespace posicast::cli {
 namespace {
@@ -97,8 +100,6 @@ TEST(Commands, ChoiceNamesRoundTrip) {
   for (PlantKind k : {PlantKind::crane_payload, PlantKind::oscillator}) EXPECT_EQ(parse_plant(plant_name(k)), k);
   EXPECT_EQ(plant_name(PlantKind::crane_payload), "crane");
   EXPECT_FALSE(parse_interp("cubic").has_value());
-  EXPECT_EQ(parse_crane_experiment("trace"), CraneExperimentKind::trace);
-  EXPECT_FALSE(parse_crane_experiment("fig11").has_value());
 }
 
 TEST(Commands, ShapeReportStreamsTheZvStaircase) {
@@ -138,6 +139,13 @@ TEST(Commands, SweepReportSaysHowWellTheColumnsAgree) {
   EXPECT_EQ(lines_of(out).size(), 1u + 30u);
 }
 
+#if POSICAST_HAS_SIM
+TEST(Commands, CraneExperimentNamesRoundTrip) {
+  for (auto k : {CraneExperimentKind::deadzone, CraneExperimentKind::mitigation, CraneExperimentKind::trace})
+    EXPECT_EQ(parse_crane_experiment(crane_experiment_name(k)), k);
+  EXPECT_FALSE(parse_crane_experiment("fig11").has_value());
+}
+
 TEST(Commands, CraneTraceNeedsAnOutputFile) {
   CraneRequest req;
   req.experiment = CraneExperimentKind::trace;
@@ -147,6 +155,7 @@ TEST(Commands, CraneTraceNeedsAnOutputFile) {
   EXPECT_THROW(crane_report(req), Error);
   EXPECT_FALSE(fs::exists(*req.out));
 }
+#endif
 
 TEST(Commands, RenderRefusesNonFiniteJson) {
   Report r{{{"x", std::nan("")}}, "text\n"};

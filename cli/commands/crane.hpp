@@ -1,23 +1,17 @@
 #pragma once
-// posicast sweep / crane: the data of the paper's figures, from theory and the virtual crane.
+// posicast crane: the paper's experiments on the virtual crane (posicast::sim).
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "commands/report.hpp"
 
 namespace posicast::cli {
 
-struct SweepRequest {
-  std::string figure;  // a sweep_names() entry
-  std::string out;     // CSV
-  int points = 0;      // 0: the figure's default
-};
-// Writes the CSV; the report says how well the closed-form and numeric columns agree.
-Report sweep_report(const SweepRequest& request);
-
 enum class CraneExperimentKind : unsigned char { deadzone, mitigation, trace };
 std::optional<CraneExperimentKind> parse_crane_experiment(std::string_view name) noexcept;
+std::string_view crane_experiment_name(CraneExperimentKind kind) noexcept;
 
 struct CraneRequest {
   CraneExperimentKind experiment = CraneExperimentKind::deadzone;

@@ -1,6 +1,5 @@
-#include "commands/experiments.hpp"
+#include "commands/crane.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -28,24 +27,18 @@ nlohmann::json crane_json(const VirtualCrane& crane) {
 }  // namespace
 
 std::optional<CraneExperimentKind> parse_crane_experiment(std::string_view name) noexcept {
-  if (name == "deadzone") return CraneExperimentKind::deadzone;
-  if (name == "mitigation") return CraneExperimentKind::mitigation;
-  if (name == "trace") return CraneExperimentKind::trace;
+  for (auto k : {CraneExperimentKind::deadzone, CraneExperimentKind::mitigation, CraneExperimentKind::trace})
+    if (crane_experiment_name(k) == name) return k;
   return std::nullopt;
 }
 
-Report sweep_report(const SweepRequest& r) {
-  const Table t = sweep(r.figure, r.points);
-  write_csv(t, r.out);
-  double worst = 0.0;  // the two columns must agree: report how well
-  const std::size_t cf = t.columns.size() - 2;
-  for (const auto& row : t.rows)
-    worst = std::max(worst, std::abs(std::get<double>(row[cf]) - std::get<double>(row[cf + 1])));
-  Report rep;
-  rep.json = {{"figure", r.figure}, {"out", r.out}, {"rows", t.rows.size()}, {"max_closed_minus_numeric", worst}};
-  rep.text = fmt::format("{}: {} rows to {}; largest |closed form - numeric| = {:.3g}\n", r.figure, t.rows.size(),
-                         r.out, worst);
-  return rep;
+std::string_view crane_experiment_name(CraneExperimentKind kind) noexcept {
+  switch (kind) {
+    case CraneExperimentKind::deadzone: return "deadzone";
+    case CraneExperimentKind::mitigation: return "mitigation";
+    case CraneExperimentKind::trace: return "trace";
+  }
+  return "?";
 }
 
 Report crane_report(const CraneRequest& r) {
@@ -60,6 +53,7 @@ Report crane_report(const CraneRequest& r) {
     return rep;
   }
   const bool deadzone = r.experiment == CraneExperimentKind::deadzone;
+  const std::string_view name = crane_experiment_name(r.experiment);
   const CraneExperiment ex = deadzone ? deadzone_experiment(crane, r.seed, r.points) : mitigation_experiment(crane, r.seed);
   if (r.out) write_csv(trials_table(ex), *r.out);
   nlohmann::json trials = nlohmann::json::array();
@@ -67,11 +61,11 @@ Report crane_report(const CraneRequest& r) {
     trials.push_back({{"d_over_H", t.d_over_H}, {"E", to_json(t.E)}, {"measured", t.measured},
                       {"uncertainty", t.uncertainty}, {"theory", t.theory}, {"theory_linear", t.theory_linear},
                       {"amplitude_m", t.fit.amplitude}, {"amplitude_sigma_m", t.fit.amplitude_sigma}});
-  rep.json = {{"experiment", deadzone ? "deadzone" : "mitigation"}, {"seed", ex.seed}, {"crane", crane_json(crane)},
+  rep.json = {{"experiment", name}, {"seed", ex.seed}, {"crane", crane_json(crane)},
               {"unit", fit_json(ex.unit)}, {"trials", trials}};
   std::string& s = rep.text;
   s = fmt::format("{} experiment, seed {}: unit step swing {:.4f} m +- {:.2g} (identified {:.4f} Hz, zeta {:.4f})\n",
-                  deadzone ? "deadzone" : "mitigation", ex.seed, ex.unit.amplitude, ex.unit.amplitude_sigma,
+                  name, ex.seed, ex.unit.amplitude, ex.unit.amplitude_sigma,
                   ex.unit.wn / two_pi, ex.unit.zeta);
   s += fmt::format("{:>8} {:>6} {:>9} {:>9} {:>9} {:>9}\n", "d/H", "E", "measured", "+-95%", "theory", "linear");
   for (const auto& t : ex.trials)
