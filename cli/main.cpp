@@ -83,9 +83,10 @@ void add_commands(CLI::App& app) {
 
   subcommand<SweepRequest>(app, "sweep", "write the data of a theory figure (closed form and numeric R-value)",
       [](CLI::App& sub, SweepRequest& r) {
-        sub.add_option("figure", r.figure, "fig4, fig9 (both panels), fig9a, fig9b, fig14 or fig15")
-            ->required()
-            ->check(CLI::IsMember(sweep_names()));
+        std::vector<std::string> names;
+        for (Figure f : figures()) names.emplace_back(figure_name(f));
+        add_choice(sub, "figure", r.figure, names, parse_figure, "fig4, fig9 (both panels), fig9a, fig9b, fig14 or fig15")
+            ->required();
         sub.add_option("--out", r.out, "output CSV")->required();
         sub.add_option("--points", r.points, "grid points along d/H (or D/H); default per figure")
             ->check(CLI::Range(2, 100000));

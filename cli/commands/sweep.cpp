@@ -15,8 +15,8 @@ Report sweep_report(const SweepRequest& r) {
   for (const auto& row : t.rows)
     worst = std::max(worst, std::abs(std::get<double>(row[cf]) - std::get<double>(row[cf + 1])));
   Report rep;
-  rep.json = {{"figure", r.figure}, {"out", r.out}, {"rows", t.rows.size()}, {"max_closed_minus_numeric", worst}};
-  rep.text = fmt::format("{}: {} rows to {}; largest |closed form - numeric| = {:.3g}\n", r.figure, t.rows.size(),
+  rep.json = {{"figure", figure_name(r.figure)}, {"out", r.out}, {"rows", t.rows.size()}, {"max_closed_minus_numeric", worst}};
+  rep.text = fmt::format("{}: {} rows to {}; largest |closed form - numeric| = {:.3g}\n", figure_name(r.figure), t.rows.size(),
                          r.out, worst);
   return rep;
 }

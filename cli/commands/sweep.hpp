@@ -7,7 +7,7 @@
 namespace posicast::cli {
 
 struct SweepRequest {
-  std::string figure;  // a sweep_names() entry
+  Figure figure = Figure::fig4;
   std::string out;     // CSV
   int points = 0;      // 0: the figure's default
 };

@@ -110,20 +110,41 @@ Table sweep_fig15(int points) {
   return t;
 }
 
-const std::vector<std::string>& sweep_names() {
-  static const std::vector<std::string> names{"fig4", "fig9", "fig9a", "fig9b", "fig14", "fig15"};
-  return names;
+namespace {
+constexpr Figure kFigures[] = {Figure::fig4, Figure::fig9, Figure::fig9a, Figure::fig9b, Figure::fig14, Figure::fig15};
+}  // namespace
+
+std::span<const Figure> figures() noexcept { return kFigures; }
+
+std::string_view figure_name(Figure figure) noexcept {
+  switch (figure) {
+    case Figure::fig4: return "fig4";
+    case Figure::fig9: return "fig9";
+    case Figure::fig9a: return "fig9a";
+    case Figure::fig9b: return "fig9b";
+    case Figure::fig14: return "fig14";
+    case Figure::fig15: return "fig15";
+  }
+  return "?";
 }
 
-Table sweep(const std::string& name, int points) {
+std::optional<Figure> parse_figure(std::string_view name) noexcept {
+  for (Figure f : kFigures)
+    if (figure_name(f) == name) return f;
+  return std::nullopt;
+}
+
+Table sweep(Figure figure, int points) {
   const auto n = [&](int fallback) { return points > 0 ? points : fallback; };
-  if (name == "fig4") return sweep_fig4(n(241));
-  if (name == "fig9") return sweep_fig9(n(101));
-  if (name == "fig9a") return sweep_fig9a(points > 0 ? points : 81, n(101));
-  if (name == "fig9b") return sweep_fig9b(n(201));
-  if (name == "fig14") return sweep_fig14(n(201));
-  if (name == "fig15") return sweep_fig15(n(251));
-  throw Error(fmt::format("unknown sweep '{}' (expected one of: {})", name, fmt::join(sweep_names(), ", ")));
+  switch (figure) {
+    case Figure::fig4: return sweep_fig4(n(241));
+    case Figure::fig9: return sweep_fig9(n(101));
+    case Figure::fig9a: return sweep_fig9a(n(81), n(101));
+    case Figure::fig9b: return sweep_fig9b(n(201));
+    case Figure::fig14: return sweep_fig14(n(201));
+    case Figure::fig15: return sweep_fig15(n(251));
+  }
+  throw Error("unknown figure");
 }
 
 }  // namespace posicast

@@ -9,8 +9,9 @@
 using namespace posicast;
 
 TEST(Sweep, ClosedFormAndNumericColumnsAgree) {
-  for (const auto& name : sweep_names()) {
-    const Table t = sweep(name);
+  for (const Figure f : figures()) {
+    const Table t = sweep(f);
+    const std::string_view name = figure_name(f);
     ASSERT_GT(t.rows.size(), 200u) << name;
     const std::size_t cf = t.columns.size() - 2;
     ASSERT_EQ(t.columns[cf], "closed_form");
@@ -25,15 +26,16 @@ TEST(Sweep, ClosedFormAndNumericColumnsAgree) {
 }
 
 TEST(Sweep, FiguresHaveThePapersCurves) {
-  const Table f4 = sweep("fig4");
+  const Table f4 = sweep(Figure::fig4);
   double peak = 0.0;  // Fig. 4: the worst case is d = H/2 without damping, |R| = H/2
   for (const auto& r : f4.rows)
     if (std::get<std::string>(r[0]) == "zv" && std::get<double>(r[1]) == 0.0) peak = std::max(peak, std::get<double>(r[3]));
   EXPECT_DOUBLE_EQ(peak, 0.5);
-  const Table f9b = sweep("fig9b");
+  const Table f9b = sweep(Figure::fig9b);
   int inf_rows = 0;
   for (const auto& r : f9b.rows) inf_rows += std::holds_alternative<std::string>(r[0]);
   EXPECT_EQ(inf_rows, 201);
-  EXPECT_THROW(sweep("fig99"), Error);
-  EXPECT_THROW(sweep("fig4", 1), Error);
+  EXPECT_FALSE(parse_figure("fig99").has_value());
+  EXPECT_EQ(parse_figure("fig9a"), Figure::fig9a);
+  EXPECT_THROW(sweep(Figure::fig4, 1), Error);
 }

@@ -133,7 +133,7 @@ TEST(Commands, SimulateReportGivesEq12ThroughTheStreams) {
 
 TEST(Commands, SweepReportSaysHowWellTheColumnsAgree) {
   const fs::path out = scratch("fig4.csv");
-  const Report r = sweep_report({"fig4", out.string(), 5});
+  const Report r = sweep_report({Figure::fig4, out.string(), 5});
   EXPECT_EQ(r.json.at("rows").get<std::size_t>(), 6u * 5u);  // five zetas and the unshaped curve
   EXPECT_LT(r.json.at("max_closed_minus_numeric").get<double>(), 1e-12);
   EXPECT_EQ(lines_of(out).size(), 1u + 30u);

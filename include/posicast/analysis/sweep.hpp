@@ -4,8 +4,9 @@
 // limit). All values are normalized by H; the undamped cases use wn = 1 (they depend only on
 // d/H and K).
 // Contract: pure functions of their grid sizes (>= 2, else Error); O(points x command knots).
-#include <string>
-#include <vector>
+#include <optional>
+#include <span>
+#include <string_view>
 
 #include "posicast/analysis/table.hpp"
 
@@ -24,8 +25,13 @@ Table sweep_fig14(int points = 201);
 // Fig. 15: eq. (28) against D/H in [-1.5, 1] for several zeta.
 Table sweep_fig15(int points = 251);
 
-// By name: "fig4", "fig9" (a and b), "fig9a", "fig9b", "fig14", "fig15". Throws Error for anything else.
-Table sweep(const std::string& name, int points = 0);
-const std::vector<std::string>& sweep_names();
+// The figures, and their names "fig4", "fig9" (a and b), "fig9a", "fig9b", "fig14", "fig15".
+enum class Figure : unsigned char { fig4, fig9, fig9a, fig9b, fig14, fig15 };
+std::span<const Figure> figures() noexcept;
+std::string_view figure_name(Figure figure) noexcept;
+std::optional<Figure> parse_figure(std::string_view name) noexcept;
+
+// The figure's table; points along d/H (or D/H), 0 for the figure's default.
+Table sweep(Figure figure, int points = 0);
 
 }  // namespace posicast
