@@ -56,7 +56,7 @@ const std::vector<double>& command() {
 }
 
 const Chain& drive() {
-  static const Chain c({InverseDeadZone(0.1), DeadZone(0.12), RateLimiter(3.0)});
+  static const Chain c = drive_chain({.inverse = 0.1, .deadzone = 0.12, .rate_limit = 3.0});
   return c;
 }
 

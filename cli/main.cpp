@@ -83,9 +83,7 @@ void add_commands(CLI::App& app) {
 
   subcommand<SweepRequest>(app, "sweep", "write the data of a theory figure (closed form and numeric R-value)",
       [](CLI::App& sub, SweepRequest& r) {
-        std::vector<std::string> names;
-        for (Figure f : figures()) names.emplace_back(figure_name(f));
-        add_choice(sub, "figure", r.figure, names, parse_figure, "fig4, fig9 (both panels), fig9a, fig9b, fig14 or fig15")
+        add_choice(sub, "figure", r.figure, figures(), figure_name, "fig4, fig9 (both panels), fig9a, fig9b, fig14 or fig15")
             ->required();
         sub.add_option("--out", r.out, "output CSV")->required();
         sub.add_option("--points", r.points, "grid points along d/H (or D/H); default per figure")
@@ -96,7 +94,7 @@ void add_commands(CLI::App& app) {
 #if POSICAST_HAS_SIM
   subcommand<CraneRequest>(app, "crane", "run the paper's experiments on the virtual 10-ton bridge crane",
       [](CLI::App& sub, CraneRequest& r) {
-        add_choice(sub, "--experiment", r.experiment, {"deadzone", "mitigation", "trace"}, parse_crane_experiment,
+        add_choice(sub, "--experiment", r.experiment, crane_experiments(), crane_experiment_name,
                    "deadzone (Fig. 11), mitigation (Fig. 16) or trace (Fig. 10)")
             ->required();
         sub.add_option("--seed", r.seed, "seed of the camera noise")->capture_default_str();
@@ -107,7 +105,8 @@ void add_commands(CLI::App& app) {
         sub.add_option("--K", c.K, "drive acceleration limit as K = T/t_r")->check(number(check::positive))
             ->capture_default_str();
         sub.add_option("--zeta", c.zeta, "sway damping ratio")->check(number(check::damping_ratio))->capture_default_str();
-        sub.add_option("--lag", c.drive_lag, "first-order drive lag, s (default: none)")->check(number(check::positive));
+        sub.add_option("--lag", c.drive_lag, "first-order drive lag, s, in [0.001, 100] (default: none)")
+            ->check(number(check::positive));
         sub.add_option("--camera-hz", c.camera_hz, "camera frame rate")->check(number(check::positive))
             ->capture_default_str();
         sub.add_option("--noise", c.noise, "camera noise, m (1 sigma)")->check(number(check::non_negative))

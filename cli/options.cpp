@@ -35,15 +35,13 @@ Mode ModeOptions::mode() const {
 }
 
 void ShaperOptions::add(CLI::App& app) {
-  std::vector<std::string> names;
-  for (ShaperType t : designable_shaper_types()) names.emplace_back(shaper_type_name(t));
-  add_choice(app, "--shaper,--type", type, names, parse_shaper_type, "shaper family (--type is the same)")
-      ->default_str(std::string(shaper_type_name(type)));
+  // Two options rather than one with two names, so that an error names the one the user typed.
+  auto* shaper = add_choice(app, "--shaper", type, designable_shaper_types(), shaper_type_name, "shaper family");
+  add_choice(app, "--type", type, designable_shaper_types(), shaper_type_name, "the same as --shaper")->excludes(shaper);
 }
 
 CLI::Option* add_interp(CLI::App& app, Interp& interp, const std::string& help) {
-  return add_choice(app, "--interp", interp, {"hold", "linear"}, parse_interp, help)
-      ->default_str(std::string(interp_name(interp)));
+  return add_choice(app, "--interp", interp, interps(), interp_name, help);
 }
 
 void DriveOptions::add(CLI::App& app) {
@@ -56,9 +54,8 @@ void DriveOptions::add(CLI::App& app) {
   auto* K = app.add_option("--K", d.K, "rate limit as K = T/t_r of eq. (19): rate = H K / T")
                 ->check(number(check::positive));
   rate->excludes(K);
-  add_choice(app, "--plant", d.plant, {"crane", "oscillator"}, parse_plant,
-             "plant G: crane (eq. 15, trolley -> payload velocity) or oscillator")
-      ->default_str(std::string(plant_name(d.plant)));
+  add_choice(app, "--plant", d.plant, plant_kinds(), plant_name,
+             "plant G: crane (eq. 15, trolley -> payload velocity) or oscillator");
 }
 
 void StreamOptions::add(CLI::App& app) {
@@ -67,9 +64,8 @@ void StreamOptions::add(CLI::App& app) {
   auto* dt = app.add_option("--dt", io.dt, "sample step (s); resamples the input. Default: the input's own, uniform step")
                  ->check(number(check::positive));
   add_interp(app, io.interp, "how input rows join when resampled with --dt: hold or linear")->needs(dt);
-  add_choice(app, "--placement", io.placement, {"split", "nearest"}, parse_placement,
-             "impulses off the sample grid: split (between neighbours) or nearest")
-      ->default_str(std::string(placement_name(io.placement)));
+  add_choice(app, "--placement", io.placement, placements(), placement_name,
+             "impulses off the sample grid: split (between neighbours) or nearest");
 }
 
 }  // namespace posicast::cli

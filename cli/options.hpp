@@ -3,6 +3,7 @@
 // request a subcommand's function takes (cli/commands/). Every option value is checked here,
 // where it is parsed, so that an error names the option.
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -42,14 +43,20 @@ struct StreamOptions {
   void add(CLI::App& app);
 };
 
-// An option whose text is one of `names`, stored as the enum value parse() gives for it (CLI11
-// checks membership, so the error lists the names).
+// An option whose text is the name of one of `values`, stored as that value (CLI11 checks the
+// name, so its error lists them). name() is the enum's one name table.
 template <class E>
-CLI::Option* add_choice(CLI::App& app, const std::string& flags, E& target, std::vector<std::string> names,
-                        std::optional<E> (*parse)(std::string_view) noexcept, const std::string& help) {
-  return app.add_option_function<std::string>(flags, [&target, parse](const std::string& s) { target = *parse(s); },
-                                              help)
-      ->check(CLI::IsMember(std::move(names)));
+CLI::Option* add_choice(CLI::App& app, const std::string& flags, E& target, std::span<const E> values,
+                        std::string_view (*name)(E) noexcept, const std::string& help) {
+  std::vector<std::string> names;
+  for (E v : values) names.emplace_back(name(v));
+  const auto set = [&target, values, name](const std::string& s) {
+    for (E v : values)
+      if (name(v) == s) target = v;
+  };
+  return app.add_option_function<std::string>(flags, set, help)
+      ->check(CLI::IsMember(std::move(names)))
+      ->default_str(std::string(name(target)));
 }
 
 // --interp choices, for predict's --command and the stream commands.

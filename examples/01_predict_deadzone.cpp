@@ -10,12 +10,12 @@ int main() {
   const PiecewiseLinear move = PiecewiseLinear::step(1.0);  // velocity step to H = 1 m/s
   const PiecewiseLinear shaped = shape(move, zv_shaper(sway));
 
-  const Chain drive({DeadZone(0.25)});                      // d = 25% of H
+  const Chain drive = drive_chain({.deadzone = 0.25});      // d = 25% of H
   const PiecewiseLinear y = exact_output(drive, shaped);
   std::printf("dead-zone only:     |R| = %.4f (eq. 12 says %.4f)\n", r_value(y, sway).magnitude(),
               closed_form::zv_step_deadzone(1.0, 0.25, sway.zeta()));
 
-  const Chain mitigated({InverseDeadZone(0.30), DeadZone(0.25)});  // d_m over-estimates d by 20%
+  const Chain mitigated = drive_chain({.inverse = 0.30, .deadzone = 0.25});  // d_m over-estimates d by 20%
   std::printf("with inverse (E=0.2): |R| = %.4f (eq. 26 says %.4f)\n",
               r_value(exact_output(mitigated, shaped), sway).magnitude(),
               closed_form::zv_step_inverse_deadzone(1.0, 0.25, 0.2, sway.zeta()));

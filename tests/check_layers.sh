@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # docs/architecture.md's include rules: each layer includes only itself and the layers below it,
-# and the real-time core nothing but the standard library.
+# and the real-time core nothing but the C++ standard library and itself.
 set -euo pipefail
 cd "$1"
 allowed() {  # layer -> the posicast folders its files may include
@@ -13,17 +13,23 @@ allowed() {  # layer -> the posicast folders its files may include
 }
 bad=0
 for layer in rt analysis io sim; do
-  ok=$(allowed $layer)
+  ok=$(allowed "$layer")
   for f in include/posicast/$layer/*.hpp src/$layer/*.cpp; do
+    # Every include, quoted or bracketed: "posicast/<dir>/..." must be an allowed layer.
     while IFS= read -r inc; do
-      dir=${inc#posicast/}; dir=${dir%%/*}
-      if ! grep -qw -- "$dir" <<<"$ok"; then echo "$f includes $inc (layer $layer may include: $ok)"; bad=1; fi
-    done < <(sed -n 's/^#include *"\(posicast\/[^"]*\)".*/\1/p' "$f")
-    if [ $layer = rt ] && grep -nE '^#include *<(fmt|Eigen|CLI|nlohmann|fast_float)' "$f"; then
-      echo "$f: the real-time core includes a library"; bad=1
-    fi
+      case $inc in
+        posicast/*)
+          dir=${inc#posicast/}; dir=${dir%%/*}
+          grep -qw -- "$dir" <<<"$ok" || { echo "$f includes $inc (layer $layer may include: $ok)"; bad=1; } ;;
+        *)
+          # In rt anything else must be a standard header: no directory, no extension.
+          if [ "$layer" = rt ] && [[ $inc == */* || $inc == *.* ]]; then
+            echo "$f includes $inc: the real-time core includes only the standard library"; bad=1
+          fi ;;
+      esac
+    done < <(sed -n 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*[<"]\([^>"]*\)[>"].*/\1/p' "$f")
   done
 done
-if grep -rlE '#include *"(commands|options)' include src; then echo "the library includes cli/"; bad=1; fi
+if grep -rlE '#[[:space:]]*include[[:space:]]*[<"](commands|options)' include src; then echo "the library includes cli/"; bad=1; fi
 [ $bad -eq 0 ] && echo "layers: ok"
 exit $bad

@@ -3,7 +3,9 @@
 #  1. example 01 with find_package(posicast 0.2) and the umbrella target;
 #  2. example 02 with posicast::rt alone, -fno-exceptions -fno-rtti, fmt and Eigen unfindable,
 #     and a check that its translation unit includes no fmt or Eigen header;
-#  3. examples 02 and 01 through pkg-config (posicast-rt.pc, posicast.pc), and the installed CLI.
+#  3. examples 02 and 01 through pkg-config (posicast-rt.pc, posicast.pc), and the installed CLI;
+#  4. the embedded build (POSICAST_RT_ONLY: posicast::rt itself without exceptions or RTTI),
+#     installed, example 02 against it, and a library that needs no C++ exception runtime.
 set -euo pipefail
 build=$1 src=$2 work=$3
 rm -rf "$work"
@@ -13,17 +15,20 @@ cmake --install "$build" --prefix "$prefix" >/dev/null
 cmake -S "$src/tests/install" -B "$work/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \
       -DEXAMPLE="$src/examples/01_predict_deadzone.cpp" >/dev/null
 cmake --build "$work/consumer" >/dev/null
-"$work/consumer/consumer"
+"$work/consumer/consumer" | grep "eq. 26 says 0.0485"
 
 cmake -S "$src/tests/install" -B "$work/firmware" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" -DFIRMWARE=ON \
       -DEXAMPLE="$src/examples/02_firmware_loop.cpp" >/dev/null
 cmake --build "$work/firmware" >/dev/null
-"$work/firmware/consumer"
+"$work/firmware/consumer" | grep "residual sway 0.0485"
 
 cxx=${CXX:-c++}
-inc=$("$cxx" -std=c++20 -fno-exceptions -fno-rtti -I"$prefix/include" -M "$src/examples/02_firmware_loop.cpp")
-if grep -qE '/(fmt|eigen3|Eigen)/' <<<"$inc"; then
-  echo "example 02 includes fmt or Eigen headers:"; grep -E '/(fmt|eigen3|Eigen)/' <<<"$inc"; exit 1
+# Example 02's headers: posicast's own and the standard library's (C++ and C), nothing else.
+deps=$("$cxx" -std=c++20 -fno-exceptions -fno-rtti -I"$prefix/include" -M "$src/examples/02_firmware_loop.cpp" |
+       tr -s ' \\' '\n\n' | grep '^/')
+others=$(grep -vE "^$prefix/include/posicast/|^$src/examples/|^/usr/include/c\+\+/|^/usr/include/[^/]+-linux-gnu/|^/usr/include/(linux|asm|asm-generic)/|^/usr/include/[^/]+\$|^/usr/lib/gcc/" <<<"$deps" || true)
+if [ -n "$others" ]; then
+  echo "example 02 includes headers beyond posicast's and the standard library's:"; echo "$others"; exit 1
 fi
 
 libdir=$(dirname "$(find "$prefix" -name posicast-rt.pc | head -n 1)")
@@ -37,4 +42,16 @@ flags=$(PKG_CONFIG_PATH=$libdir pkg-config --cflags --libs posicast-rt)
 "$work/consumer-pc" | grep -q "eq. 26 says 0.0485"
 
 "$prefix/bin/posicast" shaper --freq 0.25 | grep -q "zv shaper"
+
+cmake -S "$src" -B "$work/rt-only" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPOSICAST_RT_ONLY=ON >/dev/null
+cmake --build "$work/rt-only" >/dev/null
+cmake --install "$work/rt-only" --prefix "$work/rt-prefix" >/dev/null
+cmake -S "$src/tests/install" -B "$work/firmware-rt-only" -G Ninja -DCMAKE_PREFIX_PATH="$work/rt-prefix" \
+      -DFIRMWARE=ON -DEXAMPLE="$src/examples/02_firmware_loop.cpp" >/dev/null
+cmake --build "$work/firmware-rt-only" >/dev/null
+"$work/firmware-rt-only/consumer" | grep -q "residual sway 0.0485"
+lib=$(find "$work/rt-prefix" -name libposicast-rt.a)
+if nm "$lib" | grep -E ' U (__gxx_personality_v0|_Unwind_Resume|__cxa_throw)$'; then
+  echo "the embedded posicast::rt still needs the C++ exception runtime"; exit 1
+fi
 echo "installed package: ok"

@@ -26,10 +26,10 @@ nlohmann::json crane_json(const VirtualCrane& crane) {
 }
 }  // namespace
 
-std::optional<CraneExperimentKind> parse_crane_experiment(std::string_view name) noexcept {
-  for (auto k : {CraneExperimentKind::deadzone, CraneExperimentKind::mitigation, CraneExperimentKind::trace})
-    if (crane_experiment_name(k) == name) return k;
-  return std::nullopt;
+std::span<const CraneExperimentKind> crane_experiments() noexcept {
+  static constexpr CraneExperimentKind kinds[] = {CraneExperimentKind::deadzone, CraneExperimentKind::mitigation,
+                                                  CraneExperimentKind::trace};
+  return kinds;
 }
 
 std::string_view crane_experiment_name(CraneExperimentKind kind) noexcept {

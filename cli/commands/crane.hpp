@@ -2,6 +2,7 @@
 // posicast crane: the paper's experiments on the virtual crane (posicast::sim).
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -10,7 +11,7 @@
 namespace posicast::cli {
 
 enum class CraneExperimentKind : unsigned char { deadzone, mitigation, trace };
-std::optional<CraneExperimentKind> parse_crane_experiment(std::string_view name) noexcept;
+std::span<const CraneExperimentKind> crane_experiments() noexcept;  // deadzone, mitigation, trace
 std::string_view crane_experiment_name(CraneExperimentKind kind) noexcept;
 
 struct CraneRequest {

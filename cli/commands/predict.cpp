@@ -38,7 +38,7 @@ Report predict_report(const PredictRequest& r) {
               {"shaper", {{"type", shaper_type_name(move.shaper)},
                           {"impulses", to_json(make_shaper(move.shaper, move.mode))}}},
               {"H", p.H},
-              {"deadzone", drive.deadzone.value_or(0.0)},
+              {"deadzone", to_json(drive.deadzone)},
               {"inverse", to_json(drive.inverse)},
               {"rate_limit", to_json(drive.rate_limit)},
               {"K", to_json(p.K)},
@@ -56,8 +56,8 @@ Report predict_report(const PredictRequest& r) {
               {"tf", p.r.tf}};
 
   std::string& t = out.text;
-  t = fmt::format("move: {} shaper, H = {:.6g}, d = {:.6g}", shaper_type_name(move.shaper), p.H,
-                  drive.deadzone.value_or(0.0));
+  t = fmt::format("move: {} shaper, H = {:.6g}, ", shaper_type_name(move.shaper), p.H);
+  t += drive.deadzone ? fmt::format("d = {:.6g}", *drive.deadzone) : std::string("no dead-zone");
   if (drive.inverse) t += fmt::format(", inverse d_m = {:.6g}", *drive.inverse);
   if (drive.rate_limit) {
     t += fmt::format(", rate limit {:.6g}/s", *drive.rate_limit);

@@ -2,28 +2,22 @@
 
 #include <array>
 #include <cmath>
-#include <utility>
 
 namespace posicast::cli {
 
 namespace {
-template <class E, std::size_t N>
-using Names = std::array<std::pair<E, std::string_view>, N>;
+// Each table: the values in the order the CLI lists them, and their names.
+constexpr std::array kInterp{Interp::hold, Interp::linear};
+constexpr std::array<std::string_view, 2> kInterpNames{"hold", "linear"};
+constexpr std::array kPlacement{GridPlacement::split, GridPlacement::nearest};
+constexpr std::array<std::string_view, 2> kPlacementNames{"split", "nearest"};
+constexpr std::array kPlant{PlantKind::crane_payload, PlantKind::oscillator};
+constexpr std::array<std::string_view, 2> kPlantNames{"crane", "oscillator"};
 
-constexpr Names<Interp, 2> kInterp{{{Interp::hold, "hold"}, {Interp::linear, "linear"}}};
-constexpr Names<GridPlacement, 2> kPlacement{{{GridPlacement::split, "split"}, {GridPlacement::nearest, "nearest"}}};
-constexpr Names<PlantKind, 2> kPlant{{{PlantKind::crane_payload, "crane"}, {PlantKind::oscillator, "oscillator"}}};
-
 template <class E, std::size_t N>
-std::optional<E> parse(const Names<E, N>& names, std::string_view name) noexcept {
-  for (const auto& [e, n] : names)
-    if (n == name) return e;
-  return std::nullopt;
-}
-template <class E, std::size_t N>
-std::string_view name_of(const Names<E, N>& names, E e) noexcept {
-  for (const auto& [x, n] : names)
-    if (x == e) return n;
+std::string_view name_of(const std::array<E, N>& values, const std::array<std::string_view, N>& names, E e) noexcept {
+  for (std::size_t i = 0; i < N; ++i)
+    if (values[i] == e) return names[i];
   return "?";
 }
 
@@ -42,12 +36,12 @@ std::string render(const Report& report, bool as_json) {
   return report.json.dump(2) + "\n";
 }
 
-std::optional<Interp> parse_interp(std::string_view name) noexcept { return parse(kInterp, name); }
-std::string_view interp_name(Interp interp) noexcept { return name_of(kInterp, interp); }
-std::optional<GridPlacement> parse_placement(std::string_view name) noexcept { return parse(kPlacement, name); }
-std::string_view placement_name(GridPlacement placement) noexcept { return name_of(kPlacement, placement); }
-std::optional<PlantKind> parse_plant(std::string_view name) noexcept { return parse(kPlant, name); }
-std::string_view plant_name(PlantKind plant) noexcept { return name_of(kPlant, plant); }
+std::span<const Interp> interps() noexcept { return kInterp; }
+std::string_view interp_name(Interp interp) noexcept { return name_of(kInterp, kInterpNames, interp); }
+std::span<const GridPlacement> placements() noexcept { return kPlacement; }
+std::string_view placement_name(GridPlacement placement) noexcept { return name_of(kPlacement, kPlacementNames, placement); }
+std::span<const PlantKind> plant_kinds() noexcept { return kPlant; }
+std::string_view plant_name(PlantKind plant) noexcept { return name_of(kPlant, kPlantNames, plant); }
 
 nlohmann::json to_json(const Shaper& shaper) {
   nlohmann::json imp = nlohmann::json::array();

@@ -3,6 +3,7 @@
 // A subcommand is a function Request -> Report (cli/commands/*.hpp): the CLI parses options into
 // the request and prints the report; tests call the function directly.
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -20,12 +21,12 @@ struct Report {
 // The report as the CLI prints it; throws Error if the JSON holds a non-finite number.
 std::string render(const Report& report, bool as_json);
 
-// Names of the options' choices, each table written once (parse and print use the same).
-std::optional<Interp> parse_interp(std::string_view name) noexcept;             // hold, linear
+// The options' choices and their names, each from one table (options and reports use the same).
+std::span<const Interp> interps() noexcept;                // hold, linear
 std::string_view interp_name(Interp interp) noexcept;
-std::optional<GridPlacement> parse_placement(std::string_view name) noexcept;   // split, nearest
+std::span<const GridPlacement> placements() noexcept;      // split, nearest
 std::string_view placement_name(GridPlacement placement) noexcept;
-std::optional<PlantKind> parse_plant(std::string_view name) noexcept;           // crane, oscillator
+std::span<const PlantKind> plant_kinds() noexcept;         // crane, oscillator
 std::string_view plant_name(PlantKind plant) noexcept;
 
 nlohmann::json to_json(const Shaper& shaper);  // [{"t": .., "a": ..}, ...]

@@ -1,5 +1,6 @@
 #pragma once
 // posicast sweep: the data of a theory figure of the paper, closed form and numeric R-value.
+#include <optional>
 #include <string>
 
 #include "commands/report.hpp"
@@ -9,7 +10,7 @@ namespace posicast::cli {
 struct SweepRequest {
   Figure figure = Figure::fig4;
   std::string out;     // CSV
-  int points = 0;      // 0: the figure's default
+  std::optional<int> points;  // default: the figure's own
 };
 // Writes the CSV; the report says how well the closed-form and numeric columns agree.
 Report sweep_report(const SweepRequest& request);

@@ -37,8 +37,10 @@ void closed_forms(const Move& m, Prediction& p) {
   if (zeta != 0.0 || drive.inverse) return;  // eqs. (18)-(23) are for the undamped case
   const double K = *p.K;
   const double unit = closed_form::rate_limited_step(H, K);
-  if (none) {  // eq. (18) for the step of H - d that leaves the dead-zone, at the same rate
-    p.closed_form = ClosedForm{d < H ? closed_form::rate_limited_step(H - d, K * H / (H - d)) : 0.0, 18};
+  if (none) {  // eq. (18) for the step of H - d that leaves the dead-zone, at the same rate (its own K)
+    p.closed_form = ClosedForm{
+        d < H ? closed_form::rate_limited_step(H - d, K_for_rate_limit(*drive.rate_limit, H - d, m.mode.period()).value())
+              : 0.0, 18};
   } else if (zv && closed_form::rate_limited_zv_step_deadzone_applies(H, d, K)) {
     p.closed_form = ClosedForm{closed_form::rate_limited_zv_step_deadzone(H, d, K), 20};
   }

@@ -134,8 +134,8 @@ std::optional<Figure> parse_figure(std::string_view name) noexcept {
   return std::nullopt;
 }
 
-Table sweep(Figure figure, int points) {
-  const auto n = [&](int fallback) { return points > 0 ? points : fallback; };
+Table sweep(Figure figure, std::optional<int> points) {
+  const auto n = [&](int fallback) { return points.value_or(fallback); };
   switch (figure) {
     case Figure::fig4: return sweep_fig4(n(241));
     case Figure::fig9: return sweep_fig9(n(101));

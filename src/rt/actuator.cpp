@@ -33,16 +33,25 @@ Expected<Chain> make_drive_chain(const Drive& drive) {
   return chain;
 }
 
-Expected<double> rate_limit_for_K(double K, double H, double period) noexcept {  // eq. (19)
-  if (!valid::positive(K)) return {Status::bad_K, K};
+namespace {
+// Eq. (19) either way, y = x |H| / T (rate from K) or y = x T / |H| (K from a rate): checks the
+// arguments and that y is a usable K or rate.
+Expected<double> eq19(double x, Status bad_x, double H, double period, bool from_K) noexcept {
+  if (!valid::positive(x)) return {bad_x, x};
   if (!valid::finite(H) || H == 0.0) return {Status::bad_height, H};
-  return std::abs(H) * K / period;
+  if (!valid::positive(period)) return {Status::bad_period, period};
+  const double y = from_K ? x * std::abs(H) / period : x * period / std::abs(H);
+  if (!valid::positive(y)) return {from_K ? Status::bad_rate_limit : Status::bad_K, y};  // over- or underflow
+  return y;
+}
+}  // namespace
+
+Expected<double> rate_limit_for_K(double K, double H, double period) noexcept {
+  return eq19(K, Status::bad_K, H, period, true);
 }
 
-Expected<double> K_for_rate_limit(double rate, double H, double period) noexcept {  // eq. (19)
-  if (!valid::positive(rate)) return {Status::bad_rate_limit, rate};
-  if (!valid::finite(H) || H == 0.0) return {Status::bad_height, H};
-  return period * rate / std::abs(H);
+Expected<double> K_for_rate_limit(double rate, double H, double period) noexcept {
+  return eq19(rate, Status::bad_rate_limit, H, period, false);
 }
 
 }  // namespace posicast

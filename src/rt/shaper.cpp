@@ -48,6 +48,8 @@ Expected<Shaper> Shaper::make(std::vector<Impulse> impulses, ShaperType type) {
     if (!merged.empty() && merged.back().t == p.t) merged.back().a += p.a;
     else merged.push_back(p);
   }
+  for (const auto& p : merged)  // a sum of impulses at one time can overflow
+    if (!valid::finite(p.a)) return {Status::bad_impulse, p.a};
   return Shaper(Sorted{}, std::move(merged), type);
 }
 

@@ -22,6 +22,8 @@ const char* message(Status status) noexcept {
     case Status::bad_K: return "K must be a finite number > 0";
     case Status::bad_height: return "the step height H must be finite and not 0";
     case Status::bad_plant_numerator: return "plant numerator b1, b0 must be finite numbers";
+    case Status::bad_period: return "the period T must be a finite number > 0";
+    case Status::no_value: return "no value (an Expected made from Status::ok)";
   }
   return "unknown status";
 }

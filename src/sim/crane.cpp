@@ -27,6 +27,7 @@ const CraneParams& validated(const CraneParams& p) {
   require(check::non_negative(p.noise), "camera noise");
   require(check::non_negative(p.settle_margin), "settle margin");
   require(check::positive(p.window_periods), "window length");
+  DormandPrince(3, p.ode);  // checks the ODE tolerances and steps
   return p;
 }
 }  // namespace

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <span>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -24,11 +26,18 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double pi = std::numbers::pi;
 
+fs::path scratch_dir() { return fs::temp_directory_path() / ("posicast-commands-" + std::to_string(::getpid())); }
+
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("posicast-commands-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
+  fs::create_directories(scratch_dir());
+  return scratch_dir() / name;
 }
+
+// Removes the scratch files when the tests end.
+struct Scratch : ::testing::Environment {
+  void TearDown() override { fs::remove_all(scratch_dir()); }
+};
+const auto* const scratch_cleanup = ::testing::AddGlobalTestEnvironment(new Scratch);
 
 std::vector<std::string> lines_of(const fs::path& p) {
   std::ifstream f(p);
@@ -66,7 +75,7 @@ TEST(Commands, PredictReportGivesEq12ThreeWays) {
   const double expected = 0.25 * std::exp(-pi * 0.05 / std::sqrt(1.0 - 0.05 * 0.05));  // eq. (12), d < A1 H
   EXPECT_NEAR(r.json.at("r_value").get<double>(), expected, 1e-12);
   EXPECT_NEAR(r.json.at("closed_form").get<double>(), expected, 1e-12);
-  EXPECT_NEAR(r.json.at("simulated").get<double>(), expected, 1e-9);
+  EXPECT_NEAR(r.json.at("simulated").get<double>(), expected, 1e-13);  // measured 1.4e-16
   EXPECT_EQ(r.json.at("closed_form_equation"), "12");
   EXPECT_NE(r.text.find("(eq. 12)"), std::string::npos) << r.text;
 }
@@ -88,18 +97,29 @@ TEST(Commands, ResolveDriveTurnsKIntoARateByEq19) {
   d.K = 8.0;
   d.deadzone = 0.1;
   const Drive drive = resolve_drive(d, -2.0, Mode(pi));  // T = 2 s: rate = |H| K / T = 8
+  ASSERT_TRUE(drive.rate_limit.has_value());
   EXPECT_DOUBLE_EQ(*drive.rate_limit, 8.0);
   EXPECT_EQ(drive.deadzone, 0.1);
   EXPECT_FALSE(drive.inverse.has_value());
   EXPECT_THROW(resolve_drive(d, 0.0, Mode(pi)), Error);
 }
 
-TEST(Commands, ChoiceNamesRoundTrip) {
-  for (Interp i : {Interp::hold, Interp::linear}) EXPECT_EQ(parse_interp(interp_name(i)), i);
-  for (GridPlacement g : {GridPlacement::split, GridPlacement::nearest}) EXPECT_EQ(parse_placement(placement_name(g)), g);
-  for (PlantKind k : {PlantKind::crane_payload, PlantKind::oscillator}) EXPECT_EQ(parse_plant(plant_name(k)), k);
-  EXPECT_EQ(plant_name(PlantKind::crane_payload), "crane");
-  EXPECT_FALSE(parse_interp("cubic").has_value());
+// Every choice has its own name, and the tables list every value of the enum.
+template <class E>
+std::vector<std::string_view> names(std::span<const E> values, std::string_view (*name)(E) noexcept) {
+  std::vector<std::string_view> out;
+  for (E v : values) out.push_back(name(v));
+  return out;
+}
+
+TEST(Commands, ChoicesHaveTheirNames) {
+  EXPECT_EQ(names(interps(), interp_name), (std::vector<std::string_view>{"hold", "linear"}));
+  EXPECT_EQ(names(placements(), placement_name), (std::vector<std::string_view>{"split", "nearest"}));
+  EXPECT_EQ(names(plant_kinds(), plant_name), (std::vector<std::string_view>{"crane", "oscillator"}));
+#if POSICAST_HAS_SIM
+  EXPECT_EQ(names(crane_experiments(), crane_experiment_name),
+            (std::vector<std::string_view>{"deadzone", "mitigation", "trace"}));
+#endif
 }
 
 TEST(Commands, ShapeReportStreamsTheZvStaircase) {
@@ -122,7 +142,7 @@ TEST(Commands, SimulateReportGivesEq12ThroughTheStreams) {
   SimulateRequest req{Mode(2.0 * pi), ShaperType::zv, {}, {step_csv().string(), scratch("sim.csv").string()}, {}};
   req.drive.deadzone = 0.25;
   const Report r = simulate_report(req);
-  EXPECT_NEAR(r.json.at("residual_over_p_unit").get<double>(), 0.25, 1e-9);
+  EXPECT_NEAR(r.json.at("residual_over_p_unit").get<double>(), 0.25, 1e-13);  // measured 1.5e-15
   const auto rows = lines_of(scratch("sim.csv"));
   EXPECT_EQ(rows[0], "t,command,shaped,deadzone,plant");
   EXPECT_EQ(rows.size() - 1, r.json.at("rows").get<std::size_t>());
@@ -140,10 +160,21 @@ TEST(Commands, SweepReportSaysHowWellTheColumnsAgree) {
 }
 
 #if POSICAST_HAS_SIM
-TEST(Commands, CraneExperimentNamesRoundTrip) {
-  for (auto k : {CraneExperimentKind::deadzone, CraneExperimentKind::mitigation, CraneExperimentKind::trace})
-    EXPECT_EQ(parse_crane_experiment(crane_experiment_name(k)), k);
-  EXPECT_FALSE(parse_crane_experiment("fig11").has_value());
+TEST(Commands, CraneDeadzoneReportMeasuresEq12) {
+  // Two moves, d = 0 and d = H: eq. (12) says neither leaves sway; the camera fits agree with the
+  // linear model of the real drive (its rate limit leaves a little at d = 0) within their 95%
+  // intervals (fixed seed).
+  CraneRequest req;
+  req.points = 2;
+  const Report r = crane_report(req);
+  ASSERT_EQ(r.json.at("trials").size(), 2u);
+  for (const auto& t : r.json["trials"]) {
+    EXPECT_EQ(t.at("theory").get<double>(), 0.0);
+    EXPECT_LE(std::abs(t.at("measured").get<double>() - t.at("theory_linear").get<double>()),
+              t.at("uncertainty").get<double>());
+  }
+  EXPECT_TRUE(r.json.at("crane").at("drive_lag_s").is_null());
+  EXPECT_NE(r.text.find("deadzone experiment, seed 1"), std::string::npos) << r.text;
 }
 
 TEST(Commands, CraneTraceNeedsAnOutputFile) {

@@ -58,13 +58,23 @@ void factories_refuse_bad_parameters() {
                 "drive with a negative dead-zone");
   expect_status(rate_limit_for_K(0.0, 1.0, 1.0), Status::bad_K, "K = 0");
   expect_status(rate_limit_for_K(8.0, 0.0, 1.0), Status::bad_height, "K with H = 0");
+  expect_status(rate_limit_for_K(8.0, 1.0, -1.0), Status::bad_period, "K with T = -1");
+  expect_status(rate_limit_for_K(1e-300, 1e-300, 1e300), Status::bad_rate_limit, "K whose rate underflows");
+  expect_status(K_for_rate_limit(1.0, 1.0, std::numeric_limits<double>::quiet_NaN()), Status::bad_period, "rate with T = NaN");
+  expect(rate_limit_for_K(8.0, -2.0, 2.0).ok() && *rate_limit_for_K(8.0, -2.0, 2.0) == 8.0, "eq. (19): |H| K / T");
+  expect(K_for_rate_limit(8.0, -2.0, 2.0).ok() && *K_for_rate_limit(8.0, -2.0, 2.0) == 8.0, "eq. (19): T rate / |H|");
+  expect_status(Shaper::make({{0.0, 1e308}, {0.0, 1e308}}), Status::bad_impulse, "impulses that sum to inf");
+  expect_status(Expected<Mode>(Status::ok), Status::no_value, "an Expected made from Status::ok holds no value");
   expect_status(ChainStream::make(Chain{}, -1.0), Status::bad_dt, "chain stream dt = -1");
   const Mode m = *Mode::make(1.0);
   expect_status(SecondOrderPlant::make(m, inf, 1.0), Status::bad_plant_numerator, "plant b1 = inf");
   expect_status(PlantStream::make(SecondOrderPlant::oscillator(m), nan), Status::bad_dt, "plant stream dt = NaN");
-  // Every code has its own sentence.
-  for (int a = 1; a <= static_cast<int>(Status::bad_plant_numerator); ++a)
-    for (int b = a + 1; b <= static_cast<int>(Status::bad_plant_numerator); ++b)
+  // Every code has its own sentence (the codes run up to the first that message() does not know).
+  int codes = 1;
+  while (codes < 256 && std::string_view(message(Status(codes))) != "unknown status") ++codes;
+  expect(codes > static_cast<int>(Status::no_value), "message() knows every code");
+  for (int a = 1; a < codes; ++a)
+    for (int b = a + 1; b < codes; ++b)
       expect(std::string_view(message(Status(a))) != message(Status(b)), "distinct messages");
 }
 
@@ -73,11 +83,17 @@ void factories_refuse_bad_parameters() {
 // gives d = 0.25. The streams are exact on this grid (ZOH plant, impulses on samples).
 double streamed_residual(const Drive& drive) {
   constexpr double dt = 1e-3;
-  const Mode mode = *Mode::make(std::numbers::pi / 2.0);
-  Expected<ShaperStream> shaper = ShaperStream::make(*design_zv(mode), dt);
-  Expected<ChainStream> blocks = ChainStream::make(*make_drive_chain(drive), dt);
+  const Mode mode = *Mode::make(std::numbers::pi / 2.0);  // a valid wn: ok by the tests above
+  const Expected<Shaper> zv = design_zv(mode);
+  const Expected<Chain> chain = make_drive_chain(drive);
+  expect(zv.ok() && chain.ok(), "the shaper and the drive are made");
+  if (!zv || !chain) return std::numeric_limits<double>::quiet_NaN();
+  Expected<ShaperStream> shaper = ShaperStream::make(*zv, dt);
+  Expected<ChainStream> blocks = ChainStream::make(*chain, dt);
   const SecondOrderPlant g = SecondOrderPlant::crane_payload(mode);
   Expected<PlantStream> plant = PlantStream::make(g, dt);
+  expect(shaper.ok() && blocks.ok() && plant.ok(), "the streams are made");
+  if (!shaper || !blocks || !plant) return std::numeric_limits<double>::quiet_NaN();
   static_assert(noexcept(shaper->step(1.0)) && noexcept(blocks->step(1.0)) && noexcept(plant->step(1.0)));
   double y = 0.0;
   for (int k = 0; k < 5000; ++k) plant->step(y = blocks->step(shaper->step(1.0)));
@@ -85,9 +101,10 @@ double streamed_residual(const Drive& drive) {
 }
 
 void streams_give_the_papers_numbers() {
-  expect(std::abs(streamed_residual({.deadzone = 0.25}) - 0.25) < 1e-9, "eq. (12) streamed");
-  expect(std::abs(streamed_residual({.inverse = 0.3, .deadzone = 0.25}) - 0.05) < 1e-9, "eq. (26) streamed");
-  expect(streamed_residual({}) < 1e-9, "ZV alone leaves no sway");
+  // Measured errors 3.6e-16, 6.0e-16 and 6.3e-15 (5000 samples of exact recurrences).
+  expect(std::abs(streamed_residual({.deadzone = 0.25}) - 0.25) < 1e-13, "eq. (12) streamed");
+  expect(std::abs(streamed_residual({.inverse = 0.3, .deadzone = 0.25}) - 0.05) < 1e-13, "eq. (26) streamed");
+  expect(streamed_residual({}) < 1e-13, "ZV alone leaves no sway");
 }
 }  // namespace
 

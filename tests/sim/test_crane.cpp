@@ -115,5 +115,8 @@ TEST(Crane, RejectsBadParameters) {
   p = CraneParams{};
   p.zeta = 1.0;
   EXPECT_THROW(VirtualCrane{p}, Error);
+  p = CraneParams{};
+  p.ode.rtol = -1.0;  // refused when the crane is built, not at its first run
+  EXPECT_THROW(VirtualCrane{p}, Error);
   EXPECT_THROW(deadzone_experiment(VirtualCrane(CraneParams{}), 1, 1), Error);
 }

@@ -31,7 +31,7 @@ std::span<const Figure> figures() noexcept;
 std::string_view figure_name(Figure figure) noexcept;
 std::optional<Figure> parse_figure(std::string_view name) noexcept;
 
-// The figure's table; points along d/H (or D/H), 0 for the figure's default.
-Table sweep(Figure figure, int points = 0);
+// The figure's table with `points` along d/H (or D/H; at least 2), or the figure's default.
+Table sweep(Figure figure, std::optional<int> points = std::nullopt);
 
 }  // namespace posicast

@@ -128,9 +128,10 @@ inline Chain drive_chain(const Drive& drive) { return make_drive_chain(drive).va
 #endif
 
 // Eq. (19): K = T/t_r, where t_r = H/rate is the time the rate limit takes to move a step of H
-// and T = 2 pi/wn the period: rate = |H| K/T. Status::bad_K, bad_height (H = 0 or not finite).
+// and T = 2 pi/wn the period: rate = |H| K/T. Status::bad_K, bad_height (H = 0 or not
+// finite), bad_period, or bad_rate_limit when the result over- or underflows.
 Expected<double> rate_limit_for_K(double K, double H, double period) noexcept;
-// The inverse: K = T rate/|H| (Status::bad_rate_limit, bad_height).
+// The inverse: K = T rate/|H| (Status::bad_rate_limit, bad_height, bad_period, bad_K).
 Expected<double> K_for_rate_limit(double rate, double H, double period) noexcept;
 
 }  // namespace posicast

@@ -75,9 +75,6 @@ class PlantStream {
 #if defined(__cpp_exceptions)
   PlantStream(const SecondOrderPlant& plant, double dt) : PlantStream(coefficients(plant, dt).value()) {}
 #endif
-  // Copies rather than building in place, so no address of the stream reaches compiled code
-  // (docs/performance.md).
-  explicit PlantStream(const Coefficients& k) noexcept : k_(k) {}
 
   // Returns y(t_k), then advances the state over [t_k, t_k + dt) with u held.
   double step(double u) noexcept {  // inline: it runs once per sample
@@ -95,6 +92,9 @@ class PlantStream {
   const PlantState& state() const noexcept { return x_; }
 
  private:
+  // Copies rather than building in place, so no address of the stream reaches compiled code
+  // (docs/performance.md). The coefficients come from coefficients(), which checked dt.
+  explicit PlantStream(const Coefficients& k) noexcept : k_(k) {}
   Coefficients k_;
   PlantState x_{};
 };

@@ -38,6 +38,8 @@ enum class Status : unsigned char {
   bad_K,                  // K = T/t_r (eq. 19) not finite or <= 0
   bad_height,             // a step height H that is 0 or not finite where K needs one
   bad_plant_numerator,    // plant numerator b1 or b0 not finite
+  bad_period,             // a period T (eq. 19) not finite or <= 0
+  no_value,               // an Expected made from Status::ok, which holds nothing
 };
 
 // A sentence for the code, e.g. "dt must be a finite number > 0". Static storage; never null.
@@ -79,9 +81,11 @@ template <class T>
 class [[nodiscard]] Expected {
  public:
   Expected(T value) noexcept(std::is_nothrow_move_constructible_v<T>) : value_(std::move(value)) {}
-  Expected(Status status, double got = std::nan("")) noexcept : status_(status), got_(got) {}
+  // Precondition: status != Status::ok (an Expected made so holds Status::no_value).
+  Expected(Status status, double got = std::nan("")) noexcept
+      : status_(status == Status::ok ? Status::no_value : status), got_(got) {}
 
-  bool ok() const noexcept { return status_ == Status::ok; }
+  bool ok() const noexcept { return value_.has_value(); }
   explicit operator bool() const noexcept { return ok(); }
   Status status() const noexcept { return status_; }
   double got() const noexcept { return got_; }  // the rejected value, NaN if none applies
