@@ -80,7 +80,7 @@ if(NOT POSICAST_RT_ONLY)
             src/analysis/exact_chain.cpp src/analysis/exact_plant.cpp src/analysis/r_value.cpp
             src/analysis/closed_form.cpp src/analysis/predict.cpp src/analysis/sweep.cpp
     PUBLIC posicast::rt PRIVATE fmt::fmt)
-  posicast_layer(io SOURCES src/io/csv.cpp src/io/table_csv.cpp PUBLIC posicast::analysis PRIVATE fmt::fmt)
+  posicast_layer(io SOURCES src/io/output.cpp src/io/csv.cpp src/io/table_csv.cpp PUBLIC posicast::analysis PRIVATE fmt::fmt)
   target_include_directories(posicast_io PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
   list(APPEND POSICAST_COMPONENTS analysis io)
   if(POSICAST_BUILD_SIM)

@@ -6,6 +6,7 @@ add_library(posicast_commands STATIC
   commands/report.cpp
   commands/shaper.cpp
   commands/predict.cpp
+  commands/grid_input.cpp
   commands/stream.cpp
   commands/sweep.cpp
   $<$<BOOL:${POSICAST_BUILD_SIM}>:commands/crane.cpp>
@@ -14,7 +15,12 @@ target_include_directories(posicast_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(posicast_commands PUBLIC posicast::posicast nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
 target_compile_options(posicast_commands PRIVATE ${POSICAST_WARNINGS})
 
-add_executable(posicast_cli main.cpp options.cpp)
+# The subcommands on a CLI11 app, shared by the tool and the option fuzzer (tests/fuzz).
+add_library(posicast_app STATIC app.cpp options.cpp)
+target_link_libraries(posicast_app PUBLIC posicast_commands CLI11::CLI11 PRIVATE fmt::fmt)
+target_compile_options(posicast_app PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+
+add_executable(posicast_cli main.cpp)
 set_target_properties(posicast_cli PROPERTIES OUTPUT_NAME posicast RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(posicast_cli PRIVATE posicast_commands CLI11::CLI11 fmt::fmt)
+target_link_libraries(posicast_cli PRIVATE posicast_app)
 target_compile_options(posicast_cli PRIVATE -Wall -Wextra -Wpedantic -Wshadow)

@@ -2,6 +2,7 @@
 // The CLI's option groups: each binds CLI11 options to plain values and turns them into the
 // request a subcommand's function takes (cli/commands/). Every option value is checked here,
 // where it is parsed, so that an error names the option.
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -17,6 +18,8 @@ namespace posicast::cli {
 
 // A CLI11 check that the text is a finite number satisfying `check` (a posicast::check function).
 CLI::Validator number(std::string (*check)(double));
+// A CLI11 check that the text is a whole number >= lo that fits 64 bits (no sign, no blank).
+CLI::Validator count(std::uint64_t lo);
 
 struct ModeOptions {
   std::optional<double> freq, wn;

@@ -52,11 +52,13 @@ if(POSICAST_BUILD_CLI)
 
 endif()
 if(POSICAST_BUILD_CLI AND POSICAST_BUILD_SIM)  # the whole tool, crane included
-  add_executable(test_cli cli/test_cli.cpp)
-  target_link_libraries(test_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
-  target_compile_definitions(test_cli PRIVATE POSICAST_EXE="$<TARGET_FILE:posicast_cli>")
-  add_dependencies(test_cli posicast_cli)
-  gtest_discover_tests(test_cli DISCOVERY_MODE PRE_TEST)
+  foreach(name IN ITEMS cli hostile)  # the binary end to end
+    add_executable(test_${name} cli/test_${name}.cpp)
+    target_link_libraries(test_${name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+    target_compile_definitions(test_${name} PRIVATE POSICAST_EXE="$<TARGET_FILE:posicast_cli>")
+    add_dependencies(test_${name} posicast_cli)
+    gtest_discover_tests(test_${name} DISCOVERY_MODE PRE_TEST)
+  endforeach()
 
   add_test(NAME demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo.sh $<TARGET_FILE:posicast_cli>
                              ${CMAKE_CURRENT_BINARY_DIR}/demo-out)

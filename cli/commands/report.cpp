@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 
+#include <fmt/format.h>
+
 namespace posicast::cli {
 
 namespace {
@@ -30,10 +32,14 @@ bool all_finite(const nlohmann::json& j) {
 }
 }  // namespace
 
+void require_finite(const nlohmann::json& json) {
+  if (!all_finite(json)) throw Error("a result is not a finite number: the input's values or times are too extreme");
+}
+
 std::string render(const Report& report, bool as_json) {
   if (!as_json) return report.text;
-  if (!all_finite(report.json)) throw Error("internal: a result is not finite");
-  return report.json.dump(2) + "\n";
+  require_finite(report.json);
+  return report.json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 std::span<const Interp> interps() noexcept { return kInterp; }
@@ -61,7 +67,11 @@ Drive resolve_drive(const DriveRequest& r, double H, const Mode& mode) {
   Drive d{r.inverse, r.deadzone, r.rate_limit};
   if (r.K) {
     if (H == 0.0) throw Error("--K needs a command whose final value H is not 0 (rate = H K / T)");
-    d.rate_limit = rate_limit_for_K(*r.K, H, mode.period()).value();  // eq. (19)
+    const Expected<double> rate = rate_limit_for_K(*r.K, H, mode.period());  // eq. (19)
+    if (!rate)
+      throw Error(fmt::format("--K {} with H = {} and T = {} s gives the rate limit |H| K / T = {} (eq. 19), but the {}",
+                              *r.K, H, mode.period(), std::abs(H) * *r.K / mode.period(), message(rate.status())));
+    d.rate_limit = *rate;
   }
   return d;
 }

@@ -17,9 +17,14 @@ namespace posicast::cli {
 struct Report {
   nlohmann::json json;
   std::string text;
+  bool to_stderr = false;  // the command's data went to standard output (--out -)
 };
-// The report as the CLI prints it; throws Error if the JSON holds a non-finite number.
+// The report as the CLI prints it; throws Error if the JSON holds a non-finite number. Bytes
+// that are not UTF-8 (in a path, say) are replaced, never an error.
 std::string render(const Report& report, bool as_json);
+// Throws Error if the JSON holds a non-finite number: called before an output file is committed,
+// so that a run that fails leaves nothing behind.
+void require_finite(const nlohmann::json& json);
 
 // The options' choices and their names, each from one table (options and reports use the same).
 std::span<const Interp> interps() noexcept;                // hold, linear

@@ -1,6 +1,7 @@
 #pragma once
 // posicast shape / simulate: a sampled CSV through the real-time blocks, streamed row by row
 // (the output is written to a temporary file and renamed into place only on success).
+#include <cstddef>
 #include <optional>
 #include <string>
 
@@ -14,6 +15,7 @@ struct StreamIo {
   std::optional<double> dt;  // resample at this step; without it the rows must be uniform
   Interp interp = Interp::hold;  // how rows join when resampled
   GridPlacement placement = GridPlacement::split;
+  std::size_t max_rows = 1'000'000'000;  // refuse runs that would write more rows (--max-rows)
 };
 
 struct ShapeRequest {

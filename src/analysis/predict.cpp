@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "posicast/analysis/check.hpp"
 #include "posicast/analysis/closed_form.hpp"
@@ -11,6 +12,15 @@
 namespace posicast {
 
 namespace {
+// x(t - by): the same command, later by `by` seconds (by = -x's first time: exact or nearly, as
+// the times near the start keep their spacing).
+PiecewiseLinear shifted(const PiecewiseLinear& x, double by) {
+  if (by == 0.0) return x;
+  std::vector<Knot> k = x.knots();
+  for (Knot& p : k) p.t += by;
+  return PiecewiseLinear(std::move(k));
+}
+
 // The paper's closed form for this move, if it has one. Dead-zone, inverse and rate limiter are
 // odd maps and shaping is linear, so a step of -H has the |R| of a step of +H.
 void closed_forms(const Move& m, Prediction& p) {
@@ -34,13 +44,13 @@ void closed_forms(const Move& m, Prediction& p) {
     }
     return;
   }
-  if (zeta != 0.0 || drive.inverse) return;  // eqs. (18)-(23) are for the undamped case
+  if (zeta != 0.0 || drive.inverse || !p.K) return;  // eqs. (18)-(23): undamped, K known
   const double K = *p.K;
   const double unit = closed_form::rate_limited_step(H, K);
   if (none) {  // eq. (18) for the step of H - d that leaves the dead-zone, at the same rate (its own K)
-    p.closed_form = ClosedForm{
-        d < H ? closed_form::rate_limited_step(H - d, K_for_rate_limit(*drive.rate_limit, H - d, m.mode.period()).value())
-              : 0.0, 18};
+    if (d >= H) p.closed_form = ClosedForm{0.0, 18};
+    else if (const Expected<double> K_left = K_for_rate_limit(*drive.rate_limit, H - d, m.mode.period()))
+      p.closed_form = ClosedForm{closed_form::rate_limited_step(H - d, *K_left), 18};
   } else if (zv && closed_form::rate_limited_zv_step_deadzone_applies(H, d, K)) {
     p.closed_form = ClosedForm{closed_form::rate_limited_zv_step_deadzone(H, d, K), 20};
   }
@@ -52,7 +62,11 @@ Prediction predict(const Move& move) {
   Prediction p;
   p.H = move.command.final_value();
   const Shaper shaper = make_shaper(move.shaper, move.mode);
-  p.signal = exact_output(drive_chain(move.drive), shape(move.command, shaper));
+  // |R| does not depend on when the move starts: compute from the command's first time, so that
+  // a log with epoch timestamps (t ~ 1e9 s) keeps full precision; t_f is reported in the
+  // command's time, the signal from its first time on (shifting it back would merge knots).
+  const double t0 = move.command.empty() ? 0.0 : move.command.knots().front().t;
+  p.signal = exact_output(drive_chain(move.drive), shape(shifted(move.command, -t0), shaper));
   p.r = r_value(p.signal, move.mode);  // t_f: when the signal reaching G settles (eq. 6)
 
   const SecondOrderPlant plant = make_plant(move.plant, move.mode);
@@ -62,11 +76,13 @@ Prediction predict(const Move& move) {
 
   const std::optional<double>& rate = move.drive.rate_limit;
   if (rate && p.H != 0.0) {  // K and eq. (16) are relative to the move's height H
-    p.K = K_for_rate_limit(*rate, p.H, move.mode.period()).value();
+    // eq. (19); none when it over- or underflows (a rate limit of 1e308/s is no rate limit)
+    if (const Expected<double> K = K_for_rate_limit(*rate, p.H, move.mode.period())) p.K = *K;
     const double unit = r_value(exact_output(RateLimiter(*rate), PiecewiseLinear::step(p.H)), move.mode).magnitude();
     if (unit > 1e-12 * std::abs(p.H)) p.ratio = p.r.magnitude() / unit;
   }
   closed_forms(move, p);
+  p.r.tf += t0;
   if (!std::isfinite(p.r.magnitude()) || !std::isfinite(p.simulated) || !std::isfinite(p.r.tf))
     throw Error("the prediction overflows double precision for these values (frequency, times or "
                 "amplitudes too extreme)");

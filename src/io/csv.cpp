@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <random>
 
 #include <fast_float/fast_float.h>
 #include <fmt/format.h>
@@ -29,7 +28,10 @@ std::optional<double> parse_double(std::string_view text) {
   while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r'))
     text.remove_suffix(1);
   if (text.empty()) return std::nullopt;
-  if (text.front() == '+') text.remove_prefix(1);  // fast_float follows from_chars: no '+'
+  if (text.front() == '+') {  // fast_float follows from_chars: no '+'; and "+-1" is no number
+    text.remove_prefix(1);
+    if (text.empty() || text.front() == '-' || text.front() == '+') return std::nullopt;
+  }
   double v = 0.0;
   const auto res = fast_float::from_chars(text.data(), text.data() + text.size(), v);
   if (res.ec != std::errc{} || res.ptr != text.data() + text.size() || !std::isfinite(v))
@@ -40,7 +42,7 @@ std::optional<double> parse_double(std::string_view text) {
 CsvReader::CsvReader(const std::string& path) : path_(path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Error(fmt::format("{}: is a directory", path));
-  file_ = std::fopen(path.c_str(), "rb");
+  file_ = path == "-" ? stdin : std::fopen(path.c_str(), "rb");
   if (file_ == nullptr) throw Error(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
   if (!read_line()) throw Error(fmt::format("{}: file is empty (expected a header row, then rows t,u)", path));
   if (line_.rfind("\xEF\xBB\xBF", 0) == 0) line_.erase(0, 3);  // a UTF-8 byte-order mark
@@ -52,7 +54,7 @@ CsvReader::CsvReader(const std::string& path) : path_(path) {
 }
 
 CsvReader::~CsvReader() {
-  if (file_ != nullptr) std::fclose(file_);
+  if (file_ != nullptr && file_ != stdin) std::fclose(file_);
 }
 
 // Lines end at LF, CR LF or a lone CR.
@@ -119,57 +121,29 @@ std::vector<Sample> read_samples(const std::string& path) {
   return rows;
 }
 
-AtomicCsvWriter::AtomicCsvWriter(const std::string& path, std::string_view header) : path_(path) {
-  std::random_device rd;
-  tmp_ = fmt::format("{}.tmp{:08x}", path, rd());
-  file_ = std::fopen(tmp_.c_str(), "wb");
-  if (file_ == nullptr) throw Error(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
-  buffer_.reserve(1 << 16);
-  buffer_.append(header);
-  buffer_.push_back('\n');
+CsvWriter::CsvWriter(const std::string& path, std::string_view header) : out_(path) {
+  out_.write(header);
+  out_.write("\n");
 }
 
-AtomicCsvWriter::~AtomicCsvWriter() {
-  if (file_ != nullptr) {
-    std::fclose(file_);
-    std::remove(tmp_.c_str());
-  }
-}
-
-void AtomicCsvWriter::flush_buffer() {
-  if (!buffer_.empty() && std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
-    throw Error(fmt::format("{}: write failed: {}", path_, std::strerror(errno)));
-  buffer_.clear();
-}
-
-void AtomicCsvWriter::row(const double* values, std::size_t n) {
+void CsvWriter::row(const double* values, std::size_t n) {
+  line_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(values[i]))
-      throw Error(fmt::format("{}: refusing to write a non-finite value in row {}", path_, rows_ + 1));
-    if (i > 0) buffer_.push_back(',');
-    fmt::format_to(std::back_inserter(buffer_), "{}", values[i]);
+      throw Error(fmt::format("{}: row {} would hold a non-finite value (the computation overflowed)",
+                              out_.path(), rows_ + 1));
+    if (i > 0) line_.push_back(',');
+    fmt::format_to(std::back_inserter(line_), "{}", values[i]);
   }
-  buffer_.push_back('\n');
+  line_.push_back('\n');
+  out_.write(line_);
   ++rows_;
-  if (buffer_.size() > (1 << 16)) flush_buffer();
 }
 
-void AtomicCsvWriter::text_row(std::string_view line) {
-  buffer_.append(line);
-  buffer_.push_back('\n');
+void CsvWriter::text_row(std::string_view line) {
+  out_.write(line);
+  out_.write("\n");
   ++rows_;
-  if (buffer_.size() > (1 << 16)) flush_buffer();
-}
-
-void AtomicCsvWriter::commit() {
-  flush_buffer();
-  const bool ok = std::fflush(file_) == 0;
-  std::fclose(file_);
-  file_ = nullptr;
-  if (!ok || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    std::remove(tmp_.c_str());
-    throw Error(fmt::format("{}: cannot write: {}", path_, std::strerror(errno)));
-  }
 }
 
 }  // namespace posicast

@@ -10,7 +10,7 @@
 namespace posicast {
 
 void write_csv(const Table& table, const std::string& path) {
-  AtomicCsvWriter out(path, fmt::format("{}", fmt::join(table.columns, ",")));
+  CsvWriter out(path, fmt::format("{}", fmt::join(table.columns, ",")));
   std::string line;
   for (const auto& row : table.rows) {
     if (row.size() != table.columns.size())

@@ -38,7 +38,11 @@ OddMap OddMap::then(const OddMap& next) const noexcept {
   // For t > z this map gives u = min(t + a, hi) > 0; next zeroes u <= next.z, i.e. t + a <= next.z
   // (or every t if hi <= next.z), and otherwise gives min(u + next.a, next.hi).
   const double inf = std::numeric_limits<double>::infinity();
-  return {hi <= next.z ? inf : std::max(z, next.z - a), a + next.a, std::min(hi + next.a, next.hi)};
+  // Dead-zones whose widths add up past DBL_MAX make the sum of offsets -inf, and inf + -inf would
+  // turn the one input they pass (+-inf) into NaN: a finite offset that large maps inf to inf, as
+  // the blocks in sequence do (and the threshold is then DBL_MAX or more).
+  const double offset = std::max(a + next.a, -std::numeric_limits<double>::max());
+  return {hi <= next.z ? inf : std::max(z, next.z - a), offset, std::min(hi + next.a, next.hi)};
 }
 
 Expected<ChainStream> ChainStream::make(const Chain& chain, double dt) {

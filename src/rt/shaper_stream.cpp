@@ -20,6 +20,8 @@ Expected<ShaperStream::Taps> ShaperStream::realize(const Shaper& shaper, double 
       taps.gain.push_back(p.a);
     }
   }
+  const std::size_t longest = taps.delay.empty() ? 0 : taps.delay.back();
+  if (2 * std::bit_ceil(longest + 1) * sizeof(double) > max_history_bytes) return {Status::history_too_long, dt};
   return taps;
 }
 

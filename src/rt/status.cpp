@@ -14,7 +14,7 @@ const char* message(Status status) noexcept {
     case Status::bad_impulse: return "a shaper impulse needs a finite amplitude and a finite time t >= 0";
     case Status::bad_dt: return "dt must be a finite number > 0";
     case Status::history_too_long:
-      return "dt is too small for this shaper: it would need more than 1e8 samples of history";
+      return "dt is too small for this shaper: its history would exceed 256 MiB (2^24 samples of delay)";
     case Status::bad_deadzone_width: return "dead-zone width d must be a finite number >= 0";
     case Status::bad_inverse_width: return "inverse dead-zone width d_m must be a finite number >= 0";
     case Status::bad_saturation_limit: return "saturation limit must be a finite number > 0";

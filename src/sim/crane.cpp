@@ -25,6 +25,7 @@ const CraneParams& validated(const CraneParams& p) {
   if (p.drive_lag && !(*p.drive_lag >= 1e-3 && *p.drive_lag <= 100.0))
     throw Error(fmt::format("drive lag must be in [0.001, 100] s, got {}", *p.drive_lag));
   require(check::non_negative(p.noise), "camera noise");
+  if (p.noise > 1e3) throw Error(fmt::format("camera noise must be at most 1000 m, got {}", p.noise));
   require(check::non_negative(p.settle_margin), "settle margin");
   require(check::positive(p.window_periods), "window length");
   DormandPrince(3, p.ode);  // checks the ODE tolerances and steps

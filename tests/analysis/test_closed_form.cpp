@@ -218,6 +218,24 @@ TEST(Predict, DispatchesToThePapersEquations) {
   EXPECT_FALSE(predict(mv).closed_form.has_value());
 }
 
+TEST(Predict, EpochTimestampsKeepFullPrecision) {
+  // |R| does not depend on when the move starts: a step at t = 1e9 s or 1e15 s (a log with epoch
+  // times) gives eq. (12) as at t = 0. Before, 7.5e-8 and 0.054 came out where eq. (12) says 0.
+  for (const double t0 : {0.0, 1e9, 1.7e9, 1e15}) {
+    for (const double d : {0.0, 0.25}) {
+      Move mv;
+      mv.mode = Mode::from_hz(0.25, 0.01);
+      mv.command = PiecewiseLinear({{t0, 0.0}, {t0, 1.0}});
+      mv.drive.deadzone = d;
+      const Prediction p = predict(mv);
+      const double eq12 = closed_form::zv_step_deadzone(1.0, d, 0.01);
+      EXPECT_NEAR(p.r.magnitude(), eq12, 1e-12) << "t0 = " << t0 << ", d = " << d;
+      EXPECT_NEAR(p.simulated, eq12, 1e-12) << "t0 = " << t0;
+      EXPECT_GE(p.r.tf, t0);
+    }
+  }
+}
+
 TEST(Predict, TfIsWhenTheSignalReachingGSettles) {
   // A late change of the command that stays inside the dead-zone never reaches G: same t_f, same R.
   Move a;

@@ -19,82 +19,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_support.hpp"
+
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
-constexpr double pi = std::numbers::pi;
-
-struct Result { int code = -1; std::string out, err; };
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string unique_name(const std::string& stem) {
-  static std::atomic<int> counter{0};
-  return stem + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-}
-
-// Runs the binary with `args`; stdout through a pipe, stderr into a temporary file.
-Result run(const std::vector<std::string>& args) {
-  const fs::path err = fs::temp_directory_path() / unique_name("posicast-cli-stderr");
-  std::string cmd = quote(POSICAST_EXE);
-  for (const auto& a : args) cmd += " " + quote(a);
-  cmd += " 2>" + quote(err.string());
-  Result r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;  // code -1: every caller's check then fails
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) r.out.append(buf, n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::stringstream ss;
-  ss << std::ifstream(err, std::ios::binary).rdbuf();
-  r.err = ss.str();
-  fs::remove(err);
-  return r;
-}
-
-std::string describe(const std::vector<std::string>& args) {
-  std::string s = "posicast";
-  for (const auto& a : args) s += " " + a;
-  return s;
-}
-
-// Runs a --json command that must succeed and returns its one JSON object.
-json run_json(const std::vector<std::string>& args) {
-  const Result r = run(args);
-  EXPECT_EQ(r.code, 0) << describe(args) << "\nstderr: " << r.err;
-  EXPECT_EQ(r.err, "") << describe(args);
-  try {
-    return json::parse(r.out);
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << describe(args) << ": stdout is not one JSON object: " << e.what() << "\n" << r.out;
-    return json::object();
-  }
-}
-
-// Bad input: status 2, nothing on stdout, exactly one "posicast: error: " line on stderr.
-void expect_usage_error(const std::vector<std::string>& args, const std::string& must_contain = "") {
-  const Result r = run(args);
-  EXPECT_EQ(r.code, 2) << describe(args) << "\nstderr: " << r.err;
-  EXPECT_EQ(r.out, "") << describe(args);
-  EXPECT_EQ(r.err.rfind("posicast: error: ", 0), 0u) << describe(args) << "\nstderr: " << r.err;
-  EXPECT_TRUE(std::count(r.err.begin(), r.err.end(), '\n') == 1 && r.err.back() == '\n')
-      << describe(args) << "\nstderr: " << r.err;
-  if (!must_contain.empty())
-    EXPECT_NE(r.err.find(must_contain), std::string::npos)
-        << describe(args) << "\nstderr: " << r.err << "\nexpected to contain: " << must_contain;
-}
-
-std::string num(double x) {  // 17 significant digits: round-trips exactly
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
+using namespace cli_test;
 
 struct Zv { double a1, a2, t2; };
 Zv zv(double wn, double zeta) {  // eqs. (1)-(4)
@@ -121,33 +50,6 @@ Table read_table(const fs::path& p) {
   return t;
 }
 
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / unique_name("posicast-cli-test");
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string file(const std::string& name, const std::string& content) const {
-    std::ofstream(dir_ / name, std::ios::binary) << content;
-    return path(name);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::set<std::string> listing() const {
-    std::set<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir_)) names.insert(e.path().filename().string());
-    return names;
-  }
-  // Rows "t,1" at t = k dt, k = 0..n-1: a uniformly sampled unit step.
-  std::string sampled_step(const std::string& name, double dt, int n) const {
-    std::string s = "t,u\n";
-    for (int k = 0; k < n; ++k) s += num(k * dt) + ",1\n";
-    return file(name, s);
-  }
-
-  fs::path dir_;
-};
 
 TEST_F(Cli, ShaperZvMatchesFormulas) {
   struct Case {

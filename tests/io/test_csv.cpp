@@ -2,6 +2,7 @@
 #include <fstream>
 #include <cmath>
 #include <string>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -39,7 +40,7 @@ TEST(ParseDouble, AcceptsNumbersOnly) {
   EXPECT_EQ(parse_double("1.5"), 1.5);
   EXPECT_EQ(parse_double(" -2e-3 "), -2e-3);
   EXPECT_EQ(parse_double("+4"), 4.0);
-  for (const char* bad : {"", "abc", "1.5x", "nan", "inf", "-inf", "1e999", "1,5"})
+  for (const char* bad : {"", "abc", "1.5x", "nan", "inf", "-inf", "1e999", "1,5", "+-1", "++1", "-+1", "+", "--1"})
     EXPECT_FALSE(parse_double(bad).has_value()) << bad;
 }
 
@@ -64,7 +65,7 @@ TEST_F(Csv, ErrorsNameFileLineAndColumn) {
 TEST_F(Csv, WriterCommitsAtomically) {
   const auto p = (dir / "out.csv").string();
   {
-    AtomicCsvWriter w(p, "t,u");
+    CsvWriter w(p, "t,u");
     const double row[2] = {0.1, 1.0 / 3.0};
     w.row(row, 2);
     EXPECT_FALSE(fs::exists(p));  // nothing visible before commit
@@ -77,9 +78,31 @@ TEST_F(Csv, WriterCommitsAtomically) {
   EXPECT_EQ(header, "t,u");
   EXPECT_EQ(line, "0.1,0.3333333333333333");  // shortest round-trip form
   {
-    AtomicCsvWriter w((dir / "abandoned.csv").string(), "t,u");
+    CsvWriter w((dir / "abandoned.csv").string(), "t,u");
     const double nan_row[1] = {std::nan("")};
     EXPECT_THROW(w.row(nan_row, 1), Error);
   }
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);  // only out.csv
+}
+
+TEST_F(Csv, AnAbandonedOutputLeavesNothingAndANewFileGetsTheUmaskMode) {
+  const std::string p = (dir / "new.csv").string();
+  const mode_t mask = ::umask(022);
+  {
+    Output o(p);
+    o.write("t,u\n");
+    EXPECT_FALSE(o.direct());
+  }
+  EXPECT_TRUE(fs::is_empty(dir));  // never committed: neither the file nor a temporary
+  {
+    Output o(p);
+    o.write("t,u\n");
+    o.commit();
+  }
+  EXPECT_EQ(fs::status(p).permissions(), fs::perms(0644));
+  ::umask(mask);
+  EXPECT_THROW(Output(dir.string()), Error);  // a directory is no output
+  EXPECT_THROW(Output(""), Error);
+  EXPECT_TRUE(Output("-").direct());
+  EXPECT_TRUE(Output("/dev/null").direct());
 }

@@ -174,6 +174,21 @@ TEST(ChainStream, ANanSampleHoldsEveryLimiterOnBothPaths) {
   }
 }
 
+TEST(ChainStream, DeadZonesWhoseWidthsOverflowAgreeOnBothPaths) {
+  // The widths add up past DBL_MAX: the fused offset must not turn -inf into NaN.
+  const double inf = std::numeric_limits<double>::infinity();
+  const Chain chain({DeadZone(1e308), DeadZone(std::numeric_limits<double>::max())});
+  ChainStream fast(chain, 0.01);
+  ChainStream staged(chain, 0.01);
+  double out[2];
+  for (const double x : {-inf, inf, -1e308, 0.0, 1.7e308, std::numeric_limits<double>::max()}) {
+    const double a = fast.step(x);
+    const double b = staged.step(x, out);
+    EXPECT_EQ(a, b) << x;
+    EXPECT_EQ(a, x == -inf ? -inf : x == inf ? inf : 0.0) << x;
+  }
+}
+
 TEST(ChainStream, ResetStartsOverFromRest) {
   const Chain chain({InverseDeadZone(0.1), RateLimiter(2.0), DeadZone(0.05), RateLimiter(1.0), Saturation(0.8)});
   ChainStream a(chain, 0.01);

@@ -30,7 +30,7 @@ struct ClosedForm {
 };
 
 struct Prediction {
-  RValue r;                             // of the signal reaching G
+  RValue r;                             // of the signal reaching G (tf in the command's time)
   double simulated = 0.0;               // residual amplitude of G at t_f / P_unit
   double p_unit = 0.0;
   double H = 0.0;                       // final value of the command
@@ -38,7 +38,7 @@ struct Prediction {
   std::optional<ClosedForm> closed_form;  // the paper's |R|, when it solves this configuration
   std::optional<double> ratio;          // eq. (16) numerically: |R^_ynp| / |R^_unit|
   std::optional<double> closed_form_ratio;  // eq. (16) from the closed forms
-  PiecewiseLinear signal;               // y_np: what reaches G
+  PiecewiseLinear signal;               // y_np: what reaches G, in time from the command's first knot
 };
 
 Prediction predict(const Move& move);

@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "posicast/io/output.hpp"
+
 namespace posicast {
 
 // Parses a whole string as a finite double; nullopt for anything else (text, nan, inf, "").
@@ -21,7 +23,8 @@ struct Sample {
 
 class CsvReader {
  public:
-  // Opens the file and reads the header. Throws Error if it is missing, empty or has no header.
+  // Opens the file ("-": standard input) and reads the header. Throws Error if it is missing,
+  // empty or has no header. The input is read once, front to back (a FIFO works).
   explicit CsvReader(const std::string& path);
   ~CsvReader();
   CsvReader(const CsvReader&) = delete;
@@ -49,27 +52,21 @@ class CsvReader {
 // Reads every row (at least one). Throws as CsvReader does.
 std::vector<Sample> read_samples(const std::string& path);
 
-// Writes to a temporary file beside `path` and renames it into place on commit(), so a failed
-// run never leaves a half-written output. Without commit() the temporary file is removed.
-class AtomicCsvWriter {
+// CSV rows to an Output (io/output.hpp: "-" for stdout, FIFOs and devices written directly,
+// files replaced atomically on commit()). Without commit() nothing replaces the named file.
+class CsvWriter {
  public:
-  AtomicCsvWriter(const std::string& path, std::string_view header);
-  ~AtomicCsvWriter();
-  AtomicCsvWriter(const AtomicCsvWriter&) = delete;
-  AtomicCsvWriter& operator=(const AtomicCsvWriter&) = delete;
+  CsvWriter(const std::string& path, std::string_view header);
 
-  void row(const double* values, std::size_t n);
+  void row(const double* values, std::size_t n);  // throws Error on a non-finite value
   void text_row(std::string_view line);  // one pre-formatted line, without the newline
-  void commit();
+  void commit() { out_.commit(); }
   std::size_t rows_written() const noexcept { return rows_; }
 
  private:
-  std::string path_;
-  std::string tmp_;
-  std::FILE* file_ = nullptr;
-  std::string buffer_;
+  Output out_;
+  std::string line_;
   std::size_t rows_ = 0;
-  void flush_buffer();
 };
 
 }  // namespace posicast

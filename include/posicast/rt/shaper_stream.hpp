@@ -1,8 +1,9 @@
 #pragma once
 // Real-time shaping filter: one call per sample at a fixed dt.
 // Contract: dt in s, > 0; the shaper's impulses are placed on the grid t = k dt (GridPlacement).
-// Construction allocates the history (a power of two above the longest delay, twice: at most
-// 2^28 doubles, as the delay is at most 1e8 samples); step(), process() and reset() are noexcept
+// Construction allocates the history (a power of two above the longest delay, twice), at most
+// max_history_bytes (Status::history_too_long beyond, before anything is allocated); step(),
+// process() and reset() are noexcept
 // and allocation-free, O(taps) per sample. One stream per thread: no internal locking.
 #include <bit>
 #include <cstddef>
@@ -37,7 +38,8 @@ class ShaperStream {
     std::vector<std::size_t> delay;  // the delayed taps, in samples (>= 1), increasing
     std::vector<double> gain;
   };
-  // Status::bad_dt or history_too_long (see Shaper::on_grid).
+  static constexpr std::size_t max_history_bytes = std::size_t{256} << 20;  // 2^24 samples of delay
+  // Status::bad_dt, or history_too_long when the history would exceed max_history_bytes.
   static Expected<Taps> realize(const Shaper& shaper, double dt, GridPlacement placement);
 
   // The non-throwing factory: the stream, or why not.

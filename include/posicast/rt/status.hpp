@@ -30,7 +30,7 @@ enum class Status : unsigned char {
   no_impulse,             // a shaper needs at least one impulse
   bad_impulse,            // an impulse with non-finite a, or t not finite and >= 0
   bad_dt,                 // sample step not finite or <= 0
-  history_too_long,       // dt so small that a shaper would need more than 1e8 samples of history
+  history_too_long,       // dt so small that a shaper's history would exceed 256 MiB
   bad_deadzone_width,     // dead-zone width d not finite or < 0
   bad_inverse_width,      // inverse dead-zone width d_m not finite or < 0
   bad_saturation_limit,   // saturation limit not finite or <= 0

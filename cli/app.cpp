@@ -1,0 +1,126 @@
+#include "app.hpp"
+
+#include <iostream>
+#include <memory>
+
+#include "commands/predict.hpp"
+#include "commands/shaper.hpp"
+#include "commands/stream.hpp"
+#include "commands/sweep.hpp"
+#if POSICAST_HAS_SIM
+#include "commands/crane.hpp"
+#endif
+#include "options.hpp"
+
+namespace posicast::cli {
+namespace {
+
+// Registers a subcommand whose options fill an Opts, made into a Report by `run`, printed as
+// text or (with --json) as one JSON object. In a dry run nothing runs: options are only parsed
+// and checked.
+template <class Opts, class Add, class Run>
+void subcommand(CLI::App& app, Execution mode_, const char* name, const char* help, Add add, Run run) {
+  auto o = std::make_shared<Opts>();
+  auto json = std::make_shared<bool>(false);
+  CLI::App* sub = app.add_subcommand(name, help);
+  add(*sub, *o);
+  sub->add_flag("--json", *json, "print one JSON object");
+  sub->callback([o, json, run, mode_] {
+    if (mode_ != Execution::run) return;
+    const Report report = run(*o);
+    (report.to_stderr ? std::cerr : std::cout) << render(report, *json);
+  });
+}
+}  // namespace
+
+void add_commands(CLI::App& app, Execution mode_) {
+  struct ShaperOpts { ModeOptions mode; ShaperOptions shaper; };
+  subcommand<ShaperOpts>(app, mode_, "shaper", "design a shaper (eqs. 1-4) and print its impulses",
+      [](CLI::App& sub, ShaperOpts& o) { o.mode.add(sub); o.shaper.add(sub); },
+      [](const ShaperOpts& o) { return shaper_report({o.mode.mode(), o.shaper.type}); });
+
+  struct PredictOpts {
+    ModeOptions mode; ShaperOptions shaper; DriveOptions drive;
+    std::optional<double> step; std::optional<std::string> command; Interp interp = Interp::hold;
+  };
+  subcommand<PredictOpts>(app, mode_, "predict", "predict the residual vibration a move leaves",
+      [](CLI::App& sub, PredictOpts& o) {
+        o.mode.add(sub);
+        o.shaper.add(sub);
+        auto* step = sub.add_option("--step", o.step, "step command of height H at t = 0")->transform(number(check::finite));
+        auto* file = sub.add_option("--command", o.command, "command CSV file (header, then rows t,u)");
+        step->excludes(file);
+        add_interp(sub, o.interp, "how CSV rows join: hold or linear")->needs(file);
+        o.drive.add(sub);
+      },
+      [](const PredictOpts& o) {
+        PredictRequest r{o.mode.mode(), o.shaper.type, StepCommand{}, o.drive.drive};
+        if (o.step) r.command = StepCommand{*o.step};
+        else if (o.command) r.command = FileCommand{*o.command, o.interp};
+        else throw Error("one of --step H or --command FILE is required");
+        return predict_report(r);
+      });
+
+  struct ShapeOpts { ModeOptions mode; ShaperOptions shaper; StreamOptions stream; };
+  subcommand<ShapeOpts>(app, mode_, "shape", "shape a sampled command with the real-time filter",
+      [](CLI::App& sub, ShapeOpts& o) { o.mode.add(sub); o.shaper.add(sub); o.stream.add(sub); },
+      [](const ShapeOpts& o) { return shape_report({o.mode.mode(), o.shaper.type, o.stream.io}); });
+
+  struct SimulateOpts {
+    ModeOptions mode; ShaperOptions shaper; DriveOptions drive; StreamOptions stream; std::optional<double> tail;
+  };
+  subcommand<SimulateOpts>(app, mode_, "simulate", "run a sampled command through shaper, drive and plant",
+      [](CLI::App& sub, SimulateOpts& o) {
+        o.mode.add(sub);
+        o.shaper.add(sub);
+        o.drive.add(sub);
+        o.stream.add(sub);
+        sub.add_option("--tail", o.tail, "seconds simulated after the last row (default: shaper duration + "
+                                         "rate-limit travel + 3 periods)")
+            ->transform(number(check::non_negative));
+      },
+      [](const SimulateOpts& o) {
+        return simulate_report({o.mode.mode(), o.shaper.type, o.drive.drive, o.stream.io, o.tail});
+      });
+
+  subcommand<SweepRequest>(app, mode_, "sweep", "write the data of a theory figure (closed form and numeric R-value)",
+      [](CLI::App& sub, SweepRequest& r) {
+        add_choice(sub, "figure", r.figure, figures(), figure_name, "fig4, fig9 (both panels), fig9a, fig9b, fig14 or fig15")
+            ->required();
+        sub.add_option("--out", r.out, "output CSV")->required();
+        sub.add_option("--points", r.points, "grid points along d/H (or D/H); default per figure")
+            ->check(CLI::Range(2, 100000));
+      },
+      [](const SweepRequest& r) { return sweep_report(r); });
+
+#if POSICAST_HAS_SIM
+  subcommand<CraneRequest>(app, mode_, "crane", "run the paper's experiments on the virtual 10-ton bridge crane",
+      [](CLI::App& sub, CraneRequest& r) {
+        add_choice(sub, "--experiment", r.experiment, crane_experiments(), crane_experiment_name,
+                   "deadzone (Fig. 11), mitigation (Fig. 16) or trace (Fig. 10)")
+            ->required();
+        sub.add_option("--seed", r.seed, "seed of the camera noise")->transform(count(0))->capture_default_str();
+        sub.add_option("--out", r.out, "CSV of the trials (or of the trace)");
+        CraneParams& c = r.crane;
+        sub.add_option("--cable-length", c.cable_length, "m")->transform(number(check::positive))->capture_default_str();
+        sub.add_option("--max-speed", c.max_speed, "H, m/s")->transform(number(check::positive))->capture_default_str();
+        sub.add_option("--K", c.K, "drive acceleration limit as K = T/t_r")->transform(number(check::positive))
+            ->capture_default_str();
+        sub.add_option("--zeta", c.zeta, "sway damping ratio")->transform(number(check::damping_ratio))->capture_default_str();
+        sub.add_option("--lag", c.drive_lag, "first-order drive lag, s, in [0.001, 100] (default: none)")
+            ->transform(number(check::positive));
+        sub.add_option("--camera-hz", c.camera_hz, "camera frame rate")->transform(number(check::positive))
+            ->capture_default_str();
+        sub.add_option("--noise", c.noise, "camera noise, m (1 sigma)")->transform(number(check::non_negative))
+            ->capture_default_str();
+        sub.add_option("--d-over-H", r.d_over_H, "dead-zone of the trace experiment, fraction of H")
+            ->transform(number(check::non_negative))->capture_default_str();
+        sub.add_option("--points", r.points, "number of d values of the deadzone experiment")
+            ->check(CLI::Range(2, 1000))->capture_default_str();
+      },
+      [](const CraneRequest& r) { return crane_report(r); });
+#endif
+}
+
+}  // namespace posicast::cli
+

@@ -1,0 +1,14 @@
+#pragma once
+// The subcommands of the posicast tool on a CLI11 app: each binds its options to a request
+// (options.hpp) and, when parsed, runs its function of cli/commands/ and prints the report.
+#include <CLI/CLI.hpp>
+
+namespace posicast::cli {
+
+enum class Execution {
+  run,  // the tool: parse, run, print
+  dry,  // parse and check the options only (the option fuzzer)
+};
+void add_commands(CLI::App& app, Execution execution);
+
+}  // namespace posicast::cli

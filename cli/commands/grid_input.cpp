@@ -1,0 +1,106 @@
+#include "commands/grid_input.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+namespace posicast::cli {
+
+InputRows::InputRows(const std::string& path, bool read_all) : reader_(path), read_all_(read_all) {
+  if (!read_all) return;
+  Sample s{};
+  while (reader_.next(s)) {
+    rows_.push_back(s);
+    lines_.push_back(reader_.line());
+  }
+}
+
+bool InputRows::next(Sample& row, std::size_t& line) {
+  if (!read_all_) {
+    if (!reader_.next(row)) return false;
+    line = reader_.line();
+    return true;
+  }
+  if (next_ == rows_.size()) return false;
+  row = rows_[next_];
+  line = lines_[next_++];
+  return true;
+}
+
+double InputRows::final_value() const { return rows_.empty() ? 0.0 : rows_.back().u; }
+
+GridInput::GridInput(InputRows& rows, Interp interp, std::optional<double> dt, std::size_t max_rows)
+    : rows_(rows), interp_(interp), resample_(dt.has_value()), max_rows_(max_rows) {
+  rows_.next(a_, a_line_);
+  t0_ = a_.t;
+  have_b_ = rows_.next(b_, b_line_);
+  if (resample_) {
+    dt_ = *dt;
+    check_reach(have_b_ ? b_.t : a_.t, have_b_ ? b_line_ : a_line_);
+    return;
+  }
+  if (!have_b_) throw Error(fmt::format("{}: one data row gives no sample step; pass --dt", rows_.path()));
+  dt_ = b_.t - a_.t;
+  if (!valid::positive(dt_))
+    throw Error(fmt::format("{}:{}:1: the step from t={} to t={} is not a finite number; pass --dt", rows_.path(),
+                            b_line_, a_.t, b_.t));
+}
+
+void GridInput::check_reach(double t, std::size_t line) const {
+  // dt must be resolvable at these times: 1024 ulps keeps t0 + n dt within 0.1% of the grid.
+  const double scale = std::max(std::abs(t0_), std::abs(t));
+  const double resolution = 1024.0 * (std::nextafter(scale, std::numeric_limits<double>::infinity()) - scale);
+  if (!(dt_ >= resolution))
+    throw Error(fmt::format("{}:{}:1: --dt {} is below the resolution of the input's times near t={} ({:.3g} s): "
+                            "the output times would not advance; pass --dt >= {:.3g}", rows_.path(), line, dt_,
+                            t, resolution / 1024.0, resolution));
+  const double needed = std::floor((t - t0_) / dt_) + 1.0;
+  if (!(needed <= static_cast<double>(max_rows_)))
+    throw Error(fmt::format("{}:{}:1: t={} at --dt {} needs {:.3g} rows from t={}, more than --max-rows {}",
+                            rows_.path(), line, t, dt_, needed, t0_, max_rows_));
+}
+
+void GridInput::reserve_after(double extra, const char* what) const {
+  if (!(static_cast<double>(n_) + extra <= static_cast<double>(max_rows_)))
+    throw Error(fmt::format("{} would need {:.3g} rows after the input's {}, more than --max-rows {}", what, extra,
+                            n_, max_rows_));
+}
+
+void GridInput::advance() {
+  a_ = b_;
+  a_line_ = b_line_;
+  have_b_ = rows_.next(b_, b_line_);
+  if (have_b_ && resample_) check_reach(b_.t, b_line_);
+}
+
+bool GridInput::next(double& t, double& u) {
+  const double g = t0_ + static_cast<double>(n_) * dt_;
+  if (!resample_) return next_row(g, t, u);
+  while (have_b_ && b_.t <= g) advance();
+  if (!have_b_ && g > a_.t + 1e-9 * dt_) return false;
+  t = g;
+  u = (interp_ == Interp::linear && have_b_) ? a_.u + (b_.u - a_.u) * (g - a_.t) / (b_.t - a_.t) : a_.u;
+  ++n_;
+  return true;
+}
+
+bool GridInput::next_row(double g, double& t, double& u) {
+  if (n_ > 0) {
+    if (!have_b_) return false;
+    advance();
+  }
+  // Uniform up to the rounding of printed times: within 0.1% of a step of the grid so far,
+  // whose step is re-estimated from the span covered, so rounding never accumulates.
+  if (std::abs(a_.t - g) > 1e-3 * dt_)
+    throw Error(fmt::format("{}:{}:1: t={} breaks the uniform step dt={} of the rows before; pass --dt to resample",
+                            rows_.path(), a_line_, a_.t, dt_));
+  if (n_ >= max_rows_) throw Error(fmt::format("{}:{}:1: more than --max-rows {} rows", rows_.path(), a_line_, max_rows_));
+  if (n_ > 0) dt_ = (a_.t - t0_) / static_cast<double>(n_);
+  t = a_.t;
+  u = a_.u;
+  ++n_;
+  return true;
+}
+
+}  // namespace posicast::cli

@@ -1,0 +1,59 @@
+#pragma once
+// The rows of an input CSV as samples on a uniform grid t0 + n dt, for shape and simulate.
+// With a given dt the rows are resampled (held or joined linearly); without, they must already be
+// uniformly spaced. Every bound is checked before the samples it would produce: the number of
+// rows (--max-rows), and a dt the input's times can resolve (t0 + n dt must advance).
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands/report.hpp"
+
+namespace posicast::cli {
+
+// The input's rows, read once, front to back (a FIFO or stdin works): streamed from the file, or
+// all read first when the whole command must be known before the first sample (--K needs H).
+class InputRows {
+ public:
+  InputRows(const std::string& path, bool read_all);
+  bool next(Sample& row, std::size_t& line);  // false at the end
+  const std::string& path() const noexcept { return reader_.path(); }
+  double final_value() const;  // only when read_all: the command's H
+ private:
+  CsvReader reader_;
+  bool read_all_;
+  std::vector<Sample> rows_;
+  std::vector<std::size_t> lines_;
+  std::size_t next_ = 0;
+};
+
+class GridInput {
+ public:
+  GridInput(InputRows& rows, Interp interp, std::optional<double> dt, std::size_t max_rows);
+
+  double dt() const noexcept { return dt_; }
+  double last_u() const noexcept { return a_.u; }
+  std::size_t rows() const noexcept { return n_; }  // samples given so far
+  bool next(double& t, double& u);
+  // Throws Error unless `extra` more rows after the input's fit in --max-rows (`what` says why).
+  void reserve_after(double extra, const char* what) const;
+
+ private:
+  bool next_row(double g, double& t, double& u);
+  void advance();
+  void check_reach(double t, std::size_t line) const;  // grid rows up to time t fit, and advance
+
+  InputRows& rows_;
+  Interp interp_;
+  bool resample_;
+  std::size_t max_rows_;
+  double dt_ = 0.0;
+  double t0_ = 0.0;
+  Sample a_{}, b_{};
+  std::size_t a_line_ = 0, b_line_ = 0;
+  bool have_b_ = false;
+  std::size_t n_ = 0;
+};
+
+}  // namespace posicast::cli

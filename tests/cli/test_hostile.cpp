@@ -1,0 +1,193 @@
+// The binary against hostile paths, signals, huge outputs and odd input (issue 9): each case is a
+// reproducer of a defect a break-it run found, run end to end.
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "cli_support.hpp"
+
+namespace {
+
+using namespace cli_test;
+
+mode_t mode_of(const std::string& p) {
+  struct stat st {};
+  ::lstat(p.c_str(), &st);
+  return st.st_mode;
+}
+
+class Hostile : public Cli {
+ public:
+  std::string step_csv() const { return file("step.csv", "t,u\n0,0\n1,1\n2,1\n"); }
+  std::vector<std::string> shape_to(const std::string& out) const {
+    return {"shape", "--freq", "0.25", "--in", step_csv(), "--out", out};
+  }
+  bool has_temporaries() const {
+    for (const auto& n : listing())
+      if (n.find(".tmp") != std::string::npos) return true;
+    return false;
+  }
+};
+
+TEST_F(Hostile, DevicesAreWrittenNotReplaced) {
+  EXPECT_EQ(run(shape_to("/dev/null")).code, 0);
+  EXPECT_TRUE(S_ISCHR(mode_of("/dev/null")));
+}
+
+TEST_F(Hostile, FifosAreStreamedNotReplaced) {
+  const std::string fifo = path("pipe");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  std::string got;
+  std::thread reader([&] {
+    std::ifstream in(fifo);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    got = ss.str();
+  });
+  const Result r = run(shape_to(fifo));
+  reader.join();
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(S_ISFIFO(mode_of(fifo)));
+  EXPECT_EQ(got.rfind("t,u\n0,0\n1,0.5\n", 0), 0u) << got;
+}
+
+TEST_F(Hostile, SymlinksAreFollowedAndKept) {
+  const std::string target = file("target.csv", "old\n");
+  ASSERT_EQ(::symlink("target.csv", path("link.csv").c_str()), 0);
+  ASSERT_EQ(::symlink("new.csv", path("dangling.csv").c_str()), 0);
+  EXPECT_EQ(run(shape_to(path("link.csv"))).code, 0);
+  EXPECT_EQ(run(shape_to(path("dangling.csv"))).code, 0);
+  EXPECT_TRUE(S_ISLNK(mode_of(path("link.csv"))));
+  EXPECT_TRUE(S_ISLNK(mode_of(path("dangling.csv"))));
+  for (const auto& p : {target, path("new.csv")}) {
+    std::ifstream in(p);
+    std::string header;
+    std::getline(in, header);
+    EXPECT_EQ(header, "t,u") << p;
+  }
+  EXPECT_FALSE(has_temporaries());
+}
+
+TEST_F(Hostile, ReplacedFilesKeepTheirMode) {
+  for (const mode_t m : {mode_t{0444}, mode_t{0640}}) {
+    const std::string p = file("kept.csv", "old\n");
+    ASSERT_EQ(::chmod(p.c_str(), m), 0);
+    EXPECT_EQ(run(shape_to(p)).code, 0);
+    EXPECT_EQ(mode_of(p) & 07777, m);
+    EXPECT_TRUE(S_ISREG(mode_of(p)));
+    fs::remove(p);
+  }
+}
+
+TEST_F(Hostile, DashIsStandardInputAndOutput) {
+  const Result r = run({"shape", "--freq", "0.25", "--in", "-", "--out", "-"}, step_csv());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "t,u\n0,0\n1,0.5\n2,0.5\n3,1\n4,1\n");  // the data, alone on stdout
+  EXPECT_NE(r.err.find("wrote 5 rows to -"), std::string::npos) << r.err;  // the report beside it
+  // --K needs the command's H before its first sample: stdin is read once all the same.
+  const Result k = run({"simulate", "--freq", "0.25", "--K", "8", "--in", "-", "--out", path("k.csv"), "--json"},
+                       step_csv());
+  EXPECT_EQ(k.code, 0) << k.err;
+}
+
+// Starts a long run, sends `signo` after it has started writing, and expects exit 128 + signo with
+// no file left behind.
+void expect_clean_exit_on(int signo, const Hostile& t, const std::string& in, const std::string& out) {
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl(POSICAST_EXE, POSICAST_EXE, "simulate", "--freq", "0.25", "--in", in.c_str(), "--dt", "0.01",
+            "--tail", "1e6", "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  ::kill(pid, signo);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "signal " << signo;
+  EXPECT_EQ(WEXITSTATUS(status), 128 + signo);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(t.has_temporaries());
+}
+
+TEST_F(Hostile, SignalsRemoveTheTemporaryFile) {
+  for (int s : {SIGINT, SIGTERM, SIGHUP}) expect_clean_exit_on(s, *this, step_csv(), path("o.csv"));
+}
+
+TEST_F(Hostile, OutputSizeIsBoundedBeforeWriting) {
+  const std::string far = file("far.csv", "t,u\n0,0\n1e10,1\n");
+  expect_usage_error({"shape", "--freq", "0.25", "--in", far, "--dt", "0.01", "--out", path("o.csv")},
+                     "needs 1e+12 rows from t=0, more than --max-rows 1000000000");
+  expect_usage_error({"shape", "--freq", "0.25", "--in", step_csv(), "--dt", "0.01", "--max-rows", "100",
+                      "--out", path("o.csv")}, "--max-rows 100");
+  expect_usage_error({"simulate", "--freq", "0.25", "--in", step_csv(), "--tail", "1e300", "--out", path("o.csv")},
+                     "--tail would need");
+  expect_usage_error({"shape", "--freq", "0.25", "--in", step_csv(), "--dt", "5e-324", "--out", path("o.csv")},
+                     "below the resolution");
+  expect_usage_error({"shape", "--freq", "1e8", "--in", file("tiny.csv", "t,u\n0,0\n1e-13,1\n"), "--dt", "5e-17",
+                      "--out", path("o.csv")}, "history would exceed 256 MiB");
+  expect_usage_error({"shape", "--freq", "0.25", "--in", step_csv(), "--max-rows", "-1", "--out", path("o.csv")},
+                     "--max-rows");
+  EXPECT_FALSE(fs::exists(path("o.csv")));
+  EXPECT_FALSE(has_temporaries());
+}
+
+TEST_F(Hostile, TimesTheGridCannotResolveAreRefused) {
+  expect_usage_error({"shape", "--freq", "0.25", "--in", file("late.csv", "t,u\n1e6,0\n1000001,1\n"), "--dt",
+                      "1e-12", "--out", path("o.csv")}, "late.csv:3:1: --dt 1e-12 is below the resolution");
+  expect_usage_error({"shape", "--freq", "0.25", "--in", file("wide.csv", "t,u\n-1e308,0\n1e308,1\n"), "--out",
+                      path("o.csv")}, "wide.csv:3:1: the step from t=-1e+308 to t=1e+308 is not a finite number");
+}
+
+TEST_F(Hostile, AFailedRunCommitsNothingAndPathsAreEscaped) {
+  // Either it succeeds and writes, or it fails and leaves nothing.
+  const Result r = run({"simulate", "--freq", "0.25", "--in", file("ext.csv", "t,u\n1e308,0\n1.797e308,1\n"),
+                        "--out", path("o.csv"), "--json"});
+  EXPECT_TRUE(r.code == 0 || r.code == 2);
+  EXPECT_EQ(r.code == 0, fs::exists(path("o.csv"))) << r.err;
+  const std::string odd = path("o\xff.csv");
+  const Result j = run({"shape", "--freq", "0.25", "--in", step_csv(), "--out", odd, "--json"});
+  EXPECT_EQ(j.code, 0) << j.err;
+  EXPECT_NO_THROW(static_cast<void>(json::parse(j.out)));
+}
+
+TEST_F(Hostile, NumbersAreParsedStrictly) {
+  expect_usage_error({"predict", "--freq", "1", "--step", "+-1"}, "--step");
+  expect_usage_error({"predict", "--freq", "1", "--command", file("pm.csv", "t,u\n0,+-1\n")}, "pm.csv:2:3");
+  // Blanks around an option's number are accepted on both sides, the same number.
+  const Result a = run({"shaper", "--freq", " 0.25"});
+  const Result b = run({"shaper", "--freq", "0.25 "});
+  EXPECT_EQ(a.code, 0);
+  EXPECT_EQ(a.out, b.out);
+  expect_usage_error({"crane", "--experiment", "deadzone", "--seed", "-1"}, "--seed");
+  expect_usage_error({"crane", "--experiment", "deadzone", "--seed", ""}, "--seed");
+}
+
+TEST_F(Hostile, LineNumbersCountBlankLines) {
+  // An out-of-step row on line 4, then 7 blank lines.
+  expect_usage_error({"shape", "--freq", "1", "--in", file("gap.csv", "t,u\n0,0\n0.01,0\n0.05,1\n\n\n\n\n\n\n\n0.06,1\n"),
+                      "--out", path("o.csv")}, "gap.csv:4:1: t=0.05");
+}
+
+TEST_F(Hostile, MessagesSayWhatWasWrong) {
+  EXPECT_EQ(run({"predict", "--freq", "0.25", "--step", "1", "--rate-limit", "1e308"}).code, 0);  // no K error
+  expect_usage_error({"predict", "--freq", "0.25", "--step", "1e308", "--K", "8"},
+                     "--K 8 with H = 1e+308 and T = 4 s gives the rate limit |H| K / T = inf");
+  expect_usage_error({"predict", "--freq", "0.25", "--step", "1", "--K", "5e-324"}, "|H| K / T = 0");
+  expect_usage_error({"crane", "--experiment", "trace", "--noise", "1e308", "--out", path("o.csv")},
+                     "camera noise must be at most 1000 m");
+  expect_usage_error({"shaper", "--freq", "1.6e8"}, "159154943] Hz");
+  EXPECT_EQ(run({"shaper", "--freq", "159154943"}).code, 0);
+  // 100 KB of arbitrary bytes are not echoed back.
+  const std::string junk = "\xff\xfe" + std::string(100000, 'a');
+  const Result r = run({"shaper", "--freq", junk});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_LT(r.err.size(), 400u);
+  EXPECT_TRUE(std::all_of(r.err.begin(), r.err.end(), [](char c) { return c == '\n' || (c >= 0x20 && c < 0x7f); }));
+}
+
+}  // namespace
