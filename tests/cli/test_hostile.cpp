@@ -94,8 +94,8 @@ TEST_F(Hostile, DashIsStandardInputAndOutput) {
   EXPECT_EQ(k.code, 0) << k.err;
 }
 
-// Starts a long run, sends `signo` after it has started writing, and expects exit 128 + signo with
-// no file left behind.
+// Starts a long run, sends `signo` once it is writing (its temporary file exists), and expects
+// exit 128 + signo with no file left behind.
 void expect_clean_exit_on(int signo, const Hostile& t, const std::string& in, const std::string& out) {
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
@@ -104,7 +104,9 @@ void expect_clean_exit_on(int signo, const Hostile& t, const std::string& in, co
             "--tail", "1e6", "--out", out.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  for (int i = 0; i < 1000 && !t.has_temporaries(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_TRUE(t.has_temporaries()) << "the run never started writing";
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ::kill(pid, signo);
   int status = 0;
   ::waitpid(pid, &status, 0);
