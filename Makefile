@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
 
-.PHONY: all deps configure build test demo sanitize bench clean
+.PHONY: all deps configure build test demo sanitize bench clean fuzz fuzz-ci soak
 
 all: build
 
@@ -32,6 +32,24 @@ sanitize: deps
 bench: build
 	@scripts/install-deps.sh python3-scipy octave octave-control
 	@bench/compare
+
+# Fuzzing with libFuzzer under ASan + UBSan (clang; in build-fuzz/): tests/fuzz/README.md.
+# make fuzz: every target for FUZZ_SECONDS; make fuzz-ci: 1e5 runs (at most 50 s) each, for CI;
+# make soak: SOAK_SAMPLES samples through the real-time chain against the exact path.
+FUZZ_SECONDS ?= 120
+SOAK_SAMPLES ?= 1e9
+
+fuzz:
+	@scripts/install-deps.sh clang libclang-rt-14-dev
+	@JOBS=$(JOBS) tests/fuzz/run.sh fuzz $(FUZZ_SECONDS)
+
+fuzz-ci:
+	@scripts/install-deps.sh clang libclang-rt-14-dev
+	@JOBS=$(JOBS) tests/fuzz/run.sh ci
+
+soak:
+	@scripts/install-deps.sh clang libclang-rt-14-dev
+	@JOBS=$(JOBS) tests/fuzz/run.sh soak $(SOAK_SAMPLES)
 
 demo: build
 	@scripts/demo.sh $(BUILD)/posicast

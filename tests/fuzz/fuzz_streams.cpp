@@ -1,0 +1,405 @@
+// fuzz_streams: the real-time streams, sample by sample, on fuzzed configurations and samples.
+//
+// From the bytes: a mode, a shaper (design_shaper for every designable family, or custom impulses
+// through Shaper::make), a grid placement, a dt, a chain (make_drive_chain, or any sequence of up
+// to 8 blocks: dead-zone, inverse dead-zone, saturation, rate limiter, each through its make()),
+// a plant, and up to 1024 samples (moderate values, or NaN, +-inf, +-0, subnormal, huge and raw
+// bits), cut into chunks for ShaperStream::process. Everything is built with the non-throwing
+// make() factories; a Status is an accepted outcome (the stage is then skipped).
+//
+// Two regimes, by the first byte: wild (odd): every parameter is Bytes::any() (edge cases, raw
+// doubles); moderate (even): wn in [0.1, 100] rad/s, zeta in [0, 0.9], dt in [1e-4, 0.1] s,
+// widths in [0, 2], limits in [0.05, 2], rates in [0.1, 100] /s, custom impulses t in [0, 2] s,
+// a in [-2, 2]. In both the samples may be NaN or infinite.
+//
+// Checks:
+//  - ShaperStream::process over the chunks (in place for some inputs) gives, bit for bit (NaN:
+//    any NaN), what step() gives sample by sample on a second stream;
+//  - ChainStream::step(u) against step(u, stage_out) on a second stream: both NaN or neither;
+//    an infinity on either side must be the same infinity on the other; otherwise
+//    |difference| <= 4e-15 max(1, |u|, |every stage output|), the maximum over this and every
+//    earlier sample (a rate limiter holds its state, and the rounding of the largest value it
+//    held): a few roundings of the largest magnitude involved, the promise of
+//    tests/rt/test_chain_stream.cpp. Also
+//    stage_out[last] == the returned value. The chain runs on the shaped samples. (Known finding
+//    K2, tolerated unless FUZZ_STRICT is set: a block overflowing on the staged path only.)
+//  - PlantStream (moderate regime, finite samples): each step equals SecondOrderPlant::advance
+//    over dt from the stream's previous state, to 1e-12 of max(1, |x1| wn^2, |x2| wn, |u|);
+//  - reset(): every stream, reset, gives its first outputs again bit for bit;
+//  - no heap allocation from the first sample to the end of the reset check (this target
+//    replaces the global operator new/delete with counting ones, as tests/rt/test_stream.cpp).
+// Shapers whose longest delay exceeds 4096 samples (4x the longest input) are only realize()d,
+// not streamed: a longer history is legal (up to 256 MiB), but zeroing it would dominate each run,
+// and no sample would ever reach its delayed taps.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include "fuzz_support.hpp"
+#include "posicast/rt/actuator.hpp"
+#include "posicast/rt/chain_stream.hpp"
+#include "posicast/rt/mode.hpp"
+#include "posicast/rt/plant.hpp"
+#include "posicast/rt/shaper.hpp"
+#include "posicast/rt/shaper_stream.hpp"
+
+// Counts every heap allocation of this thread (libFuzzer's own threads do not count).
+namespace {
+thread_local long t_allocations = 0;
+void* counted(std::size_t n) noexcept {
+  ++t_allocations;
+  return std::malloc(n == 0 ? 1 : n);
+}
+void* counted_or_throw(std::size_t n) {
+  if (void* p = counted(n)) return p;
+  throw std::bad_alloc();
+}
+void* counted_aligned(std::size_t n, std::align_val_t al) noexcept {
+  ++t_allocations;
+  const std::size_t a = static_cast<std::size_t>(al);
+  return std::aligned_alloc(a, (std::max<std::size_t>(n, 1) + a - 1) / a * a);
+}
+void* counted_aligned_or_throw(std::size_t n, std::align_val_t al) {
+  if (void* p = counted_aligned(n, al)) return p;
+  throw std::bad_alloc();
+}
+}  // namespace
+void* operator new(std::size_t n) { return counted_or_throw(n); }
+void* operator new[](std::size_t n) { return counted_or_throw(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted(n); }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted(n); }
+void* operator new(std::size_t n, std::align_val_t a) { return counted_aligned_or_throw(n, a); }
+void* operator new[](std::size_t n, std::align_val_t a) { return counted_aligned_or_throw(n, a); }
+void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return counted_aligned(n, a); }
+void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return counted_aligned(n, a); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+
+using namespace posicast;
+
+namespace {
+
+constexpr std::size_t kMaxSamples = 1024;
+constexpr std::size_t kMaxDelay = 4 * kMaxSamples;
+
+double sample(fuzz::Bytes& in, double prev) {
+  const std::uint8_t sel = in.u8();
+  if (sel < 160) return in.in(-3.0, 3.0);
+  if (sel < 200) return prev;  // held: the common case of a command
+  using L = std::numeric_limits<double>;
+  switch (sel % 12) {
+    case 0: return L::quiet_NaN();
+    case 1: return L::infinity();
+    case 2: return -L::infinity();
+    case 3: return 0.0;
+    case 4: return -0.0;
+    case 5: return L::denorm_min();
+    case 6: return L::max();
+    case 7: return -L::max();
+    case 8: return 1e150;
+    case 9: return -1e-300;
+    default: return in.raw();
+  }
+}
+
+struct Config {
+  bool wild = false;
+  GridPlacement placement = GridPlacement::split;
+  bool in_place = false;
+  std::optional<Mode> mode;
+  std::optional<Shaper> shaper;
+  double dt = 0.01;
+  std::optional<Chain> chain;
+  std::optional<SecondOrderPlant> plant;
+  std::vector<double> u;
+  std::vector<std::size_t> chunks;
+};
+
+template <class B>
+void add_block(Chain& c, double x) {
+  if (Expected<B> b = B::make(x)) c.then(*b);
+}
+
+Config decode(fuzz::Bytes& in) {
+  Config c;
+  const std::uint8_t flags = in.u8();
+  c.wild = flags & 1;
+  c.placement = (flags & 2) ? GridPlacement::nearest : GridPlacement::split;
+  c.in_place = flags & 4;
+  const bool drive = flags & 8;
+  const auto num = [&](double lo, double hi) { return c.wild ? in.any() : in.in(lo, hi); };
+  const auto lnum = [&](double lo, double hi) { return c.wild ? in.any() : in.log_in(lo, hi); };
+
+  const double wn = lnum(0.1, 100.0);
+  const double zeta = num(0.0, 0.9);
+  if (Expected<Mode> m = Mode::make(wn, zeta)) c.mode = *m;
+
+  const auto types = designable_shaper_types();
+  const std::size_t pick = in.u8() % (types.size() + 1);
+  if (pick < types.size()) {
+    if (c.mode)
+      if (Expected<Shaper> s = design_shaper(types[pick], *c.mode)) c.shaper = *s;
+  } else {
+    std::vector<Impulse> imp;
+    const int m = 1 + in.u8() % 8;
+    for (int i = 0; i < m; ++i) {
+      const double t = num(0.0, 2.0);
+      imp.push_back({t, num(-2.0, 2.0)});
+    }
+    if (Expected<Shaper> s = Shaper::make(imp)) c.shaper = *s;
+  }
+  c.dt = lnum(1e-4, 0.1);
+
+  if (drive) {
+    const std::uint8_t which = in.u8();
+    Drive d;
+    if (which & 1) d.inverse = num(0.0, 2.0);
+    if (which & 2) d.deadzone = num(0.0, 2.0);
+    if (which & 4) d.rate_limit = lnum(0.1, 100.0);
+    if (Expected<Chain> ch = make_drive_chain(d)) c.chain = *ch;
+  } else {
+    Chain ch;
+    const int n = in.u8() % 9;
+    for (int i = 0; i < n; ++i) {
+      switch (in.u8() % 4) {
+        case 0: add_block<DeadZone>(ch, num(0.0, 2.0)); break;
+        case 1: add_block<InverseDeadZone>(ch, num(0.0, 2.0)); break;
+        case 2: add_block<Saturation>(ch, num(0.05, 2.0)); break;
+        default: add_block<RateLimiter>(ch, lnum(0.1, 100.0)); break;
+      }
+    }
+    c.chain = ch;
+  }
+
+  const std::uint8_t pk = in.u8();
+  if (c.mode) {
+    if (pk % 3 == 0) c.plant = SecondOrderPlant::crane_payload(*c.mode);
+    else if (pk % 3 == 1) c.plant = SecondOrderPlant::oscillator(*c.mode);
+    else if (Expected<SecondOrderPlant> p = SecondOrderPlant::make(*c.mode, num(-2.0, 2.0), num(-2.0, 2.0))) c.plant = *p;
+  }
+
+  // Chunks for process(): sizes 1..256 (0: the rest), then the samples.
+  const std::size_t n = std::min<std::size_t>(in.u16() % (kMaxSamples + 1), kMaxSamples);
+  std::size_t covered = 0;
+  while (covered < n) {
+    std::size_t k = in.u8();
+    if (k == 0 || covered + k > n) k = n - covered;
+    c.chunks.push_back(k);
+    covered += k;
+  }
+  double prev = 0.0;
+  for (std::size_t k = 0; k < n; ++k) c.u.push_back(prev = sample(in, prev));
+  return c;
+}
+
+double parameter(const Block& b) {
+  return std::visit(
+      [](const auto& blk) -> double {
+        using T = std::decay_t<decltype(blk)>;
+        if constexpr (std::is_same_v<T, DeadZone>) return blk.d();
+        else if constexpr (std::is_same_v<T, InverseDeadZone>) return blk.d_m();
+        else if constexpr (std::is_same_v<T, Saturation>) return blk.limit();
+        else return blk.rate();
+      },
+      b);
+}
+
+void describe(const Config& c) {
+  std::fprintf(stderr, "%s regime, placement %s%s, dt %.17g\n", c.wild ? "wild" : "moderate",
+               c.placement == GridPlacement::split ? "split" : "nearest", c.in_place ? ", in place" : "", c.dt);
+  if (c.mode) std::fprintf(stderr, "  mode wn %.17g zeta %.17g\n", c.mode->wn(), c.mode->zeta());
+  if (c.shaper)
+    for (const Impulse& p : c.shaper->impulses()) std::fprintf(stderr, "  impulse t %.17g a %.17g\n", p.t, p.a);
+  if (c.chain)
+    for (const Block& b : c.chain->blocks())
+      std::fprintf(stderr, "  block %s %.17g\n", std::string(block_name(b)).c_str(), parameter(b));
+  for (std::size_t k = 0; k < c.u.size(); ++k) std::fprintf(stderr, "  u[%zu] = %a\n", k, c.u[k]);
+}
+
+fuzz::Margin chain_margin("ChainStream step(u) vs step(u, stage_out)"), plant_margin("PlantStream vs advance()");
+
+// Known finding K2 (README): a static block whose output overflows to +-inf for a finite input
+// (an inverse dead-zone of 1e300 on 1.7e308) makes step(u, stage_out) infinite where the fused
+// step(u), whose offsets cancel first, stays finite. Once met, the two paths may differ for the
+// rest of the run (the limiters' states), so the comparison stops there.
+fuzz::Known k2_overflow("K2: ChainStream, a block overflows on the staged path only");
+
+bool staged_overflow(double u, const double* stages, std::size_t nstages) {
+  double in = u;
+  for (std::size_t i = 0; i < nstages; ++i) {
+    if (std::isfinite(in) && std::isinf(stages[i])) return true;
+    in = stages[i];
+  }
+  return false;
+}
+
+// scale: the largest finite magnitude met so far (inputs and every stage output): a rate limiter
+// carries its state, and with it the rounding of the largest value it held. False when the paths
+// parted by known finding K2 (stop comparing).
+bool check_chain_pair(double u, double y, double z, const double* stages, std::size_t nstages, std::size_t k,
+                      double& scale) {
+  FUZZ_CHECK(nstages == 0 || fuzz::same_bits(stages[nstages - 1], z), "sample %zu: step(u, stage_out) returned %a, its last stage %a",
+             k, z, stages[nstages - 1]);
+  if (std::isfinite(u)) scale = std::max(scale, std::abs(u));
+  for (std::size_t i = 0; i < nstages; ++i)
+    if (std::isfinite(stages[i])) scale = std::max(scale, std::abs(stages[i]));
+  if (!fuzz::same_bits(y, z) && staged_overflow(u, stages, nstages)) {
+    k2_overflow.met();
+    return false;
+  }
+  FUZZ_CHECK(std::isnan(y) == std::isnan(z), "sample %zu: u = %a: step(u) = %a, step(u, stage_out) = %a (NaN on one side)", k,
+             u, y, z);
+  if (std::isnan(y)) return true;
+  if (std::isinf(y) || std::isinf(z)) {
+    FUZZ_CHECK(y == z, "sample %zu: u = %a: step(u) = %a, step(u, stage_out) = %a (an infinity on one side)", k, u, y, z);
+    return true;
+  }
+  chain_margin.record(std::abs(y - z), 4e-15 * scale);
+  FUZZ_CHECK(std::abs(y - z) <= 4e-15 * scale, "sample %zu: u = %a: step(u) = %.17g, step(u, stage_out) = %.17g, diff %.3g > 4e-15 * %.3g",
+             k, u, y, z, std::abs(y - z), scale);
+  return true;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  fuzz::Bytes in(data, size);
+  const Config c = decode(in);
+  if (fuzz::verbose()) describe(c);
+  const std::size_t n = c.u.size();
+
+  // Construction may allocate: all of it before the counted loops.
+  std::optional<ShaperStream> by_block, by_sample;
+  if (c.shaper) {
+    const Expected<ShaperStream::Taps> taps = ShaperStream::realize(*c.shaper, c.dt, c.placement);
+    if (taps && (taps->delay.empty() || taps->delay.back() <= kMaxDelay)) {
+      Expected<ShaperStream> a = ShaperStream::make(*c.shaper, c.dt, c.placement);
+      Expected<ShaperStream> b = ShaperStream::make(*c.shaper, c.dt, c.placement);
+      FUZZ_CHECK(a && b, "realize() accepted what make() refuses: %s", message(a ? b.status() : a.status()));
+      by_block.emplace(*std::move(a));
+      by_sample.emplace(*std::move(b));
+    }
+  }
+  std::optional<ChainStream> fused, staged;
+  if (c.chain) {
+    Expected<ChainStream> a = ChainStream::make(*c.chain, c.dt);
+    Expected<ChainStream> b = ChainStream::make(*c.chain, c.dt);
+    if (a && b) {
+      fused.emplace(*std::move(a));
+      staged.emplace(*std::move(b));
+      FUZZ_CHECK(staged->size() == c.chain->blocks().size(), "ChainStream size %zu, chain of %zu blocks", staged->size(),
+                 c.chain->blocks().size());
+    }
+  }
+  std::optional<PlantStream> plant;
+  if (c.plant)
+    if (Expected<PlantStream> p = PlantStream::make(*c.plant, c.dt)) plant.emplace(*p);
+
+  std::vector<double> buf(c.u), shaped(n), driven(n), out(n);
+  std::vector<double> stages(std::max<std::size_t>(1, c.chain ? c.chain->blocks().size() : 0));
+  const bool check_plant = !c.wild && plant.has_value();
+
+  const long before = t_allocations;
+
+  // Shaper: process() over the chunks against step().
+  if (by_block) {
+    std::size_t k0 = 0;
+    for (const std::size_t len : c.chunks) {
+      if (c.in_place) {
+        by_block->process(buf.data() + k0, buf.data() + k0, len);
+      } else {
+        by_block->process(c.u.data() + k0, buf.data() + k0, len);
+      }
+      k0 += len;
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      shaped[k] = by_sample->step(c.u[k]);
+      FUZZ_CHECK(fuzz::same_bits(buf[k], shaped[k]), "sample %zu: process() gives %a, step() %a (u = %a)", k, buf[k], shaped[k],
+                 c.u[k]);
+    }
+  } else {
+    std::copy(c.u.begin(), c.u.end(), shaped.begin());
+  }
+
+  // Chain: the fused path against the blocks one by one.
+  if (fused) {
+    double scale = 1.0;
+    bool compare = true;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double y = fused->step(shaped[k]);
+      const double z = staged->step(shaped[k], stages.data());
+      if (compare) compare = check_chain_pair(shaped[k], y, z, stages.data(), staged->size(), k, scale);
+      driven[k] = y;
+    }
+  } else {
+    std::copy(shaped.begin(), shaped.end(), driven.begin());
+  }
+
+  // Plant: each step against the exact propagation from the stream's own previous state.
+  if (plant) {
+    const double wn = c.plant->mode().wn();
+    bool finite = true;
+    for (std::size_t k = 0; k < n; ++k) {
+      const PlantState x0 = plant->state();
+      out[k] = plant->step(driven[k]);
+      finite = finite && std::isfinite(driven[k]) && std::abs(driven[k]) < 1e6;
+      if (!check_plant || !finite) continue;
+      const PlantState want = c.plant->advance(x0, c.dt, driven[k], 0.0);
+      const PlantState got = plant->state();
+      const double scale = std::max({1.0, std::abs(want.x1) * wn * wn, std::abs(want.x2) * wn, std::abs(driven[k])});
+      const double err = std::max(std::abs(got.x1 - want.x1) * wn * wn, std::abs(got.x2 - want.x2) * wn);
+      plant_margin.record(err, 1e-12 * scale);
+      FUZZ_CHECK(err <= 1e-12 * scale, "sample %zu: PlantStream state (%.17g, %.17g), advance() (%.17g, %.17g): %.3g > 1e-12 * %.3g",
+                 k, got.x1, got.x2, want.x1, want.x2, err, scale);
+    }
+  }
+
+  // reset(): the first outputs again.
+  const std::size_t m = std::min<std::size_t>(n, 64);
+  if (by_sample) {
+    by_sample->reset();
+    for (std::size_t k = 0; k < m; ++k) {
+      const double y = by_sample->step(c.u[k]);
+      FUZZ_CHECK(fuzz::same_bits(y, shaped[k]), "after reset, shaper sample %zu: %a, first run %a", k, y, shaped[k]);
+    }
+  }
+  if (fused) {
+    fused->reset();
+    staged->reset();
+    for (std::size_t k = 0; k < m; ++k) {
+      const double y = fused->step(shaped[k]);
+      FUZZ_CHECK(fuzz::same_bits(y, driven[k]), "after reset, chain sample %zu: %a, first run %a", k, y, driven[k]);
+      (void)staged->step(shaped[k], stages.data());
+    }
+  }
+  if (plant) {
+    plant->reset();
+    for (std::size_t k = 0; k < m; ++k) {
+      const double y = plant->step(driven[k]);
+      FUZZ_CHECK(fuzz::same_bits(y, out[k]), "after reset, plant sample %zu: %a, first run %a", k, y, out[k]);
+    }
+  }
+
+  const long after = t_allocations;
+  FUZZ_CHECK(after == before, "%ld heap allocations in the sample loops (must be none)", after - before);
+  return 0;
+}

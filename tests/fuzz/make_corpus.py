@@ -1,0 +1,251 @@
+#!/usr/bin/env python3
+"""Writes the seed corpora of the fuzz targets: tests/fuzz/corpus/<target>/<name>.
+
+Usage: tests/fuzz/make_corpus.py [OUTDIR]   (default: the corpus/ folder beside this script)
+
+The binary targets read their bytes front to back with fuzz::Bytes (fuzz_support.hpp); the
+encoders below follow it, so each seed here is a meaningful configuration (the paper's crane
+move, a drive with every block, NaN and infinite samples, ...). Change a target's byte layout and
+this file together, then rerun it.
+"""
+import math
+import os
+import struct
+import sys
+
+
+def u8(x):
+    return bytes([x & 0xFF])
+
+
+def u16(x):
+    return struct.pack("<H", x & 0xFFFF)
+
+
+def raw(x):
+    return struct.pack("<d", x)
+
+
+def lin(lo, hi, x):  # Bytes::in
+    return u16(round((x - lo) / (hi - lo) * 65534))
+
+
+def log(lo, hi, x):  # Bytes::log_in
+    return u16(round(math.log(x / lo) / math.log(hi / lo) * 65535))
+
+
+EDGE = {0.0: 0, 1.0: 2, -1.0: 3, "nan": 4, "inf": 5, "-inf": 6, "max": 7, "min": 9, "denorm": 10,
+        1e-9: 12, 1e9: 14, 0.996: 16, 0.9999: 17, "below1": 18, 0.5: 19, 1e300: 21, 0.25: 26, 0.01: 27}
+
+
+def any_(x):  # Bytes::any
+    if isinstance(x, str) or x in EDGE:
+        return u8(EDGE[x])
+    if -10 <= x <= 10:
+        return u8(32) + lin(-10.0, 10.0, x)
+    if 1e-12 <= abs(x) <= 1e12:
+        return u8(160 + (1 if x < 0 else 0)) + log(1e-12, 1e12, abs(x))
+    return u8(224) + raw(x)
+
+
+# fuzz_command_rvalue ---------------------------------------------------------------------------
+def rvalue(wn, zeta, samples, shaper="zv", impulses=(), inverse=None, deadzone=None, rate=None,
+           linear=False, oscillator=False, wild=False):
+    """samples: [(t, u)], t strictly increasing (moderate: t0 in [0, 2], steps in [0.01, 2])."""
+    flags = (1 if wild else 0) | (2 if linear else 0) | (4 if oscillator else 0)
+    num = (lambda lo, hi, x: raw(x)) if wild else lin
+    b = u8(flags) + (raw(wn) if wild else log(0.2, 20.0, wn)) + num(0.0, 0.5, zeta)
+    b += u8(len(samples) - 1)
+    b += num(0.0, 2.0, samples[0][0])
+    for k, (t, u) in enumerate(samples):
+        if k > 0:
+            b += raw(t - samples[k - 1][0]) if wild else lin(0.01, 2.0, t - samples[k - 1][0])
+        b += num(-4.0, 4.0, u)
+    kinds = {"none": 0, "zv": 1, "custom": 2}  # designable_shaper_types(), then custom
+    b += u8(kinds[shaper])
+    if shaper == "custom":
+        b += u8(len(impulses) - 1)
+        for t, a in impulses:
+            b += num(0.0, 3.0, t) + num(-1.0, 2.0, a)
+    b += u8((1 if inverse is not None else 0) | (2 if deadzone is not None else 0) | (4 if rate is not None else 0))
+    if inverse is not None:
+        b += num(0.0, 2.0, inverse)
+    if deadzone is not None:
+        b += num(0.0, 2.0, deadzone)
+    if rate is not None:
+        b += raw(rate) if wild else log(0.1, 20.0, rate)
+    return b
+
+
+WN = 2 * math.pi * 0.25  # the paper's crane: 0.25 Hz
+
+
+def rvalue_seeds():
+    stair = [(0.1 * k + 0.05, u) for k, u in enumerate([0.0, 1.0, 1.0, -0.5, 2.0, 2.0, 0.0, 3.0])]
+    return {
+        "crane_deadzone_K8": rvalue(WN, 0.0, [(0.0, 1.0)], deadzone=0.25, rate=2.0),  # README's predict
+        "mitigated_eq26": rvalue(WN, 0.01, [(0.0, 1.0)], inverse=0.36, deadzone=0.3),
+        "linear_ramp_custom": rvalue(3.0, 0.2, [(0.5, 0.0), (1.5, 2.0), (2.0, 2.0), (3.0, -1.0)], shaper="custom",
+                                     impulses=[(0.0, 0.25), (0.7, 0.5), (1.4, 0.25)], rate=1.5, linear=True),
+        "staircase_none": rvalue(10.0, 0.45, [(t, u) for t, u in stair], shaper="none", oscillator=True),
+        "all_blocks_zv": rvalue(0.5, 0.05, [(0.2, -2.0), (0.3, 2.0), (2.0, 0.5)], inverse=0.1, deadzone=0.2, rate=0.5),
+        "wild_huge_times": rvalue(2.0, 0.1, [(1e300, 1.0), (2e300, -1.0)], wild=True, deadzone=0.5),
+        "wild_tiny": rvalue(1e-9, 0.0, [(0.0, 5e-324), (1e-300, 1.0)], wild=True, rate=1e-300),
+    }
+
+
+# fuzz_streams ----------------------------------------------------------------------------------
+def stream(wn, zeta, dt, shaper, samples, *, drive=None, blocks=None, plant=0, numerators=(0.0, 1.0),
+           chunks=(), nearest=False, in_place=False, wild=False):
+    """shaper: 'none' | 'zv' | [(t, a)]; drive: dict(inverse=, deadzone=, rate=) or blocks: [(kind, x)],
+    kind 0 dead-zone, 1 inverse, 2 saturation, 3 rate limiter; samples: list of floats or the
+    strings 'hold', 'nan', 'inf', '-inf', '-0'."""
+    flags = (1 if wild else 0) | (2 if nearest else 0) | (4 if in_place else 0) | (8 if drive is not None else 0)
+    num = (lambda lo, hi, x: any_(x)) if wild else lin
+    lnum = (lambda lo, hi, x: any_(x)) if wild else log
+    b = u8(flags) + lnum(0.1, 100.0, wn) + num(0.0, 0.9, zeta)
+    if isinstance(shaper, str):
+        b += u8({"none": 0, "zv": 1}[shaper])
+    else:
+        b += u8(2) + u8(len(shaper) - 1)
+        for t, a in shaper:
+            b += num(0.0, 2.0, t) + num(-2.0, 2.0, a)
+    b += lnum(1e-4, 0.1, dt)
+    if drive is not None:
+        b += u8((1 if "inverse" in drive else 0) | (2 if "deadzone" in drive else 0) | (4 if "rate" in drive else 0))
+        if "inverse" in drive:
+            b += num(0.0, 2.0, drive["inverse"])
+        if "deadzone" in drive:
+            b += num(0.0, 2.0, drive["deadzone"])
+        if "rate" in drive:
+            b += lnum(0.1, 100.0, drive["rate"])
+    else:
+        b += u8(len(blocks))
+        for kind, x in blocks:
+            b += u8(kind)
+            b += {0: lambda: num(0.0, 2.0, x), 1: lambda: num(0.0, 2.0, x), 2: lambda: num(0.05, 2.0, x),
+                  3: lambda: lnum(0.1, 100.0, x)}[kind]()
+    b += u8(plant)
+    if plant % 3 == 2:
+        b += num(-2.0, 2.0, numerators[0]) + num(-2.0, 2.0, numerators[1])
+    b += u16(len(samples))
+    left = len(samples)
+    for c in chunks:
+        if left <= 0:
+            break
+        b += u8(c)
+        left -= c
+    if left > 0:
+        b += u8(0)  # the rest in one chunk
+    special = {"hold": 160, "nan": 200 + (0 - 200 % 12) % 12, "inf": 201 + (1 - 201 % 12) % 12,
+               "-inf": 202 + (2 - 202 % 12) % 12, "-0": 203 + (4 - 203 % 12) % 12}
+    for x in samples:
+        if isinstance(x, str):
+            b += u8(special[x])
+        else:
+            b += u8(0) + lin(-3.0, 3.0, x)
+    return b
+
+
+def stream_seeds():
+    step = [0.0] * 20 + [1.0] + ["hold"] * 179
+    wavy = [round(2.5 * math.sin(0.05 * k), 3) for k in range(300)]
+    specials = [0.5, "hold", "nan", 1.0, "inf", "hold", "-inf", "-0", 0.25, "nan", "hold", 2.0] * 8
+    return {
+        "crane_drive_step": stream(WN, 0.0, 0.01, "zv", step, drive={"deadzone": 0.25, "rate": 2.0},
+                                   chunks=[64, 64, 64]),
+        "every_block_wavy": stream(5.0, 0.1, 0.002, "zv", wavy,
+                                   blocks=[(1, 0.1), (3, 20.0), (0, 0.05), (2, 1.2), (3, 5.0), (1, 0.05)],
+                                   chunks=[1, 7, 100, 3]),
+        "nan_inf_samples": stream(2.0, 0.3, 0.01, "zv", specials,
+                                  blocks=[(3, 1.0), (3, 2.0), (1, 0.2), (0, 0.1)], plant=1, chunks=[5, 5, 50]),
+        "custom_inplace_nearest": stream(30.0, 0.05, 0.0013, [(0.0, 0.3), (0.011, 0.4), (0.023, -0.2), (0.05, 0.5)],
+                                         wavy[:120], drive={"inverse": 0.3, "deadzone": 0.3}, plant=2,
+                                         numerators=(0.5, 1.5), chunks=[33, 1, 2], nearest=True, in_place=True),
+        "wild_edges": stream(1e9, 0.996, 1e-9, "zv", specials[:40], blocks=[(1, 1e300), (0, 1e300), (3, "max")],
+                             wild=True),
+    }
+
+
+# fuzz_design -----------------------------------------------------------------------------------
+def design(wn, zeta, f, impulses, dt, K, H, T, x, moderate=True, nearest=False):
+    b = any_(wn) + any_(zeta) + any_(f)
+    b += u8(len(impulses) | (0x10 if moderate else 0) | (0x20 if nearest else 0))
+    for t, a in impulses:
+        b += (lin(0.0, 10.0, t) + lin(-1.0, 1.0, a)) if moderate else (any_(t) + any_(a))
+    return b + any_(dt) + any_(K) + any_(H) + any_(T) + any_(x)
+
+
+def design_seeds():
+    return {
+        "crane": design(WN, 0.01, 0.25, [(0.0, 0.5), (2.0, 0.5)], 0.01, 8.0, 1.0, 4.0, 0.25),
+        "merge_equal_times": design(3.0, 0.2, 1.0, [(1.0, 0.25), (0.0, 0.5), (1.0, 0.25)], 0.3, 2.0, -1.0, 0.5, 0.0,
+                                    nearest=True),
+        "edges": design(1e9, 0.996, "max", [("inf", 1.0), (0.0, "nan")], "denorm", "max", "min", 1e300, "nan",
+                        moderate=False),
+        "near_one": design(1e-9, "below1", 1e-9, [(0.5, 1.0)], 1e-3, 1e-9, 1e9, 1e-9, -1.0, moderate=False),
+        "tiny_dt": design(1.0, 0.0, 0.01, [(0.0, 1.0)], 1e-9, 0.5, 0.5, 0.5, 1.0),
+    }
+
+
+# fuzz_csv and fuzz_options ----------------------------------------------------------------------
+def csv_seeds():
+    s = {
+        "plain": b"t,u\n0,0\n1,1\n2,1\n",
+        "crlf": b"t,u\r\n0,0\r\n0.5,1\r\n1.5,-2.25e-3\r\n",
+        "bom_blanks": b"\xef\xbb\xbft,u\n\n 0 , 1 \n\t\n1e-3,+2\n  \n",
+        "lone_cr_no_final_eol": b"time,velocity\r0,1\r2,3",
+        "not_increasing": b"t,u\n0,1\n0,2\n",
+        "numeric_header": b"1,2\n3,4\n",
+        "bad_number": b"t,u\n0,abc\n",
+        "three_columns": b"t,u\n0,1,2\n",
+        "no_rows": b"t,u\n\n",
+        "special_numbers": b"t,u\n-0,nan\n",
+        "examples_cmd": b"t,u\n0,0\n0.01,0\n0.99,0\n1,1\n1.01,1\n",
+    }
+    # Size 128, a multiple of 32: read again with the rows starting at 65536 - k, k = 128/32 % 16 =
+    # 4, so that the CR of the first row's "\r\n" is the last byte of the reader's first block.
+    body = b"t,u\r\n1,2\r\n" + b"".join(b"%d,%d\r\n" % (k, k) for k in range(3, 30))
+    body = body[:126] + b"\r\n" if len(body) > 128 else body + b" " * (126 - len(body)) + b"\r\n"
+    s["block_boundary_crlf"] = body
+    assert len(body) == 128
+    return s
+
+
+def options_seeds():
+    def words(*w):
+        return b"\0".join(x.encode() for x in w)
+    return {
+        "shape": words("shape", "--freq", " 0.25", "--in", "x.csv", "--out", "-"),
+        "predict_K": words("predict", "--freq", "0.25", "--step", "1", "--deadzone", "0.25", "--K", "8"),
+        "predict_inverse_json": words("predict", "--freq", "0.25", "--zeta", "0.01", "--step", "1", "--deadzone", "0.3",
+                                      "--inverse", "0.36", "--json"),
+        "predict_command": words("predict", "--wn", "1.5", "--command", "c.csv", "--interp", "linear", "--plant",
+                                 "oscillator", "--rate-limit", "2"),
+        "shaper": words("shaper", "--shaper", "zv", "--freq", "0.25", "--zeta", "0.01"),
+        "simulate": words("simulate", "--wn", "1.5", "--in", "a.csv", "--out", "b.csv", "--dt", "0.01", "--interp",
+                          "linear", "--placement", "nearest", "--tail", "5", "--max-rows", "1000"),
+        "sweep": words("sweep", "fig9a", "--out", "x.csv", "--points", "10"),
+        "crane": words("crane", "--experiment", "deadzone", "--seed", "7", "--lag", "0.1", "--K", "8", "--points", "5"),
+        "help": words("shape", "--help"),
+        "bad_values": words("predict", "--freq", "nan", "--zeta", "1", "--type", "zv", "--shaper", "none"),
+    }
+
+
+def main():
+    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "corpus")
+    corpora = {"fuzz_csv": csv_seeds(), "fuzz_options": options_seeds(), "fuzz_command_rvalue": rvalue_seeds(),
+               "fuzz_streams": stream_seeds(), "fuzz_design": design_seeds()}
+    total = 0
+    for target, seeds in corpora.items():
+        d = os.path.join(out, target)
+        os.makedirs(d, exist_ok=True)
+        for name, data in seeds.items():
+            with open(os.path.join(d, name), "wb") as f:
+                f.write(data)
+            total += len(data)
+    print(f"{sum(len(s) for s in corpora.values())} seeds, {total} bytes, in {out}")
+
+
+if __name__ == "__main__":
+    main()
