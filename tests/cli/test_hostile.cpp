@@ -154,7 +154,9 @@ TEST_F(Hostile, AFailedRunCommitsNothingAndPathsAreEscaped) {
   const std::string odd = path("o\xff.csv");
   const Result j = run({"shape", "--freq", "0.25", "--in", step_csv(), "--out", odd, "--json"});
   EXPECT_EQ(j.code, 0) << j.err;
-  EXPECT_NO_THROW(static_cast<void>(json::parse(j.out)));
+  const json parsed = json::parse(j.out, nullptr, false);  // no exception: a discarded value on error
+  ASSERT_FALSE(parsed.is_discarded()) << j.out;
+  EXPECT_EQ(parsed.at("rows").get<int>(), 5);
 }
 
 TEST_F(Hostile, NumbersAreParsedStrictly) {

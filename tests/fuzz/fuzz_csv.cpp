@@ -136,14 +136,15 @@ class MemFile {
     FUZZ_CHECK(fd_ >= 0, "memfd_create failed");
     path_ = "/dev/fd/" + std::to_string(fd_);
   }
+  // Overwrites from the start, then cuts to the size (so the file's pages are reused).
   const std::string& write(std::string_view bytes) {
-    FUZZ_CHECK(ftruncate(fd_, 0) == 0, "ftruncate failed");
     std::size_t done = 0;
     while (done < bytes.size()) {
       const ssize_t w = pwrite(fd_, bytes.data() + done, bytes.size() - done, static_cast<off_t>(done));
       FUZZ_CHECK(w > 0, "pwrite failed");
       done += static_cast<std::size_t>(w);
     }
+    FUZZ_CHECK(ftruncate(fd_, static_cast<off_t>(bytes.size())) == 0, "ftruncate failed");
     return path_;
   }
 
@@ -220,7 +221,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (bytes[eol] == '\r' && first < size && bytes[first] == '\n') ++first;
   const std::size_t start = kBlock - (size / 32) % 16;  // where the rest begins
   if (first >= start) return 0;
-  std::string padded(bytes.substr(0, eol));
+  std::string padded;
+  padded.reserve(size + start - first);
+  padded.append(bytes.substr(0, eol));
   padded.append(start - first, ' ');
   padded.append(bytes.substr(eol));
   read_and_compare(file, padded);

@@ -12,7 +12,11 @@
 //              So a chain has at most one rate limiter (a second one would see the samples of a
 //              ramp, not the ramp) and any static blocks before and after it. A sample that lands
 //              on a jump of the exact output (an inverse dead-zone after the limiter, where the
-//              ramp crosses 0) is not compared: the two sides of a jump are both right there.
+//              ramp crosses 0) is not compared: the two sides of a jump are both right there; nor
+//              one where an inverse dead-zone's input is within rounding of 0 (1e-9 of the scale)
+//              with a different sign (or zeroness) on the two paths: both are right to rounding, and
+//              the dead-zone turns that into 2 d_m. Before the limiter that parts the limiter's
+//              states, so the chain comparison of that segment stops there (counted).
 //   plant    = response(plant, from_samples(t, driven_k, hold), t)   vs PlantStream::step
 //              with driven_k the exact path's samples (the stream's own at the skipped jumps):
 //              PlantStream is the exact zero-order-hold response, so again no sampling error.
@@ -184,7 +188,7 @@ int main(int argc, char** argv) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   Worst worst;
-  std::uint64_t done = 0, segments = 0, skipped = 0;
+  std::uint64_t done = 0, segments = 0, skipped = 0, parted_segments = 0;
   std::vector<double> t, u, shaped, driven, y, plant_in, ex;
   while (done < total) {
     const std::uint64_t len = std::min<std::uint64_t>(total - done, seg_len / 2 + static_cast<std::uint64_t>(pick(static_cast<int>(seg_len))));
@@ -233,17 +237,64 @@ int main(int argc, char** argv) {
     const double off = s.limiter ? s.dt : 0.5 * s.dt;
     for (std::size_t k = 0; k < n; ++k) ex[k] = dr(t[k] + off);
     double cscale = std::max({scale, peak(ex), peak(driven)});
+    // An inverse dead-zone jumps by 2 d_m at 0: where its input is within rounding of 0 on both
+    // paths but not of the same sign (or zeroness), the two are both right and differ by d_m. Its
+    // input on each path: the blocks one by one (a second stream) and the exact stages.
+    std::vector<std::size_t> inverse;  // indices of the inverse dead-zones
+    std::vector<bool> after;           // ... and whether each follows the rate limiter
+    bool seen_limiter = false;
+    for (std::size_t i = 0; i < s.chain.blocks().size(); ++i) {
+      const Block& b = s.chain.blocks()[i];
+      seen_limiter = seen_limiter || std::holds_alternative<RateLimiter>(b);
+      if (std::holds_alternative<InverseDeadZone>(b)) {
+        inverse.push_back(i);
+        after.push_back(seen_limiter);
+      }
+    }
+    const std::vector<PiecewiseLinear> exact_stages = inverse.empty() ? std::vector<PiecewiseLinear>{} : stages(s.chain, sh);
+    ChainStream staged(s.chain, s.dt);
+    std::vector<double> so(s.chain.blocks().size());
+    const auto sign = [](double x) { return x > 0.0 ? 1 : x < 0.0 ? -1 : 0; };
+    bool parted = false;  // by an inverse dead-zone before the limiter: the limiter's states differ
     for (std::size_t k = 0; k < n; ++k) {
       const double te = t[k] + off;
       const double h = 1e-6 * s.dt;
       plant_in[k] = ex[k];
-      if (s.limiter && std::abs(dr(te - h) - dr(te + h)) > 1e-6 * cscale) {  // on a jump
+      if (!inverse.empty()) staged.step(shaped[k], so.data());
+      bool ambiguous = parted;
+      for (std::size_t j = 0; j < inverse.size() && !ambiguous; ++j) {
+        const std::size_t i = inverse[j];
+        const double at = t[k] + (after[j] ? s.dt : 0.5 * s.dt);
+        const double xe = i == 0 ? sh(at) : exact_stages[i - 1](at);
+        const double xs = i == 0 ? shaped[k] : so[i - 1];
+        // (An input that touches 0 exactly at the instant, where a limiter's ramp turns, maps to
+        // 0 there, which a piecewise-linear signal cannot hold at a single point: its value is
+        // the limit d_m.)
+        if ((sign(xe) != sign(xs) && std::max(std::abs(xe), std::abs(xs)) <= kTol * cscale) ||
+            (xe == 0.0 && xs == 0.0 && exact_stages[i](at) != 0.0)) {
+          ambiguous = true;
+          if (!after[j]) parted = true, ++parted_segments;
+        }
+      }
+      if (ambiguous || (s.limiter && std::abs(dr(te - h) - dr(te + h)) > 1e-6 * cscale)) {  // on a jump
         plant_in[k] = driven[k];
         ++skipped;
         continue;
       }
       const double e = std::abs(driven[k] - ex[k]) / cscale;
-      if (!(e <= kTol)) fail(s, segments, "chain", k, driven[k], ex[k], cscale);
+      if (!(e <= kTol)) {
+        // Each block's output on both paths at this sample, for the report.
+        ChainStream again(s.chain, s.dt);
+        std::vector<double> st(s.chain.blocks().size());
+        for (std::size_t j = 0; j <= k; ++j) again.step(shaped[j], st.data());
+        const std::vector<PiecewiseLinear> es = stages(s.chain, sh);
+        std::fprintf(stderr, "  shaped: stream %.17g, exact %.17g\n", shaped[k], sh(t[k] + 0.5 * s.dt));
+        for (std::size_t i = 0; i < st.size(); ++i)
+          std::fprintf(stderr, "  block %zu %s: stream %.17g, exact at t_k + dt %.17g, at t_k + dt/2 %.17g\n", i,
+                       std::string(block_name(s.chain.blocks()[i])).c_str(), st[i], es[i](t[k] + s.dt),
+                       es[i](t[k] + 0.5 * s.dt));
+        fail(s, segments, "chain", k, driven[k], ex[k], cscale);
+      }
       worst.chain = std::max(worst.chain, e);
     }
     const std::vector<double> want = response(g, PiecewiseLinear::from_samples(t, plant_in, Interp::hold), t);
@@ -260,7 +311,9 @@ int main(int argc, char** argv) {
   std::printf("posicast-soak: %llu samples in %llu segments, all within %.0e of the exact path\n",
               static_cast<unsigned long long>(done), static_cast<unsigned long long>(segments), kTol);
   std::printf("  worst |stream - exact| / scale: shaper %.3g, chain %.3g, plant %.3g\n", worst.shaper, worst.chain, worst.plant);
-  std::printf("  samples on a jump of the exact chain output, not compared: %llu\n", static_cast<unsigned long long>(skipped));
+  std::printf("  chain samples not compared (on a jump of the exact output, or an inverse dead-zone's input within\n"
+              "  rounding of 0): %llu; segments whose chain comparison stopped there (before the limiter): %llu\n",
+              static_cast<unsigned long long>(skipped), static_cast<unsigned long long>(parted_segments));
   std::printf("  time %.1f s (%.1f ns per sample)\n", secs, 1e9 * secs / static_cast<double>(done));
   return 0;
 }
