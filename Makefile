@@ -34,7 +34,7 @@ bench: build
 	@bench/compare
 
 # Fuzzing with libFuzzer under ASan + UBSan (clang; in build-fuzz/): tests/fuzz/README.md.
-# make fuzz: every target for FUZZ_SECONDS; make fuzz-ci: 1e5 runs (at most 50 s) each, for CI;
+# make fuzz: every target for FUZZ_SECONDS; make fuzz-ci: 1e5 runs (at most 120 s) each, for CI;
 # make soak: SOAK_SAMPLES samples through the real-time chain against the exact path.
 FUZZ_SECONDS ?= 120
 SOAK_SAMPLES ?= 1e9

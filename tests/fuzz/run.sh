@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The fuzz targets and the soak (tests/fuzz/README.md), as the Makefile runs them:
 #   tests/fuzz/run.sh fuzz SECONDS    every target for SECONDS each            (make fuzz)
-#   tests/fuzz/run.sh ci              every target: 1e5 runs or 50 s each      (make fuzz-ci)
+#   tests/fuzz/run.sh ci              every target: 1e5 runs (at most 120 s) each      (make fuzz-ci)
 #   tests/fuzz/run.sh soak [SAMPLES]  posicast-soak, 1e9 samples by default    (make soak)
 # Configures and builds build-fuzz/ (FUZZ_BUILD; clang and libFuzzer must be there: the Makefile
 # installs them first with scripts/install-deps.sh clang libclang-rt-14-dev), then runs. Each target starts from a scratch copy of its checked-in corpus (tests/fuzz/corpus/<target>)
@@ -27,7 +27,7 @@ echo "fuzz: build $(( $(date +%s) - start )) s"
 
 case "$mode" in
   fuzz) budget=(-max_total_time="${2:?seconds}") ;;
-  ci) budget=(-runs=100000 -max_total_time=50) ;;
+  ci) budget=(-runs=100000 -max_total_time=120) ;;  # fuzz_csv needs ~90 s for 1e5 under ASan
   *) echo "run.sh: unknown mode $mode" >&2; exit 2 ;;
 esac
 # A small ASan quarantine: the targets allocate a lot per run (CLI11, 64 KiB CSV buffers), and the
