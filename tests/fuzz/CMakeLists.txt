@@ -39,17 +39,11 @@ add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../.. posicast EXCLUDE_FROM_ALL)
 
 find_package(fmt REQUIRED)  # fuzz_csv prints numbers as CsvWriter does
 
-# Build time (CI builds this from scratch inside its 5 minutes): what no target runs is built
-# cheaply. posicast::sim (Eigen) is linked by the CLI's commands but never runs here:
-# unoptimized and uninstrumented (src/sim/fit.cpp alone takes 2 minutes at -O2 -g with the
-# sanitizers). The commands' functions (cli/commands/) never run either (fuzz_options parses in dry
-# mode; only their small name tables are used): unoptimized, still instrumented.
+# posicast::sim (Eigen) is linked by the CLI's commands but never runs here (fuzz_options only
+# parses): it is built unoptimized, which takes a fifth of the time.
 if(TARGET posicast_sim)
-  get_target_property(_opts posicast_sim COMPILE_OPTIONS)
-  list(REMOVE_ITEM _opts ${POSICAST_FUZZ_SANITIZE} -fsanitize=fuzzer-no-link)
-  set_property(TARGET posicast_sim PROPERTY COMPILE_OPTIONS ${_opts} -O0 -g0)
+  target_compile_options(posicast_sim PRIVATE -O0 -g0)
 endif()
-target_compile_options(posicast_commands PRIVATE -O0 -g0)
 
 set(POSICAST_FUZZ_TARGETS fuzz_csv fuzz_options fuzz_command_rvalue fuzz_streams fuzz_design)
 foreach(t IN LISTS POSICAST_FUZZ_TARGETS)
