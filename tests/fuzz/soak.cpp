@@ -14,9 +14,9 @@
 //              on a jump of the exact output (an inverse dead-zone after the limiter, where the
 //              ramp crosses 0) is not compared: the two sides of a jump are both right there; nor
 //              one where an inverse dead-zone's input is within rounding of 0 (1e-9 of the scale)
-//              with a different sign (or zeroness) on the two paths: both are right to rounding, and
-//              the dead-zone turns that into 2 d_m. Before the limiter that parts the limiter's
-//              states, so the chain comparison of that segment stops there (counted).
+//              on either path: both are right to rounding, and the dead-zone turns that into d_m or
+//              2 d_m. Before the limiter that parts the limiter's states, so the chain comparison
+//              of that segment stops there (counted).
 //   plant    = response(plant, from_samples(t, driven_k, hold), t)   vs PlantStream::step
 //              with driven_k the exact path's samples (the stream's own at the skipped jumps):
 //              PlantStream is the exact zero-order-hold response, so again no sampling error.
@@ -254,7 +254,6 @@ int main(int argc, char** argv) {
     const std::vector<PiecewiseLinear> exact_stages = inverse.empty() ? std::vector<PiecewiseLinear>{} : stages(s.chain, sh);
     ChainStream staged(s.chain, s.dt);
     std::vector<double> so(s.chain.blocks().size());
-    const auto sign = [](double x) { return x > 0.0 ? 1 : x < 0.0 ? -1 : 0; };
     bool parted = false;  // by an inverse dead-zone before the limiter: the limiter's states differ
     for (std::size_t k = 0; k < n; ++k) {
       const double te = t[k] + off;
@@ -267,11 +266,14 @@ int main(int argc, char** argv) {
         const double at = t[k] + (after[j] ? s.dt : 0.5 * s.dt);
         const double xe = i == 0 ? sh(at) : exact_stages[i - 1](at);
         const double xs = i == 0 ? shaped[k] : so[i - 1];
-        // (An input that touches 0 exactly at the instant, where a limiter's ramp turns, maps to
-        // 0 there, which a piecewise-linear signal cannot hold at a single point: its value is
-        // the limit d_m.)
-        if ((sign(xe) != sign(xs) && std::max(std::abs(xe), std::abs(xs)) <= kTol * cscale) ||
-            (xe == 0.0 && xs == 0.0 && exact_stages[i](at) != 0.0)) {
+        // Near 0 but not 0 on both paths: the signs may differ by rounding, or a limiter's ramp
+        // turns within an ulp of time of 0 there, and the excursion to the other side, narrower
+        // than an ulp of t, is not in the piecewise-linear signal. Exactly 0 on both: the block
+        // gives 0, which a piecewise-linear signal cannot hold at a single instant (its value
+        // there is the limit, +-d_m) where a ramp only touches 0.
+        const bool both_zero = xe == 0.0 && xs == 0.0;
+        if ((!both_zero && std::max(std::abs(xe), std::abs(xs)) <= kTol * cscale) ||
+            (both_zero && exact_stages[i](at) != 0.0)) {
           ambiguous = true;
           if (!after[j]) parted = true, ++parted_segments;
         }
