@@ -72,9 +72,9 @@ CLI::Option* add_interp(CLI::App& app, Interp& interp, const std::string& help) 
 
 void DriveOptions::add(CLI::App& app) {
   DriveRequest& d = drive;
-  app.add_option("--deadzone", d.deadzone, "dead-zone width d (command units)")->transform(number(check::non_negative));
+  app.add_option("--deadzone", d.deadzone, "dead-zone width d (command units)")->transform(number(check::width));
   app.add_option("--inverse", d.inverse, "inverse dead-zone with modeled width d_m, eq. (25)")
-      ->transform(number(check::non_negative));
+      ->transform(number(check::width));
   auto* rate = app.add_option("--rate-limit", d.rate_limit, "rate limit (command units per second)")
                    ->transform(number(check::positive));
   auto* K = app.add_option("--K", d.K, "rate limit as K = T/t_r of eq. (19): rate = H K / T")

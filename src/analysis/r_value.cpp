@@ -40,6 +40,15 @@ cplx piece(const Mode& m, double t0, double t1, double dy, double tf) noexcept {
   if (std::abs(z) <= 0.5) return dy * weight(m, t0, tf) * expm1_over(z);
   return dy * (weight(m, t1, tf) - weight(m, t0, tf)) / z;
 }
+
+// A finite command can still give no finite R: a change past DBL_MAX (u from -1e308 to 1e308),
+// or a phase wd t past DBL_MAX (cos of it is NaN), or parts whose |R| is past it. Refuse it
+// rather than return NaN or inf.
+RValue finite_or_refuse(RValue r) {
+  if (!std::isfinite(std::abs(r.R)))
+    throw Error("the R-value overflows: the command's changes, or its times times wd, exceed the range of double");
+  return r;
+}
 }  // namespace
 
 RValue r_value(const PiecewiseLinear& command, const Mode& mode, double tf) {
@@ -52,7 +61,7 @@ RValue r_value(const PiecewiseLinear& command, const Mode& mode, double tf) {
   if (!k.empty()) sum += piece(mode, k[0].t, k[0].t, k[0].y, tf);  // from 0 before the first knot
   for (std::size_t i = 0; i + 1 < k.size(); ++i)
     sum += piece(mode, k[i].t, k[i + 1].t, k[i + 1].y - k[i].y, tf);
-  return {sum, tf};
+  return finite_or_refuse({sum, tf});
 }
 
 RValue r_value(const PiecewiseLinear& command, const Mode& mode) {
@@ -155,7 +164,7 @@ RValue r_value_uniform(double t0, double dt, std::span<const double> u, Interp i
   }
   std::complex<double> sum{(re[0] + re[1]) + (re[2] + re[3]), (im[0] + im[1]) + (im[2] + im[3])};
   if (!hold) sum *= expm1_over(mode.lambda() * dt);
-  return {u[0] * anchor.at(0) + sum, tf};
+  return finite_or_refuse({u[0] * anchor.at(0) + sum, tf});
 }
 
 PiecewiseLinear LaplaceCommand::to_piecewise_linear() const {
@@ -208,7 +217,7 @@ RValue r_value_laplace(const LaplaceCommand& command, const Mode& mode) {
   cplx ramps{0.0, 0.0};
   for (const auto& r : command.ramps) ramps += r.slope * weight(mode, r.t0, tf);
   sum -= ramps / mode.lambda();
-  return {sum, tf};
+  return finite_or_refuse({sum, tf});
 }
 
 }  // namespace posicast

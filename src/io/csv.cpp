@@ -42,7 +42,7 @@ std::optional<double> parse_double(std::string_view text) {
 CsvReader::CsvReader(const std::string& path) : path_(path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Error(fmt::format("{}: is a directory", path));
-  file_ = path == "-" ? stdin : std::fopen(path.c_str(), "rb");
+  file_.reset(path == "-" ? stdin : std::fopen(path.c_str(), "rb"));
   if (file_ == nullptr) throw Error(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
   if (!read_line()) throw Error(fmt::format("{}: file is empty (expected a header row, then rows t,u)", path));
   if (line_.rfind("\xEF\xBB\xBF", 0) == 0) line_.erase(0, 3);  // a UTF-8 byte-order mark
@@ -53,8 +53,8 @@ CsvReader::CsvReader(const std::string& path) : path_(path) {
                             printable(line_)));
 }
 
-CsvReader::~CsvReader() {
-  if (file_ != nullptr && file_ != stdin) std::fclose(file_);
+void CsvReader::Closer::operator()(std::FILE* f) const noexcept {
+  if (f != stdin) std::fclose(f);
 }
 
 // Lines end at LF, CR LF or a lone CR.
@@ -63,7 +63,7 @@ bool CsvReader::read_line() {
   bool any = false;
   for (;;) {
     if (pos_ == len_) {
-      len_ = std::fread(buffer_.data(), 1, buffer_.size(), file_);
+      len_ = std::fread(buffer_.data(), 1, buffer_.size(), file_.get());
       pos_ = 0;
       if (len_ == 0) break;
     }

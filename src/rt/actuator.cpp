@@ -8,6 +8,10 @@ std::string_view block_name(const Block& block) noexcept {
   return names[block.index()];
 }
 
+double block_parameter(const Block& block) noexcept {
+  return std::visit([](const auto& b) noexcept { return b.parameter(); }, block);
+}
+
 namespace {
 // Appends B::make(x) to the chain; false (with the status) if x is invalid.
 template <class B>

@@ -15,8 +15,8 @@ const char* message(Status status) noexcept {
     case Status::bad_dt: return "dt must be a finite number > 0";
     case Status::history_too_long:
       return "dt is too small for this shaper: its history would exceed 256 MiB (2^24 samples of delay)";
-    case Status::bad_deadzone_width: return "dead-zone width d must be a finite number >= 0";
-    case Status::bad_inverse_width: return "inverse dead-zone width d_m must be a finite number >= 0";
+    case Status::bad_deadzone_width: return "dead-zone width d must be a number in [0, 1e150]";
+    case Status::bad_inverse_width: return "inverse dead-zone width d_m must be a number in [0, 1e150]";
     case Status::bad_saturation_limit: return "saturation limit must be a finite number > 0";
     case Status::bad_rate_limit: return "rate limit must be a finite number > 0";
     case Status::bad_K: return "K must be a finite number > 0";

@@ -193,3 +193,30 @@ TEST(RValue, UniformSamplesRefuseNonFiniteSamplesWhereverTheyAre) {
     }
   }
 }
+
+TEST(RValue, AFiniteCommandWithoutAFiniteRIsRefused) {
+  // Fuzz finding K1 (tests/fuzz/README.md): a change past DBL_MAX, or a phase wd t past DBL_MAX,
+  // gave NaN or inf without an error. Every path must refuse them, and stay finite just inside.
+  const Mode m(2.0, 0.0);
+  const double big = 1e308;
+  const std::vector<double> t = {0.0, 1.0};
+  const std::vector<double> wide = {-big, big};   // a change of 2e308
+  const std::vector<double> late_t = {0.0, 1e308};  // wd t = 2e308 at the second sample
+  const std::vector<double> step = {0.0, 1.0};
+  const auto refused = [](auto&& f) {
+    try {
+      const RValue r = f();
+      ADD_FAILURE() << "no error, R = " << r.R;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("R-value overflows"), std::string::npos) << e.what();
+    }
+  };
+  refused([&] { return r_value(t, wide, Interp::hold, m); });
+  refused([&] { return r_value(t, wide, Interp::linear, m); });
+  refused([&] { return r_value(late_t, step, Interp::hold, m); });
+  refused([&] { return r_value_uniform(0.0, 1.0, wide, Interp::hold, m); });
+  refused([&] { return r_value_laplace({{{0.0, big}, {std::numbers::pi, big}}, {}}, m); });  // phases 0 and 2 pi
+  // Just inside: a change of 1e308 at wd t = 1e300 has |R| = 1e308 (zeta = 0: no decay).
+  const std::vector<double> inside = {0.0, big};
+  EXPECT_NEAR(r_value(std::vector<double>{0.0, 0.5e300}, inside, Interp::hold, m).magnitude() / big, 1.0, 1e-15);
+}

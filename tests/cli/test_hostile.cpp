@@ -185,6 +185,12 @@ TEST_F(Hostile, MessagesSayWhatWasWrong) {
   expect_usage_error({"crane", "--experiment", "trace", "--noise", "1e308", "--out", path("o.csv")},
                      "camera noise must be at most 1000 m");
   expect_usage_error({"shaper", "--freq", "1.6e8"}, "159154943] Hz");
+  // Fuzz finding K2: widths past 1e150 overflowed a block for a finite command.
+  expect_usage_error({"predict", "--freq", "0.25", "--step", "1", "--inverse", "1e300"}, "--inverse");
+  expect_usage_error({"predict", "--freq", "0.25", "--step", "1", "--deadzone", "2e150"}, "[0, 1e150]");
+  // Fuzz finding K1: a command whose R-value overflows is refused, not printed as inf.
+  expect_usage_error({"predict", "--freq", "0.25", "--shaper", "none", "--command", file("big.csv", "t,u\n0,-1e308\n1,1e308\n")},
+                     "R-value overflows");
   EXPECT_EQ(run({"shaper", "--freq", "159154943"}).code, 0);
   // 100 KB of arbitrary bytes are not echoed back.
   const std::string junk = "\xff\xfe" + std::string(100000, 'a');

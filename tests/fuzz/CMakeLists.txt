@@ -56,6 +56,7 @@ target_link_libraries(fuzz_csv PRIVATE posicast::io fmt::fmt)
 target_link_libraries(fuzz_options PRIVATE posicast_app)
 target_link_libraries(fuzz_command_rvalue PRIVATE posicast::analysis)
 target_link_libraries(fuzz_streams PRIVATE posicast::analysis)
+target_include_directories(fuzz_streams PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)  # tests/counting_new.hpp
 target_link_libraries(fuzz_design PRIVATE posicast::rt)
 add_custom_target(fuzz_targets DEPENDS ${POSICAST_FUZZ_TARGETS})
 

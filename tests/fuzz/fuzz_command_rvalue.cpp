@@ -7,8 +7,8 @@
 //
 // Two regimes, chosen by the first byte:
 //  - wild (odd first byte): every number is Bytes::raw(), any double. posicast::Error is an
-//    accepted outcome; when none is thrown, |R| must be finite. (Known finding K1, tolerated unless
-//    FUZZ_STRICT is set: not so when |t| wd or the sum of the signal's changes is near DBL_MAX.)
+//    accepted outcome; when none is thrown, |R| must be finite (finding K1, fixed: r_value
+//    refuses a finite signal whose R overflows; tests/analysis/test_r_value.cpp).
 //  - moderate (even first byte): numbers in the ranges below, where no Error may be thrown and R
 //    must agree with two independent computations:
 //      wn in [0.2, 20] rad/s, zeta in [0, 0.5], 1..24 samples, t0 in [0, 2] s, steps in
@@ -136,22 +136,6 @@ Laplace to_laplace(const PiecewiseLinear& signal, const Mode& mode, double tf) {
   return l;
 }
 
-// Known finding K1 (README): r_value gives a non-finite R, without an Error, for a finite signal
-// whose phase wd t overflows (|t| wd > DBL_MAX: cos(inf) is NaN) or whose jumps and rises sum past
-// DBL_MAX. Tolerated there (wild regime only) unless FUZZ_STRICT is set.
-fuzz::Known k1_overflow("K1: r_value non-finite for a finite signal near overflow");
-
-bool near_overflow(const PiecewiseLinear& signal, const Mode& mode) {
-  constexpr double big = std::numeric_limits<double>::max() / 16;
-  double rise = 0.0, prev = 0.0;
-  for (const Knot& k : signal.knots()) {
-    if (!(std::abs(k.t) * mode.wd() <= big)) return true;
-    rise += std::abs(k.y - prev);
-    prev = k.y;
-  }
-  return !(rise <= big);
-}
-
 fuzz::Margin laplace_margin("eq. (9) vs r_value"), plant_margin("exact plant vs |R|");
 
 void moderate_checks(const Input& x, const Mode& mode, const PiecewiseLinear& signal, const RValue& r) {
@@ -207,10 +191,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const PiecewiseLinear command = PiecewiseLinear::from_samples(x.t, x.u, x.interp);
     const PiecewiseLinear signal = exact_output(*chain, shape(command, *shaper));
     const RValue r = r_value(signal, *mode);
-    if (x.wild && !(std::isfinite(r.magnitude()) && std::isfinite(r.tf)) && near_overflow(signal, *mode)) {
-      k1_overflow.met();
-      return 0;
-    }
     FUZZ_CHECK(std::isfinite(r.magnitude()) && std::isfinite(r.tf), "r_value gave |R| = %.17g at t_f = %.17g without an Error",
                r.magnitude(), r.tf);
     if (!x.wild) moderate_checks(x, *mode, signal, r);

@@ -9,8 +9,8 @@
 //    tabs are skipped; every other line is exactly "t,u", both parse_double numbers, t strictly
 //    increasing; at least one row. Same outcome, the same rows bit for bit, and an error about a
 //    row names path:line: of that row;
-//  - no file descriptor is left open (known finding K3, tolerated unless FUZZ_STRICT is set: not
-//    so when the constructor throws);
+//  - no file descriptor is left open, whether it succeeds or throws (finding K3, fixed;
+//    tests/io/test_csv.cpp);
 //  - every number read is finite and comes back from its shortest form (std::to_chars and fmt's
 //    "{}", which CsvWriter writes) through parse_double, bit for bit;
 //  - parse_double on the raw bytes: a finite number or nothing; it round-trips as above, and it
@@ -161,11 +161,6 @@ int lowest_free_fd() {
   return fd;
 }
 
-// Known finding K3 (README): when CsvReader's constructor throws after opening the file (an empty
-// file, a numeric header), the FILE and its descriptor are never closed. Tolerated (the leaked
-// descriptor is closed here, so a long run does not run out of them) unless FUZZ_STRICT is set.
-fuzz::Known k3_fd_leak("K3: CsvReader leaks its FILE when its constructor throws");
-
 void read_and_compare(MemFile& file, std::string_view bytes) {
   const std::string& path = file.write(bytes);
   const Expectation want = reference(bytes);
@@ -179,12 +174,8 @@ void read_and_compare(MemFile& file, std::string_view bytes) {
   } catch (const Error& e) {
     error = e.what();
   }
-  if (lowest_free_fd() != free_fd) {
-    FUZZ_CHECK(!ok && (want.error_line <= 1), "a file descriptor leaked (read_samples %s, error '%.200s')",
-               ok ? "succeeded" : "threw", error.c_str());
-    k3_fd_leak.met();
-    close(free_fd);
-  }
+  FUZZ_CHECK(lowest_free_fd() == free_fd, "a file descriptor leaked (read_samples %s, error '%.200s')",
+             ok ? "succeeded" : "threw", error.c_str());
   FUZZ_CHECK(ok == want.ok, "read_samples %s, the reference %s (line %zu); error '%.200s'", ok ? "succeeds" : "throws",
              want.ok ? "succeeds" : "expects an error", want.error_line, error.c_str());
   if (!ok) {

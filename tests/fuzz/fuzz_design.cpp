@@ -23,7 +23,7 @@
 //    whenever the shaper's |gain| >= 0.1 sum |a|.
 //  - rate_limit_for_K / K_for_rate_limit (eq. 19): on success finite and > 0, |H| K / T (resp.
 //    T rate / |H|) to an ulp, and the round trip gives K back to 1e-12 when nothing is subnormal.
-//  - the blocks' make(): ok exactly when valid::non_negative (widths) / valid::positive (limits).
+//  - the blocks' make(): ok exactly when 0 <= width <= 1e150 / valid::positive (limits).
 //  - message(status) is a non-empty string for every status met.
 #include <algorithm>
 #include <cmath>
@@ -266,8 +266,10 @@ void run(fuzz::Bytes& in) {
   const double K = in.any(), H = in.any(), T = in.any();
   check_eq19(K, H, T);
   const double x = in.any();
-  check_block<DeadZone>(x, valid::non_negative);
-  check_block<InverseDeadZone>(x, valid::non_negative);
+  // Widths: 0 <= x <= 1e150 (written out here, not valid::width; NaN fails both comparisons).
+  constexpr auto width = [](double w) noexcept { return w >= 0.0 && w <= 1e150; };
+  check_block<DeadZone>(x, width);
+  check_block<InverseDeadZone>(x, width);
   check_block<Saturation>(x, valid::positive);
   check_block<RateLimiter>(x, valid::positive);
 }

@@ -21,8 +21,8 @@
 //    earlier sample (a rate limiter holds its state, and the rounding of the largest value it
 //    held): a few roundings of the largest magnitude involved, the promise of
 //    tests/rt/test_chain_stream.cpp. Also
-//    stage_out[last] == the returned value. The chain runs on the shaped samples. (Known finding
-//    K2, tolerated unless FUZZ_STRICT is set: a block overflowing on the staged path only.)
+//    stage_out[last] == the returned value. The chain runs on the shaped samples. (Finding K2,
+//    fixed: widths are at most 1e150, so no block overflows; tests/rt/test_chain_stream.cpp.)
 //  - PlantStream (moderate regime, finite samples): each step equals SecondOrderPlant::advance
 //    over dt from the stream's previous state, to 1e-12 of max(1, |x1| wn^2, |x2| wn, |u|);
 //  - reset(): every stream, reset, gives its first outputs again bit for bit;
@@ -44,6 +44,7 @@
 #include <variant>
 #include <vector>
 
+#include "counting_new.hpp"  // tests/: counts this thread's allocations
 #include "fuzz_support.hpp"
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/chain_stream.hpp"
@@ -52,47 +53,6 @@
 #include "posicast/rt/shaper.hpp"
 #include "posicast/rt/shaper_stream.hpp"
 
-// Counts every heap allocation of this thread (libFuzzer's own threads do not count).
-namespace {
-thread_local long t_allocations = 0;
-void* counted(std::size_t n) noexcept {
-  ++t_allocations;
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* counted_or_throw(std::size_t n) {
-  if (void* p = counted(n)) return p;
-  throw std::bad_alloc();
-}
-void* counted_aligned(std::size_t n, std::align_val_t al) noexcept {
-  ++t_allocations;
-  const std::size_t a = static_cast<std::size_t>(al);
-  return std::aligned_alloc(a, (std::max<std::size_t>(n, 1) + a - 1) / a * a);
-}
-void* counted_aligned_or_throw(std::size_t n, std::align_val_t al) {
-  if (void* p = counted_aligned(n, al)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-void* operator new(std::size_t n) { return counted_or_throw(n); }
-void* operator new[](std::size_t n) { return counted_or_throw(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted(n); }
-void* operator new(std::size_t n, std::align_val_t a) { return counted_aligned_or_throw(n, a); }
-void* operator new[](std::size_t n, std::align_val_t a) { return counted_aligned_or_throw(n, a); }
-void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return counted_aligned(n, a); }
-void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return counted_aligned(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
 
 using namespace posicast;
 
@@ -211,18 +171,6 @@ Config decode(fuzz::Bytes& in) {
   return c;
 }
 
-double parameter(const Block& b) {
-  return std::visit(
-      [](const auto& blk) -> double {
-        using T = std::decay_t<decltype(blk)>;
-        if constexpr (std::is_same_v<T, DeadZone>) return blk.d();
-        else if constexpr (std::is_same_v<T, InverseDeadZone>) return blk.d_m();
-        else if constexpr (std::is_same_v<T, Saturation>) return blk.limit();
-        else return blk.rate();
-      },
-      b);
-}
-
 void describe(const Config& c) {
   std::fprintf(stderr, "%s regime, placement %s%s, dt %.17g\n", c.wild ? "wild" : "moderate",
                c.placement == GridPlacement::split ? "split" : "nearest", c.in_place ? ", in place" : "", c.dt);
@@ -231,52 +179,31 @@ void describe(const Config& c) {
     for (const Impulse& p : c.shaper->impulses()) std::fprintf(stderr, "  impulse t %.17g a %.17g\n", p.t, p.a);
   if (c.chain)
     for (const Block& b : c.chain->blocks())
-      std::fprintf(stderr, "  block %s %.17g\n", std::string(block_name(b)).c_str(), parameter(b));
+      std::fprintf(stderr, "  block %s %.17g\n", std::string(block_name(b)).c_str(), block_parameter(b));
   for (std::size_t k = 0; k < c.u.size(); ++k) std::fprintf(stderr, "  u[%zu] = %a\n", k, c.u[k]);
 }
 
 fuzz::Margin chain_margin("ChainStream step(u) vs step(u, stage_out)"), plant_margin("PlantStream vs advance()");
 
-// Known finding K2 (README): a static block whose output overflows to +-inf for a finite input
-// (an inverse dead-zone of 1e300 on 1.7e308) makes step(u, stage_out) infinite where the fused
-// step(u), whose offsets cancel first, stays finite. Once met, the two paths may differ for the
-// rest of the run (the limiters' states), so the comparison stops there.
-fuzz::Known k2_overflow("K2: ChainStream, a block overflows on the staged path only");
-
-bool staged_overflow(double u, const double* stages, std::size_t nstages) {
-  double in = u;
-  for (std::size_t i = 0; i < nstages; ++i) {
-    if (std::isfinite(in) && std::isinf(stages[i])) return true;
-    in = stages[i];
-  }
-  return false;
-}
-
 // scale: the largest finite magnitude met so far (inputs and every stage output): a rate limiter
-// carries its state, and with it the rounding of the largest value it held. False when the paths
-// parted by known finding K2 (stop comparing).
-bool check_chain_pair(double u, double y, double z, const double* stages, std::size_t nstages, std::size_t k,
+// carries its state, and with it the rounding of the largest value it held.
+void check_chain_pair(double u, double y, double z, const double* stages, std::size_t nstages, std::size_t k,
                       double& scale) {
   FUZZ_CHECK(nstages == 0 || fuzz::same_bits(stages[nstages - 1], z), "sample %zu: step(u, stage_out) returned %a, its last stage %a",
              k, z, stages[nstages - 1]);
   if (std::isfinite(u)) scale = std::max(scale, std::abs(u));
   for (std::size_t i = 0; i < nstages; ++i)
     if (std::isfinite(stages[i])) scale = std::max(scale, std::abs(stages[i]));
-  if (!fuzz::same_bits(y, z) && staged_overflow(u, stages, nstages)) {
-    k2_overflow.met();
-    return false;
-  }
   FUZZ_CHECK(std::isnan(y) == std::isnan(z), "sample %zu: u = %a: step(u) = %a, step(u, stage_out) = %a (NaN on one side)", k,
              u, y, z);
-  if (std::isnan(y)) return true;
+  if (std::isnan(y)) return;
   if (std::isinf(y) || std::isinf(z)) {
     FUZZ_CHECK(y == z, "sample %zu: u = %a: step(u) = %a, step(u, stage_out) = %a (an infinity on one side)", k, u, y, z);
-    return true;
+    return;
   }
   chain_margin.record(std::abs(y - z), 4e-15 * scale);
   FUZZ_CHECK(std::abs(y - z) <= 4e-15 * scale, "sample %zu: u = %a: step(u) = %.17g, step(u, stage_out) = %.17g, diff %.3g > 4e-15 * %.3g",
              k, u, y, z, std::abs(y - z), scale);
-  return true;
 }
 
 }  // namespace
@@ -318,7 +245,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<double> stages(std::max<std::size_t>(1, c.chain ? c.chain->blocks().size() : 0));
   const bool check_plant = !c.wild && plant.has_value();
 
-  const long before = t_allocations;
+  const long before = posicast::test::allocations();
 
   // Shaper: process() over the chunks against step().
   if (by_block) {
@@ -343,11 +270,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Chain: the fused path against the blocks one by one.
   if (fused) {
     double scale = 1.0;
-    bool compare = true;
     for (std::size_t k = 0; k < n; ++k) {
       const double y = fused->step(shaped[k]);
       const double z = staged->step(shaped[k], stages.data());
-      if (compare) compare = check_chain_pair(shaped[k], y, z, stages.data(), staged->size(), k, scale);
+      check_chain_pair(shaped[k], y, z, stages.data(), staged->size(), k, scale);
       driven[k] = y;
     }
   } else {
@@ -399,7 +325,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
 
-  const long after = t_allocations;
+  const long after = posicast::test::allocations();
   FUZZ_CHECK(after == before, "%ld heap allocations in the sample loops (must be none)", after - before);
   return 0;
 }

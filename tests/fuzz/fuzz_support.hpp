@@ -33,30 +33,6 @@ inline bool verbose() noexcept {
   return v;
 }
 
-// A known finding: a violated check that is already reported (tests/fuzz/README.md, "Known
-// findings") and that the target tolerates, so that it does not stop every run, unless FUZZ_STRICT
-// is set: then it fails like any other check. Counted, and printed at exit under FUZZ_STATS.
-inline bool strict() noexcept {
-  static const bool v = std::getenv("FUZZ_STRICT") != nullptr;
-  return v;
-}
-class Known {
- public:
-  explicit Known(const char* name) noexcept : name_(name) {}
-  ~Known() {
-    if (std::getenv("FUZZ_STATS") != nullptr) std::fprintf(stderr, "known finding %s: met %ld times\n", name_, count_);
-  }
-  // Records one occurrence; aborts under FUZZ_STRICT.
-  void met() noexcept {
-    ++count_;
-    FUZZ_CHECK(!strict(), "known finding %s (FUZZ_STRICT is set)", name_);
-  }
-
- private:
-  const char* name_;
-  long count_ = 0;
-};
-
 // The largest err/tol a check met (err/tol <= 1 always holds, else the check failed), printed at
 // exit when FUZZ_STATS is set: how close to its tolerance a check came, e.g. over a corpus with
 // FUZZ_STATS=1 ./fuzz_streams -runs=0 corpus/. Only records, never allocates.
@@ -141,7 +117,7 @@ class Bytes {
                               1e-300,
                               1e300,
                               1e150,
-                              -1e150,
+                              std::nextafter(1e150, 1e300),  // just past valid::max_width
                               L::epsilon(),
                               6.283185307179586,
                               0.25,

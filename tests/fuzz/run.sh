@@ -17,7 +17,9 @@ jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 targets=(fuzz_csv fuzz_options fuzz_command_rvalue fuzz_streams fuzz_design)
 
 start=$(date +%s)
-CC=clang CXX=clang++ cmake -S tests/fuzz -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+# FUZZ_CMAKE_ARGS: more configure options, split at blanks (e.g. -DPOSICAST_BUILD_SIM=OFF).
+# shellcheck disable=SC2086
+CC=clang CXX=clang++ cmake -S tests/fuzz -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo ${FUZZ_CMAKE_ARGS:-} >/dev/null
 if [ "$mode" = soak ]; then
   cmake --build "$build" -j "$jobs" --target posicast_soak
   exec "$build/posicast-soak" "${2:-1e9}"

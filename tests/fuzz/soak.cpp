@@ -121,15 +121,7 @@ Segment configure(double amplitude) {
                 s.plant == PlantKind::oscillator ? "oscillator" : "crane");
   s.text = buf;
   for (const Block& b : s.chain.blocks()) {
-    const double p = std::visit(
-        [](const auto& blk) -> double {
-          using T = std::decay_t<decltype(blk)>;
-          if constexpr (std::is_same_v<T, DeadZone>) return blk.d();
-          else if constexpr (std::is_same_v<T, InverseDeadZone>) return blk.d_m();
-          else if constexpr (std::is_same_v<T, Saturation>) return blk.limit();
-          else return blk.rate();
-        },
-        b);
+    const double p = block_parameter(b);
     std::snprintf(buf, sizeof buf, " %s(%.17g)", std::string(block_name(b)).c_str(), p);
     s.text += buf;
   }

@@ -106,3 +106,23 @@ TEST_F(Csv, AnAbandonedOutputLeavesNothingAndANewFileGetsTheUmaskMode) {
   EXPECT_TRUE(Output("-").direct());
   EXPECT_TRUE(Output("/dev/null").direct());
 }
+
+// Fuzz finding K3 (tests/fuzz/README.md): a constructor that threw after opening the file left
+// its FILE and descriptor open. The lowest free descriptor is what the next open() gets.
+TEST_F(Csv, AReaderThatRefusesItsFileClosesIt) {
+  const auto lowest_free_fd = [] {
+    const int fd = ::dup(0);
+    ::close(fd);
+    return fd;
+  };
+  const std::string empty = write("empty.csv", "");
+  const std::string numeric_header = write("numeric.csv", "0,1\n1,2\n");
+  const std::string good = write("good.csv", "t,u\n0,1\n");
+  const int before = lowest_free_fd();
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NE(error_of(empty).find("file is empty"), std::string::npos);
+    EXPECT_NE(error_of(numeric_header).find("expected a header row"), std::string::npos);
+    EXPECT_EQ(error_of(good), "");
+  }
+  EXPECT_EQ(lowest_free_fd(), before);
+}

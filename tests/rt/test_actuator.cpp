@@ -182,3 +182,10 @@ TEST(Chain, StagesAndStreamingAgreeOnHeldInput) {
   EXPECT_EQ(block_name(chain.blocks()[0]), "inverse_deadzone");
   EXPECT_EQ(block_name(Block(RateLimiter(1.0))), "rate_limit");
 }
+
+TEST(Block, ParameterIsWhatTheBlockNamesIt) {
+  EXPECT_EQ(block_parameter(Block(DeadZone(0.25))), DeadZone(0.25).d());
+  EXPECT_EQ(block_parameter(Block(InverseDeadZone(0.5))), 0.5);
+  EXPECT_EQ(block_parameter(Block(Saturation(2.0))), Saturation(2.0).limit());
+  EXPECT_EQ(block_parameter(Block(RateLimiter(3.0))), RateLimiter(3.0).rate());
+}

@@ -174,18 +174,34 @@ TEST(ChainStream, ANanSampleHoldsEveryLimiterOnBothPaths) {
   }
 }
 
-TEST(ChainStream, DeadZonesWhoseWidthsOverflowAgreeOnBothPaths) {
-  // The widths add up past DBL_MAX: the fused offset must not turn -inf into NaN.
+TEST(ChainStream, WidestDeadZonesNeverOverflowAndAgreeOnBothPaths) {
+  // Fuzz finding K2 (tests/fuzz/README.md): an inverse dead-zone of 1e300 then a dead-zone of
+  // 1e300 gave inf block by block at u = DBL_MAX and DBL_MAX fused. Widths are now at most
+  // valid::max_width = 1e150, below half an ulp of DBL_MAX: a finite input stays finite through
+  // any run of such blocks, and both paths agree.
+  EXPECT_EQ(DeadZone::make(1e300).status(), Status::bad_deadzone_width);
+  EXPECT_EQ(make_drive_chain({.inverse = 1e300, .deadzone = 1e300}).status(), Status::bad_inverse_width);
+  EXPECT_TRUE(DeadZone::make(valid::max_width).ok());
   const double inf = std::numeric_limits<double>::infinity();
-  const Chain chain({DeadZone(1e308), DeadZone(std::numeric_limits<double>::max())});
-  ChainStream fast(chain, 0.01);
-  ChainStream staged(chain, 0.01);
-  double out[2];
-  for (const double x : {-inf, inf, -1e308, 0.0, 1.7e308, std::numeric_limits<double>::max()}) {
-    const double a = fast.step(x);
-    const double b = staged.step(x, out);
-    EXPECT_EQ(a, b) << x;
-    EXPECT_EQ(a, x == -inf ? -inf : x == inf ? inf : 0.0) << x;
+  const double max = std::numeric_limits<double>::max();
+  const double w = valid::max_width;
+  const std::vector<Chain> chains = {Chain({InverseDeadZone(w), DeadZone(w)}), Chain({DeadZone(w), InverseDeadZone(w)}),
+                                     Chain({InverseDeadZone(w), InverseDeadZone(w), DeadZone(w)}),
+                                     Chain({DeadZone(w), DeadZone(w), Saturation(max)})};
+  for (const Chain& chain : chains) {
+    ChainStream fast(chain, 0.01);
+    ChainStream staged(chain, 0.01);
+    double out[3];
+    for (const double x : {-inf, -max, -1.7e308, -w, -0.5 * w, 0.0, 0.5 * w, w, 2.5 * w, 1.7e308, max, inf}) {
+      const double a = fast.step(x);
+      const double b = staged.step(x, out);
+      if (std::isfinite(x)) {
+        EXPECT_TRUE(std::isfinite(a) && std::isfinite(b)) << x << " -> " << a << ", " << b;
+        EXPECT_NEAR(a, b, 4e-15 * std::max(std::abs(x), w)) << x;
+      } else {
+        EXPECT_EQ(a, b) << x;
+      }
+    }
   }
 }
 

@@ -52,6 +52,7 @@ void factories_refuse_bad_parameters() {
   expect_status(ShaperStream::make(zv, 1e-12), Status::history_too_long, "shaper stream dt = 1e-12");
   expect_status(DeadZone::make(-1.0), Status::bad_deadzone_width, "dead-zone d = -1");
   expect_status(InverseDeadZone::make(nan), Status::bad_inverse_width, "inverse d_m = NaN");
+  expect_status(InverseDeadZone::make(1e300), Status::bad_inverse_width, "inverse d_m = 1e300 (fuzz finding K2)");
   expect_status(Saturation::make(0.0), Status::bad_saturation_limit, "saturation 0");
   expect_status(RateLimiter::make(-inf), Status::bad_rate_limit, "rate limit -inf");
   expect_status(make_drive_chain({.inverse = 0.1, .deadzone = -1.0}), Status::bad_deadzone_width,

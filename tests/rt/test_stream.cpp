@@ -18,32 +18,7 @@
 #include "posicast/rt/status.hpp"
 #include "support.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Counts every heap allocation of this test binary. All the unaligned forms are replaced
-// together, so that every new is paired with this file's delete (ASan checks the pairing).
-namespace {
-void* counted_alloc(std::size_t n) noexcept {
-  ++g_allocations;
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* counted_alloc_or_throw(std::size_t n) {
-  if (void* p = counted_alloc(n)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-void* operator new(std::size_t n) { return counted_alloc_or_throw(n); }
-void* operator new[](std::size_t n) { return counted_alloc_or_throw(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted_alloc(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted_alloc(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+#include "counting_new.hpp"  // this binary's allocations, counted
 
 using namespace posicast;
 constexpr double pi = std::numbers::pi;
@@ -160,20 +135,20 @@ TEST(RealTime, NoHeapAllocationPerSample) {
   double sink = 0.0;
   std::vector<double> in(4096, 1.0), out(4096);
   ShaperStream block(zv_shaper(m), dt);
-  const long before = g_allocations.load();
+  const long before = test::allocations();
   for (int k = 0; k < 250; ++k) block.process(in.data(), out.data(), in.size());  // 10^6 samples
   for (int k = 0; k < 1000000; ++k) {
     const double u = (k / 1000) % 2 == 0 ? 1.0 : -0.5;
     sink += plant.step(drive.step(shaper.step(u), stages));
     sink += drive.step(u);
   }
-  const long after = g_allocations.load();
+  const long after = test::allocations();
   EXPECT_EQ(after - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
-  const long before_count = g_allocations.load();
+  const long before_count = test::allocations();
   void* probe = ::operator new(16);  // the counter does count
   ::operator delete(probe);
-  EXPECT_EQ(g_allocations.load() - before_count, 1);
+  EXPECT_EQ(test::allocations() - before_count, 1);
 }
 
 TEST(ShaperStream, EveryTapLayoutIsExactAndTheBlockApiGivesTheSameBits) {

@@ -3,7 +3,8 @@
 //   R = exp(-sigma t_f) * integral_0^{t_f} y'(t) exp(lambda t) dt,   lambda = sigma + i wd.
 // |R| = P_ynp / P_unit (eq. 8): residual amplitude at t_f relative to a unit step's at t = 0.
 // Contract: R in command units; times in s. O(segments) (r_value_uniform: O(samples), a few
-// multiplications each). Throws Error on non-finite input; PhasorSequence::next() is noexcept.
+// multiplications each). Throws Error on non-finite input, and when a finite command has no finite
+// R (a change or wd t past DBL_MAX): never returns NaN or inf. PhasorSequence::next() is noexcept.
 #include <complex>
 #include <cstdint>
 #include <span>

@@ -4,6 +4,7 @@
 // Errors name file:line:column.
 // Contract: a reader or writer per thread; memory O(one block of 64 KiB), whatever the file's size.
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -26,7 +27,6 @@ class CsvReader {
   // Opens the file ("-": standard input) and reads the header. Throws Error if it is missing,
   // empty or has no header. The input is read once, front to back (a FIFO works).
   explicit CsvReader(const std::string& path);
-  ~CsvReader();
   CsvReader(const CsvReader&) = delete;
   CsvReader& operator=(const CsvReader&) = delete;
 
@@ -37,7 +37,12 @@ class CsvReader {
 
  private:
   std::string path_;
-  std::FILE* file_ = nullptr;
+  struct Closer {  // closes what it opened, never stdin
+    void operator()(std::FILE* f) const noexcept;
+  };
+  // Owned from the moment it is opened, so a constructor that throws (an empty file, no header)
+  // still closes it.
+  std::unique_ptr<std::FILE, Closer> file_;
   std::string line_;
   std::vector<char> buffer_ = std::vector<char>(1 << 16);  // read in blocks, split lines in memory
   std::size_t pos_ = 0;

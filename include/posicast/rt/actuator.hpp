@@ -29,6 +29,7 @@ class Parameter {
     b.value_ = x;
     return b;
   }
+  double parameter() const noexcept { return value_; }  // d, d_m, limit or rate, as the block names it
 
  protected:
   Parameter() noexcept = default;
@@ -37,8 +38,8 @@ class Parameter {
 }  // namespace detail
 
 // Dead-zone of width d (Fig. 2): 0 inside [-d, d], x - sgn(x) d outside.
-// make(d): Status::bad_deadzone_width unless d >= 0.
-class DeadZone : public detail::Parameter<DeadZone, Status::bad_deadzone_width, valid::non_negative> {
+// make(d): Status::bad_deadzone_width unless 0 <= d <= 1e150 (valid::width).
+class DeadZone : public detail::Parameter<DeadZone, Status::bad_deadzone_width, valid::width> {
  public:
 #if defined(__cpp_exceptions)
   explicit DeadZone(double d) : DeadZone(make(d).value()) {}
@@ -52,8 +53,8 @@ class DeadZone : public detail::Parameter<DeadZone, Status::bad_deadzone_width, 
 };
 
 // Inverse dead-zone, eq. (25): x + sgn(x) d_m, with 0 -> 0.
-// make(d_m): Status::bad_inverse_width unless d_m >= 0.
-class InverseDeadZone : public detail::Parameter<InverseDeadZone, Status::bad_inverse_width, valid::non_negative> {
+// make(d_m): Status::bad_inverse_width unless 0 <= d_m <= 1e150 (valid::width).
+class InverseDeadZone : public detail::Parameter<InverseDeadZone, Status::bad_inverse_width, valid::width> {
  public:
 #if defined(__cpp_exceptions)
   explicit InverseDeadZone(double d_m) : InverseDeadZone(make(d_m).value()) {}
@@ -99,6 +100,8 @@ using Block = std::variant<DeadZone, InverseDeadZone, Saturation, RateLimiter>;
 
 // "deadzone", "inverse_deadzone", "saturation", "rate_limit" (the CLI's column names).
 std::string_view block_name(const Block& block) noexcept;
+// The block's one parameter (d, d_m, limit or rate), e.g. to describe a chain.
+double block_parameter(const Block& block) noexcept;
 
 // Blocks applied in order; the paper's crane drive is {DeadZone{d}, RateLimiter{r}}.
 class Chain {

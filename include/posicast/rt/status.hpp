@@ -31,8 +31,8 @@ enum class Status : unsigned char {
   bad_impulse,            // an impulse with non-finite a, or t not finite and >= 0
   bad_dt,                 // sample step not finite or <= 0
   history_too_long,       // dt so small that a shaper's history would exceed 256 MiB
-  bad_deadzone_width,     // dead-zone width d not finite or < 0
-  bad_inverse_width,      // inverse dead-zone width d_m not finite or < 0
+  bad_deadzone_width,     // dead-zone width d not in [0, 1e150]
+  bad_inverse_width,      // inverse dead-zone width d_m not in [0, 1e150]
   bad_saturation_limit,   // saturation limit not finite or <= 0
   bad_rate_limit,         // rate limit not finite or <= 0
   bad_K,                  // K = T/t_r (eq. 19) not finite or <= 0
@@ -53,6 +53,11 @@ constexpr bool positive(double x) noexcept { return finite(x) && x > 0.0; }
 constexpr bool non_negative(double x) noexcept { return finite(x) && x >= 0.0; }
 constexpr bool damping_ratio(double zeta) noexcept { return finite(zeta) && zeta >= 0.0 && zeta < 1.0; }
 // [1e-9, 1e9] rad/s keeps wn^4 a normal double (the plant's particular solution divides by it).
+// A dead-zone or inverse dead-zone width: <= 1e150, far below half an ulp of DBL_MAX (~1e292),
+// so no finite command plus or minus it overflows, and the fused and the block-by-block chain
+// agree on every finite input (fuzz finding K2: 1e300 on 1.7e308 gave inf on one path only).
+constexpr double max_width = 1e150;
+constexpr bool width(double d) noexcept { return non_negative(d) && d <= max_width; }
 constexpr bool natural_frequency(double wn) noexcept { return finite(wn) && wn >= 1e-9 && wn <= 1e9; }
 }  // namespace valid
 
