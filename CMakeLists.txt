@@ -64,7 +64,8 @@ function(posicast_layer name)
   target_compile_options(posicast_${name} PRIVATE ${POSICAST_WARNINGS} ${POSICAST_ALIGN})
 endfunction()
 
-set(POSICAST_RT_SOURCES src/rt/status.cpp src/rt/mode.cpp src/rt/shaper.cpp src/rt/shaper_stream.cpp
+set(POSICAST_RT_SOURCES src/rt/status.cpp src/rt/mode.cpp src/rt/shaper.cpp src/rt/shaper_families.cpp
+    src/rt/shaper_ei.cpp src/rt/shaper_si.cpp src/rt/shaper_stream.cpp
     src/rt/actuator.cpp src/rt/chain_stream.cpp src/rt/plant.cpp)
 posicast_layer(rt SOURCES ${POSICAST_RT_SOURCES})
 if(POSICAST_RT_ONLY)

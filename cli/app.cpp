@@ -34,10 +34,18 @@ void subcommand(CLI::App& app, Execution mode_, const char* name, const char* he
 }  // namespace
 
 void add_commands(CLI::App& app, Execution mode_) {
-  struct ShaperOpts { ModeOptions mode; ShaperOptions shaper; };
-  subcommand<ShaperOpts>(app, mode_, "shaper", "design a shaper (eqs. 1-4) and print its impulses",
-      [](CLI::App& sub, ShaperOpts& o) { o.mode.add(sub); o.shaper.add(sub); },
-      [](const ShaperOpts& o) { return shaper_report({o.mode.mode(), o.shaper.type}); });
+  struct ShaperOpts { ModeOptions mode; ShaperOptions shaper; std::optional<double> dt; GridPlacement placement = GridPlacement::split; };
+  subcommand<ShaperOpts>(app, mode_, "shaper", "design a shaper of any family (one per mode, convolved) and print its impulses",
+      [](CLI::App& sub, ShaperOpts& o) {
+        o.mode.add(sub, true);
+        o.shaper.add(sub, false);
+        auto* dt = sub.add_option("--dt", o.dt, "also print the sampled taps at this step (s)")->transform(number(check::positive));
+        add_choice(sub, "--placement", o.placement, placements(), placement_name, "how off-grid impulses are sampled")->needs(dt);
+      },
+      [](const ShaperOpts& o) {
+        const std::vector<Mode> modes = o.mode.modes();
+        return shaper_report({modes, o.shaper.spec(modes.front()), o.dt, o.placement});
+      });
 
   struct PredictOpts {
     ModeOptions mode; ShaperOptions shaper; DriveOptions drive;
@@ -54,7 +62,8 @@ void add_commands(CLI::App& app, Execution mode_) {
         o.drive.add(sub);
       },
       [](const PredictOpts& o) {
-        PredictRequest r{o.mode.mode(), o.shaper.type, StepCommand{}, o.drive.drive};
+        const Mode plant = o.mode.mode();
+        PredictRequest r{plant, o.shaper.spec(plant), StepCommand{}, o.drive.drive};
         if (o.step) r.command = StepCommand{*o.step};
         else if (o.command) r.command = FileCommand{*o.command, o.interp};
         else throw Error("one of --step H or --command FILE is required");
@@ -64,7 +73,10 @@ void add_commands(CLI::App& app, Execution mode_) {
   struct ShapeOpts { ModeOptions mode; ShaperOptions shaper; StreamOptions stream; };
   subcommand<ShapeOpts>(app, mode_, "shape", "shape a sampled command with the real-time filter",
       [](CLI::App& sub, ShapeOpts& o) { o.mode.add(sub); o.shaper.add(sub); o.stream.add(sub); },
-      [](const ShapeOpts& o) { return shape_report({o.mode.mode(), o.shaper.type, o.stream.io}); });
+      [](const ShapeOpts& o) {
+        const Mode plant = o.mode.mode();
+        return shape_report({plant, o.shaper.spec(plant), o.stream.io});
+      });
 
   struct SimulateOpts {
     ModeOptions mode; ShaperOptions shaper; DriveOptions drive; StreamOptions stream; std::optional<double> tail;
@@ -80,7 +92,8 @@ void add_commands(CLI::App& app, Execution mode_) {
             ->transform(number(check::non_negative));
       },
       [](const SimulateOpts& o) {
-        return simulate_report({o.mode.mode(), o.shaper.type, o.drive.drive, o.stream.io, o.tail});
+        const Mode plant = o.mode.mode();
+        return simulate_report({plant, o.shaper.spec(plant), o.drive.drive, o.stream.io, o.tail});
       });
 
   subcommand<SweepRequest>(app, mode_, "sweep", "write the data of a theory figure (closed form and numeric R-value)",

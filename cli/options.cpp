@@ -41,29 +41,106 @@ CLI::Validator count(std::uint64_t lo) {
       "COUNT");
 }
 
-void ModeOptions::add(CLI::App& app) {
-  const auto hz = [](double f) -> std::string {
-    if (check::natural_frequency(2.0 * std::numbers::pi * f).empty()) return {};
-    return fmt::format("must be a finite frequency in [{:.9g}, {:.9g}] Hz, got {}", 1e-9 / (2.0 * std::numbers::pi),
-                       1e9 / (2.0 * std::numbers::pi), f);
-  };
-  auto* freq_opt = app.add_option("--freq", freq, "natural frequency (Hz)")->transform(number(hz));
-  auto* wn_opt = app.add_option("--wn", wn, "natural frequency (rad/s)")->transform(number(check::natural_frequency));
-  freq_opt->excludes(wn_opt);
-  app.add_option("--zeta", zeta, "damping ratio in [0, 1)")->transform(number(check::damping_ratio))
-      ->capture_default_str();
+namespace {
+std::string hz(double f) {
+  if (check::natural_frequency(2.0 * std::numbers::pi * f).empty()) return {};
+  return fmt::format("must be a finite frequency in [{:.9g}, {:.9g}] Hz, got {}", 1e-9 / (2.0 * std::numbers::pi),
+                     1e9 / (2.0 * std::numbers::pi), f);
 }
 
-Mode ModeOptions::mode() const {
-  if (freq) return Mode::from_hz(*freq, zeta);
-  if (wn) return Mode(*wn, zeta);
-  throw Error("one of --freq HZ or --wn RAD_PER_S is required");
+// --PREFIXfreq | --PREFIXwn and --PREFIXzeta, each once or (repeatable) once per mode.
+void add_modes(CLI::App& app, const std::string& prefix, const std::string& what, std::vector<double>& freq,
+               std::vector<double>& wn, std::vector<double>& zeta, bool repeatable) {
+  const std::string per = repeatable ? " (once per mode)" : "";
+  auto* f = app.add_option("--" + prefix + "freq", freq, what + "natural frequency (Hz)" + per)->transform(number(hz));
+  auto* w = app.add_option("--" + prefix + "wn", wn, what + "natural frequency (rad/s)" + per)
+                ->transform(number(check::natural_frequency));
+  auto* z = app.add_option("--" + prefix + "zeta", zeta, what + "damping ratio in [0, 1)" + (repeatable ? " (once, or once per mode)" : ""))
+                ->transform(number(check::damping_ratio));
+  f->excludes(w);
+  if (!repeatable)
+    for (auto* o : {f, w, z}) o->multi_option_policy(CLI::MultiOptionPolicy::Throw)->expected(1);
+  else
+    for (auto* o : {f, w, z}) o->allow_extra_args(false);
 }
 
-void ShaperOptions::add(CLI::App& app) {
+// One Mode per frequency; zeta once for all or once per mode. `flag`: the options' prefix.
+std::vector<Mode> make_modes(const std::vector<double>& freq, const std::vector<double>& wn,
+                             const std::vector<double>& zeta, const std::string& flag) {
+  const std::vector<double>& f = freq.empty() ? wn : freq;
+  if (zeta.size() > 1 && zeta.size() != f.size())
+    throw Error(fmt::format("--{}zeta: give it once, or once per --{}{} ({} of them), not {} times", flag, flag,
+                            freq.empty() ? "wn" : "freq", f.size(), zeta.size()));
+  std::vector<Mode> modes;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double z = zeta.empty() ? 0.0 : zeta[zeta.size() == 1 ? 0 : i];
+    modes.push_back(freq.empty() ? Mode(wn[i], z) : Mode::from_hz(freq[i], z));
+  }
+  return modes;
+}
+
+// "LO:HI", two finite numbers with 0 < LO < HI.
+CLI::Validator band_validator() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::size_t colon = text.find(':');
+        const auto lo = colon == std::string::npos ? std::nullopt : parse_double(std::string_view(text).substr(0, colon));
+        const auto hi = colon == std::string::npos ? std::nullopt : parse_double(std::string_view(text).substr(colon + 1));
+        if (!lo || !hi || !(*lo > 0.0 && *lo < *hi))
+          return fmt::format("expected LO:HI, frequency ratios with 0 < LO < HI, got '{}'", echo(text));
+        return {};
+      },
+      "LO:HI");
+}
+}  // namespace
+
+void ModeOptions::add(CLI::App& app, bool repeatable) { add_modes(app, "", "", freq, wn, zeta, repeatable); }
+
+std::vector<Mode> ModeOptions::modes() const {
+  if (freq.empty() && wn.empty()) throw Error("one of --freq HZ or --wn RAD_PER_S is required");
+  return make_modes(freq, wn, zeta, "");
+}
+
+Mode ModeOptions::mode() const { return modes().front(); }
+
+void ShaperOptions::add(CLI::App& app, bool design_modes) {
   // Two options rather than one with two names, so that an error names the one the user typed.
   auto* shaper = add_choice(app, "--shaper", type, designable_shaper_types(), shaper_type_name, "shaper family");
   add_choice(app, "--type", type, designable_shaper_types(), shaper_type_name, "the same as --shaper")->excludes(shaper);
+  app.add_option("--order", order, "zvd: the n of ZV-D^n (zvd 1, zvdd 2)")->check(CLI::Range(1u, 32u));
+  app.add_option("--vtol", vtol, "ei, 2hump_ei, 3hump_ei, si: tolerable vibration in (0, 1) (default 0.05)")
+      ->transform(number([](double v) { return valid::positive(v) && v < 1.0 ? std::string{} : fmt::format("must be in (0, 1), got {}", v); }));
+  app.add_option_function<std::string>(
+         "--band",
+         [this](const std::string& s) {
+           const std::size_t colon = s.find(':');
+           band = std::pair{*parse_double(std::string_view(s).substr(0, colon)), *parse_double(std::string_view(s).substr(colon + 1))};
+         },
+         "si: the band LO:HI of frequency ratios w/w_design where V <= vtol")
+      ->check(band_validator());
+  if (design_modes)
+    add_modes(app, "design-", "the shaper's design ", design_freq, design_wn, design_zeta, true);
+}
+
+ShaperSpec ShaperOptions::spec(const Mode& plant) const {
+  ShaperSpec s{type};
+  const bool zvd = type == ShaperType::zvd || type == ShaperType::zvdd;
+  const bool tolerant = type == ShaperType::ei || type == ShaperType::two_hump_ei ||
+                        type == ShaperType::three_hump_ei || type == ShaperType::si;
+  const std::string name(shaper_type_name(type));
+  if (order && !zvd) throw Error(fmt::format("--order is for zvd and zvdd, not {}", name));
+  if (vtol && !tolerant) throw Error(fmt::format("--vtol is for ei, 2hump_ei, 3hump_ei and si, not {}", name));
+  if (band && type != ShaperType::si) throw Error(fmt::format("--band is for si, not {}", name));
+  if (!band && type == ShaperType::si) throw Error("--shaper si needs --band LO:HI (frequency ratios to cover)");
+  if (order) s.design.order = *order;
+  if (vtol) s.design.vtol = *vtol;
+  if (band) std::tie(s.design.band_low, s.design.band_high) = *band;
+  if (!design_freq.empty() || !design_wn.empty()) s.modes = make_modes(design_freq, design_wn, design_zeta, "design-");
+  else if (!design_zeta.empty()) {
+    if (design_zeta.size() > 1) throw Error("--design-zeta: give it once without --design-freq or --design-wn");
+    s.modes = {Mode(plant.wn(), design_zeta[0])};
+  }
+  return s;
 }
 
 CLI::Option* add_interp(CLI::App& app, Interp& interp, const std::string& help) {

@@ -21,17 +21,27 @@ CLI::Validator number(std::string (*check)(double));
 // A CLI11 check that the text is a whole number >= lo that fits 64 bits (no sign, no blank).
 CLI::Validator count(std::uint64_t lo);
 
+// --freq | --wn, --zeta. With `repeatable`, --freq (or --wn) may be given once per mode, and --zeta
+// once for all of them or once per mode.
 struct ModeOptions {
-  std::optional<double> freq, wn;
-  double zeta = 0.0;
-  void add(CLI::App& app);
-  Mode mode() const;  // throws Error unless one of --freq, --wn was given
+  std::vector<double> freq, wn, zeta;
+  void add(CLI::App& app, bool repeatable = false);
+  Mode mode() const;                // throws Error unless one of --freq, --wn was given
+  std::vector<Mode> modes() const;  // the same, one Mode per --freq or --wn
 };
 
-// --shaper (alias --type): the family, parsed by parse_shaper_type.
+// --shaper (alias --type) and the family's parameters: --order (zvd, zvdd), --vtol (ei, 2hump_ei,
+// 3hump_ei, si), --band LO:HI (si); with `design_modes`, --design-freq | --design-wn and
+// --design-zeta: the shaper is designed for those modes instead of the plant's (frequency error).
 struct ShaperOptions {
   ShaperType type = ShaperType::zv;
-  void add(CLI::App& app);
+  std::optional<unsigned> order;
+  std::optional<double> vtol;
+  std::optional<std::pair<double, double>> band;
+  std::vector<double> design_freq, design_wn, design_zeta;
+  void add(CLI::App& app, bool design_modes = true);
+  // Throws Error naming the option when one is given to a family that does not take it.
+  ShaperSpec spec(const Mode& plant) const;
 };
 
 // --deadzone, --inverse, --rate-limit | --K, --plant.

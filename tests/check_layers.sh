@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # docs/architecture.md's include rules: each layer includes only itself and the layers below it,
-# and the real-time core nothing but the C++ standard library and itself.
+# and the real-time core nothing but the C++ standard library and itself (its public headers and
+# the private ones in src/rt/).
 set -euo pipefail
 cd "$1"
 allowed() {  # layer -> the posicast folders its files may include
@@ -14,7 +15,8 @@ allowed() {  # layer -> the posicast folders its files may include
 bad=0
 for layer in rt analysis io sim; do
   ok=$(allowed "$layer")
-  for f in include/posicast/$layer/*.hpp src/$layer/*.cpp; do
+  for f in include/posicast/$layer/*.hpp src/$layer/*.hpp src/$layer/*.cpp; do
+    [ -e "$f" ] || continue  # a layer without private headers
     # Every include, quoted or bracketed: "posicast/<dir>/..." must be an allowed layer.
     while IFS= read -r inc; do
       case $inc in
@@ -22,8 +24,9 @@ for layer in rt analysis io sim; do
           dir=${inc#posicast/}; dir=${dir%%/*}
           grep -qw -- "$dir" <<<"$ok" || { echo "$f includes $inc (layer $layer may include: $ok)"; bad=1; } ;;
         *)
-          # In rt anything else must be a standard header: no directory, no extension.
-          if [ "$layer" = rt ] && [[ $inc == */* || $inc == *.* ]]; then
+          # In rt anything else must be a standard header (no directory, no extension) or one of
+          # the layer's own private headers (src/rt/NAME.hpp).
+          if [ "$layer" = rt ] && [[ $inc == */* || ($inc == *.* && ! -e src/rt/$inc) ]]; then
             echo "$f includes $inc: the real-time core includes only the standard library"; bad=1
           fi ;;
       esac

@@ -35,7 +35,7 @@ Report predict_report(const PredictRequest& r) {
   Report out;
   const std::optional<double> cf = p.closed_form ? std::optional<double>(p.closed_form->value) : std::nullopt;
   out.json = {{"mode", to_json(move.mode)},
-              {"shaper", {{"type", shaper_type_name(move.shaper)},
+              {"shaper", {{"type", shaper_type_name(move.shaper.type)},
                           {"impulses", to_json(make_shaper(move.shaper, move.mode))}}},
               {"H", p.H},
               {"deadzone", to_json(drive.deadzone)},
@@ -56,7 +56,7 @@ Report predict_report(const PredictRequest& r) {
               {"tf", p.r.tf}};
 
   std::string& t = out.text;
-  t = fmt::format("move: {} shaper, H = {:.6g}, ", shaper_type_name(move.shaper), p.H);
+  t = fmt::format("move: {} shaper, H = {:.6g}, ", shaper_type_name(move.shaper.type), p.H);
   t += drive.deadzone ? fmt::format("d = {:.6g}", *drive.deadzone) : std::string("no dead-zone");
   if (drive.inverse) t += fmt::format(", inverse d_m = {:.6g}", *drive.inverse);
   if (drive.rate_limit) {

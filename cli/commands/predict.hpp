@@ -18,7 +18,7 @@ struct FileCommand {
 
 struct PredictRequest {
   Mode mode{1.0};
-  ShaperType shaper = ShaperType::zv;
+  ShaperSpec shaper{ShaperType::zv};  // designed for `mode` unless its modes say otherwise
   std::variant<StepCommand, FileCommand> command;
   DriveRequest drive;
 };

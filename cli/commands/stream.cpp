@@ -38,7 +38,7 @@ Report shape_report(const ShapeRequest& r) {
               {"grid_residual", residual}};
   rep.text = fmt::format("wrote {} rows to {} (dt = {:.6g} s)\n", out.rows_written(), r.io.out, in.dt());
   rep.text += fmt::format("{} shaper on the grid ({} placement): residual vibration {:.3g} of an unshaped step's\n",
-                          shaper_type_name(r.shaper), placement_name(r.io.placement), residual);
+                          shaper_type_name(r.shaper.type), placement_name(r.io.placement), residual);
   rep.to_stderr = r.io.out == "-";
   require_finite(rep.json);  // everything that can fail has run: now the file may replace the old
   out.commit();

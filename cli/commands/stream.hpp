@@ -20,14 +20,14 @@ struct StreamIo {
 
 struct ShapeRequest {
   Mode mode{1.0};
-  ShaperType shaper = ShaperType::zv;
+  ShaperSpec shaper{ShaperType::zv};  // designed for `mode` unless its modes say otherwise
   StreamIo io;
 };
 Report shape_report(const ShapeRequest& request);
 
 struct SimulateRequest {
   Mode mode{1.0};
-  ShaperType shaper = ShaperType::zv;
+  ShaperSpec shaper{ShaperType::zv};  // designed for `mode` unless its modes say otherwise
   DriveRequest drive;
   StreamIo io;
   std::optional<double> tail;  // s after the last row; default: shaper + rate-limit travel + 3 periods

@@ -30,8 +30,12 @@ void closed_forms(const Move& m, Prediction& p) {
   const Drive& drive = m.drive;
   const double d = drive.deadzone.value_or(0.0);  // no dead-zone is a dead-zone of width 0
   const double zeta = m.mode.zeta();
-  const bool zv = m.shaper == ShaperType::zv;
-  const bool none = m.shaper == ShaperType::none;
+  // The paper's forms are for a ZV designed for the plant's own mode (or no shaper at all).
+  const bool for_plant = m.shaper.modes.empty() ||
+                         (m.shaper.modes.size() == 1 && m.shaper.modes[0].wn() == m.mode.wn() &&
+                          m.shaper.modes[0].zeta() == m.mode.zeta());
+  const bool zv = m.shaper.type == ShaperType::zv && for_plant;
+  const bool none = m.shaper.type == ShaperType::none;
   if (!drive.rate_limit) {
     if (zv && !drive.inverse) {
       p.closed_form = ClosedForm{closed_form::zv_step_deadzone(H, d, zeta), 12};

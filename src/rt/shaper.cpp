@@ -1,5 +1,7 @@
 #include "posicast/rt/shaper.hpp"
 
+#include "posicast/rt/shaper_families.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -13,9 +15,21 @@ struct TypeName {
   ShaperType type;
   std::string_view name;
 };
-constexpr std::array<TypeName, 3> kTypeNames{{{ShaperType::none, "none"}, {ShaperType::zv, "zv"},
-                                              {ShaperType::custom, "custom"}}};
-constexpr std::array<ShaperType, 2> kDesignable{ShaperType::none, ShaperType::zv};
+constexpr std::array<TypeName, 11> kTypeNames{{{ShaperType::none, "none"},
+                                               {ShaperType::zv, "zv"},
+                                               {ShaperType::zvd, "zvd"},
+                                               {ShaperType::zvdd, "zvdd"},
+                                               {ShaperType::mzv, "mzv"},
+                                               {ShaperType::ei, "ei"},
+                                               {ShaperType::two_hump_ei, "2hump_ei"},
+                                               {ShaperType::three_hump_ei, "3hump_ei"},
+                                               {ShaperType::um_zv, "um_zv"},
+                                               {ShaperType::si, "si"},
+                                               {ShaperType::custom, "custom"}}};
+constexpr std::array<ShaperType, 10> kDesignable{ShaperType::none,          ShaperType::zv,    ShaperType::zvd,
+                                                 ShaperType::zvdd,          ShaperType::mzv,   ShaperType::ei,
+                                                 ShaperType::two_hump_ei,   ShaperType::three_hump_ei,
+                                                 ShaperType::um_zv,         ShaperType::si};
 }  // namespace
 
 std::string_view shaper_type_name(ShaperType type) noexcept {
@@ -87,13 +101,33 @@ Expected<Shaper> design_zv(const Mode& mode) {
   return Shaper::make({{0.0, a1}, {t2, 1.0 - a1}}, ShaperType::zv);  // eq. (3)
 }
 
-Expected<Shaper> design_shaper(ShaperType type, const Mode& mode) {
+Expected<Shaper> design_shaper(ShaperType type, const Mode& mode, const ShaperDesign& design) {
   switch (type) {
+    case ShaperType::none: return Shaper();
     case ShaperType::zv: return design_zv(mode);
-    case ShaperType::none:
+    case ShaperType::zvd: return design_zvd(mode, design.order == 0 ? 1 : design.order);
+    case ShaperType::zvdd: return design_zvd(mode, design.order == 0 ? 2 : design.order);
+    case ShaperType::mzv: return design_mzv(mode);
+    case ShaperType::ei: return design_ei(mode, design.vtol);
+    case ShaperType::two_hump_ei: return design_two_hump_ei(mode, design.vtol);
+    case ShaperType::three_hump_ei: return design_three_hump_ei(mode, design.vtol);
+    case ShaperType::um_zv: return design_um_zv(mode);
+    case ShaperType::si: return design_si(mode, design.vtol, design.band_low, design.band_high);
     case ShaperType::custom: break;
   }
-  return Shaper();
+  return Status::not_designable;
+}
+
+Expected<Shaper> design_shaper(const ShaperSpec& spec, const Mode& plant) {
+  if (spec.type == ShaperType::custom) return Shaper::make(spec.impulses);
+  if (spec.modes.empty()) return design_shaper(spec.type, plant, spec.design);
+  Expected<Shaper> product = design_shaper(spec.type, spec.modes.front(), spec.design);
+  for (std::size_t i = 1; product && i < spec.modes.size(); ++i) {
+    const Expected<Shaper> next = design_shaper(spec.type, spec.modes[i], spec.design);
+    if (!next) return next;
+    product = make_convolution(*product, *next);
+  }
+  return product;
 }
 
 Expected<Shaper> make_convolution(const Shaper& a, const Shaper& b) {

@@ -23,6 +23,13 @@ const char* message(Status status) noexcept {
     case Status::bad_height: return "the step height H must be finite and not 0";
     case Status::bad_plant_numerator: return "plant numerator b1, b0 must be finite numbers";
     case Status::bad_period: return "the period T must be a finite number > 0";
+    case Status::bad_order: return "the order n of a ZV-D^n shaper must be a whole number in [0, 32]";
+    case Status::bad_vtol: return "the tolerable vibration vtol must be in (0, 1)";
+    case Status::bad_band: return "the band LO:HI of frequency ratios must have 0 < LO < HI <= 20 LO";
+    case Status::zeta_out_of_range: return "zeta is outside the range this shaper family is solved for";
+    case Status::no_solution: return "this shaper family has no shaper for these parameters";
+    case Status::no_mode: return "a shaper design needs at least one mode";
+    case Status::not_designable: return "a custom shaper is given by its impulses, not designed";
     case Status::no_value: return "no value (an Expected made from Status::ok)";
   }
   return "unknown status";

@@ -57,7 +57,7 @@ fs::path step_csv() {
 
 TEST(Commands, ShaperReportIsEqs1To4) {
   const double zeta = 0.01;
-  const Report r = shaper_report({Mode::from_hz(0.25, zeta), ShaperType::zv});
+  const Report r = shaper_report({{Mode::from_hz(0.25, zeta)}, ShaperType::zv});
   const double x = pi * zeta / std::sqrt(1.0 - zeta * zeta);
   const double wd = 2.0 * pi * 0.25 * std::sqrt(1.0 - zeta * zeta);
   EXPECT_EQ(r.json.at("type"), "zv");

@@ -6,11 +6,13 @@
 //    valid::damping_ratio(zeta), else gives bad_wn or bad_zeta (the one that is wrong); a Mode has
 //    0 < wd <= wn, sigma = zeta wn, finite positive periods. Mode::make_hz(f, zeta): bad_frequency
 //    unless f is finite and > 0, else as make(2 pi f, zeta), wn = 2 pi f to an ulp.
-//  - design_shaper(type, mode) for every type of designable_shaper_types(): on success the
-//    Shaper contract (at least one impulse; times finite, >= 0, strictly increasing; amplitudes
-//    finite), the requested type, gain 1 to 1e-12, and for zv residual_vibration at the design
-//    mode < 1e-9 (none: whatever it is, but no crash). zv may refuse only with
-//    zeta_too_close_to_one.
+//  - design_shaper(type, mode, design) for every type of designable_shaper_types(), with a fuzzed
+//    order, vtol and band: on success the Shaper contract (at least one impulse; times finite,
+//    >= 0, strictly increasing; amplitudes finite), the requested type (zvd/zvdd: either), gain 1
+//    to 1e-12, positive amplitudes (but um_zv), residual_vibration at the design mode < 1e-9 for
+//    the families that cancel it there (zv, zvd, zvdd, mzv, 2hump_ei, um_zv) and = vtol to 1e-9
+//    for ei and 3hump_ei. Refusals only with the family's documented Status for those arguments
+//    (refusal_allowed).
 //  - Shaper::make of 0..8 fuzzed impulses: no_impulse for none, bad_impulse when an input is not
 //    finite (or t < 0) or a merged sum overflows; else the contract, and the impulses are the
 //    inputs stably sorted with equal times merged (amplitudes summed in input order), exactly.
@@ -77,22 +79,59 @@ void check_mode(const Mode& m) {
              "periods of wn %a, zeta %a", m.wn(), m.zeta());
 }
 
-void check_design(const Mode& mode) {
+// Which refusals each family may give, and for which arguments (rt/shaper_families.hpp).
+bool refusal_allowed(ShaperType type, const Mode& mode, const ShaperDesign& d, Status st) {
+  const bool vtol_ok = d.vtol > 0.0 && d.vtol < 1.0;
+  switch (type) {
+    case ShaperType::zv:
+    case ShaperType::mzv: return st == Status::zeta_too_close_to_one && mode.zeta() > 0.99;
+    case ShaperType::zvd:
+    case ShaperType::zvdd:
+      if (d.order > 32) return st == Status::bad_order;
+      return st == Status::zeta_too_close_to_one && mode.zeta() > 0.9;
+    case ShaperType::ei:
+    case ShaperType::two_hump_ei:
+    case ShaperType::three_hump_ei:
+      if (!vtol_ok) return st == Status::bad_vtol;
+      if (mode.zeta() > 0.3) return st == Status::zeta_out_of_range;
+      return st == Status::no_solution;  // outside the vtol range the family solves
+    case ShaperType::um_zv: return st == Status::zeta_out_of_range || st == Status::no_solution;
+    case ShaperType::si:
+      if (!vtol_ok) return st == Status::bad_vtol;
+      if (!(d.band_low > 0.0 && d.band_low < d.band_high && d.band_high <= 20.0 * d.band_low))
+        return st == Status::bad_band;
+      return st == Status::zeta_out_of_range || st == Status::no_solution;
+    case ShaperType::none:
+    case ShaperType::custom: return false;
+  }
+  return false;
+}
+
+void check_design(const Mode& mode, const ShaperDesign& d) {
   for (const ShaperType type : designable_shaper_types()) {
-    const Expected<Shaper> s = design_shaper(type, mode);
+    const Expected<Shaper> s = design_shaper(type, mode, d);
     if (!s) {
       check_message(s.status());
-      FUZZ_CHECK(type == ShaperType::zv && s.status() == Status::zeta_too_close_to_one && mode.zeta() > 0.99,
-                 "design_shaper(%d) refused wn %a, zeta %a: %s", static_cast<int>(type), mode.wn(), mode.zeta(),
-                 message(s.status()));
+      FUZZ_CHECK(refusal_allowed(type, mode, d, s.status()), "design_shaper(%s) refused wn %a, zeta %a (order %u, vtol %a, band %a:%a): %s",
+                 std::string(shaper_type_name(type)).c_str(), mode.wn(), mode.zeta(), d.order, d.vtol, d.band_low,
+                 d.band_high, message(s.status()));
       continue;
     }
     check_contract(*s, "designed shaper");
-    FUZZ_CHECK(s->type() == type, "design_shaper(%d) gave type %d", static_cast<int>(type), static_cast<int>(s->type()));
+    const bool zvd_family = type == ShaperType::zvd || type == ShaperType::zvdd;
+    FUZZ_CHECK(s->type() == type || (zvd_family && (s->type() == ShaperType::zvd || s->type() == ShaperType::zvdd)),
+               "design_shaper(%d) gave type %d", static_cast<int>(type), static_cast<int>(s->type()));
     FUZZ_CHECK(std::abs(s->gain() - 1.0) <= 1e-12, "design_shaper(%d) gain %.17g", static_cast<int>(type), s->gain());
     const double r = residual_vibration(*s, mode);
-    if (type == ShaperType::zv)
-      FUZZ_CHECK(r < 1e-9, "zv shaper for wn %a, zeta %a: residual vibration %.3g at its design mode", mode.wn(), mode.zeta(), r);
+    const bool zero_at_design = type == ShaperType::zv || zvd_family || type == ShaperType::mzv ||
+                                type == ShaperType::two_hump_ei || type == ShaperType::um_zv;
+    if (zero_at_design && mode.wn() <= 1e8)
+      FUZZ_CHECK(r < 1e-9, "%s shaper for wn %a, zeta %a: residual vibration %.3g at its design mode",
+                 std::string(shaper_type_name(type)).c_str(), mode.wn(), mode.zeta(), r);
+    if (type == ShaperType::ei || type == ShaperType::three_hump_ei)
+      FUZZ_CHECK(std::abs(r - d.vtol) < 1e-9, "%s: V at the design mode %.17g, vtol %.17g", std::string(shaper_type_name(type)).c_str(), r, d.vtol);
+    if (type != ShaperType::um_zv)
+      for (const Impulse& p : s->impulses()) FUZZ_CHECK(p.a > 0.0, "%s: amplitude %a", std::string(shaper_type_name(type)).c_str(), p.a);
   }
 }
 
@@ -229,7 +268,13 @@ void run(fuzz::Bytes& in) {
     check_mode(*h);
     const double w = 2.0 * std::numbers::pi * f;
     FUZZ_CHECK(std::abs(h->wn() - w) <= 2.3e-16 * w, "make_hz(%a): wn %a, 2 pi f = %a", f, h->wn(), w);
-    check_design(*h);
+    // The families' parameters: an order (1 byte), vtol and a band (Bytes::any()).
+    ShaperDesign d;
+    d.order = in.u8() % 36;
+    d.vtol = in.u8() < 128 ? 0.05 : in.any();
+    d.band_low = in.any();
+    d.band_high = in.any();
+    check_design(*h, d);
   } else {
     check_message(h.status());
     FUZZ_CHECK(h.status() == Status::bad_wn || h.status() == Status::bad_zeta, "make_hz(%a, %a): %s", f, zeta, message(h.status()));

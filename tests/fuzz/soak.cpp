@@ -89,7 +89,11 @@ Segment configure(double amplitude) {
   const auto types = designable_shaper_types();
   const int kind = pick(static_cast<int>(types.size()) + 2);
   if (kind < static_cast<int>(types.size())) {
-    s.shaper = make_shaper(types[static_cast<std::size_t>(kind)], s.mode);
+    ShaperDesign d;  // si needs a band: one around the mode
+    d.band_low = uniform(0.6, 0.95);
+    d.band_high = uniform(1.05, 1.5);
+    const Expected<Shaper> designed = design_shaper(types[static_cast<std::size_t>(kind)], s.mode, d);
+    s.shaper = designed ? *designed : zv_shaper(s.mode);  // a family that has no shaper here: ZV
   } else if (kind == static_cast<int>(types.size())) {
     s.shaper = convolve(zv_shaper(s.mode), zv_shaper(s.mode));  // ZV * ZV
   } else {

@@ -17,7 +17,7 @@ namespace posicast {
 
 struct Move {
   Mode mode{1.0};
-  ShaperType shaper = ShaperType::zv;   // a design_shaper() family
+  ShaperSpec shaper{ShaperType::zv};   // designed for `mode` unless its modes say otherwise
   PiecewiseLinear command;
   Drive drive;                          // inverse d_m, dead-zone d, rate limit: each if present
   PlantKind plant = PlantKind::crane_payload;

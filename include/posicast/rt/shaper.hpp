@@ -23,11 +23,24 @@ struct Impulse {
   double a = 0.0;  // amplitude
 };
 
-// The shaper families. none: the identity (one unit impulse at t = 0); custom: impulses given
-// by the caller (or a convolution of shapers).
-enum class ShaperType : unsigned char { none, zv, custom };
+// The shaper families (rt/shaper_families.hpp designs each; docs/theory.md derives them).
+// none: the identity (one unit impulse at t = 0); custom: impulses given by the caller (or a
+// convolution of shapers, e.g. one per mode).
+enum class ShaperType : unsigned char {
+  none,
+  zv,             // zero vibration, eqs. (1)-(4)
+  zvd,            // ZV-D^n, n = ShaperDesign::order (default 1)
+  zvdd,           // ZV-D^2
+  mzv,            // modified ZV: impulses at 0, 3/8 and 3/4 of the damped period
+  ei,             // extra-insensitive, one hump of height Vtol at the design frequency
+  two_hump_ei,    // "2hump_ei": V = 0 at the design frequency, two humps of height Vtol
+  three_hump_ei,  // "3hump_ei": three humps of height Vtol, the middle one at the design frequency
+  um_zv,          // unity-magnitude ZV: amplitudes 1, -1, 1 (on-off drives)
+  si,             // specified insensitivity: the shortest positive shaper with V <= Vtol on a band
+  custom,
+};
 
-// "none", "zv", "custom".
+// "none", "zv", "zvd", "zvdd", "mzv", "ei", "2hump_ei", "3hump_ei", "um_zv", "si", "custom".
 std::string_view shaper_type_name(ShaperType type) noexcept;
 // The inverse of shaper_type_name for the families design_shaper() makes; nullopt otherwise.
 std::optional<ShaperType> parse_shaper_type(std::string_view name) noexcept;
@@ -71,11 +84,40 @@ class Shaper {
 // ZV shaper of eqs. (1)-(4): A1 = e^{pi zeta/sqrt(1-zeta^2)}/(1 + e^{...}), A2 = 1 - A1, t2 = pi/wd.
 // Status::zeta_too_close_to_one when A2 vanishes in double precision (zeta >~ 0.996).
 Expected<Shaper> design_zv(const Mode& mode);
-// The registry: a shaper of the given family for the mode (custom has no design: the identity).
-Expected<Shaper> design_shaper(ShaperType type, const Mode& mode);
+
+// The parameters some families take; each family reads only its own.
+struct ShaperDesign {
+  unsigned order = 0;      // zvd: ZV-D^order (0: the type's own, zvd 1, zvdd 2); zvd with 0 < order
+  double vtol = 0.05;      // ei, 2hump_ei, 3hump_ei, si: the tolerable vibration, in (0, 1)
+  double band_low = 0.0;   // si: the band [low, high] of frequency ratios w/w_design to cover
+  double band_high = 0.0;
+};
+
+// The registry: a shaper of the given family for the mode. none gives the identity; custom has
+// no design (Status::not_designable). Each family's own Status otherwise (rt/shaper_families.hpp).
+Expected<Shaper> design_shaper(ShaperType type, const Mode& mode, const ShaperDesign& design = {});
 #if defined(__cpp_exceptions)
 inline Shaper zv_shaper(const Mode& mode) { return design_zv(mode).value(); }
-inline Shaper make_shaper(ShaperType type, const Mode& mode) { return design_shaper(type, mode).value(); }
+inline Shaper make_shaper(ShaperType type, const Mode& mode, const ShaperDesign& design = {}) {
+  return design_shaper(type, mode, design).value();
+}
+#endif
+
+// Which shaper a caller wants, before a mode is known: a family with its parameters, designed for
+// `modes` (one shaper per mode, convolved) or, when `modes` is empty, for the mode of the plant it
+// is used on; or (type custom) the given impulses. What the CLI, predict and sweeps pass around.
+struct ShaperSpec {
+  ShaperType type = ShaperType::zv;
+  ShaperDesign design{};
+  std::vector<Mode> modes;         // design modes; empty: the plant's
+  std::vector<Impulse> impulses;   // custom only
+  ShaperSpec(ShaperType t = ShaperType::zv) : type(t) {}  // NOLINT: a family converts to its spec
+};
+// The shaper of `spec`, for `plant` when spec.modes is empty. Status::no_impulse/bad_impulse for a
+// custom spec, the family's Status otherwise; the type of a multi-mode product is custom.
+Expected<Shaper> design_shaper(const ShaperSpec& spec, const Mode& plant);
+#if defined(__cpp_exceptions)
+inline Shaper make_shaper(const ShaperSpec& spec, const Mode& plant) { return design_shaper(spec, plant).value(); }
 #endif
 
 // Convolution of two shapers (e.g. ZV * ZV for a two-mode or more robust shaper): custom type.

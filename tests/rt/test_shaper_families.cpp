@@ -1,0 +1,145 @@
+// The closed-form families (ZV-D^n, MZV), the registry and multi-mode designs, against
+// independent computations: the residual written out here, convolution, and the exact plant.
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "posicast/analysis/exact_plant.hpp"
+#include "posicast/analysis/piecewise_linear.hpp"
+#include "posicast/rt/shaper.hpp"
+#include "posicast/rt/shaper_families.hpp"
+
+using namespace posicast;
+constexpr double pi = std::numbers::pi;
+
+namespace {
+// V(w) at damping zeta, written from its definition (not residual_vibration): the vibration the
+// impulses leave after the last one, relative to one unit impulse.
+double V(const Shaper& s, double w, double zeta) {
+  const std::complex<double> lambda{zeta * w, w * std::sqrt(1.0 - zeta * zeta)};
+  std::complex<double> sum = 0.0;
+  for (const Impulse& p : s.impulses()) sum += p.a * std::exp(lambda * (p.t - s.duration()));
+  return std::abs(sum);
+}
+
+// The residual the exact plant G = wn^2/(s^2 + 2 zeta wn s + wn^2) keeps after a unit step
+// shaped by s, relative to an unshaped step's: the time-domain check of V = 0.
+double plant_residual(const Shaper& s, const Mode& m) {
+  std::vector<Knot> knots;
+  double level = 0.0;
+  for (const Impulse& p : s.impulses()) {
+    knots.push_back({p.t, level});
+    level += p.a;
+    knots.push_back({p.t, level});
+  }
+  const PiecewiseLinear shaped(std::move(knots));
+  const SecondOrderPlant plant = make_plant(PlantKind::oscillator, m);
+  const PlantState x = simulate(plant, shaped, s.duration());
+  return plant.residual(x, 1.0).amplitude / plant.p_unit();
+}
+}  // namespace
+
+TEST(ZvdFamily, IsZvConvolvedWithItselfNPlusOneTimes) {
+  for (double zeta : {0.0, 0.05, 0.3, 0.7}) {
+    const Mode m(2.5, zeta);
+    Shaper power = zv_shaper(m);
+    for (unsigned n = 0; n <= 6; ++n) {
+      const Shaper s = *design_zvd(m, n);
+      ASSERT_EQ(s.impulses().size(), power.impulses().size()) << n;
+      for (std::size_t i = 0; i < s.impulses().size(); ++i) {
+        EXPECT_NEAR(s.impulses()[i].t, power.impulses()[i].t, 1e-14 * s.duration()) << n << " " << i;
+        EXPECT_NEAR(s.impulses()[i].a, power.impulses()[i].a, 1e-15) << n << " " << i;
+      }
+      EXPECT_EQ(s.type(), n == 0 ? ShaperType::zv : n == 2 ? ShaperType::zvdd : ShaperType::zvd);
+      power = convolve(power, zv_shaper(m));
+    }
+  }
+  // The undamped ZVD and ZVDD: 1/4, 1/2, 1/4 and 1/8, 3/8, 3/8, 1/8 at half periods.
+  const Shaper zvd = make_shaper(ShaperType::zvd, Mode(pi));
+  EXPECT_DOUBLE_EQ(zvd.impulses()[1].a, 0.5);
+  EXPECT_DOUBLE_EQ(zvd.impulses()[2].t, 2.0);
+  const Shaper zvdd = make_shaper(ShaperType::zvdd, Mode(pi));
+  EXPECT_DOUBLE_EQ(zvdd.impulses()[0].a, 0.125);
+  EXPECT_DOUBLE_EQ(zvdd.impulses()[2].a, 0.375);
+}
+
+TEST(ZvdFamily, VanishesToOrderNPlusOneAtTheDesignFrequency) {
+  // ZV-D^n: V and its first n derivatives in w vanish at w_m, so V(w_m (1 + h)) ~ C h^(n+1) and
+  // halving h divides V by 2^(n+1).
+  for (double zeta : {0.0, 0.1}) {
+    const Mode m(4.0, zeta);
+    for (unsigned n = 0; n <= 4; ++n) {
+      const Shaper s = *design_zvd(m, n);
+      EXPECT_LT(V(s, m.wn(), zeta), 1e-14);
+      EXPECT_LT(plant_residual(s, m), 1e-12);
+      const double h = 0.01;
+      const double ratio = V(s, m.wn() * (1 + h), zeta) / V(s, m.wn() * (1 + h / 2), zeta);
+      EXPECT_NEAR(ratio / std::pow(2.0, n + 1), 1.0, 0.03) << "n = " << n << " zeta = " << zeta;
+    }
+  }
+  EXPECT_EQ(design_zvd(Mode(1.0), 33).status(), Status::bad_order);
+  EXPECT_TRUE(design_zvd(Mode(1.0), 32).ok());
+}
+
+TEST(Mzv, HasTheIssuesAmplitudesAndTimesAndCancelsTheMode) {
+  for (double zeta : {0.0, 0.02, 0.2, 0.5}) {
+    const Mode m(3.0, zeta);
+    const Shaper s = make_shaper(ShaperType::mzv, m);
+    ASSERT_EQ(s.impulses().size(), 3u);
+    const double K = std::exp(-0.75 * pi * zeta / std::sqrt(1 - zeta * zeta));
+    const double w[3] = {1 - 1 / std::sqrt(2.0), (std::sqrt(2.0) - 1) * K, (1 - 1 / std::sqrt(2.0)) * K * K};
+    const double sum = w[0] + w[1] + w[2];
+    const double Td = 2 * pi / (3.0 * std::sqrt(1 - zeta * zeta));
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(s.impulses()[i].a, w[i] / sum, 1e-15);
+      EXPECT_NEAR(s.impulses()[i].t, Td * (i * 0.375), 1e-15);
+    }
+    EXPECT_LT(V(s, m.wn(), zeta), 1e-14);
+    EXPECT_LT(plant_residual(s, m), 1e-12);
+    // Shorter than ZVD (3/4 against 1 damped period), and more robust than ZV.
+    EXPECT_LT(s.duration(), make_shaper(ShaperType::zvd, m).duration());
+    EXPECT_LT(V(s, 1.1 * m.wn(), zeta), V(zv_shaper(m), 1.1 * m.wn(), zeta));
+  }
+}
+
+TEST(ShaperRegistry, NamesRoundTripAndEveryFamilyDispatches) {
+  for (ShaperType t : designable_shaper_types()) EXPECT_EQ(parse_shaper_type(shaper_type_name(t)), t);
+  EXPECT_EQ(parse_shaper_type("2hump_ei"), ShaperType::two_hump_ei);
+  EXPECT_EQ(parse_shaper_type("3hump_ei"), ShaperType::three_hump_ei);
+  EXPECT_EQ(parse_shaper_type("custom"), std::nullopt);
+  EXPECT_EQ(design_shaper(ShaperType::custom, Mode(1.0)).status(), Status::not_designable);
+  ShaperDesign d;
+  d.order = 3;
+  EXPECT_EQ(design_shaper(ShaperType::zvd, Mode(1.0), d)->impulses().size(), 5u);
+  EXPECT_EQ(design_shaper(ShaperType::zvdd, Mode(1.0))->impulses().size(), 4u);
+}
+
+TEST(ShaperSpec, OneShaperPerModeConvolvedCancelsEveryMode) {
+  // A double pendulum's hook and payload: ZVD for each, convolved.
+  ShaperSpec spec{ShaperType::zvd};
+  spec.modes = {Mode(2.0, 0.02), Mode(5.3, 0.1)};
+  const Shaper s = *design_shaper(spec, Mode(9.0));  // the plant's mode does not matter here
+  EXPECT_EQ(s.type(), ShaperType::custom);
+  EXPECT_EQ(s.impulses().size(), 9u);
+  EXPECT_NEAR(s.gain(), 1.0, 1e-15);
+  for (const Mode& m : spec.modes) {
+    EXPECT_LT(V(s, m.wn(), m.zeta()), 1e-14);
+    EXPECT_LT(plant_residual(s, m), 1e-12);
+  }
+  const Shaper product = convolve(make_shaper(ShaperType::zvd, spec.modes[0]), make_shaper(ShaperType::zvd, spec.modes[1]));
+  ASSERT_EQ(product.impulses().size(), s.impulses().size());
+  for (std::size_t i = 0; i < s.impulses().size(); ++i) EXPECT_EQ(product.impulses()[i].a, s.impulses()[i].a);
+  // Without modes: the plant's; custom: the impulses as given.
+  EXPECT_EQ(design_shaper(ShaperSpec{ShaperType::zv}, Mode(2.0))->duration(), zv_shaper(Mode(2.0)).duration());
+  ShaperSpec custom{ShaperType::custom};
+  custom.impulses = {{0.5, 0.5}, {0.0, 0.5}};
+  EXPECT_EQ(design_shaper(custom, Mode(1.0))->impulses()[1].t, 0.5);
+  custom.impulses.clear();
+  EXPECT_EQ(design_shaper(custom, Mode(1.0)).status(), Status::no_impulse);
+  spec.modes.clear();
+  spec.design.order = 40;
+  EXPECT_EQ(design_shaper(spec, Mode(1.0)).status(), Status::bad_order);
+}
