@@ -137,6 +137,56 @@ void bm_ChainStream(benchmark::State& state) {
   state.counters["clock_ns"] = empty[empty.size() / 2];
 }
 
+// Streaming and block forms of the longer shapers (issue 10: a 5-impulse shaper at no more than
+// 2x the ZV cost per sample; its block form within 2x of the memory floor).
+Shaper designed(ShaperType type, unsigned order = 0) {
+  ShaperDesign d;
+  d.order = order;
+  const Expected<Shaper> s = design_shaper(type, mode(), d);
+  return s ? *s : zv_shaper(mode());
+}
+const Shaper& two_mode_zv() {  // hook and payload: ZV at 0.5 Hz * ZV at 1.3 Hz (4 impulses)
+  static const Shaper s = convolve(zv_shaper(mode()), zv_shaper(Mode::from_hz(1.3, 0.02)));
+  return s;
+}
+
+void bm_ShaperStream(benchmark::State& state, Shaper shaper) {
+  const auto& u = command();
+  for (auto _ : state) {
+    ShaperStream s(shaper, kDt);
+    double sink = 0.0;
+    for (double x : u) sink += s.step(x);
+    benchmark::DoNotOptimize(sink);
+  }
+  state.counters["impulses"] = static_cast<double>(shaper.impulses().size());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
+}
+
+void bm_ShaperBlock(benchmark::State& state, Shaper shaper) {
+  const auto& u = command();
+  std::vector<double> y(u.size());
+  for (auto _ : state) {
+    ShaperStream s(shaper, kDt);
+    s.process(u.data(), y.data(), u.size());
+    benchmark::DoNotOptimize(y.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["impulses"] = static_cast<double>(shaper.impulses().size());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
+}
+
+// The design of one shaper (items: designs), e.g. the EI family solved by Newton.
+void bm_Design(benchmark::State& state, ShaperType type) {
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Mode m = Mode::from_hz(0.5 + 1e-3 * static_cast<double>(k++ % 100), 0.05);
+    Expected<Shaper> s = design_shaper(type, m);
+    if (!s) state.SkipWithError("the family has no shaper here");
+    benchmark::DoNotOptimize(s);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
 // The Fig. 9a surface from the numeric R-value of the actual chain on a 201 x 201 grid.
 void bm_Fig9Sweep(benchmark::State& state) {
   std::size_t points = 0;
@@ -164,6 +214,15 @@ void bm_MemoryFloor(benchmark::State& state) {
 
 BENCHMARK(bm_ZvStream)->Name("ZvStream")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ZvBlock)->Name("ZvBlock")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_ShaperStream, zvd, designed(ShaperType::zvd))->Name("ZvdStream")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_ShaperStream, zvdd, designed(ShaperType::zvdd))->Name("ZvddStream")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_ShaperStream, zvd3, designed(ShaperType::zvd, 3))->Name("Zvd3Stream")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_ShaperStream, ei3, designed(ShaperType::three_hump_ei))->Name("ThreeHumpEiStream")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_ShaperStream, two_mode, two_mode_zv())->Name("TwoModeZvStream")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_ShaperBlock, zvd3, designed(ShaperType::zvd, 3))->Name("Zvd3Block")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_Design, ei, ShaperType::ei)->Name("EiDesign");
+BENCHMARK_CAPTURE(bm_Design, ei3, ShaperType::three_hump_ei)->Name("ThreeHumpEiDesign");
+BENCHMARK_CAPTURE(bm_Design, um_zv, ShaperType::um_zv)->Name("UmZvDesign");
 BENCHMARK(bm_RValue)->Name("RValue")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ChainStream)->Name("ChainStream")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_Fig9Sweep)->Name("Fig9Sweep")->Unit(benchmark::kMillisecond);

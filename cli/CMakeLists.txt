@@ -9,6 +9,8 @@ add_library(posicast_commands STATIC
   commands/grid_input.cpp
   commands/stream.cpp
   commands/sweep.cpp
+  commands/sensitivity.cpp
+  commands/advise.cpp
   $<$<BOOL:${POSICAST_BUILD_SIM}>:commands/crane.cpp>
 )
 target_include_directories(posicast_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

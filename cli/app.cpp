@@ -3,7 +3,9 @@
 #include <iostream>
 #include <memory>
 
+#include "commands/advise.hpp"
 #include "commands/predict.hpp"
+#include "commands/sensitivity.hpp"
 #include "commands/shaper.hpp"
 #include "commands/stream.hpp"
 #include "commands/sweep.hpp"
@@ -98,13 +100,66 @@ void add_commands(CLI::App& app, Execution mode_) {
 
   subcommand<SweepRequest>(app, mode_, "sweep", "write the data of a theory figure (closed form and numeric R-value)",
       [](CLI::App& sub, SweepRequest& r) {
-        add_choice(sub, "figure", r.figure, figures(), figure_name, "fig4, fig9 (both panels), fig9a, fig9b, fig14 or fig15")
+        add_choice(sub, "figure", r.figure, figures(), figure_name, "fig4, fig9 (both panels), fig9a, fig9b, fig14, fig15, families_sensitivity, families_deadzone or error_map")
             ->required();
         sub.add_option("--out", r.out, "output CSV")->required();
         sub.add_option("--points", r.points, "grid points along d/H (or D/H); default per figure")
             ->check(CLI::Range(2, 100000));
       },
       [](const SweepRequest& r) { return sweep_report(r); });
+
+  struct SensitivityOpts { ModeOptions mode; ShaperOptions shaper; SensitivityRequest r; };
+  subcommand<SensitivityOpts>(app, mode_, "sensitivity",
+      "the shaper's residual vibration V against the frequency ratio r = w/w_design, and the band where V <= vtol",
+      [](CLI::App& sub, SensitivityOpts& o) {
+        o.mode.add(sub);
+        o.shaper.add(sub);
+        sub.get_option("--vtol")->description("the band's threshold V <= vtol in (0, 1) (default 0.05); also the "
+                                              "design's for ei, 2hump_ei, 3hump_ei, si");
+        sub.add_option("--from", o.r.from, "lowest ratio r of the curve")->transform(number(check::positive))->capture_default_str();
+        sub.add_option("--to", o.r.to, "highest ratio r of the curve")->transform(number(check::positive))->capture_default_str();
+        sub.add_option("--points", o.r.points, "ratios on [from, to]")->check(CLI::Range(2, 10000000))->capture_default_str();
+        sub.add_flag("--table", o.r.table, "text: also print every r,V row (text prints a summary and the band; --json has the rows)");
+      },
+      [](const SensitivityOpts& o) {
+        SensitivityRequest r = o.r;
+        r.mode = o.mode.mode();
+        ShaperOptions shaper = o.shaper;  // --vtol: the band's threshold, and the design's where the family takes it
+        r.vtol = shaper.vtol.value_or(0.05);
+        if (!shaper_takes_vtol(shaper.type)) shaper.vtol.reset();
+        r.spec = shaper.spec(r.mode);
+        return sensitivity_report(r);
+      });
+
+  struct AdviseOpts { ModeOptions mode; ShaperOptions shaper; double step = 1.0; std::pair<double, double> range; };
+  subcommand<AdviseOpts>(app, mode_, "advise",
+      "the inverse dead-zone width d_m minimizing the worst-case vibration over a dead-zone range (Sec. 4.1)",
+      [](CLI::App& sub, AdviseOpts& o) {
+        o.mode.add(sub);
+        o.shaper.add(sub);
+        sub.add_option("--step", o.step, "step command of height H")->transform(number(check::finite))->required();
+        sub.add_option_function<std::string>("--deadzone-range",
+               [&o](const std::string& s) {
+                 const std::size_t colon = s.find(':');
+                 o.range = {*parse_double(std::string_view(s).substr(0, colon)), *parse_double(std::string_view(s).substr(colon + 1))};
+               },
+               "LO:HI, the dead-zone widths d to expect, 0 <= LO <= HI")
+            ->check(CLI::Validator(
+                [](std::string& text) -> std::string {
+                  const std::size_t colon = text.find(':');
+                  const auto lo = colon == std::string::npos ? std::nullopt : parse_double(std::string_view(text).substr(0, colon));
+                  const auto hi = colon == std::string::npos ? std::nullopt : parse_double(std::string_view(text).substr(colon + 1));
+                  if (!lo || !hi || !(valid::width(*lo) && valid::width(*hi) && *lo <= *hi))
+                    return "expected LO:HI, dead-zone widths with 0 <= LO <= HI <= 1e150, got '" + text.substr(0, 40) + "'";
+                  return {};
+                },
+                "LO:HI"))
+            ->required();
+      },
+      [](const AdviseOpts& o) {
+        const Mode plant = o.mode.mode();
+        return advise_report({plant, o.shaper.spec(plant), o.step, o.range.first, o.range.second});
+      });
 
 #if POSICAST_HAS_SIM
   subcommand<CraneRequest>(app, mode_, "crane", "run the paper's experiments on the virtual 10-ton bridge crane",

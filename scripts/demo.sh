@@ -17,6 +17,10 @@ step "theory sweeps: Figs. 4, 9a, 9b, 14, 15"
 for fig in fig4 fig9a fig9b fig14 fig15; do
   "$exe" sweep "$fig" --out "$out/$fig.csv" | sed 's/^/         /'
 done
+step "beyond the paper: every shaper family's sensitivity, Fig. 4 per family, frequency error x dead-zone"
+for fig in families_sensitivity families_deadzone error_map; do
+  "$exe" sweep "$fig" --out "$out/$fig.csv" | sed 's/^/         /'
+done
 step "virtual crane, Fig. 10: one ZV-shaped move with d = 25% of H"
 "$exe" crane --experiment trace --d-over-H 0.25 --out "$out/fig10.csv" | sed 's/^/         /'
 step "virtual crane, Sec. 3.2 procedure (Fig. 11): 11 dead-zone widths"

@@ -317,8 +317,55 @@ def fig16(c, summary):
     res[1].set_ylabel("")
     return fig
 
+def families(c, key):
+    """The family names in file order, and a mask per family."""
+    names = list(dict.fromkeys(c["family"]))
+    return [(n, c["family"] == n) for n in names]
+
+def families_sensitivity(c, summary):
+    need(c, ["family", "ratio", "closed_form", "numeric"])
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    fams = families(c, "family")
+    for (name, m), color in zip(fams, plt.get_cmap("tab10").colors):
+        curve(ax, c["ratio"][m], c["closed_form"][m], c["numeric"][m], color, name, nmarks=10)
+    ax.axhline(0.05, color="0.5", lw=0.8, ls=":")
+    ax.annotate("V = 5 %", (0.52, 0.05), (0.52, 0.09), fontsize=8)
+    ax.set_ylim(0, 0.6)
+    ax.set_title("Beyond the paper — sensitivity of every shaper family")
+    finish(ax, "frequency ratio ω/ω_design", "residual vibration V")
+    return fig
+
+def families_deadzone(c, summary):
+    need(c, ["family", "d_over_H", "closed_form", "numeric"])
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    fams = families(c, "family")
+    for (name, m), color in zip(fams, plt.get_cmap("tab10").colors):
+        curve(ax, c["d_over_H"][m], c["closed_form"][m], c["numeric"][m], color, name, nmarks=10)
+    ax.set_ylim(bottom=0)
+    ax.set_title("Beyond the paper — Fig. 4 for every shaper family (ζ = 0)")
+    finish(ax, D_LABEL, R_LABEL)
+    return fig
+
+def error_map(c, summary):
+    need(c, ["family", "ratio", "d_over_H", "closed_form", "numeric"])
+    fams = families(c, "family")
+    fig, axes = plt.subplots(1, len(fams), figsize=(4.2 * len(fams), 4.0), sharey=True)
+    for ax, (name, m) in zip(np.atleast_1d(axes), fams):
+        r = np.unique(c["ratio"][m])
+        d = np.unique(c["d_over_H"][m])
+        z = c["numeric"][m].reshape(len(r), len(d)).T
+        im = ax.contourf(r, d, z, levels=np.linspace(0, 0.6, 13), cmap="viridis", extend="max")
+        ax.contour(r, d, z, levels=[0.05], colors="w", linewidths=1.0)
+        ax.set_title(f"{name}: |R|/H (white: 5 %)")
+        ax.set_xlabel("ω_plant/ω_design")
+    np.atleast_1d(axes)[0].set_ylabel(D_LABEL)
+    fig.colorbar(im, ax=axes, shrink=0.9)
+    return fig
+
 FIGURES = [("fig4", fig4), ("fig9a", fig9a), ("fig9b", fig9b), ("fig10", fig10),
-           ("fig11", fig11), ("fig14", fig14), ("fig15", fig15), ("fig16", fig16)]
+           ("fig11", fig11), ("fig14", fig14), ("fig15", fig15), ("fig16", fig16),
+           ("families_sensitivity", families_sensitivity), ("families_deadzone", families_deadzone),
+           ("error_map", error_map)]
 
 def main(argv):
     outdir = outdir_from(argv, "figures.py")
@@ -334,7 +381,7 @@ def main(argv):
         try:
             c = read_csv(path)
             fig = func(c, summary)
-            if name != "fig9a":
+            if name not in ("fig9a", "error_map"):
                 fig.tight_layout()
             base = os.path.join(outdir, name)
             fig.savefig(base + ".png", dpi=150)

@@ -64,6 +64,20 @@ FIGS = [
      "the E values side by side at each d. Points on their lines validate the robustness "
      "analysis."),
 ]
+FIGS += [
+    ("families_sensitivity", "Beyond the paper — sensitivity of every shaper family",
+     "Residual vibration V against the ratio of the actual to the design frequency for every "
+     "family posicast designs (ζ = 0; the EI family at V<sub>tol</sub> = 5 %). Lines are the shaper's V, markers the exact R-value of the shaped step. The "
+     "longer shapers buy a wider band under the dotted 5 % line: pick the shortest one that "
+     "covers your frequency uncertainty (table below)."),
+    ("families_deadzone", "Beyond the paper — Fig. 4 for every shaper family",
+     "|R|/H left by a shaped step through a dead-zone of width d, for every family: lines the "
+     "generalized eq. (12) (docs/theory.md), markers the exact chain's R-value. Read the "
+     "lines at your drive's d/H to see which shaper tolerates its dead-zone best."),
+    ("error_map", "Beyond the paper — frequency error and dead-zone together",
+     "|R|/H over the frequency ratio and d/H for ZV, ZVD and EI: the white contour is 5 %. "
+     "Inside the contour a move leaves less than 5 % of its height as sway."),
+]
 SUMMARY_KEYS = [("crane", "cable_length_m", "cable length", "m"),
                 ("crane", "max_speed_m_s", "maximum speed H", "m/s"),
                 ("crane", "K", "rate-limit severity K = T/t_r", ""),

@@ -47,7 +47,8 @@ Report predict_report(const PredictRequest& r) {
               {"r_phase", p.r.phase()},
               {"r_over_H", to_json(r_over_H)},
               {"closed_form", to_json(cf)},
-              {"closed_form_equation", p.closed_form ? nlohmann::json(std::to_string(p.closed_form->equation))
+              {"closed_form_equation", p.closed_form ? nlohmann::json(std::to_string(p.closed_form->equation) +
+                                                                     (p.closed_form->generalized ? "g" : ""))
                                                      : nlohmann::json(nullptr)},
               {"ratio", to_json(p.ratio)},
               {"closed_form_ratio", to_json(p.closed_form_ratio)},
@@ -68,7 +69,8 @@ Report predict_report(const PredictRequest& r) {
                    r_over_H ? fmt::format("{:.6g}", *r_over_H) : std::string("n/a: the move ends at rest"),
                    p.r.phase(), p.r.tf);
   if (p.closed_form)
-    t += fmt::format("closed form  |R| = {:.9g}  (eq. {})\n", p.closed_form->value, p.closed_form->equation);
+    t += fmt::format("closed form  |R| = {:.9g}  (eq. {}{})\n", p.closed_form->value, p.closed_form->equation,
+                     p.closed_form->generalized ? ", generalized to this shaper" : "");
   else
     t += "closed form  none: the paper does not solve this configuration\n";
   t += fmt::format("simulated    residual/P_unit = {:.9g}\n", p.simulated);

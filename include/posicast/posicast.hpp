@@ -14,6 +14,8 @@
 #include "posicast/analysis/predict.hpp"
 #include "posicast/analysis/table.hpp"
 #include "posicast/analysis/sweep.hpp"
+#include "posicast/analysis/sensitivity.hpp"
+#include "posicast/analysis/advise.hpp"
 
 #include "posicast/io/csv.hpp"
 #include "posicast/io/table_csv.hpp"

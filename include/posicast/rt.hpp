@@ -4,6 +4,7 @@
 #include "posicast/rt/status.hpp"
 #include "posicast/rt/mode.hpp"
 #include "posicast/rt/shaper.hpp"
+#include "posicast/rt/shaper_families.hpp"
 #include "posicast/rt/shaper_stream.hpp"
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/chain_stream.hpp"

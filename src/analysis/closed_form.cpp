@@ -1,7 +1,11 @@
 #include "posicast/analysis/closed_form.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "posicast/analysis/check.hpp"
 
@@ -87,6 +91,59 @@ double zv_step_inverse_deadzone(double H, double d, double E, double zeta) {  //
   if (d < a1 * H + dm) return std::abs(d * E) * zv_decay(zeta);
   if (d < H + dm) return std::abs(H + d * E);
   return 0.0;
+}
+
+namespace {
+// A level through the inverse dead-zone (eq. 25: x + sgn(x) d_m, 0 -> 0) and then the dead-zone
+// (x - clamp(x, -d, d)), written as rt/actuator.hpp writes the blocks so that a level on a
+// threshold goes the same way as through the chain. d_m = 0 is the identity, bit for bit.
+double through_drive(double L, double d, double d_m) {
+  const double u = L == 0.0 ? 0.0 : L + std::copysign(d_m, L);
+  return u - std::clamp(u, -d, d);
+}
+
+void check_width(double w, const char* name) {
+  require(check::non_negative(w), name);
+  if (!(w <= 1e150)) throw Error(std::string(name) + " must be at most 1e150");
+}
+
+RValue staircase_r(const Shaper& shaper, const Mode& mode, double H, double d, double d_m) {
+  require(check::finite(H), "H");
+  check_width(d, "d");
+  check_width(d_m, "d_m");
+  require(check::damping_ratio(mode.zeta()), "zeta");
+  const std::vector<Impulse>& imp = shaper.impulses();
+  std::vector<double> jump(imp.size());
+  double level = 0.0;  // L_k, summed in impulse order as shape() sums the shifted copies
+  double out = 0.0;    // f(L_k); f(L_0) = f(0) = 0
+  std::size_t last = imp.size();  // the last impulse whose jump reaches G (none yet)
+  for (std::size_t k = 0; k < imp.size(); ++k) {
+    level += H * imp[k].a;
+    const double next = through_drive(level, d, d_m);
+    jump[k] = next - out;
+    if (next != out) last = k;
+    out = next;
+  }
+  if (last == imp.size()) return {{0.0, 0.0}, imp.front().t};
+  const double tf = imp[last].t;
+  const double sigma = mode.sigma();
+  const double wd = mode.wd();
+  std::complex<double> R{0.0, 0.0};
+  for (std::size_t k = 0; k <= last; ++k)
+    if (jump[k] != 0.0) R += jump[k] * std::polar(std::exp(sigma * (imp[k].t - tf)), wd * imp[k].t);
+  if (!std::isfinite(R.real()) || !std::isfinite(R.imag()))
+    throw Error("the generalized closed form overflows double precision for these values");
+  return {R, tf};
+}
+}  // namespace
+
+RValue shaped_step_deadzone(const Shaper& shaper, const Mode& mode, double H, double d) {  // eq. (12) generalized
+  return staircase_r(shaper, mode, H, d, 0.0);
+}
+
+RValue shaped_step_inverse_deadzone(const Shaper& shaper, const Mode& mode, double H, double d,
+                                    double d_m) {  // eqs. (26)/(28) generalized
+  return staircase_r(shaper, mode, H, d, d_m);
 }
 
 }  // namespace posicast::closed_form

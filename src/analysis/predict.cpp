@@ -21,9 +21,10 @@ PiecewiseLinear shifted(const PiecewiseLinear& x, double by) {
   return PiecewiseLinear(std::move(k));
 }
 
-// The paper's closed form for this move, if it has one. Dead-zone, inverse and rate limiter are
+// The paper's closed form for this move, if it has one, else its generalization to the move's
+// shaper (eqs. (12)/(28) generalized, docs/theory.md). Dead-zone, inverse and rate limiter are
 // odd maps and shaping is linear, so a step of -H has the |R| of a step of +H.
-void closed_forms(const Move& m, Prediction& p) {
+void closed_forms(const Move& m, const Shaper& shaper, Prediction& p) {
   // Closed forms are for a single step; |R| does not depend on when the step starts.
   if (m.command.knots().size() != 1 || p.H == 0.0) return;
   const double H = std::abs(p.H);
@@ -45,6 +46,10 @@ void closed_forms(const Move& m, Prediction& p) {
       const double d_m = *drive.inverse;
       p.closed_form = d > 0.0 ? ClosedForm{closed_form::zv_step_inverse_deadzone(H, d, (d_m - d) / d, zeta), 26}
                               : ClosedForm{closed_form::zv_step_inverse_deadzone_abs(H, d_m - d, zeta), 28};
+    } else {  // any other shaper, or none with an inverse: the staircase level by level
+      const double d_m = drive.inverse.value_or(0.0);  // no inverse is one of width 0 (the identity)
+      p.closed_form = ClosedForm{closed_form::shaped_step_inverse_deadzone(shaper, m.mode, H, d, d_m).magnitude(),
+                                 drive.inverse ? 28 : 12, true};
     }
     return;
   }
@@ -85,7 +90,7 @@ Prediction predict(const Move& move) {
     const double unit = r_value(exact_output(RateLimiter(*rate), PiecewiseLinear::step(p.H)), move.mode).magnitude();
     if (unit > 1e-12 * std::abs(p.H)) p.ratio = p.r.magnitude() / unit;
   }
-  closed_forms(move, p);
+  closed_forms(move, shaper, p);
   p.r.tf += t0;
   if (!std::isfinite(p.r.magnitude()) || !std::isfinite(p.simulated) || !std::isfinite(p.r.tf))
     throw Error("the prediction overflows double precision for these values (frequency, times or "

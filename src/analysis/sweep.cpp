@@ -11,6 +11,7 @@
 #include "posicast/analysis/r_value.hpp"
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/shaper.hpp"
+#include "grid.hpp"
 
 namespace posicast {
 
@@ -33,12 +34,7 @@ double numeric_r(const Drive& v) {
   return r_value(exact_output(drive_chain({v.d_m, v.d, v.rate}), x), m).magnitude();
 }
 
-std::vector<double> grid(double lo, double hi, int n) {
-  if (n < 2) throw Error(fmt::format("a sweep needs at least 2 points, got {}", n));
-  std::vector<double> v(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) v[static_cast<std::size_t>(i)] = lo + (hi - lo) * i / (n - 1);
-  return v;
-}
+using detail::grid;
 
 // Eq. (16) at wn = 1: the rate limit H K / T (eq. 19) with H = 1, T = 2 pi.
 double numeric_ratio(double d, double K) {
@@ -111,7 +107,9 @@ Table sweep_fig15(int points) {
 }
 
 namespace {
-constexpr Figure kFigures[] = {Figure::fig4, Figure::fig9, Figure::fig9a, Figure::fig9b, Figure::fig14, Figure::fig15};
+constexpr Figure kFigures[] = {Figure::fig4,  Figure::fig9,  Figure::fig9a,          Figure::fig9b,
+                               Figure::fig14, Figure::fig15, Figure::families_sensitivity,
+                               Figure::families_deadzone,  Figure::error_map};
 }  // namespace
 
 std::span<const Figure> figures() noexcept { return kFigures; }
@@ -124,6 +122,9 @@ std::string_view figure_name(Figure figure) noexcept {
     case Figure::fig9b: return "fig9b";
     case Figure::fig14: return "fig14";
     case Figure::fig15: return "fig15";
+    case Figure::families_sensitivity: return "families_sensitivity";
+    case Figure::families_deadzone: return "families_deadzone";
+    case Figure::error_map: return "error_map";
   }
   return "?";
 }
@@ -143,6 +144,9 @@ Table sweep(Figure figure, std::optional<int> points) {
     case Figure::fig9b: return sweep_fig9b(n(201));
     case Figure::fig14: return sweep_fig14(n(201));
     case Figure::fig15: return sweep_fig15(n(251));
+    case Figure::families_sensitivity: return sweep_families_sensitivity(n(201));
+    case Figure::families_deadzone: return sweep_families_deadzone(n(121));
+    case Figure::error_map: return sweep_error_map(n(41));
   }
   throw Error("unknown figure");
 }

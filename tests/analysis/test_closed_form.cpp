@@ -1,8 +1,12 @@
 // Every closed form of the paper against the exact R-value of the actual command chain and
 // against the exact time-domain simulation of G (eq. 15), at >= 1000 random points each.
+#include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -256,4 +260,241 @@ TEST(Predict, TfIsWhenTheSignalReachingGSettles) {
   EXPECT_FALSE(pc.K.has_value());
   EXPECT_NEAR(pc.simulated, pc.r.magnitude(), 1e-9);
   EXPECT_THROW(zv_shaper(Mode(1.0, 0.9999)), Error);  // A2 vanishes in double precision
+}
+
+// ---- Eqs. (11)-(12), (14), (26), (28) generalized to every shaper (docs/theory.md) ----
+namespace {
+// A shaper of every kind the registry designs (guarded: a family that does not design at this
+// mode is skipped), plus custom sequences, positive and mixed-sign.
+struct Family {
+  const char* name;
+  ShaperType type;
+  unsigned order = 0;
+};
+const Family kFamilies[] = {
+    {"none", ShaperType::none},       {"zv", ShaperType::zv},           {"zvd", ShaperType::zvd, 1},
+    {"zvd2", ShaperType::zvd, 2},     {"zvd3", ShaperType::zvd, 3},     {"zvd4", ShaperType::zvd, 4},
+    {"zvdd", ShaperType::zvdd},       {"mzv", ShaperType::mzv},         {"ei", ShaperType::ei},
+    {"2hump_ei", ShaperType::two_hump_ei}, {"3hump_ei", ShaperType::three_hump_ei},
+    {"um_zv", ShaperType::um_zv},     {"si", ShaperType::si},
+    {"custom+", ShaperType::custom},  {"custom+-", ShaperType::custom, 1},
+};
+
+// Design mode: the plant's, or off by up to 30% in frequency and 0.1 in zeta.
+Expected<Shaper> draw_shaper(const Family& f, const Mode& plant) {
+  if (f.type == ShaperType::custom) {
+    const int n = 1 + static_cast<int>(test::uniform(0.0, 6.0));
+    std::vector<Impulse> imp;
+    double t = test::uniform(0.0, 0.3);
+    for (int i = 0; i < n; ++i) {
+      imp.push_back({t, f.order == 0 ? test::uniform(0.05, 1.0) : test::uniform(-1.0, 1.0)});
+      t += test::uniform(0.01, 2.0);
+    }
+    if (f.order == 0) {  // positive, unity gain
+      double sum = 0.0;
+      for (const Impulse& p : imp) sum += p.a;
+      for (Impulse& p : imp) p.a /= sum;
+    }
+    return Shaper::make(std::move(imp));
+  }
+  const bool exact = test::uniform(0.0, 1.0) < 0.3;
+  const double err = exact ? 0.0 : test::uniform(-0.3, 0.3);
+  const double zeta = exact ? plant.zeta() : std::clamp(plant.zeta() + test::uniform(-0.1, 0.1), 0.0, 0.9);
+  ShaperDesign design;
+  design.order = f.order;
+  design.band_low = 0.8;
+  design.band_high = 1.2;
+  return design_shaper(f.type, Mode(plant.wn() * (1.0 + err), zeta), design);
+}
+
+// The exact R-value and the simulated residual of the chain, for one drive.
+struct Exact {
+  RValue r;
+  double simulated;
+};
+Exact exact(const Shaper& s, const Mode& m, double H, const Drive& drive) {
+  const PiecewiseLinear y = exact_output(drive_chain(drive), shape(PiecewiseLinear::step(H), s));
+  const RValue r = r_value(y, m);
+  const auto g = SecondOrderPlant::crane_payload(m);
+  return {r, g.residual(simulate(g, y, r.tf), y.final_value()).amplitude / g.p_unit()};
+}
+
+void expect_same(const RValue& closed, const Exact& got, double H, const std::string& what) {
+  ASSERT_NEAR(closed.R.real(), got.r.R.real(), 1e-12 * H) << what << ": Re R against the chain";
+  ASSERT_NEAR(closed.R.imag(), got.r.R.imag(), 1e-12 * H) << what << ": Im R against the chain";
+  if (closed.magnitude() != 0.0) ASSERT_EQ(closed.tf, got.r.tf) << what << ": t_f";
+  ASSERT_NEAR(closed.magnitude(), got.simulated, 1e-12 * H) << what << ": simulation";
+}
+
+// The explicit form of docs/theory.md for a positive shaper and H > 0: the first level that
+// passes, k0, has L_k0 + c > 0 with c = d_m - d; then
+// R = e^{-sigma t_n} [H V + c e^{lambda t_k0} + H sum_{k<k0} a_k (e^{lambda t_k0} - e^{lambda t_k})],
+// V = sum a_k e^{lambda t_k} (the levels below k0 all reach G at t_k0, raised by c).
+std::complex<double> explicit_positive(const Shaper& s, const Mode& m, double H, double c) {
+  const auto& imp = s.impulses();
+  double level = 0.0;
+  std::size_t k0 = imp.size();
+  for (std::size_t k = 0; k < imp.size() && k0 == imp.size(); ++k) {
+    level += H * imp[k].a;
+    if (level + c > 0.0) k0 = k;
+  }
+  if (k0 == imp.size()) return 0.0;
+  const std::complex<double> at_k0 = std::exp(m.lambda() * imp[k0].t);
+  std::complex<double> V = 0.0, late = 0.0;
+  for (std::size_t k = 0; k < imp.size(); ++k) {
+    const std::complex<double> w = std::exp(m.lambda() * imp[k].t);
+    V += imp[k].a * w;
+    if (k < k0) late += imp[k].a * (at_k0 - w);
+  }
+  return std::exp(-m.sigma() * imp.back().t) * (H * V + c * at_k0 + H * late);
+}
+}  // namespace
+
+TEST(ClosedForm, GeneralizedEq12And28EveryShaperAgreeWithChainAndSimulation) {
+  constexpr int kPerFamily = 300;
+  for (const Family& f : kFamilies) {
+    int ran = 0;
+    double worst_chain = 0.0, worst_sim = 0.0, worst_explicit = 0.0;  // relative to |H|
+    for (int i = 0; i < kPerFamily; ++i) {
+      const Mode m = test::random_mode();
+      const Expected<Shaper> s = draw_shaper(f, m);
+      const double H = (test::uniform(0.0, 1.0) < 0.5 ? -1.0 : 1.0) * test::uniform(0.1, 10.0);
+      const double h = std::abs(H);
+      const double d = test::uniform(0.0, 1.5 * h);
+      const double dm = test::uniform(0.0, 2.0 * h);
+      if (!s) continue;  // a family being implemented, or this design mode is outside its range
+      ++ran;
+      const std::string what = std::string(f.name) + " #" + std::to_string(i);
+      const RValue dz = cf::shaped_step_deadzone(*s, m, H, d);
+      const RValue inv = cf::shaped_step_inverse_deadzone(*s, m, H, d, dm);
+      const Exact dz_chain = exact(*s, m, H, Drive{std::nullopt, d, std::nullopt});
+      const Exact inv_chain = exact(*s, m, H, Drive{dm, d, std::nullopt});
+      expect_same(dz, dz_chain, h, what + " eq. (12)g");
+      expect_same(inv, inv_chain, h, what + " eq. (28)g");
+      worst_chain = std::max({worst_chain, std::abs(dz.R - dz_chain.r.R) / h, std::abs(inv.R - inv_chain.r.R) / h});
+      worst_sim = std::max({worst_sim, std::abs(dz.magnitude() - dz_chain.simulated) / h,
+                            std::abs(inv.magnitude() - inv_chain.simulated) / h});
+      // d_m = 0 is no inverse at all; a step of -H has R of the step of H, negated (odd maps).
+      ASSERT_EQ(cf::shaped_step_inverse_deadzone(*s, m, H, d, 0.0).R, dz.R);
+      ASSERT_EQ(cf::shaped_step_deadzone(*s, m, -H, d).R, -dz.R);
+      bool positive = true;
+      for (const Impulse& p : s->impulses()) positive = positive && p.a > 0.0;
+      if (positive) {  // the explicit branch form of the derivation (H > 0 by oddness)
+        const double e1 = std::abs(explicit_positive(*s, m, h, -d) - cf::shaped_step_deadzone(*s, m, h, d).R);
+        const double e2 = std::abs(explicit_positive(*s, m, h, dm - d) - cf::shaped_step_inverse_deadzone(*s, m, h, d, dm).R);
+        ASSERT_LT(e1, 1e-12 * h) << what;
+        ASSERT_LT(e2, 1e-12 * h) << what;
+        worst_explicit = std::max({worst_explicit, e1 / h, e2 / h});
+      }
+    }
+    const bool designs_today = f.type == ShaperType::none || f.type == ShaperType::zv || f.type == ShaperType::zvd ||
+                               f.type == ShaperType::zvdd || f.type == ShaperType::mzv || f.type == ShaperType::custom;
+    if (designs_today) EXPECT_EQ(ran, kPerFamily) << f.name;
+    std::printf("  %-9s %3d/%d designed; max error/|H|: chain %.1e, simulation %.1e, explicit form %.1e\n", f.name,
+                ran, kPerFamily, worst_chain, worst_sim, worst_explicit);
+  }
+}
+
+TEST(ClosedForm, GeneralizedFormsReproduceThePapersOwn) {
+  for (int i = 0; i < kPoints; ++i) {
+    const auto [zeta, m, H, d] = draw();
+    const double dm = test::uniform(0.0, 2.0 * H);
+    const Shaper zv = zv_shaper(m);
+    ASSERT_NEAR(cf::shaped_step_deadzone(zv, m, H, d).magnitude(), cf::zv_step_deadzone(H, d, zeta), 1e-12 * H);
+    ASSERT_NEAR(cf::shaped_step_inverse_deadzone(zv, m, H, d, dm).magnitude(),
+                cf::zv_step_inverse_deadzone_abs(H, dm - d, zeta), 1e-12 * H);
+    if (d > 0.0)
+      ASSERT_NEAR(cf::shaped_step_inverse_deadzone(zv, m, H, d, dm).magnitude(),
+                  cf::zv_step_inverse_deadzone(H, d, (dm - d) / d, zeta), 1e-12 * H);
+    // Eq. (14): no shaper is one unit impulse at 0; t_f = 0.
+    const RValue one = cf::shaped_step_deadzone(Shaper(), m, H, d);
+    ASSERT_NEAR(one.magnitude(), cf::step_deadzone(H, d), 1e-12 * H);
+    ASSERT_EQ(one.tf, 0.0);
+    ASSERT_NEAR(cf::shaped_step_inverse_deadzone(Shaper(), m, H, d, dm).magnitude(), std::max(H + dm - d, 0.0), 1e-12 * H);
+  }
+  // The branch structure of eq. (12): d < A1 H leaves d e^{-x}, t_f = t2; d >= H leaves nothing.
+  const Mode m(2.0, 0.3);
+  const Shaper zv = zv_shaper(m);
+  const double t2 = zv.impulses()[1].t;
+  EXPECT_EQ(cf::shaped_step_deadzone(zv, m, 1.0, 0.2).tf, t2);
+  EXPECT_EQ(cf::shaped_step_deadzone(zv, m, 1.0, 1.0).R, std::complex<double>(0.0, 0.0));
+  EXPECT_NEAR(cf::shaped_step_deadzone(zv, m, 1.0, 0.0).magnitude(), 0.0, 1e-15);  // ZV alone: no residual
+}
+
+TEST(ClosedForm, GeneralizedFormsKeepALevelOfZeroAtZero) {
+  // Mixed signs: levels H, 0, H (UM-ZV's amplitudes). The inverse dead-zone maps the level 0 to 0
+  // (eq. 25), not to +-(d_m - d): with d_m > d the signal drops back to 0 and rises again.
+  const Mode m(1.0);
+  const Shaper s({{0.0, 1.0}, {1.0, -1.0}, {2.0, 1.0}});
+  const double H = 1.0, d = 0.2, dm = 0.5;
+  const RValue r = cf::shaped_step_inverse_deadzone(s, m, H, d, dm);
+  const std::complex<double> j{0.0, 1.0};
+  const double top = H + dm - d;
+  EXPECT_NEAR(std::abs(r.R - top * (1.0 - std::exp(j * 1.0) + std::exp(j * 2.0))), 0.0, 1e-15);
+  EXPECT_EQ(r.tf, 2.0);
+  expect_same(r, exact(s, m, H, Drive{dm, d, std::nullopt}), H, "levels H, 0, H");
+  // Non-finite or out-of-range arguments are refused.
+  EXPECT_THROW(cf::shaped_step_deadzone(s, m, std::nan(""), d), Error);
+  EXPECT_THROW(cf::shaped_step_deadzone(s, m, H, -0.1), Error);
+  EXPECT_THROW(cf::shaped_step_inverse_deadzone(s, m, H, d, -0.1), Error);
+  EXPECT_THROW(cf::shaped_step_inverse_deadzone(s, m, H, d, 1e200), Error);
+  EXPECT_EQ(cf::shaped_step_deadzone(s, m, 0.0, d).R, std::complex<double>(0.0, 0.0));
+}
+
+TEST(Predict, GeneralizesTheClosedFormToAnyShaperOfASingleStep) {
+  Move mv;
+  mv.mode = Mode(2.0, 0.1);
+  mv.command = PiecewiseLinear::step(1.5);
+  mv.drive.deadzone = 0.3;
+  const auto expect_gen = [](const Move& m, int eq) {
+    const Prediction p = predict(m);
+    ASSERT_TRUE(p.closed_form.has_value()) << eq;
+    EXPECT_EQ(p.closed_form->equation, eq);
+    EXPECT_TRUE(p.closed_form->generalized);
+    EXPECT_NEAR(p.closed_form->value, p.r.magnitude(), 1e-12);
+    EXPECT_NEAR(p.simulated, p.r.magnitude(), 1e-9);
+  };
+  mv.shaper = ShaperSpec(ShaperType::zvd);
+  expect_gen(mv, 12);
+  mv.shaper = ShaperSpec(ShaperType::zv);
+  mv.shaper.modes = {Mode(2.4, 0.1)};  // a ZV for another frequency: the form uses the plant's mode
+  expect_gen(mv, 12);
+  mv.drive.inverse = 0.25;
+  expect_gen(mv, 28);
+  mv.shaper = ShaperType::none;  // the paper has no unshaped inverse dead-zone
+  expect_gen(mv, 28);
+  mv.shaper = ShaperSpec(ShaperType::custom);
+  mv.shaper.impulses = {{0.0, 0.7}, {0.4, -0.2}, {1.1, 0.5}};
+  expect_gen(mv, 28);
+  mv.command = PiecewiseLinear::step(-1.5, 3.0);  // sign and start time do not matter
+  expect_gen(mv, 28);
+  // The paper's own cases keep their labels and values.
+  mv.shaper = ShaperType::zv;
+  const Prediction p = predict(mv);
+  EXPECT_EQ(p.closed_form->equation, 26);
+  EXPECT_FALSE(p.closed_form->generalized);
+  mv.drive.rate_limit = 2.0;  // rate limited: no generalized form
+  mv.shaper = ShaperSpec(ShaperType::zvd);
+  EXPECT_FALSE(predict(mv).closed_form.has_value());
+}
+
+TEST(ClosedForm, UmZvAtItsModePassesAnyDeadZoneWithoutVibration) {
+  // Levels H, 0, H become H + D, 0, H + D (D = d_m - d, eq. 25 keeps 0 at 0): the same staircase
+  // scaled, so UM-ZV's zero at its design mode survives every dead-zone and inverse (docs/theory.md).
+  int ran = 0;
+  for (int i = 0; i < kPoints; ++i) {
+    const Mode m = test::random_mode(0.8);
+    const double H = test::uniform(0.1, 10.0);
+    const double d = test::uniform(0.0, 1.5 * H);
+    const double dm = test::uniform(0.0, 2.0 * H);
+    const Expected<Shaper> s = design_shaper(ShaperType::um_zv, m);
+    if (!s) continue;  // being implemented, or zeta past its range
+    ++ran;
+    // The scaled staircase leaves (H + D) times the shaper's own residual (gain 1), ~0 by design.
+    const double expected = std::max(H + dm - d, 0.0) * residual_vibration(*s, m);
+    ASSERT_LT(residual_vibration(*s, m), 1e-9);
+    ASSERT_NEAR(cf::shaped_step_inverse_deadzone(*s, m, H, d, dm).magnitude(), expected, 1e-12 * H);
+    ASSERT_NEAR(exact(*s, m, H, Drive{dm, d, std::nullopt}).simulated, expected, 1e-12 * H);
+  }
+  std::printf("  um_zv designed at %d of %d modes\n", ran, kPoints);
 }

@@ -14,6 +14,8 @@
 
 #include "commands/predict.hpp"
 #include "commands/shaper.hpp"
+#include "commands/sensitivity.hpp"
+#include "commands/advise.hpp"
 #include "commands/stream.hpp"
 #include "commands/sweep.hpp"
 #if POSICAST_HAS_SIM
@@ -68,6 +70,30 @@ TEST(Commands, ShaperReportIsEqs1To4) {
   EXPECT_EQ(r.text.rfind("zv shaper for wn = 1.5708 rad/s (0.25 Hz), zeta = 0.01\n", 0), 0u) << r.text;
 }
 
+TEST(Commands, ShaperReportPrintsTheSampledTapsAndDesignsOnePerMode) {
+  // ZV at 0.25 Hz: its second impulse at 2 s is 6.67 samples of 0.3 s; split placement shares it
+  // between delays 6 and 7 so that the weights sum to 1 and the mean delay is kept.
+  ShaperRequest req{{Mode::from_hz(0.25)}, ShaperType::zv, 0.3, GridPlacement::split};
+  const Report r = shaper_report(req);
+  const auto& taps = r.json.at("taps");
+  ASSERT_EQ(taps.size(), 3u);
+  double sum = 0.0, mean = 0.0;
+  for (const auto& tap : taps) {
+    sum += tap.at("weight").get<double>();
+    mean += tap.at("weight").get<double>() * tap.at("delay").get<double>() * 0.3;
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-15);
+  EXPECT_NEAR(mean, 0.5 * 2.0, 1e-14);  // the ZV's mean delay: a2 t2 = 1 s
+  EXPECT_EQ(taps[1].at("delay"), 6);
+  EXPECT_NEAR(taps[1].at("weight").get<double>(), 0.5 * (7.0 - 2.0 / 0.3), 1e-14);
+  // Two modes (hook and payload): a ZVD for each, convolved; no residual at either.
+  ShaperRequest two{{Mode::from_hz(0.3, 0.02), Mode::from_hz(0.8, 0.05)}, ShaperType::zvd};
+  const Report t = shaper_report(two);
+  EXPECT_EQ(t.json.at("impulses").size(), 9u);
+  EXPECT_EQ(t.json.at("modes").size(), 2u);
+  EXPECT_LT(t.json.at("residual").get<double>(), 1e-14);
+}
+
 TEST(Commands, PredictReportGivesEq12ThreeWays) {
   PredictRequest req{Mode(2.0, 0.05), ShaperType::zv, StepCommand{1.0}, {}};
   req.drive.deadzone = 0.25;
@@ -78,6 +104,17 @@ TEST(Commands, PredictReportGivesEq12ThreeWays) {
   EXPECT_NEAR(r.json.at("simulated").get<double>(), expected, 1e-13);  // measured 1.4e-16
   EXPECT_EQ(r.json.at("closed_form_equation"), "12");
   EXPECT_NE(r.text.find("(eq. 12)"), std::string::npos) << r.text;
+}
+
+TEST(Commands, PredictWithAFrequencyErrorUsesTheDesignMode) {
+  // A ZV designed for 2.2 rad/s on a 2 rad/s plant, no drive: |R| = |cos(pi/2 w/w_design)| (zeta = 0).
+  PredictRequest req{Mode(2.0), ShaperType::zv, StepCommand{1.0}, {}};
+  req.shaper.modes = {Mode(2.2)};
+  const Report r = predict_report(req);
+  const double expected = std::abs(std::cos(pi / 2 * 2.0 / 2.2));
+  EXPECT_NEAR(r.json.at("r_value").get<double>(), expected, 1e-14);
+  EXPECT_NEAR(r.json.at("simulated").get<double>(), expected, 1e-13);
+  EXPECT_NEAR(r.json["shaper"]["impulses"][1]["t"].get<double>(), pi / 2.2, 1e-15);
 }
 
 TEST(Commands, PredictOfAMoveBackToRestHasNoRatioToH) {
@@ -187,6 +224,84 @@ TEST(Commands, CraneTraceNeedsAnOutputFile) {
   EXPECT_FALSE(fs::exists(*req.out));
 }
 #endif
+
+TEST(Commands, SensitivityReportIsAbsCosAndItsBand) {
+  SensitivityRequest req{Mode::from_hz(0.25), ShaperType::zv};
+  const Report r = sensitivity_report(req);
+  const auto& ratio = r.json.at("ratio");
+  const auto& v = r.json.at("vibration");
+  ASSERT_EQ(ratio.size(), 201u);
+  ASSERT_EQ(v.size(), 201u);
+  EXPECT_EQ(ratio.front().get<double>(), 0.5);
+  EXPECT_EQ(ratio.back().get<double>(), 1.5);
+  for (std::size_t i = 0; i < ratio.size(); ++i)
+    EXPECT_NEAR(v[i].get<double>(), std::abs(std::cos(pi / 2 * ratio[i].get<double>())), 1e-14);
+  const auto& band = r.json.at("insensitivity");
+  const double low = 2 / pi * std::acos(0.05);
+  EXPECT_EQ(band.at("vtol").get<double>(), 0.05);
+  EXPECT_NEAR(band.at("low").get<double>(), low, 1e-10);
+  EXPECT_NEAR(band.at("high").get<double>(), 2 - low, 1e-10);
+  EXPECT_NEAR(band.at("width").get<double>(), 2 - 2 * low, 2e-10);
+  EXPECT_EQ(r.json.at("type"), "zv");
+  EXPECT_EQ(r.json.at("impulses").size(), 2u);
+  EXPECT_NEAR(r.json.at("duration").get<double>(), 2.0, 1e-15);
+  EXPECT_EQ(std::count(r.text.begin(), r.text.end(), '\n'), 3) << r.text;  // a summary, not 201 rows
+  EXPECT_NE(r.text.find("r in [0.968155733527, 1.03184426647]"), std::string::npos) << r.text;
+  req.table = true;
+  const std::string table = sensitivity_report(req).text;
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 3 + 1 + 201);
+  // A ZVD on a coarse grid; a ZV designed for another mode: no band.
+  SensitivityRequest zvd{Mode(2.0), ShaperType::zvd, 0.1, 0.2, 1.8, 5};
+  const Report d = sensitivity_report(zvd);
+  for (std::size_t i = 0; i < 5; ++i) {
+    const double c = std::cos(pi / 2 * (0.2 + 0.4 * static_cast<double>(i)));
+    EXPECT_NEAR(d.json["vibration"][i].get<double>(), c * c, 1e-14);
+  }
+  EXPECT_NEAR(d.json["insensitivity"]["low"].get<double>(), 2 / pi * std::acos(std::sqrt(0.1)), 1e-10);
+  SensitivityRequest off{Mode(2.0), ShaperType::zv};
+  off.spec.modes = {Mode(2.4)};
+  const Report o = sensitivity_report(off);
+  EXPECT_TRUE(o.json["insensitivity"]["low"].is_null());
+  EXPECT_TRUE(o.json["insensitivity"]["high"].is_null());
+  EXPECT_EQ(o.json["insensitivity"]["width"].get<double>(), 0.0);
+  EXPECT_NE(o.text.find("none"), std::string::npos) << o.text;
+  // bad ranges name their options
+  for (auto [from, to, points, option] : {std::tuple{1.5, 0.5, std::size_t{201}, "--from"},
+                                          std::tuple{1.0, 1.0, std::size_t{201}, "--from"},
+                                          std::tuple{0.5, 1.5, std::size_t{1}, "--points"},
+                                          std::tuple{0.5, 1e10, std::size_t{9}, "--to"}}) {
+    SensitivityRequest bad{Mode(1.0), ShaperType::zv, 0.05, from, to, points};
+    try {
+      sensitivity_report(bad);
+      ADD_FAILURE() << option;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(option, 0), 0u) << e.what();
+    }
+  }
+  EXPECT_TRUE(shaper_takes_vtol(ShaperType::ei) && shaper_takes_vtol(ShaperType::si));
+  EXPECT_FALSE(shaper_takes_vtol(ShaperType::zv) || shaper_takes_vtol(ShaperType::mzv));
+}
+
+TEST(Commands, AdviseReportIsTheMidpointForZv) {
+  // ZV, zeta = 0.05, d in [0.1, 0.3] H: eq. (28) is kappa |D| near D = 0 (kappa = e^{-pi zeta/sqrt(1-zeta^2)}),
+  // so d_m = 0.2 H leaves kappa 0.1 H at both ends; without an inverse eq. (12) gives kappa 0.3 H at d = 0.3 H.
+  const double zeta = 0.05, kappa = std::exp(-pi * zeta / std::sqrt(1 - zeta * zeta));
+  const Report r = advise_report({Mode(2.0, zeta), ShaperType::zv, 2.0, 0.2, 0.6});
+  EXPECT_NEAR(r.json.at("d_m").get<double>(), 0.4, 1e-12);
+  EXPECT_NEAR(r.json.at("worst_mitigated").get<double>(), kappa * 0.2, 1e-13);
+  EXPECT_NEAR(r.json.at("worst_unmitigated").get<double>(), kappa * 0.6, 1e-13);
+  EXPECT_EQ(r.json.at("worst_unmitigated_d").get<double>(), 0.6);
+  EXPECT_TRUE(r.json.at("mitigate").get<bool>());
+  EXPECT_NE(r.text.find("advice: use the inverse dead-zone with d_m = 0.4"), std::string::npos) << r.text;
+  // Near d = H with a wide range no inverse is better (Sec. 4.1): d in [0.7, 1.5] H, undamped.
+  const Report n = advise_report({Mode(2.0), ShaperType::zv, -1.0, 0.7, 1.5});
+  EXPECT_FALSE(n.json.at("mitigate").get<bool>());
+  EXPECT_EQ(n.json.at("d_m").get<double>(), 0.0);
+  EXPECT_NEAR(n.json.at("worst_unmitigated").get<double>(), 0.3, 1e-15);
+  EXPECT_NE(n.text.find("advice: no inverse"), std::string::npos) << n.text;
+  EXPECT_THROW(advise_report({Mode(2.0), ShaperType::zv, 1.0, 0.5, 0.2}), Error);
+  EXPECT_THROW(advise_report({Mode(2.0), ShaperType::zv, 0.0, 0.1, 0.2}), Error);
+}
 
 TEST(Commands, RenderRefusesNonFiniteJson) {
   Report r{{{"x", std::nan("")}}, "text\n"};

@@ -171,6 +171,39 @@ TEST_F(Hostile, NumbersAreParsedStrictly) {
   expect_usage_error({"crane", "--experiment", "deadzone", "--seed", ""}, "--seed");
 }
 
+TEST_F(Hostile, ShaperOptionsBelongToTheirFamilies) {
+  expect_usage_error({"shaper", "--type", "zvx", "--freq", "1"}, "{none,zv,zvd,zvdd,mzv,ei,2hump_ei,3hump_ei,um_zv,si}");
+  expect_usage_error({"shaper", "--type", "zv", "--band", "0.8:1.2", "--freq", "1"}, "--band is for si, not zv");
+  expect_usage_error({"shaper", "--type", "si", "--freq", "1"}, "--shaper si needs --band LO:HI");
+  expect_usage_error({"shaper", "--type", "si", "--band", "1.2:0.8", "--freq", "1"}, "--band");
+  expect_usage_error({"shaper", "--type", "mzv", "--order", "2", "--freq", "1"}, "--order is for zvd and zvdd");
+  expect_usage_error({"shaper", "--type", "zv", "--vtol", "0.1", "--freq", "1"}, "--vtol is for ei");
+  expect_usage_error({"shaper", "--type", "ei", "--vtol", "1", "--freq", "1"}, "--vtol");
+  expect_usage_error({"shaper", "--type", "zvd", "--order", "33", "--freq", "1"}, "--order");
+  expect_usage_error({"shaper", "--freq", "1", "--freq", "2", "--zeta", "0.1", "--zeta", "0.1", "--zeta", "0.1"},
+                     "--zeta: give it once, or once per --freq (2 of them), not 3 times");
+  expect_usage_error({"shaper", "--freq", "1", "--placement", "nearest"}, "--placement");
+  expect_usage_error({"predict", "--freq", "1", "--freq", "2", "--step", "1"}, "--freq");
+  expect_usage_error({"shaper", "--freq", "1", "--dt", "0"}, "--dt");
+}
+
+TEST_F(Hostile, SensitivityAndAdviseNameTheirOptions) {
+  expect_usage_error({"sensitivity", "--freq", "1", "--from", "1.5", "--to", "1.2"}, "--from 1.5 must be below --to 1.2");
+  expect_usage_error({"sensitivity", "--freq", "1", "--from", "1", "--to", "1"}, "--from");
+  expect_usage_error({"sensitivity", "--freq", "1", "--points", "1"}, "--points");
+  expect_usage_error({"sensitivity", "--freq", "1", "--from", "-0.5"}, "--from");
+  expect_usage_error({"sensitivity", "--freq", "1", "--vtol", "1"}, "--vtol");
+  expect_usage_error({"sensitivity", "--type", "zv"}, "--freq");
+  expect_usage_error({"advise", "--freq", "1", "--step", "1", "--deadzone-range", "2:1"}, "--deadzone-range");
+  expect_usage_error({"advise", "--freq", "1", "--step", "1", "--deadzone-range", "-1:1"}, "--deadzone-range");
+  expect_usage_error({"advise", "--freq", "1", "--step", "1", "--deadzone-range", "0.5"}, "--deadzone-range");
+  expect_usage_error({"advise", "--freq", "1", "--deadzone-range", "0:1"}, "--step");
+  expect_usage_error({"advise", "--freq", "1", "--step", "0", "--deadzone-range", "0:1"}, "--step");
+  expect_usage_error({"advise", "--freq", "1", "--step", "1"}, "--deadzone-range");
+  // --vtol is the band's threshold for every family in sensitivity (it is refused by shaper for zv)
+  EXPECT_EQ(run({"sensitivity", "--freq", "1", "--type", "zv", "--vtol", "0.1"}).code, 0);
+}
+
 TEST_F(Hostile, LineNumbersCountBlankLines) {
   // An out-of-step row on line 4, then 7 blank lines.
   expect_usage_error({"shape", "--freq", "1", "--in", file("gap.csv", "t,u\n0,0\n0.01,0\n0.05,1\n\n\n\n\n\n\n\n0.06,1\n"),

@@ -3,7 +3,10 @@
 // K = T/t_r (eq. 19) the rate-limit severity. Results are |R| in command units.
 // Each function is derived again in docs/theory.md, where the printed typos are listed.
 // Contract: O(1), pure; throws Error on H <= 0, d < 0, K <= 0, zeta outside [0, 1) or outside
-// an equation's domain (named in each comment).
+// an equation's domain (named in each comment). The generalized forms at the end are O(impulses).
+#include "posicast/analysis/r_value.hpp"
+#include "posicast/rt/mode.hpp"
+#include "posicast/rt/shaper.hpp"
 
 namespace posicast::closed_form {
 
@@ -34,5 +37,27 @@ double zv_step_inverse_deadzone(double H, double d, double E, double zeta);
 
 // Eqs. (28)-(29): the same in terms of the absolute error D = d_m - d.
 double zv_step_inverse_deadzone_abs(double H, double D, double zeta);
+
+// Eqs. (11)-(12), (14), (26) and (28) generalized to any shaper (docs/theory.md, "Any shaper
+// through the dead-zone"). The step H*1(t) shaped by the impulses (a_i, t_i) is the staircase of
+// levels L_k = sum_{i<=k} H a_i on [t_k, t_{k+1}); a static map f with f(0) = 0 turns it into the
+// staircase f(L_k) with the same times, so with jumps D_k = f(L_k) - f(L_{k-1}) (L_0 = 0):
+//   R = sum_k D_k e^{sigma (t_k - t_f)} e^{i wd t_k},   t_f = the last t_k with D_k != 0,
+// the R-value of eq. (7) and t_f of eq. (6) in the convention of analysis/r_value.hpp (R = 0 and
+// t_f = the first impulse's time if nothing passes). Exact for every shaper (any signs and any
+// gain, so also UM-ZV or a custom mixed-sign sequence) and any step H (either sign, 0 gives 0):
+// the maps are applied level by level exactly as the blocks of rt/actuator.hpp define them, with
+// the levels summed in impulse order as shape() does, so a level on a block's threshold (or a
+// mixed-sign level of exactly 0, which the inverse dead-zone keeps at 0) is treated alike.
+// Evaluated in double precision: error ~ 1e-16 (sum |D_k|) plus the rounding of wd t_k.
+// The mode is the plant's: the shaper may be designed for any other (or none). Throws Error on
+// non-finite H, d or d_m outside [0, 1e150] (the blocks' own range), or a result that overflows.
+
+// Eq. (12) generalized: f = the dead-zone of width d (d = 0: the shaper's linear residual H R_shaper).
+RValue shaped_step_deadzone(const Shaper& shaper, const Mode& mode, double H, double d);
+
+// Eqs. (26)/(28) generalized: f = dead-zone(d) after inverse dead-zone(d_m), the order of Fig. 12.
+// For L > 0, f(L) = max(L + d_m - d, 0) (with the blocks' rounding), f(0) = 0, f odd.
+RValue shaped_step_inverse_deadzone(const Shaper& shaper, const Mode& mode, double H, double d, double d_m);
 
 }  // namespace posicast::closed_form

@@ -23,10 +23,13 @@ struct Move {
   PlantKind plant = PlantKind::crane_payload;
 };
 
-// One of the paper's closed forms and the equation it comes from (12, 14, 18, 20, 26 or 28).
+// One of the paper's closed forms and the equation it comes from (12, 14, 18, 20, 26 or 28), or
+// (generalized) eq. 12 or 28 extended to any shaper's staircase (closed_form::shaped_step_*):
+// for a single step without rate limit through a shaper the paper does not solve.
 struct ClosedForm {
   double value = 0.0;
   int equation = 0;
+  bool generalized = false;  // "12g" / "28g": the generalization of docs/theory.md, not the printed form
 };
 
 struct Prediction {
@@ -35,7 +38,7 @@ struct Prediction {
   double p_unit = 0.0;
   double H = 0.0;                       // final value of the command
   std::optional<double> K;              // eq. (19) K = T rate / H, when rate limited
-  std::optional<ClosedForm> closed_form;  // the paper's |R|, when it solves this configuration
+  std::optional<ClosedForm> closed_form;  // the paper's |R| (or its generalization), when it applies
   std::optional<double> ratio;          // eq. (16) numerically: |R^_ynp| / |R^_unit|
   std::optional<double> closed_form_ratio;  // eq. (16) from the closed forms
   PiecewiseLinear signal;               // y_np: what reaches G, in time from the command's first knot

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "posicast/analysis/table.hpp"
+#include "posicast/rt/shaper.hpp"
 
 namespace posicast {
 
@@ -25,8 +26,30 @@ Table sweep_fig14(int points = 201);
 // Fig. 15: eq. (28) against D/H in [-1.5, 1] for several zeta.
 Table sweep_fig15(int points = 251);
 
-// The figures, and their names "fig4", "fig9" (a and b), "fig9a", "fig9b", "fig14", "fig15".
-enum class Figure : unsigned char { fig4, fig9, fig9a, fig9b, fig14, fig15 };
+// Beyond the paper, every shaper family of demo_families() (wn = 1, zeta = 0): closed_form from
+// the shaper's V or the generalized eq. (12) (closed_form::shaped_step_deadzone), numeric from the
+// exact R-value of the actual chain.
+// V(r) against r = w/w_design in [0.5, 1.5]: columns family, ratio, closed_form, numeric.
+Table sweep_families_sensitivity(int points = 201);
+// Fig. 4 for every family: |R|/H of a shaped step through a dead-zone against d/H in [0, 1.2].
+Table sweep_families_deadzone(int points = 121);
+// |R|/H of a step through a dead-zone over r = w_plant/w_design in [0.7, 1.3] x d/H in [0, 1]
+// (points x points), for zv, zvd and ei: frequency error and dead-zone together.
+Table sweep_error_map(int points = 41);
+
+// The shaper families of the figures above, with their names (si is not among them yet).
+struct DemoFamily {
+  const char* name;
+  ShaperType type;
+  ShaperDesign design;
+};
+std::span<const DemoFamily> demo_families() noexcept;
+
+// The figures, and their names "fig4", "fig9" (a and b), "fig9a", "fig9b", "fig14", "fig15",
+// "families_sensitivity", "families_deadzone", "error_map".
+enum class Figure : unsigned char {
+  fig4, fig9, fig9a, fig9b, fig14, fig15, families_sensitivity, families_deadzone, error_map
+};
 std::span<const Figure> figures() noexcept;
 std::string_view figure_name(Figure figure) noexcept;
 std::optional<Figure> parse_figure(std::string_view name) noexcept;

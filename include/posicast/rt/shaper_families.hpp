@@ -22,13 +22,29 @@ Expected<Shaper> design_mzv(const Mode& mode);
 //  ei: 3 impulses, V(w_m) = Vtol with dV/dw = 0 there, V = 0 at one w below and one above.
 //  two_hump_ei: 4 impulses, V(w_m) = 0, a hump of height Vtol with zero slope each side, zeros beyond.
 //  three_hump_ei: 5 impulses, humps of height Vtol at w_m and each side, zeros between and beyond.
-// Status::bad_vtol, zeta_out_of_range, no_solution.
+// Newton on amplitudes, times and the unknown hump/zero frequencies, continued in zeta from
+// Singhose's closed forms at zeta = 0 (docs/theory.md, "The EI family and UM-ZV"). Each result is
+// checked: every constraint to 1e-9, amplitudes > 0, times increasing, V <= Vtol between the
+// outer zeros. Where it solves (measured, tests/rt/test_shaper_ei.cpp):
+//  - every zeta in [0, 0.3]: vtol in [1e-3, 0.2] (ei), [1e-3, 0.09] (2hump_ei), [1e-3, 0.035]
+//    (3hump_ei). So 3hump_ei at the default 0.05 reaches only zeta ~0.277.
+//  - at zeta = 0 every vtol in [1e-3, 1); above, up to a vtol_max(zeta) where the family's branch
+//    folds (an outer zero runs off and the system turns singular):
+//      zeta        0.05  0.10  0.15  0.20   0.25   0.30
+//      ei          0.77  0.60  0.46  0.35   0.27   0.21
+//      2hump_ei    0.58  0.37  0.24  0.20   0.13   0.09
+//      3hump_ei    0.42  0.26  0.16  0.099  0.064  0.038
+//  - vtol < 1e-3: no_solution (the zeros and humps merge into ZV-D^k's multiple zero; use zvd).
+// Status::bad_vtol unless 0 < vtol < 1, zeta_out_of_range past 0.3, no_solution beyond the above.
 Expected<Shaper> design_ei(const Mode& mode, double vtol = 0.05);
 Expected<Shaper> design_two_hump_ei(const Mode& mode, double vtol = 0.05);
 Expected<Shaper> design_three_hump_ei(const Mode& mode, double vtol = 0.05);
 
-// UM-ZV: amplitudes 1, -1, 1 (an on-off drive's pulses), times solved so that V(w_m) = 0; at
-// zeta = 0, T/6 and T/3 (T = 2 pi/wn). Status::zeta_out_of_range where it has no solution.
+// UM-ZV: amplitudes 1, -1, 1 (an on-off drive's pulses; gain 1), times t2 < t3 solved so that
+// 1 - e^{lambda t2} + e^{lambda t3} = 0, lambda = wn (zeta + i sqrt(1 - zeta^2)), i.e. V(w_m) = 0;
+// at zeta = 0, T/6 and T/3 (T = 2 pi/wn). Newton continued in zeta from there. The solution
+// exists for zeta up to ~0.95, but t3 - t2 -> 0 (0.0057 T at 0.8, 7e-5 T at 0.94): the design is
+// refused, Status::zeta_out_of_range, for zeta > 0.8.
 Expected<Shaper> design_um_zv(const Mode& mode);
 
 // SI: the shortest shaper with positive amplitudes whose V(w) <= vtol for every w/w_m in

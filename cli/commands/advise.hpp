@@ -1,0 +1,19 @@
+#pragma once
+// posicast advise: Sec. 4.1 of the paper as a computation (analysis/advise.hpp). For a step of H
+// through a dead-zone whose width is only known to lie in [lo, hi]: the inverse dead-zone width
+// d_m that minimizes the worst-case |R|, that worst case, the worst case without an inverse, and
+// whether to use one.
+#include "commands/report.hpp"
+
+namespace posicast::cli {
+
+struct AdviseRequest {
+  Mode mode{1.0};
+  ShaperSpec spec{ShaperType::zv};  // designed for `mode` unless its modes say otherwise
+  double H = 1.0;                   // the step
+  double lo = 0.0, hi = 0.0;        // the dead-zone range, 0 <= lo <= hi
+};
+// Throws Error naming --step or --deadzone-range when they are out of range.
+Report advise_report(const AdviseRequest& request);
+
+}  // namespace posicast::cli
