@@ -21,6 +21,10 @@ step "beyond the paper: every shaper family's sensitivity, Fig. 4 per family, fr
 for fig in families_sensitivity families_deadzone error_map; do
   "$exe" sweep "$fig" --out "$out/$fig.csv" | sed 's/^/         /'
 done
+mkdir -p "$out/families"
+for type in zv zvd zvdd mzv ei 2hump_ei 3hump_ei um_zv; do  # the families of the sweeps (wn = 1)
+  "$exe" sensitivity --type "$type" --wn 1 --json > "$out/families/$type.json"
+done
 step "virtual crane, Fig. 10: one ZV-shaped move with d = 25% of H"
 "$exe" crane --experiment trace --d-over-H 0.25 --out "$out/fig10.csv" | sed 's/^/         /'
 step "virtual crane, Sec. 3.2 procedure (Fig. 11): 11 dead-zone widths"

@@ -322,28 +322,28 @@ def families(c, key):
     names = list(dict.fromkeys(c["family"]))
     return [(n, c["family"] == n) for n in names]
 
-def families_sensitivity(c, summary):
-    need(c, ["family", "ratio", "closed_form", "numeric"])
+def family_curves(c, x, title, xlabel, ylabel):
+    """One line (closed form) with sparse numeric markers per shaper family."""
+    need(c, ["family", x, "closed_form", "numeric"])
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
-    fams = families(c, "family")
-    for (name, m), color in zip(fams, plt.get_cmap("tab10").colors):
-        curve(ax, c["ratio"][m], c["closed_form"][m], c["numeric"][m], color, name, nmarks=10)
+    for (name, m), color in zip(families(c, "family"), plt.get_cmap("tab10").colors):
+        curve(ax, c[x][m], c["closed_form"][m], c["numeric"][m], color, name, nmarks=10)
+    ax.set_title(title)
+    finish(ax, xlabel, ylabel)
+    return fig, ax
+
+def families_sensitivity(c, summary):
+    fig, ax = family_curves(c, "ratio", "Beyond the paper — sensitivity of every shaper family",
+                            "frequency ratio ω/ω_design", "residual vibration V")
     ax.axhline(0.05, color="0.5", lw=0.8, ls=":")
     ax.annotate("V = 5 %", (0.52, 0.05), (0.52, 0.09), fontsize=8)
     ax.set_ylim(0, 0.6)
-    ax.set_title("Beyond the paper — sensitivity of every shaper family")
-    finish(ax, "frequency ratio ω/ω_design", "residual vibration V")
     return fig
 
 def families_deadzone(c, summary):
-    need(c, ["family", "d_over_H", "closed_form", "numeric"])
-    fig, ax = plt.subplots(figsize=(7.5, 4.8))
-    fams = families(c, "family")
-    for (name, m), color in zip(fams, plt.get_cmap("tab10").colors):
-        curve(ax, c["d_over_H"][m], c["closed_form"][m], c["numeric"][m], color, name, nmarks=10)
+    fig, ax = family_curves(c, "d_over_H", "Beyond the paper — Fig. 4 for every shaper family (ζ = 0)",
+                            D_LABEL, R_LABEL)
     ax.set_ylim(bottom=0)
-    ax.set_title("Beyond the paper — Fig. 4 for every shaper family (ζ = 0)")
-    finish(ax, D_LABEL, R_LABEL)
     return fig
 
 def error_map(c, summary):

@@ -6,6 +6,7 @@ Usage: scripts/report.py OUTDIR
 """
 import csv
 import html
+import json
 import math
 import os
 import sys
@@ -175,6 +176,46 @@ def text_table(rows):
     return "\n".join([line(dict(zip(COLS, COLS))), "  ".join("-" * x for x in w[:-1])]
                      + [line(r) for r in rows])
 
+def families_table(outdir):
+    """Rows per shaper family: impulses, duration in periods, the band where V <= 5 % and its
+    width (posicast sensitivity), and the worst |R|/H through a dead-zone (families_deadzone.csv)."""
+    path = os.path.join(outdir, "families_deadzone.csv")
+    worst = {}
+    if os.path.exists(path):
+        c = read_csv(path)
+        for f, d, r in zip(c["family"], c["d_over_H"], c["numeric"]):
+            if r > worst.get(f, (-1, 0))[0]:
+                worst[f] = (r, d)
+    rows = []
+    folder = os.path.join(outdir, "families")
+    for name in (sorted(os.listdir(folder)) if os.path.isdir(folder) else []):
+        with open(os.path.join(folder, name)) as fh:
+            j = json.load(fh)
+        band = j["insensitivity"]
+        fam = j["type"]
+        w = worst.get(fam)
+        rows.append({"family": fam, "impulses": str(len(j["impulses"])),
+                     "duration / T": f"{j['duration'] / (2 * math.pi):.3f}",
+                     "V <= 5 % for r in": "—" if band["low"] is None else f"{band['low']:.3f} – {band['high']:.3f}",
+                     "width": f"{band['width']:.3f}",
+                     "worst |R|/H (at d/H)": "—" if w is None else f"{w[0]:.3f} ({w[1]:.2f})"})
+    return sorted(rows, key=lambda r: float(r["duration / T"]))
+
+def families_html(rows):
+    if not rows:
+        return ""
+    cols = list(rows[0])
+    out = ["<h2>Beyond the paper — the shaper families side by side</h2>",
+           "<p>For a mode of ζ = 0: how long each shaper delays the move (in periods T), the band of "
+           "frequency ratios over which it keeps the residual vibration under 5 % (exact, "
+           "<code>posicast sensitivity</code>), and the worst sway a step through a dead-zone "
+           "leaves (Fig. 4 for every family). Robustness to frequency error costs time; "
+           "robustness to dead-zone does not follow from it.</p><table><tr>"]
+    out.append("".join(f"<th>{html.escape(c)}</th>" for c in cols) + "</tr>")
+    for r in rows:
+        out.append("<tr>" + "".join(f"<td>{html.escape(r[c])}</td>" for c in cols) + "</tr>")
+    return "\n".join(out) + "</table>"
+
 def params_html(summary):
     items = []
     for group, key, label, unit in SUMMARY_KEYS:
@@ -239,7 +280,9 @@ def page(outdir, summary, rows):
         parts.append("<tr>" + "".join(f"<td{' class=n' if 0 < i < 7 else ''}>"
                                       f"{html.escape(r[k])}</td>" for i, k in enumerate(COLS))
                      + "</tr>")
-    parts.append("</table></body></html>\n")
+    parts.append("</table>")
+    parts.append(families_html(families_table(outdir)))
+    parts.append("</body></html>\n")
     return "\n".join(parts)
 
 def main(argv):
@@ -252,6 +295,11 @@ def main(argv):
     with open(out, "w", encoding="utf-8") as f:
         f.write(page(outdir, summary, rows))
     print(text_table(rows) if rows else "no figure CSVs found")
+    fam = families_table(outdir)
+    if fam:
+        print("\nshaper families (zeta = 0):")
+        for r in fam:
+            print("  " + "  ".join(f"{k} {v}" for k, v in r.items()))
     print(out)
     return 0
 

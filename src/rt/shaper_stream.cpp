@@ -33,9 +33,10 @@ Expected<ShaperStream> ShaperStream::make(const Shaper& shaper, double dt, GridP
 
 namespace {
 // y[k] = lead in[k] + sum_i g[i] in[k - d[i]] for k in [k0, k1), all k - d[i] >= 0, summed as
-// step() sums. One pass for up to three delayed taps (each output written once); more taps
-// accumulate tap by tap over cache-sized chunks. Cloned for AVX2 so that x86 machines that have
-// it use it, chosen at run time.
+// step() sums (detail::delayed_sum). One pass for up to kUnrolledTaps delayed taps (each output
+// written once); more taps accumulate tap by tap over cache-sized chunks, the even taps into out
+// and the odd ones into a scratch chunk, in delayed_sum's order. Cloned for AVX2 so that x86
+// machines that have it use it, chosen at run time.
 template <std::size_t N>
 void fixed_taps(const double* in, double* out, std::size_t k0, std::size_t k1, double lead,
                 const std::size_t* d, const double* g) noexcept {
@@ -56,15 +57,32 @@ void fir(const double* in, double* out, std::size_t k0, std::size_t k1, double l
     case 1: return fixed_taps<1>(in, out, k0, k1, lead, d, g);
     case 2: return fixed_taps<2>(in, out, k0, k1, lead, d, g);
     case 3: return fixed_taps<3>(in, out, k0, k1, lead, d, g);
+    case 4: return fixed_taps<4>(in, out, k0, k1, lead, d, g);
+    case 5: return fixed_taps<5>(in, out, k0, k1, lead, d, g);
+    case 6: return fixed_taps<6>(in, out, k0, k1, lead, d, g);
+    case 7: return fixed_taps<7>(in, out, k0, k1, lead, d, g);
+    case 8: return fixed_taps<8>(in, out, k0, k1, lead, d, g);
+    case 9: return fixed_taps<9>(in, out, k0, k1, lead, d, g);
+    case 10: return fixed_taps<10>(in, out, k0, k1, lead, d, g);
     default: break;
   }
-  constexpr std::size_t chunk = 2048;
+  static_assert(detail::kUnrolledTaps == 10, "the cases above unroll 0 to kUnrolledTaps taps");
+  constexpr std::size_t chunk = 512;  // 4 KiB of scratch on the stack
+  double odd[chunk];
   for (std::size_t c0 = k0; c0 < k1; c0 += chunk) {
     const std::size_t c1 = std::min(k1, c0 + chunk);
-    for (std::size_t k = c0; k < c1; ++k) out[k] = g[0] * in[k - d[0]];
-    for (std::size_t i = 1; i < taps; ++i)
-      for (std::size_t k = c0; k < c1; ++k) out[k] += g[i] * in[k - d[i]];
-    for (std::size_t k = c0; k < c1; ++k) out[k] = lead * in[k] + out[k];
+    const std::size_t m = c1 - c0;
+    const double* x = in + c0;
+    double* y = out + c0;
+    const auto delayed = [x, d](std::size_t i) { return x - d[i]; };  // c0 >= every delay
+    for (std::size_t k = 0; k < m; ++k) y[k] = g[0] * delayed(0)[k];
+    for (std::size_t k = 0; k < m; ++k) odd[k] = g[1] * delayed(1)[k];
+    for (std::size_t i = 2; i < taps; ++i) {
+      double* acc = i % 2 == 0 ? y : odd;
+      const double* xi = delayed(i);
+      for (std::size_t k = 0; k < m; ++k) acc[k] += g[i] * xi[k];
+    }
+    for (std::size_t k = 0; k < m; ++k) y[k] = lead * x[k] + (y[k] + odd[k]);
   }
 }
 }  // namespace

@@ -152,8 +152,8 @@ TEST(RealTime, NoHeapAllocationPerSample) {
 }
 
 TEST(ShaperStream, EveryTapLayoutIsExactAndTheBlockApiGivesTheSameBits) {
-  // 0 to 8 delayed taps, with and without an undelayed one: the unrolled sizes, the loop beyond
-  // them, and the block FIR's one-pass and chunked forms.
+  // 0 to 18 delayed taps, with and without an undelayed one: the unrolled sizes (0-10), the loop
+  // beyond them, and the block FIR's one-pass and chunked forms (the even/odd split from 4 taps).
   const double dt = 0.01;
   const Mode m(3.0, 0.05);
   const std::vector<Shaper> shapers = {
@@ -164,11 +164,14 @@ TEST(ShaperStream, EveryTapLayoutIsExactAndTheBlockApiGivesTheSameBits) {
       zv_shaper(m),                                              // lead + 2 (split)
       convolve(zv_shaper(m), zv_shaper(m)),                      // lead + 4 (split)
       convolve(convolve(zv_shaper(m), zv_shaper(m)), zv_shaper(Mode(7.0, 0.1))),  // lead + 8
+      make_shaper(ShaperType::zvd, m, {.order = 3}),             // 5 impulses: lead + 8 or more
+      convolve(make_shaper(ShaperType::zvd, m, {.order = 3}), zv_shaper(Mode(7.0, 0.1))),  // chunked
   };
   for (std::size_t i = 0; i < shapers.size(); ++i) {
     const Shaper& sh = shapers[i];
     ShaperStream a(sh, dt);
     ShaperStream b(sh, dt);
+    if (i + 1 == shapers.size()) EXPECT_GT(ShaperStream::realize(sh, dt, GridPlacement::split)->delay.size(), 10u);
     const auto u = staircase(3000, 43);
     const auto t = grid(u.size(), dt);
     const PiecewiseLinear exact = shape(PiecewiseLinear::from_samples(t, u, Interp::hold), a.realized());

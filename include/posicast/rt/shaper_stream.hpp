@@ -20,12 +20,28 @@ namespace detail {
 // so that both give the same bits, as long as the caller's compiler does not fuse a * b + c into
 // one rounding where the library's did not (GCC does with -std=gnu++NN and an FMA -march; the
 // library builds with -std=c++20, which keeps every rounding).
-// Called with a constant n, it unrolls: step() and the block FIR do that for the common sizes.
+// Up to 3 taps in order; from 4 on, the even and the odd taps each in order, then even + odd: two
+// independent chains, so a sample of a long shaper waits on half as many dependent additions.
+// Called with a constant n, it unrolls: step() and the block FIR do that for 0 to kUnrolledTaps.
 inline double delayed_sum(const double* w, const std::size_t* d, const double* g, std::size_t n) noexcept {
-  double r = n == 0 ? 0.0 : g[0] * w[-static_cast<std::ptrdiff_t>(d[0])];
-  for (std::size_t i = 1; i < n; ++i) r += g[i] * w[-static_cast<std::ptrdiff_t>(d[i])];
-  return r;
+  const auto tap = [w, d, g](std::size_t i) { return g[i] * w[-static_cast<std::ptrdiff_t>(d[i])]; };
+  if (n < 4) {
+    double r = n == 0 ? 0.0 : tap(0);
+    for (std::size_t i = 1; i < n; ++i) r += tap(i);
+    return r;
+  }
+  double even = tap(0);
+  double odd = tap(1);
+  for (std::size_t i = 2; i + 1 < n; i += 2) {
+    even += tap(i);
+    odd += tap(i + 1);
+  }
+  if (n % 2 != 0) even += tap(n - 1);
+  return even + odd;
 }
+// The delayed-tap counts that step() and the block FIR unroll (a 5-impulse shaper split on the
+// grid has up to 10).
+inline constexpr std::size_t kUnrolledTaps = 10;
 }  // namespace detail
 
 class ShaperStream {
@@ -64,6 +80,13 @@ class ShaperStream {
       case 1: r = detail::delayed_sum(w, d, g, 1); break;
       case 2: r = detail::delayed_sum(w, d, g, 2); break;
       case 3: r = detail::delayed_sum(w, d, g, 3); break;
+      case 4: r = detail::delayed_sum(w, d, g, 4); break;
+      case 5: r = detail::delayed_sum(w, d, g, 5); break;
+      case 6: r = detail::delayed_sum(w, d, g, 6); break;
+      case 7: r = detail::delayed_sum(w, d, g, 7); break;
+      case 8: r = detail::delayed_sum(w, d, g, 8); break;
+      case 9: r = detail::delayed_sum(w, d, g, 9); break;
+      case 10: r = detail::delayed_sum(w, d, g, 10); break;
       default: r = detail::delayed_sum(w, d, g, n); break;
     }
     return taps_.lead * u + r;
