@@ -11,6 +11,7 @@ add_library(posicast_commands STATIC
   commands/sweep.cpp
   commands/sensitivity.cpp
   commands/advise.cpp
+  commands/design.cpp
   $<$<BOOL:${POSICAST_BUILD_SIM}>:commands/crane.cpp>
 )
 target_include_directories(posicast_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

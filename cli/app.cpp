@@ -2,8 +2,10 @@
 
 #include <iostream>
 #include <memory>
+#include <numbers>
 
 #include "commands/advise.hpp"
+#include "commands/design.hpp"
 #include "commands/predict.hpp"
 #include "commands/sensitivity.hpp"
 #include "commands/shaper.hpp"
@@ -131,34 +133,65 @@ void add_commands(CLI::App& app, Execution mode_) {
         return sensitivity_report(r);
       });
 
-  struct AdviseOpts { ModeOptions mode; ShaperOptions shaper; double step = 1.0; std::pair<double, double> range; };
+  struct AdviseOpts { ModeOptions mode; ShaperOptions shaper; double step = 1.0; std::optional<std::pair<double, double>> range; };
   subcommand<AdviseOpts>(app, mode_, "advise",
       "the inverse dead-zone width d_m minimizing the worst-case vibration over a dead-zone range (Sec. 4.1)",
       [](CLI::App& sub, AdviseOpts& o) {
         o.mode.add(sub);
         o.shaper.add(sub);
         sub.add_option("--step", o.step, "step command of height H")->transform(number(check::finite))->required();
-        sub.add_option_function<std::string>("--deadzone-range",
-               [&o](const std::string& s) {
-                 const std::size_t colon = s.find(':');
-                 o.range = {*parse_double(std::string_view(s).substr(0, colon)), *parse_double(std::string_view(s).substr(colon + 1))};
-               },
-               "LO:HI, the dead-zone widths d to expect, 0 <= LO <= HI")
-            ->check(CLI::Validator(
-                [](std::string& text) -> std::string {
-                  const std::size_t colon = text.find(':');
-                  const auto lo = colon == std::string::npos ? std::nullopt : parse_double(std::string_view(text).substr(0, colon));
-                  const auto hi = colon == std::string::npos ? std::nullopt : parse_double(std::string_view(text).substr(colon + 1));
-                  if (!lo || !hi || !(valid::width(*lo) && valid::width(*hi) && *lo <= *hi))
-                    return "expected LO:HI, dead-zone widths with 0 <= LO <= HI <= 1e150, got '" + text.substr(0, 40) + "'";
-                  return {};
-                },
-                "LO:HI"))
+        add_range(sub, "--deadzone-range", o.range, [](double lo, double hi) { return valid::width(lo) && valid::width(hi) && lo <= hi; },
+                  "dead-zone widths with 0 <= LO <= HI <= 1e150", "LO:HI, the dead-zone widths d to expect")
             ->required();
       },
       [](const AdviseOpts& o) {
         const Mode plant = o.mode.mode();
-        return advise_report({plant, o.shaper.spec(plant), o.step, o.range.first, o.range.second});
+        return advise_report({plant, o.shaper.spec(plant), o.step, o.range->first, o.range->second});
+      });
+
+  struct DesignOpts {
+    std::optional<std::pair<double, double>> freqs, lengths;
+    double zeta = 0.0, vtol = 0.05;
+    std::vector<std::string> shapers;
+    std::optional<double> deadzone, step;
+  };
+  subcommand<DesignOpts>(app, mode_, "design",
+      "the shortest shaper keeping V <= vtol over a frequency (or cable-length) range, and every family's best",
+      [](CLI::App& sub, DesignOpts& o) {
+        auto* f = add_range(sub, "--freq-range", o.freqs, [](double lo, double hi) { return lo > 0.0 && lo < hi; },
+                            "frequencies in Hz with 0 < LO < HI", "the natural frequencies LO:HI (Hz) to cover");
+        auto* l = add_range(sub, "--length-range", o.lengths, [](double lo, double hi) { return lo > 0.0 && lo < hi; },
+                            "cable lengths in m with 0 < L1 < L2", "a pendulum's cable lengths L1:L2 (m): f = sqrt(g/L)/2 pi");
+        f->excludes(l);
+        sub.add_option("--zeta", o.zeta, "damping ratio in [0, 1)")->transform(number(check::damping_ratio))->capture_default_str();
+        sub.add_option("--vtol", o.vtol, "the tolerable vibration over the range, in (0, 1)")
+            ->transform(number(check::vibration_fraction))
+            ->capture_default_str();
+        std::vector<std::string> names;
+        for (ShaperType t : designable_shaper_types())
+          if (t != ShaperType::none) names.emplace_back(shaper_type_name(t));
+        sub.add_option("--shapers", o.shapers, "the families to consider (default: all)")->delimiter(',')->check(CLI::IsMember(names));
+        sub.add_option("--deadzone", o.deadzone, "also the worst residual through a dead-zone d")->transform(number(check::width));
+        sub.add_option("--step", o.step, "the step height H for --deadzone")->transform(number(check::finite));
+      },
+      [](const DesignOpts& o) {
+        DesignRequest r;
+        if (o.lengths) {
+          r.lengths = o.lengths;
+          r.wn_lo = pendulum_wn(o.lengths->second);
+          r.wn_hi = pendulum_wn(o.lengths->first);
+        } else if (o.freqs) {
+          r.wn_lo = 2.0 * std::numbers::pi * o.freqs->first;
+          r.wn_hi = 2.0 * std::numbers::pi * o.freqs->second;
+        } else {
+          throw Error("one of --freq-range LO:HI or --length-range L1:L2 is required");
+        }
+        r.zeta = o.zeta;
+        r.vtol = o.vtol;
+        for (const std::string& s : o.shapers) r.families.push_back(*parse_shaper_type(s));
+        r.deadzone = o.deadzone;
+        r.H = o.step;
+        return design_report(r);
       });
 
 #if POSICAST_HAS_SIM

@@ -79,20 +79,29 @@ std::vector<Mode> make_modes(const std::vector<double>& freq, const std::vector<
   return modes;
 }
 
-// "LO:HI", two finite numbers with 0 < LO < HI.
-CLI::Validator band_validator() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        const std::size_t colon = text.find(':');
-        const auto lo = colon == std::string::npos ? std::nullopt : parse_double(std::string_view(text).substr(0, colon));
-        const auto hi = colon == std::string::npos ? std::nullopt : parse_double(std::string_view(text).substr(colon + 1));
-        if (!lo || !hi || !(*lo > 0.0 && *lo < *hi))
-          return fmt::format("expected LO:HI, frequency ratios with 0 < LO < HI, got '{}'", echo(text));
-        return {};
-      },
-      "LO:HI");
+// "LO:HI" as two numbers, or nullopt.
+std::optional<std::pair<double, double>> parse_range(std::string_view text) {
+  const std::size_t colon = text.find(':');
+  if (colon == std::string_view::npos) return std::nullopt;
+  const auto lo = parse_double(text.substr(0, colon));
+  const auto hi = parse_double(text.substr(colon + 1));
+  if (!lo || !hi) return std::nullopt;
+  return std::pair{*lo, *hi};
 }
 }  // namespace
+
+CLI::Option* add_range(CLI::App& app, const std::string& flag, std::optional<std::pair<double, double>>& target,
+                       bool (*ok)(double, double), const std::string& expected, const std::string& help) {
+  return app
+      .add_option_function<std::string>(flag, [&target](const std::string& s) { target = parse_range(s); }, help)
+      ->check(CLI::Validator(
+          [ok, expected](std::string& text) -> std::string {
+            const auto r = parse_range(text);
+            if (!r || !ok(r->first, r->second)) return fmt::format("expected LO:HI, {}, got '{}'", expected, echo(text));
+            return {};
+          },
+          "LO:HI"));
+}
 
 void ModeOptions::add(CLI::App& app, bool repeatable) { add_modes(app, "", "", freq, wn, zeta, repeatable); }
 
@@ -109,15 +118,9 @@ void ShaperOptions::add(CLI::App& app, bool design_modes) {
   add_choice(app, "--type", type, designable_shaper_types(), shaper_type_name, "the same as --shaper")->excludes(shaper);
   app.add_option("--order", order, "zvd: the n of ZV-D^n (zvd 1, zvdd 2)")->check(CLI::Range(1u, 32u));
   app.add_option("--vtol", vtol, "ei, 2hump_ei, 3hump_ei, si: tolerable vibration in (0, 1) (default 0.05)")
-      ->transform(number([](double v) { return valid::positive(v) && v < 1.0 ? std::string{} : fmt::format("must be in (0, 1), got {}", v); }));
-  app.add_option_function<std::string>(
-         "--band",
-         [this](const std::string& s) {
-           const std::size_t colon = s.find(':');
-           band = std::pair{*parse_double(std::string_view(s).substr(0, colon)), *parse_double(std::string_view(s).substr(colon + 1))};
-         },
-         "si: the band LO:HI of frequency ratios w/w_design where V <= vtol")
-      ->check(band_validator());
+      ->transform(number(check::vibration_fraction));
+  add_range(app, "--band", band, [](double lo, double hi) { return lo > 0.0 && lo < hi; },
+            "frequency ratios with 0 < LO < HI", "si: the band LO:HI of frequency ratios w/w_design where V <= vtol");
   if (design_modes)
     add_modes(app, "design-", "the shaper's design ", design_freq, design_wn, design_zeta, true);
 }
@@ -147,9 +150,42 @@ CLI::Option* add_interp(CLI::App& app, Interp& interp, const std::string& help) 
   return add_choice(app, "--interp", interp, interps(), interp_name, help);
 }
 
+namespace {
+// "D" or "DPOS:DNEG": dead-zone widths in [0, 1e150].
+CLI::Validator deadzone_validator() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::size_t colon = text.find(':');
+        const std::string_view v(text);
+        const auto pos = parse_double(v.substr(0, colon));
+        const auto neg = colon == std::string::npos ? pos : parse_double(v.substr(colon + 1));
+        if (!pos || !neg)
+          return fmt::format("expected a width D or widths DPOS:DNEG (finite numbers), got '{}'", echo(text));
+        if (std::string e = check::width(*pos); !e.empty()) return (colon == std::string::npos ? "" : "DPOS ") + e;
+        if (std::string e = check::width(*neg); !e.empty()) return "DNEG " + e;
+        return {};
+      },
+      "D|DPOS:DNEG");
+}
+}  // namespace
+
 void DriveOptions::add(CLI::App& app) {
   DriveRequest& d = drive;
-  app.add_option("--deadzone", d.deadzone, "dead-zone width d (command units)")->transform(number(check::width));
+  app.add_option_function<std::string>(
+         "--deadzone",
+         [&d](const std::string& s) {
+           const std::size_t colon = s.find(':');
+           d.deadzone = *parse_double(std::string_view(s).substr(0, colon));
+           d.deadzone_negative.reset();
+           if (colon != std::string::npos) d.deadzone_negative = *parse_double(std::string_view(s).substr(colon + 1));
+         },
+         "dead-zone width d (command units), or DPOS:DNEG for a dead-zone of width DPOS for positive commands "
+         "and DNEG for negative ones")
+      ->check(deadzone_validator());
+  app.add_option("--saturation", d.saturation, "the drive's speed limit (command units), after the dead-zone, before the rate limit")
+      ->transform(number(check::positive));
+  app.add_option("--backlash", d.backlash, "backlash (play) half-width b (command units), after the rate limit")
+      ->transform(number(check::width));
   app.add_option("--inverse", d.inverse, "inverse dead-zone with modeled width d_m, eq. (25)")
       ->transform(number(check::width));
   auto* rate = app.add_option("--rate-limit", d.rate_limit, "rate limit (command units per second)")

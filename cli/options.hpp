@@ -20,6 +20,10 @@ namespace posicast::cli {
 CLI::Validator number(std::string (*check)(double));
 // A CLI11 check that the text is a whole number >= lo that fits 64 bits (no sign, no blank).
 CLI::Validator count(std::uint64_t lo);
+// An option "LO:HI": two finite numbers that ok(lo, hi) accepts (else CLI11 reports "expected
+// LO:HI, <expected>, got '...'"), stored in `target`.
+CLI::Option* add_range(CLI::App& app, const std::string& flag, std::optional<std::pair<double, double>>& target,
+                       bool (*ok)(double, double), const std::string& expected, const std::string& help);
 
 // --freq | --wn, --zeta. With `repeatable`, --freq (or --wn) may be given once per mode, and --zeta
 // once for all of them or once per mode.
@@ -44,7 +48,7 @@ struct ShaperOptions {
   ShaperSpec spec(const Mode& plant) const;
 };
 
-// --deadzone, --inverse, --rate-limit | --K, --plant.
+// --deadzone D | DPOS:DNEG, --inverse, --saturation, --rate-limit | --K, --backlash, --plant.
 struct DriveOptions {
   DriveRequest drive;
   void add(CLI::App& app);

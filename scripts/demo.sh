@@ -25,6 +25,7 @@ mkdir -p "$out/families"
 for type in zv zvd zvdd mzv ei 2hump_ei 3hump_ei um_zv; do  # the families of the sweeps (wn = 1)
   "$exe" sensitivity --type "$type" --wn 1 --json > "$out/families/$type.json"
 done
+"$exe" sensitivity --type si --band 0.8:1.2 --wn 1 --json > "$out/families/si.json"
 step "virtual crane, Fig. 10: one ZV-shaped move with d = 25% of H"
 "$exe" crane --experiment trace --d-over-H 0.25 --out "$out/fig10.csv" | sed 's/^/         /'
 step "virtual crane, Sec. 3.2 procedure (Fig. 11): 11 dead-zone widths"

@@ -68,7 +68,8 @@ FIGS = [
 FIGS += [
     ("families_sensitivity", "Beyond the paper — sensitivity of every shaper family",
      "Residual vibration V against the ratio of the actual to the design frequency for every "
-     "family posicast designs (ζ = 0; the EI family at V<sub>tol</sub> = 5 %). Lines are the shaper's V, markers the exact R-value of the shaped step. The "
+     "family posicast designs (ζ = 0; the EI family and SI at V<sub>tol</sub> = 5 %, SI for the "
+     "band 0.8–1.2). Lines are the shaper's V, markers the exact R-value of the shaped step. The "
      "longer shapers buy a wider band under the dotted 5 % line: pick the shortest one that "
      "covers your frequency uncertainty (table below)."),
     ("families_deadzone", "Beyond the paper — Fig. 4 for every shaper family",

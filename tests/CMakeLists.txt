@@ -2,9 +2,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test binary per module, in the folder of its layer (tests/<layer>/test_<module>.cpp).
-set(POSICAST_UNIT_TESTS rt/mode rt/shaper rt/shaper_families rt/shaper_ei rt/actuator rt/chain_stream rt/stream
+set(POSICAST_UNIT_TESTS rt/mode rt/shaper rt/shaper_families rt/shaper_ei rt/shaper_si rt/actuator rt/chain_stream rt/stream
     analysis/piecewise_linear analysis/r_value analysis/closed_form analysis/plant analysis/sweep
-    analysis/sensitivity analysis/advise
+    analysis/sensitivity analysis/advise analysis/range_design
     io/csv)
 if(POSICAST_BUILD_SIM)
   list(APPEND POSICAST_UNIT_TESTS sim/ode sim/fit sim/crane)

@@ -41,6 +41,9 @@ Report predict_report(const PredictRequest& r) {
               {"deadzone", to_json(drive.deadzone)},
               {"inverse", to_json(drive.inverse)},
               {"rate_limit", to_json(drive.rate_limit)},
+              {"deadzone_negative", to_json(drive.deadzone_negative)},
+              {"saturation", to_json(drive.saturation)},
+              {"backlash", to_json(drive.backlash)},
               {"K", to_json(p.K)},
               {"plant", plant_name(move.plant)},
               {"r_value", p.r.magnitude()},
@@ -58,19 +61,26 @@ Report predict_report(const PredictRequest& r) {
 
   std::string& t = out.text;
   t = fmt::format("move: {} shaper, H = {:.6g}, ", shaper_type_name(move.shaper.type), p.H);
-  t += drive.deadzone ? fmt::format("d = {:.6g}", *drive.deadzone) : std::string("no dead-zone");
+  if (drive.deadzone_negative && *drive.deadzone_negative != drive.deadzone.value_or(0.0))
+    t += fmt::format("d = {:.6g} (positive), {:.6g} (negative)", drive.deadzone.value_or(0.0), *drive.deadzone_negative);
+  else
+    t += drive.deadzone ? fmt::format("d = {:.6g}", *drive.deadzone) : std::string("no dead-zone");
   if (drive.inverse) t += fmt::format(", inverse d_m = {:.6g}", *drive.inverse);
+  if (drive.saturation) t += fmt::format(", speed limit {:.6g}", *drive.saturation);
   if (drive.rate_limit) {
     t += fmt::format(", rate limit {:.6g}/s", *drive.rate_limit);
     if (p.K) t += fmt::format(" (K = {:.4g})", *p.K);
   }
+  if (drive.backlash) t += fmt::format(", backlash b = {:.6g}", *drive.backlash);
   t += fmt::format("\nmode: wn = {:.6g} rad/s, zeta = {:.6g}\n", move.mode.wn(), move.mode.zeta());
   t += fmt::format("R-value      |R| = {:.9g}  (|R|/H = {}, phase {:.4f} rad, t_f = {:.6g} s)\n", p.r.magnitude(),
                    r_over_H ? fmt::format("{:.6g}", *r_over_H) : std::string("n/a: the move ends at rest"),
                    p.r.phase(), p.r.tf);
   if (p.closed_form)
     t += fmt::format("closed form  |R| = {:.9g}  (eq. {}{})\n", p.closed_form->value, p.closed_form->equation,
-                     p.closed_form->generalized ? ", generalized to this shaper" : "");
+                     !p.closed_form->generalized ? ""
+                     : drive.saturation || drive.backlash || drive.deadzone_negative ? ", generalized to this shaper and drive"
+                                                                                      : ", generalized to this shaper");
   else
     t += "closed form  none: the paper does not solve this configuration\n";
   t += fmt::format("simulated    residual/P_unit = {:.9g}\n", p.simulated);

@@ -64,7 +64,7 @@ nlohmann::json to_json(const std::optional<double>& value) {
 }
 
 Drive resolve_drive(const DriveRequest& r, double H, const Mode& mode) {
-  Drive d{r.inverse, r.deadzone, r.rate_limit};
+  Drive d{r.inverse, r.deadzone, r.rate_limit, r.saturation, r.deadzone_negative, r.backlash};
   if (r.K) {
     if (H == 0.0) throw Error("--K needs a command whose final value H is not 0 (rate = H K / T)");
     const Expected<double> rate = rate_limit_for_K(*r.K, H, mode.period());  // eq. (19)

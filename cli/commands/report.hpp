@@ -43,6 +43,9 @@ nlohmann::json to_json(const std::optional<double>& value);  // the number or nu
 struct DriveRequest {
   std::optional<double> deadzone, inverse, rate_limit, K;
   PlantKind plant = PlantKind::crane_payload;
+  // Beyond the paper (Drive's fields of the same names): --saturation, --deadzone DPOS:DNEG's
+  // DNEG (deadzone is then DPOS), --backlash.
+  std::optional<double> saturation = std::nullopt, deadzone_negative = std::nullopt, backlash = std::nullopt;
 };
 // Throws Error if K is given and H is 0.
 Drive resolve_drive(const DriveRequest& request, double H, const Mode& mode);

@@ -16,6 +16,7 @@
 #include "posicast/analysis/sweep.hpp"
 #include "posicast/analysis/sensitivity.hpp"
 #include "posicast/analysis/advise.hpp"
+#include "posicast/analysis/range_design.hpp"
 
 #include "posicast/io/csv.hpp"
 #include "posicast/io/table_csv.hpp"

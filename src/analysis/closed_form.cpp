@@ -107,10 +107,10 @@ void check_width(double w, const char* name) {
   if (!(w <= 1e150)) throw Error(std::string(name) + " must be at most 1e150");
 }
 
-RValue staircase_r(const Shaper& shaper, const Mode& mode, double H, double d, double d_m) {
+// The R-value of the staircase f(L_k), f applied to the levels in impulse order (f may keep state).
+template <class F>
+RValue levels_r(const Shaper& shaper, const Mode& mode, double H, F&& f) {
   require(check::finite(H), "H");
-  check_width(d, "d");
-  check_width(d_m, "d_m");
   require(check::damping_ratio(mode.zeta()), "zeta");
   const std::vector<Impulse>& imp = shaper.impulses();
   std::vector<double> jump(imp.size());
@@ -119,7 +119,7 @@ RValue staircase_r(const Shaper& shaper, const Mode& mode, double H, double d, d
   std::size_t last = imp.size();  // the last impulse whose jump reaches G (none yet)
   for (std::size_t k = 0; k < imp.size(); ++k) {
     level += H * imp[k].a;
-    const double next = through_drive(level, d, d_m);
+    const double next = f(level);
     jump[k] = next - out;
     if (next != out) last = k;
     out = next;
@@ -135,7 +135,33 @@ RValue staircase_r(const Shaper& shaper, const Mode& mode, double H, double d, d
     throw Error("the generalized closed form overflows double precision for these values");
   return {R, tf};
 }
+
+RValue staircase_r(const Shaper& shaper, const Mode& mode, double H, double d, double d_m) {
+  require(check::finite(H), "H");
+  check_width(d, "d");
+  check_width(d_m, "d_m");
+  return levels_r(shaper, mode, H, [&](double L) { return through_drive(L, d, d_m); });
+}
 }  // namespace
+
+RValue shaped_step_drive(const Shaper& shaper, const Mode& mode, double H, const Drive& drive) {
+  if (drive.rate_limit) throw Error("the generalized closed form is for a drive without a rate limit");
+  const Chain chain = drive_chain(drive);  // throws Error with the first invalid parameter's Status
+  std::vector<double> held(chain.blocks().size(), 0.0);  // each backlash's output, from rest
+  return levels_r(shaper, mode, H, [&](double L) {
+    for (std::size_t i = 0; i < chain.blocks().size(); ++i) {
+      const Block& b = chain.blocks()[i];
+      if (const Backlash* bl = std::get_if<Backlash>(&b)) L = held[i] = bl->next(held[i], L);
+      else L = std::visit(
+               [L](const auto& blk) -> double {
+                 if constexpr (requires { blk(L); }) return blk(L);
+                 else return L;  // the rate limiter: excluded above
+               },
+               b);
+    }
+    return L;
+  });
+}
 
 RValue shaped_step_deadzone(const Shaper& shaper, const Mode& mode, double H, double d) {  // eq. (12) generalized
   return staircase_r(shaper, mode, H, d, 0.0);

@@ -26,6 +26,50 @@ StaticMap static_map(const Saturation& block) {
   return StaticMap({-limit, limit}, {{0.0, -limit}, {1.0, 0.0}, {0.0, limit}}, {-limit, limit});
 }
 
+StaticMap static_map(const AsymmetricDeadZone& block) {
+  const double dp = block.d_pos();
+  const double dn = block.d_neg();
+  if (dp == 0.0 && dn == 0.0) return StaticMap::identity();
+  // -dn < dp whenever one of them is > 0 (-0 < dp too), so the breakpoints increase.
+  return StaticMap({-dn, dp}, {{1.0, dn}, {0.0, 0.0}, {1.0, -dp}}, {0.0, 0.0});
+}
+
+PiecewiseLinear exact_output(const Backlash& block, const PiecewiseLinear& x) {
+  const auto& k = x.knots();
+  if (k.empty()) return {};
+  const double b = block.b();
+  std::vector<Knot> out;
+  out.reserve(2 * k.size() + 1);
+  double y = 0.0;  // at rest before the first knot, with x = 0
+  out.push_back({k.front().t, 0.0});
+  y = block.next(y, k.front().y);  // x jumps from 0 to its first value there
+  out.push_back({k.front().t, y});
+  for (std::size_t i = 0; i + 1 < k.size(); ++i) {
+    const Knot a = k[i];
+    const Knot e = k[i + 1];
+    if (e.t == a.t) {  // a jump: y moves at once
+      y = block.next(y, e.y);
+      out.push_back({e.t, y});
+      continue;
+    }
+    // Straight from a to e, so monotone: the side of the gap it moves towards is reached at
+    // x = y + b (rising) or y - b (falling), if before e; from there y = x -/+ b.
+    const double contact = e.y > a.y ? y + b : y - b;
+    const bool reached = e.y > a.y ? e.y > contact : e.y < contact;
+    if (reached) {
+      if (contact != a.y) {  // still inside the gap at a: y holds until contact
+        const double tc = std::clamp(a.t + (contact - a.y) / (e.y - a.y) * (e.t - a.t), a.t, e.t);
+        out.push_back({tc, y});
+      }
+      y = block.next(y, e.y);
+    }
+    out.push_back({e.t, y});
+  }
+  for (const Knot& p : out)
+    if (!std::isfinite(p.y)) throw Error("a block's output overflows double precision (|value| > 1.8e308)");
+  return tidy(std::move(out));
+}
+
 namespace {
 // Follows the input u(t) = ua + m (t - ta) over [ta, tb] (tb may be +inf with m = 0), moving the
 // output y at no more than `rate`. Appends a knot at every change of regime: each point where the
@@ -91,7 +135,8 @@ PiecewiseLinear exact_output(const RateLimiter& block, const PiecewiseLinear& x)
 PiecewiseLinear exact_output(const Block& block, const PiecewiseLinear& x) {
   return std::visit(
       [&](const auto& b) -> PiecewiseLinear {
-        if constexpr (std::is_same_v<std::decay_t<decltype(b)>, RateLimiter>) return exact_output(b, x);
+        using T = std::decay_t<decltype(b)>;
+        if constexpr (std::is_same_v<T, RateLimiter> || std::is_same_v<T, Backlash>) return exact_output(b, x);
         else return static_map(b).apply(x);
       },
       block);

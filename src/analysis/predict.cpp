@@ -29,7 +29,17 @@ void closed_forms(const Move& m, const Shaper& shaper, Prediction& p) {
   if (m.command.knots().size() != 1 || p.H == 0.0) return;
   const double H = std::abs(p.H);
   const Drive& drive = m.drive;
-  const double d = drive.deadzone.value_or(0.0);  // no dead-zone is a dead-zone of width 0
+  // Beyond the paper (saturation, an asymmetric dead-zone, backlash): no printed form; without a
+  // rate limit the staircase through the blocks level by level, for the signed step (an
+  // asymmetric dead-zone is not odd).
+  const bool asymmetric = drive.deadzone_negative && *drive.deadzone_negative != drive.deadzone.value_or(0.0);
+  if (drive.saturation || drive.backlash || asymmetric) {
+    if (!drive.rate_limit)
+      p.closed_form = ClosedForm{closed_form::shaped_step_drive(shaper, m.mode, p.H, drive).magnitude(),
+                                 drive.inverse ? 28 : 12, true};
+    return;
+  }
+  const double d = drive.deadzone.value_or(drive.deadzone_negative.value_or(0.0));  // none: width 0
   const double zeta = m.mode.zeta();
   // The paper's forms are for a ZV designed for the plant's own mode (or no shaper at all).
   const bool for_plant = m.shaper.modes.empty() ||

@@ -14,14 +14,16 @@ namespace posicast {
 
 namespace {
 constexpr ShaperDesign kDefault{};
-constexpr std::array<DemoFamily, 8> kFamilies{{{"zv", ShaperType::zv, kDefault},
+constexpr ShaperDesign kBand{0, 0.05, 0.8, 1.2};
+constexpr std::array<DemoFamily, 9> kFamilies{{{"zv", ShaperType::zv, kDefault},
                                                {"zvd", ShaperType::zvd, kDefault},
                                                {"zvdd", ShaperType::zvdd, kDefault},
                                                {"mzv", ShaperType::mzv, kDefault},
                                                {"ei", ShaperType::ei, kDefault},
                                                {"2hump_ei", ShaperType::two_hump_ei, kDefault},
                                                {"3hump_ei", ShaperType::three_hump_ei, kDefault},
-                                               {"um_zv", ShaperType::um_zv, kDefault}}};
+                                               {"um_zv", ShaperType::um_zv, kDefault},
+                                               {"si", ShaperType::si, kBand}}};
 
 // |R|/H of a unit step shaped by s through a dead-zone d, on the plant mode.
 double deadzone_r(const Shaper& s, double d, const Mode& plant) {

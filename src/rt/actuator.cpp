@@ -3,7 +3,8 @@
 namespace posicast {
 
 std::string_view block_name(const Block& block) noexcept {
-  constexpr std::string_view names[] = {"deadzone", "inverse_deadzone", "saturation", "rate_limit"};
+  constexpr std::string_view names[] = {"deadzone",   "inverse_deadzone",    "saturation",
+                                        "rate_limit", "asymmetric_deadzone", "backlash"};
   static_assert(std::size(names) == std::variant_size_v<Block>);
   return names[block.index()];
 }
@@ -32,8 +33,18 @@ Expected<Chain> make_drive_chain(const Drive& drive) {
   Status status = Status::ok;
   double got = 0.0;
   if (drive.inverse && !append<InverseDeadZone>(chain, *drive.inverse, status, got)) return {status, got};
-  if (drive.deadzone && !append<DeadZone>(chain, *drive.deadzone, status, got)) return {status, got};
+  if (drive.deadzone_negative && *drive.deadzone_negative != drive.deadzone.value_or(0.0)) {
+    const Expected<AsymmetricDeadZone> b = AsymmetricDeadZone::make(drive.deadzone.value_or(0.0), *drive.deadzone_negative);
+    if (!b) return {b.status(), b.got()};
+    chain.then(*b);
+  } else if (drive.deadzone && !append<DeadZone>(chain, *drive.deadzone, status, got)) {
+    return {status, got};
+  } else if (!drive.deadzone && drive.deadzone_negative && !append<DeadZone>(chain, *drive.deadzone_negative, status, got)) {
+    return {status, got};  // a negative side of width 0 and no positive side: a dead-zone of width 0
+  }
+  if (drive.saturation && !append<Saturation>(chain, *drive.saturation, status, got)) return {status, got};
   if (drive.rate_limit && !append<RateLimiter>(chain, *drive.rate_limit, status, got)) return {status, got};
+  if (drive.backlash && !append<Backlash>(chain, *drive.backlash, status, got)) return {status, got};
   return chain;
 }
 

@@ -45,13 +45,68 @@ OddMap OddMap::then(const OddMap& next) const noexcept {
   return {hi <= next.z ? inf : std::max(z, next.z - a), offset, std::min(hi + next.a, next.hi)};
 }
 
+SignMap SignMap::fuse(std::span<const SignMap> run) {
+  // Every map keeps signs and maps 0 to 0, so on x > 0 the run is the run of the positive sides
+  // and on x < 0 the run of the negative sides: each is an odd map's half, fused as OddMap::fuse.
+  std::vector<OddMap> pos;
+  std::vector<OddMap> neg;
+  pos.reserve(run.size());
+  neg.reserve(run.size());
+  for (const SignMap& m : run) {
+    pos.push_back(m.pos);
+    neg.push_back(m.neg);
+  }
+  return {OddMap::fuse(pos), OddMap::fuse(neg)};
+}
+
 Expected<ChainStream> ChainStream::make(const Chain& chain, double dt) {
   if (!valid::positive(dt)) return {Status::bad_dt, dt};
   return ChainStream(plan(chain, dt));
 }
 
+namespace {
+bool odd_chain(const Chain& chain) noexcept {
+  for (const Block& b : chain.blocks())
+    if (std::holds_alternative<AsymmetricDeadZone>(b) || std::holds_alternative<Backlash>(b)) return false;
+  return true;
+}
+}  // namespace
+
 ChainStream::Plan ChainStream::plan(const Chain& chain, double dt) {
   Plan p;
+  if (!odd_chain(chain)) {  // every block on the general stages, each run of static blocks one SignMap
+    std::vector<SignMap> run;
+    for (const Block& b : chain.blocks()) {
+      std::visit(
+          [&](const auto& blk) {
+            using T = std::decay_t<decltype(blk)>;
+            if constexpr (std::is_same_v<T, RateLimiter> || std::is_same_v<T, Backlash>) {
+              General g;
+              g.map = SignMap::fuse(run);
+              if constexpr (std::is_same_v<T, RateLimiter>) {
+                g.kind = General::Kind::slew;
+                g.width = blk.rate() * dt;
+              } else {
+                g.kind = General::Kind::play;
+                g.width = blk.b();
+              }
+              p.blocks.push_back({SignMap{}, -1, static_cast<std::ptrdiff_t>(p.general.size())});
+              p.general.push_back(g);
+              run.clear();
+            } else if constexpr (std::is_same_v<T, AsymmetricDeadZone>) {
+              run.push_back(SignMap::of(blk));
+              p.blocks.push_back({run.back()});
+            } else {
+              run.push_back(SignMap::of(OddMap::of(blk)));
+              p.blocks.push_back({run.back()});
+            }
+          },
+          b);
+    }
+    if (const SignMap m = SignMap::fuse(run); !m.identity()) p.general.push_back({m});
+    p.has_tail = !p.general.empty();
+    return p;
+  }
   std::vector<OddMap> run;  // the static blocks since the last rate limiter
   for (const Block& b : chain.blocks()) {
     std::visit(
@@ -68,11 +123,13 @@ ChainStream::Plan ChainStream::plan(const Chain& chain, double dt) {
             } else {
               p.rest.push_back({m, s});
             }
-            p.blocks.push_back({OddMap{}, static_cast<std::ptrdiff_t>(p.rest.size())});
+            p.blocks.push_back({SignMap{}, static_cast<std::ptrdiff_t>(p.rest.size())});
             run.clear();
+          } else if constexpr (std::is_same_v<T, AsymmetricDeadZone> || std::is_same_v<T, Backlash>) {
+            // not reached: such a chain is planned on the general stages above
           } else {
             run.push_back(OddMap::of(blk));
-            p.blocks.push_back({run.back(), -1});
+            p.blocks.push_back({SignMap::of(run.back())});
           }
         },
         b);
@@ -92,7 +149,8 @@ double ChainStream::step(double u, double* stage_out) noexcept {
   if (stage_out == nullptr) return step(u);
   for (std::size_t i = 0; i < p_.blocks.size(); ++i) {
     const BlockStep& b = p_.blocks[i];
-    u = b.slew < 0 ? b.map(u) : slew_of(b.slew)(u);
+    if (b.general >= 0) u = p_.general[static_cast<std::size_t>(b.general)].hold(u);
+    else u = b.slew < 0 ? b.map(u) : slew_of(b.slew)(u);
     stage_out[i] = u;
   }
   return u;
@@ -101,6 +159,7 @@ double ChainStream::step(double u, double* stage_out) noexcept {
 void ChainStream::reset() noexcept {
   p_.slew.y = 0.0;
   for (Stage& s : p_.rest) s.slew.y = 0.0;
+  for (General& g : p_.general) g.y = 0.0;
 }
 
 }  // namespace posicast

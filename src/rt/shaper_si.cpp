@@ -1,9 +1,709 @@
-// SI shapers (rt/shaper_families.hpp).
-// PLACEHOLDER being replaced by the solver: refuses every design until then.
+// SI shapers (rt/shaper_families.hpp; docs/theory.md, "SI: specified insensitivity").
+//
+// The shortest shaper with positive amplitudes whose V(w) <= vtol on a band of frequency ratios,
+// in three steps:
+//  1. grid LP: for a trial duration T, the smallest achievable max V on the band, with the
+//     impulses restricted to a grid of times in [0, T], V sampled on a grid of frequencies and
+//     |z| replaced by the max of K projections Re(z e^{-i theta_k}) (src/rt/simplex.hpp);
+//     a bracketing root search on T for the shortest T whose LP value is <= vtol;
+//  2. the LP's sparse solution, neighbouring grid impulses merged, gives the impulses, and the
+//     local maxima of its V that reach vtol give the active constraints;
+//  3. polish: Newton (Levenberg-Marquardt) on the KKT conditions of "min t_n s.t. V(r_j) = vtol"
+//     in continuous times and amplitudes, with V'(r_j) = 0 at the interior humps, and an
+//     active-set loop (drop a negative amplitude or multiplier, add a new hump above vtol).
+// The result is accepted only if V <= vtol (1 + 1e-9) on a fine grid of the band and at the
+// refined local maxima. Time is normalized: s = wn t, ratio r = w/wn, so z(r) = e^{-zeta r S}
+// sum a_i e^{r (zeta + i q) s_i} with q = sqrt(1 - zeta^2) and S the last impulse time.
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstddef>
+#include <numbers>
+#include <vector>
+
 #include "posicast/rt/shaper_families.hpp"
+#include "simplex.hpp"
 
 namespace posicast {
 
-Expected<Shaper> design_si(const Mode&, double, double, double) { return Status::no_solution; }
+namespace {
+
+using cplx = std::complex<double>;
+constexpr double pi = std::numbers::pi;
+
+// The design problem in normalized units.
+struct Band {
+  double zeta, q, vtol, lo, hi;
+};
+
+// Impulses in normalized time, sorted, the first at s = 0; amplitudes sum to 1.
+struct Train {
+  std::vector<double> s, a;
+  double duration() const noexcept { return s.back(); }
+};
+
+// Limits (no_solution past them; docs/theory.md, "SI"): the duration in half periods of the band's highest
+// damped frequency, and the number of impulses.
+constexpr double max_half_periods = 40.0;
+constexpr std::size_t max_impulses = 64;
+
+// ----- V and its derivatives -------------------------------------------------------------
+
+cplx residual(const Band& b, const Train& x, double r) noexcept {
+  const cplx mu{r * b.zeta, r * b.q};
+  const double S = x.duration();
+  cplx sum{0.0, 0.0};
+  for (std::size_t i = 0; i < x.s.size(); ++i) sum += x.a[i] * std::exp(mu * x.s[i] - b.zeta * r * S);
+  return sum;
+}
+double vib(const Band& b, const Train& x, double r) noexcept { return std::abs(residual(b, x, r)); }
+
+// The maximum of V over the band: a grid of `points`, each local maximum refined by golden
+// section. Returns the max and (optionally) the refined local maxima.
+struct Peak {
+  double r, v;
+};
+double refine_peak(const Band& b, const Train& x, double l, double h) noexcept {
+  constexpr double g = 0.6180339887498949;
+  double c = h - g * (h - l), d = l + g * (h - l);
+  double fc = vib(b, x, c), fd = vib(b, x, d);
+  for (int it = 0; it < 80 && h - l > 1e-14 * (1.0 + std::abs(h)); ++it) {
+    if (fc >= fd) {
+      h = d; d = c; fd = fc; c = h - g * (h - l); fc = vib(b, x, c);
+    } else {
+      l = c; c = d; fc = fd; d = l + g * (h - l); fd = vib(b, x, d);
+    }
+  }
+  return fc >= fd ? c : d;
+}
+std::vector<Peak> peaks(const Band& b, const Train& x, std::size_t points) {
+  std::vector<double> v(points);
+  const double h = (b.hi - b.lo) / static_cast<double>(points - 1);
+  for (std::size_t k = 0; k < points; ++k) v[k] = vib(b, x, b.lo + h * static_cast<double>(k));
+  std::vector<Peak> out;
+  if (v[0] >= v[1]) out.push_back({b.lo, v[0]});
+  for (std::size_t k = 1; k + 1 < points; ++k) {
+    if (v[k] >= v[k - 1] && v[k] > v[k + 1]) {
+      const double r = refine_peak(b, x, b.lo + h * static_cast<double>(k - 1), b.lo + h * static_cast<double>(k + 1));
+      out.push_back({r, std::max(v[k], vib(b, x, r))});
+    }
+  }
+  if (v[points - 1] > v[points - 2]) out.push_back({b.hi, v[points - 1]});
+  return out;
+}
+double max_vib(const std::vector<Peak>& p) noexcept {
+  double m = 0.0;
+  for (const auto& q : p) m = std::max(m, q.v);
+  return m;
+}
+
+// ----- step 1: the grid LP ----------------------------------------------------------------
+
+struct GridSolution {
+  bool ok = false;
+  double v = 1.0;  // the LP's max over the K projections and the frequency grid; certified: a
+                   // bound of max V over the whole band
+  Train train;     // the nonzero grid impulses
+  double T = 0.0;  // the LP's duration
+};
+
+// The certified LP's margin (a fraction of vtol) for the sampling of the band, and the grid.
+constexpr double cert_frequency_margin = 0.004;
+constexpr std::size_t cert_max_frequencies = 40000;
+constexpr double cert_time_fineness = 1.0;  // 10 grid times per half period
+
+// A constraint of the LP: Re(z_T(r) e^{-i theta}) <= v.
+struct Cut {
+  double r, theta;
+};
+
+// The grid LP at duration T: amplitudes a_j >= 0, sum 1, at M grid times s_j in [0, T],
+// minimizing v subject to cuts Re(z_T(r) e^{-i theta}) <= v, where z_T(r) = sum a_j e^{r c_j},
+// c_j = -zeta (T - s_j) + i q s_j (z with the last impulse taken at T). min v is the matrix game
+// max sum x s.t. (C + 2) x <= 1, x >= 0 (entries of C are in [-1, 1]); v = 1/sum x - 2. The LP
+// is solved by exchange: on a working set of cuts, to which the most violated cut at each local
+// maximum over a grid of ratios is added until none is violated.
+//  - not certified: the cuts are the F ratios (8 per oscillation of V plus 16) times K = 12
+//    directions theta_l = 2 pi l / K; the result is that LP's optimum, v its value, neighbouring
+//    grid impulses merged at their centroid.
+//  - certified: the cuts are tangents, theta = arg z_T(r), at ratios of a fine grid of spacing h,
+//    and the train (the grid impulses as they are, normalized after dropping those below 1e-12)
+//    is returned as soon as a bound of V over the whole band is <= vtol; v is that bound:
+//    max_k V(r_k) + q^2 S^2 h^2 / 8, S its duration. (Between two ratios h apart z is within
+//    |z''| h^2 / 8 of the chord, whose points are convex combinations of the ends, and |z''| <=
+//    sum a_i |c_i|^2 <= q^2 S^2 since |c_i|^2 is convex in s_i and q >= zeta.) The LP is
+//    infeasible (v > vtol returned) once the working set's value exceeds vtol - q^2 T^2 h^2 / 8.
+GridSolution grid_lp(const Band& b, double T, bool certified = false) {
+  const double fine = certified ? cert_time_fineness : 1.0;
+  const double span = T * b.q * b.hi / pi;  // half periods of the highest frequency
+  const auto M = static_cast<std::size_t>(std::clamp(std::ceil(10.0 * fine * span), 48.0, 10.0 * fine * max_half_periods)) + 1;
+  const double humps = T * b.q * (b.hi - b.lo) / pi;
+  const auto F0 = static_cast<std::size_t>(std::clamp(std::ceil(8.0 * humps) + 16.0, 24.0, 240.0));
+  constexpr std::size_t K = 12;
+  std::size_t F = F0;
+  double h = (b.hi - b.lo) / static_cast<double>(F - 1);
+  if (certified) {
+    const double hmax = std::sqrt(8.0 * cert_frequency_margin * b.vtol) / (b.q * T);
+    F = std::clamp(static_cast<std::size_t>(std::ceil((b.hi - b.lo) / hmax)) + 1, F0, cert_max_frequencies);
+    h = (b.hi - b.lo) / static_cast<double>(F - 1);
+  }
+  auto grid_time = [&](std::size_t j) { return T * static_cast<double>(j) / static_cast<double>(M - 1); };
+  auto ratio = [&](std::size_t k) { return b.lo + (b.hi - b.lo) * static_cast<double>(k) / static_cast<double>(F - 1); };
+  auto direction = [](std::size_t l) { return 2.0 * pi * static_cast<double>(l) / static_cast<double>(K); };
+
+  // The initial working set: 2 ratios per oscillation of V plus 8, 4 directions (every third of
+  // the 12); the exchange adds the rest.
+  std::vector<Cut> cuts;
+  const auto F1 = static_cast<std::size_t>(std::clamp(std::ceil(2.0 * humps) + 8.0, 8.0, 80.0));
+  for (std::size_t k = 0; k < F1; ++k) {
+    const double r = b.lo + (b.hi - b.lo) * static_cast<double>(k) / static_cast<double>(F1 - 1);
+    for (std::size_t l = 0; l < K; l += 3) cuts.push_back({r, direction(l)});
+  }
+  std::vector<double> row(M);
+  std::vector<cplx> z(F), w, step;
+  std::vector<std::size_t> nz;
+  const double chord_T = certified ? b.q * b.q * T * T * h * h / 8.0 : 0.0;
+  GridSolution out;
+  out.T = T;
+  detail::GrowingLp lp(std::vector<double>(M, 1.0));
+  std::size_t in_lp = 0;  // cuts already rows of lp
+  for (int round = 0; round < 60; ++round) {
+    for (; in_lp < cuts.size(); ++in_lp) {
+      const Cut& cut = cuts[in_lp];
+      for (std::size_t j = 0; j < M; ++j) {
+        const double s = grid_time(j);
+        row[j] = 2.0 + std::exp(b.zeta * cut.r * (s - T)) * std::cos(cut.r * b.q * s - cut.theta);
+      }
+      lp.add_row(row.data(), 1.0);
+    }
+    if (!lp.solve() || !(lp.value() > 0.0)) return {};
+    const double lpvalue = lp.value();
+    const std::vector<double>& lpx = lp.x();
+    const double vw = 1.0 / lpvalue - 2.0;
+    if (certified && vw > b.vtol - chord_T) {  // infeasible at T
+      out.ok = true;
+      out.v = vw + chord_T;
+      return out;
+    }
+    // z_T on the grid of ratios, from the nonzero impulses (certified: those kept), by recurrence.
+    nz.clear();
+    double kept = 0.0;
+    for (std::size_t j = 0; j < M; ++j) {
+      if (lpx[j] > 1e-12 * lpvalue) {
+        nz.push_back(j);
+        kept += lpx[j];
+      }
+    }
+    if (nz.empty()) return {};
+    w.resize(nz.size());
+    step.resize(nz.size());
+    for (std::size_t i = 0; i < nz.size(); ++i) {
+      const double s = grid_time(nz[i]);
+      const cplx cj{-b.zeta * (T - s), b.q * s};
+      w[i] = std::exp(b.lo * cj);
+      step[i] = std::exp(h * cj);
+    }
+    for (std::size_t k = 0; k < F; ++k) {
+      cplx sum{0.0, 0.0};
+      for (std::size_t i = 0; i < nz.size(); ++i) {
+        sum += lpx[nz[i]] * w[i];
+        w[i] *= step[i];
+      }
+      z[k] = sum / kept;
+    }
+    // The value of each ratio: certified V(r_k) (last impulse at S); else the K-gon's.
+    const double S = grid_time(nz.back()), S0 = grid_time(nz.front());
+    auto value = [&](std::size_t k) {
+      if (certified) return std::abs(z[k]) * std::exp(b.zeta * ratio(k) * (T - S));
+      double m = -1.0;
+      for (std::size_t l = 0; l < K; ++l) m = std::max(m, std::real(z[k] * std::polar(1.0, -direction(l))));
+      return m;
+    };
+    std::vector<double> val(F);
+    double vmax = 0.0;
+    for (std::size_t k = 0; k < F; ++k) vmax = std::max(vmax, val[k] = value(k));
+    const double chord = certified ? b.q * b.q * (S - S0) * (S - S0) * h * h / 8.0 : 0.0;
+    // Uncertified: converged to 1e-9 (or given up after 60 rounds: the starting point of the
+    // polish is all it is).
+    const bool done = certified ? vmax + chord <= b.vtol : vmax <= vw + 1e-9 || round == 59;
+    if (done) {
+      out.ok = true;
+      out.v = certified ? vmax + chord : vw;
+      if (certified) {
+        for (std::size_t j : nz) {
+          out.train.s.push_back(grid_time(j) - S0);
+          out.train.a.push_back(lpx[j] / kept);
+        }
+      } else {
+        // Merge runs of neighbouring grid impulses into one at their centroid.
+        std::size_t i = 0;
+        while (i < nz.size()) {
+          double sa = 0.0, st = 0.0;
+          std::size_t j = nz[i];
+          for (; i < nz.size() && nz[i] == j; ++i, ++j) {
+            sa += lpx[j];
+            st += lpx[j] * grid_time(j);
+          }
+          out.train.s.push_back(st / sa - S0);
+          out.train.a.push_back(sa / kept);
+        }
+        out.train.s.front() = 0.0;
+      }
+      return out;
+    }
+    // Add the most violated cut at each local maximum of the violation.
+    const double tol = certified ? 1e-9 * b.vtol : 1e-9;
+    std::size_t added = 0;
+    for (std::size_t k = 0; k < F; ++k) {
+      if (!(val[k] > vw + tol)) continue;
+      if ((k > 0 && val[k - 1] > val[k]) || (k + 1 < F && val[k + 1] >= val[k])) continue;
+      double theta = std::arg(z[k]);
+      if (!certified) {
+        std::size_t best = 0;
+        for (std::size_t l = 1; l < K; ++l)
+          if (std::real(z[k] * std::polar(1.0, -direction(l))) > std::real(z[k] * std::polar(1.0, -direction(best)))) best = l;
+        theta = direction(best);
+      }
+      cuts.push_back({ratio(k), theta});
+      ++added;
+    }
+    if (added == 0) {  // certified: the margin is what fails (uncertified: cannot happen)
+      out.ok = true;
+      out.v = std::max(vmax + chord, b.vtol * (1.0 + 1e-9));
+      return out;
+    }
+  }
+  out.ok = true;
+  out.v = b.vtol * (1.0 + 1e-9);  // not decided: treated as infeasible
+  return out;
+}
+
+// Illinois (regula falsi that halves the stale end's value) for the shortest T whose LP value is
+// <= target, on the bracket [Ti, Tf] (fi > 0 >= ff, `feasible` the LP at Tf), to `rel` relative.
+GridSolution illinois(const Band& b, double target, bool certified, double rel, double Ti, double fi, double Tf,
+                      double ff, GridSolution feasible) {
+  int side = 0;
+  for (int it = 0; it < 40 && Tf - Ti > rel * Tf; ++it) {
+    double T = Tf - ff * (Tf - Ti) / (ff - fi);
+    if (!(T > Ti && T < Tf)) T = 0.5 * (Ti + Tf);
+    T = std::clamp(T, Ti + 0.02 * (Tf - Ti), Tf - 0.02 * (Tf - Ti));
+    GridSolution g = grid_lp(b, T, certified);
+    if (!g.ok) return g;
+    const double f = g.v - target;
+    if (f <= 0.0) {
+      Tf = T; ff = f; feasible = std::move(g);
+      if (side == 1) fi *= 0.5;
+      side = 1;
+    } else {
+      Ti = T; fi = f;
+      if (side == -1) ff *= 0.5;
+      side = -1;
+    }
+  }
+  return feasible;
+}
+
+// The shortest T (to 5e-3 relative) whose grid LP reaches `target`; its solution. ok = false
+// past the duration limit.
+GridSolution shortest_grid(const Band& b, double target) {
+  const double unit = pi / (b.q * b.hi);  // one half period of the highest frequency
+  double Tf = unit;
+  GridSolution feasible = grid_lp(b, Tf);
+  double Ti = 0.0, fi = 1.0 - target;  // V -> 1 as T -> 0
+  if (!feasible.ok) return feasible;
+  while (feasible.v > target) {  // grow until feasible
+    Ti = Tf;
+    fi = feasible.v - target;
+    Tf *= 1.5;
+    if (Tf > max_half_periods * unit) return {};
+    feasible = grid_lp(b, Tf);
+    if (!feasible.ok) return feasible;
+  }
+  const double ff = feasible.v - target;
+  return illinois(b, target, false, 5e-3, Ti, fi, Tf, ff, std::move(feasible));
+}
+
+// The fallback: the shortest T (to 1e-3 relative) whose certified grid LP (bound of V on the
+// whole band) is <= vtol, from the uncertified optimum T0 upwards.
+GridSolution shortest_certified(const Band& b, double T0) {
+  const double limit = max_half_periods * pi / (b.q * b.hi);
+  double Ti = 0.0, fi = 1.0 - b.vtol;
+  double Tf = T0, step = 0.01;
+  GridSolution feasible = grid_lp(b, Tf, true);
+  if (!feasible.ok) return feasible;
+  while (feasible.v > b.vtol) {
+    Ti = Tf;
+    fi = feasible.v - b.vtol;
+    if (Tf >= limit) return {};
+    Tf = std::min(Tf * (1.0 + step), limit);
+    step *= 2.0;
+    feasible = grid_lp(b, Tf, true);
+    if (!feasible.ok) return feasible;
+  }
+  if (Ti == 0.0) return feasible;  // certified at T0 already
+  const double ff = feasible.v - b.vtol;
+  return illinois(b, b.vtol, true, 1e-3, Ti, fi, Tf, ff, std::move(feasible));
+}
+
+// ----- step 3: the KKT polish -------------------------------------------------------------
+
+// A point where V touches vtol: an edge of the band (r fixed) or an interior hump (r unknown,
+// V' = 0 there); lambda is its multiplier.
+struct Touch {
+  double r;
+  bool edge;
+  double lambda = 0.0;
+};
+
+// P = V^2 / vtol^2 at r, its r-derivative, and its gradient in x = (s_1..s_n, a_1..a_n) with
+// a_0 = 1 - sum a_i.
+struct Sensitivity {
+  double p, pr;
+  std::vector<double> grad;
+};
+Sensitivity sensitivity(const Band& b, const Train& x, double r) {
+  const std::size_t n = x.s.size() - 1;
+  const cplx lam{b.zeta, b.q};
+  const cplx mu = r * lam;
+  const double S = x.duration();
+  const double E = std::exp(-2.0 * b.zeta * r * S) / (b.vtol * b.vtol);
+  std::vector<cplx> e(n + 1);
+  cplx u{0.0, 0.0}, ur{0.0, 0.0};
+  for (std::size_t i = 0; i <= n; ++i) {
+    e[i] = std::exp(mu * x.s[i]);
+    u += x.a[i] * e[i];
+    ur += x.a[i] * lam * x.s[i] * e[i];
+  }
+  const double uu = std::norm(u);
+  Sensitivity out{E * uu, E * (2.0 * std::real(std::conj(u) * ur) - 2.0 * b.zeta * S * uu), std::vector<double>(2 * n)};
+  for (std::size_t i = 1; i <= n; ++i) {
+    out.grad[i - 1] = 2.0 * E * std::real(std::conj(u) * x.a[i] * mu * e[i]);
+    out.grad[n + i - 1] = 2.0 * E * std::real(std::conj(u) * (e[i] - e[0]));
+  }
+  out.grad[n - 1] -= 2.0 * b.zeta * r * out.p;  // the e^{-zeta r S} factor
+  return out;
+}
+
+// The unknowns of the KKT system, packed: s_1..s_n, a_1..a_n, r of each interior touch, lambdas.
+struct Kkt {
+  const Band& b;
+  std::size_t n;                // impulses - 1
+  std::vector<Touch> touches;
+
+  std::size_t size() const noexcept {
+    std::size_t h = 0;
+    for (const auto& t : touches) h += t.edge ? 0 : 1;
+    return 2 * n + h + touches.size();
+  }
+  std::vector<double> pack(const Train& x) const {
+    std::vector<double> z(x.s.begin() + 1, x.s.end());
+    z.insert(z.end(), x.a.begin() + 1, x.a.end());
+    for (const auto& t : touches) if (!t.edge) z.push_back(t.r);
+    for (const auto& t : touches) z.push_back(t.lambda);
+    return z;
+  }
+  void unpack(const std::vector<double>& z, Train& x, std::vector<Touch>& ts) const {
+    x.s.assign(1, 0.0);
+    x.a.assign(1, 1.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      x.s.push_back(z[i]);
+      x.a.push_back(z[n + i]);
+      x.a[0] -= z[n + i];
+    }
+    ts = touches;
+    std::size_t k = 2 * n;
+    for (auto& t : ts) if (!t.edge) t.r = z[k++];
+    for (auto& t : ts) t.lambda = z[k++];
+  }
+  // Residual: P_j - 1, P_r at the humps, and e_{s_n} + sum lambda_j grad P_j.
+  std::vector<double> residual(const std::vector<double>& z) const {
+    Train x;
+    std::vector<Touch> ts;
+    unpack(z, x, ts);
+    std::vector<double> f;
+    f.reserve(size());
+    std::vector<double> stat(2 * n, 0.0);
+    stat[n - 1] = 1.0;
+    std::vector<double> humps;
+    for (const auto& t : ts) {
+      const Sensitivity sv = sensitivity(b, x, t.r);
+      f.push_back(sv.p - 1.0);
+      if (!t.edge) humps.push_back(sv.pr);
+      for (std::size_t k = 0; k < 2 * n; ++k) stat[k] += t.lambda * sv.grad[k];
+    }
+    f.insert(f.end(), humps.begin(), humps.end());
+    f.insert(f.end(), stat.begin(), stat.end());
+    return f;
+  }
+};
+
+// Solves (J'J + mu D) d = -J'f by Gaussian elimination with partial pivoting (N small).
+bool solve_dense(std::vector<double>& a, std::vector<double>& rhs, std::size_t N) noexcept {
+  for (std::size_t c = 0; c < N; ++c) {
+    std::size_t p = c;
+    for (std::size_t i = c + 1; i < N; ++i)
+      if (std::abs(a[i * N + c]) > std::abs(a[p * N + c])) p = i;
+    if (!(std::abs(a[p * N + c]) > 0.0)) return false;
+    if (p != c) {
+      for (std::size_t j = 0; j < N; ++j) std::swap(a[p * N + j], a[c * N + j]);
+      std::swap(rhs[p], rhs[c]);
+    }
+    for (std::size_t i = c + 1; i < N; ++i) {
+      const double f = a[i * N + c] / a[c * N + c];
+      if (f == 0.0) continue;
+      for (std::size_t j = c; j < N; ++j) a[i * N + j] -= f * a[c * N + j];
+      rhs[i] -= f * rhs[c];
+    }
+  }
+  for (std::size_t c = N; c-- > 0;) {
+    double v = rhs[c];
+    for (std::size_t j = c + 1; j < N; ++j) v -= a[c * N + j] * rhs[j];
+    rhs[c] = v / a[c * N + c];
+  }
+  return true;
+}
+
+double norm2(const std::vector<double>& f) noexcept {
+  double s = 0.0;
+  for (double v : f) s += v * v;
+  return s;
+}
+
+// A packed point is usable if times increase from 0 and interior touches stay inside the band.
+bool admissible(const Kkt& kkt, const std::vector<double>& z) {
+  Train x;
+  std::vector<Touch> ts;
+  kkt.unpack(z, x, ts);
+  for (std::size_t i = 1; i < x.s.size(); ++i)
+    if (!(x.s[i] > x.s[i - 1])) return false;
+  for (const auto& t : ts)
+    if (!t.edge && !(t.r > kkt.b.lo && t.r < kkt.b.hi)) return false;
+  return true;
+}
+
+// Levenberg-Marquardt on the KKT residual, Jacobian by central differences. True when the
+// residual is at rounding level.
+bool solve_kkt(const Kkt& kkt, std::vector<double>& z, double& budget) {
+  const std::size_t N = z.size();
+  std::vector<double> f = kkt.residual(z);
+  double F = norm2(f);
+  double mu = 1e-8;
+  std::vector<double> J(N * N), JtJ(N * N), g(N), zt(N);
+  for (int it = 0; it < 100; ++it) {
+    if (F < 1e-26) return true;
+    const double cube = static_cast<double>(N) * static_cast<double>(N) * static_cast<double>(N);
+    budget -= cube;  // the Jacobian's J'J
+    if (budget < 0.0) return false;
+    for (std::size_t c = 0; c < N; ++c) {  // column c of J
+      const double h = 1e-6 * std::max(1.0, std::abs(z[c]));
+      zt = z;
+      zt[c] = z[c] + h;
+      const std::vector<double> fp = kkt.residual(zt);
+      zt[c] = z[c] - h;
+      const std::vector<double> fm = kkt.residual(zt);
+      for (std::size_t i = 0; i < N; ++i) J[i * N + c] = (fp[i] - fm[i]) / (2.0 * h);
+    }
+    for (std::size_t i = 0; i < N; ++i) {
+      double gi = 0.0;
+      for (std::size_t k = 0; k < N; ++k) gi += J[k * N + i] * f[k];
+      g[i] = -gi;
+      for (std::size_t j = 0; j < N; ++j) {
+        double v = 0.0;
+        for (std::size_t k = 0; k < N; ++k) v += J[k * N + i] * J[k * N + j];
+        JtJ[i * N + j] = v;
+      }
+    }
+    bool improved = false;
+    for (int tries = 0; tries < 30 && !improved; ++tries) {
+      budget -= cube / 3.0;  // an elimination
+      std::vector<double> a = JtJ, d = g;
+      for (std::size_t i = 0; i < N; ++i) a[i * N + i] += mu * std::max(JtJ[i * N + i], 1e-12);
+      if (solve_dense(a, d, N)) {
+        for (std::size_t i = 0; i < N; ++i) zt[i] = z[i] + d[i];
+        if (admissible(kkt, zt)) {
+          std::vector<double> ft = kkt.residual(zt);
+          const double Ft = norm2(ft);
+          if (Ft < F) {
+            z = zt; f = std::move(ft); F = Ft;
+            mu = std::max(mu / 10.0, 1e-15);
+            improved = true;
+            continue;
+          }
+        }
+      }
+      mu *= 8.0;
+    }
+    if (!improved) return F < 1e-20;
+  }
+  return F < 1e-20;
+}
+
+// The touches of a train: the local maxima of V above 0.9 vtol.
+std::vector<Touch> find_touches(const Band& b, const Train& x) {
+  const std::vector<Peak> p = peaks(b, x, 2001);
+  std::vector<Touch> out;
+  for (const auto& q : p)
+    if (q.v >= 0.9 * b.vtol) out.push_back({q.r, q.r == b.lo || q.r == b.hi, 0.0});
+  return out;
+}
+
+// Least-squares multipliers for e_{s_n} + sum lambda_j grad P_j = 0.
+void initial_multipliers(const Band& b, const Train& x, std::vector<Touch>& ts) {
+  const std::size_t p = ts.size(), n2 = 2 * (x.s.size() - 1);
+  std::vector<std::vector<double>> G(p);
+  for (std::size_t j = 0; j < p; ++j) G[j] = sensitivity(b, x, ts[j].r).grad;
+  std::vector<double> a(p * p), rhs(p);
+  for (std::size_t i = 0; i < p; ++i) {
+    rhs[i] = -G[i][n2 / 2 - 1];
+    for (std::size_t j = 0; j < p; ++j) {
+      double v = 0.0;
+      for (std::size_t k = 0; k < n2; ++k) v += G[i][k] * G[j][k];
+      a[i * p + j] = v + (i == j ? 1e-12 * (1.0 + v) : 0.0);
+    }
+  }
+  if (!solve_dense(a, rhs, p)) rhs.assign(p, 0.0);
+  for (std::size_t j = 0; j < p; ++j) ts[j].lambda = std::max(rhs[j], 0.0);
+}
+
+// Drops impulse i (shifting times so that the first stays at 0; V is invariant to a shift).
+void drop_impulse(Train& x, std::size_t i) {
+  x.s.erase(x.s.begin() + static_cast<std::ptrdiff_t>(i));
+  x.a.erase(x.a.begin() + static_cast<std::ptrdiff_t>(i));
+  const double s0 = x.s.front();
+  double sum = 0.0;
+  for (auto& s : x.s) s -= s0;
+  for (double a : x.a) sum += a;
+  for (auto& a : x.a) a /= sum;
+}
+
+// Turns the interior touch nearest an edge (within 5% of the band) into that edge's touch, or
+// drops it if the edge is a touch already. False if there is none.
+bool to_edge(const Band& b, std::vector<Touch>& ts) {
+  const double near = 0.05 * (b.hi - b.lo);
+  std::size_t k = ts.size();
+  double dist = near;
+  for (std::size_t j = 0; j < ts.size(); ++j) {
+    if (ts[j].edge) continue;
+    const double d = std::min(ts[j].r - b.lo, b.hi - ts[j].r);
+    if (d < dist) { dist = d; k = j; }
+  }
+  if (k == ts.size()) return false;
+  const double edge = ts[k].r - b.lo < b.hi - ts[k].r ? b.lo : b.hi;
+  bool have = false;
+  for (const auto& t : ts) have = have || (t.edge && t.r == edge);
+  if (have) {
+    ts.erase(ts.begin() + static_cast<std::ptrdiff_t>(k));
+  } else {
+    ts[k].r = edge;
+    ts[k].edge = true;
+  }
+  return true;
+}
+
+constexpr double accept_tol = 1e-9;  // V <= vtol (1 + accept_tol) over the band
+// A polished duration past this factor of the LP's is a far KKT point (a local optimum): not it.
+constexpr double polish_max_growth = 1.2;
+// The work of the Levenberg-Marquardt iterations over all rounds of the active-set loop, in
+// multiply-adds of their dense algebra (then the fallback). The polishes that
+// succeed use ~1e6-1e7 (7 impulses: 86 iterations).
+constexpr double polish_budget = 4e7;
+
+// The polished train, or an empty one if the active-set loop did not certify a solution.
+Train polish(const Band& b, Train x) {
+  std::vector<Touch> ts = find_touches(b, x);
+  double budget = polish_budget;
+  for (int round = 0; round < 16 && budget > 0.0; ++round) {
+    if (x.s.size() < 2 || x.s.size() > max_impulses || ts.empty()) return {};
+    initial_multipliers(b, x, ts);
+    Kkt kkt{b, x.s.size() - 1, ts};
+    std::vector<double> z = kkt.pack(x);
+    const bool converged = solve_kkt(kkt, z, budget);
+    Train y;
+    std::vector<Touch> ty;
+    kkt.unpack(z, y, ty);
+    // A negative amplitude: drop that impulse.
+    std::size_t worst = y.a.size();
+    for (std::size_t i = 0; i < y.a.size(); ++i)
+      if (y.a[i] < 0.0 && (worst == y.a.size() || y.a[i] < y.a[worst])) worst = i;
+    if (worst < y.a.size()) {
+      drop_impulse(y, worst);
+      x = y;
+      ts = find_touches(b, x);
+      continue;
+    }
+    if (!converged && to_edge(b, ty)) {  // a hump that wants to leave the band: an edge touch
+      x = y;
+      ts = ty;
+      continue;
+    }
+    if (!converged) {  // else often a spurious small impulse of the grid solution: drop the smallest
+      std::size_t small = 0;
+      for (std::size_t i = 1; i < x.a.size(); ++i)
+        if (x.a[i] < x.a[small]) small = i;
+      drop_impulse(x, small);
+      ts = find_touches(b, x);
+      continue;
+    }
+    // A negative multiplier: that constraint is not active.
+    std::size_t neg = ty.size();
+    for (std::size_t j = 0; j < ty.size(); ++j)
+      if (ty[j].lambda < -1e-9 && (neg == ty.size() || ty[j].lambda < ty[neg].lambda)) neg = j;
+    if (neg < ty.size()) {
+      ty.erase(ty.begin() + static_cast<std::ptrdiff_t>(neg));
+      x = y;
+      ts = ty;
+      continue;
+    }
+    // A hump above vtol that is not a touch: add it.
+    const std::vector<Peak> p = peaks(b, y, 4001);
+    bool added = false;
+    for (const auto& q : p) {
+      if (q.v <= b.vtol * (1.0 + accept_tol)) continue;
+      bool known = false;
+      for (const auto& t : ty) known = known || std::abs(t.r - q.r) < 1e-6 * (b.hi - b.lo);
+      if (!known) {
+        ty.push_back({q.r, q.r == b.lo || q.r == b.hi, 0.0});
+        added = true;
+      }
+    }
+    if (added) {
+      std::sort(ty.begin(), ty.end(), [](const Touch& l, const Touch& r) { return l.r < r.r; });
+      x = y;
+      ts = ty;
+      continue;
+    }
+    if (max_vib(p) <= b.vtol * (1.0 + accept_tol)) return y;
+    return {};
+  }
+  return {};
+}
+
+}  // namespace
+
+Expected<Shaper> design_si(const Mode& mode, double vtol, double band_low, double band_high) {
+  if (!(vtol > 0.0 && vtol < 1.0)) return {Status::bad_vtol, vtol};
+  if (!(band_low > 0.0 && band_high > band_low && band_high <= 20.0 * band_low && valid::finite(band_high)))
+    return {Status::bad_band, band_low > 0.0 && valid::finite(band_low) ? band_high : band_low};
+  const double zeta = mode.zeta();
+  if (!(zeta <= 0.3)) return {Status::zeta_out_of_range, zeta};
+  const Band b{zeta, std::sqrt(1.0 - zeta * zeta), vtol, band_low, band_high};
+
+  const GridSolution grid = shortest_grid(b, vtol);
+  if (!grid.ok) return Status::no_solution;
+  Train x;
+  if (grid.train.s.size() <= max_impulses) x = polish(b, grid.train);
+  // A KKT point of the polish far from the LP's solution (a local optimum, longer): not it.
+  if (!x.s.empty() && !(x.duration() <= polish_max_growth * grid.T)) x = Train{};
+  if (x.s.empty()) {  // the fallback: a certified grid-LP solution, slightly longer
+    const GridSolution cert = shortest_certified(b, grid.T);
+    if (!cert.ok || cert.train.s.size() > max_impulses) return Status::no_solution;
+    if (!(max_vib(peaks(b, cert.train, 4001)) <= b.vtol * (1.0 + accept_tol))) return Status::no_solution;
+    x = cert.train;
+  }
+
+  std::vector<Impulse> p(x.s.size());
+  for (std::size_t i = 0; i < p.size(); ++i) p[i] = {x.s[i] / mode.wn(), x.a[i]};
+  return Shaper::make(std::move(p), ShaperType::si);
+}
 
 }  // namespace posicast

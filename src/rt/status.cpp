@@ -19,6 +19,11 @@ const char* message(Status status) noexcept {
     case Status::bad_inverse_width: return "inverse dead-zone width d_m must be a number in [0, 1e150]";
     case Status::bad_saturation_limit: return "saturation limit must be a finite number > 0";
     case Status::bad_rate_limit: return "rate limit must be a finite number > 0";
+    case Status::bad_deadzone_positive:
+      return "asymmetric dead-zone: the positive side's width d_pos must be a number in [0, 1e150]";
+    case Status::bad_deadzone_negative:
+      return "asymmetric dead-zone: the negative side's width d_neg must be a number in [0, 1e150]";
+    case Status::bad_backlash_width: return "backlash half-width b must be a number in [0, 1e150]";
     case Status::bad_K: return "K must be a finite number > 0";
     case Status::bad_height: return "the step height H must be finite and not 0";
     case Status::bad_plant_numerator: return "plant numerator b1, b0 must be finite numbers";

@@ -498,3 +498,128 @@ TEST(ClosedForm, UmZvAtItsModePassesAnyDeadZoneWithoutVibration) {
   }
   std::printf("  um_zv designed at %d of %d modes\n", ran, kPoints);
 }
+
+// ---- The drive beyond the paper: an asymmetric dead-zone, saturation, backlash ----
+
+TEST(Predict, ZvStepThroughAnAsymmetricDeadZoneIsEq12WithTheSidesWidth) {
+  // A ZV step of H (either sign) only ever meets the side of its sign: its levels A1 H and H are
+  // both of that sign. So eq. (12) holds with d = d_pos for H > 0 and d = d_neg for H < 0, the
+  // independent value here; predict's generalized form, its exact R-value and the simulation of
+  // the plant must all give it.
+  double worst = 0.0;
+  int both_regimes[3] = {0, 0, 0};
+  for (int i = 0; i < 300; ++i) {
+    Move mv;
+    mv.mode = test::random_mode(0.5);
+    const double H = (i % 2 ? -1.0 : 1.0) * test::uniform(0.2, 3.0);
+    mv.command = PiecewiseLinear::step(H, test::uniform(0.0, 2.0));
+    mv.drive.deadzone = test::uniform(0.0, 1.2 * std::abs(H));
+    mv.drive.deadzone_negative = test::uniform(0.0, 1.2 * std::abs(H));
+    const double side = H > 0 ? *mv.drive.deadzone : *mv.drive.deadzone_negative;
+    const double expected = closed_form::zv_step_deadzone(std::abs(H), side, mv.mode.zeta());
+    const double A1 = 1.0 / (1.0 + std::exp(-std::numbers::pi * mv.mode.zeta() / std::sqrt(1.0 - mv.mode.zeta() * mv.mode.zeta())));
+    ++both_regimes[side < A1 * std::abs(H) ? 0 : side < std::abs(H) ? 1 : 2];
+    const Prediction p = predict(mv);
+    ASSERT_TRUE(p.closed_form.has_value());
+    EXPECT_EQ(p.closed_form->equation, 12);
+    EXPECT_TRUE(p.closed_form->generalized);
+    ASSERT_NEAR(p.closed_form->value, expected, 1e-12 * std::abs(H)) << i;
+    ASSERT_NEAR(p.r.magnitude(), expected, 1e-9 * std::abs(H)) << i;
+    ASSERT_NEAR(p.simulated, expected, 1e-9 * std::abs(H)) << i;
+    worst = std::max({worst, std::abs(p.r.magnitude() - expected), std::abs(p.simulated - expected)});
+  }
+  std::printf("asymmetric dead-zone, ZV step: worst |R| vs eq. 12 of its side %.3g\n", worst);
+  for (int n : both_regimes) EXPECT_GT(n, 20);  // d < A1 H, A1 H <= d < H, d >= H all met
+}
+
+TEST(Predict, AnyShaperThroughAnAsymmetricDeadZoneLevelByLevel) {
+  // A shaper with impulses of both signs crosses zero, so its staircase meets both sides: the
+  // levels L_k through 0 on [-d_neg, d_pos], L - d_pos above, L + d_neg below, computed here
+  // independently, give the jumps D_k of R = sum D_k e^{sigma (t_k - t_f)} e^{i wd t_k}.
+  const Mode m(2.0, 0.05);
+  const std::vector<Impulse> imp = {{0.0, 0.9}, {0.3, -1.2}, {0.8, 0.6}, {1.4, 0.7}};
+  for (int i = 0; i < 200; ++i) {
+    Move mv;
+    mv.mode = m;
+    mv.shaper = ShaperSpec(ShaperType::custom);
+    mv.shaper.impulses = imp;
+    const double H = (i % 2 ? -1.0 : 1.0) * test::uniform(0.5, 2.0);
+    mv.command = PiecewiseLinear::step(H);
+    const double dp = test::uniform(0.0, 1.0), dn = test::uniform(0.0, 1.0);
+    mv.drive.deadzone = dp;
+    mv.drive.deadzone_negative = dn;
+    std::complex<double> R = 0.0;
+    double level = 0.0, out = 0.0, tf = 0.0;
+    std::vector<std::pair<double, double>> jumps;
+    for (const Impulse& p : imp) {
+      level += H * p.a;
+      const double f = level > dp ? level - dp : level < -dn ? level + dn : 0.0;
+      if (f != out) jumps.push_back({p.t, f - out}), tf = p.t;
+      out = f;
+    }
+    for (const auto& [t, D] : jumps) R += D * std::polar(std::exp(m.sigma() * (t - tf)), m.wd() * t);
+    const Prediction p = predict(mv);
+    ASSERT_TRUE(p.closed_form.has_value());
+    ASSERT_NEAR(p.closed_form->value, std::abs(R), 1e-12) << i;
+    ASSERT_NEAR(p.r.magnitude(), std::abs(R), 1e-9 * std::abs(H)) << i;
+    ASSERT_NEAR(p.simulated, std::abs(R), 1e-9 * std::abs(H)) << i;
+  }
+}
+
+TEST(Predict, SaturationAndBacklashRValueAgreesWithThePlantSimulation) {
+  // The R-value of the exact signal against the exact simulation of G, on steps and random
+  // commands, with and without a rate limit; without one, a step's generalized form too.
+  double worst = 0.0;
+  int with_form = 0;
+  for (int i = 0; i < 240; ++i) {
+    Move mv;
+    mv.mode = test::random_mode(0.3);
+    const ShaperType types[] = {ShaperType::zv, ShaperType::zvd, ShaperType::ei, ShaperType::none};
+    mv.shaper = ShaperSpec(types[i % 4]);
+    const bool step = i % 3 != 0;
+    const double H = step ? (i % 2 ? -1.0 : 1.0) * test::uniform(0.5, 2.5) : 0.0;
+    mv.command = step ? PiecewiseLinear::step(H) : test::random_command(5);
+    const double scale = step ? std::abs(H) : 2.0;
+    if (i % 4 != 1) mv.drive.saturation = test::uniform(0.2, 2.0);
+    if (i % 4 != 2) mv.drive.backlash = test::uniform(0.0, 0.5);
+    if (i % 5 < 2) mv.drive.deadzone = test::uniform(0.0, 0.4);
+    if (i % 5 == 1) mv.drive.deadzone_negative = test::uniform(0.0, 0.4);
+    if (i % 7 < 2) mv.drive.inverse = test::uniform(0.0, 0.4);
+    if (i % 2 == 0) mv.drive.rate_limit = test::uniform(0.5, 5.0);
+    const Prediction p = predict(mv);
+    ASSERT_NEAR(p.r.magnitude(), p.simulated, 1e-9 * scale) << i;
+    worst = std::max(worst, std::abs(p.r.magnitude() - p.simulated) / scale);
+    if (step && !mv.drive.rate_limit) {
+      ASSERT_TRUE(p.closed_form.has_value()) << i;
+      ASSERT_TRUE(p.closed_form->generalized);
+      ASSERT_NEAR(p.closed_form->value, p.r.magnitude(), 1e-12 * scale) << i;
+      ++with_form;
+    } else {
+      ASSERT_FALSE(p.closed_form.has_value()) << i;  // no form for a rate-limited or general command
+    }
+    // The signal never leaves the speed limit, and never ends farther than b from the step.
+    if (mv.drive.saturation)
+      for (const Knot& k : p.signal.knots()) ASSERT_LE(std::abs(k.y), *mv.drive.saturation * (1.0 + 1e-15)) << i;
+  }
+  std::printf("saturation/backlash: worst |R| - simulated %.3g of H\n", worst);
+  EXPECT_GT(with_form, 40);
+}
+
+TEST(ClosedForm, ShapedStepDriveBacklashKeepsItsStateFromLevelToLevel) {
+  // ZV levels A1 H then H through backlash b alone: y1 = A1 H - b (if A1 H > b), y2 = H - b:
+  // jumps A1 H - b and A2 H, so |R| = b K with K = e^{-pi zeta/sqrt(1 - zeta^2)} (eq. 12's form,
+  // a backlash on a first monotone move being a dead-zone of the same width).
+  const Mode m(3.0, 0.1);
+  const Shaper zv = zv_shaper(m);
+  for (double b : {0.0, 0.1, 0.3}) {
+    const RValue r = closed_form::shaped_step_drive(zv, m, 1.0, {.backlash = b});
+    EXPECT_NEAR(r.magnitude(), closed_form::zv_step_deadzone(1.0, b, 0.1), 1e-15) << b;
+  }
+  // Up and back down: a shaper whose staircase returns by less than 2b leaves the output held.
+  const Shaper back({{0.0, 1.0}, {0.5, -0.3}, {1.0, 0.3}});
+  const RValue held = closed_form::shaped_step_drive(back, m, 1.0, {.backlash = 0.2});
+  EXPECT_NEAR(held.magnitude(), 0.8, 1e-15);  // one jump to 0.8 at t = 0, then nothing moves
+  EXPECT_EQ(held.tf, 0.0);
+  EXPECT_THROW(closed_form::shaped_step_drive(zv, m, 1.0, {.rate_limit = 1.0}), Error);
+  EXPECT_THROW(closed_form::shaped_step_drive(zv, m, 1.0, {.backlash = -1.0}), Error);
+}

@@ -16,6 +16,7 @@
 #include "commands/shaper.hpp"
 #include "commands/sensitivity.hpp"
 #include "commands/advise.hpp"
+#include "commands/design.hpp"
 #include "commands/stream.hpp"
 #include "commands/sweep.hpp"
 #if POSICAST_HAS_SIM
@@ -106,6 +107,28 @@ TEST(Commands, PredictReportGivesEq12ThreeWays) {
   EXPECT_NE(r.text.find("(eq. 12)"), std::string::npos) << r.text;
 }
 
+TEST(Commands, DesignForACableRangePicksTheShortestShaperThatMeetsVtol) {
+  DesignRequest req;
+  req.wn_lo = pendulum_wn(12.0);
+  req.wn_hi = pendulum_wn(3.0);
+  req.lengths = std::pair{3.0, 12.0};
+  req.deadzone = 0.2;
+  req.H = 1.0;
+  const Report r = design_report(req);
+  EXPECT_LE(r.json.at("worst_vibration").get<double>(), 0.05 * (1 + 1e-9));
+  const double duration = r.json.at("duration").get<double>();
+  for (const auto& c : r.json.at("candidates"))
+    if (c.at("meets").get<bool>()) EXPECT_GE(c.at("duration").get<double>(), duration);
+  EXPECT_NEAR(r.json["freq_range"][1].get<double>(), std::sqrt(9.80665 / 3.0) / (2 * pi), 1e-15);
+  // The exact inverse leaves the shaper's own worst case; without it the dead-zone adds to it.
+  EXPECT_NEAR(r.json.at("worst_deadzone_mitigated").get<double>(), r.json.at("worst_vibration").get<double>(), 1e-8);
+  EXPECT_GT(r.json.at("worst_deadzone_unmitigated").get<double>(), r.json.at("worst_deadzone_mitigated").get<double>());
+  DesignRequest none;
+  none.wn_lo = 0.5;
+  none.wn_hi = 20.0;
+  EXPECT_THROW(design_report(none), Error);
+}
+
 TEST(Commands, PredictWithAFrequencyErrorUsesTheDesignMode) {
   // A ZV designed for 2.2 rad/s on a 2 rad/s plant, no drive: |R| = |cos(pi/2 w/w_design)| (zeta = 0).
   PredictRequest req{Mode(2.0), ShaperType::zv, StepCommand{1.0}, {}};
@@ -139,6 +162,54 @@ TEST(Commands, ResolveDriveTurnsKIntoARateByEq19) {
   EXPECT_EQ(drive.deadzone, 0.1);
   EXPECT_FALSE(drive.inverse.has_value());
   EXPECT_THROW(resolve_drive(d, 0.0, Mode(pi)), Error);
+}
+
+TEST(Commands, PredictThroughTheDriveBeyondThePaper) {
+  // An asymmetric dead-zone: a step of -1 meets only the negative side, so eq. (12) with d_neg.
+  PredictRequest req{Mode(2.0, 0.05), ShaperType::zv, StepCommand{-1.0}, {}};
+  req.drive.deadzone = 0.3;
+  req.drive.deadzone_negative = 0.1;
+  Report r = predict_report(req);
+  const double K = std::exp(-pi * 0.05 / std::sqrt(1.0 - 0.05 * 0.05));
+  EXPECT_NEAR(r.json.at("r_value").get<double>(), 0.1 * K, 1e-12);
+  EXPECT_NEAR(r.json.at("simulated").get<double>(), 0.1 * K, 1e-12);
+  EXPECT_NEAR(r.json.at("closed_form").get<double>(), 0.1 * K, 1e-12);
+  EXPECT_EQ(r.json.at("closed_form_equation"), "12g");
+  EXPECT_EQ(r.json.at("deadzone_negative").get<double>(), 0.1);
+  EXPECT_TRUE(r.json.at("saturation").is_null());
+  EXPECT_NE(r.text.find("d = 0.3 (positive), 0.1 (negative)"), std::string::npos) << r.text;
+  req.command = StepCommand{1.0};  // the positive side
+  EXPECT_NEAR(predict_report(req).json.at("r_value").get<double>(), 0.3 * K, 1e-12);
+  // Saturation and backlash, rate limited: no closed form; the R-value is the simulation's.
+  req.drive.saturation = 0.6;
+  req.drive.backlash = 0.05;
+  req.drive.K = 4.0;
+  r = predict_report(req);
+  EXPECT_TRUE(r.json.at("closed_form").is_null());
+  EXPECT_NEAR(r.json.at("r_value").get<double>(), r.json.at("simulated").get<double>(), 1e-9);
+  EXPECT_EQ(r.json.at("saturation").get<double>(), 0.6);
+  EXPECT_EQ(r.json.at("backlash").get<double>(), 0.05);
+  EXPECT_NE(r.text.find("speed limit 0.6"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("backlash b = 0.05"), std::string::npos) << r.text;
+  const Drive d = resolve_drive(req.drive, 1.0, req.mode);
+  EXPECT_EQ(d.saturation, 0.6);
+  EXPECT_EQ(d.deadzone_negative, 0.1);
+  EXPECT_EQ(d.backlash, 0.05);
+}
+
+TEST(Commands, SimulateThroughTheDriveBeyondThePaper) {
+  // Undamped, impulses on the grid: the ZV levels 0.5 and 1 through the dead-zone (0.25 up,
+  // 0.1 down), an idle speed limit of 2 and a backlash of 0.05 give 0.2 and 0.7: jumps 0.2 and
+  // 0.5 half a period apart, |R| = 0.3, as a dead-zone of 0.3 would (eq. 12, zeta = 0).
+  SimulateRequest req{Mode(2.0 * pi), ShaperType::zv, {}, {step_csv().string(), scratch("beyond.csv").string()}, {}};
+  req.drive.deadzone = 0.25;
+  req.drive.deadzone_negative = 0.1;
+  req.drive.saturation = 2.0;
+  req.drive.backlash = 0.05;
+  const Report r = simulate_report(req);
+  EXPECT_NEAR(r.json.at("residual_over_p_unit").get<double>(), 0.3, 1e-13);
+  const auto rows = lines_of(scratch("beyond.csv"));
+  EXPECT_EQ(rows[0], "t,command,shaped,asymmetric_deadzone,saturation,backlash,plant");
 }
 
 // Every choice has its own name, and the tables list every value of the enum.

@@ -204,6 +204,48 @@ TEST_F(Hostile, SensitivityAndAdviseNameTheirOptions) {
   EXPECT_EQ(run({"sensitivity", "--freq", "1", "--type", "zv", "--vtol", "0.1"}).code, 0);
 }
 
+TEST_F(Hostile, DriveBeyondThePaperNamesItsOptions) {
+  const std::vector<std::string> base = {"predict", "--freq", "0.25", "--step", "1"};
+  const auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  expect_usage_error(with({"--deadzone", "0.1:-1"}), "--deadzone");
+  expect_usage_error(with({"--deadzone", "0.1:-1"}), "DNEG");
+  expect_usage_error(with({"--deadzone", "-0.1:0.2"}), "DPOS");
+  expect_usage_error(with({"--deadzone", "0.1:"}), "--deadzone");
+  expect_usage_error(with({"--deadzone", "0.1:2e150"}), "[0, 1e150]");
+  expect_usage_error(with({"--deadzone", "a:b"}), "--deadzone");
+  expect_usage_error(with({"--deadzone", "0.1:0.2:0.3"}), "--deadzone");
+  expect_usage_error(with({"--saturation", "0"}), "--saturation");
+  expect_usage_error(with({"--saturation", "inf"}), "--saturation");
+  expect_usage_error(with({"--backlash", "-1"}), "--backlash");
+  expect_usage_error(with({"--backlash", "2e150"}), "--backlash");
+  expect_usage_error(with({"--backlash", "nan"}), "--backlash");
+  expect_usage_error({"simulate", "--freq", "0.25", "--in", step_csv(), "--out", path("o.csv"), "--backlash", "-0.5"}, "--backlash");
+  EXPECT_FALSE(fs::exists(path("o.csv")));
+  const Result ok = run(with({"--deadzone", "0.2:0.1", "--saturation", "0.9", "--backlash", "0.05", "--json"}));
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  const json j = json::parse(ok.out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << ok.out;
+  EXPECT_EQ(j.at("deadzone").get<double>(), 0.2);
+  EXPECT_EQ(j.at("deadzone_negative").get<double>(), 0.1);
+  EXPECT_EQ(j.at("saturation").get<double>(), 0.9);
+  EXPECT_EQ(j.at("backlash").get<double>(), 0.05);
+}
+
+TEST_F(Hostile, DesignRangesAreChecked) {
+  expect_usage_error({"design", "--freq-range", "2:1"}, "--freq-range: expected LO:HI");
+  expect_usage_error({"design", "--length-range", "0:3"}, "--length-range: expected LO:HI");
+  expect_usage_error({"design", "--freq-range", "1:2", "--length-range", "3:12"}, "--freq-range");
+  expect_usage_error({"design"}, "one of --freq-range LO:HI or --length-range L1:L2 is required");
+  expect_usage_error({"design", "--freq-range", "0.1:3"}, "no shaper family keeps V <= 0.05 over 0.1 to 3 Hz");
+  expect_usage_error({"design", "--freq-range", "1:2", "--deadzone", "0.1"}, "--deadzone and --step go together");
+  expect_usage_error({"design", "--freq-range", "1:2", "--shapers", "zv,bogus"}, "--shapers");
+  expect_usage_error({"design", "--freq-range", "1:2", "--vtol", "0"}, "--vtol");
+}
+
 TEST_F(Hostile, LineNumbersCountBlankLines) {
   // An out-of-step row on line 4, then 7 blank lines.
   expect_usage_error({"shape", "--freq", "1", "--in", file("gap.csv", "t,u\n0,0\n0.01,0\n0.05,1\n\n\n\n\n\n\n\n0.06,1\n"),

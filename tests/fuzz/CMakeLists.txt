@@ -45,6 +45,14 @@ if(TARGET posicast_sim)
   target_compile_options(posicast_sim PRIVATE -O0 -g0)
 endif()
 
+# The SI designer is an LP search (ms per design): with coverage feedback inside it, fuzz_design
+# spends its time there (the simplex's every comparison is new coverage) and runs 200 inputs/s.
+# Compiled with the sanitizers but without coverage, its refusals and results are still checked.
+set(POSICAST_NO_COVERAGE -fno-sanitize-coverage=trace-pc-guard,trace-cmp,indirect-calls,inline-8bit-counters,pc-table)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/../../src/rt/shaper_si.cpp
+                            DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../..
+                            PROPERTIES COMPILE_OPTIONS "${POSICAST_NO_COVERAGE}")
+
 set(POSICAST_FUZZ_TARGETS fuzz_csv fuzz_options fuzz_command_rvalue fuzz_streams fuzz_design)
 foreach(t IN LISTS POSICAST_FUZZ_TARGETS)
   add_executable(${t} ${t}.cpp)
@@ -63,6 +71,6 @@ add_custom_target(fuzz_targets DEPENDS ${POSICAST_FUZZ_TARGETS})
 # The soak: 10^9 samples through the real-time chain against the exact path (soak.cpp). Its own
 # translation unit carries no coverage instrumentation (it is no fuzz target), only the sanitizers.
 add_executable(posicast_soak soak.cpp)
-target_compile_options(posicast_soak PRIVATE -fno-sanitize-coverage=trace-pc-guard,trace-cmp,indirect-calls,inline-8bit-counters,pc-table -Wall -Wextra)
+target_compile_options(posicast_soak PRIVATE ${POSICAST_NO_COVERAGE} -Wall -Wextra)
 target_link_libraries(posicast_soak PRIVATE posicast::analysis)
 set_target_properties(posicast_soak PROPERTIES OUTPUT_NAME posicast-soak RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -182,6 +182,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                                       ? design_shaper(types[static_cast<std::size_t>(x.shaper)], *mode)
                                       : Shaper::make(x.impulses);
   const Expected<Chain> chain = make_drive_chain(x.drive);
+  // The solved families refuse parts of the moderate range by design (rt/shaper_families.hpp:
+  // the EI family above zeta 0.3 or past its fold, UM-ZV above 0.8, SI without a band).
+  if (!shaper && x.shaper < static_cast<int>(types.size())) {
+    const ShaperType t = types[static_cast<std::size_t>(x.shaper)];
+    const Status st = shaper.status();
+    if ((t == ShaperType::ei || t == ShaperType::two_hump_ei || t == ShaperType::three_hump_ei || t == ShaperType::um_zv ||
+         t == ShaperType::si) &&
+        (st == Status::zeta_out_of_range || st == Status::no_solution || st == Status::bad_band))
+      return 0;
+  }
   if (!shaper || !chain) {
     FUZZ_CHECK(x.wild, "a moderate shaper or drive was refused: %s",
                message(!shaper ? shaper.status() : chain.status()));

@@ -107,8 +107,19 @@ bool refusal_allowed(ShaperType type, const Mode& mode, const ShaperDesign& d, S
   return false;
 }
 
-void check_design(const Mode& mode, const ShaperDesign& d) {
+// The solved families cost: the EI family ~0.1 ms per design (Newton), SI ms to s (an LP
+// search, ~50 ms under ASan). For valid arguments they are designed only when selected (`solve`:
+// the EI family and UM-ZV, 1 input in 4; `si`: 1 in 256, bands up to HI/LO = 1.5), so that a run
+// keeps >= 1e3 inputs/s; refusals are checked on every input. SI's results over many bands are
+// the unit test's (tests/rt/test_shaper_si.cpp, 270 bands).
+void check_design(const Mode& mode, const ShaperDesign& d, bool solve, bool si) {
+  const bool vtol_ok = d.vtol > 0.0 && d.vtol < 1.0;
+  const bool si_valid = vtol_ok && d.band_low > 0.0 && d.band_low < d.band_high && d.band_high <= 20.0 * d.band_low &&
+                        mode.zeta() <= 0.3;
   for (const ShaperType type : designable_shaper_types()) {
+    if (type == ShaperType::si && si_valid && !si) continue;
+    const bool ei_family = type == ShaperType::ei || type == ShaperType::two_hump_ei || type == ShaperType::three_hump_ei;
+    if (((ei_family && vtol_ok && mode.zeta() <= 0.3) || type == ShaperType::um_zv) && !solve) continue;
     const Expected<Shaper> s = design_shaper(type, mode, d);
     if (!s) {
       check_message(s.status());
@@ -259,7 +270,7 @@ void run(fuzz::Bytes& in) {
                message(m.status()));
   } else {
     check_mode(*m);
-    check_design(*m);
+    check_design(*m, ShaperDesign{}, false, false);
   }
   const Expected<Mode> h = Mode::make_hz(f, zeta);
   if (!valid::positive(f)) {
@@ -274,7 +285,8 @@ void run(fuzz::Bytes& in) {
     d.vtol = in.u8() < 128 ? 0.05 : in.any();
     d.band_low = in.any();
     d.band_high = in.any();
-    check_design(*h, d);
+    const std::uint8_t select = in.u8();
+    check_design(*h, d, select < 64, select == 0 && d.band_high <= 1.5 * d.band_low);
   } else {
     check_message(h.status());
     FUZZ_CHECK(h.status() == Status::bad_wn || h.status() == Status::bad_zeta, "make_hz(%a, %a): %s", f, zeta, message(h.status()));

@@ -1,8 +1,9 @@
 // fuzz_streams: the real-time streams, sample by sample, on fuzzed configurations and samples.
 //
 // From the bytes: a mode, a shaper (design_shaper for every designable family, or custom impulses
-// through Shaper::make), a grid placement, a dt, a chain (make_drive_chain, or any sequence of up
-// to 8 blocks: dead-zone, inverse dead-zone, saturation, rate limiter, each through its make()),
+// through Shaper::make), a grid placement, a dt, a chain (make_drive_chain with any of its six
+// fields, or any sequence of up to 8 blocks: dead-zone, inverse dead-zone, saturation, asymmetric
+// dead-zone, backlash, rate limiter, each through its make()),
 // a plant, and up to 1024 samples (moderate values, or NaN, +-inf, +-0, subnormal, huge and raw
 // bits), cut into chunks for ShaperStream::process. Everything is built with the non-throwing
 // make() factories; a Status is an accepted outcome (the stage is then skipped).
@@ -135,15 +136,24 @@ Config decode(fuzz::Bytes& in) {
     if (which & 1) d.inverse = num(0.0, 2.0);
     if (which & 2) d.deadzone = num(0.0, 2.0);
     if (which & 4) d.rate_limit = lnum(0.1, 100.0);
+    if (which & 8) d.saturation = num(0.05, 2.0);
+    if (which & 16) d.deadzone_negative = num(0.0, 2.0);
+    if (which & 32) d.backlash = num(0.0, 2.0);
     if (Expected<Chain> ch = make_drive_chain(d)) c.chain = *ch;
   } else {
     Chain ch;
     const int n = in.u8() % 9;
     for (int i = 0; i < n; ++i) {
-      switch (in.u8() % 4) {
+      switch (in.u8() % 6) {
         case 0: add_block<DeadZone>(ch, num(0.0, 2.0)); break;
         case 1: add_block<InverseDeadZone>(ch, num(0.0, 2.0)); break;
         case 2: add_block<Saturation>(ch, num(0.05, 2.0)); break;
+        case 3: {
+          const double d_pos = num(0.0, 2.0);
+          if (Expected<AsymmetricDeadZone> b = AsymmetricDeadZone::make(d_pos, num(0.0, 2.0))) ch.then(*b);
+          break;
+        }
+        case 4: add_block<Backlash>(ch, num(0.0, 2.0)); break;
         default: add_block<RateLimiter>(ch, lnum(0.1, 100.0)); break;
       }
     }
@@ -177,9 +187,14 @@ void describe(const Config& c) {
   if (c.mode) std::fprintf(stderr, "  mode wn %.17g zeta %.17g\n", c.mode->wn(), c.mode->zeta());
   if (c.shaper)
     for (const Impulse& p : c.shaper->impulses()) std::fprintf(stderr, "  impulse t %.17g a %.17g\n", p.t, p.a);
-  if (c.chain)
-    for (const Block& b : c.chain->blocks())
-      std::fprintf(stderr, "  block %s %.17g\n", std::string(block_name(b)).c_str(), block_parameter(b));
+  if (c.chain) {
+    for (const Block& b : c.chain->blocks()) {
+      if (const AsymmetricDeadZone* a = std::get_if<AsymmetricDeadZone>(&b))
+        std::fprintf(stderr, "  block %s %.17g %.17g\n", std::string(block_name(b)).c_str(), a->d_pos(), a->d_neg());
+      else
+        std::fprintf(stderr, "  block %s %.17g\n", std::string(block_name(b)).c_str(), block_parameter(b));
+    }
+  }
   for (std::size_t k = 0; k < c.u.size(); ++k) std::fprintf(stderr, "  u[%zu] = %a\n", k, c.u[k]);
 }
 

@@ -130,6 +130,11 @@ TEST(RealTime, NoHeapAllocationPerSample) {
   ShaperStream shaper(convolve(zv_shaper(m), zv_shaper(m)), dt);
   const Chain chain({InverseDeadZone(0.1), DeadZone(0.12), RateLimiter(3.0), Saturation(2.0)});
   ChainStream drive(chain, dt);
+  // The drive beyond the paper: an asymmetric dead-zone and backlashes on the general stages.
+  const Chain beyond({InverseDeadZone(0.1), AsymmetricDeadZone(0.12, 0.2), Saturation(0.9), RateLimiter(3.0),
+                      Backlash(0.05), DeadZone(0.01), Backlash(0.02)});
+  ChainStream general(beyond, dt);
+  double general_stages[7];
   PlantStream plant(SecondOrderPlant::crane_payload(m), dt);
   double stages[4];
   double sink = 0.0;
@@ -141,6 +146,8 @@ TEST(RealTime, NoHeapAllocationPerSample) {
     const double u = (k / 1000) % 2 == 0 ? 1.0 : -0.5;
     sink += plant.step(drive.step(shaper.step(u), stages));
     sink += drive.step(u);
+    sink += general.step(u) + general.step(-u, general_stages);
+    if (k == 500000) general.reset();
   }
   const long after = test::allocations();
   EXPECT_EQ(after - before, 0);

@@ -5,6 +5,7 @@
 // Contract: O(1), pure; throws Error on H <= 0, d < 0, K <= 0, zeta outside [0, 1) or outside
 // an equation's domain (named in each comment). The generalized forms at the end are O(impulses).
 #include "posicast/analysis/r_value.hpp"
+#include "posicast/rt/actuator.hpp"
 #include "posicast/rt/mode.hpp"
 #include "posicast/rt/shaper.hpp"
 
@@ -59,5 +60,14 @@ RValue shaped_step_deadzone(const Shaper& shaper, const Mode& mode, double H, do
 // Eqs. (26)/(28) generalized: f = dead-zone(d) after inverse dead-zone(d_m), the order of Fig. 12.
 // For L > 0, f(L) = max(L + d_m - d, 0) (with the blocks' rounding), f(0) = 0, f odd.
 RValue shaped_step_inverse_deadzone(const Shaper& shaper, const Mode& mode, double H, double d, double d_m);
+
+// The same staircase through the drive beyond the paper, without a rate limiter (docs/theory.md,
+// "The drive beyond the paper"): the levels L_k go one after the other through the blocks of
+// make_drive_chain(drive), as rt/actuator.hpp defines them: the inverse dead-zone, the dead-zone
+// (symmetric, or asymmetric with d_neg = drive.deadzone_negative), the saturation, and the
+// backlash, which keeps its output from level to level (y_k = clamp(y_{k-1}, f(L_k) -+ b)) and so
+// still gives a staircase on the same times. H of either sign: an asymmetric dead-zone is not odd.
+// Throws Error if the drive has a rate limit or an invalid parameter (its Status message).
+RValue shaped_step_drive(const Shaper& shaper, const Mode& mode, double H, const Drive& drive);
 
 }  // namespace posicast::closed_form

@@ -20,10 +20,15 @@ PiecewiseLinear shape(const PiecewiseLinear& command, const Shaper& shaper);
 StaticMap static_map(const DeadZone& block);
 StaticMap static_map(const InverseDeadZone& block);
 StaticMap static_map(const Saturation& block);
+StaticMap static_map(const AsymmetricDeadZone& block);
 
 // The exact output of a block or chain for the command x. Rate limiting adds the ramps the
 // limiter creates and finds where it catches up with the input.
 PiecewiseLinear exact_output(const RateLimiter& block, const PiecewiseLinear& x);
+// The play operator of rt/actuator.hpp from y = 0: on each straight piece of x the output holds
+// until x reaches the side of the gap it moves towards (a knot where contact starts), then follows
+// x -/+ b to the piece's end (a knot where it ends, when x turns back); a jump of x moves y at once.
+PiecewiseLinear exact_output(const Backlash& block, const PiecewiseLinear& x);
 PiecewiseLinear exact_output(const Block& block, const PiecewiseLinear& x);
 PiecewiseLinear exact_output(const Chain& chain, const PiecewiseLinear& x);
 // The output of every block in turn (stages[i] is the output of chain.blocks()[i]).

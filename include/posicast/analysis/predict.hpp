@@ -1,6 +1,8 @@
 #pragma once
 // One prediction of the residual vibration a move leaves through a drive:
-// command -> shaper -> inverse dead-zone (d_m) -> dead-zone (d) -> rate limiter -> plant G.
+// command -> shaper -> inverse dead-zone (d_m) -> dead-zone (d) -> rate limiter -> plant G, and
+// beyond the paper a saturation (before the limiter), an asymmetric dead-zone, a backlash (last):
+// the order of make_drive_chain.
 // Three independent numbers: the exact R-value of the signal reaching G, the exact time-domain
 // simulation of G, and the paper's closed form where the paper solves the configuration.
 // Contract: throws Error when a value overflows double precision; O(knots x impulses).
@@ -19,13 +21,14 @@ struct Move {
   Mode mode{1.0};
   ShaperSpec shaper{ShaperType::zv};   // designed for `mode` unless its modes say otherwise
   PiecewiseLinear command;
-  Drive drive;                          // inverse d_m, dead-zone d, rate limit: each if present
+  Drive drive;                          // inverse d_m, dead-zone d, rate limit, ...: each if present
   PlantKind plant = PlantKind::crane_payload;
 };
 
 // One of the paper's closed forms and the equation it comes from (12, 14, 18, 20, 26 or 28), or
 // (generalized) eq. 12 or 28 extended to any shaper's staircase (closed_form::shaped_step_*):
-// for a single step without rate limit through a shaper the paper does not solve.
+// for a single step without rate limit through a shaper the paper does not solve, or through a
+// drive with saturation, an asymmetric dead-zone or backlash (closed_form::shaped_step_drive).
 struct ClosedForm {
   double value = 0.0;
   int equation = 0;

@@ -37,7 +37,7 @@ Table sweep_families_deadzone(int points = 121);
 // (points x points), for zv, zvd and ei: frequency error and dead-zone together.
 Table sweep_error_map(int points = 41);
 
-// The shaper families of the figures above, with their names (si is not among them yet).
+// The shaper families of the figures above, with their names (si: the band [0.8, 1.2]).
 struct DemoFamily {
   const char* name;
   ShaperType type;

@@ -96,11 +96,70 @@ class RateLimiter : public detail::Parameter<RateLimiter, Status::bad_rate_limit
   RateLimiter() noexcept = default;
 };
 
-using Block = std::variant<DeadZone, InverseDeadZone, Saturation, RateLimiter>;
+// Asymmetric dead-zone (beyond the paper: a drive whose breakaway differs by direction):
+// 0 inside [-d_neg, d_pos], x - d_pos above it, x + d_neg below it, i.e. x - clamp(x, -d_neg, d_pos)
+// (a zero comes out as +0, a NaN passes). DeadZone(d) is the case d_pos = d_neg = d, kept as its
+// own type so that the paper's chains, their odd fused maps and their closed forms stay as they
+// are. It is monotone and keeps the sign of its input but is not odd: ChainStream fuses it with
+// its neighbours one sign at a time (SignMap, rt/chain_stream.hpp).
+// make(d_pos, d_neg): Status::bad_deadzone_positive / bad_deadzone_negative unless each width is
+// in [0, 1e150] (valid::width). Its block_parameter() is d_pos; d_neg is the block's own.
+class AsymmetricDeadZone {
+ public:
+  static Expected<AsymmetricDeadZone> make(double d_pos, double d_neg) noexcept {
+    if (!valid::width(d_pos)) return {Status::bad_deadzone_positive, d_pos};
+    if (!valid::width(d_neg)) return {Status::bad_deadzone_negative, d_neg};
+    AsymmetricDeadZone b;
+    b.d_pos_ = d_pos;
+    b.d_neg_ = d_neg;
+    return b;
+  }
+#if defined(__cpp_exceptions)
+  AsymmetricDeadZone(double d_pos, double d_neg) : AsymmetricDeadZone(make(d_pos, d_neg).value()) {}
+#endif
+  double d_pos() const noexcept { return d_pos_; }
+  double d_neg() const noexcept { return d_neg_; }
+  double parameter() const noexcept { return d_pos_; }
+  double operator()(double x) const noexcept { return x - std::clamp(x, -d_neg_, d_pos_); }
 
-// "deadzone", "inverse_deadzone", "saturation", "rate_limit" (the CLI's column names).
+ private:
+  AsymmetricDeadZone() noexcept = default;
+  double d_pos_ = 0.0;
+  double d_neg_ = 0.0;
+};
+
+// Backlash (play) of width b (beyond the paper): a gap between the drive and the load. The output
+// y holds while the input x moves inside the gap and is pushed along once x reaches either side of
+// it; exactly, y(t) = clamp(y(t-), x(t) - b, x(t) + b) at every instant, the play operator, so
+// |x - y| <= b always. Initial state: y = 0 with the input at rest at 0 (the gap centred), so a
+// first move of H from rest ends at sgn(H) max(|H| - b, 0), like a dead-zone of width b, and a
+// reversal holds the output while the input travels 2b (the full play). b is the half-width, so that it is measured like a dead-zone's d; b = 0 is the identity.
+// Stateful, like the rate limiter: no pointwise call; ChainStream runs it per sample (a NaN sample
+// holds the output, which never turns NaN), analysis/exact_chain.hpp exactly on piecewise-linear
+// commands (knots where contact starts and ends). It is rate-independent, so the per-sample form
+// is the exact one at the samples of any input that is monotone between samples.
+// make(b): Status::bad_backlash_width unless 0 <= b <= 1e150 (valid::width).
+class Backlash : public detail::Parameter<Backlash, Status::bad_backlash_width, valid::width> {
+ public:
+#if defined(__cpp_exceptions)
+  explicit Backlash(double b) : Backlash(make(b).value()) {}
+#endif
+  double b() const noexcept { return value_; }
+  // One step of the play operator from output y for input x (NaN: y holds).
+  double next(double y, double x) const noexcept { return x == x ? std::min(std::max(y, x - value_), x + value_) : y; }
+
+ private:
+  friend Parameter;
+  Backlash() noexcept = default;
+};
+
+using Block = std::variant<DeadZone, InverseDeadZone, Saturation, RateLimiter, AsymmetricDeadZone, Backlash>;
+
+// "deadzone", "inverse_deadzone", "saturation", "rate_limit", "asymmetric_deadzone", "backlash"
+// (the CLI's column names).
 std::string_view block_name(const Block& block) noexcept;
-// The block's one parameter (d, d_m, limit or rate), e.g. to describe a chain.
+// The block's parameter (d, d_m, limit, rate, d_pos or b), e.g. to describe a chain. The
+// asymmetric dead-zone has two: this is d_pos, std::get<AsymmetricDeadZone>(block).d_neg() the other.
 double block_parameter(const Block& block) noexcept;
 
 // Blocks applied in order; the paper's crane drive is {DeadZone{d}, RateLimiter{r}}.
@@ -116,15 +175,30 @@ class Chain {
 };
 
 // The drive between shaper and plant, each block optional: the controller's inverse dead-zone
-// (d_m, eq. 25), the motor's dead-zone (d), its rate limit (units/s). Plain input struct.
+// (d_m, eq. 25), the motor's dead-zone (d), its rate limit (units/s), and beyond the paper its
+// speed limit (saturation), a dead-zone wider on one side, and backlash. Plain input struct; the
+// first three keep their positions, so Drive{d_m, d, rate} still means what it did.
 struct Drive {
   std::optional<double> inverse;
-  std::optional<double> deadzone;
+  std::optional<double> deadzone;           // d; with deadzone_negative, the positive side's width
   std::optional<double> rate_limit;
+  // (Initialized so that Drive{d_m, d, rate} warns about nothing missing.)
+  std::optional<double> saturation = std::nullopt;         // the speed limit, > 0
+  std::optional<double> deadzone_negative = std::nullopt;  // the negative side's width (no deadzone: 0 on the positive side)
+  std::optional<double> backlash = std::nullopt;           // the backlash (play) half-width b
 };
 
 // The one place where the drive becomes blocks, always in this order:
-// inverse dead-zone -> dead-zone -> rate limiter. Status of the first invalid parameter.
+// inverse dead-zone -> dead-zone -> saturation -> rate limiter -> backlash.
+// Why there: the command is the drive's speed reference (the crane's trolley velocity, eq. 15).
+// The controller's inverse compensates the motor's dead-zone, so it comes first; the speed limit
+// bounds the speed the motor reaches, so it acts on the dead-zone's output (a speed of at most
+// `saturation`, not saturation - d) and before the rate (acceleration) limiter, as a drive clamps
+// its reference before its ramp generator, so the limiter never ramps towards a speed it cannot
+// reach and leaves the limit at once on the way back; backlash is the play between the drive and
+// the load, so it is last. The dead-zone is DeadZone(d) unless deadzone_negative is given and
+// differs from d, then AsymmetricDeadZone(d_pos = deadzone or 0, d_neg = deadzone_negative).
+// Status of the first invalid parameter in that order.
 Expected<Chain> make_drive_chain(const Drive& drive);
 #if defined(__cpp_exceptions)
 inline Chain drive_chain(const Drive& drive) { return make_drive_chain(drive).value(); }

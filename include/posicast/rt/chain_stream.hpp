@@ -47,11 +47,32 @@ struct OddMap {
   static OddMap of(const Saturation& b) noexcept { return {0.0, 0.0, b.limit()}; }
 };
 
+// A monotone static map that keeps the sign of its input but need not be odd: the OddMap pos on
+// x >= 0 (and NaN), the OddMap neg (read on |x|) on x < 0. The asymmetric dead-zone is one, and
+// every block that keeps signs composes side by side, so a run of static blocks with one or more
+// asymmetric ones is one SignMap (fuse(): each side fused in closed form as OddMap::fuse does).
+struct SignMap {
+  OddMap pos;
+  OddMap neg;
+
+  double operator()(double x) const noexcept { return x < 0.0 ? neg(x) : pos(x); }
+  static SignMap fuse(std::span<const SignMap> run);  // allocates: used when a chain is planned
+  bool identity() const noexcept { return pos.identity() && neg.identity(); }
+  static SignMap of(const OddMap& m) noexcept { return {m, m}; }
+  static SignMap of(const AsymmetricDeadZone& b) noexcept { return {{b.d_pos(), -b.d_pos()}, {b.d_neg(), -b.d_neg()}}; }
+};
+
 // The chain at step dt. A rate limiter moves at most rate*dt per sample, which is the exact
 // continuous limiter sampled at t_{k+1} for an input held over [t_k, t_{k+1}). step(u) applies
 // every run of static blocks as one OddMap (docs/performance.md: why); step(u, stage_out)
 // applies the blocks one by one. The two agree to rounding (a few ulps where runs are fused: the
 // fused maps are zero exactly where the blocks are, so no jump of an inverse dead-zone moves).
+// A backlash is applied per sample as y = clamp(y, x - b, x + b), the exact play operator at the
+// samples of any input that is monotone between samples (a held one, a linear one, a held one
+// through one rate limiter). A chain of the paper's blocks (odd static maps and rate limiters)
+// runs on the fused path of OddMaps and Slews; a chain with an asymmetric dead-zone or a backlash
+// runs entirely on a second list of stages (a SignMap, then a rate limiter, a backlash or
+// nothing), reached only from the tail branch, so the paper's chains pay nothing for it.
 class ChainStream {
  public:
   static Expected<ChainStream> make(const Chain& chain, double dt);  // Status::bad_dt
@@ -65,7 +86,10 @@ class ChainStream {
       u = p_.slew(u);
       for (Stage& s : p_.rest) u = s(u);
     }
-    if (p_.has_tail) u = p_.tail(u);
+    if (p_.has_tail) {
+      if (p_.general.empty()) return p_.tail(u);
+      for (General& g : p_.general) u = g(u);
+    }
     return u;
   }
   // Like step, and writes the output of every block into stage_out[0..size()) (if not null).
@@ -90,9 +114,24 @@ class ChainStream {
     Slew slew;
     double operator()(double x) noexcept { return slew(map(x)); }
   };
+  struct General {  // a chain with an asymmetric dead-zone or a backlash: a run of static blocks, then
+    enum class Kind : unsigned char { none, slew, play };
+    SignMap map;
+    Kind kind = Kind::none;  // what follows the static blocks: nothing, a rate limiter or a backlash
+    double width = 0.0;      // the limiter's rate*dt, or the backlash's b
+    double y = 0.0;          // the limiter's or the backlash's output
+    double hold(double x) noexcept {  // the stateful block alone; a NaN sample holds y
+      if (kind == Kind::none) return x;
+      if (x == x)
+        y = kind == Kind::slew ? std::min(std::max(x, y - width), y + width) : std::min(std::max(y, x - width), x + width);
+      return y;
+    }
+    double operator()(double x) noexcept { return hold(map(x)); }
+  };
   struct BlockStep {  // one block, for step(u, stage_out)
-    OddMap map;
-    std::ptrdiff_t slew = -1;  // -1: static; 0: the first limiter; i: rest[i - 1]
+    SignMap map;
+    std::ptrdiff_t slew = -1;     // -1: static; 0: the first limiter; i: rest[i - 1]
+    std::ptrdiff_t general = -1;  // >= 0: the stateful block of general[i]
   };
   struct Plan {
     OddMap head;  // the static blocks before the first rate limiter (all of them if none)
@@ -100,6 +139,7 @@ class ChainStream {
     std::vector<Stage> rest;  // the others, each with the static blocks before it
     OddMap tail;  // the static blocks after the last rate limiter
     bool has_head = false, has_slew = false, has_tail = false;
+    std::vector<General> general;  // a chain with non-odd or backlash blocks: all of it (has_tail)
     std::vector<BlockStep> blocks;
   };
   static Plan plan(const Chain& chain, double dt);  // dt already checked

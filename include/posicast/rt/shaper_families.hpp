@@ -48,7 +48,18 @@ Expected<Shaper> design_three_hump_ei(const Mode& mode, double vtol = 0.05);
 Expected<Shaper> design_um_zv(const Mode& mode);
 
 // SI: the shortest shaper with positive amplitudes whose V(w) <= vtol for every w/w_m in
-// [band_low, band_high]. Status::bad_vtol, bad_band, zeta_out_of_range, no_solution.
+// [band_low, band_high] (0 < low < high <= 20 low, zeta in [0, 0.3]). A grid LP, then a KKT
+// polish (equiripple, continuous times). Where the polish does not certify (or lands on a far
+// KKT point, > 1.2x the LP's duration), the fallback: the shortest grid-LP train (impulses as
+// they are on a grid of 10 times per half period of the band's highest frequency) whose bound of
+// V over the whole band (samples plus a curvature bound between them, 0.4% of vtol) is <= vtol.
+// Its V stays slightly below vtol and it is slightly longer than the optimum: measured 0.05-0.2%
+// against the polished design (the time grid, the 0.4% margin, the 1e-3 search on T), and
+// within 1.02x of a finer reference grid LP. Every result is verified: V <= vtol (1 + 1e-9) on
+// 4001 ratios and at the refined maxima. Status::no_solution past 40 half periods of the band's
+// highest damped frequency, past 64 impulses, or when it cannot be certified (not seen within
+// those limits). Design time (Release): a few ms for 0.7:1.3 at vtol 0.05; wide bands (0.3:3.0,
+// 0.2:4.0) up to ~1-2 s. Status::bad_vtol, bad_band, zeta_out_of_range, no_solution.
 Expected<Shaper> design_si(const Mode& mode, double vtol, double band_low, double band_high);
 
 }  // namespace posicast

@@ -35,6 +35,9 @@ enum class Status : unsigned char {
   bad_inverse_width,      // inverse dead-zone width d_m not in [0, 1e150]
   bad_saturation_limit,   // saturation limit not finite or <= 0
   bad_rate_limit,         // rate limit not finite or <= 0
+  bad_deadzone_positive,  // asymmetric dead-zone: the positive side's width d_pos not in [0, 1e150]
+  bad_deadzone_negative,  // asymmetric dead-zone: the negative side's width d_neg not in [0, 1e150]
+  bad_backlash_width,     // backlash half-width b not in [0, 1e150]
   bad_K,                  // K = T/t_r (eq. 19) not finite or <= 0
   bad_height,             // a step height H that is 0 or not finite where K needs one
   bad_plant_numerator,    // plant numerator b1 or b0 not finite
@@ -60,7 +63,7 @@ constexpr bool positive(double x) noexcept { return finite(x) && x > 0.0; }
 constexpr bool non_negative(double x) noexcept { return finite(x) && x >= 0.0; }
 constexpr bool damping_ratio(double zeta) noexcept { return finite(zeta) && zeta >= 0.0 && zeta < 1.0; }
 // [1e-9, 1e9] rad/s keeps wn^4 a normal double (the plant's particular solution divides by it).
-// A dead-zone or inverse dead-zone width: <= 1e150, far below half an ulp of DBL_MAX (~1e292),
+// A dead-zone, inverse dead-zone or backlash width: <= 1e150, far below half an ulp of DBL_MAX (~1e292),
 // so no finite command plus or minus it overflows, and the fused and the block-by-block chain
 // agree on every finite input (fuzz finding K2: 1e300 on 1.7e308 gave inf on one path only).
 constexpr double max_width = 1e150;

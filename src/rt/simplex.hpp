@@ -1,0 +1,226 @@
+#pragma once
+// A compact dense simplex for the SI design (src/rt/shaper_si.cpp); private to posicast::rt.
+//
+// Why posicast has its own small LP: posicast::rt depends on nothing but the standard library
+// (firmware links rt alone, built with -fno-exceptions -fno-rtti; docs/architecture.md), so the
+// SI designer cannot call an LP library. The LPs it solves are small and dense (a few hundred
+// columns, a few thousand rows) and always start feasible, so Tucker's compact tableau with
+// Dantzig's rule (Bland's rule after a run of degenerate pivots, which cannot cycle) is enough.
+//
+// Problem: maximize c'x subject to A x <= b, x >= 0, with b >= 0 (so x = 0 is a feasible
+// vertex and no phase one is needed). A is m x n, row-major. Allocates the tableau; noexcept.
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace posicast::detail {
+
+struct LpSolution {
+  bool ok = false;        // an optimum was reached (false: unbounded or the pivot limit hit)
+  double value = 0.0;     // c'x at the optimum
+  std::vector<double> x;  // the optimal x (size n)
+};
+
+inline LpSolution lp_maximize(const std::vector<double>& A, std::size_t m, std::size_t n,
+                              const std::vector<double>& b, const std::vector<double>& c,
+                              std::size_t max_pivots = 20000) noexcept {
+  constexpr double eps = 1e-11;        // a reduced cost that counts as positive
+  constexpr double pivot_eps = 1e-9;   // the smallest pivot element accepted
+  const std::size_t w = n + 1;  // tableau row: n nonbasic columns, then the right-hand side
+  std::vector<double> tab((m + 1) * w);
+  for (std::size_t i = 0; i < m; ++i) {
+    for (std::size_t j = 0; j < n; ++j) tab[i * w + j] = A[i * n + j];
+    tab[i * w + n] = b[i];
+  }
+  double* obj = &tab[m * w];  // reduced costs d_j (enter while some d_j > 0); obj[n] = -value
+  for (std::size_t j = 0; j < n; ++j) obj[j] = c[j];
+  // Labels: variables 0..n-1 are x, n..n+m-1 the slacks of the rows.
+  std::vector<std::size_t> col_var(n), row_var(m);
+  for (std::size_t j = 0; j < n; ++j) col_var[j] = j;
+  for (std::size_t i = 0; i < m; ++i) row_var[i] = n + i;
+
+  LpSolution out;
+  std::size_t degenerate_run = 0;
+  std::vector<double> pivot_row(w);
+  for (std::size_t pivots = 0;; ++pivots) {
+    if (pivots == max_pivots) return out;
+    const bool bland = degenerate_run > 50;
+    std::size_t s = n;
+    double best = eps;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (obj[j] <= eps) continue;
+      if (bland) {
+        if (s == n || col_var[j] < col_var[s]) s = j;
+      } else if (obj[j] > best) {
+        best = obj[j];
+        s = j;
+      }
+    }
+    if (s == n) break;  // optimal
+    std::size_t r = m;
+    double ratio = 0.0;
+    for (std::size_t i = 0; i < m; ++i) {  // the smallest ratio; among ties the largest pivot
+      const double a = tab[i * w + s];
+      if (a <= pivot_eps) continue;
+      const double q = tab[i * w + n] / a;
+      if (r == m || q < ratio - 1e-13) {
+        r = i;
+        ratio = q;
+      } else if (q <= ratio + 1e-13) {
+        const bool better = bland ? row_var[i] < row_var[r] : a > tab[r * w + s];
+        if (better) {
+          r = i;
+          ratio = std::min(ratio, q);
+        }
+      }
+    }
+    if (r == m) return out;  // unbounded
+    degenerate_run = ratio <= 1e-14 ? degenerate_run + 1 : 0;
+    // Pivot on (r, s).
+    const double p = tab[r * w + s];
+    for (std::size_t j = 0; j < w; ++j) pivot_row[j] = tab[r * w + j] / p;
+    pivot_row[s] = 1.0 / p;
+    for (std::size_t i = 0; i <= m; ++i) {
+      if (i == r) continue;
+      double* row = &tab[i * w];
+      const double f = row[s];
+      if (f == 0.0) continue;
+      for (std::size_t j = 0; j < w; ++j) row[j] -= f * pivot_row[j];
+      row[s] = -f / p;
+    }
+    for (std::size_t j = 0; j < w; ++j) tab[r * w + j] = pivot_row[j];
+    const std::size_t tmp = col_var[s];
+    col_var[s] = row_var[r];
+    row_var[r] = tmp;
+  }
+  out.x.assign(n, 0.0);
+  for (std::size_t i = 0; i < m; ++i)
+    if (row_var[i] < n) out.x[row_var[i]] = tab[i * w + n];
+  out.value = -obj[n];
+  out.ok = std::isfinite(out.value);
+  return out;
+}
+
+// The same LP, grown row by row (a cutting-plane or exchange method): rows a'x <= beta with
+// beta >= 0 are added to the optimal tableau, expressed in its current basis; a row the current
+// x violates makes the tableau primal infeasible but keeps it dual feasible, and the dual simplex
+// (leaving row: the most negative right-hand side; entering column: the smallest d_j / t_rj over
+// t_rj < 0) restores feasibility, then the primal simplex cleans up. Allocates; noexcept.
+class GrowingLp {
+ public:
+  explicit GrowingLp(const std::vector<double>& c) : n_(c.size()), w_(c.size() + 1), obj_(c.size() + 1, 0.0),
+                                                     col_var_(c.size()), xrow_(c.size()) {
+    for (std::size_t j = 0; j < n_; ++j) {
+      obj_[j] = c[j];
+      col_var_[j] = j;
+    }
+  }
+  std::size_t rows() const noexcept { return row_var_.size(); }
+
+  // a (size n) over the original variables.
+  void add_row(const double* a, double beta) {
+    const std::size_t m = row_var_.size();
+    tab_.resize((m + 1) * w_);
+    double* row = &tab_[m * w_];
+    for (std::size_t j = 0; j < n_; ++j) row[j] = col_var_[j] < n_ ? a[col_var_[j]] : 0.0;
+    row[n_] = beta;
+    for (std::size_t i = 0; i < m; ++i) {
+      if (row_var_[i] >= n_) continue;
+      const double f = a[row_var_[i]];
+      if (f == 0.0) continue;
+      const double* ri = &tab_[i * w_];
+      for (std::size_t j = 0; j < w_; ++j) row[j] -= f * ri[j];
+    }
+    row_var_.push_back(n_ + next_slack_++);
+  }
+
+  // Optimizes; false if unbounded, infeasible or the pivot limit is hit.
+  bool solve(std::size_t max_pivots = 20000) noexcept {
+    constexpr double eps = 1e-11, pivot_eps = 1e-9;
+    const std::size_t m = row_var_.size();
+    for (std::size_t pivots = 0; pivots < max_pivots; ++pivots) {
+      // Dual phase: a negative right-hand side.
+      std::size_t r = m;
+      for (std::size_t i = 0; i < m; ++i)
+        if (tab_[i * w_ + n_] < -1e-12 && (r == m || tab_[i * w_ + n_] < tab_[r * w_ + n_])) r = i;
+      if (r < m) {
+        std::size_t s = n_;
+        double best = 0.0;
+        for (std::size_t j = 0; j < n_; ++j) {
+          const double t = tab_[r * w_ + j];
+          if (t >= -pivot_eps) continue;
+          const double q = std::min(obj_[j], 0.0) / t;
+          if (s == n_ || q < best - 1e-15 || (q <= best + 1e-15 && t < tab_[r * w_ + s])) {
+            s = j;
+            best = q;
+          }
+        }
+        if (s == n_) return false;  // infeasible
+        pivot(r, s);
+        continue;
+      }
+      // Primal phase: a positive reduced cost.
+      std::size_t s = n_;
+      double best = eps;
+      for (std::size_t j = 0; j < n_; ++j)
+        if (obj_[j] > best) { best = obj_[j]; s = j; }
+      if (s == n_) {
+        value_ = -obj_[n_];
+        return std::isfinite(value_);
+      }
+      r = m;
+      double ratio = 0.0;
+      for (std::size_t i = 0; i < m; ++i) {
+        const double a = tab_[i * w_ + s];
+        if (a <= pivot_eps) continue;
+        const double q = std::max(tab_[i * w_ + n_], 0.0) / a;
+        if (r == m || q < ratio - 1e-13) {
+          r = i;
+          ratio = q;
+        } else if (q <= ratio + 1e-13 && a > tab_[r * w_ + s]) {
+          r = i;
+          ratio = std::min(ratio, q);
+        }
+      }
+      if (r == m) return false;  // unbounded
+      pivot(r, s);
+    }
+    return false;
+  }
+  double value() const noexcept { return value_; }
+  // The optimal x (size n).
+  const std::vector<double>& x() {
+    xrow_.assign(n_, 0.0);
+    for (std::size_t i = 0; i < row_var_.size(); ++i)
+      if (row_var_[i] < n_) xrow_[row_var_[i]] = std::max(tab_[i * w_ + n_], 0.0);
+    return xrow_;
+  }
+
+ private:
+  void pivot(std::size_t r, std::size_t s) noexcept {
+    const std::size_t m = row_var_.size();
+    const double p = tab_[r * w_ + s];
+    double* pr = &tab_[r * w_];
+    for (std::size_t j = 0; j < w_; ++j) pr[j] /= p;
+    pr[s] = 1.0 / p;
+    auto update = [&](double* row) {
+      const double f = row[s];
+      if (f == 0.0) return;
+      for (std::size_t j = 0; j < w_; ++j) row[j] -= f * pr[j];
+      row[s] = -f / p;
+    };
+    for (std::size_t i = 0; i < m; ++i)
+      if (i != r) update(&tab_[i * w_]);
+    update(obj_.data());
+    const std::size_t tmp = col_var_[s];
+    col_var_[s] = row_var_[r];
+    row_var_[r] = tmp;
+  }
+  std::size_t n_, w_, next_slack_ = 0;
+  std::vector<double> tab_, obj_;
+  std::vector<std::size_t> col_var_, row_var_;
+  std::vector<double> xrow_;
+  double value_ = 0.0;
+};
+
+}  // namespace posicast::detail
