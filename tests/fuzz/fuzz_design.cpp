@@ -98,7 +98,7 @@ bool refusal_allowed(ShaperType type, const Mode& mode, const ShaperDesign& d, S
     case ShaperType::um_zv: return st == Status::zeta_out_of_range || st == Status::no_solution;
     case ShaperType::si:
       if (!vtol_ok) return st == Status::bad_vtol;
-      if (!(d.band_low > 0.0 && d.band_low < d.band_high && d.band_high <= 20.0 * d.band_low))
+      if (!(std::isfinite(d.band_high) && d.band_low > 0.0 && d.band_low < d.band_high && d.band_high <= 20.0 * d.band_low))
         return st == Status::bad_band;
       return st == Status::zeta_out_of_range || st == Status::no_solution;
     case ShaperType::none:
@@ -114,7 +114,8 @@ bool refusal_allowed(ShaperType type, const Mode& mode, const ShaperDesign& d, S
 // the unit test's (tests/rt/test_shaper_si.cpp, 270 bands).
 void check_design(const Mode& mode, const ShaperDesign& d, bool solve, bool si) {
   const bool vtol_ok = d.vtol > 0.0 && d.vtol < 1.0;
-  const bool si_valid = vtol_ok && d.band_low > 0.0 && d.band_low < d.band_high && d.band_high <= 20.0 * d.band_low &&
+  const bool si_valid = vtol_ok && std::isfinite(d.band_high) && d.band_low > 0.0 && d.band_low < d.band_high &&
+                        d.band_high <= 20.0 * d.band_low &&
                         mode.zeta() <= 0.3;
   for (const ShaperType type : designable_shaper_types()) {
     if (type == ShaperType::si && si_valid && !si) continue;
