@@ -29,24 +29,17 @@ void closed_forms(const Move& m, const Shaper& shaper, Prediction& p) {
   if (m.command.knots().size() != 1 || p.H == 0.0) return;
   const double H = std::abs(p.H);
   const Drive& drive = m.drive;
-  // Beyond the paper (saturation, an asymmetric dead-zone, backlash): no printed form; without a
-  // rate limit the staircase through the blocks level by level, for the signed step (an
-  // asymmetric dead-zone is not odd).
+  // Beyond the paper (saturation, an asymmetric dead-zone, backlash) no printed form applies.
   const bool asymmetric = drive.deadzone_negative && *drive.deadzone_negative != drive.deadzone.value_or(0.0);
-  if (drive.saturation || drive.backlash || asymmetric) {
-    if (!drive.rate_limit)
-      p.closed_form = ClosedForm{closed_form::shaped_step_drive(shaper, m.mode, p.H, drive).magnitude(),
-                                 drive.inverse ? 28 : 12, true};
-    return;
-  }
+  const bool paper_drive = !drive.saturation && !drive.backlash && !asymmetric;
   const double d = drive.deadzone.value_or(drive.deadzone_negative.value_or(0.0));  // none: width 0
   const double zeta = m.mode.zeta();
   // The paper's forms are for a ZV designed for the plant's own mode (or no shaper at all).
   const bool for_plant = m.shaper.modes.empty() ||
                          (m.shaper.modes.size() == 1 && m.shaper.modes[0].wn() == m.mode.wn() &&
                           m.shaper.modes[0].zeta() == m.mode.zeta());
-  const bool zv = m.shaper.type == ShaperType::zv && for_plant;
-  const bool none = m.shaper.type == ShaperType::none;
+  const bool zv = paper_drive && m.shaper.type == ShaperType::zv && for_plant;
+  const bool none = paper_drive && m.shaper.type == ShaperType::none;
   if (!drive.rate_limit) {
     if (zv && !drive.inverse) {
       p.closed_form = ClosedForm{closed_form::zv_step_deadzone(H, d, zeta), 12};
@@ -56,9 +49,9 @@ void closed_forms(const Move& m, const Shaper& shaper, Prediction& p) {
       const double d_m = *drive.inverse;
       p.closed_form = d > 0.0 ? ClosedForm{closed_form::zv_step_inverse_deadzone(H, d, (d_m - d) / d, zeta), 26}
                               : ClosedForm{closed_form::zv_step_inverse_deadzone_abs(H, d_m - d, zeta), 28};
-    } else {  // any other shaper, or none with an inverse: the staircase level by level
-      const double d_m = drive.inverse.value_or(0.0);  // no inverse is one of width 0 (the identity)
-      p.closed_form = ClosedForm{closed_form::shaped_step_inverse_deadzone(shaper, m.mode, H, d, d_m).magnitude(),
+    } else {  // any other shaper or drive: the staircase through the blocks level by level, for the
+              // signed step (an asymmetric dead-zone is not odd)
+      p.closed_form = ClosedForm{closed_form::shaped_step_drive(shaper, m.mode, p.H, drive).magnitude(),
                                  drive.inverse ? 28 : 12, true};
     }
     return;
