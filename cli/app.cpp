@@ -4,6 +4,8 @@
 #include <memory>
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "commands/advise.hpp"
 #include "commands/design.hpp"
 #include "commands/predict.hpp"
@@ -53,7 +55,7 @@ void add_commands(CLI::App& app, Execution mode_) {
 
   struct PredictOpts {
     ModeOptions mode; ShaperOptions shaper; DriveOptions drive;
-    std::optional<double> step; std::optional<std::string> command; Interp interp = Interp::hold;
+    std::optional<double> step; std::optional<std::string> command; Interp interp = Interp::hold; CsvColumns columns;
   };
   subcommand<PredictOpts>(app, mode_, "predict", "predict the residual vibration a move leaves",
       [](CLI::App& sub, PredictOpts& o) {
@@ -63,13 +65,14 @@ void add_commands(CLI::App& app, Execution mode_) {
         auto* file = sub.add_option("--command", o.command, "command CSV file (header, then rows t,u)");
         step->excludes(file);
         add_interp(sub, o.interp, "how CSV rows join: hold or linear")->needs(file);
+        add_columns(sub, o.columns, file);
         o.drive.add(sub);
       },
       [](const PredictOpts& o) {
         const Mode plant = o.mode.mode();
         PredictRequest r{plant, o.shaper.spec(plant), StepCommand{}, o.drive.drive};
         if (o.step) r.command = StepCommand{*o.step};
-        else if (o.command) r.command = FileCommand{*o.command, o.interp};
+        else if (o.command) r.command = FileCommand{*o.command, o.interp, o.columns};
         else throw Error("one of --step H or --command FILE is required");
         return predict_report(r);
       });
@@ -100,15 +103,82 @@ void add_commands(CLI::App& app, Execution mode_) {
         return simulate_report({plant, o.shaper.spec(plant), o.drive.drive, o.stream.io, o.tail});
       });
 
-  subcommand<SweepRequest>(app, mode_, "sweep", "write the data of a theory figure (closed form and numeric R-value)",
-      [](CLI::App& sub, SweepRequest& r) {
-        add_choice(sub, "figure", r.figure, figures(), figure_name, "fig4, fig9 (both panels), fig9a, fig9b, fig14, fig15, families_sensitivity, families_deadzone or error_map")
+  struct SweepOpts {
+    SweepRequest figure;
+    std::optional<SweepAxis> axis;
+    PredictOpts move;
+    std::optional<double> from, to;
+    std::vector<CLI::Option*> move_options;  // only for sweep deadzone | frequency
+  };
+  subcommand<SweepOpts>(app, mode_, "sweep",
+      "write the data of a theory figure (closed form and numeric R-value), or sweep your own move's "
+      "dead-zone or frequency",
+      [](CLI::App& sub, SweepOpts& o) {
+        std::vector<std::string> names;
+        for (Figure f : figures()) names.emplace_back(figure_name(f));
+        for (SweepAxis a : sweep_axes()) names.emplace_back(sweep_axis_name(a));
+        sub.add_option_function<std::string>(
+               "figure",
+               [&o](const std::string& s) {
+                 o.axis.reset();
+                 if (auto f = parse_figure(s)) o.figure.figure = *f;
+                 for (SweepAxis a : sweep_axes())
+                   if (sweep_axis_name(a) == s) o.axis = a;
+               },
+               "fig4, fig9 (both panels), fig9a, fig9b, fig14, fig15, families_sensitivity, families_deadzone, "
+               "error_map; or deadzone, frequency: your move (the options of predict) with d, or the plant's "
+               "frequency as a ratio of the design's, swept over --from..--to")
+            ->check(CLI::IsMember(names))
             ->required();
-        sub.add_option("--out", r.out, "output CSV")->required();
-        sub.add_option("--points", r.points, "grid points along d/H (or D/H); default per figure")
+        sub.add_option("--out", o.figure.out, "output CSV")->required();
+        sub.add_option("--points", o.figure.points, "grid points along d/H (or D/H, or the ratio); default per figure, 101 for a move")
             ->check(CLI::Range(2, 100000));
+        const std::size_t before = sub.get_options().size();
+        o.move.mode.add(sub);
+        o.move.shaper.add(sub);
+        auto* step = sub.add_option("--step", o.move.step, "step command of height H at t = 0 (default 1)")
+                         ->transform(number(check::finite));
+        auto* file = sub.add_option("--command", o.move.command, "command CSV file (header, then rows t,u)");
+        step->excludes(file);
+        add_interp(sub, o.move.interp, "how CSV rows join: hold or linear")->needs(file);
+        add_columns(sub, o.move.columns, file);
+        o.move.drive.add(sub);
+        sub.add_option("--from", o.from, "deadzone: smallest d (default 0); frequency: smallest ratio (default 0.7)")
+            ->transform(number(check::non_negative));
+        sub.add_option("--to", o.to, "deadzone: largest d (default 1.2 |H|); frequency: largest ratio (default 1.3)")
+            ->transform(number(check::non_negative));
+        const auto all = sub.get_options();
+        o.move_options.assign(all.begin() + static_cast<std::ptrdiff_t>(before), all.end());
       },
-      [](const SweepRequest& r) { return sweep_report(r); });
+      [](const SweepOpts& o) {
+        if (!o.axis) {
+          for (const CLI::Option* opt : o.move_options)
+            if (opt->count() > 0)
+              throw Error(fmt::format("{}: the figure {} has the paper's parameters; a move's options are for "
+                                      "'sweep deadzone' and 'sweep frequency'",
+                                      opt->get_name(), figure_name(o.figure.figure)));
+          return sweep_report(o.figure);
+        }
+        const PredictOpts& m = o.move;
+        const Mode plant = m.mode.mode();
+        MoveSweepRequest r{{plant, m.shaper.spec(plant), StepCommand{m.step.value_or(1.0)}, m.drive.drive}, *o.axis, 0.0, 1.0, 101, o.figure.out};
+        if (m.command) r.move.command = FileCommand{*m.command, m.interp, m.columns};
+        if (*o.axis == SweepAxis::deadzone) {
+          if (m.drive.drive.deadzone)
+            throw Error("--deadzone: 'sweep deadzone' sets the dead-zone itself (--from, --to)");
+          r.from = o.from.value_or(0.0);
+          if (o.to) r.to = *o.to;
+          else if (m.step || !m.command) r.to = 1.2 * std::abs(m.step.value_or(1.0));
+          else throw Error("--to: give the largest dead-zone width for a --command sweep");
+        } else {
+          r.from = o.from.value_or(0.7);
+          r.to = o.to.value_or(1.3);
+          if (r.from <= 0.0) throw Error(fmt::format("--from: expected a frequency ratio > 0, got {}", r.from));
+        }
+        if (r.from > r.to) throw Error(fmt::format("--from {} is above --to {}", r.from, r.to));
+        r.points = o.figure.points.value_or(101);
+        return move_sweep_report(r);
+      });
 
   struct SensitivityOpts { ModeOptions mode; ShaperOptions shaper; SensitivityRequest r; };
   subcommand<SensitivityOpts>(app, mode_, "sensitivity",

@@ -1,5 +1,6 @@
 #include "options.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <numbers>
@@ -79,6 +80,23 @@ std::vector<Mode> make_modes(const std::vector<double>& freq, const std::vector<
   return modes;
 }
 
+// "T:A,T:A,..." as impulses (times >= 0, amplitudes finite; at most 10^6 of them), or nullopt.
+std::optional<std::vector<Impulse>> parse_impulses(std::string_view text) {
+  std::vector<Impulse> out;
+  while (true) {
+    const std::size_t comma = std::min(text.find(','), text.size());
+    const std::string_view item = text.substr(0, comma);
+    const std::size_t colon = item.find(':');
+    if (colon == std::string_view::npos || out.size() >= 1000000) return std::nullopt;
+    const auto t = parse_double(item.substr(0, colon));
+    const auto a = parse_double(item.substr(colon + 1));
+    if (!t || !a || !valid::non_negative(*t)) return std::nullopt;
+    out.push_back({*t, *a});
+    if (comma == text.size()) return out;
+    text.remove_prefix(comma + 1);
+  }
+}
+
 // "LO:HI" as two numbers, or nullopt.
 std::optional<std::pair<double, double>> parse_range(std::string_view text) {
   const std::size_t colon = text.find(':');
@@ -123,9 +141,56 @@ void ShaperOptions::add(CLI::App& app, bool design_modes) {
             "frequency ratios with 0 < LO < HI", "si: the band LO:HI of frequency ratios w/w_design where V <= vtol");
   if (design_modes)
     add_modes(app, "design-", "the shaper's design ", design_freq, design_wn, design_zeta, true);
+  auto* given = app.add_option_function<std::string>(
+                       "--impulses", [this](const std::string& s) { impulses = parse_impulses(s); },
+                       "a shaper given by its impulses T:A,T:A,... (times in s >= 0, amplitudes), instead of a family")
+                    ->check(CLI::Validator(
+                        [](std::string& text) -> std::string {
+                          if (parse_impulses(text)) return {};
+                          return fmt::format("expected impulses T:A,T:A,... (times >= 0 s, finite amplitudes), got '{}'",
+                                             echo(text));
+                        },
+                        "T:A,..."));
+  for (const char* other : {"--shaper", "--type", "--order", "--vtol", "--band", "--design-freq", "--design-wn", "--design-zeta"})
+    if (CLI::Option* o = app.get_option_no_throw(other)) given->excludes(o);
 }
 
+namespace {
+// Designs the spec's shaper once (microseconds; milliseconds for si) so that a refusal names the
+// option to change: the family's own Status says only what went wrong.
+void explain_refusal(const ShaperSpec& s, const Mode& plant, bool design_modes) {
+  const std::string name(shaper_type_name(s.type));
+  const std::string zeta_flag = design_modes ? "--design-zeta" : "--zeta";
+  for (const Mode& m : design_modes ? s.modes : std::vector<Mode>{plant}) {
+    const Expected<Shaper> shaper = design_shaper(s.type, m, s.design);
+    if (shaper) continue;
+    switch (shaper.status()) {
+      case Status::zeta_out_of_range:
+        throw Error(fmt::format("{} {}: {} is solved for zeta in [0, {}] only", zeta_flag, m.zeta(), name,
+                                s.type == ShaperType::um_zv ? "0.8" : "0.3"));
+      case Status::zeta_too_close_to_one:
+        throw Error(fmt::format("{} {}: {}", zeta_flag, m.zeta(), message(shaper.status())));
+      case Status::no_solution:
+        if (s.type == ShaperType::si)
+          throw Error(fmt::format("--band {}:{}: si finds no shaper keeping V <= {} over it at zeta {} (narrow the band "
+                                  "or raise --vtol)", s.design.band_low, s.design.band_high, s.design.vtol, m.zeta()));
+        throw Error(fmt::format("--vtol {}: {} has no shaper for this vtol at zeta {} (a larger --vtol or a smaller {})",
+                                s.design.vtol, name, m.zeta(), zeta_flag));
+      case Status::bad_band:
+        throw Error(fmt::format("--band {}:{}: {}", s.design.band_low, s.design.band_high, message(shaper.status())));
+      default:
+        throw Error(fmt::format("--shaper {}: {}, got {}", name, message(shaper.status()), shaper.got()));
+    }
+  }
+}
+}  // namespace
+
 ShaperSpec ShaperOptions::spec(const Mode& plant) const {
+  if (impulses) {
+    ShaperSpec s{ShaperType::custom};
+    s.impulses = *impulses;
+    return s;
+  }
   ShaperSpec s{type};
   const bool zvd = type == ShaperType::zvd || type == ShaperType::zvdd;
   const bool tolerant = type == ShaperType::ei || type == ShaperType::two_hump_ei ||
@@ -143,7 +208,17 @@ ShaperSpec ShaperOptions::spec(const Mode& plant) const {
     if (design_zeta.size() > 1) throw Error("--design-zeta: give it once without --design-freq or --design-wn");
     s.modes = {Mode(plant.wn(), design_zeta[0])};
   }
+  explain_refusal(s, plant, !s.modes.empty());
   return s;
+}
+
+void add_columns(CLI::App& app, CsvColumns& columns, CLI::Option* file) {
+  app.add_option_function<std::string>("--time-column", [&columns](const std::string& s) { columns.time = s; },
+                                       "the CSV's time column, by header name (default: the first)")
+      ->needs(file);
+  app.add_option_function<std::string>("--column", [&columns](const std::string& s) { columns.values = {s}; },
+                                       "the CSV's signal column, by header name (default: the one after the time)")
+      ->needs(file);
 }
 
 CLI::Option* add_interp(CLI::App& app, Interp& interp, const std::string& help) {
@@ -198,7 +273,8 @@ void DriveOptions::add(CLI::App& app) {
 }
 
 void StreamOptions::add(CLI::App& app) {
-  app.add_option("--in", io.in, "input CSV (header, then rows t,u)")->required();
+  auto* in = app.add_option("--in", io.in, "input CSV (header, then rows t,u; or pick columns of a wider log)")->required();
+  add_columns(app, io.columns, in);
   app.add_option("--out", io.out, "output CSV, written only when the whole run succeeds")->required();
   auto* dt = app.add_option("--dt", io.dt, "sample step (s); resamples the input. Default: the input's own, uniform step")
                  ->transform(number(check::positive));

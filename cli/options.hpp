@@ -34,7 +34,7 @@ struct ModeOptions {
   std::vector<Mode> modes() const;  // the same, one Mode per --freq or --wn
 };
 
-// --shaper (alias --type) and the family's parameters: --order (zvd, zvdd), --vtol (ei, 2hump_ei,
+// --shaper (alias --type) and the family's parameters, or --impulses T:A,... (a custom shaper): --order (zvd, zvdd), --vtol (ei, 2hump_ei,
 // 3hump_ei, si), --band LO:HI (si); with `design_modes`, --design-freq | --design-wn and
 // --design-zeta: the shaper is designed for those modes instead of the plant's (frequency error).
 struct ShaperOptions {
@@ -43,6 +43,7 @@ struct ShaperOptions {
   std::optional<double> vtol;
   std::optional<std::pair<double, double>> band;
   std::vector<double> design_freq, design_wn, design_zeta;
+  std::optional<std::vector<Impulse>> impulses;  // --impulses: the custom shaper itself
   void add(CLI::App& app, bool design_modes = true);
   // Throws Error naming the option when one is given to a family that does not take it.
   ShaperSpec spec(const Mode& plant) const;
@@ -75,6 +76,10 @@ CLI::Option* add_choice(CLI::App& app, const std::string& flags, E& target, std:
       ->check(CLI::IsMember(std::move(names)))
       ->default_str(std::string(name(target)));
 }
+
+// --time-column NAME and --column NAME: the columns of a wider log to read (default: the first
+// two), each needing `file` (the option naming the CSV).
+void add_columns(CLI::App& app, CsvColumns& columns, CLI::Option* file);
 
 // --interp choices, for predict's --command and the stream commands.
 CLI::Option* add_interp(CLI::App& app, Interp& interp, const std::string& help);

@@ -7,7 +7,8 @@
 
 namespace posicast::cli {
 
-InputRows::InputRows(const std::string& path, bool read_all) : reader_(path), read_all_(read_all) {
+InputRows::InputRows(const std::string& path, const CsvColumns& columns, bool read_all)
+    : reader_(path, columns), read_all_(read_all) {
   if (!read_all) return;
   Sample s{};
   while (reader_.next(s)) {

@@ -16,7 +16,7 @@ namespace posicast::cli {
 // all read first when the whole command must be known before the first sample (--K needs H).
 class InputRows {
  public:
-  InputRows(const std::string& path, bool read_all);
+  InputRows(const std::string& path, const CsvColumns& columns, bool read_all);
   bool next(Sample& row, std::size_t& line);  // false at the end
   const std::string& path() const noexcept { return reader_.path(); }
   double final_value() const;  // only when read_all: the command's H

@@ -10,14 +10,14 @@ namespace posicast::cli {
 PiecewiseLinear read_command(const FileCommand& file) {
   std::vector<double> t;
   std::vector<double> u;
-  for (const auto& s : read_samples(file.path)) {
+  for (const auto& s : read_samples(file.path, file.columns)) {
     t.push_back(s.t);
     u.push_back(s.u);
   }
   return PiecewiseLinear::from_samples(t, u, file.interp);
 }
 
-Report predict_report(const PredictRequest& r) {
+Move make_move(const PredictRequest& r) {
   Move move;
   move.mode = r.mode;
   move.shaper = r.shaper;
@@ -26,6 +26,11 @@ Report predict_report(const PredictRequest& r) {
                      : read_command(std::get<FileCommand>(r.command));
   move.drive = resolve_drive(r.drive, move.command.final_value(), move.mode);
   move.plant = r.drive.plant;
+  return move;
+}
+
+Report predict_report(const PredictRequest& r) {
+  const Move move = make_move(r);
   const Prediction p = predict(move);
   const Drive& drive = move.drive;
   // |R|/H and eq. (16) need a move that does not end at rest.

@@ -14,6 +14,7 @@ struct StepCommand {
 struct FileCommand {
   std::string path;  // CSV: a header, then rows t,u
   Interp interp = Interp::hold;
+  CsvColumns columns;  // --time-column, --column
 };
 
 struct PredictRequest {
@@ -23,6 +24,8 @@ struct PredictRequest {
   DriveRequest drive;
 };
 Report predict_report(const PredictRequest& request);
+// The request as the library's Move: the command read (or the step made), the drive resolved.
+Move make_move(const PredictRequest& request);
 
 // The CSV rows as a piecewise-linear command (throws Error naming file:line on bad rows).
 PiecewiseLinear read_command(const FileCommand& file);

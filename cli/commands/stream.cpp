@@ -16,7 +16,7 @@ double samples_for(double seconds, double dt) { return std::ceil(seconds / dt - 
 }  // namespace
 
 Report shape_report(const ShapeRequest& r) {
-  InputRows rows(r.io.in, false);
+  InputRows rows(r.io.in, r.io.columns, false);
   GridInput in(rows, r.io.interp, r.io.dt, r.io.max_rows);
   ShaperStream filter(make_shaper(r.shaper, r.mode), in.dt(), r.io.placement);
   CsvWriter out(r.io.out, "t,u");
@@ -46,7 +46,7 @@ Report shape_report(const ShapeRequest& r) {
 }
 
 Report simulate_report(const SimulateRequest& r) {
-  InputRows rows(r.io.in, r.drive.K.has_value());  // --K needs H, the final value: read it all once
+  InputRows rows(r.io.in, r.io.columns, r.drive.K.has_value());  // --K needs H, the final value: read it all once
   const Drive drive = resolve_drive(r.drive, r.drive.K ? rows.final_value() : 0.0, r.mode);
   const Shaper shaper = make_shaper(r.shaper, r.mode);
   const Chain chain = drive_chain(drive);

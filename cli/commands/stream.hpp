@@ -16,6 +16,7 @@ struct StreamIo {
   Interp interp = Interp::hold;  // how rows join when resampled
   GridPlacement placement = GridPlacement::split;
   std::size_t max_rows = 1'000'000'000;  // refuse runs that would write more rows (--max-rows)
+  CsvColumns columns;  // --time-column, --column: which columns of a wider log
 };
 
 struct ShapeRequest {

@@ -1,8 +1,10 @@
 #pragma once
-// posicast sweep: the data of a theory figure of the paper, closed form and numeric R-value.
+// posicast sweep: the data of a theory figure of the paper, closed form and numeric R-value; or
+// the user's own move with its dead-zone width or its plant frequency swept.
 #include <optional>
 #include <string>
 
+#include "commands/predict.hpp"
 #include "commands/report.hpp"
 
 namespace posicast::cli {
@@ -14,5 +16,16 @@ struct SweepRequest {
 };
 // Writes the CSV; the report says how well the closed-form and numeric columns agree.
 Report sweep_report(const SweepRequest& request);
+
+struct MoveSweepRequest {
+  PredictRequest move;
+  SweepAxis axis = SweepAxis::deadzone;
+  double from = 0.0, to = 1.0;
+  int points = 101;
+  std::string out;  // CSV
+};
+// Writes the CSV of sweep_move; the report: how well closed form, R-value and simulation agree,
+// and the worst residual over the sweep.
+Report move_sweep_report(const MoveSweepRequest& request);
 
 }  // namespace posicast::cli

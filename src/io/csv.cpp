@@ -39,18 +39,70 @@ std::optional<double> parse_double(std::string_view text) {
   return v;
 }
 
-CsvReader::CsvReader(const std::string& path) : path_(path) {
+namespace {
+// The comma-separated fields of a line (views into it).
+void split(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
+  for (;;) {
+    const std::size_t comma = line.find(',');
+    out.push_back(line.substr(0, comma));
+    if (comma == std::string_view::npos) return;
+    line.remove_prefix(comma + 1);
+  }
+}
+
+std::string trimmed(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return std::string(s);
+}
+}  // namespace
+
+CsvReader::CsvReader(const std::string& path, const CsvColumns& columns) : path_(path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Error(fmt::format("{}: is a directory", path));
   file_.reset(path == "-" ? stdin : std::fopen(path.c_str(), "rb"));
   if (file_ == nullptr) throw Error(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
   if (!read_line()) throw Error(fmt::format("{}: file is empty (expected a header row, then rows t,u)", path));
   if (line_.rfind("\xEF\xBB\xBF", 0) == 0) line_.erase(0, 3);  // a UTF-8 byte-order mark
-  const std::size_t comma = line_.find(',');
-  if (comma != std::string::npos && parse_double(std::string_view(line_).substr(0, comma)) &&
-      parse_double(std::string_view(line_).substr(comma + 1)))
+  split(line_, cells_);
+  if (std::all_of(cells_.begin(), cells_.end(), [](std::string_view c) { return parse_double(c).has_value(); }))
     throw Error(fmt::format("{}:1:1: expected a header row (e.g. t,u) before the data, got '{}'", path,
                             printable(line_)));
+  fields_ = cells_.size();
+  std::vector<std::string> header;
+  for (std::string_view c : cells_) header.push_back(trimmed(c));
+  std::vector<bool> taken(fields_, false);
+  const auto by_name = [&](const std::string& name) {
+    const auto i = static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+    if (i == fields_) {
+      std::string list;
+      for (const std::string& h : header) list += (list.empty() ? "" : ", ") + h;
+      throw Error(fmt::format("{}:1: no column '{}' (the header has: {})", path, printable(name), printable(list)));
+    }
+    if (taken[i]) throw Error(fmt::format("{}:1: column '{}' is asked for twice", path, printable(name)));
+    taken[i] = true;
+    return i;
+  };
+  const auto next_free = [&] {
+    std::size_t i = 0;
+    while (i < fields_ && taken[i]) ++i;
+    if (i == fields_)
+      throw Error(fmt::format("{}:1: expected at least {} columns ({}), the header has {}", path,
+                              1 + columns.values.size(), columns.values.size() == 1 ? "t,u" : "time and values", fields_));
+    taken[i] = true;
+    return i;
+  };
+  // Named columns first, so that position fills the rest.
+  const std::optional<std::size_t> time = columns.time ? std::optional(by_name(*columns.time)) : std::nullopt;
+  value_index_.assign(columns.values.size(), 0);
+  for (std::size_t k = 0; k < columns.values.size(); ++k)
+    if (columns.values[k]) value_index_[k] = by_name(*columns.values[k]);
+  time_index_ = time ? *time : next_free();
+  for (std::size_t k = 0; k < columns.values.size(); ++k)
+    if (!columns.values[k]) value_index_[k] = next_free();
+  names_ = {header[time_index_]};
+  for (std::size_t i : value_index_) names_.push_back(header[i]);
 }
 
 void CsvReader::Closer::operator()(std::FILE* f) const noexcept {
@@ -88,6 +140,14 @@ bool CsvReader::read_line() {
 }
 
 bool CsvReader::next(Sample& row) {
+  double u = 0.0;
+  double t = 0.0;
+  if (!next(t, std::span<double>(&u, value_index_.empty() ? 0 : 1))) return false;
+  row = {t, u};
+  return true;
+}
+
+bool CsvReader::next(double& t_out, std::span<double> values) {
   for (;;) {
     if (!read_line()) {
       if (rows_ == 0) throw Error(fmt::format("{}: no data rows after the header (expected rows t,u)", path_));
@@ -95,30 +155,56 @@ bool CsvReader::next(Sample& row) {
     }
     if (line_.find_first_not_of(" \t") != std::string::npos) break;  // skip blank lines
   }
-  const std::string_view line(line_);
-  const std::size_t comma = line.find(',');
-  if (comma == std::string_view::npos || line.find(',', comma + 1) != std::string_view::npos)
-    throw Error(fmt::format("{}:{}:1: expected 2 columns t,u, got {}", path_, line_no_,
-                            std::count(line.begin(), line.end(), ',') + 1));
-  const auto t = parse_double(line.substr(0, comma));
-  if (!t) throw Error(fmt::format("{}:{}:1: expected a finite number for t, got '{}'", path_, line_no_, printable(line.substr(0, comma))));
-  const auto u = parse_double(line.substr(comma + 1));
-  if (!u) throw Error(fmt::format("{}:{}:{}: expected a finite number for u, got '{}'", path_, line_no_, comma + 2, printable(line.substr(comma + 1))));
+  split(line_, cells_);
+  if (cells_.size() != fields_)
+    throw Error(fmt::format("{}:{}:1: expected {} columns as in the header ({}), got {}", path_, line_no_, fields_,
+                            fields_ == 2 ? "t,u" : "one per name", cells_.size()));
+  const auto column = [this](std::size_t i) {  // 1-based column of field i
+    return static_cast<std::size_t>(cells_[i].data() - line_.data()) + 1;
+  };
+  const auto t = parse_double(cells_[time_index_]);
+  if (!t)
+    throw Error(fmt::format("{}:{}:{}: expected a finite number for {}, got '{}'", path_, line_no_, column(time_index_),
+                            fields_ == 2 && time_index_ == 0 ? "t" : "the time " + printable(names_[0]),
+                            printable(cells_[time_index_])));
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    const std::size_t i = value_index_[k];
+    const auto v = parse_double(cells_[i]);
+    if (!v)
+      throw Error(fmt::format("{}:{}:{}: expected a finite number for {}, got '{}'", path_, line_no_, column(i),
+                              fields_ == 2 && i == 1 ? "u" : printable(names_[k + 1]), printable(cells_[i])));
+    values[k] = *v;
+  }
   if (rows_ > 0 && !(*t > last_t_))
-    throw Error(fmt::format("{}:{}:1: t={} is not after the previous row's t={} (t must strictly increase)",
-                            path_, line_no_, *t, last_t_));
+    throw Error(fmt::format("{}:{}:{}: t={} is not after the previous row's t={} (t must strictly increase)",
+                            path_, line_no_, column(time_index_), *t, last_t_));
   last_t_ = *t;
   ++rows_;
-  row = {*t, *u};
+  t_out = *t;
   return true;
 }
 
-std::vector<Sample> read_samples(const std::string& path) {
-  CsvReader reader(path);
+std::vector<Sample> read_samples(const std::string& path, const CsvColumns& columns) {
+  if (columns.values.size() != 1) throw Error("read_samples reads one value column");
+  CsvReader reader(path, columns);
   std::vector<Sample> rows;
   Sample s;
   while (reader.next(s)) rows.push_back(s);
   return rows;
+}
+
+CsvLog read_log(const std::string& path, const CsvColumns& columns) {
+  CsvReader reader(path, columns);
+  CsvLog log;
+  log.names = reader.names();
+  log.values.resize(reader.value_columns());
+  std::vector<double> row(reader.value_columns());
+  double t = 0.0;
+  while (reader.next(t, row)) {
+    log.t.push_back(t);
+    for (std::size_t k = 0; k < row.size(); ++k) log.values[k].push_back(row[k]);
+  }
+  return log;
 }
 
 CsvWriter::CsvWriter(const std::string& path, std::string_view header) : out_(path) {

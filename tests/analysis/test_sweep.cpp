@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -62,4 +63,72 @@ TEST(Sweep, EveryFamilyThroughADeadZoneTwoWays) {
   for (const auto& r : sweep(Figure::families_deadzone, 13).rows)
     if (std::get<std::string>(r[0]) == "zv" && std::get<double>(r[1]) == 0.5) EXPECT_NEAR(std::get<double>(r[3]), 0.5, 1e-15);
   EXPECT_EQ(demo_families().size(), 9u);
+}
+
+namespace {
+// The undamped ZV's residual of a unit step on a plant at r times its design frequency: |cos(pi r / 2)|.
+double zv_vibration(double r) { return std::abs(std::cos(std::numbers::pi * r / 2.0)); }
+// |R|/H of a ZV-shaped step H > 0 through a dead-zone d, undamped: the staircase H/2, H loses d
+// from each level (eq. 12 for d < H/2; only the second level passes for H/2 <= d < H).
+double zv_deadzone(double d, double H) { return std::max(0.0, std::min(d, H - d)) / H; }
+}  // namespace
+
+TEST(MoveSweep, FrequencySweepOfAZvStepIsItsSensitivityCurve) {
+  Move m;
+  m.mode = Mode(2.0);
+  m.command = PiecewiseLinear::step(1.5);
+  const Table t = sweep_move({m, SweepAxis::frequency, 0.5, 1.5, 41});
+  ASSERT_EQ(t.rows.size(), 41u);
+  ASSERT_EQ(t.columns[0], "ratio");
+  for (const auto& row : t.rows) {
+    const double r = std::get<double>(row[0]);
+    EXPECT_NEAR(std::get<double>(row[1]), 2.0 * r / (2.0 * std::numbers::pi), 1e-15);  // freq (Hz)
+    EXPECT_NEAR(std::get<double>(row[4]), zv_vibration(r), 1e-12) << r;
+    EXPECT_NEAR(std::get<double>(row[5]), zv_vibration(r), 1e-12) << r;
+    EXPECT_NEAR(std::get<double>(row[2]), zv_vibration(r), 1e-12) << r;  // the generalized eq. (12) at d = 0
+  }
+}
+
+TEST(MoveSweep, DeadzoneSweepOfAZvStepIsFig4) {
+  Move m;
+  m.mode = Mode(1.0);
+  m.command = PiecewiseLinear::step(2.0);
+  m.drive.deadzone = 0.3;  // replaced by the swept d
+  m.drive.deadzone_negative = 0.7;
+  const Table t = sweep_move({m, SweepAxis::deadzone, 0.0, 2.4, 49});
+  for (const auto& row : t.rows) {
+    const double d = std::get<double>(row[0]);
+    EXPECT_DOUBLE_EQ(std::get<double>(row[1]), d / 2.0);
+    for (int c : {2, 4, 5}) EXPECT_NEAR(std::get<double>(row[c]), zv_deadzone(d, 2.0), 1e-12) << d << " column " << c;
+    EXPECT_EQ(std::get<std::string>(row[3]), "12");
+  }
+}
+
+TEST(MoveSweep, AGivenImpulseSequenceIsTheSameShaper) {
+  Move zv;
+  zv.mode = Mode(1.0, 0.05);
+  zv.command = PiecewiseLinear::step(1.0);
+  zv.drive.rate_limit = 0.8;  // no closed form: numeric against simulated, and the two shapers alike
+  Move given = zv;
+  given.shaper = ShaperSpec(ShaperType::custom);
+  given.shaper.impulses = make_shaper(ShaperType::zv, zv.mode).impulses();
+  given.shaper.modes = {zv.mode};
+  const Table a = sweep_move({zv, SweepAxis::frequency, 0.8, 1.2, 9});
+  const Table b = sweep_move({given, SweepAxis::frequency, 0.8, 1.2, 9});
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    EXPECT_TRUE(std::holds_alternative<std::monostate>(a.rows[i][2]));
+    EXPECT_NEAR(std::get<double>(a.rows[i][4]), std::get<double>(b.rows[i][4]), 1e-15);
+    EXPECT_NEAR(std::get<double>(a.rows[i][4]), std::get<double>(a.rows[i][5]), 1e-12);
+  }
+  EXPECT_GT(std::get<double>(a.rows[0][4]), 0.05);  // a frequency error shows through the drive
+}
+
+TEST(MoveSweep, BadRangesAreRefused) {
+  const Move m;
+  EXPECT_THROW(sweep_move({m, SweepAxis::frequency, 0.0, 1.0, 5}), Error);
+  EXPECT_THROW(sweep_move({m, SweepAxis::frequency, 1.2, 1.0, 5}), Error);
+  EXPECT_THROW(sweep_move({m, SweepAxis::deadzone, -0.1, 1.0, 5}), Error);
+  EXPECT_THROW(sweep_move({m, SweepAxis::deadzone, 0.0, 1e200, 5}), Error);
+  EXPECT_THROW(sweep_move({m, SweepAxis::deadzone, 0.0, 1.0, 1}), Error);
+  EXPECT_EQ(sweep_axis_name(SweepAxis::frequency), "frequency");
 }

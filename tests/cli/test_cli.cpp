@@ -380,3 +380,50 @@ TEST_F(Cli, RateLimitedMoveThatReturnsToRest) {
   EXPECT_NEAR(p.at("simulated").get<double>(), p.at("r_value").get<double>(), 1e-9);
   expect_usage_error({"predict", "--freq", "0.25", "--command", path("pulse.csv"), "--K", "8"}, "--K");
 }
+
+TEST_F(Cli, SweepYourOwnMoveThroughAnyShaperAndDrive) {
+  // An explicit impulse sequence: the undamped ZV of wn = 2 rad/s, T/2 = pi/2 s. Over the plant
+  // frequency, its residual of a step is |cos(pi r / 2)|.
+  const std::string impulses = "0:0.5," + num(pi / 2.0) + ":0.5";
+  const std::string f_csv = path("freq.csv");
+  const json f = run_json({"sweep", "frequency", "--wn", "2", "--impulses", impulses, "--step", "3", "--from", "0.6",
+                           "--to", "1.4", "--points", "9", "--out", f_csv, "--json"});
+  EXPECT_EQ(f.at("rows"), 9);
+  const Table ft = read_table(f_csv);
+  ASSERT_EQ(ft.header, "ratio,freq,closed_form,equation,numeric,simulated");
+  for (const auto& r : ft.rows) EXPECT_NEAR(r[4], std::abs(std::cos(pi * r[0] / 2.0)), 1e-12) << r[0];
+  EXPECT_NEAR(f.at("worst").get<double>(), std::abs(std::cos(pi * 0.6 / 2.0)), 1e-12);
+  EXPECT_LE(f.at("max_simulated_minus_numeric").get<double>(), 1e-12);
+
+  // The dead-zone swept under a ZVD shaper, with an inverse: |R| vanishes where d = d_m (eq. 25).
+  const std::string d_csv = path("dz.csv");
+  const json d = run_json({"sweep", "deadzone", "--wn", "1", "--type", "zvd", "--step", "1", "--inverse", "0.25",
+                           "--from", "0", "--to", "0.5", "--points", "3", "--out", d_csv, "--json"});
+  const Table dt = read_table(d_csv);
+  ASSERT_EQ(dt.rows.size(), 3u);
+  EXPECT_NEAR(dt.rows[1][0], 0.25, 0.0);
+  EXPECT_LE(dt.rows[1][4], 1e-12);
+  EXPECT_GT(dt.rows[0][4], 0.01);  // an inverse over-compensates when there is no dead-zone
+  EXPECT_EQ(d.at("closed_form_rows"), 3);
+  EXPECT_LE(d.at("max_closed_minus_numeric").get<double>(), 1e-9);
+
+  const std::vector<std::pair<std::vector<std::string>, std::string>> bad{
+      {{"sweep", "fig4", "--out", path("x.csv"), "--freq", "1"}, "--freq"},
+      {{"sweep", "deadzone", "--wn", "1", "--deadzone", "0.1", "--out", path("x.csv")}, "--deadzone"},
+      {{"sweep", "frequency", "--wn", "1", "--from", "0", "--out", path("x.csv")}, "--from"},
+      {{"sweep", "frequency", "--wn", "1", "--from", "1.2", "--to", "1.1", "--out", path("x.csv")}, "--from"},
+      {{"sweep", "frequency", "--out", path("x.csv")}, "--freq"},
+      {{"shaper", "--wn", "1", "--impulses", "0:0.5,1"}, "--impulses"},
+      {{"shaper", "--wn", "1", "--impulses", "-1:0.5"}, "--impulses"},
+      {{"shaper", "--wn", "1", "--impulses", "0:0.5,1:nan"}, "--impulses"},
+      {{"predict", "--wn", "1", "--step", "1", "--impulses", "0:1", "--type", "zvd"}, "--type"},
+      // a family's refusal names the option to change
+      {{"shaper", "--wn", "1", "--type", "ei", "--zeta", "0.5"}, "--zeta 0.5: ei is solved for zeta in [0, 0.3]"},
+      {{"predict", "--wn", "1", "--step", "1", "--type", "ei", "--design-zeta", "0.5"}, "--design-zeta 0.5"},
+      {{"shaper", "--wn", "1", "--type", "um_zv", "--zeta", "0.9"}, "--zeta 0.9: um_zv"},
+      {{"shaper", "--wn", "1", "--type", "3hump_ei", "--zeta", "0.29"}, "--vtol 0.05: 3hump_ei"},
+      {{"shaper", "--wn", "1", "--type", "si", "--band", "0.1:1.9", "--vtol", "0.01"}, "--band 0.1:1.9"},
+  };
+  for (const auto& [args, needle] : bad) expect_usage_error(args, needle);
+  EXPECT_FALSE(fs::exists(path("x.csv")));
+}

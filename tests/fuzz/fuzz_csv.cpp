@@ -105,23 +105,31 @@ __attribute__((no_sanitize("coverage"))) Expectation reference(std::string_view 
   if (lines.empty()) return e;  // empty file
   std::string_view header = lines[0];
   if (header.substr(0, 3) == "\xEF\xBB\xBF") header.remove_prefix(3);
-  const std::size_t hc = header.find(',');
-  if (hc != std::string_view::npos && parse_double(header.substr(0, hc)) && parse_double(header.substr(hc + 1))) {
+  const auto fields = [](std::string_view line) {
+    std::vector<std::string_view> f;
+    for (std::size_t c; (c = line.find(',')) != std::string_view::npos; line.remove_prefix(c + 1)) f.push_back(line.substr(0, c));
+    f.push_back(line);
+    return f;
+  };
+  const std::vector<std::string_view> names = fields(header);
+  bool numeric = true;  // a first row of numbers only is data, not a header
+  for (std::string_view n : names) numeric = numeric && parse_double(n).has_value();
+  if (numeric || names.size() < 2) {  // and the default columns need two of them
     e.error_line = 1;
     return e;
   }
   for (std::size_t n = 1; n < lines.size(); ++n) {
     const std::string_view line = lines[n];
     if (line.find_first_not_of(" \t") == std::string_view::npos) continue;
-    const std::size_t c = line.find(',');
+    const std::vector<std::string_view> f = fields(line);
     const auto bad = [&] {
       e.error_line = n + 1;
       e.rows.clear();
       return e;
     };
-    if (c == std::string_view::npos || line.find(',', c + 1) != std::string_view::npos) return bad();
-    const auto t = parse_double(line.substr(0, c));
-    const auto u = parse_double(line.substr(c + 1));
+    if (f.size() != names.size()) return bad();  // as many fields as the header; only t, u are read
+    const auto t = parse_double(f[0]);
+    const auto u = parse_double(f[1]);
     if (!t || !u) return bad();
     if (!e.rows.empty() && !(*t > e.rows.back().t)) return bad();
     e.rows.push_back({*t, *u});

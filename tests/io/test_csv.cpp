@@ -126,3 +126,47 @@ TEST_F(Csv, AReaderThatRefusesItsFileClosesIt) {
   }
   EXPECT_EQ(lowest_free_fd(), before);
 }
+
+TEST_F(Csv, PicksColumnsOfAWiderLogByNameOrPosition) {
+  const std::string p = write("log.csv", " time , cmd,sway,note\n0,0,0.25,start\n0.01,1,0.5,\n0.02,1,-0.75,x y\n");
+  const auto first = read_samples(p);  // by position: time, then the next column
+  ASSERT_EQ(first.size(), 3u);
+  EXPECT_EQ(first[2].t, 0.02);
+  EXPECT_EQ(first[2].u, 1.0);
+  const auto sway = read_samples(p, {std::nullopt, {std::string("sway")}});
+  EXPECT_EQ(sway[2].u, -0.75);
+  // A named value takes its column; an unnamed one the first column not taken (here cmd).
+  const CsvLog log = read_log(p, {std::string("time"), {std::string("sway"), std::nullopt}});
+  EXPECT_EQ(log.names, (std::vector<std::string>{"time", "sway", "cmd"}));
+  ASSERT_EQ(log.values.size(), 2u);
+  EXPECT_EQ(log.values[0], (std::vector<double>{0.25, 0.5, -0.75}));
+  EXPECT_EQ(log.values[1], (std::vector<double>{0.0, 1.0, 1.0}));
+  // The time need not come first.
+  const auto swapped = read_samples(write("swap.csv", "u,t\n5,0\n6,1\n"), {std::string("t"), {std::nullopt}});
+  EXPECT_EQ(swapped[1].t, 1.0);
+  EXPECT_EQ(swapped[1].u, 6.0);
+}
+
+TEST_F(Csv, ColumnErrorsNameTheColumnAndTheHeader) {
+  const std::string p = write("log.csv", "t,cmd,sway\n0,0,0\n1,1,oops\n");
+  const auto error = [&](const CsvColumns& c) {
+    try {
+      read_log(p, c);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error({std::nullopt, {std::string("speed")}}), p + ":1: no column 'speed' (the header has: t, cmd, sway)");
+  EXPECT_EQ(error({std::string("t"), {std::string("t")}}), p + ":1: column 't' is asked for twice");
+  EXPECT_EQ(error({std::nullopt, {std::string("sway")}}), p + ":3:5: expected a finite number for sway, got 'oops'");
+  EXPECT_EQ(error({std::nullopt, {std::nullopt, std::nullopt, std::nullopt}}),
+            p + ":1: expected at least 4 columns (time and values), the header has 3");
+  EXPECT_EQ(error({}), "");  // t and cmd: the text in sway is not read
+  const std::string narrow = write("narrow.csv", "t\n0\n");
+  EXPECT_NE(error_of(narrow).find("expected at least 2 columns (t,u), the header has 1"), std::string::npos);
+  const std::string ragged = write("ragged.csv", "t,a,b\n0,1,2\n1,2\n");
+  EXPECT_NE(error_of(ragged).find("ragged.csv:3:1: expected 3 columns as in the header"), std::string::npos);
+  EXPECT_NE(error_of(write("numeric.csv", "0,1,2\n1,2,3\n")).find("numeric.csv:1:1: expected a header row"),
+            std::string::npos);
+}

@@ -8,6 +8,7 @@
 #include <span>
 #include <string_view>
 
+#include "posicast/analysis/predict.hpp"
 #include "posicast/analysis/table.hpp"
 #include "posicast/rt/shaper.hpp"
 
@@ -44,6 +45,29 @@ struct DemoFamily {
   ShaperDesign design;
 };
 std::span<const DemoFamily> demo_families() noexcept;
+
+// Beyond the figures, the user's own move (any shaper, drive, plant and command: predict()) with
+// one parameter swept over [from, to] (`points` >= 2 values, both ends included):
+// - deadzone: the dead-zone width d, 0 <= from <= to <= 1e150; the move's dead-zone is replaced by
+//   a symmetric one of width d (the inverse, rate limit, saturation and backlash stay);
+// - frequency: the plant's natural frequency w = r w_design, 0 < from <= to, the plant's damping
+//   held; the shaper stays designed for its spec's modes (the move's mode if it names none), and
+//   w_design is the first of them. What a frequency error does through the drive.
+// Columns: the swept value ("d" or "ratio"), then "d_over_H" or "freq" (Hz), then the residual
+// three ways, each divided by |H| (by 1 for a move that ends at rest): "closed_form" (empty where
+// predict has none) with its "equation", "numeric" (the exact R-value), "simulated" (time domain).
+// Throws Error on a bad range or point count, or where predict() does.
+enum class SweepAxis : unsigned char { deadzone, frequency };
+struct MoveSweep {
+  Move move;
+  SweepAxis axis = SweepAxis::deadzone;
+  double from = 0.0, to = 1.0;
+  int points = 101;
+};
+Table sweep_move(const MoveSweep& sweep);
+// "deadzone", "frequency".
+std::span<const SweepAxis> sweep_axes() noexcept;
+std::string_view sweep_axis_name(SweepAxis axis) noexcept;
 
 // The figures, and their names "fig4", "fig9" (a and b), "fig9a", "fig9b", "fig14", "fig15",
 // "families_sensitivity", "families_deadzone", "error_map".

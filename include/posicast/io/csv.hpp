@@ -1,11 +1,15 @@
 #pragma once
-// Streaming CSV of sampled commands: a header row, then rows "t,u" with t strictly increasing.
+// Streaming CSV of sampled logs: a header row naming the columns, then rows with as many fields,
+// the time column strictly increasing. The columns read are chosen by header name (CsvColumns)
+// or by position: by default the first column is the time and the next ones the values; the
+// other columns may hold anything (only the columns read must be finite numbers).
 // Numbers are parsed with fast_float and written with fmt (shortest round-trip form).
 // Errors name file:line:column.
 // Contract: a reader or writer per thread; memory O(one block of 64 KiB), whatever the file's size.
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,16 +26,31 @@ struct Sample {
   double u = 0.0;
 };
 
+// Which columns to read: the time column and the value columns, each by its header name, or
+// (nullopt) by position: the time the first column, each unnamed value the next column not yet
+// taken, in order. Default: time and one value, the first two columns.
+struct CsvColumns {
+  std::optional<std::string> time;
+  std::vector<std::optional<std::string>> values{std::nullopt};
+};
+
 class CsvReader {
  public:
   // Opens the file ("-": standard input) and reads the header. Throws Error if it is missing,
-  // empty or has no header. The input is read once, front to back (a FIFO works).
-  explicit CsvReader(const std::string& path);
+  // empty, has no header (a first row of numbers only), too few columns, or no column of a name
+  // asked for (the message lists the header's). The input is read once, front to back (a FIFO works).
+  explicit CsvReader(const std::string& path, const CsvColumns& columns = {});
   CsvReader(const CsvReader&) = delete;
   CsvReader& operator=(const CsvReader&) = delete;
 
-  // Next row; false at end of file. Throws Error naming file:line:column on a malformed row.
+  // Next row (t and the first value column); false at end of file. Throws Error naming
+  // file:line:column on a malformed row.
   bool next(Sample& row);
+  // Next row: t and every value column, in the order asked (values.size() == value_columns()).
+  bool next(double& t, std::span<double> values);
+  std::size_t value_columns() const noexcept { return value_index_.size(); }
+  // The header names of the time and value columns read.
+  const std::vector<std::string>& names() const noexcept { return names_; }
   std::size_t line() const noexcept { return line_no_; }  // of the last row read
   const std::string& path() const noexcept { return path_; }
 
@@ -50,12 +69,25 @@ class CsvReader {
   bool skip_lf_ = false;  // the last line ended with CR: a LF right after it belongs to it
   std::size_t line_no_ = 0;
   std::size_t rows_ = 0;
+  std::size_t fields_ = 0;                // of the header: every row has as many
+  std::size_t time_index_ = 0;
+  std::vector<std::size_t> value_index_;
+  std::vector<std::string> names_;        // time first
+  std::vector<std::string_view> cells_;   // the current row's fields
   double last_t_ = 0.0;
   bool read_line();
 };
 
-// Reads every row (at least one). Throws as CsvReader does.
-std::vector<Sample> read_samples(const std::string& path);
+// Reads every row (at least one) of the time and the one value column. Throws as CsvReader does.
+std::vector<Sample> read_samples(const std::string& path, const CsvColumns& columns = {});
+
+// A whole log: the time column and the value columns asked for, as parallel arrays.
+struct CsvLog {
+  std::vector<double> t;
+  std::vector<std::vector<double>> values;  // one per value column, each as long as t
+  std::vector<std::string> names;           // the time column's name, then the values'
+};
+CsvLog read_log(const std::string& path, const CsvColumns& columns);
 
 // CSV rows to an Output (io/output.hpp: "-" for stdout, FIFOs and devices written directly,
 // files replaced atomically on commit()). Without commit() nothing replaces the named file.
