@@ -19,7 +19,7 @@ target_link_libraries(posicast_commands PUBLIC posicast::posicast nlohmann_json:
 target_compile_options(posicast_commands PRIVATE ${POSICAST_WARNINGS})
 
 # The subcommands on a CLI11 app, shared by the tool and the option fuzzer (tests/fuzz).
-add_library(posicast_app STATIC app.cpp options.cpp)
+add_library(posicast_app STATIC app.cpp options.cpp $<$<BOOL:${POSICAST_BUILD_SIM}>:app_crane.cpp>)
 target_link_libraries(posicast_app PUBLIC posicast_commands CLI11::CLI11 PRIVATE fmt::fmt)
 target_compile_options(posicast_app PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 

@@ -13,33 +13,12 @@
 #include "commands/shaper.hpp"
 #include "commands/stream.hpp"
 #include "commands/sweep.hpp"
-#if POSICAST_HAS_SIM
-#include "commands/crane.hpp"
-#endif
 #include "options.hpp"
+#include "subcommand.hpp"
 
 namespace posicast::cli {
-namespace {
 
-// Registers a subcommand whose options fill an Opts, made into a Report by `run`, printed as
-// text or (with --json) as one JSON object. In a dry run nothing runs: options are only parsed
-// and checked.
-template <class Opts, class Add, class Run>
-void subcommand(CLI::App& app, Execution mode_, const char* name, const char* help, Add add, Run run) {
-  auto o = std::make_shared<Opts>();
-  auto json = std::make_shared<bool>(false);
-  CLI::App* sub = app.add_subcommand(name, help);
-  add(*sub, *o);
-  sub->add_flag("--json", *json, "print one JSON object");
-  sub->callback([o, json, run, mode_] {
-    if (mode_ != Execution::run) return;
-    const Report report = run(*o);
-    (report.to_stderr ? std::cerr : std::cout) << render(report, *json);
-  });
-}
-}  // namespace
-
-void add_commands(CLI::App& app, Execution mode_) {
+void add_shaping_commands(CLI::App& app, Execution mode_) {
   struct ShaperOpts { ModeOptions mode; ShaperOptions shaper; std::optional<double> dt; GridPlacement placement = GridPlacement::split; };
   subcommand<ShaperOpts>(app, mode_, "shaper", "design a shaper of any family (one per mode, convolved) and print its impulses",
       [](CLI::App& sub, ShaperOpts& o) {
@@ -264,34 +243,13 @@ void add_commands(CLI::App& app, Execution mode_) {
         return design_report(r);
       });
 
+}
+
+void add_commands(CLI::App& app, Execution mode_) {
+  add_shaping_commands(app, mode_);
 #if POSICAST_HAS_SIM
-  subcommand<CraneRequest>(app, mode_, "crane", "run the paper's experiments on the virtual 10-ton bridge crane",
-      [](CLI::App& sub, CraneRequest& r) {
-        add_choice(sub, "--experiment", r.experiment, crane_experiments(), crane_experiment_name,
-                   "deadzone (Fig. 11), mitigation (Fig. 16) or trace (Fig. 10)")
-            ->required();
-        sub.add_option("--seed", r.seed, "seed of the camera noise")->transform(count(0))->capture_default_str();
-        sub.add_option("--out", r.out, "CSV of the trials (or of the trace)");
-        CraneParams& c = r.crane;
-        sub.add_option("--cable-length", c.cable_length, "m")->transform(number(check::positive))->capture_default_str();
-        sub.add_option("--max-speed", c.max_speed, "H, m/s")->transform(number(check::positive))->capture_default_str();
-        sub.add_option("--K", c.K, "drive acceleration limit as K = T/t_r")->transform(number(check::positive))
-            ->capture_default_str();
-        sub.add_option("--zeta", c.zeta, "sway damping ratio")->transform(number(check::damping_ratio))->capture_default_str();
-        sub.add_option("--lag", c.drive_lag, "first-order drive lag, s, in [0.001, 100] (default: none)")
-            ->transform(number(check::positive));
-        sub.add_option("--camera-hz", c.camera_hz, "camera frame rate")->transform(number(check::positive))
-            ->capture_default_str();
-        sub.add_option("--noise", c.noise, "camera noise, m (1 sigma)")->transform(number(check::non_negative))
-            ->capture_default_str();
-        sub.add_option("--d-over-H", r.d_over_H, "dead-zone of the trace experiment, fraction of H")
-            ->transform(number(check::non_negative))->capture_default_str();
-        sub.add_option("--points", r.points, "number of d values of the deadzone experiment")
-            ->check(CLI::Range(2, 1000))->capture_default_str();
-      },
-      [](const CraneRequest& r) { return crane_report(r); });
+  add_crane_commands(app, mode_);
 #endif
 }
 
 }  // namespace posicast::cli
-

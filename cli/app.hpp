@@ -9,6 +9,10 @@ enum class Execution {
   run,  // the tool: parse, run, print
   dry,  // parse and check the options only (the option fuzzer)
 };
-void add_commands(CLI::App& app, Execution execution);
+void add_commands(CLI::App& app, Execution execution);  // all of the groups below
+// The groups, one file each: app.cpp (shaper, predict, shape, simulate, sweep, sensitivity, advise,
+// design), app_crane.cpp (crane; only with posicast::sim).
+void add_shaping_commands(CLI::App& app, Execution execution);
+void add_crane_commands(CLI::App& app, Execution execution);
 
 }  // namespace posicast::cli

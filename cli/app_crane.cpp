@@ -1,0 +1,36 @@
+// The crane subcommand: the virtual crane's experiments (cli/commands/crane.hpp).
+#include "commands/crane.hpp"
+#include "options.hpp"
+#include "subcommand.hpp"
+
+namespace posicast::cli {
+
+void add_crane_commands(CLI::App& app, Execution mode_) {
+  subcommand<CraneRequest>(app, mode_, "crane", "run the paper's experiments on the virtual 10-ton bridge crane",
+      [](CLI::App& sub, CraneRequest& r) {
+        add_choice(sub, "--experiment", r.experiment, crane_experiments(), crane_experiment_name,
+                   "deadzone (Fig. 11), mitigation (Fig. 16) or trace (Fig. 10)")
+            ->required();
+        sub.add_option("--seed", r.seed, "seed of the camera noise")->transform(count(0))->capture_default_str();
+        sub.add_option("--out", r.out, "CSV of the trials (or of the trace)");
+        CraneParams& c = r.crane;
+        sub.add_option("--cable-length", c.cable_length, "m")->transform(number(check::positive))->capture_default_str();
+        sub.add_option("--max-speed", c.max_speed, "H, m/s")->transform(number(check::positive))->capture_default_str();
+        sub.add_option("--K", c.K, "drive acceleration limit as K = T/t_r")->transform(number(check::positive))
+            ->capture_default_str();
+        sub.add_option("--zeta", c.zeta, "sway damping ratio")->transform(number(check::damping_ratio))->capture_default_str();
+        sub.add_option("--lag", c.drive_lag, "first-order drive lag, s, in [0.001, 100] (default: none)")
+            ->transform(number(check::positive));
+        sub.add_option("--camera-hz", c.camera_hz, "camera frame rate")->transform(number(check::positive))
+            ->capture_default_str();
+        sub.add_option("--noise", c.noise, "camera noise, m (1 sigma)")->transform(number(check::non_negative))
+            ->capture_default_str();
+        sub.add_option("--d-over-H", r.d_over_H, "dead-zone of the trace experiment, fraction of H")
+            ->transform(number(check::non_negative))->capture_default_str();
+        sub.add_option("--points", r.points, "number of d values of the deadzone experiment")
+            ->check(CLI::Range(2, 1000))->capture_default_str();
+      },
+      [](const CraneRequest& r) { return crane_report(r); });
+}
+
+}  // namespace posicast::cli
