@@ -5,14 +5,15 @@ project(posicast VERSION 0.2.0 LANGUAGES CXX)
 #   posicast::rt        include/posicast/rt, src/rt: per-sample blocks; no dependency, -fno-exceptions ok
 #   posicast::analysis  include/posicast/analysis, src/analysis: exact commands, R-values, predict
 #   posicast::io        include/posicast/io, src/io: CSV in and out
-#   posicast::sim       include/posicast/sim, src/sim: ODE, virtual crane, fits, the paper's procedures
+#   posicast::identify  include/posicast/identify, src/identify: fits of modes and drives to logs
+#   posicast::sim       include/posicast/sim, src/sim: ODE, virtual crane, the paper's procedures
 #   posicast::posicast  all of them
 # Developer conveniences default on only when posicast is the top-level project.
 set(_top OFF)
 if(PROJECT_IS_TOP_LEVEL)
   set(_top ON)
 endif()
-option(POSICAST_BUILD_SIM "Build posicast::sim (the virtual crane, fits; needs Eigen)" ON)
+option(POSICAST_BUILD_SIM "Build posicast::identify and posicast::sim (identification, the virtual crane; need Eigen)" ON)
 option(POSICAST_BUILD_CLI "Build the posicast command-line tool" ON)
 option(POSICAST_BUILD_TESTS "Build the test suite" ${_top})
 option(POSICAST_BUILD_EXAMPLES "Build the examples" ${_top})
@@ -65,7 +66,7 @@ function(posicast_layer name)
 endfunction()
 
 set(POSICAST_RT_SOURCES src/rt/status.cpp src/rt/mode.cpp src/rt/shaper.cpp src/rt/shaper_families.cpp
-    src/rt/shaper_ei.cpp src/rt/shaper_si.cpp src/rt/shaper_stream.cpp
+    src/rt/shaper_ei.cpp src/rt/shaper_si.cpp src/rt/shaper_stream.cpp src/rt/tracking_shaper_stream.cpp
     src/rt/actuator.cpp src/rt/chain_stream.cpp src/rt/plant.cpp)
 posicast_layer(rt SOURCES ${POSICAST_RT_SOURCES})
 if(POSICAST_RT_ONLY)
@@ -79,7 +80,7 @@ if(NOT POSICAST_RT_ONLY)
   posicast_layer(analysis
     SOURCES src/analysis/check.cpp src/analysis/piecewise_linear.cpp src/analysis/static_map.cpp
             src/analysis/exact_chain.cpp src/analysis/exact_plant.cpp src/analysis/r_value.cpp
-            src/analysis/closed_form.cpp src/analysis/predict.cpp src/analysis/sweep.cpp src/analysis/sweep_families.cpp src/analysis/sweep_move.cpp
+            src/analysis/closed_form.cpp src/analysis/predict.cpp src/analysis/sweep.cpp src/analysis/sweep_families.cpp src/analysis/sweep_move.cpp src/analysis/move.cpp
             src/analysis/sensitivity.cpp src/analysis/advise.cpp src/analysis/range_design.cpp
     PUBLIC posicast::rt PRIVATE fmt::fmt)
   posicast_layer(io SOURCES src/io/output.cpp src/io/csv.cpp src/io/table_csv.cpp PUBLIC posicast::analysis PRIVATE fmt::fmt)
@@ -87,16 +88,21 @@ if(NOT POSICAST_RT_ONLY)
   list(APPEND POSICAST_COMPONENTS analysis io)
   if(POSICAST_BUILD_SIM)
     find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-    posicast_layer(sim
-      SOURCES src/sim/ode.cpp src/sim/fit.cpp src/sim/crane.cpp src/sim/experiment.cpp
+    posicast_layer(identify
+      SOURCES src/identify/damped_modes.cpp src/identify/sinusoid_fit.cpp src/identify/mode_fit.cpp
+              src/identify/window.cpp src/identify/drive_fit.cpp
       PUBLIC posicast::analysis PRIVATE fmt::fmt Eigen3::Eigen)
-    list(APPEND POSICAST_COMPONENTS sim)
+    posicast_layer(sim
+      SOURCES src/sim/ode.cpp src/sim/pendulum.cpp src/sim/crane.cpp src/sim/experiment.cpp
+              src/sim/experiment_hoist.cpp
+      PUBLIC posicast::identify PRIVATE fmt::fmt Eigen3::Eigen)
+    list(APPEND POSICAST_COMPONENTS identify sim)
   endif()
 
   add_library(posicast INTERFACE)
   add_library(posicast::posicast ALIAS posicast)
   target_link_libraries(posicast INTERFACE posicast::rt posicast::analysis posicast::io
-                        $<$<BOOL:${POSICAST_BUILD_SIM}>:posicast::sim>)
+                        $<$<BOOL:${POSICAST_BUILD_SIM}>:posicast::identify> $<$<BOOL:${POSICAST_BUILD_SIM}>:posicast::sim>)
 endif()
 
 if(POSICAST_BUILD_CLI AND NOT POSICAST_RT_ONLY)

@@ -12,14 +12,17 @@ add_library(posicast_commands STATIC
   commands/sensitivity.cpp
   commands/advise.cpp
   commands/design.cpp
+  commands/move.cpp
   $<$<BOOL:${POSICAST_BUILD_SIM}>:commands/crane.cpp>
+  $<$<BOOL:${POSICAST_BUILD_SIM}>:commands/identify.cpp>
 )
 target_include_directories(posicast_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(posicast_commands PUBLIC posicast::posicast nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
 target_compile_options(posicast_commands PRIVATE ${POSICAST_WARNINGS})
 
 # The subcommands on a CLI11 app, shared by the tool and the option fuzzer (tests/fuzz).
-add_library(posicast_app STATIC app.cpp options.cpp $<$<BOOL:${POSICAST_BUILD_SIM}>:app_crane.cpp>)
+add_library(posicast_app STATIC app.cpp app_move.cpp options.cpp $<$<BOOL:${POSICAST_BUILD_SIM}>:app_crane.cpp>
+            $<$<BOOL:${POSICAST_BUILD_SIM}>:app_identify.cpp>)
 target_link_libraries(posicast_app PUBLIC posicast_commands CLI11::CLI11 PRIVATE fmt::fmt)
 target_compile_options(posicast_app PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 

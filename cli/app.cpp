@@ -247,8 +247,10 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
 
 void add_commands(CLI::App& app, Execution mode_) {
   add_shaping_commands(app, mode_);
+  add_move_commands(app, mode_);
 #if POSICAST_HAS_SIM
   add_crane_commands(app, mode_);
+  add_identify_commands(app, mode_);  // posicast::identify is built with posicast::sim
 #endif
 }
 

@@ -9,7 +9,7 @@ void add_crane_commands(CLI::App& app, Execution mode_) {
   subcommand<CraneRequest>(app, mode_, "crane", "run the paper's experiments on the virtual 10-ton bridge crane",
       [](CLI::App& sub, CraneRequest& r) {
         add_choice(sub, "--experiment", r.experiment, crane_experiments(), crane_experiment_name,
-                   "deadzone (Fig. 11), mitigation (Fig. 16) or trace (Fig. 10)")
+                   "deadzone (Fig. 11), mitigation (Fig. 16), trace (Fig. 10) or hoist (a move while hoisting)")
             ->required();
         sub.add_option("--seed", r.seed, "seed of the camera noise")->transform(count(0))->capture_default_str();
         sub.add_option("--out", r.out, "CSV of the trials (or of the trace)");
@@ -29,6 +29,23 @@ void add_crane_commands(CLI::App& app, Execution mode_) {
             ->transform(number(check::non_negative))->capture_default_str();
         sub.add_option("--points", r.points, "number of d values of the deadzone experiment")
             ->check(CLI::Range(2, 1000))->capture_default_str();
+        HoistRequest& h = r.hoist;  // the hoist experiment
+        sub.add_option("--hoist-from", h.from, "hoist: cable length at the start, m in [0.05, 500]")
+            ->transform(number(check::positive))->capture_default_str();
+        sub.add_option("--hoist-to", h.to, "hoist: cable length at the end, m in [0.05, 500]")
+            ->transform(number(check::positive))->capture_default_str();
+        sub.add_option("--hoist-speed", h.speed, "hoist: peak cable speed, m/s")->transform(number(check::positive))
+            ->capture_default_str();
+        sub.add_option("--hoist-start", h.start, "hoist: when it starts, s")->transform(number(check::non_negative))
+            ->capture_default_str();
+        add_choice(sub, "--hoist-profile", h.profile, hoist_profiles(), hoist_profile_name,
+                   "hoist: smooth (cycloidal) or linear")->capture_default_str();
+        sub.add_option("--travel", r.move.travel, "hoist: the trolley's travel, m")->transform(number(check::positive))
+            ->capture_default_str();
+        sub.add_option("--dt", r.move.dt, "hoist: the controller's sample step, s, at which the shapers run")
+            ->transform(number(check::positive))->capture_default_str();
+        sub.add_option("--vtol", r.move.vtol, "hoist: the robust shaper's tolerable vibration over the range")
+            ->transform(number(check::vibration_fraction))->capture_default_str();
       },
       [](const CraneRequest& r) { return crane_report(r); });
 }

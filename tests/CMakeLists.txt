@@ -2,12 +2,12 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test binary per module, in the folder of its layer (tests/<layer>/test_<module>.cpp).
-set(POSICAST_UNIT_TESTS rt/mode rt/shaper rt/shaper_families rt/shaper_ei rt/shaper_si rt/actuator rt/chain_stream rt/stream
+set(POSICAST_UNIT_TESTS rt/mode rt/shaper rt/shaper_families rt/shaper_ei rt/shaper_si rt/actuator rt/chain_stream rt/stream rt/tracking_stream
     analysis/piecewise_linear analysis/r_value analysis/closed_form analysis/plant analysis/sweep
-    analysis/sensitivity analysis/advise analysis/range_design
+    analysis/sensitivity analysis/advise analysis/range_design analysis/move
     io/csv)
 if(POSICAST_BUILD_SIM)
-  list(APPEND POSICAST_UNIT_TESTS sim/ode sim/fit sim/crane)
+  list(APPEND POSICAST_UNIT_TESTS identify/sinusoid_fit identify/mode_fit identify/drive_fit sim/ode sim/crane sim/hoist)
 endif()
 foreach(path IN LISTS POSICAST_UNIT_TESTS)
   get_filename_component(name ${path} NAME)
@@ -53,7 +53,7 @@ if(POSICAST_BUILD_CLI)
 
 endif()
 if(POSICAST_BUILD_CLI AND POSICAST_BUILD_SIM)  # the whole tool, crane included
-  foreach(name IN ITEMS cli hostile)  # the binary end to end
+  foreach(name IN ITEMS cli hostile identify)  # the binary end to end
     add_executable(test_${name} cli/test_${name}.cpp)
     target_link_libraries(test_${name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
     target_compile_definitions(test_${name} PRIVATE POSICAST_EXE="$<TARGET_FILE:posicast_cli>")

@@ -9,11 +9,12 @@ allowed() {  # layer -> the posicast folders its files may include
     rt) echo "rt" ;;
     analysis) echo "rt analysis" ;;
     io) echo "rt analysis io" ;;
-    sim) echo "rt analysis sim" ;;
+    identify) echo "rt analysis identify" ;;
+    sim) echo "rt analysis identify sim" ;;
   esac
 }
 bad=0
-for layer in rt analysis io sim; do
+for layer in rt analysis io identify sim; do
   ok=$(allowed "$layer")
   for f in include/posicast/$layer/*.hpp src/$layer/*.hpp src/$layer/*.cpp; do
     [ -e "$f" ] || continue  # a layer without private headers

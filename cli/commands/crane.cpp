@@ -18,7 +18,7 @@ nlohmann::json fit_json(const SinusoidFit& f) {
 
 nlohmann::json crane_json(const VirtualCrane& crane) {
   const CraneParams& c = crane.params();
-  return {{"cable_length_m", c.cable_length}, {"gravity", c.gravity}, {"zeta", c.zeta},
+  return {{"cable_length_m", c.cable_length}, {"final_cable_length_m", crane.final_length()}, {"gravity", c.gravity}, {"zeta", c.zeta},
           {"max_speed_m_s", c.max_speed}, {"K", c.K}, {"rate_limit_m_s2", crane.rate_limit()},
           {"drive_lag_s", to_json(c.drive_lag)}, {"camera_hz", c.camera_hz}, {"noise_m", c.noise},
           {"freq_hz", crane.mode().freq_hz()}, {"period_s", crane.mode().period()},
@@ -28,8 +28,21 @@ nlohmann::json crane_json(const VirtualCrane& crane) {
 
 std::span<const CraneExperimentKind> crane_experiments() noexcept {
   static constexpr CraneExperimentKind kinds[] = {CraneExperimentKind::deadzone, CraneExperimentKind::mitigation,
-                                                  CraneExperimentKind::trace};
+                                                  CraneExperimentKind::trace, CraneExperimentKind::hoist};
   return kinds;
+}
+
+std::span<const HoistProfile> hoist_profiles() noexcept {
+  static constexpr HoistProfile profiles[] = {HoistProfile::smooth, HoistProfile::linear};
+  return profiles;
+}
+
+std::string_view hoist_profile_name(HoistProfile profile) noexcept {
+  switch (profile) {
+    case HoistProfile::smooth: return "smooth";
+    case HoistProfile::linear: return "linear";
+  }
+  return "?";
 }
 
 std::string_view crane_experiment_name(CraneExperimentKind kind) noexcept {
@@ -37,11 +50,58 @@ std::string_view crane_experiment_name(CraneExperimentKind kind) noexcept {
     case CraneExperimentKind::deadzone: return "deadzone";
     case CraneExperimentKind::mitigation: return "mitigation";
     case CraneExperimentKind::trace: return "trace";
+    case CraneExperimentKind::hoist: return "hoist";
   }
   return "?";
 }
 
+namespace {
+// The fixed, tracking and robust shapers of a move while hoisting (sim/experiment_hoist.hpp).
+Report hoist_report(const CraneRequest& r) {
+  const HoistRequest& h = r.hoist;
+  CraneParams params = r.crane;
+  params.cable_length = h.from;
+  params.hoist = Hoist{h.to, h.start, hoist_duration(h.from, h.to, h.speed, h.profile), h.profile};
+  const VirtualCrane crane(params);
+  const HoistExperiment ex = hoist_experiment(crane, r.seed, r.move);
+  if (r.out) write_csv(hoist_trials_table(ex), *r.out);
+  const HoistTrial& unit = ex.trials.front();
+  nlohmann::json trials = nlohmann::json::array();
+  for (const auto& t : ex.trials)
+    trials.push_back({{"shaping", hoist_shaping_name(t.shaping)}, {"shaper", t.shaper}, {"duration_s", t.duration},
+                      {"measured", t.measured}, {"uncertainty", t.uncertainty}, {"amplitude_m", t.fit.amplitude},
+                      {"amplitude_sigma_m", t.fit.amplitude_sigma}});
+  const Hoist& hoist = *params.hoist;
+  Report rep;
+  rep.json = {{"experiment", "hoist"}, {"seed", ex.seed}, {"crane", crane_json(crane)},
+              {"hoist", {{"from_m", h.from}, {"to_m", h.to}, {"peak_speed_m_s", h.speed}, {"start_s", hoist.start},
+                         {"duration_s", hoist.duration}, {"profile", hoist_profile_name(h.profile)}}},
+              {"move", {{"travel_m", r.move.travel}, {"duration_s", r.move.travel / params.max_speed},
+                        {"dt_s", r.move.dt}, {"vtol", r.move.vtol}}},
+              {"robust", {{"type", ex.trials.back().shaper}, {"design_freq", ex.robust_design_hz},
+                          {"worst_vibration", ex.robust_worst}}},
+              {"unit", fit_json(unit.fit)}, {"trials", trials}};
+  std::string& s = rep.text;
+  s = fmt::format("hoist experiment, seed {}: trolley travels {:g} m at {:g} m/s ({:g} s) while the cable runs "
+                  "{:g} -> {:g} m ({}, peak {:g} m/s, t = {:g} to {:g} s)\n",
+                  ex.seed, r.move.travel, params.max_speed, r.move.travel / params.max_speed, h.from, h.to,
+                  hoist_profile_name(h.profile), h.speed, hoist.start, hoist.start + hoist.duration);
+  s += fmt::format("unshaped swing {:.4f} m +- {:.2g} (identified {:.4f} Hz at {:g} m, zeta {:.4f}); shapers run at "
+                   "dt = {:g} s\n", unit.fit.amplitude, unit.fit.amplitude_sigma, unit.fit.wn / two_pi, h.to,
+                   unit.fit.zeta, r.move.dt);
+  s += fmt::format("{:<12} {:<18} {:>9} {:>12} {:>9} {:>8}\n", "shaping", "shaper", "duration", "amplitude_m", "measured",
+                   "+-95%");
+  for (const auto& t : ex.trials)
+    s += fmt::format("{:<12} {:<18} {:>9.3f} {:>12.4f} {:>9.4f} {:>8.4f}\n", hoist_shaping_name(t.shaping), t.shaper,
+                     t.duration, t.fit.amplitude, t.measured, t.uncertainty);
+  s += fmt::format("robust: {} designed at {:.4f} Hz, worst V {:.4f} over {:g} to {:g} m (vtol {:g})\n",
+                   ex.trials.back().shaper, ex.robust_design_hz, ex.robust_worst, h.from, h.to, r.move.vtol);
+  return rep;
+}
+}  // namespace
+
 Report crane_report(const CraneRequest& r) {
+  if (r.experiment == CraneExperimentKind::hoist) return hoist_report(r);
   const VirtualCrane crane(r.crane);
   Report rep;
   if (r.experiment == CraneExperimentKind::trace) {

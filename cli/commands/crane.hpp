@@ -7,12 +7,23 @@
 #include <string_view>
 
 #include "commands/report.hpp"
+#include "posicast/sim/experiment_hoist.hpp"
 
 namespace posicast::cli {
 
-enum class CraneExperimentKind : unsigned char { deadzone, mitigation, trace };
-std::span<const CraneExperimentKind> crane_experiments() noexcept;  // deadzone, mitigation, trace
+enum class CraneExperimentKind : unsigned char { deadzone, mitigation, trace, hoist };
+std::span<const CraneExperimentKind> crane_experiments() noexcept;  // deadzone, mitigation, trace, hoist
 std::string_view crane_experiment_name(CraneExperimentKind kind) noexcept;
+std::span<const HoistProfile> hoist_profiles() noexcept;  // smooth, linear
+std::string_view hoist_profile_name(HoistProfile profile) noexcept;
+
+// The hoist experiment's cable: from `from` to `to` (m) at a peak cable speed (m/s), from `start`.
+struct HoistRequest {
+  double from = 3.0, to = 12.0;
+  double speed = 0.5;
+  double start = 0.0;
+  HoistProfile profile = HoistProfile::smooth;
+};
 
 struct CraneRequest {
   CraneExperimentKind experiment = CraneExperimentKind::deadzone;
@@ -21,6 +32,8 @@ struct CraneRequest {
   CraneParams crane;
   double d_over_H = 0.25;  // the trace's dead-zone
   int points = 11;         // d values of the dead-zone experiment
+  HoistRequest hoist;      // the hoist experiment's cable (it replaces crane.cable_length)
+  HoistMove move;          // and its move
 };
 Report crane_report(const CraneRequest& request);
 

@@ -39,30 +39,21 @@ Report predict_report(const PredictRequest& r) {
 
   Report out;
   const std::optional<double> cf = p.closed_form ? std::optional<double>(p.closed_form->value) : std::nullopt;
-  out.json = {{"mode", to_json(move.mode)},
-              {"shaper", {{"type", shaper_type_name(move.shaper.type)},
-                          {"impulses", to_json(make_shaper(move.shaper, move.mode))}}},
-              {"H", p.H},
-              {"deadzone", to_json(drive.deadzone)},
-              {"inverse", to_json(drive.inverse)},
-              {"rate_limit", to_json(drive.rate_limit)},
-              {"deadzone_negative", to_json(drive.deadzone_negative)},
-              {"saturation", to_json(drive.saturation)},
-              {"backlash", to_json(drive.backlash)},
-              {"K", to_json(p.K)},
-              {"plant", plant_name(move.plant)},
-              {"r_value", p.r.magnitude()},
-              {"r_phase", p.r.phase()},
-              {"r_over_H", to_json(r_over_H)},
-              {"closed_form", to_json(cf)},
-              {"closed_form_equation", p.closed_form ? nlohmann::json(std::to_string(p.closed_form->equation) +
-                                                                     (p.closed_form->generalized ? "g" : ""))
-                                                     : nlohmann::json(nullptr)},
-              {"ratio", to_json(p.ratio)},
-              {"closed_form_ratio", to_json(p.closed_form_ratio)},
-              {"simulated", p.simulated},
-              {"p_unit", p.p_unit},
-              {"tf", p.r.tf}};
+  out.json = to_json(move);
+  out.json.update({{"H", p.H},
+                   {"K", to_json(p.K)},
+                   {"r_value", p.r.magnitude()},
+                   {"r_phase", p.r.phase()},
+                   {"r_over_H", to_json(r_over_H)},
+                   {"closed_form", to_json(cf)},
+                   {"closed_form_equation", p.closed_form ? nlohmann::json(std::to_string(p.closed_form->equation) +
+                                                                          (p.closed_form->generalized ? "g" : ""))
+                                                          : nlohmann::json(nullptr)},
+                   {"ratio", to_json(p.ratio)},
+                   {"closed_form_ratio", to_json(p.closed_form_ratio)},
+                   {"simulated", p.simulated},
+                   {"p_unit", p.p_unit},
+                   {"tf", p.r.tf}});
 
   std::string& t = out.text;
   t = fmt::format("move: {} shaper, H = {:.6g}, ", shaper_type_name(move.shaper.type), p.H);

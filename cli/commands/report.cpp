@@ -63,6 +63,19 @@ nlohmann::json to_json(const std::optional<double>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
 }
 
+nlohmann::json to_json(const Move& move) {
+  const Drive& d = move.drive;
+  return {{"mode", to_json(move.mode)},
+          {"shaper", {{"type", shaper_type_name(move.shaper.type)}, {"impulses", to_json(make_shaper(move.shaper, move.mode))}}},
+          {"deadzone", to_json(d.deadzone)},
+          {"inverse", to_json(d.inverse)},
+          {"rate_limit", to_json(d.rate_limit)},
+          {"deadzone_negative", to_json(d.deadzone_negative)},
+          {"saturation", to_json(d.saturation)},
+          {"backlash", to_json(d.backlash)},
+          {"plant", plant_name(move.plant)}};
+}
+
 Drive resolve_drive(const DriveRequest& r, double H, const Mode& mode) {
   Drive d{r.inverse, r.deadzone, r.rate_limit, r.saturation, r.deadzone_negative, r.backlash};
   if (r.K) {

@@ -17,13 +17,20 @@
 #include "posicast/analysis/sensitivity.hpp"
 #include "posicast/analysis/advise.hpp"
 #include "posicast/analysis/range_design.hpp"
+#include "posicast/analysis/move.hpp"
 
 #include "posicast/io/csv.hpp"
 #include "posicast/io/table_csv.hpp"
 
+#if POSICAST_HAS_IDENTIFY
+#include "posicast/identify/sinusoid_fit.hpp"
+#include "posicast/identify/mode_fit.hpp"
+#include "posicast/identify/window.hpp"
+#include "posicast/identify/drive_fit.hpp"
+#endif
+
 #if POSICAST_HAS_SIM
 #include "posicast/sim/ode.hpp"
-#include "posicast/sim/fit.hpp"
 #include "posicast/sim/crane.hpp"
 #include "posicast/sim/experiment.hpp"
 #endif

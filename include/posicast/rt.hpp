@@ -6,6 +6,7 @@
 #include "posicast/rt/shaper.hpp"
 #include "posicast/rt/shaper_families.hpp"
 #include "posicast/rt/shaper_stream.hpp"
+#include "posicast/rt/tracking_shaper_stream.hpp"
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/chain_stream.hpp"
 #include "posicast/rt/plant.hpp"

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 #include <functional>
 #include <numbers>
 
@@ -16,26 +17,39 @@ namespace posicast {
 namespace {
 constexpr double kGolden = 0.6180339887498949;
 
-// The maximum of f on [a, b]: a scan of n + 1 points, then golden section on the bracket around
-// the best sample (f smooth there) down to tol. Returns {argmax, max}.
-std::pair<double, double> maximize(const std::function<double(double)>& f, double a, double b, int n, double tol) {
-  double best_x = a, best = f(a);
-  const double h = (b - a) / n;
-  for (int i = 1; i <= n; ++i) {
-    const double x = i == n ? b : a + h * i;
-    const double v = f(x);
-    if (v > best) best = v, best_x = x;
-  }
-  double lo = std::max(a, best_x - h), hi = std::min(b, best_x + h);
+// Golden section for the maximum of f on [lo, hi] (f unimodal there) down to tol: {argmax, max}.
+std::pair<double, double> golden(const std::function<double(double)>& f, double lo, double hi, double tol) {
   double x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
   double f1 = f(x1), f2 = f(x2);
   while (hi - lo > tol) {
     if (f1 > f2) hi = x2, x2 = x1, f2 = f1, x1 = hi - kGolden * (hi - lo), f1 = f(x1);
     else lo = x1, x1 = x2, f1 = f2, x2 = lo + kGolden * (hi - lo), f2 = f(x2);
   }
-  for (const auto& [x, v] : {std::pair{x1, f1}, std::pair{x2, f2}})
-    if (v > best) best = v, best_x = x;
-  return {best_x, best};
+  return f1 > f2 ? std::pair{x1, f1} : std::pair{x2, f2};
+}
+
+// The maximum of f on [a, b]: a scan of n + 1 points, then golden section on the bracket around
+// the best sample, or (every_peak) around every local maximum of the scan: two humps of nearly
+// the same height (the EI family's) must both be refined, as the scan can miss the higher one's
+// top by V'' h^2 / 8 and rank it below a range edge. Returns {argmax, max}.
+std::pair<double, double> maximize(const std::function<double(double)>& f, double a, double b, int n, double tol,
+                                   bool every_peak = false) {
+  const double h = (b - a) / n;
+  std::vector<double> v(static_cast<std::size_t>(n) + 1);
+  std::size_t best_i = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    v[i] = f(i == v.size() - 1 ? b : a + h * static_cast<double>(i));
+    if (v[i] > v[best_i]) best_i = i;
+  }
+  std::pair<double, double> best{best_i == v.size() - 1 ? b : a + h * static_cast<double>(best_i), v[best_i]};
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const bool peak = (i == 0 || v[i] >= v[i - 1]) && (i + 1 == v.size() || v[i] >= v[i + 1]);
+    if (!(every_peak ? peak : i == best_i)) continue;
+    const double x = a + h * static_cast<double>(i);
+    const auto refined = golden(f, std::max(a, x - h), std::min(b, x + h), tol);
+    if (refined.second > best.second) best = refined;
+  }
+  return best;
 }
 
 Mode mode_of(double wn, double zeta) {
@@ -48,7 +62,7 @@ Mode mode_of(double wn, double zeta) {
 std::pair<double, double> window_max(const Shaper& unit, double zeta, double r0, double r1) {
   const double step = std::numbers::pi / (40.0 * std::max(unit.duration(), 1e-9));
   const int n = std::clamp(static_cast<int>(std::ceil((r1 - r0) / step)), 8, 200000);
-  return maximize([&](double r) { return residual_vibration(unit, Mode(r, zeta)); }, r0, r1, n, 1e-12);
+  return maximize([&](double r) { return residual_vibration(unit, Mode(r, zeta)); }, r0, r1, n, 1e-12, true);
 }
 
 constexpr ShaperType kDefaultFamilies[] = {ShaperType::zv,          ShaperType::zvd,           ShaperType::zvdd,

@@ -58,7 +58,7 @@ std::string trimmed(std::string_view s) {
 }
 }  // namespace
 
-CsvReader::CsvReader(const std::string& path, const CsvColumns& columns) : path_(path) {
+CsvReader::CsvReader(const std::string& path, const CsvColumns& columns) : path_(path), skip_empty_(columns.skip_empty) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Error(fmt::format("{}: is a directory", path));
   file_.reset(path == "-" ? stdin : std::fopen(path.c_str(), "rb"));
@@ -148,39 +148,48 @@ bool CsvReader::next(Sample& row) {
 }
 
 bool CsvReader::next(double& t_out, std::span<double> values) {
-  for (;;) {
-    if (!read_line()) {
-      if (rows_ == 0) throw Error(fmt::format("{}: no data rows after the header (expected rows t,u)", path_));
-      return false;
+  while (read_row()) {
+    const auto column = [this](std::size_t i) {  // 1-based column of field i
+      return static_cast<std::size_t>(cells_[i].data() - line_.data()) + 1;
+    };
+    const auto t = parse_double(cells_[time_index_]);
+    if (!t)
+      throw Error(fmt::format("{}:{}:{}: expected a finite number for {}, got '{}'", path_, line_no_, column(time_index_),
+                              fields_ == 2 && time_index_ == 0 ? "t" : "the time " + printable(names_[0]),
+                              printable(cells_[time_index_])));
+    if (seen_t_ && !(*t > last_t_))
+      throw Error(fmt::format("{}:{}:{}: t={} is not after the previous row's t={} (t must strictly increase)",
+                              path_, line_no_, column(time_index_), *t, last_t_));
+    seen_t_ = true;
+    last_t_ = *t;
+    const auto blank = [this](std::size_t i) { return cells_[i].find_first_not_of(" \t") == std::string_view::npos; };
+    if (skip_empty_ && std::any_of(value_index_.begin(), value_index_.begin() + static_cast<std::ptrdiff_t>(values.size()), blank))
+      continue;  // a row of another rate's samples
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      const std::size_t i = value_index_[k];
+      const auto v = parse_double(cells_[i]);
+      if (!v)
+        throw Error(fmt::format("{}:{}:{}: expected a finite number for {}, got '{}'", path_, line_no_, column(i),
+                                fields_ == 2 && i == 1 ? "u" : printable(names_[k + 1]), printable(cells_[i])));
+      values[k] = *v;
     }
-    if (line_.find_first_not_of(" \t") != std::string::npos) break;  // skip blank lines
+    ++rows_;
+    t_out = *t;
+    return true;
   }
+  if (rows_ == 0) throw Error(fmt::format("{}: no data rows after the header (expected rows t,u)", path_));
+  return false;
+}
+
+// The next non-blank line, split into fields (as many as the header's); false at end of file.
+bool CsvReader::read_row() {
+  do {
+    if (!read_line()) return false;
+  } while (line_.find_first_not_of(" \t") == std::string::npos);  // skip blank lines
   split(line_, cells_);
   if (cells_.size() != fields_)
     throw Error(fmt::format("{}:{}:1: expected {} columns as in the header ({}), got {}", path_, line_no_, fields_,
                             fields_ == 2 ? "t,u" : "one per name", cells_.size()));
-  const auto column = [this](std::size_t i) {  // 1-based column of field i
-    return static_cast<std::size_t>(cells_[i].data() - line_.data()) + 1;
-  };
-  const auto t = parse_double(cells_[time_index_]);
-  if (!t)
-    throw Error(fmt::format("{}:{}:{}: expected a finite number for {}, got '{}'", path_, line_no_, column(time_index_),
-                            fields_ == 2 && time_index_ == 0 ? "t" : "the time " + printable(names_[0]),
-                            printable(cells_[time_index_])));
-  for (std::size_t k = 0; k < values.size(); ++k) {
-    const std::size_t i = value_index_[k];
-    const auto v = parse_double(cells_[i]);
-    if (!v)
-      throw Error(fmt::format("{}:{}:{}: expected a finite number for {}, got '{}'", path_, line_no_, column(i),
-                              fields_ == 2 && i == 1 ? "u" : printable(names_[k + 1]), printable(cells_[i])));
-    values[k] = *v;
-  }
-  if (rows_ > 0 && !(*t > last_t_))
-    throw Error(fmt::format("{}:{}:{}: t={} is not after the previous row's t={} (t must strictly increase)",
-                            path_, line_no_, column(time_index_), *t, last_t_));
-  last_t_ = *t;
-  ++rows_;
-  t_out = *t;
   return true;
 }
 

@@ -13,10 +13,11 @@ using Vector = std::array<double, kMaxUnknowns>;
 // Row-major, stride kMaxUnknowns; an n x n system uses the top-left block.
 using Matrix = std::array<double, kMaxUnknowns * kMaxUnknowns>;
 
-// Solves A x = b for x (returned in b) by Gaussian elimination with partial pivoting; A is
-// overwritten. false if a pivot is 0 or not finite (A singular in double precision).
-inline bool lu_solve(Matrix& A, Vector& b, std::size_t n) noexcept {
-  constexpr std::size_t S = kMaxUnknowns;
+// Solves A x = b for x (returned in b) by Gaussian elimination with partial pivoting; A (n x n,
+// row-major with row stride `stride`) is overwritten. false if a pivot is 0 or not finite (A
+// singular in double precision).
+inline bool lu_solve(double* A, std::size_t stride, double* b, std::size_t n) noexcept {
+  const std::size_t S = stride;
   for (std::size_t k = 0; k < n; ++k) {
     std::size_t p = k;
     for (std::size_t i = k + 1; i < n; ++i)
@@ -47,6 +48,7 @@ inline bool lu_solve(Matrix& A, Vector& b, std::size_t n) noexcept {
   }
   return true;
 }
+inline bool lu_solve(Matrix& A, Vector& b, std::size_t n) noexcept { return lu_solve(A.data(), kMaxUnknowns, b.data(), n); }
 
 inline double max_abs(const Vector& v, std::size_t n) noexcept {
   double m = 0.0;

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "posicast/rt/shaper_families.hpp"
+#include "newton.hpp"
 #include "simplex.hpp"
 
 namespace posicast {
@@ -437,32 +438,6 @@ struct Kkt {
   }
 };
 
-// Solves (J'J + mu D) d = -J'f by Gaussian elimination with partial pivoting (N small).
-bool solve_dense(std::vector<double>& a, std::vector<double>& rhs, std::size_t N) noexcept {
-  for (std::size_t c = 0; c < N; ++c) {
-    std::size_t p = c;
-    for (std::size_t i = c + 1; i < N; ++i)
-      if (std::abs(a[i * N + c]) > std::abs(a[p * N + c])) p = i;
-    if (!(std::abs(a[p * N + c]) > 0.0)) return false;
-    if (p != c) {
-      for (std::size_t j = 0; j < N; ++j) std::swap(a[p * N + j], a[c * N + j]);
-      std::swap(rhs[p], rhs[c]);
-    }
-    for (std::size_t i = c + 1; i < N; ++i) {
-      const double f = a[i * N + c] / a[c * N + c];
-      if (f == 0.0) continue;
-      for (std::size_t j = c; j < N; ++j) a[i * N + j] -= f * a[c * N + j];
-      rhs[i] -= f * rhs[c];
-    }
-  }
-  for (std::size_t c = N; c-- > 0;) {
-    double v = rhs[c];
-    for (std::size_t j = c + 1; j < N; ++j) v -= a[c * N + j] * rhs[j];
-    rhs[c] = v / a[c * N + c];
-  }
-  return true;
-}
-
 double norm2(const std::vector<double>& f) noexcept {
   double s = 0.0;
   for (double v : f) s += v * v;
@@ -518,7 +493,7 @@ bool solve_kkt(const Kkt& kkt, std::vector<double>& z, double& budget) {
       budget -= cube / 3.0;  // an elimination
       std::vector<double> a = JtJ, d = g;
       for (std::size_t i = 0; i < N; ++i) a[i * N + i] += mu * std::max(JtJ[i * N + i], 1e-12);
-      if (solve_dense(a, d, N)) {
+      if (detail::lu_solve(a.data(), N, d.data(), N)) {
         for (std::size_t i = 0; i < N; ++i) zt[i] = z[i] + d[i];
         if (admissible(kkt, zt)) {
           std::vector<double> ft = kkt.residual(zt);
@@ -561,7 +536,7 @@ void initial_multipliers(const Band& b, const Train& x, std::vector<Touch>& ts) 
       a[i * p + j] = v + (i == j ? 1e-12 * (1.0 + v) : 0.0);
     }
   }
-  if (!solve_dense(a, rhs, p)) rhs.assign(p, 0.0);
+  if (!detail::lu_solve(a.data(), p, rhs.data(), p)) rhs.assign(p, 0.0);
   for (std::size_t j = 0; j < p; ++j) ts[j].lambda = std::max(rhs[j], 0.0);
 }
 

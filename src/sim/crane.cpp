@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <fmt/format.h>
 
@@ -12,10 +13,26 @@
 namespace posicast {
 
 namespace {
+constexpr double two_pi = 2.0 * std::numbers::pi;
+
+void require_length(double L, const char* what) {
+  if (!(L >= 0.05 && L <= 500.0)) throw Error(fmt::format("{} must be in [0.05, 500] m, got {}", what, L));
+}
+
 const CraneParams& validated(const CraneParams& p) {
-  require(check::positive(p.cable_length), "cable length");
-  if (p.cable_length < 0.05 || p.cable_length > 500.0)
-    throw Error(fmt::format("cable length must be in [0.05, 500] m, got {}", p.cable_length));
+  require_length(p.cable_length, "cable length");
+  if (p.hoist) {
+    require_length(p.hoist->to_length, "hoisted cable length");
+    require(check::non_negative(p.hoist->start), "hoist start");
+    require(check::positive(p.hoist->duration), "hoist duration");
+  }
+  if (p.rigging) {
+    require_length(p.rigging->length, "rigging length");
+    require(check::positive(p.rigging->hook_mass), "hook mass");
+    require(check::positive(p.rigging->payload_mass), "payload mass");
+    if (p.hoist && p.hoist->profile == HoistProfile::linear)
+      throw Error("a hook and rigging need a smooth hoist: a linear one jerks the hook with an infinite acceleration");
+  }
   require(check::positive(p.gravity), "gravity");
   require(check::damping_ratio(p.zeta), "zeta");
   require(check::positive(p.max_speed), "max speed H");
@@ -33,9 +50,34 @@ const CraneParams& validated(const CraneParams& p) {
 }
 }  // namespace
 
+double hoist_duration(double L1, double L2, double speed, HoistProfile profile) {
+  require(check::positive(speed), "hoist speed");
+  const double mean = profile == HoistProfile::smooth ? speed / 2.0 : speed;
+  return std::abs(L2 - L1) / mean;
+}
+
 VirtualCrane::VirtualCrane(CraneParams params)
-    : p_(validated(params)), mode_(std::sqrt(p_.gravity / p_.cable_length), p_.zeta),
+    : p_(validated(params)), mode_(mode_at(p_.cable_length)),
       rate_(rate_limit_for_K(p_.K, p_.max_speed, mode_.period()).value()) {}
+
+Mode VirtualCrane::mode_at(double L) const {
+  const double wn = p_.rigging ? double_pendulum_wn(p_.gravity, L, *p_.rigging)[0] : std::sqrt(p_.gravity / L);
+  return Mode(wn, p_.zeta);
+}
+
+CableLength VirtualCrane::cable(double t) const noexcept {
+  const double L1 = p_.cable_length;
+  if (!p_.hoist) return {L1, 0.0, 0.0};
+  const Hoist& h = *p_.hoist;
+  const double tau = (t - h.start) / h.duration;
+  const double dL = h.to_length - L1;
+  if (tau <= 0.0) return {L1, 0.0, 0.0};
+  if (tau >= 1.0) return {h.to_length, 0.0, 0.0};
+  if (h.profile == HoistProfile::linear) return {L1 + dL * tau, dL / h.duration, 0.0};
+  const double s = tau - std::sin(two_pi * tau) / two_pi;
+  return {L1 + dL * s, dL * (1.0 - std::cos(two_pi * tau)) / h.duration,
+          dL * two_pi * std::sin(two_pi * tau) / (h.duration * h.duration)};
+}
 
 CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::optional<double> d_m,
                            std::mt19937_64& rng, std::optional<double> trace_dt) const {
@@ -44,16 +86,20 @@ CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::option
   out.command = d_m ? stage.front() : command;
   out.drive = stage.back();
   out.tf = out.drive.settle_time();
+  out.settled = std::max(out.tf, hoist_end());
   const double lag = p_.drive_lag.value_or(0.0);  // 0: the trolley follows the drive signal exactly
-  const double period = mode_.damped_period();
-  out.window_start = out.tf + p_.settle_margin + 10.0 * lag;
-  const double t_end = out.window_start + p_.window_periods * period;
+  out.window_start = out.settled + p_.settle_margin + 10.0 * lag;
+  const double t_end = out.window_start + p_.window_periods * mode_at(final_length()).damped_period();
 
-  // Integration breakpoints: every kink of the drive signal, camera frame and trace time.
+  // Integration breakpoints: every kink of the drive signal and of the hoist, camera frame and
+  // trace time.
   const double frame = 1.0 / p_.camera_hz;
   std::vector<double> times{0.0, t_end};
   for (const auto& k : out.drive.knots())
     if (k.t > 0.0 && k.t < t_end) times.push_back(k.t);
+  if (p_.hoist)
+    for (double t : {p_.hoist->start, hoist_end()})
+      if (t > 0.0 && t < t_end) times.push_back(t);
   const auto frames = static_cast<std::size_t>(std::floor(t_end / frame));
   for (std::size_t i = 0; i <= frames; ++i) out.camera_t.push_back(static_cast<double>(i) * frame);
   times.insert(times.end(), out.camera_t.begin(), out.camera_t.end());
@@ -66,11 +112,10 @@ CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::option
   std::sort(times.begin(), times.end());
   times.erase(std::unique(times.begin(), times.end()), times.end());
 
-  const double L = p_.cable_length;
-  const double w2 = p_.gravity / L;
-  const double c = 2.0 * p_.zeta * std::sqrt(w2);
-  // State: trolley velocity v, swing angle theta, theta'. Without lag v follows the drive exactly.
-  double y[3] = {0.0, 0.0, 0.0};
+  // State: trolley velocity v, then (P1)'s {theta, theta'} or (P3)'s {theta1, theta1', theta2,
+  // theta2'}. Without lag v follows the drive exactly.
+  const std::size_t n = p_.rigging ? 5 : 3;
+  double y[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
   double u0 = 0.0;     // drive signal at the start of the current interval
   double slope = 0.0;  // and its slope there (the signal is straight between breakpoints)
   double ta = 0.0;
@@ -78,15 +123,22 @@ CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::option
     const double u = u0 + slope * (t - ta);
     const double a = lag > 0.0 ? (u - s[0]) / lag : slope;
     ds[0] = a;
-    ds[1] = s[2];
-    ds[2] = -w2 * std::sin(s[1]) - c * s[2] - a / L * std::cos(s[1]);
+    if (p_.rigging) double_pendulum_rates(p_.gravity, p_.zeta, *p_.rigging, cable(t), a, s + 1, ds + 1);
+    else single_pendulum_rates(p_.gravity, p_.zeta, cable(t), a, s + 1, ds + 1);
   };
-  DormandPrince ode(3, p_.ode);
+  DormandPrince ode(n, p_.ode);
   std::normal_distribution<double> noise(0.0, 1.0);
   std::size_t cam = 0;
   std::size_t tr = 0;
   auto record = [&](double t) {
-    const double swing = L * std::sin(y[1]);
+    const CableLength c = cable(t);
+    double swing = c.L * std::sin(y[1]);  // the payload's offset from the trolley, and its speed
+    double speed = y[0] + c.dL * std::sin(y[1]) + c.L * y[2] * std::cos(y[1]);
+    if (p_.rigging) {
+      const double l2 = p_.rigging->length;
+      swing += l2 * std::sin(y[3]);
+      speed += l2 * y[4] * std::cos(y[3]);
+    }
     if (cam < out.camera_t.size() && out.camera_t[cam] == t) {
       out.camera_swing.push_back(swing + p_.noise * noise(rng));
       ++cam;
@@ -94,7 +146,7 @@ CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::option
     if (tr < out.trace_t.size() && out.trace_t[tr] == t) {
       out.trace_trolley_velocity.push_back(y[0]);
       out.trace_swing.push_back(swing);
-      out.trace_payload_velocity.push_back(y[0] + L * y[2] * std::cos(y[1]));
+      out.trace_payload_velocity.push_back(speed);
       ++tr;
     }
   };

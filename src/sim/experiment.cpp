@@ -16,21 +16,6 @@ namespace posicast {
 namespace {
 constexpr double z95 = 1.959963984540054;  // two-sided 95% normal quantile
 
-struct Window {
-  std::vector<double> t, y;
-};
-
-// The camera frames inside the residual window.
-Window residual_window(const CraneRun& run) {
-  Window w;
-  for (std::size_t i = 0; i < run.camera_t.size(); ++i)
-    if (run.camera_t[i] >= run.window_start) {
-      w.t.push_back(run.camera_t[i]);
-      w.y.push_back(run.camera_swing[i]);
-    }
-  return w;
-}
-
 class Procedure {
  public:
   Procedure(const VirtualCrane& crane, std::uint64_t seed)
@@ -38,15 +23,7 @@ class Procedure {
         zv_(zv_shaper(mode_)), rate_(crane.rate_limit()) {
     // Step (1): an unshaped step of H, no dead-zone. Identify amplitude, frequency and damping.
     const CraneRun run = crane_.run(PiecewiseLinear::step(H_), 0.0, std::nullopt, rng_);
-    const Window w = residual_window(run);
-    unit_ = fit_damped_sinusoid(w.t, w.y, run.tf, mode_.wd(), mode_.sigma());
-    // Every ratio is relative to this move: refuse to go on when it is not a clear measurement.
-    if (!(unit_.amplitude > 20.0 * unit_.amplitude_sigma) || unit_.zeta < 0.0 ||
-        std::abs(unit_.wd / mode_.wd() - 1.0) > 0.1)
-      throw Error(fmt::format("the reference move's swing cannot be measured: amplitude {:.3g} +- {:.2g} m "
-                              "at {:.4g} Hz (zeta {:.3g}), expected ~{:.4g} Hz; raise H or K or lower the "
-                              "camera noise", unit_.amplitude, unit_.amplitude_sigma, unit_.wn / (2 * M_PI),
-                              unit_.zeta, mode_.freq_hz()));
+    unit_ = identify_reference(run, run.tf, mode_);
     unit_r_ = r_value(exact_output(RateLimiter(rate_), PiecewiseLinear::step(H_)), mode_).magnitude();
   }
 
@@ -58,19 +35,14 @@ class Procedure {
     if (E) d_m = d * (1.0 + *E);  // eq. (27)
     const PiecewiseLinear shaped = shape(PiecewiseLinear::step(H_), zv_);
     const CraneRun run = crane_.run(shaped, d, d_m, rng_);
-    const Window w = residual_window(run);
+    const CameraWindow w = residual_window(run);
     CraneTrial t;
     t.d_over_H = d / H_;
     t.E = E;
     t.fit = fit_amplitude(w.t, w.y, run.tf, unit_.wd, unit_.sigma);
-    const double A = t.fit.amplitude;
-    const double U = unit_.amplitude;
-    t.measured = A / U;
-    // Far from zero the amplitude is nearly Gaussian: 1.96 sigma. Near zero hypot(a, b) is
-    // Rayleigh-like and biased up, so use the radius of the 95% region of (a, b) itself,
-    // sqrt(chi2_2(0.95)) = 2.448 sigma along its worst direction, which covers whatever A is.
-    const double half = A >= 3.0 * t.fit.amplitude_sigma ? z95 * t.fit.amplitude_sigma : 2.4477 * t.fit.ab_sigma_max;
-    t.uncertainty = std::hypot(half / U, z95 * A * unit_.amplitude_sigma / (U * U));
+    const AmplitudeRatio ratio = amplitude_ratio(t.fit, unit_);
+    t.measured = ratio.value;
+    t.uncertainty = ratio.uncertainty;
     const double zeta = crane_.params().zeta;
     t.theory = E ? closed_form::zv_step_inverse_deadzone(H_, d, *E, zeta) / H_
                  : closed_form::zv_step_deadzone(H_, d, zeta) / H_;
@@ -89,6 +61,38 @@ class Procedure {
   double unit_r_ = 0.0;
 };
 }  // namespace
+
+CameraWindow residual_window(const CraneRun& run) {
+  CameraWindow w;
+  for (std::size_t i = 0; i < run.camera_t.size(); ++i)
+    if (run.camera_t[i] >= run.window_start) {
+      w.t.push_back(run.camera_t[i]);
+      w.y.push_back(run.camera_swing[i]);
+    }
+  return w;
+}
+
+SinusoidFit identify_reference(const CraneRun& run, double t_ref, const Mode& expected) {
+  const CameraWindow w = residual_window(run);
+  const SinusoidFit unit = fit_damped_sinusoid(w.t, w.y, t_ref, expected.wd(), expected.sigma());
+  // Every ratio is relative to this move: refuse to go on when it is not a clear measurement.
+  if (!(unit.amplitude > 20.0 * unit.amplitude_sigma) || unit.zeta < 0.0 || std::abs(unit.wd / expected.wd() - 1.0) > 0.1)
+    throw Error(fmt::format("the reference move's swing cannot be measured: amplitude {:.3g} +- {:.2g} m "
+                            "at {:.4g} Hz (zeta {:.3g}), expected ~{:.4g} Hz; raise H or K or lower the "
+                            "camera noise", unit.amplitude, unit.amplitude_sigma, unit.wn / (2 * M_PI),
+                            unit.zeta, expected.freq_hz()));
+  return unit;
+}
+
+AmplitudeRatio amplitude_ratio(const SinusoidFit& trial, const SinusoidFit& reference) {
+  const double A = trial.amplitude;
+  const double U = reference.amplitude;
+  // Far from zero the amplitude is nearly Gaussian: 1.96 sigma. Near zero hypot(a, b) is
+  // Rayleigh-like and biased up, so use the radius of the 95% region of (a, b) itself,
+  // sqrt(chi2_2(0.95)) = 2.448 sigma along its worst direction, which covers whatever A is.
+  const double half = A >= 3.0 * trial.amplitude_sigma ? z95 * trial.amplitude_sigma : 2.4477 * trial.ab_sigma_max;
+  return {A / U, std::hypot(half / U, z95 * A * reference.amplitude_sigma / (U * U))};
+}
 
 CraneExperiment deadzone_experiment(const VirtualCrane& crane, std::uint64_t seed, int points) {
   if (points < 2) throw Error("the dead-zone experiment needs at least 2 values of d");

@@ -50,7 +50,12 @@ TEST(RangeDesign, TheOptimumBeatsEveryDesignFrequencyOfABruteForceGrid) {
       best = std::min(best, worst);
     }
     EXPECT_LE(c.worst, best + 1e-4) << shaper_type_name(c.type);
-    EXPECT_GE(c.worst, best - 2e-3) << shaper_type_name(c.type);  // and it is a true maximum
+    // and it is a true maximum: V of the chosen design on a 20001-point grid of the range (V'' is
+    // O(10) here, so the grid misses a peak by at most ~10 (3e-5)^2 / 8: nothing at 1e-7)
+    const Shaper chosen = make_shaper(c.type, c.design, {0, 0.05, 0.0, 0.0});
+    double fine = 0.0;
+    for (int k = 0; k <= 20000; ++k) fine = std::max(fine, residual_vibration(chosen, Mode(lo + (hi - lo) * k / 20000.0, zeta)));
+    EXPECT_NEAR(c.worst, fine, 1e-7) << shaper_type_name(c.type);
     // The reported worst is V at the reported frequency, of the reported shaper.
     EXPECT_NEAR(residual_vibration(c.shaper, Mode(c.worst_wn, zeta)), c.worst, 1e-12) << shaper_type_name(c.type);
   }

@@ -348,6 +348,17 @@ TEST_F(Cli, SweepAndCraneWriteTheirFigureData) {
   EXPECT_EQ(c, again);  // reproducible for a seed
 }
 
+TEST_F(Cli, CraneHoistExperimentEndToEnd) {
+  const json h = run_json({"crane", "--experiment", "hoist", "--hoist-from", "4", "--hoist-to", "10", "--hoist-speed",
+                           "0.4", "--travel", "6", "--json"});
+  ASSERT_EQ(h.at("trials").size(), 4u);
+  EXPECT_EQ(h.at("hoist").at("from_m").get<double>(), 4.0);
+  EXPECT_EQ(h.at("hoist").at("profile"), "smooth");
+  EXPECT_NEAR(h.at("hoist").at("duration_s").get<double>(), 6.0 / 0.2, 1e-12);  // cycloid: mean = peak/2
+  EXPECT_GT(h["trials"][1].at("measured").get<double>(), 5.0 * h["trials"][2].at("measured").get<double>());
+  expect_usage_error({"crane", "--experiment", "hoist", "--hoist-profile", "jerky"}, "jerky");
+}
+
 TEST_F(Cli, ExtremeSamplingIsRefusedNotAttempted) {
   const std::string one = file("one.csv", "t,u\n0,1\n");
   const std::string out = path("o.csv");
@@ -426,4 +437,36 @@ TEST_F(Cli, SweepYourOwnMoveThroughAnyShaperAndDrive) {
   };
   for (const auto& [args, needle] : bad) expect_usage_error(args, needle);
   EXPECT_FALSE(fs::exists(path("x.csv")));
+}
+
+TEST_F(Cli, MoveReportsWhatTheDriveLosesAndTheInverseRestores) {
+  // 2 m at 0.3 m/s stepped, T = 5 s, ZV through d = 0.06: the levels H/2, H, H/2 each lose d, so
+  // the trolley covers H Tc - d (Tc + T/2) = 2 - 0.06 (20/3 + 2.5) = 1.45 m.
+  const double Tc = 2.0 / 0.3;
+  const json lossy = run_json({"move", "--freq", "0.2", "--distance", "2", "--speed", "0.3", "--deadzone", "0.06", "--json"});
+  EXPECT_NEAR(lossy.at("final_position").get<double>(), 2.0 - 0.06 * (Tc + 2.5), 1e-12);
+  EXPECT_NEAR(lossy.at("position_error").get<double>(), -0.06 * (Tc + 2.5), 1e-12);
+  EXPECT_NEAR(lossy.at("start_residual").get<double>(), 0.06, 1e-12);  // eq. (12), zeta = 0
+  EXPECT_NEAR(lossy.at("r_value").get<double>(), 2 * 0.06 * std::abs(std::cos(2 * pi * 0.2 * Tc / 2)), 1e-12);
+  EXPECT_NEAR(lossy.at("sway_amplitude").get<double>(), lossy.at("r_value").get<double>() / (2 * pi * 0.2), 1e-15);
+  const std::string csv = path("move.csv");
+  const json exact = run_json({"move", "--freq", "0.2", "--distance", "2", "--speed", "0.3", "--accel", "0.5",
+                               "--deadzone", "0.06", "--inverse", "0.06", "--out", csv, "--json"});
+  EXPECT_NEAR(exact.at("position_error").get<double>(), 0.0, 1e-12);
+  EXPECT_LE(exact.at("r_value").get<double>(), 1e-12);
+  const Table t = read_table(csv);
+  EXPECT_EQ(t.header, "t,command,shaped,velocity,position");
+  ASSERT_EQ(t.rows.size(), 2001u);
+  EXPECT_NEAR(t.rows.back()[4], 2.0, 1e-12);
+  for (const auto& r : t.rows) EXPECT_LE(std::abs(r[1]), 0.3 + 1e-15);
+
+  const std::vector<std::pair<std::vector<std::string>, std::string>> bad{
+      {{"move", "--freq", "0.2", "--distance", "2", "--speed", "0.05", "--deadzone", "0.06"}, "--speed 0.05 is inside the dead-zone"},
+      {{"move", "--freq", "0.2", "--distance", "0", "--speed", "0.3"}, "--distance"},
+      {{"move", "--freq", "0.2", "--distance", "2", "--speed", "-1"}, "--speed"},
+      {{"move", "--freq", "0.2", "--distance", "2", "--speed", "1", "--accel", "0"}, "--accel"},
+      {{"move", "--freq", "0.2", "--distance", "2", "--speed", "1", "--dt", "0.1"}, "--out"},
+      {{"move", "--distance", "2", "--speed", "1"}, "--freq"},
+  };
+  for (const auto& [args, needle] : bad) expect_usage_error(args, needle);
 }

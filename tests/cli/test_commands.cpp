@@ -21,6 +21,7 @@
 #include "commands/sweep.hpp"
 #if POSICAST_HAS_SIM
 #include "commands/crane.hpp"
+#include "commands/identify.hpp"
 #endif
 
 namespace posicast::cli {
@@ -226,7 +227,8 @@ TEST(Commands, ChoicesHaveTheirNames) {
   EXPECT_EQ(names(plant_kinds(), plant_name), (std::vector<std::string_view>{"crane", "oscillator"}));
 #if POSICAST_HAS_SIM
   EXPECT_EQ(names(crane_experiments(), crane_experiment_name),
-            (std::vector<std::string_view>{"deadzone", "mitigation", "trace"}));
+            (std::vector<std::string_view>{"deadzone", "mitigation", "trace", "hoist"}));
+  EXPECT_EQ(names(hoist_profiles(), hoist_profile_name), (std::vector<std::string_view>{"smooth", "linear"}));
 #endif
 }
 
@@ -283,6 +285,24 @@ TEST(Commands, CraneDeadzoneReportMeasuresEq12) {
   }
   EXPECT_TRUE(r.json.at("crane").at("drive_lag_s").is_null());
   EXPECT_NE(r.text.find("deadzone experiment, seed 1"), std::string::npos) << r.text;
+}
+
+TEST(Commands, CraneHoistReportRanksTheShapers) {
+  // 3 -> 12 m during a 9 m move: the ZV designed at 3 m leaves ~half the unshaped sway, the
+  // tracking ZV and the robust shaper a few percent at most (sim/test_hoist.cpp asserts the numbers).
+  CraneRequest req;
+  req.experiment = CraneExperimentKind::hoist;
+  req.out = scratch("hoist.csv").string();
+  const Report r = crane_report(req);
+  ASSERT_EQ(r.json.at("trials").size(), 4u);
+  const auto measured = [&](std::size_t i) { return r.json["trials"][i].at("measured").get<double>(); };
+  EXPECT_EQ(r.json["trials"][1].at("shaping"), "fixed_zv");
+  EXPECT_GT(measured(1), 0.3);
+  EXPECT_LT(measured(2), 0.03);
+  EXPECT_LT(measured(3), 0.05);
+  EXPECT_EQ(r.json.at("crane").at("final_cable_length_m").get<double>(), 12.0);
+  EXPECT_EQ(lines_of(*req.out).size(), 1u + 4u);
+  EXPECT_NE(r.text.find("hoist experiment, seed 1"), std::string::npos) << r.text;
 }
 
 TEST(Commands, CraneTraceNeedsAnOutputFile) {
@@ -373,6 +393,32 @@ TEST(Commands, AdviseReportIsTheMidpointForZv) {
   EXPECT_THROW(advise_report({Mode(2.0), ShaperType::zv, 1.0, 0.5, 0.2}), Error);
   EXPECT_THROW(advise_report({Mode(2.0), ShaperType::zv, 0.0, 0.1, 0.2}), Error);
 }
+
+#if POSICAST_HAS_SIM
+TEST(Commands, IdentifyReportFitsTheSignalColumnAndNamesTheFile) {
+  // 0.5 e^{-0.02 wn t} cos(wd t) at 50 Hz, f = 1.5 Hz, no noise: exact.
+  const fs::path p = scratch("identify.csv");
+  {
+    std::ofstream f(p);
+    f << "t,u,y\n";
+    const double wn = 2 * pi * 1.5, wd = wn * std::sqrt(1 - 0.02 * 0.02);
+    for (int k = 0; k < 1000; ++k)
+      f << k / 50.0 << "," << (k < 100 ? 1 : 0) << "," << 0.5 * std::exp(-0.02 * wn * k / 50.0) * std::cos(wd * k / 50.0) << "\n";
+  }
+  IdentifyRequest r{p.string(), CsvColumns{std::nullopt, {std::string("y")}}, std::string("u"), {}, {}, 0.5, 1};
+  const Report out = identify_report(r);
+  EXPECT_NEAR(out.json.at("freq").get<double>(), 1.5, 1e-5);  // the CSV's 6 digits
+  EXPECT_NEAR(out.json.at("zeta").get<double>(), 0.02, 1e-5);
+  EXPECT_DOUBLE_EQ(out.json.at("from").get<double>(), 2.5);  // the command's last change at 2 s, + 0.5
+  r.from = 19.9;  // 5 samples
+  try {
+    identify_report(r);
+    ADD_FAILURE() << "a window of 5 samples";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(p.string() + ": ", 0), 0u) << e.what();
+  }
+}
+#endif
 
 TEST(Commands, RenderRefusesNonFiniteJson) {
   Report r{{{"x", std::nan("")}}, "text\n"};

@@ -170,3 +170,29 @@ TEST_F(Csv, ColumnErrorsNameTheColumnAndTheHeader) {
   EXPECT_NE(error_of(write("numeric.csv", "0,1,2\n1,2,3\n")).find("numeric.csv:1:1: expected a header row"),
             std::string::npos);
 }
+
+TEST_F(Csv, AMultiRateLogSkipsRowsWithBlankValuesOnlyWhenAsked) {
+  const std::string p = write("multi.csv", "t,cmd,camera\n0,1,0.5\n0.01,1,\n0.02,1, \n0.033,0,0.25\n");
+  CsvColumns c{std::nullopt, {std::string("camera"), std::string("cmd")}, true};
+  const CsvLog log = read_log(p, c);
+  EXPECT_EQ(log.t, (std::vector<double>{0.0, 0.033}));
+  EXPECT_EQ(log.values[0], (std::vector<double>{0.5, 0.25}));
+  EXPECT_EQ(log.values[1], (std::vector<double>{1.0, 0.0}));
+  c.skip_empty = false;
+  EXPECT_THROW(read_log(p, c), Error);
+  // Skipped rows still keep time in order, and text is never a blank.
+  c.skip_empty = true;
+  const auto error = [&](const std::string& file) {
+    try {
+      read_log(file, c);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error(write("order.csv", "t,cmd,camera\n0,1,0.5\n0.02,1,\n0.01,1,0.2\n")).find("order.csv:4:1: t=0.01 is not after"),
+            std::string::npos);
+  EXPECT_NE(error(write("text.csv", "t,cmd,camera\n0,1,x\n")).find("text.csv:2:5: expected a finite number for camera"),
+            std::string::npos);
+  EXPECT_NE(error(write("none.csv", "t,cmd,camera\n0,1,\n")).find("no data rows"), std::string::npos);
+}

@@ -50,6 +50,9 @@ void factories_refuse_bad_parameters() {
   const Shaper zv = *design_zv(*Mode::make(1.0));
   expect_status(ShaperStream::make(zv, 0.0), Status::bad_dt, "shaper stream dt = 0");
   expect_status(ShaperStream::make(zv, 1e-12), Status::history_too_long, "shaper stream dt = 1e-12");
+  expect_status(TrackingShaperStream::make(zv, 0.01, 2.0, 1.0), Status::bad_wn, "tracking stream wn_min > wn_max");
+  expect_status(TrackingShaperStream::make(ShaperType::zv, 1.0, 0.01, 1.0, 2.0), Status::bad_zeta,
+                "tracking stream zeta = 1");
   expect_status(DeadZone::make(-1.0), Status::bad_deadzone_width, "dead-zone d = -1");
   expect_status(InverseDeadZone::make(nan), Status::bad_inverse_width, "inverse d_m = NaN");
   expect_status(InverseDeadZone::make(1e300), Status::bad_inverse_width, "inverse d_m = 1e300 (fuzz finding K2)");
@@ -109,9 +112,23 @@ void streams_give_the_papers_numbers() {
 }
 }  // namespace
 
+// A held command stays held, bit for bit, while the tracked frequency sweeps its range.
+void tracking_stream_holds_a_held_command() {
+  Expected<TrackingShaperStream> s = TrackingShaperStream::make(ShaperType::zvd, 0.02, 0.01, 0.5, 2.0);
+  expect(s.ok(), "tracking stream made");
+  if (!s) return;
+  bool held = true;
+  for (int k = 0; k < 4000; ++k) {
+    const double y = s->step(0.25, 0.5 + 1.5 * (k % 700) / 700.0);
+    if (k >= 1300) held = held && y == 0.25;  // after the longest delay, 2 pi/(0.5 wd) = 1257 samples
+  }
+  expect(held, "tracking stream: a held command held while wn varies");
+}
+
 int main() {
   factories_refuse_bad_parameters();
   streams_give_the_papers_numbers();
+  tracking_stream_holds_a_held_command();
   std::printf("%d passed, %d failed\n", passed, failed);
   return failed == 0 ? 0 : 1;
 }

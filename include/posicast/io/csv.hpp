@@ -32,6 +32,10 @@ struct Sample {
 struct CsvColumns {
   std::optional<std::string> time;
   std::vector<std::optional<std::string>> values{std::nullopt};
+  // A multi-rate log (a camera at 30 Hz in a 100 Hz log) leaves cells empty: with skip_empty a
+  // row with a blank value cell is skipped rather than refused (its time must still be a number
+  // and increase); text in a value cell is still an error.
+  bool skip_empty = false;
 };
 
 class CsvReader {
@@ -74,8 +78,11 @@ class CsvReader {
   std::vector<std::size_t> value_index_;
   std::vector<std::string> names_;        // time first
   std::vector<std::string_view> cells_;   // the current row's fields
+  bool skip_empty_ = false;
+  bool seen_t_ = false;                   // a row's time was read (last_t_ holds it)
   double last_t_ = 0.0;
   bool read_line();
+  bool read_row();
 };
 
 // Reads every row (at least one) of the time and the one value column. Throws as CsvReader does.

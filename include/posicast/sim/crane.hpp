@@ -3,8 +3,10 @@
 // the drive block NP of Fig. 6 (dead-zone d, then the drive's acceleration limit, then an optional
 // first-order lag), carrying a payload on a cable of length L as a nonlinear pendulum
 //   theta'' = -(g/L) sin(theta) - 2 zeta wn theta' - (a_trolley/L) cos(theta),  wn = sqrt(g/L),
-// whose linearization is eq. (15). A camera samples the hook's horizontal offset from the
-// trolley, L sin(theta), at a fixed rate with Gaussian noise.
+// whose linearization is eq. (15). Optionally the cable is hoisted during the move, L = L(t)
+// (the pendulum (P1) of sim/pendulum.hpp), and the payload hangs on rigging below a hook (the
+// double pendulum (P3)). A camera samples the payload's horizontal offset from the trolley,
+// L sin(theta) (l1 sin(theta1) + l2 sin(theta2) with a hook), at a fixed rate with Gaussian noise.
 // Contract: SI units (m, s, m/s); a VirtualCrane validates its CraneParams on construction
 // (Error naming the first bad one); run() is const and may run in several threads, each with its
 // own rng.
@@ -15,12 +17,30 @@
 
 #include "posicast/rt/mode.hpp"
 #include "posicast/sim/ode.hpp"
+#include "posicast/sim/pendulum.hpp"
 #include "posicast/analysis/piecewise_linear.hpp"
 
 namespace posicast {
 
+// How the hoist runs from its start to its end, s in [0, 1] of the hoist's time tau in [0, 1]:
+// linear s = tau (the cable speed jumps at both ends), smooth s = tau - sin(2 pi tau)/(2 pi)
+// (cycloidal: speed and acceleration 0 at both ends, the peak speed twice the mean).
+enum class HoistProfile : unsigned char { linear, smooth };
+
+// Cable length from CraneParams::cable_length at `start` to `to_length` at start + duration.
+struct Hoist {
+  double to_length = 12.0;  // m, in [0.05, 500]
+  double start = 0.0;       // s, >= 0
+  double duration = 36.0;   // s, > 0
+  HoistProfile profile = HoistProfile::smooth;
+};
+// The duration of a hoist from L1 to L2 whose peak cable speed is `speed` (m/s, > 0).
+double hoist_duration(double L1, double L2, double speed, HoistProfile profile);
+
 struct CraneParams {
-  double cable_length = 5.0;   // m: hook 5 m below the trolley, a 4.5 s sway period
+  double cable_length = 5.0;   // m: hook 5 m below the trolley, a 4.5 s sway period (at t = 0)
+  std::optional<Hoist> hoist;  // the cable hoisted during the run, if any
+  std::optional<Rigging> rigging;  // a double pendulum: the payload on rigging below the hook
   double gravity = 9.81;       // m/s^2
   double zeta = 0.01;          // the paper's crane (Sec. 3.2)
   double max_speed = 0.3;      // H, m/s
@@ -37,6 +57,7 @@ struct CraneRun {
   PiecewiseLinear command;       // velocity command into the drive (after shaper and inverse)
   PiecewiseLinear drive;         // after dead-zone and rate limit: the trolley velocity if no lag
   double tf = 0.0;               // when `drive` settles: the reference time of the residual
+  double settled = 0.0;          // when drive and hoist have both settled: max(tf, hoist end)
   double window_start = 0.0;
   std::vector<double> camera_t;  // every camera frame from t = 0 to the window's end
   std::vector<double> camera_swing;  // measured hook offset (m), noise included
@@ -47,16 +68,23 @@ struct CraneRun {
 // A crane whose parameters were checked: a VirtualCrane that exists can run.
 class VirtualCrane {
  public:
-  // Throws Error naming the first bad parameter (cable length in [0.05, 500] m, camera rate
-  // at most 1000 Hz, drive lag in [0.001, 100] s, the others positive or non-negative).
+  // Throws Error naming the first bad parameter (cable lengths, the hoist's and the rigging's, in
+  // [0.05, 500] m, camera rate at most 1000 Hz, drive lag in [0.001, 100] s, a rigging only with a
+  // smooth hoist, the others positive or non-negative).
   explicit VirtualCrane(CraneParams params);
   const CraneParams& params() const noexcept { return p_; }
-  const Mode& mode() const noexcept { return mode_; }  // the linearized sway: wn = sqrt(g/L), zeta
+  // The linearized sway at t = 0: wn = sqrt(g/L), zeta (with a rigging, the lower mode of (P4)).
+  const Mode& mode() const noexcept { return mode_; }
+  Mode mode_at(double L) const;  // the same at cable length L
+  CableLength cable(double t) const noexcept;  // L(t), L'(t), L''(t)
+  double final_length() const noexcept { return p_.hoist ? p_.hoist->to_length : p_.cable_length; }
+  double hoist_end() const noexcept { return p_.hoist ? p_.hoist->start + p_.hoist->duration : 0.0; }
   double rate_limit() const noexcept { return rate_; }  // H K / T (m/s^2), eq. (19)
 
   // One move: velocity command -> inverse dead-zone (d_m, if given) -> dead-zone d -> rate limit
   // -> lag -> pendulum, integrated with DormandPrince at params().ode tolerances; with trace_dt
-  // the true state is also recorded every trace_dt seconds.
+  // the true state is also recorded every trace_dt seconds. The residual window opens
+  // settle_margin (+ 10 lags) after `settled` and lasts window_periods of mode_at(final_length()).
   CraneRun run(const PiecewiseLinear& command, double d, std::optional<double> d_m,
                std::mt19937_64& rng, std::optional<double> trace_dt = std::nullopt) const;
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "posicast/sim/crane.hpp"
-#include "posicast/sim/fit.hpp"
+#include "posicast/identify/sinusoid_fit.hpp"
 #include "posicast/analysis/table.hpp"
 
 namespace posicast {
@@ -52,5 +52,23 @@ CraneExperiment mitigation_experiment(const VirtualCrane& crane, std::uint64_t s
 Table crane_trace(const VirtualCrane& crane, std::uint64_t seed, double d_over_H, double trace_dt = 0.01);
 
 Table trials_table(const CraneExperiment& experiment);  // d_over_H, E, measured, ...
+
+// The measurement every procedure shares (docs/crane.md, "Measurement").
+struct CameraWindow {
+  std::vector<double> t, y;
+};
+CameraWindow residual_window(const CraneRun& run);  // the camera frames from run.window_start on
+// Step (1): all five parameters of the reference move's residual, referred to t_ref. Throws Error
+// ("the reference move's swing cannot be measured...") below 20 sigma of amplitude, for a
+// negative damping or a frequency more than 10% from `expected`'s.
+SinusoidFit identify_reference(const CraneRun& run, double t_ref, const Mode& expected);
+// A trial's amplitude over the reference's, and the half-width of its 95% interval: 1.96 sigma
+// where the amplitude is >= 3 sigma, else the radius of the 95% region of (a, b), combined with
+// the reference's own 1.96 sigma.
+struct AmplitudeRatio {
+  double value = 0.0;
+  double uncertainty = 0.0;
+};
+AmplitudeRatio amplitude_ratio(const SinusoidFit& trial, const SinusoidFit& reference);
 
 }  // namespace posicast

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "posicast/rt/status.hpp"
-#include "posicast/sim/fit.hpp"
+#include "posicast/identify/sinusoid_fit.hpp"
 
 using namespace posicast;
 

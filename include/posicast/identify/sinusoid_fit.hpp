@@ -1,8 +1,10 @@
 #pragma once
-// Identification of a residual oscillation from measured samples: least-squares fit of
+// A residual oscillation of known rough frequency from measured samples: least-squares fit of
 //   y(t) = c + e^{-sigma (t - t_ref)} [a cos(wd (t - t_ref)) + b sin(wd (t - t_ref))],
 // reporting the amplitude hypot(a, b) at t_ref and 1-sigma uncertainties from the fit's
 // covariance s^2 (J^T J)^{-1}, s^2 = RSS / (N - parameters).
+// (Used by the crane procedures of sim/experiment.hpp; identify/mode_fit.hpp finds the frequency
+// itself and fits a drift too.)
 // Contract: t in s, strictly increasing, same length as y; rates in rad/s. Pure (allocates its
 // work); throws Error as stated per function.
 #include <cstddef>

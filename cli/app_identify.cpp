@@ -1,0 +1,47 @@
+// The identify subcommands: identify (modes of a logged free decay) and identify-drive (dead-zone
+// and rate limit of a logged drive), cli/commands/identify.hpp; only with posicast::identify.
+#include "commands/identify.hpp"
+#include "options.hpp"
+#include "subcommand.hpp"
+
+namespace posicast::cli {
+
+namespace {
+// --NAME-column COLUMN: a column of the log by its header name, needing `file`.
+void add_named_column(CLI::App& app, const std::string& flag, std::optional<std::string>& target, CLI::Option* file,
+                      const std::string& help) {
+  app.add_option(flag, target, help)->needs(file);
+}
+}  // namespace
+
+void add_identify_commands(CLI::App& app, Execution mode_) {
+  subcommand<IdentifyRequest>(app, mode_, "identify",
+      "natural frequency and damping (with uncertainties) of a logged free decay, e.g. a crane's sway",
+      [](CLI::App& sub, IdentifyRequest& r) {
+        auto* in = sub.add_option("--in", r.in, "CSV log (header, then rows: time, signal, ...)")->required();
+        add_columns(sub, r.columns, in);
+        add_named_column(sub, "--command-column", r.command_column, in,
+                         "the command's column: the window starts --settle s after its last change");
+        sub.add_option("--from", r.from, "start of the window, s (default: the log's, or after the command)")
+            ->transform(number(check::finite));
+        sub.add_option("--to", r.to, "end of the window, s (default: the log's)")->transform(number(check::finite));
+        sub.add_option("--settle", r.settle, "s after the command's last change before the free decay")
+            ->transform(number(check::non_negative))->capture_default_str();
+        sub.add_option("--modes", r.modes, "modes to fit: 1, or 2 (hook and payload of a double pendulum)")
+            ->check(CLI::Range(1, 2))->capture_default_str();
+      },
+      [](const IdentifyRequest& r) { return identify_report(r); });
+
+  subcommand<IdentifyDriveRequest>(app, mode_, "identify-drive",
+      "dead-zone widths and rate limit (with uncertainties) of a drive from its commanded and measured velocity",
+      [](CLI::App& sub, IdentifyDriveRequest& r) {
+        auto* in = sub.add_option("--in", r.in, "CSV log (header, then rows: time, command, velocity)")->required();
+        add_named_column(sub, "--time-column", r.time_column, in, "the time column (default: the first)");
+        add_named_column(sub, "--command-column", r.command_column, in, "the command column (default: the second)");
+        add_named_column(sub, "--velocity-column", r.velocity_column, in,
+                         "the measured velocity column (default: the third)");
+      },
+      [](const IdentifyDriveRequest& r) { return identify_drive_report(r); });
+}
+
+}  // namespace posicast::cli

@@ -1,0 +1,32 @@
+#pragma once
+// posicast identify: the natural frequency and damping (with their uncertainties) of a logged
+// free decay (identify/mode_fit.hpp), in a window given by --from/--to or found after the last
+// change of a command column (identify/window.hpp). posicast identify-drive: the dead-zone
+// widths and rate limit of a drive from its commanded and measured velocity
+// (identify/drive_fit.hpp). Errors about the data name the file.
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include "commands/report.hpp"
+
+namespace posicast::cli {
+
+struct IdentifyRequest {
+  std::string in;                              // CSV log
+  CsvColumns columns;                          // time and signal (default: the first two columns)
+  std::optional<std::string> command_column;   // with it, the window starts after the last change
+  std::optional<double> from, to;              // s; override the window's ends
+  double settle = 1.0;                         // s after the command's last change
+  std::size_t modes = 1;                       // 1 or 2
+};
+// Throws Error if from >= to, or (naming the file) if the log or the fit is refused.
+Report identify_report(const IdentifyRequest& request);
+
+struct IdentifyDriveRequest {
+  std::string in;
+  std::optional<std::string> time_column, command_column, velocity_column;  // default: columns 1, 2, 3
+};
+Report identify_drive_report(const IdentifyDriveRequest& request);
+
+}  // namespace posicast::cli

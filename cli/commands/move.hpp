@@ -1,0 +1,24 @@
+#pragma once
+// posicast move: a point-to-point move from rest to rest (accelerate, cruise, stop), shaped and
+// through the drive (analysis/move.hpp): the residual sway of the whole move with its start and
+// stop parts, and where the trolley stops against the distance asked for.
+#include <optional>
+#include <string>
+
+#include "commands/report.hpp"
+
+namespace posicast::cli {
+
+struct MoveRequest {
+  Mode mode{1.0};
+  ShaperSpec shaper{ShaperType::zv};  // designed for `mode` unless its modes say otherwise
+  DriveRequest drive;
+  PointToPoint p2p;
+  std::optional<std::string> out;  // CSV of the profile: t, command, shaped, velocity, position
+  std::optional<double> dt;        // its step; default: 2001 rows up to the settle time + 2 periods
+};
+// Throws Error on a move the speed cannot make through the drive (a speed inside the dead-zone,
+// a drive that never returns to rest), or as rest_to_rest does.
+Report move_report(const MoveRequest& request);
+
+}  // namespace posicast::cli

@@ -1,0 +1,100 @@
+#pragma once
+// A real-time shaper that follows a mode whose frequency changes while it runs: a crane that
+// hoists (wn = sqrt(g/L(t))), a robot arm whose inertia changes with its pose.
+//
+// Every family designed at a fixed zeta scales with the period: the shaper for wn has the
+// amplitudes A_i of the one for wn = 1 rad/s (they depend on zeta only) at the times t_i/wn.
+// So the stream is built from the unit-frequency shaper {A_i, psi_i} (psi_i = t_i at wn = 1: the
+// phase wn*t of impulse i) and fed wn with every sample. Impulse i is applied where the mode's
+// accumulated phase since it equals psi_i:
+//     y_k = G u_k + sum_i A_i (u(t_k - tau_i) - u_k),   integral_{t_k - tau_i}^{t_k} wn dt = psi_i,  (T1)
+// G = sum A_i (1 for every designed family). At constant wn, tau_i = t_i/wn: the ordinary shaper,
+// as ShaperStream with GridPlacement::split realizes it: the same taps, the outputs equal to
+// rounding, |dy| <= 8 eps n max|u| for delays of n samples (tests/rt/test_tracking_stream.cpp;
+// measured 3.6e-14 max|u| at n = 241). While wn varies,
+// (T1) keeps the phase of the mode between the impulses right (a slowly varying oscillator's
+// phase is the integral of its frequency), where the naive tau_i = t_i/wn(t_k) would be off by
+// about wn' tau^2/2 rad. The phase is accumulated exactly, in integers of 2^-56 rad per sample
+// (wn dt rounded once per sample), so it does not drift however long the stream runs.
+// u(t) between samples is the linear interpolation of the held samples (split placement).
+//
+// "Without jumps": y_k is G u_k plus a weighted sum of differences of past inputs; for a held
+// input every difference is exactly 0, so a held command gives exactly (bit for bit) G times
+// itself however wn moves; with A_i >= 0 and G = 1 (ZV, ZVD, ZVDD, MZV, EI, SI) y_k is a convex
+// combination of the inputs of the last max delay, so it never leaves their range. A change of
+// wn moves each delay continuously (linear in the accumulated phase), never by a jump.
+//
+// Contract: dt > 0 s; wn_min <= wn_max valid natural frequencies (rad/s), wn_max dt <= pi
+// (Status::bad_dt); a wn outside [wn_min, wn_max] is clamped to it, a NaN wn holds the previous
+// one, and either is counted (clamped_samples()): the caller decides whether that is an error.
+// Construction allocates the history (a power of two above the longest delay psi_max/(wn_min dt)
+// samples, a double and a 64-bit phase each), at most max_history_bytes (Status::history_too_long,
+// before anything is allocated). step() and reset() are noexcept and allocation-free; step() costs
+// O(taps) when wn changes by a small fraction per sample (each tap's delay moves by one sample
+// at most), O(taps (1 + wn_max/wn_min)) in the worst case (wn jumping across its whole range).
+// One stream per thread.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "posicast/rt/shaper.hpp"
+#include "posicast/rt/status.hpp"
+
+namespace posicast {
+
+class TrackingShaperStream {
+ public:
+  static constexpr std::size_t max_history_bytes = std::size_t{256} << 20;
+
+  // From the shaper designed at wn = 1 rad/s (its times are the phases psi_i, rad). Status::bad_dt,
+  // bad_wn (wn_min or wn_max invalid, or wn_min > wn_max), history_too_long (also for a phase
+  // psi_i beyond 240 rad, 38 periods: every family but the widest SI bands).
+  static Expected<TrackingShaperStream> make(const Shaper& unit, double dt, double wn_min, double wn_max);
+  // The family designed at Mode(1, zeta) (design_shaper), then as above; the family's Status.
+  static Expected<TrackingShaperStream> make(ShaperType family, double zeta, double dt, double wn_min,
+                                             double wn_max, const ShaperDesign& design = {});
+#if defined(__cpp_exceptions)
+  TrackingShaperStream(ShaperType family, double zeta, double dt, double wn_min, double wn_max,
+                       const ShaperDesign& design = {})
+      : TrackingShaperStream(make(family, zeta, dt, wn_min, wn_max, design).value()) {}
+#endif
+
+  // Feeds u_k (held over [t_k, t_k + dt)) with the mode's natural frequency wn_k (rad/s) over
+  // (t_{k-1}, t_k], and returns the shaped y_k of (T1). Before the first sample since construction
+  // or reset() the input is 0 and the mode at the first sample's frequency.
+  double step(double u, double wn) noexcept;
+  void reset() noexcept;  // back to rest: O(history)
+
+  const Shaper& unit() const noexcept { return unit_; }
+  double dt() const noexcept { return dt_; }
+  double wn_min() const noexcept { return wn_min_; }
+  double wn_max() const noexcept { return wn_max_; }
+  std::size_t clamped_samples() const noexcept { return clamped_; }  // since construction or reset()
+  std::size_t history_samples() const noexcept { return size_; }
+  // The delay of each delayed impulse (t_i > 0 in unit()) at the last step, s (0 before any).
+  std::size_t taps() const noexcept { return psi_.size(); }
+  double delay(std::size_t tap) const noexcept { return delay_[tap]; }
+
+ private:
+  TrackingShaperStream(Shaper unit, double dt, double wn_min, double wn_max, std::size_t size);
+  std::uint64_t back(std::size_t offset) const noexcept { return phase_[(head_ - offset) & (size_ - 1)]; }
+  double input(std::size_t offset) const noexcept { return u_[(head_ - offset) & (size_ - 1)]; }
+
+  Shaper unit_;
+  double dt_, wn_min_, wn_max_;
+  double gain_;                       // G = sum of A_i
+  double scale_;                      // dt 2^56: wn -> phase increment per sample
+  std::vector<std::uint64_t> psi_;    // phase of each delayed impulse, 2^-56 rad
+  std::vector<double> amp_;           // its amplitude A_i
+  std::vector<std::size_t> lo_;       // its whole samples of delay at the last step
+  std::vector<double> delay_;         // its delay at the last step, s
+  std::size_t size_;                  // a power of two above the longest delay
+  std::vector<double> u_;             // the last size_ inputs, circular
+  std::vector<std::uint64_t> phase_;  // accumulated phase at each of them (wraps: differences are exact)
+  std::size_t head_ = 0;
+  std::size_t seen_ = 0;              // samples since reset, at most size_ - 1
+  double last_wn_ = 0.0;
+  std::size_t clamped_ = 0;
+};
+
+}  // namespace posicast
