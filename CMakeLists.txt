@@ -94,7 +94,7 @@ if(NOT POSICAST_RT_ONLY)
       PUBLIC posicast::analysis PRIVATE fmt::fmt Eigen3::Eigen)
     posicast_layer(sim
       SOURCES src/sim/ode.cpp src/sim/pendulum.cpp src/sim/crane.cpp src/sim/experiment.cpp
-              src/sim/experiment_hoist.cpp
+              src/sim/experiment_hoist.cpp src/sim/experiment_machine.cpp
       PUBLIC posicast::identify PRIVATE fmt::fmt Eigen3::Eigen)
     list(APPEND POSICAST_COMPONENTS identify sim)
   endif()

@@ -6,10 +6,13 @@
 namespace posicast::cli {
 
 void add_crane_commands(CLI::App& app, Execution mode_) {
-  subcommand<CraneRequest>(app, mode_, "crane", "run the paper's experiments on the virtual 10-ton bridge crane",
-      [](CLI::App& sub, CraneRequest& r) {
+  struct CraneOpts { CraneRequest r; std::optional<std::vector<Impulse>> impulses; };
+  subcommand<CraneOpts>(app, mode_, "crane", "run the paper's experiments on the virtual 10-ton bridge crane",
+      [](CLI::App& sub, CraneOpts& o) {
+        CraneRequest& r = o.r;
         add_choice(sub, "--experiment", r.experiment, crane_experiments(), crane_experiment_name,
-                   "deadzone (Fig. 11), mitigation (Fig. 16), trace (Fig. 10) or hoist (a move while hoisting)")
+                   "deadzone (Fig. 11), mitigation (Fig. 16), trace (Fig. 10: one move, traced), hoist (a move while "
+                   "hoisting) or log (a working session's log: t, command, velocity, sway)")
             ->required();
         sub.add_option("--seed", r.seed, "seed of the camera noise")->transform(count(0))->capture_default_str();
         sub.add_option("--out", r.out, "CSV of the trials (or of the trace)");
@@ -27,6 +30,11 @@ void add_crane_commands(CLI::App& app, Execution mode_) {
             ->capture_default_str();
         sub.add_option("--d-over-H", r.d_over_H, "dead-zone of the trace experiment, fraction of H")
             ->transform(number(check::non_negative))->capture_default_str();
+        add_impulses(sub, o.impulses, "trace: the move's shaper as impulses T:A,... (default: the crane's ZV; "
+                                                  "0:1 for none)");
+        sub.add_option("--inverse", r.inverse, "trace: inverse dead-zone d_m (m/s)")->transform(number(check::width));
+        sub.add_option("--holds", r.holds, "log: the number of held commands before the last step")
+            ->check(CLI::Range(1, 10000))->capture_default_str();
         sub.add_option("--points", r.points, "number of d values of the deadzone experiment")
             ->check(CLI::Range(2, 1000))->capture_default_str();
         HoistRequest& h = r.hoist;  // the hoist experiment
@@ -47,7 +55,17 @@ void add_crane_commands(CLI::App& app, Execution mode_) {
         sub.add_option("--vtol", r.move.vtol, "hoist: the robust shaper's tolerable vibration over the range")
             ->transform(number(check::vibration_fraction))->capture_default_str();
       },
-      [](const CraneRequest& r) { return crane_report(r); });
+      [](const CraneOpts& o) {
+        CraneRequest r = o.r;
+        const bool trace = r.experiment == CraneExperimentKind::trace;
+        if (o.impulses && !trace) throw Error("--impulses is for the trace experiment");
+        if (r.inverse && !trace) throw Error("--inverse is for the trace experiment");
+        if (o.impulses) {
+          r.shaper = ShaperSpec(ShaperType::custom);
+          r.shaper->impulses = *o.impulses;
+        }
+        return crane_report(r);
+      });
 }
 
 }  // namespace posicast::cli

@@ -108,6 +108,16 @@ std::optional<std::pair<double, double>> parse_range(std::string_view text) {
 }
 }  // namespace
 
+CLI::Option* add_impulses(CLI::App& app, std::optional<std::vector<Impulse>>& target, const std::string& help) {
+  return app.add_option_function<std::string>("--impulses", [&target](const std::string& s) { target = parse_impulses(s); }, help)
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            if (parse_impulses(text)) return {};
+            return fmt::format("expected impulses T:A,T:A,... (times >= 0 s, finite amplitudes), got '{}'", echo(text));
+          },
+          "T:A,..."));
+}
+
 CLI::Option* add_range(CLI::App& app, const std::string& flag, std::optional<std::pair<double, double>>& target,
                        bool (*ok)(double, double), const std::string& expected, const std::string& help) {
   return app
@@ -141,16 +151,8 @@ void ShaperOptions::add(CLI::App& app, bool design_modes) {
             "frequency ratios with 0 < LO < HI", "si: the band LO:HI of frequency ratios w/w_design where V <= vtol");
   if (design_modes)
     add_modes(app, "design-", "the shaper's design ", design_freq, design_wn, design_zeta, true);
-  auto* given = app.add_option_function<std::string>(
-                       "--impulses", [this](const std::string& s) { impulses = parse_impulses(s); },
-                       "a shaper given by its impulses T:A,T:A,... (times in s >= 0, amplitudes), instead of a family")
-                    ->check(CLI::Validator(
-                        [](std::string& text) -> std::string {
-                          if (parse_impulses(text)) return {};
-                          return fmt::format("expected impulses T:A,T:A,... (times >= 0 s, finite amplitudes), got '{}'",
-                                             echo(text));
-                        },
-                        "T:A,..."));
+  auto* given = add_impulses(app, impulses, "a shaper given by its impulses T:A,T:A,... (times in s >= 0, amplitudes), "
+                                            "instead of a family");
   for (const char* other : {"--shaper", "--type", "--order", "--vtol", "--band", "--design-freq", "--design-wn", "--design-zeta"})
     if (CLI::Option* o = app.get_option_no_throw(other)) given->excludes(o);
 }

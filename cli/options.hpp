@@ -25,6 +25,9 @@ CLI::Validator count(std::uint64_t lo);
 CLI::Option* add_range(CLI::App& app, const std::string& flag, std::optional<std::pair<double, double>>& target,
                        bool (*ok)(double, double), const std::string& expected, const std::string& help);
 
+// --impulses T:A,T:A,...: a shaper given by its impulses (times >= 0 s, finite amplitudes).
+CLI::Option* add_impulses(CLI::App& app, std::optional<std::vector<Impulse>>& target, const std::string& help);
+
 // --freq | --wn, --zeta. With `repeatable`, --freq (or --wn) may be given once per mode, and --zeta
 // once for all of them or once per mode.
 struct ModeOptions {

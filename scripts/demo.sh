@@ -32,6 +32,36 @@ step "virtual crane, Sec. 3.2 procedure (Fig. 11): 11 dead-zone widths"
 "$exe" crane --experiment deadzone --seed 1 --out "$out/fig11.csv" --json > "$out/summary.json"
 step "virtual crane, Sec. 4.2 procedure (Fig. 16): 10 widths x 8 estimate errors"
 "$exe" crane --experiment mitigation --seed 2 --out "$out/fig16.csv" --json > "$out/mitigation.json"
+# "Your machine": the procedure a user follows on a real crane, here on a virtual one whose cable
+# length (6.4 m), damping (0.012) and dead-zone (15 % of H) the procedure does not know: only the
+# logs reach the commands, and every choice below comes from what they said.
+m="$out/machine"
+mkdir -p "$m"
+jget() { /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])' "$1" "$2"; }
+crane=(--cable-length 6.4 --zeta 0.012 --d-over-H 0.15)
+step "your machine: a logged working session (t, command, velocity, sway at 30 Hz)"
+"$exe" crane --experiment log "${crane[@]}" --seed 5 --out "$m/log.csv" | sed 's/^/         /'
+step "your machine: identify the sway mode and the drive from the log"
+"$exe" identify --in "$m/log.csv" --column sway --command-column command | sed 's/^/         /'
+"$exe" identify --in "$m/log.csv" --column sway --command-column command --json > "$m/identify.json"
+"$exe" identify-drive --in "$m/log.csv" --command-column command --velocity-column velocity | sed 's/^/         /'
+"$exe" identify-drive --in "$m/log.csv" --command-column command --velocity-column velocity --json > "$m/drive.json"
+zeta=$(jget "$m/identify.json" zeta)
+d=$(jget "$m/drive.json" deadzone)
+step "your machine: design for the hoisting range 3 to 12 m (zeta $zeta, dead-zone $d)"
+"$exe" design --length-range 3:12 --zeta "$zeta" --deadzone "$d" --step 0.3 --json > "$m/design.json"
+"$exe" design --length-range 3:12 --zeta "$zeta" --deadzone "$d" --step 0.3 | sed 's/^/         /'
+impulses=$(/usr/bin/python3 -c 'import json,sys; print(",".join("%r:%r" % (p["t"], p["a"]) for p in json.load(open(sys.argv[1]))["impulses"]))' "$m/design.json")
+step "your machine: the move before (unshaped) and after (the chosen shaper, then with the inverse dead-zone)"
+"$exe" crane --experiment trace "${crane[@]}" --impulses 0:1 --out "$m/before.csv" --json > "$m/before.json"
+"$exe" crane --experiment trace "${crane[@]}" --impulses "$impulses" --out "$m/shaped.csv" --json > "$m/shaped.json"
+"$exe" crane --experiment trace "${crane[@]}" --impulses "$impulses" --inverse "$d" --out "$m/after.csv" --json > "$m/after.json"
+for run in before shaped after; do
+  printf '         %-7s residual swing %s m\n' "$run" "$(jget "$m/$run.json" residual_m)"
+done
+step "your machine: the same move while hoisting 3 -> 12 m (fixed ZV, length-tracking ZV, the robust shaper)"
+"$exe" crane --experiment hoist --json > "$m/hoist.json"
+"$exe" crane --experiment hoist | sed 's/^/         /'
 step "figures"
 /usr/bin/python3 "$here/figures.py" "$out" | sed 's/^/         /'
 step "report"

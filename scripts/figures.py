@@ -13,6 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+import machine  # noqa: E402
 from outdir import load_summary, outdir_from, read_columns  # noqa: E402
 
 R_LABEL = "|R|/H (normalized)"
@@ -367,6 +368,15 @@ FIGURES = [("fig4", fig4), ("fig9a", fig9a), ("fig9b", fig9b), ("fig10", fig10),
            ("families_sensitivity", families_sensitivity), ("families_deadzone", families_deadzone),
            ("error_map", error_map)]
 
+def save(fig, outdir, name, tight=True):
+    if tight:
+        fig.tight_layout()
+    base = os.path.join(outdir, name)
+    fig.savefig(base + ".png", dpi=150)
+    fig.savefig(base + ".svg")
+    plt.close(fig)
+    print(f"{name}: wrote {base}.png and {base}.svg")
+
 def main(argv):
     outdir = outdir_from(argv, "figures.py")
     if outdir is None:
@@ -381,17 +391,18 @@ def main(argv):
         try:
             c = read_csv(path)
             fig = func(c, summary)
-            if name not in ("fig9a", "error_map"):
-                fig.tight_layout()
-            base = os.path.join(outdir, name)
-            fig.savefig(base + ".png", dpi=150)
-            fig.savefig(base + ".svg")
-            plt.close(fig)
-            print(f"{name}: wrote {base}.png and {base}.svg")
+            save(fig, outdir, name, tight=name not in ("fig9a", "error_map"))
         except Exception as e:  # one bad file must not stop the other figures
             failed += 1
             print(f"{name}: FAILED ({type(e).__name__}: {e})", file=sys.stderr)
             plt.close("all")
+    try:  # the "your machine" part, when the demo ran it
+        for name, fig in machine.figures(outdir, plt):
+            save(fig, outdir, name)
+    except Exception as e:
+        failed += 1
+        print(f"machine: FAILED ({type(e).__name__}: {e})", file=sys.stderr)
+        plt.close("all")
     return 1 if failed else 0
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ import math
 import os
 import sys
 
+import machine
 from outdir import load_summary, outdir_from, read_columns
 
 PAPER = ("Sorensen, Cross, Singhose and Prakash, <i>Vibration Analysis and Mitigation of "
@@ -283,6 +284,7 @@ def page(outdir, summary, rows):
                      + "</tr>")
     parts.append("</table>")
     parts.append(families_html(families_table(outdir)))
+    parts.append(machine.section_html(outdir))
     parts.append("</body></html>\n")
     return "\n".join(parts)
 

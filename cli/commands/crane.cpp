@@ -28,7 +28,8 @@ nlohmann::json crane_json(const VirtualCrane& crane) {
 
 std::span<const CraneExperimentKind> crane_experiments() noexcept {
   static constexpr CraneExperimentKind kinds[] = {CraneExperimentKind::deadzone, CraneExperimentKind::mitigation,
-                                                  CraneExperimentKind::trace, CraneExperimentKind::hoist};
+                                                  CraneExperimentKind::trace, CraneExperimentKind::hoist,
+                                                  CraneExperimentKind::log};
   return kinds;
 }
 
@@ -51,6 +52,7 @@ std::string_view crane_experiment_name(CraneExperimentKind kind) noexcept {
     case CraneExperimentKind::mitigation: return "mitigation";
     case CraneExperimentKind::trace: return "trace";
     case CraneExperimentKind::hoist: return "hoist";
+    case CraneExperimentKind::log: return "log";
   }
   return "?";
 }
@@ -106,10 +108,24 @@ Report crane_report(const CraneRequest& r) {
   Report rep;
   if (r.experiment == CraneExperimentKind::trace) {
     if (!r.out) throw Error("--out FILE is required for the trace experiment");
-    const Table t = crane_trace(crane, r.seed, r.d_over_H);
+    const std::optional<Shaper> shaper = r.shaper ? std::optional(make_shaper(*r.shaper, crane.mode())) : std::nullopt;
+    const CraneTrace t = trace_move(crane, r.seed, r.d_over_H, shaper, r.inverse);
+    write_csv(t.table, *r.out);
+    const SinusoidFit& f = t.residual;
+    rep.json = {{"experiment", "trace"}, {"out", *r.out}, {"rows", t.table.rows.size()},
+                {"shaper", shaper_type_name(r.shaper ? r.shaper->type : ShaperType::zv)}, {"inverse", to_json(r.inverse)},
+                {"residual_m", f.amplitude}, {"residual_sigma_m", f.amplitude_sigma}};
+    rep.text = fmt::format("trace: {} rows to {}; residual swing {:.4g} m +- {:.2g} (1 sigma, camera window)\n",
+                           t.table.rows.size(), *r.out, f.amplitude, f.amplitude_sigma);
+    return rep;
+  }
+  if (r.experiment == CraneExperimentKind::log) {
+    if (!r.out) throw Error("--out FILE is required for the log experiment");
+    const Table t = machine_log(crane, r.seed, r.d_over_H, r.holds);
     write_csv(t, *r.out);
-    rep.json = {{"experiment", "trace"}, {"out", *r.out}, {"rows", t.rows.size()}};
-    rep.text = fmt::format("trace: {} rows to {}\n", t.rows.size(), *r.out);
+    rep.json = {{"experiment", "log"}, {"out", *r.out}, {"rows", t.rows.size()}, {"crane", crane_json(crane)}};
+    rep.text = fmt::format("log: {} rows (t, command, velocity, sway at {:g} Hz) to {}\n", t.rows.size(),
+                           r.crane.camera_hz, *r.out);
     return rep;
   }
   const bool deadzone = r.experiment == CraneExperimentKind::deadzone;

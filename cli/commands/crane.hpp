@@ -8,11 +8,12 @@
 
 #include "commands/report.hpp"
 #include "posicast/sim/experiment_hoist.hpp"
+#include "posicast/sim/experiment_machine.hpp"
 
 namespace posicast::cli {
 
-enum class CraneExperimentKind : unsigned char { deadzone, mitigation, trace, hoist };
-std::span<const CraneExperimentKind> crane_experiments() noexcept;  // deadzone, mitigation, trace, hoist
+enum class CraneExperimentKind : unsigned char { deadzone, mitigation, trace, hoist, log };
+std::span<const CraneExperimentKind> crane_experiments() noexcept;  // deadzone, mitigation, trace, hoist, log
 std::string_view crane_experiment_name(CraneExperimentKind kind) noexcept;
 std::span<const HoistProfile> hoist_profiles() noexcept;  // smooth, linear
 std::string_view hoist_profile_name(HoistProfile profile) noexcept;
@@ -34,6 +35,10 @@ struct CraneRequest {
   int points = 11;         // d values of the dead-zone experiment
   HoistRequest hoist;      // the hoist experiment's cable (it replaces crane.cable_length)
   HoistMove move;          // and its move
+  // The trace's shaper (none: the ZV of the crane's mode) and inverse dead-zone d_m (m/s).
+  std::optional<ShaperSpec> shaper;
+  std::optional<double> inverse;
+  int holds = 12;          // the log's held commands
 };
 Report crane_report(const CraneRequest& request);
 

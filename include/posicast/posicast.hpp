@@ -33,4 +33,6 @@
 #include "posicast/sim/ode.hpp"
 #include "posicast/sim/crane.hpp"
 #include "posicast/sim/experiment.hpp"
+#include "posicast/sim/experiment_hoist.hpp"
+#include "posicast/sim/experiment_machine.hpp"
 #endif

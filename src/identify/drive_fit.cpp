@@ -168,6 +168,9 @@ Step re_estimate(const Log& g, const Params& p, double noise) {
   }
   s.ramps = kept.size();
   s.p = {s.pos.value, s.neg.value, sxx > 0.0 ? sxy / sxx : p.rate};
+  if (!(s.p.rate > 0.0) || !std::isfinite(s.p.rate))  // ramps that do not rise: no rate-limited drive
+    throw Error(fmt::format("the transitions do not fit a rate-limited drive (their slope comes out {:.3g}): "
+                            "no information on the rate limit", s.p.rate));
   double ss = 0.0;
   for (const Kept& k : kept)
     for (std::size_t i = k.b; i < k.e; ++i) {

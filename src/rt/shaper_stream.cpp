@@ -7,10 +7,21 @@
 
 namespace posicast {
 
+namespace {
+void set_lanes(detail::Vec2& v, double lane0, double lane1) noexcept {
+#if POSICAST_PAIRED_TAPS
+  v = detail::Vec2{lane0, lane1};
+#else
+  v.lane[0] = lane0;
+  v.lane[1] = lane1;
+#endif
+}
+}  // namespace
+
 Expected<ShaperStream::Taps> ShaperStream::realize(const Shaper& shaper, double dt, GridPlacement placement) {
   Expected<Shaper> grid = shaper.on_grid(dt, placement);
   if (!grid) return {grid.status(), grid.got()};
-  Taps taps{*std::move(grid), dt, 0.0, {}, {}};
+  Taps taps{*std::move(grid), dt, 0.0, {}, {}, {}, {}, {}};
   for (const auto& p : taps.realized.impulses()) {
     const auto d = static_cast<std::size_t>(std::llround(p.t / dt));
     if (d == 0) {
@@ -22,6 +33,27 @@ Expected<ShaperStream::Taps> ShaperStream::realize(const Shaper& shaper, double 
   }
   const std::size_t longest = taps.delay.empty() ? 0 : taps.delay.back();
   if (2 * std::bit_ceil(longest + 1) * sizeof(double) > max_history_bytes) return {Status::history_too_long, dt};
+  // The summation order (detail::delayed_sum): the adjacent pairs (d, d + 1), greedily from the
+  // shortest delay (a run d, d + 1, d + 2 pairs its first two), then the single taps.
+  const std::size_t n = taps.delay.size();
+  std::vector<std::size_t> single;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i + 1 < n && taps.delay[i + 1] == taps.delay[i] + 1) {
+      taps.sum_delay.insert(taps.sum_delay.end(), {taps.delay[i], taps.delay[i + 1]});
+      taps.sum_gain.insert(taps.sum_gain.end(), {taps.gain[i], taps.gain[i + 1]});
+      detail::TapPair p{};
+      set_lanes(p.gain, taps.gain[i + 1], taps.gain[i]);
+      p.offset = -static_cast<std::ptrdiff_t>(taps.delay[i + 1]);
+      taps.pairs.push_back(p);
+      ++i;
+    } else {
+      single.push_back(i);
+    }
+  }
+  for (std::size_t i : single) {
+    taps.sum_delay.push_back(taps.delay[i]);
+    taps.sum_gain.push_back(taps.gain[i]);
+  }
   return taps;
 }
 
@@ -33,7 +65,7 @@ Expected<ShaperStream> ShaperStream::make(const Shaper& shaper, double dt, GridP
 
 namespace {
 // y[k] = lead in[k] + sum_i g[i] in[k - d[i]] for k in [k0, k1), all k - d[i] >= 0, summed as
-// step() sums (detail::delayed_sum). One pass for up to kUnrolledTaps delayed taps (each output
+// step() sums (detail::delayed_sum, over Taps::sum_delay). One pass for up to kUnrolledTaps delayed taps (each output
 // written once); more taps accumulate tap by tap over cache-sized chunks, the even taps into out
 // and the odd ones into a scratch chunk, in delayed_sum's order. Cloned for AVX2 so that x86
 // machines that have it use it, chosen at run time.
@@ -97,7 +129,7 @@ void ShaperStream::process(const double* in, double* out, std::size_t n) noexcep
     return;
   }
   for (std::size_t k = 0; k < head; ++k) out[k] = step(in[k]);
-  fir(in, out, head, n, taps_.lead, taps_.delay.data(), taps_.gain.data(), taps_.delay.size());
+  fir(in, out, head, n, taps_.lead, taps_.sum_delay.data(), taps_.sum_gain.data(), taps_.sum_delay.size());
   // Leave the history as step() would have: the last max_delay + 1 inputs, in order.
   const std::size_t keep = std::min(n - head, max_delay + 1);
   for (std::size_t k = n - keep; k < n; ++k) push(in[k]);

@@ -117,25 +117,6 @@ CraneExperiment mitigation_experiment(const VirtualCrane& crane, std::uint64_t s
   return ex;
 }
 
-Table crane_trace(const VirtualCrane& crane, std::uint64_t seed, double d_over_H, double trace_dt) {
-  require(check::non_negative(d_over_H), "d/H");
-  require(check::positive(trace_dt), "trace step");
-  std::mt19937_64 rng(seed);
-  const double H = crane.params().max_speed;
-  const PiecewiseLinear shaped = shape(PiecewiseLinear::step(H), zv_shaper(crane.mode()));
-  const CraneRun run = crane.run(shaped, d_over_H * H, std::nullopt, rng, trace_dt);
-  Table t{{"t", "d_over_H", "command", "trolley_velocity", "swing", "swing_measured"}, {}};
-  std::size_t cam = 0;
-  for (std::size_t i = 0; i < run.trace_t.size(); ++i) {
-    const double ti = run.trace_t[i];
-    Cell measured;  // the camera frame falling in this trace step, if any
-    while (cam < run.camera_t.size() && run.camera_t[cam] < ti - 0.5 * trace_dt) ++cam;
-    if (cam < run.camera_t.size() && run.camera_t[cam] < ti + 0.5 * trace_dt) measured = run.camera_swing[cam];
-    t.add({ti, d_over_H, shaped(ti), run.trace_trolley_velocity[i], run.trace_swing[i], measured});
-  }
-  return t;
-}
-
 Table trials_table(const CraneExperiment& ex) {
   Table t{{"d_over_H", "E", "measured", "uncertainty", "theory", "theory_linear"}, {}};
   for (const auto& r : ex.trials) {

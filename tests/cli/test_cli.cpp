@@ -470,3 +470,21 @@ TEST_F(Cli, MoveReportsWhatTheDriveLosesAndTheInverseRestores) {
   };
   for (const auto& [args, needle] : bad) expect_usage_error(args, needle);
 }
+
+TEST_F(Cli, CraneLogAndShapedTraceAreThePartsOfYourMachinesProcedure) {
+  const std::string log = path("log.csv");
+  const json l = run_json({"crane", "--experiment", "log", "--holds", "3", "--seed", "2", "--out", log, "--json"});
+  const Table t = read_table(log);
+  EXPECT_EQ(t.header, "t,command,velocity,sway");
+  EXPECT_EQ(l.at("rows").get<std::size_t>(), t.rows.size());
+  const json id = run_json({"identify", "--in", log, "--column", "sway", "--command-column", "command", "--json"});
+  const double f = std::sqrt(9.81 / 5.0) / (2 * pi);  // the default 5 m cable
+  EXPECT_NEAR(id.at("freq").get<double>(), f, 2e-3 * f);  // the nonlinear pendulum's swing lowers it slightly
+  const std::string trace = path("trace.csv");
+  const json none = run_json({"crane", "--experiment", "trace", "--impulses", "0:1", "--out", trace, "--json"});
+  const json zv = run_json({"crane", "--experiment", "trace", "--inverse", "0.075", "--out", trace, "--json"});
+  EXPECT_LT(zv.at("residual_m").get<double>(), 0.01 * none.at("residual_m").get<double>());  // d = H/4, d_m = d
+  expect_usage_error({"crane", "--experiment", "deadzone", "--impulses", "0:1"}, "--impulses is for the trace");
+  expect_usage_error({"crane", "--experiment", "deadzone", "--inverse", "0.1"}, "--inverse is for the trace");
+  expect_usage_error({"crane", "--experiment", "log"}, "--out");
+}

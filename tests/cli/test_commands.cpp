@@ -227,7 +227,7 @@ TEST(Commands, ChoicesHaveTheirNames) {
   EXPECT_EQ(names(plant_kinds(), plant_name), (std::vector<std::string_view>{"crane", "oscillator"}));
 #if POSICAST_HAS_SIM
   EXPECT_EQ(names(crane_experiments(), crane_experiment_name),
-            (std::vector<std::string_view>{"deadzone", "mitigation", "trace", "hoist"}));
+            (std::vector<std::string_view>{"deadzone", "mitigation", "trace", "hoist", "log"}));
   EXPECT_EQ(names(hoist_profiles(), hoist_profile_name), (std::vector<std::string_view>{"smooth", "linear"}));
 #endif
 }

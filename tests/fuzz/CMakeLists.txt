@@ -53,7 +53,18 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/../../src/rt/shaper_si.c
                             DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../..
                             PROPERTIES COMPILE_OPTIONS "${POSICAST_NO_COVERAGE}")
 
+# posicast::identify's fits spend their time in Eigen (J^T J, LDLT, the FFT): no coverage there
+# (coverage_ignore_eigen.txt), so that fuzz_identify keeps the coverage of the layer's own code at
+# a usable speed.
+file(GLOB POSICAST_IDENTIFY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../../src/identify/*.cpp)
+set_source_files_properties(${POSICAST_IDENTIFY_SOURCES} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../..
+                            PROPERTIES COMPILE_OPTIONS "-fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignore_eigen.txt")
+
 set(POSICAST_FUZZ_TARGETS fuzz_csv fuzz_options fuzz_command_rvalue fuzz_streams fuzz_design)
+# fuzz_identify needs posicast::identify (Eigen), which -DPOSICAST_BUILD_SIM=OFF leaves out.
+if(TARGET posicast_identify)
+  list(APPEND POSICAST_FUZZ_TARGETS fuzz_identify)
+endif()
 foreach(t IN LISTS POSICAST_FUZZ_TARGETS)
   add_executable(${t} ${t}.cpp)
   target_compile_options(${t} PRIVATE -fsanitize=fuzzer -Wall -Wextra)
@@ -66,6 +77,9 @@ target_link_libraries(fuzz_command_rvalue PRIVATE posicast::analysis)
 target_link_libraries(fuzz_streams PRIVATE posicast::analysis)
 target_include_directories(fuzz_streams PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)  # tests/counting_new.hpp
 target_link_libraries(fuzz_design PRIVATE posicast::rt)
+if(TARGET posicast_identify)
+  target_link_libraries(fuzz_identify PRIVATE posicast::identify)
+endif()
 add_custom_target(fuzz_targets DEPENDS ${POSICAST_FUZZ_TARGETS})
 
 # The soak: 10^9 samples through the real-time chain against the exact path (soak.cpp). Its own

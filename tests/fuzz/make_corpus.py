@@ -188,6 +188,113 @@ def design_seeds():
     }
 
 
+# fuzz_identify ---------------------------------------------------------------------------------
+ID_WILD, ID_TWO, ID_RAWS, ID_JITTER, ID_DRIVE, ID_WINDOW = 1, 2, 4, 8, 16, 32
+
+
+def u32(x):
+    return struct.pack("<I", x & 0xFFFFFFFF)
+
+
+def count(n):  # count_of: 10 .. 4000 samples, log-uniform
+    return u16(round(math.log(n / 10.0) / math.log(400.0) * 65535))
+
+
+def scale(s):  # scale_of: int8 s, 10^(s/4) for |s| <= 16, else 10^(2.4 s)
+    return u8(s & 0xFF)
+
+
+def identify(fs, n, modes=(), offset=0.0, drift=0.0, noise=0.0, t0=0.0, sc=0, seed=1, flags=0, jitter=0.0,
+             raws=(), window=None, drive=None):
+    """modes: [(f Hz, zeta, a, phase)] (moderate: a in [-10, 10] x scale); raws: [(index, is_t, value)];
+    window: dict(frm=, to=) as fractions of the log, change= index, level=, settle= fraction;
+    drive: dict(fs=, d=, d_neg=, rate=, scale=, noise=, seed=, holds=[(level, samples)], raws=[(i, which, x)])."""
+    w = flags & ID_WILD
+    flags |= (ID_DRIVE if drive is not None else 0) | (ID_WINDOW if window is not None else 0)
+    b = u8(flags) + (any_(fs) if w else log(1.0, 1000.0, fs)) + count(n)
+    b += any_(t0) if w else lin(-100.0, 100.0, t0)
+    b += scale(sc) + u8(len(modes))
+    for f, zeta, a, phase in modes:
+        b += (any_(f) + any_(zeta) + any_(a)) if w else (log(1e-3, 1e3, f) + lin(-0.05, 0.5, zeta) + lin(-10.0, 10.0, a))
+        b += lin(0.0, 2 * math.pi, phase)
+    b += (any_(offset) + any_(drift)) if w else (lin(-10.0, 10.0, offset) + lin(-1.0, 1.0, drift))
+    if noise == 0.0:
+        b += u8(0)
+    else:
+        b += u8(1) + (any_(noise) if w else log(1e-9, 10.0, noise))
+    b += u32(seed)
+    if flags & ID_JITTER:
+        b += lin(0.0, 0.49, jitter)
+    if flags & ID_RAWS:
+        b += u8(len(raws))
+        for i, is_t, x in raws:
+            b += u16(i) + u8(1 if is_t else 0) + any_(x)
+    if window is not None:
+        b += (any_(window["frm"]) + any_(window["to"])) if w else (lin(-0.1, 1.1, window["frm"]) + lin(-0.1, 1.1, window["to"]))
+        b += u16(window["change"]) + (any_(window["level"]) if w else lin(-2.0, 2.0, window["level"]))
+        b += u8(255)  # no blip
+        b += any_(window["settle"]) if w else lin(0.0, 1.0, window["settle"])
+    if drive is not None:
+        dv = drive
+        b += (any_(dv["fs"]) + any_(dv["d"])) if w else (log(20.0, 1000.0, dv["fs"]) + lin(0.0, 0.5, dv["d"]))
+        if dv.get("d_neg") is None:
+            b += u8(1)
+        else:
+            b += u8(0) + (any_(dv["d_neg"]) if w else lin(0.0, 0.5, dv["d_neg"]))
+        b += any_(dv["rate"]) if w else log(0.05, 50.0, dv["rate"])
+        b += scale(dv.get("scale", 0))
+        if dv.get("noise", 0.0) == 0.0:
+            b += u8(0)
+        else:
+            b += u8(1) + (any_(dv["noise"]) if w else log(1e-6, 1.0, dv["noise"]))
+        if flags & ID_JITTER:
+            b += lin(0.0, 0.49, jitter)
+        b += u32(dv.get("seed", 1)) + u8(len(dv["holds"]))
+        for level, samples in dv["holds"]:
+            b += (any_(level) if w else lin(-1.0, 1.0, level)) + u8((samples - 1) // 2)
+        if flags & ID_RAWS:
+            b += u8(len(dv.get("raws", ())))
+            for i, which, x in dv.get("raws", ()):
+                b += u16(i) + u8(which) + any_(x)
+    return b
+
+
+def identify_seeds():
+    import random
+    rng = random.Random(11)
+    holds = [(0.0, 151)] + [(round(rng.uniform(-1, 1), 3), 2 * rng.randint(50, 200) + 1) for _ in range(14)]
+    drive = dict(fs=100.0, d=0.1, rate=2.0, noise=0.005, holds=holds)
+    return {
+        "clean_1hz": identify(100.0, 2500, [(1.0, 0.02, 1.0, 0.3)], offset=0.2, drift=0.01, noise=1e-3),
+        "noiseless_crane": identify(30.0, 3000, [(0.25, 0.01, 0.5, 1.1)], offset=-3.0, drift=-0.2, t0=5.0),
+        "two_modes": identify(30.0, 3000, [(0.3, 0.02, 1.0, 0.0), (0.8, 0.01, 0.6, 2.0)], noise=0.01, flags=ID_TWO),
+        "undamped_noisy": identify(30.0, 1200, [(0.5, 0.0, 1.0, 0.0)], noise=0.05),
+        "growth": identify(100.0, 2000, [(1.0, -0.02, 0.1, 0.0)], noise=0.01),
+        "aliased": identify(10.0, 500, [(13.0, 0.01, 1.0, 0.5)], noise=1e-3),
+        "nyquist": identify(10.0, 400, [(5.0, 0.0, 1.0, 0.0)]),
+        "line_only": identify(50.0, 300, [(2.0, 0.05, 0.0, 0.0)], offset=1.0, drift=0.5),
+        "pure_noise": identify(50.0, 1000, [], noise=0.1),
+        "huge": identify(100.0, 500, [(2.0, 0.05, 1.0, 0.0)], noise=1e-3, sc=127),
+        "tiny": identify(100.0, 500, [(2.0, 0.05, 1.0, 0.0)], noise=1e-3, sc=-128),
+        "nan_inf_samples": identify(100.0, 300, [(3.0, 0.02, 1.0, 0.0)], flags=ID_RAWS,
+                                    raws=[(7, False, "nan"), (30, False, "inf"), (50, True, 0.0)]),
+        "jitter_two": identify(200.0, 2000, [(4.0, 0.01, 1.0, 0.0), (11.0, 0.03, 0.4, 1.0)], noise=1e-3, jitter=0.3,
+                               flags=ID_JITTER | ID_TWO),
+        "window_step": identify(50.0, 1500, [(1.0, 0.03, 2.0, 0.0)], noise=1e-2,
+                                window=dict(frm=0.2, to=0.9, change=300, level=1.0, settle=0.05)),
+        "wild": identify(1e9, 100, [("max", 0.996, 1e300, 0.0), (1e-9, -1.0, "min", 0.0)], offset=1e-300, drift=-1e9,
+                         noise=1.0, t0=1e300, flags=ID_WILD | ID_TWO,
+                         window=dict(frm="nan", to=1.0, change=5, level="inf", settle=1e300)),
+        "short": identify(100.0, 10, [(1.0, 0.02, 1.0, 0.0)]),
+        "drive_clean": identify(100.0, 20, [], drive=drive),
+        "drive_noiseless_asymmetric": identify(100.0, 20, [], drive=dict(drive, d=0.12, d_neg=0.07, rate=1.5, noise=0.0)),
+        "drive_raws": identify(100.0, 20, [], flags=ID_RAWS,
+                               drive=dict(drive, raws=[(10, 2, "nan"), (400, 1, 1e300), (900, 0, 0.0)])),
+        "drive_instant": identify(100.0, 20, [], drive=dict(drive, rate=50.0)),
+        "drive_slow_jitter": identify(100.0, 20, [], flags=ID_JITTER, jitter=0.2, drive=dict(drive, rate=0.05)),
+    }
+
+
 # fuzz_csv and fuzz_options ----------------------------------------------------------------------
 def csv_seeds():
     s = {
@@ -235,7 +342,8 @@ def options_seeds():
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "corpus")
     corpora = {"fuzz_csv": csv_seeds(), "fuzz_options": options_seeds(), "fuzz_command_rvalue": rvalue_seeds(),
-               "fuzz_streams": stream_seeds(), "fuzz_design": design_seeds()}
+               "fuzz_streams": stream_seeds(), "fuzz_design": design_seeds(),
+               "fuzz_identify": identify_seeds()}
     total = 0
     for target, seeds in corpora.items():
         d = os.path.join(out, target)

@@ -11,6 +11,7 @@
 #include "posicast/sim/crane.hpp"
 #include "posicast/sim/experiment.hpp"
 #include "posicast/sim/experiment_hoist.hpp"
+#include "posicast/sim/experiment_machine.hpp"
 #include "posicast/sim/pendulum.hpp"
 
 using namespace posicast;
@@ -226,4 +227,51 @@ TEST(Hoist, RefusesWhatItCannotSimulate) {
   p.rigging = Rigging{};
   EXPECT_THROW(VirtualCrane{p}, Error);  // an infinite hook acceleration
   EXPECT_THROW(hoist_experiment(VirtualCrane(CraneParams{}), 1), Error);  // no hoist
+}
+
+TEST(Machine, TheLogCarriesTheDriveAndTheFreeSway) {
+  CraneParams p;
+  p.cable_length = 6.4;
+  p.noise = 0.0;
+  const VirtualCrane crane(p);
+  const Table log = machine_log(crane, 3, 0.2, 6, 0.0);
+  ASSERT_EQ(log.columns, (std::vector<std::string>{"t", "command", "velocity", "sway"}));
+  // Without noise the velocity column is the drive's output: a held command |u| > d settles at
+  // sign(u)(|u| - d), one inside the dead-zone at 0; the last hold is the step to H.
+  const double H = p.max_speed, d = 0.2 * H;
+  const auto& last = log.rows.back();
+  EXPECT_DOUBLE_EQ(std::get<double>(last[1]), H);
+  EXPECT_NEAR(std::get<double>(last[2]), H - d, 1e-12);
+  double t_prev = -1.0;
+  for (const auto& r : log.rows) {
+    const double t = std::get<double>(r[0]);
+    EXPECT_GT(t, t_prev);
+    t_prev = t;
+    EXPECT_LE(std::abs(std::get<double>(r[2])), H - d + 1e-12);  // never more than the drive passes
+  }
+  EXPECT_GT(t_prev, 8 * crane.mode().period());  // the free decay's window is in the log
+  EXPECT_THROW(machine_log(crane, 3, -0.1), Error);
+  EXPECT_THROW(machine_log(crane, 3, 0.2, 0), Error);
+}
+
+TEST(Machine, TraceMoveMeasuresWhatTheShaperAndTheInverseLeave) {
+  CraneParams p;
+  p.noise = 0.0;
+  const VirtualCrane crane(p);
+  const double d = 0.15;
+  // Unshaped, a step of H through d and the rate limit leaves eq. (18)'s |R| = (H - d) |sinc(w t_r / 2)|
+  // with t_r = (H - d) / rate (zeta = 0), a swing of |R| / wd; the crane's damping (0.01) and its
+  // nonlinear pendulum move that by a few 1e-3: allow 1 %.
+  const CraneTrace raw = trace_move(crane, 1, d, Shaper());
+  const double H = p.max_speed;
+  const double x = crane.mode().wn() * (H - d * H) / crane.rate_limit() / 2.0;
+  const double swing = (H - d * H) * std::sin(x) / x / crane.mode().wd();
+  EXPECT_NEAR(raw.residual.amplitude, swing, 1e-2 * swing);
+  // ZV with an exact inverse: eq. (15) leaves nothing; what is left (0.37 % measured) is the
+  // nonlinear pendulum's departure from it (sin and cos of a 0.02 rad swing during the move).
+  const CraneTrace fixed = trace_move(crane, 1, d, std::nullopt, d * H);
+  EXPECT_LT(fixed.residual.amplitude, 1e-2 * raw.residual.amplitude);
+  const CraneTrace zv = trace_move(crane, 1, d);
+  EXPECT_GT(zv.residual.amplitude, 0.1 * raw.residual.amplitude);  // eq. (12): d/H of the unit swing
+  EXPECT_THROW(trace_move(crane, 1, d, std::nullopt, -1.0), Error);
 }

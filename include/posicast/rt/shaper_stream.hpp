@@ -18,18 +18,17 @@ namespace posicast {
 namespace detail {
 // sum_i g[i] w[-d[i]] over n delayed taps, in the one order that step() and the block FIR share,
 // so that both give the same bits, as long as the caller's compiler does not fuse a * b + c into
-// one rounding where the library's did not (GCC does with -std=gnu++NN and an FMA -march; the
-// library builds with -std=c++20, which keeps every rounding).
-// Up to 3 taps in order; from 4 on, the even and the odd taps each in order, then even + odd: two
+// one rounding where the library's did not (GCC and Clang do whenever the target has FMA, in
+// -std=c++NN too: build with -ffp-contract=off, or without FMA, to keep the promise).
+// One tap alone; from 2 on, the even and the odd positions each in order, then even + odd: two
 // independent chains, so a sample of a long shaper waits on half as many dependent additions.
+// The positions are realize()'s order (Taps::sum_delay): each pair of adjacent delays (d, d + 1)
+// first, at positions (2j, 2j + 1), so that step() can do a pair as one 2-wide multiply and add
+// (paired_sum, lane by lane the same operations, hence the same bits).
 // Called with a constant n, it unrolls: step() and the block FIR do that for 0 to kUnrolledTaps.
 inline double delayed_sum(const double* w, const std::size_t* d, const double* g, std::size_t n) noexcept {
   const auto tap = [w, d, g](std::size_t i) { return g[i] * w[-static_cast<std::ptrdiff_t>(d[i])]; };
-  if (n < 4) {
-    double r = n == 0 ? 0.0 : tap(0);
-    for (std::size_t i = 1; i < n; ++i) r += tap(i);
-    return r;
-  }
+  if (n < 2) return n == 0 ? 0.0 : tap(0);
   double even = tap(0);
   double odd = tap(1);
   for (std::size_t i = 2; i + 1 < n; i += 2) {
@@ -40,8 +39,59 @@ inline double delayed_sum(const double* w, const std::size_t* d, const double* g
   return even + odd;
 }
 // The delayed-tap counts that step() and the block FIR unroll (a 5-impulse shaper split on the
-// grid has up to 10).
+// grid has up to 10), and the pair counts that step() unrolls.
 inline constexpr std::size_t kUnrolledTaps = 10;
+inline constexpr std::size_t kUnrolledPairs = 5;
+
+#if defined(__GNUC__)
+#define POSICAST_PAIRED_TAPS 1
+using Vec2 = double __attribute__((vector_size(16)));  // GCC/Clang vector extension: one SSE2 register
+#else
+#define POSICAST_PAIRED_TAPS 0
+struct alignas(16) Vec2 {
+  double lane[2];
+};
+#endif
+// Positions 2j and 2j + 1 of the sum, delays d and d + 1, as one 16-byte load from w + offset
+// (offset = -(d + 1)): {w[-(d + 1)], w[-d]}, so gain = {g[2j + 1], g[2j]}: lane 0 is the odd
+// chain, lane 1 the even one.
+struct TapPair {
+  Vec2 gain;
+  std::ptrdiff_t offset;
+};
+
+#if POSICAST_PAIRED_TAPS
+inline Vec2 load2(const double* p) noexcept {  // unaligned: the history is 8-byte aligned
+  Vec2 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+// delayed_sum over np pairs (np >= 1) then s single taps at delays d, gains g (positions 2 np
+// on): the pairs in a 2-wide accumulator {odd, even}, the singles continuing the two chains.
+inline Vec2 pair_sum(const double* w, const TapPair* p, std::size_t np) noexcept {
+  Vec2 acc = p[0].gain * load2(w + p[0].offset);
+  for (std::size_t j = 1; j < np; ++j) acc += p[j].gain * load2(w + p[j].offset);
+  return acc;
+}
+inline double paired_sum(const double* w, const TapPair* p, std::size_t np, const std::size_t* d, const double* g,
+                         std::size_t s) noexcept {
+  const Vec2 acc = pair_sum(w, p, np);
+  double even = acc[1];
+  double odd = acc[0];
+  const auto tap = [w, d, g](std::size_t i) { return g[i] * w[-static_cast<std::ptrdiff_t>(d[i])]; };
+  for (std::size_t i = 0; i + 1 < s; i += 2) {
+    even += tap(i);
+    odd += tap(i + 1);
+  }
+  if (s % 2 != 0) even += tap(s - 1);
+  return even + odd;
+}
+// Only pairs (the usual split placement: every impulse off the grid): even + odd.
+inline double paired_sum(const double* w, const TapPair* p, std::size_t np) noexcept {
+  const Vec2 acc = pair_sum(w, p, np);
+  return acc[1] + acc[0];
+}
+#endif
 }  // namespace detail
 
 class ShaperStream {
@@ -53,6 +103,12 @@ class ShaperStream {
     double lead = 0.0;               // the gain of the undelayed tap (0 if there is none)
     std::vector<std::size_t> delay;  // the delayed taps, in samples (>= 1), increasing
     std::vector<double> gain;
+    // The same taps in the order step() and process() sum them (detail::delayed_sum): each pair
+    // of adjacent delays (d, d + 1) first, taken from the shortest delay up, then the others,
+    // increasing; and the pairs (the first 2 pairs.size() positions) as step() loads them.
+    std::vector<std::size_t> sum_delay;
+    std::vector<double> sum_gain;
+    std::vector<detail::TapPair> pairs;
   };
   static constexpr std::size_t max_history_bytes = std::size_t{256} << 20;  // 2^24 samples of delay
   // Status::bad_dt, or history_too_long when the history would exceed max_history_bytes.
@@ -71,23 +127,43 @@ class ShaperStream {
   // sample enters through lead alone, so its path to the output is one multiply and one add.
   double step(double u) noexcept {  // inline: it runs once per sample
     const double* w = push(u);
-    const std::size_t* d = taps_.delay.data();
-    const double* g = taps_.gain.data();
-    const std::size_t n = taps_.delay.size();
-    double r;
-    switch (n) {  // the common sizes unrolled: no loop overhead per sample
-      case 0: r = detail::delayed_sum(w, d, g, 0); break;
-      case 1: r = detail::delayed_sum(w, d, g, 1); break;
-      case 2: r = detail::delayed_sum(w, d, g, 2); break;
-      case 3: r = detail::delayed_sum(w, d, g, 3); break;
-      case 4: r = detail::delayed_sum(w, d, g, 4); break;
-      case 5: r = detail::delayed_sum(w, d, g, 5); break;
-      case 6: r = detail::delayed_sum(w, d, g, 6); break;
-      case 7: r = detail::delayed_sum(w, d, g, 7); break;
-      case 8: r = detail::delayed_sum(w, d, g, 8); break;
-      case 9: r = detail::delayed_sum(w, d, g, 9); break;
-      case 10: r = detail::delayed_sum(w, d, g, 10); break;
-      default: r = detail::delayed_sum(w, d, g, n); break;
+    const std::size_t* d = taps_.sum_delay.data();
+    const double* g = taps_.sum_gain.data();
+    const std::size_t n = taps_.sum_delay.size();
+    const std::size_t np = POSICAST_PAIRED_TAPS ? taps_.pairs.size() : 0;
+    double r = 0.0;
+    if (np == 0) {
+      switch (n) {  // the common sizes unrolled: no loop overhead per sample
+        case 0: r = detail::delayed_sum(w, d, g, 0); break;
+        case 1: r = detail::delayed_sum(w, d, g, 1); break;
+        case 2: r = detail::delayed_sum(w, d, g, 2); break;
+        case 3: r = detail::delayed_sum(w, d, g, 3); break;
+        case 4: r = detail::delayed_sum(w, d, g, 4); break;
+        case 5: r = detail::delayed_sum(w, d, g, 5); break;
+        case 6: r = detail::delayed_sum(w, d, g, 6); break;
+        case 7: r = detail::delayed_sum(w, d, g, 7); break;
+        case 8: r = detail::delayed_sum(w, d, g, 8); break;
+        case 9: r = detail::delayed_sum(w, d, g, 9); break;
+        case 10: r = detail::delayed_sum(w, d, g, 10); break;
+        default: r = detail::delayed_sum(w, d, g, n); break;
+      }
+    } else {
+#if POSICAST_PAIRED_TAPS
+      // Each pair of adjacent delays as one 16-byte load and one 2-wide multiply and add: half
+      // the loads and FP operations of two scalar taps (the gains and offsets are reloaded every
+      // sample: the history stores may alias them, as far as the compiler knows).
+      const detail::TapPair* p = taps_.pairs.data();
+      const std::size_t s = n - 2 * np;  // the single taps after the pairs
+      switch (s == 0 ? np : 0) {  // only pairs, the common sizes unrolled; else any mix
+        case 1: r = detail::paired_sum(w, p, 1); break;
+        case 2: r = detail::paired_sum(w, p, 2); break;
+        case 3: r = detail::paired_sum(w, p, 3); break;
+        case 4: r = detail::paired_sum(w, p, 4); break;
+        case 5: r = detail::paired_sum(w, p, 5); break;
+        default: r = detail::paired_sum(w, p, np, d + 2 * np, g + 2 * np, s); break;
+      }
+      static_assert(detail::kUnrolledPairs == 5, "the cases above unroll 1 to kUnrolledPairs pairs");
+#endif
     }
     return taps_.lead * u + r;
   }

@@ -46,10 +46,7 @@ struct MitigationGrid {
 CraneExperiment mitigation_experiment(const VirtualCrane& crane, std::uint64_t seed,
                                       const MitigationGrid& grid = {});
 
-// Fig. 10: one ZV-shaped move with d = d_over_H * H, as a time series every trace_dt seconds:
-// t, d_over_H, command, trolley_velocity, swing, swing_measured (the camera frame nearest to the
-// row, empty on rows without one).
-Table crane_trace(const VirtualCrane& crane, std::uint64_t seed, double d_over_H, double trace_dt = 0.01);
+// Fig. 10 (one ZV-shaped move, traced) is trace_move in sim/experiment_machine.hpp.
 
 Table trials_table(const CraneExperiment& experiment);  // d_over_H, E, measured, ...
 
