@@ -130,40 +130,34 @@ class ShaperStream {
     const std::size_t* d = taps_.sum_delay.data();
     const double* g = taps_.sum_gain.data();
     const std::size_t n = taps_.sum_delay.size();
-    const std::size_t np = POSICAST_PAIRED_TAPS ? taps_.pairs.size() : 0;
-    double r = 0.0;
-    if (np == 0) {
-      switch (n) {  // the common sizes unrolled: no loop overhead per sample
-        case 0: r = detail::delayed_sum(w, d, g, 0); break;
-        case 1: r = detail::delayed_sum(w, d, g, 1); break;
-        case 2: r = detail::delayed_sum(w, d, g, 2); break;
-        case 3: r = detail::delayed_sum(w, d, g, 3); break;
-        case 4: r = detail::delayed_sum(w, d, g, 4); break;
-        case 5: r = detail::delayed_sum(w, d, g, 5); break;
-        case 6: r = detail::delayed_sum(w, d, g, 6); break;
-        case 7: r = detail::delayed_sum(w, d, g, 7); break;
-        case 8: r = detail::delayed_sum(w, d, g, 8); break;
-        case 9: r = detail::delayed_sum(w, d, g, 9); break;
-        case 10: r = detail::delayed_sum(w, d, g, 10); break;
-        default: r = detail::delayed_sum(w, d, g, n); break;
-      }
-    } else {
+    double r;
+    switch (kind_) {  // one jump to the form of this stream's taps, chosen at construction
+      case 0: r = detail::delayed_sum(w, d, g, 0); break;  // only single taps: the common sizes unrolled
+      case 1: r = detail::delayed_sum(w, d, g, 1); break;
+      case 2: r = detail::delayed_sum(w, d, g, 2); break;
+      case 3: r = detail::delayed_sum(w, d, g, 3); break;
+      case 4: r = detail::delayed_sum(w, d, g, 4); break;
+      case 5: r = detail::delayed_sum(w, d, g, 5); break;
+      case 6: r = detail::delayed_sum(w, d, g, 6); break;
+      case 7: r = detail::delayed_sum(w, d, g, 7); break;
+      case 8: r = detail::delayed_sum(w, d, g, 8); break;
+      case 9: r = detail::delayed_sum(w, d, g, 9); break;
+      case 10: r = detail::delayed_sum(w, d, g, 10); break;
 #if POSICAST_PAIRED_TAPS
       // Each pair of adjacent delays as one 16-byte load and one 2-wide multiply and add: half
       // the loads and FP operations of two scalar taps (the gains and offsets are reloaded every
       // sample: the history stores may alias them, as far as the compiler knows).
-      const detail::TapPair* p = taps_.pairs.data();
-      const std::size_t s = n - 2 * np;  // the single taps after the pairs
-      switch (s == 0 ? np : 0) {  // only pairs, the common sizes unrolled; else any mix
-        case 1: r = detail::paired_sum(w, p, 1); break;
-        case 2: r = detail::paired_sum(w, p, 2); break;
-        case 3: r = detail::paired_sum(w, p, 3); break;
-        case 4: r = detail::paired_sum(w, p, 4); break;
-        case 5: r = detail::paired_sum(w, p, 5); break;
-        default: r = detail::paired_sum(w, p, np, d + 2 * np, g + 2 * np, s); break;
+      case 12: r = detail::paired_sum(w, taps_.pairs.data(), 2); break;  // only pairs: 2 to 5 unrolled (one alone: case 2)
+      case 13: r = detail::paired_sum(w, taps_.pairs.data(), 3); break;
+      case 14: r = detail::paired_sum(w, taps_.pairs.data(), 4); break;
+      case 15: r = detail::paired_sum(w, taps_.pairs.data(), 5); break;
+      case 16: {  // pairs and single taps, any number
+        const std::size_t np = taps_.pairs.size();
+        r = detail::paired_sum(w, taps_.pairs.data(), np, d + 2 * np, g + 2 * np, n - 2 * np);
+        break;
       }
-      static_assert(detail::kUnrolledPairs == 5, "the cases above unroll 1 to kUnrolledPairs pairs");
 #endif
+      default: r = detail::delayed_sum(w, d, g, n); break;
     }
     return taps_.lead * u + r;
   }
@@ -180,7 +174,18 @@ class ShaperStream {
   // Only copies and allocates (the taps come from the compiled realize()), so no address of the
   // stream escapes and a local ShaperStream's index can live in a register in a sample loop.
   explicit ShaperStream(Taps taps)
-      : taps_(std::move(taps)), size_(std::bit_ceil(delay_samples() + 1)), history_(2 * size_, 0.0) {}
+      : taps_(std::move(taps)), size_(std::bit_ceil(delay_samples() + 1)), history_(2 * size_, 0.0),
+        kind_(kind_of(taps_.sum_delay.size(), taps_.pairs.size())) {}
+  // step()'s case: n <= kUnrolledTaps single taps, or one pair alone (n); 2 to kUnrolledPairs
+  // pairs and nothing else (kUnrolledTaps + pairs); pairs and single taps, any number
+  // (kUnrolledTaps + kUnrolledPairs + 1); else the loop over single taps (one more).
+  static constexpr std::size_t kind_of(std::size_t n, std::size_t pairs) noexcept {
+    constexpr std::size_t only_pairs = detail::kUnrolledTaps, mixed = only_pairs + detail::kUnrolledPairs + 1;
+    if (pairs == 1 && n == 2) return 2;  // a ZV: the same two products and one addition, scalar is faster
+    if (!POSICAST_PAIRED_TAPS || pairs == 0) return n <= detail::kUnrolledTaps ? n : mixed + 1;
+    return 2 * pairs == n && pairs <= detail::kUnrolledPairs ? only_pairs + pairs : mixed;
+  }
+  static_assert(detail::kUnrolledTaps == 10 && detail::kUnrolledPairs == 5, "step() unrolls 0 to 10 taps, 2 to 5 pairs");
   // Stores u_k twice, at head and head + size, so that the last size samples are always one
   // contiguous window: returns w with w[-d] = u_{k-d} for 0 <= d < size, no wrap-around masks.
   const double* push(double u) noexcept {
@@ -196,6 +201,7 @@ class ShaperStream {
   std::size_t size_;             // a power of two above the longest delay
   std::vector<double> history_;  // 2 * size_: the mirrored circular buffer
   std::size_t head_ = 0;
+  std::size_t kind_;  // kind_of(): which case of step()
 };
 
 }  // namespace posicast
