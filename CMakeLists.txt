@@ -18,6 +18,14 @@ option(POSICAST_BUILD_CLI "Build the posicast command-line tool" ON)
 option(POSICAST_BUILD_TESTS "Build the test suite" ${_top})
 option(POSICAST_BUILD_EXAMPLES "Build the examples" ${_top})
 option(POSICAST_BUILD_BENCH "Build the benchmarks (build/posicast-bench)" ${_top})
+# The Python package (build/python/posicast; pybind11 and python3-dev from Debian). Not in the
+# sanitized build: an ASan module needs the sanitizer preloaded into the interpreter.
+set(_python ${_top})
+if(POSICAST_SANITIZE)
+  set(_python OFF)
+endif()
+option(POSICAST_BUILD_PYTHON "Build the Python package posicast (needs the CLI)" ${_python})
+option(POSICAST_BUILD_C "Build the C interface posicast::c (include/posicast/c/posicast.h)" ON)
 option(POSICAST_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 # Embedded mode: posicast::rt itself built with -fno-exceptions -fno-rtti, and nothing else.
 option(POSICAST_RT_ONLY "Build only posicast::rt, with -fno-exceptions -fno-rtti (firmware)" OFF)
@@ -28,6 +36,9 @@ endif()
 set(CMAKE_CXX_STANDARD 20)  # tests, tools, examples; the libraries say it themselves (PUBLIC cxx_std_20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+if(POSICAST_BUILD_PYTHON AND NOT POSICAST_RT_ONLY)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static layers go into the Python module
+endif()
 
 if(POSICAST_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
@@ -73,6 +84,14 @@ if(POSICAST_RT_ONLY)
   target_compile_options(posicast_rt PRIVATE -fno-exceptions -fno-rtti)
 endif()
 set(POSICAST_COMPONENTS rt)
+if(POSICAST_BUILD_C)  # the C interface over rt (include/posicast/c/posicast.h), in every build; its example is C
+  enable_language(C)
+  posicast_layer(c SOURCES src/c/posicast_c.cpp PUBLIC posicast::rt)
+  if(POSICAST_RT_ONLY)
+    target_compile_options(posicast_c PRIVATE -fno-exceptions -fno-rtti)
+  endif()
+  list(APPEND POSICAST_COMPONENTS c)
+endif()
 
 if(NOT POSICAST_RT_ONLY)
   find_package(fmt REQUIRED)
@@ -80,7 +99,7 @@ if(NOT POSICAST_RT_ONLY)
   posicast_layer(analysis
     SOURCES src/analysis/check.cpp src/analysis/piecewise_linear.cpp src/analysis/static_map.cpp
             src/analysis/exact_chain.cpp src/analysis/exact_plant.cpp src/analysis/r_value.cpp
-            src/analysis/closed_form.cpp src/analysis/predict.cpp src/analysis/sweep.cpp src/analysis/sweep_families.cpp src/analysis/sweep_move.cpp src/analysis/move.cpp
+            src/analysis/closed_form.cpp src/analysis/predict.cpp src/analysis/sweep.cpp src/analysis/sweep_families.cpp src/analysis/sweep_move.cpp src/analysis/move.cpp src/analysis/sampled_simulation.cpp
             src/analysis/sensitivity.cpp src/analysis/advise.cpp src/analysis/range_design.cpp
     PUBLIC posicast::rt PRIVATE fmt::fmt)
   posicast_layer(io SOURCES src/io/output.cpp src/io/csv.cpp src/io/table_csv.cpp PUBLIC posicast::analysis PRIVATE fmt::fmt)
@@ -109,6 +128,10 @@ if(POSICAST_BUILD_CLI AND NOT POSICAST_RT_ONLY)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json REQUIRED)
   add_subdirectory(cli)
+endif()
+
+if(POSICAST_BUILD_PYTHON AND POSICAST_BUILD_CLI AND NOT POSICAST_RT_ONLY)
+  add_subdirectory(python)
 endif()
 
 if(POSICAST_BUILD_TESTS AND NOT POSICAST_RT_ONLY)
@@ -153,14 +176,15 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/posicastConfigVersion.cma
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/posicastConfig.cmake ${PROJECT_BINARY_DIR}/posicastConfigVersion.cmake
         DESTINATION ${_cmakedir})
-# pkg-config: posicast-rt (the core alone) and posicast (everything built, static libraries).
+# pkg-config: posicast-rt (the core alone), posicast (everything built, static libraries) and
+# posicast-c (the C interface, with what a C linker needs for the C++ underneath).
 file(RELATIVE_PATH POSICAST_PC_UP /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)  # relocatable: prefix from the .pc
 set(POSICAST_PC_LIBS "")
 foreach(c IN LISTS POSICAST_COMPONENTS)
   string(PREPEND POSICAST_PC_LIBS "-lposicast-${c} ")  # the layers above first, for static linking
 endforeach()
-foreach(pc IN ITEMS posicast-rt posicast)
-  if(pc STREQUAL "posicast" AND NOT TARGET posicast)
+foreach(pc IN ITEMS posicast-rt posicast posicast-c)
+  if((pc STREQUAL "posicast" AND NOT TARGET posicast) OR (pc STREQUAL "posicast-c" AND NOT TARGET posicast_c))
     continue()
   endif()
   configure_file(cmake/${pc}.pc.in ${PROJECT_BINARY_DIR}/${pc}.pc @ONLY)

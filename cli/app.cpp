@@ -254,4 +254,34 @@ void add_commands(CLI::App& app, Execution mode_) {
 #endif
 }
 
+Report run_captured(std::span<const std::string> args) {
+  CLI::App app{"posicast", "posicast"};
+  app.require_subcommand(1);
+  Execution capture{Execution::Kind::capture, std::make_shared<std::optional<Report>>(), args.empty() ? "" : args[0]};
+  add_commands(app, capture);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
+  app.parse(reversed);
+  if (!*capture.into) throw Error("no subcommand ran");
+  return std::move(**capture.into);
+}
+
+std::vector<OptionInfo> command_options(const std::string& command) {
+  CLI::App app{"posicast", "posicast"};
+  add_commands(app, {Execution::Kind::dry, nullptr, command});
+  const CLI::App* sub = nullptr;
+  try {
+    sub = app.get_subcommand(command);
+  } catch (const CLI::OptionNotFound&) {
+    throw Error("unknown subcommand '" + command + "'");
+  }
+  std::vector<OptionInfo> out;
+  for (const CLI::Option* o : sub->get_options()) {
+    const std::string name = o->get_name();
+    if (name == "--help" || name == "--json") continue;
+    const bool flag = o->get_type_size() == 0;
+    out.push_back({name, flag ? std::string() : o->get_type_name(), o->get_expected_max() > 1});
+  }
+  return out;
+}
+
 }  // namespace posicast::cli

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   posicast::remove_temporaries_on_signals();
   CLI::App app{"posicast: input shaping and residual-vibration analysis through nonlinear drives", "posicast"};
   app.require_subcommand(1);
-  posicast::cli::add_commands(app, posicast::cli::Execution::run);
+  posicast::cli::add_commands(app, posicast::cli::Execution::run());
   std::string names;
   bool known = argc <= 1 || argv[1][0] == '-';
   for (const auto* s : app.get_subcommands([](const CLI::App*) { return true; })) {

@@ -43,17 +43,12 @@ CLI::Validator count(std::uint64_t lo) {
 }
 
 namespace {
-std::string hz(double f) {
-  if (check::natural_frequency(2.0 * std::numbers::pi * f).empty()) return {};
-  return fmt::format("must be a finite frequency in [{:.9g}, {:.9g}] Hz, got {}", 1e-9 / (2.0 * std::numbers::pi),
-                     1e9 / (2.0 * std::numbers::pi), f);
-}
 
 // --PREFIXfreq | --PREFIXwn and --PREFIXzeta, each once or (repeatable) once per mode.
 void add_modes(CLI::App& app, const std::string& prefix, const std::string& what, std::vector<double>& freq,
                std::vector<double>& wn, std::vector<double>& zeta, bool repeatable) {
   const std::string per = repeatable ? " (once per mode)" : "";
-  auto* f = app.add_option("--" + prefix + "freq", freq, what + "natural frequency (Hz)" + per)->transform(number(hz));
+  auto* f = app.add_option("--" + prefix + "freq", freq, what + "natural frequency (Hz)" + per)->transform(number(check::frequency_hz));
   auto* w = app.add_option("--" + prefix + "wn", wn, what + "natural frequency (rad/s)" + per)
                 ->transform(number(check::natural_frequency));
   auto* z = app.add_option("--" + prefix + "zeta", zeta, what + "damping ratio in [0, 1)" + (repeatable ? " (once, or once per mode)" : ""))

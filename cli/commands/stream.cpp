@@ -48,49 +48,28 @@ Report shape_report(const ShapeRequest& r) {
 Report simulate_report(const SimulateRequest& r) {
   InputRows rows(r.io.in, r.io.columns, r.drive.K.has_value());  // --K needs H, the final value: read it all once
   const Drive drive = resolve_drive(r.drive, r.drive.K ? rows.final_value() : 0.0, r.mode);
-  const Shaper shaper = make_shaper(r.shaper, r.mode);
-  const Chain chain = drive_chain(drive);
-  const SecondOrderPlant plant = make_plant(r.drive.plant, r.mode);
-
   GridInput in(rows, r.io.interp, r.io.dt, r.io.max_rows);
-  const double dt = in.dt();
-  ShaperStream filter(shaper, dt, r.io.placement);
-  ChainStream blocks(chain, dt);
-  PlantStream g(plant, dt);
-
-  std::string header = "t,command,shaped";
-  for (const auto& b : chain.blocks()) header.append(",").append(block_name(b));
-  header += ",plant";
+  SampledSimulation sim(make_shaper(r.shaper, r.mode), drive, make_plant(r.drive.plant, r.mode), r.mode, in.dt(),
+                        r.io.placement);
+  std::string header;
+  for (const std::string& c : sim.columns()) header += (header.empty() ? "" : ",") + c;
   CsvWriter out(r.io.out, header);
-  std::vector<double> row(chain.blocks().size() + 4);
-  double peak = 0.0;
-  PlantState last{};  // the plant's state at the last row's time, and the input it holds then
-  double last_input = 0.0;
-  auto emit = [&](double t, double u) {
-    row[0] = t;
-    row[1] = u;
-    row[2] = filter.step(u);
-    last_input = blocks.step(row[2], row.data() + 3);
-    last = g.state();
-    row[row.size() - 1] = g.step(last_input);
+  std::vector<double> row(sim.width());
+  const auto emit = [&](double t, double u) {
+    sim.step(t, u, row.data());
     out.row(row.data(), row.size());
-    peak = std::max(peak, std::abs(u));
   };
   double t = 0.0;
   double u = 0.0;
   while (in.next(t, u)) emit(t, u);
-  double tail = r.tail.value_or(0.0);
-  if (!r.tail) {
-    tail = shaper.duration() + 3.0 * r.mode.period();
-    if (drive.rate_limit) tail += 2.0 * (peak + drive.inverse.value_or(0.0)) / *drive.rate_limit;
-  }
   const double t_last = t;
-  const double tail_rows = samples_for(tail, dt);
+  const double dt = in.dt();
+  const double tail_rows = samples_for(r.tail.value_or(sim.default_tail()), dt);
   in.reserve_after(tail_rows, "--tail");
   for (std::size_t k = 1; k <= static_cast<std::size_t>(tail_rows); ++k)
     emit(t_last + static_cast<double>(k) * dt, in.last_u());
 
-  const double residual = plant.residual(last, last_input).amplitude / plant.p_unit();
+  const double residual = sim.residual_over_p_unit();
   Report rep;
   rep.json = {{"out", r.io.out}, {"rows", out.rows_written()}, {"dt", dt}, {"t_end", row[0]},
               {"residual_over_p_unit", residual}};

@@ -18,6 +18,7 @@
 #include "posicast/analysis/advise.hpp"
 #include "posicast/analysis/range_design.hpp"
 #include "posicast/analysis/move.hpp"
+#include "posicast/analysis/sampled_simulation.hpp"
 
 #include "posicast/io/csv.hpp"
 #include "posicast/io/table_csv.hpp"

@@ -1,5 +1,7 @@
 #include "posicast/analysis/check.hpp"
 
+#include <numbers>
+
 #include <fmt/format.h>
 
 namespace posicast {
@@ -17,6 +19,11 @@ std::string vibration_fraction(double v) { return unless(v > 0.0 && v < 1.0, "in
 std::string width(double d) { return unless(valid::width(d), "a number in [0, 1e150]", d); }
 std::string natural_frequency(double wn) {
   return unless(valid::natural_frequency(wn), "a finite number in [1e-9, 1e9] rad/s", wn);
+}
+std::string frequency_hz(double f) {
+  if (valid::natural_frequency(2.0 * std::numbers::pi * f)) return {};
+  return fmt::format("must be a finite frequency in [{:.9g}, {:.9g}] Hz, got {}", 1e-9 / (2.0 * std::numbers::pi),
+                     1e9 / (2.0 * std::numbers::pi), f);
 }
 std::string damping_ratio(double zeta) { return unless(valid::damping_ratio(zeta), "in [0, 1)", zeta); }
 }  // namespace check

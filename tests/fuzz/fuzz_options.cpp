@@ -35,7 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static CLI::App& app = [] () -> CLI::App& {
     static CLI::App a{"posicast", "posicast"};
     a.require_subcommand(1);
-    posicast::cli::add_commands(a, posicast::cli::Execution::dry);
+    posicast::cli::add_commands(a, posicast::cli::Execution::dry());
     return a;
   }();
   try {

@@ -13,10 +13,11 @@ namespace check {
 std::string finite(double x);
 std::string positive(double x);            // finite and > 0
 std::string non_negative(double x);        // finite and >= 0
-std::string width(double d);
-std::string vibration_fraction(double v);  // a tolerable vibration Vtol: in (0, 1)               // a dead-zone width: in [0, 1e150] (valid::width)
+std::string width(double d);               // a dead-zone width: in [0, 1e150] (valid::width)
+std::string vibration_fraction(double v);  // a tolerable vibration Vtol: in (0, 1)
 std::string damping_ratio(double zeta);    // finite, in [0, 1)
 std::string natural_frequency(double wn);  // in [1e-9, 1e9] rad/s
+std::string frequency_hz(double f);        // a natural frequency in Hz: 2 pi f in [1e-9, 1e9] rad/s
 }  // namespace check
 
 // Throws Error("<name> <problem>") when `problem` is non-empty.

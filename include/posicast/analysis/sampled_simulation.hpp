@@ -1,0 +1,59 @@
+#pragma once
+// posicast simulate's sampled run as a library object: command -> shaper -> drive blocks -> plant
+// at one step dt, one row per sample. The CLI (cli/commands/stream.cpp) writes the rows to CSV,
+// the Python module into numpy columns; both get the same numbers from here.
+// Contract: dt in s, > 0; the input held over [t_k, t_k + dt). Construction allocates (the
+// shaper's history, the chain's plan, the header); row() is noexcept and allocation-free.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "posicast/rt/actuator.hpp"
+#include "posicast/rt/chain_stream.hpp"
+#include "posicast/rt/mode.hpp"
+#include "posicast/rt/plant.hpp"
+#include "posicast/rt/shaper.hpp"
+#include "posicast/rt/shaper_stream.hpp"
+
+namespace posicast {
+
+class SampledSimulation {
+ public:
+  // Throws Error for a dt the shaper, the chain or the plant cannot be sampled at.
+  SampledSimulation(const Shaper& shaper, const Drive& drive, const SecondOrderPlant& plant, const Mode& mode,
+                    double dt, GridPlacement placement = GridPlacement::split);
+
+  // The columns of a row: t, command, shaped, one per drive block (its name, in chain order), plant.
+  const std::vector<std::string>& columns() const noexcept { return columns_; }
+  std::size_t width() const noexcept { return columns_.size(); }
+  double dt() const noexcept { return dt_; }
+
+  // One sample u at time t: writes width() values into row (the plant's output is y(t), before
+  // the sample acts).
+  void step(double t, double u, double* row) noexcept;
+
+  // Seconds to run on after the last input so the move has settled: the shaper's duration, the
+  // rate limiter's travel to twice the largest |u| seen (plus the inverse's jump) and 3 periods.
+  double default_tail() const noexcept { return default_tail(peak_); }
+  // The same for an input whose largest |u| is peak (known before the run).
+  double default_tail(double peak) const noexcept;
+  // The plant's residual oscillation at the last row's time (with the input it then held), over
+  // P_unit (eq. 8): the paper's measure of the vibration left.
+  double residual_over_p_unit() const noexcept;
+
+ private:
+  Drive drive_;
+  Mode mode_;
+  double dt_;
+  double duration_;
+  SecondOrderPlant plant_;
+  ShaperStream filter_;
+  ChainStream blocks_;
+  PlantStream g_;
+  std::vector<std::string> columns_;
+  double peak_ = 0.0;
+  PlantState last_{};  // the plant's state at the last row's time, and the input it holds then
+  double last_input_ = 0.0;
+};
+
+}  // namespace posicast

@@ -1,0 +1,234 @@
+"""posicast from Python: input shaping and the residual vibration a move leaves through a real drive.
+
+The functions mirror the ``posicast`` command line: ``posicast.predict(freq=0.5, step=1.0,
+deadzone=0.2)`` is ``posicast predict --freq 0.5 --step 1 --deadzone 0.2 --json``, run in-process
+with the CLI's own checks, and returns the same keys and values. A keyword is its option with
+``-`` written ``_`` (``rate_limit`` is ``--rate-limit``, ``K`` is ``--K``); an option given twice on
+the command line (``--freq`` of a multi-mode shaper) takes a list. Errors raise ``ValueError`` with
+the CLI's message, the option named as the keyword (``TypeError`` for a wrong type or an unknown
+keyword).
+
+Arrays go in and come out as numpy arrays: ``shape``, ``simulate``, ``r_value`` and the streaming
+classes ``ShaperStream`` and ``ChainStream`` work on them directly in C++. Where a subcommand reads
+a CSV file (``predict(command=(t, u))``, ``identify(t, y)``, ...), the arrays are written to a
+private temporary CSV with every digit (``%.17g``: the same doubles are read back) that is
+removed on return. docs/python.md has the guide.
+"""
+from __future__ import annotations
+
+import contextlib
+import csv
+import os
+import tempfile
+from typing import Any, Iterator, NamedTuple, Sequence
+
+import numpy as np
+
+from . import _core
+from ._core import ChainStream, Shaper, ShaperStream
+from ._options import options_of, python_names, run
+
+__version__ = _core.__version__
+__all__ = [
+    "Shaper", "ShaperStream", "ChainStream", "Report", "shaper", "shape", "simulate", "predict", "r_value",
+    "sensitivity", "advise", "design", "move", "sweep", "identify", "identify_drive", "command",
+]
+
+
+class Report(NamedTuple):
+    """A subcommand's report: ``json`` as a dict (what ``--json`` prints) and the ``text`` it prints without."""
+    json: dict
+    text: str
+
+
+def command(name: str, **options: Any) -> Report:
+    """Any subcommand of the CLI in-process (``command("crane", experiment="deadzone")``): its Report.
+
+    Options that name files are paths here; the typed functions below take arrays instead.
+    """
+    name = name.replace("_", "-")
+    json, text = run(name, f"command('{name}')", options)
+    return Report(json, text)
+
+
+@contextlib.contextmanager
+def _csv(**columns: Any) -> Iterator[str]:
+    """A private temporary CSV with these columns (header = the keywords), removed afterwards."""
+    arrays = {}
+    n = None
+    for name, values in columns.items():
+        a = np.asarray(values)
+        if a.dtype.kind not in "fiu":
+            raise TypeError(f"{name}: expected a 1-D array of real numbers, got dtype {a.dtype}")
+        if a.ndim != 1:
+            raise ValueError(f"{name}: expected a 1-D array, got {a.ndim} dimensions")
+        if a.size == 0:
+            raise ValueError(f"{name}: the array is empty")
+        bad = np.flatnonzero(~np.isfinite(a))
+        if bad.size:
+            raise ValueError(f"{name}[{bad[0]}]: expected a finite number, got {a[bad[0]]}")
+        if n is not None and a.size != n:
+            raise ValueError(f"{', '.join(columns)}: the arrays differ in length ({n} and {a.size})")
+        n = a.size
+        arrays[name] = a.astype(np.float64, copy=False)
+    with tempfile.TemporaryDirectory(prefix="posicast-") as d:
+        path = os.path.join(d, "data.csv")
+        np.savetxt(path, np.column_stack(list(arrays.values())), delimiter=",", fmt="%.17g",
+                   header=",".join(arrays), comments="")
+        yield path
+
+
+def _with_shaper(options: dict, shaper_value: Any) -> dict:
+    """shaper= as the CLI takes it: a family name (--shaper) or a Shaper (--impulses)."""
+    if isinstance(shaper_value, Shaper):
+        options["impulses"] = shaper_value
+    elif shaper_value is not None:
+        options["shaper"] = shaper_value
+    return options
+
+
+def shaper(type: str = "zv", **options: Any) -> Shaper:
+    """Design a shaper of any family: ``posicast shaper`` (freq or wn, zeta, order, vtol, band).
+
+    ``freq`` (or ``wn``) and ``zeta`` may be lists: one shaper per mode, convolved.
+    """
+    json, _ = run("shaper", "shaper", {"type": type, **options})
+    imp = json["impulses"]
+    return Shaper([i["t"] for i in imp], [i["a"] for i in imp], json["type"])
+
+
+def shape(u: Any, dt: float, shaper: Shaper, placement: str = "split", tail: bool = True,
+          out: np.ndarray | None = None) -> np.ndarray:
+    """The samples u (step dt, s) through the streaming shaper: ``posicast shape``'s numbers.
+
+    With ``tail`` (the CLI's output), the last input is held for the shaper's delay so that the
+    last impulse arrives: len(u) + delay samples; without, len(u). ``out``: a float64 array of that
+    length to fill instead of a new one.
+    """
+    if not isinstance(shaper, Shaper):
+        raise TypeError(f"shaper: expected a posicast.Shaper (posicast.shaper(...)), got {type(shaper).__name__}")
+    stream = ShaperStream(shaper, dt, placement)
+    x = np.asarray(u)
+    if x.ndim != 1 or x.size == 0:  # checked again (with dtypes and NaN) by process()
+        raise ValueError("u: expected a non-empty 1-D array")
+    n = x.size
+    extra = stream.delay_samples if tail else 0
+    y = out if out is not None else np.empty(n + extra)
+    if not isinstance(y, np.ndarray) or y.shape != (n + extra,):
+        raise ValueError(f"out: expected a float64 array of {n + extra} elements")
+    stream.process(x, y[:n])
+    if extra:
+        stream.process(np.full(extra, float(x[-1])), y[n:])
+    return y
+
+
+def simulate(u: Any, dt: float, *, freq: float | None = None, wn: float | None = None, zeta: float = 0.0,
+             shaper: Shaper | str = "zv", deadzone: Any = None, inverse: float | None = None,
+             saturation: float | None = None, rate_limit: float | None = None, K: float | None = None,
+             backlash: float | None = None, plant: str = "crane", placement: str = "split",
+             tail: float | None = None, **shaper_options: Any) -> dict:
+    """The samples u (step dt) through shaper, drive and plant: ``posicast simulate``.
+
+    Returns a dict of numpy arrays keyed like simulate's columns (t, command, shaped, one per drive
+    block, plant; the run goes on for ``tail`` s after the input, default: until the move has
+    settled) and ``residual_over_p_unit``. ``shaper``: a Shaper, or a family designed for the
+    plant's mode (with ``order``, ``vtol``, ``band``).
+    """
+    if not isinstance(shaper, Shaper):
+        if not isinstance(shaper, str):
+            raise TypeError(f"shaper: expected a posicast.Shaper or a family name, got {type(shaper).__name__}")
+        shaper = globals()["shaper"](shaper, freq=freq, wn=wn, zeta=zeta, **shaper_options)
+    elif shaper_options:
+        raise TypeError(f"simulate() got an unexpected keyword argument '{next(iter(shaper_options))}'")
+    return _core._simulate(u, dt, shaper, freq, wn, zeta, deadzone, inverse, saturation, rate_limit, K, backlash,
+                           plant, placement, tail)
+
+
+def r_value(t: Any, u: Any, *, freq: float | None = None, wn: float | None = None, zeta: float = 0.0,
+            interp: str = "hold") -> complex:
+    """The R-value of eq. (7) for the samples u at times t (held or joined linearly): complex."""
+    return _core.r_value(t, u, freq=freq, wn=wn, zeta=zeta, interp=interp)
+
+
+def predict(*, command: Any = None, shaper: Shaper | str | None = None, **options: Any) -> dict:
+    """The residual vibration a move leaves through the drive: ``posicast predict --json``.
+
+    The move is ``step=H`` or ``command=(t, u)`` (arrays; ``interp`` says how samples join) or
+    ``command="file.csv"``; ``shaper`` a family name or a Shaper; the drive ``deadzone``,
+    ``inverse``, ``rate_limit`` or ``K``, ``saturation``, ``backlash``, ``plant``.
+    """
+    return _with_command("predict", "predict", command, _with_shaper(options, shaper))
+
+
+def _with_command(name: str, function: str, cmd: Any, options: dict) -> dict:
+    if cmd is None or isinstance(cmd, (str, os.PathLike)):
+        return run(name, function, {**options, "command": cmd})[0]
+    if not isinstance(cmd, (tuple, list)) or len(cmd) != 2:
+        raise TypeError("command: expected (t, u) arrays or a CSV path")
+    with _csv(t=cmd[0], u=cmd[1]) as path:
+        json = run(name, function, {**options, "command": path})[0]
+    return json
+
+
+def sensitivity(*, shaper: Shaper | str | None = None, **options: Any) -> dict:
+    """The shaper's residual vibration V over frequency ratios and its band V <= vtol: ``posicast sensitivity``."""
+    return run("sensitivity", "sensitivity", _with_shaper(options, shaper))[0]
+
+
+def advise(*, shaper: Shaper | str | None = None, **options: Any) -> dict:
+    """The inverse dead-zone width for a dead-zone range (Sec. 4.1): ``posicast advise``."""
+    return run("advise", "advise", _with_shaper(options, shaper))[0]
+
+
+def design(**options: Any) -> dict:
+    """The shortest shaper keeping V <= vtol over a frequency (or cable length) range: ``posicast design``."""
+    return run("design", "design", options)[0]
+
+
+def move(*, shaper: Shaper | str | None = None, **options: Any) -> dict:
+    """A rest-to-rest move through the drive: ``posicast move`` (distance, speed, accel, ...)."""
+    return run("move", "move", _with_shaper(options, shaper))[0]
+
+
+def _read_csv(path: str) -> dict[str, np.ndarray]:
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    data = np.array(body, dtype=float).reshape(len(body), len(header))
+    return {name: data[:, i].copy() for i, name in enumerate(header)}
+
+
+def sweep(figure: str, *, command: Any = None, shaper: Shaper | str | None = None, out: str | None = None,
+          **options: Any) -> dict:
+    """A theory figure's data, or your move swept over the dead-zone or frequency: ``posicast sweep``.
+
+    Returns the report, with ``data``: the CSV's columns as numpy arrays (also written to ``out``
+    if given).
+    """
+    with contextlib.ExitStack() as stack:
+        path = out
+        if path is None:
+            path = os.path.join(stack.enter_context(tempfile.TemporaryDirectory(prefix="posicast-")), "sweep.csv")
+        json = _with_command("sweep", "sweep", command, _with_shaper({"figure": figure, **options, "out": path}, shaper)) \
+            if figure in ("deadzone", "frequency") else run("sweep", "sweep", {**options, "figure": figure, "out": path})[0]
+        json["data"] = _read_csv(path)
+    return json
+
+
+def identify(t: Any, y: Any, *, command: Any = None, **options: Any) -> dict:
+    """The mode (frequency, damping, with sigmas) of a logged free decay y(t): ``posicast identify``.
+
+    With ``command`` (the logged command, same times), the decay after its last change is fitted.
+    """
+    cols = {"t": t, "y": y} if command is None else {"t": t, "y": y, "command": command}
+    with _csv(**cols) as path:
+        opts = {**options, "in": path}
+        if command is not None:
+            opts["command_column"] = "command"
+        return run("identify", "identify", opts)[0]
+
+
+def identify_drive(t: Any, command: Any, velocity: Any) -> dict:
+    """The drive's dead-zone (each side) and rate limit, with sigmas, from a log: ``posicast identify-drive``."""
+    with _csv(t=t, command=command, velocity=velocity) as path:
+        return run("identify-drive", "identify_drive", {"in": path})[0]

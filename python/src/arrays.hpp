@@ -1,0 +1,54 @@
+#pragma once
+// How the Python module takes numbers and arrays from Python: checked, converted at most once,
+// and every refusal a ValueError or TypeError naming the argument.
+#include <optional>
+#include <string>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include "commands/report.hpp"
+#include "posicast/posicast.hpp"
+
+namespace posicast::python {
+
+namespace py = pybind11;
+using Vector = py::array_t<double, py::array::c_style>;
+
+// A 1-D array of real numbers (a numpy array or anything numpy.asarray takes) as float64,
+// C-contiguous: the array itself when it is one already, else one converted copy. TypeError for
+// a dtype that is not real (complex, object, str, bool), ValueError for another shape, for an
+// empty array unless allowed, and for a value that is not finite (naming name[i]).
+Vector real_vector(py::handle obj, const char* name, bool allow_empty = false);
+
+// A writable float64 C-contiguous 1-D array of n elements for `out=` (the caller's, checked), or
+// a new one when out is None.
+Vector output_vector(py::handle out, std::size_t n, const char* name = "out");
+
+// A Python number as a double (TypeError for anything else, bool included); `problem` is one of
+// posicast::check's functions, whose complaint becomes a ValueError "name: must be ...".
+double number(py::handle obj, const char* name, std::string (*problem)(double) = check::finite);
+std::optional<double> optional_number(py::handle obj, const char* name, std::string (*problem)(double) = check::finite);
+
+// The mode from freq= (Hz) or wn= (rad/s), exactly one of them, and zeta=.
+Mode mode_from(py::handle freq, py::handle wn, py::handle zeta);
+
+// The drive blocks from the keyword arguments of simulate and ChainStream (named as the CLI's
+// options): deadzone (a width, or a pair (d_pos, d_neg)), inverse, saturation, rate_limit, backlash.
+cli::DriveRequest drive_from(py::handle deadzone, py::handle inverse, py::handle saturation, py::handle rate_limit,
+                             py::handle backlash);
+
+// A name from one of the CLI's tables (placements(), plant_kinds(), interps()), ValueError listing them.
+template <class E>
+E choice(py::handle obj, const char* name, std::span<const E> values, std::string_view (*name_of)(E) noexcept) {
+  if (!py::isinstance<py::str>(obj)) throw py::type_error(std::string(name) + ": expected a str");
+  const std::string s = obj.cast<std::string>();
+  std::string names;
+  for (E v : values) {
+    if (name_of(v) == s) return v;
+    names += (names.empty() ? "" : ", ") + std::string(name_of(v));
+  }
+  throw py::value_error(std::string(name) + ": '" + s + "' is not one of " + names);
+}
+
+}  // namespace posicast::python

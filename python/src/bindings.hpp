@@ -1,0 +1,8 @@
+#pragma once
+// The parts of the posicast._core module, one function per source.
+#include <pybind11/pybind11.h>
+
+namespace posicast::python {
+void bind_streams(pybind11::module_& m);   // streams.cpp: Shaper, ShaperStream, ChainStream, _simulate, r_value
+void bind_commands(pybind11::module_& m);  // commands.cpp: _run, _options (the CLI's subcommands in-process)
+}  // namespace posicast::python

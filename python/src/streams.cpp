@@ -1,0 +1,217 @@
+// The real-time blocks from Python: Shaper, ShaperStream, ChainStream, and the sampled
+// simulation of posicast simulate and the R-value on numpy arrays.
+#include <complex>
+#include <vector>
+
+#include <fmt/format.h>
+#include <pybind11/complex.h>
+#include <pybind11/stl.h>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+
+namespace posicast::python {
+
+namespace {
+using namespace pybind11::literals;
+
+// The argument a Status complains about, as the Python keyword (and CLI option) names it.
+const char* argument_of(Status s) noexcept {
+  switch (s) {
+    case Status::bad_dt: case Status::history_too_long: return "dt";
+    case Status::bad_deadzone_width: case Status::bad_deadzone_positive: case Status::bad_deadzone_negative: return "deadzone";
+    case Status::bad_inverse_width: return "inverse";
+    case Status::bad_saturation_limit: return "saturation";
+    case Status::bad_rate_limit: return "rate_limit";
+    case Status::bad_backlash_width: return "backlash";
+    case Status::no_impulse: case Status::bad_impulse: return "impulses";
+    default: return "argument";
+  }
+}
+
+template <class T>
+T value_or_raise(Expected<T> e) {
+  if (e) return std::move(*e);
+  std::string what = fmt::format("{}: {}", argument_of(e.status()), message(e.status()));
+  if (e.got() == e.got()) what += fmt::format(", got {}", e.got());
+  throw py::value_error(what);
+}
+
+py::array_t<double> copy_of(const std::vector<double>& v) { return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data()); }
+
+Shaper shaper_from(py::handle times, py::handle amplitudes, const std::string& type) {
+  const Vector t = real_vector(times, "times");
+  const Vector a = real_vector(amplitudes, "amplitudes");
+  if (t.size() != a.size())
+    throw py::value_error(fmt::format("times and amplitudes: {} times but {} amplitudes", t.size(), a.size()));
+  const std::optional<ShaperType> kind = parse_shaper_type(type);
+  if (!kind) throw py::value_error(fmt::format("type: unknown shaper family '{}'", type));
+  std::vector<Impulse> impulses;
+  for (py::ssize_t i = 0; i < t.size(); ++i) impulses.push_back({t.data()[i], a.data()[i]});
+  return value_or_raise(Shaper::make(std::move(impulses), *kind));
+}
+
+// The samples of `u` through the stream into `out` (new, or the caller's), without the GIL.
+template <class Stream>
+Vector process(Stream& s, py::handle u, py::handle out) {
+  const Vector in = real_vector(u, "u", true);
+  Vector y = output_vector(out, static_cast<std::size_t>(in.size()));
+  const double* src = in.data();
+  double* dst = y.mutable_data();
+  {
+    py::gil_scoped_release release;
+    s.process(src, dst, static_cast<std::size_t>(in.size()));
+  }
+  return y;
+}
+
+// ChainStream has no block process(): the per-sample step is the fast path (docs/performance.md).
+struct ChainRunner {
+  ChainStream& c;
+  void process(const double* in, double* out, std::size_t n) noexcept {
+    for (std::size_t k = 0; k < n; ++k) out[k] = c.step(in[k]);
+  }
+};
+
+ChainStream make_chain(double dt, const cli::DriveRequest& d) {
+  const Drive drive{d.inverse, d.deadzone, d.rate_limit, d.saturation, d.deadzone_negative, d.backlash};
+  return value_or_raise(ChainStream::make(value_or_raise(make_drive_chain(drive)), dt));
+}
+}  // namespace
+
+void bind_streams(py::module_& m) {
+  py::class_<Shaper>(m, "Shaper", "A shaper: impulses at times (s) with amplitudes; see posicast.shaper() to design one.")
+      .def(py::init(&shaper_from), "times"_a, "amplitudes"_a, "type"_a = "custom")
+      .def_property_readonly("times", [](const Shaper& s) {
+        std::vector<double> t;
+        for (const Impulse& i : s.impulses()) t.push_back(i.t);
+        return copy_of(t);
+      })
+      .def_property_readonly("amplitudes", [](const Shaper& s) {
+        std::vector<double> a;
+        for (const Impulse& i : s.impulses()) a.push_back(i.a);
+        return copy_of(a);
+      })
+      .def_property_readonly("duration", &Shaper::duration, "the last impulse's time, s")
+      .def_property_readonly("gain", &Shaper::gain, "the sum of the amplitudes")
+      .def_property_readonly("type", [](const Shaper& s) { return std::string(shaper_type_name(s.type())); })
+      .def("residual_vibration",
+           [](const Shaper& s, py::handle freq, py::handle wn, py::handle zeta) {
+             return residual_vibration(s, mode_from(freq, wn, zeta));
+           },
+           "The residual vibration V of a step shaped by this shaper on the mode (freq Hz or wn rad/s, zeta), "
+           "as a fraction of the unshaped step's.",
+           py::kw_only(), "freq"_a = py::none(), "wn"_a = py::none(), "zeta"_a = 0.0)
+      .def("__len__", [](const Shaper& s) { return s.impulses().size(); })
+      .def("__repr__", [](const Shaper& s) {
+        std::string r = fmt::format("Shaper(type='{}', impulses=[", shaper_type_name(s.type()));
+        for (std::size_t i = 0; i < s.impulses().size(); ++i)
+          r += fmt::format("{}({:.6g}, {:.6g})", i ? ", " : "", s.impulses()[i].t, s.impulses()[i].a);
+        return r + "])";
+      });
+
+  py::class_<ShaperStream>(m, "ShaperStream",
+                           "The real-time shaping filter at step dt (posicast::ShaperStream): step() one sample, "
+                           "process() an array, the same numbers either way.")
+      .def(py::init([](const Shaper& s, py::handle dt, py::handle placement) {
+             return value_or_raise(ShaperStream::make(s, number(dt, "dt", check::positive),
+                                                      choice(placement, "placement", cli::placements(), cli::placement_name)));
+           }),
+           "shaper"_a, "dt"_a, "placement"_a = "split")
+      .def("step", [](ShaperStream& s, py::handle x) { return s.step(number(x, "x")); }, "x"_a)
+      .def("process", [](ShaperStream& s, py::handle u, py::handle out) { return process(s, u, out); }, "u"_a,
+           "out"_a = py::none(), "Every sample of u in order (continuing the stream's state); out: a float64 array of len(u) to fill.")
+      .def("reset", &ShaperStream::reset)
+      .def_property_readonly("dt", &ShaperStream::dt)
+      .def_property_readonly("delay_samples", &ShaperStream::delay_samples, "samples from the first impulse to the last")
+      .def_property_readonly("realized", [](const ShaperStream& s) { return s.realized(); }, "the shaper on the sample grid");
+
+  py::class_<ChainStream>(m, "ChainStream",
+                          "The drive's blocks at step dt (posicast::ChainStream), in the order inverse -> deadzone -> "
+                          "saturation -> rate limiter -> backlash.")
+      .def(py::init([](py::handle dt, py::handle deadzone, py::handle inverse, py::handle saturation, py::handle rate_limit,
+                       py::handle backlash) {
+             const double step = number(dt, "dt", check::positive);
+             return make_chain(step, drive_from(deadzone, inverse, saturation, rate_limit, backlash));
+           }),
+           "dt"_a, py::kw_only(), "deadzone"_a = py::none(), "inverse"_a = py::none(), "saturation"_a = py::none(),
+           "rate_limit"_a = py::none(), "backlash"_a = py::none())
+      .def("step", [](ChainStream& c, py::handle x) { return c.step(number(x, "x")); }, "x"_a)
+      .def("process", [](ChainStream& c, py::handle u, py::handle out) {
+             ChainRunner r{c};
+             return process(r, u, out);
+           }, "u"_a, "out"_a = py::none())
+      .def("reset", &ChainStream::reset)
+      .def("__len__", &ChainStream::size);
+
+  m.def("_simulate",
+        [](py::handle u, py::handle dt, const Shaper& shaper, py::handle freq, py::handle wn, py::handle zeta,
+           py::handle deadzone, py::handle inverse, py::handle saturation, py::handle rate_limit, py::handle K,
+           py::handle backlash, py::handle plant, py::handle placement, py::handle tail) {
+          const Vector in = real_vector(u, "u");
+          const double step = number(dt, "dt", check::positive);
+          const Mode mode = mode_from(freq, wn, zeta);
+          cli::DriveRequest d = drive_from(deadzone, inverse, saturation, rate_limit, backlash);
+          d.K = optional_number(K, "K", check::positive);
+          if (d.K && d.rate_limit) throw py::value_error("K: give rate_limit or K, not both");
+          d.plant = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
+          const auto where = choice(placement, "placement", cli::placements(), cli::placement_name);
+          const std::optional<double> tail_s = optional_number(tail, "tail", check::non_negative);
+          const std::size_t n = static_cast<std::size_t>(in.size());
+          const Drive drive = cli::resolve_drive(d, in.data()[n - 1], mode);
+          value_or_raise(make_drive_chain(drive));
+          value_or_raise(ShaperStream::make(shaper, step, where));
+          SampledSimulation sim(shaper, drive, make_plant(d.plant, mode), mode, step, where);
+          double peak = 0.0;
+          for (std::size_t k = 0; k < n; ++k) peak = std::max(peak, std::abs(in.data()[k]));
+          const double extra = std::ceil(tail_s.value_or(sim.default_tail(peak)) / step - 1e-9);  // as the CLI's --tail
+          if (!(extra <= 1e9)) throw py::value_error("tail: more than 10^9 samples after the input");
+          const std::size_t total = n + static_cast<std::size_t>(extra);
+          const std::size_t w = sim.width();
+          std::vector<Vector> columns;
+          std::vector<double*> col;
+          for (std::size_t c = 0; c < w; ++c) {
+            columns.emplace_back(static_cast<py::ssize_t>(total));
+            col.push_back(columns.back().mutable_data());
+          }
+          {
+            py::gil_scoped_release release;
+            std::vector<double> row(w);
+            const double* x = in.data();
+            for (std::size_t k = 0; k < total; ++k) {
+              const double t = k < n ? static_cast<double>(k) * step
+                                     : static_cast<double>(n - 1) * step + static_cast<double>(k - n + 1) * step;
+              sim.step(t, x[std::min(k, n - 1)], row.data());
+              for (std::size_t c = 0; c < w; ++c) col[c][k] = row[c];
+            }
+          }
+          py::dict out;
+          for (std::size_t c = 0; c < w; ++c) out[py::str(sim.columns()[c])] = columns[c];
+          out["residual_over_p_unit"] = sim.residual_over_p_unit();
+          out["dt"] = step;
+          return out;
+        },
+        "u"_a, "dt"_a, "shaper"_a, "freq"_a, "wn"_a, "zeta"_a, "deadzone"_a, "inverse"_a, "saturation"_a, "rate_limit"_a,
+        "K"_a, "backlash"_a, "plant"_a, "placement"_a, "tail"_a);
+
+  m.def("r_value",
+        [](py::handle t, py::handle u, py::handle freq, py::handle wn, py::handle zeta, py::handle interp) {
+          const Vector tv = real_vector(t, "t");
+          const Vector uv = real_vector(u, "u");
+          if (tv.size() != uv.size()) throw py::value_error(fmt::format("t and u: {} times but {} values", tv.size(), uv.size()));
+          const Mode mode = mode_from(freq, wn, zeta);
+          const Interp how = choice(interp, "interp", cli::interps(), cli::interp_name);
+          const std::span<const double> ts(tv.data(), static_cast<std::size_t>(tv.size()));
+          const std::span<const double> us(uv.data(), static_cast<std::size_t>(uv.size()));
+          try {
+            return r_value(ts, us, how, mode).R;
+          } catch (const Error& e) {
+            throw py::value_error(std::string("t, u: ") + e.what());
+          }
+        },
+        "The R-value (eq. 7) of the command u(t) (samples held or joined linearly) on the mode: complex; "
+        "|R| is the residual vibration's amplitude, its phase the vibration's.",
+        "t"_a, "u"_a, py::kw_only(), "freq"_a = py::none(), "wn"_a = py::none(), "zeta"_a = 0.0, "interp"_a = "hold");
+}
+
+}  // namespace posicast::python
