@@ -45,6 +45,8 @@ target_compile_options(test_rt_no_exceptions PRIVATE -fno-exceptions -fno-rtti)
 add_dependencies(test_rt_no_exceptions rt_headers_alone)
 add_test(NAME rt_no_exceptions COMMAND test_rt_no_exceptions)
 
+add_subdirectory(c)  # the C interface: tests/c/CMakeLists.txt
+
 if(POSICAST_BUILD_CLI)
   add_executable(test_commands cli/test_commands.cpp)
   target_include_directories(test_commands PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -75,3 +77,8 @@ endif()
 
 add_test(NAME layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layers PROPERTIES PASS_REGULAR_EXPRESSION "layers: ok")
+
+# The Python package (tests/python: pytest, and the Python examples).
+if(TARGET posicast_python)
+  add_subdirectory(python)
+endif()

@@ -194,8 +194,14 @@ def _read_csv(path: str) -> dict[str, np.ndarray]:
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     header, body = rows[0], rows[1:]
-    data = np.array(body, dtype=float).reshape(len(body), len(header))
-    return {name: data[:, i].copy() for i, name in enumerate(header)}
+    out = {}
+    for i, name in enumerate(header):
+        cells = [r[i] for r in body]
+        try:
+            out[name] = np.array([float(c) if c != "" else np.nan for c in cells])
+        except ValueError:  # a column of labels (the closed form's equation, say)
+            out[name] = np.array(cells)
+    return out
 
 
 def sweep(figure: str, *, command: Any = None, shaper: Shaper | str | None = None, out: str | None = None,

@@ -64,7 +64,7 @@ std::optional<double> optional_number(py::handle obj, const char* name, std::str
 }
 
 Mode mode_from(py::handle freq, py::handle wn, py::handle zeta) {
-  if (freq.is_none() == wn.is_none()) throw py::value_error("give one of freq (Hz) or wn (rad/s)");
+  if (freq.is_none() == wn.is_none()) throw py::value_error("one of freq HZ or wn RAD_PER_S is required");  // as the CLI says it
   const double z = zeta.is_none() ? 0.0 : number(zeta, "zeta", check::damping_ratio);
   if (!freq.is_none()) return Mode::from_hz(number(freq, "freq", check::frequency_hz), z);
   return Mode(number(wn, "wn", check::natural_frequency), z);

@@ -44,7 +44,9 @@ Shaper shaper_from(py::handle times, py::handle amplitudes, const std::string& t
   const Vector a = real_vector(amplitudes, "amplitudes");
   if (t.size() != a.size())
     throw py::value_error(fmt::format("times and amplitudes: {} times but {} amplitudes", t.size(), a.size()));
-  const std::optional<ShaperType> kind = parse_shaper_type(type);
+  // a family's name, or "custom" (a shaper given by its impulses, which is not designed)
+  const std::optional<ShaperType> kind =
+      type == shaper_type_name(ShaperType::custom) ? ShaperType::custom : parse_shaper_type(type);
   if (!kind) throw py::value_error(fmt::format("type: unknown shaper family '{}'", type));
   std::vector<Impulse> impulses;
   for (py::ssize_t i = 0; i < t.size(); ++i) impulses.push_back({t.data()[i], a.data()[i]});

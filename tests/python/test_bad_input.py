@@ -1,0 +1,87 @@
+"""Bad arguments raise ValueError or TypeError naming the argument: never a crash, never a NaN."""
+import math
+
+import numpy as np
+import pytest
+
+import posicast
+
+ZV = posicast.shaper("zv", freq=1.0)
+U = np.ones(100)
+
+CASES = [
+    # (call, exception, words the message must hold)
+    (lambda: posicast.shape(np.ones(5, dtype=complex), 0.01, ZV), TypeError, "u: expected a 1-D array of real numbers"),
+    (lambda: posicast.shape(np.array(["a", "b"]), 0.01, ZV), TypeError, "u:"),
+    (lambda: posicast.shape(np.ones((3, 3)), 0.01, ZV), ValueError, "1-D"),
+    (lambda: posicast.shape(np.array([]), 0.01, ZV), ValueError, "u:"),
+    (lambda: posicast.shape(np.array([1.0, math.nan]), 0.01, ZV), ValueError, "u[1]: expected a finite number"),
+    (lambda: posicast.shape(U, 0.0, ZV), ValueError, "dt: must be a finite number > 0"),
+    (lambda: posicast.shape(U, None, ZV), TypeError, "dt: expected a number, got None"),
+    (lambda: posicast.shape(U, 0.01, "zv"), TypeError, "shaper: expected a posicast.Shaper"),
+    (lambda: posicast.shape(U, 0.01, ZV, placement="middle"), ValueError, "placement: 'middle' is not one of split, nearest"),
+    (lambda: posicast.ShaperStream(ZV, 1e-12), ValueError, "dt:"),
+    (lambda: posicast.ShaperStream(ZV, 0.01).step(math.inf), ValueError, "x: must be a finite number"),
+    (lambda: posicast.ShaperStream(ZV, 0.01).process(U, out=np.empty(99)), ValueError, "out: expected 100 elements"),
+    (lambda: posicast.ShaperStream(ZV, 0.01).process(U, out=np.empty(100, dtype=np.float32)), TypeError, "out:"),
+    (lambda: posicast.ShaperStream(ZV, 0.01).process(U, out=np.empty(200)[::2]), TypeError, "out:"),
+    (lambda: posicast.ChainStream(0.01, rate_limit=-1.0), ValueError, "rate_limit: must be a finite number > 0, got -1"),
+    (lambda: posicast.ChainStream(0.01, deadzone=(0.1, -0.2)), ValueError, "deadzone (d_neg)"),
+    (lambda: posicast.ChainStream(0.01, deadzone="wide"), TypeError, "deadzone: expected a number"),
+    (lambda: posicast.ChainStream(0.01, backlash=True), TypeError, "backlash: expected a number, got bool"),
+    (lambda: posicast.ChainStream(0.01, gain=2.0), TypeError, ""),
+    (lambda: posicast.Shaper([0.0, 1.0], [0.5]), ValueError, "2 times but 1 amplitudes"),
+    (lambda: posicast.Shaper([-1.0], [1.0]), ValueError, "impulses:"),
+    (lambda: posicast.Shaper([0.0], [1.0], type="fancy"), ValueError, "type: unknown shaper family 'fancy'"),
+    (lambda: posicast.shaper("fancy", freq=1.0), ValueError, "type: fancy not in {none,zv,"),
+    (lambda: posicast.shaper("zv"), ValueError, "one of freq HZ or wn RAD_PER_S is required"),
+    (lambda: posicast.shaper("zvd", freq=1.0, order=1.5), TypeError, "order: expected an int"),
+    (lambda: posicast.shaper("zv", freq=1.0, order=2), ValueError, "order is for zvd and zvdd, not zv"),
+    (lambda: posicast.shaper("ei", freq=1.0, vtol=True), TypeError, "vtol: expected a number, got bool"),
+    (lambda: posicast.shaper("ei", freq=1.0, zeta=0.5), ValueError, "zeta 0.5: ei is solved for zeta in [0, 0.3] only"),
+    (lambda: posicast.shaper("si", freq=1.0), ValueError, "si needs band LO:HI"),
+    (lambda: posicast.predict(freq=None, step=1.0), ValueError, "one of freq"),
+    (lambda: posicast.predict(freq="fast", step=1.0), TypeError, "freq: expected a number, got str"),
+    (lambda: posicast.predict(freq=-1.0, step=1.0), ValueError, "freq: must be a finite frequency"),
+    (lambda: posicast.predict(freq=1.0, step=math.nan), ValueError, "step: expected a finite number, got 'nan'"),
+    (lambda: posicast.predict(freq=1.0, step=1.0, deadzone=-1), ValueError, "deadzone: must be a number in [0, 1e150], got -1"),
+    (lambda: posicast.predict(freq=1.0, step=1.0, speed=2), TypeError, "predict() got an unexpected keyword argument 'speed'"),
+    (lambda: posicast.predict(freq=1.0), ValueError, "one of step H or command FILE is required"),
+    (lambda: posicast.predict(freq=1.0, command=(np.arange(3.0),)), TypeError, "command: expected (t, u)"),
+    (lambda: posicast.predict(freq=1.0, command=([0.0, 1.0], [1.0])), ValueError, "differ in length"),
+    (lambda: posicast.predict(freq=1.0, command=([0.0, 1.0], [1.0, math.inf])), ValueError, "u[1]: expected a finite number"),
+    (lambda: posicast.predict(freq=1.0, command=([1.0, 0.0], [1.0, 2.0])), ValueError, ""),
+    (lambda: posicast.predict(freq=1.0, step=1.0, K=8, rate_limit=1.0), ValueError, "rate_limit"),
+    (lambda: posicast.simulate(U, 0.01), ValueError, "one of freq HZ or wn RAD_PER_S is required"),
+    (lambda: posicast.simulate(U, 0.01, shaper=ZV), ValueError, "one of freq HZ or wn RAD_PER_S is required"),
+    (lambda: posicast.simulate(U, 0.01, freq=1.0, plant="bridge"), ValueError, "plant: 'bridge' is not one of crane, oscillator"),
+    (lambda: posicast.simulate(U, 0.01, freq=1.0, tail=-1.0), ValueError, "tail: must be a finite number >= 0"),
+    (lambda: posicast.simulate(U, 0.01, freq=1.0, K=8, rate_limit=1.0), ValueError, "K: give rate_limit or K, not both"),
+    (lambda: posicast.simulate(U, 0.01, freq=1.0, shaper=ZV, vtol=0.1), TypeError, "unexpected keyword argument 'vtol'"),
+    (lambda: posicast.r_value([0.0, 1.0], [1.0], freq=1.0), ValueError, "2 times but 1 values"),
+    (lambda: posicast.r_value([0.0, 1.0], [1.0, 2.0], freq=1.0, interp="cubic"), ValueError, "interp:"),
+    (lambda: posicast.r_value([1.0, 0.0], [1.0, 2.0], freq=1.0), ValueError, "t, u:"),
+    (lambda: posicast.identify([0.0, 1.0, 2.0], [0.0, math.nan, 1.0]), ValueError, "y[1]: expected a finite number"),
+    (lambda: posicast.identify(np.arange(10.0), np.zeros(10)), ValueError, ""),
+    (lambda: posicast.sensitivity(freq=1.0, points=1), ValueError, "points"),
+    (lambda: posicast.design(freq_range=(0.6, 0.4)), ValueError, "freq_range"),
+    (lambda: posicast.command("teleport"), ValueError, "unknown subcommand 'teleport'"),
+]
+
+
+@pytest.mark.parametrize("call,exc,words", CASES, ids=[str(i) for i in range(len(CASES))])
+def test_bad_arguments_raise_a_clear_error(call, exc, words):
+    with pytest.raises(exc) as info:
+        call()
+    assert words in str(info.value)
+    assert "--" not in str(info.value) or "--" in words  # options named as Python names them
+
+
+def test_nothing_half_done_after_an_error():
+    s = posicast.ShaperStream(ZV, 0.01)
+    s.process(np.ones(10))
+    with pytest.raises(ValueError):
+        s.process(np.array([1.0, math.nan]))  # refused before any sample goes in
+    fresh = posicast.ShaperStream(ZV, 0.01)
+    fresh.process(np.ones(10))
+    assert s.step(1.0) == fresh.step(1.0)

@@ -1,0 +1,118 @@
+"""The report functions give the CLI's --json, key for key and value for value."""
+import math
+
+import numpy as np
+import pytest
+
+import posicast
+
+PREDICTS = [
+    dict(freq=0.5, step=1.0, deadzone=0.2),
+    dict(freq=0.5, zeta=0.05, step=2.0, deadzone=0.3, inverse=0.25, K=8),
+    dict(wn=2.0, step=1.0, shaper="zvd", rate_limit=0.7, saturation=0.9),
+    dict(freq=0.3, step=-1.0, shaper="si", band=(0.8, 1.2), deadzone=(0.1, 0.15), plant="oscillator"),
+    dict(freq=0.5, step=1.0, shaper="ei", vtol=0.1, design_freq=0.55, backlash=0.05),
+]
+
+
+def as_args(options):
+    args = []
+    for k, v in options.items():
+        flag = "--" + k.replace("_", "-")
+        if isinstance(v, tuple):
+            args += [flag, f"{v[0]!r}:{v[1]!r}"]
+        else:
+            args += [flag, v]
+    return args
+
+
+@pytest.mark.parametrize("options", PREDICTS)
+def test_predict_is_the_clis_json(cli, options):
+    assert posicast.predict(**options) == cli("predict", *as_args(options))
+
+
+def test_predict_of_arrays_is_predict_of_the_file(cli, tmp_path):
+    t = np.linspace(0, 3, 61)
+    u = np.clip(t, 0, 1.2) ** 2
+    np.savetxt(tmp_path / "c.csv", np.column_stack([t, u]), delimiter=",", fmt="%.17g", header="t,u", comments="")
+    for interp in ("hold", "linear"):
+        got = posicast.predict(freq=0.7, command=(t, u), interp=interp, deadzone=0.1)
+        assert got == cli("predict", "--freq", 0.7, "--command", tmp_path / "c.csv", "--interp", interp, "--deadzone", 0.1)
+        R = posicast.r_value(t, u, freq=0.7, interp=interp)
+        unshaped = posicast.predict(freq=0.7, command=(t, u), interp=interp, shaper="none")
+        assert unshaped["r_value"] == pytest.approx(abs(R), rel=1e-12)
+
+
+def test_a_shaper_object_is_its_impulses(cli):
+    s = posicast.shaper("mzv", freq=1.1, zeta=0.02)
+    got = posicast.predict(freq=1.0, step=1.0, shaper=s, deadzone=0.1)
+    imp = ",".join(f"{t!r}:{a!r}" for t, a in zip(s.times, s.amplitudes))
+    assert got == cli("predict", "--freq", 1.0, "--step", 1.0, "--impulses", imp, "--deadzone", 0.1)
+    assert got["shaper"]["type"] == "custom"
+
+
+def test_the_other_reports_are_the_clis(cli):
+    assert posicast.sensitivity(freq=0.5, zeta=0.02, shaper="ei", points=51) == cli(
+        "sensitivity", "--freq", 0.5, "--zeta", 0.02, "--shaper", "ei", "--points", 51)
+    assert posicast.advise(freq=0.5, step=1.0, deadzone_range=(0.1, 0.3)) == cli(
+        "advise", "--freq", 0.5, "--step", 1.0, "--deadzone-range", "0.1:0.3")
+    assert posicast.design(freq_range=(0.4, 0.6), zeta=0.01) == cli("design", "--freq-range", "0.4:0.6", "--zeta", 0.01)
+    assert posicast.move(freq=0.2, distance=2.0, speed=0.3, deadzone=0.06) == cli(
+        "move", "--freq", 0.2, "--distance", 2.0, "--speed", 0.3, "--deadzone", 0.06)
+
+
+def test_sweep_returns_the_data(cli, tmp_path):
+    got = posicast.sweep("frequency", freq=0.5, step=1.0, deadzone=0.2, points=11)
+    ref = cli("sweep", "frequency", "--freq", 0.5, "--step", 1.0, "--deadzone", 0.2, "--points", 11,
+              "--out", tmp_path / "s.csv")
+    data = got.pop("data")
+    ref.pop("out"), got.pop("out")
+    assert got == ref
+    assert all(len(column) == 11 for column in data.values())
+    fig = posicast.sweep("fig9a", out=str(tmp_path / "f.csv"))
+    assert (tmp_path / "f.csv").exists() and len(fig["data"]) >= 2
+
+
+def decay(f, zeta, n=3000, dt=0.01, noise=0.01, seed=0):
+    t = np.arange(n) * dt
+    wn = 2 * math.pi * f
+    wd = wn * math.sqrt(1 - zeta**2)
+    y = np.exp(-zeta * wn * t) * np.cos(wd * t + 0.3) + np.random.default_rng(seed).normal(0, noise, n)
+    return t, y
+
+
+def test_identify_is_the_clis_and_finds_the_mode(cli, tmp_path):
+    t, y = decay(0.8, 0.03)
+    got = posicast.identify(t, y)
+    np.savetxt(tmp_path / "log.csv", np.column_stack([t, y]), delimiter=",", fmt="%.17g", header="t,y", comments="")
+    ref = cli("identify", "--in", tmp_path / "log.csv")
+    got.pop("in", None), ref.pop("in", None)
+    assert got == ref
+
+
+def test_identifys_sigmas_are_honest_through_python():
+    # 100 noisy decays (fixed seeds): the truth within 2 sigma about 95 % of the time, and the
+    # z-scores neither inflated nor deflated (mean |z| of a normal is 0.80)
+    z_f, z_zeta = [], []
+    for seed in range(100):
+        t, y = decay(0.8, 0.03, n=1500, noise=0.05, seed=seed)
+        r = posicast.identify(t, y)
+        z_f.append((r["freq"] - 0.8) / r["freq_sigma"])
+        z_zeta.append((r["zeta"] - 0.03) / r["zeta_sigma"])
+    for z in (np.abs(z_f), np.abs(z_zeta)):
+        assert 0.88 <= np.mean(z < 2) <= 1.0
+        assert 0.6 <= np.mean(z) <= 1.0
+
+
+def test_identify_drive_is_the_clis(cli, tmp_path):
+    rep = posicast.command("crane", experiment="log", out=str(tmp_path / "log.csv"))
+    import csv
+    with open(tmp_path / "log.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    header, data = rows[0], np.array(rows[1:], dtype=float)
+    col = {h: data[:, i] for i, h in enumerate(header)}
+    got = posicast.identify_drive(col[header[0]], col["command"], col["velocity"])
+    ref = cli("identify-drive", "--in", tmp_path / "log.csv", "--command-column", "command", "--velocity-column", "velocity")
+    got.pop("in", None), ref.pop("in", None)
+    assert got == ref
+    assert rep.json  # the generic command() returns the report

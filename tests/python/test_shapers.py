@@ -1,0 +1,71 @@
+"""posicast.shaper and posicast.Shaper against closed forms, numpy and the CLI."""
+import math
+
+import numpy as np
+import pytest
+
+import posicast
+
+FAMILIES = [("zv", {}), ("zvd", {}), ("zvdd", {}), ("zvd", {"order": 3}), ("mzv", {}), ("ei", {"vtol": 0.05}),
+            ("2hump_ei", {}), ("3hump_ei", {"vtol": 0.1}), ("um_zv", {}), ("si", {"band": (0.8, 1.25)})]
+
+
+def test_zv_is_the_closed_form():
+    f, zeta = 0.37, 0.08
+    s = posicast.shaper("zv", freq=f, zeta=zeta)
+    K = math.exp(-zeta * math.pi / math.sqrt(1 - zeta**2))
+    wd = 2 * math.pi * f * math.sqrt(1 - zeta**2)
+    np.testing.assert_allclose(s.amplitudes, [1 / (1 + K), K / (1 + K)], rtol=0, atol=2e-16)
+    np.testing.assert_allclose(s.times, [0.0, math.pi / wd], rtol=2e-16, atol=0)
+    assert s.type == "zv" and len(s) == 2 and s.duration == s.times[-1]
+    assert s.gain == pytest.approx(1.0, abs=1e-15)
+
+
+@pytest.mark.parametrize("family,params", FAMILIES)
+def test_every_family_is_the_clis(cli, family, params):
+    s = posicast.shaper(family, freq=0.8, zeta=0.05, **params)
+    args = ["shaper", "--type", family, "--freq", 0.8, "--zeta", 0.05]
+    for k, v in params.items():
+        args += [f"--{k}", f"{v[0]}:{v[1]}" if isinstance(v, tuple) else v]
+    ref = cli(*args)
+    assert s.type == ref["type"]
+    assert list(s.times) == [i["t"] for i in ref["impulses"]]  # the same doubles
+    assert list(s.amplitudes) == [i["a"] for i in ref["impulses"]]
+
+
+def numpy_vibration(times, amps, wn, zeta):
+    sigma, wd = zeta * wn, wn * math.sqrt(1 - zeta**2)
+    c = np.sum(amps * np.exp(sigma * times) * np.cos(wd * times))
+    s = np.sum(amps * np.exp(sigma * times) * np.sin(wd * times))
+    return math.exp(-sigma * times[-1]) * math.hypot(c, s)
+
+
+def test_residual_vibration_is_the_numpy_sum():
+    rng = np.random.default_rng(12)
+    for _ in range(50):
+        n = int(rng.integers(1, 8))
+        times = np.sort(rng.uniform(0, 3, n))
+        amps = rng.uniform(-0.5, 1.0, n)
+        wn, zeta = rng.uniform(0.5, 10), rng.uniform(0, 0.3)
+        v = posicast.Shaper(times, amps).residual_vibration(wn=wn, zeta=zeta)
+        assert v == pytest.approx(numpy_vibration(times, amps, wn, zeta) / abs(amps.sum()), rel=1e-12, abs=1e-14)
+
+
+def test_each_family_cancels_its_mode_and_ei_keeps_its_vtol():
+    for family, params in FAMILIES:
+        s = posicast.shaper(family, wn=3.0, zeta=0.02, **params)
+        v = s.residual_vibration(wn=3.0, zeta=0.02)
+        vtol = params.get("vtol", 0.05)
+        bound = vtol + 1e-9 if family in ("ei", "2hump_ei", "3hump_ei", "si") else 1e-12
+        assert v <= bound, family
+
+
+def test_two_modes_are_the_convolution():
+    a = posicast.shaper("zv", freq=0.5, zeta=0.01)
+    b = posicast.shaper("zv", freq=1.7, zeta=0.03)
+    ab = posicast.shaper("zv", freq=[0.5, 1.7], zeta=[0.01, 0.03])
+    t = np.add.outer(a.times, b.times).ravel()
+    amp = np.multiply.outer(a.amplitudes, b.amplitudes).ravel()
+    order = np.argsort(t, kind="stable")
+    np.testing.assert_allclose(ab.times, t[order], rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(ab.amplitudes, amp[order], rtol=1e-14, atol=1e-16)

@@ -1,0 +1,145 @@
+"""The streaming blocks, shape, simulate and r_value on numpy arrays: against numpy/scipy and the CLI."""
+import csv
+import math
+import os
+import tracemalloc
+
+import numpy as np
+import pytest
+import scipy.signal
+
+import posicast
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+def write_csv(path, t, u):
+    np.savetxt(path, np.column_stack([t, u]), delimiter=",", fmt="%.17g", header="t,u", comments="")
+
+
+def test_shape_on_the_grid_is_numpys_shift_and_add():
+    dt = 1 / 128  # binary: the ZV's second impulse at t = 1 s is sample 128 exactly
+    s = posicast.shaper("zv", freq=0.5)
+    u = np.random.default_rng(3).standard_normal(5000)
+    y = posicast.shape(u, dt, s, tail=False)
+    ref = s.amplitudes[0] * u
+    ref[128:] += s.amplitudes[1] * u[:-128]
+    np.testing.assert_allclose(y, ref, rtol=0, atol=1e-15)
+
+
+def test_shape_gives_the_clis_numbers(cli, tmp_path):
+    dt = 0.002
+    u = np.cumsum(np.random.default_rng(4).standard_normal(3000)) * 0.01
+    t = np.arange(u.size) * dt
+    write_csv(tmp_path / "in.csv", t, u)
+    s = posicast.shaper("ei", freq=1.3, zeta=0.04)
+    cli("shape", "--in", tmp_path / "in.csv", "--out", tmp_path / "out.csv", "--type", "ei", "--freq", 1.3, "--zeta", 0.04)
+    header, rows = read_csv(tmp_path / "out.csv")
+    assert header == ["t", "u"]
+    y = posicast.shape(u, dt, s)
+    assert y.size == rows.shape[0]
+    assert np.array_equal(y, rows[:, 1])  # every bit
+
+
+@pytest.mark.parametrize("family", ["zv", "zvd", "3hump_ei"])
+@pytest.mark.parametrize("placement", ["split", "nearest"])
+def test_step_and_process_give_the_same_bits(family, placement):
+    s = posicast.shaper(family, freq=2.3, zeta=0.05)
+    u = np.random.default_rng(5).standard_normal(2000)
+    a = posicast.ShaperStream(s, 1e-3, placement)
+    b = posicast.ShaperStream(s, 1e-3, placement)
+    assert np.array_equal(a.process(u), np.array([b.step(x) for x in u]))
+    a.reset()
+    assert np.array_equal(a.process(u[:700]), posicast.ShaperStream(s, 1e-3, placement).process(u)[:700])
+
+
+def test_process_writes_into_out_and_copies_nothing_it_need_not():
+    s = posicast.shaper("zv", freq=1.0)
+    stream = posicast.ShaperStream(s, 1e-3)
+    u = np.random.default_rng(6).standard_normal(1_000_000)
+    out = np.empty_like(u)
+    tracemalloc.start()
+    r = stream.process(u, out)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert r is out
+    assert peak < 100_000  # float64 in, out given: no array allocated (8 MB each)
+    ints = np.arange(1_000_000)
+    tracemalloc.start()
+    stream.process(ints, out)  # int64 in: exactly one float64 copy
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert 8_000_000 <= peak < 9_000_000
+    strided = u[::2]  # not contiguous: read through one copy, the same numbers
+    stream.reset()
+    a = stream.process(strided)
+    stream.reset()
+    assert np.array_equal(a, stream.process(np.ascontiguousarray(strided)))
+
+
+def numpy_chain(x, dt, inverse=None, deadzone=None, rate_limit=None):
+    y = x.copy()
+    if inverse is not None:
+        y = np.where(y != 0, np.sign(y) * (np.abs(y) + inverse), 0.0)
+    if deadzone is not None:
+        y = np.sign(y) * np.maximum(np.abs(y) - deadzone, 0.0)
+    if rate_limit is not None:
+        out, prev, step = np.empty_like(y), 0.0, rate_limit * dt
+        for k, v in enumerate(y):
+            prev = min(max(v, prev - step), prev + step)
+            out[k] = prev
+        y = out
+    return y
+
+
+def test_chain_stream_is_the_drive_in_numpy():
+    rng = np.random.default_rng(7)
+    x = np.repeat(rng.uniform(-1, 1, 300), 10)
+    dt = 0.01
+    c = posicast.ChainStream(dt, inverse=0.2, deadzone=0.25, rate_limit=3.0)
+    assert len(c) == 3
+    np.testing.assert_allclose(c.process(x), numpy_chain(x, dt, 0.2, 0.25, 3.0), rtol=0, atol=1e-14)
+    c.reset()
+    assert c.step(0.5) == pytest.approx(min(0.5 + 0.2 - 0.25, 3.0 * dt))
+
+
+def test_simulate_gives_the_clis_numbers_and_the_plant_is_scipys(cli, tmp_path):
+    dt, f, zeta = 0.005, 0.4, 0.02
+    u = np.concatenate([np.zeros(20), np.full(600, 0.8), np.full(400, -0.3)])
+    t = np.arange(u.size) * dt
+    write_csv(tmp_path / "in.csv", t, u)
+    r = posicast.simulate(u, dt, freq=f, zeta=zeta, shaper="zvd", deadzone=0.1, inverse=0.08, rate_limit=2.0)
+    ref = cli("simulate", "--in", tmp_path / "in.csv", "--out", tmp_path / "out.csv", "--freq", f, "--zeta", zeta,
+              "--type", "zvd", "--deadzone", 0.1, "--inverse", 0.08, "--rate-limit", 2.0)
+    header, rows = read_csv(tmp_path / "out.csv")
+    assert list(k for k in r if isinstance(r[k], np.ndarray)) == header
+    for i, name in enumerate(header):
+        assert np.array_equal(r[name], rows[:, i]), name  # the same run: every bit
+    assert r["residual_over_p_unit"] == ref["residual_over_p_unit"]
+    # the crane payload of eq. (15), G = (2 sigma s + wn^2) / (s^2 + 2 sigma s + wn^2), ZOH-sampled by scipy
+    wn = 2 * math.pi * f
+    sigma = zeta * wn
+    A, B, C, D = scipy.signal.tf2ss([2 * sigma, wn**2], [1, 2 * sigma, wn**2])
+    Ad, Bd, Cd, Dd, _ = scipy.signal.cont2discrete((A, B, C, D), dt, method="zoh")
+    _, y, _ = scipy.signal.dlsim((Ad, Bd, Cd, Dd, dt), r["rate_limit"])
+    np.testing.assert_allclose(r["plant"], y[:, 0], rtol=0, atol=1e-10)
+
+
+def test_r_value_is_the_sum_over_the_commands_jumps():
+    rng = np.random.default_rng(8)
+    t = np.sort(rng.uniform(0, 10, 200))
+    u = rng.uniform(-1, 1, 200)
+    wn, zeta = 1.7, 0.03
+    R = posicast.r_value(t, u, wn=wn, zeta=zeta)
+    lam = zeta * wn + 1j * wn * math.sqrt(1 - zeta**2)
+    jumps = np.diff(np.concatenate([[0.0], u]))
+    ref = np.sum(jumps * np.exp(lam * (t - t[-1])))
+    assert abs(R) == pytest.approx(abs(ref), rel=1e-11)
+    # a ZV-shaped step leaves nothing; an unshaped one its height
+    s = posicast.shaper("zv", wn=wn, zeta=zeta)
+    assert abs(posicast.r_value(s.times, np.cumsum(s.amplitudes), wn=wn, zeta=zeta)) < 1e-15
+    assert abs(posicast.r_value([0.0], [2.0], wn=wn, zeta=zeta)) == pytest.approx(2.0, rel=1e-15)
