@@ -41,6 +41,10 @@ if(POSICAST_BUILD_PYTHON AND NOT POSICAST_RT_ONLY)
 endif()
 
 if(POSICAST_SANITIZE)
+  # -O1 -g1: line tables are all a sanitizer report needs, and the build takes half the time of
+  # -O2 -g (27 s against 50 s for a CLI11 translation unit): CI's budget is the sanitized build.
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
+  set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -78,7 +82,7 @@ endfunction()
 
 set(POSICAST_RT_SOURCES src/rt/status.cpp src/rt/mode.cpp src/rt/shaper.cpp src/rt/shaper_families.cpp
     src/rt/shaper_ei.cpp src/rt/shaper_si.cpp src/rt/shaper_stream.cpp src/rt/tracking_shaper_stream.cpp
-    src/rt/actuator.cpp src/rt/chain_stream.cpp src/rt/plant.cpp)
+    src/rt/actuator.cpp src/rt/chain_stream.cpp src/rt/plant.cpp src/rt/multi_stream.cpp)
 posicast_layer(rt SOURCES ${POSICAST_RT_SOURCES})
 if(POSICAST_RT_ONLY)
   target_compile_options(posicast_rt PRIVATE -fno-exceptions -fno-rtti)
@@ -87,6 +91,8 @@ set(POSICAST_COMPONENTS rt)
 if(POSICAST_BUILD_C)  # the C interface over rt (include/posicast/c/posicast.h), in every build; its example is C
   enable_language(C)
   posicast_layer(c SOURCES src/c/posicast_c.cpp PUBLIC posicast::rt)
+  # What a program linked by the C compiler needs for the C++ underneath (posicast-c.pc says it too).
+  target_link_libraries(posicast_c INTERFACE $<$<LINK_LANGUAGE:C>:stdc++> $<$<LINK_LANGUAGE:C>:m>)
   if(POSICAST_RT_ONLY)
     target_compile_options(posicast_c PRIVATE -fno-exceptions -fno-rtti)
   endif()

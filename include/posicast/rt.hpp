@@ -10,3 +10,4 @@
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/chain_stream.hpp"
 #include "posicast/rt/plant.hpp"
+#include "posicast/rt/multi_stream.hpp"

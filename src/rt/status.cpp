@@ -36,6 +36,7 @@ const char* message(Status status) noexcept {
     case Status::no_mode: return "a shaper design needs at least one mode";
     case Status::not_designable: return "a custom shaper is given by its impulses, not designed";
     case Status::no_value: return "no value (an Expected made from Status::ok)";
+    case Status::bad_channels: return "a multi-channel stream needs at least 1 channel";
   }
   return "unknown status";
 }

@@ -24,6 +24,8 @@
 //    tests/rt/test_chain_stream.cpp. Also
 //    stage_out[last] == the returned value. The chain runs on the shaped samples. (Finding K2,
 //    fixed: widths are at most 1e150, so no block overflows; tests/rt/test_chain_stream.cpp.)
+//  - ShaperStreamMulti, ChainStreamMulti, PlantStreamMulti (3 channels): channel 0 gives the
+//    single streams' bits;
 //  - PlantStream (moderate regime, finite samples): each step equals SecondOrderPlant::advance
 //    over dt from the stream's previous state, to 1e-12 of max(1, |x1| wn^2, |x2| wn, |u|);
 //  - reset(): every stream, reset, gives its first outputs again bit for bit;
@@ -50,6 +52,7 @@
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/chain_stream.hpp"
 #include "posicast/rt/mode.hpp"
+#include "posicast/rt/multi_stream.hpp"
 #include "posicast/rt/plant.hpp"
 #include "posicast/rt/shaper.hpp"
 #include "posicast/rt/shaper_stream.hpp"
@@ -256,6 +259,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (c.plant)
     if (Expected<PlantStream> p = PlantStream::make(*c.plant, c.dt)) plant.emplace(*p);
 
+  // The multi-channel streams, 3 channels: channel 0 carries the samples the single streams see,
+  // the others different ones, so that a lane mixing into another shows in channel 0.
+  constexpr std::size_t kLanes = 3;
+  std::optional<ShaperStreamMulti> shaper_multi;
+  if (by_block)
+    if (Expected<ShaperStreamMulti> s = ShaperStreamMulti::make(*c.shaper, c.dt, kLanes, c.placement)) shaper_multi.emplace(*std::move(s));
+  std::optional<ChainStreamMulti> chain_multi;
+  if (fused)
+    if (Expected<ChainStreamMulti> s = ChainStreamMulti::make(*c.chain, c.dt, kLanes)) chain_multi.emplace(*std::move(s));
+  std::optional<PlantStreamMulti> plant_multi;
+  if (plant)
+    if (Expected<PlantStreamMulti> s = PlantStreamMulti::make(*c.plant, c.dt, kLanes)) plant_multi.emplace(*std::move(s));
+  std::vector<double> lanes(kLanes * n);
+
   std::vector<double> buf(c.u), shaped(n), driven(n), out(n);
   std::vector<double> stages(std::max<std::size_t>(1, c.chain ? c.chain->blocks().size() : 0));
   const bool check_plant = !c.wild && plant.has_value();
@@ -313,6 +330,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                  k, got.x1, got.x2, want.x1, want.x2, err, scale);
     }
   }
+
+  // Multi-channel: channel 0 gives the single streams' bits.
+  const auto through = [&](auto& multi, const std::vector<double>& x, const std::vector<double>& want, const char* what) {
+    for (std::size_t k = 0; k < n; ++k) {
+      lanes[k * kLanes] = x[k];
+      lanes[k * kLanes + 1] = -x[k];
+      lanes[k * kLanes + 2] = x[n - 1 - k];
+    }
+    multi.process(lanes.data(), lanes.data(), n);
+    for (std::size_t k = 0; k < n; ++k)
+      FUZZ_CHECK(fuzz::same_bits(lanes[k * kLanes], want[k]), "%s, sample %zu: channel 0 gives %a, the single stream %a", what, k,
+                 lanes[k * kLanes], want[k]);
+  };
+  if (shaper_multi) through(*shaper_multi, c.u, shaped, "ShaperStreamMulti");
+  if (chain_multi) through(*chain_multi, shaped, driven, "ChainStreamMulti");
+  if (plant_multi) through(*plant_multi, driven, out, "PlantStreamMulti");
 
   // reset(): the first outputs again.
   const std::size_t m = std::min<std::size_t>(n, 64);

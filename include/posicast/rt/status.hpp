@@ -50,6 +50,7 @@ enum class Status : unsigned char {
   no_mode,                // a multi-mode design without any mode
   not_designable,         // custom shapers are given, not designed
   no_value,               // an Expected made from Status::ok, which holds nothing
+  bad_channels,           // a multi-channel stream of 0 channels
 };
 
 // A sentence for the code, e.g. "dt must be a finite number > 0". Static storage; never null.
