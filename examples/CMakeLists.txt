@@ -14,3 +14,5 @@ if(POSICAST_BUILD_TESTS)
   set_tests_properties(example_02_firmware_loop PROPERTIES
     PASS_REGULAR_EXPRESSION "residual sway 0.0485")
 endif()
+
+add_subdirectory(c)  # the C interface's examples, in C99

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # docs/architecture.md's include rules: each layer includes only itself and the layers below it,
 # and the real-time core nothing but the C++ standard library and itself (its public headers and
-# the private ones in src/rt/).
+# the private ones in src/rt/); the C interface (c) includes rt, its C header only C headers.
 set -euo pipefail
 cd "$1"
 allowed() {  # layer -> the posicast folders its files may include
   case $1 in
     rt) echo "rt" ;;
+    c) echo "rt c" ;;
     analysis) echo "rt analysis" ;;
     io) echo "rt analysis io" ;;
     identify) echo "rt analysis identify" ;;
@@ -14,12 +15,15 @@ allowed() {  # layer -> the posicast folders its files may include
   esac
 }
 bad=0
-for layer in rt analysis io identify sim; do
+for layer in rt c analysis io identify sim; do
   ok=$(allowed "$layer")
-  for f in include/posicast/$layer/*.hpp src/$layer/*.hpp src/$layer/*.cpp; do
+  for f in include/posicast/$layer/*.hpp include/posicast/$layer/*.h src/$layer/*.hpp src/$layer/*.cpp; do
     [ -e "$f" ] || continue  # a layer without private headers
     # Every include, quoted or bracketed: "posicast/<dir>/..." must be an allowed layer.
     while IFS= read -r inc; do
+      if [[ $f == *.h && ( $inc == */* || $inc != *.h ) ]]; then
+        echo "$f includes $inc: a C header includes only C standard headers"; bad=1
+      fi
       case $inc in
         posicast/*)
           dir=${inc#posicast/}; dir=${dir%%/*}

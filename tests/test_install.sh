@@ -5,7 +5,10 @@
 #     and a check that its translation unit includes no fmt or Eigen header;
 #  3. examples 02 and 01 through pkg-config (posicast-rt.pc, posicast.pc), and the installed CLI;
 #  4. the embedded build (POSICAST_RT_ONLY: posicast::rt itself without exceptions or RTTI),
-#     installed, example 02 against it, and a library that needs no C++ exception runtime.
+#     installed, example 02 against it, and a library that needs no C++ exception runtime;
+#  5. the C example 01 built with cc through posicast-c.pc against both installs, and with
+#     find_package(posicast COMPONENTS c) linked by the C compiler: the same output each time;
+#  6. the installed Python package imports (when the build has it).
 set -euo pipefail
 build=$1 src=$2 work=$3
 rm -rf "$work"
@@ -50,8 +53,34 @@ cmake -S "$src/tests/install" -B "$work/firmware-rt-only" -G Ninja -DCMAKE_PREFI
       -DFIRMWARE=ON -DEXAMPLE="$src/examples/02_firmware_loop.cpp" >/dev/null
 cmake --build "$work/firmware-rt-only" >/dev/null
 "$work/firmware-rt-only/consumer" | grep -q "residual sway 0.0485"
-lib=$(find "$work/rt-prefix" -name libposicast-rt.a)
-if nm "$lib" | grep -E ' U (__gxx_personality_v0|_Unwind_Resume|__cxa_throw)$'; then
-  echo "the embedded posicast::rt still needs the C++ exception runtime"; exit 1
+for name in rt c; do
+  lib=$(find "$work/rt-prefix" -name "libposicast-$name.a")
+  [ -n "$lib" ] || { echo "the embedded install has no libposicast-$name.a"; exit 1; }
+  if nm "$lib" | grep -E ' U (__gxx_personality_v0|_Unwind_Resume|__cxa_throw)$'; then
+    echo "the embedded posicast::$name still needs the C++ exception runtime"; exit 1
+  fi
+done
+
+# The C interface from C: cc, C99, only what posicast-c.pc says (the C++ runtime libraries included).
+cc=${CC:-cc}
+for p in "$prefix" "$work/rt-prefix"; do
+  pcdir=$(dirname "$(find "$p" -name posicast-c.pc | head -n 1)")
+  # shellcheck disable=SC2046
+  "$cc" -std=c99 -Wall -Wextra -pedantic -Werror "$src/examples/c/01_shaper_stream.c" \
+        $(PKG_CONFIG_PATH=$pcdir pkg-config --cflags --libs posicast-c) -o "$p/c-example"
+  "$p/c-example" >"$p/c-example.out"
+  grep -q "^checksum: " "$p/c-example.out"
+done
+cmp "$prefix/c-example.out" "$work/rt-prefix/c-example.out"
+cmake -S "$src/tests/install" -B "$work/c-consumer" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" -DC_EXAMPLE=ON \
+      -DEXAMPLE="$src/examples/c/01_shaper_stream.c" >/dev/null
+cmake --build "$work/c-consumer" >/dev/null
+"$work/c-consumer/consumer" | cmp - "$prefix/c-example.out"
+
+# The Python package, where the build installed one (python/ builds it; skipped otherwise).
+core=$(find "$prefix" -name '_core*.so' | head -n 1)
+if [ -n "$core" ]; then
+  PYTHONPATH=$(dirname "$(dirname "$core")") /usr/bin/python3 -c \
+    "import posicast; print(posicast.shaper('zv', freq=0.25).duration)" | grep -q '^2'
 fi
 echo "installed package: ok"

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cstdint>
 #include <cmath>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -13,7 +14,6 @@ namespace posicast {
 
 namespace {
 using cplx = std::complex<double>;
-constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
 
 // exp(lambda t - sigma tf): the weight of eq. (7) with the exp(-sigma tf) folded in, so that
 // the real exponent sigma (t - tf) <= 0 never overflows however long the command.
@@ -91,80 +91,115 @@ std::complex<double> PhasorSequence::at(std::uint64_t k) const noexcept {
   return {static_cast<double>(mag * std::cos(phase)), static_cast<double>(mag * std::sin(phase))};
 }
 
+namespace {
+constexpr std::size_t kBlock = 1024;      // samples weighed from one anchor
+constexpr std::size_t kExactEvery = 64;   // blocks between anchors from the exact exponential
+constexpr std::size_t kGroup = 8;         // samples tested for a change at once
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define POSICAST_R_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define POSICAST_R_CLONES
+#endif
+
+// Whether any of the kGroup samples a[i] differs from b[i] (NaN differs from everything): the
+// compares as vectors, OR-ed, one test (a scalar loop compiles into a chain of kGroup branches).
+#if defined(__GNUC__)
+using Lanes = double __attribute__((vector_size(32)));
+using Mask = long long __attribute__((vector_size(32)));
+inline bool changes(const double* a, const double* b) noexcept {
+  Lanes a0, a1, b0, b1;
+  __builtin_memcpy(&a0, a, sizeof a0);
+  __builtin_memcpy(&a1, a + 4, sizeof a1);
+  __builtin_memcpy(&b0, b, sizeof b0);
+  __builtin_memcpy(&b1, b + 4, sizeof b1);
+  const Mask m = (a0 != b0) | (a1 != b1);
+  return (m[0] | m[1] | m[2] | m[3]) != 0;
+}
+static_assert(kGroup == 8, "changes() compares two vectors of 4");
+#else
+inline bool changes(const double* a, const double* b) noexcept {
+  bool any = false;
+  for (std::size_t i = 0; i < kGroup; ++i) any |= a[i] != b[i];
+  return any;
+}
+#endif
+
+// sum_m (a[m] - b[m]) T[m] over m < len, T = (tre, tim): the block's changes weighed relative to
+// its first sample. Groups of kGroup samples without a change are skipped after one vector
+// compare (a held command changes seldom); a group with one is multiplied out, lane by lane.
+// A non-finite sample makes the sum non-finite (a jump into or out of it), which the caller checks.
+POSICAST_R_CLONES
+cplx block_sum(const double* a, const double* b, std::size_t len, const double* tre, const double* tim) noexcept {
+  double re[kGroup] = {};
+  double im[kGroup] = {};
+  std::size_t m = 0;
+  for (; m + kGroup <= len; m += kGroup) {
+    if (!changes(a + m, b + m)) continue;
+    for (std::size_t i = 0; i < kGroup; ++i) {
+      const double du = a[m + i] - b[m + i];
+      re[i] += du * tre[m + i];
+      im[i] += du * tim[m + i];
+    }
+  }
+  for (std::size_t i = 0; m < len; ++m, ++i) {
+    const double du = a[m] - b[m];
+    re[i] += du * tre[m];
+    im[i] += du * tim[m];
+  }
+  return {((re[0] + re[1]) + (re[2] + re[3])) + ((re[4] + re[5]) + (re[6] + re[7])),
+          ((im[0] + im[1]) + (im[2] + im[3])) + ((im[4] + im[5]) + (im[6] + im[7]))};
+}
+}  // namespace
+
 RValue r_value_uniform(double t0, double dt, std::span<const double> u, Interp interp,
                        const Mode& mode) {
   require(check::finite(t0), "t0");
   require(check::positive(dt), "dt");
-  // Non-finite samples have all exponent bits set: an integer test, so the scan vectorizes.
-  std::uint64_t bad = 0;
-  for (double x : u) bad |= static_cast<std::uint64_t>((std::bit_cast<std::uint64_t>(x) & kExponent) == kExponent);
-  if (bad != 0)
-    for (std::size_t k = 0; k < u.size(); ++k)
-      if (!std::isfinite(u[k])) throw Error(fmt::format("sample {} is not finite", k));
-  // The last sample that changes the command: the signal settles there (eq. 6).
+  // The last sample that changes the command: the signal settles there (eq. 6). A NaN differs
+  // from everything, so a trailing NaN is found here; the samples after `last` equal u[last].
   std::size_t last = u.size();
   for (std::size_t k = u.size(); k-- > 0;)
     if (u[k] != (k == 0 ? 0.0 : u[k - 1])) {
       last = k;
       break;
     }
-  if (last == u.size()) return {{0.0, 0.0}, t0};
+  if (last == u.size()) return {{0.0, 0.0}, t0};  // all zero
   const double tf = t0 + static_cast<double>(last) * dt;
   // Both interpretations jump from 0 to u_0 at t0. Then hold jumps by u_{j+1} - u_j at t_{j+1};
   // linear ramps by the same amounts over (t_j, t_{j+1}), each weighted e^{lambda t_j} times one
   // common factor (e^{lambda dt} - 1)/(lambda dt). So R = u_0 w_0 + F sum_j du_j w_{j + off}.
+  // A block of kBlock changes starting at j0 is weighed as w_{j0 + off} sum_m du_{j0 + m} T[m],
+  // T[m] = e^{lambda dt m} (small arguments: double exp and sincos, to an ulp); the anchors
+  // w_{j0 + off} follow from one another by e^{lambda dt kBlock}, and every kExactEvery blocks
+  // from the exact (extended precision) exponential, so rounding never accumulates.
   const bool hold = interp == Interp::hold;
   const std::size_t off = hold ? 1 : 0;
-  const PhasorSequence anchor(mode, t0, dt, tf);
-  // Four interleaved phasor chains (independent multiplications, so they pipeline), each
-  // re-anchored to the extended-precision exponential at every block of 1024 samples.
-  const std::complex<double> s4 = std::polar(std::exp(4.0 * mode.sigma() * dt), 4.0 * mode.wd() * dt);
-  double re[4] = {0, 0, 0, 0};
-  double im[4] = {0, 0, 0, 0};
+  const PhasorSequence exact(mode, t0, dt, tf);
+  const std::size_t width = std::min(kBlock, last);
+  std::vector<double> tre(width), tim(width);
+  for (std::size_t m = 0; m < width; ++m) {
+    const cplx w = std::polar(std::exp(mode.sigma() * dt * static_cast<double>(m)), mode.wd() * dt * static_cast<double>(m));
+    tre[m] = w.real();
+    tim[m] = w.imag();
+  }
+  const cplx next_block = std::polar(std::exp(mode.sigma() * dt * static_cast<double>(kBlock)),
+                                     mode.wd() * dt * static_cast<double>(kBlock));
   const double* a = u.data() + 1;  // du_j = a[j] - b[j]
   const double* b = u.data();
-  constexpr std::size_t block = 1024;
-  for (std::size_t j0 = 0; j0 < last; j0 += block) {
-    const std::size_t j1 = std::min(last, j0 + block);
-    // A held command changes seldom: when a block has few changes, weigh just those, directly.
-    std::size_t changes = 0;
-    for (std::size_t j = j0; j < j1; ++j) changes += a[j] != b[j];
-    if (changes <= 8) {
-      for (std::size_t j = j0; changes > 0 && j < j1; ++j) {
-        if (a[j] == b[j]) continue;
-        const std::complex<double> w = anchor.at(j + off);
-        re[0] += (a[j] - b[j]) * w.real();
-        im[0] += (a[j] - b[j]) * w.imag();
-        --changes;
-      }
-      continue;
-    }
-    double wr[4], wi[4];
-    for (std::size_t c = 0; c < 4; ++c) {
-      const std::complex<double> w = anchor.at(j0 + c + off);
-      wr[c] = w.real();
-      wi[c] = w.imag();
-    }
-    std::size_t j = j0;
-    for (; j + 4 <= j1; j += 4) {
-      for (std::size_t c = 0; c < 4; ++c) {
-        const double du = a[j + c] - b[j + c];
-        re[c] += du * wr[c];
-        im[c] += du * wi[c];
-        const double r = wr[c] * s4.real() - wi[c] * s4.imag();
-        wi[c] = wr[c] * s4.imag() + wi[c] * s4.real();
-        wr[c] = r;
-      }
-    }
-    for (std::size_t c = 0; j < j1; ++j, ++c) {  // the last, partial group
-      const double du = a[j] - b[j];
-      re[c] += du * wr[c];
-      im[c] += du * wi[c];
-    }
+  cplx sum{0.0, 0.0};
+  cplx anchor{0.0, 0.0};
+  for (std::size_t j0 = 0, block = 0; j0 < last; j0 += kBlock, ++block) {
+    anchor = block % kExactEvery == 0 ? exact.at(j0 + off) : anchor * next_block;
+    const cplx part = block_sum(a + j0, b + j0, std::min(kBlock, last - j0), tre.data(), tim.data());
+    if (part.real() != 0.0 || part.imag() != 0.0) sum += anchor * part;  // 0 * an overflowed anchor is no NaN
   }
-  std::complex<double> sum{(re[0] + re[1]) + (re[2] + re[3]), (im[0] + im[1]) + (im[2] + im[3])};
   if (!hold) sum *= expm1_over(mode.lambda() * dt);
-  return finite_or_refuse({u[0] * anchor.at(0) + sum, tf});
+  const cplx R = u[0] * exact.at(0) + sum;
+  if (!std::isfinite(R.real()) || !std::isfinite(R.imag()))
+    for (std::size_t k = 0; k <= last; ++k)
+      if (!std::isfinite(u[k])) throw Error(fmt::format("sample {} is not finite", k));
+  return finite_or_refuse({R, tf});
 }
 
 PiecewiseLinear LaplaceCommand::to_piecewise_linear() const {

@@ -171,6 +171,36 @@ TEST(RValue, UniformSamplesAcrossManyBlocksDenseAndSparse) {
   }
 }
 
+TEST(RValue, UniformSamplesMatchALongDoubleSumOverHundredsOfBlocks) {
+  // 400 blocks of 1024: the anchors follow one another by e^{lambda dt 1024} between the exact
+  // ones every 64 blocks; the result stays within 1e-12 of the sum done in long double.
+  for (const Mode& m : {Mode(2.0 * 3.141592653589793 * 0.5, 0.0), Mode(3.0, 0.002), Mode(0.7, 0.05)}) {
+    const double dt = 1e-3;
+    std::vector<double> u(400 * 1024 + 77);
+    std::uint64_t state = 12345;
+    double level = 0.0;
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      if ((state >> 33) % 700 == 0) level = static_cast<double>(state >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+      u[k] = (k / 1024) % 50 == 7 ? std::sin(0.003 * static_cast<double>(k)) : level;  // a few dense blocks
+    }
+    u.back() = 0.25;
+    using ld = long double;
+    const ld tf = static_cast<ld>(u.size() - 1) * dt;
+    std::complex<ld> sum = u[0];
+    for (std::size_t k = 1; k < u.size(); ++k) {
+      const ld du = static_cast<ld>(u[k]) - static_cast<ld>(u[k - 1]);
+      if (du == 0) continue;
+      const ld t = static_cast<ld>(k) * dt;
+      const ld mag = std::exp(static_cast<ld>(m.sigma()) * (t - tf));
+      sum += du * std::complex<ld>(mag * std::cos(static_cast<ld>(m.wd()) * t), mag * std::sin(static_cast<ld>(m.wd()) * t));
+    }
+    const RValue fast = r_value_uniform(0.0, dt, u, Interp::hold, m);
+    const std::complex<double> want(static_cast<double>(sum.real()), static_cast<double>(sum.imag()));
+    EXPECT_LE(std::abs(fast.R - want), 1e-12 * std::abs(want)) << m.wn() << " " << m.zeta();
+  }
+}
+
 TEST(RValue, UniformSamplesRefuseNonFiniteSamplesWhereverTheyAre) {
   // The finiteness check rides along the weighting pass: a NaN or infinity must be caught in
   // the first sample, a dense block, a sparse block, the last change and a held tail.

@@ -169,6 +169,8 @@ class ShaperStream {
   const Shaper& realized() const noexcept { return taps_.realized; }
   double dt() const noexcept { return taps_.dt; }
   std::size_t delay_samples() const noexcept { return taps_.delay.empty() ? 0 : taps_.delay.back(); }
+  // The taps step() applies (lead, delay, gain): what a PLC table holds (the C interface reads them).
+  const Taps& taps() const noexcept { return taps_; }
 
  private:
   // Only copies and allocates (the taps come from the compiled realize()), so no address of the

@@ -1,0 +1,294 @@
+// The C interface (include/posicast/c/posicast.h) over posicast::rt. Only the non-throwing
+// factories are called, handles come from new (std::nothrow), and where the library has
+// exceptions the allocator's failure at creation is caught, so nothing ever crosses into C.
+#include "posicast/c/posicast.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <iterator>
+#include <new>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "posicast/rt/actuator.hpp"
+#include "posicast/rt/chain_stream.hpp"
+#include "posicast/rt/mode.hpp"
+#include "posicast/rt/shaper.hpp"
+#include "posicast/rt/shaper_stream.hpp"
+#include "posicast/rt/status.hpp"
+
+struct posicast_shaper_stream {
+  posicast::ShaperStream s;
+};
+struct posicast_chain_stream {
+  posicast::ChainStream s;
+};
+
+namespace {
+using namespace posicast;
+
+// The C codes are posicast::Status's numbers: a cast converts, these pairs prove it.
+constexpr std::pair<posicast_status, Status> kSameStatus[] = {
+    {POSICAST_OK, Status::ok},
+    {POSICAST_BAD_WN, Status::bad_wn},
+    {POSICAST_BAD_FREQUENCY, Status::bad_frequency},
+    {POSICAST_BAD_ZETA, Status::bad_zeta},
+    {POSICAST_ZETA_TOO_CLOSE_TO_ONE, Status::zeta_too_close_to_one},
+    {POSICAST_NO_IMPULSE, Status::no_impulse},
+    {POSICAST_BAD_IMPULSE, Status::bad_impulse},
+    {POSICAST_BAD_DT, Status::bad_dt},
+    {POSICAST_HISTORY_TOO_LONG, Status::history_too_long},
+    {POSICAST_BAD_DEADZONE_WIDTH, Status::bad_deadzone_width},
+    {POSICAST_BAD_INVERSE_WIDTH, Status::bad_inverse_width},
+    {POSICAST_BAD_SATURATION_LIMIT, Status::bad_saturation_limit},
+    {POSICAST_BAD_RATE_LIMIT, Status::bad_rate_limit},
+    {POSICAST_BAD_DEADZONE_POSITIVE, Status::bad_deadzone_positive},
+    {POSICAST_BAD_DEADZONE_NEGATIVE, Status::bad_deadzone_negative},
+    {POSICAST_BAD_BACKLASH_WIDTH, Status::bad_backlash_width},
+    {POSICAST_BAD_K, Status::bad_K},
+    {POSICAST_BAD_HEIGHT, Status::bad_height},
+    {POSICAST_BAD_PLANT_NUMERATOR, Status::bad_plant_numerator},
+    {POSICAST_BAD_PERIOD, Status::bad_period},
+    {POSICAST_BAD_ORDER, Status::bad_order},
+    {POSICAST_BAD_VTOL, Status::bad_vtol},
+    {POSICAST_BAD_BAND, Status::bad_band},
+    {POSICAST_ZETA_OUT_OF_RANGE, Status::zeta_out_of_range},
+    {POSICAST_NO_SOLUTION, Status::no_solution},
+    {POSICAST_NO_MODE, Status::no_mode},
+    {POSICAST_NOT_DESIGNABLE, Status::not_designable},
+    {POSICAST_NO_VALUE, Status::no_value},
+    {POSICAST_BAD_CHANNELS, Status::bad_channels},
+};
+constexpr std::pair<posicast_shaper_type, ShaperType> kSameType[] = {
+    {POSICAST_SHAPER_NONE, ShaperType::none},
+    {POSICAST_SHAPER_ZV, ShaperType::zv},
+    {POSICAST_SHAPER_ZVD, ShaperType::zvd},
+    {POSICAST_SHAPER_ZVDD, ShaperType::zvdd},
+    {POSICAST_SHAPER_MZV, ShaperType::mzv},
+    {POSICAST_SHAPER_EI, ShaperType::ei},
+    {POSICAST_SHAPER_TWO_HUMP_EI, ShaperType::two_hump_ei},
+    {POSICAST_SHAPER_THREE_HUMP_EI, ShaperType::three_hump_ei},
+    {POSICAST_SHAPER_UM_ZV, ShaperType::um_zv},
+    {POSICAST_SHAPER_SI, ShaperType::si},
+};
+template <class Pairs>
+constexpr bool same_numbers(const Pairs& pairs) {
+  int expected = 0;  // and consecutive from 0, so that no value is missing
+  for (const auto& [c, cpp] : pairs)
+    if (static_cast<int>(c) != expected++ || static_cast<int>(cpp) != static_cast<int>(c)) return false;
+  return true;
+}
+constexpr int kRtCodes = static_cast<int>(std::size(kSameStatus));  // 0 .. kRtCodes - 1
+static_assert(same_numbers(kSameStatus) && kRtCodes < POSICAST_NULL_ARGUMENT);
+static_assert(same_numbers(kSameType) && std::size(kSameType) == POSICAST_SHAPER_SI + 1);
+static_assert(static_cast<int>(GridPlacement::nearest) == POSICAST_PLACEMENT_NEAREST &&
+              static_cast<int>(GridPlacement::split) == POSICAST_PLACEMENT_SPLIT);
+
+// Lengths no array of doubles (or of impulses, two doubles) can have.
+constexpr std::size_t kMaxSamples = PTRDIFF_MAX / sizeof(double);
+constexpr std::size_t kMaxImpulses = PTRDIFF_MAX / sizeof(Impulse);
+
+posicast_status code(Status s) noexcept { return static_cast<posicast_status>(static_cast<int>(s)); }
+
+std::optional<ShaperType> family(posicast_shaper_type type) noexcept {
+  for (ShaperType t : designable_shaper_types())
+    if (static_cast<int>(t) == static_cast<int>(type)) return t;
+  return std::nullopt;
+}
+
+std::optional<GridPlacement> grid_placement(posicast_placement p) noexcept {
+  if (p == POSICAST_PLACEMENT_NEAREST) return GridPlacement::nearest;
+  if (p == POSICAST_PLACEMENT_SPLIT) return GridPlacement::split;
+  return std::nullopt;
+}
+
+// Runs a creation or design step. The factories report every bad parameter as a Status, so the
+// only exceptions left are the allocator's (bad_alloc, length_error): out of memory. Without
+// exceptions an allocation failure terminates, as everywhere in such a build.
+template <class F>
+posicast_status guarded(F&& f) noexcept {
+#if defined(__cpp_exceptions)
+  try {
+    return f();
+  } catch (...) {
+    return POSICAST_OUT_OF_MEMORY;
+  }
+#else
+  return f();
+#endif
+}
+
+// posicast.h's capacity rule: *count = needed, and the entries only if the arrays hold them all.
+template <class Write>
+posicast_status write_entries(std::size_t needed, std::size_t capacity, std::size_t* count, Write write) noexcept {
+  *count = needed;
+  if (needed > capacity) return POSICAST_BUFFER_TOO_SMALL;
+  for (std::size_t i = 0; i < needed; ++i) write(i);
+  return POSICAST_OK;
+}
+
+posicast_status design(posicast_shaper_type type, const Expected<Mode>& mode, const posicast_design_params* params,
+                       double* times, double* amplitudes, std::size_t capacity, std::size_t* count) noexcept {
+  if (count == nullptr || (capacity > 0 && (times == nullptr || amplitudes == nullptr))) return POSICAST_NULL_ARGUMENT;
+  *count = 0;
+  const std::optional<ShaperType> t = family(type);
+  if (!t) return POSICAST_BAD_ENUM;
+  if (!mode) return code(mode.status());
+  const posicast_design_params p = params != nullptr ? *params : posicast_default_design_params();
+  return guarded([&] {
+    const Expected<Shaper> s = design_shaper(*t, *mode, ShaperDesign{p.order, p.vtol, p.band_low, p.band_high});
+    if (!s) return code(s.status());
+    const std::vector<Impulse>& imp = s->impulses();
+    return write_entries(imp.size(), capacity, count, [&](std::size_t i) {
+      times[i] = imp[i].t;
+      amplitudes[i] = imp[i].a;
+    });
+  });
+}
+
+// A made stream into a new handle in *out, or why not.
+template <class Handle, class Stream>
+posicast_status adopt(Expected<Stream> made, Handle** out) noexcept {
+  if (!made) return code(made.status());
+  Handle* h = new (std::nothrow) Handle{*std::move(made)};
+  if (h == nullptr) return POSICAST_OUT_OF_MEMORY;
+  *out = h;
+  return POSICAST_OK;
+}
+
+// The per-sample calls, one form for both streams.
+template <class Handle>
+posicast_status step(Handle* h, double u, double* y) noexcept {
+  if (h == nullptr || y == nullptr) return POSICAST_NULL_ARGUMENT;
+  *y = h->s.step(u);
+  return POSICAST_OK;
+}
+void run(ShaperStream& s, const double* in, double* out, std::size_t n) noexcept { s.process(in, out, n); }
+void run(ChainStream& s, const double* in, double* out, std::size_t n) noexcept {
+  for (std::size_t i = 0; i < n; ++i) out[i] = s.step(in[i]);
+}
+template <class Handle>
+posicast_status process(Handle* h, const double* in, double* out, std::size_t n) noexcept {
+  if (h == nullptr || (n > 0 && (in == nullptr || out == nullptr))) return POSICAST_NULL_ARGUMENT;
+  if (n > kMaxSamples) return POSICAST_BAD_SIZE;
+  if (n > 0) run(h->s, in, out, n);
+  return POSICAST_OK;
+}
+template <class Handle>
+posicast_status reset(Handle* h) noexcept {
+  if (h == nullptr) return POSICAST_NULL_ARGUMENT;
+  h->s.reset();
+  return POSICAST_OK;
+}
+
+std::optional<double> block(int has, double value) noexcept { return has != 0 ? std::optional<double>(value) : std::nullopt; }
+}  // namespace
+
+extern "C" {
+
+const char* posicast_status_message(int status) noexcept {
+  if (status >= POSICAST_OK && status < kRtCodes) return message(static_cast<Status>(status));
+  switch (status) {
+    case POSICAST_NULL_ARGUMENT: return "a handle or pointer argument is NULL where one is needed";
+    case POSICAST_BUFFER_TOO_SMALL: return "the arrays are too short: *count says how many entries are needed";
+    case POSICAST_BAD_SIZE: return "a length is 0 where at least 1 is needed, or longer than any array can be";
+    case POSICAST_BAD_ENUM: return "a shaper type, grid placement or shaper name is out of range";
+    case POSICAST_OUT_OF_MEMORY: return "out of memory while creating a stream or designing a shaper";
+    default: return "unknown posicast status code";
+  }
+}
+
+const char* posicast_shaper_type_name(posicast_shaper_type type) noexcept {
+  const std::optional<ShaperType> t = family(type);
+  return t ? shaper_type_name(*t).data() : "unknown";  // rt's names are string literals: NUL-terminated
+}
+
+posicast_status posicast_parse_shaper_type(const char* name, posicast_shaper_type* type) noexcept {
+  if (name == nullptr || type == nullptr) return POSICAST_NULL_ARGUMENT;
+  const std::optional<ShaperType> t = parse_shaper_type(name);
+  if (!t) return POSICAST_BAD_ENUM;
+  *type = static_cast<posicast_shaper_type>(static_cast<int>(*t));
+  return POSICAST_OK;
+}
+
+posicast_design_params posicast_default_design_params(void) noexcept {
+  const ShaperDesign d{};
+  return {d.order, d.vtol, d.band_low, d.band_high};
+}
+
+posicast_status posicast_design_shaper(posicast_shaper_type type, double wn, double zeta,
+                                       const posicast_design_params* params, double* times, double* amplitudes,
+                                       size_t capacity, size_t* count) noexcept {
+  return design(type, Mode::make(wn, zeta), params, times, amplitudes, capacity, count);
+}
+
+posicast_status posicast_design_shaper_hz(posicast_shaper_type type, double freq_hz, double zeta,
+                                          const posicast_design_params* params, double* times, double* amplitudes,
+                                          size_t capacity, size_t* count) noexcept {
+  return design(type, Mode::make_hz(freq_hz, zeta), params, times, amplitudes, capacity, count);
+}
+
+posicast_status posicast_shaper_stream_create(const double* times, const double* amplitudes, size_t n, double dt,
+                                              posicast_placement placement, posicast_shaper_stream** out) noexcept {
+  if (out == nullptr || (n > 0 && (times == nullptr || amplitudes == nullptr))) return POSICAST_NULL_ARGUMENT;
+  if (n == 0 || n > kMaxImpulses) return POSICAST_BAD_SIZE;
+  const std::optional<GridPlacement> grid = grid_placement(placement);
+  if (!grid) return POSICAST_BAD_ENUM;
+  return guarded([&] {
+    std::vector<Impulse> impulses(n);
+    for (std::size_t i = 0; i < n; ++i) impulses[i] = {times[i], amplitudes[i]};
+    const Expected<Shaper> shaper = Shaper::make(std::move(impulses));
+    if (!shaper) return code(shaper.status());
+    return adopt(ShaperStream::make(*shaper, dt, *grid), out);
+  });
+}
+
+posicast_status posicast_shaper_stream_delay_samples(const posicast_shaper_stream* stream, size_t* samples) noexcept {
+  if (stream == nullptr || samples == nullptr) return POSICAST_NULL_ARGUMENT;
+  *samples = stream->s.delay_samples();
+  return POSICAST_OK;
+}
+
+posicast_status posicast_shaper_stream_taps(const posicast_shaper_stream* stream, size_t* delays, double* gains,
+                                            size_t capacity, size_t* count) noexcept {
+  if (stream == nullptr || count == nullptr || (capacity > 0 && (delays == nullptr || gains == nullptr)))
+    return POSICAST_NULL_ARGUMENT;
+  const ShaperStream::Taps& taps = stream->s.taps();
+  const std::size_t lead = taps.lead != 0.0 ? 1 : 0;  // the undelayed tap, as the CLI prints it: only if any
+  return write_entries(lead + taps.delay.size(), capacity, count, [&](std::size_t i) {
+    delays[i] = i < lead ? 0 : taps.delay[i - lead];
+    gains[i] = i < lead ? taps.lead : taps.gain[i - lead];
+  });
+}
+
+posicast_drive posicast_no_drive(void) noexcept { return {}; }
+
+posicast_status posicast_chain_stream_create(const posicast_drive* drive, double dt,
+                                             posicast_chain_stream** out) noexcept {
+  if (drive == nullptr || out == nullptr) return POSICAST_NULL_ARGUMENT;
+  const posicast_drive& d = *drive;
+  const Drive blocks{block(d.has_inverse, d.inverse),         block(d.has_deadzone, d.deadzone),
+                     block(d.has_rate_limit, d.rate_limit),   block(d.has_saturation, d.saturation),
+                     block(d.has_deadzone_negative, d.deadzone_negative), block(d.has_backlash, d.backlash)};
+  return guarded([&] {
+    const Expected<Chain> chain = make_drive_chain(blocks);
+    if (!chain) return code(chain.status());
+    return adopt(ChainStream::make(*chain, dt), out);
+  });
+}
+
+// The per-sample calls and destroy of both streams, named <handle type>_step etc. as posicast.h
+// declares them, each the call of one template above.
+#define POSICAST_STREAM_CALLS(handle)                                                                         \
+  posicast_status handle##_step(handle* stream, double u, double* y) noexcept { return step(stream, u, y); } \
+  posicast_status handle##_process(handle* stream, const double* in, double* out, size_t n) noexcept {       \
+    return process(stream, in, out, n);                                                                      \
+  }                                                                                                          \
+  posicast_status handle##_reset(handle* stream) noexcept { return reset(stream); }                         \
+  void handle##_destroy(handle* stream) noexcept { delete stream; }
+POSICAST_STREAM_CALLS(posicast_shaper_stream)
+POSICAST_STREAM_CALLS(posicast_chain_stream)
+#undef POSICAST_STREAM_CALLS
+
+}  // extern "C"

@@ -1,0 +1,16 @@
+# cmake -DC_PROGRAM=... -DCPP_PROGRAM=... -P compare_outputs.cmake: runs both programs and fails
+# unless each succeeds and their outputs are the same bytes (example 01 in C against its C++ twin).
+foreach(p IN ITEMS C_PROGRAM CPP_PROGRAM)
+  execute_process(COMMAND ${${p}} OUTPUT_VARIABLE out_${p} ERROR_VARIABLE err RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${${p}} failed (${rc}): ${err}")
+  endif()
+endforeach()
+message("${out_C_PROGRAM}")
+if(NOT out_C_PROGRAM STREQUAL out_CPP_PROGRAM)
+  message(FATAL_ERROR "the C example's output differs from the C++ API's:\n${out_CPP_PROGRAM}")
+endif()
+if(NOT out_C_PROGRAM MATCHES "checksum: ")
+  message(FATAL_ERROR "no checksum line")
+endif()
+message("C and C++ outputs: identical")
