@@ -36,8 +36,11 @@ endif()
 set(CMAKE_CXX_STANDARD 20)  # tests, tools, examples; the libraries say it themselves (PUBLIC cxx_std_20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+# The static libraries go into the Python module, so they are position independent then; the
+# executables stay as they were (the sample loops of the benchmarks inline there).
+set(POSICAST_LIBRARY_PIC OFF)
 if(POSICAST_BUILD_PYTHON AND NOT POSICAST_RT_ONLY)
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static layers go into the Python module
+  set(POSICAST_LIBRARY_PIC ON)
 endif()
 
 if(POSICAST_SANITIZE)
@@ -70,7 +73,8 @@ function(posicast_layer name)
   cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
   add_library(posicast_${name} ${L_SOURCES})
   add_library(posicast::${name} ALIAS posicast_${name})
-  set_target_properties(posicast_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME posicast-${name})
+  set_target_properties(posicast_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME posicast-${name}
+                        POSITION_INDEPENDENT_CODE ${POSICAST_LIBRARY_PIC})
   target_compile_features(posicast_${name} PUBLIC cxx_std_20)
   target_include_directories(posicast_${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
