@@ -67,14 +67,6 @@ Vector process(Stream& s, py::handle u, py::handle out) {
   return y;
 }
 
-// ChainStream has no block process(): the per-sample step is the fast path (docs/performance.md).
-struct ChainRunner {
-  ChainStream& c;
-  void process(const double* in, double* out, std::size_t n) noexcept {
-    for (std::size_t k = 0; k < n; ++k) out[k] = c.step(in[k]);
-  }
-};
-
 ChainStream make_chain(double dt, const cli::DriveRequest& d) {
   const Drive drive{d.inverse, d.deadzone, d.rate_limit, d.saturation, d.deadzone_negative, d.backlash};
   return value_or_raise(ChainStream::make(value_or_raise(make_drive_chain(drive)), dt));
@@ -139,10 +131,8 @@ void bind_streams(py::module_& m) {
            "dt"_a, py::kw_only(), "deadzone"_a = py::none(), "inverse"_a = py::none(), "saturation"_a = py::none(),
            "rate_limit"_a = py::none(), "backlash"_a = py::none())
       .def("step", [](ChainStream& c, py::handle x) { return c.step(number(x, "x")); }, "x"_a)
-      .def("process", [](ChainStream& c, py::handle u, py::handle out) {
-             ChainRunner r{c};
-             return process(r, u, out);
-           }, "u"_a, "out"_a = py::none())
+      .def("process", [](ChainStream& c, py::handle u, py::handle out) { return process(c, u, out); }, "u"_a,
+           "out"_a = py::none())
       .def("reset", &ChainStream::reset)
       .def("__len__", &ChainStream::size);
 

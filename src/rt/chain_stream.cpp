@@ -156,6 +156,41 @@ double ChainStream::step(double u, double* stage_out) noexcept {
   return u;
 }
 
+namespace {
+// The paper's chain sample by sample with its parts in locals: one instance per combination of
+// parts, so the loop has no test of which parts exist.
+template <bool Head, bool HasSlew, bool Tail, class Slew>
+void run(const OddMap head, Slew& slew_state, const OddMap tail, const double* in, double* out, std::size_t n) noexcept {
+  Slew slew = slew_state;
+  for (std::size_t k = 0; k < n; ++k) {
+    double u = in[k];
+    if constexpr (Head) u = head(u);
+    if constexpr (HasSlew) u = slew(u);
+    if constexpr (Tail) u = tail(u);
+    out[k] = u;
+  }
+  slew_state = slew;
+}
+}  // namespace
+
+void ChainStream::process(const double* in, double* out, std::size_t n) noexcept {
+  if (!p_.rest.empty() || !p_.general.empty()) {
+    for (std::size_t k = 0; k < n; ++k) out[k] = step(in[k]);
+    return;
+  }
+  const OddMap h = p_.head, t = p_.tail;
+  switch ((p_.has_head ? 4 : 0) | (p_.has_slew ? 2 : 0) | (p_.has_tail ? 1 : 0)) {
+    case 0: return run<false, false, false>(h, p_.slew, t, in, out, n);
+    case 1: return run<false, false, true>(h, p_.slew, t, in, out, n);
+    case 2: return run<false, true, false>(h, p_.slew, t, in, out, n);
+    case 3: return run<false, true, true>(h, p_.slew, t, in, out, n);
+    case 4: return run<true, false, false>(h, p_.slew, t, in, out, n);
+    case 5: return run<true, false, true>(h, p_.slew, t, in, out, n);
+    case 6: return run<true, true, false>(h, p_.slew, t, in, out, n);
+    default: return run<true, true, true>(h, p_.slew, t, in, out, n);
+  }
+}
+
 void ChainStream::reset() noexcept {
   p_.slew.y = 0.0;
   for (Stage& s : p_.rest) s.slew.y = 0.0;

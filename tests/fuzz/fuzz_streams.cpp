@@ -24,6 +24,7 @@
 //    tests/rt/test_chain_stream.cpp. Also
 //    stage_out[last] == the returned value. The chain runs on the shaped samples. (Finding K2,
 //    fixed: widths are at most 1e150, so no block overflows; tests/rt/test_chain_stream.cpp.)
+//  - ChainStream::process over the chunks, in place, gives step(u)'s bits;
 //  - ShaperStreamMulti, ChainStreamMulti, PlantStreamMulti (3 channels): channel 0 gives the
 //    single streams' bits;
 //  - PlantStream (moderate regime, finite samples): each step equals SecondOrderPlant::advance
@@ -244,13 +245,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       by_sample.emplace(*std::move(b));
     }
   }
-  std::optional<ChainStream> fused, staged;
+  std::optional<ChainStream> fused, staged, chain_block;
   if (c.chain) {
     Expected<ChainStream> a = ChainStream::make(*c.chain, c.dt);
     Expected<ChainStream> b = ChainStream::make(*c.chain, c.dt);
-    if (a && b) {
+    Expected<ChainStream> p = ChainStream::make(*c.chain, c.dt);
+    if (a && b && p) {
       fused.emplace(*std::move(a));
       staged.emplace(*std::move(b));
+      chain_block.emplace(*std::move(p));
       FUZZ_CHECK(staged->size() == c.chain->blocks().size(), "ChainStream size %zu, chain of %zu blocks", staged->size(),
                  c.chain->blocks().size());
     }
@@ -345,6 +348,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   };
   if (shaper_multi) through(*shaper_multi, c.u, shaped, "ShaperStreamMulti");
   if (chain_multi) through(*chain_multi, shaped, driven, "ChainStreamMulti");
+  if (chain_block) {  // ChainStream::process over the chunks gives step()'s bits
+    std::vector<double>& y = lanes;  // scratch: n <= lanes.size()
+    std::size_t k0 = 0;
+    for (const std::size_t len : c.chunks) {
+      std::copy(shaped.begin() + static_cast<std::ptrdiff_t>(k0), shaped.begin() + static_cast<std::ptrdiff_t>(k0 + len),
+                y.begin() + static_cast<std::ptrdiff_t>(k0));
+      chain_block->process(y.data() + k0, y.data() + k0, len);  // in place
+      k0 += len;
+    }
+    for (std::size_t k = 0; k < k0; ++k)
+      FUZZ_CHECK(fuzz::same_bits(y[k], driven[k]), "ChainStream::process, sample %zu: %a, step() %a", k, y[k], driven[k]);
+  }
   if (plant_multi) through(*plant_multi, driven, out, "PlantStreamMulti");
 
   // reset(): the first outputs again.

@@ -1,6 +1,8 @@
 // The per-sample chain: fused static maps against the blocks one by one, and the stream against
 // the exact piecewise-linear path.
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -431,4 +433,30 @@ TEST(ChainStream, ResetStartsOverFromRest) {
   a.reset();
   for (int k = 0; k < 500; ++k) ASSERT_EQ(a.step(std::cos(0.02 * k)), b.step(std::cos(0.02 * k))) << k;
   EXPECT_THROW(ChainStream(chain, 0.0), Error);
+}
+
+TEST(ChainStream, ProcessGivesStepsBitsForEveryPlanInPlaceOrNot) {
+  // Every combination of the paper's parts (static maps before, a limiter, maps after), the
+  // chains with more limiters or sign-keeping blocks (their loop of step()), NaN samples included.
+  const std::vector<Chain> chains = {
+      drive_chain({}), drive_chain({.deadzone = 0.2}), drive_chain({.rate_limit = 3.0}),
+      drive_chain({.inverse = 0.1, .deadzone = 0.12, .rate_limit = 3.0}),
+      Chain({RateLimiter::make(2.0).value(), DeadZone::make(0.1).value()}),
+      Chain({DeadZone::make(0.1).value(), RateLimiter::make(2.0).value(), Saturation::make(0.5).value()}),
+      Chain({RateLimiter::make(2.0).value(), RateLimiter::make(5.0).value()}),
+      drive_chain({.deadzone = 0.1, .rate_limit = 4.0, .deadzone_negative = 0.3}),
+      drive_chain({.deadzone = 0.1, .backlash = 0.05})};
+  std::vector<double> u(3000);
+  for (std::size_t k = 0; k < u.size(); ++k)
+    u[k] = k % 211 == 5 ? std::numeric_limits<double>::quiet_NaN() : std::sin(0.013 * static_cast<double>(k)) * 1.3;
+  for (const Chain& chain : chains) {
+    ChainStream by_step(chain, 1e-2), by_block(chain, 1e-2);
+    std::vector<double> want(u.size()), got(u.size());
+    for (std::size_t k = 0; k < u.size(); ++k) want[k] = by_step.step(u[k]);
+    by_block.process(u.data(), got.data(), 1000);  // in pieces: the state carries over
+    std::copy(u.begin() + 1000, u.end(), got.begin() + 1000);
+    by_block.process(got.data() + 1000, got.data() + 1000, u.size() - 1000);  // and in place
+    for (std::size_t k = 0; k < u.size(); ++k)
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(want[k]), std::bit_cast<std::uint64_t>(got[k])) << k;
+  }
 }

@@ -94,6 +94,10 @@ class ChainStream {
   }
   // Like step, and writes the output of every block into stage_out[0..size()) (if not null).
   double step(double u, double* stage_out) noexcept;
+  // step(u) over a whole buffer, the same bits; in and out may be the same buffer. The paper's
+  // chains (static maps around at most one rate limiter) run with the maps and the limiter's
+  // state in locals, so nothing is reloaded per sample.
+  void process(const double* in, double* out, std::size_t n) noexcept;
   void reset() noexcept;
   std::size_t size() const noexcept { return p_.blocks.size(); }
 
