@@ -25,6 +25,7 @@ const char* argument_of(Status s) noexcept {
     case Status::bad_rate_limit: return "rate_limit";
     case Status::bad_backlash_width: return "backlash";
     case Status::no_impulse: case Status::bad_impulse: return "impulses";
+    case Status::bad_channels: return "channels";
     default: return "argument";
   }
 }
@@ -67,9 +68,36 @@ Vector process(Stream& s, py::handle u, py::handle out) {
   return y;
 }
 
-ChainStream make_chain(double dt, const cli::DriveRequest& d) {
+// An interleaved block [sample][channel] of `channels` columns through a multi-channel stream.
+template <class Multi>
+py::array_t<double> process_multi(Multi& s, py::handle u, py::handle out) {
+  const std::size_t ch = s.channels();
+  const py::module_ np = py::module_::import("numpy");
+  const py::array a = np.attr("asarray")(u);
+  if (a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != ch)
+    throw py::value_error(fmt::format("u: expected an array of shape (samples, {}), got {} dimensions", ch, a.ndim()));
+  const Vector flat = real_vector(np.attr("ravel")(a), "u", true);
+  const std::size_t n = static_cast<std::size_t>(flat.size()) / ch;
+  Vector y = output_vector(out.is_none() ? out : np.attr("ravel")(out), n * ch);
+  if (!out.is_none() && !np.attr("shares_memory")(out, y).cast<bool>())
+    throw py::type_error("out: expected a C-contiguous float64 array of shape (samples, channels)");
+  {
+    py::gil_scoped_release release;
+    s.process(flat.data(), y.mutable_data(), n);
+  }
+  return y.reshape({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(ch)});
+}
+
+std::size_t channels_of(py::handle channels) {
+  if (!PyLong_Check(channels.ptr()) || py::isinstance<py::bool_>(channels)) throw py::type_error("channels: expected an int");
+  const long long c = channels.cast<long long>();
+  if (c < 1) throw py::value_error(fmt::format("channels: must be >= 1, got {}", c));
+  return static_cast<std::size_t>(c);
+}
+
+Chain chain_of(const cli::DriveRequest& d) {
   const Drive drive{d.inverse, d.deadzone, d.rate_limit, d.saturation, d.deadzone_negative, d.backlash};
-  return value_or_raise(ChainStream::make(value_or_raise(make_drive_chain(drive)), dt));
+  return value_or_raise(make_drive_chain(drive));
 }
 }  // namespace
 
@@ -126,7 +154,7 @@ void bind_streams(py::module_& m) {
       .def(py::init([](py::handle dt, py::handle deadzone, py::handle inverse, py::handle saturation, py::handle rate_limit,
                        py::handle backlash) {
              const double step = number(dt, "dt", check::positive);
-             return make_chain(step, drive_from(deadzone, inverse, saturation, rate_limit, backlash));
+             return value_or_raise(ChainStream::make(chain_of(drive_from(deadzone, inverse, saturation, rate_limit, backlash)), step));
            }),
            "dt"_a, py::kw_only(), "deadzone"_a = py::none(), "inverse"_a = py::none(), "saturation"_a = py::none(),
            "rate_limit"_a = py::none(), "backlash"_a = py::none())
@@ -135,6 +163,33 @@ void bind_streams(py::module_& m) {
            "out"_a = py::none())
       .def("reset", &ChainStream::reset)
       .def("__len__", &ChainStream::size);
+
+  py::class_<ShaperStreamMulti>(m, "ShaperStreamMulti",
+                                "The shaping filter on many axes at once: process() takes an array of shape "
+                                "(samples, channels); axis c gives ShaperStream's numbers for its column.")
+      .def(py::init([](const Shaper& s, py::handle dt, py::handle channels, py::handle placement) {
+             return value_or_raise(ShaperStreamMulti::make(s, number(dt, "dt", check::positive), channels_of(channels),
+                                                           choice(placement, "placement", cli::placements(), cli::placement_name)));
+           }),
+           "shaper"_a, "dt"_a, "channels"_a, "placement"_a = "split")
+      .def("process", [](ShaperStreamMulti& s, py::handle u, py::handle out) { return process_multi(s, u, out); }, "u"_a,
+           "out"_a = py::none())
+      .def("reset", &ShaperStreamMulti::reset)
+      .def_property_readonly("channels", &ShaperStreamMulti::channels);
+
+  py::class_<ChainStreamMulti>(m, "ChainStreamMulti", "The drive's blocks on many axes at once (shape (samples, channels)).")
+      .def(py::init([](py::handle dt, py::handle channels, py::handle deadzone, py::handle inverse, py::handle saturation,
+                       py::handle rate_limit, py::handle backlash) {
+             const double step = number(dt, "dt", check::positive);
+             const std::size_t ch = channels_of(channels);
+             return value_or_raise(ChainStreamMulti::make(chain_of(drive_from(deadzone, inverse, saturation, rate_limit, backlash)), step, ch));
+           }),
+           "dt"_a, "channels"_a, py::kw_only(), "deadzone"_a = py::none(), "inverse"_a = py::none(),
+           "saturation"_a = py::none(), "rate_limit"_a = py::none(), "backlash"_a = py::none())
+      .def("process", [](ChainStreamMulti& s, py::handle u, py::handle out) { return process_multi(s, u, out); }, "u"_a,
+           "out"_a = py::none())
+      .def("reset", &ChainStreamMulti::reset)
+      .def_property_readonly("channels", &ChainStreamMulti::channels);
 
   m.def("_simulate",
         [](py::handle u, py::handle dt, const Shaper& shaper, py::handle freq, py::handle wn, py::handle zeta,

@@ -143,3 +143,25 @@ def test_r_value_is_the_sum_over_the_commands_jumps():
     s = posicast.shaper("zv", wn=wn, zeta=zeta)
     assert abs(posicast.r_value(s.times, np.cumsum(s.amplitudes), wn=wn, zeta=zeta)) < 1e-15
     assert abs(posicast.r_value([0.0], [2.0], wn=wn, zeta=zeta)) == pytest.approx(2.0, rel=1e-15)
+
+
+def test_many_axes_give_each_axis_its_single_stream():
+    rng = np.random.default_rng(9)
+    u = np.repeat(rng.uniform(-1, 1, (40, 16)), 25, axis=0)  # (1000 samples, 16 axes)
+    s = posicast.shaper("zvd", freq=2.0, zeta=0.05)
+    shaped = posicast.ShaperStreamMulti(s, 1e-3, 16).process(u)
+    driven = posicast.ChainStreamMulti(1e-3, 16, inverse=0.1, deadzone=0.12, rate_limit=3.0).process(shaped)
+    assert shaped.shape == driven.shape == u.shape
+    for c in range(16):
+        one = posicast.ShaperStream(s, 1e-3).process(u[:, c])
+        assert np.array_equal(shaped[:, c], one)
+        assert np.array_equal(driven[:, c], posicast.ChainStream(1e-3, inverse=0.1, deadzone=0.12, rate_limit=3.0).process(one))
+    out = np.empty_like(u)
+    posicast.ShaperStreamMulti(s, 1e-3, 16).process(u, out)
+    assert np.array_equal(out, shaped)
+    with pytest.raises(ValueError, match=r"u: expected an array of shape \(samples, 16\)"):
+        posicast.ShaperStreamMulti(s, 1e-3, 16).process(u[:, :3])
+    with pytest.raises(ValueError, match="channels: must be >= 1"):
+        posicast.ShaperStreamMulti(s, 1e-3, 0)
+    with pytest.raises(TypeError, match="out:"):
+        posicast.ShaperStreamMulti(s, 1e-3, 16).process(u, np.empty((1000, 32))[:, ::2])
