@@ -44,47 +44,53 @@ void shaper_sample(const double* in, double* out, std::size_t ch, double lead, c
   for (std::size_t c = 0; c < ch; ++c) out[c] = lead * in[c] + (even[c] + odd[c]);
 }
 
+// One op over `rows` samples of every channel (v: rows x ch, in place; y: the op's state). The
+// ops are causal streams of their own, so a buffer can go through them one op at a time.
 POSICAST_MULTI_CLONES
-void apply(const ChainStreamMulti::Op& op, double* v, double* y, std::size_t ch) noexcept {
+void apply(const ChainStreamMulti::Op& op, double* v, double* y, std::size_t ch, std::size_t rows) noexcept {
   using Kind = ChainStreamMulti::Op::Kind;
+  const std::size_t n = ch * rows;
   switch (op.kind) {
     case Kind::odd_map:
-      for (std::size_t c = 0; c < ch; ++c) v[c] = op.odd(v[c]);
+      for (std::size_t i = 0; i < n; ++i) v[i] = op.odd(v[i]);
       return;
     case Kind::sign_map:
-      for (std::size_t c = 0; c < ch; ++c) v[c] = op.sign(v[c]);
+      for (std::size_t i = 0; i < n; ++i) v[i] = op.sign(v[i]);
       return;
     case Kind::slew:  // ChainStream's Slew and General::hold: a NaN sample holds y
-      for (std::size_t c = 0; c < ch; ++c) {
-        const double x = v[c];
-        const double moved = std::min(std::max(x, y[c] - op.width), y[c] + op.width);
-        y[c] = x == x ? moved : y[c];
-        v[c] = y[c];
-      }
+      for (std::size_t r = 0; r < rows; ++r, v += ch)
+        for (std::size_t c = 0; c < ch; ++c) {
+          const double x = v[c];
+          const double moved = std::min(std::max(x, y[c] - op.width), y[c] + op.width);
+          y[c] = x == x ? moved : y[c];
+          v[c] = y[c];
+        }
       return;
     case Kind::play:
-      for (std::size_t c = 0; c < ch; ++c) {
-        const double x = v[c];
-        const double moved = std::min(std::max(y[c], x - op.width), x + op.width);
-        y[c] = x == x ? moved : y[c];
-        v[c] = y[c];
-      }
+      for (std::size_t r = 0; r < rows; ++r, v += ch)
+        for (std::size_t c = 0; c < ch; ++c) {
+          const double x = v[c];
+          const double moved = std::min(std::max(y[c], x - op.width), x + op.width);
+          y[c] = x == x ? moved : y[c];
+          v[c] = y[c];
+        }
       return;
   }
 }
 
 POSICAST_MULTI_CLONES
-void plant_sample(const PlantStream::Coefficients& k, double* x1, double* x2, const double* in, double* out,
-                  std::size_t ch) noexcept {
-  for (std::size_t c = 0; c < ch; ++c) {  // PlantStream::step, lane by lane
-    const double u = in[c];
-    const double y = k.c[0] * x1[c] + k.c[1] * x2[c];
-    const double a = (x1[c] + k.d[0][0] * x1[c]) + (k.d[0][1] * x2[c] + k.gamma[0] * u);
-    const double b = (x2[c] + k.d[1][1] * x2[c]) + (k.d[1][0] * x1[c] + k.gamma[1] * u);
-    x1[c] = a;
-    x2[c] = b;
-    out[c] = y;
-  }
+void plant_rows(const PlantStream::Coefficients& k, double* x1, double* x2, const double* in, double* out,
+                std::size_t ch, std::size_t rows) noexcept {
+  for (std::size_t r = 0; r < rows; ++r, in += ch, out += ch)
+    for (std::size_t c = 0; c < ch; ++c) {  // PlantStream::step, lane by lane
+      const double u = in[c];
+      const double y = k.c[0] * x1[c] + k.c[1] * x2[c];
+      const double a = (x1[c] + k.d[0][0] * x1[c]) + (k.d[0][1] * x2[c] + k.gamma[0] * u);
+      const double b = (x2[c] + k.d[1][1] * x2[c]) + (k.d[1][0] * x1[c] + k.gamma[1] * u);
+      x1[c] = a;
+      x2[c] = b;
+      out[c] = y;
+    }
 }
 }  // namespace
 
@@ -166,13 +172,11 @@ Expected<ChainStreamMulti> ChainStreamMulti::make(const Chain& chain, double dt,
 ChainStreamMulti::ChainStreamMulti(std::vector<Op> ops, std::size_t states, std::size_t channels)
     : ops_(std::move(ops)), channels_(channels), state_(states * channels, 0.0) {}
 
-void ChainStreamMulti::step(const double* in, double* out) noexcept {
-  if (in != out) std::copy(in, in + channels_, out);
-  for (const Op& op : ops_) apply(op, out, state_.data() + op.state * channels_, channels_);
-}
+void ChainStreamMulti::step(const double* in, double* out) noexcept { process(in, out, 1); }
 
 void ChainStreamMulti::process(const double* in, double* out, std::size_t samples) noexcept {
-  for (std::size_t k = 0; k < samples; ++k) step(in + k * channels_, out + k * channels_);
+  if (in != out) std::copy(in, in + samples * channels_, out);
+  for (const Op& op : ops_) apply(op, out, state_.data() + op.state * channels_, channels_, samples);
 }
 
 void ChainStreamMulti::reset() noexcept { std::fill(state_.begin(), state_.end(), 0.0); }
@@ -189,12 +193,10 @@ Expected<PlantStreamMulti> PlantStreamMulti::make(const SecondOrderPlant& plant,
 PlantStreamMulti::PlantStreamMulti(const PlantStream::Coefficients& k, std::size_t channels)
     : k_(k), channels_(channels), x1_(channels, 0.0), x2_(channels, 0.0) {}
 
-void PlantStreamMulti::step(const double* in, double* out) noexcept {
-  plant_sample(k_, x1_.data(), x2_.data(), in, out, channels_);
-}
+void PlantStreamMulti::step(const double* in, double* out) noexcept { process(in, out, 1); }
 
 void PlantStreamMulti::process(const double* in, double* out, std::size_t samples) noexcept {
-  for (std::size_t k = 0; k < samples; ++k) step(in + k * channels_, out + k * channels_);
+  plant_rows(k_, x1_.data(), x2_.data(), in, out, channels_, samples);
 }
 
 void PlantStreamMulti::reset() noexcept {
