@@ -29,9 +29,9 @@ sanitize: deps
 	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
 
-# Benchmarks beside numpy, scipy and Octave (installs those first): docs/performance.md.
+# Benchmarks beside numpy, scipy, numba and Octave (installs those first): docs/performance.md.
 bench: build
-	@scripts/install-deps.sh python3-scipy octave octave-control
+	@scripts/install-deps.sh python3-scipy python3-numba octave octave-control
 	@bench/compare
 
 # Fuzzing with libFuzzer under ASan + UBSan (clang; in build-fuzz/): tests/fuzz/README.md.

@@ -2,7 +2,9 @@
 // items (samples, or grid points) per second. bench/compare runs them beside numpy, scipy and
 // Octave on the same workload; docs/performance.md has the numbers.
 #include <algorithm>
+#include <bit>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -198,6 +200,134 @@ void bm_Fig9Sweep(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * points));
 }
 
+// 64 axes sharing one configuration, interleaved [sample][channel]: channel c is the c-th
+// contiguous 1/64 of the command. Items: channel-samples.
+constexpr std::size_t kChannels = 64;
+const std::vector<double>& interleaved_command() {
+  static const std::vector<double> v = [] {
+    const auto& u = command();
+    const std::size_t per = u.size() / kChannels;
+    std::vector<double> out(per * kChannels);
+    for (std::size_t c = 0; c < kChannels; ++c)
+      for (std::size_t k = 0; k < per; ++k) out[k * kChannels + c] = u[c * per + k];
+    return out;
+  }();
+  return v;
+}
+
+void bm_ShaperStreamMulti(benchmark::State& state) {
+  const auto& u = interleaved_command();
+  std::vector<double> y(u.size());
+  for (auto _ : state) {
+    ShaperStreamMulti s(zv_shaper(mode()), kDt, kChannels);
+    s.process(u.data(), y.data(), u.size() / kChannels);
+    benchmark::DoNotOptimize(y.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
+}
+
+// shaper -> inverse dead-zone -> dead-zone -> rate limiter -> plant on 64 axes: blocks of 256
+// samples through each stage in turn (each stage across the channels); the latency below is of
+// the per-sample step() of all three.
+void bm_ChainStreamMulti(benchmark::State& state) {
+  const auto& u = interleaved_command();
+  const std::size_t samples = u.size() / kChannels;
+  const SecondOrderPlant g = SecondOrderPlant::crane_payload(mode());
+  std::vector<double> y(u.size());
+  double sum = 0.0;
+  for (auto _ : state) {
+    ShaperStreamMulti s(zv_shaper(mode()), kDt, kChannels);
+    ChainStreamMulti c(drive(), kDt, kChannels);
+    PlantStreamMulti p = PlantStreamMulti::make(g, kDt, kChannels).value();
+    constexpr std::size_t block = 256;  // 128 KiB of samples through each stage in turn (L2)
+    for (std::size_t k = 0; k < samples; k += block) {
+      const std::size_t m = std::min(block, samples - k);
+      double* x = y.data() + k * kChannels;
+      s.process(u.data() + k * kChannels, x, m);
+      c.process(x, x, m);
+      p.process(x, x, m);
+    }
+    benchmark::DoNotOptimize(y.data());
+    benchmark::ClobberMemory();
+  }
+  for (double v : y) sum += v;
+  state.counters["sum_y"] = sum;  // bench/compare checks it against the peers
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
+  // Latency of one multi-channel sample (all 64 axes through the chain), each timed on its own.
+  using clock = std::chrono::steady_clock;
+  ShaperStreamMulti s(zv_shaper(mode()), kDt, kChannels);
+  ChainStreamMulti c(drive(), kDt, kChannels);
+  PlantStreamMulti p = PlantStreamMulti::make(g, kDt, kChannels).value();
+  std::vector<double> ns(std::min<std::size_t>(samples, 100'000));
+  double x[kChannels];
+  for (std::size_t k = 0; k < ns.size(); ++k) {
+    const auto t0 = clock::now();
+    s.step(u.data() + k * kChannels, x);
+    c.step(x, x);
+    p.step(x, x);
+    const auto t1 = clock::now();
+    ns[k] = std::chrono::duration<double, std::nano>(t1 - t0).count();
+  }
+  benchmark::DoNotOptimize(x);
+  std::sort(ns.begin(), ns.end());
+  state.counters["p50_ns"] = ns[ns.size() / 2];
+  state.counters["p999_ns"] = ns[ns.size() * 999 / 1000];
+  state.counters["max_ns"] = ns.back();
+}
+
+// The chain as one hand-written scalar loop, as a C++ user would write it without posicast's
+// blocks (bench/compare's "C++ loop" peer): the ZV on a ring buffer with the taps ShaperStream
+// realizes, the inverse dead-zone and the dead-zone as branches, the rate limiter as a clamp, and
+// the plant's increment recurrence as PlantStream::step writes it, with its coefficients.
+void bm_PlainChainLoop(benchmark::State& state) {
+  const auto& u = command();
+  const ShaperStream::Taps t = ShaperStream::realize(zv_shaper(mode()), kDt, GridPlacement::split).value();
+  if (t.delay.size() != 2) {
+    state.SkipWithError("the ZV was expected to split onto two delayed taps");
+    return;
+  }
+  const PlantStream::Coefficients k =
+      PlantStream::coefficients(SecondOrderPlant::crane_payload(mode()), kDt).value();
+  constexpr double dm = 0.1, dz = 0.12, max_step = 3.0 * kDt;  // drive()'s blocks
+  const std::size_t mask = std::bit_ceil(t.delay[1] + 1) - 1, d0 = t.delay[0], d1 = t.delay[1];
+  const double lead = t.lead, g0 = t.gain[0], g1 = t.gain[1];
+  std::vector<double> h(mask + 1);
+  double sum = 0.0;
+  for (auto _ : state) {
+    std::fill(h.begin(), h.end(), 0.0);
+    double r = 0.0, x1 = 0.0, x2 = 0.0;
+    sum = 0.0;
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      const double v = u[i];
+      h[i & mask] = v;
+      const double s = lead * v + (g0 * h[(i - d0) & mask] + g1 * h[(i - d1) & mask]);
+      const double a = s > 0.0 ? s + dm : (s < 0.0 ? s - dm : 0.0);
+      const double x = a > dz ? a - dz : (a < -dz ? a + dz : 0.0);
+      r = std::min(std::max(x, r - max_step), r + max_step);
+      sum += k.c[0] * x1 + k.c[1] * x2;
+      const double n1 = (x1 + k.d[0][0] * x1) + (k.d[0][1] * x2 + k.gamma[0] * r);
+      x2 = (x2 + k.d[1][1] * x2) + (k.d[1][0] * x1 + k.gamma[1] * r);
+      x1 = n1;
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["sum_y"] = sum;  // bench/compare checks it against the scipy pipeline
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
+}
+
+// The read-once floor: one pass that reads every sample and writes nothing (an OR of the bits,
+// which the compiler vectorizes), the least an R-value over the whole command can cost.
+void bm_ReadFloor(benchmark::State& state) {
+  const auto& u = command();
+  for (auto _ : state) {
+    std::uint64_t bits = 0;
+    for (double x : u) bits |= std::bit_cast<std::uint64_t>(x);
+    benchmark::DoNotOptimize(bits);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
+}
+
 // The machine's memory-streaming limit: read one array, write one.
 void bm_MemoryFloor(benchmark::State& state) {
   const auto& u = command();
@@ -226,5 +356,9 @@ BENCHMARK_CAPTURE(bm_Design, um_zv, ShaperType::um_zv)->Name("UmZvDesign");
 BENCHMARK(bm_RValue)->Name("RValue")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ChainStream)->Name("ChainStream")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_Fig9Sweep)->Name("Fig9Sweep")->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_ShaperStreamMulti)->Name("ShaperStreamMulti")->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_ChainStreamMulti)->Name("ChainStreamMulti")->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_PlainChainLoop)->Name("PlainChainLoop")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_MemoryFloor)->Name("MemoryFloor")->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_ReadFloor)->Name("ReadFloor")->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

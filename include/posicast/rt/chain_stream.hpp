@@ -80,7 +80,7 @@ class ChainStream {
   ChainStream(const Chain& chain, double dt) : ChainStream(make(chain, dt).value()) {}  // throws Error
 #endif
 
-  double step(double u) noexcept {  // inline: it runs once per sample
+  POSICAST_SAMPLE_INLINE double step(double u) noexcept {  // it runs once per sample
     if (p_.has_head) u = p_.head(u);
     if (p_.has_slew) {
       u = p_.slew(u);

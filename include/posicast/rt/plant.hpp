@@ -77,7 +77,7 @@ class PlantStream {
 #endif
 
   // Returns y(t_k), then advances the state over [t_k, t_k + dt) with u held.
-  double step(double u) noexcept {  // inline: it runs once per sample
+  POSICAST_SAMPLE_INLINE double step(double u) noexcept {  // it runs once per sample
     const double y = k_.c[0] * x_.x1 + k_.c[1] * x_.x2;
     // Each component's own increment first, then the cross term and input, which are ready
     // earlier: the loop-carried chain is one multiply and two adds long. The small terms meet

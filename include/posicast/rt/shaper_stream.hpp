@@ -125,7 +125,7 @@ class ShaperStream {
 
   // Feeds sample u_k (held over [t_k, t_k + dt)) and returns the shaped sample y_k. The new
   // sample enters through lead alone, so its path to the output is one multiply and one add.
-  double step(double u) noexcept {  // inline: it runs once per sample
+  POSICAST_SAMPLE_INLINE double step(double u) noexcept {  // it runs once per sample
     const double* w = push(u);
     const std::size_t* d = taps_.sum_delay.data();
     const double* g = taps_.sum_gain.data();

@@ -17,6 +17,16 @@
 #include <string>
 #endif
 
+// The per-sample step() of a stream is inlined into the caller's loop whatever the compiler's
+// size heuristics say: a call there would spill the caller's state (a plant's, a limiter's) out
+// of registers every sample, and a loop through shaper, chain and plant would run twice as long
+// (measured: ChainStream's bench case, 9.0 ns against 4.8 for the same loop written by hand).
+#if defined(__GNUC__)
+#define POSICAST_SAMPLE_INLINE [[gnu::always_inline]] inline
+#else
+#define POSICAST_SAMPLE_INLINE inline
+#endif
+
 namespace posicast {
 
 // Why a factory refused its arguments. Each code names the parameter; message() says what was
