@@ -80,6 +80,8 @@ def _csv(**columns: Any) -> Iterator[str]:
 
 def _with_shaper(options: dict, shaper_value: Any) -> dict:
     """shaper= as the CLI takes it: a family name (--shaper) or a Shaper (--impulses)."""
+    if shaper_value is not None and options.get("impulses") is not None:
+        raise TypeError("give shaper= or impulses=, not both")
     if isinstance(shaper_value, Shaper):
         options["impulses"] = shaper_value
     elif shaper_value is not None:
@@ -107,6 +109,8 @@ def shape(u: Any, dt: float, shaper: Shaper, placement: str = "split", tail: boo
     """
     if not isinstance(shaper, Shaper):
         raise TypeError(f"shaper: expected a posicast.Shaper (posicast.shaper(...)), got {type(shaper).__name__}")
+    if not isinstance(tail, (bool, np.bool_)):
+        raise TypeError(f"tail: expected True or False, got {type(tail).__name__}")
     stream = ShaperStream(shaper, dt, placement)
     x = np.asarray(u)
     if x.ndim != 1 or x.size == 0:  # checked again (with dtypes and NaN) by process()
@@ -116,9 +120,10 @@ def shape(u: Any, dt: float, shaper: Shaper, placement: str = "split", tail: boo
     y = out if out is not None else np.empty(n + extra)
     if not isinstance(y, np.ndarray) or y.shape != (n + extra,):
         raise ValueError(f"out: expected a float64 array of {n + extra} elements")
-    stream.process(x, y[:n])
+    last = x[-1]  # a copy of the value, taken before out (which may hold u) is written
+    stream.process(x, y[:n])  # checks u's dtype and values
     if extra:
-        stream.process(np.full(extra, float(x[-1])), y[n:])
+        stream.process(np.full(extra, float(last)), y[n:])
     return y
 
 
@@ -211,6 +216,8 @@ def sweep(figure: str, *, command: Any = None, shaper: Shaper | str | None = Non
     Returns the report, with ``data``: the CSV's columns as numpy arrays (also written to ``out``
     if given).
     """
+    if not isinstance(figure, str) or figure.startswith("-"):
+        raise ValueError(f"figure: {figure!r} is not a figure or a sweep axis (deadzone, frequency, fig9a, ...)")
     with contextlib.ExitStack() as stack:
         path = out
         if path is None:

@@ -1,6 +1,7 @@
 // The real-time blocks from Python: Shaper, ShaperStream, ChainStream, and the sampled
 // simulation of posicast simulate and the R-value on numpy arrays.
 #include <complex>
+#include <unistd.h>
 #include <vector>
 
 #include <fmt/format.h>
@@ -55,44 +56,75 @@ Shaper shaper_from(py::handle times, py::handle amplitudes, const std::string& t
 }
 
 // The samples of `u` through the stream into `out` (new, or the caller's), without the GIL.
+// The input as the stream may read it while it writes dst: itself, unless the caller's out
+// overlaps it without being it (then a copy, so every sample is read before it is overwritten).
+const double* readable(const Vector& in, const double* dst, std::size_t n, std::vector<double>& copy) {
+  const double* src = in.data();
+  const bool overlap = src != dst && src < dst + n && dst < src + n;
+  if (!overlap) return src;
+  copy.assign(src, src + n);
+  return copy.data();
+}
+
+// The samples of `u` through the stream into `out` (new, or the caller's), without the GIL.
 template <class Stream>
 Vector process(Stream& s, py::handle u, py::handle out) {
   const Vector in = real_vector(u, "u", true);
-  Vector y = output_vector(out, static_cast<std::size_t>(in.size()));
-  const double* src = in.data();
+  const std::size_t n = static_cast<std::size_t>(in.size());
+  Vector y = output_vector(out, n);
   double* dst = y.mutable_data();
+  std::vector<double> copy;
+  const double* src = readable(in, dst, n, copy);
   {
     py::gil_scoped_release release;
-    s.process(src, dst, static_cast<std::size_t>(in.size()));
+    s.process(src, dst, n);
   }
   return y;
 }
 
-// An interleaved block [sample][channel] of `channels` columns through a multi-channel stream.
+// An interleaved block [sample][channel] of `channels` columns through a multi-channel stream;
+// out, if given, must be a writable C-contiguous float64 array of the same shape, and is returned.
 template <class Multi>
-py::array_t<double> process_multi(Multi& s, py::handle u, py::handle out) {
+py::object process_multi(Multi& s, py::handle u, py::handle out) {
   const std::size_t ch = s.channels();
   const py::module_ np = py::module_::import("numpy");
   const py::array a = np.attr("asarray")(u);
   if (a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != ch)
-    throw py::value_error(fmt::format("u: expected an array of shape (samples, {}), got {} dimensions", ch, a.ndim()));
+    throw py::value_error(fmt::format("u: expected an array of shape (samples, {}), got shape {}", ch,
+                                      py::str(a.attr("shape")).cast<std::string>()));
   const Vector flat = real_vector(np.attr("ravel")(a), "u", true);
-  const std::size_t n = static_cast<std::size_t>(flat.size()) / ch;
-  Vector y = output_vector(out.is_none() ? out : np.attr("ravel")(out), n * ch);
-  if (!out.is_none() && !np.attr("shares_memory")(out, y).cast<bool>())
-    throw py::type_error("out: expected a C-contiguous float64 array of shape (samples, channels)");
+  const std::size_t n = static_cast<std::size_t>(a.shape(0));
+  py::object result;
+  double* dst = nullptr;
+  if (out.is_none()) {
+    py::array_t<double> y({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(ch)});
+    dst = y.mutable_data();
+    result = y;
+  } else {
+    if (!py::isinstance<py::array_t<double>>(out) || !(py::reinterpret_borrow<py::array>(out).flags() & py::array::c_style))
+      throw py::type_error("out: expected a C-contiguous float64 array of shape (samples, channels)");
+    auto y = py::reinterpret_borrow<py::array_t<double>>(out);
+    if (y.ndim() != 2 || static_cast<std::size_t>(y.shape(0)) != n || static_cast<std::size_t>(y.shape(1)) != ch)
+      throw py::value_error(fmt::format("out: expected shape ({}, {}), got {}", n, ch, py::str(y.attr("shape")).cast<std::string>()));
+    if (!y.writeable()) throw py::value_error("out: the array is read-only");
+    dst = y.mutable_data();
+    result = py::reinterpret_borrow<py::object>(out);
+  }
+  std::vector<double> copy;
+  const double* src = readable(flat, dst, n * ch, copy);
   {
     py::gil_scoped_release release;
-    s.process(flat.data(), y.mutable_data(), n);
+    s.process(src, dst, n);
   }
-  return y.reshape({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(ch)});
+  return result;
 }
 
 std::size_t channels_of(py::handle channels) {
-  if (!PyLong_Check(channels.ptr()) || py::isinstance<py::bool_>(channels)) throw py::type_error("channels: expected an int");
-  const long long c = channels.cast<long long>();
-  if (c < 1) throw py::value_error(fmt::format("channels: must be >= 1, got {}", c));
-  return static_cast<std::size_t>(c);
+  if (py::isinstance<py::bool_>(channels) || !PyIndex_Check(channels.ptr())) throw py::type_error("channels: expected an int");
+  const py::object c = py::reinterpret_steal<py::object>(PyNumber_Index(channels.ptr()));
+  if (c < py::int_(1) || c > py::int_(1 << 20))
+    throw py::value_error("channels: must be in [1, 1048576], got " + py::repr(c).cast<std::string>());
+  return c.cast<std::size_t>();
 }
 
 Chain chain_of(const cli::DriveRequest& d) {
@@ -215,6 +247,13 @@ void bind_streams(py::module_& m) {
           if (!(extra <= 1e9)) throw py::value_error("tail: more than 10^9 samples after the input");
           const std::size_t total = n + static_cast<std::size_t>(extra);
           const std::size_t w = sim.width();
+          // the columns live in memory here (the CLI streams them to a file): refuse a run that would
+          // need more than half of this machine's memory, before allocating any of it
+          const double bytes = static_cast<double>(total) * static_cast<double>(w) * sizeof(double);
+          const double physical = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+          if (physical > 0.0 && bytes > 0.5 * physical)
+            throw py::value_error(fmt::format("tail: the run's {} columns of {} samples would need {:.3g} GiB, more than half "
+                                              "of this machine's memory", w, total, bytes / 1073741824.0));
           std::vector<Vector> columns;
           std::vector<double*> col;
           for (std::size_t c = 0; c < w; ++c) {

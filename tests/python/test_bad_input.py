@@ -66,6 +66,15 @@ CASES = [
     (lambda: posicast.sensitivity(freq=1.0, points=1), ValueError, "points"),
     (lambda: posicast.design(freq_range=(0.6, 0.4)), ValueError, "freq_range"),
     (lambda: posicast.command("teleport"), ValueError, "unknown subcommand 'teleport'"),
+    # the break-it review's findings
+    (lambda: posicast.simulate(np.ones(10), 0.01, freq=0.5, tail=1e7), ValueError, "more than half of this machine's memory"),
+    (lambda: posicast.predict(freq=0.5, step=1.0, shaper=ZV, impulses=[(0.0, 1.0)]), TypeError, "shaper= or impulses=, not both"),
+    (lambda: posicast.sweep("--help"), ValueError, "figure: '--help' is not a figure"),
+    (lambda: posicast.shape(U, 0.01, ZV, tail="no"), TypeError, "tail: expected True or False"),
+    (lambda: posicast.ShaperStreamMulti(ZV, 0.01, 2**64), ValueError, "channels: must be in [1, 1048576]"),
+    (lambda: posicast.ShaperStreamMulti(ZV, 0.01, 2).process(np.ones((4, 3))), ValueError, "got shape (4, 3)"),
+    (lambda: posicast.ShaperStreamMulti(ZV, 0.01, 2).process(np.ones((4, 2)), out=np.zeros((2, 4))), ValueError,
+     "out: expected shape (4, 2), got (2, 4)"),
 ]
 
 
@@ -75,6 +84,21 @@ def test_bad_arguments_raise_a_clear_error(call, exc, words):
         call()
     assert words in str(info.value)
     assert "--" not in str(info.value) or "--" in words  # options named as Python names them
+
+
+def test_an_out_overlapping_its_input_gives_the_numbers_of_a_copy():
+    u = np.zeros(301)
+    u[:300] = np.sin(np.arange(300) * 0.1)
+    want = posicast.ShaperStream(ZV, 0.01).process(u[:300].copy())
+    posicast.ShaperStream(ZV, 0.01).process(u[:300], out=u[1:])
+    assert np.array_equal(u[1:], want)
+    v = np.ones(5 + posicast.ShaperStream(ZV, 0.01).delay_samples)
+    y = posicast.shape(v[:5], 0.01, ZV, out=v)  # the held last input is read before out is written
+    assert np.array_equal(y, posicast.shape(np.ones(5), 0.01, ZV))
+    m = posicast.ShaperStreamMulti(ZV, 0.01, 2)
+    o = np.zeros((4, 2))
+    assert m.process(np.ones((4, 2)), out=o) is o
+    assert posicast.ShaperStreamMulti(ZV, 0.01, np.int64(2)).channels == 2
 
 
 def test_nothing_half_done_after_an_error():

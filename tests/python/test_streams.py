@@ -161,7 +161,7 @@ def test_many_axes_give_each_axis_its_single_stream():
     assert np.array_equal(out, shaped)
     with pytest.raises(ValueError, match=r"u: expected an array of shape \(samples, 16\)"):
         posicast.ShaperStreamMulti(s, 1e-3, 16).process(u[:, :3])
-    with pytest.raises(ValueError, match="channels: must be >= 1"):
+    with pytest.raises(ValueError, match=r"channels: must be in \[1, 1048576\], got 0"):
         posicast.ShaperStreamMulti(s, 1e-3, 0)
     with pytest.raises(TypeError, match="out:"):
         posicast.ShaperStreamMulti(s, 1e-3, 16).process(u, np.empty((1000, 32))[:, ::2])
