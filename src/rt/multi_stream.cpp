@@ -140,9 +140,10 @@ void ShaperStreamMulti::reset() noexcept {
 
 Expected<ChainStreamMulti> ChainStreamMulti::make(const Chain& chain, double dt, std::size_t channels) {
   if (channels == 0) return {Status::bad_channels, 0.0};
-  if (Expected<ChainStream> one = ChainStream::make(chain, dt); !one) return {one.status(), one.got()};
-  // ChainStream::step(u)'s plan, stage by stage, in its order.
-  const ChainStream::Plan p = ChainStream::plan(chain, dt);
+  const Expected<ChainStream> one = ChainStream::make(chain, dt);  // checks dt and plans the chain
+  if (!one) return {one.status(), one.got()};
+  // That stream's plan, stage by stage, in step(u)'s order.
+  const ChainStream::Plan& p = one->p_;
   std::vector<Op> ops;
   std::size_t states = 0;
   const auto odd = [&ops](const OddMap& m) { ops.push_back({Op::Kind::odd_map, m, {}, 0.0, 0}); };
