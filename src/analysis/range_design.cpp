@@ -61,7 +61,7 @@ Mode mode_of(double wn, double zeta) {
 // The worst V of the unit-mode shaper over the ratios [r0, r1].
 std::pair<double, double> window_max(const Shaper& unit, double zeta, double r0, double r1) {
   const double step = std::numbers::pi / (40.0 * std::max(unit.duration(), 1e-9));
-  const int n = std::clamp(static_cast<int>(std::ceil((r1 - r0) / step)), 8, 200000);
+  const int n = static_cast<int>(std::clamp(std::ceil((r1 - r0) / step), 8.0, 200000.0));  // clamped as a double: no int overflow
   return maximize([&](double r) { return residual_vibration(unit, Mode(r, zeta)); }, r0, r1, n, 1e-12, true);
 }
 

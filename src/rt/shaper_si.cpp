@@ -145,7 +145,11 @@ GridSolution grid_lp(const Band& b, double T, bool certified = false) {
   double h = (b.hi - b.lo) / static_cast<double>(F - 1);
   if (certified) {
     const double hmax = std::sqrt(8.0 * cert_frequency_margin * b.vtol) / (b.q * T);
-    F = std::clamp(static_cast<std::size_t>(std::ceil((b.hi - b.lo) / hmax)) + 1, F0, cert_max_frequencies);
+    // Clamped as a double: a tiny vtol makes the count overflow size_t (UB found by fuzz_design);
+    // !(x >= lo) also sends a NaN to the lower end.
+    const double wanted = std::ceil((b.hi - b.lo) / hmax) + 1.0;
+    F = !(wanted >= static_cast<double>(F0)) ? F0
+        : static_cast<std::size_t>(std::min(wanted, static_cast<double>(cert_max_frequencies)));
     h = (b.hi - b.lo) / static_cast<double>(F - 1);
   }
   auto grid_time = [&](std::size_t j) { return T * static_cast<double>(j) / static_cast<double>(M - 1); };

@@ -35,7 +35,8 @@ echo "fuzz: build $(( $(date +%s) - start )) s"
 
 case "$mode" in
   fuzz) budget=(-max_total_time="${2:?seconds}") ;;
-  ci) budget=(-runs=100000 -max_total_time=120) ;;  # fuzz_csv needs ~90 s for 1e5 under ASan
+  # ci: a fixed seed (FUZZ_SEED), so that CI explores the same inputs each run; make fuzz explores anew.
+  ci) budget=(-runs=100000 -max_total_time=120 -seed="${FUZZ_SEED:-1}") ;;  # fuzz_csv needs ~90 s for 1e5 under ASan
   *) echo "run.sh: unknown mode $mode" >&2; exit 2 ;;
 esac
 # A small ASan quarantine: the targets allocate a lot per run (CLI11, 64 KiB CSV buffers), and the

@@ -269,4 +269,7 @@ TEST(SiShaper, RefusesBadParameters) {
   EXPECT_TRUE(design_si(m, 0.05, 0.1, 2.0).status() != Status::bad_band);  // HI = 20 LO is allowed
   EXPECT_EQ(design_si(Mode(1.0, 0.31), 0.05, 0.8, 1.2).status(), Status::zeta_out_of_range);
   EXPECT_TRUE(design_si(Mode(1.0, 0.3), 0.05, 0.8, 1.2).ok());
+  // A vtol so small that the certificate's grid count overflows size_t (UB before the fix, caught
+  // by fuzz_design under UBSan): no solution, not a crash.
+  EXPECT_EQ(design_si(m, 1e-300, 0.5, 1.5).status(), Status::no_solution);
 }
