@@ -127,6 +127,23 @@ std::size_t channels_of(py::handle channels) {
   return c.cast<std::size_t>();
 }
 
+// `what` as a non-empty list of one item per channel (a sequence that is not a str), at most 2^20.
+py::list per_channel(py::handle what, const char* name, const char* item) {
+  if (!py::isinstance<py::sequence>(what) || py::isinstance<py::str>(what))
+    throw py::type_error(fmt::format("{}: expected a sequence of {}, one per channel", name, item));
+  py::list l(py::reinterpret_borrow<py::sequence>(what));
+  if (l.empty() || l.size() > (1u << 20))
+    throw py::value_error(fmt::format("{}: expected 1 to 1048576 {}, got {}", name, item, l.size()));
+  return l;
+}
+
+// channels given as well as a list of per-channel items: the two must agree.
+void check_channels(py::handle channels, std::size_t n, const char* name) {
+  if (channels.is_none()) return;
+  if (const std::size_t c = channels_of(channels); c != n)
+    throw py::value_error(fmt::format("channels: {} given, but {} has {} (one per channel)", c, name, n));
+}
+
 Chain chain_of(const cli::DriveRequest& d) {
   const Drive drive{d.inverse, d.deadzone, d.rate_limit, d.saturation, d.deadzone_negative, d.backlash};
   return value_or_raise(make_drive_chain(drive));
@@ -198,30 +215,78 @@ void bind_streams(py::module_& m) {
 
   py::class_<ShaperStreamMulti>(m, "ShaperStreamMulti",
                                 "The shaping filter on many axes at once: process() takes an array of shape "
-                                "(samples, channels); axis c gives ShaperStream's numbers for its column.")
-      .def(py::init([](const Shaper& s, py::handle dt, py::handle channels, py::handle placement) {
-             return value_or_raise(ShaperStreamMulti::make(s, number(dt, "dt", check::positive), channels_of(channels),
-                                                           choice(placement, "placement", cli::placements(), cli::placement_name)));
+                                "(samples, channels); axis c gives ShaperStream's numbers for its column. One Shaper for "
+                                "every axis (channels= how many), or a sequence of Shapers, one per axis.")
+      .def(py::init([](py::handle shaper, py::handle dt, py::handle channels, py::handle placement) {
+             const double step = number(dt, "dt", check::positive);
+             const GridPlacement where = choice(placement, "placement", cli::placements(), cli::placement_name);
+             if (py::isinstance<Shaper>(shaper)) {
+               if (channels.is_none()) throw py::type_error("channels: required with one Shaper for every channel");
+               return value_or_raise(ShaperStreamMulti::make(shaper.cast<const Shaper&>(), step, channels_of(channels), where));
+             }
+             std::vector<Shaper> each;
+             for (py::handle s : per_channel(shaper, "shaper", "Shapers")) {
+               if (!py::isinstance<Shaper>(s))
+                 throw py::type_error(fmt::format("shaper[{}]: expected a Shaper, got {}", each.size(), py::type::of(s).attr("__name__").cast<std::string>()));
+               each.push_back(s.cast<const Shaper&>());
+             }
+             check_channels(channels, each.size(), "shaper");
+             return value_or_raise(ShaperStreamMulti::make(each, step, where));
            }),
-           "shaper"_a, "dt"_a, "channels"_a, "placement"_a = "split")
+           "shaper"_a, "dt"_a, "channels"_a = py::none(), "placement"_a = "split")
       .def("process", [](ShaperStreamMulti& s, py::handle u, py::handle out) { return process_multi(s, u, out); }, "u"_a,
            "out"_a = py::none())
       .def("reset", &ShaperStreamMulti::reset)
-      .def_property_readonly("channels", &ShaperStreamMulti::channels);
+      .def_property_readonly("channels", &ShaperStreamMulti::channels)
+      .def_property_readonly("delay_samples", &ShaperStreamMulti::delay_samples, "the longest over the channels");
 
-  py::class_<ChainStreamMulti>(m, "ChainStreamMulti", "The drive's blocks on many axes at once (shape (samples, channels)).")
+  py::class_<ChainStreamMulti>(m, "ChainStreamMulti",
+                               "The drive's blocks on many axes at once (shape (samples, channels)): the same drive on "
+                               "every axis (channels= and the blocks as keywords), or drives=, a sequence of dicts of those "
+                               "keywords, one per axis.")
       .def(py::init([](py::handle dt, py::handle channels, py::handle deadzone, py::handle inverse, py::handle saturation,
-                       py::handle rate_limit, py::handle backlash) {
+                       py::handle rate_limit, py::handle backlash, py::handle drives) {
              const double step = number(dt, "dt", check::positive);
-             const std::size_t ch = channels_of(channels);
-             return value_or_raise(ChainStreamMulti::make(chain_of(drive_from(deadzone, inverse, saturation, rate_limit, backlash)), step, ch));
+             if (drives.is_none()) {
+               if (channels.is_none()) throw py::type_error("channels: required without drives=");
+               const std::size_t ch = channels_of(channels);
+               return value_or_raise(ChainStreamMulti::make(chain_of(drive_from(deadzone, inverse, saturation, rate_limit, backlash)), step, ch));
+             }
+             for (py::handle k : {deadzone, inverse, saturation, rate_limit, backlash})
+               if (!k.is_none()) throw py::type_error("drives: give the blocks either as keywords or in drives=, not both");
+             std::vector<Chain> each;
+             for (py::handle d : per_channel(drives, "drives", "dicts")) {
+               const std::string at = fmt::format("drives[{}]", each.size());
+               if (!py::isinstance<py::dict>(d)) throw py::type_error(at + ": expected a dict of the drive's keywords");
+               py::dict kw = py::reinterpret_borrow<py::dict>(d);
+               for (auto item : kw) {
+                 const std::string key = py::str(item.first);
+                 if (key != "deadzone" && key != "inverse" && key != "saturation" && key != "rate_limit" && key != "backlash")
+                   throw py::type_error(fmt::format("{}: unexpected keyword '{}' (deadzone, inverse, saturation, rate_limit, backlash)", at, key));
+               }
+               const auto get = [&kw](const char* key) -> py::object {
+                 if (kw.contains(key)) return kw[key];
+                 return py::none();
+               };
+               try {
+                 each.push_back(chain_of(drive_from(get("deadzone"), get("inverse"), get("saturation"), get("rate_limit"), get("backlash"))));
+               } catch (py::value_error& e) {
+                 throw py::value_error(at + ": " + e.what());
+               } catch (py::type_error& e) {
+                 throw py::type_error(at + ": " + e.what());
+               }
+             }
+             check_channels(channels, each.size(), "drives");
+             return value_or_raise(ChainStreamMulti::make(each, step));
            }),
-           "dt"_a, "channels"_a, py::kw_only(), "deadzone"_a = py::none(), "inverse"_a = py::none(),
-           "saturation"_a = py::none(), "rate_limit"_a = py::none(), "backlash"_a = py::none())
+           "dt"_a, "channels"_a = py::none(), py::kw_only(), "deadzone"_a = py::none(), "inverse"_a = py::none(),
+           "saturation"_a = py::none(), "rate_limit"_a = py::none(), "backlash"_a = py::none(), "drives"_a = py::none())
       .def("process", [](ChainStreamMulti& s, py::handle u, py::handle out) { return process_multi(s, u, out); }, "u"_a,
            "out"_a = py::none())
       .def("reset", &ChainStreamMulti::reset)
-      .def_property_readonly("channels", &ChainStreamMulti::channels);
+      .def_property_readonly("channels", &ChainStreamMulti::channels)
+      .def_property_readonly("vectorized", &ChainStreamMulti::vectorized,
+                             "whether the axes run vectorized (drives of the same blocks) or as one ChainStream each");
 
   m.def("_simulate",
         [](py::handle u, py::handle dt, const Shaper& shaper, py::handle freq, py::handle wn, py::handle zeta,

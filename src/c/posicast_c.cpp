@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "posicast/rt/actuator.hpp"
+#include "posicast/rt/multi_stream.hpp"
 #include "posicast/rt/chain_stream.hpp"
 #include "posicast/rt/mode.hpp"
 #include "posicast/rt/shaper.hpp"
@@ -23,6 +24,12 @@ struct posicast_shaper_stream {
 };
 struct posicast_chain_stream {
   posicast::ChainStream s;
+};
+struct posicast_shaper_stream_multi {
+  posicast::ShaperStreamMulti s;
+};
+struct posicast_chain_stream_multi {
+  posicast::ChainStreamMulti s;
 };
 
 namespace {
@@ -183,6 +190,35 @@ posicast_status reset(Handle* h) noexcept {
 }
 
 std::optional<double> block(int has, double value) noexcept { return has != 0 ? std::optional<double>(value) : std::nullopt; }
+
+// The drive's blocks (posicast::Drive) as a chain, or why not.
+Expected<Chain> chain_of(const posicast_drive& d) {
+  const Drive blocks{block(d.has_inverse, d.inverse),         block(d.has_deadzone, d.deadzone),
+                     block(d.has_rate_limit, d.rate_limit),   block(d.has_saturation, d.saturation),
+                     block(d.has_deadzone_negative, d.deadzone_negative), block(d.has_backlash, d.backlash)};
+  return make_drive_chain(blocks);
+}
+
+// The multi-channel streams' per-sample calls, one form for both.
+template <class Handle>
+posicast_status step_multi(Handle* h, const double* in, double* out) noexcept {
+  if (h == nullptr || in == nullptr || out == nullptr) return POSICAST_NULL_ARGUMENT;
+  h->s.step(in, out);
+  return POSICAST_OK;
+}
+template <class Handle>
+posicast_status process_multi(Handle* h, const double* in, double* out, std::size_t samples) noexcept {
+  if (h == nullptr || (samples > 0 && (in == nullptr || out == nullptr))) return POSICAST_NULL_ARGUMENT;
+  if (samples > kMaxSamples / h->s.channels()) return POSICAST_BAD_SIZE;
+  if (samples > 0) h->s.process(in, out, samples);
+  return POSICAST_OK;
+}
+template <class Handle>
+posicast_status channels_of(const Handle* h, std::size_t* channels) noexcept {
+  if (h == nullptr || channels == nullptr) return POSICAST_NULL_ARGUMENT;
+  *channels = h->s.channels();
+  return POSICAST_OK;
+}
 }  // namespace
 
 extern "C" {
@@ -267,14 +303,53 @@ posicast_drive posicast_no_drive(void) noexcept { return {}; }
 posicast_status posicast_chain_stream_create(const posicast_drive* drive, double dt,
                                              posicast_chain_stream** out) noexcept {
   if (drive == nullptr || out == nullptr) return POSICAST_NULL_ARGUMENT;
-  const posicast_drive& d = *drive;
-  const Drive blocks{block(d.has_inverse, d.inverse),         block(d.has_deadzone, d.deadzone),
-                     block(d.has_rate_limit, d.rate_limit),   block(d.has_saturation, d.saturation),
-                     block(d.has_deadzone_negative, d.deadzone_negative), block(d.has_backlash, d.backlash)};
   return guarded([&] {
-    const Expected<Chain> chain = make_drive_chain(blocks);
+    const Expected<Chain> chain = chain_of(*drive);
     if (!chain) return code(chain.status());
     return adopt(ChainStream::make(*chain, dt), out);
+  });
+}
+
+posicast_status posicast_shaper_stream_multi_create(const double* const* times, const double* const* amplitudes,
+                                                    const size_t* counts, size_t channels, double dt,
+                                                    posicast_placement placement,
+                                                    posicast_shaper_stream_multi** out) noexcept {
+  if (out == nullptr || (channels > 0 && (times == nullptr || amplitudes == nullptr || counts == nullptr)))
+    return POSICAST_NULL_ARGUMENT;
+  if (channels == 0) return POSICAST_BAD_CHANNELS;
+  for (std::size_t c = 0; c < channels; ++c) {
+    if (counts[c] > 0 && (times[c] == nullptr || amplitudes[c] == nullptr)) return POSICAST_NULL_ARGUMENT;
+    if (counts[c] == 0 || counts[c] > kMaxImpulses) return POSICAST_BAD_SIZE;
+  }
+  const std::optional<GridPlacement> grid = grid_placement(placement);
+  if (!grid) return POSICAST_BAD_ENUM;
+  return guarded([&] {
+    std::vector<Shaper> shapers;
+    shapers.reserve(channels);
+    for (std::size_t c = 0; c < channels; ++c) {
+      std::vector<Impulse> impulses(counts[c]);
+      for (std::size_t i = 0; i < counts[c]; ++i) impulses[i] = {times[c][i], amplitudes[c][i]};
+      Expected<Shaper> shaper = Shaper::make(std::move(impulses));
+      if (!shaper) return code(shaper.status());
+      shapers.push_back(*std::move(shaper));
+    }
+    return adopt(ShaperStreamMulti::make(shapers, dt, *grid), out);
+  });
+}
+
+posicast_status posicast_chain_stream_multi_create(const posicast_drive* drives, size_t channels, double dt,
+                                                   posicast_chain_stream_multi** out) noexcept {
+  if (out == nullptr || (channels > 0 && drives == nullptr)) return POSICAST_NULL_ARGUMENT;
+  if (channels == 0) return POSICAST_BAD_CHANNELS;
+  return guarded([&] {
+    std::vector<Chain> chains;
+    chains.reserve(channels);
+    for (std::size_t c = 0; c < channels; ++c) {
+      Expected<Chain> chain = chain_of(drives[c]);
+      if (!chain) return code(chain.status());
+      chains.push_back(*std::move(chain));
+    }
+    return adopt(ChainStreamMulti::make(chains, dt), out);
   });
 }
 
@@ -290,5 +365,18 @@ posicast_status posicast_chain_stream_create(const posicast_drive* drive, double
 POSICAST_STREAM_CALLS(posicast_shaper_stream)
 POSICAST_STREAM_CALLS(posicast_chain_stream)
 #undef POSICAST_STREAM_CALLS
+#define POSICAST_MULTI_CALLS(handle)                                                                                 \
+  posicast_status handle##_step(handle* stream, const double* in, double* out) noexcept {                           \
+    return step_multi(stream, in, out);                                                                             \
+  }                                                                                                                 \
+  posicast_status handle##_process(handle* stream, const double* in, double* out, size_t samples) noexcept {        \
+    return process_multi(stream, in, out, samples);                                                                 \
+  }                                                                                                                 \
+  posicast_status handle##_reset(handle* stream) noexcept { return reset(stream); }                                \
+  posicast_status handle##_channels(const handle* stream, size_t* channels) noexcept { return channels_of(stream, channels); } \
+  void handle##_destroy(handle* stream) noexcept { delete stream; }
+POSICAST_MULTI_CALLS(posicast_shaper_stream_multi)
+POSICAST_MULTI_CALLS(posicast_chain_stream_multi)
+#undef POSICAST_MULTI_CALLS
 
 }  // extern "C"

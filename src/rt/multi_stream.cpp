@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <utility>
 
 // The channel loops are written so that the compiler vectorizes them; on x86 the hot ones are
@@ -44,37 +45,84 @@ void shaper_sample(const double* in, double* out, std::size_t ch, double lead, c
   for (std::size_t c = 0; c < ch; ++c) out[c] = lead * in[c] + (even[c] + odd[c]);
 }
 
+// shaper_sample with each channel's own taps (tap i of channel c at [i * ch + c], n[c] of them):
+// lane c sums its taps as detail::delayed_sum does (the first alone; from 2 on, even and odd
+// positions in order, then even + odd); a padded tap is computed and dropped, never added.
+POSICAST_MULTI_CLONES
+void shaper_sample_own(const double* now, double* out, std::size_t ch, const double* lead, const std::size_t* n,
+                       const std::size_t* d, const double* g, std::size_t max_n, const double* history,
+                       std::size_t head, std::size_t mask, double* even, double* odd) noexcept {
+  const auto tap = [&](std::size_t i, std::size_t c) {
+    return g[i * ch + c] * history[((head - d[i * ch + c]) & mask) * ch + c];
+  };
+  // Each tap read unconditionally (a padded one reads a valid row), then kept or not: no branch.
+  for (std::size_t c = 0; c < ch; ++c) {
+    const double t = tap(0, c);
+    even[c] = n[c] > 0 ? t : 0.0;
+  }
+  for (std::size_t c = 0; c < ch; ++c) {
+    const double t = tap(1, c);
+    odd[c] = n[c] > 1 ? t : 0.0;
+  }
+  for (std::size_t i = 2; i < max_n; ++i) {
+    double* acc = i % 2 == 0 ? even : odd;
+    for (std::size_t c = 0; c < ch; ++c) {
+      const double sum = acc[c] + tap(i, c);
+      acc[c] = i < n[c] ? sum : acc[c];
+    }
+  }
+  for (std::size_t c = 0; c < ch; ++c) {
+    const double both = even[c] + odd[c];
+    out[c] = lead[c] * now[c] + (n[c] > 1 ? both : even[c]);
+  }
+}
+
+// A rate limiter's and a backlash's next output from input x, output y and width.
+constexpr auto slew_to = [](double x, double y, double width) { return std::min(std::max(x, y - width), y + width); };
+constexpr auto play_to = [](double x, double y, double width) { return std::min(std::max(y, x - width), x + width); };
+// A stateful op (`to`: slew_to or play_to) over `rows` samples; a NaN sample holds y.
+template <class Width, class To>
+[[gnu::always_inline]] inline void held(double* v, double* y, std::size_t ch, std::size_t rows, Width width, To to) noexcept {
+  for (std::size_t r = 0; r < rows; ++r, v += ch)
+    for (std::size_t c = 0; c < ch; ++c) {
+      const double x = v[c];
+      const double moved = to(x, y[c], width(c));
+      y[c] = x == x ? moved : y[c];
+      v[c] = y[c];
+    }
+}
+
 // One op over `rows` samples of every channel (v: rows x ch, in place; y: the op's state). The
 // ops are causal streams of their own, so a buffer can go through them one op at a time.
 POSICAST_MULTI_CLONES
 void apply(const ChainStreamMulti::Op& op, double* v, double* y, std::size_t ch, std::size_t rows) noexcept {
   using Kind = ChainStreamMulti::Op::Kind;
   const std::size_t n = ch * rows;
+  const bool own = !op.widths.empty() || !op.odds.z.empty() || !op.pos.z.empty();
+  const double* w = op.widths.empty() ? nullptr : op.widths.data();
   switch (op.kind) {
     case Kind::odd_map:
-      for (std::size_t i = 0; i < n; ++i) v[i] = op.odd(v[i]);
+      if (!own) {
+        for (std::size_t i = 0; i < n; ++i) v[i] = op.odd(v[i]);
+        return;
+      }
+      for (std::size_t r = 0; r < rows; ++r, v += ch)
+        for (std::size_t c = 0; c < ch; ++c) v[c] = op.odds[c](v[c]);
       return;
     case Kind::sign_map:
-      for (std::size_t i = 0; i < n; ++i) v[i] = op.sign(v[i]);
+      if (!own) {
+        for (std::size_t i = 0; i < n; ++i) v[i] = op.sign(v[i]);
+        return;
+      }
+      for (std::size_t r = 0; r < rows; ++r, v += ch)
+        for (std::size_t c = 0; c < ch; ++c) v[c] = SignMap{op.pos[c], op.neg[c]}(v[c]);
       return;
     case Kind::slew:  // ChainStream's Slew and General::hold: a NaN sample holds y
-      for (std::size_t r = 0; r < rows; ++r, v += ch)
-        for (std::size_t c = 0; c < ch; ++c) {
-          const double x = v[c];
-          const double moved = std::min(std::max(x, y[c] - op.width), y[c] + op.width);
-          y[c] = x == x ? moved : y[c];
-          v[c] = y[c];
-        }
-      return;
+      return w ? held(v, y, ch, rows, [w](std::size_t c) { return w[c]; }, slew_to)
+               : held(v, y, ch, rows, [&op](std::size_t) { return op.width; }, slew_to);
     case Kind::play:
-      for (std::size_t r = 0; r < rows; ++r, v += ch)
-        for (std::size_t c = 0; c < ch; ++c) {
-          const double x = v[c];
-          const double moved = std::min(std::max(y[c], x - op.width), x + op.width);
-          y[c] = x == x ? moved : y[c];
-          v[c] = y[c];
-        }
-      return;
+      return w ? held(v, y, ch, rows, [w](std::size_t c) { return w[c]; }, play_to)
+               : held(v, y, ch, rows, [&op](std::size_t) { return op.width; }, play_to);
   }
 }
 
@@ -96,34 +144,99 @@ void plant_rows(const PlantStream::Coefficients& k, double* x1, double* x2, cons
 
 // --- ShaperStreamMulti ---
 
+namespace {
+// The history of `channels` channels at the delay `max_delay`, or history_too_long.
+Status history_fits(std::size_t max_delay, std::size_t channels, double& bytes) noexcept {
+  const std::size_t rows = std::bit_ceil(max_delay + 1);
+  bytes = static_cast<double>(rows) * static_cast<double>(channels) * sizeof(double);
+  return rows > ShaperStream::max_history_bytes / sizeof(double) / channels ? Status::history_too_long : Status::ok;
+}
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) noexcept {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](T x, T y) {
+           return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y);
+         });
+}
+// The same sums, sample for sample: step() reads only lead, sum_delay and sum_gain.
+bool same_sums(const ShaperStream::Taps& a, const ShaperStream::Taps& b) noexcept {
+  return std::bit_cast<std::uint64_t>(a.lead) == std::bit_cast<std::uint64_t>(b.lead) && same_bits(a.sum_delay, b.sum_delay) &&
+         same_bits(a.sum_gain, b.sum_gain);
+}
+}  // namespace
+
 Expected<ShaperStreamMulti> ShaperStreamMulti::make(const Shaper& shaper, double dt, std::size_t channels,
                                                     GridPlacement placement) {
   if (channels == 0) return {Status::bad_channels, 0.0};
   Expected<ShaperStream::Taps> taps = ShaperStream::realize(shaper, dt, placement);
   if (!taps) return {taps.status(), taps.got()};
-  const std::size_t max_delay = taps->delay.empty() ? 0 : taps->delay.back();
-  const std::size_t rows = std::bit_ceil(max_delay + 1);
-  if (rows > ShaperStream::max_history_bytes / sizeof(double) / channels)
-    return {Status::history_too_long, static_cast<double>(rows) * static_cast<double>(channels) * sizeof(double)};
+  double bytes = 0.0;
+  if (history_fits(max_delay_of(*taps), channels, bytes) != Status::ok) return {Status::history_too_long, bytes};
   return ShaperStreamMulti(*std::move(taps), channels);
+}
+
+Expected<ShaperStreamMulti> ShaperStreamMulti::make(std::span<const Shaper> shapers, double dt, GridPlacement placement) {
+  if (shapers.empty()) return {Status::bad_channels, 0.0};
+  std::vector<ShaperStream::Taps> own;
+  own.reserve(shapers.size());
+  std::size_t max_delay = 0;
+  for (const Shaper& s : shapers) {
+    Expected<ShaperStream::Taps> taps = ShaperStream::realize(s, dt, placement);
+    if (!taps) return {taps.status(), taps.got()};
+    max_delay = std::max(max_delay, max_delay_of(*taps));
+    own.push_back(*std::move(taps));
+  }
+  double bytes = 0.0;
+  if (history_fits(max_delay, shapers.size(), bytes) != Status::ok) return {Status::history_too_long, bytes};
+  if (std::all_of(own.begin(), own.end(), [&](const ShaperStream::Taps& t) { return same_sums(t, own.front()); }))
+    return ShaperStreamMulti(std::move(own.front()), shapers.size());
+  return ShaperStreamMulti(std::move(own));
 }
 
 ShaperStreamMulti::ShaperStreamMulti(ShaperStream::Taps taps, std::size_t channels)
     : taps_(std::move(taps)),
       channels_(channels),
-      rows_(std::bit_ceil(delay_samples() + 1)),
+      max_delay_(max_delay_of(taps_)),
+      rows_(std::bit_ceil(max_delay_ + 1)),
       history_(rows_ * channels, 0.0),
       scratch_(2 * channels, 0.0),
       row_(taps_.sum_delay.size(), nullptr) {}
 
+ShaperStreamMulti::ShaperStreamMulti(std::vector<ShaperStream::Taps> own)
+    : own_(std::move(own)), channels_(own_.size()), max_delay_(0) {
+  std::size_t max_n = 0;
+  for (const ShaperStream::Taps& t : own_) {
+    max_delay_ = std::max(max_delay_, max_delay_of(t));
+    max_n = std::max(max_n, t.sum_delay.size());
+  }
+  rows_ = std::bit_ceil(max_delay_ + 1);
+  history_.assign(rows_ * channels_, 0.0);
+  scratch_.assign(2 * channels_, 0.0);
+  own_delay_.assign(std::max<std::size_t>(max_n, 2) * channels_, 1);
+  own_gain_.assign(own_delay_.size(), 0.0);
+  for (std::size_t c = 0; c < channels_; ++c) {
+    const ShaperStream::Taps& t = own_[c];
+    own_lead_.push_back(t.lead);
+    own_n_.push_back(t.sum_delay.size());
+    for (std::size_t i = 0; i < t.sum_delay.size(); ++i) {
+      own_delay_[i * channels_ + c] = t.sum_delay[i];
+      own_gain_[i * channels_ + c] = t.sum_gain[i];
+    }
+  }
+}
+
 void ShaperStreamMulti::step(const double* in, double* out) noexcept {
   const std::size_t ch = channels_;
   double* now = history_.data() + head_ * ch;
-  std::copy(in, in + ch, now);
-  const std::size_t n = taps_.sum_delay.size();
-  for (std::size_t i = 0; i < n; ++i)
-    row_[i] = history_.data() + ((head_ - taps_.sum_delay[i]) & (rows_ - 1)) * ch;
-  shaper_sample(now, out, ch, taps_.lead, row_.data(), taps_.sum_gain.data(), n, scratch_.data(), scratch_.data() + ch);
+  std::copy(in, in + ch, now);  // first: in and out may be the same
+  if (!own_.empty()) {
+    shaper_sample_own(now, out, ch, own_lead_.data(), own_n_.data(), own_delay_.data(), own_gain_.data(),
+                      own_delay_.size() / ch, history_.data(), head_, rows_ - 1, scratch_.data(), scratch_.data() + ch);
+  } else {
+    const std::size_t n = taps_.sum_delay.size();
+    for (std::size_t i = 0; i < n; ++i)
+      row_[i] = history_.data() + ((head_ - taps_.sum_delay[i]) & (rows_ - 1)) * ch;
+    shaper_sample(now, out, ch, taps_.lead, row_.data(), taps_.sum_gain.data(), n, scratch_.data(), scratch_.data() + ch);
+  }
   head_ = (head_ + 1) & (rows_ - 1);
 }
 
@@ -138,16 +251,15 @@ void ShaperStreamMulti::reset() noexcept {
 
 // --- ChainStreamMulti ---
 
-Expected<ChainStreamMulti> ChainStreamMulti::make(const Chain& chain, double dt, std::size_t channels) {
-  if (channels == 0) return {Status::bad_channels, 0.0};
-  const Expected<ChainStream> one = ChainStream::make(chain, dt);  // checks dt and plans the chain
-  if (!one) return {one.status(), one.got()};
-  // That stream's plan, stage by stage, in step(u)'s order.
-  const ChainStream::Plan& p = one->p_;
+std::vector<ChainStreamMulti::Op> ChainStreamMulti::ops_of(const ChainStream& one, std::size_t& states) {
+  // The stream's plan, stage by stage, in step(u)'s order.
+  const ChainStream::Plan& p = one.p_;
   std::vector<Op> ops;
-  std::size_t states = 0;
-  const auto odd = [&ops](const OddMap& m) { ops.push_back({Op::Kind::odd_map, m, {}, 0.0, 0}); };
-  const auto held = [&ops, &states](Op::Kind kind, double width) { ops.push_back({kind, {}, {}, width, states++}); };
+  states = 0;
+  const auto odd = [&ops](const OddMap& m) { ops.push_back({Op::Kind::odd_map, m, {}, 0.0, 0, {}, {}, {}, {}}); };
+  const auto held = [&ops, &states](Op::Kind kind, double width) {
+    ops.push_back({kind, {}, {}, width, states++, {}, {}, {}, {}});
+  };
   if (p.has_head) odd(p.head);
   if (p.has_slew) {
     held(Op::Kind::slew, p.slew.max_step);
@@ -161,26 +273,97 @@ Expected<ChainStreamMulti> ChainStreamMulti::make(const Chain& chain, double dt,
       odd(p.tail);
     } else {
       for (const ChainStream::General& g : p.general) {
-        ops.push_back({Op::Kind::sign_map, {}, g.map, 0.0, 0});
+        ops.push_back({Op::Kind::sign_map, {}, g.map, 0.0, 0, {}, {}, {}, {}});
         if (g.kind == ChainStream::General::Kind::slew) held(Op::Kind::slew, g.width);
         if (g.kind == ChainStream::General::Kind::play) held(Op::Kind::play, g.width);
       }
     }
   }
+  return ops;
+}
+
+Expected<ChainStreamMulti> ChainStreamMulti::make(const Chain& chain, double dt, std::size_t channels) {
+  if (channels == 0) return {Status::bad_channels, 0.0};
+  const Expected<ChainStream> one = ChainStream::make(chain, dt);  // checks dt and plans the chain
+  if (!one) return {one.status(), one.got()};
+  std::size_t states = 0;
+  std::vector<Op> ops = ops_of(*one, states);
   return ChainStreamMulti(std::move(ops), states, channels);
+}
+
+namespace {
+bool same_bits(double a, double b) noexcept { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool same_map(const OddMap& a, const OddMap& b) noexcept { return same_bits(a.z, b.z) && same_bits(a.a, b.a) && same_bits(a.hi, b.hi); }
+}  // namespace
+
+Expected<ChainStreamMulti> ChainStreamMulti::make(std::span<const Chain> chains, double dt) {
+  if (chains.empty()) return {Status::bad_channels, 0.0};
+  std::vector<ChainStream> lanes;
+  lanes.reserve(chains.size());
+  for (const Chain& chain : chains) {
+    Expected<ChainStream> one = ChainStream::make(chain, dt);
+    if (!one) return {one.status(), one.got()};
+    lanes.push_back(*std::move(one));
+  }
+  // One plan for all when every channel's has the same ops: each op's parameters shared where
+  // every channel's are the same bits, else per channel.
+  const std::size_t ch = chains.size();
+  std::size_t states = 0;
+  std::vector<Op> ops = ops_of(lanes.front(), states);
+  std::vector<std::vector<Op>> each;
+  for (const ChainStream& lane : lanes) {
+    std::size_t s = 0;
+    each.push_back(ops_of(lane, s));
+    const std::vector<Op>& e = each.back();
+    if (e.size() != ops.size() ||
+        !std::equal(e.begin(), e.end(), ops.begin(), [](const Op& x, const Op& y) { return x.kind == y.kind; }))
+      return ChainStreamMulti(std::move(lanes));
+  }
+  for (std::size_t j = 0; j < ops.size(); ++j) {
+    Op& op = ops[j];
+    const auto all = [&](auto same) {
+      return std::all_of(each.begin(), each.end(), [&](const std::vector<Op>& e) { return same(e[j]); });
+    };
+    switch (op.kind) {
+      case Op::Kind::odd_map:
+        if (!all([&](const Op& o) { return same_map(o.odd, op.odd); }))
+          for (const std::vector<Op>& e : each) op.odds.push_back(e[j].odd);
+        break;
+      case Op::Kind::sign_map:
+        if (!all([&](const Op& o) { return same_map(o.sign.pos, op.sign.pos) && same_map(o.sign.neg, op.sign.neg); }))
+          for (const std::vector<Op>& e : each) op.pos.push_back(e[j].sign.pos), op.neg.push_back(e[j].sign.neg);
+        break;
+      case Op::Kind::slew:
+      case Op::Kind::play:
+        if (!all([&](const Op& o) { return same_bits(o.width, op.width); }))
+          for (const std::vector<Op>& e : each) op.widths.push_back(e[j].width);
+        break;
+    }
+  }
+  return ChainStreamMulti(std::move(ops), states, ch);
 }
 
 ChainStreamMulti::ChainStreamMulti(std::vector<Op> ops, std::size_t states, std::size_t channels)
     : ops_(std::move(ops)), channels_(channels), state_(states * channels, 0.0) {}
 
+ChainStreamMulti::ChainStreamMulti(std::vector<ChainStream> lanes) : channels_(lanes.size()), lanes_(std::move(lanes)) {}
+
 void ChainStreamMulti::step(const double* in, double* out) noexcept { process(in, out, 1); }
 
 void ChainStreamMulti::process(const double* in, double* out, std::size_t samples) noexcept {
+  if (!lanes_.empty()) {  // chains of different stages: each channel its own stream, sample by sample
+    for (std::size_t k = 0; k < samples; ++k, in += channels_, out += channels_)
+      for (std::size_t c = 0; c < channels_; ++c) out[c] = lanes_[c].step(in[c]);
+    return;
+  }
   if (in != out) std::copy(in, in + samples * channels_, out);
   for (const Op& op : ops_) apply(op, out, state_.data() + op.state * channels_, channels_, samples);
 }
 
-void ChainStreamMulti::reset() noexcept { std::fill(state_.begin(), state_.end(), 0.0); }
+void ChainStreamMulti::reset() noexcept {
+  std::fill(state_.begin(), state_.end(), 0.0);
+  for (ChainStream& lane : lanes_) lane.reset();
+}
 
 // --- PlantStreamMulti ---
 

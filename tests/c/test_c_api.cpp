@@ -501,6 +501,122 @@ TEST(RealTime, StepProcessResetAndQueriesDoNotAllocate) {
   EXPECT_TRUE(std::isfinite(sum));
 }
 
+// The multi-channel streams: each channel the C++ single-channel stream's bits, by step and by
+// process; refusals; no allocation per sample.
+TEST(MultiStreams, EachChannelMatchesItsCppStreamBitForBit) {
+  constexpr std::size_t ch = 6, samples = 3000;
+  std::vector<Shaper> shapers;
+  for (std::size_t c = 0; c < ch; ++c)
+    shapers.push_back(*design_shaper(c % 2 ? ShaperType::zvd : ShaperType::zv, *Mode::make_hz(1.0 + 0.4 * c, 0.01 * c)));
+  std::vector<std::vector<double>> t(ch), a(ch);
+  std::vector<const double*> tp, ap;
+  std::vector<std::size_t> counts;
+  for (std::size_t c = 0; c < ch; ++c) {
+    for (const Impulse& p : shapers[c].impulses()) t[c].push_back(p.t), a[c].push_back(p.a);
+    tp.push_back(t[c].data()), ap.push_back(a[c].data()), counts.push_back(t[c].size());
+  }
+  const std::vector<Drive> drives{{.inverse = 0.1, .deadzone = 0.12, .rate_limit = 3.0},
+                                  {.inverse = 0.2, .deadzone = 0.1, .rate_limit = 1.0},
+                                  {.deadzone = 0.2, .backlash = 0.3},
+                                  {},
+                                  {.inverse = 0.1, .deadzone = 0.12, .rate_limit = 3.0},
+                                  {.deadzone = 0.1, .rate_limit = 4.0, .deadzone_negative = 0.3}};
+  std::vector<posicast_drive> cd;
+  for (const Drive& d : drives) cd.push_back(c_drive(d));
+  for (const std::size_t used : {std::size_t{2}, ch}) {  // drives 0-1: the same blocks (vectorized); all: mixed
+    SCOPED_TRACE(std::to_string(used) + " channels");
+    posicast_shaper_stream_multi* s = nullptr;
+    posicast_chain_stream_multi* c = nullptr;
+    ASSERT_EQ(posicast_shaper_stream_multi_create(tp.data(), ap.data(), counts.data(), used, 1e-3, POSICAST_PLACEMENT_SPLIT, &s),
+              POSICAST_OK);
+    ASSERT_EQ(posicast_chain_stream_multi_create(cd.data(), used, 1e-3, &c), POSICAST_OK);
+    std::size_t n = 0;
+    EXPECT_EQ(posicast_shaper_stream_multi_channels(s, &n), POSICAST_OK);
+    EXPECT_EQ(n, used);
+    EXPECT_EQ(posicast_chain_stream_multi_channels(c, &n), POSICAST_OK);
+    EXPECT_EQ(n, used);
+    std::vector<double> x(samples * used);
+    for (std::size_t k = 0; k < x.size(); ++k) x[k] = std::sin(0.013 * static_cast<double>(k / used)) * (1.0 + 0.1 * static_cast<double>(k % used));
+    std::vector<double> by_step(x.size()), by_process = x;
+    for (std::size_t k = 0; k < samples; ++k) {
+      ASSERT_EQ(posicast_shaper_stream_multi_step(s, &x[k * used], &by_step[k * used]), POSICAST_OK);
+      ASSERT_EQ(posicast_chain_stream_multi_step(c, &by_step[k * used], &by_step[k * used]), POSICAST_OK);
+    }
+    ASSERT_EQ(posicast_shaper_stream_multi_reset(s), POSICAST_OK);
+    ASSERT_EQ(posicast_chain_stream_multi_reset(c), POSICAST_OK);
+    ASSERT_EQ(posicast_shaper_stream_multi_process(s, by_process.data(), by_process.data(), samples), POSICAST_OK);
+    ASSERT_EQ(posicast_chain_stream_multi_process(c, by_process.data(), by_process.data(), samples), POSICAST_OK);
+    for (std::size_t j = 0; j < used; ++j) {
+      ShaperStream one = *ShaperStream::make(shapers[j], 1e-3);
+      ChainStream drive = *ChainStream::make(*make_drive_chain(drives[j]), 1e-3);
+      std::vector<double> want(samples), got_step(samples), got_process(samples);
+      for (std::size_t k = 0; k < samples; ++k) {
+        want[k] = drive.step(one.step(x[k * used + j]));
+        got_step[k] = by_step[k * used + j];
+        got_process[k] = by_process[k * used + j];
+      }
+      expect_same_bits(got_step, want);
+      expect_same_bits(got_process, want);
+    }
+    posicast_shaper_stream_multi_destroy(s);
+    posicast_chain_stream_multi_destroy(c);
+  }
+}
+
+TEST(MultiStreams, RefusalsAndNoAllocationPerSample) {
+  const double t[] = {0.0, 0.5}, a[] = {0.5, 0.5};
+  const double* tp[] = {t, t};
+  const double* ap[] = {a, a};
+  const double* none[] = {nullptr, t};
+  const std::size_t counts[] = {2, 2}, zero[] = {2, 0};
+  const posicast_drive drives[] = {posicast_no_drive(), posicast_no_drive()};
+  posicast_drive bad = posicast_no_drive();
+  bad.has_deadzone = 1, bad.deadzone = -1.0;
+  const posicast_drive bad_drives[] = {posicast_no_drive(), bad};
+  posicast_shaper_stream_multi* s = nullptr;
+  posicast_chain_stream_multi* c = nullptr;
+  EXPECT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 0, 1e-3, POSICAST_PLACEMENT_SPLIT, &s), POSICAST_BAD_CHANNELS);
+  EXPECT_EQ(posicast_shaper_stream_multi_create(none, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &s), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_shaper_stream_multi_create(tp, ap, zero, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &s), POSICAST_BAD_SIZE);
+  EXPECT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 2, 0.0, POSICAST_PLACEMENT_SPLIT, &s), POSICAST_BAD_DT);
+  EXPECT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 2, 1e-3, static_cast<posicast_placement>(7), &s), POSICAST_BAD_ENUM);
+  EXPECT_EQ(posicast_shaper_stream_multi_create(nullptr, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &s), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, nullptr), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_chain_stream_multi_create(drives, 0, 1e-3, &c), POSICAST_BAD_CHANNELS);
+  EXPECT_EQ(posicast_chain_stream_multi_create(nullptr, 2, 1e-3, &c), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_chain_stream_multi_create(bad_drives, 2, 1e-3, &c), POSICAST_BAD_DEADZONE_WIDTH);
+  EXPECT_EQ(posicast_chain_stream_multi_create(drives, 2, -1.0, &c), POSICAST_BAD_DT);
+  EXPECT_EQ(s, nullptr);
+  EXPECT_EQ(c, nullptr);
+  ASSERT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &s), POSICAST_OK);
+  ASSERT_EQ(posicast_chain_stream_multi_create(drives, 2, 1e-3, &c), POSICAST_OK);
+  double buf[200] = {1.0};
+  std::size_t n = 0;
+  const long before = test::allocations();
+  EXPECT_EQ(posicast_shaper_stream_multi_step(nullptr, buf, buf), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_shaper_stream_multi_step(s, nullptr, buf), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_chain_stream_multi_step(c, buf, nullptr), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_shaper_stream_multi_process(s, nullptr, buf, 3), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_shaper_stream_multi_process(s, nullptr, nullptr, 0), POSICAST_OK);
+  EXPECT_EQ(posicast_chain_stream_multi_process(c, buf, buf, SIZE_MAX / 2), POSICAST_BAD_SIZE);
+  EXPECT_EQ(posicast_shaper_stream_multi_channels(s, nullptr), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_chain_stream_multi_channels(nullptr, &n), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_shaper_stream_multi_reset(nullptr), POSICAST_NULL_ARGUMENT);
+  for (int round = 0; round < 3; ++round) {
+    EXPECT_EQ(posicast_shaper_stream_multi_process(s, buf, buf, 100), POSICAST_OK);
+    EXPECT_EQ(posicast_chain_stream_multi_process(c, buf, buf, 100), POSICAST_OK);
+    EXPECT_EQ(posicast_shaper_stream_multi_step(s, buf, buf), POSICAST_OK);
+    EXPECT_EQ(posicast_chain_stream_multi_step(c, buf, buf), POSICAST_OK);
+    EXPECT_EQ(posicast_shaper_stream_multi_reset(s), POSICAST_OK);
+    EXPECT_EQ(posicast_chain_stream_multi_reset(c), POSICAST_OK);
+  }
+  EXPECT_EQ(test::allocations(), before);
+  posicast_shaper_stream_multi_destroy(s);
+  posicast_chain_stream_multi_destroy(c);
+  posicast_shaper_stream_multi_destroy(nullptr);
+  posicast_chain_stream_multi_destroy(nullptr);
+}
+
 TEST(OutOfMemory, AnImpossibleAllocationIsAStatusNotAnException) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "ASan aborts on an allocation of this size instead of failing it";

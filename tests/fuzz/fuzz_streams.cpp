@@ -25,8 +25,8 @@
 //    stage_out[last] == the returned value. The chain runs on the shaped samples. (Finding K2,
 //    fixed: widths are at most 1e150, so no block overflows; tests/rt/test_chain_stream.cpp.)
 //  - ChainStream::process over the chunks, in place, gives step(u)'s bits;
-//  - ShaperStreamMulti, ChainStreamMulti, PlantStreamMulti (3 channels): channel 0 gives the
-//    single streams' bits;
+//  - ShaperStreamMulti, ChainStreamMulti, PlantStreamMulti (3 channels), and the first two with
+//    a shaper, a chain per channel: channel 0 gives the single streams' bits;
 //  - PlantStream (moderate regime, finite samples): each step equals SecondOrderPlant::advance
 //    over dt from the stream's previous state, to 1e-12 of max(1, |x1| wn^2, |x2| wn, |u|);
 //  - reset(): every stream, reset, gives its first outputs again bit for bit;
@@ -274,6 +274,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::optional<PlantStreamMulti> plant_multi;
   if (plant)
     if (Expected<PlantStreamMulti> s = PlantStreamMulti::make(*c.plant, c.dt, kLanes)) plant_multi.emplace(*std::move(s));
+  // And one shaper, one chain per channel: channel 0 the fuzzed one, the others other kinds.
+  std::optional<ShaperStreamMulti> shaper_own;
+  if (by_block) {
+    const Expected<Shaper> two = Shaper::make({{0.0, 0.5}, {3.0 * c.dt, 0.5}});  // refused for a dt near DBL_MAX
+    const Shaper others[] = {*c.shaper, Shaper(), two ? *two : Shaper()};
+    if (Expected<ShaperStreamMulti> s = ShaperStreamMulti::make(others, c.dt, c.placement)) shaper_own.emplace(*std::move(s));
+  }
+  std::optional<ChainStreamMulti> chain_own;
+  if (fused) {
+    const Chain others[] = {*c.chain, Chain(), *c.chain};
+    if (Expected<ChainStreamMulti> s = ChainStreamMulti::make(others, c.dt)) chain_own.emplace(*std::move(s));
+  }
   std::vector<double> lanes(kLanes * n);
 
   std::vector<double> buf(c.u), shaped(n), driven(n), out(n);
@@ -348,6 +360,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   };
   if (shaper_multi) through(*shaper_multi, c.u, shaped, "ShaperStreamMulti");
   if (chain_multi) through(*chain_multi, shaped, driven, "ChainStreamMulti");
+  if (shaper_own) through(*shaper_own, c.u, shaped, "ShaperStreamMulti, a shaper per channel");
+  if (chain_own) through(*chain_own, shaped, driven, "ChainStreamMulti, a chain per channel");
   if (chain_block) {  // ChainStream::process over the chunks gives step()'s bits
     std::vector<double>& y = lanes;  // scratch: n <= lanes.size()
     std::size_t k0 = 0;

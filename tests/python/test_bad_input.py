@@ -75,6 +75,18 @@ CASES = [
     (lambda: posicast.ShaperStreamMulti(ZV, 0.01, 2).process(np.ones((4, 3))), ValueError, "got shape (4, 3)"),
     (lambda: posicast.ShaperStreamMulti(ZV, 0.01, 2).process(np.ones((4, 2)), out=np.zeros((2, 4))), ValueError,
      "out: expected shape (4, 2), got (2, 4)"),
+    # one shaper, one drive per axis
+    (lambda: posicast.ShaperStreamMulti(ZV, 0.01), TypeError, "channels: required with one Shaper"),
+    (lambda: posicast.ShaperStreamMulti([ZV, 3], 0.01), TypeError, "shaper[1]: expected a Shaper, got int"),
+    (lambda: posicast.ShaperStreamMulti("zv", 0.01), TypeError, "shaper: expected a sequence of Shapers"),
+    (lambda: posicast.ShaperStreamMulti([], 0.01), ValueError, "shaper: expected 1 to 1048576 Shapers, got 0"),
+    (lambda: posicast.ShaperStreamMulti([ZV, ZV], 0.01, 3), ValueError, "channels: 3 given, but shaper has 2"),
+    (lambda: posicast.ChainStreamMulti(0.01), TypeError, "channels: required without drives="),
+    (lambda: posicast.ChainStreamMulti(0.01, drives=[{"speed": 1}]), TypeError, "drives[0]: unexpected keyword 'speed'"),
+    (lambda: posicast.ChainStreamMulti(0.01, drives=[{}, 3]), TypeError, "drives[1]: expected a dict"),
+    (lambda: posicast.ChainStreamMulti(0.01, drives=[{"deadzone": -1}]), ValueError, "drives[0]: deadzone: must be"),
+    (lambda: posicast.ChainStreamMulti(0.01, drives=[{}], deadzone=0.1), TypeError, "either as keywords or in drives="),
+    (lambda: posicast.ChainStreamMulti(0.01, 2, drives=[{}]), ValueError, "channels: 2 given, but drives has 1"),
 ]
 
 

@@ -165,3 +165,22 @@ def test_many_axes_give_each_axis_its_single_stream():
         posicast.ShaperStreamMulti(s, 1e-3, 0)
     with pytest.raises(TypeError, match="out:"):
         posicast.ShaperStreamMulti(s, 1e-3, 16).process(u, np.empty((1000, 32))[:, ::2])
+
+
+def test_one_shaper_and_one_drive_per_axis_are_each_axis_alone():
+    rng = np.random.default_rng(12)
+    u = np.repeat(rng.uniform(-1, 1, (60, 8)), 30, axis=0)  # (1800 samples, 8 axes)
+    shapers = [posicast.shaper(t, freq=1.0 + 0.3 * c, zeta=0.02 * c) for c, t in enumerate(["zv", "zvd", "ei", "zv"] * 2)]
+    same_blocks = [dict(inverse=0.02 * c, deadzone=0.05 + 0.01 * c, rate_limit=1.0 + c) for c in range(8)]
+    mixed = [dict(deadzone=0.1), dict(rate_limit=2.0), dict(deadzone=(0.1, 0.2), backlash=0.01), {}] * 2
+    m = posicast.ShaperStreamMulti(shapers, 1e-3)
+    assert m.channels == 8 and m.delay_samples == max(posicast.ShaperStream(s, 1e-3).delay_samples for s in shapers)
+    shaped = m.process(u)
+    for drives, vectorized in ((same_blocks, True), (mixed, False)):
+        c = posicast.ChainStreamMulti(1e-3, drives=drives)
+        assert c.vectorized == vectorized and c.channels == 8
+        driven = c.process(shaped)
+        for axis in range(8):
+            one = posicast.ShaperStream(shapers[axis], 1e-3).process(u[:, axis])
+            assert np.array_equal(shaped[:, axis], one)
+            assert np.array_equal(driven[:, axis], posicast.ChainStream(1e-3, **drives[axis]).process(one))

@@ -105,6 +105,85 @@ TEST(ChainStreamMulti, EveryChannelIsTheSingleChainBitForBitNaNsIncluded) {
     }
 }
 
+// Channel c's samples through single(c) equal the multi output bit for bit (a per-channel single stream).
+template <class Single>
+void expect_each_channel_matches(const std::vector<double>& in, const std::vector<double>& out, std::size_t channels,
+                                 Single single) {
+  const std::size_t samples = in.size() / channels;
+  for (std::size_t c = 0; c < channels; ++c) {
+    auto one = single(c);
+    for (std::size_t k = 0; k < samples; ++k) {
+      const double want = one.step(in[k * channels + c]);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(want), std::bit_cast<std::uint64_t>(out[k * channels + c]))
+          << "channel " << c << " sample " << k;
+    }
+  }
+}
+
+TEST(ShaperStreamMulti, OneShaperPerChannelIsEachShapersStreamBitForBit) {
+  // every family and tap layout side by side (1 to 17 taps, lead or not), then 64 axes of ZVs at
+  // 64 different frequencies (the same layout, other delays and gains)
+  std::vector<Shaper> mixed = shapers();
+  std::vector<Shaper> zvs;
+  for (int c = 0; c < 64; ++c) zvs.push_back(zv_shaper(Mode::from_hz(0.5 + 0.1 * c, 0.01 * (c % 7))));
+  for (const std::vector<Shaper>* set : {&mixed, &zvs})
+    for (const GridPlacement placement : {GridPlacement::split, GridPlacement::nearest}) {
+      const std::size_t ch = set->size();
+      ShaperStreamMulti multi = ShaperStreamMulti::make(*set, 1e-3, placement).value();
+      ASSERT_EQ(multi.channels(), ch);
+      const std::vector<double> in = interleaved(900, ch, ch + 3);
+      std::vector<double> out(in.size());
+      multi.process(in.data(), out.data(), 400);
+      for (std::size_t k = 400; k < 900; ++k) multi.step(&in[k * ch], &out[k * ch]);
+      expect_each_channel_matches(in, out, ch, [&](std::size_t c) { return ShaperStream((*set)[c], 1e-3, placement); });
+      std::size_t longest = 0;
+      for (std::size_t c = 0; c < ch; ++c) {
+        EXPECT_EQ(multi.taps(c).sum_delay, ShaperStream((*set)[c], 1e-3, placement).taps().sum_delay);
+        longest = std::max(longest, ShaperStream((*set)[c], 1e-3, placement).delay_samples());
+      }
+      EXPECT_EQ(multi.delay_samples(), longest);
+      multi.reset();
+      std::vector<double> again = in;
+      multi.process(again.data(), again.data(), 900);  // in place, after a reset
+      EXPECT_EQ(again, out);
+    }
+  // the same shaper on every channel takes the shared path, with the same bits
+  const std::vector<Shaper> same(5, shapers()[3]);
+  ShaperStreamMulti a = ShaperStreamMulti::make(same, 1e-3).value(), b = ShaperStreamMulti::make(same[0], 1e-3, 5).value();
+  const std::vector<double> in = interleaved(300, 5, 2);
+  std::vector<double> ya(in.size()), yb(in.size());
+  a.process(in.data(), ya.data(), 300);
+  b.process(in.data(), yb.data(), 300);
+  EXPECT_EQ(ya, yb);
+}
+
+TEST(ChainStreamMulti, OneChainPerChannelIsEachChainBitForBitNaNsIncluded) {
+  // the same stages with other parameters (vectorized, per-channel parameters), and chains of
+  // different stages (one stream per channel)
+  std::vector<Chain> same_stages;
+  for (int c = 0; c < 16; ++c)
+    same_stages.push_back(drive_chain({.inverse = 0.01 * c, .deadzone = 0.02 * (c % 5) + 0.01, .rate_limit = 1.0 + c}));
+  std::vector<Chain> asym;
+  for (int c = 0; c < 9; ++c)
+    asym.push_back(drive_chain({.deadzone = 0.05 + 0.01 * c, .deadzone_negative = 0.1 + 0.02 * c, .backlash = 0.01 * (c + 1)}));
+  std::vector<Chain> different = chains();
+  for (const auto& [set, vectorized] : {std::pair{&same_stages, true}, std::pair{&asym, true}, std::pair{&different, false}}) {
+    const std::size_t ch = set->size();
+    ChainStreamMulti multi = ChainStreamMulti::make(*set, 1e-2).value();
+    EXPECT_EQ(multi.vectorized(), vectorized);
+    const std::vector<double> in = interleaved(500, ch, 5 * ch, true);
+    std::vector<double> out(in.size());
+    multi.process(in.data(), out.data(), 200);
+    for (std::size_t k = 200; k < 500; ++k) multi.step(&in[k * ch], &out[k * ch]);
+    expect_each_channel_matches(in, out, ch, [&](std::size_t c) { return ChainStream((*set)[c], 1e-2); });
+    multi.reset();
+    std::vector<double> again = in;
+    multi.process(again.data(), again.data(), 500);
+    for (std::size_t i = 0; i < out.size(); ++i)
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(again[i]), std::bit_cast<std::uint64_t>(out[i]));
+  }
+}
+
 TEST(PlantStreamMulti, EveryChannelIsThePlantStreamBitForBit) {
   const Mode m = Mode::from_hz(0.7, 0.03);
   for (const SecondOrderPlant& g : {SecondOrderPlant::crane_payload(m), SecondOrderPlant::oscillator(m)})
@@ -121,6 +200,12 @@ TEST(MultiStreams, RefuseZeroChannelsAndWhatTheSingleStreamsRefuse) {
   EXPECT_EQ(ShaperStreamMulti::make(Shaper(), 1e-3, 0).status(), Status::bad_channels);
   EXPECT_EQ(ChainStreamMulti::make(drive_chain({}), 1e-3, 0).status(), Status::bad_channels);
   EXPECT_EQ(PlantStreamMulti::make(SecondOrderPlant::oscillator(Mode(1.0)), 1e-3, 0).status(), Status::bad_channels);
+  EXPECT_EQ(ShaperStreamMulti::make(std::span<const Shaper>(), 1e-3).status(), Status::bad_channels);
+  EXPECT_EQ(ChainStreamMulti::make(std::span<const Chain>(), 1e-3).status(), Status::bad_channels);
+  const std::vector<Shaper> two{Shaper(), zv_shaper(Mode(2.0))};
+  const std::vector<Chain> two_chains{drive_chain({}), drive_chain({.deadzone = 0.1})};
+  EXPECT_EQ(ShaperStreamMulti::make(two, 0.0).status(), Status::bad_dt);
+  EXPECT_EQ(ChainStreamMulti::make(two_chains, -1.0).status(), Status::bad_dt);
   EXPECT_EQ(ShaperStreamMulti::make(Shaper(), -1.0, 4).status(), Status::bad_dt);
   EXPECT_EQ(ChainStreamMulti::make(drive_chain({}), 0.0, 4).status(), Status::bad_dt);
   EXPECT_EQ(PlantStreamMulti::make(SecondOrderPlant::oscillator(Mode(1.0)), std::nan(""), 4).status(), Status::bad_dt);
@@ -128,6 +213,11 @@ TEST(MultiStreams, RefuseZeroChannelsAndWhatTheSingleStreamsRefuse) {
   const Shaper far = Shaper::make({{0.0, 0.5}, {1.0, 0.5}}).value();
   EXPECT_TRUE(ShaperStreamMulti::make(far, 1.0 / (1 << 19), 1).ok());
   EXPECT_EQ(ShaperStreamMulti::make(far, 1.0 / (1 << 19), 64).status(), Status::history_too_long);
+  // per channel: every channel's history at the longest delay
+  std::vector<Shaper> one_far(64, Shaper());
+  EXPECT_TRUE(ShaperStreamMulti::make(one_far, 1.0 / (1 << 19)).ok());
+  one_far[17] = far;
+  EXPECT_EQ(ShaperStreamMulti::make(one_far, 1.0 / (1 << 19)).status(), Status::history_too_long);
 }
 
 TEST(MultiStreams, StepAndProcessDoNotAllocate) {
@@ -135,18 +225,31 @@ TEST(MultiStreams, StepAndProcessDoNotAllocate) {
   ShaperStreamMulti s = ShaperStreamMulti::make(shapers()[4], 1e-3, channels).value();
   ChainStreamMulti c = ChainStreamMulti::make(chains()[4], 1e-3, channels).value();
   PlantStreamMulti p = PlantStreamMulti::make(SecondOrderPlant::crane_payload(Mode(2.0, 0.1)), 1e-3, channels).value();
+  std::vector<Shaper> own_shapers;
+  std::vector<Chain> own_chains, different;
+  for (std::size_t i = 0; i < channels; ++i) {
+    own_shapers.push_back(make_shaper(ShaperType::zvd, Mode(2.0 + 0.1 * static_cast<double>(i), 0.02)));
+    own_chains.push_back(drive_chain({.inverse = 0.001 * static_cast<double>(i), .deadzone = 0.1, .rate_limit = 2.0}));
+    different.push_back(chains()[i % chains().size()]);
+  }
+  ShaperStreamMulti s2 = ShaperStreamMulti::make(own_shapers, 1e-3).value();
+  ChainStreamMulti c2 = ChainStreamMulti::make(own_chains, 1e-3).value(), c3 = ChainStreamMulti::make(different, 1e-3).value();
   std::vector<double> buf = interleaved(500, channels, 5);
   const long before = test::allocations();
   s.process(buf.data(), buf.data(), 250);
   c.process(buf.data(), buf.data(), 250);
   p.process(buf.data(), buf.data(), 250);
+  s2.process(buf.data(), buf.data(), 250);
+  c2.process(buf.data(), buf.data(), 250);
+  c3.process(buf.data(), buf.data(), 250);
   for (std::size_t k = 250; k < 500; ++k) {
     double* x = &buf[k * channels];
     s.step(x, x);
     c.step(x, x);
     p.step(x, x);
+    s2.step(x, x), c2.step(x, x), c3.step(x, x);
   }
-  s.reset(), c.reset(), p.reset();
+  s.reset(), c.reset(), p.reset(), s2.reset(), c2.reset(), c3.reset();
   EXPECT_EQ(test::allocations(), before);
 }
 

@@ -193,6 +193,45 @@ posicast_status posicast_chain_stream_process(posicast_chain_stream* stream, con
 posicast_status posicast_chain_stream_reset(posicast_chain_stream* stream) POSICAST_NOEXCEPT;
 void posicast_chain_stream_destroy(posicast_chain_stream* stream) POSICAST_NOEXCEPT;
 
+/* Many axes at once (posicast::ShaperStreamMulti, ChainStreamMulti): `channels` channels, their
+ * samples interleaved [sample][channel] (sample k of channel c at in[k * channels + c]), the work
+ * vectorized across channels; channel c gives the bits of the single-channel stream made from
+ * channel c's parameters. channels = 0: POSICAST_BAD_CHANNELS. */
+typedef struct posicast_shaper_stream_multi posicast_shaper_stream_multi;
+typedef struct posicast_chain_stream_multi posicast_chain_stream_multi;
+
+/* Channel c's shaper: counts[c] impulses at times[c][i] with amplitudes[c][i], as for
+ * posicast_shaper_stream_create. The same arrays for every channel (or shapers that realize to
+ * the same taps) run on one shared set of taps. The history of every channel is counted against
+ * the 256 MiB bound, at the longest delay. */
+posicast_status posicast_shaper_stream_multi_create(const double* const* times, const double* const* amplitudes,
+                                                    const size_t* counts, size_t channels, double dt,
+                                                    posicast_placement placement,
+                                                    posicast_shaper_stream_multi** out) POSICAST_NOEXCEPT;
+/* One sample of every channel: in[c] -> out[c] (in and out the same array or not overlapping). */
+posicast_status posicast_shaper_stream_multi_step(posicast_shaper_stream_multi* stream, const double* in,
+                                                  double* out) POSICAST_NOEXCEPT;
+/* `samples` samples of every channel, interleaved; the same bits as that many steps. */
+posicast_status posicast_shaper_stream_multi_process(posicast_shaper_stream_multi* stream, const double* in,
+                                                     double* out, size_t samples) POSICAST_NOEXCEPT;
+posicast_status posicast_shaper_stream_multi_reset(posicast_shaper_stream_multi* stream) POSICAST_NOEXCEPT;
+posicast_status posicast_shaper_stream_multi_channels(const posicast_shaper_stream_multi* stream,
+                                                      size_t* channels) POSICAST_NOEXCEPT;
+void posicast_shaper_stream_multi_destroy(posicast_shaper_stream_multi* stream) POSICAST_NOEXCEPT;
+
+/* drives[c]: channel c's drive. Drives of the same blocks (any widths and rates) run vectorized
+ * with per-channel parameters; drives of different blocks, one chain stream per channel. */
+posicast_status posicast_chain_stream_multi_create(const posicast_drive* drives, size_t channels, double dt,
+                                                   posicast_chain_stream_multi** out) POSICAST_NOEXCEPT;
+posicast_status posicast_chain_stream_multi_step(posicast_chain_stream_multi* stream, const double* in,
+                                                 double* out) POSICAST_NOEXCEPT;
+posicast_status posicast_chain_stream_multi_process(posicast_chain_stream_multi* stream, const double* in,
+                                                    double* out, size_t samples) POSICAST_NOEXCEPT;
+posicast_status posicast_chain_stream_multi_reset(posicast_chain_stream_multi* stream) POSICAST_NOEXCEPT;
+posicast_status posicast_chain_stream_multi_channels(const posicast_chain_stream_multi* stream,
+                                                     size_t* channels) POSICAST_NOEXCEPT;
+void posicast_chain_stream_multi_destroy(posicast_chain_stream_multi* stream) POSICAST_NOEXCEPT;
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif
