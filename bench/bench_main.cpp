@@ -240,7 +240,7 @@ void bm_ChainStreamMulti(benchmark::State& state) {
     ShaperStreamMulti s(zv_shaper(mode()), kDt, kChannels);
     ChainStreamMulti c(drive(), kDt, kChannels);
     PlantStreamMulti p = PlantStreamMulti::make(g, kDt, kChannels).value();
-    constexpr std::size_t block = 64;  // 32 KiB of samples through each stage in turn (L1/L2: 256 was 7% slower)
+    constexpr std::size_t block = 64;  // 32 KiB of samples through each stage in turn (L1/L2; 8 to 128 measured, 64 best)
     for (std::size_t k = 0; k < samples; k += block) {
       const std::size_t m = std::min(block, samples - k);
       double* x = y.data() + k * kChannels;

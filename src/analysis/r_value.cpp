@@ -94,7 +94,8 @@ std::complex<double> PhasorSequence::at(std::uint64_t k) const noexcept {
 namespace {
 constexpr std::size_t kBlock = 1024;      // samples weighed from one anchor
 constexpr std::size_t kExactEvery = 64;   // blocks between anchors from the exact exponential
-constexpr std::size_t kGroup = 8;         // samples tested for a change at once
+constexpr std::size_t kGroup = 16;        // samples tested for a change at once
+constexpr std::size_t kLanes = 8;         // partial sums of a block
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 #define POSICAST_R_CLONES __attribute__((target_clones("avx2", "default")))
@@ -103,20 +104,23 @@ constexpr std::size_t kGroup = 8;         // samples tested for a change at once
 #endif
 
 // Whether any of the kGroup samples a[i] differs from b[i] (NaN differs from everything): the
-// compares as vectors, OR-ed, one test (a scalar loop compiles into a chain of kGroup branches).
+// compares as vectors, OR-ed lane by lane, then one horizontal test per group (a scalar loop
+// compiles into a chain of kGroup branches; per 8, 16 or 32 samples all ran within 3-5% of
+// the read-once floor, 16 the best by a hair).
 #if defined(__GNUC__)
 using Lanes = double __attribute__((vector_size(32)));
 using Mask = long long __attribute__((vector_size(32)));
 inline bool changes(const double* a, const double* b) noexcept {
-  Lanes a0, a1, b0, b1;
-  __builtin_memcpy(&a0, a, sizeof a0);
-  __builtin_memcpy(&a1, a + 4, sizeof a1);
-  __builtin_memcpy(&b0, b, sizeof b0);
-  __builtin_memcpy(&b1, b + 4, sizeof b1);
-  const Mask m = (a0 != b0) | (a1 != b1);
+  Mask m{};
+  for (std::size_t q = 0; q < kGroup; q += 4) {
+    Lanes x, y;
+    __builtin_memcpy(&x, a + q, sizeof x);
+    __builtin_memcpy(&y, b + q, sizeof y);
+    m |= x != y;
+  }
   return (m[0] | m[1] | m[2] | m[3]) != 0;
 }
-static_assert(kGroup == 8, "changes() compares two vectors of 4");
+static_assert(kGroup % 4 == 0, "changes() compares vectors of 4");
 #else
 inline bool changes(const double* a, const double* b) noexcept {
   bool any = false;
@@ -126,27 +130,29 @@ inline bool changes(const double* a, const double* b) noexcept {
 #endif
 
 // sum_m (a[m] - b[m]) T[m] over m < len, T = (tre, tim): the block's changes weighed relative to
-// its first sample. Groups of kGroup samples without a change are skipped after one vector
-// compare (a held command changes seldom); a group with one is multiplied out, lane by lane.
-// A non-finite sample makes the sum non-finite (a jump into or out of it), which the caller checks.
+// its first sample, in kLanes partial sums (sample m into lane m % kLanes). Groups of kGroup
+// samples without a change are skipped after one vector compare (a held command changes
+// seldom); a group with one is multiplied out, lane by lane. A non-finite sample makes the sum
+// non-finite (a jump into or out of it), which the caller checks.
 POSICAST_R_CLONES
 cplx block_sum(const double* a, const double* b, std::size_t len, const double* tre, const double* tim) noexcept {
-  double re[kGroup] = {};
-  double im[kGroup] = {};
+  double re[kLanes] = {};
+  double im[kLanes] = {};
   std::size_t m = 0;
   for (; m + kGroup <= len; m += kGroup) {
     if (!changes(a + m, b + m)) continue;
     for (std::size_t i = 0; i < kGroup; ++i) {
       const double du = a[m + i] - b[m + i];
-      re[i] += du * tre[m + i];
-      im[i] += du * tim[m + i];
+      re[i % kLanes] += du * tre[m + i];
+      im[i % kLanes] += du * tim[m + i];
     }
   }
-  for (std::size_t i = 0; m < len; ++m, ++i) {
+  for (; m < len; ++m) {
     const double du = a[m] - b[m];
-    re[i] += du * tre[m];
-    im[i] += du * tim[m];
+    re[m % kLanes] += du * tre[m];
+    im[m % kLanes] += du * tim[m];
   }
+  static_assert(kLanes == 8 && kGroup % kLanes == 0, "the lanes are summed as a tree of 8; a group starts at lane 0");
   return {((re[0] + re[1]) + (re[2] + re[3])) + ((re[4] + re[5]) + (re[6] + re[7])),
           ((im[0] + im[1]) + (im[2] + im[3])) + ((im[4] + im[5]) + (im[6] + im[7]))};
 }

@@ -20,9 +20,9 @@ namespace posicast {
 namespace {
 // out[c] = lead in[c] + r[c] with r summed as detail::delayed_sum sums (even positions in order,
 // odd positions in order, then even + odd), lane by lane. rows[i]: the history row of tap i.
-POSICAST_MULTI_CLONES
-void shaper_sample(const double* in, double* out, std::size_t ch, double lead, const double* const* rows,
-                   const double* g, std::size_t n, double* even, double* odd) noexcept {
+[[gnu::always_inline]] inline void shaper_sample(const double* in, double* out, std::size_t ch, double lead,
+                                                 const double* const* rows, const double* g, std::size_t n, double* even,
+                                                 double* odd) noexcept {
   if (n == 0) {
     for (std::size_t c = 0; c < ch; ++c) out[c] = lead * in[c] + 0.0;
     return;
@@ -48,10 +48,10 @@ void shaper_sample(const double* in, double* out, std::size_t ch, double lead, c
 // shaper_sample with each channel's own taps (tap i of channel c at [i * ch + c], n[c] of them):
 // lane c sums its taps as detail::delayed_sum does (the first alone; from 2 on, even and odd
 // positions in order, then even + odd); a padded tap is computed and dropped, never added.
-POSICAST_MULTI_CLONES
-void shaper_sample_own(const double* now, double* out, std::size_t ch, const double* lead, const std::size_t* n,
-                       const std::size_t* d, const double* g, std::size_t max_n, const double* history,
-                       std::size_t head, std::size_t mask, double* even, double* odd) noexcept {
+[[gnu::always_inline]] inline void shaper_sample_own(const double* now, double* out, std::size_t ch, const double* lead,
+                                                     const std::size_t* n, const std::size_t* d, const double* g,
+                                                     std::size_t max_n, const double* history, std::size_t head,
+                                                     std::size_t mask, double* even, double* odd) noexcept {
   const auto tap = [&](std::size_t i, std::size_t c) {
     return g[i * ch + c] * history[((head - d[i * ch + c]) & mask) * ch + c];
   };
@@ -77,15 +77,59 @@ void shaper_sample_own(const double* now, double* out, std::size_t ch, const dou
   }
 }
 
+// The shaper over `samples` rows of every channel, in one call (one dispatch to the clone, not
+// one per sample): each row of in stored into the history row at head, then summed (shared
+// taps: d, g, n; each channel's: own != nullptr), head advanced. For a ZV (two shared taps) the
+// row is stored as it is read, in the same pass as the sum.
+struct OwnTaps {
+  const double* lead;
+  const std::size_t* n;
+  const std::size_t* d;
+  const double* g;
+  std::size_t max_n;
+};
+POSICAST_MULTI_CLONES
+void shaper_rows(const double* in, double* out, std::size_t ch, std::size_t samples, double* history, std::size_t& head,
+                 std::size_t mask, double lead, const std::size_t* d, const double* g, std::size_t n, const OwnTaps* own,
+                 const double** rows, double* even, double* odd) noexcept {
+  std::size_t h = head;
+  for (std::size_t k = 0; k < samples; ++k, in += ch, out += ch, h = (h + 1) & mask) {
+    double* __restrict now = history + h * ch;  // never in, out or a delayed row (delays are in [1, mask])
+    if (own != nullptr) {
+      std::copy(in, in + ch, now);
+      shaper_sample_own(now, out, ch, own->lead, own->n, own->d, own->g, own->max_n, history, h, mask, even, odd);
+      continue;
+    }
+    for (std::size_t i = 0; i < n; ++i) rows[i] = history + ((h - d[i]) & mask) * ch;
+    if (n == 2) {
+      const double* __restrict r0 = rows[0];
+      const double* __restrict r1 = rows[1];
+      const double g0 = g[0], g1 = g[1];
+      for (std::size_t c = 0; c < ch; ++c) {
+        const double x = in[c];
+        now[c] = x;
+        out[c] = lead * x + (g0 * r0[c] + g1 * r1[c]);
+      }
+      continue;
+    }
+    std::copy(in, in + ch, now);
+    shaper_sample(now, out, ch, lead, rows, g, n, even, odd);
+  }
+  head = h;
+}
+
 // A rate limiter's and a backlash's next output from input x, output y and width.
 constexpr auto slew_to = [](double x, double y, double width) { return std::min(std::max(x, y - width), y + width); };
 constexpr auto play_to = [](double x, double y, double width) { return std::min(std::max(y, x - width), x + width); };
 // A stateful op (`to`: slew_to or play_to) over `rows` samples; a NaN sample holds y.
-template <class Width, class To>
-[[gnu::always_inline]] inline void held(double* v, double* y, std::size_t ch, std::size_t rows, Width width, To to) noexcept {
+// `pre`: a static map applied to each sample first (the identity by default).
+constexpr auto same = [](double x) { return x; };
+template <class Width, class To, class Pre = decltype(same)>
+[[gnu::always_inline]] inline void held(double* v, double* y, std::size_t ch, std::size_t rows, Width width, To to,
+                                        Pre pre = same) noexcept {
   for (std::size_t r = 0; r < rows; ++r, v += ch)
     for (std::size_t c = 0; c < ch; ++c) {
-      const double x = v[c];
+      const double x = pre(v[c]);
       const double moved = to(x, y[c], width(c));
       y[c] = x == x ? moved : y[c];
       v[c] = y[c];
@@ -124,6 +168,15 @@ void apply(const ChainStreamMulti::Op& op, double* v, double* y, std::size_t ch,
       return w ? held(v, y, ch, rows, [w](std::size_t c) { return w[c]; }, play_to)
                : held(v, y, ch, rows, [&op](std::size_t) { return op.width; }, play_to);
   }
+}
+
+// An odd map then a rate limiter, both with shared parameters (the paper's drive: the fused
+// inverse dead-zone and dead-zone, then the limiter), in one pass: apply() of the two in turn,
+// the same operations per element.
+POSICAST_MULTI_CLONES
+void apply_map_slew(const OddMap map, double width, double* v, double* y, std::size_t ch, std::size_t rows) noexcept {
+  held(v, y, ch, rows, [width](std::size_t) { return width; },
+       slew_to, [map](double x) { return map(x); });
 }
 
 POSICAST_MULTI_CLONES
@@ -224,24 +277,14 @@ ShaperStreamMulti::ShaperStreamMulti(std::vector<ShaperStream::Taps> own)
   }
 }
 
-void ShaperStreamMulti::step(const double* in, double* out) noexcept {
-  const std::size_t ch = channels_;
-  double* now = history_.data() + head_ * ch;
-  std::copy(in, in + ch, now);  // first: in and out may be the same
-  if (!own_.empty()) {
-    shaper_sample_own(now, out, ch, own_lead_.data(), own_n_.data(), own_delay_.data(), own_gain_.data(),
-                      own_delay_.size() / ch, history_.data(), head_, rows_ - 1, scratch_.data(), scratch_.data() + ch);
-  } else {
-    const std::size_t n = taps_.sum_delay.size();
-    for (std::size_t i = 0; i < n; ++i)
-      row_[i] = history_.data() + ((head_ - taps_.sum_delay[i]) & (rows_ - 1)) * ch;
-    shaper_sample(now, out, ch, taps_.lead, row_.data(), taps_.sum_gain.data(), n, scratch_.data(), scratch_.data() + ch);
-  }
-  head_ = (head_ + 1) & (rows_ - 1);
-}
+void ShaperStreamMulti::step(const double* in, double* out) noexcept { process(in, out, 1); }
 
 void ShaperStreamMulti::process(const double* in, double* out, std::size_t samples) noexcept {
-  for (std::size_t k = 0; k < samples; ++k) step(in + k * channels_, out + k * channels_);
+  const OwnTaps own{own_lead_.data(), own_n_.data(), own_delay_.data(), own_gain_.data(),
+                    own_.empty() ? 0 : own_delay_.size() / channels_};
+  shaper_rows(in, out, channels_, samples, history_.data(), head_, rows_ - 1, taps_.lead, taps_.sum_delay.data(),
+              taps_.sum_gain.data(), taps_.sum_delay.size(), own_.empty() ? nullptr : &own, row_.data(),
+              scratch_.data(), scratch_.data() + channels_);
 }
 
 void ShaperStreamMulti::reset() noexcept {
@@ -357,7 +400,17 @@ void ChainStreamMulti::process(const double* in, double* out, std::size_t sample
     return;
   }
   if (in != out) std::copy(in, in + samples * channels_, out);
-  for (const Op& op : ops_) apply(op, out, state_.data() + op.state * channels_, channels_, samples);
+  const auto shared = [](const Op& op) { return op.odds.z.empty() && op.pos.z.empty() && op.widths.empty(); };
+  for (std::size_t j = 0; j < ops_.size(); ++j) {
+    const Op& op = ops_[j];
+    if (j + 1 < ops_.size() && op.kind == Op::Kind::odd_map && ops_[j + 1].kind == Op::Kind::slew && shared(op) &&
+        shared(ops_[j + 1])) {
+      const Op& slew = ops_[++j];
+      apply_map_slew(op.odd, slew.width, out, state_.data() + slew.state * channels_, channels_, samples);
+      continue;
+    }
+    apply(op, out, state_.data() + op.state * channels_, channels_, samples);
+  }
 }
 
 void ChainStreamMulti::reset() noexcept {
