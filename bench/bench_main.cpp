@@ -227,20 +227,57 @@ void bm_ShaperStreamMulti(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
 }
 
-// shaper -> inverse dead-zone -> dead-zone -> rate limiter -> plant on 64 axes: blocks of 256
-// samples through each stage in turn (each stage across the channels); the latency below is of
-// the per-sample step() of all three.
+// shaper -> inverse dead-zone -> dead-zone -> rate limiter -> plant on 64 axes, through
+// PipelineMulti: each sample row through all three stages at once (fused); the latency below is
+// of the per-sample step(). ChainStreamMultiStaged: the three streams one after the other.
 void bm_ChainStreamMulti(benchmark::State& state) {
   const auto& u = interleaved_command();
   const std::size_t samples = u.size() / kChannels;
   const SecondOrderPlant g = SecondOrderPlant::crane_payload(mode());
+  const auto pipeline = [&] {
+    return PipelineMulti::make(ShaperStreamMulti(zv_shaper(mode()), kDt, kChannels), ChainStreamMulti(drive(), kDt, kChannels),
+                               PlantStreamMulti::make(g, kDt, kChannels).value())
+        .value();
+  };
   std::vector<double> y(u.size());
   double sum = 0.0;
+  for (auto _ : state) {
+    PipelineMulti p = pipeline();
+    p.process(u.data(), y.data(), samples);
+    benchmark::DoNotOptimize(y.data());
+    benchmark::ClobberMemory();
+  }
+  for (double v : y) sum += v;
+  state.counters["sum_y"] = sum;  // bench/compare checks it against the peers
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
+  // Latency of one multi-channel sample (all 64 axes through the chain), each timed on its own.
+  using clock = std::chrono::steady_clock;
+  PipelineMulti p = pipeline();
+  std::vector<double> ns(std::min<std::size_t>(samples, 100'000));
+  double x[kChannels];
+  for (std::size_t k = 0; k < ns.size(); ++k) {
+    const auto t0 = clock::now();
+    p.step(u.data() + k * kChannels, x);
+    const auto t1 = clock::now();
+    ns[k] = std::chrono::duration<double, std::nano>(t1 - t0).count();
+  }
+  benchmark::DoNotOptimize(x);
+  std::sort(ns.begin(), ns.end());
+  state.counters["p50_ns"] = ns[ns.size() / 2];
+  state.counters["p999_ns"] = ns[ns.size() * 999 / 1000];
+  state.counters["max_ns"] = ns.back();
+}
+
+void bm_ChainStreamMultiStaged(benchmark::State& state) {
+  const auto& u = interleaved_command();
+  const std::size_t samples = u.size() / kChannels;
+  const SecondOrderPlant g = SecondOrderPlant::crane_payload(mode());
+  std::vector<double> y(u.size());
   for (auto _ : state) {
     ShaperStreamMulti s(zv_shaper(mode()), kDt, kChannels);
     ChainStreamMulti c(drive(), kDt, kChannels);
     PlantStreamMulti p = PlantStreamMulti::make(g, kDt, kChannels).value();
-    constexpr std::size_t block = 64;  // 32 KiB of samples through each stage in turn (L1/L2; 8 to 128 measured, 64 best)
+    constexpr std::size_t block = 64;  // 32 KiB of samples through each stage in turn (8 to 128 measured, 64 best)
     for (std::size_t k = 0; k < samples; k += block) {
       const std::size_t m = std::min(block, samples - k);
       double* x = y.data() + k * kChannels;
@@ -251,29 +288,10 @@ void bm_ChainStreamMulti(benchmark::State& state) {
     benchmark::DoNotOptimize(y.data());
     benchmark::ClobberMemory();
   }
+  double sum = 0.0;
   for (double v : y) sum += v;
-  state.counters["sum_y"] = sum;  // bench/compare checks it against the peers
+  state.counters["sum_y"] = sum;
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
-  // Latency of one multi-channel sample (all 64 axes through the chain), each timed on its own.
-  using clock = std::chrono::steady_clock;
-  ShaperStreamMulti s(zv_shaper(mode()), kDt, kChannels);
-  ChainStreamMulti c(drive(), kDt, kChannels);
-  PlantStreamMulti p = PlantStreamMulti::make(g, kDt, kChannels).value();
-  std::vector<double> ns(std::min<std::size_t>(samples, 100'000));
-  double x[kChannels];
-  for (std::size_t k = 0; k < ns.size(); ++k) {
-    const auto t0 = clock::now();
-    s.step(u.data() + k * kChannels, x);
-    c.step(x, x);
-    p.step(x, x);
-    const auto t1 = clock::now();
-    ns[k] = std::chrono::duration<double, std::nano>(t1 - t0).count();
-  }
-  benchmark::DoNotOptimize(x);
-  std::sort(ns.begin(), ns.end());
-  state.counters["p50_ns"] = ns[ns.size() / 2];
-  state.counters["p999_ns"] = ns[ns.size() * 999 / 1000];
-  state.counters["max_ns"] = ns.back();
 }
 
 // The chain as one hand-written scalar loop, as a C++ user would write it without posicast's
@@ -358,6 +376,7 @@ BENCHMARK(bm_ChainStream)->Name("ChainStream")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_Fig9Sweep)->Name("Fig9Sweep")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ShaperStreamMulti)->Name("ShaperStreamMulti")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ChainStreamMulti)->Name("ChainStreamMulti")->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_ChainStreamMultiStaged)->Name("ChainStreamMultiStaged")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_PlainChainLoop)->Name("PlainChainLoop")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_MemoryFloor)->Name("MemoryFloor")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ReadFloor)->Name("ReadFloor")->Unit(benchmark::kMillisecond);

@@ -11,3 +11,4 @@
 #include "posicast/rt/chain_stream.hpp"
 #include "posicast/rt/plant.hpp"
 #include "posicast/rt/multi_stream.hpp"
+#include "posicast/rt/pipeline_multi.hpp"

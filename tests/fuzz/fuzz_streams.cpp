@@ -25,8 +25,9 @@
 //    stage_out[last] == the returned value. The chain runs on the shaped samples. (Finding K2,
 //    fixed: widths are at most 1e150, so no block overflows; tests/rt/test_chain_stream.cpp.)
 //  - ChainStream::process over the chunks, in place, gives step(u)'s bits;
-//  - ShaperStreamMulti, ChainStreamMulti, PlantStreamMulti (3 channels), and the first two with
-//    a shaper, a chain per channel: channel 0 gives the single streams' bits;
+//  - ShaperStreamMulti, ChainStreamMulti, PlantStreamMulti (3 channels), the first two with a
+//    shaper, a chain per channel, and PipelineMulti of the three: channel 0 gives the single
+//    streams' bits;
 //  - PlantStream (moderate regime, finite samples): each step equals SecondOrderPlant::advance
 //    over dt from the stream's previous state, to 1e-12 of max(1, |x1| wn^2, |x2| wn, |u|);
 //  - reset(): every stream, reset, gives its first outputs again bit for bit;
@@ -53,6 +54,7 @@
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/chain_stream.hpp"
 #include "posicast/rt/mode.hpp"
+#include "posicast/rt/pipeline_multi.hpp"
 #include "posicast/rt/multi_stream.hpp"
 #include "posicast/rt/plant.hpp"
 #include "posicast/rt/shaper.hpp"
@@ -286,6 +288,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const Chain others[] = {*c.chain, Chain(), *c.chain};
     if (Expected<ChainStreamMulti> s = ChainStreamMulti::make(others, c.dt)) chain_own.emplace(*std::move(s));
   }
+  // And the three composed, fused where they can be (PipelineMulti): channel 0 the plant's output
+  // of the chain's of the shaper's, or the chain's without a plant.
+  std::optional<PipelineMulti> pipeline;
+  if (by_block && fused) {
+    Expected<ShaperStreamMulti> s = ShaperStreamMulti::make(*c.shaper, c.dt, kLanes, c.placement);
+    Expected<ChainStreamMulti> d = ChainStreamMulti::make(*c.chain, c.dt, kLanes);
+    std::optional<PlantStreamMulti> g;
+    if (plant)
+      if (Expected<PlantStreamMulti> p = PlantStreamMulti::make(*c.plant, c.dt, kLanes)) g.emplace(*std::move(p));
+    if (s && d && (!plant || g))
+      if (Expected<PipelineMulti> p = PipelineMulti::make(*std::move(s), *std::move(d), std::move(g))) pipeline.emplace(*std::move(p));
+  }
   std::vector<double> lanes(kLanes * n);
 
   std::vector<double> buf(c.u), shaped(n), driven(n), out(n);
@@ -375,6 +389,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       FUZZ_CHECK(fuzz::same_bits(y[k], driven[k]), "ChainStream::process, sample %zu: %a, step() %a", k, y[k], driven[k]);
   }
   if (plant_multi) through(*plant_multi, driven, out, "PlantStreamMulti");
+  if (pipeline) through(*pipeline, c.u, plant ? out : driven, pipeline->fused() ? "PipelineMulti, fused" : "PipelineMulti");
 
   // reset(): the first outputs again.
   const std::size_t m = std::min<std::size_t>(n, 64);

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <random>
+#include <set>
 #include <vector>
 
 #include "counting_new.hpp"  // this binary's allocations, counted
@@ -251,6 +253,88 @@ TEST(MultiStreams, StepAndProcessDoNotAllocate) {
   }
   s.reset(), c.reset(), p.reset(), s2.reset(), c2.reset(), c3.reset();
   EXPECT_EQ(test::allocations(), before);
+}
+
+}  // namespace
+}  // namespace posicast
+
+namespace posicast {
+namespace {
+
+// PipelineMulti: every channel the three streams in sequence, bit for bit, fused or not.
+TEST(PipelineMulti, IsTheThreeStreamsInSequenceBitForBitFusedOrNot) {
+  const Mode m = Mode::from_hz(2.3, 0.04);
+  const SecondOrderPlant g = SecondOrderPlant::crane_payload(m);
+  const std::vector<Chain> drives = chains();
+  int fused = 0, staged = 0;
+  std::vector<Shaper> all = shapers();  // and one of 3 delayed taps at dt = 2 ms: 1 and 2 (split), 5
+  all.push_back(Shaper::make({{0.0, 0.2}, {0.0031, 0.5}, {0.01, 0.3}}).value());
+  std::set<std::size_t> fused_taps;
+  for (const Shaper& s : all)
+    for (std::size_t i = 0; i < drives.size(); ++i)
+      for (const bool with_plant : {true, false})
+        for (const std::size_t ch : {std::size_t{3}, std::size_t{64}}) {
+          SCOPED_TRACE(::testing::Message() << "shaper of " << s.impulses().size() << " impulses, drive " << i
+                                            << (with_plant ? ", plant" : "") << ", " << ch << " channels");
+          const double dt = 2e-3;
+          std::optional<PlantStreamMulti> plant;
+          if (with_plant) plant.emplace(PlantStreamMulti::make(g, dt, ch).value());
+          PipelineMulti p = PipelineMulti::make(ShaperStreamMulti::make(s, dt, ch).value(),
+                                                ChainStreamMulti::make(drives[i], dt, ch).value(), plant).value();
+          (p.fused() ? fused : staged) += 1;
+          if (p.fused()) fused_taps.insert(ShaperStream(s, dt).taps().sum_delay.size());
+          ShaperStreamMulti s3 = ShaperStreamMulti::make(s, dt, ch).value();
+          ChainStreamMulti c3 = ChainStreamMulti::make(drives[i], dt, ch).value();
+          PlantStreamMulti p3 = PlantStreamMulti::make(g, dt, ch).value();
+          const std::vector<double> in = interleaved(400, ch, 17 * ch + i, true);
+          std::vector<double> want(in.size()), got(in.size());
+          s3.process(in.data(), want.data(), 400);
+          c3.process(want.data(), want.data(), 400);
+          if (with_plant) p3.process(want.data(), want.data(), 400);
+          p.process(in.data(), got.data(), 150);
+          for (std::size_t k = 150; k < 400; ++k) p.step(&in[k * ch], &got[k * ch]);
+          for (std::size_t j = 0; j < got.size(); ++j)
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(got[j]), std::bit_cast<std::uint64_t>(want[j])) << "element " << j;
+          p.reset();
+          std::vector<double> again = in;
+          p.process(again.data(), again.data(), 400);  // in place, after a reset
+          for (std::size_t j = 0; j < got.size(); ++j)
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(again[j]), std::bit_cast<std::uint64_t>(want[j])) << "element " << j;
+        }
+  EXPECT_GT(fused, 0);  // both paths are exercised: a ZV or a ZVD with the paper's drive is fused,
+  EXPECT_GT(staged, 0);  // an EI (more taps) or a backlash is not
+  EXPECT_EQ(fused_taps, (std::set<std::size_t>{2, 3, 4}));  // every fused kernel
+  // the paper's configuration is fused
+  EXPECT_TRUE(PipelineMulti::make(ShaperStreamMulti::make(zv_shaper(m), 1e-3, 8).value(),
+                                  ChainStreamMulti::make(chains()[1], 1e-3, 8).value(),
+                                  PlantStreamMulti::make(g, 1e-3, 8).value())
+                  .value()
+                  .fused());
+}
+
+TEST(PipelineMulti, RefusesStreamsOfDifferentChannelCountsAndDoesNotAllocate) {
+  const Mode m(2.0, 0.1);
+  EXPECT_EQ(PipelineMulti::make(ShaperStreamMulti::make(zv_shaper(m), 1e-3, 4).value(),
+                                ChainStreamMulti::make(chains()[1], 1e-3, 5).value())
+                .status(),
+            Status::bad_channels);
+  EXPECT_EQ(PipelineMulti::make(ShaperStreamMulti::make(zv_shaper(m), 1e-3, 4).value(),
+                                ChainStreamMulti::make(chains()[1], 1e-3, 4).value(),
+                                PlantStreamMulti::make(SecondOrderPlant::crane_payload(m), 1e-3, 3).value())
+                .status(),
+            Status::bad_channels);
+  for (const Chain& drive : {chains()[1], chains()[4]}) {  // fused, staged
+    PipelineMulti p = PipelineMulti::make(ShaperStreamMulti::make(zv_shaper(m), 1e-3, 64).value(),
+                                          ChainStreamMulti::make(drive, 1e-3, 64).value(),
+                                          PlantStreamMulti::make(SecondOrderPlant::crane_payload(m), 1e-3, 64).value())
+                        .value();
+    std::vector<double> buf = interleaved(300, 64, 9);
+    const long before = test::allocations();
+    p.process(buf.data(), buf.data(), 200);
+    for (std::size_t k = 200; k < 300; ++k) p.step(&buf[k * 64], &buf[k * 64]);
+    p.reset();
+    EXPECT_EQ(test::allocations(), before);
+  }
 }
 
 }  // namespace

@@ -19,6 +19,8 @@
 
 namespace posicast {
 
+class PipelineMulti;
+
 class ShaperStreamMulti {
  public:
   // Status::bad_channels for 0 channels, else as ShaperStream::make (bad_dt, history_too_long,
@@ -48,6 +50,7 @@ class ShaperStreamMulti {
   std::size_t delay_samples() const noexcept { return max_delay_; }  // the longest over the channels
 
  private:
+  friend class PipelineMulti;  // runs the shared taps fused with the drive and the plant
   ShaperStreamMulti(ShaperStream::Taps taps, std::size_t channels);
   explicit ShaperStreamMulti(std::vector<ShaperStream::Taps> own);
   static std::size_t max_delay_of(const ShaperStream::Taps& t) noexcept { return t.delay.empty() ? 0 : t.delay.back(); }
@@ -110,6 +113,7 @@ class ChainStreamMulti {
   };
 
  private:
+  friend class PipelineMulti;
   ChainStreamMulti(std::vector<Op> ops, std::size_t states, std::size_t channels);
   explicit ChainStreamMulti(std::vector<ChainStream> lanes);
   static std::vector<Op> ops_of(const ChainStream& one, std::size_t& states);
@@ -129,6 +133,7 @@ class PlantStreamMulti {
   std::size_t channels() const noexcept { return channels_; }
 
  private:
+  friend class PipelineMulti;
   PlantStreamMulti(const PlantStream::Coefficients& k, std::size_t channels);
   PlantStream::Coefficients k_;
   std::size_t channels_;

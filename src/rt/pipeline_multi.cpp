@@ -1,0 +1,149 @@
+#include "posicast/rt/pipeline_multi.hpp"
+
+#include <algorithm>
+#include <utility>
+
+#include "multi_clones.hpp"
+
+namespace posicast {
+
+namespace {
+struct Fused {
+  double lead;
+  const std::size_t* d;
+  const double* g;
+  OddMap map;
+  double width;
+  double* y;  // the limiter's state, a row of channels
+  PlantStream::Coefficients k;
+  double* x1;
+  double* x2;
+};
+
+// One row: ShaperStreamMulti's shared taps (N delayed), the map, the limiter (Slew) and the plant
+// (Plant) on each element in turn: per element the operations of the three streams' passes.
+// The restrict parameters (kept when inlined) are what lets the compiler vectorize across
+// channels without checking every pair of arrays for overlap: the history rows, the limiter's
+// and the plant's state are the streams' own arrays, never the caller's in or out.
+template <std::size_t N, bool Slew, bool Plant>
+[[gnu::always_inline]] inline void fused_row(const double* in, double* out, std::size_t ch, double* __restrict now,
+                                             const double* __restrict r0, const double* __restrict r1,
+                                             const double* __restrict r2, const double* __restrict r3,
+                                             double* __restrict y, double* __restrict x1, double* __restrict x2,
+                                             const double* g, double lead, const OddMap map, double width,
+                                             const PlantStream::Coefficients& k) noexcept {
+  const double c0 = k.c[0], c1 = k.c[1], d00 = k.d[0][0], d01 = k.d[0][1], d10 = k.d[1][0], d11 = k.d[1][1],
+               g0 = k.gamma[0], g1 = k.gamma[1];
+  const double t0 = g[0], t1 = g[1], t2 = N > 2 ? g[2] : 0.0, t3 = N > 3 ? g[3] : 0.0;
+  for (std::size_t c = 0; c < ch; ++c) {
+    const double x = in[c];
+    now[c] = x;
+    double even = t0 * r0[c];
+    double odd = t1 * r1[c];
+    if constexpr (N == 4) {
+      even += t2 * r2[c];
+      odd += t3 * r3[c];
+    } else if constexpr (N == 3) {
+      even += t2 * r2[c];
+    }
+    double v = map(lead * x + (even + odd));
+    if constexpr (Slew) {
+      const double moved = std::min(std::max(v, y[c] - width), y[c] + width);
+      y[c] = v == v ? moved : y[c];
+      v = y[c];
+    }
+    if constexpr (Plant) {
+      const double yo = c0 * x1[c] + c1 * x2[c];
+      const double a = (x1[c] + d00 * x1[c]) + (d01 * x2[c] + g0 * v);
+      const double b = (x2[c] + d11 * x2[c]) + (d10 * x1[c] + g1 * v);
+      x1[c] = a;
+      x2[c] = b;
+      v = yo;
+    }
+    out[c] = v;
+  }
+}
+
+template <std::size_t N, bool Slew, bool Plant>
+POSICAST_MULTI_CLONES void fused_rows(const double* in, double* out, std::size_t ch, std::size_t samples,
+                                      double* history, std::size_t& head, std::size_t mask, const Fused& f) noexcept {
+  static_assert(N >= 2 && N <= 4, "2 to 4 delayed taps");
+  std::size_t h = head;
+  for (std::size_t s = 0; s < samples; ++s, in += ch, out += ch, h = (h + 1) & mask) {
+    const auto row = [&](std::size_t i) { return history + ((h - f.d[i < N ? i : 0]) & mask) * ch; };
+    // The row at head is never in, out or a delayed row (delays are in [1, mask]); r2 and r3 are
+    // read only for N > 2 and N > 3.
+    fused_row<N, Slew, Plant>(in, out, ch, history + h * ch, row(0), row(1), row(2), row(3), f.y, f.x1, f.x2, f.g,
+                              f.lead, f.map, f.width, f.k);
+  }
+  head = h;
+}
+
+using Kernel = void (*)(const double*, double*, std::size_t, std::size_t, double*, std::size_t&, std::size_t,
+                        const Fused&) noexcept;
+template <std::size_t N>
+Kernel kernel_for(bool slew, bool plant) noexcept {
+  if (slew) return plant ? &fused_rows<N, true, true> : &fused_rows<N, true, false>;
+  return plant ? &fused_rows<N, false, true> : &fused_rows<N, false, false>;
+}
+}  // namespace
+
+Expected<PipelineMulti> PipelineMulti::make(ShaperStreamMulti shaper, ChainStreamMulti drive,
+                                            std::optional<PlantStreamMulti> plant) {
+  const std::size_t ch = shaper.channels();
+  if (drive.channels() != ch) return {Status::bad_channels, static_cast<double>(drive.channels())};
+  if (plant && plant->channels() != ch) return {Status::bad_channels, static_cast<double>(plant->channels())};
+  return PipelineMulti(std::move(shaper), std::move(drive), std::move(plant));
+}
+
+PipelineMulti::PipelineMulti(ShaperStreamMulti shaper, ChainStreamMulti drive, std::optional<PlantStreamMulti> plant)
+    : shaper_(std::move(shaper)), drive_(std::move(drive)), plant_(std::move(plant)) {
+  using Kind = ChainStreamMulti::Op::Kind;
+  const std::vector<ChainStreamMulti::Op>& ops = drive_.ops_;
+  const auto shared = [](const ChainStreamMulti::Op& op) {
+    return op.odds.z.empty() && op.pos.z.empty() && op.widths.empty();
+  };
+  const std::size_t n = shaper_.taps_.sum_delay.size();
+  bool ok = shaper_.own_.empty() && n >= 2 && n <= 4 && drive_.vectorized() && ops.size() <= 2 &&
+            std::all_of(ops.begin(), ops.end(), shared);
+  std::size_t j = 0;
+  if (ok && j < ops.size() && ops[j].kind == Kind::odd_map) map_ = ops[j++].odd;
+  if (ok && j < ops.size() && ops[j].kind == Kind::slew) {
+    has_slew_ = true;
+    width_ = ops[j].width;
+    slew_state_ = ops[j++].state;
+  }
+  fused_ = ok && j == ops.size();
+}
+
+void PipelineMulti::process(const double* in, double* out, std::size_t samples) noexcept {
+  const std::size_t ch = channels();
+  if (!fused_) {  // the stages in turn, a tile of rows at a time
+    for (std::size_t k = 0; k < samples; k += kTile) {
+      const std::size_t m = std::min(kTile, samples - k);
+      double* x = out + k * ch;
+      shaper_.process(in + k * ch, x, m);
+      drive_.process(x, x, m);
+      if (plant_) plant_->process(x, x, m);
+    }
+    return;
+  }
+  const ShaperStream::Taps& t = shaper_.taps_;
+  const PlantStream::Coefficients k = plant_ ? plant_->k_ : PlantStream::Coefficients{};
+  const Fused f{t.lead, t.sum_delay.data(), t.sum_gain.data(), map_, width_,
+                drive_.state_.data() + slew_state_ * ch, k,
+                plant_ ? plant_->x1_.data() : nullptr, plant_ ? plant_->x2_.data() : nullptr};
+  const std::size_t n = t.sum_delay.size();
+  const Kernel run = n == 2 ? kernel_for<2>(has_slew_, plant_.has_value())
+                     : n == 3 ? kernel_for<3>(has_slew_, plant_.has_value())
+                              : kernel_for<4>(has_slew_, plant_.has_value());
+  run(in, out, ch, samples, shaper_.history_.data(), shaper_.head_, shaper_.rows_ - 1, f);
+}
+
+void PipelineMulti::reset() noexcept {
+  shaper_.reset();
+  drive_.reset();
+  if (plant_) plant_->reset();
+}
+
+}  // namespace posicast
