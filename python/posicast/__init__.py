@@ -25,12 +25,12 @@ from typing import Any, Iterator, NamedTuple, Sequence
 import numpy as np
 
 from . import _core
-from ._core import ChainStream, ChainStreamMulti, Shaper, ShaperStream, ShaperStreamMulti
+from ._core import ChainStream, ChainStreamMulti, PipelineMulti, Shaper, ShaperStream, ShaperStreamMulti
 from ._options import options_of, python_names, run
 
 __version__ = _core.__version__
 __all__ = [
-    "Shaper", "ShaperStream", "ChainStream", "ShaperStreamMulti", "ChainStreamMulti", "Report", "shaper", "shape", "simulate", "predict", "r_value",
+    "Shaper", "ShaperStream", "ChainStream", "ShaperStreamMulti", "ChainStreamMulti", "PipelineMulti", "Report", "shaper", "shape", "simulate", "predict", "r_value",
     "sensitivity", "advise", "design", "move", "sweep", "identify", "identify_drive", "command",
 ]
 

@@ -9,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include "arrays.hpp"
+#include "posicast/rt/pipeline_multi.hpp"
 #include "bindings.hpp"
 
 namespace posicast::python {
@@ -287,6 +288,33 @@ void bind_streams(py::module_& m) {
       .def_property_readonly("channels", &ChainStreamMulti::channels)
       .def_property_readonly("vectorized", &ChainStreamMulti::vectorized,
                              "whether the axes run vectorized (drives of the same blocks) or as one ChainStream each");
+
+  py::class_<PipelineMulti>(m, "PipelineMulti",
+                            "Shaper -> drive -> plant on many axes in one pass (posicast::PipelineMulti): process() takes "
+                            "(samples, channels) and gives the plant's output (or the drive's, without a plant), the same "
+                            "numbers as the streams one after the other. The streams are copied in; the drive must have "
+                            "been made at the shaper's dt.")
+      .def(py::init([](const ShaperStreamMulti& shaper, const ChainStreamMulti& drive, py::handle plant, py::handle freq,
+                       py::handle wn, py::handle zeta) {
+             if (drive.channels() != shaper.channels())
+               throw py::value_error(fmt::format("drive: {} channels, the shaper {}", drive.channels(), shaper.channels()));
+             std::optional<PlantStreamMulti> g;
+             if (!plant.is_none()) {
+               const auto kind = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
+               g = value_or_raise(PlantStreamMulti::make(make_plant(kind, mode_from(freq, wn, zeta)), shaper.taps().dt,
+                                                         shaper.channels()));
+             } else if (!freq.is_none() || !wn.is_none()) {
+               throw py::type_error("freq, wn: the plant's mode, given without plant=");
+             }
+             return value_or_raise(PipelineMulti::make(shaper, drive, std::move(g)));
+           }),
+           "shaper"_a, "drive"_a, py::kw_only(), "plant"_a = py::none(), "freq"_a = py::none(), "wn"_a = py::none(),
+           "zeta"_a = 0.0)
+      .def("process", [](PipelineMulti& p, py::handle u, py::handle out) { return process_multi(p, u, out); }, "u"_a,
+           "out"_a = py::none())
+      .def("reset", &PipelineMulti::reset)
+      .def_property_readonly("channels", &PipelineMulti::channels)
+      .def_property_readonly("fused", &PipelineMulti::fused, "whether process() runs the stages fused in one pass");
 
   m.def("_simulate",
         [](py::handle u, py::handle dt, const Shaper& shaper, py::handle freq, py::handle wn, py::handle zeta,

@@ -35,6 +35,8 @@ CASES = [
     (lambda: posicast.Shaper([0.0], [1.0], type="fancy"), ValueError, "type: unknown shaper family 'fancy'"),
     (lambda: posicast.shaper("fancy", freq=1.0), ValueError, "type: fancy not in {none,zv,"),
     (lambda: posicast.shaper("zv"), ValueError, "one of freq HZ or wn RAD_PER_S is required"),
+    (lambda: posicast.shaper("zv", freq=1.0, wn=2.0), ValueError, "freq excludes wn"),  # the CLI's words
+    (lambda: posicast.r_value([0.0, 1.0], [1.0, 1.0], freq=1.0, wn=2.0), ValueError, "freq and wn: give one of them, not both"),
     (lambda: posicast.shaper("zvd", freq=1.0, order=1.5), TypeError, "order: expected an int"),
     (lambda: posicast.shaper("zv", freq=1.0, order=2), ValueError, "order is for zvd and zvdd, not zv"),
     (lambda: posicast.shaper("ei", freq=1.0, vtol=True), TypeError, "vtol: expected a number, got bool"),
@@ -75,6 +77,10 @@ CASES = [
     (lambda: posicast.ShaperStreamMulti(ZV, 0.01, 2).process(np.ones((4, 3))), ValueError, "got shape (4, 3)"),
     (lambda: posicast.ShaperStreamMulti(ZV, 0.01, 2).process(np.ones((4, 2)), out=np.zeros((2, 4))), ValueError,
      "out: expected shape (4, 2), got (2, 4)"),
+    # the nits left by the break-it review
+    (lambda: posicast.ChainStream(0.01, deadzone=np.array([0.1])), ValueError, "deadzone: expected a width d or a pair"),
+    (lambda: posicast.ChainStream(0.01, rate_limit=np.array([3.0])), TypeError, "rate_limit: expected a number, got an array of shape (1,)"),
+    (lambda: posicast.ChainStream(0.01).step(10**400), ValueError, "x: too large for a double"),
     # one shaper, one drive per axis
     (lambda: posicast.ShaperStreamMulti(ZV, 0.01), TypeError, "channels: required with one Shaper"),
     (lambda: posicast.ShaperStreamMulti([ZV, 3], 0.01), TypeError, "shaper[1]: expected a Shaper, got int"),

@@ -184,3 +184,34 @@ def test_one_shaper_and_one_drive_per_axis_are_each_axis_alone():
             one = posicast.ShaperStream(shapers[axis], 1e-3).process(u[:, axis])
             assert np.array_equal(shaped[:, axis], one)
             assert np.array_equal(driven[:, axis], posicast.ChainStream(1e-3, **drives[axis]).process(one))
+
+
+def test_a_numpy_pair_is_an_asymmetric_deadzone_like_a_tuple():
+    u = np.linspace(-1.0, 1.0, 201)
+    a = posicast.ChainStream(0.01, deadzone=np.array([0.1, 0.3])).process(u)
+    assert np.array_equal(a, posicast.ChainStream(0.01, deadzone=(0.1, 0.3)).process(u))
+    assert a[0] == pytest.approx(-0.7, abs=1e-15) and a[-1] == pytest.approx(0.9, abs=1e-15)
+
+
+def test_pipeline_multi_is_the_three_stages_and_scipy_per_axis():
+    rng = np.random.default_rng(21)
+    u = np.repeat(rng.uniform(-1, 1, (50, 16)), 40, axis=0)  # (2000 samples, 16 axes)
+    zv = posicast.shaper("zv", freq=0.8, zeta=0.05)
+    drive = dict(inverse=0.1, deadzone=0.12, rate_limit=3.0)
+    p = posicast.PipelineMulti(posicast.ShaperStreamMulti(zv, 1e-3, 16), posicast.ChainStreamMulti(1e-3, 16, **drive),
+                               plant="crane", freq=0.8, zeta=0.05)
+    assert p.fused and p.channels == 16
+    y = p.process(u)
+    staged = posicast.ChainStreamMulti(1e-3, 16, **drive).process(posicast.ShaperStreamMulti(zv, 1e-3, 16).process(u))
+    for axis in range(16):  # the simulated payload of each axis = posicast.simulate's, an independent path
+        sim = posicast.simulate(u[:, axis], 1e-3, freq=0.8, zeta=0.05, shaper=zv, tail=0.0, **drive)
+        # simulate records every block's output (ChainStream::step(u, stage_out), the blocks one by one): the fused
+        # maps agree with it to a few ulps (docs/performance.md), not to the bit
+        np.testing.assert_allclose(sim["rate_limit"][: len(u)], staged[:, axis], rtol=0, atol=1e-14)
+        np.testing.assert_allclose(y[:, axis], sim["plant"][: len(u)], rtol=0, atol=1e-12)
+    without = posicast.PipelineMulti(posicast.ShaperStreamMulti(zv, 1e-3, 16), posicast.ChainStreamMulti(1e-3, 16, **drive))
+    assert np.array_equal(without.process(u), staged)
+    with pytest.raises(ValueError, match="drive: 8 channels, the shaper 16"):
+        posicast.PipelineMulti(posicast.ShaperStreamMulti(zv, 1e-3, 16), posicast.ChainStreamMulti(1e-3, 8))
+    with pytest.raises(TypeError, match="given without plant="):
+        posicast.PipelineMulti(posicast.ShaperStreamMulti(zv, 1e-3, 16), posicast.ChainStreamMulti(1e-3, 16), freq=1.0)
