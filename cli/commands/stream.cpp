@@ -10,10 +10,6 @@
 
 namespace posicast::cli {
 
-namespace {
-// Samples covering `seconds` at step dt.
-double samples_for(double seconds, double dt) { return std::ceil(seconds / dt - 1e-9); }
-}  // namespace
 
 Report shape_report(const ShapeRequest& r) {
   InputRows rows(r.io.in, r.io.columns, false);
@@ -64,7 +60,7 @@ Report simulate_report(const SimulateRequest& r) {
   while (in.next(t, u)) emit(t, u);
   const double t_last = t;
   const double dt = in.dt();
-  const double tail_rows = samples_for(r.tail.value_or(sim.default_tail()), dt);
+  const double tail_rows = SampledSimulation::samples_for(r.tail.value_or(sim.default_tail()), dt);
   in.reserve_after(tail_rows, "--tail");
   for (std::size_t k = 1; k <= static_cast<std::size_t>(tail_rows); ++k)
     emit(t_last + static_cast<double>(k) * dt, in.last_u());

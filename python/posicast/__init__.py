@@ -57,20 +57,11 @@ def _csv(**columns: Any) -> Iterator[str]:
     arrays = {}
     n = None
     for name, values in columns.items():
-        a = np.asarray(values)
-        if a.dtype.kind not in "fiu":
-            raise TypeError(f"{name}: expected a 1-D array of real numbers, got dtype {a.dtype}")
-        if a.ndim != 1:
-            raise ValueError(f"{name}: expected a 1-D array, got {a.ndim} dimensions")
-        if a.size == 0:
-            raise ValueError(f"{name}: the array is empty")
-        bad = np.flatnonzero(~np.isfinite(a))
-        if bad.size:
-            raise ValueError(f"{name}[{bad[0]}]: expected a finite number, got {a[bad[0]]}")
+        a = _core._real_vector(values, name)  # the checks every array argument gets (python/src/arrays.cpp)
         if n is not None and a.size != n:
             raise ValueError(f"{', '.join(columns)}: the arrays differ in length ({n} and {a.size})")
         n = a.size
-        arrays[name] = a.astype(np.float64, copy=False)
+        arrays[name] = a
     with tempfile.TemporaryDirectory(prefix="posicast-") as d:
         path = os.path.join(d, "data.csv")
         np.savetxt(path, np.column_stack(list(arrays.values())), delimiter=",", fmt="%.17g",

@@ -331,12 +331,10 @@ void bind_streams(py::module_& m) {
           const std::optional<double> tail_s = optional_number(tail, "tail", check::non_negative);
           const std::size_t n = static_cast<std::size_t>(in.size());
           const Drive drive = cli::resolve_drive(d, in.data()[n - 1], mode);
-          value_or_raise(make_drive_chain(drive));
-          value_or_raise(ShaperStream::make(shaper, step, where));
-          SampledSimulation sim(shaper, drive, make_plant(d.plant, mode), mode, step, where);
+          SampledSimulation sim = value_or_raise(SampledSimulation::make(shaper, drive, make_plant(d.plant, mode), mode, step, where));
           double peak = 0.0;
           for (std::size_t k = 0; k < n; ++k) peak = std::max(peak, std::abs(in.data()[k]));
-          const double extra = std::ceil(tail_s.value_or(sim.default_tail(peak)) / step - 1e-9);  // as the CLI's --tail
+          const double extra = SampledSimulation::samples_for(tail_s.value_or(sim.default_tail(peak)), step);  // as the CLI's --tail
           if (!(extra <= 1e9)) throw py::value_error("tail: more than 10^9 samples after the input");
           const std::size_t total = n + static_cast<std::size_t>(extra);
           const std::size_t w = sim.width();
@@ -373,6 +371,9 @@ void bind_streams(py::module_& m) {
         "u"_a, "dt"_a, "shaper"_a, "freq"_a, "wn"_a, "zeta"_a, "deadzone"_a, "inverse"_a, "saturation"_a, "rate_limit"_a,
         "K"_a, "backlash"_a, "plant"_a, "placement"_a, "tail"_a);
 
+  m.def("_real_vector", [](py::handle values, const std::string& name) { return real_vector(values, name.c_str()); },
+        "values as a float64 1-D array (the same object when it is one), or the error the array arguments raise",
+        "values"_a, "name"_a);
   m.def("r_value",
         [](py::handle t, py::handle u, py::handle freq, py::handle wn, py::handle zeta, py::handle interp) {
           const Vector tv = real_vector(t, "t");

@@ -2,21 +2,40 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace posicast {
 
+Expected<SampledSimulation> SampledSimulation::make(const Shaper& shaper, const Drive& drive, const SecondOrderPlant& plant,
+                                                    const Mode& mode, double dt, GridPlacement placement) {
+  const Expected<Chain> chain = make_drive_chain(drive);
+  if (!chain) return {chain.status(), chain.got()};
+  Expected<ShaperStream> filter = ShaperStream::make(shaper, dt, placement);
+  if (!filter) return {filter.status(), filter.got()};
+  Expected<ChainStream> blocks = ChainStream::make(*chain, dt);
+  if (!blocks) return {blocks.status(), blocks.got()};
+  Expected<PlantStream> g = PlantStream::make(plant, dt);
+  if (!g) return {g.status(), g.got()};
+  return SampledSimulation(shaper, drive, plant, mode, dt, *std::move(filter), *std::move(blocks), *std::move(g));
+}
+
 SampledSimulation::SampledSimulation(const Shaper& shaper, const Drive& drive, const SecondOrderPlant& plant,
                                      const Mode& mode, double dt, GridPlacement placement)
+    : SampledSimulation(make(shaper, drive, plant, mode, dt, placement).value()) {}
+
+SampledSimulation::SampledSimulation(const Shaper& shaper, const Drive& drive, const SecondOrderPlant& plant,
+                                     const Mode& mode, double dt, ShaperStream&& filter, ChainStream&& blocks,
+                                     PlantStream&& g)
     : drive_(drive),
       mode_(mode),
       dt_(dt),
       duration_(shaper.duration()),
       plant_(plant),
-      filter_(shaper, dt, placement),
-      blocks_(drive_chain(drive), dt),
-      g_(plant, dt) {
+      filter_(std::move(filter)),
+      blocks_(std::move(blocks)),
+      g_(std::move(g)) {
   columns_ = {"t", "command", "shaped"};
-  const Chain chain = drive_chain(drive);
+  const Chain chain = drive_chain(drive);  // named: a range-for over a temporary's blocks() would dangle
   for (const Block& b : chain.blocks()) columns_.emplace_back(block_name(b));
   columns_.emplace_back("plant");
 }

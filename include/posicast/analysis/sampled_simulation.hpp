@@ -4,6 +4,7 @@
 // the Python module into numpy columns; both get the same numbers from here.
 // Contract: dt in s, > 0; the input held over [t_k, t_k + dt). Construction allocates (the
 // shaper's history, the chain's plan, the header); row() is noexcept and allocation-free.
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -14,14 +15,24 @@
 #include "posicast/rt/plant.hpp"
 #include "posicast/rt/shaper.hpp"
 #include "posicast/rt/shaper_stream.hpp"
+#include "posicast/rt/status.hpp"
 
 namespace posicast {
 
 class SampledSimulation {
  public:
-  // Throws Error for a dt the shaper, the chain or the plant cannot be sampled at.
+  // The run, or the Status of the first part that cannot be made: the drive's blocks, the shaper
+  // at dt (bad_dt, history_too_long), the plant at dt.
+  static Expected<SampledSimulation> make(const Shaper& shaper, const Drive& drive, const SecondOrderPlant& plant,
+                                          const Mode& mode, double dt, GridPlacement placement = GridPlacement::split);
+  // The same, throwing Error where make() gives a Status.
   SampledSimulation(const Shaper& shaper, const Drive& drive, const SecondOrderPlant& plant, const Mode& mode,
                     double dt, GridPlacement placement = GridPlacement::split);
+
+  // Samples covering `seconds` at step dt: ceil(seconds / dt), less a hair so that an exact
+  // multiple of dt that rounded up by an ulp is not one sample more. A double, so that a caller
+  // can refuse a count no size_t holds.
+  static double samples_for(double seconds, double dt) noexcept { return std::ceil(seconds / dt - 1e-9); }
 
   // The columns of a row: t, command, shaped, one per drive block (its name, in chain order), plant.
   const std::vector<std::string>& columns() const noexcept { return columns_; }
@@ -42,6 +53,8 @@ class SampledSimulation {
   double residual_over_p_unit() const noexcept;
 
  private:
+  SampledSimulation(const Shaper& shaper, const Drive& drive, const SecondOrderPlant& plant, const Mode& mode,
+                    double dt, ShaperStream&& filter, ChainStream&& blocks, PlantStream&& g);
   Drive drive_;
   Mode mode_;
   double dt_;

@@ -1,0 +1,64 @@
+// SampledSimulation (posicast simulate's and Python's simulate's run): its rows are the three
+// single-channel streams' outputs; make() refuses what the streams refuse, and the throwing
+// constructor says the same; samples_for's rounding.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "posicast/analysis/sampled_simulation.hpp"
+#include "posicast/rt/shaper_families.hpp"
+
+namespace posicast {
+namespace {
+
+TEST(SampledSimulation, RowsAreTheShaperChainAndPlantStreams) {
+  const Mode m = Mode::from_hz(0.7, 0.04);
+  const Drive drive{.inverse = 0.1, .deadzone = 0.12, .rate_limit = 2.0};
+  const SecondOrderPlant g = SecondOrderPlant::crane_payload(m);
+  const double dt = 2e-3;
+  SampledSimulation sim = SampledSimulation::make(zv_shaper(m), drive, g, m, dt).value();
+  EXPECT_EQ(sim.columns(), (std::vector<std::string>{"t", "command", "shaped", "inverse_deadzone", "deadzone", "rate_limit", "plant"}));
+  ShaperStream s(zv_shaper(m), dt);
+  ChainStream c(drive_chain(drive), dt);
+  PlantStream p(g, dt);
+  std::vector<double> row(sim.width()), stages(3);
+  for (int k = 0; k < 3000; ++k) {
+    const double u = k < 1500 ? 0.8 : -0.3;
+    sim.step(k * dt, u, row.data());
+    const double shaped = s.step(u);
+    const double driven = c.step(shaped, stages.data());
+    const double y = p.step(driven);
+    ASSERT_EQ(row[1], u);
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(row[2]), std::bit_cast<std::uint64_t>(shaped)) << k;
+    for (int i = 0; i < 3; ++i) ASSERT_EQ(std::bit_cast<std::uint64_t>(row[3 + i]), std::bit_cast<std::uint64_t>(stages[i])) << k;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(row[6]), std::bit_cast<std::uint64_t>(y)) << k;
+  }
+}
+
+TEST(SampledSimulation, MakeRefusesWhatTheStreamsRefuseAndTheConstructorSaysTheSame) {
+  const Mode m(2.0, 0.05);
+  const SecondOrderPlant g = SecondOrderPlant::crane_payload(m);
+  EXPECT_EQ(SampledSimulation::make(zv_shaper(m), {}, g, m, 0.0).status(), Status::bad_dt);
+  EXPECT_EQ(SampledSimulation::make(zv_shaper(m), {.deadzone = -1.0}, g, m, 1e-3).status(), Status::bad_deadzone_width);
+  const Shaper far = Shaper::make({{0.0, 0.5}, {1e4, 0.5}}).value();
+  EXPECT_EQ(SampledSimulation::make(far, {}, g, m, 1e-4).status(), Status::history_too_long);
+  try {
+    SampledSimulation sim(zv_shaper(m), {}, g, m, -1.0);
+    ADD_FAILURE() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).find(message(Status::bad_dt)) != std::string::npos, true) << e.what();
+  }
+}
+
+TEST(SampledSimulation, SamplesForRoundsUpButNotAnExactMultiple) {
+  EXPECT_EQ(SampledSimulation::samples_for(1.0, 0.1), 10.0);   // 1.0 / 0.1 = 10.000000000000002 before the hair
+  EXPECT_EQ(SampledSimulation::samples_for(1.05, 0.1), 11.0);
+  EXPECT_EQ(SampledSimulation::samples_for(0.0, 0.1), 0.0);
+  EXPECT_EQ(SampledSimulation::samples_for(0.3, 0.1), 3.0);    // 2.9999999999999996
+}
+
+}  // namespace
+}  // namespace posicast
