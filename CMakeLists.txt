@@ -88,6 +88,10 @@ set(POSICAST_RT_SOURCES src/rt/status.cpp src/rt/mode.cpp src/rt/shaper.cpp src/
     src/rt/shaper_ei.cpp src/rt/shaper_si.cpp src/rt/shaper_stream.cpp src/rt/tracking_shaper_stream.cpp
     src/rt/actuator.cpp src/rt/chain_stream.cpp src/rt/plant.cpp src/rt/multi_stream.cpp src/rt/pipeline_multi.cpp)
 posicast_layer(rt SOURCES ${POSICAST_RT_SOURCES})
+# No a * b + c fused into one rounding anywhere in rt: the multi-channel clones for AVX-512 (which
+# GCC compiles with FMA) must round as the single-channel streams do, bit for bit. C++ leaves
+# contraction on by default even in -std=c++20.
+target_compile_options(posicast_rt PRIVATE $<$<OR:$<CXX_COMPILER_ID:GNU>,$<CXX_COMPILER_ID:Clang>>:-ffp-contract=off>)
 if(POSICAST_RT_ONLY)
   target_compile_options(posicast_rt PRIVATE -fno-exceptions -fno-rtti)
 endif()

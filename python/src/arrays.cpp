@@ -6,7 +6,7 @@
 
 namespace posicast::python {
 
-Vector real_vector(py::handle obj, const char* name, bool allow_empty) {
+Vector real_vector(py::handle obj, const char* name, bool allow_empty, std::size_t row_width) {
   if (obj.is_none()) throw py::type_error(fmt::format("{}: expected a 1-D array of real numbers, got None", name));
   const py::module_ np = py::module_::import("numpy");
   py::array a;
@@ -25,7 +25,11 @@ Vector real_vector(py::handle obj, const char* name, bool allow_empty) {
   if (!v) throw py::type_error(fmt::format("{}: cannot be read as float64", name));
   const double* p = v.data();
   for (py::ssize_t i = 0; i < v.size(); ++i)
-    if (!std::isfinite(p[i])) throw py::value_error(fmt::format("{}[{}]: expected a finite number, got {}", name, i, p[i]));
+    if (!std::isfinite(p[i])) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      throw py::value_error(row_width > 0 ? fmt::format("{}[{}, {}]: expected a finite number, got {}", name, k / row_width, k % row_width, p[i])
+                                          : fmt::format("{}[{}]: expected a finite number, got {}", name, i, p[i]));
+    }
   return v;
 }
 

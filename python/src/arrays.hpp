@@ -19,7 +19,8 @@ using Vector = py::array_t<double, py::array::c_style>;
 // C-contiguous: the array itself when it is one already, else one converted copy. TypeError for
 // a dtype that is not real (complex, object, str, bool), ValueError for another shape, for an
 // empty array unless allowed, and for a value that is not finite (naming name[i]).
-Vector real_vector(py::handle obj, const char* name, bool allow_empty = false);
+// row_width > 0: obj is a 2-D array raveled, and a non-finite element is named [row, column].
+Vector real_vector(py::handle obj, const char* name, bool allow_empty = false, std::size_t row_width = 0);
 
 // A writable float64 C-contiguous 1-D array of n elements for `out=` (the caller's, checked), or
 // a new one when out is None.

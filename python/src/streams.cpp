@@ -89,11 +89,17 @@ template <class Multi>
 py::object process_multi(Multi& s, py::handle u, py::handle out) {
   const std::size_t ch = s.channels();
   const py::module_ np = py::module_::import("numpy");
-  const py::array a = np.attr("asarray")(u);
+  if (u.is_none()) throw py::type_error(fmt::format("u: expected an array of shape (samples, {}), got None", ch));
+  py::array a;
+  try {
+    a = np.attr("asarray")(u);
+  } catch (const py::error_already_set&) {  // a ragged list, say
+    throw py::type_error(fmt::format("u: expected an array of shape (samples, {})", ch));
+  }
   if (a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != ch)
     throw py::value_error(fmt::format("u: expected an array of shape (samples, {}), got shape {}", ch,
                                       py::str(a.attr("shape")).cast<std::string>()));
-  const Vector flat = real_vector(np.attr("ravel")(a), "u", true);
+  const Vector flat = real_vector(np.attr("ravel")(a), "u", true, ch);
   const std::size_t n = static_cast<std::size_t>(a.shape(0));
   py::object result;
   double* dst = nullptr;
@@ -293,7 +299,7 @@ void bind_streams(py::module_& m) {
                             "Shaper -> drive -> plant on many axes in one pass (posicast::PipelineMulti): process() takes "
                             "(samples, channels) and gives the plant's output (or the drive's, without a plant), the same "
                             "numbers as the streams one after the other. The streams are copied in; the drive must have "
-                            "been made at the shaper's dt.")
+                            "been made at the shaper's dt (else ValueError).")
       .def(py::init([](const ShaperStreamMulti& shaper, const ChainStreamMulti& drive, py::handle plant, py::handle freq,
                        py::handle wn, py::handle zeta) {
              if (drive.channels() != shaper.channels())
@@ -303,13 +309,13 @@ void bind_streams(py::module_& m) {
                const auto kind = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
                g = value_or_raise(PlantStreamMulti::make(make_plant(kind, mode_from(freq, wn, zeta)), shaper.taps().dt,
                                                          shaper.channels()));
-             } else if (!freq.is_none() || !wn.is_none()) {
-               throw py::type_error("freq, wn: the plant's mode, given without plant=");
+             } else if (!freq.is_none() || !wn.is_none() || !zeta.is_none()) {
+               throw py::type_error("freq, wn, zeta: the plant's mode, given without plant=");
              }
              return value_or_raise(PipelineMulti::make(shaper, drive, std::move(g)));
            }),
            "shaper"_a, "drive"_a, py::kw_only(), "plant"_a = py::none(), "freq"_a = py::none(), "wn"_a = py::none(),
-           "zeta"_a = 0.0)
+           "zeta"_a = py::none())
       .def("process", [](PipelineMulti& p, py::handle u, py::handle out) { return process_multi(p, u, out); }, "u"_a,
            "out"_a = py::none())
       .def("reset", &PipelineMulti::reset)

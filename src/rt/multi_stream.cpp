@@ -191,11 +191,10 @@ void plant_rows(const PlantStream::Coefficients& k, double* x1, double* x2, cons
 // --- ShaperStreamMulti ---
 
 namespace {
-// The history of `channels` channels at the delay `max_delay`, or history_too_long.
-Status history_fits(std::size_t max_delay, std::size_t channels, double& bytes) noexcept {
+// Whether the history of `channels` channels at the delay `max_delay` fits max_history_bytes.
+bool history_fits(std::size_t max_delay, std::size_t channels) noexcept {
   const std::size_t rows = std::bit_ceil(max_delay + 1);
-  bytes = static_cast<double>(rows) * static_cast<double>(channels) * sizeof(double);
-  return rows > ShaperStream::max_history_bytes / sizeof(double) / channels ? Status::history_too_long : Status::ok;
+  return rows <= ShaperStream::max_history_bytes / sizeof(double) / channels;
 }
 template <class T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) noexcept {
@@ -215,8 +214,8 @@ Expected<ShaperStreamMulti> ShaperStreamMulti::make(const Shaper& shaper, double
   if (channels == 0) return {Status::bad_channels, 0.0};
   Expected<ShaperStream::Taps> taps = ShaperStream::realize(shaper, dt, placement);
   if (!taps) return {taps.status(), taps.got()};
-  double bytes = 0.0;
-  if (history_fits(max_delay_of(*taps), channels, bytes) != Status::ok) return {Status::history_too_long, bytes};
+  // refused with dt as its value, as ShaperStream refuses it (the argument that would make it fit)
+  if (!history_fits(max_delay_of(*taps), channels)) return {Status::history_too_long, dt};
   return ShaperStreamMulti(*std::move(taps), channels);
 }
 
@@ -231,8 +230,7 @@ Expected<ShaperStreamMulti> ShaperStreamMulti::make(std::span<const Shaper> shap
     max_delay = std::max(max_delay, max_delay_of(*taps));
     own.push_back(*std::move(taps));
   }
-  double bytes = 0.0;
-  if (history_fits(max_delay, shapers.size(), bytes) != Status::ok) return {Status::history_too_long, bytes};
+  if (!history_fits(max_delay, shapers.size())) return {Status::history_too_long, dt};
   if (std::all_of(own.begin(), own.end(), [&](const ShaperStream::Taps& t) { return same_sums(t, own.front()); }))
     return ShaperStreamMulti(std::move(own.front()), shapers.size());
   return ShaperStreamMulti(std::move(own));
@@ -324,7 +322,7 @@ Expected<ChainStreamMulti> ChainStreamMulti::make(const Chain& chain, double dt,
   if (!one) return {one.status(), one.got()};
   std::size_t states = 0;
   std::vector<Op> ops = ops_of(*one, states);
-  return ChainStreamMulti(std::move(ops), states, channels);
+  return ChainStreamMulti(std::move(ops), states, channels, dt);
 }
 
 namespace {
@@ -353,7 +351,7 @@ Expected<ChainStreamMulti> ChainStreamMulti::make(std::span<const Chain> chains,
     const std::vector<Op>& e = each.back();
     if (e.size() != ops.size() ||
         !std::equal(e.begin(), e.end(), ops.begin(), [](const Op& x, const Op& y) { return x.kind == y.kind; }))
-      return ChainStreamMulti(std::move(lanes));
+      return ChainStreamMulti(std::move(lanes), dt);
   }
   for (std::size_t j = 0; j < ops.size(); ++j) {
     Op& op = ops[j];
@@ -376,13 +374,14 @@ Expected<ChainStreamMulti> ChainStreamMulti::make(std::span<const Chain> chains,
         break;
     }
   }
-  return ChainStreamMulti(std::move(ops), states, ch);
+  return ChainStreamMulti(std::move(ops), states, ch, dt);
 }
 
-ChainStreamMulti::ChainStreamMulti(std::vector<Op> ops, std::size_t states, std::size_t channels)
-    : ops_(std::move(ops)), channels_(channels), state_(states * channels, 0.0) {}
+ChainStreamMulti::ChainStreamMulti(std::vector<Op> ops, std::size_t states, std::size_t channels, double dt)
+    : ops_(std::move(ops)), channels_(channels), state_(states * channels, 0.0), dt_(dt) {}
 
-ChainStreamMulti::ChainStreamMulti(std::vector<ChainStream> lanes) : channels_(lanes.size()), lanes_(std::move(lanes)) {}
+ChainStreamMulti::ChainStreamMulti(std::vector<ChainStream> lanes, double dt)
+    : channels_(lanes.size()), lanes_(std::move(lanes)), dt_(dt) {}
 
 void ChainStreamMulti::step(const double* in, double* out) noexcept { process(in, out, 1); }
 
@@ -417,11 +416,11 @@ Expected<PlantStreamMulti> PlantStreamMulti::make(const SecondOrderPlant& plant,
   if (channels == 0) return {Status::bad_channels, 0.0};
   const Expected<PlantStream::Coefficients> k = PlantStream::coefficients(plant, dt);
   if (!k) return {k.status(), k.got()};
-  return PlantStreamMulti(*k, channels);
+  return PlantStreamMulti(*k, channels, dt);
 }
 
-PlantStreamMulti::PlantStreamMulti(const PlantStream::Coefficients& k, std::size_t channels)
-    : k_(k), channels_(channels), x1_(channels, 0.0), x2_(channels, 0.0) {}
+PlantStreamMulti::PlantStreamMulti(const PlantStream::Coefficients& k, std::size_t channels, double dt)
+    : k_(k), channels_(channels), dt_(dt), x1_(channels, 0.0), x2_(channels, 0.0) {}
 
 void PlantStreamMulti::step(const double* in, double* out) noexcept { process(in, out, 1); }
 

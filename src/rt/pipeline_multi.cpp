@@ -93,6 +93,11 @@ Expected<PipelineMulti> PipelineMulti::make(ShaperStreamMulti shaper, ChainStrea
   const std::size_t ch = shaper.channels();
   if (drive.channels() != ch) return {Status::bad_channels, static_cast<double>(drive.channels())};
   if (plant && plant->channels() != ch) return {Status::bad_channels, static_cast<double>(plant->channels())};
+  // the same step, to the bit: a drive or plant made at another dt would limit rates and
+  // integrate at the wrong step
+  const double dt = shaper.taps().dt;
+  if (drive.dt() != dt) return {Status::bad_dt, drive.dt()};
+  if (plant && plant->dt() != dt) return {Status::bad_dt, plant->dt()};
   return PipelineMulti(std::move(shaper), std::move(drive), std::move(plant));
 }
 

@@ -81,6 +81,9 @@ CASES = [
     (lambda: posicast.ChainStream(0.01, deadzone=np.array([0.1])), ValueError, "deadzone: expected a width d or a pair"),
     (lambda: posicast.ChainStream(0.01, rate_limit=np.array([3.0])), TypeError, "rate_limit: expected a number, got an array of shape (1,)"),
     (lambda: posicast.ChainStream(0.01).step(10**400), ValueError, "x: too large for a double"),
+    (lambda: posicast.ShaperStreamMulti(ZV, 0.01, 2).process(None), TypeError, "u: expected an array of shape (samples, 2), got None"),
+    (lambda: posicast.ShaperStreamMulti(ZV, 0.01, 2).process([[1.0, 2.0], [1.0]]), TypeError, "u: expected an array of shape (samples, 2)"),
+    (lambda: posicast.ShaperStreamMulti(ZV, 0.01, 2).process([[1.0, 2.0], [1.0, math.inf]]), ValueError, "u[1, 1]: expected a finite number"),
     # one shaper, one drive per axis
     (lambda: posicast.ShaperStreamMulti(ZV, 0.01), TypeError, "channels: required with one Shaper"),
     (lambda: posicast.ShaperStreamMulti([ZV, 3], 0.01), TypeError, "shaper[1]: expected a Shaper, got int"),

@@ -215,3 +215,7 @@ def test_pipeline_multi_is_the_three_stages_and_scipy_per_axis():
         posicast.PipelineMulti(posicast.ShaperStreamMulti(zv, 1e-3, 16), posicast.ChainStreamMulti(1e-3, 8))
     with pytest.raises(TypeError, match="given without plant="):
         posicast.PipelineMulti(posicast.ShaperStreamMulti(zv, 1e-3, 16), posicast.ChainStreamMulti(1e-3, 16), freq=1.0)
+    with pytest.raises(TypeError, match="given without plant="):
+        posicast.PipelineMulti(posicast.ShaperStreamMulti(zv, 1e-3, 16), posicast.ChainStreamMulti(1e-3, 16), zeta=0.5)
+    with pytest.raises(ValueError, match="dt"):  # a drive made at another step
+        posicast.PipelineMulti(posicast.ShaperStreamMulti(zv, 1e-3, 16), posicast.ChainStreamMulti(1e-2, 16, rate_limit=3.0))

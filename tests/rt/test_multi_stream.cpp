@@ -220,6 +220,8 @@ TEST(MultiStreams, RefuseZeroChannelsAndWhatTheSingleStreamsRefuse) {
   EXPECT_TRUE(ShaperStreamMulti::make(one_far, 1.0 / (1 << 19)).ok());
   one_far[17] = far;
   EXPECT_EQ(ShaperStreamMulti::make(one_far, 1.0 / (1 << 19)).status(), Status::history_too_long);
+  EXPECT_EQ(ShaperStreamMulti::make(one_far, 1.0 / (1 << 19)).got(), 1.0 / (1 << 19));  // dt, as ShaperStream says it
+  EXPECT_EQ(ShaperStreamMulti::make(far, 1.0 / (1 << 19), 64).got(), 1.0 / (1 << 19));
 }
 
 TEST(MultiStreams, StepAndProcessDoNotAllocate) {
@@ -323,6 +325,16 @@ TEST(PipelineMulti, RefusesStreamsOfDifferentChannelCountsAndDoesNotAllocate) {
                                 PlantStreamMulti::make(SecondOrderPlant::crane_payload(m), 1e-3, 3).value())
                 .status(),
             Status::bad_channels);
+  // and streams made at another step
+  EXPECT_EQ(PipelineMulti::make(ShaperStreamMulti::make(zv_shaper(m), 1e-3, 4).value(),
+                                ChainStreamMulti::make(chains()[1], 2e-3, 4).value())
+                .status(),
+            Status::bad_dt);
+  const Expected<PipelineMulti> other_plant =
+      PipelineMulti::make(ShaperStreamMulti::make(zv_shaper(m), 1e-3, 4).value(), ChainStreamMulti::make(chains()[1], 1e-3, 4).value(),
+                          PlantStreamMulti::make(SecondOrderPlant::crane_payload(m), 1e-3 * (1 + 1e-15), 4).value());
+  EXPECT_EQ(other_plant.status(), Status::bad_dt);
+  EXPECT_EQ(other_plant.got(), 1e-3 * (1 + 1e-15));
   for (const Chain& drive : {chains()[1], chains()[4]}) {  // fused, staged
     PipelineMulti p = PipelineMulti::make(ShaperStreamMulti::make(zv_shaper(m), 1e-3, 64).value(),
                                           ChainStreamMulti::make(drive, 1e-3, 64).value(),

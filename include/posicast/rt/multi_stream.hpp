@@ -4,7 +4,9 @@
 // (sample k of channel c at in[k * N + c]), the work vectorized across channels. Channel c gives
 // the same bits as a single-channel ShaperStream, ChainStream (its step(u)) or PlantStream fed
 // channel c's samples alone: the same operations in the same order, lane by lane
-// (tests/rt/test_multi_stream.cpp).
+// (tests/rt/test_multi_stream.cpp). NaN aside: where the single stream gives a NaN so does the
+// multi stream, but when two NaNs (or +inf and -inf) meet in one sum, which NaN survives (its
+// sign and payload) follows the operand order the vectorized code happens to use.
 // Contract: dt in s, > 0; channels >= 1. Construction allocates (history, state, scratch);
 // step(), process() and reset() are noexcept and allocation-free, O(channels * taps) per
 // sample. One object per thread: no internal locking.
@@ -89,6 +91,7 @@ class ChainStreamMulti {
   void process(const double* in, double* out, std::size_t samples) noexcept;
   void reset() noexcept;
   std::size_t channels() const noexcept { return channels_; }
+  double dt() const noexcept { return dt_; }
   // Whether the channels run vectorized (one plan, shared or per-channel parameters) rather than
   // as one ChainStream each.
   bool vectorized() const noexcept { return lanes_.empty(); }
@@ -114,13 +117,14 @@ class ChainStreamMulti {
 
  private:
   friend class PipelineMulti;
-  ChainStreamMulti(std::vector<Op> ops, std::size_t states, std::size_t channels);
-  explicit ChainStreamMulti(std::vector<ChainStream> lanes);
+  ChainStreamMulti(std::vector<Op> ops, std::size_t states, std::size_t channels, double dt);
+  ChainStreamMulti(std::vector<ChainStream> lanes, double dt);
   static std::vector<Op> ops_of(const ChainStream& one, std::size_t& states);
   std::vector<Op> ops_;
   std::size_t channels_;
   std::vector<double> state_;       // one row of channels_ per stateful op
   std::vector<ChainStream> lanes_;  // chains of different stages: one stream per channel
+  double dt_;
 };
 
 class PlantStreamMulti {
@@ -131,12 +135,14 @@ class PlantStreamMulti {
   void process(const double* in, double* out, std::size_t samples) noexcept;
   void reset() noexcept;
   std::size_t channels() const noexcept { return channels_; }
+  double dt() const noexcept { return dt_; }
 
  private:
   friend class PipelineMulti;
-  PlantStreamMulti(const PlantStream::Coefficients& k, std::size_t channels);
+  PlantStreamMulti(const PlantStream::Coefficients& k, std::size_t channels, double dt);
   PlantStream::Coefficients k_;
   std::size_t channels_;
+  double dt_;
   std::vector<double> x1_, x2_;
 };
 

@@ -4,7 +4,8 @@
 // before the next, so the shaper's memory traffic and the drive's and the plant's arithmetic
 // overlap instead of following one another in passes over the buffer.
 // Channel c gives the same bits as the three streams in sequence (and so as the single-channel
-// ShaperStream -> ChainStream -> PlantStream): the same operations per element, in the same order.
+// ShaperStream -> ChainStream -> PlantStream): the same operations per element, in the same order
+// (a NaN's sign and payload aside, as rt/multi_stream.hpp says).
 // Fused when the shaper's taps are shared with 2 to 4 delayed taps (a ZV, a ZVD, most
 // two-impulse-per-edge shapers split on the grid) and the drive is shared and at most a static
 // map then a rate limiter (the paper's drives); otherwise the stages run in turn over tiles of
@@ -20,8 +21,9 @@ namespace posicast {
 
 class PipelineMulti {
  public:
-  // The streams must have the same number of channels (Status::bad_channels otherwise); without
-  // a plant, out is the drive's output.
+  // The streams must have the same number of channels (Status::bad_channels otherwise, the
+  // other's count as the value) and the same dt (Status::bad_dt, the other's dt); without a
+  // plant, out is the drive's output.
   static Expected<PipelineMulti> make(ShaperStreamMulti shaper, ChainStreamMulti drive,
                                       std::optional<PlantStreamMulti> plant = std::nullopt);
   // `samples` rows of every channel, interleaved [sample][channel]; in and out may be the same.
