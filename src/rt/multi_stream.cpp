@@ -24,10 +24,7 @@ namespace {
     for (std::size_t c = 0; c < ch; ++c) out[c] = lead * in[c] + g[0] * rows[0][c];
     return;
   }
-  if (n == 2) {  // a ZV: no partial sums through memory
-    for (std::size_t c = 0; c < ch; ++c) out[c] = lead * in[c] + (g[0] * rows[0][c] + g[1] * rows[1][c]);
-    return;
-  }
+  // (n == 2, a ZV, is shaper_rows' own pass.)
   for (std::size_t c = 0; c < ch; ++c) even[c] = g[0] * rows[0][c];
   for (std::size_t c = 0; c < ch; ++c) odd[c] = g[1] * rows[1][c];
   for (std::size_t i = 2; i < n; ++i) {
@@ -135,7 +132,7 @@ POSICAST_MULTI_CLONES
 void apply(const ChainStreamMulti::Op& op, double* v, double* y, std::size_t ch, std::size_t rows) noexcept {
   using Kind = ChainStreamMulti::Op::Kind;
   const std::size_t n = ch * rows;
-  const bool own = !op.widths.empty() || !op.odds.z.empty() || !op.pos.z.empty();
+  const bool own = !op.shared();
   const double* w = op.widths.empty() ? nullptr : op.widths.data();
   switch (op.kind) {
     case Kind::odd_map:
@@ -160,16 +157,12 @@ void apply(const ChainStreamMulti::Op& op, double* v, double* y, std::size_t ch,
     case Kind::play:
       return w ? held(v, y, ch, rows, [w](std::size_t c) { return w[c]; }, play_to)
                : held(v, y, ch, rows, [&op](std::size_t) { return op.width; }, play_to);
+    case Kind::map_slew: {  // odd_map then slew in one pass: per element the operations of the two
+      const OddMap map = op.odd;
+      const double width = op.width;
+      return held(v, y, ch, rows, [width](std::size_t) { return width; }, slew_to, [map](double x) { return map(x); });
+    }
   }
-}
-
-// An odd map then a rate limiter, both with shared parameters (the paper's drive: the fused
-// inverse dead-zone and dead-zone, then the limiter), in one pass: apply() of the two in turn,
-// the same operations per element.
-POSICAST_MULTI_CLONES
-void apply_map_slew(const OddMap map, double width, double* v, double* y, std::size_t ch, std::size_t rows) noexcept {
-  held(v, y, ch, rows, [width](std::size_t) { return width; },
-       slew_to, [map](double x) { return map(x); });
 }
 
 POSICAST_MULTI_CLONES
@@ -196,16 +189,12 @@ bool history_fits(std::size_t max_delay, std::size_t channels) noexcept {
   const std::size_t rows = std::bit_ceil(max_delay + 1);
   return rows <= ShaperStream::max_history_bytes / sizeof(double) / channels;
 }
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) noexcept {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](T x, T y) {
-           return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y);
-         });
-}
+bool same_bits(double a, double b) noexcept { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 // The same sums, sample for sample: step() reads only lead, sum_delay and sum_gain.
 bool same_sums(const ShaperStream::Taps& a, const ShaperStream::Taps& b) noexcept {
-  return std::bit_cast<std::uint64_t>(a.lead) == std::bit_cast<std::uint64_t>(b.lead) && same_bits(a.sum_delay, b.sum_delay) &&
-         same_bits(a.sum_gain, b.sum_gain);
+  return same_bits(a.lead, b.lead) && a.sum_delay == b.sum_delay &&
+         std::equal(a.sum_gain.begin(), a.sum_gain.end(), b.sum_gain.begin(), b.sum_gain.end(),
+                    [](double x, double y) { return same_bits(x, y); });
 }
 }  // namespace
 
@@ -322,11 +311,27 @@ Expected<ChainStreamMulti> ChainStreamMulti::make(const Chain& chain, double dt,
   if (!one) return {one.status(), one.got()};
   std::size_t states = 0;
   std::vector<Op> ops = ops_of(*one, states);
+  fuse_map_slew(ops);
   return ChainStreamMulti(std::move(ops), states, channels, dt);
 }
 
+void ChainStreamMulti::fuse_map_slew(std::vector<Op>& ops) {
+  std::vector<Op> fused;
+  for (std::size_t j = 0; j < ops.size(); ++j) {
+    if (j + 1 < ops.size() && ops[j].kind == Op::Kind::odd_map && ops[j + 1].kind == Op::Kind::slew && ops[j].shared() &&
+        ops[j + 1].shared()) {
+      Op op = ops[++j];  // the limiter's width and state
+      op.kind = Op::Kind::map_slew;
+      op.odd = ops[j - 1].odd;
+      fused.push_back(std::move(op));
+    } else {
+      fused.push_back(std::move(ops[j]));
+    }
+  }
+  ops = std::move(fused);
+}
+
 namespace {
-bool same_bits(double a, double b) noexcept { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 bool same_map(const OddMap& a, const OddMap& b) noexcept { return same_bits(a.z, b.z) && same_bits(a.a, b.a) && same_bits(a.hi, b.hi); }
 }  // namespace
 
@@ -342,17 +347,16 @@ Expected<ChainStreamMulti> ChainStreamMulti::make(std::span<const Chain> chains,
   // One plan for all when every channel's has the same ops: each op's parameters shared where
   // every channel's are the same bits, else per channel.
   const std::size_t ch = chains.size();
-  std::size_t states = 0;
-  std::vector<Op> ops = ops_of(lanes.front(), states);
+  std::size_t states = 0;  // the same for every channel of the same ops
   std::vector<std::vector<Op>> each;
   for (const ChainStream& lane : lanes) {
-    std::size_t s = 0;
-    each.push_back(ops_of(lane, s));
+    each.push_back(ops_of(lane, states));
     const std::vector<Op>& e = each.back();
-    if (e.size() != ops.size() ||
-        !std::equal(e.begin(), e.end(), ops.begin(), [](const Op& x, const Op& y) { return x.kind == y.kind; }))
+    if (!std::equal(e.begin(), e.end(), each.front().begin(), each.front().end(),
+                    [](const Op& x, const Op& y) { return x.kind == y.kind; }))
       return ChainStreamMulti(std::move(lanes), dt);
   }
+  std::vector<Op> ops = each.front();
   for (std::size_t j = 0; j < ops.size(); ++j) {
     Op& op = ops[j];
     const auto all = [&](auto same) {
@@ -369,11 +373,13 @@ Expected<ChainStreamMulti> ChainStreamMulti::make(std::span<const Chain> chains,
         break;
       case Op::Kind::slew:
       case Op::Kind::play:
+      case Op::Kind::map_slew:  // (not made by ops_of)
         if (!all([&](const Op& o) { return same_bits(o.width, op.width); }))
           for (const std::vector<Op>& e : each) op.widths.push_back(e[j].width);
         break;
     }
   }
+  fuse_map_slew(ops);
   return ChainStreamMulti(std::move(ops), states, ch, dt);
 }
 
@@ -392,17 +398,7 @@ void ChainStreamMulti::process(const double* in, double* out, std::size_t sample
     return;
   }
   if (in != out) std::copy(in, in + samples * channels_, out);
-  const auto shared = [](const Op& op) { return op.odds.z.empty() && op.pos.z.empty() && op.widths.empty(); };
-  for (std::size_t j = 0; j < ops_.size(); ++j) {
-    const Op& op = ops_[j];
-    if (j + 1 < ops_.size() && op.kind == Op::Kind::odd_map && ops_[j + 1].kind == Op::Kind::slew && shared(op) &&
-        shared(ops_[j + 1])) {
-      const Op& slew = ops_[++j];
-      apply_map_slew(op.odd, slew.width, out, state_.data() + slew.state * channels_, channels_, samples);
-      continue;
-    }
-    apply(op, out, state_.data() + op.state * channels_, channels_, samples);
-  }
+  for (const Op& op : ops_) apply(op, out, state_.data() + op.state * channels_, channels_, samples);
 }
 
 void ChainStreamMulti::reset() noexcept {

@@ -105,20 +105,17 @@ PipelineMulti::PipelineMulti(ShaperStreamMulti shaper, ChainStreamMulti drive, s
     : shaper_(std::move(shaper)), drive_(std::move(drive)), plant_(std::move(plant)) {
   using Kind = ChainStreamMulti::Op::Kind;
   const std::vector<ChainStreamMulti::Op>& ops = drive_.ops_;
-  const auto shared = [](const ChainStreamMulti::Op& op) {
-    return op.odds.z.empty() && op.pos.z.empty() && op.widths.empty();
-  };
   const std::size_t n = shaper_.taps_.sum_delay.size();
-  bool ok = shaper_.own_.empty() && n >= 2 && n <= 4 && drive_.vectorized() && ops.size() <= 2 &&
-            std::all_of(ops.begin(), ops.end(), shared);
-  std::size_t j = 0;
-  if (ok && j < ops.size() && ops[j].kind == Kind::odd_map) map_ = ops[j++].odd;
-  if (ok && j < ops.size() && ops[j].kind == Kind::slew) {
+  // The drives the kernels know: nothing, a shared map, a shared limiter, or both (map_slew).
+  fused_ = shaper_.own_.empty() && n >= 2 && n <= 4 && drive_.vectorized() && ops.size() <= 1 &&
+           (ops.empty() || (ops[0].shared() && ops[0].kind != Kind::sign_map && ops[0].kind != Kind::play));
+  if (!fused_ || ops.empty()) return;
+  if (ops[0].kind != Kind::slew) map_ = ops[0].odd;  // odd_map or map_slew
+  if (ops[0].kind != Kind::odd_map) {                // slew or map_slew
     has_slew_ = true;
-    width_ = ops[j].width;
-    slew_state_ = ops[j++].state;
+    width_ = ops[0].width;
+    slew_state_ = ops[0].state;
   }
-  fused_ = ok && j == ops.size();
 }
 
 void PipelineMulti::process(const double* in, double* out, std::size_t samples) noexcept {

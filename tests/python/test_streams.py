@@ -206,9 +206,10 @@ def test_pipeline_multi_is_the_three_stages_and_scipy_per_axis():
     for axis in range(16):  # the simulated payload of each axis = posicast.simulate's, an independent path
         sim = posicast.simulate(u[:, axis], 1e-3, freq=0.8, zeta=0.05, shaper=zv, tail=0.0, **drive)
         # simulate records every block's output (ChainStream::step(u, stage_out), the blocks one by one): the fused
-        # maps agree with it to a few ulps (docs/performance.md), not to the bit
-        np.testing.assert_allclose(sim["rate_limit"][: len(u)], staged[:, axis], rtol=0, atol=1e-14)
-        np.testing.assert_allclose(y[:, axis], sim["plant"][: len(u)], rtol=0, atol=1e-12)
+        # maps agree with it to the 4e-15 max(1, |u|) of docs/performance.md (measured 5.6e-17), not to the bit;
+        # the plant carries that through its resonance peak, 1/(2 zeta) = 10 (measured 1.9e-16)
+        np.testing.assert_allclose(sim["rate_limit"][: len(u)], staged[:, axis], rtol=0, atol=4e-15)
+        np.testing.assert_allclose(y[:, axis], sim["plant"][: len(u)], rtol=0, atol=4e-14)
     without = posicast.PipelineMulti(posicast.ShaperStreamMulti(zv, 1e-3, 16), posicast.ChainStreamMulti(1e-3, 16, **drive))
     assert np.array_equal(without.process(u), staged)
     with pytest.raises(ValueError, match="drive: 8 channels, the shaper 16"):

@@ -105,14 +105,17 @@ class ChainStreamMulti {
   // One stage of ChainStream's plan, applied across channels: its parameters shared (odd, sign,
   // width) or per channel (the vectors, channels() long, else empty).
   struct Op {
-    enum class Kind : unsigned char { odd_map, sign_map, slew, play };
+    // map_slew: an odd map then a rate limiter, both shared (the paper's drive), fused into one
+    // pass when the plan is made.
+    enum class Kind : unsigned char { odd_map, sign_map, slew, play, map_slew };
     Kind kind = Kind::odd_map;
     OddMap odd;
     SignMap sign;
-    double width = 0.0;     // slew: rate * dt; play: the backlash b
-    std::size_t state = 0;  // slew, play: the row of state_ holding each channel's output
+    double width = 0.0;     // slew, map_slew: rate * dt; play: the backlash b
+    std::size_t state = 0;  // slew, play, map_slew: the row of state_ holding each channel's output
     OddMaps odds, pos, neg;       // per channel: odd_map's maps; sign_map's two sides
     std::vector<double> widths;   // per channel: slew's or play's width
+    bool shared() const noexcept { return odds.z.empty() && pos.z.empty() && widths.empty(); }
   };
 
  private:
@@ -120,6 +123,7 @@ class ChainStreamMulti {
   ChainStreamMulti(std::vector<Op> ops, std::size_t states, std::size_t channels, double dt);
   ChainStreamMulti(std::vector<ChainStream> lanes, double dt);
   static std::vector<Op> ops_of(const ChainStream& one, std::size_t& states);
+  static void fuse_map_slew(std::vector<Op>& ops);  // each shared odd_map + slew into one map_slew
   std::vector<Op> ops_;
   std::size_t channels_;
   std::vector<double> state_;       // one row of channels_ per stateful op
