@@ -227,6 +227,22 @@ void bm_ShaperStreamMulti(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
 }
 
+// The same 64 channels, each with its own ZV (modes 0.4 to 0.6 Hz: 64 different tap sets).
+void bm_ShaperStreamMultiPerAxis(benchmark::State& state) {
+  const auto& u = interleaved_command();
+  std::vector<Shaper> zvs;
+  for (std::size_t c = 0; c < kChannels; ++c)
+    zvs.push_back(zv_shaper(Mode::from_hz(0.4 + 0.2 * static_cast<double>(c) / (kChannels - 1), 0.05)));
+  std::vector<double> y(u.size());
+  for (auto _ : state) {
+    ShaperStreamMulti s = ShaperStreamMulti::make(zvs, kDt).value();
+    s.process(u.data(), y.data(), u.size() / kChannels);
+    benchmark::DoNotOptimize(y.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
+}
+
 // shaper -> inverse dead-zone -> dead-zone -> rate limiter -> plant on 64 axes, through
 // PipelineMulti: each sample row through all three stages at once (fused); the latency below is
 // of the per-sample step(). ChainStreamMultiStaged: the three streams one after the other.
@@ -375,6 +391,7 @@ BENCHMARK(bm_RValue)->Name("RValue")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ChainStream)->Name("ChainStream")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_Fig9Sweep)->Name("Fig9Sweep")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ShaperStreamMulti)->Name("ShaperStreamMulti")->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_ShaperStreamMultiPerAxis)->Name("ShaperStreamMultiPerAxis")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ChainStreamMulti)->Name("ChainStreamMulti")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ChainStreamMultiStaged)->Name("ChainStreamMultiStaged")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_PlainChainLoop)->Name("PlainChainLoop")->Unit(benchmark::kMillisecond);

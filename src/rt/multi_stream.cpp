@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 
 #include "multi_clones.hpp"
@@ -35,61 +36,17 @@ namespace {
   for (std::size_t c = 0; c < ch; ++c) out[c] = lead * in[c] + (even[c] + odd[c]);
 }
 
-// shaper_sample with each channel's own taps (tap i of channel c at [i * ch + c], n[c] of them):
-// lane c sums its taps as detail::delayed_sum does (the first alone; from 2 on, even and odd
-// positions in order, then even + odd); a padded tap is computed and dropped, never added.
-[[gnu::always_inline]] inline void shaper_sample_own(const double* now, double* out, std::size_t ch, const double* lead,
-                                                     const std::size_t* n, const std::size_t* d, const double* g,
-                                                     std::size_t max_n, const double* history, std::size_t head,
-                                                     std::size_t mask, double* even, double* odd) noexcept {
-  const auto tap = [&](std::size_t i, std::size_t c) {
-    return g[i * ch + c] * history[((head - d[i * ch + c]) & mask) * ch + c];
-  };
-  // Each tap read unconditionally (a padded one reads a valid row), then kept or not: no branch.
-  for (std::size_t c = 0; c < ch; ++c) {
-    const double t = tap(0, c);
-    even[c] = n[c] > 0 ? t : 0.0;
-  }
-  for (std::size_t c = 0; c < ch; ++c) {
-    const double t = tap(1, c);
-    odd[c] = n[c] > 1 ? t : 0.0;
-  }
-  for (std::size_t i = 2; i < max_n; ++i) {
-    double* acc = i % 2 == 0 ? even : odd;
-    for (std::size_t c = 0; c < ch; ++c) {
-      const double sum = acc[c] + tap(i, c);
-      acc[c] = i < n[c] ? sum : acc[c];
-    }
-  }
-  for (std::size_t c = 0; c < ch; ++c) {
-    const double both = even[c] + odd[c];
-    out[c] = lead[c] * now[c] + (n[c] > 1 ? both : even[c]);
-  }
-}
-
 // The shaper over `samples` rows of every channel, in one call (one dispatch to the clone, not
-// one per sample): each row of in stored into the history row at head, then summed (shared
-// taps: d, g, n; each channel's: own != nullptr), head advanced. For a ZV (two shared taps) the
-// row is stored as it is read, in the same pass as the sum.
-struct OwnTaps {
-  const double* lead;
-  const std::size_t* n;
-  const std::size_t* d;
-  const double* g;
-  std::size_t max_n;
-};
+// one per sample): each row of in stored into the history row at head, then summed with the
+// shared taps d, g, n, head advanced. For a ZV (two taps) the row is stored as it is read, in
+// the same pass as the sum.
 POSICAST_MULTI_CLONES
 void shaper_rows(const double* in, double* out, std::size_t ch, std::size_t samples, double* history, std::size_t& head,
-                 std::size_t mask, double lead, const std::size_t* d, const double* g, std::size_t n, const OwnTaps* own,
-                 const double** rows, double* even, double* odd) noexcept {
+                 std::size_t mask, double lead, const std::size_t* d, const double* g, std::size_t n, const double** rows,
+                 double* even, double* odd) noexcept {
   std::size_t h = head;
   for (std::size_t k = 0; k < samples; ++k, in += ch, out += ch, h = (h + 1) & mask) {
     double* __restrict now = history + h * ch;  // never in, out or a delayed row (delays are in [1, mask])
-    if (own != nullptr) {
-      std::copy(in, in + ch, now);
-      shaper_sample_own(now, out, ch, own->lead, own->n, own->d, own->g, own->max_n, history, h, mask, even, odd);
-      continue;
-    }
     for (std::size_t i = 0; i < n; ++i) rows[i] = history + ((h - d[i]) & mask) * ch;
     if (n == 2) {
       const double* __restrict r0 = rows[0];
@@ -236,35 +193,58 @@ ShaperStreamMulti::ShaperStreamMulti(ShaperStream::Taps taps, std::size_t channe
 
 ShaperStreamMulti::ShaperStreamMulti(std::vector<ShaperStream::Taps> own)
     : own_(std::move(own)), channels_(own_.size()), max_delay_(0) {
-  std::size_t max_n = 0;
-  for (const ShaperStream::Taps& t : own_) {
-    max_delay_ = std::max(max_delay_, max_delay_of(t));
-    max_n = std::max(max_n, t.sum_delay.size());
-  }
+  for (const ShaperStream::Taps& t : own_) max_delay_ = std::max(max_delay_, max_delay_of(t));
   rows_ = std::bit_ceil(max_delay_ + 1);
-  history_.assign(rows_ * channels_, 0.0);
-  scratch_.assign(2 * channels_, 0.0);
-  own_delay_.assign(std::max<std::size_t>(max_n, 2) * channels_, 1);
-  own_gain_.assign(own_delay_.size(), 0.0);
-  for (std::size_t c = 0; c < channels_; ++c) {
-    const ShaperStream::Taps& t = own_[c];
-    own_lead_.push_back(t.lead);
-    own_n_.push_back(t.sum_delay.size());
-    for (std::size_t i = 0; i < t.sum_delay.size(); ++i) {
-      own_delay_[i * channels_ + c] = t.sum_delay[i];
-      own_gain_[i * channels_ + c] = t.sum_gain[i];
-    }
-  }
+  history_.assign(2 * rows_ * channels_, 0.0);
 }
 
 void ShaperStreamMulti::step(const double* in, double* out) noexcept { process(in, out, 1); }
 
 void ShaperStreamMulti::process(const double* in, double* out, std::size_t samples) noexcept {
-  const OwnTaps own{own_lead_.data(), own_n_.data(), own_delay_.data(), own_gain_.data(),
-                    own_.empty() ? 0 : own_delay_.size() / channels_};
-  shaper_rows(in, out, channels_, samples, history_.data(), head_, rows_ - 1, taps_.lead, taps_.sum_delay.data(),
-              taps_.sum_gain.data(), taps_.sum_delay.size(), own_.empty() ? nullptr : &own, row_.data(),
-              scratch_.data(), scratch_.data() + channels_);
+  if (own_.empty()) {
+    shaper_rows(in, out, channels_, samples, history_.data(), head_, rows_ - 1, taps_.lead, taps_.sum_delay.data(),
+                taps_.sum_gain.data(), taps_.sum_delay.size(), row_.data(), scratch_.data(),
+                scratch_.data() + channels_);
+    return;
+  }
+  // Each channel with its own taps runs as ShaperStream::step does, channel by channel over a
+  // tile of rows (its own mirrored history of 2 rows_ at c * 2 rows_, detail::delayed_sum: the
+  // same sums, so the same bits). Gathering each channel's taps across a row instead took 1.7x
+  // as long (GCC's AVX2 clones make no gathers: that loop stays scalar, an index per tap).
+  constexpr std::size_t tile = 32;  // rows; 64 ZVs: 16, 64, 128 rows 20-30 % slower (the strided tile leaves L1)
+  const std::size_t ch = channels_, mask = rows_ - 1;
+  for (std::size_t k0 = 0; k0 < samples; k0 += tile) {
+    const std::size_t rows = std::min(tile, samples - k0);
+    for (std::size_t c = 0; c < ch; ++c) {
+      const ShaperStream::Taps& t = own_[c];
+      const std::size_t* d = t.sum_delay.data();
+      const double* g = t.sum_gain.data();
+      const std::size_t n = t.sum_delay.size();
+      const double lead = t.lead;
+      double* hist = history_.data() + 2 * rows_ * c;
+      const auto column = [&](auto taps) {  // taps: n, as a constant for the unrolled counts
+        std::size_t h = head_;
+        for (std::size_t k = k0 * ch + c, end = (k0 + rows) * ch; k < end; k += ch, h = (h + 1) & mask) {
+          const double u = in[k];
+          hist[h] = u;
+          hist[h + rows_] = u;
+          out[k] = lead * u + detail::delayed_sum(hist + h + rows_, d, g, taps);
+        }
+      };
+      using C = std::integral_constant<std::size_t, 0>;
+      switch (n) {  // the counts ShaperStream::step unrolls (detail::kUnrolledTaps)
+        case 0: column(C{}); break;
+        case 1: column(std::integral_constant<std::size_t, 1>{}); break;
+        case 2: column(std::integral_constant<std::size_t, 2>{}); break;
+        case 3: column(std::integral_constant<std::size_t, 3>{}); break;
+        case 4: column(std::integral_constant<std::size_t, 4>{}); break;
+        case 5: column(std::integral_constant<std::size_t, 5>{}); break;
+        case 6: column(std::integral_constant<std::size_t, 6>{}); break;
+        default: column(n);
+      }
+    }
+    head_ = (head_ + rows) & mask;
+  }
 }
 
 void ShaperStreamMulti::reset() noexcept {
@@ -359,8 +339,8 @@ Expected<ChainStreamMulti> ChainStreamMulti::make(std::span<const Chain> chains,
   std::vector<Op> ops = each.front();
   for (std::size_t j = 0; j < ops.size(); ++j) {
     Op& op = ops[j];
-    const auto all = [&](auto same) {
-      return std::all_of(each.begin(), each.end(), [&](const std::vector<Op>& e) { return same(e[j]); });
+    const auto all = [&](auto holds) {
+      return std::all_of(each.begin(), each.end(), [&](const std::vector<Op>& e) { return holds(e[j]); });
     };
     switch (op.kind) {
       case Op::Kind::odd_map:

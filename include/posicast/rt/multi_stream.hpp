@@ -34,8 +34,8 @@ class ShaperStreamMulti {
       : ShaperStreamMulti(make(shaper, dt, channels, placement).value()) {}
 #endif
   // One shaper per channel (channels() = shapers.size()): channel c is ShaperStream(shapers[c],
-  // dt, placement). The taps are gathered per channel (the shared path above loads whole rows);
-  // shapers that all realize to the same taps take the shared path. Status::bad_channels for
+  // dt, placement), run as that stream runs, channel by channel over tiles of 64 rows (the shared
+  // path above loads whole rows); shapers that all realize to the same taps take the shared path. Status::bad_channels for
   // none, else as ShaperStream::make for the first that fails (history_too_long counting every
   // channel's history at the longest delay).
   static Expected<ShaperStreamMulti> make(std::span<const Shaper> shapers, double dt,
@@ -62,14 +62,11 @@ class ShaperStreamMulti {
   std::size_t channels_;
   std::size_t max_delay_;
   std::size_t rows_;             // a power of two above the longest delay
-  std::vector<double> history_;  // rows_ x channels_: the last rows_ samples of every channel
-  std::vector<double> scratch_;  // 2 x channels_: the even and odd partial sums
+  // Shared taps: rows_ x channels_, the last rows_ samples of every channel. Each channel's own:
+  // channel c's mirrored history at [2 rows_ c, 2 rows_ (c + 1)), as ShaperStream keeps it.
+  std::vector<double> history_;
+  std::vector<double> scratch_;  // 2 x channels_: the even and odd partial sums (shared taps)
   std::vector<const double*> row_;  // per tap, the history row it reads this sample (shared taps)
-  // Each channel's taps, tap-major (tap i of channel c at [i * channels_ + c]), padded to the
-  // longest with gain 0 at delay 1 (never summed: own_n_ says how many are real).
-  std::vector<std::size_t> own_delay_;
-  std::vector<double> own_gain_, own_lead_;
-  std::vector<std::size_t> own_n_;
   std::size_t head_ = 0;
 };
 
