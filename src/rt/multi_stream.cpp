@@ -123,18 +123,11 @@ void apply(const ChainStreamMulti::Op& op, double* v, double* y, std::size_t ch,
 }
 
 POSICAST_MULTI_CLONES
-void plant_rows(const PlantStream::Coefficients& k, double* x1, double* x2, const double* in, double* out,
+void plant_rows(const PlantStream::Recurrence& recurrence, double* z1, double* z2, const double* in, double* out,
                 std::size_t ch, std::size_t rows) noexcept {
+  const PlantStream::Recurrence k = recurrence;  // a local: the state stores cannot touch it
   for (std::size_t r = 0; r < rows; ++r, in += ch, out += ch)
-    for (std::size_t c = 0; c < ch; ++c) {  // PlantStream::step, lane by lane
-      const double u = in[c];
-      const double y = k.c[0] * x1[c] + k.c[1] * x2[c];
-      const double a = (x1[c] + k.d[0][0] * x1[c]) + (k.d[0][1] * x2[c] + k.gamma[0] * u);
-      const double b = (x2[c] + k.d[1][1] * x2[c]) + (k.d[1][0] * x1[c] + k.gamma[1] * u);
-      x1[c] = a;
-      x2[c] = b;
-      out[c] = y;
-    }
+    for (std::size_t c = 0; c < ch; ++c) out[c] = k.advance(z1[c], z2[c], in[c]);  // PlantStream::step, lane by lane
 }
 }  // namespace
 
@@ -390,23 +383,23 @@ void ChainStreamMulti::reset() noexcept {
 
 Expected<PlantStreamMulti> PlantStreamMulti::make(const SecondOrderPlant& plant, double dt, std::size_t channels) {
   if (channels == 0) return {Status::bad_channels, 0.0};
-  const Expected<PlantStream::Coefficients> k = PlantStream::coefficients(plant, dt);
+  const Expected<PlantStream::Recurrence> k = PlantStream::recurrence(plant, dt);
   if (!k) return {k.status(), k.got()};
   return PlantStreamMulti(*k, channels, dt);
 }
 
-PlantStreamMulti::PlantStreamMulti(const PlantStream::Coefficients& k, std::size_t channels, double dt)
-    : k_(k), channels_(channels), dt_(dt), x1_(channels, 0.0), x2_(channels, 0.0) {}
+PlantStreamMulti::PlantStreamMulti(const PlantStream::Recurrence& k, std::size_t channels, double dt)
+    : k_(k), channels_(channels), dt_(dt), z1_(channels, 0.0), z2_(channels, 0.0) {}
 
 void PlantStreamMulti::step(const double* in, double* out) noexcept { process(in, out, 1); }
 
 void PlantStreamMulti::process(const double* in, double* out, std::size_t samples) noexcept {
-  plant_rows(k_, x1_.data(), x2_.data(), in, out, channels_, samples);
+  plant_rows(k_, z1_.data(), z2_.data(), in, out, channels_, samples);
 }
 
 void PlantStreamMulti::reset() noexcept {
-  std::fill(x1_.begin(), x1_.end(), 0.0);
-  std::fill(x2_.begin(), x2_.end(), 0.0);
+  std::fill(z1_.begin(), z1_.end(), 0.0);
+  std::fill(z2_.begin(), z2_.end(), 0.0);
 }
 
 }  // namespace posicast

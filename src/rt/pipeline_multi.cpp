@@ -15,9 +15,9 @@ struct Fused {
   OddMap map;
   double width;
   double* y;  // the limiter's state, a row of channels
-  PlantStream::Coefficients k;
-  double* x1;
-  double* x2;
+  PlantStream::Recurrence k;
+  double* z1;
+  double* z2;
 };
 
 // One row: ShaperStreamMulti's shared taps (N delayed), the map, the limiter (Slew) and the plant
@@ -29,11 +29,9 @@ template <std::size_t N, bool Slew, bool Plant>
 [[gnu::always_inline]] inline void fused_row(const double* in, double* out, std::size_t ch, double* __restrict now,
                                              const double* __restrict r0, const double* __restrict r1,
                                              const double* __restrict r2, const double* __restrict r3,
-                                             double* __restrict y, double* __restrict x1, double* __restrict x2,
+                                             double* __restrict y, double* __restrict z1, double* __restrict z2,
                                              const double* g, double lead, const OddMap map, double width,
-                                             const PlantStream::Coefficients& k) noexcept {
-  const double c0 = k.c[0], c1 = k.c[1], d00 = k.d[0][0], d01 = k.d[0][1], d10 = k.d[1][0], d11 = k.d[1][1],
-               g0 = k.gamma[0], g1 = k.gamma[1];
+                                             const PlantStream::Recurrence k) noexcept {
   const double t0 = g[0], t1 = g[1], t2 = N > 2 ? g[2] : 0.0, t3 = N > 3 ? g[3] : 0.0;
   for (std::size_t c = 0; c < ch; ++c) {
     const double x = in[c];
@@ -52,14 +50,7 @@ template <std::size_t N, bool Slew, bool Plant>
       y[c] = v == v ? moved : y[c];
       v = y[c];
     }
-    if constexpr (Plant) {
-      const double yo = c0 * x1[c] + c1 * x2[c];
-      const double a = (x1[c] + d00 * x1[c]) + (d01 * x2[c] + g0 * v);
-      const double b = (x2[c] + d11 * x2[c]) + (d10 * x1[c] + g1 * v);
-      x1[c] = a;
-      x2[c] = b;
-      v = yo;
-    }
+    if constexpr (Plant) v = k.advance(z1[c], z2[c], v);
     out[c] = v;
   }
 }
@@ -73,7 +64,7 @@ POSICAST_MULTI_CLONES void fused_rows(const double* in, double* out, std::size_t
     const auto row = [&](std::size_t i) { return history + ((h - f.d[i < N ? i : 0]) & mask) * ch; };
     // The row at head is never in, out or a delayed row (delays are in [1, mask]); r2 and r3 are
     // read only for N > 2 and N > 3.
-    fused_row<N, Slew, Plant>(in, out, ch, history + h * ch, row(0), row(1), row(2), row(3), f.y, f.x1, f.x2, f.g,
+    fused_row<N, Slew, Plant>(in, out, ch, history + h * ch, row(0), row(1), row(2), row(3), f.y, f.z1, f.z2, f.g,
                               f.lead, f.map, f.width, f.k);
   }
   head = h;
@@ -131,10 +122,10 @@ void PipelineMulti::process(const double* in, double* out, std::size_t samples) 
     return;
   }
   const ShaperStream::Taps& t = shaper_.taps_;
-  const PlantStream::Coefficients k = plant_ ? plant_->k_ : PlantStream::Coefficients{};
+  const PlantStream::Recurrence k = plant_ ? plant_->k_ : PlantStream::Recurrence{};
   const Fused f{t.lead, t.sum_delay.data(), t.sum_gain.data(), map_, width_,
                 drive_.state_.data() + slew_state_ * ch, k,
-                plant_ ? plant_->x1_.data() : nullptr, plant_ ? plant_->x2_.data() : nullptr};
+                plant_ ? plant_->z1_.data() : nullptr, plant_ ? plant_->z2_.data() : nullptr};
   const std::size_t n = t.sum_delay.size();
   const Kernel run = n == 2 ? kernel_for<2>(has_slew_, plant_.has_value())
                      : n == 3 ? kernel_for<3>(has_slew_, plant_.has_value())

@@ -1,5 +1,6 @@
 #include "posicast/rt/plant.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -9,6 +10,7 @@ namespace posicast {
 Expected<SecondOrderPlant> SecondOrderPlant::make(const Mode& mode, double b1, double b0) noexcept {
   if (!valid::finite(b1)) return {Status::bad_plant_numerator, b1};
   if (!valid::finite(b0)) return {Status::bad_plant_numerator, b0};
+  if (b1 == 0.0 && b0 == 0.0) return {Status::bad_plant_numerator, 0.0};  // no output: nothing to stream
   return SecondOrderPlant(Valid{}, mode, b1, b0);
 }
 
@@ -58,33 +60,77 @@ Residual SecondOrderPlant::residual(const PlantState& x, double u_final) const n
 double SecondOrderPlant::p_unit() const noexcept { return residual(PlantState{}, 1.0).amplitude; }
 
 Expected<PlantStream> PlantStream::make(const SecondOrderPlant& plant, double dt) noexcept {
-  const Expected<Coefficients> k = coefficients(plant, dt);
+  const Expected<Recurrence> k = recurrence(plant, dt);
   if (!k) return {k.status(), k.got()};
   return PlantStream(*k);
 }
 
-Expected<PlantStream::Coefficients> PlantStream::coefficients(const SecondOrderPlant& plant, double dt) noexcept {
-  if (!valid::positive(dt)) return {Status::bad_dt, dt};
-  // e^{A dt} - I = (e^{-sigma dt} cos(wd dt) - 1) I + e^{-sigma dt} sin(wd dt)/wd (A + sigma I),
-  // in long double and without cancellation: e cos - 1 = expm1(-sigma dt) cos - 2 sin^2(wd dt/2).
-  using ld = long double;
-  const Mode& m = plant.mode();
+namespace {
+using ld = long double;
+// e^{A dt} - I = (e^{-sigma dt} cos(wd dt) - 1) I + e^{-sigma dt} sin(wd dt)/wd (A + sigma I), in
+// long double and without cancellation: e cos - 1 = expm1(-sigma dt) cos - 2 sin^2(wd dt/2), and
+// det D = |e^{lambda dt} - 1|^2 = expm1(-sigma dt)^2 + 4 e^{-sigma dt} sin^2(wd dt/2).
+struct Exact {
+  ld d[2][2];
+  ld gamma[2];  // Gamma = A^{-1}(Phi - I) B
+  ld det;
+};
+Exact exact_zoh(const Mode& m, double dt) noexcept {
   const ld w2 = static_cast<ld>(m.wn()) * static_cast<ld>(m.wn());
   const ld sg = m.sigma();
   const ld th = static_cast<ld>(m.wd()) * static_cast<ld>(dt);
   const ld half = std::sin(th / 2);
-  const ld cm1 = std::expm1(-sg * static_cast<ld>(dt)) * std::cos(th) - 2 * half * half;
+  const ld em1 = std::expm1(-sg * static_cast<ld>(dt));
+  const ld cm1 = em1 * std::cos(th) - 2 * half * half;
   const ld s = std::exp(-sg * static_cast<ld>(dt)) * std::sin(th) / static_cast<ld>(m.wd());
+  Exact e{};
+  e.d[0][0] = cm1 + s * sg;
+  e.d[0][1] = s;
+  e.d[1][0] = -s * w2;
+  e.d[1][1] = cm1 - s * sg;
+  e.gamma[0] = -(cm1 + s * sg) / w2;
+  e.gamma[1] = s;
+  e.det = em1 * em1 + 4 * std::exp(-sg * static_cast<ld>(dt)) * half * half;
+  return e;
+}
+}  // namespace
+
+Expected<PlantStream::Coefficients> PlantStream::coefficients(const SecondOrderPlant& plant, double dt) noexcept {
+  if (!valid::positive(dt)) return {Status::bad_dt, dt};
+  const Exact e = exact_zoh(plant.mode(), dt);
   Coefficients k{};
-  k.d[0][0] = static_cast<double>(cm1 + s * sg);
-  k.d[0][1] = static_cast<double>(s);
-  k.d[1][0] = static_cast<double>(-s * w2);
-  k.d[1][1] = static_cast<double>(cm1 - s * sg);
-  k.gamma[0] = static_cast<double>(-(cm1 + s * sg) / w2);  // Gamma = A^{-1}(Phi - I) B
-  k.gamma[1] = static_cast<double>(s);
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) k.d[i][j] = static_cast<double>(e.d[i][j]);
+    k.gamma[i] = static_cast<double>(e.gamma[i]);
+  }
   k.c[0] = plant.output({1.0, 0.0});
   k.c[1] = plant.output({0.0, 1.0});
   return k;
+}
+
+Expected<PlantStream::Recurrence> PlantStream::recurrence(const SecondOrderPlant& plant, double dt) noexcept {
+  if (!valid::positive(dt)) return {Status::bad_dt, dt};
+  const Exact e = exact_zoh(plant.mode(), dt);
+  // c~ = c / 2^k with its larger entry in [1, 2): exact, and z stays in range for any numerator
+  // (SecondOrderPlant refuses c = 0).
+  const double c0 = plant.output({1.0, 0.0}), c1 = plant.output({0.0, 1.0});
+  const int k = std::ilogb(std::max(std::abs(c0), std::abs(c1)));
+  const ld a = std::scalbn(static_cast<ld>(c0), -k), b = std::scalbn(static_cast<ld>(c1), -k);
+  const ld q0 = a * e.d[0][0] + b * e.d[1][0], q1 = a * e.d[0][1] + b * e.d[1][1];  // c~ D
+  // T = [c~; c~ D] is invertible for an underdamped mode (c~ would have to be a real left
+  // eigenvector of A): det T = dt ((a - sigma b)^2 + wd^2 b^2) to first order in dt.
+  const ld det_t = a * q1 - b * q0;
+  Recurrence r{};
+  r.tr = static_cast<double>(e.d[0][0] + e.d[1][1]);
+  r.det = static_cast<double>(e.det);
+  r.g1 = static_cast<double>(a * e.gamma[0] + b * e.gamma[1]);
+  r.g2 = static_cast<double>(q0 * e.gamma[0] + q1 * e.gamma[1]);
+  r.out = std::scalbn(1.0, k);
+  r.to_x[0][0] = static_cast<double>(q1 / det_t);
+  r.to_x[0][1] = static_cast<double>(-b / det_t);
+  r.to_x[1][0] = static_cast<double>(-q0 / det_t);
+  r.to_x[1][1] = static_cast<double>(a / det_t);
+  return r;
 }
 
 }  // namespace posicast

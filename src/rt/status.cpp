@@ -26,7 +26,7 @@ const char* message(Status status) noexcept {
     case Status::bad_backlash_width: return "backlash half-width b must be a number in [0, 1e150]";
     case Status::bad_K: return "K must be a finite number > 0";
     case Status::bad_height: return "the step height H must be finite and not 0";
-    case Status::bad_plant_numerator: return "plant numerator b1, b0 must be finite numbers";
+    case Status::bad_plant_numerator: return "plant numerator b1, b0 must be finite numbers, not both zero";
     case Status::bad_period: return "the period T must be a finite number > 0";
     case Status::bad_order: return "the order n of a ZV-D^n shaper must be a whole number in [0, 32]";
     case Status::bad_vtol: return "the tolerable vibration vtol must be in (0, 1)";

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -83,6 +84,51 @@ TEST(Plant, StreamIsExactForHeldInput) {
   const auto exact = response(g, PiecewiseLinear::from_samples(t, u, Interp::hold), t);
   PlantStream s(g, dt);
   for (std::size_t k = 0; k < t.size(); ++k) ASSERT_NEAR(s.step(u[k]), exact[k], 1e-11) << k;
+}
+
+TEST(Plant, StreamIsTheTextbookDiscretizationForAnyNumeratorAndStep) {
+  // PlantStream runs (z1, z2) = (c~ x, c~ (Phi - I) x); the textbook x <- x + (Phi - I) x + Gamma u,
+  // y = c x, run here in long double from the same rounded coefficients, must give the same
+  // outputs, and state() the same x (to its conditioning: state() inverts z = T x), for numerators
+  // of any sign and scale (1e-200 and 1e200 included) and steps from 1e4 samples per period down
+  // to heavily damped plants sampled far below their frequency.
+  for (int i = 0; i < 120; ++i) {
+    const Mode m = test::random_mode(0.95);
+    double b1 = test::uniform(-3.0, 3.0), b0 = test::uniform(-3.0, 3.0);
+    if (i % 10 == 0) b1 = 0.0;
+    const double scale = i % 7 == 0 ? 1e-200 : i % 7 == 1 ? 1e200 : 1.0;
+    const SecondOrderPlant g = SecondOrderPlant::make(m, b1 * scale, b0 * scale).value();
+    const double dt = std::pow(10.0, test::uniform(-4.0, 0.0)) / m.wn();
+    const PlantStream::Coefficients k = PlantStream::coefficients(g, dt).value();
+    PlantStream s(g, dt);
+    long double x1 = 0, x2 = 0, peak = 0, u = 0;
+    double worst = 0.0;
+    for (int n = 0; n < 2000; ++n) {
+      if (n % 150 == 0) u = test::uniform(-1.0, 1.0);
+      const long double want = k.c[0] * x1 + k.c[1] * x2;
+      const double got = s.step(static_cast<double>(u));
+      peak = std::max(peak, std::abs(want));
+      worst = std::max(worst, static_cast<double>(std::abs(got - want)));
+      const long double n1 = x1 + (k.d[0][0] * x1 + k.d[0][1] * x2 + k.gamma[0] * u);
+      x2 = x2 + (k.d[1][0] * x1 + k.d[1][1] * x2 + k.gamma[1] * u);
+      x1 = n1;
+    }
+    ASSERT_LE(worst, 1e-11 * static_cast<double>(peak)) << "plant " << i << ", wn dt = " << m.wn() * dt;
+    // state(): x recovered from z, measured as the check in fuzz_streams does (x1 wn^2, x2 wn)
+    const PlantState x = s.state();
+    const double w = m.wn(), kappa = 1.0 / std::min(1.0, w * dt) + std::exp(m.sigma() * dt);
+    const double err = std::max(std::abs(x.x1 - static_cast<double>(x1)) * w * w, std::abs(x.x2 - static_cast<double>(x2)) * w);
+    const double size = std::max(std::abs(static_cast<double>(x1)) * w * w, std::abs(static_cast<double>(x2)) * w);
+    ASSERT_LE(err, 1e-11 * kappa * size) << "plant " << i << ", wn dt = " << w * dt;
+  }
+}
+
+TEST(Plant, ANumeratorOfZeroIsRefused) {
+  const Mode m(3.0, 0.1);
+  EXPECT_EQ(SecondOrderPlant::make(m, 0.0, 0.0).status(), Status::bad_plant_numerator);
+  EXPECT_EQ(SecondOrderPlant::make(m, -0.0, 0.0).status(), Status::bad_plant_numerator);
+  EXPECT_TRUE(SecondOrderPlant::make(m, 0.0, 1e-300).ok());
+  EXPECT_TRUE(SecondOrderPlant::make(m, 1e-300, 0.0).ok());
 }
 
 TEST(Plant, StreamStaysExactOver1e9Samples) {

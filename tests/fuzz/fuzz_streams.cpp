@@ -344,6 +344,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Plant: each step against the exact propagation from the stream's own previous state.
   if (plant) {
     const double wn = c.plant->mode().wn();
+    // state() is x = to_x z: its rounding grows with the condition number of z = T x, measured
+    // in the units of the check below (x1 wn^2, x2 wn): about 1/(wn dt) when sampling fast,
+    // e^{sigma dt} when Phi is near 0. The bound is 1e-12 or 8 eps kappa, whichever is larger.
+    const PlantStream::Recurrence r = PlantStream::recurrence(*c.plant, c.dt).value();
+    const double sx[2] = {wn * wn, wn};  // x^ = S x
+    double a[2][2];  // S to_x: z -> x^
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) a[i][j] = sx[i] * r.to_x[i][j];
+    const double det_a = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    const auto norm1 = [](double p, double q, double u, double v) { return std::max(std::abs(p) + std::abs(u), std::abs(q) + std::abs(v)); };
+    const double kappa = norm1(a[0][0], a[0][1], a[1][0], a[1][1]) * norm1(a[1][1], -a[0][1], -a[1][0], a[0][0]) / std::abs(det_a);
+    const double rel = std::max(1e-12, 8 * std::numeric_limits<double>::epsilon() * kappa);
     bool finite = true;
     for (std::size_t k = 0; k < n; ++k) {
       const PlantState x0 = plant->state();
@@ -354,9 +366,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const PlantState got = plant->state();
       const double scale = std::max({1.0, std::abs(want.x1) * wn * wn, std::abs(want.x2) * wn, std::abs(driven[k])});
       const double err = std::max(std::abs(got.x1 - want.x1) * wn * wn, std::abs(got.x2 - want.x2) * wn);
-      plant_margin.record(err, 1e-12 * scale);
-      FUZZ_CHECK(err <= 1e-12 * scale, "sample %zu: PlantStream state (%.17g, %.17g), advance() (%.17g, %.17g): %.3g > 1e-12 * %.3g",
-                 k, got.x1, got.x2, want.x1, want.x2, err, scale);
+      plant_margin.record(err, rel * scale);
+      FUZZ_CHECK(err <= rel * scale, "sample %zu: PlantStream state (%.17g, %.17g), advance() (%.17g, %.17g): %.3g > %.3g * %.3g",
+                 k, got.x1, got.x2, want.x1, want.x2, err, rel, scale);
     }
   }
 

@@ -109,7 +109,7 @@ class ChainStream {
       // clamp(x, y - step, y + step): the two bounds do not wait on each other, so a sample
       // waits on the previous one for less time than y += clamp(x - y, ...) would take. A NaN
       // sample holds the output: the limit holds whatever comes in, and y never turns NaN.
-      if (x == x) y = std::min(std::max(x, y - max_step), y + max_step);
+      if (x == x) [[likely]] y = std::min(std::max(x, y - max_step), y + max_step);
       return y;
     }
   };

@@ -140,11 +140,11 @@ class PlantStreamMulti {
 
  private:
   friend class PipelineMulti;
-  PlantStreamMulti(const PlantStream::Coefficients& k, std::size_t channels, double dt);
-  PlantStream::Coefficients k_;
+  PlantStreamMulti(const PlantStream::Recurrence& k, std::size_t channels, double dt);
+  PlantStream::Recurrence k_;
   std::size_t channels_;
   double dt_;
-  std::vector<double> x1_, x2_;
+  std::vector<double> z1_, z2_;  // PlantStream's state (z1, z2) of every channel
 };
 
 }  // namespace posicast

@@ -24,7 +24,8 @@ struct Residual {
 
 class SecondOrderPlant {
  public:
-  static Expected<SecondOrderPlant> make(const Mode& mode, double b1, double b0) noexcept;  // bad_plant_numerator
+  // bad_plant_numerator: b1 or b0 not finite, or both zero (a plant without output).
+  static Expected<SecondOrderPlant> make(const Mode& mode, double b1, double b0) noexcept;
 #if defined(__cpp_exceptions)
   SecondOrderPlant(const Mode& mode, double b1, double b0) : SecondOrderPlant(make(mode, b1, b0).value()) {}
 #endif
@@ -56,47 +57,65 @@ class SecondOrderPlant {
 enum class PlantKind : unsigned char { crane_payload, oscillator };
 SecondOrderPlant make_plant(PlantKind kind, const Mode& mode) noexcept;
 
-// Sample-by-sample plant at step dt for a held input (exact ZOH discretization). The recurrence
-// is written in increments, x += (Phi - I) x + Gamma u, with Phi - I evaluated in extended
-// precision: it is small, so its rounding is tiny, and an undamped plant neither gains nor loses
-// amplitude. After 10^9 samples the output is within 1e-9 of exact (measured 2.5e-13;
-// Plant.StreamStaysExactOver1e9Samples). Written as x = Phi x + Gamma u with Phi rounded to
-// double, the same run drifts by 5e-8.
+// Sample-by-sample plant at step dt for a held input (exact ZOH discretization:
+// x_{k+1} = x_k + (Phi - I) x_k + Gamma u_k, y_k = c x_k, docs/theory.md). The stream does not
+// run x: it runs the output and its increment, z1 = c~ x and z2 = c~ (Phi - I) x (c~ the output
+// row scaled by a power of two, so the numbers stay in range for any numerator), for which the
+// same plant is, exactly (Cayley-Hamilton for D = Phi - I),
+//   z1 <- z1 + (z2 + g1 u),   z2 <- (z2 + tr D z2) + (g2 u - det D z1),   y = out z1,
+// four multiplies and five adds where the textbook form takes eight and seven (the output comes
+// free). Every coefficient is evaluated in extended precision without cancellation and stays in
+// increment form (tr D and det D, never 1 + tr D), so an undamped plant neither gains nor loses
+// amplitude: after 10^9 samples the output is within 1e-9 of exact (measured in
+// Plant.StreamStaysExactOver1e9Samples). Rounding Phi itself to double drifts by 5e-8.
 class PlantStream {
  public:
+  // The textbook discretization: what a hand-written loop would run (bench/ uses it so).
   struct Coefficients {
     double d[2][2];   // Phi - I
     double gamma[2];  // Gamma
     double c[2];      // output row
   };
+  // The recurrence the stream runs, one lane of it per step(): shared by the multi-channel
+  // plants (rt/multi_stream.hpp, rt/pipeline_multi.hpp), so every path has the same bits.
+  struct Recurrence {
+    double tr, det;     // tr D, det D (D = Phi - I)
+    double g1, g2;      // c~ Gamma, c~ D Gamma
+    double out;         // y = out z1: the power of two that scaled c to c~
+    double to_x[2][2];  // x = to_x z, the companion state from (z1, z2)
+    // Returns y(t_k) and advances (z1, z2) over [t_k, t_k + dt) with u held. The increment's
+    // own term first, then the rest, which is ready earlier; the small terms meet the state in
+    // one rounding (adding the input in a rounding of its own drifts by 1e-8 over 10^9 samples).
+    POSICAST_SAMPLE_INLINE double advance(double& z1, double& z2, double u) const noexcept {
+      const double y = out * z1;
+      const double n1 = z1 + (z2 + g1 * u);
+      z2 = (z2 + tr * z2) + (g2 * u - det * z1);
+      z1 = n1;
+      return y;
+    }
+  };
   // Status::bad_dt.
   static Expected<Coefficients> coefficients(const SecondOrderPlant& plant, double dt) noexcept;
+  static Expected<Recurrence> recurrence(const SecondOrderPlant& plant, double dt) noexcept;
   static Expected<PlantStream> make(const SecondOrderPlant& plant, double dt) noexcept;
 #if defined(__cpp_exceptions)
-  PlantStream(const SecondOrderPlant& plant, double dt) : PlantStream(coefficients(plant, dt).value()) {}
+  PlantStream(const SecondOrderPlant& plant, double dt) : PlantStream(recurrence(plant, dt).value()) {}
 #endif
 
   // Returns y(t_k), then advances the state over [t_k, t_k + dt) with u held.
-  POSICAST_SAMPLE_INLINE double step(double u) noexcept {  // it runs once per sample
-    const double y = k_.c[0] * x_.x1 + k_.c[1] * x_.x2;
-    // Each component's own increment first, then the cross term and input, which are ready
-    // earlier: the loop-carried chain is one multiply and two adds long. The small terms meet
-    // the state in one rounding (adding the input in a rounding of its own drifts by 1e-8 over
-    // 10^9 samples).
-    const double x1 = (x_.x1 + k_.d[0][0] * x_.x1) + (k_.d[0][1] * x_.x2 + k_.gamma[0] * u);
-    const double x2 = (x_.x2 + k_.d[1][1] * x_.x2) + (k_.d[1][0] * x_.x1 + k_.gamma[1] * u);
-    x_ = {x1, x2};
-    return y;
+  POSICAST_SAMPLE_INLINE double step(double u) noexcept { return k_.advance(z1_, z2_, u); }  // once per sample
+  void reset() noexcept { z1_ = z2_ = 0.0; }
+  // The companion-form state x_k (from z: exact but for the rounding of to_x).
+  PlantState state() const noexcept {
+    return {k_.to_x[0][0] * z1_ + k_.to_x[0][1] * z2_, k_.to_x[1][0] * z1_ + k_.to_x[1][1] * z2_};
   }
-  void reset() noexcept { x_ = {}; }
-  const PlantState& state() const noexcept { return x_; }
 
  private:
   // Copies rather than building in place, so no address of the stream reaches compiled code
-  // (docs/performance.md). The coefficients come from coefficients(), which checked dt.
-  explicit PlantStream(const Coefficients& k) noexcept : k_(k) {}
-  Coefficients k_;
-  PlantState x_{};
+  // (docs/performance.md). The recurrence comes from recurrence(), which checked dt.
+  explicit PlantStream(const Recurrence& k) noexcept : k_(k) {}
+  Recurrence k_;
+  double z1_ = 0.0, z2_ = 0.0;
 };
 
 }  // namespace posicast

@@ -50,7 +50,7 @@ enum class Status : unsigned char {
   bad_backlash_width,     // backlash half-width b not in [0, 1e150]
   bad_K,                  // K = T/t_r (eq. 19) not finite or <= 0
   bad_height,             // a step height H that is 0 or not finite where K needs one
-  bad_plant_numerator,    // plant numerator b1 or b0 not finite
+  bad_plant_numerator,    // plant numerator b1 or b0 not finite, or both zero
   bad_period,             // a period T (eq. 19) not finite or <= 0
   bad_order,              // ZV-D^n order n outside [0, 32]
   bad_vtol,               // tolerable vibration Vtol outside (0, 1)
