@@ -296,6 +296,45 @@ def identify_seeds():
 
 
 # fuzz_csv and fuzz_options ----------------------------------------------------------------------
+# fuzz_tracking ---------------------------------------------------------------------------------
+FAMILIES = ["none", "zv", "zvd", "zvdd", "mzv", "ei", "two_hump_ei", "three_hump_ei", "um_zv", "si"]
+
+
+def tracking(family, zeta, dt, wn_min, ratio, segments, wn_style=0, wn_walk=(), order=1, start=0.5, band=0.2):
+    """segments: [(hold code h, value)]: each holds 1 + 8 h samples; wn_walk: the bytes the
+    frequency style reads per sample (style 1: a step in [-1 %, 1 %] as lin; 2 and 3: a selector
+    byte), repeated to the length of the command."""
+    b = u8(FAMILIES.index(family)) + u8(0) + lin(0.0, 0.6, zeta) + log(1e-4, 0.05, dt)
+    b += log(0.05, 50.0, wn_min) + log(1.0, 8.0, ratio) + u8(order) + u8(round((band - 0.05) / 0.25 * 255))
+    n = sum(1 + 8 * h for h, _ in segments)
+    b += u16(n) + lin(0.0, 1.0, start) + u8(wn_style)
+    walk = list(wn_walk) or [b""]
+    k = 0
+    for h, v in segments:
+        for j in range(1 + 8 * h):
+            if j == 0:
+                b += u8(h) + (u8(0) if v == 0.0 else u8(200) + lin(-2.0, 2.0, v))
+            b += walk[k % len(walk)]
+            k += 1
+    return b
+
+
+def tracking_seeds():
+    hoist = [lin(-0.01, 0.01, 0.004)]  # the rope shortening: wn rising 0.4 % a sample... held at the top
+    return {
+        "zv-held-steps": tracking("zv", 0.05, 1e-3, 2.0, 2.0, [(40, 1.0), (60, -0.5), (30, 0.0)]),
+        "zvd-hoisting": tracking("zvd", 0.02, 1e-3, 1.5, 3.0, [(50, 1.0), (50, 0.25)], wn_style=1, wn_walk=hoist),
+        "ei-jumps": tracking("ei", 0.1, 2e-3, 3.0, 5.0, [(20, 2.0), (20, -2.0), (20, 1.0)], wn_style=2,
+                             wn_walk=[u8(200), u8(3) + lin(0.0, 1.0, 0.9), u8(200)]),
+        "mzv-outliers-nan": tracking("mzv", 0.05, 1e-3, 2.0, 2.0, [(30, 1.0), (30, -1.0)], wn_style=3,
+                                     wn_walk=[u8(100), u8(4), u8(10) + lin(1.0, 4.0, 2.0), u8(20) + lin(0.0, 1.0, 0.3)]),
+        "um-zv-negative": tracking("um_zv", 0.05, 1e-3, 2.0, 1.5, [(40, 1.0), (10, 0.0)], wn_style=1,
+                                   wn_walk=[lin(-0.01, 0.01, -0.002)]),
+        "si-wide": tracking("si", 0.05, 5e-3, 1.0, 2.0, [(30, 1.0)], order=1),
+        "zvdd-fast-sampling": tracking("zvdd", 0.0, 1e-4, 30.0, 1.2, [(200, 1.0), (100, -1.0)]),
+    }
+
+
 def csv_seeds():
     s = {
         "plain": b"t,u\n0,0\n1,1\n2,1\n",
@@ -342,7 +381,7 @@ def options_seeds():
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "corpus")
     corpora = {"fuzz_csv": csv_seeds(), "fuzz_options": options_seeds(), "fuzz_command_rvalue": rvalue_seeds(),
-               "fuzz_streams": stream_seeds(), "fuzz_design": design_seeds(),
+               "fuzz_streams": stream_seeds(), "fuzz_tracking": tracking_seeds(), "fuzz_design": design_seeds(),
                "fuzz_identify": identify_seeds()}
     total = 0
     for target, seeds in corpora.items():

@@ -105,7 +105,9 @@ class PlantStream {
   // Returns y(t_k), then advances the state over [t_k, t_k + dt) with u held.
   POSICAST_SAMPLE_INLINE double step(double u) noexcept { return k_.advance(z1_, z2_, u); }  // once per sample
   void reset() noexcept { z1_ = z2_ = 0.0; }
-  // The companion-form state x_k (from z: exact but for the rounding of to_x).
+  // The companion-form state x_k, recovered as to_x z: its rounding grows with the condition of
+  // z = T x, about 1/(wn dt) when sampling fast and e^{sigma dt} when Phi is near 0 (the output,
+  // step()'s return, is z1 itself and carries none of it).
   PlantState state() const noexcept {
     return {k_.to_x[0][0] * z1_ + k_.to_x[0][1] * z2_, k_.to_x[1][0] * z1_ + k_.to_x[1][1] * z2_};
   }
