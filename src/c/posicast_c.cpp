@@ -12,9 +12,11 @@
 #include <vector>
 
 #include "posicast/rt/actuator.hpp"
-#include "posicast/rt/multi_stream.hpp"
 #include "posicast/rt/chain_stream.hpp"
 #include "posicast/rt/mode.hpp"
+#include "posicast/rt/multi_stream.hpp"
+#include "posicast/rt/pipeline_multi.hpp"
+#include "posicast/rt/plant.hpp"
 #include "posicast/rt/shaper.hpp"
 #include "posicast/rt/shaper_stream.hpp"
 #include "posicast/rt/status.hpp"
@@ -30,6 +32,9 @@ struct posicast_shaper_stream_multi {
 };
 struct posicast_chain_stream_multi {
   posicast::ChainStreamMulti s;
+};
+struct posicast_pipeline_multi {
+  posicast::PipelineMulti s;
 };
 
 namespace {
@@ -353,6 +358,26 @@ posicast_status posicast_chain_stream_multi_create(const posicast_drive* drives,
   });
 }
 
+posicast_status posicast_pipeline_multi_create(const posicast_shaper_stream_multi* shaper,
+                                               const posicast_chain_stream_multi* drive, posicast_plant_kind plant,
+                                               double wn, double zeta, posicast_pipeline_multi** out) noexcept {
+  if (shaper == nullptr || drive == nullptr || out == nullptr) return POSICAST_NULL_ARGUMENT;
+  if (plant != POSICAST_PLANT_NONE && plant != POSICAST_PLANT_CRANE_PAYLOAD && plant != POSICAST_PLANT_OSCILLATOR)
+    return POSICAST_BAD_ENUM;
+  return guarded([&] {
+    std::optional<PlantStreamMulti> g;
+    if (plant != POSICAST_PLANT_NONE) {
+      const Expected<Mode> mode = Mode::make(wn, zeta);
+      if (!mode) return code(mode.status());
+      const PlantKind kind = plant == POSICAST_PLANT_OSCILLATOR ? PlantKind::oscillator : PlantKind::crane_payload;
+      Expected<PlantStreamMulti> made = PlantStreamMulti::make(make_plant(kind, *mode), drive->s.dt(), drive->s.channels());
+      if (!made) return code(made.status());
+      g.emplace(*std::move(made));
+    }
+    return adopt(PipelineMulti::make(shaper->s, drive->s, std::move(g)), out);
+  });
+}
+
 // The per-sample calls and destroy of both streams, named <handle type>_step etc. as posicast.h
 // declares them, each the call of one template above.
 #define POSICAST_STREAM_CALLS(handle)                                                                         \
@@ -377,6 +402,7 @@ POSICAST_STREAM_CALLS(posicast_chain_stream)
   void handle##_destroy(handle* stream) noexcept { delete stream; }
 POSICAST_MULTI_CALLS(posicast_shaper_stream_multi)
 POSICAST_MULTI_CALLS(posicast_chain_stream_multi)
+POSICAST_MULTI_CALLS(posicast_pipeline_multi)
 #undef POSICAST_MULTI_CALLS
 
 }  // extern "C"

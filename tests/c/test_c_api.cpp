@@ -563,6 +563,33 @@ TEST(MultiStreams, EachChannelMatchesItsCppStreamBitForBit) {
   }
 }
 
+// The per-sample calls of a multi-channel handle (2 channels): NULLs and an impossible size
+// refused, n = 0 a no-op, and no allocation in process, step or reset.
+template <class Handle, class Step, class Process, class Reset, class Channels>
+void expect_multi_calls_refuse_nulls_and_never_allocate(Handle* h, Step step, Process process, Reset reset,
+                                                        Channels channels) {
+  double buf[200] = {1.0};
+  std::size_t n = 0;
+  const long before = test::allocations();
+  EXPECT_EQ(step(nullptr, buf, buf), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(step(h, nullptr, buf), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(step(h, buf, nullptr), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(process(h, nullptr, buf, 3), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(process(h, nullptr, nullptr, 0), POSICAST_OK);
+  EXPECT_EQ(process(h, buf, buf, SIZE_MAX / 2), POSICAST_BAD_SIZE);
+  EXPECT_EQ(channels(h, nullptr), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(channels(nullptr, &n), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(channels(h, &n), POSICAST_OK);
+  EXPECT_EQ(n, 2u);
+  EXPECT_EQ(reset(nullptr), POSICAST_NULL_ARGUMENT);
+  for (int round = 0; round < 3; ++round) {
+    EXPECT_EQ(process(h, buf, buf, 100), POSICAST_OK);
+    EXPECT_EQ(step(h, buf, buf), POSICAST_OK);
+    EXPECT_EQ(reset(h), POSICAST_OK);
+  }
+  EXPECT_EQ(test::allocations(), before);
+}
+
 TEST(MultiStreams, RefusalsAndNoAllocationPerSample) {
   const double t[] = {0.0, 0.5}, a[] = {0.5, 0.5};
   const double* tp[] = {t, t};
@@ -590,31 +617,112 @@ TEST(MultiStreams, RefusalsAndNoAllocationPerSample) {
   EXPECT_EQ(c, nullptr);
   ASSERT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &s), POSICAST_OK);
   ASSERT_EQ(posicast_chain_stream_multi_create(drives, 2, 1e-3, &c), POSICAST_OK);
-  double buf[200] = {1.0};
-  std::size_t n = 0;
-  const long before = test::allocations();
-  EXPECT_EQ(posicast_shaper_stream_multi_step(nullptr, buf, buf), POSICAST_NULL_ARGUMENT);
-  EXPECT_EQ(posicast_shaper_stream_multi_step(s, nullptr, buf), POSICAST_NULL_ARGUMENT);
-  EXPECT_EQ(posicast_chain_stream_multi_step(c, buf, nullptr), POSICAST_NULL_ARGUMENT);
-  EXPECT_EQ(posicast_shaper_stream_multi_process(s, nullptr, buf, 3), POSICAST_NULL_ARGUMENT);
-  EXPECT_EQ(posicast_shaper_stream_multi_process(s, nullptr, nullptr, 0), POSICAST_OK);
-  EXPECT_EQ(posicast_chain_stream_multi_process(c, buf, buf, SIZE_MAX / 2), POSICAST_BAD_SIZE);
-  EXPECT_EQ(posicast_shaper_stream_multi_channels(s, nullptr), POSICAST_NULL_ARGUMENT);
-  EXPECT_EQ(posicast_chain_stream_multi_channels(nullptr, &n), POSICAST_NULL_ARGUMENT);
-  EXPECT_EQ(posicast_shaper_stream_multi_reset(nullptr), POSICAST_NULL_ARGUMENT);
-  for (int round = 0; round < 3; ++round) {
-    EXPECT_EQ(posicast_shaper_stream_multi_process(s, buf, buf, 100), POSICAST_OK);
-    EXPECT_EQ(posicast_chain_stream_multi_process(c, buf, buf, 100), POSICAST_OK);
-    EXPECT_EQ(posicast_shaper_stream_multi_step(s, buf, buf), POSICAST_OK);
-    EXPECT_EQ(posicast_chain_stream_multi_step(c, buf, buf), POSICAST_OK);
-    EXPECT_EQ(posicast_shaper_stream_multi_reset(s), POSICAST_OK);
-    EXPECT_EQ(posicast_chain_stream_multi_reset(c), POSICAST_OK);
-  }
-  EXPECT_EQ(test::allocations(), before);
+  expect_multi_calls_refuse_nulls_and_never_allocate(s, posicast_shaper_stream_multi_step,
+                                                     posicast_shaper_stream_multi_process,
+                                                     posicast_shaper_stream_multi_reset, posicast_shaper_stream_multi_channels);
+  expect_multi_calls_refuse_nulls_and_never_allocate(c, posicast_chain_stream_multi_step, posicast_chain_stream_multi_process,
+                                                     posicast_chain_stream_multi_reset, posicast_chain_stream_multi_channels);
   posicast_shaper_stream_multi_destroy(s);
   posicast_chain_stream_multi_destroy(c);
   posicast_shaper_stream_multi_destroy(nullptr);
   posicast_chain_stream_multi_destroy(nullptr);
+}
+
+TEST(PipelineMulti, EachChannelIsTheThreeCppStreamsBitForBit) {
+  // 64 axes of one ZV and the paper's drive (the fused pass), and 5 axes of mixed drives (the
+  // stages in turn), each without a plant, with eq. (15)'s crane and with the oscillator.
+  const Mode m = *Mode::make(2.0 * 3.141592653589793 * 0.5, 0.05);
+  const Shaper zv = *design_shaper(ShaperType::zv, m);
+  std::vector<double> t, a;
+  for (const Impulse& p : zv.impulses()) t.push_back(p.t), a.push_back(p.a);
+  const std::vector<Drive> mixed{{.inverse = 0.1, .deadzone = 0.12, .rate_limit = 3.0},
+                                 {.deadzone = 0.2, .backlash = 0.3},
+                                 {},
+                                 {.deadzone = 0.1, .rate_limit = 4.0, .deadzone_negative = 0.3},
+                                 {.inverse = 0.2, .rate_limit = 1.0}};
+  for (const std::size_t ch : {std::size_t{64}, std::size_t{5}}) {
+    std::vector<Drive> drives(ch, mixed[0]);
+    if (ch == 5) drives = mixed;
+    std::vector<posicast_drive> cd;
+    for (const Drive& d : drives) cd.push_back(c_drive(d));
+    const std::vector<const double*> tp(ch, t.data()), ap(ch, a.data());
+    const std::vector<std::size_t> counts(ch, t.size());
+    for (const posicast_plant_kind kind : {POSICAST_PLANT_NONE, POSICAST_PLANT_CRANE_PAYLOAD, POSICAST_PLANT_OSCILLATOR}) {
+      SCOPED_TRACE(std::to_string(ch) + " channels, plant " + std::to_string(static_cast<int>(kind)));
+      posicast_shaper_stream_multi* s = nullptr;
+      posicast_chain_stream_multi* c = nullptr;
+      posicast_pipeline_multi* p = nullptr;
+      ASSERT_EQ(posicast_shaper_stream_multi_create(tp.data(), ap.data(), counts.data(), ch, 1e-3, POSICAST_PLACEMENT_SPLIT, &s),
+                POSICAST_OK);
+      ASSERT_EQ(posicast_chain_stream_multi_create(cd.data(), ch, 1e-3, &c), POSICAST_OK);
+      ASSERT_EQ(posicast_pipeline_multi_create(s, c, kind, m.wn(), m.zeta(), &p), POSICAST_OK);
+      posicast_shaper_stream_multi_destroy(s);  // the pipeline holds copies
+      posicast_chain_stream_multi_destroy(c);
+      std::size_t n = 0;
+      EXPECT_EQ(posicast_pipeline_multi_channels(p, &n), POSICAST_OK);
+      EXPECT_EQ(n, ch);
+      constexpr std::size_t samples = 2500;
+      std::vector<double> x(samples * ch);
+      for (std::size_t k = 0; k < x.size(); ++k)
+        x[k] = std::floor(std::sin(0.004 * static_cast<double>(k / ch)) * 4.0) / 4.0 * (1.0 + 0.05 * static_cast<double>(k % ch));
+      std::vector<double> by_step(x.size()), by_process = x;
+      for (std::size_t k = 0; k < samples; ++k)
+        ASSERT_EQ(posicast_pipeline_multi_step(p, &x[k * ch], &by_step[k * ch]), POSICAST_OK);
+      ASSERT_EQ(posicast_pipeline_multi_reset(p), POSICAST_OK);
+      ASSERT_EQ(posicast_pipeline_multi_process(p, by_process.data(), by_process.data(), samples), POSICAST_OK);  // in place
+      for (std::size_t j = 0; j < ch; j += ch == 64 ? 9 : 1) {
+        ShaperStream one = *ShaperStream::make(zv, 1e-3);
+        ChainStream drive = *ChainStream::make(*make_drive_chain(drives[j]), 1e-3);
+        const SecondOrderPlant g = make_plant(kind == POSICAST_PLANT_OSCILLATOR ? PlantKind::oscillator : PlantKind::crane_payload, m);
+        PlantStream plant = *PlantStream::make(g, 1e-3);
+        std::vector<double> want(samples), got_step(samples), got_process(samples);
+        for (std::size_t k = 0; k < samples; ++k) {
+          const double v = drive.step(one.step(x[k * ch + j]));
+          want[k] = kind == POSICAST_PLANT_NONE ? v : plant.step(v);
+          got_step[k] = by_step[k * ch + j];
+          got_process[k] = by_process[k * ch + j];
+        }
+        expect_same_bits(got_step, want);
+        expect_same_bits(got_process, want);
+      }
+      posicast_pipeline_multi_destroy(p);
+    }
+  }
+}
+
+TEST(PipelineMulti, RefusalsAndNoAllocationPerSample) {
+  const double t[] = {0.0, 0.5}, a[] = {0.5, 0.5};
+  const double* tp[] = {t, t, t};
+  const double* ap[] = {a, a, a};
+  const std::size_t counts[] = {2, 2, 2};
+  const posicast_drive drives[] = {posicast_no_drive(), posicast_no_drive(), posicast_no_drive()};
+  posicast_shaper_stream_multi *s2 = nullptr, *s3 = nullptr;
+  posicast_chain_stream_multi *c2 = nullptr, *c2_slow = nullptr;
+  ASSERT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &s2), POSICAST_OK);
+  ASSERT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 3, 1e-3, POSICAST_PLACEMENT_SPLIT, &s3), POSICAST_OK);
+  ASSERT_EQ(posicast_chain_stream_multi_create(drives, 2, 1e-3, &c2), POSICAST_OK);
+  ASSERT_EQ(posicast_chain_stream_multi_create(drives, 2, 1e-2, &c2_slow), POSICAST_OK);
+  posicast_pipeline_multi* p = nullptr;
+  EXPECT_EQ(posicast_pipeline_multi_create(nullptr, c2, POSICAST_PLANT_NONE, 1.0, 0.0, &p), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_pipeline_multi_create(s2, nullptr, POSICAST_PLANT_NONE, 1.0, 0.0, &p), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_pipeline_multi_create(s2, c2, POSICAST_PLANT_NONE, 1.0, 0.0, nullptr), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_pipeline_multi_create(s3, c2, POSICAST_PLANT_NONE, 1.0, 0.0, &p), POSICAST_BAD_CHANNELS);
+  EXPECT_EQ(posicast_pipeline_multi_create(s2, c2_slow, POSICAST_PLANT_NONE, 1.0, 0.0, &p), POSICAST_BAD_DT);
+  EXPECT_EQ(posicast_pipeline_multi_create(s2, c2, static_cast<posicast_plant_kind>(3), 1.0, 0.0, &p), POSICAST_BAD_ENUM);
+  EXPECT_EQ(posicast_pipeline_multi_create(s2, c2, POSICAST_PLANT_CRANE_PAYLOAD, -1.0, 0.0, &p), POSICAST_BAD_WN);
+  EXPECT_EQ(posicast_pipeline_multi_create(s2, c2, POSICAST_PLANT_OSCILLATOR, 1.0, 1.5, &p), POSICAST_BAD_ZETA);
+  EXPECT_EQ(p, nullptr);
+  EXPECT_EQ(posicast_pipeline_multi_create(s2, c2, POSICAST_PLANT_NONE, std::nan(""), 7.0, &p), POSICAST_OK);  // ignored
+  posicast_pipeline_multi_destroy(p);
+  ASSERT_EQ(posicast_pipeline_multi_create(s2, c2, POSICAST_PLANT_CRANE_PAYLOAD, 3.0, 0.1, &p), POSICAST_OK);
+  expect_multi_calls_refuse_nulls_and_never_allocate(p, posicast_pipeline_multi_step, posicast_pipeline_multi_process,
+                                                     posicast_pipeline_multi_reset, posicast_pipeline_multi_channels);
+  posicast_pipeline_multi_destroy(p);
+  posicast_pipeline_multi_destroy(nullptr);
+  posicast_shaper_stream_multi_destroy(s2);
+  posicast_shaper_stream_multi_destroy(s3);
+  posicast_chain_stream_multi_destroy(c2);
+  posicast_chain_stream_multi_destroy(c2_slow);
 }
 
 TEST(OutOfMemory, AnImpossibleAllocationIsAStatusNotAnException) {

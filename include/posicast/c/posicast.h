@@ -232,6 +232,32 @@ posicast_status posicast_chain_stream_multi_channels(const posicast_chain_stream
                                                      size_t* channels) POSICAST_NOEXCEPT;
 void posicast_chain_stream_multi_destroy(posicast_chain_stream_multi* stream) POSICAST_NOEXCEPT;
 
+/* Shaper -> drive -> (optional) plant on many axes in one pass (posicast::PipelineMulti): each
+ * sample row through all three stages before the next, fused for the paper's drives and shared
+ * shapers of 2 to 4 delayed taps; channel c gives the bits of the three streams in sequence.
+ * Creation copies the two streams in their current state (the caller keeps and destroys its
+ * handles) and adds the plant at the drive's dt: POSICAST_PLANT_NONE (out is the drive's output;
+ * wn and zeta ignored), or G(s) of eq. (15) or the plain oscillator for the mode (wn rad/s, zeta).
+ * POSICAST_BAD_CHANNELS (different channel counts), POSICAST_BAD_DT (streams made at different
+ * dt), POSICAST_BAD_WN, POSICAST_BAD_ZETA, POSICAST_BAD_ENUM. */
+typedef enum posicast_plant_kind POSICAST_ENUM_BASE {
+  POSICAST_PLANT_NONE = 0,
+  POSICAST_PLANT_CRANE_PAYLOAD = 1, /* eq. (15): (2 zeta wn s + wn^2) / (s^2 + 2 zeta wn s + wn^2) */
+  POSICAST_PLANT_OSCILLATOR = 2     /* wn^2 / (s^2 + 2 zeta wn s + wn^2) */
+} posicast_plant_kind;
+typedef struct posicast_pipeline_multi posicast_pipeline_multi;
+posicast_status posicast_pipeline_multi_create(const posicast_shaper_stream_multi* shaper,
+                                               const posicast_chain_stream_multi* drive, posicast_plant_kind plant,
+                                               double wn, double zeta, posicast_pipeline_multi** out) POSICAST_NOEXCEPT;
+posicast_status posicast_pipeline_multi_step(posicast_pipeline_multi* pipeline, const double* in,
+                                             double* out) POSICAST_NOEXCEPT;
+posicast_status posicast_pipeline_multi_process(posicast_pipeline_multi* pipeline, const double* in, double* out,
+                                                size_t samples) POSICAST_NOEXCEPT;
+posicast_status posicast_pipeline_multi_reset(posicast_pipeline_multi* pipeline) POSICAST_NOEXCEPT;
+posicast_status posicast_pipeline_multi_channels(const posicast_pipeline_multi* pipeline,
+                                                 size_t* channels) POSICAST_NOEXCEPT;
+void posicast_pipeline_multi_destroy(posicast_pipeline_multi* pipeline) POSICAST_NOEXCEPT;
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif
