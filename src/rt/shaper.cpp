@@ -62,8 +62,12 @@ Expected<Shaper> Shaper::make(std::vector<Impulse> impulses, ShaperType type) {
     if (!merged.empty() && merged.back().t == p.t) merged.back().a += p.a;
     else merged.push_back(p);
   }
-  for (const auto& p : merged)  // a sum of impulses at one time can overflow
+  double magnitude = 0.0;  // a sum of impulses at one time can overflow, and so can the gain
+  for (const auto& p : merged) {
     if (!valid::finite(p.a)) return {Status::bad_impulse, p.a};
+    magnitude += std::abs(p.a);
+  }
+  if (!valid::finite(magnitude)) return {Status::bad_impulse, magnitude};  // every partial sum stays finite
   return Shaper(Sorted{}, std::move(merged), type);
 }
 

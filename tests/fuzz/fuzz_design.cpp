@@ -164,7 +164,12 @@ void check_make(const std::vector<Impulse>& in, const Expected<Shaper>& s) {
       else merged.push_back(p);
     }
   bool finite_sums = finite_in;
-  for (const Impulse& p : merged) finite_sums = finite_sums && std::isfinite(p.a);
+  double magnitude = 0.0;  // the sum of |a| in order must stay finite too
+  for (const Impulse& p : merged) {
+    finite_sums = finite_sums && std::isfinite(p.a);
+    magnitude += std::abs(p.a);
+  }
+  finite_sums = finite_sums && std::isfinite(magnitude);
   if (!finite_sums) {
     FUZZ_CHECK(!s && s.status() == Status::bad_impulse, "bad impulses: %s", s ? "accepted" : message(s.status()));
     return;

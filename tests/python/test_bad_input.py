@@ -32,6 +32,7 @@ CASES = [
     (lambda: posicast.ChainStream(0.01, gain=2.0), TypeError, ""),
     (lambda: posicast.Shaper([0.0, 1.0], [0.5]), ValueError, "2 times but 1 amplitudes"),
     (lambda: posicast.Shaper([-1.0], [1.0]), ValueError, "impulses:"),
+    (lambda: posicast.Shaper([0.0, 1.0], [1e308, 1e308]), ValueError, "a finite sum of magnitudes"),
     (lambda: posicast.Shaper([0.0], [1.0], type="fancy"), ValueError, "type: unknown shaper family 'fancy'"),
     (lambda: posicast.shaper("fancy", freq=1.0), ValueError, "type: fancy not in {none,zv,"),
     (lambda: posicast.shaper("zv"), ValueError, "one of freq HZ or wn RAD_PER_S is required"),

@@ -68,6 +68,9 @@ void factories_refuse_bad_parameters() {
   expect(rate_limit_for_K(8.0, -2.0, 2.0).ok() && *rate_limit_for_K(8.0, -2.0, 2.0) == 8.0, "eq. (19): |H| K / T");
   expect(K_for_rate_limit(8.0, -2.0, 2.0).ok() && *K_for_rate_limit(8.0, -2.0, 2.0) == 8.0, "eq. (19): T rate / |H|");
   expect_status(Shaper::make({{0.0, 1e308}, {0.0, 1e308}}), Status::bad_impulse, "impulses that sum to inf");
+  expect_status(Shaper::make({{0.0, 1e308}, {1.0, 1e308}}), Status::bad_impulse, "amplitudes whose gain is inf");
+  expect_status(Shaper::make({{0.0, 1e308}, {1.0, -1e308}}), Status::bad_impulse, "amplitudes whose magnitudes sum to inf");
+  expect(Shaper::make({{0.0, 8e307}, {1.0, 8e307}}).ok(), "amplitudes of a large but finite sum");
   expect_status(Expected<Mode>(Status::ok), Status::no_value, "an Expected made from Status::ok holds no value");
   expect_status(ChainStream::make(Chain{}, -1.0), Status::bad_dt, "chain stream dt = -1");
   const Mode m = *Mode::make(1.0);

@@ -38,7 +38,7 @@ enum class Status : unsigned char {
   bad_zeta,               // damping ratio outside [0, 1)
   zeta_too_close_to_one,  // a ZV shaper's second impulse vanishes in double precision
   no_impulse,             // a shaper needs at least one impulse
-  bad_impulse,            // an impulse with non-finite a, or t not finite and >= 0
+  bad_impulse,            // an impulse with non-finite a, or t not finite and >= 0, or sum |a| past DBL_MAX
   bad_dt,                 // sample step not finite or <= 0
   history_too_long,       // dt so small that a shaper's history would exceed 256 MiB
   bad_deadzone_width,     // dead-zone width d not in [0, 1e150]
