@@ -73,7 +73,9 @@ using ld = long double;
 struct Exact {
   ld d[2][2];
   ld gamma[2];  // Gamma = A^{-1}(Phi - I) B
-  ld det;
+  ld det;       // det(Phi - I)
+  ld tr_plus, det_plus;  // tr(Phi + I), det(Phi + I)
+  ld theta;     // wd dt
 };
 Exact exact_zoh(const Mode& m, double dt) noexcept {
   const ld w2 = static_cast<ld>(m.wn()) * static_cast<ld>(m.wn());
@@ -91,6 +93,12 @@ Exact exact_zoh(const Mode& m, double dt) noexcept {
   e.gamma[0] = -(cm1 + s * sg) / w2;
   e.gamma[1] = s;
   e.det = em1 * em1 + 4 * std::exp(-sg * static_cast<ld>(dt)) * half * half;
+  // Phi + I near 2 samples a period, where Phi is near -I: tr = 2 e cos + 2, det = |e^{lambda dt} + 1|^2,
+  // each without cancellation there (cos th + 1 = 2 cos^2(th/2)).
+  const ld chalf = std::cos(th / 2), e1 = std::exp(-sg * static_cast<ld>(dt));
+  e.tr_plus = 2 * (em1 * std::cos(th) + 2 * chalf * chalf);  // 2 (e cos th + 1)
+  e.det_plus = em1 * em1 + 4 * e1 * chalf * chalf;
+  e.theta = th;
   return e;
 }
 }  // namespace
@@ -116,13 +124,19 @@ Expected<PlantStream::Recurrence> PlantStream::recurrence(const SecondOrderPlant
   const double c0 = plant.output({1.0, 0.0}), c1 = plant.output({0.0, 1.0});
   const int k = std::ilogb(std::max(std::abs(c0), std::abs(c1)));
   const ld a = std::scalbn(static_cast<ld>(c0), -k), b = std::scalbn(static_cast<ld>(c1), -k);
-  const ld q0 = a * e.d[0][0] + b * e.d[1][0], q1 = a * e.d[0][1] + b * e.d[1][1];  // c~ D
-  // T = [c~; c~ D] is invertible for an underdamped mode (c~ would have to be a real left
+  // M = Phi - sign I: Phi - I (its eigenvalues near 0 when sampling fast), or Phi + I past a
+  // quarter period a sample (near -2 they would be a nearly double root of tr and det).
+  const bool plus = std::cos(e.theta) < 0;  // the poles nearer -1 than 1 (wd dt past pi/2, mod 2 pi)
+  const ld shift = plus ? 2 : 0;  // M = D + shift I
+  const ld m00 = e.d[0][0] + shift, m11 = e.d[1][1] + shift, m01 = e.d[0][1], m10 = e.d[1][0];
+  const ld q0 = a * m00 + b * m10, q1 = a * m01 + b * m11;  // c~ M
+  // T = [c~; c~ M] is invertible for an underdamped mode (c~ would have to be a real left
   // eigenvector of A): det T = dt ((a - sigma b)^2 + wd^2 b^2) to first order in dt.
   const ld det_t = a * q1 - b * q0;
   Recurrence r{};
-  r.tr = static_cast<double>(e.d[0][0] + e.d[1][1]);
-  r.det = static_cast<double>(e.det);
+  r.sign = plus ? -1.0 : 1.0;
+  r.tr = static_cast<double>(plus ? e.tr_plus : e.d[0][0] + e.d[1][1]);
+  r.det = static_cast<double>(plus ? e.det_plus : e.det);
   r.g1 = static_cast<double>(a * e.gamma[0] + b * e.gamma[1]);
   r.g2 = static_cast<double>(q0 * e.gamma[0] + q1 * e.gamma[1]);
   r.out = std::scalbn(1.0, k);

@@ -98,7 +98,7 @@ TEST(Plant, StreamIsTheTextbookDiscretizationForAnyNumeratorAndStep) {
     if (i % 10 == 0) b1 = 0.0;
     const double scale = i % 7 == 0 ? 1e-200 : i % 7 == 1 ? 1e200 : 1.0;
     const SecondOrderPlant g = SecondOrderPlant::make(m, b1 * scale, b0 * scale).value();
-    const double dt = std::pow(10.0, test::uniform(-4.0, 0.0)) / m.wn();
+    const double dt = std::pow(10.0, test::uniform(-4.0, 0.5)) / m.wn();  // wn dt up to 3.16: both forms
     const PlantStream::Coefficients k = PlantStream::coefficients(g, dt).value();
     PlantStream s(g, dt);
     long double x1 = 0, x2 = 0, peak = 0, u = 0;
@@ -116,11 +116,34 @@ TEST(Plant, StreamIsTheTextbookDiscretizationForAnyNumeratorAndStep) {
     ASSERT_LE(worst, 1e-11 * static_cast<double>(peak)) << "plant " << i << ", wn dt = " << m.wn() * dt;
     // state(): x recovered from z, measured as the check in fuzz_streams does (x1 wn^2, x2 wn)
     const PlantState x = s.state();
-    const double w = m.wn(), kappa = 1.0 / std::min(1.0, w * dt) + std::exp(m.sigma() * dt);
+    const double w = m.wn(), kappa = 1.0 / std::abs(std::sin(m.wd() * dt)) + std::exp(m.sigma() * dt);
     const double err = std::max(std::abs(x.x1 - static_cast<double>(x1)) * w * w, std::abs(x.x2 - static_cast<double>(x2)) * w);
     const double size = std::max(std::abs(static_cast<double>(x1)) * w * w, std::abs(static_cast<double>(x2)) * w);
     ASSERT_LE(err, 1e-11 * kappa * size) << "plant " << i << ", wn dt = " << w * dt;
   }
+}
+
+TEST(Plant, StreamStaysExactNearTwoSamplesAPeriod) {
+  // Where cos(wd dt) < 0 the poles are near -1 and the stream runs on Phi + I: within 1e-11 of the
+  // exact propagation (SecondOrderPlant::advance) up to 1e-7 from pi, where Phi - I's trace and
+  // determinant (a nearly double root) lost 3.5e-8 (found by review).
+  for (const double wdt : {2.0, 3.0, 3.141592653589793 - 1e-3, 3.141592653589793 - 1e-5, 3.141592653589793 - 1e-7})
+    for (const double zeta : {0.0, 1e-3}) {
+      const Mode m = Mode::make(1.0, zeta).value();
+      const auto g = SecondOrderPlant::crane_payload(m);
+      const double dt = wdt / m.wd();
+      PlantStream s(g, dt);
+      PlantState x{};
+      double worst = 0.0, peak = 0.0;
+      for (int n = 0; n < 100'000; ++n) {
+        const double u = (n / 37) % 2 ? 1.0 : -0.5;
+        const double want = g.output(x);
+        worst = std::max(worst, std::abs(s.step(u) - want));
+        peak = std::max(peak, std::abs(want));
+        x = g.advance(x, dt, u, 0.0);
+      }
+      EXPECT_LE(worst, 1e-11 * peak) << "wd dt = " << wdt << ", zeta = " << zeta;
+    }
 }
 
 TEST(Plant, ANumeratorOfZeroIsRefused) {

@@ -346,7 +346,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const double wn = c.plant->mode().wn();
     // state() is x = to_x z: its rounding grows with the condition number of z = T x, measured
     // in the units of the check below (x1 wn^2, x2 wn): about 1/(wn dt) when sampling fast,
-    // e^{sigma dt} when Phi is near 0. The bound is 1e-12 or 8 eps kappa, whichever is larger.
+    // e^{sigma dt} when Phi is near 0. The bound is 1e-12 or 64 eps kappa, whichever is larger: the
+    // step's roundings (its terms up to 4 |z| where Phi + I is used) and the two conversions, each
+    // amplified by up to kappa (measured up to 20 eps kappa).
     const PlantStream::Recurrence r = PlantStream::recurrence(*c.plant, c.dt).value();
     const double sx[2] = {wn * wn, wn};  // x^ = S x
     double a[2][2];  // S to_x: z -> x^
@@ -355,7 +357,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const double det_a = a[0][0] * a[1][1] - a[0][1] * a[1][0];
     const auto norm1 = [](double p, double q, double u, double v) { return std::max(std::abs(p) + std::abs(u), std::abs(q) + std::abs(v)); };
     const double kappa = norm1(a[0][0], a[0][1], a[1][0], a[1][1]) * norm1(a[1][1], -a[0][1], -a[1][0], a[0][0]) / std::abs(det_a);
-    const double rel = std::max(1e-12, 8 * std::numeric_limits<double>::epsilon() * kappa);
+    const double rel = std::max(1e-12, 64 * std::numeric_limits<double>::epsilon() * kappa);
     bool finite = true;
     for (std::size_t k = 0; k < n; ++k) {
       const PlantState x0 = plant->state();

@@ -3,7 +3,8 @@
 // (held runs of values) and a frequency for every sample (held, a random walk, jumps, values
 // outside the range and NaN). Properties, each from the header's contract:
 //   - make() refuses or builds, never crashes; step() allocates nothing;
-//   - every output is finite for finite inputs, whatever wn is;
+//   - every output is finite for finite moderate inputs, whatever wn is (1 in 40 held values is
+//     NaN, inf, huge or raw bits: from there on only the run, the count and reset() are checked);
 //   - clamped_samples() counts exactly the frequencies that were NaN or outside the range;
 //   - a command held (bit for bit) for the whole history gives exactly gain * u;
 //   - for families of non-negative amplitudes and gain 1 the output stays within the range of the
@@ -66,7 +67,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (std::size_t k = 0; k < n; ++k) {
       if (hold == 0) {
         hold = 1 + in.u8() * 8;
-        value = in.u8() < 16 ? 0.0 : in.in(-2.0, 2.0);
+        const std::uint8_t v = in.u8();
+        value = v < 16 ? 0.0 : v < 250 ? in.in(-2.0, 2.0) : in.any();  // 1 in 40: NaN, inf, huge, raw bits
       }
       --hold;
       u[k] = value;
@@ -92,6 +94,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   const long before = posicast::test::allocations();
   double lo = 0.0, hi = 0.0, peak = 0.0;  // the inputs' range so far, rest (0) included
+  bool tame = true;                       // every input so far finite and moderate: the value checks apply
   std::size_t run = 0;                    // samples the command has been held, bit for bit
   for (std::size_t k = 0; k < n; ++k) {
     y[k] = s.step(u[k], wn[k]);
@@ -99,6 +102,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     lo = std::min(lo, u[k]);
     hi = std::max(hi, u[k]);
     peak = std::max(peak, std::abs(u[k]));
+    tame = tame && std::abs(u[k]) <= 1e6;  // false for NaN too
+    if (!tame) continue;  // a NaN or inf propagates, a huge value can overflow: nothing more to check
     FUZZ_CHECK(std::isfinite(y[k]), "sample %zu: y = %.17g for u = %.17g, wn = %.17g", k, y[k], u[k], wn[k]);
     if (run > history)
       FUZZ_CHECK(y[k] == gain * u[k], "sample %zu: held %zu samples (history %zu) at %.17g: y = %.17g, gain u = %.17g", k,

@@ -34,7 +34,7 @@ class ShaperStreamMulti {
       : ShaperStreamMulti(make(shaper, dt, channels, placement).value()) {}
 #endif
   // One shaper per channel (channels() = shapers.size()): channel c is ShaperStream(shapers[c],
-  // dt, placement), run as that stream runs, channel by channel over tiles of 64 rows (the shared
+  // dt, placement), run as that stream runs, channel by channel over tiles of 32 rows (the shared
   // path above loads whole rows); shapers that all realize to the same taps take the shared path. Status::bad_channels for
   // none, else as ShaperStream::make for the first that fails (history_too_long counting every
   // channel's history at the longest delay).

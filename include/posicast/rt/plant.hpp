@@ -59,15 +59,18 @@ SecondOrderPlant make_plant(PlantKind kind, const Mode& mode) noexcept;
 
 // Sample-by-sample plant at step dt for a held input (exact ZOH discretization:
 // x_{k+1} = x_k + (Phi - I) x_k + Gamma u_k, y_k = c x_k, docs/theory.md). The stream does not
-// run x: it runs the output and its increment, z1 = c~ x and z2 = c~ (Phi - I) x (c~ the output
-// row scaled by a power of two, so the numbers stay in range for any numerator), for which the
-// same plant is, exactly (Cayley-Hamilton for D = Phi - I),
-//   z1 <- z1 + (z2 + g1 u),   z2 <- (z2 + tr D z2) + (g2 u - det D z1),   y = out z1,
+// run x: it runs the output and its increment, z1 = c~ x and z2 = c~ M x with M = Phi - I (c~ the
+// output row scaled by a power of two, so the numbers stay in range for any numerator), for which
+// the same plant is, exactly (Cayley-Hamilton for M),
+//   z1 <- z1 + (z2 + g1 u),   z2 <- (z2 + tr M z2) + (g2 u - det M z1),   y = out z1,
 // four multiplies and five adds where the textbook form takes eight and seven (the output comes
 // free). Every coefficient is evaluated in extended precision without cancellation and stays in
-// increment form (tr D and det D, never 1 + tr D), so an undamped plant neither gains nor loses
+// increment form (tr M and det M, never 1 + tr M), so an undamped plant neither gains nor loses
 // amplitude: after 10^9 samples the output is within 1e-9 of exact (measured in
-// Plant.StreamStaysExactOver1e9Samples). Rounding Phi itself to double drifts by 5e-8.
+// Plant.StreamStaysExactOver1e9Samples). Rounding Phi itself to double drifts by 5e-8. Sampled at
+// fewer than 4 samples per damped period (cos(wd dt) < 0) the poles near -1 would make tr M and
+// det M ill-conditioned, so there M = Phi + I and the state's own terms change sign (sign = -1:
+// z1 <- -z1 + ..., z2 <- (-z2 + tr M z2) + ...), exact too.
 class PlantStream {
  public:
   // The textbook discretization: what a hand-written loop would run (bench/ uses it so).
@@ -79,17 +82,18 @@ class PlantStream {
   // The recurrence the stream runs, one lane of it per step(): shared by the multi-channel
   // plants (rt/multi_stream.hpp, rt/pipeline_multi.hpp), so every path has the same bits.
   struct Recurrence {
-    double tr, det;     // tr D, det D (D = Phi - I)
-    double g1, g2;      // c~ Gamma, c~ D Gamma
+    double tr, det;     // tr M, det M (M = Phi - sign I)
+    double g1, g2;      // c~ Gamma, c~ M Gamma
     double out;         // y = out z1: the power of two that scaled c to c~
+    double sign;        // 1 (M = Phi - I), or -1 (M = Phi + I, where cos(wd dt) < 0): exact products
     double to_x[2][2];  // x = to_x z, the companion state from (z1, z2)
     // Returns y(t_k) and advances (z1, z2) over [t_k, t_k + dt) with u held. The increment's
     // own term first, then the rest, which is ready earlier; the small terms meet the state in
     // one rounding (adding the input in a rounding of its own drifts by 1e-8 over 10^9 samples).
     POSICAST_SAMPLE_INLINE double advance(double& z1, double& z2, double u) const noexcept {
       const double y = out * z1;
-      const double n1 = z1 + (z2 + g1 * u);
-      z2 = (z2 + tr * z2) + (g2 * u - det * z1);
+      const double n1 = sign * z1 + (z2 + g1 * u);
+      z2 = (sign * z2 + tr * z2) + (g2 * u - det * z1);
       z1 = n1;
       return y;
     }
@@ -106,8 +110,10 @@ class PlantStream {
   POSICAST_SAMPLE_INLINE double step(double u) noexcept { return k_.advance(z1_, z2_, u); }  // once per sample
   void reset() noexcept { z1_ = z2_ = 0.0; }
   // The companion-form state x_k, recovered as to_x z: its rounding grows with the condition of
-  // z = T x, about 1/(wn dt) when sampling fast and e^{sigma dt} when Phi is near 0 (the output,
-  // step()'s return, is z1 itself and carries none of it).
+  // z = T x, about 1/(wd dt) when sampling fast, 1/(pi - wd dt) near 2 samples a period and
+  // e^{sigma dt} when Phi is near 0; past sigma dt ~ 700 (Phi below the smallest double) it is
+  // not representable and state() is not finite. The output, step()'s return, is out z1 itself
+  // and carries none of this.
   PlantState state() const noexcept {
     return {k_.to_x[0][0] * z1_ + k_.to_x[0][1] * z2_, k_.to_x[1][0] * z1_ + k_.to_x[1][1] * z2_};
   }
