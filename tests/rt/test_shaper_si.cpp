@@ -91,6 +91,17 @@ TEST(SiShaper, StaysWithinVtolOverTheBand) {
   for (const Case& c : cases) check(c);
 }
 
+TEST(SiShaper, AVtolBelow1e10HasNoSolutionAtOnce) {
+  // vtol = 1.4e-240 on a band of width 1e-4 just below 1 (fuzz_design's input) searched for
+  // minutes and gigabytes; below 1e-10 it is refused at once. 1e-10 itself is still designed.
+  const Mode m(0x1.92aea7a796dbep+5, 0.0);
+  EXPECT_EQ(design_si(m, 0x1.ae70012100e1ap-798, 0x1.fff2e48e8a71ep-1, 0x1.fffffffffffffp-1).status(), Status::no_solution);
+  EXPECT_EQ(design_si(m, 9.9e-11, 0.999, 1.001).status(), Status::no_solution);
+  const Expected<Shaper> s = design_si(Mode(1.0, 0.0), 1e-10, 0.999, 1.001);
+  ASSERT_TRUE(s.ok());
+  for (const double r : {0.999, 1.0, 1.001}) EXPECT_LE(residual_vibration(*s, Mode(r, 0.0)), 1e-10 * (1 + 1e-9));
+}
+
 TEST(SiShaper, DesignShaperDispatchesToIt) {
   const Mode m(2.0, 0.05);
   ShaperDesign d;
