@@ -30,7 +30,12 @@ using posicast::fuzz::same_bits;
 
 namespace {
 constexpr std::size_t kMaxSamples = 3000;
-constexpr std::size_t kMaxHistory = std::size_t{1} << 18;  // larger streams are built, not run
+// A stream is run only if history_samples() * (taps() + 1) <= kMaxWork: a frequency that jumps
+// across its range walks each tap's delay over up to the whole history in one step (the stream's
+// documented worst case), and an SI of 25 taps on 10^4 samples of history, its frequency clamped
+// in and out every tenth sample, took more than libFuzzer's 10 s under ASan. Larger streams are
+// built, not run.
+constexpr std::size_t kMaxWork = std::size_t{1} << 16;
 posicast::fuzz::Margin range_margin("tracking range");
 }  // namespace
 
@@ -45,14 +50,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double wn_max = wild ? in.any() : wn_min * in.log_in(1.0, 8.0);
   ShaperDesign design;
   design.order = in.u8() % 4;
-  const double half = 0.05 + 0.25 * (in.u8() / 255.0);  // si: the band of frequency ratios 1 -+ half
+  // si: the band of frequency ratios 1 -+ half. Up to 0.1: wider bands cost the designer seconds
+  // under ASan (its LP search; fuzz_design covers them).
+  const double half = 0.02 + 0.08 * (in.u8() / 255.0);
   design.band_low = 1.0 - half;
   design.band_high = 1.0 + half;
   const Expected<TrackingShaperStream> made = TrackingShaperStream::make(family, zeta, dt, wn_min, wn_max, design);
   if (posicast::fuzz::verbose())
     std::fprintf(stderr, "family %d zeta %.17g dt %.17g wn [%.17g, %.17g]: %s\n", static_cast<int>(family), zeta, dt,
                  wn_min, wn_max, made ? "built" : message(made.status()));
-  if (!made || made->history_samples() > kMaxHistory) return 0;
+  if (!made || made->history_samples() * (made->taps() + 1) > kMaxWork) return 0;
   TrackingShaperStream s = *made;
   FUZZ_CHECK(s.clamped_samples() == 0 && s.wn_min() == wn_min && s.wn_max() == wn_max, "fresh stream");
 

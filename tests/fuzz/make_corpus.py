@@ -300,12 +300,12 @@ def identify_seeds():
 FAMILIES = ["none", "zv", "zvd", "zvdd", "mzv", "ei", "two_hump_ei", "three_hump_ei", "um_zv", "si"]
 
 
-def tracking(family, zeta, dt, wn_min, ratio, segments, wn_style=0, wn_walk=(), order=1, start=0.5, band=0.2):
+def tracking(family, zeta, dt, wn_min, ratio, segments, wn_style=0, wn_walk=(), order=1, start=0.5, band=0.08):
     """segments: [(hold code h, value)]: each holds 1 + 8 h samples; wn_walk: the bytes the
     frequency style reads per sample (style 1: a step in [-1 %, 1 %] as lin; 2 and 3: a selector
     byte), repeated to the length of the command."""
     b = u8(FAMILIES.index(family)) + u8(0) + lin(0.0, 0.6, zeta) + log(1e-4, 0.05, dt)
-    b += log(0.05, 50.0, wn_min) + log(1.0, 8.0, ratio) + u8(order) + u8(round((band - 0.05) / 0.25 * 255))
+    b += log(0.05, 50.0, wn_min) + log(1.0, 8.0, ratio) + u8(order) + u8(round((band - 0.02) / 0.08 * 255))
     n = sum(1 + 8 * h for h, _ in segments)
     b += u16(n) + lin(0.0, 1.0, start) + u8(wn_style)
     walk = list(wn_walk) or [b""]
