@@ -82,9 +82,9 @@ Exact exact_zoh(const Mode& m, double dt) noexcept {
   const ld sg = m.sigma();
   const ld th = static_cast<ld>(m.wd()) * static_cast<ld>(dt);
   const ld half = std::sin(th / 2);
-  const ld em1 = std::expm1(-sg * static_cast<ld>(dt));
+  const ld em1 = std::expm1(-sg * static_cast<ld>(dt)), e1 = std::exp(-sg * static_cast<ld>(dt));
   const ld cm1 = em1 * std::cos(th) - 2 * half * half;
-  const ld s = std::exp(-sg * static_cast<ld>(dt)) * std::sin(th) / static_cast<ld>(m.wd());
+  const ld s = e1 * std::sin(th) / static_cast<ld>(m.wd());
   Exact e{};
   e.d[0][0] = cm1 + s * sg;
   e.d[0][1] = s;
@@ -92,10 +92,10 @@ Exact exact_zoh(const Mode& m, double dt) noexcept {
   e.d[1][1] = cm1 - s * sg;
   e.gamma[0] = -(cm1 + s * sg) / w2;
   e.gamma[1] = s;
-  e.det = em1 * em1 + 4 * std::exp(-sg * static_cast<ld>(dt)) * half * half;
+  e.det = em1 * em1 + 4 * e1 * half * half;
   // Phi + I near 2 samples a period, where Phi is near -I: tr = 2 e cos + 2, det = |e^{lambda dt} + 1|^2,
   // each without cancellation there (cos th + 1 = 2 cos^2(th/2)).
-  const ld chalf = std::cos(th / 2), e1 = std::exp(-sg * static_cast<ld>(dt));
+  const ld chalf = std::cos(th / 2);
   e.tr_plus = 2 * (em1 * std::cos(th) + 2 * chalf * chalf);  // 2 (e cos th + 1)
   e.det_plus = em1 * em1 + 4 * e1 * chalf * chalf;
   e.theta = th;
