@@ -139,6 +139,28 @@ void bm_ChainStream(benchmark::State& state) {
   state.counters["clock_ns"] = empty[empty.size() / 2];
 }
 
+// The same chain with its structure fixed: the ZV's two delayed taps at compile time
+// (FixedShaperStream<2>) and the drive as static maps around one limiter (LimiterChainStream), so
+// the per-sample code has no dispatch on the form of the taps or on which stages exist.
+void bm_FixedChainStream(benchmark::State& state) {
+  const auto& u = command();
+  const SecondOrderPlant g = SecondOrderPlant::crane_payload(mode());
+  if (!FixedShaperStream<2>::make(zv_shaper(mode()), kDt)) {
+    state.SkipWithError("the ZV was expected to split onto two delayed taps");
+    return;
+  }
+  for (auto _ : state) {
+    FixedShaperStream<2> s(zv_shaper(mode()), kDt);
+    LimiterChainStream c(drive(), kDt);
+    PlantStream p(g, kDt);
+    double sink = 0.0;
+    for (double x : u) sink += p.step(c.step(s.step(x)));
+    benchmark::DoNotOptimize(sink);
+    state.counters["sum_y"] = sink;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * u.size()));
+}
+
 // Streaming and block forms of the longer shapers (issue 10: a 5-impulse shaper at no more than
 // 2x the ZV cost per sample; its block form within 2x of the memory floor).
 Shaper designed(ShaperType type, unsigned order = 0) {
@@ -389,6 +411,7 @@ BENCHMARK_CAPTURE(bm_Design, ei3, ShaperType::three_hump_ei)->Name("ThreeHumpEiD
 BENCHMARK_CAPTURE(bm_Design, um_zv, ShaperType::um_zv)->Name("UmZvDesign");
 BENCHMARK(bm_RValue)->Name("RValue")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ChainStream)->Name("ChainStream")->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_FixedChainStream)->Name("FixedChainStream")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_Fig9Sweep)->Name("Fig9Sweep")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ShaperStreamMulti)->Name("ShaperStreamMulti")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ShaperStreamMultiPerAxis)->Name("ShaperStreamMultiPerAxis")->Unit(benchmark::kMillisecond);

@@ -71,6 +71,8 @@ constexpr std::pair<posicast_status, Status> kSameStatus[] = {
     {POSICAST_NOT_DESIGNABLE, Status::not_designable},
     {POSICAST_NO_VALUE, Status::no_value},
     {POSICAST_BAD_CHANNELS, Status::bad_channels},
+    {POSICAST_TAP_COUNT_MISMATCH, Status::tap_count_mismatch},
+    {POSICAST_NOT_A_LIMITER_CHAIN, Status::not_a_limiter_chain},
 };
 constexpr std::pair<posicast_shaper_type, ShaperType> kSameType[] = {
     {POSICAST_SHAPER_NONE, ShaperType::none},

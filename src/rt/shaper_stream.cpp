@@ -81,8 +81,10 @@ void fixed_taps(const double* in, double* out, std::size_t k0, std::size_t k1, d
 #define POSICAST_CLONES
 #endif
 
+}  // namespace
+
 POSICAST_CLONES
-void fir(const double* in, double* out, std::size_t k0, std::size_t k1, double lead, const std::size_t* d,
+void detail::fir(const double* in, double* out, std::size_t k0, std::size_t k1, double lead, const std::size_t* d,
          const double* g, std::size_t taps) noexcept {
   switch (taps) {
     case 0: return fixed_taps<0>(in, out, k0, k1, lead, d, g);
@@ -117,27 +119,14 @@ void fir(const double* in, double* out, std::size_t k0, std::size_t k1, double l
     for (std::size_t k = 0; k < m; ++k) y[k] = lead * x[k] + (y[k] + odd[k]);
   }
 }
-}  // namespace
 
 // Block form: once the delays reach back inside the buffer, the filter runs as a plain FIR over
 // the input (vectorized); the first max_delay samples and in-place calls go through step().
 void ShaperStream::process(const double* in, double* out, std::size_t n) noexcept {
-  const std::size_t max_delay = delay_samples();
-  const std::size_t head = std::min(n, max_delay);
-  if (in == out || n <= max_delay) {
-    for (std::size_t k = 0; k < n; ++k) out[k] = step(in[k]);
-    return;
-  }
-  for (std::size_t k = 0; k < head; ++k) out[k] = step(in[k]);
-  fir(in, out, head, n, taps_.lead, taps_.sum_delay.data(), taps_.sum_gain.data(), taps_.sum_delay.size());
-  // Leave the history as step() would have: the last max_delay + 1 inputs, in order.
-  const std::size_t keep = std::min(n - head, max_delay + 1);
-  for (std::size_t k = n - keep; k < n; ++k) push(in[k]);
+  detail::shape_buffer([this](double u) noexcept { return step(u); }, history_, in, out, n, delay_samples(), taps_.lead,
+                       taps_.sum_delay.data(), taps_.sum_gain.data(), taps_.sum_delay.size());
 }
 
-void ShaperStream::reset() noexcept {
-  std::fill(history_.begin(), history_.end(), 0.0);
-  head_ = 0;
-}
+void ShaperStream::reset() noexcept { history_.reset(); }
 
 }  // namespace posicast

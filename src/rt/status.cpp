@@ -37,6 +37,10 @@ const char* message(Status status) noexcept {
     case Status::not_designable: return "a custom shaper is given by its impulses, not designed";
     case Status::no_value: return "no value (an Expected made from Status::ok)";
     case Status::bad_channels: return "a multi-channel stream needs at least 1 channel";
+    case Status::tap_count_mismatch:
+      return "the shaper realized on this grid has a different number of delayed taps than this fixed-tap stream";
+    case Status::not_a_limiter_chain:
+      return "a limiter chain stream takes dead-zones, inverse dead-zones and saturations around exactly one rate limiter";
   }
   return "unknown status";
 }

@@ -73,6 +73,11 @@ void factories_refuse_bad_parameters() {
   expect(Shaper::make({{0.0, 8e307}, {1.0, 8e307}}).ok(), "amplitudes of a large but finite sum");
   expect_status(Expected<Mode>(Status::ok), Status::no_value, "an Expected made from Status::ok holds no value");
   expect_status(ChainStream::make(Chain{}, -1.0), Status::bad_dt, "chain stream dt = -1");
+  expect_status(FixedShaperStream<3>::make(zv, 0.01), Status::tap_count_mismatch, "a ZV on 3 fixed taps");
+  expect(FixedShaperStream<3>::make(zv, 0.01).got() == 2.0, "the realized tap count is reported");
+  expect_status(FixedShaperStream<2>::make(zv, 0.0), Status::bad_dt, "fixed-tap stream dt = 0");
+  expect_status(LimiterChainStream::make(Chain{}, 1e-3), Status::not_a_limiter_chain, "limiter chain without a limiter");
+  expect_status(LimiterChainStream::make(Chain{}, 0.0), Status::bad_dt, "limiter chain dt = 0");
   const Mode m = *Mode::make(1.0);
   expect_status(SecondOrderPlant::make(m, inf, 1.0), Status::bad_plant_numerator, "plant b1 = inf");
   expect_status(PlantStream::make(SecondOrderPlant::oscillator(m), nan), Status::bad_dt, "plant stream dt = NaN");
@@ -112,6 +117,20 @@ void streams_give_the_papers_numbers() {
   expect(std::abs(streamed_residual({.deadzone = 0.25}) - 0.25) < 1e-13, "eq. (12) streamed");
   expect(std::abs(streamed_residual({.inverse = 0.3, .deadzone = 0.25}) - 0.05) < 1e-13, "eq. (26) streamed");
   expect(streamed_residual({}) < 1e-13, "ZV alone leaves no sway");
+  // The same paper drive on the streams of fixed structure, the same bits.
+  const Mode mode = *Mode::make(std::numbers::pi / 2.0);
+  const Shaper zv = *design_zv(mode);
+  const Chain chain = *make_drive_chain({.inverse = 0.3, .deadzone = 0.25, .rate_limit = 0.5});
+  Expected<ShaperStream> s = ShaperStream::make(zv, 1e-3);
+  Expected<ChainStream> c = ChainStream::make(chain, 1e-3);
+  Expected<FixedShaperStream<1>> fs = FixedShaperStream<1>::make(zv, 1e-3);  // t2 = 2 s: on the grid
+  Expected<LimiterChainStream> fc = LimiterChainStream::make(chain, 1e-3);
+  expect(s.ok() && c.ok() && fs.ok() && fc.ok(), "the fixed-structure streams are made");
+  if (!s || !c || !fs || !fc) return;
+  static_assert(noexcept(fs->step(1.0)) && noexcept(fc->step(1.0)));
+  bool same = true;
+  for (int k = 0; k < 5000; ++k) same = same && c->step(s->step(1.0)) == fc->step(fs->step(1.0));
+  expect(same, "FixedShaperStream -> LimiterChainStream: ShaperStream -> ChainStream's numbers");
 }
 }  // namespace
 

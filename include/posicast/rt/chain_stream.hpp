@@ -148,6 +148,7 @@ class ChainStream {
   };
   static Plan plan(const Chain& chain, double dt);  // dt already checked
   friend class ChainStreamMulti;  // applies the same plan across channels (rt/multi_stream.hpp)
+  friend class LimiterChainStream;  // the plan of a chain with one limiter, fixed (rt/limiter_chain_stream.hpp)
   // Moves from the plan rather than building in place, so no address of the stream reaches
   // compiled code (docs/performance.md).
   explicit ChainStream(Plan&& p) noexcept : p_(std::move(p)) {}

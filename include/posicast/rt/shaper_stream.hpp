@@ -5,6 +5,7 @@
 // max_history_bytes (Status::history_too_long beyond, before anything is allocated); step(),
 // process() and reset() are noexcept
 // and allocation-free, O(taps) per sample. One stream per thread: no internal locking.
+#include <algorithm>
 #include <bit>
 #include <cstddef>
 #include <utility>
@@ -92,6 +93,52 @@ inline double paired_sum(const double* w, const TapPair* p, std::size_t np) noex
   return acc[1] + acc[0];
 }
 #endif
+
+// The history of a shaper stream: u_k stored twice, at head and head + size (a power of two above
+// the longest delay), so that the last size samples are always one contiguous window: push()
+// returns w with w[-d] = u_{k-d} for 0 <= d < size, no wrap-around masks. Construction allocates
+// 2 size doubles (zeros); push() and reset() are noexcept and allocation-free.
+class History {
+ public:
+  explicit History(std::size_t longest_delay) : size_(std::bit_ceil(longest_delay + 1)), h_(2 * size_, 0.0) {}
+  POSICAST_SAMPLE_INLINE const double* push(double u) noexcept {
+    double* h = h_.data();
+    h[head_] = u;
+    h[head_ + size_] = u;
+    const double* w = h + head_ + size_;
+    head_ = (head_ + 1) & (size_ - 1);
+    return w;
+  }
+  void reset() noexcept {
+    for (double& x : h_) x = 0.0;
+    head_ = 0;
+  }
+
+ private:
+  std::size_t size_;
+  std::vector<double> h_;
+  std::size_t head_ = 0;
+};
+
+// out[k] = lead in[k] + delayed_sum(in + k, d, g, taps) for k in [k0, k1), every k - d[i] >= 0:
+// the block FIR of the streams' process() (vectorized; an AVX2 clone chosen at run time on x86).
+void fir(const double* in, double* out, std::size_t k0, std::size_t k1, double lead, const std::size_t* d,
+         const double* g, std::size_t taps) noexcept;
+
+// A shaper stream's process(): the first max_delay samples (and every sample of an in-place
+// call) through its step(), the rest as fir() over the input, then the history refilled with the
+// last inputs as step() would have left it. The same bits as a loop of step(); in may be out.
+template <class Step>
+void shape_buffer(Step&& step, History& history, const double* in, double* out, std::size_t n, std::size_t max_delay,
+                  double lead, const std::size_t* d, const double* g, std::size_t taps) noexcept {
+  if (in == out || n <= max_delay) {
+    for (std::size_t k = 0; k < n; ++k) out[k] = step(in[k]);
+    return;
+  }
+  for (std::size_t k = 0; k < max_delay; ++k) out[k] = step(in[k]);
+  fir(in, out, max_delay, n, lead, d, g, taps);
+  for (std::size_t k = n - std::min(n - max_delay, max_delay + 1); k < n; ++k) history.push(in[k]);
+}
 }  // namespace detail
 
 class ShaperStream {
@@ -126,7 +173,7 @@ class ShaperStream {
   // Feeds sample u_k (held over [t_k, t_k + dt)) and returns the shaped sample y_k. The new
   // sample enters through lead alone, so its path to the output is one multiply and one add.
   POSICAST_SAMPLE_INLINE double step(double u) noexcept {  // it runs once per sample
-    const double* w = push(u);
+    const double* w = history_.push(u);
     const std::size_t* d = taps_.sum_delay.data();
     const double* g = taps_.sum_gain.data();
     const std::size_t n = taps_.sum_delay.size();
@@ -176,8 +223,7 @@ class ShaperStream {
   // Only copies and allocates (the taps come from the compiled realize()), so no address of the
   // stream escapes and a local ShaperStream's index can live in a register in a sample loop.
   explicit ShaperStream(Taps taps)
-      : taps_(std::move(taps)), size_(std::bit_ceil(delay_samples() + 1)), history_(2 * size_, 0.0),
-        kind_(kind_of(taps_.sum_delay.size(), taps_.pairs.size())) {}
+      : taps_(std::move(taps)), history_(delay_samples()), kind_(kind_of(taps_.sum_delay.size(), taps_.pairs.size())) {}
   // step()'s case: n <= kUnrolledTaps single taps, or one pair alone (n); 2 to kUnrolledPairs
   // pairs and nothing else (kUnrolledTaps + pairs); pairs and single taps, any number
   // (kUnrolledTaps + kUnrolledPairs + 1); else the loop over single taps (one more).
@@ -188,21 +234,8 @@ class ShaperStream {
     return 2 * pairs == n && pairs <= detail::kUnrolledPairs ? only_pairs + pairs : mixed;
   }
   static_assert(detail::kUnrolledTaps == 10 && detail::kUnrolledPairs == 5, "step() unrolls 0 to 10 taps, 2 to 5 pairs");
-  // Stores u_k twice, at head and head + size, so that the last size samples are always one
-  // contiguous window: returns w with w[-d] = u_{k-d} for 0 <= d < size, no wrap-around masks.
-  const double* push(double u) noexcept {
-    double* h = history_.data();
-    h[head_] = u;
-    h[head_ + size_] = u;
-    const double* w = h + head_ + size_;
-    head_ = (head_ + 1) & (size_ - 1);
-    return w;
-  }
-
   Taps taps_;
-  std::size_t size_;             // a power of two above the longest delay
-  std::vector<double> history_;  // 2 * size_: the mirrored circular buffer
-  std::size_t head_ = 0;
+  detail::History history_;
   std::size_t kind_;  // kind_of(): which case of step()
 };
 

@@ -61,6 +61,8 @@ enum class Status : unsigned char {
   not_designable,         // custom shapers are given, not designed
   no_value,               // an Expected made from Status::ok, which holds nothing
   bad_channels,           // a multi-channel stream of 0 channels
+  tap_count_mismatch,     // FixedShaperStream<N>: the shaper's realization on this grid has other than N delayed taps
+  not_a_limiter_chain,    // LimiterChainStream: the chain is not odd static blocks around exactly one rate limiter
 };
 
 // A sentence for the code, e.g. "dt must be a finite number > 0". Static storage; never null.
