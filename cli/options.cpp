@@ -140,7 +140,7 @@ void ShaperOptions::add(CLI::App& app, bool design_modes) {
   auto* shaper = add_choice(app, "--shaper", type, designable_shaper_types(), shaper_type_name, "shaper family");
   add_choice(app, "--type", type, designable_shaper_types(), shaper_type_name, "the same as --shaper")->excludes(shaper);
   app.add_option("--order", order, "zvd: the n of ZV-D^n (zvd 1, zvdd 2)")->check(CLI::Range(1u, 32u));
-  app.add_option("--vtol", vtol, "ei, 2hump_ei, 3hump_ei, si: tolerable vibration in (0, 1) (default 0.05)")
+  app.add_option("--vtol", vtol, "ei, 2hump_ei, 3hump_ei, si: tolerable vibration in (0, 1) (default 0.05; si designs from 1e-10 on)")
       ->transform(number(check::vibration_fraction));
   add_range(app, "--band", band, [](double lo, double hi) { return lo > 0.0 && lo < hi; },
             "frequency ratios with 0 < LO < HI", "si: the band LO:HI of frequency ratios w/w_design where V <= vtol");

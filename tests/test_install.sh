@@ -3,7 +3,7 @@
 #  1. example 01 with find_package(posicast 0.2) and the umbrella target;
 #  2. example 02 with posicast::rt alone, -fno-exceptions -fno-rtti, fmt and Eigen unfindable,
 #     and a check that its translation unit includes no fmt or Eigen header;
-#  3. examples 02 and 01 through pkg-config (posicast-rt.pc, posicast.pc), and the installed CLI;
+#  3. examples 02, 03 and 01 through pkg-config (posicast-rt.pc, posicast.pc), and the installed CLI;
 #  4. the embedded build (POSICAST_RT_ONLY: posicast::rt itself without exceptions or RTTI),
 #     installed, example 02 against it, and a library that needs no C++ exception runtime;
 #  5. the C example 01 built with cc through posicast-c.pc against both installs, and with
@@ -39,6 +39,9 @@ flags=$(PKG_CONFIG_PATH=$libdir pkg-config --cflags --libs posicast-rt)
 # shellcheck disable=SC2086
 "$cxx" -fno-exceptions -fno-rtti "$src/examples/02_firmware_loop.cpp" $flags -o "$work/firmware-pc"
 "$work/firmware-pc" | grep -q "residual sway 0.0485"
+# shellcheck disable=SC2086
+"$cxx" -std=c++20 -fno-exceptions -fno-rtti "$src/examples/03_fixed_structure_loop.cpp" $flags -o "$work/fixed-pc"
+"$work/fixed-pc" | grep -q "same bits as ShaperStream -> ChainStream: yes"
 # shellcheck disable=SC2046
 "$cxx" "$src/examples/01_predict_deadzone.cpp" $(PKG_CONFIG_PATH=$libdir pkg-config --cflags --libs posicast) \
        -o "$work/consumer-pc"

@@ -25,6 +25,9 @@
 //    stage_out[last] == the returned value. The chain runs on the shaped samples. (Finding K2,
 //    fixed: widths are at most 1e150, so no block overflows; tests/rt/test_chain_stream.cpp.)
 //  - ChainStream::process over the chunks, in place, gives step(u)'s bits;
+//  - the streams of fixed structure: FixedShaperStream<N> (for the realized count N <= 12) and,
+//    where make() accepts the chain, LimiterChainStream give ShaperStream's and ChainStream's bits,
+//    by step() and by process() over the chunks in place; a refused chain is not_a_limiter_chain;
 //  - ShaperStreamMulti, ChainStreamMulti, PlantStreamMulti (3 channels), the first two with a
 //    shaper, a chain per channel, and PipelineMulti of the three: channel 0 gives the single
 //    streams' bits;
@@ -46,6 +49,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -53,6 +57,8 @@
 #include "fuzz_support.hpp"
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/chain_stream.hpp"
+#include "posicast/rt/fixed_shaper_stream.hpp"
+#include "posicast/rt/limiter_chain_stream.hpp"
 #include "posicast/rt/mode.hpp"
 #include "posicast/rt/pipeline_multi.hpp"
 #include "posicast/rt/multi_stream.hpp"
@@ -204,6 +210,23 @@ void describe(const Config& c) {
   for (std::size_t k = 0; k < c.u.size(); ++k) std::fprintf(stderr, "  u[%zu] = %a\n", k, c.u[k]);
 }
 
+// FixedShaperStream<N> for the N known at run time (1 .. kMaxFixedTaps; none beyond).
+constexpr std::size_t kMaxFixedTaps = 12;
+template <class Seq>
+struct FixedStreams;
+template <std::size_t... I>
+struct FixedStreams<std::index_sequence<I...>> {
+  using type = std::variant<std::monostate, FixedShaperStream<I + 1>...>;
+  static type make(const Shaper& shaper, double dt, GridPlacement placement, std::size_t taps) {
+    type v;
+    (void)((taps == I + 1 ? (v.template emplace<I + 1>(FixedShaperStream<I + 1>::make(shaper, dt, placement).value()), true)
+                          : false) ||
+           ...);
+    return v;
+  }
+};
+using AnyFixedShaperStream = FixedStreams<std::make_index_sequence<kMaxFixedTaps>>;
+
 fuzz::Margin chain_margin("ChainStream step(u) vs step(u, stage_out)"), plant_margin("PlantStream vs advance()");
 
 // scale: the largest finite magnitude met so far (inputs and every stage output): a rate limiter
@@ -247,6 +270,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       by_sample.emplace(*std::move(b));
     }
   }
+  AnyFixedShaperStream::type fixed;
+  if (by_sample) fixed = AnyFixedShaperStream::make(*c.shaper, c.dt, c.placement, by_sample->taps().delay.size());
   std::optional<ChainStream> fused, staged, chain_block;
   if (c.chain) {
     Expected<ChainStream> a = ChainStream::make(*c.chain, c.dt);
@@ -259,6 +284,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       FUZZ_CHECK(staged->size() == c.chain->blocks().size(), "ChainStream size %zu, chain of %zu blocks", staged->size(),
                  c.chain->blocks().size());
     }
+  }
+  std::optional<LimiterChainStream> limiter;
+  if (fused) {
+    Expected<LimiterChainStream> a = LimiterChainStream::make(*c.chain, c.dt);
+    FUZZ_CHECK(a || a.status() == Status::not_a_limiter_chain, "LimiterChainStream::make: %s", message(a.status()));
+    if (a) limiter.emplace(*std::move(a));
   }
   std::optional<PlantStream> plant;
   if (c.plant)
@@ -346,10 +377,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const double wn = c.plant->mode().wn();
     // state() is x = to_x z: its rounding grows with the condition number of z = T x, measured
     // in the units of the check below (x1 wn^2, x2 wn): about 1/(wn dt) when sampling fast,
-    // e^{sigma dt} when Phi is near 0. The bound is 1e-12 or 128 eps kappa, whichever is larger: the
-    // step's roundings (its terms up to 4 |z| where Phi + I is used) and the two conversions, each
-    // amplified by up to kappa (measured up to 66 eps kappa, heavily damped at 1.4 samples a
-    // period). Past kappa = 1e3 (state() documented as that ill-conditioned) the state is not checked.
+    // e^{sigma dt} when Phi is near 0. The bound is 1e-12 or 128 eps kappa, whichever is larger,
+    // times the largest of the state before and after the step and the input: the step's roundings
+    // (its terms up to 4 |z| where Phi + I is used) and the two conversions, each amplified by up
+    // to kappa, relative to the state the step starts from (over the corpus at most 5e-5 of the
+    // bound since the previous state counts; a det(M) off by 1e-9 or a to_x entry off by 1e-7 is
+    // caught). Past kappa = 1e3 (state() documented as that ill-conditioned) it is not checked.
     const PlantStream::Recurrence r = PlantStream::recurrence(*c.plant, c.dt).value();
     const double sx[2] = {wn * wn, wn};  // x^ = S x
     double a[2][2];  // S to_x: z -> x^
@@ -368,7 +401,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (!check_plant || !finite || !conditioned) continue;
       const PlantState want = c.plant->advance(x0, c.dt, driven[k], 0.0);
       const PlantState got = plant->state();
-      const double scale = std::max({1.0, std::abs(want.x1) * wn * wn, std::abs(want.x2) * wn, std::abs(driven[k])});
+      // The step rounds relative to the state it starts from (z = T x0), and a heavily damped
+      // plant can leave x1 far smaller than x0 (fuzz finding: x0 from an input of -8588, then 0).
+      const double scale = std::max({1.0, std::abs(want.x1) * wn * wn, std::abs(want.x2) * wn, std::abs(x0.x1) * wn * wn,
+                                     std::abs(x0.x2) * wn, std::abs(driven[k])});
       const double err = std::max(std::abs(got.x1 - want.x1) * wn * wn, std::abs(got.x2 - want.x2) * wn);
       plant_margin.record(err, rel * scale);
       FUZZ_CHECK(err <= rel * scale, "sample %zu: PlantStream state (%.17g, %.17g), advance() (%.17g, %.17g): %.3g > %.3g * %.3g",
@@ -404,6 +440,30 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (std::size_t k = 0; k < k0; ++k)
       FUZZ_CHECK(fuzz::same_bits(y[k], driven[k]), "ChainStream::process, sample %zu: %a, step() %a", k, y[k], driven[k]);
   }
+  // The streams of fixed structure: the general streams' bits, by step() and by process().
+  const auto same_by_step_and_process = [&](auto& stream, const std::vector<double>& x, const std::vector<double>& want,
+                                            const char* what) {
+    for (std::size_t k = 0; k < n; ++k)
+      FUZZ_CHECK(fuzz::same_bits(stream.step(x[k]), want[k]), "%s, sample %zu: step() differs from the general stream's %a", what,
+                 k, want[k]);
+    stream.reset();
+    std::vector<double>& y = lanes;  // scratch: n <= lanes.size()
+    std::copy(x.begin(), x.end(), y.begin());
+    std::size_t k0 = 0;
+    for (const std::size_t len : c.chunks) {
+      stream.process(y.data() + k0, y.data() + k0, len);  // in place
+      k0 += len;
+    }
+    for (std::size_t k = 0; k < k0; ++k)
+      FUZZ_CHECK(fuzz::same_bits(y[k], want[k]), "%s::process, sample %zu: %a, the general stream %a", what, k, y[k], want[k]);
+  };
+  std::visit(
+      [&](auto& s) {
+        if constexpr (!std::is_same_v<std::decay_t<decltype(s)>, std::monostate>)
+          same_by_step_and_process(s, c.u, shaped, "FixedShaperStream");
+      },
+      fixed);
+  if (limiter) same_by_step_and_process(*limiter, shaped, driven, "LimiterChainStream");
   if (plant_multi) through(*plant_multi, driven, out, "PlantStreamMulti");
   if (pipeline) through(*pipeline, c.u, plant ? out : driven, pipeline->fused() ? "PipelineMulti, fused" : "PipelineMulti");
 
