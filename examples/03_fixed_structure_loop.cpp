@@ -8,6 +8,8 @@
 // A 1 kHz loop shapes a velocity step of 1 m/s for a 0.25 Hz sway (zeta 0.01) through Fig. 6's
 // drive (inverse dead-zone d_m = 0.30, dead-zone d = 0.25, rate limit 2 m/s^2) into the crane
 // payload of eq. (15), and runs the general streams beside it.
+#include <bit>
+#include <cstdint>
 #include <cstdio>
 
 #include <posicast/rt.hpp>
@@ -41,7 +43,7 @@ int main() {
   for (int k = 0; k < 4000; ++k) {  // 4 s: past the shaper's delay and the limiter's ramp
     y = blocks->step(shaper->step(1.0));
     plant->step(y);
-    same = same && y == general_blocks->step(general_shaper->step(1.0));
+    same = same && std::bit_cast<std::uint64_t>(y) == std::bit_cast<std::uint64_t>(general_blocks->step(general_shaper->step(1.0)));
   }
   // The sway left at t = 4 s: `posicast predict --freq 0.25 --zeta 0.01 --inverse 0.3 --deadzone
   // 0.25 --rate-limit 2` gives |R|/H = 0.04906 when the limiter's last ramp ends (t_f = 2.246 s),

@@ -173,22 +173,26 @@ void run(const OddMap head, Slew& slew_state, const OddMap tail, const double* i
 }
 }  // namespace
 
+void ChainStream::run_paper(const OddMap& h, bool has_head, Slew& slew, bool has_slew, const OddMap& t, bool has_tail,
+                            const double* in, double* out, std::size_t n) noexcept {
+  switch ((has_head ? 4 : 0) | (has_slew ? 2 : 0) | (has_tail ? 1 : 0)) {
+    case 0: return run<false, false, false>(h, slew, t, in, out, n);
+    case 1: return run<false, false, true>(h, slew, t, in, out, n);
+    case 2: return run<false, true, false>(h, slew, t, in, out, n);
+    case 3: return run<false, true, true>(h, slew, t, in, out, n);
+    case 4: return run<true, false, false>(h, slew, t, in, out, n);
+    case 5: return run<true, false, true>(h, slew, t, in, out, n);
+    case 6: return run<true, true, false>(h, slew, t, in, out, n);
+    default: return run<true, true, true>(h, slew, t, in, out, n);
+  }
+}
+
 void ChainStream::process(const double* in, double* out, std::size_t n) noexcept {
   if (!p_.rest.empty() || !p_.general.empty()) {
     for (std::size_t k = 0; k < n; ++k) out[k] = step(in[k]);
     return;
   }
-  const OddMap h = p_.head, t = p_.tail;
-  switch ((p_.has_head ? 4 : 0) | (p_.has_slew ? 2 : 0) | (p_.has_tail ? 1 : 0)) {
-    case 0: return run<false, false, false>(h, p_.slew, t, in, out, n);
-    case 1: return run<false, false, true>(h, p_.slew, t, in, out, n);
-    case 2: return run<false, true, false>(h, p_.slew, t, in, out, n);
-    case 3: return run<false, true, true>(h, p_.slew, t, in, out, n);
-    case 4: return run<true, false, false>(h, p_.slew, t, in, out, n);
-    case 5: return run<true, false, true>(h, p_.slew, t, in, out, n);
-    case 6: return run<true, true, false>(h, p_.slew, t, in, out, n);
-    default: return run<true, true, true>(h, p_.slew, t, in, out, n);
-  }
+  run_paper(p_.head, p_.has_head, p_.slew, p_.has_slew, p_.tail, p_.has_tail, in, out, n);
 }
 
 void ChainStream::reset() noexcept {

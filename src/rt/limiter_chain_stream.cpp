@@ -12,9 +12,7 @@ Expected<LimiterChainStream> LimiterChainStream::make(const Chain& chain, double
 }
 
 void LimiterChainStream::process(const double* in, double* out, std::size_t n) noexcept {
-  LimiterChainStream s = *this;  // a local copy: nothing out may alias, so it stays in registers
-  for (std::size_t k = 0; k < n; ++k) out[k] = s.step(in[k]);
-  slew_ = s.slew_;
+  ChainStream::run_paper(head_, has_head_, slew_, true, tail_, has_tail_, in, out, n);  // ChainStream::process's loops
 }
 
 }  // namespace posicast

@@ -27,7 +27,8 @@
 //  - ChainStream::process over the chunks, in place, gives step(u)'s bits;
 //  - the streams of fixed structure: FixedShaperStream<N> (for the realized count N <= 12) and,
 //    where make() accepts the chain, LimiterChainStream give ShaperStream's and ChainStream's bits,
-//    by step() and by process() over the chunks in place; a refused chain is not_a_limiter_chain;
+//    by step() and by process() over the chunks (the shaper in place where ShaperStream's is, else
+//    out of place, through the block FIR); a refused chain is not_a_limiter_chain;
 //  - ShaperStreamMulti, ChainStreamMulti, PlantStreamMulti (3 channels), the first two with a
 //    shaper, a chain per channel, and PipelineMulti of the three: channel 0 gives the single
 //    streams' bits;
@@ -442,7 +443,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   // The streams of fixed structure: the general streams' bits, by step() and by process().
   const auto same_by_step_and_process = [&](auto& stream, const std::vector<double>& x, const std::vector<double>& want,
-                                            const char* what) {
+                                            bool in_place, const char* what) {
     for (std::size_t k = 0; k < n; ++k)
       FUZZ_CHECK(fuzz::same_bits(stream.step(x[k]), want[k]), "%s, sample %zu: step() differs from the general stream's %a", what,
                  k, want[k]);
@@ -451,7 +452,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::copy(x.begin(), x.end(), y.begin());
     std::size_t k0 = 0;
     for (const std::size_t len : c.chunks) {
-      stream.process(y.data() + k0, y.data() + k0, len);  // in place
+      stream.process((in_place ? y.data() : x.data()) + k0, y.data() + k0, len);  // out of place: the block FIR
       k0 += len;
     }
     for (std::size_t k = 0; k < k0; ++k)
@@ -460,10 +461,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::visit(
       [&](auto& s) {
         if constexpr (!std::is_same_v<std::decay_t<decltype(s)>, std::monostate>)
-          same_by_step_and_process(s, c.u, shaped, "FixedShaperStream");
+          same_by_step_and_process(s, c.u, shaped, c.in_place, "FixedShaperStream");
       },
       fixed);
-  if (limiter) same_by_step_and_process(*limiter, shaped, driven, "LimiterChainStream");
+  if (limiter) same_by_step_and_process(*limiter, shaped, driven, true, "LimiterChainStream");
   if (plant_multi) through(*plant_multi, driven, out, "PlantStreamMulti");
   if (pipeline) through(*pipeline, c.u, plant ? out : driven, pipeline->fused() ? "PipelineMulti, fused" : "PipelineMulti");
 

@@ -147,6 +147,10 @@ class ChainStream {
     std::vector<BlockStep> blocks;
   };
   static Plan plan(const Chain& chain, double dt);  // dt already checked
+  // process() of a chain of the paper's parts (static maps around at most one limiter), the parts
+  // copied into locals, one loop per combination of those present (no per-sample tests).
+  static void run_paper(const OddMap& head, bool has_head, Slew& slew, bool has_slew, const OddMap& tail, bool has_tail,
+                        const double* in, double* out, std::size_t n) noexcept;
   friend class ChainStreamMulti;  // applies the same plan across channels (rt/multi_stream.hpp)
   friend class LimiterChainStream;  // the plan of a chain with one limiter, fixed (rt/limiter_chain_stream.hpp)
   // Moves from the plan rather than building in place, so no address of the stream reaches

@@ -3,8 +3,10 @@
 // blocks (dead-zones, inverse dead-zones, saturations), exactly one rate limiter, odd static
 // blocks. Fig. 6's drive (inverse dead-zone -> dead-zone -> rate limiter, drive_chain()) is one.
 // step() gives ChainStream::step's bits for such a chain (the same fused maps and limiter, the
-// same plan) without its dispatch over which stages exist, and the stream holds no pointer, so a
-// local one lives in registers in a sample loop.
+// same plan) without its loops over further limiters and general stages, only two well-predicted
+// tests of whether static blocks precede and follow the limiter (an identity map in their place
+// would turn -0 into +0); the stream holds no pointer, so a local one lives in registers in a
+// sample loop. process() runs ChainStream::process's loops (one per combination of parts).
 // Contract: dt in s, > 0; make() refuses any other chain with Status::not_a_limiter_chain (an
 // asymmetric dead-zone, a backlash, no or several rate limiters: ChainStream runs those).
 // Construction allocates (a plan, discarded); step(), process() and reset() are noexcept and
@@ -27,7 +29,7 @@ class LimiterChainStream {
     const double y = slew_(u);
     return has_tail_ ? tail_(y) : y;
   }
-  // A loop of step() with the stream in locals; in and out may be the same buffer.
+  // step() over a whole buffer, the same bits, the stream in locals; in and out may be the same buffer.
   void process(const double* in, double* out, std::size_t n) noexcept;
   void reset() noexcept { slew_.y = 0.0; }
 
