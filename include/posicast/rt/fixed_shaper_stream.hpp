@@ -9,9 +9,9 @@
 // are noexcept and allocation-free, O(N) per sample, and give the bits of ShaperStream's for the
 // same shaper, dt and placement (the one summation, detail::delayed_sum), as long as the caller's
 // compiler does not fuse a * b + c into one rounding (GCC and Clang do where the target has FMA:
-// build with -ffp-contract=off to keep the promise; measured: -march=native moves 1 ulp in about
-// 1 sample in 10 of a ZVD). A moved-from stream may only be destroyed or assigned. One stream per
-// thread: no internal locking.
+// build with -ffp-contract=off to keep the promise; with -march=native a review's random runs
+// found samples 1 ulp apart, as ShaperStream's paired and scalar sums then contract differently).
+// A moved-from stream may only be destroyed or assigned. One stream per thread: no locking.
 #include <array>
 #include <cstddef>
 #include <utility>
