@@ -362,9 +362,7 @@ void bm_PlainChainLoop(benchmark::State& state) {
       const double x = a > dz ? a - dz : (a < -dz ? a + dz : 0.0);
       r = std::min(std::max(x, r - max_step), r + max_step);
       sum += k.c[0] * x1 + k.c[1] * x2;
-      const double n1 = (x1 + k.d[0][0] * x1) + (k.d[0][1] * x2 + k.gamma[0] * r);
-      x2 = (x2 + k.d[1][1] * x2) + (k.d[1][0] * x1 + k.gamma[1] * r);
-      x1 = n1;
+      k.advance(x1, x2, r);
     }
     benchmark::DoNotOptimize(sum);
   }

@@ -33,7 +33,8 @@ SampledSimulation::SampledSimulation(const Shaper& shaper, const Drive& drive, c
       plant_(plant),
       filter_(std::move(filter)),
       blocks_(std::move(blocks)),
-      g_(std::move(g)) {
+      g_(std::move(g)),
+      k_(PlantStream::coefficients(plant, dt).value()) {  // PlantStream::make accepted dt
   columns_ = {"t", "command", "shaped"};
   const Chain chain = drive_chain(drive);  // named: a range-for over a temporary's blocks() would dangle
   for (const Block& b : chain.blocks()) columns_.emplace_back(block_name(b));
@@ -45,8 +46,9 @@ void SampledSimulation::step(double t, double u, double* row) noexcept {
   row[1] = u;
   row[2] = filter_.step(u);
   last_input_ = blocks_.step(row[2], row + 3);
-  last_ = g_.state();
+  last_ = x_;
   row[width() - 1] = g_.step(last_input_);
+  k_.advance(x_.x1, x_.x2, last_input_);
   peak_ = std::max(peak_, std::abs(u));
 }
 

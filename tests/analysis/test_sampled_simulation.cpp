@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -36,6 +37,38 @@ TEST(SampledSimulation, RowsAreTheShaperChainAndPlantStreams) {
     for (int i = 0; i < 3; ++i) ASSERT_EQ(std::bit_cast<std::uint64_t>(row[3 + i]), std::bit_cast<std::uint64_t>(stages[i])) << k;
     ASSERT_EQ(std::bit_cast<std::uint64_t>(row[6]), std::bit_cast<std::uint64_t>(y)) << k;
   }
+}
+
+TEST(SampledSimulation, TheResidualIsThePlantStreamsAndStaysFiniteWherePhiUnderflows) {
+  // At ordinary sampling: the residual from the propagated state equals the one from the stream's
+  // own state() (two roundings of the same exact plant; measured 1e-15 relative).
+  const Mode m = Mode::from_hz(0.7, 0.04);
+  const SecondOrderPlant g = SecondOrderPlant::crane_payload(m);
+  const Drive drive{.deadzone = 0.1, .rate_limit = 2.0};
+  const double dt = 2e-3;
+  SampledSimulation sim(zv_shaper(m), drive, g, m, dt);
+  ShaperStream s(zv_shaper(m), dt);
+  ChainStream c(drive_chain(drive), dt);
+  PlantStream p(g, dt);
+  std::vector<double> row(sim.width());
+  PlantState x{};
+  double held = 0.0;
+  for (int k = 0; k < 2500; ++k) {
+    sim.step(k * dt, 1.0, row.data());
+    held = c.step(s.step(1.0));
+    x = p.state();
+    p.step(held);
+  }
+  const double want = g.residual(x, held).amplitude / g.p_unit();
+  EXPECT_GT(want, 0.01);  // the dead-zone leaves a residual (0.040 at the end of the run)
+  EXPECT_NEAR(sim.residual_over_p_unit(), want, 1e-12 * want);
+  // A 1 Hz mode at zeta 0.5 sampled every 1000 s: Phi = e^{-3141} underflows, so state() cannot
+  // invert z = T x; the plant settles within each sample, so the residual is 0 (to rounding).
+  const Mode slow = Mode::from_hz(1.0, 0.5);
+  SampledSimulation coarse(Shaper(), {}, SecondOrderPlant::crane_payload(slow), slow, 1000.0);
+  for (int k = 0; k < 5; ++k) coarse.step(k * 1000.0, k < 3 ? 1.0 : -2.0, row.data());
+  EXPECT_TRUE(std::isfinite(row.back()));
+  EXPECT_LE(std::abs(coarse.residual_over_p_unit()), 1e-12);
 }
 
 TEST(SampledSimulation, MakeRefusesWhatTheStreamsRefuseAndTheConstructorSaysTheSame) {

@@ -246,6 +246,19 @@ TEST_F(Cli, SimulateWritesOneColumnPerBlock) {
     EXPECT_NEAR(t.rows[k][3], 1.0, 1e-9) << "row " << k;
 }
 
+TEST_F(Cli, SimulateRunsALogSampledFarSlowerThanTheMode) {
+  // A 1 Hz mode at zeta 0.5 logged every 1000 s: Phi = e^{-3141} underflows (PlantStream's state()
+  // cannot be recovered there; the residual is propagated on its own). The plant settles within
+  // each sample: its output is the input one sample late, and nothing is left to swing.
+  const std::string in = file("coarse.csv", "t,u\n0,0\n1000,1\n2000,1\n3000,-2\n");
+  const std::string out = path("coarse_out.csv");
+  json j = run_json({"simulate", "--freq", "1", "--zeta", "0.5", "--shaper", "none", "--in", in, "--out", out, "--json"});
+  EXPECT_LE(std::abs(j.at("residual_over_p_unit").get<double>()), 1e-12);
+  const Table t = read_table(out);
+  ASSERT_GE(t.rows.size(), 5u);
+  for (std::size_t k = 1; k < t.rows.size(); ++k) EXPECT_NEAR(t.rows[k][3], t.rows[k - 1][2], 1e-12) << "row " << k;
+}
+
 TEST_F(Cli, BadOptionsExitTwoWithOneLine) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
       {{"predict", "--wn", "1", "--step", "1", "--zeta", "1"}, "--zeta"},

@@ -78,6 +78,13 @@ class PlantStream {
     double d[2][2];   // Phi - I
     double gamma[2];  // Gamma
     double c[2];      // output row
+    // x <- x + ((Phi - I) x + Gamma u) over [t_k, t_k + dt), u held: each increment's own term
+    // first. Finite wherever Phi is (also where Phi underflows and state() cannot invert T).
+    POSICAST_SAMPLE_INLINE void advance(double& x1, double& x2, double u) const noexcept {
+      const double n1 = (x1 + d[0][0] * x1) + (d[0][1] * x2 + gamma[0] * u);
+      x2 = (x2 + d[1][1] * x2) + (d[1][0] * x1 + gamma[1] * u);
+      x1 = n1;
+    }
   };
   // The recurrence the stream runs, one lane of it per step(): shared by the multi-channel
   // plants (rt/multi_stream.hpp, rt/pipeline_multi.hpp), so every path has the same bits.
@@ -113,7 +120,8 @@ class PlantStream {
   // z = T x, about 1/(wd dt) when sampling fast, 1/(pi - wd dt) near 2 samples a period and
   // e^{sigma dt} when Phi is near 0; past sigma dt ~ 700 (Phi below the smallest double) it is
   // not representable and state() is not finite. The output, step()'s return, is out z1 itself
-  // and carries none of this.
+  // and carries none of this. A caller that needs x at any sampling propagates it beside the
+  // stream with Coefficients::advance (as SampledSimulation does for posicast simulate).
   PlantState state() const noexcept {
     return {k_.to_x[0][0] * z1_ + k_.to_x[0][1] * z2_, k_.to_x[1][0] * z1_ + k_.to_x[1][1] * z2_};
   }
