@@ -335,7 +335,7 @@ void bm_ChainStreamMultiStaged(benchmark::State& state) {
 // The chain as one hand-written scalar loop, as a C++ user would write it without posicast's
 // blocks (bench/compare's "C++ loop" peer): the ZV on a ring buffer with the taps ShaperStream
 // realizes, the inverse dead-zone and the dead-zone as branches, the rate limiter as a clamp, and
-// the plant's increment recurrence as PlantStream::step writes it, with its coefficients.
+// the plant as the textbook increment recurrence (PlantStream::Coefficients::advance).
 void bm_PlainChainLoop(benchmark::State& state) {
   const auto& u = command();
   const ShaperStream::Taps t = ShaperStream::realize(zv_shaper(mode()), kDt, GridPlacement::split).value();

@@ -45,10 +45,9 @@ void SampledSimulation::step(double t, double u, double* row) noexcept {
   row[0] = t;
   row[1] = u;
   row[2] = filter_.step(u);
+  k_.advance(x_.x1, x_.x2, last_input_);  // from the previous row's time (from rest at the first) to t
   last_input_ = blocks_.step(row[2], row + 3);
-  last_ = x_;
   row[width() - 1] = g_.step(last_input_);
-  k_.advance(x_.x1, x_.x2, last_input_);
   peak_ = std::max(peak_, std::abs(u));
 }
 
@@ -59,7 +58,7 @@ double SampledSimulation::default_tail(double peak) const noexcept {
 }
 
 double SampledSimulation::residual_over_p_unit() const noexcept {
-  return plant_.residual(last_, last_input_).amplitude / plant_.p_unit();
+  return plant_.residual(x_, last_input_).amplitude / plant_.p_unit();
 }
 
 }  // namespace posicast

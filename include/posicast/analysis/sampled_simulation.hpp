@@ -65,11 +65,11 @@ class SampledSimulation {
   PlantStream g_;
   std::vector<std::string> columns_;
   double peak_ = 0.0;
-  // The plant's state for the residual, propagated beside the stream in the textbook form:
-  // PlantStream::state() inverts its z = T x, which fails where Phi underflows (sigma dt > ~700).
+  // The plant's state at the last row's time and the input it holds then, for the residual: x
+  // propagated beside the stream in the textbook form (PlantStream::state() inverts its z = T x,
+  // which fails where Phi underflows, sigma dt > ~700).
   PlantStream::Coefficients k_{};
   PlantState x_{};
-  PlantState last_{};  // the plant's state at the last row's time, and the input it holds then
   double last_input_ = 0.0;
 };
 

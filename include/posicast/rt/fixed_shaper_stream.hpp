@@ -44,12 +44,12 @@ class FixedShaperStream {
   // Feeds u_k (held over [t_k, t_k + dt)) and returns y_k = lead u_k + sum_i gain[i] u_{k - delay[i]}.
   POSICAST_SAMPLE_INLINE double step(double u) noexcept {  // it runs once per sample
     const double* w = history_.push(u);
-    return lead_ * u + detail::delayed_sum(w, delay_.data(), gain_.data(), N);
+    return taps_.lead * u + detail::delayed_sum(w, delay_.data(), gain_.data(), N);
   }
   // A loop of step() over a whole buffer, the same bits; in and out may be the same buffer.
   void process(const double* in, double* out, std::size_t n) noexcept {
-    detail::shape_buffer([this](double u) noexcept { return step(u); }, history_, in, out, n, delay_samples(), lead_,
-                         delay_.data(), gain_.data(), N);
+    detail::shape_buffer([this](double u) noexcept { return step(u); }, history_, in, out, n, delay_samples(),
+                         taps_.lead, delay_.data(), gain_.data(), N);
   }
   void reset() noexcept { history_.reset(); }
 
@@ -61,7 +61,7 @@ class FixedShaperStream {
  private:
   // Copies the taps in summation order into the stream itself (no pointer to chase per sample).
   explicit FixedShaperStream(ShaperStream::Taps taps)
-      : taps_(std::move(taps)), history_(taps_.delay.back()), lead_(taps_.lead) {
+      : taps_(std::move(taps)), history_(taps_.delay.back()) {
     for (std::size_t i = 0; i < N; ++i) {
       delay_[i] = taps_.sum_delay[i];
       gain_[i] = taps_.sum_gain[i];
@@ -70,7 +70,6 @@ class FixedShaperStream {
 
   ShaperStream::Taps taps_;
   detail::History history_;
-  double lead_;
   std::array<std::size_t, N> delay_{};  // Taps::sum_delay
   std::array<double, N> gain_{};        // Taps::sum_gain
 };
