@@ -19,6 +19,7 @@ from __future__ import annotations
 import contextlib
 import csv
 import os
+import re
 import tempfile
 from typing import Any, Iterator, NamedTuple, Sequence
 
@@ -52,8 +53,14 @@ def command(name: str, **options: Any) -> Report:
 
 
 @contextlib.contextmanager
-def _csv(**columns: Any) -> Iterator[str]:
-    """A private temporary CSV with these columns (header = the keywords), removed afterwards."""
+def _csv(labels: Sequence[str] | None = None, **columns: Any) -> Iterator[str]:
+    """A private temporary CSV with these columns (header = the keywords), removed afterwards.
+
+    A ValueError raised inside names the array and index instead of the file: 'path:12:1: ...'
+    becomes 'labels[0] at index 10: ...' (labels: the arrays as the caller knows them, default the
+    keywords).
+    """
+    names = list(labels) if labels is not None else list(columns)
     arrays = {}
     n = None
     for name, values in columns.items():
@@ -66,7 +73,22 @@ def _csv(**columns: Any) -> Iterator[str]:
         path = os.path.join(d, "data.csv")
         np.savetxt(path, np.column_stack(list(arrays.values())), delimiter=",", fmt="%.17g",
                    header=",".join(arrays), comments="")
-        yield path
+        try:
+            yield path
+        except ValueError as e:
+            raise ValueError(_at_arrays(str(e), path, names)) from None
+
+
+def _at_arrays(message: str, path: str, names: list[str]) -> str:
+    """A message about the private CSV at path, told of the arrays it holds (row 2 is index 0)."""
+    m = re.match(re.escape(path) + r":(\d+)(?::(\d+))?: (.*)", message, re.S)
+    if m:
+        column = int(m.group(2)) if m.group(2) else 0
+        what = names[column - 1] if 1 <= column <= len(names) else ", ".join(names)
+        return f"{what} at index {int(m.group(1)) - 2}: {m.group(3)}"
+    if message.startswith(path + ": "):
+        return f"{', '.join(names)}: {message[len(path) + 2:]}"
+    return message.replace(path, f"the arrays ({', '.join(names)})")
 
 
 def _with_shaper(options: dict, shaper_value: Any) -> dict:
@@ -161,7 +183,7 @@ def _with_command(name: str, function: str, cmd: Any, options: dict) -> dict:
         return run(name, function, {**options, "command": cmd})[0]
     if not isinstance(cmd, (tuple, list)) or len(cmd) != 2:
         raise TypeError("command: expected (t, u) arrays or a CSV path")
-    with _csv(t=cmd[0], u=cmd[1]) as path:
+    with _csv(labels=("command's t", "command's u"), t=cmd[0], u=cmd[1]) as path:
         json = run(name, function, {**options, "command": path})[0]
     return json
 

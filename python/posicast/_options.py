@@ -8,7 +8,7 @@ from __future__ import annotations
 import numbers
 import os
 import re
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -24,9 +24,18 @@ def options_of(command: str) -> dict[str, tuple[str, bool]]:
     return _cache[command]
 
 
-def python_names(message: str) -> str:
-    """The CLI's message with each option written as its keyword: '--rate-limit: ...' -> 'rate_limit: ...'."""
-    return re.sub(r"(?<![\w-])--([A-Za-z][\w-]*)", lambda m: m.group(1).replace("-", "_"), message)
+_OPTION = re.compile(r"(?<![\w-])--([A-Za-z][\w-]*)")
+
+
+def python_names(message: str, verbatim: Sequence[str] = ()) -> str:
+    """The CLI's message with each option written as its keyword: '--rate-limit: ...' -> 'rate_limit: ...'.
+
+    The texts in verbatim (the values the caller gave, which the message may quote: a path can
+    hold '--') stay as they are.
+    """
+    keep = sorted({v for v in verbatim if "--" in v}, key=len, reverse=True)
+    parts = re.split("(" + "|".join(map(re.escape, keep)) + ")", message) if keep else [message]
+    return "".join(p if i % 2 else _OPTION.sub(lambda m: m.group(1).replace("-", "_"), p) for i, p in enumerate(parts))
 
 
 def _real(value: Any, name: str) -> float:
@@ -105,11 +114,13 @@ def to_args(command: str, function: str, options: dict[str, Any]) -> list[str]:
 
 def run(command: str, function: str, options: dict[str, Any]) -> tuple[dict, str]:
     """The subcommand run in-process: (its --json object, its text)."""
+    args = to_args(command, function, options)
+    given = [a for a in args[1:] if a not in options_of(command)]  # the values, as the message may quote them
     try:
-        return _core._run(to_args(command, function, options))
+        return _core._run(args)
     except TypeError as e:
         if "not expected" in str(e):
-            raise TypeError(f"{function}(): {python_names(str(e))}") from None
+            raise TypeError(f"{function}(): {python_names(str(e), given)}") from None
         raise
     except ValueError as e:
-        raise ValueError(python_names(str(e))) from None
+        raise ValueError(python_names(str(e), given)) from None

@@ -1,7 +1,9 @@
 // The real-time blocks from Python: Shaper, ShaperStream, ChainStream, and the sampled
 // simulation of posicast simulate and the R-value on numpy arrays.
 #include <complex>
+#include <stdexcept>
 #include <unistd.h>
+#include <unordered_set>
 #include <vector>
 
 #include <fmt/format.h>
@@ -56,7 +58,34 @@ Shaper shaper_from(py::handle times, py::handle amplitudes, const std::string& t
   return value_or_raise(Shaper::make(std::move(impulses), *kind));
 }
 
-// The samples of `u` through the stream into `out` (new, or the caller's), without the GIL.
+// The streams whose process() runs now with the GIL released. Every use of a stream from Python
+// looks here while holding the GIL, so a second thread that reaches the same stream meanwhile gets
+// RuntimeError instead of a data race (the rule is one stream per thread; docs/python.md).
+std::unordered_set<const void*>& running() {
+  static std::unordered_set<const void*> streams;
+  return streams;
+}
+
+void check_idle(const void* stream, const char* type) {
+  if (!running().empty() && running().count(stream) != 0)
+    throw std::runtime_error(fmt::format("{}: in use by process() in another thread (use one stream per thread)", type));
+}
+
+// Marks a stream as running for its scope; made and destroyed with the GIL held.
+class Running {
+ public:
+  Running(const void* stream, const char* type) : stream_(stream) {
+    check_idle(stream, type);
+    running().insert(stream);
+  }
+  ~Running() { running().erase(stream_); }
+  Running(const Running&) = delete;
+  Running& operator=(const Running&) = delete;
+
+ private:
+  const void* stream_;
+};
+
 // The input as the stream may read it while it writes dst: itself, unless the caller's out
 // overlaps it without being it (then a copy, so every sample is read before it is overwritten).
 const double* readable(const Vector& in, const double* dst, std::size_t n, std::vector<double>& copy) {
@@ -69,7 +98,8 @@ const double* readable(const Vector& in, const double* dst, std::size_t n, std::
 
 // The samples of `u` through the stream into `out` (new, or the caller's), without the GIL.
 template <class Stream>
-Vector process(Stream& s, py::handle u, py::handle out) {
+Vector process(Stream& s, const char* type, py::handle u, py::handle out) {
+  const Running busy(&s, type);
   const Vector in = real_vector(u, "u", true);
   const std::size_t n = static_cast<std::size_t>(in.size());
   Vector y = output_vector(out, n);
@@ -86,7 +116,8 @@ Vector process(Stream& s, py::handle u, py::handle out) {
 // An interleaved block [sample][channel] of `channels` columns through a multi-channel stream;
 // out, if given, must be a writable C-contiguous float64 array of the same shape, and is returned.
 template <class Multi>
-py::object process_multi(Multi& s, py::handle u, py::handle out) {
+py::object process_multi(Multi& s, const char* type, py::handle u, py::handle out) {
+  const Running busy(&s, type);
   const std::size_t ch = s.channels();
   const py::module_ np = py::module_::import("numpy");
   if (u.is_none()) throw py::type_error(fmt::format("u: expected an array of shape (samples, {}), got None", ch));
@@ -196,10 +227,19 @@ void bind_streams(py::module_& m) {
                                                       choice(placement, "placement", cli::placements(), cli::placement_name)));
            }),
            "shaper"_a, "dt"_a, "placement"_a = "split")
-      .def("step", [](ShaperStream& s, py::handle x) { return s.step(number(x, "x")); }, "x"_a)
-      .def("process", [](ShaperStream& s, py::handle u, py::handle out) { return process(s, u, out); }, "u"_a,
+      .def(
+          "step",
+          [](ShaperStream& s, py::handle x) {
+            check_idle(&s, "ShaperStream");
+            return s.step(number(x, "x"));
+          },
+          "x"_a)
+      .def("process", [](ShaperStream& s, py::handle u, py::handle out) { return process(s, "ShaperStream", u, out); }, "u"_a,
            "out"_a = py::none(), "Every sample of u in order (continuing the stream's state); out: a float64 array of len(u) to fill.")
-      .def("reset", &ShaperStream::reset)
+      .def("reset", [](ShaperStream& s) {
+        check_idle(&s, "ShaperStream");
+        s.reset();
+      })
       .def_property_readonly("dt", &ShaperStream::dt)
       .def_property_readonly("delay_samples", &ShaperStream::delay_samples, "samples from the first impulse to the last")
       .def_property_readonly("realized", [](const ShaperStream& s) { return s.realized(); }, "the shaper on the sample grid");
@@ -214,10 +254,19 @@ void bind_streams(py::module_& m) {
            }),
            "dt"_a, py::kw_only(), "deadzone"_a = py::none(), "inverse"_a = py::none(), "saturation"_a = py::none(),
            "rate_limit"_a = py::none(), "backlash"_a = py::none())
-      .def("step", [](ChainStream& c, py::handle x) { return c.step(number(x, "x")); }, "x"_a)
-      .def("process", [](ChainStream& c, py::handle u, py::handle out) { return process(c, u, out); }, "u"_a,
+      .def(
+          "step",
+          [](ChainStream& c, py::handle x) {
+            check_idle(&c, "ChainStream");
+            return c.step(number(x, "x"));
+          },
+          "x"_a)
+      .def("process", [](ChainStream& c, py::handle u, py::handle out) { return process(c, "ChainStream", u, out); }, "u"_a,
            "out"_a = py::none())
-      .def("reset", &ChainStream::reset)
+      .def("reset", [](ChainStream& s) {
+        check_idle(&s, "ChainStream");
+        s.reset();
+      })
       .def("__len__", &ChainStream::size);
 
   py::class_<ShaperStreamMulti>(m, "ShaperStreamMulti",
@@ -241,9 +290,12 @@ void bind_streams(py::module_& m) {
              return value_or_raise(ShaperStreamMulti::make(each, step, where));
            }),
            "shaper"_a, "dt"_a, "channels"_a = py::none(), "placement"_a = "split")
-      .def("process", [](ShaperStreamMulti& s, py::handle u, py::handle out) { return process_multi(s, u, out); }, "u"_a,
+      .def("process", [](ShaperStreamMulti& s, py::handle u, py::handle out) { return process_multi(s, "ShaperStreamMulti", u, out); }, "u"_a,
            "out"_a = py::none())
-      .def("reset", &ShaperStreamMulti::reset)
+      .def("reset", [](ShaperStreamMulti& s) {
+        check_idle(&s, "ShaperStreamMulti");
+        s.reset();
+      })
       .def_property_readonly("channels", &ShaperStreamMulti::channels)
       .def_property_readonly("delay_samples", &ShaperStreamMulti::delay_samples, "the longest over the channels");
 
@@ -288,9 +340,12 @@ void bind_streams(py::module_& m) {
            }),
            "dt"_a, "channels"_a = py::none(), py::kw_only(), "deadzone"_a = py::none(), "inverse"_a = py::none(),
            "saturation"_a = py::none(), "rate_limit"_a = py::none(), "backlash"_a = py::none(), "drives"_a = py::none())
-      .def("process", [](ChainStreamMulti& s, py::handle u, py::handle out) { return process_multi(s, u, out); }, "u"_a,
+      .def("process", [](ChainStreamMulti& s, py::handle u, py::handle out) { return process_multi(s, "ChainStreamMulti", u, out); }, "u"_a,
            "out"_a = py::none())
-      .def("reset", &ChainStreamMulti::reset)
+      .def("reset", [](ChainStreamMulti& s) {
+        check_idle(&s, "ChainStreamMulti");
+        s.reset();
+      })
       .def_property_readonly("channels", &ChainStreamMulti::channels)
       .def_property_readonly("vectorized", &ChainStreamMulti::vectorized,
                              "whether the axes run vectorized (drives of the same blocks) or as one ChainStream each");
@@ -302,6 +357,8 @@ void bind_streams(py::module_& m) {
                             "been made at the shaper's dt (else ValueError).")
       .def(py::init([](const ShaperStreamMulti& shaper, const ChainStreamMulti& drive, py::handle plant, py::handle freq,
                        py::handle wn, py::handle zeta) {
+             check_idle(&shaper, "ShaperStreamMulti");  // copied in: not while another thread runs it
+             check_idle(&drive, "ChainStreamMulti");
              if (drive.channels() != shaper.channels())
                throw py::value_error(fmt::format("drive: {} channels, the shaper {}", drive.channels(), shaper.channels()));
              std::optional<PlantStreamMulti> g;
@@ -316,9 +373,12 @@ void bind_streams(py::module_& m) {
            }),
            "shaper"_a, "drive"_a, py::kw_only(), "plant"_a = py::none(), "freq"_a = py::none(), "wn"_a = py::none(),
            "zeta"_a = py::none())
-      .def("process", [](PipelineMulti& p, py::handle u, py::handle out) { return process_multi(p, u, out); }, "u"_a,
+      .def("process", [](PipelineMulti& p, py::handle u, py::handle out) { return process_multi(p, "PipelineMulti", u, out); }, "u"_a,
            "out"_a = py::none())
-      .def("reset", &PipelineMulti::reset)
+      .def("reset", [](PipelineMulti& s) {
+        check_idle(&s, "PipelineMulti");
+        s.reset();
+      })
       .def_property_readonly("channels", &PipelineMulti::channels)
       .def_property_readonly("fused", &PipelineMulti::fused, "whether process() runs the stages fused in one pass");
 

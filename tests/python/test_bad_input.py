@@ -131,3 +131,31 @@ def test_nothing_half_done_after_an_error():
     fresh = posicast.ShaperStream(ZV, 0.01)
     fresh.process(np.ones(10))
     assert s.step(1.0) == fresh.step(1.0)
+
+
+def test_errors_about_arrays_name_the_array_and_index_not_a_private_file():
+    t = np.arange(200) * 0.01
+    y = np.sin(20.0 * t) * np.exp(-t)
+    late = t.copy()
+    late[37] = late[36]  # index 37 does not come after index 36
+    for call, where in [(lambda: posicast.identify(late, y), "t at index 37: "),
+                        (lambda: posicast.identify_drive(late, y, y), "t at index 37: "),
+                        (lambda: posicast.predict(command=(late, y), freq=1.0), "command's t at index 37: ")]:
+        with pytest.raises(ValueError) as info:
+            call()
+        message = str(info.value)
+        assert message.startswith(where), message
+        assert "t=0.36 is not after" in message and ".csv" not in message and "posicast-" not in message
+    with pytest.raises(ValueError) as info:  # a message about the whole log names its arrays
+        posicast.identify(t, y, command=y)
+    assert str(info.value).startswith("t, y, command: the command changes last"), str(info.value)
+
+
+def test_a_path_the_user_gave_is_quoted_as_given(tmp_path):
+    path = tmp_path / "--step" / "--freq-log.csv"  # '--' inside a path is not an option to rename
+    with pytest.raises(ValueError) as info:
+        posicast.command("predict", command=path, freq=1.0)
+    assert f"{path}: cannot open" in str(info.value)
+    with pytest.raises(ValueError) as info:  # the message's own options are still keywords
+        posicast.predict(freq=1.0)
+    assert "--" not in str(info.value)

@@ -220,3 +220,50 @@ def test_pipeline_multi_is_the_three_stages_and_scipy_per_axis():
         posicast.PipelineMulti(posicast.ShaperStreamMulti(zv, 1e-3, 16), posicast.ChainStreamMulti(1e-3, 16), zeta=0.5)
     with pytest.raises(ValueError, match="dt"):  # a drive made at another step
         posicast.PipelineMulti(posicast.ShaperStreamMulti(zv, 1e-3, 16), posicast.ChainStreamMulti(1e-2, 16, rate_limit=3.0))
+
+
+
+def _probed_while_busy(stream, data, empty, probes):
+    """stream.process(data) in a second thread; here, once a no-op probe (process(empty), refused or
+    not, changes nothing) has been refused, each of probes must raise RuntimeError. Returns the
+    messages and the worker's output."""
+    import threading
+    out = {}
+    worker = threading.Thread(target=lambda: out.setdefault("y", stream.process(data)))
+    worker.start()
+    busy = False
+    while worker.is_alive() and not busy:
+        try:
+            stream.process(empty)
+        except RuntimeError:
+            busy = True  # the worker's process() runs (for tens of ms more: it cannot end while we hold the GIL)
+        except ValueError:
+            pass
+    messages = []
+    for probe in probes if busy else []:
+        with pytest.raises(RuntimeError) as info:
+            probe()
+        messages.append(str(info.value))
+    worker.join()
+    assert busy, "the worker's process() was never seen running"
+    return messages, out["y"]
+
+
+def test_one_stream_used_by_two_threads_is_refused_not_raced():
+    # process() runs without the GIL: the same stream from another thread meanwhile raises
+    # RuntimeError (step, reset, process, PipelineMulti copying it in) and leaves its state alone,
+    # so the worker's output is a lone stream's.
+    u = np.sin(np.arange(10_000_000) * 1e-4)
+    c = posicast.ChainStream(1e-3, deadzone=0.1, rate_limit=3.0)
+    messages, y = _probed_while_busy(c, u, np.array([]), [lambda: c.step(0.5), c.reset, lambda: c.process(u[:10])])
+    lone = posicast.ChainStream(1e-3, deadzone=0.1, rate_limit=3.0)
+    assert np.array_equal(y, lone.process(u))
+    assert messages == ["ChainStream: in use by process() in another thread (use one stream per thread)"] * 3
+    zv = posicast.shaper("zv", freq=0.5, zeta=0.05)
+    m, d = posicast.ShaperStreamMulti(zv, 1e-3, 2), posicast.ChainStreamMulti(1e-3, 2, deadzone=0.1)
+    v = u.reshape(-1, 2)
+    messages, y = _probed_while_busy(m, v, np.zeros((0, 2)),
+                                     [m.reset, lambda: m.process(v[:3]), lambda: posicast.PipelineMulti(m, d)])
+    assert np.array_equal(y, posicast.ShaperStreamMulti(zv, 1e-3, 2).process(v))
+    assert all(s.startswith("ShaperStreamMulti: in use by process()") for s in messages) and len(messages) == 3
+    assert c.step(0.5) == lone.step(0.5)  # free again afterwards, in the lone stream's state
