@@ -29,10 +29,12 @@ sanitize: deps
 	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
 
-# Benchmarks beside numpy, scipy, numba and Octave (installs those first): docs/performance.md.
+# Benchmarks beside numpy, scipy, numba and Octave (installs those first), then how far each chain
+# peer's plant drifts over 10^9 samples (bench/plant_drift): docs/performance.md.
 bench: build
-	@scripts/install-deps.sh python3-scipy python3-numba octave octave-control
+	@scripts/install-deps.sh python3-scipy python3-numba python3-mpmath octave octave-control
 	@bench/compare
+	@bench/plant_drift
 
 # Fuzzing with libFuzzer under ASan + UBSan (clang; in build-fuzz/): tests/fuzz/README.md.
 # make fuzz: every target for FUZZ_SECONDS; make fuzz-ci: 1e5 runs (at most 120 s) each, for CI;

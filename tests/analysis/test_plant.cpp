@@ -156,10 +156,15 @@ TEST(Plant, ANumeratorOfZeroIsRefused) {
 
 TEST(Plant, StreamStaysExactOver1e9Samples) {
   // An undamped plant ringing for 10^9 samples (11.6 days at 1 kHz): no drift of amplitude or
-  // phase beyond 1e-9 of the exact solution.
+  // phase beyond its coefficients' rounding. A phase error d shows in the output as d sin(wn t),
+  // nothing at whole periods, so the output is checked over the whole last period, against
+  // 1 - cos(wn t) in long double (in double, wn t alone would carry 2e-10 of rounding at 10^6 s).
+  // Measured: 5.7e-11 at 10^9 samples (growing as the samples: 5.7e-12 at 10^8), the textbook
+  // increment form the same, Phi rounded to double 2.7e-8 (bench/plant_drift: DF2T 1.5e-5).
   const Mode m(2.0 * 3.141592653589793 * 0.5);
   const auto g = SecondOrderPlant::crane_payload(m);
   const double dt = 1e-3;
+  const long period = 2000;
 #if defined(__SANITIZE_ADDRESS__)
   const long n = 100'000'000;  // the instrumented build is ten times slower
 #else
@@ -168,8 +173,14 @@ TEST(Plant, StreamStaysExactOver1e9Samples) {
   PlantStream s(g, dt);
   const double kick = s.step(1.0);  // a unit step: the output rings between 0 and 2 for ever
   EXPECT_EQ(kick, 0.0);
-  for (long k = 1; k < n; ++k) s.step(1.0);
+  for (long k = 1; k < n - period; ++k) s.step(1.0);
+  double worst = 0.0;
+  for (long k = n - period; k < n; ++k) {
+    const long double t = static_cast<long double>(k) * static_cast<long double>(dt);
+    const long double exact = 1.0L - std::cos(static_cast<long double>(m.wn()) * t);
+    worst = std::max(worst, static_cast<double>(std::abs(static_cast<long double>(s.step(1.0)) - exact)));
+  }
+  EXPECT_LE(worst, 2e-10 * static_cast<double>(n) / 1e9);
   const PlantState exact = g.advance({}, static_cast<double>(n) * dt, 1.0, 0.0);
-  EXPECT_NEAR(g.output(s.state()), g.output(exact), 1e-9);
   EXPECT_NEAR(g.residual(s.state(), 1.0).amplitude, g.residual(exact, 1.0).amplitude, 1e-9);
 }

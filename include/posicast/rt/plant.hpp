@@ -66,8 +66,9 @@ SecondOrderPlant make_plant(PlantKind kind, const Mode& mode) noexcept;
 // four multiplies and five adds where the textbook form takes eight and seven (the output comes
 // free). Every coefficient is evaluated in extended precision without cancellation and stays in
 // increment form (tr M and det M, never 1 + tr M), so an undamped plant neither gains nor loses
-// amplitude: after 10^9 samples the output is within 1e-9 of exact (measured in
-// Plant.StreamStaysExactOver1e9Samples). Rounding Phi itself to double drifts by 5e-8. Sampled at
+// amplitude: after 10^9 samples of an undamped 0.5 Hz mode at 1 kHz the output is within 6e-11 of
+// exact over a whole period (the phase drift the coefficients' rounding leaves; tested to 2e-10 in
+// Plant.StreamStaysExactOver1e9Samples). Rounding Phi itself to double: 2.7e-8. Sampled at
 // fewer than 4 samples per damped period (cos(wd dt) < 0) the poles near -1 would make tr M and
 // det M ill-conditioned, so there M = Phi + I and the state's own terms change sign (sign = -1:
 // z1 <- -z1 + ..., z2 <- (-z2 + tr M z2) + ...), exact too.
