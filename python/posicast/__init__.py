@@ -57,8 +57,8 @@ def _csv(labels: Sequence[str] | None = None, **columns: Any) -> Iterator[str]:
     """A private temporary CSV with these columns (header = the keywords), removed afterwards.
 
     A ValueError raised inside names the array and index instead of the file: 'path:12:1: ...'
-    becomes 'labels[0] at index 10: ...' (labels: the arrays as the caller knows them, default the
-    keywords).
+    becomes 't at index 10: ...' (the array whose cell starts at that character of line 12; labels:
+    the arrays as the caller knows them, default the keywords).
     """
     names = list(labels) if labels is not None else list(columns)
     arrays = {}
@@ -80,12 +80,18 @@ def _csv(labels: Sequence[str] | None = None, **columns: Any) -> Iterator[str]:
 
 
 def _at_arrays(message: str, path: str, names: list[str]) -> str:
-    """A message about the private CSV at path, told of the arrays it holds (row 2 is index 0)."""
+    """A message about the private CSV at path, told of the arrays it holds (line 2 is index 0;
+    the CLI's column is the character where the cell starts, so the array is the field there)."""
     m = re.match(re.escape(path) + r":(\d+)(?::(\d+))?: (.*)", message, re.S)
     if m:
-        column = int(m.group(2)) if m.group(2) else 0
-        what = names[column - 1] if 1 <= column <= len(names) else ", ".join(names)
-        return f"{what} at index {int(m.group(1)) - 2}: {m.group(3)}"
+        line, rest = int(m.group(1)), m.group(3).replace("the previous row's", "the previous sample's")
+        what = ", ".join(names)
+        if m.group(2):
+            with open(path) as f:
+                text = next((t for i, t in enumerate(f, 1) if i == line), "")
+            field = text[:int(m.group(2)) - 1].count(",")
+            what = names[field] if field < len(names) else what
+        return f"{what} at index {line - 2}: {rest}"
     if message.startswith(path + ": "):
         return f"{', '.join(names)}: {message[len(path) + 2:]}"
     return message.replace(path, f"the arrays ({', '.join(names)})")

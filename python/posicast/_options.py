@@ -30,12 +30,39 @@ _OPTION = re.compile(r"(?<![\w-])--([A-Za-z][\w-]*)")
 def python_names(message: str, verbatim: Sequence[str] = ()) -> str:
     """The CLI's message with each option written as its keyword: '--rate-limit: ...' -> 'rate_limit: ...'.
 
-    The texts in verbatim (the values the caller gave, which the message may quote: a path can
-    hold '--') stay as they are.
+    An option inside a text of verbatim (the values the caller gave, which the message may quote:
+    a path can hold '--') stays as it is.
     """
-    keep = sorted({v for v in verbatim if "--" in v}, key=len, reverse=True)
-    parts = re.split("(" + "|".join(map(re.escape, keep)) + ")", message) if keep else [message]
-    return "".join(p if i % 2 else _OPTION.sub(lambda m: m.group(1).replace("-", "_"), p) for i, p in enumerate(parts))
+    quoted = [(i, i + len(v)) for v in set(verbatim) if "--" in v for i in _occurrences(message, v)]
+
+    def keyword(m: re.Match) -> str:
+        if any(a <= m.start() and m.end() <= b for a, b in quoted):
+            return m.group(0)
+        return m.group(1).replace("-", "_")
+    return _OPTION.sub(keyword, message)
+
+
+def _occurrences(text: str, part: str) -> list[int]:
+    """Where part starts in text, overlapping occurrences included."""
+    found, i = [], text.find(part)
+    while i >= 0:
+        found.append(i)
+        i = text.find(part, i + 1)
+    return found
+
+
+def values_of(command: str, args: list[str]) -> list[str]:
+    """The values in an argument list of to_args (each option's value, the positional arguments)."""
+    known, values, i = options_of(command), [], 1
+    while i < len(args):
+        kind = known.get(args[i], (None,))[0]
+        if kind is None:  # a positional argument
+            values.append(args[i])
+        elif kind != "":  # an option that takes the next argument
+            values.append(args[i + 1])
+            i += 1
+        i += 1
+    return values
 
 
 def _real(value: Any, name: str) -> float:
@@ -115,7 +142,7 @@ def to_args(command: str, function: str, options: dict[str, Any]) -> list[str]:
 def run(command: str, function: str, options: dict[str, Any]) -> tuple[dict, str]:
     """The subcommand run in-process: (its --json object, its text)."""
     args = to_args(command, function, options)
-    given = [a for a in args[1:] if a not in options_of(command)]  # the values, as the message may quote them
+    given = values_of(command, args)  # as the message may quote them
     try:
         return _core._run(args)
     except TypeError as e:

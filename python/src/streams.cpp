@@ -66,9 +66,29 @@ std::unordered_set<const void*>& running() {
   return streams;
 }
 
+// Call it after every argument is converted (a conversion can run Python code, and so another
+// thread), with nothing but C++ between it and the use of the stream.
 void check_idle(const void* stream, const char* type) {
   if (!running().empty() && running().count(stream) != 0)
-    throw std::runtime_error(fmt::format("{}: in use by process() in another thread (use one stream per thread)", type));
+    throw std::runtime_error(
+        fmt::format("{}: in use by a process() call that has not returned (use one stream per thread)", type));
+}
+
+// A stream's step() and reset() as Python calls them: refused while its process() runs.
+template <class Stream>
+auto guarded_step(const char* type) {
+  return [type](Stream& s, py::handle x) {
+    const double v = number(x, "x");
+    check_idle(&s, type);
+    return s.step(v);
+  };
+}
+template <class Stream>
+auto guarded_reset(const char* type) {
+  return [type](Stream& s) {
+    check_idle(&s, type);
+    s.reset();
+  };
 }
 
 // Marks a stream as running for its scope; made and destroyed with the GIL held.
@@ -227,19 +247,10 @@ void bind_streams(py::module_& m) {
                                                       choice(placement, "placement", cli::placements(), cli::placement_name)));
            }),
            "shaper"_a, "dt"_a, "placement"_a = "split")
-      .def(
-          "step",
-          [](ShaperStream& s, py::handle x) {
-            check_idle(&s, "ShaperStream");
-            return s.step(number(x, "x"));
-          },
-          "x"_a)
+      .def("step", guarded_step<ShaperStream>("ShaperStream"), "x"_a)
       .def("process", [](ShaperStream& s, py::handle u, py::handle out) { return process(s, "ShaperStream", u, out); }, "u"_a,
            "out"_a = py::none(), "Every sample of u in order (continuing the stream's state); out: a float64 array of len(u) to fill.")
-      .def("reset", [](ShaperStream& s) {
-        check_idle(&s, "ShaperStream");
-        s.reset();
-      })
+      .def("reset", guarded_reset<ShaperStream>("ShaperStream"))
       .def_property_readonly("dt", &ShaperStream::dt)
       .def_property_readonly("delay_samples", &ShaperStream::delay_samples, "samples from the first impulse to the last")
       .def_property_readonly("realized", [](const ShaperStream& s) { return s.realized(); }, "the shaper on the sample grid");
@@ -254,19 +265,10 @@ void bind_streams(py::module_& m) {
            }),
            "dt"_a, py::kw_only(), "deadzone"_a = py::none(), "inverse"_a = py::none(), "saturation"_a = py::none(),
            "rate_limit"_a = py::none(), "backlash"_a = py::none())
-      .def(
-          "step",
-          [](ChainStream& c, py::handle x) {
-            check_idle(&c, "ChainStream");
-            return c.step(number(x, "x"));
-          },
-          "x"_a)
+      .def("step", guarded_step<ChainStream>("ChainStream"), "x"_a)
       .def("process", [](ChainStream& c, py::handle u, py::handle out) { return process(c, "ChainStream", u, out); }, "u"_a,
            "out"_a = py::none())
-      .def("reset", [](ChainStream& s) {
-        check_idle(&s, "ChainStream");
-        s.reset();
-      })
+      .def("reset", guarded_reset<ChainStream>("ChainStream"))
       .def("__len__", &ChainStream::size);
 
   py::class_<ShaperStreamMulti>(m, "ShaperStreamMulti",
@@ -292,10 +294,7 @@ void bind_streams(py::module_& m) {
            "shaper"_a, "dt"_a, "channels"_a = py::none(), "placement"_a = "split")
       .def("process", [](ShaperStreamMulti& s, py::handle u, py::handle out) { return process_multi(s, "ShaperStreamMulti", u, out); }, "u"_a,
            "out"_a = py::none())
-      .def("reset", [](ShaperStreamMulti& s) {
-        check_idle(&s, "ShaperStreamMulti");
-        s.reset();
-      })
+      .def("reset", guarded_reset<ShaperStreamMulti>("ShaperStreamMulti"))
       .def_property_readonly("channels", &ShaperStreamMulti::channels)
       .def_property_readonly("delay_samples", &ShaperStreamMulti::delay_samples, "the longest over the channels");
 
@@ -342,10 +341,7 @@ void bind_streams(py::module_& m) {
            "saturation"_a = py::none(), "rate_limit"_a = py::none(), "backlash"_a = py::none(), "drives"_a = py::none())
       .def("process", [](ChainStreamMulti& s, py::handle u, py::handle out) { return process_multi(s, "ChainStreamMulti", u, out); }, "u"_a,
            "out"_a = py::none())
-      .def("reset", [](ChainStreamMulti& s) {
-        check_idle(&s, "ChainStreamMulti");
-        s.reset();
-      })
+      .def("reset", guarded_reset<ChainStreamMulti>("ChainStreamMulti"))
       .def_property_readonly("channels", &ChainStreamMulti::channels)
       .def_property_readonly("vectorized", &ChainStreamMulti::vectorized,
                              "whether the axes run vectorized (drives of the same blocks) or as one ChainStream each");
@@ -357,28 +353,26 @@ void bind_streams(py::module_& m) {
                             "been made at the shaper's dt (else ValueError).")
       .def(py::init([](const ShaperStreamMulti& shaper, const ChainStreamMulti& drive, py::handle plant, py::handle freq,
                        py::handle wn, py::handle zeta) {
+             std::optional<SecondOrderPlant> g;  // the arguments first: converting them can run Python code
+             if (!plant.is_none()) {
+               const auto kind = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
+               g = make_plant(kind, mode_from(freq, wn, zeta));
+             } else if (!freq.is_none() || !wn.is_none() || !zeta.is_none()) {
+               throw py::type_error("freq, wn, zeta: the plant's mode, given without plant=");
+             }
              check_idle(&shaper, "ShaperStreamMulti");  // copied in: not while another thread runs it
              check_idle(&drive, "ChainStreamMulti");
              if (drive.channels() != shaper.channels())
                throw py::value_error(fmt::format("drive: {} channels, the shaper {}", drive.channels(), shaper.channels()));
-             std::optional<PlantStreamMulti> g;
-             if (!plant.is_none()) {
-               const auto kind = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
-               g = value_or_raise(PlantStreamMulti::make(make_plant(kind, mode_from(freq, wn, zeta)), shaper.taps().dt,
-                                                         shaper.channels()));
-             } else if (!freq.is_none() || !wn.is_none() || !zeta.is_none()) {
-               throw py::type_error("freq, wn, zeta: the plant's mode, given without plant=");
-             }
-             return value_or_raise(PipelineMulti::make(shaper, drive, std::move(g)));
+             std::optional<PlantStreamMulti> stream;
+             if (g) stream = value_or_raise(PlantStreamMulti::make(*g, shaper.taps().dt, shaper.channels()));
+             return value_or_raise(PipelineMulti::make(shaper, drive, std::move(stream)));
            }),
            "shaper"_a, "drive"_a, py::kw_only(), "plant"_a = py::none(), "freq"_a = py::none(), "wn"_a = py::none(),
            "zeta"_a = py::none())
       .def("process", [](PipelineMulti& p, py::handle u, py::handle out) { return process_multi(p, "PipelineMulti", u, out); }, "u"_a,
            "out"_a = py::none())
-      .def("reset", [](PipelineMulti& s) {
-        check_idle(&s, "PipelineMulti");
-        s.reset();
-      })
+      .def("reset", guarded_reset<PipelineMulti>("PipelineMulti"))
       .def_property_readonly("channels", &PipelineMulti::channels)
       .def_property_readonly("fused", &PipelineMulti::fused, "whether process() runs the stages fused in one pass");
 

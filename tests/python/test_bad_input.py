@@ -145,7 +145,8 @@ def test_errors_about_arrays_name_the_array_and_index_not_a_private_file():
             call()
         message = str(info.value)
         assert message.startswith(where), message
-        assert "t=0.36 is not after" in message and ".csv" not in message and "posicast-" not in message
+        assert "t=0.36 is not after the previous sample's t=0.36" in message
+        assert ".csv" not in message and "posicast-" not in message
     with pytest.raises(ValueError) as info:  # a message about the whole log names its arrays
         posicast.identify(t, y, command=y)
     assert str(info.value).startswith("t, y, command: the command changes last"), str(info.value)
@@ -159,3 +160,20 @@ def test_a_path_the_user_gave_is_quoted_as_given(tmp_path):
     with pytest.raises(ValueError) as info:  # the message's own options are still keywords
         posicast.predict(freq=1.0)
     assert "--" not in str(info.value)
+    with pytest.raises(ValueError) as info:  # a value that begins like an option leaves it a keyword
+        posicast.predict(freq=1.0, step=1.0, plant="--p")
+    assert str(info.value).startswith("plant: --p "), str(info.value)
+    with pytest.raises(ValueError) as info:  # a value that is an option's name stays as given
+        posicast.command("predict", command="--freq", freq=1.0)
+    assert str(info.value).startswith("--freq: cannot open"), str(info.value)
+
+
+def test_a_cell_is_told_by_its_array_whatever_the_widths(tmp_path):
+    # The CLI's column is the character where the cell starts: the array is the field there.
+    path = tmp_path / "data.csv"
+    path.write_text("t,y,command\n0,1,2\n0.001,12345.5,x\n")
+    column = len("0.001,12345.5,") + 1
+    message = posicast._at_arrays(f"{path}:3:{column}: expected a finite number for command, got 'x'", str(path),
+                                  ["t", "y", "command"])
+    assert message == "command at index 1: expected a finite number for command, got 'x'"
+    assert posicast._at_arrays(f"{path}:3:7: x", str(path), ["t", "y", "command"]) == "y at index 1: x"

@@ -223,47 +223,97 @@ def test_pipeline_multi_is_the_three_stages_and_scipy_per_axis():
 
 
 
-def _probed_while_busy(stream, data, empty, probes):
-    """stream.process(data) in a second thread; here, once a no-op probe (process(empty), refused or
-    not, changes nothing) has been refused, each of probes must raise RuntimeError. Returns the
-    messages and the worker's output."""
+
+class _Parked:
+    """An array whose conversion waits: a process() given it holds its stream (marked running from
+    before its input is converted) until release is set; parked is set once it waits."""
+
+    def __init__(self, data):
+        import threading
+        self.data, self.parked, self.release = data, threading.Event(), threading.Event()
+
+    def __array__(self, dtype=None, copy=None):
+        self.parked.set()
+        assert self.release.wait(60)
+        return self.data
+
+
+def _run_parked(stream, data):
+    """stream.process(data) in a second thread, parked in its input's conversion; (worker, held, out)."""
     import threading
-    out = {}
-    worker = threading.Thread(target=lambda: out.setdefault("y", stream.process(data)))
+    held, out = _Parked(data), {}
+    worker = threading.Thread(target=lambda: out.setdefault("y", stream.process(held)))
     worker.start()
-    busy = False
-    while worker.is_alive() and not busy:
-        try:
-            stream.process(empty)
-        except RuntimeError:
-            busy = True  # the worker's process() runs (for tens of ms more: it cannot end while we hold the GIL)
-        except ValueError:
-            pass
-    messages = []
-    for probe in probes if busy else []:
-        with pytest.raises(RuntimeError) as info:
-            probe()
-        messages.append(str(info.value))
-    worker.join()
-    assert busy, "the worker's process() was never seen running"
-    return messages, out["y"]
+    assert held.parked.wait(60)
+    return worker, held, out
 
 
-def test_one_stream_used_by_two_threads_is_refused_not_raced():
-    # process() runs without the GIL: the same stream from another thread meanwhile raises
-    # RuntimeError (step, reset, process, PipelineMulti copying it in) and leaves its state alone,
-    # so the worker's output is a lone stream's.
-    u = np.sin(np.arange(10_000_000) * 1e-4)
-    c = posicast.ChainStream(1e-3, deadzone=0.1, rate_limit=3.0)
-    messages, y = _probed_while_busy(c, u, np.array([]), [lambda: c.step(0.5), c.reset, lambda: c.process(u[:10])])
-    lone = posicast.ChainStream(1e-3, deadzone=0.1, rate_limit=3.0)
-    assert np.array_equal(y, lone.process(u))
-    assert messages == ["ChainStream: in use by process() in another thread (use one stream per thread)"] * 3
-    zv = posicast.shaper("zv", freq=0.5, zeta=0.05)
-    m, d = posicast.ShaperStreamMulti(zv, 1e-3, 2), posicast.ChainStreamMulti(1e-3, 2, deadzone=0.1)
-    v = u.reshape(-1, 2)
-    messages, y = _probed_while_busy(m, v, np.zeros((0, 2)),
-                                     [m.reset, lambda: m.process(v[:3]), lambda: posicast.PipelineMulti(m, d)])
-    assert np.array_equal(y, posicast.ShaperStreamMulti(zv, 1e-3, 2).process(v))
-    assert all(s.startswith("ShaperStreamMulti: in use by process()") for s in messages) and len(messages) == 3
-    assert c.step(0.5) == lone.step(0.5)  # free again afterwards, in the lone stream's state
+ZV_THREADS = posicast.shaper("zv", freq=0.5, zeta=0.05)
+DRIVE = dict(deadzone=0.1, rate_limit=3.0)
+U_THREADS = np.sin(np.arange(4000) * 1e-2)
+MAKERS = {  # each stream from rest, and its input
+    "ShaperStream": (lambda: posicast.ShaperStream(ZV_THREADS, 1e-3), U_THREADS),
+    "ChainStream": (lambda: posicast.ChainStream(1e-3, **DRIVE), U_THREADS),
+    "ShaperStreamMulti": (lambda: posicast.ShaperStreamMulti(ZV_THREADS, 1e-3, 2), U_THREADS.reshape(-1, 2)),
+    "ChainStreamMulti": (lambda: posicast.ChainStreamMulti(1e-3, 2, **DRIVE), U_THREADS.reshape(-1, 2)),
+    "PipelineMulti": (lambda: posicast.PipelineMulti(posicast.ShaperStreamMulti(ZV_THREADS, 1e-3, 2),
+                                                     posicast.ChainStreamMulti(1e-3, 2, **DRIVE),
+                                                     plant="crane", freq=0.5, zeta=0.05), U_THREADS.reshape(-1, 2)),
+}
+
+
+@pytest.mark.parametrize("kind", list(MAKERS))
+def test_one_stream_used_by_two_threads_is_refused_not_raced(kind):
+    # While a process() call holds a stream (its input converted, then the samples run without the
+    # GIL), the same stream from another thread raises RuntimeError: step, reset, process, and
+    # PipelineMulti copying it in. The stream is left alone: the worker's output is a lone stream's,
+    # and the stream is free again afterwards. (The worker parks in its input's conversion, so the
+    # test does not depend on timing.)
+    make, data = MAKERS[kind]
+    s = make()
+    probes = [s.reset, lambda: s.process(data[:3])]
+    if kind in ("ShaperStream", "ChainStream"):
+        probes.append(lambda: s.step(0.5))
+    if kind == "ShaperStreamMulti":
+        probes.append(lambda: posicast.PipelineMulti(s, posicast.ChainStreamMulti(1e-3, 2)))
+    if kind == "ChainStreamMulti":
+        probes.append(lambda: posicast.PipelineMulti(posicast.ShaperStreamMulti(ZV_THREADS, 1e-3, 2), s))
+    worker, held, out = _run_parked(s, data)
+    try:
+        for probe in probes:
+            with pytest.raises(RuntimeError, match=f"^{kind}: in use by a process\\(\\) call that has not returned"):
+                probe()
+    finally:
+        held.release.set()
+        worker.join()
+    lone = make()
+    assert np.array_equal(out["y"], lone.process(data))
+    assert np.array_equal(s.process(data[:5]), lone.process(data[:5]))  # free again, in the lone one's state
+
+
+def test_a_stream_is_checked_after_its_arguments_are_converted():
+    # Converting an argument can run Python code, and so another thread: a process() that takes the
+    # stream meanwhile must still refuse the call (step's x, PipelineMulti's freq).
+    c = posicast.ChainStream(1e-3, **DRIVE)
+    m = posicast.ShaperStreamMulti(ZV_THREADS, 1e-3, 2)
+    started = []
+
+    class StartsAWorker:
+        def __init__(self, stream, data):
+            self.stream, self.data = stream, data
+
+        def __float__(self):
+            started.append(_run_parked(self.stream, self.data))
+            return 0.5
+    calls = [lambda: c.step(StartsAWorker(c, U_THREADS)),
+             lambda: posicast.PipelineMulti(m, posicast.ChainStreamMulti(1e-3, 2), plant="crane",
+                                            freq=StartsAWorker(m, U_THREADS.reshape(-1, 2)), zeta=0.05)]
+    try:
+        for call in calls:
+            with pytest.raises(RuntimeError, match="in use by a process"):
+                call()
+    finally:
+        for worker, held, _ in started:
+            held.release.set()
+            worker.join()
+    assert len(started) == 2
