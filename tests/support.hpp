@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "posicast/rt/mode.hpp"
+#include "posicast/rt/plant.hpp"
+#include "posicast/analysis/exact_plant.hpp"
 #include "posicast/analysis/piecewise_linear.hpp"
 
 namespace posicast::test {
@@ -61,6 +63,14 @@ inline Samples random_staircase(int n, int hold, double dt, double amplitude) {
     s.u.push_back(level);
   }
   return s;
+}
+
+// The residual a command y leaves on eq. (15)'s plant of mode m, over P_unit, from the plant's
+// time response at y's t_f (exact_plant's simulate): the time-domain side of a check against an
+// R-value, which |R| / H equals (eq. 8).
+inline double simulated_residual(const PiecewiseLinear& y, double tf, const Mode& m) {
+  const auto g = SecondOrderPlant::crane_payload(m);
+  return g.residual(simulate(g, y, tf), y.final_value()).amplitude / g.p_unit();
 }
 
 }  // namespace posicast::test

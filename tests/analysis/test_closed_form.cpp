@@ -34,9 +34,7 @@ struct Measured {
 
 Measured measure(const PiecewiseLinear& y, const Mode& m) {
   const RValue r = r_value(y, m);
-  const auto g = SecondOrderPlant::crane_payload(m);
-  const double sim = g.residual(simulate(g, y, r.tf), y.final_value()).amplitude / g.p_unit();
-  return {r.magnitude(), sim};
+  return {r.magnitude(), test::simulated_residual(y, r.tf, m)};
 }
 
 PiecewiseLinear zv_step(double H, const Mode& m) { return shape(PiecewiseLinear::step(H), zv_shaper(m)); }
@@ -55,9 +53,10 @@ Draw draw() {
   return {zeta, m, H, test::uniform(0.0, 1.5 * H)};
 }
 
+// Both within 1e-12 H (measured 3.4e-16 H for eq. (12)).
 void expect_agree(double closed, const Measured& got, double H, const char* what) {
-  ASSERT_NEAR(got.r, closed, 1e-9 * H) << what << ": numeric R-value";
-  ASSERT_NEAR(got.simulated, closed, 1e-9 * H) << what << ": simulation";
+  ASSERT_NEAR(got.r, closed, 1e-12 * H) << what << ": numeric R-value";
+  ASSERT_NEAR(got.simulated, closed, 1e-12 * H) << what << ": simulation";
 }
 }  // namespace
 

@@ -54,7 +54,7 @@ TEST(Plant, ResidualOverPUnitIsTheRValueEq8) {
     const RValue r = r_value(x, m);
     for (const auto& g : {SecondOrderPlant::crane_payload(m), SecondOrderPlant::oscillator(m)}) {
       const Residual res = g.residual(simulate(g, x, r.tf), x.final_value());
-      ASSERT_NEAR(res.amplitude / g.p_unit(), r.magnitude(), 1e-9 * (1.0 + std::abs(x.final_value()))) << i;
+      ASSERT_NEAR(res.amplitude / g.p_unit(), r.magnitude(), 1e-12 * (1.0 + std::abs(x.final_value()))) << i;  // measured 8.4e-15
     }
   }
 }
@@ -102,18 +102,23 @@ TEST(Plant, StreamIsTheTextbookDiscretizationForAnyNumeratorAndStep) {
     const PlantStream::Coefficients k = PlantStream::coefficients(g, dt).value();
     PlantStream s(g, dt);
     long double x1 = 0, x2 = 0, peak = 0, u = 0;
-    double worst = 0.0;
+    double worst = 0.0, worst_exact = 0.0;
+    PlantState xa{};  // and the exact plant (SecondOrderPlant::advance, the analysis's closed form), not
+                      // these coefficients: a wrong Phi - I or Gamma would pass the comparison above
     for (int n = 0; n < 2000; ++n) {
       if (n % 150 == 0) u = test::uniform(-1.0, 1.0);
       const long double want = k.c[0] * x1 + k.c[1] * x2;
       const double got = s.step(static_cast<double>(u));
       peak = std::max(peak, std::abs(want));
       worst = std::max(worst, static_cast<double>(std::abs(got - want)));
+      worst_exact = std::max(worst_exact, std::abs(got - g.output(xa)));
+      xa = g.advance(xa, dt, static_cast<double>(u), 0.0);
       const long double n1 = x1 + (k.d[0][0] * x1 + k.d[0][1] * x2 + k.gamma[0] * u);
       x2 = x2 + (k.d[1][0] * x1 + k.d[1][1] * x2 + k.gamma[1] * u);
       x1 = n1;
     }
     ASSERT_LE(worst, 1e-11 * static_cast<double>(peak)) << "plant " << i << ", wn dt = " << m.wn() * dt;
+    ASSERT_LE(worst_exact, 1e-10 * static_cast<double>(peak)) << "plant " << i << ", wn dt = " << m.wn() * dt;  // measured 6.5e-12
     // state(): x recovered from z, measured as the check in fuzz_streams does (x1 wn^2, x2 wn)
     const PlantState x = s.state();
     const double w = m.wn(), kappa = 1.0 / std::abs(std::sin(m.wd() * dt)) + std::exp(m.sigma() * dt);

@@ -76,7 +76,7 @@ TEST(RValue, LaplaceFormEq9EqualsSegmentSum) {
     const PiecewiseLinear pwl = c.to_piecewise_linear();
     const RValue exact = r_value(pwl, m, laplace.tf);
     const double scale = 1.0 + std::abs(pwl.final_value());
-    ASSERT_NEAR(std::abs(laplace.R - exact.R), 0.0, 1e-9 * scale) << i;
+    ASSERT_NEAR(std::abs(laplace.R - exact.R), 0.0, 1e-12 * scale) << i;  // measured 1.3e-15
   }
   LaplaceCommand never;
   never.ramps.push_back({0.0, 1.0});
@@ -171,33 +171,61 @@ TEST(RValue, UniformSamplesAcrossManyBlocksDenseAndSparse) {
   }
 }
 
+namespace {
+// n held samples whose level changes at random about once in 700 (its own LCG: the same samples
+// whatever ran before), dense where dense(k), ending on a last change.
+template <class Dense>
+std::vector<double> sparse_levels(std::size_t n, std::uint64_t state, Dense dense) {
+  std::vector<double> u(n);
+  double level = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    if ((state >> 33) % 700 == 0) level = static_cast<double>(state >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+    u[k] = dense(k) ? std::sin(0.003 * static_cast<double>(k)) : level;
+  }
+  u.back() = 0.25;
+  return u;
+}
+
+// Eq. (7) of held samples u_k at t_k = k dt, each change weighed in long double.
+std::complex<double> long_double_r_value(const std::vector<double>& u, double dt, const Mode& m) {
+  using ld = long double;
+  const ld tf = static_cast<ld>(u.size() - 1) * dt;
+  std::complex<ld> sum = u[0];
+  for (std::size_t k = 1; k < u.size(); ++k) {
+    const ld du = static_cast<ld>(u[k]) - static_cast<ld>(u[k - 1]);
+    if (du == 0) continue;
+    const ld t = static_cast<ld>(k) * dt;
+    const ld mag = std::exp(static_cast<ld>(m.sigma()) * (t - tf));
+    sum += du * std::complex<ld>(mag * std::cos(static_cast<ld>(m.wd()) * t), mag * std::sin(static_cast<ld>(m.wd()) * t));
+  }
+  return {static_cast<double>(sum.real()), static_cast<double>(sum.imag())};
+}
+}  // namespace
+
 TEST(RValue, UniformSamplesMatchALongDoubleSumOverHundredsOfBlocks) {
   // 400 blocks of 1024: the anchors follow one another by e^{lambda dt 1024} between the exact
   // ones every 64 blocks; the result stays within 1e-12 of the sum done in long double.
   for (const Mode& m : {Mode(2.0 * 3.141592653589793 * 0.5, 0.0), Mode(3.0, 0.002), Mode(0.7, 0.05)}) {
     const double dt = 1e-3;
-    std::vector<double> u(400 * 1024 + 77);
-    std::uint64_t state = 12345;
-    double level = 0.0;
-    for (std::size_t k = 0; k < u.size(); ++k) {
-      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-      if ((state >> 33) % 700 == 0) level = static_cast<double>(state >> 11) / 9007199254740992.0 * 2.0 - 1.0;
-      u[k] = (k / 1024) % 50 == 7 ? std::sin(0.003 * static_cast<double>(k)) : level;  // a few dense blocks
-    }
-    u.back() = 0.25;
-    using ld = long double;
-    const ld tf = static_cast<ld>(u.size() - 1) * dt;
-    std::complex<ld> sum = u[0];
-    for (std::size_t k = 1; k < u.size(); ++k) {
-      const ld du = static_cast<ld>(u[k]) - static_cast<ld>(u[k - 1]);
-      if (du == 0) continue;
-      const ld t = static_cast<ld>(k) * dt;
-      const ld mag = std::exp(static_cast<ld>(m.sigma()) * (t - tf));
-      sum += du * std::complex<ld>(mag * std::cos(static_cast<ld>(m.wd()) * t), mag * std::sin(static_cast<ld>(m.wd()) * t));
-    }
+    const auto u = sparse_levels(400 * 1024 + 77, 12345, [](std::size_t k) { return (k / 1024) % 50 == 7; });  // a few dense blocks
+    const std::complex<double> want = long_double_r_value(u, dt, m);
     const RValue fast = r_value_uniform(0.0, dt, u, Interp::hold, m);
-    const std::complex<double> want(static_cast<double>(sum.real()), static_cast<double>(sum.imag()));
     EXPECT_LE(std::abs(fast.R - want), 1e-12 * std::abs(want)) << m.wn() << " " << m.zeta();
+  }
+}
+
+TEST(RValue, UniformSamplesStayExactOver1e7SamplesOfSparseChanges) {
+  // 10^7 samples (9766 blocks, the exact anchor every 64 of them) of an undamped mode, where
+  // every change weighs as much as the last. Measured: 5.6e-15 and 3.6e-15 of |R|; with the
+  // chain anchor <- anchor e^{lambda dt 1024} never re-anchored, 6.6e-13 at wn = pi (the 400-block
+  // test above cannot tell: there it stays below 1e-13 either way).
+  for (const Mode& m : {Mode(2.0 * 3.141592653589793 * 0.5, 0.0), Mode(3.0, 0.0)}) {
+    const double dt = 1e-3;
+    const auto u = sparse_levels(10'000'000, 987654321, [](std::size_t) { return false; });
+    const std::complex<double> want = long_double_r_value(u, dt, m);
+    const RValue fast = r_value_uniform(0.0, dt, u, Interp::hold, m);
+    EXPECT_LE(std::abs(fast.R - want), 2e-13 * std::abs(want)) << m.wn() << ": " << std::abs(fast.R - want) / std::abs(want);
   }
 }
 

@@ -5,8 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include "posicast/rt/actuator.hpp"
+#include "posicast/rt/shaper.hpp"
 #include "posicast/rt/status.hpp"
+#include "posicast/analysis/exact_chain.hpp"
+#include "posicast/analysis/r_value.hpp"
 #include "posicast/analysis/sweep.hpp"
+#include "support.hpp"
 
 using namespace posicast;
 
@@ -46,12 +51,31 @@ TEST(Sweep, EveryFamilyThroughADeadZoneTwoWays) {
   // The beyond-the-paper sweeps: closed form (the shaper's V, the generalized eq. 12) against the
   // exact chain's R-value on every row, and two anchors: ZV's V(r) = |cos(pi r / 2)| at zeta = 0,
   // and the dead-zone d = H/2 leaves |R| = H/2 behind ZV (Fig. 4's peak).
+  // The closed form and the R-value weigh the same levels by the same e^{lambda t}, so for the
+  // dead-zone sweeps they agree by construction; the third side is the plant's time response to
+  // the chain's exact output (test::simulated_residual), on every row.
+  const auto family = [](const std::string& name) {
+    for (const DemoFamily& f : demo_families())
+      if (f.name == name) return f;
+    ADD_FAILURE() << "no family " << name;
+    return demo_families()[0];
+  };
   for (const Figure f : {Figure::families_sensitivity, Figure::families_deadzone, Figure::error_map}) {
     const Table t = sweep(f, 11);
     ASSERT_FALSE(t.rows.empty());
     const std::size_t cf = t.columns.size() - 2;
-    for (const auto& r : t.rows)
-      ASSERT_NEAR(std::get<double>(r[cf]), std::get<double>(r[cf + 1]), 1e-12) << figure_name(f);
+    const bool with_ratio = f != Figure::families_deadzone;  // [family, ratio, (d_over_H), cf, numeric]
+    for (const auto& r : t.rows) {
+      const double closed = std::get<double>(r[cf]);
+      ASSERT_NEAR(closed, std::get<double>(r[cf + 1]), 1e-12) << figure_name(f);
+      const DemoFamily fam = family(std::get<std::string>(r[0]));
+      const Mode plant(with_ratio ? std::get<double>(r[1]) : 1.0);
+      const double d = f == Figure::families_sensitivity ? 0.0 : std::get<double>(r[with_ratio ? 2 : 1]);
+      const Shaper s = make_shaper(fam.type, Mode(1.0), fam.design);
+      const PiecewiseLinear y = exact_output(drive_chain({std::nullopt, d, std::nullopt}), shape(PiecewiseLinear::step(1.0), s));
+      ASSERT_NEAR(closed, test::simulated_residual(y, r_value(y, plant).tf, plant), 1e-12)
+          << figure_name(f) << " " << fam.name << " d = " << d;
+    }
   }
   std::size_t families = 0;
   for (const auto& r : sweep(Figure::families_sensitivity, 11).rows) {

@@ -56,10 +56,12 @@ TEST(Fit, NoisyEstimatesLieWithinTheirUncertainty) {
     sum += f.amplitude;
     sum2 += f.amplitude * f.amplitude;
   }
-  // Binomial(200, 0.95): 3 standard deviations below 190 is 180.
-  EXPECT_GE(inside_A, 180);
-  EXPECT_GE(inside_w, 180);
-  EXPECT_GE(inside_z, 180);
+  // Binomial(200, 0.95): 3 standard deviations below 190 is 180; 199 or 200 (p = 4e-4) would say
+  // the sigmas are inflated (measured 185, 190, 186; with the sigmas doubled all three are 200).
+  for (const int inside : {inside_A, inside_w, inside_z}) {
+    EXPECT_GE(inside, 180);
+    EXPECT_LE(inside, 198);
+  }
   // The scatter's standard deviation, estimated from 200 draws, is good to ~5%: allow 3 of those.
   const double scatter = std::sqrt(sum2 / runs - (sum / runs) * (sum / runs));
   EXPECT_NEAR(sigma_sum / runs / scatter, 1.0, 0.15);
@@ -74,6 +76,7 @@ TEST(Fit, KnownModeAmplitudeEvenInNoise) {
     inside += std::abs(f.amplitude - 0.001) <= 1.96 * f.amplitude_sigma;
   }
   EXPECT_GE(inside, 180);
+  EXPECT_LE(inside, 198);  // as above: both sides of 95 % (measured 193)
 }
 
 TEST(Fit, RejectsTooFewSamples) {

@@ -100,7 +100,7 @@ def test_identifys_sigmas_are_honest_through_python():
         z_f.append((r["freq"] - 0.8) / r["freq_sigma"])
         z_zeta.append((r["zeta"] - 0.03) / r["zeta_sigma"])
     for z in (np.abs(z_f), np.abs(z_zeta)):
-        assert 0.88 <= np.mean(z < 2) <= 1.0
+        assert np.mean(z < 2) >= 0.88  # (inflated sigmas are what mean |z| below catches)
         assert 0.6 <= np.mean(z) <= 1.0
 
 

@@ -30,8 +30,7 @@ def calls(k, u, out, zv):
             posicast.predict(freq=-0.5, step=1.0)
         except ValueError:
             pass
-    if k % 100 == 0:
-        posicast.simulate(u, 0.05, freq=1.0, shaper=zv, tail=0.0)
+    posicast.simulate(u, 0.05, freq=1.0, shaper=zv, tail=0.0)  # ~7 us a call
 
 
 def test_no_leak_over_1e5_calls():
@@ -46,5 +45,7 @@ def test_no_leak_over_1e5_calls():
         calls(k, u, out, zv)
     gc.collect()
     grown = rss_bytes() - before
-    # 16 bytes lost per call would be 1.6 MB; allocator noise is well under that
+    # 1 MB over 10^5 iterations: a leak of 10 bytes per call of what runs every iteration (the
+    # streams, r_value, simulate, the refused ChainStream) fails it, and of 100 bytes per call of
+    # the in-process CLI (10^4 calls of predict, 10^4 of a refused one); allocator noise is well under
     assert grown < 1_000_000, f"resident memory grew by {grown} bytes over 10^5 calls"

@@ -137,8 +137,15 @@ def test_r_value_is_the_sum_over_the_commands_jumps():
     R = posicast.r_value(t, u, wn=wn, zeta=zeta)
     lam = zeta * wn + 1j * wn * math.sqrt(1 - zeta**2)
     jumps = np.diff(np.concatenate([[0.0], u]))
-    ref = np.sum(jumps * np.exp(lam * (t - t[-1])))
-    assert abs(R) == pytest.approx(abs(ref), rel=1e-11)
+    wd = wn * math.sqrt(1 - zeta**2)
+    ref = np.sum(jumps * np.exp(lam * (t - t[-1]))) * np.exp(1j * wd * t[-1])  # eq. (7): e^{sigma (t - tf)} e^{i wd t}
+    assert abs(R - ref) <= 1e-13 * abs(ref)  # the complex value, phase too (measured 2.2e-15; conj(R) is 2.0 off)
+    # joined linearly: u_0 at t_0, then each ramp's slope times the integral of the weight over it
+    slopes = np.diff(u) / np.diff(t)
+    ramps = slopes * (np.exp(lam * t[1:]) - np.exp(lam * t[:-1])) / lam
+    ref_lin = (u[0] * np.exp(lam * t[0]) + np.sum(ramps)) * np.exp(-zeta * wn * t[-1])
+    R_lin = posicast.r_value(t, u, wn=wn, zeta=zeta, interp="linear")
+    assert abs(R_lin - ref_lin) <= 1e-11 * abs(ref_lin)  # measured 5.6e-13: the reference's own cancellation
     # a ZV-shaped step leaves nothing; an unshaped one its height
     s = posicast.shaper("zv", wn=wn, zeta=zeta)
     assert abs(posicast.r_value(s.times, np.cumsum(s.amplitudes), wn=wn, zeta=zeta)) < 1e-15

@@ -245,12 +245,14 @@ TEST(ChainStream, BacklashHoldsInsideTheGapAndResets) {
   // A NaN sample holds every stateful block on both paths; the static ones pass it to the next.
   ChainStream f(chain, 0.01);
   ChainStream g(chain, 0.01);
-  for (int k = 0; k < 50; ++k) f.step(0.3), g.step(0.3, out.data());
+  double before = 0.0;
+  for (int k = 0; k < 50; ++k) before = f.step(0.3), g.step(0.3, out.data());
+  const std::vector<double> stages = out;
   const double held = f.step(std::nan(""));
-  EXPECT_NEAR(held, g.step(std::nan(""), out.data()), 4e-15);
-  EXPECT_TRUE(std::isfinite(held));
+  EXPECT_EQ(held, before);
+  EXPECT_NEAR(g.step(std::nan(""), out.data()), before, 4e-15);
   EXPECT_TRUE(std::isnan(out[0]) && std::isnan(out[1]));  // before the first limiter
-  for (std::size_t i = 2; i < out.size(); ++i) EXPECT_TRUE(std::isfinite(out[i])) << i;
+  for (std::size_t i = 2; i < out.size(); ++i) EXPECT_EQ(out[i], stages[i]) << i;  // each held where it was
 }
 
 TEST(ChainStream, BeyondThePaperWidestWidthsNeverOverflow) {
@@ -382,15 +384,15 @@ TEST(ChainStream, ANanSampleHoldsEveryLimiterOnBothPaths) {
     std::vector<double> out(chain.blocks().size());
     double before = 0.0;
     for (int k = 0; k < 50; ++k) before = fast.step(0.3), staged.step(0.3, out.data());
-    const double held = fast.step(std::nan(""));
-    staged.step(std::nan(""), out.data());
+    // The NaN sample leaves every limiter where it was: the output stays the one before, on
+    // both paths, and the ramp to the next input goes on from there at each limiter's rate.
+    EXPECT_EQ(fast.step(std::nan("")), before);
+    EXPECT_EQ(staged.step(std::nan(""), out.data()), before);
     for (int k = 0; k < 5; ++k) {
       const double y = fast.step(1.0);
       ASSERT_NEAR(y, staged.step(1.0, out.data()), 1e-15);
-      ASSERT_TRUE(std::isfinite(y));
-      ASSERT_LE(y, before + 0.01 * (k + 1) + 1e-12);  // still rate-limited after the NaN
+      ASSERT_NEAR(y, before + 0.01 * (k + 1), 1e-12);  // the first limiter's ramp from where it was held
     }
-    (void)held;
   }
 }
 

@@ -44,10 +44,21 @@ TEST(Crane, DriveLagOnlyScalesTheResidual) {
   for (const auto& t : ex.trials) EXPECT_NEAR(t.measured, t.theory_linear, 1e-4) << t.d_over_H;
 }
 
+// An uncertainty u (a 95 % half-width) is honest when about 95 % of the trials fall within it,
+// from both sides (binomial, 3 standard deviations: 0.92..0.98 for a few hundred trials), and
+// the deviations are not all far inside it either: mean |deviation| / u near E|z| / 1.96 = 0.407
+// of a normal (3 standard deviations of that mean for n trials: 0.93 / sqrt(n)).
+static void expect_honest_coverage(int inside, int total, double ratio_sum) {
+  const double share = inside / static_cast<double>(total), mean = ratio_sum / total;
+  EXPECT_GE(share, 0.92) << inside << " of " << total;
+  EXPECT_LE(share, 0.98) << inside << " of " << total;
+  EXPECT_NEAR(mean, 0.407, 0.93 / std::sqrt(static_cast<double>(total))) << "mean |deviation| / uncertainty";
+}
+
 TEST(Crane, NoisyExperimentsMatchTheoryWithinTheirUncertainty) {
   // Five seeds of both procedures (Fig. 11 and Fig. 16): 5 x (11 + 80) trials.
   int inside = 0, total = 0;
-  double worst_eq24 = 0.0;
+  double worst_eq24 = 0.0, ratio_sum = 0.0;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     const CraneParams p;
     const CraneExperiment a = deadzone_experiment(VirtualCrane(p), seed, 11);
@@ -55,13 +66,14 @@ TEST(Crane, NoisyExperimentsMatchTheoryWithinTheirUncertainty) {
     for (const auto* ex : {&a, &b})
       for (const auto& t : ex->trials) {
         inside += std::abs(t.measured - t.theory_linear) <= t.uncertainty;
+        ratio_sum += std::abs(t.measured - t.theory_linear) / t.uncertainty;
         ++total;
         worst_eq24 = std::max(worst_eq24, std::abs(t.theory - t.theory_linear));
       }
     EXPECT_NEAR(a.unit.zeta, p.zeta, 3 * a.unit.zeta_sigma);
     EXPECT_NEAR(a.unit.wn, std::sqrt(p.gravity / p.cable_length), 1e-3);
   }
-  EXPECT_GE(inside, static_cast<int>(0.95 * total)) << inside << " of " << total;
+  expect_honest_coverage(inside, total, ratio_sum);
   // Eq. (24): at K = 8 the rate limit (with zeta = 0.01) moves the ratios from eqs. (12)/(26) by
   // at most 0.0136 H over all these trials (measured 0.01353).
   EXPECT_LT(worst_eq24, 0.0136);
@@ -74,16 +86,18 @@ TEST(Crane, WhereEq24HoldsTheMeasurementsMatchEq12WithinUncertainty) {
   // 2.4e-5 H at most, against an uncertainty of ~1.5e-3 H. (At the paper's K = 8 it moves it by up to 0.0136 H, ~8 uncertainties: that case is
   // checked against the rate-limited prediction in the test above.)
   int inside = 0, total = 0;
+  double ratio_sum = 0.0;
   for (std::uint64_t seed = 11; seed <= 30; ++seed) {
     CraneParams p;
     p.K = 1000.0;
     for (const auto& t : deadzone_experiment(VirtualCrane(p), seed, 11).trials) {
       inside += std::abs(t.measured - t.theory) <= t.uncertainty;
+      ratio_sum += std::abs(t.measured - t.theory) / t.uncertainty;
       ++total;
       ASSERT_LT(std::abs(t.theory - t.theory_linear), 3e-5);  // measured 2.4e-5
     }
   }
-  EXPECT_GE(inside, static_cast<int>(0.95 * total)) << inside << " of " << total;
+  expect_honest_coverage(inside, total, ratio_sum);
 }
 
 TEST(Crane, RefusesMeaninglessMeasurements) {
