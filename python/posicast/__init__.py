@@ -63,10 +63,10 @@ def _csv(labels: Sequence[str] | None = None, **columns: Any) -> Iterator[str]:
     names = list(labels) if labels is not None else list(columns)
     arrays = {}
     n = None
-    for name, values in columns.items():
-        a = _core._real_vector(values, name)  # the checks every array argument gets (python/src/arrays.cpp)
+    for (name, values), label in zip(columns.items(), names):
+        a = _core._real_vector(values, label)  # the checks every array argument gets (python/src/arrays.cpp)
         if n is not None and a.size != n:
-            raise ValueError(f"{', '.join(columns)}: the arrays differ in length ({n} and {a.size})")
+            raise ValueError(f"{', '.join(names)}: the arrays differ in length ({n} and {a.size})")
         n = a.size
         arrays[name] = a
     with tempfile.TemporaryDirectory(prefix="posicast-") as d:

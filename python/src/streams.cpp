@@ -66,8 +66,10 @@ std::unordered_set<const void*>& running() {
   return streams;
 }
 
-// Call it after every argument is converted (a conversion can run Python code, and so another
-// thread), with nothing but C++ between it and the use of the stream.
+// step(), reset() and PipelineMulti call it after their arguments are converted (a conversion
+// can run Python code, and so another thread), with nothing but C++ between it and the use of the
+// stream; process() marks the stream running (Running) before it converts its input, and holds the
+// mark until it returns.
 void check_idle(const void* stream, const char* type) {
   if (!running().empty() && running().count(stream) != 0)
     throw std::runtime_error(

@@ -242,17 +242,18 @@ TEST(ChainStream, BacklashHoldsInsideTheGapAndResets) {
   for (int k = 0; k < 500; ++k) a.step(std::sin(0.03 * k), k % 2 ? out.data() : nullptr);
   a.reset();
   for (int k = 0; k < 500; ++k) ASSERT_EQ(a.step(std::cos(0.02 * k)), b.step(std::cos(0.02 * k))) << k;
-  // A NaN sample holds every stateful block on both paths; the static ones pass it to the next.
+  // A NaN sample: the static blocks pass it on, the first stateful block holds where it was
+  // (mid-ramp here: a NaN taken as the last valid input would move it on by 0.02), and the
+  // blocks after it go on from that held, finite value; both paths alike.
   ChainStream f(chain, 0.01);
   ChainStream g(chain, 0.01);
-  double before = 0.0;
-  for (int k = 0; k < 50; ++k) before = f.step(0.3), g.step(0.3, out.data());
-  const std::vector<double> stages = out;
+  for (int k = 0; k < 10; ++k) f.step(0.3), g.step(0.3, out.data());
+  const double first_limiter = out[2];
   const double held = f.step(std::nan(""));
-  EXPECT_EQ(held, before);
-  EXPECT_NEAR(g.step(std::nan(""), out.data()), before, 4e-15);
+  EXPECT_NEAR(held, g.step(std::nan(""), out.data()), 4e-15);
   EXPECT_TRUE(std::isnan(out[0]) && std::isnan(out[1]));  // before the first limiter
-  for (std::size_t i = 2; i < out.size(); ++i) EXPECT_EQ(out[i], stages[i]) << i;  // each held where it was
+  EXPECT_EQ(out[2], first_limiter);
+  for (std::size_t i = 3; i < out.size(); ++i) EXPECT_TRUE(std::isfinite(out[i])) << i;
 }
 
 TEST(ChainStream, BeyondThePaperWidestWidthsNeverOverflow) {
@@ -383,9 +384,10 @@ TEST(ChainStream, ANanSampleHoldsEveryLimiterOnBothPaths) {
     ChainStream staged(chain, 0.01);
     std::vector<double> out(chain.blocks().size());
     double before = 0.0;
-    for (int k = 0; k < 50; ++k) before = fast.step(0.3), staged.step(0.3, out.data());
-    // The NaN sample leaves every limiter where it was: the output stays the one before, on
-    // both paths, and the ramp to the next input goes on from there at each limiter's rate.
+    for (int k = 0; k < 10; ++k) before = fast.step(0.3), staged.step(0.3, out.data());
+    // Mid-ramp (the first limiter at 0.10 of its way to 0.3+), the NaN sample leaves every limiter
+    // where it was: the output stays the one before on both paths (a NaN taken as the last valid
+    // input would move it on by 0.01), and the ramp to the next input goes on from there.
     EXPECT_EQ(fast.step(std::nan("")), before);
     EXPECT_EQ(staged.step(std::nan(""), out.data()), before);
     for (int k = 0; k < 5; ++k) {

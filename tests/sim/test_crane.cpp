@@ -45,14 +45,16 @@ TEST(Crane, DriveLagOnlyScalesTheResidual) {
 }
 
 // An uncertainty u (a 95 % half-width) is honest when about 95 % of the trials fall within it,
-// from both sides (binomial, 3 standard deviations: 0.92..0.98 for a few hundred trials), and
-// the deviations are not all far inside it either: mean |deviation| / u near E|z| / 1.96 = 0.407
-// of a normal (3 standard deviations of that mean for n trials: 0.93 / sqrt(n)).
+// from both sides (binomial, 3 standard deviations for the n trials: 0.919..0.981 for 455,
+// 0.906..0.994 for 220), and the deviations are not all far inside it either: mean
+// |deviation| / u near E|z| / 1.96 = 0.407 of a normal (3 standard deviations of that mean:
+// 0.93 / sqrt(n)). Approximate: trials of a small amplitude use a 2-D 95 % radius (a ratio near
+// 0.51 there), and trials of one seed share its reference fit. Measured: 433 of 455 with a mean
+// of 0.395; 210 of 220, 0.4075. With 4x the uncertainties both tests fail.
 static void expect_honest_coverage(int inside, int total, double ratio_sum) {
-  const double share = inside / static_cast<double>(total), mean = ratio_sum / total;
-  EXPECT_GE(share, 0.92) << inside << " of " << total;
-  EXPECT_LE(share, 0.98) << inside << " of " << total;
-  EXPECT_NEAR(mean, 0.407, 0.93 / std::sqrt(static_cast<double>(total))) << "mean |deviation| / uncertainty";
+  const double n = total, share = inside / n, mean = ratio_sum / n, band = 3.0 * std::sqrt(0.95 * 0.05 / n);
+  EXPECT_NEAR(share, 0.95, band) << inside << " of " << total;
+  EXPECT_NEAR(mean, 0.407, 0.93 / std::sqrt(n)) << "mean |deviation| / uncertainty";
 }
 
 TEST(Crane, NoisyExperimentsMatchTheoryWithinTheirUncertainty) {
