@@ -51,20 +51,6 @@ def _occurrences(text: str, part: str) -> list[int]:
     return found
 
 
-def values_of(command: str, args: list[str]) -> list[str]:
-    """The values in an argument list of to_args (each option's value, the positional arguments)."""
-    known, values, i = options_of(command), [], 1
-    while i < len(args):
-        kind = known.get(args[i], (None,))[0]
-        if kind is None:  # a positional argument
-            values.append(args[i])
-        elif kind != "":  # an option that takes the next argument
-            values.append(args[i + 1])
-            i += 1
-        i += 1
-    return values
-
-
 def _real(value: Any, name: str) -> float:
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name}: expected a number, got {type(value).__name__}")
@@ -113,16 +99,18 @@ def _text(value: Any, name: str, kind: str) -> str:
     raise TypeError(f"{name}: expected a str, got {type(value).__name__}")
 
 
-def to_args(command: str, function: str, options: dict[str, Any]) -> list[str]:
-    """The argument list of `posicast COMMAND ...` for these keyword arguments (None: not given)."""
+def to_args(command: str, function: str, options: dict[str, Any]) -> tuple[list[str], list[str]]:
+    """The argument list of `posicast COMMAND ...` for these keyword arguments (None: not given),
+    and the values in it (each option's value, the positional arguments: a message may quote them)."""
     known = options_of(command)
-    args = [command]
+    args, values = [command], []
     for name, value in options.items():
         if value is None:
             continue
         flag = "--" + name.replace("_", "-")
         if flag not in known and name in known:  # a positional argument (sweep's figure)
-            args.append(_text(value, name, known[name][0]))
+            values.append(_text(value, name, known[name][0]))
+            args.append(values[-1])
             continue
         if flag not in known:
             raise TypeError(f"{function}() got an unexpected keyword argument '{name}'")
@@ -135,14 +123,14 @@ def to_args(command: str, function: str, options: dict[str, Any]) -> list[str]:
             continue
         many = repeatable and isinstance(value, (list, tuple, np.ndarray)) and not kind.startswith("TEXT:")
         for v in value if many else [value]:
-            args += [flag, _text(v, name, kind)]
-    return args
+            values.append(_text(v, name, kind))
+            args += [flag, values[-1]]
+    return args, values
 
 
 def run(command: str, function: str, options: dict[str, Any]) -> tuple[dict, str]:
     """The subcommand run in-process: (its --json object, its text)."""
-    args = to_args(command, function, options)
-    given = values_of(command, args)  # as the message may quote them
+    args, given = to_args(command, function, options)
     try:
         return _core._run(args)
     except TypeError as e:

@@ -41,7 +41,7 @@ TEST(SampledSimulation, RowsAreTheShaperChainAndPlantStreams) {
 
 TEST(SampledSimulation, TheResidualIsThePlantStreamsAndStaysFiniteWherePhiUnderflows) {
   // At ordinary sampling: the residual from the propagated state equals the one from the stream's
-  // own state() (two roundings of the same exact plant; measured 1e-15 relative).
+  // own state() (two roundings of the same exact plant; measured 1.8e-14 relative).
   const Mode m = Mode::from_hz(0.7, 0.04);
   const SecondOrderPlant g = SecondOrderPlant::crane_payload(m);
   const Drive drive{.deadzone = 0.1, .rate_limit = 2.0};
@@ -61,7 +61,7 @@ TEST(SampledSimulation, TheResidualIsThePlantStreamsAndStaysFiniteWherePhiUnderf
   }
   const double want = g.residual(x, held).amplitude / g.p_unit();
   EXPECT_GT(want, 0.01);  // the dead-zone leaves a residual (0.040 at the end of the run)
-  EXPECT_NEAR(sim.residual_over_p_unit(), want, 1e-12 * want);
+  EXPECT_NEAR(sim.residual_over_p_unit(), want, 2e-13 * want);
   // A 1 Hz mode at zeta 0.5 sampled every 1000 s: Phi = e^{-3141} underflows, so state() cannot
   // invert z = T x; the plant settles within each sample, so the residual is 0 (to rounding).
   const Mode slow = Mode::from_hz(1.0, 0.5);
