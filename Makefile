@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
 
-.PHONY: all deps configure build test demo sanitize bench clean fuzz fuzz-ci soak
+.PHONY: all deps configure build test demo sanitize bench clean fuzz fuzz-ci soak format format-check
 
 all: build
 
@@ -53,6 +53,18 @@ fuzz-ci:
 soak:
 	@scripts/install-deps.sh clang libclang-rt-14-dev
 	@JOBS=$(JOBS) tests/fuzz/run.sh soak $(SOAK_SAMPLES)
+
+# The C and C++ sources in .clang-format's style (Debian's clang-format 14): make format rewrites
+# them, make format-check (run by .ci/run) fails on any difference.
+FORMAT_FILES = git ls-files '*.c' '*.h' '*.cpp' '*.hpp'
+
+format:
+	@scripts/install-deps.sh clang-format
+	@$(FORMAT_FILES) | xargs clang-format -i
+
+format-check:
+	@scripts/install-deps.sh clang-format
+	@$(FORMAT_FILES) | xargs clang-format --dry-run --Werror && echo "format: ok"
 
 demo: build
 	@scripts/demo.sh $(BUILD)/posicast

@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <random>
 #include <vector>
 
@@ -273,7 +273,8 @@ void bm_ChainStreamMulti(benchmark::State& state) {
   const std::size_t samples = u.size() / kChannels;
   const SecondOrderPlant g = SecondOrderPlant::crane_payload(mode());
   const auto pipeline = [&] {
-    return PipelineMulti::make(ShaperStreamMulti(zv_shaper(mode()), kDt, kChannels), ChainStreamMulti(drive(), kDt, kChannels),
+    return PipelineMulti::make(ShaperStreamMulti(zv_shaper(mode()), kDt, kChannels),
+                               ChainStreamMulti(drive(), kDt, kChannels),
                                PlantStreamMulti::make(g, kDt, kChannels).value())
         .value();
   };
@@ -343,8 +344,7 @@ void bm_PlainChainLoop(benchmark::State& state) {
     state.SkipWithError("the ZV was expected to split onto two delayed taps");
     return;
   }
-  const PlantStream::Coefficients k =
-      PlantStream::coefficients(SecondOrderPlant::crane_payload(mode()), kDt).value();
+  const PlantStream::Coefficients k = PlantStream::coefficients(SecondOrderPlant::crane_payload(mode()), kDt).value();
   constexpr double dm = 0.1, dz = 0.12, max_step = 3.0 * kDt;  // drive()'s blocks
   const std::size_t mask = std::bit_ceil(t.delay[1] + 1) - 1, d0 = t.delay[0], d1 = t.delay[1];
   const double lead = t.lead, g0 = t.gain[0], g1 = t.gain[1];
@@ -400,8 +400,12 @@ BENCHMARK(bm_ZvStream)->Name("ZvStream")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ZvBlock)->Name("ZvBlock")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(bm_ShaperStream, zvd, designed(ShaperType::zvd))->Name("ZvdStream")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(bm_ShaperStream, zvdd, designed(ShaperType::zvdd))->Name("ZvddStream")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(bm_ShaperStream, zvd3, designed(ShaperType::zvd, 3))->Name("Zvd3Stream")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(bm_ShaperStream, ei3, designed(ShaperType::three_hump_ei))->Name("ThreeHumpEiStream")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_ShaperStream, zvd3, designed(ShaperType::zvd, 3))
+    ->Name("Zvd3Stream")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_ShaperStream, ei3, designed(ShaperType::three_hump_ei))
+    ->Name("ThreeHumpEiStream")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(bm_ShaperStream, two_mode, two_mode_zv())->Name("TwoModeZvStream")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(bm_ShaperBlock, zvd3, designed(ShaperType::zvd, 3))->Name("Zvd3Block")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(bm_Design, ei, ShaperType::ei)->Name("EiDesign");

@@ -19,13 +19,21 @@
 namespace posicast::cli {
 
 void add_shaping_commands(CLI::App& app, Execution mode_) {
-  struct ShaperOpts { ModeOptions mode; ShaperOptions shaper; std::optional<double> dt; GridPlacement placement = GridPlacement::split; };
-  subcommand<ShaperOpts>(app, mode_, "shaper", "design a shaper of any family (one per mode, convolved) and print its impulses",
+  struct ShaperOpts {
+    ModeOptions mode;
+    ShaperOptions shaper;
+    std::optional<double> dt;
+    GridPlacement placement = GridPlacement::split;
+  };
+  subcommand<ShaperOpts>(
+      app, mode_, "shaper", "design a shaper of any family (one per mode, convolved) and print its impulses",
       [](CLI::App& sub, ShaperOpts& o) {
         o.mode.add(sub, true);
         o.shaper.add(sub, false);
-        auto* dt = sub.add_option("--dt", o.dt, "also print the sampled taps at this step (s)")->transform(number(check::positive));
-        add_choice(sub, "--placement", o.placement, placements(), placement_name, "how off-grid impulses are sampled")->needs(dt);
+        auto* dt = sub.add_option("--dt", o.dt, "also print the sampled taps at this step (s)")
+                       ->transform(number(check::positive));
+        add_choice(sub, "--placement", o.placement, placements(), placement_name, "how off-grid impulses are sampled")
+            ->needs(dt);
       },
       [](const ShaperOpts& o) {
         const std::vector<Mode> modes = o.mode.modes();
@@ -33,14 +41,21 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
       });
 
   struct PredictOpts {
-    ModeOptions mode; ShaperOptions shaper; DriveOptions drive;
-    std::optional<double> step; std::optional<std::string> command; Interp interp = Interp::hold; CsvColumns columns;
+    ModeOptions mode;
+    ShaperOptions shaper;
+    DriveOptions drive;
+    std::optional<double> step;
+    std::optional<std::string> command;
+    Interp interp = Interp::hold;
+    CsvColumns columns;
   };
-  subcommand<PredictOpts>(app, mode_, "predict", "predict the residual vibration a move leaves",
+  subcommand<PredictOpts>(
+      app, mode_, "predict", "predict the residual vibration a move leaves",
       [](CLI::App& sub, PredictOpts& o) {
         o.mode.add(sub);
         o.shaper.add(sub);
-        auto* step = sub.add_option("--step", o.step, "step command of height H at t = 0")->transform(number(check::finite));
+        auto* step =
+            sub.add_option("--step", o.step, "step command of height H at t = 0")->transform(number(check::finite));
         auto* file = sub.add_option("--command", o.command, "command CSV file (header, then rows t,u)");
         step->excludes(file);
         add_interp(sub, o.interp, "how CSV rows join: hold or linear")->needs(file);
@@ -56,25 +71,40 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
         return predict_report(r);
       });
 
-  struct ShapeOpts { ModeOptions mode; ShaperOptions shaper; StreamOptions stream; };
-  subcommand<ShapeOpts>(app, mode_, "shape", "shape a sampled command with the real-time filter",
-      [](CLI::App& sub, ShapeOpts& o) { o.mode.add(sub); o.shaper.add(sub); o.stream.add(sub); },
+  struct ShapeOpts {
+    ModeOptions mode;
+    ShaperOptions shaper;
+    StreamOptions stream;
+  };
+  subcommand<ShapeOpts>(
+      app, mode_, "shape", "shape a sampled command with the real-time filter",
+      [](CLI::App& sub, ShapeOpts& o) {
+        o.mode.add(sub);
+        o.shaper.add(sub);
+        o.stream.add(sub);
+      },
       [](const ShapeOpts& o) {
         const Mode plant = o.mode.mode();
         return shape_report({plant, o.shaper.spec(plant), o.stream.io});
       });
 
   struct SimulateOpts {
-    ModeOptions mode; ShaperOptions shaper; DriveOptions drive; StreamOptions stream; std::optional<double> tail;
+    ModeOptions mode;
+    ShaperOptions shaper;
+    DriveOptions drive;
+    StreamOptions stream;
+    std::optional<double> tail;
   };
-  subcommand<SimulateOpts>(app, mode_, "simulate", "run a sampled command through shaper, drive and plant",
+  subcommand<SimulateOpts>(
+      app, mode_, "simulate", "run a sampled command through shaper, drive and plant",
       [](CLI::App& sub, SimulateOpts& o) {
         o.mode.add(sub);
         o.shaper.add(sub);
         o.drive.add(sub);
         o.stream.add(sub);
-        sub.add_option("--tail", o.tail, "seconds simulated after the last row (default: shaper duration + "
-                                         "rate-limit travel + 3 periods)")
+        sub.add_option("--tail", o.tail,
+                       "seconds simulated after the last row (default: shaper duration + "
+                       "rate-limit travel + 3 periods)")
             ->transform(number(check::non_negative));
       },
       [](const SimulateOpts& o) {
@@ -89,7 +119,8 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
     std::optional<double> from, to;
     std::vector<CLI::Option*> move_options;  // only for sweep deadzone | frequency
   };
-  subcommand<SweepOpts>(app, mode_, "sweep",
+  subcommand<SweepOpts>(
+      app, mode_, "sweep",
       "write the data of a theory figure (closed form and numeric R-value), or sweep your own move's "
       "dead-zone or frequency",
       [](CLI::App& sub, SweepOpts& o) {
@@ -110,7 +141,8 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
             ->check(CLI::IsMember(names))
             ->required();
         sub.add_option("--out", o.figure.out, "output CSV")->required();
-        sub.add_option("--points", o.figure.points, "grid points along d/H (or D/H, or the ratio); default per figure, 101 for a move")
+        sub.add_option("--points", o.figure.points,
+                       "grid points along d/H (or D/H, or the ratio); default per figure, 101 for a move")
             ->check(CLI::Range(2, 100000));
         const std::size_t before = sub.get_options().size();
         o.move.mode.add(sub);
@@ -133,14 +165,20 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
         if (!o.axis) {
           for (const CLI::Option* opt : o.move_options)
             if (opt->count() > 0)
-              throw Error(fmt::format("{}: the figure {} has the paper's parameters; a move's options are for "
-                                      "'sweep deadzone' and 'sweep frequency'",
-                                      opt->get_name(), figure_name(o.figure.figure)));
+              throw Error(
+                  fmt::format("{}: the figure {} has the paper's parameters; a move's options are for "
+                              "'sweep deadzone' and 'sweep frequency'",
+                              opt->get_name(), figure_name(o.figure.figure)));
           return sweep_report(o.figure);
         }
         const PredictOpts& m = o.move;
         const Mode plant = m.mode.mode();
-        MoveSweepRequest r{{plant, m.shaper.spec(plant), StepCommand{m.step.value_or(1.0)}, m.drive.drive}, *o.axis, 0.0, 1.0, 101, o.figure.out};
+        MoveSweepRequest r{{plant, m.shaper.spec(plant), StepCommand{m.step.value_or(1.0)}, m.drive.drive},
+                           *o.axis,
+                           0.0,
+                           1.0,
+                           101,
+                           o.figure.out};
         if (m.command) r.move.command = FileCommand{*m.command, m.interp, m.columns};
         if (*o.axis == SweepAxis::deadzone) {
           if (m.drive.drive.deadzone)
@@ -159,18 +197,31 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
         return move_sweep_report(r);
       });
 
-  struct SensitivityOpts { ModeOptions mode; ShaperOptions shaper; SensitivityRequest r; };
-  subcommand<SensitivityOpts>(app, mode_, "sensitivity",
+  struct SensitivityOpts {
+    ModeOptions mode;
+    ShaperOptions shaper;
+    SensitivityRequest r;
+  };
+  subcommand<SensitivityOpts>(
+      app, mode_, "sensitivity",
       "the shaper's residual vibration V against the frequency ratio r = w/w_design, and the band where V <= vtol",
       [](CLI::App& sub, SensitivityOpts& o) {
         o.mode.add(sub);
         o.shaper.add(sub);
-        sub.get_option("--vtol")->description("the band's threshold V <= vtol in (0, 1) (default 0.05); also the "
-                                              "design's for ei, 2hump_ei, 3hump_ei, si");
-        sub.add_option("--from", o.r.from, "lowest ratio r of the curve")->transform(number(check::positive))->capture_default_str();
-        sub.add_option("--to", o.r.to, "highest ratio r of the curve")->transform(number(check::positive))->capture_default_str();
-        sub.add_option("--points", o.r.points, "ratios on [from, to]")->check(CLI::Range(2, 10000000))->capture_default_str();
-        sub.add_flag("--table", o.r.table, "text: also print every r,V row (text prints a summary and the band; --json has the rows)");
+        sub.get_option("--vtol")->description(
+            "the band's threshold V <= vtol in (0, 1) (default 0.05); also the "
+            "design's for ei, 2hump_ei, 3hump_ei, si");
+        sub.add_option("--from", o.r.from, "lowest ratio r of the curve")
+            ->transform(number(check::positive))
+            ->capture_default_str();
+        sub.add_option("--to", o.r.to, "highest ratio r of the curve")
+            ->transform(number(check::positive))
+            ->capture_default_str();
+        sub.add_option("--points", o.r.points, "ratios on [from, to]")
+            ->check(CLI::Range(2, 10000000))
+            ->capture_default_str();
+        sub.add_flag("--table", o.r.table,
+                     "text: also print every r,V row (text prints a summary and the band; --json has the rows)");
       },
       [](const SensitivityOpts& o) {
         SensitivityRequest r = o.r;
@@ -182,15 +233,23 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
         return sensitivity_report(r);
       });
 
-  struct AdviseOpts { ModeOptions mode; ShaperOptions shaper; double step = 1.0; std::optional<std::pair<double, double>> range; };
-  subcommand<AdviseOpts>(app, mode_, "advise",
+  struct AdviseOpts {
+    ModeOptions mode;
+    ShaperOptions shaper;
+    double step = 1.0;
+    std::optional<std::pair<double, double>> range;
+  };
+  subcommand<AdviseOpts>(
+      app, mode_, "advise",
       "the inverse dead-zone width d_m minimizing the worst-case vibration over a dead-zone range (Sec. 4.1)",
       [](CLI::App& sub, AdviseOpts& o) {
         o.mode.add(sub);
         o.shaper.add(sub);
         sub.add_option("--step", o.step, "step command of height H")->transform(number(check::finite))->required();
-        add_range(sub, "--deadzone-range", o.range, [](double lo, double hi) { return valid::width(lo) && valid::width(hi) && lo <= hi; },
-                  "dead-zone widths with 0 <= LO <= HI <= 1e150", "LO:HI, the dead-zone widths d to expect")
+        add_range(
+            sub, "--deadzone-range", o.range,
+            [](double lo, double hi) { return valid::width(lo) && valid::width(hi) && lo <= hi; },
+            "dead-zone widths with 0 <= LO <= HI <= 1e150", "LO:HI, the dead-zone widths d to expect")
             ->required();
       },
       [](const AdviseOpts& o) {
@@ -204,23 +263,31 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
     std::vector<std::string> shapers;
     std::optional<double> deadzone, step;
   };
-  subcommand<DesignOpts>(app, mode_, "design",
+  subcommand<DesignOpts>(
+      app, mode_, "design",
       "the shortest shaper keeping V <= vtol over a frequency (or cable-length) range, and every family's best",
       [](CLI::App& sub, DesignOpts& o) {
-        auto* f = add_range(sub, "--freq-range", o.freqs, [](double lo, double hi) { return lo > 0.0 && lo < hi; },
-                            "frequencies in Hz with 0 < LO < HI", "the natural frequencies LO:HI (Hz) to cover");
-        auto* l = add_range(sub, "--length-range", o.lengths, [](double lo, double hi) { return lo > 0.0 && lo < hi; },
-                            "cable lengths in m with 0 < L1 < L2", "a pendulum's cable lengths L1:L2 (m): f = sqrt(g/L)/2 pi");
+        auto* f = add_range(
+            sub, "--freq-range", o.freqs, [](double lo, double hi) { return lo > 0.0 && lo < hi; },
+            "frequencies in Hz with 0 < LO < HI", "the natural frequencies LO:HI (Hz) to cover");
+        auto* l = add_range(
+            sub, "--length-range", o.lengths, [](double lo, double hi) { return lo > 0.0 && lo < hi; },
+            "cable lengths in m with 0 < L1 < L2", "a pendulum's cable lengths L1:L2 (m): f = sqrt(g/L)/2 pi");
         f->excludes(l);
-        sub.add_option("--zeta", o.zeta, "damping ratio in [0, 1)")->transform(number(check::damping_ratio))->capture_default_str();
+        sub.add_option("--zeta", o.zeta, "damping ratio in [0, 1)")
+            ->transform(number(check::damping_ratio))
+            ->capture_default_str();
         sub.add_option("--vtol", o.vtol, "the tolerable vibration over the range, in (0, 1)")
             ->transform(number(check::vibration_fraction))
             ->capture_default_str();
         std::vector<std::string> names;
         for (ShaperType t : designable_shaper_types())
           if (t != ShaperType::none) names.emplace_back(shaper_type_name(t));
-        sub.add_option("--shapers", o.shapers, "the families to consider (default: all)")->delimiter(',')->check(CLI::IsMember(names));
-        sub.add_option("--deadzone", o.deadzone, "also the worst residual through a dead-zone d")->transform(number(check::width));
+        sub.add_option("--shapers", o.shapers, "the families to consider (default: all)")
+            ->delimiter(',')
+            ->check(CLI::IsMember(names));
+        sub.add_option("--deadzone", o.deadzone, "also the worst residual through a dead-zone d")
+            ->transform(number(check::width));
         sub.add_option("--step", o.step, "the step height H for --deadzone")->transform(number(check::finite));
       },
       [](const DesignOpts& o) {
@@ -242,7 +309,6 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
         r.H = o.step;
         return design_report(r);
       });
-
 }
 
 void add_commands(CLI::App& app, Execution mode_) {
@@ -271,9 +337,7 @@ std::vector<OptionInfo> command_options(const std::string& command) {
   const CLI::App* sub = nullptr;
   try {
     sub = app.get_subcommand(command);
-  } catch (const CLI::OptionNotFound&) {
-    throw Error("unknown subcommand '" + command + "'");
-  }
+  } catch (const CLI::OptionNotFound&) { throw Error("unknown subcommand '" + command + "'"); }
   std::vector<OptionInfo> out;
   for (const CLI::Option* o : sub->get_options()) {
     const std::string name = o->get_name();

@@ -15,7 +15,8 @@ void add_named_column(CLI::App& app, const std::string& flag, std::optional<std:
 }  // namespace
 
 void add_identify_commands(CLI::App& app, Execution mode_) {
-  subcommand<IdentifyRequest>(app, mode_, "identify",
+  subcommand<IdentifyRequest>(
+      app, mode_, "identify",
       "natural frequency and damping (with uncertainties) of a logged free decay, e.g. a crane's sway",
       [](CLI::App& sub, IdentifyRequest& r) {
         auto* in = sub.add_option("--in", r.in, "CSV log (header, then rows: time, signal, ...)")->required();
@@ -26,13 +27,16 @@ void add_identify_commands(CLI::App& app, Execution mode_) {
             ->transform(number(check::finite));
         sub.add_option("--to", r.to, "end of the window, s (default: the log's)")->transform(number(check::finite));
         sub.add_option("--settle", r.settle, "s after the command's last change before the free decay")
-            ->transform(number(check::non_negative))->capture_default_str();
+            ->transform(number(check::non_negative))
+            ->capture_default_str();
         sub.add_option("--modes", r.modes, "modes to fit: 1, or 2 (hook and payload of a double pendulum)")
-            ->check(CLI::Range(1, 2))->capture_default_str();
+            ->check(CLI::Range(1, 2))
+            ->capture_default_str();
       },
       [](const IdentifyRequest& r) { return identify_report(r); });
 
-  subcommand<IdentifyDriveRequest>(app, mode_, "identify-drive",
+  subcommand<IdentifyDriveRequest>(
+      app, mode_, "identify-drive",
       "dead-zone widths and rate limit (with uncertainties) of a drive from its commanded and measured velocity",
       [](CLI::App& sub, IdentifyDriveRequest& r) {
         auto* in = sub.add_option("--in", r.in, "CSV log (header, then rows: time, command, velocity)")->required();

@@ -6,8 +6,14 @@
 namespace posicast::cli {
 
 void add_move_commands(CLI::App& app, Execution mode_) {
-  struct MoveOpts { ModeOptions mode; ShaperOptions shaper; DriveOptions drive; MoveRequest r; };
-  subcommand<MoveOpts>(app, mode_, "move",
+  struct MoveOpts {
+    ModeOptions mode;
+    ShaperOptions shaper;
+    DriveOptions drive;
+    MoveRequest r;
+  };
+  subcommand<MoveOpts>(
+      app, mode_, "move",
       "a point-to-point move from rest to rest, shaped and through the drive: residual sway and where it stops",
       [](CLI::App& sub, MoveOpts& o) {
         o.mode.add(sub);

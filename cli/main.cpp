@@ -45,20 +45,15 @@ int main(int argc, char** argv) {
     known = known || s->get_name() == argv[1];
   }
   if (!known)
-    return fail(2, "error", "unknown subcommand '" + one_line(std::string_view(argv[1]).substr(0, 60)) +
-                                "' (expected one of: " + names + ")");
+    return fail(2, "error",
+                "unknown subcommand '" + one_line(std::string_view(argv[1]).substr(0, 60)) +
+                    "' (expected one of: " + names + ")");
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
+  } catch (const CLI::CallForHelp& e) { return app.exit(e); } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::ParseError& e) { return fail(2, "error", e.what()); } catch (const posicast::Error& e) {
     return fail(2, "error", e.what());
-  } catch (const posicast::Error& e) {
-    return fail(2, "error", e.what());
-  } catch (const std::exception& e) {
-    return fail(1, "internal error", e.what());
-  }
+  } catch (const std::exception& e) { return fail(1, "internal error", e.what()); }
   return 0;
 }

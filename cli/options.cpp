@@ -48,10 +48,12 @@ namespace {
 void add_modes(CLI::App& app, const std::string& prefix, const std::string& what, std::vector<double>& freq,
                std::vector<double>& wn, std::vector<double>& zeta, bool repeatable) {
   const std::string per = repeatable ? " (once per mode)" : "";
-  auto* f = app.add_option("--" + prefix + "freq", freq, what + "natural frequency (Hz)" + per)->transform(number(check::frequency_hz));
+  auto* f = app.add_option("--" + prefix + "freq", freq, what + "natural frequency (Hz)" + per)
+                ->transform(number(check::frequency_hz));
   auto* w = app.add_option("--" + prefix + "wn", wn, what + "natural frequency (rad/s)" + per)
                 ->transform(number(check::natural_frequency));
-  auto* z = app.add_option("--" + prefix + "zeta", zeta, what + "damping ratio in [0, 1)" + (repeatable ? " (once, or once per mode)" : ""))
+  auto* z = app.add_option("--" + prefix + "zeta", zeta,
+                           what + "damping ratio in [0, 1)" + (repeatable ? " (once, or once per mode)" : ""))
                 ->transform(number(check::damping_ratio));
   f->excludes(w);
   if (!repeatable)
@@ -104,7 +106,9 @@ std::optional<std::pair<double, double>> parse_range(std::string_view text) {
 }  // namespace
 
 CLI::Option* add_impulses(CLI::App& app, std::optional<std::vector<Impulse>>& target, const std::string& help) {
-  return app.add_option_function<std::string>("--impulses", [&target](const std::string& s) { target = parse_impulses(s); }, help)
+  return app
+      .add_option_function<std::string>(
+          "--impulses", [&target](const std::string& s) { target = parse_impulses(s); }, help)
       ->check(CLI::Validator(
           [](std::string& text) -> std::string {
             if (parse_impulses(text)) return {};
@@ -116,11 +120,13 @@ CLI::Option* add_impulses(CLI::App& app, std::optional<std::vector<Impulse>>& ta
 CLI::Option* add_range(CLI::App& app, const std::string& flag, std::optional<std::pair<double, double>>& target,
                        bool (*ok)(double, double), const std::string& expected, const std::string& help) {
   return app
-      .add_option_function<std::string>(flag, [&target](const std::string& s) { target = parse_range(s); }, help)
+      .add_option_function<std::string>(
+          flag, [&target](const std::string& s) { target = parse_range(s); }, help)
       ->check(CLI::Validator(
           [ok, expected](std::string& text) -> std::string {
             const auto r = parse_range(text);
-            if (!r || !ok(r->first, r->second)) return fmt::format("expected LO:HI, {}, got '{}'", expected, echo(text));
+            if (!r || !ok(r->first, r->second))
+              return fmt::format("expected LO:HI, {}, got '{}'", expected, echo(text));
             return {};
           },
           "LO:HI"));
@@ -138,17 +144,21 @@ Mode ModeOptions::mode() const { return modes().front(); }
 void ShaperOptions::add(CLI::App& app, bool design_modes) {
   // Two options rather than one with two names, so that an error names the one the user typed.
   auto* shaper = add_choice(app, "--shaper", type, designable_shaper_types(), shaper_type_name, "shaper family");
-  add_choice(app, "--type", type, designable_shaper_types(), shaper_type_name, "the same as --shaper")->excludes(shaper);
+  add_choice(app, "--type", type, designable_shaper_types(), shaper_type_name, "the same as --shaper")
+      ->excludes(shaper);
   app.add_option("--order", order, "zvd: the n of ZV-D^n (zvd 1, zvdd 2)")->check(CLI::Range(1u, 32u));
-  app.add_option("--vtol", vtol, "ei, 2hump_ei, 3hump_ei, si: tolerable vibration in (0, 1) (default 0.05; si designs from 1e-10 on)")
+  app.add_option("--vtol", vtol,
+                 "ei, 2hump_ei, 3hump_ei, si: tolerable vibration in (0, 1) (default 0.05; si designs from 1e-10 on)")
       ->transform(number(check::vibration_fraction));
-  add_range(app, "--band", band, [](double lo, double hi) { return lo > 0.0 && lo < hi; },
-            "frequency ratios with 0 < LO < HI", "si: the band LO:HI of frequency ratios w/w_design where V <= vtol");
-  if (design_modes)
-    add_modes(app, "design-", "the shaper's design ", design_freq, design_wn, design_zeta, true);
-  auto* given = add_impulses(app, impulses, "a shaper given by its impulses T:A,T:A,... (times in s >= 0, amplitudes), "
-                                            "instead of a family");
-  for (const char* other : {"--shaper", "--type", "--order", "--vtol", "--band", "--design-freq", "--design-wn", "--design-zeta"})
+  add_range(
+      app, "--band", band, [](double lo, double hi) { return lo > 0.0 && lo < hi; },
+      "frequency ratios with 0 < LO < HI", "si: the band LO:HI of frequency ratios w/w_design where V <= vtol");
+  if (design_modes) add_modes(app, "design-", "the shaper's design ", design_freq, design_wn, design_zeta, true);
+  auto* given = add_impulses(app, impulses,
+                             "a shaper given by its impulses T:A,T:A,... (times in s >= 0, amplitudes), "
+                             "instead of a family");
+  for (const char* other :
+       {"--shaper", "--type", "--order", "--vtol", "--band", "--design-freq", "--design-wn", "--design-zeta"})
     if (CLI::Option* o = app.get_option_no_throw(other)) given->excludes(o);
 }
 
@@ -169,14 +179,16 @@ void explain_refusal(const ShaperSpec& s, const Mode& plant, bool design_modes) 
         throw Error(fmt::format("{} {}: {}", zeta_flag, m.zeta(), message(shaper.status())));
       case Status::no_solution:
         if (s.type == ShaperType::si)
-          throw Error(fmt::format("--band {}:{}: si finds no shaper keeping V <= {} over it at zeta {} (narrow the band "
-                                  "or raise --vtol)", s.design.band_low, s.design.band_high, s.design.vtol, m.zeta()));
-        throw Error(fmt::format("--vtol {}: {} has no shaper for this vtol at zeta {} (a larger --vtol or a smaller {})",
-                                s.design.vtol, name, m.zeta(), zeta_flag));
+          throw Error(
+              fmt::format("--band {}:{}: si finds no shaper keeping V <= {} over it at zeta {} (narrow the band "
+                          "or raise --vtol)",
+                          s.design.band_low, s.design.band_high, s.design.vtol, m.zeta()));
+        throw Error(
+            fmt::format("--vtol {}: {} has no shaper for this vtol at zeta {} (a larger --vtol or a smaller {})",
+                        s.design.vtol, name, m.zeta(), zeta_flag));
       case Status::bad_band:
         throw Error(fmt::format("--band {}:{}: {}", s.design.band_low, s.design.band_high, message(shaper.status())));
-      default:
-        throw Error(fmt::format("--shaper {}: {}, got {}", name, message(shaper.status()), shaper.got()));
+      default: throw Error(fmt::format("--shaper {}: {}, got {}", name, message(shaper.status()), shaper.got()));
     }
   }
 }
@@ -210,11 +222,13 @@ ShaperSpec ShaperOptions::spec(const Mode& plant) const {
 }
 
 void add_columns(CLI::App& app, CsvColumns& columns, CLI::Option* file) {
-  app.add_option_function<std::string>("--time-column", [&columns](const std::string& s) { columns.time = s; },
-                                       "the CSV's time column, by header name (default: the first)")
+  app.add_option_function<std::string>(
+         "--time-column", [&columns](const std::string& s) { columns.time = s; },
+         "the CSV's time column, by header name (default: the first)")
       ->needs(file);
-  app.add_option_function<std::string>("--column", [&columns](const std::string& s) { columns.values = {s}; },
-                                       "the CSV's signal column, by header name (default: the one after the time)")
+  app.add_option_function<std::string>(
+         "--column", [&columns](const std::string& s) { columns.values = {s}; },
+         "the CSV's signal column, by header name (default: the one after the time)")
       ->needs(file);
 }
 
@@ -254,7 +268,8 @@ void DriveOptions::add(CLI::App& app) {
          "dead-zone width d (command units), or DPOS:DNEG for a dead-zone of width DPOS for positive commands "
          "and DNEG for negative ones")
       ->check(deadzone_validator());
-  app.add_option("--saturation", d.saturation, "the drive's speed limit (command units), after the dead-zone, before the rate limit")
+  app.add_option("--saturation", d.saturation,
+                 "the drive's speed limit (command units), after the dead-zone, before the rate limit")
       ->transform(number(check::positive));
   app.add_option("--backlash", d.backlash, "backlash (play) half-width b (command units), after the rate limit")
       ->transform(number(check::width));
@@ -270,11 +285,13 @@ void DriveOptions::add(CLI::App& app) {
 }
 
 void StreamOptions::add(CLI::App& app) {
-  auto* in = app.add_option("--in", io.in, "input CSV (header, then rows t,u; or pick columns of a wider log)")->required();
+  auto* in =
+      app.add_option("--in", io.in, "input CSV (header, then rows t,u; or pick columns of a wider log)")->required();
   add_columns(app, io.columns, in);
   app.add_option("--out", io.out, "output CSV, written only when the whole run succeeds")->required();
-  auto* dt = app.add_option("--dt", io.dt, "sample step (s); resamples the input. Default: the input's own, uniform step")
-                 ->transform(number(check::positive));
+  auto* dt =
+      app.add_option("--dt", io.dt, "sample step (s); resamples the input. Default: the input's own, uniform step")
+          ->transform(number(check::positive));
   add_interp(app, io.interp, "how input rows join when resampled with --dt: hold or linear")->needs(dt);
   app.add_option("--max-rows", io.max_rows, "refuse a run that would write more rows")
       ->transform(count(1))

@@ -37,8 +37,8 @@ struct ModeOptions {
   std::vector<Mode> modes() const;  // the same, one Mode per --freq or --wn
 };
 
-// --shaper (alias --type) and the family's parameters, or --impulses T:A,... (a custom shaper): --order (zvd, zvdd), --vtol (ei, 2hump_ei,
-// 3hump_ei, si), --band LO:HI (si); with `design_modes`, --design-freq | --design-wn and
+// --shaper (alias --type) and the family's parameters, or --impulses T:A,... (a custom shaper): --order (zvd, zvdd),
+// --vtol (ei, 2hump_ei, 3hump_ei, si), --band LO:HI (si); with `design_modes`, --design-freq | --design-wn and
 // --design-zeta: the shaper is designed for those modes instead of the plant's (frequency error).
 struct ShaperOptions {
   ShaperType type = ShaperType::zv;

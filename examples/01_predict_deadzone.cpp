@@ -6,11 +6,11 @@
 
 int main() {
   using namespace posicast;
-  const Mode sway = Mode::from_hz(0.25, 0.01);            // payload pendulum: 0.25 Hz, zeta 0.01
+  const Mode sway = Mode::from_hz(0.25, 0.01);              // payload pendulum: 0.25 Hz, zeta 0.01
   const PiecewiseLinear move = PiecewiseLinear::step(1.0);  // velocity step to H = 1 m/s
   const PiecewiseLinear shaped = shape(move, zv_shaper(sway));
 
-  const Chain drive = drive_chain({.deadzone = 0.25});      // d = 25% of H
+  const Chain drive = drive_chain({.deadzone = 0.25});  // d = 25% of H
   const PiecewiseLinear y = exact_output(drive, shaped);
   std::printf("dead-zone only:     |R| = %.4f (eq. 12 says %.4f)\n", r_value(y, sway).magnitude(),
               closed_form::zv_step_deadzone(1.0, 0.25, sway.zeta()));

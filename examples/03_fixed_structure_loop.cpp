@@ -22,7 +22,8 @@ int main() {
   const Shaper zv = *design_zv(*sway);  // a valid mode has a ZV
   // How many delayed taps the ZV has on this grid: its delay pi/wd is not a whole number of
   // samples, so its second impulse is split between two (GridPlacement::split).
-  std::printf("delayed taps on the 1 ms grid: %zu\n", ShaperStream::realize(zv, dt, GridPlacement::split)->delay.size());
+  std::printf("delayed taps on the 1 ms grid: %zu\n",
+              ShaperStream::realize(zv, dt, GridPlacement::split)->delay.size());
   const Expected<Chain> drive = make_drive_chain({.inverse = 0.30, .deadzone = 0.25, .rate_limit = 2.0});
   Expected<FixedShaperStream<2>> shaper = FixedShaperStream<2>::make(zv, dt);  // or Status::tap_count_mismatch
   if (!drive || !shaper) return 1;
@@ -43,7 +44,8 @@ int main() {
   for (int k = 0; k < 4000; ++k) {  // 4 s: past the shaper's delay and the limiter's ramp
     y = blocks->step(shaper->step(1.0));
     plant->step(y);
-    same = same && std::bit_cast<std::uint64_t>(y) == std::bit_cast<std::uint64_t>(general_blocks->step(general_shaper->step(1.0)));
+    same = same && std::bit_cast<std::uint64_t>(y) ==
+                       std::bit_cast<std::uint64_t>(general_blocks->step(general_shaper->step(1.0)));
   }
   // The sway left at t = 4 s: `posicast predict --freq 0.25 --zeta 0.01 --inverse 0.3 --deadzone
   // 0.25 --rate-limit 2` gives |R|/H = 0.04906 when the limiter's last ramp ends (t_f = 2.246 s),

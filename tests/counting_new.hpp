@@ -41,7 +41,9 @@ void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return cou
 void* operator new(std::size_t n, std::align_val_t a) { return counted_aligned_or_throw(n, a); }
 void* operator new[](std::size_t n, std::align_val_t a) { return counted_aligned_or_throw(n, a); }
 void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return counted_aligned(n, a); }
-void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return counted_aligned(n, a); }
+void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return counted_aligned(n, a);
+}
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }

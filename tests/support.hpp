@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include "posicast/rt/mode.hpp"
-#include "posicast/rt/plant.hpp"
 #include "posicast/analysis/exact_plant.hpp"
 #include "posicast/analysis/piecewise_linear.hpp"
+#include "posicast/rt/mode.hpp"
+#include "posicast/rt/plant.hpp"
 
 namespace posicast::test {
 

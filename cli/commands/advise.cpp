@@ -9,7 +9,8 @@
 namespace posicast::cli {
 
 Report advise_report(const AdviseRequest& r) {
-  if (!std::isfinite(r.H) || r.H == 0.0) throw Error(fmt::format("--step must be a finite nonzero height, got {}", r.H));
+  if (!std::isfinite(r.H) || r.H == 0.0)
+    throw Error(fmt::format("--step must be a finite nonzero height, got {}", r.H));
   if (!(valid::width(r.lo) && valid::width(r.hi) && r.lo <= r.hi))
     throw Error(fmt::format("--deadzone-range must be LO:HI with 0 <= LO <= HI <= 1e150, got {}:{}", r.lo, r.hi));
   const Shaper s = make_shaper(r.spec, r.mode);
@@ -26,9 +27,10 @@ Report advise_report(const AdviseRequest& r) {
               {"worst_unmitigated", a.unmitigated.value},
               {"worst_unmitigated_d", a.unmitigated.d},
               {"mitigate", a.mitigate}};
-  out.text = fmt::format("{} shaper for wn = {:.6g} rad/s ({:.6g} Hz), zeta = {:.6g}; step H = {:.6g}; dead-zone "
-                         "d in [{:.6g}, {:.6g}]\n",
-                         shaper_type_name(r.spec.type), r.mode.wn(), r.mode.freq_hz(), r.mode.zeta(), r.H, r.lo, r.hi);
+  out.text = fmt::format(
+      "{} shaper for wn = {:.6g} rad/s ({:.6g} Hz), zeta = {:.6g}; step H = {:.6g}; dead-zone "
+      "d in [{:.6g}, {:.6g}]\n",
+      shaper_type_name(r.spec.type), r.mode.wn(), r.mode.freq_hz(), r.mode.zeta(), r.H, r.lo, r.hi);
   out.text += fmt::format("  without an inverse: worst |R| = {:.9g} (|R|/H = {:.6g}) at d = {:.9g}\n",
                           a.unmitigated.value, a.unmitigated.value / H, a.unmitigated.d);
   if (a.mitigate) {

@@ -38,7 +38,7 @@ struct CraneRequest {
   // The trace's shaper (none: the ZV of the crane's mode) and inverse dead-zone d_m (m/s).
   std::optional<ShaperSpec> shaper;
   std::optional<double> inverse;
-  int holds = 12;          // the log's held commands
+  int holds = 12;  // the log's held commands
 };
 Report crane_report(const CraneRequest& request);
 

@@ -14,20 +14,26 @@ Report design_report(const DesignRequest& r) {
   const RangeDesign d = design_for_range(r.wn_lo, r.wn_hi, r.zeta, r.vtol, r.families);
   const double hz = 0.5 / std::numbers::pi;
   if (!d.chosen) {
-    const auto best = std::min_element(d.candidates.begin(), d.candidates.end(),
-                                       [](const RangeCandidate& a, const RangeCandidate& b) { return a.worst < b.worst; });
-    throw Error(best == d.candidates.end()
-                    ? fmt::format("no shaper family designs for zeta = {}", r.zeta)
-                    : fmt::format("no shaper family keeps V <= {} over {:.6g} to {:.6g} Hz: the best, {}, leaves {:.3g}",
-                                  r.vtol, r.wn_lo * hz, r.wn_hi * hz, shaper_type_name(best->type), best->worst));
+    const auto best =
+        std::min_element(d.candidates.begin(), d.candidates.end(),
+                         [](const RangeCandidate& a, const RangeCandidate& b) { return a.worst < b.worst; });
+    throw Error(
+        best == d.candidates.end()
+            ? fmt::format("no shaper family designs for zeta = {}", r.zeta)
+            : fmt::format("no shaper family keeps V <= {} over {:.6g} to {:.6g} Hz: the best, {}, leaves {:.3g}",
+                          r.vtol, r.wn_lo * hz, r.wn_hi * hz, shaper_type_name(best->type), best->worst));
   }
   const RangeCandidate& c = d.candidates[*d.chosen];
   Report out;
   nlohmann::json table = nlohmann::json::array();
   for (const RangeCandidate& k : d.candidates)
-    table.push_back({{"type", shaper_type_name(k.type)}, {"design_freq", k.design.freq_hz()}, {"duration", k.shaper.duration()},
-                     {"impulses", k.shaper.impulses().size()}, {"worst_vibration", k.worst},
-                     {"worst_freq", k.worst_wn * hz}, {"meets", k.meets}});
+    table.push_back({{"type", shaper_type_name(k.type)},
+                     {"design_freq", k.design.freq_hz()},
+                     {"duration", k.shaper.duration()},
+                     {"impulses", k.shaper.impulses().size()},
+                     {"worst_vibration", k.worst},
+                     {"worst_freq", k.worst_wn * hz},
+                     {"meets", k.meets}});
   out.json = {{"type", shaper_type_name(c.type)},
               {"impulses", to_json(c.shaper)},
               {"duration", c.shaper.duration()},
@@ -43,9 +49,10 @@ Report design_report(const DesignRequest& r) {
   if (r.lengths)
     out.text += fmt::format(" (cable {:.6g} to {:.6g} m, f = sqrt(g/L)/2 pi)", r.lengths->first, r.lengths->second);
   out.text += fmt::format(", zeta = {:.6g}, V <= {:.3g}\n", r.zeta, r.vtol);
-  out.text += fmt::format("chosen: {} designed at {:.6g} Hz, {} impulses, duration {:.6g} s, worst V {:.4g} (at {:.6g} Hz)\n",
-                          shaper_type_name(c.type), c.design.freq_hz(), c.shaper.impulses().size(), c.shaper.duration(),
-                          c.worst, c.worst_wn * hz);
+  out.text +=
+      fmt::format("chosen: {} designed at {:.6g} Hz, {} impulses, duration {:.6g} s, worst V {:.4g} (at {:.6g} Hz)\n",
+                  shaper_type_name(c.type), c.design.freq_hz(), c.shaper.impulses().size(), c.shaper.duration(),
+                  c.worst, c.worst_wn * hz);
   for (const auto& p : c.shaper.impulses()) out.text += fmt::format("  t = {:<12.6g} s  a = {:.6g}\n", p.t, p.a);
   out.text += "every family at its best design frequency:\n";
   for (const RangeCandidate& k : d.candidates)
@@ -59,9 +66,10 @@ Report design_report(const DesignRequest& r) {
     out.json["H"] = *r.H;
     out.json["worst_deadzone_unmitigated"] = w.worst_unmitigated;
     out.json["worst_deadzone_mitigated"] = w.worst_mitigated;
-    out.text += fmt::format("through a dead-zone d = {:.6g} (step H = {:.6g}): worst |R|/H over the range {:.4g} without "
-                            "an inverse, {:.4g} with d_m = d\n",
-                            *r.deadzone, *r.H, w.worst_unmitigated, w.worst_mitigated);
+    out.text += fmt::format(
+        "through a dead-zone d = {:.6g} (step H = {:.6g}): worst |R|/H over the range {:.4g} without "
+        "an inverse, {:.4g} with d_m = d\n",
+        *r.deadzone, *r.H, w.worst_unmitigated, w.worst_mitigated);
   }
   return out;
 }

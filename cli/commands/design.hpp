@@ -11,11 +11,11 @@
 namespace posicast::cli {
 
 struct DesignRequest {
-  double wn_lo = 1.0, wn_hi = 2.0;  // rad/s
+  double wn_lo = 1.0, wn_hi = 2.0;                   // rad/s
   std::optional<std::pair<double, double>> lengths;  // m, when the range came from cable lengths
   double zeta = 0.0;
   double vtol = 0.05;
-  std::vector<ShaperType> families;  // empty: every family
+  std::vector<ShaperType> families;   // empty: every family
   std::optional<double> deadzone, H;  // both or neither
 };
 // Throws Error when no family meets vtol over the range (naming the best one), or when

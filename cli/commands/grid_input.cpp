@@ -53,9 +53,10 @@ void GridInput::check_reach(double t, std::size_t line) const {
   const double scale = std::max(std::abs(t0_), std::abs(t));
   const double resolution = 1024.0 * (std::nextafter(scale, std::numeric_limits<double>::infinity()) - scale);
   if (!(dt_ >= resolution))
-    throw Error(fmt::format("{}:{}:1: --dt {} is below the resolution of the input's times near t={} ({:.3g} s): "
-                            "the output times would not advance; pass --dt >= {:.3g}", rows_.path(), line, dt_,
-                            t, resolution / 1024.0, resolution));
+    throw Error(
+        fmt::format("{}:{}:1: --dt {} is below the resolution of the input's times near t={} ({:.3g} s): "
+                    "the output times would not advance; pass --dt >= {:.3g}",
+                    rows_.path(), line, dt_, t, resolution / 1024.0, resolution));
   const double needed = std::floor((t - t0_) / dt_) + 1.0;
   if (!(needed <= static_cast<double>(max_rows_)))
     throw Error(fmt::format("{}:{}:1: t={} at --dt {} needs {:.3g} rows from t={}, more than --max-rows {}",
@@ -64,8 +65,8 @@ void GridInput::check_reach(double t, std::size_t line) const {
 
 void GridInput::reserve_after(double extra, const char* what) const {
   if (!(static_cast<double>(n_) + extra <= static_cast<double>(max_rows_)))
-    throw Error(fmt::format("{} would need {:.3g} rows after the input's {}, more than --max-rows {}", what, extra,
-                            n_, max_rows_));
+    throw Error(fmt::format("{} would need {:.3g} rows after the input's {}, more than --max-rows {}", what, extra, n_,
+                            max_rows_));
 }
 
 void GridInput::advance() {
@@ -96,7 +97,8 @@ bool GridInput::next_row(double g, double& t, double& u) {
   if (std::abs(a_.t - g) > 1e-3 * dt_)
     throw Error(fmt::format("{}:{}:1: t={} breaks the uniform step dt={} of the rows before; pass --dt to resample",
                             rows_.path(), a_line_, a_.t, dt_));
-  if (n_ >= max_rows_) throw Error(fmt::format("{}:{}:1: more than --max-rows {} rows", rows_.path(), a_line_, max_rows_));
+  if (n_ >= max_rows_)
+    throw Error(fmt::format("{}:{}:1: more than --max-rows {} rows", rows_.path(), a_line_, max_rows_));
   if (n_ > 0) dt_ = (a_.t - t0_) / static_cast<double>(n_);
   t = a_.t;
   u = a_.u;

@@ -12,14 +12,18 @@ template <class F>
 auto about(const std::string& path, F f) {
   try {
     return f();
-  } catch (const Error& e) {
-    throw Error(fmt::format("{}: {}", path, e.what()));
-  }
+  } catch (const Error& e) { throw Error(fmt::format("{}: {}", path, e.what())); }
 }
 
 nlohmann::json to_json(const ModeEstimate& m) {
-  return {{"freq", m.freq}, {"freq_sigma", m.freq_sigma}, {"zeta", m.zeta}, {"zeta_sigma", m.zeta_sigma},
-          {"amplitude", m.amplitude}, {"amplitude_sigma", m.amplitude_sigma}, {"wn", m.wn}, {"wd", m.wd}};
+  return {{"freq", m.freq},
+          {"freq_sigma", m.freq_sigma},
+          {"zeta", m.zeta},
+          {"zeta_sigma", m.zeta_sigma},
+          {"amplitude", m.amplitude},
+          {"amplitude_sigma", m.amplitude_sigma},
+          {"wn", m.wn},
+          {"wd", m.wd}};
 }
 }  // namespace
 
@@ -39,16 +43,18 @@ Report identify_report(const IdentifyRequest& r) {
   Report out;
   nlohmann::json modes = nlohmann::json::array();
   for (const ModeEstimate& m : fit.modes) modes.push_back(to_json(m));
-  out.json = {{"signal", log.names[1]}, {"modes", modes}, {"offset", fit.offset}, {"drift", fit.drift},
-              {"residual_rms", fit.residual_rms}, {"from", fit.from}, {"to", fit.to}, {"samples", fit.samples}};
+  out.json = {{"signal", log.names[1]},           {"modes", modes},   {"offset", fit.offset}, {"drift", fit.drift},
+              {"residual_rms", fit.residual_rms}, {"from", fit.from}, {"to", fit.to},         {"samples", fit.samples}};
   if (fit.modes.size() == 1) out.json.update(modes[0]);
-  out.text = fmt::format("{} of {}: window {:.6g} to {:.6g} s ({} samples){}\n", log.names[1], r.in, fit.from, fit.to,
-                         fit.samples, r.command_column && !r.from ? fmt::format(", after the last change of {}", *r.command_column) : "");
+  out.text = fmt::format(
+      "{} of {}: window {:.6g} to {:.6g} s ({} samples){}\n", log.names[1], r.in, fit.from, fit.to, fit.samples,
+      r.command_column && !r.from ? fmt::format(", after the last change of {}", *r.command_column) : "");
   for (const ModeEstimate& m : fit.modes)
-    out.text += fmt::format("  freq {:.6g} +- {:.2g} Hz (undamped), zeta {:.4g} +- {:.2g}, amplitude {:.4g} +- {:.2g}\n",
-                            m.freq, m.freq_sigma, m.zeta, m.zeta_sigma, m.amplitude, m.amplitude_sigma);
-  out.text += fmt::format("  offset {:.4g}, drift {:.3g} /s, residual rms {:.3g} (uncertainties: 1 sigma)\n", fit.offset,
-                          fit.drift, fit.residual_rms);
+    out.text +=
+        fmt::format("  freq {:.6g} +- {:.2g} Hz (undamped), zeta {:.4g} +- {:.2g}, amplitude {:.4g} +- {:.2g}\n",
+                    m.freq, m.freq_sigma, m.zeta, m.zeta_sigma, m.amplitude, m.amplitude_sigma);
+  out.text += fmt::format("  offset {:.4g}, drift {:.3g} /s, residual rms {:.3g} (uncertainties: 1 sigma)\n",
+                          fit.offset, fit.drift, fit.residual_rms);
   return out;
 }
 
@@ -56,19 +62,31 @@ Report identify_drive_report(const IdentifyDriveRequest& r) {
   const CsvLog log = read_log(r.in, {r.time_column, {r.command_column, r.velocity_column}});
   const DriveEstimate d = about(r.in, [&] { return fit_drive(log.t, log.values[0], log.values[1]); });
   Report out;
-  out.json = {{"deadzone", d.deadzone}, {"deadzone_sigma", d.deadzone_sigma},
-              {"deadzone_positive", d.deadzone_positive}, {"deadzone_positive_sigma", d.deadzone_positive_sigma},
-              {"deadzone_negative", d.deadzone_negative}, {"deadzone_negative_sigma", d.deadzone_negative_sigma},
-              {"asymmetric", d.asymmetric}, {"asymmetry_z", d.asymmetry_z},
-              {"rate_limit", d.rate_limit}, {"rate_limit_sigma", d.rate_limit_sigma}, {"noise", d.noise},
-              {"samples", d.samples}, {"steady_samples", d.steady_samples}, {"ramp_samples", d.ramp_samples},
-              {"ramps", d.ramps}, {"command", log.names[1]}, {"velocity", log.names[2]}};
+  out.json = {{"deadzone", d.deadzone},
+              {"deadzone_sigma", d.deadzone_sigma},
+              {"deadzone_positive", d.deadzone_positive},
+              {"deadzone_positive_sigma", d.deadzone_positive_sigma},
+              {"deadzone_negative", d.deadzone_negative},
+              {"deadzone_negative_sigma", d.deadzone_negative_sigma},
+              {"asymmetric", d.asymmetric},
+              {"asymmetry_z", d.asymmetry_z},
+              {"rate_limit", d.rate_limit},
+              {"rate_limit_sigma", d.rate_limit_sigma},
+              {"noise", d.noise},
+              {"samples", d.samples},
+              {"steady_samples", d.steady_samples},
+              {"ramp_samples", d.ramp_samples},
+              {"ramps", d.ramps},
+              {"command", log.names[1]},
+              {"velocity", log.names[2]}};
   out.text = fmt::format("drive of {} ({} -> {}, {} samples)\n", r.in, log.names[1], log.names[2], d.samples);
-  out.text += fmt::format("  dead-zone {:.5g} +- {:.2g} ({}: positive {:.5g} +- {:.2g}, negative {:.5g} +- {:.2g}, z = {:.2f})\n",
-                          d.deadzone, d.deadzone_sigma, d.asymmetric ? "asymmetric" : "symmetric", d.deadzone_positive,
-                          d.deadzone_positive_sigma, d.deadzone_negative, d.deadzone_negative_sigma, d.asymmetry_z);
-  out.text += fmt::format("  rate limit {:.5g} +- {:.2g} /s ({} ramps, {} samples); noise {:.3g} (uncertainties: 1 sigma)\n",
-                          d.rate_limit, d.rate_limit_sigma, d.ramps, d.ramp_samples, d.noise);
+  out.text += fmt::format(
+      "  dead-zone {:.5g} +- {:.2g} ({}: positive {:.5g} +- {:.2g}, negative {:.5g} +- {:.2g}, z = {:.2f})\n",
+      d.deadzone, d.deadzone_sigma, d.asymmetric ? "asymmetric" : "symmetric", d.deadzone_positive,
+      d.deadzone_positive_sigma, d.deadzone_negative, d.deadzone_negative_sigma, d.asymmetry_z);
+  out.text +=
+      fmt::format("  rate limit {:.5g} +- {:.2g} /s ({} ramps, {} samples); noise {:.3g} (uncertainties: 1 sigma)\n",
+                  d.rate_limit, d.rate_limit_sigma, d.ramps, d.ramp_samples, d.noise);
   return out;
 }
 

@@ -13,12 +13,12 @@
 namespace posicast::cli {
 
 struct IdentifyRequest {
-  std::string in;                              // CSV log
-  CsvColumns columns;                          // time and signal (default: the first two columns)
-  std::optional<std::string> command_column;   // with it, the window starts after the last change
-  std::optional<double> from, to;              // s; override the window's ends
-  double settle = 1.0;                         // s after the command's last change
-  std::size_t modes = 1;                       // 1 or 2
+  std::string in;                             // CSV log
+  CsvColumns columns;                         // time and signal (default: the first two columns)
+  std::optional<std::string> command_column;  // with it, the window starts after the last change
+  std::optional<double> from, to;             // s; override the window's ends
+  double settle = 1.0;                        // s after the command's last change
+  std::size_t modes = 1;                      // 1 or 2
 };
 // Throws Error if from >= to, or (naming the file) if the log or the fit is refused.
 Report identify_report(const IdentifyRequest& request);

@@ -33,8 +33,10 @@ Report move_report(const MoveRequest& r) {
   const Drive& d = move.drive;
   const double pass = std::max(d.deadzone.value_or(0.0), d.deadzone_negative.value_or(0.0));
   if (!d.inverse && pass > 0.0 && r.p2p.speed <= pass)
-    throw Error(fmt::format("--speed {} is inside the dead-zone (d = {}): the drive passes nothing and the trolley "
-                            "does not move (raise --speed or add --inverse)", r.p2p.speed, pass));
+    throw Error(
+        fmt::format("--speed {} is inside the dead-zone (d = {}): the drive passes nothing and the trolley "
+                    "does not move (raise --speed or add --inverse)",
+                    r.p2p.speed, pass));
   const MoveOutcome m = rest_to_rest(move, r.p2p);
   const Prediction& p = m.whole;
   const double error = m.travelled - m.commanded;
@@ -59,18 +61,21 @@ Report move_report(const MoveRequest& r) {
                    {"position_error", error}});
 
   std::string& t = out.text;
-  t = fmt::format("move: {:.6g} at {:.6g}/s{}, {} shaper; {}, {:.6g} s, the drive settles at t = {:.6g} s\n", m.commanded,
-                  r.p2p.speed, r.p2p.accel ? fmt::format(" (ramps at {:.6g}/s^2)", *r.p2p.accel) : std::string(),
+  t = fmt::format("move: {:.6g} at {:.6g}/s{}, {} shaper; {}, {:.6g} s, the drive settles at t = {:.6g} s\n",
+                  m.commanded, r.p2p.speed,
+                  r.p2p.accel ? fmt::format(" (ramps at {:.6g}/s^2)", *r.p2p.accel) : std::string(),
                   shaper_type_name(move.shaper.type),
-                  !r.p2p.accel ? "stepped speed" : triangle ? fmt::format("a triangle (peak {:.6g}/s)", m.peak_speed) : "a trapezoid",
+                  !r.p2p.accel ? "stepped speed"
+                  : triangle   ? fmt::format("a triangle (peak {:.6g}/s)", m.peak_speed)
+                               : "a trapezoid",
                   m.duration, p.r.tf);
   t += fmt::format("residual |R| = {:.6g} (start {:.6g}, stop {:.6g}; simulated {:.6g})", p.r.magnitude(),
                    m.start.magnitude(), m.stop.magnitude(), p.simulated);
   t += m.sway_amplitude ? fmt::format(", sway amplitude {:.6g}\n", *m.sway_amplitude) : std::string("\n");
   t += fmt::format("the trolley stops at {:.9g}: error {:+.6g}{}\n", m.travelled, error,
                    std::abs(error) <= 1e-9 * std::abs(m.commanded) ? " (none)"
-                   : d.deadzone && !d.inverse                       ? " (what the dead-zone loses)"
-                                                                    : "");
+                   : d.deadzone && !d.inverse                      ? " (what the dead-zone loses)"
+                                                                   : "");
   if (r.out) {
     const Shaper shaper = make_shaper(move.shaper, move.mode);
     const PiecewiseLinear command = point_to_point_command(r.p2p);

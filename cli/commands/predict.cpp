@@ -47,7 +47,7 @@ Report predict_report(const PredictRequest& r) {
                    {"r_over_H", to_json(r_over_H)},
                    {"closed_form", to_json(cf)},
                    {"closed_form_equation", p.closed_form ? nlohmann::json(std::to_string(p.closed_form->equation) +
-                                                                          (p.closed_form->generalized ? "g" : ""))
+                                                                           (p.closed_form->generalized ? "g" : ""))
                                                           : nlohmann::json(nullptr)},
                    {"ratio", to_json(p.ratio)},
                    {"closed_form_ratio", to_json(p.closed_form_ratio)},
@@ -58,9 +58,9 @@ Report predict_report(const PredictRequest& r) {
   std::string& t = out.text;
   t = fmt::format("move: {} shaper, H = {:.6g}, ", shaper_type_name(move.shaper.type), p.H);
   if (drive.deadzone_negative && *drive.deadzone_negative != drive.deadzone.value_or(0.0))
-    t += fmt::format("d = {:.6g} (positive), {:.6g} (negative)", drive.deadzone.value_or(0.0), *drive.deadzone_negative);
-  else
-    t += drive.deadzone ? fmt::format("d = {:.6g}", *drive.deadzone) : std::string("no dead-zone");
+    t +=
+        fmt::format("d = {:.6g} (positive), {:.6g} (negative)", drive.deadzone.value_or(0.0), *drive.deadzone_negative);
+  else t += drive.deadzone ? fmt::format("d = {:.6g}", *drive.deadzone) : std::string("no dead-zone");
   if (drive.inverse) t += fmt::format(", inverse d_m = {:.6g}", *drive.inverse);
   if (drive.saturation) t += fmt::format(", speed limit {:.6g}", *drive.saturation);
   if (drive.rate_limit) {
@@ -70,15 +70,15 @@ Report predict_report(const PredictRequest& r) {
   if (drive.backlash) t += fmt::format(", backlash b = {:.6g}", *drive.backlash);
   t += fmt::format("\nmode: wn = {:.6g} rad/s, zeta = {:.6g}\n", move.mode.wn(), move.mode.zeta());
   t += fmt::format("R-value      |R| = {:.9g}  (|R|/H = {}, phase {:.4f} rad, t_f = {:.6g} s)\n", p.r.magnitude(),
-                   r_over_H ? fmt::format("{:.6g}", *r_over_H) : std::string("n/a: the move ends at rest"),
-                   p.r.phase(), p.r.tf);
+                   r_over_H ? fmt::format("{:.6g}", *r_over_H) : std::string("n/a: the move ends at rest"), p.r.phase(),
+                   p.r.tf);
   if (p.closed_form)
     t += fmt::format("closed form  |R| = {:.9g}  (eq. {}{})\n", p.closed_form->value, p.closed_form->equation,
                      !p.closed_form->generalized ? ""
-                     : drive.saturation || drive.backlash || drive.deadzone_negative ? ", generalized to this shaper and drive"
-                                                                                      : ", generalized to this shaper");
-  else
-    t += "closed form  none: the paper does not solve this configuration\n";
+                     : drive.saturation || drive.backlash || drive.deadzone_negative
+                         ? ", generalized to this shaper and drive"
+                         : ", generalized to this shaper");
+  else t += "closed form  none: the paper does not solve this configuration\n";
   t += fmt::format("simulated    residual/P_unit = {:.9g}\n", p.simulated);
   if (p.ratio) t += fmt::format("eq. (16)     P^_ynp/(H P^_unit) = {:.6g}\n", *p.ratio);
   return out;

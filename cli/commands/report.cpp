@@ -45,7 +45,9 @@ std::string render(const Report& report, bool as_json) {
 std::span<const Interp> interps() noexcept { return kInterp; }
 std::string_view interp_name(Interp interp) noexcept { return name_of(kInterp, kInterpNames, interp); }
 std::span<const GridPlacement> placements() noexcept { return kPlacement; }
-std::string_view placement_name(GridPlacement placement) noexcept { return name_of(kPlacement, kPlacementNames, placement); }
+std::string_view placement_name(GridPlacement placement) noexcept {
+  return name_of(kPlacement, kPlacementNames, placement);
+}
 std::span<const PlantKind> plant_kinds() noexcept { return kPlant; }
 std::string_view plant_name(PlantKind plant) noexcept { return name_of(kPlant, kPlantNames, plant); }
 
@@ -66,7 +68,8 @@ nlohmann::json to_json(const std::optional<double>& value) {
 nlohmann::json to_json(const Move& move) {
   const Drive& d = move.drive;
   return {{"mode", to_json(move.mode)},
-          {"shaper", {{"type", shaper_type_name(move.shaper.type)}, {"impulses", to_json(make_shaper(move.shaper, move.mode))}}},
+          {"shaper",
+           {{"type", shaper_type_name(move.shaper.type)}, {"impulses", to_json(make_shaper(move.shaper, move.mode))}}},
           {"deadzone", to_json(d.deadzone)},
           {"inverse", to_json(d.inverse)},
           {"rate_limit", to_json(d.rate_limit)},
@@ -82,8 +85,9 @@ Drive resolve_drive(const DriveRequest& r, double H, const Mode& mode) {
     if (H == 0.0) throw Error("--K needs a command whose final value H is not 0 (rate = H K / T)");
     const Expected<double> rate = rate_limit_for_K(*r.K, H, mode.period());  // eq. (19)
     if (!rate)
-      throw Error(fmt::format("--K {} with H = {} and T = {} s gives the rate limit |H| K / T = {} (eq. 19), but the {}",
-                              *r.K, H, mode.period(), std::abs(H) * *r.K / mode.period(), message(rate.status())));
+      throw Error(
+          fmt::format("--K {} with H = {} and T = {} s gives the rate limit |H| K / T = {} (eq. 19), but the {}", *r.K,
+                      H, mode.period(), std::abs(H) * *r.K / mode.period(), message(rate.status())));
     d.rate_limit = *rate;
   }
   return d;

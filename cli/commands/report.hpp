@@ -27,15 +27,15 @@ std::string render(const Report& report, bool as_json);
 void require_finite(const nlohmann::json& json);
 
 // The options' choices and their names, each from one table (options and reports use the same).
-std::span<const Interp> interps() noexcept;                // hold, linear
+std::span<const Interp> interps() noexcept;  // hold, linear
 std::string_view interp_name(Interp interp) noexcept;
-std::span<const GridPlacement> placements() noexcept;      // split, nearest
+std::span<const GridPlacement> placements() noexcept;  // split, nearest
 std::string_view placement_name(GridPlacement placement) noexcept;
-std::span<const PlantKind> plant_kinds() noexcept;         // crane, oscillator
+std::span<const PlantKind> plant_kinds() noexcept;  // crane, oscillator
 std::string_view plant_name(PlantKind plant) noexcept;
 
-nlohmann::json to_json(const Shaper& shaper);  // [{"t": .., "a": ..}, ...]
-nlohmann::json to_json(const Mode& mode);      // wn, freq_hz, zeta, wd
+nlohmann::json to_json(const Shaper& shaper);                // [{"t": .., "a": ..}, ...]
+nlohmann::json to_json(const Mode& mode);                    // wn, freq_hz, zeta, wd
 nlohmann::json to_json(const std::optional<double>& value);  // the number or null
 // A move's mode, shaper {type, impulses}, every drive block (null when absent) and plant.
 nlohmann::json to_json(const Move& move);

@@ -8,12 +8,12 @@
 namespace posicast::cli {
 
 struct SensitivityRequest {
-  Mode mode{1.0};                     // r = 1 at this mode's wn; the damping ratio is held
-  ShaperSpec spec{ShaperType::zv};    // designed for `mode` unless its modes say otherwise
-  double vtol = 0.05;                 // the band's threshold
-  double from = 0.5, to = 1.5;        // the curve's ratios
+  Mode mode{1.0};                   // r = 1 at this mode's wn; the damping ratio is held
+  ShaperSpec spec{ShaperType::zv};  // designed for `mode` unless its modes say otherwise
+  double vtol = 0.05;               // the band's threshold
+  double from = 0.5, to = 1.5;      // the curve's ratios
   std::size_t points = 201;
-  bool table = false;                 // text: also print every (r, V) row
+  bool table = false;  // text: also print every (r, V) row
 };
 // Throws Error naming --from/--to/--points when they are out of range.
 Report sensitivity_report(const SensitivityRequest& request);

@@ -18,8 +18,8 @@ Report shaper_report(const ShaperRequest& r) {
   }
   const std::string_view family = shaper_type_name(r.spec.type);
   Report out;
-  out.json = {{"type", family}, {"modes", modes}, {"impulses", to_json(s)}, {"duration", s.duration()},
-              {"residual", residual}};
+  out.json = {
+      {"type", family}, {"modes", modes}, {"impulses", to_json(s)}, {"duration", s.duration()}, {"residual", residual}};
   if (r.modes.size() == 1) out.json["mode"] = modes[0];
   out.text = fmt::format("{} shaper", family);
   for (const Mode& m : r.modes)

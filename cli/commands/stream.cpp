@@ -10,7 +10,6 @@
 
 namespace posicast::cli {
 
-
 Report shape_report(const ShapeRequest& r) {
   InputRows rows(r.io.in, r.io.columns, false);
   GridInput in(rows, r.io.interp, r.io.dt, r.io.max_rows);
@@ -29,8 +28,11 @@ Report shape_report(const ShapeRequest& r) {
   }
   const double residual = residual_vibration(filter.realized(), r.mode);
   Report rep;
-  rep.json = {{"out", r.io.out}, {"rows", out.rows_written()}, {"dt", in.dt()},
-              {"placement", placement_name(r.io.placement)}, {"impulses", to_json(filter.realized())},
+  rep.json = {{"out", r.io.out},
+              {"rows", out.rows_written()},
+              {"dt", in.dt()},
+              {"placement", placement_name(r.io.placement)},
+              {"impulses", to_json(filter.realized())},
               {"grid_residual", residual}};
   rep.text = fmt::format("wrote {} rows to {} (dt = {:.6g} s)\n", out.rows_written(), r.io.out, in.dt());
   rep.text += fmt::format("{} shaper on the grid ({} placement): residual vibration {:.3g} of an unshaped step's\n",
@@ -67,11 +69,16 @@ Report simulate_report(const SimulateRequest& r) {
 
   const double residual = sim.residual_over_p_unit();
   Report rep;
-  rep.json = {{"out", r.io.out}, {"rows", out.rows_written()}, {"dt", dt}, {"t_end", row[0]},
+  rep.json = {{"out", r.io.out},
+              {"rows", out.rows_written()},
+              {"dt", dt},
+              {"t_end", row[0]},
               {"residual_over_p_unit", residual}};
   rep.text = fmt::format("wrote {} rows to {} (dt = {:.6g} s, columns {})\n", out.rows_written(), r.io.out, dt, header);
-  rep.text += fmt::format("residual oscillation at the last row (t = {:.6g} s), / P_unit: {:.6g} (decayed from t_f "
-                          "for a damped plant; posicast predict gives it at t_f)\n", row[0], residual);
+  rep.text += fmt::format(
+      "residual oscillation at the last row (t = {:.6g} s), / P_unit: {:.6g} (decayed from t_f "
+      "for a damped plant; posicast predict gives it at t_f)\n",
+      row[0], residual);
   rep.to_stderr = r.io.out == "-";
   require_finite(rep.json);
   out.commit();

@@ -15,9 +15,10 @@ Report sweep_report(const SweepRequest& r) {
   for (const auto& row : t.rows)
     worst = std::max(worst, std::abs(std::get<double>(row[cf]) - std::get<double>(row[cf + 1])));
   Report rep;
-  rep.json = {{"figure", figure_name(r.figure)}, {"out", r.out}, {"rows", t.rows.size()}, {"max_closed_minus_numeric", worst}};
-  rep.text = fmt::format("{}: {} rows to {}; largest |closed form - numeric| = {:.3g}\n", figure_name(r.figure), t.rows.size(),
-                         r.out, worst);
+  rep.json = {
+      {"figure", figure_name(r.figure)}, {"out", r.out}, {"rows", t.rows.size()}, {"max_closed_minus_numeric", worst}};
+  rep.text = fmt::format("{}: {} rows to {}; largest |closed form - numeric| = {:.3g}\n", figure_name(r.figure),
+                         t.rows.size(), r.out, worst);
   return rep;
 }
 
@@ -46,8 +47,8 @@ Report move_sweep_report(const MoveSweepRequest& r) {
               {"max_simulated_minus_numeric", simulated},
               {"worst", worst},
               {"worst_at", worst_at}};
-  rep.text = fmt::format("{} sweep: {} rows to {}; worst residual {:.6g} at {} = {:.6g}\n", axis, t.rows.size(), r.out, worst,
-                         t.columns[0], worst_at);
+  rep.text = fmt::format("{} sweep: {} rows to {}; worst residual {:.6g} at {} = {:.6g}\n", axis, t.rows.size(), r.out,
+                         worst, t.columns[0], worst_at);
   rep.text += solved ? fmt::format("closed form on {} rows, largest |closed form - numeric| = {:.3g}; ", solved, closed)
                      : std::string("no closed form for this configuration; ");
   rep.text += fmt::format("largest |simulated - numeric| = {:.3g}\n", simulated);

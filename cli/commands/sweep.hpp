@@ -11,7 +11,7 @@ namespace posicast::cli {
 
 struct SweepRequest {
   Figure figure = Figure::fig4;
-  std::string out;     // CSV
+  std::string out;            // CSV
   std::optional<int> points;  // default: the figure's own
 };
 // Writes the CSV; the report says how well the closed-form and numeric columns agree.

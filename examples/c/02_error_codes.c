@@ -45,11 +45,13 @@ int main(void) {
   expect("design zvdd, capacity n",
          posicast_design_shaper_hz(POSICAST_SHAPER_ZVDD, 0.25, 0.01, NULL, times, amplitudes, n, &n), POSICAST_OK);
 
-  expect("shaper stream, dt 0", posicast_shaper_stream_create(times, amplitudes, n, 0.0, POSICAST_PLACEMENT_SPLIT, &shaper),
-         POSICAST_BAD_DT);
-  expect("shaper stream, 0 impulses", posicast_shaper_stream_create(times, amplitudes, 0, 1e-3, POSICAST_PLACEMENT_SPLIT, &shaper),
+  expect("shaper stream, dt 0",
+         posicast_shaper_stream_create(times, amplitudes, n, 0.0, POSICAST_PLACEMENT_SPLIT, &shaper), POSICAST_BAD_DT);
+  expect("shaper stream, 0 impulses",
+         posicast_shaper_stream_create(times, amplitudes, 0, 1e-3, POSICAST_PLACEMENT_SPLIT, &shaper),
          POSICAST_BAD_SIZE);
-  expect("shaper stream, dt 1e-12", posicast_shaper_stream_create(times, amplitudes, n, 1e-12, POSICAST_PLACEMENT_SPLIT, &shaper),
+  expect("shaper stream, dt 1e-12",
+         posicast_shaper_stream_create(times, amplitudes, n, 1e-12, POSICAST_PLACEMENT_SPLIT, &shaper),
          POSICAST_HISTORY_TOO_LONG);
   printf("  handle still %s\n", shaper == NULL ? "NULL" : "set");
   expect("step on a NULL handle", posicast_shaper_stream_step(NULL, 1.0, &y), POSICAST_NULL_ARGUMENT);

@@ -8,8 +8,8 @@
 #include <stdio.h>
 #include <string.h>
 
-static inline void report_impulses(const char* family, double freq_hz, double zeta, const double* t,
-                                   const double* a, size_t n) {
+static inline void report_impulses(const char* family, double freq_hz, double zeta, const double* t, const double* a,
+                                   size_t n) {
   size_t i;
   printf("%s shaper for %.17g Hz, zeta %.17g: %zu impulses\n", family, freq_hz, zeta, n);
   for (i = 0; i < n; ++i) printf("  t = %.17g s  a = %.17g\n", t[i], a[i]);

@@ -27,7 +27,8 @@ Vector real_vector(py::handle obj, const char* name, bool allow_empty, std::size
   for (py::ssize_t i = 0; i < v.size(); ++i)
     if (!std::isfinite(p[i])) {
       const std::size_t k = static_cast<std::size_t>(i);
-      throw py::value_error(row_width > 0 ? fmt::format("{}[{}, {}]: expected a finite number, got {}", name, k / row_width, k % row_width, p[i])
+      throw py::value_error(row_width > 0 ? fmt::format("{}[{}, {}]: expected a finite number, got {}", name,
+                                                        k / row_width, k % row_width, p[i])
                                           : fmt::format("{}[{}]: expected a finite number, got {}", name, i, p[i]));
     }
   return v;
@@ -50,16 +51,19 @@ double number(py::handle obj, const char* name, std::string (*problem)(double)) 
   const bool numeric = PyFloat_Check(obj.ptr()) || PyLong_Check(obj.ptr()) ||
                        (PyNumber_Check(obj.ptr()) && !py::isinstance<py::str>(obj));  // numpy scalars too
   if (obj.is_none() || py::isinstance<py::bool_>(obj) || !numeric)
-    throw py::type_error(fmt::format("{}: expected a number, got {}", name,
-                                     obj.is_none() ? "None" : py::str(py::type::of(obj).attr("__name__")).cast<std::string>()));
-  if (py::isinstance<py::array>(obj) && py::reinterpret_borrow<py::array>(obj).ndim() > 0)  // not a 1-element array either
+    throw py::type_error(
+        fmt::format("{}: expected a number, got {}", name,
+                    obj.is_none() ? "None" : py::str(py::type::of(obj).attr("__name__")).cast<std::string>()));
+  if (py::isinstance<py::array>(obj) &&
+      py::reinterpret_borrow<py::array>(obj).ndim() > 0)  // not a 1-element array either
     throw py::type_error(fmt::format("{}: expected a number, got an array of shape {}", name,
                                      py::str(obj.attr("shape")).cast<std::string>()));
   double x = 0.0;
   try {
     x = py::float_(py::reinterpret_borrow<py::object>(obj)).cast<double>();
   } catch (py::error_already_set& e) {
-    if (e.matches(PyExc_OverflowError)) throw py::value_error(fmt::format("{}: too large for a double (beyond 1.8e308)", name));
+    if (e.matches(PyExc_OverflowError))
+      throw py::value_error(fmt::format("{}: too large for a double (beyond 1.8e308)", name));
     throw py::type_error(fmt::format("{}: expected a real number", name));
   }
   if (const std::string e = problem(x); !e.empty()) throw py::value_error(fmt::format("{}: {}", name, e));
@@ -72,7 +76,8 @@ std::optional<double> optional_number(py::handle obj, const char* name, std::str
 }
 
 Mode mode_from(py::handle freq, py::handle wn, py::handle zeta) {
-  if (freq.is_none() && wn.is_none()) throw py::value_error("one of freq HZ or wn RAD_PER_S is required");  // as the CLI says it
+  if (freq.is_none() && wn.is_none())
+    throw py::value_error("one of freq HZ or wn RAD_PER_S is required");  // as the CLI says it
   if (!freq.is_none() && !wn.is_none()) throw py::value_error("freq and wn: give one of them, not both");
   const double z = zeta.is_none() ? 0.0 : number(zeta, "zeta", check::damping_ratio);
   if (!freq.is_none()) return Mode::from_hz(number(freq, "freq", check::frequency_hz), z);
@@ -82,7 +87,8 @@ Mode mode_from(py::handle freq, py::handle wn, py::handle zeta) {
 cli::DriveRequest drive_from(py::handle deadzone, py::handle inverse, py::handle saturation, py::handle rate_limit,
                              py::handle backlash) {
   cli::DriveRequest d;
-  const bool array_pair = py::isinstance<py::array>(deadzone) && py::reinterpret_borrow<py::array>(deadzone).ndim() == 1;
+  const bool array_pair =
+      py::isinstance<py::array>(deadzone) && py::reinterpret_borrow<py::array>(deadzone).ndim() == 1;
   if (py::isinstance<py::tuple>(deadzone) || py::isinstance<py::list>(deadzone) || array_pair) {
     const auto pair = py::reinterpret_borrow<py::sequence>(deadzone);
     if (pair.size() != 2) throw py::value_error("deadzone: expected a width d or a pair (d_pos, d_neg)");

@@ -44,22 +44,17 @@ void bind_commands(py::module_& m) {
     cli::Report report;
     try {
       report = cli::run_captured(args);
-    } catch (const CLI::ExtrasError& e) {
-      throw py::type_error(e.what());
-    } catch (const CLI::ParseError& e) {
+    } catch (const CLI::ExtrasError& e) { throw py::type_error(e.what()); } catch (const CLI::ParseError& e) {
       throw py::value_error(e.what());
-    } catch (const Error& e) {
-      throw py::value_error(e.what());
-    }
+    } catch (const Error& e) { throw py::value_error(e.what()); }
     return py::make_tuple(to_python(report.json), report.text);
   });
   m.def("_options", [](const std::string& command) {
     std::vector<py::tuple> out;
     try {
-      for (const cli::OptionInfo& o : cli::command_options(command)) out.push_back(py::make_tuple(o.name, o.type, o.repeatable));
-    } catch (const Error& e) {
-      throw py::value_error(e.what());
-    }
+      for (const cli::OptionInfo& o : cli::command_options(command))
+        out.push_back(py::make_tuple(o.name, o.type, o.repeatable));
+    } catch (const Error& e) { throw py::value_error(e.what()); }
     return out;
   });
 }

@@ -1,8 +1,8 @@
 // The real-time blocks from Python: Shaper, ShaperStream, ChainStream, and the sampled
 // simulation of posicast simulate and the R-value on numpy arrays.
+#include <unistd.h>
 #include <complex>
 #include <stdexcept>
-#include <unistd.h>
 #include <unordered_set>
 #include <vector>
 
@@ -11,8 +11,8 @@
 #include <pybind11/stl.h>
 
 #include "arrays.hpp"
-#include "posicast/rt/pipeline_multi.hpp"
 #include "bindings.hpp"
+#include "posicast/rt/pipeline_multi.hpp"
 
 namespace posicast::python {
 
@@ -22,13 +22,17 @@ using namespace pybind11::literals;
 // The argument a Status complains about, as the Python keyword (and CLI option) names it.
 const char* argument_of(Status s) noexcept {
   switch (s) {
-    case Status::bad_dt: case Status::history_too_long: return "dt";
-    case Status::bad_deadzone_width: case Status::bad_deadzone_positive: case Status::bad_deadzone_negative: return "deadzone";
+    case Status::bad_dt:
+    case Status::history_too_long: return "dt";
+    case Status::bad_deadzone_width:
+    case Status::bad_deadzone_positive:
+    case Status::bad_deadzone_negative: return "deadzone";
     case Status::bad_inverse_width: return "inverse";
     case Status::bad_saturation_limit: return "saturation";
     case Status::bad_rate_limit: return "rate_limit";
     case Status::bad_backlash_width: return "backlash";
-    case Status::no_impulse: case Status::bad_impulse: return "impulses";
+    case Status::no_impulse:
+    case Status::bad_impulse: return "impulses";
     case Status::bad_channels: return "channels";
     default: return "argument";
   }
@@ -42,7 +46,9 @@ T value_or_raise(Expected<T> e) {
   throw py::value_error(what);
 }
 
-py::array_t<double> copy_of(const std::vector<double>& v) { return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data()); }
+py::array_t<double> copy_of(const std::vector<double>& v) {
+  return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
+}
 
 Shaper shaper_from(py::handle times, py::handle amplitudes, const std::string& type) {
   const Vector t = real_vector(times, "times");
@@ -161,11 +167,13 @@ py::object process_multi(Multi& s, const char* type, py::handle u, py::handle ou
     dst = y.mutable_data();
     result = y;
   } else {
-    if (!py::isinstance<py::array_t<double>>(out) || !(py::reinterpret_borrow<py::array>(out).flags() & py::array::c_style))
+    if (!py::isinstance<py::array_t<double>>(out) ||
+        !(py::reinterpret_borrow<py::array>(out).flags() & py::array::c_style))
       throw py::type_error("out: expected a C-contiguous float64 array of shape (samples, channels)");
     auto y = py::reinterpret_borrow<py::array_t<double>>(out);
     if (y.ndim() != 2 || static_cast<std::size_t>(y.shape(0)) != n || static_cast<std::size_t>(y.shape(1)) != ch)
-      throw py::value_error(fmt::format("out: expected shape ({}, {}), got {}", n, ch, py::str(y.attr("shape")).cast<std::string>()));
+      throw py::value_error(
+          fmt::format("out: expected shape ({}, {}), got {}", n, ch, py::str(y.attr("shape")).cast<std::string>()));
     if (!y.writeable()) throw py::value_error("out: the array is read-only");
     dst = y.mutable_data();
     result = py::reinterpret_borrow<py::object>(out);
@@ -180,7 +188,8 @@ py::object process_multi(Multi& s, const char* type, py::handle u, py::handle ou
 }
 
 std::size_t channels_of(py::handle channels) {
-  if (py::isinstance<py::bool_>(channels) || !PyIndex_Check(channels.ptr())) throw py::type_error("channels: expected an int");
+  if (py::isinstance<py::bool_>(channels) || !PyIndex_Check(channels.ptr()))
+    throw py::type_error("channels: expected an int");
   const py::object c = py::reinterpret_steal<py::object>(PyNumber_Index(channels.ptr()));
   if (c < py::int_(1) || c > py::int_(1 << 20))
     throw py::value_error("channels: must be in [1, 1048576], got " + py::repr(c).cast<std::string>());
@@ -211,28 +220,32 @@ Chain chain_of(const cli::DriveRequest& d) {
 }  // namespace
 
 void bind_streams(py::module_& m) {
-  py::class_<Shaper>(m, "Shaper", "A shaper: impulses at times (s) with amplitudes; see posicast.shaper() to design one.")
+  py::class_<Shaper>(m, "Shaper",
+                     "A shaper: impulses at times (s) with amplitudes; see posicast.shaper() to design one.")
       .def(py::init(&shaper_from), "times"_a, "amplitudes"_a, "type"_a = "custom")
-      .def_property_readonly("times", [](const Shaper& s) {
-        std::vector<double> t;
-        for (const Impulse& i : s.impulses()) t.push_back(i.t);
-        return copy_of(t);
-      })
-      .def_property_readonly("amplitudes", [](const Shaper& s) {
-        std::vector<double> a;
-        for (const Impulse& i : s.impulses()) a.push_back(i.a);
-        return copy_of(a);
-      })
+      .def_property_readonly("times",
+                             [](const Shaper& s) {
+                               std::vector<double> t;
+                               for (const Impulse& i : s.impulses()) t.push_back(i.t);
+                               return copy_of(t);
+                             })
+      .def_property_readonly("amplitudes",
+                             [](const Shaper& s) {
+                               std::vector<double> a;
+                               for (const Impulse& i : s.impulses()) a.push_back(i.a);
+                               return copy_of(a);
+                             })
       .def_property_readonly("duration", &Shaper::duration, "the last impulse's time, s")
       .def_property_readonly("gain", &Shaper::gain, "the sum of the amplitudes")
       .def_property_readonly("type", [](const Shaper& s) { return std::string(shaper_type_name(s.type())); })
-      .def("residual_vibration",
-           [](const Shaper& s, py::handle freq, py::handle wn, py::handle zeta) {
-             return residual_vibration(s, mode_from(freq, wn, zeta));
-           },
-           "The residual vibration V of a step shaped by this shaper on the mode (freq Hz or wn rad/s, zeta), "
-           "as a fraction of the unshaped step's.",
-           py::kw_only(), "freq"_a = py::none(), "wn"_a = py::none(), "zeta"_a = 0.0)
+      .def(
+          "residual_vibration",
+          [](const Shaper& s, py::handle freq, py::handle wn, py::handle zeta) {
+            return residual_vibration(s, mode_from(freq, wn, zeta));
+          },
+          "The residual vibration V of a step shaped by this shaper on the mode (freq Hz or wn rad/s, zeta), "
+          "as a fraction of the unshaped step's.",
+          py::kw_only(), "freq"_a = py::none(), "wn"_a = py::none(), "zeta"_a = 0.0)
       .def("__len__", [](const Shaper& s) { return s.impulses().size(); })
       .def("__repr__", [](const Shaper& s) {
         std::string r = fmt::format("Shaper(type='{}', impulses=[", shaper_type_name(s.type()));
@@ -245,75 +258,92 @@ void bind_streams(py::module_& m) {
                            "The real-time shaping filter at step dt (posicast::ShaperStream): step() one sample, "
                            "process() an array, the same numbers either way.")
       .def(py::init([](const Shaper& s, py::handle dt, py::handle placement) {
-             return value_or_raise(ShaperStream::make(s, number(dt, "dt", check::positive),
-                                                      choice(placement, "placement", cli::placements(), cli::placement_name)));
+             return value_or_raise(
+                 ShaperStream::make(s, number(dt, "dt", check::positive),
+                                    choice(placement, "placement", cli::placements(), cli::placement_name)));
            }),
            "shaper"_a, "dt"_a, "placement"_a = "split")
       .def("step", guarded_step<ShaperStream>("ShaperStream"), "x"_a)
-      .def("process", [](ShaperStream& s, py::handle u, py::handle out) { return process(s, "ShaperStream", u, out); }, "u"_a,
-           "out"_a = py::none(), "Every sample of u in order (continuing the stream's state); out: a float64 array of len(u) to fill.")
+      .def(
+          "process", [](ShaperStream& s, py::handle u, py::handle out) { return process(s, "ShaperStream", u, out); },
+          "u"_a, "out"_a = py::none(),
+          "Every sample of u in order (continuing the stream's state); out: a float64 array of len(u) to fill.")
       .def("reset", guarded_reset<ShaperStream>("ShaperStream"))
       .def_property_readonly("dt", &ShaperStream::dt)
-      .def_property_readonly("delay_samples", &ShaperStream::delay_samples, "samples from the first impulse to the last")
-      .def_property_readonly("realized", [](const ShaperStream& s) { return s.realized(); }, "the shaper on the sample grid");
+      .def_property_readonly("delay_samples", &ShaperStream::delay_samples,
+                             "samples from the first impulse to the last")
+      .def_property_readonly(
+          "realized", [](const ShaperStream& s) { return s.realized(); }, "the shaper on the sample grid");
 
   py::class_<ChainStream>(m, "ChainStream",
                           "The drive's blocks at step dt (posicast::ChainStream), in the order inverse -> deadzone -> "
                           "saturation -> rate limiter -> backlash.")
-      .def(py::init([](py::handle dt, py::handle deadzone, py::handle inverse, py::handle saturation, py::handle rate_limit,
-                       py::handle backlash) {
+      .def(py::init([](py::handle dt, py::handle deadzone, py::handle inverse, py::handle saturation,
+                       py::handle rate_limit, py::handle backlash) {
              const double step = number(dt, "dt", check::positive);
-             return value_or_raise(ChainStream::make(chain_of(drive_from(deadzone, inverse, saturation, rate_limit, backlash)), step));
+             return value_or_raise(
+                 ChainStream::make(chain_of(drive_from(deadzone, inverse, saturation, rate_limit, backlash)), step));
            }),
            "dt"_a, py::kw_only(), "deadzone"_a = py::none(), "inverse"_a = py::none(), "saturation"_a = py::none(),
            "rate_limit"_a = py::none(), "backlash"_a = py::none())
       .def("step", guarded_step<ChainStream>("ChainStream"), "x"_a)
-      .def("process", [](ChainStream& c, py::handle u, py::handle out) { return process(c, "ChainStream", u, out); }, "u"_a,
-           "out"_a = py::none())
+      .def(
+          "process", [](ChainStream& c, py::handle u, py::handle out) { return process(c, "ChainStream", u, out); },
+          "u"_a, "out"_a = py::none())
       .def("reset", guarded_reset<ChainStream>("ChainStream"))
       .def("__len__", &ChainStream::size);
 
-  py::class_<ShaperStreamMulti>(m, "ShaperStreamMulti",
-                                "The shaping filter on many axes at once: process() takes an array of shape "
-                                "(samples, channels); axis c gives ShaperStream's numbers for its column. One Shaper for "
-                                "every axis (channels= how many), or a sequence of Shapers, one per axis.")
+  py::class_<ShaperStreamMulti>(
+      m, "ShaperStreamMulti",
+      "The shaping filter on many axes at once: process() takes an array of shape "
+      "(samples, channels); axis c gives ShaperStream's numbers for its column. One Shaper for "
+      "every axis (channels= how many), or a sequence of Shapers, one per axis.")
       .def(py::init([](py::handle shaper, py::handle dt, py::handle channels, py::handle placement) {
              const double step = number(dt, "dt", check::positive);
              const GridPlacement where = choice(placement, "placement", cli::placements(), cli::placement_name);
              if (py::isinstance<Shaper>(shaper)) {
                if (channels.is_none()) throw py::type_error("channels: required with one Shaper for every channel");
-               return value_or_raise(ShaperStreamMulti::make(shaper.cast<const Shaper&>(), step, channels_of(channels), where));
+               return value_or_raise(
+                   ShaperStreamMulti::make(shaper.cast<const Shaper&>(), step, channels_of(channels), where));
              }
              std::vector<Shaper> each;
              for (py::handle s : per_channel(shaper, "shaper", "Shapers")) {
                if (!py::isinstance<Shaper>(s))
-                 throw py::type_error(fmt::format("shaper[{}]: expected a Shaper, got {}", each.size(), py::type::of(s).attr("__name__").cast<std::string>()));
+                 throw py::type_error(fmt::format("shaper[{}]: expected a Shaper, got {}", each.size(),
+                                                  py::type::of(s).attr("__name__").cast<std::string>()));
                each.push_back(s.cast<const Shaper&>());
              }
              check_channels(channels, each.size(), "shaper");
              return value_or_raise(ShaperStreamMulti::make(each, step, where));
            }),
            "shaper"_a, "dt"_a, "channels"_a = py::none(), "placement"_a = "split")
-      .def("process", [](ShaperStreamMulti& s, py::handle u, py::handle out) { return process_multi(s, "ShaperStreamMulti", u, out); }, "u"_a,
-           "out"_a = py::none())
+      .def(
+          "process",
+          [](ShaperStreamMulti& s, py::handle u, py::handle out) {
+            return process_multi(s, "ShaperStreamMulti", u, out);
+          },
+          "u"_a, "out"_a = py::none())
       .def("reset", guarded_reset<ShaperStreamMulti>("ShaperStreamMulti"))
       .def_property_readonly("channels", &ShaperStreamMulti::channels)
       .def_property_readonly("delay_samples", &ShaperStreamMulti::delay_samples, "the longest over the channels");
 
-  py::class_<ChainStreamMulti>(m, "ChainStreamMulti",
-                               "The drive's blocks on many axes at once (shape (samples, channels)): the same drive on "
-                               "every axis (channels= and the blocks as keywords), or drives=, a sequence of dicts of those "
-                               "keywords, one per axis.")
-      .def(py::init([](py::handle dt, py::handle channels, py::handle deadzone, py::handle inverse, py::handle saturation,
-                       py::handle rate_limit, py::handle backlash, py::handle drives) {
+  py::class_<ChainStreamMulti>(
+      m, "ChainStreamMulti",
+      "The drive's blocks on many axes at once (shape (samples, channels)): the same drive on "
+      "every axis (channels= and the blocks as keywords), or drives=, a sequence of dicts of those "
+      "keywords, one per axis.")
+      .def(py::init([](py::handle dt, py::handle channels, py::handle deadzone, py::handle inverse,
+                       py::handle saturation, py::handle rate_limit, py::handle backlash, py::handle drives) {
              const double step = number(dt, "dt", check::positive);
              if (drives.is_none()) {
                if (channels.is_none()) throw py::type_error("channels: required without drives=");
                const std::size_t ch = channels_of(channels);
-               return value_or_raise(ChainStreamMulti::make(chain_of(drive_from(deadzone, inverse, saturation, rate_limit, backlash)), step, ch));
+               return value_or_raise(ChainStreamMulti::make(
+                   chain_of(drive_from(deadzone, inverse, saturation, rate_limit, backlash)), step, ch));
              }
              for (py::handle k : {deadzone, inverse, saturation, rate_limit, backlash})
-               if (!k.is_none()) throw py::type_error("drives: give the blocks either as keywords or in drives=, not both");
+               if (!k.is_none())
+                 throw py::type_error("drives: give the blocks either as keywords or in drives=, not both");
              std::vector<Chain> each;
              for (py::handle d : per_channel(drives, "drives", "dicts")) {
                const std::string at = fmt::format("drives[{}]", each.size());
@@ -321,18 +351,19 @@ void bind_streams(py::module_& m) {
                py::dict kw = py::reinterpret_borrow<py::dict>(d);
                for (auto item : kw) {
                  const std::string key = py::str(item.first);
-                 if (key != "deadzone" && key != "inverse" && key != "saturation" && key != "rate_limit" && key != "backlash")
-                   throw py::type_error(fmt::format("{}: unexpected keyword '{}' (deadzone, inverse, saturation, rate_limit, backlash)", at, key));
+                 if (key != "deadzone" && key != "inverse" && key != "saturation" && key != "rate_limit" &&
+                     key != "backlash")
+                   throw py::type_error(fmt::format(
+                       "{}: unexpected keyword '{}' (deadzone, inverse, saturation, rate_limit, backlash)", at, key));
                }
                const auto get = [&kw](const char* key) -> py::object {
                  if (kw.contains(key)) return kw[key];
                  return py::none();
                };
                try {
-                 each.push_back(chain_of(drive_from(get("deadzone"), get("inverse"), get("saturation"), get("rate_limit"), get("backlash"))));
-               } catch (py::value_error& e) {
-                 throw py::value_error(at + ": " + e.what());
-               } catch (py::type_error& e) {
+                 each.push_back(chain_of(drive_from(get("deadzone"), get("inverse"), get("saturation"),
+                                                    get("rate_limit"), get("backlash"))));
+               } catch (py::value_error& e) { throw py::value_error(at + ": " + e.what()); } catch (py::type_error& e) {
                  throw py::type_error(at + ": " + e.what());
                }
              }
@@ -341,20 +372,25 @@ void bind_streams(py::module_& m) {
            }),
            "dt"_a, "channels"_a = py::none(), py::kw_only(), "deadzone"_a = py::none(), "inverse"_a = py::none(),
            "saturation"_a = py::none(), "rate_limit"_a = py::none(), "backlash"_a = py::none(), "drives"_a = py::none())
-      .def("process", [](ChainStreamMulti& s, py::handle u, py::handle out) { return process_multi(s, "ChainStreamMulti", u, out); }, "u"_a,
-           "out"_a = py::none())
+      .def(
+          "process",
+          [](ChainStreamMulti& s, py::handle u, py::handle out) {
+            return process_multi(s, "ChainStreamMulti", u, out);
+          },
+          "u"_a, "out"_a = py::none())
       .def("reset", guarded_reset<ChainStreamMulti>("ChainStreamMulti"))
       .def_property_readonly("channels", &ChainStreamMulti::channels)
       .def_property_readonly("vectorized", &ChainStreamMulti::vectorized,
                              "whether the axes run vectorized (drives of the same blocks) or as one ChainStream each");
 
-  py::class_<PipelineMulti>(m, "PipelineMulti",
-                            "Shaper -> drive -> plant on many axes in one pass (posicast::PipelineMulti): process() takes "
-                            "(samples, channels) and gives the plant's output (or the drive's, without a plant), the same "
-                            "numbers as the streams one after the other. The streams are copied in; the drive must have "
-                            "been made at the shaper's dt (else ValueError).")
-      .def(py::init([](const ShaperStreamMulti& shaper, const ChainStreamMulti& drive, py::handle plant, py::handle freq,
-                       py::handle wn, py::handle zeta) {
+  py::class_<PipelineMulti>(
+      m, "PipelineMulti",
+      "Shaper -> drive -> plant on many axes in one pass (posicast::PipelineMulti): process() takes "
+      "(samples, channels) and gives the plant's output (or the drive's, without a plant), the same "
+      "numbers as the streams one after the other. The streams are copied in; the drive must have "
+      "been made at the shaper's dt (else ValueError).")
+      .def(py::init([](const ShaperStreamMulti& shaper, const ChainStreamMulti& drive, py::handle plant,
+                       py::handle freq, py::handle wn, py::handle zeta) {
              std::optional<SecondOrderPlant> g;  // the arguments first: converting them can run Python code
              if (!plant.is_none()) {
                const auto kind = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
@@ -365,95 +401,105 @@ void bind_streams(py::module_& m) {
              check_idle(&shaper, "ShaperStreamMulti");  // copied in: not while another thread runs it
              check_idle(&drive, "ChainStreamMulti");
              if (drive.channels() != shaper.channels())
-               throw py::value_error(fmt::format("drive: {} channels, the shaper {}", drive.channels(), shaper.channels()));
+               throw py::value_error(
+                   fmt::format("drive: {} channels, the shaper {}", drive.channels(), shaper.channels()));
              std::optional<PlantStreamMulti> stream;
              if (g) stream = value_or_raise(PlantStreamMulti::make(*g, shaper.taps().dt, shaper.channels()));
              return value_or_raise(PipelineMulti::make(shaper, drive, std::move(stream)));
            }),
            "shaper"_a, "drive"_a, py::kw_only(), "plant"_a = py::none(), "freq"_a = py::none(), "wn"_a = py::none(),
            "zeta"_a = py::none())
-      .def("process", [](PipelineMulti& p, py::handle u, py::handle out) { return process_multi(p, "PipelineMulti", u, out); }, "u"_a,
-           "out"_a = py::none())
+      .def(
+          "process",
+          [](PipelineMulti& p, py::handle u, py::handle out) { return process_multi(p, "PipelineMulti", u, out); },
+          "u"_a, "out"_a = py::none())
       .def("reset", guarded_reset<PipelineMulti>("PipelineMulti"))
       .def_property_readonly("channels", &PipelineMulti::channels)
       .def_property_readonly("fused", &PipelineMulti::fused, "whether process() runs the stages fused in one pass");
 
-  m.def("_simulate",
-        [](py::handle u, py::handle dt, const Shaper& shaper, py::handle freq, py::handle wn, py::handle zeta,
-           py::handle deadzone, py::handle inverse, py::handle saturation, py::handle rate_limit, py::handle K,
-           py::handle backlash, py::handle plant, py::handle placement, py::handle tail) {
-          const Vector in = real_vector(u, "u");
-          const double step = number(dt, "dt", check::positive);
-          const Mode mode = mode_from(freq, wn, zeta);
-          cli::DriveRequest d = drive_from(deadzone, inverse, saturation, rate_limit, backlash);
-          d.K = optional_number(K, "K", check::positive);
-          if (d.K && d.rate_limit) throw py::value_error("K: give rate_limit or K, not both");
-          d.plant = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
-          const auto where = choice(placement, "placement", cli::placements(), cli::placement_name);
-          const std::optional<double> tail_s = optional_number(tail, "tail", check::non_negative);
-          const std::size_t n = static_cast<std::size_t>(in.size());
-          const Drive drive = cli::resolve_drive(d, in.data()[n - 1], mode);
-          SampledSimulation sim = value_or_raise(SampledSimulation::make(shaper, drive, make_plant(d.plant, mode), mode, step, where));
-          double peak = 0.0;
-          for (std::size_t k = 0; k < n; ++k) peak = std::max(peak, std::abs(in.data()[k]));
-          const double extra = SampledSimulation::samples_for(tail_s.value_or(sim.default_tail(peak)), step);  // as the CLI's --tail
-          if (!(extra <= 1e9)) throw py::value_error("tail: more than 10^9 samples after the input");
-          const std::size_t total = n + static_cast<std::size_t>(extra);
-          const std::size_t w = sim.width();
-          // the columns live in memory here (the CLI streams them to a file): refuse a run that would
-          // need more than half of this machine's memory, before allocating any of it
-          const double bytes = static_cast<double>(total) * static_cast<double>(w) * sizeof(double);
-          const double physical = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
-          if (physical > 0.0 && bytes > 0.5 * physical)
-            throw py::value_error(fmt::format("tail: the run's {} columns of {} samples would need {:.3g} GiB, more than half "
-                                              "of this machine's memory", w, total, bytes / 1073741824.0));
-          std::vector<Vector> columns;
-          std::vector<double*> col;
-          for (std::size_t c = 0; c < w; ++c) {
-            columns.emplace_back(static_cast<py::ssize_t>(total));
-            col.push_back(columns.back().mutable_data());
+  m.def(
+      "_simulate",
+      [](py::handle u, py::handle dt, const Shaper& shaper, py::handle freq, py::handle wn, py::handle zeta,
+         py::handle deadzone, py::handle inverse, py::handle saturation, py::handle rate_limit, py::handle K,
+         py::handle backlash, py::handle plant, py::handle placement, py::handle tail) {
+        const Vector in = real_vector(u, "u");
+        const double step = number(dt, "dt", check::positive);
+        const Mode mode = mode_from(freq, wn, zeta);
+        cli::DriveRequest d = drive_from(deadzone, inverse, saturation, rate_limit, backlash);
+        d.K = optional_number(K, "K", check::positive);
+        if (d.K && d.rate_limit) throw py::value_error("K: give rate_limit or K, not both");
+        d.plant = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
+        const auto where = choice(placement, "placement", cli::placements(), cli::placement_name);
+        const std::optional<double> tail_s = optional_number(tail, "tail", check::non_negative);
+        const std::size_t n = static_cast<std::size_t>(in.size());
+        const Drive drive = cli::resolve_drive(d, in.data()[n - 1], mode);
+        SampledSimulation sim =
+            value_or_raise(SampledSimulation::make(shaper, drive, make_plant(d.plant, mode), mode, step, where));
+        double peak = 0.0;
+        for (std::size_t k = 0; k < n; ++k) peak = std::max(peak, std::abs(in.data()[k]));
+        const double extra =
+            SampledSimulation::samples_for(tail_s.value_or(sim.default_tail(peak)), step);  // as the CLI's --tail
+        if (!(extra <= 1e9)) throw py::value_error("tail: more than 10^9 samples after the input");
+        const std::size_t total = n + static_cast<std::size_t>(extra);
+        const std::size_t w = sim.width();
+        // the columns live in memory here (the CLI streams them to a file): refuse a run that would
+        // need more than half of this machine's memory, before allocating any of it
+        const double bytes = static_cast<double>(total) * static_cast<double>(w) * sizeof(double);
+        const double physical =
+            static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+        if (physical > 0.0 && bytes > 0.5 * physical)
+          throw py::value_error(
+              fmt::format("tail: the run's {} columns of {} samples would need {:.3g} GiB, more than half "
+                          "of this machine's memory",
+                          w, total, bytes / 1073741824.0));
+        std::vector<Vector> columns;
+        std::vector<double*> col;
+        for (std::size_t c = 0; c < w; ++c) {
+          columns.emplace_back(static_cast<py::ssize_t>(total));
+          col.push_back(columns.back().mutable_data());
+        }
+        {
+          py::gil_scoped_release release;
+          std::vector<double> row(w);
+          const double* x = in.data();
+          for (std::size_t k = 0; k < total; ++k) {
+            const double t = k < n ? static_cast<double>(k) * step
+                                   : static_cast<double>(n - 1) * step + static_cast<double>(k - n + 1) * step;
+            sim.step(t, x[std::min(k, n - 1)], row.data());
+            for (std::size_t c = 0; c < w; ++c) col[c][k] = row[c];
           }
-          {
-            py::gil_scoped_release release;
-            std::vector<double> row(w);
-            const double* x = in.data();
-            for (std::size_t k = 0; k < total; ++k) {
-              const double t = k < n ? static_cast<double>(k) * step
-                                     : static_cast<double>(n - 1) * step + static_cast<double>(k - n + 1) * step;
-              sim.step(t, x[std::min(k, n - 1)], row.data());
-              for (std::size_t c = 0; c < w; ++c) col[c][k] = row[c];
-            }
-          }
-          py::dict out;
-          for (std::size_t c = 0; c < w; ++c) out[py::str(sim.columns()[c])] = columns[c];
-          out["residual_over_p_unit"] = sim.residual_over_p_unit();
-          out["dt"] = step;
-          return out;
-        },
-        "u"_a, "dt"_a, "shaper"_a, "freq"_a, "wn"_a, "zeta"_a, "deadzone"_a, "inverse"_a, "saturation"_a, "rate_limit"_a,
-        "K"_a, "backlash"_a, "plant"_a, "placement"_a, "tail"_a);
+        }
+        py::dict out;
+        for (std::size_t c = 0; c < w; ++c) out[py::str(sim.columns()[c])] = columns[c];
+        out["residual_over_p_unit"] = sim.residual_over_p_unit();
+        out["dt"] = step;
+        return out;
+      },
+      "u"_a, "dt"_a, "shaper"_a, "freq"_a, "wn"_a, "zeta"_a, "deadzone"_a, "inverse"_a, "saturation"_a, "rate_limit"_a,
+      "K"_a, "backlash"_a, "plant"_a, "placement"_a, "tail"_a);
 
-  m.def("_real_vector", [](py::handle values, const std::string& name) { return real_vector(values, name.c_str()); },
-        "values as a float64 1-D array (the same object when it is one), or the error the array arguments raise",
-        "values"_a, "name"_a);
-  m.def("r_value",
-        [](py::handle t, py::handle u, py::handle freq, py::handle wn, py::handle zeta, py::handle interp) {
-          const Vector tv = real_vector(t, "t");
-          const Vector uv = real_vector(u, "u");
-          if (tv.size() != uv.size()) throw py::value_error(fmt::format("t and u: {} times but {} values", tv.size(), uv.size()));
-          const Mode mode = mode_from(freq, wn, zeta);
-          const Interp how = choice(interp, "interp", cli::interps(), cli::interp_name);
-          const std::span<const double> ts(tv.data(), static_cast<std::size_t>(tv.size()));
-          const std::span<const double> us(uv.data(), static_cast<std::size_t>(uv.size()));
-          try {
-            return r_value(ts, us, how, mode).R;
-          } catch (const Error& e) {
-            throw py::value_error(std::string("t, u: ") + e.what());
-          }
-        },
-        "The R-value (eq. 7) of the command u(t) (samples held or joined linearly) on the mode: complex; "
-        "|R| is the residual vibration's amplitude, its phase the vibration's.",
-        "t"_a, "u"_a, py::kw_only(), "freq"_a = py::none(), "wn"_a = py::none(), "zeta"_a = 0.0, "interp"_a = "hold");
+  m.def(
+      "_real_vector", [](py::handle values, const std::string& name) { return real_vector(values, name.c_str()); },
+      "values as a float64 1-D array (the same object when it is one), or the error the array arguments raise",
+      "values"_a, "name"_a);
+  m.def(
+      "r_value",
+      [](py::handle t, py::handle u, py::handle freq, py::handle wn, py::handle zeta, py::handle interp) {
+        const Vector tv = real_vector(t, "t");
+        const Vector uv = real_vector(u, "u");
+        if (tv.size() != uv.size())
+          throw py::value_error(fmt::format("t and u: {} times but {} values", tv.size(), uv.size()));
+        const Mode mode = mode_from(freq, wn, zeta);
+        const Interp how = choice(interp, "interp", cli::interps(), cli::interp_name);
+        const std::span<const double> ts(tv.data(), static_cast<std::size_t>(tv.size()));
+        const std::span<const double> us(uv.data(), static_cast<std::size_t>(uv.size()));
+        try {
+          return r_value(ts, us, how, mode).R;
+        } catch (const Error& e) { throw py::value_error(std::string("t, u: ") + e.what()); }
+      },
+      "The R-value (eq. 7) of the command u(t) (samples held or joined linearly) on the mode: complex; "
+      "|R| is the residual vibration's amplitude, its phase the vibration's.",
+      "t"_a, "u"_a, py::kw_only(), "freq"_a = py::none(), "wn"_a = py::none(), "zeta"_a = 0.0, "interp"_a = "hold");
 }
 
 }  // namespace posicast::python

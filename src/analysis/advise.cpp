@@ -13,9 +13,9 @@
 namespace posicast {
 
 namespace {
-constexpr double kMaxWidth = 1e150;     // valid::width's bound
-constexpr double kBracket = 1e-13;      // golden-section bracket, relative to the scale S
-constexpr double kPreferNone = 1e-12;   // d_m = 0 when within this (relative to S) of the best
+constexpr double kMaxWidth = 1e150;    // valid::width's bound
+constexpr double kBracket = 1e-13;     // golden-section bracket, relative to the scale S
+constexpr double kPreferNone = 1e-12;  // d_m = 0 when within this (relative to S) of the best
 constexpr double kGolden = 0.6180339887498948482;
 
 // The shaped step: level s_k (command units) from t_k on, s_{-1} = 0 before t_0.
@@ -23,7 +23,7 @@ struct Staircase {
   std::vector<double> t, s;
   std::vector<double> breaks;  // the distinct |s_k| > 0, ascending: where g(c) changes formula
   double sigma = 0.0, wd = 0.0;
-  double scale = 0.0;          // max |s_k|
+  double scale = 0.0;  // max |s_k|
 };
 
 Staircase staircase(const Shaper& shaper, const Mode& mode, double H) {
@@ -73,8 +73,9 @@ double magnitude(const Staircase& st, Clamped clamped, Out out) {
 // g at c = d - d_m, the swallowed levels decided at c_ref: c_ref = c is g(c) itself; c_ref inside
 // a neighbouring interval gives g's one-sided limit at c from that side.
 double g(const Staircase& st, double c, double c_ref) {
-  return magnitude(st, [&](std::size_t k) { return st.s[k] == 0.0 || std::abs(st.s[k]) <= c_ref; },
-                   [&](std::size_t k) { return std::copysign(std::abs(st.s[k]) - c, st.s[k]); });
+  return magnitude(
+      st, [&](std::size_t k) { return st.s[k] == 0.0 || std::abs(st.s[k]) <= c_ref; },
+      [&](std::size_t k) { return std::copysign(std::abs(st.s[k]) - c, st.s[k]); });
 }
 
 WorstCase worst(const Staircase& st, double d_m, double lo, double hi) {
@@ -112,12 +113,12 @@ double step_deadzone_vibration(const Shaper& shaper, const Mode& mode, double H,
   require(check::width(d_m), "the inverse dead-zone width d_m");
   const Staircase st = staircase(shaper, mode, std::abs(H));
   // As the blocks compute it: inverse x + sgn(x) d_m, then dead-zone; swallowed when |x| + d_m <= d.
-  return magnitude(st, [&](std::size_t k) { return st.s[k] == 0.0 || std::abs(st.s[k]) + d_m <= d; },
-                   [&](std::size_t k) { return std::copysign(std::abs(st.s[k]) + d_m - d, st.s[k]); });
+  return magnitude(
+      st, [&](std::size_t k) { return st.s[k] == 0.0 || std::abs(st.s[k]) + d_m <= d; },
+      [&](std::size_t k) { return std::copysign(std::abs(st.s[k]) + d_m - d, st.s[k]); });
 }
 
-WorstCase worst_case_over_deadzone(const Shaper& shaper, const Mode& mode, double H, double d_m, double lo,
-                                   double hi) {
+WorstCase worst_case_over_deadzone(const Shaper& shaper, const Mode& mode, double H, double d_m, double lo, double hi) {
   require_range(H, lo, hi);
   require(check::width(d_m), "the inverse dead-zone width d_m");
   return worst(staircase(shaper, mode, std::abs(H)), d_m, lo, hi);

@@ -114,8 +114,8 @@ RValue levels_r(const Shaper& shaper, const Mode& mode, double H, F&& f) {
   require(check::damping_ratio(mode.zeta()), "zeta");
   const std::vector<Impulse>& imp = shaper.impulses();
   std::vector<double> jump(imp.size());
-  double level = 0.0;  // L_k, summed in impulse order as shape() sums the shifted copies
-  double out = 0.0;    // f(L_k); f(L_0) = f(0) = 0
+  double level = 0.0;             // L_k, summed in impulse order as shape() sums the shifted copies
+  double out = 0.0;               // f(L_k); f(L_0) = f(0) = 0
   std::size_t last = imp.size();  // the last impulse whose jump reaches G (none yet)
   for (std::size_t k = 0; k < imp.size(); ++k) {
     level += H * imp[k].a;
@@ -146,18 +146,19 @@ RValue staircase_r(const Shaper& shaper, const Mode& mode, double H, double d, d
 
 RValue shaped_step_drive(const Shaper& shaper, const Mode& mode, double H, const Drive& drive) {
   if (drive.rate_limit) throw Error("the generalized closed form is for a drive without a rate limit");
-  const Chain chain = drive_chain(drive);  // throws Error with the first invalid parameter's Status
+  const Chain chain = drive_chain(drive);                // throws Error with the first invalid parameter's Status
   std::vector<double> held(chain.blocks().size(), 0.0);  // each backlash's output, from rest
   return levels_r(shaper, mode, H, [&](double L) {
     for (std::size_t i = 0; i < chain.blocks().size(); ++i) {
       const Block& b = chain.blocks()[i];
       if (const Backlash* bl = std::get_if<Backlash>(&b)) L = held[i] = bl->next(held[i], L);
-      else L = std::visit(
-               [L](const auto& blk) -> double {
-                 if constexpr (requires { blk(L); }) return blk(L);
-                 else return L;  // the rate limiter: excluded above
-               },
-               b);
+      else
+        L = std::visit(
+            [L](const auto& blk) -> double {
+              if constexpr (requires { blk(L); }) return blk(L);
+              else return L;  // the rate limiter: excluded above
+            },
+            b);
     }
     return L;
   });

@@ -74,8 +74,7 @@ namespace {
 // Follows the input u(t) = ua + m (t - ta) over [ta, tb] (tb may be +inf with m = 0), moving the
 // output y at no more than `rate`. Appends a knot at every change of regime: each point where the
 // output catches up with the input, and the segment end.
-void follow(double rate, double ta, double ua, double tb, double ub, double m, double& y,
-            std::vector<Knot>& out) {
+void follow(double rate, double ta, double ua, double tb, double ub, double m, double& y, std::vector<Knot>& out) {
   double t = ta;
   for (;;) {
     const double e = ua + m * (t - ta) - y;  // gap between input and output now
@@ -127,8 +126,10 @@ PiecewiseLinear exact_output(const RateLimiter& block, const PiecewiseLinear& x)
   }
   for (const Knot& p : out)
     if (!std::isfinite(p.t) || !std::isfinite(p.y))
-      throw Error(fmt::format("rate limit {} is too small for this command: following it takes "
-                              "longer than double precision can represent", rate));
+      throw Error(
+          fmt::format("rate limit {} is too small for this command: following it takes "
+                      "longer than double precision can represent",
+                      rate));
   return tidy(std::move(out));
 }
 
@@ -158,7 +159,6 @@ std::vector<PiecewiseLinear> stages(const Chain& chain, const PiecewiseLinear& x
   }
   return out;
 }
-
 
 namespace {
 // One delayed, scaled copy a*x(t - tau) of the command, walked forward in time. Knot times are

@@ -15,17 +15,14 @@ std::vector<Segment> segments(const PiecewiseLinear& u) {
   const auto& k = u.knots();
   std::vector<Segment> out;
   for (std::size_t i = 0; i + 1 < k.size(); ++i)
-    if (k[i + 1].t > k[i].t)
-      out.push_back({k[i].t, k[i + 1].t, k[i].y, (k[i + 1].y - k[i].y) / (k[i + 1].t - k[i].t)});
-  if (!k.empty())
-    out.push_back({k.back().t, std::numeric_limits<double>::infinity(), k.back().y, 0.0});
+    if (k[i + 1].t > k[i].t) out.push_back({k[i].t, k[i + 1].t, k[i].y, (k[i + 1].y - k[i].y) / (k[i + 1].t - k[i].t)});
+  if (!k.empty()) out.push_back({k.back().t, std::numeric_limits<double>::infinity(), k.back().y, 0.0});
   return out;
 }
 
 // Calls visit(state) for each time in `times` (non-decreasing), marching segment by segment.
 template <class Visit>
-void march(const SecondOrderPlant& g, const PiecewiseLinear& u, std::span<const double> times,
-           Visit visit) {
+void march(const SecondOrderPlant& g, const PiecewiseLinear& u, std::span<const double> times, Visit visit) {
   const auto segs = segments(u);
   PlantState x{};
   std::size_t s = 0;
@@ -57,8 +54,7 @@ PlantState simulate(const SecondOrderPlant& plant, const PiecewiseLinear& u, dou
   return out;
 }
 
-std::vector<double> response(const SecondOrderPlant& plant, const PiecewiseLinear& u,
-                             std::span<const double> times) {
+std::vector<double> response(const SecondOrderPlant& plant, const PiecewiseLinear& u, std::span<const double> times) {
   for (std::size_t i = 0; i < times.size(); ++i) {
     require(check::finite(times[i]), "response time");
     if (i > 0 && times[i] < times[i - 1]) throw Error("response times must not decrease");

@@ -29,7 +29,7 @@ double distance_at(const PiecewiseLinear& v, double t) noexcept {
   for (; i < k.size() && k[i].t <= t; ++i) s += 0.5 * (k[i].y + k[i - 1].y) * (k[i].t - k[i - 1].t);
   if (k.empty() || t <= k.front().t) return 0.0;
   if (i < k.size()) s += 0.5 * (v.left(t) + k[i - 1].y) * (t - k[i - 1].t);  // into segment i
-  else s += k.back().y * (t - k.back().t);                                  // held after the last knot
+  else s += k.back().y * (t - k.back().t);                                   // held after the last knot
   return s;
 }
 
@@ -44,7 +44,8 @@ PiecewiseLinear point_to_point_command(const PointToPoint& m) {
   std::vector<Knot> k;
   if (!m.accel) {  // steps: the speed held for X / speed
     const double T = X / m.speed;
-    if (!(T > 0.0) || !std::isfinite(T)) throw Error(fmt::format("a move of {} at {} takes no representable time", X, m.speed));
+    if (!(T > 0.0) || !std::isfinite(T))
+      throw Error(fmt::format("a move of {} at {} takes no representable time", X, m.speed));
     k = {{0.0, 0.0}, {0.0, sign * m.speed}, {T, sign * m.speed}, {T, 0.0}};
   } else {
     const double A = *m.accel;

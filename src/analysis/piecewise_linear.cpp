@@ -21,10 +21,8 @@ PiecewiseLinear::PiecewiseLinear(std::vector<Knot> knots) : knots_(std::move(kno
     if (!std::isfinite(p.t) || !std::isfinite(p.y))
       throw Error(fmt::format("knot {} (t={}, y={}) is not finite", k, p.t, p.y));
     if (k > 0 && p.t < knots_[k - 1].t)
-      throw Error(fmt::format("knot {}: time {} is before the previous knot's {}", k, p.t,
-                              knots_[k - 1].t));
-    if (k > 1 && p.t == knots_[k - 2].t)
-      throw Error(fmt::format("knot {}: more than two knots at t={}", k, p.t));
+      throw Error(fmt::format("knot {}: time {} is before the previous knot's {}", k, p.t, knots_[k - 1].t));
+    if (k > 1 && p.t == knots_[k - 2].t) throw Error(fmt::format("knot {}: more than two knots at t={}", k, p.t));
   }
 }
 
@@ -34,10 +32,8 @@ PiecewiseLinear PiecewiseLinear::step(double height, double t0) {
   return PiecewiseLinear({{t0, height}});
 }
 
-PiecewiseLinear PiecewiseLinear::from_samples(std::span<const double> t, std::span<const double> u,
-                                              Interp interp) {
-  if (t.size() != u.size())
-    throw Error(fmt::format("{} sample times but {} values", t.size(), u.size()));
+PiecewiseLinear PiecewiseLinear::from_samples(std::span<const double> t, std::span<const double> u, Interp interp) {
+  if (t.size() != u.size()) throw Error(fmt::format("{} sample times but {} values", t.size(), u.size()));
   std::vector<Knot> knots;
   knots.reserve(interp == Interp::hold ? 2 * t.size() : t.size());
   for (std::size_t k = 0; k < t.size(); ++k) {
@@ -52,16 +48,14 @@ PiecewiseLinear PiecewiseLinear::from_samples(std::span<const double> t, std::sp
 }
 
 double PiecewiseLinear::operator()(double t) const noexcept {
-  const auto it = std::upper_bound(knots_.begin(), knots_.end(), t,
-                                   [](double v, const Knot& k) { return v < k.t; });
+  const auto it = std::upper_bound(knots_.begin(), knots_.end(), t, [](double v, const Knot& k) { return v < k.t; });
   if (it == knots_.begin()) return 0.0;
   if (it == knots_.end()) return knots_.back().y;
   return lerp_at(*(it - 1), *it, t);
 }
 
 double PiecewiseLinear::left(double t) const noexcept {
-  const auto it = std::lower_bound(knots_.begin(), knots_.end(), t,
-                                   [](const Knot& k, double v) { return k.t < v; });
+  const auto it = std::lower_bound(knots_.begin(), knots_.end(), t, [](const Knot& k, double v) { return k.t < v; });
   if (it == knots_.begin()) return 0.0;
   if (it == knots_.end()) return knots_.back().y;
   return lerp_at(*(it - 1), *it, t);
@@ -81,7 +75,7 @@ PiecewiseLinear tidy(std::vector<Knot> knots) {
   for (const Knot& k : knots) {
     const std::size_t n = out.size();
     if (n >= 1 && out[n - 1].t == k.t && out[n - 1].y == k.y) continue;  // duplicate
-    if (n >= 2 && out[n - 1].t == k.t && out[n - 2].t == k.t) {         // 3 at one time
+    if (n >= 2 && out[n - 1].t == k.t && out[n - 2].t == k.t) {          // 3 at one time
       out[n - 1] = k;
       if (out[n - 2].y == k.y) out.pop_back();
       continue;
@@ -94,8 +88,7 @@ PiecewiseLinear tidy(std::vector<Knot> knots) {
   }
   while (out.size() >= 2 && out[out.size() - 1].y == out[out.size() - 2].y) out.pop_back();
   std::size_t lead = 0;  // zero knots before the first change add nothing: the signal starts at 0
-  while (lead + 1 < out.size() && out[lead].y == 0.0 &&
-         (out[lead + 1].y == 0.0 || out[lead + 1].t == out[lead].t))
+  while (lead + 1 < out.size() && out[lead].y == 0.0 && (out[lead + 1].y == 0.0 || out[lead + 1].t == out[lead].t))
     ++lead;
   out.erase(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(lead));
   if (out.size() == 1 && out[0].y == 0.0) out.clear();

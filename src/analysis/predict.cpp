@@ -35,9 +35,9 @@ void closed_forms(const Move& m, const Shaper& shaper, Prediction& p) {
   const double d = drive.deadzone.value_or(drive.deadzone_negative.value_or(0.0));  // none: width 0
   const double zeta = m.mode.zeta();
   // The paper's forms are for a ZV designed for the plant's own mode (or no shaper at all).
-  const bool for_plant = m.shaper.modes.empty() ||
-                         (m.shaper.modes.size() == 1 && m.shaper.modes[0].wn() == m.mode.wn() &&
-                          m.shaper.modes[0].zeta() == m.mode.zeta());
+  const bool for_plant =
+      m.shaper.modes.empty() || (m.shaper.modes.size() == 1 && m.shaper.modes[0].wn() == m.mode.wn() &&
+                                 m.shaper.modes[0].zeta() == m.mode.zeta());
   const bool zv = paper_drive && m.shaper.type == ShaperType::zv && for_plant;
   const bool none = paper_drive && m.shaper.type == ShaperType::none;
   if (!drive.rate_limit) {
@@ -96,8 +96,9 @@ Prediction predict(const Move& move) {
   closed_forms(move, shaper, p);
   p.r.tf += t0;
   if (!std::isfinite(p.r.magnitude()) || !std::isfinite(p.simulated) || !std::isfinite(p.r.tf))
-    throw Error("the prediction overflows double precision for these values (frequency, times or "
-                "amplitudes too extreme)");
+    throw Error(
+        "the prediction overflows double precision for these values (frequency, times or "
+        "amplitudes too extreme)");
   return p;
 }
 

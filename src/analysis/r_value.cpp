@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include <fmt/format.h>
@@ -54,13 +54,11 @@ RValue finite_or_refuse(RValue r) {
 RValue r_value(const PiecewiseLinear& command, const Mode& mode, double tf) {
   require(check::finite(tf), "tf");
   const double settle = command.settle_time();
-  if (tf < settle)
-    throw Error(fmt::format("tf={} is before the command settles at t={}", tf, settle));
+  if (tf < settle) throw Error(fmt::format("tf={} is before the command settles at t={}", tf, settle));
   const auto& k = command.knots();
   cplx sum{0.0, 0.0};
   if (!k.empty()) sum += piece(mode, k[0].t, k[0].t, k[0].y, tf);  // from 0 before the first knot
-  for (std::size_t i = 0; i + 1 < k.size(); ++i)
-    sum += piece(mode, k[i].t, k[i + 1].t, k[i + 1].y - k[i].y, tf);
+  for (std::size_t i = 0; i + 1 < k.size(); ++i) sum += piece(mode, k[i].t, k[i + 1].t, k[i + 1].y - k[i].y, tf);
   return finite_or_refuse({sum, tf});
 }
 
@@ -68,14 +66,18 @@ RValue r_value(const PiecewiseLinear& command, const Mode& mode) {
   return r_value(command, mode, command.settle_time());
 }
 
-RValue r_value(std::span<const double> t, std::span<const double> u, Interp interp,
-               const Mode& mode) {
+RValue r_value(std::span<const double> t, std::span<const double> u, Interp interp, const Mode& mode) {
   return r_value(PiecewiseLinear::from_samples(t, u, interp), mode);
 }
 
 PhasorSequence::PhasorSequence(const Mode& mode, double t0, double dt, double tf, unsigned anchor)
-    : sigma_(mode.sigma()), wd_(mode.wd()), t0_(t0), dt_(dt), tf_(tf),
-      step_(std::polar(std::exp(mode.sigma() * dt), mode.wd() * dt)), anchor_(anchor == 0 ? 1 : anchor),
+    : sigma_(mode.sigma()),
+      wd_(mode.wd()),
+      t0_(t0),
+      dt_(dt),
+      tf_(tf),
+      step_(std::polar(std::exp(mode.sigma() * dt), mode.wd() * dt)),
+      anchor_(anchor == 0 ? 1 : anchor),
       until_anchor_(anchor_) {
   require(check::finite(t0), "t0");
   require(check::positive(dt), "dt");
@@ -92,10 +94,10 @@ std::complex<double> PhasorSequence::at(std::uint64_t k) const noexcept {
 }
 
 namespace {
-constexpr std::size_t kBlock = 1024;      // samples weighed from one anchor
-constexpr std::size_t kExactEvery = 64;   // blocks between anchors from the exact exponential
-constexpr std::size_t kGroup = 16;        // samples tested for a change at once
-constexpr std::size_t kLanes = 8;         // partial sums of a block
+constexpr std::size_t kBlock = 1024;     // samples weighed from one anchor
+constexpr std::size_t kExactEvery = 64;  // blocks between anchors from the exact exponential
+constexpr std::size_t kGroup = 16;       // samples tested for a change at once
+constexpr std::size_t kLanes = 8;        // partial sums of a block
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 #define POSICAST_R_CLONES __attribute__((target_clones("avx2", "default")))
@@ -158,8 +160,7 @@ cplx block_sum(const double* a, const double* b, std::size_t len, const double* 
 }
 }  // namespace
 
-RValue r_value_uniform(double t0, double dt, std::span<const double> u, Interp interp,
-                       const Mode& mode) {
+RValue r_value_uniform(double t0, double dt, std::span<const double> u, Interp interp, const Mode& mode) {
   require(check::finite(t0), "t0");
   require(check::positive(dt), "dt");
   // The last sample that changes the command: the signal settles there (eq. 6). A NaN differs
@@ -185,7 +186,8 @@ RValue r_value_uniform(double t0, double dt, std::span<const double> u, Interp i
   const std::size_t width = std::min(kBlock, last);
   std::vector<double> tre(width), tim(width);
   for (std::size_t m = 0; m < width; ++m) {
-    const cplx w = std::polar(std::exp(mode.sigma() * dt * static_cast<double>(m)), mode.wd() * dt * static_cast<double>(m));
+    const cplx w =
+        std::polar(std::exp(mode.sigma() * dt * static_cast<double>(m)), mode.wd() * dt * static_cast<double>(m));
     tre[m] = w.real();
     tim[m] = w.imag();
   }

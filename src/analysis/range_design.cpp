@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 #include <functional>
 #include <numbers>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -61,13 +61,14 @@ Mode mode_of(double wn, double zeta) {
 // The worst V of the unit-mode shaper over the ratios [r0, r1].
 std::pair<double, double> window_max(const Shaper& unit, double zeta, double r0, double r1) {
   const double step = std::numbers::pi / (40.0 * std::max(unit.duration(), 1e-9));
-  const int n = static_cast<int>(std::clamp(std::ceil((r1 - r0) / step), 8.0, 200000.0));  // clamped as a double: no int overflow
+  const int n =
+      static_cast<int>(std::clamp(std::ceil((r1 - r0) / step), 8.0, 200000.0));  // clamped as a double: no int overflow
   return maximize([&](double r) { return residual_vibration(unit, Mode(r, zeta)); }, r0, r1, n, 1e-12, true);
 }
 
-constexpr ShaperType kDefaultFamilies[] = {ShaperType::zv,          ShaperType::zvd,           ShaperType::zvdd,
-                                           ShaperType::mzv,         ShaperType::ei,            ShaperType::two_hump_ei,
-                                           ShaperType::three_hump_ei, ShaperType::um_zv,       ShaperType::si};
+constexpr ShaperType kDefaultFamilies[] = {
+    ShaperType::zv,          ShaperType::zvd,           ShaperType::zvdd,  ShaperType::mzv, ShaperType::ei,
+    ShaperType::two_hump_ei, ShaperType::three_hump_ei, ShaperType::um_zv, ShaperType::si};
 }  // namespace
 
 double pendulum_wn(double length) {
@@ -76,7 +77,8 @@ double pendulum_wn(double length) {
   return std::sqrt(9.80665 / length);
 }
 
-RangeDesign design_for_range(double wn_lo, double wn_hi, double zeta, double vtol, std::span<const ShaperType> families) {
+RangeDesign design_for_range(double wn_lo, double wn_hi, double zeta, double vtol,
+                             std::span<const ShaperType> families) {
   mode_of(wn_lo, zeta);
   mode_of(wn_hi, zeta);
   if (!(wn_lo < wn_hi)) throw Error(fmt::format("the range needs LO < HI, got {} and {} rad/s", wn_lo, wn_hi));
@@ -136,8 +138,8 @@ RangeDeadzone worst_over_range(const Shaper& shaper, double wn_lo, double wn_hi,
     };
   };
   const double tol = 1e-12 * wn_hi;
-  return {maximize(r(0.0), wn_lo, wn_hi, 2000, tol).second, d == 0.0 ? maximize(r(0.0), wn_lo, wn_hi, 2000, tol).second
-                                                                     : maximize(r(d), wn_lo, wn_hi, 2000, tol).second};
+  return {maximize(r(0.0), wn_lo, wn_hi, 2000, tol).second,
+          d == 0.0 ? maximize(r(0.0), wn_lo, wn_hi, 2000, tol).second : maximize(r(d), wn_lo, wn_hi, 2000, tol).second};
 }
 
 }  // namespace posicast

@@ -6,8 +6,9 @@
 
 namespace posicast {
 
-Expected<SampledSimulation> SampledSimulation::make(const Shaper& shaper, const Drive& drive, const SecondOrderPlant& plant,
-                                                    const Mode& mode, double dt, GridPlacement placement) {
+Expected<SampledSimulation> SampledSimulation::make(const Shaper& shaper, const Drive& drive,
+                                                    const SecondOrderPlant& plant, const Mode& mode, double dt,
+                                                    GridPlacement placement) {
   const Expected<Chain> chain = make_drive_chain(drive);
   if (!chain) return {chain.status(), chain.got()};
   Expected<ShaperStream> filter = ShaperStream::make(shaper, dt, placement);

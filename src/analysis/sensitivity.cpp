@@ -36,8 +36,7 @@ SensitivityCurve sensitivity_curve(const Shaper& shaper, const Mode& design, dou
                                    std::size_t points) {
   if (!(std::isfinite(from) && std::isfinite(to) && from > 0.0 && from < to))
     throw Error(fmt::format("the ratios must satisfy 0 < from < to, got from {} and to {}", from, to));
-  if (points < 2 || points > 10'000'000)
-    throw Error(fmt::format("points must be in [2, 10000000], got {}", points));
+  if (points < 2 || points > 10'000'000) throw Error(fmt::format("points must be in [2, 10000000], got {}", points));
   scaled(design, from);  // both ends in Mode's range: every ratio between is
   scaled(design, to);
   SensitivityCurve c;

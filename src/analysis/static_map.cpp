@@ -7,8 +7,7 @@
 
 namespace posicast {
 
-StaticMap::StaticMap(std::vector<double> breaks, std::vector<Piece> pieces,
-                     std::vector<double> at_break)
+StaticMap::StaticMap(std::vector<double> breaks, std::vector<Piece> pieces, std::vector<double> at_break)
     : breaks_(std::move(breaks)), pieces_(std::move(pieces)), at_break_(std::move(at_break)) {
   if (pieces_.size() != breaks_.size() + 1 || at_break_.size() != breaks_.size())
     throw Error("static map needs one more piece than breakpoints and a value at each breakpoint");

@@ -5,13 +5,13 @@
 
 #include <fmt/format.h>
 
+#include "grid.hpp"
 #include "posicast/analysis/check.hpp"
 #include "posicast/analysis/closed_form.hpp"
 #include "posicast/analysis/exact_chain.hpp"
 #include "posicast/analysis/r_value.hpp"
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/shaper.hpp"
-#include "grid.hpp"
 
 namespace posicast {
 
@@ -48,7 +48,8 @@ Table sweep_fig4(int points) {
   Table t{{"curve", "zeta", "d_over_H", "closed_form", "numeric"}, {}};
   for (double zeta : {0.0, 0.05, 0.1, 0.2, 0.4})
     for (double d : grid(0.0, 1.2, points))
-      t.add({std::string("zv"), zeta, d, cf::zv_step_deadzone(1.0, d, zeta), numeric_r({zeta, true, std::nullopt, d, {}})});
+      t.add({std::string("zv"), zeta, d, cf::zv_step_deadzone(1.0, d, zeta),
+             numeric_r({zeta, true, std::nullopt, d, {}})});
   for (double d : grid(0.0, 1.2, points))
     t.add({std::string("unshaped"), 0.0, d, cf::step_deadzone(1.0, d), numeric_r({0.0, false, std::nullopt, d, {}})});
   return t;
@@ -107,9 +108,15 @@ Table sweep_fig15(int points) {
 }
 
 namespace {
-constexpr Figure kFigures[] = {Figure::fig4,  Figure::fig9,  Figure::fig9a,          Figure::fig9b,
-                               Figure::fig14, Figure::fig15, Figure::families_sensitivity,
-                               Figure::families_deadzone,  Figure::error_map};
+constexpr Figure kFigures[] = {Figure::fig4,
+                               Figure::fig9,
+                               Figure::fig9a,
+                               Figure::fig9b,
+                               Figure::fig14,
+                               Figure::fig15,
+                               Figure::families_sensitivity,
+                               Figure::families_deadzone,
+                               Figure::error_map};
 }  // namespace
 
 std::span<const Figure> figures() noexcept { return kFigures; }

@@ -2,13 +2,13 @@
 // (analysis/sweep.hpp).
 #include <array>
 
+#include "grid.hpp"
 #include "posicast/analysis/closed_form.hpp"
 #include "posicast/analysis/exact_chain.hpp"
 #include "posicast/analysis/r_value.hpp"
 #include "posicast/analysis/sweep.hpp"
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/shaper.hpp"
-#include "grid.hpp"
 
 namespace posicast {
 
@@ -27,7 +27,8 @@ constexpr std::array<DemoFamily, 9> kFamilies{{{"zv", ShaperType::zv, kDefault},
 
 // |R|/H of a unit step shaped by s through a dead-zone d, on the plant mode.
 double deadzone_r(const Shaper& s, double d, const Mode& plant) {
-  return r_value(exact_output(drive_chain({std::nullopt, d, std::nullopt}), shape(PiecewiseLinear::step(1.0), s)), plant)
+  return r_value(exact_output(drive_chain({std::nullopt, d, std::nullopt}), shape(PiecewiseLinear::step(1.0), s)),
+                 plant)
       .magnitude();
 }
 }  // namespace

@@ -6,9 +6,9 @@
 
 #include <fmt/format.h>
 
+#include "grid.hpp"
 #include "posicast/analysis/sweep.hpp"
 #include "posicast/rt/status.hpp"
-#include "grid.hpp"
 
 namespace posicast {
 
@@ -19,10 +19,10 @@ void check_range(const MoveSweep& s) {
   const bool ok = s.axis == SweepAxis::deadzone ? valid::width(s.from) && valid::width(s.to) && s.from <= s.to
                                                 : valid::positive(s.from) && valid::positive(s.to) && s.from <= s.to;
   if (!ok)
-    throw Error(fmt::format("a {} sweep needs {}, got [{}, {}]", sweep_axis_name(s.axis),
-                            s.axis == SweepAxis::deadzone ? "widths 0 <= from <= to <= 1e150"
-                                                          : "frequency ratios 0 < from <= to",
-                            s.from, s.to));
+    throw Error(fmt::format(
+        "a {} sweep needs {}, got [{}, {}]", sweep_axis_name(s.axis),
+        s.axis == SweepAxis::deadzone ? "widths 0 <= from <= to <= 1e150" : "frequency ratios 0 < from <= to", s.from,
+        s.to));
 }
 }  // namespace
 

@@ -125,9 +125,7 @@ posicast_status guarded(F&& f) noexcept {
 #if defined(__cpp_exceptions)
   try {
     return f();
-  } catch (...) {
-    return POSICAST_OUT_OF_MEMORY;
-  }
+  } catch (...) { return POSICAST_OUT_OF_MEMORY; }
 #else
   return f();
 #endif
@@ -196,13 +194,18 @@ posicast_status reset(Handle* h) noexcept {
   return POSICAST_OK;
 }
 
-std::optional<double> block(int has, double value) noexcept { return has != 0 ? std::optional<double>(value) : std::nullopt; }
+std::optional<double> block(int has, double value) noexcept {
+  return has != 0 ? std::optional<double>(value) : std::nullopt;
+}
 
 // The drive's blocks (posicast::Drive) as a chain, or why not.
 Expected<Chain> chain_of(const posicast_drive& d) {
-  const Drive blocks{block(d.has_inverse, d.inverse),         block(d.has_deadzone, d.deadzone),
-                     block(d.has_rate_limit, d.rate_limit),   block(d.has_saturation, d.saturation),
-                     block(d.has_deadzone_negative, d.deadzone_negative), block(d.has_backlash, d.backlash)};
+  const Drive blocks{block(d.has_inverse, d.inverse),
+                     block(d.has_deadzone, d.deadzone),
+                     block(d.has_rate_limit, d.rate_limit),
+                     block(d.has_saturation, d.saturation),
+                     block(d.has_deadzone_negative, d.deadzone_negative),
+                     block(d.has_backlash, d.backlash)};
   return make_drive_chain(blocks);
 }
 
@@ -372,7 +375,8 @@ posicast_status posicast_pipeline_multi_create(const posicast_shaper_stream_mult
       const Expected<Mode> mode = Mode::make(wn, zeta);
       if (!mode) return code(mode.status());
       const PlantKind kind = plant == POSICAST_PLANT_OSCILLATOR ? PlantKind::oscillator : PlantKind::crane_payload;
-      Expected<PlantStreamMulti> made = PlantStreamMulti::make(make_plant(kind, *mode), drive->s.dt(), drive->s.channels());
+      Expected<PlantStreamMulti> made =
+          PlantStreamMulti::make(make_plant(kind, *mode), drive->s.dt(), drive->s.channels());
       if (!made) return code(made.status());
       g.emplace(*std::move(made));
     }
@@ -382,25 +386,27 @@ posicast_status posicast_pipeline_multi_create(const posicast_shaper_stream_mult
 
 // The per-sample calls and destroy of both streams, named <handle type>_step etc. as posicast.h
 // declares them, each the call of one template above.
-#define POSICAST_STREAM_CALLS(handle)                                                                         \
+#define POSICAST_STREAM_CALLS(handle)                                                                        \
   posicast_status handle##_step(handle* stream, double u, double* y) noexcept { return step(stream, u, y); } \
   posicast_status handle##_process(handle* stream, const double* in, double* out, size_t n) noexcept {       \
     return process(stream, in, out, n);                                                                      \
   }                                                                                                          \
-  posicast_status handle##_reset(handle* stream) noexcept { return reset(stream); }                         \
+  posicast_status handle##_reset(handle* stream) noexcept { return reset(stream); }                          \
   void handle##_destroy(handle* stream) noexcept { delete stream; }
 POSICAST_STREAM_CALLS(posicast_shaper_stream)
 POSICAST_STREAM_CALLS(posicast_chain_stream)
 #undef POSICAST_STREAM_CALLS
-#define POSICAST_MULTI_CALLS(handle)                                                                                 \
-  posicast_status handle##_step(handle* stream, const double* in, double* out) noexcept {                           \
-    return step_multi(stream, in, out);                                                                             \
-  }                                                                                                                 \
-  posicast_status handle##_process(handle* stream, const double* in, double* out, size_t samples) noexcept {        \
-    return process_multi(stream, in, out, samples);                                                                 \
-  }                                                                                                                 \
-  posicast_status handle##_reset(handle* stream) noexcept { return reset(stream); }                                \
-  posicast_status handle##_channels(const handle* stream, size_t* channels) noexcept { return channels_of(stream, channels); } \
+#define POSICAST_MULTI_CALLS(handle)                                                                         \
+  posicast_status handle##_step(handle* stream, const double* in, double* out) noexcept {                    \
+    return step_multi(stream, in, out);                                                                      \
+  }                                                                                                          \
+  posicast_status handle##_process(handle* stream, const double* in, double* out, size_t samples) noexcept { \
+    return process_multi(stream, in, out, samples);                                                          \
+  }                                                                                                          \
+  posicast_status handle##_reset(handle* stream) noexcept { return reset(stream); }                          \
+  posicast_status handle##_channels(const handle* stream, size_t* channels) noexcept {                       \
+    return channels_of(stream, channels);                                                                    \
+  }                                                                                                          \
   void handle##_destroy(handle* stream) noexcept { delete stream; }
 POSICAST_MULTI_CALLS(posicast_shaper_stream_multi)
 POSICAST_MULTI_CALLS(posicast_chain_stream_multi)

@@ -50,7 +50,10 @@ template <class Pred, class Key>
 std::vector<std::pair<std::size_t, std::size_t>> runs(std::size_t n, Pred pred, Key key) {
   std::vector<std::pair<std::size_t, std::size_t>> out;
   for (std::size_t i = 0; i < n;) {
-    if (!pred(i)) { ++i; continue; }
+    if (!pred(i)) {
+      ++i;
+      continue;
+    }
     std::size_t j = i + 1;
     while (j < n && pred(j) && key(j) == key(i)) ++j;
     out.emplace_back(i, j);
@@ -64,16 +67,21 @@ std::size_t margin(std::size_t length) { return std::max<std::size_t>(2, length 
 // The first guess: each hold's level from its last 30%, the widths from the holds clearly outside
 // the dead-zone, the rate from the 25%-75% rise time of the transitions between them.
 Params first_guess(const Log& g, double tolerance, double& noise) {
-  const auto holds = runs(g.t.size(), [](std::size_t) { return true; },
-                          [&](std::size_t i) { return std::round(g.u[i] / tolerance); });
-  struct Level { std::size_t begin, end; double u, mean; std::size_t n; };
+  const auto holds = runs(
+      g.t.size(), [](std::size_t) { return true; }, [&](std::size_t i) { return std::round(g.u[i] / tolerance); });
+  struct Level {
+    std::size_t begin, end;
+    double u, mean;
+    std::size_t n;
+  };
   std::vector<Level> levels;
   double ss = 0.0;
   std::size_t dof = 0;
   for (auto [b, e] : holds) {
     const std::size_t tail = (e - b) * 3 / 10;
     if (tail < 3) continue;
-    std::vector<double> x(g.v.begin() + static_cast<std::ptrdiff_t>(e - tail), g.v.begin() + static_cast<std::ptrdiff_t>(e));
+    std::vector<double> x(g.v.begin() + static_cast<std::ptrdiff_t>(e - tail),
+                          g.v.begin() + static_cast<std::ptrdiff_t>(e));
     const Mean m = mean_of(x);
     ss += m.sd * m.sd * static_cast<double>(tail - 1);
     dof += tail - 1;
@@ -88,11 +96,14 @@ Params first_guess(const Log& g, double tolerance, double& noise) {
     if (l.u < 0.0 && l.mean < 0.0) neg.push_back(l.mean - l.u);
   }
   if (pos.empty() && neg.empty())
-    throw Error("the velocity never leaves the dead-zone: no information on the dead-zone or the rate limit "
-                "(command beyond it)");
+    throw Error(
+        "the velocity never leaves the dead-zone: no information on the dead-zone or the rate limit "
+        "(command beyond it)");
   if (pos.empty() || neg.empty())
-    throw Error(fmt::format("no {} command leaves the dead-zone: no information on deadzone_{} (command both ways "
-                            "beyond it)", pos.empty() ? "positive" : "negative", pos.empty() ? "positive" : "negative"));
+    throw Error(
+        fmt::format("no {} command leaves the dead-zone: no information on deadzone_{} (command both ways "
+                    "beyond it)",
+                    pos.empty() ? "positive" : "negative", pos.empty() ? "positive" : "negative"));
   for (std::size_t j = 1; j < levels.size(); ++j) {
     const Level &a = levels[j - 1], &b = levels[j];
     const double delta = b.mean - a.mean;
@@ -134,8 +145,9 @@ Step re_estimate(const Log& g, const Params& p, double noise) {
   const double full = p.rate * g.dt;
   const auto dy = [&](std::size_t i) { return i == 0 ? 0.0 : y[i] - y[i - 1]; };
   std::vector<double> pos, neg, both;
-  const auto steady = runs(n, [&](std::size_t i) { return i > 0 && dy(i) == 0.0 && std::abs(y[i]) > 3.0 * noise; },
-                           [&](std::size_t i) { return y[i]; });
+  const auto steady = runs(
+      n, [&](std::size_t i) { return i > 0 && dy(i) == 0.0 && std::abs(y[i]) > 3.0 * noise; },
+      [&](std::size_t i) { return y[i]; });
   for (auto [b, e] : steady)
     for (std::size_t i = b + margin(e - b); i < e; ++i) {
       const double x = g.u[i] > 0.0 ? g.u[i] - g.v[i] : g.v[i] - g.u[i];  // the width, if steady
@@ -147,10 +159,14 @@ Step re_estimate(const Log& g, const Params& p, double noise) {
   s.neg = mean_of(neg);
   s.both = mean_of(both);
   // The ramps: one slope, an intercept each.
-  const auto ramps = runs(n, [&](std::size_t i) { return std::abs(dy(i)) >= full * (1.0 - 1e-9); },
-                          [&](std::size_t i) { return dy(i) > 0.0; });
+  const auto ramps = runs(
+      n, [&](std::size_t i) { return std::abs(dy(i)) >= full * (1.0 - 1e-9); },
+      [&](std::size_t i) { return dy(i) > 0.0; });
   double sxy = 0.0, sxx = 0.0;
-  struct Kept { std::size_t b, e; double sign, tm, vm; };
+  struct Kept {
+    std::size_t b, e;
+    double sign, tm, vm;
+  };
   std::vector<Kept> kept;
   for (auto [b, e] : ramps) {
     const std::size_t m = margin(e - b);
@@ -169,8 +185,10 @@ Step re_estimate(const Log& g, const Params& p, double noise) {
   s.ramps = kept.size();
   s.p = {s.pos.value, s.neg.value, sxx > 0.0 ? sxy / sxx : p.rate};
   if (!(s.p.rate > 0.0) || !std::isfinite(s.p.rate))  // ramps that do not rise: no rate-limited drive
-    throw Error(fmt::format("the transitions do not fit a rate-limited drive (their slope comes out {:.3g}): "
-                            "no information on the rate limit", s.p.rate));
+    throw Error(
+        fmt::format("the transitions do not fit a rate-limited drive (their slope comes out {:.3g}): "
+                    "no information on the rate limit",
+                    s.p.rate));
   double ss = 0.0;
   for (const Kept& k : kept)
     for (std::size_t i = k.b; i < k.e; ++i) {
@@ -182,7 +200,8 @@ Step re_estimate(const Log& g, const Params& p, double noise) {
   // Pooled within the sides (whose widths may differ).
   const double dof = static_cast<double>(s.pos.n + s.neg.n) - 2.0;
   s.noise = dof > 0.0 ? std::sqrt((static_cast<double>(s.pos.n - 1) * s.pos.sd * s.pos.sd +
-                                   static_cast<double>(s.neg.n - 1) * s.neg.sd * s.neg.sd) / dof)
+                                   static_cast<double>(s.neg.n - 1) * s.neg.sd * s.neg.sd) /
+                                  dof)
                       : 0.0;
   return s;
 }
@@ -192,7 +211,8 @@ void check_log(std::span<const double> t, std::span<const double> u, std::span<c
     throw Error(fmt::format("{} times, {} commands, {} velocities", t.size(), u.size(), v.size()));
   if (t.size() < 50) throw Error(fmt::format("too short: {} samples, at least 50 needed", t.size()));
   for (std::size_t i = 0; i < t.size(); ++i) {
-    if (!std::isfinite(t[i]) || !std::isfinite(u[i]) || !std::isfinite(v[i])) throw Error("samples must be finite numbers");
+    if (!std::isfinite(t[i]) || !std::isfinite(u[i]) || !std::isfinite(v[i]))
+      throw Error("samples must be finite numbers");
     if (i > 0 && !(t[i] > t[i - 1])) throw Error(fmt::format("times must increase (t = {} after {})", t[i], t[i - 1]));
   }
 }
@@ -211,18 +231,20 @@ DriveEstimate fit_drive(std::span<const double> t, std::span<const double> comma
   for (int it = 0; it < 20 && !settled; ++it) {
     s = re_estimate(g, p, noise);
     if (s.pos.n < 2 || s.neg.n < 2)
-      throw Error(fmt::format("no steady {} velocity outside the dead-zone: no information on deadzone_{} (hold a "
-                              "command beyond it)", s.pos.n < 2 ? "positive" : "negative",
-                              s.pos.n < 2 ? "positive" : "negative"));
+      throw Error(
+          fmt::format("no steady {} velocity outside the dead-zone: no information on deadzone_{} (hold a "
+                      "command beyond it)",
+                      s.pos.n < 2 ? "positive" : "negative", s.pos.n < 2 ? "positive" : "negative"));
     if (s.ramps == 0)
-      throw Error("no transition is rate-limited over more than a few samples: no information on the rate limit "
-                  "(the velocity follows the command's steps at once)");
+      throw Error(
+          "no transition is rate-limited over more than a few samples: no information on the rate limit "
+          "(the velocity follows the command's steps at once)");
     // Settled: no parameter moves by 1% of its sigma (a sample near a margin may still flip).
     // (or they are where they were two rounds ago: a cycle of two classifications, which differ by a
     // sample at a ramp's margin; the last one is taken).
     const auto close = [&](const Params& q) {
-      return std::abs(s.p.d_pos - q.d_pos) <= 0.01 * s.pos.sigma && std::abs(s.p.d_neg - q.d_neg) <= 0.01 * s.neg.sigma &&
-             std::abs(s.p.rate - q.rate) <= 0.01 * s.rate_sigma;
+      return std::abs(s.p.d_pos - q.d_pos) <= 0.01 * s.pos.sigma &&
+             std::abs(s.p.d_neg - q.d_neg) <= 0.01 * s.neg.sigma && std::abs(s.p.rate - q.rate) <= 0.01 * s.rate_sigma;
     };
     settled = close(p) || (it > 0 && close(before));
     before = p;

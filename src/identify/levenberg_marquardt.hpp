@@ -11,11 +11,11 @@
 namespace posicast::detail {
 
 struct LeastSquares {
-  Eigen::VectorXd p;        // the parameters at the minimum
-  Eigen::VectorXd r;        // residuals there
-  Eigen::MatrixXd J;        // the model's Jacobian there
-  double rss = 0.0;         // r.squaredNorm()
-  bool converged = false;   // false: the iteration limit was reached still decreasing
+  Eigen::VectorXd p;       // the parameters at the minimum
+  Eigen::VectorXd r;       // residuals there
+  Eigen::MatrixXd J;       // the model's Jacobian there
+  double rss = 0.0;        // r.squaredNorm()
+  bool converged = false;  // false: the iteration limit was reached still decreasing
   // s^2 (J^T J)^{-1}, s^2 = rss / (n - parameters): the covariance of p for white noise.
   Eigen::MatrixXd covariance() const {
     const auto n = static_cast<double>(r.size());

@@ -5,8 +5,8 @@
 #include <complex>
 #include <numbers>
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 #include <unsupported/Eigen/FFT>
 
 #include "damped_modes.hpp"
@@ -115,9 +115,11 @@ void check_mode(const ModeEstimate& e, std::size_t k, std::size_t modes, std::si
     throw Error("the fit did not converge to a regular minimum (a parameter has no uncertainty)");
   const double threshold = significance_threshold(n);
   if (!(e.amplitude >= threshold * e.amplitude_sigma))
-    throw Error(fmt::format("no significant oscillation: {}'s fitted amplitude {:.3g} is below {:.2g} sigma ({:.3g}); "
-                            "too noisy{}", which, e.amplitude, threshold, threshold * e.amplitude_sigma,
-                            modes == 2 ? " for two modes (try --modes 1)" : ""));
+    throw Error(
+        fmt::format("no significant oscillation: {}'s fitted amplitude {:.3g} is below {:.2g} sigma ({:.3g}); "
+                    "too noisy{}",
+                    which, e.amplitude, threshold, threshold * e.amplitude_sigma,
+                    modes == 2 ? " for two modes (try --modes 1)" : ""));
   if (e.zeta < -3.0 * e.zeta_sigma)
     throw Error(fmt::format("growth instead of decay: {} has zeta = {:.3g} +- {:.2g} < 0 (not a free decay)", which,
                             e.zeta, e.zeta_sigma));
@@ -162,7 +164,8 @@ ModeFit fit_modes(std::span<const double> t, std::span<const double> y, std::siz
   const Eigen::MatrixXd cov = fit.covariance();
   ModeFit out;
   for (std::size_t k = 0; k < modes; ++k) out.modes.push_back(estimate(fit.p, cov, model.at(k)));
-  std::sort(out.modes.begin(), out.modes.end(), [](const ModeEstimate& a, const ModeEstimate& b) { return a.freq < b.freq; });
+  std::sort(out.modes.begin(), out.modes.end(),
+            [](const ModeEstimate& a, const ModeEstimate& b) { return a.freq < b.freq; });
   for (std::size_t k = 0; k < modes; ++k) check_mode(out.modes[k], k, modes, t.size(), duration, dt);
   if (modes == 2) {
     const ModeEstimate &a = out.modes[0], &b = out.modes[1];

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 #include "damped_modes.hpp"
 #include "levenberg_marquardt.hpp"
@@ -36,8 +36,7 @@ void finish_amplitude(SinusoidFit& f, double a, double b, const Eigen::Matrix2d&
 }
 }  // namespace
 
-SinusoidFit fit_amplitude(std::span<const double> t, std::span<const double> y, double t_ref,
-                          double wd, double sigma) {
+SinusoidFit fit_amplitude(std::span<const double> t, std::span<const double> y, double t_ref, double wd, double sigma) {
   check_samples(t, y, 4);
   require(check::positive(wd), "fit wd");
   require(check::finite(sigma), "fit sigma");
@@ -59,8 +58,8 @@ SinusoidFit fit_amplitude(std::span<const double> t, std::span<const double> y, 
   return f;
 }
 
-SinusoidFit fit_damped_sinusoid(std::span<const double> t, std::span<const double> y, double t_ref,
-                                double wd_guess, double sigma_guess) {
+SinusoidFit fit_damped_sinusoid(std::span<const double> t, std::span<const double> y, double t_ref, double wd_guess,
+                                double sigma_guess) {
   check_samples(t, y, 8);
   require(check::positive(wd_guess), "fit wd guess");
   const detail::DampedModes model = one_mode(t, y, t_ref);

@@ -26,8 +26,10 @@ double free_decay_start(std::span<const double> t, std::span<const double> comma
     if (std::abs(command[i] - command[i - 1]) > tolerance) last = i;
   const double start = last == 0 ? t.front() : t[last] + settle;
   if (start > t.back())
-    throw Error(fmt::format("the command changes last at t = {} s; with {} s to settle, no free decay is left (the log "
-                            "ends at {} s)", t[last], settle, t.back()));
+    throw Error(
+        fmt::format("the command changes last at t = {} s; with {} s to settle, no free decay is left (the log "
+                    "ends at {} s)",
+                    t[last], settle, t.back()));
   return start;
 }
 

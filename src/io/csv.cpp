@@ -25,8 +25,7 @@ std::string printable(std::string_view text) {
 
 std::optional<double> parse_double(std::string_view text) {
   while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
-  while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r'))
-    text.remove_suffix(1);
+  while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r')) text.remove_suffix(1);
   if (text.empty()) return std::nullopt;
   if (text.front() == '+') {  // fast_float follows from_chars: no '+'; and "+-1" is no number
     text.remove_prefix(1);
@@ -34,8 +33,7 @@ std::optional<double> parse_double(std::string_view text) {
   }
   double v = 0.0;
   const auto res = fast_float::from_chars(text.data(), text.data() + text.size(), v);
-  if (res.ec != std::errc{} || res.ptr != text.data() + text.size() || !std::isfinite(v))
-    return std::nullopt;
+  if (res.ec != std::errc{} || res.ptr != text.data() + text.size() || !std::isfinite(v)) return std::nullopt;
   return v;
 }
 
@@ -58,7 +56,8 @@ std::string trimmed(std::string_view s) {
 }
 }  // namespace
 
-CsvReader::CsvReader(const std::string& path, const CsvColumns& columns) : path_(path), skip_empty_(columns.skip_empty) {
+CsvReader::CsvReader(const std::string& path, const CsvColumns& columns)
+    : path_(path), skip_empty_(columns.skip_empty) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Error(fmt::format("{}: is a directory", path));
   file_.reset(path == "-" ? stdin : std::fopen(path.c_str(), "rb"));
@@ -67,8 +66,8 @@ CsvReader::CsvReader(const std::string& path, const CsvColumns& columns) : path_
   if (line_.rfind("\xEF\xBB\xBF", 0) == 0) line_.erase(0, 3);  // a UTF-8 byte-order mark
   split(line_, cells_);
   if (std::all_of(cells_.begin(), cells_.end(), [](std::string_view c) { return parse_double(c).has_value(); }))
-    throw Error(fmt::format("{}:1:1: expected a header row (e.g. t,u) before the data, got '{}'", path,
-                            printable(line_)));
+    throw Error(
+        fmt::format("{}:1:1: expected a header row (e.g. t,u) before the data, got '{}'", path, printable(line_)));
   fields_ = cells_.size();
   std::vector<std::string> header;
   for (std::string_view c : cells_) header.push_back(trimmed(c));
@@ -89,7 +88,8 @@ CsvReader::CsvReader(const std::string& path, const CsvColumns& columns) : path_
     while (i < fields_ && taken[i]) ++i;
     if (i == fields_)
       throw Error(fmt::format("{}:1: expected at least {} columns ({}), the header has {}", path,
-                              1 + columns.values.size(), columns.values.size() == 1 ? "t,u" : "time and values", fields_));
+                              1 + columns.values.size(), columns.values.size() == 1 ? "t,u" : "time and values",
+                              fields_));
     taken[i] = true;
     return i;
   };
@@ -154,16 +154,17 @@ bool CsvReader::next(double& t_out, std::span<double> values) {
     };
     const auto t = parse_double(cells_[time_index_]);
     if (!t)
-      throw Error(fmt::format("{}:{}:{}: expected a finite number for {}, got '{}'", path_, line_no_, column(time_index_),
-                              fields_ == 2 && time_index_ == 0 ? "t" : "the time " + printable(names_[0]),
-                              printable(cells_[time_index_])));
+      throw Error(fmt::format(
+          "{}:{}:{}: expected a finite number for {}, got '{}'", path_, line_no_, column(time_index_),
+          fields_ == 2 && time_index_ == 0 ? "t" : "the time " + printable(names_[0]), printable(cells_[time_index_])));
     if (seen_t_ && !(*t > last_t_))
-      throw Error(fmt::format("{}:{}:{}: t={} is not after the previous row's t={} (t must strictly increase)",
-                              path_, line_no_, column(time_index_), *t, last_t_));
+      throw Error(fmt::format("{}:{}:{}: t={} is not after the previous row's t={} (t must strictly increase)", path_,
+                              line_no_, column(time_index_), *t, last_t_));
     seen_t_ = true;
     last_t_ = *t;
     const auto blank = [this](std::size_t i) { return cells_[i].find_first_not_of(" \t") == std::string_view::npos; };
-    if (skip_empty_ && std::any_of(value_index_.begin(), value_index_.begin() + static_cast<std::ptrdiff_t>(values.size()), blank))
+    if (skip_empty_ &&
+        std::any_of(value_index_.begin(), value_index_.begin() + static_cast<std::ptrdiff_t>(values.size()), blank))
       continue;  // a row of another rate's samples
     for (std::size_t k = 0; k < values.size(); ++k) {
       const std::size_t i = value_index_[k];
@@ -225,8 +226,8 @@ void CsvWriter::row(const double* values, std::size_t n) {
   line_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(values[i]))
-      throw Error(fmt::format("{}: row {} would hold a non-finite value (the computation overflowed)",
-                              out_.path(), rows_ + 1));
+      throw Error(
+          fmt::format("{}: row {} would hold a non-finite value (the computation overflowed)", out_.path(), rows_ + 1));
     if (i > 0) line_.push_back(',');
     fmt::format_to(std::back_inserter(line_), "{}", values[i]);
   }

@@ -4,8 +4,8 @@
 
 #include <fmt/format.h>
 
-#include "posicast/io/csv.hpp"
 #include "posicast/analysis/check.hpp"
+#include "posicast/io/csv.hpp"
 
 namespace posicast {
 

@@ -34,12 +34,14 @@ Expected<Chain> make_drive_chain(const Drive& drive) {
   double got = 0.0;
   if (drive.inverse && !append<InverseDeadZone>(chain, *drive.inverse, status, got)) return {status, got};
   if (drive.deadzone_negative && *drive.deadzone_negative != drive.deadzone.value_or(0.0)) {
-    const Expected<AsymmetricDeadZone> b = AsymmetricDeadZone::make(drive.deadzone.value_or(0.0), *drive.deadzone_negative);
+    const Expected<AsymmetricDeadZone> b =
+        AsymmetricDeadZone::make(drive.deadzone.value_or(0.0), *drive.deadzone_negative);
     if (!b) return {b.status(), b.got()};
     chain.then(*b);
   } else if (drive.deadzone && !append<DeadZone>(chain, *drive.deadzone, status, got)) {
     return {status, got};
-  } else if (!drive.deadzone && drive.deadzone_negative && !append<DeadZone>(chain, *drive.deadzone_negative, status, got)) {
+  } else if (!drive.deadzone && drive.deadzone_negative &&
+             !append<DeadZone>(chain, *drive.deadzone_negative, status, got)) {
     return {status, got};  // a negative side of width 0 and no positive side: a dead-zone of width 0
   }
   if (drive.saturation && !append<Saturation>(chain, *drive.saturation, status, got)) return {status, got};

@@ -5,7 +5,6 @@
 #include <type_traits>
 #include <variant>
 
-
 namespace posicast {
 
 OddMap OddMap::fuse(std::span<const OddMap> run) noexcept {
@@ -24,7 +23,7 @@ OddMap OddMap::fuse(std::span<const OddMap> run) noexcept {
     m.z = inf;
     return m;
   }
-  std::uint64_t lo = 0;                               // zero(0) holds: every map keeps 0
+  std::uint64_t lo = 0;                                  // zero(0) holds: every map keeps 0
   std::uint64_t up = std::bit_cast<std::uint64_t>(inf);  // zero(inf) does not
   while (up - lo > 1) {
     const std::uint64_t mid = lo + (up - lo) / 2;
@@ -160,7 +159,8 @@ namespace {
 // The paper's chain sample by sample with its parts in locals: one instance per combination of
 // parts, so the loop has no test of which parts exist.
 template <bool Head, bool HasSlew, bool Tail, class Slew>
-void run(const OddMap head, Slew& slew_state, const OddMap tail, const double* in, double* out, std::size_t n) noexcept {
+void run(const OddMap head, Slew& slew_state, const OddMap tail, const double* in, double* out,
+         std::size_t n) noexcept {
   Slew slew = slew_state;
   for (std::size_t k = 0; k < n; ++k) {
     double u = in[k];

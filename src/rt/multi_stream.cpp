@@ -15,8 +15,8 @@ namespace {
 // out[c] = lead in[c] + r[c] with r summed as detail::delayed_sum sums (even positions in order,
 // odd positions in order, then even + odd), lane by lane. rows[i]: the history row of tap i.
 [[gnu::always_inline]] inline void shaper_sample(const double* in, double* out, std::size_t ch, double lead,
-                                                 const double* const* rows, const double* g, std::size_t n, double* even,
-                                                 double* odd) noexcept {
+                                                 const double* const* rows, const double* g, std::size_t n,
+                                                 double* even, double* odd) noexcept {
   if (n == 0) {
     for (std::size_t c = 0; c < ch; ++c) out[c] = lead * in[c] + 0.0;
     return;
@@ -42,8 +42,8 @@ namespace {
 // the same pass as the sum.
 POSICAST_MULTI_CLONES
 void shaper_rows(const double* in, double* out, std::size_t ch, std::size_t samples, double* history, std::size_t& head,
-                 std::size_t mask, double lead, const std::size_t* d, const double* g, std::size_t n, const double** rows,
-                 double* even, double* odd) noexcept {
+                 std::size_t mask, double lead, const std::size_t* d, const double* g, std::size_t n,
+                 const double** rows, double* even, double* odd) noexcept {
   std::size_t h = head;
   for (std::size_t k = 0; k < samples; ++k, in += ch, out += ch, h = (h + 1) & mask) {
     double* __restrict now = history + h * ch;  // never in, out or a delayed row (delays are in [1, mask])
@@ -109,15 +109,20 @@ void apply(const ChainStreamMulti::Op& op, double* v, double* y, std::size_t ch,
         for (std::size_t c = 0; c < ch; ++c) v[c] = SignMap{op.pos[c], op.neg[c]}(v[c]);
       return;
     case Kind::slew:  // ChainStream's Slew and General::hold: a NaN sample holds y
-      return w ? held(v, y, ch, rows, [w](std::size_t c) { return w[c]; }, slew_to)
-               : held(v, y, ch, rows, [&op](std::size_t) { return op.width; }, slew_to);
+      return w ? held(
+                     v, y, ch, rows, [w](std::size_t c) { return w[c]; }, slew_to)
+               : held(
+                     v, y, ch, rows, [&op](std::size_t) { return op.width; }, slew_to);
     case Kind::play:
-      return w ? held(v, y, ch, rows, [w](std::size_t c) { return w[c]; }, play_to)
-               : held(v, y, ch, rows, [&op](std::size_t) { return op.width; }, play_to);
+      return w ? held(
+                     v, y, ch, rows, [w](std::size_t c) { return w[c]; }, play_to)
+               : held(
+                     v, y, ch, rows, [&op](std::size_t) { return op.width; }, play_to);
     case Kind::map_slew: {  // odd_map then slew in one pass: per element the operations of the two
       const OddMap map = op.odd;
       const double width = op.width;
-      return held(v, y, ch, rows, [width](std::size_t) { return width; }, slew_to, [map](double x) { return map(x); });
+      return held(
+          v, y, ch, rows, [width](std::size_t) { return width; }, slew_to, [map](double x) { return map(x); });
     }
   }
 }
@@ -139,7 +144,9 @@ bool history_fits(std::size_t max_delay, std::size_t channels) noexcept {
   const std::size_t rows = std::bit_ceil(max_delay + 1);
   return rows <= ShaperStream::max_history_bytes / sizeof(double) / channels;
 }
-bool same_bits(double a, double b) noexcept { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool same_bits(double a, double b) noexcept {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 // The same sums, sample for sample: step() reads only lead, sum_delay and sum_gain.
 bool same_sums(const ShaperStream::Taps& a, const ShaperStream::Taps& b) noexcept {
   return same_bits(a.lead, b.lead) && a.sum_delay == b.sum_delay &&
@@ -158,7 +165,8 @@ Expected<ShaperStreamMulti> ShaperStreamMulti::make(const Shaper& shaper, double
   return ShaperStreamMulti(*std::move(taps), channels);
 }
 
-Expected<ShaperStreamMulti> ShaperStreamMulti::make(std::span<const Shaper> shapers, double dt, GridPlacement placement) {
+Expected<ShaperStreamMulti> ShaperStreamMulti::make(std::span<const Shaper> shapers, double dt,
+                                                    GridPlacement placement) {
   if (shapers.empty()) return {Status::bad_channels, 0.0};
   std::vector<ShaperStream::Taps> own;
   own.reserve(shapers.size());
@@ -291,8 +299,8 @@ Expected<ChainStreamMulti> ChainStreamMulti::make(const Chain& chain, double dt,
 void ChainStreamMulti::fuse_map_slew(std::vector<Op>& ops) {
   std::vector<Op> fused;
   for (std::size_t j = 0; j < ops.size(); ++j) {
-    if (j + 1 < ops.size() && ops[j].kind == Op::Kind::odd_map && ops[j + 1].kind == Op::Kind::slew && ops[j].shared() &&
-        ops[j + 1].shared()) {
+    if (j + 1 < ops.size() && ops[j].kind == Op::Kind::odd_map && ops[j + 1].kind == Op::Kind::slew &&
+        ops[j].shared() && ops[j + 1].shared()) {
       Op op = ops[++j];  // the limiter's width and state
       op.kind = Op::Kind::map_slew;
       op.odd = ops[j - 1].odd;
@@ -305,7 +313,9 @@ void ChainStreamMulti::fuse_map_slew(std::vector<Op>& ops) {
 }
 
 namespace {
-bool same_map(const OddMap& a, const OddMap& b) noexcept { return same_bits(a.z, b.z) && same_bits(a.a, b.a) && same_bits(a.hi, b.hi); }
+bool same_map(const OddMap& a, const OddMap& b) noexcept {
+  return same_bits(a.z, b.z) && same_bits(a.a, b.a) && same_bits(a.hi, b.hi);
+}
 }  // namespace
 
 Expected<ChainStreamMulti> ChainStreamMulti::make(std::span<const Chain> chains, double dt) {

@@ -48,7 +48,9 @@ inline bool lu_solve(double* A, std::size_t stride, double* b, std::size_t n) no
   }
   return true;
 }
-inline bool lu_solve(Matrix& A, Vector& b, std::size_t n) noexcept { return lu_solve(A.data(), kMaxUnknowns, b.data(), n); }
+inline bool lu_solve(Matrix& A, Vector& b, std::size_t n) noexcept {
+  return lu_solve(A.data(), kMaxUnknowns, b.data(), n);
+}
 
 inline double max_abs(const Vector& v, std::size_t n) noexcept {
   double m = 0.0;
@@ -99,8 +101,7 @@ bool newton(System&& system, Vector& x, std::size_t n, double tol, int max_iter,
 // iterations in all.
 template <class System, class Valid>
 bool continuation(System&& system, Valid&& valid, Vector& x, std::size_t n, double target, double max_h,
-                  double min_step, double max_jump, double tol, int max_iter, double max_step,
-                  int budget) noexcept {
+                  double min_step, double max_jump, double tol, int max_iter, double max_step, int budget) noexcept {
   int used = 0;
   auto solve_at = [&](double p, Vector& y) {
     int iterations = 0;

@@ -123,11 +123,17 @@ void PipelineMulti::process(const double* in, double* out, std::size_t samples) 
   }
   const ShaperStream::Taps& t = shaper_.taps_;
   const PlantStream::Recurrence k = plant_ ? plant_->k_ : PlantStream::Recurrence{};
-  const Fused f{t.lead, t.sum_delay.data(), t.sum_gain.data(), map_, width_,
-                drive_.state_.data() + slew_state_ * ch, k,
-                plant_ ? plant_->z1_.data() : nullptr, plant_ ? plant_->z2_.data() : nullptr};
+  const Fused f{t.lead,
+                t.sum_delay.data(),
+                t.sum_gain.data(),
+                map_,
+                width_,
+                drive_.state_.data() + slew_state_ * ch,
+                k,
+                plant_ ? plant_->z1_.data() : nullptr,
+                plant_ ? plant_->z2_.data() : nullptr};
   const std::size_t n = t.sum_delay.size();
-  const Kernel run = n == 2 ? kernel_for<2>(has_slew_, plant_.has_value())
+  const Kernel run = n == 2   ? kernel_for<2>(has_slew_, plant_.has_value())
                      : n == 3 ? kernel_for<3>(has_slew_, plant_.has_value())
                               : kernel_for<4>(has_slew_, plant_.has_value());
   run(in, out, ch, samples, shaper_.history_.data(), shaper_.head_, shaper_.rows_ - 1, f);

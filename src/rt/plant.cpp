@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-
 namespace posicast {
 
 Expected<SecondOrderPlant> SecondOrderPlant::make(const Mode& mode, double b1, double b0) noexcept {
@@ -24,15 +23,13 @@ SecondOrderPlant SecondOrderPlant::oscillator(const Mode& mode) noexcept {
 }
 
 SecondOrderPlant make_plant(PlantKind kind, const Mode& mode) noexcept {
-  return kind == PlantKind::oscillator ? SecondOrderPlant::oscillator(mode)
-                                       : SecondOrderPlant::crane_payload(mode);
+  return kind == PlantKind::oscillator ? SecondOrderPlant::oscillator(mode) : SecondOrderPlant::crane_payload(mode);
 }
 
 // x(tau) = e^{A tau} (x0 - xp(0)) + xp(tau), with xp the exact response to the affine input
 // u0 + m s: xp = [(u0 + m s)/wn^2 - 2 sigma m/wn^4, m/wn^2], and for eigenvalues -sigma +- i wd
 // e^{A tau} = e^{-sigma tau} [cos(wd tau) I + sin(wd tau)/wd (A + sigma I)].
-PlantState SecondOrderPlant::advance(const PlantState& x, double tau, double u0,
-                                     double m) const noexcept {
+PlantState SecondOrderPlant::advance(const PlantState& x, double tau, double u0, double m) const noexcept {
   const double w2 = mode_.wn() * mode_.wn();
   const double sg = mode_.sigma();
   const double wd = mode_.wd();
@@ -43,8 +40,7 @@ PlantState SecondOrderPlant::advance(const PlantState& x, double tau, double u0,
   const double e = std::exp(-sg * tau);
   const double c = e * std::cos(wd * tau);
   const double s = e * std::sin(wd * tau) / wd;
-  return {c * d1 + s * (sg * d1 + d2) + p1 + m * tau / w2,
-          c * d2 + s * (-w2 * d1 - sg * d2) + p2};
+  return {c * d1 + s * (sg * d1 + d2) + p1 + m * tau / w2, c * d2 + s * (-w2 * d1 - sg * d2) + p2};
 }
 
 Residual SecondOrderPlant::residual(const PlantState& x, double u_final) const noexcept {
@@ -72,10 +68,10 @@ using ld = long double;
 // det D = |e^{lambda dt} - 1|^2 = expm1(-sigma dt)^2 + 4 e^{-sigma dt} sin^2(wd dt/2).
 struct Exact {
   ld d[2][2];
-  ld gamma[2];  // Gamma = A^{-1}(Phi - I) B
-  ld det;       // det(Phi - I)
+  ld gamma[2];           // Gamma = A^{-1}(Phi - I) B
+  ld det;                // det(Phi - I)
   ld tr_plus, det_plus;  // tr(Phi + I), det(Phi + I)
-  ld theta;     // wd dt
+  ld theta;              // wd dt
 };
 Exact exact_zoh(const Mode& m, double dt) noexcept {
   const ld w2 = static_cast<ld>(m.wn()) * static_cast<ld>(m.wn());
@@ -127,7 +123,7 @@ Expected<PlantStream::Recurrence> PlantStream::recurrence(const SecondOrderPlant
   // M = Phi - sign I: Phi - I (its eigenvalues near 0 when sampling fast), or Phi + I past a
   // quarter period a sample (near -2 they would be a nearly double root of tr and det).
   const bool plus = std::cos(e.theta) < 0;  // the poles nearer -1 than 1 (wd dt past pi/2, mod 2 pi)
-  const ld shift = plus ? 2 : 0;  // M = D + shift I
+  const ld shift = plus ? 2 : 0;            // M = D + shift I
   const ld m00 = e.d[0][0] + shift, m11 = e.d[1][1] + shift, m01 = e.d[0][1], m10 = e.d[1][0];
   const ld q0 = a * m00 + b * m10, q1 = a * m01 + b * m11;  // c~ M
   // T = [c~; c~ M] is invertible for an underdamped mode (c~ would have to be a real left

@@ -26,10 +26,9 @@ constexpr std::array<TypeName, 11> kTypeNames{{{ShaperType::none, "none"},
                                                {ShaperType::um_zv, "um_zv"},
                                                {ShaperType::si, "si"},
                                                {ShaperType::custom, "custom"}}};
-constexpr std::array<ShaperType, 10> kDesignable{ShaperType::none,          ShaperType::zv,    ShaperType::zvd,
-                                                 ShaperType::zvdd,          ShaperType::mzv,   ShaperType::ei,
-                                                 ShaperType::two_hump_ei,   ShaperType::three_hump_ei,
-                                                 ShaperType::um_zv,         ShaperType::si};
+constexpr std::array<ShaperType, 10> kDesignable{
+    ShaperType::none, ShaperType::zv,          ShaperType::zvd,           ShaperType::zvdd,  ShaperType::mzv,
+    ShaperType::ei,   ShaperType::two_hump_ei, ShaperType::three_hump_ei, ShaperType::um_zv, ShaperType::si};
 }  // namespace
 
 std::string_view shaper_type_name(ShaperType type) noexcept {
@@ -54,8 +53,7 @@ Expected<Shaper> Shaper::make(std::vector<Impulse> impulses, ShaperType type) {
     if (!valid::finite(p.a)) return {Status::bad_impulse, p.a};
     if (!valid::non_negative(p.t)) return {Status::bad_impulse, p.t};
   }
-  std::stable_sort(impulses.begin(), impulses.end(),
-                   [](const Impulse& x, const Impulse& y) { return x.t < y.t; });
+  std::stable_sort(impulses.begin(), impulses.end(), [](const Impulse& x, const Impulse& y) { return x.t < y.t; });
   std::vector<Impulse> merged;
   merged.reserve(impulses.size());
   for (const auto& p : impulses) {
@@ -101,7 +99,7 @@ Expected<Shaper> design_zv(const Mode& mode) {
   // eq. (2) as 1/(1 + e^{-x}): the printed e^x/(1 + e^x) overflows for zeta near 1
   const double a1 = 1.0 / (1.0 + std::exp(-std::numbers::pi * zeta / std::sqrt(1.0 - zeta * zeta)));
   if (1.0 - a1 <= 4.0 * std::numeric_limits<double>::epsilon()) return {Status::zeta_too_close_to_one, zeta};
-  const double t2 = std::numbers::pi / mode.wd();  // eq. (4)
+  const double t2 = std::numbers::pi / mode.wd();                    // eq. (4)
   return Shaper::make({{0.0, a1}, {t2, 1.0 - a1}}, ShaperType::zv);  // eq. (3)
 }
 
@@ -145,8 +143,7 @@ Expected<Shaper> make_convolution(const Shaper& a, const Shaper& b) {
 std::complex<double> residual_vector(const Shaper& shaper, const Mode& mode) noexcept {
   const double tn = shaper.duration();
   std::complex<double> sum{0.0, 0.0};
-  for (const auto& p : shaper.impulses())
-    sum += p.a * std::polar(std::exp(mode.sigma() * (p.t - tn)), mode.wd() * p.t);
+  for (const auto& p : shaper.impulses()) sum += p.a * std::polar(std::exp(mode.sigma() * (p.t - tn)), mode.wd() * p.t);
   return sum / shaper.gain();
 }
 

@@ -26,8 +26,8 @@ using detail::Vector;
 using cplx = std::complex<double>;
 constexpr double kPi = std::numbers::pi;
 constexpr std::size_t S = detail::kMaxUnknowns;
-constexpr double kTol = 1e-12;    // Newton's residual
-constexpr double kCheck = 1e-9;   // every constraint of the result
+constexpr double kTol = 1e-12;   // Newton's residual
+constexpr double kCheck = 1e-9;  // every constraint of the result
 constexpr int kMaxIter = 12;
 constexpr int kBudget = 200;
 constexpr double kMinVtol = 1e-3;  // below, the zeros and humps merge (ZV-D^k) and Newton's reach shrinks

@@ -21,8 +21,8 @@
 #include <numbers>
 #include <vector>
 
-#include "posicast/rt/shaper_families.hpp"
 #include "newton.hpp"
+#include "posicast/rt/shaper_families.hpp"
 #include "simplex.hpp"
 
 namespace posicast {
@@ -70,9 +70,17 @@ double refine_peak(const Band& b, const Train& x, double l, double h) noexcept {
   double fc = vib(b, x, c), fd = vib(b, x, d);
   for (int it = 0; it < 80 && h - l > 1e-14 * (1.0 + std::abs(h)); ++it) {
     if (fc >= fd) {
-      h = d; d = c; fd = fc; c = h - g * (h - l); fc = vib(b, x, c);
+      h = d;
+      d = c;
+      fd = fc;
+      c = h - g * (h - l);
+      fc = vib(b, x, c);
     } else {
-      l = c; c = d; fc = fd; d = l + g * (h - l); fd = vib(b, x, d);
+      l = c;
+      c = d;
+      fc = fd;
+      d = l + g * (h - l);
+      fd = vib(b, x, d);
     }
   }
   return fc >= fd ? c : d;
@@ -137,7 +145,8 @@ struct Cut {
 GridSolution grid_lp(const Band& b, double T, bool certified = false) {
   const double fine = certified ? cert_time_fineness : 1.0;
   const double span = T * b.q * b.hi / pi;  // half periods of the highest frequency
-  const auto M = static_cast<std::size_t>(std::clamp(std::ceil(10.0 * fine * span), 48.0, 10.0 * fine * max_half_periods)) + 1;
+  const auto M =
+      static_cast<std::size_t>(std::clamp(std::ceil(10.0 * fine * span), 48.0, 10.0 * fine * max_half_periods)) + 1;
   const double humps = T * b.q * (b.hi - b.lo) / pi;
   const auto F0 = static_cast<std::size_t>(std::clamp(std::ceil(8.0 * humps) + 16.0, 24.0, 240.0));
   constexpr std::size_t K = 12;
@@ -148,12 +157,15 @@ GridSolution grid_lp(const Band& b, double T, bool certified = false) {
     // Clamped as a double: a tiny vtol makes the count overflow size_t (UB found by fuzz_design);
     // !(x >= lo) also sends a NaN to the lower end.
     const double wanted = std::ceil((b.hi - b.lo) / hmax) + 1.0;
-    F = !(wanted >= static_cast<double>(F0)) ? F0
-        : static_cast<std::size_t>(std::min(wanted, static_cast<double>(cert_max_frequencies)));
+    F = !(wanted >= static_cast<double>(F0))
+            ? F0
+            : static_cast<std::size_t>(std::min(wanted, static_cast<double>(cert_max_frequencies)));
     h = (b.hi - b.lo) / static_cast<double>(F - 1);
   }
   auto grid_time = [&](std::size_t j) { return T * static_cast<double>(j) / static_cast<double>(M - 1); };
-  auto ratio = [&](std::size_t k) { return b.lo + (b.hi - b.lo) * static_cast<double>(k) / static_cast<double>(F - 1); };
+  auto ratio = [&](std::size_t k) {
+    return b.lo + (b.hi - b.lo) * static_cast<double>(k) / static_cast<double>(F - 1);
+  };
   auto direction = [](std::size_t l) { return 2.0 * pi * static_cast<double>(l) / static_cast<double>(K); };
 
   // The initial working set: 2 ratios per oscillation of V plus 8, 4 directions (every third of
@@ -266,7 +278,8 @@ GridSolution grid_lp(const Band& b, double T, bool certified = false) {
       if (!certified) {
         std::size_t best = 0;
         for (std::size_t l = 1; l < K; ++l)
-          if (std::real(z[k] * std::polar(1.0, -direction(l))) > std::real(z[k] * std::polar(1.0, -direction(best)))) best = l;
+          if (std::real(z[k] * std::polar(1.0, -direction(l))) > std::real(z[k] * std::polar(1.0, -direction(best))))
+            best = l;
         theta = direction(best);
       }
       cuts.push_back({ratio(k), theta});
@@ -296,11 +309,14 @@ GridSolution illinois(const Band& b, double target, bool certified, double rel, 
     if (!g.ok) return g;
     const double f = g.v - target;
     if (f <= 0.0) {
-      Tf = T; ff = f; feasible = std::move(g);
+      Tf = T;
+      ff = f;
+      feasible = std::move(g);
       if (side == 1) fi *= 0.5;
       side = 1;
     } else {
-      Ti = T; fi = f;
+      Ti = T;
+      fi = f;
       if (side == -1) ff *= 0.5;
       side = -1;
     }
@@ -392,7 +408,7 @@ Sensitivity sensitivity(const Band& b, const Train& x, double r) {
 // The unknowns of the KKT system, packed: s_1..s_n, a_1..a_n, r of each interior touch, lambdas.
 struct Kkt {
   const Band& b;
-  std::size_t n;                // impulses - 1
+  std::size_t n;  // impulses - 1
   std::vector<Touch> touches;
 
   std::size_t size() const noexcept {
@@ -403,7 +419,8 @@ struct Kkt {
   std::vector<double> pack(const Train& x) const {
     std::vector<double> z(x.s.begin() + 1, x.s.end());
     z.insert(z.end(), x.a.begin() + 1, x.a.end());
-    for (const auto& t : touches) if (!t.edge) z.push_back(t.r);
+    for (const auto& t : touches)
+      if (!t.edge) z.push_back(t.r);
     for (const auto& t : touches) z.push_back(t.lambda);
     return z;
   }
@@ -417,7 +434,8 @@ struct Kkt {
     }
     ts = touches;
     std::size_t k = 2 * n;
-    for (auto& t : ts) if (!t.edge) t.r = z[k++];
+    for (auto& t : ts)
+      if (!t.edge) t.r = z[k++];
     for (auto& t : ts) t.lambda = z[k++];
   }
   // Residual: P_j - 1, P_r at the humps, and e_{s_n} + sum lambda_j grad P_j.
@@ -503,7 +521,9 @@ bool solve_kkt(const Kkt& kkt, std::vector<double>& z, double& budget) {
           std::vector<double> ft = kkt.residual(zt);
           const double Ft = norm2(ft);
           if (Ft < F) {
-            z = zt; f = std::move(ft); F = Ft;
+            z = zt;
+            f = std::move(ft);
+            F = Ft;
             mu = std::max(mu / 10.0, 1e-15);
             improved = true;
             continue;
@@ -564,7 +584,10 @@ bool to_edge(const Band& b, std::vector<Touch>& ts) {
   for (std::size_t j = 0; j < ts.size(); ++j) {
     if (ts[j].edge) continue;
     const double d = std::min(ts[j].r - b.lo, b.hi - ts[j].r);
-    if (d < dist) { dist = d; k = j; }
+    if (d < dist) {
+      dist = d;
+      k = j;
+    }
   }
   if (k == ts.size()) return false;
   const double edge = ts[k].r - b.lo < b.hi - ts[k].r ? b.lo : b.hi;

@@ -4,7 +4,6 @@
 #include <bit>
 #include <cmath>
 
-
 namespace posicast {
 
 namespace {
@@ -70,8 +69,8 @@ namespace {
 // and the odd ones into a scratch chunk, in delayed_sum's order. Cloned for AVX2 so that x86
 // machines that have it use it, chosen at run time.
 template <std::size_t N>
-void fixed_taps(const double* in, double* out, std::size_t k0, std::size_t k1, double lead,
-                const std::size_t* d, const double* g) noexcept {
+void fixed_taps(const double* in, double* out, std::size_t k0, std::size_t k1, double lead, const std::size_t* d,
+                const double* g) noexcept {
   for (std::size_t k = k0; k < k1; ++k) out[k] = lead * in[k] + detail::delayed_sum(in + k, d, g, N);
 }
 
@@ -85,7 +84,7 @@ void fixed_taps(const double* in, double* out, std::size_t k0, std::size_t k1, d
 
 POSICAST_CLONES
 void detail::fir(const double* in, double* out, std::size_t k0, std::size_t k1, double lead, const std::size_t* d,
-         const double* g, std::size_t taps) noexcept {
+                 const double* g, std::size_t taps) noexcept {
   switch (taps) {
     case 0: return fixed_taps<0>(in, out, k0, k1, lead, d, g);
     case 1: return fixed_taps<1>(in, out, k0, k1, lead, d, g);

@@ -21,12 +21,11 @@ struct LpSolution {
   std::vector<double> x;  // the optimal x (size n)
 };
 
-inline LpSolution lp_maximize(const std::vector<double>& A, std::size_t m, std::size_t n,
-                              const std::vector<double>& b, const std::vector<double>& c,
-                              std::size_t max_pivots = 20000) noexcept {
-  constexpr double eps = 1e-11;        // a reduced cost that counts as positive
-  constexpr double pivot_eps = 1e-9;   // the smallest pivot element accepted
-  const std::size_t w = n + 1;  // tableau row: n nonbasic columns, then the right-hand side
+inline LpSolution lp_maximize(const std::vector<double>& A, std::size_t m, std::size_t n, const std::vector<double>& b,
+                              const std::vector<double>& c, std::size_t max_pivots = 20000) noexcept {
+  constexpr double eps = 1e-11;       // a reduced cost that counts as positive
+  constexpr double pivot_eps = 1e-9;  // the smallest pivot element accepted
+  const std::size_t w = n + 1;        // tableau row: n nonbasic columns, then the right-hand side
   std::vector<double> tab((m + 1) * w);
   for (std::size_t i = 0; i < m; ++i) {
     for (std::size_t j = 0; j < n; ++j) tab[i * w + j] = A[i * n + j];
@@ -108,8 +107,8 @@ inline LpSolution lp_maximize(const std::vector<double>& A, std::size_t m, std::
 // t_rj < 0) restores feasibility, then the primal simplex cleans up. Allocates; noexcept.
 class GrowingLp {
  public:
-  explicit GrowingLp(const std::vector<double>& c) : n_(c.size()), w_(c.size() + 1), obj_(c.size() + 1, 0.0),
-                                                     col_var_(c.size()), xrow_(c.size()) {
+  explicit GrowingLp(const std::vector<double>& c)
+      : n_(c.size()), w_(c.size() + 1), obj_(c.size() + 1, 0.0), col_var_(c.size()), xrow_(c.size()) {
     for (std::size_t j = 0; j < n_; ++j) {
       obj_[j] = c[j];
       col_var_[j] = j;
@@ -163,7 +162,10 @@ class GrowingLp {
       std::size_t s = n_;
       double best = eps;
       for (std::size_t j = 0; j < n_; ++j)
-        if (obj_[j] > best) { best = obj_[j]; s = j; }
+        if (obj_[j] > best) {
+          best = obj_[j];
+          s = j;
+        }
       if (s == n_) {
         value_ = -obj_[n_];
         return std::isfinite(value_);

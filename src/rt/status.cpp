@@ -11,7 +11,9 @@ const char* message(Status status) noexcept {
     case Status::zeta_too_close_to_one:
       return "zeta is too close to 1 for a ZV shaper: its second impulse vanishes in double precision";
     case Status::no_impulse: return "a shaper needs at least one impulse";
-    case Status::bad_impulse: return "a shaper impulse needs a finite amplitude and a finite time t >= 0, and the amplitudes a finite sum of magnitudes";
+    case Status::bad_impulse:
+      return "a shaper impulse needs a finite amplitude and a finite time t >= 0, and the amplitudes a finite sum of "
+             "magnitudes";
     case Status::bad_dt: return "dt must be a finite number > 0";
     case Status::history_too_long:
       return "dt is too small for this shaper: its history would exceed 256 MiB (2^24 samples of delay)";
@@ -40,7 +42,8 @@ const char* message(Status status) noexcept {
     case Status::tap_count_mismatch:
       return "the shaper realized on this grid has a different number of delayed taps than this fixed-tap stream";
     case Status::not_a_limiter_chain:
-      return "a limiter chain stream takes dead-zones, inverse dead-zones and saturations around exactly one rate limiter";
+      return "a limiter chain stream takes dead-zones, inverse dead-zones and saturations around exactly one rate "
+             "limiter";
   }
   return "unknown status";
 }

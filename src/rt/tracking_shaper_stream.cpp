@@ -14,8 +14,7 @@ constexpr double kMaxPhase = 240.0;  // rad: with one increment (<= pi), differe
 std::uint64_t phase_units(double rad) noexcept { return static_cast<std::uint64_t>(rad * kPhaseUnits + 0.5); }
 }  // namespace
 
-Expected<TrackingShaperStream> TrackingShaperStream::make(const Shaper& unit, double dt, double wn_min,
-                                                          double wn_max) {
+Expected<TrackingShaperStream> TrackingShaperStream::make(const Shaper& unit, double dt, double wn_min, double wn_max) {
   if (!valid::positive(dt)) return {Status::bad_dt, dt};
   if (!valid::natural_frequency(wn_min)) return {Status::bad_wn, wn_min};
   if (!valid::natural_frequency(wn_max) || wn_max < wn_min) return {Status::bad_wn, wn_max};
@@ -42,8 +41,15 @@ Expected<TrackingShaperStream> TrackingShaperStream::make(ShaperType family, dou
 }
 
 TrackingShaperStream::TrackingShaperStream(Shaper unit, double dt, double wn_min, double wn_max, std::size_t size)
-    : unit_(std::move(unit)), dt_(dt), wn_min_(wn_min), wn_max_(wn_max), gain_(unit_.gain()),
-      scale_(dt * kPhaseUnits), size_(size), u_(size, 0.0), phase_(size, 0) {
+    : unit_(std::move(unit)),
+      dt_(dt),
+      wn_min_(wn_min),
+      wn_max_(wn_max),
+      gain_(unit_.gain()),
+      scale_(dt * kPhaseUnits),
+      size_(size),
+      u_(size, 0.0),
+      phase_(size, 0) {
   for (const Impulse& p : unit_.impulses())
     if (p.t > 0.0) {
       psi_.push_back(phase_units(p.t));

@@ -57,7 +57,8 @@ double hoist_duration(double L1, double L2, double speed, HoistProfile profile) 
 }
 
 VirtualCrane::VirtualCrane(CraneParams params)
-    : p_(validated(params)), mode_(mode_at(p_.cable_length)),
+    : p_(validated(params)),
+      mode_(mode_at(p_.cable_length)),
       rate_(rate_limit_for_K(p_.K, p_.max_speed, mode_.period()).value()) {}
 
 Mode VirtualCrane::mode_at(double L) const {
@@ -79,8 +80,8 @@ CableLength VirtualCrane::cable(double t) const noexcept {
           dL * two_pi * std::sin(two_pi * tau) / (h.duration * h.duration)};
 }
 
-CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::optional<double> d_m,
-                           std::mt19937_64& rng, std::optional<double> trace_dt) const {
+CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::optional<double> d_m, std::mt19937_64& rng,
+                           std::optional<double> trace_dt) const {
   CraneRun out;
   const std::vector<PiecewiseLinear> stage = stages(drive_chain({d_m, d, rate_}), command);
   out.command = d_m ? stage.front() : command;

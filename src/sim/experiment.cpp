@@ -19,8 +19,12 @@ constexpr double z95 = 1.959963984540054;  // two-sided 95% normal quantile
 class Procedure {
  public:
   Procedure(const VirtualCrane& crane, std::uint64_t seed)
-      : crane_(crane), rng_(seed), H_(crane.params().max_speed), mode_(crane.mode()),
-        zv_(zv_shaper(mode_)), rate_(crane.rate_limit()) {
+      : crane_(crane),
+        rng_(seed),
+        H_(crane.params().max_speed),
+        mode_(crane.mode()),
+        zv_(zv_shaper(mode_)),
+        rate_(crane.rate_limit()) {
     // Step (1): an unshaped step of H, no dead-zone. Identify amplitude, frequency and damping.
     const CraneRun run = crane_.run(PiecewiseLinear::step(H_), 0.0, std::nullopt, rng_);
     unit_ = identify_reference(run, run.tf, mode_);
@@ -76,11 +80,13 @@ SinusoidFit identify_reference(const CraneRun& run, double t_ref, const Mode& ex
   const CameraWindow w = residual_window(run);
   const SinusoidFit unit = fit_damped_sinusoid(w.t, w.y, t_ref, expected.wd(), expected.sigma());
   // Every ratio is relative to this move: refuse to go on when it is not a clear measurement.
-  if (!(unit.amplitude > 20.0 * unit.amplitude_sigma) || unit.zeta < 0.0 || std::abs(unit.wd / expected.wd() - 1.0) > 0.1)
-    throw Error(fmt::format("the reference move's swing cannot be measured: amplitude {:.3g} +- {:.2g} m "
-                            "at {:.4g} Hz (zeta {:.3g}), expected ~{:.4g} Hz; raise H or K or lower the "
-                            "camera noise", unit.amplitude, unit.amplitude_sigma, unit.wn / (2 * M_PI),
-                            unit.zeta, expected.freq_hz()));
+  if (!(unit.amplitude > 20.0 * unit.amplitude_sigma) || unit.zeta < 0.0 ||
+      std::abs(unit.wd / expected.wd() - 1.0) > 0.1)
+    throw Error(
+        fmt::format("the reference move's swing cannot be measured: amplitude {:.3g} +- {:.2g} m "
+                    "at {:.4g} Hz (zeta {:.3g}), expected ~{:.4g} Hz; raise H or K or lower the "
+                    "camera noise",
+                    unit.amplitude, unit.amplitude_sigma, unit.wn / (2 * M_PI), unit.zeta, expected.freq_hz()));
   return unit;
 }
 
@@ -105,8 +111,7 @@ CraneExperiment deadzone_experiment(const VirtualCrane& crane, std::uint64_t see
   return ex;
 }
 
-CraneExperiment mitigation_experiment(const VirtualCrane& crane, std::uint64_t seed,
-                                      const MitigationGrid& grid) {
+CraneExperiment mitigation_experiment(const VirtualCrane& crane, std::uint64_t seed, const MitigationGrid& grid) {
   for (double x : grid.d_over_H) require(check::positive(x), "d/H of a mitigation trial");
   for (double e : grid.E)
     if (!std::isfinite(e) || e < -1.0) throw Error("E of a mitigation trial must be finite and >= -1");

@@ -55,8 +55,9 @@ HoistExperiment hoist_experiment(const VirtualCrane& crane, std::uint64_t seed, 
   ex.robust_design_hz = robust.design.freq_hz();
   const Shaper fixed = zv_shaper(m1);
   // Long enough for every shaper's last impulse (the tracking ZV's at most half the longest period).
-  const double t_end = t_move + std::max({fixed.duration(), robust.shaper.duration(), m2.damped_period(),
-                                          m1.damped_period()}) + 2.0 * dt;
+  const double t_end = t_move +
+                       std::max({fixed.duration(), robust.shaper.duration(), m2.damped_period(), m1.damped_period()}) +
+                       2.0 * dt;
 
   std::mt19937_64 rng(seed);
   const auto run = [&](HoistShaping shaping) {

@@ -37,8 +37,8 @@ Table machine_log(const VirtualCrane& crane, std::uint64_t seed, double d_over_H
   return out;
 }
 
-CraneTrace trace_move(const VirtualCrane& crane, std::uint64_t seed, double d_over_H, const std::optional<Shaper>& shaper,
-                      std::optional<double> inverse, double trace_dt) {
+CraneTrace trace_move(const VirtualCrane& crane, std::uint64_t seed, double d_over_H,
+                      const std::optional<Shaper>& shaper, std::optional<double> inverse, double trace_dt) {
   require(check::non_negative(d_over_H), "d/H");
   require(check::positive(trace_dt), "trace step");
   if (inverse) require(check::width(*inverse), "inverse dead-zone d_m");

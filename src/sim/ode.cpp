@@ -16,12 +16,11 @@ constexpr double a21 = 1.0 / 5;
 constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
 constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
 constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
-constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
-                 a65 = -5103.0 / 18656;
+constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176, a65 = -5103.0 / 18656;
 constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784, b6 = 11.0 / 84;
 // Error weights: fifth-order minus embedded fourth-order solution.
-constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
-                 e6 = 22.0 / 525, e7 = -1.0 / 40;
+constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200, e6 = 22.0 / 525,
+                 e7 = -1.0 / 40;
 }  // namespace
 
 DormandPrince::DormandPrince(std::size_t n, OdeOptions options)
@@ -60,8 +59,8 @@ void DormandPrince::integrate(const Rhs& f, double t0, double t1, double* y) {
     f(t + h, y5_.data(), k_[6].data());
     double err = 0.0;
     for (std::size_t i = 0; i < n_; ++i) {
-      const double e = h * (e1 * k_[0][i] + e3 * k_[2][i] + e4 * k_[3][i] + e5 * k_[4][i] +
-                            e6 * k_[5][i] + e7 * k_[6][i]);
+      const double e =
+          h * (e1 * k_[0][i] + e3 * k_[2][i] + e4 * k_[3][i] + e5 * k_[4][i] + e6 * k_[5][i] + e7 * k_[6][i]);
       if (!std::isfinite(y5_[i]) || !std::isfinite(e)) throw Error("ODE: the solution is not finite");
       const double scale = opt_.atol + opt_.rtol * std::max(std::abs(y[i]), std::abs(y5_[i]));
       err = std::max(err, std::abs(e) / scale);  // (std::max would drop a NaN: checked above)

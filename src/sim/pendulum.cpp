@@ -21,8 +21,8 @@ std::array<double, 2> double_pendulum_wn(double g, double l1, const Rigging& r) 
   return {std::sqrt(lo2), std::sqrt(hi2)};
 }
 
-void double_pendulum_rates(double g, double zeta, const Rigging& r, const CableLength& c, double a,
-                           const double* s, double* ds) noexcept {
+void double_pendulum_rates(double g, double zeta, const Rigging& r, const CableLength& c, double a, const double* s,
+                           double* ds) noexcept {
   const double m1 = r.hook_mass, m2 = r.payload_mass, M = m1 + m2;
   const double l1 = c.L, l2 = r.length;
   const double th1 = s[0], w1 = s[1], th2 = s[2], w2 = s[3];

@@ -45,8 +45,13 @@ Shaper overshooting(const Mode& m) {
 }
 
 std::vector<Shaper> shapers(const Mode& m) {
-  return {zv_shaper(m), make_shaper(ShaperType::zvd, m), make_shaper(ShaperType::zvdd, m),
-          make_shaper(ShaperType::mzv, m), Shaper(), overshooting(m), zv_shaper(Mode(1.15 * m.wn(), m.zeta()))};
+  return {zv_shaper(m),
+          make_shaper(ShaperType::zvd, m),
+          make_shaper(ShaperType::zvdd, m),
+          make_shaper(ShaperType::mzv, m),
+          Shaper(),
+          overshooting(m),
+          zv_shaper(Mode(1.15 * m.wn(), m.zeta()))};
 }
 }  // namespace
 

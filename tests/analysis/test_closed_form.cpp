@@ -125,11 +125,12 @@ TEST(ClosedForm, Eq26InverseDeadZoneRelativeError) {
   for (int i = 0; i < kPoints; ++i) {
     const auto [zeta, m, H, d] = draw();
     const double E = test::uniform(-1.0, 1.0);
-    const double dm = d * (1.0 + E);  // eq. (27)
+    const double dm = d * (1.0 + E);                        // eq. (27)
     const Chain drive({InverseDeadZone(dm), DeadZone(d)});  // Fig. 12
     const auto got = measure(exact_output(drive, zv_step(H, m)), m);
     expect_agree(cf::zv_step_inverse_deadzone(H, d, E, zeta), got, H, "eq. (26)");
-    ASSERT_NEAR(cf::zv_step_inverse_deadzone_abs(H, dm - d, zeta), cf::zv_step_inverse_deadzone(H, d, E, zeta), 1e-12 * H);
+    ASSERT_NEAR(cf::zv_step_inverse_deadzone_abs(H, dm - d, zeta), cf::zv_step_inverse_deadzone(H, d, E, zeta),
+                1e-12 * H);
   }
 }
 
@@ -184,7 +185,7 @@ TEST(ClosedForm, RejectsInvalidArguments) {
   EXPECT_THROW(cf::zv_step_deadzone(1.0, -0.1, 0.0), Error);
   EXPECT_THROW(cf::zv_step_deadzone(1.0, 0.1, 1.0), Error);
   EXPECT_THROW(cf::rate_limited_zv_step_deadzone(1.0, 0.1, 0.5), Error);  // K < 1 - 2d/H
-  EXPECT_THROW(cf::rate_limit_ratio(1.0, 0.1, 1.0), Error);  // K = 1: the unit ramp leaves nothing
+  EXPECT_THROW(cf::rate_limit_ratio(1.0, 0.1, 1.0), Error);               // K = 1: the unit ramp leaves nothing
   EXPECT_THROW(cf::zv_step_inverse_deadzone(1.0, 0.1, -1.5, 0.0), Error);
 }
 
@@ -271,12 +272,21 @@ struct Family {
   unsigned order = 0;
 };
 const Family kFamilies[] = {
-    {"none", ShaperType::none},       {"zv", ShaperType::zv},           {"zvd", ShaperType::zvd, 1},
-    {"zvd2", ShaperType::zvd, 2},     {"zvd3", ShaperType::zvd, 3},     {"zvd4", ShaperType::zvd, 4},
-    {"zvdd", ShaperType::zvdd},       {"mzv", ShaperType::mzv},         {"ei", ShaperType::ei},
-    {"2hump_ei", ShaperType::two_hump_ei}, {"3hump_ei", ShaperType::three_hump_ei},
-    {"um_zv", ShaperType::um_zv},     {"si", ShaperType::si},
-    {"custom+", ShaperType::custom},  {"custom+-", ShaperType::custom, 1},
+    {"none", ShaperType::none},
+    {"zv", ShaperType::zv},
+    {"zvd", ShaperType::zvd, 1},
+    {"zvd2", ShaperType::zvd, 2},
+    {"zvd3", ShaperType::zvd, 3},
+    {"zvd4", ShaperType::zvd, 4},
+    {"zvdd", ShaperType::zvdd},
+    {"mzv", ShaperType::mzv},
+    {"ei", ShaperType::ei},
+    {"2hump_ei", ShaperType::two_hump_ei},
+    {"3hump_ei", ShaperType::three_hump_ei},
+    {"um_zv", ShaperType::um_zv},
+    {"si", ShaperType::si},
+    {"custom+", ShaperType::custom},
+    {"custom+-", ShaperType::custom, 1},
 };
 
 // Design mode: the plant's, or off by up to 30% in frequency and 0.1 in zeta.
@@ -380,7 +390,8 @@ TEST(ClosedForm, GeneralizedEq12And28EveryShaperAgreeWithChainAndSimulation) {
       for (const Impulse& p : s->impulses()) positive = positive && p.a > 0.0;
       if (positive) {  // the explicit branch form of the derivation (H > 0 by oddness)
         const double e1 = std::abs(explicit_positive(*s, m, h, -d) - cf::shaped_step_deadzone(*s, m, h, d).R);
-        const double e2 = std::abs(explicit_positive(*s, m, h, dm - d) - cf::shaped_step_inverse_deadzone(*s, m, h, d, dm).R);
+        const double e2 =
+            std::abs(explicit_positive(*s, m, h, dm - d) - cf::shaped_step_inverse_deadzone(*s, m, h, d, dm).R);
         ASSERT_LT(e1, 1e-12 * h) << what;
         ASSERT_LT(e2, 1e-12 * h) << what;
         worst_explicit = std::max({worst_explicit, e1 / h, e2 / h});
@@ -389,8 +400,8 @@ TEST(ClosedForm, GeneralizedEq12And28EveryShaperAgreeWithChainAndSimulation) {
     const bool designs_today = f.type == ShaperType::none || f.type == ShaperType::zv || f.type == ShaperType::zvd ||
                                f.type == ShaperType::zvdd || f.type == ShaperType::mzv || f.type == ShaperType::custom;
     if (designs_today) EXPECT_EQ(ran, kPerFamily) << f.name;
-    std::printf("  %-9s %3d/%d designed; max error/|H|: chain %.1e, simulation %.1e, explicit form %.1e\n", f.name,
-                ran, kPerFamily, worst_chain, worst_sim, worst_explicit);
+    std::printf("  %-9s %3d/%d designed; max error/|H|: chain %.1e, simulation %.1e, explicit form %.1e\n", f.name, ran,
+                kPerFamily, worst_chain, worst_sim, worst_explicit);
   }
 }
 
@@ -409,7 +420,8 @@ TEST(ClosedForm, GeneralizedFormsReproduceThePapersOwn) {
     const RValue one = cf::shaped_step_deadzone(Shaper(), m, H, d);
     ASSERT_NEAR(one.magnitude(), cf::step_deadzone(H, d), 1e-12 * H);
     ASSERT_EQ(one.tf, 0.0);
-    ASSERT_NEAR(cf::shaped_step_inverse_deadzone(Shaper(), m, H, d, dm).magnitude(), std::max(H + dm - d, 0.0), 1e-12 * H);
+    ASSERT_NEAR(cf::shaped_step_inverse_deadzone(Shaper(), m, H, d, dm).magnitude(), std::max(H + dm - d, 0.0),
+                1e-12 * H);
   }
   // The branch structure of eq. (12): d < A1 H leaves d e^{-x}, t_f = t2; d >= H leaves nothing.
   const Mode m(2.0, 0.3);
@@ -516,7 +528,8 @@ TEST(Predict, ZvStepThroughAnAsymmetricDeadZoneIsEq12WithTheSidesWidth) {
     mv.drive.deadzone_negative = test::uniform(0.0, 1.2 * std::abs(H));
     const double side = H > 0 ? *mv.drive.deadzone : *mv.drive.deadzone_negative;
     const double expected = closed_form::zv_step_deadzone(std::abs(H), side, mv.mode.zeta());
-    const double A1 = 1.0 / (1.0 + std::exp(-std::numbers::pi * mv.mode.zeta() / std::sqrt(1.0 - mv.mode.zeta() * mv.mode.zeta())));
+    const double A1 =
+        1.0 / (1.0 + std::exp(-std::numbers::pi * mv.mode.zeta() / std::sqrt(1.0 - mv.mode.zeta() * mv.mode.zeta())));
     ++both_regimes[side < A1 * std::abs(H) ? 0 : side < std::abs(H) ? 1 : 2];
     const Prediction p = predict(mv);
     ASSERT_TRUE(p.closed_form.has_value());

@@ -61,7 +61,7 @@ TEST(PointToPoint, CommandsCoverTheDistance) {
   EXPECT_DOUBLE_EQ(trap.knots()[1].t, 0.8);
   EXPECT_DOUBLE_EQ(trap.knots()[3].t, 0.8 + 4.2 + 0.8);
   EXPECT_NEAR(distance_at(trap, 100.0), 2.0, 1e-15);
-  EXPECT_NEAR(distance_at(trap, 0.4), 0.5 * 0.5 * 0.4 * 0.4, 1e-16);  // a t^2 / 2 on the ramp
+  EXPECT_NEAR(distance_at(trap, 0.4), 0.5 * 0.5 * 0.4 * 0.4, 1e-16);     // a t^2 / 2 on the ramp
   const PiecewiseLinear tri = point_to_point_command({-0.1, 1.0, 0.4});  // too short: sqrt(0.04) = 0.2 peak
   ASSERT_EQ(tri.knots().size(), 3u);
   EXPECT_NEAR(tri.knots()[1].y, -0.2, 1e-16);

@@ -3,19 +3,19 @@
 
 #include <gtest/gtest.h>
 
-#include "posicast/rt/status.hpp"
 #include "posicast/analysis/piecewise_linear.hpp"
+#include "posicast/rt/status.hpp"
 
 using namespace posicast;
 
 TEST(PiecewiseLinear, EvaluatesValuesAndLeftLimits) {
   const PiecewiseLinear x({{1.0, 0.0}, {2.0, 2.0}, {2.0, 5.0}, {4.0, 1.0}});
-  EXPECT_EQ(x(0.5), 0.0);       // 0 before the first knot (eq. 5)
+  EXPECT_EQ(x(0.5), 0.0);  // 0 before the first knot (eq. 5)
   EXPECT_EQ(x(1.5), 1.0);
   EXPECT_EQ(x.left(2.0), 2.0);  // jump at t = 2
   EXPECT_EQ(x(2.0), 5.0);       // right-continuous
   EXPECT_EQ(x(3.0), 3.0);
-  EXPECT_EQ(x(10.0), 1.0);      // holds the last value (eq. 6)
+  EXPECT_EQ(x(10.0), 1.0);  // holds the last value (eq. 6)
   EXPECT_EQ(x.settle_time(), 4.0);
   EXPECT_EQ(x.final_value(), 1.0);
   EXPECT_EQ(PiecewiseLinear::step(2.0, 0.5).left(0.5), 0.0);
@@ -46,8 +46,8 @@ TEST(PiecewiseLinear, ValidatesKnots) {
 }
 
 TEST(PiecewiseLinear, TidyDropsOnlyRedundantKnots) {
-  const auto x = tidy({{0.0, 0.0}, {0.5, 0.0}, {1.0, 0.0}, {1.0, 2.0}, {1.0, 2.0}, {2.0, 2.0},
-                       {3.0, 2.0}, {4.0, 1.0}, {5.0, 1.0}});
+  const auto x = tidy(
+      {{0.0, 0.0}, {0.5, 0.0}, {1.0, 0.0}, {1.0, 2.0}, {1.0, 2.0}, {2.0, 2.0}, {3.0, 2.0}, {4.0, 1.0}, {5.0, 1.0}});
   ASSERT_EQ(x.knots().size(), 3u);
   EXPECT_EQ(x(1.0), 2.0);
   EXPECT_EQ(x(2.5), 2.0);

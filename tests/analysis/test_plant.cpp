@@ -20,8 +20,7 @@ double step_response(const Mode& m, double b1, double b0, double t) {
   const double wd = m.wd();
   // y = b0/w2 (1 - e^{-sg t}(cos + sg/wd sin)) + b1 e^{-sg t} sin(wd t)/wd
   const double e = std::exp(-sg * t);
-  return b0 / w2 * (1.0 - e * (std::cos(wd * t) + sg / wd * std::sin(wd * t))) +
-         b1 * e * std::sin(wd * t) / wd;
+  return b0 / w2 * (1.0 - e * (std::cos(wd * t) + sg / wd * std::sin(wd * t))) + b1 * e * std::sin(wd * t) / wd;
 }
 }  // namespace
 
@@ -54,7 +53,8 @@ TEST(Plant, ResidualOverPUnitIsTheRValueEq8) {
     const RValue r = r_value(x, m);
     for (const auto& g : {SecondOrderPlant::crane_payload(m), SecondOrderPlant::oscillator(m)}) {
       const Residual res = g.residual(simulate(g, x, r.tf), x.final_value());
-      ASSERT_NEAR(res.amplitude / g.p_unit(), r.magnitude(), 1e-12 * (1.0 + std::abs(x.final_value()))) << i;  // measured 8.4e-15
+      ASSERT_NEAR(res.amplitude / g.p_unit(), r.magnitude(), 1e-12 * (1.0 + std::abs(x.final_value())))
+          << i;  // measured 8.4e-15
     }
   }
 }
@@ -118,11 +118,13 @@ TEST(Plant, StreamIsTheTextbookDiscretizationForAnyNumeratorAndStep) {
       x1 = n1;
     }
     ASSERT_LE(worst, 1e-11 * static_cast<double>(peak)) << "plant " << i << ", wn dt = " << m.wn() * dt;
-    ASSERT_LE(worst_exact, 1e-10 * static_cast<double>(peak)) << "plant " << i << ", wn dt = " << m.wn() * dt;  // measured 6.5e-12
+    ASSERT_LE(worst_exact, 1e-10 * static_cast<double>(peak))
+        << "plant " << i << ", wn dt = " << m.wn() * dt;  // measured 6.5e-12
     // state(): x recovered from z, measured as the check in fuzz_streams does (x1 wn^2, x2 wn)
     const PlantState x = s.state();
     const double w = m.wn(), kappa = 1.0 / std::abs(std::sin(m.wd() * dt)) + std::exp(m.sigma() * dt);
-    const double err = std::max(std::abs(x.x1 - static_cast<double>(x1)) * w * w, std::abs(x.x2 - static_cast<double>(x2)) * w);
+    const double err =
+        std::max(std::abs(x.x1 - static_cast<double>(x1)) * w * w, std::abs(x.x2 - static_cast<double>(x2)) * w);
     const double size = std::max(std::abs(static_cast<double>(x1)) * w * w, std::abs(static_cast<double>(x2)) * w);
     ASSERT_LE(err, 1e-11 * kappa * size) << "plant " << i << ", wn dt = " << w * dt;
   }

@@ -1,10 +1,10 @@
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <complex>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
-#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -197,7 +197,8 @@ std::complex<double> long_double_r_value(const std::vector<double>& u, double dt
     if (du == 0) continue;
     const ld t = static_cast<ld>(k) * dt;
     const ld mag = std::exp(static_cast<ld>(m.sigma()) * (t - tf));
-    sum += du * std::complex<ld>(mag * std::cos(static_cast<ld>(m.wd()) * t), mag * std::sin(static_cast<ld>(m.wd()) * t));
+    sum +=
+        du * std::complex<ld>(mag * std::cos(static_cast<ld>(m.wd()) * t), mag * std::sin(static_cast<ld>(m.wd()) * t));
   }
   return {static_cast<double>(sum.real()), static_cast<double>(sum.imag())};
 }
@@ -208,7 +209,8 @@ TEST(RValue, UniformSamplesMatchALongDoubleSumOverHundredsOfBlocks) {
   // ones every 64 blocks; the result stays within 1e-12 of the sum done in long double.
   for (const Mode& m : {Mode(2.0 * 3.141592653589793 * 0.5, 0.0), Mode(3.0, 0.002), Mode(0.7, 0.05)}) {
     const double dt = 1e-3;
-    const auto u = sparse_levels(400 * 1024 + 77, 12345, [](std::size_t k) { return (k / 1024) % 50 == 7; });  // a few dense blocks
+    const auto u = sparse_levels(400 * 1024 + 77, 12345,
+                                 [](std::size_t k) { return (k / 1024) % 50 == 7; });  // a few dense blocks
     const std::complex<double> want = long_double_r_value(u, dt, m);
     const RValue fast = r_value_uniform(0.0, dt, u, Interp::hold, m);
     EXPECT_LE(std::abs(fast.R - want), 1e-12 * std::abs(want)) << m.wn() << " " << m.zeta();
@@ -225,7 +227,8 @@ TEST(RValue, UniformSamplesStayExactOver1e7SamplesOfSparseChanges) {
     const auto u = sparse_levels(10'000'000, 987654321, [](std::size_t) { return false; });
     const std::complex<double> want = long_double_r_value(u, dt, m);
     const RValue fast = r_value_uniform(0.0, dt, u, Interp::hold, m);
-    EXPECT_LE(std::abs(fast.R - want), 2e-13 * std::abs(want)) << m.wn() << ": " << std::abs(fast.R - want) / std::abs(want);
+    EXPECT_LE(std::abs(fast.R - want), 2e-13 * std::abs(want))
+        << m.wn() << ": " << std::abs(fast.R - want) / std::abs(want);
   }
 }
 
@@ -258,7 +261,7 @@ TEST(RValue, AFiniteCommandWithoutAFiniteRIsRefused) {
   const Mode m(2.0, 0.0);
   const double big = 1e308;
   const std::vector<double> t = {0.0, 1.0};
-  const std::vector<double> wide = {-big, big};   // a change of 2e308
+  const std::vector<double> wide = {-big, big};     // a change of 2e308
   const std::vector<double> late_t = {0.0, 1e308};  // wd t = 2e308 at the second sample
   const std::vector<double> step = {0.0, 1.0};
   const auto refused = [](auto&& f) {

@@ -46,7 +46,8 @@ TEST(RangeDesign, TheOptimumBeatsEveryDesignFrequencyOfABruteForceGrid) {
       const double w = lo * std::pow(hi / lo, i / 400.0);
       const Shaper s = make_shaper(c.type, Mode(w, zeta), {0, 0.05, 0.0, 0.0});
       double worst = 0.0;
-      for (int k = 0; k <= 2000; ++k) worst = std::max(worst, residual_vibration(s, Mode(lo + (hi - lo) * k / 2000.0, zeta)));
+      for (int k = 0; k <= 2000; ++k)
+        worst = std::max(worst, residual_vibration(s, Mode(lo + (hi - lo) * k / 2000.0, zeta)));
       best = std::min(best, worst);
     }
     EXPECT_LE(c.worst, best + 1e-4) << shaper_type_name(c.type);
@@ -54,7 +55,8 @@ TEST(RangeDesign, TheOptimumBeatsEveryDesignFrequencyOfABruteForceGrid) {
     // O(10) here, so the grid misses a peak by at most ~10 (3e-5)^2 / 8: nothing at 1e-7)
     const Shaper chosen = make_shaper(c.type, c.design, {0, 0.05, 0.0, 0.0});
     double fine = 0.0;
-    for (int k = 0; k <= 20000; ++k) fine = std::max(fine, residual_vibration(chosen, Mode(lo + (hi - lo) * k / 20000.0, zeta)));
+    for (int k = 0; k <= 20000; ++k)
+      fine = std::max(fine, residual_vibration(chosen, Mode(lo + (hi - lo) * k / 20000.0, zeta)));
     EXPECT_NEAR(c.worst, fine, 1e-7) << shaper_type_name(c.type);
     // The reported worst is V at the reported frequency, of the reported shaper.
     EXPECT_NEAR(residual_vibration(c.shaper, Mode(c.worst_wn, zeta)), c.worst, 1e-12) << shaper_type_name(c.type);
@@ -88,7 +90,8 @@ TEST(RangeDesign, TheExactInverseLeavesOnlyTheShapersOwnWorstCase) {
   const Shaper zv = zv_shaper(Mode(2.1));
   const RangeDeadzone w = worst_over_range(zv, lo, hi, 0.0, 1.0, 0.2);
   double worst_v = 0.0;
-  for (int k = 0; k <= 20000; ++k) worst_v = std::max(worst_v, residual_vibration(zv, Mode(lo + (hi - lo) * k / 20000.0)));
+  for (int k = 0; k <= 20000; ++k)
+    worst_v = std::max(worst_v, residual_vibration(zv, Mode(lo + (hi - lo) * k / 20000.0)));
   EXPECT_NEAR(w.worst_mitigated, worst_v, 1e-9);
   EXPECT_GT(w.worst_unmitigated, 0.2);
   EXPECT_NEAR(worst_over_range(zv, 2.1 - 1e-9, 2.1 + 1e-9, 0.0, 1.0, 0.2).worst_unmitigated, 0.2, 1e-8);

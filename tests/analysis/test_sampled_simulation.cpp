@@ -21,7 +21,8 @@ TEST(SampledSimulation, RowsAreTheShaperChainAndPlantStreams) {
   const SecondOrderPlant g = SecondOrderPlant::crane_payload(m);
   const double dt = 2e-3;
   SampledSimulation sim = SampledSimulation::make(zv_shaper(m), drive, g, m, dt).value();
-  EXPECT_EQ(sim.columns(), (std::vector<std::string>{"t", "command", "shaped", "inverse_deadzone", "deadzone", "rate_limit", "plant"}));
+  EXPECT_EQ(sim.columns(), (std::vector<std::string>{"t", "command", "shaped", "inverse_deadzone", "deadzone",
+                                                     "rate_limit", "plant"}));
   ShaperStream s(zv_shaper(m), dt);
   ChainStream c(drive_chain(drive), dt);
   PlantStream p(g, dt);
@@ -34,7 +35,8 @@ TEST(SampledSimulation, RowsAreTheShaperChainAndPlantStreams) {
     const double y = p.step(driven);
     ASSERT_EQ(row[1], u);
     ASSERT_EQ(std::bit_cast<std::uint64_t>(row[2]), std::bit_cast<std::uint64_t>(shaped)) << k;
-    for (int i = 0; i < 3; ++i) ASSERT_EQ(std::bit_cast<std::uint64_t>(row[3 + i]), std::bit_cast<std::uint64_t>(stages[i])) << k;
+    for (int i = 0; i < 3; ++i)
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(row[3 + i]), std::bit_cast<std::uint64_t>(stages[i])) << k;
     ASSERT_EQ(std::bit_cast<std::uint64_t>(row[6]), std::bit_cast<std::uint64_t>(y)) << k;
   }
 }
@@ -87,10 +89,10 @@ TEST(SampledSimulation, MakeRefusesWhatTheStreamsRefuseAndTheConstructorSaysTheS
 }
 
 TEST(SampledSimulation, SamplesForRoundsUpButNotAnExactMultiple) {
-  EXPECT_EQ(SampledSimulation::samples_for(1.0, 0.1), 10.0);   // 1.0 / 0.1 = 10.000000000000002 before the hair
+  EXPECT_EQ(SampledSimulation::samples_for(1.0, 0.1), 10.0);  // 1.0 / 0.1 = 10.000000000000002 before the hair
   EXPECT_EQ(SampledSimulation::samples_for(1.05, 0.1), 11.0);
   EXPECT_EQ(SampledSimulation::samples_for(0.0, 0.1), 0.0);
-  EXPECT_EQ(SampledSimulation::samples_for(0.3, 0.1), 3.0);    // 2.9999999999999996
+  EXPECT_EQ(SampledSimulation::samples_for(0.3, 0.1), 3.0);  // 2.9999999999999996
 }
 
 }  // namespace

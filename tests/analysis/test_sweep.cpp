@@ -5,12 +5,12 @@
 
 #include <gtest/gtest.h>
 
-#include "posicast/rt/actuator.hpp"
-#include "posicast/rt/shaper.hpp"
-#include "posicast/rt/status.hpp"
 #include "posicast/analysis/exact_chain.hpp"
 #include "posicast/analysis/r_value.hpp"
 #include "posicast/analysis/sweep.hpp"
+#include "posicast/rt/actuator.hpp"
+#include "posicast/rt/shaper.hpp"
+#include "posicast/rt/status.hpp"
 #include "support.hpp"
 
 using namespace posicast;
@@ -36,7 +36,8 @@ TEST(Sweep, FiguresHaveThePapersCurves) {
   const Table f4 = sweep(Figure::fig4);
   double peak = 0.0;  // Fig. 4: the worst case is d = H/2 without damping, |R| = H/2
   for (const auto& r : f4.rows)
-    if (std::get<std::string>(r[0]) == "zv" && std::get<double>(r[1]) == 0.0) peak = std::max(peak, std::get<double>(r[3]));
+    if (std::get<std::string>(r[0]) == "zv" && std::get<double>(r[1]) == 0.0)
+      peak = std::max(peak, std::get<double>(r[3]));
   EXPECT_DOUBLE_EQ(peak, 0.5);
   const Table f9b = sweep(Figure::fig9b);
   int inf_rows = 0;
@@ -72,7 +73,8 @@ TEST(Sweep, EveryFamilyThroughADeadZoneTwoWays) {
       const Mode plant(with_ratio ? std::get<double>(r[1]) : 1.0);
       const double d = f == Figure::families_sensitivity ? 0.0 : std::get<double>(r[with_ratio ? 2 : 1]);
       const Shaper s = make_shaper(fam.type, Mode(1.0), fam.design);
-      const PiecewiseLinear y = exact_output(drive_chain({std::nullopt, d, std::nullopt}), shape(PiecewiseLinear::step(1.0), s));
+      const PiecewiseLinear y =
+          exact_output(drive_chain({std::nullopt, d, std::nullopt}), shape(PiecewiseLinear::step(1.0), s));
       ASSERT_NEAR(closed, test::simulated_residual(y, r_value(y, plant).tf, plant), 1e-12)
           << figure_name(f) << " " << fam.name << " d = " << d;
     }
@@ -85,7 +87,8 @@ TEST(Sweep, EveryFamilyThroughADeadZoneTwoWays) {
   }
   EXPECT_EQ(families, 11u);
   for (const auto& r : sweep(Figure::families_deadzone, 13).rows)
-    if (std::get<std::string>(r[0]) == "zv" && std::get<double>(r[1]) == 0.5) EXPECT_NEAR(std::get<double>(r[3]), 0.5, 1e-15);
+    if (std::get<std::string>(r[0]) == "zv" && std::get<double>(r[1]) == 0.5)
+      EXPECT_NEAR(std::get<double>(r[3]), 0.5, 1e-15);
   EXPECT_EQ(demo_families().size(), 9u);
 }
 

@@ -110,8 +110,8 @@ void expect_same_bits(const std::vector<double>& got, const std::vector<double>&
 }
 
 TEST(Design, EveryFamilyMatchesDesignShaperBitForBit) {
-  const std::vector<posicast_design_params> params{posicast_default_design_params(), {3, 0.1, 0.8, 1.25},
-                                                   {0, 0.02, 0.9, 1.1}};
+  const std::vector<posicast_design_params> params{
+      posicast_default_design_params(), {3, 0.1, 0.8, 1.25}, {0, 0.02, 0.9, 1.1}};
   std::set<ShaperType> designed;
   int refused = 0;
   for (ShaperType type : designable_shaper_types())
@@ -132,7 +132,7 @@ TEST(Design, EveryFamilyMatchesDesignShaperBitForBit) {
           designed.insert(type);
         }
   EXPECT_EQ(designed.size(), designable_shaper_types().size());  // every family, not only refusals
-  EXPECT_GT(refused, 0);  // si without a band, ei at zeta 0.5, ...
+  EXPECT_GT(refused, 0);                                         // si without a band, ei at zeta 0.5, ...
 }
 
 TEST(Design, NullParamsAreTheDefaultsAndHzIsModeMakeHz) {
@@ -142,7 +142,8 @@ TEST(Design, NullParamsAreTheDefaultsAndHzIsModeMakeHz) {
   EXPECT_EQ(d.vtol, cpp.vtol);
   EXPECT_EQ(d.band_low, cpp.band_low);
   EXPECT_EQ(d.band_high, cpp.band_high);
-  expect_same_impulses(c_design(POSICAST_SHAPER_EI, 2.0, 0.05, nullptr), *design_shaper(ShaperType::ei, *Mode::make(2.0, 0.05)));
+  expect_same_impulses(c_design(POSICAST_SHAPER_EI, 2.0, 0.05, nullptr),
+                       *design_shaper(ShaperType::ei, *Mode::make(2.0, 0.05)));
 
   double t[8], a[8];
   std::size_t n = 0;
@@ -329,7 +330,12 @@ TEST(ChainStream, StepAndProcessMatchTheCppStreamBitForBit) {
       {},
       {.inverse = 0.30, .deadzone = 0.25},
       {.inverse = 0.2, .deadzone = 0.25, .rate_limit = 3.0, .saturation = 1.5},
-      {.inverse = 0.1, .deadzone = 0.3, .rate_limit = 5.0, .saturation = 1.2, .deadzone_negative = 0.1, .backlash = 0.05},
+      {.inverse = 0.1,
+       .deadzone = 0.3,
+       .rate_limit = 5.0,
+       .saturation = 1.2,
+       .deadzone_negative = 0.1,
+       .backlash = 0.05},
       {.deadzone = 0.2, .backlash = 0.3},
   };
   for (std::size_t i = 0; i < drives.size(); ++i) {
@@ -508,7 +514,8 @@ TEST(MultiStreams, EachChannelMatchesItsCppStreamBitForBit) {
   constexpr std::size_t ch = 6, samples = 3000;
   std::vector<Shaper> shapers;
   for (std::size_t c = 0; c < ch; ++c)
-    shapers.push_back(*design_shaper(c % 2 ? ShaperType::zvd : ShaperType::zv, *Mode::make_hz(1.0 + 0.4 * c, 0.01 * c)));
+    shapers.push_back(
+        *design_shaper(c % 2 ? ShaperType::zvd : ShaperType::zv, *Mode::make_hz(1.0 + 0.4 * c, 0.01 * c)));
   std::vector<std::vector<double>> t(ch), a(ch);
   std::vector<const double*> tp, ap;
   std::vector<std::size_t> counts;
@@ -528,7 +535,8 @@ TEST(MultiStreams, EachChannelMatchesItsCppStreamBitForBit) {
     SCOPED_TRACE(std::to_string(used) + " channels");
     posicast_shaper_stream_multi* s = nullptr;
     posicast_chain_stream_multi* c = nullptr;
-    ASSERT_EQ(posicast_shaper_stream_multi_create(tp.data(), ap.data(), counts.data(), used, 1e-3, POSICAST_PLACEMENT_SPLIT, &s),
+    ASSERT_EQ(posicast_shaper_stream_multi_create(tp.data(), ap.data(), counts.data(), used, 1e-3,
+                                                  POSICAST_PLACEMENT_SPLIT, &s),
               POSICAST_OK);
     ASSERT_EQ(posicast_chain_stream_multi_create(cd.data(), used, 1e-3, &c), POSICAST_OK);
     std::size_t n = 0;
@@ -537,7 +545,8 @@ TEST(MultiStreams, EachChannelMatchesItsCppStreamBitForBit) {
     EXPECT_EQ(posicast_chain_stream_multi_channels(c, &n), POSICAST_OK);
     EXPECT_EQ(n, used);
     std::vector<double> x(samples * used);
-    for (std::size_t k = 0; k < x.size(); ++k) x[k] = std::sin(0.013 * static_cast<double>(k / used)) * (1.0 + 0.1 * static_cast<double>(k % used));
+    for (std::size_t k = 0; k < x.size(); ++k)
+      x[k] = std::sin(0.013 * static_cast<double>(k / used)) * (1.0 + 0.1 * static_cast<double>(k % used));
     std::vector<double> by_step(x.size()), by_process = x;
     for (std::size_t k = 0; k < samples; ++k) {
       ASSERT_EQ(posicast_shaper_stream_multi_step(s, &x[k * used], &by_step[k * used]), POSICAST_OK);
@@ -603,13 +612,19 @@ TEST(MultiStreams, RefusalsAndNoAllocationPerSample) {
   const posicast_drive bad_drives[] = {posicast_no_drive(), bad};
   posicast_shaper_stream_multi* s = nullptr;
   posicast_chain_stream_multi* c = nullptr;
-  EXPECT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 0, 1e-3, POSICAST_PLACEMENT_SPLIT, &s), POSICAST_BAD_CHANNELS);
-  EXPECT_EQ(posicast_shaper_stream_multi_create(none, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &s), POSICAST_NULL_ARGUMENT);
-  EXPECT_EQ(posicast_shaper_stream_multi_create(tp, ap, zero, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &s), POSICAST_BAD_SIZE);
+  EXPECT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 0, 1e-3, POSICAST_PLACEMENT_SPLIT, &s),
+            POSICAST_BAD_CHANNELS);
+  EXPECT_EQ(posicast_shaper_stream_multi_create(none, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &s),
+            POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_shaper_stream_multi_create(tp, ap, zero, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &s),
+            POSICAST_BAD_SIZE);
   EXPECT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 2, 0.0, POSICAST_PLACEMENT_SPLIT, &s), POSICAST_BAD_DT);
-  EXPECT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 2, 1e-3, static_cast<posicast_placement>(7), &s), POSICAST_BAD_ENUM);
-  EXPECT_EQ(posicast_shaper_stream_multi_create(nullptr, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &s), POSICAST_NULL_ARGUMENT);
-  EXPECT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, nullptr), POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 2, 1e-3, static_cast<posicast_placement>(7), &s),
+            POSICAST_BAD_ENUM);
+  EXPECT_EQ(posicast_shaper_stream_multi_create(nullptr, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &s),
+            POSICAST_NULL_ARGUMENT);
+  EXPECT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, nullptr),
+            POSICAST_NULL_ARGUMENT);
   EXPECT_EQ(posicast_chain_stream_multi_create(drives, 0, 1e-3, &c), POSICAST_BAD_CHANNELS);
   EXPECT_EQ(posicast_chain_stream_multi_create(nullptr, 2, 1e-3, &c), POSICAST_NULL_ARGUMENT);
   EXPECT_EQ(posicast_chain_stream_multi_create(bad_drives, 2, 1e-3, &c), POSICAST_BAD_DEADZONE_WIDTH);
@@ -618,11 +633,12 @@ TEST(MultiStreams, RefusalsAndNoAllocationPerSample) {
   EXPECT_EQ(c, nullptr);
   ASSERT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &s), POSICAST_OK);
   ASSERT_EQ(posicast_chain_stream_multi_create(drives, 2, 1e-3, &c), POSICAST_OK);
-  expect_multi_calls_refuse_nulls_and_never_allocate(s, posicast_shaper_stream_multi_step,
-                                                     posicast_shaper_stream_multi_process,
-                                                     posicast_shaper_stream_multi_reset, posicast_shaper_stream_multi_channels);
-  expect_multi_calls_refuse_nulls_and_never_allocate(c, posicast_chain_stream_multi_step, posicast_chain_stream_multi_process,
-                                                     posicast_chain_stream_multi_reset, posicast_chain_stream_multi_channels);
+  expect_multi_calls_refuse_nulls_and_never_allocate(
+      s, posicast_shaper_stream_multi_step, posicast_shaper_stream_multi_process, posicast_shaper_stream_multi_reset,
+      posicast_shaper_stream_multi_channels);
+  expect_multi_calls_refuse_nulls_and_never_allocate(
+      c, posicast_chain_stream_multi_step, posicast_chain_stream_multi_process, posicast_chain_stream_multi_reset,
+      posicast_chain_stream_multi_channels);
   posicast_shaper_stream_multi_destroy(s);
   posicast_chain_stream_multi_destroy(c);
   posicast_shaper_stream_multi_destroy(nullptr);
@@ -648,12 +664,14 @@ TEST(PipelineMulti, EachChannelIsTheThreeCppStreamsBitForBit) {
     for (const Drive& d : drives) cd.push_back(c_drive(d));
     const std::vector<const double*> tp(ch, t.data()), ap(ch, a.data());
     const std::vector<std::size_t> counts(ch, t.size());
-    for (const posicast_plant_kind kind : {POSICAST_PLANT_NONE, POSICAST_PLANT_CRANE_PAYLOAD, POSICAST_PLANT_OSCILLATOR}) {
+    for (const posicast_plant_kind kind :
+         {POSICAST_PLANT_NONE, POSICAST_PLANT_CRANE_PAYLOAD, POSICAST_PLANT_OSCILLATOR}) {
       SCOPED_TRACE(std::to_string(ch) + " channels, plant " + std::to_string(static_cast<int>(kind)));
       posicast_shaper_stream_multi* s = nullptr;
       posicast_chain_stream_multi* c = nullptr;
       posicast_pipeline_multi* p = nullptr;
-      ASSERT_EQ(posicast_shaper_stream_multi_create(tp.data(), ap.data(), counts.data(), ch, 1e-3, POSICAST_PLACEMENT_SPLIT, &s),
+      ASSERT_EQ(posicast_shaper_stream_multi_create(tp.data(), ap.data(), counts.data(), ch, 1e-3,
+                                                    POSICAST_PLACEMENT_SPLIT, &s),
                 POSICAST_OK);
       ASSERT_EQ(posicast_chain_stream_multi_create(cd.data(), ch, 1e-3, &c), POSICAST_OK);
       ASSERT_EQ(posicast_pipeline_multi_create(s, c, kind, m.wn(), m.zeta(), &p), POSICAST_OK);
@@ -665,16 +683,19 @@ TEST(PipelineMulti, EachChannelIsTheThreeCppStreamsBitForBit) {
       constexpr std::size_t samples = 2500;
       std::vector<double> x(samples * ch);
       for (std::size_t k = 0; k < x.size(); ++k)
-        x[k] = std::floor(std::sin(0.004 * static_cast<double>(k / ch)) * 4.0) / 4.0 * (1.0 + 0.05 * static_cast<double>(k % ch));
+        x[k] = std::floor(std::sin(0.004 * static_cast<double>(k / ch)) * 4.0) / 4.0 *
+               (1.0 + 0.05 * static_cast<double>(k % ch));
       std::vector<double> by_step(x.size()), by_process = x;
       for (std::size_t k = 0; k < samples; ++k)
         ASSERT_EQ(posicast_pipeline_multi_step(p, &x[k * ch], &by_step[k * ch]), POSICAST_OK);
       ASSERT_EQ(posicast_pipeline_multi_reset(p), POSICAST_OK);
-      ASSERT_EQ(posicast_pipeline_multi_process(p, by_process.data(), by_process.data(), samples), POSICAST_OK);  // in place
+      ASSERT_EQ(posicast_pipeline_multi_process(p, by_process.data(), by_process.data(), samples),
+                POSICAST_OK);  // in place
       for (std::size_t j = 0; j < ch; j += ch == 64 ? 9 : 1) {
         ShaperStream one = *ShaperStream::make(zv, 1e-3);
         ChainStream drive = *ChainStream::make(*make_drive_chain(drives[j]), 1e-3);
-        const SecondOrderPlant g = make_plant(kind == POSICAST_PLANT_OSCILLATOR ? PlantKind::oscillator : PlantKind::crane_payload, m);
+        const SecondOrderPlant g =
+            make_plant(kind == POSICAST_PLANT_OSCILLATOR ? PlantKind::oscillator : PlantKind::crane_payload, m);
         PlantStream plant = *PlantStream::make(g, 1e-3);
         std::vector<double> want(samples), got_step(samples), got_process(samples);
         for (std::size_t k = 0; k < samples; ++k) {
@@ -709,11 +730,13 @@ TEST(PipelineMulti, RefusalsAndNoAllocationPerSample) {
   EXPECT_EQ(posicast_pipeline_multi_create(s2, c2, POSICAST_PLANT_NONE, 1.0, 0.0, nullptr), POSICAST_NULL_ARGUMENT);
   EXPECT_EQ(posicast_pipeline_multi_create(s3, c2, POSICAST_PLANT_NONE, 1.0, 0.0, &p), POSICAST_BAD_CHANNELS);
   EXPECT_EQ(posicast_pipeline_multi_create(s2, c2_slow, POSICAST_PLANT_NONE, 1.0, 0.0, &p), POSICAST_BAD_DT);
-  EXPECT_EQ(posicast_pipeline_multi_create(s2, c2, static_cast<posicast_plant_kind>(3), 1.0, 0.0, &p), POSICAST_BAD_ENUM);
+  EXPECT_EQ(posicast_pipeline_multi_create(s2, c2, static_cast<posicast_plant_kind>(3), 1.0, 0.0, &p),
+            POSICAST_BAD_ENUM);
   EXPECT_EQ(posicast_pipeline_multi_create(s2, c2, POSICAST_PLANT_CRANE_PAYLOAD, -1.0, 0.0, &p), POSICAST_BAD_WN);
   EXPECT_EQ(posicast_pipeline_multi_create(s2, c2, POSICAST_PLANT_OSCILLATOR, 1.0, 1.5, &p), POSICAST_BAD_ZETA);
   EXPECT_EQ(p, nullptr);
-  EXPECT_EQ(posicast_pipeline_multi_create(s2, c2, POSICAST_PLANT_NONE, std::nan(""), 7.0, &p), POSICAST_OK);  // ignored
+  EXPECT_EQ(posicast_pipeline_multi_create(s2, c2, POSICAST_PLANT_NONE, std::nan(""), 7.0, &p),
+            POSICAST_OK);  // ignored
   posicast_pipeline_multi_destroy(p);
   ASSERT_EQ(posicast_pipeline_multi_create(s2, c2, POSICAST_PLANT_CRANE_PAYLOAD, 3.0, 0.1, &p), POSICAST_OK);
   expect_multi_calls_refuse_nulls_and_never_allocate(p, posicast_pipeline_multi_step, posicast_pipeline_multi_process,

@@ -20,12 +20,14 @@
 
 namespace cli_test {
 
-
 namespace fs = std::filesystem;
 using nlohmann::json;
 constexpr double pi = std::numbers::pi;
 
-struct Result { int code = -1; std::string out, err; };
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
 
 inline std::string quote(const std::string& s) {
   std::string q = "'";
@@ -97,7 +99,6 @@ inline std::string num(double x) {  // 17 significant digits: round-trips exactl
   std::snprintf(buf, sizeof buf, "%.17g", x);
   return buf;
 }
-
 
 class Cli : public ::testing::Test {
  protected:

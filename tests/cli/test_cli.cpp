@@ -25,7 +25,9 @@ namespace {
 
 using namespace cli_test;
 
-struct Zv { double a1, a2, t2; };
+struct Zv {
+  double a1, a2, t2;
+};
 Zv zv(double wn, double zeta) {  // eqs. (1)-(4)
   const double e = std::exp(pi * zeta / std::sqrt(1.0 - zeta * zeta));
   const double a1 = e / (1.0 + e);
@@ -36,7 +38,10 @@ void expect_rel(double actual, double expected, double rel, const std::string& w
   EXPECT_NEAR(actual, expected, rel * std::abs(expected)) << what;
 }
 
-struct Table { std::string header; std::vector<std::vector<double>> rows; };
+struct Table {
+  std::string header;
+  std::vector<std::vector<double>> rows;
+};
 Table read_table(const fs::path& p) {
   std::ifstream f(p);
   Table t;
@@ -50,15 +55,15 @@ Table read_table(const fs::path& p) {
   return t;
 }
 
-
 TEST_F(Cli, ShaperZvMatchesFormulas) {
   struct Case {
     std::string flag;
     double value, zeta, wn;
   };
-  for (const Case& c : {Case{"--wn", 3.0, 0.0, 3.0}, Case{"--wn", 3.0, 0.1, 3.0},
-                        Case{"--wn", 0.7, 0.6, 0.7}, Case{"--freq", 2.0, 0.05, 4.0 * pi}}) {
-    const std::vector<std::string> args{"shaper", "--type", "zv", c.flag, num(c.value), "--zeta", num(c.zeta), "--json"};
+  for (const Case& c : {Case{"--wn", 3.0, 0.0, 3.0}, Case{"--wn", 3.0, 0.1, 3.0}, Case{"--wn", 0.7, 0.6, 0.7},
+                        Case{"--freq", 2.0, 0.05, 4.0 * pi}}) {
+    const std::vector<std::string> args{"shaper",     "--type", "zv",        c.flag,
+                                        num(c.value), "--zeta", num(c.zeta), "--json"};
     SCOPED_TRACE(describe(args));
     const json j = run_json(args);
     const Zv e = zv(c.wn, c.zeta);
@@ -118,8 +123,9 @@ TEST_F(Cli, PredictRateLimitedZvIsEq20) {
   const std::complex<double> c = K * H / (2.0 * pi * j1);
   const double ta = 2.0 * pi / K * (0.5 - d / H), tb = pi / K * (1.0 + K);
   const double eq20 = std::abs(c * (std::exp(j1 * ta) + std::exp(j1 * tb)));  // 0.2495985982589...
-  const double unit = std::abs(c * (1.0 - std::exp(2.0 * pi * j1 / K)));        // eq. (18)
-  const json j = run_json({"predict", "--wn", "1", "--zeta", "0", "--step", "1", "--deadzone", "0.25", "--K", "8", "--json"});
+  const double unit = std::abs(c * (1.0 - std::exp(2.0 * pi * j1 / K)));      // eq. (18)
+  const json j =
+      run_json({"predict", "--wn", "1", "--zeta", "0", "--step", "1", "--deadzone", "0.25", "--K", "8", "--json"});
   EXPECT_EQ(j.at("closed_form_equation"), "20");
   EXPECT_NEAR(j.at("K"), 8.0, 1e-12);
   EXPECT_NEAR(j.at("rate_limit"), H * K / (2.0 * pi), 1e-12);  // rate = H K / T, T = 2 pi
@@ -133,8 +139,8 @@ TEST_F(Cli, PredictRateLimitedZvIsEq20) {
 TEST_F(Cli, PredictInverseDeadzoneIsEq26) {
   const double zeta = 0.05, d = 0.3, E = 0.2;  // d_m = d (1 + E) = 0.36
   const double expected = d * E * std::exp(-pi * zeta / std::sqrt(1.0 - zeta * zeta));
-  const json j = run_json({"predict", "--wn", "1", "--zeta", "0.05", "--step", "1", "--deadzone", "0.3",
-                           "--inverse", "0.36", "--json"});
+  const json j = run_json(
+      {"predict", "--wn", "1", "--zeta", "0.05", "--step", "1", "--deadzone", "0.3", "--inverse", "0.36", "--json"});
   EXPECT_EQ(j.at("closed_form_equation"), "26");
   EXPECT_NEAR(j.at("closed_form"), expected, 1e-9);
   EXPECT_NEAR(j.at("r_value"), expected, 1e-9);
@@ -193,7 +199,8 @@ TEST_F(Cli, ShapeWritesTheZvStaircaseOnlyOnSuccess) {
   const Zv e = zv(wn, zeta);
   const std::string in = sampled_step("cmd.csv", 0.01, 201);  // t = 0 .. 2
   const std::string out = path("shaped.csv");
-  std::vector<std::string> args{"shape", "--type", "zv", "--wn", num(wn), "--zeta", num(zeta), "--in", in, "--out", out};
+  std::vector<std::string> args{"shape",   "--type", "zv", "--wn",  num(wn), "--zeta",
+                                num(zeta), "--in",   in,   "--out", out};
   expect_usage_error({"shape", "--wn", num(wn), "--zeta", "1", "--in", in, "--out", out}, "--zeta");
   EXPECT_FALSE(fs::exists(out));
   for (const bool given_dt : {false, true}) {  // dt taken from the input's rows, or given
@@ -252,7 +259,8 @@ TEST_F(Cli, SimulateRunsALogSampledFarSlowerThanTheMode) {
   // each sample: its output is the input one sample late, and nothing is left to swing.
   const std::string in = file("coarse.csv", "t,u\n0,0\n1000,1\n2000,1\n3000,-2\n");
   const std::string out = path("coarse_out.csv");
-  json j = run_json({"simulate", "--freq", "1", "--zeta", "0.5", "--shaper", "none", "--in", in, "--out", out, "--json"});
+  json j =
+      run_json({"simulate", "--freq", "1", "--zeta", "0.5", "--shaper", "none", "--in", in, "--out", out, "--json"});
   EXPECT_LE(std::abs(j.at("residual_over_p_unit").get<double>()), 1e-12);
   const Table t = read_table(out);
   ASSERT_GE(t.rows.size(), 5u);
@@ -298,7 +306,8 @@ TEST_F(Cli, BadOptionsExitTwoWithOneLine) {
 TEST_F(Cli, BadCsvNamesFileAndLine) {
   std::string late = "t,u\n";  // a bad row after 50 good ones: output already being written
   for (int k = 0; k < 50; ++k) late += num(0.01 * k) + ",1\n";
-  const std::vector<std::pair<std::string, std::string>> cases{  // {file, expected in message}
+  const std::vector<std::pair<std::string, std::string>> cases{
+      // {file, expected in message}
       {path("missing.csv"), path("missing.csv") + ":"},
       {file("empty.csv", ""), path("empty.csv") + ":"},
       {file("header.csv", "t,u\n"), path("header.csv") + ":"},
@@ -356,7 +365,8 @@ TEST_F(Cli, SweepAndCraneWriteTheirFigureData) {
     EXPECT_LE(std::abs(tr.at("measured").get<double>() - tr.at("theory_linear").get<double>()),
               2.0 * tr.at("uncertainty").get<double>());
   }
-  EXPECT_NEAR(c.at("trials")[1].at("theory"), 0.5 * std::exp(-pi * 0.01 / std::sqrt(1 - 1e-4)), 1e-12);  // eq. (12) at d = H/2
+  EXPECT_NEAR(c.at("trials")[1].at("theory"), 0.5 * std::exp(-pi * 0.01 / std::sqrt(1 - 1e-4)),
+              1e-12);  // eq. (12) at d = H/2
   const json again = run_json({"crane", "--experiment", "deadzone", "--points", "3", "--seed", "7", "--json"});
   EXPECT_EQ(c, again);  // reproducible for a seed
 }
@@ -376,8 +386,10 @@ TEST_F(Cli, ExtremeSamplingIsRefusedNotAttempted) {
   const std::string one = file("one.csv", "t,u\n0,1\n");
   const std::string out = path("o.csv");
   expect_usage_error({"shape", "--freq", "0.25", "--in", one, "--out", out, "--dt", "1e-300"}, "dt");
-  expect_usage_error({"simulate", "--freq", "0.25", "--in", one, "--out", out, "--dt", "0.5", "--tail", "1e300"}, "--tail");
-  expect_usage_error({"simulate", "--freq", "0.25", "--in", one, "--out", out, "--dt", "0.5", "--rate-limit", "1e-300"}, "--tail");
+  expect_usage_error({"simulate", "--freq", "0.25", "--in", one, "--out", out, "--dt", "0.5", "--tail", "1e300"},
+                     "--tail");
+  expect_usage_error({"simulate", "--freq", "0.25", "--in", one, "--out", out, "--dt", "0.5", "--rate-limit", "1e-300"},
+                     "--tail");
   EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(listing(), (std::set<std::string>{"one.csv"}));
 }
@@ -456,7 +468,8 @@ TEST_F(Cli, MoveReportsWhatTheDriveLosesAndTheInverseRestores) {
   // 2 m at 0.3 m/s stepped, T = 5 s, ZV through d = 0.06: the levels H/2, H, H/2 each lose d, so
   // the trolley covers H Tc - d (Tc + T/2) = 2 - 0.06 (20/3 + 2.5) = 1.45 m.
   const double Tc = 2.0 / 0.3;
-  const json lossy = run_json({"move", "--freq", "0.2", "--distance", "2", "--speed", "0.3", "--deadzone", "0.06", "--json"});
+  const json lossy =
+      run_json({"move", "--freq", "0.2", "--distance", "2", "--speed", "0.3", "--deadzone", "0.06", "--json"});
   EXPECT_NEAR(lossy.at("final_position").get<double>(), 2.0 - 0.06 * (Tc + 2.5), 1e-12);
   EXPECT_NEAR(lossy.at("position_error").get<double>(), -0.06 * (Tc + 2.5), 1e-12);
   EXPECT_NEAR(lossy.at("start_residual").get<double>(), 0.06, 1e-12);  // eq. (12), zeta = 0
@@ -474,7 +487,8 @@ TEST_F(Cli, MoveReportsWhatTheDriveLosesAndTheInverseRestores) {
   for (const auto& r : t.rows) EXPECT_LE(std::abs(r[1]), 0.3 + 1e-15);
 
   const std::vector<std::pair<std::vector<std::string>, std::string>> bad{
-      {{"move", "--freq", "0.2", "--distance", "2", "--speed", "0.05", "--deadzone", "0.06"}, "--speed 0.05 is inside the dead-zone"},
+      {{"move", "--freq", "0.2", "--distance", "2", "--speed", "0.05", "--deadzone", "0.06"},
+       "--speed 0.05 is inside the dead-zone"},
       {{"move", "--freq", "0.2", "--distance", "0", "--speed", "0.3"}, "--distance"},
       {{"move", "--freq", "0.2", "--distance", "2", "--speed", "-1"}, "--speed"},
       {{"move", "--freq", "0.2", "--distance", "2", "--speed", "1", "--accel", "0"}, "--accel"},
@@ -491,7 +505,7 @@ TEST_F(Cli, CraneLogAndShapedTraceAreThePartsOfYourMachinesProcedure) {
   EXPECT_EQ(t.header, "t,command,velocity,sway");
   EXPECT_EQ(l.at("rows").get<std::size_t>(), t.rows.size());
   const json id = run_json({"identify", "--in", log, "--column", "sway", "--command-column", "command", "--json"});
-  const double f = std::sqrt(9.81 / 5.0) / (2 * pi);  // the default 5 m cable
+  const double f = std::sqrt(9.81 / 5.0) / (2 * pi);      // the default 5 m cable
   EXPECT_NEAR(id.at("freq").get<double>(), f, 2e-3 * f);  // the nonlinear pendulum's swing lowers it slightly
   const std::string trace = path("trace.csv");
   const json none = run_json({"crane", "--experiment", "trace", "--impulses", "0:1", "--out", trace, "--json"});

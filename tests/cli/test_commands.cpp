@@ -8,15 +8,15 @@
 #include <fstream>
 #include <numbers>
 #include <span>
-#include <string_view>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include "commands/predict.hpp"
-#include "commands/shaper.hpp"
-#include "commands/sensitivity.hpp"
 #include "commands/advise.hpp"
 #include "commands/design.hpp"
+#include "commands/predict.hpp"
+#include "commands/sensitivity.hpp"
+#include "commands/shaper.hpp"
 #include "commands/stream.hpp"
 #include "commands/sweep.hpp"
 #if POSICAST_HAS_SIM
@@ -357,17 +357,14 @@ TEST(Commands, SensitivityReportIsAbsCosAndItsBand) {
   EXPECT_EQ(o.json["insensitivity"]["width"].get<double>(), 0.0);
   EXPECT_NE(o.text.find("none"), std::string::npos) << o.text;
   // bad ranges name their options
-  for (auto [from, to, points, option] : {std::tuple{1.5, 0.5, std::size_t{201}, "--from"},
-                                          std::tuple{1.0, 1.0, std::size_t{201}, "--from"},
-                                          std::tuple{0.5, 1.5, std::size_t{1}, "--points"},
-                                          std::tuple{0.5, 1e10, std::size_t{9}, "--to"}}) {
+  for (auto [from, to, points, option] :
+       {std::tuple{1.5, 0.5, std::size_t{201}, "--from"}, std::tuple{1.0, 1.0, std::size_t{201}, "--from"},
+        std::tuple{0.5, 1.5, std::size_t{1}, "--points"}, std::tuple{0.5, 1e10, std::size_t{9}, "--to"}}) {
     SensitivityRequest bad{Mode(1.0), ShaperType::zv, 0.05, from, to, points};
     try {
       sensitivity_report(bad);
       ADD_FAILURE() << option;
-    } catch (const Error& e) {
-      EXPECT_EQ(std::string(e.what()).rfind(option, 0), 0u) << e.what();
-    }
+    } catch (const Error& e) { EXPECT_EQ(std::string(e.what()).rfind(option, 0), 0u) << e.what(); }
   }
   EXPECT_TRUE(shaper_takes_vtol(ShaperType::ei) && shaper_takes_vtol(ShaperType::si));
   EXPECT_FALSE(shaper_takes_vtol(ShaperType::zv) || shaper_takes_vtol(ShaperType::mzv));
@@ -403,20 +400,19 @@ TEST(Commands, IdentifyReportFitsTheSignalColumnAndNamesTheFile) {
     f << "t,u,y\n";
     const double wn = 2 * pi * 1.5, wd = wn * std::sqrt(1 - 0.02 * 0.02);
     for (int k = 0; k < 1000; ++k)
-      f << k / 50.0 << "," << (k < 100 ? 1 : 0) << "," << 0.5 * std::exp(-0.02 * wn * k / 50.0) * std::cos(wd * k / 50.0) << "\n";
+      f << k / 50.0 << "," << (k < 100 ? 1 : 0) << ","
+        << 0.5 * std::exp(-0.02 * wn * k / 50.0) * std::cos(wd * k / 50.0) << "\n";
   }
   IdentifyRequest r{p.string(), CsvColumns{std::nullopt, {std::string("y")}}, std::string("u"), {}, {}, 0.5, 1};
   const Report out = identify_report(r);
   EXPECT_NEAR(out.json.at("freq").get<double>(), 1.5, 1e-5);  // the CSV's 6 digits
   EXPECT_NEAR(out.json.at("zeta").get<double>(), 0.02, 1e-5);
   EXPECT_DOUBLE_EQ(out.json.at("from").get<double>(), 2.5);  // the command's last change at 2 s, + 0.5
-  r.from = 19.9;  // 5 samples
+  r.from = 19.9;                                             // 5 samples
   try {
     identify_report(r);
     ADD_FAILURE() << "a window of 5 samples";
-  } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind(p.string() + ": ", 0), 0u) << e.what();
-  }
+  } catch (const Error& e) { EXPECT_EQ(std::string(e.what()).rfind(p.string() + ": ", 0), 0u) << e.what(); }
 }
 #endif
 

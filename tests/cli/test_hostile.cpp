@@ -86,11 +86,11 @@ TEST_F(Hostile, ReplacedFilesKeepTheirMode) {
 TEST_F(Hostile, DashIsStandardInputAndOutput) {
   const Result r = run({"shape", "--freq", "0.25", "--in", "-", "--out", "-"}, step_csv());
   EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.out, "t,u\n0,0\n1,0.5\n2,0.5\n3,1\n4,1\n");  // the data, alone on stdout
+  EXPECT_EQ(r.out, "t,u\n0,0\n1,0.5\n2,0.5\n3,1\n4,1\n");                  // the data, alone on stdout
   EXPECT_NE(r.err.find("wrote 5 rows to -"), std::string::npos) << r.err;  // the report beside it
   // --K needs the command's H before its first sample: stdin is read once all the same.
-  const Result k = run({"simulate", "--freq", "0.25", "--K", "8", "--in", "-", "--out", path("k.csv"), "--json"},
-                       step_csv());
+  const Result k =
+      run({"simulate", "--freq", "0.25", "--K", "8", "--in", "-", "--out", path("k.csv"), "--json"}, step_csv());
   EXPECT_EQ(k.code, 0) << k.err;
 }
 
@@ -100,8 +100,8 @@ void expect_clean_exit_on(int signo, const Hostile& t, const std::string& in, co
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    ::execl(POSICAST_EXE, POSICAST_EXE, "simulate", "--freq", "0.25", "--in", in.c_str(), "--dt", "0.01",
-            "--tail", "1e6", "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::execl(POSICAST_EXE, POSICAST_EXE, "simulate", "--freq", "0.25", "--in", in.c_str(), "--dt", "0.01", "--tail",
+            "1e6", "--out", out.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
   for (int i = 0; i < 1000 && !t.has_temporaries(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -124,14 +124,16 @@ TEST_F(Hostile, OutputSizeIsBoundedBeforeWriting) {
   const std::string far = file("far.csv", "t,u\n0,0\n1e10,1\n");
   expect_usage_error({"shape", "--freq", "0.25", "--in", far, "--dt", "0.01", "--out", path("o.csv")},
                      "needs 1e+12 rows from t=0, more than --max-rows 1000000000");
-  expect_usage_error({"shape", "--freq", "0.25", "--in", step_csv(), "--dt", "0.01", "--max-rows", "100",
-                      "--out", path("o.csv")}, "--max-rows 100");
+  expect_usage_error(
+      {"shape", "--freq", "0.25", "--in", step_csv(), "--dt", "0.01", "--max-rows", "100", "--out", path("o.csv")},
+      "--max-rows 100");
   expect_usage_error({"simulate", "--freq", "0.25", "--in", step_csv(), "--tail", "1e300", "--out", path("o.csv")},
                      "--tail would need");
   expect_usage_error({"shape", "--freq", "0.25", "--in", step_csv(), "--dt", "5e-324", "--out", path("o.csv")},
                      "below the resolution");
   expect_usage_error({"shape", "--freq", "1e8", "--in", file("tiny.csv", "t,u\n0,0\n1e-13,1\n"), "--dt", "5e-17",
-                      "--out", path("o.csv")}, "history would exceed 256 MiB");
+                      "--out", path("o.csv")},
+                     "history would exceed 256 MiB");
   expect_usage_error({"shape", "--freq", "0.25", "--in", step_csv(), "--max-rows", "-1", "--out", path("o.csv")},
                      "--max-rows");
   EXPECT_FALSE(fs::exists(path("o.csv")));
@@ -139,16 +141,18 @@ TEST_F(Hostile, OutputSizeIsBoundedBeforeWriting) {
 }
 
 TEST_F(Hostile, TimesTheGridCannotResolveAreRefused) {
-  expect_usage_error({"shape", "--freq", "0.25", "--in", file("late.csv", "t,u\n1e6,0\n1000001,1\n"), "--dt",
-                      "1e-12", "--out", path("o.csv")}, "late.csv:3:1: --dt 1e-12 is below the resolution");
-  expect_usage_error({"shape", "--freq", "0.25", "--in", file("wide.csv", "t,u\n-1e308,0\n1e308,1\n"), "--out",
-                      path("o.csv")}, "wide.csv:3:1: the step from t=-1e+308 to t=1e+308 is not a finite number");
+  expect_usage_error({"shape", "--freq", "0.25", "--in", file("late.csv", "t,u\n1e6,0\n1000001,1\n"), "--dt", "1e-12",
+                      "--out", path("o.csv")},
+                     "late.csv:3:1: --dt 1e-12 is below the resolution");
+  expect_usage_error(
+      {"shape", "--freq", "0.25", "--in", file("wide.csv", "t,u\n-1e308,0\n1e308,1\n"), "--out", path("o.csv")},
+      "wide.csv:3:1: the step from t=-1e+308 to t=1e+308 is not a finite number");
 }
 
 TEST_F(Hostile, AFailedRunCommitsNothingAndPathsAreEscaped) {
   // Either it succeeds and writes, or it fails and leaves nothing.
-  const Result r = run({"simulate", "--freq", "0.25", "--in", file("ext.csv", "t,u\n1e308,0\n1.797e308,1\n"),
-                        "--out", path("o.csv"), "--json"});
+  const Result r = run({"simulate", "--freq", "0.25", "--in", file("ext.csv", "t,u\n1e308,0\n1.797e308,1\n"), "--out",
+                        path("o.csv"), "--json"});
   EXPECT_TRUE(r.code == 0 || r.code == 2);
   EXPECT_EQ(r.code == 0, fs::exists(path("o.csv"))) << r.err;
   const std::string odd = path("o\xff.csv");
@@ -172,7 +176,8 @@ TEST_F(Hostile, NumbersAreParsedStrictly) {
 }
 
 TEST_F(Hostile, ShaperOptionsBelongToTheirFamilies) {
-  expect_usage_error({"shaper", "--type", "zvx", "--freq", "1"}, "{none,zv,zvd,zvdd,mzv,ei,2hump_ei,3hump_ei,um_zv,si}");
+  expect_usage_error({"shaper", "--type", "zvx", "--freq", "1"},
+                     "{none,zv,zvd,zvdd,mzv,ei,2hump_ei,3hump_ei,um_zv,si}");
   expect_usage_error({"shaper", "--type", "zv", "--band", "0.8:1.2", "--freq", "1"}, "--band is for si, not zv");
   expect_usage_error({"shaper", "--type", "si", "--freq", "1"}, "--shaper si needs --band LO:HI");
   expect_usage_error({"shaper", "--type", "si", "--band", "1.2:0.8", "--freq", "1"}, "--band");
@@ -188,7 +193,8 @@ TEST_F(Hostile, ShaperOptionsBelongToTheirFamilies) {
 }
 
 TEST_F(Hostile, SensitivityAndAdviseNameTheirOptions) {
-  expect_usage_error({"sensitivity", "--freq", "1", "--from", "1.5", "--to", "1.2"}, "--from 1.5 must be below --to 1.2");
+  expect_usage_error({"sensitivity", "--freq", "1", "--from", "1.5", "--to", "1.2"},
+                     "--from 1.5 must be below --to 1.2");
   expect_usage_error({"sensitivity", "--freq", "1", "--from", "1", "--to", "1"}, "--from");
   expect_usage_error({"sensitivity", "--freq", "1", "--points", "1"}, "--points");
   expect_usage_error({"sensitivity", "--freq", "1", "--from", "-0.5"}, "--from");
@@ -223,7 +229,8 @@ TEST_F(Hostile, DriveBeyondThePaperNamesItsOptions) {
   expect_usage_error(with({"--backlash", "-1"}), "--backlash");
   expect_usage_error(with({"--backlash", "2e150"}), "--backlash");
   expect_usage_error(with({"--backlash", "nan"}), "--backlash");
-  expect_usage_error({"simulate", "--freq", "0.25", "--in", step_csv(), "--out", path("o.csv"), "--backlash", "-0.5"}, "--backlash");
+  expect_usage_error({"simulate", "--freq", "0.25", "--in", step_csv(), "--out", path("o.csv"), "--backlash", "-0.5"},
+                     "--backlash");
   EXPECT_FALSE(fs::exists(path("o.csv")));
   const Result ok = run(with({"--deadzone", "0.2:0.1", "--saturation", "0.9", "--backlash", "0.05", "--json"}));
   EXPECT_EQ(ok.code, 0) << ok.err;
@@ -248,8 +255,9 @@ TEST_F(Hostile, DesignRangesAreChecked) {
 
 TEST_F(Hostile, LineNumbersCountBlankLines) {
   // An out-of-step row on line 4, then 7 blank lines.
-  expect_usage_error({"shape", "--freq", "1", "--in", file("gap.csv", "t,u\n0,0\n0.01,0\n0.05,1\n\n\n\n\n\n\n\n0.06,1\n"),
-                      "--out", path("o.csv")}, "gap.csv:4:1: t=0.05");
+  expect_usage_error({"shape", "--freq", "1", "--in",
+                      file("gap.csv", "t,u\n0,0\n0.01,0\n0.05,1\n\n\n\n\n\n\n\n0.06,1\n"), "--out", path("o.csv")},
+                     "gap.csv:4:1: t=0.05");
 }
 
 TEST_F(Hostile, MessagesSayWhatWasWrong) {
@@ -264,8 +272,9 @@ TEST_F(Hostile, MessagesSayWhatWasWrong) {
   expect_usage_error({"predict", "--freq", "0.25", "--step", "1", "--inverse", "1e300"}, "--inverse");
   expect_usage_error({"predict", "--freq", "0.25", "--step", "1", "--deadzone", "2e150"}, "[0, 1e150]");
   // Fuzz finding K1: a command whose R-value overflows is refused, not printed as inf.
-  expect_usage_error({"predict", "--freq", "0.25", "--shaper", "none", "--command", file("big.csv", "t,u\n0,-1e308\n1,1e308\n")},
-                     "R-value overflows");
+  expect_usage_error(
+      {"predict", "--freq", "0.25", "--shaper", "none", "--command", file("big.csv", "t,u\n0,-1e308\n1,1e308\n")},
+      "R-value overflows");
   EXPECT_EQ(run({"shaper", "--freq", "159154943"}).code, 0);
   // 100 KB of arbitrary bytes are not echoed back.
   const std::string junk = "\xff\xfe" + std::string(100000, 'a');

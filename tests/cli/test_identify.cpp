@@ -13,7 +13,9 @@ namespace {
 
 using namespace cli_test;
 
-struct Crane { double length = 4.0, zeta = 0.01, g = 9.81; };
+struct Crane {
+  double length = 4.0, zeta = 0.01, g = 9.81;
+};
 
 // t,cmd,sway at 100 Hz: the trolley's velocity command steps to 0.5 m/s at 1 s and back to 0 at
 // 6 s through a 1 m/s^2 ramp; the sway L theta of theta'' + 2 zeta wn theta' + wn^2 theta = -a/L,
@@ -89,7 +91,8 @@ TEST_F(Cli, IdentifyACraneLogAfterItsLastCommand) {
 
 TEST_F(Cli, IdentifyRefusesBadInput) {
   const std::string log = file("crane.csv", crane_log(Crane{}, 60.0, 2));
-  expect_usage_error({"identify", "--in", log, "--column", "sway", "--from", "20", "--to", "20"}, "--from 20 is not below --to 20");
+  expect_usage_error({"identify", "--in", log, "--column", "sway", "--from", "20", "--to", "20"},
+                     "--from 20 is not below --to 20");
   expect_usage_error({"identify", "--in", log, "--column", "sway", "--from", "20", "--to", "20.1"},
                      log + ": too short: 11 samples");
   expect_usage_error({"identify", "--in", log, "--column", "sway", "--modes", "3"}, "--modes");
@@ -98,7 +101,8 @@ TEST_F(Cli, IdentifyRefusesBadInput) {
   expect_usage_error({"identify", "--in", log, "--column", "sway", "--command-column", "cmd", "--settle", "100"},
                      "no free decay is left");
   const std::string growth = file("growth.csv", crane_log(Crane{}, 30.0, 3, -1.0));
-  expect_usage_error({"identify", "--in", growth, "--column", "sway", "--command-column", "cmd"}, "growth instead of decay");
+  expect_usage_error({"identify", "--in", growth, "--column", "sway", "--command-column", "cmd"},
+                     "growth instead of decay");
   std::string noise = "t,y\n";
   std::mt19937_64 rng(4);
   std::normal_distribution<double> n(0.0, 1.0);

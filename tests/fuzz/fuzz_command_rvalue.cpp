@@ -27,8 +27,8 @@
 #include <cmath>
 #include <complex>
 #include <cstdint>
-#include <limits>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -88,8 +88,9 @@ Input decode(fuzz::Bytes& in) {
 }
 
 void describe(const Input& x) {
-  std::fprintf(stderr, "%s regime: wn %.17g zeta %.17g interp %s plant %s\n", x.wild ? "wild" : "moderate", x.wn, x.zeta,
-               x.interp == Interp::hold ? "hold" : "linear", x.plant == PlantKind::oscillator ? "oscillator" : "crane");
+  std::fprintf(stderr, "%s regime: wn %.17g zeta %.17g interp %s plant %s\n", x.wild ? "wild" : "moderate", x.wn,
+               x.zeta, x.interp == Interp::hold ? "hold" : "linear",
+               x.plant == PlantKind::oscillator ? "oscillator" : "crane");
   for (std::size_t k = 0; k < x.t.size(); ++k) std::fprintf(stderr, "  sample t %.17g u %.17g\n", x.t[k], x.u[k]);
   if (x.shaper < static_cast<int>(designable_shaper_types().size()))
     std::fprintf(stderr, "  shaper %s\n",
@@ -187,8 +188,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!shaper && x.shaper < static_cast<int>(types.size())) {
     const ShaperType t = types[static_cast<std::size_t>(x.shaper)];
     const Status st = shaper.status();
-    if ((t == ShaperType::ei || t == ShaperType::two_hump_ei || t == ShaperType::three_hump_ei || t == ShaperType::um_zv ||
-         t == ShaperType::si) &&
+    if ((t == ShaperType::ei || t == ShaperType::two_hump_ei || t == ShaperType::three_hump_ei ||
+         t == ShaperType::um_zv || t == ShaperType::si) &&
         (st == Status::zeta_out_of_range || st == Status::no_solution || st == Status::bad_band))
       return 0;
   }
@@ -201,11 +202,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const PiecewiseLinear command = PiecewiseLinear::from_samples(x.t, x.u, x.interp);
     const PiecewiseLinear signal = exact_output(*chain, shape(command, *shaper));
     const RValue r = r_value(signal, *mode);
-    FUZZ_CHECK(std::isfinite(r.magnitude()) && std::isfinite(r.tf), "r_value gave |R| = %.17g at t_f = %.17g without an Error",
-               r.magnitude(), r.tf);
+    FUZZ_CHECK(std::isfinite(r.magnitude()) && std::isfinite(r.tf),
+               "r_value gave |R| = %.17g at t_f = %.17g without an Error", r.magnitude(), r.tf);
     if (!x.wild) moderate_checks(x, *mode, signal, r);
-  } catch (const Error& e) {
-    FUZZ_CHECK(x.wild, "posicast::Error in the moderate regime: %s", e.what());
-  }
+  } catch (const Error& e) { FUZZ_CHECK(x.wild, "posicast::Error in the moderate regime: %s", e.what()); }
   return 0;
 }

@@ -57,8 +57,8 @@ void check_round_trip(double v, const char* what) {
              static_cast<int>(r.ptr - buf), buf, back ? *back : 0.0);
   const std::string f = fmt::format("{}", v);
   const std::optional<double> back2 = parse_double(f);
-  FUZZ_CHECK(back2 && fuzz::same_bits(*back2, v), "%s = %a: fmt gives '%s', parse_double gives %a", what, v,
-             f.c_str(), back2 ? *back2 : 0.0);
+  FUZZ_CHECK(back2 && fuzz::same_bits(*back2, v), "%s = %a: fmt gives '%s', parse_double gives %a", what, v, f.c_str(),
+             back2 ? *back2 : 0.0);
 }
 
 void check_parse_double(std::string_view text) {
@@ -107,7 +107,8 @@ __attribute__((no_sanitize("coverage"))) Expectation reference(std::string_view 
   if (header.substr(0, 3) == "\xEF\xBB\xBF") header.remove_prefix(3);
   const auto fields = [](std::string_view line) {
     std::vector<std::string_view> f;
-    for (std::size_t c; (c = line.find(',')) != std::string_view::npos; line.remove_prefix(c + 1)) f.push_back(line.substr(0, c));
+    for (std::size_t c; (c = line.find(',')) != std::string_view::npos; line.remove_prefix(c + 1))
+      f.push_back(line.substr(0, c));
     f.push_back(line);
     return f;
   };
@@ -179,9 +180,7 @@ void read_and_compare(MemFile& file, std::string_view bytes) {
   try {
     rows = read_samples(path);
     ok = true;
-  } catch (const Error& e) {
-    error = e.what();
-  }
+  } catch (const Error& e) { error = e.what(); }
   FUZZ_CHECK(lowest_free_fd() == free_fd, "a file descriptor leaked (read_samples %s, error '%.200s')",
              ok ? "succeeded" : "threw", error.c_str());
   FUZZ_CHECK(ok == want.ok, "read_samples %s, the reference %s (line %zu); error '%.200s'", ok ? "succeeds" : "throws",

@@ -57,8 +57,8 @@ void check_contract(const Shaper& s, const char* what) {
   const auto& p = s.impulses();
   FUZZ_CHECK(!p.empty(), "%s: no impulse", what);
   for (std::size_t i = 0; i < p.size(); ++i) {
-    FUZZ_CHECK(std::isfinite(p[i].t) && p[i].t >= 0.0 && std::isfinite(p[i].a), "%s: impulse %zu (t %a, a %a)", what, i, p[i].t,
-               p[i].a);
+    FUZZ_CHECK(std::isfinite(p[i].t) && p[i].t >= 0.0 && std::isfinite(p[i].a), "%s: impulse %zu (t %a, a %a)", what, i,
+               p[i].t, p[i].a);
     if (i > 0) FUZZ_CHECK(p[i].t > p[i - 1].t, "%s: impulse %zu at t %a not after %a", what, i, p[i].t, p[i - 1].t);
   }
   FUZZ_CHECK(s.duration() == p.back().t, "%s: duration", what);
@@ -71,11 +71,12 @@ double abs_sum(const Shaper& s) {
 }
 
 void check_mode(const Mode& m) {
-  FUZZ_CHECK(valid::natural_frequency(m.wn()) && valid::damping_ratio(m.zeta()), "a Mode with wn %a, zeta %a", m.wn(), m.zeta());
+  FUZZ_CHECK(valid::natural_frequency(m.wn()) && valid::damping_ratio(m.zeta()), "a Mode with wn %a, zeta %a", m.wn(),
+             m.zeta());
   FUZZ_CHECK(m.wd() > 0.0 && m.wd() <= m.wn(), "wd %a for wn %a, zeta %a", m.wd(), m.wn(), m.zeta());
   FUZZ_CHECK(m.sigma() == m.zeta() * m.wn(), "sigma");
-  FUZZ_CHECK(std::isfinite(m.period()) && m.period() > 0.0 && std::isfinite(m.damped_period()) && m.damped_period() > 0.0 &&
-                 std::isfinite(m.freq_hz()) && m.freq_hz() > 0.0,
+  FUZZ_CHECK(std::isfinite(m.period()) && m.period() > 0.0 && std::isfinite(m.damped_period()) &&
+                 m.damped_period() > 0.0 && std::isfinite(m.freq_hz()) && m.freq_hz() > 0.0,
              "periods of wn %a, zeta %a", m.wn(), m.zeta());
 }
 
@@ -98,7 +99,8 @@ bool refusal_allowed(ShaperType type, const Mode& mode, const ShaperDesign& d, S
     case ShaperType::um_zv: return st == Status::zeta_out_of_range || st == Status::no_solution;
     case ShaperType::si:
       if (!vtol_ok) return st == Status::bad_vtol;
-      if (!(std::isfinite(d.band_high) && d.band_low > 0.0 && d.band_low < d.band_high && d.band_high <= 20.0 * d.band_low))
+      if (!(std::isfinite(d.band_high) && d.band_low > 0.0 && d.band_low < d.band_high &&
+            d.band_high <= 20.0 * d.band_low))
         return st == Status::bad_band;
       return st == Status::zeta_out_of_range || st == Status::no_solution;
     case ShaperType::none:
@@ -115,16 +117,17 @@ bool refusal_allowed(ShaperType type, const Mode& mode, const ShaperDesign& d, S
 void check_design(const Mode& mode, const ShaperDesign& d, bool solve, bool si) {
   const bool vtol_ok = d.vtol > 0.0 && d.vtol < 1.0;
   const bool si_valid = vtol_ok && std::isfinite(d.band_high) && d.band_low > 0.0 && d.band_low < d.band_high &&
-                        d.band_high <= 20.0 * d.band_low &&
-                        mode.zeta() <= 0.3;
+                        d.band_high <= 20.0 * d.band_low && mode.zeta() <= 0.3;
   for (const ShaperType type : designable_shaper_types()) {
     if (type == ShaperType::si && si_valid && !si) continue;
-    const bool ei_family = type == ShaperType::ei || type == ShaperType::two_hump_ei || type == ShaperType::three_hump_ei;
+    const bool ei_family =
+        type == ShaperType::ei || type == ShaperType::two_hump_ei || type == ShaperType::three_hump_ei;
     if (((ei_family && vtol_ok && mode.zeta() <= 0.3) || type == ShaperType::um_zv) && !solve) continue;
     const Expected<Shaper> s = design_shaper(type, mode, d);
     if (!s) {
       check_message(s.status());
-      FUZZ_CHECK(refusal_allowed(type, mode, d, s.status()), "design_shaper(%s) refused wn %a, zeta %a (order %u, vtol %a, band %a:%a): %s",
+      FUZZ_CHECK(refusal_allowed(type, mode, d, s.status()),
+                 "design_shaper(%s) refused wn %a, zeta %a (order %u, vtol %a, band %a:%a): %s",
                  std::string(shaper_type_name(type)).c_str(), mode.wn(), mode.zeta(), d.order, d.vtol, d.band_low,
                  d.band_high, message(s.status()));
       continue;
@@ -141,9 +144,11 @@ void check_design(const Mode& mode, const ShaperDesign& d, bool solve, bool si) 
       FUZZ_CHECK(r < 1e-9, "%s shaper for wn %a, zeta %a: residual vibration %.3g at its design mode",
                  std::string(shaper_type_name(type)).c_str(), mode.wn(), mode.zeta(), r);
     if (type == ShaperType::ei || type == ShaperType::three_hump_ei)
-      FUZZ_CHECK(std::abs(r - d.vtol) < 1e-9, "%s: V at the design mode %.17g, vtol %.17g", std::string(shaper_type_name(type)).c_str(), r, d.vtol);
+      FUZZ_CHECK(std::abs(r - d.vtol) < 1e-9, "%s: V at the design mode %.17g, vtol %.17g",
+                 std::string(shaper_type_name(type)).c_str(), r, d.vtol);
     if (type != ShaperType::um_zv)
-      for (const Impulse& p : s->impulses()) FUZZ_CHECK(p.a > 0.0, "%s: amplitude %a", std::string(shaper_type_name(type)).c_str(), p.a);
+      for (const Impulse& p : s->impulses())
+        FUZZ_CHECK(p.a > 0.0, "%s: amplitude %a", std::string(shaper_type_name(type)).c_str(), p.a);
   }
 }
 
@@ -180,7 +185,8 @@ void check_make(const std::vector<Impulse>& in, const Expected<Shaper>& s) {
   FUZZ_CHECK(s->impulses().size() == merged.size(), "%zu impulses, want %zu", s->impulses().size(), merged.size());
   for (std::size_t i = 0; i < merged.size(); ++i)
     FUZZ_CHECK(fuzz::same_bits(s->impulses()[i].t, merged[i].t) && fuzz::same_bits(s->impulses()[i].a, merged[i].a),
-               "impulse %zu: (%a, %a), want (%a, %a)", i, s->impulses()[i].t, s->impulses()[i].a, merged[i].t, merged[i].a);
+               "impulse %zu: (%a, %a), want (%a, %a)", i, s->impulses()[i].t, s->impulses()[i].a, merged[i].t,
+               merged[i].a);
 }
 
 void check_grid(const Shaper& s, double dt, GridPlacement placement) {
@@ -188,14 +194,16 @@ void check_grid(const Shaper& s, double dt, GridPlacement placement) {
   const Expected<Shaper> g = s.on_grid(dt, placement);
   if (!g) {
     check_message(g.status());
-    FUZZ_CHECK(g.status() == Status::bad_dt || g.status() == Status::history_too_long || g.status() == Status::bad_impulse,
-               "on_grid: %s", message(g.status()));
+    FUZZ_CHECK(
+        g.status() == Status::bad_dt || g.status() == Status::history_too_long || g.status() == Status::bad_impulse,
+        "on_grid: %s", message(g.status()));
     if (g.status() == Status::bad_dt) FUZZ_CHECK(!valid::positive(dt), "on_grid refused dt %a", dt);
   } else {
     check_contract(*g, "on_grid");
     FUZZ_CHECK(g->type() == s.type(), "on_grid changed the type");
     if (std::isfinite(scale))
-      FUZZ_CHECK(std::abs(g->gain() - s.gain()) <= 1e-12 * scale + 1e-300, "on_grid gain %.17g, was %.17g", g->gain(), s.gain());
+      FUZZ_CHECK(std::abs(g->gain() - s.gain()) <= 1e-12 * scale + 1e-300, "on_grid gain %.17g, was %.17g", g->gain(),
+                 s.gain());
   }
   const Expected<ShaperStream::Taps> taps = ShaperStream::realize(s, dt, placement);
   if (!taps) {
@@ -204,7 +212,8 @@ void check_grid(const Shaper& s, double dt, GridPlacement placement) {
   }
   FUZZ_CHECK(g.ok(), "realize() accepted what on_grid() refused");
   check_contract(taps->realized, "realize");
-  FUZZ_CHECK(taps->delay.size() == taps->gain.size(), "realize: %zu delays, %zu gains", taps->delay.size(), taps->gain.size());
+  FUZZ_CHECK(taps->delay.size() == taps->gain.size(), "realize: %zu delays, %zu gains", taps->delay.size(),
+             taps->gain.size());
   double sum = taps->lead;
   for (std::size_t i = 0; i < taps->delay.size(); ++i) {
     FUZZ_CHECK(taps->delay[i] >= 1 && (i == 0 || taps->delay[i] > taps->delay[i - 1]), "realize: delay %zu = %zu", i,
@@ -212,7 +221,8 @@ void check_grid(const Shaper& s, double dt, GridPlacement placement) {
     sum += taps->gain[i];
   }
   if (std::isfinite(scale))
-    FUZZ_CHECK(std::abs(sum - s.gain()) <= 1e-12 * scale + 1e-300, "realize: taps sum to %.17g, the shaper's gain %.17g", sum, s.gain());
+    FUZZ_CHECK(std::abs(sum - s.gain()) <= 1e-12 * scale + 1e-300,
+               "realize: taps sum to %.17g, the shaper's gain %.17g", sum, s.gain());
 }
 
 void check_convolution(const Shaper& zv, const Mode& mode, const Shaper& c, bool moderate) {
@@ -226,8 +236,8 @@ void check_convolution(const Shaper& zv, const Mode& mode, const Shaper& c, bool
   FUZZ_CHECK(v->type() == ShaperType::custom, "convolution type");
   const double scale = abs_sum(zv) * abs_sum(c);
   if (std::isfinite(scale))
-    FUZZ_CHECK(std::abs(v->gain() - zv.gain() * c.gain()) <= 1e-12 * scale + 1e-300, "convolution gain %.17g, product %.17g", v->gain(),
-               zv.gain() * c.gain());
+    FUZZ_CHECK(std::abs(v->gain() - zv.gain() * c.gain()) <= 1e-12 * scale + 1e-300,
+               "convolution gain %.17g, product %.17g", v->gain(), zv.gain() * c.gain());
   if (moderate && mode.wn() <= 1e3 && c.gain() != 0.0 && std::abs(c.gain()) >= 0.1 * abs_sum(c)) {
     const double r = residual_vibration(*v, mode);
     FUZZ_CHECK(r < 1e-9, "zv * custom at wn %a, zeta %a: residual vibration %.3g", mode.wn(), mode.zeta(), r);
@@ -243,7 +253,8 @@ void check_eq19(double K, double H, double T) {
                message(rate.status()));
     return;
   }
-  FUZZ_CHECK(valid::positive(*rate) && *rate == K * std::abs(H) / T, "rate_limit_for_K(%a, %a, %a) = %a", K, H, T, *rate);
+  FUZZ_CHECK(valid::positive(*rate) && *rate == K * std::abs(H) / T, "rate_limit_for_K(%a, %a, %a) = %a", K, H, T,
+             *rate);
   const Expected<double> back = K_for_rate_limit(*rate, H, T);
   if (!back) {
     FUZZ_CHECK(back.status() == Status::bad_K, "K_for_rate_limit of a valid rate: %s", message(back.status()));
@@ -280,7 +291,8 @@ void run(fuzz::Bytes& in) {
   }
   const Expected<Mode> h = Mode::make_hz(f, zeta);
   if (!valid::positive(f)) {
-    FUZZ_CHECK(!h && h.status() == Status::bad_frequency, "Mode::make_hz(%a): %s", f, h ? "accepted" : message(h.status()));
+    FUZZ_CHECK(!h && h.status() == Status::bad_frequency, "Mode::make_hz(%a): %s", f,
+               h ? "accepted" : message(h.status()));
   } else if (h) {
     check_mode(*h);
     const double w = 2.0 * std::numbers::pi * f;
@@ -295,7 +307,8 @@ void run(fuzz::Bytes& in) {
     check_design(*h, d, select < 64, select == 0 && d.band_high <= 1.5 * d.band_low);
   } else {
     check_message(h.status());
-    FUZZ_CHECK(h.status() == Status::bad_wn || h.status() == Status::bad_zeta, "make_hz(%a, %a): %s", f, zeta, message(h.status()));
+    FUZZ_CHECK(h.status() == Status::bad_wn || h.status() == Status::bad_zeta, "make_hz(%a, %a): %s", f, zeta,
+               message(h.status()));
   }
 
   // Custom impulses: one byte, (bits 0-3) % 9 impulses, moderate (bit 4: t in [0, 10], a in
@@ -343,8 +356,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::Bytes in(data, size);
   try {
     run(in);
-  } catch (const std::exception& e) {
-    FUZZ_CHECK(false, "an exception escaped a non-throwing API: %s", e.what());
-  }
+  } catch (const std::exception& e) { FUZZ_CHECK(false, "an exception escaped a non-throwing API: %s", e.what()); }
   return 0;
 }

@@ -80,9 +80,7 @@ double scale_of(std::uint8_t b) {
 }
 
 // 2 bytes, log-uniform 10 .. 4000 samples (median ~200: the cost of a fit grows with N).
-std::size_t count_of(std::uint16_t k) {
-  return static_cast<std::size_t>(10.0 * std::pow(400.0, k / 65535.0));
-}
+std::size_t count_of(std::uint16_t k) { return static_cast<std::size_t>(10.0 * std::pow(400.0, k / 65535.0)); }
 
 // A finite double from any(): non-finite ones become 0 (for parameters that must be finite).
 double finite_any(fuzz::Bytes& in) {
@@ -102,29 +100,33 @@ void check_fit(const ModeFit& f, std::span<const double> t, std::size_t modes, c
   const double duration = t.back() - t.front();
   const double dt = duration / static_cast<double>(n - 1);
   FUZZ_CHECK(f.modes.size() == modes, "%s: %zu modes, asked for %zu", what, f.modes.size(), modes);
-  FUZZ_CHECK(f.samples == n && f.from == t.front() && f.to == t.back(), "%s: samples %zu from %a to %a, log %zu %a %a", what,
-             f.samples, f.from, f.to, n, t.front(), t.back());
-  FUZZ_CHECK(std::isfinite(f.offset) && std::isfinite(f.drift) && std::isfinite(f.residual_rms) && f.residual_rms >= 0.0,
-             "%s: offset %a drift %a residual_rms %a", what, f.offset, f.drift, f.residual_rms);
+  FUZZ_CHECK(f.samples == n && f.from == t.front() && f.to == t.back(), "%s: samples %zu from %a to %a, log %zu %a %a",
+             what, f.samples, f.from, f.to, n, t.front(), t.back());
+  FUZZ_CHECK(
+      std::isfinite(f.offset) && std::isfinite(f.drift) && std::isfinite(f.residual_rms) && f.residual_rms >= 0.0,
+      "%s: offset %a drift %a residual_rms %a", what, f.offset, f.drift, f.residual_rms);
   const double threshold = std::sqrt(2.0 * (std::log(0.5 * static_cast<double>(n)) + std::log(100.0)));
   for (std::size_t k = 0; k < modes; ++k) {
     const ModeEstimate& e = f.modes[k];
     for (double v : {e.freq, e.freq_sigma, e.zeta, e.zeta_sigma, e.amplitude, e.amplitude_sigma, e.wn, e.wd})
-      FUZZ_CHECK(std::isfinite(v), "%s: mode %zu has a non-finite number (freq %a+-%a zeta %a+-%a A %a+-%a wn %a wd %a)", what, k,
-                 e.freq, e.freq_sigma, e.zeta, e.zeta_sigma, e.amplitude, e.amplitude_sigma, e.wn, e.wd);
-    FUZZ_CHECK(e.freq_sigma > 0.0 && e.zeta_sigma > 0.0 && e.amplitude_sigma > 0.0, "%s: mode %zu sigmas %a %a %a", what, k,
-               e.freq_sigma, e.zeta_sigma, e.amplitude_sigma);
-    FUZZ_CHECK(e.freq > 0.0 && e.wd > 0.0 && e.wd <= e.wn * (1.0 + 1e-15), "%s: mode %zu freq %a wn %a wd %a", what, k, e.freq, e.wn,
-               e.wd);
+      FUZZ_CHECK(std::isfinite(v),
+                 "%s: mode %zu has a non-finite number (freq %a+-%a zeta %a+-%a A %a+-%a wn %a wd %a)", what, k, e.freq,
+                 e.freq_sigma, e.zeta, e.zeta_sigma, e.amplitude, e.amplitude_sigma, e.wn, e.wd);
+    FUZZ_CHECK(e.freq_sigma > 0.0 && e.zeta_sigma > 0.0 && e.amplitude_sigma > 0.0, "%s: mode %zu sigmas %a %a %a",
+               what, k, e.freq_sigma, e.zeta_sigma, e.amplitude_sigma);
+    FUZZ_CHECK(e.freq > 0.0 && e.wd > 0.0 && e.wd <= e.wn * (1.0 + 1e-15), "%s: mode %zu freq %a wn %a wd %a", what, k,
+               e.freq, e.wn, e.wd);
     FUZZ_CHECK(std::abs(e.freq * two_pi - e.wn) <= 1e-15 * e.wn, "%s: mode %zu freq %a, wn %a", what, k, e.freq, e.wn);
     FUZZ_CHECK(e.wd * dt < std::numbers::pi, "%s: mode %zu wd %a at or above Nyquist (dt %a)", what, k, e.wd, dt);
     FUZZ_CHECK(e.wd * duration >= 1.5 * two_pi, "%s: mode %zu wd %a, %.3g periods in the window", what, k, e.wd,
                e.wd * duration / two_pi);
     FUZZ_CHECK(std::abs(e.zeta) <= 1.0 && e.zeta >= -3.0 * e.zeta_sigma, "%s: mode %zu zeta %a +- %a", what, k, e.zeta,
                e.zeta_sigma);
-    FUZZ_CHECK(e.amplitude >= threshold * e.amplitude_sigma, "%s: mode %zu amplitude %a, sigma %a (threshold %.3g)", what, k,
-               e.amplitude, e.amplitude_sigma, threshold);
-    if (k > 0) FUZZ_CHECK(f.modes[k - 1].freq <= e.freq, "%s: modes not by frequency: %a then %a", what, f.modes[k - 1].freq, e.freq);
+    FUZZ_CHECK(e.amplitude >= threshold * e.amplitude_sigma, "%s: mode %zu amplitude %a, sigma %a (threshold %.3g)",
+               what, k, e.amplitude, e.amplitude_sigma, threshold);
+    if (k > 0)
+      FUZZ_CHECK(f.modes[k - 1].freq <= e.freq, "%s: modes not by frequency: %a then %a", what, f.modes[k - 1].freq,
+                 e.freq);
   }
   if (modes == 2)
     FUZZ_CHECK(f.modes[1].freq - f.modes[0].freq >= 3.0 * std::hypot(f.modes[0].freq_sigma, f.modes[1].freq_sigma),
@@ -140,8 +142,8 @@ bool try_fit(std::span<const double> t, std::span<const double> y, std::size_t m
   }
   if (fuzz::verbose())
     for (const ModeEstimate& e : out.modes)
-      std::fprintf(stderr, "%s: freq %.9g +- %.3g zeta %.6g +- %.3g A %.6g +- %.3g\n", what, e.freq, e.freq_sigma, e.zeta,
-                   e.zeta_sigma, e.amplitude, e.amplitude_sigma);
+      std::fprintf(stderr, "%s: freq %.9g +- %.3g zeta %.6g +- %.3g A %.6g +- %.3g\n", what, e.freq, e.freq_sigma,
+                   e.zeta, e.zeta_sigma, e.amplitude, e.amplitude_sigma);
   check_fit(out, t, modes, what);
   return true;
 }
@@ -159,12 +161,11 @@ void check_window(fuzz::Bytes& in, bool is_wild, const std::vector<double>& t, c
     const SampleRange r = samples_between(t, from, to);
     FUZZ_CHECK(from < to, "samples_between accepted from %a, to %a", from, to);
     FUZZ_CHECK(r.begin <= r.end && r.end <= n, "samples_between: [%zu, %zu) of %zu", r.begin, r.end, n);
-    for (std::size_t i = r.begin; i < r.end; ++i) FUZZ_CHECK(t[i] >= from && t[i] <= to, "samples_between: t[%zu] = %a", i, t[i]);
+    for (std::size_t i = r.begin; i < r.end; ++i)
+      FUZZ_CHECK(t[i] >= from && t[i] <= to, "samples_between: t[%zu] = %a", i, t[i]);
     FUZZ_CHECK(r.begin == 0 || t[r.begin - 1] < from, "samples_between: begin %zu", r.begin);
     FUZZ_CHECK(r.end == n || t[r.end] > to, "samples_between: end %zu", r.end);
-  } catch (const Error&) {
-    FUZZ_CHECK(!(from < to), "samples_between refused from %a < to %a", from, to);
-  }
+  } catch (const Error&) { FUZZ_CHECK(!(from < to), "samples_between refused from %a < to %a", from, to); }
 
   // A command: 0 until `change`, then a level (1 in 8: raw), held; maybe a blip anywhere.
   std::vector<double> command(n, 0.0);
@@ -182,11 +183,13 @@ void check_window(fuzz::Bytes& in, bool is_wild, const std::vector<double>& t, c
   try {
     start = free_decay_start(t, command, settle);
   } catch (const Error&) {
-    FUZZ_CHECK(last > 0 && !(t[last] + settle <= t.back()), "free_decay_start refused: last change at %a + settle %a, log to %a",
-               last > 0 ? t[last] : t[0], settle, t.back());
+    FUZZ_CHECK(last > 0 && !(t[last] + settle <= t.back()),
+               "free_decay_start refused: last change at %a + settle %a, log to %a", last > 0 ? t[last] : t[0], settle,
+               t.back());
     return;
   }
-  FUZZ_CHECK(start >= t.front() && start <= t.back(), "free_decay_start %a outside [%a, %a]", start, t.front(), t.back());
+  FUZZ_CHECK(start >= t.front() && start <= t.back(), "free_decay_start %a outside [%a, %a]", start, t.front(),
+             t.back());
   FUZZ_CHECK(start == (last == 0 ? t.front() : t[last] + settle), "free_decay_start %a, want %a", start,
              last == 0 ? t.front() : t[last] + settle);
   // The fit on the free decay, as `posicast identify --command-column` does.
@@ -242,10 +245,12 @@ void run_modes(fuzz::Bytes& in, std::uint8_t flags) {
     }
   }
   if (fuzz::verbose()) {
-    std::fprintf(stderr, "log: fs %.17g n %zu t0 %.17g scale %.3g offset %.6g drift %.6g noise %.3g jitter %.3g raws %d\n", fs, n, t0,
-                 scale, offset, drift, noise, jit, raw_count);
+    std::fprintf(stderr,
+                 "log: fs %.17g n %zu t0 %.17g scale %.3g offset %.6g drift %.6g noise %.3g jitter %.3g raws %d\n", fs,
+                 n, t0, scale, offset, drift, noise, jit, raw_count);
     for (int k = 0; k < nmodes; ++k)
-      std::fprintf(stderr, "  mode %d: f %.17g zeta %.17g a %.17g phase %.6g\n", k, m[k].f, m[k].zeta, m[k].a, m[k].phase);
+      std::fprintf(stderr, "  mode %d: f %.17g zeta %.17g a %.17g phase %.6g\n", k, m[k].f, m[k].zeta, m[k].a,
+                   m[k].phase);
   }
 
   ModeFit f;
@@ -259,16 +264,19 @@ void run_modes(fuzz::Bytes& in, std::uint8_t flags) {
         truth.zeta <= 0.1 && truth.f <= fs / 4.0 && periods >= 20.0 && n >= 200 && noise <= 1e-2 * amp &&
         scale >= 1e-4 && scale <= 1e4) {
       const ModeEstimate& e = f.modes[0];
-      static fuzz::Margin mf("fit_modes accuracy freq"), mz("fit_modes accuracy zeta"), ma("fit_modes accuracy amplitude");
+      static fuzz::Margin mf("fit_modes accuracy freq"), mz("fit_modes accuracy zeta"),
+          ma("fit_modes accuracy amplitude");
       const double tf = 8.0 * e.freq_sigma + 1e-7 * truth.f, tz = 8.0 * e.zeta_sigma + 1e-7,
                    ta = 8.0 * e.amplitude_sigma + 1e-7 * amp;
       mf.record(std::abs(e.freq - truth.f), tf);
       mz.record(std::abs(e.zeta - truth.zeta), tz);
       ma.record(std::abs(e.amplitude - amp), ta);
-      FUZZ_CHECK(std::abs(e.freq - truth.f) <= tf, "clean log: freq %.17g +- %.3g, truth %.17g", e.freq, e.freq_sigma, truth.f);
-      FUZZ_CHECK(std::abs(e.zeta - truth.zeta) <= tz, "clean log: zeta %.17g +- %.3g, truth %.17g", e.zeta, e.zeta_sigma, truth.zeta);
-      FUZZ_CHECK(std::abs(e.amplitude - amp) <= ta, "clean log: amplitude %.17g +- %.3g, truth %.17g", e.amplitude, e.amplitude_sigma,
-                 amp);
+      FUZZ_CHECK(std::abs(e.freq - truth.f) <= tf, "clean log: freq %.17g +- %.3g, truth %.17g", e.freq, e.freq_sigma,
+                 truth.f);
+      FUZZ_CHECK(std::abs(e.zeta - truth.zeta) <= tz, "clean log: zeta %.17g +- %.3g, truth %.17g", e.zeta,
+                 e.zeta_sigma, truth.zeta);
+      FUZZ_CHECK(std::abs(e.amplitude - amp) <= ta, "clean log: amplitude %.17g +- %.3g, truth %.17g", e.amplitude,
+                 e.amplitude_sigma, amp);
     }
   }
   if (flags & two) try_fit(t, y, 2, "fit_modes(2)", f);
@@ -324,8 +332,10 @@ void run_drive(fuzz::Bytes& in, std::uint8_t flags) {
     }
   }
   if (fuzz::verbose())
-    std::fprintf(stderr, "drive: fs %.17g d %.17g:%.17g rate %.17g scale %.3g noise %.3g jitter %.3g holds %d samples %zu raws %d%s\n",
-                 fs, d_pos, d_neg, rate, scale, noise, jit, holds, t.size(), raw_count, valid_truth ? "" : " (no valid drive)");
+    std::fprintf(
+        stderr,
+        "drive: fs %.17g d %.17g:%.17g rate %.17g scale %.3g noise %.3g jitter %.3g holds %d samples %zu raws %d%s\n",
+        fs, d_pos, d_neg, rate, scale, noise, jit, holds, t.size(), raw_count, valid_truth ? "" : " (no valid drive)");
 
   DriveEstimate e;
   try {
@@ -335,33 +345,40 @@ void run_drive(fuzz::Bytes& in, std::uint8_t flags) {
     return;
   }
   if (fuzz::verbose())
-    std::fprintf(stderr, "fit_drive: d %.9g+-%.3g : %.9g+-%.3g (pooled %.9g+-%.3g) rate %.9g+-%.3g noise %.3g steady %zu ramps %zu/%zu\n",
-                 e.deadzone_positive, e.deadzone_positive_sigma, e.deadzone_negative, e.deadzone_negative_sigma, e.deadzone,
-                 e.deadzone_sigma, e.rate_limit, e.rate_limit_sigma, e.noise, e.steady_samples, e.ramp_samples, e.ramps);
+    std::fprintf(stderr,
+                 "fit_drive: d %.9g+-%.3g : %.9g+-%.3g (pooled %.9g+-%.3g) rate %.9g+-%.3g noise %.3g steady %zu ramps "
+                 "%zu/%zu\n",
+                 e.deadzone_positive, e.deadzone_positive_sigma, e.deadzone_negative, e.deadzone_negative_sigma,
+                 e.deadzone, e.deadzone_sigma, e.rate_limit, e.rate_limit_sigma, e.noise, e.steady_samples,
+                 e.ramp_samples, e.ramps);
   for (double x : {e.deadzone, e.deadzone_sigma, e.deadzone_positive, e.deadzone_positive_sigma, e.deadzone_negative,
                    e.deadzone_negative_sigma, e.asymmetry_z, e.rate_limit, e.rate_limit_sigma, e.noise})
-    FUZZ_CHECK(std::isfinite(x), "fit_drive: a non-finite number (d %a+-%a, %a+-%a, %a+-%a, z %a, rate %a+-%a, noise %a)", e.deadzone,
-               e.deadzone_sigma, e.deadzone_positive, e.deadzone_positive_sigma, e.deadzone_negative, e.deadzone_negative_sigma,
-               e.asymmetry_z, e.rate_limit, e.rate_limit_sigma, e.noise);
+    FUZZ_CHECK(std::isfinite(x),
+               "fit_drive: a non-finite number (d %a+-%a, %a+-%a, %a+-%a, z %a, rate %a+-%a, noise %a)", e.deadzone,
+               e.deadzone_sigma, e.deadzone_positive, e.deadzone_positive_sigma, e.deadzone_negative,
+               e.deadzone_negative_sigma, e.asymmetry_z, e.rate_limit, e.rate_limit_sigma, e.noise);
   FUZZ_CHECK(e.deadzone_sigma >= 0.0 && e.deadzone_positive_sigma >= 0.0 && e.deadzone_negative_sigma >= 0.0 &&
                  e.rate_limit_sigma >= 0.0 && e.noise >= 0.0,
              "fit_drive: negative sigma");
   FUZZ_CHECK(e.rate_limit > 0.0, "fit_drive: rate limit %a +- %a (not a rate limit)", e.rate_limit, e.rate_limit_sigma);
   FUZZ_CHECK(e.samples == t.size() && e.ramps >= 1 && e.ramp_samples >= 3 * e.ramps && e.ramp_samples <= t.size() &&
                  e.steady_samples >= 4 && e.steady_samples <= t.size(),
-             "fit_drive: samples %zu steady %zu ramps %zu ramp samples %zu of %zu", e.samples, e.steady_samples, e.ramps, e.ramp_samples,
-             t.size());
+             "fit_drive: samples %zu steady %zu ramps %zu ramp samples %zu of %zu", e.samples, e.steady_samples,
+             e.ramps, e.ramp_samples, t.size());
   const double spread = std::hypot(e.deadzone_positive_sigma, e.deadzone_negative_sigma);
-  if (spread > 0.0) FUZZ_CHECK(e.asymmetric == (std::abs(e.asymmetry_z) > 3.0), "fit_drive: asymmetric %d, z %a", e.asymmetric, e.asymmetry_z);
+  if (spread > 0.0)
+    FUZZ_CHECK(e.asymmetric == (std::abs(e.asymmetry_z) > 3.0), "fit_drive: asymmetric %d, z %a", e.asymmetric,
+               e.asymmetry_z);
   if (e.asymmetric)
-    FUZZ_CHECK(e.deadzone == 0.5 * (e.deadzone_positive + e.deadzone_negative), "fit_drive: deadzone %a of %a, %a", e.deadzone,
-               e.deadzone_positive, e.deadzone_negative);
+    FUZZ_CHECK(e.deadzone == 0.5 * (e.deadzone_positive + e.deadzone_negative), "fit_drive: deadzone %a of %a, %a",
+               e.deadzone, e.deadzone_positive, e.deadzone_negative);
 
-  if (!is_wild && valid_truth && raw_count == 0 && jit == 0.0 && d_pos <= 0.3 && d_neg <= 0.3 && rate >= 0.5 && rate <= 5.0 &&
-      fs >= 50.0 && fs <= 500.0 && noise <= 1e-2 * scale && shortest >= 40 && e.steady_samples >= 100 && e.ramp_samples >= 30 &&
-      scale >= 1e-4 && scale <= 1e4) {
+  if (!is_wild && valid_truth && raw_count == 0 && jit == 0.0 && d_pos <= 0.3 && d_neg <= 0.3 && rate >= 0.5 &&
+      rate <= 5.0 && fs >= 50.0 && fs <= 500.0 && noise <= 1e-2 * scale && shortest >= 40 && e.steady_samples >= 100 &&
+      e.ramp_samples >= 30 && scale >= 1e-4 && scale <= 1e4) {
     static fuzz::Margin mp("fit_drive accuracy d_pos"), mn("fit_drive accuracy d_neg"), mr("fit_drive accuracy rate");
-    const double tp = 8.0 * e.deadzone_positive_sigma + 1e-6 * scale, tn = 8.0 * e.deadzone_negative_sigma + 1e-6 * scale,
+    const double tp = 8.0 * e.deadzone_positive_sigma + 1e-6 * scale,
+                 tn = 8.0 * e.deadzone_negative_sigma + 1e-6 * scale,
                  tr = 8.0 * e.rate_limit_sigma + 1e-6 * rate * scale;
     mp.record(std::abs(e.deadzone_positive - d_pos * scale), tp);
     mn.record(std::abs(e.deadzone_negative - d_neg * scale), tn);
@@ -370,8 +387,8 @@ void run_drive(fuzz::Bytes& in, std::uint8_t flags) {
                e.deadzone_positive, e.deadzone_positive_sigma, d_pos * scale);
     FUZZ_CHECK(std::abs(e.deadzone_negative - d_neg * scale) <= tn, "clean drive log: d_neg %.17g +- %.3g, truth %.17g",
                e.deadzone_negative, e.deadzone_negative_sigma, d_neg * scale);
-    FUZZ_CHECK(std::abs(e.rate_limit - rate * scale) <= tr, "clean drive log: rate %.17g +- %.3g, truth %.17g", e.rate_limit,
-               e.rate_limit_sigma, rate * scale);
+    FUZZ_CHECK(std::abs(e.rate_limit - rate * scale) <= tr, "clean drive log: rate %.17g +- %.3g, truth %.17g",
+               e.rate_limit, e.rate_limit_sigma, rate * scale);
   }
 }
 
@@ -387,8 +404,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (flags & drive) run_drive(in, flags);
   } catch (const Error& e) {
     FUZZ_CHECK(false, "an Error escaped a check (a window or the drive truth): %s", e.what());
-  } catch (const std::exception& e) {
-    FUZZ_CHECK(false, "an exception other than posicast::Error: %s", e.what());
-  }
+  } catch (const std::exception& e) { FUZZ_CHECK(false, "an exception other than posicast::Error: %s", e.what()); }
   return 0;
 }

@@ -32,7 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<const char*> argv;
   for (const std::string& w : words) argv.push_back(w.c_str());
 
-  static CLI::App& app = [] () -> CLI::App& {
+  static CLI::App& app = []() -> CLI::App& {
     static CLI::App a{"posicast", "posicast"};
     a.require_subcommand(1);
     posicast::cli::add_commands(a, posicast::cli::Execution::dry());
@@ -40,9 +40,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }();
   try {
     app.parse(static_cast<int>(argv.size()), argv.data());
-  } catch (const CLI::CallForHelp&) {
-    (void)app.help();
-  } catch (const CLI::CallForAllHelp&) {
+  } catch (const CLI::CallForHelp&) { (void)app.help(); } catch (const CLI::CallForAllHelp&) {
     (void)app.help("", CLI::AppFormatMode::All);
   } catch (const CLI::ParseError&) {
   } catch (const posicast::Error&) {

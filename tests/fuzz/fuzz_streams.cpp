@@ -61,12 +61,11 @@
 #include "posicast/rt/fixed_shaper_stream.hpp"
 #include "posicast/rt/limiter_chain_stream.hpp"
 #include "posicast/rt/mode.hpp"
-#include "posicast/rt/pipeline_multi.hpp"
 #include "posicast/rt/multi_stream.hpp"
+#include "posicast/rt/pipeline_multi.hpp"
 #include "posicast/rt/plant.hpp"
 #include "posicast/rt/shaper.hpp"
 #include "posicast/rt/shaper_stream.hpp"
-
 
 using namespace posicast;
 
@@ -177,7 +176,8 @@ Config decode(fuzz::Bytes& in) {
   if (c.mode) {
     if (pk % 3 == 0) c.plant = SecondOrderPlant::crane_payload(*c.mode);
     else if (pk % 3 == 1) c.plant = SecondOrderPlant::oscillator(*c.mode);
-    else if (Expected<SecondOrderPlant> p = SecondOrderPlant::make(*c.mode, num(-2.0, 2.0), num(-2.0, 2.0))) c.plant = *p;
+    else if (Expected<SecondOrderPlant> p = SecondOrderPlant::make(*c.mode, num(-2.0, 2.0), num(-2.0, 2.0)))
+      c.plant = *p;
   }
 
   // Chunks for process(): sizes 1..256 (0: the rest), then the samples.
@@ -204,8 +204,7 @@ void describe(const Config& c) {
     for (const Block& b : c.chain->blocks()) {
       if (const AsymmetricDeadZone* a = std::get_if<AsymmetricDeadZone>(&b))
         std::fprintf(stderr, "  block %s %.17g %.17g\n", std::string(block_name(b)).c_str(), a->d_pos(), a->d_neg());
-      else
-        std::fprintf(stderr, "  block %s %.17g\n", std::string(block_name(b)).c_str(), block_parameter(b));
+      else std::fprintf(stderr, "  block %s %.17g\n", std::string(block_name(b)).c_str(), block_parameter(b));
     }
   }
   for (std::size_t k = 0; k < c.u.size(); ++k) std::fprintf(stderr, "  u[%zu] = %a\n", k, c.u[k]);
@@ -220,8 +219,9 @@ struct FixedStreams<std::index_sequence<I...>> {
   using type = std::variant<std::monostate, FixedShaperStream<I + 1>...>;
   static type make(const Shaper& shaper, double dt, GridPlacement placement, std::size_t taps) {
     type v;
-    (void)((taps == I + 1 ? (v.template emplace<I + 1>(FixedShaperStream<I + 1>::make(shaper, dt, placement).value()), true)
-                          : false) ||
+    (void)((taps == I + 1
+                ? (v.template emplace<I + 1>(FixedShaperStream<I + 1>::make(shaper, dt, placement).value()), true)
+                : false) ||
            ...);
     return v;
   }
@@ -234,21 +234,23 @@ fuzz::Margin chain_margin("ChainStream step(u) vs step(u, stage_out)"), plant_ma
 // carries its state, and with it the rounding of the largest value it held.
 void check_chain_pair(double u, double y, double z, const double* stages, std::size_t nstages, std::size_t k,
                       double& scale) {
-  FUZZ_CHECK(nstages == 0 || fuzz::same_bits(stages[nstages - 1], z), "sample %zu: step(u, stage_out) returned %a, its last stage %a",
-             k, z, stages[nstages - 1]);
+  FUZZ_CHECK(nstages == 0 || fuzz::same_bits(stages[nstages - 1], z),
+             "sample %zu: step(u, stage_out) returned %a, its last stage %a", k, z, stages[nstages - 1]);
   if (std::isfinite(u)) scale = std::max(scale, std::abs(u));
   for (std::size_t i = 0; i < nstages; ++i)
     if (std::isfinite(stages[i])) scale = std::max(scale, std::abs(stages[i]));
-  FUZZ_CHECK(std::isnan(y) == std::isnan(z), "sample %zu: u = %a: step(u) = %a, step(u, stage_out) = %a (NaN on one side)", k,
-             u, y, z);
+  FUZZ_CHECK(std::isnan(y) == std::isnan(z),
+             "sample %zu: u = %a: step(u) = %a, step(u, stage_out) = %a (NaN on one side)", k, u, y, z);
   if (std::isnan(y)) return;
   if (std::isinf(y) || std::isinf(z)) {
-    FUZZ_CHECK(y == z, "sample %zu: u = %a: step(u) = %a, step(u, stage_out) = %a (an infinity on one side)", k, u, y, z);
+    FUZZ_CHECK(y == z, "sample %zu: u = %a: step(u) = %a, step(u, stage_out) = %a (an infinity on one side)", k, u, y,
+               z);
     return;
   }
   chain_margin.record(std::abs(y - z), 4e-15 * scale);
-  FUZZ_CHECK(std::abs(y - z) <= 4e-15 * scale, "sample %zu: u = %a: step(u) = %.17g, step(u, stage_out) = %.17g, diff %.3g > 4e-15 * %.3g",
-             k, u, y, z, std::abs(y - z), scale);
+  FUZZ_CHECK(std::abs(y - z) <= 4e-15 * scale,
+             "sample %zu: u = %a: step(u) = %.17g, step(u, stage_out) = %.17g, diff %.3g > 4e-15 * %.3g", k, u, y, z,
+             std::abs(y - z), scale);
 }
 
 }  // namespace
@@ -282,8 +284,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       fused.emplace(*std::move(a));
       staged.emplace(*std::move(b));
       chain_block.emplace(*std::move(p));
-      FUZZ_CHECK(staged->size() == c.chain->blocks().size(), "ChainStream size %zu, chain of %zu blocks", staged->size(),
-                 c.chain->blocks().size());
+      FUZZ_CHECK(staged->size() == c.chain->blocks().size(), "ChainStream size %zu, chain of %zu blocks",
+                 staged->size(), c.chain->blocks().size());
     }
   }
   std::optional<LimiterChainStream> limiter;
@@ -301,19 +303,23 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   constexpr std::size_t kLanes = 3;
   std::optional<ShaperStreamMulti> shaper_multi;
   if (by_block)
-    if (Expected<ShaperStreamMulti> s = ShaperStreamMulti::make(*c.shaper, c.dt, kLanes, c.placement)) shaper_multi.emplace(*std::move(s));
+    if (Expected<ShaperStreamMulti> s = ShaperStreamMulti::make(*c.shaper, c.dt, kLanes, c.placement))
+      shaper_multi.emplace(*std::move(s));
   std::optional<ChainStreamMulti> chain_multi;
   if (fused)
-    if (Expected<ChainStreamMulti> s = ChainStreamMulti::make(*c.chain, c.dt, kLanes)) chain_multi.emplace(*std::move(s));
+    if (Expected<ChainStreamMulti> s = ChainStreamMulti::make(*c.chain, c.dt, kLanes))
+      chain_multi.emplace(*std::move(s));
   std::optional<PlantStreamMulti> plant_multi;
   if (plant)
-    if (Expected<PlantStreamMulti> s = PlantStreamMulti::make(*c.plant, c.dt, kLanes)) plant_multi.emplace(*std::move(s));
+    if (Expected<PlantStreamMulti> s = PlantStreamMulti::make(*c.plant, c.dt, kLanes))
+      plant_multi.emplace(*std::move(s));
   // And one shaper, one chain per channel: channel 0 the fuzzed one, the others other kinds.
   std::optional<ShaperStreamMulti> shaper_own;
   if (by_block) {
     const Expected<Shaper> two = Shaper::make({{0.0, 0.5}, {3.0 * c.dt, 0.5}});  // refused for a dt near DBL_MAX
     const Shaper others[] = {*c.shaper, Shaper(), two ? *two : Shaper()};
-    if (Expected<ShaperStreamMulti> s = ShaperStreamMulti::make(others, c.dt, c.placement)) shaper_own.emplace(*std::move(s));
+    if (Expected<ShaperStreamMulti> s = ShaperStreamMulti::make(others, c.dt, c.placement))
+      shaper_own.emplace(*std::move(s));
   }
   std::optional<ChainStreamMulti> chain_own;
   if (fused) {
@@ -330,7 +336,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (plant)
       if (Expected<PlantStreamMulti> p = PlantStreamMulti::make(*c.plant, c.dt, kLanes)) g.emplace(*std::move(p));
     if (s && d && (!plant || g))
-      if (Expected<PipelineMulti> p = PipelineMulti::make(*std::move(s), *std::move(d), std::move(g))) pipeline.emplace(*std::move(p));
+      if (Expected<PipelineMulti> p = PipelineMulti::make(*std::move(s), *std::move(d), std::move(g)))
+        pipeline.emplace(*std::move(p));
   }
   std::vector<double> lanes(kLanes * n);
 
@@ -353,8 +360,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     for (std::size_t k = 0; k < n; ++k) {
       shaped[k] = by_sample->step(c.u[k]);
-      FUZZ_CHECK(fuzz::same_bits(buf[k], shaped[k]), "sample %zu: process() gives %a, step() %a (u = %a)", k, buf[k], shaped[k],
-                 c.u[k]);
+      FUZZ_CHECK(fuzz::same_bits(buf[k], shaped[k]), "sample %zu: process() gives %a, step() %a (u = %a)", k, buf[k],
+                 shaped[k], c.u[k]);
     }
   } else {
     std::copy(c.u.begin(), c.u.end(), shaped.begin());
@@ -386,12 +393,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // caught). Past kappa = 1e3 (state() documented as that ill-conditioned) it is not checked.
     const PlantStream::Recurrence r = PlantStream::recurrence(*c.plant, c.dt).value();
     const double sx[2] = {wn * wn, wn};  // x^ = S x
-    double a[2][2];  // S to_x: z -> x^
+    double a[2][2];                      // S to_x: z -> x^
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 2; ++j) a[i][j] = sx[i] * r.to_x[i][j];
     const double det_a = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-    const auto norm1 = [](double p, double q, double u, double v) { return std::max(std::abs(p) + std::abs(u), std::abs(q) + std::abs(v)); };
-    const double kappa = norm1(a[0][0], a[0][1], a[1][0], a[1][1]) * norm1(a[1][1], -a[0][1], -a[1][0], a[0][0]) / std::abs(det_a);
+    const auto norm1 = [](double p, double q, double u, double v) {
+      return std::max(std::abs(p) + std::abs(u), std::abs(q) + std::abs(v));
+    };
+    const double kappa =
+        norm1(a[0][0], a[0][1], a[1][0], a[1][1]) * norm1(a[1][1], -a[0][1], -a[1][0], a[0][0]) / std::abs(det_a);
     const double rel = std::max(1e-12, 128 * std::numeric_limits<double>::epsilon() * kappa);
     const bool conditioned = kappa <= 1e3;
     bool finite = true;
@@ -404,17 +414,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const PlantState got = plant->state();
       // The step rounds relative to the state it starts from (z = T x0), and a heavily damped
       // plant can leave x1 far smaller than x0 (fuzz finding: x0 from an input of -8588, then 0).
-      const double scale = std::max({1.0, std::abs(want.x1) * wn * wn, std::abs(want.x2) * wn, std::abs(x0.x1) * wn * wn,
-                                     std::abs(x0.x2) * wn, std::abs(driven[k])});
+      const double scale = std::max({1.0, std::abs(want.x1) * wn * wn, std::abs(want.x2) * wn,
+                                     std::abs(x0.x1) * wn * wn, std::abs(x0.x2) * wn, std::abs(driven[k])});
       const double err = std::max(std::abs(got.x1 - want.x1) * wn * wn, std::abs(got.x2 - want.x2) * wn);
       plant_margin.record(err, rel * scale);
-      FUZZ_CHECK(err <= rel * scale, "sample %zu: PlantStream state (%.17g, %.17g), advance() (%.17g, %.17g): %.3g > %.3g * %.3g",
-                 k, got.x1, got.x2, want.x1, want.x2, err, rel, scale);
+      FUZZ_CHECK(err <= rel * scale,
+                 "sample %zu: PlantStream state (%.17g, %.17g), advance() (%.17g, %.17g): %.3g > %.3g * %.3g", k,
+                 got.x1, got.x2, want.x1, want.x2, err, rel, scale);
     }
   }
 
   // Multi-channel: channel 0 gives the single streams' bits.
-  const auto through = [&](auto& multi, const std::vector<double>& x, const std::vector<double>& want, const char* what) {
+  const auto through = [&](auto& multi, const std::vector<double>& x, const std::vector<double>& want,
+                           const char* what) {
     for (std::size_t k = 0; k < n; ++k) {
       lanes[k * kLanes] = x[k];
       lanes[k * kLanes + 1] = -x[k];
@@ -422,31 +434,32 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     multi.process(lanes.data(), lanes.data(), n);
     for (std::size_t k = 0; k < n; ++k)
-      FUZZ_CHECK(fuzz::same_bits(lanes[k * kLanes], want[k]), "%s, sample %zu: channel 0 gives %a, the single stream %a", what, k,
-                 lanes[k * kLanes], want[k]);
+      FUZZ_CHECK(fuzz::same_bits(lanes[k * kLanes], want[k]),
+                 "%s, sample %zu: channel 0 gives %a, the single stream %a", what, k, lanes[k * kLanes], want[k]);
   };
   if (shaper_multi) through(*shaper_multi, c.u, shaped, "ShaperStreamMulti");
   if (chain_multi) through(*chain_multi, shaped, driven, "ChainStreamMulti");
   if (shaper_own) through(*shaper_own, c.u, shaped, "ShaperStreamMulti, a shaper per channel");
   if (chain_own) through(*chain_own, shaped, driven, "ChainStreamMulti, a chain per channel");
-  if (chain_block) {  // ChainStream::process over the chunks gives step()'s bits
+  if (chain_block) {                 // ChainStream::process over the chunks gives step()'s bits
     std::vector<double>& y = lanes;  // scratch: n <= lanes.size()
     std::size_t k0 = 0;
     for (const std::size_t len : c.chunks) {
-      std::copy(shaped.begin() + static_cast<std::ptrdiff_t>(k0), shaped.begin() + static_cast<std::ptrdiff_t>(k0 + len),
-                y.begin() + static_cast<std::ptrdiff_t>(k0));
+      std::copy(shaped.begin() + static_cast<std::ptrdiff_t>(k0),
+                shaped.begin() + static_cast<std::ptrdiff_t>(k0 + len), y.begin() + static_cast<std::ptrdiff_t>(k0));
       chain_block->process(y.data() + k0, y.data() + k0, len);  // in place
       k0 += len;
     }
     for (std::size_t k = 0; k < k0; ++k)
-      FUZZ_CHECK(fuzz::same_bits(y[k], driven[k]), "ChainStream::process, sample %zu: %a, step() %a", k, y[k], driven[k]);
+      FUZZ_CHECK(fuzz::same_bits(y[k], driven[k]), "ChainStream::process, sample %zu: %a, step() %a", k, y[k],
+                 driven[k]);
   }
   // The streams of fixed structure: the general streams' bits, by step() and by process().
   const auto same_by_step_and_process = [&](auto& stream, const std::vector<double>& x, const std::vector<double>& want,
                                             bool in_place, const char* what) {
     for (std::size_t k = 0; k < n; ++k)
-      FUZZ_CHECK(fuzz::same_bits(stream.step(x[k]), want[k]), "%s, sample %zu: step() differs from the general stream's %a", what,
-                 k, want[k]);
+      FUZZ_CHECK(fuzz::same_bits(stream.step(x[k]), want[k]),
+                 "%s, sample %zu: step() differs from the general stream's %a", what, k, want[k]);
     stream.reset();
     std::vector<double>& y = lanes;  // scratch: n <= lanes.size()
     std::copy(x.begin(), x.end(), y.begin());
@@ -456,7 +469,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       k0 += len;
     }
     for (std::size_t k = 0; k < k0; ++k)
-      FUZZ_CHECK(fuzz::same_bits(y[k], want[k]), "%s::process, sample %zu: %a, the general stream %a", what, k, y[k], want[k]);
+      FUZZ_CHECK(fuzz::same_bits(y[k], want[k]), "%s::process, sample %zu: %a, the general stream %a", what, k, y[k],
+                 want[k]);
   };
   std::visit(
       [&](auto& s) {
@@ -466,7 +480,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       fixed);
   if (limiter) same_by_step_and_process(*limiter, shaped, driven, true, "LimiterChainStream");
   if (plant_multi) through(*plant_multi, driven, out, "PlantStreamMulti");
-  if (pipeline) through(*pipeline, c.u, plant ? out : driven, pipeline->fused() ? "PipelineMulti, fused" : "PipelineMulti");
+  if (pipeline)
+    through(*pipeline, c.u, plant ? out : driven, pipeline->fused() ? "PipelineMulti, fused" : "PipelineMulti");
 
   // reset(): the first outputs again.
   const std::size_t m = std::min<std::size_t>(n, 64);

@@ -17,14 +17,14 @@ namespace posicast::fuzz {
 
 // Fails the run: prints what was violated and aborts. printf-style, so that it allocates nothing
 // (fuzz_streams counts allocations).
-#define FUZZ_CHECK(cond, ...)                                                             \
-  do {                                                                                    \
-    if (!(cond)) {                                                                        \
+#define FUZZ_CHECK(cond, ...)                                                                  \
+  do {                                                                                         \
+    if (!(cond)) {                                                                             \
       std::fprintf(stderr, "\nFUZZ CHECK FAILED at %s:%d: %s\n  ", __FILE__, __LINE__, #cond); \
-      std::fprintf(stderr, __VA_ARGS__);                                                  \
-      std::fprintf(stderr, "\n");                                                         \
-      std::abort();                                                                       \
-    }                                                                                     \
+      std::fprintf(stderr, __VA_ARGS__);                                                       \
+      std::fprintf(stderr, "\n");                                                              \
+      std::abort();                                                                            \
+    }                                                                                          \
   } while (0)
 
 // FUZZ_VERBOSE=1 in the environment: the targets print what they decoded (for reproducers).

@@ -110,20 +110,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     hi = std::max(hi, u[k]);
     peak = std::max(peak, std::abs(u[k]));
     tame = tame && std::abs(u[k]) <= 1e6;  // false for NaN too
-    if (!tame) continue;  // a NaN or inf propagates, a huge value can overflow: nothing more to check
+    if (!tame) continue;                   // a NaN or inf propagates, a huge value can overflow: nothing more to check
     FUZZ_CHECK(std::isfinite(y[k]), "sample %zu: y = %.17g for u = %.17g, wn = %.17g", k, y[k], u[k], wn[k]);
     if (run > history)
-      FUZZ_CHECK(y[k] == gain * u[k], "sample %zu: held %zu samples (history %zu) at %.17g: y = %.17g, gain u = %.17g", k,
-                 run, history, u[k], y[k], gain * u[k]);
+      FUZZ_CHECK(y[k] == gain * u[k], "sample %zu: held %zu samples (history %zu) at %.17g: y = %.17g, gain u = %.17g",
+                 k, run, history, u[k], y[k], gain * u[k]);
     if (non_negative) {
       const double tol = 16 * std::numeric_limits<double>::epsilon() * static_cast<double>(s.taps() + 2) * peak;
       const double out = std::max(lo - y[k], y[k] - hi);
       range_margin.record(out, tol);
-      FUZZ_CHECK(out <= tol, "sample %zu: y = %.17g outside the inputs' range [%.17g, %.17g] by %.3g > %.3g", k, y[k], lo,
-                 hi, out, tol);
+      FUZZ_CHECK(out <= tol, "sample %zu: y = %.17g outside the inputs' range [%.17g, %.17g] by %.3g > %.3g", k, y[k],
+                 lo, hi, out, tol);
     }
   }
-  FUZZ_CHECK(posicast::test::allocations() == before, "step() allocated %ld times", posicast::test::allocations() - before);
+  FUZZ_CHECK(posicast::test::allocations() == before, "step() allocated %ld times",
+             posicast::test::allocations() - before);
   FUZZ_CHECK(s.clamped_samples() == expect_clamped, "clamped_samples() = %zu, %zu frequencies were NaN or outside",
              s.clamped_samples(), expect_clamped);
 

@@ -119,9 +119,11 @@ Segment configure(double amplitude) {
   s.plant = pick(2) ? PlantKind::crane_payload : PlantKind::oscillator;
 
   char buf[512];
-  std::snprintf(buf, sizeof buf, "wn %.17g zeta %.17g dt %.17g shaper %s (%zu impulses, duration %.6g) placement %s plant %s chain",
+  std::snprintf(buf, sizeof buf,
+                "wn %.17g zeta %.17g dt %.17g shaper %s (%zu impulses, duration %.6g) placement %s plant %s chain",
                 s.mode.wn(), s.mode.zeta(), s.dt, std::string(shaper_type_name(s.shaper.type())).c_str(),
-                s.shaper.impulses().size(), s.shaper.duration(), s.placement == GridPlacement::split ? "split" : "nearest",
+                s.shaper.impulses().size(), s.shaper.duration(),
+                s.placement == GridPlacement::split ? "split" : "nearest",
                 s.plant == PlantKind::oscillator ? "oscillator" : "crane");
   s.text = buf;
   for (const Block& b : s.chain.blocks()) {
@@ -146,7 +148,8 @@ void command(std::vector<double>& u, double amplitude) {
     } else if (kind < 9) {  // ramp to a new level
       const std::size_t len = 10 + static_cast<std::size_t>(pick(2000));
       const double target = uniform(-amplitude, amplitude);
-      for (std::size_t j = 0; j < len && k < n; ++j) u[k++] = level + (target - level) * static_cast<double>(j + 1) / static_cast<double>(len);
+      for (std::size_t j = 0; j < len && k < n; ++j)
+        u[k++] = level + (target - level) * static_cast<double>(j + 1) / static_cast<double>(len);
       level = target;
     } else {  // burst
       const std::size_t len = 1 + static_cast<std::size_t>(pick(200));
@@ -165,11 +168,13 @@ double peak(const std::vector<double>& v) {
   return m;
 }
 
-[[noreturn]] void fail(const Segment& s, std::uint64_t seg, const char* stage, std::size_t k, double got, double want, double scale) {
-  std::fprintf(stderr,
-               "posicast-soak: FAILED in segment %llu at sample %zu, %s: stream %.17g, exact %.17g, |diff| %.3g > %.1g * %.3g\n"
-               "  %s\n",
-               static_cast<unsigned long long>(seg), k, stage, got, want, std::abs(got - want), kTol, scale, s.text.c_str());
+[[noreturn]] void fail(const Segment& s, std::uint64_t seg, const char* stage, std::size_t k, double got, double want,
+                       double scale) {
+  std::fprintf(
+      stderr,
+      "posicast-soak: FAILED in segment %llu at sample %zu, %s: stream %.17g, exact %.17g, |diff| %.3g > %.1g * %.3g\n"
+      "  %s\n",
+      static_cast<unsigned long long>(seg), k, stage, got, want, std::abs(got - want), kTol, scale, s.text.c_str());
   std::exit(1);
 }
 
@@ -187,7 +192,8 @@ int main(int argc, char** argv) {
   std::uint64_t done = 0, segments = 0, skipped = 0, parted_segments = 0;
   std::vector<double> t, u, shaped, driven, y, plant_in, ex;
   while (done < total) {
-    const std::uint64_t len = std::min<std::uint64_t>(total - done, seg_len / 2 + static_cast<std::uint64_t>(pick(static_cast<int>(seg_len))));
+    const std::uint64_t len = std::min<std::uint64_t>(
+        total - done, seg_len / 2 + static_cast<std::uint64_t>(pick(static_cast<int>(seg_len))));
     const std::size_t n = static_cast<std::size_t>(len);
     const double amplitude = log_uniform(1e-2, 1e2);
     const Segment s = configure(amplitude);
@@ -247,7 +253,8 @@ int main(int argc, char** argv) {
         after.push_back(seen_limiter);
       }
     }
-    const std::vector<PiecewiseLinear> exact_stages = inverse.empty() ? std::vector<PiecewiseLinear>{} : stages(s.chain, sh);
+    const std::vector<PiecewiseLinear> exact_stages =
+        inverse.empty() ? std::vector<PiecewiseLinear>{} : stages(s.chain, sh);
     ChainStream staged(s.chain, s.dt);
     std::vector<double> so(s.chain.blocks().size());
     bool parted = false;  // by an inverse dead-zone before the limiter: the limiter's states differ
@@ -308,10 +315,12 @@ int main(int argc, char** argv) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("posicast-soak: %llu samples in %llu segments, all within %.0e of the exact path\n",
               static_cast<unsigned long long>(done), static_cast<unsigned long long>(segments), kTol);
-  std::printf("  worst |stream - exact| / scale: shaper %.3g, chain %.3g, plant %.3g\n", worst.shaper, worst.chain, worst.plant);
-  std::printf("  chain samples not compared (on a jump of the exact output, or an inverse dead-zone's input within\n"
-              "  rounding of 0): %llu; segments whose chain comparison stopped there (before the limiter): %llu\n",
-              static_cast<unsigned long long>(skipped), static_cast<unsigned long long>(parted_segments));
+  std::printf("  worst |stream - exact| / scale: shaper %.3g, chain %.3g, plant %.3g\n", worst.shaper, worst.chain,
+              worst.plant);
+  std::printf(
+      "  chain samples not compared (on a jump of the exact output, or an inverse dead-zone's input within\n"
+      "  rounding of 0): %llu; segments whose chain comparison stopped there (before the limiter): %llu\n",
+      static_cast<unsigned long long>(skipped), static_cast<unsigned long long>(parted_segments));
   std::printf("  time %.1f s (%.1f ns per sample)\n", secs, 1e9 * secs / static_cast<double>(done));
   return 0;
 }

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
-#include <string>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "posicast/rt/actuator.hpp"
@@ -22,7 +22,7 @@ namespace identify_test {
 constexpr double two_pi = 2.0 * std::numbers::pi;
 
 struct Decay {
-  double freq = 1.0;       // undamped natural frequency, Hz
+  double freq = 1.0;  // undamped natural frequency, Hz
   double zeta = 0.02;
   double amplitude = 1.0;  // envelope at t0
   double phase = 0.3;      // rad

@@ -78,9 +78,10 @@ TEST(DriveFit, UncertaintiesAreHonest) {
     rate += std::abs(d.rate_limit - c.truth.rate) <= 2.0 * d.rate_limit_sigma;
     false_alarms += d.asymmetric;
   }
-  std::printf("2-sigma coverage over %d drive logs: deadzone_positive %.4f, deadzone_negative %.4f, deadzone %.4f, "
-              "rate_limit %.4f; asymmetric verdicts %d\n", runs, pos / double(runs), neg / double(runs),
-              both / double(runs), rate / double(runs), false_alarms);
+  std::printf(
+      "2-sigma coverage over %d drive logs: deadzone_positive %.4f, deadzone_negative %.4f, deadzone %.4f, "
+      "rate_limit %.4f; asymmetric verdicts %d\n",
+      runs, pos / double(runs), neg / double(runs), both / double(runs), rate / double(runs), false_alarms);
   for (int inside : {pos, neg, both, rate}) {
     EXPECT_GE(inside / double(runs), 0.92);
     EXPECT_LE(inside / double(runs), 0.98);
@@ -101,8 +102,9 @@ TEST(DriveFit, DetectsAnAsymmetricDeadZone) {
 
 TEST(DriveFit, RefusesLogsWithoutInformation) {
   const DriveLog good = drive_log({0.1, 0.1, 2.0}, 100.0, 20, 0.005, 1);
-  expect_error([&] { fit_drive(std::span(good.t).first(30), std::span(good.cmd).first(30), std::span(good.v).first(30)); },
-               "too short: 30 samples");
+  expect_error(
+      [&] { fit_drive(std::span(good.t).first(30), std::span(good.cmd).first(30), std::span(good.v).first(30)); },
+      "too short: 30 samples");
   // Every command inside the dead-zone: the velocity is noise.
   DriveLog inside = good;
   for (double& u : inside.cmd) u *= 0.05;

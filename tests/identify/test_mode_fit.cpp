@@ -163,7 +163,7 @@ TEST(Window, BetweenAndFreeDecay) {
   EXPECT_EQ(r.begin, 2u);
   EXPECT_EQ(r.end, 5u);
   expect_error([&] { samples_between(t, 4.0, 4.0); }, "--from 4 is not below --to 4");
-  EXPECT_EQ(free_decay_start(t, cmd, 0.5), 3.5);            // last change at t = 3
+  EXPECT_EQ(free_decay_start(t, cmd, 0.5), 3.5);                          // last change at t = 3
   EXPECT_EQ(free_decay_start(t, std::vector<double>(6, 2.0), 0.5), 0.0);  // never changes
   expect_error([&] { free_decay_start(t, cmd, 3.0); }, "no free decay is left");
 }

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "posicast/rt/status.hpp"
 #include "posicast/identify/sinusoid_fit.hpp"
+#include "posicast/rt/status.hpp"
 
 using namespace posicast;
 

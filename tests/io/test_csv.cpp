@@ -1,9 +1,9 @@
-#include <filesystem>
-#include <fstream>
-#include <cmath>
-#include <string>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -28,9 +28,7 @@ class Csv : public ::testing::Test {
   std::string error_of(const std::string& path) {
     try {
       read_samples(path);
-    } catch (const Error& e) {
-      return e.what();
-    }
+    } catch (const Error& e) { return e.what(); }
     return "";
   }
 };
@@ -55,7 +53,8 @@ TEST_F(Csv, ErrorsNameFileLineAndColumn) {
   const auto p = write("bad.csv", "t,u\n0,0\n1,abc\n");
   EXPECT_EQ(error_of(p), p + ":3:3: expected a finite number for u, got 'abc'");
   EXPECT_NE(error_of(write("cols.csv", "t,u\n0,0,1\n")).find("cols.csv:2:1: expected 2 columns"), std::string::npos);
-  EXPECT_NE(error_of(write("order.csv", "t,u\n0,0\n1,1\n1,2\n")).find("order.csv:4:1: t=1 is not after"), std::string::npos);
+  EXPECT_NE(error_of(write("order.csv", "t,u\n0,0\n1,1\n1,2\n")).find("order.csv:4:1: t=1 is not after"),
+            std::string::npos);
   EXPECT_NE(error_of(write("nan.csv", "t,u\n0,nan\n")).find("nan.csv:2:3"), std::string::npos);
   EXPECT_NE(error_of(write("empty.csv", "")).find("file is empty"), std::string::npos);
   EXPECT_NE(error_of(write("header.csv", "t,u\n")).find("no data rows"), std::string::npos);
@@ -152,9 +151,7 @@ TEST_F(Csv, ColumnErrorsNameTheColumnAndTheHeader) {
   const auto error = [&](const CsvColumns& c) {
     try {
       read_log(p, c);
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
+    } catch (const Error& e) { return std::string(e.what()); }
     return std::string();
   };
   EXPECT_EQ(error({std::nullopt, {std::string("speed")}}), p + ":1: no column 'speed' (the header has: t, cmd, sway)");
@@ -185,12 +182,11 @@ TEST_F(Csv, AMultiRateLogSkipsRowsWithBlankValuesOnlyWhenAsked) {
   const auto error = [&](const std::string& file) {
     try {
       read_log(file, c);
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
+    } catch (const Error& e) { return std::string(e.what()); }
     return std::string();
   };
-  EXPECT_NE(error(write("order.csv", "t,cmd,camera\n0,1,0.5\n0.02,1,\n0.01,1,0.2\n")).find("order.csv:4:1: t=0.01 is not after"),
+  EXPECT_NE(error(write("order.csv", "t,cmd,camera\n0,1,0.5\n0.02,1,\n0.01,1,0.2\n"))
+                .find("order.csv:4:1: t=0.01 is not after"),
             std::string::npos);
   EXPECT_NE(error(write("text.csv", "t,cmd,camera\n0,1,x\n")).find("text.csv:2:5: expected a finite number for camera"),
             std::string::npos);

@@ -24,13 +24,26 @@ class StaticBlock : public ::testing::Test {};
 using StaticBlocks = ::testing::Types<DeadZone, InverseDeadZone, Saturation>;
 TYPED_TEST_SUITE(StaticBlock, StaticBlocks);
 
-template <class B> B make_block(double p) { return B(p); }
+template <class B>
+B make_block(double p) {
+  return B(p);
+}
 
 // Inputs that probe every branch: zero, both signs, the block's own parameter exactly, tiny
 // and huge values.
 std::vector<double> probes(double p) {
-  std::vector<double> x = {0.0, -0.0, p, -p, std::nextafter(p, 0.0), std::nextafter(p, 10.0), 1e-300, -1e-300,
-                           1e300, -1e300, std::numeric_limits<double>::infinity(), std::nan("")};
+  std::vector<double> x = {0.0,
+                           -0.0,
+                           p,
+                           -p,
+                           std::nextafter(p, 0.0),
+                           std::nextafter(p, 10.0),
+                           1e-300,
+                           -1e-300,
+                           1e300,
+                           -1e300,
+                           std::numeric_limits<double>::infinity(),
+                           std::nan("")};
   for (int i = 0; i < 2000; ++i) x.push_back(test::uniform(-3.0, 3.0));
   return x;
 }
@@ -151,11 +164,10 @@ TEST(RateLimiter, OutputNeverExceedsTheRate) {
       if (k[j + 1].t > k[j].t)
         // catch-up points sit on the input line: rounding |slope| ulp(t) ~ 1e-13 here
         ASSERT_LE(std::abs(k[j + 1].y - k[j].y), rate * (k[j + 1].t - k[j].t) + 1e-12);
-      else
-        ASSERT_NEAR(k[j + 1].y, k[j].y, 1e-12);  // no jumps, up to rounding
+      else ASSERT_NEAR(k[j + 1].y, k[j].y, 1e-12);  // no jumps, up to rounding
     }
     EXPECT_NEAR(y.final_value(), x.final_value(), 1e-12);
-    for (int j = 0; j < 40; ++j) {  // and it never lags more than it must: away from the input,
+    for (int j = 0; j < 40; ++j) {                // and it never lags more than it must: away from the input,
       const double t = test::uniform(0.0, 12.0);  // it moves at the full rate
       const double h = 1e-7;
       if (std::abs(y(t) - x(t)) > 1e-6 && std::abs(y(t + h) - x(t + h)) > 1e-6)
@@ -198,7 +210,8 @@ TEST(Block, ParameterIsWhatTheBlockNamesIt) {
 
 TEST(AsymmetricDeadZone, DefinitionAtProbesAndItsSignMap) {
   const double inf = std::numeric_limits<double>::infinity();
-  for (const auto& [dp, dn] : std::vector<std::pair<double, double>>{{0.3, 0.1}, {0.0, 0.4}, {0.25, 0.0}, {0.0, 0.0}, {0.2, 0.2}}) {
+  for (const auto& [dp, dn] :
+       std::vector<std::pair<double, double>>{{0.3, 0.1}, {0.0, 0.4}, {0.25, 0.0}, {0.0, 0.0}, {0.2, 0.2}}) {
     const AsymmetricDeadZone blk(dp, dn);
     EXPECT_EQ(blk.d_pos(), dp);
     EXPECT_EQ(blk.d_neg(), dn);
@@ -274,7 +287,8 @@ TEST(Backlash, ExactOutputIsThePlayOperator) {
   // holds until x = -0.5 (t = 3), follows to -0.25 at t = 4 (knots where contact starts/ends).
   const PiecewiseLinear x({{0.0, 0.0}, {1.0, 1.0}, {2.0, -1.0}, {4.0, 0.0}});
   const PiecewiseLinear y = exact_output(Backlash(0.25), x);
-  const std::vector<Knot> want = {{0.0, 0.0}, {0.25, 0.0}, {1.0, 0.75}, {1.25, 0.75}, {2.0, -0.75}, {3.0, -0.75}, {4.0, -0.25}};
+  const std::vector<Knot> want = {{0.0, 0.0},   {0.25, 0.0},  {1.0, 0.75}, {1.25, 0.75},
+                                  {2.0, -0.75}, {3.0, -0.75}, {4.0, -0.25}};
   for (const Knot& k : want) EXPECT_NEAR(y(k.t), k.y, 1e-15) << k.t;
   for (const Knot& k : y.knots()) {  // and no knot elsewhere
     bool listed = false;
@@ -323,8 +337,12 @@ TEST(Backlash, PerSampleNextIsTheDefinitionAtProbes) {
 }
 
 TEST(Drive, SaturationAsymmetricDeadZoneAndBacklashInTheirPlaces) {
-  const Chain c = drive_chain({.inverse = 0.1, .deadzone = 0.2, .rate_limit = 3.0, .saturation = 0.9,
-                               .deadzone_negative = 0.4, .backlash = 0.05});
+  const Chain c = drive_chain({.inverse = 0.1,
+                               .deadzone = 0.2,
+                               .rate_limit = 3.0,
+                               .saturation = 0.9,
+                               .deadzone_negative = 0.4,
+                               .backlash = 0.05});
   ASSERT_EQ(c.blocks().size(), 5u);
   const char* order[] = {"inverse_deadzone", "asymmetric_deadzone", "saturation", "rate_limit", "backlash"};
   for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(block_name(c.blocks()[i]), order[i]);

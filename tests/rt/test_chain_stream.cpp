@@ -2,8 +2,8 @@
 // the exact piecewise-linear path.
 #include <algorithm>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iterator>
 #include <limits>
@@ -149,8 +149,8 @@ TEST(SignMap, AnyRunWithAsymmetricDeadZonesFusesSideBySideUpToRounding) {
   EXPECT_EQ(eq.pos.z, OddMap::of(DeadZone(0.3)).z);
   EXPECT_EQ(eq.neg.a, OddMap::of(DeadZone(0.3)).a);
   // Sides fuse independently: dead-zone (0.2, 0.5) then inverse 0.1: +0.3 -> 0.2, -0.3 -> 0.
-  const SignMap two = SignMap::fuse(std::vector<SignMap>{SignMap::of(AsymmetricDeadZone(0.2, 0.5)),
-                                                          SignMap::of(OddMap::of(InverseDeadZone(0.1)))});
+  const SignMap two = SignMap::fuse(
+      std::vector<SignMap>{SignMap::of(AsymmetricDeadZone(0.2, 0.5)), SignMap::of(OddMap::of(InverseDeadZone(0.1)))});
   EXPECT_DOUBLE_EQ(two(0.3), 0.2);
   EXPECT_EQ(two(-0.3), 0.0);
   EXPECT_DOUBLE_EQ(two(-0.7), -0.3);
@@ -184,7 +184,8 @@ TEST(ChainStream, BeyondThePaperFusedAgreesWithBlockByBlockAndWithTheExactPath) 
       worst_exact = std::max(worst_exact, std::abs(y - e));
     }
   }
-  std::printf("held: fused vs staged %.3g, stream vs exact %.3g (%d backlashes)\n", worst_fused, worst_exact, backlashes);
+  std::printf("held: fused vs staged %.3g, stream vs exact %.3g (%d backlashes)\n", worst_fused, worst_exact,
+              backlashes);
   EXPECT_GT(backlashes, 200);
 }
 
@@ -263,9 +264,10 @@ TEST(ChainStream, BeyondThePaperWidestWidthsNeverOverflow) {
   EXPECT_EQ(AsymmetricDeadZone::make(1e151, 0.0).status(), Status::bad_deadzone_positive);
   EXPECT_EQ(AsymmetricDeadZone::make(0.0, -1.0).status(), Status::bad_deadzone_negative);
   EXPECT_EQ(Backlash::make(2e150).status(), Status::bad_backlash_width);
-  const std::vector<Chain> chains = {Chain({InverseDeadZone(w), AsymmetricDeadZone(w, 0.0)}),
-                                     Chain({AsymmetricDeadZone(0.0, w), InverseDeadZone(w), Backlash(w)}),
-                                     Chain({InverseDeadZone(w), Backlash(w), AsymmetricDeadZone(w, w), Saturation(max)})};
+  const std::vector<Chain> chains = {
+      Chain({InverseDeadZone(w), AsymmetricDeadZone(w, 0.0)}),
+      Chain({AsymmetricDeadZone(0.0, w), InverseDeadZone(w), Backlash(w)}),
+      Chain({InverseDeadZone(w), Backlash(w), AsymmetricDeadZone(w, w), Saturation(max)})};
   for (const Chain& chain : chains) {
     ChainStream fast(chain, 0.01);
     ChainStream staged(chain, 0.01);
@@ -302,7 +304,8 @@ TEST(OddMap, IdentityAndComposition) {
 TEST(OddMap, FusedThresholdIsWhereTheBlocksStopGivingZero) {
   // then() alone would zero t <= 0.2 - (-0.1) = 0.30000000000000004 while the blocks zero
   // 0.1 + 0.2 - 0.1 - 0.2 <= 0: an ulp apart, which past the inverse dead-zone is a jump of 0.5.
-  const std::vector<OddMap> run = {OddMap::of(DeadZone(0.1)), OddMap::of(DeadZone(0.2)), OddMap::of(InverseDeadZone(0.5))};
+  const std::vector<OddMap> run = {OddMap::of(DeadZone(0.1)), OddMap::of(DeadZone(0.2)),
+                                   OddMap::of(InverseDeadZone(0.5))};
   const OddMap m = OddMap::fuse(run);
   const Chain chain({DeadZone(0.1), DeadZone(0.2), InverseDeadZone(0.5)});
   for (double x = 0.29999999999999993; x < 0.3000000000000001; x = std::nextafter(x, 1.0))
@@ -314,7 +317,8 @@ TEST(OddMap, FusedThresholdIsWhereTheBlocksStopGivingZero) {
     if (!std::isfinite(f.z)) continue;
     double x = f.z;
     for (int k = 0; k < 6; ++k) x = std::nextafter(x, 0.0);
-    for (int k = 0; k < 13; ++k, x = std::nextafter(x, 10.0)) ASSERT_NEAR(f(x), one_by_one(c, x), 4e-15) << i << " " << x;
+    for (int k = 0; k < 13; ++k, x = std::nextafter(x, 10.0))
+      ASSERT_NEAR(f(x), one_by_one(c, x), 4e-15) << i << " " << x;
   }
 }
 
@@ -443,7 +447,9 @@ TEST(ChainStream, ProcessGivesStepsBitsForEveryPlanInPlaceOrNot) {
   // Every combination of the paper's parts (static maps before, a limiter, maps after), the
   // chains with more limiters or sign-keeping blocks (their loop of step()), NaN samples included.
   const std::vector<Chain> chains = {
-      drive_chain({}), drive_chain({.deadzone = 0.2}), drive_chain({.rate_limit = 3.0}),
+      drive_chain({}),
+      drive_chain({.deadzone = 0.2}),
+      drive_chain({.rate_limit = 3.0}),
       drive_chain({.inverse = 0.1, .deadzone = 0.12, .rate_limit = 3.0}),
       Chain({RateLimiter::make(2.0).value(), DeadZone::make(0.1).value()}),
       Chain({DeadZone::make(0.1).value(), RateLimiter::make(2.0).value(), Saturation::make(0.5).value()}),

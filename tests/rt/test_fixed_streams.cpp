@@ -52,8 +52,8 @@ void expect_same_bits_as_shaper_stream(const Shaper& shaper, double dt, GridPlac
   ASSERT_EQ(by_step.delay_samples(), general.delay_samples());
   for (int pass = 0; pass < 2; ++pass) {
     std::vector<double> block(u.size());
-    by_block.process(u.data(), block.data(), 7);                // shorter than the delay: step()'s path
-    by_block.process(u.data() + 7, block.data() + 7, 2993);     // longer: the FIR's
+    by_block.process(u.data(), block.data(), 7);             // shorter than the delay: step()'s path
+    by_block.process(u.data() + 7, block.data() + 7, 2993);  // longer: the FIR's
     std::copy(u.begin() + 3000, u.end(), block.begin() + 3000);
     by_block.process(block.data() + 3000, block.data() + 3000, u.size() - 3000);  // in place
     for (std::size_t k = 0; k < u.size(); ++k) {
@@ -82,18 +82,19 @@ TEST(FixedShaperStream, EveryFamilyAndTapLayoutGivesShaperStreamsBits) {
   const Mode m(3.0, 0.05);
   std::vector<Shaper> shapers;
   for (ShaperType type : designable_shaper_types()) {
-    if (type == ShaperType::none) continue;  // no delayed tap: a gain
+    if (type == ShaperType::none) continue;                                         // no delayed tap: a gain
     shapers.push_back(make_shaper(type, m, {.band_low = 0.8, .band_high = 1.25}));  // the band: si's
   }
   ASSERT_EQ(shapers.size(), designable_shaper_types().size() - 1);
-  shapers.push_back(Shaper({{0.03, 0.25}, {0.2, 0.75}}));                               // no lead
+  shapers.push_back(Shaper({{0.03, 0.25}, {0.2, 0.75}}));                            // no lead
   shapers.push_back(Shaper({{0.0, 0.2}, {0.05, 0.3}, {0.123, 0.25}, {0.3, 0.25}}));  // single, pair, single
   shapers.push_back(convolve(make_shaper(ShaperType::zvd, m, {.order = 3}), zv_shaper(Mode(7.0, 0.1))));  // > 10 taps
   int ran = 0;
   for (const Shaper& s : shapers) {
     for (GridPlacement placement : {GridPlacement::split, GridPlacement::nearest}) {
       const std::size_t n = ShaperStream::realize(s, 0.01, placement)->delay.size();
-      const bool done = with_tap_count(n, [&]<std::size_t N>() { expect_same_bits_as_shaper_stream<N>(s, 0.01, placement); });
+      const bool done =
+          with_tap_count(n, [&]<std::size_t N>() { expect_same_bits_as_shaper_stream<N>(s, 0.01, placement); });
       ASSERT_TRUE(done) << n << " delayed taps: outside the counts this test instantiates";
       if (HasFatalFailure()) return;
       ++ran;
@@ -140,15 +141,16 @@ Chain random_limiter_chain() {
 TEST(LimiterChainStream, EveryChainOfThePapersKindGivesChainStreamsBits) {
   const std::vector<double> u = hostile_command(4000);
   for (int trial = 0; trial < 300; ++trial) {
-    const Chain chain = trial == 0 ? drive_chain({.inverse = 0.1, .deadzone = 0.12, .rate_limit = 3.0}) : random_limiter_chain();
+    const Chain chain =
+        trial == 0 ? drive_chain({.inverse = 0.1, .deadzone = 0.12, .rate_limit = 3.0}) : random_limiter_chain();
     const double dt = test::uniform(1e-4, 0.05);
     ChainStream general(chain, dt);
     LimiterChainStream by_step(chain, dt);
     LimiterChainStream by_block(chain, dt);
     for (int pass = 0; pass < 2; ++pass) {
       std::vector<double> block(u);
-      by_block.process(block.data(), block.data(), 1500);                            // in place
-      by_block.process(u.data() + 1500, block.data() + 1500, u.size() - 1500);       // and not
+      by_block.process(block.data(), block.data(), 1500);                       // in place
+      by_block.process(u.data() + 1500, block.data() + 1500, u.size() - 1500);  // and not
       for (std::size_t k = 0; k < u.size(); ++k) {
         const double want = general.step(u[k]);
         ASSERT_EQ(bits(by_step.step(u[k])), bits(want)) << "trial " << trial << ", pass " << pass << ", k = " << k;
@@ -162,7 +164,9 @@ TEST(LimiterChainStream, EveryChainOfThePapersKindGivesChainStreamsBits) {
 }
 
 TEST(LimiterChainStream, RefusesEveryOtherChain) {
-  const auto refused = [](const Chain& c) { return LimiterChainStream::make(c, 1e-3).status() == Status::not_a_limiter_chain; };
+  const auto refused = [](const Chain& c) {
+    return LimiterChainStream::make(c, 1e-3).status() == Status::not_a_limiter_chain;
+  };
   EXPECT_TRUE(refused(Chain{}));
   EXPECT_TRUE(refused(drive_chain({.inverse = 0.1, .deadzone = 0.12})));  // no limiter
   EXPECT_TRUE(refused(Chain({RateLimiter(2.0), DeadZone(0.1), RateLimiter(5.0)})));
@@ -191,7 +195,8 @@ TEST(FixedStreams, TheBenchChainIsTheGeneralStreamsBitForBitAndAllocatesNothing)
   for (double& x : u) x = std::isfinite(x) && std::abs(x) < 2.0 ? x : 0.5;  // a plant's input stays finite
   const long before = test::allocations();
   int differ = 0;
-  for (std::size_t k = 0; k < u.size(); ++k) differ += bits(p.step(c.step(s.step(u[k])))) != bits(fp.step(fc.step(fs.step(u[k]))));
+  for (std::size_t k = 0; k < u.size(); ++k)
+    differ += bits(p.step(c.step(s.step(u[k])))) != bits(fp.step(fc.step(fs.step(u[k]))));
   fs.reset();
   fc.reset();
   fs.process(u.data(), block.data(), u.size());

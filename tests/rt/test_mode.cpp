@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "posicast/rt/status.hpp"
 #include "posicast/rt/mode.hpp"
+#include "posicast/rt/status.hpp"
 
 using posicast::Error;
 using posicast::Mode;
@@ -32,8 +32,6 @@ TEST(Mode, RejectsInvalidValuesWithNamedMessage) {
   try {
     Mode(1.0, 1.0);
     FAIL();
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "zeta must be in [0, 1), got 1");
-  }
+  } catch (const Error& e) { EXPECT_STREQ(e.what(), "zeta must be in [0, 1), got 1"); }
   EXPECT_NO_THROW(Mode(1e-3, 0.999));
 }

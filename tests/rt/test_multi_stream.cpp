@@ -57,8 +57,12 @@ std::vector<Shaper> shapers() {
   const Mode m = Mode::from_hz(3.1, 0.04);
   ShaperDesign three;
   three.order = 3;
-  return {Shaper(), zv_shaper(m), make_shaper(ShaperType::zvd, m), make_shaper(ShaperType::zvd, m, three),
-          make_shaper(ShaperType::three_hump_ei, m), convolve(zv_shaper(m), zv_shaper(Mode::from_hz(7.3, 0.01))),
+  return {Shaper(),
+          zv_shaper(m),
+          make_shaper(ShaperType::zvd, m),
+          make_shaper(ShaperType::zvd, m, three),
+          make_shaper(ShaperType::three_hump_ei, m),
+          convolve(zv_shaper(m), zv_shaper(Mode::from_hz(7.3, 0.01))),
           Shaper::make({{0.0, 0.3}, {0.05, 0.7}}).value()};
 }
 
@@ -151,7 +155,8 @@ TEST(ShaperStreamMulti, OneShaperPerChannelIsEachShapersStreamBitForBit) {
     }
   // the same shaper on every channel takes the shared path, with the same bits
   const std::vector<Shaper> same(5, shapers()[3]);
-  ShaperStreamMulti a = ShaperStreamMulti::make(same, 1e-3).value(), b = ShaperStreamMulti::make(same[0], 1e-3, 5).value();
+  ShaperStreamMulti a = ShaperStreamMulti::make(same, 1e-3).value(),
+                    b = ShaperStreamMulti::make(same[0], 1e-3, 5).value();
   const std::vector<double> in = interleaved(300, 5, 2);
   std::vector<double> ya(in.size()), yb(in.size());
   a.process(in.data(), ya.data(), 300);
@@ -167,9 +172,11 @@ TEST(ChainStreamMulti, OneChainPerChannelIsEachChainBitForBitNaNsIncluded) {
     same_stages.push_back(drive_chain({.inverse = 0.01 * c, .deadzone = 0.02 * (c % 5) + 0.01, .rate_limit = 1.0 + c}));
   std::vector<Chain> asym;
   for (int c = 0; c < 9; ++c)
-    asym.push_back(drive_chain({.deadzone = 0.05 + 0.01 * c, .deadzone_negative = 0.1 + 0.02 * c, .backlash = 0.01 * (c + 1)}));
+    asym.push_back(
+        drive_chain({.deadzone = 0.05 + 0.01 * c, .deadzone_negative = 0.1 + 0.02 * c, .backlash = 0.01 * (c + 1)}));
   std::vector<Chain> different = chains();
-  for (const auto& [set, vectorized] : {std::pair{&same_stages, true}, std::pair{&asym, true}, std::pair{&different, false}}) {
+  for (const auto& [set, vectorized] :
+       {std::pair{&same_stages, true}, std::pair{&asym, true}, std::pair{&different, false}}) {
     const std::size_t ch = set->size();
     ChainStreamMulti multi = ChainStreamMulti::make(*set, 1e-2).value();
     EXPECT_EQ(multi.vectorized(), vectorized);
@@ -237,7 +244,8 @@ TEST(MultiStreams, StepAndProcessDoNotAllocate) {
     different.push_back(chains()[i % chains().size()]);
   }
   ShaperStreamMulti s2 = ShaperStreamMulti::make(own_shapers, 1e-3).value();
-  ChainStreamMulti c2 = ChainStreamMulti::make(own_chains, 1e-3).value(), c3 = ChainStreamMulti::make(different, 1e-3).value();
+  ChainStreamMulti c2 = ChainStreamMulti::make(own_chains, 1e-3).value(),
+                   c3 = ChainStreamMulti::make(different, 1e-3).value();
   std::vector<double> buf = interleaved(500, channels, 5);
   const long before = test::allocations();
   s.process(buf.data(), buf.data(), 250);
@@ -282,7 +290,8 @@ TEST(PipelineMulti, IsTheThreeStreamsInSequenceBitForBitFusedOrNot) {
           std::optional<PlantStreamMulti> plant;
           if (with_plant) plant.emplace(PlantStreamMulti::make(g, dt, ch).value());
           PipelineMulti p = PipelineMulti::make(ShaperStreamMulti::make(s, dt, ch).value(),
-                                                ChainStreamMulti::make(drives[i], dt, ch).value(), plant).value();
+                                                ChainStreamMulti::make(drives[i], dt, ch).value(), plant)
+                                .value();
           (p.fused() ? fused : staged) += 1;
           if (p.fused()) fused_taps.insert(ShaperStream(s, dt).taps().sum_delay.size());
           ShaperStreamMulti s3 = ShaperStreamMulti::make(s, dt, ch).value();
@@ -303,7 +312,7 @@ TEST(PipelineMulti, IsTheThreeStreamsInSequenceBitForBitFusedOrNot) {
           for (std::size_t j = 0; j < got.size(); ++j)
             ASSERT_EQ(std::bit_cast<std::uint64_t>(again[j]), std::bit_cast<std::uint64_t>(want[j])) << "element " << j;
         }
-  EXPECT_GT(fused, 0);  // both paths are exercised: a ZV or a ZVD with the paper's drive is fused,
+  EXPECT_GT(fused, 0);   // both paths are exercised: a ZV or a ZVD with the paper's drive is fused,
   EXPECT_GT(staged, 0);  // an EI (more taps) or a backlash is not
   EXPECT_EQ(fused_taps, (std::set<std::size_t>{2, 3, 4}));  // every fused kernel
   // the paper's configuration is fused
@@ -330,16 +339,16 @@ TEST(PipelineMulti, RefusesStreamsOfDifferentChannelCountsAndDoesNotAllocate) {
                                 ChainStreamMulti::make(chains()[1], 2e-3, 4).value())
                 .status(),
             Status::bad_dt);
-  const Expected<PipelineMulti> other_plant =
-      PipelineMulti::make(ShaperStreamMulti::make(zv_shaper(m), 1e-3, 4).value(), ChainStreamMulti::make(chains()[1], 1e-3, 4).value(),
-                          PlantStreamMulti::make(SecondOrderPlant::crane_payload(m), 1e-3 * (1 + 1e-15), 4).value());
+  const Expected<PipelineMulti> other_plant = PipelineMulti::make(
+      ShaperStreamMulti::make(zv_shaper(m), 1e-3, 4).value(), ChainStreamMulti::make(chains()[1], 1e-3, 4).value(),
+      PlantStreamMulti::make(SecondOrderPlant::crane_payload(m), 1e-3 * (1 + 1e-15), 4).value());
   EXPECT_EQ(other_plant.status(), Status::bad_dt);
   EXPECT_EQ(other_plant.got(), 1e-3 * (1 + 1e-15));
   for (const Chain& drive : {chains()[1], chains()[4]}) {  // fused, staged
     PipelineMulti p = PipelineMulti::make(ShaperStreamMulti::make(zv_shaper(m), 1e-3, 64).value(),
                                           ChainStreamMulti::make(drive, 1e-3, 64).value(),
                                           PlantStreamMulti::make(SecondOrderPlant::crane_payload(m), 1e-3, 64).value())
-                        .value();
+                          .value();
     std::vector<double> buf = interleaved(300, 64, 9);
     const long before = test::allocations();
     p.process(buf.data(), buf.data(), 200);

@@ -64,19 +64,22 @@ void factories_refuse_bad_parameters() {
   expect_status(rate_limit_for_K(8.0, 0.0, 1.0), Status::bad_height, "K with H = 0");
   expect_status(rate_limit_for_K(8.0, 1.0, -1.0), Status::bad_period, "K with T = -1");
   expect_status(rate_limit_for_K(1e-300, 1e-300, 1e300), Status::bad_rate_limit, "K whose rate underflows");
-  expect_status(K_for_rate_limit(1.0, 1.0, std::numeric_limits<double>::quiet_NaN()), Status::bad_period, "rate with T = NaN");
+  expect_status(K_for_rate_limit(1.0, 1.0, std::numeric_limits<double>::quiet_NaN()), Status::bad_period,
+                "rate with T = NaN");
   expect(rate_limit_for_K(8.0, -2.0, 2.0).ok() && *rate_limit_for_K(8.0, -2.0, 2.0) == 8.0, "eq. (19): |H| K / T");
   expect(K_for_rate_limit(8.0, -2.0, 2.0).ok() && *K_for_rate_limit(8.0, -2.0, 2.0) == 8.0, "eq. (19): T rate / |H|");
   expect_status(Shaper::make({{0.0, 1e308}, {0.0, 1e308}}), Status::bad_impulse, "impulses that sum to inf");
   expect_status(Shaper::make({{0.0, 1e308}, {1.0, 1e308}}), Status::bad_impulse, "amplitudes whose gain is inf");
-  expect_status(Shaper::make({{0.0, 1e308}, {1.0, -1e308}}), Status::bad_impulse, "amplitudes whose magnitudes sum to inf");
+  expect_status(Shaper::make({{0.0, 1e308}, {1.0, -1e308}}), Status::bad_impulse,
+                "amplitudes whose magnitudes sum to inf");
   expect(Shaper::make({{0.0, 8e307}, {1.0, 8e307}}).ok(), "amplitudes of a large but finite sum");
   expect_status(Expected<Mode>(Status::ok), Status::no_value, "an Expected made from Status::ok holds no value");
   expect_status(ChainStream::make(Chain{}, -1.0), Status::bad_dt, "chain stream dt = -1");
   expect_status(FixedShaperStream<3>::make(zv, 0.01), Status::tap_count_mismatch, "a ZV on 3 fixed taps");
   expect(FixedShaperStream<3>::make(zv, 0.01).got() == 2.0, "the realized tap count is reported");
   expect_status(FixedShaperStream<2>::make(zv, 0.0), Status::bad_dt, "fixed-tap stream dt = 0");
-  expect_status(LimiterChainStream::make(Chain{}, 1e-3), Status::not_a_limiter_chain, "limiter chain without a limiter");
+  expect_status(LimiterChainStream::make(Chain{}, 1e-3), Status::not_a_limiter_chain,
+                "limiter chain without a limiter");
   expect_status(LimiterChainStream::make(Chain{}, 0.0), Status::bad_dt, "limiter chain dt = 0");
   const Mode m = *Mode::make(1.0);
   expect_status(SecondOrderPlant::make(m, inf, 1.0), Status::bad_plant_numerator, "plant b1 = inf");
@@ -106,7 +109,7 @@ double streamed_residual(const Drive& drive) {
   Expected<PlantStream> plant = PlantStream::make(g, dt);
   expect(shaper.ok() && blocks.ok() && plant.ok(), "the streams are made");
   if (!shaper || !blocks || !plant) return std::numeric_limits<double>::quiet_NaN();
-  static_assert(noexcept(shaper->step(1.0)) && noexcept(blocks->step(1.0)) && noexcept(plant->step(1.0)));
+  static_assert(noexcept(shaper->step(1.0))&& noexcept(blocks->step(1.0))&& noexcept(plant->step(1.0)));
   double y = 0.0;
   for (int k = 0; k < 5000; ++k) plant->step(y = blocks->step(shaper->step(1.0)));
   return g.residual(plant->state(), y).amplitude / g.p_unit();
@@ -127,7 +130,7 @@ void streams_give_the_papers_numbers() {
   Expected<LimiterChainStream> fc = LimiterChainStream::make(chain, 1e-3);
   expect(s.ok() && c.ok() && fs.ok() && fc.ok(), "the fixed-structure streams are made");
   if (!s || !c || !fs || !fc) return;
-  static_assert(noexcept(fs->step(1.0)) && noexcept(fc->step(1.0)));
+  static_assert(noexcept(fs->step(1.0))&& noexcept(fc->step(1.0)));
   bool same = true;
   for (int k = 0; k < 5000; ++k) same = same && c->step(s->step(1.0)) == fc->step(fs->step(1.0));
   expect(same, "FixedShaperStream -> LimiterChainStream: ShaperStream -> ChainStream's numbers");

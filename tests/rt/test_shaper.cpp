@@ -18,8 +18,8 @@ TEST(ZvShaper, MatchesEquations1To4) {
     const Shaper s = zv_shaper(m);
     ASSERT_EQ(s.impulses().size(), 2u);
     const double e = std::exp(pi * zeta / std::sqrt(1.0 - zeta * zeta));
-    EXPECT_NEAR(s.impulses()[0].a, e / (1.0 + e), 1e-15);          // eq. (2)
-    EXPECT_NEAR(s.impulses()[1].a, 1.0 / (1.0 + e), 1e-15);        // eq. (3)
+    EXPECT_NEAR(s.impulses()[0].a, e / (1.0 + e), 1e-15);                              // eq. (2)
+    EXPECT_NEAR(s.impulses()[1].a, 1.0 / (1.0 + e), 1e-15);                            // eq. (3)
     EXPECT_NEAR(s.impulses()[1].t, pi / (3.0 * std::sqrt(1.0 - zeta * zeta)), 1e-15);  // eq. (4)
     EXPECT_NEAR(s.gain(), 1.0, 1e-15);
     EXPECT_EQ(s.type(), ShaperType::zv);
@@ -81,8 +81,8 @@ TEST(Shaper, GridPlacementResidualsMatchTheirClosedForms) {
   const double f = k - std::floor(k);
   // nearest: the second impulse moves by delta; V = A2 |e^{i delta} - 1| = 2 A2 |sin(delta/2)|.
   const double delta = std::round(k) * dt - pi;
-  EXPECT_NEAR(residual_vibration(zv.on_grid(dt, GridPlacement::nearest).value(), m),
-              std::abs(std::sin(delta / 2.0)), 1e-13);
+  EXPECT_NEAR(residual_vibration(zv.on_grid(dt, GridPlacement::nearest).value(), m), std::abs(std::sin(delta / 2.0)),
+              1e-13);
   // split: A2 |(1-f) e^{-i f x} + f e^{i (1-f) x} - 1| with x = dt (relative to t2).
   const std::complex<double> i{0.0, 1.0};
   const double x = dt;

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
-#include <string>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -118,7 +118,7 @@ void check_family(const Shaper& s, ShaperType type, int humps, double wn, double
   if (humps == 2) {  // V(w_m) = 0
     EXPECT_LE(at1.v, 1e-9);
     EXPECT_NEAR(zeros[1].r, 1.0, 1e-6);  // a V-shaped zero: located to V/|V'| ~ 1e-9
-  } else {  // the middle hump at w_m: height and zero slope there
+  } else {                               // the middle hump at w_m: height and zero slope there
     EXPECT_NEAR(at1.v, vtol, 1e-9);
     EXPECT_LE(std::abs(at1.slope), 1e-9);
     EXPECT_NEAR(inner[inner.size() / 2].r, 1.0, 1e-6);
@@ -237,28 +237,22 @@ TEST(EiShapers, CloseToKlippersPublishedFits) {
     // ei, in the fit's own form (polynomial in v and zeta)
     const double a1 = (0.24968 + 0.24961 * v) + ((0.80008 + 1.23328 * v) + (0.49599 + 3.17316 * v) * z) * z;
     const double a3 = (0.25149 + 0.21474 * v) + ((-0.83249 + 1.41498 * v) + (0.85181 - 4.90094 * v) * z) * z;
-    const double t2 = 0.4999 + (((0.46159 + 8.57843 * v) * v) +
-                                (((4.26169 - 108.644 * v) * v) + ((1.75601 + 336.989 * v) * v) * z) * z) * z;
+    const double t2 =
+        0.4999 +
+        (((0.46159 + 8.57843 * v) * v) + (((4.26169 - 108.644 * v) * v) + ((1.75601 + 336.989 * v) * v) * z) * z) * z;
     const std::vector<double> fa[3] = {
         {a1, 1 - a1 - a3, a3},
-        {poly({0.16054, 0.76699, 2.26560, -1.22750}, z),
-         poly({0.33911, 0.45081, -2.58080, 1.73650}, z),
-         poly({0.34089, -0.61533, -0.68765, 0.42261}, z),
-         poly({0.15997, -0.60246, 1.00280, -0.93145}, z)},
-        {poly({0.11275, 0.76632, 3.29160, -1.44380}, z),
-         poly({0.23698, 0.61164, -2.57850, 4.85220}, z),
-         poly({0.30008, -0.19062, -2.14560, 0.13744}, z),
-         poly({0.23775, -0.73297, 0.46885, -2.08650}, z),
+        {poly({0.16054, 0.76699, 2.26560, -1.22750}, z), poly({0.33911, 0.45081, -2.58080, 1.73650}, z),
+         poly({0.34089, -0.61533, -0.68765, 0.42261}, z), poly({0.15997, -0.60246, 1.00280, -0.93145}, z)},
+        {poly({0.11275, 0.76632, 3.29160, -1.44380}, z), poly({0.23698, 0.61164, -2.57850, 4.85220}, z),
+         poly({0.30008, -0.19062, -2.14560, 0.13744}, z), poly({0.23775, -0.73297, 0.46885, -2.08650}, z),
          poly({0.11244, -0.45439, 0.96382, -1.46000}, z)}};
     const std::vector<double> ft[3] = {
         {0.0, t2 * Td / T, Td / T},
-        {0.0, poly({0.49890, 0.16270, -0.54262, 6.16180}, z),
-         poly({0.99748, 0.18382, -1.58270, 8.17120}, z),
+        {0.0, poly({0.49890, 0.16270, -0.54262, 6.16180}, z), poly({0.99748, 0.18382, -1.58270, 8.17120}, z),
          poly({1.49920, -0.09297, -0.28338, 1.85710}, z)},
-        {0.0, poly({0.49974, 0.23834, 0.44559, 12.4720}, z),
-         poly({0.99849, 0.29808, -2.36460, 23.3990}, z),
-         poly({1.49870, 0.10306, -2.01390, 17.0320}, z),
-         poly({1.99960, -0.28231, 0.61536, 5.40450}, z)}};
+        {0.0, poly({0.49974, 0.23834, 0.44559, 12.4720}, z), poly({0.99849, 0.29808, -2.36460, 23.3990}, z),
+         poly({1.49870, 0.10306, -2.01390, 17.0320}, z), poly({1.99960, -0.28231, 0.61536, 5.40450}, z)}};
     for (int f = 0; f < 3; ++f) {
       if (f == 2 && z > 0.2 + 1e-12) continue;
       const Shaper s = *cases()[f].design(Mode(wn, z), v);

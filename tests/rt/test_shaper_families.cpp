@@ -129,7 +129,8 @@ TEST(ShaperSpec, OneShaperPerModeConvolvedCancelsEveryMode) {
     EXPECT_LT(V(s, m.wn(), m.zeta()), 1e-14);
     EXPECT_LT(plant_residual(s, m), 1e-12);
   }
-  const Shaper product = convolve(make_shaper(ShaperType::zvd, spec.modes[0]), make_shaper(ShaperType::zvd, spec.modes[1]));
+  const Shaper product =
+      convolve(make_shaper(ShaperType::zvd, spec.modes[0]), make_shaper(ShaperType::zvd, spec.modes[1]));
   ASSERT_EQ(product.impulses().size(), s.impulses().size());
   for (std::size_t i = 0; i < s.impulses().size(); ++i) EXPECT_EQ(product.impulses()[i].a, s.impulses()[i].a);
   // Without modes: the plant's; custom: the impulses as given.

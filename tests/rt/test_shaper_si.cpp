@@ -9,9 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include "../../src/rt/simplex.hpp"  // the LP only: the reference LP below is formulated here
 #include "posicast/rt/shaper.hpp"
 #include "posicast/rt/shaper_families.hpp"
-#include "../../src/rt/simplex.hpp"  // the LP only: the reference LP below is formulated here
 
 using namespace posicast;
 constexpr double pi = std::numbers::pi;
@@ -46,7 +46,8 @@ long double max_vib(const Shaper& s, double wn, double zeta, double lo, double h
     double a = ratio(k - 1), b = ratio(k + 1);
     for (int it = 0; it < 100; ++it) {
       const double m1 = a + (b - a) / 3, m2 = b - (b - a) / 3;
-      if (vib(s, m1 * wn, zeta) < vib(s, m2 * wn, zeta)) a = m1; else b = m2;
+      if (vib(s, m1 * wn, zeta) < vib(s, m2 * wn, zeta)) a = m1;
+      else b = m2;
     }
     best = std::max({best, v[k], vib(s, 0.5 * (a + b) * wn, zeta)});
   }
@@ -61,8 +62,8 @@ struct Case {
 Shaper check(const Case& c, bool equiripple = true) {
   const Mode m(c.wn, c.zeta);
   const Expected<Shaper> e = design_si(m, c.vtol, c.lo, c.hi);
-  EXPECT_TRUE(e.ok()) << "zeta " << c.zeta << " vtol " << c.vtol << " band " << c.lo << ":" << c.hi
-                      << ": " << message(e.status());
+  EXPECT_TRUE(e.ok()) << "zeta " << c.zeta << " vtol " << c.vtol << " band " << c.lo << ":" << c.hi << ": "
+                      << message(e.status());
   if (!e.ok()) return Shaper();
   const Shaper& s = *e;
   EXPECT_EQ(s.type(), ShaperType::si);
@@ -83,10 +84,10 @@ Shaper check(const Case& c, bool equiripple = true) {
 
 TEST(SiShaper, StaysWithinVtolOverTheBand) {
   const Case cases[] = {
-      {1.0, 0.0, 0.05, 0.7, 1.3},   {2.5, 0.1, 0.05, 0.7, 1.3},   {1.0, 0.0, 0.02, 0.5, 1.5},
-      {0.7, 0.3, 0.01, 0.8, 1.2},   {4.0, 0.05, 0.1, 0.6, 1.1},   {1.0, 0.2, 0.05, 1.0, 2.0},
-      {1.0, 0.0, 0.9, 0.5, 1.5},    {10.0, 0.0, 0.001, 0.9, 1.1}, {3.0, 0.15, 0.03, 0.75, 1.4},
-      {1.0, 0.0, 0.05, 0.5, 2.0},   {1.0, 0.0, 0.05, 0.6, 1.6},
+      {1.0, 0.0, 0.05, 0.7, 1.3}, {2.5, 0.1, 0.05, 0.7, 1.3},   {1.0, 0.0, 0.02, 0.5, 1.5},
+      {0.7, 0.3, 0.01, 0.8, 1.2}, {4.0, 0.05, 0.1, 0.6, 1.1},   {1.0, 0.2, 0.05, 1.0, 2.0},
+      {1.0, 0.0, 0.9, 0.5, 1.5},  {10.0, 0.0, 0.001, 0.9, 1.1}, {3.0, 0.15, 0.03, 0.75, 1.4},
+      {1.0, 0.0, 0.05, 0.5, 2.0}, {1.0, 0.0, 0.05, 0.6, 1.6},
   };
   for (const Case& c : cases) check(c);
 }
@@ -95,7 +96,8 @@ TEST(SiShaper, AVtolBelow1e10HasNoSolutionAtOnce) {
   // vtol = 1.4e-240 on a band of width 1e-4 just below 1 (fuzz_design's input) searched for
   // minutes and gigabytes; below 1e-10 it is refused at once. 1e-10 itself is still designed.
   const Mode m(0x1.92aea7a796dbep+5, 0.0);
-  EXPECT_EQ(design_si(m, 0x1.ae70012100e1ap-798, 0x1.fff2e48e8a71ep-1, 0x1.fffffffffffffp-1).status(), Status::no_solution);
+  EXPECT_EQ(design_si(m, 0x1.ae70012100e1ap-798, 0x1.fff2e48e8a71ep-1, 0x1.fffffffffffffp-1).status(),
+            Status::no_solution);
   EXPECT_EQ(design_si(m, 9.9e-11, 0.999, 1.001).status(), Status::no_solution);
   const Expected<Shaper> s = design_si(Mode(1.0, 0.0), 1e-10, 0.999, 1.001);
   ASSERT_TRUE(s.ok());
@@ -169,8 +171,11 @@ TEST(SiShaper, DurationGrowsWithTheBand) {
 // the polish or by the certified grid-LP fallback, which is not equiripple: V stays a little
 // below vtol).
 TEST(SiShaper, FormerPolishFailures) {
-  const Case cases[] = {{1.0, 0.0, 0.05, 0.8, 1.2},  {1.0, 0.05, 0.05, 0.8, 1.25}, {1.0, 0.1, 0.05, 0.4, 1.6},
-                        {1.0, 0.3, 0.05, 0.2, 4.0},  {1.0, 0.0, 0.05, 0.3, 3.0}};
+  const Case cases[] = {{1.0, 0.0, 0.05, 0.8, 1.2},
+                        {1.0, 0.05, 0.05, 0.8, 1.25},
+                        {1.0, 0.1, 0.05, 0.4, 1.6},
+                        {1.0, 0.3, 0.05, 0.2, 4.0},
+                        {1.0, 0.0, 0.05, 0.3, 3.0}};
   for (const Case& c : cases) check(c, false);
 }
 
@@ -232,11 +237,12 @@ RefLp reference_lp(double T, double zeta, double lo, double hi) {
 void check_optimality(const Case& c, const Shaper& s) {
   const double D = s.duration() * c.wn;
   const RefLp up = reference_lp(D / 1.02, c.zeta, c.lo, c.hi);
-  EXPECT_GT(up.v, c.vtol * std::cos(pi / ref_K)) << "band " << c.lo << ":" << c.hi << " zeta " << c.zeta
-                                                  << " vtol " << c.vtol << ": longer than 1.02x the grid LP";
+  EXPECT_GT(up.v, c.vtol * std::cos(pi / ref_K)) << "band " << c.lo << ":" << c.hi << " zeta " << c.zeta << " vtol "
+                                                 << c.vtol << ": longer than 1.02x the grid LP";
   const RefLp low = reference_lp(D, c.zeta, c.lo, c.hi);
   EXPECT_LE(low.v, c.vtol + c.hi * c.hi * low.delta * low.delta / 8.0)
-      << "band " << c.lo << ":" << c.hi << " zeta " << c.zeta << " vtol " << c.vtol << ": shorter than the grid LP allows";
+      << "band " << c.lo << ":" << c.hi << " zeta " << c.zeta << " vtol " << c.vtol
+      << ": shorter than the grid LP allows";
 }
 
 // Every band of a grid gives a certified shaper (V <= vtol by the independent long-double
@@ -274,9 +280,10 @@ TEST(SiShaper, CrossCheckCases) {
 TEST(SiShaper, RefusesBadParameters) {
   const Mode m(1.0, 0.05);
   for (double v : {0.0, 1.0, -0.1, 1.5, std::nan("")}) EXPECT_EQ(design_si(m, v, 0.8, 1.2).status(), Status::bad_vtol);
-  const double bands[][2] = {{0.0, 1.0}, {-0.5, 1.0}, {1.2, 0.8}, {1.0, 1.0}, {0.1, 2.01},
-                             {std::nan(""), 1.0}, {0.5, std::nan("")}, {0.5, INFINITY}};
-  for (const auto& b : bands) EXPECT_EQ(design_si(m, 0.05, b[0], b[1]).status(), Status::bad_band) << b[0] << ":" << b[1];
+  const double bands[][2] = {{0.0, 1.0},  {-0.5, 1.0},         {1.2, 0.8},          {1.0, 1.0},
+                             {0.1, 2.01}, {std::nan(""), 1.0}, {0.5, std::nan("")}, {0.5, INFINITY}};
+  for (const auto& b : bands)
+    EXPECT_EQ(design_si(m, 0.05, b[0], b[1]).status(), Status::bad_band) << b[0] << ":" << b[1];
   EXPECT_TRUE(design_si(m, 0.05, 0.1, 2.0).status() != Status::bad_band);  // HI = 20 LO is allowed
   EXPECT_EQ(design_si(Mode(1.0, 0.31), 0.05, 0.8, 1.2).status(), Status::zeta_out_of_range);
   EXPECT_TRUE(design_si(Mode(1.0, 0.3), 0.05, 0.8, 1.2).ok());

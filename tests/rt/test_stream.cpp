@@ -164,14 +164,14 @@ TEST(ShaperStream, EveryTapLayoutIsExactAndTheBlockApiGivesTheSameBits) {
   const double dt = 0.01;
   const Mode m(3.0, 0.05);
   const std::vector<Shaper> shapers = {
-      Shaper(),                                                  // lead only
-      Shaper({{0.05, 1.0}}),                                     // one delayed tap, no lead
-      Shaper({{0.03, 0.25}, {0.2, 0.75}}),                       // two delayed taps, no lead
-      zv_shaper(Mode(pi / 0.25)),                                // lead + 1 (on the grid)
-      zv_shaper(m),                                              // lead + 2 (split)
-      convolve(zv_shaper(m), zv_shaper(m)),                      // lead + 4 (split)
+      Shaper(),                                                                   // lead only
+      Shaper({{0.05, 1.0}}),                                                      // one delayed tap, no lead
+      Shaper({{0.03, 0.25}, {0.2, 0.75}}),                                        // two delayed taps, no lead
+      zv_shaper(Mode(pi / 0.25)),                                                 // lead + 1 (on the grid)
+      zv_shaper(m),                                                               // lead + 2 (split)
+      convolve(zv_shaper(m), zv_shaper(m)),                                       // lead + 4 (split)
       convolve(convolve(zv_shaper(m), zv_shaper(m)), zv_shaper(Mode(7.0, 0.1))),  // lead + 8
-      make_shaper(ShaperType::zvd, m, {.order = 3}),             // 5 impulses: lead + 8 or more
+      make_shaper(ShaperType::zvd, m, {.order = 3}),                              // 5 impulses: lead + 8 or more
       Shaper({{0.0, 0.2}, {0.05, 0.3}, {0.123, 0.25}, {0.3, 0.25}}),  // single, pair, single: the mixed form
       convolve(make_shaper(ShaperType::zvd, m, {.order = 3}), zv_shaper(Mode(7.0, 0.1))),  // chunked
   };

@@ -108,7 +108,7 @@ TEST(TrackingShaperStream, AFrequencyOutsideItsRangeIsClampedAndCounted) {
   const auto u = staircase(3000, 41, 2);
   for (std::size_t k = 0; k < u.size(); ++k) {
     const double wn = k < 1000 ? 0.2 : (k < 2000 ? 7.0 : std::nan(""));  // below, above, NaN
-    const double clamped = k < 1000 ? 1.0 : 2.0;                          // NaN holds the last
+    const double clamped = k < 1000 ? 1.0 : 2.0;                         // NaN holds the last
     ASSERT_EQ(a.step(u[k], wn), b.step(u[k], clamped)) << k;
   }
   EXPECT_EQ(a.clamped_samples(), 3000u);
@@ -122,7 +122,7 @@ TEST(TrackingShaperStream, FactoryRefusesWhatItCannotTrack) {
   const Shaper zv = make_shaper(ShaperType::zv, Mode(1.0));
   EXPECT_EQ(TrackingShaperStream::make(zv, 0.0, 1.0, 2.0).status(), Status::bad_dt);
   EXPECT_EQ(TrackingShaperStream::make(zv, 0.01, 0.0, 2.0).status(), Status::bad_wn);
-  EXPECT_EQ(TrackingShaperStream::make(zv, 0.01, 3.0, 2.0).status(), Status::bad_wn);  // wn_min > wn_max
+  EXPECT_EQ(TrackingShaperStream::make(zv, 0.01, 3.0, 2.0).status(), Status::bad_wn);    // wn_min > wn_max
   EXPECT_EQ(TrackingShaperStream::make(zv, 0.01, 1.0, 400.0).status(), Status::bad_dt);  // above Nyquist
   EXPECT_EQ(TrackingShaperStream::make(zv, 1e-6, 1e-6, 1.0).status(), Status::history_too_long);
   EXPECT_EQ(TrackingShaperStream::make(ShaperType::zv, 1.0, 0.01, 1.0, 2.0).status(), Status::bad_zeta);

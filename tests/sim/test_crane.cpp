@@ -29,7 +29,7 @@ TEST(Crane, SmallSwingsFollowTheLinearModelEq15) {
   double worst = 0.0;
   for (std::size_t i = 0; i < linear.size(); ++i)
     worst = std::max(worst, std::abs(run.trace_payload_velocity[i] - linear[i]));
-  EXPECT_LT(worst, 1e-8 * p.max_speed);  // measured 3.8e-9 H
+  EXPECT_LT(worst, 1e-8 * p.max_speed);                 // measured 3.8e-9 H
   for (std::size_t i = 0; i < run.trace_t.size(); ++i)  // no lag: the trolley follows the drive
     ASSERT_NEAR(run.trace_trolley_velocity[i], run.drive(run.trace_t[i]), 1e-12);
 }
@@ -85,8 +85,8 @@ TEST(Crane, WhereEq24HoldsTheMeasurementsMatchEq12WithinUncertainty) {
   // Issue 3's check, literally: measured ratios within their uncertainty of eq. (12) in >= 95% of
   // the trials. It needs the drive's rate limit to be negligible against the camera's resolution,
   // which is the premise of eq. (24): at K = 1000 (t_r = 4.5 ms) the rate limit moves the ratio by
-  // 2.4e-5 H at most, against an uncertainty of ~1.5e-3 H. (At the paper's K = 8 it moves it by up to 0.0136 H, ~8 uncertainties: that case is
-  // checked against the rate-limited prediction in the test above.)
+  // 2.4e-5 H at most, against an uncertainty of ~1.5e-3 H. (At the paper's K = 8 it moves it by up to 0.0136 H, ~8
+  // uncertainties: that case is checked against the rate-limited prediction in the test above.)
   int inside = 0, total = 0;
   double ratio_sum = 0.0;
   for (std::uint64_t seed = 11; seed <= 30; ++seed) {

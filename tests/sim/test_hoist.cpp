@@ -53,7 +53,7 @@ TEST(Hoist, TheHoistedPendulumMatchesAnIndependentRk4OfItsDerivedEquation) {
   std::mt19937_64 rng(1);
   const CraneRun run = crane.run(PiecewiseLinear::step(p.max_speed), 0.0, std::nullopt, rng, 0.5);
   const double ramp = p.max_speed / crane.rate_limit();  // the drive's one acceleration phase
-  double a = crane.rate_limit();  // constant on each integration segment, which end at the kinks
+  double a = crane.rate_limit();                         // constant on each integration segment, which end at the kinks
   const auto f = [&](double t, const std::array<double, 2>& s) {
     const auto [L, dL, ddL] = cycloid(t, 3.0, 8.0, 2.0, 20.0);
     return std::array<double, 2>{s[1], -(p.gravity / L) * std::sin(s[0]) - 2 * (dL / L) * s[1] -
@@ -123,7 +123,7 @@ TEST(Hoist, SlowHoistingKeepsTheSwingsActionEOverOmega) {
   const SinusoidFit a = fit(still, still.tf, VirtualCrane(CraneParams{}).mode());
   const SinusoidFit b = fit(run, run.settled, hoisted.mode_at(10.0));
   EXPECT_NEAR(b.amplitude / a.amplitude, std::pow(2.0, 0.25), 1e-3);  // measured 1.18934
-  EXPECT_NEAR(b.wn, std::sqrt(9.81 / 10.0), 2e-4);  // 0.99042: slower by the amplitude, ~0.025 rad
+  EXPECT_NEAR(b.wn, std::sqrt(9.81 / 10.0), 2e-4);                    // 0.99042: slower by the amplitude, ~0.025 rad
 }
 
 TEST(DoublePendulum, ClosedFormFrequenciesAreTheEigenvaluesOfTheLinearizedSystem) {
@@ -162,7 +162,7 @@ TEST(DoublePendulum, TheSimulatedCraneSwingsAtBothFrequenciesAndAZvNullsEither) 
     const CraneRun run = crane.run(shape(PiecewiseLinear::step(p.max_speed), zv), 0.0, std::nullopt, rng);
     const CameraWindow w = residual_window(run);
     const SinusoidFit fit = fit_damped_sinusoid(w.t, w.y, run.tf, wn[keep]);
-    EXPECT_NEAR(fit.wd / wn[keep], 1.0, 1e-7) << keep;  // measured 8e-9, 3e-10
+    EXPECT_NEAR(fit.wd / wn[keep], 1.0, 1e-7) << keep;          // measured 8e-9, 3e-10
     EXPECT_LT(fit.residual_rms, 1e-4 * fit.amplitude) << keep;  // nothing of the nulled mode left: 4e-9, 2e-6
   }
 }
@@ -175,8 +175,8 @@ TEST(DoublePendulum, EnergyIsConservedWithoutDampingAndLostWithIt) {
   const auto energy = [&](const std::array<double, 4>& s) {
     const double v1x = l1 * std::cos(s[0]) * s[1], v1y = l1 * std::sin(s[0]) * s[1];
     const double v2x = v1x + l2 * std::cos(s[2]) * s[3], v2y = v1y + l2 * std::sin(s[2]) * s[3];
-    return 0.5 * m1 * (v1x * v1x + v1y * v1y) + 0.5 * m2 * (v2x * v2x + v2y * v2y) -
-           m1 * g * l1 * std::cos(s[0]) - m2 * g * (l1 * std::cos(s[0]) + l2 * std::cos(s[2]));
+    return 0.5 * m1 * (v1x * v1x + v1y * v1y) + 0.5 * m2 * (v2x * v2x + v2y * v2y) - m1 * g * l1 * std::cos(s[0]) -
+           m2 * g * (l1 * std::cos(s[0]) + l2 * std::cos(s[2]));
   };
   for (double zeta : {0.0, 0.02}) {
     const auto f = [&](double, const std::array<double, 4>& s) {
@@ -225,7 +225,7 @@ TEST(Hoist, RefusesWhatItCannotSimulate) {
   EXPECT_THROW(VirtualCrane{p}, Error);
   p.hoist = Hoist{10.0, 0.0, 10.0, HoistProfile::linear};
   p.rigging = Rigging{};
-  EXPECT_THROW(VirtualCrane{p}, Error);  // an infinite hook acceleration
+  EXPECT_THROW(VirtualCrane{p}, Error);                                   // an infinite hook acceleration
   EXPECT_THROW(hoist_experiment(VirtualCrane(CraneParams{}), 1), Error);  // no hoist
 }
 

@@ -45,10 +45,10 @@ struct WorstCase {
 };
 
 struct DeadzoneAdvice {
-  double d_m = 0.0;        // inverse dead-zone width to use (0: no inverse)
-  WorstCase mitigated;     // the worst case over the range with d_m
-  WorstCase unmitigated;   // the worst case with no inverse (d_m = 0)
-  bool mitigate = false;   // mitigated.value < unmitigated.value
+  double d_m = 0.0;       // inverse dead-zone width to use (0: no inverse)
+  WorstCase mitigated;    // the worst case over the range with d_m
+  WorstCase unmitigated;  // the worst case with no inverse (d_m = 0)
+  bool mitigate = false;  // mitigated.value < unmitigated.value
 };
 
 // |R| of the step H through shaper, inverse dead-zone d_m, dead-zone d, at `mode` (the fast
@@ -56,8 +56,7 @@ struct DeadzoneAdvice {
 double step_deadzone_vibration(const Shaper& shaper, const Mode& mode, double H, double d_m, double d);
 
 // The worst case over d in [lo, hi] for a fixed d_m >= 0.
-WorstCase worst_case_over_deadzone(const Shaper& shaper, const Mode& mode, double H, double d_m, double lo,
-                                   double hi);
+WorstCase worst_case_over_deadzone(const Shaper& shaper, const Mode& mode, double H, double d_m, double lo, double hi);
 
 // The minimax inverse dead-zone width for d in [lo, hi]. `spec` is designed for `mode` unless its
 // modes say otherwise (as in predict).

@@ -13,7 +13,6 @@ namespace posicast {
 // State at time t from rest, exact for the piecewise-linear input u.
 PlantState simulate(const SecondOrderPlant& plant, const PiecewiseLinear& u, double t);
 // Outputs at the given non-decreasing times, one pass over the input.
-std::vector<double> response(const SecondOrderPlant& plant, const PiecewiseLinear& u,
-                             std::span<const double> times);
+std::vector<double> response(const SecondOrderPlant& plant, const PiecewiseLinear& u, std::span<const double> times);
 
 }  // namespace posicast

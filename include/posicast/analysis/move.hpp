@@ -11,9 +11,9 @@
 namespace posicast {
 
 struct PointToPoint {
-  double distance = 1.0;         // signed: a negative distance moves backwards
-  double speed = 1.0;            // > 0: the cruise speed |v|
-  std::optional<double> accel;   // > 0: the ramps' |dv/dt|; none: the speed is stepped
+  double distance = 1.0;        // signed: a negative distance moves backwards
+  double speed = 1.0;           // > 0: the cruise speed |v|
+  std::optional<double> accel;  // > 0: the ramps' |dv/dt|; none: the speed is stepped
 };
 
 // The velocity command from t = 0: ramps at accel to the speed, holds it, ramps to 0, covering
@@ -22,12 +22,12 @@ struct PointToPoint {
 PiecewiseLinear point_to_point_command(const PointToPoint& move);
 
 struct MoveOutcome {
-  Prediction whole;          // of the whole move: R-value, simulation, the signal reaching G
-  RValue start, stop;        // R of the start's and the stop's parts at the same t_f (whole = start + stop)
-  double peak_speed = 0.0;   // of the command: the speed, or less for a triangle
-  double commanded = 0.0;    // the command's distance (= the requested one)
-  double travelled = 0.0;    // the integral of the drive's output: where the trolley stops
-  double duration = 0.0;     // of the command
+  Prediction whole;         // of the whole move: R-value, simulation, the signal reaching G
+  RValue start, stop;       // R of the start's and the stop's parts at the same t_f (whole = start + stop)
+  double peak_speed = 0.0;  // of the command: the speed, or less for a triangle
+  double commanded = 0.0;   // the command's distance (= the requested one)
+  double travelled = 0.0;   // the integral of the drive's output: where the trolley stops
+  double duration = 0.0;    // of the command
   // The residual sway amplitude |R| / w_d (position units) for G of eq. (15): the payload's
   // swing relative to the trolley when the drive's output is the trolley velocity. None for
   // the plain oscillator, whose output is not a sway.

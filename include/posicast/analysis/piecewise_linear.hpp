@@ -28,13 +28,12 @@ class PiecewiseLinear {
 
   static PiecewiseLinear step(double height, double t0 = 0.0);
   // Throws Error unless t is strictly increasing, finite, and t.size() == u.size().
-  static PiecewiseLinear from_samples(std::span<const double> t, std::span<const double> u,
-                                      Interp interp);
+  static PiecewiseLinear from_samples(std::span<const double> t, std::span<const double> u, Interp interp);
 
   const std::vector<Knot>& knots() const noexcept { return knots_; }
   bool empty() const noexcept { return knots_.empty(); }
-  double operator()(double t) const noexcept;   // value (right limit at a jump)
-  double left(double t) const noexcept;         // left limit
+  double operator()(double t) const noexcept;  // value (right limit at a jump)
+  double left(double t) const noexcept;        // left limit
   double final_value() const noexcept { return knots_.empty() ? 0.0 : knots_.back().y; }
   // t_f of eq. (6): the time from which the signal stays at its final value (0 if it is 0).
   double settle_time() const noexcept;

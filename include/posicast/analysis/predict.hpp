@@ -19,9 +19,9 @@ namespace posicast {
 
 struct Move {
   Mode mode{1.0};
-  ShaperSpec shaper{ShaperType::zv};   // designed for `mode` unless its modes say otherwise
+  ShaperSpec shaper{ShaperType::zv};  // designed for `mode` unless its modes say otherwise
   PiecewiseLinear command;
-  Drive drive;                          // inverse d_m, dead-zone d, rate limit, ...: each if present
+  Drive drive;  // inverse d_m, dead-zone d, rate limit, ...: each if present
   PlantKind plant = PlantKind::crane_payload;
 };
 
@@ -36,15 +36,15 @@ struct ClosedForm {
 };
 
 struct Prediction {
-  RValue r;                             // of the signal reaching G (tf in the command's time)
-  double simulated = 0.0;               // residual amplitude of G at t_f / P_unit
+  RValue r;                // of the signal reaching G (tf in the command's time)
+  double simulated = 0.0;  // residual amplitude of G at t_f / P_unit
   double p_unit = 0.0;
-  double H = 0.0;                       // final value of the command
-  std::optional<double> K;              // eq. (19) K = T rate / H, when rate limited
-  std::optional<ClosedForm> closed_form;  // the paper's |R| (or its generalization), when it applies
-  std::optional<double> ratio;          // eq. (16) numerically: |R^_ynp| / |R^_unit|
+  double H = 0.0;                           // final value of the command
+  std::optional<double> K;                  // eq. (19) K = T rate / H, when rate limited
+  std::optional<ClosedForm> closed_form;    // the paper's |R| (or its generalization), when it applies
+  std::optional<double> ratio;              // eq. (16) numerically: |R^_ynp| / |R^_unit|
   std::optional<double> closed_form_ratio;  // eq. (16) from the closed forms
-  PiecewiseLinear signal;               // y_np: what reaches G, in time from the command's first knot
+  PiecewiseLinear signal;                   // y_np: what reaches G, in time from the command's first knot
 };
 
 Prediction predict(const Move& move);

@@ -10,8 +10,8 @@
 #include <span>
 #include <vector>
 
-#include "posicast/rt/mode.hpp"
 #include "posicast/analysis/piecewise_linear.hpp"
+#include "posicast/rt/mode.hpp"
 
 namespace posicast {
 
@@ -27,16 +27,14 @@ RValue r_value(const PiecewiseLinear& command, const Mode& mode);
 // Same at a later t_f (>= settle_time); |R| then decays by exp(-sigma (t_f - settle_time)).
 RValue r_value(const PiecewiseLinear& command, const Mode& mode, double tf);
 // Sampled command, held or joined linearly between samples (same convention as from_samples).
-RValue r_value(std::span<const double> t, std::span<const double> u, Interp interp,
-               const Mode& mode);
+RValue r_value(std::span<const double> t, std::span<const double> u, Interp interp, const Mode& mode);
 
 // Uniformly sampled command u_k at t0 + k dt, without building a PiecewiseLinear: the weights
 // e^{lambda t_k - sigma t_f} come from four interleaved recurrences (step e^{4 lambda dt}),
 // re-anchored to PhasorSequence::at every 1024 samples, so the cost is a few multiplications per
 // sample; blocks with at most 8 changes weigh just those. Same conventions and result as the
 // span overload above (RValue.UniformSamplesMatchThePiecewiseLinearPath).
-RValue r_value_uniform(double t0, double dt, std::span<const double> u, Interp interp,
-                       const Mode& mode);
+RValue r_value_uniform(double t0, double dt, std::span<const double> u, Interp interp, const Mode& mode);
 
 // e^{lambda t_k - sigma t_f} for t_k = t0 + k dt, k = 0, 1, 2, ..., by the recurrence
 // w_{k+1} = w_k e^{lambda dt}, re-anchored to the direct exponential every `anchor` samples so
@@ -52,8 +50,7 @@ class PhasorSequence {
       until_anchor_ = anchor_;
       w_ = at(k_);
     } else {  // written out: std::complex's operator* checks for NaN/inf on every call
-      w_ = {w.real() * step_.real() - w.imag() * step_.imag(),
-            w.real() * step_.imag() + w.imag() * step_.real()};
+      w_ = {w.real() * step_.real() - w.imag() * step_.imag(), w.real() * step_.imag() + w.imag() * step_.real()};
     }
     return w;
   }

@@ -27,11 +27,11 @@ double pendulum_wn(double length);
 
 struct RangeCandidate {
   ShaperType type = ShaperType::zv;
-  Mode design{1.0};         // the chosen design mode (zeta held)
+  Mode design{1.0};  // the chosen design mode (zeta held)
   Shaper shaper;
-  double worst = 0.0;       // max V over [wn_lo, wn_hi]
-  double worst_wn = 0.0;    // where it occurs, rad/s
-  bool meets = false;       // worst <= vtol
+  double worst = 0.0;     // max V over [wn_lo, wn_hi]
+  double worst_wn = 0.0;  // where it occurs, rad/s
+  bool meets = false;     // worst <= vtol
 };
 
 struct RangeDesign {

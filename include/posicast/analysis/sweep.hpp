@@ -72,7 +72,15 @@ std::string_view sweep_axis_name(SweepAxis axis) noexcept;
 // The figures, and their names "fig4", "fig9" (a and b), "fig9a", "fig9b", "fig14", "fig15",
 // "families_sensitivity", "families_deadzone", "error_map".
 enum class Figure : unsigned char {
-  fig4, fig9, fig9a, fig9b, fig14, fig15, families_sensitivity, families_deadzone, error_map
+  fig4,
+  fig9,
+  fig9a,
+  fig9b,
+  fig14,
+  fig15,
+  families_sensitivity,
+  families_deadzone,
+  error_map
 };
 std::span<const Figure> figures() noexcept;
 std::string_view figure_name(Figure figure) noexcept;

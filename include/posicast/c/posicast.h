@@ -36,17 +36,17 @@ extern "C" {
  * values; the C interface's own codes start at 100. */
 typedef enum posicast_status {
   POSICAST_OK = 0,
-  POSICAST_BAD_WN = 1,                  /* wn outside [1e-9, 1e9] rad/s or not finite */
-  POSICAST_BAD_FREQUENCY = 2,           /* frequency in Hz not finite or <= 0 */
-  POSICAST_BAD_ZETA = 3,                /* damping ratio outside [0, 1) */
-  POSICAST_ZETA_TOO_CLOSE_TO_ONE = 4,   /* a ZV's second impulse vanishes in double precision */
+  POSICAST_BAD_WN = 1,                /* wn outside [1e-9, 1e9] rad/s or not finite */
+  POSICAST_BAD_FREQUENCY = 2,         /* frequency in Hz not finite or <= 0 */
+  POSICAST_BAD_ZETA = 3,              /* damping ratio outside [0, 1) */
+  POSICAST_ZETA_TOO_CLOSE_TO_ONE = 4, /* a ZV's second impulse vanishes in double precision */
   POSICAST_NO_IMPULSE = 5,
-  POSICAST_BAD_IMPULSE = 6,             /* amplitude not finite, or time not finite and >= 0 */
-  POSICAST_BAD_DT = 7,                  /* sample step not finite or <= 0 */
-  POSICAST_HISTORY_TOO_LONG = 8,        /* the shaper's history would exceed 256 MiB */
-  POSICAST_BAD_DEADZONE_WIDTH = 9,      /* widths: in [0, 1e150] */
+  POSICAST_BAD_IMPULSE = 6,        /* amplitude not finite, or time not finite and >= 0 */
+  POSICAST_BAD_DT = 7,             /* sample step not finite or <= 0 */
+  POSICAST_HISTORY_TOO_LONG = 8,   /* the shaper's history would exceed 256 MiB */
+  POSICAST_BAD_DEADZONE_WIDTH = 9, /* widths: in [0, 1e150] */
   POSICAST_BAD_INVERSE_WIDTH = 10,
-  POSICAST_BAD_SATURATION_LIMIT = 11,   /* limits and rates: finite and > 0 */
+  POSICAST_BAD_SATURATION_LIMIT = 11, /* limits and rates: finite and > 0 */
   POSICAST_BAD_RATE_LIMIT = 12,
   POSICAST_BAD_DEADZONE_POSITIVE = 13,
   POSICAST_BAD_DEADZONE_NEGATIVE = 14,
@@ -55,22 +55,22 @@ typedef enum posicast_status {
   POSICAST_BAD_HEIGHT = 17,
   POSICAST_BAD_PLANT_NUMERATOR = 18,
   POSICAST_BAD_PERIOD = 19,
-  POSICAST_BAD_ORDER = 20,              /* ZV-D^n order outside [0, 32] */
-  POSICAST_BAD_VTOL = 21,               /* tolerable vibration outside (0, 1) */
-  POSICAST_BAD_BAND = 22,               /* si band without 0 < low < high <= 20 low */
-  POSICAST_ZETA_OUT_OF_RANGE = 23,      /* zeta outside what a solved family covers */
+  POSICAST_BAD_ORDER = 20,         /* ZV-D^n order outside [0, 32] */
+  POSICAST_BAD_VTOL = 21,          /* tolerable vibration outside (0, 1) */
+  POSICAST_BAD_BAND = 22,          /* si band without 0 < low < high <= 20 low */
+  POSICAST_ZETA_OUT_OF_RANGE = 23, /* zeta outside what a solved family covers */
   POSICAST_NO_SOLUTION = 24,
   POSICAST_NO_MODE = 25,
   POSICAST_NOT_DESIGNABLE = 26,
   POSICAST_NO_VALUE = 27,
-  POSICAST_BAD_CHANNELS = 28,           /* a multi-channel stream of 0 channels */
-  POSICAST_TAP_COUNT_MISMATCH = 29,     /* C++ FixedShaperStream<N> only */
-  POSICAST_NOT_A_LIMITER_CHAIN = 30,    /* C++ LimiterChainStream only */
-  POSICAST_NULL_ARGUMENT = 100,         /* a NULL handle or pointer where one is needed */
-  POSICAST_BUFFER_TOO_SMALL = 101,      /* the caller's arrays are too short: *count says how long */
-  POSICAST_BAD_SIZE = 102,              /* 0 impulses, or a length no array can have */
-  POSICAST_BAD_ENUM = 103,              /* a shaper type, placement or name out of range */
-  POSICAST_OUT_OF_MEMORY = 104          /* allocation failed at creation or design */
+  POSICAST_BAD_CHANNELS = 28,        /* a multi-channel stream of 0 channels */
+  POSICAST_TAP_COUNT_MISMATCH = 29,  /* C++ FixedShaperStream<N> only */
+  POSICAST_NOT_A_LIMITER_CHAIN = 30, /* C++ LimiterChainStream only */
+  POSICAST_NULL_ARGUMENT = 100,      /* a NULL handle or pointer where one is needed */
+  POSICAST_BUFFER_TOO_SMALL = 101,   /* the caller's arrays are too short: *count says how long */
+  POSICAST_BAD_SIZE = 102,           /* 0 impulses, or a length no array can have */
+  POSICAST_BAD_ENUM = 103,           /* a shaper type, placement or name out of range */
+  POSICAST_OUT_OF_MEMORY = 104       /* allocation failed at creation or design */
 } posicast_status;
 
 /* A sentence for any code, e.g. "dt must be a finite number > 0"; unknown codes get one too.
@@ -79,16 +79,16 @@ const char* posicast_status_message(int status) POSICAST_NOEXCEPT;
 
 /* The designable shaper families, with the values of posicast::ShaperType (docs/theory.md). */
 typedef enum posicast_shaper_type POSICAST_ENUM_BASE {
-  POSICAST_SHAPER_NONE = 0,           /* the identity: one unit impulse at t = 0 */
-  POSICAST_SHAPER_ZV = 1,             /* zero vibration, 2 impulses */
-  POSICAST_SHAPER_ZVD = 2,            /* ZV-D^n, n = params.order (0: 1) */
-  POSICAST_SHAPER_ZVDD = 3,           /* ZV-D^2 (params.order overrides) */
-  POSICAST_SHAPER_MZV = 4,            /* modified ZV */
-  POSICAST_SHAPER_EI = 5,             /* extra-insensitive, params.vtol */
-  POSICAST_SHAPER_TWO_HUMP_EI = 6,    /* params.vtol */
-  POSICAST_SHAPER_THREE_HUMP_EI = 7,  /* params.vtol */
-  POSICAST_SHAPER_UM_ZV = 8,          /* unity-magnitude ZV: amplitudes 1, -1, 1 */
-  POSICAST_SHAPER_SI = 9              /* specified insensitivity: params.vtol on the band */
+  POSICAST_SHAPER_NONE = 0,          /* the identity: one unit impulse at t = 0 */
+  POSICAST_SHAPER_ZV = 1,            /* zero vibration, 2 impulses */
+  POSICAST_SHAPER_ZVD = 2,           /* ZV-D^n, n = params.order (0: 1) */
+  POSICAST_SHAPER_ZVDD = 3,          /* ZV-D^2 (params.order overrides) */
+  POSICAST_SHAPER_MZV = 4,           /* modified ZV */
+  POSICAST_SHAPER_EI = 5,            /* extra-insensitive, params.vtol */
+  POSICAST_SHAPER_TWO_HUMP_EI = 6,   /* params.vtol */
+  POSICAST_SHAPER_THREE_HUMP_EI = 7, /* params.vtol */
+  POSICAST_SHAPER_UM_ZV = 8,         /* unity-magnitude ZV: amplitudes 1, -1, 1 */
+  POSICAST_SHAPER_SI = 9             /* specified insensitivity: params.vtol on the band */
 } posicast_shaper_type;
 
 /* "none", "zv", "zvd", "zvdd", "mzv", "ei", "2hump_ei", "3hump_ei", "um_zv", "si" (the CLI's
@@ -99,9 +99,9 @@ posicast_status posicast_parse_shaper_type(const char* name, posicast_shaper_typ
 
 /* The parameters some families read (posicast::ShaperDesign); each family reads only its own. */
 typedef struct posicast_design_params {
-  unsigned order;    /* zvd/zvdd: ZV-D^order, 0 for the type's own (1, 2) */
-  double vtol;       /* ei, 2hump_ei, 3hump_ei, si: tolerable vibration in (0, 1) */
-  double band_low;   /* si: the band [low, high] of frequency ratios w/w_design to cover */
+  unsigned order;  /* zvd/zvdd: ZV-D^order, 0 for the type's own (1, 2) */
+  double vtol;     /* ei, 2hump_ei, 3hump_ei, si: tolerable vibration in (0, 1) */
+  double band_low; /* si: the band [low, high] of frequency ratios w/w_design to cover */
   double band_high;
 } posicast_design_params;
 
@@ -116,12 +116,12 @@ posicast_design_params posicast_default_design_params(void) POSICAST_NOEXCEPT;
  * allocates internally (not for the sample loop). The family's own status otherwise, e.g.
  * POSICAST_BAD_WN, POSICAST_BAD_ZETA, POSICAST_ZETA_OUT_OF_RANGE, POSICAST_BAD_BAND. */
 posicast_status posicast_design_shaper(posicast_shaper_type type, double wn, double zeta,
-                                       const posicast_design_params* params, double* times,
-                                       double* amplitudes, size_t capacity, size_t* count) POSICAST_NOEXCEPT;
+                                       const posicast_design_params* params, double* times, double* amplitudes,
+                                       size_t capacity, size_t* count) POSICAST_NOEXCEPT;
 /* The same for a frequency in Hz (POSICAST_BAD_FREQUENCY unless finite and > 0). */
 posicast_status posicast_design_shaper_hz(posicast_shaper_type type, double freq_hz, double zeta,
-                                          const posicast_design_params* params, double* times,
-                                          double* amplitudes, size_t capacity, size_t* count) POSICAST_NOEXCEPT;
+                                          const posicast_design_params* params, double* times, double* amplitudes,
+                                          size_t capacity, size_t* count) POSICAST_NOEXCEPT;
 
 /* How an impulse off the sample grid is realized (posicast::GridPlacement). */
 typedef enum posicast_placement POSICAST_ENUM_BASE {
@@ -227,8 +227,8 @@ posicast_status posicast_chain_stream_multi_create(const posicast_drive* drives,
                                                    posicast_chain_stream_multi** out) POSICAST_NOEXCEPT;
 posicast_status posicast_chain_stream_multi_step(posicast_chain_stream_multi* stream, const double* in,
                                                  double* out) POSICAST_NOEXCEPT;
-posicast_status posicast_chain_stream_multi_process(posicast_chain_stream_multi* stream, const double* in,
-                                                    double* out, size_t samples) POSICAST_NOEXCEPT;
+posicast_status posicast_chain_stream_multi_process(posicast_chain_stream_multi* stream, const double* in, double* out,
+                                                    size_t samples) POSICAST_NOEXCEPT;
 posicast_status posicast_chain_stream_multi_reset(posicast_chain_stream_multi* stream) POSICAST_NOEXCEPT;
 posicast_status posicast_chain_stream_multi_channels(const posicast_chain_stream_multi* stream,
                                                      size_t* channels) POSICAST_NOEXCEPT;

@@ -23,10 +23,10 @@ struct DriveEstimate {
   double deadzone = 0.0, deadzone_sigma = 0.0;  // symmetric: both sides pooled; else (d_pos + d_neg) / 2
   double deadzone_positive = 0.0, deadzone_positive_sigma = 0.0;
   double deadzone_negative = 0.0, deadzone_negative_sigma = 0.0;
-  double asymmetry_z = 0.0;  // (d_pos - d_neg) / its sigma
-  bool asymmetric = false;   // |asymmetry_z| > 3: the sides differ (0.27% false alarms)
+  double asymmetry_z = 0.0;                         // (d_pos - d_neg) / its sigma
+  bool asymmetric = false;                          // |asymmetry_z| > 3: the sides differ (0.27% false alarms)
   double rate_limit = 0.0, rate_limit_sigma = 0.0;  // units/s
-  double noise = 0.0;        // standard deviation of the velocity about the model, units
+  double noise = 0.0;                               // standard deviation of the velocity about the model, units
   std::size_t samples = 0, steady_samples = 0, ramp_samples = 0, ramps = 0;
 };
 

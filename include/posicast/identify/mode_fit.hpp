@@ -21,9 +21,9 @@
 namespace posicast {
 
 struct ModeEstimate {
-  double freq = 0.0;             // undamped natural frequency wn / 2 pi, Hz
-  double freq_sigma = 0.0;       // 1 sigma, Hz
-  double zeta = 0.0;             // damping ratio (may be slightly negative: see fit_modes)
+  double freq = 0.0;        // undamped natural frequency wn / 2 pi, Hz
+  double freq_sigma = 0.0;  // 1 sigma, Hz
+  double zeta = 0.0;        // damping ratio (may be slightly negative: see fit_modes)
   double zeta_sigma = 0.0;
   double amplitude = 0.0;        // envelope hypot(a, b) at the window's first sample, units of y
   double amplitude_sigma = 0.0;  // 1 sigma, linearized (amplitude >= 3 of them, or fit_modes throws)

@@ -20,7 +20,7 @@ struct SinusoidFit {
   double offset = 0.0;
   double wd = 0.0;
   double wd_sigma = 0.0;
-  double sigma = 0.0;            // decay rate zeta*wn
+  double sigma = 0.0;  // decay rate zeta*wn
   double sigma_sigma = 0.0;
   double wn = 0.0;
   double zeta = 0.0;
@@ -31,12 +31,11 @@ struct SinusoidFit {
 
 // Fits all five parameters (Levenberg-Marquardt from a grid search over wd in
 // [0.7, 1.3] * wd_guess). Throws Error with fewer than 8 samples or without convergence.
-SinusoidFit fit_damped_sinusoid(std::span<const double> t, std::span<const double> y, double t_ref,
-                                double wd_guess, double sigma_guess = 0.0);
+SinusoidFit fit_damped_sinusoid(std::span<const double> t, std::span<const double> y, double t_ref, double wd_guess,
+                                double sigma_guess = 0.0);
 
 // Fits offset and amplitude with wd and sigma known (e.g. identified from a reference move):
 // a linear least-squares problem, well posed even when the oscillation is buried in noise.
-SinusoidFit fit_amplitude(std::span<const double> t, std::span<const double> y, double t_ref,
-                          double wd, double sigma);
+SinusoidFit fit_amplitude(std::span<const double> t, std::span<const double> y, double t_ref, double wd, double sigma);
 
 }  // namespace posicast

@@ -73,13 +73,13 @@ class CsvReader {
   bool skip_lf_ = false;  // the last line ended with CR: a LF right after it belongs to it
   std::size_t line_no_ = 0;
   std::size_t rows_ = 0;
-  std::size_t fields_ = 0;                // of the header: every row has as many
+  std::size_t fields_ = 0;  // of the header: every row has as many
   std::size_t time_index_ = 0;
   std::vector<std::size_t> value_index_;
-  std::vector<std::string> names_;        // time first
-  std::vector<std::string_view> cells_;   // the current row's fields
+  std::vector<std::string> names_;       // time first
+  std::vector<std::string_view> cells_;  // the current row's fields
   bool skip_empty_ = false;
-  bool seen_t_ = false;                   // a row's time was read (last_t_ holds it)
+  bool seen_t_ = false;  // a row's time was read (last_t_ holds it)
   double last_t_ = 0.0;
   bool read_line();
   bool read_row();
@@ -103,7 +103,7 @@ class CsvWriter {
   CsvWriter(const std::string& path, std::string_view header);
 
   void row(const double* values, std::size_t n);  // throws Error on a non-finite value
-  void text_row(std::string_view line);  // one pre-formatted line, without the newline
+  void text_row(std::string_view line);           // one pre-formatted line, without the newline
   void commit() { out_.commit(); }
   std::size_t rows_written() const noexcept { return rows_; }
 

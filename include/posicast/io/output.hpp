@@ -34,10 +34,10 @@ class Output {
   std::string tmp_;     // the temporary file, if any
   int fd_ = -1;
   bool owns_fd_ = true;
-  unsigned mode_ = 0;   // the mode the committed file gets
+  unsigned mode_ = 0;  // the mode the committed file gets
   int uid_ = -1, gid_ = -1;
   std::string buffer_;
-  int slot_ = -1;       // in the signal handler's list of temporaries
+  int slot_ = -1;  // in the signal handler's list of temporaries
 };
 
 // Installs handlers for SIGINT, SIGTERM and SIGHUP that remove every Output's temporary file

@@ -133,12 +133,12 @@ class AsymmetricDeadZone {
 // it; exactly, y(t) = clamp(y(t-), x(t) - b, x(t) + b) at every instant, the play operator, so
 // |x - y| <= b always. Initial state: y = 0 with the input at rest at 0 (the gap centred), so a
 // first move of H from rest ends at sgn(H) max(|H| - b, 0), like a dead-zone of width b, and a
-// reversal holds the output while the input travels 2b (the full play). b is the half-width, so that it is measured like a dead-zone's d; b = 0 is the identity.
-// Stateful, like the rate limiter: no pointwise call; ChainStream runs it per sample (a NaN sample
-// holds the output, which never turns NaN), analysis/exact_chain.hpp exactly on piecewise-linear
-// commands (knots where contact starts and ends). It is rate-independent, so the per-sample form
-// is the exact one at the samples of any input that is monotone between samples.
-// make(b): Status::bad_backlash_width unless 0 <= b <= 1e150 (valid::width).
+// reversal holds the output while the input travels 2b (the full play). b is the half-width, so that it is measured
+// like a dead-zone's d; b = 0 is the identity. Stateful, like the rate limiter: no pointwise call; ChainStream runs it
+// per sample (a NaN sample holds the output, which never turns NaN), analysis/exact_chain.hpp exactly on
+// piecewise-linear commands (knots where contact starts and ends). It is rate-independent, so the per-sample form is
+// the exact one at the samples of any input that is monotone between samples. make(b): Status::bad_backlash_width
+// unless 0 <= b <= 1e150 (valid::width).
 class Backlash : public detail::Parameter<Backlash, Status::bad_backlash_width, valid::width> {
  public:
 #if defined(__cpp_exceptions)
@@ -167,7 +167,10 @@ class Chain {
  public:
   Chain() = default;
   explicit Chain(std::vector<Block> blocks) : blocks_(std::move(blocks)) {}
-  Chain& then(Block block) { blocks_.push_back(std::move(block)); return *this; }
+  Chain& then(Block block) {
+    blocks_.push_back(std::move(block));
+    return *this;
+  }
   const std::vector<Block>& blocks() const noexcept { return blocks_; }
 
  private:
@@ -180,12 +183,13 @@ class Chain {
 // first three keep their positions, so Drive{d_m, d, rate} still means what it did.
 struct Drive {
   std::optional<double> inverse;
-  std::optional<double> deadzone;           // d; with deadzone_negative, the positive side's width
+  std::optional<double> deadzone;  // d; with deadzone_negative, the positive side's width
   std::optional<double> rate_limit;
   // (Initialized so that Drive{d_m, d, rate} warns about nothing missing.)
-  std::optional<double> saturation = std::nullopt;         // the speed limit, > 0
-  std::optional<double> deadzone_negative = std::nullopt;  // the negative side's width (no deadzone: 0 on the positive side)
-  std::optional<double> backlash = std::nullopt;           // the backlash (play) half-width b
+  std::optional<double> saturation = std::nullopt;  // the speed limit, > 0
+  std::optional<double> deadzone_negative =
+      std::nullopt;                               // the negative side's width (no deadzone: 0 on the positive side)
+  std::optional<double> backlash = std::nullopt;  // the backlash (play) half-width b
 };
 
 // The one place where the drive becomes blocks, always in this order:

@@ -109,7 +109,8 @@ class ChainStream {
       // clamp(x, y - step, y + step): the two bounds do not wait on each other, so a sample
       // waits on the previous one for less time than y += clamp(x - y, ...) would take. A NaN
       // sample holds the output: the limit holds whatever comes in, and y never turns NaN.
-      if (x == x) [[likely]] y = std::min(std::max(x, y - max_step), y + max_step);
+      if (x == x) [[likely]]
+        y = std::min(std::max(x, y - max_step), y + max_step);
       return y;
     }
   };
@@ -121,13 +122,14 @@ class ChainStream {
   struct General {  // a chain with an asymmetric dead-zone or a backlash: a run of static blocks, then
     enum class Kind : unsigned char { none, slew, play };
     SignMap map;
-    Kind kind = Kind::none;  // what follows the static blocks: nothing, a rate limiter or a backlash
-    double width = 0.0;      // the limiter's rate*dt, or the backlash's b
-    double y = 0.0;          // the limiter's or the backlash's output
+    Kind kind = Kind::none;           // what follows the static blocks: nothing, a rate limiter or a backlash
+    double width = 0.0;               // the limiter's rate*dt, or the backlash's b
+    double y = 0.0;                   // the limiter's or the backlash's output
     double hold(double x) noexcept {  // the stateful block alone; a NaN sample holds y
       if (kind == Kind::none) return x;
       if (x == x)
-        y = kind == Kind::slew ? std::min(std::max(x, y - width), y + width) : std::min(std::max(y, x - width), x + width);
+        y = kind == Kind::slew ? std::min(std::max(x, y - width), y + width)
+                               : std::min(std::max(y, x - width), x + width);
       return y;
     }
     double operator()(double x) noexcept { return hold(map(x)); }
@@ -138,10 +140,10 @@ class ChainStream {
     std::ptrdiff_t general = -1;  // >= 0: the stateful block of general[i]
   };
   struct Plan {
-    OddMap head;  // the static blocks before the first rate limiter (all of them if none)
-    Slew slew;    // the first rate limiter
+    OddMap head;              // the static blocks before the first rate limiter (all of them if none)
+    Slew slew;                // the first rate limiter
     std::vector<Stage> rest;  // the others, each with the static blocks before it
-    OddMap tail;  // the static blocks after the last rate limiter
+    OddMap tail;              // the static blocks after the last rate limiter
     bool has_head = false, has_slew = false, has_tail = false;
     std::vector<General> general;  // a chain with non-odd or backlash blocks: all of it (has_tail)
     std::vector<BlockStep> blocks;
@@ -151,7 +153,7 @@ class ChainStream {
   // copied into locals, one loop per combination of those present (no per-sample tests).
   static void run_paper(const OddMap& head, bool has_head, Slew& slew, bool has_slew, const OddMap& tail, bool has_tail,
                         const double* in, double* out, std::size_t n) noexcept;
-  friend class ChainStreamMulti;  // applies the same plan across channels (rt/multi_stream.hpp)
+  friend class ChainStreamMulti;    // applies the same plan across channels (rt/multi_stream.hpp)
   friend class LimiterChainStream;  // the plan of a chain with one limiter, fixed (rt/limiter_chain_stream.hpp)
   // Moves from the plan rather than building in place, so no address of the stream reaches
   // compiled code (docs/performance.md).

@@ -60,8 +60,7 @@ class FixedShaperStream {
 
  private:
   // Copies the taps in summation order into the stream itself (no pointer to chase per sample).
-  explicit FixedShaperStream(ShaperStream::Taps taps)
-      : taps_(std::move(taps)), history_(taps_.delay.back()) {
+  explicit FixedShaperStream(ShaperStream::Taps taps) : taps_(std::move(taps)), history_(taps_.delay.back()) {
     for (std::size_t i = 0; i < N; ++i) {
       delay_[i] = taps_.sum_delay[i];
       gain_[i] = taps_.sum_gain[i];

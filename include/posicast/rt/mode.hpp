@@ -22,10 +22,10 @@ class Mode {
   double wn() const noexcept { return wn_; }
   double zeta() const noexcept { return zeta_; }
   double freq_hz() const noexcept;
-  double wd() const noexcept { return wd_; }        // damped frequency wn*sqrt(1 - zeta^2)
+  double wd() const noexcept { return wd_; }             // damped frequency wn*sqrt(1 - zeta^2)
   double sigma() const noexcept { return zeta_ * wn_; }  // decay rate zeta*wn
-  double period() const noexcept;                   // T = 2*pi/wn, the T of eq. (19)
-  double damped_period() const noexcept;            // 2*pi/wd
+  double period() const noexcept;                        // T = 2*pi/wn, the T of eq. (19)
+  double damped_period() const noexcept;                 // 2*pi/wd
   // sigma + i*wd: the exponent of eq. (7); R weighs dy(t) by exp(lambda*t).
   std::complex<double> lambda() const noexcept { return {sigma(), wd_}; }
 

@@ -30,14 +30,15 @@ class ShaperStreamMulti {
   static Expected<ShaperStreamMulti> make(const Shaper& shaper, double dt, std::size_t channels,
                                           GridPlacement placement = GridPlacement::split);
 #if defined(__cpp_exceptions)
-  ShaperStreamMulti(const Shaper& shaper, double dt, std::size_t channels, GridPlacement placement = GridPlacement::split)
+  ShaperStreamMulti(const Shaper& shaper, double dt, std::size_t channels,
+                    GridPlacement placement = GridPlacement::split)
       : ShaperStreamMulti(make(shaper, dt, channels, placement).value()) {}
 #endif
   // One shaper per channel (channels() = shapers.size()): channel c is ShaperStream(shapers[c],
   // dt, placement), run as that stream runs, channel by channel over tiles of 32 rows (the shared
-  // path above loads whole rows); shapers that all realize to the same taps take the shared path. Status::bad_channels for
-  // none, else as ShaperStream::make for the first that fails (history_too_long counting every
-  // channel's history at the longest delay).
+  // path above loads whole rows); shapers that all realize to the same taps take the shared path. Status::bad_channels
+  // for none, else as ShaperStream::make for the first that fails (history_too_long counting every channel's history at
+  // the longest delay).
   static Expected<ShaperStreamMulti> make(std::span<const Shaper> shapers, double dt,
                                           GridPlacement placement = GridPlacement::split);
   // One sample of every channel: in[c] -> out[c], c < channels(). in and out may be the same.
@@ -57,15 +58,15 @@ class ShaperStreamMulti {
   explicit ShaperStreamMulti(std::vector<ShaperStream::Taps> own);
   static std::size_t max_delay_of(const ShaperStream::Taps& t) noexcept { return t.delay.empty() ? 0 : t.delay.back(); }
 
-  ShaperStream::Taps taps_;  // the shared taps (own_ empty)
+  ShaperStream::Taps taps_;              // the shared taps (own_ empty)
   std::vector<ShaperStream::Taps> own_;  // or each channel's
   std::size_t channels_;
   std::size_t max_delay_;
-  std::size_t rows_;             // a power of two above the longest delay
+  std::size_t rows_;  // a power of two above the longest delay
   // Shared taps: rows_ x channels_, the last rows_ samples of every channel. Each channel's own:
   // channel c's mirrored history at [2 rows_ c, 2 rows_ (c + 1)), as ShaperStream keeps it.
   std::vector<double> history_;
-  std::vector<double> scratch_;  // 2 x channels_: the even and odd partial sums (shared taps)
+  std::vector<double> scratch_;     // 2 x channels_: the even and odd partial sums (shared taps)
   std::vector<const double*> row_;  // per tap, the history row it reads this sample (shared taps)
   std::size_t head_ = 0;
 };
@@ -108,10 +109,10 @@ class ChainStreamMulti {
     Kind kind = Kind::odd_map;
     OddMap odd;
     SignMap sign;
-    double width = 0.0;     // slew, map_slew: rate * dt; play: the backlash b
-    std::size_t state = 0;  // slew, play, map_slew: the row of state_ holding each channel's output
-    OddMaps odds, pos, neg;       // per channel: odd_map's maps; sign_map's two sides
-    std::vector<double> widths;   // per channel: slew's or play's width
+    double width = 0.0;          // slew, map_slew: rate * dt; play: the backlash b
+    std::size_t state = 0;       // slew, play, map_slew: the row of state_ holding each channel's output
+    OddMaps odds, pos, neg;      // per channel: odd_map's maps; sign_map's two sides
+    std::vector<double> widths;  // per channel: slew's or play's width
     bool shared() const noexcept { return odds.z.empty() && pos.z.empty() && widths.empty(); }
   };
 

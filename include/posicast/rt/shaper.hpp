@@ -87,9 +87,9 @@ Expected<Shaper> design_zv(const Mode& mode);
 
 // The parameters some families take; each family reads only its own.
 struct ShaperDesign {
-  unsigned order = 0;      // zvd: ZV-D^order (0: the type's own, zvd 1, zvdd 2); zvd with 0 < order
-  double vtol = 0.05;      // ei, 2hump_ei, 3hump_ei, si: the tolerable vibration, in (0, 1)
-  double band_low = 0.0;   // si: the band [low, high] of frequency ratios w/w_design to cover
+  unsigned order = 0;     // zvd: ZV-D^order (0: the type's own, zvd 1, zvdd 2); zvd with 0 < order
+  double vtol = 0.05;     // ei, 2hump_ei, 3hump_ei, si: the tolerable vibration, in (0, 1)
+  double band_low = 0.0;  // si: the band [low, high] of frequency ratios w/w_design to cover
   double band_high = 0.0;
 };
 
@@ -109,8 +109,8 @@ inline Shaper make_shaper(ShaperType type, const Mode& mode, const ShaperDesign&
 struct ShaperSpec {
   ShaperType type = ShaperType::zv;
   ShaperDesign design{};
-  std::vector<Mode> modes;         // design modes; empty: the plant's
-  std::vector<Impulse> impulses;   // custom only
+  std::vector<Mode> modes;                                // design modes; empty: the plant's
+  std::vector<Impulse> impulses;                          // custom only
   ShaperSpec(ShaperType t = ShaperType::zv) : type(t) {}  // NOLINT: a family converts to its spec
 };
 // The shaper of `spec`, for `plant` when spec.modes is empty. Status::no_impulse/bad_impulse for a

@@ -162,8 +162,7 @@ class ShaperStream {
   static Expected<Taps> realize(const Shaper& shaper, double dt, GridPlacement placement);
 
   // The non-throwing factory: the stream, or why not.
-  static Expected<ShaperStream> make(const Shaper& shaper, double dt,
-                                     GridPlacement placement = GridPlacement::split);
+  static Expected<ShaperStream> make(const Shaper& shaper, double dt, GridPlacement placement = GridPlacement::split);
 #if defined(__cpp_exceptions)
   // Throws Error where make() gives a Status.
   ShaperStream(const Shaper& shaper, double dt, GridPlacement placement = GridPlacement::split)
@@ -194,7 +193,9 @@ class ShaperStream {
       // Each pair of adjacent delays as one 16-byte load and one 2-wide multiply and add: half
       // the loads and FP operations of two scalar taps (the gains and offsets are reloaded every
       // sample: the history stores may alias them, as far as the compiler knows).
-      case 12: r = detail::paired_sum(w, taps_.pairs.data(), 2); break;  // only pairs: 2 to 5 unrolled (one alone: case 2)
+      case 12:
+        r = detail::paired_sum(w, taps_.pairs.data(), 2);
+        break;  // only pairs: 2 to 5 unrolled (one alone: case 2)
       case 13: r = detail::paired_sum(w, taps_.pairs.data(), 3); break;
       case 14: r = detail::paired_sum(w, taps_.pairs.data(), 4); break;
       case 15: r = detail::paired_sum(w, taps_.pairs.data(), 5); break;
@@ -233,7 +234,8 @@ class ShaperStream {
     if (!POSICAST_PAIRED_TAPS || pairs == 0) return n <= detail::kUnrolledTaps ? n : mixed + 1;
     return 2 * pairs == n && pairs <= detail::kUnrolledPairs ? only_pairs + pairs : mixed;
   }
-  static_assert(detail::kUnrolledTaps == 10 && detail::kUnrolledPairs == 5, "step() unrolls 0 to 10 taps, 2 to 5 pairs");
+  static_assert(detail::kUnrolledTaps == 10 && detail::kUnrolledPairs == 5,
+                "step() unrolls 0 to 10 taps, 2 to 5 pairs");
   Taps taps_;
   detail::History history_;
   std::size_t kind_;  // kind_of(): which case of step()

@@ -51,8 +51,8 @@ class TrackingShaperStream {
   // psi_i beyond 240 rad, 38 periods: every family but the widest SI bands).
   static Expected<TrackingShaperStream> make(const Shaper& unit, double dt, double wn_min, double wn_max);
   // The family designed at Mode(1, zeta) (design_shaper), then as above; the family's Status.
-  static Expected<TrackingShaperStream> make(ShaperType family, double zeta, double dt, double wn_min,
-                                             double wn_max, const ShaperDesign& design = {});
+  static Expected<TrackingShaperStream> make(ShaperType family, double zeta, double dt, double wn_min, double wn_max,
+                                             const ShaperDesign& design = {});
 #if defined(__cpp_exceptions)
   TrackingShaperStream(ShaperType family, double zeta, double dt, double wn_min, double wn_max,
                        const ShaperDesign& design = {})
@@ -92,7 +92,7 @@ class TrackingShaperStream {
   std::vector<double> u_;             // the last size_ inputs, circular
   std::vector<std::uint64_t> phase_;  // accumulated phase at each of them (wraps: differences are exact)
   std::size_t head_ = 0;
-  std::size_t seen_ = 0;              // samples since reset, at most size_ - 1
+  std::size_t seen_ = 0;  // samples since reset, at most size_ - 1
   double last_wn_ = 0.0;
   std::size_t clamped_ = 0;
 };

@@ -15,10 +15,10 @@
 #include <random>
 #include <vector>
 
+#include "posicast/analysis/piecewise_linear.hpp"
 #include "posicast/rt/mode.hpp"
 #include "posicast/sim/ode.hpp"
 #include "posicast/sim/pendulum.hpp"
-#include "posicast/analysis/piecewise_linear.hpp"
 
 namespace posicast {
 
@@ -38,28 +38,28 @@ struct Hoist {
 double hoist_duration(double L1, double L2, double speed, HoistProfile profile);
 
 struct CraneParams {
-  double cable_length = 5.0;   // m: hook 5 m below the trolley, a 4.5 s sway period (at t = 0)
-  std::optional<Hoist> hoist;  // the cable hoisted during the run, if any
-  std::optional<Rigging> rigging;  // a double pendulum: the payload on rigging below the hook
-  double gravity = 9.81;       // m/s^2
-  double zeta = 0.01;          // the paper's crane (Sec. 3.2)
-  double max_speed = 0.3;      // H, m/s
-  double K = 8.0;              // T/t_r of eq. (19): the paper's crane, a ~0.53 m/s^2 drive
+  double cable_length = 5.0;        // m: hook 5 m below the trolley, a 4.5 s sway period (at t = 0)
+  std::optional<Hoist> hoist;       // the cable hoisted during the run, if any
+  std::optional<Rigging> rigging;   // a double pendulum: the payload on rigging below the hook
+  double gravity = 9.81;            // m/s^2
+  double zeta = 0.01;               // the paper's crane (Sec. 3.2)
+  double max_speed = 0.3;           // H, m/s
+  double K = 8.0;                   // T/t_r of eq. (19): the paper's crane, a ~0.53 m/s^2 drive
   std::optional<double> drive_lag;  // s, first-order lag of the drive after its rate limit, if any
-  double camera_hz = 30.0;     // machine-vision frame rate
-  double noise = 0.003;        // m, 1-sigma noise of each hook-position measurement
-  double settle_margin = 0.5;  // s after the drive settles (plus 10 lags) before the window opens
-  double window_periods = 8.0; // length of the residual window, in sway periods
+  double camera_hz = 30.0;          // machine-vision frame rate
+  double noise = 0.003;             // m, 1-sigma noise of each hook-position measurement
+  double settle_margin = 0.5;       // s after the drive settles (plus 10 lags) before the window opens
+  double window_periods = 8.0;      // length of the residual window, in sway periods
   OdeOptions ode{1e-10, 1e-12, 1e-3, 0.02, 10'000'000};
 };
 
 struct CraneRun {
-  PiecewiseLinear command;       // velocity command into the drive (after shaper and inverse)
-  PiecewiseLinear drive;         // after dead-zone and rate limit: the trolley velocity if no lag
-  double tf = 0.0;               // when `drive` settles: the reference time of the residual
-  double settled = 0.0;          // when drive and hoist have both settled: max(tf, hoist end)
+  PiecewiseLinear command;  // velocity command into the drive (after shaper and inverse)
+  PiecewiseLinear drive;    // after dead-zone and rate limit: the trolley velocity if no lag
+  double tf = 0.0;          // when `drive` settles: the reference time of the residual
+  double settled = 0.0;     // when drive and hoist have both settled: max(tf, hoist end)
   double window_start = 0.0;
-  std::vector<double> camera_t;  // every camera frame from t = 0 to the window's end
+  std::vector<double> camera_t;      // every camera frame from t = 0 to the window's end
   std::vector<double> camera_swing;  // measured hook offset (m), noise included
   // Dense trace at the requested step (empty without trace_dt): true state, no noise.
   std::vector<double> trace_t, trace_trolley_velocity, trace_swing, trace_payload_velocity;
@@ -75,7 +75,7 @@ class VirtualCrane {
   const CraneParams& params() const noexcept { return p_; }
   // The linearized sway at t = 0: wn = sqrt(g/L), zeta (with a rigging, the lower mode of (P4)).
   const Mode& mode() const noexcept { return mode_; }
-  Mode mode_at(double L) const;  // the same at cable length L
+  Mode mode_at(double L) const;                // the same at cable length L
   CableLength cable(double t) const noexcept;  // L(t), L'(t), L''(t)
   double final_length() const noexcept { return p_.hoist ? p_.hoist->to_length : p_.cable_length; }
   double hoist_end() const noexcept { return p_.hoist ? p_.hoist->start + p_.hoist->duration : 0.0; }
@@ -85,8 +85,8 @@ class VirtualCrane {
   // -> lag -> pendulum, integrated with DormandPrince at params().ode tolerances; with trace_dt
   // the true state is also recorded every trace_dt seconds. The residual window opens
   // settle_margin (+ 10 lags) after `settled` and lasts window_periods of mode_at(final_length()).
-  CraneRun run(const PiecewiseLinear& command, double d, std::optional<double> d_m,
-               std::mt19937_64& rng, std::optional<double> trace_dt = std::nullopt) const;
+  CraneRun run(const PiecewiseLinear& command, double d, std::optional<double> d_m, std::mt19937_64& rng,
+               std::optional<double> trace_dt = std::nullopt) const;
 
  private:
   CraneParams p_;

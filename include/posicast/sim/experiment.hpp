@@ -10,26 +10,26 @@
 #include <optional>
 #include <vector>
 
-#include "posicast/sim/crane.hpp"
-#include "posicast/identify/sinusoid_fit.hpp"
 #include "posicast/analysis/table.hpp"
+#include "posicast/identify/sinusoid_fit.hpp"
+#include "posicast/sim/crane.hpp"
 
 namespace posicast {
 
 struct CraneTrial {
   double d_over_H = 0.0;
-  std::optional<double> E;      // relative error of the inverse dead-zone (eq. 27), if used
-  double measured = 0.0;        // P^_ynp / (H P^_unit) from the camera fits
-  double uncertainty = 0.0;     // half-width of its 95% interval (1.96 sigma)
-  double theory = 0.0;          // the paper's prediction: eq. (12), or eq. (26) with an inverse
-  double theory_linear = 0.0;   // eq. (16) for the real drive: exact R-values of the linear model
-  SinusoidFit fit;              // of this trial's camera samples
+  std::optional<double> E;     // relative error of the inverse dead-zone (eq. 27), if used
+  double measured = 0.0;       // P^_ynp / (H P^_unit) from the camera fits
+  double uncertainty = 0.0;    // half-width of its 95% interval (1.96 sigma)
+  double theory = 0.0;         // the paper's prediction: eq. (12), or eq. (26) with an inverse
+  double theory_linear = 0.0;  // eq. (16) for the real drive: exact R-values of the linear model
+  SinusoidFit fit;             // of this trial's camera samples
 };
 
 struct CraneExperiment {
   CraneParams crane;
   std::uint64_t seed = 0;
-  SinusoidFit unit;             // step (1): the unshaped step of H with d = 0, all 5 parameters
+  SinusoidFit unit;  // step (1): the unshaped step of H with d = 0, all 5 parameters
   std::vector<CraneTrial> trials;
 };
 
@@ -39,12 +39,11 @@ CraneExperiment deadzone_experiment(const VirtualCrane& crane, std::uint64_t see
 // The trials of Fig. 16 (Sec. 4.2): every d/H with every relative error E of the inverse.
 struct MitigationGrid {
   std::vector<double> d_over_H{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};  // each > 0
-  std::vector<double> E{0.1, 0.2, 0.3, 0.5, -0.1, -0.2, -0.3, -0.5};             // each >= -1
+  std::vector<double> E{0.1, 0.2, 0.3, 0.5, -0.1, -0.2, -0.3, -0.5};               // each >= -1
 };
 
 // Fig. 16: ZV-shaped steps through inverse dead-zones d_m = d (1 + E) (eq. 27).
-CraneExperiment mitigation_experiment(const VirtualCrane& crane, std::uint64_t seed,
-                                      const MitigationGrid& grid = {});
+CraneExperiment mitigation_experiment(const VirtualCrane& crane, std::uint64_t seed, const MitigationGrid& grid = {});
 
 // Fig. 10 (one ZV-shaped move, traced) is trace_move in sim/experiment_machine.hpp.
 

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "posicast/analysis/table.hpp"
-#include "posicast/sim/crane.hpp"
 #include "posicast/identify/sinusoid_fit.hpp"
+#include "posicast/sim/crane.hpp"
 
 namespace posicast {
 
@@ -42,13 +42,13 @@ struct HoistExperiment {
   CraneParams crane;
   std::uint64_t seed = 0;
   HoistMove move;
-  double robust_worst = 0.0;      // the robust shaper's designed max V over the range
-  double robust_design_hz = 0.0;  // and its design frequency
+  double robust_worst = 0.0;       // the robust shaper's designed max V over the range
+  double robust_design_hz = 0.0;   // and its design frequency
   std::vector<HoistTrial> trials;  // unshaped (the reference, measured 1), fixed_zv, tracking_zv, robust
 };
 
 HoistExperiment hoist_experiment(const VirtualCrane& crane, std::uint64_t seed, const HoistMove& move = {});
 std::string_view hoist_shaping_name(HoistShaping shaping) noexcept;  // "unshaped", "fixed_zv", ...
-Table hoist_trials_table(const HoistExperiment& experiment);  // shaping, shaper, duration, measured, ...
+Table hoist_trials_table(const HoistExperiment& experiment);         // shaping, shaper, duration, measured, ...
 
 }  // namespace posicast
