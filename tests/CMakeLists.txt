@@ -75,7 +75,8 @@ if(NOT POSICAST_SANITIZE)
     PASS_REGULAR_EXPRESSION "installed package: ok")
 endif()
 
-add_test(NAME layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${PROJECT_SOURCE_DIR}
+                           ${PROJECT_BINARY_DIR}/posicast-layers.txt)
 set_tests_properties(layers PROPERTIES PASS_REGULAR_EXPRESSION "layers: ok")
 
 # The Python package (tests/python: pytest, and the Python examples).
