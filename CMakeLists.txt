@@ -171,7 +171,7 @@ if(NOT POSICAST_RT_ONLY)
             src/analysis/closed_form.cpp src/analysis/predict.cpp src/analysis/sweep.cpp src/analysis/sweep_families.cpp src/analysis/sweep_move.cpp src/analysis/move.cpp src/analysis/sampled_simulation.cpp
             src/analysis/sensitivity.cpp src/analysis/advise.cpp src/analysis/range_design.cpp
     PUBLIC posicast::rt PRIVATE fmt::fmt)
-  posicast_layer(io SOURCES src/io/output.cpp src/io/csv.cpp src/io/table_csv.cpp PUBLIC posicast::analysis PRIVATE fmt::fmt)
+  posicast_layer(io SOURCES src/io/output.cpp src/io/csv.cpp src/io/table_csv.cpp src/io/grid_input.cpp PUBLIC posicast::analysis PRIVATE fmt::fmt)
   target_include_directories(posicast_io PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
   list(APPEND POSICAST_COMPONENTS analysis io)
   if(POSICAST_BUILD_SIM)

@@ -6,7 +6,6 @@ add_library(posicast_commands STATIC
   commands/report.cpp
   commands/shaper.cpp
   commands/predict.cpp
-  commands/grid_input.cpp
   commands/stream.cpp
   commands/sweep.cpp
   commands/sensitivity.cpp

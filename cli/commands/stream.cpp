@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "commands/grid_input.hpp"
+#include "posicast/io/grid_input.hpp"
 
 namespace posicast::cli {
 

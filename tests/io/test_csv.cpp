@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "posicast/io/csv.hpp"
+#include "posicast/io/grid_input.hpp"
 #include "posicast/rt/status.hpp"
 
 using namespace posicast;
@@ -191,4 +192,54 @@ TEST_F(Csv, AMultiRateLogSkipsRowsWithBlankValuesOnlyWhenAsked) {
   EXPECT_NE(error(write("text.csv", "t,cmd,camera\n0,1,x\n")).find("text.csv:2:5: expected a finite number for camera"),
             std::string::npos);
   EXPECT_NE(error(write("none.csv", "t,cmd,camera\n0,1,\n")).find("no data rows"), std::string::npos);
+}
+
+// GridInput (io/grid_input.hpp): rows resampled onto t0 + n dt, held or joined linearly, against
+// the values computed here by hand; uniform rows passed through; the bounds refused before a sample.
+namespace {
+std::vector<Sample> grid_of(const std::string& path, Interp interp, std::optional<double> dt, std::size_t max_rows) {
+  InputRows rows(path, CsvColumns{}, false);
+  GridInput in(rows, interp, dt, max_rows);
+  std::vector<Sample> out;
+  Sample s{};
+  while (in.next(s.t, s.u)) out.push_back(s);
+  return out;
+}
+}  // namespace
+
+TEST_F(Csv, GridInputResamplesHeldAndLinear) {
+  const auto p = write("r.csv", "t,u\n0,0\n0.3,3\n1,10\n");
+  const auto linear = grid_of(p, Interp::linear, 0.25, 100);
+  const double t[] = {0.0, 0.25, 0.5, 0.75, 1.0};
+  // u on [0, 0.3] is 10 t, on [0.3, 1] 3 + 10 (t - 0.3): the same line here, 10 t.
+  ASSERT_EQ(linear.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_DOUBLE_EQ(linear[k].t, t[k]);
+    EXPECT_NEAR(linear[k].u, 10.0 * t[k], 1e-14);
+  }
+  const auto held = grid_of(p, Interp::hold, 0.25, 100);
+  const double u_held[] = {0.0, 0.0, 3.0, 3.0, 10.0};
+  ASSERT_EQ(held.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) EXPECT_EQ(held[k].u, u_held[k]) << k;
+}
+
+TEST_F(Csv, GridInputPassesUniformRowsAndRefusesOthers) {
+  const auto uniform = grid_of(write("u.csv", "t,u\n1,1\n1.1,2\n1.2,3\n"), Interp::hold, std::nullopt, 100);
+  ASSERT_EQ(uniform.size(), 3u);
+  EXPECT_EQ(uniform[2].t, 1.2);
+  EXPECT_EQ(uniform[2].u, 3.0);
+  const auto broken = write("b.csv", "t,u\n0,0\n1,1\n3,2\n");
+  try {
+    grid_of(broken, Interp::hold, std::nullopt, 100);
+    ADD_FAILURE() << "a non-uniform step was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              broken + ":4:1: t=3 breaks the uniform step dt=1 of the rows before; pass --dt to resample");
+  }
+  try {  // 0..1 at dt 0.25 needs 5 rows
+    grid_of(write("m.csv", "t,u\n0,0\n1,1\n"), Interp::linear, 0.25, 4);
+    ADD_FAILURE() << "more rows than max_rows were accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("more than --max-rows 4"), std::string::npos) << e.what();
+  }
 }

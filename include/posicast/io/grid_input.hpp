@@ -1,16 +1,20 @@
 #pragma once
-// The rows of an input CSV as samples on a uniform grid t0 + n dt, for shape and simulate.
+// The rows of an input CSV as samples on a uniform grid t0 + n dt (the CLI's shape and simulate).
 // With a given dt the rows are resampled (held or joined linearly); without, they must already be
 // uniformly spaced. Every bound is checked before the samples it would produce: the number of
-// rows (--max-rows), and a dt the input's times can resolve (t0 + n dt must advance).
+// rows (max_rows), and a dt the input's times can resolve (t0 + n dt must advance).
+// Errors throw Error naming file:line; they call the step and the row bound --dt and --max-rows,
+// the options that set them (Python's messages turn those into its keywords).
 #include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "commands/report.hpp"
+#include "posicast/analysis/piecewise_linear.hpp"
+#include "posicast/io/csv.hpp"
+#include "posicast/rt/status.hpp"
 
-namespace posicast::cli {
+namespace posicast {
 
 // The input's rows, read once, front to back (a FIFO or stdin works): streamed from the file, or
 // all read first when the whole command must be known before the first sample (--K needs H).
@@ -56,4 +60,4 @@ class GridInput {
   std::size_t n_ = 0;
 };
 
-}  // namespace posicast::cli
+}  // namespace posicast

@@ -1,11 +1,11 @@
-#include "commands/grid_input.hpp"
+#include "posicast/io/grid_input.hpp"
 
 #include <cmath>
 #include <limits>
 
 #include <fmt/format.h>
 
-namespace posicast::cli {
+namespace posicast {
 
 InputRows::InputRows(const std::string& path, const CsvColumns& columns, bool read_all)
     : reader_(path, columns), read_all_(read_all) {
@@ -106,4 +106,4 @@ bool GridInput::next_row(double g, double& t, double& u) {
   return true;
 }
 
-}  // namespace posicast::cli
+}  // namespace posicast
