@@ -209,8 +209,8 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
         o.mode.add(sub);
         o.shaper.add(sub);
         sub.get_option("--vtol")->description(
-            "the band's threshold V <= vtol in (0, 1) (default 0.05); also the "
-            "design's for ei, 2hump_ei, 3hump_ei, si");
+            "the band's threshold V <= vtol in (0, 1) (default 0.05); also the design's, " +
+            sub.get_option("--vtol")->get_description());
         sub.add_option("--from", o.r.from, "lowest ratio r of the curve")
             ->transform(number(check::positive))
             ->capture_default_str();

@@ -141,18 +141,56 @@ std::vector<Mode> ModeOptions::modes() const {
 
 Mode ModeOptions::mode() const { return modes().front(); }
 
+namespace {
+// The families that take the parameter, "a, b and c" (for_help: "a, b, c").
+std::string families_taking(ShaperParameter p, bool for_help = false) {
+  std::vector<std::string_view> names;
+  for (const ShaperFamily& f : shaper_families())
+    if (f.takes(p)) names.push_back(f.name);
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    out += fmt::format("{}{}", i == 0 ? "" : i + 1 < names.size() || for_help ? ", " : " and ", names[i]);
+  return out;
+}
+
+// --shaper's help: every family with its line.
+std::string shaper_help() {
+  std::string out = "shaper family:";
+  for (const ShaperFamily& f : shaper_families()) out += fmt::format(" {} ({});", f.name, f.help);
+  out.back() = '.';
+  return out;
+}
+
+// --order's and --vtol's help: each family's default or the smallest value it solves for.
+std::string order_help() {
+  std::string defaults;
+  for (const ShaperFamily& f : shaper_families())
+    if (f.order > 0) defaults += fmt::format("{}{} {}", defaults.empty() ? "" : ", ", f.name, f.order);
+  return fmt::format("{}: the n of ZV-D^n, 1 to {} (default {})", families_taking(ShaperParameter::order, true),
+                     max_design_order, defaults);
+}
+
+std::string vtol_help() {
+  std::string from;
+  for (const ShaperFamily& f : shaper_families())
+    if (f.vtol) from += fmt::format("{}{} {}", from.empty() ? "" : ", ", f.name, f.vtol_min);
+  return fmt::format("{}: tolerable vibration in (0, 1) (default {}; solved from {})",
+                     families_taking(ShaperParameter::vtol, true), ShaperDesign{}.vtol, from);
+}
+}  // namespace
+
 void ShaperOptions::add(CLI::App& app, bool design_modes) {
   // Two options rather than one with two names, so that an error names the one the user typed.
-  auto* shaper = add_choice(app, "--shaper", type, designable_shaper_types(), shaper_type_name, "shaper family");
+  auto* shaper = add_choice(app, "--shaper", type, designable_shaper_types(), shaper_type_name, shaper_help());
   add_choice(app, "--type", type, designable_shaper_types(), shaper_type_name, "the same as --shaper")
       ->excludes(shaper);
-  app.add_option("--order", order, "zvd: the n of ZV-D^n (zvd 1, zvdd 2)")->check(CLI::Range(1u, 32u));
-  app.add_option("--vtol", vtol,
-                 "ei, 2hump_ei, 3hump_ei, si: tolerable vibration in (0, 1) (default 0.05; si designs from 1e-10 on)")
-      ->transform(number(check::vibration_fraction));
+  app.add_option("--order", order, order_help())->check(CLI::Range(1u, max_design_order));
+  app.add_option("--vtol", vtol, vtol_help())->transform(number(check::vibration_fraction));
   add_range(
       app, "--band", band, [](double lo, double hi) { return lo > 0.0 && lo < hi; },
-      "frequency ratios with 0 < LO < HI", "si: the band LO:HI of frequency ratios w/w_design where V <= vtol");
+      "frequency ratios with 0 < LO < HI",
+      fmt::format("{}: the band LO:HI of frequency ratios w/w_design where V <= vtol (HI <= {} LO)",
+                  families_taking(ShaperParameter::band, true), max_band_ratio));
   if (design_modes) add_modes(app, "design-", "the shaper's design ", design_freq, design_wn, design_zeta, true);
   auto* given = add_impulses(app, impulses,
                              "a shaper given by its impulses T:A,T:A,... (times in s >= 0, amplitudes), "
@@ -162,38 +200,6 @@ void ShaperOptions::add(CLI::App& app, bool design_modes) {
     if (CLI::Option* o = app.get_option_no_throw(other)) given->excludes(o);
 }
 
-namespace {
-// Designs the spec's shaper once (microseconds; milliseconds for si) so that a refusal names the
-// option to change: the family's own Status says only what went wrong.
-void explain_refusal(const ShaperSpec& s, const Mode& plant, bool design_modes) {
-  const std::string name(shaper_type_name(s.type));
-  const std::string zeta_flag = design_modes ? "--design-zeta" : "--zeta";
-  for (const Mode& m : design_modes ? s.modes : std::vector<Mode>{plant}) {
-    const Expected<Shaper> shaper = design_shaper(s.type, m, s.design);
-    if (shaper) continue;
-    switch (shaper.status()) {
-      case Status::zeta_out_of_range:
-        throw Error(fmt::format("{} {}: {} is solved for zeta in [0, {}] only", zeta_flag, m.zeta(), name,
-                                s.type == ShaperType::um_zv ? "0.8" : "0.3"));
-      case Status::zeta_too_close_to_one:
-        throw Error(fmt::format("{} {}: {}", zeta_flag, m.zeta(), message(shaper.status())));
-      case Status::no_solution:
-        if (s.type == ShaperType::si)
-          throw Error(
-              fmt::format("--band {}:{}: si finds no shaper keeping V <= {} over it at zeta {} (narrow the band "
-                          "or raise --vtol)",
-                          s.design.band_low, s.design.band_high, s.design.vtol, m.zeta()));
-        throw Error(
-            fmt::format("--vtol {}: {} has no shaper for this vtol at zeta {} (a larger --vtol or a smaller {})",
-                        s.design.vtol, name, m.zeta(), zeta_flag));
-      case Status::bad_band:
-        throw Error(fmt::format("--band {}:{}: {}", s.design.band_low, s.design.band_high, message(shaper.status())));
-      default: throw Error(fmt::format("--shaper {}: {}, got {}", name, message(shaper.status()), shaper.got()));
-    }
-  }
-}
-}  // namespace
-
 ShaperSpec ShaperOptions::spec(const Mode& plant) const {
   if (impulses) {
     ShaperSpec s{ShaperType::custom};
@@ -201,14 +207,16 @@ ShaperSpec ShaperOptions::spec(const Mode& plant) const {
     return s;
   }
   ShaperSpec s{type};
-  const bool zvd = type == ShaperType::zvd || type == ShaperType::zvdd;
-  const bool tolerant = type == ShaperType::ei || type == ShaperType::two_hump_ei ||
-                        type == ShaperType::three_hump_ei || type == ShaperType::si;
-  const std::string name(shaper_type_name(type));
-  if (order && !zvd) throw Error(fmt::format("--order is for zvd and zvdd, not {}", name));
-  if (vtol && !tolerant) throw Error(fmt::format("--vtol is for ei, 2hump_ei, 3hump_ei and si, not {}", name));
-  if (band && type != ShaperType::si) throw Error(fmt::format("--band is for si, not {}", name));
-  if (!band && type == ShaperType::si) throw Error("--shaper si needs --band LO:HI (frequency ratios to cover)");
+  const ShaperFamily& family = *find_shaper_family(type);
+  const std::string name(family.name);
+  if (order && !family.takes(ShaperParameter::order))
+    throw Error(fmt::format("--order is for {}, not {}", families_taking(ShaperParameter::order), name));
+  if (vtol && !family.takes(ShaperParameter::vtol))
+    throw Error(fmt::format("--vtol is for {}, not {}", families_taking(ShaperParameter::vtol), name));
+  if (band && !family.takes(ShaperParameter::band))
+    throw Error(fmt::format("--band is for {}, not {}", families_taking(ShaperParameter::band), name));
+  if (!band && family.band)
+    throw Error(fmt::format("--shaper {} needs --band LO:HI (frequency ratios to cover)", name));
   if (order) s.design.order = *order;
   if (vtol) s.design.vtol = *vtol;
   if (band) std::tie(s.design.band_low, s.design.band_high) = *band;
@@ -217,7 +225,6 @@ ShaperSpec ShaperOptions::spec(const Mode& plant) const {
     if (design_zeta.size() > 1) throw Error("--design-zeta: give it once without --design-freq or --design-wn");
     s.modes = {Mode(plant.wn(), design_zeta[0])};
   }
-  explain_refusal(s, plant, !s.modes.empty());
   return s;
 }
 

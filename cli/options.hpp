@@ -37,9 +37,10 @@ struct ModeOptions {
   std::vector<Mode> modes() const;  // the same, one Mode per --freq or --wn
 };
 
-// --shaper (alias --type) and the family's parameters, or --impulses T:A,... (a custom shaper): --order (zvd, zvdd),
-// --vtol (ei, 2hump_ei, 3hump_ei, si), --band LO:HI (si); with `design_modes`, --design-freq | --design-wn and
-// --design-zeta: the shaper is designed for those modes instead of the plant's (frequency error).
+// --shaper (alias --type) and the family's parameters, or --impulses T:A,... (a custom shaper): --order, --vtol,
+// --band LO:HI, each for the families whose descriptor takes it (rt/shaper_families.hpp); with `design_modes`,
+// --design-freq | --design-wn and --design-zeta: the shaper is designed for those modes instead of the plant's
+// (frequency error).
 struct ShaperOptions {
   ShaperType type = ShaperType::zv;
   std::optional<unsigned> order;
@@ -48,7 +49,8 @@ struct ShaperOptions {
   std::vector<double> design_freq, design_wn, design_zeta;
   std::optional<std::vector<Impulse>> impulses;  // --impulses: the custom shaper itself
   void add(CLI::App& app, bool design_modes = true);
-  // Throws Error naming the option when one is given to a family that does not take it.
+  // Throws Error naming the option when one is given to a family that does not take it (or a
+  // family's required one is missing). Designs nothing: the subcommand designs once (shaper_for).
   ShaperSpec spec(const Mode& plant) const;
 };
 

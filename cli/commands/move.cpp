@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "commands/shaper.hpp"
+
 namespace posicast::cli {
 
 namespace {
@@ -28,6 +30,7 @@ Report move_report(const MoveRequest& r) {
   Move move;
   move.mode = r.mode;
   move.shaper = r.shaper;
+  move.designed = shaper_for(r.shaper, r.mode);
   move.plant = r.drive.plant;
   move.drive = resolve_drive(r.drive, r.p2p.speed, r.mode);  // --K: relative to the cruise speed
   const Drive& d = move.drive;
@@ -77,11 +80,10 @@ Report move_report(const MoveRequest& r) {
                    : d.deadzone && !d.inverse                      ? " (what the dead-zone loses)"
                                                                    : "");
   if (r.out) {
-    const Shaper shaper = make_shaper(move.shaper, move.mode);
     const PiecewiseLinear command = point_to_point_command(r.p2p);
     const double t_end = p.r.tf + 2.0 * move.mode.period();
     const double dt = r.dt.value_or(t_end / 2000.0);
-    const std::size_t rows = write_profile(*r.out, dt, t_end, command, shape(command, shaper), p.signal);
+    const std::size_t rows = write_profile(*r.out, dt, t_end, command, shape(command, *move.designed), p.signal);
     out.json["out"] = *r.out;
     out.json["rows"] = rows;
     t += fmt::format("wrote {} rows to {} (dt = {:.6g} s)\n", rows, *r.out, dt);

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "commands/shaper.hpp"
+
 namespace posicast::cli {
 
 PiecewiseLinear read_command(const FileCommand& file) {
@@ -21,6 +23,7 @@ Move make_move(const PredictRequest& r) {
   Move move;
   move.mode = r.mode;
   move.shaper = r.shaper;
+  move.designed = shaper_for(r.shaper, r.mode);
   move.command = std::holds_alternative<StepCommand>(r.command)
                      ? PiecewiseLinear::step(std::get<StepCommand>(r.command).H)
                      : read_command(std::get<FileCommand>(r.command));

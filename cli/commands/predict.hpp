@@ -24,7 +24,8 @@ struct PredictRequest {
   DriveRequest drive;
 };
 Report predict_report(const PredictRequest& request);
-// The request as the library's Move: the command read (or the step made), the drive resolved.
+// The request as the library's Move: the shaper designed (shaper_for), the command read (or the
+// step made), the drive resolved.
 Move make_move(const PredictRequest& request);
 
 // The CSV rows as a piecewise-linear command (throws Error naming file:line on bad rows).

@@ -68,8 +68,7 @@ nlohmann::json to_json(const std::optional<double>& value) {
 nlohmann::json to_json(const Move& move) {
   const Drive& d = move.drive;
   return {{"mode", to_json(move.mode)},
-          {"shaper",
-           {{"type", shaper_type_name(move.shaper.type)}, {"impulses", to_json(make_shaper(move.shaper, move.mode))}}},
+          {"shaper", {{"type", shaper_type_name(move.shaper.type)}, {"impulses", to_json(designed_shaper(move))}}},
           {"deadzone", to_json(d.deadzone)},
           {"inverse", to_json(d.inverse)},
           {"rate_limit", to_json(d.rate_limit)},

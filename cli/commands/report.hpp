@@ -37,7 +37,8 @@ std::string_view plant_name(PlantKind plant) noexcept;
 nlohmann::json to_json(const Shaper& shaper);                // [{"t": .., "a": ..}, ...]
 nlohmann::json to_json(const Mode& mode);                    // wn, freq_hz, zeta, wd
 nlohmann::json to_json(const std::optional<double>& value);  // the number or null
-// A move's mode, shaper {type, impulses}, every drive block (null when absent) and plant.
+// A move's mode, shaper {type, impulses} (move.designed: designed_shaper), every drive block (null
+// when absent) and plant.
 nlohmann::json to_json(const Move& move);
 
 // The drive as the options give it: --K is turned into a rate limit by eq. (19) once the

@@ -4,23 +4,24 @@
 
 #include <fmt/format.h>
 
+#include "commands/shaper.hpp"
 #include "posicast/analysis/sensitivity.hpp"
 
 namespace posicast::cli {
 
 bool shaper_takes_vtol(ShaperType type) noexcept {
-  return type == ShaperType::ei || type == ShaperType::two_hump_ei || type == ShaperType::three_hump_ei ||
-         type == ShaperType::si;
+  const ShaperFamily* family = find_shaper_family(type);
+  return family != nullptr && family->vtol;
 }
 
 Report sensitivity_report(const SensitivityRequest& r) {
+  const Shaper s = shaper_for(r.spec, r.mode);
   if (!(r.from < r.to)) throw Error(fmt::format("--from {} must be below --to {}", r.from, r.to));
   if (r.points < 2) throw Error(fmt::format("--points must be at least 2, got {}", r.points));
   for (const auto& [name, ratio] : {std::pair{"--from", r.from}, std::pair{"--to", r.to}})
     if (!valid::natural_frequency(ratio * r.mode.wn()))
       throw Error(fmt::format("{} {}: r wn = {} rad/s is outside [1e-9, 1e9] rad/s", name, ratio, ratio * r.mode.wn()));
   if (!(r.vtol > 0.0 && r.vtol < 1.0)) throw Error(fmt::format("--vtol must be in (0, 1), got {}", r.vtol));
-  const Shaper s = make_shaper(r.spec, r.mode);
   const SensitivityCurve c = sensitivity_curve(s, r.mode, r.from, r.to, r.points);
   const std::optional<Insensitivity> band = insensitivity(s, r.mode, r.vtol);
   const std::string_view family = shaper_type_name(r.spec.type);

@@ -18,8 +18,8 @@ struct SensitivityRequest {
 // Throws Error naming --from/--to/--points when they are out of range.
 Report sensitivity_report(const SensitivityRequest& request);
 
-// Whether the family's design takes --vtol (ei, 2hump_ei, 3hump_ei, si); for the others --vtol is
-// only the band's threshold.
+// Whether the family's design takes --vtol (its descriptor's vtol); for the others --vtol is only
+// the band's threshold.
 bool shaper_takes_vtol(ShaperType type) noexcept;
 
 }  // namespace posicast::cli

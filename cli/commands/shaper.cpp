@@ -6,10 +6,52 @@
 
 namespace posicast::cli {
 
+namespace {
+// The option behind the refusal of `s`'s design, and what to do about it.
+[[noreturn]] void refuse(const ShaperSpec& s, Status status, double got, const DesignRefusal& why,
+                         std::string_view zeta_option) {
+  const std::string_view name = shaper_type_name(s.type);
+  const ShaperDesign& d = s.design;
+  switch (why.parameter.value_or(ShaperParameter::order)) {
+    case ShaperParameter::zeta:
+      if (status == Status::zeta_out_of_range)
+        throw Error(fmt::format("{} {}: {} is solved for zeta in [0, {}] only", zeta_option, why.zeta, name,
+                                find_shaper_family(s.type)->zeta_max));
+      throw Error(fmt::format("{} {}: {}", zeta_option, why.zeta, message(status)));
+    case ShaperParameter::band:
+      if (status == Status::no_solution)
+        throw Error(
+            fmt::format("--band {}:{}: {} finds no shaper keeping V <= {} over it at zeta {} (narrow the band or "
+                        "raise --vtol)",
+                        d.band_low, d.band_high, name, d.vtol, why.zeta));
+      throw Error(fmt::format("--band {}:{}: {}", d.band_low, d.band_high, message(status)));
+    case ShaperParameter::vtol:
+      if (status == Status::no_solution)
+        throw Error(
+            fmt::format("--vtol {}: {} has no shaper for this vtol at zeta {} (a larger --vtol or a smaller {})",
+                        d.vtol, name, why.zeta, zeta_option));
+      [[fallthrough]];
+    case ShaperParameter::order: break;  // the options' own checks keep order and vtol in range
+  }
+  if (s.type == ShaperType::custom) throw Error(fmt::format("--impulses: {}, got {}", message(status), got));
+  throw Error(fmt::format("--shaper {}: {}, got {}", name, message(status), got));
+}
+}  // namespace
+
+Shaper shaper_for(const ShaperSpec& spec, const Mode& plant, std::string_view zeta_option) {
+  DesignRefusal why;
+  Expected<Shaper> shaper = design_shaper(spec, plant, &why);
+  if (!shaper) {
+    const std::string_view zeta = !zeta_option.empty() ? zeta_option : spec.modes.empty() ? "--zeta" : "--design-zeta";
+    refuse(spec, shaper.status(), shaper.got(), why, zeta);
+  }
+  return *std::move(shaper);
+}
+
 Report shaper_report(const ShaperRequest& r) {
   ShaperSpec spec = r.spec;
   spec.modes = r.modes;
-  const Shaper s = make_shaper(spec, r.modes.front());
+  const Shaper s = shaper_for(spec, r.modes.front(), "--zeta");
   nlohmann::json modes = nlohmann::json::array();
   double residual = 0.0;  // the largest over the design modes
   for (const Mode& m : r.modes) {

@@ -7,13 +7,15 @@
 #include <fmt/format.h>
 
 #include "commands/grid_input.hpp"
+#include "commands/shaper.hpp"
 
 namespace posicast::cli {
 
 Report shape_report(const ShapeRequest& r) {
+  const Shaper shaper = shaper_for(r.shaper, r.mode);
   InputRows rows(r.io.in, r.io.columns, false);
   GridInput in(rows, r.io.interp, r.io.dt, r.io.max_rows);
-  ShaperStream filter(make_shaper(r.shaper, r.mode), in.dt(), r.io.placement);
+  ShaperStream filter(shaper, in.dt(), r.io.placement);
   CsvWriter out(r.io.out, "t,u");
   double t = 0.0;
   double u = 0.0;
@@ -44,11 +46,11 @@ Report shape_report(const ShapeRequest& r) {
 }
 
 Report simulate_report(const SimulateRequest& r) {
+  const Shaper shaper = shaper_for(r.shaper, r.mode);
   InputRows rows(r.io.in, r.io.columns, r.drive.K.has_value());  // --K needs H, the final value: read it all once
   const Drive drive = resolve_drive(r.drive, r.drive.K ? rows.final_value() : 0.0, r.mode);
   GridInput in(rows, r.io.interp, r.io.dt, r.io.max_rows);
-  SampledSimulation sim(make_shaper(r.shaper, r.mode), drive, make_plant(r.drive.plant, r.mode), r.mode, in.dt(),
-                        r.io.placement);
+  SampledSimulation sim(shaper, drive, make_plant(r.drive.plant, r.mode), r.mode, in.dt(), r.io.placement);
   std::string header;
   for (const std::string& c : sim.columns()) header += (header.empty() ? "" : ",") + c;
   CsvWriter out(r.io.out, header);

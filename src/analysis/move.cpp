@@ -66,6 +66,7 @@ PiecewiseLinear point_to_point_command(const PointToPoint& m) {
 
 MoveOutcome rest_to_rest(Move move, const PointToPoint& p2p) {
   move.command = point_to_point_command(p2p);
+  move.designed = designed_shaper(move);  // once, for the whole move and its start
   MoveOutcome out;
   out.whole = predict(move);
   const PiecewiseLinear& y = out.whole.signal;
@@ -73,8 +74,7 @@ MoveOutcome rest_to_rest(Move move, const PointToPoint& p2p) {
     throw Error(fmt::format("the drive's output does not return to rest (it ends at {}): the trolley would not stop",
                             y.final_value()));
   // By linearity of eq. (7) in the signal: stop = whole - start, both at the whole's t_f.
-  const Shaper shaper = make_shaper(move.shaper, move.mode);
-  const PiecewiseLinear start = exact_output(drive_chain(move.drive), shape(first_ramp(move.command), shaper));
+  const PiecewiseLinear start = exact_output(drive_chain(move.drive), shape(first_ramp(move.command), *move.designed));
   const double tf = std::max(out.whole.r.tf, start.settle_time());
   out.start = r_value(start, move.mode, tf);
   out.stop = {out.whole.r.R * std::exp(-move.mode.sigma() * (tf - out.whole.r.tf)) - out.start.R, tf};

@@ -70,10 +70,14 @@ void closed_forms(const Move& m, const Shaper& shaper, Prediction& p) {
 }
 }  // namespace
 
+Shaper designed_shaper(const Move& move) {
+  return move.designed ? *move.designed : make_shaper(move.shaper, move.mode);
+}
+
 Prediction predict(const Move& move) {
   Prediction p;
   p.H = move.command.final_value();
-  const Shaper shaper = make_shaper(move.shaper, move.mode);
+  const Shaper shaper = designed_shaper(move);
   // |R| does not depend on when the move starts: compute from the command's first time, so that
   // a log with epoch timestamps (t ~ 1e9 s) keeps full precision; t_f is reported in the
   // command's time, the signal from its first time on (shifting it back would merge knots).

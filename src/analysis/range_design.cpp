@@ -1,6 +1,7 @@
 #include "posicast/analysis/range_design.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -66,9 +67,14 @@ std::pair<double, double> window_max(const Shaper& unit, double zeta, double r0,
   return maximize([&](double r) { return residual_vibration(unit, Mode(r, zeta)); }, r0, r1, n, 1e-12, true);
 }
 
-constexpr ShaperType kDefaultFamilies[] = {
-    ShaperType::zv,          ShaperType::zvd,           ShaperType::zvdd,  ShaperType::mzv, ShaperType::ei,
-    ShaperType::two_hump_ei, ShaperType::three_hump_ei, ShaperType::um_zv, ShaperType::si};
+// Every family of the registry but none.
+constexpr auto kDefaultFamilies = [] {
+  std::array<ShaperType, shaper_families().size() - 1> types{};
+  std::size_t n = 0;
+  for (const ShaperFamily& f : shaper_families())
+    if (f.type != ShaperType::none) types[n++] = f.type;
+  return types;
+}();
 }  // namespace
 
 double pendulum_wn(double length) {
@@ -87,10 +93,12 @@ RangeDesign design_for_range(double wn_lo, double wn_hi, double zeta, double vto
   RangeDesign out{wn_lo, wn_hi, zeta, vtol, {}, {}, {}};
   const double rho = wn_hi / wn_lo;
   for (const ShaperType type : families) {
+    const ShaperFamily* family = find_shaper_family(type);
+    const bool banded = family != nullptr && family->band;
     ShaperDesign d;
     d.vtol = vtol;
-    // si covers the range itself: its band, in ratios of the geometric mean.
-    if (type == ShaperType::si) d.band_low = 1.0 / std::sqrt(rho), d.band_high = std::sqrt(rho);
+    // A family that takes a band covers the range itself: its band, in ratios of the geometric mean.
+    if (banded) d.band_low = 1.0 / std::sqrt(rho), d.band_high = std::sqrt(rho);
     const Expected<Shaper> unit = design_shaper(type, Mode(1.0, zeta), d);
     if (!unit) {
       out.skipped.push_back(fmt::format("{}: {}", shaper_type_name(type), message(unit.status())));
@@ -99,7 +107,7 @@ RangeDesign design_for_range(double wn_lo, double wn_hi, double zeta, double vto
     // The worst V over the range as a function of log(w_design / wn_lo) in [0, log rho].
     const auto worst = [&](double s) { return window_max(*unit, zeta, std::exp(-s), rho * std::exp(-s)).second; };
     double s = 0.5 * std::log(rho);
-    if (type != ShaperType::si) {
+    if (!banded) {
       const auto [arg, value] = maximize([&](double x) { return -worst(x); }, 0.0, std::log(rho), 240, 1e-10);
       s = arg;
       (void)value;

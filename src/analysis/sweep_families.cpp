@@ -1,6 +1,8 @@
 // The "beyond the paper" sweeps: every shaper family through a dead-zone, with frequency error
 // (analysis/sweep.hpp).
+#include <algorithm>
 #include <array>
+#include <iterator>
 
 #include "grid.hpp"
 #include "posicast/analysis/closed_form.hpp"
@@ -9,21 +11,21 @@
 #include "posicast/analysis/sweep.hpp"
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/shaper.hpp"
+#include "posicast/rt/shaper_families.hpp"
 
 namespace posicast {
 
 namespace {
-constexpr ShaperDesign kDefault{};
-constexpr ShaperDesign kBand{0, 0.05, 0.8, 1.2};
-constexpr std::array<DemoFamily, 9> kFamilies{{{"zv", ShaperType::zv, kDefault},
-                                               {"zvd", ShaperType::zvd, kDefault},
-                                               {"zvdd", ShaperType::zvdd, kDefault},
-                                               {"mzv", ShaperType::mzv, kDefault},
-                                               {"ei", ShaperType::ei, kDefault},
-                                               {"2hump_ei", ShaperType::two_hump_ei, kDefault},
-                                               {"3hump_ei", ShaperType::three_hump_ei, kDefault},
-                                               {"um_zv", ShaperType::um_zv, kDefault},
-                                               {"si", ShaperType::si, kBand}}};
+// Every family of the registry but none, with its example parameters (si: the band [0.8, 1.2]).
+constexpr auto kFamilies = [] {
+  std::array<DemoFamily, shaper_families().size() - 1> out{};
+  std::size_t n = 0;
+  for (const ShaperFamily& f : shaper_families())
+    if (f.type != ShaperType::none) out[n++] = {f.name.data(), f.type, f.example};  // names are literals
+  return out;
+}();
+// The error map's: the paper's ZV, its robust closed form and the first solved family.
+constexpr ShaperType kErrorMapFamilies[] = {ShaperType::zv, ShaperType::zvd, ShaperType::ei};
 
 // |R|/H of a unit step shaped by s through a dead-zone d, on the plant mode.
 double deadzone_r(const Shaper& s, double d, const Mode& plant) {
@@ -62,7 +64,8 @@ Table sweep_error_map(int points) {
   Table t{{"family", "ratio", "d_over_H", "closed_form", "numeric"}, {}};
   const Mode design(1.0);
   for (const DemoFamily& f : kFamilies) {
-    if (f.type != ShaperType::zv && f.type != ShaperType::zvd && f.type != ShaperType::ei) continue;
+    if (std::find(std::begin(kErrorMapFamilies), std::end(kErrorMapFamilies), f.type) == std::end(kErrorMapFamilies))
+      continue;
     const Shaper s = make_shaper(f.type, design, f.design);
     for (double r : detail::grid(0.7, 1.3, points))
       for (double d : detail::grid(0.0, 1.0, points))

@@ -39,6 +39,7 @@ Table sweep_move(const MoveSweep& s) {
   Table t{{dz ? "d" : "ratio", dz ? "d_over_H" : "freq", "closed_form", "equation", "numeric", "simulated"}, {}};
   Move move = s.move;
   if (!dz && move.shaper.modes.empty()) move.shaper.modes = {move.mode};
+  move.designed = designed_shaper(move);  // once: neither axis changes the shaper
   const double H = move.command.final_value();
   const double scale = H != 0.0 ? 1.0 / std::abs(H) : 1.0;
   for (double v : values) {

@@ -18,6 +18,7 @@
 #include "posicast/rt/pipeline_multi.hpp"
 #include "posicast/rt/plant.hpp"
 #include "posicast/rt/shaper.hpp"
+#include "posicast/rt/shaper_families.hpp"
 #include "posicast/rt/shaper_stream.hpp"
 #include "posicast/rt/status.hpp"
 
@@ -96,6 +97,19 @@ constexpr bool same_numbers(const Pairs& pairs) {
 constexpr int kRtCodes = static_cast<int>(std::size(kSameStatus));  // 0 .. kRtCodes - 1
 static_assert(same_numbers(kSameStatus) && kRtCodes < POSICAST_NULL_ARGUMENT);
 static_assert(same_numbers(kSameType) && std::size(kSameType) == POSICAST_SHAPER_SI + 1);
+// The families the registry gives the C interface are exactly those with a C value.
+constexpr bool names_the_c_families() {
+  std::size_t named = 0;
+  for (const ShaperFamily& f : shaper_families()) {
+    if (!f.c_api) continue;
+    bool found = false;
+    for (const auto& pair : kSameType) found = found || pair.second == f.type;
+    if (!found) return false;
+    ++named;
+  }
+  return named == std::size(kSameType);
+}
+static_assert(names_the_c_families(), "a family of shaper_families() needs its POSICAST_SHAPER_ value");
 static_assert(static_cast<int>(GridPlacement::nearest) == POSICAST_PLACEMENT_NEAREST &&
               static_cast<int>(GridPlacement::split) == POSICAST_PLACEMENT_SPLIT);
 
@@ -106,8 +120,8 @@ constexpr std::size_t kMaxImpulses = PTRDIFF_MAX / sizeof(Impulse);
 posicast_status code(Status s) noexcept { return static_cast<posicast_status>(static_cast<int>(s)); }
 
 std::optional<ShaperType> family(posicast_shaper_type type) noexcept {
-  for (ShaperType t : designable_shaper_types())
-    if (static_cast<int>(t) == static_cast<int>(type)) return t;
+  for (const ShaperFamily& f : shaper_families())
+    if (f.c_api && static_cast<int>(f.type) == static_cast<int>(type)) return f.type;
   return std::nullopt;
 }
 
@@ -253,7 +267,7 @@ const char* posicast_shaper_type_name(posicast_shaper_type type) noexcept {
 posicast_status posicast_parse_shaper_type(const char* name, posicast_shaper_type* type) noexcept {
   if (name == nullptr || type == nullptr) return POSICAST_NULL_ARGUMENT;
   const std::optional<ShaperType> t = parse_shaper_type(name);
-  if (!t) return POSICAST_BAD_ENUM;
+  if (!t || !family(static_cast<posicast_shaper_type>(static_cast<int>(*t)))) return POSICAST_BAD_ENUM;
   *type = static_cast<posicast_shaper_type>(static_cast<int>(*t));
   return POSICAST_OK;
 }

@@ -11,35 +11,21 @@
 namespace posicast {
 
 namespace {
-struct TypeName {
-  ShaperType type;
-  std::string_view name;
-};
-constexpr std::array<TypeName, 11> kTypeNames{{{ShaperType::none, "none"},
-                                               {ShaperType::zv, "zv"},
-                                               {ShaperType::zvd, "zvd"},
-                                               {ShaperType::zvdd, "zvdd"},
-                                               {ShaperType::mzv, "mzv"},
-                                               {ShaperType::ei, "ei"},
-                                               {ShaperType::two_hump_ei, "2hump_ei"},
-                                               {ShaperType::three_hump_ei, "3hump_ei"},
-                                               {ShaperType::um_zv, "um_zv"},
-                                               {ShaperType::si, "si"},
-                                               {ShaperType::custom, "custom"}}};
-constexpr std::array<ShaperType, 10> kDesignable{
-    ShaperType::none, ShaperType::zv,          ShaperType::zvd,           ShaperType::zvdd,  ShaperType::mzv,
-    ShaperType::ei,   ShaperType::two_hump_ei, ShaperType::three_hump_ei, ShaperType::um_zv, ShaperType::si};
+constexpr auto kDesignable = [] {
+  std::array<ShaperType, std::size(shaper_family_table)> types{};
+  for (std::size_t i = 0; i < types.size(); ++i) types[i] = shaper_family_table[i].type;
+  return types;
+}();
 }  // namespace
 
 std::string_view shaper_type_name(ShaperType type) noexcept {
-  for (const auto& t : kTypeNames)
-    if (t.type == type) return t.name;
-  return "unknown";
+  if (const ShaperFamily* f = find_shaper_family(type)) return f->name;
+  return type == ShaperType::custom ? "custom" : "unknown";
 }
 
 std::optional<ShaperType> parse_shaper_type(std::string_view name) noexcept {
-  for (ShaperType t : kDesignable)
-    if (shaper_type_name(t) == name) return t;
+  for (const ShaperFamily& f : shaper_families())
+    if (f.name == name) return f.type;
   return std::nullopt;
 }
 
@@ -104,28 +90,34 @@ Expected<Shaper> design_zv(const Mode& mode) {
 }
 
 Expected<Shaper> design_shaper(ShaperType type, const Mode& mode, const ShaperDesign& design) {
-  switch (type) {
-    case ShaperType::none: return Shaper();
-    case ShaperType::zv: return design_zv(mode);
-    case ShaperType::zvd: return design_zvd(mode, design.order == 0 ? 1 : design.order);
-    case ShaperType::zvdd: return design_zvd(mode, design.order == 0 ? 2 : design.order);
-    case ShaperType::mzv: return design_mzv(mode);
-    case ShaperType::ei: return design_ei(mode, design.vtol);
-    case ShaperType::two_hump_ei: return design_two_hump_ei(mode, design.vtol);
-    case ShaperType::three_hump_ei: return design_three_hump_ei(mode, design.vtol);
-    case ShaperType::um_zv: return design_um_zv(mode);
-    case ShaperType::si: return design_si(mode, design.vtol, design.band_low, design.band_high);
-    case ShaperType::custom: break;
-  }
-  return Status::not_designable;
+  const ShaperFamily* family = find_shaper_family(type);
+  if (family == nullptr) return Status::not_designable;
+  ShaperDesign own = design;
+  if (family->order > 0 && own.order == 0) own.order = family->order;
+  return family->design(mode, own);
 }
 
-Expected<Shaper> design_shaper(const ShaperSpec& spec, const Mode& plant) {
-  if (spec.type == ShaperType::custom) return Shaper::make(spec.impulses);
-  if (spec.modes.empty()) return design_shaper(spec.type, plant, spec.design);
-  Expected<Shaper> product = design_shaper(spec.type, spec.modes.front(), spec.design);
+namespace {
+// One mode's design, and what a refusal blames.
+Expected<Shaper> design_one(const ShaperSpec& spec, const Mode& mode, DesignRefusal* refusal) {
+  Expected<Shaper> shaper = design_shaper(spec.type, mode, spec.design);
+  if (!shaper && refusal != nullptr) {
+    const ShaperFamily* family = find_shaper_family(spec.type);
+    *refusal = {family ? refused_parameter(*family, shaper.status()) : std::nullopt, mode.zeta()};
+  }
+  return shaper;
+}
+}  // namespace
+
+Expected<Shaper> design_shaper(const ShaperSpec& spec, const Mode& plant, DesignRefusal* refusal) {
+  if (spec.type == ShaperType::custom) {
+    if (refusal != nullptr) *refusal = {std::nullopt, plant.zeta()};
+    return Shaper::make(spec.impulses);
+  }
+  if (spec.modes.empty()) return design_one(spec, plant, refusal);
+  Expected<Shaper> product = design_one(spec, spec.modes.front(), refusal);
   for (std::size_t i = 1; product && i < spec.modes.size(); ++i) {
-    const Expected<Shaper> next = design_shaper(spec.type, spec.modes[i], spec.design);
+    const Expected<Shaper> next = design_one(spec, spec.modes[i], refusal);
     if (!next) return next;
     product = make_convolution(*product, *next);
   }

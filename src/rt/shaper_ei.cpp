@@ -30,7 +30,6 @@ constexpr double kTol = 1e-12;   // Newton's residual
 constexpr double kCheck = 1e-9;  // every constraint of the result
 constexpr int kMaxIter = 12;
 constexpr int kBudget = 200;
-constexpr double kMinVtol = 1e-3;  // below, the zeros and humps merge (ZV-D^k) and Newton's reach shrinks
 
 // n impulses; `points` zeros and humps alternating (odd index: hump), the middle one at r = 1.
 struct Family {
@@ -217,10 +216,12 @@ bool verified(const Family& f, const Shaper& shaper, double wn, double zeta, dou
 }
 
 Expected<Shaper> design(const Family& f, const Mode& mode, double vtol) {
+  // Below vtol_min the zeros and humps merge (ZV-D^k) and Newton's reach shrinks.
+  const ShaperFamily& limits = *find_shaper_family(f.type);
   if (!(vtol > 0.0 && vtol < 1.0)) return {Status::bad_vtol, vtol};
   const double zeta = mode.zeta();
-  if (!(zeta <= 0.3)) return {Status::zeta_out_of_range, zeta};
-  if (vtol < kMinVtol) return {Status::no_solution, vtol};
+  if (!(zeta <= limits.zeta_max)) return {Status::zeta_out_of_range, zeta};
+  if (vtol < limits.vtol_min) return {Status::no_solution, vtol};
   Vector x = closed_form(f, vtol);
   const auto system = [&f, vtol](double z, const Vector& y, Vector& F, Matrix& J) { ei_system(f, z, vtol, y, F, J); };
   const auto valid = [&f](double z, const Vector& y) { return ordered(f, z, y); };
@@ -255,7 +256,7 @@ Expected<Shaper> design_three_hump_ei(const Mode& mode, double vtol) { return de
 Expected<Shaper> design_um_zv(const Mode& mode) {
   const double zeta = mode.zeta();
   // t3 - t2 = 0.0057 T at 0.8 and -> 0 near 0.95 (rt/shaper_families.hpp)
-  if (!(zeta <= 0.8)) return {Status::zeta_out_of_range, zeta};
+  if (!(zeta <= find_shaper_family(ShaperType::um_zv)->zeta_max)) return {Status::zeta_out_of_range, zeta};
   Vector x{};
   x[0] = kPi / 3.0;  // T/6 and T/3 in tau = wn t
   x[1] = 2.0 * kPi / 3.0;

@@ -30,10 +30,10 @@ Expected<Shaper> normalized(const double* t, const double* w, std::size_t n, Sha
 // ZV^(n+1) in closed form: (A1 + A2 e^{-s T/2})^(n+1) with A2/A1 = K, expanded by the binomial
 // theorem, so A_j is proportional to C(n+1, j) K^j at j half damped periods.
 Expected<Shaper> design_zvd(const Mode& mode, unsigned n) {
-  if (n > 32) return {Status::bad_order, static_cast<double>(n)};
+  if (n > max_design_order) return {Status::bad_order, static_cast<double>(n)};
   const double K = decay(mode, 1.0);
   const double half = std::numbers::pi / mode.wd();
-  double t[34], w[34];
+  double t[max_design_order + 2], w[max_design_order + 2];
   double binomial = 1.0;  // C(n+1, j)
   double Kj = 1.0;
   for (unsigned j = 0; j <= n + 1; ++j) {

@@ -603,7 +603,6 @@ bool to_edge(const Band& b, std::vector<Touch>& ts) {
 }
 
 constexpr double accept_tol = 1e-9;  // V <= vtol (1 + accept_tol) over the band
-constexpr double min_vtol = 1e-10;   // the smallest vtol the search takes on (below: no_solution)
 // A polished duration past this factor of the LP's is a far KKT point (a local optimum): not it.
 constexpr double polish_max_growth = 1.2;
 // The work of the Levenberg-Marquardt iterations over all rounds of the active-set loop, in
@@ -684,16 +683,17 @@ Train polish(const Band& b, Train x) {
 }  // namespace
 
 Expected<Shaper> design_si(const Mode& mode, double vtol, double band_low, double band_high) {
+  const ShaperFamily& limits = *find_shaper_family(ShaperType::si);
   if (!(vtol > 0.0 && vtol < 1.0)) return {Status::bad_vtol, vtol};
-  if (!(band_low > 0.0 && band_high > band_low && band_high <= 20.0 * band_low && valid::finite(band_high)))
+  if (!(band_low > 0.0 && band_high > band_low && band_high <= max_band_ratio * band_low && valid::finite(band_high)))
     return {Status::bad_band, band_low > 0.0 && valid::finite(band_low) ? band_high : band_low};
   const double zeta = mode.zeta();
-  if (!(zeta <= 0.3)) return {Status::zeta_out_of_range, zeta};
+  if (!(zeta <= limits.zeta_max)) return {Status::zeta_out_of_range, zeta};
   // The search grows without bound as vtol shrinks (1e-12 on 0.999:1.001 took 47 s; 1.4e-240 on a
   // band of width 1e-4 ran for minutes and took gigabytes: found by fuzz_design), while 1e-10
   // takes at most 0.1 s on the bands measured. A vibration below 1e-10 of the unshaped one is
   // nothing a machine shows, so such a vtol has no solution here.
-  if (vtol < min_vtol) return Status::no_solution;
+  if (vtol < limits.vtol_min) return Status::no_solution;
   const Band b{zeta, std::sqrt(1.0 - zeta * zeta), vtol, band_low, band_high};
 
   const GridSolution grid = shortest_grid(b, vtol);

@@ -18,6 +18,7 @@
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/plant.hpp"
 #include "posicast/rt/shaper.hpp"
+#include "posicast/rt/shaper_families.hpp"
 #include "posicast/rt/status.hpp"
 #include "support.hpp"
 
@@ -264,30 +265,25 @@ TEST(Predict, TfIsWhenTheSignalReachingGSettles) {
 
 // ---- Eqs. (11)-(12), (14), (26), (28) generalized to every shaper (docs/theory.md) ----
 namespace {
-// A shaper of every kind the registry designs (guarded: a family that does not design at this
-// mode is skipped), plus custom sequences, positive and mixed-sign.
+// A shaper of every family of the registry (guarded: a family that does not design at this mode
+// is skipped), ZV-D^n also at the orders beyond its own up to 4, plus custom sequences, positive
+// and mixed-sign.
 struct Family {
-  const char* name;
+  std::string name;
   ShaperType type;
   unsigned order = 0;
 };
-const Family kFamilies[] = {
-    {"none", ShaperType::none},
-    {"zv", ShaperType::zv},
-    {"zvd", ShaperType::zvd, 1},
-    {"zvd2", ShaperType::zvd, 2},
-    {"zvd3", ShaperType::zvd, 3},
-    {"zvd4", ShaperType::zvd, 4},
-    {"zvdd", ShaperType::zvdd},
-    {"mzv", ShaperType::mzv},
-    {"ei", ShaperType::ei},
-    {"2hump_ei", ShaperType::two_hump_ei},
-    {"3hump_ei", ShaperType::three_hump_ei},
-    {"um_zv", ShaperType::um_zv},
-    {"si", ShaperType::si},
-    {"custom+", ShaperType::custom},
-    {"custom+-", ShaperType::custom, 1},
-};
+std::vector<Family> every_family() {
+  std::vector<Family> out;
+  for (const ShaperFamily& f : shaper_families()) {
+    out.push_back({std::string(f.name), f.type});
+    for (unsigned n = f.order + 1; f.order == 1 && n <= 4; ++n)
+      out.push_back({std::string(f.name) + std::to_string(n), f.type, n});
+  }
+  out.push_back({"custom+", ShaperType::custom});
+  out.push_back({"custom+-", ShaperType::custom, 1});
+  return out;
+}
 
 // Design mode: the plant's, or off by up to 30% in frequency and 0.1 in zeta.
 Expected<Shaper> draw_shaper(const Family& f, const Mode& plant) {
@@ -309,10 +305,8 @@ Expected<Shaper> draw_shaper(const Family& f, const Mode& plant) {
   const bool exact = test::uniform(0.0, 1.0) < 0.3;
   const double err = exact ? 0.0 : test::uniform(-0.3, 0.3);
   const double zeta = exact ? plant.zeta() : std::clamp(plant.zeta() + test::uniform(-0.1, 0.1), 0.0, 0.9);
-  ShaperDesign design;
+  ShaperDesign design = find_shaper_family(f.type)->example;  // si: its band
   design.order = f.order;
-  design.band_low = 0.8;
-  design.band_high = 1.2;
   return design_shaper(f.type, Mode(plant.wn() * (1.0 + err), zeta), design);
 }
 
@@ -361,7 +355,9 @@ std::complex<double> explicit_positive(const Shaper& s, const Mode& m, double H,
 
 TEST(ClosedForm, GeneralizedEq12And28EveryShaperAgreeWithChainAndSimulation) {
   constexpr int kPerFamily = 300;
-  for (const Family& f : kFamilies) {
+  const std::vector<Family> families = every_family();
+  ASSERT_EQ(families.size(), shaper_families().size() + 5);  // zvd at orders 2, 3, 4; two custom
+  for (const Family& f : families) {
     int ran = 0;
     double worst_chain = 0.0, worst_sim = 0.0, worst_explicit = 0.0;  // relative to |H|
     for (int i = 0; i < kPerFamily; ++i) {
@@ -373,7 +369,7 @@ TEST(ClosedForm, GeneralizedEq12And28EveryShaperAgreeWithChainAndSimulation) {
       const double dm = test::uniform(0.0, 2.0 * h);
       if (!s) continue;  // a family being implemented, or this design mode is outside its range
       ++ran;
-      const std::string what = std::string(f.name) + " #" + std::to_string(i);
+      const std::string what = f.name + " #" + std::to_string(i);
       const RValue dz = cf::shaped_step_deadzone(*s, m, H, d);
       const RValue inv = cf::shaped_step_inverse_deadzone(*s, m, H, d, dm);
       const Exact dz_chain = exact(*s, m, H, Drive{std::nullopt, d, std::nullopt});
@@ -397,11 +393,11 @@ TEST(ClosedForm, GeneralizedEq12And28EveryShaperAgreeWithChainAndSimulation) {
         worst_explicit = std::max({worst_explicit, e1 / h, e2 / h});
       }
     }
-    const bool designs_today = f.type == ShaperType::none || f.type == ShaperType::zv || f.type == ShaperType::zvd ||
-                               f.type == ShaperType::zvdd || f.type == ShaperType::mzv || f.type == ShaperType::custom;
+    // The closed forms design for every damping the draw makes (zeta <= 0.9); the solved ones not.
+    const bool designs_today = f.type == ShaperType::custom || find_shaper_family(f.type)->zeta_max == 1.0;
     if (designs_today) EXPECT_EQ(ran, kPerFamily) << f.name;
-    std::printf("  %-9s %3d/%d designed; max error/|H|: chain %.1e, simulation %.1e, explicit form %.1e\n", f.name, ran,
-                kPerFamily, worst_chain, worst_sim, worst_explicit);
+    std::printf("  %-9s %3d/%d designed; max error/|H|: chain %.1e, simulation %.1e, explicit form %.1e\n",
+                f.name.c_str(), ran, kPerFamily, worst_chain, worst_sim, worst_explicit);
   }
 }
 

@@ -1,5 +1,6 @@
 // The closed-form families (ZV-D^n, MZV), the registry and multi-mode designs, against
 // independent computations: the residual written out here, convolution, and the exact plant.
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -115,6 +116,93 @@ TEST(ShaperRegistry, NamesRoundTripAndEveryFamilyDispatches) {
   d.order = 3;
   EXPECT_EQ(design_shaper(ShaperType::zvd, Mode(1.0), d)->impulses().size(), 5u);
   EXPECT_EQ(design_shaper(ShaperType::zvdd, Mode(1.0))->impulses().size(), 4u);
+}
+
+TEST(ShaperRegistry, EachDescriptorSaysWhatItsDesignTakesAndRefuses) {
+  // One descriptor per ShaperType but custom, each found by its type and its name.
+  EXPECT_EQ(shaper_families().size(), static_cast<std::size_t>(ShaperType::custom));
+  EXPECT_EQ(find_shaper_family(ShaperType::custom), nullptr);
+  for (const ShaperFamily& f : shaper_families()) {
+    EXPECT_EQ(find_shaper_family(f.type), &f) << f.name;
+    EXPECT_EQ(shaper_type_name(f.type), f.name);
+    EXPECT_FALSE(f.help.empty()) << f.name;
+    // Its example designs at zeta 0, and at its zeta limit (the EI family with vtol <= 0.035, which
+    // each solves for every zeta to the limit: rt/shaper_families.hpp), and is refused just above
+    // the limit (a closed form, zeta_max 1, designs up to Status::zeta_too_close_to_one's limit).
+    const double top = f.zeta_max == 1.0 ? 0.9 : f.zeta_max;
+    ShaperDesign at_top = f.example;
+    at_top.vtol = std::min(at_top.vtol, 0.03);
+    EXPECT_TRUE(design_shaper(f.type, Mode(2.0), f.example).ok()) << f.name;
+    EXPECT_TRUE(design_shaper(f.type, Mode(2.0, top), at_top).ok()) << f.name << " at zeta " << top;
+    if (f.zeta_max < 1.0) {
+      const Expected<Shaper> above = design_shaper(f.type, Mode(2.0, f.zeta_max + 1e-9), at_top);
+      EXPECT_EQ(above.status(), Status::zeta_out_of_range) << f.name;
+      EXPECT_EQ(refused_parameter(f, above.status()), ShaperParameter::zeta);
+    }
+    // A parameter it does not take is ignored: a nonsense value changes nothing.
+    ShaperDesign wild = f.example;
+    if (!f.takes(ShaperParameter::order)) wild.order = 1000;
+    if (!f.takes(ShaperParameter::vtol)) wild.vtol = -1.0;
+    if (!f.takes(ShaperParameter::band)) wild.band_low = wild.band_high = -1.0;
+    const Expected<Shaper> plain = design_shaper(f.type, Mode(2.0), f.example);
+    const Expected<Shaper> ignored = design_shaper(f.type, Mode(2.0), wild);
+    ASSERT_TRUE(ignored.ok()) << f.name;
+    EXPECT_EQ(ignored->impulses().size(), plain->impulses().size()) << f.name;
+    for (std::size_t i = 0; i < plain->impulses().size(); ++i) {
+      EXPECT_EQ(ignored->impulses()[i].t, plain->impulses()[i].t) << f.name;
+      EXPECT_EQ(ignored->impulses()[i].a, plain->impulses()[i].a) << f.name;
+    }
+    // One it takes is checked: out of range, the Status that blames it.
+    if (f.vtol) {
+      ShaperDesign bad = f.example;
+      bad.vtol = 1.0;
+      const Expected<Shaper> s = design_shaper(f.type, Mode(2.0), bad);
+      EXPECT_EQ(s.status(), Status::bad_vtol) << f.name;
+      EXPECT_EQ(refused_parameter(f, s.status()), ShaperParameter::vtol);
+      bad.vtol = f.vtol_min / 2.0;  // below what it solves for
+      EXPECT_EQ(design_shaper(f.type, Mode(2.0), bad).status(), Status::no_solution) << f.name;
+    }
+    if (f.band) {
+      ShaperDesign bad = f.example;
+      bad.band_high = bad.band_low * (max_band_ratio * (1.0 + 1e-12));
+      const Expected<Shaper> s = design_shaper(f.type, Mode(2.0), bad);
+      EXPECT_EQ(s.status(), Status::bad_band) << f.name;
+      EXPECT_EQ(refused_parameter(f, s.status()), ShaperParameter::band);
+    }
+    if (f.order > 0) {
+      ShaperDesign bad = f.example;
+      bad.order = max_design_order + 1;
+      const Expected<Shaper> s = design_shaper(f.type, Mode(2.0), bad);
+      EXPECT_EQ(s.status(), Status::bad_order) << f.name;
+      EXPECT_EQ(refused_parameter(f, s.status()), ShaperParameter::order);
+      bad.order = max_design_order;  // ZV-D^n has n + 2 impulses
+      EXPECT_EQ(design_shaper(f.type, Mode(2.0), bad)->impulses().size(), max_design_order + 2);
+      EXPECT_EQ(design_shaper(f.type, Mode(2.0))->impulses().size(), f.order + 2);  // its own order by default
+    }
+  }
+}
+
+TEST(ShaperSpec, ARefusalSaysTheParameterAndTheModeRefused) {
+  // Three design modes, the second too damped for ei: the refusal blames zeta, at 0.4.
+  ShaperSpec spec{ShaperType::ei};
+  spec.modes = {Mode(2.0, 0.1), Mode(3.0, 0.4), Mode(4.0, 0.5)};
+  DesignRefusal why;
+  const Expected<Shaper> s = design_shaper(spec, Mode(1.0), &why);
+  EXPECT_EQ(s.status(), Status::zeta_out_of_range);
+  EXPECT_EQ(why.parameter, ShaperParameter::zeta);
+  EXPECT_EQ(why.zeta, 0.4);
+  // si's no_solution blames the band (too wide for the vtol), 3hump_ei's the vtol.
+  ShaperSpec si{ShaperType::si};
+  si.design = {.vtol = 0.01, .band_low = 0.1, .band_high = 1.9};
+  EXPECT_EQ(design_shaper(si, Mode(1.0), &why).status(), Status::no_solution);
+  EXPECT_EQ(why.parameter, ShaperParameter::band);
+  EXPECT_EQ(design_shaper(ShaperSpec{ShaperType::three_hump_ei}, Mode(1.0, 0.29), &why).status(), Status::no_solution);
+  EXPECT_EQ(why.parameter, ShaperParameter::vtol);
+  EXPECT_EQ(why.zeta, 0.29);
+  // A custom spec's impulses are no family parameter.
+  ShaperSpec given{ShaperType::custom};
+  EXPECT_EQ(design_shaper(given, Mode(1.0), &why).status(), Status::no_impulse);
+  EXPECT_EQ(why.parameter, std::nullopt);
 }
 
 TEST(ShaperSpec, OneShaperPerModeConvolvedCancelsEveryMode) {

@@ -23,7 +23,13 @@ struct Move {
   PiecewiseLinear command;
   Drive drive;  // inverse d_m, dead-zone d, rate limit, ...: each if present
   PlantKind plant = PlantKind::crane_payload;
+  // `shaper` designed for `mode` (design_shaper(shaper, mode)) when the caller has designed it:
+  // predict, rest_to_rest and the sweeps then use it as it is (an SI design takes up to seconds).
+  std::optional<Shaper> designed = std::nullopt;
 };
+
+// move.designed, or else move.shaper designed for move.mode (throws Error on a refusal).
+Shaper designed_shaper(const Move& move);
 
 // One of the paper's closed forms and the equation it comes from (12, 14, 18, 20, 26 or 28), or
 // (generalized) eq. 12 or 28 extended to any shaper's staircase (closed_form::shaped_step_*):

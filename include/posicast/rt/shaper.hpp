@@ -23,9 +23,9 @@ struct Impulse {
   double a = 0.0;  // amplitude
 };
 
-// The shaper families (rt/shaper_families.hpp designs each; docs/theory.md derives them).
-// none: the identity (one unit impulse at t = 0); custom: impulses given by the caller (or a
-// convolution of shapers, e.g. one per mode).
+// The shaper families (rt/shaper_families.hpp designs each and describes it: shaper_families();
+// docs/theory.md derives them). none: the identity (one unit impulse at t = 0); custom: impulses
+// given by the caller (or a convolution of shapers, e.g. one per mode).
 enum class ShaperType : unsigned char {
   none,
   zv,             // zero vibration, eqs. (1)-(4)
@@ -40,11 +40,11 @@ enum class ShaperType : unsigned char {
   custom,
 };
 
-// "none", "zv", "zvd", "zvdd", "mzv", "ei", "2hump_ei", "3hump_ei", "um_zv", "si", "custom".
+// The family's name in shaper_families() (e.g. "2hump_ei"), "custom", or "unknown".
 std::string_view shaper_type_name(ShaperType type) noexcept;
 // The inverse of shaper_type_name for the families design_shaper() makes; nullopt otherwise.
 std::optional<ShaperType> parse_shaper_type(std::string_view name) noexcept;
-// The families design_shaper() makes, in the order the CLI lists them.
+// The families design_shaper() makes (shaper_families()' types), in the order the CLI lists them.
 std::span<const ShaperType> designable_shaper_types() noexcept;
 
 // How an impulse whose time is off the sample grid is realized by a sampled filter.
@@ -85,16 +85,25 @@ class Shaper {
 // Status::zeta_too_close_to_one when A2 vanishes in double precision (zeta >~ 0.996).
 Expected<Shaper> design_zv(const Mode& mode);
 
-// The parameters some families take; each family reads only its own.
+// The parameters some families take; each family reads only its own (its ShaperFamily says which).
 struct ShaperDesign {
-  unsigned order = 0;     // zvd: ZV-D^order (0: the type's own, zvd 1, zvdd 2); zvd with 0 < order
-  double vtol = 0.05;     // ei, 2hump_ei, 3hump_ei, si: the tolerable vibration, in (0, 1)
-  double band_low = 0.0;  // si: the band [low, high] of frequency ratios w/w_design to cover
+  unsigned order = 0;     // ZV-D^order (0: the family's own order)
+  double vtol = 0.05;     // the tolerable vibration, in (0, 1)
+  double band_low = 0.0;  // the band [low, high] of frequency ratios w/w_design to cover
   double band_high = 0.0;
 };
 
-// The registry: a shaper of the given family for the mode. none gives the identity; custom has
-// no design (Status::not_designable). Each family's own Status otherwise (rt/shaper_families.hpp).
+// What a design depends on besides the mode's frequency: the parameter a refusal blames.
+enum class ShaperParameter : unsigned char {
+  zeta,   // the design mode's damping ratio
+  order,  // ShaperDesign::order
+  vtol,   // ShaperDesign::vtol
+  band,   // ShaperDesign::band_low, band_high
+};
+
+// The registry (shaper_families()): a shaper of the given family for the mode. none gives the
+// identity; custom has no design (Status::not_designable). Each family's own Status otherwise
+// (rt/shaper_families.hpp).
 Expected<Shaper> design_shaper(ShaperType type, const Mode& mode, const ShaperDesign& design = {});
 #if defined(__cpp_exceptions)
 inline Shaper zv_shaper(const Mode& mode) { return design_zv(mode).value(); }
@@ -113,9 +122,17 @@ struct ShaperSpec {
   std::vector<Impulse> impulses;                          // custom only
   ShaperSpec(ShaperType t = ShaperType::zv) : type(t) {}  // NOLINT: a family converts to its spec
 };
+// A refusal of design_shaper(spec, plant) in the family's terms, so that a caller can name what
+// to change without designing again: the parameter the family's Status blames (none for a custom
+// spec's impulses, or a Status no parameter explains) and the damping ratio of the mode refused.
+struct DesignRefusal {
+  std::optional<ShaperParameter> parameter;
+  double zeta = 0.0;
+};
 // The shaper of `spec`, for `plant` when spec.modes is empty. Status::no_impulse/bad_impulse for a
-// custom spec, the family's Status otherwise; the type of a multi-mode product is custom.
-Expected<Shaper> design_shaper(const ShaperSpec& spec, const Mode& plant);
+// custom spec, the family's Status otherwise (and, given `refusal`, what it blames); the type of a
+// multi-mode product is custom.
+Expected<Shaper> design_shaper(const ShaperSpec& spec, const Mode& plant, DesignRefusal* refusal = nullptr);
 #if defined(__cpp_exceptions)
 inline Shaper make_shaper(const ShaperSpec& spec, const Mode& plant) { return design_shaper(spec, plant).value(); }
 #endif

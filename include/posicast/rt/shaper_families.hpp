@@ -1,8 +1,16 @@
 #pragma once
 // The design of each shaper family (docs/theory.md, "Shaper families", derives each one and
-// says how it is solved). All return a unity-gain Shaper of their ShaperType, impulses from
-// t = 0, or a Status; none throws, none is for the sample loop (they allocate the impulses).
-// design_shaper() (rt/shaper.hpp) dispatches to them.
+// says how it is solved), and each family's descriptor, ShaperFamily: the one place that says
+// what a family is called, which parameters it takes with their ranges and defaults, and how it
+// is designed. The registry shaper_families() lists them; the names, design_shaper() (rt/shaper.hpp),
+// the C interface, range design, the sweeps, the CLI's options and the tests read it.
+// The designs return a unity-gain Shaper of their ShaperType, impulses from t = 0, or a Status;
+// none throws, none is for the sample loop (they allocate the impulses). The descriptors are
+// constexpr data (no allocation); every family's Shaper runs in every stream (rt/*_stream.hpp).
+#include <optional>
+#include <span>
+#include <string_view>
+
 #include "posicast/rt/mode.hpp"
 #include "posicast/rt/shaper.hpp"
 
@@ -62,5 +70,148 @@ Expected<Shaper> design_um_zv(const Mode& mode);
 // vtol in [1e-10, 1)). Design time (Release): a few ms for 0.7:1.3 at vtol 0.05; wide bands (0.3:3.0,
 // 0.2:4.0) up to ~1-2 s. Status::bad_vtol, bad_band, zeta_out_of_range, no_solution.
 Expected<Shaper> design_si(const Mode& mode, double vtol, double band_low, double band_high);
+
+// ZV-D^n's order n: 1 .. max_design_order (0 is ZV itself; Status::bad_order past it).
+inline constexpr unsigned max_design_order = 32;
+// A band [low, high] of frequency ratios: 0 < low < high <= max_band_ratio * low (Status::bad_band).
+inline constexpr double max_band_ratio = 20.0;
+
+// One family: its name, its design and what the design takes. A parameter it does not take is
+// ignored in ShaperDesign.
+struct ShaperFamily {
+  ShaperType type = ShaperType::none;
+  std::string_view name;  // shaper_type_name's, parse_shaper_type's and the CLI's --shaper
+  std::string_view help;  // one line: what the family is
+  // The family's shaper for the mode, from the parameters it takes (design_shaper() has put the
+  // family's own order where ShaperDesign::order is 0).
+  Expected<Shaper> (*design)(const Mode& mode, const ShaperDesign& design) = nullptr;
+  // Solved for zeta in [0, zeta_max] (Status::zeta_out_of_range above); 1: for every Mode's zeta.
+  double zeta_max = 1.0;
+  unsigned order = 0;     // > 0: takes ShaperDesign::order, n in [1, max_design_order], this one by default
+  bool vtol = false;      // takes ShaperDesign::vtol in (0, 1), ShaperDesign{}.vtol by default
+  double vtol_min = 0.0;  // the smallest vtol it solves for (Status::no_solution below)
+  bool band = false;      // takes the band (no default: it needs one), max_band_ratio wide at most
+  // What a Status::no_solution asks to change.
+  ShaperParameter unsolved = ShaperParameter::zeta;
+  // Parameters it designs for at zeta = 0 and the damping it solves: its defaults and, where it
+  // takes one, a band (the tests' batteries and the demo sweeps of every family use these).
+  ShaperDesign example{};
+  bool c_api = true;  // posicast.h names it (POSICAST_SHAPER_...) and posicast_design_shaper makes it
+
+  constexpr bool takes(ShaperParameter p) const noexcept {
+    switch (p) {
+      case ShaperParameter::zeta: return true;
+      case ShaperParameter::order: return order > 0;
+      case ShaperParameter::vtol: return vtol;
+      case ShaperParameter::band: return band;
+    }
+    return false;
+  }
+};
+
+namespace detail {
+// Each family's design on the common signature.
+inline Expected<Shaper> identity(const Mode&, const ShaperDesign&) { return Shaper(); }
+inline Expected<Shaper> zv(const Mode& m, const ShaperDesign&) { return design_zv(m); }
+inline Expected<Shaper> zvd(const Mode& m, const ShaperDesign& d) { return design_zvd(m, d.order); }
+inline Expected<Shaper> mzv(const Mode& m, const ShaperDesign&) { return design_mzv(m); }
+inline Expected<Shaper> ei(const Mode& m, const ShaperDesign& d) { return design_ei(m, d.vtol); }
+inline Expected<Shaper> two_hump_ei(const Mode& m, const ShaperDesign& d) { return design_two_hump_ei(m, d.vtol); }
+inline Expected<Shaper> three_hump_ei(const Mode& m, const ShaperDesign& d) { return design_three_hump_ei(m, d.vtol); }
+inline Expected<Shaper> um_zv(const Mode& m, const ShaperDesign&) { return design_um_zv(m); }
+inline Expected<Shaper> si(const Mode& m, const ShaperDesign& d) {
+  return design_si(m, d.vtol, d.band_low, d.band_high);
+}
+}  // namespace detail
+
+// The registry, in the order the CLI lists the families; a family added here is designed, named,
+// offered by the CLI and run through the tests' batteries.
+inline constexpr ShaperFamily shaper_family_table[] = {
+    {.type = ShaperType::none,
+     .name = "none",
+     .help = "no shaping: one unit impulse at t = 0",
+     .design = detail::identity},
+    {.type = ShaperType::zv,
+     .name = "zv",
+     .help = "zero vibration: 2 impulses, half a damped period",
+     .design = detail::zv},
+    {.type = ShaperType::zvd,
+     .name = "zvd",
+     .help = "ZV-D^n: V and its first n derivatives zero at the mode",
+     .design = detail::zvd,
+     .order = 1},
+    {.type = ShaperType::zvdd,
+     .name = "zvdd",
+     .help = "ZV-D^2: 4 impulses, one damped period and a half",
+     .design = detail::zvd,
+     .order = 2},
+    {.type = ShaperType::mzv,
+     .name = "mzv",
+     .help = "modified ZV: 3 impulses over 3/4 of a damped period",
+     .design = detail::mzv},
+    {.type = ShaperType::ei,
+     .name = "ei",
+     .help = "extra-insensitive: one hump of height vtol at the mode",
+     .design = detail::ei,
+     .zeta_max = 0.3,
+     .vtol = true,
+     .vtol_min = 1e-3,
+     .unsolved = ShaperParameter::vtol},
+    {.type = ShaperType::two_hump_ei,
+     .name = "2hump_ei",
+     .help = "EI with V = 0 at the mode between two humps",
+     .design = detail::two_hump_ei,
+     .zeta_max = 0.3,
+     .vtol = true,
+     .vtol_min = 1e-3,
+     .unsolved = ShaperParameter::vtol},
+    {.type = ShaperType::three_hump_ei,
+     .name = "3hump_ei",
+     .help = "EI with three humps, the middle one at the mode",
+     .design = detail::three_hump_ei,
+     .zeta_max = 0.3,
+     .vtol = true,
+     .vtol_min = 1e-3,
+     .unsolved = ShaperParameter::vtol},
+    {.type = ShaperType::um_zv,
+     .name = "um_zv",
+     .help = "unity-magnitude ZV: amplitudes 1, -1, 1 (on-off drives)",
+     .design = detail::um_zv,
+     .zeta_max = 0.8},
+    {.type = ShaperType::si,
+     .name = "si",
+     .help = "specified insensitivity: the shortest with V <= vtol over a band",
+     .design = detail::si,
+     .zeta_max = 0.3,
+     .vtol = true,
+     .vtol_min = 1e-10,
+     .band = true,
+     .unsolved = ShaperParameter::band,
+     .example = {.band_low = 0.8, .band_high = 1.2}},
+};
+
+constexpr std::span<const ShaperFamily> shaper_families() noexcept { return shaper_family_table; }
+
+// The family's descriptor; nullptr for a type without one (custom).
+constexpr const ShaperFamily* find_shaper_family(ShaperType type) noexcept {
+  for (const ShaperFamily& f : shaper_family_table)
+    if (f.type == type) return &f;
+  return nullptr;
+}
+
+// The parameter a refusal of the family's design blames; nullopt for a Status no parameter
+// explains (bad_wn, ...).
+constexpr std::optional<ShaperParameter> refused_parameter(const ShaperFamily& family, Status status) noexcept {
+  switch (status) {
+    case Status::bad_zeta:
+    case Status::zeta_out_of_range:
+    case Status::zeta_too_close_to_one: return ShaperParameter::zeta;
+    case Status::bad_order: return ShaperParameter::order;
+    case Status::bad_vtol: return ShaperParameter::vtol;
+    case Status::bad_band: return ShaperParameter::band;
+    case Status::no_solution: return family.unsolved;
+    default: return std::nullopt;
+  }
+}
 
 }  // namespace posicast
