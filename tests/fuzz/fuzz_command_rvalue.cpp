@@ -40,6 +40,7 @@
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/plant.hpp"
 #include "posicast/rt/shaper.hpp"
+#include "posicast/rt/shaper_families.hpp"
 
 using namespace posicast;
 
@@ -188,8 +189,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!shaper && x.shaper < static_cast<int>(types.size())) {
     const ShaperType t = types[static_cast<std::size_t>(x.shaper)];
     const Status st = shaper.status();
-    if ((t == ShaperType::ei || t == ShaperType::two_hump_ei || t == ShaperType::three_hump_ei ||
-         t == ShaperType::um_zv || t == ShaperType::si) &&
+    if (find_shaper_family(t)->zeta_max < 1.0 &&  // a solved family
         (st == Status::zeta_out_of_range || st == Status::no_solution || st == Status::bad_band))
       return 0;
   }
