@@ -124,3 +124,27 @@ TEST(RestToRest, SwayAmplitudeIsThePendulumsOwn) {
   m.plant = PlantKind::oscillator;
   EXPECT_FALSE(rest_to_rest(m, {1.5, 0.4, 0.8}).sway_amplitude.has_value());
 }
+
+TEST(RestToRest, UsesTheShaperTheCallerDesigned) {
+  // Move::designed is used as it is, never designed again. To tell the two apart, a ZVD for
+  // 1.25 rad/s is handed in with the default spec, ZV for the plant (a mismatch no caller may
+  // make: the closed form would be ZV's): the R-values and the trolley's stop are those of the
+  // ZVD's own spec, bit for bit, the start's too (and not the ZV's).
+  Move asked;
+  asked.mode = Mode(1.1, 0.03);
+  asked.drive.deadzone = 0.05;
+  Move given = asked;
+  asked.shaper = ShaperSpec(ShaperType::zvd);
+  asked.shaper.modes = {Mode(1.25, 0.03)};
+  given.designed = make_shaper(asked.shaper, asked.mode);
+  const MoveOutcome a = rest_to_rest(asked, {1.5, 0.4, 0.8});
+  const MoveOutcome g = rest_to_rest(given, {1.5, 0.4, 0.8});
+  const MoveOutcome zv = rest_to_rest(Move{asked.mode, ShaperSpec(ShaperType::zv), {}, asked.drive}, {1.5, 0.4, 0.8});
+  EXPECT_EQ(g.whole.r.R, a.whole.r.R);
+  EXPECT_EQ(g.start.R, a.start.R);
+  EXPECT_EQ(g.stop.R, a.stop.R);
+  EXPECT_EQ(g.whole.simulated, a.whole.simulated);
+  EXPECT_EQ(g.travelled, a.travelled);
+  EXPECT_GT(std::abs(g.start.R - zv.start.R), 1e-3);
+  EXPECT_EQ(designed_shaper(given).impulses().size(), 3u);  // ZVD's, not ZV's 2
+}
