@@ -12,7 +12,7 @@ namespace {
                          std::string_view zeta_option) {
   const std::string_view name = shaper_type_name(s.type);
   const ShaperDesign& d = s.design;
-  switch (why.parameter.value_or(ShaperParameter::order)) {
+  switch (why.parameter.value_or(ShaperParameter::order)) {  // none: the generic message below
     case ShaperParameter::zeta:
       if (status == Status::zeta_out_of_range)
         throw Error(fmt::format("{} {}: {} is solved for zeta in [0, {}] only", zeta_option, why.zeta, name,
