@@ -21,7 +21,8 @@ endforeach()
 # The real-time core without exceptions: every rt header alone in its own translation unit, and
 # every rt source, compiled with -fno-exceptions -fno-rtti and no include path but posicast's.
 file(GLOB POSICAST_RT_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include
-     CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/posicast/rt/*.hpp)
+     CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/posicast/rt/*.hpp
+     ${PROJECT_SOURCE_DIR}/include/posicast/rt/detail/*.hpp)
 list(APPEND POSICAST_RT_HEADERS posicast/rt.hpp)
 set(_tus "")
 foreach(h IN LISTS POSICAST_RT_HEADERS)

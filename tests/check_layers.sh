@@ -17,7 +17,7 @@ allowed() {  # layer -> the posicast folders its files may include
 bad=0
 for layer in rt c analysis io identify sim; do
   ok=$(allowed "$layer")
-  for f in include/posicast/$layer/*.hpp include/posicast/$layer/*.h src/$layer/*.hpp src/$layer/*.cpp; do
+  for f in include/posicast/$layer/*.hpp include/posicast/$layer/detail/*.hpp include/posicast/$layer/*.h src/$layer/*.hpp src/$layer/*.cpp; do
     [ -e "$f" ] || continue  # a layer without private headers
     # Every include, quoted or bracketed: "posicast/<dir>/..." must be an allowed layer.
     while IFS= read -r inc; do

@@ -4,10 +4,11 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <type_traits>
 #include <utility>
 
 #include "multi_clones.hpp"
+#include "posicast/rt/detail/shaper_kernels.hpp"
+#include "posicast/rt/detail/unrolled.hpp"
 
 namespace posicast {
 
@@ -223,7 +224,8 @@ void ShaperStreamMulti::process(const double* in, double* out, std::size_t sampl
       const std::size_t n = t.sum_delay.size();
       const double lead = t.lead;
       double* hist = history_.data() + 2 * rows_ * c;
-      const auto column = [&](auto taps) {  // taps: n, as a constant for the unrolled counts
+      // taps: n, a constant for the counts ShaperStream::step unrolls
+      detail::with_unrolled<detail::kUnrolledTaps>(n, [&](auto taps) {
         std::size_t h = head_;
         for (std::size_t k = k0 * ch + c, end = (k0 + rows) * ch; k < end; k += ch, h = (h + 1) & mask) {
           const double u = in[k];
@@ -231,18 +233,7 @@ void ShaperStreamMulti::process(const double* in, double* out, std::size_t sampl
           hist[h + rows_] = u;
           out[k] = lead * u + detail::delayed_sum(hist + h + rows_, d, g, taps);
         }
-      };
-      using C = std::integral_constant<std::size_t, 0>;
-      switch (n) {  // the counts ShaperStream::step unrolls (detail::kUnrolledTaps)
-        case 0: column(C{}); break;
-        case 1: column(std::integral_constant<std::size_t, 1>{}); break;
-        case 2: column(std::integral_constant<std::size_t, 2>{}); break;
-        case 3: column(std::integral_constant<std::size_t, 3>{}); break;
-        case 4: column(std::integral_constant<std::size_t, 4>{}); break;
-        case 5: column(std::integral_constant<std::size_t, 5>{}); break;
-        case 6: column(std::integral_constant<std::size_t, 6>{}); break;
-        default: column(n);
-      }
+      });
     }
     head_ = (head_ + rows) & mask;
   }

@@ -4,6 +4,9 @@
 #include <bit>
 #include <cmath>
 
+#include "posicast/rt/detail/shaper_kernels.hpp"
+#include "posicast/rt/detail/unrolled.hpp"
+
 namespace posicast {
 
 namespace {
@@ -62,44 +65,19 @@ Expected<ShaperStream> ShaperStream::make(const Shaper& shaper, double dt, GridP
   return ShaperStream(*std::move(taps));
 }
 
-namespace {
-// y[k] = lead in[k] + sum_i g[i] in[k - d[i]] for k in [k0, k1), all k - d[i] >= 0, summed as
-// step() sums (detail::delayed_sum, over Taps::sum_delay). One pass for up to kUnrolledTaps delayed taps (each output
-// written once); more taps accumulate tap by tap over cache-sized chunks, the even taps into out
-// and the odd ones into a scratch chunk, in delayed_sum's order. Cloned for AVX2 so that x86
-// machines that have it use it, chosen at run time.
-template <std::size_t N>
-void fixed_taps(const double* in, double* out, std::size_t k0, std::size_t k1, double lead, const std::size_t* d,
-                const double* g) noexcept {
-  for (std::size_t k = k0; k < k1; ++k) out[k] = lead * in[k] + detail::delayed_sum(in + k, d, g, N);
-}
-
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 #define POSICAST_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define POSICAST_CLONES
 #endif
 
-}  // namespace
-
-POSICAST_CLONES
-void detail::fir(const double* in, double* out, std::size_t k0, std::size_t k1, double lead, const std::size_t* d,
-                 const double* g, std::size_t taps) noexcept {
-  switch (taps) {
-    case 0: return fixed_taps<0>(in, out, k0, k1, lead, d, g);
-    case 1: return fixed_taps<1>(in, out, k0, k1, lead, d, g);
-    case 2: return fixed_taps<2>(in, out, k0, k1, lead, d, g);
-    case 3: return fixed_taps<3>(in, out, k0, k1, lead, d, g);
-    case 4: return fixed_taps<4>(in, out, k0, k1, lead, d, g);
-    case 5: return fixed_taps<5>(in, out, k0, k1, lead, d, g);
-    case 6: return fixed_taps<6>(in, out, k0, k1, lead, d, g);
-    case 7: return fixed_taps<7>(in, out, k0, k1, lead, d, g);
-    case 8: return fixed_taps<8>(in, out, k0, k1, lead, d, g);
-    case 9: return fixed_taps<9>(in, out, k0, k1, lead, d, g);
-    case 10: return fixed_taps<10>(in, out, k0, k1, lead, d, g);
-    default: break;
-  }
-  static_assert(detail::kUnrolledTaps == 10, "the cases above unroll 0 to kUnrolledTaps taps");
+namespace {
+// fir() for more than kUnrolledTaps taps: tap by tap over cache-sized chunks, the even taps
+// accumulated into out and the odd ones into a scratch chunk, in delayed_sum's order. Inlined
+// into fir()'s clones, so that it is compiled for each of their targets.
+[[gnu::always_inline]] inline void fir_chunked(const double* in, double* out, std::size_t k0, std::size_t k1,
+                                               double lead, const std::size_t* d, const double* g,
+                                               std::size_t taps) noexcept {
   constexpr std::size_t chunk = 512;  // 4 KiB of scratch on the stack
   double odd[chunk];
   for (std::size_t c0 = k0; c0 < k1; c0 += chunk) {
@@ -117,6 +95,22 @@ void detail::fir(const double* in, double* out, std::size_t k0, std::size_t k1, 
     }
     for (std::size_t k = 0; k < m; ++k) y[k] = lead * x[k] + (y[k] + odd[k]);
   }
+}
+}  // namespace
+
+// Up to kUnrolledTaps delayed taps, one pass of step()'s sum (detail::delayed_sum, over
+// Taps::sum_delay) with the count a constant: each output written once. Cloned for AVX2 so that
+// x86 machines that have it use it, chosen at run time.
+POSICAST_CLONES
+void detail::fir(const double* in, double* out, std::size_t k0, std::size_t k1, double lead, const std::size_t* d,
+                 const double* g, std::size_t taps) noexcept {
+  with_unrolled<kUnrolledTaps>(taps, [&](auto n) POSICAST_INLINE_LAMBDA {
+    if constexpr (is_unrolled<decltype(n)>) {
+      for (std::size_t k = k0; k < k1; ++k) out[k] = lead * in[k] + delayed_sum(in + k, d, g, n);
+    } else {
+      fir_chunked(in, out, k0, k1, lead, d, g, n);
+    }
+  });
 }
 
 // Block form: once the delays reach back inside the buffer, the filter runs as a plain FIR over

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <utility>
 
+#include "posicast/rt/detail/shaper_kernels.hpp"
 #include "posicast/rt/shaper_stream.hpp"
 
 namespace posicast {
