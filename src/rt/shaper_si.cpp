@@ -131,169 +131,247 @@ struct Cut {
 // c_j = -zeta (T - s_j) + i q s_j (z with the last impulse taken at T). min v is the matrix game
 // max sum x s.t. (C + 2) x <= 1, x >= 0 (entries of C are in [-1, 1]); v = 1/sum x - 2. The LP
 // is solved by exchange: on a working set of cuts, to which the most violated cut at each local
-// maximum over a grid of ratios is added until none is violated.
-//  - not certified: the cuts are the F ratios (8 per oscillation of V plus 16) times K = 12
-//    directions theta_l = 2 pi l / K; the result is that LP's optimum, v its value, neighbouring
-//    grid impulses merged at their centroid.
-//  - certified: the cuts are tangents, theta = arg z_T(r), at ratios of a fine grid of spacing h,
-//    and the train (the grid impulses as they are, normalized after dropping those below 1e-12)
-//    is returned as soon as a bound of V over the whole band is <= vtol; v is that bound:
-//    max_k V(r_k) + q^2 S^2 h^2 / 8, S its duration. (Between two ratios h apart z is within
-//    |z''| h^2 / 8 of the chord, whose points are convex combinations of the ends, and |z''| <=
-//    sum a_i |c_i|^2 <= q^2 S^2 since |c_i|^2 is convex in s_i and q >= zeta.) The LP is
-//    infeasible (v > vtol returned) once the working set's value exceeds vtol - q^2 T^2 h^2 / 8.
-GridSolution grid_lp(const Band& b, double T, bool certified = false) {
-  const double fine = certified ? cert_time_fineness : 1.0;
-  const double span = T * b.q * b.hi / pi;  // half periods of the highest frequency
-  const auto M =
-      static_cast<std::size_t>(std::clamp(std::ceil(10.0 * fine * span), 48.0, 10.0 * fine * max_half_periods)) + 1;
-  const double humps = T * b.q * (b.hi - b.lo) / pi;
-  const auto F0 = static_cast<std::size_t>(std::clamp(std::ceil(8.0 * humps) + 16.0, 24.0, 240.0));
-  constexpr std::size_t K = 12;
-  std::size_t F = F0;
-  double h = (b.hi - b.lo) / static_cast<double>(F - 1);
-  if (certified) {
-    const double hmax = std::sqrt(8.0 * cert_frequency_margin * b.vtol) / (b.q * T);
-    // Clamped as a double: a tiny vtol makes the count overflow size_t (UB found by fuzz_design);
-    // !(x >= lo) also sends a NaN to the lower end.
-    const double wanted = std::ceil((b.hi - b.lo) / hmax) + 1.0;
-    F = !(wanted >= static_cast<double>(F0))
-            ? F0
-            : static_cast<std::size_t>(std::min(wanted, static_cast<double>(cert_max_frequencies)));
-    h = (b.hi - b.lo) / static_cast<double>(F - 1);
-  }
-  auto grid_time = [&](std::size_t j) { return T * static_cast<double>(j) / static_cast<double>(M - 1); };
-  auto ratio = [&](std::size_t k) {
-    return b.lo + (b.hi - b.lo) * static_cast<double>(k) / static_cast<double>(F - 1);
-  };
-  auto direction = [](std::size_t l) { return 2.0 * pi * static_cast<double>(l) / static_cast<double>(K); };
+// maximum over a grid of F ratios is added until none is violated (ExchangeLp). Two kinds:
+//  - not certified (uncertified_lp): the cuts are the F ratios (8 per oscillation of V plus 16)
+//    times K = 12 directions theta_l = 2 pi l / K; the result is that LP's optimum, v its value,
+//    neighbouring grid impulses merged at their centroid.
+//  - certified (certified_lp): the cuts are tangents, theta = arg z_T(r), at ratios of a fine
+//    grid of spacing h, and the train (the grid impulses as they are, normalized after dropping
+//    those below 1e-12) is returned as soon as a bound of V over the whole band is <= vtol; v is
+//    that bound: max_k V(r_k) + q^2 S^2 h^2 / 8, S its duration. (Between two ratios h apart z is
+//    within |z''| h^2 / 8 of the chord, whose points are convex combinations of the ends, and
+//    |z''| <= sum a_i |c_i|^2 <= q^2 S^2 since |c_i|^2 is convex in s_i and q >= zeta.) The LP
+//    is infeasible (v > vtol returned) once the working set's value exceeds vtol - q^2 T^2 h^2 / 8.
+constexpr std::size_t lp_directions = 12;  // K
+constexpr int lp_rounds = 60;              // of the exchange
 
-  // The initial working set: 2 ratios per oscillation of V plus 8, 4 directions (every third of
-  // the 12); the exchange adds the rest.
-  std::vector<Cut> cuts;
-  const auto F1 = static_cast<std::size_t>(std::clamp(std::ceil(2.0 * humps) + 8.0, 8.0, 80.0));
-  for (std::size_t k = 0; k < F1; ++k) {
-    const double r = b.lo + (b.hi - b.lo) * static_cast<double>(k) / static_cast<double>(F1 - 1);
-    for (std::size_t l = 0; l < K; l += 3) cuts.push_back({r, direction(l)});
+double lp_direction(std::size_t l) noexcept {
+  return 2.0 * pi * static_cast<double>(l) / static_cast<double>(lp_directions);
+}
+
+// The oscillations of V over the band at duration T, and the uncertified LP's ratios F (8 per
+// oscillation plus 16, 24 to 240).
+double lp_humps(const Band& b, double T) noexcept { return T * b.q * (b.hi - b.lo) / pi; }
+std::size_t lp_ratios(const Band& b, double T) noexcept {
+  return static_cast<std::size_t>(std::clamp(std::ceil(8.0 * lp_humps(b, T)) + 16.0, 24.0, 240.0));
+}
+// The certified LP's ratios: spacing h at most sqrt(8 margin vtol) / (q T), so that the chord
+// term costs at most the margin, from lp_ratios() up to cert_max_frequencies.
+std::size_t certified_ratios(const Band& b, double T) noexcept {
+  const std::size_t F0 = lp_ratios(b, T);
+  const double hmax = std::sqrt(8.0 * cert_frequency_margin * b.vtol) / (b.q * T);
+  // Clamped as a double: a tiny vtol makes the count overflow size_t (UB found by fuzz_design);
+  // !(x >= lo) also sends a NaN to the lower end.
+  const double wanted = std::ceil((b.hi - b.lo) / hmax) + 1.0;
+  return !(wanted >= static_cast<double>(F0))
+             ? F0
+             : static_cast<std::size_t>(std::min(wanted, static_cast<double>(cert_max_frequencies)));
+}
+
+// What both kinds of grid LP share: M grid times on [0, T] (10 fine per half period of the
+// highest frequency, 48 to 10 fine max_half_periods), F ratios on the band, the working set of
+// cuts (first 2 ratios per oscillation of V plus 8 times every third of the K directions) and its
+// LP, and after each solve the LP's nonzero impulses and z_T at every ratio from them.
+class ExchangeLp {
+ public:
+  ExchangeLp(const Band& b, double T, double fine, std::size_t F)
+      : b_(b),
+        T_(T),
+        M_(grid_times(b, T, fine)),
+        F_(F),
+        h_((b.hi - b.lo) / static_cast<double>(F - 1)),
+        row_(M_),
+        z_(F),
+        lp_(std::vector<double>(M_, 1.0)) {
+    const auto F1 = static_cast<std::size_t>(std::clamp(std::ceil(2.0 * lp_humps(b, T)) + 8.0, 8.0, 80.0));
+    for (std::size_t k = 0; k < F1; ++k) {
+      const double r = b.lo + (b.hi - b.lo) * static_cast<double>(k) / static_cast<double>(F1 - 1);
+      for (std::size_t l = 0; l < lp_directions; l += 3) cuts_.push_back({r, lp_direction(l)});
+    }
   }
-  std::vector<double> row(M);
-  std::vector<cplx> z(F), w, step;
-  std::vector<std::size_t> nz;
-  const double chord_T = certified ? b.q * b.q * T * T * h * h / 8.0 : 0.0;
-  GridSolution out;
-  out.T = T;
-  detail::GrowingLp lp(std::vector<double>(M, 1.0));
-  std::size_t in_lp = 0;  // cuts already rows of lp
-  for (int round = 0; round < 60; ++round) {
-    for (; in_lp < cuts.size(); ++in_lp) {
-      const Cut& cut = cuts[in_lp];
-      for (std::size_t j = 0; j < M; ++j) {
+
+  double grid_time(std::size_t j) const noexcept { return T_ * static_cast<double>(j) / static_cast<double>(M_ - 1); }
+  double ratio(std::size_t k) const noexcept {
+    return b_.lo + (b_.hi - b_.lo) * static_cast<double>(k) / static_cast<double>(F_ - 1);
+  }
+  std::size_t ratios() const noexcept { return F_; }
+  double spacing() const noexcept { return h_; }
+  const cplx& z(std::size_t k) const noexcept { return z_[k]; }
+  double first() const noexcept { return grid_time(nz_.front()); }  // of the nonzero impulses
+  double last() const noexcept { return grid_time(nz_.back()); }
+
+  // Makes the cuts added since the last solve rows of the LP and solves it: false if it fails
+  // or its value is not > 0; else working_value() is the working set's v.
+  bool solve() {
+    for (; in_lp_ < cuts_.size(); ++in_lp_) {
+      const Cut& cut = cuts_[in_lp_];
+      for (std::size_t j = 0; j < M_; ++j) {
         const double s = grid_time(j);
-        row[j] = 2.0 + std::exp(b.zeta * cut.r * (s - T)) * std::cos(cut.r * b.q * s - cut.theta);
+        row_[j] = 2.0 + std::exp(b_.zeta * cut.r * (s - T_)) * std::cos(cut.r * b_.q * s - cut.theta);
       }
-      lp.add_row(row.data(), 1.0);
+      lp_.add_row(row_.data(), 1.0);
     }
-    if (!lp.solve() || !(lp.value() > 0.0)) return {};
-    const double lpvalue = lp.value();
-    const std::vector<double>& lpx = lp.x();
-    const double vw = 1.0 / lpvalue - 2.0;
-    if (certified && vw > b.vtol - chord_T) {  // infeasible at T
-      out.ok = true;
-      out.v = vw + chord_T;
-      return out;
-    }
-    // z_T on the grid of ratios, from the nonzero impulses (certified: those kept), by recurrence.
-    nz.clear();
-    double kept = 0.0;
-    for (std::size_t j = 0; j < M; ++j) {
-      if (lpx[j] > 1e-12 * lpvalue) {
-        nz.push_back(j);
-        kept += lpx[j];
+    if (!lp_.solve() || !(lp_.value() > 0.0)) return false;
+    x_ = &lp_.x();
+    return true;
+  }
+  double working_value() const noexcept { return 1.0 / lp_.value() - 2.0; }
+
+  // The impulses above 1e-12 of the LP's sum, and z_T at every ratio from them (normalized by
+  // their sum), by recurrence: false if there are none.
+  bool transform() {
+    const std::vector<double>& x = *x_;
+    nz_.clear();
+    kept_ = 0.0;
+    for (std::size_t j = 0; j < M_; ++j) {
+      if (x[j] > 1e-12 * lp_.value()) {
+        nz_.push_back(j);
+        kept_ += x[j];
       }
     }
-    if (nz.empty()) return {};
-    w.resize(nz.size());
-    step.resize(nz.size());
-    for (std::size_t i = 0; i < nz.size(); ++i) {
-      const double s = grid_time(nz[i]);
-      const cplx cj{-b.zeta * (T - s), b.q * s};
-      w[i] = std::exp(b.lo * cj);
-      step[i] = std::exp(h * cj);
+    if (nz_.empty()) return false;
+    w_.resize(nz_.size());
+    step_.resize(nz_.size());
+    for (std::size_t i = 0; i < nz_.size(); ++i) {
+      const double s = grid_time(nz_[i]);
+      const cplx cj{-b_.zeta * (T_ - s), b_.q * s};
+      w_[i] = std::exp(b_.lo * cj);
+      step_[i] = std::exp(h_ * cj);
     }
-    for (std::size_t k = 0; k < F; ++k) {
+    for (std::size_t k = 0; k < F_; ++k) {
       cplx sum{0.0, 0.0};
-      for (std::size_t i = 0; i < nz.size(); ++i) {
-        sum += lpx[nz[i]] * w[i];
-        w[i] *= step[i];
+      for (std::size_t i = 0; i < nz_.size(); ++i) {
+        sum += x[nz_[i]] * w_[i];
+        w_[i] *= step_[i];
       }
-      z[k] = sum / kept;
+      z_[k] = sum / kept_;
     }
-    // The value of each ratio: certified V(r_k) (last impulse at S); else the K-gon's.
-    const double S = grid_time(nz.back()), S0 = grid_time(nz.front());
-    auto value = [&](std::size_t k) {
-      if (certified) return std::abs(z[k]) * std::exp(b.zeta * ratio(k) * (T - S));
-      double m = -1.0;
-      for (std::size_t l = 0; l < K; ++l) m = std::max(m, std::real(z[k] * std::polar(1.0, -direction(l))));
-      return m;
-    };
-    std::vector<double> val(F);
-    double vmax = 0.0;
-    for (std::size_t k = 0; k < F; ++k) vmax = std::max(vmax, val[k] = value(k));
-    const double chord = certified ? b.q * b.q * (S - S0) * (S - S0) * h * h / 8.0 : 0.0;
-    // Uncertified: converged to 1e-9 (or given up after 60 rounds: the starting point of the
-    // polish is all it is).
-    const bool done = certified ? vmax + chord <= b.vtol : vmax <= vw + 1e-9 || round == 59;
-    if (done) {
-      out.ok = true;
-      out.v = certified ? vmax + chord : vw;
-      if (certified) {
-        for (std::size_t j : nz) {
-          out.train.s.push_back(grid_time(j) - S0);
-          out.train.a.push_back(lpx[j] / kept);
-        }
-      } else {
-        // Merge runs of neighbouring grid impulses into one at their centroid.
-        std::size_t i = 0;
-        while (i < nz.size()) {
-          double sa = 0.0, st = 0.0;
-          std::size_t j = nz[i];
-          for (; i < nz.size() && nz[i] == j; ++i, ++j) {
-            sa += lpx[j];
-            st += lpx[j] * grid_time(j);
-          }
-          out.train.s.push_back(st / sa - S0);
-          out.train.a.push_back(sa / kept);
-        }
-        out.train.s.front() = 0.0;
+    return true;
+  }
+
+  // The nonzero impulses as they are (the certified train), from s = 0.
+  Train kept_train() const {
+    Train t;
+    for (std::size_t j : nz_) {
+      t.s.push_back(grid_time(j) - first());
+      t.a.push_back((*x_)[j] / kept_);
+    }
+    return t;
+  }
+  // Each run of neighbouring grid impulses merged into one at their centroid (the uncertified train).
+  Train merged_train() const {
+    const std::vector<double>& x = *x_;
+    Train t;
+    std::size_t i = 0;
+    while (i < nz_.size()) {
+      double sa = 0.0, st = 0.0;
+      std::size_t j = nz_[i];
+      for (; i < nz_.size() && nz_[i] == j; ++i, ++j) {
+        sa += x[j];
+        st += x[j] * grid_time(j);
       }
-      return out;
+      t.s.push_back(st / sa - first());
+      t.a.push_back(sa / kept_);
     }
-    // Add the most violated cut at each local maximum of the violation.
-    const double tol = certified ? 1e-9 * b.vtol : 1e-9;
+    t.s.front() = 0.0;
+    return t;
+  }
+
+  // A cut at each local maximum of val (the value of each ratio) above v + tol, in the direction
+  // theta(k): how many.
+  template <class Theta>
+  std::size_t add_cuts(const std::vector<double>& val, double v, double tol, Theta theta) {
     std::size_t added = 0;
-    for (std::size_t k = 0; k < F; ++k) {
-      if (!(val[k] > vw + tol)) continue;
-      if ((k > 0 && val[k - 1] > val[k]) || (k + 1 < F && val[k + 1] >= val[k])) continue;
-      double theta = std::arg(z[k]);
-      if (!certified) {
-        std::size_t best = 0;
-        for (std::size_t l = 1; l < K; ++l)
-          if (std::real(z[k] * std::polar(1.0, -direction(l))) > std::real(z[k] * std::polar(1.0, -direction(best))))
-            best = l;
-        theta = direction(best);
-      }
-      cuts.push_back({ratio(k), theta});
+    for (std::size_t k = 0; k < F_; ++k) {
+      if (!(val[k] > v + tol)) continue;
+      if ((k > 0 && val[k - 1] > val[k]) || (k + 1 < F_ && val[k + 1] >= val[k])) continue;
+      cuts_.push_back({ratio(k), theta(k)});
       ++added;
     }
-    if (added == 0) {  // certified: the margin is what fails (uncertified: cannot happen)
-      out.ok = true;
-      out.v = std::max(vmax + chord, b.vtol * (1.0 + 1e-9));
-      return out;
-    }
+    return added;
   }
-  out.ok = true;
-  out.v = b.vtol * (1.0 + 1e-9);  // not decided: treated as infeasible
-  return out;
+
+ private:
+  static std::size_t grid_times(const Band& b, double T, double fine) noexcept {
+    const double span = T * b.q * b.hi / pi;  // half periods of the highest frequency
+    return static_cast<std::size_t>(std::clamp(std::ceil(10.0 * fine * span), 48.0, 10.0 * fine * max_half_periods)) +
+           1;
+  }
+
+  const Band& b_;
+  double T_;
+  std::size_t M_, F_;
+  double h_;
+  std::vector<Cut> cuts_;
+  std::vector<double> row_;
+  std::vector<cplx> z_, w_, step_;
+  std::vector<std::size_t> nz_;
+  double kept_ = 0.0;  // the sum of the nonzero impulses
+  detail::GrowingLp lp_;
+  std::size_t in_lp_ = 0;  // cuts already rows of lp_
+  const std::vector<double>* x_ = nullptr;
+};
+
+// The value at each ratio and their max (from 0).
+template <class Value>
+double values(std::vector<double>& val, std::size_t F, Value value) {
+  double vmax = 0.0;
+  for (std::size_t k = 0; k < F; ++k) vmax = std::max(vmax, val[k] = value(k));
+  return vmax;
+}
+
+GridSolution uncertified_lp(const Band& b, double T) {
+  ExchangeLp lp(b, T, 1.0, lp_ratios(b, T));
+  std::vector<double> val(lp.ratios());
+  // The K-gon's value of z, and the direction that attains it.
+  const auto projection = [](const cplx& z, std::size_t l) { return std::real(z * std::polar(1.0, -lp_direction(l))); };
+  const auto best_direction = [&](std::size_t k) {
+    std::size_t best = 0;
+    for (std::size_t l = 1; l < lp_directions; ++l)
+      if (projection(lp.z(k), l) > projection(lp.z(k), best)) best = l;
+    return lp_direction(best);
+  };
+  for (int round = 0;; ++round) {
+    if (!lp.solve()) return {};
+    const double vw = lp.working_value();
+    if (!lp.transform()) return {};
+    const double vmax = values(val, lp.ratios(), [&](std::size_t k) {
+      double m = -1.0;
+      for (std::size_t l = 0; l < lp_directions; ++l) m = std::max(m, projection(lp.z(k), l));
+      return m;
+    });
+    // Converged to 1e-9 (or given up after lp_rounds: the starting point of the polish is all it is).
+    if (vmax <= vw + 1e-9 || round == lp_rounds - 1) return {true, vw, lp.merged_train(), T};
+    if (lp.add_cuts(val, vw, 1e-9, best_direction) == 0)  // (cannot happen)
+      return {true, std::max(vmax, b.vtol * (1.0 + 1e-9)), {}, T};
+  }
+}
+
+GridSolution certified_lp(const Band& b, double T) {
+  ExchangeLp lp(b, T, cert_time_fineness, certified_ratios(b, T));
+  const double h = lp.spacing();
+  const double chord_T = b.q * b.q * T * T * h * h / 8.0;
+  std::vector<double> val(lp.ratios());
+  for (int round = 0; round < lp_rounds; ++round) {
+    if (!lp.solve()) return {};
+    const double vw = lp.working_value();
+    if (vw > b.vtol - chord_T) return {true, vw + chord_T, {}, T};  // infeasible at T
+    if (!lp.transform()) return {};
+    // V(r_k), the last impulse at S, and the bound of V between the ratios.
+    const double S = lp.last(), S0 = lp.first();
+    const double vmax = values(
+        val, lp.ratios(), [&](std::size_t k) { return std::abs(lp.z(k)) * std::exp(b.zeta * lp.ratio(k) * (T - S)); });
+    const double chord = b.q * b.q * (S - S0) * (S - S0) * h * h / 8.0;
+    if (vmax + chord <= b.vtol) return {true, vmax + chord, lp.kept_train(), T};
+    const auto tangent = [&](std::size_t k) { return std::arg(lp.z(k)); };
+    if (lp.add_cuts(val, vw, 1e-9 * b.vtol, tangent) == 0)  // the margin is what fails
+      return {true, std::max(vmax + chord, b.vtol * (1.0 + 1e-9)), {}, T};
+  }
+  return {true, b.vtol * (1.0 + 1e-9), {}, T};  // not decided: treated as infeasible
+}
+
+GridSolution grid_lp(const Band& b, double T, bool certified = false) {
+  return certified ? certified_lp(b, T) : uncertified_lp(b, T);
 }
 
 // Illinois (regula falsi that halves the stale end's value) for the shortest T whose LP value is
