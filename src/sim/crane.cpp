@@ -91,30 +91,51 @@ CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::option
   const double lag = p_.drive_lag.value_or(0.0);  // 0: the trolley follows the drive signal exactly
   out.window_start = out.settled + p_.settle_margin + 10.0 * lag;
   const double t_end = out.window_start + p_.window_periods * mode_at(final_length()).damped_period();
+  out.camera_t = sample_times(t_end, 1.0 / p_.camera_hz);
+  if (trace_dt) {
+    require(check::positive(*trace_dt), "trace step");
+    out.trace_t = sample_times(t_end, *trace_dt);
+  }
+  simulate(out, breakpoints(out, t_end), rng);
+  return out;
+}
 
-  // Integration breakpoints: every kink of the drive signal and of the hoist, camera frame and
-  // trace time.
-  const double frame = 1.0 / p_.camera_hz;
+std::vector<double> VirtualCrane::sample_times(double t_end, double step) {
+  std::vector<double> t;
+  const auto n = static_cast<std::size_t>(std::floor(t_end / step));
+  for (std::size_t i = 0; i <= n; ++i) t.push_back(static_cast<double>(i) * step);
+  return t;
+}
+
+std::vector<double> VirtualCrane::breakpoints(const CraneRun& out, double t_end) const {
   std::vector<double> times{0.0, t_end};
   for (const auto& k : out.drive.knots())
     if (k.t > 0.0 && k.t < t_end) times.push_back(k.t);
   if (p_.hoist)
     for (double t : {p_.hoist->start, hoist_end()})
       if (t > 0.0 && t < t_end) times.push_back(t);
-  const auto frames = static_cast<std::size_t>(std::floor(t_end / frame));
-  for (std::size_t i = 0; i <= frames; ++i) out.camera_t.push_back(static_cast<double>(i) * frame);
   times.insert(times.end(), out.camera_t.begin(), out.camera_t.end());
-  if (trace_dt) {
-    require(check::positive(*trace_dt), "trace step");
-    const auto n = static_cast<std::size_t>(std::floor(t_end / *trace_dt));
-    for (std::size_t i = 0; i <= n; ++i) out.trace_t.push_back(static_cast<double>(i) * *trace_dt);
-    times.insert(times.end(), out.trace_t.begin(), out.trace_t.end());
-  }
+  times.insert(times.end(), out.trace_t.begin(), out.trace_t.end());
   std::sort(times.begin(), times.end());
   times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
+}
 
+VirtualCrane::Payload VirtualCrane::payload(double t, const double* y) const noexcept {
+  const CableLength c = cable(t);
+  Payload p{c.L * std::sin(y[1]), y[0] + c.dL * std::sin(y[1]) + c.L * y[2] * std::cos(y[1])};
+  if (p_.rigging) {
+    const double l2 = p_.rigging->length;
+    p.swing += l2 * std::sin(y[3]);
+    p.speed += l2 * y[4] * std::cos(y[3]);
+  }
+  return p;
+}
+
+void VirtualCrane::simulate(CraneRun& out, const std::vector<double>& times, std::mt19937_64& rng) const {
   // State: trolley velocity v, then (P1)'s {theta, theta'} or (P3)'s {theta1, theta1', theta2,
   // theta2'}. Without lag v follows the drive exactly.
+  const double lag = p_.drive_lag.value_or(0.0);
   const std::size_t n = p_.rigging ? 5 : 3;
   double y[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
   double u0 = 0.0;     // drive signal at the start of the current interval
@@ -132,22 +153,15 @@ CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::option
   std::size_t cam = 0;
   std::size_t tr = 0;
   auto record = [&](double t) {
-    const CableLength c = cable(t);
-    double swing = c.L * std::sin(y[1]);  // the payload's offset from the trolley, and its speed
-    double speed = y[0] + c.dL * std::sin(y[1]) + c.L * y[2] * std::cos(y[1]);
-    if (p_.rigging) {
-      const double l2 = p_.rigging->length;
-      swing += l2 * std::sin(y[3]);
-      speed += l2 * y[4] * std::cos(y[3]);
-    }
+    const Payload p = payload(t, y);
     if (cam < out.camera_t.size() && out.camera_t[cam] == t) {
-      out.camera_swing.push_back(swing + p_.noise * noise(rng));
+      out.camera_swing.push_back(p.swing + p_.noise * noise(rng));
       ++cam;
     }
     if (tr < out.trace_t.size() && out.trace_t[tr] == t) {
       out.trace_trolley_velocity.push_back(y[0]);
-      out.trace_swing.push_back(swing);
-      out.trace_payload_velocity.push_back(speed);
+      out.trace_swing.push_back(p.swing);
+      out.trace_payload_velocity.push_back(p.speed);
       ++tr;
     }
   };
@@ -162,7 +176,6 @@ CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::option
     if (lag == 0.0) y[0] = out.drive(tb);
     record(tb);
   }
-  return out;
 }
 
 }  // namespace posicast

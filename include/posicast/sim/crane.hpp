@@ -89,6 +89,20 @@ class VirtualCrane {
                std::optional<double> trace_dt = std::nullopt) const;
 
  private:
+  // i step for i = 0 .. floor(t_end / step): the camera frames, the trace times.
+  static std::vector<double> sample_times(double t_end, double step);
+  // The integration's breakpoints on [0, t_end]: every kink of the drive signal and of the hoist,
+  // every camera frame and trace time of `out`, sorted, once each.
+  std::vector<double> breakpoints(const CraneRun& out, double t_end) const;
+  // The payload's offset from the trolley and its speed, from the state y (run()'s) at time t.
+  struct Payload {
+    double swing, speed;
+  };
+  Payload payload(double t, const double* y) const noexcept;
+  // Integrates trolley and pendulum from rest over `times` (breakpoints()), recording the camera
+  // frames (noise drawn from rng) and the trace into `out`.
+  void simulate(CraneRun& out, const std::vector<double>& times, std::mt19937_64& rng) const;
+
   CraneParams p_;
   Mode mode_;
   double rate_;
