@@ -48,9 +48,14 @@ class ShaperStream {
   // sample enters through lead alone, so its path to the output is one multiply and one add.
   POSICAST_SAMPLE_INLINE double step(double u) noexcept {  // it runs once per sample
     const double* w = history_.push(u);
+    // Loaded before the jump, so that a sample loop keeps them in registers (loaded in each case,
+    // GCC reloads them from the stack every sample: docs/performance.md).
+    const std::size_t* d = taps_.sum_delay.data();
+    const double* g = taps_.sum_gain.data();
+    const std::size_t n = taps_.sum_delay.size();
     // one jump to the form of this stream's taps, chosen at construction
     const double r = detail::with_unrolled<kLastUnrolledForm>(
-        form_, [this, w](auto form) POSICAST_INLINE_LAMBDA { return sum(w, form); });
+        form_, [&](auto form) POSICAST_INLINE_LAMBDA { return sum(form, w, d, g, n); });
     return taps_.lead * u + r;
   }
   // Shapes a whole buffer in place of a loop of step(); in and out may be the same buffer.
@@ -79,12 +84,11 @@ class ShaperStream {
     if (!POSICAST_PAIRED_TAPS || pairs == 0) return n <= detail::kUnrolledTaps ? n : kLastUnrolledForm + 1;
     return 2 * pairs == n && pairs <= detail::kUnrolledPairs ? detail::kUnrolledTaps + pairs - 1 : kMixedForm;
   }
-  // The delayed taps' sum in the form Form (a detail::Count: form_of()'s number; std::size_t: the loop).
+  // The sum of the delayed taps (w, d, g, n: delayed_sum's) in the form Form: a detail::Count,
+  // form_of()'s number, or std::size_t, the loop.
   template <class Form>
-  POSICAST_SAMPLE_INLINE double sum(const double* w, Form) const noexcept {
-    const std::size_t* d = taps_.sum_delay.data();
-    const double* g = taps_.sum_gain.data();
-    const std::size_t n = taps_.sum_delay.size();
+  POSICAST_SAMPLE_INLINE double sum(Form, const double* w, const std::size_t* d, const double* g,
+                                    std::size_t n) const noexcept {
     if constexpr (!detail::is_unrolled<Form>) {
       return detail::delayed_sum(w, d, g, n);
     } else if constexpr (Form::value <= detail::kUnrolledTaps) {
