@@ -19,7 +19,10 @@ std::string echo(std::string_view text) {
 }
 }  // namespace
 
-CLI::Validator number(std::string (*check)(double)) {
+namespace {
+// number() with any check, e.g. one reading a drive block's parameter.
+template <class Check>
+CLI::Validator checked_number(Check check) {
   return CLI::Validator(
       [check](std::string& text) -> std::string {
         const auto v = parse_double(text);
@@ -29,6 +32,9 @@ CLI::Validator number(std::string (*check)(double)) {
       },
       "NUMBER");
 }
+}  // namespace
+
+CLI::Validator number(std::string (*check)(double)) { return checked_number(check); }
 
 CLI::Validator count(std::uint64_t lo) {
   return CLI::Validator(
@@ -237,50 +243,81 @@ CLI::Option* add_interp(CLI::App& app, Interp& interp, const std::string& help) 
 }
 
 namespace {
-// "D" or "DPOS:DNEG": dead-zone widths in [0, 1e150].
-CLI::Validator deadzone_validator() {
+// The numbers of "A" or "A:B" (nullopt where one is not a finite number).
+std::vector<std::optional<double>> numbers_of(std::string_view text) {
+  std::vector<std::optional<double>> parts;
+  for (std::size_t start = 0;;) {
+    const std::size_t colon = text.find(':', start);
+    parts.push_back(parse_double(text.substr(start, colon == std::string_view::npos ? colon : colon - start)));
+    if (colon == std::string_view::npos) return parts;
+    start = colon + 1;
+  }
+}
+
+// "D" or "DPOS:DNEG": a form's metavars.
+std::string metavar_of(const DriveBlock& f) {
+  std::string m;
+  for (std::size_t i = 0; i < f.arity; ++i) m += (i ? ":" : "") + std::string(f.parameters[i].metavar);
+  return m;
+}
+
+// An option of several forms (the blocks of first's keyword): checks the numbers against the
+// form their count picks; an error names the parameter ("DNEG must be ...").
+CLI::Validator forms_validator(const DriveBlock& first) {
+  std::string name, expected;  // "D|DPOS:DNEG", "a width D or widths DPOS:DNEG"
+  for (const DriveBlock& f : drive_blocks)
+    if (f.keyword == first.keyword) {
+      const std::string_view q = f.parameters[0].quantity;
+      name += (name.empty() ? "" : "|") + metavar_of(f);
+      expected += (expected.empty() ? "" : " or ") + (f.arity == 1 ? fmt::format("a {} ", q) : fmt::format("{}s ", q)) +
+                  metavar_of(f);
+    }
+  const std::string_view keyword = first.keyword;
   return CLI::Validator(
-      [](std::string& text) -> std::string {
-        const std::size_t colon = text.find(':');
-        const std::string_view v(text);
-        const auto pos = parse_double(v.substr(0, colon));
-        const auto neg = colon == std::string::npos ? pos : parse_double(v.substr(colon + 1));
-        if (!pos || !neg)
-          return fmt::format("expected a width D or widths DPOS:DNEG (finite numbers), got '{}'", echo(text));
-        if (std::string e = check::width(*pos); !e.empty()) return (colon == std::string::npos ? "" : "DPOS ") + e;
-        if (std::string e = check::width(*neg); !e.empty()) return "DNEG " + e;
+      [keyword, expected](std::string& text) -> std::string {
+        const auto parts = numbers_of(text);
+        const DriveBlock* f = drive_form(keyword, parts.size());
+        if (f == nullptr || std::find(parts.begin(), parts.end(), std::nullopt) != parts.end())
+          return fmt::format("expected {} (finite numbers), got '{}'", expected, echo(text));
+        for (std::size_t i = 0; i < f->arity; ++i)
+          if (std::string e = check::parameter(f->parameters[i], *parts[i]); !e.empty())
+            return (f->arity == 1 ? "" : std::string(f->parameters[i].metavar) + " ") + e;
         return {};
       },
-      "D|DPOS:DNEG");
+      name);
+}
+
+// The option of first's keyword (first_form(first)), stored in the Drive's fields: a number, or
+// for several forms, the numbers of one of them.
+void add_drive_option(CLI::App& app, const DriveBlock& first, Drive& drive) {
+  const BlockParameter& only = first.parameters[0];
+  if (drive_form(first.keyword, 2) == nullptr && first.arity == 1) {
+    app.add_option(std::string(first.option), drive.*only.member, std::string(first.help))
+        ->transform(checked_number([&only](double x) { return check::parameter(only, x); }));
+    return;
+  }
+  std::string help;
+  for (const DriveBlock& f : drive_blocks)
+    if (f.keyword == first.keyword) help += (help.empty() ? "" : ", ") + std::string(f.help);
+  const auto set = [&first, &drive](const std::string& text) {
+    const auto parts = numbers_of(text);
+    for (const DriveBlock& f : drive_blocks)  // a later value replaces every form's
+      if (f.keyword == first.keyword)
+        for (std::size_t i = 0; i < f.arity; ++i) (drive.*f.parameters[i].member).reset();
+    const DriveBlock* f = drive_form(first.keyword, parts.size());  // not null: checked
+    for (std::size_t i = 0; i < f->arity; ++i) drive.*f->parameters[i].member = *parts[i];
+  };
+  app.add_option_function<std::string>(std::string(first.option), set, help)->check(forms_validator(first));
 }
 }  // namespace
 
 void DriveOptions::add(CLI::App& app) {
-  DriveRequest& d = drive;
-  app.add_option_function<std::string>(
-         "--deadzone",
-         [&d](const std::string& s) {
-           const std::size_t colon = s.find(':');
-           d.deadzone = *parse_double(std::string_view(s).substr(0, colon));
-           d.deadzone_negative.reset();
-           if (colon != std::string::npos) d.deadzone_negative = *parse_double(std::string_view(s).substr(colon + 1));
-         },
-         "dead-zone width d (command units), or DPOS:DNEG for a dead-zone of width DPOS for positive commands "
-         "and DNEG for negative ones")
-      ->check(deadzone_validator());
-  app.add_option("--saturation", d.saturation,
-                 "the drive's speed limit (command units), after the dead-zone, before the rate limit")
-      ->transform(number(check::positive));
-  app.add_option("--backlash", d.backlash, "backlash (play) half-width b (command units), after the rate limit")
-      ->transform(number(check::width));
-  app.add_option("--inverse", d.inverse, "inverse dead-zone with modeled width d_m, eq. (25)")
-      ->transform(number(check::width));
-  auto* rate = app.add_option("--rate-limit", d.rate_limit, "rate limit (command units per second)")
-                   ->transform(number(check::positive));
-  auto* K = app.add_option("--K", d.K, "rate limit as K = T/t_r of eq. (19): rate = H K / T")
+  for (const DriveBlock& b : drive_blocks)
+    if (first_form(b)) add_drive_option(app, b, drive);
+  auto* K = app.add_option("--K", drive.K, "rate limit as K = T/t_r of eq. (19): rate = H K / T")
                 ->transform(number(check::positive));
-  rate->excludes(K);
-  add_choice(app, "--plant", d.plant, plant_kinds(), plant_name,
+  app.get_option(std::string(drive_block(BlockKind::rate_limit).option))->excludes(K);
+  add_choice(app, "--plant", drive.plant, plant_kinds(), plant_name,
              "plant G: crane (eq. 15, trolley -> payload velocity) or oscillator");
 }
 

@@ -54,7 +54,7 @@ struct ShaperOptions {
 
 // --deadzone D | DPOS:DNEG, --inverse, --saturation, --rate-limit | --K, --backlash, --plant.
 struct DriveOptions {
-  DriveRequest drive;
+  DriveAndPlant drive;
   void add(CLI::App& app);
 };
 

@@ -29,7 +29,7 @@ Report move_report(const MoveRequest& r) {
   move.mode = r.mode;
   move.shaper = r.shaper;
   move.plant = r.drive.plant;
-  move.drive = resolve_drive(r.drive, r.p2p.speed, r.mode);  // --K: relative to the cruise speed
+  move.drive = drive_of(r.drive, r.p2p.speed, r.mode);  // --K: relative to the cruise speed
   const Drive& d = move.drive;
   const double pass = std::max(d.deadzone.value_or(0.0), d.deadzone_negative.value_or(0.0));
   if (!d.inverse && pass > 0.0 && r.p2p.speed <= pass)

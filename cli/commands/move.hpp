@@ -12,7 +12,7 @@ namespace posicast::cli {
 struct MoveRequest {
   Mode mode{1.0};
   ShaperSpec shaper{ShaperType::zv};  // designed for `mode` unless its modes say otherwise
-  DriveRequest drive;
+  DriveAndPlant drive;
   PointToPoint p2p;
   std::optional<std::string> out;  // CSV of the profile: t, command, shaped, velocity, position
   std::optional<double> dt;        // its step; default: 2001 rows up to the settle time + 2 periods

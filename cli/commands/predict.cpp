@@ -24,7 +24,7 @@ Move make_move(const PredictRequest& r) {
   move.command = std::holds_alternative<StepCommand>(r.command)
                      ? PiecewiseLinear::step(std::get<StepCommand>(r.command).H)
                      : read_command(std::get<FileCommand>(r.command));
-  move.drive = resolve_drive(r.drive, move.command.final_value(), move.mode);
+  move.drive = drive_of(r.drive, move.command.final_value(), move.mode);
   move.plant = r.drive.plant;
   return move;
 }

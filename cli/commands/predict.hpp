@@ -21,7 +21,7 @@ struct PredictRequest {
   Mode mode{1.0};
   ShaperSpec shaper{ShaperType::zv};  // designed for `mode` unless its modes say otherwise
   std::variant<StepCommand, FileCommand> command;
-  DriveRequest drive;
+  DriveAndPlant drive;
 };
 Report predict_report(const PredictRequest& request);
 // The request as the library's Move: the command read (or the step made), the drive resolved.

@@ -66,31 +66,24 @@ nlohmann::json to_json(const std::optional<double>& value) {
 }
 
 nlohmann::json to_json(const Move& move) {
-  const Drive& d = move.drive;
-  return {{"mode", to_json(move.mode)},
-          {"shaper",
-           {{"type", shaper_type_name(move.shaper.type)}, {"impulses", to_json(make_shaper(move.shaper, move.mode))}}},
-          {"deadzone", to_json(d.deadzone)},
-          {"inverse", to_json(d.inverse)},
-          {"rate_limit", to_json(d.rate_limit)},
-          {"deadzone_negative", to_json(d.deadzone_negative)},
-          {"saturation", to_json(d.saturation)},
-          {"backlash", to_json(d.backlash)},
-          {"plant", plant_name(move.plant)}};
+  nlohmann::json j = {
+      {"mode", to_json(move.mode)},
+      {"shaper",
+       {{"type", shaper_type_name(move.shaper.type)}, {"impulses", to_json(make_shaper(move.shaper, move.mode))}}},
+      {"plant", plant_name(move.plant)}};
+  for (const DriveBlock& b : drive_blocks)  // every Drive field, null when absent
+    for (std::size_t i = 0; i < b.arity; ++i)
+      j[std::string(b.parameters[i].field)] = to_json(move.drive.*b.parameters[i].member);
+  return j;
 }
 
-Drive resolve_drive(const DriveRequest& r, double H, const Mode& mode) {
-  Drive d{r.inverse, r.deadzone, r.rate_limit, r.saturation, r.deadzone_negative, r.backlash};
-  if (r.K) {
-    if (H == 0.0) throw Error("--K needs a command whose final value H is not 0 (rate = H K / T)");
-    const Expected<double> rate = rate_limit_for_K(*r.K, H, mode.period());  // eq. (19)
-    if (!rate)
-      throw Error(
-          fmt::format("--K {} with H = {} and T = {} s gives the rate limit |H| K / T = {} (eq. 19), but the {}", *r.K,
-                      H, mode.period(), std::abs(H) * *r.K / mode.period(), message(rate.status())));
-    d.rate_limit = *rate;
-  }
-  return d;
+Drive drive_of(const DriveRequest& r, double H, const Mode& mode) {
+  const Expected<Drive> d = resolve_drive(r, H, mode.period());  // eq. (19)
+  if (d) return *d;
+  if (d.status() == Status::bad_height && d.got() == 0.0)
+    throw Error("--K needs a command whose final value H is not 0 (rate = H K / T)");
+  throw Error(fmt::format("--K {} with H = {} and T = {} s gives the rate limit |H| K / T = {} (eq. 19), but the {}",
+                          *r.K, H, mode.period(), std::abs(H) * *r.K / mode.period(), message(d.status())));
 }
 
 }  // namespace posicast::cli

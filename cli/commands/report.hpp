@@ -40,16 +40,12 @@ nlohmann::json to_json(const std::optional<double>& value);  // the number or nu
 // A move's mode, shaper {type, impulses}, every drive block (null when absent) and plant.
 nlohmann::json to_json(const Move& move);
 
-// The drive as the options give it: --K is turned into a rate limit by eq. (19) once the
-// command's height H is known.
-struct DriveRequest {
-  std::optional<double> deadzone, inverse, rate_limit, K;
+// The drive as the options give it (posicast::DriveRequest: --K or --rate-limit) and --plant.
+struct DriveAndPlant : DriveRequest {
   PlantKind plant = PlantKind::crane_payload;
-  // Beyond the paper (Drive's fields of the same names): --saturation, --deadzone DPOS:DNEG's
-  // DNEG (deadzone is then DPOS), --backlash.
-  std::optional<double> saturation = std::nullopt, deadzone_negative = std::nullopt, backlash = std::nullopt;
 };
-// Throws Error if K is given and H is 0.
-Drive resolve_drive(const DriveRequest& request, double H, const Mode& mode);
+// posicast::resolve_drive for the command's height H and the mode's period; throws Error naming
+// --K when K gives no rate limit (H = 0, or a rate that over- or underflows).
+Drive drive_of(const DriveRequest& request, double H, const Mode& mode);
 
 }  // namespace posicast::cli

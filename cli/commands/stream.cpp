@@ -45,7 +45,7 @@ Report shape_report(const ShapeRequest& r) {
 
 Report simulate_report(const SimulateRequest& r) {
   InputRows rows(r.io.in, r.io.columns, r.drive.K.has_value());  // --K needs H, the final value: read it all once
-  const Drive drive = resolve_drive(r.drive, r.drive.K ? rows.final_value() : 0.0, r.mode);
+  const Drive drive = drive_of(r.drive, r.drive.K ? rows.final_value() : 0.0, r.mode);
   GridInput in(rows, r.io.interp, r.io.dt, r.io.max_rows);
   SampledSimulation sim(make_shaper(r.shaper, r.mode), drive, make_plant(r.drive.plant, r.mode), r.mode, in.dt(),
                         r.io.placement);

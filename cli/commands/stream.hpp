@@ -29,7 +29,7 @@ Report shape_report(const ShapeRequest& request);
 struct SimulateRequest {
   Mode mode{1.0};
   ShaperSpec shaper{ShaperType::zv};  // designed for `mode` unless its modes say otherwise
-  DriveRequest drive;
+  DriveAndPlant drive;
   StreamIo io;
   std::optional<double> tail;  // s after the last row; default: shaper + rate-limit travel + 3 periods
 };

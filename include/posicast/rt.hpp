@@ -3,6 +3,7 @@
 // No dependency beyond the C++20 standard library; compiles with -fno-exceptions -fno-rtti.
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/chain_stream.hpp"
+#include "posicast/rt/drive_blocks.hpp"
 #include "posicast/rt/fixed_shaper_stream.hpp"
 #include "posicast/rt/limiter_chain_stream.hpp"
 #include "posicast/rt/mode.hpp"

@@ -1,6 +1,8 @@
 #include "arrays.hpp"
 
 #include <cmath>
+#include <string_view>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -84,23 +86,62 @@ Mode mode_from(py::handle freq, py::handle wn, py::handle zeta) {
   return Mode(number(wn, "wn", check::natural_frequency), z);
 }
 
-cli::DriveRequest drive_from(py::handle deadzone, py::handle inverse, py::handle saturation, py::handle rate_limit,
-                             py::handle backlash) {
-  cli::DriveRequest d;
-  const bool array_pair =
-      py::isinstance<py::array>(deadzone) && py::reinterpret_borrow<py::array>(deadzone).ndim() == 1;
-  if (py::isinstance<py::tuple>(deadzone) || py::isinstance<py::list>(deadzone) || array_pair) {
-    const auto pair = py::reinterpret_borrow<py::sequence>(deadzone);
-    if (pair.size() != 2) throw py::value_error("deadzone: expected a width d or a pair (d_pos, d_neg)");
-    d.deadzone = number(pair[0], "deadzone (d_pos)", check::width);
-    d.deadzone_negative = number(pair[1], "deadzone (d_neg)", check::width);
-  } else {
-    d.deadzone = optional_number(deadzone, "deadzone", check::width);
+namespace {
+double parameter_number(py::handle obj, const std::string& name, const BlockParameter& p) {
+  const double x = number(obj, name.c_str(), [](double) { return std::string(); });
+  if (const std::string e = check::parameter(p, x); !e.empty()) throw py::value_error(fmt::format("{}: {}", name, e));
+  return x;
+}
+
+// "a width d or a pair (d_pos, d_neg)": the forms of a keyword of several.
+std::string expected_of(std::string_view keyword) {
+  std::string e;
+  for (const DriveBlock& f : drive_blocks) {
+    if (f.keyword != keyword) continue;
+    const BlockParameter* p = f.parameters.data();
+    e += (e.empty() ? "" : " or ") + (f.arity == 1 ? fmt::format("a {} {}", p[0].quantity, p[0].symbol)
+                                                   : fmt::format("a pair ({}, {})", p[0].symbol, p[1].symbol));
   }
-  d.inverse = optional_number(inverse, "inverse", check::width);
-  d.saturation = optional_number(saturation, "saturation", check::positive);
-  d.rate_limit = optional_number(rate_limit, "rate_limit", check::positive);
-  d.backlash = optional_number(backlash, "backlash", check::width);
+  return e;
+}
+
+// The value of `keyword` into the drive: a number for its one-parameter form, a sequence of n
+// numbers for its form of n (each named "keyword (symbol)").
+void set_keyword(Drive& drive, const std::string& keyword, py::handle value) {
+  const bool array = py::isinstance<py::array>(value) && py::reinterpret_borrow<py::array>(value).ndim() == 1;
+  const bool sequence = py::isinstance<py::tuple>(value) || py::isinstance<py::list>(value) || array;
+  const DriveBlock* one = drive_form(keyword, 1);
+  if (one != nullptr && (!sequence || drive_form(keyword, 2) == nullptr)) {  // a number (number() refuses the rest)
+    drive.*one->parameters[0].member = parameter_number(value, keyword, one->parameters[0]);
+    return;
+  }
+  const std::string expected = fmt::format("{}: expected {}", keyword, expected_of(keyword));
+  if (!sequence) throw py::value_error(expected);
+  const auto items = py::reinterpret_borrow<py::sequence>(value);
+  const DriveBlock* form = items.size() > 1 ? drive_form(keyword, items.size()) : nullptr;
+  if (form == nullptr) throw py::value_error(expected);
+  for (std::size_t i = 0; i < form->arity; ++i) {
+    const BlockParameter& p = form->parameters[i];
+    drive.*p.member = parameter_number(items[i], fmt::format("{} ({})", keyword, p.symbol), p);
+  }
+}
+}  // namespace
+
+std::string drive_keywords() {
+  std::string list;
+  for (const DriveBlock& b : drive_blocks)
+    if (first_form(b)) list += (list.empty() ? "" : ", ") + std::string(b.keyword);
+  return list;
+}
+
+DriveRequest drive_from(const py::dict& keywords) {
+  DriveRequest d;
+  for (auto item : keywords) {
+    const std::string key = py::str(item.first);
+    if (drive_form(key, 1) == nullptr && drive_form(key, 2) == nullptr)
+      throw py::type_error(fmt::format("unexpected keyword '{}' ({})", key, drive_keywords()));
+    if (!item.second.is_none()) set_keyword(d, key, item.second);
+  }
   return d;
 }
 

@@ -7,7 +7,6 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include "commands/report.hpp"
 #include "posicast/posicast.hpp"
 
 namespace posicast::python {
@@ -34,10 +33,12 @@ std::optional<double> optional_number(py::handle obj, const char* name, std::str
 // The mode from freq= (Hz) or wn= (rad/s), exactly one of them, and zeta=.
 Mode mode_from(py::handle freq, py::handle wn, py::handle zeta);
 
-// The drive blocks from the keyword arguments of simulate and ChainStream (named as the CLI's
-// options): deadzone (a width, or a pair (d_pos, d_neg)), inverse, saturation, rate_limit, backlash.
-cli::DriveRequest drive_from(py::handle deadzone, py::handle inverse, py::handle saturation, py::handle rate_limit,
-                             py::handle backlash);
+// The drive from keyword arguments named as rt's drive_blocks name them (deadzone: a width, or a
+// pair (d_pos, d_neg); inverse, saturation, rate_limit, backlash); None is an absent block.
+// TypeError for a keyword that names no block, listing them.
+DriveRequest drive_from(const py::dict& keywords);
+// The drive's keywords, each once in the table's order: "deadzone, inverse, ...".
+std::string drive_keywords();
 
 // A name from one of the CLI's tables (placements(), plant_kinds(), interps()), ValueError listing them.
 template <class E>

@@ -12,6 +12,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "commands/report.hpp"  // the CLI's name tables: placements, plants, interps
 #include "posicast/rt/pipeline_multi.hpp"
 
 namespace posicast::python {
@@ -21,16 +22,12 @@ using namespace pybind11::literals;
 
 // The argument a Status complains about, as the Python keyword (and CLI option) names it.
 const char* argument_of(Status s) noexcept {
+  for (const DriveBlock& b : drive_blocks)
+    for (std::size_t i = 0; i < b.arity; ++i)
+      if (b.parameters[i].invalid == s) return b.keyword.data();  // string literals: null-terminated
   switch (s) {
     case Status::bad_dt:
     case Status::history_too_long: return "dt";
-    case Status::bad_deadzone_width:
-    case Status::bad_deadzone_positive:
-    case Status::bad_deadzone_negative: return "deadzone";
-    case Status::bad_inverse_width: return "inverse";
-    case Status::bad_saturation_limit: return "saturation";
-    case Status::bad_rate_limit: return "rate_limit";
-    case Status::bad_backlash_width: return "backlash";
     case Status::no_impulse:
     case Status::bad_impulse: return "impulses";
     case Status::bad_channels: return "channels";
@@ -213,10 +210,138 @@ void check_channels(py::handle channels, std::size_t n, const char* name) {
     throw py::value_error(fmt::format("channels: {} given, but {} has {} (one per channel)", c, name, n));
 }
 
-Chain chain_of(const cli::DriveRequest& d) {
-  const Drive drive{d.inverse, d.deadzone, d.rate_limit, d.saturation, d.deadzone_negative, d.backlash};
-  return value_or_raise(make_drive_chain(drive));
+Chain chain_of(const Drive& drive) { return value_or_raise(make_drive_chain(drive)); }
+
+// The request's Drive, K turned into a rate limit for the input's final value H (eq. 19).
+Drive resolve_drive_or_raise(const DriveRequest& request, double H, const Mode& mode) {
+  const Expected<Drive> drive = resolve_drive(request, H, mode.period());
+  if (drive) return *drive;
+  throw py::value_error(
+      fmt::format("K: {} gives no rate limit |H| K / T (eq. 19) with H = {} (the last of u) and T = {} s: {}",
+                  *request.K, H, mode.period(), message(drive.status())));
 }
+
+// The drive's streams, their blocks as keywords read from rt's drive_blocks.
+void bind_chain_streams(py::module_& m) {
+  py::class_<ChainStream>(m, "ChainStream",
+                          "The drive's blocks at step dt (posicast::ChainStream), in the order inverse -> deadzone -> "
+                          "saturation -> rate limiter -> backlash.")
+      .def(py::init([](py::handle dt, const py::kwargs& blocks) {
+             const double step = number(dt, "dt", check::positive);
+             return value_or_raise(ChainStream::make(chain_of(drive_from(blocks)), step));
+           }),
+           "dt"_a)
+      .def("step", guarded_step<ChainStream>("ChainStream"), "x"_a)
+      .def(
+          "process", [](ChainStream& c, py::handle u, py::handle out) { return process(c, "ChainStream", u, out); },
+          "u"_a, "out"_a = py::none())
+      .def("reset", guarded_reset<ChainStream>("ChainStream"))
+      .def("__len__", &ChainStream::size);
+
+  py::class_<ChainStreamMulti>(
+      m, "ChainStreamMulti",
+      "The drive's blocks on many axes at once (shape (samples, channels)): the same drive on "
+      "every axis (channels= and the blocks as keywords), or drives=, a sequence of dicts of those "
+      "keywords, one per axis.")
+      .def(py::init([](py::handle dt, py::handle channels, py::handle drives, const py::kwargs& blocks) {
+             const double step = number(dt, "dt", check::positive);
+             if (drives.is_none()) {
+               if (channels.is_none()) throw py::type_error("channels: required without drives=");
+               const std::size_t ch = channels_of(channels);
+               return value_or_raise(ChainStreamMulti::make(chain_of(drive_from(blocks)), step, ch));
+             }
+             drive_from(blocks);  // a keyword that names no block: TypeError
+             for (auto item : blocks)
+               if (!item.second.is_none())
+                 throw py::type_error("drives: give the blocks either as keywords or in drives=, not both");
+             std::vector<Chain> each;
+             for (py::handle d : per_channel(drives, "drives", "dicts")) {
+               const std::string at = fmt::format("drives[{}]", each.size());
+               if (!py::isinstance<py::dict>(d)) throw py::type_error(at + ": expected a dict of the drive's keywords");
+               try {
+                 each.push_back(chain_of(drive_from(py::reinterpret_borrow<py::dict>(d))));
+               } catch (py::value_error& e) { throw py::value_error(at + ": " + e.what()); } catch (py::type_error& e) {
+                 throw py::type_error(at + ": " + e.what());
+               }
+             }
+             check_channels(channels, each.size(), "drives");
+             return value_or_raise(ChainStreamMulti::make(each, step));
+           }),
+           "dt"_a, "channels"_a = py::none(), py::kw_only(), "drives"_a = py::none())
+      .def(
+          "process",
+          [](ChainStreamMulti& s, py::handle u, py::handle out) {
+            return process_multi(s, "ChainStreamMulti", u, out);
+          },
+          "u"_a, "out"_a = py::none())
+      .def("reset", guarded_reset<ChainStreamMulti>("ChainStreamMulti"))
+      .def_property_readonly("channels", &ChainStreamMulti::channels)
+      .def_property_readonly("vectorized", &ChainStreamMulti::vectorized,
+                             "whether the axes run vectorized (drives of the same blocks) or as one ChainStream each");
+}
+
+// _simulate: posicast.simulate's sampled run (the drive's blocks as keywords, K by eq. 19).
+void bind_simulate(py::module_& m) {
+  m.def(
+      "_simulate",
+      [](py::handle u, py::handle dt, const Shaper& shaper, py::handle freq, py::handle wn, py::handle zeta,
+         py::handle K, py::handle plant, py::handle placement, py::handle tail, const py::kwargs& blocks) {
+        const Vector in = real_vector(u, "u");
+        const double step = number(dt, "dt", check::positive);
+        const Mode mode = mode_from(freq, wn, zeta);
+        DriveRequest d = drive_from(blocks);
+        d.K = optional_number(K, "K", check::positive);
+        if (d.K && d.rate_limit) throw py::value_error("K: give rate_limit or K, not both");
+        const PlantKind kind = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
+        const auto where = choice(placement, "placement", cli::placements(), cli::placement_name);
+        const std::optional<double> tail_s = optional_number(tail, "tail", check::non_negative);
+        const std::size_t n = static_cast<std::size_t>(in.size());
+        const Drive drive = resolve_drive_or_raise(d, in.data()[n - 1], mode);
+        SampledSimulation sim =
+            value_or_raise(SampledSimulation::make(shaper, drive, make_plant(kind, mode), mode, step, where));
+        double peak = 0.0;
+        for (std::size_t k = 0; k < n; ++k) peak = std::max(peak, std::abs(in.data()[k]));
+        const double extra =
+            SampledSimulation::samples_for(tail_s.value_or(sim.default_tail(peak)), step);  // as the CLI's --tail
+        if (!(extra <= 1e9)) throw py::value_error("tail: more than 10^9 samples after the input");
+        const std::size_t total = n + static_cast<std::size_t>(extra);
+        const std::size_t w = sim.width();
+        // the columns live in memory here (the CLI streams them to a file): refuse a run that would
+        // need more than half of this machine's memory, before allocating any of it
+        const double bytes = static_cast<double>(total) * static_cast<double>(w) * sizeof(double);
+        const double physical =
+            static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+        if (physical > 0.0 && bytes > 0.5 * physical)
+          throw py::value_error(
+              fmt::format("tail: the run's {} columns of {} samples would need {:.3g} GiB, more than half "
+                          "of this machine's memory",
+                          w, total, bytes / 1073741824.0));
+        std::vector<Vector> columns;
+        std::vector<double*> col;
+        for (std::size_t c = 0; c < w; ++c) {
+          columns.emplace_back(static_cast<py::ssize_t>(total));
+          col.push_back(columns.back().mutable_data());
+        }
+        {
+          py::gil_scoped_release release;
+          std::vector<double> row(w);
+          const double* x = in.data();
+          for (std::size_t k = 0; k < total; ++k) {
+            const double t = k < n ? static_cast<double>(k) * step
+                                   : static_cast<double>(n - 1) * step + static_cast<double>(k - n + 1) * step;
+            sim.step(t, x[std::min(k, n - 1)], row.data());
+            for (std::size_t c = 0; c < w; ++c) col[c][k] = row[c];
+          }
+        }
+        py::dict out;
+        for (std::size_t c = 0; c < w; ++c) out[py::str(sim.columns()[c])] = columns[c];
+        out["residual_over_p_unit"] = sim.residual_over_p_unit();
+        out["dt"] = step;
+        return out;
+      },
+      "u"_a, "dt"_a, "shaper"_a, "freq"_a, "wn"_a, "zeta"_a, "K"_a, "plant"_a, "placement"_a, "tail"_a);
+}
+
 }  // namespace
 
 void bind_streams(py::module_& m) {
@@ -275,23 +400,7 @@ void bind_streams(py::module_& m) {
       .def_property_readonly(
           "realized", [](const ShaperStream& s) { return s.realized(); }, "the shaper on the sample grid");
 
-  py::class_<ChainStream>(m, "ChainStream",
-                          "The drive's blocks at step dt (posicast::ChainStream), in the order inverse -> deadzone -> "
-                          "saturation -> rate limiter -> backlash.")
-      .def(py::init([](py::handle dt, py::handle deadzone, py::handle inverse, py::handle saturation,
-                       py::handle rate_limit, py::handle backlash) {
-             const double step = number(dt, "dt", check::positive);
-             return value_or_raise(
-                 ChainStream::make(chain_of(drive_from(deadzone, inverse, saturation, rate_limit, backlash)), step));
-           }),
-           "dt"_a, py::kw_only(), "deadzone"_a = py::none(), "inverse"_a = py::none(), "saturation"_a = py::none(),
-           "rate_limit"_a = py::none(), "backlash"_a = py::none())
-      .def("step", guarded_step<ChainStream>("ChainStream"), "x"_a)
-      .def(
-          "process", [](ChainStream& c, py::handle u, py::handle out) { return process(c, "ChainStream", u, out); },
-          "u"_a, "out"_a = py::none())
-      .def("reset", guarded_reset<ChainStream>("ChainStream"))
-      .def("__len__", &ChainStream::size);
+  bind_chain_streams(m);
 
   py::class_<ShaperStreamMulti>(
       m, "ShaperStreamMulti",
@@ -327,62 +436,6 @@ void bind_streams(py::module_& m) {
       .def_property_readonly("channels", &ShaperStreamMulti::channels)
       .def_property_readonly("delay_samples", &ShaperStreamMulti::delay_samples, "the longest over the channels");
 
-  py::class_<ChainStreamMulti>(
-      m, "ChainStreamMulti",
-      "The drive's blocks on many axes at once (shape (samples, channels)): the same drive on "
-      "every axis (channels= and the blocks as keywords), or drives=, a sequence of dicts of those "
-      "keywords, one per axis.")
-      .def(py::init([](py::handle dt, py::handle channels, py::handle deadzone, py::handle inverse,
-                       py::handle saturation, py::handle rate_limit, py::handle backlash, py::handle drives) {
-             const double step = number(dt, "dt", check::positive);
-             if (drives.is_none()) {
-               if (channels.is_none()) throw py::type_error("channels: required without drives=");
-               const std::size_t ch = channels_of(channels);
-               return value_or_raise(ChainStreamMulti::make(
-                   chain_of(drive_from(deadzone, inverse, saturation, rate_limit, backlash)), step, ch));
-             }
-             for (py::handle k : {deadzone, inverse, saturation, rate_limit, backlash})
-               if (!k.is_none())
-                 throw py::type_error("drives: give the blocks either as keywords or in drives=, not both");
-             std::vector<Chain> each;
-             for (py::handle d : per_channel(drives, "drives", "dicts")) {
-               const std::string at = fmt::format("drives[{}]", each.size());
-               if (!py::isinstance<py::dict>(d)) throw py::type_error(at + ": expected a dict of the drive's keywords");
-               py::dict kw = py::reinterpret_borrow<py::dict>(d);
-               for (auto item : kw) {
-                 const std::string key = py::str(item.first);
-                 if (key != "deadzone" && key != "inverse" && key != "saturation" && key != "rate_limit" &&
-                     key != "backlash")
-                   throw py::type_error(fmt::format(
-                       "{}: unexpected keyword '{}' (deadzone, inverse, saturation, rate_limit, backlash)", at, key));
-               }
-               const auto get = [&kw](const char* key) -> py::object {
-                 if (kw.contains(key)) return kw[key];
-                 return py::none();
-               };
-               try {
-                 each.push_back(chain_of(drive_from(get("deadzone"), get("inverse"), get("saturation"),
-                                                    get("rate_limit"), get("backlash"))));
-               } catch (py::value_error& e) { throw py::value_error(at + ": " + e.what()); } catch (py::type_error& e) {
-                 throw py::type_error(at + ": " + e.what());
-               }
-             }
-             check_channels(channels, each.size(), "drives");
-             return value_or_raise(ChainStreamMulti::make(each, step));
-           }),
-           "dt"_a, "channels"_a = py::none(), py::kw_only(), "deadzone"_a = py::none(), "inverse"_a = py::none(),
-           "saturation"_a = py::none(), "rate_limit"_a = py::none(), "backlash"_a = py::none(), "drives"_a = py::none())
-      .def(
-          "process",
-          [](ChainStreamMulti& s, py::handle u, py::handle out) {
-            return process_multi(s, "ChainStreamMulti", u, out);
-          },
-          "u"_a, "out"_a = py::none())
-      .def("reset", guarded_reset<ChainStreamMulti>("ChainStreamMulti"))
-      .def_property_readonly("channels", &ChainStreamMulti::channels)
-      .def_property_readonly("vectorized", &ChainStreamMulti::vectorized,
-                             "whether the axes run vectorized (drives of the same blocks) or as one ChainStream each");
-
   py::class_<PipelineMulti>(
       m, "PipelineMulti",
       "Shaper -> drive -> plant on many axes in one pass (posicast::PipelineMulti): process() takes "
@@ -417,66 +470,7 @@ void bind_streams(py::module_& m) {
       .def_property_readonly("channels", &PipelineMulti::channels)
       .def_property_readonly("fused", &PipelineMulti::fused, "whether process() runs the stages fused in one pass");
 
-  m.def(
-      "_simulate",
-      [](py::handle u, py::handle dt, const Shaper& shaper, py::handle freq, py::handle wn, py::handle zeta,
-         py::handle deadzone, py::handle inverse, py::handle saturation, py::handle rate_limit, py::handle K,
-         py::handle backlash, py::handle plant, py::handle placement, py::handle tail) {
-        const Vector in = real_vector(u, "u");
-        const double step = number(dt, "dt", check::positive);
-        const Mode mode = mode_from(freq, wn, zeta);
-        cli::DriveRequest d = drive_from(deadzone, inverse, saturation, rate_limit, backlash);
-        d.K = optional_number(K, "K", check::positive);
-        if (d.K && d.rate_limit) throw py::value_error("K: give rate_limit or K, not both");
-        d.plant = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
-        const auto where = choice(placement, "placement", cli::placements(), cli::placement_name);
-        const std::optional<double> tail_s = optional_number(tail, "tail", check::non_negative);
-        const std::size_t n = static_cast<std::size_t>(in.size());
-        const Drive drive = cli::resolve_drive(d, in.data()[n - 1], mode);
-        SampledSimulation sim =
-            value_or_raise(SampledSimulation::make(shaper, drive, make_plant(d.plant, mode), mode, step, where));
-        double peak = 0.0;
-        for (std::size_t k = 0; k < n; ++k) peak = std::max(peak, std::abs(in.data()[k]));
-        const double extra =
-            SampledSimulation::samples_for(tail_s.value_or(sim.default_tail(peak)), step);  // as the CLI's --tail
-        if (!(extra <= 1e9)) throw py::value_error("tail: more than 10^9 samples after the input");
-        const std::size_t total = n + static_cast<std::size_t>(extra);
-        const std::size_t w = sim.width();
-        // the columns live in memory here (the CLI streams them to a file): refuse a run that would
-        // need more than half of this machine's memory, before allocating any of it
-        const double bytes = static_cast<double>(total) * static_cast<double>(w) * sizeof(double);
-        const double physical =
-            static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
-        if (physical > 0.0 && bytes > 0.5 * physical)
-          throw py::value_error(
-              fmt::format("tail: the run's {} columns of {} samples would need {:.3g} GiB, more than half "
-                          "of this machine's memory",
-                          w, total, bytes / 1073741824.0));
-        std::vector<Vector> columns;
-        std::vector<double*> col;
-        for (std::size_t c = 0; c < w; ++c) {
-          columns.emplace_back(static_cast<py::ssize_t>(total));
-          col.push_back(columns.back().mutable_data());
-        }
-        {
-          py::gil_scoped_release release;
-          std::vector<double> row(w);
-          const double* x = in.data();
-          for (std::size_t k = 0; k < total; ++k) {
-            const double t = k < n ? static_cast<double>(k) * step
-                                   : static_cast<double>(n - 1) * step + static_cast<double>(k - n + 1) * step;
-            sim.step(t, x[std::min(k, n - 1)], row.data());
-            for (std::size_t c = 0; c < w; ++c) col[c][k] = row[c];
-          }
-        }
-        py::dict out;
-        for (std::size_t c = 0; c < w; ++c) out[py::str(sim.columns()[c])] = columns[c];
-        out["residual_over_p_unit"] = sim.residual_over_p_unit();
-        out["dt"] = step;
-        return out;
-      },
-      "u"_a, "dt"_a, "shaper"_a, "freq"_a, "wn"_a, "zeta"_a, "deadzone"_a, "inverse"_a, "saturation"_a, "rate_limit"_a,
-      "K"_a, "backlash"_a, "plant"_a, "placement"_a, "tail"_a);
+  bind_simulate(m);
 
   m.def(
       "_real_vector", [](py::handle values, const std::string& name) { return real_vector(values, name.c_str()); },

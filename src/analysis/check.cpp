@@ -13,10 +13,13 @@ std::string unless(bool ok, const char* expected, double x) {
 }
 }  // namespace
 std::string finite(double x) { return unless(valid::finite(x), "a finite number", x); }
-std::string positive(double x) { return unless(valid::positive(x), "a finite number > 0", x); }
+std::string positive(double x) { return unless(valid::positive(x), valid::positive_expected, x); }
 std::string non_negative(double x) { return unless(valid::non_negative(x), "a finite number >= 0", x); }
 std::string vibration_fraction(double v) { return unless(v > 0.0 && v < 1.0, "in (0, 1)", v); }
-std::string width(double d) { return unless(valid::width(d), "a number in [0, 1e150]", d); }
+std::string width(double d) { return unless(valid::width(d), valid::width_expected, d); }
+std::string parameter(const BlockParameter& p, double x) {
+  return p.valid(x) ? std::string{} : fmt::format("must be {}, got {}", p.expected, x);
+}
 std::string natural_frequency(double wn) {
   return unless(valid::natural_frequency(wn), "a finite number in [1e-9, 1e9] rad/s", wn);
 }

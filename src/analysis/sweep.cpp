@@ -19,7 +19,7 @@ namespace {
 namespace cf = closed_form;
 
 // |R| of a ZV-shaped (or unshaped) unit step through the drive, from the exact chain.
-struct Drive {
+struct SweepCase {
   double zeta = 0.0;
   bool shaped = true;
   std::optional<double> d_m;
@@ -27,11 +27,12 @@ struct Drive {
   std::optional<double> rate;  // units/s at wn = 1
 };
 
-double numeric_r(const Drive& v) {
+double numeric_r(const SweepCase& v) {
   const Mode m(1.0, v.zeta);
   PiecewiseLinear x = PiecewiseLinear::step(1.0);
   if (v.shaped) x = shape(x, zv_shaper(m));
-  return r_value(exact_output(drive_chain({v.d_m, v.d, v.rate}), x), m).magnitude();
+  return r_value(exact_output(drive_chain({.inverse = v.d_m, .deadzone = v.d, .rate_limit = v.rate}), x), m)
+      .magnitude();
 }
 
 using detail::grid;

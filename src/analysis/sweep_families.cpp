@@ -27,9 +27,7 @@ constexpr std::array<DemoFamily, 9> kFamilies{{{"zv", ShaperType::zv, kDefault},
 
 // |R|/H of a unit step shaped by s through a dead-zone d, on the plant mode.
 double deadzone_r(const Shaper& s, double d, const Mode& plant) {
-  return r_value(exact_output(drive_chain({std::nullopt, d, std::nullopt}), shape(PiecewiseLinear::step(1.0), s)),
-                 plant)
-      .magnitude();
+  return r_value(exact_output(drive_chain({.deadzone = d}), shape(PiecewiseLinear::step(1.0), s)), plant).magnitude();
 }
 }  // namespace
 

@@ -194,19 +194,39 @@ posicast_status reset(Handle* h) noexcept {
   return POSICAST_OK;
 }
 
-std::optional<double> block(int has, double value) noexcept {
-  return has != 0 ? std::optional<double>(value) : std::nullopt;
-}
+// Each Drive field and its posicast_drive pair (has_<field>, <field>): the conversion loops over
+// this, and every parameter of rt's drive_blocks must have its row.
+struct CField {
+  std::optional<double> Drive::*member;
+  int posicast_drive::*has;
+  double posicast_drive::*value;
+};
+constexpr CField kDriveFields[] = {
+    {&Drive::inverse, &posicast_drive::has_inverse, &posicast_drive::inverse},
+    {&Drive::deadzone, &posicast_drive::has_deadzone, &posicast_drive::deadzone},
+    {&Drive::deadzone_negative, &posicast_drive::has_deadzone_negative, &posicast_drive::deadzone_negative},
+    {&Drive::saturation, &posicast_drive::has_saturation, &posicast_drive::saturation},
+    {&Drive::rate_limit, &posicast_drive::has_rate_limit, &posicast_drive::rate_limit},
+    {&Drive::backlash, &posicast_drive::has_backlash, &posicast_drive::backlash},
+};
+static_assert(
+    [] {
+      for (const DriveBlock& b : drive_blocks)
+        for (std::size_t i = 0; i < b.arity; ++i) {
+          bool found = false;
+          for (const CField& f : kDriveFields) found = found || f.member == b.parameters[i].member;
+          if (!found) return false;
+        }
+      return true;
+    }(),
+    "a drive block's parameter has no posicast_drive field in kDriveFields");
 
 // The drive's blocks (posicast::Drive) as a chain, or why not.
 Expected<Chain> chain_of(const posicast_drive& d) {
-  const Drive blocks{block(d.has_inverse, d.inverse),
-                     block(d.has_deadzone, d.deadzone),
-                     block(d.has_rate_limit, d.rate_limit),
-                     block(d.has_saturation, d.saturation),
-                     block(d.has_deadzone_negative, d.deadzone_negative),
-                     block(d.has_backlash, d.backlash)};
-  return make_drive_chain(blocks);
+  Drive drive;
+  for (const CField& f : kDriveFields)
+    if (d.*f.has != 0) drive.*f.member = d.*f.value;
+  return make_drive_chain(drive);
 }
 
 // The multi-channel streams' per-sample calls, one form for both.

@@ -2,13 +2,6 @@
 
 namespace posicast {
 
-std::string_view block_name(const Block& block) noexcept {
-  constexpr std::string_view names[] = {"deadzone",   "inverse_deadzone",    "saturation",
-                                        "rate_limit", "asymmetric_deadzone", "backlash"};
-  static_assert(std::size(names) == std::variant_size_v<Block>);
-  return names[block.index()];
-}
-
 double block_parameter(const Block& block) noexcept {
   return std::visit([](const auto& b) noexcept { return b.parameter(); }, block);
 }
@@ -65,6 +58,16 @@ Expected<double> eq19(double x, Status bad_x, double H, double period, bool from
 
 Expected<double> rate_limit_for_K(double K, double H, double period) noexcept {
   return eq19(K, Status::bad_K, H, period, true);
+}
+
+Expected<Drive> resolve_drive(const DriveRequest& request, double H, double period) noexcept {
+  Drive drive = request;
+  if (request.K) {
+    const Expected<double> rate = rate_limit_for_K(*request.K, H, period);
+    if (!rate) return {rate.status(), rate.got()};
+    drive.rate_limit = *rate;
+  }
+  return drive;
 }
 
 Expected<double> K_for_rate_limit(double rate, double H, double period) noexcept {

@@ -48,6 +48,25 @@ const CraneParams& validated(const CraneParams& p) {
   DormandPrince(3, p.ode);  // checks the ODE tolerances and steps
   return p;
 }
+
+// Integration breakpoints: to `times`, every kink of the drive signal, camera frame (also
+// out.camera_t) and trace time (out.trace_t); then sorted, each once.
+void add_breakpoints(CraneRun& out, double t_end, double frame, std::optional<double> trace_dt,
+                     std::vector<double>& times) {
+  for (const auto& k : out.drive.knots())
+    if (k.t > 0.0 && k.t < t_end) times.push_back(k.t);
+  const auto frames = static_cast<std::size_t>(std::floor(t_end / frame));
+  for (std::size_t i = 0; i <= frames; ++i) out.camera_t.push_back(static_cast<double>(i) * frame);
+  times.insert(times.end(), out.camera_t.begin(), out.camera_t.end());
+  if (trace_dt) {
+    require(check::positive(*trace_dt), "trace step");
+    const auto n = static_cast<std::size_t>(std::floor(t_end / *trace_dt));
+    for (std::size_t i = 0; i <= n; ++i) out.trace_t.push_back(static_cast<double>(i) * *trace_dt);
+    times.insert(times.end(), out.trace_t.begin(), out.trace_t.end());
+  }
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+}
 }  // namespace
 
 double hoist_duration(double L1, double L2, double speed, HoistProfile profile) {
@@ -83,7 +102,8 @@ CableLength VirtualCrane::cable(double t) const noexcept {
 CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::optional<double> d_m, std::mt19937_64& rng,
                            std::optional<double> trace_dt) const {
   CraneRun out;
-  const std::vector<PiecewiseLinear> stage = stages(drive_chain({d_m, d, rate_}), command);
+  const std::vector<PiecewiseLinear> stage =
+      stages(drive_chain({.inverse = d_m, .deadzone = d, .rate_limit = rate_}), command);
   out.command = d_m ? stage.front() : command;
   out.drive = stage.back();
   out.tf = out.drive.settle_time();
@@ -92,26 +112,11 @@ CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::option
   out.window_start = out.settled + p_.settle_margin + 10.0 * lag;
   const double t_end = out.window_start + p_.window_periods * mode_at(final_length()).damped_period();
 
-  // Integration breakpoints: every kink of the drive signal and of the hoist, camera frame and
-  // trace time.
-  const double frame = 1.0 / p_.camera_hz;
-  std::vector<double> times{0.0, t_end};
-  for (const auto& k : out.drive.knots())
-    if (k.t > 0.0 && k.t < t_end) times.push_back(k.t);
+  std::vector<double> times{0.0, t_end};  // and every kink of the hoist (the drive's, frames, trace times: below)
   if (p_.hoist)
     for (double t : {p_.hoist->start, hoist_end()})
       if (t > 0.0 && t < t_end) times.push_back(t);
-  const auto frames = static_cast<std::size_t>(std::floor(t_end / frame));
-  for (std::size_t i = 0; i <= frames; ++i) out.camera_t.push_back(static_cast<double>(i) * frame);
-  times.insert(times.end(), out.camera_t.begin(), out.camera_t.end());
-  if (trace_dt) {
-    require(check::positive(*trace_dt), "trace step");
-    const auto n = static_cast<std::size_t>(std::floor(t_end / *trace_dt));
-    for (std::size_t i = 0; i <= n; ++i) out.trace_t.push_back(static_cast<double>(i) * *trace_dt);
-    times.insert(times.end(), out.trace_t.begin(), out.trace_t.end());
-  }
-  std::sort(times.begin(), times.end());
-  times.erase(std::unique(times.begin(), times.end()), times.end());
+  add_breakpoints(out, t_end, 1.0 / p_.camera_hz, trace_dt, times);
 
   // State: trolley velocity v, then (P1)'s {theta, theta'} or (P3)'s {theta1, theta1', theta2,
   // theta2'}. Without lag v follows the drive exactly.

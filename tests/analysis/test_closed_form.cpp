@@ -376,8 +376,8 @@ TEST(ClosedForm, GeneralizedEq12And28EveryShaperAgreeWithChainAndSimulation) {
       const std::string what = std::string(f.name) + " #" + std::to_string(i);
       const RValue dz = cf::shaped_step_deadzone(*s, m, H, d);
       const RValue inv = cf::shaped_step_inverse_deadzone(*s, m, H, d, dm);
-      const Exact dz_chain = exact(*s, m, H, Drive{std::nullopt, d, std::nullopt});
-      const Exact inv_chain = exact(*s, m, H, Drive{dm, d, std::nullopt});
+      const Exact dz_chain = exact(*s, m, H, Drive{.deadzone = d});
+      const Exact inv_chain = exact(*s, m, H, Drive{.inverse = dm, .deadzone = d});
       expect_same(dz, dz_chain, h, what + " eq. (12)g");
       expect_same(inv, inv_chain, h, what + " eq. (28)g");
       worst_chain = std::max({worst_chain, std::abs(dz.R - dz_chain.r.R) / h, std::abs(inv.R - inv_chain.r.R) / h});
@@ -443,7 +443,7 @@ TEST(ClosedForm, GeneralizedFormsKeepALevelOfZeroAtZero) {
   const double top = H + dm - d;
   EXPECT_NEAR(std::abs(r.R - top * (1.0 - std::exp(j * 1.0) + std::exp(j * 2.0))), 0.0, 1e-15);
   EXPECT_EQ(r.tf, 2.0);
-  expect_same(r, exact(s, m, H, Drive{dm, d, std::nullopt}), H, "levels H, 0, H");
+  expect_same(r, exact(s, m, H, Drive{.inverse = dm, .deadzone = d}), H, "levels H, 0, H");
   // Non-finite or out-of-range arguments are refused.
   EXPECT_THROW(cf::shaped_step_deadzone(s, m, std::nan(""), d), Error);
   EXPECT_THROW(cf::shaped_step_deadzone(s, m, H, -0.1), Error);
@@ -505,7 +505,7 @@ TEST(ClosedForm, UmZvAtItsModePassesAnyDeadZoneWithoutVibration) {
     const double expected = std::max(H + dm - d, 0.0) * residual_vibration(*s, m);
     ASSERT_LT(residual_vibration(*s, m), 1e-9);
     ASSERT_NEAR(cf::shaped_step_inverse_deadzone(*s, m, H, d, dm).magnitude(), expected, 1e-12 * H);
-    ASSERT_NEAR(exact(*s, m, H, Drive{dm, d, std::nullopt}).simulated, expected, 1e-12 * H);
+    ASSERT_NEAR(exact(*s, m, H, Drive{.inverse = dm, .deadzone = d}).simulated, expected, 1e-12 * H);
   }
   std::printf("  um_zv designed at %d of %d modes\n", ran, kPoints);
 }

@@ -73,8 +73,7 @@ TEST(Sweep, EveryFamilyThroughADeadZoneTwoWays) {
       const Mode plant(with_ratio ? std::get<double>(r[1]) : 1.0);
       const double d = f == Figure::families_sensitivity ? 0.0 : std::get<double>(r[with_ratio ? 2 : 1]);
       const Shaper s = make_shaper(fam.type, Mode(1.0), fam.design);
-      const PiecewiseLinear y =
-          exact_output(drive_chain({std::nullopt, d, std::nullopt}), shape(PiecewiseLinear::step(1.0), s));
+      const PiecewiseLinear y = exact_output(drive_chain({.deadzone = d}), shape(PiecewiseLinear::step(1.0), s));
       ASSERT_NEAR(closed, test::simulated_residual(y, r_value(y, plant).tf, plant), 1e-12)
           << figure_name(f) << " " << fam.name << " d = " << d;
     }

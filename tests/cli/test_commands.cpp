@@ -153,16 +153,26 @@ TEST(Commands, PredictOfAMoveBackToRestHasNoRatioToH) {
   EXPECT_EQ(r.text.find("K ="), std::string::npos) << r.text;
 }
 
-TEST(Commands, ResolveDriveTurnsKIntoARateByEq19) {
+TEST(Commands, DriveOfTurnsKIntoARateByEq19AndNamesKWhenItCannot) {
   DriveRequest d;
   d.K = 8.0;
   d.deadzone = 0.1;
-  const Drive drive = resolve_drive(d, -2.0, Mode(pi));  // T = 2 s: rate = |H| K / T = 8
+  const Drive drive = drive_of(d, -2.0, Mode(pi));  // T = 2 s: rate = |H| K / T = 8
   ASSERT_TRUE(drive.rate_limit.has_value());
   EXPECT_DOUBLE_EQ(*drive.rate_limit, 8.0);
   EXPECT_EQ(drive.deadzone, 0.1);
   EXPECT_FALSE(drive.inverse.has_value());
-  EXPECT_THROW(resolve_drive(d, 0.0, Mode(pi)), Error);
+  const auto error_of = [&d](double H, const Mode& m) {
+    try {
+      drive_of(d, H, m);
+    } catch (const Error& e) { return std::string(e.what()); }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error_of(0.0, Mode(pi)), "--K needs a command whose final value H is not 0 (rate = H K / T)");
+  d.K = 1e300;  // |H| K / T overflows
+  EXPECT_EQ(error_of(1e300, Mode(pi)),
+            "--K 1e+300 with H = 1e+300 and T = 2 s gives the rate limit |H| K / T = inf (eq. 19), but the rate limit "
+            "must be a finite number > 0");
 }
 
 TEST(Commands, PredictThroughTheDriveBeyondThePaper) {
@@ -192,7 +202,7 @@ TEST(Commands, PredictThroughTheDriveBeyondThePaper) {
   EXPECT_EQ(r.json.at("backlash").get<double>(), 0.05);
   EXPECT_NE(r.text.find("speed limit 0.6"), std::string::npos) << r.text;
   EXPECT_NE(r.text.find("backlash b = 0.05"), std::string::npos) << r.text;
-  const Drive d = resolve_drive(req.drive, 1.0, req.mode);
+  const Drive d = drive_of(req.drive, 1.0, req.mode);
   EXPECT_EQ(d.saturation, 0.6);
   EXPECT_EQ(d.deadzone_negative, 0.1);
   EXPECT_EQ(d.backlash, 0.05);

@@ -97,6 +97,17 @@ CASES = [
     (lambda: posicast.ChainStreamMulti(0.01, drives=[{"deadzone": -1}]), ValueError, "drives[0]: deadzone: must be"),
     (lambda: posicast.ChainStreamMulti(0.01, drives=[{}], deadzone=0.1), TypeError, "either as keywords or in drives="),
     (lambda: posicast.ChainStreamMulti(0.01, 2, drives=[{}]), ValueError, "channels: 2 given, but drives has 1"),
+    # the drive's keywords, from rt's table of blocks
+    (lambda: posicast.ChainStream(0.01, gain=2.0), TypeError,
+     "unexpected keyword 'gain' (deadzone, inverse, saturation, rate_limit, backlash)"),
+    (lambda: posicast.ChainStreamMulti(0.01, drives=[{}], gain=None), TypeError, "unexpected keyword 'gain'"),
+    (lambda: posicast.ChainStream(0.01, inverse=(0.1, 0.2)), TypeError, "inverse: expected a number, got tuple"),
+    (lambda: posicast.ChainStream(0.01, deadzone=(0.1, 0.2, 0.3)), ValueError,
+     "deadzone: expected a width d or a pair (d_pos, d_neg)"),
+    (lambda: posicast.ChainStream(0.01, saturation=0.0), ValueError, "saturation: must be a finite number > 0, got 0"),
+    (lambda: posicast.ChainStream(0.01, backlash=2e150), ValueError, "backlash: must be a number in [0, 1e150], got 2e+150"),
+    (lambda: posicast.simulate(np.zeros(100), 0.01, freq=1.0, shaper=ZV, K=8), ValueError,
+     "K: 8 gives no rate limit |H| K / T (eq. 19) with H = 0"),
 ]
 
 

@@ -2,6 +2,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <tuple>
+#include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -12,16 +14,30 @@
 #include "posicast/analysis/exact_plant.hpp"
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/chain_stream.hpp"
+#include "posicast/rt/drive_blocks.hpp"
 #include "posicast/rt/status.hpp"
 #include "support.hpp"
 
 using namespace posicast;
 
 namespace {
-// One battery of properties stamped over every memoryless block.
+// One battery of properties stamped over every odd memoryless block of the drive's table
+// (rt/drive_blocks.hpp; the battery of every block is tests/rt/test_drive_blocks.cpp).
 template <class B>
 class StaticBlock : public ::testing::Test {};
-using StaticBlocks = ::testing::Types<DeadZone, InverseDeadZone, Saturation>;
+template <std::size_t... I>
+auto odd_static_blocks(std::index_sequence<I...>) -> decltype(std::tuple_cat(
+    std::declval<std::conditional_t<drive_blocks[I].form == BlockForm::odd_static,
+                                    std::tuple<std::variant_alternative_t<I, Block>>, std::tuple<>>>()...));
+template <class>
+struct TypesOf;
+template <class... B>
+struct TypesOf<std::tuple<B...>> {
+  using types = ::testing::Types<B...>;
+};
+using OddStatic = decltype(odd_static_blocks(std::make_index_sequence<std::variant_size_v<Block>>{}));
+static_assert(std::tuple_size_v<OddStatic> == 3);  // today: dead-zone, inverse dead-zone, saturation
+using StaticBlocks = TypesOf<OddStatic>::types;
 TYPED_TEST_SUITE(StaticBlock, StaticBlocks);
 
 template <class B>
@@ -72,7 +88,7 @@ TYPED_TEST(StaticBlock, IsOddAndMapsZeroToZero) {
 
 TYPED_TEST(StaticBlock, OddMapEqualsTheBlockAtEveryInputAndGivesPositiveZero) {
   for (double p : {0.0, 0.1, 0.37, 2.0}) {
-    if (std::is_same_v<TypeParam, Saturation> && p == 0.0) continue;  // a limit must be positive
+    if (!drive_block(TypeParam::kind).parameters[0].valid(p)) continue;  // a limit must be positive
     const TypeParam blk(p);
     const OddMap m = OddMap::of(blk);
     for (double x : probes(p)) {
@@ -360,8 +376,8 @@ TEST(Drive, SaturationAsymmetricDeadZoneAndBacklashInTheirPlaces) {
   EXPECT_EQ(make_drive_chain({.deadzone = 0.1, .deadzone_negative = -1.0}).status(), Status::bad_deadzone_negative);
   EXPECT_EQ(make_drive_chain({.deadzone = -1.0, .deadzone_negative = 0.1}).status(), Status::bad_deadzone_positive);
   EXPECT_EQ(make_drive_chain({.backlash = 1e200}).status(), Status::bad_backlash_width);
-  // The paper's drive is unchanged by the new fields' positions.
-  const Chain paper = drive_chain(Drive{0.1, 0.2, 3.0});
+  // The paper's drive, built by name.
+  const Chain paper = drive_chain(Drive{.inverse = 0.1, .deadzone = 0.2, .rate_limit = 3.0});
   ASSERT_EQ(paper.blocks().size(), 3u);
   EXPECT_EQ(block_name(paper.blocks()[2]), "rate_limit");
 }

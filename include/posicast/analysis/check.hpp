@@ -5,6 +5,7 @@
 // posicast::valid's (rt/status.hpp), written once.
 #include <string>
 
+#include "posicast/rt/drive_blocks.hpp"
 #include "posicast/rt/status.hpp"
 
 namespace posicast {
@@ -18,6 +19,8 @@ std::string vibration_fraction(double v);  // a tolerable vibration Vtol: in (0,
 std::string damping_ratio(double zeta);    // finite, in [0, 1)
 std::string natural_frequency(double wn);  // in [1e-9, 1e9] rad/s
 std::string frequency_hz(double f);        // a natural frequency in Hz: 2 pi f in [1e-9, 1e9] rad/s
+// A drive block's parameter (rt/drive_blocks.hpp): "must be <its range>, got x" unless valid.
+std::string parameter(const BlockParameter& p, double x);
 }  // namespace check
 
 // Throws Error("<name> <problem>") when `problem` is non-empty.

@@ -13,18 +13,21 @@
 #include <variant>
 #include <vector>
 
+#include "posicast/rt/drive_blocks.hpp"
 #include "posicast/rt/status.hpp"
 
 namespace posicast {
 
 namespace detail {
-// The one parameter of a block, checked once: make() gives the block, or the Status `invalid`
-// with the rejected value. The blocks derive from it and name the parameter.
-template <class Block, Status invalid, bool (*ok)(double) noexcept>
+// The one parameter of a block, checked once against its entry in drive_blocks: make() gives the
+// block, or the entry's Status with the rejected value. The blocks derive from it and name the parameter.
+template <class Block, BlockKind block_kind>
 class Parameter {
  public:
+  static constexpr BlockKind kind = block_kind;
   static Expected<Block> make(double x) noexcept {
-    if (!ok(x)) return {invalid, x};
+    constexpr const BlockParameter& p = drive_block(kind).parameters[0];
+    if (!p.valid(x)) return {p.invalid, x};
     Block b;
     b.value_ = x;
     return b;
@@ -39,7 +42,7 @@ class Parameter {
 
 // Dead-zone of width d (Fig. 2): 0 inside [-d, d], x - sgn(x) d outside.
 // make(d): Status::bad_deadzone_width unless 0 <= d <= 1e150 (valid::width).
-class DeadZone : public detail::Parameter<DeadZone, Status::bad_deadzone_width, valid::width> {
+class DeadZone : public detail::Parameter<DeadZone, BlockKind::deadzone> {
  public:
 #if defined(__cpp_exceptions)
   explicit DeadZone(double d) : DeadZone(make(d).value()) {}
@@ -54,7 +57,7 @@ class DeadZone : public detail::Parameter<DeadZone, Status::bad_deadzone_width, 
 
 // Inverse dead-zone, eq. (25): x + sgn(x) d_m, with 0 -> 0.
 // make(d_m): Status::bad_inverse_width unless 0 <= d_m <= 1e150 (valid::width).
-class InverseDeadZone : public detail::Parameter<InverseDeadZone, Status::bad_inverse_width, valid::width> {
+class InverseDeadZone : public detail::Parameter<InverseDeadZone, BlockKind::inverse_deadzone> {
  public:
 #if defined(__cpp_exceptions)
   explicit InverseDeadZone(double d_m) : InverseDeadZone(make(d_m).value()) {}
@@ -68,7 +71,7 @@ class InverseDeadZone : public detail::Parameter<InverseDeadZone, Status::bad_in
 };
 
 // Symmetric saturation at +-limit. make(limit): Status::bad_saturation_limit unless limit > 0.
-class Saturation : public detail::Parameter<Saturation, Status::bad_saturation_limit, valid::positive> {
+class Saturation : public detail::Parameter<Saturation, BlockKind::saturation> {
  public:
 #if defined(__cpp_exceptions)
   explicit Saturation(double limit) : Saturation(make(limit).value()) {}
@@ -84,7 +87,7 @@ class Saturation : public detail::Parameter<Saturation, Status::bad_saturation_l
 // Rate (slew) limiter: the output follows the input with |dy/dt| <= rate (units/s). It has
 // state, so it has no pointwise call: ChainStream runs it sample by sample, exact_chain.hpp on
 // piecewise-linear commands. make(rate): Status::bad_rate_limit unless rate > 0.
-class RateLimiter : public detail::Parameter<RateLimiter, Status::bad_rate_limit, valid::positive> {
+class RateLimiter : public detail::Parameter<RateLimiter, BlockKind::rate_limit> {
  public:
 #if defined(__cpp_exceptions)
   explicit RateLimiter(double rate) : RateLimiter(make(rate).value()) {}
@@ -106,9 +109,11 @@ class RateLimiter : public detail::Parameter<RateLimiter, Status::bad_rate_limit
 // in [0, 1e150] (valid::width). Its block_parameter() is d_pos; d_neg is the block's own.
 class AsymmetricDeadZone {
  public:
+  static constexpr BlockKind kind = BlockKind::asymmetric_deadzone;
   static Expected<AsymmetricDeadZone> make(double d_pos, double d_neg) noexcept {
-    if (!valid::width(d_pos)) return {Status::bad_deadzone_positive, d_pos};
-    if (!valid::width(d_neg)) return {Status::bad_deadzone_negative, d_neg};
+    constexpr const auto& p = drive_block(kind).parameters;
+    if (!p[0].valid(d_pos)) return {p[0].invalid, d_pos};
+    if (!p[1].valid(d_neg)) return {p[1].invalid, d_neg};
     AsymmetricDeadZone b;
     b.d_pos_ = d_pos;
     b.d_neg_ = d_neg;
@@ -139,7 +144,7 @@ class AsymmetricDeadZone {
 // piecewise-linear commands (knots where contact starts and ends). It is rate-independent, so the per-sample form is
 // the exact one at the samples of any input that is monotone between samples. make(b): Status::bad_backlash_width
 // unless 0 <= b <= 1e150 (valid::width).
-class Backlash : public detail::Parameter<Backlash, Status::bad_backlash_width, valid::width> {
+class Backlash : public detail::Parameter<Backlash, BlockKind::backlash> {
  public:
 #if defined(__cpp_exceptions)
   explicit Backlash(double b) : Backlash(make(b).value()) {}
@@ -153,11 +158,17 @@ class Backlash : public detail::Parameter<Backlash, Status::bad_backlash_width, 
   Backlash() noexcept = default;
 };
 
+// The blocks in the order of BlockKind and drive_blocks (static_asserted below).
 using Block = std::variant<DeadZone, InverseDeadZone, Saturation, RateLimiter, AsymmetricDeadZone, Backlash>;
+static_assert([]<std::size_t... I>(std::index_sequence<I...>) {
+  return sizeof...(I) == drive_blocks.size() &&
+         ((static_cast<std::size_t>(std::variant_alternative_t<I, Block>::kind) == I) && ...);
+}(std::make_index_sequence<std::variant_size_v<Block>>{}));
 
-// "deadzone", "inverse_deadzone", "saturation", "rate_limit", "asymmetric_deadzone", "backlash"
-// (the CLI's column names).
-std::string_view block_name(const Block& block) noexcept;
+constexpr BlockKind block_kind(const Block& block) noexcept { return static_cast<BlockKind>(block.index()); }
+// drive_block(kind).name: "deadzone", "inverse_deadzone", "saturation", "rate_limit",
+// "asymmetric_deadzone", "backlash" (the CLI's column names).
+constexpr std::string_view block_name(const Block& block) noexcept { return drive_block(block_kind(block)).name; }
 // The block's parameter (d, d_m, limit, rate, d_pos or b), e.g. to describe a chain. The
 // asymmetric dead-zone has two: this is d_pos, std::get<AsymmetricDeadZone>(block).d_neg() the other.
 double block_parameter(const Block& block) noexcept;
@@ -177,21 +188,6 @@ class Chain {
   std::vector<Block> blocks_;
 };
 
-// The drive between shaper and plant, each block optional: the controller's inverse dead-zone
-// (d_m, eq. 25), the motor's dead-zone (d), its rate limit (units/s), and beyond the paper its
-// speed limit (saturation), a dead-zone wider on one side, and backlash. Plain input struct; the
-// first three keep their positions, so Drive{d_m, d, rate} still means what it did.
-struct Drive {
-  std::optional<double> inverse;
-  std::optional<double> deadzone;  // d; with deadzone_negative, the positive side's width
-  std::optional<double> rate_limit;
-  // (Initialized so that Drive{d_m, d, rate} warns about nothing missing.)
-  std::optional<double> saturation = std::nullopt;  // the speed limit, > 0
-  std::optional<double> deadzone_negative =
-      std::nullopt;                               // the negative side's width (no deadzone: 0 on the positive side)
-  std::optional<double> backlash = std::nullopt;  // the backlash (play) half-width b
-};
-
 // The one place where the drive becomes blocks, always in this order:
 // inverse dead-zone -> dead-zone -> saturation -> rate limiter -> backlash.
 // Why there: the command is the drive's speed reference (the crane's trolley velocity, eq. 15).
@@ -207,6 +203,16 @@ Expected<Chain> make_drive_chain(const Drive& drive);
 #if defined(__cpp_exceptions)
 inline Chain drive_chain(const Drive& drive) { return make_drive_chain(drive).value(); }
 #endif
+
+// The drive as a user gives it: the blocks, with the rate limit either as Drive::rate_limit or as
+// K = T/t_r (eq. 19), which needs the command's height H and the mode's period T (not both).
+struct DriveRequest : Drive {
+  std::optional<double> K = std::nullopt;
+};
+// The Drive of the request: K, if given, becomes rate_limit = |H| K / T by rate_limit_for_K (its
+// Status: bad_K, bad_height for H = 0 or not finite, bad_period, bad_rate_limit when the rate
+// over- or underflows, with its got()). The blocks' parameters are make_drive_chain's to check.
+Expected<Drive> resolve_drive(const DriveRequest& request, double H, double period) noexcept;
 
 // Eq. (19): K = T/t_r, where t_r = H/rate is the time the rate limit takes to move a step of H
 // and T = 2 pi/wn the period: rate = |H| K/T. Status::bad_K, bad_height (H = 0 or not

@@ -81,6 +81,9 @@ constexpr bool damping_ratio(double zeta) noexcept { return finite(zeta) && zeta
 // agree on every finite input (fuzz finding K2: 1e300 on 1.7e308 gave inf on one path only).
 constexpr double max_width = 1e150;
 constexpr bool width(double d) noexcept { return non_negative(d) && d <= max_width; }
+// The two ranges as people read them (analysis/check.hpp and the drive's table phrase with them).
+inline constexpr const char* positive_expected = "a finite number > 0";
+inline constexpr const char* width_expected = "a number in [0, 1e150]";
 constexpr bool natural_frequency(double wn) noexcept { return finite(wn) && wn >= 1e-9 && wn <= 1e9; }
 }  // namespace valid
 
