@@ -58,6 +58,7 @@ if(POSICAST_BUILD_CLI AND POSICAST_BUILD_SIM)  # the whole tool, crane included
   foreach(name IN ITEMS cli hostile identify)  # the binary end to end
     add_executable(test_${name} cli/test_${name}.cpp)
     target_link_libraries(test_${name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+    target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/include)  # rt's header-only tables
     target_compile_definitions(test_${name} PRIVATE POSICAST_EXE="$<TARGET_FILE:posicast_cli>")
     add_dependencies(test_${name} posicast_cli)
     gtest_discover_tests(test_${name} DISCOVERY_MODE PRE_TEST)

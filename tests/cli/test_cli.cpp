@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "posicast/rt/drive_blocks.hpp"
 
 namespace {
 
@@ -77,6 +78,28 @@ TEST_F(Cli, ShaperZvMatchesFormulas) {
     EXPECT_LE(std::abs(j.at("residual").get<double>()), 1e-12);
     expect_rel(j.at("mode").at("wn"), c.wn, 1e-12, "mode.wn");
     EXPECT_EQ(j["mode"].at("zeta").get<double>(), c.zeta);
+  }
+}
+
+TEST_F(Cli, EveryDriveBlockOfTheTableIsAnOptionThatChecksItsRangeAndReachesTheJson) {
+  // Stamped from rt's drive_blocks: each form of each option, given valid numbers, lands in the
+  // move's JSON under its Drive fields; an out-of-range number exits 2 naming the option (and the
+  // part of A:B that is wrong) and the range.
+  for (const posicast::DriveBlock& b : posicast::drive_blocks) {
+    const double good[] = {0.3, 0.7};
+    std::string value;
+    for (std::size_t i = 0; i < b.arity; ++i) value += (i ? ":" : "") + num(good[i]);
+    const json j = run_json({"predict", "--wn", "1", "--step", "1", std::string(b.option), value, "--json"});
+    for (std::size_t i = 0; i < b.arity; ++i)
+      EXPECT_EQ(j.at(std::string(b.parameters[i].field)).get<double>(), good[i]) << b.name;
+    for (std::size_t bad = 0; bad < b.arity; ++bad) {
+      std::string text;
+      for (std::size_t i = 0; i < b.arity; ++i) text += (i ? ":" : "") + (i == bad ? std::string("-1") : num(good[i]));
+      const std::string part = b.arity > 1 ? std::string(b.parameters[bad].metavar) + " " : "";
+      expect_usage_error(
+          {"predict", "--wn", "1", "--step", "1", std::string(b.option), text},
+          std::string(b.option) + ": " + part + "must be " + std::string(b.parameters[bad].expected) + ", got -1");
+    }
   }
 }
 
