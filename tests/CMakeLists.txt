@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test binary per module, in the folder of its layer (tests/<layer>/test_<module>.cpp).
-set(POSICAST_UNIT_TESTS rt/mode rt/shaper rt/shaper_families rt/shaper_ei rt/shaper_si rt/actuator rt/chain_stream rt/stream rt/tracking_stream rt/multi_stream rt/fixed_streams
+set(POSICAST_UNIT_TESTS rt/mode rt/shaper rt/shaper_families rt/shaper_ei rt/shaper_si rt/actuator rt/drive_blocks rt/chain_stream rt/stream rt/tracking_stream rt/multi_stream rt/fixed_streams
     analysis/piecewise_linear analysis/r_value analysis/closed_form analysis/plant analysis/sweep
     analysis/sensitivity analysis/advise analysis/range_design analysis/move analysis/sampled_simulation
     io/csv)
@@ -59,6 +59,7 @@ if(POSICAST_BUILD_CLI AND POSICAST_BUILD_SIM)  # the whole tool, crane included
   foreach(name IN ITEMS cli hostile identify)  # the binary end to end
     add_executable(test_${name} cli/test_${name}.cpp)
     target_link_libraries(test_${name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+    target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/include)  # rt's header-only tables
     target_compile_definitions(test_${name} PRIVATE POSICAST_EXE="$<TARGET_FILE:posicast_cli>")
     add_dependencies(test_${name} posicast_cli)
     gtest_discover_tests(test_${name} DISCOVERY_MODE PRE_TEST)

@@ -29,9 +29,7 @@ constexpr ShaperType kErrorMapFamilies[] = {ShaperType::zv, ShaperType::zvd, Sha
 
 // |R|/H of a unit step shaped by s through a dead-zone d, on the plant mode.
 double deadzone_r(const Shaper& s, double d, const Mode& plant) {
-  return r_value(exact_output(drive_chain({std::nullopt, d, std::nullopt}), shape(PiecewiseLinear::step(1.0), s)),
-                 plant)
-      .magnitude();
+  return r_value(exact_output(drive_chain({.deadzone = d}), shape(PiecewiseLinear::step(1.0), s)), plant).magnitude();
 }
 }  // namespace
 

@@ -83,7 +83,8 @@ CableLength VirtualCrane::cable(double t) const noexcept {
 CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::optional<double> d_m, std::mt19937_64& rng,
                            std::optional<double> trace_dt) const {
   CraneRun out;
-  const std::vector<PiecewiseLinear> stage = stages(drive_chain({d_m, d, rate_}), command);
+  const std::vector<PiecewiseLinear> stage =
+      stages(drive_chain({.inverse = d_m, .deadzone = d, .rate_limit = rate_}), command);
   out.command = d_m ? stage.front() : command;
   out.drive = stage.back();
   out.tf = out.drive.settle_time();
