@@ -217,9 +217,8 @@ Chain chain_of(const cli::DriveRequest& d) {
   const Drive drive{d.inverse, d.deadzone, d.rate_limit, d.saturation, d.deadzone_negative, d.backlash};
   return value_or_raise(make_drive_chain(drive));
 }
-}  // namespace
 
-void bind_streams(py::module_& m) {
+void bind_shaper(py::module_& m) {
   py::class_<Shaper>(m, "Shaper",
                      "A shaper: impulses at times (s) with amplitudes; see posicast.shaper() to design one.")
       .def(py::init(&shaper_from), "times"_a, "amplitudes"_a, "type"_a = "custom")
@@ -253,7 +252,9 @@ void bind_streams(py::module_& m) {
           r += fmt::format("{}({:.6g}, {:.6g})", i ? ", " : "", s.impulses()[i].t, s.impulses()[i].a);
         return r + "])";
       });
+}
 
+void bind_shaper_stream(py::module_& m) {
   py::class_<ShaperStream>(m, "ShaperStream",
                            "The real-time shaping filter at step dt (posicast::ShaperStream): step() one sample, "
                            "process() an array, the same numbers either way.")
@@ -274,7 +275,9 @@ void bind_streams(py::module_& m) {
                              "samples from the first impulse to the last")
       .def_property_readonly(
           "realized", [](const ShaperStream& s) { return s.realized(); }, "the shaper on the sample grid");
+}
 
+void bind_chain_stream(py::module_& m) {
   py::class_<ChainStream>(m, "ChainStream",
                           "The drive's blocks at step dt (posicast::ChainStream), in the order inverse -> deadzone -> "
                           "saturation -> rate limiter -> backlash.")
@@ -292,31 +295,33 @@ void bind_streams(py::module_& m) {
           "u"_a, "out"_a = py::none())
       .def("reset", guarded_reset<ChainStream>("ChainStream"))
       .def("__len__", &ChainStream::size);
+}
 
+ShaperStreamMulti shaper_multi_from(py::handle shaper, py::handle dt, py::handle channels, py::handle placement) {
+  const double step = number(dt, "dt", check::positive);
+  const GridPlacement where = choice(placement, "placement", cli::placements(), cli::placement_name);
+  if (py::isinstance<Shaper>(shaper)) {
+    if (channels.is_none()) throw py::type_error("channels: required with one Shaper for every channel");
+    return value_or_raise(ShaperStreamMulti::make(shaper.cast<const Shaper&>(), step, channels_of(channels), where));
+  }
+  std::vector<Shaper> each;
+  for (py::handle s : per_channel(shaper, "shaper", "Shapers")) {
+    if (!py::isinstance<Shaper>(s))
+      throw py::type_error(fmt::format("shaper[{}]: expected a Shaper, got {}", each.size(),
+                                       py::type::of(s).attr("__name__").cast<std::string>()));
+    each.push_back(s.cast<const Shaper&>());
+  }
+  check_channels(channels, each.size(), "shaper");
+  return value_or_raise(ShaperStreamMulti::make(each, step, where));
+}
+
+void bind_shaper_stream_multi(py::module_& m) {
   py::class_<ShaperStreamMulti>(
       m, "ShaperStreamMulti",
       "The shaping filter on many axes at once: process() takes an array of shape "
       "(samples, channels); axis c gives ShaperStream's numbers for its column. One Shaper for "
       "every axis (channels= how many), or a sequence of Shapers, one per axis.")
-      .def(py::init([](py::handle shaper, py::handle dt, py::handle channels, py::handle placement) {
-             const double step = number(dt, "dt", check::positive);
-             const GridPlacement where = choice(placement, "placement", cli::placements(), cli::placement_name);
-             if (py::isinstance<Shaper>(shaper)) {
-               if (channels.is_none()) throw py::type_error("channels: required with one Shaper for every channel");
-               return value_or_raise(
-                   ShaperStreamMulti::make(shaper.cast<const Shaper&>(), step, channels_of(channels), where));
-             }
-             std::vector<Shaper> each;
-             for (py::handle s : per_channel(shaper, "shaper", "Shapers")) {
-               if (!py::isinstance<Shaper>(s))
-                 throw py::type_error(fmt::format("shaper[{}]: expected a Shaper, got {}", each.size(),
-                                                  py::type::of(s).attr("__name__").cast<std::string>()));
-               each.push_back(s.cast<const Shaper&>());
-             }
-             check_channels(channels, each.size(), "shaper");
-             return value_or_raise(ShaperStreamMulti::make(each, step, where));
-           }),
-           "shaper"_a, "dt"_a, "channels"_a = py::none(), "placement"_a = "split")
+      .def(py::init(&shaper_multi_from), "shaper"_a, "dt"_a, "channels"_a = py::none(), "placement"_a = "split")
       .def(
           "process",
           [](ShaperStreamMulti& s, py::handle u, py::handle out) {
@@ -326,52 +331,57 @@ void bind_streams(py::module_& m) {
       .def("reset", guarded_reset<ShaperStreamMulti>("ShaperStreamMulti"))
       .def_property_readonly("channels", &ShaperStreamMulti::channels)
       .def_property_readonly("delay_samples", &ShaperStreamMulti::delay_samples, "the longest over the channels");
+}
 
+// One drive from a dict of the drive's keywords (drives=[...] of ChainStreamMulti), named drives[i].
+Chain chain_of_dict(py::handle d, std::size_t i) {
+  const std::string at = fmt::format("drives[{}]", i);
+  if (!py::isinstance<py::dict>(d)) throw py::type_error(at + ": expected a dict of the drive's keywords");
+  py::dict kw = py::reinterpret_borrow<py::dict>(d);
+  for (auto item : kw) {
+    const std::string key = py::str(item.first);
+    if (key != "deadzone" && key != "inverse" && key != "saturation" && key != "rate_limit" && key != "backlash")
+      throw py::type_error(
+          fmt::format("{}: unexpected keyword '{}' (deadzone, inverse, saturation, rate_limit, backlash)", at, key));
+  }
+  const auto get = [&kw](const char* key) -> py::object {
+    if (kw.contains(key)) return kw[key];
+    return py::none();
+  };
+  try {
+    return chain_of(drive_from(get("deadzone"), get("inverse"), get("saturation"), get("rate_limit"), get("backlash")));
+  } catch (py::value_error& e) { throw py::value_error(at + ": " + e.what()); } catch (py::type_error& e) {
+    throw py::type_error(at + ": " + e.what());
+  }
+}
+
+ChainStreamMulti chain_multi_from(py::handle dt, py::handle channels, py::handle deadzone, py::handle inverse,
+                                  py::handle saturation, py::handle rate_limit, py::handle backlash,
+                                  py::handle drives) {
+  const double step = number(dt, "dt", check::positive);
+  if (drives.is_none()) {
+    if (channels.is_none()) throw py::type_error("channels: required without drives=");
+    const std::size_t ch = channels_of(channels);
+    return value_or_raise(
+        ChainStreamMulti::make(chain_of(drive_from(deadzone, inverse, saturation, rate_limit, backlash)), step, ch));
+  }
+  for (py::handle k : {deadzone, inverse, saturation, rate_limit, backlash})
+    if (!k.is_none()) throw py::type_error("drives: give the blocks either as keywords or in drives=, not both");
+  std::vector<Chain> each;
+  for (py::handle d : per_channel(drives, "drives", "dicts")) each.push_back(chain_of_dict(d, each.size()));
+  check_channels(channels, each.size(), "drives");
+  return value_or_raise(ChainStreamMulti::make(each, step));
+}
+
+void bind_chain_stream_multi(py::module_& m) {
   py::class_<ChainStreamMulti>(
       m, "ChainStreamMulti",
       "The drive's blocks on many axes at once (shape (samples, channels)): the same drive on "
       "every axis (channels= and the blocks as keywords), or drives=, a sequence of dicts of those "
       "keywords, one per axis.")
-      .def(py::init([](py::handle dt, py::handle channels, py::handle deadzone, py::handle inverse,
-                       py::handle saturation, py::handle rate_limit, py::handle backlash, py::handle drives) {
-             const double step = number(dt, "dt", check::positive);
-             if (drives.is_none()) {
-               if (channels.is_none()) throw py::type_error("channels: required without drives=");
-               const std::size_t ch = channels_of(channels);
-               return value_or_raise(ChainStreamMulti::make(
-                   chain_of(drive_from(deadzone, inverse, saturation, rate_limit, backlash)), step, ch));
-             }
-             for (py::handle k : {deadzone, inverse, saturation, rate_limit, backlash})
-               if (!k.is_none())
-                 throw py::type_error("drives: give the blocks either as keywords or in drives=, not both");
-             std::vector<Chain> each;
-             for (py::handle d : per_channel(drives, "drives", "dicts")) {
-               const std::string at = fmt::format("drives[{}]", each.size());
-               if (!py::isinstance<py::dict>(d)) throw py::type_error(at + ": expected a dict of the drive's keywords");
-               py::dict kw = py::reinterpret_borrow<py::dict>(d);
-               for (auto item : kw) {
-                 const std::string key = py::str(item.first);
-                 if (key != "deadzone" && key != "inverse" && key != "saturation" && key != "rate_limit" &&
-                     key != "backlash")
-                   throw py::type_error(fmt::format(
-                       "{}: unexpected keyword '{}' (deadzone, inverse, saturation, rate_limit, backlash)", at, key));
-               }
-               const auto get = [&kw](const char* key) -> py::object {
-                 if (kw.contains(key)) return kw[key];
-                 return py::none();
-               };
-               try {
-                 each.push_back(chain_of(drive_from(get("deadzone"), get("inverse"), get("saturation"),
-                                                    get("rate_limit"), get("backlash"))));
-               } catch (py::value_error& e) { throw py::value_error(at + ": " + e.what()); } catch (py::type_error& e) {
-                 throw py::type_error(at + ": " + e.what());
-               }
-             }
-             check_channels(channels, each.size(), "drives");
-             return value_or_raise(ChainStreamMulti::make(each, step));
-           }),
-           "dt"_a, "channels"_a = py::none(), py::kw_only(), "deadzone"_a = py::none(), "inverse"_a = py::none(),
-           "saturation"_a = py::none(), "rate_limit"_a = py::none(), "backlash"_a = py::none(), "drives"_a = py::none())
+      .def(py::init(&chain_multi_from), "dt"_a, "channels"_a = py::none(), py::kw_only(), "deadzone"_a = py::none(),
+           "inverse"_a = py::none(), "saturation"_a = py::none(), "rate_limit"_a = py::none(),
+           "backlash"_a = py::none(), "drives"_a = py::none())
       .def(
           "process",
           [](ChainStreamMulti& s, py::handle u, py::handle out) {
@@ -382,7 +392,9 @@ void bind_streams(py::module_& m) {
       .def_property_readonly("channels", &ChainStreamMulti::channels)
       .def_property_readonly("vectorized", &ChainStreamMulti::vectorized,
                              "whether the axes run vectorized (drives of the same blocks) or as one ChainStream each");
+}
 
+void bind_pipeline_multi(py::module_& m) {
   py::class_<PipelineMulti>(
       m, "PipelineMulti",
       "Shaper -> drive -> plant on many axes in one pass (posicast::PipelineMulti): process() takes "
@@ -416,7 +428,9 @@ void bind_streams(py::module_& m) {
       .def("reset", guarded_reset<PipelineMulti>("PipelineMulti"))
       .def_property_readonly("channels", &PipelineMulti::channels)
       .def_property_readonly("fused", &PipelineMulti::fused, "whether process() runs the stages fused in one pass");
+}
 
+void bind_simulate(py::module_& m) {
   m.def(
       "_simulate",
       [](py::handle u, py::handle dt, const Shaper& shaper, py::handle freq, py::handle wn, py::handle zeta,
@@ -477,7 +491,9 @@ void bind_streams(py::module_& m) {
       },
       "u"_a, "dt"_a, "shaper"_a, "freq"_a, "wn"_a, "zeta"_a, "deadzone"_a, "inverse"_a, "saturation"_a, "rate_limit"_a,
       "K"_a, "backlash"_a, "plant"_a, "placement"_a, "tail"_a);
+}
 
+void bind_r_value(py::module_& m) {
   m.def(
       "_real_vector", [](py::handle values, const std::string& name) { return real_vector(values, name.c_str()); },
       "values as a float64 1-D array (the same object when it is one), or the error the array arguments raise",
@@ -500,6 +516,18 @@ void bind_streams(py::module_& m) {
       "The R-value (eq. 7) of the command u(t) (samples held or joined linearly) on the mode: complex; "
       "|R| is the residual vibration's amplitude, its phase the vibration's.",
       "t"_a, "u"_a, py::kw_only(), "freq"_a = py::none(), "wn"_a = py::none(), "zeta"_a = 0.0, "interp"_a = "hold");
+}
+}  // namespace
+
+void bind_streams(py::module_& m) {
+  bind_shaper(m);
+  bind_shaper_stream(m);
+  bind_chain_stream(m);
+  bind_shaper_stream_multi(m);
+  bind_chain_stream_multi(m);
+  bind_pipeline_multi(m);
+  bind_simulate(m);
+  bind_r_value(m);
 }
 
 }  // namespace posicast::python
