@@ -11,14 +11,14 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 
 set(POSICAST_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
 # NO_EXTRAS: no LTO (a minute of serial linking on 2 cores for nothing measurable here)
-pybind11_add_module(posicast_python MODULE NO_EXTRAS src/module.cpp src/commands.cpp src/streams.cpp src/arrays.cpp)
+pybind11_add_module(posicast_python MODULE NO_EXTRAS src/module.cpp src/analysis.cpp src/commands.cpp src/streams.cpp src/arrays.cpp)
 set_target_properties(posicast_python PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${POSICAST_PYTHON_DIR}/posicast)
 target_link_libraries(posicast_python PRIVATE posicast_app fmt::fmt)
 target_compile_options(posicast_python PRIVATE -Wall -Wextra -Wshadow)
 
 # The pure-Python files, copied beside the module at build time (edits are picked up).
-set(_py_files __init__.py _options.py _core.pyi py.typed)
+set(_py_files __init__.py _options.py _results.py _core.pyi py.typed)
 set(_py_out)
 foreach(f IN LISTS _py_files)
   add_custom_command(OUTPUT ${POSICAST_PYTHON_DIR}/posicast/${f}

@@ -34,8 +34,7 @@ Report predict_report(const PredictRequest& r) {
   const Prediction p = predict(move);
   const Drive& drive = move.drive;
   // |R|/H and eq. (16) need a move that does not end at rest.
-  const std::optional<double> r_over_H =
-      p.H != 0.0 ? std::optional<double>(p.r.magnitude() / std::abs(p.H)) : std::nullopt;
+  const std::optional<double> r_over_H = p.r_over_H();
 
   Report out;
   const std::optional<double> cf = p.closed_form ? std::optional<double>(p.closed_form->value) : std::nullopt;

@@ -28,11 +28,15 @@ import numpy as np
 from . import _core
 from ._core import ChainStream, ChainStreamMulti, PipelineMulti, Shaper, ShaperStream, ShaperStreamMulti
 from ._options import options_of, python_names, run
+from ._results import (Advice, Design, DriveIdentification, Identification, MoveResult, Prediction, Result,
+                       Sensitivity, SweepResult)
 
 __version__ = _core.__version__
 __all__ = [
     "Shaper", "ShaperStream", "ChainStream", "ShaperStreamMulti", "ChainStreamMulti", "PipelineMulti", "Report", "shaper", "shape", "simulate", "predict", "r_value",
     "sensitivity", "advise", "design", "move", "sweep", "identify", "identify_drive", "command",
+    "Result", "Prediction", "MoveResult", "Sensitivity", "Advice", "Design", "Identification", "DriveIdentification",
+    "SweepResult",
 ]
 
 
@@ -174,17 +178,61 @@ def r_value(t: Any, u: Any, *, freq: float | None = None, wn: float | None = Non
     return _core.r_value(t, u, freq=freq, wn=wn, zeta=zeta, interp=interp)
 
 
-def predict(*, command: Any = None, shaper: Shaper | str | None = None, **options: Any) -> dict:
-    """The residual vibration a move leaves through the drive: ``posicast predict --json``.
+def predict(*, freq: Any = None, wn: Any = None, zeta: Any = 0.0, shaper: Shaper | str | None = None,
+            step: Any = None, command: Any = None, interp: str = "hold", deadzone: Any = None, inverse: Any = None,
+            rate_limit: Any = None, K: Any = None, saturation: Any = None, backlash: Any = None, plant: str = "crane",
+            impulses: Any = None, order: Any = None, vtol: Any = None, band: Any = None, design_freq: Any = None,
+            design_wn: Any = None, design_zeta: Any = None) -> Prediction:
+    """The residual vibration a move leaves through the drive: ``posicast predict``'s fields.
 
-    The move is ``step=H`` or ``command=(t, u)`` (arrays; ``interp`` says how samples join) or
-    ``command="file.csv"``; ``shaper`` a family name or a Shaper; the drive ``deadzone``,
-    ``inverse``, ``rate_limit`` or ``K``, ``saturation``, ``backlash``, ``plant``.
+    The move is ``step=H`` or ``command=(t, u)`` (arrays; ``interp`` says how samples join);
+    ``shaper`` a family name (with ``order``, ``vtol``, ``band``, ``design_freq``, ...) or a Shaper;
+    the drive ``deadzone`` (a width or (d_pos, d_neg)), ``inverse``, ``rate_limit`` or ``K``,
+    ``saturation``, ``backlash``; ``plant`` "crane" or "oscillator". Computed by the C++ library
+    directly. ``command="file.csv"`` (a CSV you have) runs ``posicast predict --command``.
     """
-    return _with_command("predict", "predict", command, _with_shaper(options, shaper))
+    shaper = _shaper_of(shaper, impulses)
+    if isinstance(command, (str, os.PathLike)):
+        options = dict(freq=freq, wn=wn, zeta=zeta, step=step, interp=interp, deadzone=deadzone, inverse=inverse,
+                       rate_limit=rate_limit, K=K, saturation=saturation, backlash=backlash, plant=plant, order=order,
+                       vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn, design_zeta=design_zeta)
+        return Prediction(_with_command("predict", "predict", command, _with_shaper(options, shaper)))
+    t = u = None
+    if command is not None:
+        if not isinstance(command, (tuple, list)) or len(command) != 2:
+            raise TypeError("command: expected (t, u) arrays or a CSV path")
+        t, u = command
+    design = dict(order=order, vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn,
+                  design_zeta=design_zeta)
+    with _renamed(plant, interp, shaper):
+        return Prediction(_core._predict(freq, wn, zeta, shaper, step, t, u, interp, deadzone, inverse, rate_limit, K,
+                                         saturation, backlash, plant, {k: v for k, v in design.items() if v is not None}))
+
+
+def _shaper_of(shaper: Any, impulses: Any) -> Any:
+    """shaper= (a family name or a Shaper) or impulses= ([(t, a), ...]), not both."""
+    if impulses is None:
+        return shaper
+    if shaper is not None:
+        raise TypeError("give shaper= or impulses=, not both")
+    if isinstance(impulses, Shaper):
+        return impulses
+    pairs = list(impulses)
+    return Shaper([p[0] for p in pairs], [p[1] for p in pairs])
+
+
+@contextlib.contextmanager
+def _renamed(*given: Any) -> Iterator[None]:
+    """The messages of the CLI's pieces the library calls use (the shaper's options, eq. 19's K)
+    with the options as the keywords ('--vtol' -> 'vtol'); a text the caller gave stays as it is."""
+    try:
+        yield
+    except ValueError as e:
+        raise ValueError(python_names(str(e), [v for v in given if isinstance(v, str)])) from None
 
 
 def _with_command(name: str, function: str, cmd: Any, options: dict) -> dict:
+    """A subcommand that reads a command from a CSV: the path given, or (t, u) arrays through a private one."""
     if cmd is None or isinstance(cmd, (str, os.PathLike)):
         return run(name, function, {**options, "command": cmd})[0]
     if not isinstance(cmd, (tuple, list)) or len(cmd) != 2:
@@ -194,24 +242,27 @@ def _with_command(name: str, function: str, cmd: Any, options: dict) -> dict:
     return json
 
 
-def sensitivity(*, shaper: Shaper | str | None = None, **options: Any) -> dict:
-    """The shaper's residual vibration V over frequency ratios and its band V <= vtol: ``posicast sensitivity``."""
-    return run("sensitivity", "sensitivity", _with_shaper(options, shaper))[0]
+def sensitivity(*, shaper: Shaper | str | None = None, **options: Any) -> Sensitivity:
+    """The shaper's residual vibration V over frequency ratios and its band V <= vtol: ``posicast sensitivity``.
+
+    The ratios' range is ``from_`` to ``to``.
+    """
+    return Sensitivity(run("sensitivity", "sensitivity", _with_shaper(options, shaper))[0])
 
 
-def advise(*, shaper: Shaper | str | None = None, **options: Any) -> dict:
+def advise(*, shaper: Shaper | str | None = None, **options: Any) -> Advice:
     """The inverse dead-zone width for a dead-zone range (Sec. 4.1): ``posicast advise``."""
-    return run("advise", "advise", _with_shaper(options, shaper))[0]
+    return Advice(run("advise", "advise", _with_shaper(options, shaper))[0])
 
 
-def design(**options: Any) -> dict:
+def design(**options: Any) -> Design:
     """The shortest shaper keeping V <= vtol over a frequency (or cable length) range: ``posicast design``."""
-    return run("design", "design", options)[0]
+    return Design(run("design", "design", options)[0])
 
 
-def move(*, shaper: Shaper | str | None = None, **options: Any) -> dict:
+def move(*, shaper: Shaper | str | None = None, **options: Any) -> MoveResult:
     """A rest-to-rest move through the drive: ``posicast move`` (distance, speed, accel, ...)."""
-    return run("move", "move", _with_shaper(options, shaper))[0]
+    return MoveResult(run("move", "move", _with_shaper(options, shaper))[0])
 
 
 def _read_csv(path: str) -> dict[str, np.ndarray]:
@@ -229,7 +280,7 @@ def _read_csv(path: str) -> dict[str, np.ndarray]:
 
 
 def sweep(figure: str, *, command: Any = None, shaper: Shaper | str | None = None, out: str | None = None,
-          **options: Any) -> dict:
+          **options: Any) -> SweepResult:
     """A theory figure's data, or your move swept over the dead-zone or frequency: ``posicast sweep``.
 
     Returns the report, with ``data``: the CSV's columns as numpy arrays (also written to ``out``
@@ -244,23 +295,21 @@ def sweep(figure: str, *, command: Any = None, shaper: Shaper | str | None = Non
         json = _with_command("sweep", "sweep", command, _with_shaper({"figure": figure, **options, "out": path}, shaper)) \
             if figure in ("deadzone", "frequency") else run("sweep", "sweep", {**options, "figure": figure, "out": path})[0]
         json["data"] = _read_csv(path)
-    return json
+    return SweepResult(json)
 
 
-def identify(t: Any, y: Any, *, command: Any = None, **options: Any) -> dict:
-    """The mode (frequency, damping, with sigmas) of a logged free decay y(t): ``posicast identify``.
+def identify(t: Any, y: Any, *, command: Any = None, from_: float | None = None, to: float | None = None,
+             settle: float = 1.0, modes: int = 1) -> Identification:
+    """The mode (frequency, damping, with sigmas) of a logged free decay y(t): ``posicast identify``'s fields.
 
-    With ``command`` (the logged command, same times), the decay after its last change is fitted.
+    With ``command`` (the logged command, same times), the decay ``settle`` s after its last
+    change is fitted; ``from_`` and ``to`` (s) set the window's ends instead; ``modes`` 1 or 2.
     """
-    cols = {"t": t, "y": y} if command is None else {"t": t, "y": y, "command": command}
-    with _csv(**cols) as path:
-        opts = {**options, "in": path}
-        if command is not None:
-            opts["command_column"] = "command"
-        return run("identify", "identify", opts)[0]
+    with _renamed():
+        return Identification(_core._identify(t, y, command, from_, to, settle, modes))
 
 
-def identify_drive(t: Any, command: Any, velocity: Any) -> dict:
-    """The drive's dead-zone (each side) and rate limit, with sigmas, from a log: ``posicast identify-drive``."""
-    with _csv(t=t, command=command, velocity=velocity) as path:
-        return run("identify-drive", "identify_drive", {"in": path})[0]
+def identify_drive(t: Any, command: Any, velocity: Any) -> DriveIdentification:
+    """The drive's dead-zone (each side) and rate limit, with sigmas, from a log: ``posicast identify-drive``'s fields."""
+    with _renamed():
+        return DriveIdentification(_core._identify_drive(t, command, velocity))

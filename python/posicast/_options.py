@@ -38,7 +38,7 @@ def python_names(message: str, verbatim: Sequence[str] = ()) -> str:
     def keyword(m: re.Match) -> str:
         if any(a <= m.start() and m.end() <= b for a, b in quoted):
             return m.group(0)
-        return m.group(1).replace("-", "_")
+        return "from_" if m.group(1) == "from" else m.group(1).replace("-", "_")
     return _OPTION.sub(keyword, message)
 
 
@@ -107,7 +107,7 @@ def to_args(command: str, function: str, options: dict[str, Any]) -> tuple[list[
     for name, value in options.items():
         if value is None:
             continue
-        flag = "--" + name.replace("_", "-")
+        flag = "--" + ("from" if name == "from_" else name.replace("_", "-"))  # from is a Python keyword
         if flag not in known and name in known:  # a positional argument (sweep's figure)
             values.append(_text(value, name, known[name][0]))
             args.append(values[-1])

@@ -4,5 +4,6 @@
 
 namespace posicast::python {
 void bind_streams(pybind11::module_& m);   // streams.cpp: Shaper, ShaperStream, ChainStream, _simulate, r_value
+void bind_analysis(pybind11::module_& m);  // analysis.cpp: _predict, _identify, _identify_drive (direct)
 void bind_commands(pybind11::module_& m);  // commands.cpp: _run, _options (the CLI's subcommands in-process)
 }  // namespace posicast::python

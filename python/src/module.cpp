@@ -8,5 +8,6 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "posicast's C++ core: the streaming blocks, the sampled simulation, the R-value and the CLI's subcommands";
   m.attr("__version__") = POSICAST_VERSION;
   posicast::python::bind_streams(m);
+  posicast::python::bind_analysis(m);
   posicast::python::bind_commands(m);
 }

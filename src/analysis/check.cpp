@@ -26,6 +26,13 @@ std::string frequency_hz(double f) {
                      1e9 / (2.0 * std::numbers::pi), f);
 }
 std::string damping_ratio(double zeta) { return unless(valid::damping_ratio(zeta), "in [0, 1)", zeta); }
+std::string increasing(std::span<const double> t) {
+  for (std::size_t k = 1; k < t.size(); ++k)
+    if (!(t[k] > t[k - 1]))
+      return fmt::format("at index {}: t={} is not after the previous sample's t={} (t must strictly increase)", k,
+                         t[k], t[k - 1]);
+  return {};
+}
 }  // namespace check
 
 void require(const std::string& problem, const char* name) {

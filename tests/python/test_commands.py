@@ -62,7 +62,7 @@ def test_the_other_reports_are_the_clis(cli):
 
 
 def test_sweep_returns_the_data(cli, tmp_path):
-    got = posicast.sweep("frequency", freq=0.5, step=1.0, deadzone=0.2, points=11)
+    got = posicast.sweep("frequency", freq=0.5, step=1.0, deadzone=0.2, points=11).to_dict()
     ref = cli("sweep", "frequency", "--freq", 0.5, "--step", 1.0, "--deadzone", 0.2, "--points", 11,
               "--out", tmp_path / "s.csv")
     data = got.pop("data")
@@ -83,7 +83,7 @@ def decay(f, zeta, n=3000, dt=0.01, noise=0.01, seed=0):
 
 def test_identify_is_the_clis_and_finds_the_mode(cli, tmp_path):
     t, y = decay(0.8, 0.03)
-    got = posicast.identify(t, y)
+    got = posicast.identify(t, y).to_dict()
     np.savetxt(tmp_path / "log.csv", np.column_stack([t, y]), delimiter=",", fmt="%.17g", header="t,y", comments="")
     ref = cli("identify", "--in", tmp_path / "log.csv")
     got.pop("in", None), ref.pop("in", None)
@@ -111,7 +111,7 @@ def test_identify_drive_is_the_clis(cli, tmp_path):
         rows = list(csv.reader(f))
     header, data = rows[0], np.array(rows[1:], dtype=float)
     col = {h: data[:, i] for i, h in enumerate(header)}
-    got = posicast.identify_drive(col[header[0]], col["command"], col["velocity"])
+    got = posicast.identify_drive(col[header[0]], col["command"], col["velocity"]).to_dict()
     ref = cli("identify-drive", "--in", tmp_path / "log.csv", "--command-column", "command", "--velocity-column", "velocity")
     got.pop("in", None), ref.pop("in", None)
     assert got == ref

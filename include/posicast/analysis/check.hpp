@@ -3,6 +3,7 @@
 // is valid and otherwise what was expected ("must be a finite number > 0, got -1"), so the CLI
 // can report it against an option name and the library can throw it; the ranges themselves are
 // posicast::valid's (rt/status.hpp), written once.
+#include <span>
 #include <string>
 
 #include "posicast/rt/status.hpp"
@@ -18,6 +19,9 @@ std::string vibration_fraction(double v);  // a tolerable vibration Vtol: in (0,
 std::string damping_ratio(double zeta);    // finite, in [0, 1)
 std::string natural_frequency(double wn);  // in [1e-9, 1e9] rad/s
 std::string frequency_hz(double f);        // a natural frequency in Hz: 2 pi f in [1e-9, 1e9] rad/s
+// Sample times that strictly increase: "at index 37: t=0.36 is not after the previous sample's t=0.36 ..."
+// names the first that does not (a caller puts the array's name in front).
+std::string increasing(std::span<const double> t);
 }  // namespace check
 
 // Throws Error("<name> <problem>") when `problem` is non-empty.

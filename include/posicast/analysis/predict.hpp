@@ -6,6 +6,7 @@
 // Three independent numbers: the exact R-value of the signal reaching G, the exact time-domain
 // simulation of G, and the paper's closed form where the paper solves the configuration.
 // Contract: throws Error when a value overflows double precision; O(knots x impulses).
+#include <cmath>
 #include <optional>
 
 #include "posicast/analysis/piecewise_linear.hpp"
@@ -45,6 +46,10 @@ struct Prediction {
   std::optional<double> ratio;              // eq. (16) numerically: |R^_ynp| / |R^_unit|
   std::optional<double> closed_form_ratio;  // eq. (16) from the closed forms
   PiecewiseLinear signal;                   // y_np: what reaches G, in time from the command's first knot
+  // |R|/H, for a move that does not end at rest (H != 0).
+  std::optional<double> r_over_H() const noexcept {
+    return H != 0.0 ? std::optional<double>(r.magnitude() / std::abs(H)) : std::nullopt;
+  }
 };
 
 Prediction predict(const Move& move);

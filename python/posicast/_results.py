@@ -1,0 +1,135 @@
+"""The result objects: the CLI JSON's fields as attributes, and as keys for callers that index them.
+
+``res.r_value`` and ``res["r_value"]`` are the same number; a nested object (``res.mode``) is a
+result too (``res.mode.freq_hz``). A result is a read-only ``Mapping``: it equals the dict of the
+same fields (the CLI's ``--json`` object parsed), and ``dict(res)`` / ``res.to_dict()`` give one.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, Iterator
+
+import numpy as np
+
+
+class Result(Mapping):
+    """Fields by attribute or by key; the subclasses name what they hold."""
+    __slots__ = ("_fields",)
+
+    def __init__(self, fields: dict) -> None:
+        object.__setattr__(self, "_fields", fields)
+
+    def __getitem__(self, key: str) -> Any:
+        return _wrapped(self._fields[key])
+
+    def __getattr__(self, name: str) -> Any:
+        fields = object.__getattribute__(self, "_fields")
+        key = "from" if name == "from_" else name  # from is a Python keyword
+        if key in fields:
+            return _wrapped(fields[key])
+        raise AttributeError(f"{type(self).__name__} has no field '{name}' (its fields: {', '.join(fields)})")
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"{type(self).__name__} is read-only")
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._fields)
+
+    def __len__(self) -> int:
+        return len(self._fields)
+
+    def __dir__(self) -> list[str]:
+        return sorted(set(super().__dir__()) | {k if k != "from" else "from_" for k in self._fields})
+
+    def __repr__(self) -> str:
+        inner = ", ".join(f"{k}={_short(v)}" for k, v in self._fields.items())
+        return f"{type(self).__name__}({inner})"
+
+    def to_dict(self) -> dict:
+        """The fields as plain dicts and lists: the CLI's --json object."""
+        return _plain(self._fields)
+
+
+def _wrapped(value: Any) -> Any:
+    return Result(value) if isinstance(value, dict) else value
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, Result):
+        return _plain(value._fields)
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    return value
+
+
+def _short(value: Any) -> str:
+    if isinstance(value, (dict, Result)):
+        return "{...}"
+    if isinstance(value, list):
+        return f"[{len(value)} items]"
+    if isinstance(value, np.ndarray):
+        return f"array({value.shape})"
+    return repr(value)
+
+
+class _WithShaper(Result):
+    """A result that holds a designed shaper's impulses."""
+    __slots__ = ()
+
+    def designed(self):
+        """The shaper of the result as a posicast.Shaper."""
+        from ._core import Shaper
+        imp = self._fields["shaper"]["impulses"] if "shaper" in self._fields else self._fields["impulses"]
+        kind = self._fields["shaper"]["type"] if "shaper" in self._fields else self._fields.get("type", "custom")
+        return Shaper([i["t"] for i in imp], [i["a"] for i in imp], kind)
+
+
+class Prediction(_WithShaper):
+    """predict(): mode, shaper {type, impulses}, the drive's blocks, plant, H, K, r_value, r_phase,
+    r_over_H, closed_form, closed_form_equation, ratio, closed_form_ratio, simulated, p_unit, tf."""
+    __slots__ = ()
+
+
+class MoveResult(_WithShaper):
+    """move(): the move (mode, shaper, drive, plant) and distance, speed, accel, peak_speed, triangular,
+    duration, r_value, r_phase, start_residual, stop_residual, simulated, sway_amplitude, tf,
+    final_position, position_error."""
+    __slots__ = ()
+
+
+class Sensitivity(_WithShaper):
+    """sensitivity(): type, mode, impulses, duration, ratio and vibration (numpy arrays: V over
+    w/w_design), insensitivity {vtol, low, high, width}."""
+    __slots__ = ()
+
+
+class Advice(Result):
+    """advise(): type, mode, H, deadzone_range, d_m, worst_mitigated(_d), worst_unmitigated(_d), mitigate."""
+    __slots__ = ()
+
+
+class Design(_WithShaper):
+    """design(): the chosen type, impulses, duration, design_freq, mode, worst_vibration, freq_range,
+    vtol, candidates (one per family), skipped; with deadzone and step, the worst |R|/H through it."""
+    __slots__ = ()
+
+
+class Identification(Result):
+    """identify(): signal, modes (one per fitted mode), offset, drift, residual_rms, from (``from_``),
+    to, samples; with one mode also its freq, freq_sigma, zeta, zeta_sigma, amplitude,
+    amplitude_sigma, wn, wd."""
+    __slots__ = ()
+
+
+class DriveIdentification(Result):
+    """identify_drive(): deadzone, deadzone_positive, deadzone_negative, rate_limit (each with its
+    _sigma), asymmetric, asymmetry_z, noise, samples, steady_samples, ramp_samples, ramps,
+    command, velocity."""
+    __slots__ = ()
+
+
+class SweepResult(Result):
+    """sweep(): the report, with data: the CSV's columns as numpy arrays."""
+    __slots__ = ()

@@ -1,0 +1,235 @@
+// The analyses from Python, called directly: predict (a step or arrays (t, u)), identify and
+// identify_drive on arrays. No argument list, no file, no JSON in between: the keywords are
+// converted here, the library computes, and the result's fields (the CLI JSON's names) go back as
+// a dict that python/posicast/_results.py wraps in a result object.
+#include <cmath>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <pybind11/complex.h>
+#include <pybind11/stl.h>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "options.hpp"
+
+namespace posicast::python {
+
+namespace {
+using namespace pybind11::literals;
+
+std::span<const double> span_of(const Vector& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
+
+// A library Error as ValueError, its message told of the arguments it is about (`what`: "t, y").
+template <class F>
+auto about(const char* what, F f) {
+  try {
+    return f();
+  } catch (const Error& e) { throw py::value_error(fmt::format("{}{}{}", what, *what ? ": " : "", e.what())); }
+}
+
+// Sample times as the library requires them: strictly increasing (the message names the index).
+void require_increasing(const Vector& t, const char* name) {
+  if (const std::string e = check::increasing(span_of(t)); !e.empty())
+    throw py::value_error(fmt::format("{} {}", name, e));
+}
+
+py::dict mode_fields(const Mode& m) {
+  return py::dict("wn"_a = m.wn(), "freq_hz"_a = m.freq_hz(), "zeta"_a = m.zeta(), "wd"_a = m.wd());
+}
+
+py::list impulse_fields(const Shaper& s) {
+  py::list out;
+  for (const Impulse& i : s.impulses()) out.append(py::dict("t"_a = i.t, "a"_a = i.a));
+  return out;
+}
+
+py::object optional_of(const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::none(); }
+
+// A name of one of the CLI's tables, refused in the CLI's words ("plant: bridge not in {crane,oscillator}").
+template <class E>
+E named(py::handle obj, const char* name, std::span<const E> values, std::string_view (*name_of)(E) noexcept) {
+  if (!py::isinstance<py::str>(obj)) throw py::type_error(std::string(name) + ": expected a str");
+  const std::string s = obj.cast<std::string>();
+  std::string names;
+  for (E v : values) {
+    if (name_of(v) == s) return v;
+    names += (names.empty() ? "" : ",") + std::string(name_of(v));
+  }
+  throw py::value_error(fmt::format("{}: {} not in {{{}}}", name, s, names));
+}
+
+// The family's name ("type: fancy not in {none,zv,...}", as the CLI words it).
+ShaperType family_of(py::handle name) {
+  if (!py::isinstance<py::str>(name)) throw py::type_error("shaper: expected a family name or a posicast.Shaper");
+  return named(name, "type", designable_shaper_types(), shaper_type_name);
+}
+
+std::vector<double> numbers_of(py::handle v, const char* name, std::string (*problem)(double)) {
+  std::vector<double> out;
+  if (v.is_none()) return out;
+  if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+    for (py::handle x : v) out.push_back(number(x, name, problem));
+  } else {
+    out.push_back(number(v, name, problem));
+  }
+  return out;
+}
+
+// The shaper a keyword set asks for, through the CLI's ShaperOptions::spec (its checks, once):
+// shaper= a family name or a Shaper (its impulses), order, vtol, band, design_freq/wn/zeta.
+ShaperSpec spec_from(py::handle shaper, const py::dict& kw, const Mode& plant) {
+  cli::ShaperOptions o;
+  if (py::isinstance<Shaper>(shaper)) o.impulses = shaper.cast<const Shaper&>().impulses();
+  else if (!shaper.is_none()) o.type = family_of(shaper);
+  const auto get = [&kw](const char* key) { return kw.contains(key) ? py::object(kw[key]) : py::object(py::none()); };
+  if (py::object v = get("order"); !v.is_none()) {
+    if (py::isinstance<py::bool_>(v) || !PyIndex_Check(v.ptr())) throw py::type_error("order: expected an int");
+    const long n = v.cast<long>();
+    if (n < 1 || n > 32) throw py::value_error(fmt::format("order: must be in [1, 32], got {}", n));  // as --order
+    o.order = static_cast<unsigned>(n);
+  }
+  if (py::object v = get("vtol"); !v.is_none()) o.vtol = number(v, "vtol", check::vibration_fraction);
+  if (py::object v = get("band"); !v.is_none()) {
+    const auto pair = py::reinterpret_borrow<py::sequence>(v);
+    if (pair.size() != 2) throw py::value_error("band: expected a pair (lo, hi)");
+    o.band = std::pair{number(pair[0], "band", check::positive), number(pair[1], "band", check::positive)};
+  }
+  o.design_freq = numbers_of(get("design_freq"), "design_freq", check::frequency_hz);
+  o.design_wn = numbers_of(get("design_wn"), "design_wn", check::natural_frequency);
+  o.design_zeta = numbers_of(get("design_zeta"), "design_zeta", check::damping_ratio);
+  return about("", [&] { return o.spec(plant); });
+}
+
+// The command of predict: step=H, or the samples (t, u) joined as interp says.
+PiecewiseLinear command_from(py::handle step, py::handle t, py::handle u, py::handle interp) {
+  if (!step.is_none()) {
+    if (!t.is_none()) throw py::value_error("step and command: give one of them, not both");
+    const double H = number(step, "step", [](double) { return std::string(); });
+    if (!std::isfinite(H)) throw py::value_error(fmt::format("step: expected a finite number, got '{}'", H));
+    return PiecewiseLinear::step(H);
+  }
+  if (t.is_none()) throw py::value_error("one of step H or command FILE is required");
+  const Vector tv = real_vector(t, "command's t");
+  const Vector uv = real_vector(u, "command's u");
+  if (tv.size() != uv.size())
+    throw py::value_error(
+        fmt::format("command's t, command's u: the arrays differ in length ({} and {})", tv.size(), uv.size()));
+  require_increasing(tv, "command's t");
+  const Interp how = named(interp, "interp", cli::interps(), cli::interp_name);
+  return about("command", [&] { return PiecewiseLinear::from_samples(span_of(tv), span_of(uv), how); });
+}
+
+// The fields of predict --json: the move (mode, shaper, drive, plant) and the prediction.
+py::dict prediction_fields(const Move& move, const Prediction& p) {
+  const Drive& d = move.drive;
+  py::dict out("mode"_a = mode_fields(move.mode),
+               "shaper"_a = py::dict("type"_a = std::string(shaper_type_name(move.shaper.type)),
+                                     "impulses"_a = impulse_fields(make_shaper(move.shaper, move.mode))),
+               "deadzone"_a = optional_of(d.deadzone), "inverse"_a = optional_of(d.inverse),
+               "rate_limit"_a = optional_of(d.rate_limit), "deadzone_negative"_a = optional_of(d.deadzone_negative),
+               "saturation"_a = optional_of(d.saturation), "backlash"_a = optional_of(d.backlash),
+               "plant"_a = std::string(cli::plant_name(move.plant)));
+  out["H"] = p.H;
+  out["K"] = optional_of(p.K);
+  out["r_value"] = p.r.magnitude();
+  out["r_phase"] = p.r.phase();
+  out["r_over_H"] = optional_of(p.r_over_H());
+  out["closed_form"] = p.closed_form ? py::object(py::float_(p.closed_form->value)) : py::none();
+  out["closed_form_equation"] =
+      p.closed_form
+          ? py::object(py::str(std::to_string(p.closed_form->equation) + (p.closed_form->generalized ? "g" : "")))
+          : py::none();
+  out["ratio"] = optional_of(p.ratio);
+  out["closed_form_ratio"] = optional_of(p.closed_form_ratio);
+  out["simulated"] = p.simulated;
+  out["p_unit"] = p.p_unit;
+  out["tf"] = p.r.tf;
+  return out;
+}
+
+py::dict predict_py(py::handle freq, py::handle wn, py::handle zeta, py::handle shaper, py::handle step, py::handle t,
+                    py::handle u, py::handle interp, py::handle deadzone, py::handle inverse, py::handle rate_limit,
+                    py::handle K, py::handle saturation, py::handle backlash, py::handle plant,
+                    const py::dict& shaper_options) {
+  Move move;
+  move.mode = mode_from(freq, wn, zeta);
+  cli::DriveRequest d = drive_from(deadzone, inverse, saturation, rate_limit, backlash);
+  d.K = optional_number(K, "K", check::positive);
+  if (d.K && d.rate_limit) throw py::value_error("K: give rate_limit or K, not both");
+  move.plant = d.plant = named(plant, "plant", cli::plant_kinds(), cli::plant_name);
+  move.command = command_from(step, t, u, interp);
+  move.shaper = spec_from(shaper, shaper_options, move.mode);
+  move.drive = about("", [&] { return cli::resolve_drive(d, move.command.final_value(), move.mode); });
+  const Prediction p = about("", [&] { return predict(move); });
+  return prediction_fields(move, p);
+}
+
+py::dict mode_estimate_fields(const ModeEstimate& m) {
+  return py::dict("freq"_a = m.freq, "freq_sigma"_a = m.freq_sigma, "zeta"_a = m.zeta, "zeta_sigma"_a = m.zeta_sigma,
+                  "amplitude"_a = m.amplitude, "amplitude_sigma"_a = m.amplitude_sigma, "wn"_a = m.wn, "wd"_a = m.wd);
+}
+
+// identify: the modes of the free decay y(t); with command, the decay after its last change.
+py::dict identify_py(py::handle t, py::handle y, py::handle command, py::handle from, py::handle to, py::handle settle,
+                     py::handle modes) {
+  const Vector tv = real_vector(t, "t");
+  const Vector yv = real_vector(y, "y");
+  const bool with_command = !command.is_none();
+  const Vector cv = with_command ? real_vector(command, "command") : Vector(0);
+  const char* what = with_command ? "t, y, command" : "t, y";
+  if (tv.size() != yv.size() || (with_command && cv.size() != tv.size()))
+    throw py::value_error(fmt::format("{}: the arrays differ in length", what));
+  require_increasing(tv, "t");
+  const std::optional<double> from_s = optional_number(from, "from_");
+  const std::optional<double> to_s = optional_number(to, "to");
+  const double settle_s = number(settle, "settle", check::non_negative);
+  if (py::isinstance<py::bool_>(modes) || !PyIndex_Check(modes.ptr())) throw py::type_error("modes: expected an int");
+  const std::size_t n_modes = modes.cast<std::size_t>();
+  const std::span<const double> ts = span_of(tv);
+  const ModeFit fit = about(what, [&] {
+    const double start = from_s.value_or(with_command ? free_decay_start(ts, span_of(cv), settle_s) : ts.front());
+    const SampleRange range = samples_between(ts, start, to_s.value_or(ts.back()));
+    return fit_modes(ts.subspan(range.begin, range.size()), span_of(yv).subspan(range.begin, range.size()), n_modes);
+  });
+  py::list each;
+  for (const ModeEstimate& m : fit.modes) each.append(mode_estimate_fields(m));
+  py::dict out("signal"_a = "y", "modes"_a = each, "offset"_a = fit.offset, "drift"_a = fit.drift,
+               "residual_rms"_a = fit.residual_rms, "from"_a = fit.from, "to"_a = fit.to, "samples"_a = fit.samples);
+  if (fit.modes.size() == 1)
+    for (auto item : mode_estimate_fields(fit.modes[0])) out[item.first] = item.second;
+  return out;
+}
+
+py::dict identify_drive_py(py::handle t, py::handle command, py::handle velocity) {
+  const Vector tv = real_vector(t, "t");
+  const Vector cv = real_vector(command, "command");
+  const Vector vv = real_vector(velocity, "velocity");
+  const char* what = "t, command, velocity";
+  if (tv.size() != cv.size() || tv.size() != vv.size())
+    throw py::value_error(fmt::format("{}: the arrays differ in length", what));
+  require_increasing(tv, "t");
+  const DriveEstimate d = about(what, [&] { return fit_drive(span_of(tv), span_of(cv), span_of(vv)); });
+  return py::dict("deadzone"_a = d.deadzone, "deadzone_sigma"_a = d.deadzone_sigma,
+                  "deadzone_positive"_a = d.deadzone_positive, "deadzone_positive_sigma"_a = d.deadzone_positive_sigma,
+                  "deadzone_negative"_a = d.deadzone_negative, "deadzone_negative_sigma"_a = d.deadzone_negative_sigma,
+                  "asymmetric"_a = d.asymmetric, "asymmetry_z"_a = d.asymmetry_z, "rate_limit"_a = d.rate_limit,
+                  "rate_limit_sigma"_a = d.rate_limit_sigma, "noise"_a = d.noise, "samples"_a = d.samples,
+                  "steady_samples"_a = d.steady_samples, "ramp_samples"_a = d.ramp_samples, "ramps"_a = d.ramps,
+                  "command"_a = "command", "velocity"_a = "velocity");
+}
+}  // namespace
+
+void bind_analysis(py::module_& m) {
+  m.def("_predict", &predict_py, "freq"_a, "wn"_a, "zeta"_a, "shaper"_a, "step"_a, "t"_a, "u"_a, "interp"_a,
+        "deadzone"_a, "inverse"_a, "rate_limit"_a, "K"_a, "saturation"_a, "backlash"_a, "plant"_a, "shaper_options"_a,
+        "predict(move): the fields of posicast predict --json, computed directly");
+  m.def("_identify", &identify_py, "t"_a, "y"_a, "command"_a, "from_"_a, "to"_a, "settle"_a, "modes"_a,
+        "fit_modes on the arrays: the fields of posicast identify --json");
+  m.def("_identify_drive", &identify_drive_py, "t"_a, "command"_a, "velocity"_a,
+        "fit_drive on the arrays: the fields of posicast identify-drive --json");
+}
+
+}  // namespace posicast::python
