@@ -112,14 +112,16 @@ def _with_shaper(options: dict, shaper_value: Any) -> dict:
     return options
 
 
-def shaper(type: str = "zv", **options: Any) -> Shaper:
-    """Design a shaper of any family: ``posicast shaper`` (freq or wn, zeta, order, vtol, band).
+def shaper(type: str = "zv", *, freq: Any = None, wn: Any = None, zeta: Any = 0.0, order: int | None = None,
+           vtol: float | None = None, band: Any = None) -> Shaper:
+    """Design a shaper of any family (``posicast shaper``): for the mode freq (Hz) or wn (rad/s), zeta.
 
-    ``freq`` (or ``wn``) and ``zeta`` may be lists: one shaper per mode, convolved.
+    ``freq`` (or ``wn``) and ``zeta`` may be lists: one shaper per mode, convolved. ``order``:
+    zvd's n; ``vtol``: ei, 2hump_ei, 3hump_ei, si; ``band``: si's (lo, hi) of w/w_design.
     """
-    json, _ = run("shaper", "shaper", {"type": type, **options})
-    imp = json["impulses"]
-    return Shaper([i["t"] for i in imp], [i["a"] for i in imp], json["type"])
+    options = {k: v for k, v in dict(order=order, vtol=vtol, band=band).items() if v is not None}
+    with _renamed(type):
+        return _core._shaper(type, freq, wn, zeta, options)
 
 
 def shape(u: Any, dt: float, shaper: Shaper, placement: str = "split", tail: bool = True,
@@ -202,11 +204,11 @@ def predict(*, freq: Any = None, wn: Any = None, zeta: Any = 0.0, shaper: Shaper
         if not isinstance(command, (tuple, list)) or len(command) != 2:
             raise TypeError("command: expected (t, u) arrays or a CSV path")
         t, u = command
-    design = dict(order=order, vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn,
-                  design_zeta=design_zeta)
+    design = _design_options(order=order, vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn,
+                             design_zeta=design_zeta)
     with _renamed(plant, interp, shaper):
         return Prediction(_core._predict(freq, wn, zeta, shaper, step, t, u, interp, deadzone, inverse, rate_limit, K,
-                                         saturation, backlash, plant, {k: v for k, v in design.items() if v is not None}))
+                                         saturation, backlash, plant, design))
 
 
 def _shaper_of(shaper: Any, impulses: Any) -> Any:
@@ -242,17 +244,36 @@ def _with_command(name: str, function: str, cmd: Any, options: dict) -> dict:
     return json
 
 
-def sensitivity(*, shaper: Shaper | str | None = None, **options: Any) -> Sensitivity:
-    """The shaper's residual vibration V over frequency ratios and its band V <= vtol: ``posicast sensitivity``.
-
-    The ratios' range is ``from_`` to ``to``.
+def sensitivity(*, freq: Any = None, wn: Any = None, zeta: Any = 0.0, shaper: Shaper | str | None = None,
+                vtol: float = 0.05, from_: float = 0.5, to: float = 1.5, points: int = 201, impulses: Any = None,
+                order: int | None = None, band: Any = None, design_freq: Any = None, design_wn: Any = None,
+                design_zeta: Any = None) -> Sensitivity:
+    """The shaper's residual vibration V over the frequency ratios r = w/w_design from ``from_`` to
+    ``to`` (``points`` of them) and its band V <= ``vtol`` (also the design's vtol for ei, 2hump_ei,
+    3hump_ei, si): ``posicast sensitivity``'s fields, computed by the library directly.
     """
-    return Sensitivity(run("sensitivity", "sensitivity", _with_shaper(options, shaper))[0])
+    options = _design_options(order=order, band=band, design_freq=design_freq, design_wn=design_wn,
+                              design_zeta=design_zeta)
+    with _renamed(shaper):
+        return Sensitivity(_core._sensitivity(freq, wn, zeta, _shaper_of(shaper, impulses), vtol, from_, to, points,
+                                              options))
 
 
-def advise(*, shaper: Shaper | str | None = None, **options: Any) -> Advice:
-    """The inverse dead-zone width for a dead-zone range (Sec. 4.1): ``posicast advise``."""
-    return Advice(run("advise", "advise", _with_shaper(options, shaper))[0])
+def advise(*, step: float, deadzone_range: Any, freq: Any = None, wn: Any = None, zeta: Any = 0.0,
+           shaper: Shaper | str | None = None, impulses: Any = None, order: int | None = None,
+           vtol: float | None = None, band: Any = None, design_freq: Any = None, design_wn: Any = None,
+           design_zeta: Any = None) -> Advice:
+    """The inverse dead-zone width d_m for a step H through a dead-zone anywhere in ``deadzone_range``
+    (lo, hi) (Sec. 4.1): ``posicast advise``'s fields, computed by the library directly."""
+    options = _design_options(order=order, vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn,
+                              design_zeta=design_zeta)
+    with _renamed(shaper):
+        return Advice(_core._advise(freq, wn, zeta, _shaper_of(shaper, impulses), step, deadzone_range, options))
+
+
+def _design_options(**options: Any) -> dict:
+    """The shaper's design keywords that were given."""
+    return {k: v for k, v in options.items() if v is not None}
 
 
 def design(**options: Any) -> Design:

@@ -51,7 +51,11 @@ class Result(Mapping):
 
 
 def _wrapped(value: Any) -> Any:
-    return Result(value) if isinstance(value, dict) else value
+    if isinstance(value, dict):
+        return Result(value)
+    if isinstance(value, list) and value and isinstance(value[0], dict):
+        return [Result(v) for v in value]  # impulses, modes, candidates
+    return value
 
 
 def _plain(value: Any) -> Any:
@@ -100,7 +104,7 @@ class MoveResult(_WithShaper):
 
 
 class Sensitivity(_WithShaper):
-    """sensitivity(): type, mode, impulses, duration, ratio and vibration (numpy arrays: V over
+    """sensitivity(): type, mode, impulses, duration, ratio and vibration (lists: V at each
     w/w_design), insensitivity {vtol, low, high, width}."""
     __slots__ = ()
 

@@ -13,6 +13,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "commands/sensitivity.hpp"
 #include "options.hpp"
 
 namespace posicast::python {
@@ -220,12 +221,76 @@ py::dict identify_drive_py(py::handle t, py::handle command, py::handle velocity
                   "steady_samples"_a = d.steady_samples, "ramp_samples"_a = d.ramp_samples, "ramps"_a = d.ramps,
                   "command"_a = "command", "velocity"_a = "velocity");
 }
+
+// shaper(type, freq|wn (one per mode), zeta, ...): the family designed for each mode, convolved.
+Shaper shaper_py(py::handle type, py::handle freq, py::handle wn, py::handle zeta, const py::dict& options) {
+  cli::ModeOptions modes;
+  modes.freq = numbers_of(freq, "freq", check::frequency_hz);
+  modes.wn = numbers_of(wn, "wn", check::natural_frequency);
+  modes.zeta = numbers_of(zeta, "zeta", check::damping_ratio);
+  if (!modes.freq.empty() && !modes.wn.empty()) throw py::value_error("freq excludes wn: give one of them, not both");
+  const std::vector<Mode> each = about("", [&] { return modes.modes(); });
+  ShaperSpec spec = spec_from(type.is_none() ? py::str("zv") : type, options, each.front());
+  spec.modes = each;
+  const Shaper s = about("", [&] { return make_shaper(spec, each.front()); });
+  return about("", [&] { return Shaper(s.impulses(), spec.type); });  // a product keeps the family's name
+}
+
+// The plant's mode and the shaper of sensitivity and advise: shaper= a name or a Shaper.
+std::pair<Mode, ShaperSpec> plant_and_spec(py::handle freq, py::handle wn, py::handle zeta, py::handle shaper,
+                                           const py::dict& options) {
+  const Mode mode = mode_from(freq, wn, zeta);
+  return {mode, spec_from(shaper, options, mode)};
+}
+
+py::dict sensitivity_py(py::handle freq, py::handle wn, py::handle zeta, py::handle shaper, py::handle vtol,
+                        py::handle from, py::handle to, py::handle points, py::dict options) {
+  const double threshold = number(vtol, "vtol");  // the band's; the design's too where the family takes it
+  const ShaperType family = py::isinstance<py::str>(shaper) ? family_of(shaper) : ShaperType::custom;
+  if (cli::shaper_takes_vtol(family)) options["vtol"] = py::float_(threshold);
+  const auto [mode, spec] = plant_and_spec(freq, wn, zeta, shaper, options);
+  const double lo = number(from, "from_"), hi = number(to, "to");
+  if (py::isinstance<py::bool_>(points) || !PyIndex_Check(points.ptr()))
+    throw py::type_error("points: expected an int");
+  const auto n = points.cast<long long>();  // the library refuses fewer than 2 (and a negative count, wrapped)
+  const Shaper s = about("", [&] { return make_shaper(spec, mode); });
+  const SensitivityCurve c = about("", [&] { return sensitivity_curve(s, mode, lo, hi, static_cast<std::size_t>(n)); });
+  const std::optional<Insensitivity> band = about("", [&] { return insensitivity(s, mode, threshold); });
+  py::dict ins("vtol"_a = threshold, "low"_a = py::none(), "high"_a = py::none(), "width"_a = 0.0);
+  if (band) ins = py::dict("vtol"_a = threshold, "low"_a = band->low, "high"_a = band->high, "width"_a = band->width());
+  return py::dict("type"_a = std::string(shaper_type_name(spec.type)), "mode"_a = mode_fields(mode),
+                  "impulses"_a = impulse_fields(s), "duration"_a = s.duration(), "ratio"_a = c.ratio,
+                  "vibration"_a = c.vibration, "insensitivity"_a = ins);
+}
+
+py::dict advise_py(py::handle freq, py::handle wn, py::handle zeta, py::handle shaper, py::handle step,
+                   py::handle deadzone_range, const py::dict& options) {
+  const auto [mode, spec] = plant_and_spec(freq, wn, zeta, shaper, options);
+  const double H = number(step, "step");
+  if (!py::isinstance<py::sequence>(deadzone_range) || py::len(deadzone_range) != 2)
+    throw py::type_error("deadzone_range: expected a pair (lo, hi)");
+  const auto range = py::reinterpret_borrow<py::sequence>(deadzone_range);
+  const double lo = number(range[0], "deadzone_range", check::width);
+  const double hi = number(range[1], "deadzone_range", check::width);
+  const Shaper s = about("", [&] { return make_shaper(spec, mode); });
+  const DeadzoneAdvice a = about("", [&] { return advise_inverse_deadzone(s, mode, H, lo, hi); });
+  return py::dict("type"_a = std::string(shaper_type_name(spec.type)), "mode"_a = mode_fields(mode), "H"_a = H,
+                  "deadzone_range"_a = std::vector<double>{lo, hi}, "d_m"_a = a.d_m,
+                  "worst_mitigated"_a = a.mitigated.value, "worst_mitigated_d"_a = a.mitigated.d,
+                  "worst_unmitigated"_a = a.unmitigated.value, "worst_unmitigated_d"_a = a.unmitigated.d,
+                  "mitigate"_a = a.mitigate);
+}
 }  // namespace
 
 void bind_analysis(py::module_& m) {
   m.def("_predict", &predict_py, "freq"_a, "wn"_a, "zeta"_a, "shaper"_a, "step"_a, "t"_a, "u"_a, "interp"_a,
         "deadzone"_a, "inverse"_a, "rate_limit"_a, "K"_a, "saturation"_a, "backlash"_a, "plant"_a, "shaper_options"_a,
         "predict(move): the fields of posicast predict --json, computed directly");
+  m.def("_shaper", &shaper_py, "type"_a, "freq"_a, "wn"_a, "zeta"_a, "options"_a, "the shaper of posicast shaper");
+  m.def("_sensitivity", &sensitivity_py, "freq"_a, "wn"_a, "zeta"_a, "shaper"_a, "vtol"_a, "from_"_a, "to"_a,
+        "points"_a, "options"_a, "sensitivity_curve and insensitivity: the fields of posicast sensitivity --json");
+  m.def("_advise", &advise_py, "freq"_a, "wn"_a, "zeta"_a, "shaper"_a, "step"_a, "deadzone_range"_a, "options"_a,
+        "advise_inverse_deadzone: the fields of posicast advise --json");
   m.def("_identify", &identify_py, "t"_a, "y"_a, "command"_a, "from_"_a, "to"_a, "settle"_a, "modes"_a,
         "fit_modes on the arrays: the fields of posicast identify --json");
   m.def("_identify_drive", &identify_drive_py, "t"_a, "command"_a, "velocity"_a,
