@@ -430,6 +430,20 @@ void bind_pipeline_multi(py::module_& m) {
       .def_property_readonly("fused", &PipelineMulti::fused, "whether process() runs the stages fused in one pass");
 }
 
+// The samples x (n of them, step dt), held at the last for the tail, through the simulation: row k
+// of its columns into col[c][k], total rows.
+void run_simulation(SampledSimulation& sim, const double* x, std::size_t n, double dt, const std::vector<double*>& col,
+                    std::size_t total) noexcept {
+  const std::size_t w = col.size();
+  std::vector<double> row(w);
+  for (std::size_t k = 0; k < total; ++k) {
+    const double t =
+        k < n ? static_cast<double>(k) * dt : static_cast<double>(n - 1) * dt + static_cast<double>(k - n + 1) * dt;
+    sim.step(t, x[std::min(k, n - 1)], row.data());
+    for (std::size_t c = 0; c < w; ++c) col[c][k] = row[c];
+  }
+}
+
 void bind_simulate(py::module_& m) {
   m.def(
       "_simulate",
@@ -474,14 +488,7 @@ void bind_simulate(py::module_& m) {
         }
         {
           py::gil_scoped_release release;
-          std::vector<double> row(w);
-          const double* x = in.data();
-          for (std::size_t k = 0; k < total; ++k) {
-            const double t = k < n ? static_cast<double>(k) * step
-                                   : static_cast<double>(n - 1) * step + static_cast<double>(k - n + 1) * step;
-            sim.step(t, x[std::min(k, n - 1)], row.data());
-            for (std::size_t c = 0; c < w; ++c) col[c][k] = row[c];
-          }
+          run_simulation(sim, in.data(), n, step, col, total);
         }
         py::dict out;
         for (std::size_t c = 0; c < w; ++c) out[py::str(sim.columns()[c])] = columns[c];
