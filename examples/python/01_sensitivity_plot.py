@@ -19,9 +19,9 @@ families = {"zv": {}, "zvd": {}, "ei": {}, "2hump_ei": {}, "si": {"band": (0.7, 
 fig, ax = plt.subplots(figsize=(7, 4))
 for family, params in families.items():
     s = posicast.sensitivity(freq=0.5, zeta=0.02, shaper=family, points=301, **params)
-    ax.plot(s["ratio"], s["vibration"], label=f"{family} ({s['duration']:.2f} s)")
-    lo, hi = s["insensitivity"]["low"], s["insensitivity"]["high"]
-    print(f"{family:9s} duration {s['duration']:.3f} s, V <= 5 % for w/w_design in [{lo:.3f}, {hi:.3f}]")
+    ax.plot(s.ratio, s.vibration, label=f"{family} ({s.duration:.2f} s)")
+    lo, hi = s.insensitivity.low, s.insensitivity.high
+    print(f"{family:9s} duration {s.duration:.3f} s, V <= 5 % for w/w_design in [{lo:.3f}, {hi:.3f}]")
 ax.axhline(0.05, color="k", lw=0.5, ls="--")
 ax.set(xlabel="w / w_design", ylabel="residual vibration V", ylim=(0, 0.6))
 ax.legend()

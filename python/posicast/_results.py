@@ -94,6 +94,28 @@ class Prediction(_WithShaper):
     """predict(): mode, shaper {type, impulses}, the drive's blocks, plant, H, K, r_value, r_phase,
     r_over_H, closed_form, closed_form_equation, ratio, closed_form_ratio, simulated, p_unit, tf."""
     __slots__ = ()
+    # the fields, for type checkers (read through __getattr__)
+    mode: Result
+    shaper: Result
+    deadzone: float | None
+    inverse: float | None
+    rate_limit: float | None
+    deadzone_negative: float | None
+    saturation: float | None
+    backlash: float | None
+    plant: str
+    H: float
+    K: float | None
+    r_value: float
+    r_phase: float
+    r_over_H: float | None
+    closed_form: float | None
+    closed_form_equation: str | None
+    ratio: float | None
+    closed_form_ratio: float | None
+    simulated: float
+    p_unit: float
+    tf: float
 
 
 class MoveResult(_WithShaper):
@@ -107,11 +129,28 @@ class Sensitivity(_WithShaper):
     """sensitivity(): type, mode, impulses, duration, ratio and vibration (lists: V at each
     w/w_design), insensitivity {vtol, low, high, width}."""
     __slots__ = ()
+    type: str
+    mode: Result
+    impulses: list
+    duration: float
+    ratio: list
+    vibration: list
+    insensitivity: Result
 
 
 class Advice(Result):
     """advise(): type, mode, H, deadzone_range, d_m, worst_mitigated(_d), worst_unmitigated(_d), mitigate."""
     __slots__ = ()
+    type: str
+    mode: Result
+    H: float
+    deadzone_range: list
+    d_m: float
+    worst_mitigated: float
+    worst_mitigated_d: float
+    worst_unmitigated: float
+    worst_unmitigated_d: float
+    mitigate: bool
 
 
 class Design(_WithShaper):
@@ -125,6 +164,22 @@ class Identification(Result):
     to, samples; with one mode also its freq, freq_sigma, zeta, zeta_sigma, amplitude,
     amplitude_sigma, wn, wd."""
     __slots__ = ()
+    signal: str
+    modes: list
+    offset: float
+    drift: float
+    residual_rms: float
+    from_: float
+    to: float
+    samples: int
+    freq: float
+    freq_sigma: float
+    zeta: float
+    zeta_sigma: float
+    amplitude: float
+    amplitude_sigma: float
+    wn: float
+    wd: float
 
 
 class DriveIdentification(Result):
@@ -132,6 +187,23 @@ class DriveIdentification(Result):
     _sigma), asymmetric, asymmetry_z, noise, samples, steady_samples, ramp_samples, ramps,
     command, velocity."""
     __slots__ = ()
+    deadzone: float
+    deadzone_sigma: float
+    deadzone_positive: float
+    deadzone_positive_sigma: float
+    deadzone_negative: float
+    deadzone_negative_sigma: float
+    asymmetric: bool
+    asymmetry_z: float
+    rate_limit: float
+    rate_limit_sigma: float
+    noise: float
+    samples: int
+    steady_samples: int
+    ramp_samples: int
+    ramps: int
+    command: str
+    velocity: str
 
 
 class SweepResult(Result):

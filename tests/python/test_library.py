@@ -1,0 +1,80 @@
+"""posicast as a library: typed results with the CLI JSON's names, arrays without files in between."""
+import math
+import tempfile
+
+import numpy as np
+import pytest
+
+import posicast
+
+
+def test_a_result_is_its_fields_by_attribute_and_by_key(cli):
+    p = posicast.predict(freq=0.5, zeta=0.02, step=2.0, deadzone=0.3, inverse=0.25, K=8)
+    assert isinstance(p, posicast.Prediction)
+    ref = cli("predict", "--freq", 0.5, "--zeta", 0.02, "--step", 2.0, "--deadzone", 0.3, "--inverse", 0.25, "--K", 8)
+    for key, value in ref.items():
+        if not isinstance(value, dict):
+            assert getattr(p, key) == value == p[key], key
+    assert p.mode.wn == ref["mode"]["wn"] and p.shaper.type == "zv"
+    assert p.shaper.impulses[1].t == ref["shaper"]["impulses"][1]["t"]
+    assert p.to_dict() == ref and dict(p) == p
+    with pytest.raises(AttributeError):
+        p.r_value = 0.0
+    with pytest.raises(AttributeError, match="no field 'speed'"):
+        p.speed
+    s = p.designed()
+    assert isinstance(s, posicast.Shaper) and list(s.times) == [i["t"] for i in ref["shaper"]["impulses"]]
+
+
+def test_an_unshaped_step_leaves_its_height():
+    # a step of height H on an undamped mode leaves a sway of amplitude H (|R| = H); the drive ramps
+    # at rate 3 from 0 to H: |R| = H |sin(wn H / (2 rate))| / (wn H / (2 rate)) (a ramp's sinc)
+    H, wn, rate = 2.0, 2 * math.pi * 0.7, 3.0
+    assert posicast.predict(freq=0.7, step=H, shaper="none").r_value == pytest.approx(H, rel=1e-12)
+    x = wn * H / (2 * rate)
+    got = posicast.predict(freq=0.7, step=H, shaper="none", rate_limit=rate).r_value
+    assert got == pytest.approx(H * abs(math.sin(x)) / x, rel=1e-9)
+
+
+def test_arrays_go_in_without_a_file(monkeypatch):
+    def no_file(*args, **kwargs):
+        raise AssertionError("a temporary file was made")
+    monkeypatch.setattr(tempfile, "TemporaryDirectory", no_file)
+    monkeypatch.setattr(np, "savetxt", no_file)
+    t = np.linspace(0, 3, 61)
+    u = np.clip(t, 0, 1.2) ** 2
+    p = posicast.predict(freq=0.7, command=(t, u), interp="linear", shaper="none")
+    assert p.r_value == pytest.approx(abs(posicast.r_value(t, u, freq=0.7, interp="linear")), rel=1e-12)
+    tt = np.arange(3000) * 0.01
+    y = np.exp(-0.03 * 2 * math.pi * 0.8 * tt) * np.cos(2 * math.pi * 0.8 * math.sqrt(1 - 0.03**2) * tt)
+    fit = posicast.identify(tt, y)
+    assert isinstance(fit, posicast.Identification)
+    assert fit.freq == pytest.approx(0.8, rel=1e-6) and fit.zeta == pytest.approx(0.03, rel=1e-5)
+    assert fit.modes[0].freq == fit.freq and fit.samples == 3000
+
+
+def test_from_is_spelled_from_(cli, tmp_path):
+    tt = np.arange(3000) * 0.01
+    y = np.exp(-0.2 * tt) * np.cos(5.0 * tt) + 0.001 * np.random.default_rng(1).normal(size=tt.size)
+    got = posicast.identify(tt, y, from_=4.0, to=20.0)
+    np.savetxt(tmp_path / "log.csv", np.column_stack([tt, y]), delimiter=",", fmt="%.17g", header="t,y", comments="")
+    assert got == cli("identify", "--in", tmp_path / "log.csv", "--from", 4.0, "--to", 20.0)
+    assert got.from_ == got["from"] >= 4.0 and got.to <= 20.0
+    c = posicast.sensitivity(freq=0.5, from_=0.5, to=1.5, points=11)
+    assert c == cli("sensitivity", "--freq", 0.5, "--from", 0.5, "--to", 1.5, "--points", 11)
+    # ZV on an undamped mode: V(r) = |cos(pi r / 2)|
+    np.testing.assert_allclose(c.vibration, np.abs(np.cos(np.pi * np.array(c.ratio) / 2)), rtol=0, atol=1e-12)
+
+
+def test_a_multi_mode_shaper_is_the_clis(cli):
+    s = posicast.shaper("zvd", freq=[0.5, 1.3], zeta=[0.01, 0.05])
+    ref = cli("shaper", "--type", "zvd", "--freq", 0.5, "--freq", 1.3, "--zeta", 0.01, "--zeta", 0.05)
+    assert s.type == ref["type"] and list(s.times) == [i["t"] for i in ref["impulses"]]
+    assert list(s.amplitudes) == [i["a"] for i in ref["impulses"]]
+
+
+def test_the_results_are_typed():
+    assert isinstance(posicast.sensitivity(freq=0.5), posicast.Sensitivity)
+    assert isinstance(posicast.advise(freq=0.5, step=1.0, deadzone_range=(0.1, 0.3)), posicast.Advice)
+    assert isinstance(posicast.design(freq_range=(0.4, 0.6)), posicast.Design)
+    assert isinstance(posicast.move(freq=0.2, distance=2.0, speed=0.3), posicast.MoveResult)
