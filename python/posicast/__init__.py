@@ -1,18 +1,18 @@
 """posicast from Python: input shaping and the residual vibration a move leaves through a real drive.
 
-The functions mirror the ``posicast`` command line: ``posicast.predict(freq=0.5, step=1.0,
-deadzone=0.2)`` is ``posicast predict --freq 0.5 --step 1 --deadzone 0.2 --json``, run in-process
-with the CLI's own checks, and returns the same keys and values. A keyword is its option with
-``-`` written ``_`` (``rate_limit`` is ``--rate-limit``, ``K`` is ``--K``); an option given twice on
-the command line (``--freq`` of a multi-mode shaper) takes a list. Errors raise ``ValueError`` with
-the CLI's message, the option named as the keyword (``TypeError`` for a wrong type or an unknown
-keyword).
+The analyses are functions of numbers and numpy arrays that call the C++ library directly and
+return result objects: ``posicast.predict(freq=0.5, step=1.0, deadzone=0.2).r_value`` is
+``posicast predict --freq 0.5 --step 1 --deadzone 0.2 --json``'s ``r_value``, the same double. A
+keyword is the CLI's option with ``-`` written ``_`` (``rate_limit`` is ``--rate-limit``, ``K``
+is ``--K``; ``from_`` is ``--from``); a value given once per mode takes a list. A result has the
+JSON's fields as attributes and is a read-only mapping of them (``res["r_value"]``; it equals the
+``--json`` dict). Errors raise ``ValueError`` naming the keyword (``TypeError`` for a wrong type
+or an unknown keyword).
 
-Arrays go in and come out as numpy arrays: ``shape``, ``simulate``, ``r_value`` and the streaming
-classes ``ShaperStream`` and ``ChainStream`` work on them directly in C++. Where a subcommand reads
-a CSV file (``predict(command=(t, u))``, ``identify(t, y)``, ...), the arrays are written to a
-private temporary CSV with every digit (``%.17g``: the same doubles are read back) that is
-removed on return. docs/python.md has the guide.
+``shape``, ``simulate``, ``r_value`` and the streaming classes work on arrays in C++;
+``design``, ``move`` and ``sweep`` still run their subcommand in-process (``sweep(command=(t,
+u))`` through a private temporary CSV), and ``command(name, ...)`` runs any subcommand.
+docs/python.md has the guide.
 """
 from __future__ import annotations
 
@@ -156,13 +156,14 @@ def simulate(u: Any, dt: float, *, freq: float | None = None, wn: float | None =
              shaper: Shaper | str = "zv", deadzone: Any = None, inverse: float | None = None,
              saturation: float | None = None, rate_limit: float | None = None, K: float | None = None,
              backlash: float | None = None, plant: str = "crane", placement: str = "split",
-             tail: float | None = None, **shaper_options: Any) -> dict:
+             tail: float | None = None, columns: Sequence[str] | None = None, **shaper_options: Any) -> dict:
     """The samples u (step dt) through shaper, drive and plant: ``posicast simulate``.
 
     Returns a dict of numpy arrays keyed like simulate's columns (t, command, shaped, one per drive
     block, plant; the run goes on for ``tail`` s after the input, default: until the move has
-    settled) and ``residual_over_p_unit``. ``shaper``: a Shaper, or a family designed for the
-    plant's mode (with ``order``, ``vtol``, ``band``).
+    settled) and ``residual_over_p_unit``. ``columns``: only these of them (``("plant",)``): the
+    others are not kept, which is most of the cost. ``shaper``: a Shaper, or a family designed for
+    the plant's mode (with ``order``, ``vtol``, ``band``).
     """
     if not isinstance(shaper, Shaper):
         if not isinstance(shaper, str):
@@ -171,7 +172,7 @@ def simulate(u: Any, dt: float, *, freq: float | None = None, wn: float | None =
     elif shaper_options:
         raise TypeError(f"simulate() got an unexpected keyword argument '{next(iter(shaper_options))}'")
     return _core._simulate(u, dt, shaper, freq, wn, zeta, deadzone, inverse, saturation, rate_limit, K, backlash,
-                           plant, placement, tail)
+                           plant, placement, tail, columns)
 
 
 def r_value(t: Any, u: Any, *, freq: float | None = None, wn: float | None = None, zeta: float = 0.0,

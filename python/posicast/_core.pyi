@@ -87,7 +87,7 @@ def r_value(t: ArrayLike, u: ArrayLike, *, freq: float | None = None, wn: float 
 def _simulate(u: ArrayLike, dt: float, shaper: Shaper, freq: float | None, wn: float | None, zeta: float,
               deadzone: Any, inverse: float | None, saturation: float | None, rate_limit: float | None,
               K: float | None, backlash: float | None, plant: str, placement: str,
-              tail: float | None) -> dict[str, Any]: ...
+              tail: float | None, columns: Sequence[str] | None = None) -> dict[str, Any]: ...
 # The analyses called directly (python/src/analysis.cpp): each returns the fields of its CLI
 # subcommand's --json (the same names), which posicast/_results.py wraps in a result object.
 def _shaper(type: str, freq: float | Sequence[float] | None, wn: float | Sequence[float] | None,

@@ -1,12 +1,14 @@
 // The real-time blocks from Python: Shaper, ShaperStream, ChainStream, and the sampled
 // simulation of posicast simulate and the R-value on numpy arrays.
 #include <unistd.h>
+#include <algorithm>
 #include <complex>
 #include <stdexcept>
 #include <unordered_set>
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pybind11/complex.h>
 #include <pybind11/stl.h>
 
@@ -430,74 +432,99 @@ void bind_pipeline_multi(py::module_& m) {
       .def_property_readonly("fused", &PipelineMulti::fused, "whether process() runs the stages fused in one pass");
 }
 
-// The samples x (n of them, step dt), held at the last for the tail, through the simulation: row k
-// of its columns into col[c][k], total rows.
-void run_simulation(SampledSimulation& sim, const double* x, std::size_t n, double dt, const std::vector<double*>& col,
-                    std::size_t total) noexcept {
-  const std::size_t w = col.size();
-  std::vector<double> row(w);
+// The samples x (n of them, step dt), held at the last for the tail, through the simulation: the
+// column keep[j] of row k into col[j][k], total rows.
+void run_simulation(SampledSimulation& sim, const double* x, std::size_t n, double dt,
+                    const std::vector<std::size_t>& keep, const std::vector<double*>& col, std::size_t total) noexcept {
+  std::vector<double> row(sim.width());
+  const std::size_t w = keep.size();
   for (std::size_t k = 0; k < total; ++k) {
     const double t =
         k < n ? static_cast<double>(k) * dt : static_cast<double>(n - 1) * dt + static_cast<double>(k - n + 1) * dt;
     sim.step(t, x[std::min(k, n - 1)], row.data());
-    for (std::size_t c = 0; c < w; ++c) col[c][k] = row[c];
+    for (std::size_t j = 0; j < w; ++j) col[j][k] = row[keep[j]];
   }
 }
 
+// Which of the simulation's columns to return: columns= None (all of them) or a sequence of names.
+std::vector<std::size_t> selected_columns(py::handle columns, const SampledSimulation& sim) {
+  const std::vector<std::string>& names = sim.columns();
+  std::vector<std::size_t> keep;
+  if (columns.is_none()) {
+    for (std::size_t c = 0; c < names.size(); ++c) keep.push_back(c);
+    return keep;
+  }
+  if (py::isinstance<py::str>(columns) || !py::isinstance<py::sequence>(columns))
+    throw py::type_error("columns: expected a sequence of column names");
+  for (py::handle name : columns) {
+    if (!py::isinstance<py::str>(name)) throw py::type_error("columns: expected a sequence of column names");
+    const std::string s = name.cast<std::string>();
+    const auto at = std::find(names.begin(), names.end(), s);
+    if (at == names.end())
+      throw py::value_error(fmt::format("columns: '{}' is not one of {}", s, fmt::join(names, ", ")));
+    keep.push_back(static_cast<std::size_t>(at - names.begin()));
+  }
+  return keep;
+}
+
+// The columns live in memory here (the CLI streams them to a file): refuse a run that would need
+// more than half of this machine's memory, before allocating any of it.
+void require_memory(std::size_t columns, std::size_t total) {
+  const double bytes = static_cast<double>(total) * static_cast<double>(columns) * sizeof(double);
+  const double physical = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  if (physical > 0.0 && bytes > 0.5 * physical)
+    throw py::value_error(
+        fmt::format("tail: the run's {} columns of {} samples would need {:.3g} GiB, more than half "
+                    "of this machine's memory",
+                    columns, total, bytes / 1073741824.0));
+}
+
+py::dict simulate_py(py::handle u, py::handle dt, const Shaper& shaper, py::handle freq, py::handle wn, py::handle zeta,
+                     py::handle deadzone, py::handle inverse, py::handle saturation, py::handle rate_limit,
+                     py::handle K, py::handle backlash, py::handle plant, py::handle placement, py::handle tail,
+                     py::handle columns) {
+  const Vector in = real_vector(u, "u");
+  const double step = number(dt, "dt", check::positive);
+  const Mode mode = mode_from(freq, wn, zeta);
+  cli::DriveRequest d = drive_from(deadzone, inverse, saturation, rate_limit, backlash);
+  d.K = optional_number(K, "K", check::positive);
+  if (d.K && d.rate_limit) throw py::value_error("K: give rate_limit or K, not both");
+  d.plant = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
+  const auto where = choice(placement, "placement", cli::placements(), cli::placement_name);
+  const std::optional<double> tail_s = optional_number(tail, "tail", check::non_negative);
+  const std::size_t n = static_cast<std::size_t>(in.size());
+  const Drive drive = cli::resolve_drive(d, in.data()[n - 1], mode);
+  SampledSimulation sim =
+      value_or_raise(SampledSimulation::make(shaper, drive, make_plant(d.plant, mode), mode, step, where));
+  const std::vector<std::size_t> keep = selected_columns(columns, sim);
+  double peak = 0.0;
+  for (std::size_t k = 0; k < n; ++k) peak = std::max(peak, std::abs(in.data()[k]));
+  const double extra =
+      SampledSimulation::samples_for(tail_s.value_or(sim.default_tail(peak)), step);  // as the CLI's --tail
+  if (!(extra <= 1e9)) throw py::value_error("tail: more than 10^9 samples after the input");
+  const std::size_t total = n + static_cast<std::size_t>(extra);
+  require_memory(keep.size(), total);
+  std::vector<Vector> arrays;
+  std::vector<double*> col;
+  for (std::size_t j = 0; j < keep.size(); ++j) {
+    arrays.emplace_back(static_cast<py::ssize_t>(total));
+    col.push_back(arrays.back().mutable_data());
+  }
+  {
+    py::gil_scoped_release release;
+    run_simulation(sim, in.data(), n, step, keep, col, total);
+  }
+  py::dict out;
+  for (std::size_t j = 0; j < keep.size(); ++j) out[py::str(sim.columns()[keep[j]])] = arrays[j];
+  out["residual_over_p_unit"] = sim.residual_over_p_unit();
+  out["dt"] = step;
+  return out;
+}
+
 void bind_simulate(py::module_& m) {
-  m.def(
-      "_simulate",
-      [](py::handle u, py::handle dt, const Shaper& shaper, py::handle freq, py::handle wn, py::handle zeta,
-         py::handle deadzone, py::handle inverse, py::handle saturation, py::handle rate_limit, py::handle K,
-         py::handle backlash, py::handle plant, py::handle placement, py::handle tail) {
-        const Vector in = real_vector(u, "u");
-        const double step = number(dt, "dt", check::positive);
-        const Mode mode = mode_from(freq, wn, zeta);
-        cli::DriveRequest d = drive_from(deadzone, inverse, saturation, rate_limit, backlash);
-        d.K = optional_number(K, "K", check::positive);
-        if (d.K && d.rate_limit) throw py::value_error("K: give rate_limit or K, not both");
-        d.plant = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
-        const auto where = choice(placement, "placement", cli::placements(), cli::placement_name);
-        const std::optional<double> tail_s = optional_number(tail, "tail", check::non_negative);
-        const std::size_t n = static_cast<std::size_t>(in.size());
-        const Drive drive = cli::resolve_drive(d, in.data()[n - 1], mode);
-        SampledSimulation sim =
-            value_or_raise(SampledSimulation::make(shaper, drive, make_plant(d.plant, mode), mode, step, where));
-        double peak = 0.0;
-        for (std::size_t k = 0; k < n; ++k) peak = std::max(peak, std::abs(in.data()[k]));
-        const double extra =
-            SampledSimulation::samples_for(tail_s.value_or(sim.default_tail(peak)), step);  // as the CLI's --tail
-        if (!(extra <= 1e9)) throw py::value_error("tail: more than 10^9 samples after the input");
-        const std::size_t total = n + static_cast<std::size_t>(extra);
-        const std::size_t w = sim.width();
-        // the columns live in memory here (the CLI streams them to a file): refuse a run that would
-        // need more than half of this machine's memory, before allocating any of it
-        const double bytes = static_cast<double>(total) * static_cast<double>(w) * sizeof(double);
-        const double physical =
-            static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
-        if (physical > 0.0 && bytes > 0.5 * physical)
-          throw py::value_error(
-              fmt::format("tail: the run's {} columns of {} samples would need {:.3g} GiB, more than half "
-                          "of this machine's memory",
-                          w, total, bytes / 1073741824.0));
-        std::vector<Vector> columns;
-        std::vector<double*> col;
-        for (std::size_t c = 0; c < w; ++c) {
-          columns.emplace_back(static_cast<py::ssize_t>(total));
-          col.push_back(columns.back().mutable_data());
-        }
-        {
-          py::gil_scoped_release release;
-          run_simulation(sim, in.data(), n, step, col, total);
-        }
-        py::dict out;
-        for (std::size_t c = 0; c < w; ++c) out[py::str(sim.columns()[c])] = columns[c];
-        out["residual_over_p_unit"] = sim.residual_over_p_unit();
-        out["dt"] = step;
-        return out;
-      },
-      "u"_a, "dt"_a, "shaper"_a, "freq"_a, "wn"_a, "zeta"_a, "deadzone"_a, "inverse"_a, "saturation"_a, "rate_limit"_a,
-      "K"_a, "backlash"_a, "plant"_a, "placement"_a, "tail"_a);
+  m.def("_simulate", &simulate_py, "u"_a, "dt"_a, "shaper"_a, "freq"_a, "wn"_a, "zeta"_a, "deadzone"_a, "inverse"_a,
+        "saturation"_a, "rate_limit"_a, "K"_a, "backlash"_a, "plant"_a, "placement"_a, "tail"_a,
+        "columns"_a = py::none());
 }
 
 void bind_r_value(py::module_& m) {

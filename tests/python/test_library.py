@@ -78,3 +78,17 @@ def test_the_results_are_typed():
     assert isinstance(posicast.advise(freq=0.5, step=1.0, deadzone_range=(0.1, 0.3)), posicast.Advice)
     assert isinstance(posicast.design(freq_range=(0.4, 0.6)), posicast.Design)
     assert isinstance(posicast.move(freq=0.2, distance=2.0, speed=0.3), posicast.MoveResult)
+
+
+def test_simulate_keeps_only_the_columns_asked_for():
+    u = np.ones(500)
+    kw = dict(freq=0.5, zeta=0.02, deadzone=0.1, inverse=0.1, rate_limit=3.0)
+    whole = posicast.simulate(u, 0.01, **kw)
+    some = posicast.simulate(u, 0.01, columns=("plant", "shaped"), **kw)
+    assert set(some) == {"plant", "shaped", "residual_over_p_unit", "dt"}
+    assert np.array_equal(some["plant"], whole["plant"]) and np.array_equal(some["shaped"], whole["shaped"])
+    assert some["residual_over_p_unit"] == whole["residual_over_p_unit"]
+    with pytest.raises(ValueError, match="columns: 'sway' is not one of t, command, shaped"):
+        posicast.simulate(u, 0.01, columns=["sway"], **kw)
+    with pytest.raises(TypeError, match="columns: expected a sequence"):
+        posicast.simulate(u, 0.01, columns="plant", **kw)
