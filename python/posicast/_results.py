@@ -1,7 +1,8 @@
 """The result objects: the CLI JSON's fields as attributes, and as keys for callers that index them.
 
 ``res.r_value`` and ``res["r_value"]`` are the same number; a nested object (``res.mode``) is a
-result too (``res.mode.freq_hz``). A result is a read-only ``Mapping``: it equals the dict of the
+result too (``res.mode.freq_hz``); a list of numbers (a curve) is a numpy array as an attribute
+(``res.vibration``) and the JSON's list as a key. A result is a read-only ``Mapping``: it equals the dict of the
 same fields (the CLI's ``--json`` object parsed), and ``dict(res)`` / ``res.to_dict()`` give one.
 """
 from __future__ import annotations
@@ -26,7 +27,10 @@ class Result(Mapping):
         fields = object.__getattribute__(self, "_fields")
         key = "from" if name == "from_" else name  # from is a Python keyword
         if key in fields:
-            return _wrapped(fields[key])
+            value = fields[key]
+            if isinstance(value, list) and value and all(isinstance(v, float) for v in value):
+                return np.array(value)  # a curve (sensitivity's ratio, vibration): an array by attribute
+            return _wrapped(value)
         raise AttributeError(f"{type(self).__name__} has no field '{name}' (its fields: {', '.join(fields)})")
 
     def __setattr__(self, name: str, value: Any) -> None:
@@ -126,15 +130,15 @@ class MoveResult(_WithShaper):
 
 
 class Sensitivity(_WithShaper):
-    """sensitivity(): type, mode, impulses, duration, ratio and vibration (lists: V at each
-    w/w_design), insensitivity {vtol, low, high, width}."""
+    """sensitivity(): type, mode, impulses, duration, ratio and vibration (numpy arrays as
+    attributes: V at each w/w_design), insensitivity {vtol, low, high, width}."""
     __slots__ = ()
     type: str
     mode: Result
     impulses: list
     duration: float
-    ratio: list
-    vibration: list
+    ratio: np.ndarray
+    vibration: np.ndarray
     insensitivity: Result
 
 

@@ -63,7 +63,8 @@ def test_from_is_spelled_from_(cli, tmp_path):
     c = posicast.sensitivity(freq=0.5, from_=0.5, to=1.5, points=11)
     assert c == cli("sensitivity", "--freq", 0.5, "--from", 0.5, "--to", 1.5, "--points", 11)
     # ZV on an undamped mode: V(r) = |cos(pi r / 2)|
-    np.testing.assert_allclose(c.vibration, np.abs(np.cos(np.pi * np.array(c.ratio) / 2)), rtol=0, atol=1e-12)
+    assert isinstance(c.vibration, np.ndarray) and list(c.vibration) == c["vibration"]
+    np.testing.assert_allclose(c.vibration, np.abs(np.cos(np.pi * c.ratio / 2)), rtol=0, atol=1e-12)
 
 
 def test_a_multi_mode_shaper_is_the_clis(cli):
