@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "posicast/analysis/check.hpp"
 #include "posicast/analysis/piecewise_linear.hpp"
 #include "posicast/rt/status.hpp"
 
@@ -56,4 +57,18 @@ TEST(PiecewiseLinear, TidyDropsOnlyRedundantKnots) {
   const auto ramp = tidy({{0.0, 0.0}, {1.0, 1.0}});  // a ramp from rest keeps its start
   EXPECT_EQ(ramp.knots().size(), 2u);
   EXPECT_TRUE(tidy({{0.0, 0.0}, {1.0, 0.0}}).empty());
+}
+
+TEST(CheckIncreasing, NamesTheFirstTimeThatDoesNotIncrease) {
+  const double ok[] = {0.0, 0.5, 1.0};
+  EXPECT_EQ(check::increasing(ok), "");
+  EXPECT_EQ(check::increasing(std::span<const double>()), "");
+  const double flat[] = {0.0, 0.25, 0.25, 0.1};  // index 2 equals index 1; index 3 goes back, but 2 is first
+  EXPECT_EQ(check::increasing(flat),
+            "at index 2: t=0.25 is not after the previous sample's t=0.25 (t must strictly increase)");
+  const double back[] = {1.0, 0.5};
+  EXPECT_EQ(check::increasing(back),
+            "at index 1: t=0.5 is not after the previous sample's t=1 (t must strictly increase)");
+  const double nan_t[] = {0.0, std::nan(""), 1.0};  // NaN is not after anything
+  EXPECT_NE(check::increasing(nan_t).find("at index 1: "), std::string::npos);
 }
