@@ -49,6 +49,9 @@ class Result(Mapping):
         inner = ", ".join(f"{k}={_short(v)}" for k, v in self._fields.items())
         return f"{type(self).__name__}({inner})"
 
+    def __reduce__(self):  # pickle and copy: the class and its fields
+        return (type(self), (self._fields,))
+
     def to_dict(self) -> dict:
         """The fields as plain dicts and lists: the CLI's --json object."""
         return _plain(self._fields)

@@ -22,6 +22,10 @@ def test_a_result_is_its_fields_by_attribute_and_by_key(cli):
         p.r_value = 0.0
     with pytest.raises(AttributeError, match="no field 'speed'"):
         p.speed
+    import copy
+    import pickle
+    again = pickle.loads(pickle.dumps(p))
+    assert type(again) is posicast.Prediction and again == ref and copy.deepcopy(p).r_value == p.r_value
     s = p.designed()
     assert isinstance(s, posicast.Shaper) and list(s.times) == [i["t"] for i in ref["shaper"]["impulses"]]
 
