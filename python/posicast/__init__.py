@@ -171,8 +171,9 @@ def simulate(u: Any, dt: float, *, freq: float | None = None, wn: float | None =
         shaper = globals()["shaper"](shaper, freq=freq, wn=wn, zeta=zeta, **shaper_options)
     elif shaper_options:
         raise TypeError(f"simulate() got an unexpected keyword argument '{next(iter(shaper_options))}'")
-    return _core._simulate(u, dt, shaper, freq, wn, zeta, deadzone, inverse, saturation, rate_limit, K, backlash,
-                           plant, placement, tail, columns)
+    with _renamed(plant, placement):
+        return _core._simulate(u, dt, shaper, freq, wn, zeta, deadzone, inverse, saturation, rate_limit, K, backlash,
+                               plant, placement, tail, columns)
 
 
 def r_value(t: Any, u: Any, *, freq: float | None = None, wn: float | None = None, zeta: float = 0.0,

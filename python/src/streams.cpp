@@ -493,7 +493,11 @@ py::dict simulate_py(py::handle u, py::handle dt, const Shaper& shaper, py::hand
   const auto where = choice(placement, "placement", cli::placements(), cli::placement_name);
   const std::optional<double> tail_s = optional_number(tail, "tail", check::non_negative);
   const std::size_t n = static_cast<std::size_t>(in.size());
-  const Drive drive = cli::resolve_drive(d, in.data()[n - 1], mode);
+  const Drive drive = [&] {
+    try {
+      return cli::resolve_drive(d, in.data()[n - 1], mode);  // eq. (19) for K
+    } catch (const Error& e) { throw py::value_error(e.what()); }
+  }();
   SampledSimulation sim =
       value_or_raise(SampledSimulation::make(shaper, drive, make_plant(d.plant, mode), mode, step, where));
   const std::vector<std::size_t> keep = selected_columns(columns, sim);

@@ -97,3 +97,11 @@ def test_simulate_keeps_only_the_columns_asked_for():
         posicast.simulate(u, 0.01, columns=["sway"], **kw)
     with pytest.raises(TypeError, match="columns: expected a sequence"):
         posicast.simulate(u, 0.01, columns="plant", **kw)
+
+
+def test_eq_19_needs_a_command_that_moves():
+    # K gives the rate limit |H| K / T: a command that ends where it began has no H
+    for call in (lambda: posicast.simulate(np.zeros(10), 0.01, freq=1.0, K=8),
+                 lambda: posicast.predict(freq=1.0, step=0.0, K=8)):
+        with pytest.raises(ValueError, match=r"^K needs a command whose final value H is not 0"):
+            call()
