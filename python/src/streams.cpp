@@ -438,11 +438,17 @@ void run_simulation(SampledSimulation& sim, const double* x, std::size_t n, doub
                     const std::vector<std::size_t>& keep, const std::vector<double*>& col, std::size_t total) noexcept {
   std::vector<double> row(sim.width());
   const std::size_t w = keep.size();
+  bool every = w == sim.width();  // every column in its own order: stored without the indirection
+  for (std::size_t j = 0; every && j < w; ++j) every = keep[j] == j;
+
   for (std::size_t k = 0; k < total; ++k) {
     const double t =
         k < n ? static_cast<double>(k) * dt : static_cast<double>(n - 1) * dt + static_cast<double>(k - n + 1) * dt;
     sim.step(t, x[std::min(k, n - 1)], row.data());
-    for (std::size_t j = 0; j < w; ++j) col[j][k] = row[keep[j]];
+    if (every)
+      for (std::size_t j = 0; j < w; ++j) col[j][k] = row[j];
+    else
+      for (std::size_t j = 0; j < w; ++j) col[j][k] = row[keep[j]];
   }
 }
 
