@@ -1,18 +1,18 @@
 """posicast from Python: input shaping and the residual vibration a move leaves through a real drive.
 
-The functions mirror the ``posicast`` command line: ``posicast.predict(freq=0.5, step=1.0,
-deadzone=0.2)`` is ``posicast predict --freq 0.5 --step 1 --deadzone 0.2 --json``, run in-process
-with the CLI's own checks, and returns the same keys and values. A keyword is its option with
-``-`` written ``_`` (``rate_limit`` is ``--rate-limit``, ``K`` is ``--K``); an option given twice on
-the command line (``--freq`` of a multi-mode shaper) takes a list. Errors raise ``ValueError`` with
-the CLI's message, the option named as the keyword (``TypeError`` for a wrong type or an unknown
-keyword).
+The analyses are functions of numbers and numpy arrays that call the C++ library directly and
+return result objects: ``posicast.predict(freq=0.5, step=1.0, deadzone=0.2).r_value`` is
+``posicast predict --freq 0.5 --step 1 --deadzone 0.2 --json``'s ``r_value``, the same double. A
+keyword is the CLI's option with ``-`` written ``_`` (``rate_limit`` is ``--rate-limit``, ``K``
+is ``--K``; ``from_`` is ``--from``); a value given once per mode takes a list. A result has the
+JSON's fields as attributes and is a read-only mapping of them (``res["r_value"]``; it equals the
+``--json`` dict). Errors raise ``ValueError`` naming the keyword (``TypeError`` for a wrong type
+or an unknown keyword).
 
-Arrays go in and come out as numpy arrays: ``shape``, ``simulate``, ``r_value`` and the streaming
-classes ``ShaperStream`` and ``ChainStream`` work on them directly in C++. Where a subcommand reads
-a CSV file (``predict(command=(t, u))``, ``identify(t, y)``, ...), the arrays are written to a
-private temporary CSV with every digit (``%.17g``: the same doubles are read back) that is
-removed on return. docs/python.md has the guide.
+``shape``, ``simulate``, ``r_value`` and the streaming classes work on arrays in C++;
+``design``, ``move`` and ``sweep`` still run their subcommand in-process (``sweep(command=(t,
+u))`` through a private temporary CSV), and ``command(name, ...)`` runs any subcommand.
+docs/python.md has the guide.
 """
 from __future__ import annotations
 
@@ -28,11 +28,15 @@ import numpy as np
 from . import _core
 from ._core import ChainStream, ChainStreamMulti, PipelineMulti, Shaper, ShaperStream, ShaperStreamMulti
 from ._options import options_of, python_names, run
+from ._results import (Advice, Design, DriveIdentification, Identification, MoveResult, Prediction, Result,
+                       Sensitivity, SweepResult)
 
 __version__ = _core.__version__
 __all__ = [
     "Shaper", "ShaperStream", "ChainStream", "ShaperStreamMulti", "ChainStreamMulti", "PipelineMulti", "Report", "shaper", "shape", "simulate", "predict", "r_value",
     "sensitivity", "advise", "design", "move", "sweep", "identify", "identify_drive", "command",
+    "Result", "Prediction", "MoveResult", "Sensitivity", "Advice", "Design", "Identification", "DriveIdentification",
+    "SweepResult",
 ]
 
 
@@ -108,14 +112,16 @@ def _with_shaper(options: dict, shaper_value: Any) -> dict:
     return options
 
 
-def shaper(type: str = "zv", **options: Any) -> Shaper:
-    """Design a shaper of any family: ``posicast shaper`` (freq or wn, zeta, order, vtol, band).
+def shaper(type: str = "zv", *, freq: Any = None, wn: Any = None, zeta: Any = 0.0, order: int | None = None,
+           vtol: float | None = None, band: Any = None) -> Shaper:
+    """Design a shaper of any family (``posicast shaper``): for the mode freq (Hz) or wn (rad/s), zeta.
 
-    ``freq`` (or ``wn``) and ``zeta`` may be lists: one shaper per mode, convolved.
+    ``freq`` (or ``wn``) and ``zeta`` may be lists: one shaper per mode, convolved. ``order``:
+    zvd's n; ``vtol``: ei, 2hump_ei, 3hump_ei, si; ``band``: si's (lo, hi) of w/w_design.
     """
-    json, _ = run("shaper", "shaper", {"type": type, **options})
-    imp = json["impulses"]
-    return Shaper([i["t"] for i in imp], [i["a"] for i in imp], json["type"])
+    options = {k: v for k, v in dict(order=order, vtol=vtol, band=band).items() if v is not None}
+    with _renamed(type):
+        return _core._shaper(type, freq, wn, zeta, options)
 
 
 def shape(u: Any, dt: float, shaper: Shaper, placement: str = "split", tail: bool = True,
@@ -150,13 +156,14 @@ def simulate(u: Any, dt: float, *, freq: float | None = None, wn: float | None =
              shaper: Shaper | str = "zv", deadzone: Any = None, inverse: float | None = None,
              saturation: float | None = None, rate_limit: float | None = None, K: float | None = None,
              backlash: float | None = None, plant: str = "crane", placement: str = "split",
-             tail: float | None = None, **shaper_options: Any) -> dict:
+             tail: float | None = None, columns: Sequence[str] | None = None, **shaper_options: Any) -> dict:
     """The samples u (step dt) through shaper, drive and plant: ``posicast simulate``.
 
     Returns a dict of numpy arrays keyed like simulate's columns (t, command, shaped, one per drive
     block, plant; the run goes on for ``tail`` s after the input, default: until the move has
-    settled) and ``residual_over_p_unit``. ``shaper``: a Shaper, or a family designed for the
-    plant's mode (with ``order``, ``vtol``, ``band``).
+    settled) and ``residual_over_p_unit``. ``columns``: only these of them (``("plant",)``): the
+    others are not kept, which is most of the cost. ``shaper``: a Shaper, or a family designed for
+    the plant's mode (with ``order``, ``vtol``, ``band``).
     """
     if not isinstance(shaper, Shaper):
         if not isinstance(shaper, str):
@@ -164,8 +171,9 @@ def simulate(u: Any, dt: float, *, freq: float | None = None, wn: float | None =
         shaper = globals()["shaper"](shaper, freq=freq, wn=wn, zeta=zeta, **shaper_options)
     elif shaper_options:
         raise TypeError(f"simulate() got an unexpected keyword argument '{next(iter(shaper_options))}'")
-    return _core._simulate(u, dt, shaper, freq, wn, zeta, K, plant, placement, tail, deadzone=deadzone, inverse=inverse,
-                           saturation=saturation, rate_limit=rate_limit, backlash=backlash)
+    with _renamed(plant, placement):
+        return _core._simulate(u, dt, shaper, freq, wn, zeta, K, plant, placement, tail, columns, deadzone=deadzone,
+                               inverse=inverse, saturation=saturation, rate_limit=rate_limit, backlash=backlash)
 
 
 def r_value(t: Any, u: Any, *, freq: float | None = None, wn: float | None = None, zeta: float = 0.0,
@@ -174,17 +182,62 @@ def r_value(t: Any, u: Any, *, freq: float | None = None, wn: float | None = Non
     return _core.r_value(t, u, freq=freq, wn=wn, zeta=zeta, interp=interp)
 
 
-def predict(*, command: Any = None, shaper: Shaper | str | None = None, **options: Any) -> dict:
-    """The residual vibration a move leaves through the drive: ``posicast predict --json``.
+def predict(*, freq: Any = None, wn: Any = None, zeta: Any = 0.0, shaper: Shaper | str | None = None,
+            step: Any = None, command: Any = None, interp: str = "hold", deadzone: Any = None, inverse: Any = None,
+            rate_limit: Any = None, K: Any = None, saturation: Any = None, backlash: Any = None, plant: str = "crane",
+            impulses: Any = None, order: Any = None, vtol: Any = None, band: Any = None, design_freq: Any = None,
+            design_wn: Any = None, design_zeta: Any = None) -> Prediction:
+    """The residual vibration a move leaves through the drive: ``posicast predict``'s fields.
 
-    The move is ``step=H`` or ``command=(t, u)`` (arrays; ``interp`` says how samples join) or
-    ``command="file.csv"``; ``shaper`` a family name or a Shaper; the drive ``deadzone``,
-    ``inverse``, ``rate_limit`` or ``K``, ``saturation``, ``backlash``, ``plant``.
+    The move is ``step=H`` or ``command=(t, u)`` (arrays; ``interp`` says how samples join);
+    ``shaper`` a family name (with ``order``, ``vtol``, ``band``, ``design_freq``, ...) or a Shaper;
+    the drive ``deadzone`` (a width or (d_pos, d_neg)), ``inverse``, ``rate_limit`` or ``K``,
+    ``saturation``, ``backlash``; ``plant`` "crane" or "oscillator". Computed by the C++ library
+    directly. ``command="file.csv"`` (a CSV you have) runs ``posicast predict --command``.
     """
-    return _with_command("predict", "predict", command, _with_shaper(options, shaper))
+    shaper = _shaper_of(shaper, impulses)
+    if isinstance(command, (str, os.PathLike)):
+        options = dict(freq=freq, wn=wn, zeta=zeta, step=step, interp=interp, deadzone=deadzone, inverse=inverse,
+                       rate_limit=rate_limit, K=K, saturation=saturation, backlash=backlash, plant=plant, order=order,
+                       vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn, design_zeta=design_zeta)
+        return Prediction(_with_command("predict", "predict", command, _with_shaper(options, shaper)))
+    t = u = None
+    if command is not None:
+        if not isinstance(command, (tuple, list)) or len(command) != 2:
+            raise TypeError("command: expected (t, u) arrays or a CSV path")
+        t, u = command
+    design = _design_options(order=order, vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn,
+                             design_zeta=design_zeta)
+    with _renamed(plant, interp, shaper):
+        return Prediction(_core._predict(freq, wn, zeta, shaper, step, t, u, interp, K, plant, design,
+                                         deadzone=deadzone, inverse=inverse, rate_limit=rate_limit,
+                                         saturation=saturation, backlash=backlash))
+
+
+def _shaper_of(shaper: Any, impulses: Any) -> Any:
+    """shaper= (a family name or a Shaper) or impulses= ([(t, a), ...]), not both."""
+    if impulses is None:
+        return shaper
+    if shaper is not None:
+        raise TypeError("give shaper= or impulses=, not both")
+    if isinstance(impulses, Shaper):
+        return impulses
+    pairs = list(impulses)
+    return Shaper([p[0] for p in pairs], [p[1] for p in pairs])
+
+
+@contextlib.contextmanager
+def _renamed(*given: Any) -> Iterator[None]:
+    """The messages of the CLI's pieces the library calls use (the shaper's options, eq. 19's K)
+    with the options as the keywords ('--vtol' -> 'vtol'); a text the caller gave stays as it is."""
+    try:
+        yield
+    except ValueError as e:
+        raise ValueError(python_names(str(e), [v for v in given if isinstance(v, str)])) from None
 
 
 def _with_command(name: str, function: str, cmd: Any, options: dict) -> dict:
+    """A subcommand that reads a command from a CSV: the path given, or (t, u) arrays through a private one."""
     if cmd is None or isinstance(cmd, (str, os.PathLike)):
         return run(name, function, {**options, "command": cmd})[0]
     if not isinstance(cmd, (tuple, list)) or len(cmd) != 2:
@@ -194,24 +247,46 @@ def _with_command(name: str, function: str, cmd: Any, options: dict) -> dict:
     return json
 
 
-def sensitivity(*, shaper: Shaper | str | None = None, **options: Any) -> dict:
-    """The shaper's residual vibration V over frequency ratios and its band V <= vtol: ``posicast sensitivity``."""
-    return run("sensitivity", "sensitivity", _with_shaper(options, shaper))[0]
+def sensitivity(*, freq: Any = None, wn: Any = None, zeta: Any = 0.0, shaper: Shaper | str | None = None,
+                vtol: float = 0.05, from_: float = 0.5, to: float = 1.5, points: int = 201, impulses: Any = None,
+                order: int | None = None, band: Any = None, design_freq: Any = None, design_wn: Any = None,
+                design_zeta: Any = None) -> Sensitivity:
+    """The shaper's residual vibration V over the frequency ratios r = w/w_design from ``from_`` to
+    ``to`` (``points`` of them) and its band V <= ``vtol`` (also the design's vtol for ei, 2hump_ei,
+    3hump_ei, si): ``posicast sensitivity``'s fields, computed by the library directly.
+    """
+    options = _design_options(order=order, band=band, design_freq=design_freq, design_wn=design_wn,
+                              design_zeta=design_zeta)
+    with _renamed(shaper):
+        return Sensitivity(_core._sensitivity(freq, wn, zeta, _shaper_of(shaper, impulses), vtol, from_, to, points,
+                                              options))
 
 
-def advise(*, shaper: Shaper | str | None = None, **options: Any) -> dict:
-    """The inverse dead-zone width for a dead-zone range (Sec. 4.1): ``posicast advise``."""
-    return run("advise", "advise", _with_shaper(options, shaper))[0]
+def advise(*, step: float, deadzone_range: Any, freq: Any = None, wn: Any = None, zeta: Any = 0.0,
+           shaper: Shaper | str | None = None, impulses: Any = None, order: int | None = None,
+           vtol: float | None = None, band: Any = None, design_freq: Any = None, design_wn: Any = None,
+           design_zeta: Any = None) -> Advice:
+    """The inverse dead-zone width d_m for a step H through a dead-zone anywhere in ``deadzone_range``
+    (lo, hi) (Sec. 4.1): ``posicast advise``'s fields, computed by the library directly."""
+    options = _design_options(order=order, vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn,
+                              design_zeta=design_zeta)
+    with _renamed(shaper):
+        return Advice(_core._advise(freq, wn, zeta, _shaper_of(shaper, impulses), step, deadzone_range, options))
 
 
-def design(**options: Any) -> dict:
+def _design_options(**options: Any) -> dict:
+    """The shaper's design keywords that were given."""
+    return {k: v for k, v in options.items() if v is not None}
+
+
+def design(**options: Any) -> Design:
     """The shortest shaper keeping V <= vtol over a frequency (or cable length) range: ``posicast design``."""
-    return run("design", "design", options)[0]
+    return Design(run("design", "design", options)[0])
 
 
-def move(*, shaper: Shaper | str | None = None, **options: Any) -> dict:
+def move(*, shaper: Shaper | str | None = None, **options: Any) -> MoveResult:
     """A rest-to-rest move through the drive: ``posicast move`` (distance, speed, accel, ...)."""
-    return run("move", "move", _with_shaper(options, shaper))[0]
+    return MoveResult(run("move", "move", _with_shaper(options, shaper))[0])
 
 
 def _read_csv(path: str) -> dict[str, np.ndarray]:
@@ -229,7 +304,7 @@ def _read_csv(path: str) -> dict[str, np.ndarray]:
 
 
 def sweep(figure: str, *, command: Any = None, shaper: Shaper | str | None = None, out: str | None = None,
-          **options: Any) -> dict:
+          **options: Any) -> SweepResult:
     """A theory figure's data, or your move swept over the dead-zone or frequency: ``posicast sweep``.
 
     Returns the report, with ``data``: the CSV's columns as numpy arrays (also written to ``out``
@@ -244,23 +319,21 @@ def sweep(figure: str, *, command: Any = None, shaper: Shaper | str | None = Non
         json = _with_command("sweep", "sweep", command, _with_shaper({"figure": figure, **options, "out": path}, shaper)) \
             if figure in ("deadzone", "frequency") else run("sweep", "sweep", {**options, "figure": figure, "out": path})[0]
         json["data"] = _read_csv(path)
-    return json
+    return SweepResult(json)
 
 
-def identify(t: Any, y: Any, *, command: Any = None, **options: Any) -> dict:
-    """The mode (frequency, damping, with sigmas) of a logged free decay y(t): ``posicast identify``.
+def identify(t: Any, y: Any, *, command: Any = None, from_: float | None = None, to: float | None = None,
+             settle: float = 1.0, modes: int = 1) -> Identification:
+    """The mode (frequency, damping, with sigmas) of a logged free decay y(t): ``posicast identify``'s fields.
 
-    With ``command`` (the logged command, same times), the decay after its last change is fitted.
+    With ``command`` (the logged command, same times), the decay ``settle`` s after its last
+    change is fitted; ``from_`` and ``to`` (s) set the window's ends instead; ``modes`` 1 or 2.
     """
-    cols = {"t": t, "y": y} if command is None else {"t": t, "y": y, "command": command}
-    with _csv(**cols) as path:
-        opts = {**options, "in": path}
-        if command is not None:
-            opts["command_column"] = "command"
-        return run("identify", "identify", opts)[0]
+    with _renamed():
+        return Identification(_core._identify(t, y, command, from_, to, settle, modes))
 
 
-def identify_drive(t: Any, command: Any, velocity: Any) -> dict:
-    """The drive's dead-zone (each side) and rate limit, with sigmas, from a log: ``posicast identify-drive``."""
-    with _csv(t=t, command=command, velocity=velocity) as path:
-        return run("identify-drive", "identify_drive", {"in": path})[0]
+def identify_drive(t: Any, command: Any, velocity: Any) -> DriveIdentification:
+    """The drive's dead-zone (each side) and rate limit, with sigmas, from a log: ``posicast identify-drive``'s fields."""
+    with _renamed():
+        return DriveIdentification(_core._identify_drive(t, command, velocity))

@@ -1,12 +1,14 @@
 // The real-time blocks from Python: Shaper, ShaperStream, ChainStream, and the sampled
 // simulation of posicast simulate and the R-value on numpy arrays.
 #include <unistd.h>
+#include <algorithm>
 #include <complex>
 #include <stdexcept>
 #include <unordered_set>
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pybind11/complex.h>
 #include <pybind11/stl.h>
 
@@ -212,139 +214,7 @@ void check_channels(py::handle channels, std::size_t n, const char* name) {
 
 Chain chain_of(const Drive& drive) { return value_or_raise(make_drive_chain(drive)); }
 
-// The request's Drive, K turned into a rate limit for the input's final value H (eq. 19).
-Drive resolve_drive_or_raise(const DriveRequest& request, double H, const Mode& mode) {
-  const Expected<Drive> drive = resolve_drive(request, H, mode.period());
-  if (drive) return *drive;
-  throw py::value_error(
-      fmt::format("K: {} gives no rate limit |H| K / T (eq. 19) with H = {} (the last of u) and T = {} s: {}",
-                  *request.K, H, mode.period(), message(drive.status())));
-}
-
-// The drive's streams, their blocks as keywords read from rt's drive_blocks.
-void bind_chain_streams(py::module_& m) {
-  py::class_<ChainStream>(m, "ChainStream",
-                          "The drive's blocks at step dt (posicast::ChainStream), in the order inverse -> deadzone -> "
-                          "saturation -> rate limiter -> backlash.")
-      .def(py::init([](py::handle dt, const py::kwargs& blocks) {
-             const double step = number(dt, "dt", check::positive);
-             return value_or_raise(ChainStream::make(chain_of(drive_from(blocks)), step));
-           }),
-           "dt"_a)
-      .def("step", guarded_step<ChainStream>("ChainStream"), "x"_a)
-      .def(
-          "process", [](ChainStream& c, py::handle u, py::handle out) { return process(c, "ChainStream", u, out); },
-          "u"_a, "out"_a = py::none())
-      .def("reset", guarded_reset<ChainStream>("ChainStream"))
-      .def("__len__", &ChainStream::size);
-
-  py::class_<ChainStreamMulti>(
-      m, "ChainStreamMulti",
-      "The drive's blocks on many axes at once (shape (samples, channels)): the same drive on "
-      "every axis (channels= and the blocks as keywords), or drives=, a sequence of dicts of those "
-      "keywords, one per axis.")
-      .def(py::init([](py::handle dt, py::handle channels, py::handle drives, const py::kwargs& blocks) {
-             const double step = number(dt, "dt", check::positive);
-             if (drives.is_none()) {
-               if (channels.is_none()) throw py::type_error("channels: required without drives=");
-               const std::size_t ch = channels_of(channels);
-               return value_or_raise(ChainStreamMulti::make(chain_of(drive_from(blocks)), step, ch));
-             }
-             drive_from(blocks);  // a keyword that names no block: TypeError
-             for (auto item : blocks)
-               if (!item.second.is_none())
-                 throw py::type_error("drives: give the blocks either as keywords or in drives=, not both");
-             std::vector<Chain> each;
-             for (py::handle d : per_channel(drives, "drives", "dicts")) {
-               const std::string at = fmt::format("drives[{}]", each.size());
-               if (!py::isinstance<py::dict>(d)) throw py::type_error(at + ": expected a dict of the drive's keywords");
-               try {
-                 each.push_back(chain_of(drive_from(py::reinterpret_borrow<py::dict>(d))));
-               } catch (py::value_error& e) { throw py::value_error(at + ": " + e.what()); } catch (py::type_error& e) {
-                 throw py::type_error(at + ": " + e.what());
-               }
-             }
-             check_channels(channels, each.size(), "drives");
-             return value_or_raise(ChainStreamMulti::make(each, step));
-           }),
-           "dt"_a, "channels"_a = py::none(), py::kw_only(), "drives"_a = py::none())
-      .def(
-          "process",
-          [](ChainStreamMulti& s, py::handle u, py::handle out) {
-            return process_multi(s, "ChainStreamMulti", u, out);
-          },
-          "u"_a, "out"_a = py::none())
-      .def("reset", guarded_reset<ChainStreamMulti>("ChainStreamMulti"))
-      .def_property_readonly("channels", &ChainStreamMulti::channels)
-      .def_property_readonly("vectorized", &ChainStreamMulti::vectorized,
-                             "whether the axes run vectorized (drives of the same blocks) or as one ChainStream each");
-}
-
-// _simulate: posicast.simulate's sampled run (the drive's blocks as keywords, K by eq. 19).
-void bind_simulate(py::module_& m) {
-  m.def(
-      "_simulate",
-      [](py::handle u, py::handle dt, const Shaper& shaper, py::handle freq, py::handle wn, py::handle zeta,
-         py::handle K, py::handle plant, py::handle placement, py::handle tail, const py::kwargs& blocks) {
-        const Vector in = real_vector(u, "u");
-        const double step = number(dt, "dt", check::positive);
-        const Mode mode = mode_from(freq, wn, zeta);
-        DriveRequest d = drive_from(blocks);
-        d.K = optional_number(K, "K", check::positive);
-        if (d.K && d.rate_limit) throw py::value_error("K: give rate_limit or K, not both");
-        const PlantKind kind = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
-        const auto where = choice(placement, "placement", cli::placements(), cli::placement_name);
-        const std::optional<double> tail_s = optional_number(tail, "tail", check::non_negative);
-        const std::size_t n = static_cast<std::size_t>(in.size());
-        const Drive drive = resolve_drive_or_raise(d, in.data()[n - 1], mode);
-        SampledSimulation sim =
-            value_or_raise(SampledSimulation::make(shaper, drive, make_plant(kind, mode), mode, step, where));
-        double peak = 0.0;
-        for (std::size_t k = 0; k < n; ++k) peak = std::max(peak, std::abs(in.data()[k]));
-        const double extra =
-            SampledSimulation::samples_for(tail_s.value_or(sim.default_tail(peak)), step);  // as the CLI's --tail
-        if (!(extra <= 1e9)) throw py::value_error("tail: more than 10^9 samples after the input");
-        const std::size_t total = n + static_cast<std::size_t>(extra);
-        const std::size_t w = sim.width();
-        // the columns live in memory here (the CLI streams them to a file): refuse a run that would
-        // need more than half of this machine's memory, before allocating any of it
-        const double bytes = static_cast<double>(total) * static_cast<double>(w) * sizeof(double);
-        const double physical =
-            static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
-        if (physical > 0.0 && bytes > 0.5 * physical)
-          throw py::value_error(
-              fmt::format("tail: the run's {} columns of {} samples would need {:.3g} GiB, more than half "
-                          "of this machine's memory",
-                          w, total, bytes / 1073741824.0));
-        std::vector<Vector> columns;
-        std::vector<double*> col;
-        for (std::size_t c = 0; c < w; ++c) {
-          columns.emplace_back(static_cast<py::ssize_t>(total));
-          col.push_back(columns.back().mutable_data());
-        }
-        {
-          py::gil_scoped_release release;
-          std::vector<double> row(w);
-          const double* x = in.data();
-          for (std::size_t k = 0; k < total; ++k) {
-            const double t = k < n ? static_cast<double>(k) * step
-                                   : static_cast<double>(n - 1) * step + static_cast<double>(k - n + 1) * step;
-            sim.step(t, x[std::min(k, n - 1)], row.data());
-            for (std::size_t c = 0; c < w; ++c) col[c][k] = row[c];
-          }
-        }
-        py::dict out;
-        for (std::size_t c = 0; c < w; ++c) out[py::str(sim.columns()[c])] = columns[c];
-        out["residual_over_p_unit"] = sim.residual_over_p_unit();
-        out["dt"] = step;
-        return out;
-      },
-      "u"_a, "dt"_a, "shaper"_a, "freq"_a, "wn"_a, "zeta"_a, "K"_a, "plant"_a, "placement"_a, "tail"_a);
-}
-
-}  // namespace
-
-void bind_streams(py::module_& m) {
+void bind_shaper(py::module_& m) {
   py::class_<Shaper>(m, "Shaper",
                      "A shaper: impulses at times (s) with amplitudes; see posicast.shaper() to design one.")
       .def(py::init(&shaper_from), "times"_a, "amplitudes"_a, "type"_a = "custom")
@@ -378,7 +248,9 @@ void bind_streams(py::module_& m) {
           r += fmt::format("{}({:.6g}, {:.6g})", i ? ", " : "", s.impulses()[i].t, s.impulses()[i].a);
         return r + "])";
       });
+}
 
+void bind_shaper_stream(py::module_& m) {
   py::class_<ShaperStream>(m, "ShaperStream",
                            "The real-time shaping filter at step dt (posicast::ShaperStream): step() one sample, "
                            "process() an array, the same numbers either way.")
@@ -399,33 +271,50 @@ void bind_streams(py::module_& m) {
                              "samples from the first impulse to the last")
       .def_property_readonly(
           "realized", [](const ShaperStream& s) { return s.realized(); }, "the shaper on the sample grid");
+}
 
-  bind_chain_streams(m);
+void bind_chain_stream(py::module_& m) {
+  py::class_<ChainStream>(m, "ChainStream",
+                          "The drive's blocks at step dt (posicast::ChainStream), in the order inverse -> deadzone -> "
+                          "saturation -> rate limiter -> backlash.")
+      .def(py::init([](py::handle dt, const py::kwargs& blocks) {
+             const double step = number(dt, "dt", check::positive);
+             return value_or_raise(ChainStream::make(chain_of(drive_from(blocks)), step));
+           }),
+           "dt"_a)
+      .def("step", guarded_step<ChainStream>("ChainStream"), "x"_a)
+      .def(
+          "process", [](ChainStream& c, py::handle u, py::handle out) { return process(c, "ChainStream", u, out); },
+          "u"_a, "out"_a = py::none())
+      .def("reset", guarded_reset<ChainStream>("ChainStream"))
+      .def("__len__", &ChainStream::size);
+}
 
+ShaperStreamMulti shaper_multi_from(py::handle shaper, py::handle dt, py::handle channels, py::handle placement) {
+  const double step = number(dt, "dt", check::positive);
+  const GridPlacement where = choice(placement, "placement", cli::placements(), cli::placement_name);
+  if (py::isinstance<Shaper>(shaper)) {
+    if (channels.is_none()) throw py::type_error("channels: required with one Shaper for every channel");
+    return value_or_raise(ShaperStreamMulti::make(shaper.cast<const Shaper&>(), step, channels_of(channels), where));
+  }
+  std::vector<Shaper> each;
+  for (py::handle s : per_channel(shaper, "shaper", "Shapers")) {
+    if (!py::isinstance<Shaper>(s))
+      throw py::type_error(fmt::format("shaper[{}]: expected a Shaper, got {}", each.size(),
+                                       py::type::of(s).attr("__name__").cast<std::string>()));
+    each.push_back(s.cast<const Shaper&>());
+  }
+  check_channels(channels, each.size(), "shaper");
+  return value_or_raise(ShaperStreamMulti::make(each, step, where));
+}
+
+void bind_shaper_stream_multi(py::module_& m) {
   py::class_<ShaperStreamMulti>(
       m, "ShaperStreamMulti",
       "The shaping filter on many axes at once: process() takes an array of shape "
       "(samples, channels); axis c gives ShaperStream's numbers for its column. One Shaper for "
       "every axis (channels= how many), or a sequence of Shapers, one per axis.")
-      .def(py::init([](py::handle shaper, py::handle dt, py::handle channels, py::handle placement) {
-             const double step = number(dt, "dt", check::positive);
-             const GridPlacement where = choice(placement, "placement", cli::placements(), cli::placement_name);
-             if (py::isinstance<Shaper>(shaper)) {
-               if (channels.is_none()) throw py::type_error("channels: required with one Shaper for every channel");
-               return value_or_raise(
-                   ShaperStreamMulti::make(shaper.cast<const Shaper&>(), step, channels_of(channels), where));
-             }
-             std::vector<Shaper> each;
-             for (py::handle s : per_channel(shaper, "shaper", "Shapers")) {
-               if (!py::isinstance<Shaper>(s))
-                 throw py::type_error(fmt::format("shaper[{}]: expected a Shaper, got {}", each.size(),
-                                                  py::type::of(s).attr("__name__").cast<std::string>()));
-               each.push_back(s.cast<const Shaper&>());
-             }
-             check_channels(channels, each.size(), "shaper");
-             return value_or_raise(ShaperStreamMulti::make(each, step, where));
-           }),
-           "shaper"_a, "dt"_a, "channels"_a = py::none(), "placement"_a = "split")
+      .def(py::init(&shaper_multi_from), "shaper"_a, "dt"_a, "channels"_a = py::none(), "placement"_a = "split")
       .def(
           "process",
           [](ShaperStreamMulti& s, py::handle u, py::handle out) {
@@ -435,7 +324,56 @@ void bind_streams(py::module_& m) {
       .def("reset", guarded_reset<ShaperStreamMulti>("ShaperStreamMulti"))
       .def_property_readonly("channels", &ShaperStreamMulti::channels)
       .def_property_readonly("delay_samples", &ShaperStreamMulti::delay_samples, "the longest over the channels");
+}
 
+// One drive from a dict of the drive's keywords (drives=[...] of ChainStreamMulti), named drives[i].
+Chain chain_of_dict(py::handle d, std::size_t i) {
+  const std::string at = fmt::format("drives[{}]", i);
+  if (!py::isinstance<py::dict>(d)) throw py::type_error(at + ": expected a dict of the drive's keywords");
+  try {
+    return chain_of(drive_from(py::reinterpret_borrow<py::dict>(d)));
+  } catch (py::value_error& e) { throw py::value_error(at + ": " + e.what()); } catch (py::type_error& e) {
+    throw py::type_error(at + ": " + e.what());
+  }
+}
+
+ChainStreamMulti chain_multi_from(py::handle dt, py::handle channels, py::handle drives, const py::kwargs& blocks) {
+  const double step = number(dt, "dt", check::positive);
+  if (drives.is_none()) {
+    if (channels.is_none()) throw py::type_error("channels: required without drives=");
+    const std::size_t ch = channels_of(channels);
+    return value_or_raise(ChainStreamMulti::make(chain_of(drive_from(blocks)), step, ch));
+  }
+  drive_from(blocks);  // a keyword that names no block: TypeError
+  for (auto item : blocks)
+    if (!item.second.is_none())
+      throw py::type_error("drives: give the blocks either as keywords or in drives=, not both");
+  std::vector<Chain> each;
+  for (py::handle d : per_channel(drives, "drives", "dicts")) each.push_back(chain_of_dict(d, each.size()));
+  check_channels(channels, each.size(), "drives");
+  return value_or_raise(ChainStreamMulti::make(each, step));
+}
+
+void bind_chain_stream_multi(py::module_& m) {
+  py::class_<ChainStreamMulti>(
+      m, "ChainStreamMulti",
+      "The drive's blocks on many axes at once (shape (samples, channels)): the same drive on "
+      "every axis (channels= and the blocks as keywords), or drives=, a sequence of dicts of those "
+      "keywords, one per axis.")
+      .def(py::init(&chain_multi_from), "dt"_a, "channels"_a = py::none(), py::kw_only(), "drives"_a = py::none())
+      .def(
+          "process",
+          [](ChainStreamMulti& s, py::handle u, py::handle out) {
+            return process_multi(s, "ChainStreamMulti", u, out);
+          },
+          "u"_a, "out"_a = py::none())
+      .def("reset", guarded_reset<ChainStreamMulti>("ChainStreamMulti"))
+      .def_property_readonly("channels", &ChainStreamMulti::channels)
+      .def_property_readonly("vectorized", &ChainStreamMulti::vectorized,
+                             "whether the axes run vectorized (drives of the same blocks) or as one ChainStream each");
+}
+
+void bind_pipeline_multi(py::module_& m) {
   py::class_<PipelineMulti>(
       m, "PipelineMulti",
       "Shaper -> drive -> plant on many axes in one pass (posicast::PipelineMulti): process() takes "
@@ -469,9 +407,106 @@ void bind_streams(py::module_& m) {
       .def("reset", guarded_reset<PipelineMulti>("PipelineMulti"))
       .def_property_readonly("channels", &PipelineMulti::channels)
       .def_property_readonly("fused", &PipelineMulti::fused, "whether process() runs the stages fused in one pass");
+}
 
-  bind_simulate(m);
+// The samples x (n of them, step dt), held at the last for the tail, through the simulation: the
+// column keep[j] of row k into col[j][k], total rows.
+void run_simulation(SampledSimulation& sim, const double* x, std::size_t n, double dt,
+                    const std::vector<std::size_t>& keep, const std::vector<double*>& col, std::size_t total) noexcept {
+  std::vector<double> row(sim.width());
+  const std::size_t w = keep.size();
+  bool every = w == sim.width();  // every column in its own order: stored without the indirection
+  for (std::size_t j = 0; every && j < w; ++j) every = keep[j] == j;
 
+  for (std::size_t k = 0; k < total; ++k) {
+    const double t =
+        k < n ? static_cast<double>(k) * dt : static_cast<double>(n - 1) * dt + static_cast<double>(k - n + 1) * dt;
+    sim.step(t, x[std::min(k, n - 1)], row.data());
+    if (every)
+      for (std::size_t j = 0; j < w; ++j) col[j][k] = row[j];
+    else
+      for (std::size_t j = 0; j < w; ++j) col[j][k] = row[keep[j]];
+  }
+}
+
+// Which of the simulation's columns to return: columns= None (all of them) or a sequence of names.
+std::vector<std::size_t> selected_columns(py::handle columns, const SampledSimulation& sim) {
+  const std::vector<std::string>& names = sim.columns();
+  std::vector<std::size_t> keep;
+  if (columns.is_none()) {
+    for (std::size_t c = 0; c < names.size(); ++c) keep.push_back(c);
+    return keep;
+  }
+  if (py::isinstance<py::str>(columns) || !py::isinstance<py::sequence>(columns))
+    throw py::type_error("columns: expected a sequence of column names");
+  for (py::handle name : columns) {
+    if (!py::isinstance<py::str>(name)) throw py::type_error("columns: expected a sequence of column names");
+    const std::string s = name.cast<std::string>();
+    const auto at = std::find(names.begin(), names.end(), s);
+    if (at == names.end())
+      throw py::value_error(fmt::format("columns: '{}' is not one of {}", s, fmt::join(names, ", ")));
+    keep.push_back(static_cast<std::size_t>(at - names.begin()));
+  }
+  return keep;
+}
+
+// The columns live in memory here (the CLI streams them to a file): refuse a run that would need
+// more than half of this machine's memory, before allocating any of it.
+void require_memory(std::size_t columns, std::size_t total) {
+  const double bytes = static_cast<double>(total) * static_cast<double>(columns) * sizeof(double);
+  const double physical = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  if (physical > 0.0 && bytes > 0.5 * physical)
+    throw py::value_error(
+        fmt::format("tail: the run's {} columns of {} samples would need {:.3g} GiB, more than half "
+                    "of this machine's memory",
+                    columns, total, bytes / 1073741824.0));
+}
+
+py::dict simulate_py(py::handle u, py::handle dt, const Shaper& shaper, py::handle freq, py::handle wn, py::handle zeta,
+                     py::handle K, py::handle plant, py::handle placement, py::handle tail, py::handle columns,
+                     const py::kwargs& blocks) {
+  const Vector in = real_vector(u, "u");
+  const double step = number(dt, "dt", check::positive);
+  const Mode mode = mode_from(freq, wn, zeta);
+  const DriveRequest d = drive_request_from(blocks, K);
+  const PlantKind kind = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
+  const auto where = choice(placement, "placement", cli::placements(), cli::placement_name);
+  const std::optional<double> tail_s = optional_number(tail, "tail", check::non_negative);
+  const std::size_t n = static_cast<std::size_t>(in.size());
+  const Drive drive = resolve_drive_or_raise(d, in.data()[n - 1], mode);  // eq. (19) for K
+  SampledSimulation sim =
+      value_or_raise(SampledSimulation::make(shaper, drive, make_plant(kind, mode), mode, step, where));
+  const std::vector<std::size_t> keep = selected_columns(columns, sim);
+  double peak = 0.0;
+  for (std::size_t k = 0; k < n; ++k) peak = std::max(peak, std::abs(in.data()[k]));
+  const double extra =
+      SampledSimulation::samples_for(tail_s.value_or(sim.default_tail(peak)), step);  // as the CLI's --tail
+  if (!(extra <= 1e9)) throw py::value_error("tail: more than 10^9 samples after the input");
+  const std::size_t total = n + static_cast<std::size_t>(extra);
+  require_memory(keep.size(), total);
+  std::vector<Vector> arrays;
+  std::vector<double*> col;
+  for (std::size_t j = 0; j < keep.size(); ++j) {
+    arrays.emplace_back(static_cast<py::ssize_t>(total));
+    col.push_back(arrays.back().mutable_data());
+  }
+  {
+    py::gil_scoped_release release;
+    run_simulation(sim, in.data(), n, step, keep, col, total);
+  }
+  py::dict out;
+  for (std::size_t j = 0; j < keep.size(); ++j) out[py::str(sim.columns()[keep[j]])] = arrays[j];
+  out["residual_over_p_unit"] = sim.residual_over_p_unit();
+  out["dt"] = step;
+  return out;
+}
+
+void bind_simulate(py::module_& m) {
+  m.def("_simulate", &simulate_py, "u"_a, "dt"_a, "shaper"_a, "freq"_a, "wn"_a, "zeta"_a, "K"_a, "plant"_a,
+        "placement"_a, "tail"_a, "columns"_a = py::none());
+}
+
+void bind_r_value(py::module_& m) {
   m.def(
       "_real_vector", [](py::handle values, const std::string& name) { return real_vector(values, name.c_str()); },
       "values as a float64 1-D array (the same object when it is one), or the error the array arguments raise",
@@ -494,6 +529,18 @@ void bind_streams(py::module_& m) {
       "The R-value (eq. 7) of the command u(t) (samples held or joined linearly) on the mode: complex; "
       "|R| is the residual vibration's amplitude, its phase the vibration's.",
       "t"_a, "u"_a, py::kw_only(), "freq"_a = py::none(), "wn"_a = py::none(), "zeta"_a = 0.0, "interp"_a = "hold");
+}
+}  // namespace
+
+void bind_streams(py::module_& m) {
+  bind_shaper(m);
+  bind_shaper_stream(m);
+  bind_chain_stream(m);
+  bind_shaper_stream_multi(m);
+  bind_chain_stream_multi(m);
+  bind_pipeline_multi(m);
+  bind_simulate(m);
+  bind_r_value(m);
 }
 
 }  // namespace posicast::python

@@ -107,7 +107,7 @@ CASES = [
     (lambda: posicast.ChainStream(0.01, saturation=0.0), ValueError, "saturation: must be a finite number > 0, got 0"),
     (lambda: posicast.ChainStream(0.01, backlash=2e150), ValueError, "backlash: must be a number in [0, 1e150], got 2e+150"),
     (lambda: posicast.simulate(np.zeros(100), 0.01, freq=1.0, shaper=ZV, K=8), ValueError,
-     "K: 8 gives no rate limit |H| K / T (eq. 19) with H = 0"),
+     "K needs a command whose final value H is not 0"),
 ]
 
 
