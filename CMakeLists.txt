@@ -52,7 +52,7 @@ if(POSICAST_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-set(POSICAST_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+include(cmake/warnings.cmake)  # the same warnings for every target of the tree
 # Hot loops on 32-byte boundaries: where the linker happens to put them otherwise moves the
 # R-value's speed by 11% between builds of the same code (docs/performance.md).
 include(CheckCXXCompilerFlag)
@@ -81,7 +81,7 @@ function(posicast_layer name)
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(posicast_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
-  target_compile_options(posicast_${name} PRIVATE ${POSICAST_WARNINGS} ${POSICAST_ALIGN})
+  target_compile_options(posicast_${name} PRIVATE ${POSICAST_ALIGN})
   # The layer graph is this: the layers below it (its PUBLIC posicast:: links) and the packages
   # it needs privately. posicast_write_layers() writes it out for the checks and the package.
   set(_below "")

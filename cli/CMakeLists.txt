@@ -17,16 +17,13 @@ add_library(posicast_commands STATIC
 )
 target_include_directories(posicast_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(posicast_commands PUBLIC posicast::posicast nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
-target_compile_options(posicast_commands PRIVATE ${POSICAST_WARNINGS})
 
 # The subcommands on a CLI11 app, shared by the tool and the option fuzzer (tests/fuzz).
 add_library(posicast_app STATIC app.cpp app_move.cpp options.cpp $<$<BOOL:${POSICAST_BUILD_SIM}>:app_crane.cpp>
             $<$<BOOL:${POSICAST_BUILD_SIM}>:app_identify.cpp>)
 target_link_libraries(posicast_app PUBLIC posicast_commands CLI11::CLI11 PRIVATE fmt::fmt)
-target_compile_options(posicast_app PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 set_target_properties(posicast_commands posicast_app PROPERTIES POSITION_INDEPENDENT_CODE ${POSICAST_LIBRARY_PIC})
 
 add_executable(posicast_cli main.cpp)
 set_target_properties(posicast_cli PROPERTIES OUTPUT_NAME posicast RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(posicast_cli PRIVATE posicast_app)
-target_compile_options(posicast_cli PRIVATE -Wall -Wextra -Wpedantic -Wshadow)

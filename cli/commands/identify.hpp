@@ -14,7 +14,7 @@ namespace posicast::cli {
 
 struct IdentifyRequest {
   std::string in;                             // CSV log
-  CsvColumns columns;                         // time and signal (default: the first two columns)
+  CsvColumns columns{};                       // time and signal (default: the first two columns)
   std::optional<std::string> command_column;  // with it, the window starts after the last change
   std::optional<double> from, to;             // s; override the window's ends
   double settle = 1.0;                        // s after the command's last change

@@ -14,8 +14,8 @@ struct MoveRequest {
   ShaperSpec shaper{ShaperType::zv};  // designed for `mode` unless its modes say otherwise
   DriveAndPlant drive;
   PointToPoint p2p;
-  std::optional<std::string> out;  // CSV of the profile: t, command, shaped, velocity, position
-  std::optional<double> dt;        // its step; default: 2001 rows up to the settle time + 2 periods
+  std::optional<std::string> out;           // CSV of the profile: t, command, shaped, velocity, position
+  std::optional<double> dt = std::nullopt;  // its step; default: 2001 rows up to the settle time + 2 periods
 };
 // Throws Error on a move the speed cannot make through the drive (a speed inside the dead-zone,
 // a drive that never returns to rest), or as rest_to_rest does.

@@ -14,7 +14,7 @@ struct StepCommand {
 struct FileCommand {
   std::string path;  // CSV: a header, then rows t,u
   Interp interp = Interp::hold;
-  CsvColumns columns;  // --time-column, --column
+  CsvColumns columns{};  // --time-column, --column
 };
 
 struct PredictRequest {

@@ -11,9 +11,9 @@
 namespace posicast::cli {
 
 struct ShaperRequest {
-  std::vector<Mode> modes{Mode(1.0)};  // the design modes (one shaper each, convolved)
-  ShaperSpec spec{ShaperType::zv};     // its modes are ignored: `modes` are the design modes
-  std::optional<double> dt;            // print the taps at this sample step
+  std::vector<Mode> modes{Mode(1.0)};       // the design modes (one shaper each, convolved)
+  ShaperSpec spec{ShaperType::zv};          // its modes are ignored: `modes` are the design modes
+  std::optional<double> dt = std::nullopt;  // print the taps at this sample step
   GridPlacement placement = GridPlacement::split;
 };
 Report shaper_report(const ShaperRequest& request);

@@ -12,11 +12,11 @@ namespace posicast::cli {
 struct StreamIo {
   std::string in;
   std::string out;
-  std::optional<double> dt;      // resample at this step; without it the rows must be uniform
-  Interp interp = Interp::hold;  // how rows join when resampled
+  std::optional<double> dt = std::nullopt;  // resample at this step; without it the rows must be uniform
+  Interp interp = Interp::hold;             // how rows join when resampled
   GridPlacement placement = GridPlacement::split;
   std::size_t max_rows = 1'000'000'000;  // refuse runs that would write more rows (--max-rows)
-  CsvColumns columns;                    // --time-column, --column: which columns of a wider log
+  CsvColumns columns{};                  // --time-column, --column: which columns of a wider log
 };
 
 struct ShapeRequest {

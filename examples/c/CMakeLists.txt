@@ -7,7 +7,7 @@ foreach(name IN ITEMS 01_shaper_stream 02_error_codes)
   add_executable(example_c_${name} ${name}.c)
   target_link_libraries(example_c_${name} PRIVATE posicast::c)
   set_target_properties(example_c_${name} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-  target_compile_options(example_c_${name} PRIVATE -Wall -Wextra -pedantic -Werror)
+  target_compile_options(example_c_${name} PRIVATE -Werror)  # and posicast's warnings
 endforeach()
 target_link_libraries(example_c_02_error_codes PRIVATE m)
 

@@ -107,7 +107,7 @@ TEST(ClosedForm, Eq20RateLimitedZvStepThroughDeadZone) {
     expect_agree(cf::rate_limited_zv_step_deadzone(H, d, K), got, H, "eq. (20)");
     // Eq. (16): the ratio of Fig. 9 from the chain, against (20)/(18).
     const double unit = measure(exact_output(RateLimiter(rate), PiecewiseLinear::step(H)), m).r;
-    if (unit > 1e-3 * H) ASSERT_NEAR(got.r / unit, cf::rate_limit_ratio(H, d, K), 1e-9 * H / unit);
+    if (unit > 1e-3 * H) { ASSERT_NEAR(got.r / unit, cf::rate_limit_ratio(H, d, K), 1e-9 * H / unit); }
   }
 }
 
@@ -325,7 +325,7 @@ Exact exact(const Shaper& s, const Mode& m, double H, const Drive& drive) {
 void expect_same(const RValue& closed, const Exact& got, double H, const std::string& what) {
   ASSERT_NEAR(closed.R.real(), got.r.R.real(), 1e-12 * H) << what << ": Re R against the chain";
   ASSERT_NEAR(closed.R.imag(), got.r.R.imag(), 1e-12 * H) << what << ": Im R against the chain";
-  if (closed.magnitude() != 0.0) ASSERT_EQ(closed.tf, got.r.tf) << what << ": t_f";
+  if (closed.magnitude() != 0.0) { ASSERT_EQ(closed.tf, got.r.tf) << what << ": t_f"; }
   ASSERT_NEAR(closed.magnitude(), got.simulated, 1e-12 * H) << what << ": simulation";
 }
 
@@ -395,7 +395,7 @@ TEST(ClosedForm, GeneralizedEq12And28EveryShaperAgreeWithChainAndSimulation) {
     }
     // The closed forms design for every damping the draw makes (zeta <= 0.9); the solved ones not.
     const bool designs_today = f.type == ShaperType::custom || find_shaper_family(f.type)->zeta_max == 1.0;
-    if (designs_today) EXPECT_EQ(ran, kPerFamily) << f.name;
+    if (designs_today) { EXPECT_EQ(ran, kPerFamily) << f.name; }
     std::printf("  %-9s %3d/%d designed; max error/|H|: chain %.1e, simulation %.1e, explicit form %.1e\n",
                 f.name.c_str(), ran, kPerFamily, worst_chain, worst_sim, worst_explicit);
   }
@@ -409,9 +409,10 @@ TEST(ClosedForm, GeneralizedFormsReproduceThePapersOwn) {
     ASSERT_NEAR(cf::shaped_step_deadzone(zv, m, H, d).magnitude(), cf::zv_step_deadzone(H, d, zeta), 1e-12 * H);
     ASSERT_NEAR(cf::shaped_step_inverse_deadzone(zv, m, H, d, dm).magnitude(),
                 cf::zv_step_inverse_deadzone_abs(H, dm - d, zeta), 1e-12 * H);
-    if (d > 0.0)
+    if (d > 0.0) {
       ASSERT_NEAR(cf::shaped_step_inverse_deadzone(zv, m, H, d, dm).magnitude(),
                   cf::zv_step_inverse_deadzone(H, d, (dm - d) / d, zeta), 1e-12 * H);
+    }
     // Eq. (14): no shaper is one unit impulse at 0; t_f = 0.
     const RValue one = cf::shaped_step_deadzone(Shaper(), m, H, d);
     ASSERT_NEAR(one.magnitude(), cf::step_deadzone(H, d), 1e-12 * H);
@@ -606,8 +607,9 @@ TEST(Predict, SaturationAndBacklashRValueAgreesWithThePlantSimulation) {
       ASSERT_FALSE(p.closed_form.has_value()) << i;  // no form for a rate-limited or general command
     }
     // The signal never leaves the speed limit, and never ends farther than b from the step.
-    if (mv.drive.saturation)
+    if (mv.drive.saturation) {
       for (const Knot& k : p.signal.knots()) ASSERT_LE(std::abs(k.y), *mv.drive.saturation * (1.0 + 1e-15)) << i;
+    }
   }
   std::printf("saturation/backlash: worst |R| - simulated %.3g of H\n", worst);
   EXPECT_GT(with_form, 40);

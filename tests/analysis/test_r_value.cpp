@@ -237,7 +237,8 @@ TEST(RValue, UniformSamplesRefuseNonFiniteSamplesWhereverTheyAre) {
   // the first sample, a dense block, a sparse block, the last change and a held tail.
   const Mode m(2.0, 0.05);
   std::vector<double> u(5000);
-  for (std::size_t k = 0; k < u.size(); ++k) u[k] = k < 1024 ? std::sin(0.01 * k) : (k < 3000 ? 0.5 : 0.25);
+  for (std::size_t k = 0; k < u.size(); ++k)
+    u[k] = k < 1024 ? std::sin(0.01 * static_cast<double>(k)) : (k < 3000 ? 0.5 : 0.25);
   EXPECT_NO_THROW(r_value_uniform(0.0, 0.01, u, Interp::hold, m));
   for (std::size_t at : {0u, 17u, 2000u, 3000u, 4999u}) {
     for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {

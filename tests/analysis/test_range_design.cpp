@@ -74,7 +74,7 @@ TEST(RangeDesign, ChoosesTheShortestFamilyThatMeetsVtol) {
   EXPECT_TRUE(c.meets);
   for (const RangeCandidate& k : d.candidates) {
     EXPECT_EQ(k.meets, k.worst <= 0.05 * (1 + 1e-9));
-    if (k.meets) EXPECT_GE(k.shaper.duration(), c.shaper.duration()) << shaper_type_name(k.type);
+    if (k.meets) { EXPECT_GE(k.shaper.duration(), c.shaper.duration()) << shaper_type_name(k.type); }
   }
   EXPECT_FALSE(candidate(d, ShaperType::zv).meets);
   EXPECT_TRUE(candidate(d, ShaperType::two_hump_ei).meets);

@@ -86,8 +86,9 @@ TEST(Sweep, EveryFamilyThroughADeadZoneTwoWays) {
   }
   EXPECT_EQ(families, 11u);
   for (const auto& r : sweep(Figure::families_deadzone, 13).rows)
-    if (std::get<std::string>(r[0]) == "zv" && std::get<double>(r[1]) == 0.5)
+    if (std::get<std::string>(r[0]) == "zv" && std::get<double>(r[1]) == 0.5) {
       EXPECT_NEAR(std::get<double>(r[3]), 0.5, 1e-15);
+    }
   EXPECT_EQ(demo_families().size(), 9u);
 }
 

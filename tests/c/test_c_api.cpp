@@ -515,7 +515,8 @@ TEST(MultiStreams, EachChannelMatchesItsCppStreamBitForBit) {
   std::vector<Shaper> shapers;
   for (std::size_t c = 0; c < ch; ++c)
     shapers.push_back(
-        *design_shaper(c % 2 ? ShaperType::zvd : ShaperType::zv, *Mode::make_hz(1.0 + 0.4 * c, 0.01 * c)));
+        *design_shaper(c % 2 ? ShaperType::zvd : ShaperType::zv,
+                       *Mode::make_hz(1.0 + 0.4 * static_cast<double>(c), 0.01 * static_cast<double>(c))));
   std::vector<std::vector<double>> t(ch), a(ch);
   std::vector<const double*> tp, ap;
   std::vector<std::size_t> counts;

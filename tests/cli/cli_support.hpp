@@ -45,9 +45,10 @@ inline std::string unique_name(const std::string& stem) {
 inline Result run(const std::vector<std::string>& args, const std::string& stdin_path = "") {
   const fs::path err = fs::temp_directory_path() / unique_name("posicast-cli-stderr");
   std::string cmd = quote(POSICAST_EXE);
-  for (const auto& a : args) cmd += " " + quote(a);
-  cmd += " 2>" + quote(err.string());
-  if (!stdin_path.empty()) cmd += " <" + quote(stdin_path);
+  // appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "literal" + std::string&&
+  for (const auto& a : args) cmd.append(" ").append(quote(a));
+  cmd.append(" 2>").append(quote(err.string()));
+  if (!stdin_path.empty()) cmd.append(" <").append(quote(stdin_path));
   Result r;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (p == nullptr) return r;  // code -1: every caller's check then fails
@@ -89,9 +90,10 @@ inline void expect_usage_error(const std::vector<std::string>& args, const std::
   EXPECT_EQ(r.err.rfind("posicast: error: ", 0), 0u) << describe(args) << "\nstderr: " << r.err;
   EXPECT_TRUE(std::count(r.err.begin(), r.err.end(), '\n') == 1 && r.err.back() == '\n')
       << describe(args) << "\nstderr: " << r.err;
-  if (!must_contain.empty())
+  if (!must_contain.empty()) {
     EXPECT_NE(r.err.find(must_contain), std::string::npos)
         << describe(args) << "\nstderr: " << r.err << "\nexpected to contain: " << must_contain;
+  }
 }
 
 inline std::string num(double x) {  // 17 significant digits: round-trips exactly

@@ -88,13 +88,13 @@ TEST_F(Cli, EveryDriveBlockOfTheTableIsAnOptionThatChecksItsRangeAndReachesTheJs
   for (const posicast::DriveBlock& b : posicast::drive_blocks) {
     const double good[] = {0.3, 0.7};
     std::string value;
-    for (std::size_t i = 0; i < b.arity; ++i) value += (i ? ":" : "") + num(good[i]);
+    for (std::size_t i = 0; i < b.arity; ++i) value.append(i ? ":" : "").append(num(good[i]));  // (see run())
     const json j = run_json({"predict", "--wn", "1", "--step", "1", std::string(b.option), value, "--json"});
     for (std::size_t i = 0; i < b.arity; ++i)
       EXPECT_EQ(j.at(std::string(b.parameters[i].field)).get<double>(), good[i]) << b.name;
     for (std::size_t bad = 0; bad < b.arity; ++bad) {
       std::string text;
-      for (std::size_t i = 0; i < b.arity; ++i) text += (i ? ":" : "") + (i == bad ? std::string("-1") : num(good[i]));
+      for (std::size_t i = 0; i < b.arity; ++i) text.append(i ? ":" : "").append(i == bad ? "-1" : num(good[i]));
       const std::string part = b.arity > 1 ? std::string(b.parameters[bad].metavar) + " " : "";
       expect_usage_error(
           {"predict", "--wn", "1", "--step", "1", std::string(b.option), text},

@@ -119,7 +119,7 @@ TEST(Commands, DesignForACableRangePicksTheShortestShaperThatMeetsVtol) {
   EXPECT_LE(r.json.at("worst_vibration").get<double>(), 0.05 * (1 + 1e-9));
   const double duration = r.json.at("duration").get<double>();
   for (const auto& c : r.json.at("candidates"))
-    if (c.at("meets").get<bool>()) EXPECT_GE(c.at("duration").get<double>(), duration);
+    if (c.at("meets").get<bool>()) { EXPECT_GE(c.at("duration").get<double>(), duration); }
   EXPECT_NEAR(r.json["freq_range"][1].get<double>(), std::sqrt(9.80665 / 3.0) / (2 * pi), 1e-15);
   // The exact inverse leaves the shaper's own worst case; without it the dead-zone adds to it.
   EXPECT_NEAR(r.json.at("worst_deadzone_mitigated").get<double>(), r.json.at("worst_vibration").get<double>(), 1e-8);

@@ -28,7 +28,7 @@ std::string crane_log(const Crane& c, double seconds, std::uint64_t seed, double
   std::string s = "t,cmd,sway\n";
   const auto steps = static_cast<long>(seconds / h);
   for (long k = 0; k <= steps; ++k) {
-    const double t = k * h;
+    const double t = static_cast<double>(k) * h;
     const double cmd = t >= 1.0 && t < 6.0 ? 0.5 : 0.0;
     if (k % 10 == 0) s += num(t) + "," + num(cmd) + "," + num(c.length * th + noise(rng) + 1e-4 * t) + "\n";
     const double a = std::clamp((cmd - v) / h, -1.0, 1.0);  // the ramp's acceleration over this step
@@ -57,7 +57,7 @@ std::string drive_log(double d, double rate, double fs, std::uint64_t seed, doub
     const double target = u > d ? u - d : (u < -d ? u + d : 0.0);
     for (long i = 0, n = static_cast<long>(hold(rng) * fs); i < n; ++i, ++k) {
       v = std::clamp(target, v - rate / fs, v + rate / fs);
-      s += num(k / fs) + "," + num(u) + "," + num(v + noise(rng)) + "\n";
+      s += num(static_cast<double>(k) / fs) + "," + num(u) + "," + num(v + noise(rng)) + "\n";
     }
   }
   return s;

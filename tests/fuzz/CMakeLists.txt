@@ -27,6 +27,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(POSICAST_FUZZ_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 add_compile_options(${POSICAST_FUZZ_SANITIZE} -fsanitize=fuzzer-no-link)
 add_link_options(-fsanitize=address,undefined)
+include(${CMAKE_CURRENT_SOURCE_DIR}/../../cmake/warnings.cmake)  # posicast's warnings, here too
 
 # The library and the CLI's subcommands (posicast_app), nothing else: no tests, examples or
 # benchmarks. EXCLUDE_FROM_ALL: only what the targets below link is built (not the posicast tool).
@@ -67,7 +68,7 @@ if(TARGET posicast_identify)
 endif()
 foreach(t IN LISTS POSICAST_FUZZ_TARGETS)
   add_executable(${t} ${t}.cpp)
-  target_compile_options(${t} PRIVATE -fsanitize=fuzzer -Wall -Wextra)
+  target_compile_options(${t} PRIVATE -fsanitize=fuzzer)
   target_link_options(${t} PRIVATE -fsanitize=fuzzer)
   set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endforeach()
@@ -87,6 +88,6 @@ add_custom_target(fuzz_targets DEPENDS ${POSICAST_FUZZ_TARGETS})
 # The soak: 10^9 samples through the real-time chain against the exact path (soak.cpp). Its own
 # translation unit carries no coverage instrumentation (it is no fuzz target), only the sanitizers.
 add_executable(posicast_soak soak.cpp)
-target_compile_options(posicast_soak PRIVATE ${POSICAST_NO_COVERAGE} -Wall -Wextra)
+target_compile_options(posicast_soak PRIVATE ${POSICAST_NO_COVERAGE})
 target_link_libraries(posicast_soak PRIVATE posicast::analysis)
 set_target_properties(posicast_soak PROPERTIES OUTPUT_NAME posicast-soak RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

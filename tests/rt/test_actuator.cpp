@@ -98,7 +98,7 @@ TYPED_TEST(StaticBlock, OddMapEqualsTheBlockAtEveryInputAndGivesPositiveZero) {
         continue;
       }
       ASSERT_EQ(m(x), blk(x)) << "p=" << p << " x=" << x;  // == : the block may give -0
-      if (m(x) == 0.0) ASSERT_FALSE(std::signbit(m(x))) << x;
+      if (m(x) == 0.0) { ASSERT_FALSE(std::signbit(m(x))) << x; }
     }
   }
 }
@@ -186,8 +186,9 @@ TEST(RateLimiter, OutputNeverExceedsTheRate) {
     for (int j = 0; j < 40; ++j) {                // and it never lags more than it must: away from the input,
       const double t = test::uniform(0.0, 12.0);  // it moves at the full rate
       const double h = 1e-7;
-      if (std::abs(y(t) - x(t)) > 1e-6 && std::abs(y(t + h) - x(t + h)) > 1e-6)
+      if (std::abs(y(t) - x(t)) > 1e-6 && std::abs(y(t + h) - x(t + h)) > 1e-6) {
         ASSERT_NEAR(std::abs(y(t + h) - y(t)) / h, rate, 1e-6 * rate) << t;
+      }
     }
   }
 }
@@ -244,8 +245,8 @@ TEST(AsymmetricDeadZone, DefinitionAtProbesAndItsSignMap) {
       }
       ASSERT_EQ(blk(x), want) << dp << ":" << dn << " x=" << x;
       ASSERT_EQ(m(x), want) << dp << ":" << dn << " x=" << x;
-      if (m(x) == 0.0) ASSERT_FALSE(std::signbit(m(x))) << x;
-      if (blk(x) == 0.0) ASSERT_FALSE(std::signbit(blk(x))) << x;
+      if (m(x) == 0.0) { ASSERT_FALSE(std::signbit(m(x))) << x; }
+      if (blk(x) == 0.0) { ASSERT_FALSE(std::signbit(blk(x))) << x; }
     }
   }
   EXPECT_EQ(block_name(Block(AsymmetricDeadZone(0.1, 0.2))), "asymmetric_deadzone");
@@ -280,7 +281,7 @@ namespace {
 double play_at(const PiecewiseLinear& x, double b, double t_end) {
   const auto& k = x.knots();
   double y = 0.0;
-  const auto clamp = [b](double y, double u) { return std::min(std::max(y, u - b), u + b); };
+  const auto clamp = [b](double held, double u) { return std::min(std::max(held, u - b), u + b); };
   for (std::size_t i = 0; i < k.size(); ++i) {
     if (k[i].t > t_end) {
       const Knot a = k[i - 1];

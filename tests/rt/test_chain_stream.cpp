@@ -333,7 +333,7 @@ TEST(OddMap, AnyRunOfStaticBlocksFusesToOneMapUpToRounding) {
     // The closed form alone agrees with the exact threshold to an ulp or so.
     OddMap closed;
     for (const OddMap& f : maps_of(c)) closed = closed.then(f);
-    if (std::isfinite(m.z)) ASSERT_NEAR(closed.z, m.z, 4e-16 * (1.0 + m.z)) << i;
+    if (std::isfinite(m.z)) { ASSERT_NEAR(closed.z, m.z, 4e-16 * (1.0 + m.z)) << i; }
     std::vector<double> xs;
     for (int j = 0; j < 200; ++j) xs.push_back(test::uniform(-4.0, 4.0));
     std::sort(xs.begin(), xs.end());
@@ -370,13 +370,13 @@ TEST(ChainStream, FusedStepAgreesWithBlockByBlockAndWithTheExactPath) {
       const double z = staged.step(u[k], out.data());
       ASSERT_EQ(z, out.back());
       ASSERT_NEAR(y, z, 4e-15) << "chain " << i << " k=" << k;  // measured 6.7e-16
-      if (limiters == 0) ASSERT_NEAR(y, exact(t[k] + dt / 2), 4e-15) << "chain " << i << " k=" << k;
+      if (limiters == 0) { ASSERT_NEAR(y, exact(t[k] + dt / 2), 4e-15) << "chain " << i << " k=" << k; }
       // (An inverse dead-zone after the limiter jumps where the ramp crosses zero; a sample that
       // lands on the crossing takes the value at it, the exact path the one just after.)
       const double te = t[k] + dt;
       const bool on_jump = std::abs(exact(te - 1e-9) - exact(te + 1e-9)) > 1e-6;
       // The limiter's ramp accumulates a rounding per sample: measured 2.3e-14 over 600 samples.
-      if (limiters == 1 && !on_jump) ASSERT_NEAR(y, exact(te), 1e-13) << "chain " << i << " k=" << k;
+      if (limiters == 1 && !on_jump) { ASSERT_NEAR(y, exact(te), 1e-13) << "chain " << i << " k=" << k; }
     }
   }
 }

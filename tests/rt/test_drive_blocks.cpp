@@ -112,11 +112,11 @@ TYPED_TEST(DriveBlockBattery, MakeRefusesExactlyOutsideTheTablesRangeWithItsStat
       if constexpr (TypeParam::block.arity == 1) {  // and the block's own make(), the same check
         const auto own = TypeParam::type::make(x);
         ASSERT_EQ(own.ok(), in_range(p, x)) << x;
-        if (own.ok()) EXPECT_EQ(block_parameter(Block(*own)), x);
+        if (own.ok()) { EXPECT_EQ(block_parameter(Block(*own)), x); }
       }
       if (c.ok()) continue;
       EXPECT_EQ(c.status(), p.invalid) << p.symbol << " = " << x;
-      if (!std::isnan(x)) EXPECT_EQ(c.got(), x);
+      if (!std::isnan(x)) { EXPECT_EQ(c.got(), x); }
     }
   }
   // The Python keyword is the CLI option's spelling with '-' written '_' (python/posicast's rule).
@@ -159,7 +159,7 @@ TYPED_TEST(DriveBlockBattery, OddWhereTheTableSaysSoAndOnlyThere) {
     ChainStream plus(chain, dt), minus(chain, dt);
     for (const double x : test::random_staircase(400, 29, dt, 2.0).u) {
       const double y = plus.step(x), z = minus.step(-x);
-      if (b.odd()) ASSERT_EQ(z, -y) << "x=" << x;
+      if (b.odd()) { ASSERT_EQ(z, -y) << "x=" << x; }
     }
     const PiecewiseLinear x = test::random_command(6);
     std::vector<Knot> flipped = x.knots();

@@ -60,14 +60,14 @@ void extrema(const Shaper& s, double wn, double zeta, double lo, double hi, std:
     if (b < a && b <= c) {
       double x0 = r - h, x3 = r + h;
       const double g = (std::sqrt(5.0) - 1.0) / 2.0;
-      for (int i = 0; i < 200 && x3 - x0 > 1e-15; ++i) {
+      for (int iter = 0; iter < 200 && x3 - x0 > 1e-15; ++iter) {
         const double x1 = x3 - g * (x3 - x0), x2 = x0 + g * (x3 - x0);
         (V(x1) < V(x2) ? x3 : x0) = V(x1) < V(x2) ? x2 : x1;
       }
       mins.push_back({0.5 * (x0 + x3), V(0.5 * (x0 + x3))});
     } else if (b > a && b >= c) {
       double x0 = r - h, x1 = r + h;  // slope > 0 at x0, < 0 at x1
-      for (int i = 0; i < 200 && x1 - x0 > 1e-15; ++i) {
+      for (int iter = 0; iter < 200 && x1 - x0 > 1e-15; ++iter) {
         const double m = 0.5 * (x0 + x1);
         (vib(s, wn, zeta, m).slope > 0 ? x0 : x1) = m;
       }
@@ -85,7 +85,7 @@ void check_family(const Shaper& s, ShaperType type, int humps, double wn, double
   EXPECT_EQ(s.impulses()[0].t, 0.0);
   for (std::size_t i = 0; i < s.impulses().size(); ++i) {
     EXPECT_GT(s.impulses()[i].a, 0.0);
-    if (i > 0) EXPECT_GT(s.impulses()[i].t, s.impulses()[i - 1].t);
+    if (i > 0) { EXPECT_GT(s.impulses()[i].t, s.impulses()[i - 1].t); }
   }
   std::vector<Extremum> mins, maxs;
   extrema(s, wn, zeta, 0.02, 4.0, mins, maxs);

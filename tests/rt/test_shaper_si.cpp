@@ -71,12 +71,12 @@ Shaper check(const Case& c, bool equiripple = true) {
   EXPECT_EQ(s.impulses().front().t, 0.0);
   for (std::size_t i = 0; i < s.impulses().size(); ++i) {
     EXPECT_GT(s.impulses()[i].a, 0.0);
-    if (i > 0) EXPECT_GT(s.impulses()[i].t, s.impulses()[i - 1].t);
+    if (i > 0) { EXPECT_GT(s.impulses()[i].t, s.impulses()[i - 1].t); }
   }
   const long double vmax = max_vib(s, c.wn, c.zeta, c.lo, c.hi);
   EXPECT_LE(vmax, c.vtol * (1.0 + 1e-6)) << "band " << c.lo << ":" << c.hi << " zeta " << c.zeta;
   // Equiripple: V reaches vtol (a shorter shaper would exist otherwise).
-  if (equiripple) EXPECT_GE(vmax, c.vtol * (1.0 - 1e-6));
+  if (equiripple) { EXPECT_GE(vmax, c.vtol * (1.0 - 1e-6)); }
   return s;
 }
 

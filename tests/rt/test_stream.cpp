@@ -179,7 +179,7 @@ TEST(ShaperStream, EveryTapLayoutIsExactAndTheBlockApiGivesTheSameBits) {
     const Shaper& sh = shapers[i];
     ShaperStream a(sh, dt);
     ShaperStream b(sh, dt);
-    if (i + 1 == shapers.size()) EXPECT_GT(ShaperStream::realize(sh, dt, GridPlacement::split)->delay.size(), 10u);
+    if (i + 1 == shapers.size()) { EXPECT_GT(ShaperStream::realize(sh, dt, GridPlacement::split)->delay.size(), 10u); }
     const auto u = staircase(3000, 43);
     const auto t = grid(u.size(), dt);
     const PiecewiseLinear exact = shape(PiecewiseLinear::from_samples(t, u, Interp::hold), a.realized());

@@ -81,11 +81,11 @@ TEST(TrackingShaperStream, AHeldCommandStaysHeldBitForBitWhileTheFrequencyMoves)
       // Convex combination of the last inputs: never outside their range, monotone after a step.
       ASSERT_GE(y, -0.35);
       ASSERT_LE(y, 0.7);
-      if (k > 0 && k < 15000) ASSERT_GE(y, prev) << k;
-      if (k > 15000) ASSERT_LE(y, prev) << k;
+      if (k > 0 && k < 15000) { ASSERT_GE(y, prev) << k; }
+      if (k > 15000) { ASSERT_LE(y, prev) << k; }
       // after the longest delay, zvdd's 3 pi/(0.3 sqrt(1 - zeta^2)) = 31.4 s = 6284 samples
-      if (k >= 6400 && k < 15000) ASSERT_EQ(y, 0.7) << k;
-      if (k >= 21400) ASSERT_EQ(y, -0.35) << k;
+      if (k >= 6400 && k < 15000) { ASSERT_EQ(y, 0.7) << k; }
+      if (k >= 21400) { ASSERT_EQ(y, -0.35) << k; }
       prev = y;
     }
   }
