@@ -18,7 +18,9 @@
 
 namespace posicast::cli {
 
-void add_shaping_commands(CLI::App& app, Execution mode_) {
+namespace {
+
+void add_shaper_command(CLI::App& app, Execution mode_) {
   struct ShaperOpts {
     ModeOptions mode;
     ShaperOptions shaper;
@@ -39,16 +41,20 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
         const std::vector<Mode> modes = o.mode.modes();
         return shaper_report({modes, o.shaper.spec(modes.front()), o.dt, o.placement});
       });
+}
 
-  struct PredictOpts {
-    ModeOptions mode;
-    ShaperOptions shaper;
-    DriveOptions drive;
-    std::optional<double> step;
-    std::optional<std::string> command;
-    Interp interp = Interp::hold;
-    CsvColumns columns;
-  };
+// predict's options, also the move of `sweep deadzone | frequency`
+struct PredictOpts {
+  ModeOptions mode;
+  ShaperOptions shaper;
+  DriveOptions drive;
+  std::optional<double> step;
+  std::optional<std::string> command;
+  Interp interp = Interp::hold;
+  CsvColumns columns;
+};
+
+void add_predict_command(CLI::App& app, Execution mode_) {
   subcommand<PredictOpts>(
       app, mode_, "predict", "predict the residual vibration a move leaves",
       [](CLI::App& sub, PredictOpts& o) {
@@ -70,7 +76,9 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
         else throw Error("one of --step H or --command FILE is required");
         return predict_report(r);
       });
+}
 
+void add_shape_command(CLI::App& app, Execution mode_) {
   struct ShapeOpts {
     ModeOptions mode;
     ShaperOptions shaper;
@@ -87,7 +95,9 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
         const Mode plant = o.mode.mode();
         return shape_report({plant, o.shaper.spec(plant), o.stream.io});
       });
+}
 
+void add_simulate_command(CLI::App& app, Execution mode_) {
   struct SimulateOpts {
     ModeOptions mode;
     ShaperOptions shaper;
@@ -111,14 +121,44 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
         const Mode plant = o.mode.mode();
         return simulate_report({plant, o.shaper.spec(plant), o.drive.drive, o.stream.io, o.tail});
       });
+}
 
-  struct SweepOpts {
-    SweepRequest figure;
-    std::optional<SweepAxis> axis;
-    PredictOpts move;
-    std::optional<double> from, to;
-    std::vector<CLI::Option*> move_options;  // only for sweep deadzone | frequency
-  };
+struct SweepOpts {
+  SweepRequest figure;
+  std::optional<SweepAxis> axis;
+  PredictOpts move;
+  std::optional<double> from, to;
+  std::vector<CLI::Option*> move_options;  // only for sweep deadzone | frequency
+};
+
+// sweep deadzone | frequency: the move of predict's options, its dead-zone or its plant's frequency swept
+Report sweep_move(const SweepOpts& o) {
+  const PredictOpts& m = o.move;
+  const Mode plant = m.mode.mode();
+  MoveSweepRequest r{{plant, m.shaper.spec(plant), StepCommand{m.step.value_or(1.0)}, m.drive.drive},
+                     *o.axis,
+                     0.0,
+                     1.0,
+                     101,
+                     o.figure.out};
+  if (m.command) r.move.command = FileCommand{*m.command, m.interp, m.columns};
+  if (*o.axis == SweepAxis::deadzone) {
+    if (m.drive.drive.deadzone) throw Error("--deadzone: 'sweep deadzone' sets the dead-zone itself (--from, --to)");
+    r.from = o.from.value_or(0.0);
+    if (o.to) r.to = *o.to;
+    else if (m.step || !m.command) r.to = 1.2 * std::abs(m.step.value_or(1.0));
+    else throw Error("--to: give the largest dead-zone width for a --command sweep");
+  } else {
+    r.from = o.from.value_or(0.7);
+    r.to = o.to.value_or(1.3);
+    if (r.from <= 0.0) throw Error(fmt::format("--from: expected a frequency ratio > 0, got {}", r.from));
+  }
+  if (r.from > r.to) throw Error(fmt::format("--from {} is above --to {}", r.from, r.to));
+  r.points = o.figure.points.value_or(101);
+  return move_sweep_report(r);
+}
+
+void add_sweep_command(CLI::App& app, Execution mode_) {
   subcommand<SweepOpts>(
       app, mode_, "sweep",
       "write the data of a theory figure (closed form and numeric R-value), or sweep your own move's "
@@ -171,32 +211,11 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
                               opt->get_name(), figure_name(o.figure.figure)));
           return sweep_report(o.figure);
         }
-        const PredictOpts& m = o.move;
-        const Mode plant = m.mode.mode();
-        MoveSweepRequest r{{plant, m.shaper.spec(plant), StepCommand{m.step.value_or(1.0)}, m.drive.drive},
-                           *o.axis,
-                           0.0,
-                           1.0,
-                           101,
-                           o.figure.out};
-        if (m.command) r.move.command = FileCommand{*m.command, m.interp, m.columns};
-        if (*o.axis == SweepAxis::deadzone) {
-          if (m.drive.drive.deadzone)
-            throw Error("--deadzone: 'sweep deadzone' sets the dead-zone itself (--from, --to)");
-          r.from = o.from.value_or(0.0);
-          if (o.to) r.to = *o.to;
-          else if (m.step || !m.command) r.to = 1.2 * std::abs(m.step.value_or(1.0));
-          else throw Error("--to: give the largest dead-zone width for a --command sweep");
-        } else {
-          r.from = o.from.value_or(0.7);
-          r.to = o.to.value_or(1.3);
-          if (r.from <= 0.0) throw Error(fmt::format("--from: expected a frequency ratio > 0, got {}", r.from));
-        }
-        if (r.from > r.to) throw Error(fmt::format("--from {} is above --to {}", r.from, r.to));
-        r.points = o.figure.points.value_or(101);
-        return move_sweep_report(r);
+        return sweep_move(o);
       });
+}
 
+void add_sensitivity_command(CLI::App& app, Execution mode_) {
   struct SensitivityOpts {
     ModeOptions mode;
     ShaperOptions shaper;
@@ -232,7 +251,9 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
         r.spec = shaper.spec(r.mode);
         return sensitivity_report(r);
       });
+}
 
+void add_advise_command(CLI::App& app, Execution mode_) {
   struct AdviseOpts {
     ModeOptions mode;
     ShaperOptions shaper;
@@ -256,7 +277,9 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
         const Mode plant = o.mode.mode();
         return advise_report({plant, o.shaper.spec(plant), o.step, o.range->first, o.range->second});
       });
+}
 
+void add_design_command(CLI::App& app, Execution mode_) {
   struct DesignOpts {
     std::optional<std::pair<double, double>> freqs, lengths;
     double zeta = 0.0, vtol = 0.05;
@@ -309,6 +332,19 @@ void add_shaping_commands(CLI::App& app, Execution mode_) {
         r.H = o.step;
         return design_report(r);
       });
+}
+
+}  // namespace
+
+void add_shaping_commands(CLI::App& app, Execution mode_) {
+  add_shaper_command(app, mode_);
+  add_predict_command(app, mode_);
+  add_shape_command(app, mode_);
+  add_simulate_command(app, mode_);
+  add_sweep_command(app, mode_);
+  add_sensitivity_command(app, mode_);
+  add_advise_command(app, mode_);
+  add_design_command(app, mode_);
 }
 
 void add_commands(CLI::App& app, Execution mode_) {
