@@ -5,6 +5,59 @@
 
 namespace posicast::cli {
 
+namespace {
+
+// The virtual crane's parameters.
+void add_crane_params(CLI::App& sub, CraneParams& c) {
+  sub.add_option("--cable-length", c.cable_length, "m")->transform(number(check::positive))->capture_default_str();
+  sub.add_option("--max-speed", c.max_speed, "H, m/s")->transform(number(check::positive))->capture_default_str();
+  sub.add_option("--K", c.K, "drive acceleration limit as K = T/t_r")
+      ->transform(number(check::positive))
+      ->capture_default_str();
+  sub.add_option("--zeta", c.zeta, "sway damping ratio")
+      ->transform(number(check::damping_ratio))
+      ->capture_default_str();
+  sub.add_option("--lag", c.drive_lag, "first-order drive lag, s, in [0.001, 100] (default: none)")
+      ->transform(number(check::positive));
+  sub.add_option("--camera-hz", c.camera_hz, "camera frame rate")
+      ->transform(number(check::positive))
+      ->capture_default_str();
+  sub.add_option("--noise", c.noise, "camera noise, m (1 sigma)")
+      ->transform(number(check::non_negative))
+      ->capture_default_str();
+}
+
+// The hoist experiment's options: the hoist and the trolley's move.
+void add_hoist_options(CLI::App& sub, CraneRequest& r) {
+  HoistRequest& h = r.hoist;
+  sub.add_option("--hoist-from", h.from, "hoist: cable length at the start, m in [0.05, 500]")
+      ->transform(number(check::positive))
+      ->capture_default_str();
+  sub.add_option("--hoist-to", h.to, "hoist: cable length at the end, m in [0.05, 500]")
+      ->transform(number(check::positive))
+      ->capture_default_str();
+  sub.add_option("--hoist-speed", h.speed, "hoist: peak cable speed, m/s")
+      ->transform(number(check::positive))
+      ->capture_default_str();
+  sub.add_option("--hoist-start", h.start, "hoist: when it starts, s")
+      ->transform(number(check::non_negative))
+      ->capture_default_str();
+  add_choice(sub, "--hoist-profile", h.profile, hoist_profiles(), hoist_profile_name,
+             "hoist: smooth (cycloidal) or linear")
+      ->capture_default_str();
+  sub.add_option("--travel", r.move.travel, "hoist: the trolley's travel, m")
+      ->transform(number(check::positive))
+      ->capture_default_str();
+  sub.add_option("--dt", r.move.dt, "hoist: the controller's sample step, s, at which the shapers run")
+      ->transform(number(check::positive))
+      ->capture_default_str();
+  sub.add_option("--vtol", r.move.vtol, "hoist: the robust shaper's tolerable vibration over the range")
+      ->transform(number(check::vibration_fraction))
+      ->capture_default_str();
+}
+
+}  // namespace
+
 void add_crane_commands(CLI::App& app, Execution mode_) {
   struct CraneOpts {
     CraneRequest r;
@@ -20,25 +73,7 @@ void add_crane_commands(CLI::App& app, Execution mode_) {
             ->required();
         sub.add_option("--seed", r.seed, "seed of the camera noise")->transform(count(0))->capture_default_str();
         sub.add_option("--out", r.out, "CSV of the trials (or of the trace)");
-        CraneParams& c = r.crane;
-        sub.add_option("--cable-length", c.cable_length, "m")
-            ->transform(number(check::positive))
-            ->capture_default_str();
-        sub.add_option("--max-speed", c.max_speed, "H, m/s")->transform(number(check::positive))->capture_default_str();
-        sub.add_option("--K", c.K, "drive acceleration limit as K = T/t_r")
-            ->transform(number(check::positive))
-            ->capture_default_str();
-        sub.add_option("--zeta", c.zeta, "sway damping ratio")
-            ->transform(number(check::damping_ratio))
-            ->capture_default_str();
-        sub.add_option("--lag", c.drive_lag, "first-order drive lag, s, in [0.001, 100] (default: none)")
-            ->transform(number(check::positive));
-        sub.add_option("--camera-hz", c.camera_hz, "camera frame rate")
-            ->transform(number(check::positive))
-            ->capture_default_str();
-        sub.add_option("--noise", c.noise, "camera noise, m (1 sigma)")
-            ->transform(number(check::non_negative))
-            ->capture_default_str();
+        add_crane_params(sub, r.crane);
         sub.add_option("--d-over-H", r.d_over_H, "dead-zone of the trace experiment, fraction of H")
             ->transform(number(check::non_negative))
             ->capture_default_str();
@@ -52,31 +87,7 @@ void add_crane_commands(CLI::App& app, Execution mode_) {
         sub.add_option("--points", r.points, "number of d values of the deadzone experiment")
             ->check(CLI::Range(2, 1000))
             ->capture_default_str();
-        HoistRequest& h = r.hoist;  // the hoist experiment
-        sub.add_option("--hoist-from", h.from, "hoist: cable length at the start, m in [0.05, 500]")
-            ->transform(number(check::positive))
-            ->capture_default_str();
-        sub.add_option("--hoist-to", h.to, "hoist: cable length at the end, m in [0.05, 500]")
-            ->transform(number(check::positive))
-            ->capture_default_str();
-        sub.add_option("--hoist-speed", h.speed, "hoist: peak cable speed, m/s")
-            ->transform(number(check::positive))
-            ->capture_default_str();
-        sub.add_option("--hoist-start", h.start, "hoist: when it starts, s")
-            ->transform(number(check::non_negative))
-            ->capture_default_str();
-        add_choice(sub, "--hoist-profile", h.profile, hoist_profiles(), hoist_profile_name,
-                   "hoist: smooth (cycloidal) or linear")
-            ->capture_default_str();
-        sub.add_option("--travel", r.move.travel, "hoist: the trolley's travel, m")
-            ->transform(number(check::positive))
-            ->capture_default_str();
-        sub.add_option("--dt", r.move.dt, "hoist: the controller's sample step, s, at which the shapers run")
-            ->transform(number(check::positive))
-            ->capture_default_str();
-        sub.add_option("--vtol", r.move.vtol, "hoist: the robust shaper's tolerable vibration over the range")
-            ->transform(number(check::vibration_fraction))
-            ->capture_default_str();
+        add_hoist_options(sub, r);
       },
       [](const CraneOpts& o) {
         CraneRequest r = o.r;
