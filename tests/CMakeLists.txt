@@ -81,6 +81,20 @@ add_test(NAME layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${PROJE
                            ${PROJECT_BINARY_DIR}/posicast-layers.txt)
 set_tests_properties(layers PROPERTIES PASS_REGULAR_EXPRESSION "layers: ok")
 
+# No function over 80 lines in src, include, cli and python/src (scripts/function_lengths.py, issue 22), with
+# the interpreter python/CMakeLists.txt takes: Debian's /usr/bin/python3 unless Python_EXECUTABLE says otherwise.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
+endif()
+find_package(Python 3.9 COMPONENTS Interpreter)
+if(Python_Interpreter_FOUND)
+  add_test(NAME function_lengths
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py --check src include cli
+                   python/src
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(function_lengths PROPERTIES PASS_REGULAR_EXPRESSION "function_lengths: ok")
+endif()
+
 # The Python package (tests/python: pytest, and the Python examples).
 if(TARGET posicast_python)
   add_subdirectory(python)
