@@ -69,8 +69,8 @@ void add_modes(CLI::App& app, const std::string& prefix, const std::string& what
 }
 
 // One Mode per frequency; zeta once for all or once per mode. `flag`: the options' prefix.
-std::vector<Mode> make_modes(const std::vector<double>& freq, const std::vector<double>& wn,
-                             const std::vector<double>& zeta, const std::string& flag) {
+std::vector<Mode> modes_of(const std::vector<double>& freq, const std::vector<double>& wn,
+                           const std::vector<double>& zeta, const std::string& flag) {
   const std::vector<double>& f = freq.empty() ? wn : freq;
   if (zeta.size() > 1 && zeta.size() != f.size())
     throw Error(fmt::format("--{}zeta: give it once, or once per --{}{} ({} of them), not {} times", flag, flag,
@@ -142,7 +142,7 @@ void ModeOptions::add(CLI::App& app, bool repeatable) { add_modes(app, "", "", f
 
 std::vector<Mode> ModeOptions::modes() const {
   if (freq.empty() && wn.empty()) throw Error("one of --freq HZ or --wn RAD_PER_S is required");
-  return make_modes(freq, wn, zeta, "");
+  return modes_of(freq, wn, zeta, "");
 }
 
 Mode ModeOptions::mode() const { return modes().front(); }
@@ -226,7 +226,7 @@ ShaperSpec ShaperOptions::spec(const Mode& plant) const {
   if (order) s.design.order = *order;
   if (vtol) s.design.vtol = *vtol;
   if (band) std::tie(s.design.band_low, s.design.band_high) = *band;
-  if (!design_freq.empty() || !design_wn.empty()) s.modes = make_modes(design_freq, design_wn, design_zeta, "design-");
+  if (!design_freq.empty() || !design_wn.empty()) s.modes = modes_of(design_freq, design_wn, design_zeta, "design-");
   else if (!design_zeta.empty()) {
     if (design_zeta.size() > 1) throw Error("--design-zeta: give it once without --design-freq or --design-wn");
     s.modes = {Mode(plant.wn(), design_zeta[0])};

@@ -142,7 +142,8 @@ Report crane_report(const CraneRequest& r) {
   Report rep;
   if (r.experiment == CraneExperimentKind::trace) {
     if (!r.out) throw Error("--out FILE is required for the trace experiment");
-    const std::optional<Shaper> shaper = r.shaper ? std::optional(make_shaper(*r.shaper, crane.mode())) : std::nullopt;
+    const std::optional<Shaper> shaper =
+        r.shaper ? std::optional(designed_shaper(*r.shaper, crane.mode())) : std::nullopt;
     const CraneTrace t = trace_move(crane, r.seed, r.d_over_H, shaper, r.inverse);
     write_csv(t.table, *r.out);
     const SinusoidFit& f = t.residual;

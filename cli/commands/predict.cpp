@@ -19,7 +19,7 @@ PiecewiseLinear read_command(const FileCommand& file) {
   return PiecewiseLinear::from_samples(t, u, file.interp);
 }
 
-Move make_move(const PredictRequest& r) {
+Move move_of(const PredictRequest& r) {
   Move move;
   move.mode = r.mode;
   move.shaper = r.shaper;
@@ -33,7 +33,7 @@ Move make_move(const PredictRequest& r) {
 }
 
 Report predict_report(const PredictRequest& r) {
-  const Move move = make_move(r);
+  const Move move = move_of(r);
   const Prediction p = predict(move);
   const Drive& drive = move.drive;
   // |R|/H and eq. (16) need a move that does not end at rest.

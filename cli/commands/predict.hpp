@@ -26,7 +26,7 @@ struct PredictRequest {
 Report predict_report(const PredictRequest& request);
 // The request as the library's Move: the shaper designed (shaper_for), the command read (or the
 // step made), the drive resolved.
-Move make_move(const PredictRequest& request);
+Move move_of(const PredictRequest& request);
 
 // The CSV rows as a piecewise-linear command (throws Error naming file:line on bad rows).
 PiecewiseLinear read_command(const FileCommand& file);

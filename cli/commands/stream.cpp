@@ -50,7 +50,7 @@ Report simulate_report(const SimulateRequest& r) {
   InputRows rows(r.io.in, r.io.columns, r.drive.K.has_value());  // --K needs H, the final value: read it all once
   const Drive drive = drive_of(r.drive, r.drive.K ? rows.final_value() : 0.0, r.mode);
   GridInput in(rows, r.io.interp, r.io.dt, r.io.max_rows);
-  SampledSimulation sim(shaper, drive, make_plant(r.drive.plant, r.mode), r.mode, in.dt(), r.io.placement);
+  SampledSimulation sim(shaper, drive, plant_for(r.drive.plant, r.mode), r.mode, in.dt(), r.io.placement);
   std::string header;
   for (const std::string& c : sim.columns()) header += (header.empty() ? "" : ",") + c;
   CsvWriter out(r.io.out, header);

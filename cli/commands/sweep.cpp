@@ -23,7 +23,7 @@ Report sweep_report(const SweepRequest& r) {
 }
 
 Report move_sweep_report(const MoveSweepRequest& r) {
-  const Table t = sweep_move({make_move(r.move), r.axis, r.from, r.to, r.points});
+  const Table t = sweep_move({move_of(r.move), r.axis, r.from, r.to, r.points});
   write_csv(t, r.out);
   // Columns: value, d_over_H | freq, closed_form, equation, numeric, simulated.
   double closed = 0.0, simulated = 0.0, worst = 0.0, worst_at = 0.0;

@@ -385,7 +385,7 @@ void bind_pipeline_multi(py::module_& m) {
              std::optional<SecondOrderPlant> g;  // the arguments first: converting them can run Python code
              if (!plant.is_none()) {
                const auto kind = choice(plant, "plant", cli::plant_kinds(), cli::plant_name);
-               g = make_plant(kind, mode_from(freq, wn, zeta));
+               g = plant_for(kind, mode_from(freq, wn, zeta));
              } else if (!freq.is_none() || !wn.is_none() || !zeta.is_none()) {
                throw py::type_error("freq, wn, zeta: the plant's mode, given without plant=");
              }
@@ -475,7 +475,7 @@ py::dict simulate_py(py::handle u, py::handle dt, const Shaper& shaper, py::hand
   const std::size_t n = static_cast<std::size_t>(in.size());
   const Drive drive = resolve_drive_or_raise(d, in.data()[n - 1], mode);  // eq. (19) for K
   SampledSimulation sim =
-      value_or_raise(SampledSimulation::make(shaper, drive, make_plant(kind, mode), mode, step, where));
+      value_or_raise(SampledSimulation::make(shaper, drive, plant_for(kind, mode), mode, step, where));
   const std::vector<std::size_t> keep = selected_columns(columns, sim);
   double peak = 0.0;
   for (std::size_t k = 0; k < n; ++k) peak = std::max(peak, std::abs(in.data()[k]));

@@ -191,7 +191,7 @@ DeadzoneAdvice advise_inverse_deadzone(const Shaper& shaper, const Mode& mode, d
 
 DeadzoneAdvice advise_inverse_deadzone(const Mode& mode, const ShaperSpec& spec, double H, double lo, double hi) {
   require_range(H, lo, hi);
-  return advise_inverse_deadzone(make_shaper(spec, mode), mode, H, lo, hi);
+  return advise_inverse_deadzone(designed_shaper(spec, mode), mode, H, lo, hi);
 }
 
 }  // namespace posicast

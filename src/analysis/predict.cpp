@@ -71,7 +71,7 @@ void closed_forms(const Move& m, const Shaper& shaper, Prediction& p) {
 }  // namespace
 
 Shaper designed_shaper(const Move& move) {
-  return move.designed ? *move.designed : make_shaper(move.shaper, move.mode);
+  return move.designed ? *move.designed : designed_shaper(move.shaper, move.mode);
 }
 
 Prediction predict(const Move& move) {
@@ -85,7 +85,7 @@ Prediction predict(const Move& move) {
   p.signal = exact_output(drive_chain(move.drive), shape(shifted(move.command, -t0), shaper));
   p.r = r_value(p.signal, move.mode);  // t_f: when the signal reaching G settles (eq. 6)
 
-  const SecondOrderPlant plant = make_plant(move.plant, move.mode);
+  const SecondOrderPlant plant = plant_for(move.plant, move.mode);
   p.p_unit = plant.p_unit();
   const PlantState x = simulate(plant, p.signal, p.r.tf);
   p.simulated = plant.residual(x, p.signal.final_value()).amplitude / p.p_unit;

@@ -117,7 +117,7 @@ RangeDesign design_for_range(double wn_lo, double wn_hi, double zeta, double vto
     RangeCandidate c;
     c.type = type;
     c.design = mode_of(w, zeta);
-    c.shaper = make_shaper(type, c.design, d);
+    c.shaper = designed_shaper(type, c.design, d);
     c.worst = v;
     c.worst_wn = r_at * w;
     c.meets = v <= vtol * (1.0 + 1e-9);

@@ -40,7 +40,7 @@ Table sweep_families_sensitivity(int points) {
   Table t{{"family", "ratio", "closed_form", "numeric"}, {}};
   const Mode design(1.0);
   for (const DemoFamily& f : kFamilies) {
-    const Shaper s = make_shaper(f.type, design, f.design);
+    const Shaper s = designed_shaper(f.type, design, f.design);
     for (double r : detail::grid(0.5, 1.5, points))
       t.add({std::string(f.name), r, residual_vibration(s, Mode(r)), deadzone_r(s, 0.0, Mode(r))});
   }
@@ -51,7 +51,7 @@ Table sweep_families_deadzone(int points) {
   Table t{{"family", "d_over_H", "closed_form", "numeric"}, {}};
   const Mode m(1.0);
   for (const DemoFamily& f : kFamilies) {
-    const Shaper s = make_shaper(f.type, m, f.design);
+    const Shaper s = designed_shaper(f.type, m, f.design);
     for (double d : detail::grid(0.0, 1.2, points))
       t.add({std::string(f.name), d, closed_form::shaped_step_deadzone(s, m, 1.0, d).magnitude(), deadzone_r(s, d, m)});
   }
@@ -64,7 +64,7 @@ Table sweep_error_map(int points) {
   for (const DemoFamily& f : kFamilies) {
     if (std::find(std::begin(kErrorMapFamilies), std::end(kErrorMapFamilies), f.type) == std::end(kErrorMapFamilies))
       continue;
-    const Shaper s = make_shaper(f.type, design, f.design);
+    const Shaper s = designed_shaper(f.type, design, f.design);
     for (double r : detail::grid(0.7, 1.3, points))
       for (double d : detail::grid(0.0, 1.0, points))
         t.add({std::string(f.name), r, d, closed_form::shaped_step_deadzone(s, Mode(r), 1.0, d).magnitude(),

@@ -410,7 +410,7 @@ posicast_status posicast_pipeline_multi_create(const posicast_shaper_stream_mult
       if (!mode) return code(mode.status());
       const PlantKind kind = plant == POSICAST_PLANT_OSCILLATOR ? PlantKind::oscillator : PlantKind::crane_payload;
       Expected<PlantStreamMulti> made =
-          PlantStreamMulti::make(make_plant(kind, *mode), drive->s.dt(), drive->s.channels());
+          PlantStreamMulti::make(plant_for(kind, *mode), drive->s.dt(), drive->s.channels());
       if (!made) return code(made.status());
       g.emplace(*std::move(made));
     }

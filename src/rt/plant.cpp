@@ -22,7 +22,7 @@ SecondOrderPlant SecondOrderPlant::oscillator(const Mode& mode) noexcept {
   return SecondOrderPlant(Valid{}, mode, 0.0, mode.wn() * mode.wn());
 }
 
-SecondOrderPlant make_plant(PlantKind kind, const Mode& mode) noexcept {
+SecondOrderPlant plant_for(PlantKind kind, const Mode& mode) noexcept {
   return kind == PlantKind::oscillator ? SecondOrderPlant::oscillator(mode) : SecondOrderPlant::crane_payload(mode);
 }
 

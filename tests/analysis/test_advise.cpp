@@ -46,9 +46,9 @@ Shaper overshooting(const Mode& m) {
 
 std::vector<Shaper> shapers(const Mode& m) {
   return {zv_shaper(m),
-          make_shaper(ShaperType::zvd, m),
-          make_shaper(ShaperType::zvdd, m),
-          make_shaper(ShaperType::mzv, m),
+          designed_shaper(ShaperType::zvd, m),
+          designed_shaper(ShaperType::zvdd, m),
+          designed_shaper(ShaperType::mzv, m),
           Shaper(),
           overshooting(m),
           zv_shaper(Mode(1.15 * m.wn(), m.zeta()))};

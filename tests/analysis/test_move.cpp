@@ -136,7 +136,7 @@ TEST(RestToRest, UsesTheShaperTheCallerDesigned) {
   Move given = asked;
   asked.shaper = ShaperSpec(ShaperType::zvd);
   asked.shaper.modes = {Mode(1.25, 0.03)};
-  given.designed = make_shaper(asked.shaper, asked.mode);
+  given.designed = designed_shaper(asked.shaper, asked.mode);
   const MoveOutcome a = rest_to_rest(asked, {1.5, 0.4, 0.8});
   const MoveOutcome g = rest_to_rest(given, {1.5, 0.4, 0.8});
   const MoveOutcome zv = rest_to_rest(Move{asked.mode, ShaperSpec(ShaperType::zv), {}, asked.drive}, {1.5, 0.4, 0.8});

@@ -44,7 +44,7 @@ TEST(RangeDesign, TheOptimumBeatsEveryDesignFrequencyOfABruteForceGrid) {
     double best = 1e9;
     for (int i = 0; i <= 400; ++i) {
       const double w = lo * std::pow(hi / lo, i / 400.0);
-      const Shaper s = make_shaper(c.type, Mode(w, zeta), {0, 0.05, 0.0, 0.0});
+      const Shaper s = designed_shaper(c.type, Mode(w, zeta), {0, 0.05, 0.0, 0.0});
       double worst = 0.0;
       for (int k = 0; k <= 2000; ++k)
         worst = std::max(worst, residual_vibration(s, Mode(lo + (hi - lo) * k / 2000.0, zeta)));
@@ -53,7 +53,7 @@ TEST(RangeDesign, TheOptimumBeatsEveryDesignFrequencyOfABruteForceGrid) {
     EXPECT_LE(c.worst, best + 1e-4) << shaper_type_name(c.type);
     // and it is a true maximum: V of the chosen design on a 20001-point grid of the range (V'' is
     // O(10) here, so the grid misses a peak by at most ~10 (3e-5)^2 / 8: nothing at 1e-7)
-    const Shaper chosen = make_shaper(c.type, c.design, {0, 0.05, 0.0, 0.0});
+    const Shaper chosen = designed_shaper(c.type, c.design, {0, 0.05, 0.0, 0.0});
     double fine = 0.0;
     for (int k = 0; k <= 20000; ++k)
       fine = std::max(fine, residual_vibration(chosen, Mode(lo + (hi - lo) * k / 20000.0, zeta)));

@@ -64,7 +64,7 @@ TEST(Sensitivity, ZvUndampedIsAbsCos) {
 
 TEST(Sensitivity, ZvdAndZvddUndampedArePowersOfCos) {
   const Mode m(2.0);
-  const Shaper zvd = make_shaper(ShaperType::zvd, m), zvdd = make_shaper(ShaperType::zvdd, m);
+  const Shaper zvd = designed_shaper(ShaperType::zvd, m), zvdd = designed_shaper(ShaperType::zvdd, m);
   const SensitivityCurve a = sensitivity_curve(zvd, m, 0.2, 2.4, 101);
   const SensitivityCurve b = sensitivity_curve(zvdd, m, 0.2, 2.4, 101);
   for (std::size_t i = 0; i < a.ratio.size(); ++i) {
@@ -87,8 +87,8 @@ TEST(Sensitivity, ZvBandIsTheClosedForm) {
   }
   // ZVD: cos^2(pi r / 2) = v; ZVDD: |cos|^3 = v.
   for (double v : {0.05, 0.1}) {
-    const auto zvd = insensitivity(make_shaper(ShaperType::zvd, m), m, v);
-    const auto zvdd = insensitivity(make_shaper(ShaperType::zvdd, m), m, v);
+    const auto zvd = insensitivity(designed_shaper(ShaperType::zvd, m), m, v);
+    const auto zvdd = insensitivity(designed_shaper(ShaperType::zvdd, m), m, v);
     ASSERT_TRUE(zvd && zvdd);
     EXPECT_NEAR(zvd->low, (2 / pi) * std::acos(std::sqrt(v)), 1e-10);
     EXPECT_NEAR(zvd->high, 2.0 - (2 / pi) * std::acos(std::sqrt(v)), 1e-10);

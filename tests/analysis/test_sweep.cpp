@@ -72,7 +72,7 @@ TEST(Sweep, EveryFamilyThroughADeadZoneTwoWays) {
       const DemoFamily fam = family(std::get<std::string>(r[0]));
       const Mode plant(with_ratio ? std::get<double>(r[1]) : 1.0);
       const double d = f == Figure::families_sensitivity ? 0.0 : std::get<double>(r[with_ratio ? 2 : 1]);
-      const Shaper s = make_shaper(fam.type, Mode(1.0), fam.design);
+      const Shaper s = designed_shaper(fam.type, Mode(1.0), fam.design);
       const PiecewiseLinear y = exact_output(drive_chain({.deadzone = d}), shape(PiecewiseLinear::step(1.0), s));
       ASSERT_NEAR(closed, test::simulated_residual(y, r_value(y, plant).tf, plant), 1e-12)
           << figure_name(f) << " " << fam.name << " d = " << d;
@@ -138,7 +138,7 @@ TEST(MoveSweep, AGivenImpulseSequenceIsTheSameShaper) {
   zv.drive.rate_limit = 0.8;  // no closed form: numeric against simulated, and the two shapers alike
   Move given = zv;
   given.shaper = ShaperSpec(ShaperType::custom);
-  given.shaper.impulses = make_shaper(ShaperType::zv, zv.mode).impulses();
+  given.shaper.impulses = designed_shaper(ShaperType::zv, zv.mode).impulses();
   given.shaper.modes = {zv.mode};
   const Table a = sweep_move({zv, SweepAxis::frequency, 0.8, 1.2, 9});
   const Table b = sweep_move({given, SweepAxis::frequency, 0.8, 1.2, 9});

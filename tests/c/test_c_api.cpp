@@ -696,7 +696,7 @@ TEST(PipelineMulti, EachChannelIsTheThreeCppStreamsBitForBit) {
         ShaperStream one = *ShaperStream::make(zv, 1e-3);
         ChainStream drive = *ChainStream::make(*make_drive_chain(drives[j]), 1e-3);
         const SecondOrderPlant g =
-            make_plant(kind == POSICAST_PLANT_OSCILLATOR ? PlantKind::oscillator : PlantKind::crane_payload, m);
+            plant_for(kind == POSICAST_PLANT_OSCILLATOR ? PlantKind::oscillator : PlantKind::crane_payload, m);
         PlantStream plant = *PlantStream::make(g, 1e-3);
         std::vector<double> want(samples), got_step(samples), got_process(samples);
         for (std::size_t k = 0; k < samples; ++k) {

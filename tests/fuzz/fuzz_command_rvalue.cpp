@@ -158,7 +158,7 @@ void moderate_checks(const Input& x, const Mode& mode, const PiecewiseLinear& si
     FUZZ_CHECK(err <= tol, "R = (%.17g, %.17g), eq. (9) gives (%.17g, %.17g): |diff| %.3g > %.3g (S1 %.3g, S2 %.3g)",
                at.R.real(), at.R.imag(), lap.R.real(), lap.R.imag(), err, tol, scales.s1, scales.s2);
   }
-  const SecondOrderPlant plant = make_plant(x.plant, mode);
+  const SecondOrderPlant plant = plant_for(x.plant, mode);
   const PlantState state = simulate(plant, signal, tf);
   const double simulated = plant.residual(state, signal.final_value()).amplitude / plant.p_unit();
   const double err = std::abs(simulated - r.magnitude());

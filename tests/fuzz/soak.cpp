@@ -210,7 +210,7 @@ int main(int argc, char** argv) {
     // The streams, from rest.
     ShaperStream shaper(s.shaper, s.dt, s.placement);
     ChainStream chain(s.chain, s.dt);
-    const SecondOrderPlant g = make_plant(s.plant, s.mode);
+    const SecondOrderPlant g = plant_for(s.plant, s.mode);
     PlantStream plant(g, s.dt);
     for (std::size_t k0 = 0; k0 < n;) {
       const std::size_t c = std::min<std::size_t>(n - k0, 1 + static_cast<std::size_t>(pick(8192)));

@@ -82,13 +82,14 @@ TEST(FixedShaperStream, EveryFamilyAndTapLayoutGivesShaperStreamsBits) {
   const Mode m(3.0, 0.05);
   std::vector<Shaper> shapers;
   for (ShaperType type : designable_shaper_types()) {
-    if (type == ShaperType::none) continue;                                         // no delayed tap: a gain
-    shapers.push_back(make_shaper(type, m, {.band_low = 0.8, .band_high = 1.25}));  // the band: si's
+    if (type == ShaperType::none) continue;                                             // no delayed tap: a gain
+    shapers.push_back(designed_shaper(type, m, {.band_low = 0.8, .band_high = 1.25}));  // the band: si's
   }
   ASSERT_EQ(shapers.size(), designable_shaper_types().size() - 1);
   shapers.push_back(Shaper({{0.03, 0.25}, {0.2, 0.75}}));                            // no lead
   shapers.push_back(Shaper({{0.0, 0.2}, {0.05, 0.3}, {0.123, 0.25}, {0.3, 0.25}}));  // single, pair, single
-  shapers.push_back(convolve(make_shaper(ShaperType::zvd, m, {.order = 3}), zv_shaper(Mode(7.0, 0.1))));  // > 10 taps
+  shapers.push_back(
+      convolve(designed_shaper(ShaperType::zvd, m, {.order = 3}), zv_shaper(Mode(7.0, 0.1))));  // > 10 taps
   int ran = 0;
   for (const Shaper& s : shapers) {
     for (GridPlacement placement : {GridPlacement::split, GridPlacement::nearest}) {

@@ -59,9 +59,9 @@ std::vector<Shaper> shapers() {
   three.order = 3;
   return {Shaper(),
           zv_shaper(m),
-          make_shaper(ShaperType::zvd, m),
-          make_shaper(ShaperType::zvd, m, three),
-          make_shaper(ShaperType::three_hump_ei, m),
+          designed_shaper(ShaperType::zvd, m),
+          designed_shaper(ShaperType::zvd, m, three),
+          designed_shaper(ShaperType::three_hump_ei, m),
           convolve(zv_shaper(m), zv_shaper(Mode::from_hz(7.3, 0.01))),
           Shaper::make({{0.0, 0.3}, {0.05, 0.7}}).value()};
 }
@@ -239,7 +239,7 @@ TEST(MultiStreams, StepAndProcessDoNotAllocate) {
   std::vector<Shaper> own_shapers;
   std::vector<Chain> own_chains, different;
   for (std::size_t i = 0; i < channels; ++i) {
-    own_shapers.push_back(make_shaper(ShaperType::zvd, Mode(2.0 + 0.1 * static_cast<double>(i), 0.02)));
+    own_shapers.push_back(designed_shaper(ShaperType::zvd, Mode(2.0 + 0.1 * static_cast<double>(i), 0.02)));
     own_chains.push_back(drive_chain({.inverse = 0.001 * static_cast<double>(i), .deadzone = 0.1, .rate_limit = 2.0}));
     different.push_back(chains()[i % chains().size()]);
   }

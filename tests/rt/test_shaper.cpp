@@ -65,7 +65,7 @@ TEST(Shaper, ValidatesImpulses) {
   EXPECT_FALSE(parse_shaper_type("bogus").has_value());
   EXPECT_EQ(parse_shaper_type("zv"), ShaperType::zv);
   EXPECT_EQ(shaper_type_name(ShaperType::zv), "zv");
-  EXPECT_EQ(make_shaper(*parse_shaper_type("none"), Mode(1.0)).impulses().size(), 1u);
+  EXPECT_EQ(designed_shaper(*parse_shaper_type("none"), Mode(1.0)).impulses().size(), 1u);
   const Shaper s({{0.5, 0.25}, {0.0, 0.5}, {0.5, 0.25}});
   ASSERT_EQ(s.impulses().size(), 2u);
   EXPECT_EQ(s.impulses()[0].t, 0.0);

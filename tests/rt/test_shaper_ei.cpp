@@ -208,12 +208,12 @@ TEST(EiShapers, Registry) {
   ShaperDesign d;
   d.vtol = 0.02;
   for (const Case& c : cases()) {
-    const Shaper s = make_shaper(c.type, m, d);
+    const Shaper s = designed_shaper(c.type, m, d);
     EXPECT_EQ(s.type(), c.type);
     const Shaper direct = *c.design(m, 0.02);
     for (std::size_t i = 0; i < s.impulses().size(); ++i) EXPECT_EQ(s.impulses()[i].t, direct.impulses()[i].t);
   }
-  EXPECT_EQ(make_shaper(ShaperType::um_zv, m).type(), ShaperType::um_zv);
+  EXPECT_EQ(designed_shaper(ShaperType::um_zv, m).type(), ShaperType::um_zv);
 }
 
 // Singhose's curve fits as Klipper evaluates them (klippy/extras/shaper_defs.py, Vtol = 1/20):

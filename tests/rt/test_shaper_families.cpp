@@ -37,7 +37,7 @@ double plant_residual(const Shaper& s, const Mode& m) {
     knots.push_back({p.t, level});
   }
   const PiecewiseLinear shaped(std::move(knots));
-  const SecondOrderPlant plant = make_plant(PlantKind::oscillator, m);
+  const SecondOrderPlant plant = plant_for(PlantKind::oscillator, m);
   const PlantState x = simulate(plant, shaped, s.duration());
   return plant.residual(x, 1.0).amplitude / plant.p_unit();
 }
@@ -59,10 +59,10 @@ TEST(ZvdFamily, IsZvConvolvedWithItselfNPlusOneTimes) {
     }
   }
   // The undamped ZVD and ZVDD: 1/4, 1/2, 1/4 and 1/8, 3/8, 3/8, 1/8 at half periods.
-  const Shaper zvd = make_shaper(ShaperType::zvd, Mode(pi));
+  const Shaper zvd = designed_shaper(ShaperType::zvd, Mode(pi));
   EXPECT_DOUBLE_EQ(zvd.impulses()[1].a, 0.5);
   EXPECT_DOUBLE_EQ(zvd.impulses()[2].t, 2.0);
-  const Shaper zvdd = make_shaper(ShaperType::zvdd, Mode(pi));
+  const Shaper zvdd = designed_shaper(ShaperType::zvdd, Mode(pi));
   EXPECT_DOUBLE_EQ(zvdd.impulses()[0].a, 0.125);
   EXPECT_DOUBLE_EQ(zvdd.impulses()[2].a, 0.375);
 }
@@ -88,7 +88,7 @@ TEST(ZvdFamily, VanishesToOrderNPlusOneAtTheDesignFrequency) {
 TEST(Mzv, HasTheIssuesAmplitudesAndTimesAndCancelsTheMode) {
   for (double zeta : {0.0, 0.02, 0.2, 0.5}) {
     const Mode m(3.0, zeta);
-    const Shaper s = make_shaper(ShaperType::mzv, m);
+    const Shaper s = designed_shaper(ShaperType::mzv, m);
     ASSERT_EQ(s.impulses().size(), 3u);
     const double K = std::exp(-0.75 * pi * zeta / std::sqrt(1 - zeta * zeta));
     const double w[3] = {1 - 1 / std::sqrt(2.0), (std::sqrt(2.0) - 1) * K, (1 - 1 / std::sqrt(2.0)) * K * K};
@@ -101,7 +101,7 @@ TEST(Mzv, HasTheIssuesAmplitudesAndTimesAndCancelsTheMode) {
     EXPECT_LT(V(s, m.wn(), zeta), 1e-14);
     EXPECT_LT(plant_residual(s, m), 1e-12);
     // Shorter than ZVD (3/4 against 1 damped period), and more robust than ZV.
-    EXPECT_LT(s.duration(), make_shaper(ShaperType::zvd, m).duration());
+    EXPECT_LT(s.duration(), designed_shaper(ShaperType::zvd, m).duration());
     EXPECT_LT(V(s, 1.1 * m.wn(), zeta), V(zv_shaper(m), 1.1 * m.wn(), zeta));
   }
 }
@@ -218,7 +218,7 @@ TEST(ShaperSpec, OneShaperPerModeConvolvedCancelsEveryMode) {
     EXPECT_LT(plant_residual(s, m), 1e-12);
   }
   const Shaper product =
-      convolve(make_shaper(ShaperType::zvd, spec.modes[0]), make_shaper(ShaperType::zvd, spec.modes[1]));
+      convolve(designed_shaper(ShaperType::zvd, spec.modes[0]), designed_shaper(ShaperType::zvd, spec.modes[1]));
   ASSERT_EQ(product.impulses().size(), s.impulses().size());
   for (std::size_t i = 0; i < s.impulses().size(); ++i) EXPECT_EQ(product.impulses()[i].a, s.impulses()[i].a);
   // Without modes: the plant's; custom: the impulses as given.

@@ -110,7 +110,7 @@ TEST(SiShaper, DesignShaperDispatchesToIt) {
   d.vtol = 0.05;
   d.band_low = 0.75;
   d.band_high = 1.3;
-  const Shaper a = make_shaper(ShaperType::si, m, d);
+  const Shaper a = designed_shaper(ShaperType::si, m, d);
   const Shaper b = *design_si(m, 0.05, 0.75, 1.3);
   ASSERT_EQ(a.impulses().size(), b.impulses().size());
   for (std::size_t i = 0; i < a.impulses().size(); ++i) {

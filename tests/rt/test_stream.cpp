@@ -171,9 +171,9 @@ TEST(ShaperStream, EveryTapLayoutIsExactAndTheBlockApiGivesTheSameBits) {
       zv_shaper(m),                                                               // lead + 2 (split)
       convolve(zv_shaper(m), zv_shaper(m)),                                       // lead + 4 (split)
       convolve(convolve(zv_shaper(m), zv_shaper(m)), zv_shaper(Mode(7.0, 0.1))),  // lead + 8
-      make_shaper(ShaperType::zvd, m, {.order = 3}),                              // 5 impulses: lead + 8 or more
+      designed_shaper(ShaperType::zvd, m, {.order = 3}),                          // 5 impulses: lead + 8 or more
       Shaper({{0.0, 0.2}, {0.05, 0.3}, {0.123, 0.25}, {0.3, 0.25}}),  // single, pair, single: the mixed form
-      convolve(make_shaper(ShaperType::zvd, m, {.order = 3}), zv_shaper(Mode(7.0, 0.1))),  // chunked
+      convolve(designed_shaper(ShaperType::zvd, m, {.order = 3}), zv_shaper(Mode(7.0, 0.1))),  // chunked
   };
   for (std::size_t i = 0; i < shapers.size(); ++i) {
     const Shaper& sh = shapers[i];

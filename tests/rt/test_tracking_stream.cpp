@@ -38,7 +38,7 @@ TEST(TrackingShaperStream, AtAConstantFrequencyItIsTheSplitShaperStream) {
   const double dt = 0.013, wn = 3.0, zeta = 0.05;
   const auto u = staircase(4000, 23, 1);
   for (ShaperType family : {ShaperType::zv, ShaperType::zvd, ShaperType::zvdd, ShaperType::mzv, ShaperType::ei}) {
-    ShaperStream fixed(make_shaper(family, Mode(wn, zeta)), dt);
+    ShaperStream fixed(designed_shaper(family, Mode(wn, zeta)), dt);
     TrackingShaperStream tracking(family, zeta, dt, 1.0, 10.0);
     double worst = 0.0;
     for (double x : u) worst = std::max(worst, std::abs(tracking.step(x, wn) - fixed.step(x)));
@@ -53,7 +53,7 @@ TEST(TrackingShaperStream, EachDelayHoldsTheModesPhaseWhileTheFrequencyMoves) {
   // reference sums wn_k dt over the window directly (wn_k holds over (t_{k-1}, t_k]).
   const double dt = 0.01, zeta = 0.02;
   TrackingShaperStream s(ShaperType::zvd, zeta, dt, 0.5, 4.0);
-  const Shaper unit = make_shaper(ShaperType::zvd, Mode(1.0, zeta));
+  const Shaper unit = designed_shaper(ShaperType::zvd, Mode(1.0, zeta));
   std::vector<double> wn;
   for (std::size_t k = 0; k < 20000; ++k) {
     wn.push_back(swept_wn(k, 0.6, 3.5));
@@ -119,7 +119,7 @@ TEST(TrackingShaperStream, AFrequencyOutsideItsRangeIsClampedAndCounted) {
 }
 
 TEST(TrackingShaperStream, FactoryRefusesWhatItCannotTrack) {
-  const Shaper zv = make_shaper(ShaperType::zv, Mode(1.0));
+  const Shaper zv = designed_shaper(ShaperType::zv, Mode(1.0));
   EXPECT_EQ(TrackingShaperStream::make(zv, 0.0, 1.0, 2.0).status(), Status::bad_dt);
   EXPECT_EQ(TrackingShaperStream::make(zv, 0.01, 0.0, 2.0).status(), Status::bad_wn);
   EXPECT_EQ(TrackingShaperStream::make(zv, 0.01, 3.0, 2.0).status(), Status::bad_wn);    // wn_min > wn_max

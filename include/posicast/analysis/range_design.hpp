@@ -10,7 +10,7 @@
 // frequencies in [wn_lo, wn_hi], then golden section around the best; inside a window the max of
 // V is a scan (steps <= pi/(40 duration) in r) refined by golden section to 1e-12 in r.
 // Contract: throws Error unless 0 < wn_lo < wn_hi (valid natural frequencies), zeta in [0, 1),
-// vtol in (0, 1). O(families x 10^5 x impulses); ~10 ms for the default families.
+// vtol in (0, 1). O(families x 10^5 x impulses) (times: docs/performance.md).
 #include <optional>
 #include <span>
 #include <string>

@@ -55,7 +55,7 @@ class SecondOrderPlant {
 
 // The plants of the CLI's --plant: eq. (15)'s crane, or the plain oscillator.
 enum class PlantKind : unsigned char { crane_payload, oscillator };
-SecondOrderPlant make_plant(PlantKind kind, const Mode& mode) noexcept;
+SecondOrderPlant plant_for(PlantKind kind, const Mode& mode) noexcept;
 
 // Sample-by-sample plant at step dt for a held input (exact ZOH discretization:
 // x_{k+1} = x_k + (Phi - I) x_k + Gamma u_k, y_k = c x_k, docs/theory.md). The stream does not

@@ -107,7 +107,7 @@ enum class ShaperParameter : unsigned char {
 Expected<Shaper> design_shaper(ShaperType type, const Mode& mode, const ShaperDesign& design = {});
 #if defined(__cpp_exceptions)
 inline Shaper zv_shaper(const Mode& mode) { return design_zv(mode).value(); }
-inline Shaper make_shaper(ShaperType type, const Mode& mode, const ShaperDesign& design = {}) {
+inline Shaper designed_shaper(ShaperType type, const Mode& mode, const ShaperDesign& design = {}) {
   return design_shaper(type, mode, design).value();
 }
 #endif
@@ -134,7 +134,7 @@ struct DesignRefusal {
 // multi-mode product is custom.
 Expected<Shaper> design_shaper(const ShaperSpec& spec, const Mode& plant, DesignRefusal* refusal = nullptr);
 #if defined(__cpp_exceptions)
-inline Shaper make_shaper(const ShaperSpec& spec, const Mode& plant) { return design_shaper(spec, plant).value(); }
+inline Shaper designed_shaper(const ShaperSpec& spec, const Mode& plant) { return design_shaper(spec, plant).value(); }
 #endif
 
 // Convolution of two shapers (e.g. ZV * ZV for a two-mode or more robust shaper): custom type.

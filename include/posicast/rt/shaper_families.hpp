@@ -67,8 +67,8 @@ Expected<Shaper> design_um_zv(const Mode& mode);
 // 4001 ratios and at the refined maxima. Status::no_solution past 40 half periods of the band's
 // highest damped frequency, past 64 impulses, or when it cannot be certified (not seen within
 // those limits), and at once for vtol < 1e-10 (its search grows without bound there: SI takes
-// vtol in [1e-10, 1)). Design time (Release): a few ms for 0.7:1.3 at vtol 0.05; wide bands (0.3:3.0,
-// 0.2:4.0) up to ~1-2 s. Status::bad_vtol, bad_band, zeta_out_of_range, no_solution.
+// vtol in [1e-10, 1)). Its cost grows with the band's width (docs/performance.md, "Design and
+// analysis times"). Status::bad_vtol, bad_band, zeta_out_of_range, no_solution.
 Expected<Shaper> design_si(const Mode& mode, double vtol, double band_low, double band_high);
 
 // ZV-D^n's order n: 1 .. max_design_order (0 is ZV itself; Status::bad_order past it).

@@ -19,8 +19,8 @@
 
 // The per-sample step() of a stream is inlined into the caller's loop whatever the compiler's
 // size heuristics say: a call there would spill the caller's state (a plant's, a limiter's) out
-// of registers every sample, and a loop through shaper, chain and plant would run twice as long
-// (measured: ChainStream's bench case, 9.0 ns against 4.8 for the same loop written by hand).
+// of registers every sample, and a loop through shaper, chain and plant would run about twice as
+// long (docs/performance.md, "What makes the per-sample chain fast").
 #if defined(__GNUC__)
 #define POSICAST_SAMPLE_INLINE [[gnu::always_inline]] inline
 #else

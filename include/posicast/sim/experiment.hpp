@@ -5,7 +5,7 @@
 //    dead-zone widths give P^_ynp; their ratios are compared with eq. (12) (Fig. 11).
 //  - Sec. 4.2: ZV-shaped steps through an inverse dead-zone d_m = d (1 + E) (Fig. 16).
 // Contract: deterministic for a seed; H = max_speed (m/s), d in m/s; each trial one integration
-// of the crane (~0.1 s of CPU). Throws Error on bad grids or an unmeasurable reference move.
+// of the crane (its cost: docs/performance.md). Throws Error on bad grids or an unmeasurable reference move.
 #include <cstdint>
 #include <optional>
 #include <vector>
