@@ -34,7 +34,6 @@ void add_move_commands(CLI::App& app, Execution mode_) {
       },
       [](const MoveOpts& o) {
         MoveRequest r = o.r;
-        if (r.p2p.distance == 0.0) throw Error("--distance: expected a distance other than 0");
         r.mode = o.mode.mode();
         r.shaper = o.shaper.spec(r.mode);
         r.drive = o.drive.drive;

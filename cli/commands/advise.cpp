@@ -11,11 +11,7 @@ namespace posicast::cli {
 
 Report advise_report(const AdviseRequest& r) {
   const Shaper s = shaper_for(r.spec, r.mode);
-  if (!std::isfinite(r.H) || r.H == 0.0)
-    throw Error(fmt::format("--step must be a finite nonzero height, got {}", r.H));
-  if (!(valid::width(r.lo) && valid::width(r.hi) && r.lo <= r.hi))
-    throw Error(fmt::format("--deadzone-range must be LO:HI with 0 <= LO <= HI <= 1e150, got {}:{}", r.lo, r.hi));
-  const DeadzoneAdvice a = advise_inverse_deadzone(s, r.mode, r.H, r.lo, r.hi);
+  const DeadzoneAdvice a = naming_options([&] { return advise_inverse_deadzone(s, r.mode, r.H, r.lo, r.hi); });
   const double H = std::abs(r.H);
   Report out;
   out.json = {{"type", shaper_type_name(r.spec.type)},

@@ -13,17 +13,7 @@ Report design_report(const DesignRequest& r) {
   if (r.deadzone.has_value() != r.H.has_value()) throw Error("--deadzone and --step go together: give both or neither");
   const RangeDesign d = design_for_range(r.wn_lo, r.wn_hi, r.zeta, r.vtol, r.families);
   const double hz = 0.5 / std::numbers::pi;
-  if (!d.chosen) {
-    const auto best =
-        std::min_element(d.candidates.begin(), d.candidates.end(),
-                         [](const RangeCandidate& a, const RangeCandidate& b) { return a.worst < b.worst; });
-    throw Error(
-        best == d.candidates.end()
-            ? fmt::format("no shaper family designs for zeta = {}", r.zeta)
-            : fmt::format("no shaper family keeps V <= {} over {:.6g} to {:.6g} Hz: the best, {}, leaves {:.3g}",
-                          r.vtol, r.wn_lo * hz, r.wn_hi * hz, shaper_type_name(best->type), best->worst));
-  }
-  const RangeCandidate& c = d.candidates[*d.chosen];
+  const RangeCandidate& c = chosen_candidate(d);
   Report out;
   nlohmann::json table = nlohmann::json::array();
   for (const RangeCandidate& k : d.candidates)

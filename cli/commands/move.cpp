@@ -34,16 +34,10 @@ Report move_report(const MoveRequest& r) {
   move.plant = r.drive.plant;
   move.drive = drive_of(r.drive, r.p2p.speed, r.mode);  // --K: relative to the cruise speed
   const Drive& d = move.drive;
-  const double pass = std::max(d.deadzone.value_or(0.0), d.deadzone_negative.value_or(0.0));
-  if (!d.inverse && pass > 0.0 && r.p2p.speed <= pass)
-    throw Error(
-        fmt::format("--speed {} is inside the dead-zone (d = {}): the drive passes nothing and the trolley "
-                    "does not move (raise --speed or add --inverse)",
-                    r.p2p.speed, pass));
-  const MoveOutcome m = rest_to_rest(move, r.p2p);
+  const MoveOutcome m = naming_options([&] { return rest_to_rest(move, r.p2p); });
   const Prediction& p = m.whole;
-  const double error = m.travelled - m.commanded;
-  const bool triangle = m.peak_speed < r.p2p.speed;
+  const double error = m.position_error;
+  const bool triangle = m.triangular;
 
   Report out;
   out.json = to_json(move);

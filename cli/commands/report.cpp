@@ -76,6 +76,12 @@ nlohmann::json to_json(const Move& move) {
   return j;
 }
 
+std::string option_of(std::string_view argument) {
+  std::string option = "--";
+  for (const char c : argument) option += c == '_' ? '-' : c;
+  return option;
+}
+
 Drive drive_of(const DriveRequest& r, double H, const Mode& mode) {
   const Expected<Drive> d = resolve_drive(r, H, mode.period());  // eq. (19)
   if (d) return *d;

@@ -49,4 +49,15 @@ struct DriveAndPlant : DriveRequest {
 // --K when K gives no rate limit (H = 0, or a rate that over- or underflows).
 Drive drive_of(const DriveRequest& request, double H, const Mode& mode);
 
+// The option of a library argument: "deadzone_range" -> "--deadzone-range".
+std::string option_of(std::string_view argument);
+// f(), with a library ArgumentError rethrown as Error naming its option ("--speed 0.05 is inside
+// the dead-zone ..."): the library checks, the CLI says which option it was.
+template <class F>
+auto naming_options(F f) {
+  try {
+    return f();
+  } catch (const ArgumentError& e) { throw Error(option_of(e.argument()) + e.rest()); }
+}
+
 }  // namespace posicast::cli

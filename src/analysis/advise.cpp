@@ -100,16 +100,21 @@ WorstCase worst(const Staircase& st, double d_m, double lo, double hi) {
   return w;
 }
 
+void require_step(double H) {
+  if (!std::isfinite(H) || H == 0.0)
+    throw ArgumentError("step", fmt::format(" must be a finite nonzero height, got {}", H));
+}
+
 void require_range(double H, double lo, double hi) {
-  if (!std::isfinite(H) || H == 0.0) throw Error(fmt::format("the step H must be finite and nonzero, got {}", H));
-  require(check::width(lo), "the dead-zone range's low end");
-  require(check::width(hi), "the dead-zone range's high end");
-  if (lo > hi) throw Error(fmt::format("the dead-zone range must have lo <= hi, got {}:{}", lo, hi));
+  require_step(H);
+  if (!(valid::width(lo) && valid::width(hi) && lo <= hi))
+    throw ArgumentError("deadzone_range", fmt::format(" must be LO:HI with 0 <= LO <= HI <= 1e150, got {}:{}", lo, hi));
 }
 }  // namespace
 
 double step_deadzone_vibration(const Shaper& shaper, const Mode& mode, double H, double d_m, double d) {
-  require_range(H, d, d);
+  require_step(H);
+  require(check::width(d), "the dead-zone width d");
   require(check::width(d_m), "the inverse dead-zone width d_m");
   const Staircase st = staircase(shaper, mode, std::abs(H));
   // As the blocks compute it: inverse x + sgn(x) d_m, then dead-zone; swallowed when |x| + d_m <= d.

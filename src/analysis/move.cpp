@@ -34,11 +34,13 @@ double distance_at(const PiecewiseLinear& v, double t) noexcept {
 }
 
 PiecewiseLinear point_to_point_command(const PointToPoint& m) {
-  if (!valid::finite(m.distance) || m.distance == 0.0)
-    throw Error(fmt::format("the distance must be a finite number other than 0, got {}", m.distance));
-  if (!valid::positive(m.speed)) throw Error(fmt::format("the speed must be a finite number > 0, got {}", m.speed));
+  if (!valid::finite(m.distance))
+    throw ArgumentError("distance", fmt::format(": must be a finite number, got {}", m.distance));
+  if (m.distance == 0.0) throw ArgumentError("distance", ": expected a distance other than 0");
+  if (!valid::positive(m.speed))
+    throw ArgumentError("speed", fmt::format(": must be a finite number > 0, got {}", m.speed));
   if (m.accel && !valid::positive(*m.accel))
-    throw Error(fmt::format("the acceleration must be a finite number > 0, got {}", *m.accel));
+    throw ArgumentError("accel", fmt::format(": must be a finite number > 0, got {}", *m.accel));
   const double X = std::abs(m.distance);
   const double sign = m.distance > 0.0 ? 1.0 : -1.0;
   std::vector<Knot> k;
@@ -64,8 +66,17 @@ PiecewiseLinear point_to_point_command(const PointToPoint& m) {
   return tidy(std::move(k));
 }
 
+void require_outside_deadzone(double speed, const Drive& d) {
+  const double pass = std::max(d.deadzone.value_or(0.0), d.deadzone_negative.value_or(0.0));
+  if (!d.inverse && pass > 0.0 && speed <= pass)
+    throw ArgumentError("speed", fmt::format(" {} is inside the dead-zone (d = {}): the drive passes nothing and the "
+                                             "trolley does not move (raise the speed or add an inverse dead-zone)",
+                                             speed, pass));
+}
+
 MoveOutcome rest_to_rest(Move move, const PointToPoint& p2p) {
   move.command = point_to_point_command(p2p);
+  require_outside_deadzone(p2p.speed, move.drive);
   move.designed = designed_shaper(move);  // once, for the whole move and its start
   MoveOutcome out;
   out.whole = predict(move);
@@ -81,6 +92,8 @@ MoveOutcome rest_to_rest(Move move, const PointToPoint& p2p) {
   for (const Knot& p : move.command.knots()) out.peak_speed = std::max(out.peak_speed, std::abs(p.y));
   out.commanded = p2p.distance;
   out.travelled = distance_at(y, y.knots().back().t);
+  out.position_error = out.travelled - out.commanded;
+  out.triangular = out.peak_speed < p2p.speed;
   out.duration = move.command.knots().back().t;
   if (move.plant == PlantKind::crane_payload) out.sway_amplitude = out.whole.r.magnitude() / move.mode.wd();
   return out;

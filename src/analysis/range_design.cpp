@@ -130,6 +130,17 @@ RangeDesign design_for_range(double wn_lo, double wn_hi, double zeta, double vto
   return out;
 }
 
+const RangeCandidate& chosen_candidate(const RangeDesign& d) {
+  if (d.chosen) return d.candidates[*d.chosen];
+  const auto best =
+      std::min_element(d.candidates.begin(), d.candidates.end(),
+                       [](const RangeCandidate& a, const RangeCandidate& b) { return a.worst < b.worst; });
+  const double hz = 0.5 / std::numbers::pi;
+  if (best == d.candidates.end()) throw Error(fmt::format("no shaper family designs for zeta = {}", d.zeta));
+  throw Error(fmt::format("no shaper family keeps V <= {} over {:.6g} to {:.6g} Hz: the best, {}, leaves {:.3g}",
+                          d.vtol, d.wn_lo * hz, d.wn_hi * hz, shaper_type_name(best->type), best->worst));
+}
+
 RangeDeadzone worst_over_range(const Shaper& shaper, double wn_lo, double wn_hi, double zeta, double H, double d) {
   mode_of(wn_lo, zeta);
   mode_of(wn_hi, zeta);

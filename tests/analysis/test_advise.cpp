@@ -231,4 +231,14 @@ TEST(Advise, BadArgumentsThrow) {
   EXPECT_THROW(advise_inverse_deadzone(m, ShaperType::zv, 1.0, -0.1, 0.2), Error);
   EXPECT_THROW(advise_inverse_deadzone(m, ShaperType::zv, 1.0, 0.1, 2e150), Error);
   EXPECT_THROW(worst_case_over_deadzone(zv_shaper(m), m, 1.0, -1.0, 0.1, 0.2), Error);
+  // The argument that failed is named, so a front end can say it its way (--step, step=).
+  const auto argument = [&](double H, double lo, double hi) {
+    try {
+      advise_inverse_deadzone(m, ShaperType::zv, H, lo, hi);
+    } catch (const ArgumentError& e) { return e.argument() + "|" + e.rest(); }
+    return std::string("none");
+  };
+  EXPECT_EQ(argument(0.0, 0.1, 0.2), "step| must be a finite nonzero height, got 0");
+  EXPECT_EQ(argument(1.0, 0.5, 0.2), "deadzone_range| must be LO:HI with 0 <= LO <= HI <= 1e150, got 0.5:0.2");
+  EXPECT_EQ(argument(1.0, -0.1, 0.2), "deadzone_range| must be LO:HI with 0 <= LO <= HI <= 1e150, got -0.1:0.2");
 }

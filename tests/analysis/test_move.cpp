@@ -72,6 +72,47 @@ TEST(PointToPoint, CommandsCoverTheDistance) {
   EXPECT_THROW(point_to_point_command({1.0, 0.0, std::nullopt}), Error);
   EXPECT_THROW(point_to_point_command({1.0, 1.0, -1.0}), Error);
   EXPECT_THROW(point_to_point_command({1.0, 1.0, std::nan("")}), Error);
+  const auto argument = [](const PointToPoint& p) {
+    try {
+      point_to_point_command(p);
+    } catch (const ArgumentError& e) { return e.argument() + "|" + e.rest(); }
+    return std::string("none");
+  };
+  EXPECT_EQ(argument({0.0, 1.0, std::nullopt}), "distance|: expected a distance other than 0");
+  EXPECT_EQ(argument({1.0, -1.0, std::nullopt}), "speed|: must be a finite number > 0, got -1");
+  EXPECT_EQ(argument({1.0, 1.0, 0.0}), "accel|: must be a finite number > 0, got 0");
+}
+
+TEST(RestToRest, ASpeedInsideTheDeadZoneIsRefusedNamingTheSpeed) {
+  Move m;  // a ZV shaper (the default)
+  m.mode = Mode(0.2 * 2.0 * pi);
+  m.drive.deadzone = 0.06;
+  const auto refusal = [&](const Move& move, double speed) {
+    try {
+      rest_to_rest(move, {2.0, speed, std::nullopt});
+    } catch (const ArgumentError& e) { return e.argument() + "|" + e.what(); }
+    return std::string("none");
+  };
+  const std::string inside =
+      "speed|speed 0.05 is inside the dead-zone (d = 0.06): the drive passes nothing and the "
+      "trolley does not move (raise the speed or add an inverse dead-zone)";
+  EXPECT_EQ(refusal(m, 0.05), inside);
+  EXPECT_EQ(refusal(m, 0.06).substr(0, 40), "speed|speed 0.06 is inside the dead-zone");  // d itself passes 0
+  // Just outside, unshaped: a stepped speed v for 2/v s through d leaves v - d: the trolley travels 2 (v - d) / v.
+  Move unshaped = m;
+  unshaped.shaper = ShaperSpec(ShaperType::none);
+  const MoveOutcome out = rest_to_rest(unshaped, {2.0, 0.1, std::nullopt});
+  EXPECT_NEAR(out.travelled, 2.0 * (0.1 - 0.06) / 0.1, 1e-12);
+  EXPECT_NEAR(out.position_error, 2.0 * (0.1 - 0.06) / 0.1 - 2.0, 1e-12);  // 1.2 of the 2 lost
+  EXPECT_FALSE(out.triangular);
+  unshaped.drive = {};  // 0.1 at 0.4/s^2 never reaches 1/s: a triangle peaking at sqrt(0.1 * 0.4) = 0.2
+  const MoveOutcome short_move = rest_to_rest(unshaped, {0.1, 1.0, 0.4});
+  EXPECT_TRUE(short_move.triangular);
+  EXPECT_NEAR(short_move.peak_speed, 0.2, 1e-15);
+  EXPECT_NEAR(short_move.position_error, 0.0, 1e-15);
+  Move inverse = m;  // with the inverse the drive passes the command whole
+  inverse.drive.inverse = 0.06;
+  EXPECT_NEAR(rest_to_rest(inverse, {2.0, 0.05, std::nullopt}).travelled, 2.0, 1e-12);
 }
 
 TEST(RestToRest, UnshapedPulseResidualIsTwoSinesAndStartPlusStop) {

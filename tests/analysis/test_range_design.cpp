@@ -31,6 +31,16 @@ TEST(RangeDesign, ZvAndZvdCentreOnTheRangeWithTheirClosedFormWorstCase) {
   EXPECT_NEAR(candidate(d, ShaperType::zv).worst, s, 1e-10);
   EXPECT_NEAR(candidate(d, ShaperType::zvd).worst, s * s, 1e-10);
   EXPECT_FALSE(d.chosen.has_value());  // 0.31 and 0.095 both exceed 5 %
+  // The refusal names the best (ZVD, s^2 = 0.0955) and the range in Hz (2 and 3 rad/s over 2 pi).
+  try {
+    chosen_candidate(d);
+    ADD_FAILURE() << "no candidate meets 5 %";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "no shaper family keeps V <= 0.05 over 0.31831 to 0.477465 Hz: the best, zvd, leaves 0.0955");
+  }
+  const RangeDesign loose = design_for_range(lo, hi, 0.0, 0.1, families);  // 0.095 <= 10 %: ZVD, ZV's 0.31 does not
+  EXPECT_EQ(chosen_candidate(loose).type, ShaperType::zvd);
 }
 
 TEST(RangeDesign, TheOptimumBeatsEveryDesignFrequencyOfABruteForceGrid) {

@@ -29,7 +29,8 @@
 // good as the best found within 1e-12 S, d_m = 0 is returned and mitigate is false.
 // Cost: O(n^2) per evaluation, O(n^3) evaluations of ~70 steps: microseconds for the paper's
 // shapers.
-// Contract: throws Error for H not finite or 0, lo or hi not in [0, 1e150], lo > hi, and the
+// Contract: throws ArgumentError ("step") for H not finite or 0, ("deadzone_range") for lo or hi
+// not in [0, 1e150] or lo > hi, and the
 // shaper's own errors (design_shaper). lo == hi (a known width) is allowed: d_m = d, worst 0 for a
 // positive shaper.
 #include <complex>

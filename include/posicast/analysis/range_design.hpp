@@ -51,6 +51,10 @@ RangeDesign design_for_range(double wn_lo, double wn_hi, double zeta, double vto
 struct RangeDeadzone {
   double worst_unmitigated = 0.0, worst_mitigated = 0.0;
 };
+// The chosen candidate of `design`; throws Error when there is none: "no shaper family keeps
+// V <= vtol over LO to HI Hz: the best, zvd, leaves 0.07" (or that no family designs for zeta).
+const RangeCandidate& chosen_candidate(const RangeDesign& design);
+
 RangeDeadzone worst_over_range(const Shaper& shaper, double wn_lo, double wn_hi, double zeta, double H, double d);
 
 }  // namespace posicast

@@ -94,6 +94,21 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An Error about one argument of a library call, named as the library spells it ("speed",
+// "deadzone_range"): what() is that name followed by rest() (" 0.05 is inside the dead-zone ...",
+// ": must be ..."), so a front end puts its own spelling in front of rest() (the CLI its option
+// "--speed"; Python's keywords are the library's names, so its message is what()).
+class ArgumentError : public Error {
+ public:
+  ArgumentError(std::string argument, const std::string& rest)
+      : Error(argument + rest), argument_(std::move(argument)) {}
+  const std::string& argument() const noexcept { return argument_; }
+  const char* rest() const noexcept { return what() + argument_.size(); }
+
+ private:
+  std::string argument_;
+};
+
 // Throws Error("<message(status)>, got <value>") (without the value when it is NaN).
 [[noreturn]] inline void throw_status(Status status, double got) {
   std::string what = message(status);
