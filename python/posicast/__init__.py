@@ -10,8 +10,9 @@ JSON's fields as attributes and is a read-only mapping of them (``res["r_value"]
 or an unknown keyword).
 
 ``shape``, ``simulate``, ``r_value`` and the streaming classes work on arrays in C++;
-``design``, ``move`` and ``sweep`` still run their subcommand in-process (``sweep(command=(t,
-u))`` through a private temporary CSV), and ``command(name, ...)`` runs any subcommand.
+``sweep`` still runs its subcommand in-process (``sweep(command=(t, u))`` through a private
+temporary CSV), as ``move(out=...)`` does to write its profile, and
+``command(name, ...)`` runs any subcommand.
 docs/python.md has the guide.
 """
 from __future__ import annotations
@@ -279,14 +280,39 @@ def _design_options(**options: Any) -> dict:
     return {k: v for k, v in options.items() if v is not None}
 
 
-def design(**options: Any) -> Design:
-    """The shortest shaper keeping V <= vtol over a frequency (or cable length) range: ``posicast design``."""
-    return Design(run("design", "design", options)[0])
+def design(*, freq_range: Any = None, length_range: Any = None, zeta: Any = 0.0, vtol: Any = 0.05,
+           shapers: Any = None, deadzone: Any = None, step: Any = None) -> Design:
+    """The shortest shaper keeping V <= ``vtol`` over ``freq_range`` (lo, hi) Hz or a pendulum's
+    ``length_range`` (l1, l2) m, of ``shapers`` (family names; default all), with every family's best:
+    ``posicast design``'s fields, computed by the library directly. With ``deadzone`` and ``step``,
+    the worst |R|/H over the range through that dead-zone, with and without the inverse."""
+    with _renamed(shapers if isinstance(shapers, str) else None):
+        return Design(_core._design(freq_range, length_range, zeta, vtol, shapers, deadzone, step))
 
 
-def move(*, shaper: Shaper | str | None = None, **options: Any) -> MoveResult:
-    """A rest-to-rest move through the drive: ``posicast move`` (distance, speed, accel, ...)."""
-    return MoveResult(run("move", "move", _with_shaper(options, shaper))[0])
+def move(*, distance: float, speed: float, accel: float | None = None, freq: Any = None, wn: Any = None,
+         zeta: Any = 0.0, shaper: Shaper | str | None = None, deadzone: Any = None, inverse: Any = None,
+         rate_limit: Any = None, K: Any = None, saturation: Any = None, backlash: Any = None, plant: str = "crane",
+         impulses: Any = None, order: Any = None, vtol: Any = None, band: Any = None, design_freq: Any = None,
+         design_wn: Any = None, design_zeta: Any = None, out: Any = None, dt: Any = None) -> MoveResult:
+    """A rest-to-rest move of ``distance`` at ``speed`` (ramps at ``accel``, default stepped) through the
+    drive: ``posicast move``'s fields (residual sway of the whole move, its start and stop, where the
+    trolley stops), computed by the library directly; ``K`` is relative to the speed. ``out`` (a
+    CSV path, with ``dt``) also writes the profile: that runs ``posicast move --out``.
+    """
+    shaper = _shaper_of(shaper, impulses)
+    if out is not None or dt is not None:
+        options = dict(freq=freq, wn=wn, zeta=zeta, distance=distance, speed=speed, accel=accel, deadzone=deadzone,
+                       inverse=inverse, rate_limit=rate_limit, K=K, saturation=saturation, backlash=backlash,
+                       plant=plant, order=order, vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn,
+                       design_zeta=design_zeta, out=out, dt=dt)
+        return MoveResult(run("move", "move", _with_shaper(options, shaper))[0])
+    design = _design_options(order=order, vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn,
+                             design_zeta=design_zeta)
+    with _renamed(plant, shaper):
+        return MoveResult(_core._move(freq, wn, zeta, shaper, distance, speed, accel, K, plant, design,
+                                      deadzone=deadzone, inverse=inverse, rate_limit=rate_limit,
+                                      saturation=saturation, backlash=backlash))
 
 
 def _read_csv(path: str) -> dict[str, np.ndarray]:

@@ -97,6 +97,13 @@ def _predict(freq: float | None, wn: float | None, zeta: float | None, shaper: S
              plant: str, shaper_options: Mapping[str, Any], *, deadzone: Any = None, inverse: float | None = None,
              rate_limit: float | None = None, saturation: float | None = None,
              backlash: float | None = None) -> dict[str, Any]: ...
+def _move(freq: float | None, wn: float | None, zeta: float | None, shaper: Shaper | str | None, distance: float,
+          speed: float, accel: float | None, K: float | None, plant: str, shaper_options: Mapping[str, Any], *,
+          deadzone: Any = None, inverse: float | None = None, rate_limit: float | None = None,
+          saturation: float | None = None, backlash: float | None = None) -> dict[str, Any]: ...
+def _design(freq_range: tuple[float, float] | None, length_range: tuple[float, float] | None, zeta: float,
+            vtol: float, shapers: str | Sequence[str] | None, deadzone: float | None,
+            step: float | None) -> dict[str, Any]: ...
 def _sensitivity(freq: float | None, wn: float | None, zeta: float | None, shaper: Shaper | str | None,
                  vtol: float, from_: float, to: float, points: int, options: Mapping[str, Any]) -> dict[str, Any]: ...
 def _advise(freq: float | None, wn: float | None, zeta: float | None, shaper: Shaper | str | None, step: float,

@@ -3,6 +3,7 @@
 // converted here, the library computes, and the result's fields (the CLI JSON's names) go back as
 // a dict that python/posicast/_results.py wraps in a result object.
 #include <cmath>
+#include <numbers>
 #include <span>
 #include <string>
 #include <vector>
@@ -124,8 +125,8 @@ PiecewiseLinear command_from(py::handle step, py::handle t, py::handle u, py::ha
   return about("command", [&] { return PiecewiseLinear::from_samples(span_of(tv), span_of(uv), how); });
 }
 
-// The fields of predict --json: the move (mode, shaper, drive, plant) and the prediction.
-py::dict prediction_fields(const Move& move, const Prediction& p) {
+// The move's fields (mode, shaper, drive, plant), as cli::to_json(Move).
+py::dict move_fields(const Move& move) {
   py::dict out("mode"_a = mode_fields(move.mode),
                "shaper"_a = py::dict("type"_a = std::string(shaper_type_name(move.shaper.type)),
                                      "impulses"_a = impulse_fields(designed_shaper(move))),
@@ -133,6 +134,12 @@ py::dict prediction_fields(const Move& move, const Prediction& p) {
   for (const DriveBlock& b : drive_blocks)  // every Drive field, None when absent (as to_json(Move))
     for (std::size_t i = 0; i < b.arity; ++i)
       out[py::str(std::string(b.parameters[i].field))] = optional_of(move.drive.*b.parameters[i].member);
+  return out;
+}
+
+// The fields of predict --json: the move and the prediction.
+py::dict prediction_fields(const Move& move, const Prediction& p) {
+  py::dict out = move_fields(move);
   out["H"] = p.H;
   out["K"] = optional_of(p.K);
   out["r_value"] = p.r.magnitude();
@@ -164,6 +171,40 @@ py::dict predict_py(py::handle freq, py::handle wn, py::handle zeta, py::handle 
   move.drive = resolve_drive_or_raise(d, move.command.final_value(), move.mode);
   const Prediction p = about("", [&] { return predict(move); });
   return prediction_fields(move, p);
+}
+
+// move: a rest-to-rest move (rest_to_rest) through the drive; K relative to the cruise speed (as --K).
+py::dict move_py(py::handle freq, py::handle wn, py::handle zeta, py::handle shaper, py::handle distance,
+                 py::handle speed, py::handle accel, py::handle K, py::handle plant, const py::dict& shaper_options,
+                 const py::kwargs& blocks) {
+  Move move;
+  move.mode = mode_from(freq, wn, zeta);
+  const PointToPoint p2p{number(distance, "distance"), number(speed, "speed", check::positive),
+                         optional_number(accel, "accel", check::positive)};
+  const DriveRequest d = drive_request_from(blocks, K);
+  move.plant = named(plant, "plant", cli::plant_kinds(), cli::plant_name);
+  move.shaper = spec_from(shaper, shaper_options, move.mode);
+  move.designed = about("", [&] { return cli::shaper_for(move.shaper, move.mode); });  // designed once
+  move.drive = resolve_drive_or_raise(d, p2p.speed, move.mode);
+  const MoveOutcome m = about("", [&] { return rest_to_rest(move, p2p); });  // its ArgumentError names the keyword
+  const Prediction& p = m.whole;
+  py::dict out = move_fields(move);
+  out["distance"] = m.commanded;
+  out["speed"] = p2p.speed;
+  out["accel"] = optional_of(p2p.accel);
+  out["peak_speed"] = m.peak_speed;
+  out["triangular"] = m.triangular;
+  out["duration"] = m.duration;
+  out["r_value"] = p.r.magnitude();
+  out["r_phase"] = p.r.phase();
+  out["start_residual"] = m.start.magnitude();
+  out["stop_residual"] = m.stop.magnitude();
+  out["simulated"] = p.simulated;
+  out["sway_amplitude"] = optional_of(m.sway_amplitude);
+  out["tf"] = p.r.tf;
+  out["final_position"] = m.travelled;
+  out["position_error"] = m.position_error;
+  return out;
 }
 
 py::dict mode_estimate_fields(const ModeEstimate& m) {
@@ -278,11 +319,89 @@ py::dict advise_py(py::handle freq, py::handle wn, py::handle zeta, py::handle s
                   "worst_unmitigated"_a = a.unmitigated.value, "worst_unmitigated_d"_a = a.unmitigated.d,
                   "mitigate"_a = a.mitigate);
 }
+// A pair (lo, hi) of finite numbers with 0 < lo < hi.
+std::pair<double, double> rising_pair(py::handle v, const char* name) {
+  if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v) || py::len(v) != 2)
+    throw py::type_error(fmt::format("{}: expected a pair (lo, hi)", name));
+  const auto pair = py::reinterpret_borrow<py::sequence>(v);
+  const double lo = number(pair[0], name, check::positive), hi = number(pair[1], name, check::positive);
+  if (!(lo < hi))
+    throw py::value_error(fmt::format("{}: expected (lo, hi) with 0 < lo < hi, got ({}, {})", name, lo, hi));
+  return {lo, hi};
+}
+
+std::vector<ShaperType> families_of(py::handle shapers) {
+  std::vector<ShaperType> out;
+  if (shapers.is_none()) return out;
+  const auto family = [](py::handle name) {  // as --shapers: every designable family but none
+    const ShaperType t = named(name, "shapers", designable_shaper_types(), shaper_type_name);
+    if (t == ShaperType::none) throw py::value_error("shapers: none is not a family to design");
+    return t;
+  };
+  if (py::isinstance<py::str>(shapers)) return {family(shapers)};
+  if (!py::isinstance<py::sequence>(shapers)) throw py::type_error("shapers: expected family names");
+  for (py::handle name : shapers) out.push_back(family(name));
+  return out;
+}
+
+py::dict candidate_fields(const RangeCandidate& k) {
+  const double hz = 0.5 / std::numbers::pi;
+  return py::dict("type"_a = std::string(shaper_type_name(k.type)), "design_freq"_a = k.design.freq_hz(),
+                  "duration"_a = k.shaper.duration(), "impulses"_a = k.shaper.impulses().size(),
+                  "worst_vibration"_a = k.worst, "worst_freq"_a = k.worst_wn * hz, "meets"_a = k.meets);
+}
+
+// design: the shortest shaper keeping V <= vtol over freq_range (Hz) or length_range (m).
+py::dict design_py(py::handle freq_range, py::handle length_range, py::handle zeta, py::handle vtol, py::handle shapers,
+                   py::handle deadzone, py::handle step) {
+  if (freq_range.is_none() == length_range.is_none())
+    throw py::value_error(freq_range.is_none() ? "one of freq_range (lo, hi) or length_range (l1, l2) is required"
+                                               : "freq_range excludes length_range: give one of them, not both");
+  std::optional<std::pair<double, double>> lengths;
+  double wn_lo = 0.0, wn_hi = 0.0;
+  if (!length_range.is_none()) {
+    lengths = rising_pair(length_range, "length_range");
+    wn_lo = about("length_range", [&] { return pendulum_wn(lengths->second); });
+    wn_hi = about("length_range", [&] { return pendulum_wn(lengths->first); });
+  } else {
+    const auto [lo, hi] = rising_pair(freq_range, "freq_range");
+    wn_lo = 2.0 * std::numbers::pi * lo;
+    wn_hi = 2.0 * std::numbers::pi * hi;
+  }
+  const double z = number(zeta, "zeta", check::damping_ratio), v = number(vtol, "vtol", check::vibration_fraction);
+  const std::vector<ShaperType> families = families_of(shapers);
+  const std::optional<double> d = optional_number(deadzone, "deadzone", check::width);
+  const std::optional<double> H = optional_number(step, "step");
+  if (d.has_value() != H.has_value()) throw py::value_error("deadzone and step go together: give both or neither");
+  const RangeDesign design = about("", [&] { return design_for_range(wn_lo, wn_hi, z, v, families); });
+  const RangeCandidate c = about("", [&] { return chosen_candidate(design); });
+  const double hz = 0.5 / std::numbers::pi;
+  py::list table;
+  for (const RangeCandidate& k : design.candidates) table.append(candidate_fields(k));
+  py::dict out("type"_a = std::string(shaper_type_name(c.type)), "impulses"_a = impulse_fields(c.shaper),
+               "duration"_a = c.shaper.duration(), "design_freq"_a = c.design.freq_hz(),
+               "mode"_a = mode_fields(c.design), "worst_vibration"_a = c.worst,
+               "freq_range"_a = std::vector<double>{wn_lo * hz, wn_hi * hz}, "vtol"_a = v, "candidates"_a = table,
+               "skipped"_a = design.skipped);
+  if (lengths) out["length_range"] = std::vector<double>{lengths->first, lengths->second};
+  if (d) {
+    const RangeDeadzone w = about("", [&] { return worst_over_range(c.shaper, wn_lo, wn_hi, z, *H, *d); });
+    out["deadzone"] = *d;
+    out["H"] = *H;
+    out["worst_deadzone_unmitigated"] = w.worst_unmitigated;
+    out["worst_deadzone_mitigated"] = w.worst_mitigated;
+  }
+  return out;
+}
 }  // namespace
 
 void bind_analysis(py::module_& m) {
   m.def("_predict", &predict_py, "freq"_a, "wn"_a, "zeta"_a, "shaper"_a, "step"_a, "t"_a, "u"_a, "interp"_a, "K"_a,
         "plant"_a, "shaper_options"_a, "predict(move): the fields of posicast predict --json, computed directly");
+  m.def("_move", &move_py, "freq"_a, "wn"_a, "zeta"_a, "shaper"_a, "distance"_a, "speed"_a, "accel"_a, "K"_a, "plant"_a,
+        "shaper_options"_a, "rest_to_rest: the fields of posicast move --json, computed directly");
+  m.def("_design", &design_py, "freq_range"_a, "length_range"_a, "zeta"_a, "vtol"_a, "shapers"_a, "deadzone"_a,
+        "step"_a, "design_for_range: the fields of posicast design --json, computed directly");
   m.def("_shaper", &shaper_py, "type"_a, "freq"_a, "wn"_a, "zeta"_a, "options"_a, "the shaper of posicast shaper");
   m.def("_sensitivity", &sensitivity_py, "freq"_a, "wn"_a, "zeta"_a, "shaper"_a, "vtol"_a, "from_"_a, "to"_a,
         "points"_a, "options"_a, "sensitivity_curve and insensitivity: the fields of posicast sensitivity --json");

@@ -116,3 +116,19 @@ def test_identify_drive_is_the_clis(cli, tmp_path):
     got.pop("in", None), ref.pop("in", None)
     assert got == ref
     assert rep.json  # the generic command() returns the report
+
+
+@pytest.mark.parametrize("options", [
+    dict(freq=0.2, distance=-1.5, speed=0.4, accel=0.3, shaper="zvd", deadzone=(0.05, 0.08), inverse=0.05),
+    dict(wn=1.1, zeta=0.03, distance=3.0, speed=0.5, K=6, saturation=0.45, plant="oscillator"),
+    dict(freq=0.25, distance=0.2, speed=1.0, accel=0.5, shaper="ei", vtol=0.1, rate_limit=0.8),
+])
+def test_move_is_the_clis_json(cli, options):
+    assert posicast.move(**options) == cli("move", *as_args(options))
+
+
+def test_design_is_the_clis_json(cli):
+    assert posicast.design(length_range=(2.0, 5.0), vtol=0.08, deadzone=0.1, step=1.0) == cli(
+        "design", "--length-range", "2.0:5.0", "--vtol", 0.08, "--deadzone", 0.1, "--step", 1.0)
+    assert posicast.design(freq_range=(0.38, 0.42), zeta=0.02, vtol=0.1, shapers=["zvd", "ei"]) == cli(
+        "design", "--freq-range", "0.38:0.42", "--zeta", 0.02, "--vtol", 0.1, "--shapers", "zvd,ei")

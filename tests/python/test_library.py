@@ -105,3 +105,44 @@ def test_eq_19_needs_a_command_that_moves():
                  lambda: posicast.predict(freq=1.0, step=0.0, K=8)):
         with pytest.raises(ValueError, match=r"^K needs a command whose final value H is not 0"):
             call()
+
+
+def test_move_and_design_call_the_library_not_the_cli(monkeypatch):
+    def no_cli(*args, **kwargs):
+        raise AssertionError("the CLI was run")
+    monkeypatch.setattr(posicast._core, "_run", no_cli)
+    monkeypatch.setattr(tempfile, "TemporaryDirectory", no_cli)
+    # Undamped ZV (0.5, 0.5 half a period = 2.5 s apart) on a stepped 0.3 for 2/0.3 s, through d = 0.06:
+    # the drive passes 0.09 for 2.5 s, 0.24 for 20/3 - 2.5 s, 0.09 for 2.5 s: 1.45 of the 2.
+    m = posicast.move(freq=0.2, distance=2.0, speed=0.3, deadzone=0.06)
+    assert isinstance(m, posicast.MoveResult) and not m.triangular
+    assert m.final_position == pytest.approx(0.09 * 2.5 + 0.24 * (20 / 3 - 2.5) + 0.09 * 2.5, rel=1e-12)
+    assert m.position_error == pytest.approx(m.final_position - 2.0, abs=1e-15) and m.distance == 2.0
+    short = posicast.move(freq=0.2, distance=0.1, speed=1.0, accel=0.4)  # peak sqrt(0.1 * 0.4) = 0.2 < 1
+    assert short.triangular and short.peak_speed == pytest.approx(0.2, rel=1e-15)
+    assert short.final_position == pytest.approx(0.1, rel=1e-12) and short.accel == 0.4
+    # Undamped ZV and ZVD over 2..3 rad/s: worst V sin(pi/10) and its square (tests/analysis/test_range_design.cpp)
+    d = posicast.design(freq_range=(2 / (2 * math.pi), 3 / (2 * math.pi)), shapers=["zv", "zvd"], vtol=0.1)
+    assert d.type == "zvd" and d.worst_vibration == pytest.approx(math.sin(math.pi / 10) ** 2, abs=1e-10)
+    assert [c["type"] for c in d.candidates] == ["zv", "zvd"] and d.candidates[0]["meets"] is False
+
+
+def test_the_librarys_checks_name_the_keyword():
+    for call, message in [
+            (lambda: posicast.move(freq=0.2, distance=2.0, speed=0.05, deadzone=0.06),
+             r"^speed 0.05 is inside the dead-zone \(d = 0.06\)"),
+            (lambda: posicast.move(freq=0.2, distance=0.0, speed=0.3), r"^distance: expected a distance other than 0$"),
+            (lambda: posicast.advise(freq=1.0, step=0.0, deadzone_range=(0.1, 0.3)),
+             r"^step must be a finite nonzero height, got 0$"),
+            (lambda: posicast.advise(freq=1.0, step=1.0, deadzone_range=(0.3, 0.1)),
+             r"^deadzone_range must be LO:HI with 0 <= LO <= HI <= 1e150, got 0.3:0.1$"),
+            (lambda: posicast.design(freq_range=(0.1, 3.0)),
+             r"^no shaper family keeps V <= 0.05 over 0.1 to 3 Hz: the best, 3hump_ei, leaves 0.972$"),
+            (lambda: posicast.design(freq_range=(0.4, 0.6), deadzone=0.1), r"^deadzone and step go together"),
+            (lambda: posicast.design(freq_range=(0.4, 0.6), shapers=["zv", "fancy"]), r"^shapers: fancy not in"),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            call()
+    # the inverse dead-zone passes the speed: the move is made whole
+    whole = posicast.move(freq=0.2, distance=2.0, speed=0.05, deadzone=0.06, inverse=0.06)
+    assert whole.final_position == pytest.approx(2.0, rel=1e-12)
