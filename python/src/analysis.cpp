@@ -51,23 +51,10 @@ py::list impulse_fields(const Shaper& s) {
 
 py::object optional_of(const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::none(); }
 
-// A name of one of the CLI's tables, refused in the CLI's words ("plant: bridge not in {crane,oscillator}").
-template <class E>
-E named(py::handle obj, const char* name, std::span<const E> values, std::string_view (*name_of)(E) noexcept) {
-  if (!py::isinstance<py::str>(obj)) throw py::type_error(std::string(name) + ": expected a str");
-  const std::string s = obj.cast<std::string>();
-  std::string names;
-  for (E v : values) {
-    if (name_of(v) == s) return v;
-    names += (names.empty() ? "" : ",") + std::string(name_of(v));
-  }
-  throw py::value_error(fmt::format("{}: {} not in {{{}}}", name, s, names));
-}
-
 // The family's name ("type: fancy not in {none,zv,...}", as the CLI words it).
 ShaperType family_of(py::handle name) {
   if (!py::isinstance<py::str>(name)) throw py::type_error("shaper: expected a family name or a posicast.Shaper");
-  return named(name, "type", designable_shaper_types(), shaper_type_name);
+  return choice(name, "type", designable_shaper_types(), shaper_type_name, ChoiceWording::cli);
 }
 
 std::vector<double> numbers_of(py::handle v, const char* name, std::string (*problem)(double)) {
@@ -121,7 +108,7 @@ PiecewiseLinear command_from(py::handle step, py::handle t, py::handle u, py::ha
     throw py::value_error(
         fmt::format("command's t, command's u: the arrays differ in length ({} and {})", tv.size(), uv.size()));
   require_increasing(tv, "command's t");
-  const Interp how = named(interp, "interp", cli::interps(), cli::interp_name);
+  const Interp how = choice(interp, "interp", cli::interps(), cli::interp_name, ChoiceWording::cli);
   return about("command", [&] { return PiecewiseLinear::from_samples(span_of(tv), span_of(uv), how); });
 }
 
@@ -164,7 +151,7 @@ py::dict predict_py(py::handle freq, py::handle wn, py::handle zeta, py::handle 
   Move move;
   move.mode = mode_from(freq, wn, zeta);
   const DriveRequest d = drive_request_from(blocks, K);
-  move.plant = named(plant, "plant", cli::plant_kinds(), cli::plant_name);
+  move.plant = choice(plant, "plant", cli::plant_kinds(), cli::plant_name, ChoiceWording::cli);
   move.command = command_from(step, t, u, interp);
   move.shaper = spec_from(shaper, shaper_options, move.mode);
   move.designed = about("", [&] { return cli::shaper_for(move.shaper, move.mode); });  // designed once
@@ -182,7 +169,7 @@ py::dict move_py(py::handle freq, py::handle wn, py::handle zeta, py::handle sha
   const PointToPoint p2p{number(distance, "distance"), number(speed, "speed", check::positive),
                          optional_number(accel, "accel", check::positive)};
   const DriveRequest d = drive_request_from(blocks, K);
-  move.plant = named(plant, "plant", cli::plant_kinds(), cli::plant_name);
+  move.plant = choice(plant, "plant", cli::plant_kinds(), cli::plant_name, ChoiceWording::cli);
   move.shaper = spec_from(shaper, shaper_options, move.mode);
   move.designed = about("", [&] { return cli::shaper_for(move.shaper, move.mode); });  // designed once
   move.drive = resolve_drive_or_raise(d, p2p.speed, move.mode);
@@ -334,7 +321,7 @@ std::vector<ShaperType> families_of(py::handle shapers) {
   std::vector<ShaperType> out;
   if (shapers.is_none()) return out;
   const auto family = [](py::handle name) {  // as --shapers: every designable family but none
-    const ShaperType t = named(name, "shapers", designable_shaper_types(), shaper_type_name);
+    const ShaperType t = choice(name, "shapers", designable_shaper_types(), shaper_type_name, ChoiceWording::cli);
     if (t == ShaperType::none) throw py::value_error("shapers: none is not a family to design");
     return t;
   };

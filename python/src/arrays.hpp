@@ -45,17 +45,25 @@ DriveRequest drive_request_from(const py::dict& blocks, py::handle K);
 // |H| K / T (eq. 19, rt's resolve_drive), or a ValueError naming K.
 Drive resolve_drive_or_raise(const DriveRequest& request, double H, const Mode& mode);
 
-// A name from one of the CLI's tables (placements(), plant_kinds(), interps()), ValueError listing them.
+// How a refused name is told: Python's "plant: 'x' is not one of crane, oscillator", or the CLI's
+// own words "plant: x not in {crane,oscillator}" (what the functions that mirror a subcommand say).
+enum class ChoiceWording { python, cli };
+
+// A name from one of the CLI's tables (placements(), plant_kinds(), interps(), the shaper
+// families), ValueError listing them.
 template <class E>
-E choice(py::handle obj, const char* name, std::span<const E> values, std::string_view (*name_of)(E) noexcept) {
+E choice(py::handle obj, const char* name, std::span<const E> values, std::string_view (*name_of)(E) noexcept,
+         ChoiceWording wording = ChoiceWording::python) {
   if (!py::isinstance<py::str>(obj)) throw py::type_error(std::string(name) + ": expected a str");
   const std::string s = obj.cast<std::string>();
+  const bool cli = wording == ChoiceWording::cli;
   std::string names;
   for (E v : values) {
     if (name_of(v) == s) return v;
-    names += (names.empty() ? "" : ", ") + std::string(name_of(v));
+    names += (names.empty() ? "" : cli ? "," : ", ") + std::string(name_of(v));
   }
-  throw py::value_error(std::string(name) + ": '" + s + "' is not one of " + names);
+  throw py::value_error(cli ? std::string(name) + ": " + s + " not in {" + names + "}"
+                            : std::string(name) + ": '" + s + "' is not one of " + names);
 }
 
 }  // namespace posicast::python
