@@ -137,24 +137,11 @@ Report sweep_move(const SweepOpts& o) {
   const Mode plant = m.mode.mode();
   MoveSweepRequest r{{plant, m.shaper.spec(plant), StepCommand{m.step.value_or(1.0)}, m.drive.drive},
                      *o.axis,
-                     0.0,
-                     1.0,
-                     101,
+                     o.from,
+                     o.to,
+                     o.figure.points.value_or(101),
                      o.figure.out};
   if (m.command) r.move.command = FileCommand{*m.command, m.interp, m.columns};
-  if (*o.axis == SweepAxis::deadzone) {
-    if (m.drive.drive.deadzone) throw Error("--deadzone: 'sweep deadzone' sets the dead-zone itself (--from, --to)");
-    r.from = o.from.value_or(0.0);
-    if (o.to) r.to = *o.to;
-    else if (m.step || !m.command) r.to = 1.2 * std::abs(m.step.value_or(1.0));
-    else throw Error("--to: give the largest dead-zone width for a --command sweep");
-  } else {
-    r.from = o.from.value_or(0.7);
-    r.to = o.to.value_or(1.3);
-    if (r.from <= 0.0) throw Error(fmt::format("--from: expected a frequency ratio > 0, got {}", r.from));
-  }
-  if (r.from > r.to) throw Error(fmt::format("--from {} is above --to {}", r.from, r.to));
-  r.points = o.figure.points.value_or(101);
   return move_sweep_report(r);
 }
 
@@ -196,7 +183,9 @@ void add_sweep_command(CLI::App& app, Execution mode_) {
         o.move.drive.add(sub);
         sub.add_option("--from", o.from, "deadzone: smallest d (default 0); frequency: smallest ratio (default 0.7)")
             ->transform(number(check::non_negative));
-        sub.add_option("--to", o.to, "deadzone: largest d (default 1.2 |H|); frequency: largest ratio (default 1.3)")
+        sub.add_option("--to", o.to,
+                       "deadzone: largest d (default 1.2 |H|, H the command's final value); frequency: largest "
+                       "ratio (default 1.3)")
             ->transform(number(check::non_negative));
         const auto all = sub.get_options();
         o.move_options.assign(all.begin() + static_cast<std::ptrdiff_t>(before), all.end());

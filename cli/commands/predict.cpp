@@ -59,17 +59,7 @@ Report predict_report(const PredictRequest& r) {
 
   std::string& t = out.text;
   t = fmt::format("move: {} shaper, H = {:.6g}, ", shaper_type_name(move.shaper.type), p.H);
-  if (drive.deadzone_negative && *drive.deadzone_negative != drive.deadzone.value_or(0.0))
-    t +=
-        fmt::format("d = {:.6g} (positive), {:.6g} (negative)", drive.deadzone.value_or(0.0), *drive.deadzone_negative);
-  else t += drive.deadzone ? fmt::format("d = {:.6g}", *drive.deadzone) : std::string("no dead-zone");
-  if (drive.inverse) t += fmt::format(", inverse d_m = {:.6g}", *drive.inverse);
-  if (drive.saturation) t += fmt::format(", speed limit {:.6g}", *drive.saturation);
-  if (drive.rate_limit) {
-    t += fmt::format(", rate limit {:.6g}/s", *drive.rate_limit);
-    if (p.K) t += fmt::format(" (K = {:.4g})", *p.K);
-  }
-  if (drive.backlash) t += fmt::format(", backlash b = {:.6g}", *drive.backlash);
+  t += describe(drive, p.K);
   t += fmt::format("\nmode: wn = {:.6g} rad/s, zeta = {:.6g}\n", move.mode.wn(), move.mode.zeta());
   t += fmt::format("R-value      |R| = {:.9g}  (|R|/H = {}, phase {:.4f} rad, t_f = {:.6g} s)\n", p.r.magnitude(),
                    r_over_H ? fmt::format("{:.6g}", *r_over_H) : std::string("n/a: the move ends at rest"), p.r.phase(),

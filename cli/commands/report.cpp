@@ -83,12 +83,7 @@ std::string option_of(std::string_view argument) {
 }
 
 Drive drive_of(const DriveRequest& r, double H, const Mode& mode) {
-  const Expected<Drive> d = resolve_drive(r, H, mode.period());  // eq. (19)
-  if (d) return *d;
-  if (d.status() == Status::bad_height && d.got() == 0.0)
-    throw Error("--K needs a command whose final value H is not 0 (rate = H K / T)");
-  throw Error(fmt::format("--K {} with H = {} and T = {} s gives the rate limit |H| K / T = {} (eq. 19), but the {}",
-                          *r.K, H, mode.period(), std::abs(H) * *r.K / mode.period(), message(d.status())));
+  return naming_options([&] { return drive_for(r, H, mode); });
 }
 
 }  // namespace posicast::cli

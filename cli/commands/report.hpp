@@ -45,8 +45,7 @@ nlohmann::json to_json(const Move& move);
 struct DriveAndPlant : DriveRequest {
   PlantKind plant = PlantKind::crane_payload;
 };
-// posicast::resolve_drive for the command's height H and the mode's period; throws Error naming
-// --K when K gives no rate limit (H = 0, or a rate that over- or underflows).
+// posicast::drive_for, its refusal naming --K.
 Drive drive_of(const DriveRequest& request, double H, const Mode& mode);
 
 // The option of a library argument: "deadzone_range" -> "--deadzone-range".

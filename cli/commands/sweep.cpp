@@ -10,10 +10,7 @@ namespace posicast::cli {
 Report sweep_report(const SweepRequest& r) {
   const Table t = sweep(r.figure, r.points);
   write_csv(t, r.out);
-  double worst = 0.0;  // the two columns must agree: report how well
-  const std::size_t cf = t.columns.size() - 2;
-  for (const auto& row : t.rows)
-    worst = std::max(worst, std::abs(std::get<double>(row[cf]) - std::get<double>(row[cf + 1])));
+  const double worst = max_closed_minus_numeric(t);  // the two columns must agree: report how well
   Report rep;
   rep.json = {
       {"figure", figure_name(r.figure)}, {"out", r.out}, {"rows", t.rows.size()}, {"max_closed_minus_numeric", worst}};
@@ -23,35 +20,26 @@ Report sweep_report(const SweepRequest& r) {
 }
 
 Report move_sweep_report(const MoveSweepRequest& r) {
-  const Table t = sweep_move({move_of(r.move), r.axis, r.from, r.to, r.points});
+  const Table t = naming_options([&] { return sweep_move({move_of(r.move), r.axis, r.from, r.to, r.points}); });
   write_csv(t, r.out);
-  // Columns: value, d_over_H | freq, closed_form, equation, numeric, simulated.
-  double closed = 0.0, simulated = 0.0, worst = 0.0, worst_at = 0.0;
-  std::size_t solved = 0;
-  for (const auto& row : t.rows) {
-    const double numeric = std::get<double>(row[4]);
-    if (const double* cf = std::get_if<double>(&row[2])) {
-      closed = std::max(closed, std::abs(*cf - numeric));
-      ++solved;
-    }
-    simulated = std::max(simulated, std::abs(std::get<double>(row[5]) - numeric));
-    if (numeric >= worst) std::tie(worst, worst_at) = std::pair{numeric, std::get<double>(row[0])};
-  }
+  const MoveSweepSummary s = summarize_move_sweep(t);
   const std::string axis(sweep_axis_name(r.axis));
   Report rep;
   rep.json = {{"sweep", axis},
               {"out", r.out},
-              {"rows", t.rows.size()},
-              {"closed_form_rows", solved},
-              {"max_closed_minus_numeric", solved ? nlohmann::json(closed) : nlohmann::json(nullptr)},
-              {"max_simulated_minus_numeric", simulated},
-              {"worst", worst},
-              {"worst_at", worst_at}};
-  rep.text = fmt::format("{} sweep: {} rows to {}; worst residual {:.6g} at {} = {:.6g}\n", axis, t.rows.size(), r.out,
-                         worst, t.columns[0], worst_at);
-  rep.text += solved ? fmt::format("closed form on {} rows, largest |closed form - numeric| = {:.3g}; ", solved, closed)
-                     : std::string("no closed form for this configuration; ");
-  rep.text += fmt::format("largest |simulated - numeric| = {:.3g}\n", simulated);
+              {"rows", s.rows},
+              {"closed_form_rows", s.closed_form_rows},
+              {"max_closed_minus_numeric", to_json(s.max_closed_minus_numeric)},
+              {"max_simulated_minus_numeric", s.max_simulated_minus_numeric},
+              {"worst", s.worst},
+              {"worst_at", s.worst_at}};
+  rep.text = fmt::format("{} sweep: {} rows to {}; worst residual {:.6g} at {} = {:.6g}\n", axis, s.rows, r.out,
+                         s.worst, t.columns[0], s.worst_at);
+  rep.text += s.max_closed_minus_numeric
+                  ? fmt::format("closed form on {} rows, largest |closed form - numeric| = {:.3g}; ",
+                                s.closed_form_rows, *s.max_closed_minus_numeric)
+                  : std::string("no closed form for this configuration; ");
+  rep.text += fmt::format("largest |simulated - numeric| = {:.3g}\n", s.max_simulated_minus_numeric);
   return rep;
 }
 

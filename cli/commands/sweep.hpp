@@ -20,7 +20,7 @@ Report sweep_report(const SweepRequest& request);
 struct MoveSweepRequest {
   PredictRequest move;
   SweepAxis axis = SweepAxis::deadzone;
-  double from = 0.0, to = 1.0;
+  std::optional<double> from, to;  // the axis's defaults (analysis/sweep.hpp)
   int points = 101;
   std::string out;  // CSV
 };

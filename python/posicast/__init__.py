@@ -329,23 +329,54 @@ def _read_csv(path: str) -> dict[str, np.ndarray]:
     return out
 
 
-def sweep(figure: str, *, command: Any = None, shaper: Shaper | str | None = None, out: str | None = None,
-          **options: Any) -> SweepResult:
-    """A theory figure's data, or your move swept over the dead-zone or frequency: ``posicast sweep``.
-
-    Returns the report, with ``data``: the CSV's columns as numpy arrays (also written to ``out``
-    if given).
+def sweep(figure: str, *, points: int | None = None, out: str | None = None, from_: Any = None, to: Any = None,
+          freq: Any = None, wn: Any = None, zeta: Any = 0.0, shaper: Shaper | str | None = None, step: Any = None,
+          command: Any = None, interp: str = "hold", deadzone: Any = None, inverse: Any = None, rate_limit: Any = None,
+          K: Any = None, saturation: Any = None, backlash: Any = None, plant: str = "crane", impulses: Any = None,
+          order: Any = None, vtol: Any = None, band: Any = None, design_freq: Any = None, design_wn: Any = None,
+          design_zeta: Any = None) -> SweepResult:
+    """A theory figure's data (``figure`` "fig4", "fig9a", ..., ``points`` along d/H), or your move
+    (predict's keywords) with its dead-zone (``figure="deadzone"``: d from ``from_`` to ``to``) or its
+    plant's frequency (``"frequency"``: the ratio) swept: ``posicast sweep``'s fields, computed by the
+    library directly, with ``data``: the table's columns as numpy arrays (also written to ``out``, a
+    CSV path, if given). ``command="file.csv"`` runs ``posicast sweep --command``.
     """
     if not isinstance(figure, str) or figure.startswith("-"):
         raise ValueError(f"figure: {figure!r} is not a figure or a sweep axis (deadzone, frequency, fig9a, ...)")
-    with contextlib.ExitStack() as stack:
-        path = out
-        if path is None:
-            path = os.path.join(stack.enter_context(tempfile.TemporaryDirectory(prefix="posicast-")), "sweep.csv")
-        json = _with_command("sweep", "sweep", command, _with_shaper({"figure": figure, **options, "out": path}, shaper)) \
-            if figure in ("deadzone", "frequency") else run("sweep", "sweep", {**options, "figure": figure, "out": path})[0]
-        json["data"] = _read_csv(path)
-    return SweepResult(json)
+    move = dict(from_=from_, to=to, freq=freq, wn=wn, step=step, command=command, deadzone=deadzone, inverse=inverse,
+                rate_limit=rate_limit, K=K, saturation=saturation, backlash=backlash, shaper=shaper, impulses=impulses,
+                order=order, vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn,
+                design_zeta=design_zeta)
+    if figure not in ("deadzone", "frequency"):
+        given = [k for k, v in move.items() if v is not None] + [k for k, v, d in (
+            ("zeta", zeta, 0.0), ("interp", interp, "hold"), ("plant", plant, "crane")) if v != d]
+        if given:
+            raise ValueError(f"{given[0]}: the figure {figure} has the paper's parameters; a move's keywords are for "
+                             "sweep('deadzone') and sweep('frequency')")
+        with _renamed(figure, out):
+            return SweepResult(_core._sweep_figure(figure, points, out))
+    shaper = _shaper_of(shaper, impulses)
+    if isinstance(command, (str, os.PathLike)):
+        with contextlib.ExitStack() as stack:
+            path = out
+            if path is None:
+                path = os.path.join(stack.enter_context(tempfile.TemporaryDirectory(prefix="posicast-")), "sweep.csv")
+            options = {k: v for k, v in move.items() if k not in ("shaper", "impulses", "command")}
+            options.update(figure=figure, zeta=zeta, interp=interp, plant=plant, points=points, out=path)
+            json = _with_command("sweep", "sweep", command, _with_shaper(options, shaper))
+            json["data"] = _read_csv(path)
+        return SweepResult(json)
+    t = u = None
+    if command is not None:
+        if not isinstance(command, (tuple, list)) or len(command) != 2:
+            raise TypeError("command: expected (t, u) arrays or a CSV path")
+        t, u = command
+    design = _design_options(order=order, vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn,
+                             design_zeta=design_zeta)
+    with _renamed(plant, interp, shaper, out):
+        return SweepResult(_core._sweep_move(figure, from_, to, points, out, freq, wn, zeta, shaper, step, t, u, interp,
+                                             K, plant, design, deadzone=deadzone, inverse=inverse,
+                                             rate_limit=rate_limit, saturation=saturation, backlash=backlash))
 
 
 def identify(t: Any, y: Any, *, command: Any = None, from_: float | None = None, to: float | None = None,

@@ -88,7 +88,7 @@ def _simulate(u: ArrayLike, dt: float, shaper: Shaper, freq: float | None, wn: f
               K: float | None, plant: str, placement: str, tail: float | None, columns: Sequence[str] | None = None,
               *, deadzone: Any = None, inverse: float | None = None, saturation: float | None = None,
               rate_limit: float | None = None, backlash: float | None = None) -> dict[str, Any]: ...
-# The analyses called directly (python/src/analysis.cpp): each returns the fields of its CLI
+# The analyses called directly (python/src/analysis.cpp, moves.cpp): each returns the fields of its CLI
 # subcommand's --json (the same names), which posicast/_results.py wraps in a result object.
 def _shaper(type: str, freq: float | Sequence[float] | None, wn: float | Sequence[float] | None,
             zeta: float | Sequence[float] | None, options: Mapping[str, Any]) -> Shaper: ...
@@ -101,6 +101,13 @@ def _move(freq: float | None, wn: float | None, zeta: float | None, shaper: Shap
           speed: float, accel: float | None, K: float | None, plant: str, shaper_options: Mapping[str, Any], *,
           deadzone: Any = None, inverse: float | None = None, rate_limit: float | None = None,
           saturation: float | None = None, backlash: float | None = None) -> dict[str, Any]: ...
+def _sweep_figure(figure: str, points: int | None, out: str | None) -> dict[str, Any]: ...
+def _sweep_move(axis: str, from_: float | None, to: float | None, points: int | None, out: str | None,
+                freq: float | None, wn: float | None, zeta: float | None, shaper: Shaper | str | None,
+                step: float | None, t: ArrayLike | None, u: ArrayLike | None, interp: str, K: float | None,
+                plant: str, shaper_options: Mapping[str, Any], *, deadzone: Any = None, inverse: float | None = None,
+                rate_limit: float | None = None, saturation: float | None = None,
+                backlash: float | None = None) -> dict[str, Any]: ...
 def _design(freq_range: tuple[float, float] | None, length_range: tuple[float, float] | None, zeta: float,
             vtol: float, shapers: str | Sequence[str] | None, deadzone: float | None,
             step: float | None) -> dict[str, Any]: ...

@@ -214,5 +214,5 @@ class DriveIdentification(Result):
 
 
 class SweepResult(Result):
-    """sweep(): the report, with data: the CSV's columns as numpy arrays."""
+    """sweep(): the report, with data: the table's columns as numpy arrays."""
     __slots__ = ()

@@ -1,5 +1,5 @@
-// The analyses from Python, called directly: predict (a step or arrays (t, u)), identify and
-// identify_drive on arrays. No argument list, no file, no JSON in between: the keywords are
+// The analyses from Python, called directly: shaper, sensitivity, advise, design, identify and
+// identify_drive on arrays (a move's: moves.cpp). No argument list, no file, no JSON in between: the keywords are
 // converted here, the library computes, and the result's fields (the CLI JSON's names) go back as
 // a dict that python/posicast/_results.py wraps in a result object.
 #include <cmath>
@@ -12,26 +12,17 @@
 #include <pybind11/complex.h>
 #include <pybind11/stl.h>
 
-#include "arrays.hpp"
 #include "bindings.hpp"
 #include "commands/sensitivity.hpp"
 #include "commands/shaper.hpp"
+#include "fields.hpp"
 #include "options.hpp"
 
 namespace posicast::python {
 
-namespace {
 using namespace pybind11::literals;
 
 std::span<const double> span_of(const Vector& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
-
-// A library Error as ValueError, its message told of the arguments it is about (`what`: "t, y").
-template <class F>
-auto about(const char* what, F f) {
-  try {
-    return f();
-  } catch (const Error& e) { throw py::value_error(fmt::format("{}{}{}", what, *what ? ": " : "", e.what())); }
-}
 
 // Sample times as the library requires them: strictly increasing (the message names the index).
 void require_increasing(const Vector& t, const char* name) {
@@ -93,106 +84,7 @@ ShaperSpec spec_from(py::handle shaper, const py::dict& kw, const Mode& plant) {
   return about("", [&] { return o.spec(plant); });
 }
 
-// The command of predict: step=H, or the samples (t, u) joined as interp says.
-PiecewiseLinear command_from(py::handle step, py::handle t, py::handle u, py::handle interp) {
-  if (!step.is_none()) {
-    if (!t.is_none()) throw py::value_error("step and command: give one of them, not both");
-    const double H = number(step, "step", [](double) { return std::string(); });
-    if (!std::isfinite(H)) throw py::value_error(fmt::format("step: expected a finite number, got '{}'", H));
-    return PiecewiseLinear::step(H);
-  }
-  if (t.is_none()) throw py::value_error("one of step H or command FILE is required");
-  const Vector tv = real_vector(t, "command's t");
-  const Vector uv = real_vector(u, "command's u");
-  if (tv.size() != uv.size())
-    throw py::value_error(
-        fmt::format("command's t, command's u: the arrays differ in length ({} and {})", tv.size(), uv.size()));
-  require_increasing(tv, "command's t");
-  const Interp how = choice(interp, "interp", cli::interps(), cli::interp_name, ChoiceWording::cli);
-  return about("command", [&] { return PiecewiseLinear::from_samples(span_of(tv), span_of(uv), how); });
-}
-
-// The move's fields (mode, shaper, drive, plant), as cli::to_json(Move).
-py::dict move_fields(const Move& move) {
-  py::dict out("mode"_a = mode_fields(move.mode),
-               "shaper"_a = py::dict("type"_a = std::string(shaper_type_name(move.shaper.type)),
-                                     "impulses"_a = impulse_fields(designed_shaper(move))),
-               "plant"_a = std::string(cli::plant_name(move.plant)));
-  for (const DriveBlock& b : drive_blocks)  // every Drive field, None when absent (as to_json(Move))
-    for (std::size_t i = 0; i < b.arity; ++i)
-      out[py::str(std::string(b.parameters[i].field))] = optional_of(move.drive.*b.parameters[i].member);
-  return out;
-}
-
-// The fields of predict --json: the move and the prediction.
-py::dict prediction_fields(const Move& move, const Prediction& p) {
-  py::dict out = move_fields(move);
-  out["H"] = p.H;
-  out["K"] = optional_of(p.K);
-  out["r_value"] = p.r.magnitude();
-  out["r_phase"] = p.r.phase();
-  out["r_over_H"] = optional_of(p.r_over_H());
-  out["closed_form"] = p.closed_form ? py::object(py::float_(p.closed_form->value)) : py::none();
-  out["closed_form_equation"] =
-      p.closed_form
-          ? py::object(py::str(std::to_string(p.closed_form->equation) + (p.closed_form->generalized ? "g" : "")))
-          : py::none();
-  out["ratio"] = optional_of(p.ratio);
-  out["closed_form_ratio"] = optional_of(p.closed_form_ratio);
-  out["simulated"] = p.simulated;
-  out["p_unit"] = p.p_unit;
-  out["tf"] = p.r.tf;
-  return out;
-}
-
-py::dict predict_py(py::handle freq, py::handle wn, py::handle zeta, py::handle shaper, py::handle step, py::handle t,
-                    py::handle u, py::handle interp, py::handle K, py::handle plant, const py::dict& shaper_options,
-                    const py::kwargs& blocks) {
-  Move move;
-  move.mode = mode_from(freq, wn, zeta);
-  const DriveRequest d = drive_request_from(blocks, K);
-  move.plant = choice(plant, "plant", cli::plant_kinds(), cli::plant_name, ChoiceWording::cli);
-  move.command = command_from(step, t, u, interp);
-  move.shaper = spec_from(shaper, shaper_options, move.mode);
-  move.designed = about("", [&] { return cli::shaper_for(move.shaper, move.mode); });  // designed once
-  move.drive = resolve_drive_or_raise(d, move.command.final_value(), move.mode);
-  const Prediction p = about("", [&] { return predict(move); });
-  return prediction_fields(move, p);
-}
-
-// move: a rest-to-rest move (rest_to_rest) through the drive; K relative to the cruise speed (as --K).
-py::dict move_py(py::handle freq, py::handle wn, py::handle zeta, py::handle shaper, py::handle distance,
-                 py::handle speed, py::handle accel, py::handle K, py::handle plant, const py::dict& shaper_options,
-                 const py::kwargs& blocks) {
-  Move move;
-  move.mode = mode_from(freq, wn, zeta);
-  const PointToPoint p2p{number(distance, "distance"), number(speed, "speed", check::positive),
-                         optional_number(accel, "accel", check::positive)};
-  const DriveRequest d = drive_request_from(blocks, K);
-  move.plant = choice(plant, "plant", cli::plant_kinds(), cli::plant_name, ChoiceWording::cli);
-  move.shaper = spec_from(shaper, shaper_options, move.mode);
-  move.designed = about("", [&] { return cli::shaper_for(move.shaper, move.mode); });  // designed once
-  move.drive = resolve_drive_or_raise(d, p2p.speed, move.mode);
-  const MoveOutcome m = about("", [&] { return rest_to_rest(move, p2p); });  // its ArgumentError names the keyword
-  const Prediction& p = m.whole;
-  py::dict out = move_fields(move);
-  out["distance"] = m.commanded;
-  out["speed"] = p2p.speed;
-  out["accel"] = optional_of(p2p.accel);
-  out["peak_speed"] = m.peak_speed;
-  out["triangular"] = m.triangular;
-  out["duration"] = m.duration;
-  out["r_value"] = p.r.magnitude();
-  out["r_phase"] = p.r.phase();
-  out["start_residual"] = m.start.magnitude();
-  out["stop_residual"] = m.stop.magnitude();
-  out["simulated"] = p.simulated;
-  out["sway_amplitude"] = optional_of(m.sway_amplitude);
-  out["tf"] = p.r.tf;
-  out["final_position"] = m.travelled;
-  out["position_error"] = m.position_error;
-  return out;
-}
+namespace {
 
 py::dict mode_estimate_fields(const ModeEstimate& m) {
   return py::dict("freq"_a = m.freq, "freq_sigma"_a = m.freq_sigma, "zeta"_a = m.zeta, "zeta_sigma"_a = m.zeta_sigma,
@@ -383,10 +275,6 @@ py::dict design_py(py::handle freq_range, py::handle length_range, py::handle ze
 }  // namespace
 
 void bind_analysis(py::module_& m) {
-  m.def("_predict", &predict_py, "freq"_a, "wn"_a, "zeta"_a, "shaper"_a, "step"_a, "t"_a, "u"_a, "interp"_a, "K"_a,
-        "plant"_a, "shaper_options"_a, "predict(move): the fields of posicast predict --json, computed directly");
-  m.def("_move", &move_py, "freq"_a, "wn"_a, "zeta"_a, "shaper"_a, "distance"_a, "speed"_a, "accel"_a, "K"_a, "plant"_a,
-        "shaper_options"_a, "rest_to_rest: the fields of posicast move --json, computed directly");
   m.def("_design", &design_py, "freq_range"_a, "length_range"_a, "zeta"_a, "vtol"_a, "shapers"_a, "deadzone"_a,
         "step"_a, "design_for_range: the fields of posicast design --json, computed directly");
   m.def("_shaper", &shaper_py, "type"_a, "freq"_a, "wn"_a, "zeta"_a, "options"_a, "the shaper of posicast shaper");

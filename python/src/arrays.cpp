@@ -148,17 +148,13 @@ DriveRequest drive_from(const py::dict& keywords) {
 DriveRequest drive_request_from(const py::dict& blocks, py::handle K) {
   DriveRequest d = drive_from(blocks);
   d.K = optional_number(K, "K", check::positive);
-  if (d.K && d.rate_limit) throw py::value_error("K: give rate_limit or K, not both");
-  return d;
+  return d;  // K with rate_limit: drive_for refuses it
 }
 
 Drive resolve_drive_or_raise(const DriveRequest& request, double H, const Mode& mode) {
-  const Expected<Drive> drive = resolve_drive(request, H, mode.period());
-  if (drive) return *drive;
-  if (drive.status() == Status::bad_height && H == 0.0)
-    throw py::value_error("K needs a command whose final value H is not 0 (rate = H K / T)");
-  throw py::value_error(fmt::format("K: {} gives no rate limit |H| K / T (eq. 19) with H = {} and T = {} s: {}",
-                                    *request.K, H, mode.period(), message(drive.status())));
+  try {
+    return drive_for(request, H, mode);  // its ArgumentError names the keyword K
+  } catch (const Error& e) { throw py::value_error(e.what()); }
 }
 
 }  // namespace posicast::python

@@ -39,10 +39,9 @@ Mode mode_from(py::handle freq, py::handle wn, py::handle zeta);
 DriveRequest drive_from(const py::dict& keywords);
 // The drive's keywords, each once in the table's order: "deadzone, inverse, ...".
 std::string drive_keywords();
-// drive_from(blocks) with K (eq. 19, > 0 or None); ValueError when K and a rate limit are both given.
+// drive_from(blocks) with K (eq. 19, > 0 or None).
 DriveRequest drive_request_from(const py::dict& blocks, py::handle K);
-// The request's Drive for a command whose final value is H: K turned into the rate limit
-// |H| K / T (eq. 19, rt's resolve_drive), or a ValueError naming K.
+// posicast::drive_for (eq. 19) for a command whose final value is H, its refusal a ValueError naming K.
 Drive resolve_drive_or_raise(const DriveRequest& request, double H, const Mode& mode);
 
 // How a refused name is told: Python's "plant: 'x' is not one of crane, oscillator", or the CLI's

@@ -9,5 +9,6 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = POSICAST_VERSION;
   posicast::python::bind_streams(m);
   posicast::python::bind_analysis(m);
+  posicast::python::bind_moves(m);
   posicast::python::bind_commands(m);
 }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "posicast/analysis/check.hpp"
 #include "posicast/analysis/closed_form.hpp"
 #include "posicast/analysis/exact_chain.hpp"
@@ -72,6 +74,36 @@ void closed_forms(const Move& m, const Shaper& shaper, Prediction& p) {
 
 Shaper designed_shaper(const Move& move) {
   return move.designed ? *move.designed : designed_shaper(move.shaper, move.mode);
+}
+
+Drive drive_for(const DriveRequest& request, double H, const Mode& mode) {
+  const Expected<Drive> d = resolve_drive(request, H, mode.period());  // eq. (19)
+  if (d) return *d;
+  if (d.status() == Status::K_with_rate_limit) throw ArgumentError("K", ": give rate_limit or K, not both");
+  if (d.status() == Status::bad_height && d.got() == 0.0)
+    throw ArgumentError("K", " needs a command whose final value H is not 0 (rate = H K / T)");
+  throw ArgumentError(
+      "K", fmt::format(" {} with H = {} and T = {} s gives the rate limit |H| K / T = {} (eq. 19), but the {}",
+                       *request.K, H, mode.period(), std::abs(H) * *request.K / mode.period(), message(d.status())));
+}
+
+std::string describe(const Drive& drive, std::optional<double> K) {
+  std::string out;
+  for (BlockKind kind : chain_order) {
+    if (!drive_has(drive, kind)) continue;
+    const DriveBlock& b = drive_block(kind);
+    out += fmt::format("{}{}", out.empty() ? "" : ", ", b.label);
+    for (std::size_t i = 0; i < b.arity; ++i) {
+      const BlockParameter& p = b.parameters[i];
+      // An absent positive side is 0; a dead-zone of deadzone_negative alone is a symmetric one.
+      const double absent = kind == BlockKind::deadzone ? drive.deadzone_negative.value_or(0.0) : 0.0;
+      const double v = (drive.*p.member).value_or(absent);
+      out += p.quantity == "width" ? fmt::format("{} {} = {:.6g}", i ? "," : "", p.symbol, v)
+                                   : fmt::format(" {:.6g} {}", v, p.unit);
+    }
+    if (kind == BlockKind::rate_limit && K) out += fmt::format(" (K = {:.4g})", *K);
+  }
+  return out.empty() ? "a linear drive" : out;
 }
 
 Prediction predict(const Move& move) {

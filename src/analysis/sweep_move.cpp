@@ -1,8 +1,11 @@
 // A user's own move with its dead-zone or its plant frequency swept (analysis/sweep.hpp).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -15,14 +18,25 @@ namespace posicast {
 namespace {
 constexpr std::array kAxes{SweepAxis::deadzone, SweepAxis::frequency};
 
-void check_range(const MoveSweep& s) {
-  const bool ok = s.axis == SweepAxis::deadzone ? valid::width(s.from) && valid::width(s.to) && s.from <= s.to
-                                                : valid::positive(s.from) && valid::positive(s.to) && s.from <= s.to;
-  if (!ok)
-    throw Error(fmt::format(
-        "a {} sweep needs {}, got [{}, {}]", sweep_axis_name(s.axis),
-        s.axis == SweepAxis::deadzone ? "widths 0 <= from <= to <= 1e150" : "frequency ratios 0 < from <= to", s.from,
-        s.to));
+// The sweep's ends: the axis's defaults where not given, checked (ArgumentError naming each).
+std::pair<double, double> range_of(const MoveSweep& s) {
+  const bool dz = s.axis == SweepAxis::deadzone;
+  if (dz && (s.move.drive.deadzone || s.move.drive.deadzone_negative))
+    throw ArgumentError("deadzone", ": a dead-zone sweep sets the dead-zone itself (from, to); give the drive none");
+  const double H = s.move.command.final_value();
+  if (dz && !s.to && H == 0.0)
+    throw ArgumentError("to", ": give the largest dead-zone width: the command ends at 0, so 1.2 |H| is no default");
+  const double from = s.from.value_or(dz ? 0.0 : 0.7), to = s.to.value_or(dz ? 1.2 * std::abs(H) : 1.3);
+  const auto check = [dz](const char* name, double v) {
+    if (dz ? !valid::width(v) : !valid::positive(v))
+      throw ArgumentError(name, fmt::format(": expected {}, got {}",
+                                            dz ? "a dead-zone width in [0, 1e150]" : "a frequency ratio > 0", v));
+  };
+  check("from", from);
+  check("to", to);
+  if (from > to) throw ArgumentError("from", fmt::format(" {} is above the sweep's end, to = {}", from, to));
+  if (s.points < 2) throw ArgumentError("points", fmt::format(": expected at least 2, got {}", s.points));
+  return {from, to};
 }
 }  // namespace
 
@@ -33,8 +47,8 @@ std::string_view sweep_axis_name(SweepAxis axis) noexcept {
 }
 
 Table sweep_move(const MoveSweep& s) {
-  check_range(s);
-  const std::vector<double> values = detail::grid(s.from, s.to, s.points);
+  const auto [from, to] = range_of(s);
+  const std::vector<double> values = detail::grid(from, to, s.points);
   const bool dz = s.axis == SweepAxis::deadzone;
   Table t{{dz ? "d" : "ratio", dz ? "d_over_H" : "freq", "closed_form", "equation", "numeric", "simulated"}, {}};
   Move move = s.move;
@@ -62,6 +76,31 @@ Table sweep_move(const MoveSweep& s) {
            p.simulated * scale});
   }
   return t;
+}
+
+MoveSweepSummary summarize_move_sweep(const Table& t) {
+  // Columns: value, d_over_H | freq, closed_form, equation, numeric, simulated.
+  MoveSweepSummary out;
+  out.rows = t.rows.size();
+  for (const auto& row : t.rows) {
+    const double numeric = std::get<double>(row[4]);
+    if (const double* cf = std::get_if<double>(&row[2])) {
+      out.max_closed_minus_numeric = std::max(out.max_closed_minus_numeric.value_or(0.0), std::abs(*cf - numeric));
+      ++out.closed_form_rows;
+    }
+    out.max_simulated_minus_numeric =
+        std::max(out.max_simulated_minus_numeric, std::abs(std::get<double>(row[5]) - numeric));
+    if (numeric >= out.worst) std::tie(out.worst, out.worst_at) = std::pair{numeric, std::get<double>(row[0])};
+  }
+  return out;
+}
+
+double max_closed_minus_numeric(const Table& t) {
+  double worst = 0.0;
+  const std::size_t cf = t.columns.size() - 2;
+  for (const auto& row : t.rows)
+    worst = std::max(worst, std::abs(std::get<double>(row[cf]) - std::get<double>(row[cf + 1])));
+  return worst;
 }
 
 }  // namespace posicast

@@ -62,6 +62,7 @@ Expected<double> rate_limit_for_K(double K, double H, double period) noexcept {
 
 Expected<Drive> resolve_drive(const DriveRequest& request, double H, double period) noexcept {
   Drive drive = request;
+  if (request.K && request.rate_limit) return Status::K_with_rate_limit;
   if (request.K) {
     const Expected<double> rate = rate_limit_for_K(*request.K, H, period);
     if (!rate) return {rate.status(), rate.got()};

@@ -44,6 +44,7 @@ const char* message(Status status) noexcept {
     case Status::not_a_limiter_chain:
       return "a limiter chain stream takes dead-zones, inverse dead-zones and saturations around exactly one rate "
              "limiter";
+    case Status::K_with_rate_limit: return "give a rate limit or K (which sets it, eq. 19), not both";
   }
   return "unknown status";
 }

@@ -120,8 +120,9 @@ TEST(MoveSweep, DeadzoneSweepOfAZvStepIsFig4) {
   Move m;
   m.mode = Mode(1.0);
   m.command = PiecewiseLinear::step(2.0);
-  m.drive.deadzone = 0.3;  // replaced by the swept d
-  m.drive.deadzone_negative = 0.7;
+  m.drive.deadzone_negative = 0.7;  // the sweep sets the dead-zone: a drive that has one is refused
+  EXPECT_THROW(sweep_move({m, SweepAxis::deadzone, 0.0, 2.4, 49}), ArgumentError);
+  m.drive.deadzone_negative.reset();
   const Table t = sweep_move({m, SweepAxis::deadzone, 0.0, 2.4, 49});
   for (const auto& row : t.rows) {
     const double d = std::get<double>(row[0]);
@@ -158,4 +159,39 @@ TEST(MoveSweep, BadRangesAreRefused) {
   EXPECT_THROW(sweep_move({m, SweepAxis::deadzone, 0.0, 1e200, 5}), Error);
   EXPECT_THROW(sweep_move({m, SweepAxis::deadzone, 0.0, 1.0, 1}), Error);
   EXPECT_EQ(sweep_axis_name(SweepAxis::frequency), "frequency");
+  // Each refusal names the argument (the CLI puts its option in front: --from, --to, ...).
+  const auto argument = [](const MoveSweep& s) {
+    try {
+      sweep_move(s);
+    } catch (const ArgumentError& e) { return e.argument() + e.rest(); }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(argument({m, SweepAxis::frequency, 0.0, 1.0, 5}), "from: expected a frequency ratio > 0, got 0");
+  EXPECT_EQ(argument({m, SweepAxis::frequency, 1.2, 1.0, 5}), "from 1.2 is above the sweep's end, to = 1");
+  EXPECT_EQ(argument({m, SweepAxis::deadzone, 0.0, 1e200, 5}),
+            "to: expected a dead-zone width in [0, 1e150], got 1e+200");
+  EXPECT_EQ(argument({m, SweepAxis::deadzone, 0.0, 1.0, 1}), "points: expected at least 2, got 1");
+  EXPECT_EQ(argument({m, SweepAxis::deadzone, std::nullopt, std::nullopt, 5}),
+            "to: give the largest dead-zone width: the command ends at 0, so 1.2 |H| is no default");
+}
+
+TEST(MoveSweep, TheAxesHaveTheirDefaultRanges) {
+  Move m;
+  m.command = PiecewiseLinear::step(-2.0);
+  const Table d = sweep_move({m, SweepAxis::deadzone, std::nullopt, std::nullopt, 3});  // 0 .. 1.2 |H|
+  ASSERT_EQ(d.rows.size(), 3u);
+  EXPECT_EQ(std::get<double>(d.rows.front()[0]), 0.0);
+  EXPECT_DOUBLE_EQ(std::get<double>(d.rows.back()[0]), 2.4);
+  const Table f = sweep_move({m, SweepAxis::frequency, std::nullopt, std::nullopt, 3});  // 0.7 .. 1.3
+  EXPECT_DOUBLE_EQ(std::get<double>(f.rows.front()[0]), 0.7);
+  EXPECT_DOUBLE_EQ(std::get<double>(f.rows.back()[0]), 1.3);
+  // The summary: the worst numeric residual and where it is; a ZV step has the closed form eq. 12.
+  const MoveSweepSummary s = summarize_move_sweep(f);
+  EXPECT_EQ(s.rows, 3u);
+  EXPECT_EQ(s.closed_form_rows, 3u);
+  EXPECT_LT(*s.max_closed_minus_numeric, 1e-12);
+  // Undamped ZV: |R|/H = |cos(pi r / 2)| (eq. 12 with d = 0), largest at the ends, equal there.
+  EXPECT_NEAR(s.worst, std::abs(std::cos(0.35 * std::numbers::pi)), 1e-12);
+  EXPECT_TRUE(s.worst_at == 0.7 || s.worst_at == 1.3) << s.worst_at;
+  EXPECT_LT(std::get<double>(f.rows[1][4]), 1e-12);  // r = 1: none
 }

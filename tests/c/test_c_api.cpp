@@ -26,7 +26,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 posicast_shaper_type c_type(ShaperType t) { return static_cast<posicast_shaper_type>(static_cast<int>(t)); }
 posicast_status c_code(Status s) { return static_cast<posicast_status>(static_cast<int>(s)); }
-constexpr int kRtCodes = POSICAST_NOT_A_LIMITER_CHAIN + 1;  // the codes of posicast::Status: 0 .. kRtCodes - 1
+constexpr int kRtCodes = POSICAST_K_WITH_RATE_LIMIT + 1;  // the codes of posicast::Status: 0 .. kRtCodes - 1
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }  // -0 != +0, NaN == NaN
 
 struct Impulses {

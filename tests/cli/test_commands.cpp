@@ -188,7 +188,7 @@ TEST(Commands, PredictThroughTheDriveBeyondThePaper) {
   EXPECT_EQ(r.json.at("closed_form_equation"), "12g");
   EXPECT_EQ(r.json.at("deadzone_negative").get<double>(), 0.1);
   EXPECT_TRUE(r.json.at("saturation").is_null());
-  EXPECT_NE(r.text.find("d = 0.3 (positive), 0.1 (negative)"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("H = -1, dead-zone d_pos = 0.3, d_neg = 0.1\n"), std::string::npos) << r.text;
   req.command = StepCommand{1.0};  // the positive side
   EXPECT_NEAR(predict_report(req).json.at("r_value").get<double>(), 0.3 * K, 1e-12);
   // Saturation and backlash, rate limited: no closed form; the R-value is the simulation's.
@@ -200,8 +200,11 @@ TEST(Commands, PredictThroughTheDriveBeyondThePaper) {
   EXPECT_NEAR(r.json.at("r_value").get<double>(), r.json.at("simulated").get<double>(), 1e-9);
   EXPECT_EQ(r.json.at("saturation").get<double>(), 0.6);
   EXPECT_EQ(r.json.at("backlash").get<double>(), 0.05);
-  EXPECT_NE(r.text.find("speed limit 0.6"), std::string::npos) << r.text;
-  EXPECT_NE(r.text.find("backlash b = 0.05"), std::string::npos) << r.text;
+  // The drive in words, in chain order (describe(), from rt's drive_blocks): rate 4 = |H| K / T.
+  EXPECT_NE(r.text.find("dead-zone d_pos = 0.3, d_neg = 0.1, speed limit 0.6 command units, rate limit "),
+            std::string::npos)
+      << r.text;
+  EXPECT_NE(r.text.find(" command units/s (K = 4), backlash b = 0.05\n"), std::string::npos) << r.text;
   const Drive d = drive_of(req.drive, 1.0, req.mode);
   EXPECT_EQ(d.saturation, 0.6);
   EXPECT_EQ(d.deadzone_negative, 0.1);

@@ -127,6 +127,28 @@ def test_move_and_design_call_the_library_not_the_cli(monkeypatch):
     assert [c["type"] for c in d.candidates] == ["zv", "zvd"] and d.candidates[0]["meets"] is False
 
 
+def test_sweep_calls_the_library_not_the_cli(monkeypatch, tmp_path):
+    def no_cli(*args, **kwargs):
+        raise AssertionError("the CLI was run")
+    monkeypatch.setattr(posicast._core, "_run", no_cli)
+    monkeypatch.setattr(tempfile, "TemporaryDirectory", no_cli)
+    # An undamped ZV step through a dead-zone d (Fig. 4): eq. (12) and the exact R-value agree to
+    # rounding; the command given as arrays (a step of 2, sampled) is the step itself.
+    t = np.array([0.0, 1.0])
+    s = posicast.sweep("deadzone", freq=0.5, command=(t, np.array([2.0, 2.0])), points=5)
+    assert isinstance(s, posicast.SweepResult) and s.rows == 5 and s.out is None
+    np.testing.assert_allclose(s.data["d"], np.linspace(0.0, 2.4, 5), rtol=0, atol=1e-15)  # to = 1.2 |H|
+    np.testing.assert_allclose(s.data["closed_form"], s.data["numeric"], rtol=0, atol=1e-12)
+    assert s.max_closed_minus_numeric < 1e-12 and s.closed_form_rows == 5
+    assert list(s.data["equation"]) == ["12"] * 5
+    f = posicast.sweep("frequency", freq=0.5, step=1.0, points=3, out=str(tmp_path / "f.csv"))
+    np.testing.assert_allclose(f.data["ratio"], [0.7, 1.0, 1.3], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(f.data["numeric"], np.abs(np.cos(np.pi * f.data["ratio"] / 2)), rtol=0, atol=1e-12)
+    assert (tmp_path / "f.csv").read_text().splitlines()[0] == "ratio,freq,closed_form,equation,numeric,simulated"
+    fig = posicast.sweep("fig4", points=3)
+    assert fig.rows == len(fig.data["d_over_H"]) and fig.max_closed_minus_numeric < 1e-12
+
+
 def test_the_librarys_checks_name_the_keyword():
     for call, message in [
             (lambda: posicast.move(freq=0.2, distance=2.0, speed=0.05, deadzone=0.06),
@@ -140,6 +162,12 @@ def test_the_librarys_checks_name_the_keyword():
              r"^no shaper family keeps V <= 0.05 over 0.1 to 3 Hz: the best, 3hump_ei, leaves 0.972$"),
             (lambda: posicast.design(freq_range=(0.4, 0.6), deadzone=0.1), r"^deadzone and step go together"),
             (lambda: posicast.design(freq_range=(0.4, 0.6), shapers=["zv", "fancy"]), r"^shapers: fancy not in"),
+            (lambda: posicast.sweep("frequency", freq=0.5, from_=0.0), r"^from_: expected a frequency ratio > 0, got 0$"),
+            (lambda: posicast.sweep("frequency", freq=0.5, from_=2.0, to=1.0),
+             r"^from_ 2 is above the sweep's end, to = 1$"),
+            (lambda: posicast.sweep("deadzone", freq=0.5, deadzone=0.1), r"^deadzone: a dead-zone sweep sets the dead"),
+            (lambda: posicast.sweep("fig4", freq=0.5), r"^freq: the figure fig4 has the paper's parameters"),
+            (lambda: posicast.predict(freq=0.5, step=1.0, K=8, rate_limit=2.0), r"^K: give rate_limit or K, not both$"),
     ]:
         with pytest.raises(ValueError, match=message):
             call()

@@ -285,4 +285,6 @@ TEST(DriveBlocks, ResolveDriveTurnsKIntoARateByEq19) {
   r.K.reset();  // without K the request is its Drive
   r.rate_limit = 3.0;
   EXPECT_EQ(resolve_drive(r, 0.0, 2.0)->rate_limit, 3.0);
+  r.K = 8.0;  // K sets the rate limit: never silently over one given
+  EXPECT_EQ(resolve_drive(r, -2.0, 2.0).status(), Status::K_with_rate_limit);
 }

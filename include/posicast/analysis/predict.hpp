@@ -8,6 +8,7 @@
 // Contract: throws Error when a value overflows double precision; O(knots x impulses).
 #include <cmath>
 #include <optional>
+#include <string>
 
 #include "posicast/analysis/piecewise_linear.hpp"
 #include "posicast/analysis/r_value.hpp"
@@ -31,6 +32,16 @@ struct Move {
 
 // move.designed, or else move.shaper designed for move.mode (throws Error on a refusal).
 Shaper designed_shaper(const Move& move);
+
+// The drive of a request for a command of final value H through `mode` (resolve_drive, eq. 19):
+// throws ArgumentError("K", ...) when K gives no rate limit (H = 0, a rate that over- or
+// underflows) or comes with a rate limit too. The blocks' own parameters are checked later, by the
+// chain (make_drive_chain).
+Drive drive_for(const DriveRequest& request, double H, const Mode& mode);
+// The drive in words, its blocks in chain order from rt's table: "inverse dead-zone d_m = 0.1,
+// dead-zone d = 0.2, rate limit 2 command units/s (K = 8)"; "a linear drive" without blocks. K
+// (eq. 19), when given, follows the rate limit.
+std::string describe(const Drive& drive, std::optional<double> K = std::nullopt);
 
 // One of the paper's closed forms and the equation it comes from (12, 14, 18, 20, 26 or 28), or
 // (generalized) eq. 12 or 28 extended to any shaper's staircase (closed_form::shaped_step_*):

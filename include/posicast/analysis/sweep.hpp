@@ -48,23 +48,37 @@ std::span<const DemoFamily> demo_families() noexcept;
 
 // Beyond the figures, the user's own move (any shaper, drive, plant and command: predict()) with
 // one parameter swept over [from, to] (`points` >= 2 values, both ends included):
-// - deadzone: the dead-zone width d, 0 <= from <= to <= 1e150; the move's dead-zone is replaced by
-//   a symmetric one of width d (the inverse, rate limit, saturation and backlash stay);
-// - frequency: the plant's natural frequency w = r w_design, 0 < from <= to, the plant's damping
-//   held; the shaper stays designed for its spec's modes (the move's mode if it names none), and
-//   w_design is the first of them. What a frequency error does through the drive.
+// - deadzone: the dead-zone width d, 0 <= from <= to <= 1e150 (default 0 to 1.2 |H|, H the
+//   command's final value; a command that ends at 0 needs `to`); the sweep sets the dead-zone, so
+//   the move's drive has none (symmetric or not); the inverse, rate limit, saturation and
+//   backlash stay;
+// - frequency: the plant's natural frequency w = r w_design, 0 < from <= to (default 0.7 to 1.3),
+//   the plant's damping held; the shaper stays designed for its spec's modes (the move's mode if it
+//   names none), and w_design is the first of them. What a frequency error does through the drive.
 // Columns: the swept value ("d" or "ratio"), then "d_over_H" or "freq" (Hz), then the residual
 // three ways, each divided by |H| (by 1 for a move that ends at rest): "closed_form" (empty where
 // predict has none) with its "equation", "numeric" (the exact R-value), "simulated" (time domain).
-// Throws Error on a bad range or point count, or where predict() does.
+// Throws ArgumentError ("from", "to", "points", "deadzone") for a bad range, point count or a
+// dead-zone the sweep would replace, or Error where predict() does.
 enum class SweepAxis : unsigned char { deadzone, frequency };
 struct MoveSweep {
   Move move;
   SweepAxis axis = SweepAxis::deadzone;
-  double from = 0.0, to = 1.0;
+  std::optional<double> from = std::nullopt, to = std::nullopt;  // the axis's defaults above
   int points = 101;
 };
 Table sweep_move(const MoveSweep& sweep);
+
+// What a sweep_move table says: how well the closed form (on the rows that have one) and the
+// simulation agree with the numeric R-value, and the worst residual with the swept value it is at.
+struct MoveSweepSummary {
+  std::size_t rows = 0, closed_form_rows = 0;
+  std::optional<double> max_closed_minus_numeric;  // none without a closed-form row
+  double max_simulated_minus_numeric = 0.0;
+  double worst = 0.0, worst_at = 0.0;
+};
+MoveSweepSummary summarize_move_sweep(const Table& move_sweep);
+
 // "deadzone", "frequency".
 std::span<const SweepAxis> sweep_axes() noexcept;
 std::string_view sweep_axis_name(SweepAxis axis) noexcept;
@@ -88,5 +102,8 @@ std::optional<Figure> parse_figure(std::string_view name) noexcept;
 
 // The figure's table with `points` along d/H (or D/H; at least 2), or the figure's default.
 Table sweep(Figure figure, std::optional<int> points = std::nullopt);
+// The largest |closed form - numeric| of a figure's table (its last two columns): the two
+// computations' agreement.
+double max_closed_minus_numeric(const Table& figure);
 
 }  // namespace posicast

@@ -211,7 +211,8 @@ struct DriveRequest : Drive {
 };
 // The Drive of the request: K, if given, becomes rate_limit = |H| K / T by rate_limit_for_K (its
 // Status: bad_K, bad_height for H = 0 or not finite, bad_period, bad_rate_limit when the rate
-// over- or underflows, with its got()). The blocks' parameters are make_drive_chain's to check.
+// over- or underflows, with its got(); K_with_rate_limit for both). The blocks' parameters are make_drive_chain's to
+// check.
 Expected<Drive> resolve_drive(const DriveRequest& request, double H, double period) noexcept;
 
 // Eq. (19): K = T/t_r, where t_r = H/rate is the time the rate limit takes to move a step of H

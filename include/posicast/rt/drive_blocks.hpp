@@ -70,6 +70,7 @@ struct DriveBlock {
   std::string_view option;   // the CLI option; blocks that share one take it as 1 number or as A:B
   std::string_view keyword;  // the Python keyword: a number, or a pair for two parameters
   std::string_view help;     // the CLI help of this form of the option
+  std::string_view label;    // what a report calls it: "dead-zone", "rate limit"
   BlockForm form;
   std::size_t arity;  // parameters[0, arity) are used
   std::array<BlockParameter, 2> parameters;
@@ -97,6 +98,7 @@ inline constexpr std::array<DriveBlock, 6> drive_blocks{{
      "--deadzone",
      "deadzone",
      "dead-zone width d (command units)",
+     "dead-zone",
      BlockForm::odd_static,
      1,
      {detail::width("d", "D", Status::bad_deadzone_width, "deadzone", &Drive::deadzone)}},
@@ -105,6 +107,7 @@ inline constexpr std::array<DriveBlock, 6> drive_blocks{{
      "--inverse",
      "inverse",
      "inverse dead-zone with modeled width d_m, eq. (25)",
+     "inverse dead-zone",
      BlockForm::odd_static,
      1,
      {detail::width("d_m", "DM", Status::bad_inverse_width, "inverse", &Drive::inverse)}},
@@ -113,6 +116,7 @@ inline constexpr std::array<DriveBlock, 6> drive_blocks{{
      "--saturation",
      "saturation",
      "the drive's speed limit (command units), after the dead-zone, before the rate limit",
+     "speed limit",
      BlockForm::odd_static,
      1,
      {detail::positive("limit", "limit", detail::kUnits, Status::bad_saturation_limit, "saturation",
@@ -122,6 +126,7 @@ inline constexpr std::array<DriveBlock, 6> drive_blocks{{
      "--rate-limit",
      "rate_limit",
      "rate limit (command units per second)",
+     "rate limit",
      BlockForm::slew,
      1,
      {detail::positive("rate", "rate", "command units/s", Status::bad_rate_limit, "rate_limit", &Drive::rate_limit)}},
@@ -130,6 +135,7 @@ inline constexpr std::array<DriveBlock, 6> drive_blocks{{
      "--deadzone",
      "deadzone",
      "or DPOS:DNEG for a dead-zone of width DPOS for positive commands and DNEG for negative ones",
+     "dead-zone",
      BlockForm::sign_static,
      2,
      {detail::width("d_pos", "DPOS", Status::bad_deadzone_positive, "deadzone", &Drive::deadzone),
@@ -139,6 +145,7 @@ inline constexpr std::array<DriveBlock, 6> drive_blocks{{
      "--backlash",
      "backlash",
      "backlash (play) half-width b (command units), after the rate limit",
+     "backlash",
      BlockForm::play,
      1,
      {detail::width("b", "B", Status::bad_backlash_width, "backlash", &Drive::backlash)}},
@@ -159,6 +166,20 @@ constexpr bool first_form(const DriveBlock& b) noexcept {
   for (const DriveBlock& a : drive_blocks)
     if (a.keyword == b.keyword) return &a == &b;
   return false;
+}
+
+// The order in which make_drive_chain (rt/actuator.hpp) puts the blocks a Drive has.
+inline constexpr std::array<BlockKind, 6> chain_order{BlockKind::inverse_deadzone,    BlockKind::deadzone,
+                                                      BlockKind::asymmetric_deadzone, BlockKind::saturation,
+                                                      BlockKind::rate_limit,          BlockKind::backlash};
+
+// Whether make_drive_chain builds block `kind` from the drive: a dead-zone whose sides differ is
+// the asymmetric one, else the dead-zone (of width deadzone, or deadzone_negative alone).
+constexpr bool drive_has(const Drive& drive, BlockKind kind) noexcept {
+  const bool asymmetric = drive.deadzone_negative && *drive.deadzone_negative != drive.deadzone.value_or(0.0);
+  if (kind == BlockKind::asymmetric_deadzone) return asymmetric;
+  if (kind == BlockKind::deadzone) return !asymmetric && (drive.deadzone || drive.deadzone_negative);
+  return (drive.*drive_blocks[static_cast<std::size_t>(kind)].parameters[0].member).has_value();
 }
 
 static_assert([] {

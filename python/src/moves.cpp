@@ -1,0 +1,213 @@
+// The analyses of a move from Python, called directly: predict (a step or arrays (t, u)), move
+// (rest to rest) and sweep (a figure's table, or the move with its dead-zone or frequency swept).
+// No argument list, no file, no JSON in between; the fields are the CLI JSON's.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "commands/report.hpp"
+#include "commands/shaper.hpp"
+#include "fields.hpp"
+#include "posicast/io/table_csv.hpp"
+
+namespace posicast::python {
+
+namespace {
+using namespace pybind11::literals;
+
+// The command of predict: step=H, or the samples (t, u) joined as interp says.
+PiecewiseLinear command_from(py::handle step, py::handle t, py::handle u, py::handle interp) {
+  if (!step.is_none()) {
+    if (!t.is_none()) throw py::value_error("step and command: give one of them, not both");
+    const double H = number(step, "step", [](double) { return std::string(); });
+    if (!std::isfinite(H)) throw py::value_error(fmt::format("step: expected a finite number, got '{}'", H));
+    return PiecewiseLinear::step(H);
+  }
+  if (t.is_none()) throw py::value_error("one of step H or command FILE is required");
+  const Vector tv = real_vector(t, "command's t");
+  const Vector uv = real_vector(u, "command's u");
+  if (tv.size() != uv.size())
+    throw py::value_error(
+        fmt::format("command's t, command's u: the arrays differ in length ({} and {})", tv.size(), uv.size()));
+  require_increasing(tv, "command's t");
+  const Interp how = choice(interp, "interp", cli::interps(), cli::interp_name, ChoiceWording::cli);
+  return about("command", [&] { return PiecewiseLinear::from_samples(span_of(tv), span_of(uv), how); });
+}
+
+// The move's fields (mode, shaper, drive, plant), as cli::to_json(Move).
+py::dict move_fields(const Move& move) {
+  py::dict out("mode"_a = mode_fields(move.mode),
+               "shaper"_a = py::dict("type"_a = std::string(shaper_type_name(move.shaper.type)),
+                                     "impulses"_a = impulse_fields(designed_shaper(move))),
+               "plant"_a = std::string(cli::plant_name(move.plant)));
+  for (const DriveBlock& b : drive_blocks)  // every Drive field, None when absent (as to_json(Move))
+    for (std::size_t i = 0; i < b.arity; ++i)
+      out[py::str(std::string(b.parameters[i].field))] = optional_of(move.drive.*b.parameters[i].member);
+  return out;
+}
+
+// The fields of predict --json: the move and the prediction.
+py::dict prediction_fields(const Move& move, const Prediction& p) {
+  py::dict out = move_fields(move);
+  out["H"] = p.H;
+  out["K"] = optional_of(p.K);
+  out["r_value"] = p.r.magnitude();
+  out["r_phase"] = p.r.phase();
+  out["r_over_H"] = optional_of(p.r_over_H());
+  out["closed_form"] = p.closed_form ? py::object(py::float_(p.closed_form->value)) : py::none();
+  out["closed_form_equation"] =
+      p.closed_form
+          ? py::object(py::str(std::to_string(p.closed_form->equation) + (p.closed_form->generalized ? "g" : "")))
+          : py::none();
+  out["ratio"] = optional_of(p.ratio);
+  out["closed_form_ratio"] = optional_of(p.closed_form_ratio);
+  out["simulated"] = p.simulated;
+  out["p_unit"] = p.p_unit;
+  out["tf"] = p.r.tf;
+  return out;
+}
+
+// The move of predict and sweep: the plant's mode, the command (step=H or the samples (t, u)),
+// the shaper designed once, the drive with K resolved (eq. 19).
+Move move_from(py::handle freq, py::handle wn, py::handle zeta, py::handle shaper, py::handle step, py::handle t,
+               py::handle u, py::handle interp, py::handle K, py::handle plant, const py::dict& shaper_options,
+               const py::kwargs& blocks) {
+  Move move;
+  move.mode = mode_from(freq, wn, zeta);
+  const DriveRequest d = drive_request_from(blocks, K);
+  move.plant = choice(plant, "plant", cli::plant_kinds(), cli::plant_name, ChoiceWording::cli);
+  move.command = command_from(step, t, u, interp);
+  move.shaper = spec_from(shaper, shaper_options, move.mode);
+  move.designed = about("", [&] { return cli::shaper_for(move.shaper, move.mode); });  // designed once
+  move.drive = resolve_drive_or_raise(d, move.command.final_value(), move.mode);
+  return move;
+}
+
+py::dict predict_py(py::handle freq, py::handle wn, py::handle zeta, py::handle shaper, py::handle step, py::handle t,
+                    py::handle u, py::handle interp, py::handle K, py::handle plant, const py::dict& shaper_options,
+                    const py::kwargs& blocks) {
+  const Move move = move_from(freq, wn, zeta, shaper, step, t, u, interp, K, plant, shaper_options, blocks);
+  const Prediction p = about("", [&] { return predict(move); });
+  return prediction_fields(move, p);
+}
+
+// move: a rest-to-rest move (rest_to_rest) through the drive; K relative to the cruise speed (as --K).
+py::dict move_py(py::handle freq, py::handle wn, py::handle zeta, py::handle shaper, py::handle distance,
+                 py::handle speed, py::handle accel, py::handle K, py::handle plant, const py::dict& shaper_options,
+                 const py::kwargs& blocks) {
+  Move move;
+  move.mode = mode_from(freq, wn, zeta);
+  const PointToPoint p2p{number(distance, "distance"), number(speed, "speed", check::positive),
+                         optional_number(accel, "accel", check::positive)};
+  const DriveRequest d = drive_request_from(blocks, K);
+  move.plant = choice(plant, "plant", cli::plant_kinds(), cli::plant_name, ChoiceWording::cli);
+  move.shaper = spec_from(shaper, shaper_options, move.mode);
+  move.designed = about("", [&] { return cli::shaper_for(move.shaper, move.mode); });  // designed once
+  move.drive = resolve_drive_or_raise(d, p2p.speed, move.mode);
+  const MoveOutcome m = about("", [&] { return rest_to_rest(move, p2p); });  // its ArgumentError names the keyword
+  const Prediction& p = m.whole;
+  py::dict out = move_fields(move);
+  out["distance"] = m.commanded;
+  out["speed"] = p2p.speed;
+  out["accel"] = optional_of(p2p.accel);
+  out["peak_speed"] = m.peak_speed;
+  out["triangular"] = m.triangular;
+  out["duration"] = m.duration;
+  out["r_value"] = p.r.magnitude();
+  out["r_phase"] = p.r.phase();
+  out["start_residual"] = m.start.magnitude();
+  out["stop_residual"] = m.stop.magnitude();
+  out["simulated"] = p.simulated;
+  out["sway_amplitude"] = optional_of(m.sway_amplitude);
+  out["tf"] = p.r.tf;
+  out["final_position"] = m.travelled;
+  out["position_error"] = m.position_error;
+  return out;
+}
+
+// A table's columns as numpy arrays: float64 where every cell is a number or empty (NaN), else
+// str (an empty cell "").
+py::dict columns_of(const Table& t) {
+  py::dict out;
+  for (std::size_t c = 0; c < t.columns.size(); ++c) {
+    bool numeric = true;
+    for (const auto& row : t.rows) numeric = numeric && !std::holds_alternative<std::string>(row[c]);
+    py::list cells;
+    for (const auto& row : t.rows) {
+      if (const double* x = std::get_if<double>(&row[c])) cells.append(*x);
+      else if (const std::string* s = std::get_if<std::string>(&row[c])) cells.append(*s);
+      else if (numeric) cells.append(std::nan(""));
+      else cells.append("");
+    }
+    out[py::str(t.columns[c])] = numeric ? py::object(py::array_t<double>(cells)) : py::module_::import("numpy").attr("array")(cells);
+  }
+  return out;
+}
+
+// The table written to out (a path, atomically, or None), its columns as `data`.
+void with_data(py::dict& fields, const Table& t, py::handle out) {
+  const std::optional<std::string> path = out.is_none() ? std::nullopt : std::optional(out.cast<std::string>());
+  if (path) about("out", [&] { write_csv(t, *path); return 0; });
+  fields["out"] = path ? py::object(py::str(*path)) : py::none();
+  fields["rows"] = t.rows.size();
+  fields["data"] = columns_of(t);
+}
+
+// sweep(figure): the figure's table with `points` (None: its default), and how well its closed
+// form and numeric columns agree.
+py::dict sweep_figure_py(py::handle figure, py::handle points, py::handle out) {
+  const Figure f = choice(figure, "figure", figures(), figure_name, ChoiceWording::cli);
+  std::optional<int> n;
+  if (!points.is_none()) {
+    if (py::isinstance<py::bool_>(points) || !PyIndex_Check(points.ptr())) throw py::type_error("points: expected an int");
+    n = points.cast<int>();
+  }
+  const Table t = about("", [&] { return sweep(f, n); });
+  py::dict fields("figure"_a = std::string(figure_name(f)), "max_closed_minus_numeric"_a = max_closed_minus_numeric(t));
+  with_data(fields, t, out);
+  return fields;
+}
+
+// sweep("deadzone" | "frequency"): the move of predict swept (sweep_move), its summary's fields.
+py::dict sweep_move_py(py::handle axis, py::handle from, py::handle to, py::handle points, py::handle out,
+                       py::handle freq, py::handle wn, py::handle zeta, py::handle shaper, py::handle step, py::handle t,
+                       py::handle u, py::handle interp, py::handle K, py::handle plant, const py::dict& shaper_options,
+                       const py::kwargs& blocks) {
+  MoveSweep s;
+  s.axis = choice(axis, "figure", sweep_axes(), sweep_axis_name, ChoiceWording::cli);
+  s.from = optional_number(from, "from_");
+  s.to = optional_number(to, "to");
+  if (!points.is_none()) {
+    if (py::isinstance<py::bool_>(points) || !PyIndex_Check(points.ptr())) throw py::type_error("points: expected an int");
+    s.points = points.cast<int>();
+  }
+  const py::object H = step.is_none() && t.is_none() ? py::float_(1.0) : py::reinterpret_borrow<py::object>(step);
+  s.move = move_from(freq, wn, zeta, shaper, H, t, u, interp, K, plant, shaper_options, blocks);  // step 1 by default
+  const Table table = naming_keywords([&] { return sweep_move(s); });
+  const MoveSweepSummary m = summarize_move_sweep(table);
+  py::dict fields("sweep"_a = std::string(sweep_axis_name(s.axis)), "closed_form_rows"_a = m.closed_form_rows,
+                  "max_closed_minus_numeric"_a = optional_of(m.max_closed_minus_numeric),
+                  "max_simulated_minus_numeric"_a = m.max_simulated_minus_numeric, "worst"_a = m.worst,
+                  "worst_at"_a = m.worst_at);
+  with_data(fields, table, out);
+  return fields;
+}
+}  // namespace
+
+void bind_moves(py::module_& m) {
+  m.def("_predict", &predict_py, "freq"_a, "wn"_a, "zeta"_a, "shaper"_a, "step"_a, "t"_a, "u"_a, "interp"_a, "K"_a,
+        "plant"_a, "shaper_options"_a, "predict(move): the fields of posicast predict --json, computed directly");
+  m.def("_move", &move_py, "freq"_a, "wn"_a, "zeta"_a, "shaper"_a, "distance"_a, "speed"_a, "accel"_a, "K"_a, "plant"_a,
+        "shaper_options"_a, "rest_to_rest: the fields of posicast move --json, computed directly");
+  m.def("_sweep_figure", &sweep_figure_py, "figure"_a, "points"_a, "out"_a,
+        "sweep(figure): the fields of posicast sweep FIGURE --json, with the table's columns as data");
+  m.def("_sweep_move", &sweep_move_py, "axis"_a, "from_"_a, "to"_a, "points"_a, "out"_a, "freq"_a, "wn"_a, "zeta"_a,
+        "shaper"_a, "step"_a, "t"_a, "u"_a, "interp"_a, "K"_a, "plant"_a, "shaper_options"_a,
+        "sweep_move: the fields of posicast sweep deadzone|frequency --json, with the table's columns as data");
+}
+
+}  // namespace posicast::python
