@@ -66,10 +66,9 @@ Report predict_report(const PredictRequest& r) {
                    p.r.tf);
   if (p.closed_form)
     t += fmt::format("closed form  |R| = {:.9g}  (eq. {}{})\n", p.closed_form->value, p.closed_form->equation,
-                     !p.closed_form->generalized ? ""
-                     : drive.saturation || drive.backlash || drive.deadzone_negative
-                         ? ", generalized to this shaper and drive"
-                         : ", generalized to this shaper");
+                     !p.closed_form->generalized         ? ""
+                     : p.closed_form->beyond_paper_drive ? ", generalized to this shaper and drive"
+                                                         : ", generalized to this shaper");
   else t += "closed form  none: the paper does not solve this configuration\n";
   t += fmt::format("simulated    residual/P_unit = {:.9g}\n", p.simulated);
   if (p.ratio) t += fmt::format("eq. (16)     P^_ynp/(H P^_unit) = {:.6g}\n", *p.ratio);

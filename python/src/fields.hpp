@@ -34,8 +34,8 @@ auto naming_keywords(F f) {
 std::span<const double> span_of(const Vector& v);
 // Sample times as the library requires them: strictly increasing (the message names the index).
 void require_increasing(const Vector& t, const char* name);
-py::dict mode_fields(const Mode& m);            // wn, freq_hz, zeta, wd
-py::list impulse_fields(const Shaper& s);       // [{"t": .., "a": ..}, ...]
+py::dict mode_fields(const Mode& m);                     // wn, freq_hz, zeta, wd
+py::list impulse_fields(const Shaper& s);                // [{"t": .., "a": ..}, ...]
 py::object optional_of(const std::optional<double>& v);  // the number or None
 // The family's name ("type: fancy not in {none,zv,...}", as the CLI words it).
 ShaperType family_of(py::handle name);

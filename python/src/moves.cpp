@@ -143,7 +143,8 @@ py::dict columns_of(const Table& t) {
       else if (numeric) cells.append(std::nan(""));
       else cells.append("");
     }
-    out[py::str(t.columns[c])] = numeric ? py::object(py::array_t<double>(cells)) : py::module_::import("numpy").attr("array")(cells);
+    out[py::str(t.columns[c])] =
+        numeric ? py::object(py::array_t<double>(cells)) : py::module_::import("numpy").attr("array")(cells);
   }
   return out;
 }
@@ -151,7 +152,11 @@ py::dict columns_of(const Table& t) {
 // The table written to out (a path, atomically, or None), its columns as `data`.
 void with_data(py::dict& fields, const Table& t, py::handle out) {
   const std::optional<std::string> path = out.is_none() ? std::nullopt : std::optional(out.cast<std::string>());
-  if (path) about("out", [&] { write_csv(t, *path); return 0; });
+  if (path)
+    about("out", [&] {
+      write_csv(t, *path);
+      return 0;
+    });
   fields["out"] = path ? py::object(py::str(*path)) : py::none();
   fields["rows"] = t.rows.size();
   fields["data"] = columns_of(t);
@@ -163,7 +168,8 @@ py::dict sweep_figure_py(py::handle figure, py::handle points, py::handle out) {
   const Figure f = choice(figure, "figure", figures(), figure_name, ChoiceWording::cli);
   std::optional<int> n;
   if (!points.is_none()) {
-    if (py::isinstance<py::bool_>(points) || !PyIndex_Check(points.ptr())) throw py::type_error("points: expected an int");
+    if (py::isinstance<py::bool_>(points) || !PyIndex_Check(points.ptr()))
+      throw py::type_error("points: expected an int");
     n = points.cast<int>();
   }
   const Table t = about("", [&] { return sweep(f, n); });
@@ -174,15 +180,16 @@ py::dict sweep_figure_py(py::handle figure, py::handle points, py::handle out) {
 
 // sweep("deadzone" | "frequency"): the move of predict swept (sweep_move), its summary's fields.
 py::dict sweep_move_py(py::handle axis, py::handle from, py::handle to, py::handle points, py::handle out,
-                       py::handle freq, py::handle wn, py::handle zeta, py::handle shaper, py::handle step, py::handle t,
-                       py::handle u, py::handle interp, py::handle K, py::handle plant, const py::dict& shaper_options,
-                       const py::kwargs& blocks) {
+                       py::handle freq, py::handle wn, py::handle zeta, py::handle shaper, py::handle step,
+                       py::handle t, py::handle u, py::handle interp, py::handle K, py::handle plant,
+                       const py::dict& shaper_options, const py::kwargs& blocks) {
   MoveSweep s;
   s.axis = choice(axis, "figure", sweep_axes(), sweep_axis_name, ChoiceWording::cli);
   s.from = optional_number(from, "from_");
   s.to = optional_number(to, "to");
   if (!points.is_none()) {
-    if (py::isinstance<py::bool_>(points) || !PyIndex_Check(points.ptr())) throw py::type_error("points: expected an int");
+    if (py::isinstance<py::bool_>(points) || !PyIndex_Check(points.ptr()))
+      throw py::type_error("points: expected an int");
     s.points = points.cast<int>();
   }
   const py::object H = step.is_none() && t.is_none() ? py::float_(1.0) : py::reinterpret_borrow<py::object>(step);

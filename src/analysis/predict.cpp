@@ -32,8 +32,8 @@ void closed_forms(const Move& m, const Shaper& shaper, Prediction& p) {
   const double H = std::abs(p.H);
   const Drive& drive = m.drive;
   // Beyond the paper (saturation, an asymmetric dead-zone, backlash) no printed form applies.
-  const bool asymmetric = drive.deadzone_negative && *drive.deadzone_negative != drive.deadzone.value_or(0.0);
-  const bool paper_drive = !drive.saturation && !drive.backlash && !asymmetric;
+  const bool paper_drive = !drive_has(drive, BlockKind::saturation) && !drive_has(drive, BlockKind::backlash) &&
+                           !drive_has(drive, BlockKind::asymmetric_deadzone);
   const double d = drive.deadzone.value_or(drive.deadzone_negative.value_or(0.0));  // none: width 0
   const double zeta = m.mode.zeta();
   // The paper's forms are for a ZV designed for the plant's own mode (or no shaper at all).
@@ -54,7 +54,7 @@ void closed_forms(const Move& m, const Shaper& shaper, Prediction& p) {
     } else {  // any other shaper or drive: the staircase through the blocks level by level, for the
               // signed step (an asymmetric dead-zone is not odd)
       p.closed_form = ClosedForm{closed_form::shaped_step_drive(shaper, m.mode, p.H, drive).magnitude(),
-                                 drive.inverse ? 28 : 12, true};
+                                 drive.inverse ? 28 : 12, true, !paper_drive};
     }
     return;
   }

@@ -24,8 +24,6 @@ constexpr auto kFamilies = [] {
     if (f.type != ShaperType::none) out[n++] = {f.name.data(), f.type, f.example};  // names are literals
   return out;
 }();
-// The error map's: the paper's ZV, its robust closed form and the first solved family.
-constexpr ShaperType kErrorMapFamilies[] = {ShaperType::zv, ShaperType::zvd, ShaperType::ei};
 
 // |R|/H of a unit step shaped by s through a dead-zone d, on the plant mode.
 double deadzone_r(const Shaper& s, double d, const Mode& plant) {
@@ -62,8 +60,7 @@ Table sweep_error_map(int points) {
   Table t{{"family", "ratio", "d_over_H", "closed_form", "numeric"}, {}};
   const Mode design(1.0);
   for (const DemoFamily& f : kFamilies) {
-    if (std::find(std::begin(kErrorMapFamilies), std::end(kErrorMapFamilies), f.type) == std::end(kErrorMapFamilies))
-      continue;
+    if (!find_shaper_family(f.type)->error_map) continue;  // the paper's ZV, ZVD and the first solved family
     const Shaper s = designed_shaper(f.type, design, f.design);
     for (double r : detail::grid(0.7, 1.3, points))
       for (double d : detail::grid(0.0, 1.0, points))

@@ -50,7 +50,8 @@ std::string describe(const Drive& drive, std::optional<double> K = std::nullopt)
 struct ClosedForm {
   double value = 0.0;
   int equation = 0;
-  bool generalized = false;  // "12g" / "28g": the generalization of docs/theory.md, not the printed form
+  bool generalized = false;         // "12g" / "28g": the generalization of docs/theory.md, not the printed form
+  bool beyond_paper_drive = false;  // generalized to a drive the paper has not (saturation, backlash, ...)
 };
 
 struct Prediction {

@@ -96,7 +96,8 @@ struct ShaperFamily {
   // Parameters it designs for at zeta = 0 and the damping it solves: its defaults and, where it
   // takes one, a band (the tests' batteries and the demo sweeps of every family use these).
   ShaperDesign example{};
-  bool c_api = true;  // posicast.h names it (POSICAST_SHAPER_...) and posicast_design_shaper makes it
+  bool c_api = true;       // posicast.h names it (POSICAST_SHAPER_...) and posicast_design_shaper makes it
+  bool error_map = false;  // one of the families of sweep_error_map (the report's frequency x dead-zone map)
 
   constexpr bool takes(ShaperParameter p) const noexcept {
     switch (p) {
@@ -134,12 +135,14 @@ inline constexpr ShaperFamily shaper_family_table[] = {
     {.type = ShaperType::zv,
      .name = "zv",
      .help = "zero vibration: 2 impulses, half a damped period",
-     .design = detail::zv},
+     .design = detail::zv,
+     .error_map = true},
     {.type = ShaperType::zvd,
      .name = "zvd",
      .help = "ZV-D^n: V and its first n derivatives zero at the mode",
      .design = detail::zvd,
-     .order = 1},
+     .order = 1,
+     .error_map = true},
     {.type = ShaperType::zvdd,
      .name = "zvdd",
      .help = "ZV-D^2: 4 impulses, one damped period and a half",
@@ -156,7 +159,8 @@ inline constexpr ShaperFamily shaper_family_table[] = {
      .zeta_max = 0.3,
      .vtol = true,
      .vtol_min = 1e-3,
-     .unsolved = ShaperParameter::vtol},
+     .unsolved = ShaperParameter::vtol,
+     .error_map = true},
     {.type = ShaperType::two_hump_ei,
      .name = "2hump_ei",
      .help = "EI with V = 0 at the mode between two humps",
