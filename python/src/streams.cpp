@@ -32,7 +32,8 @@ const char* argument_of(Status s) noexcept {
     case Status::history_too_long: return "dt";
     case Status::no_impulse:
     case Status::bad_impulse: return "impulses";
-    case Status::bad_channels: return "channels";
+    case Status::bad_channels:
+    case Status::channel_mismatch: return "channels";
     default: return "argument";
   }
 }

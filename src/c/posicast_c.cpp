@@ -22,19 +22,31 @@
 #include "posicast/rt/shaper_stream.hpp"
 #include "posicast/rt/status.hpp"
 
+// Each handle carries its type's tag (posicast.h, "Handles"): checked by every call, cleared by
+// destroy before the memory is freed.
 struct posicast_shaper_stream {
+  static constexpr std::uint64_t kTag = 0x70637374'73687072;  // "pcst" "shpr"
+  std::uint64_t tag;
   posicast::ShaperStream s;
 };
 struct posicast_chain_stream {
+  static constexpr std::uint64_t kTag = 0x70637374'63686e73;  // "chns"
+  std::uint64_t tag;
   posicast::ChainStream s;
 };
 struct posicast_shaper_stream_multi {
+  static constexpr std::uint64_t kTag = 0x70637374'73686d75;  // "shmu"
+  std::uint64_t tag;
   posicast::ShaperStreamMulti s;
 };
 struct posicast_chain_stream_multi {
+  static constexpr std::uint64_t kTag = 0x70637374'63686d75;  // "chmu"
+  std::uint64_t tag;
   posicast::ChainStreamMulti s;
 };
 struct posicast_pipeline_multi {
+  static constexpr std::uint64_t kTag = 0x70637374'7069706d;  // "pipm"
+  std::uint64_t tag;
   posicast::PipelineMulti s;
 };
 
@@ -74,6 +86,7 @@ constexpr std::pair<posicast_status, Status> kSameStatus[] = {
     {POSICAST_BAD_CHANNELS, Status::bad_channels},
     {POSICAST_TAP_COUNT_MISMATCH, Status::tap_count_mismatch},
     {POSICAST_NOT_A_LIMITER_CHAIN, Status::not_a_limiter_chain},
+    {POSICAST_CHANNEL_MISMATCH, Status::channel_mismatch},
 };
 constexpr std::pair<posicast_shaper_type, ShaperType> kSameType[] = {
     {POSICAST_SHAPER_NONE, ShaperType::none},
@@ -177,16 +190,32 @@ posicast_status design(posicast_shaper_type type, const Expected<Mode>& mode, co
 template <class Handle, class Stream>
 posicast_status adopt(Expected<Stream> made, Handle** out) noexcept {
   if (!made) return code(made.status());
-  Handle* h = new (std::nothrow) Handle{*std::move(made)};
+  Handle* h = new (std::nothrow) Handle{Handle::kTag, *std::move(made)};
   if (h == nullptr) return POSICAST_OUT_OF_MEMORY;
   *out = h;
   return POSICAST_OK;
+}
+
+// Whether h is a live handle of its type: POSICAST_OK, or why not (NULL, or not its tag).
+template <class Handle>
+posicast_status handle_status(const Handle* h) noexcept {
+  if (h == nullptr) return POSICAST_NULL_ARGUMENT;
+  return h->tag == Handle::kTag ? POSICAST_OK : POSICAST_BAD_HANDLE;
+}
+// Frees a live handle after clearing its tag (a volatile store: the compiler may not drop it as
+// a store to memory about to be freed); NULL or a handle whose tag is gone: nothing.
+template <class Handle>
+void destroy(Handle* h) noexcept {
+  if (handle_status(h) != POSICAST_OK) return;
+  *static_cast<volatile std::uint64_t*>(&h->tag) = 0;
+  delete h;
 }
 
 // The per-sample calls, one form for both streams.
 template <class Handle>
 posicast_status step(Handle* h, double u, double* y) noexcept {
   if (h == nullptr || y == nullptr) return POSICAST_NULL_ARGUMENT;
+  if (h->tag != Handle::kTag) return POSICAST_BAD_HANDLE;
   *y = h->s.step(u);
   return POSICAST_OK;
 }
@@ -197,13 +226,14 @@ void run(ChainStream& s, const double* in, double* out, std::size_t n) noexcept 
 template <class Handle>
 posicast_status process(Handle* h, const double* in, double* out, std::size_t n) noexcept {
   if (h == nullptr || (n > 0 && (in == nullptr || out == nullptr))) return POSICAST_NULL_ARGUMENT;
+  if (h->tag != Handle::kTag) return POSICAST_BAD_HANDLE;
   if (n > kMaxSamples) return POSICAST_BAD_SIZE;
   if (n > 0) run(h->s, in, out, n);
   return POSICAST_OK;
 }
 template <class Handle>
 posicast_status reset(Handle* h) noexcept {
-  if (h == nullptr) return POSICAST_NULL_ARGUMENT;
+  if (const posicast_status st = handle_status(h); st != POSICAST_OK) return st;
   h->s.reset();
   return POSICAST_OK;
 }
@@ -247,12 +277,14 @@ Expected<Chain> chain_of(const posicast_drive& d) {
 template <class Handle>
 posicast_status step_multi(Handle* h, const double* in, double* out) noexcept {
   if (h == nullptr || in == nullptr || out == nullptr) return POSICAST_NULL_ARGUMENT;
+  if (h->tag != Handle::kTag) return POSICAST_BAD_HANDLE;
   h->s.step(in, out);
   return POSICAST_OK;
 }
 template <class Handle>
 posicast_status process_multi(Handle* h, const double* in, double* out, std::size_t samples) noexcept {
   if (h == nullptr || (samples > 0 && (in == nullptr || out == nullptr))) return POSICAST_NULL_ARGUMENT;
+  if (h->tag != Handle::kTag) return POSICAST_BAD_HANDLE;
   if (samples > kMaxSamples / h->s.channels()) return POSICAST_BAD_SIZE;
   if (samples > 0) h->s.process(in, out, samples);
   return POSICAST_OK;
@@ -260,6 +292,7 @@ posicast_status process_multi(Handle* h, const double* in, double* out, std::siz
 template <class Handle>
 posicast_status channels_of(const Handle* h, std::size_t* channels) noexcept {
   if (h == nullptr || channels == nullptr) return POSICAST_NULL_ARGUMENT;
+  if (h->tag != Handle::kTag) return POSICAST_BAD_HANDLE;
   *channels = h->s.channels();
   return POSICAST_OK;
 }
@@ -275,6 +308,7 @@ const char* posicast_status_message(int status) noexcept {
     case POSICAST_BAD_SIZE: return "a length is 0 where at least 1 is needed, or longer than any array can be";
     case POSICAST_BAD_ENUM: return "a shaper type, grid placement or shaper name is out of range";
     case POSICAST_OUT_OF_MEMORY: return "out of memory while creating a stream or designing a shaper";
+    case POSICAST_BAD_HANDLE: return "not a live handle of this type (already destroyed, or another type's handle)";
     default: return "unknown posicast status code";
   }
 }
@@ -326,6 +360,7 @@ posicast_status posicast_shaper_stream_create(const double* times, const double*
 
 posicast_status posicast_shaper_stream_delay_samples(const posicast_shaper_stream* stream, size_t* samples) noexcept {
   if (stream == nullptr || samples == nullptr) return POSICAST_NULL_ARGUMENT;
+  if (stream->tag != posicast_shaper_stream::kTag) return POSICAST_BAD_HANDLE;
   *samples = stream->s.delay_samples();
   return POSICAST_OK;
 }
@@ -334,6 +369,7 @@ posicast_status posicast_shaper_stream_taps(const posicast_shaper_stream* stream
                                             size_t capacity, size_t* count) noexcept {
   if (stream == nullptr || count == nullptr || (capacity > 0 && (delays == nullptr || gains == nullptr)))
     return POSICAST_NULL_ARGUMENT;
+  if (stream->tag != posicast_shaper_stream::kTag) return POSICAST_BAD_HANDLE;
   const ShaperStream::Taps& taps = stream->s.taps();
   const std::size_t lead = taps.lead != 0.0 ? 1 : 0;  // the undelayed tap, as the CLI prints it: only if any
   return write_entries(lead + taps.delay.size(), capacity, count, [&](std::size_t i) {
@@ -401,6 +437,7 @@ posicast_status posicast_pipeline_multi_create(const posicast_shaper_stream_mult
                                                const posicast_chain_stream_multi* drive, posicast_plant_kind plant,
                                                double wn, double zeta, posicast_pipeline_multi** out) noexcept {
   if (shaper == nullptr || drive == nullptr || out == nullptr) return POSICAST_NULL_ARGUMENT;
+  if (handle_status(shaper) != POSICAST_OK || handle_status(drive) != POSICAST_OK) return POSICAST_BAD_HANDLE;
   if (plant != POSICAST_PLANT_NONE && plant != POSICAST_PLANT_CRANE_PAYLOAD && plant != POSICAST_PLANT_OSCILLATOR)
     return POSICAST_BAD_ENUM;
   return guarded([&] {
@@ -426,7 +463,7 @@ posicast_status posicast_pipeline_multi_create(const posicast_shaper_stream_mult
     return process(stream, in, out, n);                                                                      \
   }                                                                                                          \
   posicast_status handle##_reset(handle* stream) noexcept { return reset(stream); }                          \
-  void handle##_destroy(handle* stream) noexcept { delete stream; }
+  void handle##_destroy(handle* stream) noexcept { destroy(stream); }
 POSICAST_STREAM_CALLS(posicast_shaper_stream)
 POSICAST_STREAM_CALLS(posicast_chain_stream)
 #undef POSICAST_STREAM_CALLS
@@ -441,7 +478,7 @@ POSICAST_STREAM_CALLS(posicast_chain_stream)
   posicast_status handle##_channels(const handle* stream, size_t* channels) noexcept {                       \
     return channels_of(stream, channels);                                                                    \
   }                                                                                                          \
-  void handle##_destroy(handle* stream) noexcept { delete stream; }
+  void handle##_destroy(handle* stream) noexcept { destroy(stream); }
 POSICAST_MULTI_CALLS(posicast_shaper_stream_multi)
 POSICAST_MULTI_CALLS(posicast_chain_stream_multi)
 POSICAST_MULTI_CALLS(posicast_pipeline_multi)

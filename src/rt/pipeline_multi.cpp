@@ -82,8 +82,8 @@ Kernel kernel_for(bool slew, bool plant) noexcept {
 Expected<PipelineMulti> PipelineMulti::make(ShaperStreamMulti shaper, ChainStreamMulti drive,
                                             std::optional<PlantStreamMulti> plant) {
   const std::size_t ch = shaper.channels();
-  if (drive.channels() != ch) return {Status::bad_channels, static_cast<double>(drive.channels())};
-  if (plant && plant->channels() != ch) return {Status::bad_channels, static_cast<double>(plant->channels())};
+  if (drive.channels() != ch) return {Status::channel_mismatch, static_cast<double>(drive.channels())};
+  if (plant && plant->channels() != ch) return {Status::channel_mismatch, static_cast<double>(plant->channels())};
   // the same step, to the bit: a drive or plant made at another dt would limit rates and
   // integrate at the wrong step
   const double dt = shaper.taps().dt;

@@ -44,6 +44,7 @@ const char* message(Status status) noexcept {
     case Status::not_a_limiter_chain:
       return "a limiter chain stream takes dead-zones, inverse dead-zones and saturations around exactly one rate "
              "limiter";
+    case Status::channel_mismatch: return "the streams combined must have the same number of channels";
   }
   return "unknown status";
 }

@@ -26,7 +26,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 posicast_shaper_type c_type(ShaperType t) { return static_cast<posicast_shaper_type>(static_cast<int>(t)); }
 posicast_status c_code(Status s) { return static_cast<posicast_status>(static_cast<int>(s)); }
-constexpr int kRtCodes = POSICAST_NOT_A_LIMITER_CHAIN + 1;  // the codes of posicast::Status: 0 .. kRtCodes - 1
+constexpr int kRtCodes = POSICAST_CHANNEL_MISMATCH + 1;  // the codes of posicast::Status: 0 .. kRtCodes - 1
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }  // -0 != +0, NaN == NaN
 
 struct Impulses {
@@ -229,6 +229,7 @@ TEST(Status, CodesAndMessagesAreRtsPlusDistinctOwnOnes) {
   EXPECT_EQ(POSICAST_BAD_DT, c_code(Status::bad_dt));
   EXPECT_EQ(POSICAST_BAD_CHANNELS, c_code(Status::bad_channels));
   EXPECT_EQ(POSICAST_NOT_A_LIMITER_CHAIN, c_code(Status::not_a_limiter_chain));
+  EXPECT_EQ(POSICAST_CHANNEL_MISMATCH, c_code(Status::channel_mismatch));
   EXPECT_STREQ(message(static_cast<Status>(kRtCodes)), "unknown status");  // a new Status needs its C code
   std::set<std::string> messages;
   for (int code = POSICAST_OK; code < kRtCodes; ++code) {
@@ -236,11 +237,11 @@ TEST(Status, CodesAndMessagesAreRtsPlusDistinctOwnOnes) {
     messages.insert(posicast_status_message(code));
   }
   for (int code : {POSICAST_NULL_ARGUMENT, POSICAST_BUFFER_TOO_SMALL, POSICAST_BAD_SIZE, POSICAST_BAD_ENUM,
-                   POSICAST_OUT_OF_MEMORY})
+                   POSICAST_OUT_OF_MEMORY, POSICAST_BAD_HANDLE})
     messages.insert(posicast_status_message(code));
-  EXPECT_EQ(messages.size(), kRtCodes + 5u);  // all distinct
+  EXPECT_EQ(messages.size(), kRtCodes + 6u);  // all distinct
   EXPECT_EQ(messages.count(""), 0u);
-  for (int code : {-1, kRtCodes, 99, 105, INT_MAX, INT_MIN}) {
+  for (int code : {-1, kRtCodes, 99, 106, INT_MAX, INT_MIN}) {
     const char* m = posicast_status_message(code);
     ASSERT_NE(m, nullptr) << code;
     EXPECT_GT(std::string(m).size(), 10u) << code;
@@ -729,7 +730,9 @@ TEST(PipelineMulti, RefusalsAndNoAllocationPerSample) {
   EXPECT_EQ(posicast_pipeline_multi_create(nullptr, c2, POSICAST_PLANT_NONE, 1.0, 0.0, &p), POSICAST_NULL_ARGUMENT);
   EXPECT_EQ(posicast_pipeline_multi_create(s2, nullptr, POSICAST_PLANT_NONE, 1.0, 0.0, &p), POSICAST_NULL_ARGUMENT);
   EXPECT_EQ(posicast_pipeline_multi_create(s2, c2, POSICAST_PLANT_NONE, 1.0, 0.0, nullptr), POSICAST_NULL_ARGUMENT);
-  EXPECT_EQ(posicast_pipeline_multi_create(s3, c2, POSICAST_PLANT_NONE, 1.0, 0.0, &p), POSICAST_BAD_CHANNELS);
+  EXPECT_EQ(posicast_pipeline_multi_create(s3, c2, POSICAST_PLANT_NONE, 1.0, 0.0, &p), POSICAST_CHANNEL_MISMATCH);
+  EXPECT_STREQ(posicast_status_message(POSICAST_CHANNEL_MISMATCH),
+               "the streams combined must have the same number of channels");
   EXPECT_EQ(posicast_pipeline_multi_create(s2, c2_slow, POSICAST_PLANT_NONE, 1.0, 0.0, &p), POSICAST_BAD_DT);
   EXPECT_EQ(posicast_pipeline_multi_create(s2, c2, static_cast<posicast_plant_kind>(3), 1.0, 0.0, &p),
             POSICAST_BAD_ENUM);
@@ -748,6 +751,61 @@ TEST(PipelineMulti, RefusalsAndNoAllocationPerSample) {
   posicast_shaper_stream_multi_destroy(s3);
   posicast_chain_stream_multi_destroy(c2);
   posicast_chain_stream_multi_destroy(c2_slow);
+}
+
+// Destroying twice, using a destroyed handle, passing one type's handle for another's: each a
+// POSICAST_BAD_HANDLE (the second destroy a no-op). Under AddressSanitizer reading a freed handle
+// is the sanitizer's report, so only the wrong-type cases run there.
+TEST(Handles, DestroyedAndWrongTypeHandlesAreRefused) {
+  const double t[] = {0.0, 0.5}, a[] = {0.5, 0.5};
+  const double* tp[] = {t, t};
+  const double* ap[] = {a, a};
+  const std::size_t counts[] = {2, 2};
+  const posicast_drive drive = posicast_no_drive(), drives[] = {drive, drive};
+  posicast_shaper_stream* s = nullptr;
+  posicast_chain_stream* c = nullptr;
+  posicast_shaper_stream_multi* sm = nullptr;
+  posicast_chain_stream_multi* cm = nullptr;
+  ASSERT_EQ(posicast_shaper_stream_create(t, a, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &s), POSICAST_OK);
+  ASSERT_EQ(posicast_chain_stream_create(&drive, 1e-3, &c), POSICAST_OK);
+  ASSERT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &sm), POSICAST_OK);
+  ASSERT_EQ(posicast_chain_stream_multi_create(drives, 2, 1e-3, &cm), POSICAST_OK);
+  double y = 7.0, in[2] = {1.0, 1.0}, out[2] = {7.0, 7.0};
+  std::size_t n = 0;
+  // a cast: another type's handle
+  EXPECT_EQ(posicast_shaper_stream_step(reinterpret_cast<posicast_shaper_stream*>(c), 1.0, &y), POSICAST_BAD_HANDLE);
+  EXPECT_EQ(posicast_chain_stream_reset(reinterpret_cast<posicast_chain_stream*>(s)), POSICAST_BAD_HANDLE);
+  EXPECT_EQ(posicast_shaper_stream_delay_samples(reinterpret_cast<posicast_shaper_stream*>(c), &n),
+            POSICAST_BAD_HANDLE);
+  EXPECT_EQ(posicast_chain_stream_multi_channels(reinterpret_cast<posicast_chain_stream_multi*>(sm), &n),
+            POSICAST_BAD_HANDLE);
+  posicast_pipeline_multi* p = nullptr;
+  EXPECT_EQ(posicast_pipeline_multi_create(reinterpret_cast<posicast_shaper_stream_multi*>(cm), cm, POSICAST_PLANT_NONE,
+                                           1.0, 0.0, &p),
+            POSICAST_BAD_HANDLE);
+  EXPECT_EQ(p, nullptr);
+  posicast_chain_stream_destroy(reinterpret_cast<posicast_chain_stream*>(s));  // not a chain: nothing
+  EXPECT_EQ(posicast_shaper_stream_step(s, 1.0, &y), POSICAST_OK);
+  EXPECT_EQ(y, 0.5);
+  EXPECT_EQ(n, 0u);
+  EXPECT_EQ(out[0], 7.0);
+  posicast_shaper_stream_destroy(s);
+  posicast_chain_stream_destroy(c);
+  posicast_shaper_stream_multi_destroy(sm);
+  posicast_chain_stream_multi_destroy(cm);
+#if !defined(__SANITIZE_ADDRESS__)
+  EXPECT_EQ(posicast_shaper_stream_step(s, 1.0, &y), POSICAST_BAD_HANDLE);  // used after destroy
+  EXPECT_EQ(posicast_shaper_stream_process(s, in, out, 2), POSICAST_BAD_HANDLE);
+  EXPECT_EQ(posicast_chain_stream_step(c, 1.0, &y), POSICAST_BAD_HANDLE);
+  EXPECT_EQ(posicast_shaper_stream_multi_step(sm, in, out), POSICAST_BAD_HANDLE);
+  EXPECT_EQ(posicast_chain_stream_multi_process(cm, in, out, 1), POSICAST_BAD_HANDLE);
+  EXPECT_EQ(y, 0.5);
+  EXPECT_EQ(out[0], 7.0);
+  posicast_shaper_stream_destroy(s);  // twice: a no-op, not a double free
+  posicast_chain_stream_destroy(c);
+  posicast_shaper_stream_multi_destroy(sm);
+  posicast_chain_stream_multi_destroy(cm);
+#endif
 }
 
 TEST(OutOfMemory, AnImpossibleAllocationIsAStatusNotAnException) {

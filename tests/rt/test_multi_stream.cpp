@@ -328,12 +328,12 @@ TEST(PipelineMulti, RefusesStreamsOfDifferentChannelCountsAndDoesNotAllocate) {
   EXPECT_EQ(PipelineMulti::make(ShaperStreamMulti::make(zv_shaper(m), 1e-3, 4).value(),
                                 ChainStreamMulti::make(chains()[1], 1e-3, 5).value())
                 .status(),
-            Status::bad_channels);
+            Status::channel_mismatch);
   EXPECT_EQ(PipelineMulti::make(ShaperStreamMulti::make(zv_shaper(m), 1e-3, 4).value(),
                                 ChainStreamMulti::make(chains()[1], 1e-3, 4).value(),
                                 PlantStreamMulti::make(SecondOrderPlant::crane_payload(m), 1e-3, 3).value())
                 .status(),
-            Status::bad_channels);
+            Status::channel_mismatch);
   // and streams made at another step
   EXPECT_EQ(PipelineMulti::make(ShaperStreamMulti::make(zv_shaper(m), 1e-3, 4).value(),
                                 ChainStreamMulti::make(chains()[1], 2e-3, 4).value())

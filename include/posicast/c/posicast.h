@@ -6,6 +6,12 @@
  *    and from C++ it is noexcept. A NULL handle or a NULL pointer argument gives
  *    POSICAST_NULL_ARGUMENT (an array pointer may be NULL only when its length is 0); on any
  *    error the outputs are left as they were, except where a function says otherwise.
+ *  - Handles: a handle is valid from its *_create until its *_destroy. Each carries a tag of its
+ *    type that destroy clears before freeing it, so a handle of another type (a cast) or one
+ *    already destroyed gives POSICAST_BAD_HANDLE, and a second destroy does nothing, as long as
+ *    its memory has not been handed out again by a later allocation (then the call may act on
+ *    whatever lives there now: using a destroyed handle stays a bug, this only catches the usual
+ *    cases; under AddressSanitizer the sanitizer reports it first).
  *  - Units: angular frequencies in rad/s, frequencies in Hz, times and sample steps in s, widths
  *    and limits in command units, rates in command units per s.
  *  - Real-time safety: *_create and posicast_design_shaper* allocate (and free) and are for
@@ -66,11 +72,13 @@ typedef enum posicast_status {
   POSICAST_BAD_CHANNELS = 28,        /* a multi-channel stream of 0 channels */
   POSICAST_TAP_COUNT_MISMATCH = 29,  /* C++ FixedShaperStream<N> only */
   POSICAST_NOT_A_LIMITER_CHAIN = 30, /* C++ LimiterChainStream only */
+  POSICAST_CHANNEL_MISMATCH = 31,    /* a pipeline of streams with different channel counts */
   POSICAST_NULL_ARGUMENT = 100,      /* a NULL handle or pointer where one is needed */
   POSICAST_BUFFER_TOO_SMALL = 101,   /* the caller's arrays are too short: *count says how long */
   POSICAST_BAD_SIZE = 102,           /* 0 impulses, or a length no array can have */
   POSICAST_BAD_ENUM = 103,           /* a shaper type, placement or name out of range */
-  POSICAST_OUT_OF_MEMORY = 104       /* allocation failed at creation or design */
+  POSICAST_OUT_OF_MEMORY = 104,      /* allocation failed at creation or design */
+  POSICAST_BAD_HANDLE = 105          /* not a live handle of this type: destroyed, or another type's */
 } posicast_status;
 
 /* A sentence for any code, e.g. "dt must be a finite number > 0"; unknown codes get one too.
@@ -156,7 +164,7 @@ posicast_status posicast_shaper_stream_delay_samples(const posicast_shaper_strea
  * capacity rule as posicast_design_shaper (POSICAST_BUFFER_TOO_SMALL with *count). No allocation. */
 posicast_status posicast_shaper_stream_taps(const posicast_shaper_stream* stream, size_t* delays, double* gains,
                                             size_t capacity, size_t* count) POSICAST_NOEXCEPT;
-/* Frees the stream; NULL is a no-op. */
+/* Frees the stream; NULL, or a handle already destroyed, is a no-op. */
 void posicast_shaper_stream_destroy(posicast_shaper_stream* stream) POSICAST_NOEXCEPT;
 
 /* The drive between shaper and plant (posicast::Drive), each block used when its has_ flag is
@@ -240,7 +248,7 @@ void posicast_chain_stream_multi_destroy(posicast_chain_stream_multi* stream) PO
  * Creation copies the two streams in their current state (the caller keeps and destroys its
  * handles) and adds the plant at the drive's dt: POSICAST_PLANT_NONE (out is the drive's output;
  * wn and zeta ignored), or G(s) of eq. (15) or the plain oscillator for the mode (wn rad/s, zeta).
- * POSICAST_BAD_CHANNELS (different channel counts), POSICAST_BAD_DT (streams made at different
+ * POSICAST_CHANNEL_MISMATCH (different channel counts), POSICAST_BAD_DT (streams made at different
  * dt), POSICAST_BAD_WN, POSICAST_BAD_ZETA, POSICAST_BAD_ENUM. */
 typedef enum posicast_plant_kind POSICAST_ENUM_BASE {
   POSICAST_PLANT_NONE = 0,

@@ -21,7 +21,7 @@ namespace posicast {
 
 class PipelineMulti {
  public:
-  // The streams must have the same number of channels (Status::bad_channels otherwise, the
+  // The streams must have the same number of channels (Status::channel_mismatch otherwise, the
   // other's count as the value) and the same dt (Status::bad_dt, the other's dt); without a
   // plant, out is the drive's output.
   static Expected<PipelineMulti> make(ShaperStreamMulti shaper, ChainStreamMulti drive,
