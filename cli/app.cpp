@@ -128,7 +128,7 @@ struct SweepOpts {
   std::optional<SweepAxis> axis;
   PredictOpts move;
   std::optional<double> from, to;
-  std::vector<CLI::Option*> move_options;  // only for sweep deadzone | frequency
+  std::vector<const CLI::Option*> move_options;  // only for sweep deadzone | frequency
 };
 
 // sweep deadzone | frequency: the move of predict's options, its dead-zone or its plant's frequency swept
@@ -202,13 +202,9 @@ void add_sweep_command(CLI::App& app, Execution mode_) {
         o.move_options.assign(all.begin() + static_cast<std::ptrdiff_t>(before), all.end());
       },
       [](const SweepOpts& o) {
-        if (!o.axis) {
-          for (const CLI::Option* opt : o.move_options)
-            if (opt->count() > 0)
-              throw Error(
-                  fmt::format("{}: the figure {} has the paper's parameters; a move's options are for "
-                              "'sweep deadzone' and 'sweep frequency'",
-                              opt->get_name(), figure_name(o.figure.figure)));
+        if (!o.axis) {  // a figure has the paper's parameters
+          refuse_unused(o.move_options, fmt::format("sweep {}", figure_name(o.figure.figure)),
+                        "sweep deadzone, sweep frequency");
           return sweep_report(o.figure);
         }
         return sweep_move(o);

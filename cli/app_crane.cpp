@@ -1,4 +1,6 @@
 // The crane subcommand: the virtual crane's experiments (cli/commands/crane.hpp).
+#include <fmt/format.h>
+
 #include "commands/crane.hpp"
 #include "options.hpp"
 #include "subcommand.hpp"
@@ -56,17 +58,58 @@ void add_hoist_options(CLI::App& sub, CraneRequest& r) {
       ->capture_default_str();
 }
 
+// The options only some experiments use, and which: the others refuse them (an ignored option
+// would print the same as without it). Every other option is used by all five.
+constexpr unsigned used_by(std::initializer_list<CraneExperimentKind> kinds) {
+  unsigned mask = 0;
+  for (CraneExperimentKind k : kinds) mask |= 1u << static_cast<unsigned>(k);
+  return mask;
+}
+using Kind = CraneExperimentKind;
+constexpr unsigned kHoist = used_by({Kind::hoist});
+constexpr std::pair<const char*, unsigned> kOnlySome[] = {
+    {"--cable-length", used_by({Kind::deadzone, Kind::mitigation, Kind::trace, Kind::log})},  // hoist: --hoist-from
+    {"--d-over-H", used_by({Kind::trace, Kind::log})},
+    {"--impulses", used_by({Kind::trace})},
+    {"--inverse", used_by({Kind::trace})},
+    {"--holds", used_by({Kind::log})},
+    {"--points", used_by({Kind::deadzone})},
+    {"--hoist-from", kHoist},
+    {"--hoist-to", kHoist},
+    {"--hoist-speed", kHoist},
+    {"--hoist-start", kHoist},
+    {"--hoist-profile", kHoist},
+    {"--travel", kHoist},
+    {"--dt", kHoist},
+    {"--vtol", kHoist},
+};
+
+void refuse_unused_by(const CLI::App& sub, CraneExperimentKind experiment) {
+  const std::string user = fmt::format("--experiment {}", crane_experiment_name(experiment));
+  for (const auto& [name, mask] : kOnlySome) {
+    if (mask & (1u << static_cast<unsigned>(experiment))) continue;
+    std::string users;
+    for (Kind k : crane_experiments())
+      if (mask & (1u << static_cast<unsigned>(k)))
+        users += (users.empty() ? "" : ", ") + std::string(crane_experiment_name(k));
+    const CLI::Option* o = sub.get_option(name);
+    refuse_unused({&o, 1}, user, users);
+  }
+}
+
 }  // namespace
 
 void add_crane_commands(CLI::App& app, Execution mode_) {
   struct CraneOpts {
     CraneRequest r;
     std::optional<std::vector<Impulse>> impulses;
+    const CLI::App* sub = nullptr;  // to see which options were given
   };
   subcommand<CraneOpts>(
       app, mode_, "crane", "run the paper's experiments on the virtual 10-ton bridge crane",
       [](CLI::App& sub, CraneOpts& o) {
         CraneRequest& r = o.r;
+        o.sub = &sub;
         add_choice(sub, "--experiment", r.experiment, crane_experiments(), crane_experiment_name,
                    "deadzone (Fig. 11), mitigation (Fig. 16), trace (Fig. 10: one move, traced), hoist (a move while "
                    "hoisting) or log (a working session's log: t, command, velocity, sway)")
@@ -91,14 +134,12 @@ void add_crane_commands(CLI::App& app, Execution mode_) {
       },
       [](const CraneOpts& o) {
         CraneRequest r = o.r;
-        const bool trace = r.experiment == CraneExperimentKind::trace;
-        if (o.impulses && !trace) throw Error("--impulses is for the trace experiment");
-        if (r.inverse && !trace) throw Error("--inverse is for the trace experiment");
+        refuse_unused_by(*o.sub, r.experiment);
         if (o.impulses) {
           r.shaper = ShaperSpec(ShaperType::custom);
           r.shaper->impulses = *o.impulses;
         }
-        return crane_report(r);
+        return naming_options([&] { return crane_report(r); });  // --max-speed, --d-over-H
       });
 }
 

@@ -8,9 +8,9 @@ namespace posicast::cli {
 
 namespace {
 // --NAME-column COLUMN: a column of the log by its header name, needing `file`.
-void add_named_column(CLI::App& app, const std::string& flag, std::optional<std::string>& target, CLI::Option* file,
-                      const std::string& help) {
-  app.add_option(flag, target, help)->needs(file);
+CLI::Option* add_named_column(CLI::App& app, const std::string& flag, std::optional<std::string>& target,
+                              CLI::Option* file, const std::string& help) {
+  return app.add_option(flag, target, help)->needs(file);
 }
 }  // namespace
 
@@ -21,14 +21,17 @@ void add_identify_commands(CLI::App& app, Execution mode_) {
       [](CLI::App& sub, IdentifyRequest& r) {
         auto* in = sub.add_option("--in", r.in, "CSV log (header, then rows: time, signal, ...)")->required();
         add_columns(sub, r.columns, in);
-        add_named_column(sub, "--command-column", r.command_column, in,
-                         "the command's column: the window starts --settle s after its last change");
+        auto* command = add_named_column(sub, "--command-column", r.command_column, in,
+                                         "the command's column: the window starts --settle s after its last change");
+        // --from sets the window's start that --command-column and --settle would find: not both.
         sub.add_option("--from", r.from, "start of the window, s (default: the log's, or after the command)")
-            ->transform(number(check::finite));
+            ->transform(number(check::finite))
+            ->excludes(command);
         sub.add_option("--to", r.to, "end of the window, s (default: the log's)")->transform(number(check::finite));
         sub.add_option("--settle", r.settle, "s after the command's last change before the free decay")
             ->transform(number(check::non_negative))
-            ->capture_default_str();
+            ->capture_default_str()
+            ->needs(command);
         sub.add_option("--modes", r.modes, "modes to fit: 1, or 2 (hook and payload of a double pendulum)")
             ->check(CLI::Range(1, 2))
             ->capture_default_str();

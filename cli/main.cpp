@@ -55,5 +55,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) { return fail(2, "error", e.what()); } catch (const posicast::Error& e) {
     return fail(2, "error", e.what());
   } catch (const std::exception& e) { return fail(1, "internal error", e.what()); }
+  // The report on stdout: a full disk (or /dev/full) is an error, not a silent exit 0.
+  if (!std::cout.flush()) return fail(2, "error", "cannot write the report to standard output");
   return 0;
 }

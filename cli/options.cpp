@@ -245,6 +245,15 @@ void add_columns(CLI::App& app, CsvColumns& columns, CLI::Option* file) {
       ->needs(file);
 }
 
+void refuse_unused(std::span<const CLI::Option* const> options, std::string_view user, std::string_view users) {
+  for (const CLI::Option* o : options) {
+    if (o->count() == 0) continue;
+    std::string given = o->get_name();
+    if (!o->results().empty()) given += " " + echo(o->results().front());
+    throw Error(fmt::format("{} is not used by {} (only by {})", given, user, users));
+  }
+}
+
 CLI::Option* add_interp(CLI::App& app, Interp& interp, const std::string& help) {
   return add_choice(app, "--interp", interp, interps(), interp_name, help);
 }

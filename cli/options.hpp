@@ -86,6 +86,11 @@ CLI::Option* add_choice(CLI::App& app, const std::string& flags, E& target, std:
 // two), each needing `file` (the option naming the CSV).
 void add_columns(CLI::App& app, CsvColumns& columns, CLI::Option* file);
 
+// Throws Error for the first of `options` given on the command line, naming it and its value as
+// typed: "--d-over-H 0.2 is not used by --experiment hoist (only by trace, log)" (`user` is who does
+// not use it, `users` who does). A mode of a subcommand refuses the options it would ignore.
+void refuse_unused(std::span<const CLI::Option* const> options, std::string_view user, std::string_view users);
+
 // --interp choices, for predict's --command and the stream commands.
 CLI::Option* add_interp(CLI::App& app, Interp& interp, const std::string& help);
 

@@ -166,12 +166,14 @@ def simulate(u: Any, dt: float, *, freq: float | None = None, wn: float | None =
     others are not kept, which is most of the cost. ``shaper``: a Shaper, or a family designed for
     the plant's mode (with ``order``, ``vtol``, ``band``).
     """
+    # Only the design's keywords go on to shaper(): any other is simulate()'s mistake, named so.
+    unknown = [k for k in shaper_options if isinstance(shaper, Shaper) or k not in ("order", "vtol", "band")]
+    if unknown:
+        raise TypeError(f"simulate() got an unexpected keyword argument '{unknown[0]}'")
     if not isinstance(shaper, Shaper):
         if not isinstance(shaper, str):
             raise TypeError(f"shaper: expected a posicast.Shaper or a family name, got {type(shaper).__name__}")
         shaper = globals()["shaper"](shaper, freq=freq, wn=wn, zeta=zeta, **shaper_options)
-    elif shaper_options:
-        raise TypeError(f"simulate() got an unexpected keyword argument '{next(iter(shaper_options))}'")
     with _renamed(plant, placement):
         return _core._simulate(u, dt, shaper, freq, wn, zeta, K, plant, placement, tail, columns, deadzone=deadzone,
                                inverse=inverse, saturation=saturation, rate_limit=rate_limit, backlash=backlash)

@@ -79,6 +79,12 @@ CsvReader::CsvReader(const std::string& path, const CsvColumns& columns)
       for (const std::string& h : header) list += (list.empty() ? "" : ", ") + h;
       throw Error(fmt::format("{}:1: no column '{}' (the header has: {})", path, printable(name), printable(list)));
     }
+    if (std::count(header.begin(), header.end(), name) > 1)
+      throw Error(fmt::format("{}:1: column '{}' is ambiguous: the header has it {} times", path, printable(name),
+                              std::count(header.begin(), header.end(), name)));
+    if (taken[i] && i == time_index_)
+      throw Error(fmt::format("{}:1: column '{}' is the time column{}", path, printable(name),
+                              columns.time ? "" : " (the first, when no time column is named)"));
     if (taken[i]) throw Error(fmt::format("{}:1: column '{}' is asked for twice", path, printable(name)));
     taken[i] = true;
     return i;
@@ -93,12 +99,13 @@ CsvReader::CsvReader(const std::string& path, const CsvColumns& columns)
     taken[i] = true;
     return i;
   };
-  // Named columns first, so that position fills the rest.
-  const std::optional<std::size_t> time = columns.time ? std::optional(by_name(*columns.time)) : std::nullopt;
+  // The time column first (by name, else the first), then the named columns, so that position
+  // fills the rest: a value column named like the time column is refused (it used to be read as
+  // the value, the time then coming silently from another column).
+  time_index_ = columns.time ? by_name(*columns.time) : next_free();
   value_index_.assign(columns.values.size(), 0);
   for (std::size_t k = 0; k < columns.values.size(); ++k)
     if (columns.values[k]) value_index_[k] = by_name(*columns.values[k]);
-  time_index_ = time ? *time : next_free();
   for (std::size_t k = 0; k < columns.values.size(); ++k)
     if (!columns.values[k]) value_index_[k] = next_free();
   names_ = {header[time_index_]};

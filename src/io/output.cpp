@@ -50,6 +50,10 @@ void unregister_temporary(int slot) {
   s.used.store(false);
 }
 
+// SIGXFSZ (the file size limit, ulimit -f) caught and returned from: the write that passes the
+// limit then fails with EFBIG, which ends the run as any write error does.
+extern "C" void on_file_size_limit(int) {}
+
 extern "C" void on_signal(int signo) {
   for (Slot& s : g_slots)
     if (s.ready.load()) ::unlink(s.path);
@@ -57,7 +61,9 @@ extern "C" void on_signal(int signo) {
 }
 
 [[noreturn]] void fail(const std::string& path, const char* what) {
-  throw Error(fmt::format("{}: {}: {}", path, what, std::strerror(errno)));
+  const int e = errno;
+  throw Error(
+      fmt::format("{}: {}: {}{}", path, what, std::strerror(e), e == EFBIG ? " (the file size limit, ulimit -f)" : ""));
 }
 
 // The path a chain of symbolic links ends at (which need not exist yet).
@@ -162,6 +168,8 @@ void remove_temporaries_on_signals() {
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
   for (int s : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(s, &sa, nullptr);
+  sa.sa_handler = on_file_size_limit;
+  ::sigaction(SIGXFSZ, &sa, nullptr);
 }
 
 }  // namespace posicast

@@ -35,7 +35,8 @@ const CraneParams& validated(const CraneParams& p) {
   }
   require(check::positive(p.gravity), "gravity");
   require(check::damping_ratio(p.zeta), "zeta");
-  require(check::positive(p.max_speed), "max speed H");
+  if (!(valid::positive(p.max_speed) && p.max_speed <= 1e3))  // so that d = (d/H) H stays a valid width
+    throw ArgumentError("max_speed", fmt::format(" must be in (0, 1000] m/s, got {}", p.max_speed));
   require(check::positive(p.K), "K");
   require(check::positive(p.camera_hz), "camera rate");
   if (p.camera_hz > 1000.0) throw Error(fmt::format("camera rate must be at most 1000 Hz, got {}", p.camera_hz));

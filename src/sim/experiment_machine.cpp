@@ -11,8 +11,16 @@
 
 namespace posicast {
 
+namespace {
+// A dead-zone as a fraction of H: with H <= 1000 m/s (VirtualCrane) the width stays far inside valid::max_width.
+void require_d_over_H(double d_over_H) {
+  if (!(valid::non_negative(d_over_H) && d_over_H <= 100.0))
+    throw ArgumentError("d_over_H", fmt::format(" must be in [0, 100], got {}", d_over_H));
+}
+}  // namespace
+
 Table machine_log(const VirtualCrane& crane, std::uint64_t seed, double d_over_H, int holds, double velocity_noise) {
-  require(check::non_negative(d_over_H), "d/H");
+  require_d_over_H(d_over_H);
   require(check::non_negative(velocity_noise), "velocity noise");
   if (holds < 1 || holds > 10000) throw Error(fmt::format("holds: expected 1 to 10000, got {}", holds));
   std::mt19937_64 rng(seed);
@@ -39,7 +47,7 @@ Table machine_log(const VirtualCrane& crane, std::uint64_t seed, double d_over_H
 
 CraneTrace trace_move(const VirtualCrane& crane, std::uint64_t seed, double d_over_H,
                       const std::optional<Shaper>& shaper, std::optional<double> inverse, double trace_dt) {
-  require(check::non_negative(d_over_H), "d/H");
+  require_d_over_H(d_over_H);
   require(check::positive(trace_dt), "trace step");
   if (inverse) require(check::width(*inverse), "inverse dead-zone d_m");
   std::mt19937_64 rng(seed);

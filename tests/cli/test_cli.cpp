@@ -534,7 +534,9 @@ TEST_F(Cli, CraneLogAndShapedTraceAreThePartsOfYourMachinesProcedure) {
   const json none = run_json({"crane", "--experiment", "trace", "--impulses", "0:1", "--out", trace, "--json"});
   const json zv = run_json({"crane", "--experiment", "trace", "--inverse", "0.075", "--out", trace, "--json"});
   EXPECT_LT(zv.at("residual_m").get<double>(), 0.01 * none.at("residual_m").get<double>());  // d = H/4, d_m = d
-  expect_usage_error({"crane", "--experiment", "deadzone", "--impulses", "0:1"}, "--impulses is for the trace");
-  expect_usage_error({"crane", "--experiment", "deadzone", "--inverse", "0.1"}, "--inverse is for the trace");
+  expect_usage_error({"crane", "--experiment", "deadzone", "--impulses", "0:1"},
+                     "--impulses 0:1 is not used by --experiment deadzone (only by trace)");
+  expect_usage_error({"crane", "--experiment", "deadzone", "--inverse", "0.1"},
+                     "--inverse 0.1 is not used by --experiment deadzone (only by trace)");
   expect_usage_error({"crane", "--experiment", "log"}, "--out");
 }

@@ -1,6 +1,8 @@
 // The binary against hostile paths, signals, huge outputs and odd input (issue 9): each case is a
 // reproducer of a defect a break-it run found, run end to end.
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/types.h>
 
@@ -118,6 +120,62 @@ void expect_clean_exit_on(int signo, const Hostile& t, const std::string& in, co
 
 TEST_F(Hostile, SignalsRemoveTheTemporaryFile) {
   for (int s : {SIGINT, SIGTERM, SIGHUP}) expect_clean_exit_on(s, *this, step_csv(), path("o.csv"));
+}
+
+// Runs the binary in a child whose stdout is `stdout_path` and whose file size limit
+// is `fsize` bytes (0: none); stderr into `err`. Returns the child's wait status.
+int run_limited(const std::vector<std::string>& args, const std::string& err, const char* stdout_path, rlim_t fsize) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int o = ::open(stdout_path, O_WRONLY);
+    if (e < 0 || o < 0 || ::dup2(e, 2) < 0 || ::dup2(o, 1) < 0) ::_exit(126);
+    if (fsize > 0) {
+      const struct rlimit lim { fsize, fsize };
+      if (::setrlimit(RLIMIT_FSIZE, &lim) != 0) ::_exit(125);
+    }
+    std::vector<char*> argv{const_cast<char*>(POSICAST_EXE)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(POSICAST_EXE, argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
+}
+
+void expect_one_error_line(int status, const std::string& err_path, const std::string& must_contain) {
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::stringstream ss;
+  ss << std::ifstream(err_path).rdbuf();
+  const std::string err = ss.str();
+  EXPECT_EQ(err.rfind("posicast: error: ", 0), 0u) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find(must_contain), std::string::npos) << err;
+}
+
+// Past the file size limit (SIGXFSZ, then EFBIG) and on a full device (ENOSPC): one message,
+// exit 2, no temporary file; a report that cannot be written to stdout too.
+TEST_F(Hostile, WriteErrorsAndTheFileSizeLimitEndWithOneMessage) {
+  const std::string err = path("err.txt");
+  const std::vector<std::string> big = {"simulate", "--freq", "0.25", "--in",  step_csv(),   "--dt",
+                                        "0.01",     "--tail", "1e4",  "--out", path("f.csv")};
+  expect_one_error_line(run_limited(big, err, "/dev/null", 1 << 16), err,
+                        "f.csv: write failed: File too large (the file size limit, ulimit -f)");
+  EXPECT_FALSE(fs::exists(path("f.csv")));
+  EXPECT_FALSE(has_temporaries());
+  std::vector<std::string> full = big;
+  full.back() = "/dev/full";
+  expect_one_error_line(run_limited(full, err, "/dev/null", 0), err,
+                        "/dev/full: write failed: No space left on device");
+  full.back() = "-";  // the rows to stdout, a full device
+  expect_one_error_line(run_limited(full, err, "/dev/full", 0), err, "-: write failed: No space left on device");
+  expect_one_error_line(run_limited({"shaper", "--freq", "1"}, err, "/dev/full", 0), err,
+                        "cannot write the report to standard output");
+  fs::remove(err);
+  EXPECT_FALSE(has_temporaries());
 }
 
 TEST_F(Hostile, OutputSizeIsBoundedBeforeWriting) {
@@ -282,6 +340,40 @@ TEST_F(Hostile, MessagesSayWhatWasWrong) {
   EXPECT_EQ(r.code, 2);
   EXPECT_LT(r.err.size(), 400u);
   EXPECT_TRUE(std::all_of(r.err.begin(), r.err.end(), [](char c) { return c == '\n' || (c >= 0x20 && c < 0x7f); }));
+}
+
+// An option the chosen mode would ignore is refused, named as typed with its value (issue 23:
+// `crane --experiment hoist --d-over-H 0.2` printed the same as without it); a refusal names the
+// option the user gave, not the quantity computed from it.
+TEST_F(Hostile, OptionsAModeDoesNotUseAreRefused) {
+  const std::string o = path("o.csv");
+  expect_usage_error({"crane", "--experiment", "hoist", "--d-over-H", "0.2"},
+                     "posicast: error: --d-over-H 0.2 is not used by --experiment hoist (only by trace, log)");
+  expect_usage_error({"crane", "--experiment", "hoist", "--cable-length", "5"},
+                     "--cable-length 5 is not used by --experiment hoist (only by deadzone, mitigation, trace, log)");
+  expect_usage_error({"crane", "--experiment", "deadzone", "--travel", "3"},
+                     "--travel 3 is not used by --experiment deadzone (only by hoist)");
+  expect_usage_error({"crane", "--experiment", "mitigation", "--points", "5"},
+                     "--points 5 is not used by --experiment mitigation (only by deadzone)");
+  expect_usage_error({"crane", "--experiment", "log", "--impulses", "0:1", "--out", o},
+                     "--impulses 0:1 is not used by --experiment log (only by trace)");
+  expect_usage_error({"crane", "--experiment", "trace", "--holds", "3", "--out", o},
+                     "--holds 3 is not used by --experiment trace (only by log)");
+  expect_usage_error({"sweep", "fig4", "--freq", "1", "--out", o},
+                     "--freq 1 is not used by sweep fig4 (only by sweep deadzone, sweep frequency)");
+  expect_usage_error({"crane", "--experiment", "trace", "--max-speed", "1e300", "--out", o},
+                     "posicast: error: --max-speed must be in (0, 1000] m/s, got 1e+300");
+  expect_usage_error({"crane", "--experiment", "log", "--d-over-H", "1e200", "--out", o},
+                     "posicast: error: --d-over-H must be in [0, 100], got 1e+200");
+  const std::string log = file("log.csv", "t,x\n0,1\n1,2\n2,3\n");
+  expect_usage_error({"identify", "--in", log, "--column", "t"},
+                     log + ":1: column 't' is the time column (the first, when no time column is named)");
+  expect_usage_error({"identify", "--in", file("uu.csv", "t,u,u\n0,1,2\n"), "--column", "u"},
+                     "uu.csv:1: column 'u' is ambiguous: the header has it 2 times");
+  expect_usage_error({"identify", "--in", log, "--settle", "2"}, "--settle requires --command-column");
+  expect_usage_error({"identify", "--in", log, "--command-column", "x", "--from", "1"},
+                     "--command-column excludes --from");
+  EXPECT_FALSE(fs::exists(o));
 }
 
 }  // namespace

@@ -156,7 +156,23 @@ TEST_F(Csv, ColumnErrorsNameTheColumnAndTheHeader) {
     return std::string();
   };
   EXPECT_EQ(error({std::nullopt, {std::string("speed")}}), p + ":1: no column 'speed' (the header has: t, cmd, sway)");
-  EXPECT_EQ(error({std::string("t"), {std::string("t")}}), p + ":1: column 't' is asked for twice");
+  EXPECT_EQ(error({std::string("t"), {std::string("t")}}), p + ":1: column 't' is the time column");
+  EXPECT_EQ(error({std::nullopt, {std::string("t")}}),
+            p + ":1: column 't' is the time column (the first, when no time column is named)");
+  EXPECT_EQ(error({std::nullopt, {std::string("cmd"), std::string("cmd")}}), p + ":1: column 'cmd' is asked for twice");
+  // A name the header has twice is ambiguous when asked for; taken by position it is not.
+  const std::string twice = write("twice.csv", "t,u,u\n0,1,2\n");
+  const auto twice_error = [&](const CsvColumns& c) {
+    try {
+      read_log(twice, c);
+    } catch (const Error& e) { return std::string(e.what()); }
+    return std::string();
+  };
+  EXPECT_EQ(twice_error({std::nullopt, {std::string("u")}}),
+            twice + ":1: column 'u' is ambiguous: the header has it 2 times");
+  EXPECT_EQ(twice_error({std::string("u"), {std::nullopt}}),
+            twice + ":1: column 'u' is ambiguous: the header has it 2 times");
+  EXPECT_EQ(read_log(twice, {}).values[0], std::vector<double>{1.0});
   EXPECT_EQ(error({std::nullopt, {std::string("sway")}}), p + ":3:5: expected a finite number for sway, got 'oops'");
   EXPECT_EQ(error({std::nullopt, {std::nullopt, std::nullopt, std::nullopt}}),
             p + ":1: expected at least 4 columns (time and values), the header has 3");

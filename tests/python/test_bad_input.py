@@ -61,6 +61,8 @@ CASES = [
     (lambda: posicast.simulate(U, 0.01, freq=1.0, tail=-1.0), ValueError, "tail: must be a finite number >= 0"),
     (lambda: posicast.simulate(U, 0.01, freq=1.0, K=8, rate_limit=1.0), ValueError, "K: give rate_limit or K, not both"),
     (lambda: posicast.simulate(U, 0.01, freq=1.0, shaper=ZV, vtol=0.1), TypeError, "unexpected keyword argument 'vtol'"),
+    (lambda: posicast.simulate(U, 0.01, freq=1.0, ratelimit=3), TypeError,
+     "simulate() got an unexpected keyword argument 'ratelimit'"),
     (lambda: posicast.r_value([0.0, 1.0], [1.0], freq=1.0), ValueError, "2 times but 1 values"),
     (lambda: posicast.r_value([0.0, 1.0], [1.0, 2.0], freq=1.0, interp="cubic"), ValueError, "interp:"),
     (lambda: posicast.r_value([1.0, 0.0], [1.0, 2.0], freq=1.0), ValueError, "t, u:"),

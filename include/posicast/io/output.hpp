@@ -8,6 +8,8 @@
 //    commit(), with the existing file's mode (and, where permitted, owner) kept; a new file gets
 //    0666 less the umask. Without commit() (an error, an exception) the temporary file is removed,
 //    and remove_temporaries_on_signals() removes it on SIGINT, SIGTERM and SIGHUP too.
+//  - a write that fails (ENOSPC, EFBIG past the file size limit: SIGXFSZ is caught so the write
+//    fails instead of the process dying) throws Error "PATH: write failed: ...".
 // Contract: one Output per thread; throws Error naming the path on every failure.
 #include <cstddef>
 #include <string>
@@ -41,7 +43,9 @@ class Output {
 };
 
 // Installs handlers for SIGINT, SIGTERM and SIGHUP that remove every Output's temporary file
-// (async-signal-safe: unlink only) and exit with status 128 + the signal's number.
+// (async-signal-safe: unlink only) and exit with status 128 + the signal's number, and one for
+// SIGXFSZ that returns, so that a write past the file size limit fails with EFBIG (an Error, and
+// the temporary file removed as after any error).
 void remove_temporaries_on_signals();
 
 }  // namespace posicast

@@ -43,7 +43,7 @@ struct CraneParams {
   std::optional<Rigging> rigging;   // a double pendulum: the payload on rigging below the hook
   double gravity = 9.81;            // m/s^2
   double zeta = 0.01;               // the paper's crane (Sec. 3.2)
-  double max_speed = 0.3;           // H, m/s
+  double max_speed = 0.3;           // H, m/s, in (0, 1000] (ArgumentError "max_speed")
   double K = 8.0;                   // T/t_r of eq. (19): the paper's crane, a ~0.53 m/s^2 drive
   std::optional<double> drive_lag;  // s, first-order lag of the drive after its rate limit, if any
   double camera_hz = 30.0;          // machine-vision frame rate

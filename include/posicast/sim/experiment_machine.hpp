@@ -17,8 +17,8 @@ namespace posicast {
 // The log of a working session at the camera's rate: `holds` velocity commands of random level
 // in [-H, H] (H = max_speed; some fall inside the dead-zone), each held 2 to 5 s, then a last
 // step to H held while the payload swings freely for window_periods; through the dead-zone
-// d_over_H * H and the drive. Columns t, command, velocity (the drive's output with Gaussian
-// encoder noise velocity_noise * H), sway (the camera: noise as params().noise).
+// d_over_H * H (d_over_H in [0, 100], else ArgumentError "d_over_H") and the drive. Columns t, command, velocity (the
+// drive's output with Gaussian encoder noise velocity_noise * H), sway (the camera: noise as params().noise).
 Table machine_log(const VirtualCrane& crane, std::uint64_t seed, double d_over_H, int holds = 12,
                   double velocity_noise = 0.005);
 
