@@ -770,7 +770,7 @@ TEST(Handles, DestroyedAndWrongTypeHandlesAreRefused) {
   ASSERT_EQ(posicast_chain_stream_create(&drive, 1e-3, &c), POSICAST_OK);
   ASSERT_EQ(posicast_shaper_stream_multi_create(tp, ap, counts, 2, 1e-3, POSICAST_PLACEMENT_SPLIT, &sm), POSICAST_OK);
   ASSERT_EQ(posicast_chain_stream_multi_create(drives, 2, 1e-3, &cm), POSICAST_OK);
-  double y = 7.0, in[2] = {1.0, 1.0}, out[2] = {7.0, 7.0};
+  double y = 7.0, out[2] = {7.0, 7.0};
   std::size_t n = 0;
   // a cast: another type's handle
   EXPECT_EQ(posicast_shaper_stream_step(reinterpret_cast<posicast_shaper_stream*>(c), 1.0, &y), POSICAST_BAD_HANDLE);
@@ -794,6 +794,7 @@ TEST(Handles, DestroyedAndWrongTypeHandlesAreRefused) {
   posicast_shaper_stream_multi_destroy(sm);
   posicast_chain_stream_multi_destroy(cm);
 #if !defined(__SANITIZE_ADDRESS__)
+  const double in[2] = {1.0, 1.0};
   EXPECT_EQ(posicast_shaper_stream_step(s, 1.0, &y), POSICAST_BAD_HANDLE);  // used after destroy
   EXPECT_EQ(posicast_shaper_stream_process(s, in, out, 2), POSICAST_BAD_HANDLE);
   EXPECT_EQ(posicast_chain_stream_step(c, 1.0, &y), POSICAST_BAD_HANDLE);
