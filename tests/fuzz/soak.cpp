@@ -6,17 +6,20 @@
 //   command  = PiecewiseLinear::from_samples(t, u, Interp::hold)          t_k = k dt
 //   shaped   = shape(command, stream.realized())    vs ShaperStream (process() in random chunks)
 //              at t_k + dt/2 (the grid shaper's output is a staircase: no sampling error)
-//   driven   = exact_output(chain, shaped)           vs ChainStream::step
-//              at t_k + dt/2 without a rate limiter; with one, at t_k + dt: the sampled limiter
+//   driven   = exact_output(chain, from_samples(t, shaped_k, hold))   vs ChainStream::step
+//              (shaped_k the shaper stream's samples, the chain stream's input: the same input on
+//              both paths, so an inverse dead-zone sees no rounding of the shapers' sums as a side
+//              of 0) at t_k + dt/2 without a rate limiter; with one, at t_k + dt: the sampled limiter
 //              is the exact continuous one for the held input, one step later (chain_stream.hpp).
 //              So a chain has at most one rate limiter (a second one would see the samples of a
 //              ramp, not the ramp) and any static blocks before and after it. A sample that lands
 //              on a jump of the exact output (an inverse dead-zone after the limiter, where the
 //              ramp crosses 0) is not compared: the two sides of a jump are both right there; nor
 //              one where an inverse dead-zone's input is within rounding of 0 (1e-9 of the scale)
-//              on either path: both are right to rounding, and the dead-zone turns that into d_m or
-//              2 d_m. Before the limiter that parts the limiter's states, so the chain comparison
-//              of that segment stops there (counted).
+//              and on different sides of it on the two paths (after the limiter: within rounding
+//              of 0 at all, a ramp may turn there): both are right to rounding, and the dead-zone
+//              turns that into d_m or 2 d_m. Before the limiter that parts the limiter's states,
+//              so the chain comparison of that segment stops there (counted).
 //   plant    = response(plant, from_samples(t, driven_k, hold), t)   vs PlantStream::step
 //              with driven_k the exact path's samples (the stream's own at the skipped jumps):
 //              PlantStream is the exact zero-order-hold response, so again no sampling error.
@@ -223,7 +226,13 @@ int main(int argc, char** argv) {
     // The exact path.
     const PiecewiseLinear cmd = PiecewiseLinear::from_samples(t, u, Interp::hold);
     const PiecewiseLinear sh = shape(cmd, shaper.realized());
-    const PiecewiseLinear dr = exact_output(s.chain, sh);
+    // The chain's exact path takes the samples the chain stream takes: the stream shaper's output,
+    // held (sh to rounding, checked above). Fed sh itself, it parted from the stream wherever the
+    // two shapers' sums left 0 and +-1e-17 (a um_zv's exact 0 between its pulses, a held 0
+    // after a level): an inverse dead-zone turns that into 0 and +-d_m, and the comparison of
+    // the segment stopped there (13 segments and ~1e6 samples at 1e8, issue 23).
+    const PiecewiseLinear chain_in = PiecewiseLinear::from_samples(t, shaped, Interp::hold);
+    const PiecewiseLinear dr = exact_output(s.chain, chain_in);
     double scale = peak(u) * [&] {
       double m = 0.0;
       for (const Impulse& p : shaper.realized().impulses()) m += std::abs(p.a);
@@ -254,7 +263,7 @@ int main(int argc, char** argv) {
       }
     }
     const std::vector<PiecewiseLinear> exact_stages =
-        inverse.empty() ? std::vector<PiecewiseLinear>{} : stages(s.chain, sh);
+        inverse.empty() ? std::vector<PiecewiseLinear>{} : stages(s.chain, chain_in);
     ChainStream staged(s.chain, s.dt);
     std::vector<double> so(s.chain.blocks().size());
     bool parted = false;  // by an inverse dead-zone before the limiter: the limiter's states differ
@@ -267,16 +276,22 @@ int main(int argc, char** argv) {
       for (std::size_t j = 0; j < inverse.size() && !ambiguous; ++j) {
         const std::size_t i = inverse[j];
         const double at = t[k] + (after[j] ? s.dt : 0.5 * s.dt);
-        const double xe = i == 0 ? sh(at) : exact_stages[i - 1](at);
+        const double xe = i == 0 ? chain_in(at) : exact_stages[i - 1](at);
         const double xs = i == 0 ? shaped[k] : so[i - 1];
         // Near 0 but not 0 on both paths: the signs may differ by rounding, or a limiter's ramp
         // turns within an ulp of time of 0 there, and the excursion to the other side, narrower
         // than an ulp of t, is not in the piecewise-linear signal. Exactly 0 on both: the block
         // gives 0, which a piecewise-linear signal cannot hold at a single instant (its value
         // there is the limit, +-d_m) where a ramp only touches 0.
+        // Before the limiter the input is a staircase (no ramp to turn): only sides that differ
+        // are ambiguous there. Values within rounding of 0 on the same side (a held 0 after a
+        // level, left as -8.7e-19 by both paths' sums alike) give the same output on both, and
+        // stopping the segment's comparison at them was most of the skipped samples (issue 23).
         const bool both_zero = xe == 0.0 && xs == 0.0;
-        if ((!both_zero && std::max(std::abs(xe), std::abs(xs)) <= kTol * cscale) ||
-            (both_zero && exact_stages[i](at) != 0.0)) {
+        const bool tiny = std::max(std::abs(xe), std::abs(xs)) <= kTol * cscale;
+        const auto side = [](double x) { return (x > 0.0) - (x < 0.0); };
+        const bool split = after[j] ? !both_zero && tiny : tiny && side(xe) != side(xs);
+        if (split || (both_zero && exact_stages[i](at) != 0.0)) {
           ambiguous = true;
           if (!after[j]) parted = true, ++parted_segments;
         }
@@ -292,7 +307,7 @@ int main(int argc, char** argv) {
         ChainStream again(s.chain, s.dt);
         std::vector<double> st(s.chain.blocks().size());
         for (std::size_t j = 0; j <= k; ++j) again.step(shaped[j], st.data());
-        const std::vector<PiecewiseLinear> es = stages(s.chain, sh);
+        const std::vector<PiecewiseLinear> es = stages(s.chain, chain_in);
         std::fprintf(stderr, "  shaped: stream %.17g, exact %.17g\n", shaped[k], sh(t[k] + 0.5 * s.dt));
         for (std::size_t i = 0; i < st.size(); ++i)
           std::fprintf(stderr, "  block %zu %s: stream %.17g, exact at t_k + dt %.17g, at t_k + dt/2 %.17g\n", i,
