@@ -69,20 +69,6 @@ void add_modes(CLI::App& app, const std::string& prefix, const std::string& what
 }
 
 // One Mode per frequency; zeta once for all or once per mode. `flag`: the options' prefix.
-std::vector<Mode> modes_of(const std::vector<double>& freq, const std::vector<double>& wn,
-                           const std::vector<double>& zeta, const std::string& flag) {
-  const std::vector<double>& f = freq.empty() ? wn : freq;
-  if (zeta.size() > 1 && zeta.size() != f.size())
-    throw Error(fmt::format("--{}zeta: give it once, or once per --{}{} ({} of them), not {} times", flag, flag,
-                            freq.empty() ? "wn" : "freq", f.size(), zeta.size()));
-  std::vector<Mode> modes;
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    const double z = zeta.empty() ? 0.0 : zeta[zeta.size() == 1 ? 0 : i];
-    modes.push_back(freq.empty() ? Mode(wn[i], z) : Mode::from_hz(freq[i], z));
-  }
-  return modes;
-}
-
 // "T:A,T:A,..." as impulses (times >= 0, amplitudes finite; at most 10^6 of them), or nullopt.
 std::optional<std::vector<Impulse>> parse_impulses(std::string_view text) {
   std::vector<Impulse> out;
@@ -142,23 +128,12 @@ void ModeOptions::add(CLI::App& app, bool repeatable) { add_modes(app, "", "", f
 
 std::vector<Mode> ModeOptions::modes() const {
   if (freq.empty() && wn.empty()) throw Error("one of --freq HZ or --wn RAD_PER_S is required");
-  return modes_of(freq, wn, zeta, "");
+  return naming_options([&] { return modes_of(freq, wn, zeta); });
 }
 
 Mode ModeOptions::mode() const { return modes().front(); }
 
 namespace {
-// The families that take the parameter, "a, b and c" (for_help: "a, b, c").
-std::string families_taking(ShaperParameter p, bool for_help = false) {
-  std::vector<std::string_view> names;
-  for (const ShaperFamily& f : shaper_families())
-    if (f.takes(p)) names.push_back(f.name);
-  std::string out;
-  for (std::size_t i = 0; i < names.size(); ++i)
-    out += fmt::format("{}{}", i == 0 ? "" : i + 1 < names.size() || for_help ? ", " : " and ", names[i]);
-  return out;
-}
-
 // --shaper's help: every family with its line.
 std::string shaper_help() {
   std::string out = "shaper family:";
@@ -207,31 +182,7 @@ void ShaperOptions::add(CLI::App& app, bool design_modes) {
 }
 
 ShaperSpec ShaperOptions::spec(const Mode& plant) const {
-  if (impulses) {
-    ShaperSpec s{ShaperType::custom};
-    s.impulses = *impulses;
-    return s;
-  }
-  ShaperSpec s{type};
-  const ShaperFamily& family = *find_shaper_family(type);
-  const std::string name(family.name);
-  if (order && !family.takes(ShaperParameter::order))
-    throw Error(fmt::format("--order is for {}, not {}", families_taking(ShaperParameter::order), name));
-  if (vtol && !family.takes(ShaperParameter::vtol))
-    throw Error(fmt::format("--vtol is for {}, not {}", families_taking(ShaperParameter::vtol), name));
-  if (band && !family.takes(ShaperParameter::band))
-    throw Error(fmt::format("--band is for {}, not {}", families_taking(ShaperParameter::band), name));
-  if (!band && family.band)
-    throw Error(fmt::format("--shaper {} needs --band LO:HI (frequency ratios to cover)", name));
-  if (order) s.design.order = *order;
-  if (vtol) s.design.vtol = *vtol;
-  if (band) std::tie(s.design.band_low, s.design.band_high) = *band;
-  if (!design_freq.empty() || !design_wn.empty()) s.modes = modes_of(design_freq, design_wn, design_zeta, "design-");
-  else if (!design_zeta.empty()) {
-    if (design_zeta.size() > 1) throw Error("--design-zeta: give it once without --design-freq or --design-wn");
-    s.modes = {Mode(plant.wn(), design_zeta[0])};
-  }
-  return s;
+  return naming_options([&] { return shaper_spec(*this, plant); });
 }
 
 void add_columns(CLI::App& app, CsvColumns& columns, CLI::Option* file) {

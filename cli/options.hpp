@@ -41,16 +41,10 @@ struct ModeOptions {
 // --band LO:HI, each for the families whose descriptor takes it (rt/shaper_families.hpp); with `design_modes`,
 // --design-freq | --design-wn and --design-zeta: the shaper is designed for those modes instead of the plant's
 // (frequency error).
-struct ShaperOptions {
-  ShaperType type = ShaperType::zv;
-  std::optional<unsigned> order;
-  std::optional<double> vtol;
-  std::optional<std::pair<double, double>> band;
-  std::vector<double> design_freq, design_wn, design_zeta;
-  std::optional<std::vector<Impulse>> impulses;  // --impulses: the custom shaper itself
+struct ShaperOptions : ShaperChoice {
   void add(CLI::App& app, bool design_modes = true);
-  // Throws Error naming the option when one is given to a family that does not take it (or a
-  // family's required one is missing). Designs nothing: the subcommand designs once (shaper_for).
+  // posicast::shaper_spec, its refusal naming the option. Designs nothing: the subcommand designs
+  // once (shaper_for).
   ShaperSpec spec(const Mode& plant) const;
 };
 

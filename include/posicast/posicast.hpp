@@ -16,6 +16,7 @@
 #include "posicast/analysis/range_design.hpp"
 #include "posicast/analysis/sampled_simulation.hpp"
 #include "posicast/analysis/sensitivity.hpp"
+#include "posicast/analysis/shaper_choice.hpp"
 #include "posicast/analysis/static_map.hpp"
 #include "posicast/analysis/sweep.hpp"
 #include "posicast/analysis/table.hpp"

@@ -59,10 +59,8 @@ std::vector<double> numbers_of(py::handle v, const char* name, std::string (*pro
   return out;
 }
 
-// The shaper a keyword set asks for, through the CLI's ShaperOptions::spec (its checks, once):
-// shaper= a family name or a Shaper (its impulses), order, vtol, band, design_freq/wn/zeta.
 ShaperSpec spec_from(py::handle shaper, const py::dict& kw, const Mode& plant) {
-  cli::ShaperOptions o;
+  ShaperChoice o;
   if (py::isinstance<Shaper>(shaper)) o.impulses = shaper.cast<const Shaper&>().impulses();
   else if (!shaper.is_none()) o.type = family_of(shaper);
   const auto get = [&kw](const char* key) { return kw.contains(key) ? py::object(kw[key]) : py::object(py::none()); };
@@ -81,7 +79,7 @@ ShaperSpec spec_from(py::handle shaper, const py::dict& kw, const Mode& plant) {
   o.design_freq = numbers_of(get("design_freq"), "design_freq", check::frequency_hz);
   o.design_wn = numbers_of(get("design_wn"), "design_wn", check::natural_frequency);
   o.design_zeta = numbers_of(get("design_zeta"), "design_zeta", check::damping_ratio);
-  return about("", [&] { return o.spec(plant); });
+  return naming_keywords([&] { return shaper_spec(o, plant); });
 }
 
 namespace {
@@ -142,12 +140,12 @@ py::dict identify_drive_py(py::handle t, py::handle command, py::handle velocity
 
 // shaper(type, freq|wn (one per mode), zeta, ...): the family designed for each mode, convolved.
 Shaper shaper_py(py::handle type, py::handle freq, py::handle wn, py::handle zeta, const py::dict& options) {
-  cli::ModeOptions modes;
-  modes.freq = numbers_of(freq, "freq", check::frequency_hz);
-  modes.wn = numbers_of(wn, "wn", check::natural_frequency);
-  modes.zeta = numbers_of(zeta, "zeta", check::damping_ratio);
-  if (!modes.freq.empty() && !modes.wn.empty()) throw py::value_error("freq excludes wn: give one of them, not both");
-  const std::vector<Mode> each = about("", [&] { return modes.modes(); });
+  const std::vector<double> freq_hz = numbers_of(freq, "freq", check::frequency_hz);
+  const std::vector<double> wn_rad = numbers_of(wn, "wn", check::natural_frequency);
+  const std::vector<double> zetas = numbers_of(zeta, "zeta", check::damping_ratio);
+  if (!freq_hz.empty() && !wn_rad.empty()) throw py::value_error("freq excludes wn: give one of them, not both");
+  if (freq_hz.empty() && wn_rad.empty()) throw py::value_error("one of freq HZ or wn RAD_PER_S is required");
+  const std::vector<Mode> each = naming_keywords([&] { return modes_of(freq_hz, wn_rad, zetas); });
   ShaperSpec spec = spec_from(type.is_none() ? py::str("zv") : type, options, each.front());
   spec.modes = each;
   const Shaper s = about("", [&] { return cli::shaper_for(spec, each.front(), "--zeta"); });

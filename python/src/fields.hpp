@@ -41,7 +41,7 @@ py::object optional_of(const std::optional<double>& v);  // the number or None
 ShaperType family_of(py::handle name);
 // None, a number or a list/tuple of numbers, each checked by `problem`.
 std::vector<double> numbers_of(py::handle v, const char* name, std::string (*problem)(double));
-// The shaper a keyword set asks for, through the CLI's ShaperOptions::spec (its checks, once):
+// The shaper a keyword set asks for (posicast::shaper_spec, its refusals naming the keyword):
 // shaper= a family name or a Shaper (its impulses), order, vtol, band, design_freq/wn/zeta.
 ShaperSpec spec_from(py::handle shaper, const py::dict& kw, const Mode& plant);
 

@@ -237,14 +237,15 @@ TEST_F(Hostile, ShaperOptionsBelongToTheirFamilies) {
   expect_usage_error({"shaper", "--type", "zvx", "--freq", "1"},
                      "{none,zv,zvd,zvdd,mzv,ei,2hump_ei,3hump_ei,um_zv,si}");
   expect_usage_error({"shaper", "--type", "zv", "--band", "0.8:1.2", "--freq", "1"}, "--band is for si, not zv");
-  expect_usage_error({"shaper", "--type", "si", "--freq", "1"}, "--shaper si needs --band LO:HI");
+  expect_usage_error({"shaper", "--type", "si", "--freq", "1"},
+                     "--shaper si needs a band LO:HI (frequency ratios to cover)");
   expect_usage_error({"shaper", "--type", "si", "--band", "1.2:0.8", "--freq", "1"}, "--band");
   expect_usage_error({"shaper", "--type", "mzv", "--order", "2", "--freq", "1"}, "--order is for zvd and zvdd");
   expect_usage_error({"shaper", "--type", "zv", "--vtol", "0.1", "--freq", "1"}, "--vtol is for ei");
   expect_usage_error({"shaper", "--type", "ei", "--vtol", "1", "--freq", "1"}, "--vtol");
   expect_usage_error({"shaper", "--type", "zvd", "--order", "33", "--freq", "1"}, "--order");
   expect_usage_error({"shaper", "--freq", "1", "--freq", "2", "--zeta", "0.1", "--zeta", "0.1", "--zeta", "0.1"},
-                     "--zeta: give it once, or once per --freq (2 of them), not 3 times");
+                     "--zeta: give it once, or once per freq (2 of them), not 3 times");
   expect_usage_error({"shaper", "--freq", "1", "--placement", "nearest"}, "--placement");
   expect_usage_error({"predict", "--freq", "1", "--freq", "2", "--step", "1"}, "--freq");
   expect_usage_error({"shaper", "--freq", "1", "--dt", "0"}, "--dt");

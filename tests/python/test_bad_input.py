@@ -42,7 +42,7 @@ CASES = [
     (lambda: posicast.shaper("zv", freq=1.0, order=2), ValueError, "order is for zvd and zvdd, not zv"),
     (lambda: posicast.shaper("ei", freq=1.0, vtol=True), TypeError, "vtol: expected a number, got bool"),
     (lambda: posicast.shaper("ei", freq=1.0, zeta=0.5), ValueError, "zeta 0.5: ei is solved for zeta in [0, 0.3] only"),
-    (lambda: posicast.shaper("si", freq=1.0), ValueError, "si needs band LO:HI"),
+    (lambda: posicast.shaper("si", freq=1.0), ValueError, "shaper si needs a band LO:HI"),
     (lambda: posicast.predict(freq=None, step=1.0), ValueError, "one of freq"),
     (lambda: posicast.predict(freq="fast", step=1.0), TypeError, "freq: expected a number, got str"),
     (lambda: posicast.predict(freq=-1.0, step=1.0), ValueError, "freq: must be a finite frequency"),
