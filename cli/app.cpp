@@ -236,8 +236,9 @@ void add_sensitivity_command(CLI::App& app, Execution mode_) {
         sub.add_option("--to", o.r.to, "highest ratio r of the curve")
             ->transform(number(check::positive))
             ->capture_default_str();
-        sub.add_option("--points", o.r.points, "ratios on [from, to]")
-            ->check(CLI::Range(2, 10000000))
+        sub.add_option("--points", o.r.points, "ratios on [from, to]")->transform(count(2))->capture_default_str();
+        sub.add_option("--max-points", o.r.max_points, "refuse a curve of more points (about 450 bytes each)")
+            ->transform(count(1))
             ->capture_default_str();
         sub.add_flag("--table", o.r.table,
                      "text: also print every r,V row (text prints a summary and the band; --json has the rows)");
@@ -285,6 +286,7 @@ void add_design_command(CLI::App& app, Execution mode_) {
     double zeta = 0.0, vtol = 0.05;
     std::vector<std::string> shapers;
     std::optional<double> deadzone, step;
+    std::size_t max_evaluations = limits::range_evaluations;
   };
   subcommand<DesignOpts>(
       app, mode_, "design",
@@ -312,9 +314,14 @@ void add_design_command(CLI::App& app, Execution mode_) {
         sub.add_option("--deadzone", o.deadzone, "also the worst residual through a dead-zone d")
             ->transform(number(check::width));
         sub.add_option("--step", o.step, "the step height H for --deadzone")->transform(number(check::finite));
+        sub.add_option("--max-evaluations", o.max_evaluations,
+                       "refuse a range whose search would evaluate more impulse terms of V (about 6.5 ns each)")
+            ->transform(count(1))
+            ->capture_default_str();
       },
       [](const DesignOpts& o) {
         DesignRequest r;
+        r.max_evaluations = o.max_evaluations;
         if (o.lengths) {
           r.lengths = o.lengths;
           r.wn_lo = pendulum_wn(o.lengths->second);

@@ -25,6 +25,10 @@ void add_crane_params(CLI::App& sub, CraneParams& c) {
   sub.add_option("--noise", c.noise, "camera noise, m (1 sigma)")
       ->transform(number(check::non_negative))
       ->capture_default_str();
+  sub.add_option("--max-samples", c.max_samples,
+                 "refuse a run of more camera frames, trace steps and controller samples (about 80 bytes each)")
+      ->transform(count(1))
+      ->capture_default_str();
 }
 
 // The hoist experiment's options: the hoist and the trolley's move.

@@ -7,6 +7,13 @@
 namespace posicast::cli {
 
 namespace {
+// --max-rows N: the rows of a log read whole.
+void add_max_rows(CLI::App& app, std::size_t& target) {
+  app.add_option("--max-rows", target, "refuse a log of more rows (read whole: about 250 bytes a row)")
+      ->transform(count(1))
+      ->capture_default_str();
+}
+
 // --NAME-column COLUMN: a column of the log by its header name, needing `file`.
 void add_named_column(CLI::App& app, const std::string& flag, std::optional<std::string>& target, CLI::Option* file,
                       const std::string& help) {
@@ -32,6 +39,7 @@ void add_identify_commands(CLI::App& app, Execution mode_) {
         sub.add_option("--modes", r.modes, "modes to fit: 1, or 2 (hook and payload of a double pendulum)")
             ->check(CLI::Range(1, 2))
             ->capture_default_str();
+        add_max_rows(sub, r.max_rows);
       },
       [](const IdentifyRequest& r) { return identify_report(r); });
 
@@ -44,6 +52,7 @@ void add_identify_commands(CLI::App& app, Execution mode_) {
         add_named_column(sub, "--command-column", r.command_column, in, "the command column (default: the second)");
         add_named_column(sub, "--velocity-column", r.velocity_column, in,
                          "the measured velocity column (default: the third)");
+        add_max_rows(sub, r.max_rows);
       },
       [](const IdentifyDriveRequest& r) { return identify_drive_report(r); });
 }

@@ -4,6 +4,7 @@
 // nothing runs: options are only parsed and checked (the option fuzzer). Used by the cli/app*.cpp files, one per group.
 #include <iostream>
 #include <memory>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -11,6 +12,21 @@
 #include "commands/report.hpp"
 
 namespace posicast::cli {
+
+// A LimitError's message with its argument and limit named as `app`'s options where it has them
+// ("--points 10000 needs 1e+08 rows, more than --max-points 1000000"), else the limit as "the limit".
+inline std::string limit_message(const CLI::App& app, const LimitError& e) {
+  const auto has = [&](const std::string& option) { return app.get_option_no_throw(option) != nullptr; };
+  const std::string argument = option_of(e.argument()), limit = option_of(e.limit());
+  return e.phrased(has(argument) ? argument : e.argument(), has(limit) ? limit : "the limit");
+}
+// f(), with a LimitError rethrown as Error(limit_message(app, e)): every subcommand's run.
+template <class F>
+auto naming_limits(const CLI::App& app, F f) {
+  try {
+    return f();
+  } catch (const LimitError& e) { throw Error(limit_message(app, e)); }
+}
 
 template <class Opts, class Add, class Run>
 void subcommand(CLI::App& app, Execution mode_, const char* name, const char* help, Add add, Run run) {
@@ -20,9 +36,9 @@ void subcommand(CLI::App& app, Execution mode_, const char* name, const char* he
   CLI::App* sub = app.add_subcommand(name, help);
   add(*sub, *o);
   sub->add_flag("--json", *json, "print one JSON object");
-  sub->callback([o, json, run, mode_] {
+  sub->callback([o, json, run, mode_, sub] {
     if (mode_.kind == Execution::Kind::dry) return;
-    Report report = run(*o);
+    Report report = naming_limits(*sub, [&] { return run(*o); });
     if (mode_.kind == Execution::Kind::capture) {
       *mode_.into = std::move(report);
       return;

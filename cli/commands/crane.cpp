@@ -81,7 +81,7 @@ Report hoist_report(const CraneRequest& r) {
   params.cable_length = h.from;
   params.hoist = Hoist{h.to, h.start, hoist_duration(h.from, h.to, h.speed, h.profile), h.profile};
   const VirtualCrane crane(params);
-  const HoistExperiment ex = hoist_experiment(crane, r.seed, r.move);
+  const HoistExperiment ex = naming_options([&] { return hoist_experiment(crane, r.seed, r.move); });
   if (r.out) write_csv(hoist_trials_table(ex), *r.out);
   const HoistTrial& unit = ex.trials.front();
   nlohmann::json trials = nlohmann::json::array();

@@ -9,9 +9,25 @@
 
 namespace posicast::cli {
 
+namespace {
+// The range design, its refusals naming --freq-range or, for a range of cables, --length-range.
+RangeDesign range_design(const DesignRequest& r) {
+  const std::string lengths =
+      r.lengths ? fmt::format("--length-range {}:{} m", r.lengths->first, r.lengths->second) : std::string();
+  try {
+    return design_for_range(r.wn_lo, r.wn_hi, r.zeta, r.vtol, r.families, r.max_evaluations);
+  } catch (const LimitError& e) {
+    throw Error(e.phrased(r.lengths ? lengths + ", the frequencies" : "--freq-range", "--max-evaluations"));
+  } catch (const ArgumentError& e) {
+    if (r.lengths && e.argument() == "freq_range") throw Error(lengths + e.rest());
+    throw Error(option_of(e.argument()) + e.rest());
+  }
+}
+}  // namespace
+
 Report design_report(const DesignRequest& r) {
   if (r.deadzone.has_value() != r.H.has_value()) throw Error("--deadzone and --step go together: give both or neither");
-  const RangeDesign d = design_for_range(r.wn_lo, r.wn_hi, r.zeta, r.vtol, r.families);
+  const RangeDesign d = range_design(r);
   const double hz = 0.5 / std::numbers::pi;
   const RangeCandidate& c = chosen_candidate(d);
   Report out;

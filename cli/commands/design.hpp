@@ -15,8 +15,9 @@ struct DesignRequest {
   std::optional<std::pair<double, double>> lengths;  // m, when the range came from cable lengths
   double zeta = 0.0;
   double vtol = 0.05;
-  std::vector<ShaperType> families;   // empty: every family
-  std::optional<double> deadzone, H;  // both or neither
+  std::vector<ShaperType> families;                         // empty: every family
+  std::optional<double> deadzone, H;                        // both or neither
+  std::size_t max_evaluations = limits::range_evaluations;  // --max-evaluations
 };
 // Throws Error when no family meets vtol over the range (naming the best one), or when
 // --deadzone comes without --step.

@@ -33,7 +33,7 @@ Report identify_report(const IdentifyRequest& r) {
   columns.values.resize(1);
   columns.skip_empty = true;  // a camera's frames in a faster log: the rows between are blank
   if (r.command_column) columns.values.push_back(*r.command_column);
-  const CsvLog log = read_log(r.in, columns);
+  const CsvLog log = read_log(r.in, columns, r.max_rows);
   const ModeFit fit = about(r.in, [&] {
     double from = r.from.value_or(r.command_column ? free_decay_start(log.t, log.values[1], r.settle) : log.t.front());
     const SampleRange range = samples_between(log.t, from, r.to.value_or(log.t.back()));
@@ -59,7 +59,7 @@ Report identify_report(const IdentifyRequest& r) {
 }
 
 Report identify_drive_report(const IdentifyDriveRequest& r) {
-  const CsvLog log = read_log(r.in, {r.time_column, {r.command_column, r.velocity_column}});
+  const CsvLog log = read_log(r.in, {r.time_column, {r.command_column, r.velocity_column}}, r.max_rows);
   const DriveEstimate d = about(r.in, [&] { return fit_drive(log.t, log.values[0], log.values[1]); });
   Report out;
   out.json = {{"deadzone", d.deadzone},

@@ -19,6 +19,7 @@ struct IdentifyRequest {
   std::optional<double> from, to;             // s; override the window's ends
   double settle = 1.0;                        // s after the command's last change
   std::size_t modes = 1;                      // 1 or 2
+  std::size_t max_rows = limits::log_rows;    // --max-rows: the log is read whole
 };
 // Throws Error if from >= to, or (naming the file) if the log or the fit is refused.
 Report identify_report(const IdentifyRequest& request);
@@ -26,6 +27,7 @@ Report identify_report(const IdentifyRequest& request);
 struct IdentifyDriveRequest {
   std::string in;
   std::optional<std::string> time_column, command_column, velocity_column;  // default: columns 1, 2, 3
+  std::size_t max_rows = limits::log_rows;                                  // --max-rows
 };
 Report identify_drive_report(const IdentifyDriveRequest& request);
 

@@ -22,7 +22,7 @@ Report sensitivity_report(const SensitivityRequest& r) {
     if (!valid::natural_frequency(ratio * r.mode.wn()))
       throw Error(fmt::format("{} {}: r wn = {} rad/s is outside [1e-9, 1e9] rad/s", name, ratio, ratio * r.mode.wn()));
   if (!(r.vtol > 0.0 && r.vtol < 1.0)) throw Error(fmt::format("--vtol must be in (0, 1), got {}", r.vtol));
-  const SensitivityCurve c = sensitivity_curve(s, r.mode, r.from, r.to, r.points);
+  const SensitivityCurve c = sensitivity_curve(s, r.mode, r.from, r.to, r.points, r.max_points);
   const std::optional<Insensitivity> band = insensitivity(s, r.mode, r.vtol);
   const std::string_view family = shaper_type_name(r.spec.type);
 

@@ -13,7 +13,8 @@ struct SensitivityRequest {
   double vtol = 0.05;               // the band's threshold
   double from = 0.5, to = 1.5;      // the curve's ratios
   std::size_t points = 201;
-  bool table = false;  // text: also print every (r, V) row
+  std::size_t max_points = limits::points;  // --max-points
+  bool table = false;                       // text: also print every (r, V) row
 };
 // Throws Error naming --from/--to/--points when they are out of range.
 Report sensitivity_report(const SensitivityRequest& request);

@@ -12,6 +12,12 @@ namespace {
                          std::string_view zeta_option) {
   const std::string_view name = shaper_type_name(s.type);
   const ShaperDesign& d = s.design;
+  if (status == Status::too_many_impulses && s.modes.size() > 1)
+    throw Error(
+        fmt::format("{} {} times: {} shapers of {} convolve into {:.0f} impulses or more, more than the "
+                    "limit {} (fewer modes, or a shaper over a band: --shaper si --band)",
+                    zeta_option == "--design-zeta" ? "--design-freq" : "--freq", s.modes.size(), s.modes.size(), name,
+                    got, Shaper::max_impulses));
   switch (why.parameter.value_or(ShaperParameter::order)) {  // none: the generic message below
     case ShaperParameter::zeta:
       if (status == Status::zeta_out_of_range)

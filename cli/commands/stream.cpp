@@ -65,7 +65,12 @@ Report simulate_report(const SimulateRequest& r) {
   const double t_last = t;
   const double dt = in.dt();
   const double tail_rows = SampledSimulation::samples_for(r.tail.value_or(sim.default_tail()), dt);
-  in.reserve_after(tail_rows, "--tail");
+  const std::string drive_limit = r.drive.K ? "--K" : r.drive.rate_limit ? "--rate-limit" : "";
+  const std::string tail =
+      r.tail ? std::string("--tail")
+             : fmt::format("the default tail of {:.3g} s (the shaper, {}3 periods; --tail sets it)", sim.default_tail(),
+                           drive_limit.empty() ? std::string() : "the rate-limited travel at " + drive_limit + ", ");
+  in.reserve_after(tail_rows, tail.c_str());
   for (std::size_t k = 1; k <= static_cast<std::size_t>(tail_rows); ++k)
     emit(t_last + static_cast<double>(k) * dt, in.last_u());
 

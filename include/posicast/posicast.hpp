@@ -9,6 +9,7 @@
 #include "posicast/analysis/closed_form.hpp"
 #include "posicast/analysis/exact_chain.hpp"
 #include "posicast/analysis/exact_plant.hpp"
+#include "posicast/analysis/limits.hpp"
 #include "posicast/analysis/move.hpp"
 #include "posicast/analysis/piecewise_linear.hpp"
 #include "posicast/analysis/predict.hpp"

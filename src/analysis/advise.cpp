@@ -154,8 +154,8 @@ DeadzoneAdvice advise_inverse_deadzone(const Shaper& shaper, const Mode& mode, d
     const double tol = std::max(kBracket * S, 4.0 * std::numeric_limits<double>::epsilon() * b);
     double x1 = b - kGolden * (b - a), x2 = a + kGolden * (b - a);
     double f1 = G(x1), f2 = G(x2);
-    while (b - a > tol) {
-      if (f1 <= f2) {  // convex: a minimizer lies in [a, x2]
+    for (int steps = 0; steps < 200 && b - a > tol; ++steps) {  // 0.618^200: any bracket, capped
+      if (f1 <= f2) {                                           // convex: a minimizer lies in [a, x2]
         b = x2, x2 = x1, f2 = f1;
         x1 = b - kGolden * (b - a), f1 = G(x1);
       } else {

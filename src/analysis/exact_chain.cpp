@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "posicast/analysis/limits.hpp"
+
 namespace posicast {
 
 StaticMap static_map(const DeadZone& block) {
@@ -197,6 +199,11 @@ struct ShiftedCopy {
 PiecewiseLinear shape(const PiecewiseLinear& command, const Shaper& shaper) {
   const auto& knots = command.knots();
   if (knots.empty()) return {};
+  const double impulses = static_cast<double>(shaper.impulses().size()), n = static_cast<double>(knots.size());
+  const std::string what = fmt::format("of {} impulses on a command of {} knots", impulses, n);
+  require_within("shaper", what, impulses * n, "knots of the shaped command", "max_shaped_knots", limits::shaped_knots);
+  require_within("shaper", what, impulses * impulses * n, "knot evaluations (impulses^2 x knots)",
+                 "max_shape_evaluations", limits::shape_evaluations);
   std::vector<ShiftedCopy> copies;
   std::vector<double> breaks;
   for (const auto& p : shaper.impulses()) {

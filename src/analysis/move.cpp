@@ -1,6 +1,8 @@
 #include "posicast/analysis/move.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <fmt/format.h>
@@ -66,6 +68,40 @@ PiecewiseLinear point_to_point_command(const PointToPoint& m) {
   return tidy(std::move(k));
 }
 
+namespace {
+// The smallest positive gap between consecutive times (inf for fewer than two distinct ones).
+double smallest_gap(const std::vector<double>& t) {
+  double gap = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i] > t[i - 1]) gap = std::min(gap, t[i] - t[i - 1]);
+  return gap;
+}
+
+// Times near the move's end resolve steps of 1024 ulps (as a resampling --dt must: the grid rule).
+double resolution_at(double t) { return 1024.0 * (std::nextafter(t, std::numeric_limits<double>::infinity()) - t); }
+
+// The shaped command's times must be representable at its time scale: neither the command's
+// knots (a move of 1e-308 s beside a shaper of 1 s) nor the shaper's impulses (3.3 ns apart at
+// t = 1e10 s) may be closer than the resolution of the latest time, or the shaped pulse loses a
+// part (it would "stop at 0.5") or its impulses merge (|R| = 1 for a ZV move).
+void require_resolved(const PiecewiseLinear& command, const Shaper& shaper, const PointToPoint& p2p) {
+  std::vector<double> knots, impulses;
+  for (const Knot& k : command.knots()) knots.push_back(k.t);
+  for (const Impulse& p : shaper.impulses()) impulses.push_back(p.t);
+  const double end = knots.back() + shaper.duration(), resolved = resolution_at(end);
+  if (smallest_gap(knots) < resolved)
+    throw ArgumentError("speed", fmt::format(" {} makes the move's command change within {:.3g} s, which times up to "
+                                             "the shaped move's end at {:.3g} s cannot resolve (1024 ulps = {:.3g} s)",
+                                             p2p.speed, smallest_gap(knots), end, resolved));
+  if (smallest_gap(impulses) < resolved)
+    throw ArgumentError("distance",
+                        fmt::format(" {} at speed {} makes a move of {:.3g} s, whose times cannot resolve "
+                                    "the shaper's impulses {:.3g} s apart (1024 ulps = {:.3g} s): they "
+                                    "would merge",
+                                    p2p.distance, p2p.speed, knots.back(), smallest_gap(impulses), resolved));
+}
+}  // namespace
+
 void require_outside_deadzone(double speed, const Drive& d) {
   const double pass = std::max(d.deadzone.value_or(0.0), d.deadzone_negative.value_or(0.0));
   if (!d.inverse && pass > 0.0 && speed <= pass)
@@ -78,6 +114,7 @@ MoveOutcome rest_to_rest(Move move, const PointToPoint& p2p) {
   move.command = point_to_point_command(p2p);
   require_outside_deadzone(p2p.speed, move.drive);
   move.designed = designed_shaper(move);  // once, for the whole move and its start
+  require_resolved(move.command, *move.designed, p2p);
   MoveOutcome out;
   out.whole = predict(move);
   const PiecewiseLinear& y = out.whole.signal;

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "posicast/analysis/limits.hpp"
 #include "posicast/rt/status.hpp"
 
 namespace posicast {
@@ -14,6 +15,7 @@ namespace {
 constexpr double kInside = 1.0 + 1e-9;  // V <= vtol kInside counts as inside the band
 constexpr double kBisection = 1e-12;    // bracket width at which bisection stops, in r
 constexpr double kScanMin = 1e-3, kScanMax = 1e3;
+constexpr long kScanSteps = 10'000'000;  // each edge's scan at most (a shaper of a very long duration)
 
 Mode scaled(const Mode& design, double r) {
   const Expected<Mode> m = Mode::make(r * design.wn(), design.zeta());
@@ -32,11 +34,12 @@ double vibration_at_ratio(const Shaper& shaper, const Mode& design, double r) {
   return residual_vibration(shaper, scaled(design, r));
 }
 
-SensitivityCurve sensitivity_curve(const Shaper& shaper, const Mode& design, double from, double to,
-                                   std::size_t points) {
+SensitivityCurve sensitivity_curve(const Shaper& shaper, const Mode& design, double from, double to, std::size_t points,
+                                   std::size_t max_points) {
   if (!(std::isfinite(from) && std::isfinite(to) && from > 0.0 && from < to))
     throw Error(fmt::format("the ratios must satisfy 0 < from < to, got from {} and to {}", from, to));
-  if (points < 2 || points > 10'000'000) throw Error(fmt::format("points must be in [2, 10000000], got {}", points));
+  if (points < 2) throw ArgumentError("points", fmt::format(" must be at least 2, got {}", points));
+  require_within("points", std::to_string(points), static_cast<double>(points), "ratios", "max_points", max_points);
   scaled(design, from);  // both ends in Mode's range: every ratio between is
   scaled(design, to);
   SensitivityCurve c;
@@ -69,12 +72,15 @@ std::optional<Insensitivity> insensitivity(const Shaper& shaper, const Mode& des
     double in = 1.0;
     for (long k = 1;; ++k) {
       const double r = 1.0 + dir * h * static_cast<double>(k);
+      if (k > kScanSteps)
+        throw Error(fmt::format("V <= vtol = {} from r = 1 to r = {} after {} scan steps: the band's edge is not found",
+                                vtol, r, kScanSteps));
       if (r < lo_limit || r > hi_limit)
         throw Error(fmt::format("V <= vtol = {} from r = 1 to r = {}: the band's edge is beyond the scan", vtol,
                                 dir < 0 ? lo_limit : hi_limit));
       if (!inside(r)) {
         double a = in, b = r;  // V(a) <= vtol (within kInside), V(b) > vtol kInside
-        while (std::abs(b - a) > kBisection) {
+        for (int steps = 0; steps < 200 && std::abs(b - a) > kBisection * std::max(1.0, std::abs(a)); ++steps) {
           const double m = 0.5 * (a + b);
           if (m == a || m == b) break;
           (V(m) <= vtol ? a : b) = m;

@@ -9,6 +9,7 @@
 #include "posicast/analysis/check.hpp"
 #include "posicast/analysis/closed_form.hpp"
 #include "posicast/analysis/exact_chain.hpp"
+#include "posicast/analysis/limits.hpp"
 #include "posicast/analysis/r_value.hpp"
 #include "posicast/rt/actuator.hpp"
 #include "posicast/rt/shaper.hpp"
@@ -143,8 +144,27 @@ std::optional<Figure> parse_figure(std::string_view name) noexcept {
   return std::nullopt;
 }
 
-Table sweep(Figure figure, std::optional<int> points) {
+double sweep_rows(Figure figure, int points) {
+  const double p = points, families = static_cast<double>(demo_families().size());
+  switch (figure) {
+    case Figure::fig4: return 6.0 * p;
+    case Figure::fig9: return 86.0 * p;  // 81 values of K and 5 sections
+    case Figure::fig9a: return p * p;
+    case Figure::fig9b: return 5.0 * p;
+    case Figure::fig14: return 12.0 * p;
+    case Figure::fig15: return 4.0 * p;
+    case Figure::families_sensitivity:
+    case Figure::families_deadzone: return families * p;
+    case Figure::error_map: return 3.0 * p * p;  // zv, zvd, ei
+  }
+  return 0.0;
+}
+
+Table sweep(Figure figure, std::optional<int> points, std::size_t max_points) {
   const auto n = [&](int fallback) { return points.value_or(fallback); };
+  if (points)
+    require_within("points", std::to_string(*points), sweep_rows(figure, *points),
+                   fmt::format("rows for {}", figure_name(figure)), "max_points", max_points);
   switch (figure) {
     case Figure::fig4: return sweep_fig4(n(241));
     case Figure::fig9: return sweep_fig9(n(101));

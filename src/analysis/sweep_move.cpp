@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "grid.hpp"
+#include "posicast/analysis/limits.hpp"
 #include "posicast/analysis/sweep.hpp"
 #include "posicast/rt/status.hpp"
 
@@ -34,6 +35,11 @@ std::string_view sweep_axis_name(SweepAxis axis) noexcept {
 
 Table sweep_move(const MoveSweep& s) {
   check_range(s);
+  const std::string points = std::to_string(s.points);
+  require_within("points", points, s.points, "rows", "max_points", limits::points);
+  const double knots = static_cast<double>(s.move.command.knots().size());
+  require_within("points", points, s.points * knots, fmt::format("evaluations of a command of {} knots", knots),
+                 "max_evaluations", limits::knot_evaluations);
   const std::vector<double> values = detail::grid(s.from, s.to, s.points);
   const bool dz = s.axis == SweepAxis::deadzone;
   Table t{{dz ? "d" : "ratio", dz ? "d_over_H" : "freq", "closed_form", "equation", "numeric", "simulated"}, {}};

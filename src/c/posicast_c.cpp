@@ -74,6 +74,7 @@ constexpr std::pair<posicast_status, Status> kSameStatus[] = {
     {POSICAST_BAD_CHANNELS, Status::bad_channels},
     {POSICAST_TAP_COUNT_MISMATCH, Status::tap_count_mismatch},
     {POSICAST_NOT_A_LIMITER_CHAIN, Status::not_a_limiter_chain},
+    {POSICAST_TOO_MANY_IMPULSES, Status::too_many_impulses},
 };
 constexpr std::pair<posicast_shaper_type, ShaperType> kSameType[] = {
     {POSICAST_SHAPER_NONE, ShaperType::none},

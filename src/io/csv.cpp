@@ -203,7 +203,7 @@ std::vector<Sample> read_samples(const std::string& path, const CsvColumns& colu
   return rows;
 }
 
-CsvLog read_log(const std::string& path, const CsvColumns& columns) {
+CsvLog read_log(const std::string& path, const CsvColumns& columns, std::size_t max_rows) {
   CsvReader reader(path, columns);
   CsvLog log;
   log.names = reader.names();
@@ -211,6 +211,8 @@ CsvLog read_log(const std::string& path, const CsvColumns& columns) {
   std::vector<double> row(reader.value_columns());
   double t = 0.0;
   while (reader.next(t, row)) {
+    require_within("in", path, static_cast<double>(log.t.size() + 1), "rows or more (a log is read whole)", "max_rows",
+                   max_rows);
     log.t.push_back(t);
     for (std::size_t k = 0; k < row.size(); ++k) log.values[k].push_back(row[k]);
   }

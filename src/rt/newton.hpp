@@ -98,7 +98,8 @@ bool newton(System&& system, Vector& x, std::size_t n, double tol, int max_iter,
 // if Newton does, if valid(p, x) is false, or if the solution lies farther than max_jump (max
 // norm) from its prediction: the path then stays on its branch up to a fold instead of jumping
 // to another. system(p, x, F, J) and valid(p, x) as in newton(); at most `budget` Newton
-// iterations in all.
+// iterations in all (a solve that needs none counts as one, so the budget also bounds the steps:
+// a path to p = 1e300 in steps of 1 ends), and false once a step cannot advance p.
 template <class System, class Valid>
 bool continuation(System&& system, Valid&& valid, Vector& x, std::size_t n, double target, double max_h,
                   double min_step, double max_jump, double tol, int max_iter, double max_step, int budget) noexcept {
@@ -107,7 +108,7 @@ bool continuation(System&& system, Valid&& valid, Vector& x, std::size_t n, doub
     int iterations = 0;
     const bool ok = newton([&system, p](const Vector& v, Vector& F, Matrix& J) { system(p, v, F, J); }, y, n, tol,
                            max_iter, max_step, &iterations);
-    used += iterations;
+    used += iterations > 0 ? iterations : 1;  // a solve counts once at least: the budget bounds the steps too
     return ok;
   };
   if (!solve_at(0.0, x) || !valid(0.0, x)) return false;
@@ -124,6 +125,7 @@ bool continuation(System&& system, Valid&& valid, Vector& x, std::size_t n, doub
     if (!lu_solve(J, tangent, n)) return false;
     for (;;) {
       const double next = target - p <= h ? target : p + h;
+      if (!(next > p)) return false;  // a step below p's resolution: the path cannot advance
       Vector predicted = x;
       for (std::size_t i = 0; i < n; ++i) predicted[i] += (next - p) * tangent[i];
       Vector guess = predicted;

@@ -35,6 +35,7 @@ Shaper::Shaper() : impulses_{{0.0, 1.0}}, type_(ShaperType::none) {}
 
 Expected<Shaper> Shaper::make(std::vector<Impulse> impulses, ShaperType type) {
   if (impulses.empty()) return Status::no_impulse;
+  if (impulses.size() > max_impulses) return {Status::too_many_impulses, static_cast<double>(impulses.size())};
   for (const auto& p : impulses) {
     if (!valid::finite(p.a)) return {Status::bad_impulse, p.a};
     if (!valid::non_negative(p.t)) return {Status::bad_impulse, p.t};
@@ -125,6 +126,8 @@ Expected<Shaper> design_shaper(const ShaperSpec& spec, const Mode& plant, Design
 }
 
 Expected<Shaper> make_convolution(const Shaper& a, const Shaper& b) {
+  const double n = static_cast<double>(a.impulses().size()) * static_cast<double>(b.impulses().size());
+  if (n > static_cast<double>(Shaper::max_impulses)) return {Status::too_many_impulses, n};  // before allocating
   std::vector<Impulse> out;
   out.reserve(a.impulses().size() * b.impulses().size());
   for (const auto& p : a.impulses())

@@ -44,6 +44,7 @@ const char* message(Status status) noexcept {
     case Status::not_a_limiter_chain:
       return "a limiter chain stream takes dead-zones, inverse dead-zones and saturations around exactly one rate "
              "limiter";
+    case Status::too_many_impulses: return "a shaper may have at most 65536 impulses (16 modes of a ZV product)";
   }
   return "unknown status";
 }

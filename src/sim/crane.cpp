@@ -8,6 +8,7 @@
 
 #include "posicast/analysis/check.hpp"
 #include "posicast/analysis/exact_chain.hpp"
+#include "posicast/analysis/limits.hpp"
 #include "posicast/rt/actuator.hpp"
 
 namespace posicast {
@@ -92,13 +93,23 @@ CraneRun VirtualCrane::run(const PiecewiseLinear& command, double d, std::option
   const double lag = p_.drive_lag.value_or(0.0);  // 0: the trolley follows the drive signal exactly
   out.window_start = out.settled + p_.settle_margin + 10.0 * lag;
   const double t_end = out.window_start + p_.window_periods * mode_at(final_length()).damped_period();
+  if (trace_dt) require(check::positive(*trace_dt), "trace step");
+  require_samples(out, t_end, trace_dt);
   out.camera_t = sample_times(t_end, 1.0 / p_.camera_hz);
-  if (trace_dt) {
-    require(check::positive(*trace_dt), "trace step");
-    out.trace_t = sample_times(t_end, *trace_dt);
-  }
+  if (trace_dt) out.trace_t = sample_times(t_end, *trace_dt);
   simulate(out, breakpoints(out, t_end), rng);
   return out;
+}
+
+void VirtualCrane::require_samples(const CraneRun& out, double t_end, std::optional<double> trace_dt) const {
+  const double samples =
+      t_end * p_.camera_hz + (trace_dt ? t_end / *trace_dt : 0.0) + static_cast<double>(out.drive.knots().size());
+  const std::string what = trace_dt ? "camera frames, trace steps and drive knots" : "camera frames and drive knots";
+  if (p_.hoist && hoist_end() >= out.tf)
+    require_within("hoist_start", fmt::format("{} s (the run lasts {:.3g} s)", p_.hoist->start, t_end), samples, what,
+                   "max_samples", p_.max_samples);
+  require_within("run", fmt::format("of {:.3g} s (its drive settles at {:.3g} s)", t_end, out.tf), samples, what,
+                 "max_samples", p_.max_samples);
 }
 
 std::vector<double> VirtualCrane::sample_times(double t_end, double step) {

@@ -1,11 +1,13 @@
 #include "posicast/sim/experiment_hoist.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include <fmt/format.h>
 
 #include "posicast/analysis/check.hpp"
+#include "posicast/analysis/limits.hpp"
 #include "posicast/analysis/range_design.hpp"
 #include "posicast/rt/shaper_stream.hpp"
 #include "posicast/rt/tracking_shaper_stream.hpp"
@@ -41,11 +43,16 @@ HoistExperiment hoist_experiment(const VirtualCrane& crane, std::uint64_t seed, 
   const CraneParams& p = crane.params();
   if (!p.hoist) throw Error("the hoist experiment needs a hoist (CraneParams::hoist)");
   require(check::positive(move.travel), "travel");
-  require(check::positive(move.dt), "controller step dt");
+  if (!valid::positive(move.dt))
+    throw ArgumentError("dt", fmt::format(" must be a finite number > 0 s, got {}", move.dt));
   const double H = p.max_speed, dt = move.dt, t_move = move.travel / H;
   const double L1 = p.cable_length, L2 = crane.final_length();
   const Mode m1 = crane.mode_at(L1), m2 = crane.mode_at(L2);
   const double wn_lo = std::min(m1.wn(), m2.wn()), wn_hi = std::max(m1.wn(), m2.wn());
+  if (!(wn_hi * dt <= std::numbers::pi))  // the tracking shaper's Nyquist bound (TrackingShaperStream)
+    throw ArgumentError("dt", fmt::format(" {} s is above pi / wn = {:.3g} s, half the shortest cable's sway period: "
+                                          "the shapers cannot be sampled that coarsely",
+                                          dt, std::numbers::pi / wn_hi));
 
   HoistExperiment ex{p, seed, move, 0.0, 0.0, {}};
   const RangeDesign range = design_for_range(wn_lo, wn_hi, p.zeta, move.vtol);
@@ -59,6 +66,13 @@ HoistExperiment hoist_experiment(const VirtualCrane& crane, std::uint64_t seed, 
                        std::max({fixed.duration(), robust.shaper.duration(), m2.damped_period(), m1.damped_period()}) +
                        2.0 * dt;
 
+  // The controller's samples of each trial's staircase, before any is made (--travel 1e9, --dt 1e-9):
+  // blamed on dt when the move would fit at a step of 1 ms, else on the travel.
+  if (t_end / 1e-3 <= static_cast<double>(p.max_samples))
+    require_within("dt", fmt::format("{} s over a move of {:.3g} s", dt, t_end), t_end / dt, "controller samples",
+                   "max_samples", p.max_samples);
+  require_within("travel", fmt::format("{} m at {} m/s, sampled every {} s,", move.travel, H, dt), t_end / dt,
+                 "controller samples", "max_samples", p.max_samples);
   std::mt19937_64 rng(seed);
   const auto run = [&](HoistShaping shaping) {
     switch (shaping) {

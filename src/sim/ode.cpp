@@ -45,8 +45,13 @@ void DormandPrince::integrate(const Rhs& f, double t0, double t1, double* y) {
     f(tt, tmp_.data(), k_[out].data());
   };
   while (t < t1) {
-    if (++steps > opt_.max_steps) throw Error("ODE: too many steps");
-    double h = std::min({h_, opt_.max_step, t1 - t});
+    if (++steps > opt_.max_steps)
+      throw Error(
+          fmt::format("ODE: more than {} steps from t = {:.6g} to {:.6g} s (stopped at t = {:.6g} s, step {:.3g} s)",
+                      opt_.max_steps, t0, t1, t, h_));
+    // At least 16 ulps of t, so that t + h advances at any scale (at t = 1e15 one ulp is 0.125 s).
+    const double resolved = 16.0 * (std::nextafter(std::abs(t), INFINITY) - std::abs(t));
+    double h = std::min(std::max(std::min(h_, opt_.max_step), resolved), t1 - t);
     const bool last = h >= t1 - t;
     f(t, y, k_[0].data());
     stage(t + c2 * h, {{0, a21}}, h, 1);
@@ -74,7 +79,11 @@ void DormandPrince::integrate(const Rhs& f, double t0, double t1, double* y) {
     } else {
       ++stats_.rejected;
       h_ = h * std::max(factor, 0.2);
-      if (h_ < 1e-14 * std::max(1.0, std::abs(t))) throw Error("ODE: step size underflow");
+      if (h_ < 1e-14 * std::max(1.0, std::abs(t)))
+        throw Error(
+            fmt::format("ODE: step size underflow at t = {:.6g} s: the error control asks for a step of {:.3g} "
+                        "s, below what times near t resolve",
+                        t, h_));
     }
   }
 }

@@ -26,7 +26,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 posicast_shaper_type c_type(ShaperType t) { return static_cast<posicast_shaper_type>(static_cast<int>(t)); }
 posicast_status c_code(Status s) { return static_cast<posicast_status>(static_cast<int>(s)); }
-constexpr int kRtCodes = POSICAST_NOT_A_LIMITER_CHAIN + 1;  // the codes of posicast::Status: 0 .. kRtCodes - 1
+constexpr int kRtCodes = POSICAST_TOO_MANY_IMPULSES + 1;  // the codes of posicast::Status: 0 .. kRtCodes - 1
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }  // -0 != +0, NaN == NaN
 
 struct Impulses {
@@ -229,6 +229,7 @@ TEST(Status, CodesAndMessagesAreRtsPlusDistinctOwnOnes) {
   EXPECT_EQ(POSICAST_BAD_DT, c_code(Status::bad_dt));
   EXPECT_EQ(POSICAST_BAD_CHANNELS, c_code(Status::bad_channels));
   EXPECT_EQ(POSICAST_NOT_A_LIMITER_CHAIN, c_code(Status::not_a_limiter_chain));
+  EXPECT_EQ(POSICAST_TOO_MANY_IMPULSES, c_code(Status::too_many_impulses));
   EXPECT_STREQ(message(static_cast<Status>(kRtCodes)), "unknown status");  // a new Status needs its C code
   std::set<std::string> messages;
   for (int code = POSICAST_OK; code < kRtCodes; ++code) {

@@ -140,6 +140,65 @@ TEST_F(Hostile, OutputSizeIsBoundedBeforeWriting) {
   EXPECT_FALSE(has_temporaries());
 }
 
+// Issue 23's break-it cases: each refused at once (exit 2, one line naming the option, the size it
+// implies and the limit), where they took gigabytes, minutes, or never ended; a limit raised by
+// its option lets the same request through.
+TEST_F(Hostile, EveryRequestIsBoundedBeforeTheWork) {
+  const std::string o = path("o.csv");
+  expect_usage_error({"sweep", "fig9a", "--points", "10000", "--out", o},
+                     "--points 10000 needs 100000000 rows for fig9a, more than the limit 1000000");
+  expect_usage_error({"sweep", "error_map", "--points", "578", "--out", o}, "needs 1002252 rows for error_map");
+  expect_usage_error({"sweep", "fig9", "--points", "100000", "--out", o}, "needs 8600000 rows");
+  expect_usage_error({"sensitivity", "--freq", "1", "--points", "10000000"},
+                     "--points 10000000 needs 10000000 ratios, more than --max-points 1000000");
+  EXPECT_EQ(run_json({"sensitivity", "--freq", "1", "--points", "12", "--max-points", "12", "--json"})["ratio"].size(),
+            12u);
+  expect_usage_error({"sensitivity", "--freq", "1", "--points", "12", "--max-points", "11"}, "--max-points 11");
+  std::vector<std::string> modes{"shaper"};
+  for (int i = 1; i <= 24; ++i) modes.insert(modes.end(), {"--freq", num(1.0 + 0.1 * i)});
+  expect_usage_error(modes, "--freq 24 times: 24 shapers of zv convolve into 131072 impulses or more");
+  std::vector<std::string> design_modes{"predict", "--freq", "1", "--step", "1"};
+  for (int i = 1; i <= 22; ++i) design_modes.insert(design_modes.end(), {"--design-freq", num(1.0 + 0.1 * i)});
+  expect_usage_error(design_modes, "--design-freq 22 times");
+  expect_usage_error({"crane", "--experiment", "hoist", "--dt", "1e-9"},
+                     "--dt 1e-09 s over a move of 36.9 s needs 3.69e+10 controller samples, more than --max-samples");
+  expect_usage_error({"crane", "--experiment", "hoist", "--travel", "1e9"}, "--travel 1000000000 m at 0.3 m/s");
+  expect_usage_error({"crane", "--experiment", "hoist", "--travel", "1e308"}, "needs over 1e308 controller samples");
+  expect_usage_error({"crane", "--experiment", "hoist", "--hoist-start", "1e9"}, "--hoist-start 1000000000 s");
+  expect_usage_error({"crane", "--experiment", "hoist", "--hoist-start", "1e308"}, "--hoist-start 1e+308 s");
+  expect_usage_error({"crane", "--experiment", "hoist", "--dt", "100"}, "--dt 100 s is above pi / wn = 1.74 s");
+  expect_usage_error({"crane", "--experiment", "trace", "--K", "1e-6", "--out", o}, "more than --max-samples 5000000");
+  expect_usage_error({"crane", "--experiment", "trace", "--impulses", "0:1,1e6:1", "--out", o}, "run of 1e+06 s");
+  expect_usage_error({"crane", "--experiment", "trace", "--max-samples", "10", "--out", o}, "--max-samples 10");
+  expect_usage_error({"design", "--freq-range", "1:8300"}, "--freq-range 1:8300 Hz needs 2835486000 impulse terms");
+  expect_usage_error({"design", "--length-range", "1:1e8"}, "--length-range 1:100000000 m, the frequencies");
+  expect_usage_error({"design", "--freq-range", "1e-9:1e9"}, "--freq-range (1e-09:1e+09 Hz) reaches 1e+09 Hz");
+  expect_usage_error({"design", "--freq-range", "1:2", "--max-evaluations", "1000"}, "--max-evaluations 1000");
+  const std::string log = file("decay.csv", "t,y\n0,1\n0.1,0.5\n0.2,-0.3\n");
+  expect_usage_error({"identify", "--in", log, "--max-rows", "2"},
+                     "needs 3 rows or more (a log is read whole), more "
+                     "than --max-rows 2");
+  expect_usage_error(
+      {"identify-drive", "--in", file("drive.csv", "t,u,v\n0,0,0\n0.1,1,0\n0.2,1,0.5\n"), "--max-rows", "2"},
+      "needs 3 rows or more (a log is read whole), more than --max-rows 2");
+  expect_usage_error({"simulate", "--freq", "1", "--K", "1e-12", "--in", step_csv(), "--out", o},
+                     "the default tail of");
+  EXPECT_FALSE(fs::exists(o));
+  EXPECT_FALSE(has_temporaries());
+}
+
+// A move whose shaped pulse or impulses its time scale cannot represent is refused with the reason
+// (it exited 0 with "stops at 0.5: error -0.5", or |R| = 1 for a ZV move).
+TEST_F(Hostile, MovesTheirTimesCannotResolveAreRefused) {
+  expect_usage_error({"move", "--freq", "0.5", "--distance", "1", "--speed", "1e308"},
+                     "--speed 1e+308 makes the move's command change within 1e-308 s");
+  expect_usage_error({"move", "--freq", "1.5e8", "--distance", "1e10", "--speed", "1"},
+                     "--distance 10000000000 at speed 1 makes a move of 1e+10 s, whose times cannot resolve the "
+                     "shaper's impulses 3.33e-09 s apart");
+  EXPECT_NEAR(run_json({"move", "--freq", "1.5e8", "--distance", "1e-3", "--speed", "1", "--json"})["r_value"], 0.0,
+              1e-6);
+}
+
 TEST_F(Hostile, TimesTheGridCannotResolveAreRefused) {
   expect_usage_error({"shape", "--freq", "0.25", "--in", file("late.csv", "t,u\n1e6,0\n1000001,1\n"), "--dt", "1e-12",
                       "--out", path("o.csv")},

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../../src/rt/newton.hpp"  // the solver alone, at extreme scales
+
 #include "posicast/rt/shaper.hpp"
 #include "posicast/rt/shaper_families.hpp"
 
@@ -293,4 +295,35 @@ TEST(UmZv, ZeroVibrationAtItsMode) {
   EXPECT_NEAR(s0.impulses()[1].t, T / 6, 1e-12 * T);
   EXPECT_NEAR(s0.impulses()[2].t, T / 3, 1e-12 * T);
   EXPECT_EQ(design_um_zv(Mode(5.5, 0.81)).status(), Status::zeta_out_of_range);
+}
+
+// Newton and the continuation end at any scale (issue 23): a root of F at the scale 1e200 (one ulp
+// of F is 3e184) and a system without a root (x^2 = -1) end within the iteration cap, and a path
+// to p = 1e300 whose Newton solves need no iteration stops at the budget, not after 1e300 steps.
+TEST(Newton, EndsAtTheIterationCapAndTheBudgetAtAnyScale) {
+  using namespace posicast::detail;
+  Vector x{};
+  x[0] = 1e100;
+  int iterations = -1;
+  const auto square = [](const Vector& v, Vector& F, Matrix& J) {
+    F[0] = v[0] * v[0] - 2e200;
+    J[0] = 2.0 * v[0];
+  };
+  newton(square, x, 1, 1e-12, 50, 1e300, &iterations);
+  EXPECT_LE(iterations, 50);
+  EXPECT_NEAR(x[0] / std::sqrt(2e200), 1.0, 1e-15);  // at the root to rounding
+  x[0] = 0.5;
+  const auto no_root = [](const Vector& v, Vector& F, Matrix& J) {
+    F[0] = v[0] * v[0] + 1.0;
+    J[0] = 2.0 * v[0];
+  };
+  EXPECT_FALSE(newton(no_root, x, 1, 1e-12, 50, 1e300, &iterations));
+  EXPECT_LE(iterations, 50);
+  Vector y{};
+  const auto flat = [](double, const Vector&, Vector& F, Matrix& J) {
+    F[0] = 0.0;
+    J[0] = 1.0;
+  };
+  EXPECT_FALSE(continuation(
+      flat, [](double, const Vector&) { return true; }, y, 1, 1e300, 1.0, 1e-6, 1.0, 1e-12, 20, 1.0, 1000));
 }

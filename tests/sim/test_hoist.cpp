@@ -275,3 +275,48 @@ TEST(Machine, TraceMoveMeasuresWhatTheShaperAndTheInverseLeave) {
   EXPECT_GT(zv.residual.amplitude, 0.1 * raw.residual.amplitude);  // eq. (12): d/H of the unit swing
   EXPECT_THROW(trace_move(crane, 1, d, std::nullopt, -1.0), Error);
 }
+
+// Runs whose samples would exceed CraneParams::max_samples are refused before anything is
+// allocated, naming what made them long (issue 23: --hoist-start 1e9, --travel 1e9, --dt 1e-9
+// took 12 GB and minutes), and a controller step the shapers cannot run at names dt.
+TEST(Hoist, ARunPastItsSampleLimitIsRefusedBeforeItStarts) {
+  CraneParams p;
+  p.cable_length = 3.0;
+  p.hoist = Hoist{12.0, 0.0, 36.0, HoistProfile::smooth};
+  const auto argument_of = [](auto f) {
+    try {
+      f();
+    } catch (const ArgumentError& e) { return e.argument(); }
+    return std::string("none");
+  };
+  EXPECT_EQ(argument_of([&] { hoist_experiment(VirtualCrane(p), 1, {9.0, 1e-9, 0.05}); }), "dt");
+  EXPECT_EQ(argument_of([&] { hoist_experiment(VirtualCrane(p), 1, {1e308, 0.01, 0.05}); }), "travel");
+  EXPECT_EQ(argument_of([&] { hoist_experiment(VirtualCrane(p), 1, {9.0, 100.0, 0.05}); }), "dt");  // Nyquist
+  p.hoist->start = 1e9;
+  EXPECT_EQ(argument_of([&] { hoist_experiment(VirtualCrane(p), 1); }), "hoist_start");
+  // One sample fewer than a short run needs is refused; the default passes it.
+  CraneParams q;
+  q.max_samples = 10;
+  const VirtualCrane small(q);
+  std::mt19937_64 rng(1);
+  try {
+    small.run(PiecewiseLinear::step(0.3), 0.0, std::nullopt, rng);
+    ADD_FAILURE() << "no refusal";
+  } catch (const LimitError& e) {
+    EXPECT_EQ(e.argument(), "run");
+    EXPECT_EQ(e.limit(), "max_samples");
+  }
+  const CraneRun run = VirtualCrane(CraneParams{}).run(PiecewiseLinear::step(0.3), 0.0, std::nullopt, rng);
+  EXPECT_GT(run.camera_t.size(), 10u);
+}
+
+TEST(Machine, ATraceOfAnEndlessDriveIsRefused) {
+  CraneParams p;
+  p.K = 1e-6;  // a rate limit that takes 4.5e6 s to reach the speed
+  try {
+    trace_move(VirtualCrane(p), 1, 0.0);
+    ADD_FAILURE() << "no refusal";
+  } catch (const LimitError& e) {
+    EXPECT_NE(std::string(e.what()).find("run of 4.49e+06 s"), std::string::npos) << e.what();
+  }
+}

@@ -50,3 +50,28 @@ TEST(DormandPrince, RejectsBadInput) {
   EXPECT_THROW(ode.integrate(f, 1.0, 0.0, &y), Error);
   EXPECT_THROW(ode.integrate(f, 0.0, 2.0, &y), Error);  // the right-hand side turns NaN
 }
+
+// The step cap ends any integration with a message saying how far it got; steps of at least 16
+// ulps of t let an integration at t = 1e15 advance (a step of 1e-3 s would leave t where it was
+// until the step cap), and one whose accuracy needs a finer step stops with the reason.
+TEST(DormandPrince, EndsAtAnyScale) {
+  OdeOptions o;
+  o.max_steps = 10;
+  DormandPrince capped(1, o);
+  double y = 1.0;
+  const auto decay = [](double, const double* s, double* ds) { ds[0] = -s[0]; };
+  try {
+    capped.integrate(decay, 0.0, 1e6, &y);
+    ADD_FAILURE() << "no refusal";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ODE: more than 10 steps from t = 0 to 1e+06 s"), std::string::npos)
+        << e.what();
+  }
+  DormandPrince late(1);
+  y = 1.0;
+  late.integrate([](double, const double*, double* ds) { ds[0] = 1.0; }, 1e15, 1e15 + 1000.0, &y);
+  EXPECT_NEAR(y, 1001.0, 1e-9);  // a constant rate, in steps of 2 s
+  EXPECT_LE(late.stats().accepted, 500u);
+  y = 1.0;
+  EXPECT_THROW(DormandPrince(1).integrate(decay, 1e15, 1e15 + 1000.0, &y), Error);  // needs steps < 10 s
+}

@@ -13,7 +13,9 @@
 
 namespace posicast {
 
-// sum_i a_i * x(t - t_i), eq. (1) applied to a command.
+// sum_i a_i * x(t - t_i), eq. (1) applied to a command. O(impulses^2 x knots) time and
+// O(impulses x knots) memory: throws LimitError naming shaper past limits::shaped_knots knots or
+// limits::shape_evaluations (impulses^2 x knots), before allocating.
 PiecewiseLinear shape(const PiecewiseLinear& command, const Shaper& shaper);
 
 // The static blocks as maps (eq. 25 for the inverse dead-zone).

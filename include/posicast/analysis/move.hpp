@@ -47,8 +47,11 @@ void require_outside_deadzone(double speed, const Drive& drive);
 // `move.command` is replaced by point_to_point_command(p2p). The start's part is the drive's
 // answer to the command's first ramp held at the peak speed; the stop's part the rest. Throws
 // ArgumentError("speed", ...) when the speed is inside the drive's dead-zone (larger side)
-// without an inverse (the drive passes nothing), and Error when the drive's output does not
-// return to 0 (the trolley would not stop).
+// without an inverse (the drive passes nothing), or when the command changes faster than the
+// shaped move's times resolve (1024 ulps of its end: a move of 1e-308 s beside a 1 s shaper);
+// ArgumentError("distance", ...) when the move is so long that its times cannot resolve the
+// shaper's impulses (3.3 ns apart at t = 1e10 s would merge); Error when the drive's output does
+// not return to 0 (the trolley would not stop).
 MoveOutcome rest_to_rest(Move move, const PointToPoint& p2p);
 
 }  // namespace posicast

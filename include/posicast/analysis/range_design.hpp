@@ -8,7 +8,7 @@
 // is held), so each family is evaluated once on the unit mode and the design frequency slides
 // the window [wn_lo, wn_hi]/w_design over that curve: a scan of 241 log-spaced design
 // frequencies in [wn_lo, wn_hi], then golden section around the best; inside a window the max of
-// V is a scan (steps <= pi/(40 duration) in r) refined by golden section to 1e-12 in r.
+// V is a scan (steps <= pi/(40 duration) in r) refined by golden section to 1e-12 of r.
 // Contract: throws Error unless 0 < wn_lo < wn_hi (valid natural frequencies), zeta in [0, 1),
 // vtol in (0, 1). O(families x 10^5 x impulses) (times: docs/performance.md).
 #include <optional>
@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "posicast/analysis/limits.hpp"
 #include "posicast/rt/mode.hpp"
 #include "posicast/rt/shaper.hpp"
 
@@ -42,8 +43,13 @@ struct RangeDesign {
 };
 
 // The families default to every designable one but none (si: its band set to the range).
+// Before searching, the impulse terms of V it will evaluate are estimated (they grow with
+// wn_hi / wn_lo: 1:100 Hz 1.4e8, 0.6 s; 1:8300 2.8e9, 19 s): past max_evaluations it throws
+// LimitError naming freq_range. A
+// frequency outside Mode's range is an ArgumentError naming freq_range too.
 RangeDesign design_for_range(double wn_lo, double wn_hi, double zeta, double vtol,
-                             std::span<const ShaperType> families = {});
+                             std::span<const ShaperType> families = {},
+                             std::size_t max_evaluations = limits::range_evaluations);
 
 // The worst |R|/H over [wn_lo, wn_hi] of a step of height H shaped by `shaper` through a dead-zone
 // d, without (d_m = 0) and with the inverse dead-zone d_m = d (closed_form::shaped_step_*):

@@ -8,12 +8,14 @@
 // vibration as a fraction (1 = an unshaped step's), dimensionless, as is r.
 //
 // Contract: pure, deterministic, O(points x impulses) for the curve. Throws posicast::Error
-// for bad arguments: from, to finite with 0 < from < to, points >= 2 (at most 10^7), vtol in
-// (0, 1), r wn inside Mode's range [1e-9, 1e9] rad/s.
+// for bad arguments: from, to finite with 0 < from < to, points >= 2, vtol in
+// (0, 1), r wn inside Mode's range [1e-9, 1e9] rad/s; LimitError for points > max_points
+// (analysis/limits.hpp), before anything is allocated.
 #include <cstddef>
 #include <optional>
 #include <vector>
 
+#include "posicast/analysis/limits.hpp"
 #include "posicast/rt/mode.hpp"
 #include "posicast/rt/shaper.hpp"
 
@@ -26,8 +28,8 @@ struct SensitivityCurve {
   std::vector<double> ratio;      // `points` ratios evenly spaced on [from, to], ends exact
   std::vector<double> vibration;  // V at each ratio
 };
-SensitivityCurve sensitivity_curve(const Shaper& shaper, const Mode& design, double from, double to,
-                                   std::size_t points);
+SensitivityCurve sensitivity_curve(const Shaper& shaper, const Mode& design, double from, double to, std::size_t points,
+                                   std::size_t max_points = limits::points);
 
 // The connected band [low, high] of ratios around r = 1 where V(r) <= vtol.
 struct Insensitivity {
@@ -47,7 +49,8 @@ struct Insensitivity {
 // the first crossing (ZV at r = 3) is not part of the band.
 // nullopt when V(1) > vtol (1 + 1e-9) (a shaper designed for another mode): there is no band.
 // Throws Error if vtol is outside (0, 1), or if V stays <= vtol down to r = 1e-3 or up to r = 1e3
-// (the edge is not found; the scan stops there).
+// (the edge is not found; the scan stops there) or after 10^7 scan steps of one edge; bisection
+// stops at 1e-12 of the edge (relative beyond r = 1) or after 200 halvings.
 std::optional<Insensitivity> insensitivity(const Shaper& shaper, const Mode& design, double vtol);
 
 }  // namespace posicast

@@ -8,6 +8,7 @@
 #include <span>
 #include <string_view>
 
+#include "posicast/analysis/limits.hpp"
 #include "posicast/analysis/predict.hpp"
 #include "posicast/analysis/table.hpp"
 #include "posicast/rt/shaper.hpp"
@@ -56,7 +57,8 @@ std::span<const DemoFamily> demo_families() noexcept;
 // Columns: the swept value ("d" or "ratio"), then "d_over_H" or "freq" (Hz), then the residual
 // three ways, each divided by |H| (by 1 for a move that ends at rest): "closed_form" (empty where
 // predict has none) with its "equation", "numeric" (the exact R-value), "simulated" (time domain).
-// Throws Error on a bad range or point count, or where predict() does.
+// Throws Error on a bad range or point count, or where predict() does; LimitError naming points
+// past limits::points rows, or past limits::knot_evaluations points x the command's knots.
 enum class SweepAxis : unsigned char { deadzone, frequency };
 struct MoveSweep {
   Move move;
@@ -86,7 +88,11 @@ std::span<const Figure> figures() noexcept;
 std::string_view figure_name(Figure figure) noexcept;
 std::optional<Figure> parse_figure(std::string_view name) noexcept;
 
+// The rows of the figure's table with `points` along d/H: points^2 for fig9a (K and d/H alike),
+// 3 points^2 for error_map, a multiple of points for the others.
+double sweep_rows(Figure figure, int points);
 // The figure's table with `points` along d/H (or D/H; at least 2), or the figure's default.
-Table sweep(Figure figure, std::optional<int> points = std::nullopt);
+// Throws LimitError naming points when its rows (sweep_rows) exceed max_points, before any work.
+Table sweep(Figure figure, std::optional<int> points = std::nullopt, std::size_t max_points = limits::points);
 
 }  // namespace posicast

@@ -66,6 +66,7 @@ typedef enum posicast_status {
   POSICAST_BAD_CHANNELS = 28,        /* a multi-channel stream of 0 channels */
   POSICAST_TAP_COUNT_MISMATCH = 29,  /* C++ FixedShaperStream<N> only */
   POSICAST_NOT_A_LIMITER_CHAIN = 30, /* C++ LimiterChainStream only */
+  POSICAST_TOO_MANY_IMPULSES = 31,   /* a shaper of more than 65536 impulses (a product of many modes) */
   POSICAST_NULL_ARGUMENT = 100,      /* a NULL handle or pointer where one is needed */
   POSICAST_BUFFER_TOO_SMALL = 101,   /* the caller's arrays are too short: *count says how long */
   POSICAST_BAD_SIZE = 102,           /* 0 impulses, or a length no array can have */

@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "posicast/analysis/limits.hpp"
 #include "posicast/io/output.hpp"
 
 namespace posicast {
@@ -94,7 +95,8 @@ struct CsvLog {
   std::vector<std::vector<double>> values;  // one per value column, each as long as t
   std::vector<std::string> names;           // the time column's name, then the values'
 };
-CsvLog read_log(const std::string& path, const CsvColumns& columns);
+// Throws LimitError naming in (the path) and max_rows past max_rows rows, before reading more.
+CsvLog read_log(const std::string& path, const CsvColumns& columns, std::size_t max_rows = limits::log_rows);
 
 // CSV rows to an Output (io/output.hpp: "-" for stdout, FIFOs and devices written directly,
 // files replaced atomically on commit()). Without commit() nothing replaces the named file.

@@ -8,6 +8,7 @@
 // the sample loop; every accessor is noexcept. Bad parameters come back as a Status from the
 // make_/design_ functions; the throwing forms exist where exceptions are enabled.
 #include <complex>
+#include <cstddef>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -57,7 +58,10 @@ enum class GridPlacement : unsigned char {
 class Shaper {
  public:
   Shaper();  // the identity: one unit impulse at t = 0 (ShaperType::none)
-  // Sorts by time and merges equal times. Status::no_impulse or bad_impulse.
+  // At most this many impulses (2^16, 1 MiB): a product of modes grows as the product of their
+  // counts (24 ZV modes would be 2^24), so every maker refuses more before allocating.
+  static constexpr std::size_t max_impulses = std::size_t{1} << 16;
+  // Sorts by time and merges equal times. Status::no_impulse, bad_impulse or too_many_impulses.
   static Expected<Shaper> make(std::vector<Impulse> impulses, ShaperType type = ShaperType::custom);
 #if defined(__cpp_exceptions)
   explicit Shaper(std::vector<Impulse> impulses, ShaperType type = ShaperType::custom)
@@ -138,7 +142,7 @@ inline Shaper designed_shaper(const ShaperSpec& spec, const Mode& plant) { retur
 #endif
 
 // Convolution of two shapers (e.g. ZV * ZV for a two-mode or more robust shaper): custom type.
-// Status::bad_impulse if a product of amplitudes overflows.
+// Status::bad_impulse if a product of amplitudes overflows, too_many_impulses past max_impulses.
 Expected<Shaper> make_convolution(const Shaper& a, const Shaper& b);
 #if defined(__cpp_exceptions)
 inline Shaper convolve(const Shaper& a, const Shaper& b) { return make_convolution(a, b).value(); }

@@ -63,6 +63,7 @@ enum class Status : unsigned char {
   bad_channels,           // a multi-channel stream of 0 channels
   tap_count_mismatch,     // FixedShaperStream<N>: the shaper's realization on this grid has other than N delayed taps
   not_a_limiter_chain,    // LimiterChainStream: the chain is not odd static blocks around exactly one rate limiter
+  too_many_impulses,      // a shaper of more than Shaper::max_impulses (65536) impulses, e.g. a product of 17 ZVs
 };
 
 // A sentence for the code, e.g. "dt must be a finite number > 0". Static storage; never null.

@@ -15,6 +15,7 @@
 #include <random>
 #include <vector>
 
+#include "posicast/analysis/limits.hpp"
 #include "posicast/analysis/piecewise_linear.hpp"
 #include "posicast/rt/mode.hpp"
 #include "posicast/sim/ode.hpp"
@@ -51,6 +52,9 @@ struct CraneParams {
   double settle_margin = 0.5;       // s after the drive settles (plus 10 lags) before the window opens
   double window_periods = 8.0;      // length of the residual window, in sway periods
   OdeOptions ode{1e-10, 1e-12, 1e-3, 0.02, 10'000'000};
+  // A run's camera frames, trace steps and drive knots (and the hoist experiment's controller
+  // samples) at most: past it run() throws LimitError before allocating (analysis/limits.hpp).
+  std::size_t max_samples = limits::samples;
 };
 
 struct CraneRun {
@@ -91,6 +95,9 @@ class VirtualCrane {
  private:
   // i step for i = 0 .. floor(t_end / step): the camera frames, the trace times.
   static std::vector<double> sample_times(double t_end, double step);
+  // Throws LimitError (naming hoist_start when the hoist ends last) when the run to t_end needs
+  // more than max_samples camera frames, trace steps and drive knots.
+  void require_samples(const CraneRun& out, double t_end, std::optional<double> trace_dt) const;
   // The integration's breakpoints on [0, t_end]: every kink of the drive signal and of the hoist,
   // every camera frame and trace time of `out`, sorted, once each.
   std::vector<double> breakpoints(const CraneRun& out, double t_end) const;
