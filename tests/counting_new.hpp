@@ -1,22 +1,25 @@
 #pragma once
 // Replaces the global operator new/delete (every form, aligned ones included, so that each new
 // pairs with this file's delete: ASan checks the pairing) with ones that count the allocations
-// of the calling thread: test::allocations(). Proves "no allocation after construction" for the
-// real-time path (tests/rt/test_stream.cpp, tests/fuzz/fuzz_streams.cpp: libFuzzer's own threads
-// do not count). Include it in exactly one translation unit of a binary: the definitions below are
-// the program's replacements, not inline functions.
+// of the calling thread: test::allocations(), and the bytes they asked for: test::bytes_allocated(). Proves "no
+// allocation after construction" for the real-time path (tests/rt/test_stream.cpp, tests/fuzz/fuzz_streams.cpp:
+// libFuzzer's own threads do not count). Include it in exactly one translation unit of a binary: the definitions below
+// are the program's replacements, not inline functions.
 #include <algorithm>
 #include <cstdlib>
 #include <new>
 
 namespace posicast::test {
 inline thread_local long allocation_count = 0;
+inline thread_local std::size_t allocated_bytes = 0;  // requested in all, a bound of the peak
 inline long allocations() noexcept { return allocation_count; }
+inline std::size_t bytes_allocated() noexcept { return allocated_bytes; }
 }  // namespace posicast::test
 
 namespace {
 void* counted(std::size_t n) noexcept {
   ++posicast::test::allocation_count;
+  posicast::test::allocated_bytes += n;
   return std::malloc(n == 0 ? 1 : n);
 }
 void* counted_or_throw(std::size_t n) {
@@ -25,6 +28,7 @@ void* counted_or_throw(std::size_t n) {
 }
 void* counted_aligned(std::size_t n, std::align_val_t al) noexcept {
   ++posicast::test::allocation_count;
+  posicast::test::allocated_bytes += n;
   const std::size_t a = static_cast<std::size_t>(al);
   return std::aligned_alloc(a, (std::max<std::size_t>(n, 1) + a - 1) / a * a);
 }

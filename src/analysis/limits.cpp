@@ -9,9 +9,9 @@ namespace posicast {
 namespace {
 std::string limit_text(std::string_view argument, std::string_view value, double size, std::string_view what,
                        std::string_view limit, std::size_t max) {
-  const std::string amount = !std::isfinite(size) ? std::string("over 1e308")
+  const std::string amount = !std::isfinite(size)                      ? std::string("over 1e308")
                              : size < 1e15 && size == std::floor(size) ? fmt::format("{}", static_cast<long long>(size))
-                                                                      : fmt::format("{:.3g}", size);
+                                                                       : fmt::format("{:.3g}", size);
   return fmt::format("{} {} needs {} {}, more than {} {}", argument, value, amount, what, limit, max);
 }
 }  // namespace
@@ -29,9 +29,10 @@ std::string LimitError::phrased(const std::string& argument_name, const std::str
   return limit_text(argument_name, value_, size_, what_, limit_name, max_);
 }
 
-void require_within(std::string argument, std::string_view value, double size, std::string_view what,
-                    std::string limit, std::size_t max) {
-  if (!(size <= static_cast<double>(max))) throw LimitError(std::move(argument), value, size, what, std::move(limit), max);
+void require_within(std::string argument, std::string_view value, double size, std::string_view what, std::string limit,
+                    std::size_t max) {
+  if (!(size <= static_cast<double>(max)))
+    throw LimitError(std::move(argument), value, size, what, std::move(limit), max);
 }
 
 }  // namespace posicast

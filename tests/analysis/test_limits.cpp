@@ -35,7 +35,8 @@ TEST(Limits, TheMessageNamesTheArgumentTheSizeAndTheLimit) {
   EXPECT_STREQ(e.what(), "points 10000 needs 100000000 rows, more than max_points 1000000");
   EXPECT_EQ(e.argument(), "points");
   EXPECT_EQ(e.limit(), "max_points");
-  EXPECT_EQ(e.phrased("--points", "--max-points"), "--points 10000 needs 100000000 rows, more than --max-points 1000000");
+  EXPECT_EQ(e.phrased("--points", "--max-points"),
+            "--points 10000 needs 100000000 rows, more than --max-points 1000000");
   EXPECT_EQ(LimitError("travel", "1e308 m", INFINITY, "samples", "max_samples", 5).phrased("--travel", "the limit"),
             "--travel 1e308 m needs over 1e308 samples, more than the limit 5");
   EXPECT_NO_THROW(require_within("points", "3", 3.0, "rows", "max_points", 3));
@@ -50,9 +51,9 @@ TEST(Limits, SweepsCountTheirRowsBeforeComputingAny) {
   const LimitError e = limit_error([] { sweep(Figure::fig9a, 10000); });
   EXPECT_EQ(e.argument(), "points");
   EXPECT_STREQ(e.what(), "points 10000 needs 100000000 rows for fig9a, more than max_points 1000000");
-  EXPECT_THROW(sweep(Figure::fig9a, 11, 120), LimitError);   // 121 rows, one more than allowed
+  EXPECT_THROW(sweep(Figure::fig9a, 11, 120), LimitError);     // 121 rows, one more than allowed
   EXPECT_EQ(sweep(Figure::fig9a, 11, 121).rows.size(), 121u);  // the limit itself passes
-  EXPECT_THROW(sweep(Figure::error_map, 578), LimitError);      // 1002252 rows
+  EXPECT_THROW(sweep(Figure::error_map, 578), LimitError);     // 1002252 rows
   for (const Figure f : figures()) EXPECT_NO_THROW(sweep_rows(f, 2)) << figure_name(f);
 }
 
@@ -73,7 +74,8 @@ TEST(Limits, ARangeDesignEstimatesItsSearchFirst) {
   const LimitError e = limit_error([&] { design_for_range(hz, 8300 * hz, 0.0, 0.05); });
   EXPECT_EQ(e.argument(), "freq_range");
   EXPECT_EQ(e.limit(), "max_evaluations");
-  EXPECT_NE(std::string(e.what()).find("freq_range 1:8300 Hz needs 2835486000 impulse terms"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("freq_range 1:8300 Hz needs 2835486000 impulse terms"), std::string::npos)
+      << e.what();
   // A frequency out of Mode's range names the range, in Hz, not an internal wn.
   try {
     design_for_range(2e-9 * pi, 2e9 * pi, 0.0, 0.05);

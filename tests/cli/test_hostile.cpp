@@ -167,7 +167,7 @@ TEST_F(Hostile, EveryRequestIsBoundedBeforeTheWork) {
   expect_usage_error({"crane", "--experiment", "hoist", "--hoist-start", "1e9"}, "--hoist-start 1000000000 s");
   expect_usage_error({"crane", "--experiment", "hoist", "--hoist-start", "1e308"}, "--hoist-start 1e+308 s");
   expect_usage_error({"crane", "--experiment", "hoist", "--dt", "100"}, "--dt 100 s is above pi / wn = 1.74 s");
-  expect_usage_error({"crane", "--experiment", "trace", "--K", "1e-6", "--out", o}, "more than --max-samples 5000000");
+  expect_usage_error({"crane", "--experiment", "trace", "--K", "1e-6", "--out", o}, "more than --max-samples 2500000");
   expect_usage_error({"crane", "--experiment", "trace", "--impulses", "0:1,1e6:1", "--out", o}, "run of 1e+06 s");
   expect_usage_error({"crane", "--experiment", "trace", "--max-samples", "10", "--out", o}, "--max-samples 10");
   expect_usage_error({"design", "--freq-range", "1:8300"}, "--freq-range 1:8300 Hz needs 2835486000 impulse terms");

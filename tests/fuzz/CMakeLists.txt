@@ -61,7 +61,7 @@ file(GLOB POSICAST_IDENTIFY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../../src/identi
 set_source_files_properties(${POSICAST_IDENTIFY_SOURCES} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../..
                             PROPERTIES COMPILE_OPTIONS "-fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignore_eigen.txt")
 
-set(POSICAST_FUZZ_TARGETS fuzz_csv fuzz_options fuzz_command_rvalue fuzz_streams fuzz_tracking fuzz_design)
+set(POSICAST_FUZZ_TARGETS fuzz_csv fuzz_options fuzz_command_rvalue fuzz_streams fuzz_tracking fuzz_design fuzz_limits)
 # fuzz_identify needs posicast::identify (Eigen), which -DPOSICAST_BUILD_SIM=OFF leaves out.
 if(TARGET posicast_identify)
   list(APPEND POSICAST_FUZZ_TARGETS fuzz_identify)
@@ -80,6 +80,8 @@ target_include_directories(fuzz_streams PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..) 
 target_link_libraries(fuzz_tracking PRIVATE posicast::rt)
 target_include_directories(fuzz_tracking PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(fuzz_design PRIVATE posicast::rt)
+target_link_libraries(fuzz_limits PRIVATE posicast::analysis)
+target_include_directories(fuzz_limits PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)  # tests/counting_new.hpp
 if(TARGET posicast_identify)
   target_link_libraries(fuzz_identify PRIVATE posicast::identify)
 endif()

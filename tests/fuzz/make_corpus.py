@@ -378,11 +378,45 @@ def options_seeds():
     }
 
 
+# fuzz_limits -----------------------------------------------------------------------------------
+def limits_seeds():
+    def u32_(x):
+        return struct.pack("<I", x & 0xFFFFFFFF)
+
+    def u64_(x):
+        return struct.pack("<Q", x & 0xFFFFFFFFFFFFFFFF)
+
+    return {
+        # sweep fig9a (figure 2) with 10000 points against a limit of 40 rows: refused at once
+        "sweep_fig9a_10000": u8(0) + u8(2) + u32_(10000) + u8(39),
+        "sweep_fig4_5": u8(0) + u8(0) + u32_(5) + u8(39),
+        # a sensitivity curve of 10^18 ratios, and one of 50 within a limit of 100
+        "sensitivity_huge": u8(1) + log(0.1, 100.0, 2.0) + lin(0.0, 0.5, 0.0) + lin(0.05, 1.0, 0.5) + lin(0.0, 3.0, 1.0)
+        + u64_(10**18) + u16(99),
+        "sensitivity_50": u8(1) + log(0.1, 100.0, 2.0) + lin(0.0, 0.5, 0.1) + lin(0.05, 1.0, 0.5) + lin(0.0, 3.0, 1.0)
+        + u64_(50) + u16(99),
+        # 24 distinct ZV modes (2^24 impulses, refused) and 3
+        "product_24": u8(2) + u8(23) + b"".join(log(0.1, 1000.0, 1.0 + 0.37 * i) for i in range(24)),
+        "product_3": u8(2) + u8(2) + log(0.1, 1000.0, 1.0) + log(0.1, 1000.0, 2.0) + log(0.1, 1000.0, 3.0),
+        "shape_2x2": u8(3) + u8(1) + lin(0.0, 10.0, 0.0) + lin(-1.0, 1.0, 0.5) + lin(0.0, 10.0, 0.5)
+        + lin(-1.0, 1.0, 0.5) + u8(1) + lin(-1.0, 1.0, 0.0) + lin(-1.0, 1.0, 1.0),
+        # a range of 1:8300 at a limit of 10^5 terms: refused; 1:1.5 designs
+        "range_wide": u8(4) + log(1e-9, 1e9, 1.0) + log(1.0001, 1e6, 8300.0) + lin(0.0, 0.5, 0.0) + lin(0.01, 0.9, 0.05)
+        + u16(50000),
+        "range_narrow": u8(4) + log(1e-9, 1e9, 1.0) + log(1.0001, 1e6, 1.5) + lin(0.0, 0.5, 0.0) + lin(0.01, 0.9, 0.3)
+        + u16(50000),
+        # the moves: 1 at 1e308/s at 0.5 Hz, 1e10 at 1/s at 1.5e8 Hz, and an ordinary one
+        "move_fast": u8(5) + any_(math.pi) + lin(0.0, 0.5, 0.0) + any_(1.0) + any_(1e300),
+        "move_long": u8(5) + any_(2 * math.pi * 1.5e8) + lin(0.0, 0.5, 0.0) + any_(1e10) + any_(1.0),
+        "move_ok": u8(5) + any_(2.0) + lin(0.0, 0.5, 0.05) + any_(3.0) + any_(0.5),
+    }
+
+
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "corpus")
     corpora = {"fuzz_csv": csv_seeds(), "fuzz_options": options_seeds(), "fuzz_command_rvalue": rvalue_seeds(),
                "fuzz_streams": stream_seeds(), "fuzz_tracking": tracking_seeds(), "fuzz_design": design_seeds(),
-               "fuzz_identify": identify_seeds()}
+               "fuzz_identify": identify_seeds(), "fuzz_limits": limits_seeds()}
     total = 0
     for target, seeds in corpora.items():
         d = os.path.join(out, target)

@@ -16,7 +16,7 @@ build=${FUZZ_BUILD:-build-fuzz}
 jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 # fuzz_identify first: the slowest (~50-100 inputs/s, so it runs to the 120 s cap of ci), it runs
 # beside all the others instead of after them.
-targets=(fuzz_identify fuzz_csv fuzz_options fuzz_command_rvalue fuzz_streams fuzz_tracking fuzz_design)
+targets=(fuzz_identify fuzz_csv fuzz_options fuzz_command_rvalue fuzz_streams fuzz_tracking fuzz_design fuzz_limits)
 
 start=$(date +%s)
 # FUZZ_CMAKE_ARGS: more configure options, split at blanks (e.g. -DPOSICAST_BUILD_SIM=OFF).
@@ -29,7 +29,7 @@ fi
 cmake --build "$build" -j "$jobs" --target fuzz_targets
 # Without posicast::identify (-DPOSICAST_BUILD_SIM=OFF) there is no fuzz_identify.
 if grep -q '^POSICAST_BUILD_SIM:BOOL=OFF' "$build/CMakeCache.txt"; then
-  targets=(fuzz_csv fuzz_options fuzz_command_rvalue fuzz_streams fuzz_tracking fuzz_design)
+  targets=(fuzz_csv fuzz_options fuzz_command_rvalue fuzz_streams fuzz_tracking fuzz_design fuzz_limits)
 fi
 echo "fuzz: build $(( $(date +%s) - start )) s"
 

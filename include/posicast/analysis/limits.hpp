@@ -23,8 +23,8 @@ inline constexpr std::size_t points = 1'000'000;
 // simulation of the whole command).
 inline constexpr std::size_t knot_evaluations = 100'000'000;
 // Samples of one simulated crane run (camera frames, trace steps, controller samples, ODE
-// breakpoints: ~80 bytes each).
-inline constexpr std::size_t samples = 5'000'000;
+// breakpoints: ~80 bytes each, ~330 with a trace's table: 2.7e6 trace rows took 841 MB).
+inline constexpr std::size_t samples = 2'500'000;
 // Impulse terms of the residual vibration V a range design evaluates (~6.5 ns each: ~6 s).
 inline constexpr std::size_t range_evaluations = 1'000'000'000;
 // A command shaped exactly (analysis/exact_chain.hpp's shape): its knots (~40 bytes each), and
@@ -53,7 +53,7 @@ class LimitError : public ArgumentError {
 };
 
 // Throws LimitError(argument, value, size, what, limit, max) if size > max (or is not a number).
-void require_within(std::string argument, std::string_view value, double size, std::string_view what,
-                    std::string limit, std::size_t max);
+void require_within(std::string argument, std::string_view value, double size, std::string_view what, std::string limit,
+                    std::size_t max);
 
 }  // namespace posicast
