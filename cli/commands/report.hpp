@@ -57,8 +57,8 @@ template <class F>
 auto naming_options(F f) {
   try {
     return f();
-  } catch (const LimitError& e) {
-    throw Error(e.phrased(option_of(e.argument()), option_of(e.limit())));
+  } catch (const LimitError&) {
+    throw;  // named by the subcommand, which knows which options it has (cli/subcommand.hpp)
   } catch (const ArgumentError& e) { throw Error(option_of(e.argument()) + e.rest()); }
 }
 

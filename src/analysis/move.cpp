@@ -93,6 +93,12 @@ void require_resolved(const PiecewiseLinear& command, const Shaper& shaper, cons
     throw ArgumentError("speed", fmt::format(" {} makes the move's command change within {:.3g} s, which times up to "
                                              "the shaped move's end at {:.3g} s cannot resolve (1024 ulps = {:.3g} s)",
                                              p2p.speed, smallest_gap(knots), end, resolved));
+  if (smallest_gap(impulses) < resolved && p2p.accel &&
+      2.0 * p2p.speed / *p2p.accel >= std::abs(p2p.distance) / p2p.speed)
+    throw ArgumentError("accel",
+                        fmt::format(" {} makes ramps that last {:.3g} s, whose times cannot resolve the shaper's "
+                                    "impulses {:.3g} s apart (1024 ulps = {:.3g} s): they would merge",
+                                    *p2p.accel, p2p.speed / *p2p.accel, smallest_gap(impulses), resolved));
   if (smallest_gap(impulses) < resolved)
     throw ArgumentError("distance",
                         fmt::format(" {} at speed {} makes a move of {:.3g} s, whose times cannot resolve "

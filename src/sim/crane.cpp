@@ -105,9 +105,14 @@ void VirtualCrane::require_samples(const CraneRun& out, double t_end, std::optio
   const double samples =
       t_end * p_.camera_hz + (trace_dt ? t_end / *trace_dt : 0.0) + static_cast<double>(out.drive.knots().size());
   const std::string what = trace_dt ? "camera frames, trace steps and drive knots" : "camera frames and drive knots";
-  if (p_.hoist && hoist_end() >= out.tf)
-    require_within("hoist_start", fmt::format("{} s (the run lasts {:.3g} s)", p_.hoist->start, t_end), samples, what,
-                   "max_samples", p_.max_samples);
+  if (p_.hoist && hoist_end() >= out.tf) {  // the hoist ends last: its start or its length made the run long
+    const Hoist& h = *p_.hoist;
+    if (h.start >= h.duration)
+      require_within("hoist_start", fmt::format("{} s (the run lasts {:.3g} s)", h.start, t_end), samples, what,
+                     "max_samples", p_.max_samples);
+    require_within("the hoist", fmt::format("lasting {:.3g} s (the run lasts {:.3g} s)", h.duration, t_end), samples,
+                   what, "max_samples", p_.max_samples);
+  }
   require_within("run", fmt::format("of {:.3g} s (its drive settles at {:.3g} s)", t_end, out.tf), samples, what,
                  "max_samples", p_.max_samples);
 }

@@ -166,6 +166,7 @@ TEST_F(Hostile, EveryRequestIsBoundedBeforeTheWork) {
   expect_usage_error({"crane", "--experiment", "hoist", "--travel", "1e308"}, "needs over 1e308 controller samples");
   expect_usage_error({"crane", "--experiment", "hoist", "--hoist-start", "1e9"}, "--hoist-start 1000000000 s");
   expect_usage_error({"crane", "--experiment", "hoist", "--hoist-start", "1e308"}, "--hoist-start 1e+308 s");
+  expect_usage_error({"crane", "--experiment", "hoist", "--hoist-speed", "1e-300"}, "hoist lasting 1.8e+301 s");
   expect_usage_error({"crane", "--experiment", "hoist", "--dt", "100"}, "--dt 100 s is above pi / wn = 1.74 s");
   expect_usage_error({"crane", "--experiment", "trace", "--K", "1e-6", "--out", o}, "more than --max-samples 2500000");
   expect_usage_error({"crane", "--experiment", "trace", "--impulses", "0:1,1e6:1", "--out", o}, "run of 1e+06 s");
@@ -195,6 +196,8 @@ TEST_F(Hostile, MovesTheirTimesCannotResolveAreRefused) {
   expect_usage_error({"move", "--freq", "1.5e8", "--distance", "1e10", "--speed", "1"},
                      "--distance 10000000000 at speed 1 makes a move of 1e+10 s, whose times cannot resolve the "
                      "shaper's impulses 3.33e-09 s apart");
+  expect_usage_error({"move", "--freq", "1", "--distance", "1", "--speed", "1", "--accel", "1e-300"},
+                     "--accel 1e-300 makes ramps that last 1e+300 s");
   EXPECT_NEAR(run_json({"move", "--freq", "1.5e8", "--distance", "1e-3", "--speed", "1", "--json"})["r_value"], 0.0,
               1e-6);
 }

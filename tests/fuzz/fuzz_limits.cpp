@@ -41,8 +41,7 @@ void bounded(const char* what, std::size_t limit, F f) {
   } catch (const LimitError& e) {
     const std::size_t used = test::bytes_allocated() - before;
     FUZZ_CHECK(used <= kRefusal, "%s: refused after %zu bytes: %s", what, used, e.what());
-  } catch (const Error&) {
-  }
+  } catch (const Error&) {}
 }
 
 void fuzz_sweep(Bytes& in) {
@@ -56,7 +55,8 @@ void fuzz_sensitivity(Bytes& in) {
   const Mode m(in.log_in(0.1, 100.0), in.in(0.0, 0.5));
   const double from = in.in(0.05, 1.0), to = from + in.in(0.0, 3.0);
   const std::size_t points = in.u64(), limit = 1 + in.u16() % 2000;
-  bounded("sensitivity", limit, [&] { return sensitivity_curve(zv_shaper(m), m, from, to, points, limit).ratio.size(); });
+  bounded("sensitivity", limit,
+          [&] { return sensitivity_curve(zv_shaper(m), m, from, to, points, limit).ratio.size(); });
 }
 
 void fuzz_product(Bytes& in) {
@@ -106,8 +106,7 @@ void fuzz_move(Bytes& in) {
                            m.position_error, m.duration, m.sway_amplitude.value_or(0.0), m.whole.simulated})
       FUZZ_CHECK(std::isfinite(v), "move of %g at %g, %g rad/s: a non-finite %g", p2p.distance, p2p.speed,
                  move.mode.wn(), v);
-  } catch (const Error&) {
-  }
+  } catch (const Error&) {}
 }
 }  // namespace
 
