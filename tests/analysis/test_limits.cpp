@@ -136,3 +136,20 @@ TEST(Limits, AShaperHasAtMost65536ImpulsesAndAProductIsRefusedBeforeAllocating) 
   EXPECT_EQ(past.status(), Status::too_many_impulses);
   EXPECT_EQ(past.got(), 131072.0);
 }
+
+TEST(Limits, ASweepOfTheUsersMoveCountsRowsAndCommandKnots) {
+  MoveSweep s;
+  s.move.command = PiecewiseLinear::step(1.0);
+  s.points = 1'000'001;  // one row more than allowed
+  EXPECT_EQ(limit_error([&] { sweep_move(s); }).argument(), "points");
+  std::vector<Knot> k;
+  for (int i = 0; i <= 100; ++i) k.push_back({0.1 * i, static_cast<double>(i % 2)});
+  s.move.command = PiecewiseLinear(std::move(k));
+  s.points = 1'000'000;  // the rows pass, 10^6 x 101 knots do not
+  const LimitError e = limit_error([&] { sweep_move(s); });
+  EXPECT_EQ(e.limit(), "max_evaluations");
+  EXPECT_NE(std::string(e.what()).find("needs 101000000 evaluations of a command of 101 knots"), std::string::npos)
+      << e.what();
+  s.points = 3;
+  EXPECT_EQ(sweep_move(s).rows.size(), 3u);
+}
