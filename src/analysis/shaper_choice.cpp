@@ -57,8 +57,7 @@ ShaperSpec shaper_spec(const ShaperChoice& c, const Mode& plant) {
   if (!c.design_freq.empty() || !c.design_wn.empty()) {
     s.modes = modes_of(c.design_freq, c.design_wn, c.design_zeta, "design_");
   } else if (!c.design_zeta.empty()) {
-    if (c.design_zeta.size() > 1)
-      throw ArgumentError("design_zeta", ": give it once without design_freq or design_wn");
+    if (c.design_zeta.size() > 1) throw ArgumentError("design_zeta", ": give it once without design_freq or design_wn");
     s.modes = {Mode(plant.wn(), c.design_zeta[0])};
   }
   return s;

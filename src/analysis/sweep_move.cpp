@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "grid.hpp"
+#include "posicast/analysis/limits.hpp"
 #include "posicast/analysis/sweep.hpp"
 #include "posicast/rt/status.hpp"
 
@@ -48,6 +49,11 @@ std::string_view sweep_axis_name(SweepAxis axis) noexcept {
 
 Table sweep_move(const MoveSweep& s) {
   const auto [from, to] = range_of(s);
+  const std::string points = std::to_string(s.points);
+  require_within("points", points, s.points, "rows", "max_points", limits::points);
+  const double knots = static_cast<double>(s.move.command.knots().size());
+  require_within("points", points, s.points * knots, fmt::format("evaluations of a command of {} knots", knots),
+                 "max_evaluations", limits::knot_evaluations);
   const std::vector<double> values = detail::grid(from, to, s.points);
   const bool dz = s.axis == SweepAxis::deadzone;
   Table t{{dz ? "d" : "ratio", dz ? "d_over_H" : "freq", "closed_form", "equation", "numeric", "simulated"}, {}};

@@ -88,6 +88,7 @@ constexpr std::pair<posicast_status, Status> kSameStatus[] = {
     {POSICAST_NOT_A_LIMITER_CHAIN, Status::not_a_limiter_chain},
     {POSICAST_CHANNEL_MISMATCH, Status::channel_mismatch},
     {POSICAST_K_WITH_RATE_LIMIT, Status::K_with_rate_limit},
+    {POSICAST_TOO_MANY_IMPULSES, Status::too_many_impulses},
 };
 constexpr std::pair<posicast_shaper_type, ShaperType> kSameType[] = {
     {POSICAST_SHAPER_NONE, ShaperType::none},

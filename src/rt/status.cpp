@@ -46,6 +46,7 @@ const char* message(Status status) noexcept {
              "limiter";
     case Status::channel_mismatch: return "the streams combined must have the same number of channels";
     case Status::K_with_rate_limit: return "give a rate limit or K (which sets it, eq. 19), not both";
+    case Status::too_many_impulses: return "a shaper may have at most 65536 impulses (16 modes of a ZV product)";
   }
   return "unknown status";
 }

@@ -74,6 +74,7 @@ typedef enum posicast_status {
   POSICAST_NOT_A_LIMITER_CHAIN = 30, /* C++ LimiterChainStream only */
   POSICAST_CHANNEL_MISMATCH = 31,    /* a pipeline of streams with different channel counts */
   POSICAST_K_WITH_RATE_LIMIT = 32,   /* C++ resolve_drive only */
+  POSICAST_TOO_MANY_IMPULSES = 33,   /* a shaper of more than 65536 impulses (a product of many modes) */
   POSICAST_NULL_ARGUMENT = 100,      /* a NULL handle or pointer where one is needed */
   POSICAST_BUFFER_TOO_SMALL = 101,   /* the caller's arrays are too short: *count says how long */
   POSICAST_BAD_SIZE = 102,           /* 0 impulses, or a length no array can have */

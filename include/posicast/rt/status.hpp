@@ -65,6 +65,7 @@ enum class Status : unsigned char {
   not_a_limiter_chain,    // LimiterChainStream: the chain is not odd static blocks around exactly one rate limiter
   channel_mismatch,       // PipelineMulti: streams of different channel counts combined
   K_with_rate_limit,      // a DriveRequest with both K and a rate limit (K gives the rate limit: eq. 19)
+  too_many_impulses,      // a shaper of more than Shaper::max_impulses (65536) impulses, e.g. a product of 17 ZVs
 };
 
 // A sentence for the code, e.g. "dt must be a finite number > 0". Static storage; never null.
