@@ -140,7 +140,8 @@ Report sweep_move(const SweepOpts& o) {
                      o.from,
                      o.to,
                      o.figure.points.value_or(101),
-                     o.figure.out};
+                     o.figure.out,
+                     o.figure.max_points};
   if (m.command) r.move.command = FileCommand{*m.command, m.interp, m.columns};
   return move_sweep_report(r);
 }
@@ -171,6 +172,9 @@ void add_sweep_command(CLI::App& app, Execution mode_) {
         sub.add_option("--points", o.figure.points,
                        "grid points along d/H (or D/H, or the ratio); default per figure, 101 for a move")
             ->check(CLI::Range(2, 100000));
+        sub.add_option("--max-points", o.figure.max_points, "refuse a sweep of more rows (fig9a: points^2 of them)")
+            ->transform(count(1))
+            ->capture_default_str();
         const std::size_t before = sub.get_options().size();
         o.move.mode.add(sub);
         o.move.shaper.add(sub);

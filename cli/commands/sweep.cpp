@@ -8,7 +8,7 @@
 namespace posicast::cli {
 
 Report sweep_report(const SweepRequest& r) {
-  const Table t = sweep(r.figure, r.points);
+  const Table t = sweep(r.figure, r.points, r.max_points);
   write_csv(t, r.out);
   const double worst = max_closed_minus_numeric(t);  // the two columns must agree: report how well
   Report rep;
@@ -20,7 +20,9 @@ Report sweep_report(const SweepRequest& r) {
 }
 
 Report move_sweep_report(const MoveSweepRequest& r) {
-  const Table t = naming_options([&] { return sweep_move({move_of(r.move), r.axis, r.from, r.to, r.points}); });
+  const Table t = naming_options([&] {
+    return sweep_move({move_of(r.move), r.axis, r.from, r.to, r.points, r.max_points});
+  });
   write_csv(t, r.out);
   const MoveSweepSummary s = summarize_move_sweep(t);
   const std::string axis(sweep_axis_name(r.axis));

@@ -11,8 +11,9 @@ namespace posicast::cli {
 
 struct SweepRequest {
   Figure figure = Figure::fig4;
-  std::string out;            // CSV
-  std::optional<int> points;  // default: the figure's own
+  std::string out;                          // CSV
+  std::optional<int> points;                // default: the figure's own
+  std::size_t max_points = limits::points;  // --max-points: rows
 };
 // Writes the CSV; the report says how well the closed-form and numeric columns agree.
 Report sweep_report(const SweepRequest& request);
@@ -22,7 +23,8 @@ struct MoveSweepRequest {
   SweepAxis axis = SweepAxis::deadzone;
   std::optional<double> from, to;  // the axis's defaults (analysis/sweep.hpp)
   int points = 101;
-  std::string out;  // CSV
+  std::string out;                          // CSV
+  std::size_t max_points = limits::points;  // --max-points: rows
 };
 // Writes the CSV of sweep_move; the report: how well closed form, R-value and simulation agree,
 // and the worst residual over the sweep.

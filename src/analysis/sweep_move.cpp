@@ -50,7 +50,7 @@ std::string_view sweep_axis_name(SweepAxis axis) noexcept {
 Table sweep_move(const MoveSweep& s) {
   const auto [from, to] = range_of(s);
   const std::string points = std::to_string(s.points);
-  require_within("points", points, s.points, "rows", "max_points", limits::points);
+  require_within("points", points, s.points, "rows", "max_points", s.max_points);
   const double knots = static_cast<double>(s.move.command.knots().size());
   require_within("points", points, s.points * knots, fmt::format("evaluations of a command of {} knots", knots),
                  "max_evaluations", limits::knot_evaluations);

@@ -204,7 +204,14 @@ TEST_F(Hostile, OutputSizeIsBoundedBeforeWriting) {
 TEST_F(Hostile, EveryRequestIsBoundedBeforeTheWork) {
   const std::string o = path("o.csv");
   expect_usage_error({"sweep", "fig9a", "--points", "10000", "--out", o},
-                     "--points 10000 needs 100000000 rows for fig9a, more than the limit 1000000");
+                     "--points 10000 needs 100000000 rows for fig9a, more than --max-points 1000000");
+  expect_usage_error({"sweep", "fig9a", "--points", "4", "--max-points", "15", "--out", o},
+                     "--points 4 needs 16 rows for fig9a, more than --max-points 15");
+  EXPECT_EQ(
+      run_json({"sweep", "fig9a", "--points", "4", "--max-points", "16", "--out", path("ok.csv"), "--json"})["rows"],
+      16);
+  expect_usage_error({"sweep", "frequency", "--freq", "1", "--points", "5", "--max-points", "4", "--out", o},
+                     "--points 5 needs 5 rows, more than --max-points 4");
   expect_usage_error({"sweep", "error_map", "--points", "578", "--out", o}, "needs 1002252 rows for error_map");
   expect_usage_error({"sweep", "fig9", "--points", "100000", "--out", o}, "needs 8600000 rows");
   expect_usage_error({"sensitivity", "--freq", "1", "--points", "10000000"},

@@ -68,6 +68,7 @@ struct MoveSweep {
   SweepAxis axis = SweepAxis::deadzone;
   std::optional<double> from = std::nullopt, to = std::nullopt;  // the axis's defaults above
   int points = 101;
+  std::size_t max_points = limits::points;  // rows
 };
 Table sweep_move(const MoveSweep& sweep);
 
