@@ -23,7 +23,7 @@ std::string printable(std::string_view text) {
 }
 }  // namespace
 
-std::optional<double> parse_double(std::string_view text) {
+std::optional<double> parse_double(std::string_view text, char decimal) {
   while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
   while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r')) text.remove_suffix(1);
   if (text.empty()) return std::nullopt;
@@ -32,29 +32,80 @@ std::optional<double> parse_double(std::string_view text) {
     if (text.empty() || text.front() == '-' || text.front() == '+') return std::nullopt;
   }
   double v = 0.0;
-  const auto res = fast_float::from_chars(text.data(), text.data() + text.size(), v);
+  const fast_float::parse_options options{fast_float::chars_format::general, decimal};
+  const auto res = fast_float::from_chars_advanced(text.data(), text.data() + text.size(), v, options);
   if (res.ec != std::errc{} || res.ptr != text.data() + text.size() || !std::isfinite(v)) return std::nullopt;
   return v;
 }
 
 namespace {
-// The comma-separated fields of a line (views into it).
-void split(std::string_view line, std::vector<std::string_view>& out) {
+// The fields of a line separated by `delimiter` (views into it).
+void split(std::string_view line, char delimiter, std::vector<std::string_view>& out) {
   out.clear();
   for (;;) {
-    const std::size_t comma = line.find(',');
+    const std::size_t comma = line.find(delimiter);
     out.push_back(line.substr(0, comma));
     if (comma == std::string_view::npos) return;
     line.remove_prefix(comma + 1);
   }
 }
 
-std::string trimmed(std::string_view s) {
+// A header name: trimmed, and a quoted name ("time", with "" for ") unquoted.
+std::string header_name(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return std::string(s);
+  if (s.size() < 2 || s.front() != '"' || s.back() != '"') return std::string(s);
+  std::string name;
+  for (std::size_t i = 1; i + 1 < s.size(); ++i) {
+    name.push_back(s[i]);
+    if (s[i] == '"' && s[i + 1] == '"') ++i;
+  }
+  return name;
 }
+
+std::string_view delimiter_name(char d) { return d == '\t' ? "a tab" : d == ';' ? "';'" : "','"; }
+
+bool any_number(std::string_view cell) { return parse_double(cell, '.') || parse_double(cell, ','); }
 }  // namespace
+
+// The separator (forced, or the header's: a tab, else ';', else ','), then the decimal mark.
+void CsvReader::set_dialect(const CsvDialect& dialect) {
+  if (dialect.delimiter) {
+    delimiter_ = *dialect.delimiter;
+    if (line_.find(delimiter_) == std::string::npos)
+      throw Error(fmt::format("{}:1:1: expected the header's fields separated by {} (forced), got '{}'", path_,
+                              delimiter_name(delimiter_), printable(line_)));
+  } else {
+    delimiter_ = line_.find('\t') != std::string::npos ? '\t' : line_.find(';') != std::string::npos ? ';' : ',';
+  }
+  decimal_forced_ = dialect.decimal.has_value();
+  decimal_ = dialect.decimal ? *dialect.decimal : delimiter_ == ',' ? '.' : 0;
+  if (decimal_ == ',' && delimiter_ == ',')
+    throw Error(fmt::format("{}: a decimal comma cannot go with fields separated by ','", path_));
+}
+
+CsvDialect CsvReader::dialect() const noexcept {
+  CsvDialect d{delimiter_, std::nullopt};
+  if (decimal_ != 0) d.decimal = decimal_;
+  return d;
+}
+
+// Cell i as a number; the first cell with a decimal mark decides one not known yet.
+std::optional<double> CsvReader::number(std::size_t i) {
+  const std::string_view cell = cells_[i];
+  if (decimal_ == 0) {
+    decimal_ = cell.find(',') != std::string_view::npos ? ',' : cell.find('.') != std::string_view::npos ? '.' : 0;
+    decimal_line_ = line_no_;
+  }
+  return parse_double(cell, decimal_ == 0 ? '.' : decimal_);
+}
+
+// Why cell i is no number, when it holds the other decimal mark: "" or " (the decimal mark is ...)".
+std::string CsvReader::mark_hint(std::size_t i) const {
+  if (decimal_ == 0 || cells_[i].find(decimal_ == '.' ? ',' : '.') == std::string_view::npos) return "";
+  if (decimal_forced_) return fmt::format(" (the decimal mark is forced to '{}')", decimal_);
+  return fmt::format(" (the decimal mark is '{}', as detected at line {})", decimal_, decimal_line_);
+}
 
 CsvReader::CsvReader(const std::string& path, const CsvColumns& columns)
     : path_(path), skip_empty_(columns.skip_empty) {
@@ -64,13 +115,14 @@ CsvReader::CsvReader(const std::string& path, const CsvColumns& columns)
   if (file_ == nullptr) throw Error(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
   if (!read_line()) throw Error(fmt::format("{}: file is empty (expected a header row, then rows t,u)", path));
   if (line_.rfind("\xEF\xBB\xBF", 0) == 0) line_.erase(0, 3);  // a UTF-8 byte-order mark
-  split(line_, cells_);
-  if (std::all_of(cells_.begin(), cells_.end(), [](std::string_view c) { return parse_double(c).has_value(); }))
+  set_dialect(columns.dialect);
+  split(line_, delimiter_, cells_);
+  if (std::all_of(cells_.begin(), cells_.end(), any_number))
     throw Error(
         fmt::format("{}:1:1: expected a header row (e.g. t,u) before the data, got '{}'", path, printable(line_)));
   fields_ = cells_.size();
   std::vector<std::string> header;
-  for (std::string_view c : cells_) header.push_back(trimmed(c));
+  for (std::string_view c : cells_) header.push_back(header_name(c));
   std::vector<bool> taken(fields_, false);
   const auto by_name = [&](const std::string& name) {
     const auto i = static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
@@ -159,11 +211,12 @@ bool CsvReader::next(double& t_out, std::span<double> values) {
     const auto column = [this](std::size_t i) {  // 1-based column of field i
       return static_cast<std::size_t>(cells_[i].data() - line_.data()) + 1;
     };
-    const auto t = parse_double(cells_[time_index_]);
+    const auto t = number(time_index_);
     if (!t)
-      throw Error(fmt::format(
-          "{}:{}:{}: expected a finite number for {}, got '{}'", path_, line_no_, column(time_index_),
-          fields_ == 2 && time_index_ == 0 ? "t" : "the time " + printable(names_[0]), printable(cells_[time_index_])));
+      throw Error(fmt::format("{}:{}:{}: expected a finite number for {}, got '{}'{}", path_, line_no_,
+                              column(time_index_),
+                              fields_ == 2 && time_index_ == 0 ? "t" : "the time " + printable(names_[0]),
+                              printable(cells_[time_index_]), mark_hint(time_index_)));
     if (seen_t_ && !(*t > last_t_))
       throw Error(fmt::format("{}:{}:{}: t={} is not after the previous row's t={} (t must strictly increase)", path_,
                               line_no_, column(time_index_), *t, last_t_));
@@ -175,10 +228,11 @@ bool CsvReader::next(double& t_out, std::span<double> values) {
       continue;  // a row of another rate's samples
     for (std::size_t k = 0; k < values.size(); ++k) {
       const std::size_t i = value_index_[k];
-      const auto v = parse_double(cells_[i]);
+      const auto v = number(i);
       if (!v)
-        throw Error(fmt::format("{}:{}:{}: expected a finite number for {}, got '{}'", path_, line_no_, column(i),
-                                fields_ == 2 && i == 1 ? "u" : printable(names_[k + 1]), printable(cells_[i])));
+        throw Error(fmt::format("{}:{}:{}: expected a finite number for {}, got '{}'{}", path_, line_no_, column(i),
+                                fields_ == 2 && i == 1 ? "u" : printable(names_[k + 1]), printable(cells_[i]),
+                                mark_hint(i)));
       values[k] = *v;
     }
     ++rows_;
@@ -194,7 +248,7 @@ bool CsvReader::read_row() {
   do {
     if (!read_line()) return false;
   } while (line_.find_first_not_of(" \t") == std::string::npos);  // skip blank lines
-  split(line_, cells_);
+  split(line_, delimiter_, cells_);
   if (cells_.size() != fields_)
     throw Error(fmt::format("{}:{}:1: expected {} columns as in the header ({}), got {}", path_, line_no_, fields_,
                             fields_ == 2 ? "t,u" : "one per name", cells_.size()));

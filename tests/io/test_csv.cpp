@@ -1,6 +1,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -258,4 +261,116 @@ TEST_F(Csv, GridInputPassesUniformRowsAndRefusesOthers) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("more than --max-rows 4"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+// The log of a comma file, read as every dialect the reader detects, to compare doubles bit for bit.
+const char* const comma_log = "time,sway,cmd\n0,0.1,1\n0.01,-0.123456789012345,2\n1.5e-2,3.3,2.5\n";
+
+CsvLog read_text(const fs::path& dir, const std::string& text, CsvDialect dialect = {}) {
+  const auto p = (dir / "log.csv").string();
+  std::ofstream(p) << text;
+  CsvColumns c;
+  c.values = {std::nullopt, std::nullopt};
+  c.dialect = dialect;
+  return read_log(p, c);
+}
+
+CsvDialect dialect_of(const fs::path& dir, const std::string& text) {
+  const auto p = (dir / "d.csv").string();
+  std::ofstream(p) << text;
+  CsvReader r(p);
+  Sample s;
+  while (r.next(s)) {}
+  return r.dialect();
+}
+
+void expect_same_log(const CsvLog& a, const CsvLog& b) {
+  ASSERT_EQ(a.t.size(), b.t.size());
+  for (std::size_t i = 0; i < a.t.size(); ++i) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(a.t[i]), std::bit_cast<std::uint64_t>(b.t[i]));
+    for (std::size_t k = 0; k < a.values.size(); ++k)
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(a.values[k][i]), std::bit_cast<std::uint64_t>(b.values[k][i]));
+  }
+  EXPECT_EQ(a.names, b.names);
+}
+
+std::string swapped(std::string text, char delimiter, char decimal) {
+  for (char& c : text) c = c == ',' ? delimiter : c == '.' ? decimal : c;
+  return text;
+}
+}  // namespace
+
+TEST(ParseDouble, DecimalCommaIsBitIdenticalToPoint) {
+  for (const char* text : {"0.1", "-0.123456789012345", "3.3", "1.5e-2", "123456.789", "2.2250738585072014e-308"}) {
+    std::string comma = text;
+    std::replace(comma.begin(), comma.end(), '.', ',');
+    ASSERT_TRUE(parse_double(comma, ',').has_value()) << comma;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(*parse_double(comma, ',')),
+              std::bit_cast<std::uint64_t>(*parse_double(text)))
+        << text;
+    EXPECT_FALSE(parse_double(text, ',').has_value()) << text;
+  }
+}
+
+TEST_F(Csv, DetectsEachDialect) {
+  const auto d = [this](const std::string& text) {
+    const CsvDialect got = dialect_of(dir, text);
+    return std::string{*got.delimiter, got.decimal.value_or('?')};
+  };
+  EXPECT_EQ(d("t,u\n0,0.5\n"), ",.");
+  EXPECT_EQ(d("t;u\n0;0,5\n"), ";,");
+  EXPECT_EQ(d("t;u\n0;0.5\n"), ";.");
+  EXPECT_EQ(d("t\tu\n0\t0,5\n"), "\t,");
+  EXPECT_EQ(d("t\tu\n0\t0.5\n"), "\t.");
+  EXPECT_EQ(d("t;u\n0;1\n1;2\n"), ";?");    // no mark in any number: none needed
+  EXPECT_EQ(d("t;u\n0;1\n1;2,5\n"), ";,");  // decided by the first number with one
+  EXPECT_EQ(d("t,u\n0,5\n"), ",.");         // the ambiguous case: a comma file's commas separate fields
+  EXPECT_EQ(d("t\tu;v\n0\t1\n"), "\t?");    // a tab before ';': a column named u;v
+}
+
+TEST_F(Csv, SemicolonAndTabFilesReadToTheCommaFilesDoubles) {
+  const CsvLog comma = read_text(dir, comma_log);
+  EXPECT_EQ(comma.values[0][1], -0.123456789012345);
+  for (const auto& [delimiter, decimal] : {std::pair{';', ','}, {';', '.'}, {'\t', ','}, {'\t', '.'}}) {
+    SCOPED_TRACE((std::string{delimiter, decimal}));
+    expect_same_log(read_text(dir, swapped(comma_log, delimiter, decimal)), comma);
+    expect_same_log(read_text(dir, swapped(comma_log, delimiter, decimal), {delimiter, decimal}), comma);
+  }
+  // A European PLC export: a BOM, quoted names, CR LF.
+  expect_same_log(read_text(dir, "\xEF\xBB\xBF\"time\";\"sway\";\"cmd\"\r\n" +
+                                     swapped(std::string(comma_log).substr(14), ';', ',')),
+                  comma);
+}
+
+TEST_F(Csv, QuotedHeaderNamesAreUnquoted) {
+  CsvColumns c;
+  c.time = "time";
+  c.values = {"say \"hi\""};
+  const auto p = write("q.csv", "\"x\";\"time\";\"say \"\"hi\"\"\"\n1;0;2,5\n");
+  CsvReader r(p, c);
+  EXPECT_EQ(r.names(), (std::vector<std::string>{"time", "say \"hi\""}));
+  Sample s;
+  ASSERT_TRUE(r.next(s));
+  EXPECT_EQ(s.u, 2.5);
+}
+
+TEST_F(Csv, ADialectTheFileContradictsIsRefused) {
+  const auto error = [this](const std::string& text, CsvDialect dialect) {
+    try {
+      read_text(dir, text, dialect);
+    } catch (const Error& e) { return std::string(e.what()); }
+    return std::string();
+  };
+  const std::string p = (dir / "log.csv").string();
+  EXPECT_EQ(error(comma_log, {';', std::nullopt}),
+            p + ":1:1: expected the header's fields separated by ';' (forced), got 'time,sway,cmd'");
+  EXPECT_EQ(error(swapped(comma_log, ';', ','), {std::nullopt, '.'}),
+            p + ":2:3: expected a finite number for sway, got '0,1' (the decimal mark is forced to '.')");
+  EXPECT_EQ(error(swapped(comma_log, '\t', '.'), {'\t', ','}),
+            p + ":2:3: expected a finite number for sway, got '0.1' (the decimal mark is forced to ',')");
+  EXPECT_EQ(error(comma_log, {',', ','}), p + ": a decimal comma cannot go with fields separated by ','");
+  // Detected, then contradicted by a later row.
+  EXPECT_EQ(error("t;u;v\n0;0,5;1\n1;1.5;1\n", {}),
+            p + ":3:3: expected a finite number for u, got '1.5' (the decimal mark is ',', as detected at line 2)");
 }

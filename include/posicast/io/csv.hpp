@@ -5,6 +5,17 @@
 // other columns may hold anything (only the columns read must be finite numbers).
 // Numbers are parsed with fast_float and written with fmt (shortest round-trip form).
 // Errors name file:line:column.
+// Dialects (read only; the writer always writes ',' and '.'): fields separated by ',', ';' or a
+// tab, numbers with a decimal point or a decimal comma, as machines export logs (a European PLC:
+// "time;sway" then "0,01;0,5"). Unless forced (CsvDialect), the reader detects them:
+//   - the separator from the header: a tab if it holds one, else ';' if it holds one, else ',';
+//   - the decimal mark: '.' when the separator is ',' (a comma file's commas separate fields, so
+//     "0,5" there is two fields, never a decimal comma); otherwise the mark of the first number
+//     read (header excluded) that has one: ',' or '.'; numbers without a mark ("12", "1e-3") read
+//     the same either way. A later number with the other mark is refused (file:line:column).
+// A number with a decimal comma reads to the same double as the text with '.' (bit-identical).
+// Header names may be quoted ("time";"sway"): the quotes are removed ("" stands for "); a quoted
+// name cannot hold the separator. A UTF-8 byte-order mark and CR LF or CR line ends are accepted.
 // Contract: a reader or writer per thread; memory O(one block of 64 KiB), whatever the file's size.
 #include <cstdio>
 #include <memory>
@@ -20,11 +31,20 @@
 namespace posicast {
 
 // Parses a whole string as a finite double; nullopt for anything else (text, nan, inf, "").
-std::optional<double> parse_double(std::string_view text);
+// With decimal ',' the decimal mark is a comma ("0,5"), and "0.5" is refused.
+std::optional<double> parse_double(std::string_view text, char decimal = '.');
 
 struct Sample {
   double t = 0.0;
   double u = 0.0;
+};
+
+// The separator and decimal mark, each detected (nullopt) or forced. A forced separator the header
+// does not hold, or a number with the other decimal mark, is refused naming file:line:column and
+// what was expected.
+struct CsvDialect {
+  std::optional<char> delimiter;  // ',', ';' or '\t'
+  std::optional<char> decimal;    // '.' or ','; a decimal comma with the ',' separator is refused
 };
 
 // Which columns to read: the time column and the value columns, each by its header name, or
@@ -37,6 +57,7 @@ struct CsvColumns {
   // row with a blank value cell is skipped rather than refused (its time must still be a number
   // and increase); text in a value cell is still an error.
   bool skip_empty = false;
+  CsvDialect dialect{};
 };
 
 class CsvReader {
@@ -58,6 +79,8 @@ class CsvReader {
   const std::vector<std::string>& names() const noexcept { return names_; }
   std::size_t line() const noexcept { return line_no_; }  // of the last row read
   const std::string& path() const noexcept { return path_; }
+  // The separator, and the decimal mark once known (nullopt while no number read had one).
+  CsvDialect dialect() const noexcept;
 
  private:
   std::string path_;
@@ -80,6 +103,13 @@ class CsvReader {
   std::vector<std::string> names_;       // time first
   std::vector<std::string_view> cells_;  // the current row's fields
   bool skip_empty_ = false;
+  char delimiter_ = ',';
+  char decimal_ = 0;  // 0: not yet known
+  bool decimal_forced_ = false;
+  std::size_t decimal_line_ = 0;  // where it was detected
+  void set_dialect(const CsvDialect& dialect);
+  std::optional<double> number(std::size_t i);
+  std::string mark_hint(std::size_t i) const;
   bool seen_t_ = false;  // a row's time was read (last_t_ holds it)
   double last_t_ = 0.0;
   bool read_line();
