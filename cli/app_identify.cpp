@@ -52,6 +52,7 @@ void add_identify_commands(CLI::App& app, Execution mode_) {
       [](CLI::App& sub, IdentifyDriveRequest& r) {
         auto* in = sub.add_option("--in", r.in, "CSV log (header, then rows: time, command, velocity)")->required();
         add_named_column(sub, "--time-column", r.time_column, in, "the time column (default: the first)");
+        add_dialect(sub, r.dialect, in);
         add_named_column(sub, "--command-column", r.command_column, in, "the command column (default: the second)");
         add_named_column(sub, "--velocity-column", r.velocity_column, in,
                          "the measured velocity column (default: the third)");

@@ -185,7 +185,24 @@ ShaperSpec ShaperOptions::spec(const Mode& plant) const {
   return naming_options([&] { return shaper_spec(*this, plant); });
 }
 
+void add_dialect(CLI::App& app, CsvDialect& dialect, CLI::Option* file) {
+  app.add_option_function<std::string>(
+         "--delimiter",
+         [&dialect](const std::string& s) { dialect.delimiter = s == "comma"       ? ','
+                                                                : s == "semicolon" ? ';'
+                                                                                   : '\t'; },
+         "the CSV's field separator: comma, semicolon or tab (default: detected from the header)")
+      ->check(CLI::IsMember({"comma", "semicolon", "tab"}))
+      ->needs(file);
+  app.add_option_function<std::string>(
+         "--decimal", [&dialect](const std::string& s) { dialect.decimal = s == "point" ? '.' : ','; },
+         "the CSV's decimal mark: point or comma (default: point in a comma-separated file, else detected)")
+      ->check(CLI::IsMember({"point", "comma"}))
+      ->needs(file);
+}
+
 void add_columns(CLI::App& app, CsvColumns& columns, CLI::Option* file) {
+  add_dialect(app, columns.dialect, file);
   app.add_option_function<std::string>(
          "--time-column", [&columns](const std::string& s) { columns.time = s; },
          "the CSV's time column, by header name (default: the first)")

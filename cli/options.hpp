@@ -76,8 +76,12 @@ CLI::Option* add_choice(CLI::App& app, const std::string& flags, E& target, std:
       ->default_str(std::string(name(target)));
 }
 
+// --delimiter comma|semicolon|tab and --decimal point|comma: the CSV's dialect, forced (default:
+// detected, io/csv.hpp), each needing `file` (the option naming the CSV).
+void add_dialect(CLI::App& app, CsvDialect& dialect, CLI::Option* file);
+
 // --time-column NAME and --column NAME: the columns of a wider log to read (default: the first
-// two), each needing `file` (the option naming the CSV).
+// two), and the dialect options (add_dialect), each needing `file` (the option naming the CSV).
 void add_columns(CLI::App& app, CsvColumns& columns, CLI::Option* file);
 
 // Throws Error for the first of `options` given on the command line, naming it and its value as

@@ -59,7 +59,8 @@ Report identify_report(const IdentifyRequest& r) {
 }
 
 Report identify_drive_report(const IdentifyDriveRequest& r) {
-  const CsvLog log = read_log(r.in, {r.time_column, {r.command_column, r.velocity_column}}, r.max_rows);
+  const CsvLog log =
+      read_log(r.in, {r.time_column, {r.command_column, r.velocity_column}, false, r.dialect}, r.max_rows);
   const DriveEstimate d = about(r.in, [&] { return fit_drive(log.t, log.values[0], log.values[1]); });
   Report out;
   out.json = {{"deadzone", d.deadzone},

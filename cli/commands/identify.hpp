@@ -27,6 +27,7 @@ Report identify_report(const IdentifyRequest& request);
 struct IdentifyDriveRequest {
   std::string in;
   std::optional<std::string> time_column, command_column, velocity_column;  // default: columns 1, 2, 3
+  CsvDialect dialect{};                                                     // --delimiter, --decimal
   std::size_t max_rows = limits::log_rows;                                  // --max-rows
 };
 Report identify_drive_report(const IdentifyDriveRequest& request);

@@ -140,6 +140,47 @@ TEST_F(Cli, IdentifyDriveFromACommandAndVelocityLog) {
   EXPECT_NE(text.out.find("rate limit 2"), std::string::npos) << text.out;
 }
 
+// The comma log as a European PLC (';', decimal commas, quoted names) or a tab-separated logger writes it.
+std::string in_dialect(std::string text, char delimiter, char decimal, bool quoted_header = false) {
+  for (char& c : text) c = c == ',' ? delimiter : c == '.' ? decimal : c;
+  if (quoted_header)
+    text = "\"t\"" + std::string(1, delimiter) + "\"cmd\"" + std::string(1, delimiter) + "\"sway\"" +
+           text.substr(text.find('\n'));
+  return text;
+}
+
+TEST_F(Cli, IdentifyReadsSemicolonAndTabLogsAsTheCommaLog) {
+  const std::string comma = crane_log(Crane{}, 30.0, 7);
+  const std::vector<std::string> args{"--column", "sway", "--command-column", "cmd", "--json"};
+  const auto identify = [&](const std::string& log, std::vector<std::string> more = {}) {
+    std::vector<std::string> a{"identify", "--in", log};
+    a.insert(a.end(), args.begin(), args.end());
+    a.insert(a.end(), more.begin(), more.end());
+    return run(a);
+  };
+  const Result want = identify(file("comma.csv", comma));
+  ASSERT_EQ(want.code, 0) << want.err;
+  const std::string plc = file("plc.csv", in_dialect(comma, ';', ',', true));
+  const std::string tab = file("tab.csv", in_dialect(comma, '\t', '.'));
+  EXPECT_EQ(identify(plc).out, want.out);
+  EXPECT_EQ(identify(tab).out, want.out);
+  EXPECT_EQ(identify(plc, {"--delimiter", "semicolon", "--decimal", "comma"}).out, want.out);
+  EXPECT_EQ(identify(tab, {"--delimiter", "tab"}).out, want.out);
+  expect_usage_error(
+      {"identify", "--in", plc, "--decimal", "point"},
+      "posicast: error: " + plc +
+          ":3:1: expected a finite number for the time t, got '0,01' (the decimal mark is forced to '.')");
+  expect_usage_error(
+      {"identify", "--in", tab, "--delimiter", "semicolon"},
+      "posicast: error: " + tab + ":1:1: expected the header's fields separated by ';' (forced), got 't?cmd?sway'");
+  expect_usage_error({"identify", "--in", tab, "--delimiter", "colon"}, "--delimiter");
+  expect_usage_error({"identify-drive", "--in", tab, "--delimiter", "comma"},
+                     tab + ":1:1: expected the header's fields separated by ','");
+  const std::string drive = drive_log(0.15, 2.0, 200.0, 5);
+  EXPECT_EQ(run({"identify-drive", "--in", file("d.csv", in_dialect(drive, ';', ',')), "--json"}).out,
+            run({"identify-drive", "--in", file("d0.csv", drive), "--json"}).out);
+}
+
 TEST_F(Cli, IdentifyDriveRefusesLogsWithoutInformation) {
   expect_usage_error({"identify-drive", "--in", file("inside.csv", drive_log(1.5, 2.0, 100.0, 6))},
                      "inside.csv: the velocity never leaves the dead-zone");
