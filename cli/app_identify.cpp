@@ -1,5 +1,7 @@
 // The identify subcommands: identify (modes of a logged free decay) and identify-drive (dead-zone
 // and rate limit of a logged drive), cli/commands/identify.hpp; only with posicast::identify.
+#include <fmt/format.h>
+
 #include "commands/identify.hpp"
 #include "options.hpp"
 #include "subcommand.hpp"
@@ -15,6 +17,27 @@ void add_max_rows(CLI::App& app, std::size_t& target) {
 }
 
 // --NAME-column COLUMN: a column of the log by its header name, needing `file`.
+// --from/--to: seconds as in the log's time column, or "+S", seconds after its first row.
+CLI::Option* add_log_time(CLI::App& app, const std::string& flag, std::optional<LogTime>& target,
+                          const std::string& help) {
+  return app
+      .add_option_function<std::string>(
+          flag,
+          [&target](const std::string& text) {
+            const bool plus = text.starts_with('+');
+            target = LogTime{*parse_double(std::string_view(text).substr(plus ? 1 : 0)), plus};
+          },
+          help + "; +S: S s after the log's first row")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            const bool plus = text.starts_with('+');  // then S, unsigned
+            const std::string_view v = std::string_view(text).substr(plus ? 1 : 0);
+            if (parse_double(v) && !(plus && (v.starts_with('-') || v.starts_with('+')))) return {};
+            return fmt::format("expected a finite number, or +S (seconds after the log's start), got '{}'", echo(text));
+          },
+          "NUMBER|+S"));
+}
+
 CLI::Option* add_named_column(CLI::App& app, const std::string& flag, std::optional<std::string>& target,
                               CLI::Option* file, const std::string& help) {
   return app.add_option(flag, target, help)->needs(file);
@@ -31,10 +54,9 @@ void add_identify_commands(CLI::App& app, Execution mode_) {
         auto* command = add_named_column(sub, "--command-column", r.command_column, in,
                                          "the command's column: the window starts --settle s after its last change");
         // --from sets the window's start that --command-column and --settle would find: not both.
-        sub.add_option("--from", r.from, "start of the window, s (default: the log's, or after the command)")
-            ->transform(number(check::finite))
+        add_log_time(sub, "--from", r.from, "start of the window, s (default: the log's, or after the command)")
             ->excludes(command);
-        sub.add_option("--to", r.to, "end of the window, s (default: the log's)")->transform(number(check::finite));
+        add_log_time(sub, "--to", r.to, "end of the window, s (default: the log's)");
         sub.add_option("--settle", r.settle, "s after the command's last change before the free decay")
             ->transform(number(check::non_negative))
             ->capture_default_str()

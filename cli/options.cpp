@@ -10,14 +10,11 @@
 
 namespace posicast::cli {
 
-namespace {
-// An option's text as it may be echoed: at most 40 bytes, non-printable ones as '?'.
 std::string echo(std::string_view text) {
   std::string out;
   for (char c : text.substr(0, 40)) out += static_cast<unsigned char>(c) >= 0x20 && c != 0x7f ? c : '?';
   return text.size() > 40 ? out + "..." : out;
 }
-}  // namespace
 
 namespace {
 // number() with any check, e.g. one reading a drive block's parameter.

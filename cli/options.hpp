@@ -16,6 +16,9 @@
 
 namespace posicast::cli {
 
+// An option's text as it may be echoed in a message: at most 40 bytes, non-printable ones as '?'.
+std::string echo(std::string_view text);
+
 // A CLI11 check that the text is a finite number satisfying `check` (a posicast::check function).
 CLI::Validator number(std::string (*check)(double));
 // A CLI11 check that the text is a whole number >= lo that fits 64 bits (no sign, no blank).

@@ -1,5 +1,7 @@
 #include "commands/identify.hpp"
 
+#include <cmath>
+#include <ctime>
 #include <span>
 
 #include <fmt/format.h>
@@ -25,18 +27,43 @@ nlohmann::json to_json(const ModeEstimate& m) {
           {"wn", m.wn},
           {"wd", m.wd}};
 }
+
+double seconds(const LogTime& x, double t0) { return x.from_start ? t0 + x.s : x.s; }
+std::string typed(const LogTime& x) { return fmt::format("{}{}", x.from_start ? "+" : "", x.s); }
+
+// "2026-12-24T01:53:03.250Z": epoch seconds as a UTC date, to the millisecond.
+std::string utc_date(double epoch_s) {
+  const double ms = std::round(epoch_s * 1e3);
+  const auto s = static_cast<std::time_t>(std::floor(ms / 1e3));
+  std::tm tm{};
+  gmtime_r(&s, &tm);
+  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}.{:03}Z", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
+                     tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms - static_cast<double>(s) * 1e3));
+}
+
+// The window's ends for the text (from the start of an epoch log, with its date) and the JSON.
+std::string window_of(const ModeFit& fit, double t0, nlohmann::json& json) {
+  if (!(t0 > epoch_threshold)) return fmt::format("{:.6g} to {:.6g} s", fit.from, fit.to);
+  json["start_epoch"] = t0;
+  json["from_start"] = fit.from - t0;
+  json["to_start"] = fit.to - t0;
+  return fmt::format("{:.6g} to {:.6g} s from the log's start at {}", fit.from - t0, fit.to - t0, utc_date(t0));
+}
 }  // namespace
 
 Report identify_report(const IdentifyRequest& r) {
-  if (r.from && r.to && !(*r.from < *r.to)) throw Error(fmt::format("--from {} is not below --to {}", *r.from, *r.to));
   CsvColumns columns = r.columns;
   columns.values.resize(1);
   columns.skip_empty = true;  // a camera's frames in a faster log: the rows between are blank
   if (r.command_column) columns.values.push_back(*r.command_column);
   const CsvLog log = read_log(r.in, columns, r.max_rows);
+  const double t0 = log.t.front();
+  if (r.from && r.to && !(seconds(*r.from, t0) < seconds(*r.to, t0)))
+    throw Error(fmt::format("--from {} is not below --to {}", typed(*r.from), typed(*r.to)));
   const ModeFit fit = about(r.in, [&] {
-    double from = r.from.value_or(r.command_column ? free_decay_start(log.t, log.values[1], r.settle) : log.t.front());
-    const SampleRange range = samples_between(log.t, from, r.to.value_or(log.t.back()));
+    const double from =
+        r.from ? seconds(*r.from, t0) : (r.command_column ? free_decay_start(log.t, log.values[1], r.settle) : t0);
+    const SampleRange range = samples_between(log.t, from, r.to ? seconds(*r.to, t0) : log.t.back());
     return fit_modes(std::span(log.t).subspan(range.begin, range.size()),
                      std::span(log.values[0]).subspan(range.begin, range.size()), r.modes);
   });
@@ -46,9 +73,9 @@ Report identify_report(const IdentifyRequest& r) {
   out.json = {{"signal", log.names[1]},           {"modes", modes},   {"offset", fit.offset}, {"drift", fit.drift},
               {"residual_rms", fit.residual_rms}, {"from", fit.from}, {"to", fit.to},         {"samples", fit.samples}};
   if (fit.modes.size() == 1) out.json.update(modes[0]);
-  out.text = fmt::format(
-      "{} of {}: window {:.6g} to {:.6g} s ({} samples){}\n", log.names[1], r.in, fit.from, fit.to, fit.samples,
-      r.command_column && !r.from ? fmt::format(", after the last change of {}", *r.command_column) : "");
+  out.text =
+      fmt::format("{} of {}: window {} ({} samples){}\n", log.names[1], r.in, window_of(fit, t0, out.json), fit.samples,
+                  r.command_column && !r.from ? fmt::format(", after the last change of {}", *r.command_column) : "");
   for (const ModeEstimate& m : fit.modes)
     out.text +=
         fmt::format("  freq {:.6g} +- {:.2g} Hz (undamped), zeta {:.4g} +- {:.2g}, amplitude {:.4g} +- {:.2g}\n",

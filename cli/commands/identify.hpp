@@ -12,16 +12,30 @@
 
 namespace posicast::cli {
 
+// A time of a log's window: seconds as in its time column, or (from_start, typed "+12.5") seconds
+// after its first row.
+struct LogTime {
+  double s = 0.0;
+  bool from_start = false;
+};
+
+// A log whose first time is above epoch_threshold s is taken for epoch timestamps (Unix seconds):
+// identify then reports its window's ends from the log's start, and the start as a UTC date.
+inline constexpr double epoch_threshold = 1e8;
+
 struct IdentifyRequest {
   std::string in;                             // CSV log
   CsvColumns columns{};                       // time and signal (default: the first two columns)
   std::optional<std::string> command_column;  // with it, the window starts after the last change
-  std::optional<double> from, to;             // s; override the window's ends
+  std::optional<LogTime> from, to;            // override the window's ends
   double settle = 1.0;                        // s after the command's last change
   std::size_t modes = 1;                      // 1 or 2
   std::size_t max_rows = limits::log_rows;    // --max-rows: the log is read whole
 };
-// Throws Error if from >= to, or (naming the file) if the log or the fit is refused.
+// Throws Error if from >= to, or (naming the file) if the log or the fit is refused. JSON "from" and
+// "to" are the window's ends as in the time column; with epoch timestamps also "start_epoch" (the
+// first row's time) and "from_start"/"to_start" (the ends after it), the text giving those and the
+// start as an ISO 8601 UTC date.
 Report identify_report(const IdentifyRequest& request);
 
 struct IdentifyDriveRequest {

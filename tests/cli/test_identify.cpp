@@ -181,6 +181,50 @@ TEST_F(Cli, IdentifyReadsSemicolonAndTabLogsAsTheCommaLog) {
             run({"identify-drive", "--in", file("d0.csv", drive), "--json"}).out);
 }
 
+// The log with its times t0 + t: a logger's Unix timestamps.
+std::string at_epoch(const std::string& log, double t0) {
+  std::stringstream in(log);
+  std::string line, out;
+  std::getline(in, line);
+  out = line + "\n";
+  while (std::getline(in, line)) {
+    const auto comma = line.find(',');
+    out += num(t0 + std::stod(line.substr(0, comma))) + line.substr(comma) + "\n";
+  }
+  return out;
+}
+
+TEST_F(Cli, IdentifyAnEpochLogReportsTimesFromItsStart) {
+  const double t0 = 1766539983.25;  // 2025-12-24T01:33:03.250Z
+  const std::string plain = crane_log(Crane{}, 30.0, 8);
+  const std::string epoch = file("epoch.csv", at_epoch(plain, t0));
+  const Result text = run({"identify", "--in", epoch, "--column", "sway", "--from", "+10", "--to", "+20"});
+  EXPECT_NE(text.out.find("window 10 to 20 s from the log's start at 2025-12-24T01:33:03.250Z (1001 samples)"),
+            std::string::npos)
+      << text.out;
+  const json j = run_json({"identify", "--in", epoch, "--column", "sway", "--from", "+10", "--to", "+20", "--json"});
+  EXPECT_EQ(j.at("start_epoch").get<double>(), t0);
+  EXPECT_NEAR(j.at("from_start").get<double>(), 10.0, 1e-6);
+  EXPECT_NEAR(j.at("to_start").get<double>(), 20.0, 1e-6);
+  EXPECT_NEAR(j.at("from").get<double>(), t0 + 10.0, 1e-6);  // "from"/"to" stay as in the time column
+  // The same window by absolute epoch seconds, and of the log without the offset: the same fit.
+  const json abs = run_json(
+      {"identify", "--in", epoch, "--column", "sway", "--from", num(t0 + 10.0), "--to", num(t0 + 20.0), "--json"});
+  EXPECT_EQ(abs.at("samples"), j.at("samples"));
+  EXPECT_EQ(abs.at("freq"), j.at("freq"));
+  const json p = run_json(
+      {"identify", "--in", file("plain.csv", plain), "--column", "sway", "--from", "+10", "--to", "+20", "--json"});
+  EXPECT_EQ(p.at("samples"), j.at("samples"));
+  EXPECT_NEAR(p.at("freq").get<double>(), j.at("freq").get<double>(), 1e-6 * p.at("freq").get<double>());
+  EXPECT_FALSE(p.contains("start_epoch"));
+  EXPECT_EQ(p.at("from").get<double>(), 10.0);
+  expect_usage_error({"identify", "--in", epoch, "--from", "+-5"},
+                     "posicast: error: --from: expected a finite number, or +S (seconds after the log's start), got "
+                     "'+-5'");
+  expect_usage_error({"identify", "--in", epoch, "--column", "sway", "--from", "+20", "--to", num(t0 + 20.0)},
+                     "posicast: error: --from +20 is not below --to 1766540003.25");
+}
+
 TEST_F(Cli, IdentifyDriveRefusesLogsWithoutInformation) {
   expect_usage_error({"identify-drive", "--in", file("inside.csv", drive_log(1.5, 2.0, 100.0, 6))},
                      "inside.csv: the velocity never leaves the dead-zone");
