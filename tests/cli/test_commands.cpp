@@ -421,7 +421,7 @@ TEST(Commands, IdentifyReportFitsTheSignalColumnAndNamesTheFile) {
   EXPECT_NEAR(out.json.at("freq").get<double>(), 1.5, 1e-5);  // the CSV's 6 digits
   EXPECT_NEAR(out.json.at("zeta").get<double>(), 0.02, 1e-5);
   EXPECT_DOUBLE_EQ(out.json.at("from").get<double>(), 2.5);  // the command's last change at 2 s, + 0.5
-  r.from = 19.9;                                             // 5 samples
+  r.from = LogTime{19.9};                                    // 5 samples
   try {
     identify_report(r);
     ADD_FAILURE() << "a window of 5 samples";
