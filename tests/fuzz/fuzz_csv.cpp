@@ -5,17 +5,20 @@
 //  - read_samples either throws posicast::Error (bad input) or returns rows; nothing else escapes;
 //  - it agrees with a reference reading written here from the format's contract (io/csv.hpp and
 //    the README): lines end at LF, CR LF or a lone CR; the first line is the header (a UTF-8 BOM
-//    dropped) and is refused if both sides of its first comma are numbers; lines of blanks and
-//    tabs are skipped; every other line is exactly "t,u", both parse_double numbers, t strictly
-//    increasing; at least one row. Same outcome, the same rows bit for bit, and an error about a
-//    row names path:line: of that row;
+//    dropped); its separator is a tab if it holds one, else ';' if it holds one, else ','; it is
+//    refused if all its fields are numbers (with either decimal mark); lines of blanks and tabs
+//    are skipped; every other line has the header's number of fields, the first two parse_double
+//    numbers with the decimal mark ('.' with ',' separators, else the mark of the first field read
+//    that holds ',' or '.'), t strictly increasing; at least one row. Same outcome, the same rows
+//    bit for bit, and an error about a row names path:line: of that row;
 //  - no file descriptor is left open, whether it succeeds or throws (finding K3, fixed;
 //    tests/io/test_csv.cpp);
 //  - every number read is finite and comes back from its shortest form (std::to_chars and fmt's
 //    "{}", which CsvWriter writes) through parse_double, bit for bit;
 //  - parse_double on the raw bytes: a finite number or nothing; it round-trips as above, and it
 //    agrees with std::from_chars (general format) on the same text, trimmed as parse_double trims,
-//    whenever from_chars gives a finite value for the whole text.
+//    whenever from_chars gives a finite value for the whole text; with a decimal comma it reads the
+//    text with ',' and '.' swapped as parse_double with '.' does, bit for bit.
 // Each input is read as it is, and inputs whose size is a multiple of 32 a second time with blanks
 // appended to their first line (the header: trailing blanks change nothing there), so that the
 // rest starts just before the reader's 64 KiB block boundary (at offset 65536 - k,
@@ -73,6 +76,12 @@ void check_parse_double(std::string_view text) {
     t.remove_prefix(1);
     if (!t.empty() && (t.front() == '-' || t.front() == '+')) return;
   }
+  std::string swapped(text);
+  for (char& c : swapped) c = c == ',' ? '.' : c == '.' ? ',' : c;
+  const std::optional<double> comma = parse_double(swapped, ',');
+  FUZZ_CHECK(comma.has_value() == v.has_value() && (!v || fuzz::same_bits(*comma, *v)),
+             "parse_double reads %s%a, with ',' and '.' swapped and a decimal comma %s%a", v ? "" : "nothing ",
+             v ? *v : 0.0, comma ? "" : "nothing ", comma ? *comma : 0.0);
   if (t.empty()) return;
   double w = 0.0;
   const auto r = std::from_chars(t.data(), t.data() + t.size(), w);
@@ -105,16 +114,25 @@ __attribute__((no_sanitize("coverage"))) Expectation reference(std::string_view 
   if (lines.empty()) return e;  // empty file
   std::string_view header = lines[0];
   if (header.substr(0, 3) == "\xEF\xBB\xBF") header.remove_prefix(3);
-  const auto fields = [](std::string_view line) {
+  const char sep = header.find('\t') != std::string_view::npos  ? '\t'
+                   : header.find(';') != std::string_view::npos ? ';'
+                                                                : ',';
+  char mark = sep == ',' ? '.' : 0;  // 0: not yet known
+  const auto number = [&mark](std::string_view cell) {
+    if (mark == 0)
+      mark = cell.find(',') != std::string_view::npos ? ',' : cell.find('.') != std::string_view::npos ? '.' : 0;
+    return parse_double(cell, mark == 0 ? '.' : mark);
+  };
+  const auto fields = [sep](std::string_view line) {
     std::vector<std::string_view> f;
-    for (std::size_t c; (c = line.find(',')) != std::string_view::npos; line.remove_prefix(c + 1))
+    for (std::size_t c; (c = line.find(sep)) != std::string_view::npos; line.remove_prefix(c + 1))
       f.push_back(line.substr(0, c));
     f.push_back(line);
     return f;
   };
   const std::vector<std::string_view> names = fields(header);
   bool numeric = true;  // a first row of numbers only is data, not a header
-  for (std::string_view n : names) numeric = numeric && parse_double(n).has_value();
+  for (std::string_view n : names) numeric = numeric && (parse_double(n) || parse_double(n, ','));
   if (numeric || names.size() < 2) {  // and the default columns need two of them
     e.error_line = 1;
     return e;
@@ -129,8 +147,8 @@ __attribute__((no_sanitize("coverage"))) Expectation reference(std::string_view 
       return e;
     };
     if (f.size() != names.size()) return bad();  // as many fields as the header; only t, u are read
-    const auto t = parse_double(f[0]);
-    const auto u = parse_double(f[1]);
+    const auto t = number(f[0]);
+    const auto u = number(f[1]);
     if (!t || !u) return bad();
     if (!e.rows.empty() && !(*t > e.rows.back().t)) return bad();
     e.rows.push_back({*t, *u});

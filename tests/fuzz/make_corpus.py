@@ -348,6 +348,10 @@ def csv_seeds():
         "no_rows": b"t,u\n\n",
         "special_numbers": b"t,u\n-0,nan\n",
         "examples_cmd": b"t,u\n0,0\n0.01,0\n0.99,0\n1,1\n1.01,1\n",
+        "plc_semicolon_decimal_comma": b'\xef\xbb\xbf"time";"sway"\r\n0;0,5\r\n0,01;-1,25e-3\r\n',
+        "semicolon_point": b"t;u\n0;0.5\n1;1\n",
+        "tab_decimal_comma": b"t\tu\tv\n0\t0,5\t1\n1\t2\t3\n",
+        "mixed_marks": b"t;u\n0;0,5\n1;1.5\n",
     }
     # Size 128, a multiple of 32: read again with the rows starting at 65536 - k, k = 128/32 % 16 =
     # 4, so that the CR of the first row's "\r\n" is the last byte of the reader's first block.
