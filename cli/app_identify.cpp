@@ -64,6 +64,10 @@ void add_identify_commands(CLI::App& app, Execution mode_) {
         sub.add_option("--modes", r.modes, "modes to fit: 1, or 2 (hook and payload of a double pendulum)")
             ->check(CLI::Range(1, 2))
             ->capture_default_str();
+        sub.add_option("--scale", r.scale, "multiply the signal by K before the fit (e.g. 0.0174533: degrees to rad)")
+            ->transform(number(check::positive))
+            ->capture_default_str();
+        sub.add_option("--unit", r.unit, "the (scaled) signal's unit, stated in the text and JSON (e.g. rad)");
         add_max_rows(sub, r.max_rows);
       },
       [](const IdentifyRequest& r) { return identify_report(r); });

@@ -56,7 +56,11 @@ Report identify_report(const IdentifyRequest& r) {
   columns.values.resize(1);
   columns.skip_empty = true;  // a camera's frames in a faster log: the rows between are blank
   if (r.command_column) columns.values.push_back(*r.command_column);
-  const CsvLog log = read_log(r.in, columns, r.max_rows);
+  CsvLog log = read_log(r.in, columns, r.max_rows);
+  for (double& v : log.values[0])
+    if (!std::isfinite(v *= r.scale))
+      throw Error(
+          fmt::format("{}: --scale {} takes a value of {} past the largest double", r.in, r.scale, log.names[1]));
   const double t0 = log.t.front();
   if (r.from && r.to && !(seconds(*r.from, t0) < seconds(*r.to, t0)))
     throw Error(fmt::format("--from {} is not below --to {}", typed(*r.from), typed(*r.to)));
@@ -73,13 +77,16 @@ Report identify_report(const IdentifyRequest& r) {
   out.json = {{"signal", log.names[1]},           {"modes", modes},   {"offset", fit.offset}, {"drift", fit.drift},
               {"residual_rms", fit.residual_rms}, {"from", fit.from}, {"to", fit.to},         {"samples", fit.samples}};
   if (fit.modes.size() == 1) out.json.update(modes[0]);
+  out.json["scale"] = r.scale;
+  out.json["unit"] = r.unit ? nlohmann::json(*r.unit) : nlohmann::json(nullptr);
+  const std::string unit = r.unit ? " " + *r.unit : "";
   out.text =
       fmt::format("{} of {}: window {} ({} samples){}\n", log.names[1], r.in, window_of(fit, t0, out.json), fit.samples,
                   r.command_column && !r.from ? fmt::format(", after the last change of {}", *r.command_column) : "");
   for (const ModeEstimate& m : fit.modes)
     out.text +=
-        fmt::format("  freq {:.6g} +- {:.2g} Hz (undamped), zeta {:.4g} +- {:.2g}, amplitude {:.4g} +- {:.2g}\n",
-                    m.freq, m.freq_sigma, m.zeta, m.zeta_sigma, m.amplitude, m.amplitude_sigma);
+        fmt::format("  freq {:.6g} +- {:.2g} Hz (undamped), zeta {:.4g} +- {:.2g}, amplitude {:.4g} +- {:.2g}{}\n",
+                    m.freq, m.freq_sigma, m.zeta, m.zeta_sigma, m.amplitude, m.amplitude_sigma, unit);
   out.text += fmt::format("  offset {:.4g}, drift {:.3g} /s, residual rms {:.3g} (uncertainties: 1 sigma)\n",
                           fit.offset, fit.drift, fit.residual_rms);
   return out;

@@ -30,12 +30,15 @@ struct IdentifyRequest {
   std::optional<LogTime> from, to;            // override the window's ends
   double settle = 1.0;                        // s after the command's last change
   std::size_t modes = 1;                      // 1 or 2
+  double scale = 1.0;                         // --scale K > 0: the signal fitted is K times the column's
+  std::optional<std::string> unit;            // --unit: the scaled signal's unit (e.g. rad), stated
   std::size_t max_rows = limits::log_rows;    // --max-rows: the log is read whole
 };
 // Throws Error if from >= to, or (naming the file) if the log or the fit is refused. JSON "from" and
 // "to" are the window's ends as in the time column; with epoch timestamps also "start_epoch" (the
 // first row's time) and "from_start"/"to_start" (the ends after it), the text giving those and the
-// start as an ISO 8601 UTC date.
+// start as an ISO 8601 UTC date. JSON "scale" and "unit" (null if none) state the signal's; amplitude,
+// offset, drift and residual are in it. Throws Error if the scale makes a value non-finite.
 Report identify_report(const IdentifyRequest& request);
 
 struct IdentifyDriveRequest {

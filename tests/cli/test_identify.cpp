@@ -225,6 +225,31 @@ TEST_F(Cli, IdentifyAnEpochLogReportsTimesFromItsStart) {
                      "posicast: error: --from +20 is not below --to 1766540003.25");
 }
 
+TEST_F(Cli, IdentifyScalesTheSignalAndStatesItsUnit) {
+  const std::string log = file("crane.csv", crane_log(Crane{}, 30.0, 9));
+  const std::vector<std::string> base{"identify", "--in", log, "--column", "sway", "--command-column", "cmd"};
+  const auto with = [&](std::vector<std::string> more) {
+    more.insert(more.begin(), base.begin(), base.end());
+    return more;
+  };
+  const json m = run_json(with({"--json"}));
+  EXPECT_EQ(m.at("scale").get<double>(), 1.0);
+  EXPECT_TRUE(m.at("unit").is_null());
+  const json mm = run_json(with({"--scale", "1000", "--unit", "mm", "--json"}));
+  EXPECT_EQ(mm.at("scale").get<double>(), 1000.0);
+  EXPECT_EQ(mm.at("unit").get<std::string>(), "mm");
+  EXPECT_NEAR(mm.at("amplitude").get<double>(), 1000.0 * m.at("amplitude").get<double>(),
+              1e-9 * mm.at("amplitude").get<double>());
+  EXPECT_NEAR(mm.at("freq").get<double>(), m.at("freq").get<double>(), 1e-9 * m.at("freq").get<double>());
+  EXPECT_NEAR(mm.at("zeta").get<double>(), m.at("zeta").get<double>(), 1e-7 * m.at("zeta").get<double>());
+  const Result text = run(with({"--scale", "1000", "--unit", "mm"}));
+  EXPECT_NE(text.out.find(" mm\n"), std::string::npos) << text.out;
+  expect_usage_error(with({"--scale", "0"}), "posicast: error: --scale: must be a finite number > 0, got 0");
+  const std::string big = file("big.csv", "t,y\n0,1\n0.1,100\n");
+  expect_usage_error({"identify", "--in", big, "--scale", "1e307"},
+                     "posicast: error: " + big + ": --scale 1e+307 takes a value of y past the largest double");
+}
+
 TEST_F(Cli, IdentifyDriveRefusesLogsWithoutInformation) {
   expect_usage_error({"identify-drive", "--in", file("inside.csv", drive_log(1.5, 2.0, 100.0, 6))},
                      "inside.csv: the velocity never leaves the dead-zone");
