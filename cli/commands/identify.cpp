@@ -77,8 +77,10 @@ Report identify_report(const IdentifyRequest& r) {
   out.json = {{"signal", log.names[1]},           {"modes", modes},   {"offset", fit.offset}, {"drift", fit.drift},
               {"residual_rms", fit.residual_rms}, {"from", fit.from}, {"to", fit.to},         {"samples", fit.samples}};
   if (fit.modes.size() == 1) out.json.update(modes[0]);
-  out.json["scale"] = r.scale;
-  out.json["unit"] = r.unit ? nlohmann::json(*r.unit) : nlohmann::json(nullptr);
+  if (r.scale != 1.0 || r.unit) {  // as Python's identify() without them: no fields of its own
+    out.json["scale"] = r.scale;
+    out.json["unit"] = r.unit ? nlohmann::json(*r.unit) : nlohmann::json(nullptr);
+  }
   const std::string unit = r.unit ? " " + *r.unit : "";
   out.text =
       fmt::format("{} of {}: window {} ({} samples){}\n", log.names[1], r.in, window_of(fit, t0, out.json), fit.samples,

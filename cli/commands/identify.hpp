@@ -37,8 +37,8 @@ struct IdentifyRequest {
 // Throws Error if from >= to, or (naming the file) if the log or the fit is refused. JSON "from" and
 // "to" are the window's ends as in the time column; with epoch timestamps also "start_epoch" (the
 // first row's time) and "from_start"/"to_start" (the ends after it), the text giving those and the
-// start as an ISO 8601 UTC date. JSON "scale" and "unit" (null if none) state the signal's; amplitude,
-// offset, drift and residual are in it. Throws Error if the scale makes a value non-finite.
+// start as an ISO 8601 UTC date. JSON "scale" and "unit" (null if none), when either is given, state the signal's;
+// amplitude, offset, drift and residual are in it. Throws Error if the scale makes a value non-finite.
 Report identify_report(const IdentifyRequest& request);
 
 struct IdentifyDriveRequest {

@@ -233,8 +233,8 @@ TEST_F(Cli, IdentifyScalesTheSignalAndStatesItsUnit) {
     return more;
   };
   const json m = run_json(with({"--json"}));
-  EXPECT_EQ(m.at("scale").get<double>(), 1.0);
-  EXPECT_TRUE(m.at("unit").is_null());
+  EXPECT_FALSE(m.contains("scale"));  // as Python's identify()
+  EXPECT_TRUE(run_json(with({"--scale", "2", "--json"})).at("unit").is_null());
   const json mm = run_json(with({"--scale", "1000", "--unit", "mm", "--json"}));
   EXPECT_EQ(mm.at("scale").get<double>(), 1000.0);
   EXPECT_EQ(mm.at("unit").get<std::string>(), "mm");
