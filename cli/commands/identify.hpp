@@ -31,7 +31,7 @@ struct IdentifyRequest {
   double settle = 1.0;                        // s after the command's last change
   std::size_t modes = 1;                      // 1 or 2
   double scale = 1.0;                         // --scale K > 0: the signal fitted is K times the column's
-  std::optional<std::string> unit;            // --unit: the scaled signal's unit (e.g. rad), stated
+  std::optional<std::string> unit = {};       // --unit: the scaled signal's unit (e.g. rad), stated
   std::size_t max_rows = limits::log_rows;    // --max-rows: the log is read whole
 };
 // Throws Error if from >= to, or (naming the file) if the log or the fit is refused. JSON "from" and
