@@ -204,11 +204,7 @@ def predict(*, freq: Any = None, wn: Any = None, zeta: Any = 0.0, shaper: Shaper
                        rate_limit=rate_limit, K=K, saturation=saturation, backlash=backlash, plant=plant, order=order,
                        vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn, design_zeta=design_zeta)
         return Prediction(_with_command("predict", "predict", command, _with_shaper(options, shaper)))
-    t = u = None
-    if command is not None:
-        if not isinstance(command, (tuple, list)) or len(command) != 2:
-            raise TypeError("command: expected (t, u) arrays or a CSV path")
-        t, u = command
+    t, u = _command_arrays(command)
     design = _design_options(order=order, vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn,
                              design_zeta=design_zeta)
     with _renamed(plant, interp, shaper):
@@ -275,6 +271,15 @@ def advise(*, step: float, deadzone_range: Any, freq: Any = None, wn: Any = None
                               design_zeta=design_zeta)
     with _renamed(shaper):
         return Advice(_core._advise(freq, wn, zeta, _shaper_of(shaper, impulses), step, deadzone_range, options))
+
+
+def _command_arrays(command: Any) -> tuple[Any, Any]:
+    """command=(t, u): its two arrays, or (None, None) without a command."""
+    if command is None:
+        return None, None
+    if not isinstance(command, (tuple, list)) or len(command) != 2:
+        raise TypeError("command: expected (t, u) arrays or a CSV path")
+    return command[0], command[1]
 
 
 def _design_options(**options: Any) -> dict:
@@ -368,11 +373,7 @@ def sweep(figure: str, *, points: int | None = None, out: str | None = None, fro
             json = _with_command("sweep", "sweep", command, _with_shaper(options, shaper))
             json["data"] = _read_csv(path)
         return SweepResult(json)
-    t = u = None
-    if command is not None:
-        if not isinstance(command, (tuple, list)) or len(command) != 2:
-            raise TypeError("command: expected (t, u) arrays or a CSV path")
-        t, u = command
+    t, u = _command_arrays(command)
     design = _design_options(order=order, vtol=vtol, band=band, design_freq=design_freq, design_wn=design_wn,
                              design_zeta=design_zeta)
     with _renamed(plant, interp, shaper, out):
