@@ -65,7 +65,7 @@ ShaperSpec spec_from(py::handle shaper, const py::dict& kw, const Mode& plant) {
   else if (!shaper.is_none()) o.type = family_of(shaper);
   const auto get = [&kw](const char* key) { return kw.contains(key) ? py::object(kw[key]) : py::object(py::none()); };
   if (py::object v = get("order"); !v.is_none()) {
-    if (py::isinstance<py::bool_>(v) || !PyIndex_Check(v.ptr())) throw py::type_error("order: expected an int");
+    require_int(v, "order");
     const long n = v.cast<long>();
     if (n < 1 || n > 32) throw py::value_error(fmt::format("order: must be in [1, 32], got {}", n));  // as --order
     o.order = static_cast<unsigned>(n);
@@ -103,7 +103,7 @@ py::dict identify_py(py::handle t, py::handle y, py::handle command, py::handle 
   const std::optional<double> from_s = optional_number(from, "from_");
   const std::optional<double> to_s = optional_number(to, "to");
   const double settle_s = number(settle, "settle", check::non_negative);
-  if (py::isinstance<py::bool_>(modes) || !PyIndex_Check(modes.ptr())) throw py::type_error("modes: expected an int");
+  require_int(modes, "modes");
   const std::size_t n_modes = modes.cast<std::size_t>();
   const std::span<const double> ts = span_of(tv);
   const ModeFit fit = about(what, [&] {
@@ -166,8 +166,7 @@ py::dict sensitivity_py(py::handle freq, py::handle wn, py::handle zeta, py::han
   if (cli::shaper_takes_vtol(family)) options["vtol"] = py::float_(threshold);
   const auto [mode, spec] = plant_and_spec(freq, wn, zeta, shaper, options);
   const double lo = number(from, "from_"), hi = number(to, "to");
-  if (py::isinstance<py::bool_>(points) || !PyIndex_Check(points.ptr()))
-    throw py::type_error("points: expected an int");
+  require_int(points, "points");
   const auto n = points.cast<long long>();  // the library refuses fewer than 2 (and a negative count, wrapped)
   const Shaper s = about("", [&] { return cli::shaper_for(spec, mode); });
   const SensitivityCurve c = about("", [&] { return sensitivity_curve(s, mode, lo, hi, static_cast<std::size_t>(n)); });

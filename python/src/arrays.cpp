@@ -48,6 +48,11 @@ Vector output_vector(py::handle out, std::size_t n, const char* name) {
   return py::reinterpret_borrow<Vector>(out);
 }
 
+void require_int(py::handle obj, const char* name) {
+  if (py::isinstance<py::bool_>(obj) || !PyIndex_Check(obj.ptr()))
+    throw py::type_error(std::string(name) + ": expected an int");
+}
+
 double number(py::handle obj, const char* name, std::string (*problem)(double)) {
   // bool is an int to Python, never a width or a frequency here
   const bool numeric = PyFloat_Check(obj.ptr()) || PyLong_Check(obj.ptr()) ||

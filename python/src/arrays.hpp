@@ -25,6 +25,9 @@ Vector real_vector(py::handle obj, const char* name, bool allow_empty = false, s
 // a new one when out is None.
 Vector output_vector(py::handle out, std::size_t n, const char* name = "out");
 
+// TypeError "name: expected an int" unless obj is a Python integer (bool excluded, as numbers).
+void require_int(py::handle obj, const char* name);
+
 // A Python number as a double (TypeError for anything else, bool included); `problem` is one of
 // posicast::check's functions, whose complaint becomes a ValueError "name: must be ...".
 double number(py::handle obj, const char* name, std::string (*problem)(double) = check::finite);

@@ -168,8 +168,7 @@ py::dict sweep_figure_py(py::handle figure, py::handle points, py::handle out) {
   const Figure f = choice(figure, "figure", figures(), figure_name, ChoiceWording::cli);
   std::optional<int> n;
   if (!points.is_none()) {
-    if (py::isinstance<py::bool_>(points) || !PyIndex_Check(points.ptr()))
-      throw py::type_error("points: expected an int");
+    require_int(points, "points");
     n = points.cast<int>();
   }
   const Table t = about("", [&] { return sweep(f, n); });
@@ -188,8 +187,7 @@ py::dict sweep_move_py(py::handle axis, py::handle from, py::handle to, py::hand
   s.from = optional_number(from, "from_");
   s.to = optional_number(to, "to");
   if (!points.is_none()) {
-    if (py::isinstance<py::bool_>(points) || !PyIndex_Check(points.ptr()))
-      throw py::type_error("points: expected an int");
+    require_int(points, "points");
     s.points = points.cast<int>();
   }
   const py::object H = step.is_none() && t.is_none() ? py::float_(1.0) : py::reinterpret_borrow<py::object>(step);

@@ -188,8 +188,7 @@ py::object process_multi(Multi& s, const char* type, py::handle u, py::handle ou
 }
 
 std::size_t channels_of(py::handle channels) {
-  if (py::isinstance<py::bool_>(channels) || !PyIndex_Check(channels.ptr()))
-    throw py::type_error("channels: expected an int");
+  require_int(channels, "channels");
   const py::object c = py::reinterpret_steal<py::object>(PyNumber_Index(channels.ptr()));
   if (c < py::int_(1) || c > py::int_(1 << 20))
     throw py::value_error("channels: must be in [1, 1048576], got " + py::repr(c).cast<std::string>());

@@ -26,16 +26,14 @@ Expected<Chain> make_drive_chain(const Drive& drive) {
   Status status = Status::ok;
   double got = 0.0;
   if (drive.inverse && !append<InverseDeadZone>(chain, *drive.inverse, status, got)) return {status, got};
-  if (drive.deadzone_negative && *drive.deadzone_negative != drive.deadzone.value_or(0.0)) {
+  if (drive_has(drive, BlockKind::asymmetric_deadzone)) {
     const Expected<AsymmetricDeadZone> b =
         AsymmetricDeadZone::make(drive.deadzone.value_or(0.0), *drive.deadzone_negative);
     if (!b) return {b.status(), b.got()};
     chain.then(*b);
-  } else if (drive.deadzone && !append<DeadZone>(chain, *drive.deadzone, status, got)) {
+  } else if (drive_has(drive, BlockKind::deadzone) &&  // deadzone_negative alone: the same width on both sides
+             !append<DeadZone>(chain, drive.deadzone.value_or(*drive.deadzone_negative), status, got)) {
     return {status, got};
-  } else if (!drive.deadzone && drive.deadzone_negative &&
-             !append<DeadZone>(chain, *drive.deadzone_negative, status, got)) {
-    return {status, got};  // a negative side of width 0 and no positive side: a dead-zone of width 0
   }
   if (drive.saturation && !append<Saturation>(chain, *drive.saturation, status, got)) return {status, got};
   if (drive.rate_limit && !append<RateLimiter>(chain, *drive.rate_limit, status, got)) return {status, got};
