@@ -23,12 +23,12 @@ inline constexpr std::size_t points = 1'000'000;
 // simulation of the whole command).
 inline constexpr std::size_t knot_evaluations = 100'000'000;
 // Samples of one simulated crane run (camera frames, trace steps, controller samples, ODE
-// breakpoints: ~80 bytes each, ~330 with a trace's table: 2.7e6 trace rows took 841 MB).
+// breakpoints: ~80 bytes each, ~330 with a trace's table; measured sizes: docs/reliability.md).
 inline constexpr std::size_t samples = 2'500'000;
-// Impulse terms of the residual vibration V a range design evaluates (~6.5 ns each: ~6 s).
+// Impulse terms of the residual vibration V a range design evaluates (its times: docs/reliability.md).
 inline constexpr std::size_t range_evaluations = 1'000'000'000;
 // A command shaped exactly (analysis/exact_chain.hpp's shape): its knots (~40 bytes each), and
-// the evaluations of its copies, impulses^2 x knots (~1 ns each: 16 ZV modes on a step were 10 s).
+// the evaluations of its copies, impulses^2 x knots (16 ZV modes on a step are past it).
 inline constexpr std::size_t shaped_knots = 10'000'000;
 inline constexpr std::size_t shape_evaluations = 2'000'000'000;
 // Rows of a log read whole (identify: ~250 bytes a row, the fit's matrices included).
