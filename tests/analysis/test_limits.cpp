@@ -115,7 +115,9 @@ TEST(Limits, AMoveWhoseTimesCannotResolveItsShapedPulseIsRefused) {
     ADD_FAILURE() << "no refusal";
   } catch (const ArgumentError& e) { EXPECT_EQ(e.argument(), "distance") << e.what(); }
   const MoveOutcome ok = rest_to_rest(fast, {1e-3, 1.0, std::nullopt});  // 1 ms: resolved
-  EXPECT_NEAR(ok.whole.r.magnitude(), 0.0, 1e-6);
+  // Rounding each impulse's time to half an ulp of t_f = 1e-3 s moves its phase by wd ulp(t_f) / 2:
+  // |R| <= sum |a_i| wd ulp(t_f) / 2 = 9.4e8 x 1.1e-19 = 1e-10 (measured 2.6e-12).
+  EXPECT_NEAR(ok.whole.r.magnitude(), 0.0, 1e-10);
   EXPECT_NEAR(ok.position_error, 0.0, 1e-12);
 }
 

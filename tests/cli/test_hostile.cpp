@@ -263,8 +263,9 @@ TEST_F(Hostile, MovesTheirTimesCannotResolveAreRefused) {
                      "shaper's impulses 3.33e-09 s apart");
   expect_usage_error({"move", "--freq", "1", "--distance", "1", "--speed", "1", "--accel", "1e-300"},
                      "--accel 1e-300 makes ramps that last 1e+300 s");
+  // The shaped move's times rounded to half an ulp of 1e-3 s: |R| <= wd ulp / 2 = 1e-10 (measured 2.6e-12).
   EXPECT_NEAR(run_json({"move", "--freq", "1.5e8", "--distance", "1e-3", "--speed", "1", "--json"})["r_value"], 0.0,
-              1e-6);
+              1e-10);
 }
 
 TEST_F(Hostile, TimesTheGridCannotResolveAreRefused) {
