@@ -178,7 +178,8 @@ if(NOT POSICAST_RT_ONLY)
     find_package(Eigen3 3.3 REQUIRED NO_MODULE)
     posicast_layer(identify
       SOURCES src/identify/damped_modes.cpp src/identify/sinusoid_fit.cpp src/identify/mode_fit.cpp
-              src/identify/window.cpp src/identify/drive_fit.cpp
+              src/identify/window.cpp src/identify/drive_fit.cpp src/identify/noise_model.cpp
+              src/identify/mode_search.cpp src/identify/forced_modes.cpp src/identify/forced_fit.cpp
       PUBLIC posicast::analysis PRIVATE fmt::fmt Eigen3::Eigen)
     posicast_layer(sim
       SOURCES src/sim/ode.cpp src/sim/pendulum.cpp src/sim/crane.cpp src/sim/experiment.cpp

@@ -47,7 +47,8 @@ CLI::Option* add_named_column(CLI::App& app, const std::string& flag, std::optio
 void add_identify_commands(CLI::App& app, Execution mode_) {
   subcommand<IdentifyRequest>(
       app, mode_, "identify",
-      "natural frequency and damping (with uncertainties) of a logged free decay, e.g. a crane's sway",
+      "natural frequency and damping (with uncertainties) of a logged free decay, e.g. a crane's sway, or of the "
+      "response to a logged input (--input-column)",
       [](CLI::App& sub, IdentifyRequest& r) {
         auto* in = sub.add_option("--in", r.in, "CSV log (header, then rows: time, signal, ...)")->required();
         add_columns(sub, r.columns, in);
@@ -61,8 +62,14 @@ void add_identify_commands(CLI::App& app, Execution mode_) {
             ->transform(number(check::non_negative))
             ->capture_default_str()
             ->needs(command);
-        sub.add_option("--modes", r.modes, "modes to fit: 1, or 2 (hook and payload of a double pendulum)")
-            ->check(CLI::Range(1, 2))
+        auto* input = add_named_column(sub, "--input-column", r.input_column, in,
+                                       "the logged input's column: fit the response to it (forced), not a free decay")
+                          ->excludes(command);
+        add_choice(sub, "--input", r.input, input_kinds(), input_kind_name,
+                   "what --input-column holds: the base's acceleration, velocity (a crane's trolley) or position")
+            ->needs(input);
+        sub.add_option("--modes", r.modes, "modes to fit: 1 to 3 (2: hook and payload of a double pendulum)")
+            ->check(CLI::Range(std::size_t{1}, max_modes))
             ->capture_default_str();
         sub.add_option("--scale", r.scale, "multiply the signal by K before the fit (e.g. 0.0174533: degrees to rad)")
             ->transform(number(check::positive))

@@ -7,7 +7,7 @@ set(POSICAST_UNIT_TESTS rt/mode rt/shaper rt/shaper_families rt/shaper_ei rt/sha
     analysis/sensitivity analysis/advise analysis/range_design analysis/move analysis/sampled_simulation analysis/limits
     io/csv)
 if(POSICAST_BUILD_SIM)
-  list(APPEND POSICAST_UNIT_TESTS identify/sinusoid_fit identify/mode_fit identify/drive_fit sim/ode sim/crane sim/hoist)
+  list(APPEND POSICAST_UNIT_TESTS identify/sinusoid_fit identify/mode_fit identify/forced_fit identify/noise_model identify/drive_fit sim/ode sim/crane sim/hoist)
 endif()
 foreach(path IN LISTS POSICAST_UNIT_TESTS)
   get_filename_component(name ${path} NAME)

@@ -17,15 +17,17 @@ auto about(const std::string& path, F f) {
   } catch (const Error& e) { throw Error(fmt::format("{}: {}", path, e.what())); }
 }
 
-nlohmann::json to_json(const ModeEstimate& m) {
-  return {{"freq", m.freq},
-          {"freq_sigma", m.freq_sigma},
-          {"zeta", m.zeta},
-          {"zeta_sigma", m.zeta_sigma},
-          {"amplitude", m.amplitude},
-          {"amplitude_sigma", m.amplitude_sigma},
-          {"wn", m.wn},
-          {"wd", m.wd}};
+nlohmann::json to_json(const ModeEstimate& m, FitMethod method) {
+  nlohmann::json j{{"freq", m.freq},
+                   {"freq_sigma", m.freq_sigma},
+                   {"zeta", m.zeta},
+                   {"zeta_sigma", m.zeta_sigma},
+                   {"amplitude", m.amplitude},
+                   {"amplitude_sigma", m.amplitude_sigma},
+                   {"wn", m.wn},
+                   {"wd", m.wd}};
+  if (method == FitMethod::forced) j.update({{"gain", m.gain}, {"gain_sigma", m.gain_sigma}});
+  return j;
 }
 
 double seconds(const LogTime& x, double t0) { return x.from_start ? t0 + x.s : x.s; }
@@ -51,11 +53,34 @@ std::string window_of(const ModeFit& fit, double t0, nlohmann::json& json) {
 }
 }  // namespace
 
+nlohmann::json fit_fields(const ModeFit& fit) {
+  nlohmann::json modes = nlohmann::json::array();
+  for (const ModeEstimate& m : fit.modes) modes.push_back(to_json(m, fit.method));
+  nlohmann::json j{{"modes", modes},
+                   {"offset", fit.offset},
+                   {"drift", fit.drift},
+                   {"residual_rms", fit.residual_rms},
+                   {"from", fit.from},
+                   {"to", fit.to},
+                   {"samples", fit.samples},
+                   {"method", fit_method_name(fit.method)},
+                   {"noise",
+                    {{"model", fit.noise.name()},
+                     {"ar", fit.noise.ar},
+                     {"sigma", fit.noise.sigma},
+                     {"whiteness_p", fit.noise.whiteness_p},
+                     {"lags", fit.noise.lags}}},
+                   {"warnings", fit.warnings}};
+  if (fit.modes.size() == 1) j.update(modes[0]);
+  return j;
+}
+
 Report identify_report(const IdentifyRequest& r) {
   CsvColumns columns = r.columns;
   columns.values.resize(1);
   columns.skip_empty = true;  // a camera's frames in a faster log: the rows between are blank
   if (r.command_column) columns.values.push_back(*r.command_column);
+  if (r.input_column) columns.values.push_back(*r.input_column);
   CsvLog log = read_log(r.in, columns, r.max_rows);
   for (double& v : log.values[0])
     if (!std::isfinite(v *= r.scale))
@@ -65,32 +90,36 @@ Report identify_report(const IdentifyRequest& r) {
   if (r.from && r.to && !(seconds(*r.from, t0) < seconds(*r.to, t0)))
     throw Error(fmt::format("--from {} is not below --to {}", typed(*r.from), typed(*r.to)));
   const ModeFit fit = about(r.in, [&] {
-    const double from =
-        r.from ? seconds(*r.from, t0) : (r.command_column ? free_decay_start(log.t, log.values[1], r.settle) : t0);
-    const SampleRange range = samples_between(log.t, from, r.to ? seconds(*r.to, t0) : log.t.back());
-    return fit_modes(std::span(log.t).subspan(range.begin, range.size()),
-                     std::span(log.values[0]).subspan(range.begin, range.size()), r.modes);
+    ModeLog m{log.t, log.values[0]};
+    if (r.command_column) m.command = log.values[1];
+    if (r.input_column) m.input = log.values.back(), m.input_kind = r.input;
+    const auto at = [&](const std::optional<LogTime>& x) { return x ? std::optional(seconds(*x, t0)) : std::nullopt; };
+    return identify_modes(m, {at(r.from), at(r.to), r.settle, r.modes});
   });
   Report out;
-  nlohmann::json modes = nlohmann::json::array();
-  for (const ModeEstimate& m : fit.modes) modes.push_back(to_json(m));
-  out.json = {{"signal", log.names[1]},           {"modes", modes},   {"offset", fit.offset}, {"drift", fit.drift},
-              {"residual_rms", fit.residual_rms}, {"from", fit.from}, {"to", fit.to},         {"samples", fit.samples}};
-  if (fit.modes.size() == 1) out.json.update(modes[0]);
+  out.json = fit_fields(fit);
+  out.json["signal"] = log.names[1];
+  if (r.input_column) out.json.update({{"input", *r.input_column}, {"input_kind", input_kind_name(r.input)}});
   if (r.scale != 1.0 || r.unit) {  // as Python's identify() without them: no fields of its own
     out.json["scale"] = r.scale;
     out.json["unit"] = r.unit ? nlohmann::json(*r.unit) : nlohmann::json(nullptr);
   }
   const std::string unit = r.unit ? " " + *r.unit : "";
-  out.text =
-      fmt::format("{} of {}: window {} ({} samples){}\n", log.names[1], r.in, window_of(fit, t0, out.json), fit.samples,
-                  r.command_column && !r.from ? fmt::format(", after the last change of {}", *r.command_column) : "");
-  for (const ModeEstimate& m : fit.modes)
+  const std::string how = r.input_column ? fmt::format(", forced by {} ({})", *r.input_column, input_kind_name(r.input))
+                          : r.command_column && !r.from
+                              ? fmt::format(", after the last change of {}", *r.command_column)
+                              : "";
+  out.text = fmt::format("{} of {}: window {} ({} samples){}\n", log.names[1], r.in, window_of(fit, t0, out.json),
+                         fit.samples, how);
+  for (const ModeEstimate& m : fit.modes) {
     out.text +=
-        fmt::format("  freq {:.6g} +- {:.2g} Hz (undamped), zeta {:.4g} +- {:.2g}, amplitude {:.4g} +- {:.2g}{}\n",
+        fmt::format("  freq {:.6g} +- {:.2g} Hz (undamped), zeta {:.4g} +- {:.2g}, amplitude {:.4g} +- {:.2g}{}",
                     m.freq, m.freq_sigma, m.zeta, m.zeta_sigma, m.amplitude, m.amplitude_sigma, unit);
-  out.text += fmt::format("  offset {:.4g}, drift {:.3g} /s, residual rms {:.3g} (uncertainties: 1 sigma)\n",
-                          fit.offset, fit.drift, fit.residual_rms);
+    out.text += fit.method == FitMethod::forced ? fmt::format(", gain {:.4g} +- {:.2g}\n", m.gain, m.gain_sigma) : "\n";
+  }
+  out.text += fmt::format("  offset {:.4g}, drift {:.3g} /s, residual rms {:.3g}, noise {} (uncertainties: 1 sigma)\n",
+                          fit.offset, fit.drift, fit.residual_rms, fit.noise.name());
+  for (const std::string& w : fit.warnings) out.text += fmt::format("  warning: {}\n", w);
   return out;
 }
 

@@ -24,15 +24,17 @@ struct LogTime {
 inline constexpr double epoch_threshold = 1e8;
 
 struct IdentifyRequest {
-  std::string in;                             // CSV log
-  CsvColumns columns{};                       // time and signal (default: the first two columns)
-  std::optional<std::string> command_column;  // with it, the window starts after the last change
-  std::optional<LogTime> from, to;            // override the window's ends
-  double settle = 1.0;                        // s after the command's last change
-  std::size_t modes = 1;                      // 1 or 2
-  double scale = 1.0;                         // --scale K > 0: the signal fitted is K times the column's
-  std::optional<std::string> unit = {};       // --unit: the scaled signal's unit (e.g. rad), stated
-  std::size_t max_rows = limits::log_rows;    // --max-rows: the log is read whole
+  std::string in;                                // CSV log
+  CsvColumns columns{};                          // time and signal (default: the first two columns)
+  std::optional<std::string> command_column;     // with it, the window starts after the last change
+  std::optional<LogTime> from, to;               // override the window's ends
+  double settle = 1.0;                           // s after the command's last change
+  std::size_t modes = 1;                         // 1 to max_modes
+  double scale = 1.0;                            // --scale K > 0: the signal fitted is K times the column's
+  std::optional<std::string> unit = {};          // --unit: the scaled signal's unit (e.g. rad), stated
+  std::size_t max_rows = limits::log_rows;       // --max-rows: the log is read whole
+  std::optional<std::string> input_column = {};  // with it, a forced fit (identify/forced_fit.hpp)
+  InputKind input = InputKind::velocity;         // what the input column holds
 };
 // Throws Error if from >= to, or (naming the file) if the log or the fit is refused. JSON "from" and
 // "to" are the window's ends as in the time column; with epoch timestamps also "start_epoch" (the
@@ -40,6 +42,11 @@ struct IdentifyRequest {
 // start as an ISO 8601 UTC date. JSON "scale" and "unit" (null if none), when either is given, state the signal's;
 // amplitude, offset, drift and residual are in it. Throws Error if the scale makes a value non-finite.
 Report identify_report(const IdentifyRequest& request);
+
+// The fields of identify --json a fit gives (Python's identify() returns the same): modes, offset,
+// drift, residual_rms, from, to, samples, method, noise {model, ar, sigma, whiteness_p, lags},
+// warnings, and with one mode its fields at the top level.
+nlohmann::json fit_fields(const ModeFit& fit);
 
 struct IdentifyDriveRequest {
   std::string in;

@@ -28,7 +28,9 @@
 
 #if POSICAST_HAS_IDENTIFY
 #include "posicast/identify/drive_fit.hpp"
+#include "posicast/identify/forced_fit.hpp"
 #include "posicast/identify/mode_fit.hpp"
+#include "posicast/identify/noise_model.hpp"
 #include "posicast/identify/sinusoid_fit.hpp"
 #include "posicast/identify/window.hpp"
 #endif

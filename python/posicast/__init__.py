@@ -382,15 +382,20 @@ def sweep(figure: str, *, points: int | None = None, out: str | None = None, fro
                                              rate_limit=rate_limit, saturation=saturation, backlash=backlash))
 
 
-def identify(t: Any, y: Any, *, command: Any = None, from_: float | None = None, to: float | None = None,
-             settle: float = 1.0, modes: int = 1) -> Identification:
-    """The mode (frequency, damping, with sigmas) of a logged free decay y(t): ``posicast identify``'s fields.
+def identify(t: Any, y: Any, *, command: Any = None, u: Any = None, input: str = "velocity",
+             from_: float | None = None, to: float | None = None, settle: float = 1.0,
+             modes: int = 1) -> Identification:
+    """The modes (frequency, damping, with sigmas) of a logged response y(t): ``posicast identify``'s fields.
 
-    With ``command`` (the logged command, same times), the decay ``settle`` s after its last
-    change is fitted; ``from_`` and ``to`` (s) set the window's ends instead; ``modes`` 1 or 2.
+    A free decay by default. With ``command`` (the logged command, same times), the decay ``settle``
+    s after its last change is fitted; ``from_`` and ``to`` (s) set the window's ends instead. With
+    ``u`` (the logged input, same times) the response to it is fitted (forced, each mode with its
+    gain): ``input`` says what u is, ``"acceleration"``, ``"velocity"`` (a crane's trolley: gain
+    -1/L for the sway in rad) or ``"position"``. ``modes`` 1 to 3. ``noise`` is the residuals'
+    model the sigmas assume (white or AR(p)); ``warnings`` lists what the data contradict.
     """
     with _renamed():
-        return Identification(_core._identify(t, y, command, from_, to, settle, modes))
+        return Identification(_core._identify(t, y, command, u, input, from_, to, settle, modes))
 
 
 def identify_drive(t: Any, command: Any, velocity: Any) -> DriveIdentification:

@@ -168,8 +168,10 @@ class Design(_WithShaper):
 
 class Identification(Result):
     """identify(): signal, modes (one per fitted mode), offset, drift, residual_rms, from (``from_``),
-    to, samples; with one mode also its freq, freq_sigma, zeta, zeta_sigma, amplitude,
-    amplitude_sigma, wn, wd."""
+    to, samples, method ("free decay" or "forced"), noise (model, ar, sigma, whiteness_p, lags),
+    warnings (sentences; empty when the data fit the model); with one mode also its freq,
+    freq_sigma, zeta, zeta_sigma, amplitude, amplitude_sigma, wn, wd (and gain, gain_sigma when
+    forced, with input and input_kind)."""
     __slots__ = ()
     signal: str
     modes: list
@@ -179,6 +181,9 @@ class Identification(Result):
     from_: float
     to: float
     samples: int
+    method: str
+    noise: dict
+    warnings: list
     freq: float
     freq_sigma: float
     zeta: float

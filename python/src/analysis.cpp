@@ -84,39 +84,52 @@ ShaperSpec spec_from(py::handle shaper, const py::dict& kw, const Mode& plant) {
 
 namespace {
 
-py::dict mode_estimate_fields(const ModeEstimate& m) {
-  return py::dict("freq"_a = m.freq, "freq_sigma"_a = m.freq_sigma, "zeta"_a = m.zeta, "zeta_sigma"_a = m.zeta_sigma,
-                  "amplitude"_a = m.amplitude, "amplitude_sigma"_a = m.amplitude_sigma, "wn"_a = m.wn, "wd"_a = m.wd);
+py::dict mode_estimate_fields(const ModeEstimate& m, FitMethod method) {
+  py::dict d("freq"_a = m.freq, "freq_sigma"_a = m.freq_sigma, "zeta"_a = m.zeta, "zeta_sigma"_a = m.zeta_sigma,
+             "amplitude"_a = m.amplitude, "amplitude_sigma"_a = m.amplitude_sigma, "wn"_a = m.wn, "wd"_a = m.wd);
+  if (method == FitMethod::forced) d["gain"] = m.gain, d["gain_sigma"] = m.gain_sigma;
+  return d;
 }
 
-// identify: the modes of the free decay y(t); with command, the decay after its last change.
-py::dict identify_py(py::handle t, py::handle y, py::handle command, py::handle from, py::handle to, py::handle settle,
-                     py::handle modes) {
+InputKind input_kind_of(py::handle kind) {
+  const std::string text = py::str(kind);
+  for (InputKind k : input_kinds())
+    if (input_kind_name(k) == text) return k;
+  throw py::value_error(fmt::format("input: 'acceleration', 'velocity' or 'position', not '{}'", text));
+}
+
+// identify: the modes of the free decay y(t); with command, the decay after its last change; with
+// u, the response to that input (forced).
+py::dict identify_py(py::handle t, py::handle y, py::handle command, py::handle u, py::handle input, py::handle from,
+                     py::handle to, py::handle settle, py::handle modes) {
   const Vector tv = real_vector(t, "t");
   const Vector yv = real_vector(y, "y");
-  const bool with_command = !command.is_none();
+  const bool with_command = !command.is_none(), forced = !u.is_none();
   const Vector cv = with_command ? real_vector(command, "command") : Vector(0);
-  const char* what = with_command ? "t, y, command" : "t, y";
-  if (tv.size() != yv.size() || (with_command && cv.size() != tv.size()))
+  const Vector uv = forced ? real_vector(u, "u") : Vector(0);
+  const char* what = forced ? "t, y, u" : with_command ? "t, y, command" : "t, y";
+  if (tv.size() != yv.size() || (with_command && cv.size() != tv.size()) || (forced && uv.size() != tv.size()))
     throw py::value_error(fmt::format("{}: the arrays differ in length", what));
+  if (with_command && forced) throw py::value_error("command and u: give one (a forced fit takes the whole window)");
   require_increasing(tv, "t");
-  const std::optional<double> from_s = optional_number(from, "from_");
-  const std::optional<double> to_s = optional_number(to, "to");
-  const double settle_s = number(settle, "settle", check::non_negative);
   require_int(modes, "modes");
-  const std::size_t n_modes = modes.cast<std::size_t>();
-  const std::span<const double> ts = span_of(tv);
-  const ModeFit fit = about(what, [&] {
-    const double start = from_s.value_or(with_command ? free_decay_start(ts, span_of(cv), settle_s) : ts.front());
-    const SampleRange range = samples_between(ts, start, to_s.value_or(ts.back()));
-    return fit_modes(ts.subspan(range.begin, range.size()), span_of(yv).subspan(range.begin, range.size()), n_modes);
-  });
+  const ModeRequest request{optional_number(from, "from_"), optional_number(to, "to"),
+                            number(settle, "settle", check::non_negative), modes.cast<std::size_t>()};
+  const ModeLog log{span_of(tv), span_of(yv), span_of(cv), span_of(uv), input_kind_of(input)};
+  const ModeFit fit = about(what, [&] { return identify_modes(log, request); });
   py::list each;
-  for (const ModeEstimate& m : fit.modes) each.append(mode_estimate_fields(m));
+  for (const ModeEstimate& m : fit.modes) each.append(mode_estimate_fields(m, fit.method));
+  py::list ar, warnings;
+  for (double a : fit.noise.ar) ar.append(a);
+  for (const std::string& w : fit.warnings) warnings.append(w);
+  py::dict noise("model"_a = fit.noise.name(), "ar"_a = ar, "sigma"_a = fit.noise.sigma,
+                 "whiteness_p"_a = fit.noise.whiteness_p, "lags"_a = fit.noise.lags);
   py::dict out("signal"_a = "y", "modes"_a = each, "offset"_a = fit.offset, "drift"_a = fit.drift,
-               "residual_rms"_a = fit.residual_rms, "from"_a = fit.from, "to"_a = fit.to, "samples"_a = fit.samples);
+               "residual_rms"_a = fit.residual_rms, "from"_a = fit.from, "to"_a = fit.to, "samples"_a = fit.samples,
+               "method"_a = std::string(fit_method_name(fit.method)), "noise"_a = noise, "warnings"_a = warnings);
+  if (forced) out["input"] = "u", out["input_kind"] = std::string(input_kind_name(log.input_kind));
   if (fit.modes.size() == 1)
-    for (auto item : mode_estimate_fields(fit.modes[0])) out[item.first] = item.second;
+    for (auto item : mode_estimate_fields(fit.modes[0], fit.method)) out[item.first] = item.second;
   return out;
 }
 
@@ -279,8 +292,8 @@ void bind_analysis(py::module_& m) {
         "points"_a, "options"_a, "sensitivity_curve and insensitivity: the fields of posicast sensitivity --json");
   m.def("_advise", &advise_py, "freq"_a, "wn"_a, "zeta"_a, "shaper"_a, "step"_a, "deadzone_range"_a, "options"_a,
         "advise_inverse_deadzone: the fields of posicast advise --json");
-  m.def("_identify", &identify_py, "t"_a, "y"_a, "command"_a, "from_"_a, "to"_a, "settle"_a, "modes"_a,
-        "fit_modes on the arrays: the fields of posicast identify --json");
+  m.def("_identify", &identify_py, "t"_a, "y"_a, "command"_a, "u"_a, "input"_a, "from_"_a, "to"_a, "settle"_a,
+        "modes"_a, "fit_modes on the arrays: the fields of posicast identify --json");
   m.def("_identify_drive", &identify_drive_py, "t"_a, "command"_a, "velocity"_a,
         "fit_drive on the arrays: the fields of posicast identify-drive --json");
 }

@@ -33,4 +33,23 @@ double free_decay_start(std::span<const double> t, std::span<const double> comma
   return start;
 }
 
+ModeFit identify_modes(const ModeLog& log, const ModeRequest& r) {
+  const bool forced = !log.input.empty();
+  if (forced && !log.command.empty())
+    throw Error("--input-column and --command-column: a forced fit takes the whole window, moves included; give one");
+  if (log.t.empty()) throw Error("the log has no samples");
+  if (log.y.size() != log.t.size()) throw Error(fmt::format("{} times but {} values", log.t.size(), log.y.size()));
+  const double start = r.from                 ? *r.from
+                       : !log.command.empty() ? free_decay_start(log.t, log.command, r.settle)
+                                              : log.t.front();
+  const SampleRange range = samples_between(log.t, start, r.to.value_or(log.t.back()));
+  const auto part = [&](std::span<const double> x) { return x.subspan(range.begin, range.size()); };
+  if (forced) {
+    if (log.input.size() != log.t.size())
+      throw Error(fmt::format("{} times but {} input values", log.t.size(), log.input.size()));
+    return fit_forced_modes(part(log.t), part(log.y), part(log.input), log.input_kind, r.modes);
+  }
+  return fit_modes(part(log.t), part(log.y), r.modes);
+}
+
 }  // namespace posicast

@@ -29,10 +29,8 @@ SecondOrderPlant plant_for(PlantKind kind, const Mode& mode) noexcept {
 // x(tau) = e^{A tau} (x0 - xp(0)) + xp(tau), with xp the exact response to the affine input
 // u0 + m s: xp = [(u0 + m s)/wn^2 - 2 sigma m/wn^4, m/wn^2], and for eigenvalues -sigma +- i wd
 // e^{A tau} = e^{-sigma tau} [cos(wd tau) I + sin(wd tau)/wd (A + sigma I)].
-PlantState SecondOrderPlant::advance(const PlantState& x, double tau, double u0, double m) const noexcept {
-  const double w2 = mode_.wn() * mode_.wn();
-  const double sg = mode_.sigma();
-  const double wd = mode_.wd();
+namespace {
+PlantState propagate(const PlantState& x, double sg, double wd, double w2, double tau, double u0, double m) noexcept {
   const double p1 = u0 / w2 - 2.0 * sg * m / (w2 * w2);
   const double p2 = m / w2;
   const double d1 = x.x1 - p1;
@@ -41,6 +39,15 @@ PlantState SecondOrderPlant::advance(const PlantState& x, double tau, double u0,
   const double c = e * std::cos(wd * tau);
   const double s = e * std::sin(wd * tau) / wd;
   return {c * d1 + s * (sg * d1 + d2) + p1 + m * tau / w2, c * d2 + s * (-w2 * d1 - sg * d2) + p2};
+}
+}  // namespace
+
+PlantState advance_companion(const PlantState& x, double sg, double wd, double tau, double u0, double m) noexcept {
+  return propagate(x, sg, wd, sg * sg + wd * wd, tau, u0, m);
+}
+
+PlantState SecondOrderPlant::advance(const PlantState& x, double tau, double u0, double m) const noexcept {
+  return propagate(x, mode_.sigma(), mode_.wd(), mode_.wn() * mode_.wn(), tau, u0, m);
 }
 
 Residual SecondOrderPlant::residual(const PlantState& x, double u_final) const noexcept {

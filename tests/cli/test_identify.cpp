@@ -63,6 +63,78 @@ std::string drive_log(double d, double rate, double fs, std::uint64_t seed, doub
   return s;
 }
 
+// t,cmd,velocity,sway at 100 Hz while the trolley keeps moving: a new command in [-0.5, 0.5] m/s
+// every 2 to 5 s, reached at 1 m/s^2; the sway as in crane_log (2 mm noise), never a free decay.
+std::string moving_crane_log(const Crane& c, double seconds, std::uint64_t seed) {
+  const double wn = std::sqrt(c.g / c.length), h = 1e-3;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  std::uniform_real_distribution<double> level(-0.5, 0.5), hold(2.0, 5.0);
+  double v = 0.0, th = 0.0, om = 0.0, cmd = 0.0, next = 0.0;
+  std::string s = "t,cmd,velocity,sway\n";
+  for (long k = 0; k <= static_cast<long>(seconds / h); ++k) {
+    const double t = static_cast<double>(k) * h;
+    if (t >= next) cmd = level(rng), next = t + hold(rng);
+    if (k % 10 == 0) s += num(t) + "," + num(cmd) + "," + num(v) + "," + num(c.length * th + noise(rng)) + "\n";
+    const double a = std::clamp((cmd - v) / h, -1.0, 1.0);
+    v += a * h;
+    const auto f = [&](double x, double w) { return -2.0 * c.zeta * wn * w - wn * wn * x - a / c.length; };
+    const double k1x = om, k1w = f(th, om);
+    const double k2x = om + 0.5 * h * k1w, k2w = f(th + 0.5 * h * k1x, om + 0.5 * h * k1w);
+    const double k3x = om + 0.5 * h * k2w, k3w = f(th + 0.5 * h * k2x, om + 0.5 * h * k2w);
+    const double k4x = om + h * k3w, k4w = f(th + h * k3x, om + h * k3w);
+    th += h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    om += h / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w);
+  }
+  return s;
+}
+
+TEST_F(Cli, IdentifyTheSwayOfAMovingCraneFromItsTrolleysVelocity) {
+  const Crane c;
+  const std::string log = file("moving.csv", moving_crane_log(c, 90.0, 4));
+  const json j = run_json({"identify", "--in", log, "--column", "sway", "--input-column", "velocity", "--json"});
+  const double f = std::sqrt(c.g / c.length) / (2 * pi);
+  EXPECT_EQ(j.at("method"), "forced");
+  EXPECT_EQ(j.at("input"), "velocity");
+  EXPECT_EQ(j.at("input_kind"), "velocity");
+  EXPECT_NEAR(j.at("freq").get<double>(), f, 5.0 * j.at("freq_sigma").get<double>());
+  EXPECT_NEAR(j.at("zeta").get<double>(), c.zeta, 5.0 * j.at("zeta_sigma").get<double>());
+  EXPECT_NEAR(j.at("gain").get<double>(), -1.0, 5.0 * j.at("gain_sigma").get<double>());  // y = L theta: -L/L
+  EXPECT_LT(j.at("gain_sigma").get<double>(), 0.01);
+  EXPECT_EQ(j.at("noise").at("model"), "white");
+  EXPECT_TRUE(j.at("warnings").empty()) << j.at("warnings").dump();
+  EXPECT_NEAR(j.at("residual_rms").get<double>(), 0.002, 2e-4);
+  // The same log as a free decay: refused, or answered with a warning; never a quiet wrong answer.
+  const Result free = run({"identify", "--in", log, "--column", "sway", "--json"});
+  if (free.code == 0) {
+    const json k = json::parse(free.out);
+    const bool inside = std::abs(k.at("freq").get<double>() - f) <= 2.0 * k.at("freq_sigma").get<double>() &&
+                        std::abs(k.at("zeta").get<double>() - c.zeta) <= 2.0 * k.at("zeta_sigma").get<double>();
+    EXPECT_TRUE(inside || !k.at("warnings").empty()) << free.out;
+  } else {
+    EXPECT_EQ(free.code, 2) << free.err;
+  }
+  const Result text = run({"identify", "--in", log, "--column", "sway", "--input-column", "velocity"});
+  EXPECT_NE(text.out.find("forced by velocity (velocity)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find(", gain -"), std::string::npos) << text.out;
+  // Refusals: with --command-column; an unknown --input; --input without a column; an input that
+  // does not move.
+  expect_usage_error(
+      {"identify", "--in", log, "--column", "sway", "--input-column", "velocity", "--command-column", "cmd"},
+      "--command-column");
+  expect_usage_error({"identify", "--in", log, "--column", "sway", "--input-column", "velocity", "--input", "jerk"},
+                     "--input");
+  expect_usage_error({"identify", "--in", log, "--column", "sway", "--input", "position"}, "--input-column");
+  const std::string still = file(
+      "still.csv", "t,u,y\n" + [] {
+        std::string rows;
+        for (int k = 0; k < 500; ++k)
+          rows += num(k / 50.0) + ",0.2," + num(std::cos(k / 5.0) * std::exp(-k / 400.0)) + "\n";
+        return rows;
+      }());
+  expect_usage_error({"identify", "--in", still, "--column", "y", "--input-column", "u"}, "does not move");
+}
+
 TEST_F(Cli, IdentifyACraneLogAfterItsLastCommand) {
   const Crane c;
   const std::string log = file("crane.csv", crane_log(c, 60.0, 1));
@@ -95,7 +167,7 @@ TEST_F(Cli, IdentifyRefusesBadInput) {
                      "--from 20 is not below --to 20");
   expect_usage_error({"identify", "--in", log, "--column", "sway", "--from", "20", "--to", "20.1"},
                      log + ": too short: 11 samples");
-  expect_usage_error({"identify", "--in", log, "--column", "sway", "--modes", "3"}, "--modes");
+  expect_usage_error({"identify", "--in", log, "--column", "sway", "--modes", "4"}, "--modes");
   expect_usage_error({"identify", "--in", log, "--column", "nope"}, "nope");
   expect_usage_error({"identify", "--in", path("missing.csv")}, "missing.csv");
   expect_usage_error({"identify", "--in", log, "--column", "sway", "--command-column", "cmd", "--settle", "100"},

@@ -83,10 +83,11 @@ TEST(ModeFit, UncertaintiesAreHonest) {
   // ~99.99%: both fail.
   std::mt19937_64 rng(2024);
   const int runs = 400;
-  int freq_in = 0, zeta_in = 0;
+  int freq_in = 0, zeta_in = 0, warned = 0;
   for (int i = 0; i < runs; ++i) {
     const Case c = random_case(rng);
     const ModeFit f = fit_modes(c.log.t, c.log.y);
+    warned += !f.warnings.empty();
     freq_in += std::abs(f.modes[0].freq - c.mode.freq) <= 2.0 * f.modes[0].freq_sigma;
     zeta_in += std::abs(f.modes[0].zeta - c.mode.zeta) <= 2.0 * f.modes[0].zeta_sigma;
   }
@@ -98,6 +99,7 @@ TEST(ModeFit, UncertaintiesAreHonest) {
   EXPECT_LE(freq_coverage, 0.98);
   EXPECT_GE(zeta_coverage, 0.92);
   EXPECT_LE(zeta_coverage, 0.98);
+  EXPECT_LE(warned, 8);  // the data fit the model: the checks' false alarms stay rare (2%)
 }
 
 TEST(ModeFit, TwoModesOfADoublePendulum) {
@@ -139,7 +141,7 @@ TEST(ModeFit, RefusesWhatIsNotAFreeDecay) {
   expect_error([&] { fit_modes(buried.t, buried.y); }, "too noisy");
   const DecayLog growth = decay_log({{1.0, -0.02, 0.1}}, 100.0, 2000, 0.01, 3);
   expect_error([&] { fit_modes(growth.t, growth.y); }, "growth instead of decay");
-  expect_error([&] { fit_modes(good.t, good.y, 3); }, "--modes");
+  expect_error([&] { fit_modes(good.t, good.y, 4); }, "--modes: 1 to 3 modes, not 4");
   std::vector<double> y = good.y;
   y[5] = NAN;
   expect_error([&] { fit_modes(good.t, y); }, "finite");

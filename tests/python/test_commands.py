@@ -104,6 +104,47 @@ def test_identifys_sigmas_are_honest_through_python():
         assert 0.6 <= np.mean(z) <= 1.0
 
 
+def trolley(n=3000, dt=0.02, seed=3):
+    """A trolley's velocity (moves of random level, reached at 0.5 m/s^2) and a pendulum's sway in
+    rad, theta'' + 2 zeta wn theta' + wn^2 theta = -v'/L, integrated by scipy (L = 3 m, zeta 0.02)."""
+    from scipy.integrate import solve_ivp
+    rng = np.random.default_rng(seed)
+    t = np.arange(n) * dt
+    v = np.zeros(n)
+    level, until = 0.0, 0.0
+    for i in range(1, n):
+        if t[i] >= until:
+            level, until = rng.uniform(-0.5, 0.5), t[i] + rng.uniform(2.0, 5.0)
+        v[i] = v[i - 1] + np.clip(level - v[i - 1], -0.5 * dt, 0.5 * dt)
+    L, zeta = 3.0, 0.02
+    wn = math.sqrt(9.80665 / L)
+    a = np.diff(v) / dt  # v linear between samples: a constant over each step
+
+    def f(s, x):
+        i = min(int(s / dt), n - 2)
+        return [x[1], -2 * zeta * wn * x[1] - wn**2 * x[0] - a[i] / L]
+    y = solve_ivp(f, (0, t[-1]), [0.0, 0.0], t_eval=t, rtol=1e-10, atol=1e-12, max_step=dt).y[0]
+    return t, v, y + rng.normal(0, 0.002, n), wn / (2 * math.pi), zeta, -1 / L
+
+
+def test_identify_forced_is_the_clis_and_measures_the_rope(cli, tmp_path):
+    t, v, y, f, zeta, gain = trolley()
+    got = posicast.identify(t, y, u=v, input="velocity")
+    assert got.method == "forced" and got.warnings == []
+    assert abs(got.freq - f) <= 5 * got.freq_sigma and abs(got.zeta - zeta) <= 5 * got.zeta_sigma
+    assert abs(got.gain - gain) <= 5 * got.gain_sigma  # -1/L: the rope's length from the log
+    np.savetxt(tmp_path / "log.csv", np.column_stack([t, v, y]), delimiter=",", fmt="%.17g", header="t,u,y",
+               comments="")
+    ref = cli("identify", "--in", tmp_path / "log.csv", "--column", "y", "--input-column", "u")
+    got = got.to_dict()
+    got.pop("in", None), ref.pop("in", None)
+    assert got == ref
+    with pytest.raises(ValueError, match="input"):
+        posicast.identify(t, y, u=v, input="jerk")
+    with pytest.raises(ValueError, match="give one"):
+        posicast.identify(t, y, u=v, command=v)
+
+
 def test_identify_drive_is_the_clis(cli, tmp_path):
     rep = posicast.command("crane", experiment="log", out=str(tmp_path / "log.csv"))
     import csv

@@ -15,6 +15,12 @@ struct PlantState {
   double x2 = 0.0;
 };
 
+// The companion state's exact propagation over tau >= 0 with input u0 + m*s, s in [0, tau], for
+// poles -sigma +- i wd given directly: wd > 0, sigma any sign (wn^2 = sigma^2 + wd^2). What
+// SecondOrderPlant::advance runs; identification calls it while a fit still explores growth
+// (sigma < 0), where no Mode exists.
+PlantState advance_companion(const PlantState& x, double sigma, double wd, double tau, double u0, double m) noexcept;
+
 // Residual oscillation about the steady state: y - y_ss = amplitude e^{-sigma tau}
 // cos(wd tau + phase), tau measured from the time of the state it was computed from.
 struct Residual {
