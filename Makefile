@@ -35,6 +35,7 @@ bench: build
 	@scripts/install-deps.sh python3-scipy python3-numba python3-mpmath octave octave-control
 	@bench/compare
 	@bench/plant_drift
+	@bench/identify_compare
 
 # Fuzzing with libFuzzer under ASan + UBSan (clang; in build-fuzz/): tests/fuzz/README.md.
 # make fuzz: every target for FUZZ_SECONDS; make fuzz-ci: 1e5 runs (at most 120 s) each, for CI;

@@ -18,6 +18,13 @@ struct ForcedModes {
   InputKind input = InputKind::velocity;
   std::size_t modes = 1;
   double max_step = 0.0;  // the log's largest step, s: bounds w below pi / max_step
+  // Work arrays of the log's length, kept between calls: a fit evaluates the model hundreds of
+  // times, and fresh arrays of 10^5 rows cost more in page faults than the arithmetic.
+  struct Work {
+    Eigen::MatrixXd X;
+    Eigen::VectorXd q, up, down, ec, es, model;
+  };
+  mutable Work work{};
 
   Eigen::Index linear_count() const { return 2 + 3 * static_cast<Eigen::Index>(modes); }
   Eigen::Index size() const { return 2 + 5 * static_cast<Eigen::Index>(modes); }
@@ -28,9 +35,9 @@ struct ForcedModes {
   // Residuals y - model(p) and, with J, the Jacobian; INFINITY outside the bounds
   // (0 < w < pi / max_step, zeta > -0.5) or where the response overflows.
   double operator()(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen::MatrixXd* J) const;
-  // The columns 1, tau, e cos, e sin, q per mode; false where a response is not finite.
-  bool basis(std::span<const double> s, std::span<const double> w, Eigen::MatrixXd& X) const;
-  // Parameters with the linear part solved (QR) for the rates; rss INFINITY where basis fails.
+  // The columns 1, tau, e cos, e sin, q per mode into work.X; false where a response is not finite.
+  bool basis(std::span<const double> s, std::span<const double> w) const;
+  // Parameters with the linear part solved (scaled normal equations) for the rates; rss INFINITY where basis fails.
   Eigen::VectorXd solve_linear(std::span<const double> s, std::span<const double> w, double* rss) const;
 };
 

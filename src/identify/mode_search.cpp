@@ -29,8 +29,8 @@ std::vector<std::complex<double>> half_spectrum(const Eigen::VectorXd& x, std::s
 double strongest(const Eigen::VectorXd& x, double dt, std::span<const double> avoid, double gap,
                  const Eigen::VectorXd* by) {
   const auto n = static_cast<std::size_t>(x.size());
-  std::size_t m = 1;
-  while (m < 8 * n) m *= 2;
+  std::size_t m = 1;  // 8 times padded up to 2^18 points, at least twice beyond: the refinement does the rest
+  while (m < std::max(2 * n, std::min<std::size_t>(8 * n, std::size_t{1} << 18))) m *= 2;
   std::vector<std::complex<double>> spectrum = half_spectrum(x, m);
   std::vector<double> magnitude(spectrum.size());
   for (std::size_t k = 0; k < spectrum.size(); ++k) magnitude[k] = std::abs(spectrum[k]);

@@ -23,8 +23,9 @@ inline constexpr std::size_t min_samples = 20;  // per mode
 void check_log(std::span<const double> t, std::span<const double> y, std::size_t modes);
 
 // The angular frequency (rad/s) of the periodogram's highest peak of x (samples dt apart, zero-
-// padded 8 times; divided by that of `by` where given, regularized at 1e-3 of its peak), above one
-// cycle per window and below Nyquist, at least `gap` rad/s from each of `avoid`. 0 if none.
+// padded 8 times, or to 2^18 points and at least twice for long logs; divided by that of `by` where given, regularized
+// at 1e-3 of its peak), above one cycle per window and below Nyquist, at least `gap` rad/s from each of `avoid`. 0 if
+// none.
 double strongest(const Eigen::VectorXd& x, double dt, std::span<const double> avoid, double gap,
                  const Eigen::VectorXd* by = nullptr);
 
