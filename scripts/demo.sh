@@ -43,6 +43,7 @@ step "your machine: a logged working session (t, command, velocity, sway at 30 H
 "$exe" crane --experiment log "${crane[@]}" --seed 5 --out "$m/log.csv" | sed 's/^/         /'
 step "your machine: identify the sway mode and the drive from the log"
 "$exe" identify --in "$m/log.csv" --column sway --command-column command | sed 's/^/         /'
+"$exe" identify --in "$m/log.csv" --column sway --input-column velocity | sed 's/^/         /'  # while it moves
 "$exe" identify --in "$m/log.csv" --column sway --command-column command --json > "$m/identify.json"
 "$exe" identify-drive --in "$m/log.csv" --command-column command --velocity-column velocity | sed 's/^/         /'
 "$exe" identify-drive --in "$m/log.csv" --command-column command --velocity-column velocity --json > "$m/drive.json"

@@ -104,7 +104,7 @@ void check_driven(const std::vector<ModeEstimate>& modes, std::size_t n, std::ve
   for (std::size_t k = 0; k < modes.size(); ++k) {
     const ModeEstimate& m = modes[k];
     const std::string which = modes.size() == 1 ? "the mode" : fmt::format("mode {}", k + 1);
-    if (std::abs(m.gain) >= 3.0 * m.gain_sigma) continue;
+    if (m.gain_sigma > 0.0 && std::abs(m.gain) >= 3.0 * m.gain_sigma) continue;
     const double threshold = detail::significance_threshold(n);
     if (!(m.amplitude >= threshold * m.amplitude_sigma))
       throw Error(

@@ -25,13 +25,16 @@ struct LeastSquares {
   }
 };
 
-// Minimizes |r(p)|^2 from p0. Converged when a step lowers the sum by less than 1e-14 of it or is
+// Minimizes |r(p)|^2 from p0. `evaluate` returns a non-finite sum where the model (or, asked for
+// it, its Jacobian) does not exist: such a trial step is refused, and at the start or at an
+// accepted step it ends the fit unconverged. Converged when a step lowers the sum by less than 1e-14 of it or is
 // below 1e-13 of |p|, or when no damping (lambda up to 1e12) lowers it any more.
 template <class Evaluate>
 LeastSquares levenberg_marquardt(Evaluate&& evaluate, Eigen::VectorXd p0, int max_iterations = 200) {
   LeastSquares s;
   s.p = std::move(p0);
   s.rss = evaluate(s.p, s.r, &s.J);
+  if (!std::isfinite(s.rss)) return s;  // not converged: no model at the start (or no Jacobian there)
   double lambda = 1e-3;
   Eigen::VectorXd r_trial;
   for (int it = 0; it < max_iterations && !s.converged; ++it) {
@@ -45,6 +48,10 @@ LeastSquares levenberg_marquardt(Evaluate&& evaluate, Eigen::VectorXd p0, int ma
       s.converged = (s.rss - rss_trial) <= 1e-14 * s.rss || step.norm() <= 1e-13 * (1.0 + s.p.norm());
       s.p = trial;
       s.rss = evaluate(s.p, s.r, &s.J);
+      if (!std::isfinite(s.rss)) {  // the model, but not its Jacobian, at the step: stop, not converged
+        s.converged = false;
+        break;
+      }
       lambda = std::max(lambda / 10.0, 1e-12);
     } else {
       lambda *= 10.0;

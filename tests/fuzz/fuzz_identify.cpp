@@ -24,6 +24,8 @@
 //    linearization's error is far below a sigma, and a Gaussian tail beyond 8 sigma has
 //    probability 1e-15 per check. The slack covers noiseless logs (sigma ~ rounding; the unit
 //    test ExactWithoutNoiseFromNoHint gets 1e-9).
+//  - fit_forced_modes(t, y, u, kind, 1) (flag), y the decay and u held levels: the checks of
+//    fit_modes, but a mode is significant by its gain (3 sigma) or its amplitude; gain finite.
 //  - samples_between(t, from, to): throws exactly when !(from < to), else begin <= end <= N,
 //    t[begin..end) in [from, to], t[begin - 1] < from, t[end] > to.
 //  - free_decay_start(t, command, settle): t[0] <= start <= t[N-1]; t[0] if the command never
@@ -46,6 +48,7 @@
 
 #include "fuzz_support.hpp"
 #include "posicast/identify/drive_fit.hpp"
+#include "posicast/identify/forced_fit.hpp"
 #include "posicast/identify/mode_fit.hpp"
 #include "posicast/identify/window.hpp"
 #include "posicast/rt/actuator.hpp"
@@ -93,9 +96,10 @@ struct Mode {
 };
 
 // Flags of the input's first byte.
-enum : std::uint8_t { wild = 1, two = 2, raws = 4, jitter = 8, drive = 16, window = 32 };
+enum : std::uint8_t { wild = 1, two = 2, raws = 4, jitter = 8, drive = 16, window = 32, forced = 64 };
 
-void check_fit(const ModeFit& f, std::span<const double> t, std::size_t modes, const char* what) {
+void check_fit(const ModeFit& f, std::span<const double> t, std::size_t modes, const char* what,
+               bool is_forced = false) {
   const std::size_t n = t.size();
   const double duration = t.back() - t.front();
   const double dt = duration / static_cast<double>(n - 1);
@@ -112,8 +116,8 @@ void check_fit(const ModeFit& f, std::span<const double> t, std::size_t modes, c
       FUZZ_CHECK(std::isfinite(v),
                  "%s: mode %zu has a non-finite number (freq %a+-%a zeta %a+-%a A %a+-%a wn %a wd %a)", what, k, e.freq,
                  e.freq_sigma, e.zeta, e.zeta_sigma, e.amplitude, e.amplitude_sigma, e.wn, e.wd);
-    FUZZ_CHECK(e.freq_sigma > 0.0 && e.zeta_sigma > 0.0 && e.amplitude_sigma > 0.0, "%s: mode %zu sigmas %a %a %a",
-               what, k, e.freq_sigma, e.zeta_sigma, e.amplitude_sigma);
+    FUZZ_CHECK(e.freq_sigma > 0.0 && e.zeta_sigma > 0.0 && (e.amplitude_sigma > 0.0 || is_forced),
+               "%s: mode %zu sigmas %a %a %a", what, k, e.freq_sigma, e.zeta_sigma, e.amplitude_sigma);
     FUZZ_CHECK(e.freq > 0.0 && e.wd > 0.0 && e.wd <= e.wn * (1.0 + 1e-15), "%s: mode %zu freq %a wn %a wd %a", what, k,
                e.freq, e.wn, e.wd);
     FUZZ_CHECK(std::abs(e.freq * two_pi - e.wn) <= 1e-15 * e.wn, "%s: mode %zu freq %a, wn %a", what, k, e.freq, e.wn);
@@ -122,8 +126,14 @@ void check_fit(const ModeFit& f, std::span<const double> t, std::size_t modes, c
                e.wd * duration / two_pi);
     FUZZ_CHECK(std::abs(e.zeta) <= 1.0 && e.zeta >= -3.0 * e.zeta_sigma, "%s: mode %zu zeta %a +- %a", what, k, e.zeta,
                e.zeta_sigma);
-    FUZZ_CHECK(e.amplitude >= threshold * e.amplitude_sigma, "%s: mode %zu amplitude %a, sigma %a (threshold %.3g)",
-               what, k, e.amplitude, e.amplitude_sigma, threshold);
+    // A forced mode is significant by its gain (3 sigma) or its free motion (the threshold).
+    const bool driven =
+        is_forced && std::isfinite(e.gain) && e.gain_sigma > 0.0 && std::abs(e.gain) >= 3.0 * e.gain_sigma;
+    FUZZ_CHECK(driven || e.amplitude >= threshold * e.amplitude_sigma,
+               "%s: mode %zu amplitude %a, sigma %a (threshold %.3g), gain %a +- %a", what, k, e.amplitude,
+               e.amplitude_sigma, threshold, e.gain, e.gain_sigma);
+    FUZZ_CHECK(std::isfinite(e.gain) && std::isfinite(e.gain_sigma) && (is_forced || e.gain == 0.0),
+               "%s: mode %zu gain %a +- %a", what, k, e.gain, e.gain_sigma);
     if (k > 0)
       FUZZ_CHECK(f.modes[k - 1].freq <= e.freq, "%s: modes not by frequency: %a then %a", what, f.modes[k - 1].freq,
                  e.freq);
@@ -197,6 +207,27 @@ void check_window(fuzz::Bytes& in, bool is_wild, const std::vector<double>& t, c
   FUZZ_CHECK(b < n, "free decay start %a after the log", start);
   ModeFit f;
   try_fit(std::span(t).subspan(b), std::span(y).subspan(b), 1, "fit_modes(window)", f);
+}
+
+// fit_forced_modes(t, y, u): the decay as the response, an input of held levels (a new level
+// every 1 to 64 samples, wild values possible) read as acceleration, velocity or position; the
+// fit either throws Error or passes check_fit (forced).
+void run_forced(fuzz::Bytes& in, Rng& rng, std::span<const double> t, std::span<const double> y) {
+  const auto kind = static_cast<InputKind>(in.u8() % 3);
+  std::vector<double> u(t.size());
+  double level = 0.0;
+  for (std::size_t i = 0, next = 0; i < u.size(); ++i) {
+    if (i >= next) level = in.flag() ? in.any() : rng.sym(), next = i + 1 + in.u8() % 64;
+    u[i] = level;
+  }
+  ModeFit f;
+  try {
+    f = fit_forced_modes(t, y, u, kind, 1);
+  } catch (const Error& e) {
+    if (fuzz::verbose()) std::fprintf(stderr, "fit_forced_modes: Error: %s\n", e.what());
+    return;
+  }
+  check_fit(f, t, 1, "fit_forced_modes", true);
 }
 
 void run_modes(fuzz::Bytes& in, std::uint8_t flags) {
@@ -281,6 +312,7 @@ void run_modes(fuzz::Bytes& in, std::uint8_t flags) {
   }
   if (flags & two) try_fit(t, y, 2, "fit_modes(2)", f);
   if (flags & window) check_window(in, is_wild, t, y);
+  if (flags & forced) run_forced(in, rng, t, y);
 }
 
 void run_drive(fuzz::Bytes& in, std::uint8_t flags) {
@@ -394,8 +426,9 @@ void run_drive(fuzz::Bytes& in, std::uint8_t flags) {
 
 }  // namespace
 
-// Layout: a flags byte (wild, two modes, raw samples, jitter, drive, window), the free decay
-// (run_modes, then the window if flagged), the drive log if flagged (run_drive).
+// Layout: a flags byte (wild, two modes, raw samples, jitter, drive, window, forced), the free
+// decay (run_modes, then the window and the forced fit if flagged), the drive log if flagged
+// (run_drive).
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   fuzz::Bytes in(data, size);
   const std::uint8_t flags = in.u8();
