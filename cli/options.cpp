@@ -56,7 +56,8 @@ void add_modes(CLI::App& app, const std::string& prefix, const std::string& what
   auto* w = app.add_option("--" + prefix + "wn", wn, what + "natural frequency (rad/s)" + per)
                 ->transform(number(check::natural_frequency));
   auto* z = app.add_option("--" + prefix + "zeta", zeta,
-                           what + "damping ratio in [0, 1)" + (repeatable ? " (once, or once per mode)" : ""))
+                           what + "damping ratio in [0, 1)" + (repeatable ? " (once, or once per mode)" : "") +
+                               (prefix.empty() ? "" : "; default: --zeta's"))
                 ->transform(number(check::damping_ratio));
   f->excludes(w);
   if (!repeatable)

@@ -55,7 +55,10 @@ ShaperSpec shaper_spec(const ShaperChoice& c, const Mode& plant) {
   if (c.vtol) s.design.vtol = *c.vtol;
   if (c.band) std::tie(s.design.band_low, s.design.band_high) = *c.band;
   if (!c.design_freq.empty() || !c.design_wn.empty()) {
-    s.modes = modes_of(c.design_freq, c.design_wn, c.design_zeta, "design_");
+    // Without design_zeta, at the plant's damping: designing at 0 for a damped plant would leave
+    // vibration the user did not ask for (1.6 % of a 1 m step at zeta 0.05).
+    const std::vector<double> plant_zeta{plant.zeta()};
+    s.modes = modes_of(c.design_freq, c.design_wn, c.design_zeta.empty() ? plant_zeta : c.design_zeta, "design_");
   } else if (!c.design_zeta.empty()) {
     if (c.design_zeta.size() > 1) throw ArgumentError("design_zeta", ": give it once without design_freq or design_wn");
     s.modes = {Mode(plant.wn(), c.design_zeta[0])};

@@ -131,6 +131,18 @@ TEST_F(Cli, PredictZvStepThroughDeadzoneIsEq12) {
   EXPECT_NEAR(j.at("closed_form"), 0.0, 1e-12);
 }
 
+TEST_F(Cli, DesignFreqDesignsAtThePlantsDampingUnlessDesignZetaIsGiven) {
+  // A ZV designed at the plant's own mode (0.5 Hz, zeta 0.05) leaves nothing of a linear step; the
+  // undamped ZV (0.5, 0.5 at 0 and 1 s) leaves e^{-s} |0.5 + 0.5 e^{(s + i wd) 1 s}| = 0.0727047
+  // (s = zeta wn, wd = wn sqrt(1 - zeta^2): the vibration of eq. 7 summed by hand).
+  const json at_plant =
+      run_json({"predict", "--freq", "0.5", "--zeta", "0.05", "--step", "1", "--design-freq", "0.5", "--json"});
+  EXPECT_LT(at_plant.at("r_over_H").get<double>(), 1e-12);
+  const json at_zero = run_json({"predict", "--freq", "0.5", "--zeta", "0.05", "--step", "1", "--design-freq", "0.5",
+                                 "--design-zeta", "0", "--json"});
+  EXPECT_NEAR(at_zero.at("r_over_H").get<double>(), 0.0727046917, 1e-9);
+}
+
 TEST_F(Cli, PredictUnshapedStepIsEq14) {
   const json j = run_json({"predict", "--wn", "1", "--shaper", "none", "--step", "1", "--deadzone", "0.25", "--json"});
   EXPECT_NEAR(j.at("r_value"), 0.75, 1e-12);

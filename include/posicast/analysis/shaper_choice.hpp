@@ -28,7 +28,8 @@ struct ShaperChoice {
 };
 
 // The spec of the choice for a plant of mode `plant` (design_zeta alone: the plant's frequency at
-// that damping). Refuses a parameter the family does not take, a band the family needs and lacks.
+// that damping; design_freq or design_wn without design_zeta: at the plant's damping). Refuses a parameter the family
+// does not take, a band the family needs and lacks.
 ShaperSpec shaper_spec(const ShaperChoice& choice, const Mode& plant);
 
 // One Mode per frequency (freq_hz in Hz, else wn in rad/s), each with zeta's one value or its own
