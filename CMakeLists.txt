@@ -170,6 +170,7 @@ if(NOT POSICAST_RT_ONLY)
             src/analysis/exact_chain.cpp src/analysis/exact_plant.cpp src/analysis/r_value.cpp
             src/analysis/closed_form.cpp src/analysis/predict.cpp src/analysis/shaper_choice.cpp src/analysis/sweep.cpp src/analysis/sweep_families.cpp src/analysis/sweep_move.cpp src/analysis/move.cpp src/analysis/sampled_simulation.cpp
             src/analysis/sensitivity.cpp src/analysis/advise.cpp src/analysis/range_design.cpp src/analysis/limits.cpp
+            src/analysis/excitation.cpp src/analysis/smoothing.cpp
     PUBLIC posicast::rt PRIVATE fmt::fmt)
   posicast_layer(io SOURCES src/io/output.cpp src/io/csv.cpp src/io/table_csv.cpp src/io/grid_input.cpp PUBLIC posicast::analysis PRIVATE fmt::fmt)
   target_include_directories(posicast_io PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
@@ -179,10 +180,11 @@ if(NOT POSICAST_RT_ONLY)
     posicast_layer(identify
       SOURCES src/identify/damped_modes.cpp src/identify/sinusoid_fit.cpp src/identify/mode_fit.cpp
               src/identify/window.cpp src/identify/drive_fit.cpp
+              src/identify/welch.cpp src/identify/resonance.cpp src/identify/resonance_shapers.cpp
       PUBLIC posicast::analysis PRIVATE fmt::fmt Eigen3::Eigen)
     posicast_layer(sim
       SOURCES src/sim/ode.cpp src/sim/pendulum.cpp src/sim/crane.cpp src/sim/experiment.cpp
-              src/sim/experiment_hoist.cpp src/sim/experiment_machine.cpp
+              src/sim/experiment_hoist.cpp src/sim/experiment_machine.cpp src/sim/resonance_test.cpp
       PUBLIC posicast::identify PRIVATE fmt::fmt Eigen3::Eigen)
     list(APPEND POSICAST_COMPONENTS identify sim)
   endif()

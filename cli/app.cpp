@@ -349,6 +349,7 @@ void add_commands(CLI::App& app, Execution mode_) {
 #if POSICAST_HAS_SIM
   add_crane_commands(app, mode_);
   add_identify_commands(app, mode_);  // posicast::identify is built with posicast::sim
+  add_resonance_commands(app, mode_);
 #endif
 }
 

@@ -31,6 +31,7 @@ void add_shaping_commands(CLI::App& app, Execution execution);
 void add_move_commands(CLI::App& app, Execution execution);
 void add_crane_commands(CLI::App& app, Execution execution);
 void add_identify_commands(CLI::App& app, Execution execution);
+void add_resonance_commands(CLI::App& app, Execution execution);  // app_resonance.cpp: resonance, excite
 
 // One subcommand in-process, exactly as the tool runs `posicast ARGS...` (args[0] is the
 // subcommand), returning its report instead of printing it. Throws CLI::ParseError for a bad

@@ -7,7 +7,7 @@ set(POSICAST_UNIT_TESTS rt/mode rt/shaper rt/shaper_families rt/shaper_ei rt/sha
     analysis/sensitivity analysis/advise analysis/range_design analysis/move analysis/sampled_simulation analysis/limits
     io/csv)
 if(POSICAST_BUILD_SIM)
-  list(APPEND POSICAST_UNIT_TESTS identify/sinusoid_fit identify/mode_fit identify/drive_fit sim/ode sim/crane sim/hoist)
+  list(APPEND POSICAST_UNIT_TESTS identify/sinusoid_fit identify/mode_fit identify/drive_fit identify/resonance sim/ode sim/crane sim/hoist)
 endif()
 foreach(path IN LISTS POSICAST_UNIT_TESTS)
   get_filename_component(name ${path} NAME)
@@ -56,7 +56,7 @@ if(POSICAST_BUILD_CLI)
 
 endif()
 if(POSICAST_BUILD_CLI AND POSICAST_BUILD_SIM)  # the whole tool, crane included
-  foreach(name IN ITEMS cli hostile identify)  # the binary end to end
+  foreach(name IN ITEMS cli hostile identify resonance_cli)  # the binary end to end
     add_executable(test_${name} cli/test_${name}.cpp)
     target_link_libraries(test_${name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
     target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/include)  # rt's header-only tables

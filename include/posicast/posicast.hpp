@@ -9,6 +9,7 @@
 #include "posicast/analysis/closed_form.hpp"
 #include "posicast/analysis/exact_chain.hpp"
 #include "posicast/analysis/exact_plant.hpp"
+#include "posicast/analysis/excitation.hpp"
 #include "posicast/analysis/limits.hpp"
 #include "posicast/analysis/move.hpp"
 #include "posicast/analysis/piecewise_linear.hpp"
@@ -18,6 +19,7 @@
 #include "posicast/analysis/sampled_simulation.hpp"
 #include "posicast/analysis/sensitivity.hpp"
 #include "posicast/analysis/shaper_choice.hpp"
+#include "posicast/analysis/smoothing.hpp"
 #include "posicast/analysis/static_map.hpp"
 #include "posicast/analysis/sweep.hpp"
 #include "posicast/analysis/table.hpp"
@@ -29,7 +31,9 @@
 #if POSICAST_HAS_IDENTIFY
 #include "posicast/identify/drive_fit.hpp"
 #include "posicast/identify/mode_fit.hpp"
+#include "posicast/identify/resonance.hpp"
 #include "posicast/identify/sinusoid_fit.hpp"
+#include "posicast/identify/welch.hpp"
 #include "posicast/identify/window.hpp"
 #endif
 
@@ -39,4 +43,5 @@
 #include "posicast/sim/experiment_hoist.hpp"
 #include "posicast/sim/experiment_machine.hpp"
 #include "posicast/sim/ode.hpp"
+#include "posicast/sim/resonance_test.hpp"
 #endif
