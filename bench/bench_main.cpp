@@ -211,6 +211,38 @@ void bm_Design(benchmark::State& state, ShaperType type) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
+// A resonance test's analysis (identify/resonance.hpp) on a 4.16e5-row log in memory: Klipper's
+// default sweep through a virtual axis of modes at 42 and 61 Hz (sim/resonance_test.hpp), Welch,
+// the modal fit and the six shapers' table (items: rows). bench/compare_resonance runs scipy's
+// welch + curve_fit on the same rows.
+struct RawLog {
+  std::vector<double> t, y;
+};
+const RawLog& raw_log() {
+  static const RawLog log = [] {
+    RawLog l;
+    simulate_resonance_test(sweep_segments({}), 1.0 / 3200.0, {{42.0, 0.05, 1.0}, {61.0, 0.04, 0.5}}, 200.0, 3,
+                            [&](double t, double, double y) {
+                              l.t.push_back(t);
+                              l.y.push_back(y);
+                            });
+    return l;
+  }();
+  return log;
+}
+
+void bm_Resonance(benchmark::State& state, bool shapers) {
+  const RawLog& log = raw_log();
+  ResonanceOptions o{};
+  o.shapers = shapers;
+  for (auto _ : state) {
+    const WelchSpectrum s = welch(log.t, log.y);
+    const ResonanceFit fit = fit_resonance(s, s.psd[0], o);
+    benchmark::DoNotOptimize(fit.modes.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * log.t.size()));
+}
+
 // The Fig. 9a surface from the numeric R-value of the actual chain on a 201 x 201 grid.
 void bm_Fig9Sweep(benchmark::State& state) {
   std::size_t points = 0;
@@ -415,6 +447,8 @@ BENCHMARK(bm_RValue)->Name("RValue")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ChainStream)->Name("ChainStream")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_FixedChainStream)->Name("FixedChainStream")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_Fig9Sweep)->Name("Fig9Sweep")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_Resonance, fit, false)->Name("ResonanceFit")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_Resonance, shapers, true)->Name("ResonanceWithShapers")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ShaperStreamMulti)->Name("ShaperStreamMulti")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ShaperStreamMultiPerAxis)->Name("ShaperStreamMultiPerAxis")->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_ChainStreamMulti)->Name("ChainStreamMulti")->Unit(benchmark::kMillisecond);

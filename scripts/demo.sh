@@ -62,6 +62,15 @@ done
 step "your machine: the same move while hoisting 3 -> 12 m (fixed ZV, length-tracking ZV, the robust shaper)"
 "$exe" crane --experiment hoist --json > "$m/hoist.json"
 "$exe" crane --experiment hoist | sed 's/^/         /'
+# "Your printer": Klipper's resonance test on a virtual axis with modes at 42 and 61 Hz (which
+# `identify` blends into one), as Klipper's raw CSV, then the modes and the shaper from it.
+p="$out/printer"
+mkdir -p "$p"
+step "your printer: Klipper's sweep 5-135 Hz through a virtual axis (modes 42 and 61 Hz), as its raw CSV"
+"$exe" excite --out "$p/raw.csv" --response 42:0.05:1 --response 61:0.04:0.5 --noise 200 --seed 3 | sed 's/^/         /'
+step "your printer: posicast resonance (modes, then Klipper's shaper choice)"
+"$exe" resonance --in "$p/raw.csv" --psd-out "$p/psd.csv" | sed 's/^/         /'
+"$exe" resonance --in "$p/raw.csv" --json > "$p/resonance.json"
 step "figures"
 /usr/bin/python3 "$here/figures.py" "$out" | sed 's/^/         /'
 step "report"

@@ -14,6 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import machine  # noqa: E402
+import printer  # noqa: E402
 from outdir import load_summary, outdir_from, read_columns  # noqa: E402
 
 R_LABEL = "|R|/H (normalized)"
@@ -396,6 +397,13 @@ def main(argv):
             failed += 1
             print(f"{name}: FAILED ({type(e).__name__}: {e})", file=sys.stderr)
             plt.close("all")
+    try:  # the "your printer" part, when the demo ran it
+        for name, fig in printer.figures(outdir, plt):
+            save(fig, outdir, name)
+    except Exception as e:
+        failed += 1
+        print(f"printer: FAILED ({type(e).__name__}: {e})", file=sys.stderr)
+        plt.close("all")
     try:  # the "your machine" part, when the demo ran it
         for name, fig in machine.figures(outdir, plt):
             save(fig, outdir, name)

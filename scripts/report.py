@@ -12,6 +12,7 @@ import os
 import sys
 
 import machine
+import printer
 from outdir import load_summary, outdir_from, read_columns
 
 PAPER = ("Sorensen, Cross, Singhose and Prakash, <i>Vibration Analysis and Mitigation of "
@@ -285,6 +286,7 @@ def page(outdir, summary, rows):
     parts.append("</table>")
     parts.append(families_html(families_table(outdir)))
     parts.append(machine.section_html(outdir))
+    parts.append(printer.section_html(outdir))
     parts.append("</body></html>\n")
     return "\n".join(parts)
 

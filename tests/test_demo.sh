@@ -16,7 +16,7 @@ done
 for f in fig4 fig9a fig9b fig10 fig11 fig14 fig15 fig16; do
   grep -q "$f.png" "$out/report.html" || { echo "report.html does not show $f"; missing=$((missing + 1)); }
 done
-for f in machine_identify machine_drive machine_before_after; do  # the "your machine" part
+for f in machine_identify machine_drive machine_before_after printer_resonance; do  # "your machine", "your printer"
   for ext in png svg; do
     [ -s "$out/$f.$ext" ] || { echo "missing $out/$f.$ext"; missing=$((missing + 1)); }
   done

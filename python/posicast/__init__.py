@@ -29,15 +29,15 @@ import numpy as np
 from . import _core
 from ._core import ChainStream, ChainStreamMulti, PipelineMulti, Shaper, ShaperStream, ShaperStreamMulti
 from ._options import options_of, python_names, run
-from ._results import (Advice, Design, DriveIdentification, Identification, MoveResult, Prediction, Result,
-                       Sensitivity, SweepResult)
+from ._results import (Advice, Design, DriveIdentification, Excitation, Identification, MoveResult, Prediction,
+                       Resonance, Result, Sensitivity, SweepResult)
 
 __version__ = _core.__version__
 __all__ = [
     "Shaper", "ShaperStream", "ChainStream", "ShaperStreamMulti", "ChainStreamMulti", "PipelineMulti", "Report", "shaper", "shape", "simulate", "predict", "r_value",
-    "sensitivity", "advise", "design", "move", "sweep", "identify", "identify_drive", "command",
+    "sensitivity", "advise", "design", "move", "sweep", "identify", "identify_drive", "resonance", "excite", "command",
     "Result", "Prediction", "MoveResult", "Sensitivity", "Advice", "Design", "Identification", "DriveIdentification",
-    "SweepResult",
+    "SweepResult", "Resonance", "Excitation",
 ]
 
 
@@ -397,3 +397,26 @@ def identify_drive(t: Any, command: Any, velocity: Any) -> DriveIdentification:
     """The drive's dead-zone (each side) and rate limit, with sigmas, from a log: ``posicast identify-drive``'s fields."""
     with _renamed():
         return DriveIdentification(_core._identify_drive(t, command, velocity))
+
+
+def resonance(t: Any, accel: Any, *, sweep: tuple[float, float] = (5.0, 135.0), rate: float = 1.0,
+              accel_per_hz: float = 60.0, modes: int = 0, scv: float = 5.0, segment: float = 1.0) -> Resonance:
+    """The modes (with sigmas) and the shaper to use from a resonance test's acceleration log accel(t):
+    ``posicast resonance``'s fields, with the spectrum (freq, psd, fitted) as numpy arrays.
+
+    ``sweep``, ``rate``, ``accel_per_hz``: the test that was run (Klipper's defaults); ``modes`` 1-3
+    (0: the peaks found); ``scv`` for smoothing and max_accel; ``segment``: the Welch segment, s.
+    """
+    lo, hi = sweep
+    with _renamed():
+        return Resonance(_core._resonance(t, accel, lo, hi, rate, accel_per_hz, modes, scv, segment))
+
+
+def excite(*, sweep: tuple[float, float] = (5.0, 135.0), rate: float = 1.0, accel_per_hz: float = 60.0,
+           pulse: float | None = None, accel: float = 1000.0, duration: float = 2.0,
+           dt: float = 1.0 / 3200.0) -> Excitation:
+    """The resonance test's signal sampled at dt: Klipper's sweep, or with ``pulse`` (its width, s) a
+    tap of ``accel`` then rest to ``duration`` s: ``posicast excite``'s numbers, as arrays."""
+    lo, hi = sweep
+    with _renamed():
+        return Excitation(_core._excite(lo, hi, rate, accel_per_hz, pulse, accel, duration, dt))

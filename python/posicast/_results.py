@@ -213,6 +213,38 @@ class DriveIdentification(Result):
     velocity: str
 
 
+class Resonance(Result):
+    """resonance(): method ("resonance"), modes [{freq, zeta, freq_sigma, zeta_sigma, amplitude, gain}],
+    recommended and candidates [{type, freq, zeta, impulses, vibration, smoothing, max_accel, score}],
+    noise {model, psd}, residual_rms, inflation, warnings, fs, welch {window, overlap, segment,
+    segments, resolution}; the spectrum as numpy arrays: freq, psd, fitted."""
+    __slots__ = ()
+    method: str
+    modes: list
+    recommended: Result
+    candidates: list
+    noise: Result
+    residual_rms: float
+    inflation: float
+    warnings: list
+    fs: float
+    welch: Result
+    freq: np.ndarray
+    psd: np.ndarray
+    fitted: np.ndarray
+
+
+class Excitation(Result):
+    """excite(): kind ("sweep" | "pulse"), duration, and numpy arrays t, acceleration, velocity, position."""
+    __slots__ = ()
+    kind: str
+    duration: float
+    t: np.ndarray
+    acceleration: np.ndarray
+    velocity: np.ndarray
+    position: np.ndarray
+
+
 class SweepResult(Result):
     """sweep(): the report, with data: the table's columns as numpy arrays."""
     __slots__ = ()

@@ -11,4 +11,5 @@ PYBIND11_MODULE(_core, m) {
   posicast::python::bind_analysis(m);
   posicast::python::bind_moves(m);
   posicast::python::bind_commands(m);
+  posicast::python::bind_resonance(m);
 }

@@ -2,6 +2,7 @@
 #include "posicast/identify/resonance.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -59,26 +60,43 @@ Band make_band(const WelchSpectrum& s, std::span<const double> psd, const SweepT
   return b;
 }
 
-std::complex<double> response(const VectorXd& p, std::size_t modes, double f) {
-  std::complex<double> h = 0.0;
+// The modes of a parameter vector: f_k, zeta_k, g_k.
+struct ModeParams {
+  std::array<double, 3> f{}, z{}, g{};
+  std::size_t n = 0;
+};
+
+ModeParams mode_params(const VectorXd& p, std::size_t modes) {
+  ModeParams m;
+  m.n = modes;
   for (std::size_t k = 0; k < modes; ++k) {
-    const double r = f / std::exp(p[3 * k]), z = std::exp(p[3 * k + 1]);
-    h += p[3 * k + 2] / std::complex<double>(1.0 - r * r, 2.0 * z * r);
+    m.f[k] = std::exp(p[static_cast<Eigen::Index>(3 * k)]);
+    m.z[k] = std::exp(p[static_cast<Eigen::Index>(3 * k + 1)]);
+    m.g[k] = p[static_cast<Eigen::Index>(3 * k + 2)];
   }
-  return h;
+  return m;
+}
+
+double response_norm(const ModeParams& m, double f) {
+  std::complex<double> h = 0.0;
+  for (std::size_t k = 0; k < m.n; ++k) {
+    const double r = f / m.f[k];
+    h += m.g[k] / std::complex<double>(1.0 - r * r, 2.0 * m.z[k] * r);
+  }
+  return std::norm(h);
 }
 
 // ln of the kernel-smoothed model at every bin of the band.
 VectorXd ln_model(const Band& b, const VectorXd& p, std::size_t modes) {
-  VectorXd m(static_cast<Eigen::Index>(b.f.size()));
-  const double noise = std::exp(p[3 * modes]);
+  VectorXd out(static_cast<Eigen::Index>(b.f.size()));
+  const ModeParams m = mode_params(p, modes);
+  const double noise = std::exp(p[static_cast<Eigen::Index>(3 * modes)]);
   for (std::size_t i = 0; i < b.f.size(); ++i) {
     double s = 0.0;
-    for (int j = 0; j < kernel_points; ++j)
-      s += b.ew(static_cast<Eigen::Index>(i), j) * std::norm(response(p, modes, b.fj[i][j]));
-    m[static_cast<Eigen::Index>(i)] = std::log(s + noise);
+    for (int j = 0; j < kernel_points; ++j) s += b.ew(static_cast<Eigen::Index>(i), j) * response_norm(m, b.fj[i][j]);
+    out[static_cast<Eigen::Index>(i)] = std::log(s + noise);
   }
-  return m;
+  return out;
 }
 
 detail::LeastSquares fit_from(const Band& b, VectorXd p0, std::size_t modes) {

@@ -13,7 +13,8 @@ file(MAKE_DIRECTORY ${_examples_out})
 foreach(pair IN ITEMS "01_sensitivity_plot|si +duration [0-9.]+ s, V <= 5 % for w/w_design in \\[0.700, 1.300\\]"
                       "02_predict_sweep|largest difference [0-9.]+e-1[5-9]"
                       "03_shape_logged_command|shaped \\+ inverse 0.0[0-9]+"
-                      "04_identify_then_shape|with an inverse: residual .R./H 0.00")
+                      "04_identify_then_shape|with an inverse: residual .R./H 0.00"
+                      "05_printer_resonance|recommended: [a-z0-9_]+ at [0-9.]+ Hz")
   string(REPLACE "|" ";" parts "${pair}")
   list(GET parts 0 name)
   list(GET parts 1 expect)

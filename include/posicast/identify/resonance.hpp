@@ -19,7 +19,9 @@
 // are correlated (docs/identify.md: the coverage measured).
 // Refusals (Error, with the numbers): a sweep reaching Nyquist; a sweep's lo within 5 bins of 0
 // (below the log's frequency resolution); too few bins in the band; no peak above the noise
-// (no response); --modes more than the peaks found; a mode outside the band; no convergence.
+// (no response); a mode not significant (gain under 3 sigma or its peak under the floor) when
+// --modes asks for it or it is the only one; a mode outside the band; no convergence. --modes
+// above the peaks found starts each further mode where the data rise most above the fit so far.
 // Warnings (sentences, empty when the data fit the model): a mode narrower than two bins (its
 // zeta is resolution-limited), residuals far from the model (rms of ln above 0.5), dropped
 // samples (a step over 1.5 mean steps), an insignificant mode dropped.
