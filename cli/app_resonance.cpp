@@ -83,6 +83,9 @@ void add_resonance_command(CLI::App& app, Execution mode_) {
         auto* column = sub.add_option("--column", o.r.column, "fit this column (by header name) instead of accel_*");
         add_choice(sub, "--axis", o.r.axis, axes(), axis_name, "the axis fitted; all: the sum of the three PSDs")
             ->excludes(column);
+        sub.add_option("--command-column", o.r.command_column,
+                       "the logged commanded acceleration: the excitation's spectrum from it instead of --rate and "
+                       "--accel-per-hz (--sweep still gives the band fitted)");
         o.sweep.add(sub);
         sub.add_option("--modes", o.r.options.modes, "modes to fit: 1, 2 or 3 (default: the peaks found, at most 3)")
             ->check(CLI::Range(1, 3));
@@ -124,6 +127,8 @@ void add_excite_command(CLI::App& app, Execution mode_) {
         auto* response = sub.add_option("--response", o.response,
                                         "F:ZETA[:GAIN]: write a virtual axis's accelerometer log (Klipper's raw CSV) "
                                         "instead; once per mode");
+        sub.add_flag("--log-command", o.r.log_command, "with --response: add a column 'command', the acceleration")
+            ->needs(response);
         sub.add_option("--noise", o.r.noise, "the virtual accelerometer's noise (standard deviation)")
             ->transform(number(check::non_negative))
             ->needs(response);

@@ -38,6 +38,7 @@ WelchSpectrum read_spectrum(const ResonanceRequest& r, std::string& signal) {
   CsvColumns columns = r.columns;
   if (r.column) columns.values = {*r.column};
   else columns.values = {std::string("accel_x"), std::string("accel_y"), std::string("accel_z")};
+  if (r.command_column) columns.values.push_back(*r.command_column);  // the last channel
   CsvReader reader(r.in, columns);
   signal = r.column              ? *r.column
            : r.axis == Axis::all ? "accel_x+accel_y+accel_z"
@@ -50,17 +51,17 @@ WelchSpectrum read_spectrum(const ResonanceRequest& r, std::string& signal) {
 }
 
 std::vector<double> fitted_psd(const WelchSpectrum& s, const ResonanceRequest& r) {
-  if (r.column || s.psd.size() == 1) return s.psd[0];
+  if (r.column || s.psd.size() <= 2) return s.psd[0];
   if (r.axis != Axis::all) return s.psd[static_cast<std::size_t>(r.axis)];
   std::vector<double> sum(s.freq.size(), 0.0);
-  for (const auto& p : s.psd)
-    for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += p[i];
+  for (std::size_t c = 0; c < 3; ++c)
+    for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += s.psd[c][i];
   return sum;
 }
 
 void write_psd(const std::string& path, const WelchSpectrum& s, const std::vector<double>& psd,
                const ResonanceFit& fit) {
-  const bool axes = s.psd.size() == 3;
+  const bool axes = s.psd.size() >= 3;
   CsvWriter out(path, axes ? "freq,psd_x,psd_y,psd_z,psd_sum,fitted" : "freq,psd,fitted");
   for (std::size_t i = 0; i < s.freq.size(); ++i) {
     if (axes) {
@@ -79,9 +80,14 @@ std::string text_of(const ResonanceRequest& r, const std::string& signal, const 
   std::string t = fmt::format(
       "{} of {}: {} rows, {:.6g} s at {:.6g} Hz; Welch: Hann, 50 % overlap, {} samples ({:.3g} Hz bins), {} segments\n",
       signal, r.in, s.samples, s.duration, s.fs, s.segment, s.resolution, s.segments);
-  t += fmt::format("  sweep {}:{} Hz at {} Hz/s, {} per Hz; noise floor {:.3g}/Hz, residual rms {:.3g} (ln)\n",
-                   r.options.sweep.lo, r.options.sweep.hi, r.options.sweep.rate, r.options.sweep.accel_per_hz,
-                   fit.noise, fit.residual_rms);
+  const std::string noise =
+      fit.noise_identified ? fmt::format("{:.3g}/Hz", fit.noise) : std::string("far under the response");
+  const SweepTest& w = r.options.sweep;
+  t += fmt::format("  {}; noise floor {}, residual rms {:.3g} (ln)\n",
+                   r.command_column
+                       ? fmt::format("excitation: the spectrum of {}, band {}:{} Hz", *r.command_column, w.lo, w.hi)
+                       : fmt::format("sweep {}:{} Hz at {} Hz/s, {} per Hz", w.lo, w.hi, w.rate, w.accel_per_hz),
+                   noise, fit.residual_rms);
   for (const ResonanceMode& m : fit.modes)
     t += fmt::format("  mode: freq {:.5g} +- {:.2g} Hz, zeta {:.4g} +- {:.2g}, amplitude {:.4g} (1 sigma)\n", m.freq,
                      m.freq_sigma, m.zeta, m.zeta_sigma, m.amplitude);
@@ -93,7 +99,7 @@ std::string text_of(const ResonanceRequest& r, const std::string& signal, const 
                        100.0 * c.vibration, c.smoothing, c.max_accel, i == fit.recommended ? "  <- recommended" : "");
     }
   }
-  for (const std::string& w : fit.warnings) t += "  warning: " + w + "\n";
+  for (const std::string& warning : fit.warnings) t += "  warning: " + warning + "\n";
   return t;
 }
 }  // namespace
@@ -113,8 +119,9 @@ Report resonance_report(const ResonanceRequest& r) {
   std::string signal;
   const WelchSpectrum s = read_spectrum(r, signal);
   const std::vector<double> psd = fitted_psd(s, r);
+  const std::span<const double> excitation = r.command_column ? std::span(s.psd.back()) : std::span<const double>();
   const ResonanceFit fit =
-      about(r.in, [&] { return naming_options([&] { return fit_resonance(s, psd, r.options); }); });
+      about(r.in, [&] { return naming_options([&] { return fit_resonance(s, psd, r.options, excitation); }); });
   if (r.psd_out) write_psd(*r.psd_out, s, psd, fit);
   nlohmann::json modes = nlohmann::json::array(), candidates = nlohmann::json::array();
   for (const ResonanceMode& m : fit.modes)
@@ -143,7 +150,8 @@ Report resonance_report(const ResonanceRequest& r) {
                 {"rate", r.options.sweep.rate},
                 {"accel_per_hz", r.options.sweep.accel_per_hz}}},
               {"modes", modes},
-              {"noise", {{"model", "white"}, {"psd", fit.noise}}},
+              {"excitation", r.command_column ? *r.command_column : std::string("sweep")},
+              {"noise", {{"model", "white"}, {"psd", fit.noise}, {"identified", fit.noise_identified}}},
               {"residual_rms", fit.residual_rms},
               {"inflation", fit.inflation},
               {"warnings", fit.warnings},
@@ -169,13 +177,13 @@ Report excite_report(const ExciteRequest& r) {
     });
     csv.commit();
   } else {
-    CsvWriter csv(r.out, "#time,accel_x,accel_y,accel_z");
+    CsvWriter csv(r.out, r.log_command ? "#time,accel_x,accel_y,accel_z,command" : "#time,accel_x,accel_y,accel_z");
     std::mt19937_64 rng(r.seed ^ 0x9e3779b97f4a7c15ull);
     std::normal_distribution<double> g(0.0, 1.0);
     naming_options([&] {
-      simulate_resonance_test(segments, r.dt, r.response, r.noise, r.seed, [&](double t, double, double y) {
-        const double row[4] = {t, y, r.noise * g(rng), r.noise * g(rng)};
-        csv.row(row, 4);
+      simulate_resonance_test(segments, r.dt, r.response, r.noise, r.seed, [&](double t, double a, double y) {
+        const double row[5] = {t, y, r.noise * g(rng), r.noise * g(rng), a};
+        csv.row(row, r.log_command ? 5 : 4);
         ++rows;
       });
     });

@@ -18,18 +18,19 @@ std::span<const Axis> axes() noexcept;
 std::string_view axis_name(Axis a) noexcept;
 
 struct ResonanceRequest {
-  std::string in;                      // CSV: Klipper's #time,accel_x,accel_y,accel_z or any log
-  CsvColumns columns{};                // dialect, --time-column; with column, the one signal read
-  std::optional<std::string> column;   // --column: fit this column instead of the accelerometer's axes
-  Axis axis = Axis::all;               // the accelerometer's axis fitted (all: the sum of the three PSDs)
-  ResonanceOptions options{};          // sweep, modes, scv
-  double segment_seconds = 1.0;        // Welch segment: the power of two of samples at least this long
-  std::optional<std::string> psd_out;  // --psd-out FILE.csv
+  std::string in;                             // CSV: Klipper's #time,accel_x,accel_y,accel_z or any log
+  CsvColumns columns{};                       // dialect, --time-column; with column, the one signal read
+  std::optional<std::string> column;          // --column: fit this column instead of the accelerometer's axes
+  std::optional<std::string> command_column;  // the logged commanded acceleration: E(f) from it, not the sweep's
+  Axis axis = Axis::all;                      // the accelerometer's axis fitted (all: the sum of the three PSDs)
+  ResonanceOptions options{};                 // sweep, modes, scv
+  double segment_seconds = 1.0;               // Welch segment: the power of two of samples at least this long
+  std::optional<std::string> psd_out;         // --psd-out FILE.csv
 };
 // JSON: method "resonance", signal, samples, fs, duration, welch {window, overlap, segment,
 // segments, resolution}, sweep, modes [{freq, zeta, freq_sigma, zeta_sigma, amplitude, gain}],
-// noise {model, psd}, residual_rms, inflation, warnings, recommended {type, freq, zeta, impulses,
-// vibration, smoothing, max_accel}, candidates [same].
+// excitation ("sweep", or the command column's name), noise {model, psd}, residual_rms, inflation, warnings,
+// recommended {type, freq, zeta, impulses, vibration, smoothing, max_accel}, candidates [same].
 Report resonance_report(const ResonanceRequest& request);
 
 struct ExciteRequest {
@@ -39,6 +40,7 @@ struct ExciteRequest {
   Profile profile = Profile::acceleration;
   std::string out;                 // CSV ("-": stdout)
   std::vector<AxisMode> response;  // --response F:ZETA:GAIN: a virtual axis's accelerometer log
+  bool log_command = false;        // --log-command: and a column "command", the commanded acceleration
   double noise = 0.0;              // its white noise (standard deviation)
   std::uint64_t seed = 1;
 };

@@ -49,8 +49,9 @@ py::dict resonance_py(py::handle t, py::handle accel, const SweepTest& sweep, py
   for (const ShaperCandidate& c : fit.candidates) candidates.append(candidate_fields(c));
   return py::dict("method"_a = "resonance", "modes"_a = each, "candidates"_a = candidates,
                   "recommended"_a = candidates[fit.recommended],
-                  "noise"_a = py::dict("model"_a = "white", "psd"_a = fit.noise), "residual_rms"_a = fit.residual_rms,
-                  "inflation"_a = fit.inflation, "warnings"_a = fit.warnings, "fs"_a = s.fs,
+                  "noise"_a = py::dict("model"_a = "white", "psd"_a = fit.noise, "identified"_a = fit.noise_identified),
+                  "residual_rms"_a = fit.residual_rms, "inflation"_a = fit.inflation, "warnings"_a = fit.warnings,
+                  "fs"_a = s.fs,
                   "welch"_a = py::dict("window"_a = "hann", "overlap"_a = 0.5, "segment"_a = s.segment,
                                        "segments"_a = s.segments, "resolution"_a = s.resolution),
                   "freq"_a = array_of(s.freq), "psd"_a = array_of(s.psd[0]), "fitted"_a = array_of(fit.fitted));

@@ -31,10 +31,12 @@ struct Band {
   double df = 0.0;
   SweepTest sweep{};
   double duration = 0.0;
+  ExcitationPsd E{};
 };
 
-Band make_band(const WelchSpectrum& s, std::span<const double> psd, const SweepTest& sweep, std::size_t from,
+Band make_band(const WelchSpectrum& s, std::span<const double> psd, const ExcitationPsd& E, std::size_t from,
                std::size_t to) {
+  const SweepTest& sweep = E.sweep;
   std::vector<double> u(kernel_points), w(kernel_points);
   double sum = 0.0;
   for (int j = 0; j < kernel_points; ++j) {
@@ -46,6 +48,7 @@ Band make_band(const WelchSpectrum& s, std::span<const double> psd, const SweepT
   b.df = s.resolution;
   b.sweep = sweep;
   b.duration = s.duration;
+  b.E = E;
   b.ew.resize(static_cast<Eigen::Index>(to - from), kernel_points);
   for (std::size_t i = from; i < to; ++i) {
     b.f.push_back(s.freq[i]);
@@ -53,7 +56,7 @@ Band make_band(const WelchSpectrum& s, std::span<const double> psd, const SweepT
     std::vector<double> fj(kernel_points);
     for (int j = 0; j < kernel_points; ++j) {
       fj[j] = s.freq[i] + u[j] * s.resolution;
-      b.ew(static_cast<Eigen::Index>(i - from), j) = w[j] / sum * sweep_psd(sweep, fj[j], s.duration);
+      b.ew(static_cast<Eigen::Index>(i - from), j) = w[j] / sum * E(fj[j]);
     }
     b.fj.push_back(std::move(fj));
   }
@@ -129,7 +132,7 @@ std::vector<double> smoothed_ratio(const Band& b, std::span<const double> p) {
   std::vector<double> q(b.f.size());
   for (std::size_t i = 0; i < q.size(); ++i) {
     const double e = b.ew.row(static_cast<Eigen::Index>(i)).sum();
-    q[i] = p[i] / e;
+    q[i] = e > 0.0 ? p[i] / e : 0.0;
   }
   std::vector<double> s = q;
   for (std::size_t i = 1; i + 1 < q.size(); ++i) s[i] = (q[i - 1] + 2.0 * q[i] + q[i + 1]) / 4.0;
@@ -221,10 +224,13 @@ double long_run_factor(const VectorXd& r) {
 namespace {
 // s^2 (J^T J)^{-1} times c; a noise floor far under the response (its column of J ~ 0: not
 // identified, and it does not move the modes) is left out of J rather than making it singular.
+bool noise_seen(const detail::LeastSquares& s, std::size_t k) {
+  return s.J.col(static_cast<Eigen::Index>(3 * k)).norm() > 1e-6 * std::sqrt(static_cast<double>(s.J.rows()));
+}
+
 MatrixXd covariance(const detail::LeastSquares& s, std::size_t k, double c) {
   const auto p = static_cast<Eigen::Index>(3 * k);
-  const bool noise_seen = s.J.col(p).norm() > 1e-6 * std::sqrt(static_cast<double>(s.J.rows()));
-  const Eigen::Index used = noise_seen ? p + 1 : p;
+  const Eigen::Index used = noise_seen(s, k) ? p + 1 : p;
   const MatrixXd J = s.J.leftCols(used);
   const double s2 = s.rss / static_cast<double>(s.r.size() - used);
   MatrixXd cov = MatrixXd::Zero(p + 1, p + 1);
@@ -287,7 +293,7 @@ std::size_t weakest_insignificant(const detail::LeastSquares& s, std::size_t k, 
   for (std::size_t m = 0; m < k; ++m) {
     const auto i = static_cast<Eigen::Index>(3 * m);
     const double f = std::exp(s.p[i]), z = std::exp(s.p[i + 1]), g = s.p[i + 2];
-    const double e = sweep_psd(b.sweep, f, b.duration);
+    const double e = b.E(f);
     const double snr = e * g * g / (4.0 * z * z) / noise;
     const double sig = std::abs(g) / std::sqrt(std::max(cov(i + 2, i + 2), 1e-300));
     const double zscore = std::min(sig / 3.0, snr);
@@ -303,6 +309,13 @@ std::size_t weakest_insignificant(const detail::LeastSquares& s, std::size_t k, 
 namespace {
 void check_fit(const ResonanceFit& fit, const Band& b, bool converged) {
   if (!converged) throw Error("the modal fit of the spectrum did not converge in 300 iterations");
+  for (const ResonanceMode& m : fit.modes)
+    if (!(m.zeta >= 1e-4 && m.zeta_sigma > 0.0 && std::isfinite(m.amplitude) && std::isfinite(m.freq_sigma)))
+      throw Error(
+          fmt::format("the fit is degenerate: the mode at {:.4g} Hz went to zeta {:.3g} (+- {:.3g}), a peak "
+                      "far narrower than bins of {:.3g} Hz resolve: the spectrum is not the model's (a tap "
+                      "test, or a sweep's options that differ from the test run)",
+                      m.freq, m.zeta, m.zeta_sigma, b.df));
   for (const ResonanceMode& m : fit.modes)
     if (m.freq < b.f.front() || m.freq > b.f.back())
       throw Error(
@@ -329,11 +342,24 @@ void add_warnings(ResonanceFit& fit, const WelchSpectrum& s) {
 }
 }  // namespace
 
-ResonanceFit fit_resonance(const WelchSpectrum& s, std::span<const double> psd, const ResonanceOptions& o) {
+double ExcitationPsd::operator()(double f) const noexcept {
+  if (measured.empty()) return sweep_psd(sweep, f, duration);
+  const auto it = std::upper_bound(freq.begin(), freq.end(), f);
+  if (it == freq.begin() || it == freq.end()) return 0.0;
+  const auto i = static_cast<std::size_t>(it - freq.begin());
+  const double x = (f - freq[i - 1]) / (freq[i] - freq[i - 1]);
+  return (1.0 - x) * measured[i - 1] + x * measured[i];
+}
+
+ResonanceFit fit_resonance(const WelchSpectrum& s, std::span<const double> psd, const ResonanceOptions& o,
+                           std::span<const double> excitation) {
   check_sweep(o.sweep);
+  if (!excitation.empty() && excitation.size() != psd.size())
+    throw ArgumentError("excitation", fmt::format(" has {} bins, the spectrum {}", excitation.size(), psd.size()));
+  const ExcitationPsd E{o.sweep, s.duration, s.freq, excitation};
   if (o.modes > 3) throw ArgumentError("modes", fmt::format(" must be 1, 2 or 3 (0: found), got {}", o.modes));
   const auto [from, to] = band_of(s, o.sweep);
-  const Band b = make_band(s, psd, o.sweep, from, to);
+  const Band b = make_band(s, psd, E, from, to);
   const std::span<const double> p = psd.subspan(from, to - from);
   const double floor = floor_of(p);
   std::vector<Peak> peaks = find_peaks(b, p, floor, o.modes ? o.modes : 3);
@@ -363,6 +389,7 @@ ResonanceFit fit_resonance(const WelchSpectrum& s, std::span<const double> psd, 
     }
     fit.modes = modes_of(ls, peaks.size(), fit.inflation);
     fit.noise = std::exp(ls.p[static_cast<Eigen::Index>(3 * peaks.size())]);
+    fit.noise_identified = noise_seen(ls, peaks.size());
     fit.residual_rms = std::sqrt(ls.rss / static_cast<double>(ls.r.size()));
     check_fit(fit, b, ls.converged);
     const VectorXd m = ln_model(b, ls.p, peaks.size());
@@ -374,7 +401,7 @@ ResonanceFit fit_resonance(const WelchSpectrum& s, std::span<const double> psd, 
   fit.band_from = from;
   fit.band_to = to;
   add_warnings(fit, s);
-  if (o.shapers) fit.candidates = shaper_candidates(fit.modes, o.sweep, o.scv, fit.recommended);
+  if (o.shapers) fit.candidates = shaper_candidates(fit.modes, o.sweep, o.scv, fit.recommended, E);
   return fit;
 }
 

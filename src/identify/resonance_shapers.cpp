@@ -22,7 +22,8 @@ struct Spectrum {
   std::vector<double> f, psd;
 };
 
-Spectrum response_spectrum(std::span<const ResonanceMode> modes, const SweepTest& sweep, double shift) {
+Spectrum response_spectrum(std::span<const ResonanceMode> modes, const SweepTest& sweep, double shift,
+                           const std::function<double(double)>& E) {
   Spectrum all;
   for (double f = sweep.lo; f <= sweep.hi; f += freq_step) {
     std::complex<double> h = 0.0;
@@ -31,7 +32,7 @@ Spectrum response_spectrum(std::span<const ResonanceMode> modes, const SweepTest
       h += m.gain / std::complex<double>(1.0 - r * r, 2.0 * m.zeta * r);
     }
     all.f.push_back(f);
-    all.psd.push_back(sweep_psd(sweep, f, 1.0) * std::norm(h));
+    all.psd.push_back((E ? E(f) : sweep_psd(sweep, f, 1.0)) * std::norm(h));
   }
   const double threshold = *std::max_element(all.psd.begin(), all.psd.end()) / 20.0;
   Spectrum out;
@@ -83,12 +84,12 @@ ShaperCandidate fit_family(ShaperType type, double zeta, const std::vector<Spect
 }  // namespace
 
 std::vector<ShaperCandidate> shaper_candidates(std::span<const ResonanceMode> modes, const SweepTest& sweep, double scv,
-                                               std::size_t& recommended) {
+                                               std::size_t& recommended, const std::function<double(double)>& E) {
   if (modes.empty()) throw ArgumentError("modes", " must hold at least one mode");
   const ResonanceMode& strong = *std::max_element(
       modes.begin(), modes.end(), [](const auto& a, const auto& b) { return a.amplitude < b.amplitude; });
   std::vector<Spectrum> spectra;
-  for (double shift : {0.0, -2.0, 2.0}) spectra.push_back(response_spectrum(modes, sweep, shift));
+  for (double shift : {0.0, -2.0, 2.0}) spectra.push_back(response_spectrum(modes, sweep, shift, E));
   const std::array<double, 3> zetas{strong.zeta, std::max(strong.zeta - 2.0 * strong.zeta_sigma, 0.001),
                                     strong.zeta + 2.0 * strong.zeta_sigma};
   std::vector<ShaperCandidate> out;

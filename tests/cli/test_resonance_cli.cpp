@@ -53,6 +53,36 @@ TEST(ResonanceCli, TwoModesAndTheRecommendation) {
   fs::remove(psd);
 }
 
+TEST(ResonanceCli, ExcitationFromALoggedCommandColumn) {
+  // The commanded acceleration logged beside the axes: E(f) from its spectrum, so that the sweep's
+  // --rate and --accel-per-hz no longer matter (given wrong here on purpose).
+  const std::string log = virtual_log({"--log-command"});
+  const json j = run_json(
+      {"resonance", "--in", log, "--command-column", "command", "--rate", "3", "--accel-per-hz", "1", "--json"});
+  ASSERT_EQ(j["modes"].size(), 2u);
+  EXPECT_EQ(j["excitation"], "command");
+  EXPECT_NEAR(j["modes"][0]["freq"].get<double>(), 42.0, 3.0 * j["modes"][0]["freq_sigma"].get<double>() + 0.02);
+  EXPECT_NEAR(j["modes"][1]["freq"].get<double>(), 61.0, 3.0 * j["modes"][1]["freq_sigma"].get<double>() + 0.02);
+  EXPECT_NEAR(j["modes"][0]["zeta"].get<double>(), 0.05, 3.0 * j["modes"][0]["zeta_sigma"].get<double>() + 0.001);
+  EXPECT_NEAR(j["modes"][1]["zeta"].get<double>(), 0.04, 3.0 * j["modes"][1]["zeta_sigma"].get<double>() + 0.001);
+  fs::remove(log);
+}
+
+TEST(ResonanceCli, ATapTestIsRefusedNotAnsweredWrongly) {
+  // A 4 ms tap logged with its command: the Welch spectrum of a transient is not the model's; the
+  // fit degenerates (zeta -> 0) and must say so rather than print it.
+  const std::string tap = (fs::temp_directory_path() / unique_name("posicast-tap")).string() + ".csv";
+  ASSERT_EQ(run({"excite", "--out", tap, "--pulse", "0.004", "--accel", "3000", "--duration", "3", "--response",
+                 "42:0.05:1", "--response", "61:0.04:0.5", "--noise", "5", "--log-command"})
+                .code,
+            0);
+  const Result r = run({"resonance", "--in", tap, "--command-column", "command", "--sweep", "20:120", "--column",
+                        "accel_x", "--segment", "0.25"});
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.err.find("the fit is degenerate"), std::string::npos) << r.err;
+  fs::remove(tap);
+}
+
 TEST(ResonanceCli, Refusals) {
   const std::string log = virtual_log({"--sweep", "20:100", "--rate", "5"});
   struct Case {

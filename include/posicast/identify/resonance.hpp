@@ -20,7 +20,8 @@
 // Refusals (Error, with the numbers): a sweep reaching Nyquist; a sweep's lo within 5 bins of 0
 // (below the log's frequency resolution); too few bins in the band; no peak above the noise
 // (no response); a mode not significant (gain under 3 sigma or its peak under the floor) when
-// --modes asks for it or it is the only one; a mode outside the band; no convergence. --modes
+// --modes asks for it or it is the only one; a mode outside the band; a degenerate fit (zeta under
+// 1e-4 or a sigma not finite: a spectrum not of the model, e.g. a tap test); no convergence. --modes
 // above the peaks found starts each further mode where the data rise most above the fit so far.
 // Warnings (sentences, empty when the data fit the model): a mode narrower than two bins (its
 // zeta is resolution-limited), residuals far from the model (rms of ln above 0.5), dropped
@@ -39,6 +40,7 @@
 // in order zv, mzv, ei, 2hump_ei, 3hump_ei, a family replaces the best so far when its score is
 // below best/1.2, or below best/1.05 with its smoothing below best/1.1.
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -77,6 +79,7 @@ struct ShaperCandidate {
 struct ResonanceFit {
   std::vector<ResonanceMode> modes;        // by frequency
   double noise = 0.0;                      // N, unit^2/Hz
+  bool noise_identified = true;            // false: N is far under the response (its value means nothing)
   double residual_rms = 0.0;               // rms of ln P - ln model over the band
   double inflation = 1.0;                  // c above
   std::size_t band_from = 0, band_to = 0;  // the bins fitted, [from, to)
@@ -87,13 +90,29 @@ struct ResonanceFit {
 };
 
 // Fits the spectrum psd (one of spectrum.psd, or their sum) of `spectrum`. Throws Error as above.
-ResonanceFit fit_resonance(const WelchSpectrum& spectrum, std::span<const double> psd, const ResonanceOptions& options);
+// The excitation's PSD at f (unit^2/Hz): the sweep's (sweep_psd over the log's duration) or, when
+// `measured` is given (a logged command's Welch PSD on freq's bins), that one interpolated
+// linearly between bins (0 outside them).
+struct ExcitationPsd {
+  SweepTest sweep{};
+  double duration = 1.0;
+  std::span<const double> freq{}, measured{};
+  double operator()(double f) const noexcept;
+};
+
+// With `excitation` (the Welch PSD, same bins, of a logged commanded acceleration) the model's
+// E(f) is that spectrum instead of the sweep's: a logged test of any shape (a tap, another
+// firmware's sweep); the band fitted is still options.sweep's lo..hi. ArgumentError("excitation")
+// if its size is not psd's.
+ResonanceFit fit_resonance(const WelchSpectrum& spectrum, std::span<const double> psd, const ResonanceOptions& options,
+                           std::span<const double> excitation = {});
 
 // The model's S(f) of the fit (kernel excluded) at f, with E from sweep and log duration.
 double resonance_model(const ResonanceFit& fit, const SweepTest& sweep, double duration, double f, bool noise = true);
 
 // The shaper table for modes (fit_resonance's), scored on their response to sweep.
+// E: the excitation's PSD (an ExcitationPsd; the sweep's when empty); only its shape matters.
 std::vector<ShaperCandidate> shaper_candidates(std::span<const ResonanceMode> modes, const SweepTest& sweep, double scv,
-                                               std::size_t& recommended);
+                                               std::size_t& recommended, const std::function<double(double)>& E = {});
 
 }  // namespace posicast
