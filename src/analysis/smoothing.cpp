@@ -5,6 +5,7 @@
 #include <complex>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -74,18 +75,25 @@ double shaper_attenuation(std::span<const Impulse> impulses, double f_hz, double
   return std::abs(s) / std::abs(sum);
 }
 
-double remaining_vibration(std::span<const Impulse> impulses, std::span<const double> freqs,
-                           std::span<const double> psd, double zeta) {
-  if (freqs.size() != psd.size()) throw ArgumentError("psd", " must have as many values as freqs");
+double remaining_vibration(std::span<const double> attenuation, std::span<const double> psd) {
+  if (attenuation.size() != psd.size()) throw ArgumentError("psd", " must have as many values as the attenuation");
   double peak = 0.0;
   for (double p : psd) peak = std::max(peak, p);
   const double threshold = peak / 20.0;
   double left = 0.0, all = 0.0;
   for (std::size_t i = 0; i < psd.size(); ++i) {
-    left += std::max(shaper_attenuation(impulses, freqs[i], zeta) * psd[i] - threshold, 0.0);
+    left += std::max(attenuation[i] * psd[i] - threshold, 0.0);
     all += std::max(psd[i] - threshold, 0.0);
   }
   return all > 0.0 ? left / all : 0.0;
+}
+
+double remaining_vibration(std::span<const Impulse> impulses, std::span<const double> freqs,
+                           std::span<const double> psd, double zeta) {
+  if (freqs.size() != psd.size()) throw ArgumentError("psd", " must have as many values as freqs");
+  std::vector<double> att(freqs.size());
+  for (std::size_t i = 0; i < freqs.size(); ++i) att[i] = shaper_attenuation(impulses, freqs[i], zeta);
+  return remaining_vibration(att, psd);
 }
 
 }  // namespace posicast

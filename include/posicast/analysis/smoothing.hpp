@@ -39,5 +39,7 @@ double shaper_attenuation(std::span<const Impulse> impulses, double f_hz, double
 // 0 for a spectrum of zeros.
 double remaining_vibration(std::span<const Impulse> impulses, std::span<const double> freqs,
                            std::span<const double> psd, double zeta);
+// The same from the attenuation already computed at each point (attenuation.size() == psd.size()).
+double remaining_vibration(std::span<const double> attenuation, std::span<const double> psd);
 
 }  // namespace posicast
