@@ -34,6 +34,7 @@ sanitize: deps
 bench: build
 	@scripts/install-deps.sh python3-scipy python3-numba python3-mpmath octave octave-control
 	@bench/compare
+	@bench/compare_resonance
 	@bench/plant_drift
 
 # Fuzzing with libFuzzer under ASan + UBSan (clang; in build-fuzz/): tests/fuzz/README.md.
