@@ -397,20 +397,14 @@ def main(argv):
             failed += 1
             print(f"{name}: FAILED ({type(e).__name__}: {e})", file=sys.stderr)
             plt.close("all")
-    try:  # the "your printer" part, when the demo ran it
-        for name, fig in printer.figures(outdir, plt):
-            save(fig, outdir, name)
-    except Exception as e:
-        failed += 1
-        print(f"printer: FAILED ({type(e).__name__}: {e})", file=sys.stderr)
-        plt.close("all")
-    try:  # the "your machine" part, when the demo ran it
-        for name, fig in machine.figures(outdir, plt):
-            save(fig, outdir, name)
-    except Exception as e:
-        failed += 1
-        print(f"machine: FAILED ({type(e).__name__}: {e})", file=sys.stderr)
-        plt.close("all")
+    for part in (machine, printer):  # the "your machine" and "your printer" parts, when the demo ran them
+        try:
+            for name, fig in part.figures(outdir, plt):
+                save(fig, outdir, name)
+        except Exception as e:
+            failed += 1
+            print(f"{part.__name__}: FAILED ({type(e).__name__}: {e})", file=sys.stderr)
+            plt.close("all")
     return 1 if failed else 0
 
 if __name__ == "__main__":
