@@ -14,6 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import machine  # noqa: E402
+import printer  # noqa: E402
 from outdir import load_summary, outdir_from, read_columns  # noqa: E402
 
 R_LABEL = "|R|/H (normalized)"
@@ -396,13 +397,14 @@ def main(argv):
             failed += 1
             print(f"{name}: FAILED ({type(e).__name__}: {e})", file=sys.stderr)
             plt.close("all")
-    try:  # the "your machine" part, when the demo ran it
-        for name, fig in machine.figures(outdir, plt):
-            save(fig, outdir, name)
-    except Exception as e:
-        failed += 1
-        print(f"machine: FAILED ({type(e).__name__}: {e})", file=sys.stderr)
-        plt.close("all")
+    for part in (machine, printer):  # the "your machine" and "your printer" parts, when the demo ran them
+        try:
+            for name, fig in part.figures(outdir, plt):
+                save(fig, outdir, name)
+        except Exception as e:
+            failed += 1
+            print(f"{part.__name__}: FAILED ({type(e).__name__}: {e})", file=sys.stderr)
+            plt.close("all")
     return 1 if failed else 0
 
 if __name__ == "__main__":
