@@ -314,7 +314,8 @@ void check_fit(const ResonanceFit& fit, const Band& b, bool converged) {
       throw Error(
           fmt::format("the fit is degenerate: the mode at {:.4g} Hz went to zeta {:.3g} (+- {:.3g}), a peak "
                       "far narrower than bins of {:.3g} Hz resolve: the spectrum is not the model's (a tap "
-                      "test, or a sweep's options that differ from the test run)",
+                      "test: fit its ring-down with posicast identify --from after the tap; or a sweep's "
+                      "options that differ from the test run)",
                       m.freq, m.zeta, m.zeta_sigma, b.df));
   for (const ResonanceMode& m : fit.modes)
     if (m.freq < b.f.front() || m.freq > b.f.back())
@@ -359,6 +360,15 @@ ResonanceFit fit_resonance(const WelchSpectrum& s, std::span<const double> psd, 
   const ExcitationPsd E{o.sweep, s.duration, s.freq, excitation};
   if (o.modes > 3) throw ArgumentError("modes", fmt::format(" must be 1, 2 or 3 (0: found), got {}", o.modes));
   const auto [from, to] = band_of(s, o.sweep);
+  // Without a logged command the spectrum is read as the sweep's: a log much shorter than the sweep
+  // takes is another test (a tap's ring-down, a sweep run with other options).
+  const double sweep_time = (o.sweep.hi - o.sweep.lo) / o.sweep.rate;
+  if (excitation.empty() && s.duration < 0.5 * sweep_time)
+    throw Error(fmt::format(
+        "the log lasts {:.4g} s, but the sweep {}:{} Hz at {} Hz/s takes {:.4g} s: not that sweep (give --sweep and "
+        "--rate as the test ran); a tap test's ring-down is a free decay: posicast identify --in LOG --column C "
+        "--from T, T after the tap",
+        s.duration, o.sweep.lo, o.sweep.hi, o.sweep.rate, sweep_time));
   const Band b = make_band(s, psd, E, from, to);
   const std::span<const double> p = psd.subspan(from, to - from);
   const double floor = floor_of(p);

@@ -80,6 +80,21 @@ TEST(ResonanceCli, ATapTestIsRefusedNotAnsweredWrongly) {
                         "accel_x", "--segment", "0.25"});
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.err.find("the fit is degenerate"), std::string::npos) << r.err;
+  // Without the command, read as Klipper's default sweep (130 s): refused by its length, pointing
+  // to identify, which fits the ring-down after the tap (0.004 s) as a free decay.
+  const Result as_sweep = run({"resonance", "--in", tap, "--column", "accel_x"});
+  EXPECT_EQ(as_sweep.code, 2) << as_sweep.out;
+  EXPECT_NE(as_sweep.err.find("the log lasts 3 s, but the sweep 5:135 Hz at 1 Hz/s takes 130 s"), std::string::npos)
+      << as_sweep.err;
+  EXPECT_NE(as_sweep.err.find("posicast identify"), std::string::npos) << as_sweep.err;
+  const Result ring = run({"identify", "--in", tap, "--column", "accel_x", "--from", "0.05", "--modes", "2", "--json"});
+  ASSERT_EQ(ring.code, 0) << ring.err;
+  const json modes = json::parse(ring.out)["modes"];
+  for (int k = 0; k < 2; ++k) {
+    const double f = k == 0 ? 42.0 : 61.0, zeta = k == 0 ? 0.05 : 0.04;
+    EXPECT_NEAR(modes[k]["freq"].get<double>(), f, 5.0 * modes[k]["freq_sigma"].get<double>()) << k;
+    EXPECT_NEAR(modes[k]["zeta"].get<double>(), zeta, 5.0 * modes[k]["zeta_sigma"].get<double>()) << k;
+  }
   fs::remove(tap);
 }
 
