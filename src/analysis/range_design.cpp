@@ -111,7 +111,7 @@ constexpr auto kDefaultFamilies = [] {
 double pendulum_wn(double length) {
   if (!(std::isfinite(length) && length > 0.0))
     throw Error(fmt::format("a cable length must be a finite number > 0 m, got {}", length));
-  return std::sqrt(9.80665 / length);
+  return std::sqrt(standard_gravity / length);
 }
 
 namespace {

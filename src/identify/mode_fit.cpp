@@ -106,22 +106,22 @@ void compare_halves(std::span<const double> t, std::span<const double> y, const 
   }
 }
 // One free decay explains every part of the window as well as each part's own: fitting the
-// window's quarters separately (the noise whitened with the whole fit's filter) lowers the
-// residual sum by a chi^2 with 3 x parameters degrees of freedom, no more. Forced motion, or a
-// frequency that changes with the amplitude, lowers it far more. p-value, or 1 where the
-// quarters are too short (20 samples per mode, 2 periods of the slowest mode each).
-double quarters_p(std::span<const double> t, std::span<const double> y, const VectorXd& p, const ModeFit& whole,
-                  std::span<const double> ar) {
+// window's P parts (up to 12, 3 periods of the slowest mode and 20 samples per mode each)
+// separately, the noise whitened with the whole fit's filter, lowers the residual sum by a chi^2
+// with (P - 1) x parameters degrees of freedom, no more. Forced motion, or a frequency that
+// changes with the amplitude, lowers it far more. The p-value, or 1 with fewer than 2 parts.
+double parts_p(std::span<const double> t, std::span<const double> y, const VectorXd& p, const ModeFit& whole,
+               std::span<const double> ar) {
   const std::size_t n = t.size(), modes = whole.modes.size();
   const double periods = whole.modes[0].wd * (t.back() - t.front()) / two_pi;
-  const std::size_t quarters = std::min<std::size_t>(
+  const std::size_t parts = std::min<std::size_t>(
       {12, static_cast<std::size_t>(periods / 3.0), n / (modes * detail::min_samples + ar.size() + 10)});
-  if (quarters < 2) return 1.0;
-  const std::size_t part = n / quarters;
+  if (parts < 2) return 1.0;
+  const std::size_t part = n / parts;
   double rss_whole = 0.0, rss_parts = 0.0;
   std::size_t rows = 0;
-  for (std::size_t k = 0; k < quarters; ++k) {
-    const std::size_t begin = k * part, size = k + 1 == quarters ? n - begin : part;
+  for (std::size_t k = 0; k < parts; ++k) {
+    const std::size_t begin = k * part, size = k + 1 == parts ? n - begin : part;
     const detail::DampedModes model{t.subspan(begin, size), y.subspan(begin, size), t.front(), true, modes};
     const detail::Whitened<detail::DampedModes> whitened{model, ar, {}, {}};
     VectorXd r;
@@ -130,8 +130,8 @@ double quarters_p(std::span<const double> t, std::span<const double> y, const Ve
     rss_parts += std::min(detail::levenberg_marquardt(whitened, p).rss, whitened(p, r, nullptr));
   }
   const auto k = static_cast<double>(p.size());
-  const double s2 = rss_parts / (static_cast<double>(rows) - static_cast<double>(quarters) * k);
-  return chi2_survival(std::max(0.0, rss_whole - rss_parts) / s2, static_cast<double>(quarters - 1) * k);
+  const double s2 = rss_parts / (static_cast<double>(rows) - static_cast<double>(parts) * k);
+  return chi2_survival(std::max(0.0, rss_whole - rss_parts) / s2, static_cast<double>(parts - 1) * k);
 }
 }  // namespace
 
@@ -165,9 +165,9 @@ ModeFit fit_modes(std::span<const double> t, std::span<const double> y, std::siz
   out.noise = fitted.fit.noise;
   if (std::string w = detail::whiteness_warning(out.noise); !w.empty()) out.warnings.push_back(std::move(w));
   compare_halves(t, y, out, fitted.fit.fit.p, out.warnings);
-  if (const double p = quarters_p(t, y, fitted.fit.fit.p, out, out.noise.ar); p < 1e-3)
+  if (const double p = parts_p(t, y, fitted.fit.fit.p, out, out.noise.ar); p < 1e-3)
     out.warnings.push_back(fmt::format(
-        "the window is not one free decay: its quarters fitted separately explain it far better than one decay "
+        "the window is not one free decay: its parts fitted separately explain it far better than one decay "
         "does (p = {:.2g}); if the machine was moving, give --input-column (its input) or a window after the last "
         "move",
         p));

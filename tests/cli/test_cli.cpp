@@ -540,7 +540,7 @@ TEST_F(Cli, CraneLogAndShapedTraceAreThePartsOfYourMachinesProcedure) {
   EXPECT_EQ(t.header, "t,command,velocity,sway");
   EXPECT_EQ(l.at("rows").get<std::size_t>(), t.rows.size());
   const json id = run_json({"identify", "--in", log, "--column", "sway", "--command-column", "command", "--json"});
-  const double f = std::sqrt(9.81 / 5.0) / (2 * pi);      // the default 5 m cable
+  const double f = std::sqrt(9.80665 / 5.0) / (2 * pi);   // the default 5 m cable, standard gravity
   EXPECT_NEAR(id.at("freq").get<double>(), f, 2e-3 * f);  // the nonlinear pendulum's swing lowers it slightly
   const std::string trace = path("trace.csv");
   const json none = run_json({"crane", "--experiment", "trace", "--impulses", "0:1", "--out", trace, "--json"});

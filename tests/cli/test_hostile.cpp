@@ -226,7 +226,7 @@ TEST_F(Hostile, EveryRequestIsBoundedBeforeTheWork) {
   for (int i = 1; i <= 22; ++i) design_modes.insert(design_modes.end(), {"--design-freq", num(1.0 + 0.1 * i)});
   expect_usage_error(design_modes, "--design-freq 22 times");
   expect_usage_error({"crane", "--experiment", "hoist", "--dt", "1e-9"},
-                     "--dt 1e-09 s over a move of 36.9 s needs 3.69e+10 controller samples, more than --max-samples");
+                     "--dt 1e-09 s over a move of 37 s needs 3.7e+10 controller samples, more than --max-samples");
   expect_usage_error({"crane", "--experiment", "hoist", "--travel", "1e9"}, "--travel 1000000000 m at 0.3 m/s");
   expect_usage_error({"crane", "--experiment", "hoist", "--travel", "1e308"}, "needs over 1e308 controller samples");
   expect_usage_error({"crane", "--experiment", "hoist", "--hoist-start", "1e9"}, "--hoist-start 1000000000 s");

@@ -81,7 +81,7 @@ TEST(Hoist, TheCableTensionsWorkIsTheEnergyThePendulumGains) {
   // - m g L cos(theta) changes by the work of the cable, dW/dt = -T L' with
   // T = m (g cos(theta) + L theta'^2 - L''). Measured to 1.5e-14 of W; a Coriolis coefficient
   // other than 2 L'/L would break the balance at first order.
-  const double g = 9.81;
+  const double g = posicast::standard_gravity;
   const auto f = [&](double t, const std::array<double, 3>& s) {
     const auto [L, dL, ddL] = cycloid(t, 12.0, 4.0, 1.0, 15.0);
     double ds[2];
@@ -123,14 +123,15 @@ TEST(Hoist, SlowHoistingKeepsTheSwingsActionEOverOmega) {
   const SinusoidFit a = fit(still, still.tf, VirtualCrane(CraneParams{}).mode());
   const SinusoidFit b = fit(run, run.settled, hoisted.mode_at(10.0));
   EXPECT_NEAR(b.amplitude / a.amplitude, std::pow(2.0, 0.25), 1e-3);  // measured 1.18934
-  EXPECT_NEAR(b.wn, std::sqrt(9.81 / 10.0), 2e-4);                    // 0.99042: slower by the amplitude, ~0.025 rad
+  EXPECT_NEAR(b.wn, std::sqrt(posicast::standard_gravity / 10.0),
+              2e-4);  // 0.99042: slower by the amplitude, ~0.025 rad
 }
 
 TEST(DoublePendulum, ClosedFormFrequenciesAreTheEigenvaluesOfTheLinearizedSystem) {
   // (P4) against the eigenvalues of M0^-1 K0 written out from the linearized Lagrangian.
   for (const Rigging r : {Rigging{1.5, 1.0, 4.0}, Rigging{0.3, 2.0, 0.5}, Rigging{4.0, 1.0, 1.0}})
     for (double l1 : {2.0, 5.0, 12.0}) {
-      const double g = 9.81, M = r.hook_mass + r.payload_mass, m2 = r.payload_mass, l2 = r.length;
+      const double g = posicast::standard_gravity, M = r.hook_mass + r.payload_mass, m2 = r.payload_mass, l2 = r.length;
       // M0 = [[M l1^2, m2 l1 l2], [m2 l1 l2, m2 l2^2]], K0 = diag(M g l1, m2 g l2); A = M0^-1 K0.
       const double det = M * l1 * l1 * m2 * l2 * l2 - m2 * m2 * l1 * l1 * l2 * l2;
       const double a11 = m2 * l2 * l2 * M * g * l1 / det, a22 = M * l1 * l1 * m2 * g * l2 / det;
@@ -171,7 +172,7 @@ TEST(DoublePendulum, EnergyIsConservedWithoutDampingAndLostWithIt) {
   // The trolley at rest and constant lengths: E = T + V of (P3)'s Lagrangian, RK4 of the library's
   // equations from a large swing (0.3, -0.4 rad). Any wrong sign in (P3) shows here.
   const Rigging r{1.5, 1.0, 4.0};
-  const double g = 9.81, l1 = 5.0, l2 = r.length, m1 = r.hook_mass, m2 = r.payload_mass;
+  const double g = posicast::standard_gravity, l1 = 5.0, l2 = r.length, m1 = r.hook_mass, m2 = r.payload_mass;
   const auto energy = [&](const std::array<double, 4>& s) {
     const double v1x = l1 * std::cos(s[0]) * s[1], v1y = l1 * std::sin(s[0]) * s[1];
     const double v2x = v1x + l2 * std::cos(s[2]) * s[3], v2y = v1y + l2 * std::sin(s[2]) * s[3];
@@ -207,7 +208,7 @@ TEST(Hoist, TrackingAndRobustShapersLeaveFarLessSwayThanAZvAtTheStartLength) {
     const HoistExperiment ex = hoist_experiment(VirtualCrane(p), seed);
     ASSERT_EQ(ex.trials.size(), 4u);
     const HoistTrial &fixed = ex.trials[1], &tracking = ex.trials[2], &robust = ex.trials[3];
-    EXPECT_NEAR(ex.trials[0].fit.wn, std::sqrt(9.81 / 12.0), 1e-3);
+    EXPECT_NEAR(ex.trials[0].fit.wn, std::sqrt(posicast::standard_gravity / 12.0), 1e-3);
     EXPECT_NEAR(fixed.measured, 0.56, 0.02) << seed;
     EXPECT_LT(tracking.measured, 0.02) << seed;
     EXPECT_LT(robust.measured, 0.04) << seed;

@@ -22,7 +22,11 @@
 
 namespace posicast {
 
-// The natural frequency of a pendulum of length L (m): sqrt(g/L), g = 9.80665 m/s^2. Throws
+// Standard gravity (m/s^2): the one g of posicast, the pendulums of the design ranges and the
+// virtual crane's (sim/crane.hpp) alike.
+inline constexpr double standard_gravity = 9.80665;
+
+// The natural frequency of a pendulum of length L (m): sqrt(g/L), g = standard_gravity. Throws
 // Error unless L > 0 and finite.
 double pendulum_wn(double length);
 

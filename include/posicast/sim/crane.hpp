@@ -17,6 +17,7 @@
 
 #include "posicast/analysis/limits.hpp"
 #include "posicast/analysis/piecewise_linear.hpp"
+#include "posicast/analysis/range_design.hpp"
 #include "posicast/rt/mode.hpp"
 #include "posicast/sim/ode.hpp"
 #include "posicast/sim/pendulum.hpp"
@@ -39,18 +40,18 @@ struct Hoist {
 double hoist_duration(double L1, double L2, double speed, HoistProfile profile);
 
 struct CraneParams {
-  double cable_length = 5.0;        // m: hook 5 m below the trolley, a 4.5 s sway period (at t = 0)
-  std::optional<Hoist> hoist;       // the cable hoisted during the run, if any
-  std::optional<Rigging> rigging;   // a double pendulum: the payload on rigging below the hook
-  double gravity = 9.81;            // m/s^2
-  double zeta = 0.01;               // the paper's crane (Sec. 3.2)
-  double max_speed = 0.3;           // H, m/s, in (0, 1000] (ArgumentError "max_speed")
-  double K = 8.0;                   // T/t_r of eq. (19): the paper's crane, a ~0.53 m/s^2 drive
-  std::optional<double> drive_lag;  // s, first-order lag of the drive after its rate limit, if any
-  double camera_hz = 30.0;          // machine-vision frame rate
-  double noise = 0.003;             // m, 1-sigma noise of each hook-position measurement
-  double settle_margin = 0.5;       // s after the drive settles (plus 10 lags) before the window opens
-  double window_periods = 8.0;      // length of the residual window, in sway periods
+  double cable_length = 5.0;          // m: hook 5 m below the trolley, a 4.5 s sway period (at t = 0)
+  std::optional<Hoist> hoist;         // the cable hoisted during the run, if any
+  std::optional<Rigging> rigging;     // a double pendulum: the payload on rigging below the hook
+  double gravity = standard_gravity;  // m/s^2 (9.80665, as the design's length ranges take it)
+  double zeta = 0.01;                 // the paper's crane (Sec. 3.2)
+  double max_speed = 0.3;             // H, m/s, in (0, 1000] (ArgumentError "max_speed")
+  double K = 8.0;                     // T/t_r of eq. (19): the paper's crane, a ~0.53 m/s^2 drive
+  std::optional<double> drive_lag;    // s, first-order lag of the drive after its rate limit, if any
+  double camera_hz = 30.0;            // machine-vision frame rate
+  double noise = 0.003;               // m, 1-sigma noise of each hook-position measurement
+  double settle_margin = 0.5;         // s after the drive settles (plus 10 lags) before the window opens
+  double window_periods = 8.0;        // length of the residual window, in sway periods
   OdeOptions ode{1e-10, 1e-12, 1e-3, 0.02, 10'000'000};
   // A run's camera frames, trace steps and drive knots (and the hoist experiment's controller
   // samples) at most: past it run() throws LimitError before allocating (analysis/limits.hpp).
