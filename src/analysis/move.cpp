@@ -139,6 +139,13 @@ MoveOutcome rest_to_rest(Move move, const PointToPoint& p2p) {
   out.triangular = out.peak_speed < p2p.speed;
   out.duration = move.command.knots().back().t;
   if (move.plant == PlantKind::crane_payload) out.sway_amplitude = out.whole.r.magnitude() / move.mode.wd();
+  // A speed near the largest double overflows the residual or the distance travelled (found by
+  // fuzz_limits: 1.8e308 m/s): refused rather than reported as inf.
+  for (const double v : {out.whole.r.magnitude(), out.start.magnitude(), out.stop.magnitude(), out.travelled,
+                         out.position_error, out.whole.simulated, out.sway_amplitude.value_or(0.0)})
+    if (!std::isfinite(v))
+      throw ArgumentError("speed", fmt::format(" {} with distance {}: the move's residual or travel overflows a double",
+                                               p2p.speed, p2p.distance));
   return out;
 }
 

@@ -115,6 +115,22 @@ TEST(RestToRest, ASpeedInsideTheDeadZoneIsRefusedNamingTheSpeed) {
   EXPECT_NEAR(rest_to_rest(inverse, {2.0, 0.05, std::nullopt}).travelled, 2.0, 1e-12);
 }
 
+TEST(RestToRest, AMoveWhoseNumbersOverflowIsRefusedNamingTheSpeed) {
+  // fuzz_limits' case: -5.5e303 m at 1.8e308 m/s (the largest double) on a 10 rad/s mode: the
+  // residual overflows to inf; refused, never reported.
+  Move m;
+  m.mode = Mode(10.0, 0.25);
+  try {
+    rest_to_rest(m, {-5.48633e303, 1.79769e308, std::nullopt});
+    ADD_FAILURE() << "no refusal";
+  } catch (const ArgumentError& e) {
+    EXPECT_EQ(e.argument(), "speed");
+    EXPECT_NE(std::string(e.what()).find("overflows a double"), std::string::npos) << e.what();
+  }
+  const MoveOutcome fine = rest_to_rest(m, {2.0, 0.5, std::nullopt});  // and a plain move is not refused
+  EXPECT_TRUE(std::isfinite(fine.whole.r.magnitude()));
+}
+
 TEST(RestToRest, UnshapedPulseResidualIsTwoSinesAndStartPlusStop) {
   // A stepped pulse of H for Tc, undamped: R = H (1 - e^{i w Tc}), |R| = 2 H |sin(w Tc / 2)|.
   Move m;

@@ -51,8 +51,8 @@ void require_outside_deadzone(double speed, const Drive& drive);
 // shaped move's times resolve (1024 ulps of its end: a move of 1e-308 s beside a 1 s shaper);
 // ArgumentError("distance", ...) when the move is so long that its times cannot resolve the
 // shaper's impulses (3.3 ns apart at t = 1e10 s would merge; "accel" when its ramps make it so
-// long); Error when the drive's output does
-// not return to 0 (the trolley would not stop).
+// long); ArgumentError("speed", ...) when a number of the outcome overflows (a speed near the
+// largest double); Error when the drive's output does not return to 0 (the trolley would not stop).
 MoveOutcome rest_to_rest(Move move, const PointToPoint& p2p);
 
 }  // namespace posicast
