@@ -58,8 +58,8 @@ bool ForcedModes::response(double s, double w, Eigen::VectorXd& q) const {
   q.resize(static_cast<Eigen::Index>(n));
   const double w2 = s * s + w * w;
   PlantState x{};  // x1 answers u; x2 = x1' answers u'; u - w2 x1 - 2 s x2 = x1'' answers u''
-  double dt_cached = -1.0;
-  Step step(s, w, 1.0);
+  double dt_cached = n > 1 ? t[1] - t[0] : 1.0;  // the first step's coefficients, recomputed when a step differs
+  Step step(s, w, dt_cached);
   for (std::size_t i = 0; i < n; ++i) {
     q(static_cast<Eigen::Index>(i)) = input == InputKind::acceleration ? x.x1
                                       : input == InputKind::velocity   ? x.x2
@@ -123,7 +123,10 @@ double ForcedModes::operator()(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eig
   Eigen::VectorXd &model = work.model, &q = work.q, &up = work.up, &down = work.down, &ec = work.ec, &es = work.es;
   model.setConstant(n, p(0));
   for (Eigen::Index i = 0; i < n; ++i) model(i) += p(1) * (t[static_cast<std::size_t>(i)] - t[0]);
-  if (J != nullptr) J->col(0).setOnes();
+  if (J != nullptr) {
+    J->col(0).setOnes();
+    for (Eigen::Index i = 0; i < n; ++i) (*J)(i, 1) = t[static_cast<std::size_t>(i)] - t[0];
+  }
   for (std::size_t k = 0; k < modes; ++k) {
     const Eigen::Index j = at(k);
     const double s = p(j + 2), w = p(j + 3), g = p(j + 4);
@@ -131,17 +134,13 @@ double ForcedModes::operator()(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eig
     model += g * q;
     phasors(t, s, w, ec, es);
     model += p(j) * ec + p(j + 1) * es;
-    if (J != nullptr) {
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const double tau = t[static_cast<std::size_t>(i)] - t[0];
-        (*J)(i, 1) = tau;
-        (*J)(i, j + 2) = -tau * (p(j) * ec(i) + p(j + 1) * es(i));
-        (*J)(i, j + 3) = tau * (-p(j) * es(i) + p(j + 1) * ec(i));
-      }
-      J->col(j) = ec, J->col(j + 1) = es;
-    }
     if (J == nullptr) continue;
-    J->col(j + 4) = q;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double tau = (*J)(i, 1);
+      (*J)(i, j + 2) = -tau * (p(j) * ec(i) + p(j + 1) * es(i));
+      (*J)(i, j + 3) = tau * (-p(j) * es(i) + p(j + 1) * ec(i));
+    }
+    J->col(j) = ec, J->col(j + 1) = es, J->col(j + 4) = q;
     const double h = 1e-6 * std::hypot(s, w);
     if (!response(s + h, w, up) || !response(s - h, w, down)) return INFINITY;
     J->col(j + 2) += g * (up - down) / (2.0 * h);

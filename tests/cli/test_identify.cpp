@@ -17,6 +17,18 @@ struct Crane {
   double length = 4.0, zeta = 0.01, g = 9.81;
 };
 
+// One RK4 step h of theta'' + 2 zeta wn theta' + wn^2 theta = -a/L, the trolley's acceleration a
+// held over it.
+void swing_step(double& th, double& om, double a, const Crane& c, double zeta, double wn, double h) {
+  const auto f = [&](double x, double w) { return -2.0 * zeta * wn * w - wn * wn * x - a / c.length; };
+  const double k1x = om, k1w = f(th, om);
+  const double k2x = om + 0.5 * h * k1w, k2w = f(th + 0.5 * h * k1x, om + 0.5 * h * k1w);
+  const double k3x = om + 0.5 * h * k2w, k3w = f(th + 0.5 * h * k2x, om + 0.5 * h * k2w);
+  const double k4x = om + h * k3w, k4w = f(th + h * k3x, om + h * k3w);
+  th += h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
+  om += h / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w);
+}
+
 // t,cmd,sway at 100 Hz: the trolley's velocity command steps to 0.5 m/s at 1 s and back to 0 at
 // 6 s through a 1 m/s^2 ramp; the sway L theta of theta'' + 2 zeta wn theta' + wn^2 theta = -a/L,
 // RK4 at 1 ms; 2 mm of camera noise and a drift of 0.1 mm/s. `growth` flips the damping's sign.
@@ -33,13 +45,7 @@ std::string crane_log(const Crane& c, double seconds, std::uint64_t seed, double
     if (k % 10 == 0) s += num(t) + "," + num(cmd) + "," + num(c.length * th + noise(rng) + 1e-4 * t) + "\n";
     const double a = std::clamp((cmd - v) / h, -1.0, 1.0);  // the ramp's acceleration over this step
     v += a * h;
-    const auto f = [&](double x, double w) { return -2.0 * zeta_sign * c.zeta * wn * w - wn * wn * x - a / c.length; };
-    const double k1x = om, k1w = f(th, om);
-    const double k2x = om + 0.5 * h * k1w, k2w = f(th + 0.5 * h * k1x, om + 0.5 * h * k1w);
-    const double k3x = om + 0.5 * h * k2w, k3w = f(th + 0.5 * h * k2x, om + 0.5 * h * k2w);
-    const double k4x = om + h * k3w, k4w = f(th + h * k3x, om + h * k3w);
-    th += h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
-    om += h / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w);
+    swing_step(th, om, a, c, zeta_sign * c.zeta, wn, h);
   }
   return s;
 }
@@ -78,13 +84,7 @@ std::string moving_crane_log(const Crane& c, double seconds, std::uint64_t seed)
     if (k % 10 == 0) s += num(t) + "," + num(cmd) + "," + num(v) + "," + num(c.length * th + noise(rng)) + "\n";
     const double a = std::clamp((cmd - v) / h, -1.0, 1.0);
     v += a * h;
-    const auto f = [&](double x, double w) { return -2.0 * c.zeta * wn * w - wn * wn * x - a / c.length; };
-    const double k1x = om, k1w = f(th, om);
-    const double k2x = om + 0.5 * h * k1w, k2w = f(th + 0.5 * h * k1x, om + 0.5 * h * k1w);
-    const double k3x = om + 0.5 * h * k2w, k3w = f(th + 0.5 * h * k2x, om + 0.5 * h * k2w);
-    const double k4x = om + h * k3w, k4w = f(th + h * k3x, om + h * k3w);
-    th += h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
-    om += h / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w);
+    swing_step(th, om, a, c, c.zeta, wn, h);
   }
   return s;
 }
