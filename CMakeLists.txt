@@ -29,6 +29,18 @@ option(POSICAST_BUILD_C "Build the C interface posicast::c (include/posicast/c/p
 option(POSICAST_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 # Embedded mode: posicast::rt itself built with -fno-exceptions -fno-rtti, and nothing else.
 option(POSICAST_RT_ONLY "Build only posicast::rt, with -fno-exceptions -fno-rtti (firmware)" OFF)
+# Unity builds: the libraries above posicast::rt, the CLI's and the Python module's sources compiled
+# POSICAST_UNITY_BATCH to a translation unit, so that fmt, nlohmann-json, CLI11 and Eigen are parsed
+# once a batch instead of once a source (the build from scratch in about half the CPU time). OFF: one
+# translation unit per source, as before (an edit then recompiles its source alone). posicast::rt
+# and posicast::c stay one unit per source either way: the real-time code the benchmarks measure is
+# compiled as shipped. Within a library, names private to a source (anonymous namespaces) must
+# therefore differ from one source to the next; web/CMakeLists.txt batches all of them together.
+option(POSICAST_UNITY "Compile the libraries above rt, the CLI and the Python module in unity batches" ON)
+set(POSICAST_UNITY_BATCH 8 CACHE STRING "Sources per unity translation unit (POSICAST_UNITY)")
+function(posicast_unity)
+  set_target_properties(${ARGN} PROPERTIES UNITY_BUILD ${POSICAST_UNITY} UNITY_BUILD_BATCH_SIZE ${POSICAST_UNITY_BATCH})
+endfunction()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release)
@@ -82,6 +94,9 @@ function(posicast_layer name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(posicast_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
   target_compile_options(posicast_${name} PRIVATE ${POSICAST_ALIGN})
+  if(NOT name MATCHES "^(rt|c)$")
+    posicast_unity(posicast_${name})
+  endif()
   # The layer graph is this: the layers below it (its PUBLIC posicast:: links) and the packages
   # it needs privately. posicast_write_layers() writes it out for the checks and the package.
   set(_below "")

@@ -26,6 +26,7 @@ add_library(posicast_app STATIC app.cpp app_design.cpp app_move.cpp options.cpp 
             $<$<BOOL:${POSICAST_BUILD_SIM}>:app_identify.cpp> $<$<BOOL:${POSICAST_BUILD_SIM}>:app_resonance.cpp>)
 target_link_libraries(posicast_app PUBLIC posicast_commands CLI11::CLI11 PRIVATE fmt::fmt)
 set_target_properties(posicast_commands posicast_app PROPERTIES POSITION_INDEPENDENT_CODE ${POSICAST_LIBRARY_PIC})
+posicast_unity(posicast_commands posicast_app)
 
 add_executable(posicast_cli main.cpp)
 set_target_properties(posicast_cli PROPERTIES OUTPUT_NAME posicast RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

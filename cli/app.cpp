@@ -184,7 +184,7 @@ struct SweepOpts {
 };
 
 // sweep deadzone | frequency: the move of predict's options, its dead-zone or its plant's frequency swept
-Report sweep_move(const SweepOpts& o) {
+Report sweep_move_report(const SweepOpts& o) {
   const PredictOpts& m = o.move;
   const Mode plant = m.mode.mode();
   RangeBox ranges = m.ranges;
@@ -255,7 +255,7 @@ void add_sweep_command(CLI::App& app, Execution mode_) {
                         "sweep deadzone, sweep frequency");
           return sweep_report(o.figure);
         }
-        return sweep_move(o);
+        return sweep_move_report(o);
       });
 }
 

@@ -326,7 +326,10 @@ std::vector<std::optional<double>> numbers_of(std::string_view text) {
 // "D" or "DPOS:DNEG": a form's metavars.
 std::string metavar_of(const DriveBlock& f) {
   std::string m;
-  for (std::size_t i = 0; i < f.arity; ++i) m += (i ? ":" : "") + std::string(f.parameters[i].metavar);
+  for (std::size_t i = 0; i < f.arity; ++i) {  // (not ":" + std::string: GCC 12's false -Wrestrict, PR 105651)
+    if (i > 0) m += ':';
+    m += f.parameters[i].metavar;
+  }
   return m;
 }
 

@@ -15,6 +15,7 @@ pybind11_add_module(posicast_python MODULE NO_EXTRAS src/module.cpp src/analysis
 set_target_properties(posicast_python PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${POSICAST_PYTHON_DIR}/posicast)
 target_link_libraries(posicast_python PRIVATE posicast_app fmt::fmt)
+posicast_unity(posicast_python)
 
 # The pure-Python files, copied beside the module at build time (edits are picked up).
 set(_py_files __init__.py _options.py _results.py _core.pyi py.typed)

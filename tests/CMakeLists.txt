@@ -37,10 +37,17 @@ foreach(h IN LISTS POSICAST_RT_HEADERS)
   file(CONFIGURE OUTPUT ${tu} CONTENT "#include \"${h}\"\n#include \"${h}\"  // and include guards\n")
   list(APPEND _tus ${tu})
 endforeach()
-add_library(rt_headers_alone OBJECT ${_tus})
 list(TRANSFORM POSICAST_RT_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE _rt_abs)
 add_library(rt_sources_no_exceptions OBJECT ${_rt_abs})
-foreach(t IN ITEMS rt_headers_alone rt_sources_no_exceptions)
+set(_alone rt_sources_no_exceptions)
+# The headers alone are a check of the compiler's front end only (nothing of them is linked or run):
+# the sanitized build leaves it to this one, and runs test_rt_no_exceptions under the sanitizers.
+if(NOT POSICAST_SANITIZE)
+  add_library(rt_headers_alone OBJECT ${_tus})
+  list(APPEND _alone rt_headers_alone)
+endif()
+foreach(t IN LISTS _alone)
+  set_target_properties(${t} PROPERTIES UNITY_BUILD OFF)  # each alone, even with -DCMAKE_UNITY_BUILD=ON
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/include)
   target_compile_features(${t} PRIVATE cxx_std_20)
   target_compile_options(${t} PRIVATE -fno-exceptions -fno-rtti -Werror)
@@ -49,7 +56,9 @@ add_executable(test_rt_no_exceptions rt/test_no_exceptions.cpp $<TARGET_OBJECTS:
 target_include_directories(test_rt_no_exceptions PRIVATE ${PROJECT_SOURCE_DIR}/include)
 target_compile_features(test_rt_no_exceptions PRIVATE cxx_std_20)
 target_compile_options(test_rt_no_exceptions PRIVATE -fno-exceptions -fno-rtti)
-add_dependencies(test_rt_no_exceptions rt_headers_alone)
+if(TARGET rt_headers_alone)
+  add_dependencies(test_rt_no_exceptions rt_headers_alone)
+endif()
 add_test(NAME rt_no_exceptions COMMAND test_rt_no_exceptions)
 
 add_subdirectory(c)  # the C interface: tests/c/CMakeLists.txt

@@ -43,8 +43,14 @@ target_include_directories(posicast_wasm SYSTEM PRIVATE ${_deps})
 # -ffp-contract=off as the native build: the page's numbers equal the CLI's to the last bit where
 # the operations are the same.
 target_compile_options(posicast_wasm PRIVATE -fexceptions -ffp-contract=off)
-target_compile_definitions(posicast_wasm PRIVATE FMT_HEADER_ONLY)
-set_source_files_properties(${POSICAST_ROOT}/src/io/export.cpp PROPERTIES COMPILE_DEFINITIONS POSICAST_EXPORT_VERSION="${PROJECT_VERSION}")
+# (export.cpp's version is a definition of the target, not of that source: CMake compiles a source
+# with definitions of its own alone, outside the unity batches.)
+target_compile_definitions(posicast_wasm PRIVATE FMT_HEADER_ONLY POSICAST_EXPORT_VERSION="${PROJECT_VERSION}")
+# Unity batches (as the native build's POSICAST_UNITY, here across the layers: one target): the
+# module from scratch in about half the CPU time; -DPOSICAST_UNITY=OFF compiles each source alone.
+option(POSICAST_UNITY "Compile the module's sources in unity batches" ON)
+set(POSICAST_UNITY_BATCH 8 CACHE STRING "Sources per unity translation unit (POSICAST_UNITY)")
+set_target_properties(posicast_wasm PROPERTIES UNITY_BUILD ${POSICAST_UNITY} UNITY_BUILD_BATCH_SIZE ${POSICAST_UNITY_BATCH})
 target_link_options(posicast_wasm PRIVATE -fexceptions -sSINGLE_FILE=1 -sMODULARIZE=1 -sEXPORT_NAME=createPosicast
   -sALLOW_MEMORY_GROWTH=1 -sFORCE_FILESYSTEM=1 -sENVIRONMENT=web,node
   -sEXPORTED_FUNCTIONS=_posicast_run,_posicast_options -sEXPORTED_RUNTIME_METHODS=ccall,FS)

@@ -17,7 +17,7 @@ auto about(const std::string& path, F f) {
   } catch (const Error& e) { throw Error(fmt::format("{}: {}", path, e.what())); }
 }
 
-nlohmann::json to_json(const ModeEstimate& m, FitMethod method) {
+nlohmann::json mode_json(const ModeEstimate& m, FitMethod method) {
   nlohmann::json j{{"freq", m.freq},
                    {"freq_sigma", m.freq_sigma},
                    {"zeta", m.zeta},
@@ -55,7 +55,7 @@ std::string window_of(const ModeFit& fit, double t0, nlohmann::json& json) {
 
 nlohmann::json fit_fields(const ModeFit& fit) {
   nlohmann::json modes = nlohmann::json::array();
-  for (const ModeEstimate& m : fit.modes) modes.push_back(to_json(m, fit.method));
+  for (const ModeEstimate& m : fit.modes) modes.push_back(mode_json(m, fit.method));
   nlohmann::json j{{"modes", modes},
                    {"offset", fit.offset},
                    {"drift", fit.drift},

@@ -12,7 +12,7 @@ namespace {
 constexpr std::array<Axis, 4> kAxes{Axis::x, Axis::y, Axis::z, Axis::all};
 
 template <class F>
-auto about(const std::string& path, F f) {
+auto naming_log(const std::string& path, F f) {
   try {
     return f();
   } catch (const ArgumentError&) {
@@ -20,7 +20,7 @@ auto about(const std::string& path, F f) {
   } catch (const Error& e) { throw Error(fmt::format("{}: {}", path, e.what())); }
 }
 
-nlohmann::json to_json(const ShaperCandidate& c) {
+nlohmann::json shaper_candidate_json(const ShaperCandidate& c) {
   nlohmann::json impulses = nlohmann::json::array();
   for (const Impulse& i : c.impulses) impulses.push_back({{"t", i.t}, {"a", i.a}});
   return {{"type", shaper_type_name(c.type)},
@@ -47,7 +47,7 @@ WelchSpectrum read_spectrum(const ResonanceRequest& r, std::string& signal) {
   double t = 0.0;
   std::vector<double> v(columns.values.size());
   while (reader.next(t, v)) acc.add(t, v);
-  return about(r.in, [&] { return acc.spectrum(); });
+  return naming_log(r.in, [&] { return acc.spectrum(); });
 }
 
 std::vector<double> fitted_psd(const WelchSpectrum& s, const ResonanceRequest& r) {
@@ -121,7 +121,7 @@ Report resonance_report(const ResonanceRequest& r) {
   const std::vector<double> psd = fitted_psd(s, r);
   const std::span<const double> excitation = r.command_column ? std::span(s.psd.back()) : std::span<const double>();
   const ResonanceFit fit =
-      about(r.in, [&] { return naming_options([&] { return fit_resonance(s, psd, r.options, excitation); }); });
+      naming_log(r.in, [&] { return naming_options([&] { return fit_resonance(s, psd, r.options, excitation); }); });
   if (r.psd_out) write_psd(*r.psd_out, s, psd, fit);
   nlohmann::json modes = nlohmann::json::array(), candidates = nlohmann::json::array();
   for (const ResonanceMode& m : fit.modes)
@@ -131,7 +131,7 @@ Report resonance_report(const ResonanceRequest& r) {
                      {"zeta_sigma", m.zeta_sigma},
                      {"amplitude", m.amplitude},
                      {"gain", m.gain}});
-  for (const ShaperCandidate& c : fit.candidates) candidates.push_back(to_json(c));
+  for (const ShaperCandidate& c : fit.candidates) candidates.push_back(shaper_candidate_json(c));
   Report out;
   out.json = {{"method", std::string(fit_method_name(FitMethod::resonance))},
               {"signal", signal},

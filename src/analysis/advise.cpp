@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "golden.hpp"
 #include "posicast/analysis/check.hpp"
 #include "posicast/rt/status.hpp"
 
@@ -14,9 +15,9 @@ namespace posicast {
 
 namespace {
 constexpr double kMaxWidth = 1e150;    // valid::width's bound
-constexpr double kBracket = 1e-13;     // golden-section bracket, relative to the scale S
-constexpr double kPreferNone = 1e-12;  // d_m = 0 when within this (relative to S) of the best
-constexpr double kGolden = 0.6180339887498948482;
+constexpr double kBracket = 1e-13;     // golden-section bracket, relative to the scale
+constexpr double kPreferNone = 1e-12;  // d_m = 0 when within this (relative to the scale) of the best
+using detail::kGolden;
 
 // The shaped step: level s_k (command units) from t_k on, s_{-1} = 0 before t_0.
 struct Staircase {
@@ -132,7 +133,7 @@ WorstCase worst_case_over_deadzone(const Shaper& shaper, const Mode& mode, doubl
 DeadzoneAdvice advise_inverse_deadzone(const Shaper& shaper, const Mode& mode, double H, double lo, double hi) {
   require_range(H, lo, hi);
   const Staircase st = staircase(shaper, mode, std::abs(H));
-  const double S = std::max(st.scale, hi);
+  const double scale = std::max(st.scale, hi);
   const auto G = [&](double d_m) { return worst(st, d_m, lo, hi).value; };
 
   // Events: d_m where a window end lo - d_m or hi - d_m crosses a breakpoint. Between two, the
@@ -151,7 +152,7 @@ DeadzoneAdvice advise_inverse_deadzone(const Shaper& shaper, const Mode& mode, d
     if (v < best) best = v, best_dm = d_m;
   };
   const auto golden = [&](double a, double b) {  // G convex on [a, b]
-    const double tol = std::max(kBracket * S, 4.0 * std::numeric_limits<double>::epsilon() * b);
+    const double tol = std::max(kBracket * scale, 4.0 * std::numeric_limits<double>::epsilon() * b);
     double x1 = b - kGolden * (b - a), x2 = a + kGolden * (b - a);
     double f1 = G(x1), f2 = G(x2);
     for (int steps = 0; steps < 200 && b - a > tol; ++steps) {  // 0.618^200: any bracket, capped
@@ -187,7 +188,7 @@ DeadzoneAdvice advise_inverse_deadzone(const Shaper& shaper, const Mode& mode, d
 
   DeadzoneAdvice a;
   a.unmitigated = worst(st, 0.0, lo, hi);
-  if (a.unmitigated.value <= best + kPreferNone * S) best_dm = 0.0;
+  if (a.unmitigated.value <= best + kPreferNone * scale) best_dm = 0.0;
   a.d_m = best_dm;
   a.mitigated = worst(st, best_dm, lo, hi);
   a.mitigate = a.mitigated.value < a.unmitigated.value;

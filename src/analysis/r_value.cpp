@@ -9,17 +9,13 @@
 #include <fmt/format.h>
 
 #include "posicast/analysis/check.hpp"
+#include "weight.hpp"
 
 namespace posicast {
 
 namespace {
 using cplx = std::complex<double>;
-
-// exp(lambda t - sigma tf): the weight of eq. (7) with the exp(-sigma tf) folded in, so that
-// the real exponent sigma (t - tf) <= 0 never overflows however long the command.
-cplx weight(const Mode& m, double t, double tf) noexcept {
-  return std::polar(std::exp(m.sigma() * (t - tf)), m.wd() * t);
-}
+using detail::weight;
 
 // (e^z - 1)/z without cancellation for small |z|.
 cplx expm1_over(cplx z) noexcept {
@@ -110,12 +106,12 @@ constexpr std::size_t kLanes = 8;        // partial sums of a block
 // compiles into a chain of kGroup branches; per 8, 16 or 32 samples all ran within 3-5% of
 // the read-once floor, 16 the best by a hair).
 #if defined(__GNUC__)
-using Lanes = double __attribute__((vector_size(32)));
+using Lanes4 = double __attribute__((vector_size(32)));
 using Mask = long long __attribute__((vector_size(32)));
 inline bool changes(const double* a, const double* b) noexcept {
   Mask m{};
   for (std::size_t q = 0; q < kGroup; q += 4) {
-    Lanes x, y;
+    Lanes4 x, y;
     __builtin_memcpy(&x, a + q, sizeof x);
     __builtin_memcpy(&y, b + q, sizeof y);
     m |= x != y;

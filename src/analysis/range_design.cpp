@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "golden.hpp"
 #include "posicast/analysis/check.hpp"
 #include "posicast/analysis/closed_form.hpp"
 #include "posicast/analysis/limits.hpp"
@@ -17,7 +18,7 @@
 namespace posicast {
 
 namespace {
-constexpr double kGolden = 0.6180339887498949;
+using detail::kGolden;
 
 // Golden section for the maximum of f on [lo, hi] (f unimodal there) down to a bracket of
 // rel_tol times the larger of |lo| + |hi| and the first bracket's width, so that it ends whatever

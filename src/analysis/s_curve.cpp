@@ -8,13 +8,15 @@
 
 #include "posicast/analysis/limits.hpp"
 #include "posicast/rt/status.hpp"
+#include "weight.hpp"
 
 namespace posicast {
 
 namespace {
 using cplx = std::complex<double>;
+using detail::weight;
 
-void require_positive(double v, const char* name) {
+void require_positive_limit(double v, const char* name) {
   if (!valid::positive(v)) throw ArgumentError(name, fmt::format(": must be a finite number > 0, got {}", v));
 }
 
@@ -47,9 +49,6 @@ void phi12(cplx z, cplx& phi1, cplx& phi2) {
   }
 }
 
-// e^{lambda t - sigma tf}: eq. (7)'s weight with e^{-sigma tf} folded in (finite for t <= tf).
-cplx weight(const Mode& m, double t, double tf) { return std::polar(std::exp(m.sigma() * (t - tf)), m.wd() * t); }
-
 // e^{-sigma tf} integral_p^q a(t) e^{lambda t} dt for a(t) straight from (p, alpha) to (q, beta):
 // by parts, or for |lambda L| < 0.5 e^{lambda p} (alpha L phi1 + s L^2 (phi1 - phi2)), the series of
 // integral_0^L e^{lambda u} du = L phi1 and integral_0^L u e^{lambda u} du = L^2 (phi1 - phi2).
@@ -70,9 +69,9 @@ SCurve s_curve(double distance, double speed, double accel, double jerk) {
   if (!valid::finite(distance))
     throw ArgumentError("distance", fmt::format(": must be a finite number, got {}", distance));
   if (distance == 0.0) throw ArgumentError("distance", ": expected a distance other than 0");
-  require_positive(speed, "speed");
-  require_positive(accel, "accel");
-  require_positive(jerk, "jerk");
+  require_positive_limit(speed, "speed");
+  require_positive_limit(accel, "accel");
+  require_positive_limit(jerk, "jerk");
   const double X = std::abs(distance), sign = distance > 0.0 ? 1.0 : -1.0;
   SCurve c;
   c.jerk = jerk;
@@ -136,7 +135,7 @@ std::size_t chords_of(double a, double b, bool jerk_phase, double max_chord) {
 }  // namespace
 
 PiecewiseLinear chordal_velocity(const SCurve& c, double max_chord) {
-  require_positive(max_chord, "chord");
+  require_positive_limit(max_chord, "chord");
   const std::vector<Knot>& k = c.acceleration.knots();
   double total = 1.0;
   for (std::size_t i = 1; i < k.size(); ++i)

@@ -12,7 +12,7 @@
 namespace posicast {
 
 namespace {
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 struct Definition {
   SmootherType type;

@@ -120,7 +120,7 @@ Params first_guess(const Log& g, double tolerance, double& noise) {
 }
 
 // The model's velocity for the log's commands.
-std::vector<double> simulate(const Log& g, const Params& p) {
+std::vector<double> model_velocity(const Log& g, const Params& p) {
   Drive drive;
   drive.deadzone = std::max(0.0, p.d_pos);
   drive.deadzone_negative = std::max(0.0, p.d_neg);
@@ -140,7 +140,7 @@ struct Step {
 
 // Classifies the samples by the model of `p` and re-estimates the parameters from them.
 Step re_estimate(const Log& g, const Params& p, double noise) {
-  const std::vector<double> y = simulate(g, p);
+  const std::vector<double> y = model_velocity(g, p);
   const std::size_t n = y.size();
   const double full = p.rate * g.dt;
   const auto dy = [&](std::size_t i) { return i == 0 ? 0.0 : y[i] - y[i - 1]; };

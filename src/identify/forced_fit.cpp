@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numbers>
 
 #include <fmt/format.h>
 
@@ -31,10 +30,8 @@ std::string_view input_kind_name(InputKind kind) noexcept {
 
 namespace {
 using Eigen::VectorXd;
-constexpr double two_pi = 2.0 * std::numbers::pi;
-constexpr std::array<double, 6> zetas{0.002, 0.01, 0.03, 0.08, 0.2, 0.4};
+constexpr std::array<double, 6> forced_zetas{0.002, 0.01, 0.03, 0.08, 0.2, 0.4};
 constexpr std::array<double, 7> scales{0.85, 0.9, 0.95, 1.0, 1.05, 1.1, 1.15};
-constexpr std::array<double, 1> at_peak{1.0};
 
 // The base's acceleration at the samples as `input` reads u (differences of u taken linear
 // between samples), for the start's spectral ratio; throws Error if the input does not move.
@@ -69,7 +66,7 @@ detail::LeastSquares search(const detail::ForcedModes& base, VectorXd residual, 
   for (std::size_t k = 0; k < modes; ++k) {
     detail::ForcedModes model = base;
     model.modes = k + 1;
-    const double gap = 3.0 * two_pi / duration;
+    const double gap = 3.0 * detail::two_pi / duration;
     VectorXd best;
     double best_rss = INFINITY;
     // Each candidate on the damping grid at its peak, then the better one on the frequency grid too.
@@ -79,13 +76,13 @@ detail::LeastSquares search(const detail::ForcedModes& base, VectorXd residual, 
       std::vector<double> sk = s, wv = w;
       sk.push_back(0.0), wv.push_back(wk);
       double rss = INFINITY;
-      detail::refine(model, sk, wv, k, wk, zetas, at_peak, &rss);
+      detail::refine(model, sk, wv, k, wk, forced_zetas, detail::at_peak, &rss);
       if (rss < best_rss) best_rss = rss, best_w = wk;
     }
     if (std::isfinite(best_rss)) {
       std::vector<double> sk = s, wv = w;
       sk.push_back(0.0), wv.push_back(best_w);
-      best = detail::refine(model, sk, wv, k, best_w, zetas, scales, &best_rss);
+      best = detail::refine(model, sk, wv, k, best_w, forced_zetas, scales, &best_rss);
     }
     if (!std::isfinite(best_rss))
       throw Error(k == 0 ? std::string("no oscillation: the window holds no full period of any frequency")

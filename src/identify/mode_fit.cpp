@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numbers>
 
 #include <fmt/format.h>
 #include <Eigen/Dense>
@@ -26,10 +25,8 @@ std::string_view fit_method_name(FitMethod method) noexcept {
 
 namespace {
 using Eigen::VectorXd;
-constexpr double two_pi = 2.0 * std::numbers::pi;
 // Growth included, so that a growing oscillation is fitted and refused rather than missed.
-constexpr std::array<double, 7> zetas{-0.03, 0.0, 0.005, 0.02, 0.06, 0.15, 0.35};
-constexpr std::array<double, 1> at_peak{1.0};
+constexpr std::array<double, 7> free_decay_zetas{-0.03, 0.0, 0.005, 0.02, 0.06, 0.15, 0.35};
 
 // Mode after mode, each from the peak of the residual the fit of the ones before leaves.
 detail::LeastSquares search(std::span<const double> t, std::span<const double> y, std::size_t modes,
@@ -40,16 +37,16 @@ detail::LeastSquares search(std::span<const double> t, std::span<const double> y
   if (w1 == 0.0) throw Error("no oscillation: the window holds no full period of any frequency");
   detail::DampedModes model{t, y, t.front(), true, 1};
   detail::LeastSquares fit =
-      detail::levenberg_marquardt(model, detail::refine(model, {0.0}, {w1}, 0, w1, zetas, at_peak));
+      detail::levenberg_marquardt(model, detail::refine(model, {0.0}, {w1}, 0, w1, free_decay_zetas, detail::at_peak));
   for (std::size_t k = 1; k < modes && fit.converged; ++k) {
     std::vector<double> s, w;
     detail::rates_of(model, fit.p, s, w);
-    const double wk = detail::strongest(fit.r, dt, w, 3.0 * two_pi / duration);
+    const double wk = detail::strongest(fit.r, dt, w, 3.0 * detail::two_pi / duration);
     if (wk == 0.0) throw Error(fmt::format("no oscillation apart from the first {} (try --modes {})", k, k));
     model = detail::DampedModes{t, y, t.front(), true, k + 1};
     s.push_back(0.0);
     w.push_back(wk);
-    fit = detail::levenberg_marquardt(model, detail::refine(model, s, w, k, wk, zetas, at_peak));
+    fit = detail::levenberg_marquardt(model, detail::refine(model, s, w, k, wk, free_decay_zetas, detail::at_peak));
   }
   if (!fit.converged) throw Error("the fit did not converge (200 Levenberg-Marquardt iterations)");
   return fit;
@@ -89,7 +86,8 @@ void compare_halves(std::span<const double> t, std::span<const double> y, const 
     const ModeEstimate &x = a.modes[k], &z = b.modes[k];
     const double threshold = detail::significance_threshold(half);
     if (!(x.amplitude > threshold * x.amplitude_sigma && z.amplitude > threshold * z.amplitude_sigma)) continue;
-    if (!(x.wd * (t[half - 1] - t[0]) > 3.0 * two_pi && z.wd * (t[n - 1] - t[half]) > 3.0 * two_pi)) continue;
+    if (!(x.wd * (t[half - 1] - t[0]) > 3.0 * detail::two_pi && z.wd * (t[n - 1] - t[half]) > 3.0 * detail::two_pi))
+      continue;
     const std::string which = modes == 1 ? "the" : fmt::format("mode {}'s", k + 1);
     const double z_freq = (z.freq - x.freq) / std::hypot(x.freq_sigma, z.freq_sigma);
     const double z_zeta = (z.zeta - x.zeta) / std::hypot(x.zeta_sigma, z.zeta_sigma);
@@ -113,7 +111,7 @@ void compare_halves(std::span<const double> t, std::span<const double> y, const 
 double parts_p(std::span<const double> t, std::span<const double> y, const VectorXd& p, const ModeFit& whole,
                std::span<const double> ar) {
   const std::size_t n = t.size(), modes = whole.modes.size();
-  const double periods = whole.modes[0].wd * (t.back() - t.front()) / two_pi;
+  const double periods = whole.modes[0].wd * (t.back() - t.front()) / detail::two_pi;
   const std::size_t parts = std::min<std::size_t>(
       {12, static_cast<std::size_t>(periods / 3.0), n / (modes * detail::min_samples + ar.size() + 10)});
   if (parts < 2) return 1.0;

@@ -13,8 +13,6 @@
 namespace posicast::detail {
 
 namespace {
-constexpr double two_pi = 2.0 * std::numbers::pi;
-
 std::vector<std::complex<double>> half_spectrum(const Eigen::VectorXd& x, std::size_t m) {
   std::vector<double> padded(m, 0.0);
   std::copy(x.data(), x.data() + x.size(), padded.begin());

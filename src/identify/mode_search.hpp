@@ -3,8 +3,10 @@
 // periodogram's peak as a start, its refinement on a grid with the linear part solved, the modes'
 // estimates from a fit's parameters and covariance, and the checks every fitted mode must pass.
 // A model here has solve_linear(s, w, &rss) and at(k), the index of mode k's [a, b, s, w].
+#include <array>
 #include <cmath>
 #include <cstddef>
+#include <numbers>
 #include <span>
 #include <string>
 #include <vector>
@@ -17,6 +19,7 @@
 namespace posicast::detail {
 
 inline constexpr std::size_t min_samples = 20;  // per mode
+inline constexpr double two_pi = 2.0 * std::numbers::pi;
 
 // Throws Error unless 1 <= modes <= max_modes, t and y are as long, hold min_samples per mode, are
 // finite and t increases.
@@ -48,6 +51,9 @@ Eigen::VectorXd refine(const Model& model, std::vector<double> s, std::vector<do
   if (rss != nullptr) *rss = best_rss;
   return model.solve_linear(s, w, nullptr);
 }
+
+// refine()'s scales for a start at the peak itself.
+inline constexpr std::array<double, 1> at_peak{1.0};
 
 // The rates (s_k, w_k) of a fit's parameters, mode by mode.
 template <class Model>

@@ -24,7 +24,7 @@ constexpr double edge_bins = 5.0;  // the band starts and ends this many bins in
 double sinc(double u) { return u == 0.0 ? 1.0 : std::sin(std::numbers::pi * u) / (std::numbers::pi * u); }
 
 // The bins fitted, each with the excitation at its kernel's points (weights included).
-struct Band {
+struct FittedBand {
   std::vector<double> f, lnp;
   MatrixXd ew;                          // bins x kernel_points: weight_j E(f_i + u_j df)
   std::vector<std::vector<double>> fj;  // the points' frequencies
@@ -34,8 +34,8 @@ struct Band {
   ExcitationPsd E{};
 };
 
-Band make_band(const WelchSpectrum& s, std::span<const double> psd, const ExcitationPsd& E, std::size_t from,
-               std::size_t to) {
+FittedBand make_band(const WelchSpectrum& s, std::span<const double> psd, const ExcitationPsd& E, std::size_t from,
+                     std::size_t to) {
   const SweepTest& sweep = E.sweep;
   std::vector<double> u(kernel_points), w(kernel_points);
   double sum = 0.0;
@@ -44,7 +44,7 @@ Band make_band(const WelchSpectrum& s, std::span<const double> psd, const Excita
     const double d = 0.5 * sinc(u[j]) + 0.25 * sinc(u[j] - 1.0) + 0.25 * sinc(u[j] + 1.0);
     sum += w[j] = d * d;
   }
-  Band b;
+  FittedBand b;
   b.df = s.resolution;
   b.sweep = sweep;
   b.duration = s.duration;
@@ -90,7 +90,7 @@ double response_norm(const ModeParams& m, double f) {
 }
 
 // ln of the kernel-smoothed model at every bin of the band.
-VectorXd ln_model(const Band& b, const VectorXd& p, std::size_t modes) {
+VectorXd ln_model(const FittedBand& b, const VectorXd& p, std::size_t modes) {
   VectorXd out(static_cast<Eigen::Index>(b.f.size()));
   const ModeParams m = mode_params(p, modes);
   const double noise = std::exp(p[static_cast<Eigen::Index>(3 * modes)]);
@@ -102,7 +102,7 @@ VectorXd ln_model(const Band& b, const VectorXd& p, std::size_t modes) {
   return out;
 }
 
-detail::LeastSquares fit_from(const Band& b, VectorXd p0, std::size_t modes) {
+detail::LeastSquares fit_from(const FittedBand& b, VectorXd p0, std::size_t modes) {
   const VectorXd y = Eigen::Map<const VectorXd>(b.lnp.data(), static_cast<Eigen::Index>(b.lnp.size()));
   auto evaluate = [&](const VectorXd& p, VectorXd& r, MatrixXd* J) {
     const VectorXd m = ln_model(b, p, modes);
@@ -122,13 +122,13 @@ detail::LeastSquares fit_from(const Band& b, VectorXd p0, std::size_t modes) {
   return detail::levenberg_marquardt(evaluate, std::move(p0), 300);
 }
 
-struct Peak {
+struct RatioPeak {
   std::size_t i = 0;  // bin in the band
   double q = 0.0;     // smoothed P/E there
   double zeta = 0.0;
 };
 
-std::vector<double> smoothed_ratio(const Band& b, std::span<const double> p) {
+std::vector<double> smoothed_ratio(const FittedBand& b, std::span<const double> p) {
   std::vector<double> q(b.f.size());
   for (std::size_t i = 0; i < q.size(); ++i) {
     const double e = b.ew.row(static_cast<Eigen::Index>(i)).sum();
@@ -139,7 +139,7 @@ std::vector<double> smoothed_ratio(const Band& b, std::span<const double> p) {
   return s;
 }
 
-double half_power_zeta(const std::vector<double>& q, std::size_t i, const Band& b) {
+double half_power_zeta(const std::vector<double>& q, std::size_t i, const FittedBand& b) {
   std::size_t l = i, r = i;
   while (l > 0 && q[l] > q[i] / 2 && q[l - 1] <= q[l]) --l;
   while (r + 1 < q.size() && q[r] > q[i] / 2 && q[r + 1] <= q[r]) ++r;
@@ -149,16 +149,16 @@ double half_power_zeta(const std::vector<double>& q, std::size_t i, const Band& 
 }
 
 // The highest local maxima of P/E above 4 times the floor, apart and separated by a valley.
-std::vector<Peak> find_peaks(const Band& b, std::span<const double> p, double floor, std::size_t most) {
+std::vector<RatioPeak> find_peaks(const FittedBand& b, std::span<const double> p, double floor, std::size_t most) {
   const std::vector<double> q = smoothed_ratio(b, p);
-  std::vector<Peak> c;
+  std::vector<RatioPeak> c;
   for (std::size_t i = 1; i + 1 < q.size(); ++i)
     if (q[i] > q[i - 1] && q[i] >= q[i + 1] && p[i] > 4.0 * floor) c.push_back({i, q[i], 0.0});
-  std::sort(c.begin(), c.end(), [](const Peak& x, const Peak& y) { return x.q > y.q; });
-  std::vector<Peak> out;
-  for (const Peak& k : c) {
+  std::sort(c.begin(), c.end(), [](const RatioPeak& x, const RatioPeak& y) { return x.q > y.q; });
+  std::vector<RatioPeak> out;
+  for (const RatioPeak& k : c) {
     if (out.size() == most) break;
-    const bool apart = std::all_of(out.begin(), out.end(), [&](const Peak& o) {
+    const bool apart = std::all_of(out.begin(), out.end(), [&](const RatioPeak& o) {
       const auto [lo, hi] = std::minmax(o.i, k.i);
       const double valley = *std::min_element(q.begin() + static_cast<std::ptrdiff_t>(lo),
                                               q.begin() + static_cast<std::ptrdiff_t>(hi) + 1);
@@ -170,14 +170,14 @@ std::vector<Peak> find_peaks(const Band& b, std::span<const double> p, double fl
 }
 
 // The best fit over the sign patterns of the gains (the first positive).
-detail::LeastSquares fit_peaks(const Band& b, const std::vector<Peak>& peaks, double floor) {
+detail::LeastSquares fit_peaks(const FittedBand& b, const std::vector<RatioPeak>& peaks, double floor) {
   const std::size_t k = peaks.size();
   detail::LeastSquares best;
   best.rss = std::numeric_limits<double>::infinity();
   for (unsigned signs = 0; signs < (1u << (k - 1)); ++signs) {
     VectorXd p0(static_cast<Eigen::Index>(3 * k + 1));
     for (std::size_t m = 0; m < k; ++m) {
-      const Peak& pk = peaks[m];
+      const RatioPeak& pk = peaks[m];
       const double e = b.ew.row(static_cast<Eigen::Index>(pk.i)).sum();
       const double sign = m > 0 && (signs >> (m - 1)) & 1u ? -1.0 : 1.0;
       p0[3 * m] = std::log(b.f[pk.i]);
@@ -193,12 +193,12 @@ detail::LeastSquares fit_peaks(const Band& b, const std::vector<Peak>& peaks, do
 
 // A further mode's start where the data rise most above a fit (a shoulder, not a peak of its own),
 // at least 3 bins from the peaks so far.
-Peak residual_peak(const Band& b, const detail::LeastSquares& s, const std::vector<Peak>& peaks) {
+RatioPeak residual_peak(const FittedBand& b, const detail::LeastSquares& s, const std::vector<RatioPeak>& peaks) {
   std::size_t best = 0;
   double top = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < b.f.size(); ++i) {
     const bool apart =
-        std::all_of(peaks.begin(), peaks.end(), [&](const Peak& p) { return i + 3 <= p.i || i >= p.i + 3; });
+        std::all_of(peaks.begin(), peaks.end(), [&](const RatioPeak& p) { return i + 3 <= p.i || i >= p.i + 3; });
     if (apart && s.r[static_cast<Eigen::Index>(i)] > top) {
       top = s.r[static_cast<Eigen::Index>(i)];
       best = i;
@@ -238,7 +238,7 @@ MatrixXd covariance(const detail::LeastSquares& s, std::size_t k, double c) {
   return cov;
 }
 
-std::vector<ResonanceMode> modes_of(const detail::LeastSquares& s, std::size_t k, double c) {
+std::vector<ResonanceMode> resonance_modes_of(const detail::LeastSquares& s, std::size_t k, double c) {
   const MatrixXd cov = covariance(s, k, c);
   std::vector<ResonanceMode> out;
   for (std::size_t m = 0; m < k; ++m) {
@@ -285,7 +285,7 @@ double floor_of(std::span<const double> p) {
 
 // The weakest mode's index if one is not significant (|g| under 3 sigma or its peak under the
 // noise), else k.
-std::size_t weakest_insignificant(const detail::LeastSquares& s, std::size_t k, const Band& b, double c) {
+std::size_t weakest_insignificant(const detail::LeastSquares& s, std::size_t k, const FittedBand& b, double c) {
   const MatrixXd cov = covariance(s, k, c);
   const double noise = std::exp(s.p[static_cast<Eigen::Index>(3 * k)]);
   std::size_t worst = k;
@@ -307,7 +307,7 @@ std::size_t weakest_insignificant(const detail::LeastSquares& s, std::size_t k, 
 }  // namespace
 
 namespace {
-void check_fit(const ResonanceFit& fit, const Band& b, bool converged) {
+void check_fit(const ResonanceFit& fit, const FittedBand& b, bool converged) {
   if (!converged) throw Error("the modal fit of the spectrum did not converge in 300 iterations");
   for (const ResonanceMode& m : fit.modes)
     if (!(m.zeta >= 1e-4 && m.zeta_sigma > 0.0 && std::isfinite(m.amplitude) && std::isfinite(m.freq_sigma)))
@@ -369,10 +369,10 @@ ResonanceFit fit_resonance(const WelchSpectrum& s, std::span<const double> psd, 
         "--rate as the test ran); a tap test's ring-down is a free decay: posicast identify --in LOG --column C "
         "--from T, T after the tap",
         s.duration, o.sweep.lo, o.sweep.hi, o.sweep.rate, sweep_time));
-  const Band b = make_band(s, psd, E, from, to);
+  const FittedBand b = make_band(s, psd, E, from, to);
   const std::span<const double> p = psd.subspan(from, to - from);
   const double floor = floor_of(p);
-  std::vector<Peak> peaks = find_peaks(b, p, floor, o.modes ? o.modes : 3);
+  std::vector<RatioPeak> peaks = find_peaks(b, p, floor, o.modes ? o.modes : 3);
   const double top = *std::max_element(p.begin(), p.end());
   if (peaks.empty())
     throw Error(
@@ -381,7 +381,7 @@ ResonanceFit fit_resonance(const WelchSpectrum& s, std::span<const double> psd, 
                     b.f.front(), b.f.back(), top / floor, floor));
   while (o.modes && peaks.size() < o.modes) peaks.push_back(residual_peak(b, fit_peaks(b, peaks, floor), peaks));
   ResonanceFit fit;
-  std::sort(peaks.begin(), peaks.end(), [](const Peak& x, const Peak& y) { return x.i < y.i; });
+  std::sort(peaks.begin(), peaks.end(), [](const RatioPeak& x, const RatioPeak& y) { return x.i < y.i; });
   for (;;) {
     const detail::LeastSquares ls = fit_peaks(b, peaks, floor);
     fit.inflation = long_run_factor(ls.r);
@@ -397,7 +397,7 @@ ResonanceFit fit_resonance(const WelchSpectrum& s, std::span<const double> psd, 
       peaks.erase(peaks.begin() + static_cast<std::ptrdiff_t>(weak));
       continue;
     }
-    fit.modes = modes_of(ls, peaks.size(), fit.inflation);
+    fit.modes = resonance_modes_of(ls, peaks.size(), fit.inflation);
     fit.noise = std::exp(ls.p[static_cast<Eigen::Index>(3 * peaks.size())]);
     fit.noise_identified = noise_seen(ls, peaks.size());
     fit.residual_rms = std::sqrt(ls.rss / static_cast<double>(ls.r.size()));

@@ -58,7 +58,7 @@ struct Tested {
   double freq = 0.0, vibration = 0.0, smoothing = 0.0, score = 0.0;
 };
 
-std::vector<Impulse> scaled(const Shaper& at_1hz, double freq) {
+std::vector<Impulse> scaled_impulses(const Shaper& at_1hz, double freq) {
   std::vector<Impulse> out = at_1hz.impulses();
   for (Impulse& i : out) i.t /= freq;
   return out;
@@ -76,7 +76,7 @@ ShaperCandidate fit_family(ShaperType type, double zeta, const Spectra& spectra,
   const int steps = static_cast<int>(std::floor((max_shaper_freq - lo) / freq_step));
   for (int k = steps; k >= 0; --k) {  // from the highest frequency down, as Klipper
     const double f = lo + k * freq_step;
-    const std::vector<Impulse> imp = scaled(unit, f);
+    const std::vector<Impulse> imp = scaled_impulses(unit, f);
     Tested t{f, 0.0, shaper_smoothing(imp, klipper_accel, scv), 0.0};
     for (double dr : zetas) {  // the attenuation once per damping, then each spectrum
       for (std::size_t i = 0; i < att.size(); ++i) att[i] = shaper_attenuation(imp, spectra.f[i], dr);
@@ -90,7 +90,7 @@ ShaperCandidate fit_family(ShaperType type, double zeta, const Spectra& spectra,
   for (std::size_t i = results.size(); i-- > 0;)
     if (results[i].vibration < results[best].vibration * 1.1 && results[i].score < results[chosen].score) chosen = i;
   const Tested& c = results[chosen];
-  ShaperCandidate out{type, c.freq, z, scaled(unit, c.freq), c.vibration, c.smoothing, 0.0, c.score};
+  ShaperCandidate out{type, c.freq, z, scaled_impulses(unit, c.freq), c.vibration, c.smoothing, 0.0, c.score};
   out.max_accel = shaper_max_accel(out.impulses, scv);
   return out;
 }

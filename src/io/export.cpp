@@ -17,7 +17,7 @@ namespace posicast {
 namespace {
 constexpr std::array kFormats{ExportFormat::c_header, ExportFormat::klipper, ExportFormat::rrf,
                               ExportFormat::marlin,   ExportFormat::st,      ExportFormat::json};
-constexpr std::array kAxes{ExportAxis::x, ExportAxis::y, ExportAxis::xy};
+constexpr std::array kExportAxes{ExportAxis::x, ExportAxis::y, ExportAxis::xy};
 
 bool needs_dt(ExportFormat f) noexcept { return f == ExportFormat::c_header || f == ExportFormat::st; }
 bool takes_dt(ExportFormat f) noexcept { return needs_dt(f) || f == ExportFormat::json; }
@@ -118,7 +118,7 @@ std::string_view export_format_name(ExportFormat format) noexcept {
   return "unknown";
 }
 
-std::span<const ExportAxis> export_axes() noexcept { return kAxes; }
+std::span<const ExportAxis> export_axes() noexcept { return kExportAxes; }
 
 std::string_view export_axis_name(ExportAxis axis) noexcept {
   switch (axis) {

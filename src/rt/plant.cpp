@@ -69,25 +69,25 @@ Expected<PlantStream> PlantStream::make(const SecondOrderPlant& plant, double dt
 }
 
 namespace {
-using ld = long double;
+using extended = long double;
 // e^{A dt} - I = (e^{-sigma dt} cos(wd dt) - 1) I + e^{-sigma dt} sin(wd dt)/wd (A + sigma I), in
 // long double and without cancellation: e cos - 1 = expm1(-sigma dt) cos - 2 sin^2(wd dt/2), and
 // det D = |e^{lambda dt} - 1|^2 = expm1(-sigma dt)^2 + 4 e^{-sigma dt} sin^2(wd dt/2).
 struct Exact {
-  ld d[2][2];
-  ld gamma[2];           // Gamma = A^{-1}(Phi - I) B
-  ld det;                // det(Phi - I)
-  ld tr_plus, det_plus;  // tr(Phi + I), det(Phi + I)
-  ld theta;              // wd dt
+  extended d[2][2];
+  extended gamma[2];           // Gamma = A^{-1}(Phi - I) B
+  extended det;                // det(Phi - I)
+  extended tr_plus, det_plus;  // tr(Phi + I), det(Phi + I)
+  extended theta;              // wd dt
 };
 Exact exact_zoh(const Mode& m, double dt) noexcept {
-  const ld w2 = static_cast<ld>(m.wn()) * static_cast<ld>(m.wn());
-  const ld sg = m.sigma();
-  const ld th = static_cast<ld>(m.wd()) * static_cast<ld>(dt);
-  const ld half = std::sin(th / 2);
-  const ld em1 = std::expm1(-sg * static_cast<ld>(dt)), e1 = std::exp(-sg * static_cast<ld>(dt));
-  const ld cm1 = em1 * std::cos(th) - 2 * half * half;
-  const ld s = e1 * std::sin(th) / static_cast<ld>(m.wd());
+  const extended w2 = static_cast<extended>(m.wn()) * static_cast<extended>(m.wn());
+  const extended sg = m.sigma();
+  const extended th = static_cast<extended>(m.wd()) * static_cast<extended>(dt);
+  const extended half = std::sin(th / 2);
+  const extended em1 = std::expm1(-sg * static_cast<extended>(dt)), e1 = std::exp(-sg * static_cast<extended>(dt));
+  const extended cm1 = em1 * std::cos(th) - 2 * half * half;
+  const extended s = e1 * std::sin(th) / static_cast<extended>(m.wd());
   Exact e{};
   e.d[0][0] = cm1 + s * sg;
   e.d[0][1] = s;
@@ -98,7 +98,7 @@ Exact exact_zoh(const Mode& m, double dt) noexcept {
   e.det = em1 * em1 + 4 * e1 * half * half;
   // Phi + I near 2 samples a period, where Phi is near -I: tr = 2 e cos + 2, det = |e^{lambda dt} + 1|^2,
   // each without cancellation there (cos th + 1 = 2 cos^2(th/2)).
-  const ld chalf = std::cos(th / 2);
+  const extended chalf = std::cos(th / 2);
   e.tr_plus = 2 * (em1 * std::cos(th) + 2 * chalf * chalf);  // 2 (e cos th + 1)
   e.det_plus = em1 * em1 + 4 * e1 * chalf * chalf;
   e.theta = th;
@@ -126,16 +126,16 @@ Expected<PlantStream::Recurrence> PlantStream::recurrence(const SecondOrderPlant
   // (SecondOrderPlant refuses c = 0).
   const double c0 = plant.output({1.0, 0.0}), c1 = plant.output({0.0, 1.0});
   const int k = std::ilogb(std::max(std::abs(c0), std::abs(c1)));
-  const ld a = std::scalbn(static_cast<ld>(c0), -k), b = std::scalbn(static_cast<ld>(c1), -k);
+  const extended a = std::scalbn(static_cast<extended>(c0), -k), b = std::scalbn(static_cast<extended>(c1), -k);
   // M = Phi - sign I: Phi - I (its eigenvalues near 0 when sampling fast), or Phi + I past a
   // quarter period a sample (near -2 they would be a nearly double root of tr and det).
   const bool plus = std::cos(e.theta) < 0;  // the poles nearer -1 than 1 (wd dt past pi/2, mod 2 pi)
-  const ld shift = plus ? 2 : 0;            // M = D + shift I
-  const ld m00 = e.d[0][0] + shift, m11 = e.d[1][1] + shift, m01 = e.d[0][1], m10 = e.d[1][0];
-  const ld q0 = a * m00 + b * m10, q1 = a * m01 + b * m11;  // c~ M
+  const extended shift = plus ? 2 : 0;      // M = D + shift I
+  const extended m00 = e.d[0][0] + shift, m11 = e.d[1][1] + shift, m01 = e.d[0][1], m10 = e.d[1][0];
+  const extended q0 = a * m00 + b * m10, q1 = a * m01 + b * m11;  // c~ M
   // T = [c~; c~ M] is invertible for an underdamped mode (c~ would have to be a real left
   // eigenvector of A): det T = dt ((a - sigma b)^2 + wd^2 b^2) to first order in dt.
-  const ld det_t = a * q1 - b * q0;
+  const extended det_t = a * q1 - b * q0;
   Recurrence r{};
   r.sign = plus ? -1.0 : 1.0;
   r.tr = static_cast<double>(plus ? e.tr_plus : e.d[0][0] + e.d[1][1]);

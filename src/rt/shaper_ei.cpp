@@ -26,11 +26,11 @@
 namespace posicast {
 
 namespace {
+using detail::kMaxUnknowns;
 using detail::Matrix;
 using detail::Vector;
 using cplx = std::complex<double>;
-constexpr double kPi = std::numbers::pi;
-constexpr std::size_t S = detail::kMaxUnknowns;
+using std::numbers::pi;
 constexpr std::size_t kMaxImpulses = 9;
 constexpr double kTol = 1e-12;   // Newton's residual
 constexpr double kCheck = 1e-9;  // every constraint of the result
@@ -42,7 +42,7 @@ enum class Amplitudes : unsigned char { free, unity, specified };
 
 // n impulses; `points` zeros and humps alternating (odd index: hump), the middle one at r = 1, or
 // (double_zero) one point where E and E_r vanish.
-struct Family {
+struct ZeroHumpFamily {
   ShaperType type;
   std::size_t n;
   std::size_t points;
@@ -67,21 +67,21 @@ struct Family {
     return 0.0;
   }
 };
-constexpr Family kEi{ShaperType::ei, 3, 3};
-constexpr Family kTwoHump{ShaperType::two_hump_ei, 4, 5};
-constexpr Family kThreeHump{ShaperType::three_hump_ei, 5, 7};
-constexpr Family kUmZv{ShaperType::um_zv, 3, 1, Amplitudes::unity};
-constexpr Family kUmZvd{ShaperType::um_zvd, 5, 1, Amplitudes::unity, true};
-constexpr Family kUmEi{ShaperType::um_ei, 5, 3, Amplitudes::unity};
-constexpr Family kUmTwoHump{ShaperType::um_two_hump_ei, 7, 5, Amplitudes::unity};
-constexpr Family kUmThreeHump{ShaperType::um_three_hump_ei, 9, 7, Amplitudes::unity};
-constexpr Family kSnaZvd{ShaperType::sna_zvd, 5, 1, Amplitudes::specified, true};
+constexpr ZeroHumpFamily kEi{ShaperType::ei, 3, 3};
+constexpr ZeroHumpFamily kTwoHump{ShaperType::two_hump_ei, 4, 5};
+constexpr ZeroHumpFamily kThreeHump{ShaperType::three_hump_ei, 5, 7};
+constexpr ZeroHumpFamily kUmZv{ShaperType::um_zv, 3, 1, Amplitudes::unity};
+constexpr ZeroHumpFamily kUmZvd{ShaperType::um_zvd, 5, 1, Amplitudes::unity, true};
+constexpr ZeroHumpFamily kUmEi{ShaperType::um_ei, 5, 3, Amplitudes::unity};
+constexpr ZeroHumpFamily kUmTwoHump{ShaperType::um_two_hump_ei, 7, 5, Amplitudes::unity};
+constexpr ZeroHumpFamily kUmThreeHump{ShaperType::um_three_hump_ei, 9, 7, Amplitudes::unity};
+constexpr ZeroHumpFamily kSnaZvd{ShaperType::sna_zvd, 5, 1, Amplitudes::specified, true};
 
 // E, E_r, E_rr at r, and (when dE is given) the gradients of E and E_r in the unknowns.
 struct Residual {
   cplx E, Er, Err;
 };
-Residual residual(const Family& f, double zeta, const Vector& x, double r, cplx* dE, cplx* dEr) noexcept {
+Residual residual(const ZeroHumpFamily& f, double zeta, const Vector& x, double r, cplx* dE, cplx* dEr) noexcept {
   const double s = std::sqrt(1.0 - zeta * zeta);
   const cplx mu{zeta, s};
   const std::size_t n = f.n;
@@ -114,9 +114,9 @@ Residual residual(const Family& f, double zeta, const Vector& x, double r, cplx*
 
 // F(x) and J(x) of the family's system at (zeta, vtol): sum a = 1 (free amplitudes), then two rows
 // per point (four for a double zero).
-void system_at(const Family& f, double zeta, double vtol, const Vector& x, Vector& F, Matrix& J) noexcept {
+void system_at(const ZeroHumpFamily& f, double zeta, double vtol, const Vector& x, Vector& F, Matrix& J) noexcept {
   const std::size_t N = f.unknowns();
-  for (std::size_t k = 0; k < N * S; ++k) J[k] = 0.0;
+  for (std::size_t k = 0; k < N * kMaxUnknowns; ++k) J[k] = 0.0;
   std::size_t row = 0;
   if (f.amplitudes == Amplitudes::free) {
     F[0] = -1.0;
@@ -126,7 +126,7 @@ void system_at(const Family& f, double zeta, double vtol, const Vector& x, Vecto
     }
     row = 1;
   }
-  cplx dE[S], dEr[S];
+  cplx dE[kMaxUnknowns], dEr[kMaxUnknowns];
   for (std::size_t p = 0; p < f.points; ++p, row += 2) {
     const double r = f.r(x, p);
     const Residual v = residual(f, zeta, x, r, dE, dEr);
@@ -134,8 +134,8 @@ void system_at(const Family& f, double zeta, double vtol, const Vector& x, Vecto
       dE[f.r_index(p)] = v.Er;
       dEr[f.r_index(p)] = v.Err;
     }
-    double* row1 = &J[row * S];
-    double* row2 = row1 + S;
+    double* row1 = &J[row * kMaxUnknowns];
+    double* row2 = row1 + kMaxUnknowns;
     if (p % 2 == 0) {  // zero
       F[row] = v.E.real();
       F[row + 1] = v.E.imag();
@@ -147,10 +147,10 @@ void system_at(const Family& f, double zeta, double vtol, const Vector& x, Vecto
         row += 2;
         F[row] = v.Er.real();
         F[row + 1] = v.Er.imag();
-        double* row3 = &J[row * S];
+        double* row3 = &J[row * kMaxUnknowns];
         for (std::size_t k = 0; k < N; ++k) {
           row3[k] = dEr[k].real();
-          row3[S + k] = dEr[k].imag();
+          row3[kMaxUnknowns + k] = dEr[k].imag();
         }
       }
     } else {  // hump
@@ -174,21 +174,21 @@ void system_at(const Family& f, double zeta, double vtol, const Vector& x, Vecto
 // 3hump_ei: a_0 = a_4 = (1 + 3V + 2 sqrt(2V(V+1)))/16, a_1 = a_3 = (1-V)/4, a_2 = 1 - 2(a_0 + a_1);
 //   V(r) = |4 a_0 c^2 + 2 a_1 c + a_2 - 2 a_0|, c = cos(pi r): side humps at c = -a_1/(4 a_0), zeros at
 //   its roots.
-Vector closed_form(const Family& f, double V) noexcept {
+Vector closed_form(const ZeroHumpFamily& f, double V) noexcept {
   Vector x{};
   double r[7] = {};
   if (f.n == 3) {
     const double a0 = (1.0 + V) / 4.0;
     x[0] = x[2] = a0;
     x[1] = (1.0 - V) / 2.0;
-    r[0] = std::acos(-x[1] / (2.0 * a0)) / kPi;
+    r[0] = std::acos(-x[1] / (2.0 * a0)) / pi;
   } else if (f.n == 4) {
     const double X = std::cbrt(V * V * (std::sqrt(1.0 - V * V) + 1.0));
     const double a0 = (3.0 * X * X + 2.0 * X + 3.0 * V * V) / (16.0 * X);
     x[0] = x[3] = a0;
     x[1] = x[2] = 0.5 - a0;
-    r[0] = 2.0 / kPi * std::acos(std::sqrt((8.0 * a0 - 1.0) / (8.0 * a0)));
-    r[1] = 2.0 / kPi * std::acos(std::sqrt((8.0 * a0 - 1.0) / (24.0 * a0)));
+    r[0] = 2.0 / pi * std::acos(std::sqrt((8.0 * a0 - 1.0) / (8.0 * a0)));
+    r[1] = 2.0 / pi * std::acos(std::sqrt((8.0 * a0 - 1.0) / (24.0 * a0)));
   } else {
     const double a0 = (1.0 + 3.0 * V + 2.0 * std::sqrt(2.0 * V * (V + 1.0))) / 16.0;
     const double a1 = (1.0 - V) / 4.0;
@@ -197,11 +197,11 @@ Vector closed_form(const Family& f, double V) noexcept {
     x[1] = x[3] = a1;
     x[2] = a2;
     const double disc = std::sqrt(a1 * a1 - 4.0 * a0 * (a2 - 2.0 * a0));
-    r[0] = std::acos((-a1 + disc) / (4.0 * a0)) / kPi;
-    r[1] = std::acos(-a1 / (4.0 * a0)) / kPi;
-    r[2] = std::acos((-a1 - disc) / (4.0 * a0)) / kPi;
+    r[0] = std::acos((-a1 + disc) / (4.0 * a0)) / pi;
+    r[1] = std::acos(-a1 / (4.0 * a0)) / pi;
+    r[2] = std::acos((-a1 - disc) / (4.0 * a0)) / pi;
   }
-  for (std::size_t j = 1; j < f.n; ++j) x[f.tau_index(j)] = static_cast<double>(j) * kPi;
+  for (std::size_t j = 1; j < f.n; ++j) x[f.tau_index(j)] = static_cast<double>(j) * pi;
   const std::size_t d = f.design();
   for (std::size_t p = 0; p < d; ++p) {  // symmetric about r = 1
     x[f.r_index(p)] = r[p];
@@ -233,9 +233,9 @@ Start published(ShaperType type) noexcept {
     default: return {0.0, {1.0 / 6.0, 1.0 / 3.0}, {}};  // um_zv (and sna_zvd starts from um_zvd)
   }
 }
-Vector start_of(const Family& f, const Start& s) noexcept {
+Vector start_of(const ZeroHumpFamily& f, const Start& s) noexcept {
   Vector x{};
-  for (std::size_t j = 1; j < f.n; ++j) x[f.tau_index(j)] = 2.0 * kPi * s.t[j - 1];
+  for (std::size_t j = 1; j < f.n; ++j) x[f.tau_index(j)] = 2.0 * pi * s.t[j - 1];
   for (std::size_t p = 0, k = 0; p < f.points; ++p)
     if (p != f.design()) x[f.r_index(p)] = s.r[k++];
   return x;
@@ -243,7 +243,7 @@ Vector start_of(const Family& f, const Start& s) noexcept {
 
 // The shape of a solution: amplitudes > 0 (free ones), times and frequencies strictly increasing,
 // humps local maxima of V.
-bool ordered(const Family& f, double zeta, const Vector& x) noexcept {
+bool ordered(const ZeroHumpFamily& f, double zeta, const Vector& x) noexcept {
   for (std::size_t j = 0; j < f.free_amplitudes(); ++j)
     if (!(x[j] > 0.0)) return false;
   for (std::size_t j = 1; j < f.n; ++j)
@@ -266,7 +266,8 @@ bool ordered(const Family& f, double zeta, const Vector& x) noexcept {
 // The result, checked on the shaper itself: its amplitudes (the family's, sum 1), every constraint
 // to kCheck (V from the shaper's own times scaled back by wn), and V <= Vtol + kCheck on a grid
 // between the outer zeros.
-bool verified(const Family& f, const Shaper& shaper, double wn, double zeta, double vtol, const Vector& x) noexcept {
+bool verified(const ZeroHumpFamily& f, const Shaper& shaper, double wn, double zeta, double vtol,
+              const Vector& x) noexcept {
   const auto& imp = shaper.impulses();
   if (imp.size() != f.n) return false;
   Vector y{};
@@ -317,11 +318,11 @@ void polish(const System& system, double zeta, Vector& x, std::size_t n) noexcep
 }
 
 // Carries x, a solution at zeta = 0 for the parameter `from` (Vtol, or N for SNA), to `to` there.
-bool at_zeta_zero(Family& f, double vtol, double from, double to, Vector& x) noexcept {
+bool at_zeta_zero(ZeroHumpFamily& f, double vtol, double from, double to, Vector& x) noexcept {
   const double sign = to >= from ? 1.0 : -1.0;
   const bool specified = f.amplitudes == Amplitudes::specified;
   const auto system = [&f, vtol, from, sign, specified](double s, const Vector& y, Vector& F, Matrix& J) {
-    Family g = f;
+    ZeroHumpFamily g = f;
     if (specified) g.negative = from + sign * s;
     system_at(g, 0.0, specified ? vtol : from + sign * s, y, F, J);
   };
@@ -332,7 +333,7 @@ bool at_zeta_zero(Family& f, double vtol, double from, double to, Vector& x) noe
 
 // The family's shaper at the mode (N in f.negative for SNA); `fail` is the Status of a path that
 // does not reach it.
-Expected<Shaper> design(Family f, const Mode& mode, double vtol, Status fail) {
+Expected<Shaper> design(ZeroHumpFamily f, const Mode& mode, double vtol, Status fail) {
   // Below vtol_min the zeros and humps merge (ZV-D^k) and Newton's reach shrinks.
   const ShaperFamily& limits = *find_shaper_family(f.type);
   if (f.humps() && !(vtol > 0.0 && vtol < 1.0)) return {Status::bad_vtol, vtol};
@@ -387,7 +388,7 @@ Expected<Shaper> design_um_three_hump_ei(const Mode& mode, double vtol) {
 }
 Expected<Shaper> design_sna_zvd(const Mode& mode, double negative) {
   if (!(negative >= sna_negative_min && negative <= sna_negative_max)) return {Status::bad_impulse, negative};
-  Family f = kSnaZvd;
+  ZeroHumpFamily f = kSnaZvd;
   f.negative = negative;
   return design(f, mode, 0.0, Status::no_solution);
 }

@@ -35,7 +35,7 @@ namespace posicast {
 namespace {
 
 using cplx = std::complex<double>;
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 // The design problem in normalized units.
 struct Band {
@@ -57,9 +57,9 @@ constexpr std::size_t max_impulses = 64;
 
 cplx residual(const Band& b, const Train& x, double r) noexcept {
   const cplx mu{r * b.zeta, r * b.q};
-  const double S = x.duration();
+  const double last = x.duration();
   cplx sum{0.0, 0.0};
-  for (std::size_t i = 0; i < x.s.size(); ++i) sum += x.a[i] * std::exp(mu * x.s[i] - b.zeta * r * S);
+  for (std::size_t i = 0; i < x.s.size(); ++i) sum += x.a[i] * std::exp(mu * x.s[i] - b.zeta * r * last);
   return sum;
 }
 double vib(const Band& b, const Train& x, double r) noexcept { return std::abs(residual(b, x, r)); }
@@ -96,11 +96,11 @@ double refine_peak(const Band& b, const Train& x, double l, double h) noexcept {
 // the verification's 1e-9 of vtol >= 1e-10; the ends and the maxima are evaluated anew.
 void grid_vib(const Band& b, const Train& x, std::size_t points, std::vector<double>& v) {
   const double h = (b.hi - b.lo) / static_cast<double>(points - 1);
-  const double S = x.duration();
+  const double last = x.duration();
   const std::size_t n = x.s.size();
   std::vector<cplx> c(n), w(n), step(n);
   for (std::size_t i = 0; i < n; ++i) {
-    c[i] = cplx{-b.zeta * (S - x.s[i]), b.q * x.s[i]};
+    c[i] = cplx{-b.zeta * (last - x.s[i]), b.q * x.s[i]};
     step[i] = std::exp(h * c[i]);
   }
   v.resize(points);
@@ -420,11 +420,12 @@ GridSolution certified_lp(const Band& b, double T) {
     const double vw = lp.working_value();
     if (vw > b.vtol - chord_T) return {true, vw + chord_T, {}, T, {}};  // infeasible at T
     if (!lp.transform()) return {};
-    // V(r_k), the last impulse at S, and the bound of V between the ratios.
-    const double S = lp.last(), S0 = lp.first();
-    const double vmax = values(
-        val, lp.ratios(), [&](std::size_t k) { return std::abs(lp.z(k)) * std::exp(b.zeta * lp.ratio(k) * (T - S)); });
-    const double chord = b.q * b.q * (S - S0) * (S - S0) * h * h / 8.0;
+    // V(r_k), the first and last impulse times, and the bound of V between the ratios.
+    const double last = lp.last(), first = lp.first();
+    const double vmax = values(val, lp.ratios(), [&](std::size_t k) {
+      return std::abs(lp.z(k)) * std::exp(b.zeta * lp.ratio(k) * (T - last));
+    });
+    const double chord = b.q * b.q * (last - first) * (last - first) * h * h / 8.0;
     if (vmax + chord <= b.vtol) return {true, vmax + chord, lp.kept_train(), T, {}};
     const auto tangent = [&](std::size_t k) { return std::arg(lp.z(k)); };
     if (lp.add_cuts(val, vw, 1e-9 * b.vtol, tangent) == 0)  // the margin is what fails
@@ -532,8 +533,8 @@ Sensitivity sensitivity(const Band& b, const Train& x, double r) {
   const std::size_t n = x.s.size() - 1;
   const cplx lam{b.zeta, b.q};
   const cplx mu = r * lam;
-  const double S = x.duration();
-  const double E = std::exp(-2.0 * b.zeta * r * S) / (b.vtol * b.vtol);
+  const double last = x.duration();
+  const double E = std::exp(-2.0 * b.zeta * r * last) / (b.vtol * b.vtol);
   std::vector<cplx> e(n + 1);
   cplx u{0.0, 0.0}, ur{0.0, 0.0};
   for (std::size_t i = 0; i <= n; ++i) {
@@ -542,7 +543,8 @@ Sensitivity sensitivity(const Band& b, const Train& x, double r) {
     ur += x.a[i] * lam * x.s[i] * e[i];
   }
   const double uu = std::norm(u);
-  Sensitivity out{E * uu, E * (2.0 * std::real(std::conj(u) * ur) - 2.0 * b.zeta * S * uu), std::vector<double>(2 * n)};
+  Sensitivity out{E * uu, E * (2.0 * std::real(std::conj(u) * ur) - 2.0 * b.zeta * last * uu),
+                  std::vector<double>(2 * n)};
   for (std::size_t i = 1; i <= n; ++i) {
     out.grad[i - 1] = 2.0 * E * std::real(std::conj(u) * x.a[i] * mu * e[i]);
     out.grad[n + i - 1] = 2.0 * E * std::real(std::conj(u) * (e[i] - e[0]));

@@ -57,10 +57,12 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/../../src/rt/shaper_si.c
 
 # posicast::identify's fits spend their time in Eigen (J^T J, LDLT, the FFT): no coverage there
 # (coverage_ignore_eigen.txt), so that fuzz_identify keeps the coverage of the layer's own code at
-# a usable speed.
-file(GLOB POSICAST_IDENTIFY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../../src/identify/*.cpp)
-set_source_files_properties(${POSICAST_IDENTIFY_SOURCES} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../..
-                            PROPERTIES COMPILE_OPTIONS "-fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignore_eigen.txt")
+# a usable speed. An option of the target (all its sources) rather than of each source: CMake
+# leaves a source with options of its own out of the unity batches (POSICAST_UNITY).
+if(TARGET posicast_identify)
+  target_compile_options(posicast_identify PRIVATE
+                         -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignore_eigen.txt)
+endif()
 
 set(POSICAST_FUZZ_TARGETS fuzz_csv fuzz_options fuzz_command_rvalue fuzz_streams fuzz_tracking fuzz_design fuzz_limits)
 # fuzz_identify needs posicast::identify (Eigen), which -DPOSICAST_BUILD_SIM=OFF leaves out.

@@ -54,7 +54,7 @@ enum class Status : unsigned char {
   bad_period,             // a period T (eq. 19) not finite or <= 0
   bad_order,              // ZV-D^n order n outside [0, 32]
   bad_vtol,               // tolerable vibration Vtol outside (0, 1)
-  bad_band,               // an si band LO:HI of frequency ratios without 0 < LO < HI, HI/LO > 20, or an edge's frequency not valid
+  bad_band,  // an si band LO:HI of frequency ratios without 0 < LO < HI, HI/LO > 20, or an edge's frequency not valid
   zeta_out_of_range,      // zeta outside the range a solved family (ei, 2hump_ei, 3hump_ei, um_zv, si) covers
   no_solution,            // the family has no shaper for these parameters (a band too wide for si, ...)
   no_mode,                // a multi-mode design without any mode
