@@ -99,14 +99,6 @@ std::pair<double, double> window_max(const Shaper& unit, double zeta, double r0,
   return maximize([&](double r) { return residual_vibration(unit, Mode(r, zeta)); }, r0, r1, n, 1e-12, true);
 }
 
-// Every family of the registry but none.
-constexpr auto kDefaultFamilies = [] {
-  std::array<ShaperType, shaper_families().size() - 1> types{};
-  std::size_t n = 0;
-  for (const ShaperFamily& f : shaper_families())
-    if (f.type != ShaperType::none) types[n++] = f.type;
-  return types;
-}();
 }  // namespace
 
 std::span<const ShaperType> range_families(bool with_negative) noexcept {
