@@ -1,6 +1,7 @@
 #include "commands/advise.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -12,17 +13,41 @@
 namespace posicast::cli {
 
 namespace {
-// The fields both paths give first: the shaper, the mode, H, the widths' range, d_m and mitigate.
-nlohmann::json head(const AdviseRequest& r, double d_m, bool mitigate) {
+// The fields both paths give first: the shaper, the mode, H, the widths' range, d_m and mitigate;
+// then each worst as |R|/H (design's worst_residual) and as |R| (predict's r_value), with its width.
+// `mitigated` and `unmitigated`: {|R|/H, the width d it is at}.
+nlohmann::json advice_fields(const AdviseRequest& r, double d_m, bool mitigate, std::pair<double, double> mitigated,
+                             std::pair<double, double> unmitigated) {
+  const double H = std::abs(r.H);
   return {{"type", shaper_type_name(r.spec.type)},
           {"mode", to_json(r.mode)},
           {"H", r.H},
           {"deadzone_range", {r.lo, r.hi}},
           {"d_m", d_m},
-          {"mitigate", mitigate}};
+          {"mitigate", mitigate},
+          {"worst_mitigated", mitigated.first},
+          {"worst_mitigated_r_value", mitigated.first * H},
+          {"worst_mitigated_d", mitigated.second},
+          {"worst_unmitigated", unmitigated.first},
+          {"worst_unmitigated_r_value", unmitigated.first * H},
+          {"worst_unmitigated_d", unmitigated.second}};
 }
 
-// Over the box (advise_over_box): the same fields, |R| in command units, with where the worst is.
+std::string mode_words(const Mode& m) {
+  return fmt::format("wn = {:.6g} rad/s ({:.6g} Hz), zeta = {:.6g}", m.wn(), m.freq_hz(), m.zeta());
+}
+
+// "zv shaper for wn = ..." (designed for the plant's mode), or, with --design-freq, the modes the
+// shaper was designed for and then the plant's, labelled.
+std::string shaper_words(const AdviseRequest& r) {
+  std::string s = spec_label(r.spec) + " shaper ";
+  if (r.spec.modes.empty()) return s + "for " + mode_words(r.mode);
+  s += "designed for ";
+  for (const Mode& m : r.spec.modes) s += (&m == &r.spec.modes.front() ? "" : " and ") + mode_words(m);
+  return s + "; plant " + mode_words(r.mode);
+}
+
+// Over the box (advise_over_box): the same fields, with where the worst is.
 Report box_advice(const AdviseRequest& r, const Shaper& s) {
   Move move;
   move.mode = r.mode;
@@ -33,16 +58,11 @@ Report box_advice(const AdviseRequest& r, const Shaper& s) {
   const UncertainBox box = box_around(move, ranges);
   require_box_within(s, box, ranges, 3.0);  // two certified searches, and the coarse scan of d_m about one more
   const BoxAdvice a = naming_options([&] { return advise_over_box(s, box, ranges.threads); });
-  const double H = std::abs(r.H);
   Report out;
-  out.json = head(r, a.d_m, a.mitigate);
-  out.json.update({{"worst_mitigated", a.mitigated.value * H},
-                   {"worst_mitigated_d", a.mitigated.at.d},
-                   {"worst_unmitigated", a.unmitigated.value * H},
-                   {"worst_unmitigated_d", a.unmitigated.at.d},
-                   {"drive", describe(move.drive)}});
-  out.text = fmt::format("{} shaper designed for {:.6g} Hz; step H = {:.6g}; {}\n", shaper_type_name(r.spec.type),
-                         r.mode.freq_hz(), r.H, describe(move.drive));
+  out.json = advice_fields(r, a.d_m, a.mitigate, {a.mitigated.value, a.mitigated.at.d},
+                           {a.unmitigated.value, a.unmitigated.at.d});
+  out.json["drive"] = describe(move.drive);
+  out.text = fmt::format("{}; step H = {:.6g}; {}\n", shaper_words(r), r.H, describe(move.drive));
   Report with;
   add_worst_over_box(with, a.unmitigated, box, ranges);  // the worsts advise_over_box found, not again
   out.json["over_box"] = with.json["over_box"];
@@ -60,6 +80,12 @@ Report box_advice(const AdviseRequest& r, const Shaper& s) {
 }
 }  // namespace
 
+nlohmann::json advice_json(const AdviseRequest& r, const DeadzoneAdvice& a) {
+  const double H = std::abs(r.H);
+  return advice_fields(r, a.d_m, a.mitigate, {a.mitigated.value / H, a.mitigated.d},
+                       {a.unmitigated.value / H, a.unmitigated.d});
+}
+
 Report advise_report(const AdviseRequest& r) {
   const Shaper s = shaper_for(r.spec, r.mode);
   const bool box = r.ranges.freqs || r.ranges.lengths || r.ranges.zetas || r.ranges.deadzones_negative ||
@@ -73,15 +99,8 @@ Report advise_report(const AdviseRequest& r) {
   const DeadzoneAdvice a = naming_options([&] { return advise_inverse_deadzone(s, r.mode, r.H, r.lo, r.hi); });
   const double H = std::abs(r.H);
   Report out;
-  out.json = head(r, a.d_m, a.mitigate);
-  out.json.update({{"worst_mitigated", a.mitigated.value},
-                   {"worst_mitigated_d", a.mitigated.d},
-                   {"worst_unmitigated", a.unmitigated.value},
-                   {"worst_unmitigated_d", a.unmitigated.d}});
-  out.text = fmt::format(
-      "{} shaper for wn = {:.6g} rad/s ({:.6g} Hz), zeta = {:.6g}; step H = {:.6g}; dead-zone "
-      "d in [{:.6g}, {:.6g}]\n",
-      shaper_type_name(r.spec.type), r.mode.wn(), r.mode.freq_hz(), r.mode.zeta(), r.H, r.lo, r.hi);
+  out.json = advice_json(r, a);
+  out.text = fmt::format("{}; step H = {:.6g}; dead-zone d in [{:.6g}, {:.6g}]\n", shaper_words(r), r.H, r.lo, r.hi);
   out.text += fmt::format("  without an inverse: worst |R| = {:.9g} (|R|/H = {:.6g}) at d = {:.9g}\n",
                           a.unmitigated.value, a.unmitigated.value / H, a.unmitigated.d);
   if (a.mitigate) {

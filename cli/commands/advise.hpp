@@ -5,6 +5,7 @@
 // whether to use one.
 #include "commands/design.hpp"
 #include "commands/report.hpp"
+#include "posicast/analysis/advise.hpp"
 
 namespace posicast::cli {
 
@@ -18,7 +19,11 @@ struct AdviseRequest {
   RangeBox ranges{};
   DriveRequest drive{};  // rate_limit (or K at the plant's period), saturation, backlash
 };
-// Throws Error naming --step or --deadzone-range when they are out of range.
+// Throws Error naming --step or --deadzone-range when they are out of range. Its JSON's worsts
+// (worst_mitigated, worst_unmitigated) are |R|/H, as design's worst_residual; |R| itself is
+// worst_mitigated_r_value, worst_unmitigated_r_value.
 Report advise_report(const AdviseRequest& request);
+// advise's JSON for Sec. 4.1 at one mode (no box): advise_report's without a box, and Python's.
+nlohmann::json advice_json(const AdviseRequest& request, const DeadzoneAdvice& advice);
 
 }  // namespace posicast::cli

@@ -98,6 +98,12 @@ nlohmann::json worst_json(const BoxWorst& w, std::optional<double> gravity) {
   return at;
 }
 
+// " (negative side LO to HI)" of an asymmetric dead-zone's range, else "".
+std::string negative_side(const UncertainBox& b) {
+  if (!b.deadzone_negative) return "";
+  return fmt::format(" (negative side {:.6g} to {:.6g})", b.deadzone_negative->lo, b.deadzone_negative->hi);
+}
+
 std::optional<double> gravity_of(const BoxRequest& r) {
   return r.ranges.lengths ? std::optional(r.ranges.gravity) : std::nullopt;
 }
@@ -110,10 +116,12 @@ nlohmann::json candidate_json(const BoxCandidate& c, const BoxRequest& r) {
                       {"impulses", c.shaper.impulses().size()},
                       {"d_m", c.d_m},
                       {"worst_vibration", c.linear.value},
+                      {"worst_vibration_bound", to_json(c.linear.bound)},
                       {"worst_residual", c.residual.value},
                       {"worst_residual_bound", to_json(c.residual.bound)},
                       {"worst_at", worst_json(c.residual, gravity_of(r))},
-                      {"feasible", c.feasible}};
+                      {"feasible", c.feasible},
+                      {"certified", c.certified}};
   if (r.ranges.lengths) j["worst_sway"] = c.residual.sway;  // m: |R| / w_d of the trolley's velocity
   if (c.band) j["band"] = {c.band->low, c.band->high}, j["design_vtol"] = c.band->vtol;  // si, um_si
   if (c.smoothing) j["smoothing"] = *c.smoothing, j["max_accel"] = *c.max_accel;
@@ -131,13 +139,13 @@ nlohmann::json candidate_json(const BoxCandidate& c, const BoxRequest& r) {
 }
 
 std::string candidate_line(const BoxCandidate& c, const BoxRequest& r) {
-  std::string s = fmt::format("  {:<9} design {:<9.6g} Hz  duration {:<9.6g} s  d_m {:<8.4g} V {:<8.4g} |R|/H {:<8.4g}",
-                              shaper_type_name(c.type), c.design.freq_hz(), c.shaper.duration(), c.d_m, c.linear.value,
-                              c.residual.value);
+  std::string s = fmt::format(
+      "  {:<11} design {:<9.6g} Hz  duration {:<9.6g} s  d_m {:<8.4g} V {:<8.4g} |R|/H {:<8.4g}",
+      shaper_type_name(c.type), c.design.freq_hz(), c.shaper.duration(), c.d_m, c.linear.value, c.residual.value);
   if (r.ranges.lengths) s += fmt::format(" sway {:<8.4g} m", c.residual.sway);
   if (c.band) s += fmt::format(" band {:.4g}:{:.4g} at vtol {:.3g}", c.band->low, c.band->high, c.band->vtol);
   if (c.smoothing) s += fmt::format(" smoothing {:<7.4g} mm max_accel {:<7.5g}", *c.smoothing, *c.max_accel);
-  return s + (c.feasible ? " meets\n" : " exceeds\n");
+  return s + (c.certified ? " meets, certified\n" : c.feasible ? " meets (its bound does not)\n" : " exceeds\n");
 }
 
 std::string box_text(const BoxRequest& r, const UncertainBox& b, const BoxOptions& o) {
@@ -147,8 +155,7 @@ std::string box_text(const BoxRequest& r, const UncertainBox& b, const BoxOption
                      r.ranges.gravity);
   s += fmt::format(", zeta {:.6g} to {:.6g}, dead-zone {:.6g} to {:.6g}", b.zeta.lo, b.zeta.hi, b.deadzone.lo,
                    b.deadzone.hi);
-  if (b.deadzone_negative)
-    s += fmt::format(" (negative side {:.6g} to {:.6g})", b.deadzone_negative->lo, b.deadzone_negative->hi);
+  s += negative_side(b);
   if (b.drive.rate_limit) s += fmt::format(", rate limit {:.6g}", *b.drive.rate_limit);
   if (b.drive.saturation) s += fmt::format(", saturation {:.6g}", *b.drive.saturation);
   if (b.drive.backlash) s += fmt::format(", backlash {:.6g}", *b.drive.backlash);
@@ -170,6 +177,7 @@ nlohmann::json design_json(const DesignRequest& r, const UncertainBox& b, const 
   j["mode"] = to_json(c.design);
   j.update(box_json(r.box, b));
   j["feasible"] = d.feasible;
+  j["certified"] = d.certified;
   j["vtol"] = r.options.vtol;
   j["compensate"] = r.options.compensate;
   j["objective"] = r.options.objective == BoxObjective::smoothing ? "smoothing" : "duration";
@@ -236,16 +244,26 @@ void add_worst_over_box(Report& out, const BoxWorst& w, const UncertainBox& b, c
                                {"worst_residual_bound", to_json(w.bound)},
                                {"worst_at", worst_json(w, g)},
                                {"worst_sway", w.sway}});
+  const std::string d_negative =
+      w.at.d_negative != w.at.d ? fmt::format(" (negative side {:.6g})", w.at.d_negative) : "";
   out.text += fmt::format(
-      "over the box ({:.6g} to {:.6g} Hz, zeta {:.6g} to {:.6g}, dead-zone {:.6g} to {:.6g}): worst "
-      "|R|/H {:.6g} (verified <= {:.6g}) at {:.6g} Hz, zeta {:.6g}, d {:.6g}; worst sway |R|/w_d {:.6g}{}\n",
-      b.wn.lo * kHz, b.wn.hi * kHz, b.zeta.lo, b.zeta.hi, b.deadzone.lo, b.deadzone.hi, w.value,
-      w.bound.value_or(w.value), w.at.wn * kHz, w.at.zeta, w.at.d, w.sway, r.lengths ? " m" : "");
+      "over the box ({:.6g} to {:.6g} Hz, zeta {:.6g} to {:.6g}, dead-zone {:.6g} to {:.6g}{}): worst "
+      "|R|/H {:.6g} (verified <= {:.6g}) at {:.6g} Hz, zeta {:.6g}, d {:.6g}{}; worst sway |R|/w_d {:.6g}{}\n",
+      b.wn.lo * kHz, b.wn.hi * kHz, b.zeta.lo, b.zeta.hi, b.deadzone.lo, b.deadzone.hi, negative_side(b), w.value,
+      w.bound.value_or(w.value), w.at.wn * kHz, w.at.zeta, w.at.d, d_negative, w.sway, r.lengths ? " m" : "");
 }
 
 Report design_report(const DesignRequest& r) {
   const UncertainBox b = box_of(r.box);
-  const BoxDesign d = naming_options([&] { return design_for_box(b, r.options); });
+  const BoxDesign d = naming_options([&] {
+    try {
+      return design_for_box(b, r.options);
+    } catch (const LimitError& e) {  // the library's frequency range is the user's length range, if given
+      if (e.argument() != "freq_range") throw;
+      const auto [range, value] = costly_range(b, r.box.ranges);
+      throw e.blamed_on(range, value);
+    }
+  });
   Report out;
   out.json = design_json(r, b, d);
   const BoxCandidate& c = d.candidates[d.chosen];
@@ -253,10 +271,12 @@ Report design_report(const DesignRequest& r) {
   out.text += fmt::format("{}: {} designed at {:.6g} Hz (zeta {:.6g}), {} impulses, duration {:.6g} s, d_m {:.6g}\n",
                           d.feasible ? "chosen" : "NO FAMILY MEETS VTOL; the lowest worst", shaper_type_name(c.type),
                           c.design.freq_hz(), c.design.zeta(), c.shaper.impulses().size(), c.shaper.duration(), c.d_m);
-  out.text +=
-      fmt::format("  worst V {:.4g}, worst |R|/H {:.4g} (verified <= {:.4g}) at {:.6g} Hz, zeta {:.4g}, d {:.4g}\n",
-                  c.linear.value, c.residual.value, c.residual.bound.value_or(c.residual.value), c.residual.at.wn * kHz,
-                  c.residual.at.zeta, c.residual.at.d);
+  out.text += fmt::format(
+      "  worst V {:.4g} (verified <= {:.4g}), worst |R|/H {:.4g} (verified <= {:.4g}) at {:.6g} Hz, zeta {:.4g}, d "
+      "{:.4g}; {}\n",
+      c.linear.value, c.linear.bound.value_or(c.linear.value), c.residual.value,
+      c.residual.bound.value_or(c.residual.value), c.residual.at.wn * kHz, c.residual.at.zeta, c.residual.at.d,
+      d.certified ? "certified: no point of the box exceeds vtol" : "not certified: a bound exceeds vtol");
   for (const auto& p : c.shaper.impulses()) out.text += fmt::format("  t = {:<12.6g} s  a = {:.6g}\n", p.t, p.a);
   out.text += "every family's shortest design meeting vtol (or its lowest worst):\n";
   for (const BoxCandidate& k : d.candidates) out.text += candidate_line(k, r.box);

@@ -146,7 +146,9 @@ class Sensitivity(_WithShaper):
 
 
 class Advice(Result):
-    """advise(): type, mode, H, deadzone_range, d_m, worst_mitigated(_d), worst_unmitigated(_d), mitigate."""
+    """advise(): type, mode, H, deadzone_range, d_m, mitigate, worst_mitigated and worst_unmitigated
+    (|R|/H, as design()'s worst_residual), the same as |R| (worst_mitigated_r_value,
+    worst_unmitigated_r_value) and the width each is at (worst_mitigated_d, worst_unmitigated_d)."""
     __slots__ = ()
     type: str
     mode: Result
@@ -154,17 +156,21 @@ class Advice(Result):
     deadzone_range: list
     d_m: float
     worst_mitigated: float
+    worst_mitigated_r_value: float
     worst_mitigated_d: float
     worst_unmitigated: float
+    worst_unmitigated_r_value: float
     worst_unmitigated_d: float
     mitigate: bool
 
 
 class Design(_WithShaper):
     """design(): the chosen type, impulses, duration, design_freq, design_zeta, mode, d_m,
-    worst_vibration (V over the box), worst_residual (|R|/H through the drive), worst_residual_bound,
-    worst_at, feasible, the box (freq_range, zeta_range, deadzone_range, ...), vtol, candidates (one
-    per family, the same fields; si's and um_si's with their design band and design_vtol), skipped."""
+    worst_vibration (V over the box), worst_vibration_bound, worst_residual (|R|/H through the
+    drive), worst_residual_bound, worst_at, feasible (the worsts found meet vtol), certified (their
+    verified bounds do too: no point of the box exceeds vtol), the box (freq_range, zeta_range,
+    deadzone_range, ...), vtol, candidates (one per family, the same fields; si's and um_si's with
+    their design band and design_vtol), skipped."""
     __slots__ = ()
 
 

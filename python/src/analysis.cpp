@@ -245,11 +245,7 @@ py::dict advise_py(py::handle freq, py::handle wn, py::handle zeta, py::handle s
   const double hi = number(range[1], "deadzone_range", check::width);
   const Shaper s = about("", [&] { return cli::shaper_for(spec, mode); });
   const DeadzoneAdvice a = about("", [&] { return advise_inverse_deadzone(s, mode, H, lo, hi); });
-  return py::dict("type"_a = std::string(shaper_type_name(spec.type)), "mode"_a = mode_fields(mode), "H"_a = H,
-                  "deadzone_range"_a = std::vector<double>{lo, hi}, "d_m"_a = a.d_m,
-                  "worst_mitigated"_a = a.mitigated.value, "worst_mitigated_d"_a = a.mitigated.d,
-                  "worst_unmitigated"_a = a.unmitigated.value, "worst_unmitigated_d"_a = a.unmitigated.d,
-                  "mitigate"_a = a.mitigate);
+  return to_python(cli::advice_json({mode, spec, H, lo, hi}, a)).cast<py::dict>();
 }
 
 std::vector<ShaperType> families_of(py::handle shapers) {

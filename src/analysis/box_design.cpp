@@ -280,6 +280,7 @@ BoxCandidate candidate_for(const Search& search, const Family& f) {
   const UncertainBox& box = search.box;
   const BoxOptions& options = search.options;
   Trial t = search.best(f);
+  const auto within = [&](const BoxWorst& w) { return w.bound && *w.bound <= options.vtol; };
   BoxCandidate c{f.type,
                  Mode(f.banded ? std::sqrt(box.wn.lo * box.wn.hi) : t.w, box.zeta.mid()),
                  std::move(t.shaper),
@@ -287,6 +288,7 @@ BoxCandidate candidate_for(const Search& search, const Family& f) {
                  t.linear,
                  t.residual,
                  t.feasible,
+                 t.feasible && within(t.linear) && within(t.residual),
                  {},
                  {},
                  {},
@@ -354,6 +356,7 @@ BoxDesign design_for_box(const UncertainBox& box, const BoxOptions& options) {
   out.chosen = static_cast<std::size_t>(std::min_element(out.candidates.begin(), out.candidates.end(), better) -
                                         out.candidates.begin());
   out.feasible = out.candidates[out.chosen].feasible;
+  out.certified = out.candidates[out.chosen].certified;
   return out;
 }
 

@@ -189,6 +189,7 @@ PlantWorst worst_over_plant(const Signal& s, Interval wn, Interval zeta, BoxSear
   const Grid g = grid_for(s, wn, zeta, search, certify_to);
   std::vector<double> v(static_cast<std::size_t>(g.w.n) * g.z.n);
   PlantWorst out;
+  out.wn = wn.lo, out.zeta = zeta.lo;  // where a worst of 0 is (the grid's first point), not (0, 0) outside the box
   const auto at = [&](int i, int j) -> double& { return v[static_cast<std::size_t>(j) * g.w.n + i]; };
   const auto note = [&](double w, double z, double r) {
     out.sway = std::max(out.sway, r / (w * std::sqrt(1.0 - z * z)));

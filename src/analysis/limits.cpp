@@ -29,6 +29,10 @@ std::string LimitError::phrased(const std::string& argument_name, const std::str
   return limit_text(argument_name, value_, size_, what_, limit_name, max_);
 }
 
+LimitError LimitError::blamed_on(std::string argument, std::string_view value) const {
+  return {std::move(argument), value, size_, what_, limit_, max_};
+}
+
 void require_within(std::string argument, std::string_view value, double size, std::string_view what, std::string limit,
                     std::size_t max) {
   if (!(size <= static_cast<double>(max)))

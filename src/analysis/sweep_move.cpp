@@ -118,7 +118,7 @@ Table sweep_move(const MoveSweep& s) {
   require_within("points", points, s.points, "rows", "max_points", s.max_points);
   const double knots = static_cast<double>(s.move.command.knots().size());
   require_within("points", points, s.points * knots, fmt::format("evaluations of a command of {} knots", knots),
-                 "max_evaluations", limits::knot_evaluations);
+                 "max_knot_evaluations", limits::knot_evaluations);  // fixed: max_evaluations bounds the box's
   const std::vector<double> values = detail::grid(from, to, s.points);
   const bool dz = s.axis == SweepAxis::deadzone;
   Move move = s.move;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <functional>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -75,6 +76,28 @@ UncertainBox crane_box() {  // the paper's crane: rope 4-8 m, d in [0.05, 0.1] o
   b.deadzone = {0.05, 0.1};
   b.command = PiecewiseLinear::step(0.5);
   return b;
+}
+
+// Frequencies lo to hi Hz and damping ratios `zeta`.
+UncertainBox hz_box(double lo, double hi, Interval zeta = {}) {
+  UncertainBox b;
+  b.wn = {2 * pi * lo, 2 * pi * hi};
+  b.zeta = zeta;
+  return b;
+}
+
+// design_for_box's one candidate for b over `families` at vtol, which meets vtol (none, and a
+// failure, otherwise).
+std::optional<BoxCandidate> sole_feasible(const UncertainBox& b, std::vector<ShaperType> families, double vtol,
+                                          bool compensate = false) {
+  BoxOptions o;
+  o.vtol = vtol, o.compensate = compensate, o.families = std::move(families);
+  BoxDesign d = design_for_box(b, o);
+  if (d.candidates.size() != 1 || !d.candidates[0].feasible) {
+    ADD_FAILURE() << d.candidates.size() << " candidates, expected one that meets vtol " << vtol;
+    return std::nullopt;
+  }
+  return std::move(d.candidates[0]);
 }
 }  // namespace
 
@@ -167,9 +190,7 @@ TEST(BoxAdvice, OverTheRopeRangeOneWidthServesEveryLength) {
 }
 
 TEST(BoxDesign, EachCandidateIsTheShortestThatMeetsVtol) {
-  UncertainBox b;
-  b.wn = {2 * pi * 0.4, 2 * pi * 0.6};
-  b.zeta = {0.05, 0.05};
+  const UncertainBox b = hz_box(0.4, 0.6, {0.05, 0.05});
   BoxOptions o;
   o.families = {ShaperType::ei, ShaperType::zvdd, ShaperType::two_hump_ei};
   const BoxDesign d = design_for_box(b, o);
@@ -219,17 +240,11 @@ TEST(BoxDesign, ABandedFamilyWidensItsBandAndTightensItsVtolForADampingRange) {
   // The reviewer's box: 0.99-1.01 Hz, zeta 0.4-0.5. um_si designed for the range at vtol 0.01 (the
   // single design) leaves 0.0548 at zeta 0.5; the search's design meets 0.01, by a dense grid, and
   // is shorter than the reviewer's hand-made one (band 0.9:1.1 at vtol 0.005, which also meets it).
-  UncertainBox b;
-  b.wn = {2 * pi * 0.99, 2 * pi * 1.01};
-  b.zeta = {0.4, 0.5};
-  BoxOptions o;
-  o.vtol = 0.01;
-  o.families = {ShaperType::um_si, ShaperType::si};
-  const BoxDesign d = design_for_box(b, o);
-  ASSERT_EQ(d.candidates.size(), 1u);  // si is solved up to zeta 0.3
-  const BoxCandidate& c = d.candidates[0];
-  ASSERT_TRUE(c.feasible);
-  ASSERT_TRUE(c.band.has_value());
+  const UncertainBox b = hz_box(0.99, 1.01, {0.4, 0.5});
+  // si is solved up to zeta 0.3: um_si alone designs here
+  const std::optional<BoxCandidate> um = sole_feasible(b, {ShaperType::um_si, ShaperType::si}, 0.01);
+  ASSERT_TRUE(um && um->band);
+  const BoxCandidate& c = *um;
   const Mode middle(2 * pi, 0.45);
   const double wc = std::sqrt(b.wn.lo * b.wn.hi), low = b.wn.lo / wc, high = b.wn.hi / wc;
   const Shaper single = designed_shaper(ShaperType::um_si, Mode(wc, 0.45),
@@ -257,17 +272,10 @@ TEST(BoxDesign, ABandedFamilyWidensItsBandAndTightensItsVtolForADampingRange) {
 TEST(BoxDesign, AWideDampingRangeTightensTheDesignVtolPastASixteenth) {
   // A reviewer's box: 0.9-1.1 Hz, zeta 0-0.3, vtol 0.01. si meets it only at a design vtol below
   // 0.01/16 (the first walk's tightest): the deep walk finds one, and a dense grid agrees.
-  UncertainBox b;
-  b.wn = {2 * pi * 0.9, 2 * pi * 1.1};
-  b.zeta = {0.0, 0.3};
-  BoxOptions o;
-  o.vtol = 0.01;
-  o.families = {ShaperType::si};
-  const BoxDesign d = design_for_box(b, o);
-  ASSERT_EQ(d.candidates.size(), 1u);
-  const BoxCandidate& c = d.candidates[0];
-  ASSERT_TRUE(c.feasible);
-  ASSERT_TRUE(c.band.has_value());
+  const UncertainBox b = hz_box(0.9, 1.1, {0.0, 0.3});
+  const std::optional<BoxCandidate> si = sole_feasible(b, {ShaperType::si}, 0.01);
+  ASSERT_TRUE(si && si->band);
+  const BoxCandidate& c = *si;
   EXPECT_LT(c.band->vtol, 0.01 / 16);
   const double dense = dense_vibration(c.shaper, b, 400, 60);
   EXPECT_LE(dense, 0.01 * (1 + 1e-6));
@@ -277,8 +285,7 @@ TEST(BoxDesign, AWideDampingRangeTightensTheDesignVtolPastASixteenth) {
 TEST(BoxDesign, ABoxAtTheFrequencyLimitDesignsEveryFamily) {
   // 1e8-1.5e8 Hz (the top edge 0.94e9 rad/s, below Mode's 1e9): the scans reach 1.25x past it and
   // are kept to 1e9 rad/s; 3-hump EI threw there (a wn of 1.2e9), and it meets vtol.
-  UncertainBox b;
-  b.wn = {2 * pi * 1e8, 2 * pi * 1.5e8};
+  const UncertainBox b = hz_box(1e8, 1.5e8);
   const BoxDesign d = design_for_box(b, BoxOptions{});
   EXPECT_TRUE(d.skipped.empty());
   bool three_hump = false;
@@ -290,8 +297,7 @@ TEST(BoxDesign, ABoxAtTheFrequencyLimitDesignsEveryFamily) {
 }
 
 TEST(BoxDesign, AFamilyBelowItsVtolMinimumIsSkippedSayingSo) {
-  UncertainBox b;
-  b.wn = {2 * pi * 1.0, 2 * pi * 2.0};
+  const UncertainBox b = hz_box(1.0, 2.0);
   BoxOptions o;
   o.vtol = 0.0005;
   o.families = {ShaperType::um_si, ShaperType::zv};
@@ -303,9 +309,7 @@ TEST(BoxDesign, AFamilyBelowItsVtolMinimumIsSkippedSayingSo) {
 
 TEST(BoxDesign, ABandedFamilyKeepsItsSingleDesignWhenThatMeetsTheBox) {
   // Frequencies and one damping: si and um_si for the range at vtol meet it; nothing searched.
-  UncertainBox b;
-  b.wn = {2 * pi * 0.4, 2 * pi * 0.6};
-  b.zeta = {0.05, 0.05};
+  const UncertainBox b = hz_box(0.4, 0.6, {0.05, 0.05});
   BoxOptions o;
   o.families = {ShaperType::si, ShaperType::um_si};
   const BoxDesign d = design_for_box(b, o);
@@ -329,22 +333,41 @@ TEST(BoxDesign, SiOverThePaperCraneThroughTheDriveMeetsVtol) {
   UncertainBox b = crane_box();
   b.zeta = {0.0, 0.02};
   b.drive.rate_limit = 0.4;
-  BoxOptions o;
-  o.compensate = true;
-  o.families = {ShaperType::si};
-  const BoxDesign d = design_for_box(b, o);
-  ASSERT_EQ(d.candidates.size(), 1u);
-  const BoxCandidate& c = d.candidates[0];
-  ASSERT_TRUE(c.feasible);
+  const std::optional<BoxCandidate> si = sole_feasible(b, {ShaperType::si}, 0.05, true);
+  ASSERT_TRUE(si && si->band);
+  const BoxCandidate& c = *si;
   EXPECT_GT(c.band->high / c.band->low, b.wn.hi / b.wn.lo);
   const double brute = brute_force(c.shaper, c.d_m, b, 60, 4, 30);
   EXPECT_LE(brute, 0.05 * (1 + 1e-6));
   EXPECT_LE(brute, *c.residual.bound);
 }
 
+TEST(BoxDesign, CertifiedIsFeasibleByTheVerifiedBoundsNotTheWorstFound) {
+  // 1-1.2 Hz at vtol 0.9: um_si's single design keeps V = 0.9 on the band (the LP's), so its worst
+  // found meets vtol and its bound (about 3e-4 above) does not; zv at the scan's top leaves 0.74,
+  // bounded below 0.9, and a dense grid of the box agrees with its bound.
+  const UncertainBox b = hz_box(1.0, 1.2);
+  BoxOptions o;
+  o.vtol = 0.9;
+  o.families = {ShaperType::zv, ShaperType::um_si};
+  const BoxDesign d = design_for_box(b, o);
+  ASSERT_EQ(d.candidates.size(), 2u);
+  const BoxCandidate &zv = d.candidates[0], &um = d.candidates[1];
+  ASSERT_TRUE(zv.feasible && um.feasible);
+  EXPECT_TRUE(zv.certified);
+  EXPECT_LE(std::max(*zv.linear.bound, *zv.residual.bound), 0.9);
+  EXPECT_LE(dense_vibration(zv.shaper, b, 2000, 0), *zv.residual.bound);
+  EXPECT_FALSE(um.certified);
+  EXPECT_LE(um.residual.value, 0.9 * (1 + 1e-6));
+  EXPECT_GT(*um.residual.bound, 0.9);
+  // The chosen (the shorter, um_si) is feasible, not certified: the design says both.
+  EXPECT_EQ(d.candidates[d.chosen].type, ShaperType::um_si);
+  EXPECT_TRUE(d.feasible);
+  EXPECT_FALSE(d.certified);
+}
+
 TEST(BoxDesign, NoneMeetsVtolTheLowestWorstIsChosenAndFlagged) {
-  UncertainBox b;
-  b.wn = {2 * pi * 0.1, 2 * pi * 3.0};
+  const UncertainBox b = hz_box(0.1, 3.0);
   BoxOptions o;
   o.families = {ShaperType::zv, ShaperType::zvd, ShaperType::three_hump_ei};
   const BoxDesign d = design_for_box(b, o);

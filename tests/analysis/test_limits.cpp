@@ -147,10 +147,12 @@ TEST(Limits, ASweepOfTheUsersMoveCountsRowsAndCommandKnots) {
   std::vector<Knot> k;
   for (int i = 0; i <= 100; ++i) k.push_back({0.1 * i, static_cast<double>(i % 2)});
   s.move.command = PiecewiseLinear(std::move(k));
-  s.to = 1.0;            // the command ends at 0: no default width
-  s.points = 1'000'000;  // the rows pass, 10^6 x 101 knots do not
+  s.to = 1.0;                                 // the command ends at 0: no default width
+  s.points = 1'000'000;                       // the rows pass, 10^6 x 101 knots do not
+  s.max_evaluations = 1'000'000'000'000'000;  // the box's limit, which does not bound this
   const LimitError e = limit_error([&] { sweep_move(s); });
-  EXPECT_EQ(e.limit(), "max_evaluations");
+  EXPECT_EQ(e.limit(), "max_knot_evaluations");  // limits::knot_evaluations, fixed (it named max_evaluations)
+  EXPECT_NE(std::string(e.what()).find("more than max_knot_evaluations 100000000"), std::string::npos) << e.what();
   EXPECT_NE(std::string(e.what()).find("needs 101000000 evaluations of a command of 101 knots"), std::string::npos)
       << e.what();
   s.points = 3;

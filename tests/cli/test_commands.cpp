@@ -212,6 +212,28 @@ TEST(Commands, DesignForACableRangePicksTheShortestShaperThatMeetsVtol) {
               n.json.at("worst_residual").get<double>() - 1e-12);
 }
 
+TEST(Commands, DesignSaysWhetherTheVerifiedBoundMeetsVtol) {
+  // 1-1.2 Hz at vtol 0.9 (BoxDesign.CertifiedIsFeasibleByTheVerifiedBoundsNotTheWorstFound): zv
+  // is certified, um_si (the chosen) only feasible; the JSON's flag is its bounds' against vtol.
+  DesignRequest req;
+  req.box.ranges.freqs = std::pair{1.0, 1.2};
+  req.options.vtol = 0.9;
+  req.options.families = {ShaperType::zv, ShaperType::um_si};
+  const Report r = design_report(req);
+  EXPECT_TRUE(r.json.at("feasible").get<bool>());
+  EXPECT_FALSE(r.json.at("certified").get<bool>());
+  ASSERT_EQ(r.json.at("candidates").size(), 2u);
+  for (const auto& c : r.json.at("candidates")) {
+    const double bound =
+        std::max(c.at("worst_vibration_bound").get<double>(), c.at("worst_residual_bound").get<double>());
+    EXPECT_EQ(c.at("certified").get<bool>(), c.at("feasible").get<bool>() && bound <= 0.9) << c.dump();
+    EXPECT_EQ(c.at("certified").get<bool>(), c.at("type") == "zv") << c.dump();
+  }
+  EXPECT_NE(r.text.find("not certified: a bound exceeds vtol"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("V 0.7416   |R|/H 0.7416   meets, certified\n"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("at vtol 0.9 meets (its bound does not)\n"), std::string::npos) << r.text;
+}
+
 TEST(Commands, PredictWithAFrequencyErrorUsesTheDesignMode) {
   // A ZV designed for 2.2 rad/s on a 2 rad/s plant, no drive: |R| = |cos(pi/2 w/w_design)| (zeta = 0).
   PredictRequest req{Mode(2.0), ShaperType::zv, StepCommand{1.0}, {}};
@@ -474,8 +496,11 @@ TEST(Commands, AdviseReportIsTheMidpointForZv) {
   const double zeta = 0.05, kappa = std::exp(-pi * zeta / std::sqrt(1 - zeta * zeta));
   const Report r = advise_report({Mode(2.0, zeta), ShaperType::zv, 2.0, 0.2, 0.6});
   EXPECT_NEAR(r.json.at("d_m").get<double>(), 0.4, 1e-12);
-  EXPECT_NEAR(r.json.at("worst_mitigated").get<double>(), kappa * 0.2, 1e-13);
-  EXPECT_NEAR(r.json.at("worst_unmitigated").get<double>(), kappa * 0.6, 1e-13);
+  // The worsts are |R|/H, as design's worst_residual (H = 2), and |R| under r_value.
+  EXPECT_NEAR(r.json.at("worst_mitigated").get<double>(), kappa * 0.1, 1e-13);
+  EXPECT_NEAR(r.json.at("worst_unmitigated").get<double>(), kappa * 0.3, 1e-13);
+  EXPECT_NEAR(r.json.at("worst_mitigated_r_value").get<double>(), kappa * 0.2, 1e-13);
+  EXPECT_NEAR(r.json.at("worst_unmitigated_r_value").get<double>(), kappa * 0.6, 1e-13);
   EXPECT_EQ(r.json.at("worst_unmitigated_d").get<double>(), 0.6);
   EXPECT_TRUE(r.json.at("mitigate").get<bool>());
   EXPECT_NE(r.text.find("advice: use the inverse dead-zone with d_m = 0.4"), std::string::npos) << r.text;
@@ -557,6 +582,29 @@ TEST(Commands, PredictAndMoveReportTheWorstOverTheirRangesAndTheSwayInMetres) {
   EXPECT_GE(mr.json.at("over_box").at("worst_residual").get<double>(), mr.json.at("r_value").get<double>() / 0.5);
 }
 
+TEST(Commands, ABoxWhoseDeadZoneSwallowsTheStepSaysWhereInTheBoxAndNamesTheNegativeSide) {
+  // A 0.5 m/s step through widths of 0.6-0.7: the drive never moves, |R| = 0 everywhere. Its worst
+  // was placed at 0 Hz (outside the box): a cable of g/0 = inf m, so --json failed as non-finite.
+  PredictRequest req{Mode(pendulum_wn(6.0)), ShaperType::zvd, StepCommand{0.5}, {}};
+  req.drive.deadzone = 0.65;
+  req.ranges.lengths = std::pair{4.0, 8.0};
+  req.ranges.deadzones = std::pair{0.6, 0.7};
+  const Report r = predict_report(req);
+  EXPECT_NO_THROW(render(r, true));
+  const nlohmann::json& box = r.json.at("over_box");
+  EXPECT_EQ(box.at("worst_residual").get<double>(), 0.0);
+  const double L = box.at("worst_at").at("length").get<double>();
+  EXPECT_GE(L, 4.0 - 1e-12);
+  EXPECT_LE(L, 8.0 + 1e-12);
+  EXPECT_EQ(r.text.find(" at 0 Hz"), std::string::npos) << r.text;
+  // An asymmetric dead-zone's negative side is in the box's text as in its JSON.
+  PredictRequest neg{Mode(2 * pi * 0.2), ShaperType::zvd, StepCommand{0.5}, {}};
+  neg.ranges.deadzones_negative = std::pair{0.01, 0.05};
+  const Report n = predict_report(neg);
+  EXPECT_NE(n.text.find("dead-zone 0 to 0 (negative side 0.01 to 0.05)): worst |R|/H 0 "), std::string::npos) << n.text;
+  EXPECT_NE(n.text.find(" at 0.2 Hz, zeta 0, d 0 (negative side 0.01);"), std::string::npos) << n.text;
+}
+
 TEST(Commands, AShaperOfAnotherOrderIsLabelledByItsOrder) {
   ShaperSpec spec(ShaperType::zvd);
   spec.design.order = 3;
@@ -585,7 +633,8 @@ TEST(Commands, AdviseOverTheRopeRangeThroughTheRateLimit) {
   ASSERT_TRUE(a.json.at("mitigate").get<bool>()) << a.text;
   const double with = a.json.at("over_box_mitigated").at("worst_residual").get<double>();
   EXPECT_LT(with, a.json.at("over_box").at("worst_residual").get<double>());
-  EXPECT_NEAR(a.json.at("worst_mitigated").get<double>(), 0.5 * with, 1e-15);
+  EXPECT_EQ(a.json.at("worst_mitigated").get<double>(), with);  // |R|/H, as over the box
+  EXPECT_NEAR(a.json.at("worst_mitigated_r_value").get<double>(), 0.5 * with, 1e-15);
   // No width of a 0.005 grid does better than the advised one by more than the search's 1e-4.
   UncertainBox b;
   b.wn = {pendulum_wn(8.0), pendulum_wn(4.0)};
@@ -594,6 +643,36 @@ TEST(Commands, AdviseOverTheRopeRangeThroughTheRateLimit) {
   b.command = PiecewiseLinear::step(0.5);
   const Shaper zvd = designed_shaper(ShaperType::zvd, Mode(pendulum_wn(6.0)));
   for (int i = 0; i <= 30; ++i) EXPECT_GE(worst_over_box(zvd, 0.005 * i, b).value, with - 1e-4) << i;
+}
+
+TEST(Commands, AdviseSaysTheDesignFrequencyAndThePlantsLabelled) {
+  // A ZV designed at 0.3 Hz on a plant at 0.2 Hz: the advice is the 0.3 Hz design's, and the text
+  // says so (it said "zv shaper for wn = 1.25664 rad/s (0.2 Hz)", the plant's), with and without a box.
+  AdviseRequest r{Mode(2 * pi * 0.2), ShaperType::zv, 1.0, 0.1, 0.3};
+  r.spec.modes = {Mode(2 * pi * 0.3)};
+  const Report a = advise_report(r);
+  EXPECT_EQ(a.text.rfind("zv shaper designed for wn = 1.88496 rad/s (0.3 Hz), zeta = 0; plant wn = 1.25664 rad/s "
+                         "(0.2 Hz), zeta = 0; step H = 1;",
+                         0),
+            0u)
+      << a.text;
+  // The 0.3 Hz design's worst at the 0.2 Hz plant (an independent evaluation at its width).
+  const Shaper zv = designed_shaper(ShaperType::zv, Mode(2 * pi * 0.3));
+  const double d = a.json.at("worst_unmitigated_d").get<double>();
+  EXPECT_NEAR(a.json.at("worst_unmitigated").get<double>(),
+              step_deadzone_vibration(zv, Mode(2 * pi * 0.2), 1.0, 0.0, d), 1e-12);
+  AdviseRequest box = r;
+  box.drive.rate_limit = 2.0;
+  const Report b = advise_report(box);
+  EXPECT_EQ(b.text.rfind("zv shaper designed for wn = 1.88496 rad/s (0.3 Hz), zeta = 0; plant wn = 1.25664 rad/s "
+                         "(0.2 Hz), zeta = 0; step H = 1; rate limit 2",
+                         0),
+            0u)
+      << b.text;
+  // Without --design-freq the shaper is the plant's, said once.
+  EXPECT_EQ(advise_report({Mode(2 * pi * 0.2), ShaperType::zv, 1.0, 0.1, 0.3})
+                .text.rfind("zv shaper for wn = 1.25664 rad/s (0.2 Hz), zeta = 0; step H = 1;", 0),
+            0u);
 }
 
 TEST(ShaperCommand, SnaZvdsNegativeIsDesignSnaZvdsN) {

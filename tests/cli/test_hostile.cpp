@@ -240,6 +240,16 @@ TEST_F(Hostile, EveryRequestIsBoundedBeforeTheWork) {
   expect_usage_error({"design", "--freq-range", "1:2", "--max-evaluations", "1000"},
                      "knot terms of R to evaluate (the grids widen with HI/LO and the widths' range), more than "
                      "--max-evaluations 1000");
+  // a sweep's rows x knots against the fixed limit, not the box's --max-evaluations (which it is not)
+  std::string knots = "t,u\n";
+  for (int i = 0; i < 1500; ++i) knots += num(0.01 * i) + "," + num(i % 2) + "\n";
+  expect_usage_error({"sweep", "deadzone", "--freq", "0.25", "--command", file("knots.csv", knots), "--points",
+                      "100000", "--to", "0.5", "--out", o},
+                     "--points 100000 needs 299700000 evaluations of a command of 2997 knots, more than the limit "
+                     "100000000");
+  // a box of cable lengths is refused as the lengths given, not as the frequencies they make
+  expect_usage_error({"design", "--length-range", "1:50", "--max-evaluations", "1000"},
+                     "posicast: error: --length-range 1:50 m needs ");
   const std::string log = file("decay.csv", "t,y\n0,1\n0.1,0.5\n0.2,-0.3\n");
   expect_usage_error({"identify", "--in", log, "--max-rows", "2"},
                      "needs 3 rows or more (a log is read whole), more "

@@ -242,6 +242,21 @@ def test_advise_over_a_box_is_the_clis_json(cli):
         "--rate-limit", 0.4, "--shaper", "zvd")
 
 
+def test_advise_worsts_are_r_over_h_as_designs(cli):
+    # ZV at 1 rad/s, undamped, H = 2, d in [0.2, 0.6]: d_m = 0.4 leaves |R| = 0.2 at both ends (eq. 28),
+    # none 0.6 at d = 0.6 (eq. 12); the worsts are |R|/H (design's worst_residual), |R| under r_value.
+    a = posicast.advise(wn=1.0, step=2.0, deadzone_range=(0.2, 0.6))
+    assert a.d_m == pytest.approx(0.4, abs=1e-12)
+    assert a.worst_mitigated == pytest.approx(0.1, abs=1e-13)
+    assert a.worst_mitigated_r_value == pytest.approx(0.2, abs=1e-13)
+    assert a.worst_unmitigated == pytest.approx(0.3, abs=1e-13)
+    assert a.worst_unmitigated_r_value == pytest.approx(0.6, abs=1e-13)
+    # Over a box the same names: its worst |R|/H over the box, with the inverse.
+    b = posicast.advise(wn=1.0, step=2.0, deadzone_range=(0.2, 0.6), rate_limit=4.0)
+    assert b.worst_mitigated == b.over_box_mitigated["worst_residual"]
+    assert b.worst_mitigated_r_value == pytest.approx(2.0 * b.worst_mitigated, rel=1e-15)
+
+
 def test_export_is_the_clis_text(cli):
     for fmt, options, args in [
         ("c-header", dict(freq=0.25, zeta=0.01, dt=0.001, name="crane"),

@@ -132,6 +132,9 @@ struct BoxCandidate {
   BoxWorst linear;        // V over wn x zeta
   BoxWorst residual;      // |R|/H through the drive over the whole box (certified)
   bool feasible = false;  // linear and residual (found, not the bound) <= vtol (1 + 1e-6), duration <= max_duration
+  // Feasible, and the verified bounds of linear and residual (the certified search's) <= vtol: no
+  // point of the box exceeds vtol. False where feasible holds only for the worst found.
+  bool certified = false;
   std::optional<double> smoothing, max_accel;  // with BoxOptions::printer: mm, mm/s^2
   struct FrontPoint {
     double design_wn, duration, d_m, linear, residual;  // residual: the fine search's worst |R|/H
@@ -150,6 +153,7 @@ struct BoxDesign {
   std::vector<std::string> skipped;      // "family: why"
   std::size_t chosen = 0;                // the best feasible (objective), else the lowest worst
   bool feasible = false;                 // whether the chosen one meets vtol
+  bool certified = false;                // whether the chosen one is certified to (BoxCandidate::certified)
 };
 
 // Each family's shortest design whose worst over the box meets vtol: its design frequency (the

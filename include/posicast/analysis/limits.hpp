@@ -45,6 +45,9 @@ class LimitError : public ArgumentError {
   const std::string& limit() const noexcept { return limit_; }
   // The message with the argument and the limit named by `argument_name` and `limit_name`.
   std::string phrased(const std::string& argument_name, const std::string& limit_name) const;
+  // The same refusal told of `argument`, `value` its text: the caller's own argument of which the
+  // refused one was computed (a design's length range, of the frequency range it gives).
+  LimitError blamed_on(std::string argument, std::string_view value) const;
 
  private:
   std::string value_, what_, limit_;

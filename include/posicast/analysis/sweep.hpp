@@ -67,8 +67,9 @@ std::span<const DemoFamily> demo_families() noexcept;
 // Throws ArgumentError ("from", "to", "points", "deadzone") for a bad range, point count or a
 // dead-zone the sweep would replace ("deadzone_range", "deadzone_negative_range" when only that
 // side is ranged, "freq_range": a box that ranges the swept axis), LimitError naming points past limits::points rows,
-// or past limits::knot_evaluations points x the command's knots (with `over`: x the box's evaluations, against
-// max_evaluations), or Error where predict() does.
+// or past limits::knot_evaluations points x the command's knots (naming the fixed limit as
+// max_knot_evaluations; with `over`: x the box's evaluations, against max_evaluations), or Error
+// where predict() does.
 enum class SweepAxis : unsigned char { deadzone, frequency };
 struct MoveSweep {
   Move move;
