@@ -86,13 +86,18 @@ UncertainBox hz_box(double lo, double hi, Interval zeta = {}) {
   return b;
 }
 
-// design_for_box's one candidate for b over `families` at vtol, which meets vtol (none, and a
-// failure, otherwise).
-std::optional<BoxCandidate> sole_feasible(const UncertainBox& b, std::vector<ShaperType> families, double vtol,
-                                          bool compensate = false) {
+// design_for_box of b over `families` at vtol (with d_m chosen: compensate).
+BoxDesign design_of(const UncertainBox& b, std::vector<ShaperType> families, double vtol = 0.05,
+                    bool compensate = false) {
   BoxOptions o;
   o.vtol = vtol, o.compensate = compensate, o.families = std::move(families);
-  BoxDesign d = design_for_box(b, o);
+  return design_for_box(b, o);
+}
+
+// design_of's one candidate, which meets vtol (none, and a failure, otherwise).
+std::optional<BoxCandidate> sole_feasible(const UncertainBox& b, std::vector<ShaperType> families, double vtol,
+                                          bool compensate = false) {
+  BoxDesign d = design_of(b, std::move(families), vtol, compensate);
   if (d.candidates.size() != 1 || !d.candidates[0].feasible) {
     ADD_FAILURE() << d.candidates.size() << " candidates, expected one that meets vtol " << vtol;
     return std::nullopt;
@@ -191,9 +196,7 @@ TEST(BoxAdvice, OverTheRopeRangeOneWidthServesEveryLength) {
 
 TEST(BoxDesign, EachCandidateIsTheShortestThatMeetsVtol) {
   const UncertainBox b = hz_box(0.4, 0.6, {0.05, 0.05});
-  BoxOptions o;
-  o.families = {ShaperType::ei, ShaperType::zvdd, ShaperType::two_hump_ei};
-  const BoxDesign d = design_for_box(b, o);
+  const BoxDesign d = design_of(b, {ShaperType::ei, ShaperType::zvdd, ShaperType::two_hump_ei});
   ASSERT_EQ(d.candidates.size(), 3u);
   for (const BoxCandidate& c : d.candidates) {
     SCOPED_TRACE(std::string(shaper_type_name(c.type)));
@@ -212,11 +215,7 @@ TEST(BoxDesign, EachCandidateIsTheShortestThatMeetsVtol) {
 TEST(BoxDesign, ThePaperCraneWithCompensationMeetsWhatItClaims) {
   UncertainBox b = crane_box();
   b.drive.rate_limit = 0.4;
-  BoxOptions o;
-  o.vtol = 0.1;
-  o.compensate = true;
-  o.families = {ShaperType::zvd, ShaperType::two_hump_ei};
-  const BoxDesign d = design_for_box(b, o);
+  const BoxDesign d = design_of(b, {ShaperType::zvd, ShaperType::two_hump_ei}, 0.1, true);
   ASSERT_TRUE(d.feasible);
   const BoxCandidate& c = d.candidates[d.chosen];
   EXPECT_GT(c.d_m, 0.0);
@@ -297,11 +296,7 @@ TEST(BoxDesign, ABoxAtTheFrequencyLimitDesignsEveryFamily) {
 }
 
 TEST(BoxDesign, AFamilyBelowItsVtolMinimumIsSkippedSayingSo) {
-  const UncertainBox b = hz_box(1.0, 2.0);
-  BoxOptions o;
-  o.vtol = 0.0005;
-  o.families = {ShaperType::um_si, ShaperType::zv};
-  const BoxDesign d = design_for_box(b, o);
+  const BoxDesign d = design_of(hz_box(1.0, 2.0), {ShaperType::um_si, ShaperType::zv}, 0.0005);
   ASSERT_EQ(d.skipped.size(), 1u);
   EXPECT_EQ(d.skipped[0], "um_si: solved for vtol >= 0.001 only");
   EXPECT_EQ(d.candidates.size(), 1u);
@@ -310,9 +305,7 @@ TEST(BoxDesign, AFamilyBelowItsVtolMinimumIsSkippedSayingSo) {
 TEST(BoxDesign, ABandedFamilyKeepsItsSingleDesignWhenThatMeetsTheBox) {
   // Frequencies and one damping: si and um_si for the range at vtol meet it; nothing searched.
   const UncertainBox b = hz_box(0.4, 0.6, {0.05, 0.05});
-  BoxOptions o;
-  o.families = {ShaperType::si, ShaperType::um_si};
-  const BoxDesign d = design_for_box(b, o);
+  const BoxDesign d = design_of(b, {ShaperType::si, ShaperType::um_si});
   ASSERT_EQ(d.candidates.size(), 2u);
   const double wc = std::sqrt(b.wn.lo * b.wn.hi);
   for (const BoxCandidate& c : d.candidates) {
@@ -347,10 +340,7 @@ TEST(BoxDesign, CertifiedIsFeasibleByTheVerifiedBoundsNotTheWorstFound) {
   // found meets vtol and its bound (about 3e-4 above) does not; zv at the scan's top leaves 0.74,
   // bounded below 0.9, and a dense grid of the box agrees with its bound.
   const UncertainBox b = hz_box(1.0, 1.2);
-  BoxOptions o;
-  o.vtol = 0.9;
-  o.families = {ShaperType::zv, ShaperType::um_si};
-  const BoxDesign d = design_for_box(b, o);
+  const BoxDesign d = design_of(b, {ShaperType::zv, ShaperType::um_si}, 0.9);
   ASSERT_EQ(d.candidates.size(), 2u);
   const BoxCandidate &zv = d.candidates[0], &um = d.candidates[1];
   ASSERT_TRUE(zv.feasible && um.feasible);
@@ -368,9 +358,7 @@ TEST(BoxDesign, CertifiedIsFeasibleByTheVerifiedBoundsNotTheWorstFound) {
 
 TEST(BoxDesign, NoneMeetsVtolTheLowestWorstIsChosenAndFlagged) {
   const UncertainBox b = hz_box(0.1, 3.0);
-  BoxOptions o;
-  o.families = {ShaperType::zv, ShaperType::zvd, ShaperType::three_hump_ei};
-  const BoxDesign d = design_for_box(b, o);
+  const BoxDesign d = design_of(b, {ShaperType::zv, ShaperType::zvd, ShaperType::three_hump_ei});
   EXPECT_FALSE(d.feasible);
   for (const BoxCandidate& c : d.candidates)
     EXPECT_GE(std::max(c.linear.value, c.residual.value),

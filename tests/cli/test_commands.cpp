@@ -651,11 +651,10 @@ TEST(Commands, AdviseSaysTheDesignFrequencyAndThePlantsLabelled) {
   AdviseRequest r{Mode(2 * pi * 0.2), ShaperType::zv, 1.0, 0.1, 0.3};
   r.spec.modes = {Mode(2 * pi * 0.3)};
   const Report a = advise_report(r);
-  EXPECT_EQ(a.text.rfind("zv shaper designed for wn = 1.88496 rad/s (0.3 Hz), zeta = 0; plant wn = 1.25664 rad/s "
-                         "(0.2 Hz), zeta = 0; step H = 1;",
-                         0),
-            0u)
-      << a.text;
+  const std::string head =
+      "zv shaper designed for wn = 1.88496 rad/s (0.3 Hz), zeta = 0; plant wn = 1.25664 rad/s (0.2 Hz), zeta = 0; "
+      "step H = 1;";
+  EXPECT_EQ(a.text.rfind(head, 0), 0u) << a.text;
   // The 0.3 Hz design's worst at the 0.2 Hz plant (an independent evaluation at its width).
   const Shaper zv = designed_shaper(ShaperType::zv, Mode(2 * pi * 0.3));
   const double d = a.json.at("worst_unmitigated_d").get<double>();
@@ -664,11 +663,7 @@ TEST(Commands, AdviseSaysTheDesignFrequencyAndThePlantsLabelled) {
   AdviseRequest box = r;
   box.drive.rate_limit = 2.0;
   const Report b = advise_report(box);
-  EXPECT_EQ(b.text.rfind("zv shaper designed for wn = 1.88496 rad/s (0.3 Hz), zeta = 0; plant wn = 1.25664 rad/s "
-                         "(0.2 Hz), zeta = 0; step H = 1; rate limit 2",
-                         0),
-            0u)
-      << b.text;
+  EXPECT_EQ(b.text.rfind(head + " rate limit 2", 0), 0u) << b.text;
   // Without --design-freq the shaper is the plant's, said once.
   EXPECT_EQ(advise_report({Mode(2 * pi * 0.2), ShaperType::zv, 1.0, 0.1, 0.3})
                 .text.rfind("zv shaper for wn = 1.25664 rad/s (0.2 Hz), zeta = 0; step H = 1;", 0),

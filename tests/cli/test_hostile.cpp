@@ -432,24 +432,45 @@ TEST_F(Hostile, ThreadsAndMaxEvaluationsAreRefusedWithoutABox) {
   EXPECT_EQ(run(with(advise, {"--threads", "2", "--rate-limit", "1"})).code, 0);
 }
 
+// crane --experiment's refusals name the option as typed: a parameter out of its range, or one the
+// chosen experiment would ignore (issue 23: `crane --experiment hoist --d-over-H 0.2` printed the
+// same as without it).
 TEST_F(Hostile, CraneParametersNameTheirOptions) {
   const std::string o = path("o.csv");
-  expect_usage_error({"crane", "--experiment", "trace", "--rigging", "0.01", "--mass-ratio", "1", "--out", o},
-                     "--rigging must be in [0.05, 500] m, got 0.01");
-  // a payload mode too fast to integrate (1e12 ran for minutes), refused before any step
-  expect_usage_error({"crane", "--experiment", "deadzone", "--rigging", "1", "--mass-ratio", "1e12", "--out", o},
-                     "--mass-ratio must be in [0.001, 1000] for the crane, got 1000000000000");
-  expect_usage_error({"crane", "--experiment", "trace", "--cable-length", "600", "--out", o},
-                     "--cable-length must be in [0.05, 500] m, got 600");
-  // the hoist's first length is --hoist-from's (the crane's --cable-length is not used there)
-  expect_usage_error({"crane", "--experiment", "hoist", "--hoist-from", "0.01"},
-                     "--hoist-from must be in [0.05, 500] m, got 0.01");
-  expect_usage_error({"crane", "--experiment", "hoist", "--hoist-to", "600"},
-                     "--hoist-to must be in [0.05, 500] m, got 600");
-  expect_usage_error({"crane", "--experiment", "trace", "--lag", "1000", "--out", o},
-                     "--lag must be in [0.001, 100] s, got 1000");
-  expect_usage_error({"crane", "--experiment", "trace", "--camera-hz", "5000", "--out", o},
-                     "--camera-hz must be at most 1000 Hz, got 5000");
+  struct Refused {
+    std::string experiment;
+    std::vector<std::string> args;
+    std::string message;
+  };
+  for (const Refused& r : std::vector<Refused>{
+           {"trace",
+            {"--rigging", "0.01", "--mass-ratio", "1", "--out", o},
+            "--rigging must be in [0.05, 500] m, got 0.01"},
+           // a payload mode too fast to integrate (1e12 ran for minutes), refused before any step
+           {"deadzone",
+            {"--rigging", "1", "--mass-ratio", "1e12", "--out", o},
+            "--mass-ratio must be in [0.001, 1000] for the crane, got 1000000000000"},
+           {"trace", {"--cable-length", "600", "--out", o}, "--cable-length must be in [0.05, 500] m, got 600"},
+           // the hoist's first length is --hoist-from's (the crane's --cable-length is not used there)
+           {"hoist", {"--hoist-from", "0.01"}, "--hoist-from must be in [0.05, 500] m, got 0.01"},
+           {"hoist", {"--hoist-to", "600"}, "--hoist-to must be in [0.05, 500] m, got 600"},
+           {"trace", {"--lag", "1000", "--out", o}, "--lag must be in [0.001, 100] s, got 1000"},
+           {"trace", {"--camera-hz", "5000", "--out", o}, "--camera-hz must be at most 1000 Hz, got 5000"},
+           {"trace", {"--max-speed", "1e300", "--out", o}, "--max-speed must be in (0, 1000] m/s, got 1e+300"},
+           {"log", {"--d-over-H", "1e200", "--out", o}, "--d-over-H must be in [0, 100], got 1e+200"},
+           {"hoist", {"--d-over-H", "0.2"}, "--d-over-H 0.2 is not used by --experiment hoist (only by trace, log)"},
+           {"hoist",
+            {"--cable-length", "5"},
+            "--cable-length 5 is not used by --experiment hoist (only by deadzone, mitigation, trace, log)"},
+           {"deadzone", {"--travel", "3"}, "--travel 3 is not used by --experiment deadzone (only by hoist)"},
+           {"mitigation", {"--points", "5"}, "--points 5 is not used by --experiment mitigation (only by deadzone)"},
+           {"log", {"--impulses", "0:1", "--out", o}, "--impulses 0:1 is not used by --experiment log (only by trace)"},
+           {"trace", {"--holds", "3", "--out", o}, "--holds 3 is not used by --experiment trace (only by log)"}}) {
+    std::vector<std::string> args{"crane", "--experiment", r.experiment};
+    args.insert(args.end(), r.args.begin(), r.args.end());
+    expect_usage_error(args, "posicast: error: " + r.message);
+  }
+  EXPECT_FALSE(fs::exists(o));
 }
 
 TEST_F(Hostile, LineNumbersCountBlankLines) {
@@ -483,29 +504,13 @@ TEST_F(Hostile, MessagesSayWhatWasWrong) {
   EXPECT_TRUE(std::all_of(r.err.begin(), r.err.end(), [](char c) { return c == '\n' || (c >= 0x20 && c < 0x7f); }));
 }
 
-// An option the chosen mode would ignore is refused, named as typed with its value (issue 23:
-// `crane --experiment hoist --d-over-H 0.2` printed the same as without it); a refusal names the
-// option the user gave, not the quantity computed from it.
+// An option the chosen mode would ignore is refused, named as typed with its value (the crane's:
+// CraneParametersNameTheirOptions); a refusal names the option the user gave, not the quantity
+// computed from it.
 TEST_F(Hostile, OptionsAModeDoesNotUseAreRefused) {
   const std::string o = path("o.csv");
-  expect_usage_error({"crane", "--experiment", "hoist", "--d-over-H", "0.2"},
-                     "posicast: error: --d-over-H 0.2 is not used by --experiment hoist (only by trace, log)");
-  expect_usage_error({"crane", "--experiment", "hoist", "--cable-length", "5"},
-                     "--cable-length 5 is not used by --experiment hoist (only by deadzone, mitigation, trace, log)");
-  expect_usage_error({"crane", "--experiment", "deadzone", "--travel", "3"},
-                     "--travel 3 is not used by --experiment deadzone (only by hoist)");
-  expect_usage_error({"crane", "--experiment", "mitigation", "--points", "5"},
-                     "--points 5 is not used by --experiment mitigation (only by deadzone)");
-  expect_usage_error({"crane", "--experiment", "log", "--impulses", "0:1", "--out", o},
-                     "--impulses 0:1 is not used by --experiment log (only by trace)");
-  expect_usage_error({"crane", "--experiment", "trace", "--holds", "3", "--out", o},
-                     "--holds 3 is not used by --experiment trace (only by log)");
   expect_usage_error({"sweep", "fig4", "--freq", "1", "--out", o},
                      "--freq 1 is not used by sweep fig4 (only by sweep deadzone, sweep frequency)");
-  expect_usage_error({"crane", "--experiment", "trace", "--max-speed", "1e300", "--out", o},
-                     "posicast: error: --max-speed must be in (0, 1000] m/s, got 1e+300");
-  expect_usage_error({"crane", "--experiment", "log", "--d-over-H", "1e200", "--out", o},
-                     "posicast: error: --d-over-H must be in [0, 100], got 1e+200");
   const std::string log = file("log.csv", "t,x\n0,1\n1,2\n2,3\n");
   expect_usage_error({"identify", "--in", log, "--column", "t"},
                      log + ":1: column 't' is the time column (the first, when no time column is named)");
