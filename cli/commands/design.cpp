@@ -138,14 +138,26 @@ nlohmann::json candidate_json(const BoxCandidate& c, const BoxRequest& r) {
   return j;
 }
 
-std::string candidate_line(const BoxCandidate& c, const BoxRequest& r) {
+bool too_long(const BoxCandidate& c, const BoxOptions& o) {
+  return o.max_duration && c.shaper.duration() > *o.max_duration;
+}
+
+// Whether the candidate meets vtol (and by its bound), or what it exceeds: --max-duration (whose
+// refusal says nothing of vtol), else vtol.
+std::string_view verdict(const BoxCandidate& c, const BoxOptions& o) {
+  if (c.certified) return "meets, certified";
+  if (c.feasible) return "meets (its bound does not)";
+  return too_long(c, o) ? "exceeds --max-duration" : "exceeds vtol";
+}
+
+std::string candidate_line(const BoxCandidate& c, const BoxRequest& r, const BoxOptions& o) {
   std::string s = fmt::format(
       "  {:<11} design {:<9.6g} Hz  duration {:<9.6g} s  d_m {:<8.4g} V {:<8.4g} |R|/H {:<8.4g}",
       shaper_type_name(c.type), c.design.freq_hz(), c.shaper.duration(), c.d_m, c.linear.value, c.residual.value);
   if (r.ranges.lengths) s += fmt::format(" sway {:<8.4g} m", c.residual.sway);
   if (c.band) s += fmt::format(" band {:.4g}:{:.4g} at vtol {:.3g}", c.band->low, c.band->high, c.band->vtol);
   if (c.smoothing) s += fmt::format(" smoothing {:<7.4g} mm max_accel {:<7.5g}", *c.smoothing, *c.max_accel);
-  return s + (c.certified ? " meets, certified\n" : c.feasible ? " meets (its bound does not)\n" : " exceeds\n");
+  return s + fmt::format(" {}\n", verdict(c, o));
 }
 
 std::string box_text(const BoxRequest& r, const UncertainBox& b, const BoxOptions& o) {
@@ -269,17 +281,22 @@ Report design_report(const DesignRequest& r) {
   const BoxCandidate& c = d.candidates[d.chosen];
   out.text = box_text(r.box, b, r.options);
   out.text += fmt::format("{}: {} designed at {:.6g} Hz (zeta {:.6g}), {} impulses, duration {:.6g} s, d_m {:.6g}\n",
-                          d.feasible ? "chosen" : "NO FAMILY MEETS VTOL; the lowest worst", shaper_type_name(c.type),
-                          c.design.freq_hz(), c.design.zeta(), c.shaper.impulses().size(), c.shaper.duration(), c.d_m);
+                          d.feasible               ? "chosen"
+                          : r.options.max_duration ? "NO FAMILY MEETS VTOL WITHIN --max-duration; the lowest worst"
+                                                   : "NO FAMILY MEETS VTOL; the lowest worst",
+                          shaper_type_name(c.type), c.design.freq_hz(), c.design.zeta(), c.shaper.impulses().size(),
+                          c.shaper.duration(), c.d_m);
   out.text += fmt::format(
       "  worst V {:.4g} (verified <= {:.4g}), worst |R|/H {:.4g} (verified <= {:.4g}) at {:.6g} Hz, zeta {:.4g}, d "
       "{:.4g}; {}\n",
       c.linear.value, c.linear.bound.value_or(c.linear.value), c.residual.value,
       c.residual.bound.value_or(c.residual.value), c.residual.at.wn * kHz, c.residual.at.zeta, c.residual.at.d,
-      d.certified ? "certified: no point of the box exceeds vtol" : "not certified: a bound exceeds vtol");
+      d.certified              ? "certified: no point of the box exceeds vtol"
+      : too_long(c, r.options) ? "not certified: longer than --max-duration"
+                               : "not certified: a bound exceeds vtol");
   for (const auto& p : c.shaper.impulses()) out.text += fmt::format("  t = {:<12.6g} s  a = {:.6g}\n", p.t, p.a);
   out.text += "every family's shortest design meeting vtol (or its lowest worst):\n";
-  for (const BoxCandidate& k : d.candidates) out.text += candidate_line(k, r.box);
+  for (const BoxCandidate& k : d.candidates) out.text += candidate_line(k, r.box, r.options);
   for (const std::string& s : d.skipped) out.text += fmt::format("  skipped {}\n", s);
   return out;
 }

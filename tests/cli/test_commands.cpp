@@ -234,6 +234,26 @@ TEST(Commands, DesignSaysWhetherTheVerifiedBoundMeetsVtol) {
   EXPECT_NE(r.text.find("at vtol 0.9 meets (its bound does not)\n"), std::string::npos) << r.text;
 }
 
+TEST(Commands, DesignSaysWhenMaxDurationNotVtolIsWhatNoFamilyMeets) {
+  // 3-6 m, no shaper of 1 s or less: EI meets vtol 0.05 in 4.5 s, and it said "exceeds" (vtol) and
+  // "not certified: a bound exceeds vtol" for a chosen design whose bound is 1e-5 of it.
+  DesignRequest req;
+  req.box.ranges.lengths = std::pair{3.0, 6.0};
+  req.options.max_duration = 1.0;
+  req.options.families = {ShaperType::zv, ShaperType::ei};
+  const Report r = design_report(req);
+  EXPECT_FALSE(r.json.at("feasible").get<bool>());
+  const nlohmann::json& ei = r.json.at("candidates").at(1);
+  ASSERT_EQ(ei.at("type"), "ei");
+  EXPECT_LE(ei.at("worst_residual").get<double>(), 0.05 * (1 + 1e-6));  // vtol met: only the duration fails
+  EXPECT_GT(ei.at("duration").get<double>(), 1.0);
+  EXPECT_NE(r.text.find("NO FAMILY MEETS VTOL WITHIN --max-duration; the lowest worst: ei"), std::string::npos)
+      << r.text;
+  EXPECT_NE(r.text.find("; not certified: longer than --max-duration\n"), std::string::npos) << r.text;
+  EXPECT_EQ(r.text.find("exceeds vtol"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find(" exceeds --max-duration\n"), std::string::npos) << r.text;
+}
+
 TEST(Commands, PredictWithAFrequencyErrorUsesTheDesignMode) {
   // A ZV designed for 2.2 rad/s on a 2 rad/s plant, no drive: |R| = |cos(pi/2 w/w_design)| (zeta = 0).
   PredictRequest req{Mode(2.0), ShaperType::zv, StepCommand{1.0}, {}};
