@@ -126,9 +126,10 @@ def _table(j):
             f"<td class=n>{c['design_freq']:.4f}</td><td class=n>{c['duration']:.3f}</td>",
             f"<td class=n>{c['d_m']:.4f}</td><td class=n>{c['worst_vibration']:.4f}</td>",
             f"<td class=n>{c['worst_residual']:.4f}</td><td class=n>{_num(c.get('worst_residual_bound'))}</td>",
-            f"<td>{'yes' if c['feasible'] else 'no'}</td>"]) + "</tr>")
+            f"<td>{'yes' if c['feasible'] else 'no'}</td><td>{'yes' if c['certified'] else 'no'}</td>"]) + "</tr>")
     return ("<table><tr><th>family</th><th>design freq, Hz</th><th>duration, s</th><th>d<sub>m</sub></th>"
-            "<th>worst V</th><th>worst |R|/H</th><th>verified ≤</th><th>meets vtol</th></tr>"
+            "<th>worst V</th><th>worst |R|/H</th><th>verified ≤</th><th>meets vtol</th>"
+            "<th>certified (bound ≤ vtol)</th></tr>"
             + "".join(rows) + "</table>")
 
 
