@@ -212,7 +212,7 @@ TEST(Commands, DesignForACableRangePicksTheShortestShaperThatMeetsVtol) {
               n.json.at("worst_residual").get<double>() - 1e-12);
 }
 
-TEST(Commands, DesignSaysWhetherTheVerifiedBoundMeetsVtol) {
+TEST(Commands, DesignSaysWhetherItIsCertifiedAndWhatItExceeds) {
   // 1-1.2 Hz at vtol 0.9 (BoxDesign.CertifiedIsFeasibleByTheVerifiedBoundsNotTheWorstFound): zv
   // is certified, um_si (the chosen) only feasible; the JSON's flag is its bounds' against vtol.
   DesignRequest req;
@@ -232,26 +232,22 @@ TEST(Commands, DesignSaysWhetherTheVerifiedBoundMeetsVtol) {
   EXPECT_NE(r.text.find("not certified: a bound exceeds vtol"), std::string::npos) << r.text;
   EXPECT_NE(r.text.find("V 0.7416   |R|/H 0.7416   meets, certified\n"), std::string::npos) << r.text;
   EXPECT_NE(r.text.find("at vtol 0.9 meets (its bound does not)\n"), std::string::npos) << r.text;
-}
-
-TEST(Commands, DesignSaysWhenMaxDurationNotVtolIsWhatNoFamilyMeets) {
-  // 3-6 m, no shaper of 1 s or less: EI meets vtol 0.05 in 4.5 s, and it said "exceeds" (vtol) and
-  // "not certified: a bound exceeds vtol" for a chosen design whose bound is 1e-5 of it.
-  DesignRequest req;
-  req.box.ranges.lengths = std::pair{3.0, 6.0};
-  req.options.max_duration = 1.0;
+  // 3-6 m, no shaper of 1 s or less: EI meets vtol 0.05 in 3.9 s, and the text said it "exceeds"
+  // (read: vtol) and that a bound, not the duration, kept the chosen one from being certified.
+  req.box.ranges = {.lengths = std::pair{3.0, 6.0}};
+  req.options.vtol = 0.05, req.options.max_duration = 1.0;
   req.options.families = {ShaperType::zv, ShaperType::ei};
-  const Report r = design_report(req);
-  EXPECT_FALSE(r.json.at("feasible").get<bool>());
-  const nlohmann::json& ei = r.json.at("candidates").at(1);
+  const Report t = design_report(req);
+  EXPECT_FALSE(t.json.at("feasible").get<bool>());
+  const nlohmann::json& ei = t.json.at("candidates").at(1);
   ASSERT_EQ(ei.at("type"), "ei");
   EXPECT_LE(ei.at("worst_residual").get<double>(), 0.05 * (1 + 1e-6));  // vtol met: only the duration fails
   EXPECT_GT(ei.at("duration").get<double>(), 1.0);
-  EXPECT_NE(r.text.find("NO FAMILY MEETS VTOL WITHIN --max-duration; the lowest worst: ei"), std::string::npos)
-      << r.text;
-  EXPECT_NE(r.text.find("; not certified: longer than --max-duration\n"), std::string::npos) << r.text;
-  EXPECT_EQ(r.text.find("exceeds vtol"), std::string::npos) << r.text;
-  EXPECT_NE(r.text.find(" exceeds --max-duration\n"), std::string::npos) << r.text;
+  EXPECT_NE(t.text.find("NO FAMILY MEETS VTOL WITHIN --max-duration; the lowest worst: ei"), std::string::npos)
+      << t.text;
+  EXPECT_NE(t.text.find("; not certified: longer than --max-duration\n"), std::string::npos) << t.text;
+  EXPECT_EQ(t.text.find("exceeds vtol"), std::string::npos) << t.text;
+  EXPECT_NE(t.text.find(" exceeds --max-duration\n"), std::string::npos) << t.text;
 }
 
 TEST(Commands, PredictWithAFrequencyErrorUsesTheDesignMode) {
