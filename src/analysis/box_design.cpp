@@ -74,9 +74,31 @@ int tighten_steps(ShaperType type, double vtol, int most) {
   return std::clamp(static_cast<int>(std::floor(2.0 * std::log2(vtol / vtol_min))), 0, most);
 }
 
+// What one family's search meets more than once (it runs on one thread): the d_m chosen for a
+// shaper, which depends on the shaper alone (box::inverse_width; the bisection, golden section and
+// certification evaluate the trial they end on again, with another search), a banded family's
+// designs by grid point (the deep walk crosses the first one's).
+struct Memo {
+  std::vector<std::pair<std::vector<Impulse>, box::InverseWidth>> inverse;
+  struct Design {
+    double j, k;
+    std::optional<Shaper> shaper;
+    BoxCandidate::Band band;
+  };
+  std::vector<Design> designs;
+};
+
 struct Search {
   const UncertainBox& box;
   const BoxOptions& options;
+  mutable Memo memo;
+
+  const box::InverseWidth& inverse_width(const Shaper& s) const {
+    const auto same = [](const Impulse& x, const Impulse& y) { return x.t == y.t && x.a == y.a; };
+    for (const auto& [impulses, w] : memo.inverse)
+      if (std::equal(impulses.begin(), impulses.end(), s.impulses().begin(), s.impulses().end(), same)) return w;
+    return memo.inverse.emplace_back(s.impulses(), box::inverse_width(s, box, 1)).second;
+  }
 
   // t with its worsts over the box (and its d_m, with compensate). With a cut, a trial whose score
   // is found to lose to it stops there, infeasible, its score a part of the worst that already
@@ -85,7 +107,7 @@ struct Search {
     t.linear = worst_linear_over_box(t.shaper, box, search);
     if (cut.loses(t.linear.value)) return t.score = t.linear.value, t;
     const box::InverseChoice c = options.compensate
-                                     ? box::choose_inverse(t.shaper, box, search, 1, cut)
+                                     ? box::with_inverse(t.shaper, box, inverse_width(t.shaper), search, 1, cut)
                                      : box::InverseChoice{0.0, box::worst_unless(t.shaper, 0.0, box, search, 1, cut)};
     t.d_m = c.d_m, t.residual = c.worst.worst;
     t.score = std::max(t.linear.value, t.residual.value);
@@ -112,11 +134,16 @@ struct Search {
 
   // A banded family's design at grid point (j, k), evaluated; none where the family designs none.
   std::optional<Trial> banded_at(const Family& f, double j, double k, BoxSearch search, box::Cut cut) const {
+    auto d = std::find_if(memo.designs.begin(), memo.designs.end(),
+                          [&](const Memo::Design& m) { return m.j == j && m.k == k; });
+    if (d == memo.designs.end()) {
+      BoxCandidate::Band band{};
+      Expected<Shaper> s = banded_design(f.type, box, widen_of(j), options.vtol * tighten_of(k), &band);
+      d = memo.designs.insert(d, {j, k, s ? std::optional(*std::move(s)) : std::nullopt, band});
+    }
+    if (!d->shaper) return std::nullopt;
     Trial t;
-    BoxCandidate::Band band{};
-    Expected<Shaper> s = banded_design(f.type, box, widen_of(j), options.vtol * tighten_of(k), &band);
-    if (!s) return std::nullopt;
-    t.w = std::sqrt(box.wn.lo * box.wn.hi), t.shaper = *std::move(s), t.band = band;
+    t.w = std::sqrt(box.wn.lo * box.wn.hi), t.shaper = *d->shaper, t.band = d->band;
     return evaluated(std::move(t), search, cut);
   }
 
@@ -276,9 +303,8 @@ std::optional<Family> family_for(ShaperType type, const UncertainBox& box, doubl
   return Family{type, *std::move(s), banded};
 }
 // A family's candidate: its best trial, its trade-off front and its printer figures.
-BoxCandidate candidate_for(const Search& search, const Family& f) {
-  const UncertainBox& box = search.box;
-  const BoxOptions& options = search.options;
+BoxCandidate candidate_for(const UncertainBox& box, const BoxOptions& options, const Family& f) {
+  const Search search{box, options, {}};
   Trial t = search.best(f);
   BoxCandidate c{f.type,
                  Mode(f.banded ? std::sqrt(box.wn.lo * box.wn.hi) : t.w, box.zeta.mid()),
@@ -317,7 +343,6 @@ BoxDesign design_for_box(const UncertainBox& box, const BoxOptions& options) {
   std::span<const ShaperType> families = options.families;
   if (families.empty()) families = range_families();
   BoxDesign out;
-  const Search search{box, options};
   std::vector<Family> designed;
   // The longest design's: the scan's bottom, 17 coarse, ~40 fine and 2 certified (a banded family:
   // its single design, for up to 25 fine and 4 certified of its wider designs).
@@ -342,7 +367,7 @@ BoxDesign design_for_box(const UncertainBox& box, const BoxOptions& options) {
                  options.max_evaluations);
   out.candidates.resize(designed.size());
   parallel_for(designed.size(), options.threads,
-               [&](std::size_t i) { out.candidates[i] = candidate_for(search, designed[i]); });
+               [&](std::size_t i) { out.candidates[i] = candidate_for(box, options, designed[i]); });
   if (out.candidates.empty()) return out;
   const bool by_smoothing = options.objective == BoxObjective::smoothing;
   const auto better = [by_smoothing](const BoxCandidate& a, const BoxCandidate& b) {

@@ -4,6 +4,7 @@
 // states the method). Private to the analysis library.
 #include <complex>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "posicast/analysis/box_design.hpp"
@@ -58,13 +59,23 @@ Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, Bo
 
 // The inverse dead-zone width minimizing the worst over the box (coarse searches), and the worst
 // with it evaluated at `search` unless it loses to `cut`; the scan of widths and the last search
-// on `threads` threads.
+// on `threads` threads, `first` as worst_unless's.
 struct InverseChoice {
   double d_m = 0.0;
   Bounded worst;
 };
 InverseChoice choose_inverse(const Shaper& shaper, const UncertainBox& b, BoxSearch search, unsigned threads = 1,
-                             Cut cut = {});
+                             Cut cut = {}, std::size_t* first = nullptr);
+// choose_inverse in two steps: the width, which depends on the shaper and the box alone (neither
+// the search nor the cut), with its coarse worst when the search evaluated it whole; then the worst
+// with it. A caller that meets a shaper again may keep the first step's answer.
+struct InverseWidth {
+  double d_m = 0.0;
+  std::optional<BoxWorst> coarse;
+};
+InverseWidth inverse_width(const Shaper& shaper, const UncertainBox& b, unsigned threads = 1);
+InverseChoice with_inverse(const Shaper& shaper, const UncertainBox& b, const InverseWidth& w, BoxSearch search,
+                           unsigned threads = 1, Cut cut = {}, std::size_t* first = nullptr);
 
 // About how many knot terms of R one evaluation at `search` takes (its grids from the shaped
 // command's knots): what design_for_box checks against its max_evaluations before it starts.

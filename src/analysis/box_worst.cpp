@@ -286,9 +286,9 @@ class CoarseWorst {
   std::vector<std::pair<double, BoxWorst>> whole_;
 };
 
-InverseChoice choose_inverse(const Shaper& shaper, const UncertainBox& b, BoxSearch search, unsigned threads, Cut cut) {
+InverseWidth inverse_width(const Shaper& shaper, const UncertainBox& b, unsigned threads) {
   const double top = 1.5 * std::max(b.deadzone.hi, b.deadzone_negative ? b.deadzone_negative->hi : 0.0);
-  if (top <= 0.0) return {0.0, worst_unless(shaper, 0.0, b, search, threads, cut)};
+  if (top <= 0.0) return {};
   constexpr int n = 12;
   CoarseWorst worst(shaper, b);
   // The scan's best is the first of its lowest: a width at or above the best so far loses (one
@@ -317,9 +317,18 @@ InverseChoice choose_inverse(const Shaper& shaper, const UncertainBox& b, BoxSea
       },
       lo, hi, 20);
   const double d_m = -neg < v[best] ? x : top * best / n;
-  if (search == BoxSearch::coarse)
-    if (const std::optional<BoxWorst> w = worst.whole(d_m)) return {d_m, {*w, false}};
-  return {d_m, worst_unless(shaper, d_m, b, search, threads, cut)};
+  return {d_m, worst.whole(d_m)};
+}
+
+InverseChoice with_inverse(const Shaper& shaper, const UncertainBox& b, const InverseWidth& w, BoxSearch search,
+                           unsigned threads, Cut cut, std::size_t* first) {
+  if (search == BoxSearch::coarse && w.coarse) return {w.d_m, {*w.coarse, false}};
+  return {w.d_m, worst_unless(shaper, w.d_m, b, search, threads, cut, first)};
+}
+
+InverseChoice choose_inverse(const Shaper& shaper, const UncertainBox& b, BoxSearch search, unsigned threads, Cut cut,
+                             std::size_t* first) {
+  return with_inverse(shaper, b, inverse_width(shaper, b, threads), search, threads, cut, first);
 }
 }  // namespace box
 

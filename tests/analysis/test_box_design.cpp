@@ -269,6 +269,10 @@ TEST(BoxDesign, AWideDampingRangeTightensTheDesignVtolPastASixteenth) {
   ASSERT_TRUE(c.feasible);
   ASSERT_TRUE(c.band.has_value());
   EXPECT_LT(c.band->vtol, 0.01 / 16);
+  // The deep walk crosses the first one's grid points (k <= 8 at j >= 3), whose designs it reuses:
+  // the design that re-designing them found (band 0.9045:1.1055 at 1.258e-4, 1.90225 s).
+  EXPECT_NEAR(c.band->vtol, 1.258195571835355e-4, 1e-9 * c.band->vtol);
+  EXPECT_NEAR(c.shaper.duration(), 1.9022452456737446, 1e-9);
   const double dense = dense_vibration(c.shaper, b, 400, 60);
   EXPECT_LE(dense, 0.01 * (1 + 1e-6));
   EXPECT_NEAR(dense, c.residual.value, 1e-6);  // the grid's 1/400 of the range from the worst's place
@@ -550,6 +554,47 @@ TEST(BoxCut, TheDmSearchIsTheScanAndGoldenSectionOfWholeWorsts) {
       EXPECT_FALSE(c.worst.lost);
       EXPECT_EQ(c.worst.worst.value, worst_over_box(s, d_m, b, BoxSearch::fine).value);
       EXPECT_EQ(box::choose_inverse(s, b, BoxSearch::coarse).worst.worst.value, worst(d_m));
+      // The width alone (what the design keeps for a shaper it meets again): the same d_m, its coarse
+      // worst whole, and any search's worst with it the same as choose_inverse's.
+      const box::InverseWidth w = box::inverse_width(s, b);
+      EXPECT_EQ(w.d_m, d_m);
+      ASSERT_TRUE(w.coarse.has_value());
+      EXPECT_EQ(w.coarse->value, worst(d_m));
+      EXPECT_EQ(box::with_inverse(s, b, w, BoxSearch::fine).worst.worst.value, c.worst.worst.value);
+    }
+  }
+}
+
+TEST(BoxCut, TheDriveSeesTheWidthsOnlyThroughTheirDifference) {
+  // Inverse then dead-zone is a dead-zone of width c = d - d_m (an inverse one of width -c when
+  // c < 0), per side for an asymmetric one, and every later block (saturation, rate limit,
+  // backlash) sees only its output: the worst at (d, d_m) is the worst at (c, 0), or at (0, -c), to
+  // rounding (what a cache of the d_m scan's worsts by c would rest on; docs/performance.md).
+  const Shaper zvd = designed_shaper(ShaperType::zvd, Mode(pendulum_wn(6.0)));
+  const auto known = [](double d) { return Interval{d, d}; };
+  const auto near = [](const BoxWorst& a, const BoxWorst& b) {
+    EXPECT_NEAR(a.value, b.value, 1e-12 * b.value);
+    EXPECT_NEAR(a.sway, b.sway, 1e-12 * b.sway);
+  };
+  for (const int drive : {0, 1, 2, 3}) {
+    UncertainBox b = crane_box();
+    b.zeta = {0.0, 0.02};
+    if (drive == 1) b.drive.rate_limit = 0.4;
+    if (drive == 2) b.drive.saturation = 0.45, b.drive.backlash = 0.01;
+    if (drive == 3) b.drive.rate_limit = 0.4, b.drive.saturation = 0.45, b.drive.backlash = 0.01;
+    SCOPED_TRACE(drive);
+    for (const auto& [d, d_m] : {std::pair{0.1, 0.0375}, std::pair{0.05, 0.0875}, std::pair{0.075, 0.0125}}) {
+      UncertainBox at = b, as_c = b;
+      at.deadzone = known(d);
+      as_c.deadzone = known(std::max(0.0, d - d_m));
+      const double inverse = std::max(0.0, d_m - d);
+      near(worst_over_box(zvd, d_m, at, BoxSearch::fine), worst_over_box(zvd, inverse, as_c, BoxSearch::fine));
+      if (d < d_m) continue;
+      // Asymmetric, both sides wider than d_m, under a two-signed move.
+      at.command = as_c.command = point_to_point_command(PointToPoint{2.0, 0.5, 0.4});
+      at.deadzone_negative = known(d + 0.02);
+      as_c.deadzone_negative = known(d + 0.02 - d_m);
+      near(worst_over_box(zvd, d_m, at, BoxSearch::fine), worst_over_box(zvd, 0.0, as_c, BoxSearch::fine));
     }
   }
 }
