@@ -158,9 +158,9 @@ struct WidthCase {
     const WidthGrid wg = width_grid(b, shaped, search, certify_to);
     ws = widths(b, into, wg.step > 0.0 ? wg.step : 1.0, wg.cap);
   }
-  Sampled at(std::pair<double, double> w, box::Cut cut = {}) const {
+  Sampled at(std::pair<double, double> w, box::Cut cut = {}, double floor = 0.0) const {
     const Signal s = box::signal_of(drive_output(b, into, w));
-    return Sampled{w, box::worst_over_plant(s, b.wn, b.zeta, search, certify_to, cut, H), s.tf};
+    return Sampled{w, box::worst_over_plant(s, b.wn, b.zeta, search, certify_to, cut, H, floor), s.tf};
   }
 };
 
@@ -206,12 +206,16 @@ Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, Bo
   const std::size_t n = c.ws.size(), start = first ? std::min(*first, n - 1) : 0;
   if (cut.none()) parallel_for(n, threads, [&](std::size_t i) { samples[i] = c.at(c.ws[i]); });
   else
-    for (std::size_t k = 0; k < n; ++k) {  // from `start`, then the others in order
+    for (std::size_t k = 0, top = 0; k < n; ++k) {  // from `start`, then the others in order
       const std::size_t i = k == 0 ? start : (k <= start ? k - 1 : k);
-      if (loses(samples[i] = c.at(c.ws[i], cut))) {
+      // A coarse worst is wanted for its value alone (its place and sway are a search's, never
+      // shown): a width that cannot pass the largest so far keeps its grid's value.
+      const double floor = search == BoxSearch::coarse && k > 0 ? samples[top].plant.value : 0.0;
+      if (loses(samples[i] = c.at(c.ws[i], cut, floor))) {
         if (first) *first = i;
         return {{shown / c.H}, true};
       }
+      if (k == 0 || samples[i].plant.value > samples[top].plant.value) top = i;
     }
   std::optional<double> bound;
   if (search == BoxSearch::certified) bound = certified_bound(samples, b) / c.H;

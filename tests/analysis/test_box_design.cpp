@@ -522,7 +522,10 @@ TEST(BoxCut, AWorstThatLosesReallyLosesAndOneThatDoesNotIsTheWholeSearchs) {
             EXPECT_EQ(r.worst.at.wn, whole.at.wn);
             EXPECT_EQ(r.worst.at.zeta, whole.at.zeta);
             EXPECT_EQ(r.worst.at.d, whole.at.d);
-            EXPECT_EQ(r.worst.sway, whole.sway);
+            // A coarse search, wanted for its value, leaves unrefined a width that cannot pass the
+            // largest so far: its sway is the grid's there.
+            if (search == BoxSearch::coarse) EXPECT_LE(r.worst.sway, whole.sway);
+            else EXPECT_EQ(r.worst.sway, whole.sway);
           }
         }
     }
