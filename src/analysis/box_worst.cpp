@@ -233,10 +233,12 @@ Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, Bo
       const std::size_t i = peaks[p];
       const double lo = samples[i == 0 ? 0 : i - 1].w.first, hi = samples[std::min(i + 1, samples.size() - 1)].w.first;
       Sampled best = samples[i];
-      box::golden_max(
-          [&](double d) {
+      // A point that cannot reach the one it is compared with keeps its grid's value (a loser's
+      // answer, golden_max_above's; the point kept and `best` are exact).
+      box::golden_max_above(
+          [&](double d, double floor, bool) {
             if (lost) return 0.0;  // decided: the rest of the section is not evaluated
-            Sampled s = c.at({d, d}, cut);
+            Sampled s = c.at({d, d}, cut, std::max(floor, 0.0));
             if (s.plant.value > best.plant.value) best = s;
             loses(s);
             return s.plant.value;
