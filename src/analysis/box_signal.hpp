@@ -62,13 +62,13 @@ Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, Bo
 
 // The inverse dead-zone width minimizing the worst over the box (coarse searches), and the worst
 // with it evaluated at `search` unless it loses to `cut`; the scan of widths and the last search
-// on `threads` threads, `first` as worst_unless's.
+// on `threads` threads.
 struct InverseChoice {
   double d_m = 0.0;
   Bounded worst;
 };
 InverseChoice choose_inverse(const Shaper& shaper, const UncertainBox& b, BoxSearch search, unsigned threads = 1,
-                             Cut cut = {}, std::size_t* first = nullptr);
+                             Cut cut = {});
 // choose_inverse in two steps: the width, which depends on the shaper and the box alone (neither
 // the search nor the cut), with its coarse worst when the search evaluated it whole; then the worst
 // with it. A caller that meets a shaper again may keep the first step's answer.
@@ -78,7 +78,7 @@ struct InverseWidth {
 };
 InverseWidth inverse_width(const Shaper& shaper, const UncertainBox& b, unsigned threads = 1);
 InverseChoice with_inverse(const Shaper& shaper, const UncertainBox& b, const InverseWidth& w, BoxSearch search,
-                           unsigned threads = 1, Cut cut = {}, std::size_t* first = nullptr);
+                           unsigned threads = 1, Cut cut = {});
 
 // About how many knot terms of R one evaluation at `search` takes (its grids from the shaped
 // command's knots): what design_for_box checks against its max_evaluations before it starts.

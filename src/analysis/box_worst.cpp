@@ -327,14 +327,13 @@ InverseWidth inverse_width(const Shaper& shaper, const UncertainBox& b, unsigned
 }
 
 InverseChoice with_inverse(const Shaper& shaper, const UncertainBox& b, const InverseWidth& w, BoxSearch search,
-                           unsigned threads, Cut cut, std::size_t* first) {
+                           unsigned threads, Cut cut) {
   if (search == BoxSearch::coarse && w.coarse) return {w.d_m, {*w.coarse, false}};
-  return {w.d_m, worst_unless(shaper, w.d_m, b, search, threads, cut, first)};
+  return {w.d_m, worst_unless(shaper, w.d_m, b, search, threads, cut)};
 }
 
-InverseChoice choose_inverse(const Shaper& shaper, const UncertainBox& b, BoxSearch search, unsigned threads, Cut cut,
-                             std::size_t* first) {
-  return with_inverse(shaper, b, inverse_width(shaper, b, threads), search, threads, cut, first);
+InverseChoice choose_inverse(const Shaper& shaper, const UncertainBox& b, BoxSearch search, unsigned threads, Cut cut) {
+  return with_inverse(shaper, b, inverse_width(shaper, b, threads), search, threads, cut);
 }
 }  // namespace box
 
