@@ -185,7 +185,7 @@ double plant_cost(const Signal& s, Interval wn, Interval zeta, BoxSearch search,
 }
 
 PlantWorst worst_over_plant(const Signal& s, Interval wn, Interval zeta, BoxSearch search, double certify_to, Cut cut,
-                            double scale, double floor) {
+                            double scale, double floor, double sway_floor) {
   const Grid g = grid_for(s, wn, zeta, search, certify_to);
   std::vector<double> v(static_cast<std::size_t>(g.w.n) * g.z.n);
   PlantWorst out;
@@ -200,7 +200,10 @@ PlantWorst worst_over_plant(const Signal& s, Interval wn, Interval zeta, BoxSear
   const double c = 1.0 - zeta.hi * zeta.hi;
   const double mz = wn.hi * wn.hi * s.m2 / c + wn.hi * s.m1 / (c * std::sqrt(c));
   out.bound = out.value + rounding + (g.w.h * g.w.h * s.m2 + g.z.h * g.z.h * mz) / 8.0;
-  if (cut.loses(out.value / scale) || out.bound + rounding < floor) return out;
+  if (cut.loses(out.value / scale)) return out;
+  if (const double reach = out.bound + rounding;
+      reach < floor && reach / (wn.lo * std::sqrt(c)) * (1.0 + 1e-12) < sway_floor)
+    return out.reach = reach, out;
   // The largest local maxima in wn (each row), refined in wn, then zeta, then wn again.
   std::vector<std::pair<double, std::pair<int, int>>> peaks;
   for (int j = 0; j < g.z.n; ++j)

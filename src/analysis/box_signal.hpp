@@ -40,12 +40,15 @@ struct Cut {
 // found, and (when the grid is fine enough for it) the certified bound over every cell.
 struct PlantWorst {
   double value = 0.0, wn = 0.0, zeta = 0.0, sway = 0.0, bound = 0.0;
+  double reach = 0.0;  // > 0: left unrefined, and no point of the plant reaches it (|R|)
 };
 // With a cut, the search stops after the grid when the grid's largest / scale already loses to it;
-// and when the grid's bound (with its rounding allowance once more) is below `floor` (|R|, the
-// largest a caller already has): no point of the plant reaches it, so its value stays the grid's.
+// and when the grid's bound with its rounding allowance once more, `reach`, is below `floor` (|R|,
+// the largest a caller already has) and reach / the box's lowest w_d below `sway_floor`: no point
+// of the plant passes either, so its value and sway stay the grid's.
 PlantWorst worst_over_plant(const Signal& s, Interval wn, Interval zeta, BoxSearch search, double certify_to,
-                            Cut cut = {}, double scale = 1.0, double floor = 0.0);
+                            Cut cut = {}, double scale = 1.0, double floor = 0.0,
+                            double sway_floor = std::numeric_limits<double>::infinity());
 // The knot terms worst_over_plant evaluates on its grid.
 double plant_cost(const Signal& s, Interval wn, Interval zeta, BoxSearch search, double certify_to);
 
@@ -56,7 +59,9 @@ struct Bounded {
 // worst_over_box, stopped once a width's worst (coarse and fine; certified searches take no cut)
 // has lost to `cut`: then on one thread, the widths from *first on (set to the width that lost, or
 // where the worst is). Otherwise the same worst, bit for bit (a coarse one's sway excepted: there a
-// width whose grid cannot pass the largest so far is not refined, and its sway is the grid's).
+// width whose grid cannot pass the largest value so far is not refined, and its sway is the grid's;
+// on one thread, a fine or certified search refines only the widths that can pass the largest value
+// or sway so far, or that can matter to the golden section in the width).
 Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, BoxSearch search, unsigned threads,
                      Cut cut, std::size_t* first = nullptr);
 

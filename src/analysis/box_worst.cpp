@@ -158,9 +158,10 @@ struct WidthCase {
     const WidthGrid wg = width_grid(b, shaped, search, certify_to);
     ws = widths(b, into, wg.step > 0.0 ? wg.step : 1.0, wg.cap);
   }
-  Sampled at(std::pair<double, double> w, box::Cut cut = {}, double floor = 0.0) const {
+  Sampled at(std::pair<double, double> w, box::Cut cut = {}, double floor = 0.0,
+             double sway_floor = std::numeric_limits<double>::infinity()) const {
     const Signal s = box::signal_of(drive_output(b, into, w));
-    return Sampled{w, box::worst_over_plant(s, b.wn, b.zeta, search, certify_to, cut, H, floor), s.tf};
+    return Sampled{w, box::worst_over_plant(s, b.wn, b.zeta, search, certify_to, cut, H, floor, sway_floor), s.tf};
   }
 };
 
@@ -204,31 +205,57 @@ Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, Bo
     return lost;
   };
   const std::size_t n = c.ws.size(), start = first ? std::min(*first, n - 1) : 0;
-  if (cut.none()) parallel_for(n, threads, [&](std::size_t i) { samples[i] = c.at(c.ws[i]); });
+  const double inf = std::numeric_limits<double>::infinity();
+  double sway = 0.0;
+  if (cut.none() && thread_count(threads, n) > 1)
+    parallel_for(n, threads, [&](std::size_t i) { samples[i] = c.at(c.ws[i]); });
   else
+    // A width that cannot pass the largest value so far keeps its grid's value; a coarse worst is
+    // wanted for its value alone (its place and sway are a search's, never shown), the others for
+    // their sway too.
     for (std::size_t k = 0, top = 0; k < n; ++k) {  // from `start`, then the others in order
       const std::size_t i = k == 0 ? start : (k <= start ? k - 1 : k);
-      // A coarse worst is wanted for its value alone (its place and sway are a search's, never
-      // shown): a width that cannot pass the largest so far keeps its grid's value.
-      const double floor = search == BoxSearch::coarse && k > 0 ? samples[top].plant.value : 0.0;
-      if (loses(samples[i] = c.at(c.ws[i], cut, floor))) {
+      const double floor = k > 0 ? samples[top].plant.value : 0.0;
+      if (loses(samples[i] = c.at(c.ws[i], cut, floor, search == BoxSearch::coarse ? inf : sway))) {
         if (first) *first = i;
         return {{shown / c.H}, true};
       }
       if (k == 0 || samples[i].plant.value > samples[top].plant.value) top = i;
+      sway = std::max(sway, samples[i].plant.sway);
     }
   std::optional<double> bound;
   if (search == BoxSearch::certified) bound = certified_bound(samples, b) / c.H;
   // Golden section in the width around the largest local maxima of the samples (one-sided).
   if (!b.deadzone_negative && search != BoxSearch::coarse && samples.size() > 2) {
     std::vector<std::size_t> peaks;
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      const double v = samples[i].plant.value;
-      if ((i == 0 || v >= samples[i - 1].plant.value) && (i + 1 == samples.size() || v >= samples[i + 1].plant.value))
-        peaks.push_back(i);
+    // The two largest local maxima of the samples' values, as if every width were refined: an
+    // unrefined width is refined when it could reach the second (its true value may pass it), when
+    // there is no second and it could be a maximum (its reach passes its neighbours' values, which
+    // refining only raises), or when the two are not alone at their values (the order of ties is
+    // the whole list's).
+    for (bool again = true; again;) {
+      peaks.clear();
+      for (std::size_t i = 0; i < samples.size(); ++i) {
+        const double v = samples[i].plant.value;
+        if ((i == 0 || v >= samples[i - 1].plant.value) && (i + 1 == samples.size() || v >= samples[i + 1].plant.value))
+          peaks.push_back(i);
+      }
+      std::sort(peaks.begin(), peaks.end(),
+                [&](auto x, auto y) { return samples[x].plant.value > samples[y].plant.value; });
+      const auto value = [&](std::size_t p) { return samples[peaks[std::min(p, peaks.size() - 1)]].plant.value; };
+      const double second = value(1);
+      const bool alone = peaks.size() == 1;
+      const bool ties = !alone && (value(0) == second || (peaks.size() > 2 && value(2) == second));
+      const auto could_peak = [&](std::size_t i) {
+        const double r = samples[i].plant.reach;
+        return (i == 0 || r >= samples[i - 1].plant.value) &&
+               (i + 1 == samples.size() || r >= samples[i + 1].plant.value);
+      };
+      again = false;
+      for (std::size_t i = 0; i < samples.size(); ++i)
+        if (samples[i].plant.reach > 0.0 && (ties || (alone ? could_peak(i) : samples[i].plant.reach >= second)))
+          samples[i] = c.at(c.ws[i], cut), again = true;
     }
-    std::sort(peaks.begin(), peaks.end(),
-              [&](auto x, auto y) { return samples[x].plant.value > samples[y].plant.value; });
     for (std::size_t p = 0; p < std::min<std::size_t>(2, peaks.size()) && !lost; ++p) {
       const std::size_t i = peaks[p];
       const double lo = samples[i == 0 ? 0 : i - 1].w.first, hi = samples[std::min(i + 1, samples.size() - 1)].w.first;

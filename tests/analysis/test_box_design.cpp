@@ -601,3 +601,40 @@ TEST(BoxCut, TheDriveSeesTheWidthsOnlyThroughTheirDifference) {
     }
   }
 }
+
+TEST(BoxCut, OnOneThreadOnlyTheWidthsThatCanMatterAreRefinedAndNothingMoves) {
+  // On one thread a fine or certified worst refines a width only where it can pass the largest value
+  // or sway so far, or matter to the golden section in the width; on two every width is refined.
+  // Value, place, sway and bound are the same bit for bit: random boxes of every family (static
+  // drives, with a peak at each staircase level, and rate-limited ones, d_m 0 or inside the range).
+  std::mt19937 rng(20261225);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto families = range_families();
+  for (int trial = 0; trial < 16; ++trial) {
+    const ShaperType type = families[trial % families.size()];
+    UncertainBox b;
+    const double w0 = 0.5 + 3.0 * u(rng), spread = 1.05 + 0.5 * u(rng);
+    b.wn = {w0 / std::sqrt(spread), w0 * std::sqrt(spread)};
+    b.zeta = {0.05 * u(rng), 0.0};
+    b.zeta.hi = b.zeta.lo + 0.05 * u(rng);
+    const double H = 0.5 + u(rng);
+    b.command = PiecewiseLinear::step(H);
+    b.deadzone = {0.05 * H * u(rng), 0.0};
+    b.deadzone.hi = b.deadzone.lo + 0.3 * H * u(rng);
+    if (trial % 2 == 1) b.drive.rate_limit = H * w0 * (0.5 + u(rng));
+    ShaperDesign design;
+    design.band_low = 0.8, design.band_high = 1.25;
+    const Shaper s = designed_shaper(type, Mode(w0 * (0.8 + 0.4 * u(rng)), b.zeta.mid()), design);
+    const double d_m = trial % 3 == 0 ? 0.0 : b.deadzone.lo + (b.deadzone.hi - b.deadzone.lo) * u(rng);
+    SCOPED_TRACE(std::string(shaper_type_name(type)) + " trial " + std::to_string(trial));
+    for (const BoxSearch search : {BoxSearch::fine, BoxSearch::certified}) {
+      const BoxWorst one = worst_over_box(s, d_m, b, search, 1), two = worst_over_box(s, d_m, b, search, 2);
+      EXPECT_EQ(one.value, two.value);
+      EXPECT_EQ(one.at.wn, two.at.wn);
+      EXPECT_EQ(one.at.zeta, two.at.zeta);
+      EXPECT_EQ(one.at.d, two.at.d);
+      EXPECT_EQ(one.sway, two.sway);
+      EXPECT_EQ(one.bound, two.bound);
+    }
+  }
+}
