@@ -210,13 +210,13 @@ Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, Bo
   if (cut.none() && thread_count(threads, n) > 1)
     parallel_for(n, threads, [&](std::size_t i) { samples[i] = c.at(c.ws[i]); });
   else
-    // A width that cannot pass the largest value so far keeps its grid's value; a coarse worst is
-    // wanted for its value alone (its place and sway are a search's, never shown), the others for
-    // their sway too.
+    // A width that cannot pass the largest value so far keeps its grid's value; a coarse worst
+    // under a cut is wanted for its value alone (its place and sway are a search's, never shown),
+    // the others for their sway too (without a cut: worst_over_box's, the same for any thread count).
     for (std::size_t k = 0, top = 0; k < n; ++k) {  // from `start`, then the others in order
       const std::size_t i = k == 0 ? start : (k <= start ? k - 1 : k);
       const double floor = k > 0 ? samples[top].plant.value : 0.0;
-      if (loses(samples[i] = c.at(c.ws[i], cut, floor, search == BoxSearch::coarse ? inf : sway))) {
+      if (loses(samples[i] = c.at(c.ws[i], cut, floor, search == BoxSearch::coarse && !cut.none() ? inf : sway))) {
         if (first) *first = i;
         return {{shown / c.H}, true};
       }

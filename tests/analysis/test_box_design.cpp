@@ -603,8 +603,8 @@ TEST(BoxCut, TheDriveSeesTheWidthsOnlyThroughTheirDifference) {
 }
 
 TEST(BoxCut, OnOneThreadOnlyTheWidthsThatCanMatterAreRefinedAndNothingMoves) {
-  // On one thread a fine or certified worst refines a width only where it can pass the largest value
-  // or sway so far, or matter to the golden section in the width; on two every width is refined.
+  // On one thread a worst refines a width only where it can pass the largest value or sway so far,
+  // or matter to the golden section in the width; on two every width is refined.
   // Value, place, sway and bound are the same bit for bit: random boxes of every family (static
   // drives, with a peak at each staircase level, and rate-limited ones, d_m 0 or inside the range).
   std::mt19937 rng(20261225);
@@ -627,7 +627,7 @@ TEST(BoxCut, OnOneThreadOnlyTheWidthsThatCanMatterAreRefinedAndNothingMoves) {
     const Shaper s = designed_shaper(type, Mode(w0 * (0.8 + 0.4 * u(rng)), b.zeta.mid()), design);
     const double d_m = trial % 3 == 0 ? 0.0 : b.deadzone.lo + (b.deadzone.hi - b.deadzone.lo) * u(rng);
     SCOPED_TRACE(std::string(shaper_type_name(type)) + " trial " + std::to_string(trial));
-    for (const BoxSearch search : {BoxSearch::fine, BoxSearch::certified}) {
+    for (const BoxSearch search : {BoxSearch::coarse, BoxSearch::fine, BoxSearch::certified}) {
       const BoxWorst one = worst_over_box(s, d_m, b, search, 1), two = worst_over_box(s, d_m, b, search, 2);
       EXPECT_EQ(one.value, two.value);
       EXPECT_EQ(one.at.wn, two.at.wn);
