@@ -176,6 +176,39 @@ BoxWorst worst_of(const std::vector<Sampled>& samples, double H) {
   out.value = top / H;
   return out;
 }
+// The samples' local maxima in the width, largest first, as if every width were refined: an
+// unrefined width is refined (`refine`) when its reach could pass the second maximum, when there
+// is no second and it could be a maximum (its reach passes its neighbours' values, which refining
+// only raises), or when the two largest are not alone at their values (the order of ties is the
+// whole list's). The two largest are then those of the samples all refined.
+template <class Refine>
+std::vector<std::size_t> width_maxima(std::vector<Sampled>& samples, Refine&& refine) {
+  std::vector<std::size_t> peaks;
+  for (bool again = true; again;) {
+    peaks.clear();
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const double v = samples[i].plant.value;
+      if ((i == 0 || v >= samples[i - 1].plant.value) && (i + 1 == samples.size() || v >= samples[i + 1].plant.value))
+        peaks.push_back(i);
+    }
+    std::sort(peaks.begin(), peaks.end(),
+              [&](auto x, auto y) { return samples[x].plant.value > samples[y].plant.value; });
+    const auto value = [&](std::size_t p) { return samples[peaks[std::min(p, peaks.size() - 1)]].plant.value; };
+    const double second = value(1);
+    const bool alone = peaks.size() == 1;
+    const bool ties = !alone && (value(0) == second || (peaks.size() > 2 && value(2) == second));
+    const auto could_peak = [&](std::size_t i) {
+      const double r = samples[i].plant.reach;
+      return (i == 0 || r >= samples[i - 1].plant.value) &&
+             (i + 1 == samples.size() || r >= samples[i + 1].plant.value);
+    };
+    again = false;
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      if (samples[i].plant.reach > 0.0 && (ties || (alone ? could_peak(i) : samples[i].plant.reach >= second)))
+        refine(i), again = true;
+  }
+  return peaks;
+}
 }  // namespace
 
 BoxWorst worst_over_box(const Shaper& shaper, double d_m, const UncertainBox& b, BoxSearch search, unsigned threads) {
@@ -227,35 +260,8 @@ Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, Bo
   if (search == BoxSearch::certified) bound = certified_bound(samples, b) / c.H;
   // Golden section in the width around the largest local maxima of the samples (one-sided).
   if (!b.deadzone_negative && search != BoxSearch::coarse && samples.size() > 2) {
-    std::vector<std::size_t> peaks;
-    // The two largest local maxima of the samples' values, as if every width were refined: an
-    // unrefined width is refined when it could reach the second (its true value may pass it), when
-    // there is no second and it could be a maximum (its reach passes its neighbours' values, which
-    // refining only raises), or when the two are not alone at their values (the order of ties is
-    // the whole list's).
-    for (bool again = true; again;) {
-      peaks.clear();
-      for (std::size_t i = 0; i < samples.size(); ++i) {
-        const double v = samples[i].plant.value;
-        if ((i == 0 || v >= samples[i - 1].plant.value) && (i + 1 == samples.size() || v >= samples[i + 1].plant.value))
-          peaks.push_back(i);
-      }
-      std::sort(peaks.begin(), peaks.end(),
-                [&](auto x, auto y) { return samples[x].plant.value > samples[y].plant.value; });
-      const auto value = [&](std::size_t p) { return samples[peaks[std::min(p, peaks.size() - 1)]].plant.value; };
-      const double second = value(1);
-      const bool alone = peaks.size() == 1;
-      const bool ties = !alone && (value(0) == second || (peaks.size() > 2 && value(2) == second));
-      const auto could_peak = [&](std::size_t i) {
-        const double r = samples[i].plant.reach;
-        return (i == 0 || r >= samples[i - 1].plant.value) &&
-               (i + 1 == samples.size() || r >= samples[i + 1].plant.value);
-      };
-      again = false;
-      for (std::size_t i = 0; i < samples.size(); ++i)
-        if (samples[i].plant.reach > 0.0 && (ties || (alone ? could_peak(i) : samples[i].plant.reach >= second)))
-          samples[i] = c.at(c.ws[i], cut), again = true;
-    }
+    const std::vector<std::size_t> peaks =
+        width_maxima(samples, [&](std::size_t i) { samples[i] = c.at(c.ws[i], cut); });
     for (std::size_t p = 0; p < std::min<std::size_t>(2, peaks.size()) && !lost; ++p) {
       const std::size_t i = peaks[p];
       const double lo = samples[i == 0 ? 0 : i - 1].w.first, hi = samples[std::min(i + 1, samples.size() - 1)].w.first;
