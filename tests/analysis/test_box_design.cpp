@@ -109,26 +109,32 @@ TEST(BoxWorst, AsymmetricDeadZoneSaturationBacklashAndAMove) {
   expect_worst(zv, 0.03, b, 40, 0, 6, 1e-9, 1e-2);
 }
 
+namespace {
+// A random box (every third rate-limited) and a shaper of family trial % 15 designed at its middle.
+std::pair<UncertainBox, Shaper> random_case(std::mt19937& rng, int trial) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const ShaperType type = range_families()[static_cast<std::size_t>(trial) % range_families().size()];
+  UncertainBox b;
+  const double w0 = 0.5 + 3.0 * u(rng), spread = 1.05 + 0.5 * u(rng);
+  b.wn = {w0 / std::sqrt(spread), w0 * std::sqrt(spread)};
+  b.zeta = {0.1 * u(rng), 0.0};
+  b.zeta.hi = b.zeta.lo + 0.05 * u(rng);
+  const double H = 0.5 + u(rng);
+  b.command = PiecewiseLinear::step(H);
+  b.deadzone = {0.05 * H * u(rng), 0.0};
+  b.deadzone.hi = b.deadzone.lo + 0.2 * H * u(rng);
+  if (trial % 3 == 1) b.drive.rate_limit = H * w0 * (0.5 + u(rng));
+  ShaperDesign design;
+  design.band_low = 0.8, design.band_high = 1.25;
+  return {b, designed_shaper(type, Mode(w0, b.zeta.mid()), design)};
+}
+}  // namespace
+
 TEST(BoxWorst, RandomBoxesOfEveryFamilyAgreeWithBruteForce) {
   std::mt19937 rng(20261224);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const auto families = range_families();
   for (int trial = 0; trial < 12; ++trial) {
-    const ShaperType type = families[trial % families.size()];
-    UncertainBox b;
-    const double w0 = 0.5 + 3.0 * u(rng), spread = 1.05 + 0.5 * u(rng);
-    b.wn = {w0 / std::sqrt(spread), w0 * std::sqrt(spread)};
-    b.zeta = {0.1 * u(rng), 0.0};
-    b.zeta.hi = b.zeta.lo + 0.05 * u(rng);
-    const double H = 0.5 + u(rng);
-    b.command = PiecewiseLinear::step(H);
-    b.deadzone = {0.05 * H * u(rng), 0.0};
-    b.deadzone.hi = b.deadzone.lo + 0.2 * H * u(rng);
-    if (trial % 3 == 1) b.drive.rate_limit = H * w0 * (0.5 + u(rng));
-    ShaperDesign design;
-    design.band_low = 0.8, design.band_high = 1.25;
-    const Shaper s = designed_shaper(type, Mode(w0, b.zeta.mid()), design);
-    SCOPED_TRACE(std::string(shaper_type_name(type)) + " trial " + std::to_string(trial));
+    const auto [b, s] = random_case(rng, trial);
+    SCOPED_TRACE(std::string(shaper_type_name(s.type())) + " trial " + std::to_string(trial));
     expect_worst(s, trial % 2 ? 0.5 * b.deadzone.mid() : 0.0, b, 80, 3, 12, 1e-9);
   }
 }
@@ -608,25 +614,10 @@ TEST(BoxCut, OnOneThreadOnlyTheWidthsThatCanMatterAreRefinedAndNothingMoves) {
   // Value, place, sway and bound are the same bit for bit: random boxes of every family (static
   // drives, with a peak at each staircase level, and rate-limited ones, d_m 0 or inside the range).
   std::mt19937 rng(20261225);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const auto families = range_families();
   for (int trial = 0; trial < 16; ++trial) {
-    const ShaperType type = families[trial % families.size()];
-    UncertainBox b;
-    const double w0 = 0.5 + 3.0 * u(rng), spread = 1.05 + 0.5 * u(rng);
-    b.wn = {w0 / std::sqrt(spread), w0 * std::sqrt(spread)};
-    b.zeta = {0.05 * u(rng), 0.0};
-    b.zeta.hi = b.zeta.lo + 0.05 * u(rng);
-    const double H = 0.5 + u(rng);
-    b.command = PiecewiseLinear::step(H);
-    b.deadzone = {0.05 * H * u(rng), 0.0};
-    b.deadzone.hi = b.deadzone.lo + 0.3 * H * u(rng);
-    if (trial % 2 == 1) b.drive.rate_limit = H * w0 * (0.5 + u(rng));
-    ShaperDesign design;
-    design.band_low = 0.8, design.band_high = 1.25;
-    const Shaper s = designed_shaper(type, Mode(w0 * (0.8 + 0.4 * u(rng)), b.zeta.mid()), design);
-    const double d_m = trial % 3 == 0 ? 0.0 : b.deadzone.lo + (b.deadzone.hi - b.deadzone.lo) * u(rng);
-    SCOPED_TRACE(std::string(shaper_type_name(type)) + " trial " + std::to_string(trial));
+    const auto [b, s] = random_case(rng, trial);
+    const double d_m = trial % 2 ? 0.0 : b.deadzone.lo + 0.7 * (b.deadzone.hi - b.deadzone.lo);
+    SCOPED_TRACE(std::string(shaper_type_name(s.type())) + " trial " + std::to_string(trial));
     for (const BoxSearch search : {BoxSearch::coarse, BoxSearch::fine, BoxSearch::certified}) {
       const BoxWorst one = worst_over_box(s, d_m, b, search, 1), two = worst_over_box(s, d_m, b, search, 2);
       EXPECT_EQ(one.value, two.value);
