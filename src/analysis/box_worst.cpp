@@ -158,9 +158,10 @@ struct WidthCase {
     const WidthGrid wg = width_grid(b, shaped, search, certify_to);
     ws = widths(b, into, wg.step > 0.0 ? wg.step : 1.0, wg.cap);
   }
-  Sampled at(std::pair<double, double> w, box::Cut cut = {}) const {
+  Sampled at(std::pair<double, double> w, box::Cut cut = {}, double floor = 0.0,
+             double sway_floor = std::numeric_limits<double>::infinity()) const {
     const Signal s = box::signal_of(drive_output(b, into, w));
-    return Sampled{w, box::worst_over_plant(s, b.wn, b.zeta, search, certify_to, cut, H), s.tf};
+    return Sampled{w, box::worst_over_plant(s, b.wn, b.zeta, search, certify_to, cut, H, floor, sway_floor), s.tf};
   }
 };
 
@@ -174,6 +175,39 @@ BoxWorst worst_of(const std::vector<Sampled>& samples, double H) {
   }
   out.value = top / H;
   return out;
+}
+// The samples' local maxima in the width, largest first, as if every width were refined: an
+// unrefined width is refined (`refine`) when its reach could pass the second maximum, when there
+// is no second and it could be a maximum (its reach passes its neighbours' values, which refining
+// only raises), or when the two largest are not alone at their values (the order of ties is the
+// whole list's). The two largest are then those of the samples all refined.
+template <class Refine>
+std::vector<std::size_t> width_maxima(std::vector<Sampled>& samples, Refine&& refine) {
+  std::vector<std::size_t> peaks;
+  for (bool again = true; again;) {
+    peaks.clear();
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const double v = samples[i].plant.value;
+      if ((i == 0 || v >= samples[i - 1].plant.value) && (i + 1 == samples.size() || v >= samples[i + 1].plant.value))
+        peaks.push_back(i);
+    }
+    std::sort(peaks.begin(), peaks.end(),
+              [&](auto x, auto y) { return samples[x].plant.value > samples[y].plant.value; });
+    const auto value = [&](std::size_t p) { return samples[peaks[std::min(p, peaks.size() - 1)]].plant.value; };
+    const double second = value(1);
+    const bool alone = peaks.size() == 1;
+    const bool ties = !alone && (value(0) == second || (peaks.size() > 2 && value(2) == second));
+    const auto could_peak = [&](std::size_t i) {
+      const double r = samples[i].plant.reach;
+      return (i == 0 || r >= samples[i - 1].plant.value) &&
+             (i + 1 == samples.size() || r >= samples[i + 1].plant.value);
+    };
+    again = false;
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      if (samples[i].plant.reach > 0.0 && (ties || (alone ? could_peak(i) : samples[i].plant.reach >= second)))
+        refine(i), again = true;
+  }
+  return peaks;
 }
 }  // namespace
 
@@ -204,35 +238,40 @@ Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, Bo
     return lost;
   };
   const std::size_t n = c.ws.size(), start = first ? std::min(*first, n - 1) : 0;
-  if (cut.none()) parallel_for(n, threads, [&](std::size_t i) { samples[i] = c.at(c.ws[i]); });
+  const double inf = std::numeric_limits<double>::infinity();
+  double sway = 0.0;
+  if (cut.none() && thread_count(threads, n) > 1)
+    parallel_for(n, threads, [&](std::size_t i) { samples[i] = c.at(c.ws[i]); });
   else
-    for (std::size_t k = 0; k < n; ++k) {  // from `start`, then the others in order
+    // A width that cannot pass the largest value so far keeps its grid's value; a coarse worst
+    // under a cut is wanted for its value alone (its place and sway are a search's, never shown),
+    // the others for their sway too (without a cut: worst_over_box's, the same for any thread count).
+    for (std::size_t k = 0, top = 0; k < n; ++k) {  // from `start`, then the others in order
       const std::size_t i = k == 0 ? start : (k <= start ? k - 1 : k);
-      if (loses(samples[i] = c.at(c.ws[i], cut))) {
+      const double floor = k > 0 ? samples[top].plant.value : 0.0;
+      if (loses(samples[i] = c.at(c.ws[i], cut, floor, search == BoxSearch::coarse && !cut.none() ? inf : sway))) {
         if (first) *first = i;
         return {{shown / c.H}, true};
       }
+      if (k == 0 || samples[i].plant.value > samples[top].plant.value) top = i;
+      sway = std::max(sway, samples[i].plant.sway);
     }
   std::optional<double> bound;
   if (search == BoxSearch::certified) bound = certified_bound(samples, b) / c.H;
   // Golden section in the width around the largest local maxima of the samples (one-sided).
   if (!b.deadzone_negative && search != BoxSearch::coarse && samples.size() > 2) {
-    std::vector<std::size_t> peaks;
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      const double v = samples[i].plant.value;
-      if ((i == 0 || v >= samples[i - 1].plant.value) && (i + 1 == samples.size() || v >= samples[i + 1].plant.value))
-        peaks.push_back(i);
-    }
-    std::sort(peaks.begin(), peaks.end(),
-              [&](auto x, auto y) { return samples[x].plant.value > samples[y].plant.value; });
+    const std::vector<std::size_t> peaks =
+        width_maxima(samples, [&](std::size_t i) { samples[i] = c.at(c.ws[i], cut); });
     for (std::size_t p = 0; p < std::min<std::size_t>(2, peaks.size()) && !lost; ++p) {
       const std::size_t i = peaks[p];
       const double lo = samples[i == 0 ? 0 : i - 1].w.first, hi = samples[std::min(i + 1, samples.size() - 1)].w.first;
       Sampled best = samples[i];
-      box::golden_max(
-          [&](double d) {
+      // A point that cannot reach the one it is compared with keeps its grid's value (a loser's
+      // answer, golden_max_above's; the point kept and `best` are exact).
+      box::golden_max_above(
+          [&](double d, double floor, bool) {
             if (lost) return 0.0;  // decided: the rest of the section is not evaluated
-            Sampled s = c.at({d, d}, cut);
+            Sampled s = c.at({d, d}, cut, std::max(floor, 0.0));
             if (s.plant.value > best.plant.value) best = s;
             loses(s);
             return s.plant.value;
@@ -286,9 +325,9 @@ class CoarseWorst {
   std::vector<std::pair<double, BoxWorst>> whole_;
 };
 
-InverseChoice choose_inverse(const Shaper& shaper, const UncertainBox& b, BoxSearch search, unsigned threads, Cut cut) {
+InverseWidth inverse_width(const Shaper& shaper, const UncertainBox& b, unsigned threads) {
   const double top = 1.5 * std::max(b.deadzone.hi, b.deadzone_negative ? b.deadzone_negative->hi : 0.0);
-  if (top <= 0.0) return {0.0, worst_unless(shaper, 0.0, b, search, threads, cut)};
+  if (top <= 0.0) return {};
   constexpr int n = 12;
   CoarseWorst worst(shaper, b);
   // The scan's best is the first of its lowest: a width at or above the best so far loses (one
@@ -317,9 +356,17 @@ InverseChoice choose_inverse(const Shaper& shaper, const UncertainBox& b, BoxSea
       },
       lo, hi, 20);
   const double d_m = -neg < v[best] ? x : top * best / n;
-  if (search == BoxSearch::coarse)
-    if (const std::optional<BoxWorst> w = worst.whole(d_m)) return {d_m, {*w, false}};
-  return {d_m, worst_unless(shaper, d_m, b, search, threads, cut)};
+  return {d_m, worst.whole(d_m)};
+}
+
+InverseChoice with_inverse(const Shaper& shaper, const UncertainBox& b, const InverseWidth& w, BoxSearch search,
+                           unsigned threads, Cut cut) {
+  if (search == BoxSearch::coarse && w.coarse) return {w.d_m, {*w.coarse, false}};
+  return {w.d_m, worst_unless(shaper, w.d_m, b, search, threads, cut)};
+}
+
+InverseChoice choose_inverse(const Shaper& shaper, const UncertainBox& b, BoxSearch search, unsigned threads, Cut cut) {
+  return with_inverse(shaper, b, inverse_width(shaper, b, threads), search, threads, cut);
 }
 }  // namespace box
 

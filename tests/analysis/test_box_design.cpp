@@ -137,26 +137,32 @@ TEST(BoxWorst, AsymmetricDeadZoneSaturationBacklashAndAMove) {
   expect_worst(zv, 0.03, b, 40, 0, 6, 1e-9, 1e-2);
 }
 
+namespace {
+// A random box (every third rate-limited) and a shaper of family trial % 15 designed at its middle.
+std::pair<UncertainBox, Shaper> random_case(std::mt19937& rng, int trial) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const ShaperType type = range_families()[static_cast<std::size_t>(trial) % range_families().size()];
+  UncertainBox b;
+  const double w0 = 0.5 + 3.0 * u(rng), spread = 1.05 + 0.5 * u(rng);
+  b.wn = {w0 / std::sqrt(spread), w0 * std::sqrt(spread)};
+  b.zeta = {0.1 * u(rng), 0.0};
+  b.zeta.hi = b.zeta.lo + 0.05 * u(rng);
+  const double H = 0.5 + u(rng);
+  b.command = PiecewiseLinear::step(H);
+  b.deadzone = {0.05 * H * u(rng), 0.0};
+  b.deadzone.hi = b.deadzone.lo + 0.2 * H * u(rng);
+  if (trial % 3 == 1) b.drive.rate_limit = H * w0 * (0.5 + u(rng));
+  ShaperDesign design;
+  design.band_low = 0.8, design.band_high = 1.25;
+  return {b, designed_shaper(type, Mode(w0, b.zeta.mid()), design)};
+}
+}  // namespace
+
 TEST(BoxWorst, RandomBoxesOfEveryFamilyAgreeWithBruteForce) {
   std::mt19937 rng(20261224);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const auto families = range_families();
   for (int trial = 0; trial < 12; ++trial) {
-    const ShaperType type = families[trial % families.size()];
-    UncertainBox b;
-    const double w0 = 0.5 + 3.0 * u(rng), spread = 1.05 + 0.5 * u(rng);
-    b.wn = {w0 / std::sqrt(spread), w0 * std::sqrt(spread)};
-    b.zeta = {0.1 * u(rng), 0.0};
-    b.zeta.hi = b.zeta.lo + 0.05 * u(rng);
-    const double H = 0.5 + u(rng);
-    b.command = PiecewiseLinear::step(H);
-    b.deadzone = {0.05 * H * u(rng), 0.0};
-    b.deadzone.hi = b.deadzone.lo + 0.2 * H * u(rng);
-    if (trial % 3 == 1) b.drive.rate_limit = H * w0 * (0.5 + u(rng));
-    ShaperDesign design;
-    design.band_low = 0.8, design.band_high = 1.25;
-    const Shaper s = designed_shaper(type, Mode(w0, b.zeta.mid()), design);
-    SCOPED_TRACE(std::string(shaper_type_name(type)) + " trial " + std::to_string(trial));
+    const auto [b, s] = random_case(rng, trial);
+    SCOPED_TRACE(std::string(shaper_type_name(s.type())) + " trial " + std::to_string(trial));
     expect_worst(s, trial % 2 ? 0.5 * b.deadzone.mid() : 0.0, b, 80, 3, 12, 1e-9);
   }
 }
@@ -276,6 +282,10 @@ TEST(BoxDesign, AWideDampingRangeTightensTheDesignVtolPastASixteenth) {
   ASSERT_TRUE(si && si->band);
   const BoxCandidate& c = *si;
   EXPECT_LT(c.band->vtol, 0.01 / 16);
+  // The deep walk crosses the first one's grid points (k <= 8 at j >= 3), whose designs it reuses:
+  // the design that re-designing them found (band 0.9045:1.1055 at 1.258e-4, 1.90225 s).
+  EXPECT_NEAR(c.band->vtol, 1.258195571835355e-4, 1e-9 * c.band->vtol);
+  EXPECT_NEAR(c.shaper.duration(), 1.9022452456737446, 1e-9);
   const double dense = dense_vibration(c.shaper, b, 400, 60);
   EXPECT_LE(dense, 0.01 * (1 + 1e-6));
   EXPECT_NEAR(dense, c.residual.value, 1e-6);  // the grid's 1/400 of the range from the worst's place
@@ -529,7 +539,10 @@ TEST(BoxCut, AWorstThatLosesReallyLosesAndOneThatDoesNotIsTheWholeSearchs) {
             EXPECT_EQ(r.worst.at.wn, whole.at.wn);
             EXPECT_EQ(r.worst.at.zeta, whole.at.zeta);
             EXPECT_EQ(r.worst.at.d, whole.at.d);
-            EXPECT_EQ(r.worst.sway, whole.sway);
+            // A coarse search, wanted for its value, leaves unrefined a width that cannot pass the
+            // largest so far: its sway is the grid's there.
+            if (search == BoxSearch::coarse) EXPECT_LE(r.worst.sway, whole.sway);
+            else EXPECT_EQ(r.worst.sway, whole.sway);
           }
         }
     }
@@ -561,6 +574,69 @@ TEST(BoxCut, TheDmSearchIsTheScanAndGoldenSectionOfWholeWorsts) {
       EXPECT_FALSE(c.worst.lost);
       EXPECT_EQ(c.worst.worst.value, worst_over_box(s, d_m, b, BoxSearch::fine).value);
       EXPECT_EQ(box::choose_inverse(s, b, BoxSearch::coarse).worst.worst.value, worst(d_m));
+      // The width alone (what the design keeps for a shaper it meets again): the same d_m, its coarse
+      // worst whole, and any search's worst with it the same as choose_inverse's.
+      const box::InverseWidth w = box::inverse_width(s, b);
+      EXPECT_EQ(w.d_m, d_m);
+      ASSERT_TRUE(w.coarse.has_value());
+      EXPECT_EQ(w.coarse->value, worst(d_m));
+      EXPECT_EQ(box::with_inverse(s, b, w, BoxSearch::fine).worst.worst.value, c.worst.worst.value);
+    }
+  }
+}
+
+TEST(BoxCut, TheDriveSeesTheWidthsOnlyThroughTheirDifference) {
+  // Inverse then dead-zone is a dead-zone of width c = d - d_m (an inverse one of width -c when
+  // c < 0), per side for an asymmetric one, and every later block (saturation, rate limit,
+  // backlash) sees only its output: the worst at (d, d_m) is the worst at (c, 0), or at (0, -c), to
+  // rounding (what a cache of the d_m scan's worsts by c would rest on; docs/performance.md).
+  const Shaper zvd = designed_shaper(ShaperType::zvd, Mode(pendulum_wn(6.0)));
+  const auto known = [](double d) { return Interval{d, d}; };
+  const auto near = [](const BoxWorst& a, const BoxWorst& b) {
+    EXPECT_NEAR(a.value, b.value, 1e-12 * b.value);
+    EXPECT_NEAR(a.sway, b.sway, 1e-12 * b.sway);
+  };
+  for (const int drive : {0, 1, 2, 3}) {
+    UncertainBox b = crane_box();
+    b.zeta = {0.0, 0.02};
+    if (drive == 1) b.drive.rate_limit = 0.4;
+    if (drive == 2) b.drive.saturation = 0.45, b.drive.backlash = 0.01;
+    if (drive == 3) b.drive.rate_limit = 0.4, b.drive.saturation = 0.45, b.drive.backlash = 0.01;
+    SCOPED_TRACE(drive);
+    for (const auto& [d, d_m] : {std::pair{0.1, 0.0375}, std::pair{0.05, 0.0875}, std::pair{0.075, 0.0125}}) {
+      UncertainBox at = b, as_c = b;
+      at.deadzone = known(d);
+      as_c.deadzone = known(std::max(0.0, d - d_m));
+      const double inverse = std::max(0.0, d_m - d);
+      near(worst_over_box(zvd, d_m, at, BoxSearch::fine), worst_over_box(zvd, inverse, as_c, BoxSearch::fine));
+      if (d < d_m) continue;
+      // Asymmetric, both sides wider than d_m, under a two-signed move.
+      at.command = as_c.command = point_to_point_command(PointToPoint{2.0, 0.5, 0.4});
+      at.deadzone_negative = known(d + 0.02);
+      as_c.deadzone_negative = known(d + 0.02 - d_m);
+      near(worst_over_box(zvd, d_m, at, BoxSearch::fine), worst_over_box(zvd, 0.0, as_c, BoxSearch::fine));
+    }
+  }
+}
+
+TEST(BoxCut, OnOneThreadOnlyTheWidthsThatCanMatterAreRefinedAndNothingMoves) {
+  // On one thread a worst refines a width only where it can pass the largest value or sway so far,
+  // or matter to the golden section in the width; on two every width is refined.
+  // Value, place, sway and bound are the same bit for bit: random boxes of every family (static
+  // drives, with a peak at each staircase level, and rate-limited ones, d_m 0 or inside the range).
+  std::mt19937 rng(20261225);
+  for (int trial = 0; trial < 16; ++trial) {
+    const auto [b, s] = random_case(rng, trial);
+    const double d_m = trial % 2 ? 0.0 : b.deadzone.lo + 0.7 * (b.deadzone.hi - b.deadzone.lo);
+    SCOPED_TRACE(std::string(shaper_type_name(s.type())) + " trial " + std::to_string(trial));
+    for (const BoxSearch search : {BoxSearch::coarse, BoxSearch::fine, BoxSearch::certified}) {
+      const BoxWorst one = worst_over_box(s, d_m, b, search, 1), two = worst_over_box(s, d_m, b, search, 2);
+      EXPECT_EQ(one.value, two.value);
+      EXPECT_EQ(one.at.wn, two.at.wn);
+      EXPECT_EQ(one.at.zeta, two.at.zeta);
+      EXPECT_EQ(one.at.d, two.at.d);
+      EXPECT_EQ(one.sway, two.sway);
+      EXPECT_EQ(one.bound, two.bound);
     }
   }
 }
