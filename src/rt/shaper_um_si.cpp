@@ -31,8 +31,12 @@
 #include <optional>
 #include <utility>
 #include <vector>
+#ifdef UMSI_DEBUG
+#include <cstdio>
+#endif
 
 #include "posicast/rt/shaper_families.hpp"
+#include "newton.hpp"
 #include "simplex.hpp"
 
 namespace posicast {
@@ -82,10 +86,18 @@ cplx linearized(const Problem& p, const std::vector<double>& tau, double r, std:
   return E;
 }
 
-// The ratios the LP constrains: the edges, the local maxima of |E| refined by Newton on
-// d|E|^2/dr = 0 inside their grid cell, the grid points above Vtol/2; and the largest V there.
+// A local maximum of |E|^2 = g over the band: interior (edge 0, r refined by Newton on
+// dg/dr = 0 inside its grid cell) or at an edge (-1 low, +1 high) that |E| falls from.
+struct Peak {
+  double r, g;
+  int edge;
+};
+
+// The ratios the LP constrains: the edges, the peaks, the grid points above Vtol/2; and the
+// largest V there.
 struct Points {
   std::vector<double> r;
+  std::vector<Peak> peaks;
   double max_v = 0.0;
 };
 Points constraint_points(const Problem& p, const std::vector<double>& tau) {
@@ -101,6 +113,8 @@ Points constraint_points(const Problem& p, const std::vector<double>& tau) {
   };
   add(p.lo, g[0]);
   add(p.hi, g[G]);
+  if (g[0] >= g[1]) out.peaks.push_back({p.lo, g[0], -1});
+  if (g[G] >= g[G - 1]) out.peaks.push_back({p.hi, g[G], 1});
   for (std::size_t i = 1; i < G; ++i) {
     const double r = p.lo + h * static_cast<double>(i);
     if (g[i] >= g[i - 1] && g[i] >= g[i + 1]) {
@@ -113,9 +127,13 @@ Points constraint_points(const Problem& p, const std::vector<double>& tau) {
         if (!(curvature < 0.0)) break;
         x = std::clamp(x - slope / curvature, a, b);
       }
-      add(x, std::norm(evaluate(p, tau, x).E));
+      const double gx = std::norm(evaluate(p, tau, x).E);
+      add(x, gx);
+      if (x > p.lo && x < p.hi) out.peaks.push_back({x, gx, 0});
     }
+#ifndef NOGRID
     if (g[i] >= 0.25 * p.vtol * p.vtol) add(r, g[i]);
+#endif
   }
   return out;
 }
@@ -124,13 +142,21 @@ double merit(const std::vector<double>& tau, double max_v, double vtol, double p
   return tau.back() + penalty * std::max(0.0, max_v - vtol);
 }
 
+// The SLP's iterates live on a lattice of kQuantum in tau (a power of two, so sums stay exact):
+// a step the rounding of the problem's data moves by less than that (libm's last bits, a 1-ulp
+// change of an input) lands on the same iterate, and so the same path and optimum.
+constexpr double kQuantum = 0x1p-26;
+double on_lattice(double x) noexcept { return std::round(x / kQuantum) * kQuantum; }
+
 // One trust-region LP step from tau: delta with |delta_k| <= radius, (U2) exactly, (U1)
 // linearized at `pts` (relaxed by theta in [0, 1] where tau violates it, so that delta = 0 is
 // feasible; theta = 1 is the linearized constraint itself, worth kTheta in the objective).
-// Variables (all >= 0, as lp_maximize takes them): p_k, q_k (delta = p - q), theta.
+// Variables (all >= 0, as lp_maximize takes them): p_k, q_k (delta = p - q), theta. A cost of
+// kMove on every |delta_k| makes the optimum unique (tau_{n-1} alone leaves the others free).
+// The gaps are kept kQuantum above kGap, so that delta rounded to the lattice keeps (U2).
 std::optional<std::vector<double>> lp_step(const Problem& p, const std::vector<double>& tau, const Points& pts,
                                            double radius) {
-  constexpr double kTheta = 1e3;
+  constexpr double kTheta = 1e3, kMove = 1e-4;
   const std::size_t m = tau.size() - 1, cols = 2 * m + 1;
   std::vector<double> A, b;
   A.reserve((3 * m + 1 + kCuts * pts.r.size()) * cols);
@@ -143,7 +169,7 @@ std::optional<std::vector<double>> lp_step(const Problem& p, const std::vector<d
   for (std::size_t k = 0; k < 2 * m; ++k) A[row(radius) + k] = 1.0;
   A[row(1.0) + 2 * m] = 1.0;
   for (std::size_t j = 1; j <= m; ++j) {  // delta_{j-1} - delta_j <= tau_j - tau_{j-1} - gap
-    const std::size_t i = row(std::max(0.0, tau[j] - tau[j - 1] - kGap));
+    const std::size_t i = row(std::max(0.0, tau[j] - tau[j - 1] - kGap - kQuantum));
     if (j > 1) {
       A[i + j - 2] = 1.0;
       A[i + m + j - 2] = -1.0;
@@ -165,31 +191,36 @@ std::optional<std::vector<double>> lp_step(const Problem& p, const std::vector<d
       A[i + 2 * m] = relax;
     }
   }
-  std::vector<double> c(cols, 0.0);
-  c[m - 1] = -1.0;
-  c[2 * m - 1] = 1.0;
+  std::vector<double> c(cols);
+  for (std::size_t k = 0; k < m; ++k) {  // weights all distinct: no two vertices tie in the cost
+    c[k] = -kMove * (1.0 + static_cast<double>(k) / static_cast<double>(m));
+    c[m + k] = -kMove * (1.3 + 0.7 * static_cast<double>(k) / static_cast<double>(m));
+  }
+  c[m - 1] -= 1.0;
+  c[2 * m - 1] += 1.0;
   c[2 * m] = kTheta;
   const detail::LpSolution lp = detail::lp_maximize(A, b.size(), cols, b, c);
   if (!lp.ok) return std::nullopt;
   std::vector<double> delta(m);
-  for (std::size_t k = 0; k < m; ++k) delta[k] = lp.x[k] - lp.x[m + k];
+  for (std::size_t k = 0; k < m; ++k) delta[k] = on_lattice(lp.x[k] - lp.x[m + k]);
   return delta;
 }
 
-// Trust-region SLP toward aim.vtol from tau, accepting a step when it lowers the merit
-// tau_{n-1} + penalty max(0, max V - aim.vtol), until the radius or the progress (less than kStall
-// T in the merit over 10 accepted steps) vanishes; best: the shortest iterate with V <= limit at its points.
+// Trust-region SLP toward aim.vtol from tau (on the lattice), accepting a step when it lowers the
+// merit tau_{n-1} + penalty max(0, max V - aim.vtol), until the step rounds to nothing, the radius
+// falls below the lattice or the progress (less than kStall T in the merit over 10 accepted steps)
+// vanishes; best: the shortest iterate with V <= limit at its points.
 void descend(const Problem& aim, double penalty, double limit, int steps, std::vector<double>& tau,
              std::vector<double>& best) {
   constexpr double kStall = 1e-6;
   Points pts = constraint_points(aim, tau);
   double phi = merit(tau, pts.max_v, aim.vtol, penalty);
-  double radius = 0.05 * tau.back(), checkpoint = phi;
-  const double max_radius = 0.25 * tau.back();
-  for (int step = 0, accepted = 0; step < steps && radius > 1e-12; ++step) {
+  double radius = on_lattice(0.05 * tau.back()), checkpoint = phi;
+  const double max_radius = on_lattice(0.25 * tau.back());
+  for (int step = 0, accepted = 0; step < steps && radius >= kQuantum; ++step) {
     const std::optional<std::vector<double>> delta = lp_step(aim, tau, pts, radius);
     if (!delta) {
-      radius *= 0.25;
+      radius = on_lattice(0.25 * radius);
       continue;
     }
     std::vector<double> next = tau;
@@ -198,10 +229,16 @@ void descend(const Problem& aim, double penalty, double limit, int steps, std::v
       next[k + 1] += (*delta)[k];
       size = std::max(size, std::abs((*delta)[k]));
     }
+    if (size == 0.0) break;  // converged to the lattice
     const Points next_pts = constraint_points(aim, next);
     const double next_phi = merit(next, next_pts.max_v, aim.vtol, penalty);
+#ifdef UMSI_TRACE
+    std::fprintf(stderr, "   step %d r %.17g phi %.17g next %.17g npts %zu x", step, radius, phi, next_phi, pts.r.size());
+    for (double x : next) std::fprintf(stderr, " %a", x);
+    std::fprintf(stderr, "\n");
+#endif
     if (!(next_phi < phi)) {
-      radius = 0.25 * std::min(radius, size > 0.0 ? size : radius);
+      radius = on_lattice(0.25 * std::min(radius, size));
       continue;
     }
     tau = std::move(next);
@@ -216,31 +253,234 @@ void descend(const Problem& aim, double penalty, double limit, int steps, std::v
   }
 }
 
+// The KKT point of (U0)-(U2) with the constraints active at tau (peaks with V within kActive of
+// Vtol, gaps within a few lattice steps of kGap), by Newton to machine precision: it does not
+// depend on the SLP's path to it, only on which local optimum that path reached. Unknowns: the
+// times tau_1..tau_{n-1}, each interior peak's ratio, the multipliers; equations: stationarity
+// e_{n-1} + sum lambda_i grad g_i + sum mu_j grad h_j = 0, g_i = |E(r_i)|^2 / Vtol^2 - 1 = 0,
+// dg_i/dr = 0 at interior peaks, h_j = kGap - (tau_j - tau_{j-1}) = 0. The Jacobian by central
+// differences (the root is where F, exact, vanishes). An active set whose multipliers come out
+// negative loses its most negative member, one whose solution exceeds Vtol at another peak gains
+// it, a few times; nullopt when it does not settle, or the result is not a feasible KKT point.
+class Kkt {
+ public:
+  Kkt(const Problem& p, std::size_t n) : p_(p), n_(n) {}
+
+  std::optional<std::vector<double>> solve(const std::vector<double>& start) {
+    constexpr double kActive = 1e-3;
+    const Points pts = constraint_points(p_, start);
+    peaks_.clear();
+    gaps_.clear();
+    for (const Peak& k : pts.peaks)
+      if (k.g >= p_.vtol * p_.vtol * (1.0 - kActive)) peaks_.push_back(k);
+    for (std::size_t j = 1; j < n_; ++j)
+      if (start[j] - start[j - 1] < kGap + 4.0 * kQuantum) gaps_.push_back(j);
+    for (int round = 0; round < 6; ++round) {
+      std::optional<std::vector<double>> tau = newton(start);
+#ifdef UMSI_DEBUG
+      std::fprintf(stderr, "   kkt round %d peaks %zu gaps %zu -> %s\n", round, peaks_.size(), gaps_.size(), tau ? "ok" : "fail");
+      for (const Peak& q : peaks_) std::fprintf(stderr, "     peak r %.6f v/vtol %.9f edge %d\n", q.r, std::sqrt(q.g) / p_.vtol, q.edge);
+      if (tau) for (std::size_t i = 0; i < z_.size(); ++i) std::fprintf(stderr, "     z %.9g\n", z_[i]);
+#endif
+      if (!tau) return std::nullopt;
+      // The most negative multiplier leaves the active set.
+      std::size_t worst = z_.size();
+      double most = -1e-12;
+      for (std::size_t i = n_ - 1 + interior(); i < z_.size(); ++i)
+        if (z_[i] < most) most = z_[i], worst = i;
+      if (worst < z_.size()) {
+        const std::size_t i = worst - (n_ - 1 + interior());
+        if (i < peaks_.size())
+          peaks_.erase(peaks_.begin() + static_cast<std::ptrdiff_t>(i));
+        else
+          gaps_.erase(gaps_.begin() + static_cast<std::ptrdiff_t>(i - peaks_.size()));
+        continue;
+      }
+      // A peak above Vtol joins it.
+      const Points after = constraint_points(p_, *tau);
+      if (after.max_v <= p_.vtol * (1.0 + 1e-12)) return tau;
+      bool joined = false;
+      for (const Peak& k : after.peaks)
+        if (k.g > p_.vtol * p_.vtol * (1.0 + 1e-12)) {
+          bool known = false;
+          for (const Peak& q : peaks_) known = known || (q.edge == k.edge && std::abs(q.r - k.r) < 1e-6);
+          if (!known) peaks_.push_back(k), joined = true;
+        }
+      if (!joined) return std::nullopt;
+    }
+    return std::nullopt;
+  }
+
+ private:
+  std::size_t interior() const noexcept {
+    std::size_t k = 0;
+    for (const Peak& q : peaks_) k += q.edge == 0 ? 1 : 0;
+    return k;
+  }
+  std::vector<double> times(const std::vector<double>& z) const {
+    std::vector<double> tau(n_, 0.0);
+    for (std::size_t j = 1; j < n_; ++j) tau[j] = z[j - 1];
+    return tau;
+  }
+  // F at z (size N = m + k + a + b: times, interior ratios, peak multipliers, gap multipliers).
+  void residual(const std::vector<double>& z, std::vector<double>& F) {
+    const std::size_t m = n_ - 1, k = interior(), a = peaks_.size();
+    const std::vector<double> tau = times(z);
+    const double v2 = p_.vtol * p_.vtol;
+    F.assign(z.size(), 0.0);
+    F[m - 1] = 1.0;
+    for (std::size_t i = 0, ki = 0; i < a; ++i) {
+      const bool inside = peaks_[i].edge == 0;
+      const double r = inside ? z[m + ki] : peaks_[i].r;
+      const double lambda = z[m + k + i];
+      const cplx E = linearized(p_, tau, r, dE_);
+      for (std::size_t j = 0; j < m; ++j) F[j] += lambda * 2.0 * (std::conj(E) * dE_[j]).real() / v2;
+      F[m + k + i] = std::norm(E) / v2 - 1.0;
+      if (inside) {
+        const Eval e = evaluate(p_, tau, r);
+        F[m + ki] = 2.0 * (std::conj(e.E) * e.Er).real() / v2;
+        ++ki;
+      }
+    }
+    for (std::size_t i = 0; i < gaps_.size(); ++i) {
+      const std::size_t j = gaps_[i];  // h = kGap - tau_j + tau_{j-1}
+      const double mu = z[m + k + a + i];
+      F[j - 1] -= mu;
+      if (j > 1) F[j - 2] += mu;
+      F[m + k + a + i] = kGap - tau[j] + tau[j - 1];
+    }
+  }
+  std::optional<std::vector<double>> newton(const std::vector<double>& start) {
+    const std::size_t m = n_ - 1, k = interior(), a = peaks_.size(), N = m + k + a + gaps_.size();
+    if (a + gaps_.size() == 0 || N > 64) return std::nullopt;
+    z_.assign(N, 0.0);
+    for (std::size_t j = 0; j < m; ++j) z_[j] = start[j + 1];
+    for (std::size_t i = 0, ki = 0; i < a; ++i)
+      if (peaks_[i].edge == 0) z_[m + ki++] = peaks_[i].r;
+    std::vector<double> F, Fp, Fm, J(N * N);
+    {  // The multipliers' start: least squares of stationarity, (G G') y = -G e_{n-1}, G's rows
+       // the constraints' gradients in the times (F's columns for them, as F is linear in y).
+      const std::size_t c = N - m - k;
+      std::vector<double> G(c * m), GG(c * c), y(c);
+      residual(z_, F);
+      for (std::size_t i = 0; i < c; ++i) {
+        std::vector<double> w = z_;
+        w[m + k + i] = 1.0;
+        residual(w, Fp);
+        for (std::size_t j = 0; j < m; ++j) G[i * m + j] = Fp[j] - F[j];
+      }
+      for (std::size_t i = 0; i < c; ++i) {
+        y[i] = -G[i * m + m - 1];
+        for (std::size_t l = 0; l < c; ++l) {
+          double s = 0.0;
+          for (std::size_t j = 0; j < m; ++j) s += G[i * m + j] * G[l * m + j];
+          GG[i * c + l] = s;
+        }
+      }
+      if (detail::lu_solve(GG.data(), c, y.data(), c))
+        for (std::size_t i = 0; i < c; ++i) z_[m + k + i] = y[i];
+    }
+    // Damped: a step is cut to kReach of the duration and halved until max|F| falls.
+    constexpr double kReach = 0.02;
+    const double scale = start.back();
+    bool done = false;
+    residual(z_, F);
+    for (int it = 0; it < 60 && !done; ++it) {
+      double size = 0.0;
+      for (double f : F) size = std::max(size, std::abs(f));
+      if (!std::isfinite(size)) return std::nullopt;
+#ifdef UMSI_DEBUG
+      std::fprintf(stderr, "    newton it %d N %zu (m %zu k %zu a %zu b %zu) |F| %.3e\n", it, N, m, k, a, gaps_.size(), size);
+#endif
+      for (std::size_t c = 0; c < N; ++c) {
+        const double h = c < m + k ? 1e-6 : 1e-3;  // F is linear in the multipliers
+        std::vector<double> y = z_;
+        y[c] = z_[c] + h;
+        residual(y, Fp);
+        y[c] = z_[c] - h;
+        residual(y, Fm);
+        for (std::size_t r = 0; r < N; ++r) J[r * N + c] = (Fp[r] - Fm[r]) / (2.0 * h);
+      }
+      std::vector<double> step = F;
+      if (!detail::lu_solve(J.data(), N, step.data(), N)) return std::nullopt;
+      double moved = 0.0;
+      for (std::size_t c = 0; c < m + k; ++c) moved = std::max(moved, std::abs(step[c]));
+      if (!std::isfinite(moved)) return std::nullopt;
+      double alpha = std::min(1.0, kReach * scale / moved);
+      std::vector<double> y(N);
+      for (int cut = 0;; ++cut) {
+        for (std::size_t c = 0; c < N; ++c) y[c] = z_[c] - alpha * step[c];
+        residual(y, Fp);
+        double next = 0.0;
+        for (double f : Fp) next = std::max(next, std::abs(f));
+        if (next < (1.0 - 0.1 * alpha) * size) break;
+        if (cut == 12) {
+          if (size < 1e-10) {  // at the rounding floor
+            done = true;
+            break;
+          }
+          return std::nullopt;
+        }
+        alpha *= 0.5;
+      }
+      if (done) break;
+      z_ = y;
+      F = Fp;
+      done = alpha == 1.0 && moved <= 1e-14 * scale;
+    }
+    if (!done) return std::nullopt;
+    std::vector<double> tau = times(z_);
+    for (std::size_t j = 1; j < n_; ++j)
+      if (!(tau[j] - tau[j - 1] >= kGap * (1.0 - 1e-12))) return std::nullopt;
+    for (std::size_t i = 0, ki = 0; i < a; ++i)
+      if (peaks_[i].edge == 0) {
+        const double r = z_[m + ki++];
+        if (!(r > p_.lo && r < p_.hi)) return std::nullopt;
+      }
+    return tau;
+  }
+
+  const Problem& p_;
+  std::size_t n_;
+  std::vector<Peak> peaks_;
+  std::vector<std::size_t> gaps_;
+  std::vector<double> z_;
+  std::vector<cplx> dE_;
+};
+
 // (U0)-(U2) toward Vtol (1 - kTighten) (so that the iterates, which end within the penalty's
-// reach of it, meet Vtol itself): from a feasible start, a race (kRaceSteps steps of descend from
-// every start), then the two that got shortest carried on, the penalty growing tenfold while
-// they end infeasible (it is exact once above the constraints' multipliers). Each start's
-// optimum: the shortest iterate whose V <= Vtol (1 + kAccept / 10) at its constraint points
-// (the start itself if none is shorter).
+// reach of it, meet Vtol itself): from a feasible start on the lattice, a race (kRaceSteps steps
+// of descend from every start), then the two that got shortest carried on, the penalty growing
+// tenfold while they end infeasible (it is exact once above the constraints' multipliers). Each
+// start's optimum: its last iterate polished by Kkt where that succeeds, else the shortest
+// iterate whose V <= Vtol (1 + kAccept / 10) at its constraint points (the start itself if none
+// is shorter).
 std::vector<std::vector<double>> optimize(const Problem& p, const std::vector<std::vector<double>>& starts) {
-  constexpr double kTighten = 1e-6, kFirstPenalty = 50.0;
-  constexpr int kRaceSteps = 40, kRaced = 2;
+#ifndef RACE
+#define RACE 40
+#define PEN0 50.0
+#endif
+  constexpr double kTighten = 1e-6, kFirstPenalty = PEN0;
+  constexpr int kRaceSteps = RACE;
   Problem aim = p;
   aim.vtol = p.vtol * (1.0 - kTighten);
   const double limit = p.vtol * (1.0 + 0.1 * kAccept);
-  std::vector<std::vector<double>> tau = starts, best = starts;
-  std::vector<std::size_t> order(starts.size());
+  std::vector<std::vector<double>> best = starts;
   for (std::size_t i = 0; i < starts.size(); ++i) {
-    order[i] = i;
-    descend(aim, kFirstPenalty, limit, kRaceSteps, tau[i], best[i]);
-  }
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return tau[a].back() < tau[b].back(); });
-  for (std::size_t k = 0; k < order.size() && k < kRaced; ++k) {
-    const std::size_t i = order[k];
-    for (double penalty = kFirstPenalty; penalty <= 5e4; penalty *= 10.0) {
-      descend(aim, penalty, limit, kMaxSteps, tau[i], best[i]);
-      if (constraint_points(aim, tau[i]).max_v <= limit) break;
+    std::vector<double> tau = starts[i];
+    for (double& x : tau) x = on_lattice(x);
+    Kkt kkt(p, tau.size());
+    descend(aim, kFirstPenalty, limit, kRaceSteps, tau, best[i]);
+    std::optional<std::vector<double>> polished = kkt.solve(tau);
+    for (double penalty = kFirstPenalty; !polished && penalty <= 5e4; penalty *= 10.0) {
+      descend(aim, penalty, limit, kMaxSteps, tau, best[i]);
+      polished = kkt.solve(tau);
     }
+#ifdef UMSI_DEBUG
+    std::fprintf(stderr, "  start %zu n %zu slp %.12f best %.12f polished %s %.12f\n", i, tau.size(), tau.back(),
+                 best[i].back(), polished ? "ok" : "FAIL", polished ? polished->back() : 0.0);
+#endif
+    if (polished) best[i] = std::move(*polished);
   }
   return best;
 }
