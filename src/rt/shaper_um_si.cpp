@@ -31,9 +31,7 @@
 #include <optional>
 #include <utility>
 #include <vector>
-#ifdef UMSI_DEBUG
 #include <cstdio>
-#endif
 
 #include "posicast/rt/shaper_families.hpp"
 #include "newton.hpp"
@@ -41,6 +39,9 @@
 
 namespace posicast {
 
+#ifdef UMSI_COUNT
+int g_lp = 0, g_newton = 0;
+#endif
 namespace {
 using cplx = std::complex<double>;
 constexpr double kPi = std::numbers::pi;
@@ -70,18 +71,22 @@ Eval evaluate(const Problem& p, const std::vector<double>& tau, double r) noexce
   return v;
 }
 
-// E(r) and dE/dtau_k for k = 1..n-1 (U3), into dE[k - 1].
-cplx linearized(const Problem& p, const std::vector<double>& tau, double r, std::vector<cplx>& dE) {
+// E(r) and dE/dtau_k for k = 1..n-1 (U3), into dE[k - 1]; and E_r into *Er if asked.
+cplx linearized(const Problem& p, const std::vector<double>& tau, double r, std::vector<cplx>& dE,
+                cplx* Er = nullptr) {
   const std::size_t n = tau.size();
   const double last = tau.back();
   const cplx mu{p.zeta, p.s};
-  cplx E = 0.0;
+  cplx E = 0.0, slope = 0.0;
   dE.resize(n - 1);
   for (std::size_t j = 0; j < n; ++j) {
-    const cplx e = (j % 2 == 0 ? 1.0 : -1.0) * std::exp(r * cplx{p.zeta * (tau[j] - last), p.s * tau[j]});
+    const cplx d{p.zeta * (tau[j] - last), p.s * tau[j]};
+    const cplx e = (j % 2 == 0 ? 1.0 : -1.0) * std::exp(r * d);
     E += e;
+    slope += d * e;
     if (j > 0) dE[j - 1] = r * mu * e;
   }
+  if (Er != nullptr) *Er = slope;
   dE[n - 2] -= r * p.zeta * E;
   return E;
 }
@@ -105,7 +110,23 @@ Points constraint_points(const Problem& p, const std::vector<double>& tau) {
   const auto G = static_cast<std::size_t>(48.0 + std::ceil(16.0 * span * tau.back() / kPi));
   const double h = span / static_cast<double>(G);
   std::vector<double> g(G + 1);
-  for (std::size_t i = 0; i <= G; ++i) g[i] = std::norm(evaluate(p, tau, p.lo + h * static_cast<double>(i)).E);
+  {  // |E|^2 on the grid by each term's geometric recurrence in r (one exp per term, not per point)
+    const double last = tau.back();
+    std::vector<cplx> term(tau.size()), ratio(tau.size());
+    for (std::size_t j = 0; j < tau.size(); ++j) {
+      const cplx d{p.zeta * (tau[j] - last), p.s * tau[j]};
+      term[j] = (j % 2 == 0 ? 1.0 : -1.0) * std::exp(p.lo * d);
+      ratio[j] = std::exp(h * d);
+    }
+    for (std::size_t i = 0; i <= G; ++i) {
+      cplx E = 0.0;
+      for (std::size_t j = 0; j < tau.size(); ++j) {
+        E += term[j];
+        term[j] *= ratio[j];
+      }
+      g[i] = std::norm(E);
+    }
+  }
   Points out;
   const auto add = [&](double r, double gr) {
     out.r.push_back(r);
@@ -199,6 +220,9 @@ std::optional<std::vector<double>> lp_step(const Problem& p, const std::vector<d
   c[m - 1] -= 1.0;
   c[2 * m - 1] += 1.0;
   c[2 * m] = kTheta;
+#ifdef UMSI_COUNT
+  ++g_lp;
+#endif
   const detail::LpSolution lp = detail::lp_maximize(A, b.size(), cols, b, c);
   if (!lp.ok) return std::nullopt;
   std::vector<double> delta(m);
@@ -323,31 +347,72 @@ class Kkt {
     return tau;
   }
   // F at z (size N = m + k + a + b: times, interior ratios, peak multipliers, gap multipliers).
-  void residual(const std::vector<double>& z, std::vector<double>& F) {
-    const std::size_t m = n_ - 1, k = interior(), a = peaks_.size();
+  // F at z, and its Jacobian into J (N x N, row-major) when J is not null. With e_k the terms of
+  // E at r, d_k their exponents' rates (E = sum e_k, E_r = sum d_k e_k) and mu = zeta + i s:
+  // dE/dtau_j (U3), d2E/dtau_j dtau_l = r^2 mu e_j ([j = l] mu - [l = n-1] zeta) - [j = n-1] r zeta
+  // dE/dtau_l, dE_r/dtau_j = mu e_j (1 + r d_j) - [j = n-1] zeta (E + r E_r).
+  void residual(const std::vector<double>& z, std::vector<double>& F, std::vector<double>* J = nullptr) {
+    const std::size_t m = n_ - 1, k = interior(), a = peaks_.size(), N = z.size();
     const std::vector<double> tau = times(z);
-    const double v2 = p_.vtol * p_.vtol;
-    F.assign(z.size(), 0.0);
+    const double v2 = p_.vtol * p_.vtol, last = tau.back();
+    const cplx mu{p_.zeta, p_.s};
+    F.assign(N, 0.0);
     F[m - 1] = 1.0;
+    if (J != nullptr) J->assign(N * N, 0.0);
+    const auto at = [&](std::size_t row, std::size_t col) -> double& { return (*J)[row * N + col]; };
+    std::vector<cplx> e(n_), d(n_), dE(n_), dEr(n_);
     for (std::size_t i = 0, ki = 0; i < a; ++i) {
       const bool inside = peaks_[i].edge == 0;
-      const double r = inside ? z[m + ki] : peaks_[i].r;
-      const double lambda = z[m + k + i];
-      const cplx E = linearized(p_, tau, r, dE_);
-      for (std::size_t j = 0; j < m; ++j) F[j] += lambda * 2.0 * (std::conj(E) * dE_[j]).real() / v2;
-      F[m + k + i] = std::norm(E) / v2 - 1.0;
-      if (inside) {
-        const Eval e = evaluate(p_, tau, r);
-        F[m + ki] = 2.0 * (std::conj(e.E) * e.Er).real() / v2;
-        ++ki;
+      const std::size_t rc = m + ki;  // the ratio's column (interior peaks)
+      const double r = inside ? z[rc] : peaks_[i].r;
+      const std::size_t li = m + k + i;
+      const double lambda = z[li];
+      cplx E = 0.0, Er = 0.0, Err = 0.0;
+      for (std::size_t q = 0; q < n_; ++q) {
+        d[q] = {p_.zeta * (tau[q] - last), p_.s * tau[q]};
+        e[q] = (q % 2 == 0 ? 1.0 : -1.0) * std::exp(r * d[q]);
+        E += e[q];
+        Er += d[q] * e[q];
+        Err += d[q] * d[q] * e[q];
       }
+      for (std::size_t q = 1; q < n_; ++q) {  // index q: tau_q, column q - 1
+        dE[q] = r * mu * e[q] - (q == n_ - 1 ? r * p_.zeta * E : 0.0);
+        dEr[q] = mu * e[q] * (1.0 + r * d[q]) - (q == n_ - 1 ? p_.zeta * (E + r * Er) : 0.0);
+      }
+      for (std::size_t q = 1; q < n_; ++q) F[q - 1] += lambda * 2.0 * (std::conj(E) * dE[q]).real() / v2;
+      F[li] = std::norm(E) / v2 - 1.0;
+      if (inside) F[rc] = 2.0 * (std::conj(E) * Er).real() / v2;
+      if (J != nullptr) {
+        for (std::size_t q = 1; q < n_; ++q) {
+          for (std::size_t l = 1; l < n_; ++l) {
+            const cplx H = r * r * mu * e[q] * ((q == l ? mu : 0.0) - (l == n_ - 1 ? p_.zeta : 0.0)) -
+                           (q == n_ - 1 ? r * p_.zeta * dE[l] : 0.0);
+            at(q - 1, l - 1) += lambda * 2.0 * (std::conj(dE[l]) * dE[q] + std::conj(E) * H).real() / v2;
+          }
+          at(q - 1, li) = 2.0 * (std::conj(E) * dE[q]).real() / v2;
+          at(li, q - 1) = at(q - 1, li);
+          if (inside) {
+            at(q - 1, rc) = lambda * 2.0 * (std::conj(Er) * dE[q] + std::conj(E) * dEr[q]).real() / v2;
+            at(rc, q - 1) = 2.0 * (std::conj(dE[q]) * Er + std::conj(E) * dEr[q]).real() / v2;
+          }
+        }
+        if (inside) {
+          at(li, rc) = F[rc];
+          at(rc, rc) = 2.0 * (std::norm(Er) + (std::conj(E) * Err).real()) / v2;
+        }
+      }
+      ki += inside ? 1 : 0;
     }
     for (std::size_t i = 0; i < gaps_.size(); ++i) {
-      const std::size_t j = gaps_[i];  // h = kGap - tau_j + tau_{j-1}
-      const double mu = z[m + k + a + i];
-      F[j - 1] -= mu;
-      if (j > 1) F[j - 2] += mu;
-      F[m + k + a + i] = kGap - tau[j] + tau[j - 1];
+      const std::size_t j = gaps_[i], gi = m + k + a + i;  // h = kGap - tau_j + tau_{j-1}
+      const double mult = z[gi];
+      F[j - 1] -= mult;
+      if (j > 1) F[j - 2] += mult;
+      F[gi] = kGap - tau[j] + tau[j - 1];
+      if (J != nullptr) {
+        at(j - 1, gi) = at(gi, j - 1) = -1.0;
+        if (j > 1) at(j - 2, gi) = at(gi, j - 2) = 1.0;
+      }
     }
   }
   std::optional<std::vector<double>> newton(const std::vector<double>& start) {
@@ -381,26 +446,37 @@ class Kkt {
         for (std::size_t i = 0; i < c; ++i) z_[m + k + i] = y[i];
     }
     // Damped: a step is cut to kReach of the duration and halved until max|F| falls.
-    constexpr double kReach = 0.02;
+    constexpr double kReach = REACH;
     const double scale = start.back();
     bool done = false;
     residual(z_, F);
-    for (int it = 0; it < 60 && !done; ++it) {
+    for (int it = 0; it < ITS && !done; ++it) {
       double size = 0.0;
       for (double f : F) size = std::max(size, std::abs(f));
       if (!std::isfinite(size)) return std::nullopt;
 #ifdef UMSI_DEBUG
       std::fprintf(stderr, "    newton it %d N %zu (m %zu k %zu a %zu b %zu) |F| %.3e\n", it, N, m, k, a, gaps_.size(), size);
 #endif
+#ifdef FDCHECK
+      residual(z_, Fm, &J);
       for (std::size_t c = 0; c < N; ++c) {
-        const double h = c < m + k ? 1e-6 : 1e-3;  // F is linear in the multipliers
+        const double h = c < m + k ? 1e-6 : 1e-3;
         std::vector<double> y = z_;
         y[c] = z_[c] + h;
         residual(y, Fp);
+        std::vector<double> Fq;
         y[c] = z_[c] - h;
-        residual(y, Fm);
-        for (std::size_t r = 0; r < N; ++r) J[r * N + c] = (Fp[r] - Fm[r]) / (2.0 * h);
+        residual(y, Fq);
+        for (std::size_t r = 0; r < N; ++r) {
+          const double fd = (Fp[r] - Fq[r]) / (2.0 * h);
+          if (std::abs(fd - J[r * N + c]) > 1e-5 * (1 + std::abs(fd))) std::fprintf(stderr, "J mismatch %zu %zu %g %g\n", r, c, fd, J[r*N+c]);
+        }
       }
+#endif
+      residual(z_, Fm, &J);
+#ifdef UMSI_COUNT
+      ++g_newton;
+#endif
       std::vector<double> step = F;
       if (!detail::lu_solve(J.data(), N, step.data(), N)) return std::nullopt;
       double moved = 0.0;
@@ -558,6 +634,10 @@ Expected<Shaper> design_um_si(const Mode& mode, double vtol, double band_low, do
   std::vector<std::vector<double>> candidates = covering_starts(p);
   for (std::vector<double>& optimum : optimize(p, candidates)) candidates.push_back(std::move(optimum));
   std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.back() < b.back(); });
+#ifdef UMSI_COUNT
+  std::fprintf(stderr, "count lp %d newton %d\n", g_lp, g_newton);
+  g_lp = g_newton = 0;
+#endif
   for (const std::vector<double>& tau : candidates)
     if (std::optional<Shaper> s = verified(p, mode, tau)) return std::move(*s);
   return {Status::no_solution, band_high};
