@@ -541,23 +541,36 @@ std::vector<std::vector<double>> optimize(const Problem& p, const std::vector<st
   Problem aim = p;
   aim.vtol = p.vtol * (1.0 - kTighten);
   const double limit = p.vtol * (1.0 + 0.1 * kAccept);
-  std::vector<std::vector<double>> best = starts;
-  for (std::size_t i = 0; i < starts.size(); ++i) {
-    std::vector<double> tau = starts[i];
-    for (double& x : tau) x = on_lattice(x);
-    Kkt kkt(p, tau.size());
-    descend(aim, kFirstPenalty, limit, kRaceSteps, tau, best[i]);
-    std::optional<std::vector<double>> polished = kkt.solve(tau);
-    for (double penalty = kFirstPenalty; !polished && penalty <= 5e4; penalty *= 10.0) {
-      descend(aim, penalty, limit, kMaxSteps, tau, best[i]);
-      polished = kkt.solve(tau);
+  const std::size_t count = starts.size();
+  std::vector<std::vector<double>> best = starts, tau(count);
+  std::vector<bool> polished(count, false);
+  double shortest = INFINITY;  // the shortest polished optimum
+  for (std::size_t i = 0; i < count; ++i) {
+    tau[i] = starts[i];
+    for (double& x : tau[i]) x = on_lattice(x);
+    descend(aim, kFirstPenalty, limit, kRaceSteps, tau[i], best[i]);
+    if (std::optional<std::vector<double>> t = Kkt(p, tau[i].size()).solve(tau[i])) {
+      best[i] = std::move(*t);
+      polished[i] = true;
+      shortest = std::min(shortest, best[i].back());
     }
-#ifdef UMSI_DEBUG
-    std::fprintf(stderr, "  start %zu n %zu slp %.12f best %.12f polished %s %.12f\n", i, tau.size(), tau.back(),
-                 best[i].back(), polished ? "ok" : "FAIL", polished ? polished->back() : 0.0);
-#endif
-    if (polished) best[i] = std::move(*polished);
   }
+  // A start whose race did not reach a polishable point is carried on only if it may still win.
+  for (std::size_t i = 0; i < count; ++i) {
+    if (polished[i] || !(tau[i].back() < shortest)) continue;
+    for (double penalty = kFirstPenalty; penalty <= 5e4; penalty *= 10.0) {
+      descend(aim, penalty, limit, kMaxSteps, tau[i], best[i]);
+      if (std::optional<std::vector<double>> t = Kkt(p, tau[i].size()).solve(tau[i])) {
+        best[i] = std::move(*t);
+        break;
+      }
+    }
+  }
+#ifdef UMSI_DEBUG
+  for (std::size_t i = 0; i < count; ++i)
+    std::fprintf(stderr, "  start %zu n %zu slp %.12f best %.12f polished %d\n", i, tau[i].size(), tau[i].back(),
+                 best[i].back(), int(polished[i]));
+#endif
   return best;
 }
 
