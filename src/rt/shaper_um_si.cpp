@@ -299,6 +299,10 @@ class Kkt {
       if (k.g >= p_.vtol * p_.vtol * (1.0 - kActive)) peaks_.push_back(k);
     for (std::size_t j = 1; j < n_; ++j)
       if (start[j] - start[j - 1] < kGap + 4.0 * kQuantum) gaps_.push_back(j);
+#ifdef UMSI_DEBUG
+    for (const Peak& q : pts.peaks) std::fprintf(stderr, "     all peak r %.6f v/vtol %.9f edge %d\n", q.r, std::sqrt(q.g) / p_.vtol, q.edge);
+    for (std::size_t j = 1; j < n_; ++j) std::fprintf(stderr, "     gap %zu %.6g\n", j, (start[j] - start[j - 1]) / kGap);
+#endif
     for (int round = 0; round < 6; ++round) {
       std::optional<std::vector<double>> tau = newton(start);
 #ifdef UMSI_DEBUG
@@ -487,9 +491,10 @@ class Kkt {
       for (int cut = 0;; ++cut) {
         for (std::size_t c = 0; c < N; ++c) y[c] = z_[c] - alpha * step[c];
         residual(y, Fp);
-        double next = 0.0;
-        for (double f : Fp) next = std::max(next, std::abs(f));
-        if (next < (1.0 - 0.1 * alpha) * size) break;
+        double next = 0.0, now = 0.0;  // |F|^2, which Newton's direction descends
+        for (double f : Fp) next += f * f;
+        for (double f : F) now += f * f;
+        if (next < (1.0 - 0.1 * alpha) * now) break;
         if (cut == 12) {
           if (size < 1e-10) {  // at the rounding floor
             done = true;
