@@ -15,14 +15,22 @@
 // 0.01 T): dE/dtau_k = (-1)^k r mu e_k - [k = n-1] r zeta E, mu = zeta + i sqrt(1 - zeta^2), e_k
 // the k-th term (U3), and |E| <= Vtol is kept as kCuts tangent cuts Re(E e^{-i phi}) <= Vtol
 // around the circle, the first at E's own phase (exact there; 3.5 % loose at worst between cuts).
-// It is a semi-infinite program in n - 1 unknowns, solved by sequential linear programming with
-// a trust region: each step the LP of (U0)-(U2) linearized by (U3) at the band's edges, at every
-// local maximum of |E| refined on the continuous band (an exchange), and at the grid points above
-// Vtol/2; the merit an exact L-infinity penalty on the violation. Started from each UM family
-// (um_zv, um_zvd, um_ei, um_2hump_ei, um_3hump_ei) placed to cover the band (its V <= Vtol
-// interval's low edge on lo), which is feasible; the shortest candidate (the optimized ones and
-// the starts) that verifies on a dense grid is the design. So um_si is never longer than the
-// shortest covering family, has at most 9 impulses, and is a local optimum (no proof of global).
+// It is a semi-infinite program in n - 1 unknowns. From each UM family (um_zv, um_zvd, um_ei,
+// um_2hump_ei, um_3hump_ei) placed to cover the band (its V <= Vtol interval's low edge on lo),
+// which is feasible: a few steps of sequential linear programming with a trust region (the LP
+// of (U0)-(U2) linearized by (U3) at the band's edges and at every local maximum of |E| refined
+// on the continuous band, an exchange; the merit an exact L-infinity penalty on the violation),
+// which only has to reach the optimum's basin; then the KKT system of the constraints active
+// there (peaks at Vtol, gaps at kGap) solved by damped Newton to machine precision (class Kkt).
+// Determinism: SLP's accept/reject decisions and its LP's vertex turn on rounding, so its path,
+// and with it the local optimum it reaches, used to depend on libm's last bits and on 1-ulp
+// changes of the inputs (a measured 8 % on a 0.85:1.15 band). Its iterates now live on a lattice
+// of 2^-26 in tau (a step that rounding moves by less lands on the same iterate), its LP has one
+// optimal vertex (distinct costs on every |delta_k|) and few, well-separated rows; the optimum
+// itself is the KKT point, which does not depend on the path to it. The shortest candidate (the
+// optimized ones and the starts, durations compared to 1e-9 with the earlier start first on a
+// tie) that verifies on a dense grid is the design. So um_si is never longer than the shortest
+// covering family, has at most 9 impulses, and is a local optimum (no proof of global).
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -31,17 +39,13 @@
 #include <optional>
 #include <utility>
 #include <vector>
-#include <cstdio>
 
-#include "posicast/rt/shaper_families.hpp"
 #include "newton.hpp"
+#include "posicast/rt/shaper_families.hpp"
 #include "simplex.hpp"
 
 namespace posicast {
 
-#ifdef UMSI_COUNT
-int g_lp = 0, g_newton = 0;
-#endif
 namespace {
 using cplx = std::complex<double>;
 constexpr double kPi = std::numbers::pi;
@@ -72,8 +76,7 @@ Eval evaluate(const Problem& p, const std::vector<double>& tau, double r) noexce
 }
 
 // E(r) and dE/dtau_k for k = 1..n-1 (U3), into dE[k - 1]; and E_r into *Er if asked.
-cplx linearized(const Problem& p, const std::vector<double>& tau, double r, std::vector<cplx>& dE,
-                cplx* Er = nullptr) {
+cplx linearized(const Problem& p, const std::vector<double>& tau, double r, std::vector<cplx>& dE, cplx* Er = nullptr) {
   const std::size_t n = tau.size();
   const double last = tau.back();
   const cplx mu{p.zeta, p.s};
@@ -98,8 +101,9 @@ struct Peak {
   int edge;
 };
 
-// The ratios the LP constrains: the edges, the peaks, the grid points above Vtol/2; and the
-// largest V there.
+// The ratios the LP constrains: the edges and the peaks (an exchange: only where |E| is locally
+// largest, so that no two rows are nearly parallel and the LP's vertex is well conditioned);
+// and the largest V there.
 struct Points {
   std::vector<double> r;
   std::vector<Peak> peaks;
@@ -152,9 +156,6 @@ Points constraint_points(const Problem& p, const std::vector<double>& tau) {
       add(x, gx);
       if (x > p.lo && x < p.hi) out.peaks.push_back({x, gx, 0});
     }
-#ifndef NOGRID
-    if (g[i] >= 0.25 * p.vtol * p.vtol) add(r, g[i]);
-#endif
   }
   return out;
 }
@@ -220,9 +221,6 @@ std::optional<std::vector<double>> lp_step(const Problem& p, const std::vector<d
   c[m - 1] -= 1.0;
   c[2 * m - 1] += 1.0;
   c[2 * m] = kTheta;
-#ifdef UMSI_COUNT
-  ++g_lp;
-#endif
   const detail::LpSolution lp = detail::lp_maximize(A, b.size(), cols, b, c);
   if (!lp.ok) return std::nullopt;
   std::vector<double> delta(m);
@@ -256,11 +254,6 @@ void descend(const Problem& aim, double penalty, double limit, int steps, std::v
     if (size == 0.0) break;  // converged to the lattice
     const Points next_pts = constraint_points(aim, next);
     const double next_phi = merit(next, next_pts.max_v, aim.vtol, penalty);
-#ifdef UMSI_TRACE
-    std::fprintf(stderr, "   step %d r %.17g phi %.17g next %.17g npts %zu x", step, radius, phi, next_phi, pts.r.size());
-    for (double x : next) std::fprintf(stderr, " %a", x);
-    std::fprintf(stderr, "\n");
-#endif
     if (!(next_phi < phi)) {
       radius = on_lattice(0.25 * std::min(radius, size));
       continue;
@@ -299,17 +292,8 @@ class Kkt {
       if (k.g >= p_.vtol * p_.vtol * (1.0 - kActive)) peaks_.push_back(k);
     for (std::size_t j = 1; j < n_; ++j)
       if (start[j] - start[j - 1] < kGap + 4.0 * kQuantum) gaps_.push_back(j);
-#ifdef UMSI_DEBUG
-    for (const Peak& q : pts.peaks) std::fprintf(stderr, "     all peak r %.6f v/vtol %.9f edge %d\n", q.r, std::sqrt(q.g) / p_.vtol, q.edge);
-    for (std::size_t j = 1; j < n_; ++j) std::fprintf(stderr, "     gap %zu %.6g\n", j, (start[j] - start[j - 1]) / kGap);
-#endif
     for (int round = 0; round < 6; ++round) {
       std::optional<std::vector<double>> tau = newton(start);
-#ifdef UMSI_DEBUG
-      std::fprintf(stderr, "   kkt round %d peaks %zu gaps %zu -> %s\n", round, peaks_.size(), gaps_.size(), tau ? "ok" : "fail");
-      for (const Peak& q : peaks_) std::fprintf(stderr, "     peak r %.6f v/vtol %.9f edge %d\n", q.r, std::sqrt(q.g) / p_.vtol, q.edge);
-      if (tau) for (std::size_t i = 0; i < z_.size(); ++i) std::fprintf(stderr, "     z %.9g\n", z_[i]);
-#endif
       if (!tau) return std::nullopt;
       // The most negative multiplier leaves the active set.
       std::size_t worst = z_.size();
@@ -318,10 +302,8 @@ class Kkt {
         if (z_[i] < most) most = z_[i], worst = i;
       if (worst < z_.size()) {
         const std::size_t i = worst - (n_ - 1 + interior());
-        if (i < peaks_.size())
-          peaks_.erase(peaks_.begin() + static_cast<std::ptrdiff_t>(i));
-        else
-          gaps_.erase(gaps_.begin() + static_cast<std::ptrdiff_t>(i - peaks_.size()));
+        if (i < peaks_.size()) peaks_.erase(peaks_.begin() + static_cast<std::ptrdiff_t>(i));
+        else gaps_.erase(gaps_.begin() + static_cast<std::ptrdiff_t>(i - peaks_.size()));
         continue;
       }
       // A peak above Vtol joins it.
@@ -450,37 +432,15 @@ class Kkt {
         for (std::size_t i = 0; i < c; ++i) z_[m + k + i] = y[i];
     }
     // Damped: a step is cut to kReach of the duration and halved until max|F| falls.
-    constexpr double kReach = REACH;
+    constexpr double kReach = 0.1;
     const double scale = start.back();
     bool done = false;
     residual(z_, F);
-    for (int it = 0; it < ITS && !done; ++it) {
+    for (int it = 0; it < 200 && !done; ++it) {
       double size = 0.0;
       for (double f : F) size = std::max(size, std::abs(f));
       if (!std::isfinite(size)) return std::nullopt;
-#ifdef UMSI_DEBUG
-      std::fprintf(stderr, "    newton it %d N %zu (m %zu k %zu a %zu b %zu) |F| %.3e\n", it, N, m, k, a, gaps_.size(), size);
-#endif
-#ifdef FDCHECK
       residual(z_, Fm, &J);
-      for (std::size_t c = 0; c < N; ++c) {
-        const double h = c < m + k ? 1e-6 : 1e-3;
-        std::vector<double> y = z_;
-        y[c] = z_[c] + h;
-        residual(y, Fp);
-        std::vector<double> Fq;
-        y[c] = z_[c] - h;
-        residual(y, Fq);
-        for (std::size_t r = 0; r < N; ++r) {
-          const double fd = (Fp[r] - Fq[r]) / (2.0 * h);
-          if (std::abs(fd - J[r * N + c]) > 1e-5 * (1 + std::abs(fd))) std::fprintf(stderr, "J mismatch %zu %zu %g %g\n", r, c, fd, J[r*N+c]);
-        }
-      }
-#endif
-      residual(z_, Fm, &J);
-#ifdef UMSI_COUNT
-      ++g_newton;
-#endif
       std::vector<double> step = F;
       if (!detail::lu_solve(J.data(), N, step.data(), N)) return std::nullopt;
       double moved = 0.0;
@@ -526,23 +486,18 @@ class Kkt {
   std::vector<Peak> peaks_;
   std::vector<std::size_t> gaps_;
   std::vector<double> z_;
-  std::vector<cplx> dE_;
 };
 
-// (U0)-(U2) toward Vtol (1 - kTighten) (so that the iterates, which end within the penalty's
-// reach of it, meet Vtol itself): from a feasible start on the lattice, a race (kRaceSteps steps
-// of descend from every start), then the two that got shortest carried on, the penalty growing
-// tenfold while they end infeasible (it is exact once above the constraints' multipliers). Each
-// start's optimum: its last iterate polished by Kkt where that succeeds, else the shortest
-// iterate whose V <= Vtol (1 + kAccept / 10) at its constraint points (the start itself if none
-// is shorter).
+// (U0)-(U2): from each start (feasible; put on the lattice) kRaceSteps steps of descend toward
+// Vtol (1 - kTighten), then Kkt from where they end. A start that does not polish there is
+// carried on (kMaxSteps more at a penalty growing tenfold, exact once above the constraints'
+// multipliers, polishing after each) only while its SLP iterate is shorter than the shortest
+// polished optimum so far. Each start's optimum: its polished KKT point, else (not polished) the
+// shortest iterate whose V <= Vtol (1 + kAccept / 10) at its constraint points (the start itself
+// if none is shorter). The SLP's only job is to bring each start into its optimum's basin.
 std::vector<std::vector<double>> optimize(const Problem& p, const std::vector<std::vector<double>>& starts) {
-#ifndef RACE
-#define RACE 40
-#define PEN0 50.0
-#endif
-  constexpr double kTighten = 1e-6, kFirstPenalty = PEN0;
-  constexpr int kRaceSteps = RACE;
+  constexpr double kTighten = 1e-6, kFirstPenalty = 50.0;
+  constexpr int kRaceSteps = 30;
   Problem aim = p;
   aim.vtol = p.vtol * (1.0 - kTighten);
   const double limit = p.vtol * (1.0 + 0.1 * kAccept);
@@ -561,21 +516,19 @@ std::vector<std::vector<double>> optimize(const Problem& p, const std::vector<st
     }
   }
   // A start whose race did not reach a polishable point is carried on only if it may still win.
+  // In the starts' order (fewer impulses first: their KKT systems are the smaller), so that an
+  // optimum found can rule out the rest.
   for (std::size_t i = 0; i < count; ++i) {
     if (polished[i] || !(tau[i].back() < shortest)) continue;
     for (double penalty = kFirstPenalty; penalty <= 5e4; penalty *= 10.0) {
       descend(aim, penalty, limit, kMaxSteps, tau[i], best[i]);
       if (std::optional<std::vector<double>> t = Kkt(p, tau[i].size()).solve(tau[i])) {
         best[i] = std::move(*t);
+        shortest = std::min(shortest, best[i].back());
         break;
       }
     }
   }
-#ifdef UMSI_DEBUG
-  for (std::size_t i = 0; i < count; ++i)
-    std::fprintf(stderr, "  start %zu n %zu slp %.12f best %.12f polished %d\n", i, tau[i].size(), tau[i].back(),
-                 best[i].back(), int(polished[i]));
-#endif
   return best;
 }
 
@@ -648,14 +601,16 @@ Expected<Shaper> design_um_si(const Mode& mode, double vtol, double band_low, do
   if (!(zeta <= limits.zeta_max)) return {Status::zeta_out_of_range, zeta};
   if (vtol < limits.vtol_min) return {Status::no_solution, vtol};
   const Problem p{zeta, std::sqrt(1.0 - zeta * zeta), vtol, band_low, band_high};
-  // Every start and its optimum, the shortest first; the first that verifies is the design.
+  // Every start and its optimum, the shortest first; the first that verifies is the design. The
+  // durations are compared on a lattice of 1e-9 of the shortest start's, the earlier candidate
+  // first on a tie: two starts that reach one optimum (to rounding) give the same design.
   std::vector<std::vector<double>> candidates = covering_starts(p);
+  if (candidates.empty()) return {Status::no_solution, band_high};
   for (std::vector<double>& optimum : optimize(p, candidates)) candidates.push_back(std::move(optimum));
-  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.back() < b.back(); });
-#ifdef UMSI_COUNT
-  std::fprintf(stderr, "count lp %d newton %d\n", g_lp, g_newton);
-  g_lp = g_newton = 0;
-#endif
+  double unit = INFINITY;
+  for (const std::vector<double>& tau : candidates) unit = std::min(unit, 1e-9 * tau.back());
+  const auto key = [unit](const std::vector<double>& tau) { return std::round(tau.back() / unit); };
+  std::stable_sort(candidates.begin(), candidates.end(), [&](const auto& a, const auto& b) { return key(a) < key(b); });
   for (const std::vector<double>& tau : candidates)
     if (std::optional<Shaper> s = verified(p, mode, tau)) return std::move(*s);
   return {Status::no_solution, band_high};

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -326,6 +327,88 @@ TEST(UmSi, IsStrictlyShorterThanTheFamiliesBetweenTheirNaturalWidths) {
     const Expected<Shaper> s = design_um_si(Mode(1.0, c.zeta), c.b.vtol, c.b.lo, c.b.hi);
     ASSERT_TRUE(s);
     EXPECT_LT(s->duration(), 0.98 * family_fallback(c.b, 1.0, c.zeta));
+  }
+}
+
+namespace {
+// The seeded set of the determinism test: four fixed cases (the bench's, the explorer's design
+// box, the band where a 1-ulp change used to move the duration by 8 %, a narrow one) and 20 from
+// a fixed-seed LCG: zeta 0 (one in four) or in [0, 0.3], vtol in [0.01, 0.1], band ratio in
+// [1.05, 1.8] around a centre in [0.8, 1.2].
+std::vector<std::pair<UmSiBand, double>> um_si_seeded_cases() {
+  std::vector<std::pair<UmSiBand, double>> out = {{{0.05, 0.8, 1.2}, 0.05},
+                                                  {{0.05, 1 / std::sqrt(1.5), std::sqrt(1.5)}, 0.0},
+                                                  {{0.02, 0.85, 1.15}, 0.1},
+                                                  {{0.05, 0.95, 1.05}, 0.0}};
+  unsigned state = 20261224u;
+  const auto uniform = [&state] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<double>(state >> 8) / 16777216.0;
+  };
+  for (int i = 0; i < 20; ++i) {
+    const double zeta = uniform() < 0.25 ? 0.0 : 0.3 * uniform();
+    const double vtol = 0.01 + 0.09 * uniform(), rho = 1.05 + 0.75 * uniform(), centre = 0.8 + 0.4 * uniform();
+    out.push_back({{vtol, centre / std::sqrt(rho), centre * std::sqrt(rho)}, zeta});
+  }
+  return out;
+}
+}  // namespace
+
+TEST(UmSi, IsTheSameShaperUnderOneUlpChangesOfItsInputs) {
+  // The design is a KKT point solved to machine precision from an SLP whose iterates are on a
+  // lattice: a 1-ulp change of a band edge, zeta or vtol (or libm's last bits) must give the same
+  // impulses. The SLP path it replaced moved the duration by more than 1e-9 on most of these.
+  for (const auto& [b, zeta] : um_si_seeded_cases()) {
+    SCOPED_TRACE(testing::Message() << b.lo << ":" << b.hi << " vtol " << b.vtol << " zeta " << zeta);
+    const Expected<Shaper> s = design_um_si(Mode(1.0, zeta), b.vtol, b.lo, b.hi);
+    ASSERT_TRUE(s);
+    const double up = std::nextafter(zeta, 1.0);
+    const struct {
+      double zeta, vtol, lo, hi;
+    } moved[] = {{zeta, b.vtol, std::nextafter(b.lo, 0.0), b.hi},
+                 {zeta, b.vtol, std::nextafter(b.lo, 2.0), b.hi},
+                 {zeta, b.vtol, b.lo, std::nextafter(b.hi, 0.0)},
+                 {zeta, b.vtol, b.lo, std::nextafter(b.hi, 2.0)},
+                 {zeta, std::nextafter(b.vtol, 0.0), b.lo, b.hi},
+                 {zeta, std::nextafter(b.vtol, 1.0), b.lo, b.hi},
+                 {up, b.vtol, b.lo, b.hi}};
+    for (const auto& q : moved) {
+      const Expected<Shaper> t = design_um_si(Mode(1.0, q.zeta), q.vtol, q.lo, q.hi);
+      ASSERT_TRUE(t);
+      ASSERT_EQ(t->impulses().size(), s->impulses().size());
+      EXPECT_NEAR(t->duration(), s->duration(), 1e-9 * s->duration());
+      for (std::size_t j = 0; j < s->impulses().size(); ++j) {
+        EXPECT_NEAR(t->impulses()[j].t, s->impulses()[j].t, 1e-9 * s->duration()) << j;
+        EXPECT_EQ(t->impulses()[j].a, s->impulses()[j].a);
+      }
+    }
+  }
+}
+
+TEST(UmSi, MeetsItsBandOnADenseIndependentEvaluation) {
+  // V by vibration_checks.hpp's long-double formula on 20001 ratios of the band, each local
+  // maximum refined by bisection on its slope: at most vtol (1 + 1e-9), and met at vtol (the
+  // optimum sits on its active constraints, to rounding).
+  for (const auto& [b, zeta] : um_si_seeded_cases()) {
+    SCOPED_TRACE(testing::Message() << b.lo << ":" << b.hi << " vtol " << b.vtol << " zeta " << zeta);
+    const Expected<Shaper> s = design_um_si(Mode(2.0, zeta), b.vtol, b.lo, b.hi);
+    ASSERT_TRUE(s);
+    constexpr int kGrid = 20000;
+    const double h = (b.hi - b.lo) / kGrid;
+    std::vector<double> v(kGrid + 1);
+    for (int i = 0; i <= kGrid; ++i) v[static_cast<std::size_t>(i)] = vib(*s, 2.0, zeta, b.lo + h * i).v;
+    double worst = std::max(v.front(), v.back());
+    for (std::size_t i = 1; i < kGrid; ++i) {
+      if (!(v[i] >= v[i - 1] && v[i] >= v[i + 1])) continue;
+      double x0 = b.lo + h * static_cast<double>(i - 1), x1 = x0 + 2 * h;
+      for (int k = 0; k < 60; ++k) {
+        const double m = 0.5 * (x0 + x1);
+        (vib(*s, 2.0, zeta, m).slope > 0 ? x0 : x1) = m;
+      }
+      worst = std::max(worst, vib(*s, 2.0, zeta, 0.5 * (x0 + x1)).v);
+    }
+    EXPECT_LE(worst, b.vtol * (1 + 1e-9));
+    EXPECT_GT(worst, b.vtol * (1 - 1e-6));
   }
 }
 
