@@ -245,6 +245,20 @@ void bm_SiDesign(benchmark::State& state, double lo, double hi, double vtol) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
+// The UM-SI design (items: designs), mode 0.5 Hz (varied by 0.1% per design) at zeta: the bench
+// band 0.8:1.2 at zeta 0.05, the explorer's design box (--freq-range 0.2:0.3: the band 1/sqrt(1.5)
+// to sqrt(1.5) at zeta 0) and 0.9:1.1, all at vtol 0.05 (issue 28's target: <= 10 ms).
+void bm_UmSiDesign(benchmark::State& state, double lo, double hi, double zeta) {
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Mode m = Mode::from_hz(0.5 + 1e-3 * static_cast<double>(k++ % 100), zeta);
+    Expected<Shaper> s = design_um_si(m, 0.05, lo, hi);
+    if (!s) state.SkipWithError("no UM-SI shaper");
+    benchmark::DoNotOptimize(s);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
 // Issue 27 item 2, over the paper's crane box (items: designs): rope 4-8 m, zeta 0-0.02, dead-zone
 // 0.05-0.1 of a 0.5 m/s step, rate limit 0.4 m/s^2. BoxDesign: posicast design --compensate, every
 // family (<= 200 ms), on `threads` threads (0: every hardware thread); Advise: advise_over_box of a
@@ -512,6 +526,11 @@ BENCHMARK_CAPTURE(bm_SiDesign, wide, 0.5, 1.5, 0.01)->Name("SiDesignWide")->Unit
 BENCHMARK_CAPTURE(bm_Design, um_ei, ShaperType::um_ei)->Name("UmEiDesign");
 BENCHMARK_CAPTURE(bm_Design, um_3hump_ei, ShaperType::um_three_hump_ei)->Name("UmThreeHumpEiDesign");
 BENCHMARK_CAPTURE(bm_SiDesign, three_to_one, 1.0, 3.0, 0.01)->Name("SiDesign3to1")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_UmSiDesign, bench, 0.8, 1.2, 0.05)->Name("UmSiDesign")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_UmSiDesign, box, 1 / std::sqrt(1.5), std::sqrt(1.5), 0.0)
+    ->Name("UmSiDesignBox")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_UmSiDesign, narrow, 0.9, 1.1, 0.05)->Name("UmSiDesignNarrow")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(bm_BoxDesign, one, 1)->Name("BoxDesign")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(bm_BoxDesign, all, 0)->Name("BoxDesignAllThreads")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(bm_Advise, one, 1)->Name("Advise")->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -306,10 +306,15 @@ class Kkt {
         else gaps_.erase(gaps_.begin() + static_cast<std::ptrdiff_t>(i - peaks_.size()));
         continue;
       }
-      // A peak above Vtol joins it.
+      // A gap below kGap or a peak above Vtol joins it.
+      bool joined = false;
+      for (std::size_t j = 1; j < n_; ++j)
+        if (!((*tau)[j] - (*tau)[j - 1] >= kGap * (1.0 - 1e-12)) &&
+            std::find(gaps_.begin(), gaps_.end(), j) == gaps_.end())
+          gaps_.push_back(j), joined = true;
+      if (joined) continue;
       const Points after = constraint_points(p_, *tau);
       if (after.max_v <= p_.vtol * (1.0 + 1e-12)) return tau;
-      bool joined = false;
       for (const Peak& k : after.peaks)
         if (k.g > p_.vtol * p_.vtol * (1.0 + 1e-12)) {
           bool known = false;
@@ -471,8 +476,6 @@ class Kkt {
     }
     if (!done) return std::nullopt;
     std::vector<double> tau = times(z_);
-    for (std::size_t j = 1; j < n_; ++j)
-      if (!(tau[j] - tau[j - 1] >= kGap * (1.0 - 1e-12))) return std::nullopt;
     for (std::size_t i = 0, ki = 0; i < a; ++i)
       if (peaks_[i].edge == 0) {
         const double r = z_[m + ki++];
