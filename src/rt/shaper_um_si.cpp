@@ -25,7 +25,7 @@
 // Determinism: SLP's accept/reject decisions and its LP's vertex turn on rounding, so its path,
 // and with it the local optimum it reaches, used to depend on libm's last bits and on 1-ulp
 // changes of the inputs (a measured 8 % on a 0.85:1.15 band). Its iterates now live on a lattice
-// of 2^-26 in tau (a step that rounding moves by less lands on the same iterate), its LP has one
+// of 2^-18 in tau (a step that rounding moves by less lands on the same iterate), its LP has one
 // optimal vertex (distinct costs on every |delta_k|) and few, well-separated rows; the optimum
 // itself is the KKT point, which does not depend on the path to it. The shortest candidate (the
 // optimized ones and the starts, durations compared to 1e-9 with the earlier start first on a
@@ -166,8 +166,10 @@ double merit(const std::vector<double>& tau, double max_v, double vtol, double p
 
 // The SLP's iterates live on a lattice of kQuantum in tau (a power of two, so sums stay exact):
 // a step the rounding of the problem's data moves by less than that (libm's last bits, a 1-ulp
-// change of an input) lands on the same iterate, and so the same path and optimum.
-constexpr double kQuantum = 0x1p-26;
+// change of an input) lands on the same iterate, and so the same path and optimum. 2^-18 (4e-6
+// of a radian): on 2^-26 the LP's ill-conditioned vertices still crossed a lattice line now and
+// then (a 9-impulse start's race, measured); the SLP needs only the basin, Kkt does the rest.
+constexpr double kQuantum = 0x1p-18;
 double on_lattice(double x) noexcept { return std::round(x / kQuantum) * kQuantum; }
 
 // One trust-region LP step from tau: delta with |delta_k| <= radius, (U2) exactly, (U1)
