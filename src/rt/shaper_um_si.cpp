@@ -273,14 +273,15 @@ void descend(const Problem& aim, double penalty, double limit, int steps, std::v
 }
 
 // The KKT point of (U0)-(U2) with the constraints active at tau (peaks with V within kActive of
-// Vtol, gaps within a few lattice steps of kGap), by Newton to machine precision: it does not
-// depend on the SLP's path to it, only on which local optimum that path reached. Unknowns: the
-// times tau_1..tau_{n-1}, each interior peak's ratio, the multipliers; equations: stationarity
-// e_{n-1} + sum lambda_i grad g_i + sum mu_j grad h_j = 0, g_i = |E(r_i)|^2 / Vtol^2 - 1 = 0,
-// dg_i/dr = 0 at interior peaks, h_j = kGap - (tau_j - tau_{j-1}) = 0. The Jacobian by central
-// differences (the root is where F, exact, vanishes). An active set whose multipliers come out
-// negative loses its most negative member, one whose solution exceeds Vtol at another peak gains
-// it, a few times; nullopt when it does not settle, or the result is not a feasible KKT point.
+// Vtol, gaps within a few lattice steps of kGap), by damped Newton to machine precision: it does
+// not depend on the SLP's path to it, only on which local optimum that path reached. Unknowns:
+// the times tau_1..tau_{n-1}, each interior peak's ratio, the multipliers; equations:
+// stationarity e_{n-1} + sum lambda_i grad g_i + sum mu_j grad h_j = 0, g_i = |E(r_i)|^2 / Vtol^2
+// - 1 = 0, dg_i/dr = 0 at interior peaks, h_j = kGap - (tau_j - tau_{j-1}) = 0; the Jacobian
+// analytic (residual()). An active set whose multipliers come out negative loses its most
+// negative member, one whose solution closes a gap below kGap or exceeds Vtol at another peak
+// gains it, each round started from the last; nullopt when it does not settle in 6 rounds, or
+// the result is not a feasible KKT point.
 class Kkt {
  public:
   Kkt(const Problem& p, std::size_t n) : p_(p), n_(n) {}
@@ -294,9 +295,13 @@ class Kkt {
       if (k.g >= p_.vtol * p_.vtol * (1.0 - kActive)) peaks_.push_back(k);
     for (std::size_t j = 1; j < n_; ++j)
       if (start[j] - start[j - 1] < kGap + 4.0 * kQuantum) gaps_.push_back(j);
+    std::vector<double> from = start;  // each round from the last one's solution (its peaks' ratios too)
     for (int round = 0; round < 6; ++round) {
-      std::optional<std::vector<double>> tau = newton(start);
+      std::optional<std::vector<double>> tau = newton(from);
       if (!tau) return std::nullopt;
+      from = *tau;
+      for (std::size_t i = 0, ki = 0; i < peaks_.size(); ++i)
+        if (peaks_[i].edge == 0) peaks_[i].r = z_[n_ - 1 + ki++];
       // The most negative multiplier leaves the active set.
       std::size_t worst = z_.size();
       double most = -1e-12;
@@ -438,12 +443,14 @@ class Kkt {
       if (detail::lu_solve(GG.data(), c, y.data(), c))
         for (std::size_t i = 0; i < c; ++i) z_[m + k + i] = y[i];
     }
-    // Damped: a step is cut to kReach of the duration and halved until max|F| falls.
+    // Damped: a step is cut to kReach of the duration and halved until |F|^2 falls. Up to 600
+    // steps: from an SLP iterate well outside the optimum's reach the damped phase is long, and a
+    // cap it nearly meets would make success, and so the design, turn on rounding (measured at 200).
     constexpr double kReach = 0.1;
     const double scale = start.back();
     bool done = false;
     residual(z_, F);
-    for (int it = 0; it < 200 && !done; ++it) {
+    for (int it = 0; it < 600 && !done; ++it) {
       double size = 0.0;
       for (double f : F) size = std::max(size, std::abs(f));
       if (!std::isfinite(size)) return std::nullopt;
