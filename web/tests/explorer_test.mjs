@@ -35,11 +35,9 @@ function flatten(value, path = '', rows = {}) {
   return rows;
 }
 
-// The parts of a report that are a um_si design: its impulse times are a local optimum of a
-// trust-region search (src/rt/shaper_um_si.cpp) that the last bits of libm can tip into another
-// one (measured: design --freq-range 0.2:0.3 --step 1 chose a um_si of 3.438 s natively, 3.608 s
-// in the browser, both meeting V_tol). There the page must show the same fields and a duration
-// within 10 %, not the same numbers: a known limit (docs/explorer.md), not a tolerance of the rest.
+// The parts of a report that are an si or a um_si design: an LP optimum (si) and a KKT point
+// solved to machine precision from a search whose iterates are on a lattice (um_si,
+// src/rt/shaper_um_si.cpp), both held to 1e-6 (musl's libm is not glibc's in the last bits).
 function partsOf(want, type) {
   const parts = [];
   for (const [path, value] of Object.entries(want)) {
@@ -57,11 +55,7 @@ function same(shown, expected, what) {
   let loosest = 0;
   const inUmSi = partsOf(want, 'um_si'), inSi = partsOf(want, 'si');
   for (const [path, value] of Object.entries(want)) {
-    if (inUmSi(path)) {
-      if (path.endsWith('duration') && !(Math.abs(Number(shown[path]) - value) <= 0.1 * value)) wrong.push(`${path} ${shown[path]} != ${value} (um_si, 10 %)`);
-      continue;
-    }
-    const tol = inSi(path) ? 1e-6 : tolerance(what, path);
+    const tol = inSi(path) || inUmSi(path) ? 1e-6 : tolerance(what, path);
     loosest = Math.max(loosest, tol);
     const text = shown[path];
     if (typeof value === 'number') {

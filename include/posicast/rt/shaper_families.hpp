@@ -99,19 +99,21 @@ Expected<Shaper> design_um_three_hump_ei(const Mode& mode, double vtol = 0.05);
 // UM-SI: the shortest unity-magnitude shaper (amplitudes +1, -1, ..., +1, gain 1, at most 9
 // impulses, each at least 0.005 T after the one before) with V <= vtol for every w/w_m in
 // [band_low, band_high], the design damping held: a semi-infinite program in the impulse times,
-// solved by trust-region sequential linear programming (the residual vector linearized, |E| <=
-// vtol as tangent cuts at every local maximum of V on the continuous band, an exact penalty as
-// merit; src/rt/shaper_um_si.cpp, docs/theory.md "UM-SI"), started from each of um_zv, um_zvd,
-// um_ei, um_2hump_ei, um_3hump_ei placed to cover the band (its V <= vtol interval's low edge on
-// band_low). The result is the shortest candidate, optimized or start, with V <= vtol (1 + 1e-9) on
-// 4001 ratios of the band: never longer than the shortest covering family, and shorter between
-// the families' natural widths (zeta 0, vtol 0.05: 0.95:1.05 0.5763 T against 0.6309 T; 0.8:1.2
-// 0.9081 against 0.9646; zeta 0.05, 0.8:1.2: 0.8048 against 0.9418), and than si (0.9:1.1:
-// 0.6658 T against 0.8877 T). A local optimum: a shorter UM sequence may exist. A band no
-// family covers (wider than um_3hump_ei's at vtol, ratio ~2.1 at 0.05): Status::no_solution.
-// Status::bad_vtol, bad_band (as si: valid_band),
-// zeta_out_of_range past 0.5, no_solution below vtol 1e-3.
-// Its cost grows with the band and the impulse count (docs/performance.md).
+// started from each of um_zv, um_zvd, um_ei, um_2hump_ei, um_3hump_ei placed to cover the band (its
+// V <= vtol interval's low edge on band_low), brought into an optimum's basin by a few steps of
+// trust-region sequential linear programming on a lattice of times, then solved at its KKT point
+// (the active peaks at vtol, gaps at 0.005 T) by Newton to machine precision
+// (src/rt/shaper_um_si.cpp, docs/theory.md "UM-SI"). The result is the shortest candidate,
+// optimized or start, with V <= vtol (1 + 1e-9) on 4001 ratios of the band: never longer than the
+// shortest covering family, and shorter between the families' natural widths (zeta 0, vtol 0.05:
+// 0.95:1.05 0.5763 T against 0.6309 T; 0.8:1.2 0.8576 against 0.9646; zeta 0.05, 0.8:1.2: 0.7892
+// against 0.9418), and than si (0.9:1.1: 0.6658 T against 0.8877 T). Deterministic in the inputs'
+// last bits as measured: a 1-ulp change of a band edge, zeta or vtol gives the same impulses to
+// 1e-9 on 24 seeded cases (tests/rt/test_shaper_um.cpp; one of 40 more cases still moves). A
+// local optimum: a shorter UM sequence may exist. A band no family covers (wider than
+// um_3hump_ei's at vtol, ratio ~2.1 at 0.05): Status::no_solution. Status::bad_vtol, bad_band (as
+// si: valid_band), zeta_out_of_range past 0.5, no_solution below vtol 1e-3. A few milliseconds
+// (docs/performance.md, "UM-SI design").
 Expected<Shaper> design_um_si(const Mode& mode, double vtol, double band_low, double band_high);
 
 // SNA-ZVD (specified negative amplitude): amplitudes 1, -N, N, -N, N with N given (gain 1; the
