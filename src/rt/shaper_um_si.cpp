@@ -175,8 +175,9 @@ double on_lattice(double x) noexcept { return std::round(x / kQuantum) * kQuantu
 // One trust-region LP step from tau: delta with |delta_k| <= radius, (U2) exactly, (U1)
 // linearized at `pts` (relaxed by theta in [0, 1] where tau violates it, so that delta = 0 is
 // feasible; theta = 1 is the linearized constraint itself, worth kTheta in the objective).
-// Variables (all >= 0, as lp_maximize takes them): p_k, q_k (delta = p - q), theta. A cost of
-// kMove on every |delta_k| makes the optimum unique (tau_{n-1} alone leaves the others free).
+// Variables (all >= 0, as lp_maximize takes them): p_k, q_k (delta = p - q), theta. Costs of about
+// kMove on every p_k and q_k, all distinct, make the optimal vertex unique (tau_{n-1} alone leaves
+// the other times free, and the simplex chose among tied vertices by rounding).
 // The gaps are kept kQuantum above kGap, so that delta rounded to the lattice keeps (U2).
 std::optional<std::vector<double>> lp_step(const Problem& p, const std::vector<double>& tau, const Points& pts,
                                            double radius) {
