@@ -37,7 +37,10 @@ function flatten(value, path = '', rows = {}) {
 
 // The parts of a report that are an si or a um_si design: an LP optimum (si) and a KKT point
 // solved to machine precision from a search whose iterates are on a lattice (um_si,
-// src/rt/shaper_um_si.cpp), both held to 1e-6 (musl's libm is not glibc's in the last bits).
+// src/rt/shaper_um_si.cpp), both held to 1e-6 (musl's libm is not glibc's in the last bits). But
+// a um_si's worst over a box is reached at each of its active peaks (V = vtol at every one, by
+// construction), so which of them is the argmax turns on those bits (seen: freq 0.2, the band's
+// edge, natively and 0.2498, an interior peak, in the browser): its worst is held, not its place.
 function partsOf(want, type) {
   const parts = [];
   for (const [path, value] of Object.entries(want)) {
@@ -55,6 +58,7 @@ function same(shown, expected, what) {
   let loosest = 0;
   const inUmSi = partsOf(want, 'um_si'), inSi = partsOf(want, 'si');
   for (const [path, value] of Object.entries(want)) {
+    if (inUmSi(path) && /worst_at\.(freq|zeta|deadzone)$/.test(path)) continue;
     const tol = inSi(path) || inUmSi(path) ? 1e-6 : tolerance(what, path);
     loosest = Math.max(loosest, tol);
     const text = shown[path];
