@@ -502,14 +502,16 @@ class Kkt {
 };
 
 // (U0)-(U2): from each start (feasible; put on the lattice) kRaceSteps steps of descend toward
-// Vtol (1 - kTighten), then Kkt from where they end. A start that does not polish there is
+// Vtol (1 - kTighten) (1e-5: room for the lattice, whose steps move V by about 1e-6 of Vtol, so
+// that an iterate that meets the aim meets Vtol; 1e-6 left a start that does not polish with no
+// feasible iterate, measured), then Kkt from where they end. A start that does not polish there is
 // carried on (kMaxSteps more at a penalty growing tenfold, exact once above the constraints'
 // multipliers, polishing after each) only while its SLP iterate is shorter than the shortest
 // polished optimum so far. Each start's optimum: its polished KKT point, else (not polished) the
 // shortest iterate whose V <= Vtol (1 + kAccept / 10) at its constraint points (the start itself
 // if none is shorter). The SLP's only job is to bring each start into its optimum's basin.
 std::vector<std::vector<double>> optimize(const Problem& p, const std::vector<std::vector<double>>& starts) {
-  constexpr double kTighten = 1e-6, kFirstPenalty = 50.0;
+  constexpr double kTighten = 1e-5, kFirstPenalty = 50.0;
   constexpr int kRaceSteps = 30;
   Problem aim = p;
   aim.vtol = p.vtol * (1.0 - kTighten);
