@@ -109,7 +109,7 @@ Expected<Shaper> design_um_three_hump_ei(const Mode& mode, double vtol = 0.05);
 // 0.95:1.05 0.5763 T against 0.6309 T; 0.8:1.2 0.8576 against 0.9646; zeta 0.05, 0.8:1.2: 0.7892
 // against 0.9418), and than si (0.9:1.1: 0.6658 T against 0.8877 T). Deterministic in the inputs'
 // last bits as measured: a 1-ulp change of a band edge, zeta or vtol gives the same impulses to
-// 1e-9 on 24 seeded cases (tests/rt/test_shaper_um.cpp; one of 40 more cases still moves). A
+// 1e-9 on 24 seeded cases (tests/rt/test_shaper_um.cpp) and 40 more of another seed. A
 // local optimum: a shorter UM sequence may exist. A band no family covers (wider than
 // um_3hump_ei's at vtol, ratio ~2.1 at 0.05): Status::no_solution. Status::bad_vtol, bad_band (as
 // si: valid_band), zeta_out_of_range past 0.5, no_solution below vtol 1e-3. A few milliseconds
