@@ -15,14 +15,22 @@
 // 0.01 T): dE/dtau_k = (-1)^k r mu e_k - [k = n-1] r zeta E, mu = zeta + i sqrt(1 - zeta^2), e_k
 // the k-th term (U3), and |E| <= Vtol is kept as kCuts tangent cuts Re(E e^{-i phi}) <= Vtol
 // around the circle, the first at E's own phase (exact there; 3.5 % loose at worst between cuts).
-// It is a semi-infinite program in n - 1 unknowns, solved by sequential linear programming with
-// a trust region: each step the LP of (U0)-(U2) linearized by (U3) at the band's edges, at every
-// local maximum of |E| refined on the continuous band (an exchange), and at the grid points above
-// Vtol/2; the merit an exact L-infinity penalty on the violation. Started from each UM family
-// (um_zv, um_zvd, um_ei, um_2hump_ei, um_3hump_ei) placed to cover the band (its V <= Vtol
-// interval's low edge on lo), which is feasible; the shortest candidate (the optimized ones and
-// the starts) that verifies on a dense grid is the design. So um_si is never longer than the
-// shortest covering family, has at most 9 impulses, and is a local optimum (no proof of global).
+// It is a semi-infinite program in n - 1 unknowns. From each UM family (um_zv, um_zvd, um_ei,
+// um_2hump_ei, um_3hump_ei) placed to cover the band (its V <= Vtol interval's low edge on lo),
+// which is feasible: a few steps of sequential linear programming with a trust region (the LP
+// of (U0)-(U2) linearized by (U3) at the band's edges and at every local maximum of |E| refined
+// on the continuous band, an exchange; the merit an exact L-infinity penalty on the violation),
+// which only has to reach the optimum's basin; then the KKT system of the constraints active
+// there (peaks at Vtol, gaps at kGap) solved by damped Newton to machine precision (class Kkt).
+// Determinism: SLP's accept/reject decisions and its LP's vertex turn on rounding, so its path,
+// and with it the local optimum it reaches, used to depend on libm's last bits and on 1-ulp
+// changes of the inputs (a measured 8 % on a 0.85:1.15 band). Its iterates now live on a lattice
+// of 2^-18 in tau (a step that rounding moves by less lands on the same iterate), its LP has one
+// optimal vertex (distinct costs on every |delta_k|) and few, well-separated rows; the optimum
+// itself is the KKT point, which does not depend on the path to it. The shortest candidate (the
+// optimized ones and the starts, durations compared to 1e-9 with the earlier start first on a
+// tie) that verifies on a dense grid is the design. So um_si is never longer than the shortest
+// covering family, has at most 9 impulses, and is a local optimum (no proof of global).
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -32,6 +40,7 @@
 #include <utility>
 #include <vector>
 
+#include "newton.hpp"
 #include "posicast/rt/shaper_families.hpp"
 #include "simplex.hpp"
 
@@ -66,26 +75,38 @@ Eval evaluate(const Problem& p, const std::vector<double>& tau, double r) noexce
   return v;
 }
 
-// E(r) and dE/dtau_k for k = 1..n-1 (U3), into dE[k - 1].
-cplx linearized(const Problem& p, const std::vector<double>& tau, double r, std::vector<cplx>& dE) {
+// E(r) and dE/dtau_k for k = 1..n-1 (U3), into dE[k - 1]; and E_r into *Er if asked.
+cplx linearized(const Problem& p, const std::vector<double>& tau, double r, std::vector<cplx>& dE, cplx* Er = nullptr) {
   const std::size_t n = tau.size();
   const double last = tau.back();
   const cplx mu{p.zeta, p.s};
-  cplx E = 0.0;
+  cplx E = 0.0, slope = 0.0;
   dE.resize(n - 1);
   for (std::size_t j = 0; j < n; ++j) {
-    const cplx e = (j % 2 == 0 ? 1.0 : -1.0) * std::exp(r * cplx{p.zeta * (tau[j] - last), p.s * tau[j]});
+    const cplx d{p.zeta * (tau[j] - last), p.s * tau[j]};
+    const cplx e = (j % 2 == 0 ? 1.0 : -1.0) * std::exp(r * d);
     E += e;
+    slope += d * e;
     if (j > 0) dE[j - 1] = r * mu * e;
   }
+  if (Er != nullptr) *Er = slope;
   dE[n - 2] -= r * p.zeta * E;
   return E;
 }
 
-// The ratios the LP constrains: the edges, the local maxima of |E| refined by Newton on
-// d|E|^2/dr = 0 inside their grid cell, the grid points above Vtol/2; and the largest V there.
+// A local maximum of |E|^2 = g over the band: interior (edge 0, r refined by Newton on
+// dg/dr = 0 inside its grid cell) or at an edge (-1 low, +1 high) that |E| falls from.
+struct Peak {
+  double r, g;
+  int edge;
+};
+
+// The ratios the LP constrains: the edges and the peaks (an exchange: only where |E| is locally
+// largest, so that no two rows are nearly parallel and the LP's vertex is well conditioned);
+// and the largest V there.
 struct Points {
   std::vector<double> r;
+  std::vector<Peak> peaks;
   double max_v = 0.0;
 };
 Points constraint_points(const Problem& p, const std::vector<double>& tau) {
@@ -93,7 +114,23 @@ Points constraint_points(const Problem& p, const std::vector<double>& tau) {
   const auto G = static_cast<std::size_t>(48.0 + std::ceil(16.0 * span * tau.back() / kPi));
   const double h = span / static_cast<double>(G);
   std::vector<double> g(G + 1);
-  for (std::size_t i = 0; i <= G; ++i) g[i] = std::norm(evaluate(p, tau, p.lo + h * static_cast<double>(i)).E);
+  {  // |E|^2 on the grid by each term's geometric recurrence in r (one exp per term, not per point)
+    const double last = tau.back();
+    std::vector<cplx> term(tau.size()), ratio(tau.size());
+    for (std::size_t j = 0; j < tau.size(); ++j) {
+      const cplx d{p.zeta * (tau[j] - last), p.s * tau[j]};
+      term[j] = (j % 2 == 0 ? 1.0 : -1.0) * std::exp(p.lo * d);
+      ratio[j] = std::exp(h * d);
+    }
+    for (std::size_t i = 0; i <= G; ++i) {
+      cplx E = 0.0;
+      for (std::size_t j = 0; j < tau.size(); ++j) {
+        E += term[j];
+        term[j] *= ratio[j];
+      }
+      g[i] = std::norm(E);
+    }
+  }
   Points out;
   const auto add = [&](double r, double gr) {
     out.r.push_back(r);
@@ -101,6 +138,8 @@ Points constraint_points(const Problem& p, const std::vector<double>& tau) {
   };
   add(p.lo, g[0]);
   add(p.hi, g[G]);
+  if (g[0] >= g[1]) out.peaks.push_back({p.lo, g[0], -1});
+  if (g[G] >= g[G - 1]) out.peaks.push_back({p.hi, g[G], 1});
   for (std::size_t i = 1; i < G; ++i) {
     const double r = p.lo + h * static_cast<double>(i);
     if (g[i] >= g[i - 1] && g[i] >= g[i + 1]) {
@@ -113,9 +152,10 @@ Points constraint_points(const Problem& p, const std::vector<double>& tau) {
         if (!(curvature < 0.0)) break;
         x = std::clamp(x - slope / curvature, a, b);
       }
-      add(x, std::norm(evaluate(p, tau, x).E));
+      const double gx = std::norm(evaluate(p, tau, x).E);
+      add(x, gx);
+      if (x > p.lo && x < p.hi) out.peaks.push_back({x, gx, 0});
     }
-    if (g[i] >= 0.25 * p.vtol * p.vtol) add(r, g[i]);
   }
   return out;
 }
@@ -124,13 +164,24 @@ double merit(const std::vector<double>& tau, double max_v, double vtol, double p
   return tau.back() + penalty * std::max(0.0, max_v - vtol);
 }
 
+// The SLP's iterates live on a lattice of kQuantum in tau (a power of two, so sums stay exact):
+// a step the rounding of the problem's data moves by less than that (libm's last bits, a 1-ulp
+// change of an input) lands on the same iterate, and so the same path and optimum. 2^-18 (4e-6
+// of a radian): on 2^-26 the LP's ill-conditioned vertices still crossed a lattice line now and
+// then (a 9-impulse start's race, measured); the SLP needs only the basin, Kkt does the rest.
+constexpr double kQuantum = 0x1p-18;
+double on_lattice(double x) noexcept { return std::round(x / kQuantum) * kQuantum; }
+
 // One trust-region LP step from tau: delta with |delta_k| <= radius, (U2) exactly, (U1)
 // linearized at `pts` (relaxed by theta in [0, 1] where tau violates it, so that delta = 0 is
 // feasible; theta = 1 is the linearized constraint itself, worth kTheta in the objective).
-// Variables (all >= 0, as lp_maximize takes them): p_k, q_k (delta = p - q), theta.
+// Variables (all >= 0, as lp_maximize takes them): p_k, q_k (delta = p - q), theta. Costs of about
+// kMove on every p_k and q_k, all distinct, make the optimal vertex unique (tau_{n-1} alone leaves
+// the other times free, and the simplex chose among tied vertices by rounding).
+// The gaps are kept kQuantum above kGap, so that delta rounded to the lattice keeps (U2).
 std::optional<std::vector<double>> lp_step(const Problem& p, const std::vector<double>& tau, const Points& pts,
                                            double radius) {
-  constexpr double kTheta = 1e3;
+  constexpr double kTheta = 1e3, kMove = 1e-4;
   const std::size_t m = tau.size() - 1, cols = 2 * m + 1;
   std::vector<double> A, b;
   A.reserve((3 * m + 1 + kCuts * pts.r.size()) * cols);
@@ -143,7 +194,7 @@ std::optional<std::vector<double>> lp_step(const Problem& p, const std::vector<d
   for (std::size_t k = 0; k < 2 * m; ++k) A[row(radius) + k] = 1.0;
   A[row(1.0) + 2 * m] = 1.0;
   for (std::size_t j = 1; j <= m; ++j) {  // delta_{j-1} - delta_j <= tau_j - tau_{j-1} - gap
-    const std::size_t i = row(std::max(0.0, tau[j] - tau[j - 1] - kGap));
+    const std::size_t i = row(std::max(0.0, tau[j] - tau[j - 1] - kGap - kQuantum));
     if (j > 1) {
       A[i + j - 2] = 1.0;
       A[i + m + j - 2] = -1.0;
@@ -165,31 +216,36 @@ std::optional<std::vector<double>> lp_step(const Problem& p, const std::vector<d
       A[i + 2 * m] = relax;
     }
   }
-  std::vector<double> c(cols, 0.0);
-  c[m - 1] = -1.0;
-  c[2 * m - 1] = 1.0;
+  std::vector<double> c(cols);
+  for (std::size_t k = 0; k < m; ++k) {  // weights all distinct: no two vertices tie in the cost
+    c[k] = -kMove * (1.0 + static_cast<double>(k) / static_cast<double>(m));
+    c[m + k] = -kMove * (1.3 + 0.7 * static_cast<double>(k) / static_cast<double>(m));
+  }
+  c[m - 1] -= 1.0;
+  c[2 * m - 1] += 1.0;
   c[2 * m] = kTheta;
   const detail::LpSolution lp = detail::lp_maximize(A, b.size(), cols, b, c);
   if (!lp.ok) return std::nullopt;
   std::vector<double> delta(m);
-  for (std::size_t k = 0; k < m; ++k) delta[k] = lp.x[k] - lp.x[m + k];
+  for (std::size_t k = 0; k < m; ++k) delta[k] = on_lattice(lp.x[k] - lp.x[m + k]);
   return delta;
 }
 
-// Trust-region SLP toward aim.vtol from tau, accepting a step when it lowers the merit
-// tau_{n-1} + penalty max(0, max V - aim.vtol), until the radius or the progress (less than kStall
-// T in the merit over 10 accepted steps) vanishes; best: the shortest iterate with V <= limit at its points.
+// Trust-region SLP toward aim.vtol from tau (on the lattice), accepting a step when it lowers the
+// merit tau_{n-1} + penalty max(0, max V - aim.vtol), until the step rounds to nothing, the radius
+// falls below the lattice or the progress (less than kStall T in the merit over 10 accepted steps)
+// vanishes; best: the shortest iterate with V <= limit at its points.
 void descend(const Problem& aim, double penalty, double limit, int steps, std::vector<double>& tau,
              std::vector<double>& best) {
   constexpr double kStall = 1e-6;
   Points pts = constraint_points(aim, tau);
   double phi = merit(tau, pts.max_v, aim.vtol, penalty);
-  double radius = 0.05 * tau.back(), checkpoint = phi;
-  const double max_radius = 0.25 * tau.back();
-  for (int step = 0, accepted = 0; step < steps && radius > 1e-12; ++step) {
+  double radius = on_lattice(0.05 * tau.back()), checkpoint = phi;
+  const double max_radius = on_lattice(0.25 * tau.back());
+  for (int step = 0, accepted = 0; step < steps && radius >= kQuantum; ++step) {
     const std::optional<std::vector<double>> delta = lp_step(aim, tau, pts, radius);
     if (!delta) {
-      radius *= 0.25;
+      radius = on_lattice(0.25 * radius);
       continue;
     }
     std::vector<double> next = tau;
@@ -198,10 +254,11 @@ void descend(const Problem& aim, double penalty, double limit, int steps, std::v
       next[k + 1] += (*delta)[k];
       size = std::max(size, std::abs((*delta)[k]));
     }
+    if (size == 0.0) break;  // converged to the lattice
     const Points next_pts = constraint_points(aim, next);
     const double next_phi = merit(next, next_pts.max_v, aim.vtol, penalty);
     if (!(next_phi < phi)) {
-      radius = 0.25 * std::min(radius, size > 0.0 ? size : radius);
+      radius = on_lattice(0.25 * std::min(radius, size));
       continue;
     }
     tau = std::move(next);
@@ -216,30 +273,275 @@ void descend(const Problem& aim, double penalty, double limit, int steps, std::v
   }
 }
 
-// (U0)-(U2) toward Vtol (1 - kTighten) (so that the iterates, which end within the penalty's
-// reach of it, meet Vtol itself): from a feasible start, a race (kRaceSteps steps of descend from
-// every start), then the two that got shortest carried on, the penalty growing tenfold while
-// they end infeasible (it is exact once above the constraints' multipliers). Each start's
-// optimum: the shortest iterate whose V <= Vtol (1 + kAccept / 10) at its constraint points
-// (the start itself if none is shorter).
+// The KKT point of (U0)-(U2) with the constraints active at tau (peaks with V within kActive of
+// Vtol, gaps within a few lattice steps of kGap), by damped Newton to machine precision: it does
+// not depend on the SLP's path to it, only on which local optimum that path reached. Unknowns:
+// the times tau_1..tau_{n-1}, each interior peak's ratio, the multipliers; equations:
+// stationarity e_{n-1} + sum lambda_i grad g_i + sum mu_j grad h_j = 0, g_i = |E(r_i)|^2 / Vtol^2
+// - 1 = 0, dg_i/dr = 0 at interior peaks, h_j = kGap - (tau_j - tau_{j-1}) = 0; the Jacobian
+// analytic (residual()). An active set whose multipliers come out negative loses its most
+// negative member, one whose solution closes a gap below kGap or exceeds Vtol at another peak
+// gains it, each round started from the last; nullopt when it does not settle in 6 rounds, or
+// the result is not a feasible KKT point.
+class Kkt {
+ public:
+  Kkt(const Problem& p, std::size_t n) : p_(p), n_(n) {}
+
+  std::optional<std::vector<double>> solve(const std::vector<double>& start) {
+    constexpr double kActive = 1e-3;
+    const Points pts = constraint_points(p_, start);
+    peaks_.clear();
+    gaps_.clear();
+    for (const Peak& k : pts.peaks)
+      if (k.g >= p_.vtol * p_.vtol * (1.0 - kActive)) peaks_.push_back(k);
+    for (std::size_t j = 1; j < n_; ++j)
+      if (start[j] - start[j - 1] < kGap + 4.0 * kQuantum) gaps_.push_back(j);
+    std::vector<double> from = start;  // each round from the last one's solution (its peaks' ratios too)
+    for (int round = 0; round < 6; ++round) {
+      std::optional<std::vector<double>> tau = newton(from);
+      if (!tau) return std::nullopt;
+      from = *tau;
+      for (std::size_t i = 0, ki = 0; i < peaks_.size(); ++i)
+        if (peaks_[i].edge == 0) peaks_[i].r = z_[n_ - 1 + ki++];
+      // The most negative multiplier leaves the active set.
+      std::size_t worst = z_.size();
+      double most = -1e-12;
+      for (std::size_t i = n_ - 1 + interior(); i < z_.size(); ++i)
+        if (z_[i] < most) most = z_[i], worst = i;
+      if (worst < z_.size()) {
+        const std::size_t i = worst - (n_ - 1 + interior());
+        if (i < peaks_.size()) peaks_.erase(peaks_.begin() + static_cast<std::ptrdiff_t>(i));
+        else gaps_.erase(gaps_.begin() + static_cast<std::ptrdiff_t>(i - peaks_.size()));
+        continue;
+      }
+      // A gap below kGap or a peak above Vtol joins it.
+      bool joined = false;
+      for (std::size_t j = 1; j < n_; ++j)
+        if (!((*tau)[j] - (*tau)[j - 1] >= kGap * (1.0 - 1e-12)) &&
+            std::find(gaps_.begin(), gaps_.end(), j) == gaps_.end())
+          gaps_.push_back(j), joined = true;
+      if (joined) continue;
+      const Points after = constraint_points(p_, *tau);
+      if (after.max_v <= p_.vtol * (1.0 + 1e-12)) return tau;
+      for (const Peak& k : after.peaks)
+        if (k.g > p_.vtol * p_.vtol * (1.0 + 1e-12)) {
+          bool known = false;
+          for (const Peak& q : peaks_) known = known || (q.edge == k.edge && std::abs(q.r - k.r) < 1e-6);
+          if (!known) peaks_.push_back(k), joined = true;
+        }
+      if (!joined) return std::nullopt;
+    }
+    return std::nullopt;
+  }
+
+ private:
+  std::size_t interior() const noexcept {
+    std::size_t k = 0;
+    for (const Peak& q : peaks_) k += q.edge == 0 ? 1 : 0;
+    return k;
+  }
+  std::vector<double> times(const std::vector<double>& z) const {
+    std::vector<double> tau(n_, 0.0);
+    for (std::size_t j = 1; j < n_; ++j) tau[j] = z[j - 1];
+    return tau;
+  }
+  // F at z (size N = m + k + a + b: times, interior ratios, peak multipliers, gap multipliers).
+  // F at z, and its Jacobian into J (N x N, row-major) when J is not null. With e_k the terms of
+  // E at r, d_k their exponents' rates (E = sum e_k, E_r = sum d_k e_k) and mu = zeta + i s:
+  // dE/dtau_j (U3), d2E/dtau_j dtau_l = r^2 mu e_j ([j = l] mu - [l = n-1] zeta) - [j = n-1] r zeta
+  // dE/dtau_l, dE_r/dtau_j = mu e_j (1 + r d_j) - [j = n-1] zeta (E + r E_r).
+  void residual(const std::vector<double>& z, std::vector<double>& F, std::vector<double>* J = nullptr) {
+    const std::size_t m = n_ - 1, k = interior(), a = peaks_.size(), N = z.size();
+    const std::vector<double> tau = times(z);
+    const double v2 = p_.vtol * p_.vtol, last = tau.back();
+    const cplx mu{p_.zeta, p_.s};
+    F.assign(N, 0.0);
+    F[m - 1] = 1.0;
+    if (J != nullptr) J->assign(N * N, 0.0);
+    const auto at = [&](std::size_t row, std::size_t col) -> double& { return (*J)[row * N + col]; };
+    std::vector<cplx> e(n_), d(n_), dE(n_), dEr(n_);
+    for (std::size_t i = 0, ki = 0; i < a; ++i) {
+      const bool inside = peaks_[i].edge == 0;
+      const std::size_t rc = m + ki;  // the ratio's column (interior peaks)
+      const double r = inside ? z[rc] : peaks_[i].r;
+      const std::size_t li = m + k + i;
+      const double lambda = z[li];
+      cplx E = 0.0, Er = 0.0, Err = 0.0;
+      for (std::size_t q = 0; q < n_; ++q) {
+        d[q] = {p_.zeta * (tau[q] - last), p_.s * tau[q]};
+        e[q] = (q % 2 == 0 ? 1.0 : -1.0) * std::exp(r * d[q]);
+        E += e[q];
+        Er += d[q] * e[q];
+        Err += d[q] * d[q] * e[q];
+      }
+      for (std::size_t q = 1; q < n_; ++q) {  // index q: tau_q, column q - 1
+        dE[q] = r * mu * e[q] - (q == n_ - 1 ? r * p_.zeta * E : 0.0);
+        dEr[q] = mu * e[q] * (1.0 + r * d[q]) - (q == n_ - 1 ? p_.zeta * (E + r * Er) : 0.0);
+      }
+      for (std::size_t q = 1; q < n_; ++q) F[q - 1] += lambda * 2.0 * (std::conj(E) * dE[q]).real() / v2;
+      F[li] = std::norm(E) / v2 - 1.0;
+      if (inside) F[rc] = 2.0 * (std::conj(E) * Er).real() / v2;
+      if (J != nullptr) {
+        for (std::size_t q = 1; q < n_; ++q) {
+          for (std::size_t l = 1; l < n_; ++l) {
+            const cplx H = r * r * mu * e[q] * ((q == l ? mu : 0.0) - (l == n_ - 1 ? p_.zeta : 0.0)) -
+                           (q == n_ - 1 ? r * p_.zeta * dE[l] : 0.0);
+            at(q - 1, l - 1) += lambda * 2.0 * (std::conj(dE[l]) * dE[q] + std::conj(E) * H).real() / v2;
+          }
+          at(q - 1, li) = 2.0 * (std::conj(E) * dE[q]).real() / v2;
+          at(li, q - 1) = at(q - 1, li);
+          if (inside) {
+            at(q - 1, rc) = lambda * 2.0 * (std::conj(Er) * dE[q] + std::conj(E) * dEr[q]).real() / v2;
+            at(rc, q - 1) = 2.0 * (std::conj(dE[q]) * Er + std::conj(E) * dEr[q]).real() / v2;
+          }
+        }
+        if (inside) {
+          at(li, rc) = F[rc];
+          at(rc, rc) = 2.0 * (std::norm(Er) + (std::conj(E) * Err).real()) / v2;
+        }
+      }
+      ki += inside ? 1 : 0;
+    }
+    for (std::size_t i = 0; i < gaps_.size(); ++i) {
+      const std::size_t j = gaps_[i], gi = m + k + a + i;  // h = kGap - tau_j + tau_{j-1}
+      const double mult = z[gi];
+      F[j - 1] -= mult;
+      if (j > 1) F[j - 2] += mult;
+      F[gi] = kGap - tau[j] + tau[j - 1];
+      if (J != nullptr) {
+        at(j - 1, gi) = at(gi, j - 1) = -1.0;
+        if (j > 1) at(j - 2, gi) = at(gi, j - 2) = 1.0;
+      }
+    }
+  }
+  std::optional<std::vector<double>> newton(const std::vector<double>& start) {
+    const std::size_t m = n_ - 1, k = interior(), a = peaks_.size(), N = m + k + a + gaps_.size();
+    if (a + gaps_.size() == 0 || N > 64) return std::nullopt;
+    z_.assign(N, 0.0);
+    for (std::size_t j = 0; j < m; ++j) z_[j] = start[j + 1];
+    for (std::size_t i = 0, ki = 0; i < a; ++i)
+      if (peaks_[i].edge == 0) z_[m + ki++] = peaks_[i].r;
+    std::vector<double> F, Fp, Fm, J(N * N);
+    {  // The multipliers' start: least squares of stationarity, (G G') y = -G e_{n-1}, G's rows
+       // the constraints' gradients in the times (F's columns for them, as F is linear in y).
+      const std::size_t c = N - m - k;
+      std::vector<double> G(c * m), GG(c * c), y(c);
+      residual(z_, F);
+      for (std::size_t i = 0; i < c; ++i) {
+        std::vector<double> w = z_;
+        w[m + k + i] = 1.0;
+        residual(w, Fp);
+        for (std::size_t j = 0; j < m; ++j) G[i * m + j] = Fp[j] - F[j];
+      }
+      for (std::size_t i = 0; i < c; ++i) {
+        y[i] = -G[i * m + m - 1];
+        for (std::size_t l = 0; l < c; ++l) {
+          double s = 0.0;
+          for (std::size_t j = 0; j < m; ++j) s += G[i * m + j] * G[l * m + j];
+          GG[i * c + l] = s;
+        }
+      }
+      if (detail::lu_solve(GG.data(), c, y.data(), c))
+        for (std::size_t i = 0; i < c; ++i) z_[m + k + i] = y[i];
+    }
+    // Damped: a step is cut to kReach of the duration and halved until |F|^2 falls. Up to 600
+    // steps: from an SLP iterate well outside the optimum's reach the damped phase is long, and a
+    // cap it nearly meets would make success, and so the design, turn on rounding (measured at 200).
+    constexpr double kReach = 0.1;
+    const double scale = start.back();
+    bool done = false;
+    residual(z_, F);
+    for (int it = 0; it < 600 && !done; ++it) {
+      double size = 0.0;
+      for (double f : F) size = std::max(size, std::abs(f));
+      if (!std::isfinite(size)) return std::nullopt;
+      residual(z_, Fm, &J);
+      std::vector<double> step = F;
+      if (!detail::lu_solve(J.data(), N, step.data(), N)) return std::nullopt;
+      double moved = 0.0;
+      for (std::size_t c = 0; c < m + k; ++c) moved = std::max(moved, std::abs(step[c]));
+      if (!std::isfinite(moved)) return std::nullopt;
+      double alpha = std::min(1.0, kReach * scale / moved);
+      std::vector<double> y(N);
+      for (int cut = 0;; ++cut) {
+        for (std::size_t c = 0; c < N; ++c) y[c] = z_[c] - alpha * step[c];
+        residual(y, Fp);
+        double next = 0.0, now = 0.0;  // |F|^2, which Newton's direction descends
+        for (double f : Fp) next += f * f;
+        for (double f : F) now += f * f;
+        if (next < (1.0 - 0.1 * alpha) * now) break;
+        if (cut == 12) {
+          if (size < 1e-10) {  // at the rounding floor
+            done = true;
+            break;
+          }
+          return std::nullopt;
+        }
+        alpha *= 0.5;
+      }
+      if (done) break;
+      z_ = y;
+      F = Fp;
+      done = alpha == 1.0 && moved <= 1e-14 * scale;
+    }
+    if (!done) return std::nullopt;
+    std::vector<double> tau = times(z_);
+    for (std::size_t i = 0, ki = 0; i < a; ++i)
+      if (peaks_[i].edge == 0) {
+        const double r = z_[m + ki++];
+        if (!(r > p_.lo && r < p_.hi)) return std::nullopt;
+      }
+    return tau;
+  }
+
+  const Problem& p_;
+  std::size_t n_;
+  std::vector<Peak> peaks_;
+  std::vector<std::size_t> gaps_;
+  std::vector<double> z_;
+};
+
+// (U0)-(U2): from each start (feasible; put on the lattice) kRaceSteps steps of descend toward
+// Vtol (1 - kTighten) (1e-5: room for the lattice, whose steps move V by about 1e-6 of Vtol, so
+// that an iterate that meets the aim meets Vtol; 1e-6 left a start that does not polish with no
+// feasible iterate, measured), then Kkt from where they end. A start that does not polish there is
+// carried on (kMaxSteps more at a penalty growing tenfold, exact once above the constraints'
+// multipliers, polishing after each) only while its SLP iterate is shorter than the shortest
+// polished optimum so far. Each start's optimum: its polished KKT point, else (not polished) the
+// shortest iterate whose V <= Vtol (1 + kAccept / 10) at its constraint points (the start itself
+// if none is shorter). The SLP's only job is to bring each start into its optimum's basin.
 std::vector<std::vector<double>> optimize(const Problem& p, const std::vector<std::vector<double>>& starts) {
-  constexpr double kTighten = 1e-6, kFirstPenalty = 50.0;
-  constexpr int kRaceSteps = 40, kRaced = 2;
+  constexpr double kTighten = 1e-5, kFirstPenalty = 50.0;
+  constexpr int kRaceSteps = 30;
   Problem aim = p;
   aim.vtol = p.vtol * (1.0 - kTighten);
   const double limit = p.vtol * (1.0 + 0.1 * kAccept);
-  std::vector<std::vector<double>> tau = starts, best = starts;
-  std::vector<std::size_t> order(starts.size());
-  for (std::size_t i = 0; i < starts.size(); ++i) {
-    order[i] = i;
+  const std::size_t count = starts.size();
+  std::vector<std::vector<double>> best = starts, tau(count);
+  std::vector<bool> polished(count, false);
+  double shortest = INFINITY;  // the shortest polished optimum
+  for (std::size_t i = 0; i < count; ++i) {
+    tau[i] = starts[i];
+    for (double& x : tau[i]) x = on_lattice(x);
     descend(aim, kFirstPenalty, limit, kRaceSteps, tau[i], best[i]);
+    if (std::optional<std::vector<double>> t = Kkt(p, tau[i].size()).solve(tau[i])) {
+      best[i] = std::move(*t);
+      polished[i] = true;
+      shortest = std::min(shortest, best[i].back());
+    }
   }
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return tau[a].back() < tau[b].back(); });
-  for (std::size_t k = 0; k < order.size() && k < kRaced; ++k) {
-    const std::size_t i = order[k];
+  // A start whose race did not reach a polishable point is carried on only if it may still win.
+  // In the starts' order (fewer impulses first: their KKT systems are the smaller), so that an
+  // optimum found can rule out the rest.
+  for (std::size_t i = 0; i < count; ++i) {
+    if (polished[i] || !(tau[i].back() < shortest)) continue;
     for (double penalty = kFirstPenalty; penalty <= 5e4; penalty *= 10.0) {
       descend(aim, penalty, limit, kMaxSteps, tau[i], best[i]);
-      if (constraint_points(aim, tau[i]).max_v <= limit) break;
+      if (std::optional<std::vector<double>> t = Kkt(p, tau[i].size()).solve(tau[i])) {
+        best[i] = std::move(*t);
+        shortest = std::min(shortest, best[i].back());
+        break;
+      }
     }
   }
   return best;
@@ -314,10 +616,16 @@ Expected<Shaper> design_um_si(const Mode& mode, double vtol, double band_low, do
   if (!(zeta <= limits.zeta_max)) return {Status::zeta_out_of_range, zeta};
   if (vtol < limits.vtol_min) return {Status::no_solution, vtol};
   const Problem p{zeta, std::sqrt(1.0 - zeta * zeta), vtol, band_low, band_high};
-  // Every start and its optimum, the shortest first; the first that verifies is the design.
+  // Every start and its optimum, the shortest first; the first that verifies is the design. The
+  // durations are compared on a lattice of 1e-9 of the shortest start's, the earlier candidate
+  // first on a tie: two starts that reach one optimum (to rounding) give the same design.
   std::vector<std::vector<double>> candidates = covering_starts(p);
+  if (candidates.empty()) return {Status::no_solution, band_high};
   for (std::vector<double>& optimum : optimize(p, candidates)) candidates.push_back(std::move(optimum));
-  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.back() < b.back(); });
+  double unit = INFINITY;
+  for (const std::vector<double>& tau : candidates) unit = std::min(unit, 1e-9 * tau.back());
+  const auto key = [unit](const std::vector<double>& tau) { return std::round(tau.back() / unit); };
+  std::stable_sort(candidates.begin(), candidates.end(), [&](const auto& a, const auto& b) { return key(a) < key(b); });
   for (const std::vector<double>& tau : candidates)
     if (std::optional<Shaper> s = verified(p, mode, tau)) return std::move(*s);
   return {Status::no_solution, band_high};
