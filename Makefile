@@ -84,9 +84,9 @@ explorer-test: build explorer
 	@scripts/install-deps.sh chromium
 	@scripts/explorer.sh test $(WASM_BUILD) $(EXPLORER_PAGE) $(BUILD)/posicast out/explorer/screenshots
 
-explorer-bench: explorer
+explorer-bench: build explorer
 	@scripts/install-deps.sh chromium
-	@scripts/explorer.sh bench $(WASM_BUILD) $(EXPLORER_PAGE)
+	@scripts/explorer.sh bench $(WASM_BUILD) $(EXPLORER_PAGE) $(BUILD)/posicast
 
 demo: build explorer
 	@scripts/demo.sh $(BUILD)/posicast

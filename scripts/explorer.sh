@@ -3,7 +3,7 @@
 # call it after installing the Debian packages each needs (emscripten, esbuild; chromium).
 #   scripts/explorer.sh build BUILD_WASM PAGE            posicast.js with emcc, the npm packages, the page
 #   scripts/explorer.sh test  BUILD_WASM PAGE POSICAST SHOTS   the browser test against the CLI
-#   scripts/explorer.sh bench BUILD_WASM PAGE            the redraw latency
+#   scripts/explorer.sh bench BUILD_WASM PAGE POSICAST   the redraw latency
 set -euo pipefail
 cd "$(dirname "$0")/.."
 what=$1 build=$2 page=$3
@@ -29,6 +29,6 @@ case $what in
     node web/tests/explorer_test.mjs "$build" "$page" "$4" "$5"
     took "browser test" ;;
   bench)
-    node web/tests/explorer_bench.mjs "$build" "$page" ;;
+    node web/tests/explorer_bench.mjs "$build" "$page" "$4" ;;
   *) echo "usage: $0 build|test|bench BUILD_WASM PAGE [POSICAST SHOTS]"; exit 2 ;;
 esac

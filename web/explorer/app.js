@@ -164,8 +164,8 @@ const afterPaint = () => new Promise((done) => {
   setTimeout(done, 100);
 });
 
-// One redraw per change, in up to two stages: the view's preview (a coarser map, a design without
-// its slowest family), drawn at once, then after that frame its full computation, the numbers
+// One redraw per change, in up to two stages: the view's preview (a coarser map; see views.js),
+// drawn at once, then after that frame its full computation, the numbers
 // the CLI gives. A newer change drops the pending stage. Resolves when the final numbers are
 // drawn (or superseded).
 async function redraw() {

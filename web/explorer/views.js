@@ -106,11 +106,9 @@ export function mapWidths(state) {
   return Array.from({length: n}, (_, i) => from + (i * (to - from)) / (n - 1));
 }
 
-// The box design. Its preview runs every family but the slow ones (`--shapers`): um_si's
-// trust-region search is about 90 % of a design's time (measured: 0.1 s of 0.11 natively for
-// --freq-range 0.2:0.3 --step 1, the rest 14 families in 0.01 s), and the families are designed
-// independently, so the preview's candidates are the final ones, the slow family added after.
-const slowFamilies = ['um_si'];
+// The box design, in one stage: every family together takes about 10 ms natively for
+// --freq-range 0.2:0.3 --step 1 since um_si's KKT polish (it took 0.1 s before, and the view drew
+// a preview without it then; docs/explorer.md), so a preview would only delay the final numbers.
 const design = {
   title: 'design',
   commands: ['design'],
@@ -118,12 +116,6 @@ const design = {
          'saturation', 'step', 'vtol', 'compensate', 'max_duration', 'objective'],
   defaults: {freq_range: '0.2:0.3', step: '1'},
   compute(ctx, state) { return designOf(run(ctx, 'design', state)); },
-  preview(ctx, state) {
-    if (state.shapers) return null;  // the families are the address's
-    const option = ctx.posicast.options('design').find((o) => o.name === '--shapers');
-    const families = /\{([^}]*)\}/.exec(option?.type ?? '')?.[1].split(',').filter((f) => !slowFamilies.includes(f));
-    return families?.length ? designOf(run(ctx, 'design', state, ['--shapers', families.join(',')])) : null;
-  },
 };
 
 function designOf(report) {
@@ -138,25 +130,40 @@ function designOf(report) {
 
 // A dropped log: identify the mode, identify-drive the dead-zone and rate limit, design over
 // freq_range (default: the identified frequency +-10 %) through that drive, export the result.
+// Its preview designs without the banded families (si, um_si: each a search over its band and
+// vtol, docs/theory.md "Banded families"), about two thirds of a compensated design's time
+// (natively 0.06 of 0.09 s CPU for the virtual crane's log; docs/explorer.md), and exports the
+// shortest of the others; the families are designed independently, so the preview's candidates
+// are the final's.
+const bandedFamilies = ['si', 'um_si'];
 const log = {
   title: 'your log',
   keys: ['column', 'command_column', 'velocity_column', 'step', 'freq_range', 'format', 'dt'],
   defaults: {column: 'sway', command_column: 'command', velocity_column: 'velocity', step: '0.3', format: 'rrf'},
   commands: ['identify', 'identify-drive', 'design', 'export'],
   pageKeys: {column: 'COLUMN', command_column: 'COLUMN', velocity_column: 'COLUMN'},
-  compute(ctx, state) {
-    if (!ctx.logName) throw new RangeError('drop a CSV log here (or choose one): time, command, velocity and sway columns');
-    // The log is in the module's files already; its drop's number keys the cached answers.
-    const input = ['--in', '/log.csv'], log = {source: ctx.logId};
-    const mode = run(ctx, 'identify', {column: state.column, command_column: state.command_column}, input, log);
-    const drive = run(ctx, 'identify-drive', {command_column: state.command_column, velocity_column: state.velocity_column}, input, log);
-    const box = state.freq_range || `${0.9 * mode.freq}:${1.1 * mode.freq}`;
-    const chosen = run(ctx, 'design', {freq_range: box, zeta: String(mode.zeta), deadzone: String(drive.deadzone),
-                                       rate_limit: String(drive.rate_limit), step: state.step, compensate: '1'});
-    const impulses = chosen.impulses.map((p) => `${p.t}:${p.a}`).join(',');
-    const exported = run(ctx, 'export', {format: state.format, dt: state.dt, freq: String(chosen.design_freq)}, ['--impulses', impulses]);
-    return {numbers: {identify: mode, drive, design: chosen}, text: exported.text, plots: []};
+  compute(ctx, state) { return logReport(ctx, state, []); },
+  preview(ctx, state) {
+    if (!ctx.logName) return null;
+    const option = ctx.posicast.options('design').find((o) => o.name === '--shapers');
+    const families = /\{([^}]*)\}/.exec(option?.type ?? '')?.[1].split(',').filter((f) => !bandedFamilies.includes(f));
+    return families?.length ? logReport(ctx, state, ['--shapers', families.join(',')]) : null;
   },
 };
+
+// The log's four runs; `families` the design's extra arguments (the preview's --shapers).
+function logReport(ctx, state, families) {
+  if (!ctx.logName) throw new RangeError('drop a CSV log here (or choose one): time, command, velocity and sway columns');
+  // The log is in the module's files already; its drop's number keys the cached answers.
+  const input = ['--in', '/log.csv'], log = {source: ctx.logId};
+  const mode = run(ctx, 'identify', {column: state.column, command_column: state.command_column}, input, log);
+  const drive = run(ctx, 'identify-drive', {command_column: state.command_column, velocity_column: state.velocity_column}, input, log);
+  const box = state.freq_range || `${0.9 * mode.freq}:${1.1 * mode.freq}`;
+  const chosen = run(ctx, 'design', {freq_range: box, zeta: String(mode.zeta), deadzone: String(drive.deadzone),
+                                     rate_limit: String(drive.rate_limit), step: state.step, compensate: '1'}, families);
+  const impulses = chosen.impulses.map((p) => `${p.t}:${p.a}`).join(',');
+  const exported = run(ctx, 'export', {format: state.format, dt: state.dt, freq: String(chosen.design_freq)}, ['--impulses', impulses]);
+  return {numbers: {identify: mode, drive, design: chosen}, text: exported.text, plots: []};
+}
 
 export const views = {shaper, predict, map, design, log};

@@ -54,3 +54,15 @@ export async function setControl(page, key, text) {
   }, text);
   await page.waitForFunction((n) => window.posicastExplorer.redraws > n, {}, before);
 }
+
+// Drops a file named `name` with `content` on the page's drop zone, as a user dragging it there,
+// and waits for the redraw it starts.
+export async function dropFile(page, name, content) {
+  const before = await page.evaluate(() => window.posicastExplorer.redraws);
+  await page.$eval('#drop', (drop, file, text) => {
+    const data = new DataTransfer();
+    data.items.add(new File([text], file, {type: 'text/csv'}));
+    drop.dispatchEvent(new DragEvent('drop', {dataTransfer: data, bubbles: true, cancelable: true}));
+  }, name, content);
+  await page.waitForFunction((n) => window.posicastExplorer.redraws > n, {}, before);
+}

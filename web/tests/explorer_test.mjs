@@ -9,7 +9,7 @@ import {mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync} from 'node:
 import {tmpdir} from 'node:os';
 import {join} from 'node:path';
 
-import {launch, openPage, setControl, shownNumbers} from './browser.mjs';
+import {dropFile, launch, openPage, setControl, shownNumbers} from './browser.mjs';
 
 const [build, pageFile, posicast, shots] = process.argv.slice(2);
 const work = mkdtempSync(join(tmpdir(), 'posicast-explorer-'));
@@ -165,8 +165,7 @@ async function checkMap(browser) {
 
 // The progressive views draw a preview first and end at the full numbers. The map (13 widths):
 // the preview's worst is the CLI's largest over every third width (and the last), the final one
-// over all 13, at the opened state and after a move. The design: the preview's candidates are
-// the final's but the slow family (um_si), with the same numbers.
+// over all 13, at the opened state and after a move.
 async function checkProgressive(browser) {
   const state = {view: 'map', type: 'zv', freq: '0.5', step: '1', points: '41', deadzone_from: '0', deadzone_to: '0.6',
                  deadzone_points: '13'};
@@ -187,19 +186,10 @@ async function checkProgressive(browser) {
          `map progressive freq=${freq}`);
   }
   await page.close();
-  const designState = {view: 'design', freq_range: '0.2:0.3', step: '1'};
-  const designPage = await openPage(browser, pageFile, designState);
-  const {final, last} = await designPage.evaluate(() => window.posicastExplorer);
-  const shown = await shownNumbers(designPage);
-  const candidates = Object.keys(shown).filter((k) => /^candidates\.\d+\.type$/.test(k)).map((k) => k.split('.')[1]);
-  const previewed = Object.fromEntries((last.preview?.candidates ?? []).map((c) => [c.type, c]));
-  const slow = candidates.filter((i) => !previewed[shown[`candidates.${i}.type`]]).map((i) => shown[`candidates.${i}.type`]);
-  if (!final || !last.preview || slow.join() !== 'um_si') fail(`design: the preview lacks [${slow}] of the final's candidates, want [um_si]`);
-  for (const i of candidates) {
-    const c = previewed[shown[`candidates.${i}.type`]];
-    const differ = c && Object.keys(flatten(c)).filter((k) => String(flatten(c)[k]) !== shown[`candidates.${i}.${k}`]);
-    if (differ?.length) fail(`design: the preview's ${c.type} differs from the final's in [${differ}]`);
-  }
+  // The design draws in one stage (its preview, without um_si, went with um_si's slowness).
+  const designPage = await openPage(browser, pageFile, {view: 'design', freq_range: '0.2:0.3', step: '1'});
+  const {final, previews, last} = await designPage.evaluate(() => window.posicastExplorer);
+  if (!final || previews !== 0 || last.stages.length !== 1) fail(`design: want one final stage, got ${JSON.stringify(last.stages)}`);
   await designPage.close();  // its final numbers are the CLI's: checkStates has this state
 }
 
@@ -228,7 +218,7 @@ async function checkControl(browser) {
 }
 
 // A dropped log (the virtual crane's, semicolon-separated with decimal commas: another dialect):
-// identify, identify-drive, design and export give the CLI's numbers and text.
+// identify, identify-drive, design and export give the CLI's numbers and text, after a preview.
 async function checkLog(browser) {
   const log = join(work, 'log.csv');
   execFileSync(posicast, ['crane', '--experiment', 'log', '--cable-length', '6.4', '--zeta', '0.012', '--d-over-H', '0.15',
@@ -237,18 +227,24 @@ async function checkLog(browser) {
   writeFileSync(log, text);
   const page = await openPage(browser, pageFile, {view: 'log', column: 'sway', command_column: 'command',
                                                  velocity_column: 'velocity', step: '0.3', format: 'rrf'});
-  const before = await page.evaluate(() => window.posicastExplorer.redraws);
-  await page.$eval('#drop', (drop, content) => {
-    const data = new DataTransfer();
-    data.items.add(new File([content], 'crane-log.csv', {type: 'text/csv'}));
-    drop.dispatchEvent(new DragEvent('drop', {dataTransfer: data, bubbles: true, cancelable: true}));
-  }, text);
-  await page.waitForFunction((n) => window.posicastExplorer.redraws > n, {}, before);
+  await dropFile(page, 'crane-log.csv', text);
   const commands = (await page.$eval('[data-testid="commands"]', (e) => e.textContent)).split('\n');
   const reports = commands.map((line) => cli(line.split(' ').slice(1).map((a) => a.replace(/^'|'$/g, '').replace('/log.csv', log))));
   const [identify, drive, design, exported] = reports;
   if (commands.length !== 4 || reports.some((r) => r.error)) return fail(`log: commands ${commands} gave ${JSON.stringify(reports.map((r) => r.error))}`);
-  same(await shownNumbers(page), {identify, drive, design}, 'log');
+  const shown = await shownNumbers(page);
+  same(shown, {identify, drive, design}, 'log');
+  // Its preview designed every family but si and um_si (the banded ones), each as the final did.
+  const {last} = await page.evaluate(() => window.posicastExplorer);
+  const previewed = Object.fromEntries((last.preview?.design?.candidates ?? []).map((c) => [c.type, c]));
+  const finals = Object.keys(shown).filter((k) => /^design\.candidates\.\d+\.type$/.test(k)).map((k) => [k.split('.')[2], shown[k]]);
+  const banded = finals.filter(([, type]) => !previewed[type]).map(([, type]) => type);
+  if (last.stages.length !== 2 || last.stages[0].final || banded.join() !== 'si,um_si') fail(`log: the preview lacks [${banded}], want [si,um_si]`);
+  for (const [i, type] of finals) {
+    const c = previewed[type] && flatten(previewed[type]);
+    const differ = c && Object.keys(c).filter((k) => String(c[k]) !== shown[`design.candidates.${i}.${k}`]);
+    if (differ?.length) fail(`log: the preview's ${type} differs from the final's in [${differ}]`);
+  }
   const shownText = await page.$eval('[data-testid="export_text"]', (e) => e.textContent);
   if (shownText !== exported.text) fail(`log: the export text differs:\n${shownText}\n---\n${exported.text}`);
   if (Math.abs(identify.freq - 1 / (2 * Math.PI) * Math.sqrt(9.80665 / 6.4)) > 0.002) fail(`log: identified ${identify.freq} Hz`);
