@@ -2,6 +2,7 @@
 
 #include "posicast/analysis/parallel.hpp"
 #include "posicast/analysis/range_design.hpp"
+#include "posicast/io/output.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -491,6 +492,7 @@ void StreamOptions::add(CLI::App& app) {
 }
 
 StreamIo StreamOptions::stream(const ModeOptions& mode) const {
+  naming_options([&] { refuse_output_over_input(io.in, io.out, "out"); });
   StreamIo out = io;
   if (freq_column) out.schedule = ScheduleColumn{"--freq-column", *freq_column, {ScheduleKind::freq_hz}, amplitudes};
   if (length_column)

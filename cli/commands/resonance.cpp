@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "posicast/io/output.hpp"
+
 namespace posicast::cli {
 
 namespace {
@@ -116,6 +118,7 @@ std::string_view axis_name(Axis a) noexcept {
 }
 
 Report resonance_report(const ResonanceRequest& r) {
+  if (r.psd_out) naming_options([&] { refuse_output_over_input(r.in, *r.psd_out, "psd_out"); });
   std::string signal;
   const WelchSpectrum s = read_spectrum(r, signal);
   const std::vector<double> psd = fitted_psd(s, r);

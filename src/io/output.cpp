@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <vector>
 
 #include <fmt/format.h>
@@ -170,6 +171,15 @@ void remove_temporaries_on_signals() {
   for (int s : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(s, &sa, nullptr);
   sa.sa_handler = on_file_size_limit;
   ::sigaction(SIGXFSZ, &sa, nullptr);
+}
+
+void refuse_output_over_input(const std::string& in, const std::string& out, const std::string& out_option) {
+  if (in == "-" || out == "-") return;
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(out, error) || !std::filesystem::equivalent(in, out, error) || error) return;
+  throw ArgumentError(out_option, fmt::format(" {} is the input file {}: it would be replaced by the output made "
+                                              "from it; name another file",
+                                              out, in));
 }
 
 }  // namespace posicast

@@ -6,8 +6,10 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <thread>
 
 #include "cli_support.hpp"
@@ -83,6 +85,31 @@ TEST_F(Hostile, ReplacedFilesKeepTheirMode) {
     EXPECT_TRUE(S_ISREG(mode_of(p)));
     fs::remove(p);
   }
+}
+
+// An output that names the input (by its name, another spelling of it, or a link to it) is
+// refused before anything is written: the log being read stays as it was.
+TEST_F(Hostile, AnOutputNeverReplacesItsInput) {
+  const std::string in = step_csv(), before = "t,u\n0,0\n1,1\n2,1\n";
+  ASSERT_EQ(::symlink("step.csv", path("alias.csv").c_str()), 0);
+  const std::string spelled = path("sub") + "/../step.csv";
+  fs::create_directory(path("sub"));
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"shape", "--freq", "0.25", "--in", in, "--out", in},
+                                             {"shape", "--freq", "0.25", "--in", in, "--out", spelled},
+                                             {"simulate", "--freq", "0.25", "--in", in, "--out", path("alias.csv")},
+                                             {"resonance", "--in", in, "--psd-out", in}}) {
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 2) << args[0] << " " << args.back();
+    const std::string option = args[0] == "resonance" ? "--psd-out " : "--out ";
+    EXPECT_EQ(r.err.rfind("posicast: error: " + option, 0), 0u) << r.err;
+    EXPECT_NE(r.err.find("is the input file " + in), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    std::ifstream file(in);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(file), {}), before) << args[0] << " " << args.back();
+  }
+  EXPECT_EQ(run({"shape", "--freq", "0.25", "--in", in, "--out", path("other.csv")}).code, 0);  // another file: fine
+  EXPECT_FALSE(has_temporaries());
 }
 
 TEST_F(Hostile, DashIsStandardInputAndOutput) {

@@ -42,6 +42,11 @@ class Output {
   int slot_ = -1;  // in the signal handler's list of temporaries
 };
 
+// Throws ArgumentError naming out_option ("out": "--out PATH is the input file IN: ...") when out
+// names the regular file that in names (links resolved: the same inode), so that no output ever
+// replaces the input it is made from. "-", a new path, a FIFO or a device are never refused.
+void refuse_output_over_input(const std::string& in, const std::string& out, const std::string& out_option);
+
 // Installs handlers for SIGINT, SIGTERM and SIGHUP that remove every Output's temporary file
 // (async-signal-safe: unlink only) and exit with status 128 + the signal's number, and one for
 // SIGXFSZ that returns, so that a write past the file size limit fails with EFBIG (an Error, and
