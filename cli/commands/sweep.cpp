@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "posicast/io/output.hpp"
+
 namespace posicast::cli {
 
 Report sweep_report(const SweepRequest& r) {
@@ -44,6 +46,8 @@ std::optional<UncertainBox> sweep_box(const Move& move, const RangeBox& ranges) 
 
 Report move_sweep_report(const MoveSweepRequest& r) {
   naming_options([&] { require_box_for_limits(r.move.ranges, r.move.ranges.any(), true); });  // threads: the rows
+  if (const auto* file = std::get_if<FileCommand>(&r.move.command))
+    naming_options([&] { refuse_output_over_input(file->path, r.out, "out"); });
   const Move move = move_of(r.move);
   const std::optional<UncertainBox> box = sweep_box(move, r.move.ranges);
   if (r.axis == SweepAxis::frequency && r.move.ranges.lengths)  // the library would name --freq-range

@@ -98,6 +98,7 @@ TEST_F(Hostile, AnOutputNeverReplacesItsInput) {
        std::vector<std::vector<std::string>>{{"shape", "--freq", "0.25", "--in", in, "--out", in},
                                              {"shape", "--freq", "0.25", "--in", in, "--out", spelled},
                                              {"simulate", "--freq", "0.25", "--in", in, "--out", path("alias.csv")},
+                                             {"sweep", "deadzone", "--freq", "0.25", "--command", in, "--out", in},
                                              {"resonance", "--in", in, "--psd-out", in}}) {
     const Result r = run(args);
     EXPECT_EQ(r.code, 2) << args[0] << " " << args.back();
