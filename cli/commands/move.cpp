@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "commands/shaper.hpp"
+#include "posicast/analysis/smoothing.hpp"
 
 namespace posicast::cli {
 
@@ -63,9 +64,11 @@ std::string smoother_text(const MoveRequest& r, const MoveOutcome& m) {
   const SmootherOutcome& s = *m.smoother;
   return fmt::format(
       "smoother {} at {:.6g} Hz: T_sm {:.6g} s (delay {:.6g} s, spread {:.6g} s), V = {:.6g} at the mode; its "
-      "{} impulses {:.6g} (error {:.3g}, bound {:.3g}); Klipper smoothing {:.6g}\n",
+      "{} impulses {:.6g} (error {:.3g}, bound {:.3g}); Klipper's smoothing {:.6g} mm (its definition, at its "
+      "{:g} mm/s^2 and scv {:g} mm/s, not this move's)\n",
       smoother_name(r.p2p.smoother->type()), r.p2p.smoother->design_freq(), s.duration, s.time_shift, s.spread,
-      s.residual, s.impulses, s.train_residual, s.train_error, s.train_error_bound, s.smoothing);
+      s.residual, s.impulses, s.train_residual, s.train_error, s.train_error_bound, s.smoothing, klipper_accel,
+      klipper_scv);
 }
 
 std::string text_of(const MoveRequest& r, const Move& move, const MoveOutcome& m) {
