@@ -199,9 +199,10 @@ Report simulated(const SimulateRequest& r, const CsvWriter& out, const std::stri
   rep.text = fmt::format("wrote {} rows to {} (dt = {:.6g} s, columns {})\n", out.rows_written(), r.io.out, dt, header);
   rep.text += fmt::format(
       "residual oscillation at the last row (t = {:.6g} s), / P_unit: {:.6g} (decayed from t_f "
-      "for a damped plant; posicast predict gives it at t_f); {} {:.6g}{}\n",
+      "for a damped plant; posicast predict gives it at t_f); {} {:.6g}{}{}\n",
       t_end, residual, crane ? "sway |R|/w_d" : "residual amplitude", amplitude.value,
-      crane ? " (position units of the command's integral: m for m/s)" : "");
+      crane ? " (position units of the command's integral: m for m/s)" : "",
+      r.modes.any() ? "; the lowest mode alone at weight 1: the plant's modes, weighted, and their total below" : "");
   rep.to_stderr = r.io.out == "-";
   return rep;
 }

@@ -83,6 +83,9 @@ TEST_F(Cli, PredictADoublePendulumGivesEachModesResidualAndAZvForOneLeavesTheOth
   const Result text = run(with({"predict", "--step", "0.5"}, kRigging));
   EXPECT_NE(text.out.find("plant of 2 modes"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("  total "), std::string::npos) << text.out;
+  // The headline sway is the lowest mode's at weight 1, and says so (a reader took it for the plant's).
+  EXPECT_NE(text.out.find("the lowest mode alone at weight 1"), std::string::npos) << text.out;
+  EXPECT_EQ(run({"predict", "--step", "0.5", "--length", "6"}).out.find("the lowest mode alone"), std::string::npos);
 }
 
 TEST_F(Cli, SimulateAndMoveReportTheModesToo) {
