@@ -372,10 +372,15 @@ BoxDesign design_for_box(const UncertainBox& box, const BoxOptions& options) {
                [&](std::size_t i) { out.candidates[i] = candidate_for(box, options, designed[i]); });
   if (out.candidates.empty()) return out;
   const bool by_smoothing = options.objective == BoxObjective::smoothing;
-  const auto better = [by_smoothing](const BoxCandidate& a, const BoxCandidate& b) {
+  // When none is feasible: the lowest worst of those within --max-duration, if any is.
+  const auto within = [&options](const BoxCandidate& c) {
+    return !options.max_duration || c.shaper.duration() <= *options.max_duration;
+  };
+  const auto better = [by_smoothing, &within](const BoxCandidate& a, const BoxCandidate& b) {
     if (a.feasible != b.feasible) return a.feasible;
     if (a.feasible && by_smoothing) return *a.smoothing < *b.smoothing;
     if (a.feasible) return a.shaper.duration() < b.shaper.duration();
+    if (within(a) != within(b)) return within(a);
     return std::max(a.linear.value, a.residual.value) < std::max(b.linear.value, b.residual.value);
   };
   out.chosen = static_cast<std::size_t>(std::min_element(out.candidates.begin(), out.candidates.end(), better) -

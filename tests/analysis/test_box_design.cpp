@@ -640,3 +640,22 @@ TEST(BoxCut, OnOneThreadOnlyTheWidthsThatCanMatterAreRefinedAndNothingMoves) {
     }
   }
 }
+
+// No family meets vtol within max_duration: the design is the lowest worst of those within it
+// (it was si's 13.6 s, the lowest worst of all, past a 2 s limit; break-it review).
+TEST(BoxDesign, WithNoneFeasibleTheChosenIsTheLowestWorstWithinMaxDuration) {
+  BoxOptions o;
+  o.vtol = 0.01, o.max_duration = 2.0;
+  o.families = {ShaperType::si, ShaperType::zv, ShaperType::zvd, ShaperType::um_zv, ShaperType::um_ei};
+  const BoxDesign d = design_for_box(hz_box(0.2, 0.3), o);
+  ASSERT_FALSE(d.feasible);
+  const auto worst = [](const BoxCandidate& c) { return std::max(c.linear.value, c.residual.value); };
+  const BoxCandidate& chosen = d.candidates[d.chosen];
+  EXPECT_LE(chosen.shaper.duration(), 2.0);
+  bool longer_and_lower = false;
+  for (const BoxCandidate& c : d.candidates) {
+    if (c.shaper.duration() <= 2.0) EXPECT_LE(worst(chosen), worst(c)) << shaper_type_name(c.type);
+    else longer_and_lower = longer_and_lower || worst(c) < worst(chosen);
+  }
+  EXPECT_TRUE(longer_and_lower);  // what the limit ruled out: the lowest worst of all is longer
+}

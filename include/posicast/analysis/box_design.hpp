@@ -163,7 +163,8 @@ struct BoxDesign {
 // the box's middle frequency for the box's frequencies and vtol; when the box's damping range,
 // dead-zones or drive leave more than vtol, its band widened and its design vtol tightened, the
 // shortest design on that grid's feasible boundary (at most 26 designs; box_design.cpp).
-// When none meets vtol, the design of the lowest worst. Throws
+// When none meets vtol, the design of the lowest worst (of those within max_duration, if any is;
+// a family's own candidate may still exceed it: its search ranks by the worst alone). Throws
 // ArgumentError as worst_over_box, and "vtol", "max_duration", "objective" (smoothing without a
 // printer). Thread safety: every function here may be called concurrently (they share no state).
 BoxDesign design_for_box(const UncertainBox& box, const BoxOptions& options);
