@@ -234,7 +234,8 @@ TEST(Commands, DesignSaysWhetherItIsCertifiedAndWhatItExceeds) {
   EXPECT_NE(r.text.find("at vtol 0.9 meets (its bound does not)\n"), std::string::npos) << r.text;
   // 3-6 m, no shaper of 1 s or less: EI meets vtol 0.05 in 3.9 s, and the text said it "exceeds"
   // (read: vtol) and that a bound, not the duration, kept the chosen one from being certified.
-  req.box.ranges = {.lengths = std::pair{3.0, 6.0}};
+  req.box.ranges = {};
+  req.box.ranges.lengths = std::pair{3.0, 6.0};
   req.options.vtol = 0.05, req.options.max_duration = 1.0;
   req.options.families = {ShaperType::zv, ShaperType::ei};
   const Report t = design_report(req);
