@@ -47,8 +47,9 @@ ScheduledShaper scheduled_shaper(const ShaperSpec& spec, const Mode& plant, cons
   if (lo.value == hi.value)  // a fixed mode: the fixed shaper's bits
     return ScheduledShaper::fixed(shaper_for(spec, Mode(wn_max, plant.zeta())), dt).value();
   if (spec.type == ShaperType::custom || !spec.modes.empty())
-    throw Error(fmt::format("{} needs a shaper family designed for the plant's one mode (--shaper), not {}", c.option,
-                            spec.type == ShaperType::custom ? "--impulses" : "--design-freq/--design-wn"));
+    throw Error(
+        fmt::format("{} needs a shaper family designed for the plant's one mode (--shaper), not {}", c.option,
+                    spec.type == ShaperType::custom ? "--impulses" : "--design-freq, --design-wn or --design-zeta"));
   const Shaper unit = shaper_for(spec, Mode(1.0, plant.zeta()));
   const Expected<ScheduledShaper> s = ScheduledShaper::tracking(unit, dt, wn_min, wn_max, c.amplitudes);
   if (s) return *s;

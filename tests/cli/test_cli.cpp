@@ -333,6 +333,10 @@ TEST_F(Cli, ShapeFollowsAFrequencyOrLengthColumn) {
   expect_usage_error({"shape", "--in", in, "--column", "cmd", "--freq-column", "nope", "--out", out}, "nope");
   expect_usage_error({"shape", "--in", in, "--column", "cmd", "--freq-column", "f", "--freq", "1", "--out", out},
                      "--freq");
+  // A design option the column overrides is named (it said --design-freq/--design-wn for --design-zeta).
+  expect_usage_error(
+      {"shape", "--in", in, "--column", "cmd", "--freq-column", "f", "--design-zeta", "0.1", "--out", out},
+      "not --design-freq, --design-wn or --design-zeta");
   expect_usage_error(
       {"shape", "--in", in, "--column", "cmd", "--freq", "1", "--tracking-amplitudes", "design", "--out", out},
       "--tracking-amplitudes needs --freq-column or --length-column");
