@@ -138,9 +138,7 @@ nlohmann::json candidate_json(const BoxCandidate& c, const BoxRequest& r) {
   return j;
 }
 
-bool too_long(const BoxCandidate& c, const BoxOptions& o) {
-  return o.max_duration && c.shaper.duration() > *o.max_duration;
-}
+bool too_long(const BoxCandidate& c, const BoxOptions& o) { return !o.within_max_duration(c.shaper.duration()); }
 
 // Whether the candidate meets vtol (and by its bound), or what it exceeds: --max-duration (whose
 // refusal says nothing of vtol), else vtol.

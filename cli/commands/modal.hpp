@@ -4,6 +4,7 @@
 // modes of identify --json (--modes-from FILE). Each mode's residual and their total in the reports.
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -38,6 +39,10 @@ PlantModes plant_modes(const PlantModesRequest& request, std::optional<double> l
 // A mode's weight is its "weight", else -gain (a forced fit's gain, whose mode the input's
 // acceleration drives with the opposite sign of (M1)), else 1 (a free decay has no gains).
 std::vector<WeightedMode> read_modes_file(const std::string& path, std::string* method = nullptr);
+
+// What a report's headline sway is beside a plant of several modes (predict's and simulate's text).
+inline constexpr std::string_view kHeadlineSwayOfSeveralModes =
+    "; the lowest mode alone at weight 1: the plant's modes, weighted, and their total below";
 
 // JSON "plant_modes" [{freq, wn, zeta, weight, r_value, r_over_H, sway | residual_amplitude}],
 // "total_sway" | "total_residual_amplitude" and "plant_modes_from", and a text line per mode and

@@ -86,9 +86,7 @@ Report predict_report(const PredictRequest& r) {
   if (p.ratio) t += fmt::format("eq. (16)     P^_ynp/(H P^_unit) = {:.6g}\n", *p.ratio);
   t += fmt::format("{}    {:.9g}{}{}\n", crane ? "sway |R|/w_d" : "residual amp", amplitude,
                    crane ? " (position units of the command's integral: m for m/s)" : " (the plant's output units)",
-                   r.modes.any() ? "; the lowest mode alone at weight 1: the plant's modes, weighted, and their total "
-                                   "below"
-                                 : "");
+                   r.modes.any() ? kHeadlineSwayOfSeveralModes : "");
   if (r.modes.any())
     add_modal_residuals(out, r.modes, modal_residuals(p.signal, r.modes.modes, move.plant), move.plant, p.H);
   if (r.ranges.any()) add_worst_over_box(out, *move.designed, move, r.ranges);

@@ -203,7 +203,7 @@ Report simulated(const SimulateRequest& r, const CsvWriter& out, const std::stri
       "for a damped plant; posicast predict gives it at t_f); {} {:.6g}{}{}\n",
       t_end, residual, crane ? "sway |R|/w_d" : "residual amplitude", amplitude.value,
       crane ? " (position units of the command's integral: m for m/s)" : "",
-      r.modes.any() ? "; the lowest mode alone at weight 1: the plant's modes, weighted, and their total below" : "");
+      r.modes.any() ? kHeadlineSwayOfSeveralModes : "");
   rep.to_stderr = r.io.out == "-";
   return rep;
 }

@@ -112,8 +112,7 @@ struct Search {
     t.d_m = c.d_m, t.residual = c.worst.worst;
     t.score = std::max(t.linear.value, t.residual.value);
     if (c.worst.lost) return t;
-    const bool short_enough = !options.max_duration || t.shaper.duration() <= *options.max_duration;
-    t.feasible = short_enough && t.score <= limit();
+    t.feasible = options.within_max_duration(t.shaper.duration()) && t.score <= limit();
     return t;
   }
   double limit() const { return options.vtol * (1.0 + kVtolSlack); }
@@ -373,9 +372,7 @@ BoxDesign design_for_box(const UncertainBox& box, const BoxOptions& options) {
   if (out.candidates.empty()) return out;
   const bool by_smoothing = options.objective == BoxObjective::smoothing;
   // When none is feasible: the lowest worst of those within --max-duration, if any is.
-  const auto within = [&options](const BoxCandidate& c) {
-    return !options.max_duration || c.shaper.duration() <= *options.max_duration;
-  };
+  const auto within = [&options](const BoxCandidate& c) { return options.within_max_duration(c.shaper.duration()); };
   const auto better = [by_smoothing, &within](const BoxCandidate& a, const BoxCandidate& b) {
     if (a.feasible != b.feasible) return a.feasible;
     if (a.feasible && by_smoothing) return *a.smoothing < *b.smoothing;

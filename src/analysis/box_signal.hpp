@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "golden.hpp"
 #include "posicast/analysis/box_design.hpp"
 #include "posicast/analysis/piecewise_linear.hpp"
 
@@ -96,7 +97,7 @@ double evaluation_cost(const Shaper& shaper, const UncertainBox& b, BoxSearch se
 // exact).
 template <class F>
 std::pair<double, double> golden_max_above(F&& f, double lo, double hi, int steps) {
-  constexpr double g = 0.6180339887498949, none = -std::numeric_limits<double>::infinity();
+  constexpr double g = detail::kGolden, none = -std::numeric_limits<double>::infinity();
   double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
   double f1 = f(x1, none, false);
   double f2 = f(x2, f1, false);  // x2 loses below f1: ties keep x2

@@ -75,21 +75,19 @@ Eval evaluate(const Problem& p, const std::vector<double>& tau, double r) noexce
   return v;
 }
 
-// E(r) and dE/dtau_k for k = 1..n-1 (U3), into dE[k - 1]; and E_r into *Er if asked.
-cplx linearized(const Problem& p, const std::vector<double>& tau, double r, std::vector<cplx>& dE, cplx* Er = nullptr) {
+// E(r) and dE/dtau_k for k = 1..n-1 (U3), into dE[k - 1].
+cplx linearized(const Problem& p, const std::vector<double>& tau, double r, std::vector<cplx>& dE) {
   const std::size_t n = tau.size();
   const double last = tau.back();
   const cplx mu{p.zeta, p.s};
-  cplx E = 0.0, slope = 0.0;
+  cplx E = 0.0;
   dE.resize(n - 1);
   for (std::size_t j = 0; j < n; ++j) {
     const cplx d{p.zeta * (tau[j] - last), p.s * tau[j]};
     const cplx e = (j % 2 == 0 ? 1.0 : -1.0) * std::exp(r * d);
     E += e;
-    slope += d * e;
     if (j > 0) dE[j - 1] = r * mu * e;
   }
-  if (Er != nullptr) *Er = slope;
   dE[n - 2] -= r * p.zeta * E;
   return E;
 }
@@ -421,7 +419,7 @@ class Kkt {
     for (std::size_t j = 0; j < m; ++j) z_[j] = start[j + 1];
     for (std::size_t i = 0, ki = 0; i < a; ++i)
       if (peaks_[i].edge == 0) z_[m + ki++] = peaks_[i].r;
-    std::vector<double> F, Fp, Fm, J(N * N);
+    std::vector<double> F, Fp, J(N * N);
     {  // The multipliers' start: least squares of stationarity, (G G') y = -G e_{n-1}, G's rows
        // the constraints' gradients in the times (F's columns for them, as F is linear in y).
       const std::size_t c = N - m - k;
@@ -450,12 +448,11 @@ class Kkt {
     constexpr double kReach = 0.1;
     const double scale = start.back();
     bool done = false;
-    residual(z_, F);
     for (int it = 0; it < 600 && !done; ++it) {
+      residual(z_, F, &J);  // F as without J
       double size = 0.0;
       for (double f : F) size = std::max(size, std::abs(f));
       if (!std::isfinite(size)) return std::nullopt;
-      residual(z_, Fm, &J);
       std::vector<double> step = F;
       if (!detail::lu_solve(J.data(), N, step.data(), N)) return std::nullopt;
       double moved = 0.0;
@@ -463,12 +460,13 @@ class Kkt {
       if (!std::isfinite(moved)) return std::nullopt;
       double alpha = std::min(1.0, kReach * scale / moved);
       std::vector<double> y(N);
+      double now = 0.0;  // |F|^2, which Newton's direction descends
+      for (double f : F) now += f * f;
       for (int cut = 0;; ++cut) {
         for (std::size_t c = 0; c < N; ++c) y[c] = z_[c] - alpha * step[c];
         residual(y, Fp);
-        double next = 0.0, now = 0.0;  // |F|^2, which Newton's direction descends
+        double next = 0.0;
         for (double f : Fp) next += f * f;
-        for (double f : F) now += f * f;
         if (next < (1.0 - 0.1 * alpha) * now) break;
         if (cut == 12) {
           if (size < 1e-10) {  // at the rounding floor
@@ -481,7 +479,6 @@ class Kkt {
       }
       if (done) break;
       z_ = y;
-      F = Fp;
       done = alpha == 1.0 && moved <= 1e-14 * scale;
     }
     if (!done) return std::nullopt;

@@ -110,7 +110,8 @@ struct BoxOptions {
   double vtol = 0.05;                  // on V (linear) and on |R|/H through the drive, over the box
   bool compensate = false;             // choose d_m jointly with the shaper
   std::optional<double> max_duration;  // s
-  std::vector<ShaperType> families;    // empty: every designable family but none
+  bool within_max_duration(double duration) const noexcept { return !max_duration || duration <= *max_duration; }
+  std::vector<ShaperType> families;  // empty: every designable family but none
   BoxObjective objective = BoxObjective::duration;
   std::optional<PrinterMotion> printer;  // smoothing and max_accel per candidate (needed by smoothing)
   // Also each family's trade-off: front_points design frequencies log-spaced over the scan's range
