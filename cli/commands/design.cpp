@@ -123,7 +123,8 @@ nlohmann::json candidate_json(const BoxCandidate& c, const BoxRequest& r) {
                       {"feasible", c.feasible},
                       {"certified", c.certified}};
   if (r.ranges.lengths) j["worst_sway"] = c.residual.sway;  // m: |R| / w_d of the trolley's velocity
-  if (c.band) j["band"] = {c.band->low, c.band->high}, j["design_vtol"] = c.band->vtol;  // si, um_si
+  if (c.band) j["band"] = {c.band->low, c.band->high};      // si, um_si
+  if (c.design_vtol) j["design_vtol"] = *c.design_vtol;     // the families that take vtol
   if (c.smoothing) j["smoothing"] = *c.smoothing, j["max_accel"] = *c.max_accel;
   if (!c.front.empty()) {
     nlohmann::json front = nlohmann::json::array();
@@ -153,7 +154,8 @@ std::string candidate_line(const BoxCandidate& c, const BoxRequest& r, const Box
       "  {:<11} design {:<9.6g} Hz  duration {:<9.6g} s  d_m {:<8.4g} V {:<8.4g} |R|/H {:<8.4g}",
       shaper_type_name(c.type), c.design.freq_hz(), c.shaper.duration(), c.d_m, c.linear.value, c.residual.value);
   if (r.ranges.lengths) s += fmt::format(" sway {:<8.4g} m", c.residual.sway);
-  if (c.band) s += fmt::format(" band {:.4g}:{:.4g} at vtol {:.3g}", c.band->low, c.band->high, c.band->vtol);
+  if (c.band) s += fmt::format(" band {:.4g}:{:.4g}", c.band->low, c.band->high);
+  if (c.design_vtol) s += fmt::format(" at vtol {:.3g}", *c.design_vtol);
   if (c.smoothing) s += fmt::format(" smoothing {:<7.4g} mm max_accel {:<7.5g}", *c.smoothing, *c.max_accel);
   return s + fmt::format(" {}\n", verdict(c, o));
 }
@@ -263,17 +265,19 @@ void add_worst_over_box(Report& out, const BoxWorst& w, const UncertainBox& b, c
       w.bound.value_or(w.value), w.at.wn * kHz, w.at.zeta, w.at.d, d_negative, w.sway, r.lengths ? " m" : "");
 }
 
+BoxDesign box_design_of(const DesignRequest& r, const UncertainBox& b) {
+  try {
+    return design_for_box(b, r.options);
+  } catch (const LimitError& e) {  // the library's frequency range is the user's length range, if given
+    if (e.argument() != "freq_range") throw;
+    const auto [range, value] = costly_range(b, r.box.ranges);
+    throw e.blamed_on(range, value);
+  }
+}
+
 Report design_report(const DesignRequest& r) {
   const UncertainBox b = box_of(r.box);
-  const BoxDesign d = naming_options([&] {
-    try {
-      return design_for_box(b, r.options);
-    } catch (const LimitError& e) {  // the library's frequency range is the user's length range, if given
-      if (e.argument() != "freq_range") throw;
-      const auto [range, value] = costly_range(b, r.box.ranges);
-      throw e.blamed_on(range, value);
-    }
-  });
+  const BoxDesign d = naming_options([&] { return box_design_of(r, b); });
   Report out;
   out.json = design_json(r, b, d);
   const BoxCandidate& c = d.candidates[d.chosen];

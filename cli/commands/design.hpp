@@ -77,6 +77,9 @@ nlohmann::json box_json(const BoxRequest& request, const UncertainBox& box);
 // fields, the box, "feasible", "candidates" (each family's fields) and "skipped". Throws Error when
 // no family designs.
 nlohmann::json design_json(const DesignRequest& request, const UncertainBox& box, const BoxDesign& design);
+// design_for_box of the request's box (box_of(request.box)), a refusal of its cost told of the
+// range the caller gave (a length range, not the frequencies it makes).
+BoxDesign box_design_of(const DesignRequest& request, const UncertainBox& box);
 Report design_report(const DesignRequest& request);
 
 }  // namespace posicast::cli

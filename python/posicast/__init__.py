@@ -394,7 +394,7 @@ def design(*, freq_range: Any = None, length_range: Any = None, gravity: Any = N
            backlash: Any = None, step: Any = None, distance: Any = None, speed: Any = None, accel: Any = None,
            vtol: Any = None, compensate: bool = False, max_duration: Any = None, shapers: Any = None,
            scv: Any = None, printer: bool = False, objective: Any = None, front: Any = None,
-           threads: int | None = None) -> Design:
+           max_evaluations: int | None = None, threads: int | None = None) -> Design:
     """Each family's shortest shaper whose worst residual over the box -- ``freq_range`` (lo, hi) Hz
     or a pendulum's ``length_range`` (l1, l2) m, ``zeta`` or ``zeta_range``, ``deadzone`` or
     ``deadzone_range`` (and an asymmetric negative side), through the drive's ``rate_limit`` (or
@@ -403,7 +403,9 @@ def design(*, freq_range: Any = None, length_range: Any = None, gravity: Any = N
     by ``objective`` ("duration" or "smoothing", with a ``printer``'s ``accel`` and ``scv``):
     ``front`` (a count) adds each family's worst at that many design frequencies (the Pareto plot):
     ``posicast design``'s fields, computed by the library directly, the families designed on
-    ``threads`` threads (default: every hardware thread; the same design for any count)."""
+    ``threads`` threads (default: every hardware thread; the same design for any count); a box
+    whose search would evaluate more than ``max_evaluations`` knot terms (default 10^9) is refused
+    before the work, naming the range given."""
     options = {k: v for k, v in locals().items() if v is not None}
     _require_gravity_user(gravity, None, None, length_range=length_range)
     with _renamed(shapers if isinstance(shapers, str) else None):

@@ -278,6 +278,15 @@ std::optional<double> optional_kw(const py::dict& o, const char* name, std::stri
   return o.contains(name) ? optional_number(o[name], name, problem) : std::nullopt;
 }
 
+// max_evaluations, if given: an int >= 1.
+std::optional<std::size_t> max_evaluations_from(const py::dict& o) {
+  if (!o.contains("max_evaluations") || o["max_evaluations"].is_none()) return std::nullopt;
+  require_int(o["max_evaluations"], "max_evaluations");
+  const long long n = o["max_evaluations"].cast<long long>();
+  if (n < 1) throw py::value_error("max_evaluations: expected an int >= 1");
+  return static_cast<std::size_t>(n);
+}
+
 // design: posicast design's fields for the box the keywords give (their names are the options').
 py::object design_py(const py::dict& o) {
   cli::DesignRequest r;
@@ -313,8 +322,10 @@ py::object design_py(const py::dict& o) {
     r.options.objective = obj == "smoothing" ? BoxObjective::smoothing : BoxObjective::duration;
   }
   r.options.threads = b.ranges.threads = threads_from(o);
+  b.ranges.max_evaluations = max_evaluations_from(o);
+  r.options.max_evaluations = b.ranges.evaluation_limit();
   const UncertainBox box = about("", [&] { return cli::box_of(b); });
-  const BoxDesign d = about("", [&] { return design_for_box(box, r.options); });
+  const BoxDesign d = about("", [&] { return cli::box_design_of(r, box); });
   return to_python(about("", [&] { return cli::design_json(r, box, d); }));
 }
 }  // namespace
@@ -337,12 +348,7 @@ cli::RangeBox ranges_from(const py::dict& o) {
   if (o.contains("gravity") && !o["gravity"].is_none()) b.gravity = number(o["gravity"], "gravity", check::positive);
   b.zetas = optional_zeta_range(o), b.deadzones = optional_pair(o, "deadzone_range", true);
   b.deadzones_negative = optional_pair(o, "deadzone_negative_range", true);
-  if (o.contains("max_evaluations") && !o["max_evaluations"].is_none()) {
-    require_int(o["max_evaluations"], "max_evaluations");
-    const long long n = o["max_evaluations"].cast<long long>();
-    if (n < 1) throw py::value_error("max_evaluations: expected an int >= 1");
-    b.max_evaluations = static_cast<std::size_t>(n);
-  }
+  b.max_evaluations = max_evaluations_from(o);
   b.threads = threads_from(o);
   return b;
 }

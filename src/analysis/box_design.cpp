@@ -13,6 +13,7 @@
 #include "posicast/analysis/limits.hpp"
 #include "posicast/analysis/parallel.hpp"
 #include "posicast/analysis/range_design.hpp"
+#include "posicast/analysis/sensitivity.hpp"
 #include "posicast/analysis/smoothing.hpp"
 #include "posicast/rt/shaper_families.hpp"
 
@@ -29,6 +30,7 @@ struct Family {
   ShaperType type;
   Shaper unit;
   bool banded;
+  double vtol = 0.0;  // the unit's design vtol, where the family takes one (0: none)
 };
 
 Shaper scaled(const Shaper& unit, double w) {
@@ -57,7 +59,22 @@ struct Trial {
   double score = 0.0;  // the larger of the two worsts
   bool feasible = false;
   std::optional<BoxCandidate::Band> band;  // a banded family's
+  double vtol = 0.0;                       // the unit's design vtol (certified trials of a family taking one)
 };
+
+// The non-banded families' scan: kFreqScanSteps log-spaced design frequencies from the box's range
+// widened by 1.25 each side, at least kMinScanSpan wide when --max-duration lifts its bottom; a
+// level of design vtol (Search::best_over_vtol) grown from its start by kLevelRatio. A shorter
+// design is one shorter by more than kShorter (relative).
+constexpr int kFreqScanSteps = 16, kVtolSteps = 8, kLevelGoldenSteps = 12, kLevelLowestSteps = 8;
+constexpr double kMinScanSpan = 1.25, kLevelRatio = 1.05, kShorter = 1e-9, kIsland = 1.1;
+
+// The levels of design vtol below vtol: 2^(-k/4), k <= kVtolSteps (vtol/4), never below the
+// family's vtol_min.
+int vtol_steps(ShaperType type, double vtol) {
+  const double vtol_min = find_shaper_family(type)->vtol_min;
+  return std::clamp(static_cast<int>(std::floor(4.0 * std::log2(vtol / vtol_min))), 0, kVtolSteps);
+}
 
 // A banded family's grid (Search::best_banded): the box's range widened by kMaxWiden^(j /
 // kWidenSteps) each side and vtol tightened by 2^(-k/2), j and k integers on the walk and
@@ -131,6 +148,35 @@ struct Search {
     return evaluated(std::move(t), search, cut);
   }
 
+  // The scan's step in design frequency: kFreqScanSteps over the box's range widened 1.25x each side.
+  double scan_ratio() const { return std::pow(box.wn.hi / box.wn.lo * 1.5625, 1.0 / kFreqScanSteps); }
+
+  // The unit's band where V <= vtol (its design at 1 rad/s), if it has one.
+  std::optional<Insensitivity> band_of(const Shaper& unit) const {
+    try {
+      return insensitivity(unit, Mode(1.0, box.zeta.mid()), options.vtol);
+    } catch (const Error&) {  // V stays below vtol to 1e-3 or 1e3: no edge to scan to
+      return std::nullopt;
+    }
+  }
+
+  // The family's unit designed at vtol v instead; none where it designs none.
+  std::optional<Family> family_at(const Family& f, double v) const {
+    ShaperDesign design;
+    design.vtol = v;
+    Expected<Shaper> s = design_shaper(f.type, Mode(1.0, box.zeta.mid()), design);
+    if (!s) return std::nullopt;
+    return Family{f.type, *std::move(s), false, v};
+  }
+
+  // Of two trials that miss vtol, the one to fall back on: within --max-duration first, then the
+  // lower worst.
+  bool lower(const Trial& a, const Trial& b) const {
+    const bool within = options.within_max_duration(a.shaper.duration());
+    if (within != options.within_max_duration(b.shaper.duration())) return within;
+    return a.score < b.score;
+  }
+
   // A banded family's design at grid point (j, k), evaluated; none where the family designs none.
   std::optional<Trial> banded_at(const Family& f, double j, double k, BoxSearch search, box::Cut cut) const {
     auto d = std::find_if(memo.designs.begin(), memo.designs.end(),
@@ -172,7 +218,7 @@ struct Search {
         --k;
       }
       if (!t) continue;
-      if (!out.lowest || t->score < out.lowest->score) out.lowest = *t;
+      if (!out.lowest || lower(*t, *out.lowest)) out.lowest = *t;
       if (t->feasible) out.boundary.push_back({j, k + 1, *std::move(t)});
     }
     return out;
@@ -216,7 +262,7 @@ struct Search {
         w.boundary.empty() && deep > kTightenSteps) {
       std::optional<Trial> lowest = std::move(w.lowest);
       w = walk(f, deep);
-      if (lowest && (!w.lowest || lowest->score < w.lowest->score)) w.lowest = std::move(lowest);
+      if (lowest && (!w.lowest || lower(*lowest, *w.lowest))) w.lowest = std::move(lowest);
     }
     std::stable_sort(w.boundary.begin(), w.boundary.end(), [](const Point& a, const Point& b) {
       return a.trial.shaper.duration() < b.trial.shaper.duration();
@@ -228,55 +274,180 @@ struct Search {
           if (r = evaluated(std::move(r), BoxSearch::certified); r.feasible) return r;
       if (Trial c = evaluated(p.trial, BoxSearch::certified); c.feasible) return c;
     }
-    if (!w.lowest || !(w.lowest->score < single.score)) return single;
+    if (!w.lowest || !lower(*w.lowest, single)) return single;
     return evaluated(*std::move(w.lowest), BoxSearch::certified);
   }
 
-  // The largest design frequency that meets vtol (the shortest design), or the lowest worst:
-  // a coarse scan; from the highest sample that meets vtol (or, when none does, the lowest worst
-  // found by golden section, which may lie on a plateau narrower than the scan's step) the
-  // boundary above it by bisection, the scan extended upwards while its top still meets vtol.
-  Trial best(const Family& f) const {
-    if (f.banded) return best_banded(f);
-    constexpr int n = 16;
-    const double lo = box.wn.lo / 1.25, hi = box.wn.hi * 1.25, ratio = std::pow(hi / lo, 1.0 / n);
+  // The largest design frequency that meets vtol (the shortest design), or the lowest worst, at
+  // the family's unit: a coarse scan; from the highest sample that meets vtol (or, when none does,
+  // the lowest worst found by golden section, which may lie on a plateau narrower than the scan's
+  // step) the boundary above it by bisection, the scan extended upwards while its top still meets
+  // vtol. The scan starts where the design is within --max-duration (duration ~ 1/w), if it can.
+  // The trial returned is the fine search's.
+  Trial shortest(const Family& f) const {
+    double lo = box.wn.lo / 1.25, hi = box.wn.hi * 1.25;
+    // Up to where the box's lowest frequency meets the lower edge of the unit's band (5 % past
+    // it): a multi-hump EI can hold the box in its lowest hump (3-hump EI for a printer's 38:46 Hz
+    // designed at 76 Hz); the scan's step kept.
+    if (const std::optional<Insensitivity> band = band_of(f.unit)) hi = std::max(hi, box.wn.lo / band->low * 1.05);
+    if (options.max_duration) lo = std::clamp(f.unit.duration() / *options.max_duration, lo, hi / kMinScanSpan);
+    const double ratio = scan_ratio();
+    const int steps = std::max(kFreqScanSteps, static_cast<int>(std::ceil(std::log(hi / lo) / std::log(ratio))));
     // The scan's trials matter for their feasibility and the lowest score (its first): one above
     // vtol and at or above the lowest so far is neither.
     std::vector<Trial> scan;
     double lowest = std::numeric_limits<double>::infinity();
-    for (int i = 0; i <= n; ++i) {
-      scan.push_back(at(f, lo * std::pow(ratio, i), BoxSearch::coarse, i == 0 ? box::Cut{} : against(lowest)));
+    for (int i = 0; i <= steps; ++i) {
+      scan.push_back(
+          at(f, std::min(hi, lo * std::pow(ratio, i)), BoxSearch::coarse, i == 0 ? box::Cut{} : against(lowest)));
       lowest = std::min(lowest, scan.back().score);
     }
-    std::optional<Trial> ok;
-    for (int i = n; i >= 0 && !ok; --i)
+    for (int i = steps; i >= 0; --i)
       if (scan[i].feasible)
-        if (Trial t = at(f, scan[i].w, BoxSearch::fine, feasibility()); t.feasible) ok = std::move(t);
-    if (!ok) {
-      const auto low =
-          std::min_element(scan.begin(), scan.end(), [](const Trial& a, const Trial& b) { return a.score < b.score; });
-      const int i = static_cast<int>(low - scan.begin());
-      const double a = scan[std::max(0, i - 1)].w, b = scan[std::min(n, i + 1)].w;
+        if (Trial t = at(f, scan[i].w, BoxSearch::fine, feasibility()); t.feasible)
+          return island_above(f, scan, highest(f, std::move(t), ratio).ok, ratio);
+    const auto low =
+        std::min_element(scan.begin(), scan.end(), [](const Trial& a, const Trial& b) { return a.score < b.score; });
+    const int i = static_cast<int>(low - scan.begin());
+    const double a = scan[std::max(0, i - 1)].w, b = scan[std::min(steps, i + 1)].w;
+    const auto score = [&](double x, double floor, bool ties_lose) {
+      return -at(f, x, BoxSearch::fine, {-floor, ties_lose}).score;
+    };
+    const double w = box::golden_max_above(score, a, b, 20).first;
+    Trial t = at(f, w, BoxSearch::fine, feasibility());
+    if (!t.feasible) return at(f, w, BoxSearch::fine);  // its score whole
+    return highest(f, std::move(t), ratio).ok;
+  }
+
+  // The feasible design `ok` or, higher, one in an island of feasible design frequencies narrower
+  // than the scan's step (2-hump EI on 38:46 Hz at zeta 0.075:0.15: 62.4 to 62.9 Hz, where V
+  // dips to 0.0499 between two humps, above the range that ends at 57.6 Hz): around each scan
+  // point above it whose score (a lower bound where the search stopped early) came within
+  // kIsland of vtol, from the top, the lowest worst by golden section, and the boundary above
+  // the first that meets vtol.
+  Trial island_above(const Family& f, const std::vector<Trial>& scan, Trial ok, double ratio) const {
+    const int n = static_cast<int>(scan.size()) - 1;
+    for (int i = n; i > 0 && scan[i].w > ok.w * ratio; --i) {
+      if (!(scan[i].score <= limit() * kIsland)) continue;
+      std::optional<Trial> met;
       const auto score = [&](double x, double floor, bool ties_lose) {
-        return -at(f, x, BoxSearch::fine, {-floor, ties_lose}).score;
+        Trial t = at(f, x, BoxSearch::fine, {-floor, ties_lose});
+        if (t.feasible && (!met || t.w > met->w)) met = t;
+        return -t.score;
       };
-      const double w = box::golden_max_above(score, a, b, 20).first;
-      Trial t = at(f, w, BoxSearch::fine, feasibility());
-      if (!t.feasible) return at(f, w, BoxSearch::certified);
-      ok = std::move(t);
+      box::golden_max_above(score, scan[i - 1].w, scan[std::min(n, i + 1)].w, kLevelGoldenSteps);
+      if (met) return highest(f, *std::move(met), kLevelRatio).ok;
     }
-    double up = ok->w * ratio;
-    for (int grow = 0; grow < 8; ++grow, up *= ratio) {  // each trial evaluated once
-      Trial next = at(f, up, BoxSearch::fine, feasibility());
+    return ok;
+  }
+
+  // A feasible trial and the infeasible design frequency above it (0: none found).
+  struct Bracket {
+    Trial ok;
+    double up = 0.0;
+  };
+  // From a feasible trial, the boundary above it: up by `ratio` while feasible (at most 8 steps),
+  // then `steps` bisections.
+  Bracket highest(const Family& f, Trial ok, double ratio, int steps = 14) const {
+    Bracket b{std::move(ok), 0.0};
+    b.up = b.ok.w * ratio;
+    for (int grow = 0; grow < 8; ++grow, b.up *= ratio) {  // each trial evaluated once
+      Trial next = at(f, b.up, BoxSearch::fine, feasibility());
       if (!next.feasible) break;
-      ok = std::move(next);
+      b.ok = std::move(next);
     }
-    for (int step = 0; step < 14; ++step) {
-      Trial mid = at(f, std::sqrt(ok->w * up), BoxSearch::fine, feasibility());
-      if (mid.feasible) ok = std::move(mid);
-      else up = mid.w;
+    return bisected(f, std::move(b), steps);
+  }
+  Bracket bisected(const Family& f, Bracket b, int steps) const {
+    for (int step = 0; step < steps; ++step) {
+      Trial mid = at(f, std::sqrt(b.ok.w * b.up), BoxSearch::fine, feasibility());
+      if (mid.feasible) b.ok = std::move(mid);
+      else b.up = mid.w;
     }
-    return at(f, ok->w, BoxSearch::certified);
+    return b;
+  }
+
+  // Whether trial a (of any level) is better than b: feasible first, then shorter; of infeasible
+  // ones, within --max-duration first, then the lower worst.
+  bool better(const Trial& a, const Trial& b) const {
+    if (a.feasible != b.feasible) return a.feasible;
+    if (a.feasible) return a.shaper.duration() < b.shaper.duration() * (1.0 - kShorter);
+    return lower(a, b);
+  }
+
+  // A family that takes vtol (the EI families, unity-magnitude or not) designed at vtol
+  // tightened: its humps lower, it leaves more of vtol to the box's damping range and drive, and a
+  // higher (shorter) design frequency can meet vtol (2-hump EI on a printer's 38:46 Hz at zeta
+  // 0.075:0.15: 28 % shorter at design vtol 0.77 vtol). Levels vtol 2^(-k/4), k = 1, 2, ... while
+  // each is better (the best taken to be unimodal in k), then k* +- 1/2. While one is feasible,
+  // a level is tried at the best's duration or, infeasible there, by golden section (12 steps)
+  // up to a scan step higher, and from a feasible design its boundary above it found (8
+  // bisections; the best's polished by 6 more); while none is, its lowest worst sought by golden
+  // section within a scan step of the best's design frequency.
+  Trial best_over_vtol(const Family& f0) const {
+    struct Level {
+      Family f;
+      Bracket b;
+    };
+    const Level first{f0, {shortest(f0), 0.0}};
+    Level best = first;
+    const int most = vtol_steps(f0.type, options.vtol);
+    const auto level = [&](double k) -> std::optional<Level> {
+      std::optional<Family> f = family_at(f0, options.vtol * std::exp2(-0.25 * k));
+      if (!f) return std::nullopt;
+      const Trial& b = best.b.ok;
+      // The golden section's highest feasible design, if any.
+      std::optional<Trial> met;
+      const auto score = [&](double x, double floor, bool ties_lose) {
+        Trial t = at(*f, x, BoxSearch::fine, {-floor, ties_lose});
+        if (t.feasible && (!met || t.w > met->w)) met = t;
+        return -t.score;
+      };
+      const double r = scan_ratio();
+      if (b.feasible) {
+        // At the best's duration; else the level's lowest worst up to a scan step shorter (its
+        // feasible range of design frequencies can be narrower than that, where it begins).
+        const double w = f->unit.duration() / b.shaper.duration();
+        if (Trial t = at(*f, w, BoxSearch::fine, feasibility()); t.feasible) met = std::move(t);
+        else box::golden_max_above(score, w, w * r, kLevelGoldenSteps);
+        if (!met) return std::nullopt;
+        return Level{*f, highest(*f, *std::move(met), kLevelRatio, 8)};
+      }
+      // The level's lowest worst within a scan step of the best's design frequency.
+      const double x = box::golden_max_above(score, b.w / r, b.w * r, kLevelLowestSteps).first;
+      if (met) return Level{*f, highest(*f, *std::move(met), kLevelRatio, 8)};
+      Trial t = at(*f, x, BoxSearch::fine);
+      if (!lower(t, b)) return std::nullopt;
+      return Level{*f, {std::move(t), 0.0}};
+    };
+    const auto improves = [&](const std::optional<Level>& l) { return l && better(l->b.ok, best.b.ok); };
+    double k_best = 0.0;
+    for (int k = 1; k <= most; ++k) {
+      std::optional<Level> l = level(k);
+      if (!improves(l)) break;
+      best = *std::move(l), k_best = k;
+    }
+    for (const double k : {k_best + 0.5, k_best - 0.5})
+      if (k > 0.0 && k <= most)
+        if (std::optional<Level> l = level(k); improves(l)) best = *std::move(l), k_best = k;
+    if (k_best > 0.0 && best.b.ok.feasible) best.b = bisected(best.f, std::move(best.b), 6);
+    Trial c = certified(best.f, best.b.ok);
+    if (c.feasible || k_best == 0.0) return c;
+    // The level's certified search finds more than vtol: the first level's design if it holds.
+    Trial c0 = certified(first.f, first.b.ok);
+    return better(c, c0) ? c : c0;
+  }
+
+  Trial certified(const Family& f, const Trial& t) const {
+    Trial c = at(f, t.w, BoxSearch::certified);
+    c.vtol = f.vtol;
+    return c;
+  }
+
+  Trial best(const Family& f) const {
+    if (f.banded) return best_banded(f);
+    if (f.vtol > 0.0) return best_over_vtol(f);
+    return certified(f, shortest(f));
   }
 };
 
@@ -299,8 +470,51 @@ std::optional<Family> family_for(ShaperType type, const UncertainBox& box, doubl
         below_vtol_min ? fmt::format("solved for vtol >= {} only", family->vtol_min) : std::string(message(s.status()));
     return std::nullopt;
   }
-  return Family{type, *std::move(s), banded};
+  return Family{type, *std::move(s), banded, family != nullptr && family->vtol && !banded ? vtol : 0.0};
 }
+// About how many knot terms of R the families' searches evaluate, each at its longest design (the
+// scan's bottom; a banded family's single design): 17 coarse trials, ~40 fine (a family that takes
+// vtol ~100, its levels of design vtol; a banded one up to 54, its walks) and 2 certified; with
+// compensate, each trial's shaper its d_m search first, 35 coarse evaluations (box::inverse_width).
+double search_cost(const std::vector<Family>& families, const UncertainBox& box, const BoxOptions& options) {
+  double cost = 0.0;
+  for (const Family& f : families) {
+    const Shaper longest = f.banded ? f.unit : scaled(f.unit, box.wn.lo / 1.25);
+    const double coarse = box::evaluation_cost(longest, box, BoxSearch::coarse);
+    const double inverse = options.compensate ? 35.0 * coarse : 0.0;
+    const double fine_trials = f.banded ? 54.0 : (f.vtol > 0.0 ? 100.0 : 40.0);
+    cost += 17.0 * (coarse + inverse) + fine_trials * (box::evaluation_cost(longest, box, BoxSearch::fine) + inverse) +
+            2.0 * (box::evaluation_cost(longest, box, BoxSearch::certified) + inverse);
+  }
+  return cost;
+}
+
+// Refuses (LimitError) a search over more than options.max_evaluations knot terms, naming the
+// range whose collapse to its middle cuts the estimate most (a damping range's certified grids
+// can cost more than the frequencies').
+void require_search_within(const std::vector<Family>& families, const UncertainBox& box, const BoxOptions& options) {
+  const double cost = search_cost(families, box, options);
+  if (cost <= static_cast<double>(options.max_evaluations)) return;
+  const double hz = 0.5 / std::numbers::pi;
+  std::string name = "freq_range", value = fmt::format("{:.6g}:{:.6g} Hz", box.wn.lo * hz, box.wn.hi * hz);
+  double least = std::numeric_limits<double>::infinity();
+  const auto collapsed = [&](Interval UncertainBox::*range, std::string_view n) {
+    UncertainBox b = box;
+    Interval& r = b.*range;
+    if (r.known()) return;
+    const std::string v = fmt::format("{:.6g}:{:.6g}", r.lo, r.hi);
+    r = {r.mid(), r.mid()};
+    if (range == &UncertainBox::wn) b.wn = {std::sqrt(box.wn.lo * box.wn.hi), std::sqrt(box.wn.lo * box.wn.hi)};
+    if (const double c = search_cost(families, b, options); c < least)
+      least = c, name = n, value = range == &UncertainBox::wn ? value : v;
+  };
+  collapsed(&UncertainBox::wn, "freq_range");
+  collapsed(&UncertainBox::zeta, "zeta_range");
+  collapsed(&UncertainBox::deadzone, "deadzone_range");
+  require_within(name, value, cost, "knot terms of R to evaluate (the grids widen with the box's ranges)",
+                 "max_evaluations", options.max_evaluations);
+}
+
 // A family's candidate: its best trial, its trade-off front and its printer figures.
 BoxCandidate candidate_for(const UncertainBox& box, const BoxOptions& options, const Family& f) {
   const Search search{box, options, {}};
@@ -317,12 +531,18 @@ BoxCandidate candidate_for(const UncertainBox& box, const BoxOptions& options, c
                  {},
                  {},
                  {},
-                 t.band};
+                 t.band,
+                 {}};
+  if (t.vtol > 0.0) c.design_vtol = t.vtol;
+  if (t.band) c.design_vtol = t.band->vtol;
+  // The front at the candidate's own design vtol.
+  const std::optional<Family> level = t.vtol > 0.0 ? search.family_at(f, t.vtol) : std::nullopt;
   if (!f.banded)
     for (int i = 0; i < options.front_points; ++i) {
       const double lo = box.wn.lo / 1.25, hi = box.wn.hi * 1.25;
       const Trial p =
-          search.at(f, lo * std::pow(hi / lo, double(i) / std::max(1, options.front_points - 1)), BoxSearch::fine);
+          search.at(level ? *level : f, lo * std::pow(hi / lo, double(i) / std::max(1, options.front_points - 1)),
+                    BoxSearch::fine);
       c.front.push_back({p.w, p.shaper.duration(), p.d_m, p.linear.value, p.residual.value});
     }
   if (options.printer) {
@@ -345,9 +565,6 @@ BoxDesign design_for_box(const UncertainBox& box, const BoxOptions& options) {
   if (families.empty()) families = range_families();
   BoxDesign out;
   std::vector<Family> designed;
-  // The longest design's: the scan's bottom, 17 coarse, ~40 fine and 2 certified (a banded family:
-  // its single design, for up to 25 fine and 4 certified of its wider designs).
-  double cost = 0.0;
   for (const ShaperType type : families) {
     std::string why;
     std::optional<Family> f = family_for(type, box, options.vtol, why);
@@ -355,17 +572,9 @@ BoxDesign design_for_box(const UncertainBox& box, const BoxOptions& options) {
       out.skipped.push_back(fmt::format("{}: {}", shaper_type_name(type), why));
       continue;
     }
-    const Shaper longest = f->banded ? f->unit : scaled(f->unit, box.wn.lo / 1.25);
-    const double inverse = options.compensate ? 34.0 : 1.0;
-    cost += inverse * (17.0 * box::evaluation_cost(longest, box, BoxSearch::coarse) +
-                       40.0 * box::evaluation_cost(longest, box, BoxSearch::fine)) +
-            2.0 * box::evaluation_cost(longest, box, BoxSearch::certified);
     designed.push_back(*std::move(f));
   }
-  const double hz = 0.5 / std::numbers::pi;
-  require_within("freq_range", fmt::format("{:.6g}:{:.6g} Hz", box.wn.lo * hz, box.wn.hi * hz), cost,
-                 "knot terms of R to evaluate (the grids widen with HI/LO and the widths' range)", "max_evaluations",
-                 options.max_evaluations);
+  require_search_within(designed, box, options);
   out.candidates.resize(designed.size());
   parallel_for(designed.size(), options.threads,
                [&](std::size_t i) { out.candidates[i] = candidate_for(box, options, designed[i]); });

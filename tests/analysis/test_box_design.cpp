@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <random>
@@ -16,6 +17,7 @@
 #include "../../src/analysis/box_signal.hpp"  // the d_m search's cut evaluations, alone
 #include "posicast/analysis/advise.hpp"
 #include "posicast/analysis/box_design.hpp"
+#include "posicast/analysis/limits.hpp"
 #include "posicast/analysis/move.hpp"
 #include "posicast/analysis/predict.hpp"
 #include "posicast/analysis/range_design.hpp"
@@ -70,10 +72,14 @@ void expect_worst(const Shaper& s, double d_m, const UncertainBox& b, int nw, in
   EXPECT_LE(*w.bound - w.value, gap) << "the bound's gap";
 }
 
-UncertainBox crane_box() {  // the paper's crane: rope 4-8 m, d in [0.05, 0.1] of a 0.5 m/s step
+// The paper's crane: rope 4-8 m, d in [0.05, 0.1] of a 0.5 m/s step (and a rate limit, m/s^2,
+// and a damping range).
+UncertainBox crane_box(std::optional<double> rate_limit = std::nullopt, Interval zeta = {}) {
   UncertainBox b;
   b.wn = {pendulum_wn(8.0), pendulum_wn(4.0)};
+  b.zeta = zeta;
   b.deadzone = {0.05, 0.1};
+  b.drive.rate_limit = rate_limit;
   b.command = PiecewiseLinear::step(0.5);
   return b;
 }
@@ -118,8 +124,7 @@ TEST(BoxWorst, AnEiHumpInsideTheRangeIsFoundAndBounded) {
 }
 
 TEST(BoxWorst, ThePaperCraneThroughARateLimitAgreesWithBruteForce) {
-  UncertainBox b = crane_box();
-  b.drive.rate_limit = 0.4;
+  UncertainBox b = crane_box(0.4);
   b.zeta = {0.0, 0.04};
   const Shaper zvd = designed_shaper(ShaperType::zvd, Mode(pendulum_wn(6.0), 0.02));
   for (const double d_m : {0.0, 0.06, 0.085}) expect_worst(zvd, d_m, b, 60, 4, 20, 1e-9);
@@ -209,7 +214,8 @@ TEST(BoxDesign, EachCandidateIsTheShortestThatMeetsVtol) {
     ASSERT_TRUE(c.feasible);
     EXPECT_LE(brute_force(c.shaper, 0.0, b, 2000, 0, 0), 0.05 * (1 + 1e-6));
     // 0.1 % higher (0.1 % shorter): the brute force finds more than vtol.
-    const Shaper shorter = designed_shaper(c.type, Mode(c.design.wn() * 1.001, 0.05), ShaperDesign{0, 0.05});
+    const Shaper shorter =
+        designed_shaper(c.type, Mode(c.design.wn() * 1.001, 0.05), ShaperDesign{0, c.design_vtol.value_or(0.05)});
     EXPECT_GT(brute_force(shorter, 0.0, b, 2000, 0, 0), 0.05 * (1 + 1e-6));
   }
   // The audit's plateau points were 2.014 s (EI), 3.014 s (ZVDD); the shortest are 1.9668 and 2.7937.
@@ -219,8 +225,7 @@ TEST(BoxDesign, EachCandidateIsTheShortestThatMeetsVtol) {
 }
 
 TEST(BoxDesign, ThePaperCraneWithCompensationMeetsWhatItClaims) {
-  UncertainBox b = crane_box();
-  b.drive.rate_limit = 0.4;
+  UncertainBox b = crane_box(0.4);
   const BoxDesign d = design_of(b, {ShaperType::zvd, ShaperType::two_hump_ei}, 0.1, true);
   ASSERT_TRUE(d.feasible);
   const BoxCandidate& c = d.candidates[d.chosen];
@@ -333,9 +338,7 @@ TEST(BoxDesign, SiOverThePaperCraneThroughTheDriveMeetsVtol) {
   // The crane's box with a damping range, its dead-zones and a rate limit, d_m chosen: si designed
   // for the lengths' frequencies at vtol leaves 0.134; widened and tightened it meets 0.05, by brute
   // force through predict().
-  UncertainBox b = crane_box();
-  b.zeta = {0.0, 0.02};
-  b.drive.rate_limit = 0.4;
+  UncertainBox b = crane_box(0.4, {0.0, 0.02});
   const std::optional<BoxCandidate> si = sole_feasible(b, {ShaperType::si}, 0.05, true);
   ASSERT_TRUE(si && si->band);
   const BoxCandidate& c = *si;
@@ -347,23 +350,99 @@ TEST(BoxDesign, SiOverThePaperCraneThroughTheDriveMeetsVtol) {
 
 TEST(BoxDesign, CertifiedIsFeasibleByTheVerifiedBoundsNotTheWorstFound) {
   // 1-1.2 Hz at vtol 0.9: um_si's single design keeps V = 0.9 on the band (the LP's), so its worst
-  // found meets vtol and its bound (about 3e-4 above) does not; zv at the scan's top leaves 0.74,
-  // bounded below 0.9, and a dense grid of the box agrees with its bound.
+  // found meets vtol and its bound (about 3e-4 above) does not; so does zv's shortest, V = 0.9 at
+  // the box's lowest frequency. At 1.2e8-1.5e8 Hz zv's design frequency is held at Mode's limit
+  // (1e9 rad/s), where it leaves 0.38 (|cos(pi r / 2)| at r = 0.75), bounded below 0.9, and a dense
+  // grid of the box agrees with its bound.
   const UncertainBox b = hz_box(1.0, 1.2);
   const BoxDesign d = design_of(b, {ShaperType::zv, ShaperType::um_si}, 0.9);
   ASSERT_EQ(d.candidates.size(), 2u);
-  const BoxCandidate &zv = d.candidates[0], &um = d.candidates[1];
-  ASSERT_TRUE(zv.feasible && um.feasible);
-  EXPECT_TRUE(zv.certified);
-  EXPECT_LE(std::max(*zv.linear.bound, *zv.residual.bound), 0.9);
-  EXPECT_LE(dense_vibration(zv.shaper, b, 2000, 0), *zv.residual.bound);
-  EXPECT_FALSE(um.certified);
-  EXPECT_LE(um.residual.value, 0.9 * (1 + 1e-6));
-  EXPECT_GT(*um.residual.bound, 0.9);
+  for (const BoxCandidate& c : d.candidates) {
+    SCOPED_TRACE(std::string(shaper_type_name(c.type)));
+    ASSERT_TRUE(c.feasible);
+    EXPECT_FALSE(c.certified);
+    EXPECT_LE(c.residual.value, 0.9 * (1 + 1e-6));
+    EXPECT_GT(*c.residual.bound, 0.9);
+  }
   // The chosen (the shorter, um_si) is feasible, not certified: the design says both.
   EXPECT_EQ(d.candidates[d.chosen].type, ShaperType::um_si);
   EXPECT_TRUE(d.feasible);
   EXPECT_FALSE(d.certified);
+  const UncertainBox top = hz_box(1.2e8, 1.5e8);
+  const BoxDesign held = design_of(top, {ShaperType::zv}, 0.9);
+  ASSERT_EQ(held.candidates.size(), 1u);
+  const BoxCandidate& zv = held.candidates[0];
+  EXPECT_DOUBLE_EQ(zv.design.wn(), 1e9);
+  EXPECT_TRUE(zv.certified && held.certified);
+  EXPECT_LE(std::max(*zv.linear.bound, *zv.residual.bound), 0.9);
+  EXPECT_NEAR(zv.residual.value, std::cos(pi / 2 * 2 * pi * 1.2e8 / 1e9), 1e-9);
+  EXPECT_LE(dense_vibration(zv.shaper, top, 2000, 0), *zv.residual.bound);
+}
+
+// The shortest design of `type` meeting vtol 0.05 on b by the closed form alone (dense_vibration on
+// a 200 x 12 grid), at design vtol `v`: design frequencies scanned in 400 log-steps from the box's
+// lowest / 1.25 to twice its highest, the highest feasible bisected 30 times; 0 where none is.
+double brute_shortest(ShaperType type, const UncertainBox& b, double v) {
+  const Shaper unit = designed_shaper(type, Mode(1.0, b.zeta.mid()), ShaperDesign{0, v});
+  const auto meets = [&](double w) {
+    const Shaper s = designed_shaper(type, Mode(w, b.zeta.mid()), ShaperDesign{0, v});
+    return dense_vibration(s, b, 200, 12) <= 0.05 * (1 + 1e-6);
+  };
+  const double lo = b.wn.lo / 1.25, hi = b.wn.hi * 2.0;
+  for (int i = 400; i >= 0; --i) {
+    double ok = lo * std::pow(hi / lo, i / 400.0), up = ok * std::pow(hi / lo, 1 / 400.0);
+    if (!meets(ok)) continue;
+    for (int k = 0; k < 30; ++k) (meets(std::sqrt(ok * up)) ? ok : up) = std::sqrt(ok * up);
+    return unit.duration() / ok;
+  }
+  return 0.0;
+}
+
+TEST(BoxDesign, AnEiFamilyTightensItsDesignVtolWhereTheDampingRangeNeedsIt) {
+  // A printer's axis (the reviewer's): 38-46 Hz, Klipper's damping range 0.075-0.15. Designed at
+  // vtol 0.05, EI meets it nowhere (it did not meet it before); a tighter design vtol does. 2-hump
+  // EI meets it in a narrow island of design frequencies, 62.4-62.9 Hz (before: 0.03428 s, its
+  // scan ended at 57.6 Hz).
+  const UncertainBox b = hz_box(38.0, 46.0, {0.075, 0.15});
+  const BoxDesign d = design_of(b, {ShaperType::ei, ShaperType::two_hump_ei});
+  ASSERT_EQ(d.candidates.size(), 2u);
+  EXPECT_EQ(brute_shortest(ShaperType::ei, b, 0.05), 0.0);
+  ASSERT_TRUE(d.candidates[0].design_vtol.has_value());
+  EXPECT_LT(*d.candidates[0].design_vtol, 0.05);
+  for (const BoxCandidate& c : d.candidates) {
+    SCOPED_TRACE(std::string(shaper_type_name(c.type)));
+    ASSERT_TRUE(c.feasible);
+    ASSERT_TRUE(c.design_vtol.has_value());
+    EXPECT_LE(dense_vibration(c.shaper, b, 400, 30), 0.05 * (1 + 1e-6));
+    // Its impulses are the family's at its design vtol and frequency.
+    const Shaper again = designed_shaper(c.type, c.design, ShaperDesign{0, c.design_vtol.value_or(0.05)});
+    EXPECT_NEAR(again.duration(), c.shaper.duration(), 1e-12);
+    // The brute force over 17 design vtols (2^(-1/8) apart, to vtol/4): the walk's quarter and
+    // eighth octaves come within 0.5 % of its shortest.
+    double brute = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= 16; ++k)
+      if (const double t = brute_shortest(c.type, b, 0.05 * std::exp2(-k / 8.0)); t > 0.0) brute = std::min(brute, t);
+    EXPECT_LE(c.shaper.duration(), brute * 1.005);
+    EXPECT_GE(c.shaper.duration(), brute * (1 - 1e-3));  // the dense grid: no shorter design meets vtol
+  }
+  EXPECT_LT(d.candidates[1].shaper.duration(), 0.7 * 0.03428);
+}
+
+TEST(BoxDesign, EachFamilyKeepsWithinMaxDurationWhereItCan) {
+  // The reviewer's crane: nothing meets vtol 0.05 within 8 s; each family's fallback is its
+  // lowest worst within 8 s (a banded one's walk, too, where a design of it is that short).
+  UncertainBox b = crane_box(0.4);
+  BoxOptions o;
+  o.compensate = true, o.max_duration = 8.0;
+  o.families = {ShaperType::zvd, ShaperType::three_hump_ei, ShaperType::two_hump_ei};
+  const BoxDesign d = design_for_box(b, o);
+  ASSERT_EQ(d.candidates.size(), 3u);
+  EXPECT_FALSE(d.feasible);
+  for (const BoxCandidate& c : d.candidates) {
+    SCOPED_TRACE(std::string(shaper_type_name(c.type)));
+    EXPECT_LE(c.shaper.duration(), 8.0);
+  }
+  EXPECT_LE(d.candidates[d.chosen].shaper.duration(), 8.0);
 }
 
 TEST(BoxDesign, NoneMeetsVtolTheLowestWorstIsChosenAndFlagged) {
@@ -373,6 +452,30 @@ TEST(BoxDesign, NoneMeetsVtolTheLowestWorstIsChosenAndFlagged) {
   for (const BoxCandidate& c : d.candidates)
     EXPECT_GE(std::max(c.linear.value, c.residual.value),
               std::max(d.candidates[d.chosen].linear.value, d.candidates[d.chosen].residual.value));
+}
+
+TEST(BoxDesign, TheCostGuardNamesTheRangeThatCostsMostAndLetsARunOfSecondsPass) {
+  // The reviewer's crane: rope 4-8 m, zeta 0-0.1, dead-zone 0.05-0.1, rate limit 0.4, with the
+  // inverse. Refused at 1.44e9 knot terms before (the d_m search counted as 34 fine evaluations a
+  // trial: it is 35 coarse); now estimated at 5.9e7 for these two families, and run.
+  UncertainBox b = crane_box(0.4, {0.0, 0.1});
+  BoxOptions o;
+  o.compensate = true;
+  o.families = {ShaperType::zvd, ShaperType::three_hump_ei};
+  EXPECT_NO_THROW(design_for_box(b, o));
+  // Refused, it names the range whose collapse to its middle cuts the estimate most: here the
+  // frequencies' (1.6e6 left, against 5.1e6 without the damping range, 2.5e6 without the widths').
+  const auto refused = [](const UncertainBox& box, const BoxOptions& options) -> std::string {
+    try {
+      design_for_box(box, options);
+    } catch (const LimitError& e) { return e.argument(); }
+    return "not refused";
+  };
+  o.max_evaluations = 1000;
+  EXPECT_EQ(refused(b, o), "freq_range");
+  // 1-1.01 Hz at zeta 0-0.3, no drive: the damping range's.
+  UncertainBox damped = hz_box(1.0, 1.01, {0.0, 0.3});
+  EXPECT_EQ(refused(damped, o), "zeta_range");
 }
 
 TEST(BoxDesign, BadBoxesNameTheirArgument) {
@@ -444,9 +547,7 @@ TEST(BoxWorst, DISABLED_StressRandomDampedBoxesStayUnderTheBound) {
 TEST(BoxThreads, AnyThreadCountGivesTheSameBits) {
   // The families, the widths and the d_m scan are independent cases: the same design, worst and
   // advice, bit for bit, on 1, 2 and 3 threads (the paper's crane with a rate limit and d_m).
-  UncertainBox b = crane_box();
-  b.zeta = {0.0, 0.02};
-  b.drive.rate_limit = 0.4;
+  UncertainBox b = crane_box(0.4, {0.0, 0.02});
   BoxOptions o;
   o.compensate = true;
   o.families = {ShaperType::zv, ShaperType::si, ShaperType::um_zv};
@@ -514,9 +615,7 @@ TEST(BoxCut, GoldenSectionWithLosersCutIsGoldenSectionBitForBit) {
 }
 
 TEST(BoxCut, AWorstThatLosesReallyLosesAndOneThatDoesNotIsTheWholeSearchs) {
-  UncertainBox b = crane_box();
-  b.zeta = {0.0, 0.02};
-  b.drive.rate_limit = 0.4;
+  UncertainBox b = crane_box(0.4, {0.0, 0.02});
   const Shaper zvd = designed_shaper(ShaperType::zvd, Mode(pendulum_wn(6.0)));
   int lost = 0, kept = 0;
   for (const BoxSearch search : {BoxSearch::coarse, BoxSearch::fine})

@@ -173,10 +173,11 @@ TEST(Commands, DesignForACableRangePicksTheShortestShaperThatMeetsVtol) {
   const double duration = r.json.at("duration").get<double>();
   for (const auto& c : r.json.at("candidates")) {
     if (c.at("feasible").get<bool>()) { EXPECT_GE(c.at("duration").get<double>(), duration); }
-    // A banded family's design band (ratios of design_freq, around the range's) and design vtol.
+    // A banded family's design band (ratios of design_freq, around the range's); the design vtol
+    // of every family that takes one (si's and the EI families').
     const bool si = c.at("type") == "si";
     ASSERT_EQ(c.contains("band"), si);
-    ASSERT_EQ(c.contains("design_vtol"), si);
+    ASSERT_EQ(c.contains("design_vtol"), si || c.at("type").get<std::string>().find("ei") != std::string::npos);
     if (!si) continue;
     const double f = c.at("design_freq").get<double>(), hz = std::sqrt(9.80665) / (2 * pi);
     EXPECT_LE(c["band"][0].get<double>() * f, hz / std::sqrt(12.0) * (1 + 1e-12));
@@ -214,7 +215,8 @@ TEST(Commands, DesignForACableRangePicksTheShortestShaperThatMeetsVtol) {
 
 TEST(Commands, DesignSaysWhetherItIsCertifiedAndWhatItExceeds) {
   // 1-1.2 Hz at vtol 0.9 (BoxDesign.CertifiedIsFeasibleByTheVerifiedBoundsNotTheWorstFound): zv
-  // is certified, um_si (the chosen) only feasible; the JSON's flag is its bounds' against vtol.
+  // and um_si (the chosen) only feasible, at vtol; the JSON's flag is its bounds' against vtol.
+  // Near Mode's frequency limit zv's design is held there and certified.
   DesignRequest req;
   req.box.ranges.freqs = std::pair{1.0, 1.2};
   req.options.vtol = 0.9;
@@ -227,11 +229,18 @@ TEST(Commands, DesignSaysWhetherItIsCertifiedAndWhatItExceeds) {
     const double bound =
         std::max(c.at("worst_vibration_bound").get<double>(), c.at("worst_residual_bound").get<double>());
     EXPECT_EQ(c.at("certified").get<bool>(), c.at("feasible").get<bool>() && bound <= 0.9) << c.dump();
-    EXPECT_EQ(c.at("certified").get<bool>(), c.at("type") == "zv") << c.dump();
+    EXPECT_FALSE(c.at("certified").get<bool>()) << c.dump();
   }
   EXPECT_NE(r.text.find("not certified: a bound exceeds vtol"), std::string::npos) << r.text;
-  EXPECT_NE(r.text.find("V 0.7416   |R|/H 0.7416   meets, certified\n"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("V 0.9      |R|/H 0.9      meets (its bound does not)\n"), std::string::npos) << r.text;
   EXPECT_NE(r.text.find("at vtol 0.9 meets (its bound does not)\n"), std::string::npos) << r.text;
+  req.box.ranges.freqs = std::pair{1.2e8, 1.5e8};
+  req.options.families = {ShaperType::zv};
+  const Report held = design_report(req);
+  EXPECT_TRUE(held.json.at("certified").get<bool>()) << held.text;
+  EXPECT_NE(held.text.find("meets, certified\n"), std::string::npos) << held.text;
+  EXPECT_NE(held.text.find("certified: no point of the box exceeds vtol"), std::string::npos) << held.text;
+  req.box.ranges.freqs = std::pair{1.0, 1.2};
   // 3-6 m, no shaper of 1 s or less: EI meets vtol 0.05 in 3.9 s, and the text said it "exceeds"
   // (read: vtol) and that a bound, not the duration, kept the chosen one from being certified.
   req.box.ranges = {};

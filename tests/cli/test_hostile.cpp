@@ -266,7 +266,7 @@ TEST_F(Hostile, EveryRequestIsBoundedBeforeTheWork) {
   expect_usage_error({"crane", "--experiment", "trace", "--max-samples", "10", "--out", o}, "--max-samples 10");
   expect_usage_error({"design", "--freq-range", "1e-9:1e9"}, "--freq-range (1e-09:1e+09 Hz) must lie in");
   expect_usage_error({"design", "--freq-range", "1:2", "--max-evaluations", "1000"},
-                     "knot terms of R to evaluate (the grids widen with HI/LO and the widths' range), more than "
+                     "knot terms of R to evaluate (the grids widen with the box's ranges), more than "
                      "--max-evaluations 1000");
   // a sweep's rows x knots against the fixed limit, not the box's --max-evaluations (which it is not)
   std::string knots = "t,u\n";

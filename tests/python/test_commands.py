@@ -205,6 +205,11 @@ def test_a_box_past_max_evaluations_is_refused_before_the_work():
         assert f(freq_range=(0.1, 0.3), max_evaluations=10**9)["over_box"]["worst_residual"] > 0.0
     with pytest.raises(ValueError, match="max_evaluations: expected an int >= 1"):
         posicast.predict(freq=0.2, step=1.0, freq_range=(0.1, 0.3), max_evaluations=0)
+    # design's refusal names the lengths given, not the frequencies they make
+    with pytest.raises(ValueError, match=r"^length_range 1:50 m needs .* more than max_evaluations 1000"):
+        posicast.design(length_range=(1, 50), max_evaluations=1000)
+    with pytest.raises(ValueError, match=r"^freq_range 1:2 Hz needs .* more than max_evaluations 1000"):
+        posicast.design(freq_range=(1, 2), max_evaluations=1000)
 
 
 def test_threads_change_no_result_and_are_checked():

@@ -117,8 +117,8 @@ struct BoxOptions {
   // Also each family's trade-off: front_points design frequencies log-spaced over the scan's range
   // (BoxCandidate::front; 0: none), for the Pareto plot of duration against the worst.
   int front_points = 0;
-  // Refuse a box whose search would evaluate more knot terms of R than this (LimitError naming
-  // freq_range and max_evaluations), estimated before any work.
+  // Refuse a box whose search would evaluate more knot terms of R than this (LimitError naming a
+  // range and max_evaluations), estimated before any work.
   std::size_t max_evaluations = 1'000'000'000;
   // The families are designed on this many threads (0: std::thread::hardware_concurrency()); the
   // design is the same, bit for bit, for any count.
@@ -147,6 +147,10 @@ struct BoxCandidate {
     double low, high, vtol;
   };
   std::optional<Band> band;
+  // The vtol the family was designed for, where it takes one: a banded family's band->vtol; an EI
+  // family's (unity-magnitude or not) vtol tightened by 2^(-k/4) until the box meets vtol at the
+  // highest design frequency (design_for_box).
+  std::optional<double> design_vtol;
 };
 
 struct BoxDesign {
@@ -158,16 +162,21 @@ struct BoxDesign {
 };
 
 // Each family's shortest design whose worst over the box meets vtol: its design frequency (the
-// design damping held at the box's middle) scanned over the box's frequencies, then the largest
-// that meets vtol found by bisection (the duration falls as the design frequency rises); with
-// `compensate` d_m chosen for each (advise_over_box). A banded family (si, um_si) is designed at
-// the box's middle frequency for the box's frequencies and vtol; when the box's damping range,
-// dead-zones or drive leave more than vtol, its band widened and its design vtol tightened, the
-// shortest design on that grid's feasible boundary (at most 26 designs; box_design.cpp).
-// When none meets vtol, the design of the lowest worst (of those within max_duration, if any is;
-// a family's own candidate may still exceed it: its search ranks by the worst alone). Throws
-// ArgumentError as worst_over_box, and "vtol", "max_duration", "objective" (smoothing without a
-// printer). Thread safety: every function here may be called concurrently (they share no state).
+// design damping held at the box's middle) scanned from the box's lowest / 1.25 up to 1.25x its
+// highest (or to where the box's lowest frequency meets the lower edge of the family's band), then
+// the largest that meets vtol found by bisection (the duration falls as the design frequency
+// rises), and islands of feasible frequencies narrower than the scan's step sought above it; a
+// family that takes vtol (the EI families) also at design vtols tightened by 2^(-k/4)
+// (BoxCandidate::design_vtol); with `compensate` d_m chosen for each (advise_over_box). A banded
+// family (si, um_si) is designed at the box's middle frequency for the box's frequencies and vtol;
+// when the box's damping range, dead-zones or drive leave more than vtol, its band widened and its
+// design vtol tightened, the shortest design on that grid's feasible boundary (at most 26 designs;
+// box_design.cpp). When none meets vtol, the design of the lowest worst (of those within
+// max_duration, if any is; each family's fallback too, where one of its designs is that short).
+// Throws ArgumentError as worst_over_box, and "vtol", "max_duration", "objective" (smoothing
+// without a printer); LimitError naming the range whose collapse cuts the estimated cost most
+// ("freq_range", "zeta_range", "deadzone_range") and "max_evaluations". Thread safety: every
+// function here may be called concurrently (they share no state).
 BoxDesign design_for_box(const UncertainBox& box, const BoxOptions& options);
 
 }  // namespace posicast
