@@ -170,7 +170,8 @@ class Design(_WithShaper):
     drive), worst_residual_bound, worst_at, feasible (the worsts found meet vtol), certified (their
     verified bounds do too: no point of the box exceeds vtol), the box (freq_range, zeta_range,
     deadzone_range, ...), vtol, candidates (one per family, the same fields; si's and um_si's with
-    their design band and design_vtol), skipped."""
+    their design band; theirs and the EI families' with design_vtol, the vtol they were designed
+    for), skipped."""
     __slots__ = ()
 
 
