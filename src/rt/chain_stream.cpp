@@ -4,6 +4,9 @@
 #include <limits>
 #include <type_traits>
 #include <variant>
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 #include "multi_clones.hpp"
 #include "posicast/rt/detail/compat.hpp"
@@ -291,6 +294,93 @@ POSICAST_MULTI_CLONES void slew_chunk(double& y_out, double s, double* x, std::s
   y_out = y;
 }
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define POSICAST_SLEW_AVX512 1
+// slew_chunk on AVX-512, 8 samples a step with the compares into a mask (the vector extension's
+// 8-lane reduction of slew_rests compiled to lane extracts and was slower than 4 lanes): the same
+// three cases, each decided exactly as there, so the same bits. The previous output rides in lane
+// 7 of `last` (the run before, or y broadcast), and valignq shifts it in front of the run: at rest
+// the loop-carried chain is that one shuffle per 8 samples. (A pragma, not an attribute: the
+// lambdas inside need the target too.)
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+// [w7, v0 .. v6]: each sample's previous output, w the run before.
+[[gnu::always_inline]] inline __m512d before(__m512d v, __m512d w) noexcept {
+  return _mm512_castsi512_pd(_mm512_maskz_alignr_epi64(0xFF, _mm512_castpd_si512(v), _mm512_castpd_si512(w), 7));
+}
+// slew_ramps' check of the candidates c, each sample's previous output p: a full step s up
+// (fl(p + s) = c, the clamp's upper branch) or down at every sample.
+[[gnu::always_inline]] inline __mmask8 ramps(bool up, __m512d p, __m512d c, __m512d v, __m512d sv) noexcept {
+  return up ? _mm512_cmp_pd_mask(_mm512_add_pd(p, sv), c, _CMP_EQ_OQ) & _mm512_cmp_pd_mask(c, v, _CMP_LT_OQ) &
+                  static_cast<__mmask8>(~_mm512_cmp_pd_mask(v, _mm512_sub_pd(p, sv), _CMP_LT_OQ))
+            : _mm512_cmp_pd_mask(_mm512_sub_pd(p, sv), c, _CMP_EQ_OQ) & _mm512_cmp_pd_mask(v, c, _CMP_LT_OQ);
+}
+void slew_chunk_avx512(double& y_out, double s, double* x, std::size_t n) noexcept {
+  double y = y_out;
+  const auto one = [&](double& v) {  // slew_chunk's sample by sample
+    if (v != v) {
+    } else if (v < y - s) {
+      y = y - s;
+    } else if (y + s < v) {
+      y = y + s;
+    } else {
+      y = v;
+    }
+    v = y;
+  };
+  const bool may_ramp = s > 0.0 && s < std::numeric_limits<double>::infinity();
+  const __m512d sv = _mm512_set1_pd(s);
+  const __m512d lane1 = _mm512_setr_pd(1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0);
+  const __m512i seven = _mm512_set1_epi64(7);
+  __m512d last = _mm512_set1_pd(y);     // the previous outputs: y in lane 7
+  __m512d steps = _mm512_setzero_pd();  // (i + 1) d of the ramp under way
+  bool ramping = false, up = false;
+  std::size_t k = 0;
+  for (; k + 8 <= n; k += 8) {
+    const __m512d v = _mm512_loadu_pd(x + k);
+    const __m512d prev = before(v, last);
+    const __mmask8 rest = _mm512_cmp_pd_mask(v, _mm512_sub_pd(prev, sv), _CMP_GE_OQ) &
+                          _mm512_cmp_pd_mask(v, _mm512_add_pd(prev, sv), _CMP_LE_OQ);
+    if (rest == 0xFF) [[likely]] {  // each sample within s of the one before: the clamp returns it
+      last = v;
+      continue;
+    }
+    const __m512d yv = _mm512_maskz_permutexvar_pd(0xFF, seven, last);
+    if (may_ramp) {
+      // The candidates y + (i + 1) d: the ramp's d if one is under way (a ramp along a binade
+      // keeps it), else slew_ramps' d from this y; either way only accepted if they pass the check.
+      if (ramping) {
+        const __m512d c = _mm512_add_pd(yv, steps);
+        if (ramps(up, before(c, last), c, v, sv) == 0xFF) {
+          _mm512_storeu_pd(x + k, c);
+          last = c;
+          continue;
+        }
+      }
+      y = _mm512_cvtsd_f64(yv);
+      up = y < x[k];
+      const double d = (up ? y + s : y - s) - y;
+      steps = _mm512_mul_pd(lane1, _mm512_set1_pd(d));
+      const __m512d c = _mm512_add_pd(yv, steps);
+      if (ramps(up, before(c, last), c, v, sv) == 0xFF) {
+        _mm512_storeu_pd(x + k, c);
+        last = c;
+        ramping = true;
+        continue;
+      }
+    }
+    ramping = false;
+    y = _mm512_cvtsd_f64(yv);
+    for (std::size_t j = 0; j < 8; ++j) one(x[k + j]);
+    last = _mm512_set1_pd(y);
+  }
+  y = _mm512_cvtsd_f64(_mm512_maskz_permutexvar_pd(0xFF, seven, last));
+  for (; k < n; ++k) one(x[k]);
+  y_out = y;
+}
+#pragma GCC pop_options
+#endif
+
 // A backlash of play b over x[0..n) in place, y its output: runs at rest are y throughout.
 POSICAST_MULTI_CLONES void play_chunk(double& y_out, double b, double* x, std::size_t n) noexcept {
   double y = y_out;
@@ -313,6 +403,14 @@ POSICAST_MULTI_CLONES void play_chunk(double& y_out, double b, double* x, std::s
 void copy_chunk(const double* in, double* out, std::size_t n) noexcept {
   if (in != out) std::copy(in, in + n, out);
 }
+
+// A rate limiter over a chunk: the AVX-512 form where the CPU has it, else the clones.
+void slew_run(double& y, double s, double* x, std::size_t n) noexcept {
+#if defined(POSICAST_SLEW_AVX512)
+  if (__builtin_cpu_supports("avx512f")) return slew_chunk_avx512(y, s, x, n);
+#endif
+  slew_chunk(y, s, x, n);
+}
 }  // namespace
 
 // Stage by stage over a chunk: each stage sees the samples the one before gave, in order, as in
@@ -324,7 +422,7 @@ void ChainStream::run_paper(const OddMap& h, bool has_head, Slew& slew, bool has
     double* x = out + c;
     if (has_head) map_chunk(h, in + c, x, m);
     else copy_chunk(in + c, x, m);
-    if (has_slew) slew_chunk(slew.y, slew.max_step, x, m);
+    if (has_slew) slew_run(slew.y, slew.max_step, x, m);
     if (has_tail) map_chunk(t, x, x, m);
   }
 }
@@ -339,17 +437,17 @@ void ChainStream::process(const double* in, double* out, std::size_t n) noexcept
       copy_chunk(in + c, x, m);
       for (General& g : p_.general) {
         map_chunk(g.map, x, x, m);
-        if (g.kind == General::Kind::slew) slew_chunk(g.y, g.width, x, m);
+        if (g.kind == General::Kind::slew) slew_run(g.y, g.width, x, m);
         else if (g.kind == General::Kind::play) play_chunk(g.y, g.width, x, m);
       }
       continue;
     }
     if (p_.has_head) map_chunk(p_.head, in + c, x, m);
     else copy_chunk(in + c, x, m);
-    slew_chunk(p_.slew.y, p_.slew.max_step, x, m);  // rest is not empty: there is a first limiter
+    slew_run(p_.slew.y, p_.slew.max_step, x, m);  // rest is not empty: there is a first limiter
     for (Stage& s : p_.rest) {
       map_chunk(s.map, x, x, m);
-      slew_chunk(s.slew.y, s.slew.max_step, x, m);
+      slew_run(s.slew.y, s.slew.max_step, x, m);
     }
     if (p_.has_tail) map_chunk(p_.tail, x, x, m);
   }
@@ -364,13 +462,13 @@ void ChainStream::process(const double* in, double* out, std::size_t n, double* 
       const BlockStep& b = p_.blocks[i];
       if (b.general >= 0) {
         General& g = p_.general[static_cast<std::size_t>(b.general)];
-        if (g.kind == General::Kind::slew) slew_chunk(g.y, g.width, x, m);
+        if (g.kind == General::Kind::slew) slew_run(g.y, g.width, x, m);
         else play_chunk(g.y, g.width, x, m);  // a General of a block is a limiter or a backlash
       } else if (b.slew < 0) {
         map_chunk(b.map, x, x, m);
       } else {
         Slew& s = slew_of(b.slew);
-        slew_chunk(s.y, s.max_step, x, m);
+        slew_run(s.y, s.max_step, x, m);
       }
       if (stage_out[i] != nullptr) std::copy(x, x + m, stage_out[i] + c);
     }

@@ -1,11 +1,17 @@
 #include "posicast/rt/plant_block.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <utility>
 
 #include "multi_clones.hpp"
 #include "posicast/rt/detail/unrolled.hpp"
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define POSICAST_PLANT_STREAM 1
+#include <immintrin.h>
+#endif
 
 namespace posicast {
 
@@ -74,6 +80,13 @@ struct Lanes {  // the same operations lane by lane
 // (segment s is in[s length, (s + 1) length)), side by side in the lanes. Writes each sample's z1
 // from rest to rest[j S + s] (before the sample advances it, as step() returns y) and leaves each
 // segment's state from rest after its last sample in end1, end2.
+// The segments' own responses carry none of the stream's bits (the joins make them PlantBlock's,
+// within its bound): a * b + c may fuse here (the AVX-512 clone's FMA), fewer operations and a
+// shorter chain per step.
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=fast")
+// (Plus: sign = 1, the state's own terms added without a product.)
+template <bool Plus>
 POSICAST_MULTI_CLONES void from_rest(const PlantStream::Recurrence& k, const double* in, std::size_t length,
                                      double* __restrict rest, double* __restrict end1,
                                      double* __restrict end2) noexcept {
@@ -81,8 +94,9 @@ POSICAST_MULTI_CLONES void from_rest(const PlantStream::Recurrence& k, const dou
   const double sign = k.sign, tr = k.tr, det = k.det, g1 = k.g1, g2 = k.g2;
   const auto advance = [&](std::size_t v, const Lanes& u, double* r) POSICAST_INLINE_LAMBDA {
     store(r + v * W, z1[v]);
-    const Lanes n1 = sign * z1[v] + (z2[v] + g1 * u);  // PlantStream::Recurrence::advance's operations
-    z2[v] = (sign * z2[v] + tr * z2[v]) + (g2 * u - det * z1[v]);
+    // PlantStream::Recurrence::advance's operations
+    const Lanes n1 = (Plus ? z1[v] : sign * z1[v]) + (z2[v] + g1 * u);
+    z2[v] = ((Plus ? z2[v] : sign * z2[v]) + tr * z2[v]) + (g2 * u - det * z1[v]);
     z1[v] = n1;
   };
   std::size_t j = 0;
@@ -104,9 +118,12 @@ POSICAST_MULTI_CLONES void from_rest(const PlantStream::Recurrence& k, const dou
   for (std::size_t v = 0; v < V; ++v) store(end1 + v * W, z1[v]), store(end2 + v * W, z2[v]);
 }
 
-// Phase 3: y = out (z1 from rest + the free response of the segment's start state (a1, a2)).
-POSICAST_MULTI_CLONES void add_free(const double* rest, const double* free, const double* a1, const double* a2,
-                                    double out_scale, std::size_t length, double* out) noexcept {
+// Phase 3: y = out (z1 from rest + the free response of the segment's start state (a1, a2)), each
+// row of W samples of a segment written by put(address, row).
+template <class Put>
+[[gnu::always_inline]] inline void add_free_rows(const double* rest, const double* free, const double* a1,
+                                                 const double* a2, double out_scale, std::size_t length, double* out,
+                                                 Put&& put) noexcept {
   Lanes b1[V], b2[V];
   for (std::size_t v = 0; v < V; ++v) load(b1[v], a1 + v * W), load(b2[v], a2 + v * W);
   const auto y = [&](Lanes& c, std::size_t v, std::size_t j) POSICAST_INLINE_LAMBDA {
@@ -119,7 +136,7 @@ POSICAST_MULTI_CLONES void add_free(const double* rest, const double* free, cons
       Lanes c[W];
       for (std::size_t i = 0; i < W; ++i) y(c[i], v, j + i);
       transpose(c);
-      for (std::size_t s = 0; s < W; ++s) store(out + (v * W + s) * length + j, c[s]);
+      for (std::size_t s = 0; s < W; ++s) put(out + (v * W + s) * length + j, c[s]);
     }
   for (; j < length; ++j)
     for (std::size_t v = 0; v < V; ++v) {
@@ -128,6 +145,32 @@ POSICAST_MULTI_CLONES void add_free(const double* rest, const double* free, cons
       for (std::size_t s = 0; s < W; ++s) out[(v * W + s) * length + j] = c[s];
     }
 }
+
+POSICAST_MULTI_CLONES void add_free(const double* rest, const double* free, const double* a1, const double* a2,
+                                    double out_scale, std::size_t length, double* out) noexcept {
+  add_free_rows(rest, free, a1, a2, out_scale, length, out,
+                [](double* p, const Lanes& c) POSICAST_INLINE_LAMBDA { store(p, c); });
+}
+
+#if defined(POSICAST_PLANT_STREAM)
+// add_free with each row (one whole cache line: out 64-byte aligned, length a multiple of W) stored
+// past the cache (AVX-512's non-temporal store): an output much larger than the cache is not read
+// for ownership first, nor does it evict the tiles' working set.
+// (asm, outside the target: a function of the target would not inline into the rows' template)
+struct StreamRow {
+  [[gnu::always_inline]] void operator()(double* p, const Lanes& c) const noexcept {
+    asm("vmovntpd %1, %0" : "=m"(*reinterpret_cast<Lanes*>(p)) : "v"(c));
+  }
+};
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+void add_free_streaming(const double* rest, const double* free, const double* a1, const double* a2, double out_scale,
+                        std::size_t length, double* out) noexcept {
+  add_free_rows(rest, free, a1, a2, out_scale, length, out, StreamRow{});
+}
+#pragma GCC pop_options
+#endif
+#pragma GCC pop_options
 }  // namespace
 
 Expected<PlantBlock> PlantBlock::make(const SecondOrderPlant& plant, double dt) {
@@ -157,9 +200,10 @@ PlantBlock::Tables PlantBlock::tables(const PlantStream::Recurrence& k) {
   return t;
 }
 
-void PlantBlock::tile(const double* in, double* out, std::size_t length) noexcept {
+void PlantBlock::tile(const double* in, double* out, std::size_t length, bool stream_out) noexcept {
   double end1[S], end2[S], a1[S], a2[S];
-  from_rest(t_.k, in, length, rest_.data(), end1, end2);
+  if (t_.k.sign > 0.0) from_rest<true>(t_.k, in, length, rest_.data(), end1, end2);
+  else from_rest<false>(t_.k, in, length, rest_.data(), end1, end2);
   // Phase 2: each segment's start state, the previous one's carried by A^length, in long double.
   const long double* p = t_.power.data() + 4 * length;
   long double z1 = z1_, z2 = z2_;
@@ -172,6 +216,13 @@ void PlantBlock::tile(const double* in, double* out, std::size_t length) noexcep
   }
   z1_ = z1;
   z2_ = z2;
+#if defined(POSICAST_PLANT_STREAM)
+  if (stream_out && reinterpret_cast<std::uintptr_t>(out) % 64 == 0 && length % W == 0 &&
+      __builtin_cpu_supports("avx512f"))
+    return add_free_streaming(rest_.data(), t_.free.data(), a1, a2, t_.k.out, length, out);
+#else
+  (void)stream_out;
+#endif
   add_free(rest_.data(), t_.free.data(), a1, a2, t_.k.out, length, out);
 }
 
@@ -182,16 +233,19 @@ void PlantBlock::sample_by_sample(const double* in, double* out, std::size_t n) 
   z2_ = z2;
 }
 
-void PlantBlock::process(const double* in, double* out, std::size_t n) noexcept {
+void PlantBlock::process(const double* in, double* out, std::size_t n, bool stream_out) noexcept {
   // Segments shorter than this cost more in their joins than they save: sample by sample.
   constexpr std::size_t shortest = 16;
   std::size_t k = 0;
-  for (; n - k >= S * kSegmentLength; k += S * kSegmentLength) tile(in + k, out + k, kSegmentLength);
+  for (; n - k >= S * kSegmentLength; k += S * kSegmentLength) tile(in + k, out + k, kSegmentLength, stream_out);
   if (const std::size_t length = (n - k) / S; length >= shortest) {
-    tile(in + k, out + k, length);
+    tile(in + k, out + k, length, stream_out);
     k += S * length;
   }
   sample_by_sample(in + k, out + k, n - k);
+#if defined(POSICAST_PLANT_STREAM)
+  if (stream_out) _mm_sfence();  // the streamed rows ordered before whatever the caller stores next
+#endif
 }
 
 }  // namespace posicast

@@ -275,6 +275,40 @@ TEST(ChainBlock, EveryFamilyAndChainWithinThePlantsBoundOfTheStreamsAtEveryBlock
   }
 }
 
+// Past ChainBlock::kStreamFrom samples the output is streamed (non-temporal stores from its first
+// 64-byte boundary): the same values as stored ones (PlantBlock's rows, bit for bit, at every
+// alignment of out), and ChainBlock within the plant's bound of the streams at every alignment.
+TEST(ChainBlock, LongBlocksStreamTheOutputWithTheSameValues) {
+  const double dt = 1e-3;
+  const Mode m = Mode::from_hz(0.5, 0.05);
+  const SecondOrderPlant g = SecondOrderPlant::crane_payload(m);
+  const Chain drive = drive_chain({.inverse = 0.1, .deadzone = 0.12, .rate_limit = 3.0});
+  const std::size_t n = ChainBlock::kStreamFrom + 4099;
+  const std::vector<double> u = bench_command(n);
+  std::vector<double> want(n), driven(n);
+  {
+    ShaperStream ss(zv_shaper(m), dt);
+    ChainStream cs(drive, dt);
+    PlantStream ps(g, dt);
+    for (std::size_t k = 0; k < n; ++k) {
+      driven[k] = cs.step(ss.step(u[k]));
+      want[k] = ps.step(driven[k]);
+    }
+  }
+  std::vector<double> buffer(n + 16), stored(n);
+  for (std::size_t offset : {0, 1, 3, 7, 8}) {
+    double* out = buffer.data() + offset;
+    PlantBlock streamed(g, dt), plain(g, dt);
+    streamed.process(driven.data(), out, n, true);
+    plain.process(driven.data(), stored.data(), n, false);
+    for (std::size_t k = 0; k < n; ++k)
+      ASSERT_EQ(bits(out[k]), bits(stored[k])) << "offset " << offset << ", k = " << k;
+    ChainBlock block(zv_shaper(m), drive, g, dt);
+    block.process(u.data(), out, n);
+    EXPECT_LE(relative_gap(std::vector<double>(out, out + n), want), 1e-13) << "offset " << offset;
+  }
+}
+
 TEST(ChainBlock, RefusesWhatItsStagesRefuse) {
   const Mode m(3.0, 0.05);
   const SecondOrderPlant g = SecondOrderPlant::crane_payload(m);

@@ -38,8 +38,12 @@ class ChainBlock {
   // delayed taps from in only when they differ.
   void process(const double* in, double* out, std::size_t n) noexcept;
   void reset() noexcept;
+  // process() streams its output past the cache (non-temporal stores) from this many samples on
+  // (8 MiB: an output that size is past the cache before it is read again).
+  static constexpr std::size_t kStreamFrom = std::size_t{1} << 20;
 
  private:
+  void run(const double* in, double* out, std::size_t n, bool stream_out) noexcept;
   ChainBlock(ShaperStream&& s, ChainStream&& c, PlantBlock&& p)
       : shaper_(std::move(s)), drive_(std::move(c)), plant_(std::move(p)), scratch_(kTile) {}
   ShaperStream shaper_;

@@ -26,15 +26,18 @@ namespace posicast {
 
 class PlantBlock {
  public:
-  static constexpr std::size_t kSegments = 8;         // side by side: one AVX-512 vector, two AVX2, four SSE2
-  static constexpr std::size_t kSegmentLength = 256;  // a tile of 2048 samples, 16 KiB: in L1 with its scratch
+  static constexpr std::size_t kSegments = 16;        // side by side: two AVX-512 vectors (two chains), four AVX2
+  static constexpr std::size_t kSegmentLength = 128;  // a tile of 2048 samples, 16 KiB: in L1 with its scratch
   static Expected<PlantBlock> make(const SecondOrderPlant& plant, double dt);  // Status::bad_dt
 #if defined(__cpp_exceptions)
   PlantBlock(const SecondOrderPlant& plant, double dt) : PlantBlock(make(plant, dt).value()) {}  // throws Error
 #endif
   // out[k] = y(t_k), the state advanced over [t_k, t_k + dt) with in[k] held, k < n, as n calls of
-  // PlantStream::step would (to the accuracy above); in and out may be the same buffer.
-  void process(const double* in, double* out, std::size_t n) noexcept;
+  // PlantStream::step would (to the accuracy above); in and out may be the same buffer. With
+  // stream_out, the tiles of out that start 64-byte aligned are written with non-temporal stores
+  // where the CPU has AVX-512 (the same values): for outputs far larger than the cache, which
+  // then skip the read for ownership; the stores are fenced before process() returns.
+  void process(const double* in, double* out, std::size_t n, bool stream_out = false) noexcept;
   void reset() noexcept { z1_ = z2_ = 0.0L; }
   // The companion-form state after the last sample, as PlantStream::state() recovers it (its
   // conditioning: there).
@@ -52,7 +55,8 @@ class PlantBlock {
   };
   static Tables tables(const PlantStream::Recurrence& k);
   explicit PlantBlock(Tables&& t) : t_(std::move(t)), rest_(kSegments * kSegmentLength) {}
-  void tile(const double* in, double* out, std::size_t length) noexcept;  // kSegments segments of length
+  void tile(const double* in, double* out, std::size_t length,
+            bool stream_out) noexcept;  // kSegments segments of length
   void sample_by_sample(const double* in, double* out, std::size_t n) noexcept;
 
   Tables t_;
