@@ -10,7 +10,6 @@
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 #define POSICAST_PLANT_STREAM 1
-#include <immintrin.h>
 #endif
 
 namespace posicast {
@@ -85,8 +84,6 @@ struct Lanes {  // the same operations lane by lane
 // shorter chain per step.
 #pragma GCC push_options
 #pragma GCC optimize("fp-contract=fast")
-// (Plus: sign = 1, the state's own terms added without a product.)
-template <bool Plus>
 POSICAST_MULTI_CLONES void from_rest(const PlantStream::Recurrence& k, const double* in, std::size_t length,
                                      double* __restrict rest, double* __restrict end1,
                                      double* __restrict end2) noexcept {
@@ -95,8 +92,8 @@ POSICAST_MULTI_CLONES void from_rest(const PlantStream::Recurrence& k, const dou
   const auto advance = [&](std::size_t v, const Lanes& u, double* r) POSICAST_INLINE_LAMBDA {
     store(r + v * W, z1[v]);
     // PlantStream::Recurrence::advance's operations
-    const Lanes n1 = (Plus ? z1[v] : sign * z1[v]) + (z2[v] + g1 * u);
-    z2[v] = ((Plus ? z2[v] : sign * z2[v]) + tr * z2[v]) + (g2 * u - det * z1[v]);
+    const Lanes n1 = sign * z1[v] + (z2[v] + g1 * u);
+    z2[v] = (sign * z2[v] + tr * z2[v]) + (g2 * u - det * z1[v]);
     z1[v] = n1;
   };
   std::size_t j = 0;
@@ -202,8 +199,7 @@ PlantBlock::Tables PlantBlock::tables(const PlantStream::Recurrence& k) {
 
 void PlantBlock::tile(const double* in, double* out, std::size_t length, bool stream_out) noexcept {
   double end1[S], end2[S], a1[S], a2[S];
-  if (t_.k.sign > 0.0) from_rest<true>(t_.k, in, length, rest_.data(), end1, end2);
-  else from_rest<false>(t_.k, in, length, rest_.data(), end1, end2);
+  from_rest(t_.k, in, length, rest_.data(), end1, end2);
   // Phase 2: each segment's start state, the previous one's carried by A^length, in long double.
   const long double* p = t_.power.data() + 4 * length;
   long double z1 = z1_, z2 = z2_;
@@ -244,7 +240,7 @@ void PlantBlock::process(const double* in, double* out, std::size_t n, bool stre
   }
   sample_by_sample(in + k, out + k, n - k);
 #if defined(POSICAST_PLANT_STREAM)
-  if (stream_out) _mm_sfence();  // the streamed rows ordered before whatever the caller stores next
+  if (stream_out) __builtin_ia32_sfence();  // the streamed rows ordered before whatever the caller stores next
 #endif
 }
 
