@@ -261,21 +261,24 @@ using M4 = long long __attribute__((vector_size(32)));  // a comparison's lanes:
 
 // A rate limiter of step s over x[0..n) in place, y its output: runs at rest pass unchanged, the
 // full-step ramps are written from a vectorized check, the others go sample by sample.
+// One sample v of a rate limiter of step s at output y, in place: min(max(v, y - s), y + s) as the
+// branches it takes (the same results, NaN bounds included): predicted along a ramp, so a ramping
+// sample waits on y + s alone, not on the clamp too.
+[[gnu::always_inline]] inline void slew_one(double& y, double s, double& v) noexcept {
+  if (v != v) {
+  } else if (v < y - s) {
+    y = y - s;
+  } else if (y + s < v) {
+    y = y + s;
+  } else {
+    y = v;
+  }
+  v = y;
+}
+
 POSICAST_MULTI_CLONES void slew_chunk(double& y_out, double s, double* x, std::size_t n) noexcept {
   double y = y_out;
-  // min(max(v, y - s), y + s) as the branches it takes (the same results, NaN bounds included):
-  // predicted along a ramp, so a ramping sample waits on y + s alone, not on the clamp too.
-  const auto one = [&](double& v) {
-    if (v != v) {
-    } else if (v < y - s) {
-      y = y - s;
-    } else if (y + s < v) {
-      y = y + s;
-    } else {
-      y = v;
-    }
-    v = y;
-  };
+  const auto one = [&](double& v) { slew_one(y, s, v); };
   // The ramps' check needs a finite step > 0 (slew_ramps).
   const bool may_ramp = s > 0.0 && s < std::numeric_limits<double>::infinity();
   std::size_t k = 0;
@@ -290,6 +293,89 @@ POSICAST_MULTI_CLONES void slew_chunk(double& y_out, double s, double* x, std::s
   for (; k < n; ++k) one(x[k]);
   y_out = y;
 }
+
+#if defined(__x86_64__) && defined(__GNUC__) && __GNUC__ >= 12 && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define POSICAST_SLEW_AVX512 1
+// slew_chunk on AVX-512, 8 samples a step with the compares into a mask (the vector extension's
+// 8-lane reduction of slew_rests compiled to lane extracts and was slower than 4 lanes): the same
+// three cases, each decided exactly as there, so the same bits. The previous output rides in lane
+// 7 of `last` (the run before, or y broadcast), and valignq shifts it in front of the run: at rest
+// the loop-carried chain is that one shuffle per 8 samples. (A pragma, not an attribute: the
+// lambda inside needs the target too.)
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+// GCC's vector extension and its AVX-512 compare builtin (the real-time core includes no
+// intrinsics header): an 8-lane compare into a mask, tested whole.
+using V8 = double __attribute__((vector_size(64)));
+using V8u = double __attribute__((vector_size(64), aligned(alignof(double))));  // for loads and stores
+enum : int { kEqOq = 0x00, kLtOq = 0x11, kLeOq = 0x12, kGeOq = 0x1d, kCurrentRounding = 4 };
+#define POSICAST_MASK8(a, b, p) \
+  static_cast<unsigned>(__builtin_ia32_cmppd512_mask((a), (b), (p), 0xFF, kCurrentRounding))
+// [w7, v0 .. v6]: each sample's previous output, w the run before.
+[[gnu::always_inline]] inline V8 before(V8 v, V8 w) noexcept {
+  return __builtin_shufflevector(w, v, 7, 8, 9, 10, 11, 12, 13, 14);
+}
+[[gnu::always_inline]] inline V8 lane7(V8 w) noexcept { return __builtin_shufflevector(w, w, 7, 7, 7, 7, 7, 7, 7, 7); }
+// slew_ramps' check of the candidates c, each sample's previous output p: a full step s up
+// (fl(p + s) = c, the clamp's upper branch) or down at every sample.
+[[gnu::always_inline]] inline unsigned ramps(bool up, V8 p, V8 c, V8 v, V8 sv) noexcept {
+  return up ? POSICAST_MASK8(p + sv, c, kEqOq) & POSICAST_MASK8(c, v, kLtOq) & ~POSICAST_MASK8(v, p - sv, kLtOq) & 0xFFu
+            : POSICAST_MASK8(p - sv, c, kEqOq) & POSICAST_MASK8(v, c, kLtOq);
+}
+void slew_chunk_avx512(double& y_out, double s, double* x, std::size_t n) noexcept {
+  double y = y_out;
+  const auto one = [&](double& v) { slew_one(y, s, v); };  // slew_chunk's sample by sample
+  const bool may_ramp = s > 0.0 && s < std::numeric_limits<double>::infinity();
+  const V8 sv = V8{} + s;
+  const V8 lane1 = {1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0};
+  V8 last = V8{} + y;  // the previous outputs: y in lane 7
+  V8 steps = V8{};     // (i + 1) d of the ramp under way
+  bool ramping = false, up = false;
+  std::size_t k = 0;
+  for (; k + 8 <= n; k += 8) {
+    const V8 v = *reinterpret_cast<const V8u*>(x + k);
+    const V8 prev = before(v, last);
+    const unsigned rest = POSICAST_MASK8(v, prev - sv, kGeOq) & POSICAST_MASK8(v, prev + sv, kLeOq);
+    if (rest == 0xFF) [[likely]] {  // each sample within s of the one before: the clamp returns it
+      last = v;
+      continue;
+    }
+    const V8 yv = lane7(last);
+    if (may_ramp) {
+      // The candidates y + (i + 1) d: the ramp's d if one is under way (a ramp along a binade
+      // keeps it), else slew_ramps' d from this y; either way only accepted if they pass the check.
+      if (ramping) {
+        const V8 c = yv + steps;
+        if (ramps(up, before(c, last), c, v, sv) == 0xFF) {
+          *reinterpret_cast<V8u*>(x + k) = c;
+          last = c;
+          continue;
+        }
+      }
+      y = yv[0];
+      up = y < x[k];
+      const double d = (up ? y + s : y - s) - y;
+      steps = lane1 * d;
+      const V8 c = yv + steps;
+      if (ramps(up, before(c, last), c, v, sv) == 0xFF) {
+        *reinterpret_cast<V8u*>(x + k) = c;
+        last = c;
+        ramping = true;
+        continue;
+      }
+    }
+    ramping = false;
+    y = yv[0];
+    for (std::size_t j = 0; j < 8; ++j) one(x[k + j]);
+    last = V8{} + y;
+  }
+  y = last[7];
+  for (; k < n; ++k) one(x[k]);
+  y_out = y;
+}
+#undef POSICAST_MASK8
+#pragma GCC pop_options
+#endif
 
 // A backlash of play b over x[0..n) in place, y its output: runs at rest are y throughout.
 POSICAST_MULTI_CLONES void play_chunk(double& y_out, double b, double* x, std::size_t n) noexcept {
@@ -313,6 +399,14 @@ POSICAST_MULTI_CLONES void play_chunk(double& y_out, double b, double* x, std::s
 void copy_chunk(const double* in, double* out, std::size_t n) noexcept {
   if (in != out) std::copy(in, in + n, out);
 }
+
+// A rate limiter over a chunk: the AVX-512 form where the CPU has it, else the clones.
+void slew_run(double& y, double s, double* x, std::size_t n) noexcept {
+#if defined(POSICAST_SLEW_AVX512)
+  if (__builtin_cpu_supports("avx512f")) return slew_chunk_avx512(y, s, x, n);
+#endif
+  slew_chunk(y, s, x, n);
+}
 }  // namespace
 
 // Stage by stage over a chunk: each stage sees the samples the one before gave, in order, as in
@@ -324,7 +418,7 @@ void ChainStream::run_paper(const OddMap& h, bool has_head, Slew& slew, bool has
     double* x = out + c;
     if (has_head) map_chunk(h, in + c, x, m);
     else copy_chunk(in + c, x, m);
-    if (has_slew) slew_chunk(slew.y, slew.max_step, x, m);
+    if (has_slew) slew_run(slew.y, slew.max_step, x, m);
     if (has_tail) map_chunk(t, x, x, m);
   }
 }
@@ -339,17 +433,17 @@ void ChainStream::process(const double* in, double* out, std::size_t n) noexcept
       copy_chunk(in + c, x, m);
       for (General& g : p_.general) {
         map_chunk(g.map, x, x, m);
-        if (g.kind == General::Kind::slew) slew_chunk(g.y, g.width, x, m);
+        if (g.kind == General::Kind::slew) slew_run(g.y, g.width, x, m);
         else if (g.kind == General::Kind::play) play_chunk(g.y, g.width, x, m);
       }
       continue;
     }
     if (p_.has_head) map_chunk(p_.head, in + c, x, m);
     else copy_chunk(in + c, x, m);
-    slew_chunk(p_.slew.y, p_.slew.max_step, x, m);  // rest is not empty: there is a first limiter
+    slew_run(p_.slew.y, p_.slew.max_step, x, m);  // rest is not empty: there is a first limiter
     for (Stage& s : p_.rest) {
       map_chunk(s.map, x, x, m);
-      slew_chunk(s.slew.y, s.slew.max_step, x, m);
+      slew_run(s.slew.y, s.slew.max_step, x, m);
     }
     if (p_.has_tail) map_chunk(p_.tail, x, x, m);
   }
@@ -364,13 +458,13 @@ void ChainStream::process(const double* in, double* out, std::size_t n, double* 
       const BlockStep& b = p_.blocks[i];
       if (b.general >= 0) {
         General& g = p_.general[static_cast<std::size_t>(b.general)];
-        if (g.kind == General::Kind::slew) slew_chunk(g.y, g.width, x, m);
+        if (g.kind == General::Kind::slew) slew_run(g.y, g.width, x, m);
         else play_chunk(g.y, g.width, x, m);  // a General of a block is a limiter or a backlash
       } else if (b.slew < 0) {
         map_chunk(b.map, x, x, m);
       } else {
         Slew& s = slew_of(b.slew);
-        slew_chunk(s.y, s.max_step, x, m);
+        slew_run(s.y, s.max_step, x, m);
       }
       if (stage_out[i] != nullptr) std::copy(x, x + m, stage_out[i] + c);
     }
