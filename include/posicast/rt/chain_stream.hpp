@@ -96,8 +96,9 @@ class ChainStream {
   double step(double u, double* stage_out) noexcept;
   // step(u) over a whole buffer, the same bits; in and out may be the same buffer. Stage by stage
   // over chunks of 512 samples: the static maps vectorized, and a rate limiter or a backlash
-  // passes each run of 16 samples that leaves it at rest at copy speed (a vectorized check that
-  // the clamp would return its operand), every other run sample by sample.
+  // passes each run that leaves it at rest at copy speed (a vectorized check that the clamp would
+  // return its operand: runs of 8 with AVX-512 mask compares where the CPU has them, for the rate
+  // limiter; else runs of 16 with 4-wide compares), every other run sample by sample.
   void process(const double* in, double* out, std::size_t n) noexcept;
   // step(u, stage_out) over a whole buffer, the same bits: block i's output for sample k into
   // stage_out[i][k] (i < size(); a null stage_out[i] is not written), the chain's into out[k]; in
