@@ -169,6 +169,7 @@ void add_simulate_command(CLI::App& app, Execution mode_) {
         o.modal.add(sub);
       },
       [](const SimulateOpts& o) {
+        o.stream.refuse_several_modes(o.modal);
         const PlantModes modes = o.modal.modes(o.mode);
         const Mode plant = modes.any() ? PlantModeOptions::plant(o.mode, modes) : o.stream.plant(o.mode);
         return simulate_report({plant, o.shaper.spec(plant), o.drive.drive, o.stream.stream(o.mode), o.tail, modes});

@@ -192,7 +192,7 @@ void PlantModeOptions::add(CLI::App& app) {
                         "F:W,..."));
   auto* from = app.add_option("--modes-from", request.modes_from,
                               "the plant's modes from a file of posicast identify --json (a forced fit's weight: "
-                              "-gain; a free decay's: 1)");
+                              "-gain; a free decay's: 1, with a warning: its log has no input)");
   rigging->excludes(modes)->excludes(from);
   modes->excludes(from);
   for (const char* name : {"--freq", "--wn", "--length"})
@@ -501,6 +501,18 @@ StreamIo StreamOptions::stream(const ModeOptions& mode) const {
   if (!out.schedule && amplitudes_option->count() > 0)
     throw Error("--tracking-amplitudes needs --freq-column or --length-column");
   return out;
+}
+
+void StreamOptions::refuse_several_modes(const PlantModeOptions& modal) const {
+  const PlantModesRequest& r = modal.request;
+  if ((!freq_column && !length_column) || !r.any()) return;
+  throw Error(
+      fmt::format("{}: a plant of several modes, not with {} (its tracking shaper follows one mode): give one "
+                  "of them",
+                  r.rigging ? "--rigging"
+                  : r.modes ? "--modes"
+                            : "--modes-from",
+                  freq_column ? "--freq-column" : "--length-column"));
 }
 
 Mode StreamOptions::plant(const ModeOptions& mode) const {

@@ -110,6 +110,9 @@ struct StreamOptions {
   StreamIo stream(const ModeOptions& mode) const;
   // The plant: `mode`'s, or with a schedule column a unit mode carrying --zeta.
   Mode plant(const ModeOptions& mode) const;
+  // A schedule column's tracking shaper follows one mode: Error naming the option of a plant of
+  // several (--rigging, --modes, --modes-from) first, before their own checks (--rigging's length).
+  void refuse_several_modes(const PlantModeOptions& modal) const;
 };
 
 // An option whose text is the name of one of `values`, stored as that value (CLI11 checks the

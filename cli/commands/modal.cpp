@@ -34,7 +34,7 @@ nlohmann::json parsed(const std::string& path) {
 }
 }  // namespace
 
-std::vector<WeightedMode> read_modes_file(const std::string& path, std::string* method) {
+std::vector<WeightedMode> read_modes_file(const std::string& path, std::string* method, std::size_t* assumed) {
   const nlohmann::json j = parsed(path);
   if (!j.is_object() || !j.contains("modes") || !j.at("modes").is_array() || j.at("modes").empty())
     throw Error(
@@ -43,6 +43,7 @@ std::vector<WeightedMode> read_modes_file(const std::string& path, std::string* 
                     path));
   if (method) *method = j.contains("method") && j.at("method").is_string() ? j.at("method").get<std::string>() : "";
   std::vector<WeightedMode> out;
+  if (assumed) *assumed = 0;
   for (std::size_t i = 0; i < j.at("modes").size(); ++i) {
     const nlohmann::json& m = j.at("modes").at(i);
     if (!m.is_object()) throw Error(fmt::format("{}: modes[{}] is not an object", path, i));
@@ -54,6 +55,7 @@ std::vector<WeightedMode> read_modes_file(const std::string& path, std::string* 
       throw Error(fmt::format("{}: modes[{}]: freq {} Hz, zeta {}: {}", path, i, *freq, zeta, message(mode.status())));
     const std::optional<double> weight = field(m, "weight", path, i), gain = field(m, "gain", path, i);
     const double w = weight ? *weight : gain ? -*gain : 1.0;
+    if (assumed && !weight && !gain) ++*assumed;
     if (!(std::isfinite(w) && w != 0.0))
       throw Error(
           fmt::format("{}: modes[{}]: weight {}: expected a finite weight other than 0 (as --modes)", path, i, w));
@@ -81,8 +83,20 @@ PlantModes plant_modes(const PlantModesRequest& r, std::optional<double> length,
     out.from = "modes";
   } else if (r.modes_from) {
     std::string method;
-    out.modes = read_modes_file(*r.modes_from, &method);
+    std::size_t assumed = 0;
+    out.modes = read_modes_file(*r.modes_from, &method, &assumed);
     out.from = {{"file", *r.modes_from}, {"method", method}};
+    if (assumed > 0) {
+      const std::size_t n = out.modes.size();
+      const std::string which = assumed < n ? fmt::format("{} of the modes", assumed)
+                                : n == 1    ? "the mode"
+                                            : "the modes";
+      out.warnings.push_back(
+          fmt::format("{} of {}{} {} no weight or gain: taken at weight 1, but how much a move drives each mode is "
+                      "unknown (a free decay's log has no input); give the weights with the modes, or identify them "
+                      "from a log with its input",
+                      which, *r.modes_from, method.empty() ? "" : " (" + method + ")", assumed == 1 ? "has" : "have"));
+    }
   }
   std::stable_sort(out.modes.begin(), out.modes.end(),
                    [](const WeightedMode& a, const WeightedMode& b) { return a.mode.wn() < b.mode.wn(); });
@@ -117,7 +131,9 @@ void add_modal_residuals(Report& out, const PlantModes& plant, const ModalPredic
       fmt::format("  total {:.6g}: the sum over the modes, the most their residuals reach together\n", residuals.total);
   out.json["plant_modes"] = modes;
   out.json[crane ? "total_sway" : "total_residual_amplitude"] = residuals.total;
+  for (const std::string& w : plant.warnings) t += fmt::format("  warning: {}\n", w);
   out.json["plant_modes_from"] = plant.from;
+  out.json["plant_modes_warnings"] = plant.warnings;
 }
 
 }  // namespace posicast::cli

@@ -25,8 +25,9 @@ struct PlantModesRequest {
 
 // The plant's modes, by increasing frequency, and what they came from (JSON "plant_modes_from").
 struct PlantModes {
-  std::vector<WeightedMode> modes;  // empty: the single mode of --freq, --wn or --length
-  nlohmann::json from = nullptr;    // {"rigging", "mass_ratio", "length"}, "modes" or {"file", "method"}
+  std::vector<WeightedMode> modes;    // empty: the single mode of --freq, --wn or --length
+  nlohmann::json from = nullptr;      // {"rigging", "mass_ratio", "length"}, "modes" or {"file", "method"}
+  std::vector<std::string> warnings;  // what the modes leave unknown (a free decay's weights), sentences
   bool any() const noexcept { return !modes.empty(); }
 };
 
@@ -37,16 +38,19 @@ PlantModes plant_modes(const PlantModesRequest& request, std::optional<double> l
 
 // The modes of identify --json (a file): "modes" [{freq, zeta, and weight, or gain}], one object.
 // A mode's weight is its "weight", else -gain (a forced fit's gain, whose mode the input's
-// acceleration drives with the opposite sign of (M1)), else 1 (a free decay has no gains).
-std::vector<WeightedMode> read_modes_file(const std::string& path, std::string* method = nullptr);
+// acceleration drives with the opposite sign of (M1)), else 1 (a free decay has no gains: its log
+// has no input, so how much the move drives each mode is unknown); `assumed` counts those modes.
+std::vector<WeightedMode> read_modes_file(const std::string& path, std::string* method = nullptr,
+                                          std::size_t* assumed = nullptr);
 
 // What a report's headline sway is beside a plant of several modes (predict's and simulate's text).
 inline constexpr std::string_view kHeadlineSwayOfSeveralModes =
     "; the lowest mode alone at weight 1: the plant's modes, weighted, and their total below";
 
 // JSON "plant_modes" [{freq, wn, zeta, weight, r_value, r_over_H, sway | residual_amplitude}],
-// "total_sway" | "total_residual_amplitude" and "plant_modes_from", and a text line per mode and
-// the total, added to a report. H: the move's height (none: r_over_H null).
+// "total_sway" | "total_residual_amplitude", "plant_modes_from" and "plant_modes_warnings" (the
+// plant's warnings), and a text line per mode, the total and a "warning:" line per warning, added
+// to a report. H: the move's height (none: r_over_H null).
 void add_modal_residuals(Report& out, const PlantModes& plant, const ModalPrediction& residuals, PlantKind kind,
                          double H);
 

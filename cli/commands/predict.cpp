@@ -1,6 +1,8 @@
 #include "commands/predict.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <fmt/format.h>
@@ -54,7 +56,22 @@ nlohmann::json prediction_json(const Move& move, const Prediction& p) {
   const bool crane = move.plant == PlantKind::crane_payload;
   const PlantUnits amplitude = in_plant_units(move.plant, move.mode, crane ? p.r.magnitude() : p.simulated * p.p_unit);
   j[amplitude.name] = amplitude.value;
+  j["notes"] = prediction_notes(move, p);
   return j;
+}
+
+std::vector<std::string> prediction_notes(const Move& move, const Prediction& p) {
+  std::vector<std::string> notes;
+  if (p.passes_nothing) {
+    const Drive& d = move.drive;
+    const double wider = std::max(d.deadzone.value_or(0.0), d.deadzone_negative.value_or(0.0));
+    notes.push_back(
+        fmt::format("the drive passes nothing: the dead-zone (d = {:.6g}) is at least as wide as the "
+                    "shaped command{}, so the plant never moves and |R| = 0 says nothing of the shaper "
+                    "(raise the step or add an inverse dead-zone)",
+                    wider, d.inverse ? fmt::format(" with the inverse d_m = {:.6g}", *d.inverse) : ""));
+  }
+  return notes;
 }
 
 Report predict_report(const PredictRequest& r) {
@@ -87,6 +104,7 @@ Report predict_report(const PredictRequest& r) {
   t += fmt::format("{}    {:.9g}{}{}\n", crane ? "sway |R|/w_d" : "residual amp", amplitude,
                    crane ? " (position units of the command's integral: m for m/s)" : " (the plant's output units)",
                    r.modes.any() ? kHeadlineSwayOfSeveralModes : "");
+  for (const std::string& note : prediction_notes(move, p)) t += "note: " + note + "\n";
   if (r.modes.any())
     add_modal_residuals(out, r.modes, modal_residuals(p.signal, r.modes.modes, move.plant), move.plant, p.H);
   if (r.ranges.any()) add_worst_over_box(out, *move.designed, move, r.ranges);

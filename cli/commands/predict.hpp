@@ -3,6 +3,7 @@
 // exact R-value, the exact simulation of G and the paper's closed form where it has one).
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "commands/design.hpp"
 #include "commands/modal.hpp"
@@ -32,6 +33,9 @@ Report predict_report(const PredictRequest& request);
 // H, K, the R-value, the closed form, the simulation, and the residual in the plant's units
 // ("sway" |R| / w_d for the crane, "residual_amplitude" for the oscillator).
 nlohmann::json prediction_json(const Move& move, const Prediction& prediction);
+// What the numbers alone do not say (JSON "notes", a "note:" line each in the text): a drive that
+// passes nothing (Prediction::passes_nothing: |R| = 0 because the plant never moves).
+std::vector<std::string> prediction_notes(const Move& move, const Prediction& prediction);
 // The request as the library's Move: the shaper designed (shaper_for), the command read (or the
 // step made), the drive resolved.
 Move move_of(const PredictRequest& request);

@@ -285,8 +285,8 @@ Report simulate_report(const SimulateRequest& r) {
   // --K needs H, the final value, and a schedule column its range: read it all once
   InputRows rows(r.io.in, with_schedule(r.io), r.drive.K.has_value() || r.io.schedule.has_value());
   if (r.io.schedule && r.modes.any())
-    throw Error(r.io.schedule->option +
-                " follows one mode: not with a plant of several (--rigging, --modes, --modes-from)");
+    throw Error("--rigging, --modes or --modes-from: a plant of several modes, not with " + r.io.schedule->option +
+                " (its tracking shaper follows one mode): give one of them");
   return r.io.schedule ? simulate_scheduled(r, rows) : simulate_fixed(r, rows, r.mode);
 }
 

@@ -354,24 +354,26 @@ def advise(*, step: float, deadzone_range: Any, freq: Any = None, wn: Any = None
            vtol: float | None = None, band: Any = None, negative: float | None = None, design_freq: Any = None,
            design_wn: Any = None, design_zeta: Any = None, freq_range: Any = None, length_range: Any = None,
            gravity: Any = None, zeta_range: Any = None, deadzone_negative_range: Any = None, rate_limit: Any = None,
-           K: Any = None, saturation: Any = None, backlash: Any = None, threads: int | None = None) -> Advice:
+           K: Any = None, saturation: Any = None, backlash: Any = None, threads: int | None = None,
+           length: Any = None) -> Advice:
     """The inverse dead-zone width d_m for a step H through a dead-zone anywhere in ``deadzone_range``
     (lo, hi) (Sec. 4.1): ``posicast advise``'s fields, computed by the library directly. With
     ``freq_range`` (Hz) or ``length_range`` (m), ``zeta_range``, ``deadzone_negative_range`` or the
     drive's ``rate_limit`` (``K``), ``saturation``, ``backlash``: the d_m minimizing the worst over
     that whole box (``over_box``, ``over_box_mitigated``), on ``threads`` threads (default: every
-    hardware thread; the same advice for any count)."""
-    _require_gravity_user(gravity, None, None, length_range=length_range)
+    hardware thread; the same advice for any count). ``length`` (m): a pendulum's cable length instead
+    of ``freq`` (wn = sqrt(g/L), g ``gravity``, default 9.80665), as predict."""
+    _require_gravity_user(gravity, None, None, length=length, length_range=length_range)
     options = _design_options(order=order, vtol=vtol, band=band, negative=negative, design_freq=design_freq,
                               design_wn=design_wn, design_zeta=design_zeta)
-    ranges = {k: v for k, v in dict(freq_range=freq_range, length_range=length_range, gravity=gravity,
-                                    zeta_range=zeta_range, deadzone_negative_range=deadzone_negative_range,
+    ranges = {k: v for k, v in dict(freq_range=freq_range, length_range=length_range,
+                                    gravity=None if length_range is None else gravity, zeta_range=zeta_range, deadzone_negative_range=deadzone_negative_range,
                                     rate_limit=rate_limit, K=K, saturation=saturation, backlash=backlash,
                                     threads=threads).items()
               if v is not None}
     with _renamed(shaper):
         return Advice(_core._advise(freq, wn, zeta, _shaper_of(shaper, impulses), step, deadzone_range, options,
-                                    ranges))
+                                    ranges, _modal(length, None, None, None, None, gravity)))
 
 
 def _command_arrays(command: Any) -> tuple[Any, Any]:
@@ -480,7 +482,7 @@ def sweep(figure: str, *, points: int | None = None, out: str | None = None, fro
           design_wn: Any = None,
           design_zeta: Any = None, freq_range: Any = None, length_range: Any = None, gravity: Any = None,
           zeta_range: Any = None, deadzone_range: Any = None, deadzone_negative_range: Any = None,
-          max_evaluations: int | None = None, threads: int | None = None) -> SweepResult:
+          max_evaluations: int | None = None, threads: int | None = None, length: Any = None) -> SweepResult:
     """A theory figure's data (``figure`` "fig4", "fig9a", ..., ``points`` along d/H), or your move
     (predict's keywords) with its dead-zone (``figure="deadzone"``: d from ``from_`` to ``to``) or its
     plant's frequency (``"frequency"``: the ratio) swept: ``posicast sweep``'s fields, computed by the
@@ -488,14 +490,16 @@ def sweep(figure: str, *, points: int | None = None, out: str | None = None, fro
     CSV path, if given). ``command="file.csv"`` runs ``posicast sweep --command``. The ranges of the
     other parameters (as predict: ``freq_range`` ... ``deadzone_negative_range``) add each row's worst
     over them (columns worst_over_box, worst_bound) and ``over_box``. A move's rows are computed on
-    ``threads`` threads (default: every hardware thread; the same table for any count).
+    ``threads`` threads (default: every hardware thread; the same table for any count). ``length``
+    (m): a pendulum's cable length instead of ``freq`` (wn = sqrt(g/L), g ``gravity``, default
+    9.80665), as predict.
     """
-    _require_gravity_user(gravity, None, None, length_range=length_range)
+    _require_gravity_user(gravity, None, None, length=length, length_range=length_range)
     ranges = _ranges(freq_range, length_range, gravity, zeta_range, deadzone_range, deadzone_negative_range,
                      max_evaluations, threads)
     if not isinstance(figure, str) or figure.startswith("-"):
         raise ValueError(f"figure: {figure!r} is not a figure or a sweep axis (deadzone, frequency, fig9a, ...)")
-    move = dict(from_=from_, to=to, freq=freq, wn=wn, step=step, command=command, deadzone=deadzone, inverse=inverse,
+    move = dict(from_=from_, to=to, freq=freq, wn=wn, length=length, step=step, command=command, deadzone=deadzone, inverse=inverse,
                 rate_limit=rate_limit, K=K, saturation=saturation, backlash=backlash, shaper=shaper, impulses=impulses,
                 order=order, vtol=vtol, band=band, negative=negative, design_freq=design_freq, design_wn=design_wn,
                 design_zeta=design_zeta, **ranges)
@@ -523,7 +527,8 @@ def sweep(figure: str, *, points: int | None = None, out: str | None = None, fro
                              design_zeta=design_zeta)
     with _renamed(plant, interp, shaper, out):
         return SweepResult(_core._sweep_move(figure, from_, to, points, out, freq, wn, zeta, shaper, step, t, u, interp,
-                                             K, plant, design, ranges, deadzone=deadzone, inverse=inverse,
+                                             K, plant, design, ranges, _modal(length, None, None, None, None, gravity),
+                                             deadzone=deadzone, inverse=inverse,
                                              rate_limit=rate_limit, saturation=saturation, backlash=backlash))
 
 

@@ -99,7 +99,8 @@ class _WithShaper(Result):
 
 class Prediction(_WithShaper):
     """predict(): mode, shaper {type, impulses}, the drive's blocks, plant, H, K, r_value, r_phase,
-    r_over_H, closed_form, closed_form_equation, ratio, closed_form_ratio, simulated, p_unit, tf."""
+    r_over_H, closed_form, closed_form_equation, ratio, closed_form_ratio, simulated, p_unit, tf,
+    notes (sentences: a drive that passes nothing)."""
     __slots__ = ()
     # the fields, for type checkers (read through __getattr__)
     mode: Result
@@ -123,6 +124,7 @@ class Prediction(_WithShaper):
     simulated: float
     p_unit: float
     tf: float
+    notes: list
 
 
 class MoveResult(_WithShaper):

@@ -21,6 +21,7 @@
 #include "commands/sensitivity.hpp"
 #include "commands/shaper.hpp"
 #include "fields.hpp"
+#include "modal.hpp"
 #include "options.hpp"
 
 namespace posicast::python {
@@ -171,10 +172,11 @@ Shaper shaper_py(py::handle type, py::handle freq, py::handle wn, py::handle zet
   return about("", [&] { return Shaper(s.impulses(), spec.type); });  // a product keeps the family's name
 }
 
-// The plant's mode and the shaper of sensitivity and advise: shaper= a name or a Shaper.
+// The plant's mode and the shaper of sensitivity and advise: shaper= a name or a Shaper; the mode
+// freq, wn or a pendulum's length (with gravity) in `plant` (advise's).
 std::pair<Mode, ShaperSpec> plant_and_spec(py::handle freq, py::handle wn, py::handle zeta, py::handle shaper,
-                                           const py::dict& options) {
-  const Mode mode = mode_from(freq, wn, zeta);
+                                           const py::dict& options, const py::dict& plant = {}) {
+  const Mode mode = plant_mode_from({}, plant, freq, wn, zeta);
   return {mode, spec_from(shaper, options, mode)};
 }
 
@@ -220,8 +222,8 @@ py::dict sensitivity_py(py::handle freq, py::handle wn, py::handle zeta, py::han
 }
 
 py::dict advise_py(py::handle freq, py::handle wn, py::handle zeta, py::handle shaper, py::handle step,
-                   py::handle deadzone_range, const py::dict& options, const py::dict& ranges) {
-  const auto [mode, spec] = plant_and_spec(freq, wn, zeta, shaper, options);
+                   py::handle deadzone_range, const py::dict& options, const py::dict& ranges, const py::dict& plant) {
+  const auto [mode, spec] = plant_and_spec(freq, wn, zeta, shaper, options, plant);
   if (!ranges.empty()) {  // over a box or through the drive's blocks: the CLI's own computation
     py::dict blocks;      // the drive's fixed blocks; the rest are ranges
     for (const char* k : {"rate_limit", "saturation", "backlash"})
@@ -353,7 +355,8 @@ void bind_analysis(py::module_& m) {
   m.def("_sensitivity", &sensitivity_py, "freq"_a, "wn"_a, "zeta"_a, "shaper"_a, "vtol"_a, "from_"_a, "to"_a,
         "points"_a, "options"_a, "sensitivity_curve and insensitivity: the fields of posicast sensitivity --json");
   m.def("_advise", &advise_py, "freq"_a, "wn"_a, "zeta"_a, "shaper"_a, "step"_a, "deadzone_range"_a, "options"_a,
-        "ranges"_a, "advise_inverse_deadzone (or advise_over_box): the fields of posicast advise --json");
+        "ranges"_a, "plant"_a = py::dict(),
+        "advise_inverse_deadzone (or advise_over_box): the fields of posicast advise --json");
   m.def("_identify", &identify_py, "t"_a, "y"_a, "command"_a, "u"_a, "input"_a, "from_"_a, "to"_a, "settle"_a,
         "modes"_a, "fit_modes on the arrays: the fields of posicast identify --json");
   m.def("_identify_drive", &identify_drive_py, "t"_a, "command"_a, "velocity"_a,

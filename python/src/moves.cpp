@@ -233,7 +233,8 @@ py::dict sweep_figure_py(py::handle figure, py::handle points, py::handle out) {
 py::dict sweep_move_py(py::handle axis, py::handle from, py::handle to, py::handle points, py::handle out,
                        py::handle freq, py::handle wn, py::handle zeta, py::handle shaper, py::handle step,
                        py::handle t, py::handle u, py::handle interp, py::handle K, py::handle plant,
-                       const py::dict& shaper_options, const py::dict& ranges, const py::kwargs& blocks) {
+                       const py::dict& shaper_options, const py::dict& ranges, const py::dict& modal,
+                       const py::kwargs& blocks) {
   MoveSweep s;
   s.axis = choice(axis, "figure", sweep_axes(), sweep_axis_name, ChoiceWording::cli);
   s.from = optional_number(from, "from_");
@@ -243,7 +244,8 @@ py::dict sweep_move_py(py::handle axis, py::handle from, py::handle to, py::hand
     s.points = points.cast<int>();
   }
   const py::object H = step.is_none() && t.is_none() ? py::float_(1.0) : py::reinterpret_borrow<py::object>(step);
-  s.move = move_from(freq, wn, zeta, shaper, H, t, u, interp, K, plant, shaper_options, blocks);  // step 1 by default
+  s.move = move_from(freq, wn, zeta, shaper, H, t, u, interp, K, plant, shaper_options, blocks, {},
+                     modal);  // step 1 by default; modal: a pendulum's length (and gravity) for the mode
   const cli::RangeBox box = ranges_from(ranges);
   naming_keywords([&] { cli::require_box_for_limits(box, box.any(), true); });  // threads: the rows
   s.over = cli::sweep_box(s.move, box);
@@ -283,6 +285,7 @@ void bind_moves(py::module_& m) {
         "sweep(figure): the fields of posicast sweep FIGURE --json, with the table's columns as data");
   m.def("_sweep_move", &sweep_move_py, "axis"_a, "from_"_a, "to"_a, "points"_a, "out"_a, "freq"_a, "wn"_a, "zeta"_a,
         "shaper"_a, "step"_a, "t"_a, "u"_a, "interp"_a, "K"_a, "plant"_a, "shaper_options"_a, "ranges"_a,
+        "modal"_a = py::dict(),
         "sweep_move: the fields of posicast sweep deadzone|frequency --json, with the table's columns as data");
 }
 

@@ -116,6 +116,10 @@ Prediction predict(const Move& move) {
   const double t0 = move.command.empty() ? 0.0 : move.command.knots().front().t;
   p.signal = exact_output(drive_chain(move.drive), shape(shifted(move.command, -t0), shaper));
   p.r = r_value(p.signal, move.mode);  // t_f: when the signal reaching G settles (eq. 6)
+  const auto zero = [](const PiecewiseLinear& f) {
+    return std::all_of(f.knots().begin(), f.knots().end(), [](const Knot& k) { return k.y == 0.0; });
+  };
+  p.passes_nothing = zero(p.signal) && !zero(move.command);
 
   const SecondOrderPlant plant = plant_for(move.plant, move.mode);
   p.p_unit = plant.p_unit();

@@ -622,6 +622,36 @@ TEST(Commands, ABoxWhoseDeadZoneSwallowsTheStepSaysWhereInTheBoxAndNamesTheNegat
   EXPECT_NE(n.text.find(" at 0.2 Hz, zeta 0, d 0 (negative side 0.01);"), std::string::npos) << n.text;
 }
 
+TEST(Commands, PredictSaysWhenTheDriveAbsorbsTheWholeStep) {
+  // A dead-zone of 2 under a step of 1 passes nothing: |R| = 0 because the plant never moves, which
+  // the report says (JSON notes, a note line); an inverse that clears it, or a narrower dead-zone,
+  // passes the move and says nothing.
+  PredictRequest req{Mode(2 * pi * 0.5), ShaperType::zv, StepCommand{1.0}, {}};
+  req.drive.deadzone = 2.0;
+  const Report r = predict_report(req);
+  EXPECT_EQ(r.json.at("r_value").get<double>(), 0.0);
+  ASSERT_EQ(r.json.at("notes").size(), 1u);
+  const std::string note = r.json.at("notes").at(0).get<std::string>();
+  EXPECT_EQ(note.rfind("the drive passes nothing: the dead-zone (d = 2) is at least as wide as the shaped command, so "
+                       "the plant never moves",
+                       0),
+            0u)
+      << note;
+  EXPECT_NE(r.text.find("\nnote: " + note + "\n"), std::string::npos) << r.text;
+  req.drive.inverse = 0.5;  // 1 + 0.5 < 2: still nothing
+  const Report small = predict_report(req);
+  ASSERT_EQ(small.json.at("notes").size(), 1u);
+  EXPECT_NE(small.json.at("notes").at(0).get<std::string>().find(" with the inverse d_m = 0.5,"), std::string::npos);
+  req.drive.inverse = 1.5;  // 1 + 1.5 > 2: the drive moves
+  const Report cleared = predict_report(req);
+  EXPECT_GT(cleared.json.at("r_value").get<double>(), 0.0);
+  EXPECT_EQ(cleared.json.at("notes"), nlohmann::json::array());
+  EXPECT_EQ(cleared.text.find("note:"), std::string::npos) << cleared.text;
+  req.drive.inverse.reset();
+  req.drive.deadzone = 0.999;  // just inside the step: a sliver passes
+  EXPECT_EQ(predict_report(req).json.at("notes"), nlohmann::json::array());
+}
+
 TEST(Commands, AShaperOfAnotherOrderIsLabelledByItsOrder) {
   ShaperSpec spec(ShaperType::zvd);
   spec.design.order = 3;

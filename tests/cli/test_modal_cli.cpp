@@ -155,6 +155,22 @@ TEST_F(Cli, PlantModeOptionsRefuseWhatTheyCannotUse) {
                      "text.json: not identify's fields as JSON (at byte 2)");
 }
 
+TEST_F(Cli, AScheduleColumnRefusesAPlantOfSeveralModesNamingThatOptionFirst) {
+  // --length-column's tracking shaper follows one mode: the option of several modes is named first
+  // (--rigging's own check, which asked for --length, came first before).
+  const std::string in = file("l.csv", "t,u,L\n0,0,5\n1,1,5\n2,1,5\n");
+  const std::vector<std::string> sim{"simulate", "--in", in, "--out", path("o.csv")};
+  const std::string modes = file("m.json", R"({"modes": [{"freq": 0.2, "weight": 1}]})");
+  for (const auto& [given, name] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--rigging", "1.5", "--mass-ratio", "4"}, "--rigging"},
+           {{"--modes", "0.2:1,0.5:-0.1"}, "--modes"},
+           {{"--modes-from", modes}, "--modes-from"}})
+    for (const char* column : {"--length-column", "--freq-column"})
+      expect_usage_error(with(with(sim, {column, "L"}), given),
+                         "error: " + name + ": a plant of several modes, not with " + column +
+                             " (its tracking shaper follows one mode): give one of them\n");
+}
+
 TEST_F(Cli, IdentifiedModesPassStraightIntoPredict) {
   // The virtual crane's double pendulum logs a working session; identify fits its two modes from
   // the trolley's velocity; predict takes that JSON as the plant. Its modes are (P4)'s and its
@@ -177,6 +193,7 @@ TEST_F(Cli, IdentifiedModesPassStraightIntoPredict) {
   const json j = run_json({"predict", "--step", "0.5", "--modes-from", file_path, "--json"});
   ASSERT_EQ(j.at("plant_modes").size(), 2u);
   EXPECT_EQ(j.at("plant_modes_from").at("method"), "forced");
+  EXPECT_EQ(j.at("plant_modes_warnings"), json::array());  // a forced fit's gains are its weights
   const auto wn = p.wn();
   const auto c = p.payload_weights();
   for (std::size_t i = 0; i < 2; ++i) {
@@ -190,6 +207,38 @@ TEST_F(Cli, IdentifiedModesPassStraightIntoPredict) {
   const std::string in = sampled_step("step.csv", 0.01, 100);
   const json sim = run_json({"simulate", "--in", in, "--out", path("o.csv"), "--modes-from", file_path, "--json"});
   EXPECT_EQ(sim.at("plant_modes").size(), 2u);
+}
+
+TEST_F(Cli, AFreeDecaysModesAreTakenAtWeightOneWithAWarning) {
+  // A free decay's fit has no gains (its log has no input): predict takes each mode at weight 1
+  // and says that the weights are unknown, in the text and the JSON; a mode with a weight is not
+  // counted.
+  const std::string free = file("free.json", R"({"method": "free decay", "modes": [{"freq": 0.2, "zeta": 0.01},
+                                                 {"freq": 0.55, "zeta": 0.01}]})");
+  const json j = run_json({"predict", "--step", "0.5", "--modes-from", free, "--json"});
+  ASSERT_EQ(j.at("plant_modes").size(), 2u);
+  EXPECT_EQ(at(j, 0, "weight"), 1.0);
+  EXPECT_EQ(at(j, 1, "weight"), 1.0);
+  ASSERT_EQ(j.at("plant_modes_warnings").size(), 1u);
+  const std::string warning = j.at("plant_modes_warnings").at(0).get<std::string>();
+  EXPECT_EQ(warning.rfind("the modes of " + free + " (free decay) have no weight or gain: taken at weight 1", 0), 0u)
+      << warning;
+  const Result text = run({"predict", "--step", "0.5", "--modes-from", free});
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("  warning: " + warning + "\n"), std::string::npos) << text.out;
+  const std::string half = file("half.json", R"({"modes": [{"freq": 0.2, "weight": 1.2}, {"freq": 0.55}]})");
+  const json h = run_json({"simulate", "--in", sampled_step("step.csv", 0.01, 100), "--out", path("o.csv"),
+                           "--modes-from", half, "--json"});
+  ASSERT_EQ(h.at("plant_modes_warnings").size(), 1u);
+  EXPECT_EQ(h.at("plant_modes_warnings").at(0).get<std::string>().rfind("1 of the modes of " + half + " has no", 0), 0u)
+      << h.at("plant_modes_warnings");
+  const std::string one = file("one.json", R"({"method": "free decay", "modes": [{"freq": 0.2}]})");
+  const json o = run_json({"predict", "--step", "0.5", "--modes-from", one, "--json"});
+  EXPECT_EQ(
+      o.at("plant_modes_warnings").at(0).get<std::string>().rfind("the mode of " + one + " (free decay) has no", 0), 0u)
+      << o.at("plant_modes_warnings");
+  const json given = run_json({"predict", "--step", "0.5", "--modes", "0.2:1,0.55:1", "--json"});
+  EXPECT_EQ(given.at("plant_modes_warnings"), json::array());
 }
 
 }  // namespace

@@ -242,6 +242,40 @@ def test_advise_over_a_box_is_the_clis_json(cli):
         "--rate-limit", 0.4, "--shaper", "zvd")
 
 
+def test_advise_and_sweep_take_a_pendulums_length_as_predict(cli, tmp_path):
+    # length= (m) instead of a frequency, wn = sqrt(g/L) at g = 9.80665 or gravity=: the CLI's --length.
+    wn = (9.80665 / 6.4) ** 0.5
+    a = posicast.advise(length=6.4, step=0.5, deadzone_range=(0.05, 0.1), shaper="zvd")
+    assert a == cli("advise", "--length", 6.4, "--step", 0.5, "--deadzone-range", "0.05:0.1", "--shaper", "zvd")
+    assert a["mode"]["wn"] == pytest.approx(wn, rel=1e-15)
+    assert a["mode"]["wn"] == posicast.predict(length=6.4, step=0.5, shaper="zvd")["mode"]["wn"]
+    g = posicast.advise(length=6.4, gravity=9.81, step=0.5, deadzone_range=(0.05, 0.1), rate_limit=0.4)
+    assert g == cli("advise", "--length", 6.4, "--gravity", 9.81, "--step", 0.5, "--deadzone-range", "0.05:0.1",
+                    "--rate-limit", 0.4)
+    assert g["mode"]["wn"] == pytest.approx((9.81 / 6.4) ** 0.5, rel=1e-15)
+    got = posicast.sweep("frequency", length=6.4, step=1.0, deadzone=0.2, points=11).to_dict()
+    ref = cli("sweep", "frequency", "--length", 6.4, "--step", 1.0, "--deadzone", 0.2, "--points", 11,
+              "--out", tmp_path / "s.csv")
+    got.pop("data"), got.pop("out"), ref.pop("out")
+    assert got == ref
+    assert got != posicast.sweep("frequency", length=6.4, gravity=9.7, step=1.0, deadzone=0.2, points=11).to_dict()
+    # A command from a CSV runs the CLI's sweep --command with --length.
+    (tmp_path / "c.csv").write_text("t,u\n0,0\n1,0.5\n")
+    got = posicast.sweep("deadzone", length=6.4, command=str(tmp_path / "c.csv"), to=0.2, points=5).to_dict()
+    ref = cli("sweep", "deadzone", "--length", 6.4, "--command", tmp_path / "c.csv", "--to", 0.2, "--points", 5,
+              "--out", tmp_path / "d.csv")
+    got.pop("data"), got.pop("out"), ref.pop("out")
+    assert got == ref
+    with pytest.raises(ValueError, match="length excludes freq and wn"):
+        posicast.advise(length=6.4, freq=0.2, step=0.5, deadzone_range=(0.05, 0.1))
+    with pytest.raises(ValueError, match="length: must be"):
+        posicast.sweep("frequency", length=-1.0, step=1.0)
+    with pytest.raises(ValueError, match="gravity 9.81 is used only with length or length_range"):
+        posicast.advise(freq=0.2, gravity=9.81, step=0.5, deadzone_range=(0.05, 0.1))
+    with pytest.raises(ValueError, match="length: the figure fig4 has the paper's parameters"):
+        posicast.sweep("fig4", length=6.4)
+
+
 def test_advise_worsts_are_r_over_h_as_designs(cli):
     # ZV at 1 rad/s, undamped, H = 2, d in [0.2, 0.6]: d_m = 0.4 leaves |R| = 0.2 at both ends (eq. 28),
     # none 0.6 at d = 0.6 (eq. 12); the worsts are |R|/H (design's worst_residual), |R| under r_value.

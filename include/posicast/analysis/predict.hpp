@@ -64,6 +64,9 @@ struct Prediction {
   std::optional<double> ratio;              // eq. (16) numerically: |R^_ynp| / |R^_unit|
   std::optional<double> closed_form_ratio;  // eq. (16) from the closed forms
   PiecewiseLinear signal;                   // y_np: what reaches G, in time from the command's first knot
+  // The command moves but nothing reaches G (y_np = 0 throughout): a dead-zone at least as wide as
+  // the shaped command, not cleared by the inverse. |R| is then 0 because the plant never moves.
+  bool passes_nothing = false;
   // |R|/H, for a move that does not end at rest (H != 0).
   std::optional<double> r_over_H() const noexcept {
     return H != 0.0 ? std::optional<double>(r.magnitude() / std::abs(H)) : std::nullopt;
