@@ -130,12 +130,11 @@ function designOf(report) {
 
 // A dropped log: identify the mode, identify-drive the dead-zone and rate limit, design over
 // freq_range (default: the identified frequency +-10 %) through that drive, export the result.
-// Its preview designs without the banded families (si, um_si: each a search over its band and
-// vtol, docs/theory.md "Banded families"), about two thirds of a compensated design's time
-// (natively 0.06 of 0.09 s CPU for the virtual crane's log; docs/explorer.md), and exports the
-// shortest of the others; the families are designed independently, so the preview's candidates
-// are the final's.
-const bandedFamilies = ['si', 'um_si'];
+// Its preview designs only a few fast families (previewFamilies: zv, zvd and ei, about 4 of the
+// 80 ms of CPU a compensated design of all 15 takes natively for the virtual crane's log; si and
+// um_si about 26 each, the other ten 1 to 5; docs/explorer.md) and exports the shortest of them;
+// the families are designed independently, so the preview's candidates are the final's.
+const previewFamilies = ['zv', 'zvd', 'ei'];
 const log = {
   title: 'your log',
   keys: ['column', 'command_column', 'velocity_column', 'step', 'freq_range', 'format', 'dt'],
@@ -146,8 +145,9 @@ const log = {
   preview(ctx, state) {
     if (!ctx.logName) return null;
     const option = ctx.posicast.options('design').find((o) => o.name === '--shapers');
-    const families = /\{([^}]*)\}/.exec(option?.type ?? '')?.[1].split(',').filter((f) => !bandedFamilies.includes(f));
-    return families?.length ? logReport(ctx, state, ['--shapers', families.join(',')]) : null;
+    const known = /\{([^}]*)\}/.exec(option?.type ?? '')?.[1].split(',') ?? [];
+    const families = previewFamilies.filter((f) => known.includes(f));
+    return families.length ? logReport(ctx, state, ['--shapers', families.join(',')]) : null;
   },
 };
 

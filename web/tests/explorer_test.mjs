@@ -234,12 +234,19 @@ async function checkLog(browser) {
   if (commands.length !== 4 || reports.some((r) => r.error)) return fail(`log: commands ${commands} gave ${JSON.stringify(reports.map((r) => r.error))}`);
   const shown = await shownNumbers(page);
   same(shown, {identify, drive, design}, 'log');
-  // Its preview designed every family but si and um_si (the banded ones), each as the final did.
+  // Its preview designed only zv, zvd and ei (the fast families), each as the final did, and chose
+  // and exported the shortest of them, as the CLI does given those three.
   const {last} = await page.evaluate(() => window.posicastExplorer);
   const previewed = Object.fromEntries((last.preview?.design?.candidates ?? []).map((c) => [c.type, c]));
   const finals = Object.keys(shown).filter((k) => /^design\.candidates\.\d+\.type$/.test(k)).map((k) => [k.split('.')[2], shown[k]]);
-  const banded = finals.filter(([, type]) => !previewed[type]).map(([, type]) => type);
-  if (last.stages.length !== 2 || last.stages[0].final || banded.join() !== 'si,um_si') fail(`log: the preview lacks [${banded}], want [si,um_si]`);
+  const kept = finals.filter(([, type]) => previewed[type]).map(([, type]) => type);
+  if (last.stages.length !== 2 || last.stages[0].final || kept.join() !== 'zv,zvd,ei' || Object.keys(previewed).length !== 3 ||
+      finals.length !== 15)
+    fail(`log: the preview designed [${Object.keys(previewed)}] of the final's ${finals.length}, want [zv,zvd,ei] of 15`);
+  const fewer = cli(['design', ...commands[2].split(' ').slice(2).map((a) => a.replace(/^'|'$/g, '')), '--shapers', 'zv,zvd,ei']);
+  if (fewer.error || !(Math.abs(last.preview.design.duration - fewer.duration) <= 1e-9 * fewer.duration) ||
+      last.preview.design.type !== fewer.type)
+    fail(`log: the preview chose ${last.preview.design.type} (${last.preview.design.duration} s), the CLI ${fewer.type} (${fewer.duration} s)`);
   for (const [i, type] of finals) {
     const c = previewed[type] && flatten(previewed[type]);
     const differ = c && Object.keys(c).filter((k) => String(c[k]) !== shown[`design.candidates.${i}.${k}`]);
