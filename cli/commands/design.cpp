@@ -175,6 +175,23 @@ std::string box_text(const BoxRequest& r, const UncertainBox& b, const BoxOption
 }
 }  // namespace
 
+namespace {
+// What the numbers cannot say: a dead-zone at least as wide as the command everywhere in the box
+// passes nothing, so a worst of 0 says nothing of the shapers (predict's note, over the box).
+std::vector<std::string> design_notes(const UncertainBox& b, const BoxDesign& d) {
+  double H = 0.0;
+  for (const Knot& k : b.command.knots()) H = std::max(H, std::abs(k.y));
+  const double narrowest = std::min(b.deadzone.lo, b.deadzone_negative ? b.deadzone_negative->lo : b.deadzone.lo);
+  const BoxCandidate& c = d.candidates[d.chosen];
+  if (!(H > 0.0 && narrowest >= H && c.residual.value == 0.0 && c.d_m == 0.0)) return {};
+  return {
+      fmt::format("the drive passes nothing: the dead-zone (d >= {:.6g}) is at least as wide as the command "
+                  "(H = {:.6g}) over the whole box, so the plant never moves and |R|/H = 0 says nothing of the "
+                  "shapers (raise the step or give --compensate)",
+                  narrowest, H)};
+}
+}  // namespace
+
 nlohmann::json design_json(const DesignRequest& r, const UncertainBox& b, const BoxDesign& d) {
   if (d.candidates.empty()) {
     std::string why;
@@ -195,6 +212,7 @@ nlohmann::json design_json(const DesignRequest& r, const UncertainBox& b, const 
   j["objective"] = r.options.objective == BoxObjective::smoothing ? "smoothing" : "duration";
   j["candidates"] = table;
   j["skipped"] = d.skipped;
+  j["notes"] = design_notes(b, d);
   return j;
 }
 
@@ -300,6 +318,7 @@ Report design_report(const DesignRequest& r) {
   out.text += "every family's shortest design meeting vtol (or its lowest worst):\n";
   for (const BoxCandidate& k : d.candidates) out.text += candidate_line(k, r.box, r.options);
   for (const std::string& s : d.skipped) out.text += fmt::format("  skipped {}\n", s);
+  for (const std::string& s : design_notes(b, d)) out.text += fmt::format("note: {}\n", s);
   return out;
 }
 

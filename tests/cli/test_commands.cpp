@@ -631,6 +631,31 @@ TEST(Commands, ABoxWhoseDeadZoneSwallowsTheStepSaysWhereInTheBoxAndNamesTheNegat
   EXPECT_NE(n.text.find(" at 0.2 Hz, zeta 0, d 0 (negative side 0.01);"), std::string::npos) << n.text;
 }
 
+TEST(Commands, DesignSaysWhenTheDeadZoneSwallowsTheCommandOverTheBox) {
+  // 0.2-0.3 Hz, a dead-zone of 2 to 3 under a step of 1: every family's worst is 0 because the plant
+  // never moves; the design says so (JSON notes, a note line). Below the step (1.5 to 3 of a step
+  // of 2) it moves and says nothing; with --compensate the inverse can clear it (no note either).
+  DesignRequest req;
+  req.box.ranges.freqs = std::pair{0.2, 0.3};
+  req.box.ranges.deadzones = std::pair{2.0, 3.0};
+  req.box.step = 1.0;
+  req.options.families = {ShaperType::zv, ShaperType::ei};
+  const Report r = design_report(req);
+  EXPECT_EQ(r.json.at("worst_residual").get<double>(), 0.0);
+  ASSERT_EQ(r.json.at("notes").size(), 1u) << r.json.dump();
+  const std::string note = r.json.at("notes").at(0).get<std::string>();
+  EXPECT_EQ(
+      note.rfind("the drive passes nothing: the dead-zone (d >= 2) is at least as wide as the command (H = 1)", 0), 0u)
+      << note;
+  EXPECT_NE(r.text.find("\nnote: " + note + "\n"), std::string::npos) << r.text;
+  req.box.ranges.deadzones = std::pair{1.5, 3.0};
+  req.box.step = 2.0;
+  const Report moves = design_report(req);
+  EXPECT_GT(moves.json.at("worst_residual").get<double>(), 0.0);
+  EXPECT_EQ(moves.json.at("notes"), nlohmann::json::array());
+  EXPECT_EQ(moves.text.find("note:"), std::string::npos) << moves.text;
+}
+
 TEST(Commands, PredictSaysWhenTheDriveAbsorbsTheWholeStep) {
   // A dead-zone of 2 under a step of 1 passes nothing: |R| = 0 because the plant never moves, which
   // the report says (JSON notes, a note line); an inverse that clears it, or a narrower dead-zone,
