@@ -24,6 +24,7 @@
 #include <complex>
 #include <cstddef>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "newton.hpp"
@@ -49,9 +50,16 @@ struct Train {
 };
 
 // Limits (no_solution past them; docs/theory.md, "SI"): the duration in half periods of the band's highest
-// damped frequency, and the number of impulses.
+// damped frequency, 40 or 4 half periods of its lowest if that is longer (a band of ratio hi/lo needs about
+// 2.3 of the lowest at vtol 0.05 once hi/lo passes ~10: 40 of the highest refused every band past 17:1),
+// and the number of impulses.
 constexpr double max_half_periods = 40.0;
+constexpr double max_low_half_periods = 4.0;
 constexpr std::size_t max_impulses = 64;
+double limit_half_periods(const Band& b) noexcept {
+  return std::max(max_half_periods, max_low_half_periods * b.hi / b.lo);
+}
+double duration_limit(const Band& b) noexcept { return limit_half_periods(b) * pi / (b.q * b.hi); }
 
 // ----- V and its derivatives -------------------------------------------------------------
 
@@ -342,10 +350,11 @@ class ExchangeLp {
     return added;
   }
 
-  // M: 10 fine per half period of the band's highest frequency, 48 to 10 fine max_half_periods.
+  // M: 10 fine per half period of the band's highest frequency, 48 to 10 fine limit_half_periods().
   static std::size_t grid_times(const Band& b, double T, double fine) noexcept {
     const double span = T * b.q * b.hi / pi;  // half periods of the highest frequency
-    return static_cast<std::size_t>(std::clamp(std::ceil(10.0 * fine * span), 48.0, 10.0 * fine * max_half_periods)) +
+    return static_cast<std::size_t>(
+               std::clamp(std::ceil(10.0 * fine * span), 48.0, 10.0 * fine * limit_half_periods(b))) +
            1;
   }
 
@@ -479,11 +488,12 @@ GridSolution shortest_grid(const Band& b, double target) {
   GridSolution feasible = grid_lp(b, Tf);
   double Ti = 0.0, fi = 1.0 - target;  // V -> 1 as T -> 0
   if (!feasible.ok) return feasible;
-  while (feasible.v > target) {  // grow until feasible
+  const double limit = duration_limit(b);
+  while (feasible.v > target) {  // grow until feasible, the last step to the limit itself
     Ti = Tf;
     fi = feasible.v - target;
-    Tf *= 1.5;
-    if (Tf > max_half_periods * unit) return {};
+    if (Tf >= limit) return {};
+    Tf = std::min(1.5 * Tf, limit);
     feasible = grid_lp(b, Tf);
     if (!feasible.ok) return feasible;
   }
@@ -494,7 +504,7 @@ GridSolution shortest_grid(const Band& b, double target) {
 // The fallback: the shortest T (to 1e-3 relative) whose certified grid LP (bound of V on the
 // whole band) is <= vtol, from the uncertified optimum T0 upwards.
 GridSolution shortest_certified(const Band& b, double T0) {
-  const double limit = max_half_periods * pi / (b.q * b.hi);
+  const double limit = duration_limit(b);
   double Ti = 0.0, fi = 1.0 - b.vtol;
   double Tf = T0, step = 0.01;
   GridSolution feasible = grid_lp(b, Tf, true);
@@ -847,6 +857,10 @@ constexpr double refine_rel = 1e-7;  // the search on T
 // (what the rows' margin lets V exceed it by: ~2 per unit of margin): above the LP's rounding.
 constexpr double refine_exchange_tol = 1e-7;
 constexpr double refine_carry_tol = 1e-8;
+// A stalled exchange's fresh tableau keeps the cuts within this (relative) of the working value, at
+// most this many times per LP.
+constexpr double refine_keep_tol = 1e-2;
+constexpr int refine_rebuilds = 4;
 
 struct RefinedSolution {
   bool ok = false;
@@ -896,25 +910,42 @@ RefinedSolution refined_lp(const Band& b, double T, const std::vector<double>& f
   std::vector<double> times(fractions.size());
   for (std::size_t j = 0; j < times.size(); ++j) times[j] = fractions[j] * T;
   const auto F = static_cast<std::size_t>(std::ceil(24.0 * lp_humps(b, T)) + 64.0);
-  ExchangeLp lp(b, T, std::move(times), F, start);
+  std::optional<ExchangeLp> lp;
+  lp.emplace(b, T, times, F, start);
+  double last_vw = -1.0;
+  int rebuilds = 0;
   for (int round = 0; round < refine_rounds; ++round) {
-    if (!lp.solve(true)) return {};
-    const double vw = lp.working_value();
-    if (!lp.transform()) return {};
-    const Train model = model_train(lp, T);
+    if (!lp->solve(true)) return {};
+    const double vw = lp->working_value();
+    if (!lp->transform()) return {};
+    const Train model = model_train(*lp, T);
+    // The cuts added last round left the LP as it was: its tableau, after many pivots among
+    // near-parallel columns, no longer sees rows the train violates (seen on 20:1 bands, the
+    // exchange stalling at a gap of 1e-5). A fresh tableau of the cuts that bind or nearly do.
+    if (vw == last_vw && rebuilds < refine_rebuilds) {
+      std::vector<Cut> keep;
+      for (const Cut& c : lp->cuts())
+        if (std::real(residual(b, model, c.r) * std::polar(1.0, -c.theta)) >= vw * (1.0 - refine_keep_tol))
+          keep.push_back(c);
+      lp.emplace(b, T, times, F, keep);
+      ++rebuilds;
+      last_vw = -1.0;
+      continue;
+    }
+    last_vw = vw;
     const std::vector<Peak> p = peaks(b, model, F);
     std::size_t added = 0;
     for (const Peak& q : p) {
       if (!(q.v > vw * (1.0 + refine_exchange_tol) + 4.0 * lp_feasible_eps(b.vtol))) continue;
-      lp.add_cut({q.r, std::arg(residual(b, model, q.r))});
+      lp->add_cut({q.r, std::arg(residual(b, model, q.r))});
       ++added;
     }
     if (added > 0 && round + 1 < refine_rounds) continue;
-    RefinedSolution out{true, 0.0, lp.kept_train(), lp.merged_train(), {}, {}, T};
+    RefinedSolution out{true, 0.0, lp->kept_train(), lp->merged_train(), {}, {}, T};
     out.v = max_vib(peaks(b, out.train, F));
-    for (std::size_t j : lp.nonzero()) out.support.push_back(lp.grid_time(j) / T);
+    for (std::size_t j : lp->nonzero()) out.support.push_back(lp->grid_time(j) / T);
     // The next T's working set: the cuts binding here or nearly (a nearby T binds them).
-    for (const Cut& c : lp.cuts())
+    for (const Cut& c : lp->cuts())
       if (std::real(residual(b, model, c.r) * std::polar(1.0, -c.theta)) >= vw * (1.0 - refine_carry_tol))
         out.cuts.push_back(c);
     return out;
@@ -932,7 +963,7 @@ struct Bracket {
 };
 template <class Lp>
 bool bracket(Lp& lp, const Band& b, double T, RefinedSolution at, Bracket& out) {
-  const double limit = max_half_periods * pi / (b.q * b.hi);
+  const double limit = duration_limit(b);
   double T0 = T, f0 = at.v - b.vtol;
   const double dir = f0 > 0.0 ? 1.0 : -1.0;
   double step = T * std::max(1e-5, 0.3 * std::abs(f0) / b.vtol);
@@ -956,6 +987,23 @@ bool bracket(Lp& lp, const Band& b, double T, RefinedSolution at, Bracket& out) 
   return false;
 }
 
+// A working set for the LP at T: a tangent cut at every local maximum of V of x (a solution at a
+// nearby T, its last impulse taken at T). The optimum's binding cuts are at its equiripple peaks,
+// which a nearby solution's are next to; the default set (2 ratios per oscillation of V times 4
+// directions) is most of the rows a wide band's first solve carries, and its dual simplex stalls
+// there (38783 pivots on 0.224:4.48 at zeta 0.05 against a few hundred).
+std::vector<Cut> peak_cuts(const Band& b, Train x, double T) {
+  std::vector<Cut> out;
+  if (x.s.empty() || !(x.s.back() <= T)) return out;
+  if (x.s.back() < T) {
+    x.s.push_back(T);
+    x.a.push_back(0.0);
+  }
+  const auto F = static_cast<std::size_t>(std::ceil(24.0 * lp_humps(b, T)) + 64.0);
+  for (const Peak& q : peaks(b, x, F)) out.push_back({q.r, std::arg(residual(b, x, q.r))});
+  return out;
+}
+
 // The shortest T (to refine_rel) whose refined LP's train has max V <= vtol, the columns around
 // the coarse solution's support, the search from the coarse T. When the optimum's support leaves
 // the windows (a time in the outer quarter of a window), the windows are recentred on it and the
@@ -963,7 +1011,7 @@ bool bracket(Lp& lp, const Band& b, double T, RefinedSolution at, Bracket& out) 
 RefinedSolution shortest_refined(const Band& b, const GridSolution& coarse) {
   const std::size_t M = coarse.support.empty() ? 0 : ExchangeLp::grid_times(b, coarse.T, 1.0);
   std::vector<double> centres = coarse.support;
-  std::vector<Cut> carry;
+  std::vector<Cut> carry = peak_cuts(b, coarse.train, coarse.T);
   RefinedSolution best;
   double T = coarse.T;
   for (int pass = 0; pass < 3 && M > 1; ++pass) {
@@ -971,7 +1019,7 @@ RefinedSolution shortest_refined(const Band& b, const GridSolution& coarse) {
     const auto lp = [&](double t) {
       RefinedSolution s = refined_lp(b, t, fractions, carry);
       if (!s.ok && !carry.empty()) s = refined_lp(b, t, fractions, {});  // the default working set
-      carry = s.cuts;
+      carry = s.cuts.empty() && s.ok ? peak_cuts(b, s.train, t) : s.cuts;
       return s;
     };
     RefinedSolution at = lp(T);

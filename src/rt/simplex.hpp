@@ -11,6 +11,7 @@
 // vertex and no phase one is needed). A is m x n, row-major. Allocates the tableau; noexcept.
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace posicast::detail {
@@ -148,11 +149,27 @@ class GrowingLp {
     std::size_t degenerate_run = 0;
     for (std::size_t pivots = 0; pivots < max_pivots; ++pivots) {
       const bool bland = degenerate_run > 50;  // as in lp_maximize: Bland's rule cannot cycle
-      // Dual phase: a negative right-hand side.
+      // Dual phase: a negative right-hand side, the one farthest from its row's hyperplane
+      // (rhs^2 / (1 + |row|^2), the slack's own 1 included): the most negative rhs alone took ~10x
+      // the pivots on wide bands (rows of near-parallel columns, scaled very differently after
+      // many pivots).
       std::size_t r = m;
+      double farthest = 0.0;
       for (std::size_t i = 0; i < m; ++i) {
         const double rhs = tab_[i * w_ + n_];
-        if (rhs < -feasible_eps_ && (r == m || (bland ? row_var_[i] < row_var_[r] : rhs < tab_[r * w_ + n_]))) r = i;
+        if (!(rhs < -feasible_eps_)) continue;
+        if (bland) {
+          if (r == m || row_var_[i] < row_var_[r]) r = i;
+          continue;
+        }
+        const double* row = &tab_[i * w_];
+        double norm = 1.0;
+        for (std::size_t j = 0; j < n_; ++j) norm += row[j] * row[j];
+        const double d = rhs * rhs / norm;
+        if (r == m || d > farthest) {
+          r = i;
+          farthest = d;
+        }
       }
       if (r < m) {
         double step = 0.0;
@@ -186,13 +203,35 @@ class GrowingLp {
   }
 
  private:
-  static constexpr double eps = 1e-11;       // a reduced cost that counts as positive
-  static constexpr double pivot_eps = 1e-9;  // the smallest pivot element accepted
+  static constexpr double eps = 1e-11;         // a reduced cost that counts as positive
+  static constexpr double pivot_eps = 1e-9;    // the smallest pivot element accepted
+  static constexpr double harris_tol = 1e-12;  // the dual ratio test's relaxation (< eps)
 
   // The dual ratio test on row r (the smallest d_j / t_rj over t_rj < 0; among ties the largest
-  // |t_rj|, or with Bland the smallest label); n_ if none. step: the ratio.
+  // |t_rj|, or with Bland the smallest label); n_ if none. step: the ratio. Outside Bland's rule,
+  // Harris's two passes: the largest |t_rj| among the ratios up to the smallest one with the
+  // reduced costs relaxed by harris_tol (so a d_j may end at most harris_tol above 0, below eps): a
+  // tiny pivot, which the exact minimum often is among near-parallel columns, blows up the
+  // tableau's rounding.
   std::size_t dual_entering(std::size_t r, bool bland, double& step) const noexcept {
     std::size_t s = n_;
+    const double* row = &tab_[r * w_];
+    if (!bland) {
+      double bound = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < n_; ++j)
+        if (row[j] < -pivot_eps) bound = std::min(bound, (std::min(obj_[j], 0.0) - harris_tol) / row[j]);
+      double largest = 0.0;
+      for (std::size_t j = 0; j < n_; ++j) {
+        if (!(row[j] < -pivot_eps)) continue;
+        const double q = std::min(obj_[j], 0.0) / row[j];
+        if (q <= bound && -row[j] > largest) {
+          largest = -row[j];
+          s = j;
+          step = q;
+        }
+      }
+      return s;
+    }
     for (std::size_t j = 0; j < n_; ++j) {
       const double t = tab_[r * w_ + j];
       if (t >= -pivot_eps) continue;

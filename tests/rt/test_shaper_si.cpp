@@ -259,6 +259,15 @@ TEST(SiShaper, SweepOfBandsIsCertified) {
         }
 }
 
+// Issue 25: bands up to max_band_ratio (20:1) are designed at vtol 0.05 (past 17:1 they were refused
+// by a duration limit of 40 half periods of the highest frequency). The reviewer's band at zeta 0,
+// and 20:1 undamped and damped: V <= vtol by the independent formula, equiripple, and the
+// duration within 0.05 % of the independent LP's (kLpOptima's last two).
+TEST(SiShaper, DesignsBandsUpToTwentyToOne) {
+  check({1.0, 0.0, 0.05, 0.2425, 4.1231});
+  for (const double zeta : {0.0, 0.1}) check({1.0, zeta, 0.05, 0.25, 5.0});
+}
+
 TEST(SiShaper, ScalesWithTheNaturalFrequency) {
   const Shaper a = check({1.0, 0.1, 0.05, 0.75, 1.3});
   const Shaper b = check({8.0, 0.1, 0.05, 0.75, 1.3});
