@@ -20,6 +20,7 @@
 // refined local maxima. Time is normalized: s = wn t, ratio r = w/wn, so z(r) = e^{-zeta r S}
 // sum a_i e^{r (zeta + i q) s_i} with q = sqrt(1 - zeta^2) and S the last impulse time.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <cstddef>
@@ -391,8 +392,11 @@ double values(std::vector<double>& val, std::size_t F, Value value) {
 GridSolution uncertified_lp(const Band& b, double T) {
   ExchangeLp lp(b, T, 1.0, lp_ratios(b, T));
   std::vector<double> val(lp.ratios());
-  // The K-gon's value of z, and the direction that attains it.
-  const auto projection = [](const cplx& z, std::size_t l) { return std::real(z * std::polar(1.0, -lp_direction(l))); };
+  // The K-gon's value of z, and the direction that attains it; the directions' unit vectors once
+  // (each projection took a sincos: a seventh of a narrow band's design).
+  std::array<cplx, lp_directions> unit;
+  for (std::size_t l = 0; l < lp_directions; ++l) unit[l] = std::polar(1.0, -lp_direction(l));
+  const auto projection = [&](const cplx& z, std::size_t l) { return std::real(z * unit[l]); };
   const auto best_direction = [&](std::size_t k) {
     std::size_t best = 0;
     for (std::size_t l = 1; l < lp_directions; ++l)

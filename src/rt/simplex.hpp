@@ -16,6 +16,28 @@
 
 namespace posicast::detail {
 
+// The pivot's elimination, most of an SI design's time: cloned for AVX2 and AVX-512 on x86 (posicast_rt
+// is built with -ffp-contract=off, so each lane rounds a - f b as the scalar loop does: the same bits).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define POSICAST_LP_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define POSICAST_LP_CLONES
+#endif
+// row -= row[s] * pr (pr: the pivot row divided by the pivot p), then row[s] = -row[s] / p.
+inline void eliminate_row(double* row, const double* pr, std::size_t w, std::size_t s, double p) noexcept {
+  const double f = row[s];
+  if (f == 0.0) return;
+  for (std::size_t j = 0; j < w; ++j) row[j] -= f * pr[j];
+  row[s] = -f / p;
+}
+// Every row of the m-row tableau of width w but the pivot's, r.
+POSICAST_LP_CLONES inline void eliminate(double* tab, std::size_t m, std::size_t w, std::size_t r, std::size_t s,
+                                         double p) noexcept {
+  const double* pr = tab + r * w;
+  for (std::size_t i = 0; i < m; ++i)
+    if (i != r) eliminate_row(tab + i * w, pr, w, s, p);
+}
+
 struct LpSolution {
   bool ok = false;        // an optimum was reached (false: unbounded or the pivot limit hit)
   double value = 0.0;     // c'x at the optimum
@@ -282,15 +304,8 @@ class GrowingLp {
     double* pr = &tab_[r * w_];
     for (std::size_t j = 0; j < w_; ++j) pr[j] /= p;
     pr[s] = 1.0 / p;
-    auto update = [&](double* row) {
-      const double f = row[s];
-      if (f == 0.0) return;
-      for (std::size_t j = 0; j < w_; ++j) row[j] -= f * pr[j];
-      row[s] = -f / p;
-    };
-    for (std::size_t i = 0; i < m; ++i)
-      if (i != r) update(&tab_[i * w_]);
-    update(obj_.data());
+    eliminate(tab_.data(), m, w_, r, s, p);
+    eliminate_row(obj_.data(), pr, w_, s, p);
     const std::size_t tmp = col_var_[s];
     col_var_[s] = row_var_[r];
     row_var_[r] = tmp;
