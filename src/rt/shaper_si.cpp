@@ -13,7 +13,9 @@
 //     maximum of |z_T|, refined by golden section, until none exceeds v by 1e-7); the shortest T
 //     whose train has max V <= vtol by secant bracketing and Illinois to 1e-7, the windows
 //     recentred if the optimum leaves them. Measured within 1.3e-5 of scipy's LP on 200 times
-//     per period (tests/rt/test_shaper_si.cpp, ReachesTheLpOptimum).
+//     per period (tests/rt/test_shaper_si.cpp, ReachesTheLpOptimum). The first LP's cuts: tangents
+//     at the coarse train's maxima of V; a round that leaves the LP's value as it was rebuilds its
+//     tableau (docs/theory.md, "Wide bands").
 //  3. only if the refined LP fails (not seen): the KKT polish (Levenberg-Marquardt on
 //     "min t_n s.t. V(r_j) = vtol", an active-set loop), then the certified coarse grid LP.
 // The result is accepted only if V <= vtol (1 + 1e-9) on a fine grid of the band and at the
@@ -216,7 +218,7 @@ std::size_t certified_ratios(const Band& b, double T) noexcept {
 }
 
 // What both kinds of grid LP share: M grid times on [0, T] (10 fine per half period of the
-// highest frequency, 48 to 10 fine max_half_periods), F ratios on the band, the working set of
+// highest frequency, 48 to 10 fine limit_half_periods()), F ratios on the band, the working set of
 // cuts (first 2 ratios per oscillation of V plus 8 times every third of the K directions) and its
 // LP, and after each solve the LP's nonzero impulses and z_T at every ratio from them.
 class ExchangeLp {

@@ -283,9 +283,10 @@ TEST(BoxDesign, AWideDampingRangeTightensTheDesignVtolPastASixteenth) {
   const BoxCandidate& c = *si;
   EXPECT_LT(c.band->vtol, 0.01 / 16);
   // The deep walk crosses the first one's grid points (k <= 8 at j >= 3), whose designs it reuses:
-  // the design that re-designing them found (band 0.9045:1.1055 at 1.258e-4, 1.90225 s).
+  // the design that re-designing them found (band 0.9045:1.1055 at 1.258e-4, 1.90225 s; si's search
+  // is to 1e-7 relative: GrowingLp's pivoting rules for 20:1 bands moved it by 5.4e-8 from 1.9022452457).
   EXPECT_NEAR(c.band->vtol, 1.258195571835355e-4, 1e-9 * c.band->vtol);
-  EXPECT_NEAR(c.shaper.duration(), 1.9022452456737446, 1e-9);
+  EXPECT_NEAR(c.shaper.duration(), 1.9022451436064891, 1e-9);
   const double dense = dense_vibration(c.shaper, b, 400, 60);
   EXPECT_LE(dense, 0.01 * (1 + 1e-6));
   EXPECT_NEAR(dense, c.residual.value, 1e-6);  // the grid's 1/400 of the range from the worst's place

@@ -691,6 +691,26 @@ TEST_F(Cli, SweepYourOwnMoveThroughAnyShaperAndDrive) {
   EXPECT_FALSE(fs::exists(path("x.csv")));
 }
 
+TEST_F(Cli, SiDesignsTheReviewersSeventeenToOneBandAndRefusesTwentyToOneAtVtol001) {
+  // issue 25's review: "si finds no shaper" on 0.2425:4.1231 at the default vtol 0.05. V over the
+  // band from the printed impulses (independently of residual_vibration), zeta 0.
+  const json j = run_json({"shaper", "--type", "si", "--freq", "1", "--band", "0.2425:4.1231", "--json"});
+  const double wn = 2 * std::acos(-1.0);
+  double vmax = 0.0;
+  for (int k = 0; k <= 20000; ++k) {
+    const double w = wn * (0.2425 + (4.1231 - 0.2425) * k / 20000.0);
+    std::complex<double> z = 0.0;
+    for (const auto& p : j.at("impulses")) z += p.at("a").get<double>() * std::polar(1.0, w * p.at("t").get<double>());
+    vmax = std::max(vmax, std::abs(z));
+  }
+  EXPECT_LE(vmax, 0.05 * (1 + 1e-6));
+  EXPECT_GT(vmax, 0.05 * (1 - 1e-3));  // equiripple: it reaches vtol
+  // 20:1 at vtol 0.01 needs 71 impulses, past si's 64: exit 2, one line naming what to change
+  expect_usage_error({"shaper", "--type", "si", "--wn", "1", "--band", "0.25:5", "--vtol", "0.01"},
+                     "--band 0.25:5: si finds no shaper keeping V <= 0.01 over it at zeta 0 (narrow the band or "
+                     "raise --vtol)");
+}
+
 TEST_F(Cli, SnaZvdTakesNegativeAndOtherFamiliesRefuseIt) {
   // the impulses bit for bit against design_sna_zvd: tests/cli/test_commands.cpp (in-process)
   for (double N : {0.75, 1.5, 2.0}) {

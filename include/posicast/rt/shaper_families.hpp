@@ -142,8 +142,10 @@ Expected<Shaper> design_sna_zvd(const Mode& mode, double negative = sna_negative
 // are (neighbouring columns may both carry an impulse). Should the refined LP fail (not seen),
 // the former path: a KKT polish of the coarse solution, then the certified coarse grid LP
 // (0.05-0.3% longer). Every result is verified: V <= vtol (1 + 1e-9) on 4001 ratios and at the
-// refined maxima. Status::no_solution past 40 half periods of the band's highest damped
-// frequency, past 64 impulses, or when it cannot be certified, and at once for vtol < 1e-10 (its
+// refined maxima. Every band up to max_band_ratio (20:1) is designed at vtol 0.05 and zeta in
+// [0, 0.3] (tests/rt/test_shaper_si.cpp, DesignsBandsUpToTwentyToOne). Status::no_solution past
+// 40 half periods of the band's highest damped frequency or 4 of its lowest, whichever is longer,
+// past 64 impulses (20:1 at vtol 0.01 needs 71), or when it cannot be certified, and at once for vtol < 1e-10 (its
 // search grows without bound there: SI takes vtol in [1e-10, 1)). Its cost grows with the band's
 // width and 1/vtol (docs/performance.md, "SI design"). Status::bad_vtol, bad_band,
 // zeta_out_of_range, no_solution.
