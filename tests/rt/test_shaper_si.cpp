@@ -261,11 +261,14 @@ TEST(SiShaper, SweepOfBandsIsCertified) {
 
 // Issue 25: bands up to max_band_ratio (20:1) are designed at vtol 0.05 (past 17:1 they were refused
 // by a duration limit of 40 half periods of the highest frequency). The reviewer's band at zeta 0,
-// and 20:1 undamped and damped: V <= vtol by the independent formula, equiripple, and the
-// duration within 0.05 % of the independent LP's (kLpOptima's last two).
+// and 20:1 undamped and damped: V <= vtol by the independent formula, equiripple; at zeta 0.1 the
+// duration within 0.05 % of the independent LP's (tests/rt/si_crosscheck.py's shortest() at 100
+// times per period, 975 s: 24.402007934; the design was 8.7e-8 longer).
 TEST(SiShaper, DesignsBandsUpToTwentyToOne) {
   check({1.0, 0.0, 0.05, 0.2425, 4.1231});
-  for (const double zeta : {0.0, 0.1}) check({1.0, zeta, 0.05, 0.25, 5.0});
+  check({1.0, 0.0, 0.05, 0.25, 5.0});
+  const Shaper damped = check({1.0, 0.1, 0.05, 0.25, 5.0});
+  EXPECT_NEAR(damped.duration(), 24.402007934, 5e-4 * 24.402007934);
 }
 
 TEST(SiShaper, ScalesWithTheNaturalFrequency) {
