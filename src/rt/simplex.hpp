@@ -11,9 +11,32 @@
 // vertex and no phase one is needed). A is m x n, row-major. Allocates the tableau; noexcept.
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace posicast::detail {
+
+// The pivot's elimination, most of an SI design's time: cloned for AVX2 and AVX-512 on x86 (posicast_rt
+// is built with -ffp-contract=off, so each lane rounds a - f b as the scalar loop does: the same bits).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define POSICAST_LP_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define POSICAST_LP_CLONES
+#endif
+// row -= row[s] * pr (pr: the pivot row divided by the pivot p), then row[s] = -row[s] / p.
+inline void eliminate_row(double* row, const double* pr, std::size_t w, std::size_t s, double p) noexcept {
+  const double f = row[s];
+  if (f == 0.0) return;
+  for (std::size_t j = 0; j < w; ++j) row[j] -= f * pr[j];
+  row[s] = -f / p;
+}
+// Every row of the m-row tableau of width w but the pivot's, r.
+POSICAST_LP_CLONES inline void eliminate(double* tab, std::size_t m, std::size_t w, std::size_t r, std::size_t s,
+                                         double p) noexcept {
+  const double* pr = tab + r * w;
+  for (std::size_t i = 0; i < m; ++i)
+    if (i != r) eliminate_row(tab + i * w, pr, w, s, p);
+}
 
 struct LpSolution {
   bool ok = false;        // an optimum was reached (false: unbounded or the pivot limit hit)
@@ -148,11 +171,27 @@ class GrowingLp {
     std::size_t degenerate_run = 0;
     for (std::size_t pivots = 0; pivots < max_pivots; ++pivots) {
       const bool bland = degenerate_run > 50;  // as in lp_maximize: Bland's rule cannot cycle
-      // Dual phase: a negative right-hand side.
+      // Dual phase: a negative right-hand side, the one farthest from its row's hyperplane
+      // (rhs^2 / (1 + |row|^2), the slack's own 1 included): the most negative rhs alone took ~10x
+      // the pivots on wide bands (rows of near-parallel columns, scaled very differently after
+      // many pivots).
       std::size_t r = m;
+      double farthest = 0.0;
       for (std::size_t i = 0; i < m; ++i) {
         const double rhs = tab_[i * w_ + n_];
-        if (rhs < -feasible_eps_ && (r == m || (bland ? row_var_[i] < row_var_[r] : rhs < tab_[r * w_ + n_]))) r = i;
+        if (!(rhs < -feasible_eps_)) continue;
+        if (bland) {
+          if (r == m || row_var_[i] < row_var_[r]) r = i;
+          continue;
+        }
+        const double* row = &tab_[i * w_];
+        double norm = 1.0;
+        for (std::size_t j = 0; j < n_; ++j) norm += row[j] * row[j];
+        const double d = rhs * rhs / norm;
+        if (r == m || d > farthest) {
+          r = i;
+          farthest = d;
+        }
       }
       if (r < m) {
         double step = 0.0;
@@ -186,13 +225,35 @@ class GrowingLp {
   }
 
  private:
-  static constexpr double eps = 1e-11;       // a reduced cost that counts as positive
-  static constexpr double pivot_eps = 1e-9;  // the smallest pivot element accepted
+  static constexpr double eps = 1e-11;         // a reduced cost that counts as positive
+  static constexpr double pivot_eps = 1e-9;    // the smallest pivot element accepted
+  static constexpr double harris_tol = 1e-12;  // the dual ratio test's relaxation (< eps)
 
   // The dual ratio test on row r (the smallest d_j / t_rj over t_rj < 0; among ties the largest
-  // |t_rj|, or with Bland the smallest label); n_ if none. step: the ratio.
+  // |t_rj|, or with Bland the smallest label); n_ if none. step: the ratio. Outside Bland's rule,
+  // Harris's two passes: the largest |t_rj| among the ratios up to the smallest one with the
+  // reduced costs relaxed by harris_tol (so a d_j may end at most harris_tol above 0, below eps): a
+  // tiny pivot, which the exact minimum often is among near-parallel columns, blows up the
+  // tableau's rounding.
   std::size_t dual_entering(std::size_t r, bool bland, double& step) const noexcept {
     std::size_t s = n_;
+    const double* row = &tab_[r * w_];
+    if (!bland) {
+      double bound = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < n_; ++j)
+        if (row[j] < -pivot_eps) bound = std::min(bound, (std::min(obj_[j], 0.0) - harris_tol) / row[j]);
+      double largest = 0.0;
+      for (std::size_t j = 0; j < n_; ++j) {
+        if (!(row[j] < -pivot_eps)) continue;
+        const double q = std::min(obj_[j], 0.0) / row[j];
+        if (q <= bound && -row[j] > largest) {
+          largest = -row[j];
+          s = j;
+          step = q;
+        }
+      }
+      return s;
+    }
     for (std::size_t j = 0; j < n_; ++j) {
       const double t = tab_[r * w_ + j];
       if (t >= -pivot_eps) continue;
@@ -243,15 +304,8 @@ class GrowingLp {
     double* pr = &tab_[r * w_];
     for (std::size_t j = 0; j < w_; ++j) pr[j] /= p;
     pr[s] = 1.0 / p;
-    auto update = [&](double* row) {
-      const double f = row[s];
-      if (f == 0.0) return;
-      for (std::size_t j = 0; j < w_; ++j) row[j] -= f * pr[j];
-      row[s] = -f / p;
-    };
-    for (std::size_t i = 0; i < m; ++i)
-      if (i != r) update(&tab_[i * w_]);
-    update(obj_.data());
+    eliminate(tab_.data(), m, w_, r, s, p);
+    eliminate_row(obj_.data(), pr, w_, s, p);
     const std::size_t tmp = col_var_[s];
     col_var_[s] = row_var_[r];
     row_var_[r] = tmp;
