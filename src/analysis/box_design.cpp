@@ -56,8 +56,9 @@ struct Trial {
   Shaper shaper;
   double d_m = 0.0;
   BoxWorst linear, residual;
-  double score = 0.0;  // the larger of the two worsts
-  bool feasible = false;
+  double score = 0.0;                      // the larger of the two worsts
+  bool meets = false;                      // score <= vtol (1 + kVtolSlack)
+  bool feasible = false;                   // meets, within --max-duration
   std::optional<BoxCandidate::Band> band;  // a banded family's
   double vtol = 0.0;                       // the unit's design vtol (certified trials of a family taking one)
 };
@@ -129,7 +130,8 @@ struct Search {
     t.d_m = c.d_m, t.residual = c.worst.worst;
     t.score = std::max(t.linear.value, t.residual.value);
     if (c.worst.lost) return t;
-    t.feasible = options.within_max_duration(t.shaper.duration()) && t.score <= limit();
+    t.meets = t.score <= limit();
+    t.feasible = t.meets && options.within_max_duration(t.shaper.duration());
     return t;
   }
   double limit() const { return options.vtol * (1.0 + kVtolSlack); }
@@ -200,11 +202,12 @@ struct Search {
     std::vector<Point> boundary;  // each k's narrowest feasible band
     std::optional<Trial> lowest;  // the lowest worst designed
   };
-  // The grid's feasible boundary walked from its narrow, tight corner (0, K): a feasible point
-  // loosens vtol (k - 1), an infeasible one widens the band (j + 1), so each k's narrowest
-  // feasible band is met (the worst taken to fall as the band widens and vtol tightens) in at most
-  // kWidenSteps + K + 1 designs (the fine search: the coarse one's misses tip the boundary in a
-  // box with dead-zones). (0, 0), the single design, is known infeasible.
+  // The grid's feasible boundary walked from its narrow, tight corner (0, K): a point that meets
+  // vtol loosens it (k - 1), one that does not widens the band (j + 1), so each k's narrowest
+  // band that meets vtol is met (--max-duration is for the boundary's choice, not the walk's: a
+  // design too long is not one whose band is too narrow) (the worst taken to fall as the band widens and vtol tightens)
+  // in at most kWidenSteps + K + 1 designs (the fine search: the coarse one's misses tip the boundary in a box with
+  // dead-zones). (0, 0), the single design, is known infeasible.
   Walk walk(const Family& f, int K) const {
     Walk out;
     for (int j = 0, k = K; j <= kWidenSteps && k >= 0;) {
@@ -212,14 +215,14 @@ struct Search {
       // Needed: feasibility, and the score while none is feasible (one at or above the lowest is neither).
       const double lowest = out.lowest ? out.lowest->score : std::numeric_limits<double>::infinity();
       if (j > 0 || k > 0) t = banded_at(f, j, k, BoxSearch::fine, against(lowest));
-      if (!t || !t->feasible) {
+      if (!t || !t->meets) {
         ++j;
       } else {
         --k;
       }
       if (!t) continue;
       if (!out.lowest || lower(*t, *out.lowest)) out.lowest = *t;
-      if (t->feasible) out.boundary.push_back({j, k + 1, *std::move(t)});
+      if (t->meets) out.boundary.push_back({j, k + 1, *std::move(t)});
     }
     return out;
   }
@@ -231,16 +234,16 @@ struct Search {
     for (int i = 0; i < kRefine && p.k > 0; ++i) {
       const double k = 0.5 * (in + out);
       std::optional<Trial> t = banded_at(f, p.j, k, BoxSearch::fine, feasibility());
-      (t && t->feasible ? in : out) = k;
-      if (t && t->feasible && t->shaper.duration() < best.shaper.duration()) best = *std::move(t);
+      (t && t->meets ? in : out) = k;
+      if (t && t->meets && t->shaper.duration() < best.shaper.duration()) best = *std::move(t);
     }
     const double k = in;
     in = p.j, out = p.j - 1;
     for (int i = 0; i < kRefine && p.j > 0; ++i) {
       const double j = 0.5 * (in + out);
       std::optional<Trial> t = banded_at(f, j, k, BoxSearch::fine, feasibility());
-      (t && t->feasible ? in : out) = j;
-      if (t && t->feasible && t->shaper.duration() < best.shaper.duration()) best = *std::move(t);
+      (t && t->meets ? in : out) = j;
+      if (t && t->meets && t->shaper.duration() < best.shaper.duration()) best = *std::move(t);
     }
     return best;
   }
@@ -306,10 +309,15 @@ struct Search {
       if (scan[i].feasible)
         if (Trial t = at(f, scan[i].w, BoxSearch::fine, feasibility()); t.feasible)
           return island_above(f, scan, highest(f, std::move(t), ratio).ok, ratio);
+    // None meets vtol: the lowest worst, of those within --max-duration if any is (the golden
+    // section kept to them: the duration falls as w rises).
     const auto low =
-        std::min_element(scan.begin(), scan.end(), [](const Trial& a, const Trial& b) { return a.score < b.score; });
+        std::min_element(scan.begin(), scan.end(), [&](const Trial& a, const Trial& b) { return lower(a, b); });
     const int i = static_cast<int>(low - scan.begin());
-    const double a = scan[std::max(0, i - 1)].w, b = scan[std::min(steps, i + 1)].w;
+    double a = scan[std::max(0, i - 1)].w;
+    const double b = scan[std::min(steps, i + 1)].w;
+    if (options.max_duration && options.within_max_duration(low->shaper.duration()))
+      a = std::max(a, std::min(low->w, f.unit.duration() / *options.max_duration));
     const auto score = [&](double x, double floor, bool ties_lose) {
       return -at(f, x, BoxSearch::fine, {-floor, ties_lose}).score;
     };
@@ -392,6 +400,8 @@ struct Search {
     const Level first{f0, {shortest(f0), 0.0}};
     Level best = first;
     const int most = vtol_steps(f0.type, options.vtol);
+    // The first level: 0, or the one family_for found a solution at.
+    const double k0 = std::round(-4.0 * std::log2(f0.vtol / options.vtol));
     const auto level = [&](double k) -> std::optional<Level> {
       std::optional<Family> f = family_at(f0, options.vtol * std::exp2(-0.25 * k));
       if (!f) return std::nullopt;
@@ -421,8 +431,8 @@ struct Search {
       return Level{*f, {std::move(t), 0.0}};
     };
     const auto improves = [&](const std::optional<Level>& l) { return l && better(l->b.ok, best.b.ok); };
-    double k_best = 0.0;
-    for (int k = 1; k <= most; ++k) {
+    double k_best = k0;
+    for (double k = k0 + 1; k <= most; ++k) {
       std::optional<Level> l = level(k);
       if (!improves(l)) break;
       best = *std::move(l), k_best = k;
@@ -430,9 +440,9 @@ struct Search {
     for (const double k : {k_best + 0.5, k_best - 0.5})
       if (k > 0.0 && k <= most)
         if (std::optional<Level> l = level(k); improves(l)) best = *std::move(l), k_best = k;
-    if (k_best > 0.0 && best.b.ok.feasible) best.b = bisected(best.f, std::move(best.b), 6);
+    if (k_best > k0 && best.b.ok.feasible) best.b = bisected(best.f, std::move(best.b), 6);
     Trial c = certified(best.f, best.b.ok);
-    if (c.feasible || k_best == 0.0) return c;
+    if (c.feasible || k_best == k0) return c;
     // The level's certified search finds more than vtol: the first level's design if it holds.
     Trial c0 = certified(first.f, first.b.ok);
     return better(c, c0) ? c : c0;
@@ -463,27 +473,41 @@ std::optional<Family> family_for(ShaperType type, const UncertainBox& box, doubl
   design.vtol = vtol;
   Expected<Shaper> s =
       banded ? banded_design(type, box, 1.0, vtol) : design_shaper(type, Mode(1.0, box.zeta.mid()), design);
+  // A family that takes vtol and has no solution at vtol for the box's middle damping (3-hump EI at
+  // zeta 0.2, vtol 0.1) starts from the first of its levels of design vtol that has one.
+  const bool takes_vtol = family != nullptr && family->vtol && !banded;
+  double design_vtol = vtol;
+  for (int k = 1; !s && takes_vtol && k <= vtol_steps(type, vtol); ++k) {
+    ShaperDesign level;
+    level.vtol = vtol * std::exp2(-0.25 * k);
+    if (Expected<Shaper> l = design_shaper(type, Mode(1.0, box.zeta.mid()), level))
+      s = std::move(l), design_vtol = level.vtol;
+  }
   if (!s) {
-    const bool below_vtol_min =
-        family != nullptr && refused_parameter(*family, s.status(), design) == std::optional(ShaperParameter::vtol);
-    why =
-        below_vtol_min ? fmt::format("solved for vtol >= {} only", family->vtol_min) : std::string(message(s.status()));
+    const bool below_vtol_min = family != nullptr && vtol < family->vtol_min;
+    if (below_vtol_min) why = fmt::format("solved for vtol >= {} only", family->vtol_min);
+    else if (takes_vtol)
+      why = fmt::format("no solution at zeta {:.4g} (the box's middle) for a design vtol of {:.4g} down to {:.4g}",
+                        box.zeta.mid(), vtol, vtol * std::exp2(-0.25 * vtol_steps(type, vtol)));
+    else why = std::string(message(s.status()));
     return std::nullopt;
   }
-  return Family{type, *std::move(s), banded, family != nullptr && family->vtol && !banded ? vtol : 0.0};
+  return Family{type, *std::move(s), banded, takes_vtol ? design_vtol : 0.0};
 }
-// About how many knot terms of R the families' searches evaluate, each at its longest design (the
-// scan's bottom; a banded family's single design): 17 coarse trials, ~40 fine (a family that takes
-// vtol ~100, its levels of design vtol; a banded one up to 54, its walks) and 2 certified; with
-// compensate, each trial's shaper its d_m search first, 35 coarse evaluations (box::inverse_width).
+// About how many knot terms of R the families' searches evaluate: 17 coarse trials and ~40 fine
+// (a family that takes vtol ~100, its levels of design vtol; a banded one up to 54, its walks) at
+// the box's middle frequency, 2 certified at the scan's bottom (the longest design; a banded
+// family's at its single design); with compensate, each trial's shaper its d_m search first, 35
+// coarse evaluations (box::inverse_width).
 double search_cost(const std::vector<Family>& families, const UncertainBox& box, const BoxOptions& options) {
   double cost = 0.0;
   for (const Family& f : families) {
     const Shaper longest = f.banded ? f.unit : scaled(f.unit, box.wn.lo / 1.25);
-    const double coarse = box::evaluation_cost(longest, box, BoxSearch::coarse);
+    const Shaper middle = f.banded ? f.unit : scaled(f.unit, std::sqrt(box.wn.lo * box.wn.hi));
+    const double coarse = box::evaluation_cost(middle, box, BoxSearch::coarse);
     const double inverse = options.compensate ? 35.0 * coarse : 0.0;
     const double fine_trials = f.banded ? 54.0 : (f.vtol > 0.0 ? 100.0 : 40.0);
-    cost += 17.0 * (coarse + inverse) + fine_trials * (box::evaluation_cost(longest, box, BoxSearch::fine) + inverse) +
+    cost += 17.0 * (coarse + inverse) + fine_trials * (box::evaluation_cost(middle, box, BoxSearch::fine) + inverse) +
             2.0 * (box::evaluation_cost(longest, box, BoxSearch::certified) + inverse);
   }
   return cost;
@@ -498,19 +522,18 @@ void require_search_within(const std::vector<Family>& families, const UncertainB
   const double hz = 0.5 / std::numbers::pi;
   std::string name = "freq_range", value = fmt::format("{:.6g}:{:.6g} Hz", box.wn.lo * hz, box.wn.hi * hz);
   double least = std::numeric_limits<double>::infinity();
-  const auto collapsed = [&](Interval UncertainBox::*range, std::string_view n) {
-    UncertainBox b = box;
-    Interval& r = b.*range;
+  const auto collapsed = [&](Interval& r, UncertainBox& b, std::string_view n, std::string v) {
     if (r.known()) return;
-    const std::string v = fmt::format("{:.6g}:{:.6g}", r.lo, r.hi);
     r = {r.mid(), r.mid()};
-    if (range == &UncertainBox::wn) b.wn = {std::sqrt(box.wn.lo * box.wn.hi), std::sqrt(box.wn.lo * box.wn.hi)};
-    if (const double c = search_cost(families, b, options); c < least)
-      least = c, name = n, value = range == &UncertainBox::wn ? value : v;
+    if (const double c = search_cost(families, b, options); c < least) least = c, name = n, value = std::move(v);
   };
-  collapsed(&UncertainBox::wn, "freq_range");
-  collapsed(&UncertainBox::zeta, "zeta_range");
-  collapsed(&UncertainBox::deadzone, "deadzone_range");
+  const auto text = [](Interval r) { return fmt::format("{:.6g}:{:.6g}", r.lo, r.hi); };
+  UncertainBox w = box, z = box, d = box, dn = box;
+  collapsed(w.wn, w, "freq_range", value);
+  collapsed(z.zeta, z, "zeta_range", text(box.zeta));
+  collapsed(d.deadzone, d, "deadzone_range", text(box.deadzone));
+  if (dn.deadzone_negative)
+    collapsed(*dn.deadzone_negative, dn, "deadzone_negative_range", text(*box.deadzone_negative));
   require_within(name, value, cost, "knot terms of R to evaluate (the grids widen with the box's ranges)",
                  "max_evaluations", options.max_evaluations);
 }

@@ -429,6 +429,34 @@ TEST(BoxDesign, AnEiFamilyTightensItsDesignVtolWhereTheDampingRangeNeedsIt) {
   EXPECT_LT(d.candidates[1].shaper.duration(), 0.7 * 0.03428);
 }
 
+TEST(BoxDesign, AnEiFamilyWithoutASolutionAtVtolStartsFromATighterOne) {
+  // 38-46 Hz, zeta 0.1-0.3, vtol 0.1: 3-hump EI has no solution at zeta 0.2 for vtol 0.1 (it was
+  // skipped, "solved for vtol >= 0.001 only"); at a tighter design vtol it has, and meets the box.
+  const UncertainBox b = hz_box(38.0, 46.0, {0.1, 0.3});
+  const BoxDesign d = design_of(b, {ShaperType::three_hump_ei}, 0.1);
+  EXPECT_TRUE(d.skipped.empty());
+  ASSERT_EQ(d.candidates.size(), 1u);
+  const BoxCandidate& c = d.candidates[0];
+  ASSERT_TRUE(c.feasible);
+  EXPECT_FALSE(design_shaper(ShaperType::three_hump_ei, Mode(1.0, 0.2), ShaperDesign{0, 0.1}));
+  EXPECT_LT(*c.design_vtol, 0.1);
+  EXPECT_LE(dense_vibration(c.shaper, b, 400, 40), 0.1 * (1 + 1e-6));
+}
+
+TEST(BoxDesign, AMaxDurationThatDoesNotBindChangesNothing) {
+  // The printer box: um_si meets vtol in 0.0158 s; with --max-duration 0.02 its walk took the
+  // longer designs it met for too narrow a band, and it ended at 0.0154 s leaving 0.0591.
+  const UncertainBox b = hz_box(38.0, 46.0, {0.075, 0.15});
+  BoxOptions o;
+  o.families = {ShaperType::um_si};
+  const BoxDesign free = design_for_box(b, o);
+  o.max_duration = 0.02;
+  const BoxDesign bound = design_for_box(b, o);
+  ASSERT_TRUE(free.feasible && bound.feasible);
+  EXPECT_LT(free.candidates[0].shaper.duration(), 0.02);
+  EXPECT_EQ(bound.candidates[0].shaper.duration(), free.candidates[0].shaper.duration());
+}
+
 TEST(BoxDesign, EachFamilyKeepsWithinMaxDurationWhereItCan) {
   // The reviewer's crane: nothing meets vtol 0.05 within 8 s; each family's fallback is its
   // lowest worst within 8 s (a banded one's walk, too, where a design of it is that short).
@@ -465,7 +493,7 @@ TEST(BoxDesign, TheCostGuardNamesTheRangeThatCostsMostAndLetsARunOfSecondsPass) 
   o.families = {ShaperType::zvd, ShaperType::three_hump_ei};
   EXPECT_NO_THROW(design_for_box(b, o));
   // Refused, it names the range whose collapse to its middle cuts the estimate most: here the
-  // frequencies' (1.6e6 left, against 5.1e6 without the damping range, 2.5e6 without the widths').
+  // dead-zone widths' (the reviewer's measure of the three, by runs with each range narrowed).
   const auto refused = [](const UncertainBox& box, const BoxOptions& options) -> std::string {
     try {
       design_for_box(box, options);
@@ -473,10 +501,14 @@ TEST(BoxDesign, TheCostGuardNamesTheRangeThatCostsMostAndLetsARunOfSecondsPass) 
     return "not refused";
   };
   o.max_evaluations = 1000;
-  EXPECT_EQ(refused(b, o), "freq_range");
-  // 1-1.01 Hz at zeta 0-0.3, no drive: the damping range's.
+  EXPECT_EQ(refused(b, o), "deadzone_range");
+  // 1-1.01 Hz at zeta 0-0.3, no drive: the damping range's; 1-3 Hz with an asymmetric dead-zone
+  // whose negative side spans 0-0.9 of a unit step: that side's.
   UncertainBox damped = hz_box(1.0, 1.01, {0.0, 0.3});
   EXPECT_EQ(refused(damped, o), "zeta_range");
+  UncertainBox asymmetric = hz_box(1.0, 3.0);
+  asymmetric.deadzone = {0.075, 0.075}, asymmetric.deadzone_negative = Interval{0.0, 0.9};
+  EXPECT_EQ(refused(asymmetric, o), "deadzone_negative_range");
 }
 
 TEST(BoxDesign, BadBoxesNameTheirArgument) {
