@@ -387,7 +387,7 @@ struct Search {
   // tightened: its humps lower, it leaves more of vtol to the box's damping range and drive, and a
   // higher (shorter) design frequency can meet vtol (2-hump EI on a printer's 38:46 Hz at zeta
   // 0.075:0.15: 28 % shorter at design vtol 0.77 vtol). Levels vtol 2^(-k/4), k = 1, 2, ... while
-  // each is better (the best taken to be unimodal in k), then k* +- 1/2. While one is feasible,
+  // each is better (the best taken to be unimodal in k), then k* +- 1/2, then +- 1/4. While one is feasible,
   // a level is tried at the best's duration or, infeasible there, by golden section (12 steps)
   // up to a scan step higher, and from a feasible design its boundary above it found (8
   // bisections; the best's polished by 6 more); while none is, its lowest worst sought by golden
@@ -437,9 +437,10 @@ struct Search {
       if (!improves(l)) break;
       best = *std::move(l), k_best = k;
     }
-    for (const double k : {k_best + 0.5, k_best - 0.5})
-      if (k > 0.0 && k <= most)
-        if (std::optional<Level> l = level(k); improves(l)) best = *std::move(l), k_best = k;
+    for (const double step : {0.5, 0.25})
+      for (const double k : {k_best + step, k_best - step})
+        if (k > 0.0 && k <= most)
+          if (std::optional<Level> l = level(k); improves(l)) best = *std::move(l), k_best = k;
     if (k_best > k0 && best.b.ok.feasible) best.b = bisected(best.f, std::move(best.b), 6);
     Trial c = certified(best.f, best.b.ok);
     if (c.feasible || k_best == k0) return c;
