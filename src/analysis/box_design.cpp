@@ -385,13 +385,14 @@ struct Search {
 
   // A family that takes vtol (the EI families, unity-magnitude or not) designed at vtol
   // tightened: its humps lower, it leaves more of vtol to the box's damping range and drive, and a
-  // higher (shorter) design frequency can meet vtol (2-hump EI on a printer's 38:46 Hz at zeta
-  // 0.075:0.15: 28 % shorter at design vtol 0.77 vtol). Levels vtol 2^(-k/4), k = 1, 2, ... while
-  // each is better (the best taken to be unimodal in k), then k* +- 1/2, then +- 1/4. While one is feasible,
-  // a level is tried at the best's duration or, infeasible there, by golden section (12 steps)
-  // up to a scan step higher, and from a feasible design its boundary above it found (8
-  // bisections; the best's polished by 6 more); while none is, its lowest worst sought by golden
-  // section within a scan step of the best's design frequency.
+  // higher (shorter) design frequency can meet vtol (EI on a printer's 38:46 Hz at zeta
+  // 0.075:0.15 meets vtol 0.05 at no design frequency at design vtol 0.05, and in 0.020712 s at
+  // 0.0459). Levels vtol 2^(-k/4), k = 1, 2, ... while each is better (the best taken to be
+  // unimodal in k), then k* +- 1/2, then +- 1/4. While one is feasible, a level is tried at the
+  // best's duration or, infeasible there, by golden section (12 steps) up to a scan step higher,
+  // and from a feasible design its boundary above it found (8 bisections; the best's polished by 6
+  // more); while none is, its lowest worst sought by golden section (8 steps) within a scan step of
+  // the best's design frequency.
   Trial best_over_vtol(const Family& f0) const {
     struct Level {
       Family f;
