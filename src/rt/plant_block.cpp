@@ -16,8 +16,8 @@ namespace posicast {
 
 namespace {
 constexpr std::size_t S = PlantBlock::kSegments;
-constexpr std::size_t W = 8;      // lanes of one vector: one AVX-512 register, two AVX2, four SSE2
-constexpr std::size_t V = S / W;  // vectors side by side: independent chains, to hide the latency
+constexpr std::size_t W = 8;            // lanes of one vector: one AVX-512 register, two AVX2, four SSE2
+constexpr std::size_t kChains = S / W;  // vectors side by side: independent chains, to hide the latency
 static_assert(S % W == 0);
 #if defined(__GNUC__)
 // One lane per segment (GCC/Clang vector extension).
@@ -82,12 +82,14 @@ struct Lanes {  // the same operations lane by lane
 // The segments' own responses carry none of the stream's bits (the joins make them PlantBlock's,
 // within its bound): a * b + c may fuse here (the AVX-512 clone's FMA), fewer operations and a
 // shorter chain per step.
+#if defined(__GNUC__) && !defined(__clang__)  // clang (the browser's build) has no optimize pragma
 #pragma GCC push_options
 #pragma GCC optimize("fp-contract=fast")
+#endif
 POSICAST_MULTI_CLONES void from_rest(const PlantStream::Recurrence& k, const double* in, std::size_t length,
                                      double* __restrict rest, double* __restrict end1,
                                      double* __restrict end2) noexcept {
-  Lanes z1[V]{}, z2[V]{};
+  Lanes z1[kChains]{}, z2[kChains]{};
   const double sign = k.sign, tr = k.tr, det = k.det, g1 = k.g1, g2 = k.g2;
   const auto advance = [&](std::size_t v, const Lanes& u, double* r) POSICAST_INLINE_LAMBDA {
     store(r + v * W, z1[v]);
@@ -98,21 +100,21 @@ POSICAST_MULTI_CLONES void from_rest(const PlantStream::Recurrence& k, const dou
   };
   std::size_t j = 0;
   for (; j + W <= length; j += W) {  // W samples of each segment, transposed into W vectors of lanes
-    Lanes u[V][W];
-    for (std::size_t v = 0; v < V; ++v) {
+    Lanes u[kChains][W];
+    for (std::size_t v = 0; v < kChains; ++v) {
       for (std::size_t s = 0; s < W; ++s) load(u[v][s], in + (v * W + s) * length + j);
       transpose(u[v]);
     }
     for (std::size_t i = 0; i < W; ++i)
-      for (std::size_t v = 0; v < V; ++v) advance(v, u[v][i], rest + (j + i) * S);
+      for (std::size_t v = 0; v < kChains; ++v) advance(v, u[v][i], rest + (j + i) * S);
   }
   for (; j < length; ++j)
-    for (std::size_t v = 0; v < V; ++v) {
+    for (std::size_t v = 0; v < kChains; ++v) {
       Lanes u;
       for (std::size_t s = 0; s < W; ++s) u[s] = in[(v * W + s) * length + j];
       advance(v, u, rest + j * S);
     }
-  for (std::size_t v = 0; v < V; ++v) store(end1 + v * W, z1[v]), store(end2 + v * W, z2[v]);
+  for (std::size_t v = 0; v < kChains; ++v) store(end1 + v * W, z1[v]), store(end2 + v * W, z2[v]);
 }
 
 // Phase 3: y = out (z1 from rest + the free response of the segment's start state (a1, a2)), each
@@ -121,22 +123,22 @@ template <class Put>
 [[gnu::always_inline]] inline void add_free_rows(const double* rest, const double* free, const double* a1,
                                                  const double* a2, double out_scale, std::size_t length, double* out,
                                                  Put&& put) noexcept {
-  Lanes b1[V], b2[V];
-  for (std::size_t v = 0; v < V; ++v) load(b1[v], a1 + v * W), load(b2[v], a2 + v * W);
+  Lanes b1[kChains], b2[kChains];
+  for (std::size_t v = 0; v < kChains; ++v) load(b1[v], a1 + v * W), load(b2[v], a2 + v * W);
   const auto y = [&](Lanes& c, std::size_t v, std::size_t j) POSICAST_INLINE_LAMBDA {
     load(c, rest + j * S + v * W);
     c = out_scale * (c + (free[2 * j] * b1[v] + free[2 * j + 1] * b2[v]));
   };
   std::size_t j = 0;
   for (; j + W <= length; j += W)  // W samples of the lanes, transposed into W samples of each segment
-    for (std::size_t v = 0; v < V; ++v) {
+    for (std::size_t v = 0; v < kChains; ++v) {
       Lanes c[W];
       for (std::size_t i = 0; i < W; ++i) y(c[i], v, j + i);
       transpose(c);
       for (std::size_t s = 0; s < W; ++s) put(out + (v * W + s) * length + j, c[s]);
     }
   for (; j < length; ++j)
-    for (std::size_t v = 0; v < V; ++v) {
+    for (std::size_t v = 0; v < kChains; ++v) {
       Lanes c;
       y(c, v, j);
       for (std::size_t s = 0; s < W; ++s) out[(v * W + s) * length + j] = c[s];
@@ -167,7 +169,9 @@ void add_free_streaming(const double* rest, const double* free, const double* a1
 }
 #pragma GCC pop_options
 #endif
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC pop_options
+#endif
 }  // namespace
 
 Expected<PlantBlock> PlantBlock::make(const SecondOrderPlant& plant, double dt) {
