@@ -338,15 +338,21 @@ struct Search {
     for (int i = n; i > 0 && scan[i].w > ok.w * ratio; --i) {
       if (!(scan[i].score <= limit() * kIsland)) continue;
       std::optional<Trial> met;
-      const auto score = [&](double x, double floor, bool ties_lose) {
-        Trial t = at(f, x, BoxSearch::fine, {-floor, ties_lose});
-        if (t.feasible && (!met || t.w > met->w)) met = t;
-        return -t.score;
-      };
-      box::golden_max_above(score, scan[i - 1].w, scan[std::min(n, i + 1)].w, kLevelGoldenSteps);
+      lowest_between(f, scan[i - 1].w, scan[std::min(n, i + 1)].w, kLevelGoldenSteps, met);
       if (met) return highest(f, *std::move(met), kLevelRatio).ok;
     }
     return ok;
+  }
+
+  // The design frequency of the lowest worst in [a, b] by golden section (`steps` steps, the
+  // fine search), `met` the highest feasible design it evaluated, if any.
+  double lowest_between(const Family& f, double a, double b, int steps, std::optional<Trial>& met) const {
+    const auto score = [&](double x, double floor, bool ties_lose) {
+      Trial t = at(f, x, BoxSearch::fine, {-floor, ties_lose});
+      if (t.feasible && (!met || t.w > met->w)) met = t;
+      return -t.score;
+    };
+    return box::golden_max_above(score, a, b, steps).first;
   }
 
   // A feasible trial and the infeasible design frequency above it (0: none found).
@@ -409,23 +415,18 @@ struct Search {
       const Trial& b = best.b.ok;
       // The golden section's highest feasible design, if any.
       std::optional<Trial> met;
-      const auto score = [&](double x, double floor, bool ties_lose) {
-        Trial t = at(*f, x, BoxSearch::fine, {-floor, ties_lose});
-        if (t.feasible && (!met || t.w > met->w)) met = t;
-        return -t.score;
-      };
       const double r = scan_ratio();
       if (b.feasible) {
         // At the best's duration; else the level's lowest worst up to a scan step shorter (its
         // feasible range of design frequencies can be narrower than that, where it begins).
         const double w = f->unit.duration() / b.shaper.duration();
         if (Trial t = at(*f, w, BoxSearch::fine, feasibility()); t.feasible) met = std::move(t);
-        else box::golden_max_above(score, w, w * r, kLevelGoldenSteps);
+        else lowest_between(*f, w, w * r, kLevelGoldenSteps, met);
         if (!met) return std::nullopt;
         return Level{*f, highest(*f, *std::move(met), kLevelRatio, 8)};
       }
       // The level's lowest worst within a scan step of the best's design frequency.
-      const double x = box::golden_max_above(score, b.w / r, b.w * r, kLevelLowestSteps).first;
+      const double x = lowest_between(*f, b.w / r, b.w * r, kLevelLowestSteps, met);
       if (met) return Level{*f, highest(*f, *std::move(met), kLevelRatio, 8)};
       Trial t = at(*f, x, BoxSearch::fine);
       if (!lower(t, b)) return std::nullopt;

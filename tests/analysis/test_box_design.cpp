@@ -418,12 +418,13 @@ TEST(BoxDesign, AnEiFamilyTightensItsDesignVtolWhereTheDampingRangeNeedsIt) {
     // Its impulses are the family's at its design vtol and frequency.
     const Shaper again = designed_shaper(c.type, c.design, ShaperDesign{0, c.design_vtol.value_or(0.05)});
     EXPECT_NEAR(again.duration(), c.shaper.duration(), 1e-12);
-    // The brute force over 17 design vtols (2^(-1/8) apart, to vtol/4): the walk's quarter and
-    // eighth octaves come within 0.5 % of its shortest.
+    // The brute force over 17 design vtols (2^(-1/8) apart, to vtol/4): the walk's levels reach its
+    // shortest (measured: ei equal to 1e-5, 2hump_ei 0.5 % shorter, the brute's grid missing part
+    // of the island), within 0.1 %.
     double brute = std::numeric_limits<double>::infinity();
     for (int k = 0; k <= 16; ++k)
       if (const double t = brute_shortest(c.type, b, 0.05 * std::exp2(-k / 8.0)); t > 0.0) brute = std::min(brute, t);
-    EXPECT_LE(c.shaper.duration(), brute * 1.005);
+    EXPECT_LE(c.shaper.duration(), brute * 1.001);
     EXPECT_GE(c.shaper.duration(), brute * (1 - 1e-3));  // the dense grid: no shorter design meets vtol
   }
   EXPECT_LT(d.candidates[1].shaper.duration(), 0.7 * 0.03428);
