@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test binary per module, in the folder of its layer (tests/<layer>/test_<module>.cpp).
-set(POSICAST_UNIT_TESTS rt/mode rt/compat rt/shaper rt/shaper_families rt/shaper_ei rt/shaper_um rt/shaper_si rt/actuator rt/drive_blocks rt/chain_stream rt/stream rt/tracking_stream rt/ramp_shaper_stream rt/multi_stream rt/fixed_streams rt/chain_block
+set(POSICAST_UNIT_TESTS rt/mode rt/compat rt/shaper rt/shaper_families rt/shaper_ei rt/shaper_um rt/shaper_si rt/actuator rt/drive_blocks rt/chain_stream rt/stream rt/tracking_stream rt/ramp_shaper_stream rt/multi_stream rt/fixed_streams rt/chain_block rt/phasor
     analysis/piecewise_linear analysis/r_value analysis/closed_form analysis/plant analysis/sweep
     analysis/sensitivity analysis/advise analysis/range_design analysis/box_design analysis/move analysis/sampled_simulation analysis/limits analysis/modal
     io/csv io/export io/export_tracking)

@@ -4,12 +4,47 @@
 #include <cmath>
 #include <limits>
 
+#include "posicast/rt/detail/phasor.hpp"
+
+// The sums over the knots run in four lanes (detail::Lanes4, the same bits on any x86 and in the
+// browser); on x86 the hot ones are also compiled for AVX2 and chosen at run time (no FMA: the
+// clones round as the default build does).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define POSICAST_BOX_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define POSICAST_BOX_CLONES
+#endif
+#if defined(__GNUC__)
+#define POSICAST_LAMBDA_INLINE __attribute__((always_inline))  // cloned with its caller
+#else
+#define POSICAST_LAMBDA_INLINE
+#endif
+
 namespace posicast::box {
+
+using detail::Lanes4;
+
+namespace {
+// 1 / z without libgcc's general complex division (__divdc3: its scaling guards against overflow
+// that |z| = wn in [1e-9, 1e9] cannot reach).
+std::complex<double> inverse(std::complex<double> z) noexcept { return std::conj(z) / std::norm(z); }
+
+// Scratch reused by one thread's worst_over_plant calls (hundreds of thousands in a box design).
+struct Workspace {
+  std::vector<double> values, phasors;
+  std::vector<std::pair<double, std::pair<int, int>>> peaks;
+};
+Workspace& workspace() {
+  thread_local Workspace w;
+  return w;
+}
+}  // namespace
 
 Signal signal_of(const PiecewiseLinear& y) {
   Signal s;
   s.tf = y.settle_time();
   const std::vector<Knot>& k = y.knots();
+  s.tau.reserve(k.size() + 3), s.jump.reserve(k.size() + 3), s.dslope.reserve(k.size() + 3);
   double prev_t = 0.0, prev_y = 0.0, slope_in = 0.0;
   bool first = true;
   for (std::size_t i = 0; i < k.size();) {
@@ -20,7 +55,7 @@ Signal signal_of(const PiecewiseLinear& y) {
     double slope_out = 0.0;
     if (j + 1 < k.size()) slope_out = (k[j + 1].y - right) / (k[j + 1].t - t);
     const double a = s.tf - t;
-    if (t <= s.tf) s.terms.push_back({t - s.tf, right - left, slope_in - slope_out});
+    if (t <= s.tf) s.tau.push_back(t - s.tf), s.jump.push_back(right - left), s.dslope.push_back(slope_in - slope_out);
     s.m2 += std::abs(right - left) * a * a;
     s.m1 += std::abs(right - left) * a;
     if (j + 1 < k.size()) {  // the ramp to the next knot: |slope| times the integrals of (t_f - t)^n
@@ -31,21 +66,24 @@ Signal signal_of(const PiecewiseLinear& y) {
     prev_t = t, prev_y = right, slope_in = slope_out, first = false;
     i = j + 1;
   }
+  s.count = s.tau.size();
+  const std::size_t padded = (s.count + 3) / 4 * 4;
+  s.tau.resize(padded), s.jump.resize(padded), s.dslope.resize(padded);
   return s;
 }
 
+POSICAST_BOX_CLONES
 std::complex<double> r_of(const Signal& s, double wn, double zeta) noexcept {
   const double wd = wn * std::sqrt(1.0 - zeta * zeta), sigma = wn * zeta;
-  const std::complex<double> inv_lambda = 1.0 / std::complex<double>(sigma, wd);
-  double re = 0.0, im = 0.0;
-  for (const KnotTerm& k : s.terms) {
-    const double e = std::exp(sigma * k.tau);
-    const std::complex<double> c = k.jump + k.dslope * inv_lambda;
-    const double cr = e * std::cos(wd * k.tau), ci = e * std::sin(wd * k.tau);
-    re += c.real() * cr - c.imag() * ci;
-    im += c.real() * ci + c.imag() * cr;
+  Lanes4 jr{}, ji{}, dr{}, di{};  // sum_k jump_k e^{lambda tau_k}, sum_k dslope_k e^{lambda tau_k}
+  for (std::size_t k = 0; k < s.tau.size(); k += 4) {
+    Lanes4 t, j, d, er, ei;
+    detail::load4(t, &s.tau[k]), detail::load4(j, &s.jump[k]), detail::load4(d, &s.dslope[k]);
+    detail::phasor4(t, sigma, wd, er, ei);
+    jr += j * er, ji += j * ei, dr += d * er, di += d * ei;
   }
-  return {re, im};
+  const std::complex<double> a(detail::sum4(jr), detail::sum4(ji)), b(detail::sum4(dr), detail::sum4(di));
+  return a + b * inverse(std::complex<double>(sigma, wd));
 }
 
 namespace {
@@ -55,16 +93,21 @@ namespace {
 struct RWithDerivatives {
   std::complex<double> r, d1, d2;
 };
+POSICAST_BOX_CLONES
 RWithDerivatives r_with_derivatives(const Signal& s, std::complex<double> lambda) noexcept {
-  std::complex<double> j0, j1, j2, d0, d1, d2;
-  for (const KnotTerm& k : s.terms) {
-    const double e = std::exp(lambda.real() * k.tau);
-    const std::complex<double> p(e * std::cos(lambda.imag() * k.tau), e * std::sin(lambda.imag() * k.tau));
-    const std::complex<double> pj = k.jump * p, pd = k.dslope * p;
-    j0 += pj, j1 += k.tau * pj, j2 += (k.tau * k.tau) * pj;
-    d0 += pd, d1 += k.tau * pd, d2 += (k.tau * k.tau) * pd;
+  Lanes4 sum[12] = {};  // S_J0, S_J1, S_J2, S_D0, S_D1, S_D2: real and imaginary parts
+  for (std::size_t k = 0; k < s.tau.size(); k += 4) {
+    Lanes4 t, j, d, pr, pi;
+    detail::load4(t, &s.tau[k]), detail::load4(j, &s.jump[k]), detail::load4(d, &s.dslope[k]);
+    detail::phasor4(t, lambda.real(), lambda.imag(), pr, pi);
+    const Lanes4 t2 = t * t;
+    const Lanes4 jr = j * pr, ji = j * pi, dr = d * pr, di = d * pi;
+    sum[0] += jr, sum[1] += ji, sum[2] += t * jr, sum[3] += t * ji, sum[4] += t2 * jr, sum[5] += t2 * ji;
+    sum[6] += dr, sum[7] += di, sum[8] += t * dr, sum[9] += t * di, sum[10] += t2 * dr, sum[11] += t2 * di;
   }
-  const std::complex<double> il = 1.0 / lambda, il2 = il * il;
+  const auto at = [&](int i) { return std::complex<double>(detail::sum4(sum[i]), detail::sum4(sum[i + 1])); };
+  const std::complex<double> j0 = at(0), j1 = at(2), j2 = at(4), d0 = at(6), d1 = at(8), d2 = at(10);
+  const std::complex<double> il = inverse(lambda), il2 = il * il;
   return {j0 + il * d0, j1 + il * d1 - il2 * d0, j2 + il * d2 - 2.0 * il2 * d1 + 2.0 * il2 * il * d0};
 }
 
@@ -144,50 +187,59 @@ Grid grid_for(const Signal& s, Interval wn, Interval zeta, BoxSearch search, dou
 // advanced by e^{h_w mu tau_k} (mu = zeta + i sqrt(1 - zeta^2)): one complex multiply per knot and
 // point where r_of takes an exp and a sincos. Each phasor is recomputed every kAnchor points, so
 // the recurrence's rounding stays below (4 kAnchor + 8) eps sum_k |coefficient_k| (|phasor| <= 1,
-// each multiply adding at most ~3 eps to it): returned, for the certified bound.
+// each multiply adding at most ~3 eps to it; the kernel's phasors are within 1.1 eps): returned,
+// for the certified bound.
+POSICAST_BOX_CLONES
 double grid_magnitudes(const Signal& s, const Grid& g, std::vector<double>& v) {
   constexpr int kAnchor = 32;
-  const std::size_t n = s.terms.size();
-  std::vector<double> scratch(4 * n);
+  const std::size_t n = s.tau.size();
+  std::vector<double>& scratch = workspace().phasors;
+  scratch.resize(4 * n);
   double *er = scratch.data(), *ei = er + n, *qr = ei + n, *qi = qr + n;
-  const auto phasor = [](double sigma, double wd, double tau, double& re, double& im) {
-    const double e = std::exp(sigma * tau);
-    re = e * std::cos(wd * tau), im = e * std::sin(wd * tau);
+  const auto phasors = [&](double sigma, double wd, double* re, double* im) POSICAST_LAMBDA_INLINE {
+    for (std::size_t k = 0; k < n; k += 4) {
+      Lanes4 t, pr, pi;
+      detail::load4(t, &s.tau[k]);
+      detail::phasor4(t, sigma, wd, pr, pi);
+      detail::store4(re + k, pr), detail::store4(im + k, pi);
+    }
   };
   for (int j = 0; j < g.z.n; ++j) {
     const double z = g.z.at(j), c = std::sqrt(1.0 - z * z);
-    for (std::size_t k = 0; k < n; ++k) phasor(g.w.h * z, g.w.h * c, s.terms[k].tau, qr[k], qi[k]);
+    phasors(g.w.h * z, g.w.h * c, qr, qi);
     for (int i = 0; i < g.w.n; ++i) {
       const double w = g.w.at(i);
-      if (i % kAnchor == 0)
-        for (std::size_t k = 0; k < n; ++k) phasor(w * z, w * c, s.terms[k].tau, er[k], ei[k]);
-      double ar = 0.0, ai = 0.0, br = 0.0, bi = 0.0;
-      for (std::size_t k = 0; k < n; ++k) {
-        const KnotTerm& t = s.terms[k];
-        ar += t.jump * er[k], ai += t.jump * ei[k], br += t.dslope * er[k], bi += t.dslope * ei[k];
-        const double r = er[k] * qr[k] - ei[k] * qi[k];
-        ei[k] = er[k] * qi[k] + ei[k] * qr[k], er[k] = r;
+      if (i % kAnchor == 0) phasors(w * z, w * c, er, ei);
+      Lanes4 ar{}, ai{}, br{}, bi{};
+      for (std::size_t k = 0; k < n; k += 4) {
+        Lanes4 pr, pi, ur, ui, jk, dk;
+        detail::load4(pr, er + k), detail::load4(pi, ei + k), detail::load4(ur, qr + k), detail::load4(ui, qi + k);
+        detail::load4(jk, &s.jump[k]), detail::load4(dk, &s.dslope[k]);
+        ar += jk * pr, ai += jk * pi, br += dk * pr, bi += dk * pi;
+        detail::store4(er + k, pr * ur - pi * ui), detail::store4(ei + k, pr * ui + pi * ur);
       }
       // R = A + B / (w mu), 1 / mu = conj(mu).
-      const double re = ar + (br * z + bi * c) / w, im = ai + (bi * z - br * c) / w;
+      const double bre = detail::sum4(br), bim = detail::sum4(bi);
+      const double re = detail::sum4(ar) + (bre * z + bim * c) / w, im = detail::sum4(ai) + (bim * z - bre * c) / w;
       v[static_cast<std::size_t>(j) * g.w.n + i] = std::sqrt(re * re + im * im);
     }
   }
   double coefficients = 0.0;  // |jump| + |dslope| / |lambda|, |lambda| >= the lowest wn
-  for (const KnotTerm& t : s.terms) coefficients += std::abs(t.jump) + std::abs(t.dslope) / g.w.lo;
+  for (std::size_t k = 0; k < s.count; ++k) coefficients += std::abs(s.jump[k]) + std::abs(s.dslope[k]) / g.w.lo;
   return (4.0 * kAnchor + 8.0) * std::numeric_limits<double>::epsilon() * coefficients;
 }
 }  // namespace
 
 double plant_cost(const Signal& s, Interval wn, Interval zeta, BoxSearch search, double certify_to) {
   const Grid g = grid_for(s, wn, zeta, search, certify_to);
-  return double(g.w.n) * g.z.n * static_cast<double>(std::max<std::size_t>(1, s.terms.size()));
+  return double(g.w.n) * g.z.n * static_cast<double>(std::max<std::size_t>(1, s.count));
 }
 
 PlantWorst worst_over_plant(const Signal& s, Interval wn, Interval zeta, BoxSearch search, double certify_to, Cut cut,
                             double scale, double floor, double sway_floor) {
   const Grid g = grid_for(s, wn, zeta, search, certify_to);
-  std::vector<double> v(static_cast<std::size_t>(g.w.n) * g.z.n);
+  std::vector<double>& v = workspace().values;
+  v.resize(static_cast<std::size_t>(g.w.n) * g.z.n);
   PlantWorst out;
   out.wn = wn.lo, out.zeta = zeta.lo;  // where a worst of 0 is (the grid's first point), not (0, 0) outside the box
   const auto at = [&](int i, int j) -> double& { return v[static_cast<std::size_t>(j) * g.w.n + i]; };
@@ -206,7 +258,8 @@ PlantWorst worst_over_plant(const Signal& s, Interval wn, Interval zeta, BoxSear
       reach < floor && reach / (wn.lo * std::sqrt(c)) * (1.0 + 1e-12) < sway_floor)
     return out.reach = reach, out;
   // The largest local maxima in wn (each row), refined in wn, then zeta, then wn again.
-  std::vector<std::pair<double, std::pair<int, int>>> peaks;
+  std::vector<std::pair<double, std::pair<int, int>>>& peaks = workspace().peaks;
+  peaks.clear();
   for (int j = 0; j < g.z.n; ++j)
     for (int i = 0; i < g.w.n; ++i)
       if ((i == 0 || at(i, j) >= at(i - 1, j)) && (i + 1 == g.w.n || at(i, j) >= at(i + 1, j)))

@@ -14,13 +14,11 @@
 namespace posicast::box {
 
 // R = sum_k (jump_k + dslope_k / lambda) e^{lambda tau_k}, tau_k = t_k - t_f <= 0 (eq. 7 written
-// over the knots of a piecewise-linear y: its jumps and its changes of slope).
-struct KnotTerm {
-  double tau = 0.0, jump = 0.0, dslope = 0.0;
-};
-
+// over the knots of a piecewise-linear y: its jumps and its changes of slope). The knots as three
+// arrays of `count` terms, padded with zero terms to a multiple of 4 (the phasor kernel's lanes).
 struct Signal {
-  std::vector<KnotTerm> terms;
+  std::vector<double> tau, jump, dslope;
+  std::size_t count = 0;
   double tf = 0.0;
   double m2 = 0.0;  // sum of |y'| (t_f - t)^2 over the signal (jumps as point masses)
   double m1 = 0.0;  // sum of |y'| (t_f - t)
