@@ -602,8 +602,15 @@ BoxDesign design_for_box(const UncertainBox& box, const BoxOptions& options) {
   }
   require_search_within(designed, box, options);
   out.candidates.resize(designed.size());
+  // The longest searches handed out first (the banded families' designs, then the levels of design
+  // vtol), so that on several threads the last to finish is a short one; each candidate written to
+  // its family's slot, the same for any count.
+  std::vector<std::size_t> order(designed.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const auto rank = [&](std::size_t i) { return designed[i].banded ? 0 : (designed[i].vtol > 0.0 ? 1 : 2); };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return rank(a) < rank(b); });
   parallel_for(designed.size(), options.threads,
-               [&](std::size_t i) { out.candidates[i] = candidate_for(box, options, designed[i]); });
+               [&](std::size_t j) { out.candidates[order[j]] = candidate_for(box, options, designed[order[j]]); });
   if (out.candidates.empty()) return out;
   const bool by_smoothing = options.objective == BoxObjective::smoothing;
   // When none is feasible: the lowest worst of those within --max-duration, if any is.

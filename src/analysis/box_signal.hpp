@@ -81,6 +81,10 @@ struct InverseWidth {
   std::optional<BoxWorst> coarse;
 };
 InverseWidth inverse_width(const Shaper& shaper, const UncertainBox& b, unsigned threads = 1);
+// Its scan's cells (top / kInverseScan) and golden section's steps over the best cell and its
+// neighbours: a final bracket of 2 top / 12 0.618^14 ~ 2e-4 top (20 steps, 1.3e-5 top, moved the
+// worsts by at most 1e-5 H on nine boxes and no design's feasibility, for 6 % more time).
+inline constexpr int kInverseScan = 12, kInverseSteps = 14;
 InverseChoice with_inverse(const Shaper& shaper, const UncertainBox& b, const InverseWidth& w, BoxSearch search,
                            unsigned threads = 1, Cut cut = {});
 

@@ -325,10 +325,27 @@ class CoarseWorst {
   std::vector<std::pair<double, BoxWorst>> whole_;
 };
 
+// d_m's range, [0, top]: 1.5 times the widest dead-zone.
+double inverse_top(const UncertainBox& b) {
+  return 1.5 * std::max(b.deadzone.hi, b.deadzone_negative ? b.deadzone_negative->hi : 0.0);
+}
+
+// The lowest coarse worst in [lo, hi] by golden section (`steps` steps), or `start` (whose worst
+// is v) where none is lower.
+InverseWidth lowest_between(CoarseWorst& worst, double lo, double hi, int steps, double start, double v) {
+  const auto [x, neg] = golden_max_above(
+      [&](double d_m, double floor, bool ties_lose) {
+        return -worst(d_m, {-floor, ties_lose});
+      },
+      lo, hi, steps);
+  const double d_m = -neg < v ? x : start;
+  return {d_m, worst.whole(d_m)};
+}
+
 InverseWidth inverse_width(const Shaper& shaper, const UncertainBox& b, unsigned threads) {
-  const double top = 1.5 * std::max(b.deadzone.hi, b.deadzone_negative ? b.deadzone_negative->hi : 0.0);
+  const double top = inverse_top(b);
   if (top <= 0.0) return {};
-  constexpr int n = 12;
+  constexpr int n = kInverseScan;
   CoarseWorst worst(shaper, b);
   // The scan's best is the first of its lowest: a width at or above the best so far loses (one
   // thread); on several each is evaluated whole, the same values for the winners.
@@ -349,14 +366,8 @@ InverseWidth inverse_width(const Shaper& shaper, const UncertainBox& b, unsigned
       if (v[i] < v[best] || (v[i] == v[best] && i < best)) best = i;
     }
   }
-  const double lo = top * std::max(0, best - 1) / n, hi = top * std::min(n, best + 1) / n;
-  const auto [x, neg] = golden_max_above(
-      [&](double d_m, double floor, bool ties_lose) {
-        return -worst(d_m, {-floor, ties_lose});
-      },
-      lo, hi, 20);
-  const double d_m = -neg < v[best] ? x : top * best / n;
-  return {d_m, worst.whole(d_m)};
+  return lowest_between(worst, top * std::max(0, best - 1) / n, top * std::min(n, best + 1) / n, kInverseSteps,
+                        top * best / n, v[best]);
 }
 
 InverseChoice with_inverse(const Shaper& shaper, const UncertainBox& b, const InverseWidth& w, BoxSearch search,

@@ -684,7 +684,7 @@ TEST(BoxCut, AWorstThatLosesReallyLosesAndOneThatDoesNotIsTheWholeSearchs) {
 }
 
 TEST(BoxCut, TheDmSearchIsTheScanAndGoldenSectionOfWholeWorsts) {
-  // choose_inverse against the plain search it replaces: 13 widths, golden section around the best,
+  // choose_inverse against the plain search it replaces: 13 widths (kInverseScan + 1), golden section around the best,
   // every point's coarse worst evaluated whole.
   UncertainBox b = crane_box();
   b.zeta = {0.0, 0.02};
@@ -699,7 +699,7 @@ TEST(BoxCut, TheDmSearchIsTheScanAndGoldenSectionOfWholeWorsts) {
       for (int i = 0; i <= 12; ++i)
         if ((v[i] = worst(top * i / 12)) < v[best]) best = i;
       const auto [x, neg] = box::golden_max([&](double d) { return -worst(d); }, top * std::max(0, best - 1) / 12,
-                                            top * std::min(12, best + 1) / 12, 20);
+                                            top * std::min(12, best + 1) / 12, box::kInverseSteps);
       const double d_m = -neg < v[best] ? x : top * best / 12;
       SCOPED_TRACE(std::string(shaper_type_name(type)) + (rate ? " rate-limited" : " static"));
       const box::InverseChoice c = box::choose_inverse(s, b, BoxSearch::fine);
