@@ -41,8 +41,11 @@ target_include_directories(posicast_wasm PRIVATE ${POSICAST_ROOT}/include ${PROJ
                            ${POSICAST_ROOT}/cli)
 target_include_directories(posicast_wasm SYSTEM PRIVATE ${_deps})
 # -ffp-contract=off as the native build: the page's numbers equal the CLI's to the last bit where
-# the operations are the same.
-target_compile_options(posicast_wasm PRIVATE -fexceptions -ffp-contract=off)
+# the operations are the same. -msimd128: WebAssembly's 128-bit SIMD (in every current browser),
+# for the 4-lane vector code (rt/detail/phasor.hpp, the box search's sums), which clang would
+# otherwise lower to scalar code with lane shuffles: the design view's module time 52 -> 18 ms
+# (`make explorer-bench`, load 3.5).
+target_compile_options(posicast_wasm PRIVATE -fexceptions -ffp-contract=off -msimd128)
 # (export.cpp's version is a definition of the target, not of that source: CMake compiles a source
 # with definitions of its own alone, outside the unity batches.)
 target_compile_definitions(posicast_wasm PRIVATE FMT_HEADER_ONLY POSICAST_EXPORT_VERSION="${PROJECT_VERSION}")
