@@ -25,8 +25,10 @@ PhasorError errors_of(const Lanes4& t, double sigma, double w) {
   for (int i = 0; i < 4; ++i) {
     const double theta = t[i] * w, x = t[i] * sigma;
     const long double m = std::exp(static_cast<long double>(x));
-    const long double cr = m * std::cos(static_cast<long double>(theta)), ci = m * std::sin(static_cast<long double>(theta));
-    e.absolute = std::max({e.absolute, static_cast<double>(std::abs(re[i] - cr)), static_cast<double>(std::abs(im[i] - ci))});
+    const long double cr = m * std::cos(static_cast<long double>(theta)),
+                      ci = m * std::sin(static_cast<long double>(theta));
+    e.absolute =
+        std::max({e.absolute, static_cast<double>(std::abs(re[i] - cr)), static_cast<double>(std::abs(im[i] - ci))});
     if (m > 1e-300L) {
       const long double r = std::hypot(static_cast<long double>(re[i]), static_cast<long double>(im[i]));
       e.magnitude = std::max(e.magnitude, static_cast<double>(std::abs(r / m - 1.0L)));
@@ -66,7 +68,7 @@ TEST(Phasor, LargeAnglesUnderflowAndNaNTakeTheirOwnLanes) {
   Lanes4 re, im;
   detail::phasor4(t, 1.0, 1.0, re, im);
   EXPECT_EQ(re[0], std::exp(-1e7) * std::cos(-1e7));  // libm's lane: e^{-1e7} = 0
-  EXPECT_EQ(re[1], 0.0);                               // below the smallest normal
+  EXPECT_EQ(re[1], 0.0);                              // below the smallest normal
   EXPECT_EQ(im[1], 0.0);
   EXPECT_TRUE(std::isnan(re[2]) && std::isnan(im[2]));
   EXPECT_NEAR(re[3], std::exp(-0.5) * std::cos(-0.5), 2e-16);  // the other lanes unchanged

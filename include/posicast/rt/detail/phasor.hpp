@@ -62,7 +62,7 @@ POSICAST_LANES_INLINE void taylor(Lanes4& p, const Lanes4& xs) noexcept {
 POSICAST_LANES_INLINE void phasor4(const Lanes4& t, double sigma, double w, Lanes4& re, Lanes4& im) noexcept {
   namespace c = phasor_constants;
   const Lanes4 theta = t * w, x_raw = t * sigma;
-  const Bits4 live = x_raw >= c::kUnderflow;  // e^x below the smallest normal: 0
+  const Bits4 live = x_raw >= c::kUnderflow;       // e^x below the smallest normal: 0
   const Lanes4 x = (Lanes4)((Bits4)x_raw & live);  // and x = 0 there, to keep the reduction finite
   // theta = q pi/2 + r, |r| <= pi/4 (about).
   const Lanes4 qr = theta * c::kTwoOverPi + c::kRound;
