@@ -226,6 +226,15 @@ double box_evaluation_cost(const Shaper& filter, const UncertainBox& b, BoxSearc
 }
 
 namespace box {
+namespace {
+// A search stopped once a width's worst (|R|/H, this value) has lost to its cut.
+Bounded lost_with(double value) {
+  Bounded b;
+  b.worst.value = value, b.lost = true;
+  return b;
+}
+}  // namespace
+
 Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, BoxSearch search, unsigned threads,
                      Cut cut, std::size_t* first) {
   if (search == BoxSearch::certified) cut = {};  // its bound needs every width
@@ -251,7 +260,7 @@ Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, Bo
       const double floor = k > 0 ? samples[top].plant.value : 0.0;
       if (loses(samples[i] = c.at(c.ws[i], cut, floor, search == BoxSearch::coarse && !cut.none() ? inf : sway))) {
         if (first) *first = i;
-        return {{shown / c.H}, true};
+        return lost_with(shown / c.H);
       }
       if (k == 0 || samples[i].plant.value > samples[top].plant.value) top = i;
       sway = std::max(sway, samples[i].plant.sway);
@@ -280,7 +289,7 @@ Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, Bo
       samples.push_back(best);
     }
   }
-  if (lost) return {{shown / c.H}, true};
+  if (lost) return lost_with(shown / c.H);
   BoxWorst out = worst_of(samples, c.H);
   if (bound) out.bound = std::max(*bound, out.value);
   if (first)

@@ -21,8 +21,8 @@ namespace posicast::detail {
 #if defined(__GNUC__)
 // Inlined into every caller, so a caller compiled for AVX2 (target_clones) runs it in AVX2.
 #define POSICAST_LANES_INLINE [[gnu::always_inline]] inline
-using Lanes4 = double __attribute__((vector_size(32)));  // GCC/Clang vector extension
-using Bits4 = long long __attribute__((vector_size(32)));
+using Lanes4 = double __attribute__((vector_size(32)));             // GCC/Clang vector extension
+using Bits4 = unsigned long long __attribute__((vector_size(32)));  // unsigned: shifts wrap, never UB
 
 // Helpers take and give vectors by reference: by value they would be passed differently with and
 // without AVX (GCC's -Wpsabi), though every one is inlined.
@@ -62,8 +62,8 @@ POSICAST_LANES_INLINE void taylor(Lanes4& p, const Lanes4& xs) noexcept {
 POSICAST_LANES_INLINE void phasor4(const Lanes4& t, double sigma, double w, Lanes4& re, Lanes4& im) noexcept {
   namespace c = phasor_constants;
   const Lanes4 theta = t * w, x_raw = t * sigma;
-  const Bits4 live = x_raw >= c::kUnderflow;       // e^x below the smallest normal: 0
-  const Lanes4 x = (Lanes4)((Bits4)x_raw & live);  // and x = 0 there, to keep the reduction finite
+  const Bits4 live = (Bits4)(x_raw >= c::kUnderflow);  // e^x below the smallest normal: 0
+  const Lanes4 x = (Lanes4)((Bits4)x_raw & live);      // and x = 0 there, to keep the reduction finite
   // theta = q pi/2 + r, |r| <= pi/4 (about).
   const Lanes4 qr = theta * c::kTwoOverPi + c::kRound;
   const Lanes4 q = qr - c::kRound;
@@ -74,7 +74,7 @@ POSICAST_LANES_INLINE void phasor4(const Lanes4& t, double sigma, double w, Lane
   s *= r;
   const Bits4 round_bits = (Bits4)(Lanes4{} + c::kRound);
   const Bits4 quadrant = (Bits4)qr - round_bits;
-  const Bits4 swap = (quadrant & 1) == 1;  // odd quadrant: sin and cos exchanged
+  const Bits4 swap = (Bits4)((quadrant & 1) == 1);  // odd quadrant: sin and cos exchanged
   const Bits4 sin_bits = ((Bits4)s & ~swap) | ((Bits4)co & swap), cos_bits = ((Bits4)co & ~swap) | ((Bits4)s & swap);
   const Bits4 sin_sign = (quadrant & 2) << 62, cos_sign = ((quadrant + 1) & 2) << 62;
   // e^x = 2^n e^{x - n ln2}, |x - n ln2| <= ln2 / 2.
@@ -86,8 +86,8 @@ POSICAST_LANES_INLINE void phasor4(const Lanes4& t, double sigma, double w, Lane
   taylor<0, 13, 1>(e, rx);
   e *= (Lanes4)(scale_bits & live);
   re = e * (Lanes4)(cos_bits ^ cos_sign), im = e * (Lanes4)(sin_bits ^ sin_sign);
-  const Bits4 large = (theta >= c::kLargeAngle) | (theta <= -c::kLargeAngle) | (x >= c::kLargeExponent) |
-                      (theta != theta) | (x_raw != x_raw);
+  const Bits4 large = (Bits4)((theta >= c::kLargeAngle) | (theta <= -c::kLargeAngle) | (x >= c::kLargeExponent) |
+                              (theta != theta) | (x_raw != x_raw));
   if ((large[0] | large[1] | large[2] | large[3]) == 0) [[likely]]
     return;
   for (int i = 0; i < 4; ++i)
