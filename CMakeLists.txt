@@ -188,7 +188,7 @@ if(NOT POSICAST_RT_ONLY)
     SOURCES src/analysis/check.cpp src/analysis/piecewise_linear.cpp src/analysis/static_map.cpp
             src/analysis/exact_chain.cpp src/analysis/exact_plant.cpp src/analysis/r_value.cpp
             src/analysis/closed_form.cpp src/analysis/predict.cpp src/analysis/shaper_choice.cpp src/analysis/sweep.cpp src/analysis/sweep_families.cpp src/analysis/sweep_move.cpp src/analysis/move.cpp src/analysis/s_curve.cpp src/analysis/smoother.cpp src/analysis/sampled_simulation.cpp src/analysis/scheduled_shaper.cpp src/analysis/scheduled_simulation.cpp
-            src/analysis/sensitivity.cpp src/analysis/advise.cpp src/analysis/range_design.cpp src/analysis/box_signal.cpp src/analysis/box_worst.cpp src/analysis/box_design.cpp src/analysis/limits.cpp
+            src/analysis/sensitivity.cpp src/analysis/advise.cpp src/analysis/range_design.cpp src/analysis/box_signal.cpp src/analysis/box_worst.cpp src/analysis/box_design.cpp src/analysis/box_scan.cpp src/analysis/box_levels.cpp src/analysis/box_banded.cpp src/analysis/limits.cpp
             src/analysis/excitation.cpp src/analysis/smoothing.cpp src/analysis/modal.cpp
     PUBLIC posicast::rt PRIVATE fmt::fmt Threads::Threads)
   posicast_layer(io SOURCES src/io/output.cpp src/io/csv.cpp src/io/table_csv.cpp src/io/grid_input.cpp src/io/export.cpp

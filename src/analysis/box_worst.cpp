@@ -334,6 +334,7 @@ class CoarseWorst {
   std::vector<std::pair<double, BoxWorst>> whole_;
 };
 
+namespace {
 // d_m's range, [0, top]: 1.5 times the widest dead-zone.
 double inverse_top(const UncertainBox& b) {
   return 1.5 * std::max(b.deadzone.hi, b.deadzone_negative ? b.deadzone_negative->hi : 0.0);
@@ -341,7 +342,7 @@ double inverse_top(const UncertainBox& b) {
 
 // The lowest coarse worst in [lo, hi] by golden section (`steps` steps), or `start` (whose worst
 // is v) where none is lower.
-InverseWidth lowest_between(CoarseWorst& worst, double lo, double hi, int steps, double start, double v) {
+InverseWidth lowest_coarse_between(CoarseWorst& worst, double lo, double hi, int steps, double start, double v) {
   const auto [x, neg] = golden_max_above(
       [&](double d_m, double floor, bool ties_lose) {
         return -worst(d_m, {-floor, ties_lose});
@@ -350,6 +351,7 @@ InverseWidth lowest_between(CoarseWorst& worst, double lo, double hi, int steps,
   const double d_m = -neg < v ? x : start;
   return {d_m, worst.whole(d_m)};
 }
+}  // namespace
 
 InverseWidth inverse_width(const Shaper& shaper, const UncertainBox& b, unsigned threads) {
   const double top = inverse_top(b);
@@ -375,8 +377,8 @@ InverseWidth inverse_width(const Shaper& shaper, const UncertainBox& b, unsigned
       if (v[i] < v[best] || (v[i] == v[best] && i < best)) best = i;
     }
   }
-  return lowest_between(worst, top * std::max(0, best - 1) / n, top * std::min(n, best + 1) / n, kInverseSteps,
-                        top * best / n, v[best]);
+  return lowest_coarse_between(worst, top * std::max(0, best - 1) / n, top * std::min(n, best + 1) / n, kInverseSteps,
+                               top * best / n, v[best]);
 }
 
 InverseChoice with_inverse(const Shaper& shaper, const UncertainBox& b, const InverseWidth& w, BoxSearch search,

@@ -171,7 +171,7 @@ struct BoxDesign {
 // family (si, um_si) is designed at the box's middle frequency for the box's frequencies and vtol;
 // when the box's damping range, dead-zones or drive leave more than vtol, its band widened and its
 // design vtol tightened, the shortest design on that grid's feasible boundary (at most 26 designs;
-// box_design.cpp). When none meets vtol, the design of the lowest worst (of those within
+// box_banded.cpp). When none meets vtol, the design of the lowest worst (of those within
 // max_duration, if any is; each family's fallback too, where one of its designs is that short).
 // Throws ArgumentError as worst_over_box, and "vtol", "max_duration", "objective" (smoothing
 // without a printer); LimitError naming the range whose collapse cuts the estimated cost most
