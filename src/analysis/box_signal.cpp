@@ -186,9 +186,9 @@ Grid grid_for(const Signal& s, Interval wn, Interval zeta, BoxSearch search, dou
 // |R| at every grid point, rows of zeta, wn fastest. Along a row the phasors e^{lambda tau_k} are
 // advanced by e^{h_w mu tau_k} (mu = zeta + i sqrt(1 - zeta^2)): one complex multiply per knot and
 // point where r_of takes an exp and a sincos. Each phasor is recomputed every kAnchor points, so
-// the recurrence's rounding stays below (4 kAnchor + 8) eps sum_k |coefficient_k| (|phasor| <= 1,
-// each multiply adding at most ~3 eps to it; the kernel's phasors are within 1.1 eps): returned,
-// for the certified bound.
+// the recurrence's rounding stays below (4 kAnchor + 8 + n) eps sum_k |coefficient_k| (|phasor|
+// <= 1, each multiply adding at most ~3 eps to it, the kernel's phasors within 1.1 eps; n for the
+// sums, n / 4 terms in each lane and two to join the lanes): returned, for the certified bound.
 POSICAST_BOX_CLONES
 double grid_magnitudes(const Signal& s, const Grid& g, std::vector<double>& v) {
   constexpr int kAnchor = 32;
@@ -226,7 +226,7 @@ double grid_magnitudes(const Signal& s, const Grid& g, std::vector<double>& v) {
   }
   double coefficients = 0.0;  // |jump| + |dslope| / |lambda|, |lambda| >= the lowest wn
   for (std::size_t k = 0; k < s.count; ++k) coefficients += std::abs(s.jump[k]) + std::abs(s.dslope[k]) / g.w.lo;
-  return (4.0 * kAnchor + 8.0) * std::numeric_limits<double>::epsilon() * coefficients;
+  return (4.0 * kAnchor + 8.0 + static_cast<double>(n)) * std::numeric_limits<double>::epsilon() * coefficients;
 }
 }  // namespace
 
