@@ -143,16 +143,17 @@ struct WidthCase {
   const UncertainBox& b;
   BoxSearch search;
   double d_m, H, certify_to;
-  PiecewiseLinear shaped, into;
+  const PiecewiseLinear& shaped;  // the box's command through the shaper
+  PiecewiseLinear into;
   std::vector<std::pair<double, double>> ws;
 
-  WidthCase(const Shaper& shaper, double d_m_, const UncertainBox& b_, BoxSearch search_)
+  WidthCase(const PiecewiseLinear& shaped_, double d_m_, const UncertainBox& b_, BoxSearch search_)
       : b(b_),
         search(search_),
         d_m(d_m_),
         H((require_box(b_), height_of(b_.command))),
         certify_to(1e-3 * H),
-        shaped(shape(b_.command, shaper)) {
+        shaped(shaped_) {
     require(check::width(d_m), "the inverse dead-zone width d_m");
     into = d_m > 0.0 ? exact_output(Block(InverseDeadZone(d_m)), shaped) : shaped;
     const WidthGrid wg = width_grid(b, shaped, search, certify_to);
@@ -227,6 +228,9 @@ double box_evaluation_cost(const Shaper& filter, const UncertainBox& b, BoxSearc
 
 namespace box {
 namespace {
+Bounded worst_of_shaped(const PiecewiseLinear& shaped, double d_m, const UncertainBox& b, BoxSearch search,
+                        unsigned threads, Cut cut, std::size_t* first);
+
 // A search stopped once a width's worst (|R|/H, this value) has lost to its cut.
 Bounded lost_with(double value) {
   Bounded b;
@@ -237,8 +241,16 @@ Bounded lost_with(double value) {
 
 Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, BoxSearch search, unsigned threads,
                      Cut cut, std::size_t* first) {
+  require_box(b);
+  return worst_of_shaped(shape(b.command, shaper), d_m, b, search, threads, cut, first);
+}
+
+namespace {
+// worst_unless of the box's command already shaped (the d_m search shapes it once).
+Bounded worst_of_shaped(const PiecewiseLinear& shaped, double d_m, const UncertainBox& b, BoxSearch search,
+                        unsigned threads, Cut cut, std::size_t* first) {
   if (search == BoxSearch::certified) cut = {};  // its bound needs every width
-  const WidthCase c(shaper, d_m, b, search);
+  const WidthCase c(shaped, d_m, b, search);
   std::vector<Sampled> samples(c.ws.size());
   bool lost = false;
   double shown = 0.0;  // the sample that lost
@@ -301,6 +313,8 @@ Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, Bo
   return {out, false};
 }
 
+}  // namespace
+
 double evaluation_cost(const Shaper& shaper, const UncertainBox& b, BoxSearch search) {
   const PiecewiseLinear shaped = shape(b.command, shaper);
   const WidthGrid wg = width_grid(b, shaped, search, 1e-3 * height_of(b.command));
@@ -315,9 +329,10 @@ double evaluation_cost(const Shaper& shaper, const UncertainBox& b, BoxSearch se
 // are kept: the chosen one's worst is one of them.
 class CoarseWorst {
  public:
-  CoarseWorst(const Shaper& shaper, const UncertainBox& b) : shaper_(shaper), b_(b) {}
+  CoarseWorst(const Shaper& shaper, const UncertainBox& b)
+      : b_(b), shaped_((require_box(b), shape(b.command, shaper))) {}
   double operator()(double d_m, Cut cut = {}) {
-    const Bounded r = worst_unless(shaper_, d_m, b_, BoxSearch::coarse, 1, cut, &first_);
+    const Bounded r = worst_of_shaped(shaped_, d_m, b_, BoxSearch::coarse, 1, cut, &first_);
     if (!r.lost) whole_.push_back({d_m, r.worst});
     return r.worst.value;
   }
@@ -328,8 +343,8 @@ class CoarseWorst {
   }
 
  private:
-  const Shaper& shaper_;
   const UncertainBox& b_;
+  PiecewiseLinear shaped_;
   std::size_t first_ = 0;
   std::vector<std::pair<double, BoxWorst>> whole_;
 };
