@@ -70,29 +70,30 @@ double PiecewiseLinear::settle_time() const noexcept {
 }
 
 PiecewiseLinear tidy(std::vector<Knot> knots) {
-  std::vector<Knot> out;
-  out.reserve(knots.size());
-  for (const Knot& k : knots) {
-    const std::size_t n = out.size();
-    if (n >= 1 && out[n - 1].t == k.t && out[n - 1].y == k.y) continue;  // duplicate
-    if (n >= 2 && out[n - 1].t == k.t && out[n - 2].t == k.t) {          // 3 at one time
-      out[n - 1] = k;
-      if (out[n - 2].y == k.y) out.pop_back();
+  // In place: the knots kept, knots[0, n), never run ahead of the one read.
+  std::size_t n = 0;
+  for (const Knot k : knots) {
+    if (n >= 1 && knots[n - 1].t == k.t && knots[n - 1].y == k.y) continue;  // duplicate
+    if (n >= 2 && knots[n - 1].t == k.t && knots[n - 2].t == k.t) {          // 3 at one time
+      knots[n - 1] = k;
+      if (knots[n - 2].y == k.y) --n;
       continue;
     }
-    if (n >= 2 && out[n - 1].y == k.y && out[n - 2].y == k.y) {  // extend a constant run
-      out[n - 1] = k;
+    if (n >= 2 && knots[n - 1].y == k.y && knots[n - 2].y == k.y) {  // extend a constant run
+      knots[n - 1] = k;
       continue;
     }
-    out.push_back(k);
+    knots[n++] = k;
   }
-  while (out.size() >= 2 && out[out.size() - 1].y == out[out.size() - 2].y) out.pop_back();
+  knots.resize(n);
+  while (knots.size() >= 2 && knots[knots.size() - 1].y == knots[knots.size() - 2].y) knots.pop_back();
   std::size_t lead = 0;  // zero knots before the first change add nothing: the signal starts at 0
-  while (lead + 1 < out.size() && out[lead].y == 0.0 && (out[lead + 1].y == 0.0 || out[lead + 1].t == out[lead].t))
+  while (lead + 1 < knots.size() && knots[lead].y == 0.0 &&
+         (knots[lead + 1].y == 0.0 || knots[lead + 1].t == knots[lead].t))
     ++lead;
-  out.erase(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(lead));
-  if (out.size() == 1 && out[0].y == 0.0) out.clear();
-  return PiecewiseLinear(std::move(out));
+  knots.erase(knots.begin(), knots.begin() + static_cast<std::ptrdiff_t>(lead));
+  if (knots.size() == 1 && knots[0].y == 0.0) knots.clear();
+  return PiecewiseLinear(std::move(knots));
 }
 
 }  // namespace posicast
