@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "newton.hpp"
+#include "phasor.hpp"
 #include "posicast/rt/shaper_families.hpp"
 #include "simplex.hpp"
 
@@ -38,7 +39,10 @@ namespace posicast {
 
 namespace {
 
-using cplx = std::complex<double>;
+using detail::cplx;
+using detail::Lattice;
+using detail::lattice_batch;
+using detail::mul;
 using std::numbers::pi;
 
 // The design problem in normalized units.
@@ -75,32 +79,40 @@ cplx residual(const Band& b, const Train& x, double r) noexcept {
 }
 double vib(const Band& b, const Train& x, double r) noexcept { return std::abs(residual(b, x, r)); }
 
-// The maximum of V over the band: a grid of `points`, each local maximum refined by golden
-// section. Returns the max and (optionally) the refined local maxima.
+// The maximum of V over the band: a grid of `points`, each local maximum refined by a
+// safeguarded Newton iteration. Returns the max and (optionally) the refined local maxima.
 struct Peak {
   double r, v;
+  cplx z;  // z at r (interior maxima): the direction of a tangent cut there
 };
-double refine_peak(const Band& b, const Train& x, double l, double h) noexcept {
-  constexpr double g = 0.6180339887498949;
-  double c = h - g * (h - l), d = l + g * (h - l);
-  double fc = vib(b, x, c), fd = vib(b, x, d);
-  // To 1e-9 in r: V is flat at its maximum, so its value is off by ~|V''| 1e-18 (S^2 1e-18).
-  for (int it = 0; it < 80 && h - l > 1e-9 * (1.0 + std::abs(h)); ++it) {
-    if (fc >= fd) {
-      h = d;
-      d = c;
-      fd = fc;
-      c = h - g * (h - l);
-      fc = vib(b, x, c);
-    } else {
-      l = c;
-      c = d;
-      fc = fd;
-      d = l + g * (h - l);
-      fd = vib(b, x, d);
+// The local maximum of P = |z|^2 in [l, h] from r (a grid maximum): Newton on P' = 2 Re(conj(z) z'),
+// z' = sum a_i c_i e^{r c_i}, z'' likewise with c_i^2, c_i = -zeta (S - s_i) + i q s_i; a step that
+// leaves the bracket, or where P is not concave, bisects it (P' > 0 moves l up). Golden section to
+// 1e-9 took ~40 evaluations of z; this ~3 of z, z' and z'': it ends on a Newton step below 1e-6
+// (relative), whose error is ~|P'''/P''| 1e-12 (V off by ~|V''| 1e-24).
+double refine_peak(const Band& b, const Train& x, double l, double h, double r) noexcept {
+  const double last = x.duration();
+  for (int it = 0; it < 60; ++it) {
+    cplx z{0.0, 0.0}, dz{0.0, 0.0}, d2z{0.0, 0.0};
+    for (std::size_t i = 0; i < x.s.size(); ++i) {
+      const cplx c{-b.zeta * (last - x.s[i]), b.q * x.s[i]};
+      const cplx e = x.a[i] * std::exp(r * c);
+      z += e;
+      dz += mul(c, e);
+      d2z += mul(mul(c, c), e);
     }
+    const double p1 = std::real(std::conj(z) * dz), p2 = std::norm(dz) + std::real(std::conj(z) * d2z);
+    if (p1 == 0.0) return r;
+    (p1 > 0.0 ? l : h) = r;
+    double next = r - p1 / p2;
+    const bool newton = p2 < 0.0 && next > l && next < h;
+    if (!newton) next = 0.5 * (l + h);
+    const double scale = 1.0 + std::abs(r);
+    const bool done = (newton && std::abs(next - r) <= 1e-6 * scale) || h - l <= 1e-12 * scale;
+    r = next;
+    if (done) break;
   }
-  return fc >= fd ? c : d;
+  return r;
 }
 // V on `points` ratios from lo to hi, each term by recurrence (e^{(lo + k h) c} = e^{lo c} (e^{h c})^k),
 // restarted from a direct exp every 64 ratios: relative error ~ 64 eps of the terms, far below
@@ -118,12 +130,13 @@ void grid_vib(const Band& b, const Train& x, std::size_t points, std::vector<dou
   for (std::size_t k = 0; k < points; ++k) {
     if (k % 64 == 0)
       for (std::size_t i = 0; i < n; ++i) w[i] = x.a[i] * std::exp((b.lo + h * static_cast<double>(k)) * c[i]);
-    cplx sum{0.0, 0.0};
+    double re = 0.0, im = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      sum += w[i];
-      w[i] *= step[i];
+      re += w[i].real();
+      im += w[i].imag();
+      w[i] = mul(w[i], step[i]);
     }
-    v[k] = std::abs(sum);
+    v[k] = std::sqrt(re * re + im * im);  // (not std::abs: hypot's care for overflow costs 5 % of a design)
   }
   v.front() = vib(b, x, b.lo);
   v.back() = vib(b, x, b.hi);
@@ -133,14 +146,16 @@ std::vector<Peak> peaks(const Band& b, const Train& x, std::size_t points) {
   grid_vib(b, x, points, v);
   const double h = (b.hi - b.lo) / static_cast<double>(points - 1);
   std::vector<Peak> out;
-  if (v[0] >= v[1]) out.push_back({b.lo, v[0]});
+  if (v[0] >= v[1]) out.push_back({b.lo, v[0], residual(b, x, b.lo)});
   for (std::size_t k = 1; k + 1 < points; ++k) {
     if (v[k] >= v[k - 1] && v[k] > v[k + 1]) {
-      const double r = refine_peak(b, x, b.lo + h * static_cast<double>(k - 1), b.lo + h * static_cast<double>(k + 1));
-      out.push_back({r, std::max(v[k], vib(b, x, r))});
+      const double r = refine_peak(b, x, b.lo + h * static_cast<double>(k - 1), b.lo + h * static_cast<double>(k + 1),
+                                   b.lo + h * static_cast<double>(k));
+      const cplx z = residual(b, x, r);
+      out.push_back({r, std::max(v[k], std::abs(z)), z});
     }
   }
-  if (v[points - 1] > v[points - 2]) out.push_back({b.hi, v[points - 1]});
+  if (v[points - 1] > v[points - 2]) out.push_back({b.hi, v[points - 1], residual(b, x, b.hi)});
   return out;
 }
 double max_vib(const std::vector<Peak>& p) noexcept {
@@ -225,18 +240,19 @@ class ExchangeLp {
  public:
   // On the uniform grid of grid_times() times.
   ExchangeLp(const Band& b, double T, double fine, std::size_t F)
-      : ExchangeLp(b, T, uniform_times(T, grid_times(b, T, fine)), F, {}) {}
-  // On the given times (sorted, in [0, T]), the working set starting from `cuts`, or the default
-  // one if there are none.
-  ExchangeLp(const Band& b, double T, std::vector<double> times, std::size_t F, const std::vector<Cut>& cuts)
+      : ExchangeLp(b, T, uniform_lattice(grid_times(b, T, fine)), F, {}) {}
+  // On the given lattice's times, the working set starting from `cuts`, or the default one if there
+  // are none.
+  ExchangeLp(const Band& b, double T, Lattice cols, std::size_t F, const std::vector<Cut>& cuts)
       : b_(b),
         T_(T),
-        t_(std::move(times)),
+        cols_(std::move(cols)),
+        t_(lattice_times(cols_, T)),
         M_(t_.size()),
         F_(F),
         h_((b.hi - b.lo) / static_cast<double>(F - 1)),
         cuts_(cuts),
-        row_(M_),
+        rows_(lattice_batch * M_),
         z_(F),
         lp_(std::vector<double>(M_, 1.0), lp_feasible_eps(b.vtol)) {
     if (!cuts_.empty()) return;
@@ -264,13 +280,11 @@ class ExchangeLp {
   // Makes the cuts added since the last solve rows of the LP and solves it: false if it fails
   // (or cycles) or its value is not > 0; else working_value() is the working set's v.
   bool solve(bool capped = false) {
-    for (; in_lp_ < cuts_.size(); ++in_lp_) {
-      const Cut& cut = cuts_[in_lp_];
-      for (std::size_t j = 0; j < M_; ++j) {
-        const double s = grid_time(j);
-        row_[j] = 2.0 + std::exp(b_.zeta * cut.r * (s - T_)) * std::cos(cut.r * b_.q * s - cut.theta);
-      }
-      lp_.add_row(row_.data(), 1.0);
+    while (in_lp_ < cuts_.size()) {
+      const std::size_t count = std::min(lattice_batch, cuts_.size() - in_lp_);
+      fill_rows(in_lp_, count);
+      for (std::size_t c = 0; c < count; ++c) lp_.add_row(&rows_[c * M_], 1.0);
+      in_lp_ += count;
     }
     // capped: 20 pivots per row and column of the tableau, far above what a solve takes unless it cycles.
     if (!lp_.solve(capped ? 20 * (lp_.rows() + M_) : 20000) || !(lp_.value() > 0.0)) return false;
@@ -279,9 +293,8 @@ class ExchangeLp {
   }
   double working_value() const noexcept { return 1.0 / lp_.value() - 2.0; }
 
-  // The impulses above 1e-12 of the LP's sum, and z_T at every ratio from them (normalized by
-  // their sum), by recurrence: false if there are none.
-  bool transform() {
+  // The impulses above 1e-12 of the LP's sum: false if there are none.
+  bool select() {
     const std::vector<double>& x = *x_;
     nz_.clear();
     kept_ = 0.0;
@@ -291,7 +304,12 @@ class ExchangeLp {
         kept_ += x[j];
       }
     }
-    if (nz_.empty()) return false;
+    return !nz_.empty();
+  }
+  // select(), and z_T at every ratio from them (normalized by their sum), by recurrence.
+  bool transform() {
+    if (!select()) return false;
+    const std::vector<double>& x = *x_;
     w_.resize(nz_.size());
     step_.resize(nz_.size());
     for (std::size_t i = 0; i < nz_.size(); ++i) {
@@ -304,7 +322,7 @@ class ExchangeLp {
       cplx sum{0.0, 0.0};
       for (std::size_t i = 0; i < nz_.size(); ++i) {
         sum += x[nz_[i]] * w_[i];
-        w_[i] *= step_[i];
+        w_[i] = mul(w_[i], step_[i]);
       }
       z_[k] = sum / kept_;
     }
@@ -362,19 +380,34 @@ class ExchangeLp {
   }
 
  private:
-  static std::vector<double> uniform_times(double T, std::size_t M) {
-    std::vector<double> t(M);
-    for (std::size_t j = 0; j < M; ++j) t[j] = T * static_cast<double>(j) / static_cast<double>(M - 1);
+  static Lattice uniform_lattice(std::size_t M) {
+    Lattice c{std::vector<std::size_t>(M), M - 1};
+    for (std::size_t j = 0; j < M; ++j) c.k[j] = j;
+    return c;
+  }
+  static std::vector<double> lattice_times(const Lattice& c, double T) {
+    std::vector<double> t(c.k.size());
+    for (std::size_t j = 0; j < t.size(); ++j) t[j] = T * static_cast<double>(c.k[j]) / static_cast<double>(c.L);
     return t;
+  }
+  // The rows of cuts first..first + count - 1 (count <= lattice_batch) in rows_.
+  void fill_rows(std::size_t first, std::size_t count) {
+    std::array<double, lattice_batch> r, theta;
+    for (std::size_t c = 0; c < count; ++c) {
+      r[c] = cuts_[first + c].r;
+      theta[c] = cuts_[first + c].theta;
+    }
+    detail::lattice_rows(cols_, t_, T_, b_.zeta, b_.q, r.data(), theta.data(), count, 2.0, rows_.data());
   }
 
   const Band& b_;
   double T_;
+  Lattice cols_;
   std::vector<double> t_;
   std::size_t M_, F_;
   double h_;
   std::vector<Cut> cuts_;
-  std::vector<double> row_;
+  std::vector<double> rows_;  // lattice_batch rows of M_
   std::vector<cplx> z_, w_, step_;
   std::vector<std::size_t> nz_;
   double kept_ = 0.0;  // the sum of the nonzero impulses
@@ -878,21 +911,22 @@ struct RefinedSolution {
   double T = 0.0;               // the LP's duration
 };
 
-// The columns as fractions of T: the uniform grid of `coarse` steps and, around each of
-// `centres`, refine_subdivision per step over +-1 step; sorted, duplicates dropped.
-std::vector<double> refined_fractions(std::size_t coarse, const std::vector<double>& centres) {
-  const double step = 1.0 / static_cast<double>(coarse - 1);
-  const int k = static_cast<int>(refine_subdivision);
-  std::vector<double> f;
-  for (std::size_t j = 0; j < coarse; ++j) f.push_back(static_cast<double>(j) * step);
-  for (double c : centres)
-    for (int i = -k; i <= k; ++i) f.push_back(std::clamp(c + step * i / refine_subdivision, 0.0, 1.0));
-  std::sort(f.begin(), f.end());
-  std::vector<double> out;
-  for (double x : f)
-    if (out.empty() || x - out.back() > 1e-6 * step / refine_subdivision) out.push_back(x);
-  out.back() = 1.0;
-  return out;
+// The columns: the uniform grid of `coarse` steps and, around each of `centres` (fractions of T),
+// refine_subdivision per step over +-1 step, on the lattice of refine_subdivision per step; sorted,
+// duplicates dropped.
+Lattice refined_columns(std::size_t coarse, const std::vector<double>& centres) {
+  const auto sub = static_cast<std::size_t>(refine_subdivision);
+  Lattice c{{}, sub * (coarse - 1)};
+  for (std::size_t j = 0; j < coarse; ++j) c.k.push_back(sub * j);
+  const auto L = static_cast<double>(c.L);
+  for (double f : centres) {
+    const auto k = static_cast<std::ptrdiff_t>(std::llround(std::clamp(f, 0.0, 1.0) * L));
+    for (auto i = -static_cast<std::ptrdiff_t>(sub); i <= static_cast<std::ptrdiff_t>(sub); ++i)
+      c.k.push_back(static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(k + i, 0, static_cast<std::ptrdiff_t>(c.L))));
+  }
+  std::sort(c.k.begin(), c.k.end());
+  c.k.erase(std::unique(c.k.begin(), c.k.end()), c.k.end());
+  return c;
 }
 
 // The model the LP constrains: its nonzero impulses at their times and |z_T| with the last at T
@@ -911,19 +945,16 @@ Train model_train(const ExchangeLp& lp, double T) {
   return x;
 }
 
-RefinedSolution refined_lp(const Band& b, double T, const std::vector<double>& fractions,
-                           const std::vector<Cut>& start) {
-  std::vector<double> times(fractions.size());
-  for (std::size_t j = 0; j < times.size(); ++j) times[j] = fractions[j] * T;
+RefinedSolution refined_lp(const Band& b, double T, const Lattice& columns, const std::vector<Cut>& start) {
   const auto F = static_cast<std::size_t>(std::ceil(24.0 * lp_humps(b, T)) + 64.0);
   std::optional<ExchangeLp> lp;
-  lp.emplace(b, T, times, F, start);
+  lp.emplace(b, T, columns, F, start);
   double last_vw = -1.0;
   int rebuilds = 0;
   for (int round = 0; round < refine_rounds; ++round) {
     if (!lp->solve(true)) return {};
     const double vw = lp->working_value();
-    if (!lp->transform()) return {};
+    if (!lp->select()) return {};  // (the model's V is from its train: z_T at the ratios is not needed)
     const Train model = model_train(*lp, T);
     // The cuts added last round left the LP as it was: its tableau, after many pivots among
     // near-parallel columns, no longer sees rows the train violates (seen on 20:1 bands, the
@@ -933,7 +964,7 @@ RefinedSolution refined_lp(const Band& b, double T, const std::vector<double>& f
       for (const Cut& c : lp->cuts())
         if (std::real(residual(b, model, c.r) * std::polar(1.0, -c.theta)) >= vw * (1.0 - refine_keep_tol))
           keep.push_back(c);
-      lp.emplace(b, T, times, F, keep);
+      lp.emplace(b, T, columns, F, keep);
       ++rebuilds;
       last_vw = -1.0;
       continue;
@@ -943,7 +974,7 @@ RefinedSolution refined_lp(const Band& b, double T, const std::vector<double>& f
     std::size_t added = 0;
     for (const Peak& q : p) {
       if (!(q.v > vw * (1.0 + refine_exchange_tol) + 4.0 * lp_feasible_eps(b.vtol))) continue;
-      lp->add_cut({q.r, std::arg(residual(b, model, q.r))});
+      lp->add_cut({q.r, std::arg(q.z)});
       ++added;
     }
     if (added > 0 && round + 1 < refine_rounds) continue;
@@ -1006,7 +1037,7 @@ std::vector<Cut> peak_cuts(const Band& b, Train x, double T) {
     x.a.push_back(0.0);
   }
   const auto F = static_cast<std::size_t>(std::ceil(24.0 * lp_humps(b, T)) + 64.0);
-  for (const Peak& q : peaks(b, x, F)) out.push_back({q.r, std::arg(residual(b, x, q.r))});
+  for (const Peak& q : peaks(b, x, F)) out.push_back({q.r, std::arg(q.z)});
   return out;
 }
 
@@ -1021,10 +1052,10 @@ RefinedSolution shortest_refined(const Band& b, const GridSolution& coarse) {
   RefinedSolution best;
   double T = coarse.T;
   for (int pass = 0; pass < 3 && M > 1; ++pass) {
-    const std::vector<double> fractions = refined_fractions(M, centres);
+    const Lattice columns = refined_columns(M, centres);
     const auto lp = [&](double t) {
-      RefinedSolution s = refined_lp(b, t, fractions, carry);
-      if (!s.ok && !carry.empty()) s = refined_lp(b, t, fractions, {});  // the default working set
+      RefinedSolution s = refined_lp(b, t, columns, carry);
+      if (!s.ok && !carry.empty()) s = refined_lp(b, t, columns, {});  // the default working set
       carry = s.cuts.empty() && s.ok ? peak_cuts(b, s.train, t) : s.cuts;
       return s;
     };

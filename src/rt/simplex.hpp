@@ -23,6 +23,10 @@ namespace posicast::detail {
 #else
 #define POSICAST_LP_CLONES
 #endif
+// row /= p (the pivot row: a division per entry, vectorized where the clones can).
+POSICAST_LP_CLONES inline void divide_row(double* row, std::size_t w, double p) noexcept {
+  for (std::size_t j = 0; j < w; ++j) row[j] /= p;
+}
 // row -= row[s] * pr (pr: the pivot row divided by the pivot p), then row[s] = -row[s] / p.
 inline void eliminate_row(double* row, const double* pr, std::size_t w, std::size_t s, double p) noexcept {
   const double f = row[s];
@@ -36,6 +40,31 @@ POSICAST_LP_CLONES inline void eliminate(double* tab, std::size_t m, std::size_t
   const double* pr = tab + r * w;
   for (std::size_t i = 0; i < m; ++i)
     if (i != r) eliminate_row(tab + i * w, pr, w, s, p);
+}
+
+// row -= a[v] * (tableau row i) for each row i whose basic variable v = row_var[i] is structural
+// (< n): a new constraint a'x <= beta in the current basis (GrowingLp::add_row; each row's
+// arithmetic as the scalar loop's, so the same bits on every clone).
+POSICAST_LP_CLONES inline void express_row(double* row, const double* a, const double* tab, std::size_t m,
+                                           std::size_t w, const std::size_t* row_var, std::size_t n) noexcept {
+  for (std::size_t i = 0; i < m; ++i) {
+    if (row_var[i] >= n) continue;
+    const double f = a[row_var[i]];
+    if (f == 0.0) continue;
+    const double* ri = tab + i * w;
+    for (std::size_t j = 0; j < w; ++j) row[j] -= f * ri[j];
+  }
+}
+
+// 1 + sum of row[j]^2 over j < n, in 8 fixed lanes (the dual pricing's row norm: one sequential sum
+// was as slow as the pivot's elimination); the same bits on every target.
+POSICAST_LP_CLONES inline double norm_squared(const double* row, std::size_t n) noexcept {
+  double lane[8] = {};
+  std::size_t j = 0;
+  for (; j + 8 <= n; j += 8)
+    for (std::size_t l = 0; l < 8; ++l) lane[l] += row[j + l] * row[j + l];
+  for (std::size_t l = 0; j < n; ++j, ++l) lane[l] += row[j] * row[j];
+  return 1.0 + (((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7])));
 }
 
 struct LpSolution {
@@ -155,13 +184,7 @@ class GrowingLp {
     double* row = &tab_[m * w_];
     for (std::size_t j = 0; j < n_; ++j) row[j] = col_var_[j] < n_ ? a[col_var_[j]] : 0.0;
     row[n_] = beta;
-    for (std::size_t i = 0; i < m; ++i) {
-      if (row_var_[i] >= n_) continue;
-      const double f = a[row_var_[i]];
-      if (f == 0.0) continue;
-      const double* ri = &tab_[i * w_];
-      for (std::size_t j = 0; j < w_; ++j) row[j] -= f * ri[j];
-    }
+    express_row(row, a, tab_.data(), m, w_, row_var_.data(), n_);
     row_var_.push_back(n_ + next_slack_++);
   }
 
@@ -184,10 +207,7 @@ class GrowingLp {
           if (r == m || row_var_[i] < row_var_[r]) r = i;
           continue;
         }
-        const double* row = &tab_[i * w_];
-        double norm = 1.0;
-        for (std::size_t j = 0; j < n_; ++j) norm += row[j] * row[j];
-        const double d = rhs * rhs / norm;
+        const double d = rhs * rhs / norm_squared(&tab_[i * w_], n_);
         if (r == m || d > farthest) {
           r = i;
           farthest = d;
@@ -302,7 +322,7 @@ class GrowingLp {
     const std::size_t m = row_var_.size();
     const double p = tab_[r * w_ + s];
     double* pr = &tab_[r * w_];
-    for (std::size_t j = 0; j < w_; ++j) pr[j] /= p;
+    divide_row(pr, w_, p);
     pr[s] = 1.0 / p;
     eliminate(tab_.data(), m, w_, r, s, p);
     eliminate_row(obj_.data(), pr, w_, s, p);
