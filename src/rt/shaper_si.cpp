@@ -149,8 +149,12 @@ std::vector<Peak> peaks(const Band& b, const Train& x, std::size_t points) {
   if (v[0] >= v[1]) out.push_back({b.lo, v[0], residual(b, x, b.lo)});
   for (std::size_t k = 1; k + 1 < points; ++k) {
     if (v[k] >= v[k - 1] && v[k] > v[k + 1]) {
+      // From the vertex of the parabola through the three ratios (within h / 2 of the middle one,
+      // and near enough the maximum that the first Newton step is mostly below 1e-6).
+      const double curve = v[k - 1] - 2.0 * v[k] + v[k + 1];
+      const double shift = curve < 0.0 ? 0.5 * (v[k - 1] - v[k + 1]) / curve : 0.0;
       const double r = refine_peak(b, x, b.lo + h * static_cast<double>(k - 1), b.lo + h * static_cast<double>(k + 1),
-                                   b.lo + h * static_cast<double>(k));
+                                   b.lo + h * (static_cast<double>(k) + shift));
       const cplx z = residual(b, x, r);
       out.push_back({r, std::max(v[k], std::abs(z)), z});
     }

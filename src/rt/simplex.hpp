@@ -67,6 +67,88 @@ POSICAST_LP_CLONES inline double norm_squared(const double* row, std::size_t n) 
   return 1.0 + (((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7])));
 }
 
+// The pricing loops, in 8 lanes so that they vectorize: each lane keeps its first best index, and
+// the lanes combine to the first best overall, as the sequential loop has it (min and max are exact:
+// the same bits).
+constexpr std::size_t price_lanes = 8;
+// The first j of the largest v[j] above floor; n if none.
+POSICAST_LP_CLONES inline std::size_t first_largest(const double* v, std::size_t n, double floor) noexcept {
+  double best[price_lanes];
+  std::size_t at[price_lanes];
+  for (std::size_t l = 0; l < price_lanes; ++l) {
+    best[l] = floor;
+    at[l] = n;
+  }
+  std::size_t j = 0;
+  for (; j + price_lanes <= n; j += price_lanes)
+    for (std::size_t l = 0; l < price_lanes; ++l) {
+      const bool better = v[j + l] > best[l];
+      best[l] = better ? v[j + l] : best[l];
+      at[l] = better ? j + l : at[l];
+    }
+  for (std::size_t l = 0; j < n; ++j, ++l)
+    if (v[j] > best[l]) {
+      best[l] = v[j];
+      at[l] = j;
+    }
+  std::size_t s = n;
+  double top = floor;
+  for (std::size_t l = 0; l < price_lanes; ++l)
+    if (at[l] < n && (best[l] > top || (best[l] == top && at[l] < s))) {
+      top = best[l];
+      s = at[l];
+    }
+  return s;
+}
+// The dual ratio test's bound: min over row[j] < -pivot_eps of (min(d_j, 0) - tol) / row[j].
+POSICAST_LP_CLONES inline double harris_bound(const double* row, const double* d, std::size_t n, double pivot_eps,
+                                              double tol) noexcept {
+  double lane[price_lanes];
+  for (double& x : lane) x = std::numeric_limits<double>::infinity();
+  std::size_t j = 0;
+  for (; j + price_lanes <= n; j += price_lanes)
+    for (std::size_t l = 0; l < price_lanes; ++l) {
+      const double t = row[j + l];
+      const double q = (std::min(d[j + l], 0.0) - tol) / t;  // (t = 0: -inf, not taken)
+      lane[l] = t < -pivot_eps && q < lane[l] ? q : lane[l];
+    }
+  for (std::size_t l = 0; j < n; ++j, ++l) {
+    const double t = row[j];
+    if (t < -pivot_eps) lane[l] = std::min(lane[l], (std::min(d[j], 0.0) - tol) / t);
+  }
+  double bound = lane[0];
+  for (std::size_t l = 1; l < price_lanes; ++l) bound = std::min(bound, lane[l]);
+  return bound;
+}
+// The first j of the largest -row[j] over row[j] < -pivot_eps with min(d_j, 0) / row[j] <= bound; n if none.
+POSICAST_LP_CLONES inline std::size_t harris_entering(const double* row, const double* d, std::size_t n,
+                                                      double pivot_eps, double bound) noexcept {
+  double best[price_lanes];
+  std::size_t at[price_lanes];
+  for (std::size_t l = 0; l < price_lanes; ++l) {
+    best[l] = 0.0;
+    at[l] = n;
+  }
+  std::size_t j = 0;
+  const auto take = [&](std::size_t l, std::size_t k) {
+    const double t = row[k];
+    const bool better = t < -pivot_eps && std::min(d[k], 0.0) / t <= bound && -t > best[l];
+    best[l] = better ? -t : best[l];
+    at[l] = better ? k : at[l];
+  };
+  for (; j + price_lanes <= n; j += price_lanes)
+    for (std::size_t l = 0; l < price_lanes; ++l) take(l, j + l);
+  for (std::size_t l = 0; j < n; ++j, ++l) take(l, j);
+  std::size_t s = n;
+  double top = 0.0;
+  for (std::size_t l = 0; l < price_lanes; ++l)
+    if (at[l] < n && (best[l] > top || (best[l] == top && at[l] < s))) {
+      top = best[l];
+      s = at[l];
+    }
+  return s;
+}
+
 struct LpSolution {
   bool ok = false;        // an optimum was reached (false: unbounded or the pivot limit hit)
   double value = 0.0;     // c'x at the optimum
@@ -259,19 +341,9 @@ class GrowingLp {
     std::size_t s = n_;
     const double* row = &tab_[r * w_];
     if (!bland) {
-      double bound = std::numeric_limits<double>::infinity();
-      for (std::size_t j = 0; j < n_; ++j)
-        if (row[j] < -pivot_eps) bound = std::min(bound, (std::min(obj_[j], 0.0) - harris_tol) / row[j]);
-      double largest = 0.0;
-      for (std::size_t j = 0; j < n_; ++j) {
-        if (!(row[j] < -pivot_eps)) continue;
-        const double q = std::min(obj_[j], 0.0) / row[j];
-        if (q <= bound && -row[j] > largest) {
-          largest = -row[j];
-          s = j;
-          step = q;
-        }
-      }
+      const double bound = harris_bound(row, obj_.data(), n_, pivot_eps, harris_tol);
+      s = harris_entering(row, obj_.data(), n_, pivot_eps, bound);
+      if (s < n_) step = std::min(obj_[s], 0.0) / row[s];
       return s;
     }
     for (std::size_t j = 0; j < n_; ++j) {
@@ -288,6 +360,7 @@ class GrowingLp {
   }
   // The entering column: the largest reduced cost above eps, or with Bland the smallest label.
   std::size_t primal_entering(bool bland) const noexcept {
+    if (!bland) return first_largest(obj_.data(), n_, eps);
     std::size_t s = n_;
     double best = eps;
     for (std::size_t j = 0; j < n_; ++j) {
