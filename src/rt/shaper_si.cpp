@@ -77,7 +77,6 @@ cplx residual(const Band& b, const Train& x, double r) noexcept {
   for (std::size_t i = 0; i < x.s.size(); ++i) sum += x.a[i] * std::exp(mu * x.s[i] - b.zeta * r * last);
   return sum;
 }
-double vib(const Band& b, const Train& x, double r) noexcept { return std::abs(residual(b, x, r)); }
 
 // The maximum of V over the band: a grid of `points`, each local maximum refined by a
 // safeguarded Newton iteration. Returns the max and (optionally) the refined local maxima.
@@ -89,8 +88,14 @@ struct Peak {
 // z' = sum a_i c_i e^{r c_i}, z'' likewise with c_i^2, c_i = -zeta (S - s_i) + i q s_i; a step that
 // leaves the bracket, or where P is not concave, bisects it (P' > 0 moves l up). Golden section to
 // 1e-9 took ~40 evaluations of z; this ~3 of z, z' and z'': it ends on a Newton step below 1e-6
-// (relative), whose error is ~|P'''/P''| 1e-12 (V off by ~|V''| 1e-24).
-double refine_peak(const Band& b, const Train& x, double l, double h, double r) noexcept {
+// (relative), whose error is ~|P'''/P''| 1e-12 (V off by ~|V''| 1e-24). z at the maximum: from the
+// last z, z', z'' by Taylor when the step d has S |d| <= 1e-5 (|c_i| <= S, so the remainder is at
+// most (S |d|)^3 / 6 = 1.7e-16, rounding's size), else anew.
+struct RefinedPeak {
+  double r;
+  cplx z;
+};
+RefinedPeak refine_peak(const Band& b, const Train& x, double l, double h, double r) noexcept {
   const double last = x.duration();
   for (int it = 0; it < 60; ++it) {
     cplx z{0.0, 0.0}, dz{0.0, 0.0}, d2z{0.0, 0.0};
@@ -102,22 +107,24 @@ double refine_peak(const Band& b, const Train& x, double l, double h, double r) 
       d2z += mul(mul(c, c), e);
     }
     const double p1 = std::real(std::conj(z) * dz), p2 = std::norm(dz) + std::real(std::conj(z) * d2z);
-    if (p1 == 0.0) return r;
+    if (p1 == 0.0) return {r, z};
     (p1 > 0.0 ? l : h) = r;
     double next = r - p1 / p2;
     const bool newton = p2 < 0.0 && next > l && next < h;
     if (!newton) next = 0.5 * (l + h);
     const double scale = 1.0 + std::abs(r);
     const bool done = (newton && std::abs(next - r) <= 1e-6 * scale) || h - l <= 1e-12 * scale;
+    const double d = next - r;
     r = next;
+    if (done && newton && last * std::abs(d) <= 1e-5) return {r, z + d * dz + (0.5 * d * d) * d2z};
     if (done) break;
   }
-  return r;
+  return {r, residual(b, x, r)};
 }
 // V on `points` ratios from lo to hi, each term by recurrence (e^{(lo + k h) c} = e^{lo c} (e^{h c})^k),
 // restarted from a direct exp every 64 ratios: relative error ~ 64 eps of the terms, far below
-// the verification's 1e-9 of vtol >= 1e-10; the ends and the maxima are evaluated anew.
-void grid_vib(const Band& b, const Train& x, std::size_t points, std::vector<double>& v) {
+// the verification's 1e-9 of vtol >= 1e-10; the ends (z_lo, z_hi) and the maxima are evaluated anew.
+void grid_vib(const Band& b, const Train& x, std::size_t points, std::vector<double>& v, cplx& z_lo, cplx& z_hi) {
   const double h = (b.hi - b.lo) / static_cast<double>(points - 1);
   const double last = x.duration();
   const std::size_t n = x.s.size();
@@ -138,28 +145,31 @@ void grid_vib(const Band& b, const Train& x, std::size_t points, std::vector<dou
     }
     v[k] = std::sqrt(re * re + im * im);  // (not std::abs: hypot's care for overflow costs 5 % of a design)
   }
-  v.front() = vib(b, x, b.lo);
-  v.back() = vib(b, x, b.hi);
+  z_lo = residual(b, x, b.lo);
+  z_hi = residual(b, x, b.hi);
+  v.front() = std::abs(z_lo);
+  v.back() = std::abs(z_hi);
 }
 std::vector<Peak> peaks(const Band& b, const Train& x, std::size_t points) {
   std::vector<double> v;
-  grid_vib(b, x, points, v);
+  cplx z_lo, z_hi;
+  grid_vib(b, x, points, v, z_lo, z_hi);
   const double h = (b.hi - b.lo) / static_cast<double>(points - 1);
   std::vector<Peak> out;
-  if (v[0] >= v[1]) out.push_back({b.lo, v[0], residual(b, x, b.lo)});
+  if (v[0] >= v[1]) out.push_back({b.lo, v[0], z_lo});
   for (std::size_t k = 1; k + 1 < points; ++k) {
     if (v[k] >= v[k - 1] && v[k] > v[k + 1]) {
       // From the vertex of the parabola through the three ratios (within h / 2 of the middle one,
       // and near enough the maximum that the first Newton step is mostly below 1e-6).
       const double curve = v[k - 1] - 2.0 * v[k] + v[k + 1];
       const double shift = curve < 0.0 ? 0.5 * (v[k - 1] - v[k + 1]) / curve : 0.0;
-      const double r = refine_peak(b, x, b.lo + h * static_cast<double>(k - 1), b.lo + h * static_cast<double>(k + 1),
-                                   b.lo + h * (static_cast<double>(k) + shift));
-      const cplx z = residual(b, x, r);
-      out.push_back({r, std::max(v[k], std::abs(z)), z});
+      const RefinedPeak p =
+          refine_peak(b, x, b.lo + h * static_cast<double>(k - 1), b.lo + h * static_cast<double>(k + 1),
+                      b.lo + h * (static_cast<double>(k) + shift));
+      out.push_back({p.r, std::max(v[k], std::abs(p.z)), p.z});
     }
   }
-  if (v[points - 1] > v[points - 2]) out.push_back({b.hi, v[points - 1], residual(b, x, b.hi)});
+  if (v[points - 1] > v[points - 2]) out.push_back({b.hi, v[points - 1], z_hi});
   return out;
 }
 double max_vib(const std::vector<Peak>& p) noexcept {
