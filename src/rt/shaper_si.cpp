@@ -294,6 +294,7 @@ class ExchangeLp {
   // Makes the cuts added since the last solve rows of the LP and solves it: false if it fails
   // (or cycles) or its value is not > 0; else working_value() is the working set's v.
   bool solve(bool capped = false) {
+    lp_.reserve_rows(cuts_.size() + cuts_.size() / 2 + 16);  // (later rounds add a few cuts each)
     while (in_lp_ < cuts_.size()) {
       const std::size_t count = std::min(lattice_batch, cuts_.size() - in_lp_);
       fill_rows(in_lp_, count);

@@ -9,6 +9,7 @@
 //
 // Problem: maximize c'x subject to A x <= b, x >= 0, with b >= 0 (so x = 0 is a feasible
 // vertex and no phase one is needed). A is m x n, row-major. Allocates the tableau; noexcept.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -258,6 +259,11 @@ class GrowingLp {
     }
   }
   std::size_t rows() const noexcept { return row_var_.size(); }
+  // Room for this many rows without moving the tableau (growing it row by row copied it ~log2 m
+  // times, 4 % of an SI design).
+  void reserve_rows(std::size_t rows) {
+    if (tab_.capacity() < rows * w_) tab_.reserve(std::max(rows * w_, 2 * tab_.capacity()));
+  }
 
   // a (size n) over the original variables.
   void add_row(const double* a, double beta) {
