@@ -31,7 +31,6 @@
 #include <vector>
 
 #include "newton.hpp"
-#include "phasor.hpp"
 #include "posicast/rt/shaper_families.hpp"
 #include "simplex.hpp"
 
@@ -39,11 +38,13 @@ namespace posicast {
 
 namespace {
 
-using detail::cplx;
-using detail::Lattice;
-using detail::lattice_batch;
-using detail::mul;
+using cplx = std::complex<double>;
 using std::numbers::pi;
+
+// a b, written out: std::complex's product checks for a NaN after each one.
+cplx mul(const cplx& a, const cplx& b) noexcept {
+  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
 
 // The design problem in normalized units.
 struct Band {
@@ -143,7 +144,8 @@ void grid_vib(const Band& b, const Train& x, std::size_t points, std::vector<dou
       im += w[i].imag();
       w[i] = mul(w[i], step[i]);
     }
-    v[k] = std::sqrt(re * re + im * im);  // (not std::abs: hypot's care for overflow costs 5 % of a design)
+    // (not sqrt(re^2 + im^2): 5 % faster, but it moved durations by up to 9e-8, the search amplifying rounding)
+    v[k] = std::abs(cplx{re, im});
   }
   z_lo = residual(b, x, b.lo);
   z_hi = residual(b, x, b.hi);
@@ -246,6 +248,13 @@ std::size_t certified_ratios(const Band& b, double T) noexcept {
              : static_cast<std::size_t>(std::min(wanted, static_cast<double>(cert_max_frequencies)));
 }
 
+// Grid times T k_j / L: integers k_j increasing in [0, L] (the refined LP's columns are the coarse
+// grid's and windows of refine_subdivision sub-steps: a lattice of 1/refine_subdivision coarse step).
+struct Lattice {
+  std::vector<std::size_t> k;
+  std::size_t L = 1;
+};
+
 // What both kinds of grid LP share: M grid times on [0, T] (10 fine per half period of the
 // highest frequency, 48 to 10 fine limit_half_periods()), F ratios on the band, the working set of
 // cuts (first 2 ratios per oscillation of V plus 8 times every third of the K directions) and its
@@ -266,7 +275,8 @@ class ExchangeLp {
         F_(F),
         h_((b.hi - b.lo) / static_cast<double>(F - 1)),
         cuts_(cuts),
-        rows_(lattice_batch * M_),
+        row_(M_),
+        decay_(M_),
         z_(F),
         lp_(std::vector<double>(M_, 1.0), lp_feasible_eps(b.vtol)) {
     if (!cuts_.empty()) return;
@@ -295,11 +305,9 @@ class ExchangeLp {
   // (or cycles) or its value is not > 0; else working_value() is the working set's v.
   bool solve(bool capped = false) {
     lp_.reserve_rows(cuts_.size() + cuts_.size() / 2 + 16);  // (later rounds add a few cuts each)
-    while (in_lp_ < cuts_.size()) {
-      const std::size_t count = std::min(lattice_batch, cuts_.size() - in_lp_);
-      fill_rows(in_lp_, count);
-      for (std::size_t c = 0; c < count; ++c) lp_.add_row(&rows_[c * M_], 1.0);
-      in_lp_ += count;
+    for (; in_lp_ < cuts_.size(); ++in_lp_) {
+      fill_row(cuts_[in_lp_]);
+      lp_.add_row(row_.data(), 1.0);
     }
     // capped: 20 pivots per row and column of the tableau, far above what a solve takes unless it cycles.
     if (!lp_.solve(capped ? 20 * (lp_.rows() + M_) : 20000) || !(lp_.value() > 0.0)) return false;
@@ -405,14 +413,16 @@ class ExchangeLp {
     for (std::size_t j = 0; j < t.size(); ++j) t[j] = T * static_cast<double>(c.k[j]) / static_cast<double>(c.L);
     return t;
   }
-  // The rows of cuts first..first + count - 1 (count <= lattice_batch) in rows_.
-  void fill_rows(std::size_t first, std::size_t count) {
-    std::array<double, lattice_batch> r, theta;
-    for (std::size_t c = 0; c < count; ++c) {
-      r[c] = cuts_[first + c].r;
-      theta[c] = cuts_[first + c].theta;
+  // The cut's row: 2 + e^{zeta r (s_j - T)} cos(r q s_j - theta), its decay kept for the next cut at
+  // the same ratio (the starting cuts come 4 to a ratio). (Phasor recurrences along the columns
+  // instead of the exp and the cos took a further 27 % off a design, but their rounding, 1e-14 of a
+  // row, moved durations by up to 9e-8 through the search's choices: branch sispeed-recurrence.)
+  void fill_row(const Cut& cut) {
+    if (!(cut.r == decay_r_)) {
+      for (std::size_t j = 0; j < M_; ++j) decay_[j] = std::exp(b_.zeta * cut.r * (t_[j] - T_));
+      decay_r_ = cut.r;
     }
-    detail::lattice_rows(cols_, t_, T_, b_.zeta, b_.q, r.data(), theta.data(), count, 2.0, rows_.data());
+    for (std::size_t j = 0; j < M_; ++j) row_[j] = 2.0 + decay_[j] * std::cos(cut.r * b_.q * t_[j] - cut.theta);
   }
 
   const Band& b_;
@@ -422,7 +432,8 @@ class ExchangeLp {
   std::size_t M_, F_;
   double h_;
   std::vector<Cut> cuts_;
-  std::vector<double> rows_;  // lattice_batch rows of M_
+  std::vector<double> row_, decay_;
+  double decay_r_ = -1.0;  // the ratio decay_ is for
   std::vector<cplx> z_, w_, step_;
   std::vector<std::size_t> nz_;
   double kept_ = 0.0;  // the sum of the nonzero impulses

@@ -9,7 +9,6 @@
 
 #include <gtest/gtest.h>
 
-#include "../../src/rt/phasor.hpp"   // the LP rows' kernel, checked against direct evaluation
 #include "../../src/rt/simplex.hpp"  // the LP only: the reference LP below is formulated here
 #include "posicast/rt/shaper.hpp"
 #include "posicast/rt/shaper_families.hpp"
@@ -322,34 +321,43 @@ TEST(SiShaper, ReachesTheLpOptimum) {
   }
 }
 
-// The LP rows' phasor recurrence (src/rt/phasor.hpp) against direct evaluation in long double, on a
-// uniform lattice and on a refined one (gaps of 1 to 8 steps and some past lattice_max_gap), at
-// durations up to a 20:1 band's: within 1e-13 (measured 1.3e-14 worst, at T 30 and r 5: phases to 150).
-TEST(SiShaper, LatticeRowsMatchDirectEvaluation) {
-  detail::Lattice uniform{{}, 400};
-  for (std::size_t k = 0; k <= 400; ++k) uniform.k.push_back(k);
-  detail::Lattice refined{{}, 8 * 60};
-  for (std::size_t k = 0; k <= 8 * 60; k += (k / 8) % 5 == 0 ? 1 : (k % 97 == 0 ? 24 : 8)) refined.k.push_back(k);
-  if (refined.k.back() != refined.L) refined.k.push_back(refined.L);
-  double worst = 0.0;
-  for (const detail::Lattice* cols : {&uniform, &refined})
-    for (double zeta : {0.0, 0.1, 0.3})
-      for (double T : {3.0, 12.0, 30.0}) {
-        std::vector<double> t;
-        for (std::size_t k : cols->k) t.push_back(T * static_cast<double>(k) / static_cast<double>(cols->L));
-        const double q = std::sqrt(1.0 - zeta * zeta);
-        const double r[] = {0.2, 1.0, 2.7, 5.0}, theta[] = {0.0, 2.1, -1.3, 5.9};
-        std::vector<double> rows(4 * t.size());
-        detail::lattice_rows(*cols, t, T, zeta, q, r, theta, 4, 2.0, rows.data());
-        for (std::size_t c = 0; c < 4; ++c)
-          for (std::size_t j = 0; j < t.size(); ++j) {
-            const long double direct = 2.0L + std::exp(static_cast<long double>(zeta) * r[c] * (t[j] - T)) *
-                                                  std::cos(static_cast<long double>(r[c]) * q * t[j] - theta[c]);
-            worst = std::max(worst, static_cast<double>(std::abs(rows[c * t.size() + j] - direct)));
-          }
+// GrowingLp's pricing in 8 lanes (src/rt/simplex.hpp: first_largest, harris_bound, harris_entering)
+// picks what the sequential loops pick, ties (the first index) and short rows included.
+TEST(SiShaper, LpPricingLanesMatchTheSequentialLoops) {
+  unsigned seed = 12345;
+  const auto uniform = [&seed] {
+    seed = seed * 1103515245u + 12345u;
+    return static_cast<double>((seed >> 8) % 2001) / 1000.0 - 1.0;  // a grid of 2001 values: ties
+  };
+  for (std::size_t n : {1u, 5u, 8u, 13u, 64u, 141u}) {
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<double> row(n), d(n);
+      for (std::size_t j = 0; j < n; ++j) {
+        row[j] = uniform();
+        d[j] = uniform();
       }
-  EXPECT_LT(worst, 1e-13);
-  std::printf("lattice rows: worst error %.3g\n", worst);
+      std::size_t s = n;
+      double best = 0.3;
+      for (std::size_t j = 0; j < n; ++j)
+        if (d[j] > best) {
+          best = d[j];
+          s = j;
+        }
+      EXPECT_EQ(detail::first_largest(d.data(), n, 0.3), s);
+      double bound = INFINITY;
+      for (std::size_t j = 0; j < n; ++j)
+        if (row[j] < -1e-9) bound = std::min(bound, (std::min(d[j], 0.0) - 1e-12) / row[j]);
+      EXPECT_EQ(detail::harris_bound(row.data(), d.data(), n, 1e-9, 1e-12), bound);
+      s = n;
+      double largest = 0.0;
+      for (std::size_t j = 0; j < n; ++j)
+        if (row[j] < -1e-9 && std::min(d[j], 0.0) / row[j] <= bound && -row[j] > largest) {
+          largest = -row[j];
+          s = j;
+        }
+      EXPECT_EQ(detail::harris_entering(row.data(), d.data(), n, 1e-9, bound), s);
+    }
+  }
 }
 
 TEST(SiShaper, RefusesBadParameters) {
