@@ -9,6 +9,7 @@
 //
 // Problem: maximize c'x subject to A x <= b, x >= 0, with b >= 0 (so x = 0 is a feasible
 // vertex and no phase one is needed). A is m x n, row-major. Allocates the tableau; noexcept.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -23,6 +24,10 @@ namespace posicast::detail {
 #else
 #define POSICAST_LP_CLONES
 #endif
+// row /= p (the pivot row: a division per entry, vectorized where the clones can).
+POSICAST_LP_CLONES inline void divide_row(double* row, std::size_t w, double p) noexcept {
+  for (std::size_t j = 0; j < w; ++j) row[j] /= p;
+}
 // row -= row[s] * pr (pr: the pivot row divided by the pivot p), then row[s] = -row[s] / p.
 inline void eliminate_row(double* row, const double* pr, std::size_t w, std::size_t s, double p) noexcept {
   const double f = row[s];
@@ -36,6 +41,113 @@ POSICAST_LP_CLONES inline void eliminate(double* tab, std::size_t m, std::size_t
   const double* pr = tab + r * w;
   for (std::size_t i = 0; i < m; ++i)
     if (i != r) eliminate_row(tab + i * w, pr, w, s, p);
+}
+
+// row -= a[v] * (tableau row i) for each row i whose basic variable v = row_var[i] is structural
+// (< n): a new constraint a'x <= beta in the current basis (GrowingLp::add_row; each row's
+// arithmetic as the scalar loop's, so the same bits on every clone).
+POSICAST_LP_CLONES inline void express_row(double* row, const double* a, const double* tab, std::size_t m,
+                                           std::size_t w, const std::size_t* row_var, std::size_t n) noexcept {
+  for (std::size_t i = 0; i < m; ++i) {
+    if (row_var[i] >= n) continue;
+    const double f = a[row_var[i]];
+    if (f == 0.0) continue;
+    const double* ri = tab + i * w;
+    for (std::size_t j = 0; j < w; ++j) row[j] -= f * ri[j];
+  }
+}
+
+// 1 + sum of row[j]^2 over j < n, in 8 fixed lanes (the dual pricing's row norm: one sequential sum
+// was as slow as the pivot's elimination); the same bits on every target.
+POSICAST_LP_CLONES inline double norm_squared(const double* row, std::size_t n) noexcept {
+  double lane[8] = {};
+  std::size_t j = 0;
+  for (; j + 8 <= n; j += 8)
+    for (std::size_t l = 0; l < 8; ++l) lane[l] += row[j + l] * row[j + l];
+  for (std::size_t l = 0; j < n; ++j, ++l) lane[l] += row[j] * row[j];
+  return 1.0 + (((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7])));
+}
+
+// The pricing loops, in 8 lanes so that they vectorize: each lane keeps its first best index, and
+// the lanes combine to the first best overall, as the sequential loop has it (min and max are exact:
+// the same bits).
+constexpr std::size_t price_lanes = 8;
+// The first j of the largest v[j] above floor; n if none.
+POSICAST_LP_CLONES inline std::size_t first_largest(const double* v, std::size_t n, double floor) noexcept {
+  double best[price_lanes];
+  std::size_t at[price_lanes];
+  for (std::size_t l = 0; l < price_lanes; ++l) {
+    best[l] = floor;
+    at[l] = n;
+  }
+  std::size_t j = 0;
+  for (; j + price_lanes <= n; j += price_lanes)
+    for (std::size_t l = 0; l < price_lanes; ++l) {
+      const bool better = v[j + l] > best[l];
+      best[l] = better ? v[j + l] : best[l];
+      at[l] = better ? j + l : at[l];
+    }
+  for (std::size_t l = 0; j < n; ++j, ++l)
+    if (v[j] > best[l]) {
+      best[l] = v[j];
+      at[l] = j;
+    }
+  std::size_t s = n;
+  double top = floor;
+  for (std::size_t l = 0; l < price_lanes; ++l)
+    if (at[l] < n && (best[l] > top || (best[l] == top && at[l] < s))) {
+      top = best[l];
+      s = at[l];
+    }
+  return s;
+}
+// The dual ratio test's bound: min over row[j] < -pivot_eps of (min(d_j, 0) - tol) / row[j].
+POSICAST_LP_CLONES inline double harris_bound(const double* row, const double* d, std::size_t n, double pivot_eps,
+                                              double tol) noexcept {
+  double lane[price_lanes];
+  for (double& x : lane) x = std::numeric_limits<double>::infinity();
+  std::size_t j = 0;
+  for (; j + price_lanes <= n; j += price_lanes)
+    for (std::size_t l = 0; l < price_lanes; ++l) {
+      const double t = row[j + l];
+      const double q = (std::min(d[j + l], 0.0) - tol) / t;  // (t = 0: -inf, not taken)
+      lane[l] = t < -pivot_eps && q < lane[l] ? q : lane[l];
+    }
+  for (std::size_t l = 0; j < n; ++j, ++l) {
+    const double t = row[j];
+    if (t < -pivot_eps) lane[l] = std::min(lane[l], (std::min(d[j], 0.0) - tol) / t);
+  }
+  double bound = lane[0];
+  for (std::size_t l = 1; l < price_lanes; ++l) bound = std::min(bound, lane[l]);
+  return bound;
+}
+// The first j of the largest -row[j] over row[j] < -pivot_eps with min(d_j, 0) / row[j] <= bound; n if none.
+POSICAST_LP_CLONES inline std::size_t harris_entering(const double* row, const double* d, std::size_t n,
+                                                      double pivot_eps, double bound) noexcept {
+  double best[price_lanes];
+  std::size_t at[price_lanes];
+  for (std::size_t l = 0; l < price_lanes; ++l) {
+    best[l] = 0.0;
+    at[l] = n;
+  }
+  std::size_t j = 0;
+  const auto take = [&](std::size_t l, std::size_t k) {
+    const double t = row[k];
+    const bool better = t < -pivot_eps && std::min(d[k], 0.0) / t <= bound && -t > best[l];
+    best[l] = better ? -t : best[l];
+    at[l] = better ? k : at[l];
+  };
+  for (; j + price_lanes <= n; j += price_lanes)
+    for (std::size_t l = 0; l < price_lanes; ++l) take(l, j + l);
+  for (std::size_t l = 0; j < n; ++j, ++l) take(l, j);
+  std::size_t s = n;
+  double top = 0.0;
+  for (std::size_t l = 0; l < price_lanes; ++l)
+    if (at[l] < n && (best[l] > top || (best[l] == top && at[l] < s))) {
+      top = best[l];
+      s = at[l];
+    }
+  return s;
 }
 
 struct LpSolution {
@@ -147,6 +259,11 @@ class GrowingLp {
     }
   }
   std::size_t rows() const noexcept { return row_var_.size(); }
+  // Room for this many rows without moving the tableau (growing it row by row copied it ~log2 m
+  // times, 4 % of an SI design).
+  void reserve_rows(std::size_t rows) {
+    if (tab_.capacity() < rows * w_) tab_.reserve(std::max(rows * w_, 2 * tab_.capacity()));
+  }
 
   // a (size n) over the original variables.
   void add_row(const double* a, double beta) {
@@ -155,13 +272,7 @@ class GrowingLp {
     double* row = &tab_[m * w_];
     for (std::size_t j = 0; j < n_; ++j) row[j] = col_var_[j] < n_ ? a[col_var_[j]] : 0.0;
     row[n_] = beta;
-    for (std::size_t i = 0; i < m; ++i) {
-      if (row_var_[i] >= n_) continue;
-      const double f = a[row_var_[i]];
-      if (f == 0.0) continue;
-      const double* ri = &tab_[i * w_];
-      for (std::size_t j = 0; j < w_; ++j) row[j] -= f * ri[j];
-    }
+    express_row(row, a, tab_.data(), m, w_, row_var_.data(), n_);
     row_var_.push_back(n_ + next_slack_++);
   }
 
@@ -184,10 +295,7 @@ class GrowingLp {
           if (r == m || row_var_[i] < row_var_[r]) r = i;
           continue;
         }
-        const double* row = &tab_[i * w_];
-        double norm = 1.0;
-        for (std::size_t j = 0; j < n_; ++j) norm += row[j] * row[j];
-        const double d = rhs * rhs / norm;
+        const double d = rhs * rhs / norm_squared(&tab_[i * w_], n_);
         if (r == m || d > farthest) {
           r = i;
           farthest = d;
@@ -239,19 +347,9 @@ class GrowingLp {
     std::size_t s = n_;
     const double* row = &tab_[r * w_];
     if (!bland) {
-      double bound = std::numeric_limits<double>::infinity();
-      for (std::size_t j = 0; j < n_; ++j)
-        if (row[j] < -pivot_eps) bound = std::min(bound, (std::min(obj_[j], 0.0) - harris_tol) / row[j]);
-      double largest = 0.0;
-      for (std::size_t j = 0; j < n_; ++j) {
-        if (!(row[j] < -pivot_eps)) continue;
-        const double q = std::min(obj_[j], 0.0) / row[j];
-        if (q <= bound && -row[j] > largest) {
-          largest = -row[j];
-          s = j;
-          step = q;
-        }
-      }
+      const double bound = harris_bound(row, obj_.data(), n_, pivot_eps, harris_tol);
+      s = harris_entering(row, obj_.data(), n_, pivot_eps, bound);
+      if (s < n_) step = std::min(obj_[s], 0.0) / row[s];
       return s;
     }
     for (std::size_t j = 0; j < n_; ++j) {
@@ -268,6 +366,7 @@ class GrowingLp {
   }
   // The entering column: the largest reduced cost above eps, or with Bland the smallest label.
   std::size_t primal_entering(bool bland) const noexcept {
+    if (!bland) return first_largest(obj_.data(), n_, eps);
     std::size_t s = n_;
     double best = eps;
     for (std::size_t j = 0; j < n_; ++j) {
@@ -302,7 +401,7 @@ class GrowingLp {
     const std::size_t m = row_var_.size();
     const double p = tab_[r * w_ + s];
     double* pr = &tab_[r * w_];
-    for (std::size_t j = 0; j < w_; ++j) pr[j] /= p;
+    divide_row(pr, w_, p);
     pr[s] = 1.0 / p;
     eliminate(tab_.data(), m, w_, r, s, p);
     eliminate_row(obj_.data(), pr, w_, s, p);

@@ -321,6 +321,45 @@ TEST(SiShaper, ReachesTheLpOptimum) {
   }
 }
 
+// GrowingLp's pricing in 8 lanes (src/rt/simplex.hpp: first_largest, harris_bound, harris_entering)
+// picks what the sequential loops pick, ties (the first index) and short rows included.
+TEST(SiShaper, LpPricingLanesMatchTheSequentialLoops) {
+  unsigned seed = 12345;
+  const auto uniform = [&seed] {
+    seed = seed * 1103515245u + 12345u;
+    return static_cast<double>((seed >> 8) % 2001) / 1000.0 - 1.0;  // a grid of 2001 values: ties
+  };
+  for (std::size_t n : {1u, 5u, 8u, 13u, 64u, 141u}) {
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<double> row(n), d(n);
+      for (std::size_t j = 0; j < n; ++j) {
+        row[j] = uniform();
+        d[j] = uniform();
+      }
+      std::size_t s = n;
+      double best = 0.3;
+      for (std::size_t j = 0; j < n; ++j)
+        if (d[j] > best) {
+          best = d[j];
+          s = j;
+        }
+      EXPECT_EQ(detail::first_largest(d.data(), n, 0.3), s);
+      double bound = INFINITY;
+      for (std::size_t j = 0; j < n; ++j)
+        if (row[j] < -1e-9) bound = std::min(bound, (std::min(d[j], 0.0) - 1e-12) / row[j]);
+      EXPECT_EQ(detail::harris_bound(row.data(), d.data(), n, 1e-9, 1e-12), bound);
+      s = n;
+      double largest = 0.0;
+      for (std::size_t j = 0; j < n; ++j)
+        if (row[j] < -1e-9 && std::min(d[j], 0.0) / row[j] <= bound && -row[j] > largest) {
+          largest = -row[j];
+          s = j;
+        }
+      EXPECT_EQ(detail::harris_entering(row.data(), d.data(), n, 1e-9, bound), s);
+    }
+  }
+}
+
 TEST(SiShaper, RefusesBadParameters) {
   const Mode m(1.0, 0.05);
   for (double v : {0.0, 1.0, -0.1, 1.5, std::nan("")}) EXPECT_EQ(design_si(m, v, 0.8, 1.2).status(), Status::bad_vtol);
