@@ -1,6 +1,7 @@
 #pragma once
-// e^{sigma t} (cos(w t), sin(w t)) for four t at once: the phasors of an impulse or knot train,
-// which the box's worst-case search (analysis/box_signal.cpp) sums at every frequency it tries.
+// e^{sigma t} (cos(w t), sin(w t)) for four t at once (phasor4; cis4 without the exponential):
+// the phasors of a knot train, which the box's worst-case search (analysis/box_signal.cpp) sums at
+// every frequency it tries, and the cosines of SI's LP rows (shaper_si.cpp, cut_row).
 // Private to posicast (namespace detail). Why not libm: glibc's scalar sincos and exp were a
 // third of a box design's time; this is branch-free GCC/Clang vector code (four lanes, whatever
 // the target: the same operations lane by lane, so the same bits on SSE2, AVX2 and WebAssembly).
@@ -58,35 +59,57 @@ POSICAST_LANES_INLINE void taylor(Lanes4& p, const Lanes4& xs) noexcept {
   }
 }
 
-// re + i im = e^{sigma t} e^{i w t}, lane by lane.
-POSICAST_LANES_INLINE void phasor4(const Lanes4& t, double sigma, double w, Lanes4& re, Lanes4& im) noexcept {
+// cos and sin of theta, lane by lane, |theta| < kLargeAngle (cis4 and phasor4 take the others).
+POSICAST_LANES_INLINE void cis4_reduced(const Lanes4& theta, Lanes4& co, Lanes4& s) noexcept {
   namespace c = phasor_constants;
-  const Lanes4 theta = t * w, x_raw = t * sigma;
-  const Bits4 live = (Bits4)(x_raw >= c::kUnderflow);  // e^x below the smallest normal: 0
-  const Lanes4 x = (Lanes4)((Bits4)x_raw & live);      // and x = 0 there, to keep the reduction finite
   // theta = q pi/2 + r, |r| <= pi/4 (about).
   const Lanes4 qr = theta * c::kTwoOverPi + c::kRound;
   const Lanes4 q = qr - c::kRound;
   const Lanes4 r = ((theta - q * c::kPio2_1) - q * c::kPio2_2) - q * c::kPio2_3;
   const Lanes4 minus_r2 = -(r * r);  // sin r = r sum (-r^2)^j / (2j + 1)!, cos r = sum (-r^2)^j / (2j)!
-  Lanes4 s, co;
-  taylor<1, 17, 2>(s, minus_r2), taylor<0, 18, 2>(co, minus_r2);
-  s *= r;
-  const Bits4 round_bits = (Bits4)(Lanes4{} + c::kRound);
-  const Bits4 quadrant = (Bits4)qr - round_bits;
+  Lanes4 sr, cr;
+  taylor<1, 17, 2>(sr, minus_r2), taylor<0, 18, 2>(cr, minus_r2);
+  sr *= r;
+  const Bits4 quadrant = (Bits4)qr - (Bits4)(Lanes4{} + c::kRound);
   const Bits4 swap = (Bits4)((quadrant & 1) == 1);  // odd quadrant: sin and cos exchanged
-  const Bits4 sin_bits = ((Bits4)s & ~swap) | ((Bits4)co & swap), cos_bits = ((Bits4)co & ~swap) | ((Bits4)s & swap);
-  const Bits4 sin_sign = (quadrant & 2) << 62, cos_sign = ((quadrant + 1) & 2) << 62;
+  const Bits4 sin_bits = ((Bits4)sr & ~swap) | ((Bits4)cr & swap), cos_bits = ((Bits4)cr & ~swap) | ((Bits4)sr & swap);
+  co = (Lanes4)(cos_bits ^ (((quadrant + 1) & 2) << 62)), s = (Lanes4)(sin_bits ^ ((quadrant & 2) << 62));
+}
+
+// e^x, lane by lane, for x < kLargeExponent (0 below kUnderflow).
+POSICAST_LANES_INLINE void exp4_reduced(const Lanes4& x_raw, Lanes4& e) noexcept {
+  namespace c = phasor_constants;
+  const Bits4 live = (Bits4)(x_raw >= c::kUnderflow);  // e^x below the smallest normal: 0
+  const Lanes4 x = (Lanes4)((Bits4)x_raw & live);      // and x = 0 there, to keep the reduction finite
   // e^x = 2^n e^{x - n ln2}, |x - n ln2| <= ln2 / 2.
   const Lanes4 nr = x * c::kInvLn2 + c::kRound;
   const Lanes4 n = nr - c::kRound;
   const Lanes4 rx = (x - n * c::kLn2_1) - n * c::kLn2_2;
-  const Bits4 scale_bits = ((Bits4)nr - round_bits + 1023) << 52;
-  Lanes4 e;
+  const Bits4 scale_bits = ((Bits4)nr - (Bits4)(Lanes4{} + c::kRound) + 1023) << 52;
   taylor<0, 13, 1>(e, rx);
   e *= (Lanes4)(scale_bits & live);
-  re = e * (Lanes4)(cos_bits ^ cos_sign), im = e * (Lanes4)(sin_bits ^ sin_sign);
-  const Bits4 large = (Bits4)((theta >= c::kLargeAngle) | (theta <= -c::kLargeAngle) | (x >= c::kLargeExponent) |
+}
+
+// co + i s = e^{i theta}, lane by lane.
+POSICAST_LANES_INLINE void cis4(const Lanes4& theta, Lanes4& co, Lanes4& s) noexcept {
+  namespace c = phasor_constants;
+  cis4_reduced(theta, co, s);
+  const Bits4 large = (Bits4)((theta >= c::kLargeAngle) | (theta <= -c::kLargeAngle) | (theta != theta));
+  if ((large[0] | large[1] | large[2] | large[3]) == 0) [[likely]]
+    return;
+  for (int i = 0; i < 4; ++i)
+    if (large[i] != 0) co[i] = std::cos(theta[i]), s[i] = std::sin(theta[i]);
+}
+
+// re + i im = e^{sigma t} e^{i w t}, lane by lane.
+POSICAST_LANES_INLINE void phasor4(const Lanes4& t, double sigma, double w, Lanes4& re, Lanes4& im) noexcept {
+  namespace c = phasor_constants;
+  const Lanes4 theta = t * w, x_raw = t * sigma;
+  Lanes4 co, s, e;
+  cis4_reduced(theta, co, s);
+  exp4_reduced(x_raw, e);
+  re = e * co, im = e * s;
+  const Bits4 large = (Bits4)((theta >= c::kLargeAngle) | (theta <= -c::kLargeAngle) | (x_raw >= c::kLargeExponent) |
                               (theta != theta) | (x_raw != x_raw));
   if ((large[0] | large[1] | large[2] | large[3]) == 0) [[likely]]
     return;
