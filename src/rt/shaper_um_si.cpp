@@ -442,12 +442,15 @@ class Kkt {
       if (detail::lu_solve(GG.data(), c, y.data(), c))
         for (std::size_t i = 0; i < c; ++i) z_[m + k + i] = y[i];
     }
-    // Damped: a step is cut to kReach of the duration and halved until |F|^2 falls. Up to 600
-    // steps: from an SLP iterate well outside the optimum's reach the damped phase is long, and a
-    // cap it nearly meets would make success, and so the design, turn on rounding (measured at 200).
+    // Damped: a step is cut to kReach of the duration and halved until |F|^2 falls, the first
+    // trial at most twice the step the last iteration took (from an SLP iterate well outside the
+    // optimum's reach the damped phase is long, its steps ~2^-8 of Newton's: each halving from 1
+    // cost a residual, 8 a step), and a failure 12 halvings below the full step. Up to 600 steps:
+    // a cap it nearly meets would make success, and so the design, turn on rounding (measured at 200).
     constexpr double kReach = 0.1;
     const double scale = start.back();
     bool done = false;
+    double last = 1.0;  // the last step's alpha
     for (int it = 0; it < 600 && !done; ++it) {
       residual(z_, F, &J);  // F as without J
       double size = 0.0;
@@ -458,17 +461,18 @@ class Kkt {
       double moved = 0.0;
       for (std::size_t c = 0; c < m + k; ++c) moved = std::max(moved, std::abs(step[c]));
       if (!std::isfinite(moved)) return std::nullopt;
-      double alpha = std::min(1.0, kReach * scale / moved);
+      const double full = std::min(1.0, kReach * scale / moved);
+      double alpha = std::min(full, 2.0 * last);
       std::vector<double> y(N);
       double now = 0.0;  // |F|^2, which Newton's direction descends
       for (double f : F) now += f * f;
-      for (int cut = 0;; ++cut) {
+      for (;;) {
         for (std::size_t c = 0; c < N; ++c) y[c] = z_[c] - alpha * step[c];
         residual(y, Fp);
         double next = 0.0;
         for (double f : Fp) next += f * f;
         if (next < (1.0 - 0.1 * alpha) * now) break;
-        if (cut == 12) {
+        if (alpha < 0x1p-11 * full) {
           if (size < 1e-10) {  // at the rounding floor
             done = true;
             break;
@@ -478,6 +482,7 @@ class Kkt {
         alpha *= 0.5;
       }
       if (done) break;
+      last = alpha;
       z_ = y;
       done = alpha == 1.0 && moved <= 1e-14 * scale;
     }
@@ -547,17 +552,67 @@ std::vector<std::vector<double>> optimize(const Problem& p, const std::vector<st
 // The mode r rad/s at zeta, for r in [1e-3, 20] (valid, so make() cannot refuse it).
 Mode unit_mode(double r, double zeta) noexcept { return *Mode::make(r, zeta); }
 
+// A screen for residual_vibration at the modes r wn, zeta along ratios r, r + h, r + 2h, ... (h
+// fixed): the shaper's residual sum_j a_j e^{r d_j} / gain, d_j = wn (zeta (t_j - t_n) + i
+// sqrt(1 - zeta^2) t_j), each term advanced by one complex multiply and re-anchored by std::exp at the ratio
+// the caller gives every kAnchor points, where residual_vibration takes an exp and a sincos per
+// term and point. Its error against residual_vibration, for |a_j| / gain <= 1 (unity magnitude)
+// and ratios up to 20: under (2 kAnchor + 8) eps per term from the recurrence, and 2 h |d_j| kAnchor
+// eps from a caller's ratios that drift from r + i h by rounding, about 1e-12 for 9 terms of
+// t_n <= 20, so kScreen (1e-9) is a wide margin: a value further than that from a limit is on
+// the same side of it as residual_vibration's, and only the others need residual_vibration.
+class Screen {
+ public:
+  static constexpr int kAnchor = 32;
+  static constexpr double kScreen = 1e-9;
+  Screen(const Shaper& s, double wn, double zeta, double h) {
+    const double tn = s.duration(), wd = std::sqrt(1.0 - zeta * zeta);
+    for (const Impulse& i : s.impulses()) {
+      d_.push_back({wn * zeta * (i.t - tn), wn * wd * i.t});
+      a_.push_back(i.a / s.gain());
+      ratio_.push_back(std::exp(h * d_.back()));
+    }
+    term_.resize(d_.size());
+  }
+  // |E| at r, the anchor of the next kAnchor - 1 values (next()).
+  double at(double r) {
+    for (std::size_t j = 0; j < d_.size(); ++j) term_[j] = a_[j] * std::exp(r * d_[j]);
+    return next();
+  }
+  // |E| at the ratio h past the last one.
+  double next() noexcept {
+    cplx E = 0.0;
+    for (std::size_t j = 0; j < d_.size(); ++j) {
+      E += term_[j];
+      term_[j] *= ratio_[j];
+    }
+    return std::abs(E);
+  }
+
+ private:
+  std::vector<cplx> d_, ratio_, term_;
+  std::vector<double> a_;
+};
+
 // The ratios [lo, hi] around r = 1 where the unit-mode shaper's V <= vtol: outward from r = 1 in
 // steps of 1e-3 to the first sample above, then bisection to 1e-13. {0, 0} when V(1) > vtol.
-std::pair<double, double> covered(const Shaper& unit, double zeta, double vtol) noexcept {
+// The walk's samples are screened (Screen): residual_vibration only within kScreen of the limit.
+std::pair<double, double> covered(const Shaper& unit, double zeta, double vtol) {
   const double limit = vtol * (1.0 + kAccept);
   const auto above = [&](double r) { return !(residual_vibration(unit, unit_mode(r, zeta)) <= limit); };
   if (above(1.0)) return {0.0, 0.0};
   double edge[2] = {};
   for (int side = 0; side < 2; ++side) {
     const double step = side == 0 ? -1e-3 : 1e-3;
+    Screen screen(unit, 1.0, zeta, step);
+    const auto screened_above = [&](double r, int i) {
+      const double v = i % Screen::kAnchor == 0 ? screen.at(r) : screen.next();
+      if (v <= limit - Screen::kScreen) return false;
+      if (v > limit + Screen::kScreen) return true;
+      return above(r);  // near the limit, or NaN
+    };
     double in = 1.0, out = 1.0 + step;
-    while (!above(out) && out > 1e-3 && out < 20.0) {
+    for (int i = 0; !screened_above(out, i) && out > 1e-3 && out < 20.0; ++i) {
       in = out;
       out += step;
     }
@@ -597,9 +652,13 @@ std::optional<Shaper> verified(const Problem& p, const Mode& mode, const std::ve
   Expected<Shaper> s = Shaper::make(std::move(imp), ShaperType::um_si);
   if (!s) return std::nullopt;
   constexpr int kGrid = 4000;
+  const double limit = p.vtol * (1.0 + kAccept);
+  Screen screen(*s, mode.wn(), p.zeta, (p.hi - p.lo) / kGrid);
   for (int i = 0; i <= kGrid; ++i) {
     const double r = p.lo + (p.hi - p.lo) * i / kGrid;
-    if (!(residual_vibration(*s, unit_mode(r * mode.wn(), p.zeta)) <= p.vtol * (1.0 + kAccept))) return std::nullopt;
+    const double v = i % Screen::kAnchor == 0 ? screen.at(r) : screen.next();
+    if (v <= limit - Screen::kScreen) continue;  // residual_vibration's is <= limit too
+    if (!(residual_vibration(*s, unit_mode(r * mode.wn(), p.zeta)) <= limit)) return std::nullopt;
   }
   return std::move(*s);
 }
