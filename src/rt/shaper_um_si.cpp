@@ -58,6 +58,10 @@ struct Problem {
   double zeta, s, vtol, lo, hi;
 };
 
+// e^z as std::exp(cplx) but without glibc's cexp (its rounding-mode guard cost as much as its
+// exp and sincos here): the same value to an ulp or so.
+cplx exp_of(const cplx& z) noexcept { return std::polar(std::exp(z.real()), z.imag()); }
+
 // E, E_r, E_rr at r for the train tau (amplitudes (-1)^j).
 struct Eval {
   cplx E, Er, Err;
@@ -67,7 +71,7 @@ Eval evaluate(const Problem& p, const std::vector<double>& tau, double r) noexce
   Eval v{};
   for (std::size_t j = 0; j < tau.size(); ++j) {
     const cplx d{p.zeta * (tau[j] - last), p.s * tau[j]};
-    const cplx e = (j % 2 == 0 ? 1.0 : -1.0) * std::exp(r * d);
+    const cplx e = (j % 2 == 0 ? 1.0 : -1.0) * exp_of(r * d);
     v.E += e;
     v.Er += d * e;
     v.Err += d * d * e;
@@ -84,7 +88,7 @@ cplx linearized(const Problem& p, const std::vector<double>& tau, double r, std:
   dE.resize(n - 1);
   for (std::size_t j = 0; j < n; ++j) {
     const cplx d{p.zeta * (tau[j] - last), p.s * tau[j]};
-    const cplx e = (j % 2 == 0 ? 1.0 : -1.0) * std::exp(r * d);
+    const cplx e = (j % 2 == 0 ? 1.0 : -1.0) * exp_of(r * d);
     E += e;
     if (j > 0) dE[j - 1] = r * mu * e;
   }
@@ -117,8 +121,8 @@ Points constraint_points(const Problem& p, const std::vector<double>& tau) {
     std::vector<cplx> term(tau.size()), ratio(tau.size());
     for (std::size_t j = 0; j < tau.size(); ++j) {
       const cplx d{p.zeta * (tau[j] - last), p.s * tau[j]};
-      term[j] = (j % 2 == 0 ? 1.0 : -1.0) * std::exp(p.lo * d);
-      ratio[j] = std::exp(h * d);
+      term[j] = (j % 2 == 0 ? 1.0 : -1.0) * exp_of(p.lo * d);
+      ratio[j] = exp_of(h * d);
     }
     for (std::size_t i = 0; i <= G; ++i) {
       cplx E = 0.0;
@@ -143,12 +147,14 @@ Points constraint_points(const Problem& p, const std::vector<double>& tau) {
     if (g[i] >= g[i - 1] && g[i] >= g[i + 1]) {
       const double a = r - h, b = r + h;
       double x = r;
-      for (int it = 0; it < 8; ++it) {
+      for (int it = 0; it < 8; ++it) {  // an iterate that repeats would repeat to the end
         const Eval v = evaluate(p, tau, x);
         const double slope = (std::conj(v.E) * v.Er).real();
         const double curvature = std::norm(v.Er) + (std::conj(v.E) * v.Err).real();
         if (!(curvature < 0.0)) break;
-        x = std::clamp(x - slope / curvature, a, b);
+        const double next = std::clamp(x - slope / curvature, a, b);
+        if (next == x) break;
+        x = next;
       }
       const double gx = std::norm(evaluate(p, tau, x).E);
       add(x, gx);
@@ -201,10 +207,13 @@ std::optional<std::vector<double>> lp_step(const Problem& p, const std::vector<d
     A[i + m + j - 1] = 1.0;
   }
   std::vector<cplx> dE;
+  cplx turn[kCuts];  // e^{-2 pi i cut / kCuts}
+  for (int cut = 0; cut < kCuts; ++cut) turn[cut] = std::polar(1.0, -2.0 * kPi * cut / kCuts);
   for (double r : pts.r) {
     const cplx E = linearized(p, tau, r, dE);
-    for (int cut = 0; cut < kCuts; ++cut) {                                      // the first one tangent at E's phase
-      const cplx u = std::polar(1.0, -(std::arg(E) + 2.0 * kPi * cut / kCuts));  // the cut Re(E u) <= Vtol
+    const cplx facing = std::abs(E) > 0.0 ? std::conj(E) / std::abs(E) : cplx{1.0, 0.0};  // e^{-i arg E}
+    for (int cut = 0; cut < kCuts; ++cut) {  // the first one tangent at E's phase
+      const cplx u = facing * turn[cut];     // the cut Re(E u) <= Vtol
       const double slack = p.vtol - (E * u).real(), relax = std::max(0.0, -slack);
       const std::size_t i = row(slack + relax);
       for (std::size_t k = 0; k < m; ++k) {
@@ -350,14 +359,17 @@ class Kkt {
   // dE/dtau_l, dE_r/dtau_j = mu e_j (1 + r d_j) - [j = n-1] zeta (E + r E_r).
   void residual(const std::vector<double>& z, std::vector<double>& F, std::vector<double>* J = nullptr) {
     const std::size_t m = n_ - 1, k = interior(), a = peaks_.size(), N = z.size();
-    const std::vector<double> tau = times(z);
+    std::vector<double>& tau = tau_;  // times(z), in scratch reused from call to call
+    tau.assign(n_, 0.0);
+    for (std::size_t j = 1; j < n_; ++j) tau[j] = z[j - 1];
     const double v2 = p_.vtol * p_.vtol, last = tau.back();
     const cplx mu{p_.zeta, p_.s};
     F.assign(N, 0.0);
     F[m - 1] = 1.0;
     if (J != nullptr) J->assign(N * N, 0.0);
     const auto at = [&](std::size_t row, std::size_t col) -> double& { return (*J)[row * N + col]; };
-    std::vector<cplx> e(n_), d(n_), dE(n_), dEr(n_);
+    e_.resize(n_), d_.resize(n_), dE_.resize(n_), dEr_.resize(n_);
+    std::vector<cplx>&e = e_, &d = d_, &dE = dE_, &dEr = dEr_;
     for (std::size_t i = 0, ki = 0; i < a; ++i) {
       const bool inside = peaks_[i].edge == 0;
       const std::size_t rc = m + ki;  // the ratio's column (interior peaks)
@@ -367,7 +379,7 @@ class Kkt {
       cplx E = 0.0, Er = 0.0, Err = 0.0;
       for (std::size_t q = 0; q < n_; ++q) {
         d[q] = {p_.zeta * (tau[q] - last), p_.s * tau[q]};
-        e[q] = (q % 2 == 0 ? 1.0 : -1.0) * std::exp(r * d[q]);
+        e[q] = (q % 2 == 0 ? 1.0 : -1.0) * exp_of(r * d[q]);
         E += e[q];
         Er += d[q] * e[q];
         Err += d[q] * d[q] * e[q];
@@ -419,7 +431,7 @@ class Kkt {
     for (std::size_t j = 0; j < m; ++j) z_[j] = start[j + 1];
     for (std::size_t i = 0, ki = 0; i < a; ++i)
       if (peaks_[i].edge == 0) z_[m + ki++] = peaks_[i].r;
-    std::vector<double> F, Fp, J(N * N);
+    std::vector<double> F, Fp, J(N * N), step, trial;
     {  // The multipliers' start: least squares of stationarity, (G G') y = -G e_{n-1}, G's rows
        // the constraints' gradients in the times (F's columns for them, as F is linear in y).
       const std::size_t c = N - m - k;
@@ -456,19 +468,19 @@ class Kkt {
       double size = 0.0;
       for (double f : F) size = std::max(size, std::abs(f));
       if (!std::isfinite(size)) return std::nullopt;
-      std::vector<double> step = F;
+      step = F;
       if (!detail::lu_solve(J.data(), N, step.data(), N)) return std::nullopt;
       double moved = 0.0;
       for (std::size_t c = 0; c < m + k; ++c) moved = std::max(moved, std::abs(step[c]));
       if (!std::isfinite(moved)) return std::nullopt;
       const double full = std::min(1.0, kReach * scale / moved);
       double alpha = std::min(full, 2.0 * last);
-      std::vector<double> y(N);
+      trial.resize(N);
       double now = 0.0;  // |F|^2, which Newton's direction descends
       for (double f : F) now += f * f;
       for (;;) {
-        for (std::size_t c = 0; c < N; ++c) y[c] = z_[c] - alpha * step[c];
-        residual(y, Fp);
+        for (std::size_t c = 0; c < N; ++c) trial[c] = z_[c] - alpha * step[c];
+        residual(trial, Fp);
         double next = 0.0;
         for (double f : Fp) next += f * f;
         if (next < (1.0 - 0.1 * alpha) * now) break;
@@ -483,7 +495,7 @@ class Kkt {
       }
       if (done) break;
       last = alpha;
-      z_ = y;
+      z_ = trial;
       done = alpha == 1.0 && moved <= 1e-14 * scale;
     }
     if (!done) return std::nullopt;
@@ -501,6 +513,8 @@ class Kkt {
   std::vector<Peak> peaks_;
   std::vector<std::size_t> gaps_;
   std::vector<double> z_;
+  std::vector<double> tau_;  // residual()'s scratch
+  std::vector<cplx> e_, d_, dE_, dEr_;
 };
 
 // (U0)-(U2): from each start (feasible; put on the lattice) kRaceSteps steps of descend toward
@@ -570,13 +584,13 @@ class Screen {
     for (const Impulse& i : s.impulses()) {
       d_.push_back({wn * zeta * (i.t - tn), wn * wd * i.t});
       a_.push_back(i.a / s.gain());
-      ratio_.push_back(std::exp(h * d_.back()));
+      ratio_.push_back(exp_of(h * d_.back()));
     }
     term_.resize(d_.size());
   }
   // |E| at r, the anchor of the next kAnchor - 1 values (next()).
   double at(double r) {
-    for (std::size_t j = 0; j < d_.size(); ++j) term_[j] = a_[j] * std::exp(r * d_[j]);
+    for (std::size_t j = 0; j < d_.size(); ++j) term_[j] = a_[j] * exp_of(r * d_[j]);
     return next();
   }
   // |E| at the ratio h past the last one.
