@@ -32,9 +32,11 @@
 // tie) that verifies on a dense grid is the design. So um_si is never longer than the shortest
 // covering family, has at most 9 impulses, and is a local optimum (no proof of global).
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <complex>
 #include <cstddef>
+#include <cstdint>
 #include <numbers>
 #include <optional>
 #include <utility>
@@ -424,6 +426,29 @@ class Kkt {
       }
     }
   }
+  // The multipliers' start in z_: least squares of stationarity, (G G') y = -G e_{n-1}, G's rows
+  // the constraints' gradients in the times (F's columns for them, as F is linear in y).
+  void start_multipliers(std::size_t m, std::size_t k, std::vector<double>& F, std::vector<double>& Fp) {
+    const std::size_t c = z_.size() - m - k;
+    std::vector<double> G(c * m), GG(c * c), y(c);
+    residual(z_, F);
+    for (std::size_t i = 0; i < c; ++i) {
+      std::vector<double> w = z_;
+      w[m + k + i] = 1.0;
+      residual(w, Fp);
+      for (std::size_t j = 0; j < m; ++j) G[i * m + j] = Fp[j] - F[j];
+    }
+    for (std::size_t i = 0; i < c; ++i) {
+      y[i] = -G[i * m + m - 1];
+      for (std::size_t l = 0; l < c; ++l) {
+        double s = 0.0;
+        for (std::size_t j = 0; j < m; ++j) s += G[i * m + j] * G[l * m + j];
+        GG[i * c + l] = s;
+      }
+    }
+    if (detail::lu_solve(GG.data(), c, y.data(), c))
+      for (std::size_t i = 0; i < c; ++i) z_[m + k + i] = y[i];
+  }
   std::optional<std::vector<double>> newton(const std::vector<double>& start) {
     const std::size_t m = n_ - 1, k = interior(), a = peaks_.size(), N = m + k + a + gaps_.size();
     if (a + gaps_.size() == 0 || N > 64) return std::nullopt;
@@ -432,28 +457,7 @@ class Kkt {
     for (std::size_t i = 0, ki = 0; i < a; ++i)
       if (peaks_[i].edge == 0) z_[m + ki++] = peaks_[i].r;
     std::vector<double> F, Fp, J(N * N), step, trial;
-    {  // The multipliers' start: least squares of stationarity, (G G') y = -G e_{n-1}, G's rows
-       // the constraints' gradients in the times (F's columns for them, as F is linear in y).
-      const std::size_t c = N - m - k;
-      std::vector<double> G(c * m), GG(c * c), y(c);
-      residual(z_, F);
-      for (std::size_t i = 0; i < c; ++i) {
-        std::vector<double> w = z_;
-        w[m + k + i] = 1.0;
-        residual(w, Fp);
-        for (std::size_t j = 0; j < m; ++j) G[i * m + j] = Fp[j] - F[j];
-      }
-      for (std::size_t i = 0; i < c; ++i) {
-        y[i] = -G[i * m + m - 1];
-        for (std::size_t l = 0; l < c; ++l) {
-          double s = 0.0;
-          for (std::size_t j = 0; j < m; ++j) s += G[i * m + j] * G[l * m + j];
-          GG[i * c + l] = s;
-        }
-      }
-      if (detail::lu_solve(GG.data(), c, y.data(), c))
-        for (std::size_t i = 0; i < c; ++i) z_[m + k + i] = y[i];
-    }
+    start_multipliers(m, k, F, Fp);
     // Damped: a step is cut to kReach of the duration and halved until |F|^2 falls, the first
     // trial at most twice the step the last iteration took (from an SLP iterate well outside the
     // optimum's reach the damped phase is long, its steps ~2^-8 of Newton's: each halving from 1
@@ -639,20 +643,51 @@ std::pair<double, double> covered(const Shaper& unit, double zeta, double vtol) 
   return {edge[0], edge[1]};
 }
 
+// Each UM family at the unit mode and the ratios [lo, hi] around 1 where its V <= vtol (lo 0 for
+// none); left out where it has no design.
+struct Cover {
+  std::vector<double> t;
+  double lo, hi;
+};
+
+// The families' covers depend on zeta and vtol alone, not on the band: the box design's walk asks
+// one (zeta, vtol) at up to ~9 bands in a row, and designing the five families took a third of its
+// um_si time. So each thread keeps the last pair's (an exact match of the bits: the same values as
+// computed again, so no design depends on what was asked before it).
+const std::vector<Cover>& covers(double zeta, double vtol) {
+  struct Last {
+    std::uint64_t zeta = 0, vtol = 0;
+    bool valid = false;
+    std::vector<Cover> covers;
+  };
+  thread_local Last last;
+  const std::uint64_t z = std::bit_cast<std::uint64_t>(zeta), v = std::bit_cast<std::uint64_t>(vtol);
+  if (last.valid && last.zeta == z && last.vtol == v) return last.covers;
+  last.valid = false;
+  last.covers.clear();
+  const Mode unit = unit_mode(1.0, zeta);
+  for (const ShaperType t : {ShaperType::um_zv, ShaperType::um_zvd, ShaperType::um_ei, ShaperType::um_two_hump_ei,
+                             ShaperType::um_three_hump_ei}) {
+    const Expected<Shaper> s = design_shaper(t, unit, ShaperDesign{.vtol = vtol});
+    if (!s) continue;
+    const auto [lo, hi] = covered(*s, zeta, vtol);
+    Cover c{{}, lo, hi};
+    for (const Impulse& i : s->impulses()) c.t.push_back(i.t);
+    last.covers.push_back(std::move(c));
+  }
+  last.zeta = z, last.vtol = v, last.valid = true;
+  return last.covers;
+}
+
 // Each UM family at the unit mode, placed so that its V <= vtol interval [lo, hi] covers the
 // band with lo on band_low (the highest design frequency that does): normalized times
 // tau_j = t_j lo / band_low. The families that cannot cover it are left out.
 std::vector<std::vector<double>> covering_starts(const Problem& p) {
   std::vector<std::vector<double>> out;
-  const Mode unit = unit_mode(1.0, p.zeta);
-  for (const ShaperType t : {ShaperType::um_zv, ShaperType::um_zvd, ShaperType::um_ei, ShaperType::um_two_hump_ei,
-                             ShaperType::um_three_hump_ei}) {
-    const Expected<Shaper> s = design_shaper(t, unit, ShaperDesign{.vtol = p.vtol});
-    if (!s) continue;
-    const auto [lo, hi] = covered(*s, p.zeta, p.vtol);
-    if (!(lo > 0.0) || hi / lo < p.hi / p.lo) continue;
+  for (const Cover& c : covers(p.zeta, p.vtol)) {
+    if (!(c.lo > 0.0) || c.hi / c.lo < p.hi / p.lo) continue;
     std::vector<double> tau;
-    for (const Impulse& i : s->impulses()) tau.push_back(i.t * lo / p.lo);
+    for (double t : c.t) tau.push_back(t * c.lo / p.lo);
     out.push_back(std::move(tau));
   }
   return out;

@@ -9,7 +9,9 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -381,6 +383,32 @@ TEST(UmSi, IsTheSameShaperUnderOneUlpChangesOfItsInputs) {
         EXPECT_NEAR(t->impulses()[j].t, s->impulses()[j].t, 1e-9 * s->duration()) << j;
         EXPECT_EQ(t->impulses()[j].a, s->impulses()[j].a);
       }
+    }
+  }
+}
+
+TEST(UmSi, IsTheSameWhateverWasDesignedBeforeItOnItsThread) {
+  // Each thread keeps the last (zeta, vtol)'s family starts (the box walk asks one pair at many
+  // bands): a design must not depend on it. The seeded set in order on this thread (each pair
+  // new, one band then another at the same pair), against each design alone on a thread of its own.
+  std::vector<Shaper> in_order;
+  const auto cases = um_si_seeded_cases();
+  for (const auto& [b, zeta] : cases) {
+    in_order.push_back(*design_um_si(Mode(1.0, zeta), b.vtol, b.lo, b.hi));
+    ASSERT_TRUE(design_um_si(Mode(1.0, zeta), b.vtol, b.lo, 0.5 * (b.lo + b.hi)));  // the same pair, another band
+  }
+  for (std::size_t i = cases.size(); i-- > 0;) {
+    const UmSiBand b = cases[i].first;
+    const double zeta = cases[i].second;
+    std::optional<Shaper> alone;
+    std::thread([&] { alone = *design_um_si(Mode(1.0, zeta), b.vtol, b.lo, b.hi); }).join();
+    const Expected<Shaper> again = design_um_si(Mode(1.0, zeta), b.vtol, b.lo, b.hi);  // after another pair
+    ASSERT_TRUE(alone && again);
+    ASSERT_EQ(alone->impulses().size(), in_order[i].impulses().size()) << i;
+    ASSERT_EQ(again->impulses().size(), in_order[i].impulses().size()) << i;
+    for (std::size_t j = 0; j < alone->impulses().size(); ++j) {
+      EXPECT_EQ(alone->impulses()[j].t, in_order[i].impulses()[j].t) << i << " " << j;
+      EXPECT_EQ(again->impulses()[j].t, in_order[i].impulses()[j].t) << i << " " << j;
     }
   }
 }
