@@ -199,8 +199,14 @@ std::optional<std::vector<double>> lp_step(const Problem& p, const std::vector<d
   };
   for (std::size_t k = 0; k < 2 * m; ++k) A[row(radius) + k] = 1.0;
   A[row(1.0) + 2 * m] = 1.0;
+  // A row that no delta within the radius can violate is left out (it cannot change the LP's
+  // optimum, and most cuts away from E's phase and most gaps are such rows once the radius is
+  // small; the simplex's time goes with its rows): a gap's left side is at most 2 radius, a cut's
+  // radius sum_k |a_k| (a 1e-3 margin against rounding).
   for (std::size_t j = 1; j <= m; ++j) {  // delta_{j-1} - delta_j <= tau_j - tau_{j-1} - gap
-    const std::size_t i = row(std::max(0.0, tau[j] - tau[j - 1] - kGap - kQuantum));
+    const double gap_slack = std::max(0.0, tau[j] - tau[j - 1] - kGap - kQuantum);
+    if (2.0 * radius * (1.0 + 1e-3) < gap_slack) continue;
+    const std::size_t i = row(gap_slack);
     if (j > 1) {
       A[i + j - 2] = 1.0;
       A[i + m + j - 2] = -1.0;
@@ -217,6 +223,9 @@ std::optional<std::vector<double>> lp_step(const Problem& p, const std::vector<d
     for (int cut = 0; cut < kCuts; ++cut) {  // the first one tangent at E's phase
       const cplx u = facing * turn[cut];     // the cut Re(E u) <= Vtol
       const double slack = p.vtol - (E * u).real(), relax = std::max(0.0, -slack);
+      double reach = 0.0;
+      for (std::size_t k = 0; k < m; ++k) reach += std::abs((dE[k] * u).real());
+      if (radius * reach * (1.0 + 1e-3) < slack) continue;
       const std::size_t i = row(slack + relax);
       for (std::size_t k = 0; k < m; ++k) {
         A[i + k] = (dE[k] * u).real();
@@ -583,6 +592,9 @@ class Screen {
  public:
   static constexpr int kAnchor = 32;
   static constexpr double kScreen = 1e-9;
+  // |E|^2 at or under below(limit): V <= limit; over beyond(limit): V > limit.
+  static double below(double limit) noexcept { return (limit - kScreen) * (limit - kScreen); }
+  static double beyond(double limit) noexcept { return (limit + kScreen) * (limit + kScreen); }
   Screen(const Shaper& s, double wn, double zeta, double h) {
     const double tn = s.duration(), wd = std::sqrt(1.0 - zeta * zeta);
     for (const Impulse& i : s.impulses()) {
@@ -592,19 +604,19 @@ class Screen {
     }
     term_.resize(d_.size());
   }
-  // |E| at r, the anchor of the next kAnchor - 1 values (next()).
+  // |E|^2 at r, the anchor of the next kAnchor - 1 values (next()).
   double at(double r) {
     for (std::size_t j = 0; j < d_.size(); ++j) term_[j] = a_[j] * exp_of(r * d_[j]);
     return next();
   }
-  // |E| at the ratio h past the last one.
+  // |E|^2 at the ratio h past the last one.
   double next() noexcept {
     cplx E = 0.0;
     for (std::size_t j = 0; j < d_.size(); ++j) {
       E += term_[j];
       term_[j] *= ratio_[j];
     }
-    return std::abs(E);
+    return std::norm(E);
   }
 
  private:
@@ -619,14 +631,15 @@ std::pair<double, double> covered(const Shaper& unit, double zeta, double vtol) 
   const double limit = vtol * (1.0 + kAccept);
   const auto above = [&](double r) { return !(residual_vibration(unit, unit_mode(r, zeta)) <= limit); };
   if (above(1.0)) return {0.0, 0.0};
+  const double below = Screen::below(limit), beyond = Screen::beyond(limit);
   double edge[2] = {};
   for (int side = 0; side < 2; ++side) {
     const double step = side == 0 ? -1e-3 : 1e-3;
     Screen screen(unit, 1.0, zeta, step);
     const auto screened_above = [&](double r, int i) {
-      const double v = i % Screen::kAnchor == 0 ? screen.at(r) : screen.next();
-      if (v <= limit - Screen::kScreen) return false;
-      if (v > limit + Screen::kScreen) return true;
+      const double v2 = i % Screen::kAnchor == 0 ? screen.at(r) : screen.next();
+      if (v2 <= below) return false;
+      if (v2 > beyond) return true;
       return above(r);  // near the limit, or NaN
     };
     double in = 1.0, out = 1.0 + step;
@@ -701,12 +714,12 @@ std::optional<Shaper> verified(const Problem& p, const Mode& mode, const std::ve
   Expected<Shaper> s = Shaper::make(std::move(imp), ShaperType::um_si);
   if (!s) return std::nullopt;
   constexpr int kGrid = 4000;
-  const double limit = p.vtol * (1.0 + kAccept);
+  const double limit = p.vtol * (1.0 + kAccept), below = Screen::below(limit);
   Screen screen(*s, mode.wn(), p.zeta, (p.hi - p.lo) / kGrid);
   for (int i = 0; i <= kGrid; ++i) {
     const double r = p.lo + (p.hi - p.lo) * i / kGrid;
-    const double v = i % Screen::kAnchor == 0 ? screen.at(r) : screen.next();
-    if (v <= limit - Screen::kScreen) continue;  // residual_vibration's is <= limit too
+    const double v2 = i % Screen::kAnchor == 0 ? screen.at(r) : screen.next();
+    if (v2 <= below) continue;  // residual_vibration's is <= limit too
     if (!(residual_vibration(*s, unit_mode(r * mode.wn(), p.zeta)) <= limit)) return std::nullopt;
   }
   return std::move(*s);
