@@ -467,15 +467,19 @@ class Kkt {
       if (peaks_[i].edge == 0) z_[m + ki++] = peaks_[i].r;
     std::vector<double> F, Fp, J(N * N), step, trial;
     start_multipliers(m, k, F, Fp);
-    // Damped: a step is cut to kReach of the duration and halved until |F|^2 falls, the first
-    // trial at most twice the step the last iteration took (from an SLP iterate well outside the
-    // optimum's reach the damped phase is long, its steps ~2^-8 of Newton's: each halving from 1
-    // cost a residual, 8 a step), and a failure 12 halvings below the full step. Up to 600 steps:
+    // Damped: a step is cut to kReach of the duration and halved until |F|^2 falls below the
+    // largest of the last kWatch iterations' (non-monotone: the damped phase follows a curved
+    // valley of |F|^2, where a strict decrease takes steps ~2^-8 of Newton's; 10 % fewer
+    // iterations over the comparison cases, the optima the same to 1e-14), the first trial at
+    // most twice the step the last iteration took (each halving from 1 cost a residual, 8 a
+    // step), and a failure 12 halvings below the full step. Up to 600 steps:
     // a cap it nearly meets would make success, and so the design, turn on rounding (measured at 200).
     constexpr double kReach = 0.1;
     const double scale = start.back();
     bool done = false;
     double last = 1.0;  // the last step's alpha
+    constexpr int kWatch = 4;
+    double watched[kWatch] = {};  // |F|^2 of the last kWatch iterations
     for (int it = 0; it < 600 && !done; ++it) {
       residual(z_, F, &J);  // F as without J
       double size = 0.0;
@@ -491,12 +495,14 @@ class Kkt {
       trial.resize(N);
       double now = 0.0;  // |F|^2, which Newton's direction descends
       for (double f : F) now += f * f;
+      watched[it % kWatch] = now;
+      const double bar = *std::max_element(watched, watched + kWatch);
       for (;;) {
         for (std::size_t c = 0; c < N; ++c) trial[c] = z_[c] - alpha * step[c];
         residual(trial, Fp);
         double next = 0.0;
         for (double f : Fp) next += f * f;
-        if (next < (1.0 - 0.1 * alpha) * now) break;
+        if (next < (1.0 - 0.1 * alpha) * bar) break;
         if (alpha < 0x1p-11 * full) {
           if (size < 1e-10) {  // at the rounding floor
             done = true;
