@@ -339,10 +339,16 @@ class Kkt {
             std::find(gaps_.begin(), gaps_.end(), j) == gaps_.end())
           gaps_.push_back(j), joined = true;
       if (joined) continue;
+      // Met: V <= Vtol (1 + kMet) at every peak. The rounding floor of |E| is ~1e-15 absolute
+      // (terms of modulus ~1), so Newton's solution leaves V / Vtol - 1 at up to ~1e-15 / Vtol:
+      // 1.8e-12 measured at Vtol 0.003125 (the explorer's log box), where the 1e-12 this was
+      // rejected one of two 1-ulp neighbours' optimum and so moved the design by 9e-4. 1e-10 is
+      // a tenth of what the result is verified to (kAccept).
+      constexpr double kMet = 1e-10;
       const Points after = constraint_points(p_, *tau);
-      if (after.max_v <= p_.vtol * (1.0 + 1e-12)) return tau;
+      if (after.max_v <= p_.vtol * (1.0 + kMet)) return tau;
       for (const Peak& k : after.peaks)
-        if (k.g > p_.vtol * p_.vtol * (1.0 + 1e-12)) {
+        if (k.g > p_.vtol * p_.vtol * (1.0 + 2.0 * kMet)) {
           bool known = false;
           for (const Peak& q : peaks_) known = known || (q.edge == k.edge && std::abs(q.r - k.r) < 1e-6);
           if (!known) peaks_.push_back(k), joined = true;
