@@ -340,11 +340,12 @@ namespace {
 // a fixed-seed LCG: zeta 0 (one in four) or in [0, 0.3], vtol in [0.01, 0.1], band ratio in
 // [1.05, 1.8] around a centre in [0.8, 1.2].
 std::vector<std::pair<UmSiBand, double>> um_si_seeded_cases() {
-  std::vector<std::pair<UmSiBand, double>> out = {{{0.05, 0.8, 1.2}, 0.05},
-                                                  {{0.05, 1 / std::sqrt(1.5), std::sqrt(1.5)}, 0.0},
-                                                  {{0.02, 0.85, 1.15}, 0.1},
-                                                  {{0.05, 0.95, 1.05}, 0.0},
-                                                  {{0.003125, 0.90453403110828279, 1.1055415999934763}, 0.011997456338248988}};
+  std::vector<std::pair<UmSiBand, double>> out = {
+      {{0.05, 0.8, 1.2}, 0.05},
+      {{0.05, 1 / std::sqrt(1.5), std::sqrt(1.5)}, 0.0},
+      {{0.02, 0.85, 1.15}, 0.1},
+      {{0.05, 0.95, 1.05}, 0.0},
+      {{0.003125, 0.90453403110828279, 1.1055415999934763}, 0.011997456338248988}};
   unsigned state = 20261224u;
   const auto uniform = [&state] {
     state = state * 1664525u + 1013904223u;
