@@ -574,10 +574,15 @@ std::vector<std::vector<double>> optimize(const Problem& p, const std::vector<st
   // A start whose race did not reach a polishable point is carried on only if it may still win.
   // In the starts' order (fewer impulses first: their KKT systems are the smaller), so that an
   // optimum found can rule out the rest.
+  // Kkt is a function of its start: one the SLP did not move from (a higher penalty that took no
+  // step; the last three often do not) fails again, and is not tried again.
   for (std::size_t i = 0; i < count; ++i) {
     if (polished[i] || !(tau[i].back() < shortest)) continue;
+    std::vector<double> failed = tau[i];  // the race's end, which Kkt refused
     for (double penalty = kFirstPenalty; penalty <= 5e4; penalty *= 10.0) {
       descend(aim, penalty, limit, kMaxSteps, tau[i], best[i]);
+      if (tau[i] == failed) continue;
+      failed = tau[i];
       if (std::optional<std::vector<double>> t = Kkt(p, tau[i].size()).solve(tau[i])) {
         best[i] = std::move(*t);
         shortest = std::min(shortest, best[i].back());
