@@ -598,13 +598,14 @@ Mode unit_mode(double r, double zeta) noexcept { return *Mode::make(r, zeta); }
 
 // A screen for residual_vibration at the modes r wn, zeta along ratios r, r + h, r + 2h, ... (h
 // fixed): the shaper's residual sum_j a_j e^{r d_j} / gain, d_j = wn (zeta (t_j - t_n) + i
-// sqrt(1 - zeta^2) t_j), each term advanced by one complex multiply and re-anchored by std::exp at the ratio
-// the caller gives every kAnchor points, where residual_vibration takes an exp and a sincos per
-// term and point. Its error against residual_vibration, for |a_j| / gain <= 1 (unity magnitude)
-// and ratios up to 20: under (2 kAnchor + 8) eps per term from the recurrence, and 2 h |d_j| kAnchor
-// eps from a caller's ratios that drift from r + i h by rounding, about 1e-12 for 9 terms of
-// t_n <= 20, so kScreen (1e-9) is a wide margin: a value further than that from a limit is on
-// the same side of it as residual_vibration's, and only the others need residual_vibration.
+// sqrt(1 - zeta^2) t_j), each term advanced by one complex multiply and re-anchored by an exp at
+// the ratio the caller gives every kAnchor points, where residual_vibration takes an exp and a
+// sincos per term and point. Its error against residual_vibration, for |a_j| / gain <= 1 (unity
+// magnitude) and ratios up to 20: under (2 kAnchor + 8) eps per term from the recurrence, and
+// 2 h |d_j| kAnchor eps from a caller's ratios that drift from r + i h by rounding, about 1e-12
+// for 9 terms of t_n <= 20, so kScreen (1e-9) is a wide margin: a value further than that from a
+// limit is on the same side of it as residual_vibration's, and only the others need
+// residual_vibration.
 class Screen {
  public:
   static constexpr int kAnchor = 32;
