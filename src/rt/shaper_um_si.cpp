@@ -32,11 +32,11 @@
 // tie) that verifies on a dense grid is the design. So um_si is never longer than the shortest
 // covering family, has at most 9 impulses, and is a local optimum (no proof of global).
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <complex>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <numbers>
 #include <optional>
 #include <utility>
@@ -692,7 +692,9 @@ const std::vector<Cover>& covers(double zeta, double vtol) {
     std::vector<Cover> covers;
   };
   thread_local Last last;
-  const std::uint64_t z = std::bit_cast<std::uint64_t>(zeta), v = std::bit_cast<std::uint64_t>(vtol);
+  std::uint64_t z = 0, v = 0;  // the bits (memcpy: emscripten's libc++ has no std::bit_cast)
+  std::memcpy(&z, &zeta, sizeof z);
+  std::memcpy(&v, &vtol, sizeof v);
   if (last.valid && last.zeta == z && last.vtol == v) return last.covers;
   last.valid = false;
   last.covers.clear();
