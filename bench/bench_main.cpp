@@ -259,6 +259,30 @@ void bm_UmSiDesign(benchmark::State& state, double lo, double hi, double zeta) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
+// The explorer's log box (issue 28: `posicast design --freq-range 0.17725557169846168:0.2166457
+// --zeta 0.011997456338248988 --deadzone 0.045007177769484055 --rate-limit 0.47420486379442867
+// --step 0.3 --compensate`): the 19 um_si designs its box walk asks, in its order (items: designs):
+// V_tol 0.05 at the first band, then 0.003125 and 0.0011 at nine bands each, 13 of them refused
+// (no UM family covers the band). Issue 28's target: <= 10 ms for the 19.
+void bm_UmSiLogWalk(benchmark::State& state) {
+  const Mode m(0x1.3b34ccb2f7058p+0, 0x1.8921f54dd1df8p-7);
+  const double bands[9][2] = {
+      {0x1.cf1f15a3754f6p-1, 0x1.1b04c63856e92p+0}, {0x1.b83bdfb25558dp-1, 0x1.29bb8ee6901f6p+0},
+      {0x1.a27a39f05345fp-1, 0x1.39362ce38749dp+0}, {0x1.8dcbd4efe8b8p-1, 0x1.497ece9723906p+0},
+      {0x1.7a23164fa78afp-1, 0x1.5aa029eac517ep+0}, {0x1.67730fc7b1e8ep-1, 0x1.6ca58354c2124p+0},
+      {0x1.55af76a8652abp-1, 0x1.7f9ab541a7006p+0}, {0x1.44cc9bc49f62ep-1, 0x1.938c37e01a0f9p+0},
+      {0x1.34bf63c24e34fp-1, 0x1.a8872954825dbp+0}};
+  for (auto _ : state) {
+    int solved = 0;
+    solved += design_um_si(m, 0x1.999999999999ap-5, bands[0][0], bands[0][1]) ? 1 : 0;
+    for (const double vtol : {0x1.999999999999ap-9, 0x1.21a1851ff630bp-10})
+      for (const auto& b : bands) solved += design_um_si(m, vtol, b[0], b[1]) ? 1 : 0;
+    if (solved != 6) state.SkipWithError("not the log box's six UM-SI designs");
+    benchmark::DoNotOptimize(solved);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(19 * state.iterations()));
+}
+
 // Issue 27 item 2, over the paper's crane box (items: designs): rope 4-8 m, zeta 0-0.02, dead-zone
 // 0.05-0.1 of a 0.5 m/s step, rate limit 0.4 m/s^2. BoxDesign: posicast design --compensate, every
 // family (<= 200 ms), on `threads` threads (0: every hardware thread); Advise: advise_over_box of a
@@ -531,6 +555,7 @@ BENCHMARK_CAPTURE(bm_UmSiDesign, box, 1 / std::sqrt(1.5), std::sqrt(1.5), 0.0)
     ->Name("UmSiDesignBox")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(bm_UmSiDesign, narrow, 0.9, 1.1, 0.05)->Name("UmSiDesignNarrow")->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_UmSiLogWalk)->Name("UmSiLogWalk")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(bm_BoxDesign, one, 1)->Name("BoxDesign")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(bm_BoxDesign, all, 0)->Name("BoxDesignAllThreads")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(bm_Advise, one, 1)->Name("Advise")->Unit(benchmark::kMillisecond)->UseRealTime();
