@@ -167,6 +167,7 @@ posicast_layer(rt SOURCES ${POSICAST_RT_SOURCES})
 target_compile_options(posicast_rt PRIVATE $<$<OR:$<CXX_COMPILER_ID:GNU>,$<CXX_COMPILER_ID:Clang>>:-ffp-contract=off>)
 if(POSICAST_RT_ONLY)
   target_compile_options(posicast_rt PRIVATE -fno-exceptions -fno-rtti)
+  target_compile_definitions(posicast_rt PRIVATE POSICAST_RT_ONLY=1)  # no thread-local design memo
 endif()
 set(POSICAST_COMPONENTS rt)
 if(POSICAST_BUILD_C)  # the C interface over rt (include/posicast/c/posicast.h), in every build; its example is C

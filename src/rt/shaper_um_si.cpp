@@ -684,14 +684,20 @@ struct Cover {
 // The families' covers depend on zeta and vtol alone, not on the band: the box design's walk asks
 // one (zeta, vtol) at up to ~9 bands in a row, and designing the five families took a third of its
 // um_si time. So each thread keeps the last pair's (an exact match of the bits: the same values as
-// computed again, so no design depends on what was asked before it).
-const std::vector<Cover>& covers(double zeta, double vtol) {
+// computed again, so no design depends on what was asked before it); the firmware build
+// (POSICAST_RT_ONLY) designs them every time. Returned by value (a few dozen doubles).
+std::vector<Cover> covers(double zeta, double vtol) {
   struct Last {
     std::uint64_t zeta = 0, vtol = 0;
     bool valid = false;
     std::vector<Cover> covers;
   };
+#if POSICAST_RT_ONLY
+  Last last_alone;  // the firmware build keeps no thread-local state (its toolchain may have no TLS)
+  Last& last = last_alone;
+#else
   thread_local Last last;
+#endif
   std::uint64_t z = 0, v = 0;  // the bits (memcpy: emscripten's libc++ has no std::bit_cast)
   std::memcpy(&z, &zeta, sizeof z);
   std::memcpy(&v, &vtol, sizeof v);
