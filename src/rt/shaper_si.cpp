@@ -31,32 +31,12 @@
 #include <vector>
 
 #include "newton.hpp"
-#include "posicast/rt/detail/phasor.hpp"
 #include "posicast/rt/shaper_families.hpp"
 #include "simplex.hpp"
 
 namespace posicast {
 
 namespace {
-// row[j] = 2 + decay[j] cos(w t[j] - theta), j < m: a cut's LP row, the cosines four at a time
-// (detail::cis4, within 2e-16 as libm's cos is within an ulp), cloned for AVX2 / AVX-512.
-POSICAST_LP_CLONES void cut_row(double* row, const double* decay, const double* t, std::size_t m, double w,
-                                double theta) noexcept {
-#if defined(__GNUC__)
-  for (std::size_t j = 0; j < m; j += 4) {
-    double tail_t[4] = {}, tail_d[4] = {}, tail_row[4];  // the last, short block padded
-    const bool whole = j + 4 <= m;
-    if (!whole) std::copy(t + j, t + m, tail_t), std::copy(decay + j, decay + m, tail_d);
-    detail::Lanes4 tj, dj, co, si;
-    detail::load4(tj, whole ? t + j : tail_t), detail::load4(dj, whole ? decay + j : tail_d);
-    detail::cis4(tj * w - theta, co, si);
-    detail::store4(whole ? row + j : tail_row, 2.0 + dj * co);
-    if (!whole) std::copy(tail_row, tail_row + (m - j), row + j);
-  }
-#else
-  for (std::size_t j = 0; j < m; ++j) row[j] = 2.0 + decay[j] * std::cos(w * t[j] - theta);
-#endif
-}
 
 using cplx = std::complex<double>;
 using std::numbers::pi;
@@ -433,8 +413,8 @@ class ExchangeLp {
     for (std::size_t j = 0; j < t.size(); ++j) t[j] = T * static_cast<double>(c.k[j]) / static_cast<double>(c.L);
     return t;
   }
-  // The cut's row: 2 + e^{zeta r (s_j - T)} cos(r q s_j - theta) (cut_row), its decay kept for the
-  // next cut at the same ratio (the starting cuts come 4 to a ratio). (Phasor recurrences along the columns
+  // The cut's row: 2 + e^{zeta r (s_j - T)} cos(r q s_j - theta), its decay kept for the next cut at
+  // the same ratio (the starting cuts come 4 to a ratio). (Phasor recurrences along the columns
   // instead of the exp and the cos took a further 27 % off a design, but their rounding, 1e-14 of a
   // row, moved durations by up to 9e-8 through the search's choices: branch sispeed-recurrence.)
   void fill_row(const Cut& cut) {
@@ -442,7 +422,7 @@ class ExchangeLp {
       for (std::size_t j = 0; j < M_; ++j) decay_[j] = std::exp(b_.zeta * cut.r * (t_[j] - T_));
       decay_r_ = cut.r;
     }
-    cut_row(row_.data(), decay_.data(), t_.data(), M_, cut.r * b_.q, cut.theta);
+    for (std::size_t j = 0; j < M_; ++j) row_[j] = 2.0 + decay_[j] * std::cos(cut.r * b_.q * t_[j] - cut.theta);
   }
 
   const Band& b_;

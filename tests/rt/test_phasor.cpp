@@ -1,4 +1,4 @@
-// detail::phasor4 and cis4 (rt/detail/phasor.hpp) against long double exp, cos and sin of the same
+// detail::phasor4 (rt/detail/phasor.hpp) against long double exp, cos and sin of the same
 // rounded products w t and sigma t: its stated accuracy over the arguments the box search gives
 // it (|w t| up to 1e5, sigma t down to -700), the large-argument and underflow lanes, and lanes
 // independent of each other (the same bits in any lane).
@@ -92,31 +92,4 @@ TEST(Phasor, EachLaneIsTheSameWhateverItsNeighbours) {
     ASSERT_EQ(im[2], i0[0]);
     ASSERT_EQ(r0[0], r0[3]);
   }
-}
-
-TEST(Phasor, CisIsPhasorWithoutTheExponential) {
-  // cis4 (the SI design's LP rows: cos(w t - theta)) against long double, and its lanes past the
-  // reduction's range libm's.
-  double worst = 0.0;
-  for (int n = 0; n < 100000; ++n) {
-    Lanes4 theta;
-    for (int i = 0; i < 4; ++i) theta[i] = test::uniform(-1.0, 1.0) * std::pow(10.0, test::uniform(-3.0, 6.0));
-    Lanes4 co, si;
-    detail::cis4(theta, co, si);
-    for (int i = 0; i < 4; ++i) {
-      const long double x = theta[i];
-      worst = std::max({worst, static_cast<double>(std::abs(co[i] - std::cos(x))),
-                        static_cast<double>(std::abs(si[i] - std::sin(x)))});
-    }
-  }
-  EXPECT_LE(worst, 2.0e-16);  // measured 1.7e-16
-  EXPECT_GT(worst, 0.0);
-  const Lanes4 big{2e6, -3e7, 0.5, 1e300};
-  Lanes4 co, si;
-  detail::cis4(big, co, si);
-  for (const int i : {0, 1, 3}) {
-    EXPECT_EQ(co[i], std::cos(big[i]));
-    EXPECT_EQ(si[i], std::sin(big[i]));
-  }
-  EXPECT_NEAR(co[2], std::cos(0.5), 2e-16);
 }

@@ -1,7 +1,8 @@
 #pragma once
-// e^{sigma t} (cos(w t), sin(w t)) for four t at once (phasor4; cis4 without the exponential):
-// the phasors of a knot train, which the box's worst-case search (analysis/box_signal.cpp) sums at
-// every frequency it tries, and the cosines of SI's LP rows (shaper_si.cpp, cut_row).
+// e^{sigma t} (cos(w t), sin(w t)) for four t at once: the phasors of a knot train, which the
+// box's worst-case search (analysis/box_signal.cpp) sums at every frequency it tries. (Not in SI's
+// LP rows: a cosine there that differs from libm's in the last bit moved the search's path, some
+// wide bands 6-11x slower and one design 9e-4 longer.)
 // Private to posicast (namespace detail). Why not libm: glibc's scalar sincos and exp were a
 // third of a box design's time; this is branch-free GCC/Clang vector code (four lanes, whatever
 // the target: the same operations lane by lane, so the same bits on SSE2, AVX2 and WebAssembly).
@@ -59,7 +60,7 @@ POSICAST_LANES_INLINE void taylor(Lanes4& p, const Lanes4& xs) noexcept {
   }
 }
 
-// cos and sin of theta, lane by lane, |theta| < kLargeAngle (cis4 and phasor4 take the others).
+// cos and sin of theta, lane by lane, |theta| < kLargeAngle (phasor4 takes the others to libm).
 POSICAST_LANES_INLINE void cis4_reduced(const Lanes4& theta, Lanes4& co, Lanes4& s) noexcept {
   namespace c = phasor_constants;
   // theta = q pi/2 + r, |r| <= pi/4 (about).
@@ -88,17 +89,6 @@ POSICAST_LANES_INLINE void exp4_reduced(const Lanes4& x_raw, Lanes4& e) noexcept
   const Bits4 scale_bits = ((Bits4)nr - (Bits4)(Lanes4{} + c::kRound) + 1023) << 52;
   taylor<0, 13, 1>(e, rx);
   e *= (Lanes4)(scale_bits & live);
-}
-
-// co + i s = e^{i theta}, lane by lane.
-POSICAST_LANES_INLINE void cis4(const Lanes4& theta, Lanes4& co, Lanes4& s) noexcept {
-  namespace c = phasor_constants;
-  cis4_reduced(theta, co, s);
-  const Bits4 large = (Bits4)((theta >= c::kLargeAngle) | (theta <= -c::kLargeAngle) | (theta != theta));
-  if ((large[0] | large[1] | large[2] | large[3]) == 0) [[likely]]
-    return;
-  for (int i = 0; i < 4; ++i)
-    if (large[i] != 0) co[i] = std::cos(theta[i]), s[i] = std::sin(theta[i]);
 }
 
 // re + i im = e^{sigma t} e^{i w t}, lane by lane.
