@@ -192,6 +192,9 @@ if(NOT POSICAST_RT_ONLY)
             src/analysis/sensitivity.cpp src/analysis/advise.cpp src/analysis/range_design.cpp src/analysis/box_signal.cpp src/analysis/box_worst.cpp src/analysis/box_design.cpp src/analysis/box_scan.cpp src/analysis/box_levels.cpp src/analysis/box_banded.cpp src/analysis/limits.cpp
             src/analysis/excitation.cpp src/analysis/smoothing.cpp src/analysis/modal.cpp
     PUBLIC posicast::rt PRIVATE fmt::fmt Threads::Threads)
+  # As rt: the box search's 4-lane sums round the same on every x86 target and in the browser
+  # (with -march flags that enable FMA, GCC would fuse a * b + c, even in -std=c++20).
+  target_compile_options(posicast_analysis PRIVATE $<$<OR:$<CXX_COMPILER_ID:GNU>,$<CXX_COMPILER_ID:Clang>>:-ffp-contract=off>)
   posicast_layer(io SOURCES src/io/output.cpp src/io/csv.cpp src/io/table_csv.cpp src/io/grid_input.cpp src/io/export.cpp
                   src/io/export_code.cpp src/io/export_firmware.cpp src/io/export_tracking.cpp PUBLIC posicast::analysis PRIVATE fmt::fmt)
   target_include_directories(posicast_io PRIVATE ${FAST_FLOAT_INCLUDE_DIR})

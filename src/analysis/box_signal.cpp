@@ -187,7 +187,7 @@ Grid grid_for(const Signal& s, Interval wn, Interval zeta, BoxSearch search, dou
 // advanced by e^{h_w mu tau_k} (mu = zeta + i sqrt(1 - zeta^2)): one complex multiply per knot and
 // point where r_of takes an exp and a sincos. Each phasor is recomputed every kAnchor points, so
 // the recurrence's rounding stays below (4 kAnchor + 8 + n) eps sum_k |coefficient_k| (|phasor|
-// <= 1, each multiply adding at most ~3 eps to it, the kernel's phasors within 1.1 eps; n for the
+// <= 1, each multiply adding at most ~3 eps to it, the kernel's phasors within 1.2 eps; n for the
 // sums, n / 4 terms in each lane and two to join the lanes): returned, for the certified bound.
 POSICAST_BOX_CLONES
 double grid_magnitudes(const Signal& s, const Grid& g, std::vector<double>& v) {

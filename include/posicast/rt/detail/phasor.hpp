@@ -6,8 +6,9 @@
 // Private to posicast (namespace detail). Why not libm: glibc's scalar sincos and exp were a
 // third of a box design's time; this is branch-free GCC/Clang vector code (four lanes, whatever
 // the target: the same operations lane by lane, so the same bits on SSE2, AVX2 and WebAssembly).
-// Accuracy (tests/rt/test_phasor.cpp, against long double): within 2.5e-16 absolute of
-// e^{sigma t} cos, sin for e^{sigma t} <= 1 (|phasor| <= 1 + 4e-16); the exponential within
+// Accuracy (tests/rt/test_phasor.cpp, against long double): within 2.6e-16 absolute of
+// e^{sigma t} cos, sin for e^{sigma t} <= 1 (a review's 1.2e7 lanes: 2.56e-16 at most, near
+// |w t| ~ 1e6; |phasor| <= 1 + 4e-16); the exponential within
 // 4 ulp relative; sigma t < -708 gives 0 (below the smallest normal double).
 // Method: Cody-Waite reduction of w t by pi/2 in three parts (the first two of 33 bits, so
 // q (pi/2)_1,2 is exact for |q| < 2^20), Taylor polynomials of sin and cos to r^17 / 17! and
