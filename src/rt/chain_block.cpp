@@ -2,8 +2,135 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
+
+#include "posicast/rt/detail/unrolled.hpp"
+#include "cache_line.hpp"
+#include "slew8.hpp"
 
 namespace posicast {
+
+#if defined(POSICAST_SLEW_AVX512)
+namespace {
+#pragma GCC push_options
+#pragma GCC target("avx512f,avx512dq")
+using slew::M8;
+using slew::V8;
+
+// OddMap::operator() on 8 lanes: the same operations (|x|, t + a, min with hi as std::min picks,
+// copysign, the threshold's +0), so the same bits, NaN included. Its constants in registers.
+struct Map8 {
+  V8 z, a, hi;
+  explicit Map8(const OddMap& f) noexcept : z(slew::splat(f.z)), a(slew::splat(f.a)), hi(slew::splat(f.hi)) {}
+  [[gnu::always_inline]] V8 operator()(V8 x) const noexcept {
+    const M8 sign = M8{} + std::numeric_limits<long long>::min();
+    const M8 bits = reinterpret_cast<M8>(x);
+    const V8 t = reinterpret_cast<V8>(bits & ~sign);
+    const V8 sum = t + a;
+    const M8 over = hi < sum;
+    const M8 g = (over & reinterpret_cast<M8>(hi)) | (~over & reinterpret_cast<M8>(sum));
+    const M8 y = (g & ~sign) | (bits & sign);
+    return reinterpret_cast<V8>(~(t <= z) & y);
+  }
+};
+
+// ShaperStream's FIR with N delayed taps (its sum_delay, sum_gain order: detail::delayed_sum's
+// even and odd chains), 8 samples at a time: the same operations lane by lane.
+template <std::size_t N>
+struct Fir8 {
+  double lead;
+  std::size_t d[N == 0 ? 1 : N];
+  double g[N == 0 ? 1 : N];
+  [[gnu::always_inline]] V8 operator()(const double* p) const noexcept {
+    const auto tap = [&](std::size_t i) POSICAST_INLINE_LAMBDA { return g[i] * slew::load8(p - d[i]); };
+    V8 r = V8{};
+    if constexpr (N == 1) {
+      r = tap(0);
+    } else if constexpr (N >= 2) {
+      V8 even = tap(0), odd = tap(1);
+      for (std::size_t i = 2; i + 1 < N; i += 2) {
+        even += tap(i);
+        odd += tap(i + 1);
+      }
+      if constexpr (N % 2 != 0) even += tap(N - 1);
+      r = even + odd;
+    }
+    return lead * slew::load8(p) + r;
+  }
+  double one(const double* p) const noexcept { return lead * *p + detail::delayed_sum(p, d, g, N); }
+};
+
+struct PaperDrive {  // a ChainStream plan of the paper's parts: head map, limiter, tail map, each if present
+  const OddMap& head;
+  const OddMap& tail;
+  bool has_head, has_slew, has_tail;
+  double step;
+  double& y;  // the limiter's output
+};
+
+// One tile [in, in + m) through the shaper's FIR and the drive into x, each 8 samples through every
+// stage in registers (step()'s bits: each stage's own operations in order), the next tile's
+// command prefetched up to prefetch_end as it goes.
+// HeadAndLimiter: the drive is a map and a limiter (the paper's inverse dead-zone and dead-zone
+// before it), known at compile time; else f's flags say.
+template <std::size_t N, bool HeadAndLimiter>
+__attribute__((target("avx512f,avx512dq"))) void fused_pass(const Fir8<N>& taps, const PaperDrive& f, const double* in,
+                                                        double* x, std::size_t m, const double* prefetch_end) noexcept {
+  // The plan copied into registers: x's stores may alias it, as far as the compiler knows.
+  const Fir8<N> fir = taps;
+  const Map8 head(f.head), tail(f.tail);
+  const bool has_head = HeadAndLimiter || f.has_head, has_slew = HeadAndLimiter || f.has_slew;
+  const bool has_tail = !HeadAndLimiter && f.has_tail;
+  slew::Slew8 limiter(f.y, f.step);
+  const double* ahead = in + m;
+  std::size_t k = 0;
+  for (; k + 8 <= m; k += 8, ahead += 8) {
+    if (ahead < prefetch_end) __builtin_prefetch(ahead);
+    V8 v = fir(in + k);
+    if (has_head) v = head(v);
+    if (has_slew) {
+      bool moved = false;
+      v = limiter.run(v, x + k, moved);
+    }
+    if (has_tail) v = tail(v);
+    slew::store8(x + k, v);
+  }
+  double y = limiter.y();
+  for (; k < m; ++k) {
+    double u = fir.one(in + k);
+    if (has_head) u = f.head(u);
+    if (has_slew) slew::one(y, f.step, u);
+    if (has_tail) u = f.tail(u);
+    x[k] = u;
+  }
+  if (has_slew) f.y = y;
+}
+#pragma GCC pop_options
+}  // namespace
+#endif
+
+bool ChainBlock::shape_and_drive_tile(const double* in, double* x, std::size_t m, const double* end) noexcept {
+#if defined(POSICAST_SLEW_AVX512)
+  ChainStream::Plan& p = drive_.p_;
+  const ShaperStream::Taps& t = shaper_.taps();
+  if (!p.rest.empty() || !p.general.empty() || !slew::avx512()) return false;
+  const PaperDrive f{p.head, p.tail, p.has_head, p.has_slew, p.has_tail, p.slew.max_step, p.slew.y};
+  return detail::with_unrolled<detail::kUnrolledTaps>(t.sum_delay.size(), [&](auto n) POSICAST_INLINE_LAMBDA {
+    if constexpr (detail::is_unrolled<decltype(n)>) {
+      Fir8<n.value> fir{t.lead, {}, {}};
+      for (std::size_t i = 0; i < n.value; ++i) fir.d[i] = t.sum_delay[i], fir.g[i] = t.sum_gain[i];
+      if (f.has_head && f.has_slew && !f.has_tail) fused_pass<n.value, true>(fir, f, in, x, m, end);
+      else fused_pass<n.value, false>(fir, f, in, x, m, end);
+      return true;
+    } else {
+      return false;
+    }
+  });
+#else
+  (void)in, (void)x, (void)m, (void)end;
+  return false;
+#endif
+}
 
 Expected<ChainBlock> ChainBlock::make(const Shaper& shaper, const Chain& drive, const SecondOrderPlant& plant,
                                       double dt, GridPlacement placement) {
@@ -21,29 +148,37 @@ void ChainBlock::process(const double* in, double* out, std::size_t n) noexcept 
   // the output's lines), from its first 64-byte boundary on; the samples before it go first as a
   // block of their own.
   const auto address = reinterpret_cast<std::uintptr_t>(out);
-  if (n < kStreamFrom || in == out || address % sizeof(double) != 0) return run(in, out, n, false);
+  if (n < kStreamFrom || in == out || address % sizeof(double) != 0) return run(in, out, n, Plant::stored);
   const std::size_t head = (64 - address % 64) % 64 / sizeof(double);
-  run(in, out, head, false);
-  run(in + head, out + head, n - head, true);
+  run(in, out, head, Plant::stored);
+  run(in + head, out + head, n - head, Plant::streamed);
 }
 
-void ChainBlock::run(const double* in, double* out, std::size_t n, bool stream_out) noexcept {
-  double* x = scratch_.data();
+void ChainBlock::shape_and_drive(const double* in, double* out, std::size_t n) noexcept { run(in, out, n, Plant::none); }
+
+void ChainBlock::run(const double* in, double* out, std::size_t n, Plant plant) noexcept {
+  double* x = cache_line::aligned(scratch_.data());
+  bool fused = false;  // whether the tile was shaped and driven in one pass (shape_and_drive_tile)
+  const auto own_fir = [&](std::size_t k, std::size_t m) noexcept {
+    return fused = shape_and_drive_tile(in + k, x, m, in + n);
+  };
   const auto drive_and_plant = [&](std::size_t k, std::size_t m) noexcept {
     // The next tile's command is fetched while this one is driven, so the shaper's pass over it
     // runs from cache (the hardware prefetcher alone left it waiting on memory: 2.12 -> 1.92 ns),
     // a part of it before each part of the drive (all of it at once stalled the drive while the
     // misses queued: 1.55 -> 1.40 ns).
     constexpr std::size_t part = 256;
-    for (std::size_t c = 0; c < m; c += part) {
+    for (std::size_t c = 0; c < m && !fused; c += part) {
 #if defined(__GNUC__)
       for (std::size_t j = k + m + c; j < std::min(n, k + m + c + part); j += 8) __builtin_prefetch(in + j);
 #endif
       drive_.process(x + c, x + c, std::min(part, m - c));
     }
-    plant_.process(x, out + k, m, stream_out);
+    if (plant == Plant::none) std::copy(x, x + m, out + k);
+    else plant_.process(x, out + k, m, plant == Plant::streamed);
+    fused = false;
   };
-  if (in != out) return shaper_.process_tiles(in, n, x, kTile, drive_and_plant);
+  if (in != out) return shaper_.process_tiles(in, n, x, kTile, own_fir, drive_and_plant);
   for (std::size_t k = 0; k < n; k += kTile) {  // each tile's input is gone once its output is written
     const std::size_t m = std::min(kTile, n - k);
     shaper_.process(in + k, x, m);

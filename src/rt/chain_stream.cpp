@@ -7,6 +7,7 @@
 
 #include "multi_clones.hpp"
 #include "posicast/rt/detail/compat.hpp"
+#include "slew8.hpp"
 
 namespace posicast {
 
@@ -261,24 +262,9 @@ using M4 = long long __attribute__((vector_size(32)));  // a comparison's lanes:
 
 // A rate limiter of step s over x[0..n) in place, y its output: runs at rest pass unchanged, the
 // full-step ramps are written from a vectorized check, the others go sample by sample.
-// One sample v of a rate limiter of step s at output y, in place: min(max(v, y - s), y + s) as the
-// branches it takes (the same results, NaN bounds included): predicted along a ramp, so a ramping
-// sample waits on y + s alone, not on the clamp too.
-[[gnu::always_inline]] inline void slew_one(double& y, double s, double& v) noexcept {
-  if (v != v) {
-  } else if (v < y - s) {
-    y = y - s;
-  } else if (y + s < v) {
-    y = y + s;
-  } else {
-    y = v;
-  }
-  v = y;
-}
-
 POSICAST_MULTI_CLONES void slew_chunk(double& y_out, double s, double* x, std::size_t n) noexcept {
   double y = y_out;
-  const auto one = [&](double& v) { slew_one(y, s, v); };
+  const auto one = [&](double& v) { slew::one(y, s, v); };
   // The ramps' check needs a finite step > 0 (slew_ramps).
   const bool may_ramp = s > 0.0 && s < std::numeric_limits<double>::infinity();
   std::size_t k = 0;
@@ -294,86 +280,23 @@ POSICAST_MULTI_CLONES void slew_chunk(double& y_out, double s, double* x, std::s
   y_out = y;
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && __GNUC__ >= 12 && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define POSICAST_SLEW_AVX512 1
-// slew_chunk on AVX-512, 8 samples a step with the compares into a mask (the vector extension's
-// 8-lane reduction of slew_rests compiled to lane extracts and was slower than 4 lanes): the same
-// three cases, each decided exactly as there, so the same bits. The previous output rides in lane
-// 7 of `last` (the run before, or y broadcast), and valignq shifts it in front of the run: at rest
-// the loop-carried chain is that one shuffle per 8 samples. (A pragma, not an attribute: the
-// lambda inside needs the target too.)
+#if defined(POSICAST_SLEW_AVX512)
+// slew_chunk on AVX-512 (slew8.hpp): the same three cases, each decided exactly as there, and the
+// runs that ramp then rest or rest then ramp too, so the same bits.
 #pragma GCC push_options
-#pragma GCC target("avx512f")
-// GCC's vector extension and its AVX-512 compare builtin (the real-time core includes no
-// intrinsics header): an 8-lane compare into a mask, tested whole.
-using V8 = double __attribute__((vector_size(64)));
-using V8u = double __attribute__((vector_size(64), aligned(alignof(double))));  // for loads and stores
-enum : int { kEqOq = 0x00, kLtOq = 0x11, kLeOq = 0x12, kGeOq = 0x1d, kCurrentRounding = 4 };
-#define POSICAST_MASK8(a, b, p) \
-  static_cast<unsigned>(__builtin_ia32_cmppd512_mask((a), (b), (p), 0xFF, kCurrentRounding))
-// [w7, v0 .. v6]: each sample's previous output, w the run before.
-[[gnu::always_inline]] inline V8 before(V8 v, V8 w) noexcept {
-  return __builtin_shufflevector(w, v, 7, 8, 9, 10, 11, 12, 13, 14);
-}
-[[gnu::always_inline]] inline V8 lane7(V8 w) noexcept { return __builtin_shufflevector(w, w, 7, 7, 7, 7, 7, 7, 7, 7); }
-// slew_ramps' check of the candidates c, each sample's previous output p: a full step s up
-// (fl(p + s) = c, the clamp's upper branch) or down at every sample.
-[[gnu::always_inline]] inline unsigned ramps(bool up, V8 p, V8 c, V8 v, V8 sv) noexcept {
-  return up ? POSICAST_MASK8(p + sv, c, kEqOq) & POSICAST_MASK8(c, v, kLtOq) & ~POSICAST_MASK8(v, p - sv, kLtOq) & 0xFFu
-            : POSICAST_MASK8(p - sv, c, kEqOq) & POSICAST_MASK8(v, c, kLtOq);
-}
+#pragma GCC target("avx512f,avx512dq")
 void slew_chunk_avx512(double& y_out, double s, double* x, std::size_t n) noexcept {
-  double y = y_out;
-  const auto one = [&](double& v) { slew_one(y, s, v); };  // slew_chunk's sample by sample
-  const bool may_ramp = s > 0.0 && s < std::numeric_limits<double>::infinity();
-  const V8 sv = V8{} + s;
-  const V8 lane1 = {1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0};
-  V8 last = V8{} + y;  // the previous outputs: y in lane 7
-  V8 steps = V8{};     // (i + 1) d of the ramp under way
-  bool ramping = false, up = false;
+  slew::Slew8 limiter(y_out, s);
   std::size_t k = 0;
   for (; k + 8 <= n; k += 8) {
-    const V8 v = *reinterpret_cast<const V8u*>(x + k);
-    const V8 prev = before(v, last);
-    const unsigned rest = POSICAST_MASK8(v, prev - sv, kGeOq) & POSICAST_MASK8(v, prev + sv, kLeOq);
-    if (rest == 0xFF) [[likely]] {  // each sample within s of the one before: the clamp returns it
-      last = v;
-      continue;
-    }
-    const V8 yv = lane7(last);
-    if (may_ramp) {
-      // The candidates y + (i + 1) d: the ramp's d if one is under way (a ramp along a binade
-      // keeps it), else slew_ramps' d from this y; either way only accepted if they pass the check.
-      if (ramping) {
-        const V8 c = yv + steps;
-        if (ramps(up, before(c, last), c, v, sv) == 0xFF) {
-          *reinterpret_cast<V8u*>(x + k) = c;
-          last = c;
-          continue;
-        }
-      }
-      y = yv[0];
-      up = y < x[k];
-      const double d = (up ? y + s : y - s) - y;
-      steps = lane1 * d;
-      const V8 c = yv + steps;
-      if (ramps(up, before(c, last), c, v, sv) == 0xFF) {
-        *reinterpret_cast<V8u*>(x + k) = c;
-        last = c;
-        ramping = true;
-        continue;
-      }
-    }
-    ramping = false;
-    y = yv[0];
-    for (std::size_t j = 0; j < 8; ++j) one(x[k + j]);
-    last = V8{} + y;
+    bool moved = false;
+    const slew::V8 o = limiter.run(slew::load8(x + k), x + k, moved);
+    if (moved) slew::store8(x + k, o);
   }
-  y = last[7];
-  for (; k < n; ++k) one(x[k]);
+  double y = limiter.y();
+  for (; k < n; ++k) slew::one(y, s, x[k]);
   y_out = y;
 }
-#undef POSICAST_MASK8
 #pragma GCC pop_options
 #endif
 
@@ -403,7 +326,7 @@ void copy_chunk(const double* in, double* out, std::size_t n) noexcept {
 // A rate limiter over a chunk: the AVX-512 form where the CPU has it, else the clones.
 void slew_run(double& y, double s, double* x, std::size_t n) noexcept {
 #if defined(POSICAST_SLEW_AVX512)
-  if (__builtin_cpu_supports("avx512f")) return slew_chunk_avx512(y, s, x, n);
+  if (slew::avx512()) return slew_chunk_avx512(y, s, x, n);
 #endif
   slew_chunk(y, s, x, n);
 }

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <utility>
 
+#include "cache_line.hpp"
 #include "multi_clones.hpp"
 #include "posicast/rt/detail/unrolled.hpp"
 
@@ -203,7 +204,8 @@ PlantBlock::Tables PlantBlock::tables(const PlantStream::Recurrence& k) {
 
 void PlantBlock::tile(const double* in, double* out, std::size_t length, bool stream_out) noexcept {
   double end1[S], end2[S], a1[S], a2[S];
-  from_rest(t_.k, in, length, rest_.data(), end1, end2);
+  double* rest = cache_line::aligned(rest_.data());
+  from_rest(t_.k, in, length, rest, end1, end2);
   // Phase 2: each segment's start state, the previous one's carried by A^length, in long double.
   const long double* p = t_.power.data() + 4 * length;
   long double z1 = z1_, z2 = z2_;
@@ -219,11 +221,11 @@ void PlantBlock::tile(const double* in, double* out, std::size_t length, bool st
 #if defined(POSICAST_PLANT_STREAM)
   if (stream_out && reinterpret_cast<std::uintptr_t>(out) % 64 == 0 && length % W == 0 &&
       __builtin_cpu_supports("avx512f"))
-    return add_free_streaming(rest_.data(), t_.free.data(), a1, a2, t_.k.out, length, out);
+    return add_free_streaming(rest, t_.free.data(), a1, a2, t_.k.out, length, out);
 #else
   (void)stream_out;
 #endif
-  add_free(rest_.data(), t_.free.data(), a1, a2, t_.k.out, length, out);
+  add_free(rest, t_.free.data(), a1, a2, t_.k.out, length, out);
 }
 
 void PlantBlock::sample_by_sample(const double* in, double* out, std::size_t n) noexcept {

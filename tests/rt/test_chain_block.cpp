@@ -138,6 +138,43 @@ TEST(ChainStream, RateLimiterRampsAreStepBitForBit) {
   }
 }
 
+// The limiter's runs of 8 that are neither all at rest nor all a full-step ramp: a ramp that ends
+// inside a run then rests, a rest then a ramp that starts inside one, a ramp that turns back, at
+// every offset within a run, through ChainStream::process in blocks and in place; and a -0 output
+// left by a run taken sample by sample, then held by NaN samples (its sign kept).
+TEST(ChainStream, RateLimiterRunsThatRampAndRestInsideARunAreStepBitForBit) {
+  const double s = 0.1;
+  std::vector<double> u;
+  for (std::size_t offset = 0; offset < 16; ++offset) {
+    for (double steps : {2.5, 3.0, 7.25, 9.0, 17.5}) {
+      u.insert(u.end(), 24 + offset, u.empty() ? 0.0 : u.back());  // at rest
+      const double level = (u.back() > 0.0 ? -1.0 : 1.0) * steps * s;
+      u.insert(u.end(), 40, level);  // a ramp to it, then at rest
+      u.insert(u.end(), offset % 5, level + 0.5 * s);
+      u.insert(u.end(), 3, -level);  // a turn back within a run
+      u.insert(u.end(), 30, level);
+    }
+  }
+  const double tail[] = {1.0, -1.0, -0.0, -0.0, -0.0, -0.0, -0.0, -0.0, kNaN, kNaN, kNaN, kNaN,
+                         kNaN, kNaN, kNaN, kNaN, kNaN, 0.05, -0.0, kNaN, -0.0, -0.0, -0.0, -0.0};
+  for (std::size_t offset = 0; offset < 8; ++offset) {
+    u.insert(u.end(), 8 + offset, 0.0);
+    u.insert(u.end(), std::begin(tail), std::end(tail));
+  }
+  ChainStream by_step(Chain({RateLimiter(s)}), 1.0), by_block(Chain({RateLimiter(s)}), 1.0),
+      in_place(Chain({RateLimiter(s)}), 1.0);
+  std::vector<double> block(u.size()), same = u;
+  in_pieces(u.size(), [&](std::size_t k, std::size_t m) {
+    by_block.process(u.data() + k, block.data() + k, m);
+    in_place.process(same.data() + k, same.data() + k, m);
+  });
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    const double want = by_step.step(u[k]);
+    ASSERT_EQ(bits(block[k]), bits(want)) << "k = " << k;
+    ASSERT_EQ(bits(same[k]), bits(want)) << "in place, k = " << k;
+  }
+}
+
 TEST(ShaperStream, ProcessTilesIsStepBitForBitForEveryFamily) {
   const Mode m(3.0, 0.05);
   const double dt = 0.01;
@@ -273,6 +310,46 @@ TEST(ChainBlock, EveryFamilyAndChainWithinThePlantsBoundOfTheStreamsAtEveryBlock
       ++chain_index;
     }
   }
+}
+
+// The shaper and drive of ChainBlock (one fused pass over each tile where the drive is of the
+// paper's parts, else stage by stage) against the streams: step()'s bits, for every family and
+// chain, every block size, NaN / inf / -0 included, in place, and on the bench's command and chain.
+TEST(ChainBlock, ShapeAndDriveIsTheStreamsBitForBit) {
+  const Mode m(3.0, 0.05);
+  const double dt = 0.01;
+  const std::vector<double> u = staircase(12000, true);
+  const SecondOrderPlant g = SecondOrderPlant::crane_payload(m);
+  for (const Shaper& s : every_family(m)) {
+    int chain_index = 0;
+    for (const Chain& chain : chains(dt)) {
+      ShaperStream ss(s, dt);
+      ChainStream cs(chain, dt);
+      ChainBlock by_block(s, chain, g, dt), in_place(s, chain, g, dt), whole(s, chain, g, dt);
+      std::vector<double> got(u.size()), same = u, all(u.size());
+      in_pieces(u.size(), [&](std::size_t k, std::size_t n) {
+        by_block.shape_and_drive(u.data() + k, got.data() + k, n);
+        in_place.shape_and_drive(same.data() + k, same.data() + k, n);
+      });
+      whole.shape_and_drive(u.data(), all.data(), u.size());
+      for (std::size_t k = 0; k < u.size(); ++k) {
+        const double want = cs.step(ss.step(u[k]));
+        ASSERT_EQ(bits(got[k]), bits(want)) << s.impulses().size() << " impulses, chain " << chain_index << ", k " << k;
+        ASSERT_EQ(bits(same[k]), bits(want)) << s.impulses().size() << " impulses, chain " << chain_index << ", k " << k;
+        ASSERT_EQ(bits(all[k]), bits(want)) << s.impulses().size() << " impulses, chain " << chain_index << ", k " << k;
+      }
+      ++chain_index;
+    }
+  }
+  const Mode bench_mode = Mode::from_hz(0.5, 0.05);
+  const Chain drive = drive_chain({.inverse = 0.1, .deadzone = 0.12, .rate_limit = 3.0});
+  const std::vector<double> c = bench_command(400000);
+  ShaperStream ss(zv_shaper(bench_mode), 1e-3);
+  ChainStream cs(drive, 1e-3);
+  ChainBlock block(zv_shaper(bench_mode), drive, SecondOrderPlant::crane_payload(bench_mode), 1e-3);
+  std::vector<double> got(c.size());
+  block.shape_and_drive(c.data(), got.data(), c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) ASSERT_EQ(bits(got[k]), bits(cs.step(ss.step(c[k])))) << "bench, k " << k;
 }
 
 // Past ChainBlock::kStreamFrom samples the output is streamed (non-temporal stores from its first

@@ -37,19 +37,29 @@ class ChainBlock {
   // carries across calls). in and out are the same buffer or do not overlap; the shaper reads its
   // delayed taps from in only when they differ.
   void process(const double* in, double* out, std::size_t n) noexcept;
+  // The shaper and the drive alone over a block, as process() feeds the plant: out[k] =
+  // ChainStream::step(ShaperStream::step(in[k])), step()'s bits; the same state as process() (a
+  // call of either carries on from the other's last sample but for the plant's state). in and out
+  // as for process().
+  void shape_and_drive(const double* in, double* out, std::size_t n) noexcept;
   void reset() noexcept;
   // process() streams its output past the cache (non-temporal stores) from this many samples on
   // (8 MiB: an output that size is past the cache before it is read again).
   static constexpr std::size_t kStreamFrom = std::size_t{1} << 20;
 
  private:
-  void run(const double* in, double* out, std::size_t n, bool stream_out) noexcept;
+  enum class Plant : unsigned char { stored, streamed, none };  // what run() does with each driven tile
+  void run(const double* in, double* out, std::size_t n, Plant plant) noexcept;
+  // The tile [in, in + m) shaped and driven into x in one pass (every tap of the shaper in in, a
+  // drive of the paper's parts, AVX-512); false where that does not apply (nothing written).
+  // end: the end of the command, for the next tile's prefetch.
+  bool shape_and_drive_tile(const double* in, double* x, std::size_t m, const double* end) noexcept;
   ChainBlock(ShaperStream&& s, ChainStream&& c, PlantBlock&& p)
-      : shaper_(std::move(s)), drive_(std::move(c)), plant_(std::move(p)), scratch_(kTile) {}
+      : shaper_(std::move(s)), drive_(std::move(c)), plant_(std::move(p)), scratch_(kTile + 7) {}
   ShaperStream shaper_;
   ChainStream drive_;
   PlantBlock plant_;
-  std::vector<double> scratch_;  // a tile of the shaped, then driven, command
+  std::vector<double> scratch_;  // a tile of the shaped, then driven, command, from its first 64-byte boundary
 };
 
 }  // namespace posicast

@@ -161,6 +161,7 @@ class ChainStream {
                         const double* in, double* out, std::size_t n) noexcept;
   friend class ChainStreamMulti;    // applies the same plan across channels (rt/multi_stream.hpp)
   friend class LimiterChainStream;  // the plan of a chain with one limiter, fixed (rt/limiter_chain_stream.hpp)
+  friend class ChainBlock;          // runs a plan of the paper's parts fused with its shaper (rt/chain_block.hpp)
   // Moves from the plan rather than building in place, so no address of the stream reaches
   // compiled code (docs/performance.md).
   explicit ChainStream(Plan&& p) noexcept : p_(std::move(p)) {}

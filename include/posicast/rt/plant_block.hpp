@@ -54,13 +54,13 @@ class PlantBlock {
     std::vector<double> free;        // the first row of A^j, j < kSegmentLength, 2 entries each
   };
   static Tables tables(const PlantStream::Recurrence& k);
-  explicit PlantBlock(Tables&& t) : t_(std::move(t)), rest_(kSegments * kSegmentLength) {}
+  explicit PlantBlock(Tables&& t) : t_(std::move(t)), rest_(kSegments * kSegmentLength + 7) {}
   void tile(const double* in, double* out, std::size_t length,
             bool stream_out) noexcept;  // kSegments segments of length
   void sample_by_sample(const double* in, double* out, std::size_t n) noexcept;
 
   Tables t_;
-  std::vector<double> rest_;  // a tile's z1 from rest, [sample][segment]
+  std::vector<double> rest_;  // a tile's z1 from rest, [sample][segment], from its first 64-byte boundary
   long double z1_ = 0.0L, z2_ = 0.0L;
 };
 

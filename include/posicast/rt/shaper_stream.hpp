@@ -67,12 +67,20 @@ class ShaperStream {
   // in itself, the history only carries across calls; the same bits as process().
   template <class Done>
   void process_tiles(const double* in, std::size_t n, double* tile_out, std::size_t tile, Done&& done) noexcept {
+    process_tiles(in, n, tile_out, tile, [](std::size_t, std::size_t) noexcept { return false; }, done);
+  }
+  // The same, and for each tile past the first delay_samples() (all its taps in in) first
+  // own_fir(k, m): true if it shaped the tile into tile_out itself (taps()' sum, in + k), false to
+  // leave it to process_tiles.
+  template <class OwnFir, class Done>
+  void process_tiles(const double* in, std::size_t n, double* tile_out, std::size_t tile, OwnFir&& own_fir,
+                     Done&& done) noexcept {
     const std::size_t head = std::min(n, delay_samples());
     for (std::size_t k = 0; k < n; k += tile) {
       const std::size_t m = std::min(tile, n - k);
       const std::size_t by_step = k < head ? std::min(m, head - k) : 0;  // the taps still reach into the history
       for (std::size_t i = 0; i < by_step; ++i) tile_out[i] = step(in[k + i]);
-      if (by_step < m)
+      if (by_step < m && (by_step > 0 || !own_fir(k, m)))
         detail::fir(in + k, tile_out, by_step, m, taps_.lead, taps_.sum_delay.data(), taps_.sum_gain.data(),
                     taps_.sum_delay.size());
       done(k, m);
