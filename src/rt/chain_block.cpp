@@ -17,20 +17,21 @@ namespace {
 using slew::M8;
 using slew::V8;
 
-// OddMap::operator() on 8 lanes: the same operations (|x|, t + a, min with hi as std::min picks,
-// copysign, the threshold's +0), so the same bits, NaN included. Its constants in registers.
+// OddMap::operator() on 8 lanes: the same results, bit for bit, NaN included, in five operations:
+// t = |x|; std::min(t + a, hi), which is (hi < t + a) ? hi : t + a, as vminpd(hi, t + a) gives it
+// (its second operand where the first is not less, NaN included); then copysign onto x and the
+// threshold's +0 in one vpternlogq (x's sign bit, the rest of the min's bits; zero where t <= z).
 struct Map8 {
   V8 z, a, hi;
   explicit Map8(const OddMap& f) noexcept : z(slew::splat(f.z)), a(slew::splat(f.a)), hi(slew::splat(f.hi)) {}
   [[gnu::always_inline]] V8 operator()(V8 x) const noexcept {
     const M8 sign = M8{} + std::numeric_limits<long long>::min();
-    const M8 bits = reinterpret_cast<M8>(x);
-    const V8 t = reinterpret_cast<V8>(bits & ~sign);
-    const V8 sum = t + a;
-    const M8 over = hi < sum;
-    const M8 g = (over & reinterpret_cast<M8>(hi)) | (~over & reinterpret_cast<M8>(sum));
-    const M8 y = (g & ~sign) | (bits & sign);
-    return reinterpret_cast<V8>(~(t <= z) & y);
+    const V8 t = reinterpret_cast<V8>(reinterpret_cast<M8>(x) & ~sign);
+    const V8 g = __builtin_ia32_minpd512_mask(hi, t + a, hi, 0xFF, slew::kCurrentRounding);
+    const auto above = __builtin_ia32_cmppd512_mask(t, z, slew::kNleUq, 0xFF, slew::kCurrentRounding);
+    constexpr int kSelect = 0xCA;  // first ? second : third, bit by bit
+    return reinterpret_cast<V8>(
+        __builtin_ia32_pternlogq512_maskz(sign, reinterpret_cast<M8>(x), reinterpret_cast<M8>(g), kSelect, above));
   }
 };
 
