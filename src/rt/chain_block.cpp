@@ -71,12 +71,15 @@ struct PaperDrive {  // a ChainStream plan of the paper's parts: head map, limit
 
 // One tile [in, in + m) through the shaper's FIR and the drive into x, each 8 samples through every
 // stage in registers (step()'s bits: each stage's own operations in order), the next tile's
-// command prefetched up to prefetch_end as it goes.
+// command prefetched up to prefetch_end as it goes, and one join() of joins (if not null) before
+// each part of kSegmentLength samples: the previous tile's joins, a chain of long double
+// operations, run under this pass's vector work instead of stalling the plant's.
 // HeadAndLimiter: the drive is a map and a limiter (the paper's inverse dead-zone and dead-zone
 // before it), known at compile time; else f's flags say.
 template <std::size_t N, bool HeadAndLimiter>
 __attribute__((target("avx512f,avx512dq"))) void fused_pass(const Fir8<N>& taps, const PaperDrive& f, const double* in,
-                                                        double* x, std::size_t m, const double* prefetch_end) noexcept {
+                                                        double* x, std::size_t m, const double* prefetch_end,
+                                                        PlantBlock* joins) noexcept {
   // The plan copied into registers: x's stores may alias it, as far as the compiler knows.
   const Fir8<N> fir = taps;
   const Map8 head(f.head), tail(f.tail);
@@ -85,16 +88,19 @@ __attribute__((target("avx512f,avx512dq"))) void fused_pass(const Fir8<N>& taps,
   slew::Slew8 limiter(f.y, f.step);
   const double* ahead = in + m;
   std::size_t k = 0;
-  for (; k + 8 <= m; k += 8, ahead += 8) {
-    if (ahead < prefetch_end) __builtin_prefetch(ahead);
-    V8 v = fir(in + k);
-    if (has_head) v = head(v);
-    if (has_slew) {
-      bool moved = false;
-      v = limiter.run(v, x + k, moved);
+  for (std::size_t part = 0; k + 8 <= m; part += PlantBlock::kSegmentLength) {
+    if (joins != nullptr) joins->join();
+    for (const std::size_t end = std::min(m, part + PlantBlock::kSegmentLength); k + 8 <= end; k += 8, ahead += 8) {
+      if (ahead < prefetch_end) __builtin_prefetch(ahead);
+      V8 v = fir(in + k);
+      if (has_head) v = head(v);
+      if (has_slew) {
+        bool moved = false;
+        v = limiter.run(v, x + k, moved);
+      }
+      if (has_tail) v = tail(v);
+      slew::store8(x + k, v);
     }
-    if (has_tail) v = tail(v);
-    slew::store8(x + k, v);
   }
   double y = limiter.y();
   for (; k < m; ++k) {
@@ -110,7 +116,8 @@ __attribute__((target("avx512f,avx512dq"))) void fused_pass(const Fir8<N>& taps,
 }  // namespace
 #endif
 
-bool ChainBlock::shape_and_drive_tile(const double* in, double* x, std::size_t m, const double* end) noexcept {
+bool ChainBlock::shape_and_drive_tile(const double* in, double* x, std::size_t m, const double* end,
+                                      bool joins) noexcept {
 #if defined(POSICAST_SLEW_AVX512)
   ChainStream::Plan& p = drive_.p_;
   const ShaperStream::Taps& t = shaper_.taps();
@@ -120,15 +127,16 @@ bool ChainBlock::shape_and_drive_tile(const double* in, double* x, std::size_t m
     if constexpr (detail::is_unrolled<decltype(n)>) {
       Fir8<n.value> fir{t.lead, {}, {}};
       for (std::size_t i = 0; i < n.value; ++i) fir.d[i] = t.sum_delay[i], fir.g[i] = t.sum_gain[i];
-      if (f.has_head && f.has_slew && !f.has_tail) fused_pass<n.value, true>(fir, f, in, x, m, end);
-      else fused_pass<n.value, false>(fir, f, in, x, m, end);
+      PlantBlock* plant = joins ? &plant_ : nullptr;
+      if (f.has_head && f.has_slew && !f.has_tail) fused_pass<n.value, true>(fir, f, in, x, m, end, plant);
+      else fused_pass<n.value, false>(fir, f, in, x, m, end, plant);
       return true;
     } else {
       return false;
     }
   });
 #else
-  (void)in, (void)x, (void)m, (void)end;
+  (void)in, (void)x, (void)m, (void)end, (void)joins;
   return false;
 #endif
 }
@@ -159,15 +167,17 @@ void ChainBlock::shape_and_drive(const double* in, double* out, std::size_t n) n
 
 void ChainBlock::run(const double* in, double* out, std::size_t n, Plant plant) noexcept {
   double* x = cache_line::aligned(scratch_.data());
-  bool fused = false;  // whether the tile was shaped and driven in one pass (shape_and_drive_tile)
+  const bool streamed = plant == Plant::streamed;
+  bool fused = false;        // whether the tile was shaped and driven in one pass (shape_and_drive_tile)
+  double* pending = nullptr;  // where the plant's tile in flight (started, not finished) goes
   const auto own_fir = [&](std::size_t k, std::size_t m) noexcept {
-    return fused = shape_and_drive_tile(in + k, x, m, in + n);
+    return fused = shape_and_drive_tile(in + k, x, m, in + n, pending != nullptr);
   };
   const auto drive_and_plant = [&](std::size_t k, std::size_t m) noexcept {
     // The next tile's command is fetched while this one is driven, so the shaper's pass over it
     // runs from cache (the hardware prefetcher alone left it waiting on memory: 2.12 -> 1.92 ns),
     // a part of it before each part of the drive (all of it at once stalled the drive while the
-    // misses queued: 1.55 -> 1.40 ns).
+    // misses queued: 1.55 -> 1.40 ns). The fused pass prefetches as it goes.
     constexpr std::size_t part = 256;
     for (std::size_t c = 0; c < m && !fused; c += part) {
 #if defined(__GNUC__)
@@ -175,16 +185,29 @@ void ChainBlock::run(const double* in, double* out, std::size_t n, Plant plant) 
 #endif
       drive_.process(x + c, x + c, std::min(part, m - c));
     }
-    if (plant == Plant::none) std::copy(x, x + m, out + k);
-    else plant_.process(x, out + k, m, plant == Plant::streamed);
+    if (pending != nullptr) plant_.finish(pending, streamed);  // its joins ran under the fused pass
+    pending = nullptr;
+    if (plant == Plant::none) {
+      std::copy(x, x + m, out + k);
+    } else if (fused && m == kTile) {  // the next fused pass runs this tile's joins
+      plant_.start(x);
+      pending = out + k;
+    } else {
+      plant_.process(x, out + k, m, streamed);
+    }
     fused = false;
   };
-  if (in != out) return shaper_.process_tiles(in, n, x, kTile, own_fir, drive_and_plant);
-  for (std::size_t k = 0; k < n; k += kTile) {  // each tile's input is gone once its output is written
-    const std::size_t m = std::min(kTile, n - k);
-    shaper_.process(in + k, x, m);
-    drive_and_plant(k, m);
+  if (in != out) {
+    shaper_.process_tiles(in, n, x, kTile, own_fir, drive_and_plant);
+  } else {
+    for (std::size_t k = 0; k < n; k += kTile) {  // each tile's input is gone once its output is written
+      const std::size_t m = std::min(kTile, n - k);
+      shaper_.process(in + k, x, m);
+      drive_and_plant(k, m);
+    }
   }
+  if (pending != nullptr) plant_.finish(pending, streamed);
+  if (streamed) PlantBlock::end_streaming();
 }
 
 void ChainBlock::reset() noexcept {

@@ -202,33 +202,38 @@ PlantBlock::Tables PlantBlock::tables(const PlantStream::Recurrence& k) {
   return t;
 }
 
-void PlantBlock::tile(const double* in, double* out, std::size_t length, bool stream_out) noexcept {
-  double end1[S], end2[S], a1[S], a2[S];
-  double* rest = cache_line::aligned(rest_.data());
-  from_rest(t_.k, in, length, rest, end1, end2);
-  // Phase 2: each segment's start state, the previous one's carried by A^length, in long double.
-  const long double* p = t_.power.data() + 4 * length;
-  long double z1 = z1_, z2 = z2_;
-  for (std::size_t s = 0; s < S; ++s) {
-    a1[s] = static_cast<double>(z1);
-    a2[s] = static_cast<double>(z2);
-    const long double n1 = (p[0] * z1 + p[1] * z2) + end1[s];
-    z2 = (p[2] * z1 + p[3] * z2) + end2[s];
-    z1 = n1;
-  }
-  z1_ = z1;
-  z2_ = z2;
+void PlantBlock::begin(const double* in, std::size_t length) noexcept {
+  from_rest(t_.k, in, length, cache_line::aligned(rest_.data()), end1_, end2_);
+  length_ = length;
+  joined_ = 0;
+}
+
+void PlantBlock::finish(double* out, bool stream_out) noexcept {
+  while (joined_ < S) join();
+  const double* rest = cache_line::aligned(rest_.data());
 #if defined(POSICAST_PLANT_STREAM)
-  if (stream_out && reinterpret_cast<std::uintptr_t>(out) % 64 == 0 && length % W == 0 &&
+  if (stream_out && reinterpret_cast<std::uintptr_t>(out) % 64 == 0 && length_ % W == 0 &&
       __builtin_cpu_supports("avx512f"))
-    return add_free_streaming(rest, t_.free.data(), a1, a2, t_.k.out, length, out);
+    return add_free_streaming(rest, t_.free.data(), a1_, a2_, t_.k.out, length_, out);
 #else
   (void)stream_out;
 #endif
-  add_free(rest, t_.free.data(), a1, a2, t_.k.out, length, out);
+  add_free(rest, t_.free.data(), a1_, a2_, t_.k.out, length_, out);
+}
+
+void PlantBlock::end_streaming() noexcept {
+#if defined(POSICAST_PLANT_STREAM)
+  __builtin_ia32_sfence();
+#endif
+}
+
+void PlantBlock::tile(const double* in, double* out, std::size_t length, bool stream_out) noexcept {
+  begin(in, length);
+  finish(out, stream_out);
 }
 
 void PlantBlock::sample_by_sample(const double* in, double* out, std::size_t n) noexcept {
+  if (n == 0) return;  // the carried state keeps its long double bits: a call that ends on a tile is the whole one's
   auto z1 = static_cast<double>(z1_), z2 = static_cast<double>(z2_);
   for (std::size_t i = 0; i < n; ++i) out[i] = t_.k.advance(z1, z2, in[i]);
   z1_ = z1;
@@ -245,9 +250,7 @@ void PlantBlock::process(const double* in, double* out, std::size_t n, bool stre
     k += S * length;
   }
   sample_by_sample(in + k, out + k, n - k);
-#if defined(POSICAST_PLANT_STREAM)
-  if (stream_out) __builtin_ia32_sfence();  // the streamed rows ordered before whatever the caller stores next
-#endif
+  if (stream_out) end_streaming();
 }
 
 }  // namespace posicast

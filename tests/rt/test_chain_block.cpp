@@ -278,6 +278,13 @@ TEST(PlantBlock, OneSampleAtATimeIsPlantStreamsBitsAndAnySplitIsWithinTheBound) 
   whole.process(u.data(), all.data(), u.size());
   EXPECT_LE(relative_gap(got, want), 1e-14);
   EXPECT_LE(relative_gap(all, want), 1e-14);
+  // Calls that end on a tile's edge carry the state in long double, as one call does: its bits.
+  PlantBlock tiles(g, dt);
+  std::vector<double> by_tiles(u.size());
+  constexpr std::size_t tile = PlantBlock::kSegments * PlantBlock::kSegmentLength;
+  for (std::size_t k = 0; k < u.size(); k += tile)
+    tiles.process(u.data() + k, by_tiles.data() + k, std::min(tile, u.size() - k));
+  EXPECT_EQ(by_tiles, all);
   std::vector<double> same = u;  // in place
   whole.reset();
   whole.process(same.data(), same.data(), same.size());
@@ -350,6 +357,13 @@ TEST(ChainBlock, ShapeAndDriveIsTheStreamsBitForBit) {
   std::vector<double> got(c.size());
   block.shape_and_drive(c.data(), got.data(), c.size());
   for (std::size_t k = 0; k < c.size(); ++k) ASSERT_EQ(bits(got[k]), bits(cs.step(ss.step(c[k])))) << "bench, k " << k;
+  // And process() is PlantBlock::process over those samples, bit for bit (the same tiles: the
+  // plant's joins run under the next tile's pass, the same operations).
+  std::vector<double> y(c.size()), want(c.size());
+  PlantBlock(SecondOrderPlant::crane_payload(bench_mode), 1e-3).process(got.data(), want.data(), got.size());
+  block.reset();
+  block.process(c.data(), y.data(), c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) ASSERT_EQ(bits(y[k]), bits(want[k])) << "bench's plant, k " << k;
 }
 
 // Past ChainBlock::kStreamFrom samples the output is streamed (non-temporal stores from its first

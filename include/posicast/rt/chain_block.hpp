@@ -52,8 +52,9 @@ class ChainBlock {
   void run(const double* in, double* out, std::size_t n, Plant plant) noexcept;
   // The tile [in, in + m) shaped and driven into x in one pass (every tap of the shaper in in, a
   // drive of the paper's parts, AVX-512); false where that does not apply (nothing written).
-  // end: the end of the command, for the next tile's prefetch.
-  bool shape_and_drive_tile(const double* in, double* x, std::size_t m, const double* end) noexcept;
+  // end: the end of the command, for the next tile's prefetch; joins: the plant has a tile in
+  // flight, whose joins the pass runs as it goes.
+  bool shape_and_drive_tile(const double* in, double* x, std::size_t m, const double* end, bool joins) noexcept;
   ChainBlock(ShaperStream&& s, ChainStream&& c, PlantBlock&& p)
       : shaper_(std::move(s)), drive_(std::move(c)), plant_(std::move(p)), scratch_(kTile + 7) {}
   ShaperStream shaper_;

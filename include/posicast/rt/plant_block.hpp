@@ -38,6 +38,27 @@ class PlantBlock {
   // where the CPU has AVX-512 (the same values): for outputs far larger than the cache, which
   // then skip the read for ownership; the stores are fenced before process() returns.
   void process(const double* in, double* out, std::size_t n, bool stream_out = false) noexcept;
+  // process() of one whole tile (kSegments x kSegmentLength samples) in three parts, for a caller
+  // that runs other work in between (ChainBlock hides the joins under the next tile's drive):
+  // start() runs the segments from rest over in (in may be overwritten after it), each join()
+  // carries the state across the next of the tile's segments (kSegments of them; extra calls do
+  // nothing), finish() does the joins left and writes the tile's outputs to out (with stream_out,
+  // as process() does; end_streaming() then orders them). The same values as process() over that
+  // tile. One tile at a time: process() and start() only after finish().
+  void start(const double* in) noexcept { begin(in, kSegmentLength); }
+  void join() noexcept {
+    if (joined_ == kSegments) return;
+    // z <- A^length z + (the segment's state from rest), in long double: the next segment's start.
+    const long double* p = t_.power.data() + 4 * length_;
+    const std::size_t s = joined_++;
+    a1_[s] = static_cast<double>(z1_);
+    a2_[s] = static_cast<double>(z2_);
+    const long double n1 = (p[0] * z1_ + p[1] * z2_) + end1_[s];
+    z2_ = (p[2] * z1_ + p[3] * z2_) + end2_[s];
+    z1_ = n1;
+  }
+  void finish(double* out, bool stream_out) noexcept;
+  static void end_streaming() noexcept;  // the streamed rows ordered before the caller's next stores
   void reset() noexcept { z1_ = z2_ = 0.0L; }
   // The companion-form state after the last sample, as PlantStream::state() recovers it (its
   // conditioning: there).
@@ -57,11 +78,16 @@ class PlantBlock {
   explicit PlantBlock(Tables&& t) : t_(std::move(t)), rest_(kSegments * kSegmentLength + 7) {}
   void tile(const double* in, double* out, std::size_t length,
             bool stream_out) noexcept;  // kSegments segments of length
+  void begin(const double* in, std::size_t length) noexcept;  // start() of segments of length
   void sample_by_sample(const double* in, double* out, std::size_t n) noexcept;
 
   Tables t_;
   std::vector<double> rest_;  // a tile's z1 from rest, [sample][segment], from its first 64-byte boundary
   long double z1_ = 0.0L, z2_ = 0.0L;
+  // The tile in flight (begin() to finish()): its segments' length, its segments' end states from
+  // rest, how many joins are done and the start states they gave.
+  std::size_t length_ = 0, joined_ = kSegments;
+  double end1_[kSegments] = {}, end2_[kSegments] = {}, a1_[kSegments] = {}, a2_[kSegments] = {};
 };
 
 }  // namespace posicast
