@@ -68,13 +68,35 @@ enum : int { kEqOq = 0x00, kLtOq = 0x11, kLeOq = 0x12, kNleUq = 0x16, kNgeUq = 0
 class Slew8 {
  public:
   Slew8(double y, double s) noexcept
-      : s_(s), sv_(splat(s)), may_ramp_(s > 0.0 && s < std::numeric_limits<double>::infinity()), last_(splat(y)) {}
+      : s_(s),
+        sv_(splat(s)),
+        may_ramp_(s > 0.0 && s < std::numeric_limits<double>::infinity()),
+        negative_(s < 0.0),
+        last_(splat(y)) {}
   double y() const noexcept { return last_[7]; }
   // The limiter's outputs for the 8 samples v, x where they are (or may be) stored: v itself when
   // each is within s of the one before (moved false; x untouched), else the outputs (moved true; x
   // then holds v or the outputs).
   [[gnu::always_inline]] V8 run(V8 v, double* x, bool& moved) noexcept {
+    if (ramping_) {  // a ramp under way most often goes on: its candidates first
+      moved = true;
+      const V8 c = lane7(last_) + steps_;
+      const unsigned r = ramps(up_, before(c, last_), c, v);
+      if (r == 0xFF) {
+        last_ = c;
+        return c;
+      }
+      if (ramp_then_rest(c, v, r)) return last_;
+      ramping_ = false;
+    }
     const V8 p = before(v, last_);
+    // Each sample equal to the one before (a held command: most runs at rest): with s >= 0 the
+    // clamp returns it (p - s <= p <= p + s), one compare for the run.
+    if (!negative_ && __builtin_ia32_kortestcqi(POSICAST_MASK8(v, p, kEqOq), 0)) [[likely]] {
+      moved = false;
+      last_ = v;
+      return v;
+    }
     // The samples below p - s, above p + s or NaN, tested at once (kortestb of the two masks:
     // no move of a mask to a general register on the path at rest).
     const auto below = __builtin_ia32_cmppd512_mask(v, p - sv_, kNgeUq, 0xFF, kCurrentRounding);
@@ -130,18 +152,9 @@ class Slew8 {
   [[gnu::always_inline]] V8 move(V8 v, double* x, unsigned rest) noexcept {
     const V8 yv = lane7(last_);
     if (may_ramp_) {
-      // The candidates y + (i + 1) d: the ramp's d if one is under way (a ramp along a binade
-      // keeps it), else d = fl(y +- s) - y from this y; either way only taken where they pass the
+      // The candidates y + (i + 1) d, d = fl(y +- s) - y from this y (run() tried the ramp's d
+      // if one was under way: a ramp along a binade keeps it), only taken where they pass the
       // check (a ramp that ends in the run, then rests, or one that starts after a rest, too).
-      if (ramping_) {
-        const V8 c = yv + steps_;
-        const unsigned r = ramps(up_, before(c, last_), c, v);
-        if (r == 0xFF) {
-          last_ = c;
-          return c;
-        }
-        if (ramp_then_rest(c, v, r)) return last_;
-      }
       const double y = yv[0];
       up_ = y < v[0];
       const V8 lane1 = {1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0};
@@ -166,6 +179,7 @@ class Slew8 {
   double s_;
   V8 sv_;
   bool may_ramp_;
+  bool negative_;  // s < 0: a sample equal to the one before is not at rest
   V8 last_;          // the previous outputs: the last in lane 7
   V8 steps_ = V8{};  // (i + 1) d of the ramp under way
   bool ramping_ = false, up_ = false;
