@@ -91,12 +91,19 @@ POSICAST_MULTI_CLONES void from_rest(const PlantStream::Recurrence& k, const dou
                                      double* __restrict rest, double* __restrict end1,
                                      double* __restrict end2) noexcept {
   Lanes z1[kChains]{}, z2[kChains]{};
-  const double sign = k.sign, tr = k.tr, det = k.det, g1 = k.g1, g2 = k.g2;
+  const double sign = k.sign, diagonal = k.sign + k.tr, det = k.det, g1 = k.g1, g2 = k.g2;
   const auto advance = [&](std::size_t v, const Lanes& u, double* r) POSICAST_INLINE_LAMBDA {
     store(r + v * W, z1[v]);
-    // PlantStream::Recurrence::advance's operations
-    const Lanes n1 = sign * z1[v] + (z2[v] + g1 * u);
-    z2[v] = (sign * z2[v] + tr * z2[v]) + (g2 * u - det * z1[v]);
+    // PlantStream::Recurrence::advance's step with its diagonal sign + tr rounded once (the
+    // stream keeps tr apart so that its state does not drift over 10^9 samples; a segment runs
+    // 128 from rest, and the joins carry the state): z2's chain one fused multiply-add per
+    // sample, not a product, a multiply-add and a sum.
+    // The products with the state written first: GCC fuses each with the sum it feeds, so the
+    // inputs' products (g u) stay off the state's chains, which are then sign z1 + g1 u + z2 (a
+    // multiply-add and a sum) and diag z2 + (g2 u - det z1) (two multiply-adds).
+    const Lanes sz = sign * z1[v], dz = det * z1[v];
+    const Lanes n1 = (sz + g1 * u) + z2[v];
+    z2[v] = diagonal * z2[v] + (g2 * u - dz);
     z1[v] = n1;
   };
   std::size_t j = 0;
