@@ -7,7 +7,6 @@
 
 namespace posicast::cache_line {
 
-
 inline double* aligned(double* p) noexcept {
   const auto a = reinterpret_cast<std::uintptr_t>(p);
   return p + (64 - a % 64) % 64 / sizeof(double);  // p is 8-byte aligned (a vector of doubles)

@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <limits>
 
-#include "posicast/rt/detail/unrolled.hpp"
 #include "cache_line.hpp"
+#include "posicast/rt/detail/unrolled.hpp"
 #include "slew8.hpp"
 
 namespace posicast {
@@ -78,8 +78,8 @@ struct PaperDrive {  // a ChainStream plan of the paper's parts: head map, limit
 // before it), known at compile time; else f's flags say.
 template <std::size_t N, bool HeadAndLimiter>
 __attribute__((target("avx512f,avx512dq"))) void fused_pass(const Fir8<N>& taps, const PaperDrive& f, const double* in,
-                                                        double* x, std::size_t m, const double* prefetch_end,
-                                                        PlantBlock* joins) noexcept {
+                                                            double* x, std::size_t m, const double* prefetch_end,
+                                                            PlantBlock* joins) noexcept {
   // The plan copied into registers: x's stores may alias it, as far as the compiler knows.
   const Fir8<N> fir = taps;
   const Map8 head(f.head), tail(f.tail);
@@ -163,12 +163,14 @@ void ChainBlock::process(const double* in, double* out, std::size_t n) noexcept 
   run(in + head, out + head, n - head, Plant::streamed);
 }
 
-void ChainBlock::shape_and_drive(const double* in, double* out, std::size_t n) noexcept { run(in, out, n, Plant::none); }
+void ChainBlock::shape_and_drive(const double* in, double* out, std::size_t n) noexcept {
+  run(in, out, n, Plant::none);
+}
 
 void ChainBlock::run(const double* in, double* out, std::size_t n, Plant plant) noexcept {
   double* x = cache_line::aligned(scratch_.data());
   const bool streamed = plant == Plant::streamed;
-  bool fused = false;        // whether the tile was shaped and driven in one pass (shape_and_drive_tile)
+  bool fused = false;         // whether the tile was shaped and driven in one pass (shape_and_drive_tile)
   double* pending = nullptr;  // where the plant's tile in flight (started, not finished) goes
   const auto own_fir = [&](std::size_t k, std::size_t m) noexcept {
     return fused = shape_and_drive_tile(in + k, x, m, in + n, pending != nullptr);

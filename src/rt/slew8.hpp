@@ -43,7 +43,15 @@ namespace posicast::slew {
 using V8 = double __attribute__((vector_size(64)));
 using V8u = double __attribute__((vector_size(64), aligned(alignof(double))));  // for loads and stores
 using M8 = long long __attribute__((vector_size(64)));                          // a lane mask: -1 or 0
-enum : int { kEqOq = 0x00, kLtOq = 0x11, kLeOq = 0x12, kNleUq = 0x16, kNgeUq = 0x19, kGeOq = 0x1d, kCurrentRounding = 4 };
+enum : int {
+  kEqOq = 0x00,
+  kLtOq = 0x11,
+  kLeOq = 0x12,
+  kNleUq = 0x16,
+  kNgeUq = 0x19,
+  kGeOq = 0x1d,
+  kCurrentRounding = 4
+};
 #define POSICAST_MASK8(a, b, p) \
   static_cast<unsigned>(__builtin_ia32_cmppd512_mask((a), (b), (p), 0xFF, posicast::slew::kCurrentRounding))
 
@@ -113,7 +121,8 @@ class Slew8 {
   // The candidates' check: a full step s up (fl(p + s) = c, the clamp's upper branch) or down at
   // each sample, p each sample's previous output.
   [[gnu::always_inline]] unsigned ramps(bool up, V8 p, V8 c, V8 v) const noexcept {
-    return up ? POSICAST_MASK8(p + sv_, c, kEqOq) & POSICAST_MASK8(c, v, kLtOq) & ~POSICAST_MASK8(v, p - sv_, kLtOq) & 0xFFu
+    return up ? POSICAST_MASK8(p + sv_, c, kEqOq) & POSICAST_MASK8(c, v, kLtOq) & ~POSICAST_MASK8(v, p - sv_, kLtOq) &
+                    0xFFu
               : POSICAST_MASK8(p - sv_, c, kEqOq) & POSICAST_MASK8(v, c, kLtOq);
   }
   [[gnu::always_inline]] unsigned rests(V8 p, V8 v) const noexcept {
@@ -179,7 +188,7 @@ class Slew8 {
   double s_;
   V8 sv_;
   bool may_ramp_;
-  bool negative_;  // s < 0: a sample equal to the one before is not at rest
+  bool negative_;    // s < 0: a sample equal to the one before is not at rest
   V8 last_;          // the previous outputs: the last in lane 7
   V8 steps_ = V8{};  // (i + 1) d of the ramp under way
   bool ramping_ = false, up_ = false;

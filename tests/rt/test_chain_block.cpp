@@ -155,7 +155,7 @@ TEST(ChainStream, RateLimiterRunsThatRampAndRestInsideARunAreStepBitForBit) {
       u.insert(u.end(), 30, level);
     }
   }
-  const double tail[] = {1.0, -1.0, -0.0, -0.0, -0.0, -0.0, -0.0, -0.0, kNaN, kNaN, kNaN, kNaN,
+  const double tail[] = {1.0,  -1.0, -0.0, -0.0, -0.0, -0.0, -0.0, -0.0, kNaN, kNaN, kNaN, kNaN,
                          kNaN, kNaN, kNaN, kNaN, kNaN, 0.05, -0.0, kNaN, -0.0, -0.0, -0.0, -0.0};
   for (std::size_t offset = 0; offset < 8; ++offset) {
     u.insert(u.end(), 8 + offset, 0.0);
@@ -342,7 +342,8 @@ TEST(ChainBlock, ShapeAndDriveIsTheStreamsBitForBit) {
       for (std::size_t k = 0; k < u.size(); ++k) {
         const double want = cs.step(ss.step(u[k]));
         ASSERT_EQ(bits(got[k]), bits(want)) << s.impulses().size() << " impulses, chain " << chain_index << ", k " << k;
-        ASSERT_EQ(bits(same[k]), bits(want)) << s.impulses().size() << " impulses, chain " << chain_index << ", k " << k;
+        ASSERT_EQ(bits(same[k]), bits(want))
+            << s.impulses().size() << " impulses, chain " << chain_index << ", k " << k;
         ASSERT_EQ(bits(all[k]), bits(want)) << s.impulses().size() << " impulses, chain " << chain_index << ", k " << k;
       }
       ++chain_index;

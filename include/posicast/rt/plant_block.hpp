@@ -77,7 +77,7 @@ class PlantBlock {
   static Tables tables(const PlantStream::Recurrence& k);
   explicit PlantBlock(Tables&& t) : t_(std::move(t)), rest_(kSegments * kSegmentLength + 7) {}
   void tile(const double* in, double* out, std::size_t length,
-            bool stream_out) noexcept;  // kSegments segments of length
+            bool stream_out) noexcept;                        // kSegments segments of length
   void begin(const double* in, std::size_t length) noexcept;  // start() of segments of length
   void sample_by_sample(const double* in, double* out, std::size_t n) noexcept;
 

@@ -67,7 +67,8 @@ class ShaperStream {
   // in itself, the history only carries across calls; the same bits as process().
   template <class Done>
   void process_tiles(const double* in, std::size_t n, double* tile_out, std::size_t tile, Done&& done) noexcept {
-    process_tiles(in, n, tile_out, tile, [](std::size_t, std::size_t) noexcept { return false; }, done);
+    process_tiles(
+        in, n, tile_out, tile, [](std::size_t, std::size_t) noexcept { return false; }, done);
   }
   // The same, and for each tile past the first delay_samples() (all its taps in in) first
   // own_fir(k, m): true if it shaped the tile into tile_out itself (taps()' sum, in + k), false to
