@@ -43,15 +43,9 @@ namespace posicast::slew {
 using V8 = double __attribute__((vector_size(64)));
 using V8u = double __attribute__((vector_size(64), aligned(alignof(double))));  // for loads and stores
 using M8 = long long __attribute__((vector_size(64)));                          // a lane mask: -1 or 0
-enum : int {
-  kEqOq = 0x00,
-  kLtOq = 0x11,
-  kLeOq = 0x12,
-  kNleUq = 0x16,
-  kNgeUq = 0x19,
-  kGeOq = 0x1d,
-  kCurrentRounding = 4
-};
+// vcmppd's predicates (ordered and quiet, or unordered: true for NaN) and the current rounding.
+constexpr int kEqOq = 0x00, kLtOq = 0x11, kLeOq = 0x12, kNleUq = 0x16, kNgeUq = 0x19, kGeOq = 0x1d;
+constexpr int kCurrentRounding = 4;
 #define POSICAST_MASK8(a, b, p) \
   static_cast<unsigned>(__builtin_ia32_cmppd512_mask((a), (b), (p), 0xFF, posicast::slew::kCurrentRounding))
 

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -90,26 +91,42 @@ std::vector<Shaper> every_family(const Mode& m) {
     s.push_back(designed_shaper(type, m, {.band_low = 0.8, .band_high = 1.25}));  // the band: si's
   return s;
 }
+
+// f(shaper, chain, what) for every family at m and every chain of chains(dt); what names them.
+template <class F>
+void every_family_and_chain(const Mode& m, double dt, F&& f) {
+  for (const Shaper& s : every_family(m)) {
+    int chain_index = 0;
+    for (const Chain& chain : chains(dt))
+      f(s, chain, std::to_string(s.impulses().size()) + " impulses, chain " + std::to_string(chain_index++));
+  }
+}
+}  // namespace
+
+namespace {
+// ChainStream::process of the chain over u, in kSizes' pieces and in place, against step(): bit
+// for bit (what names the case).
+void expect_process_is_step_bits(const Chain& chain, double dt, const std::vector<double>& u, const std::string& what) {
+  ChainStream by_step(chain, dt), by_block(chain, dt), in_place(chain, dt);
+  std::vector<double> block(u.size()), same = u;
+  in_pieces(u.size(), [&](std::size_t k, std::size_t m) {
+    by_block.process(u.data() + k, block.data() + k, m);
+    in_place.process(same.data() + k, same.data() + k, m);
+  });
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    const double want = by_step.step(u[k]);
+    ASSERT_EQ(bits(block[k]), bits(want)) << what << ", k = " << k;
+    ASSERT_EQ(bits(same[k]), bits(want)) << what << " in place, k = " << k;
+  }
+}
 }  // namespace
 
 TEST(ChainStream, ProcessIsStepBitForBitForEveryChainAndBlockSize) {
   const double dt = 1e-2;
   const std::vector<double> u = staircase(20000, true);
   int chain_index = 0;
-  for (const Chain& chain : chains(dt)) {
-    ChainStream by_step(chain, dt), by_block(chain, dt), in_place(chain, dt);
-    std::vector<double> block(u.size()), same = u;
-    in_pieces(u.size(), [&](std::size_t k, std::size_t m) {
-      by_block.process(u.data() + k, block.data() + k, m);
-      in_place.process(same.data() + k, same.data() + k, m);
-    });
-    for (std::size_t k = 0; k < u.size(); ++k) {
-      const double want = by_step.step(u[k]);
-      ASSERT_EQ(bits(block[k]), bits(want)) << "chain " << chain_index << ", k = " << k;
-      ASSERT_EQ(bits(same[k]), bits(want)) << "chain " << chain_index << " in place, k = " << k;
-    }
-    ++chain_index;
-  }
+  for (const Chain& chain : chains(dt))
+    expect_process_is_step_bits(chain, dt, u, "chain " + std::to_string(chain_index++));
 }
 
 // The limiter's ramps written from a vectorized check (ChainStream::process): step()'s bits where
@@ -161,18 +178,7 @@ TEST(ChainStream, RateLimiterRunsThatRampAndRestInsideARunAreStepBitForBit) {
     u.insert(u.end(), 8 + offset, 0.0);
     u.insert(u.end(), std::begin(tail), std::end(tail));
   }
-  ChainStream by_step(Chain({RateLimiter(s)}), 1.0), by_block(Chain({RateLimiter(s)}), 1.0),
-      in_place(Chain({RateLimiter(s)}), 1.0);
-  std::vector<double> block(u.size()), same = u;
-  in_pieces(u.size(), [&](std::size_t k, std::size_t m) {
-    by_block.process(u.data() + k, block.data() + k, m);
-    in_place.process(same.data() + k, same.data() + k, m);
-  });
-  for (std::size_t k = 0; k < u.size(); ++k) {
-    const double want = by_step.step(u[k]);
-    ASSERT_EQ(bits(block[k]), bits(want)) << "k = " << k;
-    ASSERT_EQ(bits(same[k]), bits(want)) << "in place, k = " << k;
-  }
+  expect_process_is_step_bits(Chain({RateLimiter(s)}), 1.0, u, "limiter");
 }
 
 TEST(ShaperStream, ProcessTilesIsStepBitForBitForEveryFamily) {
@@ -291,64 +297,47 @@ TEST(PlantBlock, OneSampleAtATimeIsPlantStreamsBitsAndAnySplitIsWithinTheBound) 
   EXPECT_EQ(same, all);
 }
 
-TEST(ChainBlock, EveryFamilyAndChainWithinThePlantsBoundOfTheStreamsAtEveryBlockSize) {
+// For every family and chain, at every block size, in place and in one call: the shaper and drive
+// (one fused pass over each tile where the drive is of the paper's parts, else stage by stage)
+// give the streams' bits, NaN / inf / -0 included; the whole chain is within the plant's bound of
+// the streams. Then the same on the bench's command and chain, and there process() is
+// PlantBlock::process of the driven samples, bit for bit.
+TEST(ChainBlock, EveryFamilyAndChainIsTheStreamsBitsToThePlantAndWithinItsBoundAtEveryBlockSize) {
   const Mode m(3.0, 0.05);
   const double dt = 0.01;
-  const std::vector<double> u = staircase(12000, false);
+  const std::vector<double> u = staircase(12000, false), hostile = staircase(12000, true);
   const SecondOrderPlant g = SecondOrderPlant::crane_payload(m);
-  for (const Shaper& s : every_family(m)) {
-    int chain_index = 0;
-    for (const Chain& chain : chains(dt)) {
-      ShaperStream ss(s, dt);
-      ChainStream cs(chain, dt);
-      PlantStream ps(g, dt);
-      std::vector<double> want(u.size()), got(u.size()), same = u;
-      for (std::size_t k = 0; k < u.size(); ++k) want[k] = ps.step(cs.step(ss.step(u[k])));
-      ChainBlock by_block(s, chain, g, dt), in_place(s, chain, g, dt);
-      in_pieces(u.size(), [&](std::size_t k, std::size_t n) {
-        by_block.process(u.data() + k, got.data() + k, n);
-        in_place.process(same.data() + k, same.data() + k, n);
-      });
-      ASSERT_LE(relative_gap(got, want), 1e-13) << s.impulses().size() << " impulses, chain " << chain_index;
-      ASSERT_LE(relative_gap(same, want), 1e-13) << s.impulses().size() << " impulses, chain " << chain_index;
-      by_block.reset();
-      by_block.process(u.data(), got.data(), u.size());  // from rest again, in one call
-      ASSERT_LE(relative_gap(got, want), 1e-13) << s.impulses().size() << " impulses, chain " << chain_index;
-      ++chain_index;
+  every_family_and_chain(m, dt, [&](const Shaper& s, const Chain& chain, const std::string& what) {
+    ShaperStream ss(s, dt);
+    ChainStream cs(chain, dt);
+    PlantStream ps(g, dt);
+    std::vector<double> want(u.size()), got(u.size()), same = u, driven(u.size()), driven_same = hostile;
+    ChainBlock by_block(s, chain, g, dt), in_place(s, chain, g, dt), drive(s, chain, g, dt),
+        drive_same(s, chain, g, dt);
+    in_pieces(u.size(), [&](std::size_t k, std::size_t n) {
+      by_block.process(u.data() + k, got.data() + k, n);
+      in_place.process(same.data() + k, same.data() + k, n);
+      drive.shape_and_drive(hostile.data() + k, driven.data() + k, n);
+      drive_same.shape_and_drive(driven_same.data() + k, driven_same.data() + k, n);
+    });
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      const double d = cs.step(ss.step(hostile[k]));
+      ASSERT_EQ(bits(driven[k]), bits(d)) << what << ", k " << k;
+      ASSERT_EQ(bits(driven_same[k]), bits(d)) << what << " in place, k " << k;
     }
-  }
-}
-
-// The shaper and drive of ChainBlock (one fused pass over each tile where the drive is of the
-// paper's parts, else stage by stage) against the streams: step()'s bits, for every family and
-// chain, every block size, NaN / inf / -0 included, in place, and on the bench's command and chain.
-TEST(ChainBlock, ShapeAndDriveIsTheStreamsBitForBit) {
-  const Mode m(3.0, 0.05);
-  const double dt = 0.01;
-  const std::vector<double> u = staircase(12000, true);
-  const SecondOrderPlant g = SecondOrderPlant::crane_payload(m);
-  for (const Shaper& s : every_family(m)) {
-    int chain_index = 0;
-    for (const Chain& chain : chains(dt)) {
-      ShaperStream ss(s, dt);
-      ChainStream cs(chain, dt);
-      ChainBlock by_block(s, chain, g, dt), in_place(s, chain, g, dt), whole(s, chain, g, dt);
-      std::vector<double> got(u.size()), same = u, all(u.size());
-      in_pieces(u.size(), [&](std::size_t k, std::size_t n) {
-        by_block.shape_and_drive(u.data() + k, got.data() + k, n);
-        in_place.shape_and_drive(same.data() + k, same.data() + k, n);
-      });
-      whole.shape_and_drive(u.data(), all.data(), u.size());
-      for (std::size_t k = 0; k < u.size(); ++k) {
-        const double want = cs.step(ss.step(u[k]));
-        ASSERT_EQ(bits(got[k]), bits(want)) << s.impulses().size() << " impulses, chain " << chain_index << ", k " << k;
-        ASSERT_EQ(bits(same[k]), bits(want))
-            << s.impulses().size() << " impulses, chain " << chain_index << ", k " << k;
-        ASSERT_EQ(bits(all[k]), bits(want)) << s.impulses().size() << " impulses, chain " << chain_index << ", k " << k;
-      }
-      ++chain_index;
-    }
-  }
+    drive.reset();
+    drive.shape_and_drive(hostile.data(), driven_same.data(), u.size());
+    for (std::size_t k = 0; k < u.size(); ++k)
+      ASSERT_EQ(bits(driven_same[k]), bits(driven[k])) << what << " in one call";
+    ss.reset();
+    cs.reset();
+    for (std::size_t k = 0; k < u.size(); ++k) want[k] = ps.step(cs.step(ss.step(u[k])));
+    ASSERT_LE(relative_gap(got, want), 1e-13) << what;
+    ASSERT_LE(relative_gap(same, want), 1e-13) << what;
+    by_block.reset();
+    by_block.process(u.data(), got.data(), u.size());  // from rest again, in one call
+    ASSERT_LE(relative_gap(got, want), 1e-13) << what;
+  });
   const Mode bench_mode = Mode::from_hz(0.5, 0.05);
   const Chain drive = drive_chain({.inverse = 0.1, .deadzone = 0.12, .rate_limit = 3.0});
   const std::vector<double> c = bench_command(400000);
