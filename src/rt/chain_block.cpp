@@ -91,7 +91,10 @@ __attribute__((target("avx512f,avx512dq"))) void fused_pass(const Fir8<N>& taps,
   for (std::size_t part = 0; k + 8 <= m; part += PlantBlock::kSegmentLength) {
     if (joins != nullptr) joins->join();
     for (const std::size_t end = std::min(m, part + PlantBlock::kSegmentLength); k + 8 <= end; k += 8, ahead += 8) {
+      // The next tile's command into L1, the one after into L2 (from memory it would not arrive
+      // in time: whole chain 1.08 -> 1.05 ns, harness, best of 8).
       if (ahead < prefetch_end) __builtin_prefetch(ahead);
+      if (ahead + ChainBlock::kTile < prefetch_end) __builtin_prefetch(ahead + ChainBlock::kTile, 0, 1);
       V8 v = fir(in + k);
       if (has_head) v = head(v);
       if (has_slew) {
