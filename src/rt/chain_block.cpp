@@ -86,24 +86,36 @@ __attribute__((target("avx512f,avx512dq"))) void fused_pass(const Fir8<N>& taps,
   const bool has_head = HeadAndLimiter || f.has_head, has_slew = HeadAndLimiter || f.has_slew;
   const bool has_tail = !HeadAndLimiter && f.has_tail;
   slew::Slew8 limiter(f.y, f.step);
-  const double* ahead = in + m;
+  const auto fetch = [&](std::size_t i) POSICAST_INLINE_LAMBDA {
+    // The next tile's command into L1, the one after into L2 (from memory it would not arrive in
+    // time: whole chain 1.08 -> 1.05 ns, harness, best of 8).
+    if (in + m + i < prefetch_end) __builtin_prefetch(in + m + i);
+    if (in + m + ChainBlock::kTile + i < prefetch_end) __builtin_prefetch(in + m + ChainBlock::kTile + i, 0, 1);
+  };
+  const auto shaped = [&](std::size_t i) POSICAST_INLINE_LAMBDA { return has_head ? head(fir(in + i)) : fir(in + i); };
+  const auto drive = [&](std::size_t i, V8 v) POSICAST_INLINE_LAMBDA {  // the limiter and the tail map, stored
+    if (has_slew) {
+      bool moved = false;
+      v = limiter.run(v, x + i, moved);
+    }
+    slew::store8(x + i, has_tail ? tail(v) : v);
+  };
   std::size_t k = 0;
   for (std::size_t part = 0; k + 8 <= m; part += PlantBlock::kSegmentLength) {
     if (joins != nullptr) joins->join();
-    for (const std::size_t end = std::min(m, part + PlantBlock::kSegmentLength); k + 8 <= end; k += 8, ahead += 8) {
-      // The next tile's command into L1, the one after into L2 (from memory it would not arrive
-      // in time: whole chain 1.08 -> 1.05 ns, harness, best of 8).
-      if (ahead < prefetch_end) __builtin_prefetch(ahead);
-      if (ahead + ChainBlock::kTile < prefetch_end) __builtin_prefetch(ahead + ChainBlock::kTile, 0, 1);
-      V8 v = fir(in + k);
-      if (has_head) v = head(v);
-      if (has_slew) {
-        bool moved = false;
-        v = limiter.run(v, x + k, moved);
+    const std::size_t end = std::min(m, part + PlantBlock::kSegmentLength);
+    for (; k + 16 <= end; k += 16) {  // two runs a step: at rest, one branch for both
+      fetch(k), fetch(k + 8);
+      const V8 v0 = shaped(k), v1 = shaped(k + 8);
+      if (has_slew && limiter.rest2(v0, v1)) {
+        slew::store8(x + k, has_tail ? tail(v0) : v0);
+        slew::store8(x + k + 8, has_tail ? tail(v1) : v1);
+        continue;
       }
-      if (has_tail) v = tail(v);
-      slew::store8(x + k, v);
+      drive(k, v0);
+      drive(k + 8, v1);
     }
+    for (; k + 8 <= end; k += 8) fetch(k), drive(k, shaped(k));
   }
   double y = limiter.y();
   for (; k < m; ++k) {

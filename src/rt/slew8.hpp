@@ -79,6 +79,16 @@ class Slew8 {
   // The limiter's outputs for the 8 samples v, x where they are (or may be) stored: v itself when
   // each is within s of the one before (moved false; x untouched), else the outputs (moved true; x
   // then holds v or the outputs).
+  // Whether two runs in turn, v0 then v1, are each equal sample by sample to the output before
+  // (run()'s first test, one branch for 16 samples); then they are the outputs.
+  [[gnu::always_inline]] bool rest2(V8 v0, V8 v1) noexcept {
+    if (ramping_ || negative_) return false;
+    const auto same =
+        __builtin_ia32_kandqi(POSICAST_MASK8(v0, before(v0, last_), kEqOq), POSICAST_MASK8(v1, before(v1, v0), kEqOq));
+    if (!__builtin_ia32_kortestcqi(same, 0)) return false;
+    last_ = v1;
+    return true;
+  }
   [[gnu::always_inline]] V8 run(V8 v, double* x, bool& moved) noexcept {
     if (ramping_) {  // a ramp under way most often goes on: its candidates first
       moved = true;
