@@ -191,6 +191,15 @@ void ChainBlock::run(const double* in, double* out, std::size_t n, Plant plant) 
     return fused = shape_and_drive_tile(in + k, x, m, in + n, pending != nullptr);
   };
   const auto drive_and_plant = [&](std::size_t k, std::size_t m) noexcept {
+#if defined(__GNUC__)
+    // A line of each 4 KiB page of the next tile's output fetched into L2, so that the page's
+    // address translation is cached by the time its rows are streamed there: an output of 4 KiB
+    // pages missed the TLB at every page's first non-temporal store (whole chain 1.057 -> 0.910
+    // ns/sample, harness, best of 8; 2 tiles ahead 0.974).
+    if (streamed)
+      for (std::size_t j = k + m; j < std::min(n, k + 2 * m); j += 4096 / sizeof(double))
+        __builtin_prefetch(out + j, 0, 1);
+#endif
     // The next tile's command is fetched while this one is driven, so the shaper's pass over it
     // runs from cache (the hardware prefetcher alone left it waiting on memory: 2.12 -> 1.92 ns),
     // a part of it before each part of the drive (all of it at once stalled the drive while the
