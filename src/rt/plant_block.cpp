@@ -96,7 +96,7 @@ POSICAST_MULTI_CLONES void from_rest(const PlantStream::Recurrence& k, const dou
     store(r + v * W, z1[v]);
     // PlantStream::Recurrence::advance's step with its diagonal sign + tr rounded once (the
     // stream keeps tr apart so that its state does not drift over 10^9 samples; a segment runs
-    // 128 from rest, and the joins carry the state): z2's chain one fused multiply-add per
+    // kSegmentLength from rest, and the joins carry the state): z2's chain one fused multiply-add per
     // sample, not a product, a multiply-add and a sum.
     // The products with the state written first: GCC fuses each with the sum it feeds, so the
     // inputs' products (g u) stay off the state's chains, which are then sign z1 + g1 u + z2 (a

@@ -54,7 +54,7 @@ std::vector<double> staircase(std::size_t n, bool hostile) {
 // The block sizes a caller may use, in turn over the command: 1, odd, a chunk's and a tile's
 // edges, and the rest at once.
 // (An array: a static vector would allocate on first use, inside a test's count of allocations.)
-constexpr std::array<std::size_t, 13> kSizes{1, 7, 15, 16, 17, 511, 512, 513, 2047, 2048, 2049, 4099, 1};
+constexpr std::array<std::size_t, 14> kSizes{1, 7, 15, 16, 17, 511, 512, 513, 2047, 2048, 2049, 4095, 4097, 1};
 // Runs f(k, m) over [0, n) in the pieces kSizes gives, then the rest in one.
 template <class F>
 void in_pieces(std::size_t n, F&& f) {

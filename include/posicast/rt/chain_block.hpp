@@ -23,7 +23,7 @@ namespace posicast {
 class ChainBlock {
  public:
   static constexpr std::size_t kTile =
-      PlantBlock::kSegments * PlantBlock::kSegmentLength;  // samples a stage covers: 16 KiB
+      PlantBlock::kSegments * PlantBlock::kSegmentLength;  // samples a stage covers: 32 KiB
   // As ShaperStream::make, ChainStream::make and PlantBlock::make, in that order.
   static Expected<ChainBlock> make(const Shaper& shaper, const Chain& drive, const SecondOrderPlant& plant, double dt,
                                    GridPlacement placement = GridPlacement::split);

@@ -27,7 +27,7 @@ namespace posicast {
 class PlantBlock {
  public:
   static constexpr std::size_t kSegments = 16;        // side by side: two AVX-512 vectors (two chains), four AVX2
-  static constexpr std::size_t kSegmentLength = 128;  // a tile of 2048 samples, 16 KiB: in L1 with its scratch
+  static constexpr std::size_t kSegmentLength = 256;  // a tile of 4096 samples, 32 KiB (128: 10 % slower in ChainBlock)
   static Expected<PlantBlock> make(const SecondOrderPlant& plant, double dt);  // Status::bad_dt
 #if defined(__cpp_exceptions)
   PlantBlock(const SecondOrderPlant& plant, double dt) : PlantBlock(make(plant, dt).value()) {}  // throws Error
