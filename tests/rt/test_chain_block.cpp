@@ -412,6 +412,7 @@ TEST(ChainBlock, ProcessAllocatesNothing) {
     const long before = test::allocations();
     in_pieces(u.size(), [&](std::size_t k, std::size_t n) { block.process(u.data() + k, y.data() + k, n); });
     block.process(same.data(), same.data(), same.size());
+    block.shape_and_drive(u.data(), y.data(), u.size());
     drive.process(u.data(), y.data(), u.size());
     plant.process(u.data(), y.data(), u.size());
     block.reset();

@@ -1,12 +1,14 @@
 #pragma once
-// The whole chain over blocks of samples: shaper -> drive (a Chain) -> plant, each stage run over
-// a tile of the block in turn. The shaper reads its delayed taps from the block itself (history
-// only across block edges: ShaperStream::process), the drive's static maps are vectorized and its
-// rate limiters and backlashes pass runs at rest at copy speed, sample by sample elsewhere
-// (ChainStream::process: step()'s bits), and the plant runs by segments joined in long double
-// (PlantBlock: within 1e-12 of PlantStream, not its bits).
+// The whole chain over blocks of samples: shaper -> drive (a Chain) -> plant, a tile of the block
+// at a time. The shaper reads its delayed taps from the block itself (history only across block
+// edges: ShaperStream::process); where the CPU has AVX-512 and the drive is of the paper's parts
+// (maps and one rate limiter) the shaper and drive run in one pass, 8 samples through every stage
+// in registers, else stage by stage (ChainStream::process): step()'s bits either way. The plant
+// runs by segments joined in long double (PlantBlock: within 1e-12 of PlantStream, not its bits),
+// a tile's joins under the next tile's pass.
 // Contract: dt in s, > 0. Construction allocates (the shaper's history, the drive's plan, the
-// plant's tables, a tile of scratch); process() and reset() are noexcept and allocation-free.
+// plant's tables, a tile of scratch); process(), shape_and_drive() and reset() are noexcept and
+// allocation-free.
 // One object per thread: no internal locking.
 #include <cstddef>
 #include <utility>
