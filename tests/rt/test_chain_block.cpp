@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -53,7 +54,7 @@ std::vector<double> staircase(std::size_t n, bool hostile) {
 // The block sizes a caller may use, in turn over the command: 1, odd, a chunk's and a tile's
 // edges, and the rest at once.
 // (An array: a static vector would allocate on first use, inside a test's count of allocations.)
-constexpr std::array<std::size_t, 13> kSizes{1, 7, 15, 16, 17, 511, 512, 513, 2047, 2048, 2049, 4099, 1};
+constexpr std::array<std::size_t, 14> kSizes{1, 7, 15, 16, 17, 511, 512, 513, 2047, 2048, 2049, 4095, 4097, 1};
 // Runs f(k, m) over [0, n) in the pieces kSizes gives, then the rest in one.
 template <class F>
 void in_pieces(std::size_t n, F&& f) {
@@ -90,26 +91,42 @@ std::vector<Shaper> every_family(const Mode& m) {
     s.push_back(designed_shaper(type, m, {.band_low = 0.8, .band_high = 1.25}));  // the band: si's
   return s;
 }
+
+// f(shaper, chain, what) for every family at m and every chain of chains(dt); what names them.
+template <class F>
+void every_family_and_chain(const Mode& m, double dt, F&& f) {
+  for (const Shaper& s : every_family(m)) {
+    int chain_index = 0;
+    for (const Chain& chain : chains(dt))
+      f(s, chain, std::to_string(s.impulses().size()) + " impulses, chain " + std::to_string(chain_index++));
+  }
+}
+}  // namespace
+
+namespace {
+// ChainStream::process of the chain over u, in kSizes' pieces and in place, against step(): bit
+// for bit (what names the case).
+void expect_process_is_step_bits(const Chain& chain, double dt, const std::vector<double>& u, const std::string& what) {
+  ChainStream by_step(chain, dt), by_block(chain, dt), in_place(chain, dt);
+  std::vector<double> block(u.size()), same = u;
+  in_pieces(u.size(), [&](std::size_t k, std::size_t m) {
+    by_block.process(u.data() + k, block.data() + k, m);
+    in_place.process(same.data() + k, same.data() + k, m);
+  });
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    const double want = by_step.step(u[k]);
+    ASSERT_EQ(bits(block[k]), bits(want)) << what << ", k = " << k;
+    ASSERT_EQ(bits(same[k]), bits(want)) << what << " in place, k = " << k;
+  }
+}
 }  // namespace
 
 TEST(ChainStream, ProcessIsStepBitForBitForEveryChainAndBlockSize) {
   const double dt = 1e-2;
   const std::vector<double> u = staircase(20000, true);
   int chain_index = 0;
-  for (const Chain& chain : chains(dt)) {
-    ChainStream by_step(chain, dt), by_block(chain, dt), in_place(chain, dt);
-    std::vector<double> block(u.size()), same = u;
-    in_pieces(u.size(), [&](std::size_t k, std::size_t m) {
-      by_block.process(u.data() + k, block.data() + k, m);
-      in_place.process(same.data() + k, same.data() + k, m);
-    });
-    for (std::size_t k = 0; k < u.size(); ++k) {
-      const double want = by_step.step(u[k]);
-      ASSERT_EQ(bits(block[k]), bits(want)) << "chain " << chain_index << ", k = " << k;
-      ASSERT_EQ(bits(same[k]), bits(want)) << "chain " << chain_index << " in place, k = " << k;
-    }
-    ++chain_index;
-  }
+  for (const Chain& chain : chains(dt))
+    expect_process_is_step_bits(chain, dt, u, "chain " + std::to_string(chain_index++));
 }
 
 // The limiter's ramps written from a vectorized check (ChainStream::process): step()'s bits where
@@ -136,6 +153,32 @@ TEST(ChainStream, RateLimiterRampsAreStepBitForBit) {
     }
     EXPECT_GT(moved, u.size() / 2) << "step " << s;  // mostly ramps, not rests
   }
+}
+
+// The limiter's runs of 8 that are neither all at rest nor all a full-step ramp: a ramp that ends
+// inside a run then rests, a rest then a ramp that starts inside one, a ramp that turns back, at
+// every offset within a run, through ChainStream::process in blocks and in place; and a -0 output
+// left by a run taken sample by sample, then held by NaN samples (its sign kept).
+TEST(ChainStream, RateLimiterRunsThatRampAndRestInsideARunAreStepBitForBit) {
+  const double s = 0.1;
+  std::vector<double> u;
+  for (std::size_t offset = 0; offset < 16; ++offset) {
+    for (double steps : {2.5, 3.0, 7.25, 9.0, 17.5}) {
+      u.insert(u.end(), 24 + offset, u.empty() ? 0.0 : u.back());  // at rest
+      const double level = (u.back() > 0.0 ? -1.0 : 1.0) * steps * s;
+      u.insert(u.end(), 40, level);  // a ramp to it, then at rest
+      u.insert(u.end(), offset % 5, level + 0.5 * s);
+      u.insert(u.end(), 3, -level);  // a turn back within a run
+      u.insert(u.end(), 30, level);
+    }
+  }
+  const double tail[] = {1.0,  -1.0, -0.0, -0.0, -0.0, -0.0, -0.0, -0.0, kNaN, kNaN, kNaN, kNaN,
+                         kNaN, kNaN, kNaN, kNaN, kNaN, 0.05, -0.0, kNaN, -0.0, -0.0, -0.0, -0.0};
+  for (std::size_t offset = 0; offset < 8; ++offset) {
+    u.insert(u.end(), 8 + offset, 0.0);
+    u.insert(u.end(), std::begin(tail), std::end(tail));
+  }
+  expect_process_is_step_bits(Chain({RateLimiter(s)}), 1.0, u, "limiter");
 }
 
 TEST(ShaperStream, ProcessTilesIsStepBitForBitForEveryFamily) {
@@ -241,38 +284,76 @@ TEST(PlantBlock, OneSampleAtATimeIsPlantStreamsBitsAndAnySplitIsWithinTheBound) 
   whole.process(u.data(), all.data(), u.size());
   EXPECT_LE(relative_gap(got, want), 1e-14);
   EXPECT_LE(relative_gap(all, want), 1e-14);
+  // Calls that end on a tile's edge carry the state in long double, as one call does: its bits.
+  PlantBlock tiles(g, dt);
+  std::vector<double> by_tiles(u.size());
+  constexpr std::size_t tile = PlantBlock::kSegments * PlantBlock::kSegmentLength;
+  for (std::size_t k = 0; k < u.size(); k += tile)
+    tiles.process(u.data() + k, by_tiles.data() + k, std::min(tile, u.size() - k));
+  EXPECT_EQ(by_tiles, all);
   std::vector<double> same = u;  // in place
   whole.reset();
   whole.process(same.data(), same.data(), same.size());
   EXPECT_EQ(same, all);
 }
 
-TEST(ChainBlock, EveryFamilyAndChainWithinThePlantsBoundOfTheStreamsAtEveryBlockSize) {
+// For every family and chain, at every block size, in place and in one call: the shaper and drive
+// (one fused pass over each tile where the drive is of the paper's parts, else stage by stage)
+// give the streams' bits, NaN / inf / -0 included; the whole chain is within the plant's bound of
+// the streams. Then the same on the bench's command and chain, and there process() is
+// PlantBlock::process of the driven samples, bit for bit.
+TEST(ChainBlock, EveryFamilyAndChainIsTheStreamsBitsToThePlantAndWithinItsBoundAtEveryBlockSize) {
   const Mode m(3.0, 0.05);
   const double dt = 0.01;
-  const std::vector<double> u = staircase(12000, false);
+  const std::vector<double> u = staircase(12000, false), hostile = staircase(12000, true);
   const SecondOrderPlant g = SecondOrderPlant::crane_payload(m);
-  for (const Shaper& s : every_family(m)) {
-    int chain_index = 0;
-    for (const Chain& chain : chains(dt)) {
-      ShaperStream ss(s, dt);
-      ChainStream cs(chain, dt);
-      PlantStream ps(g, dt);
-      std::vector<double> want(u.size()), got(u.size()), same = u;
-      for (std::size_t k = 0; k < u.size(); ++k) want[k] = ps.step(cs.step(ss.step(u[k])));
-      ChainBlock by_block(s, chain, g, dt), in_place(s, chain, g, dt);
-      in_pieces(u.size(), [&](std::size_t k, std::size_t n) {
-        by_block.process(u.data() + k, got.data() + k, n);
-        in_place.process(same.data() + k, same.data() + k, n);
-      });
-      ASSERT_LE(relative_gap(got, want), 1e-13) << s.impulses().size() << " impulses, chain " << chain_index;
-      ASSERT_LE(relative_gap(same, want), 1e-13) << s.impulses().size() << " impulses, chain " << chain_index;
-      by_block.reset();
-      by_block.process(u.data(), got.data(), u.size());  // from rest again, in one call
-      ASSERT_LE(relative_gap(got, want), 1e-13) << s.impulses().size() << " impulses, chain " << chain_index;
-      ++chain_index;
+  every_family_and_chain(m, dt, [&](const Shaper& s, const Chain& chain, const std::string& what) {
+    ShaperStream ss(s, dt);
+    ChainStream cs(chain, dt);
+    PlantStream ps(g, dt);
+    std::vector<double> want(u.size()), got(u.size()), same = u, driven(u.size()), driven_same = hostile;
+    ChainBlock by_block(s, chain, g, dt), in_place(s, chain, g, dt), drive(s, chain, g, dt),
+        drive_same(s, chain, g, dt);
+    in_pieces(u.size(), [&](std::size_t k, std::size_t n) {
+      by_block.process(u.data() + k, got.data() + k, n);
+      in_place.process(same.data() + k, same.data() + k, n);
+      drive.shape_and_drive(hostile.data() + k, driven.data() + k, n);
+      drive_same.shape_and_drive(driven_same.data() + k, driven_same.data() + k, n);
+    });
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      const double d = cs.step(ss.step(hostile[k]));
+      ASSERT_EQ(bits(driven[k]), bits(d)) << what << ", k " << k;
+      ASSERT_EQ(bits(driven_same[k]), bits(d)) << what << " in place, k " << k;
     }
-  }
+    drive.reset();
+    drive.shape_and_drive(hostile.data(), driven_same.data(), u.size());
+    for (std::size_t k = 0; k < u.size(); ++k)
+      ASSERT_EQ(bits(driven_same[k]), bits(driven[k])) << what << " in one call";
+    ss.reset();
+    cs.reset();
+    for (std::size_t k = 0; k < u.size(); ++k) want[k] = ps.step(cs.step(ss.step(u[k])));
+    ASSERT_LE(relative_gap(got, want), 1e-13) << what;
+    ASSERT_LE(relative_gap(same, want), 1e-13) << what;
+    by_block.reset();
+    by_block.process(u.data(), got.data(), u.size());  // from rest again, in one call
+    ASSERT_LE(relative_gap(got, want), 1e-13) << what;
+  });
+  const Mode bench_mode = Mode::from_hz(0.5, 0.05);
+  const Chain drive = drive_chain({.inverse = 0.1, .deadzone = 0.12, .rate_limit = 3.0});
+  const std::vector<double> c = bench_command(400000);
+  ShaperStream ss(zv_shaper(bench_mode), 1e-3);
+  ChainStream cs(drive, 1e-3);
+  ChainBlock block(zv_shaper(bench_mode), drive, SecondOrderPlant::crane_payload(bench_mode), 1e-3);
+  std::vector<double> got(c.size());
+  block.shape_and_drive(c.data(), got.data(), c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) ASSERT_EQ(bits(got[k]), bits(cs.step(ss.step(c[k])))) << "bench, k " << k;
+  // And process() is PlantBlock::process over those samples, bit for bit (the same tiles: the
+  // plant's joins run under the next tile's pass, the same operations).
+  std::vector<double> y(c.size()), want(c.size());
+  PlantBlock(SecondOrderPlant::crane_payload(bench_mode), 1e-3).process(got.data(), want.data(), got.size());
+  block.reset();
+  block.process(c.data(), y.data(), c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) ASSERT_EQ(bits(y[k]), bits(want[k])) << "bench's plant, k " << k;
 }
 
 // Past ChainBlock::kStreamFrom samples the output is streamed (non-temporal stores from its first
@@ -331,6 +412,7 @@ TEST(ChainBlock, ProcessAllocatesNothing) {
     const long before = test::allocations();
     in_pieces(u.size(), [&](std::size_t k, std::size_t n) { block.process(u.data() + k, y.data() + k, n); });
     block.process(same.data(), same.data(), same.size());
+    block.shape_and_drive(u.data(), y.data(), u.size());
     drive.process(u.data(), y.data(), u.size());
     plant.process(u.data(), y.data(), u.size());
     block.reset();
