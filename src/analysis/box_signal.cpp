@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "posicast/rt/detail/phasor.hpp"
+#include "posicast/rt/detail/unrolled.hpp"  // POSICAST_INLINE_LAMBDA
 
 // The sums over the knots run in four lanes (detail::Lanes4, the same bits on any x86 and in the
 // browser); on x86 the hot ones are also compiled for AVX2 and chosen at run time (no FMA: the
@@ -13,11 +14,6 @@
 #define POSICAST_BOX_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define POSICAST_BOX_CLONES
-#endif
-#if defined(__GNUC__)
-#define POSICAST_LAMBDA_INLINE __attribute__((always_inline))  // cloned with its caller
-#else
-#define POSICAST_LAMBDA_INLINE
 #endif
 
 namespace posicast::box {
@@ -196,7 +192,7 @@ double grid_magnitudes(const Signal& s, const Grid& g, std::vector<double>& v) {
   std::vector<double>& scratch = workspace().phasors;
   scratch.resize(4 * n);
   double *er = scratch.data(), *ei = er + n, *qr = ei + n, *qi = qr + n;
-  const auto phasors = [&](double sigma, double wd, double* re, double* im) POSICAST_LAMBDA_INLINE {
+  const auto phasors = [&](double sigma, double wd, double* re, double* im) POSICAST_INLINE_LAMBDA {
     for (std::size_t k = 0; k < n; k += 4) {
       Lanes4 t, pr, pi;
       detail::load4(t, &s.tau[k]);

@@ -241,8 +241,7 @@ Bounded lost_with(double value) {
 
 Bounded worst_unless(const Shaper& shaper, double d_m, const UncertainBox& b, BoxSearch search, unsigned threads,
                      Cut cut, std::size_t* first) {
-  require_box(b);
-  return worst_of_shaped(shape(b.command, shaper), d_m, b, search, threads, cut, first);
+  return worst_of_shaped(shape(b.command, shaper), d_m, b, search, threads, cut, first);  // (WidthCase checks b)
 }
 
 namespace {
@@ -329,8 +328,7 @@ double evaluation_cost(const Shaper& shaper, const UncertainBox& b, BoxSearch se
 // are kept: the chosen one's worst is one of them.
 class CoarseWorst {
  public:
-  CoarseWorst(const Shaper& shaper, const UncertainBox& b)
-      : b_(b), shaped_((require_box(b), shape(b.command, shaper))) {}
+  CoarseWorst(const Shaper& shaper, const UncertainBox& b) : b_(b), shaped_(shape(b.command, shaper)) {}
   double operator()(double d_m, Cut cut = {}) {
     const Bounded r = worst_of_shaped(shaped_, d_m, b_, BoxSearch::coarse, 1, cut, &first_);
     if (!r.lost) whole_.push_back({d_m, r.worst});

@@ -266,11 +266,10 @@ class ExchangeLp {
       : ExchangeLp(b, T, uniform_lattice(grid_times(b, T, fine)), F, {}) {}
   // On the given lattice's times, the working set starting from `cuts`, or the default one if there
   // are none.
-  ExchangeLp(const Band& b, double T, Lattice cols, std::size_t F, const std::vector<Cut>& cuts)
+  ExchangeLp(const Band& b, double T, const Lattice& cols, std::size_t F, const std::vector<Cut>& cuts)
       : b_(b),
         T_(T),
-        cols_(std::move(cols)),
-        t_(lattice_times(cols_, T)),
+        t_(lattice_times(cols, T)),
         M_(t_.size()),
         F_(F),
         h_((b.hi - b.lo) / static_cast<double>(F - 1)),
@@ -427,7 +426,6 @@ class ExchangeLp {
 
   const Band& b_;
   double T_;
-  Lattice cols_;
   std::vector<double> t_;
   std::size_t M_, F_;
   double h_;

@@ -72,6 +72,17 @@ POSICAST_LP_CLONES inline double norm_squared(const double* row, std::size_t n) 
 // the lanes combine to the first best overall, as the sequential loop has it (min and max are exact:
 // the same bits).
 constexpr std::size_t price_lanes = 8;
+// The lanes' bests combined: the first index of the largest value above floor (n if none).
+inline std::size_t first_of_lanes(const double* best, const std::size_t* at, std::size_t n, double floor) noexcept {
+  std::size_t s = n;
+  double top = floor;
+  for (std::size_t l = 0; l < price_lanes; ++l)
+    if (at[l] < n && (best[l] > top || (best[l] == top && at[l] < s))) {
+      top = best[l];
+      s = at[l];
+    }
+  return s;
+}
 // The first j of the largest v[j] above floor; n if none.
 POSICAST_LP_CLONES inline std::size_t first_largest(const double* v, std::size_t n, double floor) noexcept {
   double best[price_lanes];
@@ -92,14 +103,7 @@ POSICAST_LP_CLONES inline std::size_t first_largest(const double* v, std::size_t
       best[l] = v[j];
       at[l] = j;
     }
-  std::size_t s = n;
-  double top = floor;
-  for (std::size_t l = 0; l < price_lanes; ++l)
-    if (at[l] < n && (best[l] > top || (best[l] == top && at[l] < s))) {
-      top = best[l];
-      s = at[l];
-    }
-  return s;
+  return first_of_lanes(best, at, n, floor);
 }
 // The dual ratio test's bound: min over row[j] < -pivot_eps of (min(d_j, 0) - tol) / row[j].
 POSICAST_LP_CLONES inline double harris_bound(const double* row, const double* d, std::size_t n, double pivot_eps,
@@ -140,14 +144,7 @@ POSICAST_LP_CLONES inline std::size_t harris_entering(const double* row, const d
   for (; j + price_lanes <= n; j += price_lanes)
     for (std::size_t l = 0; l < price_lanes; ++l) take(l, j + l);
   for (std::size_t l = 0; j < n; ++j, ++l) take(l, j);
-  std::size_t s = n;
-  double top = 0.0;
-  for (std::size_t l = 0; l < price_lanes; ++l)
-    if (at[l] < n && (best[l] > top || (best[l] == top && at[l] < s))) {
-      top = best[l];
-      s = at[l];
-    }
-  return s;
+  return first_of_lanes(best, at, n, 0.0);
 }
 
 struct LpSolution {

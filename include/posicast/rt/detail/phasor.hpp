@@ -19,19 +19,19 @@
 #include <cmath>
 #include <cstring>
 
+#include "posicast/rt/status.hpp"  // POSICAST_SAMPLE_INLINE: inlined, so a caller cloned for AVX2 runs it in AVX2
+
 namespace posicast::detail {
 
 #if defined(__GNUC__)
-// Inlined into every caller, so a caller compiled for AVX2 (target_clones) runs it in AVX2.
-#define POSICAST_LANES_INLINE [[gnu::always_inline]] inline
 using Lanes4 = double __attribute__((vector_size(32)));             // GCC/Clang vector extension
 using Bits4 = unsigned long long __attribute__((vector_size(32)));  // unsigned: shifts wrap, never UB
 
 // Helpers take and give vectors by reference: by value they would be passed differently with and
 // without AVX (GCC's -Wpsabi), though every one is inlined.
-POSICAST_LANES_INLINE void load4(Lanes4& v, const double* p) noexcept { std::memcpy(&v, p, sizeof v); }
-POSICAST_LANES_INLINE void store4(double* p, const Lanes4& v) noexcept { std::memcpy(p, &v, sizeof v); }
-POSICAST_LANES_INLINE double sum4(const Lanes4& v) noexcept { return (v[0] + v[1]) + (v[2] + v[3]); }
+POSICAST_SAMPLE_INLINE void load4(Lanes4& v, const double* p) noexcept { std::memcpy(&v, p, sizeof v); }
+POSICAST_SAMPLE_INLINE void store4(double* p, const Lanes4& v) noexcept { std::memcpy(p, &v, sizeof v); }
+POSICAST_SAMPLE_INLINE double sum4(const Lanes4& v) noexcept { return (v[0] + v[1]) + (v[2] + v[3]); }
 
 namespace phasor_constants {
 inline constexpr double kRound = 0x1.8p52;  // x + kRound - kRound: x rounded to an integer, |x| < 2^51
@@ -51,7 +51,7 @@ constexpr double inv_factorial(int k) noexcept {
 // sum of xs^j / (First + j Step)! for First + j Step <= Last, in Horner form from the highest
 // term (xs = x^Step: the Taylor polynomial of e^x, or of sin x / x and cos x in x^2).
 template <int First, int Last, int Step>
-POSICAST_LANES_INLINE void taylor(Lanes4& p, const Lanes4& xs) noexcept {
+POSICAST_SAMPLE_INLINE void taylor(Lanes4& p, const Lanes4& xs) noexcept {
   constexpr double c = inv_factorial(First);
   if constexpr (First + Step > Last) {
     p = Lanes4{c, c, c, c};
@@ -62,7 +62,7 @@ POSICAST_LANES_INLINE void taylor(Lanes4& p, const Lanes4& xs) noexcept {
 }
 
 // cos and sin of theta, lane by lane, |theta| < kLargeAngle (phasor4 takes the others to libm).
-POSICAST_LANES_INLINE void cis4_reduced(const Lanes4& theta, Lanes4& co, Lanes4& s) noexcept {
+POSICAST_SAMPLE_INLINE void cis4_reduced(const Lanes4& theta, Lanes4& co, Lanes4& s) noexcept {
   namespace c = phasor_constants;
   // theta = q pi/2 + r, |r| <= pi/4 (about).
   const Lanes4 qr = theta * c::kTwoOverPi + c::kRound;
@@ -79,7 +79,7 @@ POSICAST_LANES_INLINE void cis4_reduced(const Lanes4& theta, Lanes4& co, Lanes4&
 }
 
 // e^x, lane by lane, for x < kLargeExponent (0 below kUnderflow).
-POSICAST_LANES_INLINE void exp4_reduced(const Lanes4& x_raw, Lanes4& e) noexcept {
+POSICAST_SAMPLE_INLINE void exp4_reduced(const Lanes4& x_raw, Lanes4& e) noexcept {
   namespace c = phasor_constants;
   const Bits4 live = (Bits4)(x_raw >= c::kUnderflow);  // e^x below the smallest normal: 0
   const Lanes4 x = (Lanes4)((Bits4)x_raw & live);      // and x = 0 there, to keep the reduction finite
@@ -93,7 +93,7 @@ POSICAST_LANES_INLINE void exp4_reduced(const Lanes4& x_raw, Lanes4& e) noexcept
 }
 
 // re + i im = e^{sigma t} e^{i w t}, lane by lane.
-POSICAST_LANES_INLINE void phasor4(const Lanes4& t, double sigma, double w, Lanes4& re, Lanes4& im) noexcept {
+POSICAST_SAMPLE_INLINE void phasor4(const Lanes4& t, double sigma, double w, Lanes4& re, Lanes4& im) noexcept {
   namespace c = phasor_constants;
   const Lanes4 theta = t * w, x_raw = t * sigma;
   Lanes4 co, s, e;
